@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.21)
+project(bubblecast VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BC_WERROR "Treat warnings as errors" OFF)
+option(BC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# -ffp-contract=off: no fused multiply-add behind our back, so results agree between
+# optimisation levels and compilers (Box2D explains the same choice). POSIX functions need
+# _POSIX_C_SOURCE under -std=c11.
+add_compile_options(-Wall -Wextra -pedantic -Wshadow -Wstrict-prototypes -ffp-contract=off)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(BC_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(BC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# The library: every source under src/, grouped by the stage of the chain it belongs to.
+file(GLOB_RECURSE BC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+add_library(bc_objects OBJECT ${BC_SOURCES})
+target_include_directories(bc_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(bc_objects PUBLIC PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO m)
+
+add_library(bubblecast_static STATIC $<TARGET_OBJECTS:bc_objects>)
+add_library(bubblecast_shared SHARED $<TARGET_OBJECTS:bc_objects>)
+foreach(t bubblecast_static bubblecast_shared)
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME bubblecast)
+  target_include_directories(${t} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(${t} PUBLIC PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO m)
+endforeach()
+
+# The command-line tool: parses input, calls the library, writes outputs.
+file(GLOB BC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
+add_executable(bubblecast ${BC_APP_SOURCES})
+target_include_directories(bubblecast PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(bubblecast PRIVATE bubblecast_static)
+
+# Tests: one executable per tests/test_*.c, each a CTest case. Validation data (CSV) goes
+# to ${CMAKE_BINARY_DIR}/validation, from which docs/ plots are regenerated.
+enable_testing()
+set(BC_VALIDATION_DIR ${CMAKE_BINARY_DIR}/validation)
+file(MAKE_DIRECTORY ${BC_VALIDATION_DIR})
+file(GLOB BC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
+foreach(src ${BC_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE bubblecast_static)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+    "BC_VALIDATION_DIR=${BC_VALIDATION_DIR};BC_SOURCE_DIR=${CMAKE_SOURCE_DIR};BC_CLI=$<TARGET_FILE:bubblecast>")
+endforeach()
+
+# CLI tests: shell scripts tests/cli_*.sh, run with the built tool.
+file(GLOB BC_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
+foreach(src ${BC_CLI_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${src} $<TARGET_FILE:bubblecast>)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "BC_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
+
+# Benchmarks: bench/bench_*.c, built but not run as tests.
+file(GLOB BC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)
+foreach(src ${BC_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE bubblecast_static)
+endforeach()
+
+# Tools that turn the validation data into the plots of docs/.
+file(GLOB BC_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.c)
+foreach(src ${BC_TOOL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE bubblecast_static)
+endforeach()

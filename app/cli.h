@@ -1,0 +1,47 @@
+/* Shared plumbing of the subcommands: messages, option values with units, output
+ * directories written atomically, run.json. */
+#ifndef BC_APP_CLI_H
+#define BC_APP_CLI_H
+
+#include <cjson/cJSON.h>
+#include <stdbool.h>
+#include <stdio.h>
+
+enum { CLI_OK = 0, CLI_FAILED = 1, CLI_BAD_INPUT = 2 };
+
+typedef enum cli_format { CLI_TABLE = 0, CLI_JSON = 1, CLI_CSV = 2 } cli_format;
+
+/* Print "bubblecast: error: <message>" to stderr and return code. */
+int cli_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Print "bubblecast: warning: <message>" to stderr. */
+void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Parse "--format" values. CLI_BAD_INPUT with a message on anything else. */
+int cli_parse_format(const char *text, cli_format *out);
+
+/* Parse a quantity with an optional unit suffix into SI. dimension is one of "length",
+ * "time", "pressure", "speed", "flow_rate", "viscosity", "surface_tension", "density",
+ * "angle", "curvature", "force", "" (dimensionless). option names the flag in messages. */
+int cli_parse_quantity(const char *option, const char *text, const char *dimension,
+                       double *out);
+
+/* Value of an option that takes an argument: "--radius 2mm" or "--radius=2mm". Returns
+ * true and sets *value (advancing *i) if argv[*i] is that option. Sets *missing when the
+ * value is absent. */
+bool cli_option(int argc, char **argv, int *i, const char *name, const char **value,
+                bool *missing);
+
+/* An output directory: created if absent (with parents). Files are written to
+ * DIR/.name.tmp and renamed on cli_file_commit, so nothing half-written remains. */
+FILE *cli_file_open(const char *dir, const char *name, char *tmp_path, size_t tmp_size);
+int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_path);
+int cli_make_dir(const char *dir);
+
+/* Write DIR/run.json: version, command line, the resolved input (taken, may be NULL) and
+ * the results summary (taken, may be NULL). */
+int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
+
+/* Print a cJSON object to stdout, formatted, and free nothing. */
+void cli_print_json(const cJSON *obj);
+
+#endif

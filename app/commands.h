@@ -1,0 +1,11 @@
+/* The subcommands of the bubblecast tool. Each lives in app/cmd_<name>.c, parses its own
+ * options, calls the library and writes outputs; none holds physics. Exit codes: 0 success,
+ * 1 a computation failed, 2 bad input. */
+#ifndef BC_APP_COMMANDS_H
+#define BC_APP_COMMANDS_H
+
+int bc_cmd_cast(int argc, char **argv);
+int bc_cmd_materials(int argc, char **argv);
+int bc_cmd_fit_rheology(int argc, char **argv);
+
+#endif

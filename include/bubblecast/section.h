@@ -1,0 +1,55 @@
+/* bubblecast: the cured cross-section, its geometry and stiffness.
+ *
+ * The section is a disc of radius R with a void, given as a closed polygon (from the cast
+ * model, or built from a measured thickness profile h(psi)). Areas, centroids and second
+ * moments follow from Green's theorem on the polygon, exactly for the polygon and with
+ * second-order convergence to a smooth outline as it is refined. The actuator bends in the
+ * vertical plane (membrane on top), so the bending stiffness is B = E I_x with E = 3 G and
+ * I_x the second moment of the solid about its horizontal centroidal axis. */
+#ifndef BUBBLECAST_SECTION_H
+#define BUBBLECAST_SECTION_H
+
+#include "bubblecast/base.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct bc_section {
+    double radius;             ///< outer radius R [m]
+    double solid_area;         ///< [m^2]
+    double void_area;          ///< [m^2]
+    double solid_centroid_y;   ///< height of the solid's centroid [m]
+    double void_centroid_y;    ///< height of the void's centroid [m]
+    double offset;             ///< void centroid minus solid centroid [m]
+    double second_moment;      ///< I_x of the solid about its horizontal centroidal axis [m^4]
+    double second_moment_y;    ///< I_y of the solid about its vertical centroidal axis [m^4]
+    double void_second_moment; ///< I_x of the void about the solid's centroidal axis [m^4]
+    double void_first_moment;  ///< S_v: first moment of the void about that axis [m^3]
+    double membrane_thickness; ///< wall thickness at the apex psi = 0 [m]
+    double max_thickness;      ///< largest wall thickness along the rays [m]
+    double min_thickness;      ///< smallest wall thickness along the rays [m]
+} bc_section;
+
+/* Properties of a disc of radius R with a void bounded by the closed polygon (x, y),
+ * counterclockwise or clockwise, first point not repeated, n >= 3. The polygon must lie
+ * inside the disc (checked). Thicknesses are measured along rays from the axis. */
+int bc_section_from_outline(double radius, const double *x, const double *y, int n,
+                            bc_section *out);
+
+/* The void outline of a star-shaped profile h(psi) given on 0 = psi_0 < ... < psi_m = pi
+ * (symmetric about the vertical; 0 < h < R), mirrored to a closed polygon of
+ * 2 m points written to x, y (capacity >= 2 m). */
+int bc_section_outline_from_profile(double radius, const double *psi, const double *h, int m,
+                                    double *x, double *y, int capacity, int *count);
+
+/* The section of a concentric annulus of wall thickness t, in closed form. */
+int bc_section_annulus(double radius, double thickness, bc_section *out);
+
+/* Bending stiffness B = 3 G I_x [N m^2]. */
+double bc_section_bending_stiffness(const bc_section *s, double shear_modulus);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,42 @@
+/* Internal helpers shared by every module: error reporting, validation of floats crossing
+ * the API, allocation through the user's hooks. Not installed. */
+#ifndef BC_CORE_H
+#define BC_CORE_H
+
+#include "bubblecast/base.h"
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#if defined(__GNUC__)
+#define BC_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define BC_PRINTF(a, b)
+#endif
+
+/* Record a message for bc_last_error() and return status. Every error of the library is
+ * reported through this one function: a breakpoint here catches them all. */
+int bc_error(int status, const char *fmt, ...) BC_PRINTF(2, 3);
+
+/* Prefix the current message with context ("material.mu0: ..."), returning status. */
+int bc_error_context(int status, const char *prefix);
+
+/* Validation of a float crossing the API. name is the field as the user knows it, unit its
+ * unit ("m", "Pa s", "" for dimensionless). Each returns BC_OK or records
+ *   "radius = -0.002 m: must be > 0"
+ * and returns BC_ERR_INVALID. NaN and Inf are always rejected. */
+int bc_check_finite(const char *name, double v, const char *unit);
+int bc_check_positive(const char *name, double v, const char *unit);
+int bc_check_nonnegative(const char *name, double v, const char *unit);
+/* lo < v < hi when the bounds are open, lo <= v <= hi when closed. */
+int bc_check_range(const char *name, double v, const char *unit, double lo, bool lo_open,
+                   double hi, bool hi_open);
+
+void *bc_malloc(size_t size);
+void *bc_calloc(size_t count, size_t size);
+void bc_free(void *ptr);
+char *bc_strdup(const char *s);
+
+#define BC_PI 3.14159265358979323846
+
+#endif

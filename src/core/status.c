@@ -1,0 +1,81 @@
+/* Status codes, flags and the thread-local error message. */
+#include "core.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#define BC_MESSAGE_SIZE 512
+
+static _Thread_local char g_message[BC_MESSAGE_SIZE];
+
+const char *bc_status_string(int status)
+{
+    switch (status) {
+#define BC_X_CASE(name, value, text)                                                       \
+    case value:                                                                            \
+        return text;
+        BC_STATUS_LIST(BC_X_CASE)
+#undef BC_X_CASE
+    default:
+        return "unknown status";
+    }
+}
+
+const char *bc_status_name(int status)
+{
+    switch (status) {
+#define BC_X_CASE(name, value, text)                                                       \
+    case value:                                                                            \
+        return #name;
+        BC_STATUS_LIST(BC_X_CASE)
+#undef BC_X_CASE
+    default:
+        return "BC_UNKNOWN";
+    }
+}
+
+const char *bc_last_error(void) { return g_message; }
+
+void bc_clear_error(void) { g_message[0] = '\0'; }
+
+int bc_error(int status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(g_message, sizeof g_message, fmt, ap);
+    va_end(ap);
+    return status;
+}
+
+int bc_error_context(int status, const char *prefix)
+{
+    char old[BC_MESSAGE_SIZE];
+    memcpy(old, g_message, sizeof old);
+    snprintf(g_message, sizeof g_message, "%s%s", prefix, old);
+    return status;
+}
+
+static const char *const g_flag_keys[] = {
+#define BC_X_KEY(name, bit, key, text) [bit] = key,
+    BC_FLAG_LIST(BC_X_KEY)
+#undef BC_X_KEY
+};
+
+static const char *const g_flag_texts[] = {
+#define BC_X_TEXT(name, bit, key, text) [bit] = text,
+    BC_FLAG_LIST(BC_X_TEXT)
+#undef BC_X_TEXT
+};
+
+int bc_flag_count(void) { return (int)(sizeof g_flag_keys / sizeof g_flag_keys[0]); }
+
+const char *bc_flag_key(int bit)
+{
+    return (bit >= 0 && bit < bc_flag_count()) ? g_flag_keys[bit] : "unknown_flag";
+}
+
+const char *bc_flag_text(int bit)
+{
+    return (bit >= 0 && bit < bc_flag_count()) ? g_flag_texts[bit] : "unknown flag";
+}

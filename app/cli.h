@@ -37,11 +37,23 @@ FILE *cli_file_open(const char *dir, const char *name, char *tmp_path, size_t tm
 int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_path);
 int cli_make_dir(const char *dir);
 
-/* Write DIR/run.json: version, command line, the resolved input (taken, may be NULL) and
+/* Write DIR/run.json: version, command line (argv of the subcommand, argv[0] its name), the resolved input (taken, may be NULL) and
  * the results summary (taken, may be NULL). */
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
 
 /* Print a cJSON object to stdout, formatted, and free nothing. */
 void cli_print_json(const cJSON *obj);
+
+/* The options every command that casts shares (--material, --radius, --ca, --speed,
+ * --flow-rate, --film, --inject-at, --wait, --beta, --points). If argv[*i] is one, apply it to
+ * *def, advance *i and return CLI_OK with *taken = true; a bad value returns CLI_BAD_INPUT
+ * after printing the message. */
+struct bc_cast_def;
+int cli_cast_option(int argc, char **argv, int *i, struct bc_cast_def *def, bool *taken);
+extern const char *const cli_cast_options_help;
+
+/* The positional design file, loaded into *design (defaults if path is NULL). */
+struct bc_design;
+int cli_load_design(const char *path, struct bc_design *design);
 
 #endif

@@ -8,6 +8,8 @@
 #ifndef BC_TEST_H
 #define BC_TEST_H
 
+#define BC_PI_TEST 3.14159265358979323846
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

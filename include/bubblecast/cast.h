@@ -42,6 +42,11 @@ int bc_cast_speed_for_flow_rate(double radius, double flow_rate, double viscosit
 double bc_cast_drained_thickness(double radius, double density, double gravity,
                                  double fluidity_integral);
 
+/* J = int_t0^t1 dt / mu(t) [1/Pa] for any viscosity law mu(t, user) [Pa s], by adaptive
+ * quadrature (relative tolerance 1e-12); mu may diverge at t1. */
+int bc_cast_fluidity_integral(double (*viscosity)(double t, void *user), void *user, double t0,
+                              double t1, double *fluidity_integral);
+
 /* The apex film with the memory of its start: 1/h^2 = 1/h_i^2 + 2 rho g J / (3 R). */
 double bc_cast_apex_thickness(double radius, double density, double gravity,
                               double fluidity_integral, double h_i);

@@ -1,0 +1,245 @@
+/* bubblecast cast: from a casting recipe to the cured cross-section. */
+#include "cli.h"
+#include "commands.h"
+
+#include "bubblecast/cast.h"
+#include "bubblecast/io.h"
+#include "bubblecast/plot.h"
+#include "bubblecast/section.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: bubblecast cast [design.json] [casting options] [--format table|json|csv]\n"
+            "                       [--out DIR]\n\n"
+            "Casts an actuator: the film the bubble deposits (Eq. 1), its drainage while the\n"
+            "melt cures (Eq. 2), the bath at the bottom (Young-Laplace), the matched\n"
+            "wall-thickness profile h(psi) and the cured section's geometry. With no design\n"
+            "file and no options, casts the paper's reference actuator (VPS-32, R = 2.4 mm,\n"
+            "Ca = 3, tau_w = 300 s).\n\n%s"
+            "output:\n"
+            "  --format F          table (default), json, or csv (the profile)\n"
+            "  --out DIR           write profile.csv, section.svg, section.png, cast.json and\n"
+            "                      run.json into DIR\n",
+            cli_cast_options_help);
+}
+
+typedef struct cast_output {
+    bc_cast_result cast;
+    bc_section section;
+    double bending_stiffness;
+} cast_output;
+
+#define OUTLINE_FILM_POINTS 400
+#define OUTLINE_CAPACITY (2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8)
+
+static int compute(const bc_cast_def *def, cast_output *o)
+{
+    if (bc_cast_run(def, &o->cast) != BC_OK)
+        return cli_error(bc_last_error()[0] && strstr(bc_last_error(), "converge") ? CLI_FAILED
+                                                                                  : CLI_BAD_INPUT,
+                         "%s", bc_last_error());
+    static double x[OUTLINE_CAPACITY], y[OUTLINE_CAPACITY];
+    int n = 0;
+    if (bc_cast_void_outline(&o->cast, OUTLINE_FILM_POINTS, x, y, OUTLINE_CAPACITY, &n) ||
+        bc_section_from_outline(o->cast.radius, x, y, n, &o->section))
+        return cli_error(CLI_FAILED, "section: %s", bc_last_error());
+    o->bending_stiffness =
+        bc_section_bending_stiffness(&o->section, def->material.shear_modulus);
+    return CLI_OK;
+}
+
+static cJSON *flags_json(unsigned flags)
+{
+    cJSON *arr = cJSON_CreateArray();
+    for (int b = 0; b < bc_flag_count(); b++)
+        if (flags & (1u << b))
+            cJSON_AddItemToArray(arr, cJSON_CreateString(bc_flag_key(b)));
+    return arr;
+}
+
+static cJSON *result_json(const bc_cast_def *def, const cast_output *o)
+{
+    const bc_cast_result *r = &o->cast;
+    const bc_section *s = &o->section;
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "material", def->material.name);
+    cJSON_AddNumberToObject(j, "radius", r->radius);
+    cJSON_AddNumberToObject(j, "ca", r->ca);
+    cJSON_AddNumberToObject(j, "speed", r->speed);
+    cJSON_AddNumberToObject(j, "flow_rate", r->flow_rate);
+    cJSON_AddNumberToObject(j, "viscosity_at_injection", r->viscosity);
+    cJSON_AddNumberToObject(j, "h_i", r->h_i);
+    cJSON_AddNumberToObject(j, "h_f", r->h_f);
+    cJSON_AddNumberToObject(j, "h_f_eq2", r->h_f_eq2);
+    cJSON_AddNumberToObject(j, "bond", r->bond);
+    cJSON_AddNumberToObject(j, "capillary_length", r->capillary_length);
+    cJSON_AddNumberToObject(j, "contact_psi", r->bath.contact_psi);
+    cJSON_AddNumberToObject(j, "solid_area", s->solid_area);
+    cJSON_AddNumberToObject(j, "void_area", s->void_area);
+    cJSON_AddNumberToObject(j, "deposited_area", r->deposited_area);
+    cJSON_AddNumberToObject(j, "solid_centroid_y", s->solid_centroid_y);
+    cJSON_AddNumberToObject(j, "void_centroid_y", s->void_centroid_y);
+    cJSON_AddNumberToObject(j, "centroid_offset", s->offset);
+    cJSON_AddNumberToObject(j, "second_moment", s->second_moment);
+    cJSON_AddNumberToObject(j, "second_moment_y", s->second_moment_y);
+    cJSON_AddNumberToObject(j, "membrane_thickness", s->membrane_thickness);
+    cJSON_AddNumberToObject(j, "max_thickness", s->max_thickness);
+    cJSON_AddNumberToObject(j, "bending_stiffness", o->bending_stiffness);
+    cJSON_AddItemToObject(j, "flags", flags_json(r->flags));
+    cJSON *bath = cJSON_AddObjectToObject(j, "bath");
+    cJSON_AddNumberToObject(bath, "curvature_bottom", r->bath.curvature_bottom);
+    cJSON_AddNumberToObject(bath, "y_bottom", r->bath.y_bottom);
+    cJSON_AddNumberToObject(bath, "iterations", r->bath.iterations);
+    cJSON_AddNumberToObject(bath, "residual", r->bath.residual);
+    cJSON *prof = cJSON_AddObjectToObject(j, "profile");
+    cJSON_AddItemToObject(prof, "psi", cJSON_CreateDoubleArray(r->psi, r->n));
+    cJSON_AddItemToObject(prof, "h", cJSON_CreateDoubleArray(r->h, r->n));
+    return j;
+}
+
+static void print_table(const bc_cast_def *def, const cast_output *o)
+{
+    const bc_cast_result *r = &o->cast;
+    const bc_section *s = &o->section;
+    printf("cast of %s, R = %.4g mm, tau_w = %.4g s\n", def->material.name, r->radius * 1e3,
+           def->wait_time);
+    printf("  %-26s %12.5g\n", "capillary number Ca", r->ca);
+    printf("  %-26s %12.5g mm/s\n", "bubble speed U", r->speed * 1e3);
+    printf("  %-26s %12.5g mL/min\n", "syringe flow rate Q", r->flow_rate * 6e7);
+    printf("  %-26s %12.5g Pa s\n", "viscosity at injection", r->viscosity);
+    printf("  %-26s %12.5g mm   (h_i/R = %.4f)\n", "deposited film h_i", r->h_i * 1e3,
+           r->h_i / r->radius);
+    printf("  %-26s %12.5g um\n", "membrane h_f (apex)", r->h_f * 1e6);
+    printf("  %-26s %12.5g um\n", "h_f by Eq. 2 (h_i -> inf)", r->h_f_eq2 * 1e6);
+    printf("  %-26s %12.5g\n", "Bond number", r->bond);
+    printf("  %-26s %12.5g deg\n", "film-bath junction psi*", r->bath.contact_psi * 180 / 3.141592653589793);
+    printf("  %-26s %12.5g mm^2\n", "solid area", s->solid_area * 1e6);
+    printf("  %-26s %12.5g mm^2\n", "void area", s->void_area * 1e6);
+    printf("  %-26s %12.5g mm\n", "centroid offset", s->offset * 1e3);
+    printf("  %-26s %12.5g mm^4\n", "second moment I_x", s->second_moment * 1e12);
+    printf("  %-26s %12.5g mm\n", "largest thickness", s->max_thickness * 1e3);
+    printf("  %-26s %12.5g N m^2\n", "bending stiffness B", o->bending_stiffness);
+    printf("flags:%s\n", r->flags ? "" : " none");
+    for (int b = 0; b < bc_flag_count(); b++)
+        if (r->flags & (1u << b))
+            printf("  %s: %s\n", bc_flag_key(b), bc_flag_text(b));
+}
+
+static void write_profile_csv(FILE *f, const bc_cast_result *r)
+{
+    fprintf(f, "psi_rad,psi_deg,h_m\n");
+    for (int i = 0; i < r->n; i++)
+        fprintf(f, "%.10g,%.8g,%.10g\n", r->psi[i], r->psi[i] * 180 / 3.141592653589793, r->h[i]);
+}
+
+static int write_outputs(const char *dir, int argc, char **argv, const bc_design *design,
+                         const cast_output *o, cJSON *result)
+{
+    if (cli_make_dir(dir))
+        return CLI_FAILED;
+    char tmp[4096], path[4096];
+    FILE *f = cli_file_open(dir, "profile.csv", tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    write_profile_csv(f, &o->cast);
+    if (cli_file_commit(f, dir, "profile.csv", tmp))
+        return CLI_FAILED;
+
+    f = cli_file_open(dir, "cast.json", tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    char *text = cJSON_Print(result);
+    fprintf(f, "%s\n", text);
+    cJSON_free(text);
+    if (cli_file_commit(f, dir, "cast.json", tmp))
+        return CLI_FAILED;
+
+    static const char *const pictures[] = {"section.svg", "section.png"};
+    for (int k = 0; k < 2; k++) {
+        snprintf(tmp, sizeof tmp, "%s/.%s", dir, pictures[k]);
+        snprintf(path, sizeof path, "%s/%s", dir, pictures[k]);
+        if (bc_plot_section(&o->cast, 480, tmp) != BC_OK) {
+            remove(tmp);
+            return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        }
+        if (rename(tmp, path) != 0)
+            return cli_error(CLI_FAILED, "cannot write %s", path);
+    }
+
+    char *input = bc_design_to_json(design);
+    cJSON *in = cJSON_Parse(input);
+    bc_io_free(input);
+    cJSON *summary = cJSON_Duplicate(result, 1);
+    cJSON_DeleteItemFromObject(summary, "profile");
+    return cli_write_run_json(dir, argc, argv, in, summary);
+}
+
+int bc_cmd_cast(int argc, char **argv)
+{
+    const char *design_path = NULL, *out_dir = NULL;
+    cli_format format = CLI_TABLE;
+    /* The design file comes first so that options override it. */
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return CLI_OK;
+        }
+        if (argv[i][0] != '-') {
+            bool after_option = i > 1 && argv[i - 1][0] == '-' && !strchr(argv[i - 1], '=');
+            if (!after_option) {
+                if (design_path)
+                    return cli_error(CLI_BAD_INPUT, "cast: two design files ('%s', '%s')",
+                                     design_path, argv[i]);
+                design_path = argv[i];
+            }
+        }
+    }
+    bc_design design;
+    int s = cli_load_design(design_path, &design);
+    if (s)
+        return s;
+    for (int i = 1; i < argc; i++) {
+        const char *v;
+        bool missing, taken;
+        if (argv[i] == design_path)
+            continue;
+        if ((s = cli_cast_option(argc, argv, &i, &design.cast, &taken)))
+            return s;
+        if (taken)
+            continue;
+        if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json, csv)");
+            if ((s = cli_parse_format(v, &format)))
+                return s;
+        } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--out needs a directory");
+            out_dir = v;
+        } else {
+            return cli_error(CLI_BAD_INPUT, "cast: unknown option '%s' (see bubblecast cast --help)",
+                             argv[i]);
+        }
+    }
+    static cast_output o;
+    if ((s = compute(&design.cast, &o)))
+        return s;
+    cJSON *result = result_json(&design.cast, &o);
+    if (out_dir && (s = write_outputs(out_dir, argc, argv, &design, &o, result))) {
+        cJSON_Delete(result);
+        return s;
+    }
+    if (format == CLI_JSON)
+        cli_print_json(result);
+    else if (format == CLI_CSV)
+        write_profile_csv(stdout, &o.cast);
+    else
+        print_table(&design.cast, &o);
+    cJSON_Delete(result);
+    return CLI_OK;
+}

@@ -1,0 +1,50 @@
+/* bubblecast: the command-line tool. Dispatches to one subcommand per app/cmd_*.c. */
+#include "commands.h"
+
+#include "bubblecast/base.h"
+
+#include <stdio.h>
+#include <string.h>
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command k_commands[] = {
+    {"cast", bc_cmd_cast, "cast an actuator: from a recipe to its cross-section"},
+    {"materials", bc_cmd_materials, "list the built-in elastomers"},
+    {"fit-rheology", bc_cmd_fit_rheology, "fit mu0, tau_c, n to a viscosity-time table"},
+};
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: bubblecast <command> [options] [design.json]\n\n"
+                 "Design, simulate and program bubble-cast soft actuators\n"
+                 "(Jones, Jambon-Puillet, Marthelot & Brun, Nature 599, 229, 2021).\n\n"
+                 "commands:\n");
+    for (size_t i = 0; i < sizeof k_commands / sizeof k_commands[0]; i++)
+        fprintf(out, "  %-14s %s\n", k_commands[i].name, k_commands[i].summary);
+    fprintf(out, "\n'bubblecast <command> --help' describes a command.\n"
+                 "With no command, 'bubblecast' alone prints this help.\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("bubblecast %s\n", BC_VERSION_STRING);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof k_commands / sizeof k_commands[0]; i++)
+        if (strcmp(argv[1], k_commands[i].name) == 0)
+            return k_commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "bubblecast: error: unknown command '%s'\n\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

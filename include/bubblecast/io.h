@@ -1,0 +1,47 @@
+/* bubblecast: the input layer. Quantities with unit suffixes ("2.4mm", "300s", "5min",
+ * "20kPa") are parsed here and nowhere else; design files (JSON, with comments allowed)
+ * are read into the definitions of the library's modules. */
+#ifndef BUBBLECAST_IO_H
+#define BUBBLECAST_IO_H
+
+#include "bubblecast/base.h"
+#include "bubblecast/cast.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Parse a number with an optional unit into SI. dimension: "length", "time", "pressure",
+ * "speed", "flow_rate", "viscosity", "surface_tension", "density", "angle", "curvature",
+ * "force", "modulus" (as pressure), or "" (dimensionless: no unit allowed). A bare number
+ * is taken in SI. BC_ERR_PARSE with a message listing the accepted units otherwise. */
+int bc_io_parse_quantity(const char *text, const char *dimension, double *value);
+
+/* The accepted units of a dimension, as a comma-separated list ("m, mm, um, cm"). */
+const char *bc_io_units(const char *dimension);
+
+/* A design file: what to compute, for every stage the file describes. */
+typedef struct bc_design {
+    bc_cast_def cast; ///< material and casting recipe
+    int has_cast;     ///< the file had a "cast" or "material" section
+} bc_design;
+
+bc_design bc_design_default(void);
+
+/* Parse a design from JSON text (comments // and slash-star are allowed). source names the
+ * file in messages, which give the line and column of a syntax error and the key path of a
+ * bad value ("cast.radius = -2 mm: must be > 0"); an unknown key is an error that suggests
+ * the nearest valid one. */
+int bc_design_parse(const char *text, const char *source, bc_design *out);
+int bc_design_load(const char *path, bc_design *out);
+
+/* The resolved design (every field, SI numbers) as a JSON text; free with bc_io_free. */
+char *bc_design_to_json(const bc_design *d);
+/* The material as a JSON object text, keys as in a design file; free with bc_io_free. */
+char *bc_material_to_json(const bc_material *m);
+void bc_io_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,135 @@
+/* The whole cast: recipe -> capillary number -> deposited film -> drained apex -> bath ->
+ * matched profile. Each stage is its own file (deposition.c, drainage.c, bath.c,
+ * profile.c); this one validates the recipe, chains them and raises the flags. */
+#include "bubblecast/cast.h"
+
+#include "cast/cast_internal.h"
+#include "core/core.h"
+
+#include <math.h>
+#include <string.h>
+
+bc_cast_def bc_cast_def_default(void)
+{
+    bc_cast_def d;
+    memset(&d, 0, sizeof d);
+    bc_material_find("VPS-32", &d.material);
+    d.radius = 2.4e-3;
+    d.drive = BC_DRIVE_CA;
+    d.ca = 3.0;
+    d.speed = NAN;
+    d.flow_rate = NAN;
+    d.film = NAN;
+    d.inject_time = NAN;
+    d.wait_time = 300.0;
+    d.beta = BC_CAST_BETA_DEFAULT;
+    d.gravity = BC_GRAVITY;
+    d.profile_points = 181;
+    d.bath = bc_bath_def_default();
+    return d;
+}
+
+static int validate(const bc_cast_def *d)
+{
+    int s;
+    if ((s = bc_material_validate(&d->material)) ||
+        (s = bc_check_range("radius", d->radius, "m", 0, true, 1.0, false)) ||
+        (s = bc_check_range("wait_time", d->wait_time, "s", 0, false, d->material.cure_time,
+                            true)) ||
+        (s = bc_check_range("beta", d->beta, "", 0, false, 100, false)) ||
+        (s = bc_check_positive("gravity", d->gravity, "m/s^2")))
+        return s;
+    if (!isnan(d->inject_time) &&
+        (s = bc_check_range("inject_time", d->inject_time, "s", 0, false, d->wait_time, false)))
+        return bc_error_context(s, "the bubble is blown at or before the final drainage: ");
+    if (d->profile_points < 2 || d->profile_points > BC_PROFILE_MAX_POINTS)
+        return bc_error(BC_ERR_INVALID, "profile_points = %d: must be in [2, %d]",
+                        d->profile_points, BC_PROFILE_MAX_POINTS);
+    switch (d->drive) {
+    case BC_DRIVE_CA:
+        return bc_check_positive("ca", d->ca, "");
+    case BC_DRIVE_SPEED:
+        return bc_check_positive("speed", d->speed, "m/s");
+    case BC_DRIVE_FLOW_RATE:
+        return bc_check_positive("flow_rate", d->flow_rate, "m^3/s");
+    case BC_DRIVE_FILM:
+        return bc_check_positive("film", d->film, "m");
+    default:
+        return bc_error(BC_ERR_INVALID, "drive = %d: must be one of ca, speed, flow_rate, film",
+                        d->drive);
+    }
+}
+
+/* Ca, U, Q and h_i from whichever of them the recipe gives. */
+static int deposit(const bc_cast_def *d, bc_cast_result *r)
+{
+    const bc_material *m = &d->material;
+    double gamma = m->surface_tension, mu = r->viscosity, R = d->radius;
+    int s = BC_OK;
+    switch (d->drive) {
+    case BC_DRIVE_CA:
+        r->ca = d->ca;
+        break;
+    case BC_DRIVE_SPEED:
+        r->ca = mu * d->speed / gamma;
+        break;
+    case BC_DRIVE_FLOW_RATE: {
+        double u = NAN;
+        s = bc_cast_speed_for_flow_rate(R, d->flow_rate, mu, gamma, d->beta, &u);
+        r->ca = mu * u / gamma;
+        break;
+    }
+    case BC_DRIVE_FILM:
+        s = bc_cast_capillary_for_film(R, d->film, d->beta, &r->ca);
+        break;
+    }
+    if (s)
+        return s;
+    r->speed = r->ca * gamma / mu;
+    r->h_i = bc_cast_film_thickness(R, r->ca, d->beta);
+    r->flow_rate = bc_cast_flow_rate(R, r->h_i, r->speed);
+    return BC_OK;
+}
+
+int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
+{
+    if (!d || !r)
+        return bc_error(BC_ERR_INVALID, "cast: missing definition or result");
+    memset(r, 0, offsetof(bc_cast_result, bath));
+    r->n = 0;
+    r->flags = 0;
+    int s = validate(d);
+    if (s)
+        return s;
+    const bc_material *m = &d->material;
+    double R = d->radius, g = d->gravity;
+    r->radius = R;
+    double t_inject = isnan(d->inject_time) ? d->wait_time : d->inject_time;
+    r->viscosity = bc_material_viscosity(m, t_inject);
+    if ((s = deposit(d, r)))
+        return s;
+    r->deposited_area = BC_PI * (R * R - (R - r->h_i) * (R - r->h_i));
+
+    double j = bc_material_fluidity_integral(m, d->wait_time, m->cure_time);
+    r->h_f = bc_cast_apex_thickness(R, m->density, g, j, r->h_i);
+    r->h_f_eq2 = bc_cast_drained_thickness(R, m->density, g, j);
+    r->capillary_length = sqrt(m->surface_tension / (m->density * g));
+    r->bond = R * R / (r->capillary_length * r->capillary_length);
+
+    if (m->placeholder)
+        r->flags |= BC_FLAG_PLACEHOLDER_MATERIAL;
+    if (r->h_f_eq2 >= r->h_i)
+        r->flags |= BC_FLAG_DRAINAGE_MEMORY;
+    if (r->h_f > 0.1 * R)
+        r->flags |= BC_FLAG_THICK_FILM;
+    if (r->ca < 1e-3 || r->ca > 10)
+        r->flags |= BC_FLAG_CA_OUTSIDE_DATA;
+    if (r->bond < 0.01 || r->bond > 100)
+        r->flags |= BC_FLAG_BOND_OUTSIDE_RANGE;
+
+    double void_area = BC_PI * (R - r->h_i) * (R - r->h_i);
+    s = bc_cast_bath_solve(R, r->h_f, r->capillary_length, void_area, &d->bath, &r->bath);
+    if (s)
+        return bc_error_context(s, "bath: ");
+    return bc_cast_profile_fill(r, d->profile_points);
+}

@@ -1,0 +1,456 @@
+/* Design files: JSON with comments, every value a number in SI or a string with a unit.
+ *
+ *   {
+ *     "material": "VPS-32",            // or an object: {"base": "VPS-16", "mu0": "9 Pa s"}
+ *     "cast": {"radius": "2.4mm", "ca": 3, "wait": "300s"}
+ *   }
+ *
+ * Errors name the file, the line and column of a syntax error, or the key path, the value,
+ * its unit and the allowed range of a bad value; an unknown key suggests the nearest
+ * valid one. */
+#include "bubblecast/io.h"
+
+#include "core/core.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef enum check_kind { ANY, POSITIVE, NONNEGATIVE } check_kind;
+
+typedef struct field {
+    const char *key;
+    const char *dimension;
+    check_kind check;
+    size_t offset; /* of the double in the target struct */
+    unsigned placeholder_bit;
+} field;
+
+#define MAT(key, dim, member, bit) {key, dim, POSITIVE, offsetof(bc_material, member), bit}
+static const field k_material_fields[] = {
+    MAT("shear_modulus", "modulus", shear_modulus, BC_MAT_SHEAR_MODULUS),
+    MAT("density", "density", density, BC_MAT_DENSITY),
+    MAT("surface_tension", "surface_tension", surface_tension, BC_MAT_SURFACE_TENSION),
+    MAT("mu0", "viscosity", mu0, BC_MAT_MU0),
+    MAT("cure_time", "time", cure_time, BC_MAT_CURE_TIME),
+    MAT("exponent", "", exponent, BC_MAT_EXPONENT),
+};
+#undef MAT
+static const char *const k_material_other[] = {"name", "base", NULL};
+
+#define CAST(key, dim, check, member) {key, dim, check, offsetof(bc_cast_def, member), 0}
+static const field k_cast_fields[] = {
+    CAST("radius", "length", POSITIVE, radius),
+    CAST("ca", "", POSITIVE, ca),
+    CAST("speed", "speed", POSITIVE, speed),
+    CAST("flow_rate", "flow_rate", POSITIVE, flow_rate),
+    CAST("film", "length", POSITIVE, film),
+    CAST("inject_at", "time", NONNEGATIVE, inject_time),
+    CAST("wait", "time", NONNEGATIVE, wait_time),
+    CAST("beta", "", NONNEGATIVE, beta),
+    CAST("gravity", "", POSITIVE, gravity),
+};
+#undef CAST
+static const char *const k_cast_other[] = {"profile_points", "bath_steps", NULL};
+static const char *const k_top_keys[] = {"material", "cast", "$schema", "description", NULL};
+
+#define COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+bc_design bc_design_default(void)
+{
+    bc_design d;
+    memset(&d, 0, sizeof d);
+    d.cast = bc_cast_def_default();
+    return d;
+}
+
+/* Levenshtein distance, for "did you mean" on unknown keys. */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return 64;
+    size_t row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t up = row[j];
+            size_t best = diag + (a[i - 1] != b[j - 1]);
+            if (row[j] + 1 < best)
+                best = row[j] + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+typedef struct key_set {
+    const field *fields;
+    size_t nfields;
+    const char *const *other;
+} key_set;
+
+static bool key_known(const key_set *ks, const char *key)
+{
+    for (size_t i = 0; i < ks->nfields; i++)
+        if (strcmp(ks->fields[i].key, key) == 0)
+            return true;
+    for (const char *const *o = ks->other; o && *o; o++)
+        if (strcmp(*o, key) == 0)
+            return true;
+    return false;
+}
+
+static int unknown_key(const char *path, const key_set *ks, const char *key)
+{
+    const char *best = NULL;
+    size_t best_d = 4;
+    for (size_t i = 0; i < ks->nfields; i++) {
+        size_t dd = edit_distance(key, ks->fields[i].key);
+        if (dd < best_d)
+            best_d = dd, best = ks->fields[i].key;
+    }
+    for (const char *const *o = ks->other; o && *o; o++) {
+        size_t dd = edit_distance(key, *o);
+        if (dd < best_d)
+            best_d = dd, best = *o;
+    }
+    if (best)
+        return bc_error(BC_ERR_PARSE, "%s%s: unknown key (did you mean \"%s\"?)", path, key,
+                        best);
+    return bc_error(BC_ERR_PARSE, "%s%s: unknown key", path, key);
+}
+
+/* A number in SI or a string with a unit, checked, stored at base + f->offset. */
+static int read_field(const char *path, const field *f, const cJSON *item, void *base)
+{
+    double v;
+    if (cJSON_IsNumber(item)) {
+        v = item->valuedouble;
+    } else if (cJSON_IsString(item)) {
+        int s = bc_io_parse_quantity(item->valuestring, f->dimension, &v);
+        if (s) {
+            char prefix[160];
+            snprintf(prefix, sizeof prefix, "%s%s: ", path, f->key);
+            return bc_error_context(s, prefix);
+        }
+    } else {
+        return bc_error(BC_ERR_PARSE, "%s%s: expected a number or a string with a unit (%s)",
+                        path, f->key, f->dimension[0] ? bc_io_units(f->dimension) : "no unit");
+    }
+    char name[160];
+    snprintf(name, sizeof name, "%s%s", path, f->key);
+    const char *unit = f->dimension[0] ? bc_io_units(f->dimension) : "";
+    char si[16] = "";
+    if (unit[0])
+        snprintf(si, sizeof si, "%.*s", (int)strcspn(unit, ","), unit);
+    int s = BC_OK;
+    if (f->check == POSITIVE)
+        s = bc_check_positive(name, v, si);
+    else if (f->check == NONNEGATIVE)
+        s = bc_check_nonnegative(name, v, si);
+    else
+        s = bc_check_finite(name, v, si);
+    if (s)
+        return s;
+    memcpy((char *)base + f->offset, &v, sizeof v);
+    return BC_OK;
+}
+
+static int read_integer(const char *path, const char *key, const cJSON *item, int lo, int hi,
+                        int *out)
+{
+    if (!cJSON_IsNumber(item) || item->valuedouble != floor(item->valuedouble))
+        return bc_error(BC_ERR_PARSE, "%s%s: expected a whole number in [%d, %d]", path, key,
+                        lo, hi);
+    double v = item->valuedouble;
+    if (v < lo || v > hi)
+        return bc_error(BC_ERR_INVALID, "%s%s = %g: must be in [%d, %d]", path, key, v, lo, hi);
+    *out = (int)v;
+    return BC_OK;
+}
+
+static int read_material(const cJSON *item, bc_material *m)
+{
+    if (cJSON_IsString(item))
+        return bc_error_context(bc_material_find(item->valuestring, m), "material: ");
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE,
+                        "material: expected a built-in name (\"VPS-32\") or an object");
+    key_set ks = {k_material_fields, COUNT(k_material_fields), k_material_other};
+    const cJSON *base = cJSON_GetObjectItemCaseSensitive(item, "base");
+    if (base) {
+        if (!cJSON_IsString(base))
+            return bc_error(BC_ERR_PARSE, "material.base: expected a built-in name");
+        int s = bc_material_find(base->valuestring, m);
+        if (s)
+            return bc_error_context(s, "material.base: ");
+    } else {
+        *m = bc_material_default();
+        snprintf(m->name, sizeof m->name, "custom");
+    }
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("material.", &ks, child->string);
+    }
+    const cJSON *name = cJSON_GetObjectItemCaseSensitive(item, "name");
+    if (name) {
+        if (!cJSON_IsString(name) || !name->valuestring[0])
+            return bc_error(BC_ERR_PARSE, "material.name: expected a non-empty string");
+        snprintf(m->name, sizeof m->name, "%s", name->valuestring);
+    }
+    for (size_t i = 0; i < COUNT(k_material_fields); i++) {
+        const field *f = &k_material_fields[i];
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, f->key);
+        if (!v) {
+            if (!base)
+                return bc_error(BC_ERR_PARSE,
+                                "material.%s: missing (a material without \"base\" needs "
+                                "shear_modulus, density, surface_tension, mu0, cure_time and "
+                                "exponent)",
+                                f->key);
+            continue;
+        }
+        int s = read_field("material.", f, v, m);
+        if (s)
+            return s;
+        m->placeholder &= ~f->placeholder_bit;
+    }
+    return bc_material_validate(m);
+}
+
+static int read_cast(const cJSON *item, bc_cast_def *c)
+{
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "cast: expected an object");
+    key_set ks = {k_cast_fields, COUNT(k_cast_fields), k_cast_other};
+    int drives = 0;
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("cast.", &ks, child->string);
+    }
+    for (size_t i = 0; i < COUNT(k_cast_fields); i++) {
+        const field *f = &k_cast_fields[i];
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, f->key);
+        if (!v)
+            continue;
+        int s = read_field("cast.", f, v, c);
+        if (s)
+            return s;
+        static const struct {
+            const char *key;
+            int drive;
+        } k_drives[] = {{"ca", BC_DRIVE_CA},
+                        {"speed", BC_DRIVE_SPEED},
+                        {"flow_rate", BC_DRIVE_FLOW_RATE},
+                        {"film", BC_DRIVE_FILM}};
+        for (size_t k = 0; k < COUNT(k_drives); k++)
+            if (strcmp(f->key, k_drives[k].key) == 0) {
+                c->drive = k_drives[k].drive;
+                drives++;
+            }
+    }
+    if (drives > 1)
+        return bc_error(BC_ERR_INVALID,
+                        "cast: give one of ca, speed, flow_rate and film, not %d of them", drives);
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, "profile_points");
+    int s;
+    if (v && (s = read_integer("cast.", "profile_points", v, 2, BC_PROFILE_MAX_POINTS,
+                               &c->profile_points)))
+        return s;
+    v = cJSON_GetObjectItemCaseSensitive(item, "bath_steps");
+    if (v && (s = read_integer("cast.", "bath_steps", v, 16, BC_BATH_MAX_POINTS - 1,
+                               &c->bath.steps)))
+        return s;
+    return BC_OK;
+}
+
+/* Blank out comments, keeping every other byte (and every newline) where it was, so that
+ * the parser's error position is a position in the user's file. */
+static void blank_comments(char *s)
+{
+    bool in_string = false;
+    for (char *p = s; *p; p++) {
+        if (in_string) {
+            if (*p == '\\' && p[1])
+                p++;
+            else if (*p == '"')
+                in_string = false;
+        } else if (*p == '"') {
+            in_string = true;
+        } else if (p[0] == '/' && p[1] == '/') {
+            while (*p && *p != '\n')
+                *p++ = ' ';
+            if (!*p)
+                break;
+        } else if (p[0] == '/' && p[1] == '*') {
+            *p++ = ' ';
+            *p = ' ';
+            for (p++; *p && !(p[0] == '*' && p[1] == '/'); p++)
+                if (*p != '\n')
+                    *p = ' ';
+            if (!*p)
+                break;
+            *p++ = ' ';
+            *p = ' ';
+        }
+    }
+}
+
+int bc_design_parse(const char *text, const char *source, bc_design *out)
+{
+    if (!text || !out)
+        return bc_error(BC_ERR_INVALID, "design: missing text");
+    const char *src = source ? source : "design";
+    *out = bc_design_default();
+    char *buf = bc_strdup(text);
+    if (!buf)
+        return BC_ERR_NOMEM;
+    blank_comments(buf);
+    const char *end = NULL;
+    cJSON *root = cJSON_ParseWithOpts(buf, &end, 1);
+    if (!root) {
+        const char *at = cJSON_GetErrorPtr();
+        size_t off = (at && at >= buf) ? (size_t)(at - buf) : 0;
+        int line = 1, col = 1;
+        for (size_t i = 0; i < off && buf[i]; i++) {
+            if (buf[i] == '\n')
+                line++, col = 1;
+            else
+                col++;
+        }
+        char near[24];
+        snprintf(near, sizeof near, "%.20s", buf + off);
+        for (char *p = near; *p; p++)
+            if (*p == '\n' || *p == '\r' || *p == '\t')
+                *p = ' ';
+        bc_free(buf);
+        return bc_error(BC_ERR_PARSE, "%s:%d:%d: JSON syntax error near '%s'", src, line, col,
+                        near);
+    }
+    bc_free(buf);
+    int s = BC_OK;
+    if (!cJSON_IsObject(root)) {
+        s = bc_error(BC_ERR_PARSE, "%s: the design must be a JSON object", src);
+        goto done;
+    }
+    key_set top = {NULL, 0, k_top_keys};
+    const cJSON *child;
+    cJSON_ArrayForEach(child, root)
+    {
+        if (!key_known(&top, child->string)) {
+            s = unknown_key("", &top, child->string);
+            goto fail;
+        }
+    }
+    const cJSON *mat = cJSON_GetObjectItemCaseSensitive(root, "material");
+    if (mat && (s = read_material(mat, &out->cast.material)))
+        goto fail;
+    const cJSON *cast = cJSON_GetObjectItemCaseSensitive(root, "cast");
+    if (cast && (s = read_cast(cast, &out->cast)))
+        goto fail;
+    out->has_cast = (mat || cast);
+    goto done;
+fail : {
+    char prefix[256];
+    snprintf(prefix, sizeof prefix, "%s: ", src);
+    bc_error_context(s, prefix);
+}
+done:
+    cJSON_Delete(root);
+    return s;
+}
+
+int bc_design_load(const char *path, bc_design *out)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return bc_error(BC_ERR_IO, "%s: cannot open the design file", path);
+    if (fseek(f, 0, SEEK_END) != 0) {
+        fclose(f);
+        return bc_error(BC_ERR_IO, "%s: cannot read", path);
+    }
+    long size = ftell(f);
+    rewind(f);
+    if (size < 0 || size > (1L << 24)) {
+        fclose(f);
+        return bc_error(BC_ERR_IO, "%s: not a readable design file (size %ld bytes)", path,
+                        size);
+    }
+    char *text = bc_malloc((size_t)size + 1);
+    if (!text) {
+        fclose(f);
+        return BC_ERR_NOMEM;
+    }
+    size_t got = fread(text, 1, (size_t)size, f);
+    fclose(f);
+    text[got] = '\0';
+    int s = bc_design_parse(text, path, out);
+    bc_free(text);
+    return s;
+}
+
+static cJSON *material_json(const bc_material *m)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "name", m->name);
+    for (size_t i = 0; i < COUNT(k_material_fields); i++) {
+        double v;
+        memcpy(&v, (const char *)m + k_material_fields[i].offset, sizeof v);
+        cJSON_AddNumberToObject(o, k_material_fields[i].key, v);
+    }
+    cJSON *ph = cJSON_AddArrayToObject(o, "placeholders");
+    for (size_t i = 0; i < COUNT(k_material_fields); i++)
+        if (m->placeholder & k_material_fields[i].placeholder_bit)
+            cJSON_AddItemToArray(ph, cJSON_CreateString(k_material_fields[i].key));
+    return o;
+}
+
+char *bc_material_to_json(const bc_material *m)
+{
+    cJSON *o = material_json(m);
+    char *text = cJSON_Print(o);
+    cJSON_Delete(o);
+    return text;
+}
+
+char *bc_design_to_json(const bc_design *d)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddItemToObject(root, "material", material_json(&d->cast.material));
+    cJSON *c = cJSON_AddObjectToObject(root, "cast");
+    static const char *const k_drive_keys[] = {"ca", "speed", "flow_rate", "film"};
+    for (size_t i = 0; i < COUNT(k_cast_fields); i++) {
+        const field *f = &k_cast_fields[i];
+        double v;
+        memcpy(&v, (const char *)&d->cast + f->offset, sizeof v);
+        bool drive_key = false;
+        for (size_t k = 0; k < COUNT(k_drive_keys); k++)
+            if (strcmp(f->key, k_drive_keys[k]) == 0)
+                drive_key = true;
+        if (drive_key && strcmp(f->key, k_drive_keys[d->cast.drive]) != 0)
+            continue;
+        if (isnan(v))
+            continue;
+        cJSON_AddNumberToObject(c, f->key, v);
+    }
+    cJSON_AddNumberToObject(c, "profile_points", d->cast.profile_points);
+    cJSON_AddNumberToObject(c, "bath_steps", d->cast.bath.steps);
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    return text;
+}
+
+void bc_io_free(void *p) { cJSON_free(p); }

@@ -1,0 +1,118 @@
+/* Unit suffixes, parsed at the input layer only: everything inside the library is SI. */
+#include "bubblecast/io.h"
+
+#include "core/core.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct unit {
+    const char *symbol;
+    double factor; /* SI value of one unit */
+} unit;
+
+typedef struct dimension {
+    const char *name;
+    const char *noun; /* "a length" */
+    const unit *units;
+} dimension;
+
+static const unit k_length[] = {{"m", 1}, {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6},
+                                {"cm", 1e-2}, {"nm", 1e-9}, {NULL, 0}};
+static const unit k_time[] = {{"s", 1}, {"ms", 1e-3}, {"min", 60}, {"h", 3600}, {NULL, 0}};
+static const unit k_pressure[] = {{"Pa", 1}, {"kPa", 1e3}, {"MPa", 1e6}, {"bar", 1e5},
+                                  {"mbar", 1e2}, {"psi", 6894.757293168}, {NULL, 0}};
+static const unit k_speed[] = {{"m/s", 1}, {"mm/s", 1e-3}, {"cm/s", 1e-2}, {"um/s", 1e-6},
+                               {"mm/min", 1e-3 / 60}, {NULL, 0}};
+static const unit k_flow[] = {{"m^3/s", 1},           {"m3/s", 1},
+                              {"mL/s", 1e-6},         {"ml/s", 1e-6},
+                              {"mL/min", 1e-6 / 60},  {"ml/min", 1e-6 / 60},
+                              {"uL/min", 1e-9 / 60},  {"ul/min", 1e-9 / 60},
+                              {"uL/s", 1e-9},         {"ul/s", 1e-9},
+                              {"mL/h", 1e-6 / 3600},  {"ml/h", 1e-6 / 3600},
+                              {NULL, 0}};
+static const unit k_viscosity[] = {{"Pa s", 1}, {"Pa.s", 1}, {"Pas", 1}, {"mPa s", 1e-3},
+                                   {"mPa.s", 1e-3}, {"cP", 1e-3}, {"P", 0.1}, {NULL, 0}};
+static const unit k_tension[] = {{"N/m", 1}, {"mN/m", 1e-3}, {NULL, 0}};
+static const unit k_density[] = {{"kg/m^3", 1}, {"kg/m3", 1}, {"g/cm^3", 1e3},
+                                 {"g/cm3", 1e3}, {"g/mL", 1e3}, {NULL, 0}};
+static const unit k_angle[] = {{"rad", 1}, {"deg", BC_PI / 180}, {NULL, 0}};
+static const unit k_curvature[] = {{"1/m", 1}, {"1/mm", 1e3}, {"1/cm", 1e2}, {NULL, 0}};
+static const unit k_force[] = {{"N", 1}, {"mN", 1e-3}, {"uN", 1e-6}, {NULL, 0}};
+static const unit k_none[] = {{NULL, 0}};
+
+static const dimension k_dimensions[] = {
+    {"length", "a length", k_length},
+    {"time", "a time", k_time},
+    {"pressure", "a pressure", k_pressure},
+    {"modulus", "a modulus", k_pressure},
+    {"speed", "a speed", k_speed},
+    {"flow_rate", "a flow rate", k_flow},
+    {"viscosity", "a viscosity", k_viscosity},
+    {"surface_tension", "a surface tension", k_tension},
+    {"density", "a density", k_density},
+    {"angle", "an angle", k_angle},
+    {"curvature", "a curvature", k_curvature},
+    {"force", "a force", k_force},
+    {"", "a dimensionless number", k_none},
+};
+
+static const dimension *find_dimension(const char *name)
+{
+    for (size_t i = 0; i < sizeof k_dimensions / sizeof k_dimensions[0]; i++)
+        if (strcmp(k_dimensions[i].name, name ? name : "") == 0)
+            return &k_dimensions[i];
+    return NULL;
+}
+
+const char *bc_io_units(const char *name)
+{
+    static _Thread_local char list[256];
+    const dimension *d = find_dimension(name);
+    list[0] = '\0';
+    if (!d)
+        return list;
+    for (const unit *u = d->units; u->symbol; u++) {
+        if (u != d->units)
+            strncat(list, ", ", sizeof list - strlen(list) - 1);
+        strncat(list, u->symbol, sizeof list - strlen(list) - 1);
+    }
+    return list;
+}
+
+int bc_io_parse_quantity(const char *text, const char *name, double *value)
+{
+    const dimension *d = find_dimension(name);
+    if (!d)
+        return bc_error(BC_ERR_INVALID, "unknown dimension '%s'", name ? name : "(null)");
+    if (!text)
+        return bc_error(BC_ERR_PARSE, "missing value: expected %s", d->noun);
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text)
+        return bc_error(BC_ERR_PARSE, "'%s': not a number (expected %s)", text, d->noun);
+    if (errno == ERANGE || !isfinite(v))
+        return bc_error(BC_ERR_PARSE, "'%s': not a finite number", text);
+    while (isspace((unsigned char)*end))
+        end++;
+    size_t len = strlen(end);
+    while (len && isspace((unsigned char)end[len - 1]))
+        len--;
+    if (len == 0) {
+        *value = v;
+        return BC_OK;
+    }
+    for (const unit *u = d->units; u->symbol; u++)
+        if (strlen(u->symbol) == len && strncmp(u->symbol, end, len) == 0) {
+            *value = v * u->factor;
+            return BC_OK;
+        }
+    if (d->units[0].symbol == NULL)
+        return bc_error(BC_ERR_PARSE, "'%s': expected %s, without a unit", text, d->noun);
+    return bc_error(BC_ERR_PARSE, "'%s': unknown unit '%.*s' for %s (use %s, or a bare number in %s)",
+                    text, (int)len, end, d->noun, bc_io_units(name), d->units[0].symbol);
+}

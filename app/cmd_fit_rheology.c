@@ -1,0 +1,507 @@
+/* bubblecast fit-rheology: mu0, tau_c and n of mu(t) = mu0 (1 - t/tau_c)^(-n) from a
+ * rheometer's viscosity-time table, with standard errors, a plot and a material entry
+ * ready for a design file. Reads the table, calls bc_rheology_fit, writes the outputs. */
+#include "cli.h"
+#include "commands.h"
+
+#include "bubblecast/material.h"
+#include "bubblecast/plot.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: bubblecast fit-rheology table.csv [--name NAME] [--base MATERIAL]\n"
+            "                               [--format table|json|csv] [--out DIR]\n\n"
+            "Fits mu(t) = mu0 (1 - t/tau_c)^(-n) to a viscosity-time table by nonlinear\n"
+            "least squares on ln mu (every point weighted by its relative error), and prints\n"
+            "mu0, the curing time tau_c and the exponent n with their standard errors.\n\n"
+            "table:\n"
+            "  a CSV file whose first line (after lines starting with #) names the columns:\n"
+            "  time_s, time_min or time_h (time from mixing), and viscosity_Pa_s or\n"
+            "  viscosity_mPa_s. Other columns are ignored. At least 4 rows.\n\n"
+            "options:\n"
+            "  --name NAME         name of the fitted material (default: the file's name)\n"
+            "  --base MATERIAL     built-in material whose other values (G, rho, gamma) the\n"
+            "                      entry keeps: adds \"base\" to the material object\n"
+            "  --format F          table (default), json, or csv\n"
+            "  --out DIR           write fit.csv, fit.svg, fit.png, material.json and run.json\n"
+            "                      into DIR\n"
+            "  --help              this text\n\n"
+            "exit status: 0 fitted, 1 the fit failed, 2 bad input.\n");
+}
+
+typedef struct table {
+    double *t;  ///< time from mixing [s]
+    double *mu; ///< viscosity [Pa s]
+    int count;
+    int capacity;
+    char time_column[32];
+    char viscosity_column[32];
+} table;
+
+typedef struct column_unit {
+    const char *name;
+    double factor; ///< to SI
+} column_unit;
+
+static const column_unit k_time_columns[] = {
+    {"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}};
+static const column_unit k_viscosity_columns[] = {{"viscosity_Pa_s", 1.0},
+                                                  {"viscosity_mPa_s", 1e-3}};
+
+#define COUNT(a)    ((int)(sizeof(a) / sizeof((a)[0])))
+#define MAX_COLUMNS 64
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    char *end = s + strlen(s);
+    while (end > s && isspace((unsigned char)end[-1]))
+        *--end = '\0';
+    return s;
+}
+
+/* Split a line at commas in place; returns the number of fields (at most MAX_COLUMNS). */
+static int split(char *line, char **fields)
+{
+    int n = 0;
+    char *p = line;
+    while (n < MAX_COLUMNS) {
+        char *comma = strchr(p, ',');
+        if (comma)
+            *comma = '\0';
+        fields[n++] = trim(p);
+        if (!comma)
+            break;
+        p = comma + 1;
+    }
+    return n;
+}
+
+static int find_column(char **fields, int n, const column_unit *units, int nunits, int *index,
+                       double *factor, char *name, size_t name_size)
+{
+    int found = 0;
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < nunits; k++)
+            if (strcmp(fields[i], units[k].name) == 0) {
+                *index = i;
+                *factor = units[k].factor;
+                snprintf(name, name_size, "%s", units[k].name);
+                found++;
+            }
+    return found;
+}
+
+static int push(table *tb, double t, double mu)
+{
+    if (tb->count == tb->capacity) {
+        int cap = tb->capacity ? 2 * tb->capacity : 64;
+        double *nt = realloc(tb->t, (size_t)cap * sizeof *nt);
+        if (!nt)
+            return cli_error(CLI_FAILED, "out of memory reading the table");
+        tb->t = nt;
+        double *nm = realloc(tb->mu, (size_t)cap * sizeof *nm);
+        if (!nm)
+            return cli_error(CLI_FAILED, "out of memory reading the table");
+        tb->mu = nm;
+        tb->capacity = cap;
+    }
+    tb->t[tb->count] = t;
+    tb->mu[tb->count] = mu;
+    tb->count++;
+    return CLI_OK;
+}
+
+static int parse_value(const char *path, long line, const char *column, const char *text,
+                       double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = '%s': not a finite number", path, line,
+                         column, text);
+    *out = v;
+    return CLI_OK;
+}
+
+static int read_rows(FILE *f, const char *path, table *tb)
+{
+    char *buf = NULL;
+    size_t size = 0;
+    long line = 0;
+    bool have_header = false;
+    int it = -1, iv = -1, status = CLI_OK;
+    double ft = 1, fv = 1;
+    char *fields[MAX_COLUMNS];
+    while (status == CLI_OK && getline(&buf, &size, f) != -1) {
+        line++;
+        char *s = trim(buf);
+        if (*s == '\0' || *s == '#')
+            continue;
+        char header[256];
+        snprintf(header, sizeof header, "%s", s);
+        int n = split(s, fields);
+        if (!have_header) {
+            int nt = find_column(fields, n, k_time_columns, COUNT(k_time_columns), &it, &ft,
+                                 tb->time_column, sizeof tb->time_column);
+            int nv = find_column(fields, n, k_viscosity_columns, COUNT(k_viscosity_columns), &iv,
+                                 &fv, tb->viscosity_column, sizeof tb->viscosity_column);
+            if (nt != 1 || nv != 1)
+                status = cli_error(CLI_BAD_INPUT,
+                                   "%s:%ld: header '%s': must name one time column (time_s, "
+                                   "time_min or time_h) and one viscosity column "
+                                   "(viscosity_Pa_s or viscosity_mPa_s); found %d and %d",
+                                   path, line, header, nt, nv);
+            have_header = true;
+            continue;
+        }
+        int need = (it > iv ? it : iv) + 1;
+        if (n < need) {
+            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %d fields, the header has at least %d", path,
+                               line, n, need);
+            break;
+        }
+        double t = 0, mu = 0;
+        if ((status = parse_value(path, line, tb->time_column, fields[it], &t)) ||
+            (status = parse_value(path, line, tb->viscosity_column, fields[iv], &mu)))
+            break;
+        if (t < 0)
+            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be >= 0 (time from mixing)",
+                               path, line, tb->time_column, t);
+        else if (!(mu > 0))
+            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be > 0", path, line,
+                               tb->viscosity_column, mu);
+        else
+            status = push(tb, t * ft, mu * fv);
+    }
+    free(buf);
+    if (status == CLI_OK && !have_header)
+        status = cli_error(CLI_BAD_INPUT,
+                           "%s: no header line (expected e.g. "
+                           "time_s,viscosity_Pa_s)",
+                           path);
+    return status;
+}
+
+static int read_table(const char *path, table *tb)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return cli_error(CLI_BAD_INPUT, "cannot open %s: %s", path, strerror(errno));
+    int status = read_rows(f, path, tb);
+    fclose(f);
+    return status;
+}
+
+/* The file's name without its directory and extension, cut to fit a material name. */
+static void default_name(const char *path, char *name, size_t size)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    snprintf(name, size, "%s", base);
+    char *dot = strrchr(name, '.');
+    if (dot && dot != name)
+        *dot = '\0';
+}
+
+static cJSON *material_json(const char *name, const char *base, const bc_rheology_fit_result *r)
+{
+    cJSON *m = cJSON_CreateObject();
+    cJSON_AddStringToObject(m, "name", name);
+    if (base)
+        cJSON_AddStringToObject(m, "base", base);
+    cJSON_AddNumberToObject(m, "mu0", r->mu0);
+    cJSON_AddNumberToObject(m, "cure_time", r->tau_c);
+    cJSON_AddNumberToObject(m, "exponent", r->n);
+    return m;
+}
+
+static cJSON *result_json(const char *name, const char *base, const table *tb,
+                          const bc_rheology_fit_result *r)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < tb->count; i++) {
+        lo = fmin(lo, tb->t[i]);
+        hi = fmax(hi, tb->t[i]);
+    }
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddNumberToObject(j, "mu0", r->mu0);
+    cJSON_AddNumberToObject(j, "tau_c", r->tau_c);
+    cJSON_AddNumberToObject(j, "n", r->n);
+    cJSON_AddNumberToObject(j, "mu0_se", r->mu0_se);
+    cJSON_AddNumberToObject(j, "tau_c_se", r->tau_c_se);
+    cJSON_AddNumberToObject(j, "n_se", r->n_se);
+    cJSON_AddNumberToObject(j, "rms_log_residual", r->rms_log_residual);
+    cJSON_AddNumberToObject(j, "points", r->points);
+    cJSON_AddNumberToObject(j, "iterations", r->iterations);
+    double range[2] = {lo, hi};
+    cJSON_AddItemToObject(j, "time_range", cJSON_CreateDoubleArray(range, 2));
+    cJSON *units = cJSON_AddObjectToObject(j, "units");
+    cJSON_AddStringToObject(units, "mu0", "Pa s");
+    cJSON_AddStringToObject(units, "tau_c", "s");
+    cJSON_AddStringToObject(units, "n", "");
+    cJSON_AddStringToObject(units, "time_range", "s");
+    cJSON_AddItemToObject(j, "material", material_json(name, base, r));
+    return j;
+}
+
+static void print_table(const char *path, const char *name, const char *base,
+                        const bc_rheology_fit_result *r)
+{
+    printf("fit of mu(t) = mu0 (1 - t/tau_c)^(-n) to %s (%d points, %d iterations)\n", path,
+           r->points, r->iterations);
+    printf("  %-6s = %12.6g +- %-10.3g %s\n", "mu0", r->mu0, r->mu0_se, "Pa s");
+    printf("  %-6s = %12.6g +- %-10.3g %s (%.4g min)\n", "tau_c", r->tau_c, r->tau_c_se, "s",
+           r->tau_c / 60);
+    printf("  %-6s = %12.6g +- %.3g\n", "n", r->n, r->n_se);
+    printf("  rms of the ln mu residuals: %.3g (about %.2g%% in mu)\n", r->rms_log_residual,
+           100 * r->rms_log_residual);
+    printf("material entry for a design file:\n  \"material\": {\"name\": \"%s\", ", name);
+    if (base)
+        printf("\"base\": \"%s\", ", base);
+    printf("\"mu0\": %.6g, \"cure_time\": %.6g, \"exponent\": %.6g}\n", r->mu0, r->tau_c, r->n);
+}
+
+static double fitted(const bc_rheology_fit_result *r, double t)
+{
+    return r->mu0 * pow(1 - t / r->tau_c, -r->n);
+}
+
+static int write_csv(const char *dir, const table *tb, const bc_rheology_fit_result *r)
+{
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, "fit.csv", tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    fprintf(f, "time_s,viscosity_Pa_s,fitted_viscosity_Pa_s,log_residual\n");
+    for (int i = 0; i < tb->count; i++) {
+        double m = fitted(r, tb->t[i]);
+        fprintf(f, "%.10g,%.10g,%.10g,%.6e\n", tb->t[i], tb->mu[i], m, log(tb->mu[i] / m));
+    }
+    return cli_file_commit(f, dir, "fit.csv", tmp);
+}
+
+enum { CURVE_POINTS = 241 };
+
+/* Data as markers, the fit as a line running past the data towards its divergence, and a
+ * dashed line at tau_c; logarithmic viscosity axis. */
+static int write_plots(const char *dir, const char *name, const table *tb,
+                       const bc_rheology_fit_result *r)
+{
+    double t_max = 0, mu_min = INFINITY;
+    for (int i = 0; i < tb->count; i++) {
+        t_max = fmax(t_max, tb->t[i]);
+        mu_min = fmin(mu_min, tb->mu[i]);
+    }
+    double t_end = t_max + 0.5 * (r->tau_c - t_max);
+    double ct[CURVE_POINTS], cm[CURVE_POINTS];
+    for (int k = 0; k < CURVE_POINTS; k++) {
+        ct[k] = t_end * k / (CURVE_POINTS - 1);
+        cm[k] = fitted(r, ct[k]);
+    }
+    double vt[2] = {r->tau_c, r->tau_c}, vm[2] = {fmin(mu_min, r->mu0), cm[CURVE_POINTS - 1]};
+
+    char title[128], label[160];
+    snprintf(title, sizeof title, "curing rheology of %s", name);
+    snprintf(label, sizeof label, "fit: mu0 = %.4g Pa s, tau_c = %.4g s, n = %.4g", r->mu0,
+             r->tau_c, r->n);
+    bc_plot_def def = bc_plot_def_default();
+    def.title = title;
+    def.xlabel = "time from mixing t [s]";
+    def.ylabel = "viscosity mu [Pa s]";
+    def.ylog = 1;
+    def.xmin = 0;
+    def.xmax = r->tau_c * 1.04;
+    bc_plot *p = NULL;
+    int s = bc_plot_create(&def, &p);
+    if (s == BC_OK)
+        s = bc_plot_add(p, tb->t, tb->mu, tb->count, "data", BC_PLOT_MARKERS);
+    if (s == BC_OK)
+        s = bc_plot_add(p, ct, cm, CURVE_POINTS, label, BC_PLOT_LINE);
+    if (s == BC_OK)
+        s = bc_plot_add(p, vt, vm, 2, "curing time tau_c", BC_PLOT_DASHED);
+    const char *names[2] = {"fit.svg", "fit.png"};
+    for (int k = 0; k < 2 && s == BC_OK; k++) {
+        char tmp[4096], path[4096];
+        snprintf(tmp, sizeof tmp, "%s/.%s", dir, names[k]);
+        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+        s = bc_plot_save(p, tmp);
+        if (s != BC_OK) {
+            remove(tmp);
+        } else if (rename(tmp, path) != 0) {
+            remove(tmp);
+            bc_plot_destroy(p);
+            return cli_error(CLI_FAILED, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
+        }
+    }
+    bc_plot_destroy(p);
+    if (s != BC_OK)
+        return cli_error(CLI_FAILED, "plot: %s", bc_last_error());
+    return CLI_OK;
+}
+
+static int write_json_file(const char *dir, const char *file, const cJSON *obj)
+{
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, file, tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    char *text = cJSON_Print(obj);
+    fprintf(f, "%s\n", text ? text : "null");
+    cJSON_free(text);
+    return cli_file_commit(f, dir, file, tmp);
+}
+
+static cJSON *input_json(const char *path, const char *name, const char *base, const table *tb,
+                         const bc_rheology_fit_def *def)
+{
+    cJSON *in = cJSON_CreateObject();
+    cJSON_AddStringToObject(in, "table", path);
+    cJSON_AddStringToObject(in, "name", name);
+    if (base)
+        cJSON_AddStringToObject(in, "base", base);
+    cJSON_AddStringToObject(in, "time_column", tb->time_column);
+    cJSON_AddStringToObject(in, "viscosity_column", tb->viscosity_column);
+    cJSON_AddItemToObject(in, "time_s", cJSON_CreateDoubleArray(tb->t, tb->count));
+    cJSON_AddItemToObject(in, "viscosity_Pa_s", cJSON_CreateDoubleArray(tb->mu, tb->count));
+    cJSON *fit = cJSON_AddObjectToObject(in, "fit");
+    cJSON_AddNumberToObject(fit, "tau_c_guess", def->tau_c_guess);
+    cJSON_AddNumberToObject(fit, "n_guess", def->n_guess);
+    cJSON_AddNumberToObject(fit, "max_iterations", def->max_iterations);
+    cJSON_AddNumberToObject(fit, "tolerance", def->tolerance);
+    return in;
+}
+
+static int write_outputs(const char *dir, int argc, char **argv, const char *path, const char *name,
+                         const char *base, const table *tb, const bc_rheology_fit_def *def,
+                         const bc_rheology_fit_result *r, const cJSON *result)
+{
+    int s = cli_make_dir(dir);
+    if (s)
+        return s;
+    if ((s = write_csv(dir, tb, r)) || (s = write_plots(dir, name, tb, r)))
+        return s;
+    cJSON *mat = cJSON_GetObjectItemCaseSensitive(result, "material");
+    if ((s = write_json_file(dir, "material.json", mat)))
+        return s;
+    return cli_write_run_json(dir, argc, argv, input_json(path, name, base, tb, def),
+                              cJSON_Duplicate(result, 1));
+}
+
+typedef struct options {
+    const char *path;
+    const char *out;
+    const char *name;
+    const char *base;
+    cli_format format;
+    bool help;
+} options;
+
+static int parse_options(int argc, char **argv, options *o)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *v;
+        bool missing = false;
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            o->help = true;
+            return CLI_OK;
+        } else if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json, csv)");
+            int s = cli_parse_format(v, &o->format);
+            if (s)
+                return s;
+        } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--out needs a directory");
+            o->out = v;
+        } else if (cli_option(argc, argv, &i, "--name", &v, &missing)) {
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--name needs a material name");
+            if (strlen(v) >= BC_MATERIAL_NAME_SIZE)
+                return cli_error(CLI_BAD_INPUT, "--name '%s': %zu characters, at most %d", v,
+                                 strlen(v), BC_MATERIAL_NAME_SIZE - 1);
+            o->name = v;
+        } else if (cli_option(argc, argv, &i, "--base", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--base needs a built-in material name");
+            bc_material m;
+            if (bc_material_find(v, &m) != BC_OK)
+                return cli_error(CLI_BAD_INPUT, "--base: %s", bc_last_error());
+            o->base = v;
+        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            return cli_error(CLI_BAD_INPUT, "fit-rheology: unknown option '%s' (see --help)",
+                             argv[i]);
+        } else if (o->path) {
+            return cli_error(CLI_BAD_INPUT, "fit-rheology: one table only ('%s' and '%s')", o->path,
+                             argv[i]);
+        } else {
+            o->path = argv[i];
+        }
+    }
+    if (!o->path)
+        return cli_error(CLI_BAD_INPUT, "fit-rheology: no table given (see --help)");
+    return CLI_OK;
+}
+
+int bc_cmd_fit_rheology(int argc, char **argv)
+{
+    options o = {0};
+    o.format = CLI_TABLE;
+    int s = parse_options(argc, argv, &o);
+    if (s)
+        return s;
+    if (o.help) {
+        usage(stdout);
+        return CLI_OK;
+    }
+
+    table tb = {0};
+    s = read_table(o.path, &tb);
+    char name[BC_MATERIAL_NAME_SIZE];
+    if (o.name)
+        snprintf(name, sizeof name, "%s", o.name);
+    else
+        default_name(o.path, name, sizeof name);
+
+    bc_rheology_fit_def def = bc_rheology_fit_def_default();
+    bc_rheology_fit_result r;
+    if (s == CLI_OK) {
+        int fs = bc_rheology_fit(tb.t, tb.mu, tb.count, &def, &r);
+        if (fs != BC_OK)
+            s = cli_error(fs == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "%s: %s", o.path,
+                          bc_last_error());
+    }
+    if (s != CLI_OK) {
+        free(tb.t);
+        free(tb.mu);
+        return s;
+    }
+
+    cJSON *result = result_json(name, o.base, &tb, &r);
+    if (o.format == CLI_JSON) {
+        cli_print_json(result);
+    } else if (o.format == CLI_CSV) {
+        printf("mu0_Pa_s,mu0_se_Pa_s,tau_c_s,tau_c_se_s,n,n_se,rms_log_residual,points,"
+               "iterations\n");
+        printf("%.10g,%.6g,%.10g,%.6g,%.10g,%.6g,%.6g,%d,%d\n", r.mu0, r.mu0_se, r.tau_c,
+               r.tau_c_se, r.n, r.n_se, r.rms_log_residual, r.points, r.iterations);
+    } else {
+        print_table(o.path, name, o.base, &r);
+    }
+    if (o.out)
+        s = write_outputs(o.out, argc, argv, o.path, name, o.base, &tb, &def, &r, result);
+    cJSON_Delete(result);
+    free(tb.t);
+    free(tb.mu);
+    return s;
+}

@@ -87,6 +87,7 @@ typedef struct bc_bath {
     double wall_radius;      ///< radius of the film's inner surface at psi* [m]
     double bond;             ///< rho g a^2 / gamma with a = wall_radius [-]
     double void_area;        ///< area enclosed by film and meniscus, as solved [m^2]
+    double arc_length;       ///< arc length of the meniscus from the bottom to the contact [m]
     int n;                   ///< points of the meniscus polyline (steps + 1)
     double x[BC_BATH_MAX_POINTS]; ///< meniscus from the bottom (x = 0) to the contact [m]
     double y[BC_BATH_MAX_POINTS]; ///< [m]

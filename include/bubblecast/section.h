@@ -37,9 +37,9 @@ typedef struct bc_section {
 int bc_section_from_outline(double radius, const double *x, const double *y, int n,
                             bc_section *out);
 
-/* The void outline of a star-shaped profile h(psi) given on 0 = psi_0 < ... < psi_m = pi
- * (symmetric about the vertical; 0 < h < R), mirrored to a closed polygon of
- * 2 m points written to x, y (capacity >= 2 m). */
+/* The void outline of a star-shaped profile h(psi) given at m samples
+ * 0 = psi_0 < ... < psi_(m-1) = pi (symmetric about the vertical; 0 < h < R), mirrored to a
+ * closed polygon of 2 m - 2 points written to x, y (capacity >= 2 m - 2). */
 int bc_section_outline_from_profile(double radius, const double *psi, const double *h, int m,
                                     double *x, double *y, int capacity, int *count);
 

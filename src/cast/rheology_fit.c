@@ -315,14 +315,13 @@ int bc_rheology_fit(const double *t, const double *mu, int count, const bc_rheol
         }
     }
 
-    /* The library never aborts: GSL's handler is switched off for the call. */
-    gsl_error_handler_t *old_handler = gsl_set_error_handler_off();
+    /* The library never aborts: GSL's handler is off for the whole process. */
+    bc_gsl_quiet();
     gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
     params.trs = gsl_multifit_nlinear_trs_lm;
     gsl_multifit_nlinear_workspace *w =
         gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, d.n, PARAMS);
     if (!w) {
-        gsl_set_error_handler(old_handler);
         bc_free(lnmu);
         return out->status = bc_error(BC_ERR_NOMEM, "rheology fit: out of memory");
     }
@@ -367,7 +366,6 @@ int bc_rheology_fit(const double *t, const double *mu, int count, const bc_rheol
                          "towards a curing time in this table",
                          out->n);
     }
-    gsl_set_error_handler(old_handler);
     bc_free(lnmu);
     return out->status = s;
 }

@@ -37,6 +37,10 @@ void *bc_calloc(size_t count, size_t size);
 void bc_free(void *ptr);
 char *bc_strdup(const char *s);
 
+/* Turn GSL's error handler off, once for the process, before any GSL call: the library
+ * reads GSL's status codes itself, and GSL's default handler aborts. Thread-safe. */
+void bc_gsl_quiet(void);
+
 #define BC_PI 3.14159265358979323846
 
 #endif

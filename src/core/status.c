@@ -1,9 +1,11 @@
 /* Status codes, flags and the thread-local error message. */
 #include "core.h"
 
+#include <gsl/gsl_errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <threads.h>
 
 #define BC_MESSAGE_SIZE 512
 
@@ -79,3 +81,7 @@ const char *bc_flag_text(int bit)
 {
     return (bit >= 0 && bit < bc_flag_count()) ? g_flag_texts[bit] : "unknown flag";
 }
+
+static once_flag g_gsl_once = ONCE_FLAG_INIT;
+static void gsl_off(void) { gsl_set_error_handler_off(); }
+void bc_gsl_quiet(void) { call_once(&g_gsl_once, gsl_off); }

@@ -41,27 +41,27 @@ typedef enum bc_thin_film_viscosity {
 } bc_thin_film_viscosity;
 
 typedef struct bc_thin_film_def {
-    bc_material material;  ///< density, mu0, cure_time, exponent [SI]; surface_tension
-                           ///< with capillarity. Default: the built-in VPS-32
-    int viscosity;         ///< bc_thin_film_viscosity, default BC_THIN_FILM_CURING
-    double radius;         ///< tube radius R [m], typ. 2.4e-3
-    double gravity;        ///< [m/s^2], typ. 9.80665 (>= 0)
-    double h_initial;      ///< uniform deposited film h_i [m], typ. 0.8e-3 (0 < h_i < R)
+    bc_material material;          ///< density, mu0, cure_time, exponent [SI]; surface_tension
+                                   ///< with capillarity. Default: the built-in VPS-32
+    int viscosity;                 ///< bc_thin_film_viscosity, default BC_THIN_FILM_CURING
+    double radius;                 ///< tube radius R [m], typ. 2.4e-3
+    double gravity;                ///< [m/s^2], typ. 9.80665 (>= 0)
+    double h_initial;              ///< uniform deposited film h_i [m], typ. 0.8e-3 (0 < h_i < R)
     const double *initial_profile; ///< optional: cell averages of h at the start [m],
                                    ///< `cells` values (bc_thin_film_cell_centre gives the
                                    ///< centres); copied at creation. NULL: uniform h_initial
-    double start_time;     ///< tau_w, start of the drainage from mixing [s], typ. 300
-                           ///< (0 <= tau_w < tau_c)
-    double psi_max;        ///< end of the domain [rad], typ. 2 pi/3 (0 < psi_max < pi)
-    int cells;             ///< finite volumes over [0, psi_max], typ. 256 (8..1000000)
-    bool capillarity;      ///< include the capillary flux (stiff; implicit), default false
-    double cfl;            ///< Courant number of the gravity flux, typ. 0.4 (0 < cfl <= 1)
-    double max_step;       ///< largest reduced-time step [s], typ. +Inf; set it when the
-                           ///< capillary flux dominates (gravity ~ 0): the implicit step is
-                           ///< stable at any size but accurate only for rate * step << 1
-    int capillary_iterations; ///< Picard passes per implicit stage (mobility update),
-                              ///< typ. 2 (1..20)
-    long max_steps;        ///< step limit of one driver call, typ. 10000000
+    double start_time;             ///< tau_w, start of the drainage from mixing [s], typ. 300
+                                   ///< (0 <= tau_w < tau_c)
+    double psi_max;                ///< end of the domain [rad], typ. 2 pi/3 (0 < psi_max < pi)
+    int cells;                     ///< finite volumes over [0, psi_max], typ. 256 (8..1000000)
+    bool capillarity;              ///< include the capillary flux (stiff; implicit), default false
+    double cfl;                    ///< Courant number of the gravity flux, typ. 0.4 (0 < cfl <= 1)
+    double max_step;               ///< largest reduced-time step [s], typ. +Inf; set it when the
+                                   ///< capillary flux dominates (gravity ~ 0): the implicit step is
+                                   ///< stable at any size but accurate only for rate * step << 1
+    int capillary_iterations;      ///< Picard passes per implicit stage (mobility update),
+                                   ///< typ. 2 (1..20)
+    long max_steps;                ///< step limit of one driver call, typ. 10000000
 } bc_thin_film_def;
 
 bc_thin_film_def bc_thin_film_def_default(void);
@@ -106,8 +106,7 @@ void bc_thin_film_destroy(bc_thin_film *tf);
 int bc_thin_film_advance(bc_thin_film *tf, double time, bc_thin_film_stats *stats);
 
 /* Advance to the reduced time `reduced_time` [s] (now <= T <= T(tau_c)). */
-int bc_thin_film_advance_reduced(bc_thin_film *tf, double reduced_time,
-                                 bc_thin_film_stats *stats);
+int bc_thin_film_advance_reduced(bc_thin_film *tf, double reduced_time, bc_thin_film_stats *stats);
 
 /* The map between time from mixing and reduced time, in closed form [s]. Outside
  * [tau_w, tau_c] (resp. [0, T(tau_c)]) they return NaN. */
@@ -122,8 +121,7 @@ double bc_thin_film_cell_centre(const bc_thin_film *tf, int j);
 
 /* A snapshot: cell centres psi [rad] and cell averages h [m], at most capacity values;
  * *count gets the number of cells. Either array may be NULL. */
-int bc_thin_film_profile(const bc_thin_film *tf, double *psi, double *h, int capacity,
-                         int *count);
+int bc_thin_film_profile(const bc_thin_film *tf, double *psi, double *h, int capacity, int *count);
 
 /* h at any psi in [0, psi_max] [m]: the apex value below the first centre, linear between
  * centres, linear extrapolation beyond the last. NaN outside [0, psi_max]. */

@@ -1,0 +1,13 @@
+/* bubblecast: the whole public API. */
+#ifndef BUBBLECAST_H
+#define BUBBLECAST_H
+
+#include "bubblecast/base.h"
+#include "bubblecast/cast.h"
+#include "bubblecast/io.h"
+#include "bubblecast/material.h"
+#include "bubblecast/plot.h"
+#include "bubblecast/section.h"
+#include "bubblecast/thin_film.h"
+
+#endif

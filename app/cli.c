@@ -53,8 +53,7 @@ int cli_parse_quantity(const char *option, const char *text, const char *dimensi
     return CLI_OK;
 }
 
-bool cli_option(int argc, char **argv, int *i, const char *name, const char **value,
-                bool *missing)
+bool cli_option(int argc, char **argv, int *i, const char *name, const char **value, bool *missing)
 {
     const char *arg = argv[*i];
     size_t len = strlen(name);
@@ -86,8 +85,7 @@ int cli_make_dir(const char *dir)
             continue;
         *p = '\0';
         if (mkdir(path, 0777) != 0 && errno != EEXIST)
-            return cli_error(CLI_FAILED, "cannot create directory %s: %s", path,
-                             strerror(errno));
+            return cli_error(CLI_FAILED, "cannot create directory %s: %s", path, strerror(errno));
         *p = '/';
     }
     if (mkdir(path, 0777) != 0 && errno != EEXIST)
@@ -115,8 +113,7 @@ int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_
     }
     if (rename(tmp_path, path) != 0) {
         remove(tmp_path);
-        return cli_error(CLI_FAILED, "cannot rename %s to %s: %s", tmp_path, path,
-                         strerror(errno));
+        return cli_error(CLI_FAILED, "cannot rename %s to %s: %s", tmp_path, path, strerror(errno));
     }
     return CLI_OK;
 }

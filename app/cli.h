@@ -22,14 +22,12 @@ int cli_parse_format(const char *text, cli_format *out);
 /* Parse a quantity with an optional unit suffix into SI. dimension is one of "length",
  * "time", "pressure", "speed", "flow_rate", "viscosity", "surface_tension", "density",
  * "angle", "curvature", "force", "" (dimensionless). option names the flag in messages. */
-int cli_parse_quantity(const char *option, const char *text, const char *dimension,
-                       double *out);
+int cli_parse_quantity(const char *option, const char *text, const char *dimension, double *out);
 
 /* Value of an option that takes an argument: "--radius 2mm" or "--radius=2mm". Returns
  * true and sets *value (advancing *i) if argv[*i] is that option. Sets *missing when the
  * value is absent. */
-bool cli_option(int argc, char **argv, int *i, const char *name, const char **value,
-                bool *missing);
+bool cli_option(int argc, char **argv, int *i, const char *name, const char **value, bool *missing);
 
 /* An output directory: created if absent (with parents). Files are written to
  * DIR/.name.tmp and renamed on cli_file_commit, so nothing half-written remains. */
@@ -37,8 +35,8 @@ FILE *cli_file_open(const char *dir, const char *name, char *tmp_path, size_t tm
 int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_path);
 int cli_make_dir(const char *dir);
 
-/* Write DIR/run.json: version, command line (argv of the subcommand, argv[0] its name), the resolved input (taken, may be NULL) and
- * the results summary (taken, may be NULL). */
+/* Write DIR/run.json: version, command line (argv of the subcommand, argv[0] its name), the
+ * resolved input (taken, may be NULL) and the results summary (taken, may be NULL). */
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
 
 /* Print a cJSON object to stdout, formatted, and free nothing. */

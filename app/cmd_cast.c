@@ -35,21 +35,20 @@ typedef struct cast_output {
 } cast_output;
 
 #define OUTLINE_FILM_POINTS 400
-#define OUTLINE_CAPACITY (2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8)
+#define OUTLINE_CAPACITY    (2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8)
 
 static int compute(const bc_cast_def *def, cast_output *o)
 {
     if (bc_cast_run(def, &o->cast) != BC_OK)
         return cli_error(bc_last_error()[0] && strstr(bc_last_error(), "converge") ? CLI_FAILED
-                                                                                  : CLI_BAD_INPUT,
+                                                                                   : CLI_BAD_INPUT,
                          "%s", bc_last_error());
     static double x[OUTLINE_CAPACITY], y[OUTLINE_CAPACITY];
     int n = 0;
     if (bc_cast_void_outline(&o->cast, OUTLINE_FILM_POINTS, x, y, OUTLINE_CAPACITY, &n) ||
         bc_section_from_outline(o->cast.radius, x, y, n, &o->section))
         return cli_error(CLI_FAILED, "section: %s", bc_last_error());
-    o->bending_stiffness =
-        bc_section_bending_stiffness(&o->section, def->material.shear_modulus);
+    o->bending_stiffness = bc_section_bending_stiffness(&o->section, def->material.shear_modulus);
     return CLI_OK;
 }
 
@@ -117,7 +116,8 @@ static void print_table(const bc_cast_def *def, const cast_output *o)
     printf("  %-26s %12.5g um\n", "membrane h_f (apex)", r->h_f * 1e6);
     printf("  %-26s %12.5g um\n", "h_f by Eq. 2 (h_i -> inf)", r->h_f_eq2 * 1e6);
     printf("  %-26s %12.5g\n", "Bond number", r->bond);
-    printf("  %-26s %12.5g deg\n", "film-bath junction psi*", r->bath.contact_psi * 180 / 3.141592653589793);
+    printf("  %-26s %12.5g deg\n", "film-bath junction psi*",
+           r->bath.contact_psi * 180 / 3.141592653589793);
     printf("  %-26s %12.5g mm^2\n", "solid area", s->solid_area * 1e6);
     printf("  %-26s %12.5g mm^2\n", "void area", s->void_area * 1e6);
     printf("  %-26s %12.5g mm\n", "centroid offset", s->offset * 1e3);
@@ -222,8 +222,8 @@ int bc_cmd_cast(int argc, char **argv)
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory");
             out_dir = v;
         } else {
-            return cli_error(CLI_BAD_INPUT, "cast: unknown option '%s' (see bubblecast cast --help)",
-                             argv[i]);
+            return cli_error(CLI_BAD_INPUT,
+                             "cast: unknown option '%s' (see bubblecast cast --help)", argv[i]);
         }
     }
     static cast_output o;

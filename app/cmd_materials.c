@@ -17,7 +17,10 @@ static void usage(FILE *out)
                  "them carry the flag placeholder_material. Override them in a design file.\n");
 }
 
-static const char *mark(const bc_material *m, unsigned bit) { return (m->placeholder & bit) ? "*" : " "; }
+static const char *mark(const bc_material *m, unsigned bit)
+{
+    return (m->placeholder & bit) ? "*" : " ";
+}
 
 int bc_cmd_materials(int argc, char **argv)
 {
@@ -64,15 +67,15 @@ int bc_cmd_materials(int argc, char **argv)
         }
         return CLI_OK;
     }
-    printf("%-8s %10s %12s %12s %10s %10s %6s\n", "name", "G [kPa]", "rho [kg/m3]",
-           "gamma [N/m]", "mu0 [Pa s]", "tau_c [s]", "n");
+    printf("%-8s %10s %12s %12s %10s %10s %6s\n", "name", "G [kPa]", "rho [kg/m3]", "gamma [N/m]",
+           "mu0 [Pa s]", "tau_c [s]", "n");
     for (int i = 0; i < n; i++) {
         const bc_material *m = bc_material_builtin(i);
         printf("%-8s %9.1f%s %11.0f%s %11.3f%s %9.2f%s %9.0f%s %5.2f%s\n", m->name,
                m->shear_modulus / 1e3, mark(m, BC_MAT_SHEAR_MODULUS), m->density,
-               mark(m, BC_MAT_DENSITY), m->surface_tension, mark(m, BC_MAT_SURFACE_TENSION),
-               m->mu0, mark(m, BC_MAT_MU0), m->cure_time, mark(m, BC_MAT_CURE_TIME),
-               m->exponent, mark(m, BC_MAT_EXPONENT));
+               mark(m, BC_MAT_DENSITY), m->surface_tension, mark(m, BC_MAT_SURFACE_TENSION), m->mu0,
+               mark(m, BC_MAT_MU0), m->cure_time, mark(m, BC_MAT_CURE_TIME), m->exponent,
+               mark(m, BC_MAT_EXPONENT));
     }
     printf("\n* placeholder, not a measurement (the paper's Table S1 is not public).\n");
     for (int i = 0; i < n; i++) {

@@ -35,8 +35,7 @@ static void bench_cast(const char *name, bc_cast_def def, int reps)
             best = per;
         iterations = g_result.bath.iterations;
     }
-    printf("%s,%d,%.2f,%d,%.4f\n", name, def.profile_points, best * 1e6, iterations,
-           best / 1e-3);
+    printf("%s,%d,%.2f,%d,%.4f\n", name, def.profile_points, best * 1e6, iterations, best / 1e-3);
 }
 
 static void bench_bath(int steps, int reps)

@@ -18,21 +18,21 @@
 extern "C" {
 #endif
 
-#define BC_VERSION_MAJOR 0
-#define BC_VERSION_MINOR 1
-#define BC_VERSION_PATCH 0
+#define BC_VERSION_MAJOR  0
+#define BC_VERSION_MINOR  1
+#define BC_VERSION_PATCH  0
 #define BC_VERSION_STRING "0.1.0"
 
 /* X(name, value, description). 0 success, negative errors, positive non-error outcomes. */
-#define BC_STATUS_LIST(X)                                                                  \
-    X(BC_OK, 0, "success")                                                                 \
-    X(BC_ERR_INVALID, -1, "invalid input")                                                 \
-    X(BC_ERR_NO_CONVERGENCE, -2, "solver did not converge")                                \
-    X(BC_ERR_SINGULAR, -3, "singular system")                                              \
-    X(BC_ERR_IO, -4, "input/output error")                                                 \
-    X(BC_ERR_PARSE, -5, "parse error")                                                     \
-    X(BC_ERR_NOMEM, -6, "out of memory")                                                   \
-    X(BC_ERR_INFEASIBLE, -7, "infeasible target")                                          \
+#define BC_STATUS_LIST(X)                                                                          \
+    X(BC_OK, 0, "success")                                                                         \
+    X(BC_ERR_INVALID, -1, "invalid input")                                                         \
+    X(BC_ERR_NO_CONVERGENCE, -2, "solver did not converge")                                        \
+    X(BC_ERR_SINGULAR, -3, "singular system")                                                      \
+    X(BC_ERR_IO, -4, "input/output error")                                                         \
+    X(BC_ERR_PARSE, -5, "parse error")                                                             \
+    X(BC_ERR_NOMEM, -6, "out of memory")                                                           \
+    X(BC_ERR_INFEASIBLE, -7, "infeasible target")                                                  \
     X(BC_LIMIT_POINT, 1, "a limit point was reached")
 
 typedef enum bc_status {
@@ -54,20 +54,20 @@ void bc_clear_error(void);
 /* Model flags: a result computed outside the range where a model was validated, or from
  * placeholder data, carries these bits. They are information, not errors.
  * X(name, bit, key, description); key is the string written in JSON and tables. */
-#define BC_FLAG_LIST(X)                                                                    \
-    X(BC_FLAG_PLACEHOLDER_MATERIAL, 0, "placeholder_material",                             \
-      "computed from material values that are placeholders, not measurements")            \
-    X(BC_FLAG_DRAINAGE_MEMORY, 1, "drainage_memory",                                       \
-      "the drained film would be thicker than the deposited one: Eq. 2 does not hold")    \
-    X(BC_FLAG_CA_OUTSIDE_DATA, 2, "ca_outside_data",                                       \
-      "capillary number outside 1e-3..10, where Eq. 1 was compared with data")             \
-    X(BC_FLAG_BOND_OUTSIDE_RANGE, 3, "bond_outside_range",                                 \
-      "Bond number outside 0.01..100, the range the bath solver is validated on")          \
-    X(BC_FLAG_VOID_OFF_CENTRE, 4, "void_off_centre",                                       \
-      "the void does not contain the tube axis: h(psi) along some rays is the full radius") \
-    X(BC_FLAG_THICK_FILM, 5, "thick_film",                                                 \
-      "the drained film is more than 10% of the radius: thin-film drainage is approximate") \
-    X(BC_FLAG_OUTSIDE_FIT, 6, "outside_fit",                                               \
+#define BC_FLAG_LIST(X)                                                                            \
+    X(BC_FLAG_PLACEHOLDER_MATERIAL, 0, "placeholder_material",                                     \
+      "computed from material values that are placeholders, not measurements")                     \
+    X(BC_FLAG_DRAINAGE_MEMORY, 1, "drainage_memory",                                               \
+      "the drained film would be thicker than the deposited one: Eq. 2 does not hold")             \
+    X(BC_FLAG_CA_OUTSIDE_DATA, 2, "ca_outside_data",                                               \
+      "capillary number outside 1e-3..10, where Eq. 1 was compared with data")                     \
+    X(BC_FLAG_BOND_OUTSIDE_RANGE, 3, "bond_outside_range",                                         \
+      "Bond number outside 0.01..100, the range the bath solver is validated on")                  \
+    X(BC_FLAG_VOID_OFF_CENTRE, 4, "void_off_centre",                                               \
+      "the void does not contain the tube axis: h(psi) along some rays is the full radius")        \
+    X(BC_FLAG_THICK_FILM, 5, "thick_film",                                                         \
+      "the drained film is more than 10% of the radius: thin-film drainage is approximate")        \
+    X(BC_FLAG_OUTSIDE_FIT, 6, "outside_fit",                                                       \
       "a fitted law was used outside the range in which it was fitted")
 
 enum {

@@ -19,7 +19,7 @@ extern "C" {
 /* ---- Deposition (Eq. 1; Bretherton 1961, Aussillous & Quere 2000) ------------------ */
 
 #define BC_CAST_BETA_DEFAULT 2.65
-#define BC_CAST_BRETHERTON 1.34
+#define BC_CAST_BRETHERTON   1.34
 
 /* h_i [m] = R 1.34 Ca^(2/3) / (1 + 1.34 beta Ca^(2/3)). NaN on invalid input. */
 double bc_cast_film_thickness(double radius, double ca, double beta);
@@ -53,14 +53,13 @@ double bc_cast_apex_thickness(double radius, double density, double gravity,
 
 /* Eq. 2 of the paper for the power-law viscosity, drainage from tau_w to tau_c:
  * h_f^2 = 3 mu0 R (n+1) tau_c^n / (2 rho g (tau_c - tau_w)^(n+1)). */
-int bc_cast_eq2(const bc_material *m, double radius, double wait_time, double gravity,
-                double *h_f);
+int bc_cast_eq2(const bc_material *m, double radius, double wait_time, double gravity, double *h_f);
 
 /* The waiting time tau_w [s] that drains the apex to h_f, with the memory of h_i
  * (h_i = +Inf for Eq. 2 itself). BC_ERR_INFEASIBLE if h_f >= h_i or if even tau_w = 0
  * leaves a film thicker than h_f (the message says what would make it feasible). */
-int bc_cast_wait_for_thickness(const bc_material *m, double radius, double gravity,
-                               double h_f, double h_i, double *wait_time);
+int bc_cast_wait_for_thickness(const bc_material *m, double radius, double gravity, double h_f,
+                               double h_i, double *wait_time);
 
 /* Similarity shape of the drained film, g(psi) = h(psi)/h(0), 0 <= psi < pi:
  *   g^2 = (2/3) sin(psi)^(-2/3) int_0^psi sin(s)^(-1/3) ds,  g = 1 + psi^2/16 + ...
@@ -81,20 +80,20 @@ typedef struct bc_bath_def {
 bc_bath_def bc_bath_def_default(void);
 
 typedef struct bc_bath {
-    double contact_psi;      ///< psi* where the meniscus meets the film [rad]
-    double curvature_bottom; ///< curvature of the free surface at its lowest point [1/m]
-    double y_bottom;         ///< height of the lowest point of the free surface [m]
-    double wall_radius;      ///< radius of the film's inner surface at psi* [m]
-    double bond;             ///< rho g a^2 / gamma with a = wall_radius [-]
-    double void_area;        ///< area enclosed by film and meniscus, as solved [m^2]
-    double arc_length;       ///< arc length of the meniscus from the bottom to the contact [m]
-    int n;                   ///< points of the meniscus polyline (steps + 1)
+    double contact_psi;           ///< psi* where the meniscus meets the film [rad]
+    double curvature_bottom;      ///< curvature of the free surface at its lowest point [1/m]
+    double y_bottom;              ///< height of the lowest point of the free surface [m]
+    double wall_radius;           ///< radius of the film's inner surface at psi* [m]
+    double bond;                  ///< rho g a^2 / gamma with a = wall_radius [-]
+    double void_area;             ///< area enclosed by film and meniscus, as solved [m^2]
+    double arc_length;            ///< arc length of the meniscus from the bottom to the contact [m]
+    int n;                        ///< points of the meniscus polyline (steps + 1)
     double x[BC_BATH_MAX_POINTS]; ///< meniscus from the bottom (x = 0) to the contact [m]
     double y[BC_BATH_MAX_POINTS]; ///< [m]
     double theta[BC_BATH_MAX_POINTS]; ///< tangent angle along it [rad]
-    int iterations;          ///< shooting iterations
-    double residual;         ///< largest relative residual of the conditions at the end
-    int status;              ///< BC_OK or the failure
+    int iterations;                   ///< shooting iterations
+    double residual;                  ///< largest relative residual of the conditions at the end
+    int status;                       ///< BC_OK or the failure
 } bc_bath;
 
 /* Solve the static free surface at the bottom of a tube of outer radius R whose upper wall
@@ -102,8 +101,8 @@ typedef struct bc_bath {
  * meets the film tangentially), liquid area conserved: the void has area void_area.
  * capillary_length = sqrt(gamma / (rho g)) [m]. h_apex = 0 gives a bare circular wall.
  * Always fills *out (last state and statistics even on failure). */
-int bc_cast_bath_solve(double radius, double h_apex, double capillary_length,
-                       double void_area, const bc_bath_def *def, bc_bath *out);
+int bc_cast_bath_solve(double radius, double h_apex, double capillary_length, double void_area,
+                       const bc_bath_def *def, bc_bath *out);
 
 /* ---- The whole cast ------------------------------------------------------------------ */
 
@@ -135,22 +134,22 @@ typedef struct bc_cast_def {
 bc_cast_def bc_cast_def_default(void);
 
 typedef struct bc_cast_result {
-    double radius;            ///< tube radius R [m]
-    double ca;                ///< capillary number at injection [-]
-    double speed;             ///< bubble speed [m/s]
-    double flow_rate;         ///< syringe flow rate [m^3/s]
-    double viscosity;         ///< melt viscosity at injection [Pa s]
-    double h_i;               ///< deposited film [m]
-    double h_f;               ///< drained apex film, with the memory of h_i [m]
-    double h_f_eq2;           ///< Eq. 2 of the paper (h_i -> infinity) [m]
-    double bond;              ///< rho g R^2 / gamma [-]
-    double capillary_length;  ///< sqrt(gamma / (rho g)) [m]
-    double deposited_area;    ///< liquid area after injection, pi (R^2 - (R - h_i)^2) [m^2]
-    bc_bath bath;             ///< the bath, solved on the film
-    int n;                    ///< profile samples
+    double radius;           ///< tube radius R [m]
+    double ca;               ///< capillary number at injection [-]
+    double speed;            ///< bubble speed [m/s]
+    double flow_rate;        ///< syringe flow rate [m^3/s]
+    double viscosity;        ///< melt viscosity at injection [Pa s]
+    double h_i;              ///< deposited film [m]
+    double h_f;              ///< drained apex film, with the memory of h_i [m]
+    double h_f_eq2;          ///< Eq. 2 of the paper (h_i -> infinity) [m]
+    double bond;             ///< rho g R^2 / gamma [-]
+    double capillary_length; ///< sqrt(gamma / (rho g)) [m]
+    double deposited_area;   ///< liquid area after injection, pi (R^2 - (R - h_i)^2) [m^2]
+    bc_bath bath;            ///< the bath, solved on the film
+    int n;                   ///< profile samples
     double psi[BC_PROFILE_MAX_POINTS]; ///< central angle [rad], 0..pi
     double h[BC_PROFILE_MAX_POINTS];   ///< wall thickness along the ray at psi [m]
-    unsigned flags;           ///< BC_FLAG_* bits
+    unsigned flags;                    ///< BC_FLAG_* bits
 } bc_cast_result;
 
 /* Run the whole cast. Always fills what it computed; the flags say where a model was used

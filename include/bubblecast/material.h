@@ -63,10 +63,10 @@ double bc_material_fluidity_integral(const bc_material *m, double t0, double t1)
 /* Fit of mu0, tau_c and n to a rheometer's table (t from mixing [s], mu [Pa s]) by
  * nonlinear least squares on ln mu = ln mu0 - n ln(1 - t/tau_c). */
 typedef struct bc_rheology_fit_def {
-    double tau_c_guess;  ///< starting curing time [s]; <= 0 to guess from the data
-    double n_guess;      ///< starting exponent [-], typ. 2
-    int max_iterations;  ///< iteration limit, typ. 200
-    double tolerance;    ///< relative step tolerance, typ. 1e-10
+    double tau_c_guess; ///< starting curing time [s]; <= 0 to guess from the data
+    double n_guess;     ///< starting exponent [-], typ. 2
+    int max_iterations; ///< iteration limit, typ. 200
+    double tolerance;   ///< relative step tolerance, typ. 1e-10
 } bc_rheology_fit_def;
 
 bc_rheology_fit_def bc_rheology_fit_def_default(void);

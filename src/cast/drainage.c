@@ -91,8 +91,7 @@ int bc_cast_fluidity_integral(double (*viscosity)(double t, void *user), void *u
     return BC_OK;
 }
 
-int bc_cast_eq2(const bc_material *m, double radius, double wait_time, double gravity,
-                double *h_f)
+int bc_cast_eq2(const bc_material *m, double radius, double wait_time, double gravity, double *h_f)
 {
     int s;
     if ((s = bc_material_validate(m)) || (s = bc_check_positive("radius", radius, "m")) ||
@@ -106,8 +105,8 @@ int bc_cast_eq2(const bc_material *m, double radius, double wait_time, double gr
     return BC_OK;
 }
 
-int bc_cast_wait_for_thickness(const bc_material *m, double radius, double gravity,
-                               double h_f, double h_i, double *wait_time)
+int bc_cast_wait_for_thickness(const bc_material *m, double radius, double gravity, double h_f,
+                               double h_i, double *wait_time)
 {
     int s;
     if ((s = bc_material_validate(m)) || (s = bc_check_positive("radius", radius, "m")) ||

@@ -17,8 +17,9 @@
 #include <stdio.h>
 #include <string.h>
 
-enum { ALL_PLACEHOLDERS = BC_MAT_DENSITY | BC_MAT_SURFACE_TENSION | BC_MAT_CURE_TIME |
-                          BC_MAT_EXPONENT };
+enum {
+    ALL_PLACEHOLDERS = BC_MAT_DENSITY | BC_MAT_SURFACE_TENSION | BC_MAT_CURE_TIME | BC_MAT_EXPONENT
+};
 
 static const bc_material g_builtin[] = {
     {"VPS-08", 72.4e3, 1150.0, 0.021, 7.1, 900.0, 2.0, ALL_PLACEHOLDERS | BC_MAT_MU0},

@@ -29,8 +29,8 @@ int bc_check_finite(const char *name, double v, const char *unit);
 int bc_check_positive(const char *name, double v, const char *unit);
 int bc_check_nonnegative(const char *name, double v, const char *unit);
 /* lo < v < hi when the bounds are open, lo <= v <= hi when closed. */
-int bc_check_range(const char *name, double v, const char *unit, double lo, bool lo_open,
-                   double hi, bool hi_open);
+int bc_check_range(const char *name, double v, const char *unit, double lo, bool lo_open, double hi,
+                   bool hi_open);
 
 void *bc_malloc(size_t size);
 void *bc_calloc(size_t count, size_t size);

@@ -14,8 +14,8 @@ static _Thread_local char g_message[BC_MESSAGE_SIZE];
 const char *bc_status_string(int status)
 {
     switch (status) {
-#define BC_X_CASE(name, value, text)                                                       \
-    case value:                                                                            \
+#define BC_X_CASE(name, value, text)                                                               \
+    case value:                                                                                    \
         return text;
         BC_STATUS_LIST(BC_X_CASE)
 #undef BC_X_CASE
@@ -27,8 +27,8 @@ const char *bc_status_string(int status)
 const char *bc_status_name(int status)
 {
     switch (status) {
-#define BC_X_CASE(name, value, text)                                                       \
-    case value:                                                                            \
+#define BC_X_CASE(name, value, text)                                                               \
+    case value:                                                                                    \
         return #name;
         BC_STATUS_LIST(BC_X_CASE)
 #undef BC_X_CASE

@@ -28,7 +28,10 @@ typedef struct field {
     unsigned placeholder_bit;
 } field;
 
-#define MAT(key, dim, member, bit) {key, dim, POSITIVE, offsetof(bc_material, member), bit}
+#define MAT(key, dim, member, bit)                                                                 \
+    {                                                                                              \
+        key, dim, POSITIVE, offsetof(bc_material, member), bit                                     \
+    }
 static const field k_material_fields[] = {
     MAT("shear_modulus", "modulus", shear_modulus, BC_MAT_SHEAR_MODULUS),
     MAT("density", "density", density, BC_MAT_DENSITY),
@@ -40,7 +43,10 @@ static const field k_material_fields[] = {
 #undef MAT
 static const char *const k_material_other[] = {"name", "base", NULL};
 
-#define CAST(key, dim, check, member) {key, dim, check, offsetof(bc_cast_def, member), 0}
+#define CAST(key, dim, check, member)                                                              \
+    {                                                                                              \
+        key, dim, check, offsetof(bc_cast_def, member), 0                                          \
+    }
 static const field k_cast_fields[] = {
     CAST("radius", "length", POSITIVE, radius),
     CAST("ca", "", POSITIVE, ca),
@@ -124,8 +130,7 @@ static int unknown_key(const char *path, const key_set *ks, const char *key)
             best_d = dd, best = *o;
     }
     if (best)
-        return bc_error(BC_ERR_PARSE, "%s%s: unknown key (did you mean \"%s\"?)", path, key,
-                        best);
+        return bc_error(BC_ERR_PARSE, "%s%s: unknown key (did you mean \"%s\"?)", path, key, best);
     return bc_error(BC_ERR_PARSE, "%s%s: unknown key", path, key);
 }
 
@@ -143,8 +148,8 @@ static int read_field(const char *path, const field *f, const cJSON *item, void 
             return bc_error_context(s, prefix);
         }
     } else {
-        return bc_error(BC_ERR_PARSE, "%s%s: expected a number or a string with a unit (%s)",
-                        path, f->key, f->dimension[0] ? bc_io_units(f->dimension) : "no unit");
+        return bc_error(BC_ERR_PARSE, "%s%s: expected a number or a string with a unit (%s)", path,
+                        f->key, f->dimension[0] ? bc_io_units(f->dimension) : "no unit");
     }
     char name[160];
     snprintf(name, sizeof name, "%s%s", path, f->key);
@@ -169,8 +174,8 @@ static int read_integer(const char *path, const char *key, const cJSON *item, in
                         int *out)
 {
     if (!cJSON_IsNumber(item) || item->valuedouble != floor(item->valuedouble))
-        return bc_error(BC_ERR_PARSE, "%s%s: expected a whole number in [%d, %d]", path, key,
-                        lo, hi);
+        return bc_error(BC_ERR_PARSE, "%s%s: expected a whole number in [%d, %d]", path, key, lo,
+                        hi);
     double v = item->valuedouble;
     if (v < lo || v > hi)
         return bc_error(BC_ERR_INVALID, "%s%s = %g: must be in [%d, %d]", path, key, v, lo, hi);
@@ -271,8 +276,8 @@ static int read_cast(const cJSON *item, bc_cast_def *c)
                                &c->profile_points)))
         return s;
     v = cJSON_GetObjectItemCaseSensitive(item, "bath_steps");
-    if (v && (s = read_integer("cast.", "bath_steps", v, 16, BC_BATH_MAX_POINTS - 1,
-                               &c->bath.steps)))
+    if (v &&
+        (s = read_integer("cast.", "bath_steps", v, 16, BC_BATH_MAX_POINTS - 1, &c->bath.steps)))
         return s;
     return BC_OK;
 }
@@ -386,8 +391,7 @@ int bc_design_load(const char *path, bc_design *out)
     rewind(f);
     if (size < 0 || size > (1L << 24)) {
         fclose(f);
-        return bc_error(BC_ERR_IO, "%s: not a readable design file (size %ld bytes)", path,
-                        size);
+        return bc_error(BC_ERR_IO, "%s: not a readable design file (size %ld bytes)", path, size);
     }
     char *text = bc_malloc((size_t)size + 1);
     if (!text) {

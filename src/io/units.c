@@ -20,24 +20,31 @@ typedef struct dimension {
     const unit *units;
 } dimension;
 
-static const unit k_length[] = {{"m", 1}, {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6},
+static const unit k_length[] = {{"m", 1},     {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6},
                                 {"cm", 1e-2}, {"nm", 1e-9}, {NULL, 0}};
 static const unit k_time[] = {{"s", 1}, {"ms", 1e-3}, {"min", 60}, {"h", 3600}, {NULL, 0}};
-static const unit k_pressure[] = {{"Pa", 1}, {"kPa", 1e3}, {"MPa", 1e6}, {"bar", 1e5},
-                                  {"mbar", 1e2}, {"psi", 6894.757293168}, {NULL, 0}};
-static const unit k_speed[] = {{"m/s", 1}, {"mm/s", 1e-3}, {"cm/s", 1e-2}, {"um/s", 1e-6},
-                               {"mm/min", 1e-3 / 60}, {NULL, 0}};
-static const unit k_flow[] = {{"m^3/s", 1},           {"m3/s", 1},
-                              {"mL/s", 1e-6},         {"ml/s", 1e-6},
-                              {"mL/min", 1e-6 / 60},  {"ml/min", 1e-6 / 60},
-                              {"uL/min", 1e-9 / 60},  {"ul/min", 1e-9 / 60},
-                              {"uL/s", 1e-9},         {"ul/s", 1e-9},
-                              {"mL/h", 1e-6 / 3600},  {"ml/h", 1e-6 / 3600},
+static const unit k_pressure[] = {{"Pa", 1},    {"kPa", 1e3},  {"MPa", 1e6},
+                                  {"bar", 1e5}, {"mbar", 1e2}, {"psi", 6894.757293168},
+                                  {NULL, 0}};
+static const unit k_speed[] = {{"m/s", 1},     {"mm/s", 1e-3},        {"cm/s", 1e-2},
+                               {"um/s", 1e-6}, {"mm/min", 1e-3 / 60}, {NULL, 0}};
+static const unit k_flow[] = {{"m^3/s", 1},
+                              {"m3/s", 1},
+                              {"mL/s", 1e-6},
+                              {"ml/s", 1e-6},
+                              {"mL/min", 1e-6 / 60},
+                              {"ml/min", 1e-6 / 60},
+                              {"uL/min", 1e-9 / 60},
+                              {"ul/min", 1e-9 / 60},
+                              {"uL/s", 1e-9},
+                              {"ul/s", 1e-9},
+                              {"mL/h", 1e-6 / 3600},
+                              {"ml/h", 1e-6 / 3600},
                               {NULL, 0}};
-static const unit k_viscosity[] = {{"Pa s", 1}, {"Pa.s", 1}, {"Pas", 1}, {"mPa s", 1e-3},
+static const unit k_viscosity[] = {{"Pa s", 1},     {"Pa.s", 1},  {"Pas", 1}, {"mPa s", 1e-3},
                                    {"mPa.s", 1e-3}, {"cP", 1e-3}, {"P", 0.1}, {NULL, 0}};
 static const unit k_tension[] = {{"N/m", 1}, {"mN/m", 1e-3}, {NULL, 0}};
-static const unit k_density[] = {{"kg/m^3", 1}, {"kg/m3", 1}, {"g/cm^3", 1e3},
+static const unit k_density[] = {{"kg/m^3", 1},  {"kg/m3", 1},  {"g/cm^3", 1e3},
                                  {"g/cm3", 1e3}, {"g/mL", 1e3}, {NULL, 0}};
 static const unit k_angle[] = {{"rad", 1}, {"deg", BC_PI / 180}, {NULL, 0}};
 static const unit k_curvature[] = {{"1/m", 1}, {"1/mm", 1e3}, {"1/cm", 1e2}, {NULL, 0}};
@@ -113,6 +120,7 @@ int bc_io_parse_quantity(const char *text, const char *name, double *value)
         }
     if (d->units[0].symbol == NULL)
         return bc_error(BC_ERR_PARSE, "'%s': expected %s, without a unit", text, d->noun);
-    return bc_error(BC_ERR_PARSE, "'%s': unknown unit '%.*s' for %s (use %s, or a bare number in %s)",
-                    text, (int)len, end, d->noun, bc_io_units(name), d->units[0].symbol);
+    return bc_error(BC_ERR_PARSE,
+                    "'%s': unknown unit '%.*s' for %s (use %s, or a bare number in %s)", text,
+                    (int)len, end, d->noun, bc_io_units(name), d->units[0].symbol);
 }

@@ -1,0 +1,848 @@
+/* The bath: the static free surface of the liquid collected at the bottom of the tube.
+ *
+ * Cross-section of the horizontal tube, origin on its axis, y up, psi the central angle
+ * from the top. The upper wall carries the drained film (drainage.c), whose inner surface
+ * is r_f(psi) = R - h_apex g(psi). The rest of the liquid sits at the bottom, below an air
+ * void. Parametrised by its arc length s from its lowest point (0, y0), going right with
+ * tangent angle theta, the free surface obeys Young-Laplace with hydrostatics:
+ *
+ *   dx/ds = cos theta,  dy/ds = sin theta,  dtheta/ds = k0 + (y - y0) / l_c^2,
+ *
+ * l_c = sqrt(gamma / (rho g)) the capillary length, k0 > 0 the curvature at the bottom
+ * (the air pressure minus the liquid's at y0, over gamma). The surface meets the film
+ * tangentially (zero contact angle, the film being the same liquid) at psi*:
+ *
+ *   (x, y)(S) = r_f(psi*) (sin psi*, cos psi*),
+ *   theta(S)  = pi - psi* - delta(psi*),  tan delta = -r_f'(psi*) / r_f(psi*),
+ *
+ * delta being the tilt of the film's inner surface from the circle of radius r_f(psi*):
+ * the junction is tangent to the film itself, not to that circle, so the matched profile
+ * h(psi) has a continuous slope (delta is about 0.5 degree for h_apex = 0.06 R). The
+ * liquid area is conserved: the void, bounded by the film for |psi| < psi* and by the
+ * free surface below, has the area A the bubble left, pi (R - h_i)^2. By Green's theorem
+ *
+ *   A = 2 [ m(S) - y0 x(S) / 2 + (1/2) int_0^psi* r_f^2 dpsi ],
+ *   m(s) = (1/2) int_0^s (x sin theta - (y - y0) cos theta) ds',
+ *
+ * and int_0^psi g dpsi = sin(psi) g(psi)^3 (from (sin g^3)' = g), so only int g^2 needs a
+ * quadrature (8-point Gauss-Legendre panels, exact to rounding up to psi* = pi - 0.02).
+ *
+ * Method. Lengths in units of R, b = (R / l_c)^2, K0 = k0 R, q = ln K0 (K0 is
+ * exponentially small for a flat pool). For given (q, S) the shape (x, y - y0)(s) is fixed
+ * and independent of y0: it is integrated with classical RK4 at a fixed number of steps
+ * over [0, S], carrying (cos theta, sin theta) instead of theta (no trigonometric call in
+ * the loop). Three unknowns (q, S, psi*), three conditions (tangent angle, contact
+ * abscissa, area; the contact height then gives y0), solved by Newton's method with a
+ * backtracking line search. The Jacobian comes from the sensitivities to q and S, the
+ * variational equations integrated by RK4 alongside the state with fewer steps (see
+ * jacobian()). Because the step count is fixed, the discrete problem is smooth in the
+ * unknowns and its solution converges at order 4 in the step count.
+ *
+ * The starting point comes from the exact first integral of the equations,
+ * cos theta = 1 - k0 (y - y0) - (y - y0)^2 / (2 l_c^2), which gives the curvature along
+ * the surface in closed form, kappa(theta) = sqrt(k0^2 + 4 sin^2(theta/2) / l_c^2), and
+ * x, s as quadratures in theta. For a trial psi*, the contact abscissa fixes q (a monotone
+ * one-dimensional problem); the void area then grows with psi*, which is found by
+ * bracketed false position. (When the film thickens enough towards the bottom the area
+ * reaches a maximum first; a larger void leaves no bath: BC_ERR_INFEASIBLE.) This nested
+ * solve is robust from Bo = 1e-4 to 1e4 and lands within the RK4 truncation of the
+ * discrete solution (1e-8 at 256 steps for Bo < 10, 1e-5 at Bo = 100), so that Newton
+ * needs one to three steps.
+ *
+ * Assumptions: a static 2D section (no axial flow; the bath is long compared with R),
+ * uniform surface tension, zero contact angle on the film, the film shape g(psi) of the
+ * drainage model up to psi*. Validated for Bond numbers a^2 / l_c^2 from 0.01 to 100
+ * (a = r_f(psi*)); the solver also works outside that range. Limits: Bo -> 0, a circular
+ * void of area A touching the apex (psi* and the spread of curvature are O(Bo)); Bo >> 1,
+ * a flat pool whose menisci rise 2 l_c sin(theta_w / 2) over a width of a few l_c.
+ *
+ * References: Jones, Jambon-Puillet, Marthelot & Brun, Nature 599, 229 (2021) (bubble
+ * casting); de Gennes, Brochard-Wyart & Quere, Capillarity and Wetting Phenomena (2004),
+ * ch. 2 (menisci and the capillary length); docs/models/cast.md. */
+#include "bubblecast/cast.h"
+
+#include "core/core.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <string.h>
+
+#define BATH_MIN_STEPS 8
+/* Largest contact angle psi* tried: the film model g(psi) diverges at the bottom. */
+#define PSI_MAX (BC_PI - 0.02)
+/* Smallest film inner radius accepted at the contact, in units of R. */
+#define R_FILM_MIN 0.05
+
+bc_bath_def bc_bath_def_default(void)
+{
+    bc_bath_def d;
+    d.steps = 256;
+    d.tolerance = 1e-12;
+    d.max_iterations = 100;
+    return d;
+}
+
+/* ---- Gauss-Legendre rules (nodes on [-1, 1], positive half; roots of P_8, P_12) ------ */
+
+static const double gl8_x[4] = {0.96028985649753629, 0.79666647741362684, 0.52553240991632899,
+                                0.18343464249564981};
+static const double gl8_w[4] = {0.10122853629037618, 0.22238103445337445, 0.31370664587788738,
+                                0.36268378337836199};
+static const double gl12_x[6] = {0.98156063424671924, 0.9041172563704748,  0.76990267419430469,
+                                 0.58731795428661748, 0.36783149899818018, 0.12523340851146894};
+static const double gl12_w[6] = {0.047175336386511835, 0.10693932599531857, 0.16007832854334633,
+                                 0.20316742672306584,  0.23349253653835478, 0.24914704581340288};
+
+/* ---- The film's inner surface ------------------------------------------------------- */
+
+/* g, g' and g'' of the drained film. With w = g^2 the shape obeys
+ * (3/2) w' sin(psi) + w cos(psi) = 1, which gives the derivatives from g alone; near the
+ * apex the series w = 1 + psi^2/8 + psi^4/84 avoids the cancellation. */
+static void film_shape(double psi, double *g, double *g1, double *g2)
+{
+    double gg = bc_cast_film_shape(psi), w = gg * gg, w1, w2;
+    if (psi < 1e-3) {
+        w1 = psi / 4.0 + psi * psi * psi / 21.0;
+        w2 = 0.25 + psi * psi / 7.0;
+    } else {
+        double sn = sin(psi), cs = cos(psi);
+        w1 = (2.0 / 3.0) * (1.0 - w * cs) / sn;
+        w2 = (2.0 / 3.0) * (w - cs - w1 * sn * cs) / (sn * sn);
+    }
+    *g = gg;
+    *g1 = w1 / (2.0 * gg);
+    *g2 = (w2 - 2.0 * (*g1) * (*g1)) / (2.0 * gg);
+}
+
+/* The film surface at psi, in units of R (hh = h_apex / R). */
+typedef struct film_point {
+    double psi;
+    double r, dr;        /* r_f / R and its psi derivative */
+    double tangent;      /* theta_w = pi - psi - delta: the surface's tangent, going up */
+    double dtangent;     /* d theta_w / d psi */
+    double x, y, dx, dy; /* the point and its psi derivative */
+    double g;            /* film shape g(psi) */
+} film_point;
+
+static void film_point_at(double hh, double psi, film_point *f)
+{
+    double g = 1.0, g1 = 0.0, g2 = 0.0;
+    if (hh > 0)
+        film_shape(psi, &g, &g1, &g2);
+    double r = 1.0 - hh * g, dr = -hh * g1, d2r = -hh * g2;
+    double u = -dr / r, du = -(d2r * r - dr * dr) / (r * r);
+    double sn = sin(psi), cs = cos(psi);
+    f->psi = psi;
+    f->g = g;
+    f->r = r;
+    f->dr = dr;
+    f->tangent = BC_PI - psi - atan(u);
+    f->dtangent = -1.0 - du / (1.0 + u * u);
+    f->x = r * sn;
+    f->y = r * cs;
+    f->dx = dr * sn + r * cs;
+    f->dy = dr * cs - r * sn;
+}
+
+/* int_0^psi g^2 dpsi by 8-point Gauss-Legendre on panels of at most 0.8 rad, narrowing
+ * towards the singularity of g at pi (each panel at most 0.3 of its distance to pi): the
+ * error is at rounding level up to psi = pi - 0.02. */
+static double film_g2_integral(double psi)
+{
+    double a = 0.0, sum = 0.0;
+    while (a < psi) {
+        double w = 0.3 * (BC_PI - a);
+        w = w < 0.8 ? w : 0.8;
+        double b = a + w < psi ? a + w : psi;
+        double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+        for (int i = 0; i < 4; i++) {
+            double ga = bc_cast_film_shape(mid - half * gl8_x[i]);
+            double gb = bc_cast_film_shape(mid + half * gl8_x[i]);
+            sum += half * gl8_w[i] * (ga * ga + gb * gb);
+        }
+        a = b;
+    }
+    return sum;
+}
+
+/* (1/2) int_0^psi r_f^2 dpsi in units of R^2, with r_f = 1 - hh g and int g = sin g^3.
+ * exact = false replaces int g^2 by its apex series (starting guesses only). */
+static double film_area(double hh, const film_point *f, bool exact)
+{
+    double psi = f->psi;
+    if (hh == 0)
+        return 0.5 * psi;
+    double g2int =
+        exact ? film_g2_integral(psi) : psi + psi * psi * psi / 24.0 + pow(psi, 5) / 420.0;
+    return 0.5 * (psi - 2.0 * hh * sin(psi) * f->g * f->g * f->g + hh * hh * g2int);
+}
+
+/* ---- RK4 shooting with sensitivities -------------------------------------------------- */
+
+/* State (x, z, c, s, m) with z = y - y0, (c, s) = (cos, sin) theta, m the swept area;
+ * then its derivatives with respect to q = ln K0 and to S. Independent variable
+ * tau = s / S in [0, 1]. */
+#define NSTATE 5
+#define NFULL  15
+
+static inline void state_rhs(const double *Y, double K0, double S, double b, double *F)
+{
+    double x = Y[0], z = Y[1], c = Y[2], s = Y[3];
+    double kappa = K0 + b * z;
+    double fc = -kappa * s, fs = kappa * c, fm = 0.5 * (x * s - z * c);
+    F[0] = S * c;
+    F[1] = S * s;
+    F[2] = S * fc;
+    F[3] = S * fs;
+    F[4] = S * fm;
+}
+
+static inline void full_rhs(const double *Y, double K0, double S, double b, double *F)
+{
+    double x = Y[0], z = Y[1], c = Y[2], s = Y[3];
+    double kappa = K0 + b * z;
+    double fc = -kappa * s, fs = kappa * c, fm = 0.5 * (x * s - z * c);
+    F[0] = S * c;
+    F[1] = S * s;
+    F[2] = S * fc;
+    F[3] = S * fs;
+    F[4] = S * fm;
+    const double *v = Y + 5;
+    F[5] = S * v[2];
+    F[6] = S * v[3];
+    F[7] = -S * (b * v[1] * s + kappa * v[3] + K0 * s);
+    F[8] = S * (b * v[1] * c + kappa * v[2] + K0 * c);
+    F[9] = 0.5 * S * (v[0] * s + x * v[3] - v[1] * c - z * v[2]);
+    v = Y + 10;
+    F[10] = S * v[2] + c;
+    F[11] = S * v[3] + s;
+    F[12] = -S * (b * v[1] * s + kappa * v[3]) + fc;
+    F[13] = S * (b * v[1] * c + kappa * v[2]) + fs;
+    F[14] = 0.5 * S * (v[0] * s + x * v[3] - v[1] * c - z * v[2]) + fm;
+}
+
+/* Integrate the state from the bottom point over [0, S], classical RK4 with a fixed step
+ * count; the points (x, z, c, s) after each step go to px..ps (index 0 the bottom). */
+static void shoot_state(double K0, double S, double b, int steps, double *Y, double *px, double *pz,
+                        double *pc, double *ps)
+{
+    double k1[NSTATE], k2[NSTATE], k3[NSTATE], k4[NSTATE], t[NSTATE];
+    for (int j = 0; j < NSTATE; j++)
+        Y[j] = 0.0;
+    Y[2] = 1.0;
+    double h = 1.0 / steps;
+    px[0] = 0.0;
+    pz[0] = 0.0;
+    pc[0] = 1.0;
+    ps[0] = 0.0;
+    for (int i = 1; i <= steps; i++) {
+        state_rhs(Y, K0, S, b, k1);
+        for (int j = 0; j < NSTATE; j++)
+            t[j] = Y[j] + 0.5 * h * k1[j];
+        state_rhs(t, K0, S, b, k2);
+        for (int j = 0; j < NSTATE; j++)
+            t[j] = Y[j] + 0.5 * h * k2[j];
+        state_rhs(t, K0, S, b, k3);
+        for (int j = 0; j < NSTATE; j++)
+            t[j] = Y[j] + h * k3[j];
+        state_rhs(t, K0, S, b, k4);
+        for (int j = 0; j < NSTATE; j++)
+            Y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+        px[i] = Y[0];
+        pz[i] = Y[1];
+        pc[i] = Y[2];
+        ps[i] = Y[3];
+    }
+}
+
+/* The same integration with the sensitivities to q and S: the variational equations
+ * integrated by the same RK4 give the exact derivatives of the discrete solution. The
+ * state part is computed by the same operations as in shoot_state. */
+static void shoot_full(double K0, double S, double b, int steps, double *Y)
+{
+    double k1[NFULL], k2[NFULL], k3[NFULL], k4[NFULL], t[NFULL];
+    for (int j = 0; j < NFULL; j++)
+        Y[j] = 0.0;
+    Y[2] = 1.0;
+    double h = 1.0 / steps;
+    for (int i = 1; i <= steps; i++) {
+        full_rhs(Y, K0, S, b, k1);
+        for (int j = 0; j < NFULL; j++)
+            t[j] = Y[j] + 0.5 * h * k1[j];
+        full_rhs(t, K0, S, b, k2);
+        for (int j = 0; j < NFULL; j++)
+            t[j] = Y[j] + 0.5 * h * k2[j];
+        full_rhs(t, K0, S, b, k3);
+        for (int j = 0; j < NFULL; j++)
+            t[j] = Y[j] + h * k3[j];
+        full_rhs(t, K0, S, b, k4);
+        for (int j = 0; j < NFULL; j++)
+            Y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+    }
+}
+
+/* ---- The three conditions ------------------------------------------------------------ */
+
+typedef struct problem {
+    double hh; /* h_apex / R */
+    double b;  /* (R / l_c)^2 */
+    double A;  /* void area / R^2 */
+    int steps;
+    /* Last film area computed by quadrature: psi, area, r^2 and its derivative there. */
+    double ref_psi, ref_area, ref_f, ref_df;
+} problem;
+
+/* The film area at f, by quadrature or, within 0.004 rad of the last quadrature, by the
+ * end-corrected trapezoidal rule on r^2 (error below d^5 max|d^4 r^2/dpsi^4| / 1440, under
+ * 1e-16 there): once near the solution the Newton iterates move by less than that, and
+ * each quadrature costs 8 to 32 evaluations of g. */
+static double film_area_cached(problem *p, const film_point *f)
+{
+    double fb = f->r * f->r, dfb = 2.0 * f->r * f->dr, d = f->psi - p->ref_psi;
+    if (p->hh > 0 && fabs(d) <= 0.004)
+        return p->ref_area + 0.5 * (0.5 * d * (p->ref_f + fb) + d * d / 12.0 * (p->ref_df - dfb));
+    p->ref_psi = f->psi;
+    p->ref_area = film_area(p->hh, f, true);
+    p->ref_f = fb;
+    p->ref_df = dfb;
+    return p->ref_area;
+}
+
+typedef struct evaluation {
+    double u[3];     /* q, S, psi */
+    double F[3];     /* tangent angle [rad], contact abscissa [R], area [R^2] */
+    double J[3][3];  /* dF_i / du_j */
+    double phi;      /* sum of squared scaled residuals */
+    double residual; /* largest scaled residual */
+    double y0;       /* bottom height [R] */
+    double area;     /* void area [R^2] */
+    film_point f;
+} evaluation;
+
+/* Where the points of the surface go when evaluate() stores them. */
+typedef struct trajectory {
+    double *x, *z, *c, *s;
+} trajectory;
+
+/* The residuals at u, storing the surface's points in *path. False if u is outside the
+ * domain of the model. */
+static bool evaluate(problem *p, const double *u, const trajectory *path, evaluation *e)
+{
+    double q = u[0], S = u[1], psi = u[2];
+    if (!(isfinite(q) && q < 700 && S > 0 && isfinite(S) && psi > 0 && psi < PSI_MAX))
+        return false;
+    film_point_at(p->hh, psi, &e->f);
+    const film_point *f = &e->f;
+    if (!(f->r > R_FILM_MIN))
+        return false;
+    double Y[NSTATE];
+    shoot_state(exp(q), S, p->b, p->steps, Y, path->x, path->z, path->c, path->s);
+    double X = Y[0], Z = Y[1], c = Y[2], s = Y[3], m = Y[4];
+    double theta = atan2(s, c);
+    if (!(isfinite(X) && isfinite(theta) && theta > 0))
+        return false;
+    double y0 = f->y - Z;
+    e->y0 = y0;
+    e->area = 2.0 * m - y0 * X + 2.0 * film_area_cached(p, f);
+    e->F[0] = theta - f->tangent;
+    e->F[1] = X - f->x;
+    e->F[2] = e->area - p->A;
+    double sc[3] = {e->F[0], e->F[1] / f->r, e->F[2] / p->A};
+    e->phi = 0.0;
+    e->residual = 0.0;
+    for (int i = 0; i < 3; i++) {
+        e->phi += sc[i] * sc[i];
+        if (fabs(sc[i]) > e->residual)
+            e->residual = fabs(sc[i]);
+    }
+    memcpy(e->u, u, sizeof e->u);
+    return isfinite(e->phi);
+}
+
+/* The Jacobian of the residuals at e->u. The sensitivities are integrated with fewer
+ * steps than the residuals (at least 64, and at least 2 per capillary length): the
+ * relative error of about 1e-7 this leaves turns Newton's quadratic convergence into a
+ * linear one of that rate, and it saves most of the work of an iteration. */
+static bool jacobian(const problem *p, evaluation *e)
+{
+    double q = e->u[0], S = e->u[1];
+    const film_point *f = &e->f;
+    int n = (int)ceil(2.0 * S * sqrt(p->b));
+    n = n < 64 ? 64 : n;
+    n = n > p->steps ? p->steps : n;
+    double Y[NFULL];
+    shoot_full(exp(q), S, p->b, n, Y);
+    double X = Y[0], c = Y[2], s = Y[3], n2 = c * c + s * s;
+    double y0 = f->y - Y[1];
+    for (int j = 0; j < 2; j++) {
+        const double *d = Y + 5 + 5 * j;
+        e->J[0][j] = (c * d[3] - s * d[2]) / n2;
+        e->J[1][j] = d[0];
+        e->J[2][j] = 2.0 * d[4] + X * d[1] - y0 * d[0];
+    }
+    e->J[0][2] = -f->dtangent;
+    e->J[1][2] = -f->dx;
+    e->J[2][2] = -X * f->dy + f->r * f->r;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (!isfinite(e->J[i][j]))
+                return false;
+    return true;
+}
+
+/* Solve J x = r (3x3, partial pivoting); false if singular. */
+static bool solve3(double J[3][3], double *r)
+{
+    double a[3][4];
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            a[i][j] = J[i][j];
+        a[i][3] = r[i];
+    }
+    for (int k = 0; k < 3; k++) {
+        int piv = k;
+        for (int i = k + 1; i < 3; i++)
+            if (fabs(a[i][k]) > fabs(a[piv][k]))
+                piv = i;
+        if (!(fabs(a[piv][k]) > 0))
+            return false;
+        for (int j = 0; j < 4; j++) {
+            double t = a[k][j];
+            a[k][j] = a[piv][j];
+            a[piv][j] = t;
+        }
+        for (int i = k + 1; i < 3; i++) {
+            double l = a[i][k] / a[k][k];
+            for (int j = k; j < 4; j++)
+                a[i][j] -= l * a[k][j];
+        }
+    }
+    for (int i = 2; i >= 0; i--) {
+        double t = a[i][3];
+        for (int j = i + 1; j < 3; j++)
+            t -= a[i][j] * r[j];
+        r[i] = t / a[i][i];
+    }
+    return isfinite(r[0]) && isfinite(r[1]) && isfinite(r[2]);
+}
+
+/* ---- Starting point: the first integral ---------------------------------------------- */
+
+/* The free surface from theta = 0 to thw in closed form (units of R, K0 = e^q):
+ * X = int cos/kappa, S = int 1/kappa, Z = (kappa(thw) - K0) / b, dX/dq, and the area
+ * between the surface and the horizontal through its end, cap = 2 (X Z - E) with
+ * E = int cos (kappa - K0) / (b kappa) dtheta (integration by parts of 2 int x dy). */
+typedef struct meniscus {
+    double X, dXdq, S, Z, cap;
+} meniscus;
+
+static void meniscus_closed(double q, double b, double thw, meniscus *m)
+{
+    double K0 = exp(q), sb = sqrt(b), c = K0 / (2.0 * sb);
+    double t1 = thw < 0.5 * BC_PI ? thw : 0.5 * BC_PI;
+    double u1 = sin(0.5 * t1);
+    /* theta in [0, t1] with u = sin(theta/2): kappa = 2 sqrt(b) sqrt(c^2 + u^2), so
+     * dtheta / kappa = du / (sqrt(b) sqrt(1 - u^2) sqrt(c^2 + u^2)); the log-singular
+     * part int du / sqrt(c^2 + u^2) = asinh(u1 / c) is taken out analytically. */
+    double V = asinh(u1 / c), X = V, S = V, E = 0.0, D = 0.0;
+    double half = 0.5 * u1, Xr = 0.0, Sr = 0.0;
+    for (int i = 0; i < 6; i++)
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            double u = half + sgn * half * gl12_x[i], w = half * gl12_w[i];
+            double ru = sqrt(c * c + u * u), cu = sqrt(1.0 - u * u), ct = 1.0 - 2.0 * u * u;
+            Xr += w * (ct / cu - 1.0) / ru;
+            Sr += w * (1.0 / cu - 1.0) / ru;
+            E += w * 2.0 * ct * u * u / ((ru + c) * ru * cu);
+        }
+    X = (X + Xr) / sb;
+    S = (S + Sr) / sb;
+    /* E over [0, t1] is (sin t1 - K0 X) / b, which cancels for a small Bond number; the
+     * quadrature loses accuracy for a flat pool (c << 1), where the direct form is safe. */
+    if (c > 0.5)
+        E /= b;
+    else
+        E = (sin(t1) - K0 * X) / b;
+    /* dX/dq = -int cos K0^2 / kappa^3 dtheta = -(1/sqrt b) int cos / cos(theta/2) dw,
+     * w = tanh v, u = c sinh v. */
+    double W = u1 / sqrt(c * c + u1 * u1), hw = 0.5 * W;
+    for (int i = 0; i < 6; i++)
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            double w = hw + sgn * hw * gl12_x[i];
+            double u = c * w / sqrt((1.0 - w) * (1.0 + w));
+            if (u > u1)
+                u = u1;
+            D -= hw * gl12_w[i] * (1.0 - 2.0 * u * u) / sqrt(1.0 - u * u);
+        }
+    D /= sb;
+    if (thw > t1) {
+        double mid = 0.5 * (t1 + thw), ht = 0.5 * (thw - t1);
+        for (int i = 0; i < 6; i++)
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+                double t = mid + sgn * ht * gl12_x[i], w = ht * gl12_w[i];
+                double ct = cos(t), one = 1.0 - ct;
+                double k = sqrt(K0 * K0 + 2.0 * b * one);
+                X += w * ct / k;
+                S += w / k;
+                E += w * ct * 2.0 * one / ((k + K0) * k);
+                D -= w * ct * K0 * K0 / (k * k * k);
+            }
+    }
+    double sw = sin(0.5 * thw), kw = sqrt(K0 * K0 + 4.0 * b * sw * sw);
+    m->X = X;
+    m->S = S;
+    m->dXdq = D;
+    m->Z = 4.0 * sw * sw / (kw + K0);
+    m->cap = 2.0 * (X * m->Z - E);
+}
+
+/* The q that puts the end of the surface at abscissa xc (X decreases with q). */
+static bool guess_curvature(double b, double thw, double xc, double *q, meniscus *m)
+{
+    double lo = -INFINITY, hi = INFINITY;
+    for (int it = 0; it < 100; it++) {
+        meniscus_closed(*q, b, thw, m);
+        double f = log(m->X / xc);
+        if (!isfinite(f))
+            return false;
+        if (fabs(f) < 1e-12)
+            return true;
+        if (f > 0)
+            lo = *q;
+        else
+            hi = *q;
+        double step = -f * m->X / m->dXdq;
+        if (!isfinite(step))
+            step = f > 0 ? 1.0 : -1.0;
+        if (step > 4.0)
+            step = 4.0;
+        if (step < -4.0)
+            step = -4.0;
+        double next = *q + step;
+        if (!(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        if (hi - lo < 1e-14 * (1.0 + fabs(*q)))
+            return true;
+        *q = next;
+    }
+    return false;
+}
+
+typedef struct guess_point {
+    double psi, q, S, area;
+} guess_point;
+
+/* The void area of the closed-form surface that touches the film at psi. */
+static bool guess_at(const problem *p, double psi, double *q, guess_point *gp)
+{
+    film_point f;
+    film_point_at(p->hh, psi, &f);
+    if (!(f.r > R_FILM_MIN && f.tangent > 0 && f.tangent < BC_PI && f.x > 0))
+        return false;
+    meniscus m;
+    if (!guess_curvature(p->b, f.tangent, f.x, q, &m))
+        return false;
+    gp->psi = psi;
+    gp->q = *q;
+    gp->S = m.S;
+    gp->area = m.cap + 2.0 * film_area(p->hh, &f, false) - f.x * f.y;
+    return isfinite(gp->area);
+}
+
+/* The largest void area on [a, b] (golden section; the area has one maximum there when
+ * the film thickens enough towards the bottom to make it non-monotone). */
+static bool guess_max_area(const problem *p, double a, double b, double *q, guess_point *best)
+{
+    const double r = 0.5 * (sqrt(5.0) - 1.0);
+    guess_point gc, gd;
+    double c = b - r * (b - a), d = a + r * (b - a);
+    if (!guess_at(p, c, q, &gc) || !guess_at(p, d, q, &gd))
+        return false;
+    for (int it = 0; it < 60 && b - a > 1e-10; it++) {
+        if (gc.area > gd.area) {
+            b = d;
+            d = c;
+            gd = gc;
+            c = b - r * (b - a);
+            if (!guess_at(p, c, q, &gc))
+                return false;
+        } else {
+            a = c;
+            c = d;
+            gc = gd;
+            d = a + r * (b - a);
+            if (!guess_at(p, d, q, &gd))
+                return false;
+        }
+    }
+    *best = gc.area > gd.area ? gc : gd;
+    return true;
+}
+
+/* psi* of the closed-form surface that encloses the area A: a bracket, then false
+ * position (Illinois) in ln psi. BC_OK, BC_ERR_INFEASIBLE (A above the largest void,
+ * returned in *area_max) or BC_ERR_NO_CONVERGENCE. */
+static int initial_guess(const problem *p, guess_point *best, double *area_max)
+{
+    /* Flat-pool limit: the void is the part of the disc of radius a above a chord. */
+    double a = 1.0 - p->hh, target = p->A / (a * a), psi_flat = 0.5 * BC_PI;
+    for (int i = 0; i < 50; i++) {
+        double f = psi_flat - sin(psi_flat) * cos(psi_flat) - target;
+        double d = 2.0 * sin(psi_flat) * sin(psi_flat);
+        double next = psi_flat - f / (d > 1e-3 ? d : 1e-3);
+        psi_flat = next < 1e-6 ? 1e-6 : (next > PSI_MAX ? PSI_MAX : next);
+    }
+    /* psi* ~ 2 Bo for a small Bond number, psi_flat for a large one. */
+    double bo = p->b * a * a, x = 1.25 * bo;
+    double psi = psi_flat * x / (1.0 + x + 0.5 * sqrt(x));
+    if (psi > 0.9 * PSI_MAX)
+        psi = 0.9 * PSI_MAX;
+    if (psi < 1e-9)
+        psi = 1e-9;
+    double q = log(sqrt(BC_PI / p->A));
+    guess_point lo, hi, g, prev;
+    int it = 0;
+    while (!guess_at(p, psi, &q, &g)) {
+        psi *= 0.5;
+        if (++it > 60)
+            return BC_ERR_NO_CONVERGENCE;
+    }
+    if (g.area >= p->A) {
+        hi = g;
+        do {
+            psi *= 0.25;
+            if (psi < 1e-14 || !guess_at(p, psi, &q, &g))
+                return BC_ERR_NO_CONVERGENCE;
+        } while (g.area >= p->A);
+        lo = g;
+    } else {
+        lo = prev = g;
+        double limit = PSI_MAX;
+        for (it = 0;; it++) {
+            if (it > 80 || lo.psi > limit - 1e-6) {
+                *area_max = lo.area;
+                *best = lo;
+                return BC_ERR_INFEASIBLE;
+            }
+            psi = 2.0 * lo.psi < limit ? 2.0 * lo.psi : 0.5 * (lo.psi + limit);
+            if (!guess_at(p, psi, &q, &g)) {
+                limit = psi;
+                q = lo.q;
+                continue;
+            }
+            if (g.area >= p->A) {
+                hi = g;
+                break;
+            }
+            if (g.area < lo.area) {
+                guess_point top;
+                if (!guess_max_area(p, prev.psi, g.psi, &q, &top))
+                    return BC_ERR_NO_CONVERGENCE;
+                if (top.area < p->A) {
+                    *area_max = top.area;
+                    *best = top;
+                    return BC_ERR_INFEASIBLE;
+                }
+                lo = prev;
+                hi = top;
+                break;
+            }
+            prev = lo;
+            lo = g;
+        }
+    }
+    double za = log(lo.psi), fa = lo.area - p->A, zb = log(hi.psi), fb = hi.area - p->A;
+    *best = -fa < fb ? lo : hi;
+    q = best->q;
+    int side = 0;
+    for (it = 0; it < 100; it++) {
+        if (fabs(best->area - p->A) <= 1e-10 * p->A || fabs(zb - za) < 1e-13)
+            return BC_OK;
+        double z = zb - fb * (zb - za) / (fb - fa);
+        if (!(z > fmin(za, zb) && z < fmax(za, zb)))
+            z = 0.5 * (za + zb);
+        if (!guess_at(p, exp(z), &q, &g))
+            return BC_ERR_NO_CONVERGENCE;
+        double f = g.area - p->A;
+        if (fabs(f) < fabs(best->area - p->A))
+            *best = g;
+        if ((f > 0) == (fb > 0)) {
+            zb = z;
+            fb = f;
+            if (side == 1)
+                fa *= 0.5;
+            side = 1;
+        } else {
+            za = z;
+            fa = f;
+            if (side == -1)
+                fb *= 0.5;
+            side = -1;
+        }
+    }
+    return BC_OK;
+}
+
+/* ---- Driver ---------------------------------------------------------------------------- */
+
+static void fill_nan(bc_bath *out, int status)
+{
+    out->contact_psi = NAN;
+    out->curvature_bottom = NAN;
+    out->y_bottom = NAN;
+    out->wall_radius = NAN;
+    out->bond = NAN;
+    out->void_area = NAN;
+    out->arc_length = NAN;
+    out->n = 0;
+    out->iterations = 0;
+    out->residual = NAN;
+    out->status = status;
+}
+
+static int validate(double radius, double h_apex, double capillary_length, double void_area,
+                    const bc_bath_def *def)
+{
+    int s;
+    if ((s = bc_check_positive("radius", radius, "m")) ||
+        (s = bc_check_range("h_apex", h_apex, "m", 0.0, false, radius, true)) ||
+        (s = bc_check_positive("capillary_length", capillary_length, "m")))
+        return s;
+    double disc = BC_PI * (radius - h_apex) * (radius - h_apex);
+    if (!(isfinite(void_area) && void_area > 0 && void_area < disc))
+        return bc_error(BC_ERR_INVALID,
+                        "void_area = %g m^2: must be in (0, %g) m^2, the disc inside the apex "
+                        "film, pi (radius - h_apex)^2",
+                        void_area, disc);
+    if (def->steps < BATH_MIN_STEPS || def->steps > BC_BATH_MAX_POINTS - 1)
+        return bc_error(BC_ERR_INVALID, "steps = %d: must be in [%d, %d]", def->steps,
+                        BATH_MIN_STEPS, BC_BATH_MAX_POINTS - 1);
+    if ((s = bc_check_range("tolerance", def->tolerance, "", 0.0, true, 1e-2, false)))
+        return s;
+    if (def->max_iterations < 1)
+        return bc_error(BC_ERR_INVALID, "max_iterations = %d: must be >= 1", def->max_iterations);
+    return BC_OK;
+}
+
+/* Store the solved surface in SI units; path holds its points in units of R. */
+static void fill_result(const problem *p, const evaluation *e, const trajectory *path,
+                        double radius, double capillary_length, bc_bath *out)
+{
+    for (int i = 0; i <= p->steps; i++) {
+        double th = atan2(path->s[i], path->c[i]);
+        out->x[i] = radius * path->x[i];
+        out->y[i] = radius * (path->z[i] + e->y0);
+        out->theta[i] = th;
+    }
+    double a = radius * e->f.r;
+    out->n = p->steps + 1;
+    out->contact_psi = e->u[2];
+    out->curvature_bottom = exp(e->u[0]) / radius;
+    out->y_bottom = radius * e->y0;
+    out->wall_radius = a;
+    out->bond = (a / capillary_length) * (a / capillary_length);
+    out->void_area = e->area * radius * radius;
+    out->arc_length = e->u[1] * radius;
+    out->residual = e->residual;
+}
+
+int bc_cast_bath_solve(double radius, double h_apex, double capillary_length, double void_area,
+                       const bc_bath_def *def, bc_bath *out)
+{
+    if (!out)
+        return bc_error(BC_ERR_INVALID, "bath: missing result");
+    bc_bath_def d = def ? *def : bc_bath_def_default();
+    int s = validate(radius, h_apex, capillary_length, void_area, &d);
+    if (s) {
+        fill_nan(out, s);
+        return s;
+    }
+    fill_nan(out, BC_ERR_NO_CONVERGENCE);
+    problem p;
+    p.hh = h_apex / radius;
+    p.b = (radius / capillary_length) * (radius / capillary_length);
+    p.A = void_area / (radius * radius);
+    p.steps = d.steps;
+
+    /* The points of the last surface evaluated: x, z into out->x, out->y, cos theta into
+     * out->theta, sin theta here; converted in fill_result. */
+    double sin_theta[BC_BATH_MAX_POINTS];
+    trajectory path = {out->x, out->y, out->theta, sin_theta};
+    p.ref_psi = -1.0;
+
+    guess_point g;
+    double area_max = 0.0;
+    s = initial_guess(&p, &g, &area_max);
+    if (s == BC_ERR_INFEASIBLE) {
+        /* Leave the bath of the largest void (to the starting point's accuracy) in *out. */
+        evaluation lim;
+        double v[3] = {g.q, g.S, g.psi};
+        if (evaluate(&p, v, &path, &lim))
+            fill_result(&p, &lim, &path, radius, capillary_length, out);
+        out->status = s;
+        return bc_error(s,
+                        "void_area = %g m^2: larger than the largest void the drained film "
+                        "admits, %g m^2 (radius %g m, h_apex %g m): the film alone would hold "
+                        "more liquid than the tube retains",
+                        void_area, area_max * radius * radius, radius, h_apex);
+    }
+    if (s) {
+        out->status = s;
+        return bc_error(s,
+                        "bath: no starting point found for radius %g m, h_apex %g m, "
+                        "capillary_length %g m, void_area %g m^2",
+                        radius, h_apex, capillary_length, void_area);
+    }
+
+    evaluation cur, trial;
+    double u[3] = {g.q, g.S, g.psi};
+    if (!evaluate(&p, u, &path, &cur)) {
+        out->status = BC_ERR_NO_CONVERGENCE;
+        return bc_error(BC_ERR_NO_CONVERGENCE,
+                        "bath: the starting point (psi* = %g rad) is outside the model", g.psi);
+    }
+    bool stored = true;
+    int it = 0;
+    bool converged = cur.residual <= d.tolerance;
+    while (!converged && it < d.max_iterations) {
+        double du[3] = {-cur.F[0], -cur.F[1], -cur.F[2]};
+        if (!jacobian(&p, &cur) || !solve3(cur.J, du))
+            break;
+        /* Keep each step in the region where the linearisation can be trusted. */
+        double scale = 1.0;
+        if (fabs(du[0]) * scale > 1.0)
+            scale = 1.0 / fabs(du[0]);
+        if (fabs(du[1]) * scale > 0.3 * cur.u[1])
+            scale = 0.3 * cur.u[1] / fabs(du[1]);
+        if (fabs(du[2]) * scale > 0.3)
+            scale = 0.3 / fabs(du[2]);
+        double lambda = scale;
+        bool accepted = false;
+        for (int k = 0; k < 40 && !accepted; k++, lambda *= 0.5) {
+            double v[3];
+            for (int i = 0; i < 3; i++)
+                v[i] = cur.u[i] + lambda * du[i];
+            if (evaluate(&p, v, &path, &trial) && trial.phi <= (1.0 - 1e-4 * lambda) * cur.phi)
+                accepted = true;
+        }
+        it++;
+        stored = accepted;
+        if (!accepted)
+            break;
+        cur = trial;
+        converged = cur.residual <= d.tolerance;
+    }
+    if (!stored)
+        evaluate(&p, cur.u, &path, &cur);
+    fill_result(&p, &cur, &path, radius, capillary_length, out);
+    out->iterations = it;
+    if (!converged) {
+        out->status = BC_ERR_NO_CONVERGENCE;
+        return bc_error(BC_ERR_NO_CONVERGENCE,
+                        "bath: shooting did not converge after %d iterations (residual %g > "
+                        "tolerance %g) for radius %g m, h_apex %g m, capillary_length %g m, "
+                        "void_area %g m^2",
+                        it, cur.residual, d.tolerance, radius, h_apex, capillary_length, void_area);
+    }
+    out->status = BC_OK;
+    return BC_OK;
+}

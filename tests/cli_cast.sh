@@ -33,7 +33,7 @@ if $py - "$tmp/cast.json" "$tmp/default/cast.json" "$tmp/default/run.json" <<'PY
 import json, math, sys
 j = json.load(open(sys.argv[1])); k = json.load(open(sys.argv[2])); run = json.load(open(sys.argv[3]))
 for key in ["h_i", "h_f", "ca", "bond", "solid_area", "void_area", "second_moment"]:
-    assert isinstance(j[key], float) and math.isfinite(j[key]) and j[key] > 0, key
+    assert isinstance(j[key], (int, float)) and math.isfinite(j[key]) and j[key] > 0, key
     assert j[key] == k[key], key
 assert "placeholder_material" in j["flags"]
 p = j["profile"]; assert len(p["psi"]) == len(p["h"]) == 181

@@ -68,7 +68,10 @@ void bc_clear_error(void);
     X(BC_FLAG_THICK_FILM, 5, "thick_film",                                                         \
       "the drained film is more than 10% of the radius: thin-film drainage is approximate")        \
     X(BC_FLAG_OUTSIDE_FIT, 6, "outside_fit",                                                       \
-      "a fitted law was used outside the range in which it was fitted")
+      "a fitted law was used outside the range in which it was fitted")                            \
+    X(BC_FLAG_NO_BATH, 7, "no_bath",                                                               \
+      "the drained film would hold more than the deposited liquid: no bath forms; the profile "    \
+      "is that limit and does not conserve the deposited area")
 
 enum {
 #define BC_X_FLAG(name, bit, key, text) name = 1u << (bit),

@@ -100,7 +100,9 @@ typedef struct bc_bath {
  * carries the drained film r_film(psi) = R - h_apex g(psi); zero contact angle (the surface
  * meets the film tangentially), liquid area conserved: the void has area void_area.
  * capillary_length = sqrt(gamma / (rho g)) [m]. h_apex = 0 gives a bare circular wall.
- * Always fills *out (last state and statistics even on failure). */
+ * BC_ERR_INFEASIBLE if void_area exceeds the largest void the film admits (the film alone
+ * holds more liquid); the bath of that largest void is then left in *out. Always fills *out
+ * (last state and statistics even on failure). */
 int bc_cast_bath_solve(double radius, double h_apex, double capillary_length, double void_area,
                        const bc_bath_def *def, bc_bath *out);
 
@@ -156,7 +158,8 @@ typedef struct bc_cast_result {
  * outside its range. */
 int bc_cast_run(const bc_cast_def *def, bc_cast_result *out);
 
-/* Thickness h(psi) of the matched profile of a solved cast at any psi in [0, pi] [m]. */
+/* Thickness h(psi) of the matched profile of a solved cast at any psi in [-pi, pi],
+ * h(-psi) = h(psi) [m]; NaN outside. */
 double bc_cast_thickness_at(const bc_cast_result *r, double psi);
 
 /* The void's outline as a closed counterclockwise polygon (first point not repeated):

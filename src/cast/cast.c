@@ -124,12 +124,19 @@ int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
         r->flags |= BC_FLAG_THICK_FILM;
     if (r->ca < 1e-3 || r->ca > 10)
         r->flags |= BC_FLAG_CA_OUTSIDE_DATA;
-    if (r->bond < 0.01 || r->bond > 100)
-        r->flags |= BC_FLAG_BOND_OUTSIDE_RANGE;
 
+    /* A film that has not forgotten its start can hold all the deposited liquid in the
+     * similarity shape: then there is no bath, and the limit of the largest void is kept
+     * with the flags that say so. */
     double void_area = BC_PI * (R - r->h_i) * (R - r->h_i);
     s = bc_cast_bath_solve(R, r->h_f, r->capillary_length, void_area, &d->bath, &r->bath);
-    if (s)
+    if (s == BC_ERR_INFEASIBLE && r->bath.n > 1) {
+        r->flags |= BC_FLAG_NO_BATH | BC_FLAG_DRAINAGE_MEMORY;
+        bc_clear_error();
+    } else if (s) {
         return bc_error_context(s, "bath: ");
+    }
+    if (r->bath.bond < 0.01 || r->bath.bond > 100)
+        r->flags |= BC_FLAG_BOND_OUTSIDE_RANGE;
     return bc_cast_profile_fill(r, d->profile_points);
 }

@@ -269,6 +269,9 @@ static void print_table(const char *path, const char *name, const char *base,
     if (base)
         printf("\"base\": \"%s\", ", base);
     printf("\"mu0\": %.6g, \"cure_time\": %.6g, \"exponent\": %.6g}\n", r->mu0, r->tau_c, r->n);
+    if (!base)
+        printf("  (complete it with \"base\": \"VPS-32\" or the like, or with shear_modulus, "
+               "density and surface_tension; --base does the first)\n");
 }
 
 static double fitted(const bc_rheology_fit_result *r, double t)

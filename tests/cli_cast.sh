@@ -62,6 +62,12 @@ if "$cli" cast "$tmp/d.json" --radius 2.4mm --format json > "$tmp/d.out" 2>"$tmp
    $py -c "import json,sys; j=json.load(open('$tmp/d.out')); assert j['radius']==0.0024 and j['material']=='VPS-16'"; then
   ok "design file + override"; else bad "design file + override: $(cat "$tmp/err")"; fi
 
+# The bundled example is the default job.
+"$cli" cast "$BC_SOURCE_DIR/examples/reference.json" --format json > "$tmp/ex.json" 2>"$tmp/err"
+if $py -c "
+import json; a = json.load(open('$tmp/ex.json')); b = json.load(open('$tmp/cast.json'))
+assert a == b, [k for k in a if a[k] != b[k]]"; then ok "examples/reference.json = default job"; else bad "examples/reference.json: $(cat "$tmp/err")"; fi
+
 # Bad input, on purpose.
 expect_fail "negative radius" 2 "radius = -0.002 m" -- cast --radius -2mm
 expect_fail "tau_w >= tau_c" 2 "wait_time = 900 s: must be in \[0, 900) s" -- cast --wait 15min

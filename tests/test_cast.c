@@ -206,6 +206,37 @@ static void test_paper_profiles(void)
         fclose(csv);
 }
 
+/* The bath part of the profile is read off the meniscus polyline: h(psi) at a ray through
+ * the bath converges at the chords' order, 2, in the number of bath steps (rms over the rays) (the
+ * RK4 error of the nodes themselves is of order 4). */
+static void test_profile_convergence(void)
+{
+    bc_cast_def d = bc_cast_def_default();
+    d.bath.steps = 4096;
+    CHECK_OK(bc_cast_run(&d, &g_s));
+    double hs[5], errs[5];
+    FILE *csv = test_validation_csv("profile_convergence.csv", "steps,err_h");
+    for (int k = 0; k < 5; k++) {
+        d.bath.steps = 32 << k;
+        CHECK_OK(bc_cast_run(&d, &g_r));
+        /* The rms over many rays averages over where each falls within its chord. */
+        double e = 0, lo = g_s.bath.contact_psi + 0.05;
+        for (int j = 0; j < 400; j++) {
+            double p = lo + (BC_PI_TEST - lo) * (j + 0.5) / 400;
+            double dh = bc_cast_thickness_at(&g_r, p) - bc_cast_thickness_at(&g_s, p);
+            e += dh * dh / 400;
+        }
+        e = sqrt(e);
+        hs[k] = 1.0 / d.bath.steps;
+        errs[k] = e / d.radius;
+        if (csv)
+            fprintf(csv, "%d,%.6e\n", d.bath.steps, errs[k]);
+    }
+    if (csv)
+        fclose(csv);
+    CHECK_ORDER(hs, errs, 5, 2.0, 0.2);
+}
+
 static void test_invalid(void)
 {
     bc_cast_def d = bc_cast_def_default();
@@ -240,6 +271,7 @@ int main(void)
     RUN(test_unit_invariance);
     RUN(test_bond_range);
     RUN(test_paper_profiles);
+    RUN(test_profile_convergence);
     RUN(test_invalid);
     return test_summary();
 }

@@ -104,6 +104,8 @@ static const figure k_figures[] = {
       {"section_convergence.csv", "n", "err_I", "section I_x, polygon (order 2)",
        BC_PLOT_LINE_MARKERS, NULL, 0, 0, 0},
       {"thin_film_convergence.csv", "cells", "err_apex", "thin-film apex, finite volumes",
+       BC_PLOT_LINE_MARKERS, NULL, 0, 0, 0},
+      {"profile_convergence.csv", "steps", "err_h", "profile h(psi) in the bath, rms / R",
        BC_PLOT_LINE_MARKERS, NULL, 0, 0, 0}}},
 };
 

@@ -27,19 +27,27 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+# SuiteSparse ships no .pc file on Debian 12: headers in include/suitesparse.
+find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE
+    ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} m)
 
 # The library: every source under src/, grouped by the stage of the chain it belongs to.
 file(GLOB_RECURSE BC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(bc_objects OBJECT ${BC_SOURCES})
-target_include_directories(bc_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bc_objects PUBLIC PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO m)
+target_include_directories(bc_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(bc_objects PUBLIC ${BC_DEPS})
 
 add_library(bubblecast_static STATIC $<TARGET_OBJECTS:bc_objects>)
 add_library(bubblecast_shared SHARED $<TARGET_OBJECTS:bc_objects>)
 foreach(t bubblecast_static bubblecast_shared)
   set_target_properties(${t} PROPERTIES OUTPUT_NAME bubblecast)
   target_include_directories(${t} PUBLIC ${CMAKE_SOURCE_DIR}/include)
-  target_link_libraries(${t} PUBLIC PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO m)
+  target_link_libraries(${t} PUBLIC ${BC_DEPS})
 endforeach()
 
 # The command-line tool: parses input, calls the library, writes outputs.

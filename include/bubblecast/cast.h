@@ -162,6 +162,11 @@ int bc_cast_run(const bc_cast_def *def, bc_cast_result *out);
  * h(-psi) = h(psi) [m]; NaN outside. */
 double bc_cast_thickness_at(const bc_cast_result *r, double psi);
 
+/* The cast's wall as a profile of n samples (uniform in psi) with psi* recorded. Needs
+ * section.h; BC_ERR_INVALID if the void does not contain the axis (not star-shaped). */
+struct bc_profile;
+int bc_cast_profile(const bc_cast_result *r, int n, struct bc_profile *out);
+
 /* The void's outline as a closed counterclockwise polygon (first point not repeated):
  * the film's inner surface sampled with film_points per side, then the meniscus. Writes
  * at most capacity points; *count gets the number needed. */

@@ -49,6 +49,33 @@ int bc_section_annulus(double radius, double thickness, bc_section *out);
 /* Bending stiffness B = 3 G I_x [N m^2]. */
 double bc_section_bending_stiffness(const bc_section *s, double shear_modulus);
 
+/* ---- Wall-thickness profiles -------------------------------------------------------- */
+
+#define BC_SECTION_PROFILE_MAX 4097
+
+/* The wall of a section as its thickness along the rays from the axis, h(psi), symmetric
+ * about the vertical, sampled at n points 0 = psi_0 < ... < psi_(n-1) = pi and interpolated
+ * by monotone piecewise cubics (Steffen 1990: C1, no overshoot at the film-bath kink). The
+ * void must be star-shaped about the axis (0 < h < R). Plain data: no allocation. */
+typedef struct bc_profile {
+    double radius;                       ///< outer radius R [m]
+    int n;                               ///< samples, 2..BC_SECTION_PROFILE_MAX
+    double psi[BC_SECTION_PROFILE_MAX];  ///< central angle from the top [rad]
+    double h[BC_SECTION_PROFILE_MAX];    ///< wall thickness [m]
+    double dh[BC_SECTION_PROFILE_MAX];   ///< dh/dpsi at the samples (Steffen) [m/rad]
+    double membrane_half_angle;          ///< psi* of the thin membrane if known, else NaN [rad]
+} bc_profile;
+
+/* From samples (psi strictly increasing from 0 to pi, 0 < h < R); psi* unknown (NaN). */
+int bc_profile_from_samples(double radius, const double *psi, const double *h, int n,
+                            bc_profile *out);
+/* A concentric annulus of wall thickness t. */
+int bc_profile_uniform(double radius, double thickness, int n, bc_profile *out);
+/* h(psi) at any psi in [-pi, pi] (h(-psi) = h(psi)) [m]; NaN outside. */
+double bc_profile_thickness(const bc_profile *p, double psi);
+/* dh/dpsi at any psi in [-pi, pi] [m/rad]; NaN outside. */
+double bc_profile_slope(const bc_profile *p, double psi);
+
 #ifdef __cplusplus
 }
 #endif

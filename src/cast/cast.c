@@ -2,6 +2,7 @@
  * matched profile. Each stage is its own file (deposition.c, drainage.c, bath.c,
  * profile.c); this one validates the recipe, chains them and raises the flags. */
 #include "bubblecast/cast.h"
+#include "bubblecast/section.h"
 
 #include "cast/cast_internal.h"
 #include "core/core.h"
@@ -139,4 +140,27 @@ int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
     if (r->bath.bond < 0.01 || r->bath.bond > 100)
         r->flags |= BC_FLAG_BOND_OUTSIDE_RANGE;
     return bc_cast_profile_fill(r, d->profile_points);
+}
+
+int bc_cast_profile(const bc_cast_result *r, int n, bc_profile *out)
+{
+    if (!r || !out)
+        return bc_error(BC_ERR_INVALID, "cast profile: missing cast or profile");
+    if (r->flags & BC_FLAG_VOID_OFF_CENTRE)
+        return bc_error(BC_ERR_INVALID,
+                        "cast profile: the void does not contain the tube axis (Bond number "
+                        "%g): its wall is not a profile h(psi) along rays",
+                        r->bond);
+    if (n < 2 || n > BC_SECTION_PROFILE_MAX)
+        return bc_error(BC_ERR_INVALID, "cast profile: %d samples: must be in [2, %d]", n,
+                        BC_SECTION_PROFILE_MAX);
+    static _Thread_local double psi[BC_SECTION_PROFILE_MAX], h[BC_SECTION_PROFILE_MAX];
+    for (int i = 0; i < n; i++) {
+        psi[i] = BC_PI * i / (n - 1);
+        h[i] = bc_cast_thickness_at(r, psi[i]);
+    }
+    int s = bc_profile_from_samples(r->radius, psi, h, n, out);
+    if (s == BC_OK)
+        out->membrane_half_angle = r->bath.contact_psi;
+    return s;
 }

@@ -50,6 +50,28 @@ struct bc_cast_def;
 int cli_cast_option(int argc, char **argv, int *i, struct bc_cast_def *def, bool *taken);
 extern const char *const cli_cast_options_help;
 
+/* Two-column tables whose header names each column with its unit (time_s, psi_deg). */
+typedef struct cli_column_unit {
+    const char *name; ///< header name, e.g. "time_min"
+    double factor;    ///< to SI
+} cli_column_unit;
+typedef enum cli_value_check { CLI_ANY = 0, CLI_NONNEGATIVE = 1, CLI_POSITIVE = 2 } cli_value_check;
+typedef struct cli_column {
+    const char *what; ///< "time", "thickness", for messages
+    const cli_column_unit *units;
+    int nunits;
+    cli_value_check check;
+} cli_column;
+typedef struct cli_table {
+    double *x, *y; ///< SI values
+    int count, capacity;
+    char x_column[32], y_column[32]; ///< the header names found
+} cli_table;
+/* Read a CSV table: lines starting with # skipped, the first other line the header.
+ * Errors name the file, line and value (CLI_BAD_INPUT). Free with cli_table_free. */
+int cli_read_table(const char *path, const cli_column *x, const cli_column *y, cli_table *t);
+void cli_table_free(cli_table *t);
+
 /* The positional design file, loaded into *design (defaults if path is NULL). */
 struct bc_design;
 int cli_load_design(const char *path, struct bc_design *design);

@@ -36,171 +36,15 @@ static void usage(FILE *out)
             "exit status: 0 fitted, 1 the fit failed, 2 bad input.\n");
 }
 
-typedef struct table {
-    double *t;  ///< time from mixing [s]
-    double *mu; ///< viscosity [Pa s]
-    int count;
-    int capacity;
-    char time_column[32];
-    char viscosity_column[32];
-} table;
-
-typedef struct column_unit {
-    const char *name;
-    double factor; ///< to SI
-} column_unit;
-
-static const column_unit k_time_columns[] = {
+static const cli_column_unit k_time_units[] = {
     {"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}};
-static const column_unit k_viscosity_columns[] = {{"viscosity_Pa_s", 1.0},
-                                                  {"viscosity_mPa_s", 1e-3}};
+static const cli_column_unit k_viscosity_units[] = {{"viscosity_Pa_s", 1.0},
+                                                    {"viscosity_mPa_s", 1e-3}};
+static const cli_column k_time = {"time", k_time_units, 3, CLI_NONNEGATIVE};
+static const cli_column k_viscosity = {"viscosity", k_viscosity_units, 2, CLI_POSITIVE};
 
-#define COUNT(a)    ((int)(sizeof(a) / sizeof((a)[0])))
-#define MAX_COLUMNS 64
-
-static char *trim(char *s)
-{
-    while (isspace((unsigned char)*s))
-        s++;
-    char *end = s + strlen(s);
-    while (end > s && isspace((unsigned char)end[-1]))
-        *--end = '\0';
-    return s;
-}
-
-/* Split a line at commas in place; returns the number of fields (at most MAX_COLUMNS). */
-static int split(char *line, char **fields)
-{
-    int n = 0;
-    char *p = line;
-    while (n < MAX_COLUMNS) {
-        char *comma = strchr(p, ',');
-        if (comma)
-            *comma = '\0';
-        fields[n++] = trim(p);
-        if (!comma)
-            break;
-        p = comma + 1;
-    }
-    return n;
-}
-
-static int find_column(char **fields, int n, const column_unit *units, int nunits, int *index,
-                       double *factor, char *name, size_t name_size)
-{
-    int found = 0;
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < nunits; k++)
-            if (strcmp(fields[i], units[k].name) == 0) {
-                *index = i;
-                *factor = units[k].factor;
-                snprintf(name, name_size, "%s", units[k].name);
-                found++;
-            }
-    return found;
-}
-
-static int push(table *tb, double t, double mu)
-{
-    if (tb->count == tb->capacity) {
-        int cap = tb->capacity ? 2 * tb->capacity : 64;
-        double *nt = realloc(tb->t, (size_t)cap * sizeof *nt);
-        if (!nt)
-            return cli_error(CLI_FAILED, "out of memory reading the table");
-        tb->t = nt;
-        double *nm = realloc(tb->mu, (size_t)cap * sizeof *nm);
-        if (!nm)
-            return cli_error(CLI_FAILED, "out of memory reading the table");
-        tb->mu = nm;
-        tb->capacity = cap;
-    }
-    tb->t[tb->count] = t;
-    tb->mu[tb->count] = mu;
-    tb->count++;
-    return CLI_OK;
-}
-
-static int parse_value(const char *path, long line, const char *column, const char *text,
-                       double *out)
-{
-    char *end;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v))
-        return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = '%s': not a finite number", path, line,
-                         column, text);
-    *out = v;
-    return CLI_OK;
-}
-
-static int read_rows(FILE *f, const char *path, table *tb)
-{
-    char *buf = NULL;
-    size_t size = 0;
-    long line = 0;
-    bool have_header = false;
-    int it = -1, iv = -1, status = CLI_OK;
-    double ft = 1, fv = 1;
-    char *fields[MAX_COLUMNS];
-    while (status == CLI_OK && getline(&buf, &size, f) != -1) {
-        line++;
-        char *s = trim(buf);
-        if (*s == '\0' || *s == '#')
-            continue;
-        char header[256];
-        snprintf(header, sizeof header, "%s", s);
-        int n = split(s, fields);
-        if (!have_header) {
-            int nt = find_column(fields, n, k_time_columns, COUNT(k_time_columns), &it, &ft,
-                                 tb->time_column, sizeof tb->time_column);
-            int nv = find_column(fields, n, k_viscosity_columns, COUNT(k_viscosity_columns), &iv,
-                                 &fv, tb->viscosity_column, sizeof tb->viscosity_column);
-            if (nt != 1 || nv != 1)
-                status = cli_error(CLI_BAD_INPUT,
-                                   "%s:%ld: header '%s': must name one time column (time_s, "
-                                   "time_min or time_h) and one viscosity column "
-                                   "(viscosity_Pa_s or viscosity_mPa_s); found %d and %d",
-                                   path, line, header, nt, nv);
-            have_header = true;
-            continue;
-        }
-        int need = (it > iv ? it : iv) + 1;
-        if (n < need) {
-            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %d fields, the header has at least %d", path,
-                               line, n, need);
-            break;
-        }
-        double t = 0, mu = 0;
-        if ((status = parse_value(path, line, tb->time_column, fields[it], &t)) ||
-            (status = parse_value(path, line, tb->viscosity_column, fields[iv], &mu)))
-            break;
-        if (t < 0)
-            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be >= 0 (time from mixing)",
-                               path, line, tb->time_column, t);
-        else if (!(mu > 0))
-            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be > 0", path, line,
-                               tb->viscosity_column, mu);
-        else
-            status = push(tb, t * ft, mu * fv);
-    }
-    free(buf);
-    if (status == CLI_OK && !have_header)
-        status = cli_error(CLI_BAD_INPUT,
-                           "%s: no header line (expected e.g. "
-                           "time_s,viscosity_Pa_s)",
-                           path);
-    return status;
-}
-
-static int read_table(const char *path, table *tb)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return cli_error(CLI_BAD_INPUT, "cannot open %s: %s", path, strerror(errno));
-    int status = read_rows(f, path, tb);
-    fclose(f);
-    return status;
-}
+/* The table: x is the time from mixing [s], y the viscosity [Pa s]. */
+typedef cli_table table;
 
 /* The file's name without its directory and extension, cut to fit a material name. */
 static void default_name(const char *path, char *name, size_t size)
@@ -230,8 +74,8 @@ static cJSON *result_json(const char *name, const char *base, const table *tb,
 {
     double lo = INFINITY, hi = -INFINITY;
     for (int i = 0; i < tb->count; i++) {
-        lo = fmin(lo, tb->t[i]);
-        hi = fmax(hi, tb->t[i]);
+        lo = fmin(lo, tb->x[i]);
+        hi = fmax(hi, tb->x[i]);
     }
     cJSON *j = cJSON_CreateObject();
     cJSON_AddNumberToObject(j, "mu0", r->mu0);
@@ -287,8 +131,8 @@ static int write_csv(const char *dir, const table *tb, const bc_rheology_fit_res
         return CLI_FAILED;
     fprintf(f, "time_s,viscosity_Pa_s,fitted_viscosity_Pa_s,log_residual\n");
     for (int i = 0; i < tb->count; i++) {
-        double m = fitted(r, tb->t[i]);
-        fprintf(f, "%.10g,%.10g,%.10g,%.6e\n", tb->t[i], tb->mu[i], m, log(tb->mu[i] / m));
+        double m = fitted(r, tb->x[i]);
+        fprintf(f, "%.10g,%.10g,%.10g,%.6e\n", tb->x[i], tb->y[i], m, log(tb->y[i] / m));
     }
     return cli_file_commit(f, dir, "fit.csv", tmp);
 }
@@ -302,8 +146,8 @@ static int write_plots(const char *dir, const char *name, const table *tb,
 {
     double t_max = 0, mu_min = INFINITY;
     for (int i = 0; i < tb->count; i++) {
-        t_max = fmax(t_max, tb->t[i]);
-        mu_min = fmin(mu_min, tb->mu[i]);
+        t_max = fmax(t_max, tb->x[i]);
+        mu_min = fmin(mu_min, tb->y[i]);
     }
     double t_end = t_max + 0.5 * (r->tau_c - t_max);
     double ct[CURVE_POINTS], cm[CURVE_POINTS];
@@ -327,7 +171,7 @@ static int write_plots(const char *dir, const char *name, const table *tb,
     bc_plot *p = NULL;
     int s = bc_plot_create(&def, &p);
     if (s == BC_OK)
-        s = bc_plot_add(p, tb->t, tb->mu, tb->count, "data", BC_PLOT_MARKERS);
+        s = bc_plot_add(p, tb->x, tb->y, tb->count, "data", BC_PLOT_MARKERS);
     if (s == BC_OK)
         s = bc_plot_add(p, ct, cm, CURVE_POINTS, label, BC_PLOT_LINE);
     if (s == BC_OK)
@@ -372,10 +216,10 @@ static cJSON *input_json(const char *path, const char *name, const char *base, c
     cJSON_AddStringToObject(in, "name", name);
     if (base)
         cJSON_AddStringToObject(in, "base", base);
-    cJSON_AddStringToObject(in, "time_column", tb->time_column);
-    cJSON_AddStringToObject(in, "viscosity_column", tb->viscosity_column);
-    cJSON_AddItemToObject(in, "time_s", cJSON_CreateDoubleArray(tb->t, tb->count));
-    cJSON_AddItemToObject(in, "viscosity_Pa_s", cJSON_CreateDoubleArray(tb->mu, tb->count));
+    cJSON_AddStringToObject(in, "time_column", tb->x_column);
+    cJSON_AddStringToObject(in, "viscosity_column", tb->y_column);
+    cJSON_AddItemToObject(in, "time_s", cJSON_CreateDoubleArray(tb->x, tb->count));
+    cJSON_AddItemToObject(in, "viscosity_Pa_s", cJSON_CreateDoubleArray(tb->y, tb->count));
     cJSON *fit = cJSON_AddObjectToObject(in, "fit");
     cJSON_AddNumberToObject(fit, "tau_c_guess", def->tau_c_guess);
     cJSON_AddNumberToObject(fit, "n_guess", def->n_guess);
@@ -469,7 +313,7 @@ int bc_cmd_fit_rheology(int argc, char **argv)
     }
 
     table tb = {0};
-    s = read_table(o.path, &tb);
+    s = cli_read_table(o.path, &k_time, &k_viscosity, &tb);
     char name[BC_MATERIAL_NAME_SIZE];
     if (o.name)
         snprintf(name, sizeof name, "%s", o.name);
@@ -479,14 +323,13 @@ int bc_cmd_fit_rheology(int argc, char **argv)
     bc_rheology_fit_def def = bc_rheology_fit_def_default();
     bc_rheology_fit_result r;
     if (s == CLI_OK) {
-        int fs = bc_rheology_fit(tb.t, tb.mu, tb.count, &def, &r);
+        int fs = bc_rheology_fit(tb.x, tb.y, tb.count, &def, &r);
         if (fs != BC_OK)
             s = cli_error(fs == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "%s: %s", o.path,
                           bc_last_error());
     }
     if (s != CLI_OK) {
-        free(tb.t);
-        free(tb.mu);
+        cli_table_free(&tb);
         return s;
     }
 
@@ -504,7 +347,6 @@ int bc_cmd_fit_rheology(int argc, char **argv)
     if (o.out)
         s = write_outputs(o.out, argc, argv, o.path, name, o.base, &tb, &def, &r, result);
     cJSON_Delete(result);
-    free(tb.t);
-    free(tb.mu);
+    cli_table_free(&tb);
     return s;
 }

@@ -1,0 +1,180 @@
+/* Two-column tables with units in their headers (time_s,viscosity_Pa_s; psi_deg,h_um),
+ * as rheometers and microscope measurements give them. */
+#include "cli.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_COLUMNS 64
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    char *end = s + strlen(s);
+    while (end > s && isspace((unsigned char)end[-1]))
+        *--end = '\0';
+    return s;
+}
+
+/* Split a line at commas in place; returns the number of fields (at most MAX_COLUMNS). */
+static int split(char *line, char **fields)
+{
+    int n = 0;
+    char *p = line;
+    while (n < MAX_COLUMNS) {
+        char *comma = strchr(p, ',');
+        if (comma)
+            *comma = '\0';
+        fields[n++] = trim(p);
+        if (!comma)
+            break;
+        p = comma + 1;
+    }
+    return n;
+}
+
+static int find_column(char **fields, int n, const cli_column *c, int *index, int *unit)
+{
+    int found = 0;
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < c->nunits; k++)
+            if (strcmp(fields[i], c->units[k].name) == 0) {
+                *index = i;
+                *unit = k;
+                found++;
+            }
+    return found;
+}
+
+static void names(const cli_column *c, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    for (int k = 0; k < c->nunits; k++) {
+        if (k)
+            strncat(buf, k + 1 == c->nunits ? " or " : ", ", size - strlen(buf) - 1);
+        strncat(buf, c->units[k].name, size - strlen(buf) - 1);
+    }
+}
+
+static int parse_value(const char *path, long line, const char *column, const char *text,
+                       double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = '%s': not a finite number", path, line,
+                         column, text);
+    *out = v;
+    return CLI_OK;
+}
+
+static int check_value(const char *path, long line, const cli_column *c, int unit, double v)
+{
+    const char *name = c->units[unit].name;
+    if (c->check == CLI_NONNEGATIVE && v < 0)
+        return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be >= 0", path, line, name, v);
+    if (c->check == CLI_POSITIVE && !(v > 0))
+        return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be > 0", path, line, name, v);
+    return CLI_OK;
+}
+
+static int push(cli_table *t, double x, double y)
+{
+    if (t->count == t->capacity) {
+        int cap = t->capacity ? 2 * t->capacity : 64;
+        double *nx = realloc(t->x, (size_t)cap * sizeof *nx);
+        if (!nx)
+            return cli_error(CLI_FAILED, "out of memory reading the table");
+        t->x = nx;
+        double *ny = realloc(t->y, (size_t)cap * sizeof *ny);
+        if (!ny)
+            return cli_error(CLI_FAILED, "out of memory reading the table");
+        t->y = ny;
+        t->capacity = cap;
+    }
+    t->x[t->count] = x;
+    t->y[t->count] = y;
+    t->count++;
+    return CLI_OK;
+}
+
+static int read_rows(FILE *f, const char *path, const cli_column *cx, const cli_column *cy,
+                     cli_table *t)
+{
+    char *buf = NULL;
+    size_t size = 0;
+    long line = 0;
+    bool have_header = false;
+    int ix = -1, iy = -1, ux = 0, uy = 0, status = CLI_OK;
+    char *fields[MAX_COLUMNS];
+    while (status == CLI_OK && getline(&buf, &size, f) != -1) {
+        line++;
+        char *s = trim(buf);
+        if (*s == '\0' || *s == '#')
+            continue;
+        char header[256];
+        snprintf(header, sizeof header, "%s", s);
+        int n = split(s, fields);
+        if (!have_header) {
+            int nx = find_column(fields, n, cx, &ix, &ux);
+            int ny = find_column(fields, n, cy, &iy, &uy);
+            if (nx != 1 || ny != 1) {
+                char a[160], b[160];
+                names(cx, a, sizeof a);
+                names(cy, b, sizeof b);
+                status = cli_error(CLI_BAD_INPUT,
+                                   "%s:%ld: header '%s': must name one %s column (%s) and one "
+                                   "%s column (%s); found %d and %d",
+                                   path, line, header, cx->what, a, cy->what, b, nx, ny);
+            }
+            snprintf(t->x_column, sizeof t->x_column, "%s", cx->units[ux].name);
+            snprintf(t->y_column, sizeof t->y_column, "%s", cy->units[uy].name);
+            have_header = true;
+            continue;
+        }
+        int need = (ix > iy ? ix : iy) + 1;
+        if (n < need) {
+            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %d fields, the header has at least %d", path,
+                               line, n, need);
+            break;
+        }
+        double x = 0, y = 0;
+        if ((status = parse_value(path, line, t->x_column, fields[ix], &x)) ||
+            (status = parse_value(path, line, t->y_column, fields[iy], &y)) ||
+            (status = check_value(path, line, cx, ux, x)) ||
+            (status = check_value(path, line, cy, uy, y)))
+            break;
+        status = push(t, x * cx->units[ux].factor, y * cy->units[uy].factor);
+    }
+    free(buf);
+    if (status == CLI_OK && !have_header)
+        status = cli_error(CLI_BAD_INPUT, "%s: no header line (expected e.g. %s,%s)", path,
+                           cx->units[0].name, cy->units[0].name);
+    return status;
+}
+
+int cli_read_table(const char *path, const cli_column *x, const cli_column *y, cli_table *t)
+{
+    memset(t, 0, sizeof *t);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return cli_error(CLI_BAD_INPUT, "cannot open %s: %s", path, strerror(errno));
+    int status = read_rows(f, path, x, y, t);
+    fclose(f);
+    if (status)
+        cli_table_free(t);
+    return status;
+}
+
+void cli_table_free(cli_table *t)
+{
+    free(t->x);
+    free(t->y);
+    t->x = t->y = NULL;
+    t->count = t->capacity = 0;
+}

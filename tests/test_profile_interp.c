@@ -47,7 +47,8 @@ static void test_kink_and_symmetry(void)
     /* slope: centred difference of the interpolant */
     double p = 1.7385, d = 1e-6;
     CHECK_REL(bc_profile_slope(&g_p, p),
-              (bc_profile_thickness(&g_p, p + d) - bc_profile_thickness(&g_p, p - d)) / (2 * d), 1e-6);
+              (bc_profile_thickness(&g_p, p + d) - bc_profile_thickness(&g_p, p - d)) / (2 * d),
+              1e-6);
     CHECK(isnan(bc_profile_thickness(&g_p, 3.5)));
 }
 

@@ -33,8 +33,9 @@ static void test_inversions(void)
             CHECK_OK(bc_scaling_membrane(&law, k, P, R, G, &h, NULL));
             CHECK_REL(h, hf, 1e-11);
             /* The paper's form: kappa R = C (P/G)^alpha (R/h_f)^(alpha - 1). */
-            CHECK_REL(k * R, law.prefactor * pow(P / G, law.exponent) *
-                                 pow(R / hf, law.exponent - 1), 1e-12);
+            CHECK_REL(k * R,
+                      law.prefactor * pow(P / G, law.exponent) * pow(R / hf, law.exponent - 1),
+                      1e-12);
         }
 }
 

@@ -69,8 +69,8 @@ int bc_scaling_pressure(const bc_scaling_law *law, double kappa, double radius,
     return BC_OK;
 }
 
-int bc_scaling_membrane(const bc_scaling_law *law, double kappa, double pressure,
-                        double radius, double shear_modulus, double *h_f, unsigned *flags)
+int bc_scaling_membrane(const bc_scaling_law *law, double kappa, double pressure, double radius,
+                        double shear_modulus, double *h_f, unsigned *flags)
 {
     int s;
     if ((s = check_law(law)) || (s = bc_check_positive("kappa", kappa, "1/m")) ||
@@ -79,9 +79,9 @@ int bc_scaling_membrane(const bc_scaling_law *law, double kappa, double pressure
         (s = bc_check_positive("shear_modulus", shear_modulus, "Pa")))
         return s;
     double a = law->exponent;
-    double h = pow(law->prefactor * pow(pressure * radius / shear_modulus, a) /
-                       (kappa * radius * radius),
-                   1.0 / (a - 1.0));
+    double h =
+        pow(law->prefactor * pow(pressure * radius / shear_modulus, a) / (kappa * radius * radius),
+            1.0 / (a - 1.0));
     if (!(h < radius))
         return bc_error(BC_ERR_INFEASIBLE,
                         "membrane for kappa = %g 1/m at P = %g Pa: the scaling law asks for "

@@ -52,8 +52,7 @@ int bc_profile_from_samples(double radius, const double *psi, const double *h, i
     for (int i = 0; i < n; i++) {
         if (!isfinite(psi[i]) || (i > 0 && !(psi[i] > psi[i - 1])))
             return bc_error(BC_ERR_INVALID,
-                            "profile: psi[%d] = %g rad: must be finite and increasing", i,
-                            psi[i]);
+                            "profile: psi[%d] = %g rad: must be finite and increasing", i, psi[i]);
         if (!(h[i] > 0 && h[i] < radius))
             return bc_error(BC_ERR_INVALID,
                             "profile: h[%d] = %g m at psi = %g rad: must be in (0, %g) m "

@@ -1,0 +1,346 @@
+/* The inflation models as the bend command runs them, and what it prints and writes. */
+#include "bend_models.h"
+
+#include "bubblecast/plot.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static double *array(int n)
+{
+    double *a = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    for (int i = 0; a && i < n; i++)
+        a[i] = NAN;
+    return a;
+}
+
+static void run_scaling(const bend_input *in, bend_curve *c)
+{
+    c->kappa = array(in->np);
+    for (int i = 0; i < in->np; i++) {
+        if (bc_scaling_curvature(&in->law, in->pressure[i], in->radius, in->shear_modulus, in->h_f,
+                                 &c->kappa[i], &c->flags)) {
+            c->status = BC_ERR_INVALID;
+            snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+            return;
+        }
+        c->points = i + 1;
+    }
+    c->coefficient = c->pressure_90 = NAN;
+    if (!isnan(in->length) &&
+        bc_scaling_bending_coefficient(&in->law, in->length, in->radius, in->shear_modulus, in->h_f,
+                                       &c->coefficient, &c->pressure_90))
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+}
+
+static void not_available(bend_curve *c)
+{
+    c->status = BC_ERR_INVALID;
+    snprintf(c->message, sizeof c->message, "the %s model is not available in this build", c->name);
+}
+
+int bend_run(const bend_input *in, unsigned models, bend_result *out)
+{
+    static const char *const names[BEND_MODELS] = {"scaling", "energy", "fem"};
+    memset(out, 0, sizeof *out);
+    int ok = 0, asked = 0;
+    for (int m = 0; m < BEND_MODELS; m++) {
+        bend_curve *c = &out->curve[m];
+        c->name = names[m];
+        c->coefficient = c->pressure_90 = NAN;
+        if (!(models & (1u << m)))
+            continue;
+        c->ran = true;
+        asked++;
+        double t0 = now();
+        if (m == 0)
+            run_scaling(in, c);
+        else
+            not_available(c);
+        c->seconds = now() - t0;
+        if (c->status == BC_OK || c->status == BC_LIMIT_POINT)
+            ok++;
+        else
+            cli_warn("%s model: %s", c->name, c->message);
+    }
+    return ok || !asked ? CLI_OK : CLI_FAILED;
+}
+
+void bend_free(bend_result *r)
+{
+    for (int m = 0; m < BEND_MODELS; m++) {
+        bend_curve *c = &r->curve[m];
+        free(c->kappa);
+        free(c->stretch_axial);
+        free(c->stretch_max);
+        free(c->volume);
+    }
+}
+
+static cJSON *flags_json(unsigned flags)
+{
+    cJSON *arr = cJSON_CreateArray();
+    for (int b = 0; b < bc_flag_count(); b++)
+        if (flags & (1u << b))
+            cJSON_AddItemToArray(arr, cJSON_CreateString(bc_flag_key(b)));
+    return arr;
+}
+
+/* A JSON array of the first n values, with null where a value is not finite. */
+static cJSON *values(const double *v, int n)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; i < n; i++)
+        cJSON_AddItemToArray(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
+    return a;
+}
+
+static cJSON *result_json(const bend_input *in, const bend_result *r)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON *sec = cJSON_AddObjectToObject(j, "section");
+    cJSON_AddStringToObject(sec, "kind", in->has_cast ? "cast" : "profile");
+    cJSON_AddNumberToObject(sec, "radius", in->radius);
+    cJSON_AddNumberToObject(sec, "h_f", in->h_f);
+    cJSON_AddNumberToObject(sec, "shear_modulus", in->shear_modulus);
+    if (in->has_cast) {
+        cJSON_AddNumberToObject(sec, "h_i", in->cast->h_i);
+        cJSON_AddNumberToObject(sec, "contact_psi", in->cast->bath.contact_psi);
+    }
+    cJSON_AddItemToObject(j, "pressure", values(in->pressure, in->np));
+    unsigned all = in->flags;
+    for (int m = 0; m < BEND_MODELS; m++) {
+        const bend_curve *c = &r->curve[m];
+        if (!c->ran)
+            continue;
+        cJSON *o = cJSON_AddObjectToObject(j, c->name);
+        cJSON_AddStringToObject(o, "status", bc_status_name(c->status));
+        if (c->message[0])
+            cJSON_AddStringToObject(o, "message", c->message);
+        if (c->kappa)
+            cJSON_AddItemToObject(o, "kappa", values(c->kappa, c->points));
+        if (c->stretch_axial)
+            cJSON_AddItemToObject(o, "stretch_axial", values(c->stretch_axial, c->points));
+        if (c->stretch_max)
+            cJSON_AddItemToObject(o, "stretch_max", values(c->stretch_max, c->points));
+        if (c->volume)
+            cJSON_AddItemToObject(o, "volume_per_length", values(c->volume, c->points));
+        if (c->has_limit) {
+            cJSON *lp = cJSON_AddObjectToObject(o, "limit_point");
+            cJSON_AddNumberToObject(lp, "pressure", c->limit_pressure);
+            cJSON_AddNumberToObject(lp, "kappa", c->limit_kappa);
+        }
+        if (isfinite(c->coefficient)) {
+            cJSON_AddNumberToObject(o, "bending_coefficient", c->coefficient);
+            cJSON_AddNumberToObject(o, "pressure_90", c->pressure_90);
+            cJSON_AddNumberToObject(o, "length", in->length);
+        }
+        cJSON *st = cJSON_AddObjectToObject(o, "stats");
+        cJSON_AddNumberToObject(st, "points", c->points);
+        cJSON_AddNumberToObject(st, "iterations", c->iterations);
+        cJSON_AddNumberToObject(st, "seconds", c->seconds);
+        cJSON_AddItemToObject(o, "flags", flags_json(c->flags));
+        all |= c->flags;
+    }
+    cJSON_AddItemToObject(j, "flags", flags_json(all));
+    return j;
+}
+
+static void write_csv(FILE *f, const bend_input *in, const bend_result *r)
+{
+    fprintf(f, "pressure_Pa");
+    for (int m = 0; m < BEND_MODELS; m++) {
+        const bend_curve *c = &r->curve[m];
+        if (!c->kappa)
+            continue;
+        fprintf(f, ",kappa_%s_1_per_m", c->name);
+        if (c->stretch_axial)
+            fprintf(f, ",stretch_axial_%s", c->name);
+        if (c->stretch_max)
+            fprintf(f, ",stretch_max_%s", c->name);
+        if (c->volume)
+            fprintf(f, ",volume_per_length_%s_m2", c->name);
+    }
+    fprintf(f, "\n");
+    for (int i = 0; i < in->np; i++) {
+        fprintf(f, "%.10g", in->pressure[i]);
+        for (int m = 0; m < BEND_MODELS; m++) {
+            const bend_curve *c = &r->curve[m];
+            if (!c->kappa)
+                continue;
+            const double *cols[4] = {c->kappa, c->stretch_axial, c->stretch_max, c->volume};
+            for (int k = 0; k < 4; k++) {
+                if (!cols[k])
+                    continue;
+                if (i < c->points && isfinite(cols[k][i]))
+                    fprintf(f, ",%.10g", cols[k][i]);
+                else
+                    fprintf(f, ",");
+            }
+        }
+        fprintf(f, "\n");
+    }
+}
+
+void bend_print(cli_format format, const bend_input *in, const bend_result *r)
+{
+    if (format == CLI_JSON) {
+        cJSON *j = result_json(in, r);
+        cli_print_json(j);
+        cJSON_Delete(j);
+        return;
+    }
+    if (format == CLI_CSV) {
+        write_csv(stdout, in, r);
+        return;
+    }
+    printf("bend of a %s section, R = %.4g mm, h_f = %.4g um, G = %.4g kPa\n",
+           in->has_cast ? "cast" : "given", in->radius * 1e3, in->h_f * 1e6,
+           in->shear_modulus / 1e3);
+    printf("%12s", "P [kPa]");
+    for (int m = 0; m < BEND_MODELS; m++)
+        if (r->curve[m].kappa)
+            printf(" %16s", r->curve[m].name);
+    printf("   (kappa [1/m])\n");
+    for (int i = 0; i < in->np; i++) {
+        printf("%12.5g", in->pressure[i] / 1e3);
+        for (int m = 0; m < BEND_MODELS; m++) {
+            const bend_curve *c = &r->curve[m];
+            if (!c->kappa)
+                continue;
+            if (i < c->points && isfinite(c->kappa[i]))
+                printf(" %16.6g", c->kappa[i]);
+            else
+                printf(" %16s", "-");
+        }
+        printf("\n");
+    }
+    unsigned all = in->flags;
+    for (int m = 0; m < BEND_MODELS; m++) {
+        const bend_curve *c = &r->curve[m];
+        if (!c->ran)
+            continue;
+        all |= c->flags;
+        if (c->has_limit)
+            printf("%s: pressure limit point at P = %.5g kPa, kappa = %.5g 1/m\n", c->name,
+                   c->limit_pressure / 1e3, c->limit_kappa);
+        if (isfinite(c->coefficient))
+            printf("%s: bending coefficient %.5g 1/(m kPa) (90 deg bend of L = %.4g mm at "
+                   "P = %.5g kPa)\n",
+                   c->name, c->coefficient * 1e3, in->length * 1e3, c->pressure_90 / 1e3);
+        if (c->status != BC_OK && c->status != BC_LIMIT_POINT)
+            printf("%s: failed: %s\n", c->name, c->message);
+    }
+    printf("flags:%s\n", all ? "" : " none");
+    for (int b = 0; b < bc_flag_count(); b++)
+        if (all & (1u << b))
+            printf("  %s: %s\n", bc_flag_key(b), bc_flag_text(b));
+}
+
+static int save_plot(bc_plot *p, const char *dir, const char *name)
+{
+    static const char *const ext[] = {"svg", "png"};
+    for (int k = 0; k < 2; k++) {
+        char tmp[4096], path[4096];
+        snprintf(tmp, sizeof tmp, "%s/.%s.%s", dir, name, ext[k]);
+        snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
+        if (bc_plot_save(p, tmp) != BC_OK) {
+            remove(tmp);
+            return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        }
+        if (rename(tmp, path) != 0)
+            return cli_error(CLI_FAILED, "cannot write %s", path);
+    }
+    return CLI_OK;
+}
+
+static int write_plots(const char *dir, const bend_input *in, const bend_result *r)
+{
+    bc_plot_def d = bc_plot_def_default();
+    d.title = "Curvature against pressure";
+    d.xlabel = "pressure P [kPa]";
+    d.ylabel = "curvature kappa [1/m]";
+    bc_plot *p = NULL;
+    if (bc_plot_create(&d, &p))
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    double *x = array(in->np), *y = array(in->np);
+    for (int i = 0; i < in->np; i++)
+        x[i] = in->pressure[i] / 1e3;
+    static const bc_plot_style styles[BEND_MODELS] = {BC_PLOT_DASHED, BC_PLOT_LINE,
+                                                      BC_PLOT_LINE_MARKERS};
+    for (int m = 0; m < BEND_MODELS; m++)
+        if (r->curve[m].kappa && r->curve[m].points > 0)
+            bc_plot_add(p, x, r->curve[m].kappa, r->curve[m].points, r->curve[m].name, styles[m]);
+    int s = save_plot(p, dir, "kappa");
+    bc_plot_destroy(p);
+
+    /* The paper's rescaled plot (Fig. 3b): kappa R^2/h_f against P R/(G h_f), log-log. */
+    d.title = "Rescaled (paper, Fig. 3b)";
+    d.xlabel = "P R / (G h_{f})";
+    d.ylabel = "kappa R^{2} / h_{f}";
+    d.xlog = d.ylog = 1;
+    if (s == CLI_OK && bc_plot_create(&d, &p) == BC_OK) {
+        double sx = in->radius / (in->shear_modulus * in->h_f);
+        double sy = in->radius * in->radius / in->h_f;
+        for (int i = 0; i < in->np; i++)
+            x[i] = in->pressure[i] * sx;
+        for (int m = 0; m < BEND_MODELS; m++) {
+            const bend_curve *c = &r->curve[m];
+            if (!c->kappa || c->points == 0)
+                continue;
+            for (int i = 0; i < c->points; i++)
+                y[i] = c->kappa[i] * sy;
+            bc_plot_add(p, x, y, c->points, c->name, styles[m]);
+        }
+        s = save_plot(p, dir, "rescaled");
+        bc_plot_destroy(p);
+    }
+    free(x);
+    free(y);
+    return s;
+}
+
+int bend_write(const char *dir, int argc, char **argv, const bc_design *design,
+               const bend_input *in, const bend_result *r)
+{
+    if (cli_make_dir(dir))
+        return CLI_FAILED;
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, "bend.csv", tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    write_csv(f, in, r);
+    if (cli_file_commit(f, dir, "bend.csv", tmp))
+        return CLI_FAILED;
+    cJSON *result = result_json(in, r);
+    f = cli_file_open(dir, "bend.json", tmp, sizeof tmp);
+    if (!f) {
+        cJSON_Delete(result);
+        return CLI_FAILED;
+    }
+    char *text = cJSON_Print(result);
+    fprintf(f, "%s\n", text);
+    cJSON_free(text);
+    if (cli_file_commit(f, dir, "bend.json", tmp)) {
+        cJSON_Delete(result);
+        return CLI_FAILED;
+    }
+    int s = write_plots(dir, in, r);
+    if (s) {
+        cJSON_Delete(result);
+        return s;
+    }
+    char *input = bc_design_to_json(design);
+    cJSON *jin = cJSON_Parse(input);
+    bc_io_free(input);
+    return cli_write_run_json(dir, argc, argv, jin, result);
+}

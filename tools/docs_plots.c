@@ -28,6 +28,7 @@ typedef struct figure {
     const char *name, *title, *xlabel, *ylabel;
     int xlog, ylog;
     curve curves[8];
+    int equal_aspect;
 } figure;
 
 static const figure k_figures[] = {
@@ -40,7 +41,8 @@ static const figure k_figures[] = {
      {{"deposition.csv", "ca", "h_over_R", "Eq. 1", BC_PLOT_LINE, NULL, 0, 0, 0},
       {"deposition.csv", "ca", "bretherton", "Bretherton 1.34 Ca^(2/3)", BC_PLOT_DASHED, NULL, 0, 0,
        0},
-      {"deposition.csv", "ca", "saturation", "saturation 1/beta", BC_PLOT_DASHED, NULL, 0, 0, 0}}},
+      {"deposition.csv", "ca", "saturation", "saturation 1/beta", BC_PLOT_DASHED, NULL, 0, 0, 0}},
+     0},
     {"film_shape",
      "Drained film: similarity shape g(psi)",
      "psi [deg]",
@@ -52,7 +54,8 @@ static const figure k_figures[] = {
       {"film_shape.csv", "psi_rad", "g_ode", "ODE, RK8(9)", BC_PLOT_DASHED, NULL, 0,
        57.29577951308232, 0},
       {"thin_film_shape.csv", "psi_rad", "h_over_apex", "thin-film PDE, late time", BC_PLOT_MARKERS,
-       NULL, 0, 57.29577951308232, 0}}},
+       NULL, 0, 57.29577951308232, 0}},
+     0},
     {"thin_film_apex",
      "Apex drainage: finite volumes vs closed form",
      "reduced time T [s]",
@@ -62,7 +65,8 @@ static const figure k_figures[] = {
      {{"thin_film_apex.csv", "reduced_time_s", "apex_exact_m",
        "1/h^2 = 1/h_i^2 + 2 rho g T/(3 mu0 R)", BC_PLOT_LINE, NULL, 0, 0, 0},
       {"thin_film_apex.csv", "reduced_time_s", "apex_numeric_m", "finite volumes", BC_PLOT_MARKERS,
-       NULL, 0, 0, 0}}},
+       NULL, 0, 0, 0}},
+     0},
     {"bath_sweep",
      "Film-bath junction against Bond number",
      "Bond number rho g a^2 / gamma",
@@ -70,7 +74,8 @@ static const figure k_figures[] = {
      1,
      0,
      {{"bath_sweep.csv", "bond", "psi_star_rad", "Young-Laplace bath", BC_PLOT_LINE_MARKERS, NULL,
-       0, 0, 57.29577951308232}}},
+       0, 0, 57.29577951308232}},
+     0},
     {"bath_surfaces",
      "Bath free surfaces (zero contact angle)",
      "x / a",
@@ -80,7 +85,8 @@ static const figure k_figures[] = {
      {{"bath_surface_bo0.01.csv", "x_over_a", "y_over_a", "Bo = 0.01", BC_PLOT_LINE, NULL, 0, 0, 0},
       {"bath_surface_bo1.csv", "x_over_a", "y_over_a", "Bo = 1", BC_PLOT_LINE, NULL, 0, 0, 0},
       {"bath_surface_bo3.09.csv", "x_over_a", "y_over_a", "Bo = 3.09", BC_PLOT_LINE, NULL, 0, 0, 0},
-      {"bath_surface_bo100.csv", "x_over_a", "y_over_a", "Bo = 100", BC_PLOT_LINE, NULL, 0, 0, 0}}},
+      {"bath_surface_bo100.csv", "x_over_a", "y_over_a", "Bo = 100", BC_PLOT_LINE, NULL, 0, 0, 0}},
+     1},
     {"profiles",
      "Wall thickness, VPS-32, tau_w = 300 s (cf. paper Fig. 2c)",
      "psi [deg]",
@@ -92,7 +98,8 @@ static const figure k_figures[] = {
       {"cast_profiles.csv", "psi_rad", "h_m", "R = 2.4 mm", BC_PLOT_LINE, "radius_m", 2.4e-3,
        57.29577951308232, 1e3},
       {"cast_profiles.csv", "psi_rad", "h_m", "R = 3.2 mm", BC_PLOT_LINE, "radius_m", 3.2e-3,
-       57.29577951308232, 1e3}}},
+       57.29577951308232, 1e3}},
+     0},
     {"convergence",
      "Observed convergence",
      "resolution (steps, points, cells)",
@@ -106,7 +113,8 @@ static const figure k_figures[] = {
       {"thin_film_convergence.csv", "cells", "err_apex", "thin-film apex, finite volumes",
        BC_PLOT_LINE_MARKERS, NULL, 0, 0, 0},
       {"profile_convergence.csv", "steps", "err_h", "profile h(psi) in the bath, rms / R",
-       BC_PLOT_LINE_MARKERS, NULL, 0, 0, 0}}},
+       BC_PLOT_LINE_MARKERS, NULL, 0, 0, 0}},
+     0},
 };
 
 typedef struct table {
@@ -196,6 +204,7 @@ int main(int argc, char **argv)
         d.ylabel = fg->ylabel;
         d.xlog = fg->xlog;
         d.ylog = fg->ylog;
+        d.equal_aspect = fg->equal_aspect;
         bc_plot *p = NULL;
         if (bc_plot_create(&d, &p) != 0)
             return 1;

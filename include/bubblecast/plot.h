@@ -25,6 +25,7 @@ typedef struct bc_plot_def {
     int ylog;           ///< logarithmic y axis
     double xmin, xmax;  ///< axis range; NaN (default) for automatic
     double ymin, ymax;  ///< axis range; NaN (default) for automatic
+    int equal_aspect;   ///< one unit on x is as long as one on y (linear axes; for shapes)
 } bc_plot_def;
 
 bc_plot_def bc_plot_def_default(void);

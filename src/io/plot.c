@@ -332,6 +332,27 @@ static void choose_ticks(cairo_t *cr, const layout *L, axis *a, int vertical)
     }
 }
 
+/* Widen one axis's range about its centre so that a unit has the same length on both
+ * axes in the current plot box (shapes drawn to scale). */
+static void equalise(const bc_plot *p, layout *L)
+{
+    resolve_range(p, 0, &L->ax.lo, &L->ax.hi);
+    resolve_range(p, 1, &L->ay.lo, &L->ay.hi);
+    double bw = L->x1 - L->x0, bh = L->y0 - L->y1;
+    double sx = bw / (L->ax.hi - L->ax.lo), sy = bh / (L->ay.hi - L->ay.lo);
+    if (!(bw > 0 && bh > 0 && sx > 0 && sy > 0))
+        return;
+    if (sx > sy) {
+        double c = 0.5 * (L->ax.lo + L->ax.hi), half = 0.5 * bw / sy;
+        L->ax.lo = c - half;
+        L->ax.hi = c + half;
+    } else {
+        double c = 0.5 * (L->ay.lo + L->ay.hi), half = 0.5 * bh / sx;
+        L->ay.lo = c - half;
+        L->ay.hi = c + half;
+    }
+}
+
 static void layout_compute(cairo_t *cr, const bc_plot *p, layout *L)
 {
     const bc_plot_def *d = &p->def;
@@ -378,6 +399,8 @@ static void layout_compute(cairo_t *cr, const bc_plot *p, layout *L)
         L->ax.p1 = L->x1;
         L->ay.p0 = L->y0;
         L->ay.p1 = L->y1;
+        if (d->equal_aspect && !d->xlog && !d->ylog)
+            equalise(p, L);
         choose_ticks(cr, L, &L->ax, 0);
         choose_ticks(cr, L, &L->ay, 1);
 

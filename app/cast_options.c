@@ -5,6 +5,7 @@
 #include "bubblecast/io.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *const cli_cast_options_help =
@@ -39,6 +40,9 @@ static const quantity_option k_options[] = {
     {"--beta", "", offsetof(bc_cast_def, beta), -1},
 };
 
+/* The drive option already given on this command line (the tool parses one). */
+static const char *g_drive_option;
+
 int cli_cast_option(int argc, char **argv, int *i, bc_cast_def *def, bool *taken)
 {
     const char *v;
@@ -54,9 +58,9 @@ int cli_cast_option(int argc, char **argv, int *i, bc_cast_def *def, bool *taken
     }
     if (cli_option(argc, argv, i, "--points", &v, &missing)) {
         *taken = true;
-        double n;
-        if (missing || cli_parse_quantity("--points", v, "", &n) || n != floor(n) || n < 2 ||
-            n > BC_PROFILE_MAX_POINTS)
+        char *end = NULL;
+        long n = missing ? 0 : strtol(v, &end, 10);
+        if (missing || end == v || *end != '\0' || n < 2 || n > BC_PROFILE_MAX_POINTS)
             return cli_error(CLI_BAD_INPUT, "--points '%s': must be a whole number in [2, %d]",
                              missing ? "" : v, BC_PROFILE_MAX_POINTS);
         def->profile_points = (int)n;
@@ -74,8 +78,14 @@ int cli_cast_option(int argc, char **argv, int *i, bc_cast_def *def, bool *taken
         if (cli_parse_quantity(o->name, v, o->dimension, &x))
             return CLI_BAD_INPUT;
         memcpy((char *)def + o->offset, &x, sizeof x);
-        if (o->drive >= 0)
+        if (o->drive >= 0) {
+            if (g_drive_option && strcmp(g_drive_option, o->name) != 0)
+                return cli_error(CLI_BAD_INPUT,
+                                 "%s and %s: give one of --ca, --speed, --flow-rate and --film",
+                                 g_drive_option, o->name);
+            g_drive_option = o->name;
             def->drive = o->drive;
+        }
         return CLI_OK;
     }
     return CLI_OK;
@@ -86,6 +96,19 @@ int cli_load_design(const char *path, bc_design *design)
     if (!path) {
         *design = bc_design_default();
         return CLI_OK;
+    }
+    /* "--radius 2.4 mm" leaves "mm" where a design file would stand. */
+    static const char *const dims[] = {"length", "time", "speed", "flow_rate", "pressure"};
+    for (size_t k = 0; k < sizeof dims / sizeof dims[0]; k++) {
+        double v;
+        char probe[64];
+        snprintf(probe, sizeof probe, "1%s", path);
+        if (!strchr(path, '.') && !strchr(path, '/') &&
+            bc_io_parse_quantity(probe, dims[k], &v) == BC_OK)
+            return cli_error(CLI_BAD_INPUT,
+                             "'%s' looks like a unit, not a design file: write the number and "
+                             "its unit together, e.g. --radius 2.4%s",
+                             path, path);
     }
     int s = bc_design_load(path, design);
     if (s == BC_ERR_IO)

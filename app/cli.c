@@ -32,6 +32,22 @@ void cli_warn(const char *fmt, ...)
     va_end(ap);
 }
 
+int cli_exit_code(int status)
+{
+    switch (status) {
+    case BC_OK:
+    case BC_LIMIT_POINT:
+        return CLI_OK;
+    case BC_ERR_INVALID:
+    case BC_ERR_PARSE:
+    case BC_ERR_INFEASIBLE:
+    case BC_ERR_IO:
+        return CLI_BAD_INPUT;
+    default:
+        return CLI_FAILED;
+    }
+}
+
 int cli_parse_format(const char *text, cli_format *out)
 {
     if (text && strcmp(text, "table") == 0)
@@ -78,6 +94,8 @@ bool cli_option(int argc, char **argv, int *i, const char *name, const char **va
 
 int cli_make_dir(const char *dir)
 {
+    if (!dir || !dir[0])
+        return cli_error(CLI_BAD_INPUT, "--out: empty directory name");
     char path[4096];
     snprintf(path, sizeof path, "%s", dir);
     for (char *p = path + 1; *p; p++) {

@@ -16,6 +16,10 @@ int cli_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3
 /* Print "bubblecast: warning: <message>" to stderr. */
 void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* The exit code for a library status: 2 for bad input (invalid, parse, infeasible, a file
+ * that cannot be read), 1 for a computation that failed, 0 for success. */
+int cli_exit_code(int status);
+
 /* Parse "--format" values. CLI_BAD_INPUT with a message on anything else. */
 int cli_parse_format(const char *text, cli_format *out);
 

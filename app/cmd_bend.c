@@ -206,6 +206,8 @@ static int parse(int argc, char **argv, bend_options *o)
                 return s;
         } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
             NEED("--out");
+            if (!v[0])
+                return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
             o->out_dir = v;
         } else {
             return cli_error(CLI_BAD_INPUT,

@@ -39,10 +39,9 @@ typedef struct cast_output {
 
 static int compute(const bc_cast_def *def, cast_output *o)
 {
-    if (bc_cast_run(def, &o->cast) != BC_OK)
-        return cli_error(bc_last_error()[0] && strstr(bc_last_error(), "converge") ? CLI_FAILED
-                                                                                   : CLI_BAD_INPUT,
-                         "%s", bc_last_error());
+    int s = bc_cast_run(def, &o->cast);
+    if (s != BC_OK)
+        return cli_error(cli_exit_code(s), "%s", bc_last_error());
     static double x[OUTLINE_CAPACITY], y[OUTLINE_CAPACITY];
     int n = 0;
     if (bc_cast_void_outline(&o->cast, OUTLINE_FILM_POINTS, x, y, OUTLINE_CAPACITY, &n) ||
@@ -105,8 +104,9 @@ static void print_table(const bc_cast_def *def, const cast_output *o)
 {
     const bc_cast_result *r = &o->cast;
     const bc_section *s = &o->section;
-    printf("cast of %s, R = %.4g mm, tau_w = %.4g s\n", def->material.name, r->radius * 1e3,
-           def->wait_time);
+    printf("cast of %s, R = %.6g mm, tau_w = %.6g s, bubble blown at %.6g s\n", def->material.name,
+           r->radius * 1e3, def->wait_time,
+           isnan(def->inject_time) ? def->wait_time : def->inject_time);
     printf("  %-26s %12.5g\n", "capillary number Ca", r->ca);
     printf("  %-26s %12.5g mm/s\n", "bubble speed U", r->speed * 1e3);
     printf("  %-26s %12.5g mL/min\n", "syringe flow rate Q", r->flow_rate * 6e7);
@@ -167,8 +167,10 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
             remove(tmp);
             return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
         }
-        if (rename(tmp, path) != 0)
+        if (rename(tmp, path) != 0) {
+            remove(tmp);
             return cli_error(CLI_FAILED, "cannot write %s", path);
+        }
     }
 
     char *input = bc_design_to_json(design);
@@ -218,8 +220,8 @@ int bc_cmd_cast(int argc, char **argv)
             if ((s = cli_parse_format(v, &format)))
                 return s;
         } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
-            if (missing)
-                return cli_error(CLI_BAD_INPUT, "--out needs a directory");
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
             out_dir = v;
         } else {
             return cli_error(CLI_BAD_INPUT,

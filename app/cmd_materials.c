@@ -10,7 +10,7 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out, "usage: bubblecast materials [--format table|json]\n\n"
+    fprintf(out, "usage: bubblecast materials [--format table|json|csv]\n\n"
                  "Lists the built-in elastomers with their shear modulus G, density rho,\n"
                  "surface tension gamma and rheology mu(t) = mu0 (1 - t/tau_c)^(-n).\n"
                  "Values marked * are placeholders, not measurements: results computed from\n"
@@ -61,9 +61,17 @@ int bc_cmd_materials(int argc, char **argv)
                "cure_time_s,exponent,placeholders\n");
         for (int i = 0; i < n; i++) {
             const bc_material *m = bc_material_builtin(i);
-            printf("%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%u\n", m->name, m->shear_modulus,
-                   m->density, m->surface_tension, m->mu0, m->cure_time, m->exponent,
-                   m->placeholder);
+            static const char *const keys[] = {"shear_modulus", "density",   "surface_tension",
+                                               "mu0",           "cure_time", "exponent"};
+            char ph[128] = "";
+            for (int k = 0; k < 6; k++)
+                if (m->placeholder & (1u << k)) {
+                    if (ph[0])
+                        strcat(ph, ";");
+                    strcat(ph, keys[k]);
+                }
+            printf("%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%s\n", m->name, m->shear_modulus,
+                   m->density, m->surface_tension, m->mu0, m->cure_time, m->exponent, ph);
         }
         return CLI_OK;
     }

@@ -115,6 +115,9 @@ static int read_rows(FILE *f, const char *path, const cli_column *cx, const cli_
     while (status == CLI_OK && getline(&buf, &size, f) != -1) {
         line++;
         char *s = trim(buf);
+        if (line == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
+            (unsigned char)s[2] == 0xBF)
+            s += 3; /* the byte-order mark spreadsheets write */
         if (*s == '\0' || *s == '#')
             continue;
         char header[256];

@@ -43,8 +43,15 @@ int main(int argc, char **argv)
         return 0;
     }
     for (size_t i = 0; i < sizeof k_commands / sizeof k_commands[0]; i++)
-        if (strcmp(argv[1], k_commands[i].name) == 0)
-            return k_commands[i].run(argc - 1, argv + 1);
+        if (strcmp(argv[1], k_commands[i].name) == 0) {
+            int code = k_commands[i].run(argc - 1, argv + 1);
+            /* Data go to stdout: a full disk or a closed pipe is a failure, not a success. */
+            if (fflush(stdout) != 0 || ferror(stdout)) {
+                fprintf(stderr, "bubblecast: error: writing the output failed\n");
+                return code ? code : 1;
+            }
+            return code;
+        }
     fprintf(stderr, "bubblecast: error: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return 2;

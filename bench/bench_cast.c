@@ -1,10 +1,12 @@
-/* bench_cast: the time of one whole cast (deposition, drainage, bath, profile) and of its
- * stages, for the reference actuator and across tube radii. Prints CSV:
+/* bench_cast: the time of one whole cast (deposition, drainage, bath, profile), then of the
+ * same plus the void outline and the section's properties (what `bubblecast cast` computes,
+ * "+section" rows), for the reference actuator and across tube radii. Prints CSV:
  *   case,size,time_us,iterations,ratio_to_target
  * where the target is 1 ms per cast (issue 2: "well under a millisecond"). Timings are
  * noisy on shared machines: read the ratio, or count instructions with
  *   valgrind --tool=callgrind ./bench_cast 200 */
 #include "bubblecast/cast.h"
+#include "bubblecast/section.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,10 +21,27 @@ static double now(void)
 
 static bc_cast_result g_result;
 
+#define FILM_POINTS 400
+static double g_x[2 * FILM_POINTS + 2 * BC_BATH_MAX_POINTS],
+    g_y[2 * FILM_POINTS + 2 * BC_BATH_MAX_POINTS];
+
+/* One design from the recipe to the section's properties: what `bubblecast cast` computes. */
+static int whole_cast(const bc_cast_def *def, bc_section *sec)
+{
+    int n = 0;
+    if (bc_cast_run(def, &g_result) != 0 ||
+        bc_cast_void_outline(&g_result, FILM_POINTS, g_x, g_y, (int)(sizeof g_x / sizeof g_x[0]),
+                             &n) != 0 ||
+        bc_section_from_outline(def->radius, g_x, g_y, n, sec) != 0)
+        return -1;
+    return 0;
+}
+
 static void bench_cast(const char *name, bc_cast_def def, int reps)
 {
-    double best = 1e30;
+    double best = 1e30, best_chain = 1e30;
     int iterations = 0;
+    bc_section sec;
     for (int round = 0; round < 5; round++) {
         double t0 = now();
         for (int i = 0; i < reps; i++)
@@ -30,12 +49,22 @@ static void bench_cast(const char *name, bc_cast_def def, int reps)
                 fprintf(stderr, "%s: cast failed\n", name);
                 exit(1);
             }
-        double per = (now() - t0) / reps;
-        if (per < best)
-            best = per;
+        double t1 = now();
+        for (int i = 0; i < reps; i++)
+            if (whole_cast(&def, &sec) != 0) {
+                fprintf(stderr, "%s: section failed\n", name);
+                exit(1);
+            }
+        double t2 = now();
+        if ((t1 - t0) / reps < best)
+            best = (t1 - t0) / reps;
+        if ((t2 - t1) / reps < best_chain)
+            best_chain = (t2 - t1) / reps;
         iterations = g_result.bath.iterations;
     }
     printf("%s,%d,%.2f,%d,%.4f\n", name, def.profile_points, best * 1e6, iterations, best / 1e-3);
+    printf("%s+section,%d,%.2f,%d,%.4f\n", name, def.profile_points, best_chain * 1e6, iterations,
+           best_chain / 1e-3);
 }
 
 static void bench_bath(int steps, int reps)
@@ -44,11 +73,12 @@ static void bench_bath(int steps, int reps)
     d.steps = steps;
     static bc_bath bath;
     double R = 2.4e-3, hi = 0.332 * R, lc = 0.001363;
+    bc_film film = bc_film_from_apex(hi, 1.4e-4);
     double best = 1e30;
     for (int round = 0; round < 5; round++) {
         double t0 = now();
         for (int i = 0; i < reps; i++)
-            bc_cast_bath_solve(R, 1.4e-4, lc, 3.141592653589793 * (R - hi) * (R - hi), &d, &bath);
+            bc_cast_bath_solve(R, &film, lc, 3.141592653589793 * (R - hi) * (R - hi), &d, &bath);
         double per = (now() - t0) / reps;
         if (per < best)
             best = per;

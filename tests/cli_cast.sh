@@ -24,7 +24,7 @@ for f in profile.csv section.svg section.png cast.json run.json; do
   if [ -s "$tmp/default/$f" ]; then ok "default job writes $f"; else bad "default job writes $f"; fi
 done
 if head -1 "$tmp/default/profile.csv" | grep -q '^psi_rad,psi_deg,h_m$'; then ok "profile.csv header has units"; else bad "profile.csv header"; fi
-if ! ls -a "$tmp/default" | grep -q '\.tmp$'; then ok "no temporary files left"; else bad "temporary files left"; fi
+if ! ls -A "$tmp/default" | grep -q '^\.'; then ok "no temporary files left"; else bad "temporary files left"; fi
 if grep -q "placeholder_material" "$tmp/table"; then ok "table shows the placeholder flag"; else bad "table flag"; fi
 
 # JSON: the keys the issue promises, with the right types, and the same numbers as cast.json.
@@ -84,6 +84,19 @@ expect_fail "malformed JSON" 2 "broken.json:4:" -- cast "$tmp/broken.json"
 expect_fail "film above saturation" 2 "R / beta" -- cast --film 1mm
 expect_fail "inject after wait" 2 "inject_time" -- cast --inject-at 400s --wait 300s
 expect_fail "unknown command" 2 "unknown command" -- castt
+expect_fail "beta below 1" 2 "beta = 0.5: must be in (1, 10\]" -- cast --beta 0.5
+expect_fail "two drives" 2 "give one of --ca, --speed" -- cast --ca 3 --speed 5mm/s
+expect_fail "space before unit" 2 "looks like a unit" -- cast --radius 2.4 mm
+expect_fail "hexadecimal" 2 "in decimal" -- cast --radius 0x10mm
+expect_fail "empty --out" 2 "needs a directory name" -- cast --out ""
+expect_fail "directory as design" 2 "not a regular file" -- cast "$tmp"
+printf '{"cast": {"radius": "2mm", "radius": "3mm"}}' > "$tmp/dup.json"
+expect_fail "duplicate key" 2 "appears twice" -- cast "$tmp/dup.json"
+if "$cli" cast --format json > /dev/full 2>/dev/null; then bad "write error to stdout ignored"; else ok "write error to stdout fails"; fi
+# run.json's input reloads as a design file and keeps the placeholder flag.
+$py -c "import json; json.dump(json.load(open('$tmp/default/run.json'))['input'], open('$tmp/in.json', 'w'))"
+if "$cli" cast "$tmp/in.json" --format json | $py -c "import json,sys; j=json.load(sys.stdin); assert 'placeholder_material' in j['flags']"; then
+  ok "run.json input reloads"; else bad "run.json input reloads"; fi
 
 # A failed run leaves no output directory behind.
 "$cli" cast --radius -1mm --out "$tmp/never" 2>/dev/null

@@ -67,6 +67,33 @@ int bc_cast_wait_for_thickness(const bc_material *m, double radius, double gravi
  * cylinder; docs/models/cast.md). */
 double bc_cast_film_shape(double psi);
 
+/* ---- The drained film, exactly ------------------------------------------------------
+ *
+ * The same leading-order drainage from a uniform film h_i, solved exactly by
+ * characteristics: w = h^3 sin(psi) is constant along dpsi/dT = (rho g / (mu0 R))
+ * sin(psi) h^2 (T the reduced time), so with the reduced drainage tau = rho g h_i^2 J / R,
+ *     F(psi) - F(psi0) = tau sin(psi0)^(2/3),   h(psi) = h_i (sin(psi0) / sin(psi))^(1/3),
+ * F as in bc_cast_film_shape. The apex is h_i (1 + 2 tau / 3)^(-1/2), and
+ * int_0^psi h dpsi' = h_i (psi0 + (2/3) tau sin(psi0)) (mass balance along the
+ * characteristic). As tau -> infinity, h -> h_apex g(psi); the difference is the memory of
+ * the start, of relative size (h_apex / h_i)^8 / 54. Valid where the characteristics have
+ * not crossed (psi0 <= pi/2: the film above the bath). */
+typedef struct bc_film {
+    double h_i; ///< deposited film [m]; 0 for no film (a bare wall)
+    double tau; ///< reduced drainage rho g h_i^2 J / R [-]
+} bc_film;
+
+/* The film of deposited thickness h_i [m] drained to the apex h_apex [m] (h_apex < h_i):
+ * tau = (3/2) ((h_i / h_apex)^2 - 1). */
+bc_film bc_film_from_apex(double h_i, double h_apex);
+/* Apex thickness h(0) [m]. */
+double bc_film_apex(const bc_film *f);
+/* h(psi) [m], dh/dpsi [m/rad] and int_0^psi h dpsi' [m rad] for 0 <= psi <= pi/2 and beyond
+ * while the characteristics have not crossed; NaN outside. */
+double bc_film_thickness(const bc_film *f, double psi);
+double bc_film_slope(const bc_film *f, double psi);
+double bc_film_integral(const bc_film *f, double psi);
+
 /* ---- The bath (Young-Laplace) -------------------------------------------------------- */
 
 #define BC_BATH_MAX_POINTS 4097
@@ -97,14 +124,14 @@ typedef struct bc_bath {
 } bc_bath;
 
 /* Solve the static free surface at the bottom of a tube of outer radius R whose upper wall
- * carries the drained film r_film(psi) = R - h_apex g(psi); zero contact angle (the surface
- * meets the film tangentially), liquid area conserved: the void has area void_area.
- * capillary_length = sqrt(gamma / (rho g)) [m]. h_apex = 0 gives a bare circular wall.
- * BC_ERR_INFEASIBLE if void_area exceeds the largest void the film admits (the film alone
- * holds more liquid); the bath of that largest void is then left in *out. Always fills *out
- * (last state and statistics even on failure). */
-int bc_cast_bath_solve(double radius, double h_apex, double capillary_length, double void_area,
-                       const bc_bath_def *def, bc_bath *out);
+ * carries the drained film r_film(psi) = R - h(psi), h from bc_film_thickness (film NULL or
+ * h_i = 0: a bare circular wall); zero contact angle (the surface meets the film
+ * tangentially), liquid area conserved: the void has area void_area.
+ * capillary_length = sqrt(gamma / (rho g)) [m]. BC_ERR_INFEASIBLE if void_area exceeds the
+ * largest void the film admits (the film alone holds more liquid); the bath of that largest
+ * void is then left in *out. Always fills *out (last state and statistics on failure). */
+int bc_cast_bath_solve(double radius, const bc_film *film, double capillary_length,
+                       double void_area, const bc_bath_def *def, bc_bath *out);
 
 /* ---- The whole cast ------------------------------------------------------------------ */
 
@@ -143,6 +170,7 @@ typedef struct bc_cast_result {
     double viscosity;        ///< melt viscosity at injection [Pa s]
     double h_i;              ///< deposited film [m]
     double h_f;              ///< drained apex film, with the memory of h_i [m]
+    bc_film film;            ///< the drained film on the upper wall
     double h_f_eq2;          ///< Eq. 2 of the paper (h_i -> infinity) [m]
     double bond;             ///< rho g R^2 / gamma [-]
     double capillary_length; ///< sqrt(gamma / (rho g)) [m]

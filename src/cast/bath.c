@@ -745,9 +745,10 @@ static void fill_result(const problem *p, const evaluation *e, const trajectory 
     out->residual = e->residual;
 }
 
-int bc_cast_bath_solve(double radius, double h_apex, double capillary_length, double void_area,
-                       const bc_bath_def *def, bc_bath *out)
+int bc_cast_bath_solve(double radius, const bc_film *film, double capillary_length,
+                       double void_area, const bc_bath_def *def, bc_bath *out)
 {
+    double h_apex = film ? bc_film_apex(film) : 0.0;
     if (!out)
         return bc_error(BC_ERR_INVALID, "bath: missing result");
     bc_bath_def d = def ? *def : bc_bath_def_default();

@@ -35,14 +35,21 @@ static int validate(const bc_cast_def *d)
     int s;
     if ((s = bc_material_validate(&d->material)) ||
         (s = bc_check_range("radius", d->radius, "m", 0, true, 1.0, false)) ||
-        (s = bc_check_range("wait_time", d->wait_time, "s", 0, false, d->material.cure_time,
-                            true)) ||
-        (s = bc_check_range("beta", d->beta, "", 0, false, 100, false)) ||
+        (s = bc_check_range("beta", d->beta, "", 1, true, 10, false)) ||
         (s = bc_check_positive("gravity", d->gravity, "m/s^2")))
         return s;
-    if (!isnan(d->inject_time) &&
-        (s = bc_check_range("inject_time", d->inject_time, "s", 0, false, d->wait_time, false)))
-        return bc_error_context(s, "the bubble is blown at or before the final drainage: ");
+    if (!(d->wait_time >= 0 && d->wait_time < d->material.cure_time))
+        return bc_error(BC_ERR_INVALID,
+                        "wait_time = %g s: must be in [0, %g) s (tau_w, --wait or \"wait\" in "
+                        "the design's cast section, counted from mixing, must come before the "
+                        "curing time of %s)",
+                        d->wait_time, d->material.cure_time, d->material.name);
+    if (!isnan(d->inject_time) && !(d->inject_time >= 0 && d->inject_time <= d->wait_time))
+        return bc_error(BC_ERR_INVALID,
+                        "inject_time = %g s: must be in [0, %g] s (--inject-at or "
+                        "\"inject_at\": the bubble is blown before the final drainage starts "
+                        "at the waiting time)",
+                        d->inject_time, d->wait_time);
     if (d->profile_points < 2 || d->profile_points > BC_PROFILE_MAX_POINTS)
         return bc_error(BC_ERR_INVALID, "profile_points = %d: must be in [2, %d]",
                         d->profile_points, BC_PROFILE_MAX_POINTS);
@@ -130,7 +137,9 @@ int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
      * similarity shape: then there is no bath, and the limit of the largest void is kept
      * with the flags that say so. */
     double void_area = BC_PI * (R - r->h_i) * (R - r->h_i);
-    s = bc_cast_bath_solve(R, r->h_f, r->capillary_length, void_area, &d->bath, &r->bath);
+    r->film.h_i = r->h_i;
+    r->film.tau = m->density * g * r->h_i * r->h_i * j / R;
+    s = bc_cast_bath_solve(R, &r->film, r->capillary_length, void_area, &d->bath, &r->bath);
     if (s == BC_ERR_INFEASIBLE && r->bath.n > 1) {
         r->flags |= BC_FLAG_NO_BATH | BC_FLAG_DRAINAGE_MEMORY;
         bc_clear_error();

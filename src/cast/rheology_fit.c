@@ -360,7 +360,8 @@ int bc_rheology_fit(const double *t, const double *mu, int count, const bc_rheol
                      out->n);
     } else {
         s = standard_errors(&d, &fdf, result->x, result->ssr, out);
-        if (s == BC_OK && !(out->n > 0))
+        /* A table with no growth gives n ~ 0 and vanishing errors: no curing time in it. */
+        if (s == BC_OK && !(out->n > 1e-3))
             s = bc_error(BC_ERR_INFEASIBLE,
                          "rheology fit: best fit n = %g <= 0: the viscosity does not grow "
                          "towards a curing time in this table",

@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef enum check_kind { ANY, POSITIVE, NONNEGATIVE } check_kind;
 
@@ -41,7 +42,7 @@ static const field k_material_fields[] = {
     MAT("exponent", "", exponent, BC_MAT_EXPONENT),
 };
 #undef MAT
-static const char *const k_material_other[] = {"name", "base", NULL};
+static const char *const k_material_other[] = {"name", "base", "placeholders", NULL};
 
 #define CAST(key, dim, check, member)                                                              \
     {                                                                                              \
@@ -103,6 +104,16 @@ typedef struct key_set {
     size_t nfields;
     const char *const *other;
 } key_set;
+
+/* JSON allows a key twice and cJSON keeps the first: refuse it, it is always a mistake. */
+static int duplicate_key(const char *path, const cJSON *object)
+{
+    for (const cJSON *a = object->child; a; a = a->next)
+        for (const cJSON *b = a->next; b; b = b->next)
+            if (a->string && b->string && strcmp(a->string, b->string) == 0)
+                return bc_error(BC_ERR_PARSE, "%s%s: the key appears twice", path, a->string);
+    return BC_OK;
+}
 
 static bool key_known(const key_set *ks, const char *key)
 {
@@ -208,6 +219,9 @@ static int read_material(const cJSON *item, bc_material *m)
         if (!key_known(&ks, child->string))
             return unknown_key("material.", &ks, child->string);
     }
+    int dup = duplicate_key("material.", item);
+    if (dup)
+        return dup;
     const cJSON *name = cJSON_GetObjectItemCaseSensitive(item, "name");
     if (name) {
         if (!cJSON_IsString(name) || !name->valuestring[0])
@@ -231,6 +245,26 @@ static int read_material(const cJSON *item, bc_material *m)
             return s;
         m->placeholder &= ~f->placeholder_bit;
     }
+    /* run.json writes the placeholders of the resolved material: reading them back keeps
+     * the flag on results computed from them. */
+    const cJSON *ph = cJSON_GetObjectItemCaseSensitive(item, "placeholders");
+    if (ph) {
+        if (!cJSON_IsArray(ph))
+            return bc_error(BC_ERR_PARSE,
+                            "material.placeholders: expected an array of field names");
+        const cJSON *e;
+        cJSON_ArrayForEach(e, ph)
+        {
+            size_t k = 0;
+            while (k < COUNT(k_material_fields) &&
+                   !(cJSON_IsString(e) && strcmp(e->valuestring, k_material_fields[k].key) == 0))
+                k++;
+            if (k == COUNT(k_material_fields))
+                return bc_error(BC_ERR_PARSE, "material.placeholders: '%s' is not a material field",
+                                cJSON_IsString(e) ? e->valuestring : "(not a string)");
+            m->placeholder |= k_material_fields[k].placeholder_bit;
+        }
+    }
     return bc_material_validate(m);
 }
 
@@ -246,6 +280,9 @@ static int read_cast(const cJSON *item, bc_cast_def *c)
         if (!key_known(&ks, child->string))
             return unknown_key("cast.", &ks, child->string);
     }
+    int dup = duplicate_key("cast.", item);
+    if (dup)
+        return dup;
     for (size_t i = 0; i < COUNT(k_cast_fields); i++) {
         const field *f = &k_cast_fields[i];
         const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, f->key);
@@ -360,6 +397,13 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
             goto fail;
         }
     }
+    if ((s = duplicate_key("", root)))
+        goto fail;
+    const cJSON *desc = cJSON_GetObjectItemCaseSensitive(root, "description");
+    if (desc && !cJSON_IsString(desc)) {
+        s = bc_error(BC_ERR_PARSE, "description: expected a string");
+        goto fail;
+    }
     const cJSON *mat = cJSON_GetObjectItemCaseSensitive(root, "material");
     if (mat && (s = read_material(mat, &out->cast.material)))
         goto fail;
@@ -380,6 +424,9 @@ done:
 
 int bc_design_load(const char *path, bc_design *out)
 {
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+        return bc_error(BC_ERR_IO, "%s: not a regular file (a design file is a JSON file)", path);
     FILE *f = fopen(path, "rb");
     if (!f)
         return bc_error(BC_ERR_IO, "%s: cannot open the design file", path);

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 typedef struct unit {
     const char *symbol;
@@ -28,19 +29,11 @@ static const unit k_pressure[] = {{"Pa", 1},    {"kPa", 1e3},  {"MPa", 1e6},
                                   {NULL, 0}};
 static const unit k_speed[] = {{"m/s", 1},     {"mm/s", 1e-3},        {"cm/s", 1e-2},
                                {"um/s", 1e-6}, {"mm/min", 1e-3 / 60}, {NULL, 0}};
-static const unit k_flow[] = {{"m^3/s", 1},
-                              {"m3/s", 1},
-                              {"mL/s", 1e-6},
-                              {"ml/s", 1e-6},
-                              {"mL/min", 1e-6 / 60},
-                              {"ml/min", 1e-6 / 60},
-                              {"uL/min", 1e-9 / 60},
-                              {"ul/min", 1e-9 / 60},
-                              {"uL/s", 1e-9},
-                              {"ul/s", 1e-9},
-                              {"mL/h", 1e-6 / 3600},
-                              {"ml/h", 1e-6 / 3600},
-                              {NULL, 0}};
+static const unit k_flow[] = {
+    {"m^3/s", 1},          {"m3/s", 1},           {"mL/s", 1e-6},        {"ml/s", 1e-6},
+    {"mL/min", 1e-6 / 60}, {"ml/min", 1e-6 / 60}, {"uL/min", 1e-9 / 60}, {"ul/min", 1e-9 / 60},
+    {"uL/s", 1e-9},        {"ul/s", 1e-9},        {"mL/h", 1e-6 / 3600}, {"ml/h", 1e-6 / 3600},
+    {"µL/s", 1e-9},        {"µL/min", 1e-9 / 60}, {"L/min", 1e-3 / 60},  {NULL, 0}};
 static const unit k_viscosity[] = {{"Pa s", 1},     {"Pa.s", 1},  {"Pas", 1}, {"mPa s", 1e-3},
                                    {"mPa.s", 1e-3}, {"cP", 1e-3}, {"P", 0.1}, {NULL, 0}};
 static const unit k_tension[] = {{"N/m", 1}, {"mN/m", 1e-3}, {NULL, 0}};
@@ -97,6 +90,19 @@ int bc_io_parse_quantity(const char *text, const char *name, double *value)
         return bc_error(BC_ERR_INVALID, "unknown dimension '%s'", name ? name : "(null)");
     if (!text)
         return bc_error(BC_ERR_PARSE, "missing value: expected %s", d->noun);
+    /* A decimal number only: strtod would also take hexadecimal ("0x10"), "inf", "nan". */
+    const char *q = text;
+    while (isspace((unsigned char)*q))
+        q++;
+    if (*q == '+' || *q == '-')
+        q++;
+    if (!(isdigit((unsigned char)*q) || (*q == '.' && isdigit((unsigned char)q[1])))) {
+        if (strncasecmp(q, "nan", 3) == 0 || strncasecmp(q, "inf", 3) == 0)
+            return bc_error(BC_ERR_PARSE, "'%s': not a finite number", text);
+        return bc_error(BC_ERR_PARSE, "'%s': not a number (expected %s)", text, d->noun);
+    }
+    if (q[0] == '0' && (q[1] == 'x' || q[1] == 'X'))
+        return bc_error(BC_ERR_PARSE, "'%s': write the number in decimal", text);
     char *end = NULL;
     errno = 0;
     double v = strtod(text, &end);

@@ -23,12 +23,18 @@ static double placeholder_lc(void) { return sqrt(0.021 / (1150.0 * 9.80665)); }
 static bc_bath bath, bath2;
 static bc_cast_result cast;
 
+/* Most checks use the similarity film of apex h (a deposited film h_i = 1000 R: the memory
+ * of the start is 1e-34 relative), so that they isolate the bath; test_exact_film uses the
+ * film with its memory. h = 0: the bare wall. */
+static bc_film similar(double R, double h) { return bc_film_from_apex(1e3 * R, h); }
+
 static int solve(double R, double h, double lc, double area, int steps, double tol, bc_bath *b)
 {
     bc_bath_def d = bc_bath_def_default();
     d.steps = steps;
     d.tolerance = tol;
-    return bc_cast_bath_solve(R, h, lc, area, &d, b);
+    bc_film f = similar(R, h);
+    return bc_cast_bath_solve(R, h > 0 ? &f : NULL, lc, area, &d, b);
 }
 
 /* Curvature of the circle through three points. */
@@ -316,6 +322,7 @@ static void test_area_conservation(void)
     CHECK(cast.bath.residual <= 1e-12);
     cast.radius = R;
     cast.h_f = h;
+    cast.film = similar(R, h);
     int N[5] = {16, 32, 64, 128, 256};
     double hN[5], err[5], chords = 0;
     for (int k = 0; k < 5; k++) {
@@ -332,6 +339,58 @@ static void test_area_conservation(void)
     fprintf(stderr, "  void area from the outline: relative error %.2e (chords %.2e)\n",
             fabs(richardson - A) / A, chords / A);
     CHECK_REL(richardson, A, 1e-9);
+}
+
+/* The bath on the film with its memory: a film drained to 0.8 of its start (tau = 0.84),
+ * whose similarity shape would hold more than the deposited liquid. Contact, tangency and
+ * the area against the outline as above; and a vanishing bath (a film hardly drained,
+ * the bath near the bottom, where the void area grows like (pi - psi*)^5: the
+ * ill-conditioned case the solver polishes by a nested solve). */
+static void test_exact_film(void)
+{
+    double R = 2.385e-3, lc = placeholder_lc(), hi = 0.2137 * R;
+    bc_film f = bc_film_from_apex(hi, 0.8 * hi);
+    double A = PI * (R - hi) * (R - hi);
+    bc_bath_def d = bc_bath_def_default();
+    d.steps = 2048;
+    d.tolerance = 1e-13;
+    CHECK_OK(bc_cast_bath_solve(R, &f, lc, A, &d, &cast.bath));
+    const bc_bath *b = &cast.bath;
+    int n = b->n;
+    double ps = b->contact_psi, rf = R - bc_film_thickness(&f, ps);
+    fprintf(stderr, "  tau = %.4f: psi* = %.4f rad, %d iterations, residual %.1e\n", f.tau, ps,
+            b->iterations, b->residual);
+    CHECK(ps > 0.5 * PI && ps < PI);
+    CHECK_REL(hypot(b->x[n - 1], b->y[n - 1]), rf, 2e-13);
+    CHECK_REL(b->wall_radius, rf, 1e-14);
+    double e = 1e-5;
+    double ra = R - bc_film_thickness(&f, ps + e), rb = R - bc_film_thickness(&f, ps - e);
+    double wall = atan2(rb * cos(ps - e) - ra * cos(ps + e), rb * sin(ps - e) - ra * sin(ps + e));
+    CHECK_ABS(b->theta[n - 1], wall, 1e-9);
+    CHECK_REL(b->void_area, A, 1e-13);
+    cast.radius = R;
+    cast.film = f;
+    double chords = 0;
+    double a1 = outline_area(&cast, 4096, &chords), a2 = outline_area(&cast, 8192, &chords);
+    double richardson = (4.0 * a2 - a1) / 3.0 + chords;
+    fprintf(stderr, "  exact film: void area from the outline, relative error %.2e\n",
+            fabs(richardson - A) / A);
+    CHECK_REL(richardson, A, 1e-9);
+    /* The similarity film of the same apex cannot leave the deposited area. */
+    bc_film g = similar(R, 0.8 * hi);
+    CHECK_STATUS(bc_cast_bath_solve(R, &g, lc, A, NULL, &bath), BC_ERR_INFEASIBLE);
+
+    /* A film of 6.9 um drained by 0.3%: the drained liquid, 4e-11 of the void, makes a
+     * bath at 179 degrees. */
+    double R2 = 2.4e-3, h2 = 6.876e-6;
+    bc_film v = {h2, 0.00939};
+    double A2 = PI * (R2 - h2) * (R2 - h2);
+    CHECK_OK(bc_cast_bath_solve(R2, &v, placeholder_lc(), A2, NULL, &bath));
+    fprintf(stderr, "  vanishing bath: psi* = %.5f rad, %d iterations, residual %.1e\n",
+            bath.contact_psi, bath.iterations, bath.residual);
+    CHECK(bath.residual <= 1e-12);
+    CHECK(bath.contact_psi > PI - 0.05);
+    CHECK_REL(bath.void_area, A2, 1e-12);
 }
 
 /* ---- Convergence, invariance, sweep ---------------------------------------------------- */
@@ -441,46 +500,71 @@ static void test_paper_tubes(void)
 
 /* ---- Errors ---------------------------------------------------------------------------- */
 
+/* The bath on the similarity film of apex h (h = 0: bare wall), any definition. */
+static int solve_def(double R, double h, double lc, double area, const bc_bath_def *d, bc_bath *b)
+{
+    bc_film f = bc_film_from_apex(1e3 * R, h);
+    return bc_cast_bath_solve(R, h != 0 ? &f : NULL, lc, area, d, b);
+}
+
 static void test_errors(void)
 {
     double R = 2.385e-3, h = 0.1431e-3, lc = placeholder_lc(), A = PI * pow(0.67 * R, 2);
     bc_bath_def d = bc_bath_def_default();
-    CHECK_STATUS(bc_cast_bath_solve(-R, h, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(-R, h, lc, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("radius");
     CHECK(bath.status == BC_ERR_INVALID && bath.n == 0 && isnan(bath.contact_psi));
-    CHECK_STATUS(bc_cast_bath_solve(NAN, h, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(NAN, h, lc, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("radius");
-    CHECK_STATUS(bc_cast_bath_solve(R, R, lc, A, &d, &bath), BC_ERR_INVALID);
-    CHECK_MESSAGE("h_apex");
-    CHECK_STATUS(bc_cast_bath_solve(R, -h, lc, A, &d, &bath), BC_ERR_INVALID);
-    CHECK_MESSAGE("h_apex");
-    CHECK_STATUS(bc_cast_bath_solve(R, h, 0.0, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, R, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_MESSAGE("film apex");
+    bc_film bad = {-1e-4, 3.0};
+    CHECK_STATUS(bc_cast_bath_solve(R, &bad, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_MESSAGE("film.h_i = -0.0001 m");
+    bad.h_i = 0.3 * R;
+    bad.tau = NAN;
+    CHECK_STATUS(bc_cast_bath_solve(R, &bad, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_MESSAGE("film.tau");
+    bad.tau = -1.0;
+    CHECK_STATUS(bc_cast_bath_solve(R, &bad, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_MESSAGE("film.tau");
+    /* h_i = 0 is the bare wall, like NULL */
+    bad.h_i = 0.0;
+    bad.tau = 0.0;
+    CHECK_OK(bc_cast_bath_solve(R, &bad, lc, A, &d, &bath));
+    double psi_bare = bath.contact_psi;
+    CHECK_OK(bc_cast_bath_solve(R, NULL, lc, A, &d, &bath));
+    CHECK_ABS(bath.contact_psi, psi_bare, 0.0);
+    /* An undrained film (tau = 0) leaves exactly the disc: accepted, not an error. */
+    bc_film flat = {0.2 * R, 0.0};
+    CHECK_STATUS(
+        bc_cast_bath_solve(R, &flat, lc, PI * pow(0.8 * R, 2), &d, &bath) == BC_ERR_INVALID, 0);
+    CHECK_STATUS(solve_def(R, h, 0.0, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("capillary_length");
-    CHECK_STATUS(bc_cast_bath_solve(R, h, INFINITY, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, INFINITY, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("capillary_length");
-    CHECK_STATUS(bc_cast_bath_solve(R, h, lc, PI * (R - h) * (R - h) * 1.0001, &d, &bath),
-                 BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, lc, PI * (R - h) * (R - h) * 1.0001, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("void_area");
-    CHECK_STATUS(bc_cast_bath_solve(R, h, lc, -A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, lc, -A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("void_area");
-    CHECK_STATUS(bc_cast_bath_solve(R, h, lc, A, &d, NULL), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, lc, A, &d, NULL), BC_ERR_INVALID);
     d.steps = 4;
-    CHECK_STATUS(bc_cast_bath_solve(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("steps");
     d.steps = BC_BATH_MAX_POINTS;
-    CHECK_STATUS(bc_cast_bath_solve(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("steps");
     d = bc_bath_def_default();
     d.tolerance = 0.0;
-    CHECK_STATUS(bc_cast_bath_solve(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("tolerance");
     d = bc_bath_def_default();
     d.max_iterations = 0;
-    CHECK_STATUS(bc_cast_bath_solve(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
+    CHECK_STATUS(solve_def(R, h, lc, A, &d, &bath), BC_ERR_INVALID);
     CHECK_MESSAGE("max_iterations");
 
     /* A void below the apex disc that the thickening film still cannot leave room for. */
-    CHECK_STATUS(bc_cast_bath_solve(R, 0.2 * R, lc / 30.0, 0.6 * PI * R * R, NULL, &bath),
+    CHECK_STATUS(solve_def(R, 0.2 * R, lc / 30.0, 0.6 * PI * R * R, NULL, &bath),
                  BC_ERR_INFEASIBLE);
     CHECK_MESSAGE("void_area");
     /* The bath of the largest void is left in the result. */
@@ -492,14 +576,14 @@ static void test_errors(void)
     d = bc_bath_def_default();
     d.max_iterations = 1;
     d.tolerance = 1e-15;
-    CHECK_STATUS(bc_cast_bath_solve(R, h, R / 10.0, A, &d, &bath), BC_ERR_NO_CONVERGENCE);
+    CHECK_STATUS(solve_def(R, h, R / 10.0, A, &d, &bath), BC_ERR_NO_CONVERGENCE);
     CHECK_MESSAGE("did not converge");
     CHECK(bath.status == BC_ERR_NO_CONVERGENCE && bath.iterations == 1);
     CHECK(bath.n == d.steps + 1 && bath.residual > 1e-15 && bath.residual < 1e-6);
     CHECK(isfinite(bath.contact_psi) && isfinite(bath.y[bath.n - 1]));
 
     /* NULL definition: the defaults. */
-    CHECK_OK(bc_cast_bath_solve(R, h, lc, A, NULL, &bath));
+    CHECK_OK(solve_def(R, h, lc, A, NULL, &bath));
     CHECK(bath.n == 257 && bath.status == BC_OK);
 }
 
@@ -512,6 +596,7 @@ int main(void)
     RUN(test_large_bond);
     RUN(test_contact_and_tangency);
     RUN(test_area_conservation);
+    RUN(test_exact_film);
     RUN(test_convergence_order);
     RUN(test_unit_invariance);
     RUN(test_bond_sweep);

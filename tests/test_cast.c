@@ -52,7 +52,7 @@ static double void_area_simpson(const bc_cast_result *r)
     int m = 4000;
     for (int i = 0; i <= m; i++) {
         double psi = b->contact_psi * i / m;
-        double rr = r->radius - r->h_f * bc_cast_film_shape(psi);
+        double rr = r->radius - bc_film_thickness(&r->film, psi);
         f[i] = 0.5 * rr * rr;
     }
     return 2.0 * (meniscus + simpson(f, m, b->contact_psi / m));
@@ -116,6 +116,56 @@ static void test_injection_time(void)
     CHECK_REL(g_s.h_f, g_r.h_f, 0.02);
 }
 
+/* The casts whose film has hardly drained (h_f > 0.67 h_i), where the similarity film
+ * held more than the deposited liquid and the bath failed: on the exact film the drained
+ * liquid forms a bath near the bottom, and the deposited area is conserved. */
+static void test_undrained_films(void)
+{
+    struct {
+        const char *name;
+        double ca, wait, speed;
+    } cases[] = {{"--ca 0.001", 1e-3, 300, NAN},         {"--ca 1e-8", 1e-8, 300, NAN},
+                 {"--wait 800s", 3, 800, NAN},           {"--wait 899s", 3, 899, NAN},
+                 {"--speed 5um/s", NAN, 300, 5e-6},      {"--ca 1e-4 --wait 0", 1e-4, 0, NAN},
+                 {"--wait 899.9999s", 3, 899.9999, NAN}, {"--ca 1e-10", 1e-10, 300, NAN}};
+    for (int k = 0; k < 8; k++) {
+        bc_cast_def d = bc_cast_def_default();
+        d.wait_time = cases[k].wait;
+        if (isnan(cases[k].speed)) {
+            d.ca = cases[k].ca;
+        } else {
+            d.drive = BC_DRIVE_SPEED;
+            d.speed = cases[k].speed;
+        }
+        d.bath.steps = 1024;
+        CHECK_OK(bc_cast_run(&d, &g_r));
+        double target = BC_PI_TEST * (d.radius - g_r.h_i) * (d.radius - g_r.h_i);
+        double err = fabs(void_area_simpson(&g_r) - target) / target;
+        fprintf(stderr, "  %-19s h_f/h_i = %.6f, psi* = %.4f rad, void area error %.1e%s\n",
+                cases[k].name, g_r.h_f / g_r.h_i, g_r.bath.contact_psi, err,
+                g_r.flags & BC_FLAG_NO_BATH ? " (no bath)" : "");
+        CHECK(err < 1e-9);
+        CHECK(!(g_r.flags & BC_FLAG_NO_BATH));
+        CHECK(g_r.flags & BC_FLAG_DRAINAGE_MEMORY);
+        CHECK(g_r.bath.contact_psi > 0.5 * BC_PI_TEST);
+        for (int i = 0; i < g_r.n; i++)
+            CHECK(isfinite(g_r.h[i]) && g_r.h[i] > 0 && g_r.h[i] < d.radius);
+    }
+    /* What is left: a film that has drained less than the bath can resolve (here 1e-19 of
+     * the void) against a flat pool (Bo = 22): no bath, flagged, the area still kept. */
+    bc_cast_def d = bc_cast_def_default();
+    d.radius = 6.4e-3;
+    d.ca = 1e-6;
+    d.wait_time = 899;
+    d.bath.steps = 1024;
+    CHECK_OK(bc_cast_run(&d, &g_r));
+    CHECK(g_r.flags & BC_FLAG_NO_BATH);
+    double target = BC_PI_TEST * (d.radius - g_r.h_i) * (d.radius - g_r.h_i);
+    double err = fabs(void_area_simpson(&g_r) - target) / target;
+    fprintf(stderr, "  no bath (R = 6.4 mm, ca 1e-6, 899 s): void area error %.1e\n", err);
+    CHECK(err < 1e-9);
+}
+
 static void test_flags(void)
 {
     bc_cast_def d = bc_cast_def_default();
@@ -124,7 +174,7 @@ static void test_flags(void)
     CHECK_OK(bc_cast_run(&d, &g_r));
     CHECK(g_r.flags & BC_FLAG_DRAINAGE_MEMORY);
     CHECK(g_r.flags & BC_FLAG_CA_OUTSIDE_DATA);
-    CHECK(g_r.flags & BC_FLAG_NO_BATH);
+    CHECK(!(g_r.flags & BC_FLAG_NO_BATH));
     CHECK(g_r.h_f < g_r.h_i);
     for (int i = 0; i < g_r.n; i++)
         CHECK(isfinite(g_r.h[i]) && g_r.h[i] > 0);
@@ -267,6 +317,7 @@ int main(void)
     RUN(test_area_conservation);
     RUN(test_drives_agree);
     RUN(test_injection_time);
+    RUN(test_undrained_films);
     RUN(test_flags);
     RUN(test_unit_invariance);
     RUN(test_bond_range);

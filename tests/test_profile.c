@@ -8,7 +8,7 @@
 #define PI 3.14159265358979323846
 
 static bc_cast_result cast;
-static double ox[2 * BC_BATH_MAX_POINTS + 4096], oy[2 * BC_BATH_MAX_POINTS + 4096];
+static double ox[2 * BC_BATH_MAX_POINTS + 8192], oy[2 * BC_BATH_MAX_POINTS + 8192];
 
 /* Placeholder melt of PHYSICS.md: l_c = sqrt(gamma / (rho g)). */
 static double placeholder_lc(void) { return sqrt(0.021 / (1150.0 * 9.80665)); }
@@ -22,7 +22,8 @@ static int make_cast(double R, double h_f, double h_i, double lc, int steps)
     cast.h_i = h_i;
     bc_bath_def d = bc_bath_def_default();
     d.steps = steps;
-    return bc_cast_bath_solve(R, h_f, lc, PI * (R - h_i) * (R - h_i), &d, &cast.bath);
+    cast.film = bc_film_from_apex(1e3 * R, h_f);
+    return bc_cast_bath_solve(R, &cast.film, lc, PI * (R - h_i) * (R - h_i), &d, &cast.bath);
 }
 
 static void test_samples(void)
@@ -34,8 +35,8 @@ static void test_samples(void)
     CHECK_ABS(cast.psi[0], 0.0, 0.0);
     CHECK_ABS(cast.psi[180], PI, 0.0);
     CHECK_REL(cast.psi[45], PI / 4.0, 1e-15);
-    /* g(0) = 1: the apex is the drained film itself. */
-    CHECK_REL(cast.h[0], h_f, 1e-15);
+    /* The apex is the drained film itself. */
+    CHECK_REL(cast.h[0], h_f, 1e-14);
     /* The ray straight down meets the bottom of the free surface. */
     CHECK_REL(cast.h[180], R + cast.bath.y_bottom, 1e-14);
     CHECK((cast.flags & BC_FLAG_VOID_OFF_CENTRE) == 0);
@@ -62,7 +63,8 @@ static void test_samples(void)
     }
     CHECK(best < 1e-15 * R * 10);
     double p2 = 0.5 * cast.bath.contact_psi;
-    CHECK_REL(bc_cast_thickness_at(&cast, p2), h_f * bc_cast_film_shape(p2), 1e-15);
+    CHECK_REL(bc_cast_thickness_at(&cast, p2), bc_film_thickness(&cast.film, p2), 1e-15);
+    CHECK_REL(bc_cast_thickness_at(&cast, p2), h_f * bc_cast_film_shape(p2), 1e-14);
     CHECK(isnan(bc_cast_thickness_at(&cast, 3.2)));
 }
 
@@ -134,12 +136,30 @@ static void test_outline(void)
     CHECK_ABS(ox[n - 1 + N], 0.0, 1e-15 * R);
     CHECK_REL(oy[n - 1 + N], R - h_f, 1e-15);
     /* The contact is shared by the free surface and the film. */
-    CHECK_REL(hypot(ox[n - 1], oy[n - 1]), R - h_f * bc_cast_film_shape(cast.bath.contact_psi),
+    CHECK_REL(hypot(ox[n - 1], oy[n - 1]), R - bc_film_thickness(&cast.film, cast.bath.contact_psi),
               2e-12);
+    /* The film points lie on the film, uniform in psi. */
+    for (int j = 1; j < 2 * N; j++) {
+        double psi = cast.bath.contact_psi * (1.0 - (double)j / N);
+        CHECK_REL(hypot(ox[n - 1 + j], oy[n - 1 + j]), R - bc_film_thickness(&cast.film, fabs(psi)),
+                  1e-15);
+    }
     CHECK_STATUS(bc_cast_void_outline(&cast, 0, ox, oy, needed, &count), BC_ERR_INVALID);
     CHECK_MESSAGE("film_points");
     CHECK_STATUS(bc_cast_void_outline(&cast, N, ox, oy, needed, NULL), BC_ERR_INVALID);
     CHECK_STATUS(bc_cast_void_outline(NULL, N, ox, oy, needed, &count), BC_ERR_INVALID);
+}
+
+/* The thickness of the wall at psi, by brute force: march along the diameter line from
+ * the outer wall point inwards and stop at the first point inside the void (the polygon
+ * of the outline, even-odd rule). */
+static int inside(const double *x, const double *y, int n, double px, double py)
+{
+    int in = 0;
+    for (int i = 0, j = n - 1; i < n; j = i++)
+        if ((y[i] > py) != (y[j] > py) && px < (x[j] - x[i]) * (py - y[i]) / (y[j] - y[i]) + x[i])
+            in = !in;
+    return in;
 }
 
 static void test_off_centre(void)
@@ -150,32 +170,55 @@ static void test_off_centre(void)
     CHECK(cast.bath.y_bottom > 0);
     CHECK_OK(bc_cast_profile_fill(&cast, 361));
     CHECK(cast.flags & BC_FLAG_VOID_OFF_CENTRE);
-    /* Rays below the void see the full wall; the ones that cross the free surface see the
-     * outer intersection, so h stays continuous at psi*. */
-    CHECK_ABS(cast.h[360], R, 0.0);
+    /* Straight down, the diameter line meets the void first at its lowest point. */
+    CHECK_REL(cast.h[360], R + cast.bath.y_bottom, 1e-14);
     double ps = cast.bath.contact_psi;
-    CHECK_REL(bc_cast_thickness_at(&cast, ps * (1.0 + 1e-12)), cast.h_f * bc_cast_film_shape(ps),
+    CHECK_REL(bc_cast_thickness_at(&cast, ps * (1.0 + 1e-12)), bc_film_thickness(&cast.film, ps),
               1e-9);
-    /* The rays that miss are exactly those beyond the largest polar angle of the free
-     * surface's points (to one polyline segment). */
-    double top = 0;
-    for (int i = 0; i < cast.bath.n; i++)
-        top = fmax(top, atan2(cast.bath.x[i], cast.bath.y[i]));
+    /* The void lies above the axis, within the polar angles |psi| < alpha < pi/2: lines
+     * at alpha < psi < pi - alpha miss it (the whole diameter is wall, 2R), and there h
+     * jumps, from the tangent line's R - t(alpha) to 2R. Elsewhere h is continuous: the
+     * largest step between neighbouring samples is the slope times the spacing. */
+    int count = 0;
+    CHECK_OK(bc_cast_void_outline(&cast, 500, ox, oy, (int)(sizeof ox / sizeof ox[0]), &count));
+    double alpha = 0;
+    for (int k = 0; k < count; k++)
+        alpha = fmax(alpha, fabs(atan2(ox[k], oy[k])));
+    CHECK(alpha < 0.5 * PI);
+    double jump = 0, dpsi = PI / 360;
     int full = 0;
-    for (int j = 0; j < cast.n; j++) {
-        CHECK(cast.h[j] > 0 && cast.h[j] <= R);
-        if (cast.h[j] == R) {
+    for (int j = 1; j < cast.n; j++) {
+        double p0 = cast.psi[j - 1], p1 = cast.psi[j];
+        CHECK(cast.h[j] > 0 && cast.h[j] <= 2.0 * R);
+        if (p0 > alpha + dpsi && p1 < PI - alpha - dpsi) {
+            CHECK_ABS(cast.h[j], 2.0 * R, 0.0);
             full++;
-            CHECK(cast.psi[j] > top - 1e-3);
-        } else {
-            CHECK(cast.psi[j] < top + 1e-3);
+        } else if (p1 < alpha - dpsi || p0 > PI - alpha + dpsi) {
+            jump = fmax(jump, fabs(cast.h[j] - cast.h[j - 1]));
         }
     }
     fprintf(stderr,
-            "  off centre: y0 = %.3f R, psi* = %.2f deg, rays beyond %.2f deg miss "
-            "(%d of %d)\n",
-            cast.bath.y_bottom / R, ps * 180 / PI, top * 180 / PI, full, cast.n);
+            "  off centre: y0 = %.3f R, psi* = %.2f deg, alpha = %.2f deg, %d lines miss, largest "
+            "step elsewhere %.2e R\n",
+            cast.bath.y_bottom / R, ps * 180 / PI, alpha * 180 / PI, full, jump / R);
     CHECK(full > 0);
+    CHECK(jump < 0.05 * R);
+    /* The definition against a march along the diameter through the outline polygon. */
+    double worst = 0;
+    for (int j = 0; j < cast.n; j += 12) {
+        double psi = cast.psi[j], dx = sin(psi), dy = cos(psi), t = R, dt = 5e-4 * R;
+        while (t > -R && !inside(ox, oy, count, t * dx, t * dy))
+            t -= dt;
+        worst = fmax(worst, fabs((R - t) - cast.h[j]));
+    }
+    fprintf(stderr, "  march along the diameter: largest difference %.2e R\n", worst / R);
+    CHECK(worst < 1e-3 * R);
+    /* The star-shaped case is unchanged: the ray from the axis. */
+    CHECK_OK(make_cast(R, 0.1431e-3, 0.33 * R, placeholder_lc(), 256));
+    CHECK(cast.bath.y_bottom < 0);
+    CHECK_OK(bc_cast_profile_fill(&cast, 181));
+    CHECK(!(cast.flags & BC_FLAG_VOID_OFF_CENTRE));
+    CHECK_REL(cast.h[180], R + cast.bath.y_bottom, 1e-14);
 }
 
 static void test_errors(void)
@@ -187,11 +230,16 @@ static void test_errors(void)
     CHECK_STATUS(bc_cast_profile_fill(&cast, BC_PROFILE_MAX_POINTS + 1), BC_ERR_INVALID);
     CHECK_MESSAGE("profile_points");
     CHECK_STATUS(bc_cast_profile_fill(NULL, 181), BC_ERR_INVALID);
-    cast.h_f = -1e-4;
+    double h_i = cast.film.h_i;
+    cast.film.h_i = -1e-4;
     CHECK_STATUS(bc_cast_profile_fill(&cast, 181), BC_ERR_INVALID);
-    CHECK_MESSAGE("h_f");
+    CHECK_MESSAGE("film.h_i");
     CHECK(isnan(bc_cast_thickness_at(&cast, 0.5)));
-    cast.h_f = 0.1431e-3;
+    cast.film.h_i = h_i;
+    cast.film.tau = NAN;
+    CHECK_STATUS(bc_cast_profile_fill(&cast, 181), BC_ERR_INVALID);
+    CHECK_MESSAGE("film.tau");
+    cast.film = bc_film_from_apex(1e3 * R, 0.1431e-3);
     cast.radius = NAN;
     CHECK_STATUS(bc_cast_profile_fill(&cast, 181), BC_ERR_INVALID);
     CHECK_MESSAGE("radius");

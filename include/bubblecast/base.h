@@ -70,8 +70,8 @@ void bc_clear_error(void);
     X(BC_FLAG_OUTSIDE_FIT, 6, "outside_fit",                                                       \
       "a fitted law was used outside the range in which it was fitted")                            \
     X(BC_FLAG_NO_BATH, 7, "no_bath",                                                               \
-      "the drained film would hold more than the deposited liquid: no bath forms; the profile "    \
-      "is that limit and does not conserve the deposited area")
+      "the bath would hold less than 1e-13 of the void, below what the solver resolves: the "     \
+      "profile is the film alone (the deposited area is still kept)")
 
 enum {
 #define BC_X_FLAG(name, bit, key, text) name = 1u << (bit),

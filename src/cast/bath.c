@@ -1,8 +1,10 @@
 /* The bath: the static free surface of the liquid collected at the bottom of the tube.
  *
  * Cross-section of the horizontal tube, origin on its axis, y up, psi the central angle
- * from the top. The upper wall carries the drained film (drainage.c), whose inner surface
- * is r_f(psi) = R - h_apex g(psi). The rest of the liquid sits at the bottom, below an air
+ * from the top. The upper wall carries the drained film (drainage.c, bc_film_thickness:
+ * the exact solution by characteristics from the deposited h_i, which keeps the memory of
+ * its start; its late-time limit is the similarity shape h_apex g(psi)), whose inner
+ * surface is r_f(psi) = R - h(psi). The rest of the liquid sits at the bottom, below an air
  * void. Parametrised by its arc length s from its lowest point (0, y0), going right with
  * tangent angle theta, the free surface obeys Young-Laplace with hydrostatics:
  *
@@ -24,8 +26,11 @@
  *   A = 2 [ m(S) - y0 x(S) / 2 + (1/2) int_0^psi* r_f^2 dpsi ],
  *   m(s) = (1/2) int_0^s (x sin theta - (y - y0) cos theta) ds',
  *
- * and int_0^psi g dpsi = sin(psi) g(psi)^3 (from (sin g^3)' = g), so only int g^2 needs a
- * quadrature (8-point Gauss-Legendre panels, exact to rounding up to psi* = pi - 0.02).
+ * and r_f^2 = R^2 - 2 R h + h^2, where int_0^psi h is in closed form (bc_film_integral,
+ * the mass balance along the characteristic), so only int h^2 needs a quadrature:
+ * 8-point Gauss-Legendre panels of at most 0.8 rad and 0.3 of their distance to pi
+ * (where h may grow like (pi - psi)^(-1/3)), the whole panels computed once per solve,
+ * exact to rounding up to psi* = PSI_MAX.
  *
  * Method. Lengths in units of R, b = (R / l_c)^2, K0 = k0 R, q = ln K0 (K0 is
  * exponentially small for a flat pool). For given (q, S) the shape (x, y - y0)(s) is fixed
@@ -35,7 +40,8 @@
  * abscissa, area; the contact height then gives y0), solved by Newton's method with a
  * backtracking line search. The Jacobian comes from the sensitivities to q and S, the
  * variational equations integrated by RK4 alongside the state with fewer steps (see
- * jacobian()). Because the step count is fixed, the discrete problem is smooth in the
+ * jacobian()); the film's d2h/dpsi2 there is a central difference of its exact slope.
+ * Because the step count is fixed, the discrete problem is smooth in the
  * unknowns and its solution converges at order 4 in the step count.
  *
  * The starting point comes from the exact first integral of the equations,
@@ -44,16 +50,25 @@
  * x, s as quadratures in theta. For a trial psi*, the contact abscissa fixes q (a monotone
  * one-dimensional problem); the void area then grows with psi*, which is found by
  * bracketed false position. (When the film thickens enough towards the bottom the area
- * reaches a maximum first; a larger void leaves no bath: BC_ERR_INFEASIBLE.) This nested
+ * reaches a maximum first; a larger void leaves no bath: BC_ERR_INFEASIBLE. On the exact
+ * film from a uniform start that cannot happen: the film holds at most the deposited
+ * liquid, less what has drained to the bottom, and the O(h^2/R^2) difference between the
+ * lubrication film's mass, int h, and its area, int (R h - h^2/2), is on the bath's side.
+ * A film that has hardly drained leaves a vanishing bath near the bottom, whose area grows
+ * like (pi - psi*)^5: psi* up to pi - 1e-3 resolves baths down to ~1e-13 of the void
+ * (below that, BC_ERR_INFEASIBLE with the limit: the deposited area still kept to that
+ * level). There the problem is ill-conditioned (psi* hardly changes the area) and the
+ * full Newton step stalls: a nested polish follows, (q, S) solved at fixed psi* and psi*
+ * by Newton on the reduced area, see polish().) This nested
  * solve is robust from Bo = 1e-4 to 1e4 and lands within the RK4 truncation of the
  * discrete solution (1e-8 at 256 steps for Bo < 10, 1e-5 at Bo = 100), so that Newton
  * needs one to three steps.
  *
  * Assumptions: a static 2D section (no axial flow; the bath is long compared with R),
- * uniform surface tension, zero contact angle on the film, the film shape g(psi) of the
- * drainage model up to psi*. Validated for Bond numbers a^2 / l_c^2 from 0.01 to 100
- * (a = r_f(psi*)); the solver also works outside that range. Limits: Bo -> 0, a circular
- * void of area A touching the apex (psi* and the spread of curvature are O(Bo)); Bo >> 1,
+ * uniform surface tension, zero contact angle on the film, the film of the drainage model
+ * (leading-order lubrication, no capillarity) up to psi*. Validated for Bond numbers a^2 / l_c^2
+ * from 0.01 to 100 (a = r_f(psi*)); the solver also works outside that range. Limits: Bo -> 0, a
+ * circular void of area A touching the apex (psi* and the spread of curvature are O(Bo)); Bo >> 1,
  * a flat pool whose menisci rise 2 l_c sin(theta_w / 2) over a width of a few l_c.
  *
  * References: Jones, Jambon-Puillet, Marthelot & Brun, Nature 599, 229 (2021) (bubble
@@ -68,8 +83,9 @@
 #include <string.h>
 
 #define BATH_MIN_STEPS 8
-/* Largest contact angle psi* tried: the film model g(psi) diverges at the bottom. */
-#define PSI_MAX (BC_PI - 0.02)
+/* Largest contact angle psi* tried: the film may diverge at the bottom, and a bath this
+ * close to it holds ~(2/45) Bo (1e-3)^5 of the void's area, below the tolerance. */
+#define PSI_MAX (BC_PI - 1e-3)
 /* Smallest film inner radius accepted at the contact, in units of R. */
 #define R_FILM_MIN 0.05
 
@@ -88,6 +104,8 @@ static const double gl8_x[4] = {0.96028985649753629, 0.79666647741362684, 0.5255
                                 0.18343464249564981};
 static const double gl8_w[4] = {0.10122853629037618, 0.22238103445337445, 0.31370664587788738,
                                 0.36268378337836199};
+static const double gl4_x[2] = {0.86113631159405258, 0.33998104358485626};
+static const double gl4_w[2] = {0.34785484513745386, 0.65214515486254614};
 static const double gl12_x[6] = {0.98156063424671924, 0.9041172563704748,  0.76990267419430469,
                                  0.58731795428661748, 0.36783149899818018, 0.12523340851146894};
 static const double gl12_w[6] = {0.047175336386511835, 0.10693932599531857, 0.16007832854334633,
@@ -95,86 +113,123 @@ static const double gl12_w[6] = {0.047175336386511835, 0.10693932599531857, 0.16
 
 /* ---- The film's inner surface ------------------------------------------------------- */
 
-/* g, g' and g'' of the drained film. With w = g^2 the shape obeys
- * (3/2) w' sin(psi) + w cos(psi) = 1, which gives the derivatives from g alone; near the
- * apex the series w = 1 + psi^2/8 + psi^4/84 avoids the cancellation. */
-static void film_shape(double psi, double *g, double *g1, double *g2)
-{
-    double gg = bc_cast_film_shape(psi), w = gg * gg, w1, w2;
-    if (psi < 1e-3) {
-        w1 = psi / 4.0 + psi * psi * psi / 21.0;
-        w2 = 0.25 + psi * psi / 7.0;
-    } else {
-        double sn = sin(psi), cs = cos(psi);
-        w1 = (2.0 / 3.0) * (1.0 - w * cs) / sn;
-        w2 = (2.0 / 3.0) * (w - cs - w1 * sn * cs) / (sn * sn);
-    }
-    *g = gg;
-    *g1 = w1 / (2.0 * gg);
-    *g2 = (w2 - 2.0 * (*g1) * (*g1)) / (2.0 * gg);
-}
+/* Panels of the quadrature of int H^2: at most 0.8 rad, and at most 0.3 of their distance
+ * to pi, where the film may thicken without bound (tau > 3/2; h ~ (pi - psi)^(-1/3)). */
+#define FILM_PANELS 64
 
-/* The film surface at psi, in units of R (hh = h_apex / R). */
+typedef struct problem {
+    bc_film film; /* the film in units of R (h_i / R, tau); h_i = 0: bare wall */
+    double hh;    /* h_apex / R */
+    double b;     /* (R / l_c)^2 */
+    double A;     /* void area / R^2 */
+    int steps;
+    /* Last film area computed by quadrature: psi, area, r^2 and its derivative there. */
+    double ref_psi, ref_area, ref_f, ref_df;
+    /* int_0^a[k] H^2 over whole panels, filled as far as the solve has needed. */
+    int panels;
+    double panel_a[FILM_PANELS + 1], panel_sum[FILM_PANELS + 1];
+} problem;
+
+/* The film surface at psi, in units of R. */
 typedef struct film_point {
     double psi;
-    double r, dr;        /* r_f / R and its psi derivative */
+    double H, dH;        /* film thickness h / R and its psi derivative */
+    double r, dr;        /* r_f / R = 1 - H and its psi derivative */
     double tangent;      /* theta_w = pi - psi - delta: the surface's tangent, going up */
-    double dtangent;     /* d theta_w / d psi */
     double x, y, dx, dy; /* the point and its psi derivative */
-    double g;            /* film shape g(psi) */
 } film_point;
 
-static void film_point_at(double hh, double psi, film_point *f)
+static void film_point_at(const problem *p, double psi, film_point *f)
 {
-    double g = 1.0, g1 = 0.0, g2 = 0.0;
-    if (hh > 0)
-        film_shape(psi, &g, &g1, &g2);
-    double r = 1.0 - hh * g, dr = -hh * g1, d2r = -hh * g2;
-    double u = -dr / r, du = -(d2r * r - dr * dr) / (r * r);
+    double H = 0.0, dH = 0.0;
+    if (p->hh > 0) {
+        H = bc_film_thickness(&p->film, psi);
+        dH = bc_film_slope(&p->film, psi);
+    }
+    double r = 1.0 - H, dr = -dH;
     double sn = sin(psi), cs = cos(psi);
     f->psi = psi;
-    f->g = g;
+    f->H = H;
+    f->dH = dH;
     f->r = r;
     f->dr = dr;
-    f->tangent = BC_PI - psi - atan(u);
-    f->dtangent = -1.0 - du / (1.0 + u * u);
+    f->tangent = BC_PI - psi - atan(-dr / r);
     f->x = r * sn;
     f->y = r * cs;
     f->dx = dr * sn + r * cs;
     f->dy = dr * cs - r * sn;
 }
 
-/* int_0^psi g^2 dpsi by 8-point Gauss-Legendre on panels of at most 0.8 rad, narrowing
- * towards the singularity of g at pi (each panel at most 0.3 of its distance to pi): the
- * error is at rounding level up to psi = pi - 0.02. */
-static double film_g2_integral(double psi)
+/* d theta_w / d psi, for the Jacobian only. theta_w = pi - psi - atan(u), u = H' / (1 - H),
+ * needs H'': a central difference of the exact slope (relative error about 1e-10, which
+ * only slows Newton's convergence by that factor and leaves the solution unchanged). */
+static double film_dtangent(const problem *p, const film_point *f)
 {
-    double a = 0.0, sum = 0.0;
-    while (a < psi) {
-        double w = 0.3 * (BC_PI - a);
-        w = w < 0.8 ? w : 0.8;
-        double b = a + w < psi ? a + w : psi;
-        double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-        for (int i = 0; i < 4; i++) {
-            double ga = bc_cast_film_shape(mid - half * gl8_x[i]);
-            double gb = bc_cast_film_shape(mid + half * gl8_x[i]);
-            sum += half * gl8_w[i] * (ga * ga + gb * gb);
-        }
-        a = b;
-    }
-    return sum;
+    if (!(p->hh > 0))
+        return -1.0;
+    double d = 1e-5 * fmin(1.0, BC_PI - f->psi), lo = f->psi - d < 0 ? 0.0 : f->psi - d;
+    double d2H =
+        (bc_film_slope(&p->film, f->psi + d) - bc_film_slope(&p->film, lo)) / (f->psi + d - lo);
+    double r = f->r, u = f->dH / r, du = (d2H * r + f->dH * f->dH) / (r * r);
+    return -1.0 - du / (1.0 + u * u);
 }
 
-/* (1/2) int_0^psi r_f^2 dpsi in units of R^2, with r_f = 1 - hh g and int g = sin g^3.
- * exact = false replaces int g^2 by its apex series (starting guesses only). */
-static double film_area(double hh, const film_point *f, bool exact)
+/* int_a^b H^2 dpsi, Gauss-Legendre with 4 or 8 points. */
+static double film_h2_panel(const problem *p, double a, double b, bool exact)
+{
+    double mid = 0.5 * (a + b), half = 0.5 * (b - a), sum = 0.0;
+    if (exact) {
+        for (int i = 0; i < 4; i++) {
+            double ha = bc_film_thickness(&p->film, mid - half * gl8_x[i]);
+            double hb = bc_film_thickness(&p->film, mid + half * gl8_x[i]);
+            sum += gl8_w[i] * (ha * ha + hb * hb);
+        }
+    } else {
+        for (int i = 0; i < 2; i++) {
+            double ha = bc_film_thickness(&p->film, mid - half * gl4_x[i]);
+            double hb = bc_film_thickness(&p->film, mid + half * gl4_x[i]);
+            sum += gl4_w[i] * (ha * ha + hb * hb);
+        }
+    }
+    return half * sum;
+}
+
+/* int_0^psi H^2 dpsi: whole panels (8 points each, computed once per solve and kept),
+ * then the part of the last panel, with 8 points (exact) or 4 (starting guesses). On
+ * those panels the error is at rounding level up to PSI_MAX, for the exact film at any
+ * tau as for its similarity limit (checked through the void area against independent
+ * Simpson and outline integrations: test_bath, test_cast, to 1e-13). */
+static double film_h2_integral(problem *p, double psi, bool exact)
+{
+    if (p->panels == 0) {
+        p->panel_a[0] = 0.0;
+        p->panel_sum[0] = 0.0;
+    }
+    int k = 0;
+    while (k < FILM_PANELS) {
+        if (k == p->panels) {
+            double a = p->panel_a[k], w = 0.3 * (BC_PI - a);
+            w = w < 0.8 ? w : 0.8;
+            p->panel_a[k + 1] = a + w;
+            p->panel_sum[k + 1] = p->panel_sum[k] + film_h2_panel(p, a, a + w, true);
+            p->panels++;
+        }
+        if (p->panel_a[k + 1] > psi)
+            break;
+        k++;
+    }
+    return p->panel_sum[k] + film_h2_panel(p, p->panel_a[k], psi, exact);
+}
+
+/* (1/2) int_0^psi r_f^2 dpsi in units of R^2: r_f^2 = 1 - 2 H + H^2, int H in closed form
+ * (bc_film_integral), int H^2 by quadrature. */
+static double film_area(problem *p, const film_point *f, bool exact)
 {
     double psi = f->psi;
-    if (hh == 0)
+    if (!(p->hh > 0))
         return 0.5 * psi;
-    double g2int =
-        exact ? film_g2_integral(psi) : psi + psi * psi * psi / 24.0 + pow(psi, 5) / 420.0;
-    return 0.5 * (psi - 2.0 * hh * sin(psi) * f->g * f->g * f->g + hh * hh * g2int);
+    double h1 = bc_film_integral(&p->film, psi);
+    return 0.5 * (psi - 2.0 * h1 + film_h2_integral(p, psi, exact));
 }
 
 /* ---- RK4 shooting with sensitivities -------------------------------------------------- */
@@ -283,15 +338,6 @@ static void shoot_full(double K0, double S, double b, int steps, double *Y)
 
 /* ---- The three conditions ------------------------------------------------------------ */
 
-typedef struct problem {
-    double hh; /* h_apex / R */
-    double b;  /* (R / l_c)^2 */
-    double A;  /* void area / R^2 */
-    int steps;
-    /* Last film area computed by quadrature: psi, area, r^2 and its derivative there. */
-    double ref_psi, ref_area, ref_f, ref_df;
-} problem;
-
 /* The film area at f, by quadrature or, within 0.004 rad of the last quadrature, by the
  * end-corrected trapezoidal rule on r^2 (error below d^5 max|d^4 r^2/dpsi^4| / 1440, under
  * 1e-16 there): once near the solution the Newton iterates move by less than that, and
@@ -302,7 +348,7 @@ static double film_area_cached(problem *p, const film_point *f)
     if (p->hh > 0 && fabs(d) <= 0.004)
         return p->ref_area + 0.5 * (0.5 * d * (p->ref_f + fb) + d * d / 12.0 * (p->ref_df - dfb));
     p->ref_psi = f->psi;
-    p->ref_area = film_area(p->hh, f, true);
+    p->ref_area = film_area(p, f, true);
     p->ref_f = fb;
     p->ref_df = dfb;
     return p->ref_area;
@@ -331,7 +377,7 @@ static bool evaluate(problem *p, const double *u, const trajectory *path, evalua
     double q = u[0], S = u[1], psi = u[2];
     if (!(isfinite(q) && q < 700 && S > 0 && isfinite(S) && psi > 0 && psi < PSI_MAX))
         return false;
-    film_point_at(p->hh, psi, &e->f);
+    film_point_at(p, psi, &e->f);
     const film_point *f = &e->f;
     if (!(f->r > R_FILM_MIN))
         return false;
@@ -363,13 +409,13 @@ static bool evaluate(problem *p, const double *u, const trajectory *path, evalua
  * steps than the residuals (at least 64, and at least 2 per capillary length): the
  * relative error of about 1e-7 this leaves turns Newton's quadratic convergence into a
  * linear one of that rate, and it saves most of the work of an iteration. */
-static bool jacobian(const problem *p, evaluation *e)
+static bool jacobian(const problem *p, evaluation *e, bool full)
 {
     double q = e->u[0], S = e->u[1];
     const film_point *f = &e->f;
     int n = (int)ceil(2.0 * S * sqrt(p->b));
     n = n < 64 ? 64 : n;
-    n = n > p->steps ? p->steps : n;
+    n = n > p->steps || full ? p->steps : n;
     double Y[NFULL];
     shoot_full(exp(q), S, p->b, n, Y);
     double X = Y[0], c = Y[2], s = Y[3], n2 = c * c + s * s;
@@ -380,7 +426,7 @@ static bool jacobian(const problem *p, evaluation *e)
         e->J[1][j] = d[0];
         e->J[2][j] = 2.0 * d[4] + X * d[1] - y0 * d[0];
     }
-    e->J[0][2] = -f->dtangent;
+    e->J[0][2] = -film_dtangent(p, f);
     e->J[1][2] = -f->dx;
     e->J[2][2] = -X * f->dy + f->r * f->r;
     for (int i = 0; i < 3; i++)
@@ -424,6 +470,99 @@ static bool solve3(double J[3][3], double *r)
         r[i] = t / a[i][i];
     }
     return isfinite(r[0]) && isfinite(r[1]) && isfinite(r[2]);
+}
+
+/* The polish for an ill-conditioned problem: a vanishing bath near the bottom, where the
+ * void area grows like (pi - psi*)^5 and hardly depends on psi*. There the full Newton
+ * step moves psi* far for a tiny change of the area, and the curvature of the other two
+ * conditions stops the line search. Nested instead: for each psi*, (q, S) solve the
+ * tangent and abscissa conditions (2x2 Newton), then psi* follows the area by Newton on
+ * the reduced function, d area / d psi* = J22 - J2,(q,S) J(q,S)^-1 J(q,S),2 (implicit
+ * differentiation), safeguarded by a bracket once the sign has changed. */
+static bool solve_at_psi(problem *p, double *u, const trajectory *path, evaluation *e, double tol)
+{
+    if (!evaluate(p, u, path, e))
+        return false;
+    for (int it = 0; it < 40; it++) {
+        double r0 = fabs(e->F[0]), r1 = fabs(e->F[1] / e->f.r);
+        if (fmax(r0, r1) <= tol)
+            return true;
+        if (!jacobian(p, e, true))
+            return false;
+        double det = e->J[0][0] * e->J[1][1] - e->J[0][1] * e->J[1][0];
+        double dq = (-e->F[0] * e->J[1][1] + e->F[1] * e->J[0][1]) / det;
+        double dS = (-e->F[1] * e->J[0][0] + e->F[0] * e->J[1][0]) / det;
+        double lambda = 1.0;
+        if (fabs(dq) > 1.0)
+            lambda = 1.0 / fabs(dq);
+        if (fabs(dS) * lambda > 0.3 * u[1])
+            lambda = 0.3 * u[1] / fabs(dS);
+        double base = r0 * r0 + r1 * r1;
+        bool accepted = false;
+        evaluation t;
+        for (int k = 0; k < 40 && !accepted; k++, lambda *= 0.5) {
+            double v[3] = {u[0] + lambda * dq, u[1] + lambda * dS, u[2]};
+            if (evaluate(p, v, path, &t)) {
+                double a0 = t.F[0], a1 = t.F[1] / t.f.r;
+                accepted = a0 * a0 + a1 * a1 < base;
+            }
+        }
+        if (!accepted)
+            return false;
+        *e = t;
+        memcpy(u, t.u, sizeof t.u);
+    }
+    return false;
+}
+
+static bool polish(problem *p, evaluation *cur, const trajectory *path, double tol, int max_it,
+                   int *iterations)
+{
+    double u[3];
+    memcpy(u, cur->u, sizeof u);
+    evaluation e;
+    double lo = 0.0, hi = PSI_MAX;
+    bool have_lo = false, have_hi = false;
+    for (int it = 0; it < max_it; it++, (*iterations)++) {
+        if (!solve_at_psi(p, u, path, &e, 0.1 * tol))
+            return false;
+        double g = e.F[2];
+        if (fabs(g) <= tol * p->A) {
+            *cur = e;
+            return true;
+        }
+        if (g > 0) {
+            hi = u[2];
+            have_hi = true;
+        } else {
+            lo = u[2];
+            have_lo = true;
+        }
+        if (!jacobian(p, &e, true))
+            return false;
+        double(*J)[3] = e.J;
+        double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+        double dq = -(J[0][2] * J[1][1] - J[1][2] * J[0][1]) / det;
+        double dS = -(J[1][2] * J[0][0] - J[0][2] * J[1][0]) / det;
+        double slope = J[2][2] + J[2][0] * dq + J[2][1] * dS;
+        double step = -g / slope;
+        if (!isfinite(step) || fabs(step) > 0.3)
+            step = step > 0 ? 0.3 : -0.3;
+        double next = u[2] + step;
+        if (have_lo && have_hi && !(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        if (next >= PSI_MAX)
+            next = 0.5 * (u[2] + PSI_MAX);
+        if (next <= 0)
+            next = 0.5 * u[2];
+        /* (q, S) follow psi* to first order */
+        u[0] += dq * (next - u[2]);
+        u[1] += dS * (next - u[2]);
+        if (!(u[1] > 0))
+            u[1] = e.u[1];
+        u[2] = next;
+    }
+    return false;
 }
 
 /* ---- Starting point: the first integral ---------------------------------------------- */
@@ -532,10 +671,10 @@ typedef struct guess_point {
 } guess_point;
 
 /* The void area of the closed-form surface that touches the film at psi. */
-static bool guess_at(const problem *p, double psi, double *q, guess_point *gp)
+static bool guess_at(problem *p, double psi, double *q, guess_point *gp)
 {
     film_point f;
-    film_point_at(p->hh, psi, &f);
+    film_point_at(p, psi, &f);
     if (!(f.r > R_FILM_MIN && f.tangent > 0 && f.tangent < BC_PI && f.x > 0))
         return false;
     meniscus m;
@@ -544,13 +683,13 @@ static bool guess_at(const problem *p, double psi, double *q, guess_point *gp)
     gp->psi = psi;
     gp->q = *q;
     gp->S = m.S;
-    gp->area = m.cap + 2.0 * film_area(p->hh, &f, false) - f.x * f.y;
+    gp->area = m.cap + 2.0 * film_area(p, &f, false) - f.x * f.y;
     return isfinite(gp->area);
 }
 
 /* The largest void area on [a, b] (golden section; the area has one maximum there when
  * the film thickens enough towards the bottom to make it non-monotone). */
-static bool guess_max_area(const problem *p, double a, double b, double *q, guess_point *best)
+static bool guess_max_area(problem *p, double a, double b, double *q, guess_point *best)
 {
     const double r = 0.5 * (sqrt(5.0) - 1.0);
     guess_point gc, gd;
@@ -581,7 +720,7 @@ static bool guess_max_area(const problem *p, double a, double b, double *q, gues
 /* psi* of the closed-form surface that encloses the area A: a bracket, then false
  * position (Illinois) in ln psi. BC_OK, BC_ERR_INFEASIBLE (A above the largest void,
  * returned in *area_max) or BC_ERR_NO_CONVERGENCE. */
-static int initial_guess(const problem *p, guess_point *best, double *area_max)
+static int initial_guess(problem *p, guess_point *best, double *area_max)
 {
     /* Flat-pool limit: the void is the part of the disc of radius a above a chord. */
     double a = 1.0 - p->hh, target = p->A / (a * a), psi_flat = 0.5 * BC_PI;
@@ -699,18 +838,31 @@ static void fill_nan(bc_bath *out, int status)
     out->status = status;
 }
 
-static int validate(double radius, double h_apex, double capillary_length, double void_area,
+static int validate(double radius, const bc_film *film, double capillary_length, double void_area,
                     const bc_bath_def *def)
 {
     int s;
     if ((s = bc_check_positive("radius", radius, "m")) ||
-        (s = bc_check_range("h_apex", h_apex, "m", 0.0, false, radius, true)) ||
         (s = bc_check_positive("capillary_length", capillary_length, "m")))
         return s;
+    double h_apex = 0.0;
+    if (film) {
+        if ((s = bc_check_nonnegative("film.h_i", film->h_i, "m")) ||
+            (s = bc_check_nonnegative("film.tau", film->tau, "")))
+            return s;
+        h_apex = bc_film_apex(film);
+        if (!(h_apex < radius))
+            return bc_error(BC_ERR_INVALID,
+                            "film apex h_apex = %g m (h_i = %g m, tau = %g): must be < radius = "
+                            "%g m",
+                            h_apex, film->h_i, film->tau, radius);
+    }
+    /* The void lies inside the film, whose thinnest part is the apex: at most the disc of
+     * radius R - h_apex, reached by a film that has not drained at all. */
     double disc = BC_PI * (radius - h_apex) * (radius - h_apex);
-    if (!(isfinite(void_area) && void_area > 0 && void_area < disc))
+    if (!(isfinite(void_area) && void_area > 0 && void_area <= disc))
         return bc_error(BC_ERR_INVALID,
-                        "void_area = %g m^2: must be in (0, %g) m^2, the disc inside the apex "
+                        "void_area = %g m^2: must be in (0, %g] m^2, the disc inside the apex "
                         "film, pi (radius - h_apex)^2",
                         void_area, disc);
     if (def->steps < BATH_MIN_STEPS || def->steps > BC_BATH_MAX_POINTS - 1)
@@ -748,17 +900,22 @@ static void fill_result(const problem *p, const evaluation *e, const trajectory 
 int bc_cast_bath_solve(double radius, const bc_film *film, double capillary_length,
                        double void_area, const bc_bath_def *def, bc_bath *out)
 {
-    double h_apex = film ? bc_film_apex(film) : 0.0;
     if (!out)
         return bc_error(BC_ERR_INVALID, "bath: missing result");
     bc_bath_def d = def ? *def : bc_bath_def_default();
-    int s = validate(radius, h_apex, capillary_length, void_area, &d);
+    if (film && film->h_i == 0)
+        film = NULL;
+    int s = validate(radius, film, capillary_length, void_area, &d);
     if (s) {
         fill_nan(out, s);
         return s;
     }
     fill_nan(out, BC_ERR_NO_CONVERGENCE);
+    double h_apex = film ? bc_film_apex(film) : 0.0;
     problem p;
+    p.film.h_i = film ? film->h_i / radius : 0.0;
+    p.film.tau = film ? film->tau : 0.0;
+    p.panels = 0;
     p.hh = h_apex / radius;
     p.b = (radius / capillary_length) * (radius / capillary_length);
     p.A = void_area / (radius * radius);
@@ -804,9 +961,14 @@ int bc_cast_bath_solve(double radius, const bc_film *film, double capillary_leng
     bool stored = true;
     int it = 0;
     bool converged = cur.residual <= d.tolerance;
+    /* The cheaper Jacobian (fewer steps) is 1e-7 off; when the problem is ill-conditioned
+     * (a vanishing bath near the bottom, where the void area hardly depends on psi*) that
+     * error stalls Newton: then the sensitivities use the full step count. */
+    bool full = false;
+    int stalls = 0;
     while (!converged && it < d.max_iterations) {
         double du[3] = {-cur.F[0], -cur.F[1], -cur.F[2]};
-        if (!jacobian(&p, &cur) || !solve3(cur.J, du))
+        if (!jacobian(&p, &cur, full) || !solve3(cur.J, du))
             break;
         /* Keep each step in the region where the linearisation can be trusted. */
         double scale = 1.0;
@@ -827,10 +989,27 @@ int bc_cast_bath_solve(double radius, const bc_film *film, double capillary_leng
         }
         it++;
         stored = accepted;
-        if (!accepted)
+        if (!accepted && full)
             break;
+        if (!accepted || trial.phi > 1e-2 * cur.phi)
+            full = true;
+        if (!accepted)
+            continue;
+        /* Accepted, but the residual hardly falls (a short step): the ill-conditioned
+         * case, for the polish below. */
+        bool slow = trial.phi > 0.25 * cur.phi;
         cur = trial;
         converged = cur.residual <= d.tolerance;
+        if (!converged && slow && ++stalls >= 3)
+            break;
+    }
+    if (!converged && it < d.max_iterations) {
+        evaluation pol = cur;
+        if (polish(&p, &pol, &path, d.tolerance, d.max_iterations - it, &it)) {
+            cur = pol;
+            converged = cur.residual <= d.tolerance;
+        }
+        stored = false;
     }
     if (!stored)
         evaluate(&p, cur.u, &path, &cur);

@@ -133,15 +133,14 @@ int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
     if (r->ca < 1e-3 || r->ca > 10)
         r->flags |= BC_FLAG_CA_OUTSIDE_DATA;
 
-    /* A film that has not forgotten its start can hold all the deposited liquid in the
-     * similarity shape: then there is no bath, and the limit of the largest void is kept
-     * with the flags that say so. */
+    /* With the exact film the bath nearly always forms; when it would hold less than the
+     * solver resolves (about 1e-13 of the void), the largest-void limit is kept, flagged. */
     double void_area = BC_PI * (R - r->h_i) * (R - r->h_i);
     r->film.h_i = r->h_i;
     r->film.tau = m->density * g * r->h_i * r->h_i * j / R;
     s = bc_cast_bath_solve(R, &r->film, r->capillary_length, void_area, &d->bath, &r->bath);
     if (s == BC_ERR_INFEASIBLE && r->bath.n > 1) {
-        r->flags |= BC_FLAG_NO_BATH | BC_FLAG_DRAINAGE_MEMORY;
+        r->flags |= BC_FLAG_NO_BATH;
         bc_clear_error();
     } else if (s) {
         return bc_error_context(s, "bath: ");

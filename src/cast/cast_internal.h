@@ -5,7 +5,7 @@
 #include "bubblecast/cast.h"
 
 /* Fill r->n, r->psi[], r->h[] (samples of the matched profile over [0, pi], points
- * samples) from r->radius, r->h_f and the solved r->bath; may set BC_FLAG_VOID_OFF_CENTRE
+ * samples) from r->radius, the drained film r->film and the solved r->bath; may set BC_FLAG_VOID_OFF_CENTRE
  * in r->flags. Implemented in profile.c. */
 int bc_cast_profile_fill(bc_cast_result *r, int points);
 

@@ -152,7 +152,7 @@ int bc_cast_wait_for_thickness(const bc_material *m, double radius, double gravi
  * the variable s = sin(psi)^(2/3) (so sin^2 psi = s^3), F = (3/2) s sum_k P_k s^(3k) with
  * P_k = (1/2)_k / (k! (3k+1)), used below 0.1 for s^3 (16 terms leave 3e-19). All the
  * coefficients are positive (no cancellation); they were computed once to 21 digits. */
-#define F_TERMS 17
+#define F_TERMS         17
 #define BETA_THIRD_HALF 4.206546315976362783525 /* B(1/3, 1/2) */
 
 static const double apex_series[F_TERMS] = {
@@ -369,8 +369,7 @@ static double newton_mid(double psi0, double lo, double hi, double tau, double t
             next = 0.5 * (lo + hi);
         double step = fabs(next - psi0);
         psi0 = next;
-        if ((newton && step <= 1e-9 * psi0 && step * step <= 1e-17 * psi0) ||
-            hi - lo <= 4e-16 * hi)
+        if ((newton && step <= 1e-9 * psi0 && step * step <= 1e-17 * psi0) || hi - lo <= 4e-16 * hi)
             break;
     }
     return psi0;

@@ -27,7 +27,7 @@
  * along the characteristics dpsi/dT = 3 a_g sin(psi) H^2 the flux sin(psi) H^3 is
  * constant, which gives the exact solution from a uniform start and the late-time shape
  * h/h(0) -> g(psi) (bc_cast_film_shape), the memory of the start decaying like
- * (h(0)/h_i)^6 for the shape (the apex keeps it at order (h(0)/h_i)^2).
+ * F(psi)^3 (h(0)/h_i)^8 / 54 for the shape (the apex keeps it at order (h(0)/h_i)^2).
  *
  * Domain and boundaries: 0 <= psi <= psi_max < pi. At the apex, symmetry (zero flux,
  * mirrored ghost cells: h_psi = h_psipsipsi = 0). At psi_max, free outflow: the gravity

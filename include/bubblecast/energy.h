@@ -1,0 +1,151 @@
+/* bubblecast: the energy model of inflation, the curvature kappa(P) of a long actuator
+ * computed from its wall-thickness profile.
+ *
+ * A long tube with closed ends, bent to a uniform curvature kappa by an internal pressure
+ * P. The thick lower part (the base) is a linear beam, E = 3 G; the thin upper wall (the
+ * membrane) is an incompressible neo-Hookean membrane that inflates to a circular arc on
+ * the chord between its clamped edges, its axial stretch set by the beam kinematics at its
+ * current height. The total potential energy per unit length,
+ *
+ *     Pi = (E/2) (A_b eps^2 + I_b kappa^2) + sum_i V_i W(lambda_i, lambda_z,i) - P V,
+ *
+ * (V the void volume per unit length, with the end caps) is minimised by Newton's method
+ * over a few unknowns, with continuation in P and a clean stop at the membrane's limit
+ * point (the pressure maximum of the inflating arc). Three variants:
+ *
+ *   BC_ENERGY_BULGE        default: the base contracts laterally as an incompressible
+ *                          beam (its void wall and the membrane's edges move with it), the
+ *                          membrane's thickness follows the profile with a hoop stretch per
+ *                          segment, and each segment's axial stretch is taken at its current
+ *                          height in the bulge;
+ *   BC_ENERGY_BULGE_RIGID  the same membrane on a base that does not contract laterally;
+ *   BC_ENERGY_ARC          the simple model of PHYSICS.md: a uniform membrane h_f with one
+ *                          hoop stretch, its axial stretch at its reference centroid, on a
+ *                          rigid base.
+ *
+ * In p = P R / (G h_f) and k = kappa R^2 / h_f the result depends on p alone as h_f/R -> 0
+ * (the paper's collapse). Derivation, validation and the comparison with the paper's
+ * scaling law (inflate.h): docs/models/inflate_energy.md. */
+#ifndef BUBBLECAST_ENERGY_H
+#define BUBBLECAST_ENERGY_H
+
+#include "bubblecast/base.h"
+#include "bubblecast/section.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define BC_ENERGY_MAX_SEGMENTS 32
+#define BC_ENERGY_MAX_UNKNOWNS (BC_ENERGY_MAX_SEGMENTS + 2)
+
+typedef enum bc_energy_variant {
+    BC_ENERGY_BULGE = 0,       ///< incompressible base, graded membrane, axial stretch in the bulge
+    BC_ENERGY_ARC = 1,         ///< PHYSICS.md's simple arc on a rigid base
+    BC_ENERGY_BULGE_RIGID = 2, ///< the bulge on a base that does not contract laterally
+} bc_energy_variant;
+
+/* Where the membrane ends and the base begins. */
+typedef enum bc_energy_edge {
+    BC_ENERGY_EDGE_THICKNESS = 0, ///< where h(psi) first reaches edge_ratio h(0)
+    BC_ENERGY_EDGE_CAST = 1,      ///< the profile's psi* (profile->membrane_half_angle)
+    BC_ENERGY_EDGE_ANGLE = 2,     ///< the half-angle edge_angle
+} bc_energy_edge;
+
+typedef struct bc_energy_def {
+    int variant;        ///< bc_energy_variant, typ. BC_ENERGY_BULGE
+    int edge;           ///< bc_energy_edge, typ. BC_ENERGY_EDGE_THICKNESS
+    double edge_ratio;  ///< membrane edge where h = edge_ratio h(0) [-], typ. 3 (> 1)
+    double edge_angle;  ///< membrane half-angle for BC_ENERGY_EDGE_ANGLE [rad], in (0, 3 pi/4]
+    int segments;       ///< membrane segments of the bulge variants, typ. 16 (1..32); the arc
+                        ///< has one. The error falls as segments^-2.
+    double tolerance;   ///< relative Newton step at convergence [-], typ. 1e-10
+    int max_iterations; ///< Newton iterations per solve, typ. 50
+} bc_energy_def;
+
+bc_energy_def bc_energy_def_default(void);
+
+/* A profile prepared for the solver: section properties computed once (Gauss-Legendre
+ * quadrature of the interpolated profile), so that a point costs only the Newton solve.
+ * Plain data; the fields below the SI ones are the solver's, in units of R. */
+typedef struct bc_energy_model {
+    int variant;                ///< bc_energy_variant
+    double radius;              ///< outer radius R [m]
+    double membrane_thickness;  ///< h_f = h(0), the apex thickness, the scale of p and k [m]
+    double membrane_half_angle; ///< psi_m, the membrane's half-angle [rad]
+    double base_area;           ///< A_b, the solid outside |psi| < psi_m [m^2]
+    double base_centroid_y;     ///< y_b, height of its centroid above the axis [m]
+    double base_second_moment;  ///< I_b about its horizontal centroidal axis [m^4]
+    double void_area;           ///< A_v [m^2]
+    double void_first_moment;   ///< S_v, first moment of the void about y = y_b [m^3]
+    double membrane_length;     ///< reference mid-surface length, edge to edge [m]
+    double chord_half_width;    ///< half the distance between the membrane's edges [m]
+    double chord_height;        ///< height of the edges above y_b [m]
+    double tolerance;           ///< from the def [-]
+    int max_iterations;         ///< from the def
+    /* Solver data, lengths in units of R. */
+    int segments;                             ///< membrane segments per half
+    double seg_length[BC_ENERGY_MAX_SEGMENTS]; ///< reference length of segment i of a half [R]
+    double seg_volume[BC_ENERGY_MAX_SEGMENTS]; ///< reference volume of the pair i, 2 h dl [R^2]
+    double half_length;                       ///< sum of seg_length [R]
+    double a, yc;                             ///< chord half-width, edge height - y_b [R]
+    double theta0, area0;                     ///< reference arc's half-angle [rad], segment [R^2]
+    double region_area, region_moment;        ///< void below the chord: area, moment [R^2, R^3]
+    double arc_height;                        ///< arc variant: membrane centroid - y_b [R]
+    double ab, ib;                            ///< A_b [R^2], I_b [R^4]
+} bc_energy_model;
+
+int bc_energy_prepare(const bc_energy_def *def, const bc_profile *profile, bc_energy_model *out);
+
+/* One equilibrium. Always filled; NaN and converged = 0 on failure. */
+typedef struct bc_energy_point {
+    double pressure;             ///< P [Pa] (the limit pressure at a limit point)
+    double kappa;                ///< curvature, membrane on the convex side [1/m]
+    double hoop_stretch;         ///< membrane length over its reference length [-]
+    double axial_strain;         ///< eps, axial strain at the base centroid [-]
+    double membrane_stretch_max; ///< largest principal stretch in the membrane [-]
+    int limit_point;             ///< 1 if this is the limit point (pressure maximum)
+    int converged;               ///< 1 if the solve converged
+    int iterations;              ///< Newton iterations spent on this point
+    double residual;             ///< last relative Newton step [-]
+} bc_energy_point;
+
+/* The stable equilibrium at pressure P [Pa] >= 0, reached by continuation from P = 0;
+ * G = shear modulus [Pa]. BC_LIMIT_POINT if P exceeds the limit pressure: *point then
+ * holds the limit point. */
+int bc_energy_model_curvature(const bc_energy_model *m, double shear_modulus, double pressure,
+                              bc_energy_point *point);
+
+/* The same, and the solver's unknowns x[0..bc_energy_model_unknowns(m) - 1]: the hoop
+ * strains lambda_i - 1 of the segments, then eps, then kappa R. */
+int bc_energy_model_state(const bc_energy_model *m, double shear_modulus, double pressure,
+                          double *x, bc_energy_point *point);
+
+/* n points at P_i = p_max (i + 1) / n [Pa]; *count gets the number written. At a limit
+ * point below p_max the last point written is the limit point and BC_LIMIT_POINT is
+ * returned. */
+int bc_energy_model_sweep(const bc_energy_model *m, double shear_modulus, double p_max, int n,
+                          bc_energy_point *points, int *count);
+
+/* The limit point: the largest pressure of the stable branch. */
+int bc_energy_model_limit(const bc_energy_model *m, double shear_modulus, bc_energy_point *point);
+
+/* Number of unknowns of the Newton solve. */
+int bc_energy_model_unknowns(const bc_energy_model *m);
+
+/* Pi [J/m] at the unknowns x, its gradient [J/m] and Hessian (row-major, n x n) [J/m] with
+ * respect to x (either may be NULL). BC_ERR_INVALID if x is outside the model's domain
+ * (the membrane shorter than its chord, or a stretch <= 0). */
+int bc_energy_model_potential(const bc_energy_model *m, double shear_modulus, double pressure,
+                              const double *x, double *pi, double *gradient, double *hessian);
+
+/* Conveniences that prepare the profile and solve. */
+int bc_energy_curvature(const bc_energy_def *def, const bc_profile *profile, double shear_modulus,
+                        double pressure, bc_energy_point *point);
+int bc_energy_sweep(const bc_energy_def *def, const bc_profile *profile, double shear_modulus,
+                    double p_max, int n, bc_energy_point *points, int *count);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,152 @@
+/* bubblecast: finite-strain finite elements of the inflated cross-section.
+ *
+ * A long tube of outer radius R, wall thickness h(psi) along the rays from its axis (a
+ * bc_profile), closed at its ends, inflated by a pressure P and bent to a uniform
+ * curvature. The 3D problem reduces exactly (away from the ends) to the cross-section plus
+ * two global unknowns, the axial stretch lambda0 and the curvature kappa: a point of the
+ * section maps in-plane (X, Y) -> (x, y) and is stretched along the axis by
+ *     lambda_z = lambda0 (1 + kappa y).
+ * The solver makes Pi = int W(F) dA0 - P V stationary (V the void volume per reference
+ * length), so the closed ends are natural conditions: the wall carries the caps' force
+ * P A_void and moment. Incompressible neo-Hookean, Mooney-Rivlin or Gent material; Q2/P1
+ * mixed elements (exact incompressibility, no locking); Newton with a consistent tangent;
+ * pseudo-arclength continuation in (state, P) that traces and reports a pressure limit
+ * point. Equations, conventions and validation: the opening comment of src/inflate/fem.c.
+ *
+ * Conventions. Origin on the tube axis, y up, psi the central angle from the top (the
+ * membrane is on top, psi = 0). The bottom point of the outer surface is held at
+ * y = -R: the deformed line y = 0, at height R above the bottom of the tube, is "the
+ * axis". kappa is the curvature of the axis in the bent configuration, the reciprocal of
+ * its bend radius (angle turned per deformed length), positive when the actuator bends
+ * away from its membrane (the membrane on the convex side, the centre of curvature below).
+ * lambda0 is the axial stretch of the axis. */
+#ifndef BUBBLECAST_FEM_H
+#define BUBBLECAST_FEM_H
+
+#include "bubblecast/base.h"
+#include "bubblecast/section.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum bc_fem_model {
+    BC_FEM_NEO_HOOKEAN = 0,   ///< W = (G/2)(I1 - 3)
+    BC_FEM_MOONEY_RIVLIN = 1, ///< W = C10 (I1 - 3) + C01 (I2 - 3), G = 2 (C10 + C01)
+    BC_FEM_GENT = 2,          ///< W = -(G Jm / 2) ln(1 - (I1 - 3) / Jm)
+} bc_fem_model;
+
+typedef struct bc_fem_def {
+    int model;              ///< bc_fem_model, typ. BC_FEM_NEO_HOOKEAN
+    double shear_modulus;   ///< G for neo-Hookean and Gent [Pa], typ. 1.72e5 (VPS-16)
+    double c10;             ///< Mooney-Rivlin C10 [Pa], typ. 6.88e4 (> 0)
+    double c01;             ///< Mooney-Rivlin C01 [Pa], typ. 1.72e4 (>= 0)
+    double jm;              ///< Gent locking parameter (I1 - 3)_max [-], typ. 30 (> 0)
+    int elements_around;    ///< elements along psi over the half section [0, pi], typ. 16
+                            ///< (4..2048); 12 x 2 is within 0.1% of the converged curvature
+                            ///< of a cast section, 1% near its limit point (tests)
+    int elements_through;   ///< element layers through the wall, typ. 2 (1..32)
+    double grading;         ///< g in the angular element density (h_max / h(psi))^g [-],
+                            ///< 0: uniform in psi, typ. 0.5 (0..3)
+    double stretch_fixed;   ///< prescribed lambda0 [-]; NaN: free (capped ends), typ. NaN
+    double kappa_fixed;     ///< prescribed kappa [1/m]; NaN: free, typ. NaN
+    double tolerance;       ///< Newton: largest component of the gradient of Pi / (G R^2)
+                            ///< in scaled variables (lengths / R, pressures / G) [-],
+                            ///< typ. 1e-10
+    int max_iterations;     ///< Newton iterations per continuation step, typ. 25
+    int newton_target;      ///< iterations per step aimed at by the step control, typ. 4
+    double step_initial;    ///< first arc-length step, scaled norm (below) [-], typ. 0.05
+    double step_min;        ///< smallest arc-length step before giving up [-], typ. 1e-7
+    double step_max;        ///< largest arc-length step [-], typ. 0.25
+    int max_steps;          ///< continuation steps per solve or sweep, typ. 5000
+    double limit_tolerance; ///< a limit point is located to this fraction of the arc-length
+                            ///< step that brackets it [-], typ. 1e-6
+} bc_fem_def;
+/* The arc-length norm: ds^2 = rms(du / R)^2 + dlambda0^2 + (R dkappa)^2
+ * + (dP R / (G h_min))^2, h_min the thinnest wall. */
+
+bc_fem_def bc_fem_def_default(void);
+
+/* One solved state. Quantities per reference length are of the whole section. */
+typedef struct bc_fem_point {
+    double pressure;          ///< P [Pa]
+    double kappa;             ///< curvature of the axis (y = 0) [1/m], > 0 away from membrane
+    double kappa_centroid;    ///< curvature of the fibre through the solid's deformed
+                              ///< centroid, kappa / (1 + kappa y_c) [1/m]
+    double stretch_axial;     ///< lambda0: axial stretch of the axis [-]
+    double stretch_max;       ///< largest principal stretch anywhere in the section [-]
+    double volume_per_length; ///< void volume per reference length,
+                              ///< lambda0 int_void (1 + kappa y) da [m^2]
+    double void_area;         ///< deformed in-plane area of the void [m^2]
+    double axial_force;       ///< end force carried beyond the caps' P A_void: 0 when
+                              ///< lambda0 is free, the reaction when prescribed [N]
+    double moment;            ///< end moment about the axis beyond the caps' moment: 0
+                              ///< when kappa is free, the reaction when prescribed [N m]
+    double energy;            ///< Pi = strain energy - P V per reference length [J/m]
+    int iterations;           ///< Newton iterations of the solve that gave this point
+    double residual;          ///< its final scaled residual (see bc_fem_def.tolerance) [-]
+    int converged;            ///< 1 if the residual met the tolerance
+    int limit_point;          ///< 1 if this is a pressure limit point (dP/ds = 0)
+} bc_fem_point;
+
+/* Statistics of a solve or sweep; always filled, also on failure. */
+typedef struct bc_fem_stats {
+    int iterations;        ///< Newton iterations in total
+    int steps;             ///< accepted continuation steps
+    int rejected;          ///< rejected (shortened) continuation steps
+    double residual;       ///< last scaled residual [-]
+    double time_s;         ///< wall-clock time [s]
+    double limit_pressure; ///< pressure of the limit point reached [Pa], NaN if none
+    int status;            ///< the returned status
+} bc_fem_stats;
+
+/* Mesh and system sizes. */
+typedef struct bc_fem_info {
+    int elements;         ///< Q2 elements of the half section
+    int nodes;            ///< nodes of the half section
+    int dofs;             ///< unknowns: displacements, element pressures, lambda0, kappa
+    int bandwidth;        ///< half-bandwidth of the banded block
+    double solid_area;    ///< area of the meshed solid (whole section, reference) [m^2]
+    double void_area;     ///< area of the meshed void (whole section, reference) [m^2]
+    double min_thickness; ///< thinnest wall h_min [m]
+} bc_fem_info;
+
+typedef struct bc_fem bc_fem;
+
+/* Mesh the profile and allocate every workspace; the object starts in the reference state
+ * (P = 0, undeformed, lambda0 = stretch_fixed if given). BC_ERR_INVALID names the field. */
+int bc_fem_create(const bc_fem_def *def, const bc_profile *profile, bc_fem **out);
+void bc_fem_destroy(bc_fem *fem);
+
+/* Back to the reference state. */
+void bc_fem_reset(bc_fem *fem);
+
+/* Solve at pressure P [Pa] from the current state, following the branch by continuation.
+ * BC_LIMIT_POINT if the branch turns back at a pressure limit before P: *point (may be
+ * NULL) is then the limit point and the state stays there. BC_ERR_NO_CONVERGENCE with the
+ * last converged state in *point. *stats may be NULL. */
+int bc_fem_solve(bc_fem *fem, double pressure, bc_fem_point *point, bc_fem_stats *stats);
+
+/* From the reference state, the branch at P_k = p_max k / points, k = 1..points, written to
+ * out (capacity points); *count gets the number written. If the branch reaches a pressure
+ * limit point before p_max, the points below it are followed by the limit point itself
+ * (limit_point = 1) and the call returns BC_LIMIT_POINT (stats->limit_pressure is its
+ * pressure). *stats may be NULL. */
+int bc_fem_sweep(bc_fem *fem, double p_max, int points, bc_fem_point *out, int *count,
+                 bc_fem_stats *stats);
+
+/* The current state as a point. */
+int bc_fem_current(const bc_fem *fem, bc_fem_point *point);
+
+/* The deformed outlines [m] of the whole section: the outer boundary in x[0..n), y[0..n)
+ * and the void in x[n..2n), y[n..2n), each a closed counterclockwise polygon (first point
+ * at the top, not repeated) through the element nodes; n = 4 elements_around, *count =
+ * 2 n. BC_ERR_INVALID if capacity < 2 n (*count still gets 2 n). */
+int bc_fem_deformed_outline(const bc_fem *fem, double *x, double *y, int capacity, int *count);
+
+int bc_fem_get_info(const bc_fem *fem, bc_fem_info *info);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -154,6 +154,14 @@ static void draw(cairo_t *cr, const bc_cast_result *c, double size, const double
     cairo_arc(cr, f.cx, f.cy, 2 * rpx, -psi - 0.5 * BC_PI, psi - 0.5 * BC_PI);
     cairo_close_path(cr);
     cairo_clip(cr);
+    /* ... and outside the film's thinnest inner radius, so that a void lying above the
+     * axis does not tint the bath inside the wedge. */
+    double r_in = (c->radius - bc_cast_thickness_at(c, psi)) * f.k;
+    cairo_new_path(cr);
+    cairo_arc(cr, f.cx, f.cy, 2 * rpx, 0, 2 * BC_PI);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, f.cx, f.cy, fmax(0.0, 0.999 * r_in), 0, 2 * BC_PI);
+    cairo_clip(cr);
     solid_path(cr, &f, c->radius, vx, vy, nv);
     rgb(cr, g_film_fill);
     cairo_fill(cr);

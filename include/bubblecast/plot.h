@@ -47,6 +47,11 @@ void bc_plot_destroy(bc_plot *p);
 int bc_plot_add(bc_plot *p, const double *x, const double *y, int n, const char *label,
                 bc_plot_style style);
 
+/* The same with the palette's colour number color (>= 0), so that several curves (the
+ * outer and inner boundaries of one shape) share a colour; -1 is bc_plot_add's choice. */
+int bc_plot_add_colored(bc_plot *p, const double *x, const double *y, int n, const char *label,
+                        bc_plot_style style, int color);
+
 /* Save as .png, .svg or .pdf (by extension); BC_ERR_IO or BC_ERR_INVALID otherwise. */
 int bc_plot_save(const bc_plot *p, const char *path);
 

@@ -153,6 +153,12 @@ void bc_plot_destroy(bc_plot *p)
 int bc_plot_add(bc_plot *p, const double *x, const double *y, int n, const char *label,
                 bc_plot_style style)
 {
+    return bc_plot_add_colored(p, x, y, n, label, style, -1);
+}
+
+int bc_plot_add_colored(bc_plot *p, const double *x, const double *y, int n, const char *label,
+                        bc_plot_style style, int color)
+{
     if (!p)
         return bc_error(BC_ERR_INVALID, "bc_plot_add: plot must not be NULL");
     if (!x || !y)
@@ -176,7 +182,7 @@ int bc_plot_add(bc_plot *p, const double *x, const double *y, int n, const char 
     curve c = {0};
     c.n = n;
     c.style = style;
-    c.index = p->count;
+    c.index = color >= 0 ? color : p->count;
     c.x = bc_malloc((size_t)n * sizeof(double));
     c.y = bc_malloc((size_t)n * sizeof(double));
     int s = BC_OK;

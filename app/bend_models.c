@@ -1,6 +1,7 @@
 /* The inflation models as the bend command runs them, and what it prints and writes. */
 #include "bend_models.h"
 
+#include "bubblecast/fem.h"
 #include "bubblecast/plot.h"
 
 #include <math.h>
@@ -42,6 +43,73 @@ static void run_scaling(const bend_input *in, bend_curve *c)
         snprintf(c->message, sizeof c->message, "%s", bc_last_error());
 }
 
+/* The FEM follows the branch from the reference state through the pressures in order, by
+ * continuation; a pressure limit point ends the curve and is reported. The deformed
+ * outlines at up to BEND_SHAPES pressures are kept for the pictures. */
+static void run_fem(const bend_input *in, bend_curve *c)
+{
+    bc_fem_def def = bc_fem_def_default();
+    def.shear_modulus = in->shear_modulus;
+    def.c10 = 0.4 * in->shear_modulus;
+    def.c01 = 0.1 * in->shear_modulus;
+    bc_fem *fem = NULL;
+    if ((c->status = bc_fem_create(&def, &in->profile, &fem)) != BC_OK) {
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        return;
+    }
+    c->kappa = array(in->np);
+    c->stretch_axial = array(in->np);
+    c->stretch_max = array(in->np);
+    c->volume = array(in->np);
+    int want[BEND_SHAPES] = {in->np / 3, (2 * in->np) / 3, in->np - 1};
+    for (int i = 0; i < in->np; i++) {
+        bc_fem_point pt;
+        bc_fem_stats st;
+        int s = bc_fem_solve(fem, in->pressure[i], &pt, &st);
+        c->iterations += st.iterations;
+        if (s != BC_OK && s != BC_LIMIT_POINT) {
+            c->status = s;
+            snprintf(c->message, sizeof c->message, "at P = %g Pa: %s", in->pressure[i],
+                     bc_last_error());
+            break;
+        }
+        if (s == BC_LIMIT_POINT) {
+            c->status = BC_LIMIT_POINT;
+            c->has_limit = true;
+            c->limit_pressure = pt.pressure;
+            c->limit_kappa = pt.kappa;
+            snprintf(c->message, sizeof c->message,
+                     "the branch turns back at a pressure limit point, P = %.6g Pa: no "
+                     "equilibrium on it beyond",
+                     pt.pressure);
+            want[BEND_SHAPES - 1] = -2;
+        }
+        if (s == BC_OK) {
+            c->kappa[i] = pt.kappa;
+            c->stretch_axial[i] = pt.stretch_axial;
+            c->stretch_max[i] = pt.stretch_max;
+            c->volume[i] = pt.volume_per_length;
+            c->points = i + 1;
+        }
+        for (int k = 0; k < BEND_SHAPES; k++) {
+            bool take = (want[k] == i && s == BC_OK) || (want[k] == -2 && k == BEND_SHAPES - 1);
+            if (!take || c->shapes >= BEND_SHAPES)
+                continue;
+            bend_shape *sh = &c->shape[c->shapes];
+            int n = 0;
+            if (bc_fem_deformed_outline(fem, sh->x, sh->y, BEND_SHAPE_POINTS, &n) == BC_OK) {
+                sh->n = n;
+                sh->pressure = pt.pressure;
+                c->shapes++;
+            }
+            want[k] = -1;
+        }
+        if (s == BC_LIMIT_POINT)
+            break;
+    }
+    bc_fem_destroy(fem);
+}
+
 static void not_available(bend_curve *c)
 {
     c->status = BC_ERR_INVALID;
@@ -64,6 +132,8 @@ int bend_run(const bend_input *in, unsigned models, bend_result *out)
         double t0 = now();
         if (m == 0)
             run_scaling(in, c);
+        else if (m == 2)
+            run_fem(in, c);
         else
             not_available(c);
         c->seconds = now() - t0;
@@ -309,6 +379,62 @@ static int write_plots(const char *dir, const bend_input *in, const bend_result 
     return s;
 }
 
+/* A closed polygon as a plot curve (the first point repeated at the end). */
+static void add_polygon(bc_plot *p, const double *x, const double *y, int n, double scale,
+                        const char *label, bc_plot_style style, int color)
+{
+    double *px = array(n + 1), *py = array(n + 1);
+    for (int i = 0; i <= n; i++) {
+        px[i] = x[i % n] * scale;
+        py[i] = y[i % n] * scale;
+    }
+    bc_plot_add_colored(p, px, py, n + 1, label, style, color);
+    free(px);
+    free(py);
+}
+
+/* The cross-section at rest and deformed by the FEM at a few pressures, to scale. */
+static int write_sections(const char *dir, const bend_input *in, const bend_curve *c)
+{
+    if (c->shapes == 0)
+        return CLI_OK;
+    bc_plot_def d = bc_plot_def_default();
+    d.title = "Deformed cross-section (FEM)";
+    d.xlabel = "x [mm]";
+    d.ylabel = "y [mm]";
+    d.equal_aspect = 1;
+    d.height = 560;
+    bc_plot *p = NULL;
+    if (bc_plot_create(&d, &p))
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    int m = in->profile.n, n = 2 * m - 2;
+    double *vx = array(n), *vy = array(n), *ox = array(361), *oy = array(361);
+    int count = 0;
+    for (int i = 0; i < 361; i++) {
+        ox[i] = in->radius * sin(i * 3.141592653589793 / 180);
+        oy[i] = in->radius * cos(i * 3.141592653589793 / 180);
+    }
+    add_polygon(p, ox, oy, 360, 1e3, "at rest", BC_PLOT_DASHED, 0);
+    if (bc_section_outline_from_profile(in->radius, in->profile.psi, in->profile.h, m, vx, vy, n,
+                                        &count) == BC_OK)
+        add_polygon(p, vx, vy, count, 1e3, NULL, BC_PLOT_DASHED, 0);
+    for (int k = 0; k < c->shapes; k++) {
+        const bend_shape *sh = &c->shape[k];
+        char label[64];
+        snprintf(label, sizeof label, "P = %.3g kPa", sh->pressure / 1e3);
+        int half = sh->n / 2;
+        add_polygon(p, sh->x, sh->y, half, 1e3, label, BC_PLOT_LINE, k + 1);
+        add_polygon(p, sh->x + half, sh->y + half, half, 1e3, NULL, BC_PLOT_LINE, k + 1);
+    }
+    int s = save_plot(p, dir, "sections");
+    bc_plot_destroy(p);
+    free(vx);
+    free(vy);
+    free(ox);
+    free(oy);
+    return s;
+}
+
 int bend_write(const char *dir, int argc, char **argv, const bc_design *design,
                const bend_input *in, const bend_result *r)
 {
@@ -335,6 +461,8 @@ int bend_write(const char *dir, int argc, char **argv, const bc_design *design,
         return CLI_FAILED;
     }
     int s = write_plots(dir, in, r);
+    if (s == CLI_OK)
+        s = write_sections(dir, in, &r->curve[2]);
     if (s) {
         cJSON_Delete(result);
         return s;

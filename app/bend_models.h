@@ -26,6 +26,16 @@ typedef struct bend_input {
     double length;              ///< actuator length for the bending coefficient [m], or NaN
 } bend_input;
 
+#define BEND_SHAPES       3
+#define BEND_SHAPE_POINTS 16384
+
+/* A deformed cross-section: the outer boundary in [0, n/2), the void in [n/2, n). */
+typedef struct bend_shape {
+    double pressure; ///< [Pa]
+    int n;
+    double x[BEND_SHAPE_POINTS], y[BEND_SHAPE_POINTS]; ///< [m]
+} bend_shape;
+
 typedef struct bend_curve {
     const char *name;      ///< "scaling", "energy", "fem"
     bool ran;              ///< the model was asked for
@@ -44,6 +54,8 @@ typedef struct bend_curve {
     int iterations;        ///< solver iterations in all
     double seconds;        ///< wall time of the model
     char message[512];     ///< why it stopped, if it did
+    int shapes;            ///< deformed sections kept (fem)
+    bend_shape shape[BEND_SHAPES];
 } bend_curve;
 
 typedef struct bend_result {

@@ -319,7 +319,7 @@ int bc_cmd_bend(int argc, char **argv)
     for (int i = 0; i < o.np; i++)
         in.pressure[i] = o.np == 1 ? o.p1 : o.p0 + (o.p1 - o.p0) * i / (o.np - 1);
     in.length = o.length;
-    bend_result res;
+    static bend_result res;
     s = bend_run(&in, o.models, &res);
     if (s == CLI_OK && o.out_dir)
         s = bend_write(o.out_dir, argc, argv, &o.design, &in, &res);

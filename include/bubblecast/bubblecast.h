@@ -4,6 +4,8 @@
 
 #include "bubblecast/base.h"
 #include "bubblecast/cast.h"
+#include "bubblecast/fem.h"
+#include "bubblecast/inflate.h"
 #include "bubblecast/io.h"
 #include "bubblecast/material.h"
 #include "bubblecast/plot.h"

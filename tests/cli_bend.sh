@@ -53,6 +53,27 @@ if "$cli" bend --profile "$tmp/prof.csv" --radius 2.4mm --model scaling --pressu
   ok "measured profile"; else bad "measured profile: $(cat "$tmp/err")"; fi
 if "$cli" bend --section uniform --thickness 0.3mm --model scaling --pressure 10kPa > /dev/null 2>"$tmp/err"; then ok "uniform section"; else bad "uniform: $(cat "$tmp/err")"; fi
 
+# The FEM: an annulus never bends; a cast section bends away from its membrane and reaches
+# a pressure limit point, reported with the points below it; deformed sections drawn.
+"$cli" bend --section uniform --thickness 0.4mm --radius 1.6mm --material VPS-16 --model fem \
+   --pressure 0:30kPa:4 --format json > "$tmp/a.json" 2> "$tmp/err"
+if $py -c "
+import json; j = json.load(open('$tmp/a.json')); f = j['fem']
+assert f['status'] == 'BC_OK' and len(f['kappa']) == 4
+assert all(abs(k) * 1.6e-3 < 1e-9 for k in f['kappa']), f['kappa']
+assert f['stretch_axial'][-1] > 1 and f['volume_per_length'][-1] > f['volume_per_length'][0]"; then
+  ok "fem: the annulus does not bend"; else bad "fem annulus: $(cat "$tmp/err")"; fi
+"$cli" bend --material VPS-16 --radius 1.6mm --hf 165um --model fem,scaling --pressure 0:40kPa:9 \
+   --format json --out "$tmp/f" > "$tmp/f.json" 2> "$tmp/err"
+if $py -c "
+import json; j = json.load(open('$tmp/f.json')); f = j['fem']
+assert f['status'] == 'BC_LIMIT_POINT', f['status']
+lp = f['limit_point']; assert 15e3 < lp['pressure'] < 40e3
+k = f['kappa']; assert all(b > a for a, b in zip(k, k[1:])) and len(k) < 9
+assert all(p < lp['pressure'] for p in j['pressure'][:len(k)])"; then
+  ok "fem: limit point reported"; else bad "fem limit point: $(cat "$tmp/err")"; fi
+if [ -s "$tmp/f/sections.png" ] && [ -s "$tmp/f/sections.svg" ]; then ok "fem: deformed sections drawn"; else bad "fem: deformed sections"; fi
+
 expect_fail "bad pressure range" 2 "expected P or P0:P1:N" -- bend --pressure 0:10kPa
 expect_fail "reversed range" 2 "need 0 <= P0 <= P1" -- bend --pressure 10kPa:0:5
 expect_fail "bad model" 2 "must be scaling, energy, fem or all" -- bend --model magic

@@ -116,6 +116,25 @@ static void not_available(bend_curve *c)
     snprintf(c->message, sizeof c->message, "the %s model is not available in this build", c->name);
 }
 
+/* The bending coefficient of a computed curve: the pressure at which kappa reaches
+ * kappa_90 = pi / (2 L), by linear interpolation between the bracketing points (the
+ * curve rises there), if the curve reaches it. */
+static void bending_coefficient(const bend_input *in, bend_curve *c)
+{
+    if (isnan(in->length) || !c->kappa)
+        return;
+    double k90 = 3.141592653589793 / (2.0 * in->length);
+    for (int i = 1; i < c->points; i++) {
+        double k0 = c->kappa[i - 1], k1 = c->kappa[i];
+        if (k0 <= k90 && k90 <= k1 && k1 > k0) {
+            double t = (k90 - k0) / (k1 - k0);
+            c->pressure_90 = in->pressure[i - 1] + t * (in->pressure[i] - in->pressure[i - 1]);
+            c->coefficient = k90 / c->pressure_90;
+            return;
+        }
+    }
+}
+
 int bend_run(const bend_input *in, unsigned models, bend_result *out)
 {
     static const char *const names[BEND_MODELS] = {"scaling", "energy", "fem"};
@@ -136,6 +155,8 @@ int bend_run(const bend_input *in, unsigned models, bend_result *out)
             run_fem(in, c);
         else
             not_available(c);
+        if (m != 0)
+            bending_coefficient(in, c);
         c->seconds = now() - t0;
         if (c->status == BC_OK || c->status == BC_LIMIT_POINT)
             ok++;

@@ -1,6 +1,7 @@
 /* The inflation models as the bend command runs them, and what it prints and writes. */
 #include "bend_models.h"
 
+#include "bubblecast/energy.h"
 #include "bubblecast/fem.h"
 #include "bubblecast/plot.h"
 
@@ -110,6 +111,43 @@ static void run_fem(const bend_input *in, bend_curve *c)
     bc_fem_destroy(fem);
 }
 
+/* The energy model: the section's properties once, then a few-unknown Newton solve per
+ * pressure; a pressure limit point ends the curve and is reported. */
+static void run_energy(const bend_input *in, bend_curve *c)
+{
+    bc_energy_def def = bc_energy_def_default();
+    static bc_energy_model model;
+    if ((c->status = bc_energy_prepare(&def, &in->profile, &model)) != BC_OK) {
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        return;
+    }
+    c->kappa = array(in->np);
+    c->stretch_max = array(in->np);
+    for (int i = 0; i < in->np; i++) {
+        bc_energy_point pt;
+        int s = bc_energy_model_curvature(&model, in->shear_modulus, in->pressure[i], &pt);
+        c->iterations += pt.iterations;
+        if (s == BC_LIMIT_POINT) {
+            c->status = BC_LIMIT_POINT;
+            c->has_limit = true;
+            c->limit_pressure = pt.pressure;
+            c->limit_kappa = pt.kappa;
+            snprintf(c->message, sizeof c->message,
+                     "the branch turns back at a pressure limit point, P = %.6g Pa", pt.pressure);
+            break;
+        }
+        if (s != BC_OK) {
+            c->status = s;
+            snprintf(c->message, sizeof c->message, "at P = %g Pa: %s", in->pressure[i],
+                     bc_last_error());
+            break;
+        }
+        c->kappa[i] = pt.kappa;
+        c->stretch_max[i] = pt.membrane_stretch_max;
+        c->points = i + 1;
+    }
+}
+
 static void not_available(bend_curve *c)
 {
     c->status = BC_ERR_INVALID;
@@ -151,6 +189,8 @@ int bend_run(const bend_input *in, unsigned models, bend_result *out)
         double t0 = now();
         if (m == 0)
             run_scaling(in, c);
+        else if (m == 1)
+            run_energy(in, c);
         else if (m == 2)
             run_fem(in, c);
         else

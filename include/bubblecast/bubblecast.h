@@ -4,6 +4,7 @@
 
 #include "bubblecast/base.h"
 #include "bubblecast/cast.h"
+#include "bubblecast/energy.h"
 #include "bubblecast/fem.h"
 #include "bubblecast/inflate.h"
 #include "bubblecast/io.h"

@@ -7,17 +7,18 @@
  * the chord between its clamped edges, its axial stretch set by the beam kinematics at its
  * current height. The total potential energy per unit length,
  *
- *     Pi = (E/2) (A_b eps^2 + I_b kappa^2) + sum_i V_i W(lambda_i, lambda_z,i) - P V,
+ *     Pi = (E/2) (A_b eps^2 + I_b kappa^2) + sum_i V_i W(lambda_i, mu_i) - P V,
  *
  * (V the void volume per unit length, with the end caps) is minimised by Newton's method
- * over a few unknowns, with continuation in P and a clean stop at the membrane's limit
- * point (the pressure maximum of the inflating arc). Three variants:
+ * over a few unknowns, with continuation in P and a clean stop at the limit point (the
+ * pressure maximum where bending and membrane thinning run away). Three variants:
  *
- *   BC_ENERGY_BULGE        default: the base contracts laterally as an incompressible
- *                          beam (its void wall and the membrane's edges move with it), the
- *                          membrane's thickness follows the profile with a hoop stretch per
- *                          segment, and each segment's axial stretch is taken at its current
- *                          height in the bulge;
+ *   BC_ENERGY_BULGE        default: the section contracts laterally with the base's axial
+ *                          strain, as an incompressible solid must (then V does not change
+ *                          with eps and kappa to first order, and the bending is quadratic
+ *                          in P); the membrane's thickness follows the profile, with a hoop
+ *                          stretch per segment and each segment's axial stretch at its
+ *                          current height in the bulge;
  *   BC_ENERGY_BULGE_RIGID  the same membrane on a base that does not contract laterally;
  *   BC_ENERGY_ARC          the simple model of PHYSICS.md: a uniform membrane h_f with one
  *                          hoop stretch, its axial stretch at its reference centroid, on a
@@ -57,7 +58,7 @@ typedef struct bc_energy_def {
     int edge;           ///< bc_energy_edge, typ. BC_ENERGY_EDGE_THICKNESS
     double edge_ratio;  ///< membrane edge where h = edge_ratio h(0) [-], typ. 3 (> 1)
     double edge_angle;  ///< membrane half-angle for BC_ENERGY_EDGE_ANGLE [rad], in (0, 3 pi/4]
-    int segments;       ///< membrane segments of the bulge variants, typ. 16 (1..32); the arc
+    int segments;       ///< membrane segments of the bulge variants, typ. 12 (1..32); the arc
                         ///< has one. The error falls as segments^-2.
     double tolerance;   ///< relative Newton step at convergence [-], typ. 1e-10
     int max_iterations; ///< Newton iterations per solve, typ. 50
@@ -84,15 +85,15 @@ typedef struct bc_energy_model {
     double tolerance;           ///< from the def [-]
     int max_iterations;         ///< from the def
     /* Solver data, lengths in units of R. */
-    int segments;                             ///< membrane segments per half
+    int segments;                              ///< membrane segments per half
     double seg_length[BC_ENERGY_MAX_SEGMENTS]; ///< reference length of segment i of a half [R]
     double seg_volume[BC_ENERGY_MAX_SEGMENTS]; ///< reference volume of the pair i, 2 h dl [R^2]
-    double half_length;                       ///< sum of seg_length [R]
-    double a, yc;                             ///< chord half-width, edge height - y_b [R]
-    double theta0, area0;                     ///< reference arc's half-angle [rad], segment [R^2]
-    double region_area, region_moment;        ///< void below the chord: area, moment [R^2, R^3]
-    double arc_height;                        ///< arc variant: membrane centroid - y_b [R]
-    double ab, ib;                            ///< A_b [R^2], I_b [R^4]
+    double half_length;                        ///< sum of seg_length [R]
+    double a, yc;                              ///< chord half-width, edge height - y_b [R]
+    double theta0, area0;                      ///< reference arc's half-angle [rad], segment [R^2]
+    double region_area, region_moment;         ///< void below the chord: area, moment [R^2, R^3]
+    double arc_height;                         ///< arc variant: membrane centroid - y_b [R]
+    double ab, ib;                             ///< A_b [R^2], I_b [R^4]
 } bc_energy_model;
 
 int bc_energy_prepare(const bc_energy_def *def, const bc_profile *profile, bc_energy_model *out);

@@ -744,7 +744,459 @@ static void test_collapse(void)
     CHECK(alpha > 2);
 }
 
-/* ---- 7. Materials, outline and errors ---------------------------------------------- */
+/* ---- 7. Beyond the limit point: volume control and the traced branch -------------- */
+
+/* Below the limit point both controls have the same equilibria: the volume-controlled
+ * solve at the volume of a pressure-controlled point returns its pressure (the Lagrange
+ * multiplier) and its state, to the Newton tolerance. The reported slope dP/dV against
+ * the difference quotient of two volume solves; back down from beyond the limit (the
+ * continuation in V runs either way). */
+static void test_volume_control_matches_pressure(void)
+{
+    cast_profile(165e-6, &g_prof);
+    bc_fem *fp = make(&g_prof, 12, 2, 1e-11), *fv = make(&g_prof, 12, 2, 1e-11);
+    const double P[3] = {1.2385e4, 1.9e4, 2.3e4}; /* the limit is at 23.35 kPa */
+    bc_fem_point a, b;
+    bc_fem_stats st;
+    for (int i = 0; i < 3; i++) {
+        CHECK_OK(bc_fem_solve(fp, P[i], &a, NULL));
+        CHECK_OK(bc_fem_solve_volume(fv, a.volume_per_length, &b, &st));
+        CHECK(st.status == BC_OK && st.iterations > 0 && st.steps > 0);
+        CHECK(b.converged);
+        CHECK_REL(b.volume_per_length, a.volume_per_length, 1e-10);
+        /* P is the multiplier: its error is the residual's over the stiffness dP/dV */
+        CHECK_REL(b.pressure, a.pressure, 1e-8);
+        CHECK_REL(b.kappa, a.kappa, 1e-8);
+        CHECK_REL(b.stretch_axial, a.stretch_axial, 1e-10);
+        CHECK_REL(b.energy, a.energy, 1e-8);
+        CHECK(a.stable_pressure == 1 && a.stable_volume == 1);
+        CHECK(b.stable_pressure == 1 && b.stable_volume == 1);
+        CHECK_REL(b.dp_dv, a.dp_dv, 1e-6);
+    }
+    fprintf(stderr, "  volume control at V = %.6e m^2: P = %.6f Pa (pressure control %.6f Pa)\n",
+            b.volume_per_length, b.pressure, a.pressure);
+    double v0 = b.volume_per_length, dv = 1e-4 * v0, p1 = b.pressure, s1 = b.dp_dv;
+    CHECK_OK(bc_fem_solve_volume(fv, v0 + dv, &b, NULL));
+    double fd = (b.pressure - p1) / dv, mid = 0.5 * (s1 + b.dp_dv);
+    fprintf(stderr, "  dP/dV: reported %.6e Pa/m^2, difference quotient %.6e\n", mid, fd);
+    CHECK_REL(fd, mid, 1e-5);
+    /* Past the limit and back. */
+    CHECK_OK(bc_fem_solve_volume(fv, 2.385 * v0, &b, NULL));
+    CHECK(b.pressure < p1 && b.dp_dv < 0 && b.stable_pressure == 0 && b.stable_volume == 1);
+    CHECK_OK(bc_fem_solve_volume(fv, a.volume_per_length, &b, NULL));
+    CHECK_REL(b.pressure, a.pressure, 1e-8);
+    CHECK_REL(b.kappa, a.kappa, 1e-8);
+    bc_fem_destroy(fp);
+    bc_fem_destroy(fv);
+}
+
+/* The traced branch of a cast section passes its pressure maximum continuously: one
+ * limit point, at the pressure bc_fem_sweep locates; P rises before it and falls after,
+ * while V and kappa keep increasing; dP/dV changes sign there; the branch is stable under
+ * volume control throughout and under pressure control only before the maximum. */
+static void test_trace_through_limit(void)
+{
+    cast_profile(165e-6, &g_prof);
+    bc_fem_def d = bc_fem_def_default();
+    d.shear_modulus = G_VPS16;
+    d.elements_around = 12;
+    d.tolerance = 1e-11;
+    d.step_max = 0.05;
+    bc_fem *f = NULL;
+    CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+    static bc_fem_point pts[400];
+    int n = 0;
+    bc_fem_stats st;
+    double kr_end = 0.3;
+    CHECK_OK(bc_fem_trace(f, kr_end / R_TUBE, NAN, 400, pts, &n, &st));
+    CHECK(st.stop == BC_FEM_STOP_KAPPA && st.limit_points == 1 && st.status == BC_OK);
+    CHECK(n > 10 && n < 400);
+    CHECK_REL(pts[n - 1].kappa * R_TUBE, kr_end, 1e-12);
+    CHECK(pts[n - 1].converged);
+    CHECK(pts[0].pressure == 0 && pts[0].kappa == 0 && pts[0].stable_pressure == 1);
+    int il = -1;
+    for (int i = 0; i < n; i++)
+        if (pts[i].limit_point)
+            il = il < 0 ? i : -2;
+    CHECK(il > 2 && il < n - 2);
+    if (il > 0) {
+        CHECK_REL(st.limit_pressure, pts[il].pressure, 0);
+        double h_min = f->h_min * R_TUBE, ds_max = 1.5 * d.step_max;
+        for (int i = 1; i < n; i++) {
+            const bc_fem_point *p = pts + i, *q = pts + i - 1;
+            CHECK(p->converged);
+            CHECK(p->volume_per_length > q->volume_per_length);
+            CHECK(p->kappa > q->kappa);
+            CHECK(i <= il ? p->pressure > q->pressure : p->pressure < q->pressure);
+            /* continuity: no component of the W-norm jumps by more than a step */
+            CHECK(fabs(p->pressure - q->pressure) * R_TUBE / (G_VPS16 * h_min) < ds_max);
+            CHECK(fabs(p->kappa - q->kappa) * R_TUBE < ds_max);
+            CHECK(fabs(p->stretch_axial - q->stretch_axial) < ds_max);
+            CHECK(i < il ? p->dp_dv > 0 : (i > il ? p->dp_dv < 0 : 1));
+            CHECK(p->stable_pressure == (i < il));
+            CHECK(p->stable_volume == 1);
+        }
+        /* |dP/dV| at the limit point is that of the located dP/ds = 0, relative to the
+         * slopes around it */
+        CHECK(fabs(pts[il].dp_dv) < 1e-6 * pts[1].dp_dv);
+        /* The sweep locates the same limit point (to def.limit_tolerance of a step). */
+        bc_fem_point sw[40];
+        int m = 0;
+        bc_fem_stats s2;
+        CHECK_STATUS(bc_fem_sweep(f, 3e4, 40, sw, &m, &s2), BC_LIMIT_POINT);
+        CHECK_REL(pts[il].pressure, s2.limit_pressure, 1e-9);
+        CHECK_REL(pts[il].kappa, sw[m - 1].kappa, 1e-5);
+        fprintf(stderr,
+                "  trace: %d points, limit %d at P = %.3f Pa (sweep %.3f Pa), kappa R = %.5f; "
+                "end kappa R = %.3f at P = %.1f Pa, V / V_0 = %.3f; %d iterations, %.3f s\n",
+                n, il, pts[il].pressure, s2.limit_pressure, pts[il].kappa * R_TUBE,
+                pts[n - 1].kappa * R_TUBE, pts[n - 1].pressure,
+                pts[n - 1].volume_per_length / pts[0].volume_per_length, st.iterations, st.time_s);
+    }
+    /* Along any equilibrium branch dPi/dP = -V (Pi is stationary in the state), so the
+     * strain energy W = Pi + P V grows by P dV: the recorded energies against the
+     * integral of P over V (monotone along the branch) by the corrected trapezoidal rule
+     * with the recorded slopes dP/dV, O(dV^5) per step, and by the plain one, O(dV^3). */
+    double err = 0, err_trap = 0, total = 0;
+    for (int i = 1; i < n; i++) {
+        const bc_fem_point *p = pts + i, *q = pts + i - 1;
+        double dw = (p->energy + p->pressure * p->volume_per_length) -
+                    (q->energy + q->pressure * q->volume_per_length);
+        double dv = p->volume_per_length - q->volume_per_length;
+        double trap = 0.5 * dv * (p->pressure + q->pressure);
+        err += fabs(dw - trap - dv * dv / 12 * (q->dp_dv - p->dp_dv));
+        err_trap += fabs(dw - trap);
+        total += dw;
+    }
+    fprintf(stderr,
+            "  strain energy dW = P dV over the branch (W = %.4e J/m): error %.2e with the "
+            "slopes, %.2e without\n",
+            total, err, err_trap);
+    CHECK(err < 1e-5 * total);
+    CHECK(err < err_trap / 50);
+    bc_fem_destroy(f);
+}
+
+/* The thin closed tube of test_thin_tube_limit_point traced to a hoop stretch of 3,
+ * against Rivlin's closed-form P(lambda) on both sides of its maximum: at each point the
+ * FEM's inner stretch (from its void area, ~ a^2) gives Rivlin's pressure and axial
+ * stretch. Stable under pressure control exactly while dP/dlambda > 0, under volume
+ * control throughout (the uniform state: localised bulging is outside the kinematics). */
+static void test_thin_tube_branch_rivlin(void)
+{
+    double H = 6.1e-5, A = 1 - H / R_TUBE;
+    CHECK_OK(bc_profile_uniform(R_TUBE, H, 181, &g_prof));
+    rivlin q = {A, 1, 1, 0, gsl_integration_workspace_alloc(1000)};
+    bc_fem_def d = bc_fem_def_default();
+    d.shear_modulus = G_VPS16;
+    d.elements_around = 16;
+    d.elements_through = 1;
+    bc_fem_info info;
+    d.tolerance = 1e-11;
+    d.step_max = 0.1;
+    bc_fem *f = NULL;
+    CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+    static bc_fem_point pts[200];
+    int n = 0;
+    bc_fem_stats st;
+    CHECK_OK(bc_fem_trace(f, NAN, 3.0, 200, pts, &n, &st));
+    CHECK_OK(bc_fem_get_info(f, &info));
+    CHECK(st.stop == BC_FEM_STOP_STRETCH && st.limit_points == 1);
+    CHECK_ABS(pts[n - 1].stretch_max, 3.0, 1e-6);
+    double err_p[2] = {0, 0}, err_lz[2] = {0, 0}, la_end = 0;
+    int side = 0, count[2] = {0, 0};
+    for (int i = 1; i < n; i++) {
+        const bc_fem_point *p = pts + i;
+        /* the discrete void's area scales with the square of the inner stretch */
+        double la = sqrt(p->void_area / info.void_area);
+        double pr = rivlin_pressure(la, &q) * G_VPS16;
+        CHECK_ABS(p->kappa * R_TUBE, 0.0, 1e-9);
+        if (p->limit_point) {
+            side = 1;
+            continue;
+        }
+        err_p[side] = fmax(err_p[side], fabs(p->pressure - pr) / pr);
+        err_lz[side] = fmax(err_lz[side], fabs(p->stretch_axial - q.lz) / q.lz);
+        count[side]++;
+        CHECK(p->stable_pressure == (side == 0) && p->stable_volume == 1);
+        la_end = la;
+    }
+    fprintf(stderr,
+            "  thin tube to hoop stretch %.3f: %d points before the limit, %d after; largest "
+            "relative errors against Rivlin: P %.2e / %.2e, axial stretch %.2e / %.2e "
+            "(before / after)\n",
+            la_end, count[0], count[1], err_p[0], err_p[1], err_lz[0], err_lz[1]);
+    CHECK(count[0] >= 5 && count[1] >= 5);
+    /* 16 x 1 mesh: 1e-6 at the limit point (test_thin_tube_limit_point), as much at a
+     * hoop stretch of 3 */
+    CHECK(err_p[0] < 5e-6 && err_p[1] < 5e-6);
+    CHECK(err_lz[0] < 5e-6 && err_lz[1] < 5e-6);
+    bc_fem_destroy(f);
+    gsl_integration_workspace_free(q.ws);
+}
+
+/* Equilibrium beyond the limit point: the potential Pi at the fixed pressure of a
+ * post-limit state (the end of a trace at kappa R = 0.3, solved with the curvature row)
+ * is stationary in lambda0, kappa and a pseudo-random direction over every unknown. */
+static void test_energy_stationary_post_limit(void)
+{
+    cast_profile(165e-6, &g_prof);
+    bc_fem_def d = bc_fem_def_default();
+    d.shear_modulus = G_VPS16;
+    d.elements_around = 12;
+    d.tolerance = 1e-11;
+    bc_fem *f = NULL;
+    CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+    static bc_fem_point pts[200];
+    int n = 0;
+    CHECK_OK(bc_fem_trace(f, 0.3 / R_TUBE, NAN, 200, pts, &n, NULL));
+    const bc_fem_point *pt = pts + n - 1;
+    CHECK(pt->dp_dv < 0 && pt->stable_pressure == 0 && pt->stable_volume == 1);
+    int ns = f->ns;
+    double *z = malloc(sizeof(double) * ns), *v = malloc(sizeof(double) * ns);
+    unsigned s = 2385u;
+    for (int i = 0; i < ns; i++) {
+        s = s * 1103515245u + 12345u;
+        v[i] = (i < f->il && f->eq[i] < 0) || i == f->iP ? 0 : ((s >> 8) & 0xffff) / 65535.0 - 0.5;
+    }
+    double scale = pt->pressure / G_VPS16 * pt->void_area / (R_TUBE * R_TUBE) / 2, del = 1e-5;
+    double grad[3];
+    for (int q = 0; q < 3; q++) {
+        double e[2];
+        for (int sg = 0; sg < 2; sg++) {
+            memcpy(z, f->z, sizeof(double) * ns);
+            double h = sg ? del : -del;
+            if (q == 0)
+                z[f->il] += h;
+            else if (q == 1)
+                z[f->ik] += h;
+            else
+                for (int i = 0; i < ns; i++)
+                    z[i] += h * v[i];
+            CHECK_OK(bc_fem__evaluate(f, z, BC_FEM_ENERGY, &e[sg], NULL));
+        }
+        grad[q] = (e[1] - e[0]) / (2 * del);
+    }
+    fprintf(stderr,
+            "  post-limit (P = %.1f Pa, kappa R = %.3f): dPi/dlambda0 = %.1e, dPi/d(kappa R) "
+            "= %.1e, dPi/dv = %.1e (scale %.1e)\n",
+            pt->pressure, pt->kappa * R_TUBE, grad[0], grad[1], grad[2], scale);
+    for (int q = 0; q < 3; q++)
+        CHECK(fabs(grad[q]) < 1e-7 * scale);
+    free(z);
+    free(v);
+    bc_fem_destroy(f);
+}
+
+/* ---- 8. The paper's collapse on the traced branch, three materials -------------------- */
+
+typedef struct summary {
+    int limits, fit_points;
+    double p_lim, kr_lim;    /* the first limit point (NaN if none) */
+    double alpha, prefactor; /* k = C p^alpha on the rising part, kappa R in [1e-2, 1] */
+    double kr_peak, p_peak;  /* the largest kappa R of the trace, and p there */
+    double slope[3];         /* d ln k / d ln p at kappa R = 0.01, 0.03, 0.1 (rising) */
+    double kr_end, p_end, s_end;
+} summary;
+
+/* Samples of the rising part (up to the first limit point or the curvature's maximum),
+ * log p interpolated linearly in log kappa at kappa R = 10^(-2 + j / 20) <= 1, so that a
+ * fit does not depend on the continuation's spacing: (log p, log k) into lp, lk. */
+enum { SAMPLES = 41 };
+static int rising_samples(const bc_fem_point *pts, int n, double h, double *lp, double *lk)
+{
+    int m = 0, i = 1;
+    for (int j = 0; j < SAMPLES; j++) {
+        double kr = pow(10.0, -2.0 + j / 20.0);
+        while (i < n && !pts[i].limit_point && pts[i].kappa >= pts[i - 1].kappa &&
+               pts[i].kappa * R_TUBE < kr)
+            i++;
+        if (i >= n || pts[i].limit_point || pts[i].kappa < pts[i - 1].kappa ||
+            pts[i - 1].kappa <= 0)
+            break;
+        double k0 = log(pts[i - 1].kappa * R_TUBE), k1 = log(pts[i].kappa * R_TUBE);
+        double p0 = log(pts[i - 1].pressure), p1 = log(pts[i].pressure);
+        double t = (log(kr) - k0) / (k1 - k0);
+        lp[m] = p0 + t * (p1 - p0) + log(R_TUBE / (G_VPS16 * h));
+        lk[m] = log(kr * R_TUBE / h);
+        m++;
+    }
+    return m;
+}
+
+static void fit_power(const double *x, const double *y, int m, double *alpha, double *pre)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int i = 0; i < m; i++)
+        sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
+    *alpha = m > 1 ? (m * sxy - sx * sy) / (m * sxx - sx * sx) : NAN;
+    *pre = m > 1 ? exp((sy - *alpha * sx) / m) : NAN;
+}
+
+static void summarise(const bc_fem_point *pts, int n, double h, summary *b)
+{
+    memset(b, 0, sizeof *b);
+    b->p_lim = b->kr_lim = NAN;
+    double lv[3] = {0.01, 0.03, 0.1};
+    int rising = 1;
+    for (int c = 0; c < 3; c++)
+        b->slope[c] = NAN;
+    for (int i = 1; i < n; i++) {
+        double p = pts[i].pressure * R_TUBE / (G_VPS16 * h), kr = pts[i].kappa * R_TUBE;
+        if (pts[i].limit_point && b->limits++ == 0)
+            b->p_lim = p, b->kr_lim = kr;
+        if (kr > b->kr_peak)
+            b->kr_peak = kr, b->p_peak = p;
+        if (pts[i].limit_point || pts[i].kappa < pts[i - 1].kappa)
+            rising = 0;
+        if (!rising)
+            continue;
+        double p0 = pts[i - 1].pressure * R_TUBE / (G_VPS16 * h), k0 = pts[i - 1].kappa * R_TUBE;
+        for (int c = 0; c < 3; c++)
+            if (k0 < lv[c] && kr >= lv[c] && k0 > 0)
+                b->slope[c] = log(kr / k0) / log(p / p0);
+    }
+    double lp[SAMPLES], lk[SAMPLES];
+    b->fit_points = rising_samples(pts, n, h, lp, lk);
+    fit_power(lp, lk, b->fit_points, &b->alpha, &b->prefactor);
+    b->kr_end = pts[n - 1].kappa * R_TUBE;
+    b->p_end = pts[n - 1].pressure * R_TUBE / (G_VPS16 * h);
+    b->s_end = pts[n - 1].stretch_max;
+}
+
+static void write_branch(FILE *csv, const char *model, const bc_fem_point *pts, int n, double h)
+{
+    if (!csv)
+        return;
+    for (int i = 0; i < n; i++) {
+        const bc_fem_point *p = pts + i;
+        if (model)
+            fprintf(csv, "%s,", model);
+        fprintf(csv, "%.6g,%.8g,%.8g,%.8g,%.8g,%.8g,%.6g,%.6g\n", h, p->pressure, p->kappa,
+                p->volume_per_length, p->pressure * R_TUBE / (G_VPS16 * h),
+                p->kappa * R_TUBE * R_TUBE / h, p->stretch_max, p->dp_dv);
+    }
+}
+
+/* The three cast sections of Fig. 3 under volume control, neo-Hookean, traced towards
+ * kappa R = 1 with a rupture stretch of 6 (VPS's elongation at break is not in the
+ * material data: 6 is beyond any silicone's, so the ends found are not cut short). The
+ * findings asserted: the rising branch is steeper than P^2 and ends at a pressure maximum
+ * (p = 1.18..1.38, kappa R ~ 0.14); beyond it P falls while kappa keeps growing, stable
+ * under volume control, and kappa R saturates far below 1 (bounded by the kinematics:
+ * lambda_z of the bottom fibre, lambda0 (1 - kappa R), must stay positive). */
+static void test_branch_collapse(void)
+{
+    const double hf[3] = {130e-6, 165e-6, 273e-6};
+    FILE *csv = test_validation_csv("fem_branch.csv",
+                                    "h_f_m,pressure_Pa,kappa_1_per_m,volume_m2,p_scaled,k_scaled,"
+                                    "stretch_max,dP_dV");
+    static bc_fem_point pts[600];
+    double lp[3 * SAMPLES], lk[3 * SAMPLES];
+    int m = 0;
+    for (int c = 0; c < 3; c++) {
+        double h = cast_profile(hf[c], &g_prof);
+        bc_fem_def d = bc_fem_def_default();
+        d.shear_modulus = G_VPS16;
+        d.step_max = 0.05;
+        bc_fem *f = NULL;
+        CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+        int n = 0;
+        bc_fem_stats st;
+        CHECK_OK(bc_fem_trace(f, 1.0 / R_TUBE, 6.0, 600, pts, &n, &st));
+        CHECK(st.stop == BC_FEM_STOP_STRETCH && st.limit_points == 1);
+        write_branch(csv, NULL, pts, n, h);
+        summary b;
+        summarise(pts, n, h, &b);
+        m += rising_samples(pts, n, h, lp + m, lk + m);
+        for (int i = 1; i < n; i++) {
+            CHECK(pts[i].kappa > pts[i - 1].kappa);
+            CHECK(pts[i].volume_per_length > pts[i - 1].volume_per_length);
+            CHECK(pts[i].stable_volume == 1);
+        }
+        double k_end = b.kr_end * R_TUBE / h;
+        fprintf(stderr,
+                "  branch h_f = %.0f um: limit p = %.4f, kappa R = %.4f (paper's law there: "
+                "kappa R = %.4f); rising fit alpha = %.3f, C = %.3f (%d points); local slopes "
+                "at kappa R = 0.01, 0.03, 0.1: %.2f %.2f %.2f; end at stretch %.1f: p = %.3f, "
+                "kappa R = %.3f (paper: p = %.3f for this kappa); %d points, %d iterations, "
+                "%.3f s\n",
+                h * 1e6, b.p_lim, b.kr_lim, 0.52 * pow(b.p_lim, 3.72) * h / R_TUBE, b.alpha,
+                b.prefactor, b.fit_points, b.slope[0], b.slope[1], b.slope[2], b.s_end, b.p_end,
+                b.kr_end, pow(k_end / 0.52, 1 / 3.72), n, st.iterations, st.time_s);
+        CHECK(b.p_lim > 1.1 && b.p_lim < 1.45 && b.kr_lim > 0.12 && b.kr_lim < 0.16);
+        CHECK(b.slope[0] > 2 && b.slope[1] > b.slope[0] && b.slope[2] > b.slope[1]);
+        CHECK(b.kr_end > 0.4 && b.kr_end < 0.8 && b.p_end < 0.7 * b.p_lim);
+        bc_fem_destroy(f);
+    }
+    if (csv)
+        fclose(csv);
+    double alpha, pre;
+    fit_power(lp, lk, m, &alpha, &pre);
+    fprintf(stderr,
+            "  traced collapse, rising branch (kappa R in [1e-2, limit]): alpha = %.3f, "
+            "prefactor %.3f (%d points); paper: 3.72 +- 0.07, 0.52\n",
+            alpha, pre, m);
+    CHECK(alpha > 2.5 && m >= 3 * 20);
+}
+
+/* Strain stiffening (Gent, Jm = 10, 20, 50) and Mooney-Rivlin (C10 = 0.4 G, C01 = 0.1 G)
+ * on the h_f = 165 um section, traced to kappa R = 1, a stretch of 6 or p = P R / (G h_f)
+ * = 3, whichever comes first (the paper's law reaches kappa R = 1 at p = 2.2 here). */
+static void test_branch_models(void)
+{
+    double h = cast_profile(165e-6, &g_prof);
+    FILE *csv = test_validation_csv("fem_branch_models.csv",
+                                    "model,h_f_m,pressure_Pa,kappa_1_per_m,volume_m2,p_scaled,"
+                                    "k_scaled,stretch_max,dP_dV");
+    static bc_fem_point pts[800];
+    const char *name[4] = {"gent_jm10", "gent_jm20", "gent_jm50", "mooney_rivlin_c01_0.1G"};
+    const double jm[4] = {10, 20, 50, 0};
+    summary b[4];
+    for (int c = 0; c < 4; c++) {
+        bc_fem_def d = bc_fem_def_default();
+        d.shear_modulus = G_VPS16;
+        d.model = c < 3 ? BC_FEM_GENT : BC_FEM_MOONEY_RIVLIN;
+        d.jm = c < 3 ? jm[c] : 30;
+        d.c10 = 0.4 * G_VPS16;
+        d.c01 = 0.1 * G_VPS16;
+        d.step_max = 0.05;
+        d.trace_pressure_max = 3.0 * G_VPS16 * h / R_TUBE;
+        bc_fem *f = NULL;
+        CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+        int n = 0;
+        bc_fem_stats st;
+        CHECK_OK(bc_fem_trace(f, 1.0 / R_TUBE, 6.0, 800, pts, &n, &st));
+        write_branch(csv, name[c], pts, n, h);
+        summarise(pts, n, h, b + c);
+        const summary *s = b + c;
+        fprintf(stderr,
+                "  %s: %d limit point(s), the first at p = %.3f; kappa R peaks at %.3f (p = %.3f); rising fit "
+                "alpha = %.3f, C = %.3f (%d points); slopes at kappa R = 0.01, 0.03, 0.1: %.2f "
+                "%.2f %.2f; end (%s) p = %.3f, kappa R = %.3f, stretch %.2f; %.3f s\n",
+                name[c], s->limits, s->p_lim,
+                s->kr_peak, s->p_peak, s->alpha, s->prefactor, s->fit_points, s->slope[0],
+                s->slope[1], s->slope[2],
+                st.stop == BC_FEM_STOP_PRESSURE  ? "p = 3"
+                : st.stop == BC_FEM_STOP_STRETCH ? "stretch 6"
+                                                 : "other",
+                s->p_end, s->kr_end, s->s_end, st.time_s);
+        /* none of them reaches kappa R = 1 */
+        CHECK(st.stop == BC_FEM_STOP_PRESSURE || st.stop == BC_FEM_STOP_STRETCH);
+        CHECK(s->kr_peak < 0.6);
+        bc_fem_destroy(f);
+    }
+    if (csv)
+        fclose(csv);
+    /* Gent with Jm = 10, 20 and this Mooney-Rivlin keep P rising (no limit point) but
+     * their curvature peaks at kappa R ~ 0.2-0.35 and then falls as the locked membrane
+     * stops lengthening; Jm = 50 has a maximum and a minimum of P. */
+    CHECK(b[0].limits == 0 && b[1].limits == 0 && b[3].limits == 0);
+    CHECK(b[2].limits == 2);
+    CHECK(b[0].kr_peak < b[1].kr_peak && b[1].kr_peak < b[2].kr_peak);
+}
+
+/* ---- 9. Materials, outline and errors ---------------------------------------------- */
 
 static void test_models_agree(void)
 {
@@ -899,6 +1351,79 @@ static void test_errors(void)
     bc_fem_reset(NULL);
 }
 
+static void test_branch_errors(void)
+{
+    cast_profile(165e-6, &g_prof);
+    bc_fem_def d = bc_fem_def_default();
+    bc_fem *f = NULL;
+    d.natural_threshold = 1.5;
+    CHECK_STATUS(bc_fem_create(&d, &g_prof, &f), BC_ERR_INVALID);
+    CHECK_MESSAGE("fem.natural_threshold = 1.5: must be in (0, 1)");
+    d.natural_threshold = NAN;
+    CHECK_STATUS(bc_fem_create(&d, &g_prof, &f), BC_ERR_INVALID);
+    CHECK_MESSAGE("fem.natural_threshold = nan");
+    d = bc_fem_def_default();
+    d.trace_pressure_max = -2.385e4;
+    CHECK_STATUS(bc_fem_create(&d, &g_prof, &f), BC_ERR_INVALID);
+    CHECK_MESSAGE("fem.trace_pressure_max = -23850 Pa: must be finite and > 0");
+    CHECK(f == NULL);
+
+    d = bc_fem_def_default();
+    d.elements_around = 8;
+    CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+    bc_fem_point pt, pts[8];
+    bc_fem_stats st;
+    int n = 7;
+    CHECK_STATUS(bc_fem_solve_volume(NULL, 1e-5, &pt, &st), BC_ERR_INVALID);
+    CHECK(st.status == BC_ERR_INVALID && st.iterations == 0 && isnan(st.residual));
+    CHECK_STATUS(bc_fem_solve_volume(f, NAN, &pt, &st), BC_ERR_INVALID);
+    CHECK_MESSAGE("volume_per_length = nan m^2: must be finite and > 0");
+    CHECK_STATUS(bc_fem_solve_volume(f, -2.385e-6, &pt, NULL), BC_ERR_INVALID);
+    CHECK_MESSAGE("volume_per_length = -2.385e-06 m^2");
+    CHECK_STATUS(bc_fem_trace(f, 1e3, NAN, 8, NULL, &n, &st), BC_ERR_INVALID);
+    CHECK(st.status == BC_ERR_INVALID && st.stop == BC_FEM_STOP_NONE);
+    CHECK_STATUS(bc_fem_trace(f, 1e3, NAN, 8, pts, NULL, &st), BC_ERR_INVALID);
+    CHECK_STATUS(bc_fem_trace(f, 1e3, NAN, 1, pts, &n, &st), BC_ERR_INVALID);
+    CHECK_MESSAGE("max_points = 1: must be in [2, 1000000]");
+    CHECK(n == 0);
+    CHECK_STATUS(bc_fem_trace(f, -2.385, NAN, 8, pts, &n, &st), BC_ERR_INVALID);
+    CHECK_MESSAGE("kappa_max = -2.385 1/m: must be finite and > 0");
+    CHECK_STATUS(bc_fem_trace(f, 1e3, 0.95, 8, pts, &n, &st), BC_ERR_INVALID);
+    CHECK_MESSAGE("stretch_limit = 0.95: must be > 1, or NaN for none");
+    CHECK_STATUS(bc_fem_trace(f, 1e3, -INFINITY, 8, pts, &n, &st), BC_ERR_INVALID);
+
+    /* max_points ends a trace: the reference state and one step */
+    CHECK_OK(bc_fem_trace(f, NAN, NAN, 2, pts, &n, &st));
+    CHECK(n == 2 && st.stop == BC_FEM_STOP_POINTS && st.steps == 1 && isnan(st.limit_pressure));
+    CHECK(pts[1].pressure > 0 && pts[1].converged);
+    bc_fem_current(f, &pt);
+    CHECK(pt.pressure == pts[1].pressure && pt.kappa == pts[1].kappa);
+    bc_fem_destroy(f);
+
+    /* A prescribed curvature: kappa_max is meaningless. */
+    d.kappa_fixed = 0.0;
+    CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+    CHECK_STATUS(bc_fem_trace(f, 1e3, NAN, 8, pts, &n, &st), BC_ERR_INVALID);
+    CHECK_MESSAGE("must be NaN when the curvature is prescribed");
+    bc_fem_destroy(f);
+
+    /* No convergence: too few steps; the points so far and the statistics come back. */
+    d = bc_fem_def_default();
+    d.elements_around = 8;
+    d.max_steps = 3;
+    CHECK_OK(bc_fem_create(&d, &g_prof, &f));
+    CHECK_STATUS(bc_fem_trace(f, 1.0 / R_TUBE, NAN, 8, pts, &n, &st), BC_ERR_NO_CONVERGENCE);
+    CHECK_MESSAGE("fem trace: max_steps reached");
+    CHECK(n == 4 && st.status == BC_ERR_NO_CONVERGENCE && st.stop == BC_FEM_STOP_NONE &&
+          st.iterations > 0 && st.steps == 3);
+    bc_fem_reset(f);
+    CHECK_STATUS(bc_fem_solve_volume(f, 1e-4, &pt, &st), BC_ERR_NO_CONVERGENCE);
+    CHECK_MESSAGE("fem: no convergence on the way to V = 0.0001 m^2: max_steps reached");
+    CHECK(st.status == BC_ERR_NO_CONVERGENCE && st.steps == 3 && pt.converged);
+    CHECK(pt.volume_per_length < 1e-4 && pt.pressure > 0);
+    bc_fem_destroy(f);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -914,9 +1439,16 @@ int main(void)
     RUN(test_energy_stationary);
     RUN(test_repeat_bitwise);
     RUN(test_collapse);
+    RUN(test_volume_control_matches_pressure);
+    RUN(test_trace_through_limit);
+    RUN(test_thin_tube_branch_rivlin);
+    RUN(test_energy_stationary_post_limit);
+    RUN(test_branch_collapse);
+    RUN(test_branch_models);
     RUN(test_models_agree);
     RUN(test_unit_invariance);
     RUN(test_outline);
     RUN(test_errors);
+    RUN(test_branch_errors);
     return test_summary();
 }

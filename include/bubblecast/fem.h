@@ -11,7 +11,11 @@
  * P A_void and moment. Incompressible neo-Hookean, Mooney-Rivlin or Gent material; Q2/P1
  * mixed elements (exact incompressibility, no locking); Newton with a consistent tangent;
  * pseudo-arclength continuation in (state, P) that traces and reports a pressure limit
- * point. Equations, conventions and validation: the opening comment of src/inflate/fem.c.
+ * point, a volume-controlled solve (a syringe pump: P is the Lagrange multiplier of the
+ * prescribed void volume) and a tracer that follows the whole branch through its limit
+ * points, with the branch's dP/dV and the stability of each point under either control.
+ * Equations, conventions and validation: the opening comment of src/inflate/fem.c and
+ * docs/models/inflate_fem.md.
  *
  * Conventions. Origin on the tube axis, y up, psi the central angle from the top (the
  * membrane is on top, psi = 0). The bottom point of the outer surface is held at
@@ -61,6 +65,14 @@ typedef struct bc_fem_def {
     int max_steps;          ///< continuation steps per solve or sweep, typ. 5000
     double limit_tolerance; ///< a limit point is located to this fraction of the arc-length
                             ///< step that brackets it [-], typ. 1e-6
+    double natural_threshold; ///< bc_fem_solve and bc_fem_sweep take fixed-pressure steps
+                              ///< while the pressure's share of the unit tangent, |dP/ds|
+                              ///< R / (G h_min), exceeds this, arclength steps below (near a
+                              ///< fold, where fixed-pressure Newton is ill-conditioned)
+                              ///< [-], typ. 0.2 (0..1)
+    double trace_pressure_max;    ///< bc_fem_trace also ends where P first reaches this (the
+                                  ///< last point located there) [Pa]; NaN: no such end,
+                                  ///< typ. NaN
 } bc_fem_def;
 /* The arc-length norm: ds^2 = rms(du / R)^2 + dlambda0^2 + (R dkappa)^2
  * + (dP R / (G h_min))^2, h_min the thinnest wall. */
@@ -87,16 +99,36 @@ typedef struct bc_fem_point {
     double residual;          ///< its final scaled residual (see bc_fem_def.tolerance) [-]
     int converged;            ///< 1 if the residual met the tolerance
     int limit_point;          ///< 1 if this is a pressure limit point (dP/ds = 0)
+    double dp_dv;             ///< slope of the branch dP / d(volume_per_length) [Pa/m^2]:
+                              ///< > 0 rising, 0 at a pressure limit point, < 0 beyond; NaN
+                              ///< when unknown (the reference state before any solve)
+    int stable_pressure;      ///< 1 if stable at fixed pressure (a pressure source), 0 if
+                              ///< not (also at a limit point: marginal), -1 unknown
+    int stable_volume;        ///< 1 if stable at fixed volume (a syringe pump), 0 if not, -1
+                              ///< unknown. Both from the sign of a determinant: the parity
+                              ///< of the unstable modes, symmetric modes only (the half
+                              ///< section is meshed); see docs/models/inflate_fem.md
 } bc_fem_point;
 
-/* Statistics of a solve or sweep; always filled, also on failure. */
+/* Why bc_fem_trace ended. */
+typedef enum bc_fem_stop {
+    BC_FEM_STOP_NONE = 0,    ///< not a trace, or it failed
+    BC_FEM_STOP_KAPPA = 1,   ///< |kappa| reached kappa_max (the last point is there)
+    BC_FEM_STOP_STRETCH = 2, ///< stretch_max reached stretch_limit (the last point is there)
+    BC_FEM_STOP_POINTS = 3,  ///< max_points recorded
+    BC_FEM_STOP_PRESSURE = 4, ///< P reached def.trace_pressure_max (the last point is there)
+} bc_fem_stop;
+
+/* Statistics of a solve, sweep or trace; always filled, also on failure. */
 typedef struct bc_fem_stats {
     int iterations;        ///< Newton iterations in total
     int steps;             ///< accepted continuation steps
     int rejected;          ///< rejected (shortened) continuation steps
     double residual;       ///< last scaled residual [-]
     double time_s;         ///< wall-clock time [s]
-    double limit_pressure; ///< pressure of the limit point reached [Pa], NaN if none
+    double limit_pressure; ///< pressure of the (first) limit point reached [Pa], NaN if none
+    int limit_points;      ///< pressure limit points passed (bc_fem_trace) or reached
+    int stop;              ///< bc_fem_stop: why a trace ended
     int status;            ///< the returned status
 } bc_fem_stats;
 
@@ -134,6 +166,31 @@ int bc_fem_solve(bc_fem *fem, double pressure, bc_fem_point *point, bc_fem_stats
  * pressure). *stats may be NULL. */
 int bc_fem_sweep(bc_fem *fem, double p_max, int points, bc_fem_point *out, int *count,
                  bc_fem_stats *stats);
+
+/* Solve at a prescribed void volume per reference length V [m^2] (bc_fem_point.
+ * volume_per_length), P being the Lagrange multiplier of V(state) = V: the control of a
+ * syringe pump, which follows the branch past a pressure maximum. From the current state,
+ * by continuation in V (tangent predictor, step control as in bc_fem_solve). The state
+ * stays at the solution; on BC_ERR_NO_CONVERGENCE at the last converged state, returned in
+ * *point (may be NULL). A volume limit point (V turning back along the branch) is not
+ * passed: bc_fem_trace is the tool there. *stats may be NULL. */
+int bc_fem_solve_volume(bc_fem *fem, double volume_per_length, bc_fem_point *point,
+                        bc_fem_stats *stats);
+
+/* The equilibrium branch from the reference state by pseudo-arclength continuation in
+ * (state, P), through every limit point: out[0] is the reference state, then one point per
+ * accepted step (spacing: def.step_initial .. def.step_max in the norm above), each
+ * pressure limit point located (limit_point = 1) and recorded. Ends when |kappa| reaches
+ * kappa_max [1/m] (the last point solved there exactly; NaN or +inf: no such end), when
+ * stretch_max reaches stretch_limit [-] (> 1; the last point located there to
+ * def.limit_tolerance of a step; NaN: none), where P first reaches def.trace_pressure_max
+ * (located likewise), or when max_points (>= 2, the capacity of out) are recorded;
+ * stats->stop says which, stats->limit_points counts the limit points and
+ * stats->limit_pressure is the first one's pressure. The state is left at the last point.
+ * BC_ERR_NO_CONVERGENCE keeps the points recorded so far in out and *count. *stats may be
+ * NULL. */
+int bc_fem_trace(bc_fem *fem, double kappa_max, double stretch_limit, int max_points,
+                 bc_fem_point *out, int *count, bc_fem_stats *stats);
 
 /* The current state as a point. */
 int bc_fem_current(const bc_fem *fem, bc_fem_point *point);

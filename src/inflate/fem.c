@@ -70,13 +70,26 @@
  * theorem, exactly (fem_element.c). Mesh: fem_mesh.c; solver and continuation:
  * fem_solve.c (Riks, Int. J. Solids Struct. 15, 529, 1979; Crisfield 1991).
  *
+ * Pressure or volume control. Under a prescribed pressure (a regulator) the branch ends
+ * at its first pressure maximum (a limit point, located and reported). Under a prescribed
+ * void volume (a syringe pump: the paper's actuators, Jones et al. 2021, Methods), P is the
+ * Lagrange multiplier of V(state) = V_t: the stationary points of Pi at that P are the
+ * same equilibria, so both controls share one branch, which the volume control follows
+ * past the pressure maximum (V keeps increasing there). bc_fem_solve_volume solves at a
+ * volume; bc_fem_trace follows the whole branch by pseudo-arclength through every limit
+ * point, with the slope dP/dV and the stability under either control at each point
+ * (fem_solve.c). Beyond the maximum the cast sections' branch is stable under volume
+ * control only; P falls while kappa and V grow.
+ *
  * Assumptions and validity. A long actuator (length >> R) away from its ends, bent in its
  * plane of symmetry, quasi-static, no contact of the void's walls, no gravity; the 2D
  * section stays symmetric (no out-of-plane or asymmetric buckling, no axial bulging:
- * Saint-Venant's uniform state). Exactly incompressible hyperelastic solids. Rivlin's
- * closed-form inflation of a thick tube (Phil. Trans. R. Soc. A 242, 173, 1949) is the
- * concentric limit (reproduced by the tests). The continuation stops at the first
- * pressure limit point. */
+ * Saint-Venant's uniform state; past a pressure maximum a real tube may bulge locally
+ * instead, which these kinematics exclude). Exactly incompressible hyperelastic solids.
+ * Rivlin's closed-form inflation of a thick tube (Phil. Trans. R. Soc. A 242, 173, 1949)
+ * is the concentric limit, reproduced by the tests on both sides of its pressure maximum.
+ * kappa R < 1 always: the bottom fibre's stretch lambda0 (1 - kappa R) must stay positive.
+ * Full discussion and validation: docs/models/inflate_fem.md. */
 #include "fem_internal.h"
 
 #include "core/core.h"
@@ -106,6 +119,8 @@ bc_fem_def bc_fem_def_default(void)
     d.step_max = 0.25;
     d.max_steps = 5000;
     d.limit_tolerance = 1e-6;
+    d.natural_threshold = 0.2;
+    d.trace_pressure_max = NAN;
     return d;
 }
 
@@ -143,7 +158,11 @@ static int validate(const bc_fem_def *d)
         (s = bc_check_range("fem.step_initial", d->step_initial, "", d->step_min, false,
                             d->step_max, false)) ||
         (s = check_int("max_steps", d->max_steps, 1, 100000000)) ||
-        (s = bc_check_range("fem.limit_tolerance", d->limit_tolerance, "", 0, true, 0.5, false)))
+        (s = bc_check_range("fem.limit_tolerance", d->limit_tolerance, "", 0, true, 0.5, false)) ||
+        (s = bc_check_range("fem.natural_threshold", d->natural_threshold, "", 0, true, 1, true)))
+        return s;
+    if (!isnan(d->trace_pressure_max) &&
+        (s = bc_check_positive("fem.trace_pressure_max", d->trace_pressure_max, "Pa")))
         return s;
     if (!isnan(d->stretch_fixed) &&
         (s = bc_check_range("fem.stretch_fixed", d->stretch_fixed, "", 0, true, 100, false)))
@@ -206,6 +225,8 @@ void bc_fem_reset(bc_fem *f)
     f->z_res = eq ? 0.0 : NAN;
     f->z_it = 0;
     f->z_limit = 0;
+    f->z_dpdv = NAN;
+    f->z_stab_p = f->z_stab_v = -1;
 }
 
 void bc_fem_destroy(bc_fem *f)
@@ -331,6 +352,9 @@ int bc_fem_current(const bc_fem *f, bc_fem_point *pt)
     pt->residual = f->z_res;
     pt->converged = f->z_res <= f->def.tolerance;
     pt->limit_point = f->z_limit;
+    pt->dp_dv = f->z_dpdv * f->modulus / (2 * f->radius * f->radius);
+    pt->stable_pressure = f->z_stab_p;
+    pt->stable_volume = f->z_stab_v;
     return BC_OK;
 }
 

@@ -421,6 +421,7 @@ int bc_fem__evaluate(bc_fem *f, const double *z, int what, double *energy, doubl
             f->d[q][q] = 1.0;
         }
     }
+    f->volume = sm.volume;
     if (energy)
         *energy = sm.energy;
     if (volume)

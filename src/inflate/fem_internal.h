@@ -56,6 +56,8 @@ struct bc_fem {
     double ds;    /* current arc-length step */
     double z_res; /* residual, Newton iterations and limit flag of z */
     int z_it, z_limit;
+    double z_dpdv;          /* dP/dV of the branch at z, scaled (P / G per half V / R^2) */
+    int z_stab_p, z_stab_v; /* stability of z under pressure and volume control, -1 unknown */
 
     /* Workspaces, allocated at create. */
     double *ab;        /* assembled block, band storage A(i,j) = ab[ku + i - j + j ld_asm] */
@@ -72,8 +74,9 @@ struct bc_fem {
     double *work, *rb; /* [max(ns, ne_psi + 1)], [nb] */
 
     /* Counters of the running call. */
-    int it_total, steps, rejected;
+    int it_total, steps, rejected, limits;
     double last_residual;
+    double volume; /* scaled void volume of the half section at the last evaluation */
 };
 
 /* Mesh (fem_mesh.c): node positions, connectivity, quadrature data, numbering, band. */
@@ -86,7 +89,8 @@ enum { BC_FEM_RESIDUAL = 1, BC_FEM_JACOBIAN = 2, BC_FEM_ENERGY = 4 };
  * residual into f->res (band rows, then the lambda0 and kappa rows; a prescribed global
  * gets 0), with BC_FEM_JACOBIAN the block into f->ab, the border
  * into f->border and f->d[0..1][0..2], and with BC_FEM_ENERGY the scaled energy of the half
- * section into *energy and its void volume into *volume (either may be NULL). Returns
+ * section into *energy and its void volume into *volume (either may be NULL); the volume
+ * also into f->volume, whatever is asked. Returns
  * BC_OK, or BC_ERR_INVALID (no message) when z is not admissible: an inverted element, a
  * non-positive axial stretch, or a Gent chain at its limit. */
 int bc_fem__evaluate(bc_fem *f, const double *z, int what, double *energy, double *volume);

@@ -1,0 +1,215 @@
+/* bubblecast: the actuator as a discrete 3D Kirchhoff rod with a natural curvature that
+ * grows with pressure.
+ *
+ * A rod of length L (arc length s from the start, 0..L) cut into N equal segments of
+ * length h = L / N. Unknowns: the N + 1 node positions x_j and the N segment frames R_j
+ * (directors d1, d2, d3 = R e1, R e2, R e3; d3 the tangent), the frames sitting at the
+ * segment midpoints s = (j + 1/2) h. Strains (material components):
+ *   stretch and shear of segment j   eps_j   = R_j^T (x_{j+1} - x_j) / h - e3,
+ *   bending and twist at node j      kappa_j = axial(Q - Q^T) / (2 l),  Q = R_{j-1}^T R_j,
+ * l = h between two segments and h/2 between a clamp's frame and the first segment (the
+ * half-cell clamp: second order in h). The strain energy
+ *   E = sum_j (h/2) eps_j . S eps_j + sum_j (l/2) (kappa_j - kappa0_j) . K (kappa_j - kappa0_j),
+ * S = diag(GA, GA, EA), K = diag(B1, B2, C), with kappa0_j the natural strain measured
+ * the same way on the exact helix of the natural curvature vector u0 (so the unloaded rod
+ * is exactly its arc, node for node). A large EA and GA make the rod nearly inextensible
+ * and unshearable (Kirchhoff): by default EA = 1e6 B / L^2 (the relative error of the
+ * Kirchhoff limit is then about 1e-6) and GA = EA / 3.
+ * Loads: weight per length along a direction (nodal, lumped), dead point forces and
+ * moments at the end, a rigid frictionless plane (penalty), self-contact between distant
+ * parts of the tube (penalty on node spheres of the tube's radius). Equilibrium by Newton
+ * with the exact Hessian (sparse LDL^T, CHOLMOD), load continuation by pseudo-arclength
+ * through folds, and the stability of each equilibrium from the inertia of the Hessian
+ * (Sylvester: the signs of D). Equations and validation: src/rod/rod.c, docs/models/rod.md.
+ *
+ * Conventions. SI units. The start of the rod is at def.origin with tangent def.tangent
+ * and first director def.normal (d2 = d3 x d1). The natural curvature is
+ *   u0 = kappa_n (-sin beta, cos beta, 0) + def.intrinsic_curvature   (material components)
+ * so that the rod bends towards cos(beta) d1 + sin(beta) d2 (away from its membrane, which
+ * sits on the opposite side of the section), beta = def.bend_angle. In planar mode the
+ * rod stays in the plane spanned by tangent and normal (z = 0 for the default frame:
+ * tangent +x, normal +y), bending about d2. */
+#ifndef BUBBLECAST_ROD_H
+#define BUBBLECAST_ROD_H
+
+#include "bubblecast/base.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum bc_rod_end {
+    BC_ROD_FREE = 0,    ///< no kinematic condition
+    BC_ROD_PINNED = 1,  ///< position held (def.origin or def.end_position), the frame free
+                        ///< to turn about d2 only at the start (a hinge normal to the
+                        ///< bending plane), freely at the end
+    BC_ROD_CLAMPED = 2, ///< position and frame held (the frame of def.tangent, def.normal
+                        ///< at the start; def.end_tangent, def.end_normal at the end)
+} bc_rod_end;
+
+typedef enum bc_rod_clamp {
+    BC_ROD_CLAMP_HALF_CELL = 0, ///< the clamp's frame at s = 0, bending over h/2 to the first
+                                ///< segment's frame: second order in h
+    BC_ROD_CLAMP_ELEMENT = 1,   ///< the whole first segment held: first order (for comparison)
+} bc_rod_clamp;
+
+/* The continuation parameter of bc_rod_solve and bc_rod_trace. */
+typedef enum bc_rod_param {
+    BC_ROD_PARAM_CURVATURE = 0,    ///< kappa_n [1/m] (the pressure, through kappa_n(P))
+    BC_ROD_PARAM_END_FORCE = 1,    ///< magnitude of a dead force at the end along
+                                   ///< def.param_direction [N], added to def.end_force
+    BC_ROD_PARAM_END_POSITION = 2, ///< displacement of the end from def.end_position along
+                                   ///< def.param_direction [m]; needs the end pinned or
+                                   ///< clamped, or def.end_fix set along that direction
+} bc_rod_param;
+
+typedef struct bc_rod_def {
+    double length;              ///< L [m], typ. 0.32
+    int segments;               ///< N, typ. 100 (2..10^7)
+    double bending_stiffness;   ///< B1 = E I about d1 [N m^2], typ. 4.4e-4 (> 0)
+    double bending_stiffness_2; ///< B2 about d2 [N m^2]; NaN: B1, typ. NaN
+    double twist_stiffness;     ///< C = G J [N m^2]; NaN: 2 B1 / 3 (solid round section,
+                                ///< incompressible: G J = (E / 3) 2 I), typ. NaN
+    double stretch_stiffness;   ///< EA [N]; NaN: 1e6 B1 / L^2 (the Kirchhoff limit), typ. NaN
+    double shear_stiffness;     ///< GA [N]; NaN: EA / 3, typ. NaN
+    double weight_per_length;   ///< net weight w (weight minus buoyancy) [N/m], typ. 0.05
+    double gravity[3];          ///< unit direction of the weight [-], typ. (0, -1, 0)
+    double kappa_n;             ///< natural curvature from the pressure [1/m], typ. 0
+    double bend_angle;          ///< beta: direction of the bend in the section [rad], typ. 0
+    double intrinsic_curvature[3]; ///< pressure-free natural strain (curved molds), material
+                                   ///< components (bend d1, bend d2, twist) [1/m], typ. 0
+    const double *curvature_profile; ///< optional, N + 1 factors multiplying kappa_n at the
+                                     ///< nodes (local membrane), NULL: 1 everywhere
+    double origin[3];           ///< position of the start [m], typ. (0, 0, 0)
+    double tangent[3];          ///< d3 at the start [-], typ. (1, 0, 0)
+    double normal[3];           ///< d1 at the start [-] (orthogonalised), typ. (0, 1, 0)
+    int start;                  ///< bc_rod_end at s = 0, typ. BC_ROD_CLAMPED
+    int clamp;                  ///< bc_rod_clamp, typ. BC_ROD_CLAMP_HALF_CELL
+    int end;                    ///< bc_rod_end at s = L, typ. BC_ROD_FREE
+    double end_position[3];     ///< held position of the end (pinned, clamped, end_fix) [m]
+    double end_tangent[3];      ///< d3 of a clamped end [-]
+    double end_normal[3];       ///< d1 of a clamped end [-]
+    int end_fix[3];             ///< with end = FREE: 1 holds that coordinate of the end at
+                                ///< end_position (a controlled displacement), typ. 0
+    double end_force[3];        ///< dead force at the end [N], typ. 0
+    double end_moment[3];       ///< dead moment at the end [N m], typ. 0
+    int planar;                 ///< 1: motion restricted to the plane (see above), typ. 0
+    int plane_contact;          ///< 1: a rigid frictionless plane, typ. 0
+    double plane_point[3];      ///< a point of the plane [m]
+    double plane_normal[3];     ///< its normal, pointing to the allowed side [-]
+    double plane_stiffness;     ///< penalty [N/m per node]; NaN: 1e6 B1 / L^3, typ. NaN
+    int self_contact;           ///< 1: self-contact between distant parts, typ. 0
+    double tube_radius;         ///< radius of the tube for self-contact (and the plane: the
+                                ///< centerline keeps this distance) [m], typ. 1.6e-3
+    double contact_stiffness;   ///< self-contact penalty [N/m]; NaN: from B, see rod.md
+    int param;                  ///< bc_rod_param of continuation, typ. BC_ROD_PARAM_CURVATURE
+    double param_direction[3];  ///< direction of END_FORCE and END_POSITION [-]
+    double tolerance;           ///< Newton: max |gradient| scaled by B / L (forces by
+                                ///< B / L^2) [-], typ. 1e-10
+    int max_iterations;         ///< Newton iterations per step, typ. 40
+    double step_initial;        ///< first arclength step (scaled norm) [-], typ. 0.05
+    double step_min;            ///< smallest, typ. 1e-8
+    double step_max;            ///< largest, typ. 0.5
+    int max_steps;              ///< continuation steps per call, typ. 100000
+} bc_rod_def;
+
+bc_rod_def bc_rod_def_default(void);
+
+typedef struct bc_rod bc_rod;
+
+/* One equilibrium. */
+typedef struct bc_rod_point {
+    double param;           ///< value of the continuation parameter
+    double kappa_n;         ///< natural curvature [1/m]
+    double tip[3];          ///< position of the end, s = L [m]
+    double tip_tangent[3];  ///< d3 of the last segment [-]
+    double tip_angle;       ///< angle turned from the start's tangent to the last segment's
+                            ///< tangent, in the plane (planar) or unsigned (3D) [rad]
+    double reaction[3];     ///< force the start's support exerts on the rod [N]
+    double end_reaction[3]; ///< force the end's support (held coordinates) exerts [N]
+    double plane_force;     ///< total normal force of the plane [N]
+    int plane_contacts;     ///< nodes touching the plane
+    int self_contacts;      ///< node pairs in self-contact
+    double energy;          ///< strain energy [J]
+    double potential;       ///< total potential (strain + loads) [J]
+    double force_balance;   ///< |sum of external forces and reactions| / (w L + |F| + B/L^2)
+    double moment_balance;  ///< the same for moments about the start, / (that force * L)
+    double residual;        ///< final scaled Newton residual [-]
+    int negative_modes;     ///< negative eigenvalues of the constrained Hessian
+    int stable;             ///< 1 if negative_modes == 0 (a local energy minimum)
+    int fold;               ///< 1 if this point is a located turning point of the parameter
+    int converged;          ///< 1 if the residual met the tolerance
+} bc_rod_point;
+
+typedef struct bc_rod_stats {
+    int iterations;         ///< Newton iterations in total
+    int steps;              ///< accepted continuation steps
+    int rejected;           ///< rejected (shortened) steps
+    int folds;              ///< turning points passed
+    double residual;        ///< last scaled residual
+    double time_s;          ///< wall-clock time [s]
+    int status;             ///< the returned status
+} bc_rod_stats;
+
+/* Create from a definition: validated, every offending field named. The rod starts in
+ * its natural (stress-free) shape at def.kappa_n with the loads off; the first solve or
+ * trace switches the loads (and a held end's displacement) on by continuation in a load
+ * factor, then follows the parameter. */
+int bc_rod_create(const bc_rod_def *def, bc_rod **rod);
+void bc_rod_destroy(bc_rod *rod);
+
+/* Solve at the parameter value p (see bc_rod_param) by continuation from the current
+ * state, in arclength steps; the state stays at the solution. BC_ERR_NO_CONVERGENCE leaves
+ * the last converged state in *point. point and stats may be NULL. */
+int bc_rod_solve(bc_rod *rod, double p, bc_rod_point *point, bc_rod_stats *stats);
+
+/* Trace the branch from the current state with pseudo-arclength, through folds (where the
+ * parameter turns back), until the parameter reaches values[n_values - 1]. values are
+ * monotone, from the current parameter's side; a point is recorded each time the branch
+ * crosses one of them (several times on an S-shaped branch: once per pass), at the current
+ * state if it equals values[0], and at each fold (fold = 1), in the order met, up to
+ * max_out points. *count is the number recorded; stats->folds the folds passed.
+ * BC_ERR_NO_CONVERGENCE keeps what was recorded. */
+int bc_rod_trace(bc_rod *rod, const double *values, int n_values, int max_out,
+                 bc_rod_point *out, int *count, bc_rod_stats *stats);
+
+/* Switch the continuation parameter (bc_rod_param, with its direction for END_FORCE and
+ * END_POSITION); the current value becomes 0 for END_FORCE and END_POSITION (a force or a
+ * displacement added to what is there), kappa_n for CURVATURE. */
+int bc_rod_set_param(bc_rod *rod, int param, const double direction[3]);
+
+/* Hold the end's coordinates where fix[i] = 1 at their current values (a grip closing on
+ * the free end: the paper's pull test), or release them (0). The held values move with an
+ * END_POSITION parameter. */
+int bc_rod_set_end_fix(bc_rod *rod, const int fix[3]);
+
+/* The current state. */
+int bc_rod_current(const bc_rod *rod, bc_rod_point *point);
+
+/* Centerline of the current state: N + 1 positions, xyz interleaved [m]; capacity is the
+ * number of points xyz holds (>= N + 1). */
+int bc_rod_centerline(const bc_rod *rod, double *xyz, int capacity);
+/* Frames of the current state: N 3x3 rotations, row-major (9 doubles each, the columns
+ * d1 d2 d3); capacity in frames (>= N). */
+int bc_rod_frames(const bc_rod *rod, double *r9, int capacity);
+
+/* Set the state: N + 1 positions and N frames (as bc_rod_frames), e.g. to start a branch
+ * from a perturbed or saved shape. The loads count as switched on; the next solve or
+ * trace corrects the state by Newton at the current parameter before it moves on. Held
+ * coordinates (start, end) are overwritten by their held values. */
+int bc_rod_set_state(bc_rod *rod, const double *xyz, const double *r9);
+
+/* Size of the problem and memory held. */
+typedef struct bc_rod_info {
+    int nodes;              ///< N + 1
+    int unknowns;           ///< free degrees of freedom
+    size_t bytes;           ///< memory held by the rod (without CHOLMOD's factor)
+    size_t factor_bytes;    ///< CHOLMOD's factor and workspace
+} bc_rod_info;
+int bc_rod_get_info(const bc_rod *rod, bc_rod_info *info);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,648 @@
+/* The rod's potential, its gradient and its exact Hessian, and the self-contact search.
+ *
+ * Every frame is perturbed on the right, R = R_ref exp([phi]) with phi in material
+ * components, and the derivatives are taken at phi = 0 (the state is re-centred after each
+ * Newton update). To second order, with a_i = e_i and Q0 = R_a^T R_b,
+ *   Q_ik = Q0_ik + phi_a . (e_i x q_k) + phi_b . (e_k x p_i)
+ *        + (1/2) phi_a^T H_aa phi_a + (1/2) phi_b^T H_bb phi_b + phi_a^T H_ab phi_b,
+ *   H_aa = sym(e_i q_k^T) - Q0_ik I,  H_bb = sym(p_i e_k^T) - Q0_ik I,
+ *   H_ab = -[e_i] Q0 [e_k],
+ * q_k the k-th column of Q0, p_i its i-th row, [v] the cross-product matrix, sym(M) = M +
+ * M^T over 2 ... times 1 (see the code). For the segment's strain, v = R^T (x_{j+1} - x_j):
+ *   e_i . exp(-[phi]) v = v_i + phi . (e_i x v) + (1/2) phi^T (sym(e_i v^T) - v_i I) phi,
+ * and d/dx of the linear term gives the mixed block [e_i] R^T. The energy is a sum of
+ * (stiffness/2) f^2 over strain components f, so its Hessian is the exact
+ * stiffness (grad f grad f^T + f hess f): Newton converges quadratically, and the Hessian's
+ * inertia at an equilibrium decides its stability. */
+#include "rod_internal.h"
+
+#include "core/core.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---------------------------------------------------------------- scatter */
+
+/* Add the block M (rows x cols, row-major) at raw (I0.., J0..) of the symmetric Hessian:
+ * only free entries, only the upper triangle (eq[I] <= eq[J]). */
+static void scatter(bc_rod *r, int I0, int rows, int J0, int cols, const double *M, int ldm)
+{
+    const int *Ap = r->A->p, *Ai = r->A->i;
+    double *Ax = r->A->x;
+    for (int a = 0; a < rows; a++) {
+        int ri = r->eq[I0 + a];
+        if (ri < 0)
+            continue;
+        for (int b = 0; b < cols; b++) {
+            int cj = r->eq[J0 + b];
+            if (cj < 0 || ri > cj)
+                continue;
+            int lo = Ap[cj], hi = Ap[cj + 1] - 1;
+            while (lo < hi) {
+                int mid = (lo + hi) / 2;
+                if (Ai[mid] < ri)
+                    lo = mid + 1;
+                else
+                    hi = mid;
+            }
+            Ax[lo] += M[a * ldm + b];
+        }
+    }
+}
+
+/* ---------------------------------------------------------------- strains */
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* The natural chord of segment j in its frame, v0 / h - e3 (the natural stretch strain). */
+static void natural_eps(const bc_rod *r, int j, double e0[3])
+{
+    double u[3], u1[3];
+    rod_natural_u(r, j, u);
+    rod_natural_u(r, j + 1, u1);
+    for (int i = 0; i < 3; i++)
+        u[i] = 0.5 * (u[i] + u1[i]);
+    double h = r->h, a2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], a = sqrt(a2);
+    double c = a < 1e-6 ? h * h * h / 24.0 * (1.0 - a2 * h * h / 80.0)
+                        : (h - 2.0 / a * sin(0.5 * a * h)) / a2;
+    e0[0] = c * u[0] * u[2] / h;
+    e0[1] = c * u[1] * u[2] / h;
+    e0[2] = c * (u[2] * u[2] - a2) / h;
+}
+
+/* The natural bending measure at node j over l: u0 sin(l |u0|) / (l |u0|). */
+static void natural_kappa(const bc_rod *r, int j, double l, double k0[3])
+{
+    double u[3];
+    rod_natural_u(r, j, u);
+    double a = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    double f = a * l < 1e-4 ? 1.0 - a * a * l * l / 6.0 : sin(a * l) / (a * l);
+    for (int i = 0; i < 3; i++)
+        k0[i] = f * u[i];
+}
+
+/* Stretch and shear of segment j: energy, gradient into g (raw), Hessian. */
+static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
+{
+    const double *R = r->R + 9 * j;
+    const double *x0 = r->x + 3 * j, *x1 = x0 + 3;
+    double h = r->h, dx[3] = {x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]};
+    double v[3], e0[3];
+    for (int i = 0; i < 3; i++)
+        v[i] = R[i] * dx[0] + R[3 + i] * dx[1] + R[6 + i] * dx[2];
+    natural_eps(r, j, e0);
+    double S[3] = {r->GA, r->GA, r->EA};
+    double E = 0;
+    double H[81];
+    if (want_hess)
+        memset(H, 0, sizeof H);
+    int base = 6 * j;
+    for (int i = 0; i < 3; i++) {
+        double eps = v[i] / h - (i == 2 ? 1.0 : 0.0) - e0[i];
+        E += 0.5 * h * S[i] * eps * eps;
+        /* gradient of eps_i: [x_j: -d_i/h, phi: (e_i x v)/h, x_{j+1}: d_i/h] */
+        double gr[9], ei[3] = {0, 0, 0}, ev[3];
+        ei[i] = 1.0;
+        cross(ei, v, ev);
+        for (int k = 0; k < 3; k++) {
+            double di = R[3 * k + i];
+            gr[k] = -di / h;
+            gr[3 + k] = ev[k] / h;
+            gr[6 + k] = di / h;
+        }
+        double c = h * S[i] * eps;
+        for (int k = 0; k < 9; k++)
+            g[base + k] += c * gr[k];
+        if (!want_hess)
+            continue;
+        double cs = h * S[i];
+        for (int a = 0; a < 9; a++)
+            for (int b = 0; b < 9; b++)
+                H[9 * a + b] += cs * gr[a] * gr[b];
+        /* c * hess(eps_i): phi-phi (sym(e_i v^T) - v_i I)/h, phi-x [e_i] R^T / h */
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+                double m = 0.5 * ((a == i ? v[b] : 0.0) + (b == i ? v[a] : 0.0)) -
+                           (a == b ? v[i] : 0.0);
+                H[9 * (3 + a) + 3 + b] += c * m / h;
+            }
+        /* [e_i] R^T: row a of [e_i] is e_a x e_i ... ([e_i] w)_a = (e_i x w)_a */
+        for (int b = 0; b < 3; b++) {
+            double w[3] = {R[3 * b], R[3 * b + 1], R[3 * b + 2]}; /* R^T e_b = row b of R */
+            double ew[3];
+            cross(ei, w, ew);
+            for (int a = 0; a < 3; a++) {
+                double m = c * ew[a] / h;
+                H[9 * (3 + a) + 6 + b] += m;
+                H[9 * (6 + b) + 3 + a] += m;
+                H[9 * (3 + a) + b] -= m;
+                H[9 * b + 3 + a] -= m;
+            }
+        }
+    }
+    if (want_hess)
+        scatter(r, base, 9, base, 9, H, 9);
+    return E;
+}
+
+/* Bending and twist between frames Ra (raw rotation DOFs ia, or -1: held) and Rb (ib),
+ * over l, natural measure k0. */
+static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, int ib, double l,
+                        const double k0[3], double *g, int want_hess)
+{
+    double Q[9];
+    rod_mulT(Ra, Rb, Q);
+    double K[3] = {r->B1, r->B2, r->C};
+    static const int cb[3] = {1, 2, 0}, cc[3] = {2, 0, 1};
+    double E = 0;
+    double H[36];
+    if (want_hess)
+        memset(H, 0, sizeof H);
+    for (int m = 0; m < 3; m++) {
+        int b = cb[m], c = cc[m];
+        double kap = (Q[3 * c + b] - Q[3 * b + c]) / (2.0 * l);
+        double f = kap - k0[m];
+        E += 0.5 * l * K[m] * f * f;
+        /* gradient and Hessian of kap = (Q_cb - Q_bc) / (2 l) */
+        double gr[6] = {0, 0, 0, 0, 0, 0};
+        double hs[36];
+        if (want_hess)
+            memset(hs, 0, sizeof hs);
+        for (int t = 0; t < 2; t++) {
+            int i = t == 0 ? c : b, k = t == 0 ? b : c;
+            double sg = (t == 0 ? 1.0 : -1.0) / (2.0 * l);
+            double ei[3] = {0, 0, 0}, ek[3] = {0, 0, 0};
+            ei[i] = 1.0;
+            ek[k] = 1.0;
+            double qk[3] = {Q[k], Q[3 + k], Q[6 + k]};
+            double pi[3] = {Q[3 * i], Q[3 * i + 1], Q[3 * i + 2]};
+            double ga[3], gb[3];
+            cross(ei, qk, ga);
+            cross(ek, pi, gb);
+            for (int a = 0; a < 3; a++) {
+                gr[a] += sg * ga[a];
+                gr[3 + a] += sg * gb[a];
+            }
+            if (!want_hess)
+                continue;
+            double qik = Q[3 * i + k];
+            for (int a = 0; a < 3; a++)
+                for (int bb = 0; bb < 3; bb++) {
+                    double haa = 0.5 * (ei[a] * qk[bb] + qk[a] * ei[bb]) - (a == bb ? qik : 0.0);
+                    double hbb = 0.5 * (pi[a] * ek[bb] + ek[a] * pi[bb]) - (a == bb ? qik : 0.0);
+                    hs[6 * a + bb] += sg * haa;
+                    hs[6 * (3 + a) + 3 + bb] += sg * hbb;
+                }
+            /* H_ab = -[e_i] Q [e_k]: ([e_i] M [e_k])_{ab} = sum eps_{a i p} M_pq eps_{q k b}...
+             * computed column by column: [e_k] e_b = e_k x e_b, then Q, then e_i x . */
+            for (int bb = 0; bb < 3; bb++) {
+                double eb[3] = {0, 0, 0}, w[3], qw[3], z[3];
+                eb[bb] = 1.0;
+                cross(ek, eb, w);
+                for (int p = 0; p < 3; p++)
+                    qw[p] = Q[3 * p] * w[0] + Q[3 * p + 1] * w[1] + Q[3 * p + 2] * w[2];
+                cross(ei, qw, z);
+                for (int a = 0; a < 3; a++) {
+                    hs[6 * a + 3 + bb] -= sg * z[a];
+                    hs[6 * (3 + bb) + a] -= sg * z[a];
+                }
+            }
+        }
+        double cg = l * K[m] * f;
+        if (ia >= 0)
+            for (int a = 0; a < 3; a++)
+                g[ia + a] += cg * gr[a];
+        if (ib >= 0)
+            for (int a = 0; a < 3; a++)
+                g[ib + a] += cg * gr[3 + a];
+        if (!want_hess)
+            continue;
+        double cs = l * K[m];
+        for (int a = 0; a < 6; a++)
+            for (int bb = 0; bb < 6; bb++)
+                H[6 * a + bb] += cs * gr[a] * gr[bb] + cg * hs[6 * a + bb];
+    }
+    if (want_hess) {
+        if (ia >= 0)
+            scatter(r, ia, 3, ia, 3, H, 6);
+        if (ib >= 0)
+            scatter(r, ib, 3, ib, 3, H + 21, 6);
+        if (ia >= 0 && ib >= 0) {
+            scatter(r, ia, 3, ib, 3, H + 3, 6);
+            scatter(r, ib, 3, ia, 3, H + 18, 6);
+        }
+    }
+    return E;
+}
+
+/* The clamped end's frame at the current load factor: exp(t log(Re Re0^T)) Re0. */
+static void end_frame(const bc_rod *r, double F[9])
+{
+    double t = r->loaded ? 1.0 : r->load;
+    double D[9], p[3], E[9];
+    /* D = Re Re0^T */
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++)
+            D[3 * i + k] = r->Re[3 * i] * r->Re0[3 * k] + r->Re[3 * i + 1] * r->Re0[3 * k + 1] +
+                           r->Re[3 * i + 2] * r->Re0[3 * k + 2];
+    rod_logm(D, p);
+    for (int i = 0; i < 3; i++)
+        p[i] *= t;
+    rod_expm(p, E);
+    rod_mul(E, r->Re0, F);
+}
+
+double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
+{
+    const bc_rod_def *d = &r->def;
+    int n = r->n;
+    double h = r->h;
+    memset(g, 0, sizeof(double) * (size_t)r->ndof);
+    if (want_hess)
+        memset(r->A->x, 0, sizeof(double) * r->A->nzmax);
+    double E = 0;
+    for (int j = 0; j < n; j++)
+        E += stretch_term(r, j, g, want_hess);
+    double k0[3];
+    for (int j = 1; j < n; j++) {
+        natural_kappa(r, j, h, k0);
+        E += bend_term(r, r->R + 9 * (j - 1), 6 * (j - 1) + 3, r->R + 9 * j, 6 * j + 3, h, k0, g,
+                       want_hess);
+    }
+    if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL) {
+        natural_kappa(r, 0, 0.5 * h, k0);
+        E += bend_term(r, r->Rc, -1, r->R, 3, 0.5 * h, k0, g, want_hess);
+    }
+    if (d->end == BC_ROD_CLAMPED) {
+        double F[9];
+        end_frame(r, F);
+        natural_kappa(r, n, 0.5 * h, k0);
+        E += bend_term(r, r->R + 9 * (n - 1), 6 * (n - 1) + 3, F, -1, 0.5 * h, k0, g, want_hess);
+    }
+    if (strain)
+        *strain = E;
+
+    double t = r->loaded ? 1.0 : r->load;
+    double V = 0;
+    /* weight */
+    if (d->weight_per_length != 0) {
+        for (int j = 0; j <= n; j++) {
+            double wj = t * d->weight_per_length * h * (j == 0 || j == n ? 0.5 : 1.0);
+            for (int i = 0; i < 3; i++) {
+                double f = wj * d->gravity[i];
+                V -= f * r->x[3 * j + i];
+                g[6 * j + i] -= f;
+            }
+        }
+    }
+    /* end force and moment */
+    {
+        double F[3];
+        for (int i = 0; i < 3; i++) {
+            F[i] = t * d->end_force[i] + r->force_add * r->pdir[i];
+            V -= F[i] * r->x[3 * n + i];
+            g[6 * n + i] -= F[i];
+        }
+        const double *Rl = r->R + 9 * (n - 1);
+        for (int i = 0; i < 3; i++) {
+            double mm = 0;
+            for (int k = 0; k < 3; k++)
+                mm += Rl[3 * k + i] * t * d->end_moment[k];
+            g[6 * (n - 1) + 3 + i] -= mm;
+        }
+    }
+    /* the plane */
+    if (d->plane_contact) {
+        const double *pn = d->plane_normal, *pp = d->plane_point;
+        double kp = r->kplane;
+        double Hn[9];
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+                Hn[3 * a + b] = kp * pn[a] * pn[b];
+        for (int j = 0; j <= n; j++) {
+            const double *xj = r->x + 3 * j;
+            double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
+                         pn[2] * (xj[2] - pp[2]) - d->tube_radius;
+            if (gap >= 0)
+                continue;
+            V += 0.5 * kp * gap * gap;
+            for (int i = 0; i < 3; i++)
+                g[6 * j + i] += kp * gap * pn[i];
+            if (want_hess)
+                scatter(r, 6 * j, 3, 6 * j, 3, Hn, 3);
+        }
+    }
+    /* self-contact */
+    if (d->self_contact) {
+        double a2 = 2.0 * d->tube_radius, kc = r->kcontact;
+        for (int q = 0; q < r->npairs; q++) {
+            int i = r->pairs[q].i, k = r->pairs[q].k;
+            const double *xi = r->x + 3 * i, *xk = r->x + 3 * k;
+            double dv[3] = {xi[0] - xk[0], xi[1] - xk[1], xi[2] - xk[2]};
+            double dd = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+            double del = a2 - dd;
+            if (del <= 0 || dd <= 0)
+                continue;
+            V += 0.5 * kc * del * del;
+            double nn[3] = {dv[0] / dd, dv[1] / dd, dv[2] / dd};
+            for (int c = 0; c < 3; c++) {
+                g[6 * i + c] -= kc * del * nn[c];
+                g[6 * k + c] += kc * del * nn[c];
+            }
+            if (!want_hess)
+                continue;
+            double Hc[9], Hm[9];
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++) {
+                    Hc[3 * a + b] =
+                        kc * nn[a] * nn[b] - kc * del / dd * ((a == b ? 1.0 : 0.0) - nn[a] * nn[b]);
+                    Hm[3 * a + b] = -Hc[3 * a + b];
+                }
+            scatter(r, 6 * i, 3, 6 * i, 3, Hc, 3);
+            scatter(r, 6 * k, 3, 6 * k, 3, Hc, 3);
+            scatter(r, 6 * i, 3, 6 * k, 3, Hm, 3);
+            scatter(r, 6 * k, 3, 6 * i, 3, Hm, 3);
+        }
+    }
+    return E + V;
+}
+
+double rod_residual(const bc_rod *r, const double *g)
+{
+    double m = 0;
+    double fs = r->fscale, ms = r->fscale * r->def.length;
+    for (int I = 0; I < r->ndof; I++) {
+        if (r->eq[I] < 0)
+            continue;
+        double v = fabs(g[I]) / ((I % 6) < 3 ? fs : ms);
+        if (!(v <= m))
+            m = isnan(v) ? INFINITY : v;
+    }
+    return m;
+}
+
+void rod_increment(bc_rod *r, const double *dq, double s)
+{
+    int n = r->n;
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i < 3; i++)
+            if (r->eq[6 * j + i] >= 0)
+                r->x[3 * j + i] += s * dq[6 * j + i];
+    for (int j = 0; j < n; j++) {
+        double p[3], E[9], T[9];
+        int any = 0;
+        for (int i = 0; i < 3; i++) {
+            int I = 6 * j + 3 + i;
+            p[i] = r->eq[I] >= 0 ? s * dq[I] : 0.0;
+            any |= p[i] != 0.0;
+        }
+        if (!any)
+            continue;
+        rod_expm(p, E);
+        rod_mul(r->R + 9 * j, E, T);
+        memcpy(r->R + 9 * j, T, sizeof T);
+    }
+}
+
+/* The same increment, with the positions rebuilt from the new frames: each segment keeps
+ * the chord v + s dv that the linearisation predicts in its own frame (dv = R^T (dx_{j+1}
+ * - dx_j) + v x dphi), placed from the held start. This agrees with rod_increment to first
+ * order, so Newton stays quadratic, but does not stretch the stiff segments by the
+ * second-order error of a linearised rotation (EA h |dphi|^2 / 2), which otherwise makes
+ * the residual leap between iterations. Used when the start is held and the end is not. */
+void rod_increment_chords(bc_rod *r, const double *dq, double s)
+{
+    int n = r->n;
+    /* prev: the new position of node j; old: its position before the increment */
+    double prev[3], old[3];
+    for (int i = 0; i < 3; i++) {
+        old[i] = r->x[i];
+        prev[i] = r->x[i] + (r->eq[i] >= 0 ? s * dq[i] : 0.0);
+    }
+    for (int j = 0; j < n; j++) {
+        double *R = r->R + 9 * j;
+        const double *x1 = r->x + 3 * (j + 1);
+        double dx[3], ddx[3], v[3], dv[3], ph[3];
+        for (int i = 0; i < 3; i++) {
+            dx[i] = x1[i] - old[i];
+            int I0 = 6 * j + i, I1 = 6 * (j + 1) + i;
+            ddx[i] = (r->eq[I1] >= 0 ? dq[I1] : 0.0) - (r->eq[I0] >= 0 ? dq[I0] : 0.0);
+            int Ip = 6 * j + 3 + i;
+            ph[i] = r->eq[Ip] >= 0 ? s * dq[Ip] : 0.0;
+        }
+        for (int i = 0; i < 3; i++) {
+            v[i] = R[i] * dx[0] + R[3 + i] * dx[1] + R[6 + i] * dx[2];
+            dv[i] = R[i] * ddx[0] + R[3 + i] * ddx[1] + R[6 + i] * ddx[2];
+        }
+        double vp[3];
+        cross(v, ph, vp);
+        for (int i = 0; i < 3; i++)
+            v[i] += s * dv[i] + vp[i];
+        double E[9], T[9];
+        rod_expm(ph, E);
+        rod_mul(R, E, T);
+        memcpy(R, T, sizeof T);
+        /* x_j already moved (prev holds its new value); place x_{j+1} */
+        double *xn = r->x + 3 * (j + 1);
+        double nx[3];
+        for (int i = 0; i < 3; i++)
+            nx[i] = prev[i] + R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
+        if (j == 0)
+            for (int i = 0; i < 3; i++)
+                r->x[i] = prev[i];
+        for (int i = 0; i < 3; i++) {
+            old[i] = xn[i];
+            prev[i] = nx[i];
+            xn[i] = nx[i];
+        }
+    }
+}
+
+void rod_save(const bc_rod *r, double *xs, double *Rs)
+{
+    memcpy(xs, r->x, sizeof(double) * 3 * (size_t)(r->n + 1));
+    memcpy(Rs, r->R, sizeof(double) * 9 * (size_t)r->n);
+}
+
+void rod_restore(bc_rod *r, const double *xs, const double *Rs)
+{
+    memcpy(r->x, xs, sizeof(double) * 3 * (size_t)(r->n + 1));
+    memcpy(r->R, Rs, sizeof(double) * 9 * (size_t)r->n);
+}
+
+/* ---------------------------------------------------------------- contact search */
+
+static int cmp_cell(const void *pa, const void *pb)
+{
+    const rod_cell *a = pa, *b = pb;
+    if (a->key != b->key)
+        return a->key < b->key ? -1 : 1;
+    return a->node < b->node ? -1 : (a->node > b->node);
+}
+
+static int64_t cell_key(int64_t cx, int64_t cy, int64_t cz)
+{
+    /* 21 bits per coordinate, offset to be nonnegative */
+    const int64_t off = 1 << 20, mask = (1 << 21) - 1;
+    return (((cx + off) & mask) << 42) | (((cy + off) & mask) << 21) | ((cz + off) & mask);
+}
+
+static int cmp_pair(const void *pa, const void *pb)
+{
+    const rod_pair *a = pa, *b = pb;
+    if (a->k != b->k)
+        return a->k < b->k ? -1 : 1;
+    return a->i < b->i ? -1 : (a->i > b->i);
+}
+
+/* Insertion-free search: sort nodes by cell, then scan the 27 neighbouring cells. */
+int rod_contact_search(bc_rod *r)
+{
+    int n1 = r->n + 1;
+    double a = r->def.tube_radius, cell = 3.0 * a; /* 2 a + a margin */
+    int skip = (int)ceil(BC_PI * a / r->h);
+    if (skip < 2)
+        skip = 2;
+    for (int j = 0; j < n1; j++) {
+        const double *xj = r->x + 3 * j;
+        r->cells[j].key = cell_key((int64_t)floor(xj[0] / cell), (int64_t)floor(xj[1] / cell),
+                                   (int64_t)floor(xj[2] / cell));
+        r->cells[j].node = j;
+    }
+    qsort(r->cells, (size_t)n1, sizeof(rod_cell), cmp_cell);
+    int old = r->npairs;
+    int np = 0, overflow = 0;
+    double lim2 = cell * cell;
+    for (int j = 0; j < n1; j++) {
+        const double *xj = r->x + 3 * j;
+        int64_t cx = (int64_t)floor(xj[0] / cell), cy = (int64_t)floor(xj[1] / cell),
+                cz = (int64_t)floor(xj[2] / cell);
+        for (int dx = -1; dx <= 1; dx++)
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dz = -1; dz <= 1; dz++) {
+                    int64_t key = cell_key(cx + dx, cy + dy, cz + dz);
+                    int lo = 0, hi = n1;
+                    while (lo < hi) {
+                        int mid = (lo + hi) / 2;
+                        if (r->cells[mid].key < key)
+                            lo = mid + 1;
+                        else
+                            hi = mid;
+                    }
+                    for (int q = lo; q < n1 && r->cells[q].key == key; q++) {
+                        int k = r->cells[q].node;
+                        if (k <= j + skip)
+                            continue;
+                        const double *xk = r->x + 3 * k;
+                        double d2 = (xj[0] - xk[0]) * (xj[0] - xk[0]) +
+                                    (xj[1] - xk[1]) * (xj[1] - xk[1]) +
+                                    (xj[2] - xk[2]) * (xj[2] - xk[2]);
+                        if (d2 >= lim2)
+                            continue;
+                        if (np >= r->cap_pairs) {
+                            overflow = 1;
+                            continue;
+                        }
+                        r->pairs[np].i = j;
+                        r->pairs[np].k = k;
+                        np++;
+                    }
+                }
+    }
+    if (overflow)
+        return bc_error(BC_ERR_NO_CONVERGENCE,
+                        "self-contact: more than %d node pairs in contact (the rod has "
+                        "collapsed onto itself)",
+                        r->cap_pairs);
+    qsort(r->pairs, (size_t)np, sizeof(rod_pair), cmp_pair);
+    r->npairs = np;
+    int changed = np != old;
+    if (!changed && np != r->pattern_pairs)
+        changed = 1;
+    if (!changed)
+        for (int q = 0; q < np; q++)
+            if (r->pairs[q].i != r->pattern_list[q].i || r->pairs[q].k != r->pattern_list[q].k) {
+                changed = 1;
+                break;
+            }
+    return changed;
+}
+
+/* ---------------------------------------------------------------- pattern */
+
+int rod_build_pattern(bc_rod *r)
+{
+    int neq = r->neq, nd = r->ndof;
+    const int band = 8;
+    /* count */
+    size_t nnz = 0;
+    int pq = 0;
+    for (int J = 0; J < nd; J++) {
+        if (r->eq[J] < 0)
+            continue;
+        int node = J % 6 < 3 ? J / 6 : -1;
+        if (node >= 0)
+            for (int q = pq; q < r->npairs && r->pairs[q].k == node; q++)
+                for (int c = 0; c < 3; c++)
+                    nnz += r->eq[6 * r->pairs[q].i + c] >= 0;
+        while (pq < r->npairs && node >= 0 && r->pairs[pq].k < node)
+            pq++;
+        for (int I = J - band < 0 ? 0 : J - band; I <= J; I++)
+            nnz += r->eq[I] >= 0;
+    }
+    if (r->L)
+        cholmod_free_factor(&r->L, &r->cm);
+    if (r->A)
+        cholmod_free_sparse(&r->A, &r->cm);
+    r->A = cholmod_allocate_sparse((size_t)neq, (size_t)neq, nnz, 1, 1, 1, CHOLMOD_REAL, &r->cm);
+    if (!r->A)
+        return bc_error(BC_ERR_NOMEM, "rod: out of memory for the Hessian (%zu entries)", nnz);
+    int *Ap = r->A->p, *Ai = r->A->i;
+    size_t k = 0;
+    int col = 0;
+    int q0 = 0;
+    for (int J = 0; J < nd; J++) {
+        if (r->eq[J] < 0)
+            continue;
+        Ap[col] = (int)k;
+        int node = J % 6 < 3 ? J / 6 : -1;
+        if (node >= 0) {
+            while (q0 < r->npairs && r->pairs[q0].k < node)
+                q0++;
+            for (int q = q0; q < r->npairs && r->pairs[q].k == node; q++)
+                for (int c = 0; c < 3; c++) {
+                    int e = r->eq[6 * r->pairs[q].i + c];
+                    if (e >= 0)
+                        Ai[k++] = e;
+                }
+        }
+        for (int I = J - band < 0 ? 0 : J - band; I <= J; I++)
+            if (r->eq[I] >= 0)
+                Ai[k++] = r->eq[I];
+        col++;
+    }
+    Ap[col] = (int)k;
+    r->analysed = 0;
+    r->pattern_pairs = r->npairs;
+    if (r->pattern_list)
+        memcpy(r->pattern_list, r->pairs, sizeof(rod_pair) * (size_t)r->npairs);
+    /* the work vectors of the solves */
+    if (r->rhs && r->rhs->nrow != (size_t)neq) {
+        cholmod_free_dense(&r->rhs, &r->cm);
+        cholmod_free_dense(&r->sol, &r->cm);
+        cholmod_free_dense(&r->Ywork, &r->cm);
+        cholmod_free_dense(&r->Ework, &r->cm);
+    }
+    if (!r->rhs) {
+        r->rhs = cholmod_zeros((size_t)neq, 1, CHOLMOD_REAL, &r->cm);
+        if (!r->rhs)
+            return bc_error(BC_ERR_NOMEM, "rod: out of memory");
+    }
+    return BC_OK;
+}

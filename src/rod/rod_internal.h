@@ -1,0 +1,138 @@
+/* Internal interfaces of the rod engine (rod.c: definition, natural shape, queries;
+ * rod_energy.c: strains, energy, gradient and Hessian, contact search; rod_solve.c: Newton,
+ * continuation, folds, stability). Not installed.
+ *
+ * Degrees of freedom, "raw" numbering: node j owns 6 j + 0..2 (its position), segment j
+ * owns 6 j + 3..5 (the increment phi of its frame, R = R_ref exp([phi]), material
+ * components), node N owns 6 N + 0..2; 6 N + 3 in all. eq[] maps a raw DOF to its
+ * equation, or BC_ROD_HELD. The interleaving keeps every element's DOFs within 9
+ * consecutive raw indices, so the Hessian is banded unless self-contact couples distant
+ * nodes. */
+#ifndef BC_ROD_INTERNAL_H
+#define BC_ROD_INTERNAL_H
+
+#include "bubblecast/rod.h"
+
+#include <cholmod.h>
+#include <stdint.h>
+
+#define BC_ROD_HELD (-1)
+
+/* The internal load-factor parameter of the first solve (0: loads off, 1: on). */
+#define BC_ROD_PARAM_LOAD 100
+
+typedef struct rod_pair {
+    int i, k; /* nodes, i < k */
+} rod_pair;
+
+typedef struct rod_cell {
+    int64_t key; /* the grid cell of a node */
+    int node;
+} rod_cell;
+
+struct bc_rod {
+    bc_rod_def def;
+    int n;        /* segments */
+    double h;     /* segment length [m] */
+    double B1, B2, C, EA, GA;
+    double kplane, kcontact;
+    double fscale; /* force scale: B/L^2 + w L + |end force| [N] */
+    double *prof;  /* curvature factor at the nodes [n + 1], or NULL */
+
+    /* State. */
+    double *x;      /* node positions [3 (n + 1)] */
+    double *R;      /* segment frames, row-major 3x3, columns d1 d2 d3 [9 n] */
+    double Rc[9];   /* the start's clamp frame */
+    double Re[9];   /* the clamped end's target frame */
+    double Re0[9];  /* the end frame of the natural shape (load factor 0) */
+    double xe0[3];  /* the end of the natural shape */
+    double hold[3]; /* held end values before the END_POSITION displacement */
+    int fix_end[3]; /* end coordinates held */
+
+    /* Parameters. */
+    int param;
+    double pdir[3];
+    double kappa_n;
+    double load;       /* load factor 0..1 */
+    double force_add;  /* END_FORCE value [N] */
+    double disp;       /* END_POSITION value [m] */
+    int loaded;        /* the load homotopy is done */
+
+    /* Equations. */
+    int ndof;   /* 6 n + 3 */
+    int *eq;    /* [ndof] */
+    int neq;
+    double *wt; /* arc-length weight of each raw DOF (1 / L^2 for positions) [ndof] */
+
+    /* Sparse Hessian (upper triangle, CSC) and its factor. */
+    cholmod_common cm;
+    cholmod_sparse *A;
+    cholmod_factor *L;
+    cholmod_dense *rhs, *sol, *Ywork, *Ework;
+    int analysed; /* L matches A's pattern */
+    int negative; /* negative pivots of the last factorization */
+
+    /* Self-contact candidates (within 2 a + margin), and the search's scratch. */
+    rod_pair *pairs;
+    int npairs, cap_pairs;
+    rod_cell *cells; /* [n + 1] */
+    int pattern_pairs; /* npairs when A's pattern was built */
+    rod_pair *pattern_list;
+
+    /* Work vectors [ndof]. */
+    double *g, *gp, *gm, *dq, *a, *b, *acc, *tan, *tan_prev;
+    /* Saved states. */
+    double *xs, *Rs;  /* start of a continuation step */
+    double *xb, *Rb;  /* scratch save */
+    double *xl, *Rl;  /* the line search's base */
+    double tol_floor; /* round-off floor of the scaled residual */
+    int line_search;  /* backtracking halvings allowed */
+    int chords;       /* increments rebuild the chords (rod_increment_chords) */
+    double *tan_b;    /* tangent at the end of a step */
+    double tan_p, tan_p_prev, tan_p_b;
+
+    /* Last converged point's data. */
+    double residual;
+    int last_iterations;
+    bc_rod_stats *st; /* statistics of the running call, or NULL */
+};
+
+/* Arc-length scale of the parameter. */
+double rod_param_scale(const bc_rod *r, int param);
+double rod_param_get(const bc_rod *r, int param);
+void rod_param_set(bc_rod *r, int param, double v);
+
+/* Natural strains at node j (bending) and segment j (stretch), for the current kappa_n. */
+void rod_natural_u(const bc_rod *r, int node, double u[3]);
+
+/* Put the held DOFs at their held values. */
+void rod_apply_held(bc_rod *r);
+
+/* Energy, gradient over all raw DOFs (g), and if want_hess the Hessian into r->A's values
+ * (free-free entries). Returns the total potential [J]; strain energy in *strain. */
+double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain);
+
+/* Self-contact candidates of the current state. Returns 1 if the set changed. */
+int rod_contact_search(bc_rod *r);
+/* The sparse pattern for the current candidates (allocates A; outside Newton). */
+int rod_build_pattern(bc_rod *r);
+
+/* Scaled max-norm of g over the free equations. */
+double rod_residual(const bc_rod *r, const double *g);
+
+/* Apply a raw increment (free DOFs only) scaled by s: x += s dx, R = R exp(s [dphi]). */
+void rod_increment(bc_rod *r, const double *d, double s);
+void rod_increment_chords(bc_rod *r, const double *d, double s);
+void rod_save(const bc_rod *r, double *xs, double *Rs);
+void rod_restore(bc_rod *r, const double *xs, const double *Rs);
+
+/* 3x3 helpers (row-major). */
+void rod_expm(const double phi[3], double E[9]);
+void rod_logm(const double M[9], double phi[3]);
+void rod_mul(const double A[9], const double B[9], double C[9]);
+void rod_mulT(const double A[9], const double B[9], double C[9]); /* A^T B */
+
+/* Fill a point from the current state (after a converged solve). */
+void rod_fill_point(bc_rod *r, bc_rod_point *p);
+
+#endif

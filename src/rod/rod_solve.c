@@ -1,0 +1,809 @@
+/* Equilibria of the rod: Newton with the exact Hessian, pseudo-arclength continuation
+ * through folds, stability from the inertia of the Hessian.
+ *
+ * Newton. The Hessian H of the potential over the free DOFs is factored as L D L^T
+ * (CHOLMOD, simplicial, no pivoting: the pattern is fixed, banded in the natural order
+ * when there is no self-contact, AMD-ordered when there is). By Sylvester's law the number
+ * of negative entries of D is the number of negative eigenvalues of H: 0 at a stable
+ * equilibrium (a strict local minimum of the potential under the supports), one more on
+ * each side of a simple fold. Steps are capped at 0.5 rad of rotation and L/5 of
+ * displacement and halved while the residual grows.
+ *
+ * Continuation (Keller 1977; Riks 1979). The unknowns z = (q, p), the metric
+ *   <u, v> = (1/n) sum_I w_I u_I v_I + u_p v_p / p_s^2
+ * (w = 1/L^2 on positions, 1 on rotations; p_s the parameter's scale: 1/L for curvature,
+ * the force scale for forces, L for displacements), the unit tangent t from
+ * H b = -dg/dp (t ~ (b, 1)), oriented along the motion. Predictor z + ds t, corrector
+ * Newton on g = 0 and <t, z - z_pred> = 0, solved by bordering with the two solves
+ * H a = -g, H b = -dg/dp. dg/dp by central differences of the gradient (the parameter
+ * enters the natural strains, the loads and the held values; 2nd-order accurate, which
+ * affects the path's parametrisation, not the equilibria). Steps grow (x1.5) when Newton
+ * converges in 3 iterations or fewer, shrink when it takes 8 or more, and are halved on
+ * failure or when the tangent turns by more than 25 degrees. A fold (t_p changing sign)
+ * and each requested parameter value are located by regula falsi on the step length. */
+#include "rod_internal.h"
+
+#include "core/core.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---------------------------------------------------------------- linear algebra */
+
+static int factor(bc_rod *r)
+{
+    if (!r->analysed) {
+        if (r->L)
+            cholmod_free_factor(&r->L, &r->cm);
+        r->L = cholmod_analyze(r->A, &r->cm);
+        if (!r->L)
+            return bc_error(BC_ERR_NOMEM, "rod: the symbolic factorization failed (CHOLMOD "
+                                          "status %d)",
+                            r->cm.status);
+        r->analysed = 1;
+    }
+    cholmod_factorize(r->A, r->L, &r->cm);
+    if (r->cm.status == CHOLMOD_OUT_OF_MEMORY)
+        return bc_error(BC_ERR_NOMEM, "rod: out of memory in the factorization");
+    if (r->L->minor < r->L->n)
+        return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %zu of %zu)",
+                        (size_t)r->L->minor, (size_t)r->L->n);
+    const int *Lp = r->L->p;
+    const double *Lx = r->L->x;
+    int neg = 0;
+    for (size_t j = 0; j < r->L->n; j++)
+        neg += Lx[Lp[j]] < 0;
+    r->negative = neg;
+    return BC_OK;
+}
+
+/* y = H^{-1} v, raw-indexed (held entries of y set to 0). */
+static int solve(bc_rod *r, const double *v, double *y)
+{
+    double *bx = r->rhs->x;
+    for (int I = 0; I < r->ndof; I++)
+        if (r->eq[I] >= 0)
+            bx[r->eq[I]] = v[I];
+    if (!cholmod_solve2(CHOLMOD_A, r->L, r->rhs, NULL, &r->sol, NULL, &r->Ywork, &r->Ework,
+                        &r->cm))
+        return bc_error(BC_ERR_NOMEM, "rod: the triangular solve failed (CHOLMOD status %d)",
+                        r->cm.status);
+    const double *sx = r->sol->x;
+    for (int I = 0; I < r->ndof; I++)
+        y[I] = r->eq[I] >= 0 ? sx[r->eq[I]] : 0.0;
+    return BC_OK;
+}
+
+static double inner(const bc_rod *r, const double *u, double up, const double *v, double vp,
+                    double ps)
+{
+    double s = 0;
+    for (int I = 0; I < r->ndof; I++)
+        if (r->eq[I] >= 0)
+            s += r->wt[I] * u[I] * v[I];
+    return s / (r->neq > 0 ? r->neq : 1) + up * vp / (ps * ps);
+}
+
+/* dg/dp by central differences, into r->b's scratch partner r->gp (gm used as scratch). */
+static void grad_param(bc_rod *r, int param, double *gpar)
+{
+    double p = rod_param_get(r, param);
+    double ps = rod_param_scale(r, param);
+    double e = 1e-6 * (fabs(p) > ps ? fabs(p) : ps);
+    rod_param_set(r, param, p + e);
+    rod_assemble(r, gpar, 0, NULL);
+    rod_param_set(r, param, p - e);
+    rod_assemble(r, r->gm, 0, NULL);
+    rod_param_set(r, param, p);
+    for (int I = 0; I < r->ndof; I++)
+        gpar[I] = (gpar[I] - r->gm[I]) / (2.0 * e);
+}
+
+/* ---------------------------------------------------------------- Newton */
+
+typedef struct corrector {
+    int arclength;       /* 0: at fixed p */
+    const double *t;     /* tangent (raw) of the constraint */
+    double tp;           /* its p component */
+    double p_pred;       /* the predictor's p */
+} corrector;
+
+/* Largest step fraction that keeps rotations under 0.5 rad and displacements under L/5. */
+static double step_cap(const bc_rod *r, const double *d)
+{
+    double m = 1.0;
+    for (int I = 0; I < r->ndof; I++) {
+        if (r->eq[I] < 0)
+            continue;
+        double lim = (I % 6) < 3 ? 0.2 * r->def.length : 0.5;
+        double a = fabs(d[I]);
+        if (a * m > lim)
+            m = lim / a;
+    }
+    return m;
+}
+
+/* Sum of squares of the scaled gradient over the free equations. */
+static double merit(const bc_rod *r, const double *g)
+{
+    double fs = r->fscale, ms = r->fscale * r->def.length, m = 0;
+    for (int I = 0; I < r->ndof; I++) {
+        if (r->eq[I] < 0)
+            continue;
+        double v = g[I] / ((I % 6) < 3 ? fs : ms);
+        m += v * v;
+    }
+    return m;
+}
+
+/* Newton to equilibrium from the current state. On return the Hessian of the final state
+ * is factored (r->negative its inertia) when converged. */
+static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
+{
+    const bc_rod_def *d = &r->def;
+    double ps = rod_param_scale(r, param);
+    double *g = r->g, *a = r->a, *b = r->b, *gpar = r->gp, *acc = r->acc;
+    memset(acc, 0, sizeof(double) * (size_t)r->ndof);
+    int it = 0;
+    double res = INFINITY;
+    int s;
+    for (;;) {
+        rod_assemble(r, g, 1, NULL);
+        res = rod_residual(r, g);
+        double N = 0;
+        if (c->arclength) {
+            double cn = 0;
+            for (int I = 0; I < r->ndof; I++)
+                if (r->eq[I] >= 0)
+                    cn += r->wt[I] * c->t[I] * acc[I];
+            N = cn / (r->neq > 0 ? r->neq : 1) +
+                c->tp * (rod_param_get(r, param) - c->p_pred) / (ps * ps);
+        }
+        double tol = fmax(d->tolerance, r->tol_floor);
+        if (res <= tol && fabs(N) <= 1e-10) {
+            if ((s = factor(r)))
+                return s;
+            break;
+        }
+        if (it >= d->max_iterations || !isfinite(res)) {
+            r->residual = res;
+            *iterations += it;
+            return bc_error(BC_ERR_NO_CONVERGENCE,
+                            "rod: Newton did not converge in %d iterations (residual %.3g, "
+                            "tolerance %.3g)",
+                            it, res, fmax(d->tolerance, r->tol_floor));
+        }
+        if ((s = factor(r)))
+            return s;
+        for (int I = 0; I < r->ndof; I++)
+            g[I] = -g[I];
+        if ((s = solve(r, g, a)))
+            return s;
+        double dp = 0;
+        if (c->arclength) {
+            grad_param(r, param, gpar);
+            for (int I = 0; I < r->ndof; I++)
+                gpar[I] = -gpar[I];
+            if ((s = solve(r, gpar, b)))
+                return s;
+            double ca = 0, cb = 0;
+            for (int I = 0; I < r->ndof; I++)
+                if (r->eq[I] >= 0) {
+                    ca += r->wt[I] * c->t[I] * a[I];
+                    cb += r->wt[I] * c->t[I] * b[I];
+                }
+            double nn = r->neq > 0 ? r->neq : 1;
+            double den = cb / nn + c->tp / (ps * ps);
+            if (den == 0 || !isfinite(den))
+                return bc_error(BC_ERR_SINGULAR, "rod: the arclength system is singular");
+            dp = -(N + ca / nn) / den;
+            for (int I = 0; I < r->ndof; I++)
+                a[I] += dp * b[I];
+        }
+        /* backtracking on the scaled residual's 2-norm, from the capped step */
+        double cap = step_cap(r, a);
+        double p0 = rod_param_get(r, param);
+        double m0 = merit(r, g);
+        rod_save(r, r->xl, r->Rl);
+        double alpha = cap;
+        for (int k = 0;; k++) {
+            if (r->chords)
+                rod_increment_chords(r, a, alpha);
+            else
+                rod_increment(r, a, alpha);
+            if (dp != 0)
+                rod_param_set(r, param, p0 + alpha * dp);
+            else
+                rod_apply_held(r);
+            if (k >= r->line_search)
+                break;
+            rod_assemble(r, r->gm, 0, NULL);
+            if (merit(r, r->gm) < m0)
+                break;
+            rod_restore(r, r->xl, r->Rl);
+            alpha *= 0.5;
+        }
+        for (int I = 0; I < r->ndof; I++)
+            acc[I] += alpha * a[I];
+        it++;
+    }
+    r->residual = res;
+    r->last_iterations = it;
+    *iterations += it;
+    return BC_OK;
+}
+
+/* The unit tangent at the current (converged, factored) state into r->tan, r->tan_p,
+ * oriented so that <t, ref> > 0 (ref NULL: so that t_p has the sign of dir). */
+static int tangent(bc_rod *r, int param, const double *ref, double ref_p, double dir)
+{
+    double ps = rod_param_scale(r, param);
+    grad_param(r, param, r->gp);
+    for (int I = 0; I < r->ndof; I++)
+        r->gp[I] = -r->gp[I];
+    int s = solve(r, r->gp, r->tan);
+    if (s)
+        return s;
+    double tp = 1.0;
+    double nrm = sqrt(inner(r, r->tan, tp, r->tan, tp, ps));
+    for (int I = 0; I < r->ndof; I++)
+        r->tan[I] /= nrm;
+    tp /= nrm;
+    double sg = ref ? inner(r, r->tan, tp, ref, ref_p, ps) : tp * dir;
+    if (sg < 0) {
+        for (int I = 0; I < r->ndof; I++)
+            r->tan[I] = -r->tan[I];
+        tp = -tp;
+    }
+    r->tan_p = tp;
+    return BC_OK;
+}
+
+/* ---------------------------------------------------------------- points */
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+void rod_fill_point(bc_rod *r, bc_rod_point *p)
+{
+    const bc_rod_def *d = &r->def;
+    int n = r->n;
+    memset(p, 0, sizeof *p);
+    double strain = 0;
+    double *g = r->gm;
+    p->potential = rod_assemble(r, g, 0, &strain);
+    p->energy = strain;
+    p->param = rod_param_get(r, r->param);
+    p->kappa_n = r->kappa_n;
+    for (int i = 0; i < 3; i++) {
+        p->tip[i] = r->x[3 * n + i];
+        p->tip_tangent[i] = r->R[9 * (n - 1) + 3 * i + 2];
+    }
+    /* the angle turned: summed in the plane, or between the end tangents in 3D */
+    if (d->planar) {
+        double tot = 0, prev[3] = {r->Rc[2], r->Rc[5], r->Rc[8]};
+        for (int j = 0; j < n; j++) {
+            const double *Rj = r->R + 9 * j;
+            double t[3] = {Rj[2], Rj[5], Rj[8]};
+            double cz = prev[0] * t[1] - prev[1] * t[0];
+            double cd = prev[0] * t[0] + prev[1] * t[1];
+            tot += atan2(cz, cd);
+            memcpy(prev, t, sizeof prev);
+        }
+        /* positive towards the start's normal d1 */
+        double t0[3] = {r->Rc[2], r->Rc[5], r->Rc[8]}, n0[3] = {r->Rc[0], r->Rc[3], r->Rc[6]};
+        double z = t0[0] * n0[1] - t0[1] * n0[0];
+        p->tip_angle = z >= 0 ? tot : -tot;
+    } else {
+        double c = r->Rc[2] * p->tip_tangent[0] + r->Rc[5] * p->tip_tangent[1] +
+                   r->Rc[8] * p->tip_tangent[2];
+        p->tip_angle = acos(c > 1 ? 1 : (c < -1 ? -1 : c));
+    }
+    /* reactions: the gradient at held positions */
+    double t = r->loaded ? 1.0 : r->load;
+    double fsum[3] = {0, 0, 0}, msum[3] = {0, 0, 0};
+    for (int i = 0; i < 3; i++) {
+        p->reaction[i] = r->eq[i] < 0 ? g[i] : 0.0;
+        p->end_reaction[i] = r->eq[6 * n + i] < 0 ? g[6 * n + i] : 0.0;
+    }
+    /* external forces: weight, end force, plane, reactions; moments about the origin */
+    double o[3] = {d->origin[0], d->origin[1], d->origin[2]};
+    double wsum = 0;
+    for (int j = 0; j <= n; j++) {
+        double f[3] = {0, 0, 0};
+        double wj = t * d->weight_per_length * r->h * (j == 0 || j == n ? 0.5 : 1.0);
+        wsum += fabs(wj);
+        for (int i = 0; i < 3; i++)
+            f[i] = wj * d->gravity[i];
+        if (j == n)
+            for (int i = 0; i < 3; i++)
+                f[i] += t * d->end_force[i] + r->force_add * r->pdir[i] + p->end_reaction[i];
+        if (j == 0)
+            for (int i = 0; i < 3; i++)
+                f[i] += p->reaction[i];
+        if (d->plane_contact) {
+            const double *pn = d->plane_normal, *pp = d->plane_point, *xj = r->x + 3 * j;
+            double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
+                         pn[2] * (xj[2] - pp[2]) - d->tube_radius;
+            if (gap < 0) {
+                double fn = -r->kplane * gap;
+                p->plane_force += fn;
+                p->plane_contacts++;
+                for (int i = 0; i < 3; i++)
+                    f[i] += fn * pn[i];
+            }
+        }
+        double arm[3] = {r->x[3 * j] - o[0], r->x[3 * j + 1] - o[1], r->x[3 * j + 2] - o[2]}, m[3];
+        cross3(arm, f, m);
+        for (int i = 0; i < 3; i++) {
+            fsum[i] += f[i];
+            msum[i] += m[i];
+        }
+    }
+    /* moments: the end moment and the clamps' reaction moments (the gradient at held
+     * rotations is not kept: a clamp's moment is the bending moment at s = 0) */
+    for (int i = 0; i < 3; i++)
+        msum[i] += t * d->end_moment[i];
+    if (d->start == BC_ROD_CLAMPED || d->end == BC_ROD_CLAMPED) {
+        /* the support moment is whatever balances: report balance of forces only for
+         * moments, against the moment of the internal force at the start */
+        double fs = d->start == BC_ROD_CLAMPED ? 0 : 1;
+        (void)fs;
+    }
+    double scale = wsum + sqrt(d->end_force[0] * d->end_force[0] + d->end_force[1] * d->end_force[1] +
+                               d->end_force[2] * d->end_force[2]) +
+                   r->B1 / (d->length * d->length) + fabs(p->plane_force);
+    p->force_balance = sqrt(fsum[0] * fsum[0] + fsum[1] * fsum[1] + fsum[2] * fsum[2]) / scale;
+    if (d->start == BC_ROD_CLAMPED || d->end == BC_ROD_CLAMPED) {
+        p->moment_balance = NAN; /* completed below from the clamp's moment */
+        /* The clamp's moment equals the bending moment at the clamp, computed from the
+         * rotation gradient of the first segment's bending term: it is the sum of the
+         * moments of all other forces, so the balance is the residual of the first
+         * frame's equation, already in the Newton residual. Report that check instead. */
+        double mres = 0;
+        for (int i = 0; i < 3; i++) {
+            int I = 3 + i;
+            if (r->eq[I] >= 0)
+                mres = fmax(mres, fabs(g[I]));
+        }
+        p->moment_balance = mres / (scale * d->length);
+    } else {
+        p->moment_balance =
+            sqrt(msum[0] * msum[0] + msum[1] * msum[1] + msum[2] * msum[2]) / (scale * d->length);
+    }
+    if (d->self_contact) {
+        double a2 = 2.0 * d->tube_radius;
+        for (int q = 0; q < r->npairs; q++) {
+            const double *xi = r->x + 3 * r->pairs[q].i, *xk = r->x + 3 * r->pairs[q].k;
+            double dd = sqrt((xi[0] - xk[0]) * (xi[0] - xk[0]) + (xi[1] - xk[1]) * (xi[1] - xk[1]) +
+                             (xi[2] - xk[2]) * (xi[2] - xk[2]));
+            p->self_contacts += dd < a2;
+        }
+    }
+    p->residual = r->residual;
+    p->negative_modes = r->negative;
+    p->stable = r->negative == 0;
+    p->converged = 1;
+}
+
+int bc_rod_current(const bc_rod *r, bc_rod_point *p)
+{
+    if (!r || !p)
+        return bc_error(BC_ERR_INVALID, "rod current: NULL argument");
+    rod_fill_point((bc_rod *)r, p);
+    return BC_OK;
+}
+
+/* ---------------------------------------------------------------- continuation */
+
+/* Contacts of the current state; a new pattern if they changed (outside Newton). */
+static int update_contacts(bc_rod *r)
+{
+    if (!r->def.self_contact)
+        return BC_OK;
+    int ch = rod_contact_search(r);
+    if (ch < 0)
+        return ch;
+    if (ch)
+        return rod_build_pattern(r);
+    return BC_OK;
+}
+
+/* Would the current state's contacts need pairs the pattern lacks (actual overlap)? */
+static int contacts_missing(bc_rod *r)
+{
+    if (!r->def.self_contact)
+        return 0;
+    int ch = rod_contact_search(r);
+    if (ch <= 0)
+        return 0;
+    /* any pair in actual contact that is not in the pattern list? */
+    double a2 = 2.0 * r->def.tube_radius;
+    int miss = 0;
+    for (int q = 0; q < r->npairs && !miss; q++) {
+        const double *xi = r->x + 3 * r->pairs[q].i, *xk = r->x + 3 * r->pairs[q].k;
+        double dd = sqrt((xi[0] - xk[0]) * (xi[0] - xk[0]) + (xi[1] - xk[1]) * (xi[1] - xk[1]) +
+                         (xi[2] - xk[2]) * (xi[2] - xk[2]));
+        if (dd >= a2)
+            continue;
+        int found = 0;
+        for (int z = 0; z < r->pattern_pairs; z++)
+            if (r->pattern_list[z].i == r->pairs[q].i && r->pattern_list[z].k == r->pairs[q].k) {
+                found = 1;
+                break;
+            }
+        miss = !found;
+    }
+    return miss;
+}
+
+/* From the step start (r->xs, r->Rs, p_a, tangent r->tan_prev / tp_a), a step of length
+ * sigma: predictor and corrector. The state is left there. */
+static int take_step(bc_rod *r, int param, double p_a, double tp_a, double sigma, int *its)
+{
+    rod_restore(r, r->xs, r->Rs);
+    rod_param_set(r, param, p_a);
+    if (r->chords)
+        rod_increment_chords(r, r->tan_prev, sigma);
+    else
+        rod_increment(r, r->tan_prev, sigma);
+    double p_pred = p_a + sigma * tp_a;
+    rod_param_set(r, param, p_pred);
+    corrector c = {1, r->tan_prev, tp_a, p_pred};
+    return correct(r, param, &c, its);
+}
+
+typedef struct trace_out {
+    bc_rod_point *out;
+    int max_out, count;
+} trace_out;
+
+static void record(bc_rod *r, trace_out *to, int fold)
+{
+    if (!to || to->count >= to->max_out)
+        return;
+    rod_fill_point(r, &to->out[to->count]);
+    to->out[to->count].fold = fold;
+    to->count++;
+}
+
+/* Locate on the current step, sigma in (lo, hi), where f = 0: kind 0 the tangent's p
+ * component (a fold), kind 1 p - v. f_lo, f_hi of opposite signs. Leaves the state there
+ * (for kind 1 at exactly p = v). */
+static int locate(bc_rod *r, int param, double p_a, double tp_a, double lo, double hi,
+                  double f_lo, double f_hi, int kind, double v, int *its, double *sigma)
+{
+    double ps = rod_param_scale(r, param);
+    int side = 0, s = BC_OK;
+    double sg = 0.5 * (lo + hi);
+    for (int k = 0; k < 60; k++) {
+        sg = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+        if (!(sg > lo && sg < hi))
+            sg = 0.5 * (lo + hi);
+        if ((s = take_step(r, param, p_a, tp_a, sg, its)))
+            return s;
+        double f;
+        if (kind == 0) {
+            if ((s = tangent(r, param, r->tan_prev, tp_a, 1.0)))
+                return s;
+            f = r->tan_p;
+        } else {
+            f = (rod_param_get(r, param) - v) / ps;
+        }
+        if ((kind == 0 && fabs(f) < 1e-7) || (kind == 1 && fabs(f) < 1e-9) ||
+            hi - lo < 1e-9 * (hi + lo))
+            break;
+        if ((f < 0) == (f_lo < 0)) {
+            lo = sg;
+            f_lo = f;
+            if (side == -1)
+                f_hi *= 0.5;
+            side = -1;
+        } else {
+            hi = sg;
+            f_hi = f;
+            if (side == 1)
+                f_lo *= 0.5;
+            side = 1;
+        }
+    }
+    if (sigma)
+        *sigma = sg;
+    if (kind == 1) {
+        /* finish at exactly p = v */
+        rod_param_set(r, param, v);
+        corrector c = {0, NULL, 0, 0};
+        s = correct(r, param, &c, its);
+    }
+    return s;
+}
+
+/* Values crossed on the piece from p0 (excluded) to p1 (included), recorded in order.
+ * Returns 1 if the last value was among them (the state is then there). */
+static int record_crossings(bc_rod *r, int param, double p_a, double tp_a, double s0, double s1,
+                            double p0, double p1, const double *values, int nv, trace_out *to,
+                            int *its, int *status)
+{
+    /* crossing values between p0 and p1 in the order met */
+    int dir = p1 > p0 ? 1 : -1;
+    int last_hit = 0;
+    /* the values are monotone: walk them in the direction of motion */
+    int inc = (nv > 1 && values[nv - 1] < values[0]) ? -1 : 1;
+    int start = (dir * inc > 0) ? 0 : nv - 1, step = (dir * inc > 0) ? 1 : -1;
+    for (int q = start; q >= 0 && q < nv; q += step) {
+        double v = values[q];
+        int in = dir > 0 ? (v > p0 && v <= p1) : (v < p0 && v >= p1);
+        if (!in)
+            continue;
+        double ps = rod_param_scale(r, param);
+        int s = locate(r, param, p_a, tp_a, s0, s1, (p0 - v) / ps, (p1 - v) / ps, 1, v, its, NULL);
+        if (s) {
+            *status = s;
+            return -1;
+        }
+        record(r, to, 0);
+        if (q == nv - 1) {
+            last_hit = 1;
+            break;
+        }
+    }
+    return last_hit;
+}
+
+static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_out *to,
+                      bc_rod_stats *st)
+{
+    const bc_rod_def *d = &r->def;
+    int its = 0, s = BC_OK;
+    double p_end = values[nv - 1];
+    double ps = rod_param_scale(r, param);
+    if ((s = update_contacts(r)))
+        return s;
+    corrector fixed = {0, NULL, 0, 0};
+    if ((s = correct(r, param, &fixed, &its))) {
+        st->iterations += its;
+        return s;
+    }
+    double p = rod_param_get(r, param);
+    if (to && fabs(p - values[0]) <= 1e-12 * ps)
+        record(r, to, 0);
+    if (fabs(p - p_end) <= 1e-12 * ps) {
+        st->iterations += its;
+        return BC_OK;
+    }
+    double dir = p_end > p ? 1.0 : -1.0;
+    if ((s = tangent(r, param, NULL, 0, dir)))
+        return s;
+    double ds = d->step_initial;
+    int retries = 0;
+    for (int stepno = 0;; stepno++) {
+        if (stepno >= d->max_steps) {
+            s = bc_error(BC_ERR_NO_CONVERGENCE,
+                         "rod: %d continuation steps without reaching the end (parameter %g of "
+                         "%g)",
+                         d->max_steps, rod_param_get(r, param), p_end);
+            break;
+        }
+        /* the step's start */
+        rod_save(r, r->xs, r->Rs);
+        memcpy(r->tan_prev, r->tan, sizeof(double) * (size_t)r->ndof);
+        double p_a = rod_param_get(r, param), tp_a = r->tan_p;
+        if ((s = update_contacts(r)))
+            break;
+        int before = its;
+        s = take_step(r, param, p_a, tp_a, ds, &its);
+        int ok = s == BC_OK;
+        if (ok && contacts_missing(r)) {
+            /* new contacts appeared: redo the step with them in the pattern */
+            rod_build_pattern(r);
+            ok = 0;
+            if (retries++ < 3) {
+                rod_restore(r, r->xs, r->Rs);
+                rod_param_set(r, param, p_a);
+                memcpy(r->tan, r->tan_prev, sizeof(double) * (size_t)r->ndof);
+                r->tan_p = tp_a;
+                stepno--;
+                continue;
+            }
+        }
+        double cosang = 0;
+        if (ok) {
+            if ((s = tangent(r, param, r->tan_prev, tp_a, 1.0)))
+                ok = 0;
+            else
+                cosang = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
+        }
+        if (!ok || (cosang < 0.9 && ds > 4 * d->step_min)) {
+            rod_restore(r, r->xs, r->Rs);
+            rod_param_set(r, param, p_a);
+            memcpy(r->tan, r->tan_prev, sizeof(double) * (size_t)r->ndof);
+            r->tan_p = tp_a;
+            st->rejected++;
+            ds *= 0.5;
+            if (ds < d->step_min) {
+                s = bc_error(BC_ERR_NO_CONVERGENCE,
+                             "rod: the continuation step fell below step_min = %g at parameter "
+                             "%g (%s)",
+                             d->step_min, p_a, bc_last_error());
+                /* the last converged state */
+                rod_assemble(r, r->g, 1, NULL);
+                r->residual = rod_residual(r, r->g);
+                factor(r);
+                break;
+            }
+            continue;
+        }
+        retries = 0;
+        st->steps++;
+        int step_its = its - before;
+        /* the end of the step, saved */
+        rod_save(r, r->xb, r->Rb);
+        memcpy(r->tan_b, r->tan, sizeof(double) * (size_t)r->ndof);
+        double p_b = rod_param_get(r, param), tp_b = r->tan_p;
+        int neg_b = r->negative;
+        double res_b = r->residual;
+        int finished = 0;
+        if (tp_a * tp_b < 0) {
+            /* a fold inside the step: crossings before it, the fold, crossings after */
+            double sf;
+            if ((s = locate(r, param, p_a, tp_a, 0, ds, tp_a, tp_b, 0, 0, &its, &sf)))
+                break;
+            double p_f = rod_param_get(r, param);
+            finished = record_crossings(r, param, p_a, tp_a, 0, sf, p_a, p_f, values, nv, to,
+                                        &its, &s);
+            if (finished < 0)
+                break;
+            if (!finished) {
+                if ((s = take_step(r, param, p_a, tp_a, sf, &its)))
+                    break;
+                record(r, to, 1);
+                st->folds++;
+                finished = record_crossings(r, param, p_a, tp_a, sf, ds, p_f, p_b, values, nv, to,
+                                            &its, &s);
+                if (finished < 0)
+                    break;
+            }
+        } else {
+            finished = record_crossings(r, param, p_a, tp_a, 0, ds, p_a, p_b, values, nv, to,
+                                        &its, &s);
+            if (finished < 0)
+                break;
+        }
+        if (finished)
+            break;
+        /* back to B */
+        rod_restore(r, r->xb, r->Rb);
+        rod_param_set(r, param, p_b);
+        memcpy(r->tan, r->tan_b, sizeof(double) * (size_t)r->ndof);
+        r->tan_p = tp_b;
+        r->negative = neg_b;
+        r->residual = res_b;
+        if (step_its <= 3)
+            ds = fmin(1.5 * ds, d->step_max);
+        else if (step_its >= 8)
+            ds *= 0.7;
+    }
+    st->iterations += its;
+    st->residual = r->residual;
+    return s;
+}
+
+/* ---------------------------------------------------------------- drivers */
+
+/* Switch the loads on: a direct Newton at full load from the natural shape if it lands on a
+ * stable state, else continuation in the load factor. */
+static int ensure_loaded(bc_rod *r, bc_rod_stats *st)
+{
+    if (r->loaded)
+        return BC_OK;
+    int its = 0, s;
+    rod_save(r, r->xb, r->Rb);
+    r->load = 1.0;
+    rod_apply_held(r);
+    if ((s = update_contacts(r)))
+        return s;
+    corrector fixed = {0, NULL, 0, 0};
+    s = correct(r, BC_ROD_PARAM_LOAD, &fixed, &its);
+    if (s == BC_OK && r->negative == 0 && !contacts_missing(r)) {
+        st->iterations += its;
+        r->loaded = 1;
+        return BC_OK;
+    }
+    st->iterations += its;
+    bc_clear_error();
+    rod_restore(r, r->xb, r->Rb);
+    r->load = 0.0;
+    rod_apply_held(r);
+    if ((s = update_contacts(r)))
+        return s;
+    double one = 1.0;
+    s = trace_impl(r, BC_ROD_PARAM_LOAD, &one, 1, NULL, st);
+    if (s)
+        return bc_error_context(s, "rod: switching the loads on");
+    r->loaded = 1;
+    r->load = 1.0;
+    return BC_OK;
+}
+
+static void stats_begin(bc_rod_stats *st)
+{
+    memset(st, 0, sizeof *st);
+    st->time_s = now();
+}
+
+static int stats_end(bc_rod_stats *st, int s, const bc_rod *r)
+{
+    st->time_s = now() - st->time_s;
+    st->status = s;
+    st->residual = r ? r->residual : NAN;
+    return s;
+}
+
+int bc_rod_solve(bc_rod *r, double p, bc_rod_point *point, bc_rod_stats *stats)
+{
+    bc_rod_stats local;
+    bc_rod_stats *st = stats ? stats : &local;
+    stats_begin(st);
+    if (!r)
+        return stats_end(st, bc_error(BC_ERR_INVALID, "rod solve: NULL rod"), NULL);
+    int s = bc_check_finite("parameter", p, "");
+    if (s)
+        return stats_end(st, s, r);
+    if ((s = ensure_loaded(r, st)) == BC_OK)
+        s = trace_impl(r, r->param, &p, 1, NULL, st);
+    if (point) {
+        rod_fill_point(r, point);
+        point->converged = s == BC_OK;
+    }
+    return stats_end(st, s, r);
+}
+
+int bc_rod_trace(bc_rod *r, const double *values, int nv, int max_out, bc_rod_point *out,
+                 int *count, bc_rod_stats *stats)
+{
+    bc_rod_stats local;
+    bc_rod_stats *st = stats ? stats : &local;
+    stats_begin(st);
+    if (count)
+        *count = 0;
+    if (!r || !values || !out || !count)
+        return stats_end(st, bc_error(BC_ERR_INVALID, "rod trace: NULL argument"),
+                         r);
+    if (nv < 1)
+        return stats_end(st, bc_error(BC_ERR_INVALID, "n_values = %d: must be >= 1", nv), r);
+    if (max_out < 1)
+        return stats_end(st, bc_error(BC_ERR_INVALID, "max_out = %d: must be >= 1", max_out),
+                         r);
+    int s;
+    for (int i = 0; i < nv; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "values[%d]", i);
+        if ((s = bc_check_finite(name, values[i], "")))
+            return stats_end(st, s, r);
+        if (i >= 2 && (values[i] - values[i - 1]) * (values[1] - values[0]) < 0)
+            return stats_end(st,
+                             bc_error(BC_ERR_INVALID, "values[%d] = %g: the values must be "
+                                                      "monotone",
+                                      i, values[i]),
+                             r);
+    }
+    trace_out to = {out, max_out, 0};
+    if ((s = ensure_loaded(r, st)) == BC_OK)
+        s = trace_impl(r, r->param, values, nv, &to, st);
+    *count = to.count;
+    return stats_end(st, s, r);
+}

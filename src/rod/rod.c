@@ -465,12 +465,13 @@ void bc_rod_destroy(bc_rod *r)
     cholmod_finish(&r->cm);
     double *arrays[] = {r->prof, r->x,  r->R,   r->wt,  r->g,   r->gp,       r->gm,
                         r->dq,   r->a,  r->b,   r->acc, r->tan, r->tan_prev, r->tan_b, r->xs,
-                        r->Rs,   r->xb, r->Rb, r->xl, r->Rl};
+                        r->Rs,   r->xb, r->Rb, r->xl, r->Rl, r->k0, r->e0, r->dk0, r->de0, r->gpar, r->hrate};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
         bc_free(arrays[i]);
     bc_free(r->eq);
     bc_free(r->pairs);
     bc_free(r->pattern_list);
+    bc_free(r->blocks);
     bc_free(r->cells);
     bc_free(r);
 }
@@ -527,20 +528,23 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->B1 = def->bending_stiffness;
     r->B2 = isnan(def->bending_stiffness_2) ? r->B1 : def->bending_stiffness_2;
     r->C = isnan(def->twist_stiffness) ? 2.0 * r->B1 / 3.0 : def->twist_stiffness;
-    r->EA = isnan(def->stretch_stiffness) ? 1e6 * r->B1 / (Lr * Lr) : def->stretch_stiffness;
+    r->fscale = r->B1 / (Lr * Lr) + fabs(def->weight_per_length) * Lr + norm3(def->end_force);
+    r->EA = isnan(def->stretch_stiffness) ? 1e7 * r->B1 / (Lr * Lr) : def->stretch_stiffness;
     r->GA = isnan(def->shear_stiffness) ? r->EA / 3.0 : def->shear_stiffness;
     r->kplane = isnan(def->plane_stiffness) ? 1e6 * r->B1 / (Lr * Lr * Lr) : def->plane_stiffness;
     {
         double a = def->tube_radius > 0 ? def->tube_radius : Lr / 100.0;
-        r->kcontact = isnan(def->contact_stiffness) ? 100.0 * r->B1 / (a * a * a)
+        /* a contact force of the order of the load scale overlaps the spheres by 1% of a */
+        r->kcontact = isnan(def->contact_stiffness) ? 100.0 * r->fscale / a
                                                      : def->contact_stiffness;
     }
-    r->fscale = r->B1 / (Lr * Lr) + fabs(def->weight_per_length) * Lr + norm3(def->end_force);
+    r->plane_d0 = 1e-8 * Lr;
+    r->contact_d0 = 1e-2 * (def->tube_radius > 0 ? def->tube_radius : Lr / 100.0);
     /* Positions are stored absolutely, so a segment's strain carries a round-off of
      * eps_mach |x| / h, and its force EA times that: the floor of the scaled residual. */
     {
         double xm = Lr + norm3(def->origin) + norm3(def->end_position);
-        r->tol_floor = 4.0 * 2.2e-16 * xm / r->h * fmax(r->EA, r->GA) / r->fscale;
+        r->tol_floor = 32.0 * 2.2e-16 * xm / r->h * fmax(r->EA, r->GA) / r->fscale;
     }
     r->ndof = 6 * n + 3;
     size_t nd = (size_t)r->ndof;
@@ -570,12 +574,19 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     ALLOC(r->tan, nd);
     ALLOC(r->tan_prev, nd);
     ALLOC(r->tan_b, nd);
+    ALLOC(r->k0, 3 * (size_t)(n + 1));
+    ALLOC(r->e0, 3 * (size_t)n);
+    ALLOC(r->dk0, 3 * (size_t)(n + 1));
+    ALLOC(r->de0, 3 * (size_t)n);
+    ALLOC(r->gpar, nd);
+    ALLOC(r->hrate, nd);
     if (def->curvature_profile)
         ALLOC(r->prof, (size_t)n + 1);
     if (def->self_contact) {
         r->cap_pairs = 16 * (n + 1);
         ALLOC(r->pairs, (size_t)r->cap_pairs);
         ALLOC(r->pattern_list, (size_t)r->cap_pairs);
+        ALLOC(r->blocks, 4 * (size_t)r->cap_pairs);
         ALLOC(r->cells, (size_t)n + 1);
     }
 #undef ALLOC
@@ -632,7 +643,8 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     if (r->loaded)
         r->load = 1.0;
     number_equations(r);
-    r->line_search = 0;
+    r->gpar_mode = -1;
+    r->line_search = def->self_contact ? 6 : 0;
     r->chords = def->start != BC_ROD_FREE && !r->fix_end[0] && !r->fix_end[1] && !r->fix_end[2];
 
     cholmod_start(&r->cm);
@@ -711,7 +723,7 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     info->unknowns = r->neq;
     info->bytes = sizeof *r + sizeof(double) * (3 * (n + 1) * 3 + 9 * n * 3 + nd * 11) +
                   sizeof(int) * nd + (r->prof ? sizeof(double) * (n + 1) : 0) +
-                  (size_t)r->cap_pairs * 2 * sizeof(rod_pair) +
+                  (size_t)r->cap_pairs * 6 * sizeof(rod_pair) +
                   (r->cells ? (n + 1) * sizeof(rod_cell) : 0);
     size_t fb = 0;
     if (r->A)

@@ -36,7 +36,12 @@ static void scatter(bc_rod *r, int I0, int rows, int J0, int cols, const double 
             continue;
         for (int b = 0; b < cols; b++) {
             int cj = r->eq[J0 + b];
-            if (cj < 0 || ri > cj)
+            if (cj < 0) {
+                if (r->gpar_mode >= 0 && r->hrate[J0 + b] != 0)
+                    r->gpar[I0 + a] += M[a * ldm + b] * r->hrate[J0 + b];
+                continue;
+            }
+            if (ri > cj)
                 continue;
             int lo = Ap[cj], hi = Ap[cj + 1] - 1;
             while (lo < hi) {
@@ -87,16 +92,59 @@ static void natural_kappa(const bc_rod *r, int j, double l, double k0[3])
         k0[i] = f * u[i];
 }
 
+/* The natural strains for the current kappa_n, computed once per value. */
+static void natural_cache(bc_rod *r)
+{
+    if (r->cache_valid && r->cached_kappa == r->kappa_n)
+        return;
+    /* the derivatives by central differences of these smooth scalar functions of kappa_n
+     * (no cancellation: they are not differences of nearby states) */
+    double k = r->kappa_n, dk = 1e-5 * (fabs(k) + 1.0 / r->def.length), p3[3], m3[3];
+    for (int j = 0; j <= r->n; j++) {
+        natural_kappa(r, j, r->h, r->k0 + 3 * j);
+        r->kappa_n = k + dk;
+        natural_kappa(r, j, r->h, p3);
+        r->kappa_n = k - dk;
+        natural_kappa(r, j, r->h, m3);
+        r->kappa_n = k;
+        for (int i = 0; i < 3; i++)
+            r->dk0[3 * j + i] = (p3[i] - m3[i]) / (2 * dk);
+    }
+    for (int j = 0; j < r->n; j++) {
+        natural_eps(r, j, r->e0 + 3 * j);
+        r->kappa_n = k + dk;
+        natural_eps(r, j, p3);
+        r->kappa_n = k - dk;
+        natural_eps(r, j, m3);
+        r->kappa_n = k;
+        for (int i = 0; i < 3; i++)
+            r->de0[3 * j + i] = (p3[i] - m3[i]) / (2 * dk);
+    }
+    for (int e = 0; e < 2; e++) {
+        int node = e == 0 ? 0 : r->n;
+        natural_kappa(r, node, 0.5 * r->h, r->k0_end + 3 * e);
+        r->kappa_n = k + dk;
+        natural_kappa(r, node, 0.5 * r->h, p3);
+        r->kappa_n = k - dk;
+        natural_kappa(r, node, 0.5 * r->h, m3);
+        r->kappa_n = k;
+        for (int i = 0; i < 3; i++)
+            r->dk0_end[3 * e + i] = (p3[i] - m3[i]) / (2 * dk);
+    }
+    r->cached_kappa = r->kappa_n;
+    r->cache_valid = 1;
+}
+
 /* Stretch and shear of segment j: energy, gradient into g (raw), Hessian. */
 static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
 {
     const double *R = r->R + 9 * j;
     const double *x0 = r->x + 3 * j, *x1 = x0 + 3;
     double h = r->h, dx[3] = {x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]};
-    double v[3], e0[3];
+    double v[3];
+    const double *e0 = r->e0 + 3 * j;
     for (int i = 0; i < 3; i++)
         v[i] = R[i] * dx[0] + R[3 + i] * dx[1] + R[6 + i] * dx[2];
-    natural_eps(r, j, e0);
     double S[3] = {r->GA, r->GA, r->EA};
     double E = 0;
     double H[81];
@@ -119,6 +167,11 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
         double c = h * S[i] * eps;
         for (int k = 0; k < 9; k++)
             g[base + k] += c * gr[k];
+        if (r->gpar_mode == BC_ROD_PARAM_CURVATURE) {
+            double cp = -h * S[i] * r->de0[3 * j + i];
+            for (int k = 0; k < 9; k++)
+                r->gpar[base + k] += cp * gr[k];
+        }
         if (!want_hess)
             continue;
         double cs = h * S[i];
@@ -154,10 +207,41 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
 /* Bending and twist between frames Ra (raw rotation DOFs ia, or -1: held) and Rb (ib),
  * over l, natural measure k0. */
 static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, int ib, double l,
-                        const double k0[3], double *g, int want_hess)
+                        const double k0[3], const double dk0[3], double *g, int want_hess)
 {
     double Q[9];
     rod_mulT(Ra, Rb, Q);
+    if (r->def.planar) {
+        /* Q a rotation by theta about e2: only kappa_2 = sin(theta) / l is nonzero, and
+         * only the rotations about d2 are free. */
+        double sn = Q[2], cs = Q[0];
+        double f = sn / l - k0[1];
+        double E2 = 0.5 * l * r->B2 * f * f;
+        double gt = r->B2 * f * cs, ht = r->B2 * (cs * cs / l - f * sn);
+        if (ia >= 0)
+            g[ia + 1] -= gt;
+        if (ib >= 0)
+            g[ib + 1] += gt;
+        if (r->gpar_mode == BC_ROD_PARAM_CURVATURE) {
+            double gq = -r->B2 * dk0[1] * cs;
+            if (ia >= 0)
+                r->gpar[ia + 1] -= gq;
+            if (ib >= 0)
+                r->gpar[ib + 1] += gq;
+        }
+        if (want_hess) {
+            double hp = ht, hm = -ht;
+            if (ia >= 0)
+                scatter(r, ia + 1, 1, ia + 1, 1, &hp, 1);
+            if (ib >= 0)
+                scatter(r, ib + 1, 1, ib + 1, 1, &hp, 1);
+            if (ia >= 0 && ib >= 0) {
+                scatter(r, ia + 1, 1, ib + 1, 1, &hm, 1);
+                scatter(r, ib + 1, 1, ia + 1, 1, &hm, 1);
+            }
+        }
+        return E2;
+    }
     double K[3] = {r->B1, r->B2, r->C};
     static const int cb[3] = {1, 2, 0}, cc[3] = {2, 0, 1};
     double E = 0;
@@ -221,6 +305,15 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         if (ib >= 0)
             for (int a = 0; a < 3; a++)
                 g[ib + a] += cg * gr[3 + a];
+        if (r->gpar_mode == BC_ROD_PARAM_CURVATURE) {
+            double cq = -l * K[m] * dk0[m];
+            if (ia >= 0)
+                for (int a = 0; a < 3; a++)
+                    r->gpar[ia + a] += cq * gr[a];
+            if (ib >= 0)
+                for (int a = 0; a < 3; a++)
+                    r->gpar[ib + a] += cq * gr[3 + a];
+        }
         if (!want_hess)
             continue;
         double cs = l * K[m];
@@ -239,6 +332,165 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         }
     }
     return E;
+}
+
+/* A C2 penalty of the overlap d > 0: cubic up to d0, then quadratic with the same value,
+ * slope and stiffness k at d0. The stiffness grows continuously from 0, so Newton does not
+ * chatter when a contact opens or closes. Returns the energy; slope and stiffness out. */
+static double penalty(double d, double k, double d0, double *f, double *kk)
+{
+    if (d < d0) {
+        *f = 0.5 * k * d * d / d0;
+        *kk = k * d / d0;
+        return k * d * d * d / (6.0 * d0);
+    }
+    *f = k * (d - 0.5 * d0);
+    *kk = k;
+    return k * (0.5 * d * d - 0.5 * d0 * d + d0 * d0 / 6.0);
+}
+
+/* ---------------------------------------------------------------- self-contact
+ *
+ * The tubes touch where the distance between centerlines falls below 2a. Each candidate
+ * pair of nodes (i, k) contributes node i against segment [k, k+1], node k against segment
+ * [i, i+1] (when the foot of the perpendicular lies inside the segment), and node i
+ * against node k when i lies beyond both segments meeting at k (a convex corner): the
+ * distance to the polyline, continuous and C1 across segment ends. For node a and segment
+ * (b, c): e = c - b, w = a - b, u = w.e / e.e, r = w - u e, d = |r|, n = r / d,
+ *   dd = n.da - (1 - u) n.db - u n.dc,
+ *   d2d = |P dr|^2 / d - 2 du (n.de),  P = I - n n^T,
+ * with dr = dw - e du - u de and du = (e.dw + (w - 2u e).de) / e.e: exact to second order.
+ * The energy penalises the overlap 2a - d (penalty() above). */
+
+static void add_contact(bc_rod *r, const int *nodes, int m, const double *gd, const double *Hd,
+                        double f, double kk, double *g, int want_hess)
+{
+    /* E(d): dE/dd = -f, d2E/dd2 = kk */
+    for (int p = 0; p < m; p++)
+        for (int c = 0; c < 3; c++)
+            g[6 * nodes[p] + c] -= f * gd[3 * p + c];
+    if (!want_hess)
+        return;
+    int w = 3 * m;
+    double H[81];
+    for (int a = 0; a < w; a++)
+        for (int b = 0; b < w; b++)
+            H[w * a + b] = kk * gd[a] * gd[b] - f * (Hd ? Hd[w * a + b] : 0.0);
+    for (int p = 0; p < m; p++)
+        for (int q2 = 0; q2 < m; q2++)
+            scatter(r, 6 * nodes[p], 3, 6 * nodes[q2], 3, H + w * 3 * p + 3 * q2, w);
+}
+
+static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
+{
+    if (kb >= r->n)
+        return 0;
+    const double *A = r->x + 3 * ia, *Bp = r->x + 3 * kb, *Cp = Bp + 3;
+    double e[3], w[3], rr[3];
+    for (int c = 0; c < 3; c++) {
+        e[c] = Cp[c] - Bp[c];
+        w[c] = A[c] - Bp[c];
+    }
+    double ss = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    double u = (w[0] * e[0] + w[1] * e[1] + w[2] * e[2]) / ss;
+    if (!(u > 0 && u < 1))
+        return 0;
+    for (int c = 0; c < 3; c++)
+        rr[c] = w[c] - u * e[c];
+    double dd = sqrt(rr[0] * rr[0] + rr[1] * rr[1] + rr[2] * rr[2]);
+    double del = 2.0 * r->def.tube_radius - dd;
+    if (del <= 0 || dd <= 0)
+        return 0;
+    double f, kk;
+    double En = penalty(del, r->kcontact, r->contact_d0, &f, &kk);
+    double n[3] = {rr[0] / dd, rr[1] / dd, rr[2] / dd};
+    double gd[9];
+    for (int c = 0; c < 3; c++) {
+        gd[c] = n[c];
+        gd[3 + c] = -(1.0 - u) * n[c];
+        gd[6 + c] = -u * n[c];
+    }
+    int nodes[3] = {ia, kb, kb + 1};
+    if (!want_hess) {
+        add_contact(r, nodes, 3, gd, NULL, f, kk, g, 0);
+        return En;
+    }
+    /* linear maps of (da, db, dc): Ju (1x9), Jr (3x9), Jne (1x9) */
+    double Ju[9], Jr[27], Jne[9], q[3];
+    for (int c = 0; c < 3; c++)
+        q[c] = w[c] - 2.0 * u * e[c];
+    for (int c = 0; c < 3; c++) {
+        /* dw = da - db, de = dc - db */
+        Ju[c] = e[c] / ss;
+        Ju[3 + c] = (-e[c] - q[c]) / ss;
+        Ju[6 + c] = q[c] / ss;
+        Jne[c] = 0;
+        Jne[3 + c] = -n[c];
+        Jne[6 + c] = n[c];
+    }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 9; b++) {
+            int blk = b / 3, cmp = b % 3;
+            double dw = (blk == 0 ? 1.0 : (blk == 1 ? -1.0 : 0.0)) * (cmp == a);
+            double de = (blk == 2 ? 1.0 : (blk == 1 ? -1.0 : 0.0)) * (cmp == a);
+            Jr[9 * a + b] = dw - e[a] * Ju[b] - u * de;
+        }
+    double PJ[27];
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 9; b++) {
+            double v = Jr[9 * a + b];
+            double nd = n[0] * Jr[b] + n[1] * Jr[9 + b] + n[2] * Jr[18 + b];
+            PJ[9 * a + b] = v - n[a] * nd;
+        }
+    double Hd[81];
+    for (int a = 0; a < 9; a++)
+        for (int b = 0; b < 9; b++)
+            Hd[9 * a + b] = (PJ[a] * PJ[b] + PJ[9 + a] * PJ[9 + b] + PJ[18 + a] * PJ[18 + b]) / dd -
+                            (Ju[a] * Jne[b] + Jne[a] * Ju[b]);
+    add_contact(r, nodes, 3, gd, Hd, f, kk, g, 1);
+    return En;
+}
+
+/* Node i against node k when i lies beyond both segments at k. */
+static double node_vertex(bc_rod *r, int i, int k, double *g, int want_hess)
+{
+    const double *xi = r->x + 3 * i, *xk = r->x + 3 * k;
+    double dv[3] = {xi[0] - xk[0], xi[1] - xk[1], xi[2] - xk[2]};
+    /* beyond segment [k, k+1]: dv . (x_{k+1} - x_k) <= 0; beyond [k-1, k]: dv . (x_k -
+     * x_{k-1}) >= 0 */
+    if (k < r->n) {
+        const double *x1 = xk + 3;
+        if (dv[0] * (x1[0] - xk[0]) + dv[1] * (x1[1] - xk[1]) + dv[2] * (x1[2] - xk[2]) > 0)
+            return 0;
+    }
+    if (k > 0) {
+        const double *x0 = xk - 3;
+        if (dv[0] * (xk[0] - x0[0]) + dv[1] * (xk[1] - x0[1]) + dv[2] * (xk[2] - x0[2]) < 0)
+            return 0;
+    }
+    double dd = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
+    double del = 2.0 * r->def.tube_radius - dd;
+    if (del <= 0 || dd <= 0)
+        return 0;
+    double f, kk;
+    double En = penalty(del, r->kcontact, r->contact_d0, &f, &kk);
+    double n[3] = {dv[0] / dd, dv[1] / dd, dv[2] / dd};
+    double gd[6], Hd[36];
+    for (int c = 0; c < 3; c++) {
+        gd[c] = n[c];
+        gd[3 + c] = -n[c];
+    }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            double p = ((a == b) - n[a] * n[b]) / dd;
+            Hd[6 * a + b] = p;
+            Hd[6 * (3 + a) + 3 + b] = p;
+            Hd[6 * a + 3 + b] = -p;
+            Hd[6 * (3 + a) + b] = -p;
+        }
+    int nodes[2] = {i, k};
+    add_contact(r, nodes, 2, gd, Hd, f, kk, g, want_hess);
+    return En;
 }
 
 /* The clamped end's frame at the current load factor: exp(t log(Re Re0^T)) Re0. */
@@ -266,24 +518,22 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
     memset(g, 0, sizeof(double) * (size_t)r->ndof);
     if (want_hess)
         memset(r->A->x, 0, sizeof(double) * r->A->nzmax);
+    if (r->gpar_mode >= 0)
+        memset(r->gpar, 0, sizeof(double) * (size_t)r->ndof);
     double E = 0;
+    natural_cache(r);
     for (int j = 0; j < n; j++)
         E += stretch_term(r, j, g, want_hess);
-    double k0[3];
-    for (int j = 1; j < n; j++) {
-        natural_kappa(r, j, h, k0);
-        E += bend_term(r, r->R + 9 * (j - 1), 6 * (j - 1) + 3, r->R + 9 * j, 6 * j + 3, h, k0, g,
-                       want_hess);
-    }
-    if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL) {
-        natural_kappa(r, 0, 0.5 * h, k0);
-        E += bend_term(r, r->Rc, -1, r->R, 3, 0.5 * h, k0, g, want_hess);
-    }
+    for (int j = 1; j < n; j++)
+        E += bend_term(r, r->R + 9 * (j - 1), 6 * (j - 1) + 3, r->R + 9 * j, 6 * j + 3, h,
+                       r->k0 + 3 * j, r->dk0 + 3 * j, g, want_hess);
+    if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL)
+        E += bend_term(r, r->Rc, -1, r->R, 3, 0.5 * h, r->k0_end, r->dk0_end, g, want_hess);
     if (d->end == BC_ROD_CLAMPED) {
         double F[9];
         end_frame(r, F);
-        natural_kappa(r, n, 0.5 * h, k0);
-        E += bend_term(r, r->R + 9 * (n - 1), 6 * (n - 1) + 3, F, -1, 0.5 * h, k0, g, want_hess);
+        E += bend_term(r, r->R + 9 * (n - 1), 6 * (n - 1) + 3, F, -1, 0.5 * h, r->k0_end + 3,
+                       r->dk0_end + 3, g, want_hess);
     }
     if (strain)
         *strain = E;
@@ -298,6 +548,9 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
                 double f = wj * d->gravity[i];
                 V -= f * r->x[3 * j + i];
                 g[6 * j + i] -= f;
+                if (r->gpar_mode == BC_ROD_PARAM_LOAD)
+                    r->gpar[6 * j + i] -= d->weight_per_length * h *
+                                          (j == 0 || j == n ? 0.5 : 1.0) * d->gravity[i];
             }
         }
     }
@@ -308,13 +561,21 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
             F[i] = t * d->end_force[i] + r->force_add * r->pdir[i];
             V -= F[i] * r->x[3 * n + i];
             g[6 * n + i] -= F[i];
+            if (r->gpar_mode == BC_ROD_PARAM_LOAD)
+                r->gpar[6 * n + i] -= d->end_force[i];
+            if (r->gpar_mode == BC_ROD_PARAM_END_FORCE)
+                r->gpar[6 * n + i] -= r->pdir[i];
         }
         const double *Rl = r->R + 9 * (n - 1);
         for (int i = 0; i < 3; i++) {
-            double mm = 0;
-            for (int k = 0; k < 3; k++)
+            double mm = 0, m1 = 0;
+            for (int k = 0; k < 3; k++) {
                 mm += Rl[3 * k + i] * t * d->end_moment[k];
+                m1 += Rl[3 * k + i] * d->end_moment[k];
+            }
             g[6 * (n - 1) + 3 + i] -= mm;
+            if (r->gpar_mode == BC_ROD_PARAM_LOAD)
+                r->gpar[6 * (n - 1) + 3 + i] -= m1;
         }
     }
     /* the plane */
@@ -331,45 +592,26 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
                          pn[2] * (xj[2] - pp[2]) - d->tube_radius;
             if (gap >= 0)
                 continue;
-            V += 0.5 * kp * gap * gap;
+            double f, kk;
+            V += penalty(-gap, kp, r->plane_d0, &f, &kk);
             for (int i = 0; i < 3; i++)
-                g[6 * j + i] += kp * gap * pn[i];
-            if (want_hess)
-                scatter(r, 6 * j, 3, 6 * j, 3, Hn, 3);
+                g[6 * j + i] -= f * pn[i];
+            if (want_hess) {
+                double Hk[9];
+                for (int q = 0; q < 9; q++)
+                    Hk[q] = Hn[q] * kk / kp;
+                scatter(r, 6 * j, 3, 6 * j, 3, Hk, 3);
+            }
         }
     }
     /* self-contact */
-    if (d->self_contact) {
-        double a2 = 2.0 * d->tube_radius, kc = r->kcontact;
+    if (d->self_contact)
         for (int q = 0; q < r->npairs; q++) {
             int i = r->pairs[q].i, k = r->pairs[q].k;
-            const double *xi = r->x + 3 * i, *xk = r->x + 3 * k;
-            double dv[3] = {xi[0] - xk[0], xi[1] - xk[1], xi[2] - xk[2]};
-            double dd = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
-            double del = a2 - dd;
-            if (del <= 0 || dd <= 0)
-                continue;
-            V += 0.5 * kc * del * del;
-            double nn[3] = {dv[0] / dd, dv[1] / dd, dv[2] / dd};
-            for (int c = 0; c < 3; c++) {
-                g[6 * i + c] -= kc * del * nn[c];
-                g[6 * k + c] += kc * del * nn[c];
-            }
-            if (!want_hess)
-                continue;
-            double Hc[9], Hm[9];
-            for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++) {
-                    Hc[3 * a + b] =
-                        kc * nn[a] * nn[b] - kc * del / dd * ((a == b ? 1.0 : 0.0) - nn[a] * nn[b]);
-                    Hm[3 * a + b] = -Hc[3 * a + b];
-                }
-            scatter(r, 6 * i, 3, 6 * i, 3, Hc, 3);
-            scatter(r, 6 * k, 3, 6 * k, 3, Hc, 3);
-            scatter(r, 6 * i, 3, 6 * k, 3, Hm, 3);
-            scatter(r, 6 * k, 3, 6 * i, 3, Hm, 3);
+            V += node_segment(r, i, k, g, want_hess);
+            V += node_segment(r, k, i, g, want_hess);
+            V += node_vertex(r, i, k, g, want_hess);
         }
-    }
     return E + V;
 }
 
@@ -505,7 +747,8 @@ static int cmp_pair(const void *pa, const void *pb)
 int rod_contact_search(bc_rod *r)
 {
     int n1 = r->n + 1;
-    double a = r->def.tube_radius, cell = 3.0 * a; /* 2 a + a margin */
+    /* a node within 2a of a segment is within 2a + h of its first node; a margin of a */
+    double a = r->def.tube_radius, cell = 3.0 * a + r->h;
     int skip = (int)ceil(BC_PI * a / r->h);
     if (skip < 2)
         skip = 2;
@@ -580,19 +823,38 @@ int rod_build_pattern(bc_rod *r)
 {
     int neq = r->neq, nd = r->ndof;
     const int band = 8;
-    /* count */
+    /* the node blocks the candidates couple: {i, i+1} x {k, k+1} */
+    int nb = 0;
+    for (int q = 0; q < r->npairs; q++)
+        for (int di = 0; di < 2; di++)
+            for (int dk = 0; dk < 2; dk++) {
+                int i = r->pairs[q].i + di, k = r->pairs[q].k + dk;
+                if (i > r->n || k > r->n || i >= k)
+                    continue;
+                r->blocks[nb].i = i;
+                r->blocks[nb].k = k;
+                nb++;
+            }
+    qsort(r->blocks, (size_t)nb, sizeof(rod_pair), cmp_pair);
+    int u = 0;
+    for (int q = 0; q < nb; q++)
+        if (u == 0 || r->blocks[q].i != r->blocks[u - 1].i || r->blocks[q].k != r->blocks[u - 1].k)
+            r->blocks[u++] = r->blocks[q];
+    r->nblocks = nb = u;
+    /* count, walking exactly as the fill below */
     size_t nnz = 0;
     int pq = 0;
     for (int J = 0; J < nd; J++) {
         if (r->eq[J] < 0)
             continue;
         int node = J % 6 < 3 ? J / 6 : -1;
-        if (node >= 0)
-            for (int q = pq; q < r->npairs && r->pairs[q].k == node; q++)
+        if (node >= 0) {
+            while (pq < nb && r->blocks[pq].k < node)
+                pq++;
+            for (int q = pq; q < nb && r->blocks[q].k == node; q++)
                 for (int c = 0; c < 3; c++)
-                    nnz += r->eq[6 * r->pairs[q].i + c] >= 0;
-        while (pq < r->npairs && node >= 0 && r->pairs[pq].k < node)
-            pq++;
+                    nnz += r->eq[6 * r->blocks[q].i + c] >= 0;
+        }
         for (int I = J - band < 0 ? 0 : J - band; I <= J; I++)
             nnz += r->eq[I] >= 0;
     }
@@ -613,11 +875,11 @@ int rod_build_pattern(bc_rod *r)
         Ap[col] = (int)k;
         int node = J % 6 < 3 ? J / 6 : -1;
         if (node >= 0) {
-            while (q0 < r->npairs && r->pairs[q0].k < node)
+            while (q0 < nb && r->blocks[q0].k < node)
                 q0++;
-            for (int q = q0; q < r->npairs && r->pairs[q].k == node; q++)
+            for (int q = q0; q < nb && r->blocks[q].k == node; q++)
                 for (int c = 0; c < 3; c++) {
-                    int e = r->eq[6 * r->pairs[q].i + c];
+                    int e = r->eq[6 * r->blocks[q].i + c];
                     if (e >= 0)
                         Ai[k++] = e;
                 }

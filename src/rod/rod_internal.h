@@ -36,6 +36,7 @@ struct bc_rod {
     double h;     /* segment length [m] */
     double B1, B2, C, EA, GA;
     double kplane, kcontact;
+    double plane_d0, contact_d0; /* the penalties' cubic ranges [m] */
     double fscale; /* force scale: B/L^2 + w L + |end force| [N] */
     double *prof;  /* curvature factor at the nodes [n + 1], or NULL */
 
@@ -78,6 +79,8 @@ struct bc_rod {
     rod_cell *cells; /* [n + 1] */
     int pattern_pairs; /* npairs when A's pattern was built */
     rod_pair *pattern_list;
+    rod_pair *blocks; /* node blocks of the Hessian from the candidates [4 cap_pairs] */
+    int nblocks;
 
     /* Work vectors [ndof]. */
     double *g, *gp, *gm, *dq, *a, *b, *acc, *tan, *tan_prev;
@@ -88,6 +91,18 @@ struct bc_rod {
     double tol_floor; /* round-off floor of the scaled residual */
     int line_search;  /* backtracking halvings allowed */
     int chords;       /* increments rebuild the chords (rod_increment_chords) */
+    /* Natural strains cached for the kappa_n they were computed at. */
+    double *k0;       /* bending measure at the nodes over h [3 (n + 1)] */
+    double k0_end[6]; /* over h/2 at the start and the end */
+    double *e0;       /* stretch of the segments [3 n] */
+    double *dk0, dk0_end[6], *de0; /* their derivatives in kappa_n */
+    double cached_kappa;
+    int cache_valid;
+    /* dg/dp, assembled alongside the gradient when gpar_mode is a parameter (-1: not):
+     * explicit terms, and the Hessian's coupling to held DOFs moving at the rates hrate. */
+    int gpar_mode;
+    double *gpar;  /* [ndof] */
+    double *hrate; /* [ndof], nonzero on held end DOFs that move with the parameter */
     double *tan_b;    /* tangent at the end of a step */
     double tan_p, tan_p_prev, tan_p_b;
 

@@ -94,19 +94,40 @@ static double inner(const bc_rod *r, const double *u, double up, const double *v
     return s / (r->neq > 0 ? r->neq : 1) + up * vp / (ps * ps);
 }
 
-/* dg/dp by central differences, into r->b's scratch partner r->gp (gm used as scratch). */
+/* dg/dp: analytic (the natural strains' derivatives, the loads, the coupling of the
+ * Hessian to held values that move with p), by central differences only for the load
+ * factor of a clamped end, whose frame is interpolated on SO(3). A difference quotient of
+ * the whole gradient would carry its round-off, EA eps_mach |x| / h, divided by the
+ * increment: with a stiff EA that swamps the tangent. */
 static void grad_param(bc_rod *r, int param, double *gpar)
 {
-    double p = rod_param_get(r, param);
-    double ps = rod_param_scale(r, param);
-    double e = 1e-6 * (fabs(p) > ps ? fabs(p) : ps);
-    rod_param_set(r, param, p + e);
-    rod_assemble(r, gpar, 0, NULL);
-    rod_param_set(r, param, p - e);
-    rod_assemble(r, r->gm, 0, NULL);
-    rod_param_set(r, param, p);
-    for (int I = 0; I < r->ndof; I++)
-        gpar[I] = (gpar[I] - r->gm[I]) / (2.0 * e);
+    int n = r->n, need_h = 0;
+    if (param == BC_ROD_PARAM_LOAD && r->def.end == BC_ROD_CLAMPED) {
+        double p = rod_param_get(r, param), e = 1e-6;
+        rod_param_set(r, param, p + e);
+        rod_assemble(r, gpar, 0, NULL);
+        rod_param_set(r, param, p - e);
+        rod_assemble(r, r->gm, 0, NULL);
+        rod_param_set(r, param, p);
+        for (int I = 0; I < r->ndof; I++)
+            gpar[I] = (gpar[I] - r->gm[I]) / (2.0 * e);
+        return;
+    }
+    for (int i = 0; i < 3; i++) {
+        double rate = 0;
+        if (r->fix_end[i] && param == BC_ROD_PARAM_END_POSITION)
+            rate = r->pdir[i];
+        if (r->fix_end[i] && param == BC_ROD_PARAM_LOAD && !r->loaded)
+            rate = r->hold[i] + r->disp * r->pdir[i] - r->xe0[i];
+        r->hrate[6 * n + i] = rate;
+        need_h |= rate != 0;
+    }
+    r->gpar_mode = param;
+    rod_assemble(r, r->gm, need_h, NULL);
+    r->gpar_mode = -1;
+    for (int i = 0; i < 3; i++)
+        r->hrate[6 * n + i] = 0;
+    memcpy(gpar, r->gpar, sizeof(double) * (size_t)r->ndof);
 }
 
 /* ---------------------------------------------------------------- Newton */
@@ -157,8 +178,13 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
     int it = 0;
     double res = INFINITY;
     int s;
+    int factored = 0; /* the factor holds the Hessian of the previous iterate */
+    double prev_res = INFINITY;
     for (;;) {
-        rod_assemble(r, g, 1, NULL);
+        /* Near convergence try the gradient alone: if it passes, the previous iterate's
+         * factor (a step of about the residual away) serves for the inertia and tangent. */
+        int hess = !(factored && prev_res < 1e-3);
+        rod_assemble(r, g, hess, NULL);
         res = rod_residual(r, g);
         double N = 0;
         if (c->arclength) {
@@ -170,10 +196,16 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
                 c->tp * (rod_param_get(r, param) - c->p_pred) / (ps * ps);
         }
         double tol = fmax(d->tolerance, r->tol_floor);
+        if (getenv("BC_ROD_NEWTON"))
+            fprintf(stderr, "    it %d res %.3e N %.2e hess %d neg %d\n", it, res, N, hess, r->negative);
         if (res <= tol && fabs(N) <= 1e-10) {
-            if ((s = factor(r)))
+            if (hess && (s = factor(r)))
                 return s;
             break;
+        }
+        if (!hess) {
+            rod_assemble(r, g, 1, NULL);
+            hess = 1;
         }
         if (it >= d->max_iterations || !isfinite(res)) {
             r->residual = res;
@@ -185,6 +217,8 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
         }
         if ((s = factor(r)))
             return s;
+        factored = 1;
+        prev_res = res;
         for (int I = 0; I < r->ndof; I++)
             g[I] = -g[I];
         if ((s = solve(r, g, a)))
@@ -211,6 +245,13 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
                 a[I] += dp * b[I];
         }
         /* backtracking on the scaled residual's 2-norm, from the capped step */
+        /* an increment at the level of round-off: converged to the floor */
+        double amax = 0;
+        for (int I = 0; I < r->ndof; I++)
+            if (r->eq[I] >= 0)
+                amax = fmax(amax, fabs(a[I]) * ((I % 6) < 3 ? 1.0 / r->def.length : 1.0));
+        if (amax < 1e-11 && res <= 100 * tol && fabs(N) <= 1e-8)
+            break;
         double cap = step_cap(r, a);
         double p0 = rod_param_get(r, param);
         double m0 = merit(r, g);
@@ -340,7 +381,8 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
             double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
                          pn[2] * (xj[2] - pp[2]) - d->tube_radius;
             if (gap < 0) {
-                double fn = -r->kplane * gap;
+                double d0 = r->plane_d0, dd = -gap;
+                double fn = dd < d0 ? 0.5 * r->kplane * dd * dd / d0 : r->kplane * (dd - 0.5 * d0);
                 p->plane_force += fn;
                 p->plane_contacts++;
                 for (int i = 0; i < 3; i++)
@@ -564,6 +606,9 @@ static int record_crossings(bc_rod *r, int param, double p_a, double tp_a, doubl
     return last_hit;
 }
 
+/* Natural-parameter steps while |t_p| / p_s exceeds this (the tangent's share in p). */
+#define NATURAL_SHARE 0.3
+
 static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_out *to,
                       bc_rod_stats *st)
 {
@@ -602,9 +647,72 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
         rod_save(r, r->xs, r->Rs);
         memcpy(r->tan_prev, r->tan, sizeof(double) * (size_t)r->ndof);
         double p_a = rod_param_get(r, param), tp_a = r->tan_p;
+        int neg_a = r->negative;
         if ((s = update_contacts(r)))
             break;
         int before = its;
+        /* Far from a fold (p carries a good share of the tangent) step in p itself, onto
+         * the next requested value when it is within reach: one corrector per point. */
+        if (fabs(tp_a) / ps > NATURAL_SHARE) {
+            double sdir = tp_a > 0 ? 1.0 : -1.0, v_next = NAN;
+            for (int q = 0; q < nv; q++) {
+                double dv = (values[q] - p_a) * sdir;
+                if (dv > 1e-12 * ps && (isnan(v_next) || dv < (v_next - p_a) * sdir))
+                    v_next = values[q];
+            }
+            double sig = isnan(v_next) ? ds : (v_next - p_a) / tp_a;
+            int hit = !isnan(v_next) && sig <= ds;
+            if (!hit)
+                sig = ds;
+            double p_t = hit ? v_next : p_a + sig * tp_a;
+            rod_restore(r, r->xs, r->Rs);
+            if (r->chords)
+                rod_increment_chords(r, r->tan_prev, sig);
+            else
+                rod_increment(r, r->tan_prev, sig);
+            rod_param_set(r, param, p_t);
+            int ns = correct(r, param, &fixed, &its);
+            int good = ns == BC_OK && !contacts_missing(r);
+            if (good && (ns = tangent(r, param, r->tan_prev, tp_a, 1.0)) == BC_OK) {
+                double cg = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
+                good = cg >= 0.9 && r->tan_p * tp_a > 0 && r->negative == neg_a;
+            } else {
+                good = 0;
+            }
+            if (good) {
+                st->steps++;
+                retries = 0;
+                if (hit && to)
+                    record(r, to, 0);
+                if (hit && v_next == p_end)
+                    break;
+                int step_its = its - before;
+                if (step_its <= 3)
+                    ds = fmin(1.5 * ds, d->step_max);
+                else if (step_its >= 8)
+                    ds *= 0.7;
+                continue;
+            }
+            bc_clear_error();
+            rod_restore(r, r->xs, r->Rs);
+            rod_param_set(r, param, p_a);
+            if (r->def.self_contact && (s = update_contacts(r)))
+                break;
+            memcpy(r->tan, r->tan_prev, sizeof(double) * (size_t)r->ndof);
+            r->tan_p = tp_a;
+            st->rejected++;
+            ds *= 0.5;
+            if (ds < d->step_min) {
+                s = bc_error(BC_ERR_NO_CONVERGENCE,
+                             "rod: the continuation step fell below step_min = %g at parameter "
+                             "%g",
+                             d->step_min, p_a);
+                break;
+            }
+            /* retry, in arclength from here on if p's share stays large */
+            rod_save(r, r->xs, r->Rs);
+            before = its;
+        }
         s = take_step(r, param, p_a, tp_a, ds, &its);
         int ok = s == BC_OK;
         if (ok && contacts_missing(r)) {
@@ -627,6 +735,8 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             else
                 cosang = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
         }
+        if (getenv("BC_ROD_TRACE"))
+            fprintf(stderr, "step p_a %.6g ds %.3g ok %d s %d cos %.4f pairs %d msg %s\n", p_a, ds, ok, s, cosang, r->npairs, bc_last_error());
         if (!ok || (cosang < 0.9 && ds > 4 * d->step_min)) {
             rod_restore(r, r->xs, r->Rs);
             rod_param_set(r, param, p_a);

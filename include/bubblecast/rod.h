@@ -13,8 +13,8 @@
  * S = diag(GA, GA, EA), K = diag(B1, B2, C), with kappa0_j the natural strain measured
  * the same way on the exact helix of the natural curvature vector u0 (so the unloaded rod
  * is exactly its arc, node for node). A large EA and GA make the rod nearly inextensible
- * and unshearable (Kirchhoff): by default EA = 1e6 B / L^2 (the relative error of the
- * Kirchhoff limit is then about 1e-6) and GA = EA / 3.
+ * and unshearable (Kirchhoff): by default EA = 1e7 B / L^2 (the relative error of the
+ * Kirchhoff limit is then about F L^2 / (1e7 B)) and GA = EA / 3.
  * Loads: weight per length along a direction (nodal, lumped), dead point forces and
  * moments at the end, a rigid frictionless plane (penalty), self-contact between distant
  * parts of the tube (penalty on node spheres of the tube's radius). Equilibrium by Newton
@@ -70,7 +70,7 @@ typedef struct bc_rod_def {
     double bending_stiffness_2; ///< B2 about d2 [N m^2]; NaN: B1, typ. NaN
     double twist_stiffness;     ///< C = G J [N m^2]; NaN: 2 B1 / 3 (solid round section,
                                 ///< incompressible: G J = (E / 3) 2 I), typ. NaN
-    double stretch_stiffness;   ///< EA [N]; NaN: 1e6 B1 / L^2 (the Kirchhoff limit), typ. NaN
+    double stretch_stiffness;   ///< EA [N]; NaN: 1e7 B1 / L^2 (the Kirchhoff limit), typ. NaN
     double shear_stiffness;     ///< GA [N]; NaN: EA / 3, typ. NaN
     double weight_per_length;   ///< net weight w (weight minus buoyancy) [N/m], typ. 0.05
     double gravity[3];          ///< unit direction of the weight [-], typ. (0, -1, 0)
@@ -94,14 +94,19 @@ typedef struct bc_rod_def {
     double end_force[3];        ///< dead force at the end [N], typ. 0
     double end_moment[3];       ///< dead moment at the end [N m], typ. 0
     int planar;                 ///< 1: motion restricted to the plane (see above), typ. 0
-    int plane_contact;          ///< 1: a rigid frictionless plane, typ. 0
+    int plane_contact;          ///< 1: a rigid frictionless plane (on every node not held), typ. 0
     double plane_point[3];      ///< a point of the plane [m]
     double plane_normal[3];     ///< its normal, pointing to the allowed side [-]
-    double plane_stiffness;     ///< penalty [N/m per node]; NaN: 1e6 B1 / L^3, typ. NaN
+    double plane_stiffness;     ///< penalty k [N/m per node]: energy (k/2) s(d)^2, s a
+                                ///< softplus of the overlap d of width 1e-10 L (smooth, and
+                                ///< (k/2) d^2 beyond); NaN: 1e6 B1 / L^3, typ. NaN
     int self_contact;           ///< 1: self-contact between distant parts, typ. 0
     double tube_radius;         ///< radius of the tube for self-contact (and the plane: the
                                 ///< centerline keeps this distance) [m], typ. 1.6e-3
-    double contact_stiffness;   ///< self-contact penalty [N/m]; NaN: from B, see rod.md
+    double contact_stiffness;   ///< self-contact penalty k [N/m]: energy (k/2) s(d)^2 for an
+                                ///< overlap d of the tubes, s a softplus of width 1e-3 a;
+                                ///< NaN: 100 (B/L^2 + w L + |F|) / a, an overlap of 1% of a
+                                ///< under that force
     int param;                  ///< bc_rod_param of continuation, typ. BC_ROD_PARAM_CURVATURE
     double param_direction[3];  ///< direction of END_FORCE and END_POSITION [-]
     double tolerance;           ///< Newton: max |gradient| scaled by B / L (forces by
@@ -124,7 +129,9 @@ typedef struct bc_rod_point {
     double tip[3];          ///< position of the end, s = L [m]
     double tip_tangent[3];  ///< d3 of the last segment [-]
     double tip_angle;       ///< angle turned from the start's tangent to the last segment's
-                            ///< tangent, in the plane (planar) or unsigned (3D) [rad]
+                            ///< (s = L - h/2): planar mode signed, positive towards the
+                            ///< start's normal d1, summed (beyond pi when the rod coils);
+                            ///< 3D the unsigned angle between the two [rad]
     double reaction[3];     ///< force the start's support exerts on the rod [N]
     double end_reaction[3]; ///< force the end's support (held coordinates) exerts [N]
     double plane_force;     ///< total normal force of the plane [N]
@@ -158,10 +165,20 @@ typedef struct bc_rod_stats {
 int bc_rod_create(const bc_rod_def *def, bc_rod **rod);
 void bc_rod_destroy(bc_rod *rod);
 
-/* Solve at the parameter value p (see bc_rod_param) by continuation from the current
- * state, in arclength steps; the state stays at the solution. BC_ERR_NO_CONVERGENCE leaves
- * the last converged state in *point. point and stats may be NULL. */
+/* Solve at the parameter value p (see bc_rod_param) by quasi-static loading from the
+ * current state (as bc_rod_sweep with the one value): the stable equilibrium an experiment
+ * reaches. The state stays at the solution. BC_ERR_NO_CONVERGENCE leaves the last
+ * converged state in *point. point and stats may be NULL. */
 int bc_rod_solve(bc_rod *rod, double p, bc_rod_point *point, bc_rod_stats *stats);
+
+/* Quasi-static loading through the values in turn: along the branch by continuation while
+ * it stays stable; at a fold (the branch turning back) the fold is located and recorded
+ * (fold = 1, stats->folds), and the rod jumps, as a real one snaps, to a stable
+ * equilibrium at the next value (a descent of the potential from the fold); then on. One
+ * stable point per value (after a fold point where one was met), up to max_out. The
+ * hysteresis of the paper's muscles comes from running the values up, then down. */
+int bc_rod_sweep(bc_rod *rod, const double *values, int n_values, int max_out,
+                 bc_rod_point *out, int *count, bc_rod_stats *stats);
 
 /* Trace the branch from the current state with pseudo-arclength, through folds (where the
  * parameter turns back), until the parameter reaches values[n_values - 1]. values are

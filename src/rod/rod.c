@@ -462,6 +462,8 @@ void bc_rod_destroy(bc_rod *r)
         cholmod_free_dense(&r->Ywork, &r->cm);
     if (r->Ework)
         cholmod_free_dense(&r->Ework, &r->cm);
+    if (r->corr)
+        cholmod_free_dense(&r->corr, &r->cm);
     cholmod_finish(&r->cm);
     double *arrays[] = {r->prof, r->x,  r->R,   r->wt,  r->g,   r->gp,       r->gm,
                         r->dq,   r->a,  r->b,   r->acc, r->tan, r->tan_prev, r->tan_b, r->xs,
@@ -469,6 +471,7 @@ void bc_rod_destroy(bc_rod *r)
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
         bc_free(arrays[i]);
     bc_free(r->eq);
+    bc_free(r->smap);
     bc_free(r->pairs);
     bc_free(r->pattern_list);
     bc_free(r->blocks);
@@ -534,12 +537,12 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->kplane = isnan(def->plane_stiffness) ? 1e6 * r->B1 / (Lr * Lr * Lr) : def->plane_stiffness;
     {
         double a = def->tube_radius > 0 ? def->tube_radius : Lr / 100.0;
-        /* a contact force of the order of the load scale overlaps the spheres by 1% of a */
+        /* a contact force of the order of the load scale overlaps the tubes by 1% of a */
         r->kcontact = isnan(def->contact_stiffness) ? 100.0 * r->fscale / a
                                                      : def->contact_stiffness;
     }
-    r->plane_d0 = 1e-8 * Lr;
-    r->contact_d0 = 1e-2 * (def->tube_radius > 0 ? def->tube_radius : Lr / 100.0);
+    r->plane_d0 = 1e-10 * Lr; /* the softplus width: far below the overlaps, F / k ~ 1e-6 L */
+    r->contact_d0 = 1e-3 * (def->tube_radius > 0 ? def->tube_radius : Lr / 100.0);
     /* Positions are stored absolutely, so a segment's strain carries a round-off of
      * eps_mach |x| / h, and its force EA times that: the floor of the scaled residual. */
     {
@@ -563,6 +566,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     ALLOC(r->xl, 3 * (size_t)(n + 1));
     ALLOC(r->Rl, 9 * (size_t)n);
     ALLOC(r->eq, nd);
+    ALLOC(r->smap, 81 * (size_t)n);
     ALLOC(r->wt, nd);
     ALLOC(r->g, nd);
     ALLOC(r->gp, nd);
@@ -644,14 +648,14 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         r->load = 1.0;
     number_equations(r);
     r->gpar_mode = -1;
-    r->line_search = def->self_contact ? 6 : 0;
+    r->line_search = 0;
     r->chords = def->start != BC_ROD_FREE && !r->fix_end[0] && !r->fix_end[1] && !r->fix_end[2];
 
     cholmod_start(&r->cm);
     r->cm.supernodal = CHOLMOD_SIMPLICIAL;
     r->cm.final_ll = 0;
     r->cm.nmethods = 1;
-    r->cm.method[0].ordering = def->self_contact ? CHOLMOD_AMD : CHOLMOD_NATURAL;
+    r->cm.method[0].ordering = def->self_contact && !getenv("BC_ROD_NAT") ? CHOLMOD_AMD : CHOLMOD_NATURAL;
     r->cm.postorder = 0;
     r->cm.print = 0;
     r->cm.error_handler = NULL;
@@ -722,7 +726,7 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     info->nodes = r->n + 1;
     info->unknowns = r->neq;
     info->bytes = sizeof *r + sizeof(double) * (3 * (n + 1) * 3 + 9 * n * 3 + nd * 11) +
-                  sizeof(int) * nd + (r->prof ? sizeof(double) * (n + 1) : 0) +
+                  sizeof(int) * (nd + 81 * n) + (r->prof ? sizeof(double) * (n + 1) : 0) +
                   (size_t)r->cap_pairs * 6 * sizeof(rod_pair) +
                   (r->cells ? (n + 1) * sizeof(rod_cell) : 0);
     size_t fb = 0;

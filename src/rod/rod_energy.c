@@ -51,6 +51,10 @@ static void scatter(bc_rod *r, int I0, int rows, int J0, int cols, const double 
                 else
                     hi = mid;
             }
+            if (Ai[lo] != ri) {
+                r->pattern_misses++;
+                continue;
+            }
             Ax[lo] += M[a * ldm + b];
         }
     }
@@ -100,7 +104,13 @@ static void natural_cache(bc_rod *r)
     /* the derivatives by central differences of these smooth scalar functions of kappa_n
      * (no cancellation: they are not differences of nearby states) */
     double k = r->kappa_n, dk = 1e-5 * (fabs(k) + 1.0 / r->def.length), p3[3], m3[3];
+    int uniform = r->prof == NULL; /* every node and segment alike: compute one, copy */
     for (int j = 0; j <= r->n; j++) {
+        if (uniform && j > 0) {
+            memcpy(r->k0 + 3 * j, r->k0, 3 * sizeof(double));
+            memcpy(r->dk0 + 3 * j, r->dk0, 3 * sizeof(double));
+            continue;
+        }
         natural_kappa(r, j, r->h, r->k0 + 3 * j);
         r->kappa_n = k + dk;
         natural_kappa(r, j, r->h, p3);
@@ -111,6 +121,11 @@ static void natural_cache(bc_rod *r)
             r->dk0[3 * j + i] = (p3[i] - m3[i]) / (2 * dk);
     }
     for (int j = 0; j < r->n; j++) {
+        if (uniform && j > 0) {
+            memcpy(r->e0 + 3 * j, r->e0, 3 * sizeof(double));
+            memcpy(r->de0 + 3 * j, r->de0, 3 * sizeof(double));
+            continue;
+        }
         natural_eps(r, j, r->e0 + 3 * j);
         r->kappa_n = k + dk;
         natural_eps(r, j, p3);
@@ -147,60 +162,88 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
         v[i] = R[i] * dx[0] + R[3 + i] * dx[1] + R[6 + i] * dx[2];
     double S[3] = {r->GA, r->GA, r->EA};
     double E = 0;
-    double H[81];
+    /* the Hessian's core over (dx = x_{j+1} - x_j, phi), expanded to the 9 DOFs below */
+    double M[36];
     if (want_hess)
-        memset(H, 0, sizeof H);
+        memset(M, 0, sizeof M);
     int base = 6 * j;
     for (int i = 0; i < 3; i++) {
         double eps = v[i] / h - (i == 2 ? 1.0 : 0.0) - e0[i];
         E += 0.5 * h * S[i] * eps * eps;
         /* gradient of eps_i: [x_j: -d_i/h, phi: (e_i x v)/h, x_{j+1}: d_i/h] */
-        double gr[9], ei[3] = {0, 0, 0}, ev[3];
+        double gc[6], ei[3] = {0, 0, 0}, ev[3];
         ei[i] = 1.0;
         cross(ei, v, ev);
         for (int k = 0; k < 3; k++) {
-            double di = R[3 * k + i];
-            gr[k] = -di / h;
-            gr[3 + k] = ev[k] / h;
-            gr[6 + k] = di / h;
+            gc[k] = R[3 * k + i] / h;
+            gc[3 + k] = ev[k] / h;
         }
         double c = h * S[i] * eps;
-        for (int k = 0; k < 9; k++)
-            g[base + k] += c * gr[k];
+        for (int k = 0; k < 3; k++) {
+            g[base + k] -= c * gc[k];
+            g[base + 3 + k] += c * gc[3 + k];
+            g[base + 6 + k] += c * gc[k];
+        }
         if (r->gpar_mode == BC_ROD_PARAM_CURVATURE) {
             double cp = -h * S[i] * r->de0[3 * j + i];
-            for (int k = 0; k < 9; k++)
-                r->gpar[base + k] += cp * gr[k];
+            for (int k = 0; k < 3; k++) {
+                r->gpar[base + k] -= cp * gc[k];
+                r->gpar[base + 3 + k] += cp * gc[3 + k];
+                r->gpar[base + 6 + k] += cp * gc[k];
+            }
         }
         if (!want_hess)
             continue;
         double cs = h * S[i];
-        for (int a = 0; a < 9; a++)
-            for (int b = 0; b < 9; b++)
-                H[9 * a + b] += cs * gr[a] * gr[b];
-        /* c * hess(eps_i): phi-phi (sym(e_i v^T) - v_i I)/h, phi-x [e_i] R^T / h */
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) {
-                double m = 0.5 * ((a == i ? v[b] : 0.0) + (b == i ? v[a] : 0.0)) -
-                           (a == b ? v[i] : 0.0);
-                H[9 * (3 + a) + 3 + b] += c * m / h;
-            }
-        /* [e_i] R^T: row a of [e_i] is e_a x e_i ... ([e_i] w)_a = (e_i x w)_a */
-        for (int b = 0; b < 3; b++) {
-            double w[3] = {R[3 * b], R[3 * b + 1], R[3 * b + 2]}; /* R^T e_b = row b of R */
+        for (int a = 0; a < 6; a++) {
+            double ca = cs * gc[a];
+            for (int bb = 0; bb < 6; bb++)
+                M[6 * a + bb] += ca * gc[bb];
+        }
+        /* c * hess(eps_i): phi-phi (sym(e_i v^T) - v_i I)/h, phi-dx [e_i] R^T / h */
+        double ch = c / h;
+        for (int a = 0; a < 3; a++) {
+            M[6 * (3 + a) + 3 + i] += 0.5 * ch * v[a];
+            M[6 * (3 + i) + 3 + a] += 0.5 * ch * v[a];
+            M[6 * (3 + a) + 3 + a] -= ch * v[i];
+        }
+        for (int bb = 0; bb < 3; bb++) {
+            double w[3] = {R[3 * bb], R[3 * bb + 1], R[3 * bb + 2]}; /* R^T e_b */
             double ew[3];
             cross(ei, w, ew);
             for (int a = 0; a < 3; a++) {
-                double m = c * ew[a] / h;
-                H[9 * (3 + a) + 6 + b] += m;
-                H[9 * (6 + b) + 3 + a] += m;
-                H[9 * (3 + a) + b] -= m;
-                H[9 * b + 3 + a] -= m;
+                M[6 * (3 + a) + bb] += ch * ew[a];
+                M[6 * bb + 3 + a] += ch * ew[a];
             }
         }
     }
-    if (want_hess)
-        scatter(r, base, 9, base, 9, H, 9);
+    if (want_hess) {
+        /* blocks of (x_j, phi, x_{j+1}) from those of (dx, phi), dx = x_{j+1} - x_j */
+        double H[81];
+        for (int a = 0; a < 3; a++)
+            for (int bb = 0; bb < 3; bb++) {
+                double xx = M[6 * a + bb], xp = M[6 * a + 3 + bb], px = M[6 * (3 + a) + bb];
+                double pp = M[6 * (3 + a) + 3 + bb];
+                H[9 * a + bb] = xx;
+                H[9 * a + 3 + bb] = -xp;
+                H[9 * a + 6 + bb] = -xx;
+                H[9 * (3 + a) + bb] = -px;
+                H[9 * (3 + a) + 3 + bb] = pp;
+                H[9 * (3 + a) + 6 + bb] = px;
+                H[9 * (6 + a) + bb] = -xx;
+                H[9 * (6 + a) + 3 + bb] = xp;
+                H[9 * (6 + a) + 6 + bb] = xx;
+            }
+        if (r->gpar_mode >= 0 || !r->smap)
+            scatter(r, base, 9, base, 9, H, 9);
+        else {
+            const int *mp = r->smap + 81 * j;
+            double *Ax = r->A->x;
+            for (int k = 0; k < 81; k++)
+                if (mp[k] >= 0)
+                    Ax[mp[k]] += H[k];
+        }
+    }
     return E;
 }
 
@@ -334,53 +377,93 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
     return E;
 }
 
-/* A C2 penalty of the overlap d > 0: cubic up to d0, then quadratic with the same value,
- * slope and stiffness k at d0. The stiffness grows continuously from 0, so Newton does not
- * chatter when a contact opens or closes. Returns the energy; slope and stiffness out. */
+/* The penalty of an overlap d (d < 0: a gap): (k/2) s(d)^2 with s the softplus
+ * d0 ln(1 + exp(d / d0)), so s = d for d >> d0 (the quadratic penalty) and the energy is
+ * smooth through the onset of contact, with a stiffness of 0.42 k at d = 0: Newton keeps
+ * its quadratic rate where a contact opens or closes (a C1 penalty makes it cycle, and
+ * one whose stiffness vanishes at onset makes it crawl). Beyond a gap of 20 d0 the term
+ * (e^-40 k d0^2 / 2) is dropped. Returns the energy; slope and stiffness out. */
+#define PENALTY_CUTOFF (-6.0)
+
 static double penalty(double d, double k, double d0, double *f, double *kk)
 {
-    if (d < d0) {
-        *f = 0.5 * k * d * d / d0;
-        *kk = k * d / d0;
-        return k * d * d * d / (6.0 * d0);
+    double x = d / d0;
+    if (x < PENALTY_CUTOFF) {
+        *f = *kk = 0;
+        return 0;
     }
-    *f = k * (d - 0.5 * d0);
-    *kk = k;
-    return k * (0.5 * d * d - 0.5 * d0 * d + d0 * d0 / 6.0);
+    double sg, sv;
+    if (x > 30) {
+        sv = d;
+        sg = 1.0;
+    } else {
+        sv = d0 * log1p(exp(x));
+        sg = 1.0 / (1.0 + exp(-x));
+    }
+    double s2 = sg * (1.0 - sg) / d0;
+    *f = k * sv * sg;
+    *kk = k * (sg * sg + sv * s2);
+    return 0.5 * k * sv * sv;
+}
+
+/* The overlap below which penalty() is zero. */
+static double penalty_reach(double d0)
+{
+    return PENALTY_CUTOFF * d0;
 }
 
 /* ---------------------------------------------------------------- self-contact
  *
  * The tubes touch where the distance between centerlines falls below 2a. Each candidate
- * pair of nodes (i, k) contributes node i against segment [k, k+1], node k against segment
- * [i, i+1] (when the foot of the perpendicular lies inside the segment), and node i
- * against node k when i lies beyond both segments meeting at k (a convex corner): the
- * distance to the polyline, continuous and C1 across segment ends. For node a and segment
- * (b, c): e = c - b, w = a - b, u = w.e / e.e, r = w - u e, d = |r|, n = r / d,
- *   dd = n.da - (1 - u) n.db - u n.dc,
+ * pair of nodes (i, k) contributes node i against the line of segment [k, k+1] and node k
+ * against the line of segment [i, i+1], each weighted by w(u) along the segment (below).
+ * For node a and segment (b, c): e = c - b, w = a - b, u = w.e / e.e, r = w - u e,
+ * d = |r|, n = r / d,
+ *   dd  = n.da - (1 - u) n.db - u n.dc,
  *   d2d = |P dr|^2 / d - 2 du (n.de),  P = I - n n^T,
- * with dr = dw - e du - u de and du = (e.dw + (w - 2u e).de) / e.e: exact to second order.
- * The energy penalises the overlap 2a - d (penalty() above). */
+ *   du  = (e.dw + (w - 2u e).de) / e.e,
+ *   e.e d2u = 2 dw.de - 4 du (e.de) - 2 u |de|^2,
+ * with dr = dw - e du - u de: exact to second order. The energy w(u) P(2a - d) penalises
+ * the overlap (penalty() above). */
 
-static void add_contact(bc_rod *r, const int *nodes, int m, const double *gd, const double *Hd,
-                        double f, double kk, double *g, int want_hess)
+/* The weight of a segment's term along its line, u the foot of the perpendicular: 1 inside
+ * [beta, 1 - beta], a quintic smoothstep (C2) down to 0 over beta on either side of each
+ * end, so that two consecutive collinear segments' weights add up to 1 everywhere. */
+#define CONTACT_BETA 0.25
+
+static double smoothstep(double t, double *d1, double *d2)
 {
-    /* E(d): dE/dd = -f, d2E/dd2 = kk */
-    for (int p = 0; p < m; p++)
-        for (int c = 0; c < 3; c++)
-            g[6 * nodes[p] + c] -= f * gd[3 * p + c];
-    if (!want_hess)
-        return;
-    int w = 3 * m;
-    double H[81];
-    for (int a = 0; a < w; a++)
-        for (int b = 0; b < w; b++)
-            H[w * a + b] = kk * gd[a] * gd[b] - f * (Hd ? Hd[w * a + b] : 0.0);
-    for (int p = 0; p < m; p++)
-        for (int q2 = 0; q2 < m; q2++)
-            scatter(r, 6 * nodes[p], 3, 6 * nodes[q2], 3, H + w * 3 * p + 3 * q2, w);
+    if (t <= 0 || t >= 1) {
+        *d1 = *d2 = 0;
+        return t <= 0 ? 0.0 : 1.0;
+    }
+    *d1 = 30 * t * t * (t - 1) * (t - 1);
+    *d2 = 60 * t * (t - 1) * (2 * t - 1);
+    return t * t * t * (t * (6 * t - 15) + 10);
 }
 
+static double contact_weight(double u, double *w1, double *w2)
+{
+    const double b = CONTACT_BETA;
+    double d1, d2, w;
+    if (u < b) {
+        w = smoothstep((u + b) / (2 * b), &d1, &d2);
+    } else if (u > 1 - b) {
+        w = 1.0 - smoothstep((u - 1 + b) / (2 * b), &d1, &d2);
+        d1 = -d1;
+        d2 = -d2;
+    } else {
+        *w1 = *w2 = 0;
+        return 1.0;
+    }
+    *w1 = d1 / (2 * b);
+    *w2 = d2 / (4 * b * b);
+    return w;
+}
+
+/* Node a against the line of segment (b, c), weighted along it: E = w(u) P(2a - d), d the
+ * distance to the infinite line (smooth), so a node sliding along a straight strand feels
+ * a constant force and the sum over segments is C2 (no ripple at the nodes). */
 static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
 {
     if (kb >= r->n)
@@ -393,30 +476,25 @@ static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
     }
     double ss = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
     double u = (w[0] * e[0] + w[1] * e[1] + w[2] * e[2]) / ss;
-    if (!(u > 0 && u < 1))
+    if (!(u > -CONTACT_BETA && u < 1 + CONTACT_BETA))
         return 0;
     for (int c = 0; c < 3; c++)
         rr[c] = w[c] - u * e[c];
     double dd = sqrt(rr[0] * rr[0] + rr[1] * rr[1] + rr[2] * rr[2]);
     double del = 2.0 * r->def.tube_radius - dd;
-    if (del <= 0 || dd <= 0)
+    if (del <= penalty_reach(r->contact_d0) || dd <= 0)
         return 0;
-    double f, kk;
-    double En = penalty(del, r->kcontact, r->contact_d0, &f, &kk);
+    double f, kk, w1, w2;
+    double P = penalty(del, r->kcontact, r->contact_d0, &f, &kk);
+    double om = contact_weight(u, &w1, &w2);
+    if (om <= 0)
+        return 0;
+    if (del > 0)
+        r->active_contacts++;
+    r->contact_min = fmin(r->contact_min, dd / (2.0 * r->def.tube_radius));
     double n[3] = {rr[0] / dd, rr[1] / dd, rr[2] / dd};
-    double gd[9];
-    for (int c = 0; c < 3; c++) {
-        gd[c] = n[c];
-        gd[3 + c] = -(1.0 - u) * n[c];
-        gd[6 + c] = -u * n[c];
-    }
-    int nodes[3] = {ia, kb, kb + 1};
-    if (!want_hess) {
-        add_contact(r, nodes, 3, gd, NULL, f, kk, g, 0);
-        return En;
-    }
-    /* linear maps of (da, db, dc): Ju (1x9), Jr (3x9), Jne (1x9) */
-    double Ju[9], Jr[27], Jne[9], q[3];
+    /* linear maps of (da, db, dc): Ju (du), Jr (dr), Jne (n.de), gd (dd) */
+    double Ju[9], Jne[9], gd[9], q[3];
     for (int c = 0; c < 3; c++)
         q[c] = w[c] - 2.0 * u * e[c];
     for (int c = 0; c < 3; c++) {
@@ -427,7 +505,18 @@ static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
         Jne[c] = 0;
         Jne[3 + c] = -n[c];
         Jne[6 + c] = n[c];
+        gd[c] = n[c];
+        gd[3 + c] = -(1.0 - u) * n[c];
+        gd[6 + c] = -u * n[c];
     }
+    /* E = om P(del), del = 2a - d: dE = -om f dd + P w1 du */
+    int nodes[3] = {ia, kb, kb + 1};
+    for (int p = 0; p < 3; p++)
+        for (int c = 0; c < 3; c++)
+            g[6 * nodes[p] + c] += -om * f * gd[3 * p + c] + P * w1 * Ju[3 * p + c];
+    if (!want_hess)
+        return om * P;
+    double Jr[27];
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 9; b++) {
             int blk = b / 3, cmp = b % 3;
@@ -438,59 +527,34 @@ static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
     double PJ[27];
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 9; b++) {
-            double v = Jr[9 * a + b];
             double nd = n[0] * Jr[b] + n[1] * Jr[9 + b] + n[2] * Jr[18 + b];
-            PJ[9 * a + b] = v - n[a] * nd;
+            PJ[9 * a + b] = Jr[9 * a + b] - n[a] * nd;
         }
-    double Hd[81];
+    /* d2u: s d2u = 2 dw.de - 4 du (e.de) - 2 u |de|^2; Jw, Je the maps of dw, de */
+    double Je_e[9]; /* e . de */
+    for (int b = 0; b < 9; b++) {
+        int blk = b / 3, cmp = b % 3;
+        Je_e[b] = (blk == 2 ? 1.0 : (blk == 1 ? -1.0 : 0.0)) * e[cmp];
+    }
+    double H[81];
     for (int a = 0; a < 9; a++)
-        for (int b = 0; b < 9; b++)
-            Hd[9 * a + b] = (PJ[a] * PJ[b] + PJ[9 + a] * PJ[9 + b] + PJ[18 + a] * PJ[18 + b]) / dd -
-                            (Ju[a] * Jne[b] + Jne[a] * Ju[b]);
-    add_contact(r, nodes, 3, gd, Hd, f, kk, g, 1);
-    return En;
-}
-
-/* Node i against node k when i lies beyond both segments at k. */
-static double node_vertex(bc_rod *r, int i, int k, double *g, int want_hess)
-{
-    const double *xi = r->x + 3 * i, *xk = r->x + 3 * k;
-    double dv[3] = {xi[0] - xk[0], xi[1] - xk[1], xi[2] - xk[2]};
-    /* beyond segment [k, k+1]: dv . (x_{k+1} - x_k) <= 0; beyond [k-1, k]: dv . (x_k -
-     * x_{k-1}) >= 0 */
-    if (k < r->n) {
-        const double *x1 = xk + 3;
-        if (dv[0] * (x1[0] - xk[0]) + dv[1] * (x1[1] - xk[1]) + dv[2] * (x1[2] - xk[2]) > 0)
-            return 0;
-    }
-    if (k > 0) {
-        const double *x0 = xk - 3;
-        if (dv[0] * (xk[0] - x0[0]) + dv[1] * (xk[1] - x0[1]) + dv[2] * (xk[2] - x0[2]) < 0)
-            return 0;
-    }
-    double dd = sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]);
-    double del = 2.0 * r->def.tube_radius - dd;
-    if (del <= 0 || dd <= 0)
-        return 0;
-    double f, kk;
-    double En = penalty(del, r->kcontact, r->contact_d0, &f, &kk);
-    double n[3] = {dv[0] / dd, dv[1] / dd, dv[2] / dd};
-    double gd[6], Hd[36];
-    for (int c = 0; c < 3; c++) {
-        gd[c] = n[c];
-        gd[3 + c] = -n[c];
-    }
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) {
-            double p = ((a == b) - n[a] * n[b]) / dd;
-            Hd[6 * a + b] = p;
-            Hd[6 * (3 + a) + 3 + b] = p;
-            Hd[6 * a + 3 + b] = -p;
-            Hd[6 * (3 + a) + b] = -p;
+        for (int b = 0; b < 9; b++) {
+            double hd = (PJ[a] * PJ[b] + PJ[9 + a] * PJ[9 + b] + PJ[18 + a] * PJ[18 + b]) / dd -
+                        (Ju[a] * Jne[b] + Jne[a] * Ju[b]);
+            int ba = a / 3, ca = a % 3, bb = b / 3, cb = b % 3;
+            double wa = ba == 0 ? 1.0 : (ba == 1 ? -1.0 : 0.0), ea = ba == 2 ? 1.0 : (ba == 1 ? -1.0 : 0.0);
+            double wb = bb == 0 ? 1.0 : (bb == 1 ? -1.0 : 0.0), eb = bb == 2 ? 1.0 : (bb == 1 ? -1.0 : 0.0);
+            double dwde = ca == cb ? wa * eb + ea * wb : 0.0; /* sym 2 dw.de */
+            double dede = ca == cb ? ea * eb : 0.0;
+            double hu = (dwde - 2.0 * (Ju[a] * Je_e[b] + Je_e[a] * Ju[b]) - 2.0 * u * dede) / ss;
+            /* E = om(u) P(2a - d(x)) */
+            H[9 * a + b] = om * (kk * gd[a] * gd[b] - f * hd) + P * (w2 * Ju[a] * Ju[b] + w1 * hu) -
+                           f * w1 * (Ju[a] * gd[b] + gd[a] * Ju[b]);
         }
-    int nodes[2] = {i, k};
-    add_contact(r, nodes, 2, gd, Hd, f, kk, g, want_hess);
-    return En;
+    for (int p = 0; p < 3; p++)
+        for (int q2 = 0; q2 < 3; q2++)
+            scatter(r, 6 * nodes[p], 3, 6 * nodes[q2], 3, H + 27 * p + 3 * q2, 9);
+    return om * P;
 }
 
 /* The clamped end's frame at the current load factor: exp(t log(Re Re0^T)) Re0. */
@@ -587,10 +651,12 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
             for (int b = 0; b < 3; b++)
                 Hn[3 * a + b] = kp * pn[a] * pn[b];
         for (int j = 0; j <= n; j++) {
+            if (r->eq[6 * j] < 0 && r->eq[6 * j + 1] < 0 && r->eq[6 * j + 2] < 0)
+                continue; /* a held node: the support takes the plate's push */
             const double *xj = r->x + 3 * j;
             double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
                          pn[2] * (xj[2] - pp[2]) - d->tube_radius;
-            if (gap >= 0)
+            if (-gap <= penalty_reach(r->plane_d0))
                 continue;
             double f, kk;
             V += penalty(-gap, kp, r->plane_d0, &f, &kk);
@@ -605,14 +671,52 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
         }
     }
     /* self-contact */
+    r->active_contacts = 0;
+    r->contact_min = INFINITY;
     if (d->self_contact)
         for (int q = 0; q < r->npairs; q++) {
             int i = r->pairs[q].i, k = r->pairs[q].k;
             V += node_segment(r, i, k, g, want_hess);
             V += node_segment(r, k, i, g, want_hess);
-            V += node_vertex(r, i, k, g, want_hess);
         }
     return E + V;
+}
+
+/* The moments [N m] that the start's clamp frame and a clamped end's frame exert on the
+ * rod (spatial): the gradient of their half-cell bending terms with respect to a rotation
+ * of the held frame, as a reaction force is the gradient at a held position. */
+void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3])
+{
+    const bc_rod_def *d = &r->def;
+    double buf[6] = {0, 0, 0, 0, 0, 0};
+    int mode = r->gpar_mode;
+    r->gpar_mode = -1;
+    natural_cache(r);
+    for (int i = 0; i < 3; i++)
+        m_start[i] = m_end[i] = 0;
+    if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL) {
+        bend_term(r, r->Rc, 0, r->R, -1, 0.5 * r->h, r->k0_end, r->dk0_end, buf, 0);
+        for (int i = 0; i < 3; i++)
+            m_start[i] = r->Rc[3 * i] * buf[0] + r->Rc[3 * i + 1] * buf[1] + r->Rc[3 * i + 2] * buf[2];
+    }
+    if (d->end == BC_ROD_CLAMPED) {
+        double F[9];
+        end_frame(r, F);
+        bend_term(r, r->R + 9 * (r->n - 1), -1, F, 3, 0.5 * r->h, r->k0_end + 3, r->dk0_end + 3,
+                  buf, 0);
+        for (int i = 0; i < 3; i++)
+            m_end[i] = F[3 * i] * buf[3] + F[3 * i + 1] * buf[4] + F[3 * i + 2] * buf[5];
+    }
+    r->gpar_mode = mode;
+}
+
+double rod_plane_force(const bc_rod *r, double gap)
+{
+    double f, kk;
+    if (-gap <= penalty_reach(r->plane_d0))
+        return 0;
+    penalty(-gap, r->kplane, r->plane_d0, &f, &kk);
+    return f;
 }
 
 double rod_residual(const bc_rod *r, const double *g)
@@ -803,7 +907,8 @@ int rod_contact_search(bc_rod *r)
                         "self-contact: more than %d node pairs in contact (the rod has "
                         "collapsed onto itself)",
                         r->cap_pairs);
-    qsort(r->pairs, (size_t)np, sizeof(rod_pair), cmp_pair);
+    if (np > 1)
+        qsort(r->pairs, (size_t)np, sizeof(rod_pair), cmp_pair);
     r->npairs = np;
     int changed = np != old;
     if (!changed && np != r->pattern_pairs)
@@ -835,7 +940,8 @@ int rod_build_pattern(bc_rod *r)
                 r->blocks[nb].k = k;
                 nb++;
             }
-    qsort(r->blocks, (size_t)nb, sizeof(rod_pair), cmp_pair);
+    if (nb > 1)
+        qsort(r->blocks, (size_t)nb, sizeof(rod_pair), cmp_pair);
     int u = 0;
     for (int q = 0; q < nb; q++)
         if (u == 0 || r->blocks[q].i != r->blocks[u - 1].i || r->blocks[q].k != r->blocks[u - 1].k)
@@ -892,6 +998,25 @@ int rod_build_pattern(bc_rod *r)
     Ap[col] = (int)k;
     r->analysed = 0;
     r->pattern_pairs = r->npairs;
+    /* where each segment's 9 x 9 block lands in A (-1: held, or the lower triangle) */
+    if (r->smap)
+        for (int j = 0; j < r->n; j++)
+            for (int a = 0; a < 9; a++)
+                for (int b = 0; b < 9; b++) {
+                    int ri = r->eq[6 * j + a], cj = r->eq[6 * j + b], pos = -1;
+                    if (ri >= 0 && cj >= 0 && ri <= cj) {
+                        int lo = Ap[cj], hi = Ap[cj + 1] - 1;
+                        while (lo < hi) {
+                            int mid = (lo + hi) / 2;
+                            if (Ai[mid] < ri)
+                                lo = mid + 1;
+                            else
+                                hi = mid;
+                        }
+                        pos = lo;
+                    }
+                    r->smap[81 * j + 9 * a + b] = pos;
+                }
     if (r->pattern_list)
         memcpy(r->pattern_list, r->pairs, sizeof(rod_pair) * (size_t)r->npairs);
     /* the work vectors of the solves */
@@ -900,6 +1025,8 @@ int rod_build_pattern(bc_rod *r)
         cholmod_free_dense(&r->sol, &r->cm);
         cholmod_free_dense(&r->Ywork, &r->cm);
         cholmod_free_dense(&r->Ework, &r->cm);
+        if (r->corr)
+            cholmod_free_dense(&r->corr, &r->cm);
     }
     if (!r->rhs) {
         r->rhs = cholmod_zeros((size_t)neq, 1, CHOLMOD_REAL, &r->cm);

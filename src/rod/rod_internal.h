@@ -69,7 +69,7 @@ struct bc_rod {
     cholmod_common cm;
     cholmod_sparse *A;
     cholmod_factor *L;
-    cholmod_dense *rhs, *sol, *Ywork, *Ework;
+    cholmod_dense *rhs, *sol, *Ywork, *Ework, *corr;
     int analysed; /* L matches A's pattern */
     int negative; /* negative pivots of the last factorization */
 
@@ -81,6 +81,10 @@ struct bc_rod {
     rod_pair *pattern_list;
     rod_pair *blocks; /* node blocks of the Hessian from the candidates [4 cap_pairs] */
     int nblocks;
+    int *smap;          /* positions in A of each segment's 9 x 9 block [81 n] */
+    int pattern_misses; /* Hessian entries outside the pattern (a bug if ever > 0) */
+    int active_contacts; /* penalty terms with an overlap, at the last assembly */
+    double contact_min;  /* smallest centerline distance / (2a) among them */
 
     /* Work vectors [ndof]. */
     double *g, *gp, *gm, *dq, *a, *b, *acc, *tan, *tan_prev;
@@ -131,6 +135,12 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain);
 int rod_contact_search(bc_rod *r);
 /* The sparse pattern for the current candidates (allocates A; outside Newton). */
 int rod_build_pattern(bc_rod *r);
+
+/* Moments of the held frames on the rod (spatial) [N m]. */
+void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3]);
+
+/* The plane's normal force on a node at this gap (< 0: overlap) [N]. */
+double rod_plane_force(const bc_rod *r, double gap);
 
 /* Scaled max-norm of g over the free equations. */
 double rod_residual(const bc_rod *r, const double *g);

@@ -78,7 +78,34 @@ static int solve(bc_rod *r, const double *v, double *y)
                         &r->cm))
         return bc_error(BC_ERR_NOMEM, "rod: the triangular solve failed (CHOLMOD status %d)",
                         r->cm.status);
-    const double *sx = r->sol->x;
+    /* Iterative refinement (two passes): L D L^T without pivoting on an indefinite Hessian
+     * (between folds, and with AMD's order once contacts couple distant nodes) can lose
+     * digits; the residual of the solve, computed with A itself, restores them. */
+    double *sx = r->sol->x, *rx = r->rhs->x;
+    size_t n = r->sol->nrow;
+    for (int pass = 0; pass < 2; pass++) {
+        for (int I = 0; I < r->ndof; I++)
+            if (r->eq[I] >= 0)
+                rx[r->eq[I]] = v[I];
+        double one[2] = {1, 0}, minus[2] = {-1, 0};
+        cholmod_sdmult(r->A, 0, minus, one, r->sol, r->rhs, &r->cm); /* rhs = v - A x */
+        double rn = 0, vn = 0;
+        for (size_t i = 0; i < n; i++)
+            rn = fmax(rn, fabs(rx[i]));
+        for (int I = 0; I < r->ndof; I++)
+            if (r->eq[I] >= 0)
+                vn = fmax(vn, fabs(v[I]));
+        if (!(rn > 1e-14 * vn))
+            break;
+        if (!r->corr)
+            r->corr = cholmod_zeros(n, 1, CHOLMOD_REAL, &r->cm);
+        if (!r->corr || !cholmod_solve2(CHOLMOD_A, r->L, r->rhs, NULL, &r->corr, NULL, &r->Ywork,
+                                        &r->Ework, &r->cm))
+            return bc_error(BC_ERR_NOMEM, "rod: the refinement solve failed");
+        const double *cx = r->corr->x;
+        for (size_t i = 0; i < n; i++)
+            sx[i] += cx[i];
+    }
     for (int I = 0; I < r->ndof; I++)
         y[I] = r->eq[I] >= 0 ? sx[r->eq[I]] : 0.0;
     return BC_OK;
@@ -137,6 +164,7 @@ typedef struct corrector {
     const double *t;     /* tangent (raw) of the constraint */
     double tp;           /* its p component */
     double p_pred;       /* the predictor's p */
+    double radius;       /* arclength: largest correction (the metric below), 0: none */
 } corrector;
 
 /* Largest step fraction that keeps rotations under 0.5 rad and displacements under L/5. */
@@ -146,7 +174,11 @@ static double step_cap(const bc_rod *r, const double *d)
     for (int I = 0; I < r->ndof; I++) {
         if (r->eq[I] < 0)
             continue;
-        double lim = (I % 6) < 3 ? 0.2 * r->def.length : 0.5;
+        /* with self-contact, a node moves at most half a tube radius per iteration, so
+         * that no node can pass through a tube (2a) between two evaluations */
+        double lim = (I % 6) < 3 ? (r->def.self_contact ? 0.5 * r->def.tube_radius
+                                                        : 0.2 * r->def.length)
+                                 : 0.5;
         double a = fabs(d[I]);
         if (a * m > lim)
             m = lim / a;
@@ -179,6 +211,7 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
     double res = INFINITY;
     int s;
     int factored = 0; /* the factor holds the Hessian of the previous iterate */
+    double last_inc = INFINITY; /* largest scaled increment of the last iteration */
     double prev_res = INFINITY;
     for (;;) {
         /* Near convergence try the gradient alone: if it passes, the previous iterate's
@@ -195,10 +228,16 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
             N = cn / (r->neq > 0 ? r->neq : 1) +
                 c->tp * (rod_param_get(r, param) - c->p_pred) / (ps * ps);
         }
-        double tol = fmax(d->tolerance, r->tol_floor);
-        if (getenv("BC_ROD_NEWTON"))
-            fprintf(stderr, "    it %d res %.3e N %.2e hess %d neg %d\n", it, res, N, hess, r->negative);
-        if (res <= tol && fabs(N) <= 1e-10) {
+        /* Converged when the residual meets the tolerance; when round-off keeps it above
+         * (tol_floor: stiff segments, many nodes), when it is at that floor and the last
+         * increment was negligible. */
+        double tol = d->tolerance;
+        if (getenv("BC_ROD_NEWTON")) {
+            int im = 0; double vm = 0;
+            for (int I = 0; I < r->ndof; I++) if (r->eq[I] >= 0 && fabs(g[I]) > vm) { vm = fabs(g[I]); im = I; }
+            fprintf(stderr, "    it %d res %.3e N %.2e hess %d neg %d miss %d act %d worst dof %d (node %d) cmin %.4f\n", it, res, N, hess, r->negative, r->pattern_misses, r->active_contacts, im, im / 6, r->contact_min);
+        }
+        if ((res <= tol || (res <= r->tol_floor && last_inc < 1e-10)) && fabs(N) <= 1e-10) {
             if (hess && (s = factor(r)))
                 return s;
             break;
@@ -213,7 +252,7 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
             return bc_error(BC_ERR_NO_CONVERGENCE,
                             "rod: Newton did not converge in %d iterations (residual %.3g, "
                             "tolerance %.3g)",
-                            it, res, fmax(d->tolerance, r->tol_floor));
+                            it, res, d->tolerance);
         }
         if ((s = factor(r)))
             return s;
@@ -250,9 +289,18 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
         for (int I = 0; I < r->ndof; I++)
             if (r->eq[I] >= 0)
                 amax = fmax(amax, fabs(a[I]) * ((I % 6) < 3 ? 1.0 / r->def.length : 1.0));
-        if (amax < 1e-11 && res <= 100 * tol && fabs(N) <= 1e-8)
+        if (amax < 1e-11 && res <= fmax(100 * tol, r->tol_floor) && fabs(N) <= 1e-8)
             break;
+        last_inc = amax;
         double cap = step_cap(r, a);
+        if (c->arclength && c->radius > 0) {
+            /* a corrector that wants to move much farther than the step came is heading
+             * for another branch (near a fold, where the Hessian is nearly singular):
+             * keep it within a trust radius of the step's length */
+            double an = sqrt(inner(r, a, dp, a, dp, ps));
+            if (an * cap > c->radius)
+                cap = c->radius / an;
+        }
         double p0 = rod_param_get(r, param);
         double m0 = merit(r, g);
         rod_save(r, r->xl, r->Rl);
@@ -354,37 +402,43 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
                    r->Rc[8] * p->tip_tangent[2];
         p->tip_angle = acos(c > 1 ? 1 : (c < -1 ? -1 : c));
     }
-    /* reactions: the gradient at held positions */
+    /* Supports: the gradient of the potential at a held DOF is what the support exerts
+     * (positions: forces; frames: moments). The start's reaction sums nodes 0 (and 1 for
+     * the element clamp); held coordinates of the end give end_reaction; the planar mode's
+     * held out-of-plane DOFs count as supports too, so that the balances below check the
+     * translation and rotation invariance of the discrete energy independently of Newton's
+     * residual. */
     double t = r->loaded ? 1.0 : r->load;
     double fsum[3] = {0, 0, 0}, msum[3] = {0, 0, 0};
-    for (int i = 0; i < 3; i++) {
-        p->reaction[i] = r->eq[i] < 0 ? g[i] : 0.0;
-        p->end_reaction[i] = r->eq[6 * n + i] < 0 ? g[6 * n + i] : 0.0;
-    }
-    /* external forces: weight, end force, plane, reactions; moments about the origin */
     double o[3] = {d->origin[0], d->origin[1], d->origin[2]};
     double wsum = 0;
+    int start_nodes = d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_ELEMENT ? 2 : 1;
     for (int j = 0; j <= n; j++) {
         double f[3] = {0, 0, 0};
         double wj = t * d->weight_per_length * r->h * (j == 0 || j == n ? 0.5 : 1.0);
         wsum += fabs(wj);
-        for (int i = 0; i < 3; i++)
+        for (int i = 0; i < 3; i++) {
             f[i] = wj * d->gravity[i];
+            if (r->eq[6 * j + i] < 0) {
+                f[i] += g[6 * j + i];
+                if (j < start_nodes && d->start != BC_ROD_FREE)
+                    p->reaction[i] += g[6 * j + i];
+                if (j == n && r->fix_end[i])
+                    p->end_reaction[i] = g[6 * j + i];
+            }
+        }
         if (j == n)
             for (int i = 0; i < 3; i++)
-                f[i] += t * d->end_force[i] + r->force_add * r->pdir[i] + p->end_reaction[i];
-        if (j == 0)
-            for (int i = 0; i < 3; i++)
-                f[i] += p->reaction[i];
-        if (d->plane_contact) {
+                f[i] += t * d->end_force[i] + r->force_add * r->pdir[i];
+        int held_node = r->eq[6 * j] < 0 && r->eq[6 * j + 1] < 0 && r->eq[6 * j + 2] < 0;
+        if (d->plane_contact && !held_node) {
             const double *pn = d->plane_normal, *pp = d->plane_point, *xj = r->x + 3 * j;
             double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
                          pn[2] * (xj[2] - pp[2]) - d->tube_radius;
-            if (gap < 0) {
-                double d0 = r->plane_d0, dd = -gap;
-                double fn = dd < d0 ? 0.5 * r->kplane * dd * dd / d0 : r->kplane * (dd - 0.5 * d0);
+            double fn = rod_plane_force(r, gap);
+            if (fn > 0) {
                 p->plane_force += fn;
-                p->plane_contacts++;
+                p->plane_contacts += gap < 0;
                 for (int i = 0; i < 3; i++)
                     f[i] += fn * pn[i];
             }
@@ -396,46 +450,30 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
             msum[i] += m[i];
         }
     }
-    /* moments: the end moment and the clamps' reaction moments (the gradient at held
-     * rotations is not kept: a clamp's moment is the bending moment at s = 0) */
+    /* moments: the end moment, held frame DOFs, the clamps' half-cell terms */
     for (int i = 0; i < 3; i++)
         msum[i] += t * d->end_moment[i];
-    if (d->start == BC_ROD_CLAMPED || d->end == BC_ROD_CLAMPED) {
-        /* the support moment is whatever balances: report balance of forces only for
-         * moments, against the moment of the internal force at the start */
-        double fs = d->start == BC_ROD_CLAMPED ? 0 : 1;
-        (void)fs;
+    for (int j = 0; j < n; j++) {
+        const double *Rj = r->R + 9 * j;
+        for (int a = 0; a < 3; a++) {
+            int I = 6 * j + 3 + a;
+            if (r->eq[I] >= 0)
+                continue;
+            for (int i = 0; i < 3; i++)
+                msum[i] += Rj[3 * i + a] * g[I];
+        }
     }
+    double ms[3], me[3];
+    rod_support_moments(r, ms, me);
+    for (int i = 0; i < 3; i++)
+        msum[i] += ms[i] + me[i];
     double scale = wsum + sqrt(d->end_force[0] * d->end_force[0] + d->end_force[1] * d->end_force[1] +
                                d->end_force[2] * d->end_force[2]) +
-                   r->B1 / (d->length * d->length) + fabs(p->plane_force);
+                   fabs(r->force_add) + r->B1 / (d->length * d->length) + fabs(p->plane_force);
     p->force_balance = sqrt(fsum[0] * fsum[0] + fsum[1] * fsum[1] + fsum[2] * fsum[2]) / scale;
-    if (d->start == BC_ROD_CLAMPED || d->end == BC_ROD_CLAMPED) {
-        p->moment_balance = NAN; /* completed below from the clamp's moment */
-        /* The clamp's moment equals the bending moment at the clamp, computed from the
-         * rotation gradient of the first segment's bending term: it is the sum of the
-         * moments of all other forces, so the balance is the residual of the first
-         * frame's equation, already in the Newton residual. Report that check instead. */
-        double mres = 0;
-        for (int i = 0; i < 3; i++) {
-            int I = 3 + i;
-            if (r->eq[I] >= 0)
-                mres = fmax(mres, fabs(g[I]));
-        }
-        p->moment_balance = mres / (scale * d->length);
-    } else {
-        p->moment_balance =
-            sqrt(msum[0] * msum[0] + msum[1] * msum[1] + msum[2] * msum[2]) / (scale * d->length);
-    }
-    if (d->self_contact) {
-        double a2 = 2.0 * d->tube_radius;
-        for (int q = 0; q < r->npairs; q++) {
-            const double *xi = r->x + 3 * r->pairs[q].i, *xk = r->x + 3 * r->pairs[q].k;
-            double dd = sqrt((xi[0] - xk[0]) * (xi[0] - xk[0]) + (xi[1] - xk[1]) * (xi[1] - xk[1]) +
-                             (xi[2] - xk[2]) * (xi[2] - xk[2]));
-            p->self_contacts += dd < a2;
-        }
-    }
+    p->moment_balance =
+        sqrt(msum[0] * msum[0] + msum[1] * msum[1] + msum[2] * msum[2]) / (scale * d->length);
+    p->self_contacts = r->active_contacts; /* of the assembly above */
     p->residual = r->residual;
     p->negative_modes = r->negative;
     p->stable = r->negative == 0;
@@ -505,7 +543,7 @@ static int take_step(bc_rod *r, int param, double p_a, double tp_a, double sigma
         rod_increment(r, r->tan_prev, sigma);
     double p_pred = p_a + sigma * tp_a;
     rod_param_set(r, param, p_pred);
-    corrector c = {1, r->tan_prev, tp_a, p_pred};
+    corrector c = {1, r->tan_prev, tp_a, p_pred, sigma};
     return correct(r, param, &c, its);
 }
 
@@ -568,7 +606,7 @@ static int locate(bc_rod *r, int param, double p_a, double tp_a, double lo, doub
     if (kind == 1) {
         /* finish at exactly p = v */
         rod_param_set(r, param, v);
-        corrector c = {0, NULL, 0, 0};
+        corrector c = {0, NULL, 0, 0, 0};
         s = correct(r, param, &c, its);
     }
     return s;
@@ -609,8 +647,9 @@ static int record_crossings(bc_rod *r, int param, double p_a, double tp_a, doubl
 /* Natural-parameter steps while |t_p| / p_s exceeds this (the tangent's share in p). */
 #define NATURAL_SHARE 0.3
 
+/* stop_at_fold: return BC_LIMIT_POINT with the state at the first fold (recorded). */
 static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_out *to,
-                      bc_rod_stats *st)
+                      bc_rod_stats *st, int stop_at_fold)
 {
     const bc_rod_def *d = &r->def;
     int its = 0, s = BC_OK;
@@ -618,7 +657,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
     double ps = rod_param_scale(r, param);
     if ((s = update_contacts(r)))
         return s;
-    corrector fixed = {0, NULL, 0, 0};
+    corrector fixed = {0, NULL, 0, 0, 0};
     if ((s = correct(r, param, &fixed, &its))) {
         st->iterations += its;
         return s;
@@ -642,6 +681,15 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                          "%g)",
                          d->max_steps, rod_param_get(r, param), p_end);
             break;
+        }
+        /* with self-contact, the predictor moves no node by more than half a tube radius */
+        if (d->self_contact) {
+            double tm = 0;
+            for (int I = 0; I < r->ndof; I++)
+                if ((I % 6) < 3 && r->eq[I] >= 0)
+                    tm = fmax(tm, fabs(r->tan[I]));
+            if (tm * ds > 0.5 * d->tube_radius)
+                ds = fmax(0.5 * d->tube_radius / tm, d->step_min);
         }
         /* the step's start */
         rod_save(r, r->xs, r->Rs);
@@ -782,6 +830,10 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                     break;
                 record(r, to, 1);
                 st->folds++;
+                if (stop_at_fold) {
+                    s = BC_LIMIT_POINT;
+                    break;
+                }
                 finished = record_crossings(r, param, p_a, tp_a, sf, ds, p_f, p_b, values, nv, to,
                                             &its, &s);
                 if (finished < 0)
@@ -812,6 +864,182 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
     return s;
 }
 
+/* ---------------------------------------------------------------- jumps */
+
+/* Perturb the state along the eigenvector of the factored (indefinite) Hessian nearest to
+ * 0 from below, by inverse iteration from a fixed pseudo-random start (deterministic), with
+ * an amplitude of 1e-3 L in positions (1e-3 rad in rotations). */
+static int escape_saddle(bc_rod *r)
+{
+    double *y = r->b, *x = r->dq;
+    uint64_t seed = 0x9E3779B97F4A7C15u;
+    for (int I = 0; I < r->ndof; I++) {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        x[I] = r->eq[I] >= 0 ? (double)(seed >> 11) / 9007199254740992.0 - 0.5 : 0.0;
+    }
+    int s;
+    for (int k = 0; k < 8; k++) {
+        if ((s = solve(r, x, y)))
+            return s;
+        double m = 0;
+        for (int I = 0; I < r->ndof; I++)
+            m = fmax(m, fabs(y[I]));
+        if (!(m > 0))
+            return bc_error(BC_ERR_SINGULAR, "rod: no unstable direction found at a saddle");
+        for (int I = 0; I < r->ndof; I++)
+            x[I] = y[I] / m;
+    }
+    double m = 0;
+    for (int I = 0; I < r->ndof; I++)
+        if (r->eq[I] >= 0)
+            m = fmax(m, fabs(x[I]) * ((I % 6) < 3 ? 1.0 / r->def.length : 1.0));
+    rod_increment(r, x, 1e-3 / m);
+    rod_apply_held(r);
+    return update_contacts(r);
+}
+
+/* Descend to a stable equilibrium at the current parameter: Newton on the potential with
+ * the Hessian shifted by mu diag(|H|) until L D L^T has no negative pivot (Levenberg-
+ * Marquardt on a modified Hessian), Armijo backtracking on the potential; mu shrinks as
+ * steps succeed, so the last iterations are plain Newton at the minimum. What a real rod
+ * does past a fold (a dynamic snap, damped), without following time. */
+static int minimize(bc_rod *r, int param, int *its)
+{
+    const bc_rod_def *d = &r->def;
+    double mu = 1e-3, last_inc = INFINITY;
+    int s;
+    double *g = r->g, *a = r->a;
+    /* the diagonal entries of A: the last of each column (rows sorted, upper part) */
+    for (int it = 0; it < 20 * d->max_iterations; it++) {
+        double pot = rod_assemble(r, g, 1, NULL);
+        double res = rod_residual(r, g);
+        int ncol = (int)r->A->ncol;
+        const int *Ap = r->A->p;
+        double *Ax = r->A->x;
+        if (res <= d->tolerance || (res <= r->tol_floor && last_inc < 1e-10)) {
+            if ((s = factor(r)))
+                return s;
+            if (r->negative == 0) {
+                r->residual = res;
+                *its += it;
+                return BC_OK;
+            }
+            /* a saddle (by symmetry, e.g. a planar state unstable out of its plane): leave
+             * it along the unstable mode, found by inverse iteration on H */
+            if ((s = escape_saddle(r)))
+                return s;
+            mu = fmax(mu, 1e-3);
+            continue;
+        }
+        /* shift until positive definite */
+        for (int tries = 0;; tries++) {
+            if (mu > 0) {
+                rod_assemble(r, g, 1, NULL);
+                for (int c = 0; c < ncol; c++) {
+                    double dg = Ax[Ap[c + 1] - 1];
+                    Ax[Ap[c + 1] - 1] = dg + mu * fabs(dg) + 1e-300;
+                }
+            }
+            s = factor(r);
+            if (s == BC_OK && r->negative == 0)
+                break;
+            bc_clear_error();
+            mu = mu > 0 ? mu * 10 : 1e-6;
+            if (tries > 30)
+                return bc_error(BC_ERR_NO_CONVERGENCE, "rod: no positive definite shift of the "
+                                                       "Hessian was found in the jump");
+        }
+        for (int I = 0; I < r->ndof; I++)
+            g[I] = -g[I];
+        if ((s = solve(r, g, a)))
+            return s;
+        double slope = 0;
+        for (int I = 0; I < r->ndof; I++)
+            if (r->eq[I] >= 0)
+                slope -= g[I] * a[I]; /* g holds -grad: slope = grad . a < 0 */
+        double alpha = step_cap(r, a);
+        rod_save(r, r->xl, r->Rl);
+        int accepted = 0;
+        for (int k = 0; k < 30; k++) {
+            if (r->chords)
+                rod_increment_chords(r, a, alpha);
+            else
+                rod_increment(r, a, alpha);
+            rod_apply_held(r);
+            double pn = rod_assemble(r, r->gm, 0, NULL);
+            if (pn <= pot + 1e-4 * alpha * slope || fabs(pn - pot) <= 1e-14 * fabs(pot)) {
+                accepted = 1;
+                break;
+            }
+            rod_restore(r, r->xl, r->Rl);
+            alpha *= 0.5;
+        }
+        if (!accepted) {
+            mu = mu > 0 ? mu * 10 : 1e-6;
+            continue;
+        }
+        last_inc = 0;
+        for (int I = 0; I < r->ndof; I++)
+            if (r->eq[I] >= 0)
+                last_inc = fmax(last_inc, alpha * fabs(a[I]) * ((I % 6) < 3 ? 1.0 / d->length : 1.0));
+        if (r->def.self_contact && (s = update_contacts(r)))
+            return s;
+        mu = alpha >= 0.99 * step_cap(r, a) ? (mu > 1e-8 ? mu * 0.1 : 0) : mu;
+        (void)param;
+    }
+    return bc_error(BC_ERR_NO_CONVERGENCE, "rod: the jump past a fold found no stable "
+                                           "equilibrium in %d iterations",
+                    20 * d->max_iterations);
+}
+
+/* Quasi-static loading: from the current state to each value in turn along the branch
+ * while it stays stable; where it folds, the fold is located and recorded (fold = 1), the
+ * rod jumps (minimize) to a stable state at the next value, and the loading goes on from
+ * there. Records each value's stable state. */
+static int sweep_impl(bc_rod *r, int param, const double *values, int nv, trace_out *to,
+                      bc_rod_stats *st)
+{
+    int its = 0, s;
+    corrector fixed = {0, NULL, 0, 0, 0};
+    if ((s = update_contacts(r)))
+        return s;
+    if ((s = correct(r, param, &fixed, &its)))
+        goto out;
+    if (r->negative > 0 && (s = minimize(r, param, &its)))
+        goto out;
+    for (int q = 0; q < nv; q++) {
+        double v = values[q];
+        /* the branch from here to v, stopping at its first fold */
+        s = trace_impl(r, param, &v, 1, NULL, st, 1);
+        if (s == BC_OK && r->negative == 0) {
+            record(r, to, 0);
+            continue;
+        }
+        if (s < 0 && s != BC_ERR_NO_CONVERGENCE)
+            goto out;
+        if (s == BC_LIMIT_POINT)
+            record(r, to, 1); /* the fold */
+        /* (a continuation that stalls, as it may where contacts open and close along the
+         * branch, ends the same way: from its last converged state, the descent) */
+        /* jump: at v from the fold (or from an unstable state reached without a fold, a
+         * bifurcation), descend to a stable state */
+        bc_clear_error();
+        rod_param_set(r, param, v);
+        if ((s = update_contacts(r)) || (s = minimize(r, param, &its)))
+            goto out;
+        if ((s = update_contacts(r)) || (s = correct(r, param, &fixed, &its)))
+            goto out;
+        st->folds += s == BC_OK ? 0 : 0;
+        record(r, to, 0);
+    }
+    s = BC_OK;
+out:
+    st->iterations += its;
+    return s;
+}
+
 /* ---------------------------------------------------------------- drivers */
 
 /* Switch the loads on: a direct Newton at full load from the natural shape if it lands on a
@@ -826,7 +1054,7 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st)
     rod_apply_held(r);
     if ((s = update_contacts(r)))
         return s;
-    corrector fixed = {0, NULL, 0, 0};
+    corrector fixed = {0, NULL, 0, 0, 0};
     s = correct(r, BC_ROD_PARAM_LOAD, &fixed, &its);
     if (s == BC_OK && r->negative == 0 && !contacts_missing(r)) {
         st->iterations += its;
@@ -841,7 +1069,7 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st)
     if ((s = update_contacts(r)))
         return s;
     double one = 1.0;
-    s = trace_impl(r, BC_ROD_PARAM_LOAD, &one, 1, NULL, st);
+    s = trace_impl(r, BC_ROD_PARAM_LOAD, &one, 1, NULL, st, 0);
     if (s)
         return bc_error_context(s, "rod: switching the loads on");
     r->loaded = 1;
@@ -874,7 +1102,7 @@ int bc_rod_solve(bc_rod *r, double p, bc_rod_point *point, bc_rod_stats *stats)
     if (s)
         return stats_end(st, s, r);
     if ((s = ensure_loaded(r, st)) == BC_OK)
-        s = trace_impl(r, r->param, &p, 1, NULL, st);
+        s = sweep_impl(r, r->param, &p, 1, NULL, st);
     if (point) {
         rod_fill_point(r, point);
         point->converged = s == BC_OK;
@@ -913,7 +1141,36 @@ int bc_rod_trace(bc_rod *r, const double *values, int nv, int max_out, bc_rod_po
     }
     trace_out to = {out, max_out, 0};
     if ((s = ensure_loaded(r, st)) == BC_OK)
-        s = trace_impl(r, r->param, values, nv, &to, st);
+        s = trace_impl(r, r->param, values, nv, &to, st, 0);
+    *count = to.count;
+    return stats_end(st, s, r);
+}
+
+int bc_rod_sweep(bc_rod *r, const double *values, int nv, int max_out, bc_rod_point *out,
+                 int *count, bc_rod_stats *stats)
+{
+    bc_rod_stats local;
+    bc_rod_stats *st = stats ? stats : &local;
+    stats_begin(st);
+    if (count)
+        *count = 0;
+    if (!r || !values || !out || !count)
+        return stats_end(st, bc_error(BC_ERR_INVALID, "rod sweep: NULL argument"), r);
+    if (nv < 1)
+        return stats_end(st, bc_error(BC_ERR_INVALID, "n_values = %d: must be >= 1", nv), r);
+    if (max_out < 1)
+        return stats_end(st, bc_error(BC_ERR_INVALID, "max_out = %d: must be >= 1", max_out),
+                         r);
+    int s;
+    for (int i = 0; i < nv; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "values[%d]", i);
+        if ((s = bc_check_finite(name, values[i], "")))
+            return stats_end(st, s, r);
+    }
+    trace_out to = {out, max_out, 0};
+    if ((s = ensure_loaded(r, st)) == BC_OK)
+        s = sweep_impl(r, r->param, values, nv, &to, st);
     *count = to.count;
     return stats_end(st, s, r);
 }

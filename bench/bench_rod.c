@@ -1,0 +1,175 @@
+/* bench_rod: the rod engine's figures of issue 4.
+ *   static_*: one static solve of a 100-segment rod with gravity, from bc_rod_create to the
+ *     converged state (create + solve; destroy not counted), target 1 ms: the cantilever
+ *     under its own weight w L^3 / B = 10 (non-dimensional, planar and 3D), and the paper's
+ *     VPS-16 muscle hanging from a clamp (L = 0.32 m, B = 1.5e-6 N m^2, w = 0.03 N/m:
+ *     Gamma = w L^3 / B = 655) at kappa_n = 5 / L, 3D.
+ *   hang_curve_*: the contraction curve of that muscle, 100 natural curvatures from 0 to
+ *     40 / L (its extended branch folds near kappa_n L = 29) by continuation (bc_rod_trace, through the folds) with self-contact (tube
+ *     radius 1.6 mm), planar and 3D, target 100 ms.
+ *   n100000: a 10^5-segment rod (the cantilever, 3D), create + solve, with the memory the
+ *     rod holds (bc_rod_get_info: bytes + factor_bytes) and the process's peak resident set
+ *     (getrusage ru_maxrss); target 1 s (the 1 ms of 100 segments, linear in N).
+ * Prints CSV:
+ *   case,segments,time_s,iterations,ratio_to_target,points,bytes,factor_bytes,max_rss_kb
+ * best of several runs (argv[1], default 5; at most 2 for n100000). A curve whose trace
+ * fails is reported as case_FAILED with the points it recorded. Timings are noisy on
+ * shared machines: read the ratio, or count instructions with valgrind --tool=callgrind. */
+#include "bubblecast/rod.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#define PI 3.14159265358979323846
+
+static bc_rod_point g_pts[4096];
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static long max_rss_kb(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_maxrss;
+}
+
+static bc_rod_def cantilever(int n, int planar)
+{
+    bc_rod_def d = bc_rod_def_default();
+    d.length = 1;
+    d.segments = n;
+    d.bending_stiffness = 1;
+    d.weight_per_length = 10;
+    d.planar = planar;
+    return d;
+}
+
+/* The VPS-16 muscle hanging from a clamp at the top, bending towards +x. */
+static bc_rod_def muscle(int n, int planar, int contact)
+{
+    bc_rod_def d = bc_rod_def_default();
+    d.length = 0.32;
+    d.segments = n;
+    d.bending_stiffness = 1.5e-6;
+    d.weight_per_length = 0.03;
+    d.tangent[0] = 0, d.tangent[1] = -1, d.tangent[2] = 0;
+    d.normal[0] = 1, d.normal[1] = 0, d.normal[2] = 0;
+    d.planar = planar;
+    d.self_contact = contact;
+    d.tube_radius = 1.6e-3;
+    return d;
+}
+
+static void fail(const char *name, const char *what)
+{
+    fprintf(stderr, "%s: %s: %s\n", name, what, bc_last_error());
+    exit(1);
+}
+
+/* create + solve at p (the definition's parameter), best of reps. */
+static void bench_static(const char *name, const bc_rod_def *d, double p, double target,
+                         int reps)
+{
+    double best = 1e30;
+    int iterations = 0;
+    bc_rod_info info = {0};
+    for (int k = 0; k < reps; k++) {
+        bc_rod *r = NULL;
+        bc_rod_stats st;
+        bc_rod_point pt;
+        double t0 = now();
+        if (bc_rod_create(d, &r) != BC_OK)
+            fail(name, "create");
+        int s = bc_rod_solve(r, p, &pt, &st);
+        double t = now() - t0;
+        if (s != BC_OK)
+            fail(name, "solve");
+        if (t < best)
+            best = t;
+        iterations = st.iterations;
+        bc_rod_get_info(r, &info);
+        if (k == 0)
+            fprintf(stderr, "%s: tip (%.6f, %.6f, %.6f) / L, %d steps, residual %.2e\n", name,
+                    pt.tip[0] / d->length, pt.tip[1] / d->length, pt.tip[2] / d->length, st.steps,
+                    pt.residual);
+        bc_rod_destroy(r);
+    }
+    printf("%s,%d,%.6f,%d,%.4f,1,%zu,%zu,%ld\n", name, d->segments, best, iterations, best / target,
+           info.bytes, info.factor_bytes, max_rss_kb());
+}
+
+/* The contraction curve: create, then a trace over n_values curvatures. */
+static void bench_curve(const char *name, const bc_rod_def *d, double k_max, int n_values,
+                        double target, int reps)
+{
+    double vals[100], best = 1e30;
+    int iterations = 0, count = 0, folds = 0, failed = 0;
+    for (int i = 0; i < n_values; i++)
+        vals[i] = k_max * i / (n_values - 1);
+    bc_rod_info info = {0};
+    for (int k = 0; k < reps; k++) {
+        bc_rod *r = NULL;
+        bc_rod_stats st;
+        double t0 = now();
+        if (bc_rod_create(d, &r) != BC_OK)
+            fail(name, "create");
+        int s = bc_rod_trace(r, vals, n_values, 4096, g_pts, &count, &st);
+        double t = now() - t0;
+        if (s != BC_OK) {
+            /* reported, not fatal: the row says how far the curve got */
+            fprintf(stderr, "%s: trace failed after %d points: %s\n", name, count,
+                    bc_last_error());
+            failed = 1;
+        }
+        if (t < best)
+            best = t;
+        iterations = st.iterations;
+        folds = st.folds;
+        bc_rod_get_info(r, &info);
+        bc_rod_destroy(r);
+    }
+    double lmin = 1;
+    int contacts = 0;
+    for (int i = 0; i < count; i++) {
+        double l = -g_pts[i].tip[1] / d->length;
+        if (l < lmin)
+            lmin = l;
+        if (g_pts[i].self_contacts > contacts)
+            contacts = g_pts[i].self_contacts;
+    }
+    fprintf(stderr, "%s: %d points, %d folds, l/L down to %.3f, up to %d self-contacts\n", name,
+            count, folds, lmin, contacts);
+    printf("%s%s,%d,%.6f,%d,%.4f,%d,%zu,%zu,%ld\n", name, failed ? "_FAILED" : "", d->segments,
+           best, iterations, best / target, count, info.bytes, info.factor_bytes, max_rss_kb());
+}
+
+int main(int argc, char **argv)
+{
+    int reps = argc > 1 ? atoi(argv[1]) : 5;
+    if (reps < 1)
+        reps = 1;
+    printf("case,segments,time_s,iterations,ratio_to_target,points,bytes,factor_bytes,"
+           "max_rss_kb\n");
+    bc_rod_def d = cantilever(100, 1);
+    bench_static("static_cantilever_w10_planar", &d, 0.0, 1e-3, reps);
+    d = cantilever(100, 0);
+    bench_static("static_cantilever_w10_3d", &d, 0.0, 1e-3, reps);
+    d = muscle(100, 0, 0);
+    d.kappa_n = 5 / d.length;
+    bench_static("static_muscle_hang_k5_3d", &d, d.kappa_n, 1e-3, reps);
+    d = muscle(100, 1, 1);
+    bench_curve("hang_curve_100_planar", &d, 40 / d.length, 100, 0.1, reps);
+    d = muscle(100, 0, 1);
+    bench_curve("hang_curve_100_3d", &d, 40 / d.length, 100, 0.1, reps);
+    d = cantilever(100000, 0);
+    bench_static("n100000_cantilever_w10_3d", &d, 0.0, 1.0, reps > 2 ? 2 : 1);
+    (void)PI;
+    return 0;
+}

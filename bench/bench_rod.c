@@ -5,8 +5,12 @@
  *     VPS-16 muscle hanging from a clamp (L = 0.32 m, B = 1.5e-6 N m^2, w = 0.03 N/m:
  *     Gamma = w L^3 / B = 655) at kappa_n = 5 / L, 3D.
  *   hang_curve_*: the contraction curve of that muscle, 100 natural curvatures from 0 to
- *     40 / L (its extended branch folds near kappa_n L = 29) by continuation (bc_rod_trace, through the folds) with self-contact (tube
- *     radius 1.6 mm), planar and 3D, target 100 ms.
+ *     40 / L (its extended branch folds near kappa_n L = 29), as the experiment loads it:
+ *     quasi-static loading (bc_rod_sweep: continuation along the stable branch, the fold
+ *     located, the jump to the coiled branch) with self-contact (tube radius 1.6 mm), planar
+ *     and 3D, target 100 ms;
+ *   trace_curve_*: the same range traced through every fold (bc_rod_trace), unstable
+ *     branches included: the bifurcation diagram, no target.
  *   n100000: a 10^5-segment rod (the cantilever, 3D), create + solve, with the memory the
  *     rod holds (bc_rod_get_info: bytes + factor_bytes) and the process's peak resident set
  *     (getrusage ru_maxrss); target 1 s (the 1 ms of 100 segments, linear in N).
@@ -105,9 +109,9 @@ static void bench_static(const char *name, const bc_rod_def *d, double p, double
            info.bytes, info.factor_bytes, max_rss_kb());
 }
 
-/* The contraction curve: create, then a trace over n_values curvatures. */
+/* The contraction curve: create, then a sweep (or trace) over n_values curvatures. */
 static void bench_curve(const char *name, const bc_rod_def *d, double k_max, int n_values,
-                        double target, int reps)
+                        double target, int reps, int trace)
 {
     double vals[100], best = 1e30;
     int iterations = 0, count = 0, folds = 0, failed = 0;
@@ -120,7 +124,8 @@ static void bench_curve(const char *name, const bc_rod_def *d, double k_max, int
         double t0 = now();
         if (bc_rod_create(d, &r) != BC_OK)
             fail(name, "create");
-        int s = bc_rod_trace(r, vals, n_values, 4096, g_pts, &count, &st);
+        int s = trace ? bc_rod_trace(r, vals, n_values, 4096, g_pts, &count, &st)
+                      : bc_rod_sweep(r, vals, n_values, 4096, g_pts, &count, &st);
         double t = now() - t0;
         if (s != BC_OK) {
             /* reported, not fatal: the row says how far the curve got */
@@ -165,9 +170,11 @@ int main(int argc, char **argv)
     d.kappa_n = 5 / d.length;
     bench_static("static_muscle_hang_k5_3d", &d, d.kappa_n, 1e-3, reps);
     d = muscle(100, 1, 1);
-    bench_curve("hang_curve_100_planar", &d, 40 / d.length, 100, 0.1, reps);
+    bench_curve("hang_curve_100_planar", &d, 40 / d.length, 100, 0.1, reps, 0);
     d = muscle(100, 0, 1);
-    bench_curve("hang_curve_100_3d", &d, 40 / d.length, 100, 0.1, reps);
+    bench_curve("hang_curve_100_3d", &d, 40 / d.length, 100, 0.1, reps, 0);
+    d = muscle(100, 1, 1);
+    bench_curve("trace_curve_100_planar", &d, 40 / d.length, 100, 0.1, 1, 1);
     d = cantilever(100000, 0);
     bench_static("n100000_cantilever_w10_3d", &d, 0.0, 1.0, reps > 2 ? 2 : 1);
     (void)PI;

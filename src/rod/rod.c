@@ -472,6 +472,7 @@ void bc_rod_destroy(bc_rod *r)
         bc_free(arrays[i]);
     bc_free(r->eq);
     bc_free(r->smap);
+    bc_free(r->bmap);
     bc_free(r->pairs);
     bc_free(r->pattern_list);
     bc_free(r->blocks);
@@ -567,6 +568,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     ALLOC(r->Rl, 9 * (size_t)n);
     ALLOC(r->eq, nd);
     ALLOC(r->smap, 81 * (size_t)n);
+    ALLOC(r->bmap, 36 * (size_t)(n + 1));
     ALLOC(r->wt, nd);
     ALLOC(r->g, nd);
     ALLOC(r->gp, nd);
@@ -655,7 +657,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->cm.supernodal = CHOLMOD_SIMPLICIAL;
     r->cm.final_ll = 0;
     r->cm.nmethods = 1;
-    r->cm.method[0].ordering = def->self_contact && !getenv("BC_ROD_NAT") ? CHOLMOD_AMD : CHOLMOD_NATURAL;
+    r->cm.method[0].ordering = def->self_contact ? CHOLMOD_AMD : CHOLMOD_NATURAL;
     r->cm.postorder = 0;
     r->cm.print = 0;
     r->cm.error_handler = NULL;
@@ -726,7 +728,7 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     info->nodes = r->n + 1;
     info->unknowns = r->neq;
     info->bytes = sizeof *r + sizeof(double) * (3 * (n + 1) * 3 + 9 * n * 3 + nd * 11) +
-                  sizeof(int) * (nd + 81 * n) + (r->prof ? sizeof(double) * (n + 1) : 0) +
+                  sizeof(int) * (nd + 81 * n + 36 * (n + 1)) + (r->prof ? sizeof(double) * (n + 1) : 0) +
                   (size_t)r->cap_pairs * 6 * sizeof(rod_pair) +
                   (r->cells ? (n + 1) * sizeof(rod_cell) : 0);
     size_t fb = 0;

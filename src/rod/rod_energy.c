@@ -250,7 +250,8 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
 /* Bending and twist between frames Ra (raw rotation DOFs ia, or -1: held) and Rb (ib),
  * over l, natural measure k0. */
 static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, int ib, double l,
-                        const double k0[3], const double dk0[3], double *g, int want_hess)
+                        const double k0[3], const double dk0[3], double *g, int want_hess,
+                        const int *bm)
 {
     double Q[9];
     rod_mulT(Ra, Rb, Q);
@@ -272,7 +273,17 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
             if (ib >= 0)
                 r->gpar[ib + 1] += gq;
         }
-        if (want_hess) {
+        if (want_hess && bm && r->gpar_mode < 0) {
+            double *Ax = r->A->x;
+            if (bm[7] >= 0)
+                Ax[bm[7]] += ht;
+            if (bm[28] >= 0)
+                Ax[bm[28]] += ht;
+            if (bm[10] >= 0)
+                Ax[bm[10]] -= ht;
+            if (bm[25] >= 0)
+                Ax[bm[25]] -= ht;
+        } else if (want_hess) {
             double hp = ht, hm = -ht;
             if (ia >= 0)
                 scatter(r, ia + 1, 1, ia + 1, 1, &hp, 1);
@@ -364,7 +375,12 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
             for (int bb = 0; bb < 6; bb++)
                 H[6 * a + bb] += cs * gr[a] * gr[bb] + cg * hs[6 * a + bb];
     }
-    if (want_hess) {
+    if (want_hess && bm && r->gpar_mode < 0) {
+        double *Ax = r->A->x;
+        for (int k = 0; k < 36; k++)
+            if (bm[k] >= 0)
+                Ax[bm[k]] += H[k];
+    } else if (want_hess) {
         if (ia >= 0)
             scatter(r, ia, 3, ia, 3, H, 6);
         if (ib >= 0)
@@ -590,14 +606,14 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
         E += stretch_term(r, j, g, want_hess);
     for (int j = 1; j < n; j++)
         E += bend_term(r, r->R + 9 * (j - 1), 6 * (j - 1) + 3, r->R + 9 * j, 6 * j + 3, h,
-                       r->k0 + 3 * j, r->dk0 + 3 * j, g, want_hess);
+                       r->k0 + 3 * j, r->dk0 + 3 * j, g, want_hess, r->bmap + 36 * j);
     if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL)
-        E += bend_term(r, r->Rc, -1, r->R, 3, 0.5 * h, r->k0_end, r->dk0_end, g, want_hess);
+        E += bend_term(r, r->Rc, -1, r->R, 3, 0.5 * h, r->k0_end, r->dk0_end, g, want_hess, NULL);
     if (d->end == BC_ROD_CLAMPED) {
         double F[9];
         end_frame(r, F);
         E += bend_term(r, r->R + 9 * (n - 1), 6 * (n - 1) + 3, F, -1, 0.5 * h, r->k0_end + 3,
-                       r->dk0_end + 3, g, want_hess);
+                       r->dk0_end + 3, g, want_hess, NULL);
     }
     if (strain)
         *strain = E;
@@ -695,7 +711,7 @@ void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3])
     for (int i = 0; i < 3; i++)
         m_start[i] = m_end[i] = 0;
     if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL) {
-        bend_term(r, r->Rc, 0, r->R, -1, 0.5 * r->h, r->k0_end, r->dk0_end, buf, 0);
+        bend_term(r, r->Rc, 0, r->R, -1, 0.5 * r->h, r->k0_end, r->dk0_end, buf, 0, NULL);
         for (int i = 0; i < 3; i++)
             m_start[i] = r->Rc[3 * i] * buf[0] + r->Rc[3 * i + 1] * buf[1] + r->Rc[3 * i + 2] * buf[2];
     }
@@ -703,7 +719,7 @@ void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3])
         double F[9];
         end_frame(r, F);
         bend_term(r, r->R + 9 * (r->n - 1), -1, F, 3, 0.5 * r->h, r->k0_end + 3, r->dk0_end + 3,
-                  buf, 0);
+                  buf, 0, NULL);
         for (int i = 0; i < 3; i++)
             m_end[i] = F[3 * i] * buf[3] + F[3 * i + 1] * buf[4] + F[3 * i + 2] * buf[5];
     }
@@ -1016,6 +1032,27 @@ int rod_build_pattern(bc_rod *r)
                         pos = lo;
                     }
                     r->smap[81 * j + 9 * a + b] = pos;
+                }
+    /* and each interior node's 6 x 6 bending block (the rotations of its two segments) */
+    if (r->bmap)
+        for (int j = 1; j < r->n; j++)
+            for (int a = 0; a < 6; a++)
+                for (int b = 0; b < 6; b++) {
+                    int I = a < 3 ? 6 * (j - 1) + 3 + a : 6 * j + a;
+                    int J = b < 3 ? 6 * (j - 1) + 3 + b : 6 * j + b;
+                    int ri = r->eq[I], cj = r->eq[J], pos = -1;
+                    if (ri >= 0 && cj >= 0 && ri <= cj) {
+                        int lo = Ap[cj], hi = Ap[cj + 1] - 1;
+                        while (lo < hi) {
+                            int mid = (lo + hi) / 2;
+                            if (Ai[mid] < ri)
+                                lo = mid + 1;
+                            else
+                                hi = mid;
+                        }
+                        pos = lo;
+                    }
+                    r->bmap[36 * j + 6 * a + b] = pos;
                 }
     if (r->pattern_list)
         memcpy(r->pattern_list, r->pairs, sizeof(rod_pair) * (size_t)r->npairs);

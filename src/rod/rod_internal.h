@@ -82,6 +82,7 @@ struct bc_rod {
     rod_pair *blocks; /* node blocks of the Hessian from the candidates [4 cap_pairs] */
     int nblocks;
     int *smap;          /* positions in A of each segment's 9 x 9 block [81 n] */
+    int *bmap;          /* of each interior node's 6 x 6 bending block [36 (n + 1)] */
     int pattern_misses; /* Hessian entries outside the pattern (a bug if ever > 0) */
     int active_contacts; /* penalty terms with an overlap, at the last assembly */
     double contact_min;  /* smallest centerline distance / (2a) among them */

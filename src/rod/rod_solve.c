@@ -174,9 +174,10 @@ static double step_cap(const bc_rod *r, const double *d)
     for (int I = 0; I < r->ndof; I++) {
         if (r->eq[I] < 0)
             continue;
-        /* with self-contact, a node moves at most half a tube radius per iteration, so
-         * that no node can pass through a tube (2a) between two evaluations */
-        double lim = (I % 6) < 3 ? (r->def.self_contact ? 0.5 * r->def.tube_radius
+        /* with self-contact, a node moves at most (a + h) / 2 per iteration: two nodes
+         * close by less than the margin of the contact search (a + h) between two searches,
+         * and no node crosses a tube (2a) in one step */
+        double lim = (I % 6) < 3 ? (r->def.self_contact ? 0.5 * (r->def.tube_radius + r->h)
                                                         : 0.2 * r->def.length)
                                  : 0.5;
         double a = fabs(d[I]);
@@ -232,11 +233,6 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
          * (tol_floor: stiff segments, many nodes), when it is at that floor and the last
          * increment was negligible. */
         double tol = d->tolerance;
-        if (getenv("BC_ROD_NEWTON")) {
-            int im = 0; double vm = 0;
-            for (int I = 0; I < r->ndof; I++) if (r->eq[I] >= 0 && fabs(g[I]) > vm) { vm = fabs(g[I]); im = I; }
-            fprintf(stderr, "    it %d res %.3e N %.2e hess %d neg %d miss %d act %d worst dof %d (node %d) cmin %.4f\n", it, res, N, hess, r->negative, r->pattern_misses, r->active_contacts, im, im / 6, r->contact_min);
-        }
         if ((res <= tol || (res <= r->tol_floor && last_inc < 1e-10)) && fabs(N) <= 1e-10) {
             if (hess && (s = factor(r)))
                 return s;
@@ -682,14 +678,15 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                          d->max_steps, rod_param_get(r, param), p_end);
             break;
         }
-        /* with self-contact, the predictor moves no node by more than half a tube radius */
+        /* with self-contact, the predictor moves no node by more than (a + h) / 2 */
         if (d->self_contact) {
             double tm = 0;
             for (int I = 0; I < r->ndof; I++)
                 if ((I % 6) < 3 && r->eq[I] >= 0)
                     tm = fmax(tm, fabs(r->tan[I]));
-            if (tm * ds > 0.5 * d->tube_radius)
-                ds = fmax(0.5 * d->tube_radius / tm, d->step_min);
+            double lim = 0.5 * (d->tube_radius + r->h);
+            if (tm * ds > lim)
+                ds = fmax(lim / tm, d->step_min);
         }
         /* the step's start */
         rod_save(r, r->xs, r->Rs);
@@ -783,8 +780,6 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             else
                 cosang = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
         }
-        if (getenv("BC_ROD_TRACE"))
-            fprintf(stderr, "step p_a %.6g ds %.3g ok %d s %d cos %.4f pairs %d msg %s\n", p_a, ds, ok, s, cosang, r->npairs, bc_last_error());
         if (!ok || (cosang < 0.9 && ds > 4 * d->step_min)) {
             rod_restore(r, r->xs, r->Rs);
             rod_param_set(r, param, p_a);

@@ -217,24 +217,6 @@ void bend_free(bend_result *r)
     }
 }
 
-static cJSON *flags_json(unsigned flags)
-{
-    cJSON *arr = cJSON_CreateArray();
-    for (int b = 0; b < bc_flag_count(); b++)
-        if (flags & (1u << b))
-            cJSON_AddItemToArray(arr, cJSON_CreateString(bc_flag_key(b)));
-    return arr;
-}
-
-/* A JSON array of the first n values, with null where a value is not finite. */
-static cJSON *values(const double *v, int n)
-{
-    cJSON *a = cJSON_CreateArray();
-    for (int i = 0; i < n; i++)
-        cJSON_AddItemToArray(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
-    return a;
-}
-
 static cJSON *result_json(const bend_input *in, const bend_result *r)
 {
     cJSON *j = cJSON_CreateObject();
@@ -247,7 +229,7 @@ static cJSON *result_json(const bend_input *in, const bend_result *r)
         cJSON_AddNumberToObject(sec, "h_i", in->cast->h_i);
         cJSON_AddNumberToObject(sec, "contact_psi", in->cast->bath.contact_psi);
     }
-    cJSON_AddItemToObject(j, "pressure", values(in->pressure, in->np));
+    cJSON_AddItemToObject(j, "pressure", cli_json_values(in->pressure, in->np));
     unsigned all = in->flags;
     for (int m = 0; m < BEND_MODELS; m++) {
         const bend_curve *c = &r->curve[m];
@@ -258,13 +240,13 @@ static cJSON *result_json(const bend_input *in, const bend_result *r)
         if (c->message[0])
             cJSON_AddStringToObject(o, "message", c->message);
         if (c->kappa)
-            cJSON_AddItemToObject(o, "kappa", values(c->kappa, c->points));
+            cJSON_AddItemToObject(o, "kappa", cli_json_values(c->kappa, c->points));
         if (c->stretch_axial)
-            cJSON_AddItemToObject(o, "stretch_axial", values(c->stretch_axial, c->points));
+            cJSON_AddItemToObject(o, "stretch_axial", cli_json_values(c->stretch_axial, c->points));
         if (c->stretch_max)
-            cJSON_AddItemToObject(o, "stretch_max", values(c->stretch_max, c->points));
+            cJSON_AddItemToObject(o, "stretch_max", cli_json_values(c->stretch_max, c->points));
         if (c->volume)
-            cJSON_AddItemToObject(o, "volume_per_length", values(c->volume, c->points));
+            cJSON_AddItemToObject(o, "volume_per_length", cli_json_values(c->volume, c->points));
         if (c->has_limit) {
             cJSON *lp = cJSON_AddObjectToObject(o, "limit_point");
             cJSON_AddNumberToObject(lp, "pressure", c->limit_pressure);
@@ -279,10 +261,10 @@ static cJSON *result_json(const bend_input *in, const bend_result *r)
         cJSON_AddNumberToObject(st, "points", c->points);
         cJSON_AddNumberToObject(st, "iterations", c->iterations);
         cJSON_AddNumberToObject(st, "seconds", c->seconds);
-        cJSON_AddItemToObject(o, "flags", flags_json(c->flags));
+        cJSON_AddItemToObject(o, "flags", cli_flags_json(c->flags));
         all |= c->flags;
     }
-    cJSON_AddItemToObject(j, "flags", flags_json(all));
+    cJSON_AddItemToObject(j, "flags", cli_flags_json(all));
     return j;
 }
 
@@ -377,23 +359,6 @@ void bend_print(cli_format format, const bend_input *in, const bend_result *r)
             printf("  %s: %s\n", bc_flag_key(b), bc_flag_text(b));
 }
 
-static int save_plot(bc_plot *p, const char *dir, const char *name)
-{
-    static const char *const ext[] = {"svg", "png"};
-    for (int k = 0; k < 2; k++) {
-        char tmp[4096], path[4096];
-        snprintf(tmp, sizeof tmp, "%s/.%s.%s", dir, name, ext[k]);
-        snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
-        if (bc_plot_save(p, tmp) != BC_OK) {
-            remove(tmp);
-            return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        }
-        if (rename(tmp, path) != 0)
-            return cli_error(CLI_FAILED, "cannot write %s", path);
-    }
-    return CLI_OK;
-}
-
 static int write_plots(const char *dir, const bend_input *in, const bend_result *r)
 {
     bc_plot_def d = bc_plot_def_default();
@@ -411,7 +376,7 @@ static int write_plots(const char *dir, const bend_input *in, const bend_result 
     for (int m = 0; m < BEND_MODELS; m++)
         if (r->curve[m].kappa && r->curve[m].points > 0)
             bc_plot_add(p, x, r->curve[m].kappa, r->curve[m].points, r->curve[m].name, styles[m]);
-    int s = save_plot(p, dir, "kappa");
+    int s = cli_save_plot(p, dir, "kappa");
     bc_plot_destroy(p);
 
     /* The paper's rescaled plot (Fig. 3b): kappa R^2/h_f against P R/(G h_f), log-log. */
@@ -432,7 +397,7 @@ static int write_plots(const char *dir, const bend_input *in, const bend_result 
                 y[i] = c->kappa[i] * sy;
             bc_plot_add(p, x, y, c->points, c->name, styles[m]);
         }
-        s = save_plot(p, dir, "rescaled");
+        s = cli_save_plot(p, dir, "rescaled");
         bc_plot_destroy(p);
     }
     free(x);
@@ -459,12 +424,7 @@ static int write_sections(const char *dir, const bend_input *in, const bend_curv
 {
     if (c->shapes == 0)
         return CLI_OK;
-    bc_plot_def d = bc_plot_def_default();
-    d.title = "Deformed cross-section (FEM)";
-    d.xlabel = "x [mm]";
-    d.ylabel = "y [mm]";
-    d.equal_aspect = 1;
-    d.height = 560;
+    bc_plot_def d = cli_shape_plot_def("Deformed cross-section (FEM)");
     bc_plot *p = NULL;
     if (bc_plot_create(&d, &p))
         return cli_error(CLI_FAILED, "%s", bc_last_error());
@@ -487,7 +447,7 @@ static int write_sections(const char *dir, const bend_input *in, const bend_curv
         add_polygon(p, sh->x, sh->y, half, 1e3, label, BC_PLOT_LINE, k + 1);
         add_polygon(p, sh->x + half, sh->y + half, half, 1e3, NULL, BC_PLOT_LINE, k + 1);
     }
-    int s = save_plot(p, dir, "sections");
+    int s = cli_save_plot(p, dir, "sections");
     bc_plot_destroy(p);
     free(vx);
     free(vy);

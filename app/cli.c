@@ -3,8 +3,10 @@
 
 #include "bubblecast/base.h"
 #include "bubblecast/io.h"
+#include "bubblecast/plot.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -167,4 +169,124 @@ void cli_print_json(const cJSON *obj)
     char *text = cJSON_Print(obj);
     printf("%s\n", text);
     cJSON_free(text);
+}
+
+bool cli_help_asked(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+            return true;
+    return false;
+}
+
+static bool is_flag(const char *arg, const char *const *flags)
+{
+    for (int k = 0; flags && flags[k]; k++)
+        if (strcmp(arg, flags[k]) == 0)
+            return true;
+    return false;
+}
+
+int cli_find_design(int argc, char **argv, const char *command, const char *const *flags,
+                    const char **path)
+{
+    *path = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (argv[i][0] == '-')
+            continue;
+        const char *prev = i > 1 ? argv[i - 1] : "";
+        bool after_option = prev[0] == '-' && !strchr(prev, '=') && !is_flag(prev, flags);
+        if (after_option)
+            continue;
+        if (*path)
+            return cli_error(CLI_BAD_INPUT, "%s: two design files ('%s', '%s')", command, *path,
+                             argv[i]);
+        *path = argv[i];
+    }
+    return CLI_OK;
+}
+
+int cli_parse_range(const char *option, const char *text, const char *dimension, const char *symbol,
+                    double *v0, double *v1, int *n)
+{
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", text);
+    char *a = strtok(buf, ":"), *b = strtok(NULL, ":"), *c = strtok(NULL, ":");
+    if (!a)
+        return cli_error(CLI_BAD_INPUT, "%s needs a value", option);
+    if (!b) {
+        if (cli_parse_quantity(option, a, dimension, v1))
+            return CLI_BAD_INPUT;
+        *v0 = *v1;
+        *n = 1;
+        return CLI_OK;
+    }
+    double count;
+    if (!c || strtok(NULL, ":"))
+        return cli_error(CLI_BAD_INPUT, "%s '%s': expected %s or %s0:%s1:N", option, text, symbol,
+                         symbol, symbol);
+    if (cli_parse_quantity(option, a, dimension, v0) ||
+        cli_parse_quantity(option, b, dimension, v1) || cli_parse_quantity(option, c, "", &count))
+        return CLI_BAD_INPUT;
+    if (count != floor(count) || count < 1 || count > 10000)
+        return cli_error(CLI_BAD_INPUT, "%s '%s': N = %g must be a whole number in [1, 10000]",
+                         option, text, count);
+    *n = (int)count;
+    return CLI_OK;
+}
+
+int cli_parse_ordered_range(const char *option, const char *text, const char *dimension,
+                            const char *symbol, const char *unit, double *v0, double *v1, int *n)
+{
+    if (cli_parse_range(option, text, dimension, symbol, v0, v1, n))
+        return CLI_BAD_INPUT;
+    if (*v0 < 0 || *v1 < *v0)
+        return cli_error(CLI_BAD_INPUT, "%s '%s': need 0 <= %s0 <= %s1 (got %g %s, %g %s)", option,
+                         text, symbol, symbol, *v0, unit, *v1, unit);
+    return CLI_OK;
+}
+
+cJSON *cli_flags_json(unsigned flags)
+{
+    cJSON *arr = cJSON_CreateArray();
+    for (int b = 0; b < bc_flag_count(); b++)
+        if (flags & (1u << b))
+            cJSON_AddItemToArray(arr, cJSON_CreateString(bc_flag_key(b)));
+    return arr;
+}
+
+cJSON *cli_json_values(const double *v, int n)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; i < n; i++)
+        cJSON_AddItemToArray(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
+    return a;
+}
+
+int cli_save_plot(const bc_plot *p, const char *dir, const char *name)
+{
+    static const char *const ext[] = {"svg", "png"};
+    for (int k = 0; k < 2; k++) {
+        char tmp[4096], path[4096];
+        snprintf(tmp, sizeof tmp, "%s/.%s.%s", dir, name, ext[k]);
+        snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
+        if (bc_plot_save(p, tmp) != BC_OK) {
+            remove(tmp);
+            return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        }
+        if (rename(tmp, path) != 0)
+            return cli_error(CLI_FAILED, "cannot write %s", path);
+    }
+    return CLI_OK;
+}
+
+bc_plot_def cli_shape_plot_def(const char *title)
+{
+    bc_plot_def d = bc_plot_def_default();
+    d.title = title;
+    d.xlabel = "x [mm]";
+    d.ylabel = "y [mm]";
+    d.equal_aspect = 1;
+    d.height = 560;
+    return d;
 }

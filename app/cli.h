@@ -80,4 +80,36 @@ void cli_table_free(cli_table *t);
 struct bc_design;
 int cli_load_design(const char *path, struct bc_design *design);
 
+/* True if --help or -h is on the command line. */
+bool cli_help_asked(int argc, char **argv);
+
+/* The positional design file of a subcommand: the argument that is neither an option nor
+ * the value of the option before it. flags (NULL-terminated, may be NULL) lists the options
+ * that take no value, so that the argument after one of them is a design file. *path is
+ * NULL when there is none; two are an error (CLI_BAD_INPUT) naming command. */
+int cli_find_design(int argc, char **argv, const char *command, const char *const *flags,
+                    const char **path);
+
+/* Parse "V" or "V0:V1:N" (N a whole number in [1, 10000]) with units of dimension; symbol
+ * names the quantity in messages ("P": "expected P or P0:P1:N"). One value gives
+ * v0 = v1 and n = 1. No ordering is checked. */
+int cli_parse_range(const char *option, const char *text, const char *dimension, const char *symbol,
+                    double *v0, double *v1, int *n);
+
+/* The same for a non-negative increasing range, 0 <= v0 <= v1 (unit names the SI unit in
+ * the message: "need 0 <= P0 <= P1 (got 10000 Pa, 0 Pa)"). */
+int cli_parse_ordered_range(const char *option, const char *text, const char *dimension,
+                            const char *symbol, const char *unit, double *v0, double *v1, int *n);
+
+/* The flag keys of the BC_FLAG_* bits set in flags, as a JSON array. */
+cJSON *cli_flags_json(unsigned flags);
+/* A JSON array of the first n values, with null where a value is not finite. */
+cJSON *cli_json_values(const double *v, int n);
+
+/* Save a plot as DIR/name.svg and DIR/name.png, each written to a temporary name first. */
+struct bc_plot;
+/* A plot of shapes to scale: x [mm] and y [mm] on equal axes, a taller picture. */
+struct bc_plot_def cli_shape_plot_def(const char *title);
+int cli_save_plot(const struct bc_plot *p, const char *dir, const char *name);
+
 #endif

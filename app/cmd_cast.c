@@ -51,15 +51,6 @@ static int compute(const bc_cast_def *def, cast_output *o)
     return CLI_OK;
 }
 
-static cJSON *flags_json(unsigned flags)
-{
-    cJSON *arr = cJSON_CreateArray();
-    for (int b = 0; b < bc_flag_count(); b++)
-        if (flags & (1u << b))
-            cJSON_AddItemToArray(arr, cJSON_CreateString(bc_flag_key(b)));
-    return arr;
-}
-
 static cJSON *result_json(const bc_cast_def *def, const cast_output *o)
 {
     const bc_cast_result *r = &o->cast;
@@ -88,7 +79,7 @@ static cJSON *result_json(const bc_cast_def *def, const cast_output *o)
     cJSON_AddNumberToObject(j, "membrane_thickness", s->membrane_thickness);
     cJSON_AddNumberToObject(j, "max_thickness", s->max_thickness);
     cJSON_AddNumberToObject(j, "bending_stiffness", o->bending_stiffness);
-    cJSON_AddItemToObject(j, "flags", flags_json(r->flags));
+    cJSON_AddItemToObject(j, "flags", cli_flags_json(r->flags));
     cJSON *bath = cJSON_AddObjectToObject(j, "bath");
     cJSON_AddNumberToObject(bath, "curvature_bottom", r->bath.curvature_bottom);
     cJSON_AddNumberToObject(bath, "y_bottom", r->bath.y_bottom);
@@ -185,24 +176,16 @@ int bc_cmd_cast(int argc, char **argv)
 {
     const char *design_path = NULL, *out_dir = NULL;
     cli_format format = CLI_TABLE;
-    /* The design file comes first so that options override it. */
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
-        if (argv[i][0] != '-') {
-            bool after_option = i > 1 && argv[i - 1][0] == '-' && !strchr(argv[i - 1], '=');
-            if (!after_option) {
-                if (design_path)
-                    return cli_error(CLI_BAD_INPUT, "cast: two design files ('%s', '%s')",
-                                     design_path, argv[i]);
-                design_path = argv[i];
-            }
-        }
+    if (cli_help_asked(argc, argv)) {
+        usage(stdout);
+        return CLI_OK;
     }
+    /* The design file comes first so that options override it. */
+    int s = cli_find_design(argc, argv, "cast", NULL, &design_path);
+    if (s)
+        return s;
     bc_design design;
-    int s = cli_load_design(design_path, &design);
+    s = cli_load_design(design_path, &design);
     if (s)
         return s;
     for (int i = 1; i < argc; i++) {

@@ -13,8 +13,9 @@ extern "C" {
 
 /* Parse a number with an optional unit into SI. dimension: "length", "time", "pressure",
  * "speed", "flow_rate", "viscosity", "surface_tension", "density", "angle", "curvature",
- * "force", "modulus" (as pressure), or "" (dimensionless: no unit allowed). A bare number
- * is taken in SI. BC_ERR_PARSE with a message listing the accepted units otherwise. */
+ * "force", "modulus" (as pressure), "mass", "force_per_length" (N/m), "bending_stiffness"
+ * (N m^2), or "" (dimensionless: no unit allowed). A bare number is taken in SI. BC_ERR_PARSE with
+ * a message listing the accepted units otherwise. */
 int bc_io_parse_quantity(const char *text, const char *dimension, double *value);
 
 /* The accepted units of a dimension, as a comma-separated list ("m, mm, um, cm"). */
@@ -40,6 +41,24 @@ char *bc_design_to_json(const bc_design *d);
 /* The material as a JSON object text, keys as in a design file; free with bc_io_free. */
 char *bc_material_to_json(const bc_material *m);
 void bc_io_free(void *p);
+
+/* Polylines (rod centerlines) for ParaView: a VTK legacy ASCII file, DATASET POLYDATA, the
+ * lines' points one after another, with an optional scalar per point (POINT_DATA, e.g. the
+ * arc length) and one per line (CELL_DATA, e.g. the pressure). Array names are one word. */
+typedef struct bc_vtk_polylines {
+    const char *title;             ///< the header's title line (<= 255 characters), or NULL
+    int lines;                     ///< number of polylines (>= 1)
+    const int *counts;             ///< points of each line (>= 1)
+    const double *xyz;             ///< all points, xyz interleaved, line after line [m]
+    const char *point_scalar_name; ///< name of the per-point scalar, or NULL for none
+    const double *point_scalars;   ///< one per point
+    const char *line_scalar_name;  ///< name of the per-line scalar, or NULL for none
+    const double *line_scalars;    ///< one per line
+} bc_vtk_polylines;
+
+/* Write the file at path (all values finite, checked): BC_ERR_INVALID naming the bad
+ * field, BC_ERR_IO if the file cannot be written (then nothing is left at path). */
+int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p);
 
 #ifdef __cplusplus
 }

@@ -42,6 +42,11 @@ static const unit k_density[] = {{"kg/m^3", 1},  {"kg/m3", 1},  {"g/cm^3", 1e3},
 static const unit k_angle[] = {{"rad", 1}, {"deg", BC_PI / 180}, {NULL, 0}};
 static const unit k_curvature[] = {{"1/m", 1}, {"1/mm", 1e3}, {"1/cm", 1e2}, {NULL, 0}};
 static const unit k_force[] = {{"N", 1}, {"mN", 1e-3}, {"uN", 1e-6}, {NULL, 0}};
+static const unit k_mass[] = {{"kg", 1}, {"g", 1e-3}, {"mg", 1e-6}, {NULL, 0}};
+static const unit k_force_per_length[] = {{"N/m", 1}, {"mN/m", 1e-3}, {"N/mm", 1e3}, {NULL, 0}};
+static const unit k_bending_stiffness[] = {{"N m^2", 1},     {"N m2", 1},     {"N.m^2", 1},
+                                           {"N mm^2", 1e-6}, {"N mm2", 1e-6}, {"mN m^2", 1e-3},
+                                           {"mN m2", 1e-3},  {NULL, 0}};
 static const unit k_none[] = {{NULL, 0}};
 
 static const dimension k_dimensions[] = {
@@ -57,6 +62,9 @@ static const dimension k_dimensions[] = {
     {"angle", "an angle", k_angle},
     {"curvature", "a curvature", k_curvature},
     {"force", "a force", k_force},
+    {"mass", "a mass", k_mass},
+    {"force_per_length", "a force per length", k_force_per_length},
+    {"bending_stiffness", "a bending stiffness", k_bending_stiffness},
     {"", "a dimensionless number", k_none},
 };
 

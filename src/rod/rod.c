@@ -650,6 +650,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         r->load = 1.0;
     number_equations(r);
     r->gpar_mode = -1;
+    r->self_contact_on = def->self_contact;
     r->line_search = 0;
     r->chords = def->start != BC_ROD_FREE && !r->fix_end[0] && !r->fix_end[1] && !r->fix_end[2];
 
@@ -657,7 +658,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->cm.supernodal = CHOLMOD_SIMPLICIAL;
     r->cm.final_ll = 0;
     r->cm.nmethods = 1;
-    r->cm.method[0].ordering = def->self_contact ? CHOLMOD_AMD : CHOLMOD_NATURAL;
+    r->cm.method[0].ordering = CHOLMOD_NATURAL;
     r->cm.postorder = 0;
     r->cm.print = 0;
     r->cm.error_handler = NULL;

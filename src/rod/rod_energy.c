@@ -926,16 +926,18 @@ int rod_contact_search(bc_rod *r)
     if (np > 1)
         qsort(r->pairs, (size_t)np, sizeof(rod_pair), cmp_pair);
     r->npairs = np;
-    int changed = np != old;
-    if (!changed && np != r->pattern_pairs)
-        changed = 1;
-    if (!changed)
-        for (int q = 0; q < np; q++)
-            if (r->pairs[q].i != r->pattern_list[q].i || r->pairs[q].k != r->pattern_list[q].k) {
-                changed = 1;
-                break;
-            }
-    return changed;
+    (void)old;
+    /* the pattern needs rebuilding only when a candidate is not in it yet: pairs that move
+     * apart stay in the pattern (their terms are zero), which spares CHOLMOD a new analysis
+     * at nearly every step of a coiling rod */
+    int q2 = 0;
+    for (int q = 0; q < np; q++) {
+        while (q2 < r->pattern_pairs && cmp_pair(&r->pattern_list[q2], &r->pairs[q]) < 0)
+            q2++;
+        if (q2 >= r->pattern_pairs || cmp_pair(&r->pattern_list[q2], &r->pairs[q]) != 0)
+            return 1;
+    }
+    return 0;
 }
 
 /* ---------------------------------------------------------------- pattern */
@@ -944,12 +946,36 @@ int rod_build_pattern(bc_rod *r)
 {
     int neq = r->neq, nd = r->ndof;
     const int band = 8;
-    /* the node blocks the candidates couple: {i, i+1} x {k, k+1} */
+    /* the pattern's pairs: the candidates and those already in the pattern (sorted union,
+     * in blocks as scratch), or the candidates alone when the union would not fit */
+    int nu = 0, qa = 0, qb = 0;
+    if (r->self_contact_on) {
+        while (qa < r->npairs || qb < r->pattern_pairs) {
+            const rod_pair *pa = qa < r->npairs ? &r->pairs[qa] : NULL;
+            const rod_pair *pb = qb < r->pattern_pairs ? &r->pattern_list[qb] : NULL;
+            int c = !pa ? 1 : !pb ? -1 : cmp_pair(pa, pb);
+            if (nu >= r->cap_pairs) {
+                nu = -1;
+                break;
+            }
+            r->blocks[nu++] = c <= 0 ? *pa : *pb;
+            qa += c <= 0;
+            qb += c >= 0;
+        }
+        if (nu < 0) {
+            memcpy(r->pattern_list, r->pairs, sizeof(rod_pair) * (size_t)r->npairs);
+            nu = r->npairs;
+        } else {
+            memcpy(r->pattern_list, r->blocks, sizeof(rod_pair) * (size_t)nu);
+        }
+    }
+    r->pattern_pairs = nu;
+    /* the node blocks the pattern's pairs couple: {i, i+1} x {k, k+1} */
     int nb = 0;
-    for (int q = 0; q < r->npairs; q++)
+    for (int q = 0; q < nu; q++)
         for (int di = 0; di < 2; di++)
             for (int dk = 0; dk < 2; dk++) {
-                int i = r->pairs[q].i + di, k = r->pairs[q].k + dk;
+                int i = r->pattern_list[q].i + di, k = r->pattern_list[q].k + dk;
                 if (i > r->n || k > r->n || i >= k)
                     continue;
                 r->blocks[nb].i = i;
@@ -1013,7 +1039,8 @@ int rod_build_pattern(bc_rod *r)
     }
     Ap[col] = (int)k;
     r->analysed = 0;
-    r->pattern_pairs = r->npairs;
+    /* AMD when contacts couple distant nodes, else the natural (banded) order */
+    r->cm.method[0].ordering = nb > 0 ? CHOLMOD_AMD : CHOLMOD_NATURAL;
     /* where each segment's 9 x 9 block lands in A (-1: held, or the lower triangle) */
     if (r->smap)
         for (int j = 0; j < r->n; j++)
@@ -1054,8 +1081,7 @@ int rod_build_pattern(bc_rod *r)
                     }
                     r->bmap[36 * j + 6 * a + b] = pos;
                 }
-    if (r->pattern_list)
-        memcpy(r->pattern_list, r->pairs, sizeof(rod_pair) * (size_t)r->npairs);
+
     /* the work vectors of the solves */
     if (r->rhs && r->rhs->nrow != (size_t)neq) {
         cholmod_free_dense(&r->rhs, &r->cm);

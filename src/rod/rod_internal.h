@@ -77,7 +77,8 @@ struct bc_rod {
     rod_pair *pairs;
     int npairs, cap_pairs;
     rod_cell *cells; /* [n + 1] */
-    int pattern_pairs; /* npairs when A's pattern was built */
+    int pattern_pairs; /* pairs in the pattern (pattern_list) */
+    int self_contact_on; /* def.self_contact */
     rod_pair *pattern_list;
     rod_pair *blocks; /* node blocks of the Hessian from the candidates [4 cap_pairs] */
     int nblocks;
@@ -110,6 +111,7 @@ struct bc_rod {
     double *hrate; /* [ndof], nonzero on held end DOFs that move with the parameter */
     double *tan_b;    /* tangent at the end of a step */
     double tan_p, tan_p_prev, tan_p_b;
+    double ds_last;   /* the last arclength step of a trace (0: none yet) */
 
     /* Last converged point's data. */
     double residual;

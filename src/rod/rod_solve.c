@@ -580,7 +580,9 @@ static int locate(bc_rod *r, int param, double p_a, double tp_a, double lo, doub
         } else {
             f = (rod_param_get(r, param) - v) / ps;
         }
-        if ((kind == 0 && fabs(f) < 1e-7) || (kind == 1 && fabs(f) < 1e-9) ||
+        /* a fold's p is quadratic in the step about it: |t_p| / p_s < 1e-5 places p to about
+         * 1e-10 p_s */
+        if ((kind == 0 && fabs(f) < 1e-5) || (kind == 1 && fabs(f) < 1e-9) ||
             hi - lo < 1e-9 * (hi + lo))
             break;
         if ((f < 0) == (f_lo < 0)) {
@@ -668,7 +670,8 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
     double dir = p_end > p ? 1.0 : -1.0;
     if ((s = tangent(r, param, NULL, 0, dir)))
         return s;
-    double ds = d->step_initial;
+    /* the step carries over from the last trace (a sweep calls one per value) */
+    double ds = r->ds_last > 0 ? fmin(fmax(r->ds_last, d->step_min), d->step_max) : d->step_initial;
     int retries = 0;
     for (int stepno = 0;; stepno++) {
         if (stepno >= d->max_steps) {
@@ -856,6 +859,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
     }
     st->iterations += its;
     st->residual = r->residual;
+    r->ds_last = ds;
     return s;
 }
 
@@ -905,9 +909,10 @@ static int minimize(bc_rod *r, int param, int *its)
     const bc_rod_def *d = &r->def;
     double mu = 1e-3, last_inc = INFINITY;
     int s;
-    double *g = r->g, *a = r->a;
-    /* the diagonal entries of A: the last of each column (rows sorted, upper part) */
-    for (int it = 0; it < 20 * d->max_iterations; it++) {
+    double *g = r->g, *a = r->a, *d0 = r->acc;
+    int maxit = 20 * d->max_iterations;
+    (void)param;
+    for (int it = 0; it < maxit; it++) {
         double pot = rod_assemble(r, g, 1, NULL);
         double res = rod_residual(r, g);
         int ncol = (int)r->A->ncol;
@@ -928,20 +933,18 @@ static int minimize(bc_rod *r, int param, int *its)
             mu = fmax(mu, 1e-3);
             continue;
         }
-        /* shift until positive definite */
+        /* the smallest shift (from the last one, x10 at a time) that makes H + mu |diag H|
+         * positive definite; the diagonal is the last entry of each column */
+        for (int c = 0; c < ncol; c++)
+            d0[c] = Ax[Ap[c + 1] - 1];
         for (int tries = 0;; tries++) {
-            if (mu > 0) {
-                rod_assemble(r, g, 1, NULL);
-                for (int c = 0; c < ncol; c++) {
-                    double dg = Ax[Ap[c + 1] - 1];
-                    Ax[Ap[c + 1] - 1] = dg + mu * fabs(dg) + 1e-300;
-                }
-            }
+            for (int c = 0; c < ncol; c++)
+                Ax[Ap[c + 1] - 1] = d0[c] + mu * fabs(d0[c]);
             s = factor(r);
             if (s == BC_OK && r->negative == 0)
                 break;
             bc_clear_error();
-            mu = mu > 0 ? mu * 10 : 1e-6;
+            mu = mu > 0 ? mu * 10 : 1e-8;
             if (tries > 30)
                 return bc_error(BC_ERR_NO_CONVERGENCE, "rod: no positive definite shift of the "
                                                        "Hessian was found in the jump");
@@ -954,7 +957,7 @@ static int minimize(bc_rod *r, int param, int *its)
         for (int I = 0; I < r->ndof; I++)
             if (r->eq[I] >= 0)
                 slope -= g[I] * a[I]; /* g holds -grad: slope = grad . a < 0 */
-        double alpha = step_cap(r, a);
+        double cap = step_cap(r, a), alpha = cap;
         rod_save(r, r->xl, r->Rl);
         int accepted = 0;
         for (int k = 0; k < 30; k++) {
@@ -972,21 +975,22 @@ static int minimize(bc_rod *r, int param, int *its)
             alpha *= 0.5;
         }
         if (!accepted) {
-            mu = mu > 0 ? mu * 10 : 1e-6;
+            mu = mu > 0 ? mu * 10 : 1e-8;
             continue;
         }
+        /* a full (capped) step: trust the model more */
+        if (alpha >= 0.99 * cap)
+            mu = mu > 1e-8 ? mu * 0.3 : 0;
         last_inc = 0;
         for (int I = 0; I < r->ndof; I++)
             if (r->eq[I] >= 0)
                 last_inc = fmax(last_inc, alpha * fabs(a[I]) * ((I % 6) < 3 ? 1.0 / d->length : 1.0));
         if (r->def.self_contact && (s = update_contacts(r)))
             return s;
-        mu = alpha >= 0.99 * step_cap(r, a) ? (mu > 1e-8 ? mu * 0.1 : 0) : mu;
-        (void)param;
     }
     return bc_error(BC_ERR_NO_CONVERGENCE, "rod: the jump past a fold found no stable "
                                            "equilibrium in %d iterations",
-                    20 * d->max_iterations);
+                    maxit);
 }
 
 /* Quasi-static loading: from the current state to each value in turn along the branch

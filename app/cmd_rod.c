@@ -1,0 +1,528 @@
+/* bubblecast rod: the paper's rod experiments (free bend, blocking force, hanging muscle,
+ * force-elongation, lifting a mass) on a Kirchhoff rod whose natural curvature comes from
+ * the cast section and an inflation model. The physics is in the library (rod.h); the
+ * scenarios' set-up in rod_scenarios.c, the outputs in rod_output.c. */
+#include "cli.h"
+#include "commands.h"
+#include "rod_scenarios.h"
+
+#include "bubblecast/io.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: bubblecast rod --scenario free|block|hang|pull|lift [design.json]\n"
+            "                      [casting options] [section options] [--length LEN]\n"
+            "                      [--pressure P0:P1:N | P] [--nodes N] [--model M]\n"
+            "                      [--format table|json|csv] [--out DIR]\n\n"
+            "The actuator as an elastic rod whose natural curvature kappa_n(P) grows with the\n"
+            "pressure (paper, Figs. 3c-d and 4): B = 3 G I of the cast section, the weight\n"
+            "of the solid (less the buoyancy of a liquid), kappa_n from an inflation model.\n"
+            "Equilibria are followed in kappa_n by pseudo-arclength continuation from the\n"
+            "straight rod, through folds; each point's stability is reported.\n\n"
+            "scenarios:\n"
+            "  free    clamped horizontally, bending up; no gravity unless --gravity\n"
+            "          (the paper's floating test): tip position and angle\n"
+            "  block   clamped horizontally, its tip held at its rest height by a plate\n"
+            "          (Fig. 3c): force, beside the linear beam's 3 B kappa_n / (2 L)\n"
+            "  hang    clamped at the top, hanging under its weight, with self-contact\n"
+            "          (Fig. 4a, d, e): contraction l/L against P and P R / (G h_f)\n"
+            "  pull    hanging at one pressure, its end pulled down (Fig. 4f): force\n"
+            "          against elongation\n"
+            "  lift    hanging with a mass at its end (Fig. 4b): lift height\n\n"
+            "%s%s"
+            "\nrod options:\n"
+            "  --length LEN        length L (default 100mm)\n"
+            "  --pressure P        one pressure, or P0:P1:N for N pressures from P0 to P1\n"
+            "                      (default 0 to where the scaling law gives kappa_n L =\n"
+            "                      2 pi (free), 3.65 (block), 30 (hang, lift), at most\n"
+            "                      kappa_n R = 1 (0.2 hanging); 41 points; pull: one\n"
+            "                      pressure, kappa_n L = 10)\n"
+            "  --model M           kappa_n(P) from scaling (default), energy or fem\n"
+            "  --prefactor C, --exponent A   the scaling law's (default 0.52, 3.72)\n"
+            "  --nodes N           N segments (default 100)\n"
+            "  --mode M            trace (default): the equilibrium branch through its\n"
+            "                      folds, stable and unstable parts; sweep: quasi-static\n"
+            "                      loading, jumping at a fold to the stable state an\n"
+            "                      experiment reaches; hysteresis: a sweep up the values\n"
+            "                      and back down\n"
+            "  --bending-stiffness B   B [N m^2] instead of 3 G I of the section\n"
+            "  --weight-per-length W   net weight per length [N/m] instead of the section's\n"
+            "  --liquid-density RHO    density of a surrounding liquid (buoyancy; default 0)\n"
+            "  --natural-curvature K   kappa_n [1/m] given, or K0:K1:N swept, instead of P\n"
+            "  --planar            keep the rod in its bending plane (default: 3D)\n"
+            "  --bend-angle A      the bend's direction, turned about the axis from the\n"
+            "                      membrane's (default 0; 0.01 rad for hang, pull and lift\n"
+            "                      in 3D: the imperfection that lets the rod coil out of\n"
+            "                      the plane where the planar branch turns unstable)\n"
+            "  --gravity           free, block: the rod's weight acts (along -y)\n"
+            "  --mass M            lift: the mass at the end, e.g. 2g (required)\n"
+            "  --elongation D0:D1:N  pull: the end's displacement (default 0 to 90%% of\n"
+            "                      L - l, 21 points)\n\n"
+            "output:\n"
+            "  --format F          table (default), json, or csv. The points are those of\n"
+            "                      the branch in the order met: a value crossed on several\n"
+            "                      passes (an S-shaped branch) appears once per pass; JSON\n"
+            "                      gives the folds apart (\"folds\"), CSV and the table as\n"
+            "                      rows marked fold. In 3D the tip angle is unsigned (at\n"
+            "                      most 180 deg); --planar gives the signed total turn\n"
+            "  --out DIR           write rod.csv, rod.json, the observable's plot (svg, png;\n"
+            "                      unstable parts dashed, folds marked), shapes.svg/png,\n"
+            "                      centerlines/*.vtk with centerlines.vtk.series (ParaView),\n"
+            "                      and run.json into DIR\n",
+            bend_section_options_help, cli_cast_options_help);
+}
+
+typedef struct rod_options {
+    bc_design design;
+    bend_setup setup;
+    int scenario;
+    int mode;
+    double p0, p1;
+    int np;
+    bool pressure_given;
+    double k0, k1;
+    int nk;
+    bool curvature_given;
+    double d0, d1;
+    int nd;
+    bool elongation_given;
+    unsigned model;
+    bool model_given;
+    double length;
+    int segments;
+    double bending_stiffness, weight_per_length, liquid_density, mass, bend_angle;
+    bool planar, gravity;
+    cli_format format;
+    const char *out_dir;
+} rod_options;
+
+static const char *const k_flags[] = {"--planar", "--gravity", NULL};
+
+/* The default bend angle of a hanging rod in 3D [rad]: the imperfection that lets it leave
+ * the plane where the planar branch becomes unstable (rod_scenarios.c). */
+static const double k_hanging_imperfection = 0.01;
+
+/* A quantity option with its check: lo < v (open) or lo <= v (closed). */
+static int quantity(const char *option, const char *v, const char *dimension, const char *unit,
+                    double lo, bool open, double *out)
+{
+    if (cli_parse_quantity(option, v, dimension, out))
+        return CLI_BAD_INPUT;
+    if (open ? !(*out > lo) : !(*out >= lo))
+        return cli_error(CLI_BAD_INPUT, "%s %s: must be %s %g %s", option, v, open ? ">" : ">=", lo,
+                         unit);
+    return CLI_OK;
+}
+
+static int parse_option(int argc, char **argv, int *i, void *ctx)
+{
+    rod_options *o = ctx;
+    const char *v;
+    bool missing;
+    int s = CLI_OK;
+#define NEED(name, what)                                                                           \
+    if (missing)                                                                                   \
+        return cli_error(CLI_BAD_INPUT, "%s needs a value (%s)", name, what);
+    if (cli_option(argc, argv, i, "--scenario", &v, &missing)) {
+        NEED("--scenario", "free, block, hang, pull or lift");
+        if ((o->scenario = rod_scenario_find(v)) < 0)
+            return cli_error(CLI_BAD_INPUT,
+                             "--scenario '%s': must be free, block, hang, pull or lift", v);
+    } else if (cli_option(argc, argv, i, "--mode", &v, &missing)) {
+        NEED("--mode", "trace, sweep or hysteresis");
+        if ((o->mode = rod_mode_find(v)) < 0)
+            return cli_error(CLI_BAD_INPUT, "--mode '%s': must be trace, sweep or hysteresis", v);
+    } else if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
+        NEED("--pressure", "P or P0:P1:N, e.g. 0:30kPa:41");
+        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", &o->p0, &o->p1, &o->np))
+            return CLI_BAD_INPUT;
+        o->pressure_given = true;
+    } else if (cli_option(argc, argv, i, "--natural-curvature", &v, &missing)) {
+        NEED("--natural-curvature", "K or K0:K1:N in 1/m");
+        if (cli_parse_range("--natural-curvature", v, "curvature", "K", &o->k0, &o->k1, &o->nk))
+            return CLI_BAD_INPUT;
+        o->curvature_given = true;
+    } else if (cli_option(argc, argv, i, "--elongation", &v, &missing)) {
+        NEED("--elongation", "D or D0:D1:N, e.g. 0:50mm:21");
+        if (cli_parse_ordered_range("--elongation", v, "length", "D", "m", &o->d0, &o->d1, &o->nd))
+            return CLI_BAD_INPUT;
+        o->elongation_given = true;
+    } else if (cli_option(argc, argv, i, "--model", &v, &missing)) {
+        NEED("--model", "scaling, energy or fem");
+        unsigned m = 0;
+        if ((s = bend_parse_models(v, &m)))
+            return s;
+        if (m != BEND_SCALING && m != BEND_ENERGY && m != BEND_FEM)
+            return cli_error(CLI_BAD_INPUT,
+                             "--model '%s': the rod takes one model: scaling, "
+                             "energy or fem",
+                             v);
+        o->model = m;
+        o->model_given = true;
+    } else if (cli_option(argc, argv, i, "--length", &v, &missing)) {
+        NEED("--length", "e.g. 320mm");
+        s = quantity("--length", v, "length", "m", 0, true, &o->length);
+    } else if (cli_option(argc, argv, i, "--nodes", &v, &missing)) {
+        NEED("--nodes", "the number of segments, 2 to 10000000");
+        char *end = NULL;
+        long n = strtol(v, &end, 10);
+        if (end == v || *end != '\0' || n < 2 || n > 10000000)
+            return cli_error(CLI_BAD_INPUT,
+                             "--nodes '%s': the number of segments must be a whole number in "
+                             "[2, 10000000]",
+                             v);
+        o->segments = (int)n;
+    } else if (cli_option(argc, argv, i, "--bending-stiffness", &v, &missing)) {
+        NEED("--bending-stiffness", "in N m^2");
+        s = quantity("--bending-stiffness", v, "bending_stiffness", "N m^2", 0, true,
+                     &o->bending_stiffness);
+    } else if (cli_option(argc, argv, i, "--weight-per-length", &v, &missing)) {
+        NEED("--weight-per-length", "in N/m");
+        s = quantity("--weight-per-length", v, "force_per_length", "N/m", -INFINITY, true,
+                     &o->weight_per_length);
+    } else if (cli_option(argc, argv, i, "--liquid-density", &v, &missing)) {
+        NEED("--liquid-density", "in kg/m^3");
+        s = quantity("--liquid-density", v, "density", "kg/m^3", 0, false, &o->liquid_density);
+    } else if (cli_option(argc, argv, i, "--mass", &v, &missing)) {
+        NEED("--mass", "in kg, g or mg");
+        s = quantity("--mass", v, "mass", "kg", 0, false, &o->mass);
+    } else if (cli_option(argc, argv, i, "--bend-angle", &v, &missing)) {
+        NEED("--bend-angle", "an angle, e.g. 0.5deg");
+        if (cli_parse_quantity("--bend-angle", v, "angle", &o->bend_angle))
+            return CLI_BAD_INPUT;
+        if (!(fabs(o->bend_angle) <= 3.141592653589793))
+            return cli_error(CLI_BAD_INPUT, "--bend-angle %s: must be in [-pi, pi] rad", v);
+    } else if (strcmp(argv[*i], "--planar") == 0) {
+        o->planar = true;
+    } else if (strcmp(argv[*i], "--gravity") == 0) {
+        o->gravity = true;
+    } else if (cli_option(argc, argv, i, "--format", &v, &missing)) {
+        NEED("--format", "table, json or csv");
+        s = cli_parse_format(v, &o->format);
+    } else if (cli_option(argc, argv, i, "--out", &v, &missing)) {
+        if (missing || !v[0])
+            return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
+        o->out_dir = v;
+    } else {
+        return cli_error(CLI_BAD_INPUT, "rod: unknown option '%s' (see bubblecast rod --help)",
+                         argv[*i]);
+    }
+#undef NEED
+    return s;
+}
+
+/* The options that do not go together. */
+static int check(const rod_options *o)
+{
+    const char *name = rod_scenario_name(o->scenario);
+    if (o->scenario < 0)
+        return cli_error(CLI_BAD_INPUT,
+                         "rod: --scenario is required: free, block, hang, pull or lift");
+    if ((o->pressure_given && o->np > 1 && o->p0 == o->p1) ||
+        (o->curvature_given && o->nk > 1 && o->k0 == o->k1) ||
+        (o->elongation_given && o->nd > 1 && o->d0 == o->d1))
+        return cli_error(CLI_BAD_INPUT,
+                         "%s: the range's ends are equal with N > 1 points: give "
+                         "one value, or two different ends",
+                         o->pressure_given && o->np > 1 && o->p0 == o->p1    ? "--pressure"
+                         : o->curvature_given && o->nk > 1 && o->k0 == o->k1 ? "--natural-curvature"
+                                                                             : "--elongation");
+    if (o->pressure_given && o->curvature_given)
+        return cli_error(CLI_BAD_INPUT, "--pressure and --natural-curvature: give one (the "
+                                        "natural curvature replaces kappa(P))");
+    if (o->curvature_given && o->model_given)
+        return cli_error(CLI_BAD_INPUT, "--model and --natural-curvature: the model gives "
+                                        "kappa(P), which --natural-curvature replaces");
+    if (o->elongation_given && o->scenario != ROD_PULL)
+        return cli_error(CLI_BAD_INPUT, "--elongation goes with --scenario pull, not %s", name);
+    if (o->scenario == ROD_PULL &&
+        ((o->pressure_given && o->np != 1) || (o->curvature_given && o->nk != 1)))
+        return cli_error(CLI_BAD_INPUT,
+                         "%s: --scenario pull takes one pressure P (or one --natural-curvature "
+                         "K); it sweeps --elongation D0:D1:N",
+                         o->pressure_given ? "--pressure" : "--natural-curvature");
+    if (!isnan(o->mass) && o->scenario != ROD_LIFT)
+        return cli_error(CLI_BAD_INPUT, "--mass goes with --scenario lift, not %s", name);
+    if (isnan(o->mass) && o->scenario == ROD_LIFT)
+        return cli_error(CLI_BAD_INPUT, "--scenario lift needs --mass M (the mass lifted, "
+                                        "e.g. 2g; >= 0 kg)");
+    if (o->gravity && o->scenario != ROD_FREE && o->scenario != ROD_BLOCK)
+        return cli_error(CLI_BAD_INPUT,
+                         "--gravity goes with --scenario free or block: %s always hangs under "
+                         "its weight",
+                         name);
+    if (o->planar && !isnan(o->bend_angle) && o->bend_angle != 0)
+        return cli_error(CLI_BAD_INPUT,
+                         "--bend-angle %g rad: the planar rod bends in its plane "
+                         "(0 only)",
+                         o->bend_angle);
+    if (!isnan(o->weight_per_length) && o->liquid_density != 0)
+        return cli_error(CLI_BAD_INPUT, "--weight-per-length is the net weight: it does not go "
+                                        "with --liquid-density");
+    return bend_setup_check(&o->setup);
+}
+
+static int parse(int argc, char **argv, rod_options *o)
+{
+    int s = bend_parse(argc, argv, "rod", k_flags, usage, &o->design, &o->setup, parse_option, o);
+    return s ? s : check(o);
+}
+
+/* N values from v0 to v1. */
+static double *linspace(double v0, double v1, int n)
+{
+    double *v = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    for (int i = 0; v && i < n; i++)
+        v[i] = n == 1 ? v1 : v0 + (v1 - v0) * i / (n - 1);
+    return v;
+}
+
+/* The rod's properties: from the section, or as given. */
+static int make_setup(const rod_options *o, const bend_input *in, const bc_section *sec,
+                      rod_setup *rs)
+{
+    const bc_material *m = &o->design.cast.material;
+    double G = in->shear_modulus;
+    memset(rs, 0, sizeof *rs);
+    rs->scenario = o->scenario;
+    rs->length = o->length;
+    rs->segments = o->segments;
+    rs->tube_radius = in->radius;
+    rs->mass = isnan(o->mass) ? 0 : o->mass;
+    rs->gravity = o->design.cast.gravity;
+    rs->planar = o->planar;
+    bool hanging = o->scenario == ROD_HANG || o->scenario == ROD_PULL || o->scenario == ROD_LIFT;
+    rs->gravity_on = o->gravity || hanging;
+    rs->bend_angle = !isnan(o->bend_angle)   ? o->bend_angle
+                     : hanging && !o->planar ? k_hanging_imperfection
+                                             : 0;
+    if (!isnan(o->bending_stiffness)) {
+        rs->bending_stiffness = rs->bending_stiffness_out = o->bending_stiffness;
+        rs->twist_stiffness = NAN;
+    } else {
+        rs->bending_stiffness = bc_section_bending_stiffness(sec, G);
+        rs->bending_stiffness_out = 3 * G * sec->second_moment_y;
+        rs->twist_stiffness = G * (sec->second_moment + sec->second_moment_y);
+    }
+    if (!isnan(o->weight_per_length))
+        rs->weight_per_length = o->weight_per_length;
+    else
+        rs->weight_per_length =
+            rs->gravity *
+            (m->density * sec->solid_area - o->liquid_density * (sec->solid_area + sec->void_area));
+    if (!(rs->bending_stiffness > 0) || !(rs->bending_stiffness_out > 0) ||
+        !isfinite(rs->weight_per_length))
+        return cli_error(CLI_BAD_INPUT,
+                         "the section gives B = %g N m^2 (out of plane %g N m^2), w = %g N/m: "
+                         "B must be > 0 and w finite",
+                         rs->bending_stiffness, rs->bending_stiffness_out, rs->weight_per_length);
+    if (hanging && !(2 * 3.141592653589793 * rs->tube_radius < o->length))
+        return cli_error(CLI_BAD_INPUT,
+                         "--length %g mm: the hanging scenarios (self-contact of the tube of "
+                         "radius %g mm) need L > 2 pi R = %g mm",
+                         o->length * 1e3, rs->tube_radius * 1e3,
+                         2 * 3.141592653589793 * rs->tube_radius * 1e3);
+    return CLI_OK;
+}
+
+/* The default pressures: up to where the scaling law gives the scenario's kappa_n L, at
+ * most kappa_n R = 1 (the law's fitted range), and kappa_n R = 0.2 for the hanging rods,
+ * whose coils (radius 1 / kappa_n) must hold the tube of radius R. */
+static int default_pressures(const rod_options *o, const bend_input *in, double *p1)
+{
+    static const double kl[] = {2 * 3.141592653589793, 3.65, 30, 10, 30};
+    double k = kl[o->scenario] / o->length;
+    double kr = o->scenario == ROD_FREE || o->scenario == ROD_BLOCK ? 1.0 : 0.2;
+    if (k > kr / in->radius)
+        k = kr / in->radius;
+    if (bc_scaling_pressure(&o->setup.law, k, in->radius, in->shear_modulus, in->h_f, p1, NULL))
+        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
+    return CLI_OK;
+}
+
+static const char *model_name(unsigned m)
+{
+    return m == BEND_ENERGY ? "energy" : m == BEND_FEM ? "fem" : "scaling";
+}
+
+/* The values to trace: kappa_n of the pressures (or as given), or the elongations. */
+static int parameter_values(rod_options *o, const bend_input *in, rod_curvature *curv, rod_run *run)
+{
+    run->pull_pressure = NAN;
+    run->pull_kappa = NAN;
+    double *k = NULL, *p = NULL;
+    int n = 0;
+    if (o->curvature_given) {
+        n = o->nk;
+        k = linspace(o->k0, o->k1, n);
+    } else {
+        if (!o->pressure_given) {
+            if (default_pressures(o, in, &o->p1))
+                return CLI_BAD_INPUT;
+            o->p0 = o->scenario == ROD_PULL ? o->p1 : 0;
+            o->np = o->scenario == ROD_PULL ? 1 : 41;
+        }
+        n = o->np;
+        p = linspace(o->p0, o->p1, n);
+        k = malloc(sizeof(double) * (size_t)n);
+        if (!p || !k) {
+            free(p);
+            free(k);
+            return cli_error(CLI_FAILED, "out of memory");
+        }
+        int s = rod_curvature_build(curv, in, o->model, o->p1, p, n);
+        int kept = 0;
+        for (int i = 0; s == CLI_OK && i < n; i++)
+            if (rod_curvature_at(curv, p[i], &k[i]) == CLI_OK)
+                kept++;
+            else
+                break;
+        if (s == CLI_OK && kept < n) {
+            if (kept == 0)
+                s = cli_error(CLI_FAILED,
+                              "the %s model has no equilibrium at P = %g kPa%s%.6g kPa): the rod "
+                              "cannot be inflated there",
+                              model_name(o->model), p[0] / 1e3,
+                              curv->has_limit ? " (its pressure limit point is at P = "
+                                              : " (its curve stops at P = ",
+                              (curv->has_limit ? curv->limit_pressure
+                               : curv->n       ? curv->p[curv->n - 1]
+                                               : 0) /
+                                  1e3);
+            else if (curv->has_limit)
+                cli_warn("the %s model reaches a pressure limit point at P = %.6g kPa: %d of "
+                         "the %d pressures are traced (to P = %.6g kPa)",
+                         model_name(o->model), curv->limit_pressure / 1e3, kept, n,
+                         p[kept - 1] / 1e3);
+            else
+                cli_warn("the %s model's curve ends at P = %.6g kPa: %d of the %d pressures "
+                         "are traced",
+                         model_name(o->model), curv->p[curv->n - 1] / 1e3, kept, n);
+        }
+        if (s) {
+            free(p);
+            free(k);
+            return s;
+        }
+        n = kept;
+    }
+    if (!k)
+        return cli_error(CLI_FAILED, "out of memory");
+    if (o->scenario == ROD_PULL) {
+        run->pull_kappa = k[0];
+        run->pull_pressure = p ? p[0] : NAN;
+        free(k);
+        free(p);
+        run->n = o->elongation_given ? o->nd : 0; /* 0: the default, set once it hangs */
+        run->value = o->elongation_given ? linspace(o->d0, o->d1, o->nd) : NULL;
+        run->pressure = NULL;
+        return CLI_OK;
+    }
+    run->n = n;
+    run->value = k;
+    run->pressure = p;
+    for (int i = 1; i < n; i++)
+        if (!((k[i] - k[i - 1]) * (k[n - 1] - k[0]) > 0))
+            return cli_error(o->curvature_given ? CLI_BAD_INPUT : CLI_FAILED,
+                             "kappa_n is not strictly monotone over the sweep (%g then %g 1/m "
+                             "at points %d and %d): the continuation follows a monotone "
+                             "parameter",
+                             k[i - 1], k[i], i, i + 1);
+    return CLI_OK;
+}
+
+/* The design, as run.json's input (it reloads as a design file). */
+static cJSON *design_json(const bc_design *d)
+{
+    char *text = bc_design_to_json(d);
+    cJSON *j = cJSON_Parse(text);
+    bc_io_free(text);
+    return j ? j : cJSON_CreateObject();
+}
+
+/* The ranges asked for, resolved (the rod's properties are in the results). */
+static cJSON *options_json(const rod_options *o)
+{
+    cJSON *r = cJSON_CreateObject();
+    cJSON_AddStringToObject(r, "scenario", rod_scenario_name(o->scenario));
+    cJSON_AddStringToObject(r, "mode", rod_mode_name(o->mode));
+    cJSON_AddNumberToObject(r, "length", o->length);
+    cJSON_AddNumberToObject(r, "segments", o->segments);
+    if (o->curvature_given) {
+        double v[3] = {o->k0, o->k1, o->nk};
+        cJSON_AddItemToObject(r, "natural_curvature", cJSON_CreateDoubleArray(v, 3));
+    } else {
+        double v[3] = {o->p0, o->p1, o->np};
+        cJSON_AddStringToObject(r, "model", model_name(o->model));
+        cJSON_AddItemToObject(r, "pressure", cJSON_CreateDoubleArray(v, 3));
+        cJSON_AddNumberToObject(r, "prefactor", o->setup.law.prefactor);
+        cJSON_AddNumberToObject(r, "exponent", o->setup.law.exponent);
+    }
+    if (o->elongation_given) {
+        double v[3] = {o->d0, o->d1, o->nd};
+        cJSON_AddItemToObject(r, "elongation", cJSON_CreateDoubleArray(v, 3));
+    }
+    return r;
+}
+
+int bc_cmd_rod(int argc, char **argv)
+{
+    static rod_options o;
+    memset(&o, 0, sizeof o);
+    bend_setup_init(&o.setup);
+    o.scenario = -1;
+    o.model = BEND_SCALING;
+    o.length = 0.1;
+    o.segments = 100;
+    o.bending_stiffness = o.weight_per_length = o.mass = o.bend_angle = NAN;
+    int s = parse(argc, argv, &o);
+    if (s < 0)
+        return CLI_OK;
+    if (s)
+        return s;
+    static bend_input in;
+    memset(&in, 0, sizeof in);
+    static bc_section sec;
+    if ((s = bend_setup_build(&o.setup, &o.design.cast, &in)) ||
+        (s = bend_setup_section(&o.setup, &in, &sec)))
+        return s;
+    rod_setup rs;
+    if ((s = make_setup(&o, &in, &sec, &rs)))
+        return s;
+    static rod_curvature curv;
+    static rod_run run;
+    memset(&curv, 0, sizeof curv);
+    memset(&run, 0, sizeof run);
+    run.mode = o.mode;
+    s = parameter_values(&o, &in, &curv, &run);
+    if (s == CLI_OK) {
+        /* Shapes along the loading path for the pictures and ParaView, when written. */
+        int shapes = o.out_dir ? (int)fmin(41, fmax(2, 4e6 / (3.0 * (o.segments + 1)))) : 0;
+        s = rod_run_trace(&rs, o.curvature_given ? NULL : &curv, shapes, &run);
+    }
+    if (s == CLI_OK) {
+        rod_report rep = {&rs,
+                          &run,
+                          &in,
+                          &sec,
+                          o.curvature_given ? "given" : model_name(o.model),
+                          !isnan(o.bending_stiffness),
+                          !isnan(o.weight_per_length),
+                          o.curvature_given,
+                          o.liquid_density,
+                          in.flags | (o.curvature_given ? 0u : curv.flags)};
+        if (o.out_dir)
+            s = rod_report_write(o.out_dir, argc, argv, design_json(&o.design), options_json(&o),
+                                 &rep);
+        if (s == CLI_OK)
+            rod_report_print(o.format, &rep);
+    }
+    rod_run_free(&run);
+    rod_curvature_free(&curv);
+    return s;
+}

@@ -1,0 +1,505 @@
+/* The rod command's scenarios in the engine's terms.
+ *
+ * Frames (rod.h): the rod bends towards its first director d1 = def.normal, away from the
+ * membrane, with the natural curvature about d2; its bending stiffness there is
+ * B = 3 G I_x (I_x about the section's horizontal axis, the membrane on top), and about
+ * d1 it is 3 G I_y.
+ *   free   clamped at the origin along +x, d1 = +y: the bend rises towards +y; with
+ *          --gravity the weight acts along -y.
+ *   block  the same clamp, and a rigid frictionless plate y = R (normal -y): the centerline
+ *          of the tube of radius R keeps y <= 0, the straight rod's height, so the plate is
+ *          the load cell at the tip's rest height; force = the plate's normal force.
+ *   hang   clamped at the origin pointing down (-y), d1 = +x, under its weight (-y), with
+ *          self-contact of the tube; contraction l / L with l = |tip - origin|.
+ *   pull   hang at the fixed pressure, then the end's height is held (a grip closing on
+ *          it) and moved down by the elongation; force = the grip's pull, -reaction_y.
+ *   lift   hang with a mass M at the end (a dead force -M g along y); lift = the tip's
+ *          rise over its height at kappa_n = 0.
+ * In 3D a hanging rod's planar branch loses its stability to out-of-plane modes (Miller et
+ * al. 2014) without a fold, so continuation would stay on it; a small bend angle beta (the
+ * membrane turned about the axis, --bend-angle) is the imperfection that puts the rod on
+ * the branch it takes, coiling out of the plane.
+ * Every run starts straight at kappa_n = 0 with the loads switched on there, then
+ * follows the parameter by the engine's pseudo-arclength continuation, so that the
+ * branch is the one reached by inflating from rest. */
+#include "rod_scenarios.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const k_names[] = {"free", "block", "hang", "pull", "lift"};
+
+const char *rod_scenario_name(int scenario)
+{
+    return scenario >= 0 && scenario < 5 ? k_names[scenario] : "?";
+}
+
+int rod_scenario_find(const char *name)
+{
+    for (int k = 0; k < 5; k++)
+        if (strcmp(name, k_names[k]) == 0)
+            return k;
+    return -1;
+}
+
+static const char *const k_modes[] = {"trace", "sweep", "hysteresis"};
+
+const char *rod_mode_name(int mode) { return mode >= 0 && mode < 3 ? k_modes[mode] : "?"; }
+
+int rod_mode_find(const char *name)
+{
+    for (int k = 0; k < 3; k++)
+        if (strcmp(name, k_modes[k]) == 0)
+            return k;
+    return -1;
+}
+
+/* ---- kappa_n(P) ------------------------------------------------------------------------ */
+
+static int compare_doubles(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int rod_curvature_build(rod_curvature *c, const bend_input *in, unsigned model, double p_max,
+                        const double *want, int n_want)
+{
+    memset(c, 0, sizeof *c);
+    c->model = model;
+    c->law = in->law;
+    c->radius = in->radius;
+    c->shear_modulus = in->shear_modulus;
+    c->h_f = in->h_f;
+    c->monotone = true;
+    c->limit_pressure = NAN;
+    if (model == BEND_SCALING) {
+        for (int i = 0; i < n_want; i++) {
+            double k;
+            /* P = 0 is no use of the law outside its fit: kappa_n = 0 there by definition. */
+            if (bc_scaling_curvature(&c->law, want[i], c->radius, c->shear_modulus, c->h_f, &k,
+                                     want[i] > 0 ? &c->flags : NULL))
+                return cli_error(CLI_BAD_INPUT, "scaling law: %s", bc_last_error());
+        }
+        return CLI_OK;
+    }
+    /* The model on a uniform grid to p_max, which the wanted pressures join (exact there). */
+    int grid = model == BEND_FEM ? 61 : 241, n = grid + n_want;
+    static bend_input local;
+    local = *in;
+    local.pressure = malloc(sizeof(double) * (size_t)n);
+    if (!local.pressure)
+        return cli_error(CLI_FAILED, "out of memory");
+    for (int i = 0; i < grid; i++)
+        local.pressure[i] = p_max * i / (grid - 1);
+    memcpy(local.pressure + grid, want, sizeof(double) * (size_t)n_want);
+    qsort(local.pressure, (size_t)n, sizeof(double), compare_doubles);
+    int m = 0;
+    for (int i = 0; i < n; i++)
+        if (m == 0 || local.pressure[i] > local.pressure[m - 1])
+            local.pressure[m++] = local.pressure[i];
+    local.np = m;
+    local.length = NAN;
+    static bend_result res;
+    int s = bend_run(&local, model, &res);
+    int index = model == BEND_ENERGY ? 1 : 2;
+    bend_curve *curve = &res.curve[index];
+    if (s == CLI_OK && curve->points > 0) {
+        c->n = curve->points;
+        c->p = malloc(sizeof(double) * (size_t)c->n);
+        c->k = malloc(sizeof(double) * (size_t)c->n);
+        if (c->p && c->k) {
+            memcpy(c->p, local.pressure, sizeof(double) * (size_t)c->n);
+            memcpy(c->k, curve->kappa, sizeof(double) * (size_t)c->n);
+        } else {
+            s = cli_error(CLI_FAILED, "out of memory");
+        }
+        c->flags = curve->flags;
+        c->has_limit = curve->has_limit;
+        c->limit_pressure = curve->limit_pressure;
+        for (int i = 1; i < c->n && c->k; i++)
+            if (!(c->k[i] > c->k[i - 1]))
+                c->monotone = false;
+    } else if (s == CLI_OK) {
+        s = cli_error(CLI_FAILED, "%s model: no equilibrium computed (%s)", curve->name,
+                      curve->message);
+    }
+    bend_free(&res);
+    free(local.pressure);
+    return s;
+}
+
+void rod_curvature_free(rod_curvature *c)
+{
+    free(c->p);
+    free(c->k);
+    c->p = c->k = NULL;
+    c->n = 0;
+}
+
+int rod_curvature_at(const rod_curvature *c, double p, double *kappa)
+{
+    if (c->model == BEND_SCALING) {
+        if (bc_scaling_curvature(&c->law, p, c->radius, c->shear_modulus, c->h_f, kappa, NULL))
+            return cli_error(CLI_BAD_INPUT, "scaling law: %s", bc_last_error());
+        return CLI_OK;
+    }
+    for (int i = 0; i < c->n; i++) {
+        if (p == c->p[i]) {
+            *kappa = c->k[i];
+            return CLI_OK;
+        }
+        if (i > 0 && p < c->p[i]) {
+            double t = (p - c->p[i - 1]) / (c->p[i] - c->p[i - 1]);
+            *kappa = c->k[i - 1] + t * (c->k[i] - c->k[i - 1]);
+            return CLI_OK;
+        }
+    }
+    return CLI_FAILED;
+}
+
+double rod_curvature_pressure(const rod_curvature *c, double kappa)
+{
+    if (!c || !isfinite(kappa))
+        return NAN;
+    if (c->model == BEND_SCALING) {
+        double p;
+        if (kappa == 0)
+            return 0;
+        if (kappa < 0 ||
+            bc_scaling_pressure(&c->law, kappa, c->radius, c->shear_modulus, c->h_f, &p, NULL))
+            return NAN;
+        return p;
+    }
+    if (!c->monotone)
+        return NAN;
+    for (int i = 1; i < c->n; i++)
+        if (kappa >= c->k[i - 1] && kappa <= c->k[i]) {
+            double t = (kappa - c->k[i - 1]) / (c->k[i] - c->k[i - 1]);
+            return c->p[i - 1] + t * (c->p[i] - c->p[i - 1]);
+        }
+    return NAN;
+}
+
+/* ---- the engine's definition ----------------------------------------------------------- */
+
+static void set3(double v[3], double x, double y, double z)
+{
+    v[0] = x;
+    v[1] = y;
+    v[2] = z;
+}
+
+bc_rod_def rod_setup_def(const rod_setup *s)
+{
+    bc_rod_def d = bc_rod_def_default();
+    d.length = s->length;
+    d.segments = s->segments;
+    d.bending_stiffness = s->bending_stiffness_out;
+    d.bending_stiffness_2 = s->bending_stiffness;
+    d.twist_stiffness = s->twist_stiffness;
+    d.kappa_n = 0;
+    d.bend_angle = s->bend_angle;
+    d.planar = s->planar ? 1 : 0;
+    d.tube_radius = s->tube_radius;
+    d.start = BC_ROD_CLAMPED;
+    d.end = BC_ROD_FREE;
+    d.param = BC_ROD_PARAM_CURVATURE;
+    set3(d.origin, 0, 0, 0);
+    /* A liquid denser than the rod makes it float: the net weight then points up. */
+    double w = s->gravity_on ? s->weight_per_length : 0;
+    d.weight_per_length = fabs(w);
+    set3(d.gravity, 0, w < 0 ? 1 : -1, 0);
+    bool hanging = s->scenario == ROD_HANG || s->scenario == ROD_PULL || s->scenario == ROD_LIFT;
+    if (hanging) {
+        set3(d.tangent, 0, -1, 0);
+        set3(d.normal, 1, 0, 0);
+        d.self_contact = 1;
+    } else {
+        set3(d.tangent, 1, 0, 0);
+        set3(d.normal, 0, 1, 0);
+    }
+    if (s->scenario == ROD_BLOCK) {
+        d.plane_contact = 1;
+        set3(d.plane_point, 0, s->tube_radius, 0);
+        set3(d.plane_normal, 0, -1, 0);
+    }
+    if (s->scenario == ROD_LIFT)
+        set3(d.end_force, 0, -s->mass * s->gravity, 0);
+    return d;
+}
+
+/* ---- the runs ---------------------------------------------------------------------------- */
+
+static void add_stats(bc_rod_stats *sum, const bc_rod_stats *st)
+{
+    sum->iterations += st->iterations;
+    sum->steps += st->steps;
+    sum->rejected += st->rejected;
+    sum->folds += st->folds;
+    sum->residual = st->residual;
+    sum->time_s += st->time_s;
+    sum->status = st->status;
+}
+
+static bool point_finite(const bc_rod_point *p)
+{
+    double v[] = {p->param,     p->kappa_n,         p->tip[0],      p->tip[1], p->tip[2],
+                  p->tip_angle, p->end_reaction[1], p->plane_force, p->energy, p->residual};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+        if (!isfinite(v[i]))
+            return false;
+    return true;
+}
+
+static const char *param_unit(int scenario)
+{
+    return scenario == ROD_PULL ? "m (elongation)" : "1/m (kappa_n)";
+}
+
+/* A failed call: what it aimed at, the last converged state (last, if known) and the
+ * statistics. */
+static int failure(rod_run *run, const rod_setup *s, const bc_rod_point *last, int status,
+                   double target, const char *what)
+{
+    char state[256] = "no converged state on the way";
+    if (last && last->converged && point_finite(last))
+        snprintf(state, sizeof state,
+                 "the last converged state is at %g %s: kappa_n = %g 1/m, tip (%.6g, %.6g, "
+                 "%.6g) mm, residual %.3g",
+                 last->param, param_unit(s->scenario), last->kappa_n, last->tip[0] * 1e3,
+                 last->tip[1] * 1e3, last->tip[2] * 1e3, last->residual);
+    const bc_rod_stats *st = &run->stats;
+    snprintf(run->message, sizeof run->message,
+             "%s scenario: %s towards %g %s failed (%s: %s); %s; solver: %d iterations, %d "
+             "steps, %d rejected, %d folds, last residual %.3g, %.3g s",
+             rod_scenario_name(s->scenario), what, target, param_unit(s->scenario),
+             bc_status_name(status), bc_last_error(), state, st->iterations, st->steps,
+             st->rejected, st->folds, st->residual, st->time_s);
+    return status == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED;
+}
+
+/* Switch the loads on at kappa_n = 0; for pull, inflate and close the grip. */
+static int prepare(bc_rod *rod, const rod_setup *s, rod_run *run, bool record)
+{
+    bc_rod_point pt;
+    bc_rod_stats st;
+    memset(&pt, 0, sizeof pt);
+    memset(&st, 0, sizeof st);
+    int status = bc_rod_solve(rod, 0, &pt, &st);
+    add_stats(&run->stats, &st);
+    if (status != BC_OK)
+        return failure(run, s, &pt, status, 0, "switching the loads on");
+    if (record)
+        memcpy(run->reference_tip, pt.tip, sizeof pt.tip);
+    if (s->scenario != ROD_PULL)
+        return CLI_OK;
+    status = bc_rod_solve(rod, run->pull_kappa, &pt, &st);
+    add_stats(&run->stats, &st);
+    if (status != BC_OK)
+        return failure(run, s, &pt, status, run->pull_kappa, "inflating the hanging rod");
+    if (record)
+        memcpy(run->hang_tip, pt.tip, sizeof pt.tip);
+    static const int fix[3] = {0, 1, 0};
+    static const double down[3] = {0, -1, 0};
+    if ((status = bc_rod_set_end_fix(rod, fix)) != BC_OK ||
+        (status = bc_rod_set_param(rod, BC_ROD_PARAM_END_POSITION, down)) != BC_OK)
+        return failure(run, s, &pt, status, 0, "closing the grip");
+    return CLI_OK;
+}
+
+static double value_pressure(const rod_setup *s, const rod_run *run, const rod_curvature *c,
+                             double param)
+{
+    if (s->scenario == ROD_PULL)
+        return run->pull_pressure;
+    if (!run->pressure)
+        return NAN;
+    for (int j = 0; j < run->n; j++)
+        if (fabs(param - run->value[j]) <= 1e-12 * fabs(run->value[j]) + 1e-300)
+            return run->pressure[j];
+    return rod_curvature_pressure(c, param);
+}
+
+static int record(rod_run *run, const rod_setup *s, const rod_curvature *c)
+{
+    for (int i = 0; i < run->count; i++) {
+        const bc_rod_point *p = &run->point[i];
+        if (!point_finite(p))
+            return failure(run, s, i > 0 ? &run->point[i - 1] : NULL, BC_ERR_NO_CONVERGENCE,
+                           p->param, "the engine returned a non-finite state; tracing");
+        run->point_pressure[i] = value_pressure(s, run, c, p->param);
+        if (isfinite(p->force_balance) && p->force_balance > run->max_force_balance)
+            run->max_force_balance = p->force_balance;
+        if (isfinite(p->moment_balance) && p->moment_balance > run->max_moment_balance)
+            run->max_moment_balance = p->moment_balance;
+    }
+    return CLI_OK;
+}
+
+/* pull without --elongation: from 0 to 90% of the slack L - l of the hanging rod. */
+static int default_elongation(const rod_setup *s, rod_run *run)
+{
+    double l = fabs(run->hang_tip[1]), slack = s->length - l;
+    if (!(slack > 1e-3 * s->length)) {
+        snprintf(run->message, sizeof run->message,
+                 "pull scenario: the rod hangs nearly straight at kappa_n = %g 1/m (l/L = %.6f): "
+                 "give the elongation, --elongation D0:D1:N",
+                 run->pull_kappa, l / s->length);
+        return CLI_BAD_INPUT;
+    }
+    run->n = 21;
+    run->value = malloc(sizeof(double) * (size_t)run->n);
+    if (!run->value)
+        return cli_error(CLI_FAILED, "out of memory");
+    for (int i = 0; i < run->n; i++)
+        run->value[i] = 0.9 * slack * i / (run->n - 1);
+    return CLI_OK;
+}
+
+static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_run *run)
+{
+    int status = prepare(rod, s, run, true);
+    if (status)
+        return status;
+    if (run->n == 0 && (status = default_elongation(s, run)))
+        return status;
+    run->capacity = 4 * run->n + 200;
+    run->point = calloc((size_t)run->capacity, sizeof *run->point);
+    run->point_pressure = calloc((size_t)run->capacity, sizeof(double));
+    if (!run->point || !run->point_pressure)
+        return cli_error(CLI_FAILED, "out of memory for %d points", run->capacity);
+    bc_rod_point pt;
+    bc_rod_stats st;
+    memset(&pt, 0, sizeof pt);
+    memset(&st, 0, sizeof st);
+    /* From the start (0) to the first value, unrecorded, unless it is there already. */
+    if (run->value[0] != 0) {
+        status = bc_rod_solve(rod, run->value[0], &pt, &st);
+        add_stats(&run->stats, &st);
+        if (status != BC_OK)
+            return failure(run, s, &pt, status, run->value[0], "the solve");
+    }
+    if (run->n == 1) {
+        if ((status = bc_rod_current(rod, &run->point[0])) != BC_OK)
+            return failure(run, s, NULL, status, run->value[0], "reading the state");
+        run->count = 1;
+    } else if (run->mode == ROD_MODE_TRACE) {
+        memset(&st, 0, sizeof st);
+        status = bc_rod_trace(rod, run->value, run->n, run->capacity, run->point, &run->count, &st);
+        add_stats(&run->stats, &st);
+        if (status != BC_OK)
+            return failure(run, s, run->count > 0 ? &run->point[run->count - 1] : NULL, status,
+                           run->value[run->n - 1], "the trace");
+    } else {
+        /* Quasi-static loading up the values, and for hysteresis back down them. */
+        int passes = run->mode == ROD_MODE_HYSTERESIS ? 2 : 1;
+        double *down = malloc(sizeof(double) * (size_t)run->n);
+        if (!down)
+            return cli_error(CLI_FAILED, "out of memory");
+        for (int i = 0; i < run->n - 1; i++)
+            down[i] = run->value[run->n - 2 - i];
+        for (int pass = 0; pass < passes && status == BC_OK; pass++) {
+            const double *v = pass == 0 ? run->value : down;
+            int nv = pass == 0 ? run->n : run->n - 1, more = 0;
+            memset(&st, 0, sizeof st);
+            status = bc_rod_sweep(rod, v, nv, run->capacity - run->count, run->point + run->count,
+                                  &more, &st);
+            run->count += more;
+            add_stats(&run->stats, &st);
+            if (status != BC_OK)
+                status = failure(run, s, run->count > 0 ? &run->point[run->count - 1] : NULL,
+                                 status, v[nv - 1], pass == 0 ? "the sweep" : "the sweep back");
+        }
+        free(down);
+        if (status)
+            return status;
+    }
+    if (run->count >= run->capacity)
+        cli_warn("%d points recorded, the most kept: the curve may stop short of %g %s", run->count,
+                 run->value[run->n - 1], param_unit(s->scenario));
+    bc_rod_get_info(rod, &run->info);
+    return record(run, s, c);
+}
+
+/* Shapes along the loading path: each chosen value solved in turn from the last. */
+static int shape_pass(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_run *run,
+                      int wanted)
+{
+    int status = prepare(rod, s, run, false);
+    if (status)
+        return status;
+    int m = wanted < run->n ? wanted : run->n;
+    run->shape_points = s->segments + 1;
+    size_t per = (size_t)run->shape_points * 3;
+    run->shape_xyz = malloc(sizeof(double) * per * (size_t)m);
+    run->shape_value = malloc(sizeof(double) * (size_t)m);
+    run->shape_pressure = malloc(sizeof(double) * (size_t)m);
+    run->shape_stable = malloc(sizeof(int) * (size_t)m);
+    if (!run->shape_xyz || !run->shape_value || !run->shape_pressure || !run->shape_stable)
+        return cli_error(CLI_FAILED, "out of memory for %d shapes of %d points", m,
+                         run->shape_points);
+    for (int k = 0; k < m; k++) {
+        int j = m == 1 ? run->n - 1 : (int)((long)k * (run->n - 1) / (m - 1));
+        bc_rod_point pt;
+        bc_rod_stats st;
+        memset(&pt, 0, sizeof pt);
+        memset(&st, 0, sizeof st);
+        status = bc_rod_solve(rod, run->value[j], &pt, &st);
+        add_stats(&run->stats, &st);
+        if (status != BC_OK)
+            return failure(run, s, &pt, status, run->value[j], "the solve for the shapes");
+        double *xyz = run->shape_xyz + per * (size_t)k;
+        if ((status = bc_rod_centerline(rod, xyz, run->shape_points)) != BC_OK)
+            return failure(run, s, &pt, status, run->value[j], "reading the centerline");
+        for (size_t q = 0; q < per; q++)
+            if (!isfinite(xyz[q]))
+                return failure(run, s, &pt, BC_ERR_NO_CONVERGENCE, run->value[j],
+                               "the engine returned a non-finite centerline; the solve");
+        run->shape_value[k] = run->value[j];
+        run->shape_pressure[k] = value_pressure(s, run, c, run->value[j]);
+        run->shape_stable[k] = pt.stable;
+        run->shapes = k + 1;
+    }
+    return CLI_OK;
+}
+
+int rod_run_trace(const rod_setup *s, const rod_curvature *c, int shapes, rod_run *run)
+{
+    memset(&run->stats, 0, sizeof run->stats);
+    bc_rod_def def = rod_setup_def(s);
+    bc_rod *rod = NULL;
+    int status = bc_rod_create(&def, &rod);
+    if (status != BC_OK)
+        return cli_error(status == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "rod: %s",
+                         bc_last_error());
+    status = trace(rod, s, c, run);
+    bc_rod_destroy(rod);
+    rod = NULL;
+    if (status == CLI_OK && shapes > 0) {
+        if ((status = bc_rod_create(&def, &rod)) != BC_OK)
+            return cli_error(CLI_FAILED, "rod: %s", bc_last_error());
+        status = shape_pass(rod, s, c, run, shapes);
+        bc_rod_destroy(rod);
+    }
+    if (status && run->message[0])
+        cli_error(status, "%s", run->message);
+    return status;
+}
+
+void rod_run_free(rod_run *run)
+{
+    free(run->value);
+    free(run->pressure);
+    free(run->point);
+    free(run->point_pressure);
+    free(run->shape_xyz);
+    free(run->shape_value);
+    free(run->shape_pressure);
+    free(run->shape_stable);
+    run->point = NULL;
+    run->value = run->pressure = NULL;
+    run->point_pressure = run->shape_xyz = run->shape_value = run->shape_pressure = NULL;
+    run->shape_stable = NULL;
+}

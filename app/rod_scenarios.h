@@ -1,0 +1,132 @@
+/* The paper's rod experiments as the rod command runs them (Jones et al. 2021, Figs. 3c-d,
+ * 4a-f): an actuator as a Kirchhoff rod (rod.h) whose natural curvature kappa_n(P) comes
+ * from an inflation model, set up as a floating or gravity-loaded cantilever (free), a
+ * cantilever blocked by a plate at its tip (block), a muscle hanging from a clamp (hang),
+ * pulled down at its end (pull), or lifting a mass (lift); and what the command prints
+ * and writes. The physics is in the library: here only the set-up and the bookkeeping. */
+#ifndef BC_APP_ROD_SCENARIOS_H
+#define BC_APP_ROD_SCENARIOS_H
+
+#include "bend_options.h"
+#include "cli.h"
+
+#include "bubblecast/io.h"
+#include "bubblecast/rod.h"
+#include "bubblecast/section.h"
+
+typedef enum rod_scenario { ROD_FREE, ROD_BLOCK, ROD_HANG, ROD_PULL, ROD_LIFT } rod_scenario;
+
+/* How the values are followed: the equilibrium branch through its folds, stable and
+ * unstable parts (bc_rod_trace); quasi-static loading, jumping at a fold to the stable
+ * state an experiment reaches (bc_rod_sweep); the same up the values and back down. */
+typedef enum rod_mode { ROD_MODE_TRACE, ROD_MODE_SWEEP, ROD_MODE_HYSTERESIS } rod_mode;
+
+/* "trace", "sweep", "hysteresis" */
+const char *rod_mode_name(int mode);
+int rod_mode_find(const char *name);
+
+/* "free", "block", ... */
+const char *rod_scenario_name(int scenario);
+/* The scenario of a name, or -1. */
+int rod_scenario_find(const char *name);
+
+/* kappa_n(P): the scaling law in closed form, or an inflation model's curve tabulated on a
+ * pressure grid (increasing), inverted by interpolation for the pressure at a fold. */
+typedef struct rod_curvature {
+    unsigned model;        ///< BEND_SCALING, BEND_ENERGY or BEND_FEM
+    bc_scaling_law law;    ///< the scaling law's constants
+    double radius;         ///< [m]
+    double shear_modulus;  ///< [Pa]
+    double h_f;            ///< [m]
+    int n;                 ///< tabulated points (energy, fem)
+    double *p, *k;         ///< [Pa], [1/m]
+    bool monotone;         ///< k strictly increases with p (the inversion is defined)
+    bool has_limit;        ///< the model's curve ends at a pressure limit point
+    double limit_pressure; ///< [Pa]
+    unsigned flags;        ///< BC_FLAG_* of the model
+} rod_curvature;
+
+/* Tabulate the model up to p_max (for the scaling law nothing is computed), with the
+ * pressures of want (n_want, increasing) among the grid so that they are exact. */
+int rod_curvature_build(rod_curvature *c, const bend_input *in, unsigned model, double p_max,
+                        const double *want, int n_want);
+void rod_curvature_free(rod_curvature *c);
+/* kappa_n at P [1/m]; CLI_FAILED beyond the model's curve. */
+int rod_curvature_at(const rod_curvature *c, double p, double *kappa);
+/* The pressure at kappa_n [Pa], NaN where it cannot be inverted. */
+double rod_curvature_pressure(const rod_curvature *c, double kappa);
+
+/* What the rod is made of and how it is held. */
+typedef struct rod_setup {
+    int scenario;             ///< rod_scenario
+    double length;            ///< L [m]
+    int segments;             ///< N
+    double bending_stiffness; ///< B of the bend (about d2, the section's horizontal axis) [N m^2]
+    double bending_stiffness_out; ///< B about d1 (out of the bending plane) [N m^2]
+    double twist_stiffness;       ///< C [N m^2], NaN: the engine's default
+    double weight_per_length;     ///< net weight, weight minus buoyancy [N/m] (< 0: it floats)
+    double tube_radius;           ///< outer radius R [m]
+    double mass;                  ///< lift: the hanging mass [kg]
+    double gravity;               ///< g [m/s^2]
+    double bend_angle;            ///< beta: the bend's direction in the section [rad]
+    bool planar;
+    bool gravity_on; ///< the weight acts (free, block: --gravity)
+} rod_setup;
+
+/* The engine's definition for the scenario, at kappa_n = 0. */
+bc_rod_def rod_setup_def(const rod_setup *s);
+
+/* One run: the parameter values traced (kappa_n, or the elongation for pull), the
+ * equilibria recorded, the solver's statistics, and shapes along the loading path. */
+typedef struct rod_run {
+    int mode;             ///< rod_mode
+    int n;                ///< parameter values
+    double *value;        ///< kappa_n [1/m] or elongation [m] to trace
+    double *pressure;     ///< pressure of each value [Pa] (NaN: kappa_n given directly)
+    double pull_kappa;    ///< pull: kappa_n of the fixed pressure [1/m]
+    double pull_pressure; ///< pull: the fixed pressure [Pa] (NaN if kappa_n given)
+    int count, capacity;  ///< points recorded (crossings and folds, in the order met)
+    bc_rod_point *point;
+    double *point_pressure;  ///< per point [Pa] (NaN: unknown)
+    double reference_tip[3]; ///< tip at kappa_n = 0 (the lift's reference) [m]
+    double hang_tip[3];      ///< pull: tip when the grip closes [m]
+    bc_rod_stats stats;      ///< summed over the calls
+    double max_force_balance, max_moment_balance;
+    int shapes;             ///< shapes kept
+    int shape_points;       ///< N + 1
+    double *shape_xyz;      ///< shapes * (N + 1) * 3 [m]
+    double *shape_value;    ///< parameter of each shape
+    double *shape_pressure; ///< [Pa] or NaN
+    int *shape_stable;
+    bc_rod_info info;
+    char message[1024]; ///< why a run failed
+} rod_run;
+
+/* Trace the scenario over run->value (set by the caller, with pressures). shapes > 0 also
+ * solves up to that many values along the loading path (first crossing) and keeps their
+ * centerlines. CLI_OK, CLI_FAILED (message set), or CLI_BAD_INPUT for a definition the
+ * engine refuses. curvature inverts the fold pressures (NULL: none). */
+int rod_run_trace(const rod_setup *s, const rod_curvature *curvature, int shapes, rod_run *run);
+void rod_run_free(rod_run *run);
+
+/* Everything the outputs need. */
+typedef struct rod_report {
+    const rod_setup *setup;
+    const rod_run *run;
+    const bend_input *in;      ///< the section's wall (NULL if none was built)
+    const bc_section *section; ///< (NULL if none)
+    const char *model;         ///< "scaling", "energy", "fem" or "given"
+    bool stiffness_given, weight_given, curvature_given;
+    double liquid_density; ///< [kg/m^3]
+    unsigned flags;
+} rod_report;
+
+cJSON *rod_report_json(const rod_report *r);
+void rod_report_print(cli_format format, const rod_report *r);
+/* --out DIR: rod.csv, rod.json, the plots, the shapes, the VTK centerlines, and run.json
+ * with input (the design, taken) as its resolved input and the resolved rod options
+ * (taken) among its results. */
+int rod_report_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
+                     const rod_report *r);
+
+#endif

@@ -1,0 +1,215 @@
+#!/usr/bin/env bash
+# The rod command end to end: the five scenarios, the free arc and the blocked cantilever
+# against their closed forms, the outputs (CSV, plots, shapes, VTK, run.json), bad input.
+set -u
+cli="$1"
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+# Under LeakSanitizer: fontconfig (through cairo's text) keeps its caches to the end on
+# purpose; every other leak still fails the run.
+printf 'leak:libfontconfig\n' > "$tmp/lsan.supp"
+export LSAN_OPTIONS="suppressions=$tmp/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+passed=0 failed=0
+ok() { passed=$((passed + 1)); echo "ok   $1" >&2; }
+bad() { failed=$((failed + 1)); echo "FAIL $1" >&2; }
+# check NAME PYTHON-CODE FILE...: the code sees the parsed JSON of the first file as j.
+check() {
+  local name=$1 code=$2; shift 2
+  if $py - "$@" > "$tmp/pyout" 2>&1 <<PY
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+$code
+PY
+  then ok "$name"; else bad "$name: $(tail -3 "$tmp/pyout")"; fi
+}
+run() {
+  local name=$1 out=$2; shift 2
+  if "$cli" rod "$@" > "$out" 2> "$tmp/err"; then ok "$name runs"
+  else bad "$name runs (exit $?): $(cat "$tmp/err")"; fi
+}
+expect_fail() {
+  local name=$1 code=$2 pattern=$3; shift 4
+  "$cli" "$@" > "$tmp/out" 2> "$tmp/err"; local rc=$?
+  if [ $rc -eq "$code" ] && grep -q -- "$pattern" "$tmp/err" && [ ! -s "$tmp/out" ]; then ok "$name"
+  else bad "$name (exit $rc, stderr: $(cat "$tmp/err"))"; fi
+}
+muscle="--material VPS-16 --radius 1.6mm --hf 0.17mm --length 320mm"
+
+# free, no gravity: the unloaded rod is its arc, kappa L = 0.5 .. 3 (the 3D angle is unsigned,
+# so at most pi): tip at (sin kL / k, (1 - cos kL) / k) to the solver's tolerance (1e-8 L);
+# the tip angle is that of the last segment, at s = L - h/2 (rod.h), within kappa h / 2 of
+# kappa L.
+run "free, natural curvature" "$tmp/free.json" --scenario free --natural-curvature 5:30:6 \
+  --length 100mm --nodes 100 --format json
+check "free: tip on the arc, tip angle kappa L" '
+L, N = 0.1, 100
+assert j["scenario"] == "free" and j["model"] == "given" and len(j["kappa_n"]) == 6
+assert j["pressure"] == [None] * 6 and j["folds"] == [] and all(j["stable"])
+for k, t, a in zip(j["kappa_n"], j["tip"], j["tip_angle"]):
+    assert abs(t[0] - math.sin(k * L) / k) < 1e-8 * L, (k, t)
+    assert abs(t[1] - (1 - math.cos(k * L)) / k) < 1e-8 * L, (k, t)
+    assert abs(t[2]) < 1e-12
+    assert abs(a - k * L) <= 0.5 * k * L / N + 1e-7, (a, k * L)' "$tmp/free.json"
+# In the plane the angle is the signed turn: the arc closes into a circle at kappa L = 2 pi.
+run "free, planar circle" "$tmp/circle.json" --scenario free --planar --natural-curvature \
+  62.83185307179586 --length 100mm --format json
+check "free: the circle closes at kappa L = 2 pi" '
+t, a = j["tip"][0], j["tip_angle"][0]
+assert math.hypot(t[0], t[1]) < 1e-8 * 0.1, t
+assert abs(a - 2 * math.pi * (1 - 0.5 / 100)) < 1e-7, a' "$tmp/circle.json"
+# With its weight (--gravity) the cantilever droops at kappa_n = 0, bends up as P grows.
+run "free, gravity, pressures" "$tmp/fg.json" --scenario free --gravity --pressure 0:40kPa:3 \
+  --format json
+check "free: gravity droops it, pressure lifts it" '
+w, B, L = j["rod"]["weight_per_length"], j["rod"]["bending_stiffness"], j["rod"]["length"]
+assert j["rod"]["gravity"] and w > 0 and j["pressure"] == [0, 20000, 40000]
+y = [t[1] for t in j["tip"]]
+assert y[0] < 0 and all(b > a for a, b in zip(y, y[1:])), y
+# weight per length = g rho A_solid (no liquid) and B = 3 G I_x of the section
+s = j["section"]
+assert abs(w - 9.80665 * 1150 * s["solid_area"]) < 1e-12 * w
+assert abs(B - 3 * s["shear_modulus"] * s["second_moment"]) < 1e-12 * B' "$tmp/fg.json"
+
+# block: at small kappa_n L the force is the linear beam value 3 B kappa_n / (2 L).
+run "block" "$tmp/block.json" --scenario block --natural-curvature 0.2:1:5 --format json
+check "block: force within 1% of 3 B kappa_n / (2 L)" '
+B, L = j["rod"]["bending_stiffness"], j["rod"]["length"]
+assert j["rod"]["plane_contact"] and len(j["force"]) == 5
+for k, f, fl, c in zip(j["kappa_n"], j["force"], j["force_linear"], j["contacts"]):
+    assert abs(fl - 3 * B * k / (2 * L)) < 1e-12 * fl
+    assert abs(f - fl) < 0.01 * fl, (k, f, fl)
+    assert c["plane"] >= 1' "$tmp/block.json"
+
+# hang: the paper's muscle (VPS-16, R = 1.6 mm, h_f = 0.17 mm, L = 320 mm).
+run "hang" "$tmp/hang.json" --scenario hang $muscle --pressure 0:15kPa:4 --format json
+check "hang: contraction and the dimensionless pressure" '
+s, r = j["section"], j["rod"]
+assert r["self_contact"] and r["gravity"] and abs(s["h_f"] - 0.17e-3) < 1e-12
+c, p, d = j["contraction"], j["pressure"], j["dimensionless_pressure"]
+# 1 at P = 0 up to the stretch of the nearly inextensible rod (w L / (2 EA), EA >> B / L^2)
+assert abs(c[0] - 1) < 1e-3 and all(0 < x <= 1 + 1e-3 for x in c) and c[-1] < c[0]
+for pp, dd in zip(p, d):
+    assert abs(dd - pp * s["radius"] / (s["shear_modulus"] * s["h_f"])) < 1e-12 * (dd + 1e-300)
+for t, x in zip(j["tip"], c):
+    assert abs(math.sqrt(sum(v * v for v in t)) / r["length"] - x) < 1e-12' "$tmp/hang.json"
+
+# Quasi-static loading up and back down (--mode hysteresis): one stable point per value.
+run "hang, hysteresis" "$tmp/hyst.json" --scenario hang $muscle --mode hysteresis \
+  --pressure 0:16kPa:5 --format json
+check "hysteresis: up the pressures and back, every point stable" '
+p = j["pressure"]; n = len(j["folds"])
+assert j["mode"] == "hysteresis" and all(j["stable"]) and len(p) == 9, (len(p), n)
+assert p == [0, 4000, 8000, 12000, 16000, 12000, 8000, 4000, 0], p
+c = j["contraction"]; assert abs(c[0] - c[-1]) < 1e-6 and c[4] < c[0]' "$tmp/hyst.json"
+
+# The paper's muscle loaded quasi-statically to 30 kPa coils until its turns touch: the
+# contraction reaches the self-contact limit, 1 - l/L near 0.8 (Fig. 4d); a fold's pressure
+# is the scaling law's inverse at its kappa_n.
+run "hang, sweep to self-contact" "$tmp/coil.json" --scenario hang $muscle --mode sweep \
+  --pressure 0:30kPa:31 --format json
+check "hang: coils to the self-contact limit" '
+s, c = j["section"], j["contraction"]
+assert all(j["stable"]) and c[0] > 0.999 and 0.1 < c[-1] < 0.3, c[-1]
+assert j["contacts"][-1]["self"] > 0 and j["contacts"][0]["self"] == 0
+for f in j["folds"]:
+    P = s["shear_modulus"] * s["h_f"] / s["radius"] * (f["kappa_n"] * s["radius"] ** 2 / (0.52 * s["h_f"])) ** (1 / 3.72)
+    assert abs(f["pressure"] - P) < 1e-9 * P and 0 < f["pressure"] < 30e3' "$tmp/coil.json"
+
+# pull: at a fixed pressure, the force grows with the elongation from 0.
+run "pull" "$tmp/pull.json" --scenario pull $muscle --planar --pressure 15kPa \
+  --elongation 0:3mm:4 --format json
+check "pull: force against elongation" '
+f, e = j["force"], j["elongation"]
+assert e == [0, 0.001, 0.002, 0.003] and set(j["pressure"]) == {15000}
+assert abs(f[0]) < 1e-6 and all(b > a for a, b in zip(f, f[1:])), f
+assert abs(j["tip"][0][1] - j["hang_tip"][1]) < 1e-9' "$tmp/pull.json"
+
+# lift: a mass at the end; the lift is the tip rise over its height at P = 0.
+run "lift" "$tmp/lift.json" --scenario lift $muscle --planar --mass 1g --pressure 0:20kPa:3 \
+  --format json
+check "lift: height against pressure" '
+l, t = j["lift"], j["tip"]
+assert j["rod"]["mass"] == 0.001 and l[0] == 0 and l[-1] > 0
+assert all(abs(x - (tt[1] - j["reference_tip"][1])) < 1e-15 for x, tt in zip(l, t))' "$tmp/lift.json"
+
+# kappa_n(P) from the energy model: the values bend computes, the rod run on them.
+run "free, energy model" "$tmp/en.json" --scenario free --material VPS-16 --radius 1.6mm \
+  --hf 165um --length 40mm --model energy --pressure 0:20kPa:5 --format json
+"$cli" bend --material VPS-16 --radius 1.6mm --hf 165um --model energy --pressure 0:20kPa:5 \
+  --format json > "$tmp/bend.json"
+check "energy model: kappa_n as bend gives it" '
+b = json.load(open(sys.argv[2]))["energy"]["kappa"]
+assert j["model"] == "energy" and len(b) == 5
+assert all(abs(x - y) <= 1e-12 * max(abs(y), 1e-300) for x, y in zip(j["kappa_n"], b)), (j["kappa_n"], b)
+assert j["kappa_n"][-1] > 0 and j["tip_angle"][-1] > 0' "$tmp/en.json" "$tmp/bend.json"
+# In 3D a hanging rod gets a small bend angle, the imperfection that lets it leave the plane.
+check "hang: 3D imperfection 0.01 rad, planar none" '
+assert j["rod"]["bend_angle"] == 0.01 and not j["rod"]["planar"]
+assert json.load(open(sys.argv[2]))["rod"]["bend_angle"] == 0' "$tmp/hang.json" "$tmp/pull.json"
+
+# The outputs of --out, and run.json whose input reloads as a design file.
+if "$cli" rod --scenario block --natural-curvature 0.2:1:3 --out "$tmp/o" > /dev/null 2> "$tmp/err"; then
+  ok "block --out runs"; else bad "block --out: $(cat "$tmp/err")"; fi
+for f in rod.csv rod.json force.svg force.png shapes.svg shapes.png centerlines.vtk.series \
+         centerlines/centerline_0000.vtk centerlines/centerline_0002.vtk run.json; do
+  if [ -s "$tmp/o/$f" ]; then ok "writes $f"; else bad "writes $f"; fi
+done
+if head -1 "$tmp/o/rod.csv" | grep -q '^pressure_Pa,kappa_n_1_per_m,tip_x_m,tip_y_m,tip_z_m,tip_angle_rad,force_N,force_linear_N,'; then
+  ok "rod.csv header has units"; else bad "rod.csv header: $(head -1 "$tmp/o/rod.csv")"; fi
+check "VTK polylines and their series" '
+files = j["files"]; assert len(files) == 3 and files[2]["time"] == 1
+for f in files:
+    text = open(sys.argv[2] + "/" + f["name"]).read().split("\n")
+    assert text[0] == "# vtk DataFile Version 3.0" and text[2] == "ASCII" and text[3] == "DATASET POLYDATA"
+    assert text[4] == "POINTS 101 double" and text[106] == "LINES 1 102"
+    assert text[107].split() == ["101"] + [str(i) for i in range(101)]
+    pts = [list(map(float, l.split())) for l in text[5:106]]
+    assert pts[0] == [0, 0, 0] and abs(pts[-1][0] - 0.1) < 1e-3' "$tmp/o/centerlines.vtk.series" "$tmp/o"
+$py -c "import json; print(json.dumps(json.load(open('$tmp/o/run.json'))['input']))" > "$tmp/design.json"
+if "$cli" rod --scenario free --natural-curvature 10 "$tmp/design.json" --format json > "$tmp/re.json" 2> "$tmp/err"; then
+  ok "run.json input reloads as a design"; else bad "run.json reload: $(cat "$tmp/err")"; fi
+# CSV on stdout: one row per recorded point.
+if [ "$("$cli" rod --scenario free --natural-curvature 0:10:7 --format csv | wc -l)" -eq 8 ]; then
+  ok "csv rows"; else bad "csv rows"; fi
+if "$cli" rod --scenario hang $muscle --planar --pressure 0:10kPa:3 | grep -q 'l/L'; then
+  ok "table"; else bad "table"; fi
+
+expect_fail "scenario required" 2 "--scenario is required" -- rod
+expect_fail "unknown scenario" 2 "--scenario 'float': must be free, block, hang, pull or lift" -- rod --scenario float
+expect_fail "bad pressure range" 2 "--pressure '0:10kPa': expected P or P0:P1:N" -- rod --scenario free --pressure 0:10kPa
+expect_fail "reversed pressures" 2 "--pressure '10kPa:0:5': need 0 <= P0 <= P1" -- rod --scenario free --pressure 10kPa:0:5
+expect_fail "empty range" 2 "--natural-curvature: the range's ends are equal" -- rod --scenario free --natural-curvature 3:3:4
+expect_fail "bad unit" 2 "--length '3kg': unknown unit 'kg' for a length" -- rod --scenario free --length 3kg
+expect_fail "negative length" 2 "--length -3cm: must be > 0 m" -- rod --scenario free --length -3cm
+expect_fail "nodes range" 2 "--nodes '1': the number of segments must be a whole number in \[2, 10000000\]" -- rod --scenario free --nodes 1
+expect_fail "bending stiffness" 2 "--bending-stiffness -1: must be > 0 N m^2" -- rod --scenario free --bending-stiffness -1
+expect_fail "stiffness unit" 2 "unknown unit 'N' for a bending stiffness" -- rod --scenario free --bending-stiffness 3N
+expect_fail "lift needs a mass" 2 "--scenario lift needs --mass M" -- rod --scenario lift
+expect_fail "negative mass" 2 "--mass -2g: must be >= 0 kg" -- rod --scenario lift --mass -2g
+expect_fail "mass without lift" 2 "--mass goes with --scenario lift" -- rod --scenario hang --mass 2g
+expect_fail "pull takes one pressure" 2 "pull takes one pressure" -- rod --scenario pull --pressure 0:10kPa:3
+expect_fail "elongation without pull" 2 "--elongation goes with --scenario pull" -- rod --scenario hang --elongation 0:1mm:3
+expect_fail "gravity when hanging" 2 "--gravity goes with --scenario free or block" -- rod --scenario hang --gravity
+expect_fail "pressure and curvature" 2 "--pressure and --natural-curvature" -- rod --scenario free --pressure 1kPa --natural-curvature 3
+expect_fail "bad mode" 2 "--mode 'jump': must be trace, sweep or hysteresis" -- rod --scenario hang --mode jump
+expect_fail "one model" 2 "the rod takes one model" -- rod --scenario free --model scaling,fem
+expect_fail "too short to hang" 2 "need L > 2 pi R" -- rod --scenario hang --length 10mm
+expect_fail "unknown option" 2 "rod: unknown option '--colour'" -- rod --scenario free --colour red
+expect_fail "bend angle in the plane" 2 "--bend-angle 0.1 rad: the planar rod" -- rod --scenario hang --planar --bend-angle 0.1
+expect_fail "bend angle range" 2 "--bend-angle 4: must be in \[-pi, pi\] rad" -- rod --scenario hang --bend-angle 4
+# A failed computation exits 1 and leaves no --out directory: no fem equilibrium past the
+# section's pressure limit point.
+expect_fail "beyond the fem limit point" 1 "the fem model has no equilibrium at P = 100 kPa" -- \
+  rod --scenario free --material VPS-16 --radius 1.6mm --hf 165um --model fem --pressure 100kPa --out "$tmp/none"
+if [ ! -e "$tmp/none" ]; then ok "nothing written on failure"; else bad "nothing written on failure"; fi
+expect_fail "density with weight" 2 "does not go with --liquid-density" -- rod --scenario free --weight-per-length 0.1 --liquid-density 1000
+# A liquid denser than the rod floats it: the net weight is negative.
+if "$cli" rod --scenario free --gravity --liquid-density 1000kg/m3 --natural-curvature 0 --format json > "$tmp/float.json" 2> "$tmp/err"; then ok "floating rod runs"; else bad "floating rod: $(cat "$tmp/err")"; fi
+check "buoyancy: net weight w = g (rho A_s - rho_l (A_s + A_v))" '
+s, w = j["section"], j["rod"]["weight_per_length"]
+assert abs(w - 9.80665 * (1150 * s["solid_area"] - 1000 * (s["solid_area"] + s["void_area"]))) < 1e-12 * abs(w)
+assert w < 0 and j["tip"][0][1] > 0' "$tmp/float.json"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -45,11 +45,11 @@ static void usage(FILE *out)
             "  --model M           kappa_n(P) from scaling (default), energy or fem\n"
             "  --prefactor C, --exponent A   the scaling law's (default 0.52, 3.72)\n"
             "  --nodes N           N segments (default 100)\n"
-            "  --mode M            trace (default): the equilibrium branch through its\n"
-            "                      folds, stable and unstable parts; sweep: quasi-static\n"
-            "                      loading, jumping at a fold to the stable state an\n"
-            "                      experiment reaches; hysteresis: a sweep up the values\n"
-            "                      and back down\n"
+            "  --mode M            trace (default for free, block): the equilibrium branch\n"
+            "                      through its folds, stable and unstable parts; sweep\n"
+            "                      (default for hang, pull, lift): quasi-static loading,\n"
+            "                      jumping at a fold to the stable state an experiment\n"
+            "                      reaches; hysteresis: a sweep up the values and back down\n"
             "  --bending-stiffness B   B [N m^2] instead of 3 G I of the section\n"
             "  --weight-per-length W   net weight per length [N/m] instead of the section's\n"
             "  --liquid-density RHO    density of a surrounding liquid (buoyancy; default 0)\n"
@@ -82,6 +82,7 @@ typedef struct rod_options {
     bend_setup setup;
     int scenario;
     int mode;
+    bool mode_given;
     double p0, p1;
     int np;
     bool pressure_given;
@@ -137,6 +138,7 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         NEED("--mode", "trace, sweep or hysteresis");
         if ((o->mode = rod_mode_find(v)) < 0)
             return cli_error(CLI_BAD_INPUT, "--mode '%s': must be trace, sweep or hysteresis", v);
+        o->mode_given = true;
     } else if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
         NEED("--pressure", "P or P0:P1:N, e.g. 0:30kPa:41");
         if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", &o->p0, &o->p1, &o->np))
@@ -270,6 +272,12 @@ static int check(const rod_options *o)
 static int parse(int argc, char **argv, rod_options *o)
 {
     int s = bend_parse(argc, argv, "rod", k_flags, usage, &o->design, &o->setup, parse_option, o);
+    /* hanging muscles are loaded as an experiment loads them (a sweep, jumping where the
+     * extended branch folds); free and blocked rods trace their branch */
+    if (!s && !o->mode_given)
+        o->mode = o->scenario == ROD_HANG || o->scenario == ROD_LIFT || o->scenario == ROD_PULL
+                      ? ROD_MODE_SWEEP
+                      : ROD_MODE_TRACE;
     return s ? s : check(o);
 }
 

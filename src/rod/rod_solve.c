@@ -159,12 +159,16 @@ static void grad_param(bc_rod *r, int param, double *gpar)
 
 /* ---------------------------------------------------------------- Newton */
 
+/* Iterations a continuation step's corrector may take (def.max_iterations for solves). */
+#define STEP_ITERATIONS 10
+
 typedef struct corrector {
     int arclength;       /* 0: at fixed p */
     const double *t;     /* tangent (raw) of the constraint */
     double tp;           /* its p component */
     double p_pred;       /* the predictor's p */
     double radius;       /* arclength: largest correction (the metric below), 0: none */
+    int max_it;          /* iterations before giving up, 0: def.max_iterations */
 } corrector;
 
 /* Largest step fraction that keeps rotations under 0.5 rad and displacements under L/5. */
@@ -212,6 +216,7 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
     double res = INFINITY;
     int s;
     int factored = 0; /* the factor holds the Hessian of the previous iterate */
+    double hist[4] = {INFINITY, INFINITY, INFINITY, INFINITY}; /* the last residuals */
     double last_inc = INFINITY; /* largest scaled increment of the last iteration */
     double prev_res = INFINITY;
     for (;;) {
@@ -242,7 +247,11 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
             rod_assemble(r, g, 1, NULL);
             hess = 1;
         }
-        if (it >= d->max_iterations || !isfinite(res)) {
+        /* a step's corrector past c->max_it goes on only while it still converges fast (the
+         * residual down 10x over three iterations) */
+        int stalled = c->max_it > 0 && it >= c->max_it && !(res < 0.1 * hist[(it + 1) % 4]);
+        hist[it % 4] = res;
+        if (it >= d->max_iterations || !isfinite(res) || stalled) {
             r->residual = res;
             *iterations += it;
             return bc_error(BC_ERR_NO_CONVERGENCE,
@@ -539,7 +548,9 @@ static int take_step(bc_rod *r, int param, double p_a, double tp_a, double sigma
         rod_increment(r, r->tan_prev, sigma);
     double p_pred = p_a + sigma * tp_a;
     rod_param_set(r, param, p_pred);
-    corrector c = {1, r->tan_prev, tp_a, p_pred, sigma};
+    /* a continuation step's corrector converges in a few iterations from a good predictor
+     * or not at all: give up early and shorten the step */
+    corrector c = {1, r->tan_prev, tp_a, p_pred, sigma, sigma > 1e-4 ? STEP_ITERATIONS : 0};
     return correct(r, param, &c, its);
 }
 
@@ -604,7 +615,7 @@ static int locate(bc_rod *r, int param, double p_a, double tp_a, double lo, doub
     if (kind == 1) {
         /* finish at exactly p = v */
         rod_param_set(r, param, v);
-        corrector c = {0, NULL, 0, 0, 0};
+        corrector c = {0, NULL, 0, 0, 0, 0};
         s = correct(r, param, &c, its);
     }
     return s;
@@ -655,7 +666,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
     double ps = rod_param_scale(r, param);
     if ((s = update_contacts(r)))
         return s;
-    corrector fixed = {0, NULL, 0, 0, 0};
+    corrector fixed = {0, NULL, 0, 0, 0, 0};
     if ((s = correct(r, param, &fixed, &its))) {
         st->iterations += its;
         return s;
@@ -719,7 +730,10 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             else
                 rod_increment(r, r->tan_prev, sig);
             rod_param_set(r, param, p_t);
-            int ns = correct(r, param, &fixed, &its);
+            corrector nat = {0, NULL, 0, 0, 0, STEP_ITERATIONS};
+            int ns = correct(r, param, &nat, &its);
+            if (getenv("BC_DBG"))
+                fprintf(stderr, "  nat p %.6g -> %.6g ns %d its %d\n", p_a, p_t, ns, its - before);
             int good = ns == BC_OK && !contacts_missing(r);
             if (good && (ns = tangent(r, param, r->tan_prev, tp_a, 1.0)) == BC_OK) {
                 double cg = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
@@ -783,6 +797,8 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             else
                 cosang = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
         }
+        if (getenv("BC_DBG"))
+            fprintf(stderr, "  arc p %.6g ds %.3g ok %d cos %.3f its %d msg %s\n", p_a, ds, ok, cosang, its - before, ok ? "" : bc_last_error());
         if (!ok || (cosang < 0.9 && ds > 4 * d->step_min)) {
             rod_restore(r, r->xs, r->Rs);
             rod_param_set(r, param, p_a);
@@ -1001,7 +1017,7 @@ static int sweep_impl(bc_rod *r, int param, const double *values, int nv, trace_
                       bc_rod_stats *st)
 {
     int its = 0, s;
-    corrector fixed = {0, NULL, 0, 0, 0};
+    corrector fixed = {0, NULL, 0, 0, 0, 0};
     if ((s = update_contacts(r)))
         return s;
     if ((s = correct(r, param, &fixed, &its)))
@@ -1028,6 +1044,7 @@ static int sweep_impl(bc_rod *r, int param, const double *values, int nv, trace_
         rod_param_set(r, param, v);
         if ((s = update_contacts(r)) || (s = minimize(r, param, &its)))
             goto out;
+        r->ds_last = 0; /* the branch after a jump is a new one: steps start afresh */
         if ((s = update_contacts(r)) || (s = correct(r, param, &fixed, &its)))
             goto out;
         st->folds += s == BC_OK ? 0 : 0;
@@ -1053,7 +1070,7 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st)
     rod_apply_held(r);
     if ((s = update_contacts(r)))
         return s;
-    corrector fixed = {0, NULL, 0, 0, 0};
+    corrector fixed = {0, NULL, 0, 0, 0, 0};
     s = correct(r, BC_ROD_PARAM_LOAD, &fixed, &its);
     if (s == BC_OK && r->negative == 0 && !contacts_missing(r)) {
         st->iterations += its;

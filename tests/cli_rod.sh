@@ -38,8 +38,7 @@ muscle="--material VPS-16 --radius 1.6mm --hf 0.17mm --length 320mm"
 
 # free, no gravity: the unloaded rod is its arc, kappa L = 0.5 .. 3 (the 3D angle is unsigned,
 # so at most pi): tip at (sin kL / k, (1 - cos kL) / k) to the solver's tolerance (1e-8 L);
-# the tip angle is that of the last segment, at s = L - h/2 (rod.h), within kappa h / 2 of
-# kappa L.
+# the tip angle, of the tangent at s = L (rod.h), is kappa L.
 run "free, natural curvature" "$tmp/free.json" --scenario free --natural-curvature 5:30:6 \
   --length 100mm --nodes 100 --format json
 check "free: tip on the arc, tip angle kappa L" '
@@ -50,14 +49,14 @@ for k, t, a in zip(j["kappa_n"], j["tip"], j["tip_angle"]):
     assert abs(t[0] - math.sin(k * L) / k) < 1e-8 * L, (k, t)
     assert abs(t[1] - (1 - math.cos(k * L)) / k) < 1e-8 * L, (k, t)
     assert abs(t[2]) < 1e-12
-    assert abs(a - k * L) <= 0.5 * k * L / N + 1e-7, (a, k * L)' "$tmp/free.json"
+    assert abs(a - k * L) < 1e-7, (a, k * L)' "$tmp/free.json"
 # In the plane the angle is the signed turn: the arc closes into a circle at kappa L = 2 pi.
 run "free, planar circle" "$tmp/circle.json" --scenario free --planar --natural-curvature \
   62.83185307179586 --length 100mm --format json
 check "free: the circle closes at kappa L = 2 pi" '
 t, a = j["tip"][0], j["tip_angle"][0]
 assert math.hypot(t[0], t[1]) < 1e-8 * 0.1, t
-assert abs(a - 2 * math.pi * (1 - 0.5 / 100)) < 1e-7, a' "$tmp/circle.json"
+assert abs(a - 2 * math.pi) < 1e-7, a' "$tmp/circle.json"
 # With its weight (--gravity) the cantilever droops at kappa_n = 0, bends up as P grows.
 run "free, gravity, pressures" "$tmp/fg.json" --scenario free --gravity --pressure 0:40kPa:3 \
   --format json

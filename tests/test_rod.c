@@ -557,8 +557,9 @@ static void test_arc_exact(void)
             bc_rod_point p;
             CHECK_OK(bc_rod_current(r, &p));
             double h = 1.0 / d.segments;
-            /* The angle of the last segment (its frame sits at s = L - h/2); modulo 2 pi. */
-            double ang = planar ? ks[i] * (1 - h / 2) : fabs(ks[i]) * (1 - h / 2);
+            /* The angle of the tangent at s = L: kappa L exactly; modulo 2 pi. */
+            double ang = planar ? ks[i] : fabs(ks[i]);
+            (void)h;
             if (planar || ang <= PI)
                 CHECK_ABS(remainder(p.tip_angle - ang, 2 * PI), 0, 1e-12);
             CHECK_OK(bc_rod_solve(r, ks[i], &p, NULL));
@@ -631,7 +632,7 @@ static void test_arc_exact(void)
         CHECK_ABS(pts[8].kappa_n, 2 * PI, 1e-12);
         CHECK_ABS(pts[8].tip[0], 0, 1e-9);
         CHECK_ABS(pts[8].tip[1], 0, 1e-9);
-        CHECK_ABS(pts[8].tip_angle, 2 * PI * (1 - 0.5 / d.segments), 1e-9);
+        CHECK_ABS(pts[8].tip_angle, 2 * PI, 1e-9);
         d.kappa_n = 2 * PI;
         double e = arc_error(r, &d);
         if (!(e < 1e-9))
@@ -1426,6 +1427,62 @@ static void test_no_allocation_in_newton(void)
 }
 
 /* A curvature profile: the natural shape is still stress-free; all ones is no profile. */
+/* Pinned supports: a simply supported beam under a small uniform load sags at midspan by
+ * 5 w L^4 / (384 B) (Euler-Bernoulli; the geometric nonlinearity is O((w L^3 / B)^2)), in
+ * the plane and in 3D (the start a hinge about d2, the end a ball joint); second order in
+ * h. And a rod pinned at the top hangs straight down from its hinge, stable. */
+static void test_pinned(void)
+{
+    const double w = 1e-3, exact = 5.0 * w / 384.0;
+    for (int planar = 1; planar >= 0; planar--) {
+        double err[3], hh[3];
+        for (int k = 0; k < 3; k++) {
+            int n = 50 << k; /* even: a node at midspan */
+            bc_rod_def d = nd_def(n, planar);
+            d.start = BC_ROD_PINNED;
+            d.end = BC_ROD_PINNED;
+            d.end_position[0] = 1, d.end_position[1] = 0, d.end_position[2] = 0;
+            d.weight_per_length = w;
+            bc_rod *r = make(&d);
+            if (!r)
+                return;
+            bc_rod_point p;
+            CHECK_OK(bc_rod_solve(r, 0.0, &p, NULL));
+            check_point(&p, "simply supported");
+            CHECK(p.stable);
+            static double xyz[3 * 201];
+            CHECK_OK(bc_rod_centerline(r, xyz, n + 1));
+            double sag = -xyz[3 * (n / 2) + 1];
+            err[k] = fabs(sag - exact) / exact;
+            hh[k] = 1.0 / n;
+            /* the supports carry w L / 2 each, upwards */
+            CHECK_REL(p.reaction[1], 0.5 * w, 1e-6);
+            CHECK_REL(p.end_reaction[1], 0.5 * w, 1e-6);
+            bc_rod_destroy(r);
+        }
+        double order = test_fit_order(hh, err, 3);
+        fprintf(stderr, "  simply supported, %s: sag errors %.2e %.2e %.2e (N = 50, 100, 200), order %.2f\n",
+                planar ? "planar" : "3D", err[0], err[1], err[2], order);
+        CHECK(err[2] < 1e-4);
+        CHECK(order > 1.8);
+    }
+    /* hanging from a hinge */
+    bc_rod_def d = nd_def(40, 0);
+    d.start = BC_ROD_PINNED;
+    d.tangent[0] = 0.6, d.tangent[1] = -0.8; /* tilted: the hinge lets it swing down */
+    d.normal[0] = 0.8, d.normal[1] = 0.6;
+    d.weight_per_length = 10;
+    bc_rod *r = make(&d);
+    if (!r)
+        return;
+    bc_rod_point p;
+    CHECK_OK(bc_rod_solve(r, 0.0, &p, NULL));
+    CHECK_ABS(p.tip[0], 0, 1e-9);
+    CHECK_REL(p.tip[1], -1, 1e-5); /* stretched by w L / EA */
+    CHECK(p.stable);
+    bc_rod_destroy(r);
+}
+
 static void test_curvature_profile(void)
 {
     enum { N = 40 };
@@ -1482,6 +1539,7 @@ int main(void)
     RUN(test_memory);
     RUN(test_no_allocation_in_newton);
     RUN(test_curvature_profile);
+    RUN(test_pinned);
     RUN(test_self_contact); /* last: it has corrupted the heap of the engine of the day */
     if (g_csv)
         fclose(g_csv);

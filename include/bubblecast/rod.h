@@ -66,8 +66,10 @@ typedef enum bc_rod_param {
 typedef struct bc_rod_def {
     double length;              ///< L [m], typ. 0.32
     int segments;               ///< N, typ. 100 (2..10^7)
-    double bending_stiffness;   ///< B1 = E I about d1 [N m^2], typ. 4.4e-4 (> 0)
-    double bending_stiffness_2; ///< B2 about d2 [N m^2]; NaN: B1, typ. NaN
+    double bending_stiffness;   ///< B1 = E I about d1 [N m^2], typ. 4.4e-4 (> 0); also the
+                                ///< scale of the default penalties and tolerances
+    double bending_stiffness_2; ///< B2 about d2 [N m^2], the axis of the bend at
+                                ///< bend_angle = 0; NaN: B1, typ. NaN
     double twist_stiffness;     ///< C = G J [N m^2]; NaN: 2 B1 / 3 (solid round section,
                                 ///< incompressible: G J = (E / 3) 2 I), typ. NaN
     double stretch_stiffness;   ///< EA [N]; NaN: 1e7 B1 / L^2 (the Kirchhoff limit), typ. NaN
@@ -127,11 +129,13 @@ typedef struct bc_rod_point {
     double param;           ///< value of the continuation parameter
     double kappa_n;         ///< natural curvature [1/m]
     double tip[3];          ///< position of the end, s = L [m]
-    double tip_tangent[3];  ///< d3 of the last segment [-]
-    double tip_angle;       ///< angle turned from the start's tangent to the last segment's
-                            ///< (s = L - h/2): planar mode signed, positive towards the
-                            ///< start's normal d1, summed (beyond pi when the rod coils);
-                            ///< 3D the unsigned angle between the two [rad]
+    double tip_tangent[3];  ///< the tangent at s = L (half a segment past the last one at
+                            ///< the natural strain, the end being moment-free; a clamped
+                            ///< end's own) [-]
+    double tip_angle;       ///< angle turned from the start's tangent to tip_tangent:
+                            ///< planar mode signed, positive towards the start's normal d1,
+                            ///< summed (beyond pi when the rod coils); 3D the unsigned angle
+                            ///< between the two [rad]
     double reaction[3];     ///< force the start's support exerts on the rod [N]
     double end_reaction[3]; ///< force the end's support (held coordinates) exerts [N]
     double plane_force;     ///< total normal force of the plane [N]

@@ -590,6 +590,21 @@ static void end_frame(const bc_rod *r, double F[9])
     rod_mul(E, r->Re0, F);
 }
 
+void rod_end_frame_at_tip(bc_rod *r, double F[9])
+{
+    if (r->def.end == BC_ROD_CLAMPED) {
+        end_frame(r, F);
+        return;
+    }
+    natural_cache(r);
+    double u[3], p[3], E[9];
+    rod_natural_u(r, r->n, u);
+    for (int i = 0; i < 3; i++)
+        p[i] = 0.5 * r->h * u[i];
+    rod_expm(p, E);
+    rod_mul(r->R + 9 * (r->n - 1), E, F);
+}
+
 double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
 {
     const bc_rod_def *d = &r->def;

@@ -139,6 +139,9 @@ int rod_contact_search(bc_rod *r);
 /* The sparse pattern for the current candidates (allocates A; outside Newton). */
 int rod_build_pattern(bc_rod *r);
 
+/* The frame at s = L (see bc_rod_point.tip_tangent). */
+void rod_end_frame_at_tip(bc_rod *r, double F[9]);
+
 /* Moments of the held frames on the rod (spatial) [N m]. */
 void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3]);
 

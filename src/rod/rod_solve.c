@@ -383,9 +383,13 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     p->energy = strain;
     p->param = rod_param_get(r, r->param);
     p->kappa_n = r->kappa_n;
+    /* the frame at s = L: half a segment past the last midpoint at the natural strain (the
+     * moment vanishes at a free or pinned end), or a clamped end's frame */
+    double Rt[9];
+    rod_end_frame_at_tip(r, Rt);
     for (int i = 0; i < 3; i++) {
         p->tip[i] = r->x[3 * n + i];
-        p->tip_tangent[i] = r->R[9 * (n - 1) + 3 * i + 2];
+        p->tip_tangent[i] = Rt[3 * i + 2];
     }
     /* the angle turned: summed in the plane, or between the end tangents in 3D */
     if (d->planar) {
@@ -398,14 +402,17 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
             tot += atan2(cz, cd);
             memcpy(prev, t, sizeof prev);
         }
+        tot += atan2(prev[0] * p->tip_tangent[1] - prev[1] * p->tip_tangent[0],
+                     prev[0] * p->tip_tangent[0] + prev[1] * p->tip_tangent[1]);
         /* positive towards the start's normal d1 */
         double t0[3] = {r->Rc[2], r->Rc[5], r->Rc[8]}, n0[3] = {r->Rc[0], r->Rc[3], r->Rc[6]};
         double z = t0[0] * n0[1] - t0[1] * n0[0];
         p->tip_angle = z >= 0 ? tot : -tot;
     } else {
-        double c = r->Rc[2] * p->tip_tangent[0] + r->Rc[5] * p->tip_tangent[1] +
-                   r->Rc[8] * p->tip_tangent[2];
-        p->tip_angle = acos(c > 1 ? 1 : (c < -1 ? -1 : c));
+        double t0[3] = {r->Rc[2], r->Rc[5], r->Rc[8]}, cr[3];
+        cross3(t0, p->tip_tangent, cr);
+        double c = t0[0] * p->tip_tangent[0] + t0[1] * p->tip_tangent[1] + t0[2] * p->tip_tangent[2];
+        p->tip_angle = atan2(sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]), c);
     }
     /* Supports: the gradient of the potential at a held DOF is what the support exerts
      * (positions: forces; frames: moments). The start's reaction sums nodes 0 (and 1 for

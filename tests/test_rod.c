@@ -1483,6 +1483,52 @@ static void test_pinned(void)
     bc_rod_destroy(r);
 }
 
+/* Properties along the rod. A tip load P on a cantilever of stiffness B(s) = B (1 + s/L)
+ * deflects by P int (L - s)^2 / B(s) ds = (P L^3 / B) (4 ln 2 - 5/2) (small P: linear); an
+ * intrinsic curvature c s / L^2 gives the unloaded tip angle c / 2; a weight w (1 + s / L)
+ * loads the clamp with 3 w L / 2. */
+static void test_profiles(void)
+{
+    enum { N = 200 };
+    static double kp[N + 1], ip[3 * (N + 1)], wp[N + 1];
+    for (int j = 0; j <= N; j++) {
+        double sj = (double)j / N;
+        kp[j] = 1 + sj;
+        ip[3 * j] = 0, ip[3 * j + 1] = 0.8 * sj, ip[3 * j + 2] = 0;
+        wp[j] = 1 + sj;
+    }
+    for (int planar = 1; planar >= 0; planar--) {
+        bc_rod_def d = nd_def(N, planar);
+        d.stiffness_profile = kp;
+        d.end_force[1] = -1e-4;
+        bc_rod_point p;
+        if (solve_def(&d, &p) == BC_OK)
+            CHECK_REL(-p.tip[1], 1e-4 * (4 * log(2.0) - 2.5), 1e-4);
+        bc_rod_def e = nd_def(N, planar);
+        e.intrinsic_profile = ip;
+        bc_rod *r = make(&e);
+        if (r) {
+            CHECK_OK(bc_rod_current(r, &p));
+            CHECK_ABS(p.tip_angle, 0.4, 1e-5);
+            CHECK_ABS(p.energy, 0, 1e-14); /* the natural shape: no strain */
+            bc_rod_destroy(r);
+        }
+        bc_rod_def f = nd_def(N, planar);
+        f.weight_profile = wp;
+        f.weight_per_length = 0.01;
+        if (solve_def(&f, &p) == BC_OK)
+            CHECK_REL(p.reaction[1], 0.015, 1e-9);
+    }
+    double bad[N + 1];
+    for (int j = 0; j <= N; j++)
+        bad[j] = j == 7 ? -1 : 1;
+    bc_rod_def d = nd_def(N, 1);
+    d.stiffness_profile = bad;
+    bc_rod *r = NULL;
+    CHECK_STATUS(bc_rod_create(&d, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("stiffness_profile[7]");
+}
+
 static void test_curvature_profile(void)
 {
     enum { N = 40 };
@@ -1540,6 +1586,7 @@ int main(void)
     RUN(test_no_allocation_in_newton);
     RUN(test_curvature_profile);
     RUN(test_pinned);
+    RUN(test_profiles);
     RUN(test_self_contact); /* last: it has corrupted the heap of the engine of the day */
     if (g_csv)
         fclose(g_csv);

@@ -82,6 +82,13 @@ typedef struct bc_rod_def {
                                    ///< components (bend d1, bend d2, twist) [1/m], typ. 0
     const double *curvature_profile; ///< optional, N + 1 factors multiplying kappa_n at the
                                      ///< nodes (local membrane), NULL: 1 everywhere
+    const double *intrinsic_profile; ///< optional, 3 (N + 1) values: the pressure-free natural
+                                     ///< strain at each node (material components), in place
+                                     ///< of intrinsic_curvature (curved molds) [1/m]
+    const double *stiffness_profile; ///< optional, N + 1 factors multiplying B1, B2, C at the
+                                     ///< nodes (a section varying along the rod), NULL: 1
+    const double *weight_profile;    ///< optional, N + 1 factors multiplying the weight per
+                                     ///< length at the nodes, NULL: 1
     double origin[3];           ///< position of the start [m], typ. (0, 0, 0)
     double tangent[3];          ///< d3 at the start [-], typ. (1, 0, 0)
     double normal[3];           ///< d1 at the start [-] (orthogonalised), typ. (0, 1, 0)

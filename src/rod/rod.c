@@ -186,6 +186,12 @@ static int make_frame(const char *tname, const double t_in[3], const char *nname
 
 /* ---------------------------------------------------------------- parameters */
 
+double rod_node_weight(const bc_rod *r, int j)
+{
+    double f = r->wprof ? r->wprof[j] : 1.0;
+    return r->def.weight_per_length * r->h * (j == 0 || j == r->n ? 0.5 : 1.0) * f;
+}
+
 double rod_param_scale(const bc_rod *r, int param)
 {
     switch (param) {
@@ -237,9 +243,10 @@ void rod_natural_u(const bc_rod *r, int node, double u[3])
 {
     double f = r->prof ? r->prof[node] : 1.0;
     double k = r->kappa_n * f;
-    u[0] = -k * sin(r->def.bend_angle) + r->def.intrinsic_curvature[0];
-    u[1] = k * cos(r->def.bend_angle) + r->def.intrinsic_curvature[1];
-    u[2] = r->def.intrinsic_curvature[2];
+    const double *ic = r->iprof ? r->iprof + 3 * node : r->def.intrinsic_curvature;
+    u[0] = -k * sin(r->def.bend_angle) + ic[0];
+    u[1] = k * cos(r->def.bend_angle) + ic[1];
+    u[2] = ic[2];
 }
 
 /* The held DOFs at their held values. The end's held values move from the natural shape's
@@ -465,6 +472,9 @@ void bc_rod_destroy(bc_rod *r)
     if (r->corr)
         cholmod_free_dense(&r->corr, &r->cm);
     cholmod_finish(&r->cm);
+    bc_free(r->iprof);
+    bc_free(r->kprof);
+    bc_free(r->wprof);
     double *arrays[] = {r->prof, r->x,  r->R,   r->wt,  r->g,   r->gp,       r->gm,
                         r->dq,   r->a,  r->b,   r->acc, r->tan, r->tan_prev, r->tan_b, r->xs,
                         r->Rs,   r->xb, r->Rb, r->xl, r->Rl, r->k0, r->e0, r->dk0, r->de0, r->gpar, r->hrate};
@@ -526,6 +536,9 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         return bc_error(BC_ERR_NOMEM, "rod: out of memory");
     r->def = *def;
     r->def.curvature_profile = NULL;
+    r->def.intrinsic_profile = NULL;
+    r->def.stiffness_profile = NULL;
+    r->def.weight_profile = NULL;
     int n = r->n = def->segments;
     double Lr = def->length;
     r->h = Lr / n;
@@ -588,6 +601,12 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     ALLOC(r->hrate, nd);
     if (def->curvature_profile)
         ALLOC(r->prof, (size_t)n + 1);
+    if (def->intrinsic_profile)
+        ALLOC(r->iprof, 3 * ((size_t)n + 1));
+    if (def->stiffness_profile)
+        ALLOC(r->kprof, (size_t)n + 1);
+    if (def->weight_profile)
+        ALLOC(r->wprof, (size_t)n + 1);
     if (def->self_contact) {
         r->cap_pairs = 16 * (n + 1);
         ALLOC(r->pairs, (size_t)r->cap_pairs);
@@ -610,6 +629,38 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
             }
             r->prof[j] = def->curvature_profile[j];
         }
+    struct {
+        const char *name;
+        const double *src;
+        double *dst;
+        int count, positive;
+    } prf[3] = {{"intrinsic_profile", def->intrinsic_profile, r->iprof, 3 * (n + 1), 0},
+                {"stiffness_profile", def->stiffness_profile, r->kprof, n + 1, 1},
+                {"weight_profile", def->weight_profile, r->wprof, n + 1, 0}};
+    for (int q = 0; q < 3; q++) {
+        if (!prf[q].src)
+            continue;
+        for (int j = 0; j < prf[q].count; j++) {
+            char name[48];
+            snprintf(name, sizeof name, "%s[%d]", prf[q].name, j);
+            if ((s = prf[q].positive ? bc_check_positive(name, prf[q].src[j], "")
+                                     : bc_check_finite(name, prf[q].src[j],
+                                                       q == 0 ? "1/m" : ""))) {
+                bc_rod_destroy(r);
+                return s;
+            }
+            prf[q].dst[j] = prf[q].src[j];
+        }
+    }
+    if (r->iprof && def->planar)
+        for (int j = 0; j <= n; j++)
+            if (r->iprof[3 * j] != 0 || r->iprof[3 * j + 2] != 0) {
+                bc_rod_destroy(r);
+                return bc_error(BC_ERR_INVALID,
+                                "intrinsic_profile[%d] = (%g, %g, %g) 1/m: only the in-plane "
+                                "component [1] may be nonzero in planar mode",
+                                j, r->iprof[3 * j], r->iprof[3 * j + 1], r->iprof[3 * j + 2]);
+            }
     if ((s = make_frame("tangent", def->tangent, "normal", def->normal, r->Rc)) ||
         (def->end == BC_ROD_CLAMPED &&
          (s = make_frame("end_tangent", def->end_tangent, "end_normal", def->end_normal, r->Re)))) {

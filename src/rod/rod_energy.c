@@ -104,7 +104,7 @@ static void natural_cache(bc_rod *r)
     /* the derivatives by central differences of these smooth scalar functions of kappa_n
      * (no cancellation: they are not differences of nearby states) */
     double k = r->kappa_n, dk = 1e-5 * (fabs(k) + 1.0 / r->def.length), p3[3], m3[3];
-    int uniform = r->prof == NULL; /* every node and segment alike: compute one, copy */
+    int uniform = !r->prof && !r->iprof; /* every node and segment alike: one, copied */
     for (int j = 0; j <= r->n; j++) {
         if (uniform && j > 0) {
             memcpy(r->k0 + 3 * j, r->k0, 3 * sizeof(double));
@@ -251,7 +251,7 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
  * over l, natural measure k0. */
 static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, int ib, double l,
                         const double k0[3], const double dk0[3], double *g, int want_hess,
-                        const int *bm)
+                        const int *bm, double ks)
 {
     double Q[9];
     rod_mulT(Ra, Rb, Q);
@@ -259,15 +259,15 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         /* Q a rotation by theta about e2: only kappa_2 = sin(theta) / l is nonzero, and
          * only the rotations about d2 are free. */
         double sn = Q[2], cs = Q[0];
-        double f = sn / l - k0[1];
-        double E2 = 0.5 * l * r->B2 * f * f;
-        double gt = r->B2 * f * cs, ht = r->B2 * (cs * cs / l - f * sn);
+        double f = sn / l - k0[1], B2 = ks * r->B2;
+        double E2 = 0.5 * l * B2 * f * f;
+        double gt = B2 * f * cs, ht = B2 * (cs * cs / l - f * sn);
         if (ia >= 0)
             g[ia + 1] -= gt;
         if (ib >= 0)
             g[ib + 1] += gt;
         if (r->gpar_mode == BC_ROD_PARAM_CURVATURE) {
-            double gq = -r->B2 * dk0[1] * cs;
+            double gq = -B2 * dk0[1] * cs;
             if (ia >= 0)
                 r->gpar[ia + 1] -= gq;
             if (ib >= 0)
@@ -296,7 +296,7 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         }
         return E2;
     }
-    double K[3] = {r->B1, r->B2, r->C};
+    double K[3] = {ks * r->B1, ks * r->B2, ks * r->C};
     static const int cb[3] = {1, 2, 0}, cc[3] = {2, 0, 1};
     double E = 0;
     double H[36];
@@ -621,14 +621,16 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
         E += stretch_term(r, j, g, want_hess);
     for (int j = 1; j < n; j++)
         E += bend_term(r, r->R + 9 * (j - 1), 6 * (j - 1) + 3, r->R + 9 * j, 6 * j + 3, h,
-                       r->k0 + 3 * j, r->dk0 + 3 * j, g, want_hess, r->bmap + 36 * j);
+                       r->k0 + 3 * j, r->dk0 + 3 * j, g, want_hess, r->bmap + 36 * j,
+                       r->kprof ? r->kprof[j] : 1.0);
     if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL)
-        E += bend_term(r, r->Rc, -1, r->R, 3, 0.5 * h, r->k0_end, r->dk0_end, g, want_hess, NULL);
+        E += bend_term(r, r->Rc, -1, r->R, 3, 0.5 * h, r->k0_end, r->dk0_end, g, want_hess, NULL,
+                       r->kprof ? r->kprof[0] : 1.0);
     if (d->end == BC_ROD_CLAMPED) {
         double F[9];
         end_frame(r, F);
         E += bend_term(r, r->R + 9 * (n - 1), 6 * (n - 1) + 3, F, -1, 0.5 * h, r->k0_end + 3,
-                       r->dk0_end + 3, g, want_hess, NULL);
+                       r->dk0_end + 3, g, want_hess, NULL, r->kprof ? r->kprof[n] : 1.0);
     }
     if (strain)
         *strain = E;
@@ -638,14 +640,13 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
     /* weight */
     if (d->weight_per_length != 0) {
         for (int j = 0; j <= n; j++) {
-            double wj = t * d->weight_per_length * h * (j == 0 || j == n ? 0.5 : 1.0);
+            double w1 = rod_node_weight(r, j), wj = t * w1;
             for (int i = 0; i < 3; i++) {
                 double f = wj * d->gravity[i];
                 V -= f * r->x[3 * j + i];
                 g[6 * j + i] -= f;
                 if (r->gpar_mode == BC_ROD_PARAM_LOAD)
-                    r->gpar[6 * j + i] -= d->weight_per_length * h *
-                                          (j == 0 || j == n ? 0.5 : 1.0) * d->gravity[i];
+                    r->gpar[6 * j + i] -= w1 * d->gravity[i];
             }
         }
     }
@@ -726,7 +727,8 @@ void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3])
     for (int i = 0; i < 3; i++)
         m_start[i] = m_end[i] = 0;
     if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_HALF_CELL) {
-        bend_term(r, r->Rc, 0, r->R, -1, 0.5 * r->h, r->k0_end, r->dk0_end, buf, 0, NULL);
+        bend_term(r, r->Rc, 0, r->R, -1, 0.5 * r->h, r->k0_end, r->dk0_end, buf, 0, NULL,
+                  r->kprof ? r->kprof[0] : 1.0);
         for (int i = 0; i < 3; i++)
             m_start[i] = r->Rc[3 * i] * buf[0] + r->Rc[3 * i + 1] * buf[1] + r->Rc[3 * i + 2] * buf[2];
     }
@@ -734,7 +736,7 @@ void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3])
         double F[9];
         end_frame(r, F);
         bend_term(r, r->R + 9 * (r->n - 1), -1, F, 3, 0.5 * r->h, r->k0_end + 3, r->dk0_end + 3,
-                  buf, 0, NULL);
+                  buf, 0, NULL, r->kprof ? r->kprof[r->n] : 1.0);
         for (int i = 0; i < 3; i++)
             m_end[i] = F[3 * i] * buf[3] + F[3 * i + 1] * buf[4] + F[3 * i + 2] * buf[5];
     }

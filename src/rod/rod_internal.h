@@ -39,6 +39,9 @@ struct bc_rod {
     double plane_d0, contact_d0; /* the penalties' cubic ranges [m] */
     double fscale; /* force scale: B/L^2 + w L + |end force| [N] */
     double *prof;  /* curvature factor at the nodes [n + 1], or NULL */
+    double *iprof; /* intrinsic strain at the nodes [3 (n + 1)], or NULL */
+    double *kprof; /* stiffness factor at the nodes [n + 1], or NULL */
+    double *wprof; /* weight factor at the nodes [n + 1], or NULL */
 
     /* State. */
     double *x;      /* node positions [3 (n + 1)] */
@@ -147,6 +150,9 @@ void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3]);
 
 /* The plane's normal force on a node at this gap (< 0: overlap) [N]. */
 double rod_plane_force(const bc_rod *r, double gap);
+
+/* The weight of node j (lumped: h, h/2 at the ends, times its factor) at full load [N]. */
+double rod_node_weight(const bc_rod *r, int j);
 
 /* Scaled max-norm of g over the free equations. */
 double rod_residual(const bc_rod *r, const double *g);

@@ -427,7 +427,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     int start_nodes = d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_ELEMENT ? 2 : 1;
     for (int j = 0; j <= n; j++) {
         double f[3] = {0, 0, 0};
-        double wj = t * d->weight_per_length * r->h * (j == 0 || j == n ? 0.5 : 1.0);
+        double wj = t * rod_node_weight(r, j);
         wsum += fabs(wj);
         for (int i = 0; i < 3; i++) {
             f[i] = wj * d->gravity[i];

@@ -1056,8 +1056,27 @@ int rod_build_pattern(bc_rod *r)
     }
     Ap[col] = (int)k;
     r->analysed = 0;
-    /* AMD when contacts couple distant nodes, else the natural (banded) order */
+    /* AMD when contacts couple distant nodes, else the natural (banded) order, factored in
+     * a band of its own (rod_solve.c) */
     r->cm.method[0].ordering = nb > 0 ? CHOLMOD_AMD : CHOLMOD_NATURAL;
+    r->use_band = nb == 0;
+    if (r->use_band) {
+        int kd = 0;
+        for (int c = 0; c < neq; c++)
+            if (Ap[c + 1] > Ap[c] && c - Ai[Ap[c]] > kd)
+                kd = c - Ai[Ap[c]];
+        r->kd = kd;
+        size_t need = ((size_t)kd + 1) * (size_t)(neq > 0 ? neq : 1);
+        if (need > r->band_cap) {
+            bc_free(r->band);
+            r->band = bc_malloc(need * sizeof(double));
+            r->band_cap = r->band ? need : 0;
+            if (!r->band)
+                return bc_error(BC_ERR_NOMEM, "rod: out of memory for the band (%zu)", need);
+        }
+        if (r->L)
+            cholmod_free_factor(&r->L, &r->cm);
+    }
     /* where each segment's 9 x 9 block lands in A (-1: held, or the lower triangle) */
     if (r->smap)
         for (int j = 0; j < r->n; j++)

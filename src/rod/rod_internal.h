@@ -74,6 +74,12 @@ struct bc_rod {
     cholmod_factor *L;
     cholmod_dense *rhs, *sol, *Ywork, *Ework, *corr;
     int analysed; /* L matches A's pattern */
+    /* Without self-contact the Hessian is banded in the natural order: factored then in a
+     * band of half-width kd ((kd + 1) x neq, LAPACK's upper storage), cheaper than the
+     * general sparse factor for these narrow bands. */
+    int use_band, kd;
+    double *band;
+    size_t band_cap;
     int negative; /* negative pivots of the last factorization */
 
     /* Self-contact candidates (within 2 a + margin), and the search's scratch. */

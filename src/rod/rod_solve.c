@@ -40,8 +40,86 @@ static double now(void)
 
 /* ---------------------------------------------------------------- linear algebra */
 
+/* L D L^T of the band, no pivoting, in place: U = L^T where A's upper part was, D on the
+ * diagonal (as CHOLMOD's simplicial factor; Sylvester's law counts D's negative entries as
+ * the Hessian's negative eigenvalues). Written here because LAPACK's band routines factor
+ * positive definite bands only (dpbtrf) or pivot (dgbtrf), which loses the inertia. */
+static int band_factor(bc_rod *r)
+{
+    int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
+    double *B = r->band;
+    const int *Ap = r->A->p, *Ai = r->A->i;
+    const double *Ax = r->A->x;
+    memset(B, 0, sizeof(double) * (size_t)ld * (size_t)n);
+    for (int j = 0; j < n; j++)
+        for (int q = Ap[j]; q < Ap[j + 1]; q++)
+            B[(size_t)j * ld + kd + Ai[q] - j] = Ax[q];
+#define U(i, j) B[(size_t)(j) * ld + kd + (i) - (j)]
+    int neg = 0;
+    for (int j = 0; j < n; j++) {
+        int j0 = j - kd > 0 ? j - kd : 0;
+        /* u_ij = (a_ij - sum_{k<i} u_ki d_k u_kj) / d_i, with w_k = d_k u_kj on the way */
+        for (int i = j0; i < j; i++) {
+            double sum = U(i, j);
+            for (int k = j0; k < i; k++)
+                sum -= U(k, i) * U(k, j);
+            U(i, j) = sum; /* d_i u_ij for now */
+        }
+        double dj = U(j, j);
+        for (int i = j0; i < j; i++) {
+            double wij = U(i, j), di = U(i, i);
+            double uij = wij / di;
+            dj -= wij * uij;
+            U(i, j) = uij;
+        }
+        if (!(dj != 0) || !isfinite(dj))
+            return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", j, n);
+        U(j, j) = dj;
+        neg += dj < 0;
+    }
+    r->negative = neg;
+    return BC_OK;
+}
+
+/* x = (L D L^T)^{-1} b with the band factor. */
+static void band_solve(const bc_rod *r, const double *b, double *x)
+{
+    int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
+    const double *B = r->band;
+    for (int j = 0; j < n; j++) {
+        double y = b[j];
+        for (int k = j - kd > 0 ? j - kd : 0; k < j; k++)
+            y -= U(k, j) * x[k];
+        x[j] = y;
+    }
+    for (int j = 0; j < n; j++)
+        x[j] /= U(j, j);
+    for (int j = n - 1; j >= 0; j--) {
+        double z = x[j];
+        int i1 = j + kd < n - 1 ? j + kd : n - 1;
+        for (int i = j + 1; i <= i1; i++)
+            z -= U(j, i) * x[i];
+        x[j] = z;
+    }
+#undef U
+}
+
+/* Solve with whichever factor holds: into *x (allocated on first use). */
+static int lsolve(bc_rod *r, cholmod_dense *b, cholmod_dense **x)
+{
+    if (r->use_band) {
+        if (!*x && !(*x = cholmod_zeros(b->nrow, 1, CHOLMOD_REAL, &r->cm)))
+            return 0;
+        band_solve(r, b->x, (*x)->x);
+        return 1;
+    }
+    return cholmod_solve2(CHOLMOD_A, r->L, b, NULL, x, NULL, &r->Ywork, &r->Ework, &r->cm);
+}
+
 static int factor(bc_rod *r)
 {
+    if (r->use_band)
+        return band_factor(r);
     if (!r->analysed) {
         if (r->L)
             cholmod_free_factor(&r->L, &r->cm);
@@ -74,8 +152,7 @@ static int solve(bc_rod *r, const double *v, double *y)
     for (int I = 0; I < r->ndof; I++)
         if (r->eq[I] >= 0)
             bx[r->eq[I]] = v[I];
-    if (!cholmod_solve2(CHOLMOD_A, r->L, r->rhs, NULL, &r->sol, NULL, &r->Ywork, &r->Ework,
-                        &r->cm))
+    if (!lsolve(r, r->rhs, &r->sol))
         return bc_error(BC_ERR_NOMEM, "rod: the triangular solve failed (CHOLMOD status %d)",
                         r->cm.status);
     /* Iterative refinement (two passes): L D L^T without pivoting on an indefinite Hessian
@@ -99,8 +176,7 @@ static int solve(bc_rod *r, const double *v, double *y)
             break;
         if (!r->corr)
             r->corr = cholmod_zeros(n, 1, CHOLMOD_REAL, &r->cm);
-        if (!r->corr || !cholmod_solve2(CHOLMOD_A, r->L, r->rhs, NULL, &r->corr, NULL, &r->Ywork,
-                                        &r->Ework, &r->cm))
+        if (!r->corr || !lsolve(r, r->rhs, &r->corr))
             return bc_error(BC_ERR_NOMEM, "rod: the refinement solve failed");
         const double *cx = r->corr->x;
         for (size_t i = 0; i < n; i++)
@@ -238,7 +314,10 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
          * (tol_floor: stiff segments, many nodes), when it is at that floor and the last
          * increment was negligible. */
         double tol = d->tolerance;
-        if ((res <= tol || (res <= r->tol_floor && last_inc < 1e-10)) && fabs(N) <= 1e-10) {
+        /* at the floor: the increments negligible, or the residual no longer falling */
+        int at_floor = res <= r->tol_floor &&
+                       (last_inc < 1e-10 || (it > 0 && res > 0.5 * hist[(it + 3) % 4]));
+        if ((res <= tol || at_floor) && fabs(N) <= 1e-10) {
             if (hess && (s = factor(r)))
                 return s;
             break;
@@ -1067,7 +1146,10 @@ out:
 
 /* Switch the loads on: a direct Newton at full load from the natural shape if it lands on a
  * stable state, else continuation in the load factor. */
-static int ensure_loaded(bc_rod *r, bc_rod_stats *st)
+/* settle: 1 for solves and sweeps (a stable state, by descent when the direct Newton
+ * does not give one), 0 for traces (the branch from the unloaded state, by continuation in
+ * the load factor). */
+static int ensure_loaded(bc_rod *r, bc_rod_stats *st, int settle)
 {
     if (r->loaded)
         return BC_OK;
@@ -1080,6 +1162,21 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st)
     corrector fixed = {0, NULL, 0, 0, 0, 0};
     s = correct(r, BC_ROD_PARAM_LOAD, &fixed, &its);
     if (s == BC_OK && r->negative == 0 && !contacts_missing(r)) {
+        st->iterations += its;
+        r->loaded = 1;
+        return BC_OK;
+    }
+    /* else settle at full load by descent, as a rod set down under its loads would (this
+     * also copes with supports that leave the unloaded rod free to turn, a hinge: there
+     * the load continuation would start from a singular Hessian) */
+    bc_clear_error();
+    rod_restore(r, r->xb, r->Rb);
+    r->load = 1.0;
+    rod_apply_held(r);
+    if ((s = update_contacts(r)))
+        return s;
+    s = settle ? minimize(r, BC_ROD_PARAM_LOAD, &its) : BC_ERR_NO_CONVERGENCE;
+    if (s == BC_OK) {
         st->iterations += its;
         r->loaded = 1;
         return BC_OK;
@@ -1124,7 +1221,7 @@ int bc_rod_solve(bc_rod *r, double p, bc_rod_point *point, bc_rod_stats *stats)
     int s = bc_check_finite("parameter", p, "");
     if (s)
         return stats_end(st, s, r);
-    if ((s = ensure_loaded(r, st)) == BC_OK)
+    if ((s = ensure_loaded(r, st, 1)) == BC_OK)
         s = sweep_impl(r, r->param, &p, 1, NULL, st);
     if (point) {
         rod_fill_point(r, point);
@@ -1163,7 +1260,7 @@ int bc_rod_trace(bc_rod *r, const double *values, int nv, int max_out, bc_rod_po
                              r);
     }
     trace_out to = {out, max_out, 0};
-    if ((s = ensure_loaded(r, st)) == BC_OK)
+    if ((s = ensure_loaded(r, st, 0)) == BC_OK)
         s = trace_impl(r, r->param, values, nv, &to, st, 0);
     *count = to.count;
     return stats_end(st, s, r);
@@ -1192,7 +1289,7 @@ int bc_rod_sweep(bc_rod *r, const double *values, int nv, int max_out, bc_rod_po
             return stats_end(st, s, r);
     }
     trace_out to = {out, max_out, 0};
-    if ((s = ensure_loaded(r, st)) == BC_OK)
+    if ((s = ensure_loaded(r, st, 1)) == BC_OK)
         s = sweep_impl(r, r->param, values, nv, &to, st);
     *count = to.count;
     return stats_end(st, s, r);

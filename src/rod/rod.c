@@ -222,6 +222,8 @@ double rod_param_get(const bc_rod *r, int param)
 
 void rod_param_set(bc_rod *r, int param, double v)
 {
+    if (rod_param_get(r, param) != v)
+        r->fresh = 0;
     switch (param) {
     case BC_ROD_PARAM_CURVATURE:
         r->kappa_n = v;
@@ -253,6 +255,7 @@ void rod_natural_u(const bc_rod *r, int node, double u[3])
  * (load factor 0) to the targets (1). */
 void rod_apply_held(bc_rod *r)
 {
+    r->fresh = 0;
     const bc_rod_def *d = &r->def;
     if (d->start != BC_ROD_FREE)
         for (int i = 0; i < 3; i++)
@@ -749,6 +752,8 @@ int bc_rod_frames(const bc_rod *r, double *r9, int capacity)
 
 int bc_rod_set_state(bc_rod *r, const double *xyz, const double *r9)
 {
+    if (r)
+        r->fresh = 0;
     if (!r || !xyz || !r9)
         return bc_error(BC_ERR_INVALID, "rod set_state: NULL argument");
     for (int i = 0; i < 3 * (r->n + 1); i++)
@@ -799,6 +804,8 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
 
 int bc_rod_set_param(bc_rod *r, int param, const double direction[3])
 {
+    if (r)
+        r->fresh = 0;
     if (!r)
         return bc_error(BC_ERR_INVALID, "rod set_param: NULL rod");
     if (param < BC_ROD_PARAM_CURVATURE || param > BC_ROD_PARAM_END_POSITION)
@@ -831,6 +838,8 @@ int bc_rod_set_param(bc_rod *r, int param, const double direction[3])
 
 int bc_rod_set_end_fix(bc_rod *r, const int fix[3])
 {
+    if (r)
+        r->fresh = 0;
     if (!r || !fix)
         return bc_error(BC_ERR_INVALID, "rod set_end_fix: NULL argument");
     if (r->def.end != BC_ROD_FREE)

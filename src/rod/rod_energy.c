@@ -62,6 +62,22 @@ static void scatter(bc_rod *r, int I0, int rows, int J0, int cols, const double 
 
 /* ---------------------------------------------------------------- strains */
 
+/* e_i x v */
+static void cross_unit(int i, const double v[3], double c[3])
+{
+    int j = (i + 1) % 3, k = (i + 2) % 3;
+    c[i] = 0;
+    c[j] = -v[k];
+    c[k] = v[j];
+}
+
+/* The Levi-Civita symbol of distinct indices. */
+static double levi(int a, int b, int c)
+{
+    (void)c;
+    return (b - a + 3) % 3 == 1 ? 1.0 : -1.0;
+}
+
 static void cross(const double a[3], const double b[3], double c[3])
 {
     c[0] = a[1] * b[2] - a[2] * b[1];
@@ -307,49 +323,22 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         double kap = (Q[3 * c + b] - Q[3 * b + c]) / (2.0 * l);
         double f = kap - k0[m];
         E += 0.5 * l * K[m] * f * f;
-        /* gradient and Hessian of kap = (Q_cb - Q_bc) / (2 l) */
-        double gr[6] = {0, 0, 0, 0, 0, 0};
-        double hs[36];
-        if (want_hess)
-            memset(hs, 0, sizeof hs);
-        for (int t = 0; t < 2; t++) {
-            int i = t == 0 ? c : b, k = t == 0 ? b : c;
-            double sg = (t == 0 ? 1.0 : -1.0) / (2.0 * l);
-            double ei[3] = {0, 0, 0}, ek[3] = {0, 0, 0};
-            ei[i] = 1.0;
-            ek[k] = 1.0;
-            double qk[3] = {Q[k], Q[3 + k], Q[6 + k]};
-            double pi[3] = {Q[3 * i], Q[3 * i + 1], Q[3 * i + 2]};
-            double ga[3], gb[3];
-            cross(ei, qk, ga);
-            cross(ek, pi, gb);
+        /* gradient of kap = (Q_cb - Q_bc) / (2 l): d Q_ik / d phi_a = e_i x q_k,
+         * d Q_ik / d phi_b = e_k x p_i (q_k the k-th column of Q, p_i its i-th row) */
+        double gr[6];
+        {
+            double qb[3] = {Q[b], Q[3 + b], Q[6 + b]}, qc[3] = {Q[c], Q[3 + c], Q[6 + c]};
+            double pc[3] = {Q[3 * c], Q[3 * c + 1], Q[3 * c + 2]};
+            double pb[3] = {Q[3 * b], Q[3 * b + 1], Q[3 * b + 2]};
+            double x1[3], x2[3], x3[3], x4[3];
+            cross_unit(c, qb, x1);
+            cross_unit(b, qc, x2);
+            cross_unit(b, pc, x3);
+            cross_unit(c, pb, x4);
+            double il = 0.5 / l;
             for (int a = 0; a < 3; a++) {
-                gr[a] += sg * ga[a];
-                gr[3 + a] += sg * gb[a];
-            }
-            if (!want_hess)
-                continue;
-            double qik = Q[3 * i + k];
-            for (int a = 0; a < 3; a++)
-                for (int bb = 0; bb < 3; bb++) {
-                    double haa = 0.5 * (ei[a] * qk[bb] + qk[a] * ei[bb]) - (a == bb ? qik : 0.0);
-                    double hbb = 0.5 * (pi[a] * ek[bb] + ek[a] * pi[bb]) - (a == bb ? qik : 0.0);
-                    hs[6 * a + bb] += sg * haa;
-                    hs[6 * (3 + a) + 3 + bb] += sg * hbb;
-                }
-            /* H_ab = -[e_i] Q [e_k]: ([e_i] M [e_k])_{ab} = sum eps_{a i p} M_pq eps_{q k b}...
-             * computed column by column: [e_k] e_b = e_k x e_b, then Q, then e_i x . */
-            for (int bb = 0; bb < 3; bb++) {
-                double eb[3] = {0, 0, 0}, w[3], qw[3], z[3];
-                eb[bb] = 1.0;
-                cross(ek, eb, w);
-                for (int p = 0; p < 3; p++)
-                    qw[p] = Q[3 * p] * w[0] + Q[3 * p + 1] * w[1] + Q[3 * p + 2] * w[2];
-                cross(ei, qw, z);
-                for (int a = 0; a < 3; a++) {
-                    hs[6 * a + 3 + bb] -= sg * z[a];
-                    hs[6 * (3 + bb) + a] -= sg * z[a];
-                }
+                gr[a] = il * (x1[a] - x2[a]);
+                gr[3 + a] = il * (x3[a] - x4[a]);
             }
         }
         double cg = l * K[m] * f;
@@ -371,9 +360,45 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         if (!want_hess)
             continue;
         double cs = l * K[m];
-        for (int a = 0; a < 6; a++)
+        for (int a = 0; a < 6; a++) {
+            double ca = cs * gr[a];
             for (int bb = 0; bb < 6; bb++)
-                H[6 * a + bb] += cs * gr[a] * gr[bb] + cg * hs[6 * a + bb];
+                H[6 * a + bb] += ca * gr[bb];
+        }
+        /* cg times the Hessian of kap, straight into H: for (i, k) = (c, b) with +, (b, c)
+         * with -, over 2 l:
+         *   aa: sym(e_i q_k^T) - Q_ik I,  bb: sym(p_i e_k^T) - Q_ik I,
+         *   ab: -[e_i] Q [e_k], whose (a, b) entry is eps_{a i u} Q_uv eps_{v k b} */
+        for (int t = 0; t < 2; t++) {
+            int i = t == 0 ? c : b, k = t == 0 ? b : c;
+            double w = cg * (t == 0 ? 0.5 : -0.5) / l, qik = Q[3 * i + k];
+            for (int q = 0; q < 3; q++) {
+                double hq = 0.5 * w * Q[3 * q + k]; /* q_k[q] */
+                H[6 * i + q] += hq;
+                H[6 * q + i] += hq;
+                double hp = 0.5 * w * Q[3 * i + q]; /* p_i[q] */
+                H[6 * (3 + q) + 3 + k] += hp;
+                H[6 * (3 + k) + 3 + q] += hp;
+            }
+            for (int a = 0; a < 3; a++) {
+                H[6 * a + a] -= w * qik;
+                H[6 * (3 + a) + 3 + a] -= w * qik;
+            }
+            for (int a = 0; a < 3; a++) {
+                if (a == i)
+                    continue;
+                int u = 3 - a - i; /* the third index */
+                double sa = levi(a, i, u);
+                for (int bb = 0; bb < 3; bb++) {
+                    if (bb == k)
+                        continue;
+                    int v = 3 - bb - k;
+                    double val = w * sa * levi(v, k, bb) * Q[3 * u + v];
+                    H[6 * a + 3 + bb] -= val;
+                    H[6 * (3 + bb) + a] -= val;
+                }
+            }
+        }
     }
     if (want_hess && bm && r->gpar_mode < 0) {
         double *Ax = r->A->x;
@@ -768,6 +793,7 @@ double rod_residual(const bc_rod *r, const double *g)
 
 void rod_increment(bc_rod *r, const double *dq, double s)
 {
+    r->fresh = 0;
     int n = r->n;
     for (int j = 0; j <= n; j++)
         for (int i = 0; i < 3; i++)
@@ -797,6 +823,7 @@ void rod_increment(bc_rod *r, const double *dq, double s)
  * the residual leap between iterations. Used when the start is held and the end is not. */
 void rod_increment_chords(bc_rod *r, const double *dq, double s)
 {
+    r->fresh = 0;
     int n = r->n;
     /* prev: the new position of node j; old: its position before the increment */
     double prev[3], old[3];
@@ -851,6 +878,7 @@ void rod_save(const bc_rod *r, double *xs, double *Rs)
 
 void rod_restore(bc_rod *r, const double *xs, const double *Rs)
 {
+    r->fresh = 0;
     memcpy(r->x, xs, sizeof(double) * 3 * (size_t)(r->n + 1));
     memcpy(r->R, Rs, sizeof(double) * 9 * (size_t)r->n);
 }
@@ -961,6 +989,7 @@ int rod_contact_search(bc_rod *r)
 
 int rod_build_pattern(bc_rod *r)
 {
+    r->fresh = 0;
     int neq = r->neq, nd = r->ndof;
     const int band = 8;
     /* the pattern's pairs: the candidates and those already in the pattern (sorted union,

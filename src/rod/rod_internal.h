@@ -121,6 +121,7 @@ struct bc_rod {
     double *tan_b;    /* tangent at the end of a step */
     double tan_p, tan_p_prev, tan_p_b;
     double ds_last;   /* the last arclength step of a trace (0: none yet) */
+    int fresh;        /* the state is converged and factored, untouched since */
 
     /* Last converged point's data. */
     double residual;

@@ -58,23 +58,25 @@ static int band_factor(bc_rod *r)
     int neg = 0;
     for (int j = 0; j < n; j++) {
         int j0 = j - kd > 0 ? j - kd : 0;
-        /* u_ij = (a_ij - sum_{k<i} u_ki d_k u_kj) / d_i, with w_k = d_k u_kj on the way */
+        /* column j of the band as an array indexed by the row: cj[i] = U(i, j) */
+        double *cj = B + (size_t)j * ld + kd - j;
+        /* w_ij = a_ij - sum_{k<i} u_ki w_kj (w = d u), then u_ij = w_ij / d_i */
         for (int i = j0; i < j; i++) {
-            double sum = U(i, j);
+            const double *ci = B + (size_t)i * ld + kd - i;
+            double sum = cj[i];
             for (int k = j0; k < i; k++)
-                sum -= U(k, i) * U(k, j);
-            U(i, j) = sum; /* d_i u_ij for now */
+                sum -= ci[k] * cj[k];
+            cj[i] = sum;
         }
-        double dj = U(j, j);
+        double dj = cj[j];
         for (int i = j0; i < j; i++) {
-            double wij = U(i, j), di = U(i, i);
-            double uij = wij / di;
+            double wij = cj[i], uij = wij / B[(size_t)i * ld + kd];
             dj -= wij * uij;
-            U(i, j) = uij;
+            cj[i] = uij;
         }
         if (!(dj != 0) || !isfinite(dj))
             return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", j, n);
-        U(j, j) = dj;
+        cj[j] = dj;
         neg += dj < 0;
     }
     r->negative = neg;
@@ -160,12 +162,22 @@ static int solve(bc_rod *r, const double *v, double *y)
      * digits; the residual of the solve, computed with A itself, restores them. */
     double *sx = r->sol->x, *rx = r->rhs->x;
     size_t n = r->sol->nrow;
-    for (int pass = 0; pass < 2; pass++) {
+    /* (a positive definite band needs none: L D L^T is backward stable there) */
+    int passes = r->use_band && r->negative == 0 ? 0 : 2;
+    for (int pass = 0; pass < passes; pass++) {
         for (int I = 0; I < r->ndof; I++)
             if (r->eq[I] >= 0)
                 rx[r->eq[I]] = v[I];
-        double one[2] = {1, 0}, minus[2] = {-1, 0};
-        cholmod_sdmult(r->A, 0, minus, one, r->sol, r->rhs, &r->cm); /* rhs = v - A x */
+        /* rhs = v - A x, A symmetric with its upper triangle stored (CSC) */
+        const int *Ap = r->A->p, *Ai = r->A->i;
+        const double *Ax = r->A->x;
+        for (size_t j = 0; j < n; j++)
+            for (int q = Ap[j]; q < Ap[j + 1]; q++) {
+                size_t i = (size_t)Ai[q];
+                rx[i] -= Ax[q] * sx[j];
+                if (i != j)
+                    rx[j] -= Ax[q] * sx[i];
+            }
         double rn = 0, vn = 0;
         for (size_t i = 0; i < n; i++)
             rn = fmax(rn, fabs(rx[i]));
@@ -287,6 +299,9 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
     const bc_rod_def *d = &r->def;
     double ps = rod_param_scale(r, param);
     double *g = r->g, *a = r->a, *b = r->b, *gpar = r->gp, *acc = r->acc;
+    /* nothing moved since the last converged solve: its factor and inertia stand */
+    if (!c->arclength && r->fresh)
+        return BC_OK;
     memset(acc, 0, sizeof(double) * (size_t)r->ndof);
     int it = 0;
     double res = INFINITY;
@@ -316,7 +331,8 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
         double tol = d->tolerance;
         /* at the floor: the increments negligible, or the residual no longer falling */
         int at_floor = res <= r->tol_floor &&
-                       (last_inc < 1e-10 || (it > 0 && res > 0.5 * hist[(it + 3) % 4]));
+                       (last_inc < 1e-10 ||
+                        (last_inc < 1e-7 && it > 1 && res > 0.5 * hist[(it + 3) % 4]));
         if ((res <= tol || at_floor) && fabs(N) <= 1e-10) {
             if (hess && (s = factor(r)))
                 return s;
@@ -413,6 +429,7 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
     r->residual = res;
     r->last_iterations = it;
     *iterations += it;
+    r->fresh = 1;
     return BC_OK;
 }
 

@@ -358,6 +358,53 @@ static int default_elongation(const rod_setup *s, rod_run *run)
     return CLI_OK;
 }
 
+/* The value index of shape k of m (evenly spaced over the values). */
+static int shape_index(const rod_run *run, int k, int m)
+{
+    return m == 1 ? run->n - 1 : (int)((long)k * (run->n - 1) / (m - 1));
+}
+
+static int shape_storage(const rod_setup *s, rod_run *run, int m)
+{
+    run->shape_points = s->segments + 1;
+    size_t per = (size_t)run->shape_points * 3;
+    free(run->shape_xyz);
+    free(run->shape_value);
+    free(run->shape_pressure);
+    free(run->shape_stable);
+    run->shape_xyz = malloc(sizeof(double) * per * (size_t)m);
+    run->shape_value = malloc(sizeof(double) * (size_t)m);
+    run->shape_pressure = malloc(sizeof(double) * (size_t)m);
+    run->shape_stable = calloc((size_t)m, sizeof(int));
+    if (!run->shape_xyz || !run->shape_value || !run->shape_pressure || !run->shape_stable)
+        return cli_error(CLI_FAILED, "out of memory for %d shapes of %d points", m,
+                         run->shape_points);
+    for (int k = 0; k < m; k++)
+        run->shape_value[k] = NAN;
+    return CLI_OK;
+}
+
+/* Observer: the centerline of each recorded point at a wanted shape's value (the first
+ * time it is met, folds aside), so the shapes need no second pass. */
+static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
+{
+    rod_run *run = ctx;
+    int m = run->shapes_wanted;
+    if (p->fold || !run->shape_xyz)
+        return;
+    for (int k = 0; k < m; k++) {
+        double v = run->value[shape_index(run, k, m)];
+        if (!isnan(run->shape_value[k]) || fabs(p->param - v) > 1e-9 * (fabs(v) + 1e-300))
+            continue;
+        size_t per = (size_t)run->shape_points * 3;
+        if (bc_rod_centerline(rod, run->shape_xyz + per * (size_t)k, run->shape_points) != BC_OK)
+            return;
+        run->shape_value[k] = v;
+        run->shape_stable[k] = p->stable;
+        run->shapes_filled++;
+    }
+}
+
 static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_run *run)
 {
     int status = prepare(rod, s, run, true);
@@ -366,6 +413,14 @@ static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_ru
     if (run->n == 0 && (status = default_elongation(s, run)))
         return status;
     run->capacity = 4 * run->n + 200;
+    run->shapes_filled = 0;
+    if (run->shapes_wanted > 0 && run->n > 1) {
+        int m = run->shapes_wanted < run->n ? run->shapes_wanted : run->n;
+        run->shapes_wanted = m;
+        if ((status = shape_storage(s, run, m)))
+            return status;
+        bc_rod_set_observer(rod, capture_shape, run);
+    }
     run->point = calloc((size_t)run->capacity, sizeof *run->point);
     run->point_pressure = calloc((size_t)run->capacity, sizeof(double));
     if (!run->point || !run->point_pressure)
@@ -431,17 +486,11 @@ static int shape_pass(bc_rod *rod, const rod_setup *s, const rod_curvature *c, r
     if (status)
         return status;
     int m = wanted < run->n ? wanted : run->n;
-    run->shape_points = s->segments + 1;
+    if ((status = shape_storage(s, run, m)))
+        return status;
     size_t per = (size_t)run->shape_points * 3;
-    run->shape_xyz = malloc(sizeof(double) * per * (size_t)m);
-    run->shape_value = malloc(sizeof(double) * (size_t)m);
-    run->shape_pressure = malloc(sizeof(double) * (size_t)m);
-    run->shape_stable = malloc(sizeof(int) * (size_t)m);
-    if (!run->shape_xyz || !run->shape_value || !run->shape_pressure || !run->shape_stable)
-        return cli_error(CLI_FAILED, "out of memory for %d shapes of %d points", m,
-                         run->shape_points);
     for (int k = 0; k < m; k++) {
-        int j = m == 1 ? run->n - 1 : (int)((long)k * (run->n - 1) / (m - 1));
+        int j = shape_index(run, k, m);
         bc_rod_point pt;
         bc_rod_stats st;
         memset(&pt, 0, sizeof pt);
@@ -474,10 +523,16 @@ int rod_run_trace(const rod_setup *s, const rod_curvature *c, int shapes, rod_ru
     if (status != BC_OK)
         return cli_error(status == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "rod: %s",
                          bc_last_error());
+    run->shapes_wanted = shapes;
     status = trace(rod, s, c, run);
     bc_rod_destroy(rod);
     rod = NULL;
-    if (status == CLI_OK && shapes > 0) {
+    if (status == CLI_OK && shapes > 0 && run->shapes_filled == run->shapes_wanted) {
+        /* every shape was captured on the way: their pressures */
+        for (int k = 0; k < run->shapes_wanted; k++)
+            run->shape_pressure[k] = value_pressure(s, run, c, run->shape_value[k]);
+        run->shapes = run->shapes_wanted;
+    } else if (status == CLI_OK && shapes > 0) {
         if ((status = bc_rod_create(&def, &rod)) != BC_OK)
             return cli_error(CLI_FAILED, "rod: %s", bc_last_error());
         status = shape_pass(rod, s, c, run, shapes);

@@ -98,6 +98,8 @@ typedef struct rod_run {
     double *shape_value;    ///< parameter of each shape
     double *shape_pressure; ///< [Pa] or NaN
     int *shape_stable;
+    int shapes_wanted;      ///< shapes to keep, at evenly spaced values
+    int shapes_filled;      ///< of them, captured while the curve was computed
     bc_rod_info info;
     char message[1024]; ///< why a run failed
 } rod_run;

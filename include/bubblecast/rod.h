@@ -211,6 +211,11 @@ int bc_rod_set_param(bc_rod *rod, int param, const double direction[3]);
  * END_POSITION parameter. */
 int bc_rod_set_end_fix(bc_rod *rod, const int fix[3]);
 
+/* An observer called with each point bc_rod_trace and bc_rod_sweep record, while the rod
+ * is in that state (read its centerline or frames then). NULL removes it. */
+typedef void (*bc_rod_observer)(const bc_rod *rod, const bc_rod_point *point, void *context);
+int bc_rod_set_observer(bc_rod *rod, bc_rod_observer observer, void *context);
+
 /* The current state. */
 int bc_rod_current(const bc_rod *rod, bc_rod_point *point);
 

@@ -122,6 +122,8 @@ struct bc_rod {
     double tan_p, tan_p_prev, tan_p_b;
     double ds_last;   /* the last arclength step of a trace (0: none yet) */
     int fresh;        /* the state is converged and factored, untouched since */
+    bc_rod_observer observer;
+    void *observer_ctx;
 
     /* Last converged point's data. */
     double residual;

@@ -668,6 +668,8 @@ static void record(bc_rod *r, trace_out *to, int fold)
         return;
     rod_fill_point(r, &to->out[to->count]);
     to->out[to->count].fold = fold;
+    if (r->observer)
+        r->observer(r, &to->out[to->count], r->observer_ctx);
     to->count++;
 }
 
@@ -1310,4 +1312,13 @@ int bc_rod_sweep(bc_rod *r, const double *values, int nv, int max_out, bc_rod_po
         s = sweep_impl(r, r->param, values, nv, &to, st);
     *count = to.count;
     return stats_end(st, s, r);
+}
+
+int bc_rod_set_observer(bc_rod *r, bc_rod_observer observer, void *context)
+{
+    if (!r)
+        return bc_error(BC_ERR_INVALID, "rod set_observer: NULL rod");
+    r->observer = observer;
+    r->observer_ctx = context;
+    return BC_OK;
 }

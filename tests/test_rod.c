@@ -78,8 +78,8 @@ static bc_rod_def nd_def(int n, int planar)
     d.clamp = BC_ROD_CLAMP_HALF_CELL;
     d.end = BC_ROD_FREE;
     d.planar = planar;
-    /* The header's default, EA = 1e6 B / L^2, given explicitly: the references below are
-     * computed with it (test_pull checks the default itself). */
+    /* EA = 1e6 B / L^2 (the header's default is 1e7), given explicitly: the references below
+     * are computed with it (test_pull checks the default itself). */
     d.stretch_stiffness = 1e6;
     d.tolerance = 1e-10;
     return d;
@@ -1072,7 +1072,7 @@ static void test_energy(void)
     const double F = 1e-3;
     d.end_force[1] = -F;
     bc_rod_point p;
-    if (!solve_def(&d, &p))
+    if (solve_def(&d, &p))
         return;
     double delta = -p.tip[1];
     CHECK_REL(delta, F / 3, 5e-4);
@@ -1098,8 +1098,8 @@ static void test_energy(void)
         CHECK_REL(dPi, pts[1].tip[1], 1e-6);
     }
     bc_rod_destroy(r);
-    /* Along CURVATURE: d Pi / d kappa_n = -int m ds = B (kappa_n L - theta(L)), theta(L) from
-     * the last segment's angle and the free end's curvature kappa_n (to O(h^2)). */
+    /* Along CURVATURE: d Pi / d kappa_n = -int m ds = B (kappa_n L - theta(L)), theta(L) the
+     * tip angle (at s = L). */
     d = nd_def(200, 1);
     d.weight_per_length = 0.5;
     d.kappa_n = 1.5;
@@ -1112,7 +1112,7 @@ static void test_energy(void)
     CHECK(count == 3);
     if (count == 3) {
         double dPi = (pts[2].potential - pts[0].potential) / (2 * dk);
-        double thetaL = pts[1].tip_angle + PI / 2 * 0.5 / d.segments;
+        double thetaL = pts[1].tip_angle;
         fprintf(stderr, "  d Pi / d kappa_n = %.8f, B (kappa_n L - theta_L) = %.8f\n", dPi,
                 PI / 2 - thetaL);
         CHECK_REL(dPi, PI / 2 - thetaL, 1e-3);

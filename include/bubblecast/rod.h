@@ -17,10 +17,11 @@
  * Kirchhoff limit is then about F L^2 / (1e7 B)) and GA = EA / 3.
  * Loads: weight per length along a direction (nodal, lumped), dead point forces and
  * moments at the end, a rigid frictionless plane (penalty), self-contact between distant
- * parts of the tube (penalty on node spheres of the tube's radius). Equilibrium by Newton
- * with the exact Hessian (sparse LDL^T, CHOLMOD), load continuation by pseudo-arclength
- * through folds, and the stability of each equilibrium from the inertia of the Hessian
- * (Sylvester: the signs of D). Equations and validation: src/rod/rod.c, docs/models/rod.md.
+ * parts of the tube (node-to-segment penalty at the tube's radius). Equilibrium by Newton
+ * with the exact Hessian (L D L^T: banded, or CHOLMOD's sparse factor with contacts), load
+ * continuation by pseudo-arclength through folds, quasi-static sweeps that jump past them,
+ * and the stability of each equilibrium from the inertia of the Hessian (Sylvester: the
+ * signs of D). Equations and validation: src/rod/rod.c, docs/models/rod.md.
  *
  * Conventions. SI units. The start of the rod is at def.origin with tangent def.tangent
  * and first director def.normal (d2 = d3 x d1). The natural curvature is
@@ -118,8 +119,8 @@ typedef struct bc_rod_def {
                                 ///< under that force
     int param;                  ///< bc_rod_param of continuation, typ. BC_ROD_PARAM_CURVATURE
     double param_direction[3];  ///< direction of END_FORCE and END_POSITION [-]
-    double tolerance;           ///< Newton: max |gradient| scaled by B / L (forces by
-                                ///< B / L^2) [-], typ. 1e-10
+    double tolerance;           ///< Newton: max |gradient| scaled by F L (forces by F), F =
+                                ///< B / L^2 + w L + |end force| [-], typ. 1e-9
     int max_iterations;         ///< Newton iterations per step, typ. 40
     double step_initial;        ///< first arclength step (scaled norm) [-], typ. 0.05
     double step_min;            ///< smallest, typ. 1e-8
@@ -149,7 +150,8 @@ typedef struct bc_rod_point {
     int plane_contacts;     ///< nodes touching the plane
     int self_contacts;      ///< node pairs in self-contact
     double energy;          ///< strain energy [J]
-    double potential;       ///< total potential (strain + loads) [J]
+    double potential;       ///< total potential: strain, weight, end force, penalties (the
+                            ///< end moment's work is not included) [J]
     double force_balance;   ///< |sum of external forces and reactions| / (w L + |F| + B/L^2)
     double moment_balance;  ///< the same for moments about the start, / (that force * L)
     double residual;        ///< final scaled Newton residual [-]

@@ -18,10 +18,11 @@
  * S = diag(GA, GA, EA), K = diag(B1, B2, C). The natural strain
  *   u0 = kappa_n f_j (-sin beta, cos beta, 0) + u_intrinsic,
  * f_j the optional curvature profile. Loads: the net weight w per length lumped at the
- * nodes (h, h/2 at the ends), dead end force and moment, a frictionless plane with a
- * penalty (1/2) k g^2 on each node's negative gap g, self-contact between node spheres of
- * radius a: (1/2) k (2a - d)^2 for d < 2a, between nodes more than pi a apart along the
- * rod. The clamp: x_0 held; the half-cell clamp keeps Rc at s = 0 and bends over h/2 to
+ * nodes (h, h/2 at the ends), dead end force and moment, a frictionless plane acting on
+ * every node not held, self-contact between the tubes (radius a): node against the line
+ * of each segment more than pi a away along the rod, weighted along the segment so that
+ * the sum is smooth; both penalise an overlap d by (k/2) s(d)^2, s a softplus of d
+ * (rod_energy.c). The clamp: x_0 held; the half-cell clamp keeps Rc at s = 0 and bends over h/2 to
  * R_0 (the Dirichlet condition of a cell-centred scheme: second order); the element
  * clamp holds R_0 = Rc and x_1 (first order, as in the peer codes PHYSICS.md cites).
  *

@@ -422,8 +422,9 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
  * d0 ln(1 + exp(d / d0)), so s = d for d >> d0 (the quadratic penalty) and the energy is
  * smooth through the onset of contact, with a stiffness of 0.42 k at d = 0: Newton keeps
  * its quadratic rate where a contact opens or closes (a C1 penalty makes it cycle, and
- * one whose stiffness vanishes at onset makes it crawl). Beyond a gap of 20 d0 the term
- * (e^-40 k d0^2 / 2) is dropped. Returns the energy; slope and stiffness out. */
+ * one whose stiffness vanishes at onset makes it crawl). Beyond a gap of 6 d0 the term is
+ * dropped (a jump of e^-6 k d0 in the force, 2.5e-3 of its value at contact). Returns the
+ * energy; slope and stiffness out. */
 #define PENALTY_CUTOFF (-6.0)
 
 static double penalty(double d, double k, double d0, double *f, double *kk)

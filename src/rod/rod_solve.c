@@ -1,13 +1,16 @@
 /* Equilibria of the rod: Newton with the exact Hessian, pseudo-arclength continuation
- * through folds, stability from the inertia of the Hessian.
+ * through folds, quasi-static sweeps, stability from the inertia of the Hessian.
  *
- * Newton. The Hessian H of the potential over the free DOFs is factored as L D L^T
- * (CHOLMOD, simplicial, no pivoting: the pattern is fixed, banded in the natural order
- * when there is no self-contact, AMD-ordered when there is). By Sylvester's law the number
- * of negative entries of D is the number of negative eigenvalues of H: 0 at a stable
- * equilibrium (a strict local minimum of the potential under the supports), one more on
- * each side of a simple fold. Steps are capped at 0.5 rad of rotation and L/5 of
- * displacement and halved while the residual grows.
+ * Newton. The Hessian H of the potential over the free DOFs is factored as L D L^T without
+ * pivoting: in a band of its own (band_factor) when only neighbours are coupled, by
+ * CHOLMOD (simplicial, AMD order) once self-contact couples distant nodes. By Sylvester's
+ * law the number of negative entries of D is the number of negative eigenvalues of H: 0 at
+ * a stable equilibrium (a strict local minimum of the potential under the supports), one
+ * more past each simple fold. Increments keep each segment's chord in its frame
+ * (rod_increment_chords) and are capped at 0.5 rad and L/5 ((a + h)/2 with self-contact),
+ * without a line search. An indefinite factor is refined by two passes of iterative
+ * refinement. Converged: the scaled residual below def.tolerance, or at its round-off floor
+ * (tol_floor, rod.c) with negligible or stagnating increments.
  *
  * Continuation (Keller 1977; Riks 1979). The unknowns z = (q, p), the metric
  *   <u, v> = (1/n) sum_I w_I u_I v_I + u_p v_p / p_s^2
@@ -15,12 +18,21 @@
  * the force scale for forces, L for displacements), the unit tangent t from
  * H b = -dg/dp (t ~ (b, 1)), oriented along the motion. Predictor z + ds t, corrector
  * Newton on g = 0 and <t, z - z_pred> = 0, solved by bordering with the two solves
- * H a = -g, H b = -dg/dp. dg/dp by central differences of the gradient (the parameter
- * enters the natural strains, the loads and the held values; 2nd-order accurate, which
- * affects the path's parametrisation, not the equilibria). Steps grow (x1.5) when Newton
- * converges in 3 iterations or fewer, shrink when it takes 8 or more, and are halved on
- * failure or when the tangent turns by more than 25 degrees. A fold (t_p changing sign)
- * and each requested parameter value are located by regula falsi on the step length. */
+ * H a = -g, H b = -dg/dp, within a trust radius of ds. dg/dp is analytic (rod_energy.c:
+ * the natural strains' derivatives, the loads, the Hessian's coupling to moving held
+ * values; central differences only for a clamped end's frame in the load factor). Away
+ * from folds (p's share of the tangent above NATURAL_SHARE) the steps are in p itself,
+ * landing on the requested values. Steps grow (x1.5) when Newton converges in 3 iterations
+ * or fewer, shrink when it takes 8 or more, and are halved on failure or when the tangent
+ * turns by more than 25 degrees. A fold (t_p changing sign) and each requested parameter
+ * value are located by regula falsi on the step length.
+ *
+ * Sweeps (quasi-static loading, bc_rod_sweep and bc_rod_solve): continuation along the
+ * branch while it stays stable; at a fold, or where the branch loses stability without one
+ * (a symmetric bifurcation), the rod descends its potential at the next value (minimize:
+ * Levenberg-Marquardt-shifted Newton with Armijo backtracking, leaving a symmetric saddle
+ * along the eigenvector of H whose eigenvalue is the smallest in magnitude, by inverse
+ * iteration). */
 #include "rod_internal.h"
 
 #include "core/core.h"
@@ -837,8 +849,6 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             rod_param_set(r, param, p_t);
             corrector nat = {0, NULL, 0, 0, 0, STEP_ITERATIONS};
             int ns = correct(r, param, &nat, &its);
-            if (getenv("BC_DBG"))
-                fprintf(stderr, "  nat p %.6g -> %.6g ns %d its %d\n", p_a, p_t, ns, its - before);
             int good = ns == BC_OK && !contacts_missing(r);
             if (good && (ns = tangent(r, param, r->tan_prev, tp_a, 1.0)) == BC_OK) {
                 double cg = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
@@ -902,8 +912,6 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             else
                 cosang = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
         }
-        if (getenv("BC_DBG"))
-            fprintf(stderr, "  arc p %.6g ds %.3g ok %d cos %.3f its %d msg %s\n", p_a, ds, ok, cosang, its - before, ok ? "" : bc_last_error());
         if (!ok || (cosang < 0.9 && ds > 4 * d->step_min)) {
             rod_restore(r, r->xs, r->Rs);
             rod_param_set(r, param, p_a);
@@ -986,9 +994,10 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
 
 /* ---------------------------------------------------------------- jumps */
 
-/* Perturb the state along the eigenvector of the factored (indefinite) Hessian nearest to
- * 0 from below, by inverse iteration from a fixed pseudo-random start (deterministic), with
- * an amplitude of 1e-3 L in positions (1e-3 rad in rotations). */
+/* Perturb the state along the eigenvector of the factored (indefinite) Hessian whose
+ * eigenvalue is the smallest in magnitude (at a saddle next to a bifurcation, the unstable
+ * one), by inverse iteration from a fixed pseudo-random start (deterministic), with an
+ * amplitude of 1e-3 L in positions (1e-3 rad in rotations). */
 static int escape_saddle(bc_rod *r)
 {
     double *y = r->b, *x = r->dq;

@@ -73,19 +73,28 @@ static void test_long_muscle(void)
         int s = bc_rod_sweep(r, vals, 161, 4096, pts, &count, &st);
         if (s)
             T_FAIL("Gamma = 1000, %s: sweep: %d %s", planar ? "planar" : "3D", s, bc_last_error());
-        double first = NAN, lmin = 1;
+        double first = NAN, lmin = 1, zmax = 0;
         for (int i = 0; i < count; i++) {
             check_point(&pts[i], "long muscle");
             if (pts[i].fold && isnan(first))
                 first = pts[i].kappa_n;
             if (-pts[i].tip[1] < lmin)
                 lmin = -pts[i].tip[1];
+            zmax = fmax(zmax, fabs(pts[i].tip[2]));
         }
         fprintf(stderr,
                 "  Gamma = 1000, %s: %d points, %d folds (first at %.4f, shooting without "
-                "contact %.4f), l/L down to %.3f, %.0f ms\n",
-                planar ? "planar" : "3D", count, st.folds, first, Kf, lmin, 1e3 * st.time_s);
-        CHECK(st.folds >= 1);
+                "contact %.4f), l/L down to %.3f, out of plane up to %.3f L, %.0f ms\n",
+                planar ? "planar" : "3D", count, st.folds, first, Kf, lmin, zmax, 1e3 * st.time_s);
+        /* in the plane the extended branch folds near the shooting fold (23.19); in 3D the
+         * planar branch turns unstable out of its plane first and the rod coils as a helix
+         * without a fold */
+        if (planar) {
+            CHECK(st.folds >= 1);
+            CHECK_REL(first, Kf, 5e-3);
+        } else {
+            CHECK(zmax > 1e-2);
+        }
         CHECK(lmin > 0.05);
         int n = d.segments;
         double xyz[3 * 201], worst = 1e30;

@@ -490,6 +490,7 @@ void bc_rod_destroy(bc_rod *r)
     bc_free(r->bmap);
     bc_free(r->pairs);
     bc_free(r->pattern_list);
+    bc_free(r->pair_near);
     bc_free(r->blocks);
     bc_free(r->cells);
     bc_free(r);
@@ -616,6 +617,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         r->cap_pairs = 16 * (n + 1);
         ALLOC(r->pairs, (size_t)r->cap_pairs);
         ALLOC(r->pattern_list, (size_t)r->cap_pairs);
+        ALLOC(r->pair_near, (size_t)r->cap_pairs);
         ALLOC(r->blocks, 4 * (size_t)r->cap_pairs);
         ALLOC(r->cells, (size_t)n + 1);
     }

@@ -973,17 +973,33 @@ int rod_contact_search(bc_rod *r)
         qsort(r->pairs, (size_t)np, sizeof(rod_pair), cmp_pair);
     r->npairs = np;
     (void)old;
-    /* the pattern needs rebuilding only when a candidate is not in it yet: pairs that move
-     * apart stay in the pattern (their terms are zero), which spares CHOLMOD a new analysis
-     * at nearly every step of a coiling rod */
-    int q2 = 0;
+    /* A candidate is near when one of its node pairs (i, k), (i, k+1), (i+1, k) is within
+     * 2a + h: only near pairs can touch before the next search, so only they go in the
+     * Hessian's pattern; the pattern needs rebuilding only when a near pair is not in it
+     * (pairs that move apart stay, their terms zero). Without near pairs the Hessian keeps
+     * its band. */
+    double near_lim = 2.0 * a + r->h, near2 = near_lim * near_lim;
+    int q2 = 0, changed = 0;
     for (int q = 0; q < np; q++) {
+        int i = r->pairs[q].i, k = r->pairs[q].k, near = 0;
+        for (int t = 0; t < 3 && !near; t++) {
+            int ii = i + (t == 2), kk = k + (t == 1);
+            if (ii > r->n || kk > r->n)
+                continue;
+            const double *xi = r->x + 3 * ii, *xk = r->x + 3 * kk;
+            double d2 = (xi[0] - xk[0]) * (xi[0] - xk[0]) + (xi[1] - xk[1]) * (xi[1] - xk[1]) +
+                        (xi[2] - xk[2]) * (xi[2] - xk[2]);
+            near = d2 < near2;
+        }
+        r->pair_near[q] = near;
+        if (!near || changed)
+            continue;
         while (q2 < r->pattern_pairs && cmp_pair(&r->pattern_list[q2], &r->pairs[q]) < 0)
             q2++;
         if (q2 >= r->pattern_pairs || cmp_pair(&r->pattern_list[q2], &r->pairs[q]) != 0)
-            return 1;
+            changed = 1;
     }
-    return 0;
+    return changed;
 }
 
 /* ---------------------------------------------------------------- pattern */
@@ -993,29 +1009,12 @@ int rod_build_pattern(bc_rod *r)
     r->fresh = 0;
     int neq = r->neq, nd = r->ndof;
     const int band = 8;
-    /* the pattern's pairs: the candidates and those already in the pattern (sorted union,
-     * in blocks as scratch), or the candidates alone when the union would not fit */
-    int nu = 0, qa = 0, qb = 0;
-    if (r->self_contact_on) {
-        while (qa < r->npairs || qb < r->pattern_pairs) {
-            const rod_pair *pa = qa < r->npairs ? &r->pairs[qa] : NULL;
-            const rod_pair *pb = qb < r->pattern_pairs ? &r->pattern_list[qb] : NULL;
-            int c = !pa ? 1 : !pb ? -1 : cmp_pair(pa, pb);
-            if (nu >= r->cap_pairs) {
-                nu = -1;
-                break;
-            }
-            r->blocks[nu++] = c <= 0 ? *pa : *pb;
-            qa += c <= 0;
-            qb += c >= 0;
-        }
-        if (nu < 0) {
-            memcpy(r->pattern_list, r->pairs, sizeof(rod_pair) * (size_t)r->npairs);
-            nu = r->npairs;
-        } else {
-            memcpy(r->pattern_list, r->blocks, sizeof(rod_pair) * (size_t)nu);
-        }
-    }
+    /* the pattern's pairs: the near candidates (rod_contact_search) */
+    int nu = 0;
+    if (r->self_contact_on)
+        for (int q = 0; q < r->npairs; q++)
+            if (r->pair_near[q])
+                r->pattern_list[nu++] = r->pairs[q];
     r->pattern_pairs = nu;
     /* the node blocks the pattern's pairs couple: {i, i+1} x {k, k+1} */
     int nb = 0;

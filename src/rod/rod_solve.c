@@ -321,6 +321,8 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
     int factored = 0; /* the factor holds the Hessian of the previous iterate */
     double hist[4] = {INFINITY, INFINITY, INFINITY, INFINITY}; /* the last residuals */
     double last_inc = INFINITY; /* largest scaled increment of the last iteration */
+    int pattern_retries = 0;
+    r->pattern_misses = 0;
     double prev_res = INFINITY;
     for (;;) {
         /* Near convergence try the gradient alone: if it passes, the previous iterate's
@@ -346,6 +348,17 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
                        (last_inc < 1e-10 ||
                         (last_inc < 1e-7 && it > 1 && res > 0.5 * hist[(it + 3) % 4]));
         if ((res <= tol || at_floor) && fabs(N) <= 1e-10) {
+            /* a contact term that fell outside the pattern (it touched between two
+             * searches) leaves the Hessian short of it: take it in and converge again,
+             * so that the inertia is that of the whole Hessian */
+            if (hess && r->pattern_misses > 0 && pattern_retries < 2) {
+                pattern_retries++;
+                r->pattern_misses = 0;
+                if ((s = rod_contact_search(r)) < 0 || (s = rod_build_pattern(r)))
+                    return s;
+                factored = 0;
+                continue;
+            }
             if (hess && (s = factor(r)))
                 return s;
             break;

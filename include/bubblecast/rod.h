@@ -114,7 +114,8 @@ typedef struct bc_rod_def {
     double tube_radius;         ///< radius of the tube for self-contact (and the plane: the
                                 ///< centerline keeps this distance) [m], typ. 1.6e-3
     double contact_stiffness;   ///< self-contact penalty k [N/m]: energy (k/2) s(d)^2 for an
-                                ///< overlap d of the tubes, s a softplus of width 1e-3 a;
+                                ///< overlap d of the tubes, s a softplus of width 1e-2 a
+                                ///< (the tubes touch softly, within about 1% of a);
                                 ///< NaN: 100 (B/L^2 + w L + |F|) / a, an overlap of 1% of a
                                 ///< under that force
     int param;                  ///< bc_rod_param of continuation, typ. BC_ROD_PARAM_CURVATURE
@@ -148,7 +149,8 @@ typedef struct bc_rod_point {
     double end_reaction[3]; ///< force the end's support (held coordinates) exerts [N]
     double plane_force;     ///< total normal force of the plane [N]
     int plane_contacts;     ///< nodes touching the plane
-    int self_contacts;      ///< node pairs in self-contact
+    int self_contacts;      ///< node-to-segment contacts pressing (overlap above -2 widths
+                            ///< of the softplus)
     double energy;          ///< strain energy [J]
     double potential;       ///< total potential: strain, weight, end force, penalties (the
                             ///< end moment's work is not included) [J]

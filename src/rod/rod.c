@@ -562,7 +562,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
                                                      : def->contact_stiffness;
     }
     r->plane_d0 = 1e-10 * Lr; /* the softplus width: far below the overlaps, F / k ~ 1e-6 L */
-    r->contact_d0 = 1e-3 * (def->tube_radius > 0 ? def->tube_radius : Lr / 100.0);
+    r->contact_d0 = 1e-2 * (def->tube_radius > 0 ? def->tube_radius : Lr / 100.0);
     /* Positions are stored absolutely, so a segment's strain carries a round-off of
      * eps_mach |x| / h, and its force EA times that: the floor of the scaled residual. */
     {

@@ -531,7 +531,7 @@ static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
     double om = contact_weight(u, &w1, &w2);
     if (om <= 0)
         return 0;
-    if (del > 0)
+    if (del > -2.0 * r->contact_d0) /* pressing: at least a fifth of the force at contact */
         r->active_contacts++;
     r->contact_min = fmin(r->contact_min, dd / (2.0 * r->def.tube_radius));
     double n[3] = {rr[0] / dd, rr[1] / dd, rr[2] / dd};

@@ -1037,7 +1037,31 @@ static int escape_saddle(bc_rod *r)
     for (int I = 0; I < r->ndof; I++)
         if (r->eq[I] >= 0)
             m = fmax(m, fabs(x[I]) * ((I % 6) < 3 ? 1.0 / r->def.length : 1.0));
-    rod_increment(r, x, 1e-3 / m);
+    /* along the mode as far as the potential keeps falling (amplitudes 1e-3 doubling, up
+     * to the step cap), which spares the descent a long walk off a nearly flat saddle */
+    rod_save(r, r->xl, r->Rl);
+    double best = rod_assemble(r, r->gm, 0, NULL), best_amp = 0;
+    double cap = step_cap(r, x) * m; /* the largest amplitude one step may take */
+    for (double amp = 1e-3; amp <= cap; amp *= 2) {
+        rod_restore(r, r->xl, r->Rl);
+        if (r->chords)
+            rod_increment_chords(r, x, amp / m);
+        else
+            rod_increment(r, x, amp / m);
+        rod_apply_held(r);
+        double e = rod_assemble(r, r->gm, 0, NULL);
+        if (!(e < best))
+            break;
+        best = e;
+        best_amp = amp;
+    }
+    rod_restore(r, r->xl, r->Rl);
+    if (best_amp == 0)
+        best_amp = 1e-3;
+    if (r->chords)
+        rod_increment_chords(r, x, best_amp / m);
+    else
+        rod_increment(r, x, best_amp / m);
     rod_apply_held(r);
     return update_contacts(r);
 }
@@ -1171,7 +1195,7 @@ static int sweep_impl(bc_rod *r, int param, const double *values, int nv, trace_
         rod_param_set(r, param, v);
         if ((s = update_contacts(r)) || (s = minimize(r, param, &its)))
             goto out;
-        r->ds_last = 0; /* the branch after a jump is a new one: steps start afresh */
+        r->ds_last = 0.5 * r->def.step_max; /* a new branch: steps start afresh, not small */
         if ((s = update_contacts(r)) || (s = correct(r, param, &fixed, &its)))
             goto out;
         st->folds += s == BC_OK ? 0 : 0;

@@ -37,7 +37,12 @@
 
 #include "core/core.h"
 
+#include <lapacke.h>
 #include <math.h>
+/* <complex.h>, which lapacke.h includes, defines I; the code here counts with it */
+#ifdef I
+#undef I
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,7 +61,7 @@ static double now(void)
  * diagonal (as CHOLMOD's simplicial factor; Sylvester's law counts D's negative entries as
  * the Hessian's negative eigenvalues). Written here because LAPACK's band routines factor
  * positive definite bands only (dpbtrf) or pivot (dgbtrf), which loses the inertia. */
-static int band_factor(bc_rod *r)
+static void band_fill(bc_rod *r)
 {
     int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
     double *B = r->band;
@@ -66,6 +71,22 @@ static int band_factor(bc_rod *r)
     for (int j = 0; j < n; j++)
         for (int q = Ap[j]; q < Ap[j + 1]; q++)
             B[(size_t)j * ld + kd + Ai[q] - j] = Ax[q];
+}
+
+static int band_factor(bc_rod *r)
+{
+    int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
+    double *B = r->band;
+    /* A stable state's Hessian is positive definite: LAPACK's banded Cholesky (dpbtrf, the
+     * same storage) proves it and is the fastest factor; only when it fails does the
+     * L D L^T below count the negative modes */
+    band_fill(r);
+    r->band_chol = n > 0 && LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'U', n, kd, B, ld) == 0;
+    if (r->band_chol) {
+        r->negative = 0;
+        return BC_OK;
+    }
+    band_fill(r);
 #define U(i, j) B[(size_t)(j) * ld + kd + (i) - (j)]
     int neg = 0;
     for (int j = 0; j < n; j++) {
@@ -100,6 +121,11 @@ static void band_solve(const bc_rod *r, const double *b, double *x)
 {
     int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
     const double *B = r->band;
+    if (r->band_chol) {
+        memcpy(x, b, sizeof(double) * (size_t)n);
+        LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', n, kd, 1, B, ld, x, n);
+        return;
+    }
     for (int j = 0; j < n; j++) {
         double y = b[j];
         for (int k = j - kd > 0 ? j - kd : 0; k < j; k++)

@@ -709,7 +709,6 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     number_equations(r);
     r->gpar_mode = -1;
     r->self_contact_on = def->self_contact;
-    r->motion_cap = 0.5 * (def->tube_radius + r->h);
     r->line_search = 0;
     r->chords = def->start != BC_ROD_FREE && !r->fix_end[0] && !r->fix_end[1] && !r->fix_end[2];
 

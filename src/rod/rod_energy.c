@@ -913,10 +913,8 @@ static int cmp_pair(const void *pa, const void *pb)
 int rod_contact_search(bc_rod *r)
 {
     int n1 = r->n + 1;
-    /* a node within 2a of a segment is within 2a + h of its first node; a margin of a for
-     * the candidates (within 3a + h), and cells of 5a + h, so that the search also finds
-     * the clearance that sets how far a node may move in one iteration */
-    double a = r->def.tube_radius, reach = 3.0 * a + r->h, cell = 5.0 * a + r->h;
+    /* a node within 2a of a segment is within 2a + h of its first node; a margin of a */
+    double a = r->def.tube_radius, cell = 3.0 * a + r->h;
     int skip = (int)ceil(BC_PI * a / r->h);
     if (skip < 2)
         skip = 2;
@@ -929,7 +927,7 @@ int rod_contact_search(bc_rod *r)
     qsort(r->cells, (size_t)n1, sizeof(rod_cell), cmp_cell);
     int old = r->npairs;
     int np = 0, overflow = 0;
-    double lim2 = reach * reach, dmin2 = cell * cell;
+    double lim2 = cell * cell;
     for (int j = 0; j < n1; j++) {
         const double *xj = r->x + 3 * j;
         int64_t cx = (int64_t)floor(xj[0] / cell), cy = (int64_t)floor(xj[1] / cell),
@@ -954,8 +952,6 @@ int rod_contact_search(bc_rod *r)
                         double d2 = (xj[0] - xk[0]) * (xj[0] - xk[0]) +
                                     (xj[1] - xk[1]) * (xj[1] - xk[1]) +
                                     (xj[2] - xk[2]) * (xj[2] - xk[2]);
-                        if (d2 < dmin2)
-                            dmin2 = d2;
                         if (d2 >= lim2)
                             continue;
                         if (np >= r->cap_pairs) {
@@ -973,11 +969,6 @@ int rod_contact_search(bc_rod *r)
                         "self-contact: more than %d node pairs in contact (the rod has "
                         "collapsed onto itself)",
                         r->cap_pairs);
-    /* No node may move more than 0.45 of the clearance left between distant parts (their
-     * smallest distance less 2a, at least (a + h)/2): two of them then close by less than
-     * that clearance in one iteration, and none crosses a tube between two evaluations. */
-    double dmin = sqrt(dmin2);
-    r->motion_cap = fmax(0.5 * (a + r->h), 0.45 * (dmin - 2.0 * a));
     if (np > 1)
         qsort(r->pairs, (size_t)np, sizeof(rod_pair), cmp_pair);
     r->npairs = np;

@@ -95,7 +95,6 @@ struct bc_rod {
     int *smap;          /* positions in A of each segment's 9 x 9 block [81 n] */
     int *bmap;          /* of each interior node's 6 x 6 bending block [36 (n + 1)] */
     int pattern_misses; /* Hessian entries outside the pattern (a bug if ever > 0) */
-    double motion_cap; /* with self-contact, the largest node motion per iteration [m] */
     int active_contacts; /* penalty terms with an overlap, at the last assembly */
     double contact_min;  /* smallest centerline distance / (2a) among them */
 

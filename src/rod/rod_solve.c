@@ -304,10 +304,11 @@ static double step_cap(const bc_rod *r, const double *d)
     for (int I = 0; I < r->ndof; I++) {
         if (r->eq[I] < 0)
             continue;
-        /* with self-contact, a node moves at most motion_cap per iteration (0.45 of the
-         * clearance between distant parts, rod_contact_search): no node crosses a tube
-         * between two evaluations */
-        double lim = (I % 6) < 3 ? (r->def.self_contact ? r->motion_cap : 0.2 * r->def.length)
+        /* with self-contact, a node moves at most (a + h) / 2 per iteration: two nodes
+         * close by less than the margin of the contact search (a + h) between two searches,
+         * and no node crosses a tube (2a) in one step */
+        double lim = (I % 6) < 3 ? (r->def.self_contact ? 0.5 * (r->def.tube_radius + r->h)
+                                                        : 0.2 * r->def.length)
                                  : 0.5;
         double a = fabs(d[I]);
         if (a * m > lim)
@@ -847,13 +848,13 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                          d->max_steps, rod_param_get(r, param), p_end);
             break;
         }
-        /* with self-contact, the predictor moves no node by more than motion_cap */
+        /* with self-contact, the predictor moves no node by more than (a + h) / 2 */
         if (d->self_contact) {
             double tm = 0;
             for (int I = 0; I < r->ndof; I++)
                 if ((I % 6) < 3 && r->eq[I] >= 0)
                     tm = fmax(tm, fabs(r->tan[I]));
-            double lim = r->motion_cap;
+            double lim = 0.5 * (d->tube_radius + r->h);
             if (tm * ds > lim)
                 ds = fmax(lim / tm, d->step_min);
         }

@@ -85,6 +85,15 @@ static bc_rod_def nd_def(int n, int planar)
     return d;
 }
 
+/* The same rod clamped at the top, hanging along -y, bending towards +x. */
+static bc_rod_def hang_def(int n, int planar)
+{
+    bc_rod_def d = nd_def(n, planar);
+    d.tangent[0] = 0, d.tangent[1] = -1;
+    d.normal[0] = 1, d.normal[1] = 0;
+    return d;
+}
+
 static bc_rod *make(const bc_rod_def *d)
 {
     bc_rod *r = NULL;
@@ -1204,9 +1213,7 @@ static void test_invariance(void)
 static void test_hanging_fold(void)
 {
     const double Gamma = 100;
-    bc_rod_def d = nd_def(100, 1);
-    d.tangent[0] = 0, d.tangent[1] = -1;
-    d.normal[0] = 1, d.normal[1] = 0;
+    bc_rod_def d = hang_def(100, 1);
     d.weight_per_length = Gamma;
     bc_rod *r = make(&d);
     if (!r)
@@ -1263,9 +1270,7 @@ static void test_self_contact(void)
 {
     const double Gamma = 100, a = 1.0 / 200;
     for (int planar = 1; planar >= 0; planar--) {
-        bc_rod_def d = nd_def(100, planar);
-        d.tangent[0] = 0, d.tangent[1] = -1;
-        d.normal[0] = 1, d.normal[1] = 0;
+        bc_rod_def d = hang_def(100, planar);
         d.weight_per_length = Gamma;
         d.self_contact = 1;
         d.tube_radius = a;
@@ -1309,10 +1314,8 @@ static void test_self_contact(void)
  * is EA times the strain. */
 static void test_pull(void)
 {
-    bc_rod_def d = nd_def(50, 0);
+    bc_rod_def d = hang_def(50, 0);
     d.stretch_stiffness = NAN; /* the default: 1e7 B / L^2 (rod.h) */
-    d.tangent[0] = 0, d.tangent[1] = -1;
-    d.normal[0] = 1, d.normal[1] = 0;
     bc_rod *r = make(&d);
     if (!r)
         return;

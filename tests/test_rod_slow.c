@@ -18,9 +18,7 @@ static void test_fold_convergence(void)
     q.w = Gamma;
     double af, y[4], Kf = ref_hang_fold(&q, 1e-4, 10, &af, y), h[M], err[M];
     for (int k = 0; k < M; k++) {
-        bc_rod_def d = nd_def(50 << k, 1);
-        d.tangent[0] = 0, d.tangent[1] = -1;
-        d.normal[0] = 1, d.normal[1] = 0;
+        bc_rod_def d = hang_def(50 << k, 1);
         d.weight_per_length = Gamma;
         bc_rod *r = make(&d);
         if (!r)
@@ -53,9 +51,7 @@ static void test_long_muscle(void)
     q.w = Gamma;
     double af, y[4], Kf = ref_hang_fold(&q, 1e-9, 1e-5, &af, y);
     for (int planar = 1; planar >= 0; planar--) {
-        bc_rod_def d = nd_def(200, planar);
-        d.tangent[0] = 0, d.tangent[1] = -1;
-        d.normal[0] = 1, d.normal[1] = 0;
+        bc_rod_def d = hang_def(200, planar);
         d.weight_per_length = Gamma;
         d.self_contact = 1;
         d.tube_radius = a;

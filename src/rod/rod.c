@@ -252,6 +252,25 @@ void rod_natural_u(const bc_rod *r, int node, double u[3])
     u[2] = ic[2];
 }
 
+/* The chord of segment j on the natural helix, in the segment's frame, less h e3:
+ *   v0 - h e3 = int_{-h/2}^{h/2} exp(s [u]) e3 ds - h e3 = c (u u_3 - |u|^2 e3),
+ *   c = (h - (2/|u|) sin(|u| h/2)) / |u|^2,
+ * with u the segment's natural strain, the mean of its two nodes'. */
+void rod_natural_chord(const bc_rod *r, int j, double v[3])
+{
+    double u[3], u1[3], h = r->h;
+    rod_natural_u(r, j, u);
+    rod_natural_u(r, j + 1, u1);
+    for (int i = 0; i < 3; i++)
+        u[i] = 0.5 * (u[i] + u1[i]);
+    double a2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], a = sqrt(a2);
+    double c = a < 1e-6 ? h * h * h / 24.0 * (1.0 - a2 * h * h / 80.0)
+                        : (h - 2.0 / a * sin(0.5 * a * h)) / a2;
+    v[0] = c * u[0] * u[2];
+    v[1] = c * u[1] * u[2];
+    v[2] = c * (u[2] * u[2] - a2);
+}
+
 /* The held DOFs at their held values. The end's held values move from the natural shape's
  * (load factor 0) to the targets (1). */
 void rod_apply_held(bc_rod *r)
@@ -263,14 +282,10 @@ void rod_apply_held(bc_rod *r)
             r->x[i] = d->origin[i];
     if (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_ELEMENT) {
         memcpy(r->R, r->Rc, sizeof r->Rc);
-        double u[3], E[9];
-        rod_natural_u(r, 0, u);
-        (void)E;
         /* x_1 = x_0 + Rc v0: the natural chord of the first segment. */
-        double a2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], a = sqrt(a2), h = r->h;
-        double c = a < 1e-6 ? h * h * h / 24.0 * (1.0 - a2 * h * h / 80.0)
-                            : (h - 2.0 / a * sin(0.5 * a * h)) / a2;
-        double v[3] = {c * u[0] * u[2], c * u[1] * u[2], h + c * (u[2] * u[2] - a2)};
+        double v[3];
+        rod_natural_chord(r, 0, v);
+        v[2] += r->h;
         for (int i = 0; i < 3; i++)
             r->x[3 + i] = r->x[i] + r->Rc[3 * i] * v[0] + r->Rc[3 * i + 1] * v[1] +
                           r->Rc[3 * i + 2] * v[2];
@@ -309,15 +324,9 @@ static void natural_shape(bc_rod *r)
         rod_expm(p, E);
         rod_mul(Rprev, E, r->R + 9 * j);
         memcpy(Rprev, r->R + 9 * j, sizeof Rprev);
-        /* the segment's natural chord: u at the midpoint, the mean of its nodes' */
-        double u1[3];
-        rod_natural_u(r, j + 1, u1);
-        for (int i = 0; i < 3; i++)
-            u[i] = 0.5 * (u[i] + u1[i]);
-        double a2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], a = sqrt(a2);
-        double c = a < 1e-6 ? h * h * h / 24.0 * (1.0 - a2 * h * h / 80.0)
-                            : (h - 2.0 / a * sin(0.5 * a * h)) / a2;
-        double v[3] = {c * u[0] * u[2], c * u[1] * u[2], h + c * (u[2] * u[2] - a2)};
+        double v[3];
+        rod_natural_chord(r, j, v);
+        v[2] += h;
         const double *Rj = r->R + 9 * j;
         for (int i = 0; i < 3; i++)
             r->x[3 * (j + 1) + i] =
@@ -541,6 +550,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     if (!r)
         return bc_error(BC_ERR_NOMEM, "rod: out of memory");
     r->def = *def;
+    r->cached_kappa = NAN; /* no natural strains cached yet */
     r->def.curvature_profile = NULL;
     r->def.intrinsic_profile = NULL;
     r->def.stiffness_profile = NULL;
@@ -709,7 +719,6 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     number_equations(r);
     r->gpar_mode = -1;
     r->self_contact_on = def->self_contact;
-    r->line_search = 0;
     r->chords = def->start != BC_ROD_FREE && !r->fix_end[0] && !r->fix_end[1] && !r->fix_end[2];
 
     cholmod_start(&r->cm);

@@ -24,11 +24,36 @@
 
 /* ---------------------------------------------------------------- scatter */
 
+/* The position of entry (row ri, column cj) in A's values (rows sorted within a column), or
+ * -1 if the pattern lacks it. */
+static int pattern_position(const cholmod_sparse *A, int ri, int cj)
+{
+    const int *Ap = A->p, *Ai = A->i;
+    int lo = Ap[cj], hi = Ap[cj + 1] - 1;
+    if (hi < lo)
+        return -1;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (Ai[mid] < ri)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return Ai[lo] == ri ? lo : -1;
+}
+
+/* Where entry (raw I, raw J) of the Hessian lands in A's values: -1 for a held DOF or the
+ * lower triangle (its mirror is stored). */
+static int raw_position(const bc_rod *r, int I, int J)
+{
+    int ri = r->eq[I], cj = r->eq[J];
+    return ri >= 0 && cj >= 0 && ri <= cj ? pattern_position(r->A, ri, cj) : -1;
+}
+
 /* Add the block M (rows x cols, row-major) at raw (I0.., J0..) of the symmetric Hessian:
  * only free entries, only the upper triangle (eq[I] <= eq[J]). */
 static void scatter(bc_rod *r, int I0, int rows, int J0, int cols, const double *M, int ldm)
 {
-    const int *Ap = r->A->p, *Ai = r->A->i;
     double *Ax = r->A->x;
     for (int a = 0; a < rows; a++) {
         int ri = r->eq[I0 + a];
@@ -43,19 +68,12 @@ static void scatter(bc_rod *r, int I0, int rows, int J0, int cols, const double 
             }
             if (ri > cj)
                 continue;
-            int lo = Ap[cj], hi = Ap[cj + 1] - 1;
-            while (lo < hi) {
-                int mid = (lo + hi) / 2;
-                if (Ai[mid] < ri)
-                    lo = mid + 1;
-                else
-                    hi = mid;
-            }
-            if (Ai[lo] != ri) {
+            int pos = pattern_position(r->A, ri, cj);
+            if (pos < 0) {
                 r->pattern_misses++;
                 continue;
             }
-            Ax[lo] += M[a * ldm + b];
+            Ax[pos] += M[a * ldm + b];
         }
     }
 }
@@ -88,17 +106,10 @@ static void cross(const double a[3], const double b[3], double c[3])
 /* The natural chord of segment j in its frame, v0 / h - e3 (the natural stretch strain). */
 static void natural_eps(const bc_rod *r, int j, double e0[3])
 {
-    double u[3], u1[3];
-    rod_natural_u(r, j, u);
-    rod_natural_u(r, j + 1, u1);
+    double v[3];
+    rod_natural_chord(r, j, v);
     for (int i = 0; i < 3; i++)
-        u[i] = 0.5 * (u[i] + u1[i]);
-    double h = r->h, a2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], a = sqrt(a2);
-    double c = a < 1e-6 ? h * h * h / 24.0 * (1.0 - a2 * h * h / 80.0)
-                        : (h - 2.0 / a * sin(0.5 * a * h)) / a2;
-    e0[0] = c * u[0] * u[2] / h;
-    e0[1] = c * u[1] * u[2] / h;
-    e0[2] = c * (u[2] * u[2] - a2) / h;
+        e0[i] = v[i] / r->h;
 }
 
 /* The natural bending measure at node j over l: u0 sin(l |u0|) / (l |u0|). */
@@ -112,58 +123,48 @@ static void natural_kappa(const bc_rod *r, int j, double l, double k0[3])
         k0[i] = f * u[i];
 }
 
+/* A natural measure and its derivative in kappa_n, by central differences of this smooth
+ * scalar function of kappa_n (no cancellation: not a difference of nearby states): the
+ * bending measure at node j over l, or (l = 0) the stretch of segment j. */
+static void natural_and_rate(bc_rod *r, int j, double l, double v[3], double dv[3])
+{
+    double k = r->kappa_n, dk = 1e-5 * (fabs(k) + 1.0 / r->def.length), p3[3], m3[3];
+    for (int t = 0; t < 3; t++) {
+        r->kappa_n = t == 0 ? k : (t == 1 ? k + dk : k - dk);
+        double *out = t == 0 ? v : (t == 1 ? p3 : m3);
+        if (l > 0)
+            natural_kappa(r, j, l, out);
+        else
+            natural_eps(r, j, out);
+    }
+    r->kappa_n = k;
+    for (int i = 0; i < 3; i++)
+        dv[i] = (p3[i] - m3[i]) / (2 * dk);
+}
+
 /* The natural strains for the current kappa_n, computed once per value. */
 static void natural_cache(bc_rod *r)
 {
-    if (r->cache_valid && r->cached_kappa == r->kappa_n)
+    if (r->cached_kappa == r->kappa_n)
         return;
-    /* the derivatives by central differences of these smooth scalar functions of kappa_n
-     * (no cancellation: they are not differences of nearby states) */
-    double k = r->kappa_n, dk = 1e-5 * (fabs(k) + 1.0 / r->def.length), p3[3], m3[3];
     int uniform = !r->prof && !r->iprof; /* every node and segment alike: one, copied */
     for (int j = 0; j <= r->n; j++) {
         if (uniform && j > 0) {
             memcpy(r->k0 + 3 * j, r->k0, 3 * sizeof(double));
             memcpy(r->dk0 + 3 * j, r->dk0, 3 * sizeof(double));
+            if (j < r->n) {
+                memcpy(r->e0 + 3 * j, r->e0, 3 * sizeof(double));
+                memcpy(r->de0 + 3 * j, r->de0, 3 * sizeof(double));
+            }
             continue;
         }
-        natural_kappa(r, j, r->h, r->k0 + 3 * j);
-        r->kappa_n = k + dk;
-        natural_kappa(r, j, r->h, p3);
-        r->kappa_n = k - dk;
-        natural_kappa(r, j, r->h, m3);
-        r->kappa_n = k;
-        for (int i = 0; i < 3; i++)
-            r->dk0[3 * j + i] = (p3[i] - m3[i]) / (2 * dk);
+        natural_and_rate(r, j, r->h, r->k0 + 3 * j, r->dk0 + 3 * j);
+        if (j < r->n)
+            natural_and_rate(r, j, 0, r->e0 + 3 * j, r->de0 + 3 * j);
     }
-    for (int j = 0; j < r->n; j++) {
-        if (uniform && j > 0) {
-            memcpy(r->e0 + 3 * j, r->e0, 3 * sizeof(double));
-            memcpy(r->de0 + 3 * j, r->de0, 3 * sizeof(double));
-            continue;
-        }
-        natural_eps(r, j, r->e0 + 3 * j);
-        r->kappa_n = k + dk;
-        natural_eps(r, j, p3);
-        r->kappa_n = k - dk;
-        natural_eps(r, j, m3);
-        r->kappa_n = k;
-        for (int i = 0; i < 3; i++)
-            r->de0[3 * j + i] = (p3[i] - m3[i]) / (2 * dk);
-    }
-    for (int e = 0; e < 2; e++) {
-        int node = e == 0 ? 0 : r->n;
-        natural_kappa(r, node, 0.5 * r->h, r->k0_end + 3 * e);
-        r->kappa_n = k + dk;
-        natural_kappa(r, node, 0.5 * r->h, p3);
-        r->kappa_n = k - dk;
-        natural_kappa(r, node, 0.5 * r->h, m3);
-        r->kappa_n = k;
-        for (int i = 0; i < 3; i++)
-            r->dk0_end[3 * e + i] = (p3[i] - m3[i]) / (2 * dk);
-    }
+    natural_and_rate(r, 0, 0.5 * r->h, r->k0_end, r->dk0_end);
+    natural_and_rate(r, r->n, 0.5 * r->h, r->k0_end + 3, r->dk0_end + 3);
     r->cached_kappa = r->kappa_n;
-    r->cache_valid = 1;
 }
 
 /* Stretch and shear of segment j: energy, gradient into g (raw), Hessian. */
@@ -250,7 +251,7 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
                 H[9 * (6 + a) + 3 + bb] = xp;
                 H[9 * (6 + a) + 6 + bb] = xx;
             }
-        if (r->gpar_mode >= 0 || !r->smap)
+        if (r->gpar_hold || !r->smap)
             scatter(r, base, 9, base, 9, H, 9);
         else {
             const int *mp = r->smap + 81 * j;
@@ -289,7 +290,7 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
             if (ib >= 0)
                 r->gpar[ib + 1] += gq;
         }
-        if (want_hess && bm && r->gpar_mode < 0) {
+        if (want_hess && bm && !r->gpar_hold) {
             double *Ax = r->A->x;
             if (bm[7] >= 0)
                 Ax[bm[7]] += ht;
@@ -400,7 +401,7 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
             }
         }
     }
-    if (want_hess && bm && r->gpar_mode < 0) {
+    if (want_hess && bm && !r->gpar_hold) {
         double *Ax = r->A->x;
         for (int k = 0; k < 36; k++)
             if (bm[k] >= 0)
@@ -871,6 +872,14 @@ void rod_increment_chords(bc_rod *r, const double *dq, double s)
     }
 }
 
+void rod_step(bc_rod *r, const double *dq, double s)
+{
+    if (r->chords)
+        rod_increment_chords(r, dq, s);
+    else
+        rod_increment(r, dq, s);
+}
+
 void rod_save(const bc_rod *r, double *xs, double *Rs)
 {
     memcpy(xs, r->x, sizeof(double) * 3 * (size_t)(r->n + 1));
@@ -1106,46 +1115,20 @@ int rod_build_pattern(bc_rod *r)
         if (r->L)
             cholmod_free_factor(&r->L, &r->cm);
     }
-    /* where each segment's 9 x 9 block lands in A (-1: held, or the lower triangle) */
+    /* where each segment's 9 x 9 block lands in A, and each interior node's 6 x 6 bending
+     * block (the rotations of its two segments) */
     if (r->smap)
         for (int j = 0; j < r->n; j++)
             for (int a = 0; a < 9; a++)
-                for (int b = 0; b < 9; b++) {
-                    int ri = r->eq[6 * j + a], cj = r->eq[6 * j + b], pos = -1;
-                    if (ri >= 0 && cj >= 0 && ri <= cj) {
-                        int lo = Ap[cj], hi = Ap[cj + 1] - 1;
-                        while (lo < hi) {
-                            int mid = (lo + hi) / 2;
-                            if (Ai[mid] < ri)
-                                lo = mid + 1;
-                            else
-                                hi = mid;
-                        }
-                        pos = lo;
-                    }
-                    r->smap[81 * j + 9 * a + b] = pos;
-                }
-    /* and each interior node's 6 x 6 bending block (the rotations of its two segments) */
+                for (int b = 0; b < 9; b++)
+                    r->smap[81 * j + 9 * a + b] = raw_position(r, 6 * j + a, 6 * j + b);
     if (r->bmap)
         for (int j = 1; j < r->n; j++)
             for (int a = 0; a < 6; a++)
-                for (int b = 0; b < 6; b++) {
-                    int I = a < 3 ? 6 * (j - 1) + 3 + a : 6 * j + a;
-                    int J = b < 3 ? 6 * (j - 1) + 3 + b : 6 * j + b;
-                    int ri = r->eq[I], cj = r->eq[J], pos = -1;
-                    if (ri >= 0 && cj >= 0 && ri <= cj) {
-                        int lo = Ap[cj], hi = Ap[cj + 1] - 1;
-                        while (lo < hi) {
-                            int mid = (lo + hi) / 2;
-                            if (Ai[mid] < ri)
-                                lo = mid + 1;
-                            else
-                                hi = mid;
-                        }
-                        pos = lo;
-                    }
-                    r->bmap[36 * j + 6 * a + b] = pos;
-                }
+                for (int b = 0; b < 6; b++)
+                    r->bmap[36 * j + 6 * a + b] =
+                        raw_position(r, a < 3 ? 6 * (j - 1) + 3 + a : 6 * j + a,
+                                     b < 3 ? 6 * (j - 1) + 3 + b : 6 * j + b);
 
     /* the work vectors of the solves */
     if (r->rhs && r->rhs->nrow != (size_t)neq) {

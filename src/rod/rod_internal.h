@@ -105,22 +105,21 @@ struct bc_rod {
     double *xb, *Rb;  /* scratch save */
     double *xl, *Rl;  /* the line search's base */
     double tol_floor; /* round-off floor of the scaled residual */
-    int line_search;  /* backtracking halvings allowed */
     int chords;       /* increments rebuild the chords (rod_increment_chords) */
     /* Natural strains cached for the kappa_n they were computed at. */
     double *k0;       /* bending measure at the nodes over h [3 (n + 1)] */
     double k0_end[6]; /* over h/2 at the start and the end */
     double *e0;       /* stretch of the segments [3 n] */
     double *dk0, dk0_end[6], *de0; /* their derivatives in kappa_n */
-    double cached_kappa;
-    int cache_valid;
+    double cached_kappa; /* NaN: none yet */
     /* dg/dp, assembled alongside the gradient when gpar_mode is a parameter (-1: not):
      * explicit terms, and the Hessian's coupling to held DOFs moving at the rates hrate. */
     int gpar_mode;
+    int gpar_hold; /* hrate has a nonzero entry: the Hessian goes through scatter() */
     double *gpar;  /* [ndof] */
     double *hrate; /* [ndof], nonzero on held end DOFs that move with the parameter */
     double *tan_b;    /* tangent at the end of a step */
-    double tan_p, tan_p_prev, tan_p_b;
+    double tan_p, tan_p_b;
     double ds_last;   /* the last arclength step of a trace (0: none yet) */
     int fresh;        /* the state is converged and factored, untouched since */
     bc_rod_observer observer;
@@ -128,8 +127,6 @@ struct bc_rod {
 
     /* Last converged point's data. */
     double residual;
-    int last_iterations;
-    bc_rod_stats *st; /* statistics of the running call, or NULL */
 };
 
 /* Arc-length scale of the parameter. */
@@ -139,6 +136,9 @@ void rod_param_set(bc_rod *r, int param, double v);
 
 /* Natural strains at node j (bending) and segment j (stretch), for the current kappa_n. */
 void rod_natural_u(const bc_rod *r, int node, double u[3]);
+
+/* The natural chord of segment j in its frame, less h e3 (rod.c). */
+void rod_natural_chord(const bc_rod *r, int j, double v[3]);
 
 /* Put the held DOFs at their held values. */
 void rod_apply_held(bc_rod *r);
@@ -170,6 +170,9 @@ double rod_residual(const bc_rod *r, const double *g);
 /* Apply a raw increment (free DOFs only) scaled by s: x += s dx, R = R exp(s [dphi]). */
 void rod_increment(bc_rod *r, const double *d, double s);
 void rod_increment_chords(bc_rod *r, const double *d, double s);
+/* The increment the solvers take: rod_increment_chords where it applies (r->chords), else
+ * rod_increment. */
+void rod_step(bc_rod *r, const double *d, double s);
 void rod_save(const bc_rod *r, double *xs, double *Rs);
 void rod_restore(bc_rod *r, const double *xs, const double *Rs);
 

@@ -252,20 +252,15 @@ static double inner(const bc_rod *r, const double *u, double up, const double *v
  * factor of a clamped end, whose frame is interpolated on SO(3). A difference quotient of
  * the whole gradient would carry its round-off, EA eps_mach |x| / h, divided by the
  * increment: with a stiff EA that swamps the tangent. */
-static void grad_param(bc_rod *r, int param, double *gpar)
+/* Set up the analytic dg/dp for the next assembly (gpar_mode, and the rates at which held
+ * end coordinates move with p); returns 1 if the assembly must include the Hessian for it
+ * (the coupling to moving held values), 0 if not, -1 if the parameter is the load factor
+ * of a clamped end (central differences, grad_param). */
+static int gpar_begin(bc_rod *r, int param)
 {
+    if (param == BC_ROD_PARAM_LOAD && r->def.end == BC_ROD_CLAMPED)
+        return -1;
     int n = r->n, need_h = 0;
-    if (param == BC_ROD_PARAM_LOAD && r->def.end == BC_ROD_CLAMPED) {
-        double p = rod_param_get(r, param), e = 1e-6;
-        rod_param_set(r, param, p + e);
-        rod_assemble(r, gpar, 0, NULL);
-        rod_param_set(r, param, p - e);
-        rod_assemble(r, r->gm, 0, NULL);
-        rod_param_set(r, param, p);
-        for (int I = 0; I < r->ndof; I++)
-            gpar[I] = (gpar[I] - r->gm[I]) / (2.0 * e);
-        return;
-    }
     for (int i = 0; i < 3; i++) {
         double rate = 0;
         if (r->fix_end[i] && param == BC_ROD_PARAM_END_POSITION)
@@ -276,10 +271,34 @@ static void grad_param(bc_rod *r, int param, double *gpar)
         need_h |= rate != 0;
     }
     r->gpar_mode = param;
-    rod_assemble(r, r->gm, need_h, NULL);
+    r->gpar_hold = need_h;
+    return need_h;
+}
+
+static void gpar_end(bc_rod *r)
+{
     r->gpar_mode = -1;
+    r->gpar_hold = 0;
     for (int i = 0; i < 3; i++)
-        r->hrate[6 * n + i] = 0;
+        r->hrate[6 * r->n + i] = 0;
+}
+
+static void grad_param(bc_rod *r, int param, double *gpar)
+{
+    int need_h = gpar_begin(r, param);
+    if (need_h < 0) {
+        double p = rod_param_get(r, param), e = 1e-6;
+        rod_param_set(r, param, p + e);
+        rod_assemble(r, gpar, 0, NULL);
+        rod_param_set(r, param, p - e);
+        rod_assemble(r, r->gm, 0, NULL);
+        rod_param_set(r, param, p);
+        for (int I = 0; I < r->ndof; I++)
+            gpar[I] = (gpar[I] - r->gm[I]) / (2.0 * e);
+        return;
+    }
+    rod_assemble(r, r->gm, need_h, NULL);
+    gpar_end(r);
     memcpy(gpar, r->gpar, sizeof(double) * (size_t)r->ndof);
 }
 
@@ -317,19 +336,6 @@ static double step_cap(const bc_rod *r, const double *d)
     return m;
 }
 
-/* Sum of squares of the scaled gradient over the free equations. */
-static double merit(const bc_rod *r, const double *g)
-{
-    double fs = r->fscale, ms = r->fscale * r->def.length, m = 0;
-    for (int I = 0; I < r->ndof; I++) {
-        if (r->eq[I] < 0)
-            continue;
-        double v = g[I] / ((I % 6) < 3 ? fs : ms);
-        m += v * v;
-    }
-    return m;
-}
-
 /* Newton to equilibrium from the current state. On return the Hessian of the final state
  * is factored (r->negative its inertia) when converged. */
 static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
@@ -354,7 +360,12 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
         /* Near convergence try the gradient alone: if it passes, the previous iterate's
          * factor (a step of about the residual away) serves for the inertia and tangent. */
         int hess = !(factored && prev_res < 1e-3);
+        /* an arclength corrector's dg/dp comes with the same assembly */
+        int need_h = c->arclength ? gpar_begin(r, param) : -1;
         rod_assemble(r, g, hess, NULL);
+        int gpar_ok = need_h >= 0 && (hess || !need_h);
+        if (need_h >= 0)
+            gpar_end(r);
         res = rod_residual(r, g);
         double N = 0;
         if (c->arclength) {
@@ -390,7 +401,13 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
             break;
         }
         if (!hess) {
+            if (need_h >= 0)
+                gpar_begin(r, param);
             rod_assemble(r, g, 1, NULL);
+            if (need_h >= 0) {
+                gpar_end(r);
+                gpar_ok = 1;
+            }
             hess = 1;
         }
         /* a step's corrector past c->max_it goes on only while it still converges fast (the
@@ -415,9 +432,14 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
             return s;
         double dp = 0;
         if (c->arclength) {
-            grad_param(r, param, gpar);
-            for (int I = 0; I < r->ndof; I++)
-                gpar[I] = -gpar[I];
+            if (gpar_ok)
+                for (int I = 0; I < r->ndof; I++)
+                    gpar[I] = -r->gpar[I];
+            else {
+                grad_param(r, param, gpar);
+                for (int I = 0; I < r->ndof; I++)
+                    gpar[I] = -gpar[I];
+            }
             if ((s = solve(r, gpar, b)))
                 return s;
             double ca = 0, cb = 0;
@@ -453,32 +475,16 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
                 cap = c->radius / an;
         }
         double p0 = rod_param_get(r, param);
-        double m0 = merit(r, g);
-        rod_save(r, r->xl, r->Rl);
-        double alpha = cap;
-        for (int k = 0;; k++) {
-            if (r->chords)
-                rod_increment_chords(r, a, alpha);
-            else
-                rod_increment(r, a, alpha);
-            if (dp != 0)
-                rod_param_set(r, param, p0 + alpha * dp);
-            else
-                rod_apply_held(r);
-            if (k >= r->line_search)
-                break;
-            rod_assemble(r, r->gm, 0, NULL);
-            if (merit(r, r->gm) < m0)
-                break;
-            rod_restore(r, r->xl, r->Rl);
-            alpha *= 0.5;
-        }
+        rod_step(r, a, cap);
+        if (dp != 0)
+            rod_param_set(r, param, p0 + cap * dp);
+        else
+            rod_apply_held(r);
         for (int I = 0; I < r->ndof; I++)
-            acc[I] += alpha * a[I];
+            acc[I] += cap * a[I];
         it++;
     }
     r->residual = res;
-    r->last_iterations = it;
     *iterations += it;
     r->fresh = 1;
     return BC_OK;
@@ -670,22 +676,20 @@ static int contacts_missing(bc_rod *r)
     int ch = rod_contact_search(r);
     if (ch <= 0)
         return 0;
-    /* any pair in actual contact that is not in the pattern list? */
+    /* any pair in actual contact that is not in the pattern? (both lists sorted by (k, i)) */
     double a2 = 2.0 * r->def.tube_radius;
-    int miss = 0;
+    int miss = 0, z = 0;
     for (int q = 0; q < r->npairs && !miss; q++) {
-        const double *xi = r->x + 3 * r->pairs[q].i, *xk = r->x + 3 * r->pairs[q].k;
-        double dd = sqrt((xi[0] - xk[0]) * (xi[0] - xk[0]) + (xi[1] - xk[1]) * (xi[1] - xk[1]) +
-                         (xi[2] - xk[2]) * (xi[2] - xk[2]));
-        if (dd >= a2)
+        const rod_pair *pq = &r->pairs[q];
+        while (z < r->pattern_pairs && (r->pattern_list[z].k < pq->k ||
+                                        (r->pattern_list[z].k == pq->k && r->pattern_list[z].i < pq->i)))
+            z++;
+        if (z < r->pattern_pairs && r->pattern_list[z].k == pq->k && r->pattern_list[z].i == pq->i)
             continue;
-        int found = 0;
-        for (int z = 0; z < r->pattern_pairs; z++)
-            if (r->pattern_list[z].i == r->pairs[q].i && r->pattern_list[z].k == r->pairs[q].k) {
-                found = 1;
-                break;
-            }
-        miss = !found;
+        const double *xi = r->x + 3 * pq->i, *xk = r->x + 3 * pq->k;
+        double d2 = (xi[0] - xk[0]) * (xi[0] - xk[0]) + (xi[1] - xk[1]) * (xi[1] - xk[1]) +
+                    (xi[2] - xk[2]) * (xi[2] - xk[2]);
+        miss = d2 < a2 * a2;
     }
     return miss;
 }
@@ -696,10 +700,7 @@ static int take_step(bc_rod *r, int param, double p_a, double tp_a, double sigma
 {
     rod_restore(r, r->xs, r->Rs);
     rod_param_set(r, param, p_a);
-    if (r->chords)
-        rod_increment_chords(r, r->tan_prev, sigma);
-    else
-        rod_increment(r, r->tan_prev, sigma);
+    rod_step(r, r->tan_prev, sigma);
     double p_pred = p_a + sigma * tp_a;
     rod_param_set(r, param, p_pred);
     /* a continuation step's corrector converges in a few iterations from a good predictor
@@ -881,10 +882,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                 sig = ds;
             double p_t = hit ? v_next : p_a + sig * tp_a;
             rod_restore(r, r->xs, r->Rs);
-            if (r->chords)
-                rod_increment_chords(r, r->tan_prev, sig);
-            else
-                rod_increment(r, r->tan_prev, sig);
+            rod_step(r, r->tan_prev, sig);
             rod_param_set(r, param, p_t);
             corrector nat = {0, NULL, 0, 0, 0, STEP_ITERATIONS};
             int ns = correct(r, param, &nat, &its);
@@ -1070,10 +1068,7 @@ static int escape_saddle(bc_rod *r)
     double cap = step_cap(r, x) * m; /* the largest amplitude one step may take */
     for (double amp = 1e-3; amp <= cap; amp *= 2) {
         rod_restore(r, r->xl, r->Rl);
-        if (r->chords)
-            rod_increment_chords(r, x, amp / m);
-        else
-            rod_increment(r, x, amp / m);
+        rod_step(r, x, amp / m);
         rod_apply_held(r);
         double e = rod_assemble(r, r->gm, 0, NULL);
         if (!(e < best))
@@ -1084,10 +1079,7 @@ static int escape_saddle(bc_rod *r)
     rod_restore(r, r->xl, r->Rl);
     if (best_amp == 0)
         best_amp = 1e-3;
-    if (r->chords)
-        rod_increment_chords(r, x, best_amp / m);
-    else
-        rod_increment(r, x, best_amp / m);
+    rod_step(r, x, best_amp / m);
     rod_apply_held(r);
     return update_contacts(r);
 }
@@ -1154,10 +1146,7 @@ static int minimize(bc_rod *r, int param, int *its)
         rod_save(r, r->xl, r->Rl);
         int accepted = 0;
         for (int k = 0; k < 30; k++) {
-            if (r->chords)
-                rod_increment_chords(r, a, alpha);
-            else
-                rod_increment(r, a, alpha);
+            rod_step(r, a, alpha);
             rod_apply_held(r);
             double pn = rod_assemble(r, r->gm, 0, NULL);
             if (pn <= pot + 1e-4 * alpha * slope || fabs(pn - pot) <= 1e-14 * fabs(pot)) {
@@ -1321,70 +1310,61 @@ int bc_rod_solve(bc_rod *r, double p, bc_rod_point *point, bc_rod_stats *stats)
     return stats_end(st, s, r);
 }
 
-int bc_rod_trace(bc_rod *r, const double *values, int nv, int max_out, bc_rod_point *out,
-                 int *count, bc_rod_stats *stats)
+/* The arguments of a trace or a sweep; monotone: the values must be. */
+static int check_values(const char *what, const bc_rod *r, const double *values, int nv,
+                        int max_out, const bc_rod_point *out, const int *count, int monotone)
+{
+    if (!r || !values || !out || !count)
+        return bc_error(BC_ERR_INVALID, "rod %s: NULL argument", what);
+    if (nv < 1)
+        return bc_error(BC_ERR_INVALID, "n_values = %d: must be >= 1", nv);
+    if (max_out < 1)
+        return bc_error(BC_ERR_INVALID, "max_out = %d: must be >= 1", max_out);
+    int s;
+    for (int i = 0; i < nv; i++) {
+        char name[32];
+        snprintf(name, sizeof name, "values[%d]", i);
+        if ((s = bc_check_finite(name, values[i], "")))
+            return s;
+        if (monotone && i >= 2 && (values[i] - values[i - 1]) * (values[1] - values[0]) < 0)
+            return bc_error(BC_ERR_INVALID, "values[%d] = %g: the values must be monotone", i,
+                            values[i]);
+    }
+    return BC_OK;
+}
+
+/* Trace (0) or sweep (1) over the values. */
+static int run_values(bc_rod *r, int sweep, const double *values, int nv, int max_out,
+                      bc_rod_point *out, int *count, bc_rod_stats *stats)
 {
     bc_rod_stats local;
     bc_rod_stats *st = stats ? stats : &local;
     stats_begin(st);
     if (count)
         *count = 0;
-    if (!r || !values || !out || !count)
-        return stats_end(st, bc_error(BC_ERR_INVALID, "rod trace: NULL argument"),
-                         r);
-    if (nv < 1)
-        return stats_end(st, bc_error(BC_ERR_INVALID, "n_values = %d: must be >= 1", nv), r);
-    if (max_out < 1)
-        return stats_end(st, bc_error(BC_ERR_INVALID, "max_out = %d: must be >= 1", max_out),
-                         r);
-    int s;
-    for (int i = 0; i < nv; i++) {
-        char name[32];
-        snprintf(name, sizeof name, "values[%d]", i);
-        if ((s = bc_check_finite(name, values[i], "")))
-            return stats_end(st, s, r);
-        if (i >= 2 && (values[i] - values[i - 1]) * (values[1] - values[0]) < 0)
-            return stats_end(st,
-                             bc_error(BC_ERR_INVALID, "values[%d] = %g: the values must be "
-                                                      "monotone",
-                                      i, values[i]),
-                             r);
-    }
+    int s = check_values(sweep ? "sweep" : "trace", r, values, nv, max_out, out, count, !sweep);
+    if (s)
+        return stats_end(st, s, r);
     trace_out to = {out, max_out, 0};
-    if ((s = ensure_loaded(r, st, 0)) == BC_OK)
-        s = trace_impl(r, r->param, values, nv, &to, st, 0);
+    if ((s = ensure_loaded(r, st, sweep)) == BC_OK)
+        s = sweep ? sweep_impl(r, r->param, values, nv, &to, st)
+                  : trace_impl(r, r->param, values, nv, &to, st, 0);
     *count = to.count;
     return stats_end(st, s, r);
+}
+
+int bc_rod_trace(bc_rod *r, const double *values, int nv, int max_out, bc_rod_point *out,
+                 int *count, bc_rod_stats *stats)
+{
+    return run_values(r, 0, values, nv, max_out, out, count, stats);
 }
 
 int bc_rod_sweep(bc_rod *r, const double *values, int nv, int max_out, bc_rod_point *out,
                  int *count, bc_rod_stats *stats)
 {
-    bc_rod_stats local;
-    bc_rod_stats *st = stats ? stats : &local;
-    stats_begin(st);
-    if (count)
-        *count = 0;
-    if (!r || !values || !out || !count)
-        return stats_end(st, bc_error(BC_ERR_INVALID, "rod sweep: NULL argument"), r);
-    if (nv < 1)
-        return stats_end(st, bc_error(BC_ERR_INVALID, "n_values = %d: must be >= 1", nv), r);
-    if (max_out < 1)
-        return stats_end(st, bc_error(BC_ERR_INVALID, "max_out = %d: must be >= 1", max_out),
-                         r);
-    int s;
-    for (int i = 0; i < nv; i++) {
-        char name[32];
-        snprintf(name, sizeof name, "values[%d]", i);
-        if ((s = bc_check_finite(name, values[i], "")))
-            return stats_end(st, s, r);
-    }
-    trace_out to = {out, max_out, 0};
-    if ((s = ensure_loaded(r, st, 1)) == BC_OK)
-        s = sweep_impl(r, r->param, values, nv, &to, st);
-    *count = to.count;
-    return stats_end(st, s, r);
+    return run_values(r, 1, values, nv, max_out, out, count, stats);
 }
+
 
 int bc_rod_set_observer(bc_rod *r, bc_rod_observer observer, void *context)
 {

@@ -709,6 +709,15 @@ static int take_step(bc_rod *r, int param, double p_a, double tp_a, double sigma
     return correct(r, param, &c, its);
 }
 
+/* Back at the step's start (saved in r->xs, r->Rs, its tangent in r->tan_prev). */
+static void back_to_start(bc_rod *r, int param, double p_a, double tp_a)
+{
+    rod_restore(r, r->xs, r->Rs);
+    rod_param_set(r, param, p_a);
+    memcpy(r->tan, r->tan_prev, sizeof(double) * (size_t)r->ndof);
+    r->tan_p = tp_a;
+}
+
 typedef struct trace_out {
     bc_rod_point *out;
     int max_out, count;
@@ -908,12 +917,9 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                 continue;
             }
             bc_clear_error();
-            rod_restore(r, r->xs, r->Rs);
-            rod_param_set(r, param, p_a);
+            back_to_start(r, param, p_a, tp_a);
             if (r->def.self_contact && (s = update_contacts(r)))
                 break;
-            memcpy(r->tan, r->tan_prev, sizeof(double) * (size_t)r->ndof);
-            r->tan_p = tp_a;
             st->rejected++;
             ds *= 0.5;
             if (ds < d->step_min) {
@@ -934,10 +940,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             rod_build_pattern(r);
             ok = 0;
             if (retries++ < 3) {
-                rod_restore(r, r->xs, r->Rs);
-                rod_param_set(r, param, p_a);
-                memcpy(r->tan, r->tan_prev, sizeof(double) * (size_t)r->ndof);
-                r->tan_p = tp_a;
+                back_to_start(r, param, p_a, tp_a);
                 stepno--;
                 continue;
             }
@@ -950,17 +953,16 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                 cosang = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
         }
         if (!ok || (cosang < 0.9 && ds > 4 * d->step_min)) {
-            rod_restore(r, r->xs, r->Rs);
-            rod_param_set(r, param, p_a);
-            memcpy(r->tan, r->tan_prev, sizeof(double) * (size_t)r->ndof);
-            r->tan_p = tp_a;
+            back_to_start(r, param, p_a, tp_a);
             st->rejected++;
             ds *= 0.5;
             if (ds < d->step_min) {
+                char why[256];
+                snprintf(why, sizeof why, "%s", bc_last_error());
                 s = bc_error(BC_ERR_NO_CONVERGENCE,
                              "rod: the continuation step fell below step_min = %g at parameter "
                              "%g (%s)",
-                             d->step_min, p_a, bc_last_error());
+                             d->step_min, p_a, why);
                 /* the last converged state */
                 rod_assemble(r, r->g, 1, NULL);
                 r->residual = rod_residual(r, r->g);
@@ -1271,7 +1273,7 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st, int settle)
     double one = 1.0;
     s = trace_impl(r, BC_ROD_PARAM_LOAD, &one, 1, NULL, st, 0);
     if (s)
-        return bc_error_context(s, "rod: switching the loads on");
+        return bc_error_context(s, "switching the loads on: ");
     r->loaded = 1;
     r->load = 1.0;
     return BC_OK;

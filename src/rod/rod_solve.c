@@ -413,6 +413,10 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
         /* a step's corrector past c->max_it goes on only while it still converges fast (the
          * residual down 10x over three iterations) */
         int stalled = c->max_it > 0 && it >= c->max_it && !(res < 0.1 * hist[(it + 1) % 4]);
+        /* from a good predictor Newton converges at once or not at all: a step's corrector
+         * whose residual has not halved over two iterations is heading nowhere */
+        if (c->max_it > 0 && it >= 2 && !(res < 0.5 * hist[(it + 2) % 4]))
+            stalled = 1;
         hist[it % 4] = res;
         if (it >= d->max_iterations || !isfinite(res) || stalled) {
             r->residual = res;

@@ -918,15 +918,10 @@ static int cmp_pair(const void *pa, const void *pb)
     return a->i < b->i ? -1 : (a->i > b->i);
 }
 
-/* Insertion-free search: sort nodes by cell, then scan the 27 neighbouring cells. */
-int rod_contact_search(bc_rod *r)
+/* The nodes sorted by their cell of the given size (r->cells), for the searches below. */
+static void sort_cells(bc_rod *r, double cell)
 {
     int n1 = r->n + 1;
-    /* a node within 2a of a segment is within 2a + h of its first node; a margin of a */
-    double a = r->def.tube_radius, cell = 3.0 * a + r->h;
-    int skip = (int)ceil(BC_PI * a / r->h);
-    if (skip < 2)
-        skip = 2;
     for (int j = 0; j < n1; j++) {
         const double *xj = r->x + 3 * j;
         r->cells[j].key = cell_key((int64_t)floor(xj[0] / cell), (int64_t)floor(xj[1] / cell),
@@ -934,6 +929,37 @@ int rod_contact_search(bc_rod *r)
         r->cells[j].node = j;
     }
     qsort(r->cells, (size_t)n1, sizeof(rod_cell), cmp_cell);
+}
+
+/* The first of the sorted nodes in the cell of this key. */
+static int first_in_cell(const bc_rod *r, int64_t key)
+{
+    int lo = 0, hi = r->n + 1;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (r->cells[mid].key < key)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Nodes closer along the rod than this are neighbours, never contact candidates. */
+static int contact_skip(const bc_rod *r)
+{
+    int skip = (int)ceil(BC_PI * r->def.tube_radius / r->h);
+    return skip < 2 ? 2 : skip;
+}
+
+/* Insertion-free search: sort nodes by cell, then scan the 27 neighbouring cells. */
+int rod_contact_search(bc_rod *r)
+{
+    int n1 = r->n + 1;
+    /* a node within 2a of a segment is within 2a + h of its first node; a margin of a */
+    double a = r->def.tube_radius, cell = 3.0 * a + r->h;
+    int skip = contact_skip(r);
+    sort_cells(r, cell);
     int old = r->npairs;
     int np = 0, overflow = 0;
     double lim2 = cell * cell;
@@ -945,15 +971,7 @@ int rod_contact_search(bc_rod *r)
             for (int dy = -1; dy <= 1; dy++)
                 for (int dz = -1; dz <= 1; dz++) {
                     int64_t key = cell_key(cx + dx, cy + dy, cz + dz);
-                    int lo = 0, hi = n1;
-                    while (lo < hi) {
-                        int mid = (lo + hi) / 2;
-                        if (r->cells[mid].key < key)
-                            lo = mid + 1;
-                        else
-                            hi = mid;
-                    }
-                    for (int q = lo; q < n1 && r->cells[q].key == key; q++) {
+                    for (int q = first_in_cell(r, key); q < n1 && r->cells[q].key == key; q++) {
                         int k = r->cells[q].node;
                         if (k <= j + skip)
                             continue;
@@ -1009,6 +1027,66 @@ int rod_contact_search(bc_rod *r)
             changed = 1;
     }
     return changed;
+}
+
+/* Did two distant parts pass through each other between x0 (a step's start) and now?
+ * With the nodes moving in straight lines, the relative position of nodes j, k is
+ * r(t) = r0 + t (r1 - r0): a pair whose path comes within 2a of each other inside the
+ * step (t in (0, 1)) but is apart at its end has crossed, or grazed, another part
+ * unseen: a tube that passes through another takes its nodes through its centerline.
+ * Only pairs within 2a + 2 dmax at the end can have (dmax the largest node motion). */
+int rod_contact_crossed(bc_rod *r, const double *x0)
+{
+    int n1 = r->n + 1;
+    double a2 = 2.0 * r->def.tube_radius, dmax2 = 0;
+    for (int j = 0; j < n1; j++) {
+        const double *p = r->x + 3 * j, *q = x0 + 3 * j;
+        double d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                    (p[2] - q[2]) * (p[2] - q[2]);
+        dmax2 = fmax(dmax2, d2);
+    }
+    double reach = a2 + 2.0 * sqrt(dmax2);
+    /* every distant pair starts a candidate reach apart (3a + h) or it would be one: a
+     * motion under (a + h) / 2 brings none within 2a */
+    if (2.0 * sqrt(dmax2) < r->def.tube_radius + r->h)
+        return 0;
+    int skip = contact_skip(r);
+    sort_cells(r, reach);
+    for (int j = 0; j < n1; j++) {
+        const double *xj = r->x + 3 * j, *yj = x0 + 3 * j;
+        int64_t cx = (int64_t)floor(xj[0] / reach), cy = (int64_t)floor(xj[1] / reach),
+                cz = (int64_t)floor(xj[2] / reach);
+        for (int dx = -1; dx <= 1; dx++)
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dz = -1; dz <= 1; dz++) {
+                    int64_t key = cell_key(cx + dx, cy + dy, cz + dz);
+                    for (int q = first_in_cell(r, key); q < n1 && r->cells[q].key == key; q++) {
+                        int k = r->cells[q].node;
+                        if (k <= j + skip)
+                            continue;
+                        const double *xk = r->x + 3 * k, *yk = x0 + 3 * k;
+                        double r0[3], dr[3], rr = 0, rd = 0, r1 = 0;
+                        for (int c = 0; c < 3; c++) {
+                            r0[c] = yj[c] - yk[c];
+                            dr[c] = (xj[c] - xk[c]) - r0[c];
+                            rr += dr[c] * dr[c];
+                            rd += r0[c] * dr[c];
+                            r1 += (xj[c] - xk[c]) * (xj[c] - xk[c]);
+                        }
+                        if (r1 >= reach * reach || r1 < a2 * a2 || !(rr > 0))
+                            continue;
+                        double t = -rd / rr;
+                        if (t <= 0 || t >= 1)
+                            continue;
+                        double m2 = 0;
+                        for (int c = 0; c < 3; c++)
+                            m2 += (r0[c] + t * dr[c]) * (r0[c] + t * dr[c]);
+                        if (m2 < a2 * a2)
+                            return 1;
+                    }
+                }
+    }
+    return 0;
 }
 
 /* ---------------------------------------------------------------- pattern */

@@ -149,6 +149,8 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain);
 
 /* Self-contact candidates of the current state. Returns 1 if the set changed. */
 int rod_contact_search(bc_rod *r);
+/* 1 if distant parts passed through each other between the positions x0 and now. */
+int rod_contact_crossed(bc_rod *r, const double *x0);
 /* The sparse pattern for the current candidates (allocates A; outside Newton). */
 int rod_build_pattern(bc_rod *r);
 

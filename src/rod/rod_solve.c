@@ -316,19 +316,27 @@ typedef struct corrector {
     int max_it;          /* iterations before giving up, 0: def.max_iterations */
 } corrector;
 
-/* Largest step fraction that keeps rotations under 0.5 rad and displacements under L/5. */
+/* The largest node motion of one iteration or predictor: L/5; with self-contact and
+ * distant parts within the margin of the search (candidates), (a + h) / 2, so that two
+ * nodes close by less than that margin (a + h) between two searches and none crosses a
+ * tube (2a) in one step. Without candidates the parts are 3a + h apart or more and the
+ * steps go free, a step that took two parts through each other found afterwards
+ * (rod_contact_crossed) and shortened. */
+static double contact_motion_cap(const bc_rod *r)
+{
+    return r->def.self_contact && r->npairs > 0 ? 0.5 * (r->def.tube_radius + r->h)
+                                                : 0.2 * r->def.length;
+}
+
+/* Largest step fraction that keeps rotations under 0.5 rad and displacements under the
+ * motion cap above. */
 static double step_cap(const bc_rod *r, const double *d)
 {
     double m = 1.0;
     for (int I = 0; I < r->ndof; I++) {
         if (r->eq[I] < 0)
             continue;
-        /* with self-contact, a node moves at most (a + h) / 2 per iteration: two nodes
-         * close by less than the margin of the contact search (a + h) between two searches,
-         * and no node crosses a tube (2a) in one step */
-        double lim = (I % 6) < 3 ? (r->def.self_contact ? 0.5 * (r->def.tube_radius + r->h)
-                                                        : 0.2 * r->def.length)
-                                 : 0.5;
+        double lim = (I % 6) < 3 ? contact_motion_cap(r) : 0.5;
         double a = fabs(d[I]);
         if (a * m > lim)
             m = lim / a;
@@ -698,6 +706,12 @@ static int contacts_missing(bc_rod *r)
     return miss;
 }
 
+/* Did distant parts pass through each other since x0 (only when steps go free)? */
+static int contacts_crossed(bc_rod *r, const double *x0)
+{
+    return r->def.self_contact && rod_contact_crossed(r, x0);
+}
+
 /* From the step start (r->xs, r->Rs, p_a, tangent r->tan_prev / tp_a), a step of length
  * sigma: predictor and corrector. The state is left there. */
 static int take_step(bc_rod *r, int param, double p_a, double tp_a, double sigma, int *its)
@@ -862,13 +876,13 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                          d->max_steps, rod_param_get(r, param), p_end);
             break;
         }
-        /* with self-contact, the predictor moves no node by more than (a + h) / 2 */
+        /* with self-contact, the predictor moves no node by more than the motion cap */
         if (d->self_contact) {
             double tm = 0;
             for (int I = 0; I < r->ndof; I++)
                 if ((I % 6) < 3 && r->eq[I] >= 0)
                     tm = fmax(tm, fabs(r->tan[I]));
-            double lim = 0.5 * (d->tube_radius + r->h);
+            double lim = contact_motion_cap(r);
             if (tm * ds > lim)
                 ds = fmax(lim / tm, d->step_min);
         }
@@ -899,7 +913,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             rod_param_set(r, param, p_t);
             corrector nat = {0, NULL, 0, 0, 0, STEP_ITERATIONS};
             int ns = correct(r, param, &nat, &its);
-            int good = ns == BC_OK && !contacts_missing(r);
+            int good = ns == BC_OK && !contacts_missing(r) && !contacts_crossed(r, r->xs);
             if (good && (ns = tangent(r, param, r->tan_prev, tp_a, 1.0)) == BC_OK) {
                 double cg = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
                 good = cg >= 0.9 && r->tan_p * tp_a > 0 && r->negative == neg_a;
@@ -949,6 +963,8 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                 continue;
             }
         }
+        if (ok && contacts_crossed(r, r->xs))
+            ok = 0;
         double cosang = 0;
         if (ok) {
             if ((s = tangent(r, param, r->tan_prev, tp_a, 1.0)))
@@ -1155,7 +1171,8 @@ static int minimize(bc_rod *r, int param, int *its)
             rod_step(r, a, alpha);
             rod_apply_held(r);
             double pn = rod_assemble(r, r->gm, 0, NULL);
-            if (pn <= pot + 1e-4 * alpha * slope || fabs(pn - pot) <= 1e-14 * fabs(pot)) {
+            if ((pn <= pot + 1e-4 * alpha * slope || fabs(pn - pot) <= 1e-14 * fabs(pot)) &&
+                !contacts_crossed(r, r->xl)) {
                 accepted = 1;
                 break;
             }

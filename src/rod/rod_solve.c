@@ -200,8 +200,9 @@ static int solve(bc_rod *r, const double *v, double *y)
      * digits; the residual of the solve, computed with A itself, restores them. */
     double *sx = r->sol->x, *rx = r->rhs->x;
     size_t n = r->sol->nrow;
-    /* (a positive definite band needs none: L D L^T is backward stable there) */
-    int passes = r->use_band && r->negative == 0 ? 0 : 2;
+    /* (a positive definite Hessian needs none, in either order: L D L^T is backward stable
+     * there) */
+    int passes = r->negative == 0 ? 0 : 2;
     for (int pass = 0; pass < passes; pass++) {
         for (int I = 0; I < r->ndof; I++)
             if (r->eq[I] >= 0)

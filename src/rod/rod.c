@@ -502,6 +502,7 @@ void bc_rod_destroy(bc_rod *r)
     bc_free(r->pair_near);
     bc_free(r->blocks);
     bc_free(r->cells);
+    bc_free(r->xsearch);
     bc_free(r);
 }
 
@@ -630,12 +631,16 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         ALLOC(r->pair_near, (size_t)r->cap_pairs);
         ALLOC(r->blocks, 4 * (size_t)r->cap_pairs);
         ALLOC(r->cells, (size_t)n + 1);
+        ALLOC(r->xsearch, 3 * ((size_t)n + 1));
     }
 #undef ALLOC
     if (!ok) {
         bc_rod_destroy(r);
         return bc_error(BC_ERR_NOMEM, "rod: out of memory for %d segments", n);
     }
+    if (r->cells) /* the searches keep the order of the last one: start from the rod's */
+        for (int q = 0; q <= n; q++)
+            r->cells[q].node = q;
     if (def->curvature_profile)
         for (int j = 0; j <= n; j++) {
             char name[48];
@@ -800,7 +805,7 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     info->bytes = sizeof *r + sizeof(double) * (3 * (n + 1) * 3 + 9 * n * 3 + nd * 11) +
                   sizeof(int) * (nd + 81 * n + 36 * (n + 1)) + (r->prof ? sizeof(double) * (n + 1) : 0) +
                   (size_t)r->cap_pairs * 6 * sizeof(rod_pair) +
-                  (r->cells ? (n + 1) * sizeof(rod_cell) : 0);
+                  (r->cells ? (n + 1) * (sizeof(rod_cell) + 3 * sizeof(double)) : 0);
     size_t fb = 0;
     if (r->A)
         fb += (size_t)r->A->nzmax * (sizeof(double) + sizeof(int)) +

@@ -918,17 +918,32 @@ static int cmp_pair(const void *pa, const void *pb)
     return a->i < b->i ? -1 : (a->i > b->i);
 }
 
-/* The nodes sorted by their cell of the given size (r->cells), for the searches below. */
+/* The nodes sorted by their cell of the given size (r->cells), for the searches below.
+ * From one search to the next few nodes change cells: the last order, re-keyed, is nearly
+ * sorted, and an insertion sort finishes it in about n steps (qsort if it would take more
+ * than 8 n moves). */
 static void sort_cells(bc_rod *r, double cell)
 {
     int n1 = r->n + 1;
-    for (int j = 0; j < n1; j++) {
-        const double *xj = r->x + 3 * j;
-        r->cells[j].key = cell_key((int64_t)floor(xj[0] / cell), (int64_t)floor(xj[1] / cell),
-                                   (int64_t)floor(xj[2] / cell));
-        r->cells[j].node = j;
+    rod_cell *c = r->cells;
+    for (int q = 0; q < n1; q++) {
+        const double *xj = r->x + 3 * c[q].node;
+        c[q].key = cell_key((int64_t)floor(xj[0] / cell), (int64_t)floor(xj[1] / cell),
+                            (int64_t)floor(xj[2] / cell));
     }
-    qsort(r->cells, (size_t)n1, sizeof(rod_cell), cmp_cell);
+    long moves = 0, budget = 8L * n1;
+    for (int q = 1; q < n1 && moves <= budget; q++) {
+        rod_cell v = c[q];
+        int z = q;
+        while (z > 0 && cmp_cell(&c[z - 1], &v) > 0 && moves <= budget) {
+            c[z] = c[z - 1];
+            z--;
+            moves++;
+        }
+        c[z] = v;
+    }
+    if (moves > budget)
+        qsort(c, (size_t)n1, sizeof(rod_cell), cmp_cell);
 }
 
 /* The first of the sorted nodes in the cell of this key. */
@@ -952,6 +967,8 @@ static int contact_skip(const bc_rod *r)
     return skip < 2 ? 2 : skip;
 }
 
+#define NEAR_MARGIN 0.25
+
 /* Insertion-free search: sort nodes by cell, then scan the 27 neighbouring cells. */
 int rod_contact_search(bc_rod *r)
 {
@@ -959,6 +976,9 @@ int rod_contact_search(bc_rod *r)
     /* a node within 2a of a segment is within 2a + h of its first node; a margin of a */
     double a = r->def.tube_radius, cell = 3.0 * a + r->h;
     int skip = contact_skip(r);
+    /* the state of the last search, unchanged: its candidates stand */
+    if (r->search_valid && memcmp(r->xsearch, r->x, sizeof(double) * 3 * (size_t)n1) == 0)
+        return r->search_changed;
     sort_cells(r, cell);
     int old = r->npairs;
     int np = 0, overflow = 0;
@@ -1005,7 +1025,8 @@ int rod_contact_search(bc_rod *r)
      * Hessian's pattern; the pattern needs rebuilding only when a near pair is not in it
      * (pairs that move apart stay, their terms zero). Without near pairs the Hessian keeps
      * its band. */
-    double near_lim = 2.0 * a + r->h, near2 = near_lim * near_lim;
+    double reach_line = 2.0 * a - penalty_reach(r->contact_d0) + NEAR_MARGIN * a;
+    double near2 = reach_line * reach_line + 0.25 * r->h * r->h;
     int q2 = 0, changed = 0;
     for (int q = 0; q < np; q++) {
         int i = r->pairs[q].i, k = r->pairs[q].k, near = 0;
@@ -1026,6 +1047,9 @@ int rod_contact_search(bc_rod *r)
         if (q2 >= r->pattern_pairs || cmp_pair(&r->pattern_list[q2], &r->pairs[q]) != 0)
             changed = 1;
     }
+    memcpy(r->xsearch, r->x, sizeof(double) * 3 * (size_t)n1);
+    r->search_valid = 1;
+    r->search_changed = changed;
     return changed;
 }
 
@@ -1094,6 +1118,7 @@ int rod_contact_crossed(bc_rod *r, const double *x0)
 int rod_build_pattern(bc_rod *r)
 {
     r->fresh = 0;
+    r->search_changed = 0; /* the pattern holds the last search's near pairs */
     int neq = r->neq, nd = r->ndof;
     const int band = 8;
     /* the pattern's pairs: the near candidates (rod_contact_search) */

@@ -87,6 +87,9 @@ struct bc_rod {
     int *pair_near; /* a candidate within 2a + h (in the pattern) [cap_pairs] */
     int npairs, cap_pairs;
     rod_cell *cells; /* [n + 1] */
+    double *xsearch;    /* the positions of the last search [3 (n + 1)] */
+    int search_valid;   /* xsearch holds them */
+    int search_changed; /* that search's result, 0 once the pattern was rebuilt */
     int pattern_pairs; /* pairs in the pattern (pattern_list) */
     int self_contact_on; /* def.self_contact */
     rod_pair *pattern_list;

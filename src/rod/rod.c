@@ -487,6 +487,7 @@ void bc_rod_destroy(bc_rod *r)
     cholmod_finish(&r->cm);
     bc_free(r->iprof);
     bc_free(r->band);
+    bc_free(r->band_dinv);
     bc_free(r->kprof);
     bc_free(r->wprof);
     double *arrays[] = {r->prof, r->x,  r->R,   r->wt,  r->g,   r->gp,       r->gm,
@@ -813,7 +814,7 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     if (r->L)
         fb += (size_t)r->L->nzmax * (sizeof(double) + sizeof(int)) +
               (size_t)r->neq * 6 * sizeof(int);
-    fb += r->band_cap * sizeof(double);
+    fb += (r->band_cap + (r->band_cap ? (size_t)r->neq : 0)) * sizeof(double);
     fb += (size_t)r->neq * 4 * sizeof(double);
     info->factor_bytes = fb;
     return BC_OK;

@@ -81,9 +81,11 @@ static void scatter(bc_rod *r, int I0, int rows, int J0, int cols, const double 
 /* ---------------------------------------------------------------- strains */
 
 /* e_i x v */
+static const int next3[3] = {1, 2, 0}, prev3[3] = {2, 0, 1};
+
 static void cross_unit(int i, const double v[3], double c[3])
 {
-    int j = (i + 1) % 3, k = (i + 2) % 3;
+    int j = next3[i], k = prev3[i];
     c[i] = 0;
     c[j] = -v[k];
     c[k] = v[j];
@@ -93,7 +95,7 @@ static void cross_unit(int i, const double v[3], double c[3])
 static double levi(int a, int b, int c)
 {
     (void)c;
-    return (b - a + 3) % 3 == 1 ? 1.0 : -1.0;
+    return next3[a] == b ? 1.0 : -1.0;
 }
 
 static void cross(const double a[3], const double b[3], double c[3])
@@ -450,10 +452,7 @@ static double penalty(double d, double k, double d0, double *f, double *kk)
 }
 
 /* The overlap below which penalty() is zero. */
-static double penalty_reach(double d0)
-{
-    return PENALTY_CUTOFF * d0;
-}
+static double penalty_reach(double d0) { return PENALTY_CUTOFF * d0; }
 
 /* ---------------------------------------------------------------- self-contact
  *
@@ -585,8 +584,10 @@ static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
             double hd = (PJ[a] * PJ[b] + PJ[9 + a] * PJ[9 + b] + PJ[18 + a] * PJ[18 + b]) / dd -
                         (Ju[a] * Jne[b] + Jne[a] * Ju[b]);
             int ba = a / 3, ca = a % 3, bb = b / 3, cb = b % 3;
-            double wa = ba == 0 ? 1.0 : (ba == 1 ? -1.0 : 0.0), ea = ba == 2 ? 1.0 : (ba == 1 ? -1.0 : 0.0);
-            double wb = bb == 0 ? 1.0 : (bb == 1 ? -1.0 : 0.0), eb = bb == 2 ? 1.0 : (bb == 1 ? -1.0 : 0.0);
+            double wa = ba == 0 ? 1.0 : (ba == 1 ? -1.0 : 0.0),
+                   ea = ba == 2 ? 1.0 : (ba == 1 ? -1.0 : 0.0);
+            double wb = bb == 0 ? 1.0 : (bb == 1 ? -1.0 : 0.0),
+                   eb = bb == 2 ? 1.0 : (bb == 1 ? -1.0 : 0.0);
             double dwde = ca == cb ? wa * eb + ea * wb : 0.0; /* sym 2 dw.de */
             double dede = ca == cb ? ea * eb : 0.0;
             double hu = (dwde - 2.0 * (Ju[a] * Je_e[b] + Je_e[a] * Ju[b]) - 2.0 * u * dede) / ss;
@@ -757,7 +758,8 @@ void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3])
         bend_term(r, r->Rc, 0, r->R, -1, 0.5 * r->h, r->k0_end, r->dk0_end, buf, 0, NULL,
                   r->kprof ? r->kprof[0] : 1.0);
         for (int i = 0; i < 3; i++)
-            m_start[i] = r->Rc[3 * i] * buf[0] + r->Rc[3 * i + 1] * buf[1] + r->Rc[3 * i + 2] * buf[2];
+            m_start[i] =
+                r->Rc[3 * i] * buf[0] + r->Rc[3 * i + 1] * buf[1] + r->Rc[3 * i + 2] * buf[2];
     }
     if (d->end == BC_ROD_CLAMPED) {
         double F[9];
@@ -988,28 +990,29 @@ int rod_contact_search(bc_rod *r)
         int64_t cx = (int64_t)floor(xj[0] / cell), cy = (int64_t)floor(xj[1] / cell),
                 cz = (int64_t)floor(xj[2] / cell);
         for (int dx = -1; dx <= 1; dx++)
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dz = -1; dz <= 1; dz++) {
-                    int64_t key = cell_key(cx + dx, cy + dy, cz + dz);
-                    for (int q = first_in_cell(r, key); q < n1 && r->cells[q].key == key; q++) {
-                        int k = r->cells[q].node;
-                        if (k <= j + skip)
-                            continue;
-                        const double *xk = r->x + 3 * k;
-                        double d2 = (xj[0] - xk[0]) * (xj[0] - xk[0]) +
-                                    (xj[1] - xk[1]) * (xj[1] - xk[1]) +
-                                    (xj[2] - xk[2]) * (xj[2] - xk[2]);
-                        if (d2 >= lim2)
-                            continue;
-                        if (np >= r->cap_pairs) {
-                            overflow = 1;
-                            continue;
-                        }
-                        r->pairs[np].i = j;
-                        r->pairs[np].k = k;
-                        np++;
+            for (int dy = -1; dy <= 1; dy++) {
+                /* the three cells along z are consecutive keys */
+                int64_t k0 = cell_key(cx + dx, cy + dy, cz - 1),
+                        k1 = cell_key(cx + dx, cy + dy, cz + 1);
+                for (int q = first_in_cell(r, k0); q < n1 && r->cells[q].key <= k1; q++) {
+                    int k = r->cells[q].node;
+                    if (k <= j + skip)
+                        continue;
+                    const double *xk = r->x + 3 * k;
+                    double d2 = (xj[0] - xk[0]) * (xj[0] - xk[0]) +
+                                (xj[1] - xk[1]) * (xj[1] - xk[1]) +
+                                (xj[2] - xk[2]) * (xj[2] - xk[2]);
+                    if (d2 >= lim2)
+                        continue;
+                    if (np >= r->cap_pairs) {
+                        overflow = 1;
+                        continue;
                     }
+                    r->pairs[np].i = j;
+                    r->pairs[np].k = k;
+                    np++;
                 }
+            }
     }
     if (overflow)
         return bc_error(BC_ERR_NO_CONVERGENCE,
@@ -1081,34 +1084,35 @@ int rod_contact_crossed(bc_rod *r, const double *x0)
         int64_t cx = (int64_t)floor(xj[0] / reach), cy = (int64_t)floor(xj[1] / reach),
                 cz = (int64_t)floor(xj[2] / reach);
         for (int dx = -1; dx <= 1; dx++)
-            for (int dy = -1; dy <= 1; dy++)
-                for (int dz = -1; dz <= 1; dz++) {
-                    int64_t key = cell_key(cx + dx, cy + dy, cz + dz);
-                    for (int q = first_in_cell(r, key); q < n1 && r->cells[q].key == key; q++) {
-                        int k = r->cells[q].node;
-                        if (k <= j + skip)
-                            continue;
-                        const double *xk = r->x + 3 * k, *yk = x0 + 3 * k;
-                        double r0[3], dr[3], rr = 0, rd = 0, r1 = 0;
-                        for (int c = 0; c < 3; c++) {
-                            r0[c] = yj[c] - yk[c];
-                            dr[c] = (xj[c] - xk[c]) - r0[c];
-                            rr += dr[c] * dr[c];
-                            rd += r0[c] * dr[c];
-                            r1 += (xj[c] - xk[c]) * (xj[c] - xk[c]);
-                        }
-                        if (r1 >= reach * reach || r1 < a2 * a2 || !(rr > 0))
-                            continue;
-                        double t = -rd / rr;
-                        if (t <= 0 || t >= 1)
-                            continue;
-                        double m2 = 0;
-                        for (int c = 0; c < 3; c++)
-                            m2 += (r0[c] + t * dr[c]) * (r0[c] + t * dr[c]);
-                        if (m2 < a2 * a2)
-                            return 1;
+            for (int dy = -1; dy <= 1; dy++) {
+                /* the three cells along z are consecutive keys */
+                int64_t k0 = cell_key(cx + dx, cy + dy, cz - 1),
+                        k1 = cell_key(cx + dx, cy + dy, cz + 1);
+                for (int q = first_in_cell(r, k0); q < n1 && r->cells[q].key <= k1; q++) {
+                    int k = r->cells[q].node;
+                    if (k <= j + skip)
+                        continue;
+                    const double *xk = r->x + 3 * k, *yk = x0 + 3 * k;
+                    double r0[3], dr[3], rr = 0, rd = 0, r1 = 0;
+                    for (int c = 0; c < 3; c++) {
+                        r0[c] = yj[c] - yk[c];
+                        dr[c] = (xj[c] - xk[c]) - r0[c];
+                        rr += dr[c] * dr[c];
+                        rd += r0[c] * dr[c];
+                        r1 += (xj[c] - xk[c]) * (xj[c] - xk[c]);
                     }
+                    if (r1 >= reach * reach || r1 < a2 * a2 || !(rr > 0))
+                        continue;
+                    double t = -rd / rr;
+                    if (t <= 0 || t >= 1)
+                        continue;
+                    double m2 = 0;
+                    for (int c = 0; c < 3; c++)
+                        m2 += (r0[c] + t * dr[c]) * (r0[c] + t * dr[c]);
+                    if (m2 < a2 * a2)
+                        return 1;
                 }
+            }
     }
     return 0;
 }
@@ -1210,9 +1214,11 @@ int rod_build_pattern(bc_rod *r)
         size_t need = ((size_t)kd + 1) * (size_t)(neq > 0 ? neq : 1);
         if (need > r->band_cap) {
             bc_free(r->band);
+            bc_free(r->band_dinv);
             r->band = bc_malloc(need * sizeof(double));
-            r->band_cap = r->band ? need : 0;
-            if (!r->band)
+            r->band_dinv = bc_malloc((size_t)(neq > 0 ? neq : 1) * sizeof(double));
+            r->band_cap = r->band && r->band_dinv ? need : 0;
+            if (!r->band_cap)
                 return bc_error(BC_ERR_NOMEM, "rod: out of memory for the band (%zu)", need);
         }
         if (r->L)

@@ -77,8 +77,8 @@ struct bc_rod {
     /* Without self-contact the Hessian is banded in the natural order: factored then in a
      * band of half-width kd ((kd + 1) x neq, LAPACK's upper storage), cheaper than the
      * general sparse factor for these narrow bands. */
-    int use_band, kd, band_chol; /* band_chol: the band holds a Cholesky factor */
-    double *band;
+    int use_band, kd;
+    double *band, *band_dinv; /* the factor (U = L^T, D on its diagonal), 1 / D [neq] */
     size_t band_cap;
     int negative; /* negative pivots of the last factorization */
 

@@ -37,12 +37,7 @@
 
 #include "core/core.h"
 
-#include <lapacke.h>
 #include <math.h>
-/* <complex.h>, which lapacke.h includes, defines I; the code here counts with it */
-#ifdef I
-#undef I
-#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -76,40 +71,32 @@ static void band_fill(bc_rod *r)
 static int band_factor(bc_rod *r)
 {
     int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
-    double *B = r->band;
-    /* A stable state's Hessian is positive definite: LAPACK's banded Cholesky (dpbtrf, the
-     * same storage) proves it and is the fastest factor; only when it fails does the
-     * L D L^T below count the negative modes */
+    double *B = r->band, *dinv = r->band_dinv;
     band_fill(r);
-    r->band_chol = n > 0 && LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'U', n, kd, B, ld) == 0;
-    if (r->band_chol) {
-        r->negative = 0;
-        return BC_OK;
-    }
-    band_fill(r);
-#define U(i, j) B[(size_t)(j) * ld + kd + (i) - (j)]
     int neg = 0;
     for (int j = 0; j < n; j++) {
         int j0 = j - kd > 0 ? j - kd : 0;
         /* column j of the band as an array indexed by the row: cj[i] = U(i, j) */
-        double *cj = B + (size_t)j * ld + kd - j;
+        double *restrict cj = B + (size_t)j * ld + kd - j;
         /* w_ij = a_ij - sum_{k<i} u_ki w_kj (w = d u), then u_ij = w_ij / d_i */
+        double dj = cj[j];
         for (int i = j0; i < j; i++) {
-            const double *ci = B + (size_t)i * ld + kd - i;
+            const double *restrict ci = B + (size_t)i * ld + kd - i;
             double sum = cj[i];
             for (int k = j0; k < i; k++)
                 sum -= ci[k] * cj[k];
             cj[i] = sum;
         }
-        double dj = cj[j];
         for (int i = j0; i < j; i++) {
-            double wij = cj[i], uij = wij / B[(size_t)i * ld + kd];
+            double wij = cj[i], uij = wij * dinv[i];
             dj -= wij * uij;
             cj[i] = uij;
         }
         if (!(dj != 0) || !isfinite(dj))
-            return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", j, n);
+            return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", j,
+                            n);
         cj[j] = dj;
+        dinv[j] = 1.0 / dj;
         neg += dj < 0;
     }
     r->negative = neg;
@@ -120,28 +107,22 @@ static int band_factor(bc_rod *r)
 static void band_solve(const bc_rod *r, const double *b, double *x)
 {
     int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
-    const double *B = r->band;
-    if (r->band_chol) {
-        memcpy(x, b, sizeof(double) * (size_t)n);
-        LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', n, kd, 1, B, ld, x, n);
-        return;
-    }
+    const double *B = r->band, *dinv = r->band_dinv;
     for (int j = 0; j < n; j++) {
+        const double *cj = B + (size_t)j * ld + kd - j;
         double y = b[j];
         for (int k = j - kd > 0 ? j - kd : 0; k < j; k++)
-            y -= U(k, j) * x[k];
+            y -= cj[k] * x[k];
         x[j] = y;
     }
     for (int j = 0; j < n; j++)
-        x[j] /= U(j, j);
+        x[j] *= dinv[j];
     for (int j = n - 1; j >= 0; j--) {
+        const double *cj = B + (size_t)j * ld + kd - j;
         double z = x[j];
-        int i1 = j + kd < n - 1 ? j + kd : n - 1;
-        for (int i = j + 1; i <= i1; i++)
-            z -= U(j, i) * x[i];
-        x[j] = z;
+        for (int k = j - kd > 0 ? j - kd : 0; k < j; k++)
+            x[k] -= cj[k] * z;
     }
-#undef U
 }
 
 /* Solve with whichever factor holds: into *x (allocated on first use). */
@@ -165,8 +146,9 @@ static int factor(bc_rod *r)
             cholmod_free_factor(&r->L, &r->cm);
         r->L = cholmod_analyze(r->A, &r->cm);
         if (!r->L)
-            return bc_error(BC_ERR_NOMEM, "rod: the symbolic factorization failed (CHOLMOD "
-                                          "status %d)",
+            return bc_error(BC_ERR_NOMEM,
+                            "rod: the symbolic factorization failed (CHOLMOD "
+                            "status %d)",
                             r->cm.status);
         r->analysed = 1;
     }
@@ -309,12 +291,12 @@ static void grad_param(bc_rod *r, int param, double *gpar)
 #define STEP_ITERATIONS 10
 
 typedef struct corrector {
-    int arclength;       /* 0: at fixed p */
-    const double *t;     /* tangent (raw) of the constraint */
-    double tp;           /* its p component */
-    double p_pred;       /* the predictor's p */
-    double radius;       /* arclength: largest correction (the metric below), 0: none */
-    int max_it;          /* iterations before giving up, 0: def.max_iterations */
+    int arclength;   /* 0: at fixed p */
+    const double *t; /* tangent (raw) of the constraint */
+    double tp;       /* its p component */
+    double p_pred;   /* the predictor's p */
+    double radius;   /* arclength: largest correction (the metric below), 0: none */
+    int max_it;      /* iterations before giving up, 0: def.max_iterations */
 } corrector;
 
 /* The largest node motion of one iteration or predictor: L/5; with self-contact and
@@ -390,9 +372,9 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
          * increment was negligible. */
         double tol = d->tolerance;
         /* at the floor: the increments negligible, or the residual no longer falling */
-        int at_floor = res <= r->tol_floor &&
-                       (last_inc < 1e-10 ||
-                        (last_inc < 1e-7 && it > 1 && res > 0.5 * hist[(it + 3) % 4]));
+        int at_floor =
+            res <= r->tol_floor &&
+            (last_inc < 1e-10 || (last_inc < 1e-7 && it > 1 && res > 0.5 * hist[(it + 3) % 4]));
         if ((res <= tol || at_floor) && fabs(N) <= 1e-10) {
             /* a contact term that fell outside the pattern (it touched between two
              * searches) leaves the Hessian short of it: take it in and converge again,
@@ -577,7 +559,8 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     } else {
         double t0[3] = {r->Rc[2], r->Rc[5], r->Rc[8]}, cr[3];
         cross3(t0, p->tip_tangent, cr);
-        double c = t0[0] * p->tip_tangent[0] + t0[1] * p->tip_tangent[1] + t0[2] * p->tip_tangent[2];
+        double c =
+            t0[0] * p->tip_tangent[0] + t0[1] * p->tip_tangent[1] + t0[2] * p->tip_tangent[2];
         p->tip_angle = atan2(sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]), c);
     }
     /* Supports: the gradient of the potential at a held DOF is what the support exerts
@@ -645,8 +628,9 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     rod_support_moments(r, ms, me);
     for (int i = 0; i < 3; i++)
         msum[i] += ms[i] + me[i];
-    double scale = wsum + sqrt(d->end_force[0] * d->end_force[0] + d->end_force[1] * d->end_force[1] +
-                               d->end_force[2] * d->end_force[2]) +
+    double scale = wsum +
+                   sqrt(d->end_force[0] * d->end_force[0] + d->end_force[1] * d->end_force[1] +
+                        d->end_force[2] * d->end_force[2]) +
                    fabs(r->force_add) + r->B1 / (d->length * d->length) + fabs(p->plane_force);
     p->force_balance = sqrt(fsum[0] * fsum[0] + fsum[1] * fsum[1] + fsum[2] * fsum[2]) / scale;
     p->moment_balance =
@@ -694,8 +678,9 @@ static int contacts_missing(bc_rod *r)
     int miss = 0, z = 0;
     for (int q = 0; q < r->npairs && !miss; q++) {
         const rod_pair *pq = &r->pairs[q];
-        while (z < r->pattern_pairs && (r->pattern_list[z].k < pq->k ||
-                                        (r->pattern_list[z].k == pq->k && r->pattern_list[z].i < pq->i)))
+        while (z < r->pattern_pairs &&
+               (r->pattern_list[z].k < pq->k ||
+                (r->pattern_list[z].k == pq->k && r->pattern_list[z].i < pq->i)))
             z++;
         if (z < r->pattern_pairs && r->pattern_list[z].k == pq->k && r->pattern_list[z].i == pq->i)
             continue;
@@ -756,8 +741,8 @@ static void record(bc_rod *r, trace_out *to, int fold)
 /* Locate on the current step, sigma in (lo, hi), where f = 0: kind 0 the tangent's p
  * component (a fold), kind 1 p - v. f_lo, f_hi of opposite signs. Leaves the state there
  * (for kind 1 at exactly p = v). */
-static int locate(bc_rod *r, int param, double p_a, double tp_a, double lo, double hi,
-                  double f_lo, double f_hi, int kind, double v, int *its, double *sigma)
+static int locate(bc_rod *r, int param, double p_a, double tp_a, double lo, double hi, double f_lo,
+                  double f_hi, int kind, double v, int *its, double *sigma)
 {
     double ps = rod_param_scale(r, param);
     int side = 0, s = BC_OK;
@@ -1008,8 +993,8 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             if ((s = locate(r, param, p_a, tp_a, 0, ds, tp_a, tp_b, 0, 0, &its, &sf)))
                 break;
             double p_f = rod_param_get(r, param);
-            finished = record_crossings(r, param, p_a, tp_a, 0, sf, p_a, p_f, values, nv, to,
-                                        &its, &s);
+            finished =
+                record_crossings(r, param, p_a, tp_a, 0, sf, p_a, p_f, values, nv, to, &its, &s);
             if (finished < 0)
                 break;
             if (!finished) {
@@ -1027,8 +1012,8 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                     break;
             }
         } else {
-            finished = record_crossings(r, param, p_a, tp_a, 0, ds, p_a, p_b, values, nv, to,
-                                        &its, &s);
+            finished =
+                record_crossings(r, param, p_a, tp_a, 0, ds, p_a, p_b, values, nv, to, &its, &s);
             if (finished < 0)
                 break;
         }
@@ -1190,12 +1175,14 @@ static int minimize(bc_rod *r, int param, int *its)
         last_inc = 0;
         for (int I = 0; I < r->ndof; I++)
             if (r->eq[I] >= 0)
-                last_inc = fmax(last_inc, alpha * fabs(a[I]) * ((I % 6) < 3 ? 1.0 / d->length : 1.0));
+                last_inc =
+                    fmax(last_inc, alpha * fabs(a[I]) * ((I % 6) < 3 ? 1.0 / d->length : 1.0));
         if (r->def.self_contact && (s = update_contacts(r)))
             return s;
     }
-    return bc_error(BC_ERR_NO_CONVERGENCE, "rod: the jump past a fold found no stable "
-                                           "equilibrium in %d iterations",
+    return bc_error(BC_ERR_NO_CONVERGENCE,
+                    "rod: the jump past a fold found no stable "
+                    "equilibrium in %d iterations",
                     maxit);
 }
 
@@ -1388,7 +1375,6 @@ int bc_rod_sweep(bc_rod *r, const double *values, int nv, int max_out, bc_rod_po
 {
     return run_values(r, 1, values, nv, max_out, out, count, stats);
 }
-
 
 int bc_rod_set_observer(bc_rod *r, bc_rod_observer observer, void *context)
 {

@@ -21,6 +21,7 @@
  * rod_convergence_curved.csv (the same for kappa_0 L = pi, w = 1.726), rod_block.csv,
  * rod_hang.csv (the traced hanging branch). */
 #include "bubblecast/rod.h"
+#include "rod/rod_internal.h"
 #include "test.h"
 
 #include <gsl/gsl_errno.h>
@@ -1310,6 +1311,49 @@ static void test_self_contact(void)
     }
 }
 
+/* The swept test that guards free steps (rod_contact_crossed): node 16 of a straight rod
+ * of 20 segments taken from one side of node 5 to the other (3a either side, through its
+ * centerline) has crossed it; taken to within 2.5 a on the same side, or past it at 2.5 a,
+ * it has not; and a motion under (a + h) / 2 is never searched. */
+static void test_contact_crossed(void)
+{
+    bc_rod_def d = hang_def(20, 0);
+    d.self_contact = 1;
+    d.tube_radius = 0.01;
+    bc_rod *r = make(&d);
+    if (!r)
+        return;
+    double x0[3 * 21], a = d.tube_radius;
+    const double *p5 = r->x + 15;
+    struct {
+        double from[3], to[3];
+        int crossed;
+    } cases[] = {
+        {{0, 3, 0}, {0, -3, 0}, 1},   /* through the centerline */
+        {{0, 3, 1}, {0, -3, 1}, 1},   /* within a of it */
+        {{0, 3, 0}, {0, 2.5, 0}, 0},  /* closer, same side */
+        {{3, 2.5, 0}, {-3, 2.5, 0}, 0}, /* past it, clear */
+        {{0, 3, 2.5}, {0, -3, 2.5}, 0}, /* past it, clear by 0.5 a */
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        memcpy(x0, r->x, sizeof x0);
+        double save[3];
+        memcpy(save, r->x + 48, sizeof save);
+        for (int k = 0; k < 3; k++) {
+            x0[48 + k] = p5[k] + a * cases[c].from[k];
+            r->x[48 + k] = p5[k] + a * cases[c].to[k];
+        }
+        int got = rod_contact_crossed(r, x0);
+        if (got != cases[c].crossed)
+            T_FAIL("contact crossed, case %zu: %d, expected %d", c, got, cases[c].crossed);
+        memcpy(r->x + 48, save, sizeof save);
+    }
+    /* no motion: nothing to search */
+    memcpy(x0, r->x, sizeof x0);
+    CHECK(rod_contact_crossed(r, x0) == 0);
+    bc_rod_destroy(r);
+}
+
 /* Pull: the end held and moved by END_POSITION; the end reaction of a straight hanging rod
  * is EA times the strain. */
 static void test_pull(void)
@@ -1590,6 +1634,7 @@ int main(void)
     RUN(test_curvature_profile);
     RUN(test_pinned);
     RUN(test_profiles);
+    RUN(test_contact_crossed);
     RUN(test_self_contact); /* last: it has corrupted the heap of the engine of the day */
     if (g_csv)
         fclose(g_csv);

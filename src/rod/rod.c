@@ -149,10 +149,7 @@ void rod_logm(const double M[9], double p[3])
         p[i] = t * n[i];
 }
 
-static double norm3(const double v[3])
-{
-    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-}
+static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 /* Frame from tangent and normal (orthogonalised): columns d1 = n, d2 = t x n, d3 = t. */
 static int make_frame(const char *tname, const double t_in[3], const char *nname,
@@ -161,8 +158,8 @@ static int make_frame(const char *tname, const double t_in[3], const char *nname
     double t[3], n[3];
     double lt = norm3(t_in);
     if (!(lt > 0) || !isfinite(lt))
-        return bc_error(BC_ERR_INVALID, "%s = (%g, %g, %g): must be a nonzero finite vector",
-                        tname, t_in[0], t_in[1], t_in[2]);
+        return bc_error(BC_ERR_INVALID, "%s = (%g, %g, %g): must be a nonzero finite vector", tname,
+                        t_in[0], t_in[1], t_in[2]);
     for (int i = 0; i < 3; i++)
         t[i] = t_in[i] / lt;
     double dn = n_in[0] * t[0] + n_in[1] * t[1] + n_in[2] * t[2];
@@ -170,13 +167,11 @@ static int make_frame(const char *tname, const double t_in[3], const char *nname
         n[i] = n_in[i] - dn * t[i];
     double ln = norm3(n);
     if (!(ln > 1e-9 * (norm3(n_in) + 1e-300)) || !isfinite(ln))
-        return bc_error(BC_ERR_INVALID,
-                        "%s = (%g, %g, %g): must be finite and not parallel to %s", nname,
-                        n_in[0], n_in[1], n_in[2], tname);
+        return bc_error(BC_ERR_INVALID, "%s = (%g, %g, %g): must be finite and not parallel to %s",
+                        nname, n_in[0], n_in[1], n_in[2], tname);
     for (int i = 0; i < 3; i++)
         n[i] /= ln;
-    double b[3] = {t[1] * n[2] - t[2] * n[1], t[2] * n[0] - t[0] * n[2],
-                   t[0] * n[1] - t[1] * n[0]};
+    double b[3] = {t[1] * n[2] - t[2] * n[1], t[2] * n[0] - t[0] * n[2], t[0] * n[1] - t[1] * n[0]};
     for (int i = 0; i < 3; i++) {
         F[3 * i + 0] = n[i];
         F[3 * i + 1] = b[i];
@@ -287,8 +282,8 @@ void rod_apply_held(bc_rod *r)
         rod_natural_chord(r, 0, v);
         v[2] += r->h;
         for (int i = 0; i < 3; i++)
-            r->x[3 + i] = r->x[i] + r->Rc[3 * i] * v[0] + r->Rc[3 * i + 1] * v[1] +
-                          r->Rc[3 * i + 2] * v[2];
+            r->x[3 + i] =
+                r->x[i] + r->Rc[3 * i] * v[0] + r->Rc[3 * i + 1] * v[1] + r->Rc[3 * i + 2] * v[2];
     }
     double t = r->loaded ? 1.0 : r->load;
     double *xe = r->x + 3 * r->n;
@@ -314,10 +309,10 @@ static void natural_shape(bc_rod *r)
     memcpy(Rprev, r->Rc, sizeof Rprev);
     for (int j = 0; j < r->n; j++) {
         double u[3], p[3], E[9];
-        double l = j == 0 ? (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_ELEMENT
-                                 ? 0.0
-                                 : 0.5 * h)
-                          : h;
+        double l =
+            j == 0
+                ? (d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_ELEMENT ? 0.0 : 0.5 * h)
+                : h;
         rod_natural_u(r, j, u);
         for (int i = 0; i < 3; i++)
             p[i] = l * u[i];
@@ -490,9 +485,10 @@ void bc_rod_destroy(bc_rod *r)
     bc_free(r->band_dinv);
     bc_free(r->kprof);
     bc_free(r->wprof);
-    double *arrays[] = {r->prof, r->x,  r->R,   r->wt,  r->g,   r->gp,       r->gm,
-                        r->dq,   r->a,  r->b,   r->acc, r->tan, r->tan_prev, r->tan_b, r->xs,
-                        r->Rs,   r->xb, r->Rb, r->xl, r->Rl, r->k0, r->e0, r->dk0, r->de0, r->gpar, r->hrate};
+    double *arrays[] = {r->prof, r->x,   r->R,   r->wt,   r->g,    r->gp,       r->gm,
+                        r->dq,   r->a,   r->b,   r->acc,  r->tan,  r->tan_prev, r->tan_b,
+                        r->xs,   r->Rs,  r->xb,  r->Rb,   r->xl,   r->Rl,       r->k0,
+                        r->e0,   r->dk0, r->de0, r->gpar, r->hrate};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
         bc_free(arrays[i]);
     bc_free(r->eq);
@@ -503,6 +499,7 @@ void bc_rod_destroy(bc_rod *r)
     bc_free(r->pair_near);
     bc_free(r->blocks);
     bc_free(r->cells);
+    bc_free(r->cells_swept);
     bc_free(r->xsearch);
     bc_free(r);
 }
@@ -570,8 +567,8 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     {
         double a = def->tube_radius > 0 ? def->tube_radius : Lr / 100.0;
         /* a contact force of the order of the load scale overlaps the tubes by 1% of a */
-        r->kcontact = isnan(def->contact_stiffness) ? 100.0 * r->fscale / a
-                                                     : def->contact_stiffness;
+        r->kcontact =
+            isnan(def->contact_stiffness) ? 100.0 * r->fscale / a : def->contact_stiffness;
     }
     r->plane_d0 = 1e-10 * Lr; /* the softplus width: far below the overlaps, F / k ~ 1e-6 L */
     r->contact_d0 = 1e-2 * (def->tube_radius > 0 ? def->tube_radius : Lr / 100.0);
@@ -632,6 +629,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         ALLOC(r->pair_near, (size_t)r->cap_pairs);
         ALLOC(r->blocks, 4 * (size_t)r->cap_pairs);
         ALLOC(r->cells, (size_t)n + 1);
+        ALLOC(r->cells_swept, (size_t)n + 1);
         ALLOC(r->xsearch, 3 * ((size_t)n + 1));
     }
 #undef ALLOC
@@ -641,7 +639,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     }
     if (r->cells) /* the searches keep the order of the last one: start from the rod's */
         for (int q = 0; q <= n; q++)
-            r->cells[q].node = q;
+            r->cells[q].node = r->cells_swept[q].node = q;
     if (def->curvature_profile)
         for (int j = 0; j <= n; j++) {
             char name[48];
@@ -667,8 +665,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
             char name[48];
             snprintf(name, sizeof name, "%s[%d]", prf[q].name, j);
             if ((s = prf[q].positive ? bc_check_positive(name, prf[q].src[j], "")
-                                     : bc_check_finite(name, prf[q].src[j],
-                                                       q == 0 ? "1/m" : ""))) {
+                                     : bc_check_finite(name, prf[q].src[j], q == 0 ? "1/m" : ""))) {
                 bc_rod_destroy(r);
                 return s;
             }
@@ -717,8 +714,8 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     natural_shape(r);
     r->load = 0.0;
     int has_load = def->weight_per_length != 0 || norm3(def->end_force) > 0 ||
-                   norm3(def->end_moment) > 0 || r->fix_end[0] || r->fix_end[1] ||
-                   r->fix_end[2] || def->end == BC_ROD_CLAMPED;
+                   norm3(def->end_moment) > 0 || r->fix_end[0] || r->fix_end[1] || r->fix_end[2] ||
+                   def->end == BC_ROD_CLAMPED;
     r->loaded = !has_load;
     if (r->loaded)
         r->load = 1.0;
@@ -804,16 +801,17 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     info->nodes = r->n + 1;
     info->unknowns = r->neq;
     info->bytes = sizeof *r + sizeof(double) * (3 * (n + 1) * 3 + 9 * n * 3 + nd * 11) +
-                  sizeof(int) * (nd + 81 * n + 36 * (n + 1)) + (r->prof ? sizeof(double) * (n + 1) : 0) +
+                  sizeof(int) * (nd + 81 * n + 36 * (n + 1)) +
+                  (r->prof ? sizeof(double) * (n + 1) : 0) +
                   (size_t)r->cap_pairs * 6 * sizeof(rod_pair) +
-                  (r->cells ? (n + 1) * (sizeof(rod_cell) + 3 * sizeof(double)) : 0);
+                  (r->cells ? (n + 1) * (2 * sizeof(rod_cell) + 3 * sizeof(double)) : 0);
     size_t fb = 0;
     if (r->A)
         fb += (size_t)r->A->nzmax * (sizeof(double) + sizeof(int)) +
               ((size_t)r->neq + 1) * sizeof(int);
     if (r->L)
-        fb += (size_t)r->L->nzmax * (sizeof(double) + sizeof(int)) +
-              (size_t)r->neq * 6 * sizeof(int);
+        fb +=
+            (size_t)r->L->nzmax * (sizeof(double) + sizeof(int)) + (size_t)r->neq * 6 * sizeof(int);
     fb += (r->band_cap + (r->band_cap ? (size_t)r->neq : 0)) * sizeof(double);
     fb += (size_t)r->neq * 4 * sizeof(double);
     info->factor_bytes = fb;

@@ -920,14 +920,14 @@ static int cmp_pair(const void *pa, const void *pb)
     return a->i < b->i ? -1 : (a->i > b->i);
 }
 
-/* The nodes sorted by their cell of the given size (r->cells), for the searches below.
+/* The nodes sorted by their cell of the given size (into c: r->cells for the contact
+ * search, r->cells_swept for the swept test, each keeping its own last order).
  * From one search to the next few nodes change cells: the last order, re-keyed, is nearly
  * sorted, and an insertion sort finishes it in about n steps (qsort if it would take more
  * than 8 n moves). */
-static void sort_cells(bc_rod *r, double cell)
+static void sort_cells(const bc_rod *r, rod_cell *c, double cell)
 {
     int n1 = r->n + 1;
-    rod_cell *c = r->cells;
     for (int q = 0; q < n1; q++) {
         const double *xj = r->x + 3 * c[q].node;
         c[q].key = cell_key((int64_t)floor(xj[0] / cell), (int64_t)floor(xj[1] / cell),
@@ -949,12 +949,12 @@ static void sort_cells(bc_rod *r, double cell)
 }
 
 /* The first of the sorted nodes in the cell of this key. */
-static int first_in_cell(const bc_rod *r, int64_t key)
+static int first_in_cell(const rod_cell *c, int n1, int64_t key)
 {
-    int lo = 0, hi = r->n + 1;
+    int lo = 0, hi = n1;
     while (lo < hi) {
         int mid = (lo + hi) / 2;
-        if (r->cells[mid].key < key)
+        if (c[mid].key < key)
             lo = mid + 1;
         else
             hi = mid;
@@ -981,7 +981,7 @@ int rod_contact_search(bc_rod *r)
     /* the state of the last search, unchanged: its candidates stand */
     if (r->search_valid && memcmp(r->xsearch, r->x, sizeof(double) * 3 * (size_t)n1) == 0)
         return r->search_changed;
-    sort_cells(r, cell);
+    sort_cells(r, r->cells, cell);
     int old = r->npairs;
     int np = 0, overflow = 0;
     double lim2 = cell * cell;
@@ -994,7 +994,8 @@ int rod_contact_search(bc_rod *r)
                 /* the three cells along z are consecutive keys */
                 int64_t k0 = cell_key(cx + dx, cy + dy, cz - 1),
                         k1 = cell_key(cx + dx, cy + dy, cz + 1);
-                for (int q = first_in_cell(r, k0); q < n1 && r->cells[q].key <= k1; q++) {
+                for (int q = first_in_cell(r->cells, n1, k0); q < n1 && r->cells[q].key <= k1;
+                     q++) {
                     int k = r->cells[q].node;
                     if (k <= j + skip)
                         continue;
@@ -1078,7 +1079,8 @@ int rod_contact_crossed(bc_rod *r, const double *x0)
     if (2.0 * sqrt(dmax2) < r->def.tube_radius + r->h)
         return 0;
     int skip = contact_skip(r);
-    sort_cells(r, reach);
+    const rod_cell *cs = r->cells_swept;
+    sort_cells(r, r->cells_swept, reach);
     for (int j = 0; j < n1; j++) {
         const double *xj = r->x + 3 * j, *yj = x0 + 3 * j;
         int64_t cx = (int64_t)floor(xj[0] / reach), cy = (int64_t)floor(xj[1] / reach),
@@ -1088,8 +1090,8 @@ int rod_contact_crossed(bc_rod *r, const double *x0)
                 /* the three cells along z are consecutive keys */
                 int64_t k0 = cell_key(cx + dx, cy + dy, cz - 1),
                         k1 = cell_key(cx + dx, cy + dy, cz + 1);
-                for (int q = first_in_cell(r, k0); q < n1 && r->cells[q].key <= k1; q++) {
-                    int k = r->cells[q].node;
+                for (int q = first_in_cell(cs, n1, k0); q < n1 && cs[q].key <= k1; q++) {
+                    int k = cs[q].node;
                     if (k <= j + skip)
                         continue;
                     const double *xk = r->x + 3 * k, *yk = x0 + 3 * k;

@@ -32,16 +32,16 @@ typedef struct rod_cell {
 
 struct bc_rod {
     bc_rod_def def;
-    int n;        /* segments */
-    double h;     /* segment length [m] */
+    int n;    /* segments */
+    double h; /* segment length [m] */
     double B1, B2, C, EA, GA;
     double kplane, kcontact;
     double plane_d0, contact_d0; /* the penalties' cubic ranges [m] */
-    double fscale; /* force scale: B/L^2 + w L + |end force| [N] */
-    double *prof;  /* curvature factor at the nodes [n + 1], or NULL */
-    double *iprof; /* intrinsic strain at the nodes [3 (n + 1)], or NULL */
-    double *kprof; /* stiffness factor at the nodes [n + 1], or NULL */
-    double *wprof; /* weight factor at the nodes [n + 1], or NULL */
+    double fscale;               /* force scale: B/L^2 + w L + |end force| [N] */
+    double *prof;                /* curvature factor at the nodes [n + 1], or NULL */
+    double *iprof;               /* intrinsic strain at the nodes [3 (n + 1)], or NULL */
+    double *kprof;               /* stiffness factor at the nodes [n + 1], or NULL */
+    double *wprof;               /* weight factor at the nodes [n + 1], or NULL */
 
     /* State. */
     double *x;      /* node positions [3 (n + 1)] */
@@ -57,14 +57,14 @@ struct bc_rod {
     int param;
     double pdir[3];
     double kappa_n;
-    double load;       /* load factor 0..1 */
-    double force_add;  /* END_FORCE value [N] */
-    double disp;       /* END_POSITION value [m] */
-    int loaded;        /* the load homotopy is done */
+    double load;      /* load factor 0..1 */
+    double force_add; /* END_FORCE value [N] */
+    double disp;      /* END_POSITION value [m] */
+    int loaded;       /* the load homotopy is done */
 
     /* Equations. */
-    int ndof;   /* 6 n + 3 */
-    int *eq;    /* [ndof] */
+    int ndof; /* 6 n + 3 */
+    int *eq;  /* [ndof] */
     int neq;
     double *wt; /* arc-length weight of each raw DOF (1 / L^2 for positions) [ndof] */
 
@@ -86,18 +86,19 @@ struct bc_rod {
     rod_pair *pairs;
     int *pair_near; /* a candidate within 2a + h (in the pattern) [cap_pairs] */
     int npairs, cap_pairs;
-    rod_cell *cells; /* [n + 1] */
-    double *xsearch;    /* the positions of the last search [3 (n + 1)] */
-    int search_valid;   /* xsearch holds them */
-    int search_changed; /* that search's result, 0 once the pattern was rebuilt */
-    int pattern_pairs; /* pairs in the pattern (pattern_list) */
-    int self_contact_on; /* def.self_contact */
+    rod_cell *cells;       /* [n + 1] */
+    rod_cell *cells_swept; /* the swept test's [n + 1] */
+    double *xsearch;       /* the positions of the last search [3 (n + 1)] */
+    int search_valid;      /* xsearch holds them */
+    int search_changed;    /* that search's result, 0 once the pattern was rebuilt */
+    int pattern_pairs;     /* pairs in the pattern (pattern_list) */
+    int self_contact_on;   /* def.self_contact */
     rod_pair *pattern_list;
     rod_pair *blocks; /* node blocks of the Hessian from the candidates [4 cap_pairs] */
     int nblocks;
-    int *smap;          /* positions in A of each segment's 9 x 9 block [81 n] */
-    int *bmap;          /* of each interior node's 6 x 6 bending block [36 (n + 1)] */
-    int pattern_misses; /* Hessian entries outside the pattern (a bug if ever > 0) */
+    int *smap;           /* positions in A of each segment's 9 x 9 block [81 n] */
+    int *bmap;           /* of each interior node's 6 x 6 bending block [36 (n + 1)] */
+    int pattern_misses;  /* Hessian entries outside the pattern (a bug if ever > 0) */
     int active_contacts; /* penalty terms with an overlap, at the last assembly */
     double contact_min;  /* smallest centerline distance / (2a) among them */
 
@@ -110,21 +111,21 @@ struct bc_rod {
     double tol_floor; /* round-off floor of the scaled residual */
     int chords;       /* increments rebuild the chords (rod_increment_chords) */
     /* Natural strains cached for the kappa_n they were computed at. */
-    double *k0;       /* bending measure at the nodes over h [3 (n + 1)] */
-    double k0_end[6]; /* over h/2 at the start and the end */
-    double *e0;       /* stretch of the segments [3 n] */
+    double *k0;                    /* bending measure at the nodes over h [3 (n + 1)] */
+    double k0_end[6];              /* over h/2 at the start and the end */
+    double *e0;                    /* stretch of the segments [3 n] */
     double *dk0, dk0_end[6], *de0; /* their derivatives in kappa_n */
-    double cached_kappa; /* NaN: none yet */
+    double cached_kappa;           /* NaN: none yet */
     /* dg/dp, assembled alongside the gradient when gpar_mode is a parameter (-1: not):
      * explicit terms, and the Hessian's coupling to held DOFs moving at the rates hrate. */
     int gpar_mode;
     int gpar_hold; /* hrate has a nonzero entry: the Hessian goes through scatter() */
     double *gpar;  /* [ndof] */
     double *hrate; /* [ndof], nonzero on held end DOFs that move with the parameter */
-    double *tan_b;    /* tangent at the end of a step */
+    double *tan_b; /* tangent at the end of a step */
     double tan_p, tan_p_b;
-    double ds_last;   /* the last arclength step of a trace (0: none yet) */
-    int fresh;        /* the state is converged and factored, untouched since */
+    double ds_last; /* the last arclength step of a trace (0: none yet) */
+    int fresh;      /* the state is converged and factored, untouched since */
     bc_rod_observer observer;
     void *observer_ctx;
 

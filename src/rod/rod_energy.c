@@ -1025,10 +1025,12 @@ int rod_contact_search(bc_rod *r)
     r->npairs = np;
     (void)old;
     /* A candidate is near when one of its node pairs (i, k), (i, k+1), (i+1, k) is within
-     * 2a + h: only near pairs can touch before the next search, so only they go in the
-     * Hessian's pattern; the pattern needs rebuilding only when a near pair is not in it
-     * (pairs that move apart stay, their terms zero). Without near pairs the Hessian keeps
-     * its band. */
+     * reach of the penalty: a node-to-line distance of 2a + 6 d0 (where penalty() starts)
+     * and a margin of a/4 is a node-to-node distance of at most the root of that squared
+     * plus (h/2)^2. Only near pairs go in the Hessian's pattern; one that comes within reach
+     * between two searches is caught when Newton converges (pattern_misses, rod_solve.c).
+     * The pattern needs rebuilding only when a near pair is not in it (pairs that move
+     * apart stay, their terms zero). Without near pairs the Hessian keeps its band. */
     double reach_line = 2.0 * a - penalty_reach(r->contact_d0) + NEAR_MARGIN * a;
     double near2 = reach_line * reach_line + 0.25 * r->h * r->h;
     int q2 = 0, changed = 0;

@@ -84,7 +84,7 @@ struct bc_rod {
 
     /* Self-contact candidates (within 2 a + margin), and the search's scratch. */
     rod_pair *pairs;
-    int *pair_near; /* a candidate within 2a + h (in the pattern) [cap_pairs] */
+    int *pair_near; /* a candidate within reach of the penalty (in the pattern) [cap_pairs] */
     int npairs, cap_pairs;
     rod_cell *cells;       /* [n + 1] */
     rod_cell *cells_swept; /* the swept test's [n + 1] */

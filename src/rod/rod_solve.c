@@ -7,8 +7,9 @@
  * law the number of negative entries of D is the number of negative eigenvalues of H: 0 at
  * a stable equilibrium (a strict local minimum of the potential under the supports), one
  * more past each simple fold. Increments keep each segment's chord in its frame
- * (rod_increment_chords) and are capped at 0.5 rad and L/5 ((a + h)/2 with self-contact),
- * without a line search. An indefinite factor is refined by two passes of iterative
+ * (rod_increment_chords) and are capped at 0.5 rad and L/5 ((a + h)/2 with self-contact
+ * while distant parts are near; free steps are checked by rod_contact_crossed), without a
+ * line search. An indefinite factor is refined by two passes of iterative
  * refinement. Converged: the scaled residual below def.tolerance, or at its round-off floor
  * (tol_floor, rod.c) with negligible or stagnating increments.
  *

@@ -63,66 +63,148 @@ static void band_fill(bc_rod *r)
     double *B = r->band;
     const int *Ap = r->A->p, *Ai = r->A->i;
     const double *Ax = r->A->x;
-    memset(B, 0, sizeof(double) * (size_t)ld * (size_t)n);
-    for (int j = 0; j < n; j++)
-        for (int q = Ap[j]; q < Ap[j + 1]; q++)
-            B[(size_t)j * ld + kd + Ai[q] - j] = Ax[q];
+    for (int j = 0; j < n; j++) {
+        double *bj = B + (size_t)j * ld;
+        int cnt = Ap[j + 1] - Ap[j], full = (j < kd ? j : kd) + 1;
+        /* a column that fills its part of the band (rows sorted, the band's pattern):
+         * copied whole */
+        memset(bj, 0, sizeof(double) * (size_t)(cnt == full ? ld - cnt : ld));
+        if (cnt == full)
+            memcpy(bj + ld - cnt, Ax + Ap[j], sizeof(double) * (size_t)cnt);
+        else
+            for (int q = Ap[j]; q < Ap[j + 1]; q++)
+                bj[kd + Ai[q] - j] = Ax[q];
+    }
+}
+
+/* Column j of the band's L D L^T (cj[i] = U(i, j) over its rows, w = the same column from
+ * its first stored row): w_i = a_ij - sum_{k<i} u_ki w_k, then u_ij = w_i / d_i and
+ * d_j = a_jj - sum_i w_i u_ij. For kd a constant (the rod's 8 in 3D, 4 in the plane,
+ * dispatched below) the compiler unrolls the interior columns' loops. Returns d_j. */
+static inline __attribute__((always_inline)) double ldl_column(double *B, const double *dinv,
+                                                               int j, int kd)
+{
+    int ld = kd + 1;
+    if (j >= kd) {
+        double *w = B + (size_t)j * ld; /* w[t]: row j - kd + t; w[kd]: the diagonal */
+#pragma GCC unroll 8
+        for (int t = 0; t < kd; t++) {
+            const double *col = B + (size_t)(j - kd + t) * ld; /* row j - kd + u at kd + u - t */
+            double sum = w[t];
+#pragma GCC unroll 8
+            for (int u = 0; u < t; u++)
+                sum -= col[kd + u - t] * w[u];
+            w[t] = sum;
+        }
+        double dj = w[kd];
+#pragma GCC unroll 8
+        for (int t = 0; t < kd; t++) {
+            double u = w[t] * dinv[j - kd + t];
+            dj -= w[t] * u;
+            w[t] = u;
+        }
+        return dj;
+    }
+    double *cj = B + (size_t)j * ld + kd - j;
+    for (int i = 0; i < j; i++) {
+        const double *ci = B + (size_t)i * ld + kd - i;
+        double sum = cj[i];
+        for (int k = 0; k < i; k++)
+            sum -= ci[k] * cj[k];
+        cj[i] = sum;
+    }
+    double dj = cj[j];
+    for (int i = 0; i < j; i++) {
+        double u = cj[i] * dinv[i];
+        dj -= cj[i] * u;
+        cj[i] = u;
+    }
+    return dj;
+}
+
+static inline __attribute__((always_inline)) int ldl_band(double *B, double *dinv, int n,
+                                                          int kd, int *neg)
+{
+    for (int j = 0; j < n; j++) {
+        double dj = ldl_column(B, dinv, j, kd);
+        if (!(dj != 0) || !isfinite(dj))
+            return j;
+        B[(size_t)j * (kd + 1) + kd] = dj;
+        dinv[j] = 1.0 / dj;
+        *neg += dj < 0;
+    }
+    return -1;
 }
 
 static int band_factor(bc_rod *r)
 {
-    int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
+    int n = (int)r->A->ncol, kd = r->kd;
     double *B = r->band, *dinv = r->band_dinv;
     band_fill(r);
-    int neg = 0;
-    for (int j = 0; j < n; j++) {
-        int j0 = j - kd > 0 ? j - kd : 0;
-        /* column j of the band as an array indexed by the row: cj[i] = U(i, j) */
-        double *restrict cj = B + (size_t)j * ld + kd - j;
-        /* w_ij = a_ij - sum_{k<i} u_ki w_kj (w = d u), then u_ij = w_ij / d_i */
-        double dj = cj[j];
-        for (int i = j0; i < j; i++) {
-            const double *restrict ci = B + (size_t)i * ld + kd - i;
-            double sum = cj[i];
-            for (int k = j0; k < i; k++)
-                sum -= ci[k] * cj[k];
-            cj[i] = sum;
-        }
-        for (int i = j0; i < j; i++) {
-            double wij = cj[i], uij = wij * dinv[i];
-            dj -= wij * uij;
-            cj[i] = uij;
-        }
-        if (!(dj != 0) || !isfinite(dj))
-            return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", j,
-                            n);
-        cj[j] = dj;
-        dinv[j] = 1.0 / dj;
-        neg += dj < 0;
+    int neg = 0, zero;
+    switch (kd) {
+    case 8:
+        zero = ldl_band(B, dinv, n, 8, &neg);
+        break;
+    case 4:
+        zero = ldl_band(B, dinv, n, 4, &neg);
+        break;
+    default:
+        zero = ldl_band(B, dinv, n, kd, &neg);
     }
+    if (zero >= 0)
+        return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", zero,
+                        n);
     r->negative = neg;
     return BC_OK;
 }
 
-/* x = (L D L^T)^{-1} b with the band factor. */
-static void band_solve(const bc_rod *r, const double *b, double *x)
+/* x = (L D L^T)^{-1} b with the band factor, kd a constant where it can be. */
+static inline __attribute__((always_inline)) void ldl_band_solve(const double *B,
+                                                                 const double *dinv, int n,
+                                                                 int kd, const double *b,
+                                                                 double *x)
 {
-    int n = (int)r->A->ncol, kd = r->kd, ld = kd + 1;
-    const double *B = r->band, *dinv = r->band_dinv;
+    int ld = kd + 1;
     for (int j = 0; j < n; j++) {
-        const double *cj = B + (size_t)j * ld + kd - j;
+        const double *w = B + (size_t)j * ld;
         double y = b[j];
-        for (int k = j - kd > 0 ? j - kd : 0; k < j; k++)
-            y -= cj[k] * x[k];
+        if (j >= kd)
+#pragma GCC unroll 8
+            for (int t = 0; t < kd; t++)
+                y -= w[t] * x[j - kd + t];
+        else
+            for (int k = 0; k < j; k++)
+                y -= w[kd - j + k] * x[k];
         x[j] = y;
     }
     for (int j = 0; j < n; j++)
         x[j] *= dinv[j];
     for (int j = n - 1; j >= 0; j--) {
-        const double *cj = B + (size_t)j * ld + kd - j;
+        const double *w = B + (size_t)j * ld;
         double z = x[j];
-        for (int k = j - kd > 0 ? j - kd : 0; k < j; k++)
-            x[k] -= cj[k] * z;
+        if (j >= kd)
+#pragma GCC unroll 8
+            for (int t = 0; t < kd; t++)
+                x[j - kd + t] -= w[t] * z;
+        else
+            for (int k = 0; k < j; k++)
+                x[k] -= w[kd - j + k] * z;
+    }
+}
+
+static void band_solve(const bc_rod *r, const double *b, double *x)
+{
+    int n = (int)r->A->ncol, kd = r->kd;
+    switch (kd) {
+    case 8:
+        ldl_band_solve(r->band, r->band_dinv, n, 8, b, x);
+        break;
+    case 4:
+        ldl_band_solve(r->band, r->band_dinv, n, 4, b, x);
+        break;
+    default:
+        ldl_band_solve(r->band, r->band_dinv, n, kd, b, x);
     }
 }
 

@@ -1311,6 +1311,81 @@ static void test_self_contact(void)
     }
 }
 
+/* The exact Hessian (rod_assemble's A, upper triangle over the free unknowns) against
+ * central differences of the gradient, at a bent, twisted, stretched state off
+ * equilibrium, in 3D and in the plane, for both clamps: the symmetric part of the
+ * difference quotient (the gradient's rotation components are material, so the quotient
+ * carries an antisymmetric part of order |g|) within 1e-6 of the largest entry. */
+static void test_hessian_fd(void)
+{
+    for (int planar = 0; planar <= 1; planar++)
+        for (int clamp = 0; clamp <= 1; clamp++) {
+            bc_rod_def d = nd_def(6, planar);
+            d.stretch_stiffness = 50; /* soft: the differences' round-off stays small */
+            d.shear_stiffness = 20;
+            d.kappa_n = 2.5;
+            d.intrinsic_curvature[2] = planar ? 0 : 0.7;
+            d.intrinsic_curvature[0] = planar ? 0 : -0.4;
+            d.weight_per_length = 3;
+            d.clamp = clamp ? BC_ROD_CLAMP_ELEMENT : BC_ROD_CLAMP_HALF_CELL;
+            bc_rod *r = make(&d);
+            if (!r)
+                return;
+            int nd = r->ndof, ne = r->neq;
+            double *dq = calloc((size_t)nd, sizeof(double)), *gp = calloc((size_t)nd, sizeof(double)),
+                   *gm = calloc((size_t)nd, sizeof(double)), *H = calloc((size_t)ne * ne, sizeof(double)),
+                   *F = calloc((size_t)ne * ne, sizeof(double)), *x0 = malloc(sizeof(double) * 3 * 7),
+                   *R0 = malloc(sizeof(double) * 9 * 6);
+            /* off equilibrium: a fixed pseudo-random increment of 0.3 */
+            for (int I = 0; I < nd; I++)
+                dq[I] = r->eq[I] >= 0 ? 0.3 * sin(1.7 * I + 0.4) : 0.0;
+            rod_increment(r, dq, 1.0);
+            rod_apply_held(r);
+            rod_assemble(r, gp, 1, NULL);
+            const int *Ap = r->A->p, *Ai = r->A->i;
+            const double *Ax = r->A->x;
+            for (int c = 0; c < ne; c++)
+                for (int q = Ap[c]; q < Ap[c + 1]; q++) {
+                    H[(size_t)Ai[q] * ne + c] += Ax[q];
+                    if (Ai[q] != c)
+                        H[(size_t)c * ne + Ai[q]] += Ax[q];
+                }
+            memcpy(x0, r->x, sizeof(double) * 3 * 7);
+            memcpy(R0, r->R, sizeof(double) * 9 * 6);
+            const double e = 1e-6;
+            for (int J = 0; J < nd; J++) {
+                if (r->eq[J] < 0)
+                    continue;
+                memset(dq, 0, sizeof(double) * (size_t)nd);
+                dq[J] = 1;
+                rod_increment(r, dq, e);
+                rod_assemble(r, gp, 0, NULL);
+                memcpy(r->x, x0, sizeof(double) * 3 * 7);
+                memcpy(r->R, R0, sizeof(double) * 9 * 6);
+                rod_increment(r, dq, -e);
+                rod_assemble(r, gm, 0, NULL);
+                memcpy(r->x, x0, sizeof(double) * 3 * 7);
+                memcpy(r->R, R0, sizeof(double) * 9 * 6);
+                for (int I = 0; I < nd; I++)
+                    if (r->eq[I] >= 0)
+                        F[(size_t)r->eq[I] * ne + r->eq[J]] = (gp[I] - gm[I]) / (2 * e);
+            }
+            double hmax = 0, err = 0;
+            for (int i = 0; i < ne * ne; i++)
+                hmax = fmax(hmax, fabs(H[i]));
+            for (int i = 0; i < ne; i++)
+                for (int j = 0; j < ne; j++) {
+                    double fs = 0.5 * (F[(size_t)i * ne + j] + F[(size_t)j * ne + i]);
+                    err = fmax(err, fabs(fs - H[(size_t)i * ne + j]));
+                }
+            fprintf(stderr, "  Hessian, %s, %s clamp: |H - sym(dg/dq)| = %.2e of max|H| = %.3g\n",
+                    planar ? "planar" : "3D", clamp ? "element" : "half-cell", err / hmax, hmax);
+            CHECK(err <= 1e-6 * hmax);
+            free(dq), free(gp), free(gm), free(H), free(F), free(x0), free(R0);
+            bc_rod_destroy(r);
+        }
+}
+
 /* The swept test that guards free steps (rod_contact_crossed): node 16 of a straight rod
  * of 20 segments taken from one side of node 5 to the other (3a either side, through its
  * centerline) has crossed it; taken to within 2.5 a on the same side, or past it at 2.5 a,
@@ -1634,6 +1709,7 @@ int main(void)
     RUN(test_curvature_profile);
     RUN(test_pinned);
     RUN(test_profiles);
+    RUN(test_hessian_fd);
     RUN(test_contact_crossed);
     RUN(test_self_contact); /* last: it has corrupted the heap of the engine of the day */
     if (g_csv)

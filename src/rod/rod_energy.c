@@ -91,13 +91,6 @@ static void cross_unit(int i, const double v[3], double c[3])
     c[k] = v[j];
 }
 
-/* The Levi-Civita symbol of distinct indices. */
-static double levi(int a, int b, int c)
-{
-    (void)c;
-    return next3[a] == b ? 1.0 : -1.0;
-}
-
 static void cross(const double a[3], const double b[3], double c[3])
 {
     c[0] = a[1] * b[2] - a[2] * b[1];
@@ -316,19 +309,16 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         return E2;
     }
     double K[3] = {ks * r->B1, ks * r->B2, ks * r->C};
-    static const int cb[3] = {1, 2, 0}, cc[3] = {2, 0, 1};
-    double E = 0;
-    double H[36];
-    if (want_hess)
-        memset(H, 0, sizeof H);
+    double E = 0, il = 0.5 / l;
+    double G[3][6], cs[3], W[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (int m = 0; m < 3; m++) {
-        int b = cb[m], c = cc[m];
-        double kap = (Q[3 * c + b] - Q[3 * b + c]) / (2.0 * l);
+        int b = next3[m], c = prev3[m];
+        double kap = (Q[3 * c + b] - Q[3 * b + c]) * il;
         double f = kap - k0[m];
         E += 0.5 * l * K[m] * f * f;
         /* gradient of kap = (Q_cb - Q_bc) / (2 l): d Q_ik / d phi_a = e_i x q_k,
          * d Q_ik / d phi_b = e_k x p_i (q_k the k-th column of Q, p_i its i-th row) */
-        double gr[6];
+        double *gr = G[m];
         {
             double qb[3] = {Q[b], Q[3 + b], Q[6 + b]}, qc[3] = {Q[c], Q[3 + c], Q[6 + c]};
             double pc[3] = {Q[3 * c], Q[3 * c + 1], Q[3 * c + 2]};
@@ -338,7 +328,6 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
             cross_unit(b, qc, x2);
             cross_unit(b, pc, x3);
             cross_unit(c, pb, x4);
-            double il = 0.5 / l;
             for (int a = 0; a < 3; a++) {
                 gr[a] = il * (x1[a] - x2[a]);
                 gr[3 + a] = il * (x3[a] - x4[a]);
@@ -360,48 +349,60 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
                 for (int a = 0; a < 3; a++)
                     r->gpar[ib + a] += cq * gr[3 + a];
         }
-        if (!want_hess)
-            continue;
-        double cs = l * K[m];
-        for (int a = 0; a < 6; a++) {
-            double ca = cs * gr[a];
-            for (int bb = 0; bb < 6; bb++)
-                H[6 * a + bb] += ca * gr[bb];
-        }
-        /* cg times the Hessian of kap, straight into H: for (i, k) = (c, b) with +, (b, c)
-         * with -, over 2 l:
-         *   aa: sym(e_i q_k^T) - Q_ik I,  bb: sym(p_i e_k^T) - Q_ik I,
-         *   ab: -[e_i] Q [e_k], whose (a, b) entry is eps_{a i u} Q_uv eps_{v k b} */
-        for (int t = 0; t < 2; t++) {
-            int i = t == 0 ? c : b, k = t == 0 ? b : c;
-            double w = cg * (t == 0 ? 0.5 : -0.5) / l, qik = Q[3 * i + k];
+        cs[m] = l * K[m];
+        /* the weights of hess(kap_m) below: + for Q_cb, - for Q_bc, over 2 l */
+        W[3 * c + b] += cg * il;
+        W[3 * b + c] -= cg * il;
+    }
+    double H[36];
+    if (want_hess) {
+        /* sum_m l K_m grad kap_m grad kap_m^T */
+        for (int a = 0; a < 6; a++)
+            for (int bb = a; bb < 6; bb++) {
+                double v = cs[0] * G[0][a] * G[0][bb] + cs[1] * G[1][a] * G[1][bb] +
+                           cs[2] * G[2][a] * G[2][bb];
+                H[6 * a + bb] = H[6 * bb + a] = v;
+            }
+        /* plus sum_ik W_ik hess(Q_ik): aa: sym(e_i q_k^T) - Q_ik I, bb: sym(p_i e_k^T) -
+         * Q_ik I, ab: -[e_i] Q [e_k]; summed over (i, k): aa = sym(W Q^T) - <W, Q> I,
+         * bb = sym(Q^T W) - <W, Q> I, ab = -sum_i [e_i] (Q [w_i]), w_i the i-th row of W */
+        double P[9], M[9], wq = 0;
+        for (int i = 0; i < 3; i++)
             for (int q = 0; q < 3; q++) {
-                double hq = 0.5 * w * Q[3 * q + k]; /* q_k[q] */
-                H[6 * i + q] += hq;
-                H[6 * q + i] += hq;
-                double hp = 0.5 * w * Q[3 * i + q]; /* p_i[q] */
-                H[6 * (3 + q) + 3 + k] += hp;
-                H[6 * (3 + k) + 3 + q] += hp;
+                P[3 * i + q] = W[3 * i] * Q[3 * q] + W[3 * i + 1] * Q[3 * q + 1] +
+                               W[3 * i + 2] * Q[3 * q + 2];
+                M[3 * q + i] = Q[q] * W[i] + Q[3 + q] * W[3 + i] + Q[6 + q] * W[6 + i];
+                wq += W[3 * i + q] * Q[3 * i + q];
             }
-            for (int a = 0; a < 3; a++) {
-                H[6 * a + a] -= w * qik;
-                H[6 * (3 + a) + 3 + a] -= w * qik;
+        for (int a = 0; a < 3; a++)
+            for (int bb = 0; bb < 3; bb++) {
+                double dg = a == bb ? wq : 0.0;
+                H[6 * a + bb] += 0.5 * (P[3 * a + bb] + P[3 * bb + a]) - dg;
+                H[6 * (3 + a) + 3 + bb] += 0.5 * (M[3 * a + bb] + M[3 * bb + a]) - dg;
             }
-            for (int a = 0; a < 3; a++) {
-                if (a == i)
-                    continue;
-                int u = 3 - a - i; /* the third index */
-                double sa = levi(a, i, u);
-                for (int bb = 0; bb < 3; bb++) {
-                    if (bb == k)
-                        continue;
-                    int v = 3 - bb - k;
-                    double val = w * sa * levi(v, k, bb) * Q[3 * u + v];
-                    H[6 * a + 3 + bb] -= val;
-                    H[6 * (3 + bb) + a] -= val;
-                }
+        double X[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        for (int i = 0; i < 3; i++) {
+            const double *w = W + 3 * i;
+            /* Y = Q [w], [w]_vb = -eps_vbk w_k */
+            double Y[9];
+            for (int u = 0; u < 3; u++) {
+                const double *qu = Q + 3 * u;
+                Y[3 * u] = qu[1] * w[2] - qu[2] * w[1];
+                Y[3 * u + 1] = qu[2] * w[0] - qu[0] * w[2];
+                Y[3 * u + 2] = qu[0] * w[1] - qu[1] * w[0];
+            }
+            /* [e_i] Y: row next(i) = -Y[prev(i)], row prev(i) = Y[next(i)] */
+            int nx = next3[i], pv = prev3[i];
+            for (int bb = 0; bb < 3; bb++) {
+                X[3 * nx + bb] += Y[3 * pv + bb];
+                X[3 * pv + bb] -= Y[3 * nx + bb];
             }
         }
+        for (int a = 0; a < 3; a++)
+            for (int bb = 0; bb < 3; bb++) {
+                H[6 * a + 3 + bb] += X[3 * a + bb];
+                H[6 * (3 + bb) + a] += X[3 * a + bb];
+            }
     }
     if (want_hess && bm && !r->gpar_hold) {
         double *Ax = r->A->x;

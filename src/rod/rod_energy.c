@@ -209,7 +209,7 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
         double cs = h * S[i];
         for (int a = 0; a < 6; a++) {
             double ca = cs * gc[a];
-            for (int bb = 0; bb < 6; bb++)
+            for (int bb = a; bb < 6; bb++)
                 M[6 * a + bb] += ca * gc[bb];
         }
         /* c * hess(eps_i): phi-phi (sym(e_i v^T) - v_i I)/h, phi-dx [e_i] R^T / h */
@@ -230,6 +230,10 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
         }
     }
     if (want_hess) {
+        /* the outer products went into the upper triangle only; the rest is symmetric */
+        for (int a = 1; a < 6; a++)
+            for (int bb = 0; bb < a; bb++)
+                M[6 * a + bb] = M[6 * bb + a];
         /* blocks of (x_j, phi, x_{j+1}) from those of (dx, phi), dx = x_{j+1} - x_j */
         double H[81];
         for (int a = 0; a < 3; a++)
@@ -249,11 +253,13 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
         if (r->gpar_hold || !r->smap)
             scatter(r, base, 9, base, 9, H, 9);
         else {
+            /* the upper triangle (raw index of a <= that of b: a <= b): A's half */
             const int *mp = r->smap + 81 * j;
             double *Ax = r->A->x;
-            for (int k = 0; k < 81; k++)
-                if (mp[k] >= 0)
-                    Ax[mp[k]] += H[k];
+            for (int a = 0; a < 9; a++)
+                for (int bb = a; bb < 9; bb++)
+                    if (mp[9 * a + bb] >= 0)
+                        Ax[mp[9 * a + bb]] += H[9 * a + bb];
         }
     }
     return E;
@@ -406,9 +412,10 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
     }
     if (want_hess && bm && !r->gpar_hold) {
         double *Ax = r->A->x;
-        for (int k = 0; k < 36; k++)
-            if (bm[k] >= 0)
-                Ax[bm[k]] += H[k];
+        for (int a = 0; a < 6; a++) /* the upper triangle: A's half */
+            for (int bb = a; bb < 6; bb++)
+                if (bm[6 * a + bb] >= 0)
+                    Ax[bm[6 * a + bb]] += H[6 * a + bb];
     } else if (want_hess) {
         if (ia >= 0)
             scatter(r, ia, 3, ia, 3, H, 6);

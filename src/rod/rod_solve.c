@@ -180,16 +180,17 @@ static inline __attribute__((always_inline)) void ldl_band_solve(const double *B
     }
     for (int j = 0; j < n; j++)
         x[j] *= dinv[j];
+    /* x_j -= sum_{i > j} U(j, i) x_i, U(j, i) in column i at kd + j - i */
     for (int j = n - 1; j >= 0; j--) {
-        const double *w = B + (size_t)j * ld;
         double z = x[j];
-        if (j >= kd)
+        if (j + kd < n)
 #pragma GCC unroll 8
-            for (int t = 0; t < kd; t++)
-                x[j - kd + t] -= w[t] * z;
+            for (int t = 1; t <= kd; t++)
+                z -= B[(size_t)(j + t) * ld + kd - t] * x[j + t];
         else
-            for (int k = 0; k < j; k++)
-                x[k] -= w[kd - j + k] * z;
+            for (int i = j + 1; i < n; i++)
+                z -= B[(size_t)i * ld + kd + j - i] * x[i];
+        x[j] = z;
     }
 }
 
@@ -488,8 +489,10 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
          * residual down 10x over three iterations) */
         int stalled = c->max_it > 0 && it >= c->max_it && !(res < 0.1 * hist[(it + 1) % 4]);
         /* from a good predictor Newton converges at once or not at all: a step's corrector
-         * whose residual has not halved over two iterations is heading nowhere */
-        if (c->max_it > 0 && it >= 2 && !(res < 0.5 * hist[(it + 2) % 4]))
+         * whose residual has not halved over two iterations is heading nowhere (unless it is
+         * already near the tolerance, where round-off, not the model, sets the rate) */
+        if (c->max_it > 0 && it >= 2 && !(res < 0.5 * hist[(it + 2) % 4]) &&
+            res > 1e3 * fmax(tol, r->tol_floor))
             stalled = 1;
         hist[it % 4] = res;
         if (it >= d->max_iterations || !isfinite(res) || stalled) {

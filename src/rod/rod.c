@@ -465,18 +465,13 @@ void bc_rod_destroy(bc_rod *r)
 {
     if (!r)
         return;
-    if (r->L)
-        cholmod_free_factor(&r->L, &r->cm);
+    rod_sparse_free(r);
     if (r->A)
         cholmod_free_sparse(&r->A, &r->cm);
     if (r->rhs)
         cholmod_free_dense(&r->rhs, &r->cm);
     if (r->sol)
         cholmod_free_dense(&r->sol, &r->cm);
-    if (r->Ywork)
-        cholmod_free_dense(&r->Ywork, &r->cm);
-    if (r->Ework)
-        cholmod_free_dense(&r->Ework, &r->cm);
     if (r->corr)
         cholmod_free_dense(&r->corr, &r->cm);
     cholmod_finish(&r->cm);
@@ -809,9 +804,7 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     if (r->A)
         fb += (size_t)r->A->nzmax * (sizeof(double) + sizeof(int)) +
               ((size_t)r->neq + 1) * sizeof(int);
-    if (r->L)
-        fb +=
-            (size_t)r->L->nzmax * (sizeof(double) + sizeof(int)) + (size_t)r->neq * 6 * sizeof(int);
+    fb += rod_sparse_bytes(r);
     fb += (r->band_cap + (r->band_cap ? (size_t)r->neq : 0)) * sizeof(double);
     fb += (size_t)r->neq * 4 * sizeof(double);
     info->factor_bytes = fb;

@@ -1180,8 +1180,6 @@ int rod_build_pattern(bc_rod *r)
         for (int I = J - band < 0 ? 0 : J - band; I <= J; I++)
             nnz += r->eq[I] >= 0;
     }
-    if (r->L)
-        cholmod_free_factor(&r->L, &r->cm);
     if (r->A)
         cholmod_free_sparse(&r->A, &r->cm);
     r->A = cholmod_allocate_sparse((size_t)neq, (size_t)neq, nnz, 1, 1, 1, CHOLMOD_REAL, &r->cm);
@@ -1213,9 +1211,8 @@ int rod_build_pattern(bc_rod *r)
     }
     Ap[col] = (int)k;
     r->analysed = 0;
-    /* AMD when contacts couple distant nodes, else the natural (banded) order, factored in
-     * a band of its own (rod_solve.c) */
-    r->cm.method[0].ordering = nb > 0 ? CHOLMOD_AMD : CHOLMOD_NATURAL;
+    /* the sparse factor in AMD's order when contacts couple distant nodes (rod_sparse.c),
+     * else the natural (banded) order, factored in a band of its own (rod_solve.c) */
     r->use_band = nb == 0;
     if (r->use_band) {
         int kd = 0;
@@ -1233,8 +1230,6 @@ int rod_build_pattern(bc_rod *r)
             if (!r->band_cap)
                 return bc_error(BC_ERR_NOMEM, "rod: out of memory for the band (%zu)", need);
         }
-        if (r->L)
-            cholmod_free_factor(&r->L, &r->cm);
     }
     /* where each segment's 9 x 9 block lands in A, and each interior node's 6 x 6 bending
      * block (the rotations of its two segments) */
@@ -1255,8 +1250,6 @@ int rod_build_pattern(bc_rod *r)
     if (r->rhs && r->rhs->nrow != (size_t)neq) {
         cholmod_free_dense(&r->rhs, &r->cm);
         cholmod_free_dense(&r->sol, &r->cm);
-        cholmod_free_dense(&r->Ywork, &r->cm);
-        cholmod_free_dense(&r->Ework, &r->cm);
         if (r->corr)
             cholmod_free_dense(&r->corr, &r->cm);
     }

@@ -25,6 +25,19 @@ typedef struct rod_pair {
     int i, k; /* nodes, i < k */
 } rod_pair;
 
+/* The sparse L D L^T (rod_sparse.c): AMD's order, the permuted upper triangle C with the
+ * map from A's entries, and LDL's factor. */
+typedef struct rod_ldl {
+    int n;
+    int *perm, *pinv, *Cp, *Lp, *parent, *lnz, *flag, *pattern; /* [n + 1] */
+    double *D, *Y;                                              /* [n + 1] */
+    int *Ci, *map;                                              /* [nnz(A)] */
+    double *Cx;
+    int *Li; /* [nnz(L)] */
+    double *Lx;
+    size_t ncap, ccap, lcap;
+} rod_ldl;
+
 typedef struct rod_cell {
     int64_t key; /* the grid cell of a node */
     int node;
@@ -71,9 +84,9 @@ struct bc_rod {
     /* Sparse Hessian (upper triangle, CSC) and its factor. */
     cholmod_common cm;
     cholmod_sparse *A;
-    cholmod_factor *L;
-    cholmod_dense *rhs, *sol, *Ywork, *Ework, *corr;
-    int analysed; /* L matches A's pattern */
+    rod_ldl ldl;
+    cholmod_dense *rhs, *sol, *corr;
+    int analysed; /* ldl matches A's pattern */
     /* Without self-contact the Hessian is banded in the natural order: factored then in a
      * band of half-width kd ((kd + 1) x neq, LAPACK's upper storage), cheaper than the
      * general sparse factor for these narrow bands. */
@@ -150,6 +163,13 @@ void rod_apply_held(bc_rod *r);
 /* Energy, gradient over all raw DOFs (g), and if want_hess the Hessian into r->A's values
  * (free-free entries). Returns the total potential [J]; strain energy in *strain. */
 double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain);
+
+/* The sparse factor (rod_sparse.c): analyse A's pattern, factor A (r->negative), solve. */
+int rod_sparse_analyse(bc_rod *r);
+int rod_sparse_factor(bc_rod *r);
+void rod_sparse_solve(bc_rod *r, const double *b, double *x);
+void rod_sparse_free(bc_rod *r);
+size_t rod_sparse_bytes(const bc_rod *r);
 
 /* Self-contact candidates of the current state. Returns 1 if the set changed. */
 int rod_contact_search(bc_rod *r);

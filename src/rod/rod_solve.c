@@ -212,43 +212,26 @@ static void band_solve(const bc_rod *r, const double *b, double *x)
 /* Solve with whichever factor holds: into *x (allocated on first use). */
 static int lsolve(bc_rod *r, cholmod_dense *b, cholmod_dense **x)
 {
-    if (r->use_band) {
-        if (!*x && !(*x = cholmod_zeros(b->nrow, 1, CHOLMOD_REAL, &r->cm)))
-            return 0;
+    if (!*x && !(*x = cholmod_zeros(b->nrow, 1, CHOLMOD_REAL, &r->cm)))
+        return 0;
+    if (r->use_band)
         band_solve(r, b->x, (*x)->x);
-        return 1;
-    }
-    return cholmod_solve2(CHOLMOD_A, r->L, b, NULL, x, NULL, &r->Ywork, &r->Ework, &r->cm);
+    else
+        rod_sparse_solve(r, b->x, (*x)->x);
+    return 1;
 }
 
 static int factor(bc_rod *r)
 {
     if (r->use_band)
         return band_factor(r);
+    int s;
     if (!r->analysed) {
-        if (r->L)
-            cholmod_free_factor(&r->L, &r->cm);
-        r->L = cholmod_analyze(r->A, &r->cm);
-        if (!r->L)
-            return bc_error(BC_ERR_NOMEM,
-                            "rod: the symbolic factorization failed (CHOLMOD "
-                            "status %d)",
-                            r->cm.status);
+        if ((s = rod_sparse_analyse(r)))
+            return s;
         r->analysed = 1;
     }
-    cholmod_factorize(r->A, r->L, &r->cm);
-    if (r->cm.status == CHOLMOD_OUT_OF_MEMORY)
-        return bc_error(BC_ERR_NOMEM, "rod: out of memory in the factorization");
-    if (r->L->minor < r->L->n)
-        return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %zu of %zu)",
-                        (size_t)r->L->minor, (size_t)r->L->n);
-    const int *Lp = r->L->p;
-    const double *Lx = r->L->x;
-    int neg = 0;
-    for (size_t j = 0; j < r->L->n; j++)
-        neg += Lx[Lp[j]] < 0;
-    r->negative = neg;
-    return BC_OK;
+    return rod_sparse_factor(r);
 }
 
 /* y = H^{-1} v, raw-indexed (held entries of y set to 0). */

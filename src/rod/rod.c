@@ -716,6 +716,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         r->load = 1.0;
     number_equations(r);
     r->gpar_mode = -1;
+    r->gpar_param = -1;
     r->self_contact_on = def->self_contact;
     r->chords = def->start != BC_ROD_FREE && !r->fix_end[0] && !r->fix_end[1] && !r->fix_end[2];
 

@@ -134,6 +134,7 @@ struct bc_rod {
     int gpar_mode;
     int gpar_hold; /* hrate has a nonzero entry: the Hessian goes through scatter() */
     double *gpar;  /* [ndof] */
+    int gpar_param; /* gpar holds dg/dp for this parameter at the (fresh) state, -1: not */
     double *hrate; /* [ndof], nonzero on held end DOFs that move with the parameter */
     double *tan_b; /* tangent at the end of a step */
     double tan_p, tan_p_b;

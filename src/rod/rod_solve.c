@@ -405,6 +405,7 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
     if (!c->arclength && r->fresh)
         return BC_OK;
     memset(acc, 0, sizeof(double) * (size_t)r->ndof);
+    r->gpar_param = -1;
     int it = 0;
     double res = INFINITY;
     int s;
@@ -418,8 +419,13 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
         /* Near convergence try the gradient alone: if it passes, the previous iterate's
          * factor (a step of about the residual away) serves for the inertia and tangent. */
         int hess = !(factored && prev_res < 1e-3);
-        /* an arclength corrector's dg/dp comes with the same assembly */
-        int need_h = c->arclength ? gpar_begin(r, param) : -1;
+        /* dg/dp comes with the same assembly: an arclength corrector's for its bordering,
+         * and, where it needs no Hessian, anyone's for the tangent at the converged state */
+        int need_h = gpar_begin(r, param);
+        if (need_h > 0 && !c->arclength) {
+            gpar_end(r);
+            need_h = -1;
+        }
         rod_assemble(r, g, hess, NULL);
         int gpar_ok = need_h >= 0 && (hess || !need_h);
         if (need_h >= 0)
@@ -456,6 +462,7 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
             }
             if (hess && (s = factor(r)))
                 return s;
+            r->gpar_param = gpar_ok ? param : -1; /* r->gpar is dg/dp here */
             break;
         }
         if (!hess) {
@@ -559,7 +566,11 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
 static int tangent(bc_rod *r, int param, const double *ref, double ref_p, double dir)
 {
     double ps = rod_param_scale(r, param);
-    grad_param(r, param, r->gp);
+    /* dg/dp from the corrector's last assembly when it was taken at this state */
+    if (r->fresh && r->gpar_param == param)
+        memcpy(r->gp, r->gpar, sizeof(double) * (size_t)r->ndof);
+    else
+        grad_param(r, param, r->gp);
     for (int I = 0; I < r->ndof; I++)
         r->gp[I] = -r->gp[I];
     int s = solve(r, r->gp, r->tan);

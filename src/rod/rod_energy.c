@@ -32,6 +32,8 @@ static int pattern_position(const cholmod_sparse *A, int ri, int cj)
     int lo = Ap[cj], hi = Ap[cj + 1] - 1;
     if (hi < lo)
         return -1;
+    if (Ai[hi] - Ai[lo] == hi - lo) /* contiguous rows (sorted, unique): the band's */
+        return ri >= Ai[lo] && ri <= Ai[hi] ? lo + ri - Ai[lo] : -1;
     while (lo < hi) {
         int mid = (lo + hi) / 2;
         if (Ai[mid] < ri)

@@ -68,12 +68,15 @@ static void band_fill(bc_rod *r)
         int cnt = Ap[j + 1] - Ap[j], full = (j < kd ? j : kd) + 1;
         /* a column that fills its part of the band (rows sorted, the band's pattern):
          * copied whole */
-        memset(bj, 0, sizeof(double) * (size_t)(cnt == full ? ld - cnt : ld));
-        if (cnt == full)
+        if (cnt == full) {
+            for (int i = 0; i < ld - cnt; i++)
+                bj[i] = 0;
             memcpy(bj + ld - cnt, Ax + Ap[j], sizeof(double) * (size_t)cnt);
-        else
+        } else {
+            memset(bj, 0, sizeof(double) * (size_t)ld);
             for (int q = Ap[j]; q < Ap[j + 1]; q++)
                 bj[kd + Ai[q] - j] = Ax[q];
+        }
     }
 }
 

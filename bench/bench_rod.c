@@ -16,19 +16,28 @@
  *     (getrusage ru_maxrss); target 1 s (the 1 ms of 100 segments, linear in N).
  * Prints CSV:
  *   case,segments,time_s,iterations,ratio_to_target,points,bytes,factor_bytes,max_rss_kb
- * best of several runs (argv[1], default 5; at most 2 for n100000). A curve whose trace
+ * best of several runs (argv[1], default 5; at most 2 for n100000); argv[2], if given, runs
+ * only the cases whose name contains it (for counting one case's instructions with
+ * valgrind --tool=callgrind ./bench_rod 1 hang_curve_100_3d). A curve whose trace
  * fails is reported as case_FAILED with the points it recorded. Timings are noisy on
  * shared machines: read the ratio, or count instructions with valgrind --tool=callgrind. */
 #include "bubblecast/rod.h"
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
 #define PI 3.14159265358979323846
 
 static bc_rod_point g_pts[4096];
+static const char *g_only; /* run only the cases whose name contains it (NULL: all) */
+
+static int skip(const char *name)
+{
+    return g_only && !strstr(name, g_only);
+}
 
 static double now(void)
 {
@@ -81,6 +90,8 @@ static void fail(const char *name, const char *what)
 static void bench_static(const char *name, const bc_rod_def *d, double p, double target,
                          int reps)
 {
+    if (skip(name))
+        return;
     double best = 1e30;
     int iterations = 0;
     bc_rod_info info = {0};
@@ -113,6 +124,8 @@ static void bench_static(const char *name, const bc_rod_def *d, double p, double
 static void bench_curve(const char *name, const bc_rod_def *d, double k_max, int n_values,
                         double target, int reps, int trace)
 {
+    if (skip(name))
+        return;
     double vals[100], best = 1e30;
     int iterations = 0, count = 0, folds = 0, failed = 0;
     for (int i = 0; i < n_values; i++)
@@ -158,6 +171,7 @@ static void bench_curve(const char *name, const bc_rod_def *d, double k_max, int
 int main(int argc, char **argv)
 {
     int reps = argc > 1 ? atoi(argv[1]) : 5;
+    g_only = argc > 2 ? argv[2] : NULL;
     if (reps < 1)
         reps = 1;
     printf("case,segments,time_s,iterations,ratio_to_target,points,bytes,factor_bytes,"

@@ -721,7 +721,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->chords = def->start != BC_ROD_FREE && !r->fix_end[0] && !r->fix_end[1] && !r->fix_end[2];
 
     cholmod_start(&r->cm);
-    r->cm.supernodal = CHOLMOD_SIMPLICIAL;
+    r->cm.supernodal = CHOLMOD_SIMPLICIAL; /* (CHOLMOD holds A and the solves' vectors) */
     r->cm.final_ll = 0;
     r->cm.nmethods = 1;
     r->cm.method[0].ordering = CHOLMOD_NATURAL;

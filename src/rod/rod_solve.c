@@ -3,7 +3,8 @@
  *
  * Newton. The Hessian H of the potential over the free DOFs is factored as L D L^T without
  * pivoting: in a band of its own (band_factor) when only neighbours are coupled, by
- * CHOLMOD (simplicial, AMD order) once self-contact couples distant nodes. By Sylvester's
+ * SuiteSparse's LDL in AMD's order (rod_sparse.c) once self-contact couples distant nodes.
+ * By Sylvester's
  * law the number of negative entries of D is the number of negative eigenvalues of H: 0 at
  * a stable equilibrium (a strict local minimum of the potential under the supports), one
  * more past each simple fold. Increments keep each segment's chord in its frame
@@ -54,7 +55,7 @@ static double now(void)
 /* ---------------------------------------------------------------- linear algebra */
 
 /* L D L^T of the band, no pivoting, in place: U = L^T where A's upper part was, D on the
- * diagonal (as CHOLMOD's simplicial factor; Sylvester's law counts D's negative entries as
+ * diagonal (as LDL's factor; Sylvester's law counts D's negative entries as
  * the Hessian's negative eigenvalues). Written here because LAPACK's band routines factor
  * positive definite bands only (dpbtrf) or pivot (dgbtrf), which loses the inertia. */
 static void band_fill(bc_rod *r)
@@ -245,8 +246,7 @@ static int solve(bc_rod *r, const double *v, double *y)
         if (r->eq[I] >= 0)
             bx[r->eq[I]] = v[I];
     if (!lsolve(r, r->rhs, &r->sol))
-        return bc_error(BC_ERR_NOMEM, "rod: the triangular solve failed (CHOLMOD status %d)",
-                        r->cm.status);
+        return bc_error(BC_ERR_NOMEM, "rod: out of memory for a solve's vector");
     /* Iterative refinement (two passes): L D L^T without pivoting on an indefinite Hessian
      * (between folds, and with AMD's order once contacts couple distant nodes) can lose
      * digits; the residual of the solve, computed with A itself, restores them. */

@@ -85,8 +85,8 @@ static void band_fill(bc_rod *r)
  * its first stored row): w_i = a_ij - sum_{k<i} u_ki w_k, then u_ij = w_i / d_i and
  * d_j = a_jj - sum_i w_i u_ij. For kd a constant (the rod's 8 in 3D, 4 in the plane,
  * dispatched below) the compiler unrolls the interior columns' loops. Returns d_j. */
-static inline __attribute__((always_inline)) double ldl_column(double *B, const double *dinv,
-                                                               int j, int kd)
+static inline __attribute__((always_inline)) double ldl_column(double *B, const double *dinv, int j,
+                                                               int kd)
 {
     int ld = kd + 1;
     if (j >= kd) {
@@ -126,8 +126,8 @@ static inline __attribute__((always_inline)) double ldl_column(double *B, const 
     return dj;
 }
 
-static inline __attribute__((always_inline)) int ldl_band(double *B, double *dinv, int n,
-                                                          int kd, int *neg)
+static inline __attribute__((always_inline)) int ldl_band(double *B, double *dinv, int n, int kd,
+                                                          int *neg)
 {
     for (int j = 0; j < n; j++) {
         double dj = ldl_column(B, dinv, j, kd);
@@ -157,17 +157,14 @@ static int band_factor(bc_rod *r)
         zero = ldl_band(B, dinv, n, kd, &neg);
     }
     if (zero >= 0)
-        return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", zero,
-                        n);
+        return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", zero, n);
     r->negative = neg;
     return BC_OK;
 }
 
 /* x = (L D L^T)^{-1} b with the band factor, kd a constant where it can be. */
-static inline __attribute__((always_inline)) void ldl_band_solve(const double *B,
-                                                                 const double *dinv, int n,
-                                                                 int kd, const double *b,
-                                                                 double *x)
+static inline __attribute__((always_inline)) void
+ldl_band_solve(const double *B, const double *dinv, int n, int kd, const double *b, double *x)
 {
     int ld = kd + 1;
     for (int j = 0; j < n; j++) {
@@ -369,7 +366,10 @@ typedef struct corrector {
     int max_it;      /* iterations before giving up, 0: def.max_iterations */
 } corrector;
 
-/* The largest node motion of one iteration or predictor: L/5; with self-contact and
+/* The largest node motion of one iteration or predictor: L/2 (L/5 made the cantilever
+ * under its own weight, whose first Newton step moves the tip by w L^4 / (8 B), take two
+ * capped iterations more; the rotations' 0.5 rad is what keeps Newton on course, 1 rad
+ * loses the hanging muscle); with self-contact and
  * distant parts within the margin of the search (candidates), (a + h) / 2, so that two
  * nodes close by less than that margin (a + h) between two searches and none crosses a
  * tube (2a) in one step. Without candidates the parts are 3a + h apart or more and the
@@ -378,7 +378,7 @@ typedef struct corrector {
 static double contact_motion_cap(const bc_rod *r)
 {
     return r->def.self_contact && r->npairs > 0 ? 0.5 * (r->def.tube_radius + r->h)
-                                                : 0.2 * r->def.length;
+                                                : 0.5 * r->def.length;
 }
 
 /* Largest step fraction that keeps rotations under 0.5 rad and displacements under the

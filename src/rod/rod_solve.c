@@ -366,10 +366,10 @@ typedef struct corrector {
     int max_it;      /* iterations before giving up, 0: def.max_iterations */
 } corrector;
 
-/* The largest node motion of one iteration or predictor: L/2 (L/5 made the cantilever
- * under its own weight, whose first Newton step moves the tip by w L^4 / (8 B), take two
- * capped iterations more; the rotations' 0.5 rad is what keeps Newton on course, 1 rad
- * loses the hanging muscle); with self-contact and
+/* The largest node motion of one iteration or predictor: L/2 (L/5 capped the first four
+ * iterations of the cantilever under its own weight, whose first Newton step moves the tip
+ * by w L^4 / (8 B), and cost it an iteration; the rotations' 0.5 rad is what keeps Newton
+ * on course, 1 rad loses the hanging muscle); with self-contact and
  * distant parts within the margin of the search (candidates), (a + h) / 2, so that two
  * nodes close by less than that margin (a + h) between two searches and none crosses a
  * tube (2a) in one step. Without candidates the parts are 3a + h apart or more and the

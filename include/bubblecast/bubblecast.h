@@ -9,7 +9,9 @@
 #include "bubblecast/inflate.h"
 #include "bubblecast/io.h"
 #include "bubblecast/material.h"
+#include "bubblecast/mold.h"
 #include "bubblecast/plot.h"
+#include "bubblecast/rod.h"
 #include "bubblecast/section.h"
 #include "bubblecast/thin_film.h"
 

@@ -375,6 +375,76 @@ static void test_chain(void)
     bc_mold_destroy(m);
 }
 
+/* The circumradius of three points and the direction of the curvature there (towards
+ * the centre, unnormalised: the second difference). */
+static double circumradius(const double *a, const double *b, const double *c, double kdir[3])
+{
+    double ab[3], bc[3], ca[3], x[3];
+    for (int i = 0; i < 3; i++) {
+        ab[i] = b[i] - a[i], bc[i] = c[i] - b[i], ca[i] = a[i] - c[i];
+        kdir[i] = c[i] - 2 * b[i] + a[i];
+    }
+    cross3(ab, bc, x);
+    return sqrt(dot3(ab, ab) * dot3(bc, bc) * dot3(ca, ca)) / (2 * sqrt(dot3(x, x)));
+}
+
+/* Fig. 1g: a straight mold turned by pi about its axis at the gel point halfway: the
+ * membrane of the second half on the other side. The natural strain is a twist of pi over
+ * the transition and nothing else; inflated, both halves bend with the same curvature k_n,
+ * the first downwards, the second the other way. */
+static void test_turn(void)
+{
+    const double L = 0.2, kn = 12, over = L / 20;
+    bc_mold_piece pc = {0};
+    pc.kind = BC_MOLD_LINE;
+    pc.length = L;
+    bc_mold_turn tu = {L / 2, PI, over};
+    bc_mold_def md = bc_mold_def_default();
+    md.pieces = &pc;
+    md.npieces = 1;
+    md.turns = &tu;
+    md.nturns = 1;
+    bc_mold *m = make_mold(&md);
+    if (!m)
+        return;
+    int n = 200;
+    double *xyz = malloc(sizeof(double) * 3 * (n + 1)), *ip = malloc(sizeof(double) * 3 * (n + 1));
+    double Om[3], twist = 0, bend = 0, h = L / n;
+    if (solve_mold_rod(m, n, kn, xyz, Om, ip))
+        goto out;
+    for (int j = 0; j <= n; j++) {
+        double l = (j == 0 || j == n) ? 0.5 * h : h;
+        twist += ip[3 * j + 2] * l;
+        bend = fmax(bend, fabs(ip[3 * j]) + fabs(ip[3 * j + 1]));
+    }
+    fprintf(stderr, "  turn of pi: natural twist %.15f rad in all, bending %.2e /m\n", twist, bend);
+    CHECK_REL(twist, PI, 1e-12);
+    CHECK(bend < 1e-12);
+    double k1[3], k2[3], worst = 0, kd[3];
+    int j1 = n / 4, j2 = 3 * n / 4;
+    circumradius(xyz + 3 * (j1 - 1), xyz + 3 * j1, xyz + 3 * (j1 + 1), k1);
+    circumradius(xyz + 3 * (j2 - 1), xyz + 3 * j2, xyz + 3 * (j2 + 1), k2);
+    for (int j = 1; j < n; j++) {
+        double s = j * h;
+        if (fabs(s - L / 2) < over)
+            continue;
+        double rr = circumradius(xyz + 3 * (j - 1), xyz + 3 * j, xyz + 3 * (j + 1), kd);
+        worst = fmax(worst, fabs(rr * kn - 1));
+    }
+    double c12 = dot3(k1, k2) / sqrt(dot3(k1, k1) * dot3(k2, k2));
+    fprintf(stderr,
+            "  turn of pi, k_n = %g: both halves of curvature k_n to %.2e, the first bending "
+            "down (%.3f), the second against it (cosine %.3f)\n",
+            kn, worst, k1[2] / sqrt(dot3(k1, k1)), c12);
+    CHECK(worst < 1e-9); /* nodes on the natural arcs: the circumradius exact */
+    CHECK(k1[2] < 0);
+    CHECK(c12 < -0.5);
+out:
+    free(xyz);
+    free(ip);
+    bc_mold_destroy(m);
+}
+
 static void test_bad_input(void)
 {
     bc_mold *m = NULL;
@@ -393,6 +463,14 @@ static void test_bad_input(void)
     CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
     CHECK_MESSAGE("npieces = 0");
     md.npieces = 1;
+    bc_mold_turn tu = {0.09, 1, 0.05};
+    md.turns = &tu, md.nturns = 1;
+    CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
+    CHECK_MESSAGE("mold turn 0: at = 0.09 m, over = 0.05 m: the transition must lie inside");
+    tu.over = 0;
+    CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
+    CHECK_MESSAGE("mold turn 0: over");
+    md.turns = NULL, md.nturns = 0;
     md.normal[0] = 1, md.normal[1] = 0;
     CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
     CHECK_MESSAGE("parallel to the tangent");
@@ -425,6 +503,7 @@ int main(void)
     RUN(test_spiral);
     RUN(test_points);
     RUN(test_chain);
+    RUN(test_turn);
     RUN(test_bad_input);
     return test_summary();
 }

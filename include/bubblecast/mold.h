@@ -58,6 +58,16 @@ typedef struct bc_mold_piece {
     int smooth;           ///< POINTS: 1 a cubic spline, 0 a polyline
 } bc_mold_piece;
 
+/* A rotation of the mold about its axis at the gel point (Fig. 1g of the paper): the
+ * membrane of the part beyond `at` has formed turned by `angle` about the tangent
+ * (right-handed), through a twisted transition of length `over` centred on `at` (the turn
+ * grows there as a quintic smoothstep, so that the natural twist is C1). */
+typedef struct bc_mold_turn {
+    double at;    ///< arc length of the turn's centre [m] (inside the mold)
+    double angle; ///< [rad]
+    double over;  ///< length of the transition [m] (> 0)
+} bc_mold_turn;
+
 typedef struct bc_mold_def {
     double origin[3];  ///< the start of the centerline [m], typ. (0, 0, 0)
     double tangent[3]; ///< its tangent there [-], typ. (1, 0, 0)
@@ -66,7 +76,9 @@ typedef struct bc_mold_def {
     double up[3];      ///< the upward vertical during casting [-], typ. (0, 0, 1): the
                        ///< membrane's side; the tangent must never be vertical
     const bc_mold_piece *pieces;
-    int npieces; ///< at least 1, at most 1000
+    int npieces;               ///< at least 1, at most 1000
+    const bc_mold_turn *turns; ///< rotations at the gel point along the mold, or NULL
+    int nturns;                ///< at most 1000, in increasing order of `at`
 } bc_mold_def;
 
 /* A default: origin 0, tangent +x, normal +y, up +z, no pieces. */
@@ -83,7 +95,8 @@ void bc_mold_destroy(bc_mold *mold);
 double bc_mold_length(const bc_mold *mold);
 
 /* At arc length s in [0, L]: the position x [m] and the material frame F (columns d1, d2,
- * d3: away from the membrane, d3 x d1, the tangent; row-major 3 x 3) as cast. At a
+ * d3: away from the membrane, d3 x d1, the tangent; row-major 3 x 3, turned about d3 by the
+ * turns' angle there) as cast. At a
  * polyline's corner, the frame of the side towards s = L. BC_ERR_INVALID where the tangent
  * is vertical (within 1e-6 rad): the membrane's side is undefined there. */
 int bc_mold_frame(const bc_mold *mold, double s, double x[3], double F[9]);

@@ -234,6 +234,7 @@ void bc_mold_destroy(bc_mold *m)
     for (int k = 0; k < m->n; k++)
         free_piece(&m->ps[k]);
     bc_free(m->ps);
+    bc_free((void *)m->def.turns);
     if (m->gl)
         gsl_integration_glfixed_table_free(m->gl);
     bc_free(m);
@@ -398,11 +399,43 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
     for (int k = 0; k < def->npieces; k++)
         if ((s = check_piece(&def->pieces[k], k)))
             return s;
+    if (def->nturns < 0 || def->nturns > MAX_PIECES || (def->nturns > 0 && !def->turns))
+        return bc_error(BC_ERR_INVALID, "mold: nturns = %d: must be 0 to %d with the turns given",
+                        def->nturns, MAX_PIECES);
+    for (int k = 0; k < def->nturns; k++) {
+        const bc_mold_turn *u = &def->turns[k];
+        char f[64];
+        snprintf(f, sizeof f, "mold turn %d: angle", k);
+        if ((s = bc_check_range(f, u->angle, "rad", -1e3, false, 1e3, false)))
+            return s;
+        snprintf(f, sizeof f, "mold turn %d: over", k);
+        if ((s = bc_check_range(f, u->over, "m", 0, true, 1e3, false)))
+            return s;
+        snprintf(f, sizeof f, "mold turn %d: at", k);
+        if ((s = bc_check_finite(f, u->at, "m")))
+            return s;
+        if (k > 0 && !(u->at > def->turns[k - 1].at))
+            return bc_error(BC_ERR_INVALID,
+                            "mold turn %d: at = %g m: must be beyond the previous turn's %g m", k,
+                            u->at, def->turns[k - 1].at);
+    }
     bc_mold *m = bc_calloc(1, sizeof *m);
     if (!m)
         return bc_error(BC_ERR_NOMEM, "mold: out of memory");
     m->def = *def;
     memcpy(m->def.up, up, sizeof up);
+    /* the mold keeps its own copies: the pieces in ps (points only for the build), turns */
+    m->def.pieces = NULL;
+    m->def.turns = NULL;
+    if (def->nturns > 0) {
+        bc_mold_turn *tc = bc_malloc(sizeof *tc * (size_t)def->nturns);
+        if (!tc) {
+            bc_free(m);
+            return bc_error(BC_ERR_NOMEM, "mold: out of memory");
+        }
+        memcpy(tc, def->turns, sizeof *tc * (size_t)def->nturns);
+        m->def.turns = tc;
+    }
     m->ps = bc_calloc((size_t)def->npieces, sizeof *m->ps);
     m->gl = gsl_integration_glfixed_table_alloc(20);
     if (!m->ps || !m->gl) {
@@ -472,8 +505,34 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
         s0 += q->len;
     }
     m->length = s0;
+    for (int k = 0; k < def->nturns; k++) {
+        const bc_mold_turn *u = &def->turns[k];
+        if (!(u->at - 0.5 * u->over >= 0 && u->at + 0.5 * u->over <= s0)) {
+            bc_mold_destroy(m);
+            return bc_error(BC_ERR_INVALID,
+                            "mold turn %d: at = %g m, over = %g m: the transition must lie inside "
+                            "the mold, 0 to %g m",
+                            k, u->at, u->over, s0);
+        }
+    }
     *out = m;
     return BC_OK;
+}
+
+/* The membrane's turn at s: the sum of each turn's angle times a quintic smoothstep over
+ * its transition. */
+static double turn_angle(const bc_mold *m, double s)
+{
+    double phi = 0;
+    for (int k = 0; k < m->def.nturns; k++) {
+        const bc_mold_turn *u = &m->def.turns[k];
+        double t = (s - u->at) / u->over + 0.5;
+        if (t <= 0)
+            continue;
+        double w = t >= 1 ? 1.0 : t * t * t * (t * (6 * t - 15) + 10);
+        phi += u->angle * w;
+    }
+    return phi;
 }
 
 double bc_mold_length(const bc_mold *m) { return m ? m->length : 0.0; }
@@ -508,6 +567,16 @@ int bc_mold_frame(const bc_mold *m, double s, double x[3], double F[9])
     for (int i = 0; i < 3; i++)
         d1[i] = -mm[i] / ml;
     cross3(tan, d1, d2);
+    double phi = turn_angle(m, s);
+    if (phi != 0) {
+        double c = cos(phi), sn = sin(phi), e1[3], e2[3];
+        for (int i = 0; i < 3; i++) {
+            e1[i] = c * d1[i] + sn * d2[i];
+            e2[i] = -sn * d1[i] + c * d2[i];
+        }
+        memcpy(d1, e1, sizeof d1);
+        memcpy(d2, e2, sizeof d2);
+    }
     set_frame(F, d1, d2, tan);
     return BC_OK;
 }

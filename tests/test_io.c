@@ -2,6 +2,8 @@
 #include "bubblecast/io.h"
 #include "test.h"
 
+#include <string.h>
+
 static void test_units(void)
 {
     double v;
@@ -86,10 +88,100 @@ static void test_design_errors(void)
     CHECK_MESSAGE("cannot open");
 }
 
+/* The mold section: every piece type in units, the turns, the round trip through
+ * bc_design_to_json, the geometry built from it, and its errors. */
+static void test_design_mold(void)
+{
+    static bc_design d, back;
+    const char *text =
+        "{\"mold\": {\"up\": [0, 0, 1],\n"
+        "  \"pieces\": [\n"
+        "    {\"type\": \"line\", \"length\": \"40mm\"},\n"
+        "    {\"type\": \"arc\", \"radius\": \"25mm\", \"angle\": \"90deg\", \"roll\": "
+        "\"10deg\"},\n"
+        "    {\"type\": \"helix\", \"radius\": \"10mm\", \"pitch\": \"15mm\", \"length\": "
+        "\"50mm\"},\n"
+        "    {\"type\": \"spiral\", \"radius\": \"8mm\", \"growth\": \"1mm\", \"angle\": "
+        "\"180deg\"},\n"
+        "    {\"type\": \"spline\", \"points\": [[\"10mm\", \"2mm\", 0], [\"20mm\", \"0mm\", "
+        "0]]},\n"
+        "    {\"type\": \"polyline\", \"points\": [[\"10mm\", 0, 0], [\"10mm\", \"5mm\", 0]]}],\n"
+        "  \"turns\": [{\"at\": \"30mm\", \"angle\": \"180deg\", \"over\": \"4mm\"}]}}";
+    CHECK_OK(bc_design_parse(text, "m.json", &d));
+    CHECK(d.has_mold && !d.has_cast);
+    CHECK(d.mold.def.npieces == 6 && d.mold.def.nturns == 1);
+    CHECK_REL(d.mold.pieces[0].length, 0.04, 1e-15);
+    CHECK(d.mold.pieces[1].kind == BC_MOLD_ARC);
+    CHECK_REL(d.mold.pieces[1].roll, 10 * BC_PI_TEST / 180, 1e-15);
+    CHECK_REL(d.mold.pieces[2].pitch, 0.015, 1e-15);
+    CHECK_REL(d.mold.pieces[3].growth, 1e-3, 1e-15);
+    CHECK(d.mold.pieces[4].kind == BC_MOLD_POINTS && d.mold.pieces[4].smooth == 1 &&
+          d.mold.pieces[4].npoints == 3);
+    CHECK(d.mold.pieces[5].smooth == 0 && d.mold.pieces[5].npoints == 3);
+    CHECK_REL(d.mold.turns[0].angle, BC_PI_TEST, 1e-15);
+    bc_mold_def md = bc_design_mold(&d);
+    bc_mold *m = NULL;
+    CHECK_OK(bc_mold_create(&md, &m));
+    double L = bc_mold_length(m);
+    bc_mold_destroy(m);
+    /* the round trip: the same mold, to the last digit */
+    char *json = bc_design_to_json(&d);
+    CHECK_OK(bc_design_parse(json, "run.json", &back));
+    bc_io_free(json);
+    bc_mold_def mb = bc_design_mold(&back);
+    CHECK_OK(bc_mold_create(&mb, &m));
+    CHECK(bc_mold_length(m) == L);
+    double x1[3], F1[9], x2[3], F2[9];
+    bc_mold *m1 = NULL;
+    CHECK_OK(bc_mold_create(&md, &m1));
+    CHECK_OK(bc_mold_frame(m, 0.7 * L, x2, F2));
+    CHECK_OK(bc_mold_frame(m1, 0.7 * L, x1, F1));
+    CHECK(memcmp(x1, x2, sizeof x1) == 0 && memcmp(F1, F2, sizeof F1) == 0);
+    bc_mold_destroy(m);
+    bc_mold_destroy(m1);
+    /* errors, named by their path */
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"arch\"}]}}", "e.json", &d),
+                 BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.pieces[0].type = arch: unknown key (did you mean \"arc\"?)");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"arc\", \"radius\": 0.1}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("mold.pieces[0]: the arc needs \"angle\"");
+    CHECK_STATUS(bc_design_parse(
+                     "{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": \"4 parsecs\"}]}}",
+                     "e.json", &d),
+                 BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.pieces[0].length: '4 parsecs': unknown unit");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"radius\": 1}]}}",
+                                 "e.json", &d),
+                 BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.pieces[0].radius: unknown key");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": -1}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("mold piece 0: length = -1 m");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": []}}", "e.json", &d), BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.pieces: expected an array of 1 to");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": 0.1}], "
+                                 "\"turns\": [{\"at\": 0.2, \"angle\": 1, \"over\": 0.01}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("the transition must lie inside the mold");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pices\": []}}", "e.json", &d), BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.pices: unknown key (did you mean \"pieces\"?)");
+    CHECK_STATUS(
+        bc_design_parse(
+            "{\"mold\": {\"up\": [0, 1], \"pieces\": [{\"type\": \"line\", \"length\": 1}]}}",
+            "e.json", &d),
+        BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.up: expected an array of 3 numbers");
+}
+
 int main(void)
 {
     RUN(test_units);
     RUN(test_design_values);
     RUN(test_design_errors);
+    RUN(test_design_mold);
     return test_summary();
 }

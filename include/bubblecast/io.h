@@ -6,6 +6,7 @@
 
 #include "bubblecast/base.h"
 #include "bubblecast/cast.h"
+#include "bubblecast/mold.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -22,12 +23,47 @@ int bc_io_parse_quantity(const char *text, const char *dimension, double *value)
 const char *bc_io_units(const char *dimension);
 
 /* A design file: what to compute, for every stage the file describes. */
+#define BC_DESIGN_MAX_PIECES 64
+#define BC_DESIGN_MAX_TURNS  16
+#define BC_DESIGN_MAX_POINTS 4096
+
+/* The design's mold (its "mold" section): the pieces, turns and points in arrays of their
+ * own; bc_design_mold gives the bc_mold_def over them. In the file:
+ *   "mold": {
+ *     "origin": [0, 0, 0], "tangent": [1, 0, 0], "normal": [0, 1, 0], "up": [0, 0, 1],
+ *     "pieces": [
+ *       {"type": "line", "length": "40mm"},
+ *       {"type": "arc", "radius": "25mm", "angle": "180deg", "roll": "0deg"},
+ *       {"type": "helix", "radius": "10mm", "pitch": "15mm", "length": "300mm"},
+ *       {"type": "spiral", "radius": "8mm", "growth": "1mm", "angle": "720deg"},
+ *       {"type": "spline", "points": [["10mm", "2mm", 0], ...]},   (or "polyline")
+ *     ],
+ *     "turns": [{"at": "80mm", "angle": "180deg", "over": "5mm"}]
+ *   }
+ * (mold.h for the meaning; "growth" is per radian turned; the points of a spline or
+ * polyline are relative to the piece's start in its frame (t, n, b), the start itself
+ * implied.) */
+typedef struct bc_mold_design {
+    bc_mold_def def; ///< its frame and counts (its pointers unset: see bc_design_mold)
+    bc_mold_piece pieces[BC_DESIGN_MAX_PIECES];
+    int point_start[BC_DESIGN_MAX_PIECES]; ///< each POINTS piece's first point in points
+    bc_mold_turn turns[BC_DESIGN_MAX_TURNS];
+    double points[3 * BC_DESIGN_MAX_POINTS];
+    int npoints;
+} bc_mold_design;
+
 typedef struct bc_design {
-    bc_cast_def cast; ///< material and casting recipe
-    int has_cast;     ///< the file had a "cast" or "material" section
+    bc_cast_def cast;    ///< material and casting recipe
+    int has_cast;        ///< the file had a "cast" or "material" section
+    int has_mold;        ///< the file had a "mold" section
+    bc_mold_design mold; ///< its mold (has_mold)
 } bc_design;
 
 bc_design bc_design_default(void);
+
+/* The design's mold definition, pointing into d (valid while d is; the points' pointers
+ * are set in d by the call, so that a copied design works too). */
+bc_mold_def bc_design_mold(bc_design *d);
 
 /* Parse a design from JSON text (comments // and slash-star are allowed). source names the
  * file in messages, which give the line and column of a syntax error and the key path of a

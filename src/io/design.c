@@ -61,7 +61,8 @@ static const field k_cast_fields[] = {
 };
 #undef CAST
 static const char *const k_cast_other[] = {"profile_points", "bath_steps", NULL};
-static const char *const k_top_keys[] = {"material", "cast", "$schema", "description", NULL};
+static const char *const k_top_keys[] = {"material", "cast",        "mold",
+                                         "$schema",  "description", NULL};
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
@@ -319,6 +320,231 @@ static int read_cast(const cJSON *item, bc_cast_def *c)
     return BC_OK;
 }
 
+/* ---------------------------------------------------------------- mold */
+
+/* A quantity (number in SI or a string with a unit) at path + key. */
+static int read_quantity(const char *path, const char *key, const char *dim, const cJSON *item,
+                         double *v)
+{
+    field f = {key, dim, ANY, 0, 0};
+    return read_field(path, &f, item, v);
+}
+
+/* A 3-vector [a, b, c] of quantities. */
+static int read_vec3(const char *path, const char *key, const char *dim, const cJSON *item,
+                     double v[3])
+{
+    if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != 3)
+        return bc_error(BC_ERR_PARSE, "%s%s: expected an array of 3 %s", path, key,
+                        dim[0] ? "quantities" : "numbers");
+    for (int i = 0; i < 3; i++) {
+        char k[64];
+        snprintf(k, sizeof k, "%s[%d]", key, i);
+        int s = read_quantity(path, k, dim, cJSON_GetArrayItem(item, i), &v[i]);
+        if (s)
+            return s;
+    }
+    return BC_OK;
+}
+
+static const char *const k_piece_types[] = {"line",   "arc",      "helix", "spiral",
+                                            "spline", "polyline", NULL};
+
+/* The keys each piece type takes, with their dimensions and where they go. */
+typedef struct piece_key {
+    const char *key, *dim;
+    size_t offset;
+} piece_key;
+#define PK(key, dim, member)                                                                       \
+    {                                                                                              \
+        key, dim, offsetof(bc_mold_piece, member)                                                  \
+    }
+static const piece_key k_piece_keys[] = {
+    PK("length", "length", length), PK("radius", "length", radius), PK("angle", "angle", angle),
+    PK("pitch", "length", pitch),   PK("growth", "length", growth), PK("roll", "angle", roll),
+};
+#undef PK
+/* which of them each type accepts (bits of k_piece_keys), and which it needs */
+static const unsigned k_piece_accepts[] = {0x01, 0x26, 0x2b, 0x36, 0, 0};
+static const unsigned k_piece_needs[] = {0x01, 0x06, 0x0b, 0x16, 0, 0};
+
+static int read_piece(const char *path, const cJSON *item, bc_mold_design *dm, int k)
+{
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "%s: expected an object with a \"type\"", path);
+    const cJSON *ty = cJSON_GetObjectItemCaseSensitive(item, "type");
+    if (!cJSON_IsString(ty))
+        return bc_error(BC_ERR_PARSE,
+                        "%s.type: expected one of \"line\", \"arc\", \"helix\", \"spiral\", "
+                        "\"spline\", \"polyline\"",
+                        path);
+    int t = -1;
+    for (int i = 0; k_piece_types[i]; i++)
+        if (strcmp(ty->valuestring, k_piece_types[i]) == 0)
+            t = i;
+    if (t < 0) {
+        key_set ks = {NULL, 0, k_piece_types};
+        char p2[96];
+        snprintf(p2, sizeof p2, "%s.type = ", path);
+        return unknown_key(p2, &ks, ty->valuestring);
+    }
+    bc_mold_piece *pc = &dm->pieces[k];
+    memset(pc, 0, sizeof *pc);
+    pc->kind = t <= 3 ? t : BC_MOLD_POINTS;
+    pc->smooth = t == 4;
+    char pre[96];
+    snprintf(pre, sizeof pre, "%s.", path);
+    unsigned got = 0;
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (strcmp(child->string, "type") == 0)
+            continue;
+        if (t >= 4 && strcmp(child->string, "points") == 0)
+            continue;
+        int found = -1;
+        for (size_t i = 0; i < COUNT(k_piece_keys); i++)
+            if (strcmp(child->string, k_piece_keys[i].key) == 0 && (k_piece_accepts[t] >> i & 1))
+                found = (int)i;
+        if (found < 0) {
+            const char *names[8];
+            int nn = 0;
+            for (size_t i = 0; i < COUNT(k_piece_keys); i++)
+                if (k_piece_accepts[t] >> i & 1)
+                    names[nn++] = k_piece_keys[i].key;
+            names[nn++] = t >= 4 ? "points" : "type";
+            names[nn] = NULL;
+            key_set ks = {NULL, 0, names};
+            return unknown_key(pre, &ks, child->string);
+        }
+        double v;
+        int s = read_quantity(pre, child->string, k_piece_keys[found].dim, child, &v);
+        if (s)
+            return s;
+        memcpy((char *)pc + k_piece_keys[found].offset, &v, sizeof v);
+        got |= 1u << found;
+    }
+    for (size_t i = 0; i < COUNT(k_piece_keys); i++)
+        if ((k_piece_needs[t] >> i & 1) && !(got >> i & 1))
+            return bc_error(BC_ERR_INVALID, "%s: the %s needs \"%s\"", path, k_piece_types[t],
+                            k_piece_keys[i].key);
+    if (t >= 4) {
+        const cJSON *pts = cJSON_GetObjectItemCaseSensitive(item, "points");
+        int np = cJSON_IsArray(pts) ? cJSON_GetArraySize(pts) : -1;
+        if (np < 1)
+            return bc_error(BC_ERR_PARSE,
+                            "%s.points: expected an array of points [t, n, b] from the piece's "
+                            "start (which is implied)",
+                            path);
+        if (dm->npoints + np + 1 > BC_DESIGN_MAX_POINTS)
+            return bc_error(BC_ERR_INVALID, "%s.points: more than %d points in the mold", path,
+                            BC_DESIGN_MAX_POINTS);
+        dm->point_start[k] = dm->npoints;
+        double *P = dm->points + 3 * dm->npoints;
+        P[0] = P[1] = P[2] = 0;
+        for (int j = 0; j < np; j++) {
+            char key[32];
+            snprintf(key, sizeof key, "points[%d]", j);
+            int s = read_vec3(pre, key, "length", cJSON_GetArrayItem(pts, j), P + 3 * (j + 1));
+            if (s)
+                return s;
+        }
+        pc->npoints = np + 1;
+        dm->npoints += np + 1;
+    }
+    return BC_OK;
+}
+
+static int read_mold(const cJSON *item, bc_mold_design *dm)
+{
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "mold: expected an object");
+    static const char *const keys[] = {"origin", "tangent", "normal", "up",
+                                       "pieces", "turns",   NULL};
+    key_set ks = {NULL, 0, keys};
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("mold.", &ks, child->string);
+    }
+    int s = duplicate_key("mold.", item);
+    if (s)
+        return s;
+    memset(dm, 0, sizeof *dm);
+    dm->def = bc_mold_def_default();
+    const cJSON *v;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "origin")) &&
+        (s = read_vec3("mold.", "origin", "length", v, dm->def.origin)))
+        return s;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "tangent")) &&
+        (s = read_vec3("mold.", "tangent", "", v, dm->def.tangent)))
+        return s;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "normal")) &&
+        (s = read_vec3("mold.", "normal", "", v, dm->def.normal)))
+        return s;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "up")) &&
+        (s = read_vec3("mold.", "up", "", v, dm->def.up)))
+        return s;
+    const cJSON *pcs = cJSON_GetObjectItemCaseSensitive(item, "pieces");
+    int np = cJSON_IsArray(pcs) ? cJSON_GetArraySize(pcs) : -1;
+    if (np < 1 || np > BC_DESIGN_MAX_PIECES)
+        return bc_error(BC_ERR_PARSE, "mold.pieces: expected an array of 1 to %d pieces",
+                        BC_DESIGN_MAX_PIECES);
+    for (int k = 0; k < np; k++) {
+        char path[48];
+        snprintf(path, sizeof path, "mold.pieces[%d]", k);
+        if ((s = read_piece(path, cJSON_GetArrayItem(pcs, k), dm, k)))
+            return s;
+    }
+    dm->def.npieces = np;
+    const cJSON *tus = cJSON_GetObjectItemCaseSensitive(item, "turns");
+    if (tus) {
+        int nt = cJSON_IsArray(tus) ? cJSON_GetArraySize(tus) : -1;
+        if (nt < 0 || nt > BC_DESIGN_MAX_TURNS)
+            return bc_error(BC_ERR_PARSE, "mold.turns: expected an array of 0 to %d turns",
+                            BC_DESIGN_MAX_TURNS);
+        for (int k = 0; k < nt; k++) {
+            const cJSON *tu = cJSON_GetArrayItem(tus, k);
+            char path[48];
+            snprintf(path, sizeof path, "mold.turns[%d].", k);
+            static const char *const tkeys[] = {"at", "angle", "over", NULL};
+            key_set tk = {NULL, 0, tkeys};
+            if (!cJSON_IsObject(tu))
+                return bc_error(BC_ERR_PARSE, "mold.turns[%d]: expected an object", k);
+            cJSON_ArrayForEach(child, tu)
+            {
+                if (!key_known(&tk, child->string))
+                    return unknown_key(path, &tk, child->string);
+            }
+            const char *dims[3] = {"length", "angle", "length"};
+            double *dst[3] = {&dm->turns[k].at, &dm->turns[k].angle, &dm->turns[k].over};
+            for (int i = 0; i < 3; i++) {
+                const cJSON *x = cJSON_GetObjectItemCaseSensitive(tu, tkeys[i]);
+                if (!x)
+                    return bc_error(BC_ERR_INVALID, "mold.turns[%d]: needs \"%s\"", k, tkeys[i]);
+                if ((s = read_quantity(path, tkeys[i], dims[i], x, dst[i])))
+                    return s;
+            }
+        }
+        dm->def.nturns = nt;
+    }
+    return BC_OK;
+}
+
+bc_mold_def bc_design_mold(bc_design *d)
+{
+    /* the pointers are set here, into d itself, so that a copied design stays usable */
+    bc_mold_design *dm = &d->mold;
+    for (int k = 0; k < dm->def.npieces; k++)
+        if (dm->pieces[k].kind == BC_MOLD_POINTS)
+            dm->pieces[k].points = dm->points + 3 * dm->point_start[k];
+    bc_mold_def def = dm->def;
+    def.pieces = dm->pieces;
+    def.turns = dm->def.nturns > 0 ? dm->turns : NULL;
+    return def;
+}
+
 /* Blank out comments, keeping every other byte (and every newline) where it was, so that
  * the parser's error position is a position in the user's file. */
 static void blank_comments(char *s)
@@ -411,6 +637,18 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     if (cast && (s = read_cast(cast, &out->cast)))
         goto fail;
     out->has_cast = (mat || cast);
+    const cJSON *mold = cJSON_GetObjectItemCaseSensitive(root, "mold");
+    if (mold) {
+        if ((s = read_mold(mold, &out->mold)))
+            goto fail;
+        /* the geometry itself: bc_mold_create's checks */
+        bc_mold_def md = bc_design_mold(out);
+        bc_mold *m = NULL;
+        if ((s = bc_mold_create(&md, &m)))
+            goto fail;
+        bc_mold_destroy(m);
+        out->has_mold = 1;
+    }
     goto done;
 fail : {
     char prefix[256];
@@ -499,6 +737,44 @@ char *bc_design_to_json(const bc_design *d)
     }
     cJSON_AddNumberToObject(c, "profile_points", d->cast.profile_points);
     cJSON_AddNumberToObject(c, "bath_steps", d->cast.bath.steps);
+    if (d->has_mold) {
+        const bc_mold_design *dm = &d->mold;
+        cJSON *mo = cJSON_AddObjectToObject(root, "mold");
+        const char *vk[4] = {"origin", "tangent", "normal", "up"};
+        const double *vv[4] = {dm->def.origin, dm->def.tangent, dm->def.normal, dm->def.up};
+        for (int i = 0; i < 4; i++)
+            cJSON_AddItemToObject(mo, vk[i], cJSON_CreateDoubleArray(vv[i], 3));
+        cJSON *pa = cJSON_AddArrayToObject(mo, "pieces");
+        for (int k = 0; k < dm->def.npieces; k++) {
+            const bc_mold_piece *pc = &dm->pieces[k];
+            int t = pc->kind == BC_MOLD_POINTS ? (pc->smooth ? 4 : 5) : pc->kind;
+            cJSON *po = cJSON_CreateObject();
+            cJSON_AddStringToObject(po, "type", k_piece_types[t]);
+            for (size_t i = 0; i < COUNT(k_piece_keys); i++)
+                if (k_piece_accepts[t] >> i & 1) {
+                    double v;
+                    memcpy(&v, (const char *)pc + k_piece_keys[i].offset, sizeof v);
+                    cJSON_AddNumberToObject(po, k_piece_keys[i].key, v);
+                }
+            if (t >= 4) {
+                cJSON *pts = cJSON_AddArrayToObject(po, "points");
+                const double *P = dm->points + 3 * dm->point_start[k];
+                for (int j = 1; j < pc->npoints; j++)
+                    cJSON_AddItemToArray(pts, cJSON_CreateDoubleArray(P + 3 * j, 3));
+            }
+            cJSON_AddItemToArray(pa, po);
+        }
+        if (dm->def.nturns > 0) {
+            cJSON *ta = cJSON_AddArrayToObject(mo, "turns");
+            for (int k = 0; k < dm->def.nturns; k++) {
+                cJSON *to = cJSON_CreateObject();
+                cJSON_AddNumberToObject(to, "at", dm->turns[k].at);
+                cJSON_AddNumberToObject(to, "angle", dm->turns[k].angle);
+                cJSON_AddNumberToObject(to, "over", dm->turns[k].over);
+                cJSON_AddItemToArray(ta, to);
+            }
+        }
+    }
     char *text = cJSON_Print(root);
     cJSON_Delete(root);
     return text;

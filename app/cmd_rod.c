@@ -95,6 +95,7 @@ typedef struct rod_options {
     unsigned model;
     bool model_given;
     double length;
+    bool length_given;
     int segments;
     double bending_stiffness, weight_per_length, liquid_density, mass, bend_angle;
     bool planar, gravity;
@@ -169,6 +170,7 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
     } else if (cli_option(argc, argv, i, "--length", &v, &missing)) {
         NEED("--length", "e.g. 320mm");
         s = quantity("--length", v, "length", "m", 0, true, &o->length);
+        o->length_given = true;
     } else if (cli_option(argc, argv, i, "--nodes", &v, &missing)) {
         NEED("--nodes", "the number of segments, 2 to 10000000");
         char *end = NULL;
@@ -338,6 +340,60 @@ static int make_setup(const rod_options *o, const bend_input *in, const bc_secti
     return CLI_OK;
 }
 
+/* A design's mold: the scenarios it runs with, and the rod's length from it. */
+static int mold_length(rod_options *o)
+{
+    if (o->scenario != ROD_FREE)
+        return cli_error(CLI_BAD_INPUT,
+                         "the design has a mold: a curved or turned actuator runs with "
+                         "--scenario free (%s assumes a straight tube)",
+                         rod_scenario_name(o->scenario));
+    if (o->planar)
+        return cli_error(CLI_BAD_INPUT, "--planar: the rod of a mold is three-dimensional");
+    bc_mold_def md = bc_design_mold(&o->design);
+    bc_mold *m = NULL;
+    if (bc_mold_create(&md, &m))
+        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
+    double L = bc_mold_length(m);
+    bc_mold_destroy(m);
+    if (o->length_given && fabs(o->length - L) > 1e-9 * L)
+        return cli_error(CLI_BAD_INPUT,
+                         "--length %g mm: the design's mold sets the length, %g mm (leave "
+                         "--length out)",
+                         o->length * 1e3, L * 1e3);
+    o->length = L;
+    return CLI_OK;
+}
+
+/* The rod's start frame, natural strain and the direction of its weight from the mold. */
+static int mold_setup(const rod_options *o, rod_setup *rs, double **strain)
+{
+    bc_mold_def md = bc_design_mold((bc_design *)&o->design);
+    bc_mold *m = NULL;
+    if (bc_mold_create(&md, &m))
+        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
+    *strain = malloc(sizeof(double) * 3 * ((size_t)rs->segments + 1));
+    if (!*strain) {
+        bc_mold_destroy(m);
+        return cli_error(CLI_FAILED, "out of memory");
+    }
+    bc_rod_def d = bc_rod_def_default();
+    d.segments = rs->segments;
+    int s = bc_mold_rod(m, &d, *strain);
+    bc_mold_destroy(m);
+    if (s)
+        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
+    rs->intrinsic = *strain;
+    double un = sqrt(md.up[0] * md.up[0] + md.up[1] * md.up[1] + md.up[2] * md.up[2]);
+    for (int i = 0; i < 3; i++) {
+        rs->origin[i] = d.origin[i];
+        rs->tangent[i] = d.tangent[i];
+        rs->normal[i] = d.normal[i];
+        rs->up[i] = md.up[i] / un;
+    }
+    return CLI_OK;
+}
+
 /* The default pressures: up to where the scaling law gives the scenario's kappa_n L, at
  * most kappa_n R = 1 (the law's fitted range), and kappa_n R = 0.2 for the hanging rods,
  * whose coils (radius 1 / kappa_n) must hold the tube of radius R. */
@@ -499,8 +555,13 @@ int bc_cmd_rod(int argc, char **argv)
     if ((s = bend_setup_build(&o.setup, &o.design.cast, &in)) ||
         (s = bend_setup_section(&o.setup, &in, &sec)))
         return s;
+    static double *mold_strain;
+    if (o.design.has_mold && (s = mold_length(&o)))
+        return s;
     rod_setup rs;
     if ((s = make_setup(&o, &in, &sec, &rs)))
+        return s;
+    if (o.design.has_mold && (s = mold_setup(&o, &rs, &mold_strain)))
         return s;
     static rod_curvature curv;
     static rod_run run;
@@ -532,5 +593,6 @@ int bc_cmd_rod(int argc, char **argv)
     }
     rod_run_free(&run);
     rod_curvature_free(&curv);
+    free(mold_strain);
     return s;
 }

@@ -497,13 +497,14 @@ static void shape_label(const rod_report *r, int k, char *buf, size_t size)
         snprintf(buf, size, "kappa_{n} = %.3g 1/m", run->shape_value[k]);
 }
 
-/* Up to 6 shapes along the loading path, to scale in the x-y plane. */
-static int write_shapes(const char *dir, const rod_report *r)
+/* Up to 6 shapes along the loading path, to scale, projected on the plane of coordinates
+ * ax, ay (0 x, 1 y, 2 z): name.png and .svg. */
+static int write_projection(const char *dir, const rod_report *r, int ax, int ay, const char *title,
+                            const char *ylabel, const char *name)
 {
     const rod_run *run = r->run;
-    if (run->shapes == 0)
-        return CLI_OK;
-    bc_plot_def d = cli_shape_plot_def("Rod shapes (x-y plane, to scale)");
+    bc_plot_def d = cli_shape_plot_def(title);
+    d.ylabel = ylabel;
     bc_plot *p = NULL;
     if (bc_plot_create(&d, &p) != BC_OK)
         return cli_error(CLI_FAILED, "%s", bc_last_error());
@@ -514,24 +515,42 @@ static int write_shapes(const char *dir, const rod_report *r)
         int k = m == 1 ? run->shapes - 1 : q * (run->shapes - 1) / (m - 1);
         const double *xyz = run->shape_xyz + (size_t)k * (size_t)n * 3;
         for (int i = 0; i < n; i++) {
-            x[i] = xyz[3 * i] * 1e3;
-            y[i] = xyz[3 * i + 1] * 1e3;
+            x[i] = xyz[3 * i + ax] * 1e3;
+            y[i] = xyz[3 * i + ay] * 1e3;
         }
         char label[64];
         shape_label(r, k, label, sizeof label);
         bc_plot_add_colored(p, x, y, n, label, run->shape_stable[k] ? BC_PLOT_LINE : BC_PLOT_DASHED,
                             q);
     }
-    if (s == CLI_OK && r->setup->scenario == ROD_BLOCK) {
+    if (s == CLI_OK && r->setup->scenario == ROD_BLOCK && ay == 1) {
         double px[2] = {-0.1 * r->setup->length * 1e3, 1.1 * r->setup->length * 1e3};
         double py[2] = {r->setup->tube_radius * 1e3, r->setup->tube_radius * 1e3};
         bc_plot_add_colored(p, px, py, 2, "plate", BC_PLOT_DASHED, 7);
     }
     if (s == CLI_OK)
-        s = cli_save_plot(p, dir, "shapes");
+        s = cli_save_plot(p, dir, name);
     bc_plot_destroy(p);
     free(x);
     free(y);
+    return s;
+}
+
+/* The shapes in the x-y plane, and in the x-z plane too when they leave the first (3D
+ * folding: a mold cast flat, a rod leaving its plane). */
+static int write_shapes(const char *dir, const rod_report *r)
+{
+    const rod_run *run = r->run;
+    if (run->shapes == 0)
+        return CLI_OK;
+    int s = write_projection(dir, r, 0, 1, "Rod shapes (x-y plane, to scale)", "y [mm]", "shapes");
+    double zmax = 0;
+    size_t all = (size_t)run->shapes * (size_t)run->shape_points;
+    for (size_t i = 0; i < all; i++)
+        zmax = fmax(zmax, fabs(run->shape_xyz[3 * i + 2]));
+    if (s == CLI_OK && zmax > 1e-6 * r->setup->length)
+        s = write_projection(dir, r, 0, 2, "Rod shapes (x-z plane, to scale)", "z [mm]",
+                             "shapes_xz");
     return s;
 }
 

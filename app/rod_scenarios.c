@@ -227,6 +227,15 @@ bc_rod_def rod_setup_def(const rod_setup *s)
     }
     if (s->scenario == ROD_LIFT)
         set3(d.end_force, 0, -s->mass * s->gravity, 0);
+    if (s->intrinsic) {
+        d.intrinsic_profile = s->intrinsic;
+        for (int i = 0; i < 3; i++) {
+            d.origin[i] = s->origin[i];
+            d.tangent[i] = s->tangent[i];
+            d.normal[i] = s->normal[i];
+            d.gravity[i] = w < 0 ? s->up[i] : -s->up[i];
+        }
+    }
     return d;
 }
 

@@ -71,6 +71,11 @@ typedef struct rod_setup {
     double bend_angle;            ///< beta: the bend's direction in the section [rad]
     bool planar;
     bool gravity_on; ///< the weight acts (free, block: --gravity)
+    /* A design's mold (free only): the rod starts at the mold's start in its membrane
+     * frame, with the mold's pressure-free natural strain, and its weight acts as it was
+     * cast (downwards, against the mold's up). NULL intrinsic: a straight tube. */
+    const double *intrinsic; ///< 3 (N + 1) natural strains [1/m] (bc_mold_rod)
+    double origin[3], tangent[3], normal[3], up[3];
 } rod_setup;
 
 /* The engine's definition for the scenario, at kappa_n = 0. */

@@ -210,5 +210,31 @@ s, w = j["section"], j["rod"]["weight_per_length"]
 assert abs(w - 9.80665 * (1150 * s["solid_area"] - 1000 * (s["solid_area"] + s["void_area"]))) < 1e-12 * abs(w)
 assert w < 0 and j["tip"][0][1] > 0' "$tmp/float.json"
 
+# A design's mold (issue 5): the curved arc of examples/ keeps its half circle unpressurised
+# and folds out of its plane, downwards, when inflated; the turned halves bend both ways.
+ex="$BC_SOURCE_DIR/examples"
+run "mold: half circle" "$tmp/arc.json" --scenario free "$ex/curved_arc.json" --pressure 0:30kPa:4 --format json
+check "mold: the half circle unpressurised, folding down when inflated" '
+t = j["tip"]
+assert abs(t[0][0]) < 1e-9 and abs(t[0][1] - 0.05) < 1e-9 and abs(t[0][2]) < 1e-12, t[0]
+assert abs(j["rod"]["length"] - math.pi * 0.025) < 1e-12
+assert all(t[i + 1][2] < t[i][2] < 1e-12 for i in range(1, 3)), t
+assert j["kappa_n"][-1] > 10' "$tmp/arc.json"
+run "mold: turned halves" "$tmp/turn.json" --scenario free "$ex/turned_halves.json" --pressure 0:30kPa:4 --format json
+check "mold: the turned halves bend both ways (an S: the tip drops, its tangent comes back)" '
+t, k, a = j["tip"], j["kappa_n"][-1], j["tip_angle"][-1]
+L = 0.08
+assert k * L / 2 > 1, k
+assert t[-1][2] < -0.2 * L and a < 0.25 * k * L, (t[-1], a, k * L)' "$tmp/turn.json"
+if "$cli" rod --scenario free "$ex/turned_halves.json" --pressure 0:30kPa:3 --out "$tmp/moldout" > /dev/null 2> "$tmp/err" &&
+   [ -s "$tmp/moldout/shapes_xz.png" ] && [ -s "$tmp/moldout/shapes.svg" ] && grep -q '"mold"' "$tmp/moldout/run.json"; then
+  ok "mold: --out writes the x-z view of shapes leaving their plane, and the mold in run.json"
+else bad "mold: --out: $(cat "$tmp/err")"; fi
+expect_fail "mold: straight-tube scenarios refused" 2 "runs with --scenario free" -- rod --scenario hang "$ex/curved_arc.json"
+expect_fail "mold: --length refused" 2 "the design's mold sets the length, 78.5398 mm" -- rod --scenario free "$ex/curved_arc.json" --length 10mm
+expect_fail "mold: --planar refused" 2 "three-dimensional" -- rod --scenario free "$ex/curved_arc.json" --planar
+printf '{"mold": {"pieces": [{"type": "arc", "radius": "25mm"}]}}' > "$tmp/badmold.json"
+expect_fail "mold: a bad piece named" 2 "mold.pieces\[0\]: the arc needs \"angle\"" -- rod --scenario free "$tmp/badmold.json"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -120,6 +120,24 @@ static void test_arc_tilted_circle(void)
             km, kn, K, sqrt(km * km + kn * kn), tilt, atan(kn / km), worst_r, worst_p, L);
     CHECK_REL(K, sqrt(km * km + kn * kn), 1e-12);
     CHECK_ABS(tilt, atan(kn / km), 1e-12);
+    /* for docs/models/mold.md: the nodes and the predicted circle (its whole turn) */
+    FILE *csv = test_validation_csv("mold_arc.csv", "kind,x,y,z");
+    if (csv) {
+        double e1[3] = {-c[0] * K, -c[1] * K, -c[2] * K}, e2[3];
+        cross3(om, e1, e2);
+        for (int q = 0; q <= 200; q++) {
+            double ph = 2 * PI * q / 200, cs = cos(ph) / K, sn = sin(ph) / K;
+            fprintf(csv, "circle,%.10g,%.10g,%.10g\n", c[0] + cs * e1[0] + sn * e2[0],
+                    c[1] + cs * e1[1] + sn * e2[1], c[2] + cs * e1[2] + sn * e2[2]);
+        }
+        for (int q = 0; q <= 200; q++) {
+            double sm = L * q / 200, th = km * sm;
+            fprintf(csv, "mold,%.10g,%.10g,0\n", sin(th) / km, (1 - cos(th)) / km);
+        }
+        for (int j = 0; j <= n; j += 2)
+            fprintf(csv, "rod,%.10g,%.10g,%.10g\n", xyz[3 * j], xyz[3 * j + 1], xyz[3 * j + 2]);
+        fclose(csv);
+    }
     CHECK(worst_r < 1e-10 * L && worst_p < 1e-10 * L);
     /* it folds out of the horizontal plane downwards, away from the membrane on top */
     double zmin = 0;
@@ -219,6 +237,7 @@ static void test_spiral(void)
     double L = bc_mold_length(m);
     CHECK_REL(L, 0.02 * 4 * PI + 0.5 * 0.002 * 16 * PI * PI, 1e-14);
     double hs[4], ek[4], ex[4];
+    FILE *csv = test_validation_csv("mold_spiral.csv", "segments,h_over_L,curvature_err,shape_err");
     for (int q = 0; q < 4; q++) {
         int n = 50 << q;
         bc_rod_def d = bc_rod_def_default();
@@ -246,6 +265,8 @@ static void test_spiral(void)
         hs[q] = h;
         ek[q] = e;
         ex[q] = e2;
+        if (csv)
+            fprintf(csv, "%d,%.10g,%.6e,%.6e\n", n, h / L, e, e2);
         fprintf(stderr,
                 "  spiral N = %4d: curvature rel err %.3e, rod's natural shape off the mold by "
                 "%.3e L\n",
@@ -253,6 +274,8 @@ static void test_spiral(void)
         free(ip);
         free(xyz);
     }
+    if (csv)
+        fclose(csv);
     CHECK_ORDER(hs, ek, 4, 2.0, 0.1);
     CHECK_ORDER(hs, ex, 4, 2.0, 0.15);
     CHECK(ex[3] < 1e-4);
@@ -437,6 +460,12 @@ static void test_turn(void)
             "down (%.3f), the second against it (cosine %.3f)\n",
             kn, worst, k1[2] / sqrt(dot3(k1, k1)), c12);
     CHECK(worst < 1e-9); /* nodes on the natural arcs: the circumradius exact */
+    FILE *csv = test_validation_csv("mold_turn.csv", "x,y,z");
+    if (csv) {
+        for (int j = 0; j <= n; j++)
+            fprintf(csv, "%.10g,%.10g,%.10g\n", xyz[3 * j], xyz[3 * j + 1], xyz[3 * j + 2]);
+        fclose(csv);
+    }
     CHECK(k1[2] < 0);
     CHECK(c12 < -0.5);
 out:

@@ -554,6 +554,38 @@ static int write_shapes(const char *dir, const rod_report *r)
     return s;
 }
 
+/* ---- surface ------------------------------------------------------------------------------ */
+
+/* The last shape's surface, the tube of its outer radius: surface.stl (binary) and
+ * surface.obj, in millimetres (what slicers and mesh viewers assume). */
+static int write_surface(const char *dir, const rod_report *r)
+{
+    const rod_run *run = r->run;
+    if (run->shapes == 0)
+        return CLI_OK;
+    int n = run->shape_points;
+    bc_tube_mesh m;
+    if (bc_tube_mesh_build(run->shape_xyz + (size_t)(run->shapes - 1) * (size_t)n * 3, n,
+                           r->setup->tube_radius, 24, &m) != BC_OK)
+        return cli_error(CLI_FAILED, "the surface mesh: %s", bc_last_error());
+    int s = CLI_OK;
+    const char *names[2] = {"surface.stl", "surface.obj"};
+    for (int k = 0; k < 2 && s == CLI_OK; k++) {
+        char tmp[4200], path[4200];
+        snprintf(tmp, sizeof tmp, "%s/.%s", dir, names[k]);
+        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+        int w = k == 0 ? bc_io_write_stl(tmp, &m, 1e3) : bc_io_write_obj(tmp, &m, 1e3);
+        if (w != BC_OK)
+            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        else if (rename(tmp, path) != 0) {
+            remove(tmp);
+            s = cli_error(CLI_FAILED, "cannot write %s", path);
+        }
+    }
+    bc_tube_mesh_free(&m);
+    return s;
+}
+
 /* ---- VTK ----------------------------------------------------------------------------------- */
 
 static int write_vtk(const char *dir, const rod_report *r)
@@ -661,6 +693,8 @@ int rod_report_write(const char *dir, int argc, char **argv, cJSON *input, cJSON
         s = write_shapes(dir, r);
     if (s == CLI_OK)
         s = write_vtk(dir, r);
+    if (s == CLI_OK)
+        s = write_surface(dir, r);
     if (s) {
         cJSON_Delete(result);
         cJSON_Delete(input);

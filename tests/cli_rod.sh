@@ -227,8 +227,10 @@ L = 0.08
 assert k * L / 2 > 1, k
 assert t[-1][2] < -0.2 * L and a < 0.25 * k * L, (t[-1], a, k * L)' "$tmp/turn.json"
 if "$cli" rod --scenario free "$ex/turned_halves.json" --pressure 0:30kPa:3 --out "$tmp/moldout" > /dev/null 2> "$tmp/err" &&
-   [ -s "$tmp/moldout/shapes_xz.png" ] && [ -s "$tmp/moldout/shapes.svg" ] && grep -q '"mold"' "$tmp/moldout/run.json"; then
-  ok "mold: --out writes the x-z view of shapes leaving their plane, and the mold in run.json"
+   [ -s "$tmp/moldout/shapes_xz.png" ] && [ -s "$tmp/moldout/shapes.svg" ] && grep -q '"mold"' "$tmp/moldout/run.json" &&
+   [ "$(stat -c %s "$tmp/moldout/surface.stl")" -eq $((84 + 50 * (2 * 24 * 100 + 2 * 24))) ] &&
+   [ "$(grep -c '^f ' "$tmp/moldout/surface.obj")" -eq $((2 * 24 * 100 + 2 * 24)) ]; then
+  ok "mold: --out writes the x-z view of shapes leaving their plane, the surface (STL, OBJ), and the mold in run.json"
 else bad "mold: --out: $(cat "$tmp/err")"; fi
 expect_fail "mold: straight-tube scenarios refused" 2 "runs with --scenario free" -- rod --scenario hang "$ex/curved_arc.json"
 expect_fail "mold: --length refused" 2 "the design's mold sets the length, 78.5398 mm" -- rod --scenario free "$ex/curved_arc.json" --length 10mm

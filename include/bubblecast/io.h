@@ -96,6 +96,29 @@ typedef struct bc_vtk_polylines {
  * field, BC_ERR_IO if the file cannot be written (then nothing is left at path). */
 int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p);
 
+/* The actuator's surface: a tube of outer radius a around a centerline of n >= 2 points,
+ * `sides` (3 to 1024) vertices per ring, one ring per point in the plane normal to the
+ * tangent there (central differences; one-sided at the ends), the rings' first vertex
+ * carried along by the rotation between successive tangents (no spurious twist), and a
+ * flat cap at each end: a closed, consistently outward-oriented triangle mesh (every edge
+ * in two triangles, once each way), 2 sides (n - 1) + 2 sides triangles over
+ * sides n + 2 vertices. */
+typedef struct bc_tube_mesh {
+    int vertices, triangles;
+    double *xyz; ///< 3 vertices [m]
+    int *tri;    ///< 3 triangles vertex indices, counter-clockwise seen from outside
+} bc_tube_mesh;
+
+int bc_tube_mesh_build(const double *xyz, int n, double radius, int sides, bc_tube_mesh *mesh);
+void bc_tube_mesh_free(bc_tube_mesh *mesh);
+/* Its enclosed volume by the divergence theorem [m^3] (a check of closure and orientation). */
+double bc_tube_mesh_volume(const bc_tube_mesh *mesh);
+/* Binary STL (80-byte header, little-endian float32 normals and vertices) and Wavefront OBJ
+ * (v and f lines, 1-based, 17 digits), in mm or m (unit_scale multiplies the coordinates:
+ * 1e3 for millimetres, the unit slicers assume); written whole or removed. */
+int bc_io_write_stl(const char *path, const bc_tube_mesh *mesh, double unit_scale);
+int bc_io_write_obj(const char *path, const bc_tube_mesh *mesh, double unit_scale);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,254 @@
+/* The actuator's surface as a closed triangle mesh (io.h: bc_tube_mesh), and its STL and
+ * OBJ files.
+ *
+ * Rings: at point j the tangent t_j (central difference, one-sided at the ends), and a
+ * normal n_j carried from n_{j-1} by the smallest rotation taking t_{j-1} to t_j (a
+ * discrete rotation-minimising frame, Wang et al. 2008's simplest form), b_j = t_j x n_j;
+ * vertex k at x_j + a (cos(2 pi k / M) n_j + sin(2 pi k / M) b_j). Between rings j and
+ * j + 1 each quad (j, k), (j, k+1), (j+1, k+1), (j+1, k) is two triangles, counter-clockwise
+ * seen from outside since (n, b, t) is right-handed; the caps are fans around a centre
+ * vertex, the start's facing -t_0, the end's +t_{n-1}. The divergence theorem,
+ * V = sum over triangles of (v0 . (v1 x v2)) / 6, checks closure and orientation.
+ *
+ * STL (binary): 80-byte header, uint32 triangle count, per triangle the unit normal and
+ * three vertices as little-endian float32 and a zero uint16. OBJ: "v x y z" and
+ * "f i j k" (1-based). */
+#include "bubblecast/io.h"
+
+#include "core/core.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static int unit(double v[3])
+{
+    double l = sqrt(dot3(v, v));
+    if (!(l > 0))
+        return -1;
+    for (int i = 0; i < 3; i++)
+        v[i] /= l;
+    return 0;
+}
+
+/* v rotated by the smallest rotation taking unit a to unit b (Rodrigues). */
+static void rotate_min(const double a[3], const double b[3], const double v[3], double out[3])
+{
+    double k[3], c = dot3(a, b);
+    cross3(a, b, k);
+    double s2 = dot3(k, k);
+    if (s2 < 1e-30 || c < -1 + 1e-12) {
+        memcpy(out, v, sizeof(double) * 3);
+        return;
+    }
+    /* R v = c v + k x v + (k . v) k / (1 + c) */
+    double kv[3];
+    cross3(k, v, kv);
+    double f = dot3(k, v) / (1 + c);
+    for (int i = 0; i < 3; i++)
+        out[i] = c * v[i] + kv[i] + f * k[i];
+}
+
+void bc_tube_mesh_free(bc_tube_mesh *m)
+{
+    if (!m)
+        return;
+    bc_free(m->xyz);
+    bc_free(m->tri);
+    memset(m, 0, sizeof *m);
+}
+
+int bc_tube_mesh_build(const double *xyz, int n, double a, int M, bc_tube_mesh *m)
+{
+    if (!m)
+        return bc_error(BC_ERR_INVALID, "tube mesh: NULL argument");
+    memset(m, 0, sizeof *m);
+    if (!xyz || n < 2 || n > 10000000)
+        return bc_error(BC_ERR_INVALID, "tube mesh: points = %d: must be 2 to 10000000", n);
+    int s;
+    if ((s = bc_check_range("tube mesh radius", a, "m", 0, true, 1e3, false)))
+        return s;
+    if (M < 3 || M > 1024)
+        return bc_error(BC_ERR_INVALID, "tube mesh sides = %d: must be 3 to 1024", M);
+    for (int i = 0; i < 3 * n; i++)
+        if (!isfinite(xyz[i]))
+            return bc_error(BC_ERR_INVALID, "tube mesh point %d: not finite", i / 3);
+    m->vertices = M * n + 2;
+    m->triangles = 2 * M * (n - 1) + 2 * M;
+    m->xyz = bc_malloc(sizeof(double) * 3 * (size_t)m->vertices);
+    m->tri = bc_malloc(sizeof(int) * 3 * (size_t)m->triangles);
+    if (!m->xyz || !m->tri) {
+        bc_tube_mesh_free(m);
+        return bc_error(BC_ERR_NOMEM, "tube mesh: out of memory for %d points", n);
+    }
+    double tp[3] = {0, 0, 0}, nv[3] = {0, 0, 0};
+    for (int j = 0; j < n; j++) {
+        int ja = j > 0 ? j - 1 : 0, jb = j < n - 1 ? j + 1 : n - 1;
+        double t[3];
+        for (int i = 0; i < 3; i++)
+            t[i] = xyz[3 * jb + i] - xyz[3 * ja + i];
+        if (unit(t)) {
+            bc_tube_mesh_free(m);
+            return bc_error(BC_ERR_INVALID, "tube mesh: points %d and %d coincide", ja, jb);
+        }
+        if (j == 0) {
+            /* any normal to the first tangent: along the axis least aligned with it */
+            int ax = fabs(t[0]) <= fabs(t[1]) && fabs(t[0]) <= fabs(t[2]) ? 0
+                     : fabs(t[1]) <= fabs(t[2])                           ? 1
+                                                                          : 2;
+            double e[3] = {0, 0, 0};
+            e[ax] = 1;
+            double d = dot3(e, t);
+            for (int i = 0; i < 3; i++)
+                nv[i] = e[i] - d * t[i];
+            unit(nv);
+        } else {
+            double r[3];
+            rotate_min(tp, t, nv, r);
+            double d = dot3(r, t);
+            for (int i = 0; i < 3; i++)
+                nv[i] = r[i] - d * t[i];
+            unit(nv);
+        }
+        double b[3];
+        cross3(t, nv, b);
+        for (int k = 0; k < M; k++) {
+            double th = 2 * BC_PI * k / M, c = cos(th), sn = sin(th);
+            for (int i = 0; i < 3; i++)
+                m->xyz[3 * (M * j + k) + i] = xyz[3 * j + i] + a * (c * nv[i] + sn * b[i]);
+        }
+        memcpy(tp, t, sizeof tp);
+    }
+    int c0 = M * n, c1 = M * n + 1;
+    memcpy(m->xyz + 3 * c0, xyz, sizeof(double) * 3);
+    memcpy(m->xyz + 3 * c1, xyz + 3 * (n - 1), sizeof(double) * 3);
+    int q = 0;
+    for (int j = 0; j < n - 1; j++)
+        for (int k = 0; k < M; k++) {
+            int k1 = (k + 1) % M;
+            int v00 = M * j + k, v01 = M * j + k1, v10 = M * (j + 1) + k, v11 = M * (j + 1) + k1;
+            /* outward: (n, b, t) right-handed, so (v00, v01, v11) turns counter-clockwise
+             * seen from outside */
+            int *T = m->tri + 3 * q;
+            T[0] = v00, T[1] = v01, T[2] = v11;
+            T[3] = v00, T[4] = v11, T[5] = v10;
+            q += 2;
+        }
+    for (int k = 0; k < M; k++) {
+        int k1 = (k + 1) % M, *T = m->tri + 3 * q;
+        /* the start cap faces -t: clockwise in (n, b) */
+        T[0] = c0, T[1] = k1, T[2] = k;
+        T[3] = c1, T[4] = M * (n - 1) + k, T[5] = M * (n - 1) + k1;
+        q += 2;
+    }
+    return BC_OK;
+}
+
+double bc_tube_mesh_volume(const bc_tube_mesh *m)
+{
+    double v = 0;
+    for (int q = 0; q < m->triangles; q++) {
+        const int *T = m->tri + 3 * q;
+        double c[3];
+        cross3(m->xyz + 3 * T[1], m->xyz + 3 * T[2], c);
+        v += dot3(m->xyz + 3 * T[0], c);
+    }
+    return v / 6;
+}
+
+static int check_out(const char *what, const char *path, const bc_tube_mesh *m, double sc)
+{
+    if (!path || !path[0])
+        return bc_error(BC_ERR_INVALID, "%s path: empty", what);
+    if (!m || !m->xyz || !m->tri || m->triangles < 1)
+        return bc_error(BC_ERR_INVALID, "%s: no mesh", what);
+    return bc_check_range("unit_scale", sc, "", 0, true, 1e9, false);
+}
+
+static int finish(FILE *f, const char *what, const char *path)
+{
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        remove(path);
+        return bc_error(BC_ERR_IO, "%s path '%s': cannot write: %s", what, path, strerror(errno));
+    }
+    return BC_OK;
+}
+
+static void put_f32(FILE *f, double v)
+{
+    float x = (float)v;
+    uint32_t u;
+    memcpy(&u, &x, 4);
+    unsigned char b[4] = {(unsigned char)u, (unsigned char)(u >> 8), (unsigned char)(u >> 16),
+                          (unsigned char)(u >> 24)};
+    fwrite(b, 1, 4, f);
+}
+
+int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
+{
+    int s = check_out("stl", path, m, sc);
+    if (s)
+        return s;
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return bc_error(BC_ERR_IO, "stl path '%s': cannot open: %s", path, strerror(errno));
+    char head[80];
+    memset(head, 0, sizeof head);
+    snprintf(head, sizeof head, "bubblecast actuator surface, %s", sc == 1e3 ? "mm" : "scaled");
+    fwrite(head, 1, 80, f);
+    uint32_t nt = (uint32_t)m->triangles;
+    unsigned char c[4] = {(unsigned char)nt, (unsigned char)(nt >> 8), (unsigned char)(nt >> 16),
+                          (unsigned char)(nt >> 24)};
+    fwrite(c, 1, 4, f);
+    for (int q = 0; q < m->triangles; q++) {
+        const int *T = m->tri + 3 * q;
+        const double *a = m->xyz + 3 * T[0], *b = m->xyz + 3 * T[1], *d = m->xyz + 3 * T[2];
+        double e1[3], e2[3], nrm[3];
+        for (int i = 0; i < 3; i++)
+            e1[i] = b[i] - a[i], e2[i] = d[i] - a[i];
+        cross3(e1, e2, nrm);
+        if (unit(nrm))
+            nrm[0] = nrm[1] = nrm[2] = 0;
+        for (int i = 0; i < 3; i++)
+            put_f32(f, nrm[i]);
+        for (int v = 0; v < 3; v++)
+            for (int i = 0; i < 3; i++)
+                put_f32(f, sc * m->xyz[3 * T[v] + i]);
+        unsigned char z[2] = {0, 0};
+        fwrite(z, 1, 2, f);
+    }
+    return finish(f, "stl", path);
+}
+
+int bc_io_write_obj(const char *path, const bc_tube_mesh *m, double sc)
+{
+    int s = check_out("obj", path, m, sc);
+    if (s)
+        return s;
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return bc_error(BC_ERR_IO, "obj path '%s': cannot open: %s", path, strerror(errno));
+    fprintf(f, "# bubblecast actuator surface: %d vertices, %d triangles\n", m->vertices,
+            m->triangles);
+    for (int v = 0; v < m->vertices; v++)
+        fprintf(f, "v %.17g %.17g %.17g\n", sc * m->xyz[3 * v], sc * m->xyz[3 * v + 1],
+                sc * m->xyz[3 * v + 2]);
+    for (int q = 0; q < m->triangles; q++)
+        fprintf(f, "f %d %d %d\n", m->tri[3 * q] + 1, m->tri[3 * q + 1] + 1, m->tri[3 * q + 2] + 1);
+    return finish(f, "obj", path);
+}

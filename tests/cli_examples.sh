@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# scripts/examples end to end: every design of examples/ runs, with its pictures and files;
+# the mold designs' shapes leave their plane (the x-z view and the surface are written).
+set -u
+cli="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+printf 'leak:libfontconfig\n' > "$tmp/lsan.supp"
+export LSAN_OPTIONS="suppressions=$tmp/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+passed=0 failed=0
+ok() { passed=$((passed + 1)); echo "ok   $1" >&2; }
+bad() { failed=$((failed + 1)); echo "FAIL $1" >&2; }
+if bash "$BC_SOURCE_DIR/scripts/examples" "$tmp/ex" "$cli" > "$tmp/log" 2>&1; then ok "scripts/examples runs"
+else bad "scripts/examples: $(tail -5 "$tmp/log")"; fi
+for f in "$BC_SOURCE_DIR"/examples/*.json; do
+  name=$(basename "$f" .json)
+  d="$tmp/ex/$name"
+  if grep -q '"mold"' "$f"; then
+    if [ -s "$d/shapes.png" ] && [ -s "$d/shapes_xz.svg" ] && [ -s "$d/surface.stl" ] && [ -s "$d/surface.obj" ] &&
+       [ -s "$d/centerlines.vtk.series" ] && [ -s "$d/run.json" ]; then ok "$name: shapes (x-y, x-z), surface, centerlines, run.json"
+    else bad "$name: missing outputs: $(ls "$d" 2>&1 | tr '\n' ' ')"; fi
+  else
+    if [ -s "$d/run.json" ] && ls "$d"/*.png > /dev/null 2>&1; then ok "$name: cast outputs"
+    else bad "$name: missing outputs: $(ls "$d" 2>&1 | tr '\n' ' ')"; fi
+  fi
+done
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

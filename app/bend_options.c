@@ -201,6 +201,21 @@ int bend_setup_build(const bend_setup *o, bc_cast_def *d, bend_input *in)
 #define OUTLINE_CAPACITY                                                                           \
     (2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 2 * BC_SECTION_PROFILE_MAX)
 
+int bend_cast_section(const bc_cast_def *d, double *h_f, bc_section *out)
+{
+    static bc_cast_result cast;
+    static bc_profile prof;
+    static double x[OUTLINE_CAPACITY], y[OUTLINE_CAPACITY];
+    int n = 0;
+    int s;
+    if ((s = bc_cast_run(d, &cast)) || (s = bc_cast_profile(&cast, 1025, &prof)) ||
+        (s = bc_cast_void_outline(&cast, OUTLINE_FILM_POINTS, x, y, OUTLINE_CAPACITY, &n)) ||
+        (s = bc_section_from_outline(d->radius, x, y, n, out)))
+        return s;
+    *h_f = prof.h[0];
+    return BC_OK;
+}
+
 int bend_setup_section(const bend_setup *o, const bend_input *in, bc_section *out)
 {
     if (o->section == SECTION_UNIFORM) {

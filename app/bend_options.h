@@ -42,6 +42,11 @@ int bend_setup_build(const bend_setup *s, bc_cast_def *cast, bend_input *in);
  * closed form, or the measured profile's polygon. */
 int bend_setup_section(const bend_setup *s, const bend_input *in, bc_section *out);
 
+/* The cross-section cast by the recipe d alone (a segment of a mold with its own recipe):
+ * its membrane thickness h_f [m] and its section; the library's status (its message in
+ * bc_last_error, nothing printed). */
+int bend_cast_section(const bc_cast_def *d, double *h_f, bc_section *out);
+
 /* The command line of a command that casts and inflates: --help prints usage and returns
  * -1; the positional design file (flags: the options that take no value, as for
  * cli_find_design) is loaded into *design first, so that options override it; then each

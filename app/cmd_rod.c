@@ -396,6 +396,74 @@ static int mold_setup(const rod_options *o, rod_setup *rs, double **strain)
     return CLI_OK;
 }
 
+/* The mold's segments with recipes of their own: each segment's cast section gives its
+ * bending stiffness, its weight and (by the scaling law, whose ratio does not depend on
+ * the pressure) its natural curvature relative to the design's own recipe, as factors at
+ * the nodes (rod.h's profiles; the stiffness factor, the bend's, on all three). */
+static int mold_segments(const rod_options *o, const bend_input *in, rod_setup *rs,
+                         double **factors)
+{
+    const bc_mold_design *dm = &o->design.mold;
+    if (dm->nsegments == 0)
+        return CLI_OK;
+    if (o->setup.section != SECTION_CAST || !isnan(o->setup.h_f_target))
+        return cli_error(CLI_BAD_INPUT, "the mold's segments have recipes of their own: they "
+                                        "go with the cast section only (not --hf, --section "
+                                        "or --profile)");
+    int n1 = rs->segments + 1;
+    *factors = malloc(sizeof(double) * 3 * (size_t)n1);
+    if (!*factors)
+        return cli_error(CLI_FAILED, "out of memory");
+    double *kf = *factors, *wf = kf + n1, *cf = wf + n1;
+    for (int j = 0; j < 3 * n1; j++)
+        kf[j] = 1;
+    const bc_material *m = &o->design.cast.material;
+    double G = in->shear_modulus, pref = 1e4, k0;
+    if (bc_scaling_curvature(&o->setup.law, pref, in->radius, G, in->h_f, &k0, NULL))
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    for (int q = 0; q < dm->nsegments; q++) {
+        const bc_design_segment *sg = &dm->segments[q];
+        bc_cast_def cd;
+        bc_design_segment_cast(sg, &o->design.cast, &cd);
+        static bc_section sec;
+        double hf, kq;
+        if (bend_cast_section(&cd, &hf, &sec))
+            return cli_error(CLI_BAD_INPUT, "mold.segments[%d]: %s", q, bc_last_error());
+        double B = isnan(o->bending_stiffness) ? bc_section_bending_stiffness(&sec, G)
+                                               : rs->bending_stiffness;
+        double w = !isnan(o->weight_per_length)
+                       ? rs->weight_per_length
+                       : rs->gravity * (m->density * sec.solid_area -
+                                        o->liquid_density * (sec.solid_area + sec.void_area));
+        if (bc_scaling_curvature(&o->setup.law, pref, cd.radius, G, hf, &kq, NULL))
+            return cli_error(CLI_FAILED, "%s", bc_last_error());
+        double fk = kq / k0, fb = B / rs->bending_stiffness;
+        double fw = rs->weight_per_length != 0 ? w / rs->weight_per_length : 1;
+        /* each node takes the mean over its cell [s - h/2, s + h/2] (the ends' halves): a
+         * segment boundary on a node splits it, so the rod's integral of each factor is
+         * exact */
+        double h = rs->length / rs->segments;
+        for (int j = 0; j < n1; j++) {
+            double a = fmax(0, (j - 0.5) * h), b = fmin(rs->length, (j + 0.5) * h);
+            double in_seg = fmax(0, fmin(b, sg->to) - fmax(a, sg->from)) / (b - a);
+            kf[j] += in_seg * (fb - 1);
+            wf[j] += in_seg * (fw - 1);
+            cf[j] += in_seg * (fk - 1);
+        }
+        rs->seg_from[q] = sg->from;
+        rs->seg_to[q] = sg->to;
+        rs->seg_h_f[q] = hf;
+        rs->seg_B[q] = B;
+        rs->seg_w[q] = w;
+        rs->seg_kappa_factor[q] = fk;
+    }
+    rs->nsegments = dm->nsegments;
+    rs->stiffness_factor = kf;
+    rs->weight_factor = wf;
+    rs->curvature_factor = cf;
+    return CLI_OK;
+}
+
 /* The default pressures: up to where the scaling law gives the scenario's kappa_n L, at
  * most kappa_n R = 1 (the law's fitted range), and kappa_n R = 0.2 for the hanging rods,
  * whose coils (radius 1 / kappa_n) must hold the tube of radius R. */
@@ -563,7 +631,9 @@ int bc_cmd_rod(int argc, char **argv)
     rod_setup rs;
     if ((s = make_setup(&o, &in, &sec, &rs)))
         return s;
-    if (o.design.has_mold && (s = mold_setup(&o, &rs, &mold_strain)))
+    static double *seg_factors;
+    if (o.design.has_mold && ((s = mold_setup(&o, &rs, &mold_strain)) ||
+                              (s = mold_segments(&o, &in, &rs, &seg_factors))))
         return s;
     static rod_curvature curv;
     static rod_run run;
@@ -596,5 +666,6 @@ int bc_cmd_rod(int argc, char **argv)
     rod_run_free(&run);
     rod_curvature_free(&curv);
     free(mold_strain);
+    free(seg_factors);
     return s;
 }

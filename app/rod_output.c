@@ -193,6 +193,19 @@ static cJSON *rod_json(const rod_report *r)
     cJSON_AddBoolToObject(o, "planar", s->planar);
     cJSON_AddBoolToObject(o, "self_contact", d.self_contact);
     cJSON_AddBoolToObject(o, "plane_contact", d.plane_contact);
+    if (s->nsegments > 0) {
+        cJSON *sa = cJSON_AddArrayToObject(o, "recipe_segments");
+        for (int k = 0; k < s->nsegments; k++) {
+            cJSON *so = cJSON_CreateObject();
+            cJSON_AddNumberToObject(so, "from", s->seg_from[k]);
+            cJSON_AddNumberToObject(so, "to", s->seg_to[k]);
+            cJSON_AddNumberToObject(so, "h_f", s->seg_h_f[k]);
+            cJSON_AddNumberToObject(so, "bending_stiffness", s->seg_B[k]);
+            cJSON_AddNumberToObject(so, "weight_per_length", s->seg_w[k]);
+            cJSON_AddNumberToObject(so, "kappa_factor", s->seg_kappa_factor[k]);
+            cJSON_AddItemToArray(sa, so);
+        }
+    }
     cJSON *given = cJSON_AddObjectToObject(o, "given");
     cJSON_AddBoolToObject(given, "bending_stiffness", r->stiffness_given);
     cJSON_AddBoolToObject(given, "weight_per_length", r->weight_given);

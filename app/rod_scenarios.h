@@ -76,6 +76,13 @@ typedef struct rod_setup {
      * cast (downwards, against the mold's up). NULL intrinsic: a straight tube. */
     const double *intrinsic; ///< 3 (N + 1) natural strains [1/m] (bc_mold_rod)
     double origin[3], tangent[3], normal[3], up[3];
+    /* The mold's segments with recipes of their own: factors at the N + 1 nodes on the
+     * bending stiffness, the weight and kappa_n (NULL: 1), and what each segment gives. */
+    const double *stiffness_factor, *weight_factor, *curvature_factor;
+    int nsegments;
+    double seg_from[BC_DESIGN_MAX_SEGMENTS], seg_to[BC_DESIGN_MAX_SEGMENTS];
+    double seg_h_f[BC_DESIGN_MAX_SEGMENTS], seg_B[BC_DESIGN_MAX_SEGMENTS];
+    double seg_w[BC_DESIGN_MAX_SEGMENTS], seg_kappa_factor[BC_DESIGN_MAX_SEGMENTS];
 } rod_setup;
 
 /* The engine's definition for the scenario, at kappa_n = 0. */
@@ -103,8 +110,8 @@ typedef struct rod_run {
     double *shape_value;    ///< parameter of each shape
     double *shape_pressure; ///< [Pa] or NaN
     int *shape_stable;
-    int shapes_wanted;      ///< shapes to keep, at evenly spaced values
-    int shapes_filled;      ///< of them, captured while the curve was computed
+    int shapes_wanted; ///< shapes to keep, at evenly spaced values
+    int shapes_filled; ///< of them, captured while the curve was computed
     bc_rod_info info;
     char message[1024]; ///< why a run failed
 } rod_run;

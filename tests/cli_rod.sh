@@ -232,6 +232,13 @@ if "$cli" rod --scenario free "$ex/turned_halves.json" --pressure 0:30kPa:3 --ou
    [ "$(grep -c '^f ' "$tmp/moldout/surface.obj")" -eq $((2 * 24 * 100 + 2 * 24)) ]; then
   ok "mold: --out writes the x-z view of shapes leaving their plane, the surface (STL, OBJ), and the mold in run.json"
 else bad "mold: --out: $(cat "$tmp/err")"; fi
+run "mold: two recipes" "$tmp/rec.json" --scenario free "$ex/two_recipes.json" --pressure 0:20kPa:3 --format json
+check "mold: two recipes, the tip angle the sum of each half's kappa L" '
+r = j["rod"]["recipe_segments"][0]
+k, L, f = j["kappa_n"][-1], 0.08, r["kappa_factor"]
+assert r["h_f"] > j["section"]["h_f"] and 0 < f < 1, (r, j["section"]["h_f"])
+assert abs(j["tip_angle"][-1] - k * L * (1 + f) / 2) < 1e-9 * k * L, (j["tip_angle"][-1], k * L * (1 + f) / 2)' "$tmp/rec.json"
+expect_fail "mold: segments refuse --hf" 2 "go with the cast section only" -- rod --scenario free "$ex/two_recipes.json" --hf 0.2mm
 expect_fail "mold: straight-tube scenarios refused" 2 "runs with --scenario free" -- rod --scenario hang "$ex/curved_arc.json"
 expect_fail "mold: --length refused" 2 "the design's mold sets the length, 78.5398 mm" -- rod --scenario free "$ex/curved_arc.json" --length 10mm
 expect_fail "mold: --planar refused" 2 "three-dimensional" -- rod --scenario free "$ex/curved_arc.json" --planar

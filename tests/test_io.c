@@ -2,6 +2,7 @@
 #include "bubblecast/io.h"
 #include "test.h"
 
+#include <math.h>
 #include <string.h>
 
 static void test_units(void)
@@ -139,6 +140,39 @@ static void test_design_mold(void)
     CHECK(memcmp(x1, x2, sizeof x1) == 0 && memcmp(F1, F2, sizeof F1) == 0);
     bc_mold_destroy(m);
     bc_mold_destroy(m1);
+    /* segments: the recipe's keys they set, the others from the design's cast */
+    const char *seg =
+        "{\"cast\": {\"radius\": \"2.4mm\", \"ca\": 3, \"wait\": \"300s\"}, \"mold\": "
+        "{\"pieces\": [{\"type\": \"line\", \"length\": \"80mm\"}], \"segments\": "
+        "[{\"from\": \"40mm\", \"to\": \"80mm\", \"cast\": {\"wait\": \"10min\"}}]}}";
+    CHECK_OK(bc_design_parse(seg, "s.json", &d));
+    CHECK(d.mold.nsegments == 1);
+    bc_cast_def cd;
+    bc_design_segment_cast(&d.mold.segments[0], &d.cast, &cd);
+    CHECK_REL(cd.wait_time, 600, 0);
+    CHECK_REL(cd.radius, 2.4e-3, 1e-15);
+    CHECK_REL(cd.ca, 3, 0);
+    json = bc_design_to_json(&d);
+    CHECK_OK(bc_design_parse(json, "run.json", &back));
+    bc_io_free(json);
+    CHECK(back.mold.nsegments == 1 && back.mold.segments[0].over.wait_time == 600 &&
+          isnan(back.mold.segments[0].over.radius));
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": 0.1}], "
+                                 "\"segments\": [{\"from\": 0, \"to\": 0.2, \"cast\": {}}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("mold.segments[0]: to = 0.2 m: beyond the mold's length");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": 0.1}], "
+                                 "\"segments\": [{\"from\": 0.05, \"to\": 0.02, \"cast\": {}}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("must have from < to");
+    CHECK_STATUS(
+        bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": 0.1}], "
+                        "\"segments\": [{\"from\": 0, \"to\": 0.05, \"cast\": {\"wiat\": 1}}]}}",
+                        "e.json", &d),
+        BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.segments[0].cast.wiat: unknown key (did you mean \"wait\"?)");
     /* errors, named by their path */
     CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"arch\"}]}}", "e.json", &d),
                  BC_ERR_PARSE);

@@ -23,9 +23,18 @@ int bc_io_parse_quantity(const char *text, const char *dimension, double *value)
 const char *bc_io_units(const char *dimension);
 
 /* A design file: what to compute, for every stage the file describes. */
-#define BC_DESIGN_MAX_PIECES 64
-#define BC_DESIGN_MAX_TURNS  16
-#define BC_DESIGN_MAX_POINTS 4096
+#define BC_DESIGN_MAX_PIECES   64
+#define BC_DESIGN_MAX_TURNS    16
+#define BC_DESIGN_MAX_POINTS   4096
+#define BC_DESIGN_MAX_SEGMENTS 16
+
+/* A stretch of the mold cast with a recipe of its own: the design's "cast" with the
+ * segment's keys in place of its (its waiting time, its bubble speed...), from arc length
+ * `from` to `to`; the section, its stiffness, weight and natural curvature there follow. */
+typedef struct bc_design_segment {
+    double from, to;  ///< [m]
+    bc_cast_def over; ///< the keys it sets (the others NaN; drive -1 unless it sets one)
+} bc_design_segment;
 
 /* The design's mold (its "mold" section): the pieces, turns and points in arrays of their
  * own; bc_design_mold gives the bc_mold_def over them. In the file:
@@ -38,7 +47,8 @@ const char *bc_io_units(const char *dimension);
  *       {"type": "spiral", "radius": "8mm", "growth": "1mm", "angle": "720deg"},
  *       {"type": "spline", "points": [["10mm", "2mm", 0], ...]},   (or "polyline")
  *     ],
- *     "turns": [{"at": "80mm", "angle": "180deg", "over": "5mm"}]
+ *     "turns": [{"at": "80mm", "angle": "180deg", "over": "5mm"}],
+ *     "segments": [{"from": "40mm", "to": "80mm", "cast": {"wait": "600s"}}]
  *   }
  * (mold.h for the meaning; "growth" is per radian turned; the points of a spline or
  * polyline are relative to the piece's start in its frame (t, n, b), the start itself
@@ -50,6 +60,8 @@ typedef struct bc_mold_design {
     bc_mold_turn turns[BC_DESIGN_MAX_TURNS];
     double points[3 * BC_DESIGN_MAX_POINTS];
     int npoints;
+    bc_design_segment segments[BC_DESIGN_MAX_SEGMENTS]; ///< in order, not overlapping
+    int nsegments;
 } bc_mold_design;
 
 typedef struct bc_design {
@@ -60,6 +72,11 @@ typedef struct bc_design {
 } bc_design;
 
 bc_design bc_design_default(void);
+
+/* A segment's casting recipe: base (the design's cast, as the command line left it) with
+ * the segment's keys in place. */
+void bc_design_segment_cast(const bc_design_segment *seg, const bc_cast_def *base,
+                            bc_cast_def *out);
 
 /* The design's mold definition, pointing into d (valid while d is; the points' pointers
  * are set in d by the call, so that a copied design works too). */

@@ -459,8 +459,8 @@ static int read_mold(const cJSON *item, bc_mold_design *dm)
 {
     if (!cJSON_IsObject(item))
         return bc_error(BC_ERR_PARSE, "mold: expected an object");
-    static const char *const keys[] = {"origin", "tangent", "normal", "up",
-                                       "pieces", "turns",   NULL};
+    static const char *const keys[] = {"origin", "tangent", "normal",   "up",
+                                       "pieces", "turns",   "segments", NULL};
     key_set ks = {NULL, 0, keys};
     const cJSON *child;
     cJSON_ArrayForEach(child, item)
@@ -529,7 +529,70 @@ static int read_mold(const cJSON *item, bc_mold_design *dm)
         }
         dm->def.nturns = nt;
     }
+    const cJSON *sgs = cJSON_GetObjectItemCaseSensitive(item, "segments");
+    if (sgs) {
+        int ns = cJSON_IsArray(sgs) ? cJSON_GetArraySize(sgs) : -1;
+        if (ns < 0 || ns > BC_DESIGN_MAX_SEGMENTS)
+            return bc_error(BC_ERR_PARSE, "mold.segments: expected an array of 0 to %d segments",
+                            BC_DESIGN_MAX_SEGMENTS);
+        for (int k = 0; k < ns; k++) {
+            const cJSON *sg = cJSON_GetArrayItem(sgs, k);
+            char path[48];
+            snprintf(path, sizeof path, "mold.segments[%d].", k);
+            static const char *const skeys[] = {"from", "to", "cast", NULL};
+            key_set sk = {NULL, 0, skeys};
+            if (!cJSON_IsObject(sg))
+                return bc_error(BC_ERR_PARSE, "mold.segments[%d]: expected an object", k);
+            cJSON_ArrayForEach(child, sg)
+            {
+                if (!key_known(&sk, child->string))
+                    return unknown_key(path, &sk, child->string);
+            }
+            bc_design_segment *seg = &dm->segments[k];
+            double *dst[2] = {&seg->from, &seg->to};
+            for (int i = 0; i < 2; i++) {
+                const cJSON *x = cJSON_GetObjectItemCaseSensitive(sg, skeys[i]);
+                if (!x)
+                    return bc_error(BC_ERR_INVALID, "mold.segments[%d]: needs \"%s\"", k, skeys[i]);
+                if ((s = read_quantity(path, skeys[i], "length", x, dst[i])))
+                    return s;
+            }
+            if (!(seg->to > seg->from) || !(seg->from >= 0) ||
+                (k > 0 && seg->from < dm->segments[k - 1].to))
+                return bc_error(BC_ERR_INVALID,
+                                "mold.segments[%d]: from = %g m, to = %g m: must have from < to, "
+                                "from >= 0 and not overlap the segment before",
+                                k, seg->from, seg->to);
+            /* the keys it sets: read into a recipe of NaNs */
+            memset(&seg->over, 0, sizeof seg->over);
+            for (size_t i = 0; i < COUNT(k_cast_fields); i++) {
+                double nan = NAN;
+                memcpy((char *)&seg->over + k_cast_fields[i].offset, &nan, sizeof nan);
+            }
+            seg->over.drive = -1;
+            const cJSON *c = cJSON_GetObjectItemCaseSensitive(sg, "cast");
+            if (!c)
+                return bc_error(BC_ERR_INVALID, "mold.segments[%d]: needs \"cast\" (its recipe)",
+                                k);
+            if ((s = read_cast(c, &seg->over)))
+                return bc_error_context(s, path);
+        }
+        dm->nsegments = ns;
+    }
     return BC_OK;
+}
+
+void bc_design_segment_cast(const bc_design_segment *seg, const bc_cast_def *base, bc_cast_def *out)
+{
+    *out = *base;
+    for (size_t i = 0; i < COUNT(k_cast_fields); i++) {
+        double v;
+        memcpy(&v, (const char *)&seg->over + k_cast_fields[i].offset, sizeof v);
+        if (!isnan(v))
+            memcpy((char *)out + k_cast_fields[i].offset, &v, sizeof v);
+    }
+    if (seg->over.drive >= 0)
+        out->drive = seg->over.drive;
 }
 
 bc_mold_def bc_design_mold(bc_design *d)
@@ -646,7 +709,15 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
         bc_mold *m = NULL;
         if ((s = bc_mold_create(&md, &m)))
             goto fail;
+        double L = bc_mold_length(m);
         bc_mold_destroy(m);
+        for (int k = 0; k < out->mold.nsegments; k++)
+            if (out->mold.segments[k].to > L * (1 + 1e-12)) {
+                s = bc_error(BC_ERR_INVALID,
+                             "mold.segments[%d]: to = %g m: beyond the mold's length, %g m", k,
+                             out->mold.segments[k].to, L);
+                goto fail;
+            }
         out->has_mold = 1;
     }
     goto done;
@@ -763,6 +834,23 @@ char *bc_design_to_json(const bc_design *d)
                     cJSON_AddItemToArray(pts, cJSON_CreateDoubleArray(P + 3 * j, 3));
             }
             cJSON_AddItemToArray(pa, po);
+        }
+        if (dm->nsegments > 0) {
+            cJSON *sa = cJSON_AddArrayToObject(mo, "segments");
+            for (int k = 0; k < dm->nsegments; k++) {
+                const bc_design_segment *sg = &dm->segments[k];
+                cJSON *so = cJSON_CreateObject();
+                cJSON_AddNumberToObject(so, "from", sg->from);
+                cJSON_AddNumberToObject(so, "to", sg->to);
+                cJSON *co = cJSON_AddObjectToObject(so, "cast");
+                for (size_t i = 0; i < COUNT(k_cast_fields); i++) {
+                    double v;
+                    memcpy(&v, (const char *)&sg->over + k_cast_fields[i].offset, sizeof v);
+                    if (!isnan(v))
+                        cJSON_AddNumberToObject(co, k_cast_fields[i].key, v);
+                }
+                cJSON_AddItemToArray(sa, so);
+            }
         }
         if (dm->def.nturns > 0) {
             cJSON *ta = cJSON_AddArrayToObject(mo, "turns");

@@ -581,25 +581,6 @@ int bc_mold_frame(const bc_mold *m, double s, double x[3], double F[9])
     return BC_OK;
 }
 
-/* The axial vector of log(Q), Q a rotation by less than pi. */
-static int log_so3(const double Q[9], double phi[3])
-{
-    double tr = Q[0] + Q[4] + Q[8], c = 0.5 * (tr - 1);
-    if (c > 1)
-        c = 1;
-    if (c < -1)
-        c = -1;
-    double th = acos(c);
-    double v[3] = {0.5 * (Q[7] - Q[5]), 0.5 * (Q[2] - Q[6]), 0.5 * (Q[3] - Q[1])};
-    double sn = sin(th);
-    double f = th < 1e-6 ? 1.0 + th * th / 6.0 : th / sn;
-    if (th > 2.0)
-        return -1;
-    for (int i = 0; i < 3; i++)
-        phi[i] = f * v[i];
-    return 0;
-}
-
 int bc_mold_rod(const bc_mold *m, bc_rod_def *def, double *intrinsic)
 {
     if (!m || !def || !intrinsic)
@@ -621,7 +602,8 @@ int bc_mold_rod(const bc_mold *m, bc_rod_def *def, double *intrinsic)
         if ((s = bc_mold_frame(m, sa, x, Fa)) || (s = bc_mold_frame(m, sb, x, Fb)))
             return s;
         rod_mulT(Fa, Fb, Q);
-        if (log_so3(Q, phi))
+        rod_logm(Q, phi);
+        if (sqrt(phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2]) > 2.0)
             return bc_error(BC_ERR_INVALID,
                             "mold rod: the mold turns by more than 2 rad between s = %g and %g "
                             "m: more segments than %d",

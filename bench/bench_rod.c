@@ -11,6 +11,8 @@
  *     and 3D, target 100 ms;
  *   trace_curve_*: the same range traced through every fold (bc_rod_trace), unstable
  *     branches included: the bifurcation diagram, no target.
+ *   dynamics_step_100_3d: one backward-Euler step of the muscle (3D, kappa_n L = 5, drag),
+ *     the mean over 200 steps of 1 ms from rest, target "well under" 1 ms: 1 ms;
  *   n100000: a 10^5-segment rod (the cantilever, 3D), create + solve, with the memory the
  *     rod holds (bc_rod_get_info: bytes + factor_bytes) and the process's peak resident set
  *     (getrusage ru_maxrss); target 1 s (the 1 ms of 100 segments, linear in N).
@@ -34,10 +36,7 @@
 static bc_rod_point g_pts[4096];
 static const char *g_only; /* run only the cases whose name contains it (NULL: all) */
 
-static int skip(const char *name)
-{
-    return g_only && !strstr(name, g_only);
-}
+static int skip(const char *name) { return g_only && !strstr(name, g_only); }
 
 static double now(void)
 {
@@ -87,8 +86,7 @@ static void fail(const char *name, const char *what)
 }
 
 /* create + solve at p (the definition's parameter), best of reps. */
-static void bench_static(const char *name, const bc_rod_def *d, double p, double target,
-                         int reps)
+static void bench_static(const char *name, const bc_rod_def *d, double p, double target, int reps)
 {
     if (skip(name))
         return;
@@ -142,8 +140,7 @@ static void bench_curve(const char *name, const bc_rod_def *d, double k_max, int
         double t = now() - t0;
         if (s != BC_OK) {
             /* reported, not fatal: the row says how far the curve got */
-            fprintf(stderr, "%s: trace failed after %d points: %s\n", name, count,
-                    bc_last_error());
+            fprintf(stderr, "%s: trace failed after %d points: %s\n", name, count, bc_last_error());
             failed = 1;
         }
         if (t < best)
@@ -168,6 +165,45 @@ static void bench_curve(const char *name, const bc_rod_def *d, double k_max, int
            best, iterations, best / target, count, info.bytes, info.factor_bytes, max_rss_kb());
 }
 
+static double curl(double t, void *ctx)
+{
+    (void)t, (void)ctx;
+    return 5 / 0.32;
+}
+
+/* Steps of the muscle's motion from rest after the natural curvature is switched on. */
+static void bench_dynamics(const char *name, int reps)
+{
+    if (skip(name))
+        return;
+    bc_rod_def d = muscle(100, 0, 0);
+    double best = 1e30;
+    int its = 0, steps = 0;
+    for (int k = 0; k < reps; k++) {
+        bc_rod *r = NULL;
+        if (bc_rod_create(&d, &r) != BC_OK || bc_rod_solve(r, 0.0, NULL, NULL) != BC_OK)
+            fail(name, "create");
+        bc_rod_dynamics dy = bc_rod_dynamics_default();
+        dy.mass_per_length = 3e-3; /* the VPS-16 tube, kg/m */
+        dy.drag_normal = dy.drag_tangent = 1e-3;
+        dy.dt_initial = dy.dt_min = dy.dt_max = 1e-3;
+        if (bc_rod_dynamics_start(r, &dy) != BC_OK)
+            fail(name, "start");
+        bc_rod_stats st;
+        double t0 = now();
+        if (bc_rod_advance(r, 0.2, curl, NULL, &st) != BC_OK)
+            fail(name, "advance");
+        double t = (now() - t0) / st.steps;
+        if (t < best)
+            best = t;
+        its = st.iterations;
+        steps = st.steps;
+        bc_rod_destroy(r);
+    }
+    printf("%s,%d,%.6f,%d,%.4f,%d,0,0,%ld\n", name, d.segments, best, its, best / 1e-3, steps,
+           max_rss_kb());
+}
+
 int main(int argc, char **argv)
 {
     int reps = argc > 1 ? atoi(argv[1]) : 5;
@@ -189,6 +225,7 @@ int main(int argc, char **argv)
     bench_curve("hang_curve_100_3d", &d, 40 / d.length, 100, 0.1, reps, 0);
     d = muscle(100, 1, 1);
     bench_curve("trace_curve_100_planar", &d, 40 / d.length, 100, 0.1, 1, 1);
+    bench_dynamics("dynamics_step_100_3d", reps);
     d = cantilever(100000, 0);
     bench_static("n100000_cantilever_w10_3d", &d, 0.0, 1.0, reps > 2 ? 2 : 1);
     (void)PI;

@@ -65,22 +65,22 @@ typedef enum bc_rod_param {
 } bc_rod_param;
 
 typedef struct bc_rod_def {
-    double length;              ///< L [m], typ. 0.32
-    int segments;               ///< N, typ. 100 (2..10^7)
-    double bending_stiffness;   ///< B1 = E I about d1 [N m^2], typ. 4.4e-4 (> 0); also the
-                                ///< scale of the default penalties and tolerances
-    double bending_stiffness_2; ///< B2 about d2 [N m^2], the axis of the bend at
-                                ///< bend_angle = 0; NaN: B1, typ. NaN
-    double twist_stiffness;     ///< C = G J [N m^2]; NaN: 2 B1 / 3 (solid round section,
-                                ///< incompressible: G J = (E / 3) 2 I), typ. NaN
-    double stretch_stiffness;   ///< EA [N]; NaN: 1e7 B1 / L^2 (the Kirchhoff limit), typ. NaN
-    double shear_stiffness;     ///< GA [N]; NaN: EA / 3, typ. NaN
-    double weight_per_length;   ///< net weight w (weight minus buoyancy) [N/m], typ. 0.05
-    double gravity[3];          ///< unit direction of the weight [-], typ. (0, -1, 0)
-    double kappa_n;             ///< natural curvature from the pressure [1/m], typ. 0
-    double bend_angle;          ///< beta: direction of the bend in the section [rad], typ. 0
-    double intrinsic_curvature[3]; ///< pressure-free natural strain (curved molds), material
-                                   ///< components (bend d1, bend d2, twist) [1/m], typ. 0
+    double length;                   ///< L [m], typ. 0.32
+    int segments;                    ///< N, typ. 100 (2..10^7)
+    double bending_stiffness;        ///< B1 = E I about d1 [N m^2], typ. 4.4e-4 (> 0); also the
+                                     ///< scale of the default penalties and tolerances
+    double bending_stiffness_2;      ///< B2 about d2 [N m^2], the axis of the bend at
+                                     ///< bend_angle = 0; NaN: B1, typ. NaN
+    double twist_stiffness;          ///< C = G J [N m^2]; NaN: 2 B1 / 3 (solid round section,
+                                     ///< incompressible: G J = (E / 3) 2 I), typ. NaN
+    double stretch_stiffness;        ///< EA [N]; NaN: 1e7 B1 / L^2 (the Kirchhoff limit), typ. NaN
+    double shear_stiffness;          ///< GA [N]; NaN: EA / 3, typ. NaN
+    double weight_per_length;        ///< net weight w (weight minus buoyancy) [N/m], typ. 0.05
+    double gravity[3];               ///< unit direction of the weight [-], typ. (0, -1, 0)
+    double kappa_n;                  ///< natural curvature from the pressure [1/m], typ. 0
+    double bend_angle;               ///< beta: direction of the bend in the section [rad], typ. 0
+    double intrinsic_curvature[3];   ///< pressure-free natural strain (curved molds), material
+                                     ///< components (bend d1, bend d2, twist) [1/m], typ. 0
     const double *curvature_profile; ///< optional, N + 1 factors multiplying kappa_n at the
                                      ///< nodes (local membrane), NULL: 1 everywhere
     const double *intrinsic_profile; ///< optional, 3 (N + 1) values: the pressure-free natural
@@ -90,43 +90,43 @@ typedef struct bc_rod_def {
                                      ///< nodes (a section varying along the rod), NULL: 1
     const double *weight_profile;    ///< optional, N + 1 factors multiplying the weight per
                                      ///< length at the nodes, NULL: 1
-    double origin[3];           ///< position of the start [m], typ. (0, 0, 0)
-    double tangent[3];          ///< d3 at the start [-], typ. (1, 0, 0)
-    double normal[3];           ///< d1 at the start [-] (orthogonalised), typ. (0, 1, 0)
-    int start;                  ///< bc_rod_end at s = 0, typ. BC_ROD_CLAMPED
-    int clamp;                  ///< bc_rod_clamp, typ. BC_ROD_CLAMP_HALF_CELL
-    int end;                    ///< bc_rod_end at s = L, typ. BC_ROD_FREE
-    double end_position[3];     ///< held position of the end (pinned, clamped, end_fix) [m]
-    double end_tangent[3];      ///< d3 of a clamped end [-]
-    double end_normal[3];       ///< d1 of a clamped end [-]
-    int end_fix[3];             ///< with end = FREE: 1 holds that coordinate of the end at
-                                ///< end_position (a controlled displacement), typ. 0
-    double end_force[3];        ///< dead force at the end [N], typ. 0
-    double end_moment[3];       ///< dead moment at the end [N m], typ. 0
-    int planar;                 ///< 1: motion restricted to the plane (see above), typ. 0
-    int plane_contact;          ///< 1: a rigid frictionless plane (on every node not held), typ. 0
-    double plane_point[3];      ///< a point of the plane [m]
-    double plane_normal[3];     ///< its normal, pointing to the allowed side [-]
-    double plane_stiffness;     ///< penalty k [N/m per node]: energy (k/2) s(d)^2, s a
-                                ///< softplus of the overlap d of width 1e-10 L (smooth, and
-                                ///< (k/2) d^2 beyond); NaN: 1e6 B1 / L^3, typ. NaN
-    int self_contact;           ///< 1: self-contact between distant parts, typ. 0
-    double tube_radius;         ///< radius of the tube for self-contact (and the plane: the
-                                ///< centerline keeps this distance) [m], typ. 1.6e-3
-    double contact_stiffness;   ///< self-contact penalty k [N/m]: energy (k/2) s(d)^2 for an
-                                ///< overlap d of the tubes, s a softplus of width 1e-2 a
-                                ///< (the tubes touch softly, within about 1% of a);
-                                ///< NaN: 100 (B/L^2 + w L + |F|) / a, an overlap of 1% of a
-                                ///< under that force
-    int param;                  ///< bc_rod_param of continuation, typ. BC_ROD_PARAM_CURVATURE
-    double param_direction[3];  ///< direction of END_FORCE and END_POSITION [-]
-    double tolerance;           ///< Newton: max |gradient| scaled by F L (forces by F), F =
-                                ///< B / L^2 + w L + |end force| [-], typ. 1e-9
-    int max_iterations;         ///< Newton iterations per step, typ. 40
-    double step_initial;        ///< first arclength step (scaled norm) [-], typ. 0.05
-    double step_min;            ///< smallest, typ. 1e-8
-    double step_max;            ///< largest, typ. 0.5
-    int max_steps;              ///< continuation steps per call, typ. 100000
+    double origin[3];                ///< position of the start [m], typ. (0, 0, 0)
+    double tangent[3];               ///< d3 at the start [-], typ. (1, 0, 0)
+    double normal[3];                ///< d1 at the start [-] (orthogonalised), typ. (0, 1, 0)
+    int start;                       ///< bc_rod_end at s = 0, typ. BC_ROD_CLAMPED
+    int clamp;                       ///< bc_rod_clamp, typ. BC_ROD_CLAMP_HALF_CELL
+    int end;                         ///< bc_rod_end at s = L, typ. BC_ROD_FREE
+    double end_position[3];          ///< held position of the end (pinned, clamped, end_fix) [m]
+    double end_tangent[3];           ///< d3 of a clamped end [-]
+    double end_normal[3];            ///< d1 of a clamped end [-]
+    int end_fix[3];                  ///< with end = FREE: 1 holds that coordinate of the end at
+                                     ///< end_position (a controlled displacement), typ. 0
+    double end_force[3];             ///< dead force at the end [N], typ. 0
+    double end_moment[3];            ///< dead moment at the end [N m], typ. 0
+    int planar;                      ///< 1: motion restricted to the plane (see above), typ. 0
+    int plane_contact;         ///< 1: a rigid frictionless plane (on every node not held), typ. 0
+    double plane_point[3];     ///< a point of the plane [m]
+    double plane_normal[3];    ///< its normal, pointing to the allowed side [-]
+    double plane_stiffness;    ///< penalty k [N/m per node]: energy (k/2) s(d)^2, s a
+                               ///< softplus of the overlap d of width 1e-10 L (smooth, and
+                               ///< (k/2) d^2 beyond); NaN: 1e6 B1 / L^3, typ. NaN
+    int self_contact;          ///< 1: self-contact between distant parts, typ. 0
+    double tube_radius;        ///< radius of the tube for self-contact (and the plane: the
+                               ///< centerline keeps this distance) [m], typ. 1.6e-3
+    double contact_stiffness;  ///< self-contact penalty k [N/m]: energy (k/2) s(d)^2 for an
+                               ///< overlap d of the tubes, s a softplus of width 1e-2 a
+                               ///< (the tubes touch softly, within about 1% of a);
+                               ///< NaN: 100 (B/L^2 + w L + |F|) / a, an overlap of 1% of a
+                               ///< under that force
+    int param;                 ///< bc_rod_param of continuation, typ. BC_ROD_PARAM_CURVATURE
+    double param_direction[3]; ///< direction of END_FORCE and END_POSITION [-]
+    double tolerance;          ///< Newton: max |gradient| scaled by F L (forces by F), F =
+                               ///< B / L^2 + w L + |end force| [-], typ. 1e-9
+    int max_iterations;        ///< Newton iterations per step, typ. 40
+    double step_initial;       ///< first arclength step (scaled norm) [-], typ. 0.05
+    double step_min;           ///< smallest, typ. 1e-8
+    double step_max;           ///< largest, typ. 0.5
+    int max_steps;             ///< continuation steps per call, typ. 100000
 } bc_rod_def;
 
 bc_rod_def bc_rod_def_default(void);
@@ -164,13 +164,13 @@ typedef struct bc_rod_point {
 } bc_rod_point;
 
 typedef struct bc_rod_stats {
-    int iterations;         ///< Newton iterations in total
-    int steps;              ///< accepted continuation steps
-    int rejected;           ///< rejected (shortened) steps
-    int folds;              ///< turning points passed
-    double residual;        ///< last scaled residual
-    double time_s;          ///< wall-clock time [s]
-    int status;             ///< the returned status
+    int iterations;  ///< Newton iterations in total
+    int steps;       ///< accepted continuation steps
+    int rejected;    ///< rejected (shortened) steps
+    int folds;       ///< turning points passed
+    double residual; ///< last scaled residual
+    double time_s;   ///< wall-clock time [s]
+    int status;      ///< the returned status
 } bc_rod_stats;
 
 /* Create from a definition: validated, every offending field named. The rod starts in
@@ -192,8 +192,8 @@ int bc_rod_solve(bc_rod *rod, double p, bc_rod_point *point, bc_rod_stats *stats
  * equilibrium at the next value (a descent of the potential from the fold); then on. One
  * stable point per value (after a fold point where one was met), up to max_out. The
  * hysteresis of the paper's muscles comes from running the values up, then down. */
-int bc_rod_sweep(bc_rod *rod, const double *values, int n_values, int max_out,
-                 bc_rod_point *out, int *count, bc_rod_stats *stats);
+int bc_rod_sweep(bc_rod *rod, const double *values, int n_values, int max_out, bc_rod_point *out,
+                 int *count, bc_rod_stats *stats);
 
 /* Trace the branch from the current state with pseudo-arclength, through folds (where the
  * parameter turns back), until the parameter reaches values[n_values - 1]. values are
@@ -202,8 +202,8 @@ int bc_rod_sweep(bc_rod *rod, const double *values, int n_values, int max_out,
  * state if it equals values[0], and at each fold (fold = 1), in the order met, up to
  * max_out points. *count is the number recorded; stats->folds the folds passed.
  * BC_ERR_NO_CONVERGENCE keeps what was recorded. */
-int bc_rod_trace(bc_rod *rod, const double *values, int n_values, int max_out,
-                 bc_rod_point *out, int *count, bc_rod_stats *stats);
+int bc_rod_trace(bc_rod *rod, const double *values, int n_values, int max_out, bc_rod_point *out,
+                 int *count, bc_rod_stats *stats);
 
 /* Switch the continuation parameter (bc_rod_param, with its direction for END_FORCE and
  * END_POSITION); the current value becomes 0 for END_FORCE and END_POSITION (a force or a
@@ -238,12 +238,57 @@ int bc_rod_set_state(bc_rod *rod, const double *xyz, const double *r9);
 
 /* Size of the problem and memory held. */
 typedef struct bc_rod_info {
-    int nodes;              ///< N + 1
-    int unknowns;           ///< free degrees of freedom
-    size_t bytes;           ///< memory held by the rod (without CHOLMOD's factor)
-    size_t factor_bytes;    ///< CHOLMOD's factor and workspace
+    int nodes;           ///< N + 1
+    int unknowns;        ///< free degrees of freedom
+    size_t bytes;        ///< memory held by the rod (without CHOLMOD's factor)
+    size_t factor_bytes; ///< CHOLMOD's factor and workspace
 } bc_rod_info;
 int bc_rod_get_info(const bc_rod *rod, bc_rod_info *info);
+
+/* ---- Dynamics: backward Euler on the incremental potential.
+ * A step of length dt from (x^n, R^n) with velocities v^n, angular velocities w^n
+ * (material) minimises, by the statics' Newton with the exact Hessian of V,
+ *   V(q) + sum_j m_j |x_j - x_j^n - dt v_j^n|^2 / (2 dt^2)
+ *        + sum_s J_s |log((R_s^n exp(dt [w_s^n]))^T R_s)|^2 / (2 dt^2)
+ *        + sum_j (x_j - x_j^n)^T C_j (x_j - x_j^n) / (2 dt),
+ * V the rod's potential at the parameter's value at t + dt (def.param: kappa_n for a
+ * pressure program), m_j = mu h the lumped masses (h/2 at the ends), J_s = j h the
+ * segments' rotary inertia (isotropic), C_j = h (c_t t t^T + c_n (I - t t^T)) the drag of
+ * resistive force theory with the tangent of the step's start; then v^{n+1} = (x^{n+1} -
+ * x^n) / dt, w^{n+1} = log(R^{n T} R^{n+1}) / dt. Unconditionally stable and dissipative
+ * (its numerical damping of a mode of frequency omega is about omega^2 dt / 2 per unit
+ * time), first order; contact as in statics. The step adapts: halved when Newton fails,
+ * x1.5 after a step of 3 iterations or fewer, x0.7 after 8 or more, within dt_min..dt_max. */
+typedef struct bc_rod_dynamics {
+    double mass_per_length; ///< mu [kg/m] (> 0)
+    double rotary_inertia;  ///< j per length [kg m]; NaN: mu (a/2)^2, a the tube radius (a
+                            ///< solid rod's), or mu (L/1000)^2 without one
+    double drag_normal;     ///< c_n [N s / m^2] (>= 0), typ. 4 pi eta / (ln(L/a) + 1/2)
+    double drag_tangent;    ///< c_t [N s / m^2] (>= 0), typ. 2 pi eta / (ln(L/a) - 1/2)
+    double dt_initial;      ///< first step [s] (> 0)
+    double dt_min, dt_max;  ///< [s], dt_min <= dt_initial <= dt_max
+} bc_rod_dynamics;
+
+bc_rod_dynamics bc_rod_dynamics_default(void);
+
+/* Start the dynamics at time 0 from the current state (the loads switched on first, as a
+ * solve does), at rest. */
+int bc_rod_dynamics_start(bc_rod *rod, const bc_rod_dynamics *dyn);
+
+/* The continuation parameter's value (def.param: kappa_n [1/m], an end force [N], an end
+ * displacement [m]) at time t [s]: the loading program. */
+typedef double (*bc_rod_program)(double t, void *context);
+
+/* Advance to t_end [s] (> the current time); the parameter follows program (NULL: held).
+ * stats: the steps taken and rejected, the Newton iterations, the last step in time_s'
+ * place... time_s is the wall-clock time. On failure (a step below dt_min) the state is
+ * the last accepted one. */
+int bc_rod_advance(bc_rod *rod, double t_end, bc_rod_program program, void *context,
+                   bc_rod_stats *stats);
+
+/* The dynamics' time [s], kinetic energy and the rod's potential [J] (strain, weight,
+ * loads, penalties), and the last step [s]; any pointer may be NULL. */
+int bc_rod_dynamics_state(bc_rod *rod, double *t, double *kinetic, double *potential, double *dt);
 
 #ifdef __cplusplus
 }

@@ -466,6 +466,7 @@ void bc_rod_destroy(bc_rod *r)
     if (!r)
         return;
     rod_sparse_free(r);
+    rod_dynamics_free(r);
     if (r->A)
         cholmod_free_sparse(&r->A, &r->cm);
     if (r->rhs)

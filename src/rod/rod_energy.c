@@ -377,8 +377,8 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         double P[9], M[9], wq = 0;
         for (int i = 0; i < 3; i++)
             for (int q = 0; q < 3; q++) {
-                P[3 * i + q] = W[3 * i] * Q[3 * q] + W[3 * i + 1] * Q[3 * q + 1] +
-                               W[3 * i + 2] * Q[3 * q + 2];
+                P[3 * i + q] =
+                    W[3 * i] * Q[3 * q] + W[3 * i + 1] * Q[3 * q + 1] + W[3 * i + 2] * Q[3 * q + 2];
                 M[3 * q + i] = Q[q] * W[i] + Q[3 + q] * W[3 + i] + Q[6 + q] * W[6 + i];
                 wq += W[3 * i + q] * Q[3 * i + q];
             }
@@ -749,8 +749,12 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
             V += node_segment(r, i, k, g, want_hess);
             V += node_segment(r, k, i, g, want_hess);
         }
+    if (r->dyn_active)
+        V += rod_dynamics_terms(r, g, want_hess);
     return E + V;
 }
+
+void rod_add_block(bc_rod *r, int I0, int J0, const double M[9]) { scatter(r, I0, 3, J0, 3, M, 3); }
 
 /* The moments [N m] that the start's clamp frame and a clamped end's frame exert on the
  * rod (spatial): the gradient of their half-cell bending terms with respect to a rotation

@@ -132,11 +132,20 @@ struct bc_rod {
     /* dg/dp, assembled alongside the gradient when gpar_mode is a parameter (-1: not):
      * explicit terms, and the Hessian's coupling to held DOFs moving at the rates hrate. */
     int gpar_mode;
-    int gpar_hold; /* hrate has a nonzero entry: the Hessian goes through scatter() */
-    double *gpar;  /* [ndof] */
+    int gpar_hold;  /* hrate has a nonzero entry: the Hessian goes through scatter() */
+    double *gpar;   /* [ndof] */
     int gpar_param; /* gpar holds dg/dp for this parameter at the (fresh) state, -1: not */
-    double *hrate; /* [ndof], nonzero on held end DOFs that move with the parameter */
-    double *tan_b; /* tangent at the end of a step */
+    double *hrate;  /* [ndof], nonzero on held end DOFs that move with the parameter */
+    /* Dynamics (rod_dynamics.c): the incremental potential's data, its terms in the
+     * assembly while dyn_active. */
+    int dyn_on, dyn_active;
+    double dyn_t, dyn_dt, dyn_step; /* time, the step being taken, the next step */
+    double dyn_mu, dyn_j, dyn_cn, dyn_ct, dyn_dtmin, dyn_dtmax;
+    double *dyn_v, *dyn_w;   /* velocities [3 (n + 1)], angular velocities [3 n] */
+    double *dyn_x0, *dyn_R0; /* the step's start */
+    double *dyn_xp, *dyn_Rp; /* the predicted (inertial) state */
+    double *dyn_T;           /* tangents at the step's start [3 (n + 1)] */
+    double *tan_b;           /* tangent at the end of a step */
     double tan_p, tan_p_b;
     double ds_last; /* the last arclength step of a trace (0: none yet) */
     int fresh;      /* the state is converged and factored, untouched since */
@@ -171,6 +180,17 @@ int rod_sparse_factor(bc_rod *r);
 void rod_sparse_solve(bc_rod *r, const double *b, double *x);
 void rod_sparse_free(bc_rod *r);
 size_t rod_sparse_bytes(const bc_rod *r);
+
+/* The dynamics' terms of the current state (rod_dynamics.c), added by rod_assemble while
+ * r->dyn_active: energy returned, gradient into g, Hessian into A. */
+double rod_dynamics_terms(bc_rod *r, double *g, int want_hess);
+void rod_dynamics_free(bc_rod *r);
+/* Newton at the current parameter from the current state, with the contact pattern kept
+ * up to date (rod_solve.c); the loads switched on first (rod_loaded). */
+int rod_newton(bc_rod *r, int *iterations);
+int rod_loaded(bc_rod *r, bc_rod_stats *st);
+/* Add a 3 x 3 block M (row-major) at raw rows I0.., columns J0.. of the Hessian. */
+void rod_add_block(bc_rod *r, int I0, int J0, const double M[9]);
 
 /* Self-contact candidates of the current state. Returns 1 if the set changed. */
 int rod_contact_search(bc_rod *r);

@@ -1385,6 +1385,23 @@ static int stats_end(bc_rod_stats *st, int s, const bc_rod *r)
     return s;
 }
 
+int rod_loaded(bc_rod *r, bc_rod_stats *st) { return ensure_loaded(r, st, 1); }
+
+int rod_newton(bc_rod *r, int *iterations)
+{
+    int s;
+    corrector fixed = {0, NULL, 0, 0, 0, 0};
+    for (int tries = 0; tries < 3; tries++) {
+        if ((s = update_contacts(r)) || (s = correct(r, r->def.param, &fixed, iterations)))
+            return s;
+        if (!contacts_missing(r))
+            return BC_OK;
+        if ((s = rod_build_pattern(r)))
+            return s;
+    }
+    return bc_error(BC_ERR_NO_CONVERGENCE, "rod: contacts kept appearing outside the pattern");
+}
+
 int bc_rod_solve(bc_rod *r, double p, bc_rod_point *point, bc_rod_stats *stats)
 {
     bc_rod_stats local;

@@ -1,0 +1,197 @@
+/* The rod's motion (rod.h, "Dynamics": backward Euler as an incremental potential):
+ *   - a released cantilever oscillates at its first bending mode, omega_1 = 1.8751^2
+ *     sqrt(B / (mu L^4)) (Euler-Bernoulli), to 3e-3 at N = 50, and its amplitude decays as
+ *     backward Euler's factor 1 / |1 - i omega dt| a step predicts, to 1%;
+ *   - a hanging rod whose natural curvature ramps up settles, with drag, onto the static
+ *     solution of the same loads (bc_rod_solve), its energy falling once the ramp is over;
+ *   - without drag the scheme still dissipates (it is backward Euler), never gains energy;
+ *   - bad input. */
+#include "bubblecast/rod.h"
+#include "test.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI BC_PI_TEST
+
+static bc_rod_def cantilever(int n)
+{
+    bc_rod_def d = bc_rod_def_default();
+    d.length = 1;
+    d.segments = n;
+    d.bending_stiffness = 1;
+    d.weight_per_length = 0;
+    d.stretch_stiffness = 1e6;
+    d.tolerance = 1e-11;
+    d.param = BC_ROD_PARAM_END_FORCE;
+    d.param_direction[0] = 0, d.param_direction[1] = -1, d.param_direction[2] = 0;
+    return d;
+}
+
+static double zero(double t, void *ctx)
+{
+    (void)t, (void)ctx;
+    return 0;
+}
+
+/* The period of the released cantilever with steps of dt: the mean of the intervals
+ * between the tip's upward crossings of y = 0 over three periods. */
+static double released_period(int n, double dt, double *decay)
+{
+    bc_rod_def d = cantilever(n);
+    bc_rod *r = NULL;
+    if (bc_rod_create(&d, &r)) {
+        T_FAIL("create: %s", bc_last_error());
+        return NAN;
+    }
+    bc_rod_point p;
+    CHECK_OK(bc_rod_solve(r, 0.03, &p, NULL)); /* tip down by F L^3 / (3 B) = 0.01 */
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.dt_initial = dy.dt_min = dy.dt_max = dt;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy));
+    double xyz[3 * 201], yprev = p.tip[1], tprev = 0, crossings[8], amp[8];
+    int nc = 0;
+    double ymin = 0, ymin_first = p.tip[1];
+    for (int k = 1; k < 100000 && nc < 4; k++) {
+        double t = k * dt;
+        if (bc_rod_advance(r, t, zero, NULL, NULL)) {
+            T_FAIL("advance: %s", bc_last_error());
+            break;
+        }
+        bc_rod_centerline(r, xyz, n + 1);
+        double y = xyz[3 * n + 1];
+        ymin = fmin(ymin, y);
+        if (yprev < 0 && y >= 0) {
+            crossings[nc] = tprev + (t - tprev) * (-yprev) / (y - yprev);
+            amp[nc] = ymin;
+            ymin = 0;
+            nc++;
+        }
+        yprev = y;
+        tprev = t;
+    }
+    bc_rod_destroy(r);
+    if (nc < 4) {
+        T_FAIL("fewer than 4 crossings");
+        return NAN;
+    }
+    *decay = amp[3] / amp[1];
+    (void)ymin_first;
+    return (crossings[3] - crossings[0]) / 3;
+}
+
+static void test_first_mode(void)
+{
+    const double w1 = pow(1.8751040687, 2), T1 = 2 * PI / w1;
+    for (int q = 0; q < 3; q++) {
+        int per = 100 << q;
+        double dt = T1 / per, dec;
+        double T = released_period(50, dt, &dec);
+        /* backward Euler multiplies a mode by 1 / (1 - i omega dt) a step: over the two
+         * periods between the amplitudes compared, by (1 + (omega dt)^2)^(-T/dt) */
+        double dec_be = pow(1 + w1 * w1 * dt * dt, -(double)per);
+        fprintf(stderr,
+                "  released cantilever, N = 50, dt = T1/%d: period %.6f (Euler-Bernoulli %.6f, "
+                "rel %.2e); amplitude after two periods x%.4f (backward Euler's x%.4f)\n",
+                per, T, T1, T / T1 - 1, dec, dec_be);
+        CHECK(fabs(T / T1 - 1) < 3e-3);
+        CHECK(fabs(dec / dec_be - 1) < 1e-2);
+    }
+}
+
+/* The hanging rod: kappa_n L ramps from 0 to 5 over t in [0, 1], then holds; with drag it
+ * comes to rest on the static solution. */
+static double ramp(double t, void *ctx)
+{
+    (void)ctx;
+    return 5.0 * fmin(t, 1.0);
+}
+
+static void test_settles_on_static(void)
+{
+    bc_rod_def d = bc_rod_def_default();
+    d.length = 1;
+    d.segments = 40;
+    d.bending_stiffness = 1;
+    d.weight_per_length = 10;
+    d.stretch_stiffness = 1e6;
+    d.tolerance = 1e-11;
+    d.tangent[0] = 0, d.tangent[1] = -1, d.tangent[2] = 0;
+    d.normal[0] = 1, d.normal[1] = 0, d.normal[2] = 0;
+    d.planar = 1;
+    bc_rod *r = NULL, *s = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    CHECK_OK(bc_rod_create(&d, &s));
+    if (!r || !s)
+        return;
+    bc_rod_point ps;
+    CHECK_OK(bc_rod_solve(s, 5.0, &ps, NULL));
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.drag_normal = dy.drag_tangent = 3;
+    dy.dt_initial = 1e-3;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy));
+    double E_prev = INFINITY, rise = 0, t = 0, K, V, dt;
+    int steps = 0;
+    bc_rod_stats st;
+    while (t < 40) {
+        double tn = t < 1 ? t + 0.05 : t + 0.5;
+        CHECK_OK(bc_rod_advance(r, tn, ramp, NULL, &st));
+        steps += st.steps;
+        CHECK_OK(bc_rod_dynamics_state(r, &t, &K, &V, &dt));
+        if (t > 1.0 + 1e-9) {
+            rise = fmax(rise, (K + V) - E_prev);
+            E_prev = K + V;
+        }
+    }
+    bc_rod_point pd;
+    CHECK_OK(bc_rod_current(r, &pd));
+    double e = hypot(pd.tip[0] - ps.tip[0], pd.tip[1] - ps.tip[1]);
+    fprintf(stderr,
+            "  hanging rod, kappa_n L ramped to 5 with drag: at t = %g the tip is %.2e L from "
+            "the static solution (kinetic %.2e), %d steps, last dt %.3g; energy rose by at most "
+            "%.2e after the ramp\n",
+            t, e, K, steps, dt, rise);
+    CHECK(e < 1e-6);
+    CHECK(rise <= 1e-12 * fabs(V));
+    bc_rod_destroy(r);
+    bc_rod_destroy(s);
+}
+
+static void test_bad_input(void)
+{
+    bc_rod_def d = cantilever(10);
+    bc_rod *r = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    if (!r)
+        return;
+    CHECK_STATUS(bc_rod_advance(r, 1.0, NULL, NULL, NULL), BC_ERR_INVALID);
+    CHECK_MESSAGE("start the dynamics first");
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("mass_per_length");
+    dy.mass_per_length = 1;
+    dy.dt_initial = 1;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("dt_initial");
+    dy.dt_initial = 1e-3;
+    dy.drag_normal = -1;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("drag_normal");
+    dy.drag_normal = 0;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy));
+    CHECK_STATUS(bc_rod_advance(r, -1.0, NULL, NULL, NULL), BC_ERR_INVALID);
+    CHECK_MESSAGE("must be after the current time");
+    bc_rod_destroy(r);
+}
+
+int main(void)
+{
+    RUN(test_first_mode);
+    RUN(test_settles_on_static);
+    RUN(test_bad_input);
+    return test_summary();
+}

@@ -12,6 +12,20 @@
 #include <stdlib.h>
 #include <string.h>
 
+static const char k_motion_help[] =
+    "motion (backward Euler, adaptive steps; docs/models/rod.md section 12b):\n"
+    "  --motion T          the rod's motion for a time T from rest at P(0), kappa_n\n"
+    "                      following the pressure program; --pressure P0:P1:N gives\n"
+    "                      its ends and N frames (P: 0 to P); prints and writes\n"
+    "                      motion.csv/json, tip_motion, the frames' shapes and VTK\n"
+    "                      centerlines in time\n"
+    "  --program K         ramp (P0 to P1 over T, default), step (P1 from t = 0+),\n"
+    "                      sine (P0 + (P1 - P0)(1 - cos(2 pi t / period))/2), or a\n"
+    "                      CSV file: time_s or time_min, pressure_Pa or pressure_kPa\n"
+    "  --period T          of the sine (default the duration)\n"
+    "  --viscosity ETA     of the surrounding liquid: slender-body drag (default 0);\n"
+    "                      its density (--liquid-density) adds its mass\n";
+
 static void usage(FILE *out)
 {
     fprintf(out,
@@ -26,9 +40,8 @@ static void usage(FILE *out)
             "straight rod, through folds; each point's stability is reported.\n\n"
             "scenarios:\n"
             "  free    clamped horizontally, bending up; no gravity unless --gravity\n"
-            "          (the paper's floating test): tip position and angle; a design\n"
-            "          with a \"mold\" (docs/models/mold.md) is clamped at the mold's start\n"
-            "          instead, curved as cast, bending away from its membrane\n"
+            "          (the paper's floating test): tip position and angle; with a\n"
+            "          design's \"mold\", clamped at its start, curved as cast\n"
             "  block   clamped horizontally, its tip held at its rest height by a plate\n"
             "          (Fig. 3c): force, beside the linear beam's 3 B kappa_n / (2 L)\n"
             "  hang    clamped at the top, hanging under its weight, with self-contact\n"
@@ -75,8 +88,9 @@ static void usage(FILE *out)
             "  --out DIR           write rod.csv, rod.json, the observable's plot (svg, png;\n"
             "                      unstable parts dashed, folds marked), shapes.svg/png,\n"
             "                      centerlines/*.vtk with centerlines.vtk.series (ParaView),\n"
-            "                      and run.json into DIR\n",
+            "                      surface.stl/obj (the last shape) and run.json into DIR\n\n",
             bend_section_options_help, cli_cast_options_help);
+    fputs(k_motion_help, out);
 }
 
 typedef struct rod_options {
@@ -103,6 +117,10 @@ typedef struct rod_options {
     bool planar, gravity;
     cli_format format;
     const char *out_dir;
+    double motion;       ///< --motion: the duration [s], 0: statics
+    const char *program; ///< --program: ramp, step, sine or a CSV file
+    double period;       ///< --period [s] of the sine
+    double viscosity;    ///< --viscosity of the liquid [Pa s], for the drag
 } rod_options;
 
 static const char *const k_flags[] = {"--planar", "--gravity", NULL};
@@ -203,6 +221,18 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
             return CLI_BAD_INPUT;
         if (!(fabs(o->bend_angle) <= 3.141592653589793))
             return cli_error(CLI_BAD_INPUT, "--bend-angle %s: must be in [-pi, pi] rad", v);
+    } else if (cli_option(argc, argv, i, "--motion", &v, &missing)) {
+        NEED("--motion", "a duration, e.g. 2s");
+        s = quantity("--motion", v, "time", "s", 0, true, &o->motion);
+    } else if (cli_option(argc, argv, i, "--program", &v, &missing)) {
+        NEED("--program", "ramp, step, sine or a CSV file of time, pressure");
+        o->program = v;
+    } else if (cli_option(argc, argv, i, "--period", &v, &missing)) {
+        NEED("--period", "a time, e.g. 0.5s");
+        s = quantity("--period", v, "time", "s", 0, true, &o->period);
+    } else if (cli_option(argc, argv, i, "--viscosity", &v, &missing)) {
+        NEED("--viscosity", "of the liquid, e.g. 1mPa.s");
+        s = quantity("--viscosity", v, "viscosity", "Pa s", 0, false, &o->viscosity);
     } else if (strcmp(argv[*i], "--planar") == 0) {
         o->planar = true;
     } else if (strcmp(argv[*i], "--gravity") == 0) {
@@ -464,6 +494,68 @@ static int mold_segments(const rod_options *o, const bend_input *in, rod_setup *
     return CLI_OK;
 }
 
+/* --program: the pressure in time, its ends from --pressure P0:P1 (P: 0 to P). */
+static int make_program(const rod_options *o, rod_program *g)
+{
+    memset(g, 0, sizeof *g);
+    g->duration = o->motion;
+    g->p0 = o->p0;
+    g->p1 = o->p1;
+    g->period = o->period > 0 ? o->period : o->motion;
+    const char *k = o->program ? o->program : "ramp";
+    if (strcmp(k, "ramp") == 0)
+        g->kind = PROG_RAMP;
+    else if (strcmp(k, "step") == 0)
+        g->kind = PROG_STEP;
+    else if (strcmp(k, "sine") == 0)
+        g->kind = PROG_SINE;
+    else {
+        static const cli_column_unit k_tu[] = {{"time_s", 1.0}, {"time_min", 60.0}};
+        static const cli_column_unit k_pu[] = {{"pressure_Pa", 1.0}, {"pressure_kPa", 1e3}};
+        static const cli_column k_t = {"time", k_tu, 2, CLI_NONNEGATIVE};
+        static const cli_column k_p = {"pressure", k_pu, 2, CLI_NONNEGATIVE};
+        cli_table t;
+        int s = cli_read_table(k, &k_t, &k_p, &t);
+        if (s)
+            return s;
+        for (int i = 1; i < t.count; i++)
+            if (!(t.x[i] > t.x[i - 1])) {
+                cli_table_free(&t);
+                return cli_error(CLI_BAD_INPUT, "--program %s: row %d: the times must increase", k,
+                                 i + 1);
+            }
+        g->kind = PROG_TABLE;
+        g->n = t.count;
+        g->t = t.x;
+        g->p = t.y;
+        g->p0 = g->p1 = t.y[0];
+        for (int i = 0; i < t.count; i++)
+            g->p1 = fmax(g->p1, t.y[i]);
+    }
+    if (o->period > 0 && g->kind != PROG_SINE)
+        return cli_error(CLI_BAD_INPUT, "--period goes with --program sine");
+    return CLI_OK;
+}
+
+/* Inertia and drag: the solid's mass and the liquid's added mass (the displaced liquid, a
+ * cylinder's in normal motion) per length; slender-body drag (Gray & Hancock 1955) from
+ * the liquid's viscosity. */
+static bc_rod_dynamics make_dynamics(const rod_options *o, const bc_section *sec,
+                                     const rod_setup *rs, int frames)
+{
+    bc_rod_dynamics d = bc_rod_dynamics_default();
+    double rho = o->design.cast.material.density;
+    d.mass_per_length =
+        rho * sec->solid_area + o->liquid_density * (sec->solid_area + sec->void_area);
+    double lr = log(rs->length / rs->tube_radius);
+    d.drag_normal = 4 * 3.141592653589793 * o->viscosity / (lr + 0.5);
+    d.drag_tangent = lr > 0.5 ? 2 * 3.141592653589793 * o->viscosity / (lr - 0.5) : d.drag_normal;
+    d.dt_max = o->motion / (frames - 1);
+    d.dt_initial = fmin(1e-3 * o->motion, d.dt_max);
+    d.dt_min = 1e-9 * o->motion;
+    return d;
+}
+
 /* The default pressures: up to where the scaling law gives the scenario's kappa_n L, at
  * most kappa_n R = 1 (the law's fitted range), and kappa_n R = 0.2 for the hanging rods,
  * whose coils (radius 1 / kappa_n) must hold the tube of radius R. */
@@ -601,7 +693,73 @@ static cJSON *options_json(const rod_options *o)
         double v[3] = {o->d0, o->d1, o->nd};
         cJSON_AddItemToObject(r, "elongation", cJSON_CreateDoubleArray(v, 3));
     }
+    if (o->motion > 0) {
+        cJSON_AddNumberToObject(r, "motion", o->motion);
+        cJSON_AddStringToObject(r, "program", o->program ? o->program : "ramp");
+        if (o->period > 0)
+            cJSON_AddNumberToObject(r, "period", o->period);
+        cJSON_AddNumberToObject(r, "viscosity", o->viscosity);
+    }
     return r;
+}
+
+/* --motion: the rod's motion under the pressure program. */
+static int run_motion(rod_options *o, int argc, char **argv, const bend_input *in,
+                      const bc_section *sec, const rod_setup *rs)
+{
+    if (o->curvature_given || o->scenario == ROD_PULL || o->elongation_given)
+        return cli_error(CLI_BAD_INPUT, "--motion follows a pressure program: not with "
+                                        "--natural-curvature, --elongation or --scenario pull");
+    if (!o->pressure_given) {
+        if (default_pressures(o, in, &o->p1))
+            return CLI_BAD_INPUT;
+        o->p0 = 0;
+        o->np = 41;
+    } else if (o->np == 1) { /* one pressure: from 0 to it */
+        o->p1 = o->p0;
+        o->p0 = 0;
+        o->np = 41;
+    }
+    int frames = o->np;
+    static rod_program g;
+    int s = make_program(o, &g);
+    if (s)
+        return s;
+    static rod_curvature curv;
+    static rod_run run;
+    static rod_motion mo;
+    memset(&curv, 0, sizeof curv);
+    memset(&run, 0, sizeof run);
+    double want[2] = {fmin(g.p0, g.p1), fmax(g.p0, g.p1)};
+    s = rod_curvature_build(&curv, in, o->model, want[1], want, want[0] < want[1] ? 2 : 1);
+    bc_rod_dynamics dy = make_dynamics(o, sec, rs, frames);
+    if (s == CLI_OK)
+        s = rod_run_motion(rs, &curv, &g, &dy, frames, &mo, &run);
+    if (s == CLI_OK) {
+        rod_report rep = {rs,
+                          &run,
+                          in,
+                          sec,
+                          model_name(o->model),
+                          !isnan(o->bending_stiffness),
+                          !isnan(o->weight_per_length),
+                          false,
+                          o->liquid_density,
+                          in->flags | curv.flags};
+        if (o->out_dir)
+            s = rod_motion_write(o->out_dir, argc, argv, design_json(&o->design), options_json(o),
+                                 &mo, &rep);
+        if (s == CLI_OK)
+            rod_motion_print(o->format, &mo, &rep);
+    }
+    if (g.kind == PROG_TABLE) {
+        free(g.t);
+        free(g.p);
+    }
+    rod_motion_free(&mo);
+    rod_run_free(&run);
+    rod_curvature_free(&curv);
+    return s;
 }
 
 int bc_cmd_rod(int argc, char **argv)
@@ -635,6 +793,12 @@ int bc_cmd_rod(int argc, char **argv)
     if (o.design.has_mold && ((s = mold_setup(&o, &rs, &mold_strain)) ||
                               (s = mold_segments(&o, &in, &rs, &seg_factors))))
         return s;
+    if (o.motion > 0) {
+        s = run_motion(&o, argc, argv, &in, &sec, &rs);
+        free(mold_strain);
+        free(seg_factors);
+        return s;
+    }
     static rod_curvature curv;
     static rod_run run;
     memset(&curv, 0, sizeof curv);

@@ -310,6 +310,14 @@ static void write_csv(FILE *f, const rod_report *r)
     }
 }
 
+static void print_flags(unsigned flags)
+{
+    printf("flags:%s\n", flags ? "" : " none");
+    for (int b = 0; b < bc_flag_count(); b++)
+        if (flags & (1u << b))
+            printf("  %s: %s\n", bc_flag_key(b), bc_flag_text(b));
+}
+
 static void print_table(const rod_report *r)
 {
     const rod_setup *s = r->setup;
@@ -350,10 +358,7 @@ static void print_table(const rod_report *r)
            "error %.3g, moment %.3g\n",
            run->stats.iterations, run->stats.steps, run->stats.rejected, run->stats.time_s,
            run->max_force_balance, run->max_moment_balance);
-    printf("flags:%s\n", r->flags ? "" : " none");
-    for (int b = 0; b < bc_flag_count(); b++)
-        if (r->flags & (1u << b))
-            printf("  %s: %s\n", bc_flag_key(b), bc_flag_text(b));
+    print_flags(r->flags);
 }
 
 void rod_report_print(cli_format format, const rod_report *r)
@@ -502,7 +507,10 @@ static int write_plots(const char *dir, const rod_report *r)
 static void shape_label(const rod_report *r, int k, char *buf, size_t size)
 {
     const rod_run *run = r->run;
-    if (r->setup->scenario == ROD_PULL)
+    if (run->shape_time)
+        snprintf(buf, size, "t = %.3g s, P = %.3g kPa", run->shape_time[k],
+                 run->shape_pressure[k] / 1e3);
+    else if (r->setup->scenario == ROD_PULL)
         snprintf(buf, size, "D = %.3g mm", run->shape_value[k] * 1e3);
     else if (isfinite(run->shape_pressure[k]))
         snprintf(buf, size, "P = %.3g kPa", run->shape_pressure[k] / 1e3);
@@ -647,8 +655,10 @@ static int write_vtk(const char *dir, const rod_report *r)
         char rel[80];
         snprintf(rel, sizeof rel, "centerlines/%s", name);
         cJSON_AddStringToObject(f, "name", rel);
-        /* ParaView's time: the pressure where it is known, else the parameter. */
-        double t = isfinite(run->shape_pressure[k]) && r->setup->scenario != ROD_PULL
+        /* ParaView's time: a motion's time; else the pressure where it is known, else the
+         * parameter. */
+        double t = run->shape_time ? run->shape_time[k]
+                   : isfinite(run->shape_pressure[k]) && r->setup->scenario != ROD_PULL
                        ? run->shape_pressure[k]
                        : run->shape_value[k];
         cJSON_AddNumberToObject(f, "time", t);
@@ -669,6 +679,151 @@ static int write_vtk(const char *dir, const rod_report *r)
     }
     cJSON_Delete(series);
     return s;
+}
+
+/* ---- motion ------------------------------------------------------------------------------ */
+
+static cJSON *motion_json(const rod_motion *mo, const rod_report *r)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "scenario", rod_scenario_name(r->setup->scenario));
+    cJSON_AddStringToObject(j, "model", r->model);
+    cJSON_AddStringToObject(j, "mode", "motion");
+    cJSON_AddItemToObject(j, "rod", rod_json(r));
+    cJSON_AddItemToObject(j, "section", section_json(r));
+    cJSON *d = cJSON_AddObjectToObject(j, "dynamics");
+    cJSON_AddNumberToObject(d, "mass_per_length", mo->mass_per_length);
+    cJSON_AddNumberToObject(d, "drag_normal", mo->drag_normal);
+    cJSON_AddNumberToObject(d, "drag_tangent", mo->drag_tangent);
+    cJSON_AddStringToObject(d, "integrator", "backward Euler, adaptive step");
+    int n = mo->frames;
+    cJSON_AddItemToObject(j, "time", cJSON_CreateDoubleArray(mo->time, n));
+    cJSON_AddItemToObject(j, "pressure", cJSON_CreateDoubleArray(mo->pressure, n));
+    cJSON_AddItemToObject(j, "kappa_n", cJSON_CreateDoubleArray(mo->kappa, n));
+    cJSON *tip = cJSON_AddArrayToObject(j, "tip");
+    for (int f = 0; f < n; f++)
+        cJSON_AddItemToArray(tip, cJSON_CreateDoubleArray(mo->tip + 3 * f, 3));
+    cJSON_AddItemToObject(j, "kinetic_energy", cJSON_CreateDoubleArray(mo->kinetic, n));
+    cJSON_AddItemToObject(j, "potential_energy", cJSON_CreateDoubleArray(mo->potential, n));
+    cJSON *st = cJSON_AddObjectToObject(j, "stats");
+    cJSON_AddNumberToObject(st, "steps", mo->stats.steps);
+    cJSON_AddNumberToObject(st, "rejected", mo->stats.rejected);
+    cJSON_AddNumberToObject(st, "iterations", mo->stats.iterations);
+    cJSON_AddNumberToObject(st, "time_s", mo->stats.time_s);
+    cJSON_AddItemToObject(j, "flags", cli_flags_json(r->flags));
+    return j;
+}
+
+static void motion_csv(FILE *f, const rod_motion *mo)
+{
+    fprintf(f,
+            "time_s,pressure_Pa,kappa_n_1_per_m,tip_x_m,tip_y_m,tip_z_m,kinetic_J,potential_J\n");
+    for (int k = 0; k < mo->frames; k++)
+        fprintf(f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", mo->time[k],
+                mo->pressure[k], mo->kappa[k], mo->tip[3 * k], mo->tip[3 * k + 1],
+                mo->tip[3 * k + 2], mo->kinetic[k], mo->potential[k]);
+}
+
+void rod_motion_print(cli_format format, const rod_motion *mo, const rod_report *r)
+{
+    if (format == CLI_JSON) {
+        cJSON *j = motion_json(mo, r);
+        cli_print_json(j);
+        cJSON_Delete(j);
+        return;
+    }
+    if (format == CLI_CSV) {
+        motion_csv(stdout, mo);
+        return;
+    }
+    const rod_setup *s = r->setup;
+    printf("rod %s (motion): L = %.4g mm, %d segments, mu = %.4g kg/m, drag c_n = %.3g, c_t = "
+           "%.3g N s/m^2, kappa_n from %s model\n",
+           rod_scenario_name(s->scenario), s->length * 1e3, s->segments, mo->mass_per_length,
+           mo->drag_normal, mo->drag_tangent, r->model);
+    printf("%10s %10s %13s %12s %12s %12s %12s %12s\n", "t [s]", "P [kPa]", "kappa_n [1/m]",
+           "tip x [mm]", "tip y [mm]", "tip z [mm]", "kinetic [J]", "potential [J]");
+    for (int k = 0; k < mo->frames; k++)
+        printf("%10.4g %10.4g %13.6g %12.6g %12.6g %12.6g %12.4g %12.4g\n", mo->time[k],
+               mo->pressure[k] / 1e3, mo->kappa[k], mo->tip[3 * k] * 1e3, mo->tip[3 * k + 1] * 1e3,
+               mo->tip[3 * k + 2] * 1e3, mo->kinetic[k], mo->potential[k]);
+    printf("solver: %d steps (%d rejected), %d Newton iterations, %.3f s\n", mo->stats.steps,
+           mo->stats.rejected, mo->stats.iterations, mo->stats.time_s);
+    print_flags(r->flags);
+}
+
+/* The tip's coordinates against time. */
+static int motion_plot(const char *dir, const rod_motion *mo)
+{
+    bc_plot_def d = bc_plot_def_default();
+    d.title = "Tip of the actuator against time (backward Euler)";
+    d.xlabel = "time t [s]";
+    d.ylabel = "tip position [mm]";
+    bc_plot *p = NULL;
+    if (bc_plot_create(&d, &p) != BC_OK)
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    double *y = malloc(sizeof(double) * (size_t)mo->frames);
+    if (!y) {
+        bc_plot_destroy(p);
+        return cli_error(CLI_FAILED, "out of memory");
+    }
+    const char *names[3] = {"x", "y", "z"};
+    for (int c = 0; c < 3; c++) {
+        for (int k = 0; k < mo->frames; k++)
+            y[k] = mo->tip[3 * k + c] * 1e3;
+        bc_plot_add_colored(p, mo->time, y, mo->frames, names[c], BC_PLOT_LINE, c);
+    }
+    int s = cli_save_plot(p, dir, "tip_motion");
+    bc_plot_destroy(p);
+    free(y);
+    return s;
+}
+
+int rod_motion_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
+                     const rod_motion *mo, const rod_report *r)
+{
+    if (cli_make_dir(dir)) {
+        cJSON_Delete(input);
+        cJSON_Delete(options);
+        return CLI_FAILED;
+    }
+    char tmp[4096];
+    int s = CLI_OK;
+    FILE *f = cli_file_open(dir, "motion.csv", tmp, sizeof tmp);
+    if (!f)
+        s = CLI_FAILED;
+    else {
+        motion_csv(f, mo);
+        s = cli_file_commit(f, dir, "motion.csv", tmp);
+    }
+    cJSON *result = motion_json(mo, r);
+    if (s == CLI_OK) {
+        f = cli_file_open(dir, "motion.json", tmp, sizeof tmp);
+        if (!f) {
+            s = CLI_FAILED;
+        } else {
+            char *text = cJSON_Print(result);
+            fprintf(f, "%s\n", text);
+            cJSON_free(text);
+            s = cli_file_commit(f, dir, "motion.json", tmp);
+        }
+    }
+    if (s == CLI_OK)
+        s = motion_plot(dir, mo);
+    if (s == CLI_OK)
+        s = write_shapes(dir, r);
+    if (s == CLI_OK)
+        s = write_vtk(dir, r);
+    if (s == CLI_OK)
+        s = write_surface(dir, r);
+    if (s) {
+        cJSON_Delete(result);
+        cJSON_Delete(input);
+        cJSON_Delete(options);
+        return s;
+    }
+    cJSON_AddItemToObject(result, "options", options);
+    return cli_write_run_json(dir, argc, argv, input, result);
 }
 
 int rod_report_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,

@@ -555,8 +555,149 @@ int rod_run_trace(const rod_setup *s, const rod_curvature *c, int shapes, rod_ru
     return status;
 }
 
+double rod_program_pressure(const rod_program *g, double t)
+{
+    switch (g->kind) {
+    case PROG_RAMP:
+        return g->p0 + (g->p1 - g->p0) * fmin(1.0, fmax(0.0, t / g->duration));
+    case PROG_STEP:
+        return t > 0 ? g->p1 : g->p0;
+    case PROG_SINE:
+        return g->p0 + 0.5 * (g->p1 - g->p0) * (1 - cos(2 * 3.141592653589793 * t / g->period));
+    default: {
+        if (t <= g->t[0])
+            return g->p[0];
+        for (int i = 1; i < g->n; i++)
+            if (t <= g->t[i])
+                return g->p[i - 1] +
+                       (g->p[i] - g->p[i - 1]) * (t - g->t[i - 1]) / (g->t[i] - g->t[i - 1]);
+        return g->p[g->n - 1];
+    }
+    }
+}
+
+/* kappa_n of the program at t, through the curvature model; NaN beyond its curve. */
+typedef struct motion_ctx {
+    const rod_program *g;
+    const rod_curvature *c;
+    int failed;
+    double failed_p;
+} motion_ctx;
+
+static double motion_kappa(double t, void *ctx)
+{
+    motion_ctx *m = ctx;
+    double p = rod_program_pressure(m->g, t), k = NAN;
+    if (rod_curvature_at(m->c, p, &k) != CLI_OK) {
+        m->failed = 1;
+        m->failed_p = p;
+        return NAN;
+    }
+    return k;
+}
+
+void rod_motion_free(rod_motion *mo)
+{
+    free(mo->time);
+    free(mo->pressure);
+    free(mo->kappa);
+    free(mo->tip);
+    free(mo->kinetic);
+    free(mo->potential);
+    memset(mo, 0, sizeof *mo);
+}
+
+int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program *g,
+                   const bc_rod_dynamics *dyn, int frames, rod_motion *mo, rod_run *run)
+{
+    memset(mo, 0, sizeof *mo);
+    bc_rod_def def = rod_setup_def(s);
+    def.param = BC_ROD_PARAM_CURVATURE;
+    int n1 = s->segments + 1;
+    mo->frames = frames;
+    mo->time = malloc(sizeof(double) * (size_t)frames);
+    mo->pressure = malloc(sizeof(double) * (size_t)frames);
+    mo->kappa = malloc(sizeof(double) * (size_t)frames);
+    mo->tip = malloc(sizeof(double) * 3 * (size_t)frames);
+    mo->kinetic = malloc(sizeof(double) * (size_t)frames);
+    mo->potential = malloc(sizeof(double) * (size_t)frames);
+    run->shape_points = n1;
+    run->shape_xyz = malloc(sizeof(double) * 3 * (size_t)n1 * (size_t)frames);
+    run->shape_value = malloc(sizeof(double) * (size_t)frames);
+    run->shape_pressure = malloc(sizeof(double) * (size_t)frames);
+    run->shape_stable = malloc(sizeof(int) * (size_t)frames);
+    run->shape_time = malloc(sizeof(double) * (size_t)frames);
+    if (!mo->time || !mo->pressure || !mo->kappa || !mo->tip || !mo->kinetic || !mo->potential ||
+        !run->shape_xyz || !run->shape_value || !run->shape_pressure || !run->shape_stable ||
+        !run->shape_time)
+        return cli_error(CLI_FAILED, "out of memory for %d frames", frames);
+    motion_ctx ctx = {g, c, 0, 0};
+    double k0 = motion_kappa(0, &ctx);
+    if (ctx.failed)
+        return cli_error(CLI_FAILED, "the curvature model has no equilibrium at P = %g kPa",
+                         ctx.failed_p / 1e3);
+    def.kappa_n = k0;
+    bc_rod *rod = NULL;
+    int st = bc_rod_create(&def, &rod);
+    if (st != BC_OK)
+        return cli_error(st == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "rod: %s",
+                         bc_last_error());
+    int out = CLI_OK;
+    if (bc_rod_solve(rod, k0, NULL, NULL) != BC_OK || bc_rod_dynamics_start(rod, dyn) != BC_OK) {
+        out = cli_error(CLI_FAILED, "rod: the rest state: %s", bc_last_error());
+        goto done;
+    }
+    mo->mass_per_length = dyn->mass_per_length;
+    mo->drag_normal = dyn->drag_normal;
+    mo->drag_tangent = dyn->drag_tangent;
+    for (int f = 0; f < frames; f++) {
+        double t = g->duration * f / (frames - 1);
+        if (f > 0) {
+            bc_rod_stats rs;
+            int a = bc_rod_advance(rod, t, motion_kappa, &ctx, &rs);
+            mo->stats.steps += rs.steps;
+            mo->stats.rejected += rs.rejected;
+            mo->stats.iterations += rs.iterations;
+            mo->stats.time_s += rs.time_s;
+            if (ctx.failed) {
+                out = cli_error(CLI_FAILED,
+                                "the curvature model has no equilibrium at P = %g kPa (t = %g s): "
+                                "the rod cannot be inflated there",
+                                ctx.failed_p / 1e3, t);
+                goto done;
+            }
+            if (a != BC_OK) {
+                out = cli_error(CLI_FAILED, "the motion stopped before t = %g s: %s", t,
+                                bc_last_error());
+                goto done;
+            }
+        }
+        bc_rod_point p;
+        double tt, K, V;
+        bc_rod_current(rod, &p);
+        bc_rod_dynamics_state(rod, &tt, &K, &V, NULL);
+        mo->time[f] = t;
+        mo->pressure[f] = rod_program_pressure(g, t);
+        mo->kappa[f] = p.kappa_n;
+        memcpy(mo->tip + 3 * f, p.tip, sizeof p.tip);
+        mo->kinetic[f] = K;
+        mo->potential[f] = V;
+        bc_rod_centerline(rod, run->shape_xyz + (size_t)f * (size_t)n1 * 3, n1);
+        run->shape_value[f] = p.kappa_n;
+        run->shape_pressure[f] = mo->pressure[f];
+        run->shape_stable[f] = 1;
+        run->shape_time[f] = t;
+        run->shapes = f + 1;
+    }
+done:
+    bc_rod_destroy(rod);
+    return out;
+}
+
 void rod_run_free(rod_run *run)
 {
+    free(run->shape_time);
+    run->shape_time = NULL;
     free(run->value);
     free(run->pressure);
     free(run->point);

@@ -110,8 +110,9 @@ typedef struct rod_run {
     double *shape_value;    ///< parameter of each shape
     double *shape_pressure; ///< [Pa] or NaN
     int *shape_stable;
-    int shapes_wanted; ///< shapes to keep, at evenly spaced values
-    int shapes_filled; ///< of them, captured while the curve was computed
+    double *shape_time; ///< a motion's frames: the time of each shape [s] (NULL: statics)
+    int shapes_wanted;  ///< shapes to keep, at evenly spaced values
+    int shapes_filled;  ///< of them, captured while the curve was computed
     bc_rod_info info;
     char message[1024]; ///< why a run failed
 } rod_run;
@@ -122,6 +123,33 @@ typedef struct rod_run {
  * engine refuses. curvature inverts the fold pressures (NULL: none). */
 int rod_run_trace(const rod_setup *s, const rod_curvature *curvature, int shapes, rod_run *run);
 void rod_run_free(rod_run *run);
+
+/* A pressure program in time: P(t) from p0 to p1 as a ramp over the duration, a step at
+ * t = 0+, a sine (p0 + (p1 - p0) (1 - cos(2 pi t / period)) / 2), or a table (time,
+ * pressure; linear between its rows, held after the last). */
+typedef enum rod_program_kind { PROG_RAMP, PROG_STEP, PROG_SINE, PROG_TABLE } rod_program_kind;
+typedef struct rod_program {
+    int kind;
+    double p0, p1, period, duration; ///< [Pa], [Pa], [s], [s]
+    int n;                           ///< table rows
+    double *t, *p;                   ///< [s], [Pa]
+} rod_program;
+double rod_program_pressure(const rod_program *g, double t);
+
+/* A motion: frames evenly spaced in time, each with its pressure, kappa_n, tip, energies. */
+typedef struct rod_motion {
+    int frames;
+    double *time, *pressure, *kappa, *tip, *kinetic, *potential;
+    bc_rod_stats stats;
+    double mass_per_length, drag_normal, drag_tangent;
+} rod_motion;
+
+/* Run the scenario's rod from rest at P(0) for g->duration, by backward Euler (rod.h),
+ * kappa_n following P(t) through the curvature model; frames >= 2 evenly spaced, their
+ * shapes into run (shape_time set). dyn: the inertia and drag. */
+int rod_run_motion(const rod_setup *s, const rod_curvature *curvature, const rod_program *g,
+                   const bc_rod_dynamics *dyn, int frames, rod_motion *mo, rod_run *run);
+void rod_motion_free(rod_motion *mo);
 
 /* Everything the outputs need. */
 typedef struct rod_report {
@@ -136,6 +164,12 @@ typedef struct rod_report {
 } rod_report;
 
 cJSON *rod_report_json(const rod_report *r);
+/* A motion's table, JSON or CSV; and --out DIR: motion.csv, motion.json, tip_motion.png
+ * and .svg, the frames' shapes, centerlines (VTK, a series in time) and the last frame's
+ * surface, run.json (input and options consumed). */
+void rod_motion_print(cli_format format, const rod_motion *mo, const rod_report *r);
+int rod_motion_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
+                     const rod_motion *mo, const rod_report *r);
 void rod_report_print(cli_format format, const rod_report *r);
 /* --out DIR: rod.csv, rod.json, the plots, the shapes, the VTK centerlines, and run.json
  * with input (the design, taken) as its resolved input and the resolved rod options

@@ -239,6 +239,32 @@ k, L, f = j["kappa_n"][-1], 0.08, r["kappa_factor"]
 assert r["h_f"] > j["section"]["h_f"] and 0 < f < 1, (r, j["section"]["h_f"])
 assert abs(j["tip_angle"][-1] - k * L * (1 + f) / 2) < 1e-9 * k * L, (j["tip_angle"][-1], k * L * (1 + f) / 2)' "$tmp/rec.json"
 expect_fail "mold: segments refuse --hf" 2 "go with the cast section only" -- rod --scenario free "$ex/two_recipes.json" --hf 0.2mm
+# --motion: a pressure step in a viscous liquid relaxes onto the static shape; the outputs
+run "motion: step" "$tmp/mstep.json" --scenario free "$ex/turned_halves.json" --motion 20s --program step --pressure 0:30kPa:6 --viscosity 0.1Pa.s --format json
+run "motion: static at 30 kPa" "$tmp/mstat.json" --scenario free "$ex/turned_halves.json" --pressure 30kPa --format json
+check "motion: the step relaxes onto the static shape, at rest" '
+s = json.load(open(sys.argv[2]))
+a, b = j["tip"][-1], s["tip"][-1]
+assert max(abs(a[i] - b[i]) for i in range(3)) < 1e-9, (a, b)
+assert j["kinetic_energy"][-1] < 1e-20 and j["pressure"][1] == 30000 and len(j["time"]) == 6
+assert j["time"][-1] == 20 and j["stats"]["steps"] > 5' "$tmp/mstep.json" "$tmp/mstat.json"
+printf 'time_s,pressure_kPa\n0,0\n0.1,10\n0.3,10\n0.4,20\n' > "$tmp/prog.csv"
+if "$cli" rod --scenario free "$ex/curved_arc.json" --motion 0.6s --program "$tmp/prog.csv" --pressure 0:1kPa:7 --viscosity 1mPa.s --out "$tmp/mout" --format json > "$tmp/mtab.json" 2> "$tmp/err"; then ok "motion: a table program runs"; else bad "motion: table program: $(cat "$tmp/err")"; fi
+check "motion: the table program interpolated and held; the frames written" '
+import os
+d = sys.argv[2]
+p = j["pressure"]
+assert [round(x) for x in p] == [0, 10000, 10000, 10000, 20000, 20000, 20000], p
+rows = open(os.path.join(d, "motion.csv")).read().strip().split("\n")
+assert len(rows) == 8 and rows[0].startswith("time_s,pressure_Pa")
+ser = json.load(open(os.path.join(d, "centerlines.vtk.series")))
+assert [round(f["time"], 9) for f in ser["files"]] == [round(0.1 * k, 9) for k in range(7)]
+for f in ("surface.stl", "tip_motion.png", "shapes_xz.svg", "run.json"):
+    assert os.path.getsize(os.path.join(d, f)) > 0, f' "$tmp/mtab.json" "$tmp/mout"
+expect_fail "motion: not with --natural-curvature" 2 "follows a pressure program" -- rod --scenario free --motion 1s --natural-curvature 5
+expect_fail "motion: --period with sine only" 2 "goes with --program sine" -- rod --scenario free --motion 1s --period 0.1s
+printf 'time_s,pressure_Pa\n0,0\n0,10\n' > "$tmp/badprog.csv"
+expect_fail "motion: table times must increase" 2 "the times must increase" -- rod --scenario free --motion 1s --program "$tmp/badprog.csv"
 expect_fail "mold: straight-tube scenarios refused" 2 "runs with --scenario free" -- rod --scenario hang "$ex/curved_arc.json"
 expect_fail "mold: --length refused" 2 "the design's mold sets the length, 78.5398 mm" -- rod --scenario free "$ex/curved_arc.json" --length 10mm
 expect_fail "mold: --planar refused" 2 "three-dimensional" -- rod --scenario free "$ex/curved_arc.json" --planar

@@ -259,7 +259,7 @@ rows = open(os.path.join(d, "motion.csv")).read().strip().split("\n")
 assert len(rows) == 8 and rows[0].startswith("time_s,pressure_Pa")
 ser = json.load(open(os.path.join(d, "centerlines.vtk.series")))
 assert [round(f["time"], 9) for f in ser["files"]] == [round(0.1 * k, 9) for k in range(7)]
-for f in ("surface.stl", "tip_motion.png", "shapes_xz.svg", "run.json"):
+for f in ["surface.stl", "tip_motion.png", "shapes_xz.svg", "run.json"] + ["frames/frame_%04d.png" % k for k in range(7)]:
     assert os.path.getsize(os.path.join(d, f)) > 0, f' "$tmp/mtab.json" "$tmp/mout"
 expect_fail "motion: not with --natural-curvature" 2 "follows a pressure program" -- rod --scenario free --motion 1s --natural-curvature 5
 expect_fail "motion: --period with sine only" 2 "goes with --program sine" -- rod --scenario free --motion 1s --period 0.1s

@@ -18,7 +18,7 @@
  * Loads: weight per length along a direction (nodal, lumped), dead point forces and
  * moments at the end, a rigid frictionless plane (penalty), self-contact between distant
  * parts of the tube (node-to-segment penalty at the tube's radius). Equilibrium by Newton
- * with the exact Hessian (L D L^T: banded, or CHOLMOD's sparse factor with contacts), load
+ * with the exact Hessian (L D L^T: banded, or SuiteSparse's LDL in AMD's order with contacts), load
  * continuation by pseudo-arclength through folds, quasi-static sweeps that jump past them,
  * and the stability of each equilibrium from the inertia of the Hessian (Sylvester: the
  * signs of D). Equations and validation: src/rod/rod.c, docs/models/rod.md.
@@ -240,8 +240,8 @@ int bc_rod_set_state(bc_rod *rod, const double *xyz, const double *r9);
 typedef struct bc_rod_info {
     int nodes;           ///< N + 1
     int unknowns;        ///< free degrees of freedom
-    size_t bytes;        ///< memory held by the rod (without CHOLMOD's factor)
-    size_t factor_bytes; ///< CHOLMOD's factor and workspace
+    size_t bytes;        ///< memory held by the rod (without the factor)
+    size_t factor_bytes; ///< the Hessian, its factor (band or sparse) and workspace
 } bc_rod_info;
 int bc_rod_get_info(const bc_rod *rod, bc_rod_info *info);
 

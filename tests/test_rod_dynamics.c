@@ -4,7 +4,8 @@
  *     backward Euler's factor 1 / |1 - i omega dt| a step predicts, to 1%;
  *   - a hanging rod whose natural curvature ramps up settles, with drag, onto the static
  *     solution of the same loads (bc_rod_solve), its energy falling once the ramp is over;
- *   - without drag the scheme still dissipates (it is backward Euler), never gains energy;
+ *   - the energy-conserving integrator (midpoint, discrete gradient) keeps K + V over 10^4
+ *     steps of a free oscillation to round-off;
  *   - bad input. */
 #include "bubblecast/rod.h"
 #include "test.h"
@@ -161,6 +162,60 @@ static void test_settles_on_static(void)
     bc_rod_destroy(s);
 }
 
+/* The energy-conserving integrator: the released cantilever (N = 20) over 10^4 steps of
+ * T1/100 (100 periods) keeps K + V to the solver's tolerance, and oscillates without decay
+ * at the first mode's period. */
+static void test_energy_conserved(void)
+{
+    const double w1 = pow(1.8751040687, 2), T1 = 2 * PI / w1;
+    int n = 20;
+    bc_rod_def d = cantilever(n);
+    /* a softer stretching (EA = 1e4 B/L^2, strains of 1e-6 here): the residual's round-off
+     * floor, EA eps |x| / h, is what the energy drifts by */
+    d.stretch_stiffness = 1e4;
+    bc_rod *r = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    if (!r)
+        return;
+    bc_rod_point p;
+    CHECK_OK(bc_rod_solve(r, 0.03, &p, NULL));
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.integrator = BC_ROD_ENERGY_CONSERVING;
+    dy.dt_initial = dy.dt_min = dy.dt_max = T1 / 100;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy));
+    double K, V, E0 = 0, worst = 0, t, xyz[3 * 21], ymin_first = 0, ymin_last = 0;
+    int its = 0;
+    for (int k = 0; k <= 10000; k++) {
+        if (k > 0) {
+            bc_rod_stats st;
+            if (bc_rod_advance(r, k * T1 / 100, zero, NULL, &st)) {
+                T_FAIL("advance at step %d: %s", k, bc_last_error());
+                break;
+            }
+            its += st.iterations;
+        }
+        CHECK_OK(bc_rod_dynamics_state(r, &t, &K, &V, NULL));
+        /* (from the first step on: at t = 0 the load that held it is still on) */
+        if (k == 1)
+            E0 = K + V;
+        if (k >= 1)
+            worst = fmax(worst, fabs(K + V - E0));
+        bc_rod_centerline(r, xyz, n + 1);
+        if (k < 200)
+            ymin_first = fmin(ymin_first, xyz[3 * n + 1]);
+        if (k >= 9800)
+            ymin_last = fmin(ymin_last, xyz[3 * n + 1]);
+    }
+    fprintf(stderr,
+            "  energy-conserving, 10^4 steps of T1/100: |K + V - E0| <= %.2e of E0 = %.4e (%d "
+            "Newton iterations); the swing's amplitude %.6f at the start, %.6f after 100 periods\n",
+            worst / E0, E0, its, -ymin_first, -ymin_last);
+    CHECK(worst <= 1e-8 * E0);
+    CHECK_REL(ymin_last, ymin_first, 2e-2);
+    bc_rod_destroy(r);
+}
+
 static void test_bad_input(void)
 {
     bc_rod_def d = cantilever(10);
@@ -192,6 +247,7 @@ int main(void)
 {
     RUN(test_first_mode);
     RUN(test_settles_on_static);
+    RUN(test_energy_conserved);
     RUN(test_bad_input);
     return test_summary();
 }

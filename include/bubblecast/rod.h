@@ -265,9 +265,17 @@ typedef struct bc_rod_dynamics {
                             ///< solid rod's), or mu (L/1000)^2 without one
     double drag_normal;     ///< c_n [N s / m^2] (>= 0), typ. 4 pi eta / (ln(L/a) + 1/2)
     double drag_tangent;    ///< c_t [N s / m^2] (>= 0), typ. 2 pi eta / (ln(L/a) - 1/2)
+    int integrator;         ///< BC_ROD_BACKWARD_EULER (default) or BC_ROD_ENERGY_CONSERVING
     double dt_initial;      ///< first step [s] (> 0)
     double dt_min, dt_max;  ///< [s], dt_min <= dt_initial <= dt_max
 } bc_rod_dynamics;
+
+/* The integrators. BC_ROD_ENERGY_CONSERVING: the midpoint rule with Gonzalez's discrete
+ * gradient (Gonzalez 1996), in the positions and the rotations' increments from each step's
+ * start, without rotary inertia (the frames follow the positions quasi-statically) and
+ * without drag or contact; it conserves K + V to the solver's tolerance while the loads
+ * are constant, second order, no numerical damping. */
+enum { BC_ROD_BACKWARD_EULER = 0, BC_ROD_ENERGY_CONSERVING = 1 };
 
 bc_rod_dynamics bc_rod_dynamics_default(void);
 

@@ -27,6 +27,7 @@ bc_rod_dynamics bc_rod_dynamics_default(void)
     d.rotary_inertia = NAN;
     d.drag_normal = 0;
     d.drag_tangent = 0;
+    d.integrator = BC_ROD_BACKWARD_EULER;
     d.dt_initial = 1e-3;
     d.dt_min = 1e-9;
     d.dt_max = 1e-1;
@@ -104,7 +105,15 @@ static int check_dyn(const bc_rod *r, const bc_rod_dynamics *d)
         (s = bc_check_range("dynamics dt_initial", d->dt_initial, "s", d->dt_min, false, d->dt_max,
                             false)))
         return s;
-    (void)r;
+    if (d->integrator != BC_ROD_BACKWARD_EULER && d->integrator != BC_ROD_ENERGY_CONSERVING)
+        return bc_error(BC_ERR_INVALID,
+                        "dynamics integrator = %d: must be 0 (backward Euler) or 1 (energy "
+                        "conserving)",
+                        d->integrator);
+    if (d->integrator == BC_ROD_ENERGY_CONSERVING && (d->drag_normal != 0 || d->drag_tangent != 0 ||
+                                                      r->def.self_contact || r->def.plane_contact))
+        return bc_error(BC_ERR_INVALID, "dynamics: the energy-conserving integrator takes no "
+                                        "drag and no contact (use backward Euler)");
     return BC_OK;
 }
 
@@ -124,8 +133,9 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
         r->dyn_xp = bc_calloc(3 * n1, sizeof(double));
         r->dyn_Rp = bc_calloc(9 * n, sizeof(double));
         r->dyn_T = bc_calloc(3 * n1, sizeof(double));
+        r->dyn_m = bc_calloc(n1, sizeof(double));
         if (!r->dyn_v || !r->dyn_w || !r->dyn_x0 || !r->dyn_R0 || !r->dyn_xp || !r->dyn_Rp ||
-            !r->dyn_T)
+            !r->dyn_T || !r->dyn_m)
             return bc_error(BC_ERR_NOMEM, "rod dynamics: out of memory for %zu nodes", n1);
     }
     bc_rod_stats st;
@@ -144,6 +154,11 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
     r->dyn_dtmin = d->dt_min;
     r->dyn_dtmax = d->dt_max;
     r->dyn_step = d->dt_initial;
+    r->dyn_integrator = d->integrator;
+    if (d->integrator == BC_ROD_ENERGY_CONSERVING)
+        r->dyn_j = 0; /* (the frames follow the positions) */
+    for (size_t j = 0; j < n1; j++)
+        r->dyn_m[j] = r->dyn_mu * node_length(r, (int)j);
     r->dyn_t = 0;
     r->dyn_on = 1;
     return BC_OK;
@@ -151,7 +166,8 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
 
 void rod_dynamics_free(bc_rod *r)
 {
-    double *a[] = {r->dyn_v, r->dyn_w, r->dyn_x0, r->dyn_R0, r->dyn_xp, r->dyn_Rp, r->dyn_T};
+    double *a[] = {r->dyn_v,  r->dyn_w,  r->dyn_x0, r->dyn_R0,
+                   r->dyn_xp, r->dyn_Rp, r->dyn_T,  r->dyn_m};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; i++)
         bc_free(a[i]);
 }
@@ -205,8 +221,15 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
     memset(&st, 0, sizeof st);
     double t0 = now();
     int s = BC_OK, param = r->def.param;
-    while (r->dyn_t < t_end * (1 - 1e-14)) {
-        double dt = fmin(r->dyn_step, t_end - r->dyn_t);
+    while (r->dyn_t < t_end) {
+        /* the last step lands on t_end; a sliver of round-off left is no step at all (a
+         * step of 1e-13 s would make the inertia 1e26 times the stiffness) */
+        double left = t_end - r->dyn_t;
+        if (left <= 1e-9 * r->dyn_step) {
+            r->dyn_t = t_end;
+            break;
+        }
+        double dt = left < 1.01 * r->dyn_step ? left : r->dyn_step;
         begin_step(r, dt);
         if (program) {
             double p = program(r->dyn_t + dt, ctx);
@@ -217,14 +240,22 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             }
             rod_param_set(r, param, p);
         }
-        /* start Newton from the predicted state */
-        rod_restore(r, r->dyn_xp, r->dyn_Rp);
-        rod_apply_held(r);
-        r->dyn_dt = dt;
-        r->dyn_active = 1;
         int its = 0;
-        s = rod_newton(r, &its);
-        r->dyn_active = 0;
+        if (r->dyn_integrator == BC_ROD_ENERGY_CONSERVING) {
+            double *v0 = r->dyn_xp; /* the velocities at the start, kept for a retry */
+            memcpy(v0, r->dyn_v, sizeof(double) * 3 * ((size_t)r->n + 1));
+            s = rod_dg_step(r, dt, r->dyn_m, &its);
+            if (s)
+                memcpy(r->dyn_v, v0, sizeof(double) * 3 * ((size_t)r->n + 1));
+        } else {
+            /* start Newton from the predicted state */
+            rod_restore(r, r->dyn_xp, r->dyn_Rp);
+            rod_apply_held(r);
+            r->dyn_dt = dt;
+            r->dyn_active = 1;
+            s = rod_newton(r, &its);
+            r->dyn_active = 0;
+        }
         st.iterations += its;
         if (s) {
             /* back to the step's start, a shorter step */
@@ -242,9 +273,10 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             continue;
         }
         int n = r->n;
-        for (int j = 0; j <= n; j++)
-            for (int i = 0; i < 3; i++)
-                r->dyn_v[3 * j + i] = (r->x[3 * j + i] - r->dyn_x0[3 * j + i]) / dt;
+        if (r->dyn_integrator == BC_ROD_BACKWARD_EULER)
+            for (int j = 0; j <= n; j++)
+                for (int i = 0; i < 3; i++)
+                    r->dyn_v[3 * j + i] = (r->x[3 * j + i] - r->dyn_x0[3 * j + i]) / dt;
         for (int q = 0; q < n; q++) {
             double Q[9], phi[3];
             rod_mulT(r->dyn_R0 + 9 * q, r->R + 9 * q, Q);

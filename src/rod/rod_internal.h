@@ -141,6 +141,8 @@ struct bc_rod {
     int dyn_on, dyn_active;
     double dyn_t, dyn_dt, dyn_step; /* time, the step being taken, the next step */
     double dyn_mu, dyn_j, dyn_cn, dyn_ct, dyn_dtmin, dyn_dtmax;
+    int dyn_integrator;
+    double *dyn_m;           /* the nodes' masses [n + 1] */
     double *dyn_v, *dyn_w;   /* velocities [3 (n + 1)], angular velocities [3 n] */
     double *dyn_x0, *dyn_R0; /* the step's start */
     double *dyn_xp, *dyn_Rp; /* the predicted (inertial) state */
@@ -188,6 +190,9 @@ void rod_dynamics_free(bc_rod *r);
 /* Newton at the current parameter from the current state, with the contact pattern kept
  * up to date (rod_solve.c); the loads switched on first (rod_loaded). */
 int rod_newton(bc_rod *r, int *iterations);
+/* One energy-conserving step of dt from dyn_x0, dyn_R0 with velocities dyn_v (rod_solve.c):
+ * the state and dyn_v at its end. mass: the nodes' masses [kg]. */
+int rod_dg_step(bc_rod *r, double dt, const double *mass, int *iterations);
 int rod_loaded(bc_rod *r, bc_rod_stats *st);
 /* Add a 3 x 3 block M (row-major) at raw rows I0.., columns J0.. of the Hessian. */
 void rod_add_block(bc_rod *r, int I0, int J0, const double M[9]);

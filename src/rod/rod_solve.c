@@ -1387,6 +1387,119 @@ static int stats_end(bc_rod_stats *st, int s, const bc_rod *r)
 
 int rod_loaded(bc_rod *r, bc_rod_stats *st) { return ensure_loaded(r, st, 1); }
 
+/* One step of the energy-conserving integrator (rod_dynamics.c): the midpoint rule with
+ * Gonzalez's discrete gradient, no rotary inertia, no drag. Unknowns q = (x, psi), the
+ * positions and the rotations' increments from the step's start (R = R^n exp([psi]), a
+ * vector space within the step); with the midpoint q_m = (q^n + q) / 2,
+ *   2 M (x - x^n - dt v^n) / dt^2 + Gbar_x = 0,   Gbar_psi = 0,
+ *   Gbar = G + (V(q) - V(q^n) - G . dq) W dq / (dq . W dq),   G = grad V(q_m),
+ * W the continuation's metric (1/L^2 on positions, 1 on angles). Then v = 2 (x - x^n)/dt -
+ * v^n, and H = K + V changes by v_m . M dv + Gbar . dq = 0: conserved to the solver's
+ * tolerance, whatever G is (the correction makes Gbar . dq = dV exactly). Newton with the
+ * Jacobian H(q_m) / 2 + 2 M / dt^2 (exact without the correction's derivative). */
+/* The state x^n + f dx, R^n exp(f [psi]) of the increments q. */
+static void dg_state(bc_rod *r, const double *q, double f)
+{
+    int n = r->n;
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i < 3; i++)
+            r->x[3 * j + i] = r->dyn_x0[3 * j + i] + f * q[6 * j + i];
+    for (int k = 0; k < n; k++) {
+        double p[3] = {f * q[6 * k + 3], f * q[6 * k + 4], f * q[6 * k + 5]}, E[9];
+        rod_expm(p, E);
+        rod_mul(r->dyn_R0 + 9 * k, E, r->R + 9 * k);
+    }
+    r->fresh = 0;
+    rod_apply_held(r);
+}
+
+int rod_dg_step(bc_rod *r, double dt, const double *mass, int *iterations)
+{
+    int nd = r->ndof, n = r->n, s;
+    double *q = r->dq, *res = r->a, *del = r->b, *g = r->g;
+    /* the start's potential */
+    rod_restore(r, r->dyn_x0, r->dyn_R0);
+    rod_apply_held(r);
+    double V0 = rod_assemble(r, r->gm, 0, NULL);
+    /* the guess: the inertial prediction for x, the rotations as they were */
+    memset(q, 0, sizeof(double) * (size_t)nd);
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i < 3; i++)
+            if (r->eq[6 * j + i] >= 0)
+                q[6 * j + i] = dt * r->dyn_v[3 * j + i];
+    double tol = r->def.tolerance, rn_prev = INFINITY;
+    for (int it = 0; it < r->def.max_iterations; it++) {
+        /* the end state's potential, then G and H at the midpoint */
+        double V1 = 0;
+        for (int pass = 0; pass < 2; pass++) {
+            dg_state(r, q, pass == 0 ? 1.0 : 0.5);
+            if (pass == 0)
+                V1 = rod_assemble(r, r->gm, 0, NULL);
+            else
+                rod_assemble(r, g, 1, NULL);
+        }
+        double dV = V1 - V0, Gq = 0, qWq = 0;
+        for (int I = 0; I < nd; I++)
+            if (r->eq[I] >= 0) {
+                Gq += g[I] * q[I];
+                qWq += r->wt[I] * q[I] * q[I];
+            }
+        /* (where dV - G . dq is at the round-off of V itself, as at a turning point, the
+         * correction is noise: the midpoint's gradient is then exact to round-off) */
+        double c =
+            qWq > 0 && fabs(dV - Gq) > 1e3 * 2.2e-16 * (fabs(V0) + fabs(V1)) ? (dV - Gq) / qWq : 0;
+        for (int I = 0; I < nd; I++) {
+            double v = 0;
+            if (r->eq[I] >= 0) {
+                v = g[I] + c * r->wt[I] * q[I];
+                if (I % 6 < 3) {
+                    int j = I / 6, i = I % 6;
+                    v += 2 * mass[j] * (q[I] - dt * r->dyn_v[3 * j + i]) / (dt * dt);
+                }
+            }
+            res[I] = v;
+        }
+        /* convergence: the residual scaled like Newton's (forces by F_s, moments by F_s L) */
+        /* converged at the tolerance, or where round-off stops the residual falling, near
+         * the floor of the stiff stretching (tol_floor, as Newton's): the energy's error is
+         * that residual times the step */
+        double rn = rod_residual(r, res);
+        int stalled = it >= 2 && rn <= 10 * r->tol_floor && rn > 0.5 * rn_prev;
+        rn_prev = rn;
+        if (rn <= tol || stalled) {
+            *iterations += it;
+            dg_state(r, q, 1.0);
+            for (int j = 0; j <= n; j++)
+                for (int i = 0; i < 3; i++)
+                    r->dyn_v[3 * j + i] = 2 * q[6 * j + i] / dt - r->dyn_v[3 * j + i];
+            return BC_OK;
+        }
+        /* J = H(q_m) / 2 + 2 M / dt^2 on the positions' diagonal */
+        double *Ax = r->A->x;
+        const int *Ap = r->A->p;
+        for (int k = 0; k < Ap[r->A->ncol]; k++)
+            Ax[k] *= 0.5;
+        for (int j = 0; j <= n; j++)
+            for (int i = 0; i < 3; i++) {
+                int e = r->eq[6 * j + i];
+                if (e >= 0)
+                    Ax[Ap[e + 1] - 1] += 2 * mass[j] / (dt * dt);
+            }
+        if ((s = factor(r)))
+            return s;
+        for (int I = 0; I < nd; I++)
+            res[I] = -res[I];
+        if ((s = solve(r, res, del)))
+            return s;
+        for (int I = 0; I < nd; I++)
+            if (r->eq[I] >= 0)
+                q[I] += del[I];
+    }
+    return bc_error(BC_ERR_NO_CONVERGENCE,
+                    "rod: the energy-conserving step did not converge in %d iterations",
+                    r->def.max_iterations);
+}
+
 int rod_newton(bc_rod *r, int *iterations)
 {
     int s;

@@ -286,9 +286,12 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
         }
         r->dyn_t += dt;
         st.steps++;
-        if (its <= 3)
+        /* (the discrete gradient's Newton takes two iterations more: it confirms its
+         * round-off floor) */
+        int easy = r->dyn_integrator == BC_ROD_ENERGY_CONSERVING ? 5 : 3;
+        if (its <= easy)
             r->dyn_step = fmin(1.5 * r->dyn_step, r->dyn_dtmax);
-        else if (its >= 8)
+        else if (its >= easy + 5)
             r->dyn_step = fmax(0.7 * r->dyn_step, r->dyn_dtmin);
     }
     st.residual = r->residual;

@@ -642,15 +642,25 @@ static int write_vtk(const char *dir, const rod_report *r)
         int counts[1] = {n};
         bc_vtk_polylines v = {title, 1,   counts, run->shape_xyz + (size_t)k * (size_t)n * 3,
                               "s_m", arc, pname,  &run->shape_value[k]};
-        if (bc_io_write_vtk_polylines(tmp, &v) != BC_OK) {
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-            break;
+        /* the legacy file, and the XML one that the .pvd collection lists */
+        for (int form = 0; form < 2 && s == CLI_OK; form++) {
+            if (form == 1) {
+                snprintf(name, sizeof name, "centerline_%04d.vtp", k);
+                snprintf(tmp, sizeof tmp, "%s/.%s", sub, name);
+                snprintf(path, sizeof path, "%s/%s", sub, name);
+            }
+            int w2 =
+                form == 0 ? bc_io_write_vtk_polylines(tmp, &v) : bc_io_write_vtp_polylines(tmp, &v);
+            if (w2 != BC_OK)
+                s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+            else if (rename(tmp, path) != 0) {
+                remove(tmp);
+                s = cli_error(CLI_FAILED, "cannot write %s", path);
+            }
         }
-        if (rename(tmp, path) != 0) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "cannot write %s", path);
+        if (s)
             break;
-        }
+        snprintf(name, sizeof name, "centerline_%04d.vtk", k);
         cJSON *f = cJSON_CreateObject();
         char rel[80];
         snprintf(rel, sizeof rel, "centerlines/%s", name);
@@ -676,6 +686,35 @@ static int write_vtk(const char *dir, const rod_report *r)
             cJSON_free(text);
             s = cli_file_commit(f, dir, "centerlines.vtk.series", tmp);
         }
+    }
+    if (s == CLI_OK) {
+        /* the same series for the .pvd reader: the .vtp files at the same times */
+        int m = cJSON_GetArraySize(files);
+        char(*names)[80] = malloc(sizeof *names * (size_t)m);
+        const char **list = malloc(sizeof *list * (size_t)m);
+        double *times = malloc(sizeof *times * (size_t)m);
+        if (!names || !list || !times)
+            s = cli_error(CLI_FAILED, "out of memory for centerlines.pvd");
+        for (int k = 0; s == CLI_OK && k < m; k++) {
+            const cJSON *e = cJSON_GetArrayItem(files, k);
+            snprintf(names[k], sizeof names[k], "centerlines/centerline_%04d.vtp", k);
+            list[k] = names[k];
+            times[k] = cJSON_GetObjectItem(e, "time")->valuedouble;
+        }
+        if (s == CLI_OK) {
+            char tmp[4200], path[4200];
+            snprintf(tmp, sizeof tmp, "%s/.centerlines.pvd", dir);
+            snprintf(path, sizeof path, "%s/centerlines.pvd", dir);
+            if (bc_io_write_pvd(tmp, m, list, times) != BC_OK)
+                s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+            else if (rename(tmp, path) != 0) {
+                remove(tmp);
+                s = cli_error(CLI_FAILED, "cannot write %s", path);
+            }
+        }
+        free(names);
+        free(list);
+        free(times);
     }
     cJSON_Delete(series);
     return s;

@@ -259,6 +259,15 @@ rows = open(os.path.join(d, "motion.csv")).read().strip().split("\n")
 assert len(rows) == 8 and rows[0].startswith("time_s,pressure_Pa")
 ser = json.load(open(os.path.join(d, "centerlines.vtk.series")))
 assert [round(f["time"], 9) for f in ser["files"]] == [round(0.1 * k, 9) for k in range(7)]
+import xml.etree.ElementTree as ET
+pvd = ET.parse(os.path.join(d, "centerlines.pvd")).getroot().find("Collection")
+sets = pvd.findall("DataSet")
+assert [round(float(e.get("timestep")), 9) for e in sets] == [round(0.1 * k, 9) for k in range(7)]
+for e in sets:
+    piece = ET.parse(os.path.join(d, e.get("file"))).getroot().find("PolyData/Piece")
+    assert piece.get("NumberOfPoints") == "101" and piece.get("NumberOfLines") == "1"
+    pts = piece.find("Points/DataArray").text.split()
+    assert len(pts) == 303
 for f in ["surface.stl", "tip_motion.png", "shapes_xz.svg", "run.json"] + ["frames/frame_%04d.png" % k for k in range(7)]:
     assert os.path.getsize(os.path.join(d, f)) > 0, f' "$tmp/mtab.json" "$tmp/mout"
 expect_fail "motion: not with --natural-curvature" 2 "follows a pressure program" -- rod --scenario free --motion 1s --natural-curvature 5

@@ -119,6 +119,40 @@ static void test_errors(void)
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, NULL), BC_ERR_INVALID);
 }
 
+/* The XML form and the collection: the structure ParaView's readers expect. */
+static void test_vtp_pvd(void)
+{
+    const double xyz[] = {0, 0, 0, 0.1, 0, 0, 0.2, 0.05, 0};
+    const int counts[] = {3};
+    const double s[] = {0, 0.1, 0.2}, k[] = {7.5};
+    bc_vtk_polylines p = {"frame 3", 1, counts, xyz, "s_m", s, "kappa", k};
+    CHECK_OK(bc_io_write_vtp_polylines(g_path, &p));
+    char *text = slurp(g_path);
+    CHECK(text != NULL);
+    if (!text)
+        return;
+    CHECK(strstr(text, "<VTKFile type=\"PolyData\" version=\"0.1\"") != NULL);
+    CHECK(strstr(text, "<Piece NumberOfPoints=\"3\" NumberOfLines=\"1\">") != NULL);
+    CHECK(strstr(text, "Name=\"connectivity\" format=\"ascii\">\n0\n1\n2\n") != NULL);
+    CHECK(strstr(text, "Name=\"offsets\" format=\"ascii\">\n3\n") != NULL);
+    CHECK(strstr(text, "\n0.20000000000000001 0.050000000000000003 0\n") != NULL);
+    CHECK(strstr(text, "Name=\"kappa\" format=\"ascii\">\n7.5\n") != NULL);
+    const char *files[2] = {"a/f0.vtp", "a/f1.vtp"};
+    const double t[2] = {0, 0.25};
+    CHECK_OK(bc_io_write_pvd(g_path, 2, files, t));
+    text = slurp(g_path);
+    CHECK(text && strstr(text, "<VTKFile type=\"Collection\"") != NULL);
+    CHECK(text &&
+          strstr(text, "<DataSet timestep=\"0.25\" part=\"0\" file=\"a/f1.vtp\"/>") != NULL);
+    const char *bad[1] = {"a<b.vtp"};
+    CHECK_STATUS(bc_io_write_pvd(g_path, 1, bad, t), BC_ERR_INVALID);
+    CHECK_MESSAGE("XML escapes");
+    bc_vtk_polylines q = p;
+    q.title = "a -- b";
+    CHECK_STATUS(bc_io_write_vtp_polylines(g_path, &q), BC_ERR_INVALID);
+    CHECK_MESSAGE("XML comment");
+}
+
 static void test_rod_units(void)
 {
     double v;
@@ -139,6 +173,7 @@ int main(void)
     snprintf(g_path, sizeof g_path, "/tmp/bc_test_vtk_%ld.vtk", (long)getpid());
     RUN(test_two_lines);
     RUN(test_errors);
+    RUN(test_vtp_pvd);
     RUN(test_rod_units);
     remove(g_path);
     return test_summary();

@@ -112,6 +112,10 @@ typedef struct bc_vtk_polylines {
 /* Write the file at path (all values finite, checked): BC_ERR_INVALID naming the bad
  * field, BC_ERR_IO if the file cannot be written (then nothing is left at path). */
 int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p);
+/* The same as VTK XML PolyData (.vtp, ASCII), the format a .pvd collection lists. */
+int bc_io_write_vtp_polylines(const char *path, const bc_vtk_polylines *p);
+/* A ParaView collection (.pvd): n files (relative paths) at their times [any unit]. */
+int bc_io_write_pvd(const char *path, int n, const char *const *files, const double *times);
 
 /* The actuator's surface: a tube of outer radius a around a centerline of n >= 2 points,
  * `sides` (3 to 1024) vertices per ring, one ring per point in the plane normal to the

@@ -1,6 +1,7 @@
 /* Polylines as VTK legacy files (ASCII, DATASET POLYDATA), the format ParaView, VisIt and
  * the VTK readers all take without a plugin (VTK User's Guide, "VTK File Formats", legacy
- * format version 3.0):
+ * format version 3.0), and as XML PolyData (.vtp) with a .pvd collection for a series in
+ * time (the same guide, "XML File Formats"):
  *
  *   # vtk DataFile Version 3.0
  *   <title>
@@ -112,20 +113,115 @@ static void write_body(FILE *f, const bc_vtk_polylines *p, long n)
     }
 }
 
+/* XML PolyData: Points, Lines (connectivity, offsets), PointData, CellData, ASCII. */
+static void write_vtp_body(FILE *f, const bc_vtk_polylines *p, long n)
+{
+    fprintf(f, "<?xml version=\"1.0\"?>\n<!-- %s -->\n",
+            p->title && p->title[0] ? p->title : "bubblecast polylines");
+    fprintf(f,
+            "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+            "  <PolyData>\n    <Piece NumberOfPoints=\"%ld\" NumberOfLines=\"%d\">\n",
+            n, p->lines);
+    if (p->point_scalar_name) {
+        fprintf(f,
+                "      <PointData Scalars=\"%s\">\n        <DataArray type=\"Float64\" "
+                "Name=\"%s\" format=\"ascii\">\n",
+                p->point_scalar_name, p->point_scalar_name);
+        for (long i = 0; i < n; i++)
+            fprintf(f, "%.17g\n", p->point_scalars[i]);
+        fprintf(f, "        </DataArray>\n      </PointData>\n");
+    }
+    if (p->line_scalar_name) {
+        fprintf(f,
+                "      <CellData Scalars=\"%s\">\n        <DataArray type=\"Float64\" "
+                "Name=\"%s\" format=\"ascii\">\n",
+                p->line_scalar_name, p->line_scalar_name);
+        for (int k = 0; k < p->lines; k++)
+            fprintf(f, "%.17g\n", p->line_scalars[k]);
+        fprintf(f, "        </DataArray>\n      </CellData>\n");
+    }
+    fprintf(f, "      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+               "format=\"ascii\">\n");
+    for (long i = 0; i < n; i++)
+        fprintf(f, "%.17g %.17g %.17g\n", p->xyz[3 * i], p->xyz[3 * i + 1], p->xyz[3 * i + 2]);
+    fprintf(f, "        </DataArray>\n      </Points>\n      <Lines>\n"
+               "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
+    for (long i = 0; i < n; i++)
+        fprintf(f, "%ld\n", i);
+    fprintf(f, "        </DataArray>\n"
+               "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+    long off = 0;
+    for (int k = 0; k < p->lines; k++) {
+        off += p->counts[k];
+        fprintf(f, "%ld\n", off);
+    }
+    fprintf(f, "        </DataArray>\n      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
+}
+
+/* Open, write with body, close; removed if anything failed. */
+static int write_file(const char *path, const char *what,
+                      void (*body)(FILE *, const bc_vtk_polylines *, long),
+                      const bc_vtk_polylines *p, long n)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return bc_error(BC_ERR_IO, "%s path '%s': cannot open: %s", what, path, strerror(errno));
+    body(f, p, n);
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        remove(path);
+        return bc_error(BC_ERR_IO, "%s path '%s': cannot write: %s", what, path, strerror(errno));
+    }
+    return BC_OK;
+}
+
+int bc_io_write_vtp_polylines(const char *path, const bc_vtk_polylines *p)
+{
+    long n = 0;
+    int s = validate(path, p, &n);
+    if (s)
+        return s;
+    if (p->title && (strstr(p->title, "--") || strchr(p->title, '<') || strchr(p->title, '>')))
+        return bc_error(BC_ERR_INVALID, "vtp title: no '--', '<' or '>' (it goes in an XML "
+                                        "comment)");
+    return write_file(path, "vtp", write_vtp_body, p, n);
+}
+
+int bc_io_write_pvd(const char *path, int n, const char *const *files, const double *times)
+{
+    if (!path || !path[0])
+        return bc_error(BC_ERR_INVALID, "pvd path: empty");
+    if (n < 1 || !files || !times)
+        return bc_error(BC_ERR_INVALID, "pvd: %d files: must be >= 1 with their times", n);
+    for (int k = 0; k < n; k++) {
+        if (!files[k] || !files[k][0] || strpbrk(files[k], "\"<>&"))
+            return bc_error(BC_ERR_INVALID, "pvd file %d: empty or with a character XML escapes",
+                            k);
+        if (!isfinite(times[k]))
+            return bc_error(BC_ERR_INVALID, "pvd time %d = %g: must be finite", k, times[k]);
+    }
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return bc_error(BC_ERR_IO, "pvd path '%s': cannot open: %s", path, strerror(errno));
+    fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+               "  <Collection>\n");
+    for (int k = 0; k < n; k++)
+        fprintf(f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s\"/>\n", times[k],
+                files[k]);
+    fprintf(f, "  </Collection>\n</VTKFile>\n");
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        remove(path);
+        return bc_error(BC_ERR_IO, "pvd path '%s': cannot write: %s", path, strerror(errno));
+    }
+    return BC_OK;
+}
+
 int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p)
 {
     long n = 0;
     int s = validate(path, p, &n);
     if (s)
         return s;
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return bc_error(BC_ERR_IO, "vtk path '%s': cannot open: %s", path, strerror(errno));
-    write_body(f, p, n);
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        remove(path);
-        return bc_error(BC_ERR_IO, "vtk path '%s': cannot write: %s", path, strerror(errno));
-    }
-    return BC_OK;
+    return write_file(path, "vtk", write_body, p, n);
 }

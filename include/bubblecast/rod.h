@@ -298,6 +298,33 @@ int bc_rod_advance(bc_rod *rod, double t_end, bc_rod_program program, void *cont
  * loads, penalties), and the last step [s]; any pointer may be NULL. */
 int bc_rod_dynamics_state(bc_rod *rod, double *t, double *kinetic, double *potential, double *dt);
 
+/* ---- Networks: branches joined at junctions (Figs. 1e-f: crosses, the fish tail).
+ * A tree: branch 0 the stem, held as its def says; every other branch clamped rigidly at
+ * the tip of its parent, its start frame the parent's tip frame times `offset`; all at one
+ * kappa_n (one pressure). Solved by block Gauss-Seidel over the junctions: each branch by
+ * the engine at fixed junction states, the parents loaded at their tips by the weight their
+ * branches hang from them (force, and its moment about the junction), until the junctions'
+ * states and loads no longer change. */
+typedef struct bc_rod_branch {
+    bc_rod_def def;   ///< the branch; for branch k > 0 its start is set at the junction
+                      ///< (def.origin, tangent, normal ignored) and must be CLAMPED
+    int parent;       ///< the branch whose tip it starts from; -1 for the stem (branch 0)
+    double offset[9]; ///< its start frame in its parent's tip frame (a rotation, row-major:
+                      ///< columns d1 d2 d3 in the parent's (d1, d2, d3)), typ. identity
+} bc_rod_branch;
+
+typedef struct bc_rod_network bc_rod_network;
+
+/* n (1 to 1000) branches, each parent before its children; a branch carrying others has a
+ * free end. */
+int bc_rod_network_create(const bc_rod_branch *branches, int n, bc_rod_network **net);
+void bc_rod_network_destroy(bc_rod_network *net);
+/* Equilibrium at kappa_n: the sweeps taken and the last sweep's largest relative change
+ * (below 1e-11 when converged). */
+int bc_rod_network_solve(bc_rod_network *net, double kappa_n, double *mismatch, int *iterations);
+/* Branch k's rod (its centerline, frames, current point), owned by the network. */
+bc_rod *bc_rod_network_branch(bc_rod_network *net, int k);
+
 #ifdef __cplusplus
 }
 #endif

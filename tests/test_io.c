@@ -209,6 +209,17 @@ static void test_design_mold(void)
             "e.json", &d),
         BC_ERR_PARSE);
     CHECK_MESSAGE("mold.up: expected an array of 3 numbers");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": 1, "
+                                 "\"length\": 2}]}}",
+                                 "e.json", &d),
+                 BC_ERR_PARSE);
+    CHECK_MESSAGE("mold.pieces[0].length: the key appears twice");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": 0.1}], "
+                                 "\"segments\": [{\"from\": 0, \"to\": 0.05, \"cast\": "
+                                 "{\"profile_points\": 9}}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("are the design's, not a segment's");
 }
 
 int main(void)

@@ -172,6 +172,9 @@ static void test_files(void)
     CHECK_MESSAGE("tube mesh radius");
     CHECK_STATUS(bc_tube_mesh_build(xyz, 3, 1e-3, 2, &bad), BC_ERR_INVALID);
     CHECK_MESSAGE("sides = 2");
+    /* (the counts would overflow an int: refused before anything is allocated) */
+    CHECK_STATUS(bc_tube_mesh_build(xyz, 4194305, 1e-3, 1024, &bad), BC_ERR_INVALID);
+    CHECK_MESSAGE("more than 2e8 vertices");
     double same[6] = {0, 0, 0, 0, 0, 0};
     CHECK_STATUS(bc_tube_mesh_build(same, 2, 1e-3, 8, &bad), BC_ERR_INVALID);
     CHECK_MESSAGE("coincide");

@@ -474,6 +474,31 @@ out:
     bc_mold_destroy(m);
 }
 
+/* A polyline that ends turned right back, then a line: the line goes on the way the
+ * polyline ended (the carried frame turned by half a turn), not back over it. */
+static void test_reversal(void)
+{
+    double P[12] = {0, 0, 0, 0.1, 0, 0, 0.1, 0.1, 0, 0, 0.1, 0};
+    bc_mold_piece pc[2] = {{0}, {0}};
+    pc[0].kind = BC_MOLD_POINTS, pc[0].points = P, pc[0].npoints = 4, pc[0].smooth = 0;
+    pc[1].kind = BC_MOLD_LINE, pc[1].length = 0.05;
+    bc_mold_def md = bc_mold_def_default();
+    md.pieces = pc;
+    md.npieces = 2;
+    bc_mold *m = make_mold(&md);
+    if (!m)
+        return;
+    double x[3], F[9], xa[3], Fa[9];
+    CHECK_OK(bc_mold_frame(m, 0.3 - 1e-9, xa, Fa));
+    CHECK_OK(bc_mold_frame(m, 0.35, x, F));
+    fprintf(stderr, "  reversed polyline: its last tangent (%g, %g, %g), the line's (%g, %g, %g)\n",
+            Fa[2], Fa[5], Fa[8], F[2], F[5], F[8]);
+    CHECK_ABS(Fa[2], -1, 1e-12);
+    CHECK_ABS(F[2], -1, 1e-12);
+    CHECK_ABS(x[0], -0.05, 1e-12);
+    bc_mold_destroy(m);
+}
+
 static void test_bad_input(void)
 {
     bc_mold *m = NULL;
@@ -533,6 +558,7 @@ int main(void)
     RUN(test_points);
     RUN(test_chain);
     RUN(test_turn);
+    RUN(test_reversal);
     RUN(test_bad_input);
     return test_summary();
 }

@@ -161,6 +161,14 @@ static void test_bad_input(void)
     b[0].def.end = BC_ROD_CLAMPED;
     CHECK_STATUS(bc_rod_network_create(b, 2, &net), BC_ERR_INVALID);
     CHECK_MESSAGE("its end must be free");
+    b[0].def.end = BC_ROD_FREE;
+    b[1].offset[8] = -1; /* a reflection */
+    CHECK_STATUS(bc_rod_network_create(b, 2, &net), BC_ERR_INVALID);
+    CHECK_MESSAGE("not a reflection");
+    identity(b[1].offset);
+    b[1].def.param = BC_ROD_PARAM_END_FORCE;
+    CHECK_STATUS(bc_rod_network_create(b, 2, &net), BC_ERR_INVALID);
+    CHECK_MESSAGE("share kappa_n");
 }
 
 int main(void)

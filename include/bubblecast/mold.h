@@ -11,9 +11,12 @@
  * membrane. An actuator cast lying in a horizontal plane therefore folds out of that plane.
  *
  * The pieces continue from the current point and a frame carried along the curve (the
- * start: def.origin, def.tangent, def.normal; after each piece, transported without twist
- * about the tangent, so that `roll` angles of consecutive pieces are measured from the same
- * reference). Each piece turns towards n_r = cos(roll) n + sin(roll) b (b = t x n):
+ * start: def.origin, def.tangent, def.normal; after a line, an arc or a spiral, the frame
+ * turned with the piece, without twist; after a helix, its Frenet frame turned back by the
+ * roll, which includes the helix's twist tau L about the tangent; after a spline or a
+ * polyline, the start frame turned by the smallest rotation taking its first tangent to its
+ * last). `roll` angles are measured from that carried normal. Each piece turns towards
+ * n_r = cos(roll) n + sin(roll) b (b = t x n):
  *   LINE    straight, `length`;
  *   ARC     radius `radius`, turning by `angle`;
  *   HELIX   curvature and torsion of a helix of cylinder radius `radius` and rise `pitch` per

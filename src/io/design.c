@@ -388,6 +388,11 @@ static int read_piece(const char *path, const cJSON *item, bc_mold_design *dm, i
         snprintf(p2, sizeof p2, "%s.type = ", path);
         return unknown_key(p2, &ks, ty->valuestring);
     }
+    char dpath[96];
+    snprintf(dpath, sizeof dpath, "%s.", path);
+    int ds = duplicate_key(dpath, item);
+    if (ds)
+        return ds;
     bc_mold_piece *pc = &dm->pieces[k];
     memset(pc, 0, sizeof *pc);
     pc->kind = t <= 3 ? t : BC_MOLD_POINTS;
@@ -512,6 +517,8 @@ static int read_mold(const cJSON *item, bc_mold_design *dm)
             key_set tk = {NULL, 0, tkeys};
             if (!cJSON_IsObject(tu))
                 return bc_error(BC_ERR_PARSE, "mold.turns[%d]: expected an object", k);
+            if ((s = duplicate_key(path, tu)))
+                return s;
             cJSON_ArrayForEach(child, tu)
             {
                 if (!key_known(&tk, child->string))
@@ -543,6 +550,8 @@ static int read_mold(const cJSON *item, bc_mold_design *dm)
             key_set sk = {NULL, 0, skeys};
             if (!cJSON_IsObject(sg))
                 return bc_error(BC_ERR_PARSE, "mold.segments[%d]: expected an object", k);
+            if ((s = duplicate_key(path, sg)))
+                return s;
             cJSON_ArrayForEach(child, sg)
             {
                 if (!key_known(&sk, child->string))
@@ -571,6 +580,12 @@ static int read_mold(const cJSON *item, bc_mold_design *dm)
             }
             seg->over.drive = -1;
             const cJSON *c = cJSON_GetObjectItemCaseSensitive(sg, "cast");
+            if (c && (cJSON_GetObjectItemCaseSensitive(c, "profile_points") ||
+                      cJSON_GetObjectItemCaseSensitive(c, "bath_steps")))
+                return bc_error(BC_ERR_INVALID,
+                                "mold.segments[%d].cast: profile_points and bath_steps are the "
+                                "design's, not a segment's",
+                                k);
             if (!c)
                 return bc_error(BC_ERR_INVALID, "mold.segments[%d]: needs \"cast\" (its recipe)",
                                 k);

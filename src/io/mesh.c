@@ -84,6 +84,11 @@ int bc_tube_mesh_build(const double *xyz, int n, double a, int M, bc_tube_mesh *
         return s;
     if (M < 3 || M > 1024)
         return bc_error(BC_ERR_INVALID, "tube mesh sides = %d: must be 3 to 1024", M);
+    if ((double)M * (double)n > 2e8)
+        return bc_error(BC_ERR_INVALID,
+                        "tube mesh: %d points x %d sides: more than 2e8 vertices (use fewer "
+                        "sides or points)",
+                        n, M);
     for (int i = 0; i < 3 * n; i++)
         if (!isfinite(xyz[i]))
             return bc_error(BC_ERR_INVALID, "tube mesh point %d: not finite", i / 3);

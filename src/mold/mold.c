@@ -120,7 +120,8 @@ static void chord_const(const double w[3], double s, double c[3])
 static double spiral_theta(const bc_mold_piece *p, double s)
 {
     double r0 = p->radius, g = p->growth;
-    return g > 0 ? (sqrt(r0 * r0 + 2 * g * s) - r0) / g : s / r0;
+    /* (sqrt(r0^2 + 2 g s) - r0) / g, written without the cancellation at small g */
+    return 2 * s / (sqrt(r0 * r0 + 2 * g * s) + r0);
 }
 
 /* |dp/du| of a spline piece. */
@@ -490,9 +491,12 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
             cross3(t0, tan, ax);
             double sn = norm3(ax), cs = dot3(t0, tan);
             double ang = atan2(sn, cs), ph[3] = {0, 0, 0}, E[9], Rn[9];
-            if (sn > 0)
+            if (sn > 1e-12)
                 for (int i = 0; i < 3; i++)
                     ph[i] = ax[i] / sn * ang;
+            else if (cs < 0) /* turned right back: half a turn about the carried normal */
+                for (int i = 0; i < 3; i++)
+                    ph[i] = BC_PI * R[3 * i];
             rod_expm(ph, E); /* spatial rotation */
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++)

@@ -135,8 +135,10 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
         r->dyn_T = bc_calloc(3 * n1, sizeof(double));
         r->dyn_m = bc_calloc(n1, sizeof(double));
         if (!r->dyn_v || !r->dyn_w || !r->dyn_x0 || !r->dyn_R0 || !r->dyn_xp || !r->dyn_Rp ||
-            !r->dyn_T || !r->dyn_m)
+            !r->dyn_T || !r->dyn_m) {
+            rod_dynamics_free(r);
             return bc_error(BC_ERR_NOMEM, "rod dynamics: out of memory for %zu nodes", n1);
+        }
     }
     bc_rod_stats st;
     memset(&st, 0, sizeof st);
@@ -166,10 +168,12 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
 
 void rod_dynamics_free(bc_rod *r)
 {
-    double *a[] = {r->dyn_v,  r->dyn_w,  r->dyn_x0, r->dyn_R0,
-                   r->dyn_xp, r->dyn_Rp, r->dyn_T,  r->dyn_m};
-    for (size_t i = 0; i < sizeof a / sizeof a[0]; i++)
-        bc_free(a[i]);
+    double **a[] = {&r->dyn_v,  &r->dyn_w,  &r->dyn_x0, &r->dyn_R0,
+                    &r->dyn_xp, &r->dyn_Rp, &r->dyn_T,  &r->dyn_m};
+    for (size_t i = 0; i < sizeof a / sizeof a[0]; i++) {
+        bc_free(*a[i]);
+        *a[i] = NULL;
+    }
 }
 
 /* The step's start: the state, its tangents, the predicted state. */
@@ -221,6 +225,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
     memset(&st, 0, sizeof st);
     double t0 = now();
     int s = BC_OK, param = r->def.param;
+    double p_accepted = rod_param_get(r, param);
     while (r->dyn_t < t_end) {
         /* the last step lands on t_end; a sliver of round-off left is no step at all (a
          * step of 1e-13 s would make the inertia 1e26 times the stiffness) */
@@ -264,6 +269,10 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             st.rejected++;
             r->dyn_step = 0.5 * dt;
             if (r->dyn_step < r->dyn_dtmin) {
+                /* the last accepted state, with its parameter */
+                rod_param_set(r, param, p_accepted);
+                rod_restore(r, r->dyn_x0, r->dyn_R0);
+                rod_apply_held(r);
                 s = bc_error(BC_ERR_NO_CONVERGENCE,
                              "rod advance: the time step fell below dt_min = %g s at t = %g s",
                              r->dyn_dtmin, r->dyn_t);
@@ -285,6 +294,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
                 r->dyn_w[3 * q + i] = phi[i] / dt;
         }
         r->dyn_t += dt;
+        p_accepted = rod_param_get(r, param);
         st.steps++;
         /* (the discrete gradient's Newton takes two iterations more: it confirms its
          * round-off floor) */

@@ -113,6 +113,11 @@ int bc_rod_network_create(const bc_rod_branch *b, int n, bc_rod_network **out)
     *out = NULL;
     if (n < 1 || n > 1000)
         return bc_error(BC_ERR_INVALID, "rod network: %d branches: must be 1 to 1000", n);
+    if (b[0].def.param != BC_ROD_PARAM_CURVATURE)
+        return bc_error(BC_ERR_INVALID,
+                        "rod network: branch 0: param = %d: the branches share "
+                        "kappa_n (BC_ROD_PARAM_CURVATURE)",
+                        b[0].def.param);
     if (b[0].parent != -1)
         return bc_error(BC_ERR_INVALID,
                         "rod network: branch 0 is the stem: parent must be -1, "
@@ -124,12 +129,24 @@ int bc_rod_network_create(const bc_rod_branch *b, int n, bc_rod_network **out)
                             "rod network: branch %d: parent = %d: must be a branch before it "
                             "(0 to %d)",
                             k, b[k].parent, k - 1);
+        if (b[k].def.param != BC_ROD_PARAM_CURVATURE)
+            return bc_error(BC_ERR_INVALID,
+                            "rod network: branch %d: param = %d: the branches share kappa_n "
+                            "(BC_ROD_PARAM_CURVATURE)",
+                            k, b[k].def.param);
         if (b[k].def.start != BC_ROD_CLAMPED || b[k].def.self_contact || b[k].def.plane_contact)
             return bc_error(BC_ERR_INVALID,
                             "rod network: branch %d: its start is clamped at the "
                             "junction, and a branch takes no contact",
                             k);
         const double *Q = b[k].offset;
+        double det = Q[0] * (Q[4] * Q[8] - Q[5] * Q[7]) - Q[1] * (Q[3] * Q[8] - Q[5] * Q[6]) +
+                     Q[2] * (Q[3] * Q[7] - Q[4] * Q[6]);
+        if (!(det > 0))
+            return bc_error(BC_ERR_INVALID,
+                            "rod network: branch %d: offset has determinant %g: must be a "
+                            "rotation (not a reflection)",
+                            k, det);
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++) {
                 double s = 0;
@@ -276,7 +293,7 @@ int bc_rod_network_solve(bc_rod_network *net, double kappa_n, double *mismatch, 
     if (mismatch)
         *mismatch = change;
     if (iterations)
-        *iterations = it + 1;
+        *iterations = it < 500 ? it + 1 : it;
     if (!(change < 1e-11))
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "rod network: the junctions did not settle in %d sweeps (change %.3g)", it,

@@ -38,8 +38,8 @@ static int grow(void **p[], const size_t sz[], int np, size_t *cap, size_t cnt)
 void rod_sparse_free(bc_rod *r)
 {
     rod_ldl *f = &r->ldl;
-    void *arrays[] = {f->perm, f->pinv, f->Cp,     f->Ci, f->map, f->Cx, f->Lp,
-                      f->parent, f->lnz, f->flag, f->pattern, f->D, f->Y, f->Li, f->Lx};
+    void *arrays[] = {f->perm, f->pinv, f->Cp,      f->Ci, f->map, f->Cx, f->Lp, f->parent,
+                      f->lnz,  f->flag, f->pattern, f->D,  f->Y,   f->Li, f->Lx};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
         bc_free(arrays[i]);
     memset(f, 0, sizeof *f);
@@ -58,20 +58,21 @@ int rod_sparse_analyse(bc_rod *r)
     int n = (int)r->A->ncol;
     const int *Ap = r->A->p, *Ai = r->A->i;
     size_t nnz = (size_t)Ap[n];
-    void **pn[] = {(void **)&f->perm, (void **)&f->pinv, (void **)&f->Cp, (void **)&f->Lp,
-                   (void **)&f->parent, (void **)&f->lnz, (void **)&f->flag,
-                   (void **)&f->pattern, (void **)&f->D, (void **)&f->Y};
-    const size_t sn[] = {sizeof(int), sizeof(int), sizeof(int),    sizeof(int),    sizeof(int),
+    void **pn[] = {(void **)&f->perm,   (void **)&f->pinv, (void **)&f->Cp,   (void **)&f->Lp,
+                   (void **)&f->parent, (void **)&f->lnz,  (void **)&f->flag, (void **)&f->pattern,
+                   (void **)&f->D,      (void **)&f->Y};
+    const size_t sn[] = {sizeof(int), sizeof(int), sizeof(int), sizeof(int),    sizeof(int),
                          sizeof(int), sizeof(int), sizeof(int), sizeof(double), sizeof(double)};
     void **pc[] = {(void **)&f->Ci, (void **)&f->map, (void **)&f->Cx};
     const size_t sc[] = {sizeof(int), sizeof(int), sizeof(double)};
     if (!grow(pn, sn, 10, &f->ncap, (size_t)n + 1) || !grow(pc, sc, 3, &f->ccap, nnz))
-        return bc_error(BC_ERR_NOMEM, "rod: out of memory for the sparse factor (%d equations)",
-                        n);
+        return bc_error(BC_ERR_NOMEM, "rod: out of memory for the sparse factor (%d equations)", n);
     /* the fill-reducing order of A + A^T (AMD reads either triangle) */
     int st = amd_order(n, (int *)Ap, (int *)Ai, f->perm, NULL, NULL);
     if (st != AMD_OK && st != AMD_OK_BUT_JUMBLED)
-        return bc_error(BC_ERR_NOMEM, "rod: the AMD ordering failed (status %d)", st);
+        return bc_error(st == AMD_OUT_OF_MEMORY ? BC_ERR_NOMEM : BC_ERR_INVALID,
+                        "rod: the AMD ordering failed (status %d%s)", st,
+                        st == AMD_OUT_OF_MEMORY ? ", out of memory" : ", an invalid pattern");
     for (int k = 0; k < n; k++)
         f->pinv[f->perm[k]] = k;
     /* C = upper triangle of P A P^T: entry (i, j) of A goes to column max(pi, pj) */
@@ -113,8 +114,8 @@ int rod_sparse_factor(bc_rod *r)
     size_t nnz = (size_t)((const int *)r->A->p)[n];
     for (size_t q = 0; q < nnz; q++)
         f->Cx[f->map[q]] = Ax[q];
-    int k = ldl_numeric(n, f->Cp, f->Ci, f->Cx, f->Lp, f->parent, f->lnz, f->Li, f->Lx, f->D,
-                        f->Y, f->pattern, f->flag, NULL, NULL);
+    int k = ldl_numeric(n, f->Cp, f->Ci, f->Cx, f->Lp, f->parent, f->lnz, f->Li, f->Lx, f->D, f->Y,
+                        f->pattern, f->flag, NULL, NULL);
     if (k != n)
         return bc_error(BC_ERR_SINGULAR, "rod: singular Hessian (zero pivot at %d of %d)", k, n);
     int neg = 0;

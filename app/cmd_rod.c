@@ -4,6 +4,7 @@
  * scenarios' set-up in rod_scenarios.c, the outputs in rod_output.c. */
 #include "cli.h"
 #include "commands.h"
+#include "rod_network.h"
 #include "rod_scenarios.h"
 
 #include "bubblecast/io.h"
@@ -318,7 +319,7 @@ static int parse(int argc, char **argv, rod_options *o)
 /* N values from v0 to v1. */
 static double *linspace(double v0, double v1, int n)
 {
-    double *v = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    double *v = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
     for (int i = 0; v && i < n; i++)
         v[i] = n == 1 ? v1 : v0 + (v1 - v0) * i / (n - 1);
     return v;
@@ -703,6 +704,34 @@ static cJSON *options_json(const rod_options *o)
     return r;
 }
 
+/* A design's network: the branches at each value of kappa_n. */
+static int run_network(rod_options *o, int argc, char **argv, const bend_input *in,
+                       const rod_setup *rs)
+{
+    if (o->scenario != ROD_FREE || o->design.has_mold || o->motion > 0 || o->planar)
+        return cli_error(CLI_BAD_INPUT, "the design has a network: branched actuators run with "
+                                        "--scenario free, statics, in 3D, without a mold");
+    static rod_curvature curv;
+    static rod_run run;
+    static rod_network_run nr;
+    memset(&curv, 0, sizeof curv);
+    memset(&run, 0, sizeof run);
+    int s = parameter_values(o, in, &curv, &run);
+    if (s == CLI_OK)
+        s = rod_network_run_values(rs, &o->design, run.value,
+                                   o->curvature_given ? NULL : run.pressure, run.n, &nr);
+    nr.flags = in->flags | (o->curvature_given ? 0u : curv.flags);
+    if (s == CLI_OK && o->out_dir)
+        s = rod_network_write(o->out_dir, argc, argv, design_json(&o->design), options_json(o), &nr,
+                              &o->design, rs->tube_radius);
+    if (s == CLI_OK)
+        rod_network_print(o->format, &nr, &o->design);
+    rod_network_run_free(&nr);
+    rod_run_free(&run);
+    rod_curvature_free(&curv);
+    return s;
+}
+
 /* --motion: the rod's motion under the pressure program. */
 static int run_motion(rod_options *o, int argc, char **argv, const bend_input *in,
                       const bc_section *sec, const rod_setup *rs)
@@ -793,6 +822,12 @@ int bc_cmd_rod(int argc, char **argv)
     if (o.design.has_mold && ((s = mold_setup(&o, &rs, &mold_strain)) ||
                               (s = mold_segments(&o, &in, &rs, &seg_factors))))
         return s;
+    if (o.design.has_network) {
+        s = run_network(&o, argc, argv, &in, &rs);
+        free(mold_strain);
+        free(seg_factors);
+        return s;
+    }
     if (o.motion > 0) {
         s = run_motion(&o, argc, argv, &in, &sec, &rs);
         free(mold_strain);

@@ -274,6 +274,33 @@ expect_fail "motion: not with --natural-curvature" 2 "follows a pressure program
 expect_fail "motion: --period with sine only" 2 "goes with --program sine" -- rod --scenario free --motion 1s --period 0.1s
 printf 'time_s,pressure_Pa\n0,0\n0,10\n' > "$tmp/badprog.csv"
 expect_fail "motion: table times must increase" 2 "the times must increase" -- rod --scenario free --motion 1s --program "$tmp/badprog.csv"
+# a design's network: a straight continuation is the single rod; the fish tail's branches
+# mirror each other
+printf '{"material": "VPS-32", "cast": {"radius": "2.4mm", "ca": 3, "wait": "300s"}, "network": {"branches": [{"length": "48mm"}, {"parent": 0, "length": "32mm"}]}}' > "$tmp/net2.json"
+run "network: straight continuation" "$tmp/n2.json" --scenario free "$tmp/net2.json" --pressure 20kPa --gravity --nodes 60 --format json
+run "network: the single rod" "$tmp/s2.json" --scenario free --material VPS-32 --radius 2.4mm --ca 3 --wait 300s --length 80mm --pressure 20kPa --gravity --nodes 100 --format json
+check "network: a straight continuation is the single rod (within 1e-6 L: the junction differs at O(h^3))" '
+s = json.load(open(sys.argv[2]))
+a, b = j["network"]["branches"][1]["tip"][-1], s["tip"][-1]
+assert max(abs(a[i] - b[i]) for i in range(3)) < 0.08e-6, (a, b)
+assert j["mismatch"][-1] < 1e-11' "$tmp/n2.json" "$tmp/s2.json"
+if "$cli" rod --scenario free "$ex/fig1f_fish_tail.json" --pressure 0:20kPa:3 --gravity --out "$tmp/fish" --format json > "$tmp/fish.json" 2> "$tmp/err"; then ok "network: the fish tail runs"; else bad "network: fish tail: $(cat "$tmp/err")"; fi
+check "network: the fish tail's branches mirror each other; its files" '
+import os
+d = sys.argv[2]
+b = j["network"]["branches"]
+for v in range(3):
+    t1, t2 = b[1]["tip"][v], b[2]["tip"][v]
+    assert abs(t1[0] - t2[0]) < 1e-12 and abs(t1[1] - t2[1]) < 1e-12 and abs(t1[2] + t2[2]) < 1e-12, (t1, t2)
+    assert abs(t1[2]) > 0.01
+tri = sum(2 * 24 * br["segments"] + 48 for br in b)
+assert os.path.getsize(os.path.join(d, "surface.stl")) == 84 + 50 * tri
+for f in ("network.json", "network.csv", "shapes.png", "shapes_xz.svg", "centerlines.vtk.series", "run.json"):
+    assert os.path.getsize(os.path.join(d, f)) > 0, f
+assert len(json.load(open(os.path.join(d, "centerlines.vtk.series")))["files"]) == 3' "$tmp/fish.json" "$tmp/fish"
+expect_fail "network: free scenario only" 2 "branched actuators run with --scenario free" -- rod --scenario hang "$ex/fig1f_fish_tail.json"
+printf '{"network": {"branches": [{"length": "48mm"}, {"parent": 3, "length": "32mm"}]}}' > "$tmp/badnet.json"
+expect_fail "network: a parent after its child refused" 2 "network.branches\[1\].parent = 3: must be in \[0, 0\]" -- rod --scenario free "$tmp/badnet.json"
 expect_fail "mold: straight-tube scenarios refused" 2 "runs with --scenario free" -- rod --scenario hang "$ex/curved_arc.json"
 expect_fail "mold: --length refused" 2 "the design's mold sets the length, 78.5398 mm" -- rod --scenario free "$ex/curved_arc.json" --length 10mm
 expect_fail "mold: --planar refused" 2 "three-dimensional" -- rod --scenario free "$ex/curved_arc.json" --planar

@@ -65,9 +65,23 @@ typedef struct bc_mold_design {
 } bc_mold_design;
 
 typedef struct bc_design {
-    bc_cast_def cast;    ///< material and casting recipe
-    int has_cast;        ///< the file had a "cast" or "material" section
-    int has_mold;        ///< the file had a "mold" section
+    bc_cast_def cast; ///< material and casting recipe
+    int has_cast;     ///< the file had a "cast" or "material" section
+    int has_mold;     ///< the file had a "mold" section
+    int has_network;  ///< the file had a "network" section
+    /* A branched actuator (its "network" section): straight branches of the design's
+     * section, each after the stem starting at its parent's tip, turned there by `turn`
+     * about the parent's d1 (the axis of its membrane) and rolled by `roll` about its own
+     * tangent:
+     *   "network": {"branches": [{"length": "50mm"},
+     *                            {"parent": 0, "length": "30mm", "turn": "30deg"}, ...]} */
+    struct {
+        int n;
+        struct {
+            double length, turn, roll; ///< [m], [rad], [rad]
+            int parent;                ///< -1 for the stem (branch 0)
+        } branch[BC_DESIGN_MAX_SEGMENTS];
+    } network;
     bc_mold_design mold; ///< its mold (has_mold)
 } bc_design;
 

@@ -61,7 +61,7 @@ static const field k_cast_fields[] = {
 };
 #undef CAST
 static const char *const k_cast_other[] = {"profile_points", "bath_steps", NULL};
-static const char *const k_top_keys[] = {"material", "cast",        "mold",
+static const char *const k_top_keys[] = {"material", "cast",        "mold", "network",
                                          "$schema",  "description", NULL};
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
@@ -610,6 +610,65 @@ void bc_design_segment_cast(const bc_design_segment *seg, const bc_cast_def *bas
         out->drive = seg->over.drive;
 }
 
+/* The "network" section: branches in order, each parent before its children. */
+static int read_network(const cJSON *item, bc_design *d)
+{
+    static const char *const keys[] = {"branches", NULL}, *const bkeys[] = {"length", "parent",
+                                                                            "turn", "roll", NULL};
+    key_set ks = {NULL, 0, keys}, bk = {NULL, 0, bkeys};
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "network: expected an object");
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("network.", &ks, child->string);
+    }
+    const cJSON *br = cJSON_GetObjectItemCaseSensitive(item, "branches");
+    int n = cJSON_IsArray(br) ? cJSON_GetArraySize(br) : -1;
+    if (n < 1 || n > BC_DESIGN_MAX_SEGMENTS)
+        return bc_error(BC_ERR_PARSE, "network.branches: expected an array of 1 to %d branches",
+                        BC_DESIGN_MAX_SEGMENTS);
+    int s;
+    for (int k = 0; k < n; k++) {
+        const cJSON *b = cJSON_GetArrayItem(br, k);
+        char path[48];
+        snprintf(path, sizeof path, "network.branches[%d].", k);
+        if (!cJSON_IsObject(b))
+            return bc_error(BC_ERR_PARSE, "network.branches[%d]: expected an object", k);
+        cJSON_ArrayForEach(child, b)
+        {
+            if (!key_known(&bk, child->string))
+                return unknown_key(path, &bk, child->string);
+        }
+        if ((s = duplicate_key(path, b)))
+            return s;
+        d->network.branch[k].turn = d->network.branch[k].roll = 0;
+        d->network.branch[k].parent = k == 0 ? -1 : 0;
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(b, "length");
+        if (!v)
+            return bc_error(BC_ERR_INVALID, "network.branches[%d]: needs \"length\"", k);
+        field fl = {"length", "length", POSITIVE, 0, 0};
+        if ((s = read_field(path, &fl, v, &d->network.branch[k].length)))
+            return s;
+        if ((v = cJSON_GetObjectItemCaseSensitive(b, "turn")) &&
+            (s = read_quantity(path, "turn", "angle", v, &d->network.branch[k].turn)))
+            return s;
+        if ((v = cJSON_GetObjectItemCaseSensitive(b, "roll")) &&
+            (s = read_quantity(path, "roll", "angle", v, &d->network.branch[k].roll)))
+            return s;
+        v = cJSON_GetObjectItemCaseSensitive(b, "parent");
+        if (k == 0 && v)
+            return bc_error(BC_ERR_INVALID, "network.branches[0]: the stem has no parent");
+        if (k > 0 && v &&
+            (s = read_integer(path, "parent", v, 0, k - 1, &d->network.branch[k].parent)))
+            return s;
+    }
+    d->network.n = n;
+    d->has_network = 1;
+    return BC_OK;
+}
+
 bc_mold_def bc_design_mold(bc_design *d)
 {
     /* the pointers are set here, into d itself, so that a copied design stays usable */
@@ -715,6 +774,9 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     if (cast && (s = read_cast(cast, &out->cast)))
         goto fail;
     out->has_cast = (mat || cast);
+    const cJSON *net = cJSON_GetObjectItemCaseSensitive(root, "network");
+    if (net && (s = read_network(net, out)))
+        goto fail;
     const cJSON *mold = cJSON_GetObjectItemCaseSensitive(root, "mold");
     if (mold) {
         if ((s = read_mold(mold, &out->mold)))
@@ -823,6 +885,19 @@ char *bc_design_to_json(const bc_design *d)
     }
     cJSON_AddNumberToObject(c, "profile_points", d->cast.profile_points);
     cJSON_AddNumberToObject(c, "bath_steps", d->cast.bath.steps);
+    if (d->has_network) {
+        cJSON *no = cJSON_AddObjectToObject(root, "network");
+        cJSON *ba = cJSON_AddArrayToObject(no, "branches");
+        for (int k = 0; k < d->network.n; k++) {
+            cJSON *bo = cJSON_CreateObject();
+            cJSON_AddNumberToObject(bo, "length", d->network.branch[k].length);
+            if (k > 0)
+                cJSON_AddNumberToObject(bo, "parent", d->network.branch[k].parent);
+            cJSON_AddNumberToObject(bo, "turn", d->network.branch[k].turn);
+            cJSON_AddNumberToObject(bo, "roll", d->network.branch[k].roll);
+            cJSON_AddItemToArray(ba, bo);
+        }
+    }
     if (d->has_mold) {
         const bc_mold_design *dm = &d->mold;
         cJSON *mo = cJSON_AddObjectToObject(root, "mold");

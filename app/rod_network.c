@@ -1,0 +1,335 @@
+/* A design's branched actuator (its "network" section) on the rod command: the branches of
+ * the design's section, the stem clamped as the free scenario's rod, each branch at its
+ * parent's tip (rod.h, "Networks"), solved at each value of kappa_n in turn; printed, and
+ * written with --out (network.json, network.csv, the shapes seen from above and from the
+ * side, the centerlines as VTK with their series, the surface of the last shape). */
+#include "rod_network.h"
+
+#include "bubblecast/io.h"
+#include "bubblecast/plot.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The branch's start frame in its parent's tip frame: turned about d1, rolled about d3. */
+static void offset(double turn, double roll, double Q[9])
+{
+    double c = cos(turn), s = sin(turn), cr = cos(roll), sr = sin(roll);
+    double A[9] = {1, 0, 0, 0, c, -s, 0, s, c}, B[9] = {cr, -sr, 0, sr, cr, 0, 0, 0, 1};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            Q[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+}
+
+static cJSON *result_json(const rod_network_run *nr, const bc_design *d)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "scenario", "free");
+    cJSON_AddStringToObject(j, "mode", "network");
+    cJSON *no = cJSON_AddObjectToObject(j, "network");
+    cJSON *ba = cJSON_AddArrayToObject(no, "branches");
+    for (int k = 0; k < nr->branches; k++) {
+        cJSON *bo = cJSON_CreateObject();
+        cJSON_AddNumberToObject(bo, "length", d->network.branch[k].length);
+        cJSON_AddNumberToObject(bo, "parent", d->network.branch[k].parent);
+        cJSON_AddNumberToObject(bo, "turn", d->network.branch[k].turn);
+        cJSON_AddNumberToObject(bo, "roll", d->network.branch[k].roll);
+        cJSON_AddNumberToObject(bo, "segments", nr->segments[k]);
+        cJSON *tip = cJSON_AddArrayToObject(bo, "tip");
+        for (int v = 0; v < nr->values; v++)
+            cJSON_AddItemToArray(tip,
+                                 cJSON_CreateDoubleArray(nr->tip + 3 * (v * nr->branches + k), 3));
+        cJSON_AddItemToArray(ba, bo);
+    }
+    cJSON_AddItemToObject(j, "pressure", cJSON_CreateDoubleArray(nr->pressure, nr->values));
+    cJSON_AddItemToObject(j, "kappa_n", cJSON_CreateDoubleArray(nr->kappa, nr->values));
+    cJSON_AddItemToObject(j, "sweeps", cJSON_CreateIntArray(nr->sweeps, nr->values));
+    cJSON_AddItemToObject(j, "mismatch", cJSON_CreateDoubleArray(nr->mismatch, nr->values));
+    cJSON_AddItemToObject(j, "flags", cli_flags_json(nr->flags));
+    return j;
+}
+
+static void write_csv(FILE *f, const rod_network_run *nr)
+{
+    fprintf(f, "pressure_Pa,kappa_n_1_per_m,branch,tip_x_m,tip_y_m,tip_z_m\n");
+    for (int v = 0; v < nr->values; v++)
+        for (int k = 0; k < nr->branches; k++) {
+            const double *t = nr->tip + 3 * (v * nr->branches + k);
+            fprintf(f, "%.10g,%.10g,%d,%.10g,%.10g,%.10g\n", nr->pressure[v], nr->kappa[v], k, t[0],
+                    t[1], t[2]);
+        }
+}
+
+void rod_network_print(cli_format format, const rod_network_run *nr, const bc_design *d)
+{
+    if (format == CLI_JSON) {
+        cJSON *j = result_json(nr, d);
+        cli_print_json(j);
+        cJSON_Delete(j);
+        return;
+    }
+    if (format == CLI_CSV) {
+        write_csv(stdout, nr);
+        return;
+    }
+    printf("rod free (network): %d branches, stem %.4g mm\n", nr->branches,
+           d->network.branch[0].length * 1e3);
+    printf("%10s %13s %7s %12s %12s %12s\n", "P [kPa]", "kappa_n [1/m]", "branch", "tip x [mm]",
+           "tip y [mm]", "tip z [mm]");
+    for (int v = 0; v < nr->values; v++)
+        for (int k = 0; k < nr->branches; k++) {
+            const double *t = nr->tip + 3 * (v * nr->branches + k);
+            printf("%10.4g %13.6g %7d %12.6g %12.6g %12.6g\n", nr->pressure[v] / 1e3, nr->kappa[v],
+                   k, t[0] * 1e3, t[1] * 1e3, t[2] * 1e3);
+        }
+}
+
+void rod_network_run_free(rod_network_run *nr)
+{
+    free(nr->pressure);
+    free(nr->kappa);
+    free(nr->tip);
+    free(nr->sweeps);
+    free(nr->mismatch);
+    free(nr->xyz);
+    memset(nr, 0, sizeof *nr);
+}
+
+int rod_network_run_values(const rod_setup *rs, const bc_design *d, const double *kappa,
+                           const double *pressure, int values, rod_network_run *nr)
+{
+    memset(nr, 0, sizeof *nr);
+    int n = d->network.n;
+    bc_rod_branch b[BC_DESIGN_MAX_SEGMENTS];
+    double Lmax = 0;
+    for (int k = 0; k < n; k++)
+        Lmax = fmax(Lmax, d->network.branch[k].length);
+    int total = 0;
+    for (int k = 0; k < n; k++) {
+        rod_setup s = *rs;
+        s.length = d->network.branch[k].length;
+        s.segments = (int)fmax(4, lround(rs->segments * s.length / Lmax));
+        nr->segments[k] = s.segments;
+        total += s.segments + 1;
+        b[k].def = rod_setup_def(&s);
+        b[k].parent = d->network.branch[k].parent;
+        offset(d->network.branch[k].turn, d->network.branch[k].roll, b[k].offset);
+    }
+    nr->branches = n;
+    nr->values = values;
+    nr->points = total;
+    nr->pressure = malloc(sizeof(double) * (size_t)values);
+    nr->kappa = malloc(sizeof(double) * (size_t)values);
+    nr->tip = malloc(sizeof(double) * 3 * (size_t)values * (size_t)n);
+    nr->sweeps = malloc(sizeof(int) * (size_t)values);
+    nr->mismatch = malloc(sizeof(double) * (size_t)values);
+    nr->xyz = malloc(sizeof(double) * 3 * (size_t)total * (size_t)values);
+    if (!nr->pressure || !nr->kappa || !nr->tip || !nr->sweeps || !nr->mismatch || !nr->xyz)
+        return cli_error(CLI_FAILED, "out of memory for the network");
+    bc_rod_network *net = NULL;
+    if (bc_rod_network_create(b, n, &net) != BC_OK)
+        return cli_error(CLI_BAD_INPUT, "network: %s", bc_last_error());
+    int s = CLI_OK;
+    for (int v = 0; v < values; v++) {
+        double mis;
+        int its;
+        if (bc_rod_network_solve(net, kappa[v], &mis, &its) != BC_OK) {
+            s = cli_error(CLI_FAILED, "network at kappa_n = %g 1/m: %s", kappa[v], bc_last_error());
+            break;
+        }
+        nr->pressure[v] = pressure ? pressure[v] : NAN;
+        nr->kappa[v] = kappa[v];
+        nr->sweeps[v] = its;
+        nr->mismatch[v] = mis;
+        double *xyz = nr->xyz + 3 * (size_t)total * (size_t)v;
+        for (int k = 0; k < n; k++) {
+            bc_rod *r = bc_rod_network_branch(net, k);
+            bc_rod_point p;
+            bc_rod_current(r, &p);
+            memcpy(nr->tip + 3 * (v * n + k), p.tip, sizeof p.tip);
+            bc_rod_centerline(r, xyz, nr->segments[k] + 1);
+            xyz += 3 * (nr->segments[k] + 1);
+        }
+        nr->done = v + 1;
+    }
+    bc_rod_network_destroy(net);
+    return s;
+}
+
+/* The shapes of up to 6 values, all branches, in the plane of coordinates ax, ay. */
+static int write_view(const char *dir, const rod_network_run *nr, int ay, const char *name)
+{
+    bc_plot_def d = cli_shape_plot_def(ay == 2 ? "Branched actuator (x-z plane, to scale)"
+                                               : "Branched actuator (x-y plane, to scale)");
+    d.ylabel = ay == 2 ? "z [mm]" : "y [mm]";
+    bc_plot *p = NULL;
+    if (bc_plot_create(&d, &p) != BC_OK)
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    int m = nr->done < 6 ? nr->done : 6;
+    double *x = malloc(sizeof(double) * (size_t)nr->points),
+           *y = malloc(sizeof(double) * (size_t)nr->points);
+    for (int q = 0; q < m && x && y; q++) {
+        int v = m == 1 ? nr->done - 1 : q * (nr->done - 1) / (m - 1);
+        const double *xyz = nr->xyz + 3 * (size_t)nr->points * (size_t)v;
+        int off = 0;
+        for (int k = 0; k < nr->branches; k++) {
+            int c = nr->segments[k] + 1;
+            for (int i = 0; i < c; i++) {
+                x[i] = xyz[3 * (off + i)] * 1e3;
+                y[i] = xyz[3 * (off + i) + ay] * 1e3;
+            }
+            char label[64];
+            snprintf(label, sizeof label, "P = %.3g kPa", nr->pressure[v] / 1e3);
+            bc_plot_add_colored(p, x, y, c, k == 0 ? label : NULL, BC_PLOT_LINE, q);
+            off += c;
+        }
+    }
+    int s = x && y ? cli_save_plot(p, dir, name) : cli_error(CLI_FAILED, "out of memory");
+    bc_plot_destroy(p);
+    free(x);
+    free(y);
+    return s;
+}
+
+/* The centerlines, one VTK file per value (a line per branch), and their series. */
+static int write_vtk(const char *dir, const rod_network_run *nr)
+{
+    char sub[4096];
+    snprintf(sub, sizeof sub, "%s/centerlines", dir);
+    if (cli_make_dir(sub))
+        return CLI_FAILED;
+    cJSON *series = cJSON_CreateObject();
+    cJSON_AddStringToObject(series, "file-series-version", "1.0");
+    cJSON *files = cJSON_AddArrayToObject(series, "files");
+    int counts[BC_DESIGN_MAX_SEGMENTS], s = CLI_OK;
+    for (int k = 0; k < nr->branches; k++)
+        counts[k] = nr->segments[k] + 1;
+    for (int v = 0; v < nr->done && s == CLI_OK; v++) {
+        char name[64], path[4200];
+        snprintf(name, sizeof name, "network_%04d.vtk", v);
+        snprintf(path, sizeof path, "%s/%s", sub, name);
+        bc_vtk_polylines pl = {"bubblecast branched actuator",
+                               nr->branches,
+                               counts,
+                               nr->xyz + 3 * (size_t)nr->points * (size_t)v,
+                               NULL,
+                               NULL,
+                               NULL,
+                               NULL};
+        if (bc_io_write_vtk_polylines(path, &pl) != BC_OK)
+            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        cJSON *f = cJSON_CreateObject();
+        char rel[96];
+        snprintf(rel, sizeof rel, "centerlines/%s", name);
+        cJSON_AddStringToObject(f, "name", rel);
+        cJSON_AddNumberToObject(f, "time",
+                                isfinite(nr->pressure[v]) ? nr->pressure[v] : nr->kappa[v]);
+        cJSON_AddItemToArray(files, f);
+    }
+    if (s == CLI_OK) {
+        char tmp[4200];
+        FILE *f = cli_file_open(dir, "centerlines.vtk.series", tmp, sizeof tmp);
+        if (!f)
+            s = CLI_FAILED;
+        else {
+            char *text = cJSON_Print(series);
+            fprintf(f, "%s\n", text);
+            cJSON_free(text);
+            s = cli_file_commit(f, dir, "centerlines.vtk.series", tmp);
+        }
+    }
+    cJSON_Delete(series);
+    return s;
+}
+
+/* The last value's surface: every branch's tube, one closed mesh each, in one file. */
+static int write_surface(const char *dir, const rod_network_run *nr, double radius)
+{
+    bc_tube_mesh all = {0, 0, NULL, NULL}, m;
+    const double *xyz = nr->xyz + 3 * (size_t)nr->points * (size_t)(nr->done - 1);
+    int s = CLI_OK;
+    for (int k = 0; k < nr->branches && s == CLI_OK; k++) {
+        int c = nr->segments[k] + 1;
+        if (bc_tube_mesh_build(xyz, c, radius, 24, &m) != BC_OK) {
+            s = cli_error(CLI_FAILED, "the surface: %s", bc_last_error());
+            break;
+        }
+        double *nx = realloc(all.xyz, sizeof(double) * 3 * (size_t)(all.vertices + m.vertices));
+        int *nt = realloc(all.tri, sizeof(int) * 3 * (size_t)(all.triangles + m.triangles));
+        if (nx)
+            all.xyz = nx;
+        if (nt)
+            all.tri = nt;
+        if (!nx || !nt) {
+            bc_tube_mesh_free(&m);
+            s = cli_error(CLI_FAILED, "out of memory for the surface");
+            break;
+        }
+        memcpy(all.xyz + 3 * all.vertices, m.xyz, sizeof(double) * 3 * (size_t)m.vertices);
+        for (int q = 0; q < 3 * m.triangles; q++)
+            all.tri[3 * all.triangles + q] = m.tri[q] + all.vertices;
+        all.vertices += m.vertices;
+        all.triangles += m.triangles;
+        bc_tube_mesh_free(&m);
+        xyz += 3 * c;
+    }
+    if (s == CLI_OK) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/surface.stl", dir);
+        if (bc_io_write_stl(path, &all, 1e3) != BC_OK)
+            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        snprintf(path, sizeof path, "%s/surface.obj", dir);
+        if (s == CLI_OK && bc_io_write_obj(path, &all, 1e3) != BC_OK)
+            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+    }
+    free(all.xyz);
+    free(all.tri);
+    return s;
+}
+
+int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
+                      const rod_network_run *nr, const bc_design *d, double radius)
+{
+    if (cli_make_dir(dir)) {
+        cJSON_Delete(input);
+        cJSON_Delete(options);
+        return CLI_FAILED;
+    }
+    char tmp[4096];
+    int s = CLI_OK;
+    FILE *f = cli_file_open(dir, "network.csv", tmp, sizeof tmp);
+    if (!f)
+        s = CLI_FAILED;
+    else {
+        write_csv(f, nr);
+        s = cli_file_commit(f, dir, "network.csv", tmp);
+    }
+    cJSON *result = result_json(nr, d);
+    if (s == CLI_OK && (f = cli_file_open(dir, "network.json", tmp, sizeof tmp))) {
+        char *text = cJSON_Print(result);
+        fprintf(f, "%s\n", text);
+        cJSON_free(text);
+        s = cli_file_commit(f, dir, "network.json", tmp);
+    } else if (s == CLI_OK) {
+        s = CLI_FAILED;
+    }
+    if (s == CLI_OK)
+        s = write_view(dir, nr, 1, "shapes");
+    if (s == CLI_OK)
+        s = write_view(dir, nr, 2, "shapes_xz");
+    if (s == CLI_OK)
+        s = write_vtk(dir, nr);
+    if (s == CLI_OK)
+        s = write_surface(dir, nr, radius);
+    if (s) {
+        cJSON_Delete(result);
+        cJSON_Delete(input);
+        cJSON_Delete(options);
+        return s;
+    }
+    cJSON_AddItemToObject(result, "options", options);
+    return cli_write_run_json(dir, argc, argv, input, result);
+}

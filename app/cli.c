@@ -151,17 +151,170 @@ int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJS
         cJSON_AddItemToObject(root, "input", input);
     if (summary)
         cJSON_AddItemToObject(root, "results", summary);
-    char *text = cJSON_Print(root);
+    int s = cli_write_json(dir, "run.json", root);
     cJSON_Delete(root);
+    return s;
+}
+
+int cli_write_json(const char *dir, const char *name, const cJSON *obj)
+{
     char tmp[4096];
-    FILE *f = cli_file_open(dir, "run.json", tmp, sizeof tmp);
-    if (!f) {
-        cJSON_free(text);
+    FILE *f = cli_file_open(dir, name, tmp, sizeof tmp);
+    if (!f)
         return CLI_FAILED;
-    }
+    char *text = cJSON_Print(obj);
     fprintf(f, "%s\n", text);
     cJSON_free(text);
-    return cli_file_commit(f, dir, "run.json", tmp);
+    return cli_file_commit(f, dir, name, tmp);
+}
+
+int cli_write_surface(const char *dir, const double *xyz, int lines, const int *counts,
+                      double radius)
+{
+    bc_tube_mesh all = {0, 0, NULL, NULL}, m;
+    int s = CLI_OK;
+    for (int k = 0; k < lines && s == CLI_OK; k++) {
+        if (bc_tube_mesh_build(xyz, counts[k], radius, 24, &m) != BC_OK) {
+            s = cli_error(CLI_FAILED, "the surface mesh: %s", bc_last_error());
+            break;
+        }
+        double *nx = realloc(all.xyz, sizeof(double) * 3 * (size_t)(all.vertices + m.vertices));
+        int *nt = realloc(all.tri, sizeof(int) * 3 * (size_t)(all.triangles + m.triangles));
+        if (nx)
+            all.xyz = nx;
+        if (nt)
+            all.tri = nt;
+        if (!nx || !nt) {
+            bc_tube_mesh_free(&m);
+            s = cli_error(CLI_FAILED, "out of memory for the surface mesh");
+            break;
+        }
+        memcpy(all.xyz + 3 * (size_t)all.vertices, m.xyz, sizeof(double) * 3 * (size_t)m.vertices);
+        for (int q = 0; q < 3 * m.triangles; q++)
+            all.tri[3 * (size_t)all.triangles + (size_t)q] = m.tri[q] + all.vertices;
+        all.vertices += m.vertices;
+        all.triangles += m.triangles;
+        bc_tube_mesh_free(&m);
+        xyz += 3 * (size_t)counts[k];
+    }
+    const char *names[2] = {"surface.stl", "surface.obj"};
+    for (int k = 0; k < 2 && s == CLI_OK; k++) {
+        char tmp[4200], path[4200];
+        snprintf(tmp, sizeof tmp, "%s/.%s", dir, names[k]);
+        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+        int w = k == 0 ? bc_io_write_stl(tmp, &all, 1e3) : bc_io_write_obj(tmp, &all, 1e3);
+        if (w != BC_OK) {
+            remove(tmp);
+            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        } else if (rename(tmp, path) != 0) {
+            remove(tmp);
+            s = cli_error(CLI_FAILED, "cannot write %s", path);
+        }
+    }
+    free(all.xyz);
+    free(all.tri);
+    return s;
+}
+
+/* Write with the library's writer to DIR/.NAME, renamed to DIR/NAME once whole. */
+static int write_renamed(const char *dir, const char *name,
+                         int (*writer)(const char *, const void *), const void *arg)
+{
+    char tmp[4200], path[4200];
+    snprintf(tmp, sizeof tmp, "%s/.%s", dir, name);
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    if (writer(tmp, arg) != BC_OK) {
+        remove(tmp);
+        return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+    }
+    if (rename(tmp, path) != 0) {
+        remove(tmp);
+        return cli_error(CLI_FAILED, "cannot write %s", path);
+    }
+    return CLI_OK;
+}
+
+static int write_vtk(const char *path, const void *pl)
+{
+    return bc_io_write_vtk_polylines(path, pl);
+}
+
+static int write_vtp(const char *path, const void *pl)
+{
+    return bc_io_write_vtp_polylines(path, pl);
+}
+
+typedef struct pvd_list {
+    int n;
+    const char *const *files;
+    const double *times;
+} pvd_list;
+
+static int write_pvd(const char *path, const void *arg)
+{
+    const pvd_list *l = arg;
+    return bc_io_write_pvd(path, l->n, l->files, l->times);
+}
+
+int cli_write_centerlines(const char *dir, const char *stem, int frames, cli_centerline_frame fn,
+                          const void *ctx)
+{
+    if (frames < 1)
+        return CLI_OK;
+    char sub[4096];
+    snprintf(sub, sizeof sub, "%s/centerlines", dir);
+    if (cli_make_dir(sub))
+        return CLI_FAILED;
+    char(*names)[96] = malloc(sizeof *names * (size_t)frames);
+    const char **list = malloc(sizeof *list * (size_t)frames);
+    double *times = malloc(sizeof *times * (size_t)frames);
+    cJSON *series = cJSON_CreateObject();
+    cJSON_AddStringToObject(series, "file-series-version", "1.0");
+    cJSON *files = cJSON_AddArrayToObject(series, "files");
+    int s = names && list && times ? CLI_OK
+                                   : cli_error(CLI_FAILED, "out of memory for the centerlines");
+    for (int k = 0; k < frames && s == CLI_OK; k++) {
+        bc_vtk_polylines pl;
+        char title[256], name[64];
+        memset(&pl, 0, sizeof pl);
+        title[0] = 0;
+        fn(ctx, k, &pl, title, sizeof title, &times[k]);
+        snprintf(name, sizeof name, "%s_%04d.vtk", stem, k);
+        s = write_renamed(sub, name, write_vtk, &pl);
+        snprintf(name, sizeof name, "%s_%04d.vtp", stem, k);
+        if (s == CLI_OK)
+            s = write_renamed(sub, name, write_vtp, &pl);
+        snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtk", stem, k);
+        cJSON *f = cJSON_CreateObject();
+        cJSON_AddStringToObject(f, "name", names[k]);
+        cJSON_AddNumberToObject(f, "time", times[k]);
+        cJSON_AddItemToArray(files, f);
+        snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtp", stem, k);
+        list[k] = names[k];
+    }
+    if (s == CLI_OK)
+        s = cli_write_json(dir, "centerlines.vtk.series", series);
+    pvd_list l = {frames, list, times};
+    if (s == CLI_OK)
+        s = write_renamed(dir, "centerlines.pvd", write_pvd, &l);
+    cJSON_Delete(series);
+    free(names);
+    free(list);
+    free(times);
+    return s;
+}
+
+int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *input, cJSON *options,
+                   cJSON *result)
+{
+    if (status != CLI_OK) {
+        cJSON_Delete(result);
+        cJSON_Delete(input);
+        cJSON_Delete(options);
+        return status;
+    }
+    cJSON_AddItemToObject(result, "options", options);
+    return cli_write_run_json(dir, argc, argv, input, result);
 }
 
 void cli_print_json(const cJSON *obj)

@@ -43,6 +43,32 @@ int cli_make_dir(const char *dir);
  * resolved input (taken, may be NULL) and the results summary (taken, may be NULL). */
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
 
+/* Write DIR/NAME: the object, formatted (not taken). */
+int cli_write_json(const char *dir, const char *name, const cJSON *obj);
+
+/* The end of a command's --out: when status is CLI_OK, options go into result and result
+ * and input into DIR/run.json; otherwise the three are freed and status returned. All
+ * three are taken. */
+int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *input, cJSON *options,
+                   cJSON *result);
+
+/* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] around
+ * each of the lines centerlines, counts[k] points each, stored one after another in xyz
+ * [m]; the tubes in one mesh. */
+int cli_write_surface(const char *dir, const double *xyz, int lines, const int *counts,
+                      double radius);
+
+struct bc_vtk_polylines;
+/* One frame of a centerline series: fn fills *pl (its title may point to the buffer given)
+ * and *time (ParaView's time) for frame k. */
+typedef void (*cli_centerline_frame)(const void *ctx, int k, struct bc_vtk_polylines *pl,
+                                     char *title, size_t title_size, double *time);
+/* DIR/centerlines/STEM_0000.vtk (legacy) and .vtp (XML), one pair per frame, listed at
+ * their times by DIR/centerlines.vtk.series (the .vtk) and DIR/centerlines.pvd (the .vtp).
+ */
+int cli_write_centerlines(const char *dir, const char *stem, int frames, cli_centerline_frame fn,
+                          const void *ctx);
+
 /* Print a cJSON object to stdout, formatted, and free nothing. */
 void cli_print_json(const cJSON *obj);
 

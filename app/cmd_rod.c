@@ -373,8 +373,9 @@ static int make_setup(const rod_options *o, const bend_input *in, const bc_secti
     return CLI_OK;
 }
 
-/* A design's mold: the scenarios it runs with, and the rod's length from it. */
-static int mold_length(rod_options *o)
+/* A design's mold: the scenarios it runs with, and the rod's length from it; *mold is
+ * kept for mold_setup (the caller destroys it). */
+static int mold_length(rod_options *o, bc_mold **mold)
 {
     if (o->scenario != ROD_FREE)
         return cli_error(CLI_BAD_INPUT,
@@ -384,11 +385,9 @@ static int mold_length(rod_options *o)
     if (o->planar)
         return cli_error(CLI_BAD_INPUT, "--planar: the rod of a mold is three-dimensional");
     bc_mold_def md = bc_design_mold(&o->design);
-    bc_mold *m = NULL;
-    if (bc_mold_create(&md, &m))
+    if (bc_mold_create(&md, mold))
         return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
-    double L = bc_mold_length(m);
-    bc_mold_destroy(m);
+    double L = bc_mold_length(*mold);
     if (o->length_given && fabs(o->length - L) > 1e-9 * L)
         return cli_error(CLI_BAD_INPUT,
                          "--length %g mm: the design's mold sets the length, %g mm (leave "
@@ -399,22 +398,15 @@ static int mold_length(rod_options *o)
 }
 
 /* The rod's start frame, natural strain and the direction of its weight from the mold. */
-static int mold_setup(const rod_options *o, rod_setup *rs, double **strain)
+static int mold_setup(const rod_options *o, const bc_mold *m, rod_setup *rs, double **strain)
 {
     bc_mold_def md = bc_design_mold((bc_design *)&o->design);
-    bc_mold *m = NULL;
-    if (bc_mold_create(&md, &m))
-        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
     *strain = malloc(sizeof(double) * 3 * ((size_t)rs->segments + 1));
-    if (!*strain) {
-        bc_mold_destroy(m);
+    if (!*strain)
         return cli_error(CLI_FAILED, "out of memory");
-    }
     bc_rod_def d = bc_rod_def_default();
     d.segments = rs->segments;
-    int s = bc_mold_rod(m, &d, *strain);
-    bc_mold_destroy(m);
-    if (s)
+    if (bc_mold_rod(m, &d, *strain))
         return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
     rs->intrinsic = *strain;
     double un = sqrt(md.up[0] * md.up[0] + md.up[1] * md.up[1] + md.up[2] * md.up[2]);
@@ -813,14 +805,18 @@ int bc_cmd_rod(int argc, char **argv)
         (s = bend_setup_section(&o.setup, &in, &sec)))
         return s;
     static double *mold_strain;
-    if (o.design.has_mold && (s = mold_length(&o)))
+    bc_mold *mold = NULL;
+    if (o.design.has_mold && (s = mold_length(&o, &mold))) {
+        bc_mold_destroy(mold);
         return s;
+    }
     rod_setup rs;
-    if ((s = make_setup(&o, &in, &sec, &rs)))
-        return s;
+    s = make_setup(&o, &in, &sec, &rs);
+    if (s == CLI_OK && mold)
+        s = mold_setup(&o, mold, &rs, &mold_strain);
+    bc_mold_destroy(mold);
     static double *seg_factors;
-    if (o.design.has_mold && ((s = mold_setup(&o, &rs, &mold_strain)) ||
-                              (s = mold_segments(&o, &in, &rs, &seg_factors))))
+    if (s || (o.design.has_mold && (s = mold_segments(&o, &in, &rs, &seg_factors))))
         return s;
     if (o.design.has_network) {
         s = run_network(&o, argc, argv, &in, &rs);

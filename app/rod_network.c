@@ -195,127 +195,64 @@ static int write_view(const char *dir, const rod_network_run *nr, int ay, const 
 }
 
 /* The centerlines, one VTK file per value (a line per branch), and their series. */
+typedef struct centerline_ctx {
+    const rod_network_run *nr;
+    const int *counts;
+} centerline_ctx;
+
+/* Value v's centerlines, a line per branch, at its pressure (else its parameter). */
+static void centerline_frame(const void *ctx, int v, bc_vtk_polylines *pl, char *title, size_t size,
+                             double *time)
+{
+    (void)title, (void)size;
+    const centerline_ctx *c = ctx;
+    const rod_network_run *nr = c->nr;
+    bc_vtk_polylines p = {"bubblecast branched actuator",
+                          nr->branches,
+                          c->counts,
+                          nr->xyz + 3 * (size_t)nr->points * (size_t)v,
+                          NULL,
+                          NULL,
+                          NULL,
+                          NULL};
+    *pl = p;
+    *time = isfinite(nr->pressure[v]) ? nr->pressure[v] : nr->kappa[v];
+}
+
 static int write_vtk(const char *dir, const rod_network_run *nr)
 {
-    char sub[4096];
-    snprintf(sub, sizeof sub, "%s/centerlines", dir);
-    if (cli_make_dir(sub))
-        return CLI_FAILED;
-    cJSON *series = cJSON_CreateObject();
-    cJSON_AddStringToObject(series, "file-series-version", "1.0");
-    cJSON *files = cJSON_AddArrayToObject(series, "files");
-    int counts[BC_DESIGN_MAX_SEGMENTS], s = CLI_OK;
+    int counts[BC_DESIGN_MAX_SEGMENTS];
     for (int k = 0; k < nr->branches; k++)
         counts[k] = nr->segments[k] + 1;
-    for (int v = 0; v < nr->done && s == CLI_OK; v++) {
-        char name[64], path[4200];
-        snprintf(name, sizeof name, "network_%04d.vtk", v);
-        snprintf(path, sizeof path, "%s/%s", sub, name);
-        bc_vtk_polylines pl = {"bubblecast branched actuator",
-                               nr->branches,
-                               counts,
-                               nr->xyz + 3 * (size_t)nr->points * (size_t)v,
-                               NULL,
-                               NULL,
-                               NULL,
-                               NULL};
-        if (bc_io_write_vtk_polylines(path, &pl) != BC_OK)
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        cJSON *f = cJSON_CreateObject();
-        char rel[96];
-        snprintf(rel, sizeof rel, "centerlines/%s", name);
-        cJSON_AddStringToObject(f, "name", rel);
-        cJSON_AddNumberToObject(f, "time",
-                                isfinite(nr->pressure[v]) ? nr->pressure[v] : nr->kappa[v]);
-        cJSON_AddItemToArray(files, f);
-    }
-    if (s == CLI_OK) {
-        char tmp[4200];
-        FILE *f = cli_file_open(dir, "centerlines.vtk.series", tmp, sizeof tmp);
-        if (!f)
-            s = CLI_FAILED;
-        else {
-            char *text = cJSON_Print(series);
-            fprintf(f, "%s\n", text);
-            cJSON_free(text);
-            s = cli_file_commit(f, dir, "centerlines.vtk.series", tmp);
-        }
-    }
-    cJSON_Delete(series);
-    return s;
+    centerline_ctx c = {nr, counts};
+    return cli_write_centerlines(dir, "network", nr->done, centerline_frame, &c);
 }
 
 /* The last value's surface: every branch's tube, one closed mesh each, in one file. */
 static int write_surface(const char *dir, const rod_network_run *nr, double radius)
 {
-    bc_tube_mesh all = {0, 0, NULL, NULL}, m;
-    const double *xyz = nr->xyz + 3 * (size_t)nr->points * (size_t)(nr->done - 1);
-    int s = CLI_OK;
-    for (int k = 0; k < nr->branches && s == CLI_OK; k++) {
-        int c = nr->segments[k] + 1;
-        if (bc_tube_mesh_build(xyz, c, radius, 24, &m) != BC_OK) {
-            s = cli_error(CLI_FAILED, "the surface: %s", bc_last_error());
-            break;
-        }
-        double *nx = realloc(all.xyz, sizeof(double) * 3 * (size_t)(all.vertices + m.vertices));
-        int *nt = realloc(all.tri, sizeof(int) * 3 * (size_t)(all.triangles + m.triangles));
-        if (nx)
-            all.xyz = nx;
-        if (nt)
-            all.tri = nt;
-        if (!nx || !nt) {
-            bc_tube_mesh_free(&m);
-            s = cli_error(CLI_FAILED, "out of memory for the surface");
-            break;
-        }
-        memcpy(all.xyz + 3 * all.vertices, m.xyz, sizeof(double) * 3 * (size_t)m.vertices);
-        for (int q = 0; q < 3 * m.triangles; q++)
-            all.tri[3 * all.triangles + q] = m.tri[q] + all.vertices;
-        all.vertices += m.vertices;
-        all.triangles += m.triangles;
-        bc_tube_mesh_free(&m);
-        xyz += 3 * c;
-    }
-    if (s == CLI_OK) {
-        char path[4200];
-        snprintf(path, sizeof path, "%s/surface.stl", dir);
-        if (bc_io_write_stl(path, &all, 1e3) != BC_OK)
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        snprintf(path, sizeof path, "%s/surface.obj", dir);
-        if (s == CLI_OK && bc_io_write_obj(path, &all, 1e3) != BC_OK)
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-    }
-    free(all.xyz);
-    free(all.tri);
-    return s;
+    int counts[BC_DESIGN_MAX_SEGMENTS];
+    for (int k = 0; k < nr->branches; k++)
+        counts[k] = nr->segments[k] + 1;
+    return cli_write_surface(dir, nr->xyz + 3 * (size_t)nr->points * (size_t)(nr->done - 1),
+                             nr->branches, counts, radius);
 }
 
 int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
                       const rod_network_run *nr, const bc_design *d, double radius)
 {
-    if (cli_make_dir(dir)) {
-        cJSON_Delete(input);
-        cJSON_Delete(options);
-        return CLI_FAILED;
-    }
+    cJSON *result = result_json(nr, d);
     char tmp[4096];
-    int s = CLI_OK;
-    FILE *f = cli_file_open(dir, "network.csv", tmp, sizeof tmp);
-    if (!f)
+    FILE *f = NULL;
+    int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
+    if (s == CLI_OK && !(f = cli_file_open(dir, "network.csv", tmp, sizeof tmp)))
         s = CLI_FAILED;
-    else {
+    if (f) {
         write_csv(f, nr);
         s = cli_file_commit(f, dir, "network.csv", tmp);
     }
-    cJSON *result = result_json(nr, d);
-    if (s == CLI_OK && (f = cli_file_open(dir, "network.json", tmp, sizeof tmp))) {
-        char *text = cJSON_Print(result);
-        fprintf(f, "%s\n", text);
-        cJSON_free(text);
-        s = cli_file_commit(f, dir, "network.json", tmp);
-    } else if (s == CLI_OK) {
-        s = CLI_FAILED;
-    }
+    if (s == CLI_OK)
+        s = cli_write_json(dir, "network.json", result);
     if (s == CLI_OK)
         s = write_view(dir, nr, 1, "shapes");
     if (s == CLI_OK)
@@ -324,12 +261,5 @@ int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSO
         s = write_vtk(dir, nr);
     if (s == CLI_OK)
         s = write_surface(dir, nr, radius);
-    if (s) {
-        cJSON_Delete(result);
-        cJSON_Delete(input);
-        cJSON_Delete(options);
-        return s;
-    }
-    cJSON_AddItemToObject(result, "options", options);
-    return cli_write_run_json(dir, argc, argv, input, result);
+    return cli_finish_run(dir, argc, argv, s, input, options, result);
 }

@@ -585,138 +585,58 @@ static int write_surface(const char *dir, const rod_report *r)
     if (run->shapes == 0)
         return CLI_OK;
     int n = run->shape_points;
-    bc_tube_mesh m;
-    if (bc_tube_mesh_build(run->shape_xyz + (size_t)(run->shapes - 1) * (size_t)n * 3, n,
-                           r->setup->tube_radius, 24, &m) != BC_OK)
-        return cli_error(CLI_FAILED, "the surface mesh: %s", bc_last_error());
-    int s = CLI_OK;
-    const char *names[2] = {"surface.stl", "surface.obj"};
-    for (int k = 0; k < 2 && s == CLI_OK; k++) {
-        char tmp[4200], path[4200];
-        snprintf(tmp, sizeof tmp, "%s/.%s", dir, names[k]);
-        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
-        int w = k == 0 ? bc_io_write_stl(tmp, &m, 1e3) : bc_io_write_obj(tmp, &m, 1e3);
-        if (w != BC_OK)
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        else if (rename(tmp, path) != 0) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "cannot write %s", path);
-        }
-    }
-    bc_tube_mesh_free(&m);
-    return s;
+    return cli_write_surface(dir, run->shape_xyz + (size_t)(run->shapes - 1) * (size_t)n * 3, 1, &n,
+                             r->setup->tube_radius);
 }
 
 /* ---- VTK ----------------------------------------------------------------------------------- */
+
+typedef struct centerline_ctx {
+    const rod_report *r;
+    const double *arc;
+    const char *pname;
+    int count; ///< points on the centerline
+} centerline_ctx;
+
+/* Frame k of the loading path: its centerline with the arc length along it and the
+ * parameter on the line. */
+static void centerline_frame(const void *ctx, int k, bc_vtk_polylines *pl, char *title, size_t size,
+                             double *time)
+{
+    const centerline_ctx *c = ctx;
+    const rod_report *r = c->r;
+    const rod_run *run = r->run;
+    int w = snprintf(title, size, "bubblecast rod %s: %s = %.10g",
+                     rod_scenario_name(r->setup->scenario), c->pname, run->shape_value[k]);
+    if (isfinite(run->shape_pressure[k]) && w > 0 && (size_t)w < size)
+        snprintf(title + w, size - (size_t)w, ", pressure = %.10g Pa", run->shape_pressure[k]);
+    bc_vtk_polylines v = {
+        title, 1,      &c->count, run->shape_xyz + (size_t)k * (size_t)c->count * 3,
+        "s_m", c->arc, c->pname,  &run->shape_value[k]};
+    *pl = v;
+    /* ParaView's time: a motion's time; else the pressure where it is known, else the
+     * parameter. */
+    *time = run->shape_time ? run->shape_time[k]
+            : isfinite(run->shape_pressure[k]) && r->setup->scenario != ROD_PULL
+                ? run->shape_pressure[k]
+                : run->shape_value[k];
+}
 
 static int write_vtk(const char *dir, const rod_report *r)
 {
     const rod_run *run = r->run;
     if (run->shapes == 0)
         return CLI_OK;
-    char sub[4096];
-    snprintf(sub, sizeof sub, "%s/centerlines", dir);
-    if (cli_make_dir(sub))
-        return CLI_FAILED;
     int n = run->shape_points;
     double *arc = malloc(sizeof(double) * (size_t)n);
     if (!arc)
         return cli_error(CLI_FAILED, "out of memory for the centerlines");
     for (int i = 0; i < n; i++)
         arc[i] = r->setup->length * i / (n - 1);
-    const char *pname = r->setup->scenario == ROD_PULL ? "elongation_m" : "kappa_n_1_per_m";
-    cJSON *series = cJSON_CreateObject();
-    cJSON_AddStringToObject(series, "file-series-version", "1.0");
-    cJSON *files = cJSON_AddArrayToObject(series, "files");
-    int s = CLI_OK;
-    for (int k = 0; k < run->shapes && s == CLI_OK; k++) {
-        char name[64], tmp[4200], path[4200], title[256];
-        snprintf(name, sizeof name, "centerline_%04d.vtk", k);
-        snprintf(tmp, sizeof tmp, "%s/.%s", sub, name);
-        snprintf(path, sizeof path, "%s/%s", sub, name);
-        int w = snprintf(title, sizeof title, "bubblecast rod %s: %s = %.10g",
-                         rod_scenario_name(r->setup->scenario), pname, run->shape_value[k]);
-        if (isfinite(run->shape_pressure[k]) && w > 0 && (size_t)w < sizeof title)
-            snprintf(title + w, sizeof title - (size_t)w, ", pressure = %.10g Pa",
-                     run->shape_pressure[k]);
-        int counts[1] = {n};
-        bc_vtk_polylines v = {title, 1,   counts, run->shape_xyz + (size_t)k * (size_t)n * 3,
-                              "s_m", arc, pname,  &run->shape_value[k]};
-        /* the legacy file, and the XML one that the .pvd collection lists */
-        for (int form = 0; form < 2 && s == CLI_OK; form++) {
-            if (form == 1) {
-                snprintf(name, sizeof name, "centerline_%04d.vtp", k);
-                snprintf(tmp, sizeof tmp, "%s/.%s", sub, name);
-                snprintf(path, sizeof path, "%s/%s", sub, name);
-            }
-            int w2 =
-                form == 0 ? bc_io_write_vtk_polylines(tmp, &v) : bc_io_write_vtp_polylines(tmp, &v);
-            if (w2 != BC_OK)
-                s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-            else if (rename(tmp, path) != 0) {
-                remove(tmp);
-                s = cli_error(CLI_FAILED, "cannot write %s", path);
-            }
-        }
-        if (s)
-            break;
-        snprintf(name, sizeof name, "centerline_%04d.vtk", k);
-        cJSON *f = cJSON_CreateObject();
-        char rel[80];
-        snprintf(rel, sizeof rel, "centerlines/%s", name);
-        cJSON_AddStringToObject(f, "name", rel);
-        /* ParaView's time: a motion's time; else the pressure where it is known, else the
-         * parameter. */
-        double t = run->shape_time ? run->shape_time[k]
-                   : isfinite(run->shape_pressure[k]) && r->setup->scenario != ROD_PULL
-                       ? run->shape_pressure[k]
-                       : run->shape_value[k];
-        cJSON_AddNumberToObject(f, "time", t);
-        cJSON_AddItemToArray(files, f);
-    }
+    centerline_ctx c = {r, arc, r->setup->scenario == ROD_PULL ? "elongation_m" : "kappa_n_1_per_m",
+                        n};
+    int s = cli_write_centerlines(dir, "centerline", run->shapes, centerline_frame, &c);
     free(arc);
-    if (s == CLI_OK) {
-        char tmp[4200];
-        FILE *f = cli_file_open(dir, "centerlines.vtk.series", tmp, sizeof tmp);
-        if (!f) {
-            s = CLI_FAILED;
-        } else {
-            char *text = cJSON_Print(series);
-            fprintf(f, "%s\n", text);
-            cJSON_free(text);
-            s = cli_file_commit(f, dir, "centerlines.vtk.series", tmp);
-        }
-    }
-    if (s == CLI_OK) {
-        /* the same series for the .pvd reader: the .vtp files at the same times */
-        int m = cJSON_GetArraySize(files);
-        char(*names)[80] = malloc(sizeof *names * (size_t)m);
-        const char **list = malloc(sizeof *list * (size_t)m);
-        double *times = malloc(sizeof *times * (size_t)m);
-        if (!names || !list || !times)
-            s = cli_error(CLI_FAILED, "out of memory for centerlines.pvd");
-        for (int k = 0; s == CLI_OK && k < m; k++) {
-            const cJSON *e = cJSON_GetArrayItem(files, k);
-            snprintf(names[k], sizeof names[k], "centerlines/centerline_%04d.vtp", k);
-            list[k] = names[k];
-            times[k] = cJSON_GetObjectItem(e, "time")->valuedouble;
-        }
-        if (s == CLI_OK) {
-            char tmp[4200], path[4200];
-            snprintf(tmp, sizeof tmp, "%s/.centerlines.pvd", dir);
-            snprintf(path, sizeof path, "%s/centerlines.pvd", dir);
-            if (bc_io_write_pvd(tmp, m, list, times) != BC_OK)
-                s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-            else if (rename(tmp, path) != 0) {
-                remove(tmp);
-                s = cli_error(CLI_FAILED, "cannot write %s", path);
-            }
-        }
-        free(names);
-        free(list);
-        free(times);
-    }
-    cJSON_Delete(series);
     return s;
 }
 
@@ -880,98 +800,60 @@ static int motion_plot(const char *dir, const rod_motion *mo)
     return s;
 }
 
+/* What every rod --out shows of the shapes: the pictures, the centerlines for ParaView and
+ * the last shape's surface. */
+static int write_views(const char *dir, const rod_report *r)
+{
+    int s = write_shapes(dir, r);
+    if (s == CLI_OK)
+        s = write_vtk(dir, r);
+    if (s == CLI_OK)
+        s = write_surface(dir, r);
+    return s;
+}
+
 int rod_motion_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
                      const rod_motion *mo, const rod_report *r)
 {
-    if (cli_make_dir(dir)) {
-        cJSON_Delete(input);
-        cJSON_Delete(options);
-        return CLI_FAILED;
-    }
+    cJSON *result = motion_json(mo, r);
     char tmp[4096];
-    int s = CLI_OK;
-    FILE *f = cli_file_open(dir, "motion.csv", tmp, sizeof tmp);
-    if (!f)
+    FILE *f = NULL;
+    int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
+    if (s == CLI_OK && !(f = cli_file_open(dir, "motion.csv", tmp, sizeof tmp)))
         s = CLI_FAILED;
-    else {
+    if (f) {
         motion_csv(f, mo);
         s = cli_file_commit(f, dir, "motion.csv", tmp);
     }
-    cJSON *result = motion_json(mo, r);
-    if (s == CLI_OK) {
-        f = cli_file_open(dir, "motion.json", tmp, sizeof tmp);
-        if (!f) {
-            s = CLI_FAILED;
-        } else {
-            char *text = cJSON_Print(result);
-            fprintf(f, "%s\n", text);
-            cJSON_free(text);
-            s = cli_file_commit(f, dir, "motion.json", tmp);
-        }
-    }
+    if (s == CLI_OK)
+        s = cli_write_json(dir, "motion.json", result);
     if (s == CLI_OK)
         s = motion_plot(dir, mo);
     if (s == CLI_OK)
         s = write_frames(dir, r);
     if (s == CLI_OK)
-        s = write_shapes(dir, r);
-    if (s == CLI_OK)
-        s = write_vtk(dir, r);
-    if (s == CLI_OK)
-        s = write_surface(dir, r);
-    if (s) {
-        cJSON_Delete(result);
-        cJSON_Delete(input);
-        cJSON_Delete(options);
-        return s;
-    }
-    cJSON_AddItemToObject(result, "options", options);
-    return cli_write_run_json(dir, argc, argv, input, result);
+        s = write_views(dir, r);
+    return cli_finish_run(dir, argc, argv, s, input, options, result);
 }
 
 int rod_report_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
                      const rod_report *r)
 {
-    if (cli_make_dir(dir)) {
-        cJSON_Delete(input);
-        cJSON_Delete(options);
-        return CLI_FAILED;
-    }
+    cJSON *result = rod_report_json(r);
     char tmp[4096];
-    int s = CLI_OK;
-    FILE *f = cli_file_open(dir, "rod.csv", tmp, sizeof tmp);
-    if (!f)
+    FILE *f = NULL;
+    int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
+    if (s == CLI_OK && !(f = cli_file_open(dir, "rod.csv", tmp, sizeof tmp)))
         s = CLI_FAILED;
-    else {
+    if (f) {
         write_csv(f, r);
         s = cli_file_commit(f, dir, "rod.csv", tmp);
     }
-    cJSON *result = rod_report_json(r);
-    if (s == CLI_OK) {
-        f = cli_file_open(dir, "rod.json", tmp, sizeof tmp);
-        if (!f) {
-            s = CLI_FAILED;
-        } else {
-            char *text = cJSON_Print(result);
-            fprintf(f, "%s\n", text);
-            cJSON_free(text);
-            s = cli_file_commit(f, dir, "rod.json", tmp);
-        }
-    }
+    if (s == CLI_OK)
+        s = cli_write_json(dir, "rod.json", result);
     if (s == CLI_OK)
         s = write_plots(dir, r);
     if (s == CLI_OK)
-        s = write_shapes(dir, r);
-    if (s == CLI_OK)
-        s = write_vtk(dir, r);
-    if (s == CLI_OK)
-        s = write_surface(dir, r);
-    if (s) {
-        cJSON_Delete(result);
-        cJSON_Delete(input);
-        cJSON_Delete(options);
-        return s;
-    }
-    cJSON_AddItemToObject(result, "options", options);
-    return cli_write_run_json(dir, argc, argv, input, result);
+        s = write_views(dir, r);
+    return cli_finish_run(dir, argc, argv, s, input, options, result);
 }

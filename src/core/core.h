@@ -7,6 +7,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #if defined(__GNUC__)
 #define BC_PRINTF(a, b) __attribute__((format(printf, a, b)))
@@ -31,6 +32,12 @@ int bc_check_nonnegative(const char *name, double v, const char *unit);
 /* lo < v < hi when the bounds are open, lo <= v <= hi when closed. */
 int bc_check_range(const char *name, double v, const char *unit, double lo, bool lo_open, double hi,
                    bool hi_open);
+
+/* A file the library writes: bc_file_open records "WHAT path 'PATH': cannot open: ..." on
+ * failure and returns NULL; bc_file_close checks the stream, and on any error removes the
+ * file and records "... cannot write: ...". */
+FILE *bc_file_open(const char *what, const char *path, const char *mode);
+int bc_file_close(FILE *f, const char *what, const char *path);
 
 void *bc_malloc(size_t size);
 void *bc_calloc(size_t count, size_t size);

@@ -16,28 +16,16 @@
 #include "bubblecast/io.h"
 
 #include "core/core.h"
+#include "core/vec3.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 static int unit(double v[3])
 {
-    double l = sqrt(dot3(v, v));
+    double l = sqrt(bc_dot3(v, v));
     if (!(l > 0))
         return -1;
     for (int i = 0; i < 3; i++)
@@ -48,17 +36,17 @@ static int unit(double v[3])
 /* v rotated by the smallest rotation taking unit a to unit b (Rodrigues). */
 static void rotate_min(const double a[3], const double b[3], const double v[3], double out[3])
 {
-    double k[3], c = dot3(a, b);
-    cross3(a, b, k);
-    double s2 = dot3(k, k);
+    double k[3], c = bc_dot3(a, b);
+    bc_cross3(a, b, k);
+    double s2 = bc_dot3(k, k);
     if (s2 < 1e-30 || c < -1 + 1e-12) {
         memcpy(out, v, sizeof(double) * 3);
         return;
     }
     /* R v = c v + k x v + (k . v) k / (1 + c) */
     double kv[3];
-    cross3(k, v, kv);
-    double f = dot3(k, v) / (1 + c);
+    bc_cross3(k, v, kv);
+    double f = bc_dot3(k, v) / (1 + c);
     for (int i = 0; i < 3; i++)
         out[i] = c * v[i] + kv[i] + f * k[i];
 }
@@ -117,20 +105,20 @@ int bc_tube_mesh_build(const double *xyz, int n, double a, int M, bc_tube_mesh *
                                                                           : 2;
             double e[3] = {0, 0, 0};
             e[ax] = 1;
-            double d = dot3(e, t);
+            double d = bc_dot3(e, t);
             for (int i = 0; i < 3; i++)
                 nv[i] = e[i] - d * t[i];
             unit(nv);
         } else {
             double r[3];
             rotate_min(tp, t, nv, r);
-            double d = dot3(r, t);
+            double d = bc_dot3(r, t);
             for (int i = 0; i < 3; i++)
                 nv[i] = r[i] - d * t[i];
             unit(nv);
         }
         double b[3];
-        cross3(t, nv, b);
+        bc_cross3(t, nv, b);
         for (int k = 0; k < M; k++) {
             double th = 2 * BC_PI * k / M, c = cos(th), sn = sin(th);
             for (int i = 0; i < 3; i++)
@@ -169,8 +157,8 @@ double bc_tube_mesh_volume(const bc_tube_mesh *m)
     for (int q = 0; q < m->triangles; q++) {
         const int *T = m->tri + 3 * q;
         double c[3];
-        cross3(m->xyz + 3 * T[1], m->xyz + 3 * T[2], c);
-        v += dot3(m->xyz + 3 * T[0], c);
+        bc_cross3(m->xyz + 3 * T[1], m->xyz + 3 * T[2], c);
+        v += bc_dot3(m->xyz + 3 * T[0], c);
     }
     return v / 6;
 }
@@ -182,16 +170,6 @@ static int check_out(const char *what, const char *path, const bc_tube_mesh *m, 
     if (!m || !m->xyz || !m->tri || m->triangles < 1)
         return bc_error(BC_ERR_INVALID, "%s: no mesh", what);
     return bc_check_range("unit_scale", sc, "", 0, true, 1e9, false);
-}
-
-static int finish(FILE *f, const char *what, const char *path)
-{
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        remove(path);
-        return bc_error(BC_ERR_IO, "%s path '%s': cannot write: %s", what, path, strerror(errno));
-    }
-    return BC_OK;
 }
 
 static void put_f32(FILE *f, double v)
@@ -209,9 +187,9 @@ int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
     int s = check_out("stl", path, m, sc);
     if (s)
         return s;
-    FILE *f = fopen(path, "wb");
+    FILE *f = bc_file_open("stl", path, "wb");
     if (!f)
-        return bc_error(BC_ERR_IO, "stl path '%s': cannot open: %s", path, strerror(errno));
+        return BC_ERR_IO;
     char head[80];
     memset(head, 0, sizeof head);
     snprintf(head, sizeof head, "bubblecast actuator surface, %s", sc == 1e3 ? "mm" : "scaled");
@@ -226,7 +204,7 @@ int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
         double e1[3], e2[3], nrm[3];
         for (int i = 0; i < 3; i++)
             e1[i] = b[i] - a[i], e2[i] = d[i] - a[i];
-        cross3(e1, e2, nrm);
+        bc_cross3(e1, e2, nrm);
         if (unit(nrm))
             nrm[0] = nrm[1] = nrm[2] = 0;
         for (int i = 0; i < 3; i++)
@@ -237,7 +215,7 @@ int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
         unsigned char z[2] = {0, 0};
         fwrite(z, 1, 2, f);
     }
-    return finish(f, "stl", path);
+    return bc_file_close(f, "stl", path);
 }
 
 int bc_io_write_obj(const char *path, const bc_tube_mesh *m, double sc)
@@ -245,9 +223,9 @@ int bc_io_write_obj(const char *path, const bc_tube_mesh *m, double sc)
     int s = check_out("obj", path, m, sc);
     if (s)
         return s;
-    FILE *f = fopen(path, "w");
+    FILE *f = bc_file_open("obj", path, "w");
     if (!f)
-        return bc_error(BC_ERR_IO, "obj path '%s': cannot open: %s", path, strerror(errno));
+        return BC_ERR_IO;
     fprintf(f, "# bubblecast actuator surface: %d vertices, %d triangles\n", m->vertices,
             m->triangles);
     for (int v = 0; v < m->vertices; v++)
@@ -255,5 +233,5 @@ int bc_io_write_obj(const char *path, const bc_tube_mesh *m, double sc)
                 sc * m->xyz[3 * v + 2]);
     for (int q = 0; q < m->triangles; q++)
         fprintf(f, "f %d %d %d\n", m->tri[3 * q] + 1, m->tri[3 * q + 1] + 1, m->tri[3 * q + 2] + 1);
-    return finish(f, "obj", path);
+    return bc_file_close(f, "obj", path);
 }

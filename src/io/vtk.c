@@ -19,7 +19,6 @@
 #include "core/core.h"
 
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -163,16 +162,11 @@ static int write_file(const char *path, const char *what,
                       void (*body)(FILE *, const bc_vtk_polylines *, long),
                       const bc_vtk_polylines *p, long n)
 {
-    FILE *f = fopen(path, "w");
+    FILE *f = bc_file_open(what, path, "w");
     if (!f)
-        return bc_error(BC_ERR_IO, "%s path '%s': cannot open: %s", what, path, strerror(errno));
+        return BC_ERR_IO;
     body(f, p, n);
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        remove(path);
-        return bc_error(BC_ERR_IO, "%s path '%s': cannot write: %s", what, path, strerror(errno));
-    }
-    return BC_OK;
+    return bc_file_close(f, what, path);
 }
 
 int bc_io_write_vtp_polylines(const char *path, const bc_vtk_polylines *p)
@@ -200,21 +194,16 @@ int bc_io_write_pvd(const char *path, int n, const char *const *files, const dou
         if (!isfinite(times[k]))
             return bc_error(BC_ERR_INVALID, "pvd time %d = %g: must be finite", k, times[k]);
     }
-    FILE *f = fopen(path, "w");
+    FILE *f = bc_file_open("pvd", path, "w");
     if (!f)
-        return bc_error(BC_ERR_IO, "pvd path '%s': cannot open: %s", path, strerror(errno));
+        return BC_ERR_IO;
     fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
                "  <Collection>\n");
     for (int k = 0; k < n; k++)
         fprintf(f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s\"/>\n", times[k],
                 files[k]);
     fprintf(f, "  </Collection>\n</VTKFile>\n");
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        remove(path);
-        return bc_error(BC_ERR_IO, "pvd path '%s': cannot write: %s", path, strerror(errno));
-    }
-    return BC_OK;
+    return bc_file_close(f, "pvd", path);
 }
 
 int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p)

@@ -22,6 +22,7 @@
 #include "bubblecast/mold.h"
 
 #include "core/core.h"
+#include "core/vec3.h"
 #include "rod/rod_internal.h"
 
 #include <gsl/gsl_errno.h>
@@ -65,20 +66,6 @@ bc_mold_def bc_mold_def_default(void)
     return d;
 }
 
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double norm3(const double a[3]) { return sqrt(dot3(a, a)); }
-
 /* Frame columns d1, d2, d3 into row-major F. */
 static void set_frame(double F[9], const double d1[3], const double d2[3], const double d3[3])
 {
@@ -99,11 +86,11 @@ static void place(const double R0[9], const double x0[3], const double c[3], dou
 /* c(s) = int_0^s exp(r [w]) e3 dr. */
 static void chord_const(const double w[3], double s, double c[3])
 {
-    double a = norm3(w);
+    double a = bc_norm3(w);
     if (a * s < 1e-4) {
         /* e3 s + (w x e3) s^2/2 + (w x (w x e3)) s^3/6 */
         double we[3] = {w[1], -w[0], 0}, wwe[3];
-        cross3(w, we, wwe);
+        bc_cross3(w, we, wwe);
         for (int i = 0; i < 3; i++)
             c[i] = we[i] * s * s / 2 + wwe[i] * s * s * s / 6;
         c[2] += s;
@@ -130,7 +117,7 @@ static double speed(const piece_state *q, double u)
     double d[3];
     for (int i = 0; i < 3; i++)
         d[i] = gsl_spline_eval_deriv(q->sp[i], u, q->acc[i]);
-    return norm3(d);
+    return bc_norm3(d);
 }
 
 static double speed_f(double u, void *ctx) { return speed(ctx, u); }
@@ -172,7 +159,7 @@ static void piece_eval(const bc_mold *m, const piece_state *q, double t, double 
                 d[i] = q->px[3 * (k + 1) + i] - q->px[3 * k + i];
                 x[i] = q->px[3 * k + i] + f * d[i];
             }
-            double nd = norm3(d);
+            double nd = bc_norm3(d);
             for (int i = 0; i < 3; i++)
                 tan[i] = d[i] / nd;
             return;
@@ -198,7 +185,7 @@ static void piece_eval(const bc_mold *m, const piece_state *q, double t, double 
             x[i] = gsl_spline_eval(q->sp[i], u, q->acc[i]);
             d[i] = gsl_spline_eval_deriv(q->sp[i], u, q->acc[i]);
         }
-        double nd = norm3(d);
+        double nd = bc_norm3(d);
         for (int i = 0; i < 3; i++)
             tan[i] = d[i] / nd;
         return;
@@ -288,7 +275,7 @@ static int check_piece(const bc_mold_piece *p, int k)
         for (int j = 1; j < p->npoints; j++) {
             const double *a = p->points + 3 * (j - 1), *b = p->points + 3 * j;
             double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-            if (!(norm3(d) > 0))
+            if (!(bc_norm3(d) > 0))
                 return bc_error(BC_ERR_INVALID,
                                 "mold piece %d: points %d and %d coincide at (%g, %g, %g) m", k,
                                 j - 1, j, b[0], b[1], b[2]);
@@ -334,7 +321,7 @@ static int build_points(bc_mold *m, piece_state *q, int k)
         double d[3];
         for (int i = 0; i < 3; i++)
             d[i] = q->px[3 * j + i] - q->px[3 * (j - 1) + i];
-        q->uk[j] = q->uk[j - 1] + norm3(d);
+        q->uk[j] = q->uk[j - 1] + bc_norm3(d);
     }
     if (!p->smooth) {
         memcpy(q->sk, q->uk, sizeof(double) * (size_t)np);
@@ -379,24 +366,24 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
             if ((s = bc_check_finite(vn[v], vv[v][i], v == 0 ? "m" : "")))
                 return s;
     double t[3], nrm[3], b[3], up[3];
-    double nt = norm3(def->tangent), nu = norm3(def->up);
+    double nt = bc_norm3(def->tangent), nu = bc_norm3(def->up);
     if (!(nt > 0) || !(nu > 0))
         return bc_error(BC_ERR_INVALID, "mold: tangent and up must be nonzero vectors");
     for (int i = 0; i < 3; i++) {
         t[i] = def->tangent[i] / nt;
         up[i] = def->up[i] / nu;
     }
-    double nn = dot3(def->normal, t);
+    double nn = bc_dot3(def->normal, t);
     for (int i = 0; i < 3; i++)
         nrm[i] = def->normal[i] - nn * t[i];
-    double nl = norm3(nrm);
+    double nl = bc_norm3(nrm);
     if (!(nl > 1e-12))
         return bc_error(BC_ERR_INVALID,
                         "mold normal = (%g, %g, %g): must not be parallel to the tangent",
                         def->normal[0], def->normal[1], def->normal[2]);
     for (int i = 0; i < 3; i++)
         nrm[i] /= nl;
-    cross3(t, nrm, b);
+    bc_cross3(t, nrm, b);
     for (int k = 0; k < def->npieces; k++)
         if ((s = check_piece(&def->pieces[k], k)))
             return s;
@@ -488,8 +475,8 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
             /* carried by the rotation taking the first tangent to the last (for a line,
              * none) */
             double t0[3] = {q->R0[2], q->R0[5], q->R0[8]}, ax[3];
-            cross3(t0, tan, ax);
-            double sn = norm3(ax), cs = dot3(t0, tan);
+            bc_cross3(t0, tan, ax);
+            double sn = bc_norm3(ax), cs = bc_dot3(t0, tan);
             double ang = atan2(sn, cs), ph[3] = {0, 0, 0}, E[9], Rn[9];
             if (sn > 1e-12)
                 for (int i = 0; i < 3; i++)
@@ -559,10 +546,10 @@ int bc_mold_frame(const bc_mold *m, double s, double x[3], double F[9])
         t = q->len;
     piece_eval(m, q, t, x, tan, R);
     const double *up = m->def.up;
-    double ut = dot3(up, tan), mm[3], d1[3], d2[3];
+    double ut = bc_dot3(up, tan), mm[3], d1[3], d2[3];
     for (int i = 0; i < 3; i++)
         mm[i] = up[i] - ut * tan[i];
-    double ml = norm3(mm);
+    double ml = bc_norm3(mm);
     if (!(ml > 1e-6))
         return bc_error(BC_ERR_INVALID,
                         "mold: the tangent is vertical at s = %g m (piece %d): the membrane's "
@@ -570,7 +557,7 @@ int bc_mold_frame(const bc_mold *m, double s, double x[3], double F[9])
                         s, k);
     for (int i = 0; i < 3; i++)
         d1[i] = -mm[i] / ml;
-    cross3(tan, d1, d2);
+    bc_cross3(tan, d1, d2);
     double phi = turn_angle(m, s);
     if (phi != 0) {
         double c = cos(phi), sn = sin(phi), e1[3], e2[3];

@@ -35,6 +35,7 @@
 #include "rod_internal.h"
 
 #include "core/core.h"
+#include "core/vec3.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -149,14 +150,12 @@ void rod_logm(const double M[9], double p[3])
         p[i] = t * n[i];
 }
 
-static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
 /* Frame from tangent and normal (orthogonalised): columns d1 = n, d2 = t x n, d3 = t. */
 static int make_frame(const char *tname, const double t_in[3], const char *nname,
                       const double n_in[3], double F[9])
 {
     double t[3], n[3];
-    double lt = norm3(t_in);
+    double lt = bc_norm3(t_in);
     if (!(lt > 0) || !isfinite(lt))
         return bc_error(BC_ERR_INVALID, "%s = (%g, %g, %g): must be a nonzero finite vector", tname,
                         t_in[0], t_in[1], t_in[2]);
@@ -165,8 +164,8 @@ static int make_frame(const char *tname, const double t_in[3], const char *nname
     double dn = n_in[0] * t[0] + n_in[1] * t[1] + n_in[2] * t[2];
     for (int i = 0; i < 3; i++)
         n[i] = n_in[i] - dn * t[i];
-    double ln = norm3(n);
-    if (!(ln > 1e-9 * (norm3(n_in) + 1e-300)) || !isfinite(ln))
+    double ln = bc_norm3(n);
+    if (!(ln > 1e-9 * (bc_norm3(n_in) + 1e-300)) || !isfinite(ln))
         return bc_error(BC_ERR_INVALID, "%s = (%g, %g, %g): must be finite and not parallel to %s",
                         nname, n_in[0], n_in[1], n_in[2], tname);
     for (int i = 0; i < 3; i++)
@@ -406,7 +405,7 @@ static int validate(const bc_rod_def *d)
     for (int i = 0; i < 3; i++)
         if ((s = check_int("end_fix", d->end_fix[i], 0, 1)))
             return s;
-    if (d->weight_per_length != 0 && !(norm3(d->gravity) > 0))
+    if (d->weight_per_length != 0 && !(bc_norm3(d->gravity) > 0))
         return bc_error(BC_ERR_INVALID, "gravity = (0, 0, 0): must be a unit direction when "
                                         "weight_per_length is not 0");
     if (d->self_contact && !(d->tube_radius > 0))
@@ -425,16 +424,16 @@ static int validate(const bc_rod_def *d)
                         "leaves the rod free to turn)");
     if (d->plane_contact && (s = check_vec("plane_point", d->plane_point, "m")))
         return s;
-    if (d->plane_contact && !(norm3(d->plane_normal) > 0))
+    if (d->plane_contact && !(bc_norm3(d->plane_normal) > 0))
         return bc_error(BC_ERR_INVALID, "plane_normal = (0, 0, 0): must be nonzero");
-    if (d->param != BC_ROD_PARAM_CURVATURE && !(norm3(d->param_direction) > 0))
+    if (d->param != BC_ROD_PARAM_CURVATURE && !(bc_norm3(d->param_direction) > 0))
         return bc_error(BC_ERR_INVALID, "param_direction = (0, 0, 0): must be nonzero");
     if (d->param == BC_ROD_PARAM_END_POSITION && !end_held)
         return bc_error(BC_ERR_INVALID, "param = end position: the end must be pinned, "
                                         "clamped or held (end_fix)");
     if (d->planar) {
         const double *t = d->tangent, *nn = d->normal;
-        if (fabs(t[2]) > 1e-12 * norm3(t) || fabs(nn[2]) > 1e-12 * (norm3(nn) + 1e-300))
+        if (fabs(t[2]) > 1e-12 * bc_norm3(t) || fabs(nn[2]) > 1e-12 * (bc_norm3(nn) + 1e-300))
             return bc_error(BC_ERR_INVALID,
                             "tangent, normal: must lie in the x-y plane in planar mode");
         double ib = fabs(sin(d->bend_angle));
@@ -556,7 +555,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->B1 = def->bending_stiffness;
     r->B2 = isnan(def->bending_stiffness_2) ? r->B1 : def->bending_stiffness_2;
     r->C = isnan(def->twist_stiffness) ? 2.0 * r->B1 / 3.0 : def->twist_stiffness;
-    r->fscale = r->B1 / (Lr * Lr) + fabs(def->weight_per_length) * Lr + norm3(def->end_force);
+    r->fscale = r->B1 / (Lr * Lr) + fabs(def->weight_per_length) * Lr + bc_norm3(def->end_force);
     r->EA = isnan(def->stretch_stiffness) ? 1e7 * r->B1 / (Lr * Lr) : def->stretch_stiffness;
     r->GA = isnan(def->shear_stiffness) ? r->EA / 3.0 : def->shear_stiffness;
     r->kplane = isnan(def->plane_stiffness) ? 1e6 * r->B1 / (Lr * Lr * Lr) : def->plane_stiffness;
@@ -571,7 +570,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     /* Positions are stored absolutely, so a segment's strain carries a round-off of
      * eps_mach |x| / h, and its force EA times that: the floor of the scaled residual. */
     {
-        double xm = Lr + norm3(def->origin) + norm3(def->end_position);
+        double xm = Lr + bc_norm3(def->origin) + bc_norm3(def->end_position);
         r->tol_floor = 32.0 * 2.2e-16 * xm / r->h * fmax(r->EA, r->GA) / r->fscale;
     }
     r->ndof = 6 * n + 3;
@@ -683,16 +682,16 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         bc_rod_destroy(r);
         return s;
     }
-    double gl = norm3(def->gravity);
+    double gl = bc_norm3(def->gravity);
     if (gl > 0)
         for (int i = 0; i < 3; i++)
             r->def.gravity[i] = def->gravity[i] / gl;
     if (def->plane_contact) {
-        double pl = norm3(def->plane_normal);
+        double pl = bc_norm3(def->plane_normal);
         for (int i = 0; i < 3; i++)
             r->def.plane_normal[i] = def->plane_normal[i] / pl;
     }
-    double dl = norm3(def->param_direction);
+    double dl = bc_norm3(def->param_direction);
     for (int i = 0; i < 3; i++)
         r->pdir[i] = dl > 0 ? def->param_direction[i] / dl : 0.0;
     r->param = def->param;
@@ -709,9 +708,9 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
             r->wt[6 * j + i] = 1.0;
     natural_shape(r);
     r->load = 0.0;
-    int has_load = def->weight_per_length != 0 || norm3(def->end_force) > 0 ||
-                   norm3(def->end_moment) > 0 || r->fix_end[0] || r->fix_end[1] || r->fix_end[2] ||
-                   def->end == BC_ROD_CLAMPED;
+    int has_load = def->weight_per_length != 0 || bc_norm3(def->end_force) > 0 ||
+                   bc_norm3(def->end_moment) > 0 || r->fix_end[0] || r->fix_end[1] ||
+                   r->fix_end[2] || def->end == BC_ROD_CLAMPED;
     r->loaded = !has_load;
     if (r->loaded)
         r->load = 1.0;
@@ -827,7 +826,7 @@ int bc_rod_set_param(bc_rod *r, int param, const double direction[3])
         int s = check_vec("param_direction", direction, "");
         if (s)
             return s;
-        double l = norm3(direction);
+        double l = bc_norm3(direction);
         if (!(l > 0))
             return bc_error(BC_ERR_INVALID, "param_direction = (0, 0, 0): must be nonzero");
         if (param == BC_ROD_PARAM_END_POSITION &&

@@ -17,6 +17,7 @@
 #include "rod_internal.h"
 
 #include "core/core.h"
+#include "core/vec3.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -91,13 +92,6 @@ static void cross_unit(int i, const double v[3], double c[3])
     c[i] = 0;
     c[j] = -v[k];
     c[k] = v[j];
-}
-
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 /* The natural chord of segment j in its frame, v0 / h - e3 (the natural stretch strain). */
@@ -187,7 +181,7 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
         /* gradient of eps_i: [x_j: -d_i/h, phi: (e_i x v)/h, x_{j+1}: d_i/h] */
         double gc[6], ei[3] = {0, 0, 0}, ev[3];
         ei[i] = 1.0;
-        cross(ei, v, ev);
+        bc_cross3(ei, v, ev);
         for (int k = 0; k < 3; k++) {
             gc[k] = R[3 * k + i] / h;
             gc[3 + k] = ev[k] / h;
@@ -224,7 +218,7 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
         for (int bb = 0; bb < 3; bb++) {
             double w[3] = {R[3 * bb], R[3 * bb + 1], R[3 * bb + 2]}; /* R^T e_b */
             double ew[3];
-            cross(ei, w, ew);
+            bc_cross3(ei, w, ew);
             for (int a = 0; a < 3; a++) {
                 M[6 * (3 + a) + bb] += ch * ew[a];
                 M[6 * bb + 3 + a] += ch * ew[a];
@@ -865,7 +859,7 @@ void rod_increment_chords(bc_rod *r, const double *dq, double s)
             dv[i] = R[i] * ddx[0] + R[3 + i] * ddx[1] + R[6 + i] * ddx[2];
         }
         double vp[3];
-        cross(v, ph, vp);
+        bc_cross3(v, ph, vp);
         for (int i = 0; i < 3; i++)
             v[i] += s * dv[i] + vp[i];
         double E[9], T[9];

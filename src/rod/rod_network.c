@@ -15,6 +15,7 @@
 #include "rod_internal.h"
 
 #include "core/core.h"
+#include "core/vec3.h"
 
 #include <math.h>
 #include <string.h>
@@ -27,13 +28,6 @@ struct bc_rod_network {
     double *force, *moment;  /* the load each branch puts on its parent's tip [3 n] */
     double *user_f, *user_m; /* the branches' own end loads [3 n] */
 };
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 void bc_rod_network_destroy(bc_rod_network *net)
 {
@@ -219,14 +213,14 @@ static void hang_load(bc_rod_network *net, int k, double F[3], double M[3])
     for (int j = 0; j <= r->n; j++) {
         double wj = w * rod_node_weight(r, j), f[3] = {wj * gd[0], wj * gd[1], wj * gd[2]};
         double d[3] = {r->x[3 * j] - x0[0], r->x[3 * j + 1] - x0[1], r->x[3 * j + 2] - x0[2]}, m[3];
-        cross3(d, f, m);
+        bc_cross3(d, f, m);
         for (int i = 0; i < 3; i++)
             F[i] += f[i], M[i] += m[i];
     }
     /* its tip load (its own children's and the user's) */
     const double *xe = r->x + 3 * r->n;
     double d[3] = {xe[0] - x0[0], xe[1] - x0[1], xe[2] - x0[2]}, m[3];
-    cross3(d, r->def.end_force, m);
+    bc_cross3(d, r->def.end_force, m);
     for (int i = 0; i < 3; i++) {
         F[i] += r->def.end_force[i];
         M[i] += m[i] + r->def.end_moment[i];

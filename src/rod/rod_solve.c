@@ -38,6 +38,7 @@
 #include "rod_internal.h"
 
 #include "core/core.h"
+#include "core/vec3.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -596,13 +597,6 @@ static int tangent(bc_rod *r, int param, const double *ref, double ref_p, double
 
 /* ---------------------------------------------------------------- points */
 
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 void rod_fill_point(bc_rod *r, bc_rod_point *p)
 {
     const bc_rod_def *d = &r->def;
@@ -641,7 +635,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
         p->tip_angle = z >= 0 ? tot : -tot;
     } else {
         double t0[3] = {r->Rc[2], r->Rc[5], r->Rc[8]}, cr[3];
-        cross3(t0, p->tip_tangent, cr);
+        bc_cross3(t0, p->tip_tangent, cr);
         double c =
             t0[0] * p->tip_tangent[0] + t0[1] * p->tip_tangent[1] + t0[2] * p->tip_tangent[2];
         p->tip_angle = atan2(sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]), c);
@@ -688,7 +682,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
             }
         }
         double arm[3] = {r->x[3 * j] - o[0], r->x[3 * j + 1] - o[1], r->x[3 * j + 2] - o[2]}, m[3];
-        cross3(arm, f, m);
+        bc_cross3(arm, f, m);
         for (int i = 0; i < 3; i++) {
             fsum[i] += f[i];
             msum[i] += m[i];

@@ -261,6 +261,99 @@ static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
     return E;
 }
 
+/* The 3D bending and twist measure of Q = Ra^T Rb over l against k0: its
+ * energy; the gradients G[m] of its three components in (phi_a, phi_b), their weights
+ * cgo[m] = l K_m (kappa_m - k0_m) in the energy's gradient, and with H the energy's 6 x 6
+ * Hessian (row-major, (phi_a, phi_b)). */
+static inline __attribute__((always_inline)) double bend_local(const bc_rod *r, const double Q[9],
+                                                               double l, const double k0[3],
+                                                               double ks, double G[3][6],
+                                                               double cgo[3], double *H)
+{
+    double K[3] = {ks * r->B1, ks * r->B2, ks * r->C};
+    double E = 0, il = 0.5 / l;
+    double cs[3], W[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    for (int m = 0; m < 3; m++) {
+        int b = next3[m], c = prev3[m];
+        double kap = (Q[3 * c + b] - Q[3 * b + c]) * il;
+        double f = kap - k0[m];
+        E += 0.5 * l * K[m] * f * f;
+        /* gradient of kap = (Q_cb - Q_bc) / (2 l): d Q_ik / d phi_a = e_i x q_k,
+         * d Q_ik / d phi_b = e_k x p_i (q_k the k-th column of Q, p_i its i-th row) */
+        double *gr = G[m];
+        {
+            double qb[3] = {Q[b], Q[3 + b], Q[6 + b]}, qc[3] = {Q[c], Q[3 + c], Q[6 + c]};
+            double pc[3] = {Q[3 * c], Q[3 * c + 1], Q[3 * c + 2]};
+            double pb[3] = {Q[3 * b], Q[3 * b + 1], Q[3 * b + 2]};
+            double x1[3], x2[3], x3[3], x4[3];
+            cross_unit(c, qb, x1);
+            cross_unit(b, qc, x2);
+            cross_unit(b, pc, x3);
+            cross_unit(c, pb, x4);
+            for (int a = 0; a < 3; a++) {
+                gr[a] = il * (x1[a] - x2[a]);
+                gr[3 + a] = il * (x3[a] - x4[a]);
+            }
+        }
+        double cg = l * K[m] * f;
+        cgo[m] = cg;
+        cs[m] = l * K[m];
+        /* the weights of hess(kap_m) below: + for Q_cb, - for Q_bc, over 2 l */
+        W[3 * c + b] += cg * il;
+        W[3 * b + c] -= cg * il;
+    }
+    if (H) {
+        /* sum_m l K_m grad kap_m grad kap_m^T */
+        for (int a = 0; a < 6; a++)
+            for (int bb = a; bb < 6; bb++) {
+                double v = cs[0] * G[0][a] * G[0][bb] + cs[1] * G[1][a] * G[1][bb] +
+                           cs[2] * G[2][a] * G[2][bb];
+                H[6 * a + bb] = H[6 * bb + a] = v;
+            }
+        /* plus sum_ik W_ik hess(Q_ik): aa: sym(e_i q_k^T) - Q_ik I, bb: sym(p_i e_k^T) -
+         * Q_ik I, ab: -[e_i] Q [e_k]; summed over (i, k): aa = sym(W Q^T) - <W, Q> I,
+         * bb = sym(Q^T W) - <W, Q> I, ab = -sum_i [e_i] (Q [w_i]), w_i the i-th row of W */
+        double P[9], M[9], wq = 0;
+        for (int i = 0; i < 3; i++)
+            for (int q = 0; q < 3; q++) {
+                P[3 * i + q] =
+                    W[3 * i] * Q[3 * q] + W[3 * i + 1] * Q[3 * q + 1] + W[3 * i + 2] * Q[3 * q + 2];
+                M[3 * q + i] = Q[q] * W[i] + Q[3 + q] * W[3 + i] + Q[6 + q] * W[6 + i];
+                wq += W[3 * i + q] * Q[3 * i + q];
+            }
+        for (int a = 0; a < 3; a++)
+            for (int bb = 0; bb < 3; bb++) {
+                double dg = a == bb ? wq : 0.0;
+                H[6 * a + bb] += 0.5 * (P[3 * a + bb] + P[3 * bb + a]) - dg;
+                H[6 * (3 + a) + 3 + bb] += 0.5 * (M[3 * a + bb] + M[3 * bb + a]) - dg;
+            }
+        double X[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        for (int i = 0; i < 3; i++) {
+            const double *w = W + 3 * i;
+            /* Y = Q [w], [w]_vb = -eps_vbk w_k */
+            double Y[9];
+            for (int u = 0; u < 3; u++) {
+                const double *qu = Q + 3 * u;
+                Y[3 * u] = qu[1] * w[2] - qu[2] * w[1];
+                Y[3 * u + 1] = qu[2] * w[0] - qu[0] * w[2];
+                Y[3 * u + 2] = qu[0] * w[1] - qu[1] * w[0];
+            }
+            /* [e_i] Y: row next(i) = -Y[prev(i)], row prev(i) = Y[next(i)] */
+            int nx = next3[i], pv = prev3[i];
+            for (int bb = 0; bb < 3; bb++) {
+                X[3 * nx + bb] += Y[3 * pv + bb];
+                X[3 * pv + bb] -= Y[3 * nx + bb];
+            }
+        }
+        for (int a = 0; a < 3; a++)
+            for (int bb = 0; bb < 3; bb++) {
+                H[6 * a + 3 + bb] += X[3 * a + bb];
+                H[6 * (3 + bb) + a] += X[3 * a + bb];
+            }
+    }
+    return E;
+}
+
 /* Bending and twist between frames Ra (raw rotation DOFs ia, or -1: held) and Rb (ib),
  * over l, natural measure k0. */
 static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, int ib, double l,
@@ -311,37 +404,16 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         return E2;
     }
     double K[3] = {ks * r->B1, ks * r->B2, ks * r->C};
-    double E = 0, il = 0.5 / l;
-    double G[3][6], cs[3], W[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double G[3][6], cg[3], H[36];
+    double E = bend_local(r, Q, l, k0, ks, G, cg, want_hess ? H : NULL);
     for (int m = 0; m < 3; m++) {
-        int b = next3[m], c = prev3[m];
-        double kap = (Q[3 * c + b] - Q[3 * b + c]) * il;
-        double f = kap - k0[m];
-        E += 0.5 * l * K[m] * f * f;
-        /* gradient of kap = (Q_cb - Q_bc) / (2 l): d Q_ik / d phi_a = e_i x q_k,
-         * d Q_ik / d phi_b = e_k x p_i (q_k the k-th column of Q, p_i its i-th row) */
-        double *gr = G[m];
-        {
-            double qb[3] = {Q[b], Q[3 + b], Q[6 + b]}, qc[3] = {Q[c], Q[3 + c], Q[6 + c]};
-            double pc[3] = {Q[3 * c], Q[3 * c + 1], Q[3 * c + 2]};
-            double pb[3] = {Q[3 * b], Q[3 * b + 1], Q[3 * b + 2]};
-            double x1[3], x2[3], x3[3], x4[3];
-            cross_unit(c, qb, x1);
-            cross_unit(b, qc, x2);
-            cross_unit(b, pc, x3);
-            cross_unit(c, pb, x4);
-            for (int a = 0; a < 3; a++) {
-                gr[a] = il * (x1[a] - x2[a]);
-                gr[3 + a] = il * (x3[a] - x4[a]);
-            }
-        }
-        double cg = l * K[m] * f;
+        const double *gr = G[m];
         if (ia >= 0)
             for (int a = 0; a < 3; a++)
-                g[ia + a] += cg * gr[a];
+                g[ia + a] += cg[m] * gr[a];
         if (ib >= 0)
             for (int a = 0; a < 3; a++)
-                g[ib + a] += cg * gr[3 + a];
+                g[ib + a] += cg[m] * gr[3 + a];
         if (r->gpar_mode == BC_ROD_PARAM_CURVATURE) {
             double cq = -l * K[m] * dk0[m];
             if (ia >= 0)
@@ -351,60 +423,6 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
                 for (int a = 0; a < 3; a++)
                     r->gpar[ib + a] += cq * gr[3 + a];
         }
-        cs[m] = l * K[m];
-        /* the weights of hess(kap_m) below: + for Q_cb, - for Q_bc, over 2 l */
-        W[3 * c + b] += cg * il;
-        W[3 * b + c] -= cg * il;
-    }
-    double H[36];
-    if (want_hess) {
-        /* sum_m l K_m grad kap_m grad kap_m^T */
-        for (int a = 0; a < 6; a++)
-            for (int bb = a; bb < 6; bb++) {
-                double v = cs[0] * G[0][a] * G[0][bb] + cs[1] * G[1][a] * G[1][bb] +
-                           cs[2] * G[2][a] * G[2][bb];
-                H[6 * a + bb] = H[6 * bb + a] = v;
-            }
-        /* plus sum_ik W_ik hess(Q_ik): aa: sym(e_i q_k^T) - Q_ik I, bb: sym(p_i e_k^T) -
-         * Q_ik I, ab: -[e_i] Q [e_k]; summed over (i, k): aa = sym(W Q^T) - <W, Q> I,
-         * bb = sym(Q^T W) - <W, Q> I, ab = -sum_i [e_i] (Q [w_i]), w_i the i-th row of W */
-        double P[9], M[9], wq = 0;
-        for (int i = 0; i < 3; i++)
-            for (int q = 0; q < 3; q++) {
-                P[3 * i + q] =
-                    W[3 * i] * Q[3 * q] + W[3 * i + 1] * Q[3 * q + 1] + W[3 * i + 2] * Q[3 * q + 2];
-                M[3 * q + i] = Q[q] * W[i] + Q[3 + q] * W[3 + i] + Q[6 + q] * W[6 + i];
-                wq += W[3 * i + q] * Q[3 * i + q];
-            }
-        for (int a = 0; a < 3; a++)
-            for (int bb = 0; bb < 3; bb++) {
-                double dg = a == bb ? wq : 0.0;
-                H[6 * a + bb] += 0.5 * (P[3 * a + bb] + P[3 * bb + a]) - dg;
-                H[6 * (3 + a) + 3 + bb] += 0.5 * (M[3 * a + bb] + M[3 * bb + a]) - dg;
-            }
-        double X[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-        for (int i = 0; i < 3; i++) {
-            const double *w = W + 3 * i;
-            /* Y = Q [w], [w]_vb = -eps_vbk w_k */
-            double Y[9];
-            for (int u = 0; u < 3; u++) {
-                const double *qu = Q + 3 * u;
-                Y[3 * u] = qu[1] * w[2] - qu[2] * w[1];
-                Y[3 * u + 1] = qu[2] * w[0] - qu[0] * w[2];
-                Y[3 * u + 2] = qu[0] * w[1] - qu[1] * w[0];
-            }
-            /* [e_i] Y: row next(i) = -Y[prev(i)], row prev(i) = Y[next(i)] */
-            int nx = next3[i], pv = prev3[i];
-            for (int bb = 0; bb < 3; bb++) {
-                X[3 * nx + bb] += Y[3 * pv + bb];
-                X[3 * pv + bb] -= Y[3 * nx + bb];
-            }
-        }
-        for (int a = 0; a < 3; a++)
-            for (int bb = 0; bb < 3; bb++) {
-                H[6 * a + 3 + bb] += X[3 * a + bb];
-                H[6 * (3 + bb) + a] += X[3 * a + bb];
-            }
     }
     if (want_hess && bm && !r->gpar_hold) {
         double *Ax = r->A->x;
@@ -1259,4 +1277,15 @@ int rod_build_pattern(bc_rod *r)
             return bc_error(BC_ERR_NOMEM, "rod: out of memory");
     }
     return BC_OK;
+}
+
+double rod_bend_element(const bc_rod *r, const double *Ra, const double *Rb, double l,
+                        const double k0[3], double ks, double grad[6], double H[36])
+{
+    double G[3][6], cg[3], Q[9];
+    rod_mulT(Ra, Rb, Q);
+    double E = bend_local(r, Q, l, k0, ks, G, cg, H);
+    for (int a = 0; a < 6; a++)
+        grad[a] = cg[0] * G[0][a] + cg[1] * G[1][a] + cg[2] * G[2][a];
+    return E;
 }

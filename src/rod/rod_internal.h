@@ -182,6 +182,12 @@ int rod_sparse_factor(bc_rod *r);
 void rod_sparse_solve(bc_rod *r, const double *b, double *x);
 void rod_sparse_free(bc_rod *r);
 size_t rod_sparse_bytes(const bc_rod *r);
+/* The same on any upper triangle in CSC (n equations): the networks' joint system. */
+int rod_ldl_analyse(rod_ldl *f, int n, const int *Ap, const int *Ai);
+int rod_ldl_factor(rod_ldl *f, const int *Ap, const double *Ax, int *negative);
+void rod_ldl_solve(rod_ldl *f, const double *b, double *x);
+void rod_ldl_free(rod_ldl *f);
+size_t rod_ldl_bytes(const rod_ldl *f);
 
 /* The dynamics' terms of the current state (rod_dynamics.c), added by rod_assemble while
  * r->dyn_active: energy returned, gradient into g, Hessian into A. */
@@ -194,6 +200,10 @@ int rod_newton(bc_rod *r, int *iterations);
  * the state and dyn_v at its end. mass: the nodes' masses [kg]. */
 int rod_dg_step(bc_rod *r, double dt, const double *mass, int *iterations);
 int rod_loaded(bc_rod *r, bc_rod_stats *st);
+/* A bending element between the frames Ra and Rb (3D) over l, natural measure k0,
+ * stiffness factor ks: its energy, gradient in (phi_a, phi_b) and 6 x 6 Hessian. */
+double rod_bend_element(const bc_rod *r, const double *Ra, const double *Rb, double l,
+                        const double k0[3], double ks, double grad[6], double H[36]);
 /* Add a 3 x 3 block M (row-major) at raw rows I0.., columns J0.. of the Hessian. */
 void rod_add_block(bc_rod *r, int I0, int J0, const double M[9]);
 

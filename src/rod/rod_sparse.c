@@ -35,9 +35,8 @@ static int grow(void **p[], const size_t sz[], int np, size_t *cap, size_t cnt)
     return 1;
 }
 
-void rod_sparse_free(bc_rod *r)
+void rod_ldl_free(rod_ldl *f)
 {
-    rod_ldl *f = &r->ldl;
     void *arrays[] = {f->perm, f->pinv, f->Cp,      f->Ci, f->map, f->Cx, f->Lp, f->parent,
                       f->lnz,  f->flag, f->pattern, f->D,  f->Y,   f->Li, f->Lx};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
@@ -45,18 +44,14 @@ void rod_sparse_free(bc_rod *r)
     memset(f, 0, sizeof *f);
 }
 
-size_t rod_sparse_bytes(const bc_rod *r)
+size_t rod_ldl_bytes(const rod_ldl *f)
 {
-    const rod_ldl *f = &r->ldl;
     return f->ncap * (8 * sizeof(int) + 2 * sizeof(double)) +
            f->ccap * (2 * sizeof(int) + sizeof(double)) + f->lcap * (sizeof(int) + sizeof(double));
 }
 
-int rod_sparse_analyse(bc_rod *r)
+int rod_ldl_analyse(rod_ldl *f, int n, const int *Ap, const int *Ai)
 {
-    rod_ldl *f = &r->ldl;
-    int n = (int)r->A->ncol;
-    const int *Ap = r->A->p, *Ai = r->A->i;
     size_t nnz = (size_t)Ap[n];
     void **pn[] = {(void **)&f->perm,   (void **)&f->pinv, (void **)&f->Cp,   (void **)&f->Lp,
                    (void **)&f->parent, (void **)&f->lnz,  (void **)&f->flag, (void **)&f->pattern,
@@ -106,12 +101,10 @@ int rod_sparse_analyse(bc_rod *r)
     return BC_OK;
 }
 
-int rod_sparse_factor(bc_rod *r)
+int rod_ldl_factor(rod_ldl *f, const int *Ap, const double *Ax, int *negative)
 {
-    rod_ldl *f = &r->ldl;
     int n = f->n;
-    const double *Ax = r->A->x;
-    size_t nnz = (size_t)((const int *)r->A->p)[n];
+    size_t nnz = (size_t)Ap[n];
     for (size_t q = 0; q < nnz; q++)
         f->Cx[f->map[q]] = Ax[q];
     int k = ldl_numeric(n, f->Cp, f->Ci, f->Cx, f->Lp, f->parent, f->lnz, f->Li, f->Lx, f->D, f->Y,
@@ -121,13 +114,12 @@ int rod_sparse_factor(bc_rod *r)
     int neg = 0;
     for (int j = 0; j < n; j++)
         neg += f->D[j] < 0;
-    r->negative = neg;
+    *negative = neg;
     return BC_OK;
 }
 
-void rod_sparse_solve(bc_rod *r, const double *b, double *x)
+void rod_ldl_solve(rod_ldl *f, const double *b, double *x)
 {
-    rod_ldl *f = &r->ldl;
     int n = f->n;
     double *y = f->Y;
     for (int k = 0; k < n; k++)
@@ -138,3 +130,16 @@ void rod_sparse_solve(bc_rod *r, const double *b, double *x)
     for (int k = 0; k < n; k++)
         x[f->perm[k]] = y[k];
 }
+
+void rod_sparse_free(bc_rod *r) { rod_ldl_free(&r->ldl); }
+
+size_t rod_sparse_bytes(const bc_rod *r) { return rod_ldl_bytes(&r->ldl); }
+
+int rod_sparse_analyse(bc_rod *r)
+{
+    return rod_ldl_analyse(&r->ldl, (int)r->A->ncol, r->A->p, r->A->i);
+}
+
+int rod_sparse_factor(bc_rod *r) { return rod_ldl_factor(&r->ldl, r->A->p, r->A->x, &r->negative); }
+
+void rod_sparse_solve(bc_rod *r, const double *b, double *x) { rod_ldl_solve(&r->ldl, b, x); }

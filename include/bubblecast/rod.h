@@ -322,8 +322,27 @@ void bc_rod_network_destroy(bc_rod_network *net);
 /* Equilibrium at kappa_n: the sweeps taken and the last sweep's largest relative change
  * (below 1e-11 when converged). */
 int bc_rod_network_solve(bc_rod_network *net, double kappa_n, double *mismatch, int *iterations);
-/* Branch k's rod (its centerline, frames, current point), owned by the network. */
+/* Branch k's rod (its centerline, frames, current point), owned by the network; once the
+ * motion has started, the rod that moves (its start free, joined to its parent's tip). */
 bc_rod *bc_rod_network_branch(bc_rod_network *net, int k);
+
+/* The network's motion: backward Euler as for one rod (bc_rod_dynamics, the same mass,
+ * inertia and drag per length on every branch), all branches in one Newton: a child's
+ * first node is its parent's last, and a massless junction frame at a parent's tip joins
+ * them by two half-cell bending terms, so each junction's force and moment balance hold to
+ * Newton's tolerance at every step (src/rod/rod_network_dynamics.c). Start: from the
+ * equilibrium at the current kappa_n (bc_rod_network_solve, then the joint system's own),
+ * at rest; 3D branches, backward Euler only. Advance: to t_end with kappa_n following the
+ * program (NULL: held), steps adapting as bc_rod_advance's. State: time, kinetic energy,
+ * potential (strain, weight, loads, the junctions' bending), the next step. */
+int bc_rod_network_dynamics_start(bc_rod_network *net, const bc_rod_dynamics *dyn);
+int bc_rod_network_advance(bc_rod_network *net, double t_end, bc_rod_program program, void *ctx,
+                           bc_rod_stats *stats);
+int bc_rod_network_dynamics_state(bc_rod_network *net, double *t, double *kinetic,
+                                  double *potential, double *dt);
+/* The junction frame at branch k's tip in the motion (columns d1 d2 d3), k carrying
+ * branches. */
+int bc_rod_network_junction_frame(const bc_rod_network *net, int k, double F[9]);
 
 #ifdef __cplusplus
 }

@@ -846,6 +846,15 @@ int bc_rod_set_param(bc_rod *r, int param, const double direction[3])
     return BC_OK;
 }
 
+int rod_release_start(bc_rod *r)
+{
+    r->fresh = 0;
+    r->def.start = BC_ROD_FREE;
+    number_equations(r);
+    r->chords = 1;
+    return rod_build_pattern(r);
+}
+
 int bc_rod_set_end_fix(bc_rod *r, const int fix[3])
 {
     if (r)

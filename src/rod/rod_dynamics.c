@@ -117,10 +117,8 @@ static int check_dyn(const bc_rod *r, const bc_rod_dynamics *d)
     return BC_OK;
 }
 
-int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
+int rod_dynamics_setup(bc_rod *r, const bc_rod_dynamics *d)
 {
-    if (!r || !d)
-        return bc_error(BC_ERR_INVALID, "rod dynamics: NULL argument");
     int s = check_dyn(r, d);
     if (s)
         return s;
@@ -140,10 +138,6 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
             return bc_error(BC_ERR_NOMEM, "rod dynamics: out of memory for %zu nodes", n1);
         }
     }
-    bc_rod_stats st;
-    memset(&st, 0, sizeof st);
-    if ((s = rod_loaded(r, &st)))
-        return s;
     memset(r->dyn_v, 0, sizeof(double) * 3 * n1);
     memset(r->dyn_w, 0, sizeof(double) * 3 * n);
     double a = r->def.self_contact || r->def.plane_contact ? r->def.tube_radius : 0;
@@ -166,6 +160,20 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
     return BC_OK;
 }
 
+int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
+{
+    if (!r || !d)
+        return bc_error(BC_ERR_INVALID, "rod dynamics: NULL argument");
+    int s = check_dyn(r, d);
+    if (s)
+        return s;
+    bc_rod_stats st;
+    memset(&st, 0, sizeof st);
+    if ((s = rod_loaded(r, &st)))
+        return s;
+    return rod_dynamics_setup(r, d);
+}
+
 void rod_dynamics_free(bc_rod *r)
 {
     double **a[] = {&r->dyn_v,  &r->dyn_w,  &r->dyn_x0, &r->dyn_R0,
@@ -177,7 +185,7 @@ void rod_dynamics_free(bc_rod *r)
 }
 
 /* The step's start: the state, its tangents, the predicted state. */
-static void begin_step(bc_rod *r, double dt)
+void rod_dynamics_begin(bc_rod *r, double dt)
 {
     int n = r->n;
     rod_save(r, r->dyn_x0, r->dyn_R0);
@@ -200,6 +208,37 @@ static void begin_step(bc_rod *r, double dt)
         rod_expm(p, E);
         rod_mul(r->R + 9 * s, E, r->dyn_Rp + 9 * s);
     }
+}
+
+void rod_dynamics_accept(bc_rod *r, double dt)
+{
+    int n = r->n;
+    if (r->dyn_integrator == BC_ROD_BACKWARD_EULER)
+        for (int j = 0; j <= n; j++)
+            for (int i = 0; i < 3; i++)
+                r->dyn_v[3 * j + i] = (r->x[3 * j + i] - r->dyn_x0[3 * j + i]) / dt;
+    for (int q = 0; q < n; q++) {
+        double Q[9], phi[3];
+        rod_mulT(r->dyn_R0 + 9 * q, r->R + 9 * q, Q);
+        rod_logm(Q, phi);
+        for (int i = 0; i < 3; i++)
+            r->dyn_w[3 * q + i] = phi[i] / dt;
+    }
+    r->dyn_t += dt;
+}
+
+double rod_dynamics_kinetic(const bc_rod *r)
+{
+    double K = 0;
+    for (int j = 0; j <= r->n; j++) {
+        double m = r->dyn_mu * node_length(r, j);
+        for (int i = 0; i < 3; i++)
+            K += 0.5 * m * r->dyn_v[3 * j + i] * r->dyn_v[3 * j + i];
+    }
+    for (int q = 0; q < r->n; q++)
+        for (int i = 0; i < 3; i++)
+            K += 0.5 * r->dyn_j * r->h * r->dyn_w[3 * q + i] * r->dyn_w[3 * q + i];
+    return K;
 }
 
 static double now(void)
@@ -235,7 +274,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             break;
         }
         double dt = left < 1.01 * r->dyn_step ? left : r->dyn_step;
-        begin_step(r, dt);
+        rod_dynamics_begin(r, dt);
         if (program) {
             double p = program(r->dyn_t + dt, ctx);
             if (!isfinite(p)) {
@@ -281,19 +320,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             s = BC_OK;
             continue;
         }
-        int n = r->n;
-        if (r->dyn_integrator == BC_ROD_BACKWARD_EULER)
-            for (int j = 0; j <= n; j++)
-                for (int i = 0; i < 3; i++)
-                    r->dyn_v[3 * j + i] = (r->x[3 * j + i] - r->dyn_x0[3 * j + i]) / dt;
-        for (int q = 0; q < n; q++) {
-            double Q[9], phi[3];
-            rod_mulT(r->dyn_R0 + 9 * q, r->R + 9 * q, Q);
-            rod_logm(Q, phi);
-            for (int i = 0; i < 3; i++)
-                r->dyn_w[3 * q + i] = phi[i] / dt;
-        }
-        r->dyn_t += dt;
+        rod_dynamics_accept(r, dt);
         p_accepted = rod_param_get(r, param);
         st.steps++;
         /* (the discrete gradient's Newton takes two iterations more: it confirms its
@@ -322,18 +349,8 @@ int bc_rod_dynamics_state(bc_rod *r, double *t, double *kinetic, double *potenti
         *t = r->dyn_t;
     if (dt)
         *dt = r->dyn_step;
-    if (kinetic) {
-        double K = 0;
-        for (int j = 0; j <= r->n; j++) {
-            double m = r->dyn_mu * node_length(r, j);
-            for (int i = 0; i < 3; i++)
-                K += 0.5 * m * r->dyn_v[3 * j + i] * r->dyn_v[3 * j + i];
-        }
-        for (int q = 0; q < r->n; q++)
-            for (int i = 0; i < 3; i++)
-                K += 0.5 * r->dyn_j * r->h * r->dyn_w[3 * q + i] * r->dyn_w[3 * q + i];
-        *kinetic = K;
-    }
+    if (kinetic)
+        *kinetic = rod_dynamics_kinetic(r);
     if (potential) {
         int act = r->dyn_active;
         r->dyn_active = 0;

@@ -158,6 +158,24 @@ struct bc_rod {
     double residual;
 };
 
+/* Networks (rod_network.c: the tree and its equilibrium by Gauss-Seidel over the
+ * junctions; rod_network_dynamics.c: its motion, all branches in one system). */
+typedef struct rod_net_dyn rod_net_dyn;
+
+struct bc_rod_network {
+    int n;
+    bc_rod **rod;
+    int *parent;
+    double *offset;          /* 9 per branch */
+    double *force, *moment;  /* the load each branch puts on its parent's tip [3 n] */
+    double *user_f, *user_m; /* the branches' own end loads [3 n] */
+    rod_net_dyn *dyn;        /* the motion's joint system, once started */
+};
+
+void rod_network_dynamics_free(bc_rod_network *net);
+/* Branch k's rod in the motion (its start free). */
+bc_rod *rod_network_moving(const bc_rod_network *net, int k);
+
 /* Arc-length scale of the parameter. */
 double rod_param_scale(const bc_rod *r, int param);
 double rod_param_get(const bc_rod *r, int param);
@@ -168,6 +186,11 @@ void rod_natural_u(const bc_rod *r, int node, double u[3]);
 
 /* The natural chord of segment j in its frame, less h e3 (rod.c). */
 void rod_natural_chord(const bc_rod *r, int j, double v[3]);
+
+/* Set the start free (a network's branch in motion, held by its parent's tip through the
+ * joint system): its equations renumbered, the pattern rebuilt; the increments keep the
+ * chords from the start (rod_increment_chords). */
+int rod_release_start(bc_rod *r);
 
 /* Put the held DOFs at their held values. */
 void rod_apply_held(bc_rod *r);
@@ -193,6 +216,14 @@ size_t rod_ldl_bytes(const rod_ldl *f);
  * r->dyn_active: energy returned, gradient into g, Hessian into A. */
 double rod_dynamics_terms(bc_rod *r, double *g, int want_hess);
 void rod_dynamics_free(bc_rod *r);
+/* The dynamics' data from the current state, at rest, without loading it first (a network's
+ * branch, whose support is its parent). */
+int rod_dynamics_setup(bc_rod *r, const bc_rod_dynamics *d);
+/* A step's start (its state saved, the tangents of the drag, the predicted state), and
+ * its acceptance (the velocities from the state reached, the time advanced by dt). */
+void rod_dynamics_begin(bc_rod *r, double dt);
+void rod_dynamics_accept(bc_rod *r, double dt);
+double rod_dynamics_kinetic(const bc_rod *r);
 /* Newton at the current parameter from the current state, with the contact pattern kept
  * up to date (rod_solve.c); the loads switched on first (rod_loaded). */
 int rod_newton(bc_rod *r, int *iterations);

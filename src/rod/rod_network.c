@@ -20,19 +20,11 @@
 #include <math.h>
 #include <string.h>
 
-struct bc_rod_network {
-    int n;
-    bc_rod **rod;
-    int *parent;
-    double *offset;          /* 9 per branch */
-    double *force, *moment;  /* the load each branch puts on its parent's tip [3 n] */
-    double *user_f, *user_m; /* the branches' own end loads [3 n] */
-};
-
 void bc_rod_network_destroy(bc_rod_network *net)
 {
     if (!net)
         return;
+    rod_network_dynamics_free(net);
     for (int k = 0; k < net->n; k++)
         bc_rod_destroy(net->rod ? net->rod[k] : NULL);
     bc_free(net->rod);
@@ -297,5 +289,7 @@ int bc_rod_network_solve(bc_rod_network *net, double kappa_n, double *mismatch, 
 
 bc_rod *bc_rod_network_branch(bc_rod_network *net, int k)
 {
-    return net && k >= 0 && k < net->n ? net->rod[k] : NULL;
+    if (!net || k < 0 || k >= net->n)
+        return NULL;
+    return net->dyn ? rod_network_moving(net, k) : net->rod[k];
 }

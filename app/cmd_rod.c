@@ -696,13 +696,57 @@ static cJSON *options_json(const rod_options *o)
     return r;
 }
 
+static int motion_pressures(rod_options *o, const bend_input *in);
+
+/* A design's network in motion: all branches under the pressure program. */
+static int run_network_motion(rod_options *o, int argc, char **argv, const bend_input *in,
+                              const bc_section *sec, const rod_setup *rs)
+{
+    int s = motion_pressures(o, in);
+    if (s)
+        return s;
+    int frames = o->np;
+    static rod_program g;
+    if ((s = make_program(o, &g)))
+        return s;
+    static rod_curvature curv;
+    static rod_network_run nr;
+    memset(&curv, 0, sizeof curv);
+    double want[2] = {fmin(g.p0, g.p1), fmax(g.p0, g.p1)};
+    s = rod_curvature_build(&curv, in, o->model, want[1], want, want[0] < want[1] ? 2 : 1);
+    bc_rod_dynamics dy = make_dynamics(o, sec, rs, frames);
+    /* the amplitude over the last period of a sine, else over the whole motion */
+    double window = g.kind == PROG_SINE ? fmin(g.period, o->motion) : o->motion;
+    if (s == CLI_OK)
+        s = rod_network_run_motion(rs, &o->design, &curv, &g, &dy, frames, window, &nr);
+    nr.flags = in->flags | curv.flags;
+    if (s == CLI_OK && o->out_dir)
+        s = rod_network_write(o->out_dir, argc, argv, design_json(&o->design), options_json(o), &nr,
+                              &o->design, rs->tube_radius);
+    if (s == CLI_OK)
+        rod_network_print(o->format, &nr, &o->design);
+    if (g.kind == PROG_TABLE) {
+        free(g.t);
+        free(g.p);
+    }
+    rod_network_run_free(&nr);
+    rod_curvature_free(&curv);
+    return s;
+}
+
 /* A design's network: the branches at each value of kappa_n. */
 static int run_network(rod_options *o, int argc, char **argv, const bend_input *in,
-                       const rod_setup *rs)
+                       const bc_section *sec, const rod_setup *rs)
 {
-    if (o->scenario != ROD_FREE || o->design.has_mold || o->motion > 0 || o->planar)
+    if (o->scenario != ROD_FREE || o->design.has_mold || o->planar)
         return cli_error(CLI_BAD_INPUT, "the design has a network: branched actuators run with "
-                                        "--scenario free, statics, in 3D, without a mold");
+                                        "--scenario free, in 3D, without a mold");
+    if (o->motion > 0) {
+        if (o->curvature_given || o->elongation_given)
+            return cli_error(CLI_BAD_INPUT, "--motion follows a pressure program: not with "
+                                            "--natural-curvature or --elongation");
+        return run_network_motion(o, argc, argv, in, sec, rs);
+    }
     static rod_curvature curv;
     static rod_run run;
     static rod_network_run nr;
@@ -724,13 +768,10 @@ static int run_network(rod_options *o, int argc, char **argv, const bend_input *
     return s;
 }
 
-/* --motion: the rod's motion under the pressure program. */
-static int run_motion(rod_options *o, int argc, char **argv, const bend_input *in,
-                      const bc_section *sec, const rod_setup *rs)
+/* A motion's pressures, --pressure P0:P1[:frames] (one value P: 0 to P), by default up to
+ * the scenario's; 41 frames unless given. */
+static int motion_pressures(rod_options *o, const bend_input *in)
 {
-    if (o->curvature_given || o->scenario == ROD_PULL || o->elongation_given)
-        return cli_error(CLI_BAD_INPUT, "--motion follows a pressure program: not with "
-                                        "--natural-curvature, --elongation or --scenario pull");
     if (!o->pressure_given) {
         if (default_pressures(o, in, &o->p1))
             return CLI_BAD_INPUT;
@@ -741,10 +782,22 @@ static int run_motion(rod_options *o, int argc, char **argv, const bend_input *i
         o->p0 = 0;
         o->np = 41;
     }
+    return CLI_OK;
+}
+
+/* --motion: the rod's motion under the pressure program. */
+static int run_motion(rod_options *o, int argc, char **argv, const bend_input *in,
+                      const bc_section *sec, const rod_setup *rs)
+{
+    if (o->curvature_given || o->scenario == ROD_PULL || o->elongation_given)
+        return cli_error(CLI_BAD_INPUT, "--motion follows a pressure program: not with "
+                                        "--natural-curvature, --elongation or --scenario pull");
+    int s = motion_pressures(o, in);
+    if (s)
+        return s;
     int frames = o->np;
     static rod_program g;
-    int s = make_program(o, &g);
-    if (s)
+    if ((s = make_program(o, &g)))
         return s;
     static rod_curvature curv;
     static rod_run run;
@@ -819,7 +872,7 @@ int bc_cmd_rod(int argc, char **argv)
     if (s || (o.design.has_mold && (s = mold_segments(&o, &in, &rs, &seg_factors))))
         return s;
     if (o.design.has_network) {
-        s = run_network(&o, argc, argv, &in, &rs);
+        s = run_network(&o, argc, argv, &in, &sec, &rs);
         free(mold_strain);
         free(seg_factors);
         return s;

@@ -576,17 +576,9 @@ double rod_program_pressure(const rod_program *g, double t)
     }
 }
 
-/* kappa_n of the program at t, through the curvature model; NaN beyond its curve. */
-typedef struct motion_ctx {
-    const rod_program *g;
-    const rod_curvature *c;
-    int failed;
-    double failed_p;
-} motion_ctx;
-
-static double motion_kappa(double t, void *ctx)
+double rod_motion_kappa(double t, void *ctx)
 {
-    motion_ctx *m = ctx;
+    rod_motion_ctx *m = ctx;
     double p = rod_program_pressure(m->g, t), k = NAN;
     if (rod_curvature_at(m->c, p, &k) != CLI_OK) {
         m->failed = 1;
@@ -631,8 +623,8 @@ int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program
         !run->shape_xyz || !run->shape_value || !run->shape_pressure || !run->shape_stable ||
         !run->shape_time)
         return cli_error(CLI_FAILED, "out of memory for %d frames", frames);
-    motion_ctx ctx = {g, c, 0, 0};
-    double k0 = motion_kappa(0, &ctx);
+    rod_motion_ctx ctx = {g, c, 0, 0};
+    double k0 = rod_motion_kappa(0, &ctx);
     if (ctx.failed)
         return cli_error(CLI_FAILED, "the curvature model has no equilibrium at P = %g kPa",
                          ctx.failed_p / 1e3);
@@ -654,7 +646,7 @@ int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program
         double t = g->duration * f / (frames - 1);
         if (f > 0) {
             bc_rod_stats rs;
-            int a = bc_rod_advance(rod, t, motion_kappa, &ctx, &rs);
+            int a = bc_rod_advance(rod, t, rod_motion_kappa, &ctx, &rs);
             mo->stats.steps += rs.steps;
             mo->stats.rejected += rs.rejected;
             mo->stats.iterations += rs.iterations;

@@ -136,6 +136,16 @@ typedef struct rod_program {
 } rod_program;
 double rod_program_pressure(const rod_program *g, double t);
 
+/* kappa_n of the program at t through the curvature model (a bc_rod_program); NaN beyond
+ * the model's curve, with failed and failed_p set. */
+typedef struct rod_motion_ctx {
+    const rod_program *g;
+    const rod_curvature *c;
+    int failed;
+    double failed_p;
+} rod_motion_ctx;
+double rod_motion_kappa(double t, void *ctx);
+
 /* A motion: frames evenly spaced in time, each with its pressure, kappa_n, tip, energies. */
 typedef struct rod_motion {
     int frames;

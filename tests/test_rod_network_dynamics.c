@@ -10,7 +10,8 @@
  *     the tree's weight, so the junction passed it on; the total energy K + V never rises
  *     after the step; the two branches mirror each other all along;
  *   - the fish tail flaps under a sine of kappa_n, mirrored, the junction's equations met
- *     at every step;
+ *     at every step; with fixed steps its tips converge at first order in dt (backward
+ *     Euler);
  *   - bad input. */
 #include "bubblecast/rod.h"
 #include "test.h"
@@ -257,6 +258,37 @@ static void test_flapping(void)
     bc_rod_network_destroy(net);
 }
 
+/* Backward Euler is first order in time: the tips at t = 1.5 s under the sine, with fixed
+ * steps dt to dt/8, differ by amounts that halve. */
+static void test_time_order(void)
+{
+    double tip[4][3];
+    int steps[4];
+    for (int q = 0; q < 4; q++) {
+        bc_rod_network *net = fish_tail(4);
+        if (!net)
+            return;
+        bc_rod_dynamics dy = motion(0.01 / (1 << q), 2);
+        CHECK_OK(bc_rod_network_dynamics_start(net, &dy));
+        bc_rod_stats st;
+        CHECK_OK(bc_rod_network_advance(net, 1.5, sine, NULL, &st));
+        steps[q] = st.steps;
+        tip_of(bc_rod_network_branch(net, 1), tip[q]);
+        bc_rod_network_destroy(net);
+    }
+    double e[3];
+    for (int q = 0; q < 3; q++)
+        e[q] = hypot(hypot(tip[q][0] - tip[q + 1][0], tip[q][1] - tip[q + 1][1]),
+                     tip[q][2] - tip[q + 1][2]);
+    double e1 = e[1], e2 = e[2];
+    double order = log(e1 / e2) / log(2.0);
+    fprintf(stderr,
+            "  fish tail under the sine, branch tip at t = 1.5 s with %d to %d fixed steps: "
+            "successive differences %.3e, %.3e, %.3e m: order %.2f in time (backward Euler: 1)\n",
+            steps[0], steps[3], e[0], e1, e2, order);
+    CHECK(fabs(order - 1) < 0.25);
+}
+
 static void test_bad_input(void)
 {
     bc_rod_network *net = fish_tail(2);
@@ -284,6 +316,7 @@ int main(void)
     RUN(test_straight_continuation);
     RUN(test_settles_on_static);
     RUN(test_flapping);
+    RUN(test_time_order);
     RUN(test_bad_input);
     return test_summary();
 }

@@ -381,11 +381,13 @@ static void joint_step(bc_rod_network *net, double s)
 static int joint_newton(bc_rod_network *net, int *iterations)
 {
     rod_net_dyn *nd = net->dyn;
-    double last_inc = INFINITY, res = INFINITY;
+    double res = INFINITY;
     int s;
     for (int it = 0;; it++) {
         res = joint_assemble(net, 1, NULL);
-        if (res <= nd->tol || (res <= nd->floor && last_inc < 1e-10)) {
+        /* converged at the tolerance, or at the round-off floor of the stiff segments'
+         * forces (32 eps EA x / h, rod.c), below which no iteration can go */
+        if (res <= nd->tol || (it > 0 && res <= nd->floor)) {
             *iterations += it;
             nd->rod[0]->residual = res;
             return BC_OK;
@@ -420,7 +422,6 @@ static int joint_newton(bc_rod_network *net, int *iterations)
             nd->rod[0]->residual = res;
             return BC_OK;
         }
-        last_inc = amax;
         joint_step(net, cap);
     }
 }
@@ -605,20 +606,33 @@ int bc_rod_network_advance(bc_rod_network *net, double t_end, bc_rod_program pro
                 break;
             }
         }
+        /* Newton starts from the inertial prediction, the velocities applied for dt as an
+         * increment through the segments' chords (x + dt v itself would stretch the stiff
+         * segments by their rotation at second order, and Newton would spend iterations
+         * undoing it), a child placed at its parent's predicted tip */
         for (int k = 0; k < n; k++) {
             bc_rod *r = nd->rod[k];
             rod_dynamics_begin(r, dt);
-            rod_restore(r, r->dyn_xp, r->dyn_Rp);
+            for (int j = 0; j <= r->n; j++)
+                for (int i = 0; i < 3; i++)
+                    nd->raw[6 * j + i] = r->dyn_v[3 * j + i];
+            for (int q = 0; q < r->n; q++)
+                for (int i = 0; i < 3; i++)
+                    nd->raw[6 * q + 3 + i] = r->dyn_w[3 * q + i];
+            rod_step(r, nd->raw, dt);
+            if (k > 0) {
+                const bc_rod *pr = nd->rod[net->parent[k]];
+                const double *tip = pr->x + 3 * pr->n;
+                double dx[3] = {tip[0] - r->x[0], tip[1] - r->x[1], tip[2] - r->x[2]};
+                for (int j = 1; j <= r->n; j++)
+                    for (int i = 0; i < 3; i++)
+                        r->x[3 * j + i] += dx[i];
+                memcpy(r->x, tip, sizeof(double) * 3);
+            }
             rod_apply_held(r);
             rod_param_set(r, BC_ROD_PARAM_CURVATURE, p);
             r->dyn_dt = dt;
             r->dyn_active = 1;
-        }
-        /* the predicted children start at their parents' predicted tips (the same
-         * velocities): made exact */
-        for (int k = 1; k < n; k++) {
-            const bc_rod *pr = nd->rod[net->parent[k]];
-            memcpy(nd->rod[k]->x, pr->x + 3 * pr->n, sizeof(double) * 3);
         }
         int its = 0;
         s = joint_newton(net, &its);

@@ -25,6 +25,7 @@
  * shared machines: read the ratio, or count instructions with valgrind --tool=callgrind. */
 #include "bubblecast/rod.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -204,6 +205,79 @@ static void bench_dynamics(const char *name, int reps)
            max_rss_kb());
 }
 
+/* The fish tail of examples/fig1f_fish_tail.json flapping in water for 10 s: a 50 mm stem
+ * of 100 segments and two 30 mm branches of 60 at +-30 degrees, the example's VPS-32 tube
+ * (B1 = 1.256e-5, B2 = 2.072e-5, C = 1.109e-5 N m^2, 0.01153 kg/m with the added mass,
+ * water's slender-body drag c_n = 0.002971, c_t = 0.001945 N s/m^2, density matched: no
+ * weight), kappa_n = 62.83 (1 - cos 2 pi t) / 2 1/m (the CLI's sine of 1 s up to the
+ * pressure of kappa_n L = pi for the stem), the steps adapting from 1 ms up to 25 ms. */
+static double flap(double t, void *ctx)
+{
+    (void)ctx;
+    return 62.83 * (1 - cos(2 * PI * t)) / 2;
+}
+
+static void bench_fish_tail(const char *name, int reps)
+{
+    if (skip(name))
+        return;
+    bc_rod_branch b[3];
+    for (int k = 0; k < 3; k++) {
+        bc_rod_def d = bc_rod_def_default();
+        d.length = k == 0 ? 0.05 : 0.03;
+        d.segments = k == 0 ? 100 : 60;
+        d.bending_stiffness = 1.256e-5;
+        d.bending_stiffness_2 = 2.072e-5;
+        d.twist_stiffness = 1.109e-5;
+        d.weight_per_length = 0;
+        b[k].def = d;
+        b[k].parent = k == 0 ? -1 : 0;
+        double a = k == 0 ? 0 : (k == 1 ? 1 : -1) * PI / 6, *Q = b[k].offset;
+        double c = cos(a), sn = sin(a), R[9] = {1, 0, 0, 0, c, -sn, 0, sn, c};
+        memcpy(Q, R, sizeof R);
+    }
+    double best = 1e30, amp = 0;
+    int its = 0, steps = 0;
+    for (int k = 0; k < reps; k++) {
+        bc_rod_network *net = NULL;
+        if (bc_rod_network_create(b, 3, &net) != BC_OK)
+            fail(name, "create");
+        bc_rod_dynamics dy = bc_rod_dynamics_default();
+        dy.mass_per_length = 0.01153;
+        dy.drag_normal = 0.002971;
+        dy.drag_tangent = 0.001945;
+        dy.dt_initial = 1e-3;
+        dy.dt_max = 0.025;
+        if (bc_rod_network_dynamics_start(net, &dy) != BC_OK)
+            fail(name, "start");
+        double t0 = now(), lo = 1e30, hi = -1e30;
+        its = steps = 0;
+        for (int f = 1; f <= 400; f++) {
+            bc_rod_stats st;
+            if (bc_rod_network_advance(net, 0.025 * f, flap, NULL, &st) != BC_OK)
+                fail(name, "advance");
+            its += st.iterations;
+            steps += st.steps;
+            if (f > 360) {
+                double xyz[3 * 61];
+                bc_rod_centerline(bc_rod_network_branch(net, 1), xyz, 61);
+                lo = fmin(lo, xyz[3 * 60 + 2]);
+                hi = fmax(hi, xyz[3 * 60 + 2]);
+            }
+        }
+        double t = now() - t0;
+        best = fmin(best, t);
+        amp = 0.5 * (hi - lo);
+        bc_rod_network_destroy(net);
+    }
+    fprintf(stderr,
+            "%s: 10 s in %d steps, %d Newton iterations; a branch tip's z swings by +-%.2f mm in "
+            "the last second\n",
+            name, steps, its, amp * 1e3);
+    /* the target: "a few seconds", taken as 3 s */
+    printf("%s,220,%.6f,%d,%.4f,%d,0,0,%ld\n", name, best, its, best / 3.0, steps, max_rss_kb());
+}
+
 int main(int argc, char **argv)
 {
     int reps = argc > 1 ? atoi(argv[1]) : 5;
@@ -226,6 +300,7 @@ int main(int argc, char **argv)
     d = muscle(100, 1, 1);
     bench_curve("trace_curve_100_planar", &d, 40 / d.length, 100, 0.1, 1, 1);
     bench_dynamics("dynamics_step_100_3d", reps);
+    bench_fish_tail("fish_tail_10s", reps > 2 ? 2 : 1);
     d = cantilever(100000, 0);
     bench_static("n100000_cantilever_w10_3d", &d, 0.0, 1.0, reps > 2 ? 2 : 1);
     (void)PI;

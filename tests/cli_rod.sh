@@ -298,6 +298,30 @@ assert os.path.getsize(os.path.join(d, "surface.stl")) == 84 + 50 * tri
 for f in ("network.json", "network.csv", "shapes.png", "shapes_xz.svg", "centerlines.vtk.series", "run.json"):
     assert os.path.getsize(os.path.join(d, f)) > 0, f
 assert len(json.load(open(os.path.join(d, "centerlines.vtk.series")))["files"]) == 3' "$tmp/fish.json" "$tmp/fish"
+# the fish tail in motion: flapping in water under a sine of pressure, all branches in one
+# system; the branches mirror each other in every frame, the amplitude is reported
+if "$cli" rod --scenario free "$ex/fig1f_fish_tail.json" --motion 2s --program sine --period 1s --pressure 0:20kPa:9 --viscosity 1e-3 --nodes 40 --out "$tmp/flap" --format json > "$tmp/flap.json" 2> "$tmp/err"; then ok "network motion: the fish tail flaps"; else bad "network motion: $(cat "$tmp/err")"; fi
+check "network motion: mirrored branches, the amplitude, its files" '
+import os
+d = sys.argv[2]
+b = j["network"]["branches"]
+assert j["time"] == [0.25 * k for k in range(9)], j["time"]
+for v in range(9):
+    t1, t2 = b[1]["tip"][v], b[2]["tip"][v]
+    assert abs(t1[0] - t2[0]) < 1e-10 and abs(t1[1] - t2[1]) < 1e-10 and abs(t1[2] + t2[2]) < 1e-10, (v, t1, t2)
+# the amplitude: half the largest distance between two positions of each tip over the last period
+for k in range(3):
+    tips = [b[k]["tip"][v] for v in range(4, 9)]
+    m = max(sum((p[i] - q[i]) ** 2 for i in range(3)) ** 0.5 for p in tips for q in tips)
+    assert abs(j["amplitude"][k] - m / 2) < 1e-12 and m > 1e-3, (k, j["amplitude"][k], m)
+assert j["amplitude_window"] == 1 and j["stats"]["steps"] > 0 and j["stats"]["rejected"] >= 0
+assert all(k >= 0 for k in j["kinetic"]) and j["kinetic"][0] == 0
+for f in ("network.json", "network.csv", "tip_motion.png", "tip_motion.svg", "shapes_xz.png", "centerlines.pvd", "surface.stl", "run.json"):
+    assert os.path.getsize(os.path.join(d, f)) > 0, f
+rows = open(os.path.join(d, "network.csv")).read().split()
+assert rows[0].startswith("time_s,pressure_Pa") and len(rows) == 1 + 27
+assert json.load(open(os.path.join(d, "centerlines.vtk.series")))["files"][-1]["time"] == 2' "$tmp/flap.json" "$tmp/flap"
+expect_fail "network motion: 3D only" 2 "in 3D" -- rod --scenario free "$ex/fig1f_fish_tail.json" --motion 1s --planar
 expect_fail "network: free scenario only" 2 "branched actuators run with --scenario free" -- rod --scenario hang "$ex/fig1f_fish_tail.json"
 printf '{"network": {"branches": [{"length": "48mm"}, {"parent": 3, "length": "32mm"}]}}' > "$tmp/badnet.json"
 expect_fail "network: a parent after its child refused" 2 "network.branches\[1\].parent = 3: must be in \[0, 0\]" -- rod --scenario free "$tmp/badnet.json"

@@ -1,6 +1,7 @@
 /* The actuator's surface mesh (io.h: bc_tube_mesh) and its STL and OBJ files: closed and
  * outward (every edge twice, once each way; the divergence-theorem volume positive), the
- * volume of a straight tube exactly its polygon's area times its length, a bent one's at
+ * volume of a straight tube exactly its polygon's area times its length (a tapered one's
+ * the sum of its frusta's), a bent one's at
  * second order in the spacing (Pappus), no twist of the rings along a helix, the files'
  * sizes and contents, bad input. */
 #include "bubblecast/io.h"
@@ -64,6 +65,41 @@ static void test_straight(void)
         }
     CHECK(worst < 1e-15);
     bc_tube_mesh_free(&m);
+}
+
+/* A straight tube whose radius varies linearly, then steps (two casting segments): every
+ * stretch between two rings is a frustum of a pyramid with similar, aligned polygons, so
+ * the volume is exactly sum (h/3) (A0 + A1 + sqrt(A0 A1)); each ring at its radius. */
+static void test_varying_radius(void)
+{
+    const double L = 0.08;
+    int n = 21, M = 24;
+    double xyz[63], rad[21];
+    for (int j = 0; j < n; j++) {
+        xyz[3 * j] = L * j / (n - 1), xyz[3 * j + 1] = 0, xyz[3 * j + 2] = 0;
+        rad[j] = j <= 10 ? 2.4e-3 - 0.8e-3 * j / 10 : 1.2e-3; /* a taper, then a step */
+    }
+    bc_tube_mesh m;
+    CHECK_OK(bc_tube_mesh_build_radii(xyz, n, rad, M, &m));
+    CHECK(closed(&m));
+    double v = bc_tube_mesh_volume(&m), v0 = 0, k = 0.5 * M * sin(2 * PI / M);
+    for (int j = 0; j + 1 < n; j++) {
+        double A0 = k * rad[j] * rad[j], A1 = k * rad[j + 1] * rad[j + 1];
+        v0 += (L / (n - 1)) / 3 * (A0 + A1 + sqrt(A0 * A1));
+    }
+    fprintf(stderr, "  tapered and stepped tube: volume %.15g, frusta %.15g\n", v, v0);
+    CHECK_REL(v, v0, 1e-12);
+    double worst = 0;
+    for (int j = 0; j < n; j++)
+        for (int q = 0; q < M; q++) {
+            const double *p = m.xyz + 3 * (M * j + q);
+            worst = fmax(worst, fabs(hypot(p[1], p[2]) - rad[j]));
+        }
+    CHECK(worst < 1e-15);
+    bc_tube_mesh_free(&m);
+    rad[3] = -1;
+    CHECK_STATUS(bc_tube_mesh_build_radii(xyz, n, rad, M, &m), BC_ERR_INVALID);
+    CHECK_MESSAGE("tube mesh radius[3] = -1 m");
 }
 
 /* A half circle of radius R: the volume tends to the polygon's area times R pi (Pappus;
@@ -183,6 +219,7 @@ static void test_files(void)
 int main(void)
 {
     RUN(test_straight);
+    RUN(test_varying_radius);
     RUN(test_bent);
     RUN(test_helix_no_twist);
     RUN(test_files);

@@ -51,13 +51,12 @@ static void check_point_(const bc_rod_point *p, const char *what, int line)
     if (p->moment_balance > g_max_moment_balance)
         g_max_moment_balance = p->moment_balance;
     if (!p->converged || !(p->force_balance < BALANCE_TOL) || !(p->moment_balance < BALANCE_TOL) ||
-        !(p->residual < BALANCE_TOL) ||
-        !isfinite(p->energy) || !isfinite(p->potential) || !isfinite(p->tip[0]) ||
-        p->stable != (p->negative_modes == 0))
+        !(p->residual < BALANCE_TOL) || !isfinite(p->energy) || !isfinite(p->potential) ||
+        !isfinite(p->tip[0]) || p->stable != (p->negative_modes == 0))
         T_FAIL("line %d, %s: point at param %.9g: converged %d, force balance %.3g, moment "
                "balance %.3g, residual %.3g, energy %.9g, negative modes %d, stable %d",
-               line, what, p->param, p->converged, p->force_balance, p->moment_balance,
-               p->residual, p->energy, p->negative_modes, p->stable);
+               line, what, p->param, p->converged, p->force_balance, p->moment_balance, p->residual,
+               p->energy, p->negative_modes, p->stable);
 }
 #define check_point(p, what) check_point_((p), (what), __LINE__)
 
@@ -663,14 +662,14 @@ static void test_arc_exact(void)
  * (kappa_0 L, w) = (1, 1.726), whose (0.934048, 0.282273) is (0.9340496, 0.2822699) here:
  * 3.1e-6 off in y, beyond the rounding (checked to 5e-6). */
 static void report_(const char *c, double param, const char *quantity, double v200, double v400,
-                    double ref, double table, double scale, double e200, double e400,
-                    double eext)
+                    double ref, double table, double scale, double e200, double e400, double eext)
 {
     if (g_csv)
         fprintf(g_csv, "%s,%.9g,%s,%.12g,%.9g,%.12g,%.12g,%.12g,%.3e,%.3e,%.3e\n", c, param,
                 quantity, ref, table, v200, v400, (4 * v400 - v200) / 3, e200, e400, eext);
-    fprintf(stderr, "  %-14s %8.5f %-10s ref %11.7f (/%.3f): err N=200 %.2e, N=400 %.2e, extrap. "
-                    "%.2e\n",
+    fprintf(stderr,
+            "  %-14s %8.5f %-10s ref %11.7f (/%.3f): err N=200 %.2e, N=400 %.2e, extrap. "
+            "%.2e\n",
             c, param, quantity, ref, scale, e200, e400, eext);
 }
 
@@ -700,8 +699,9 @@ static void check_tip_(const char *c, double param, const bc_rod_point *a, const
     double scale = hypot(y[2], y[3]);
     double e200 = hypot(a->tip[0] - y[2], a->tip[1] - y[3]) / scale;
     double e400 = hypot(b->tip[0] - y[2], b->tip[1] - y[3]) / scale;
-    double eext = hypot((4 * b->tip[0] - a->tip[0]) / 3 - y[2], (4 * b->tip[1] - a->tip[1]) / 3 - y[3]) /
-                  scale;
+    double eext =
+        hypot((4 * b->tip[0] - a->tip[0]) / 3 - y[2], (4 * b->tip[1] - a->tip[1]) / 3 - y[3]) /
+        scale;
     for (int i = 0; i < 2; i++)
         report_(c, param, i ? "y_tip" : "x_tip", a->tip[i], b->tip[i], y[2 + i], table[i], scale,
                 e200, e400, eext);
@@ -711,8 +711,8 @@ static void check_tip_(const char *c, double param, const bc_rod_point *a, const
                line, c, param, a->tip[0], a->tip[1], b->tip[0], b->tip[1], y[2], y[3], e200, e400);
     for (int i = 0; i < 2; i++)
         if (!(fabs(yi[2 + i] - table[i]) <= 5e-6))
-            T_FAIL("line %d: %s at %g: the inextensible shooting %.9f is not the table's %.6f", line,
-                   c, param, yi[2 + i], table[i]);
+            T_FAIL("line %d: %s at %g: the inextensible shooting %.9f is not the table's %.6f",
+                   line, c, param, yi[2 + i], table[i]);
 }
 #define check_tip(c, param, a, b, y, yi, table)                                                    \
     check_tip_((c), (param), (a), (b), (y), (yi), (table), __LINE__)
@@ -821,7 +821,8 @@ static void test_own_weight(void)
 /* Naturally curved cantilevers with gravity, (kappa_0 L, w) -> tip. */
 static void test_curved_gravity(void)
 {
-    static const double kw[5][2] = {{1, 1.726}, {PI / 2, 0.5}, {PI, 1.726}, {1.5 * PI, 5}, {-PI / 2, 5}};
+    static const double kw[5][2] = {
+        {1, 1.726}, {PI / 2, 0.5}, {PI, 1.726}, {1.5 * PI, 5}, {-PI / 2, 5}};
     static const double tip[5][2] = {{0.934048, 0.282273},
                                      {0.669798, 0.610358},
                                      {0.017119, 0.629131},
@@ -1257,8 +1258,9 @@ static void test_hanging_fold(void)
         fclose(f);
     CHECK(folds == st.folds);
     if (first >= 0) {
-        fprintf(stderr, "  first fold at kappa_n L = %.6f (shooting %.6f, rel %.2e), tip y %.4f "
-                        "(%.4f)\n",
+        fprintf(stderr,
+                "  first fold at kappa_n L = %.6f (shooting %.6f, rel %.2e), tip y %.4f "
+                "(%.4f)\n",
                 pts[first].kappa_n, Kf, fabs(pts[first].kappa_n / Kf - 1), pts[first].tip[1], y[3]);
         CHECK_REL(pts[first].kappa_n, Kf, 2e-3);
         CHECK_ABS(pts[first].tip[1], y[3], 5e-3);
@@ -1311,6 +1313,93 @@ static void test_self_contact(void)
     }
 }
 
+/* A tube whose radius varies (radius_profile):
+ *   - a heavy rod lying on a plane, its radius halved over its second half: where it lies
+ *     flat its centerline is at the local radius above the plane, less the penalty's
+ *     overlap w h / k;
+ *   - the hanging coil with self-contact: a uniform profile of 1/2 on a tube of radius 2a
+ *     is the tube of radius a, to round-off; with the radius halved over the second half,
+ *     no two distant parts overlap by more than 1% of their local radii' sum, and the thin
+ *     part comes closer than the thick one's 2 a could allow. */
+static void test_radius_profile(void)
+{
+    {
+        int n = 100;
+        double a1 = 0.01, a2 = 0.005, prof[101], xyz[303];
+        bc_rod_def d = nd_def(n, 1);
+        d.weight_per_length = 1000;
+        d.origin[1] = a1;
+        d.plane_contact = 1;
+        d.tube_radius = a1;
+        d.plane_normal[0] = 0, d.plane_normal[1] = 1, d.plane_normal[2] = 0;
+        for (int j = 0; j <= n; j++)
+            prof[j] = j < n / 2 ? 1.0 : (j == n / 2 ? 0.75 : a2 / a1);
+        d.radius_profile = prof;
+        bc_rod *r = make(&d);
+        if (!r)
+            return;
+        bc_rod_point p;
+        CHECK_OK(bc_rod_solve(r, 0, &p, NULL));
+        CHECK_OK(bc_rod_centerline(r, xyz, n + 1));
+        double overlap = 1000 * (1.0 / n) / 1e6, worst = 0; /* w h / k, k = 1e6 B / L^3 */
+        for (int j = 0; j <= n; j++) {
+            double s = (double)j / n;
+            if ((s >= 0.1 && s <= 0.25) || (s >= 0.8 && s <= 0.97))
+                worst = fmax(worst, fabs(xyz[3 * j + 1] - (prof[j] * a1 - overlap)));
+        }
+        fprintf(stderr,
+                "  a rod on a plane, its radius halved at L/2: where it lies flat the centerline "
+                "is at the local radius less w h / k (%.1e) to %.1e; %d nodes touch\n",
+                overlap, worst, p.plane_contacts);
+        CHECK(worst < 0.05 * overlap);
+        bc_rod_destroy(r);
+    }
+    const double Gamma = 100, a = 1.0 / 200;
+    double prof[101], tip[2][3];
+    for (int c = 0; c < 3; c++) {
+        bc_rod_def d = hang_def(100, 1);
+        d.weight_per_length = Gamma;
+        d.self_contact = 1;
+        d.tube_radius = c == 1 ? 2 * a : a;
+        for (int j = 0; j <= 100; j++)
+            prof[j] = c == 1 ? 0.5 : (j <= 50 ? 1.0 : 0.5);
+        d.radius_profile = c == 0 ? NULL : prof;
+        d.step_min = 1e-5;
+        bc_rod *r = make(&d);
+        if (!r)
+            return;
+        bc_rod_point p;
+        double xyz[303], worst = 1e30, closest = 1e30;
+        for (double K = 2; K <= 20; K += 2)
+            CHECK_OK(bc_rod_solve(r, K, &p, NULL));
+        CHECK_OK(bc_rod_centerline(r, xyz, 101));
+        if (c < 2)
+            memcpy(tip[c], p.tip, sizeof p.tip);
+        for (int i = 0; i <= 100; i++)
+            for (int k = i + 1; k <= 100; k++)
+                if ((k - i) * 0.01 > PI * 2 * a) {
+                    double dd = dist3(xyz + 3 * i, xyz + 3 * k);
+                    double ai = d.tube_radius * (c ? prof[i] : 1),
+                           ak = d.tube_radius * (c ? prof[k] : 1);
+                    worst = fmin(worst, dd / (ai + ak));
+                    closest = fmin(closest, dd);
+                }
+        if (c == 2) {
+            fprintf(stderr,
+                    "  hanging coil, its radius halved over the lower half: closest distant pair "
+                    "%.4f of its local radii' sum, %.3f of 2 a; %d contacts\n",
+                    worst, closest / (2 * a), p.self_contacts);
+            CHECK(worst >= 1 - 1e-2);
+            CHECK(closest < 0.9 * 2 * a);
+        }
+        bc_rod_destroy(r);
+    }
+    double e = fmax(fabs(tip[0][0] - tip[1][0]), fabs(tip[0][1] - tip[1][1]));
+    fprintf(stderr,
+            "  a uniform profile of 1/2 on 2a against the tube of radius a: tips within %.1e\n", e);
+    CHECK(e < 1e-12);
+}
+
 /* The exact Hessian (rod_assemble's A, upper triangle over the free unknowns) against
  * central differences of the gradient, at a bent, twisted, stretched state off
  * equilibrium, in 3D and in the plane, for both clamps: the symmetric part of the
@@ -1332,10 +1421,12 @@ static void test_hessian_fd(void)
             if (!r)
                 return;
             int nd = r->ndof, ne = r->neq;
-            double *dq = calloc((size_t)nd, sizeof(double)), *gp = calloc((size_t)nd, sizeof(double)),
-                   *gm = calloc((size_t)nd, sizeof(double)), *H = calloc((size_t)ne * ne, sizeof(double)),
-                   *F = calloc((size_t)ne * ne, sizeof(double)), *x0 = malloc(sizeof(double) * 3 * 7),
-                   *R0 = malloc(sizeof(double) * 9 * 6);
+            double *dq = calloc((size_t)nd, sizeof(double)),
+                   *gp = calloc((size_t)nd, sizeof(double)),
+                   *gm = calloc((size_t)nd, sizeof(double)),
+                   *H = calloc((size_t)ne * ne, sizeof(double)),
+                   *F = calloc((size_t)ne * ne, sizeof(double)),
+                   *x0 = malloc(sizeof(double) * 3 * 7), *R0 = malloc(sizeof(double) * 9 * 6);
             /* off equilibrium: a fixed pseudo-random increment of 0.3 */
             for (int I = 0; I < nd; I++)
                 dq[I] = r->eq[I] >= 0 ? 0.3 * sin(1.7 * I + 0.4) : 0.0;
@@ -1404,9 +1495,9 @@ static void test_contact_crossed(void)
         double from[3], to[3];
         int crossed;
     } cases[] = {
-        {{0, 3, 0}, {0, -3, 0}, 1},   /* through the centerline */
-        {{0, 3, 1}, {0, -3, 1}, 1},   /* within a of it */
-        {{0, 3, 0}, {0, 2.5, 0}, 0},  /* closer, same side */
+        {{0, 3, 0}, {0, -3, 0}, 1},     /* through the centerline */
+        {{0, 3, 1}, {0, -3, 1}, 1},     /* within a of it */
+        {{0, 3, 0}, {0, 2.5, 0}, 0},    /* closer, same side */
         {{3, 2.5, 0}, {-3, 2.5, 0}, 0}, /* past it, clear */
         {{0, 3, 2.5}, {0, -3, 2.5}, 0}, /* past it, clear by 0.5 a */
     };
@@ -1541,8 +1632,8 @@ static void test_no_allocation_in_newton(void)
     long a0 = g_allocs;
     CHECK_OK(bc_rod_solve(r, 5.0, &p, &st));
     long used = g_allocs - a0;
-    fprintf(stderr, "  %ld allocations over %d Newton iterations (%d steps)\n", used,
-            st.iterations, st.steps);
+    fprintf(stderr, "  %ld allocations over %d Newton iterations (%d steps)\n", used, st.iterations,
+            st.steps);
     CHECK(st.iterations >= 10);
     CHECK(used * 4 < st.iterations);
     bc_rod_destroy(r);
@@ -1583,8 +1674,10 @@ static void test_pinned(void)
             bc_rod_destroy(r);
         }
         double order = test_fit_order(hh, err, 3);
-        fprintf(stderr, "  simply supported, %s: sag errors %.2e %.2e %.2e (N = 50, 100, 200), order %.2f\n",
-                planar ? "planar" : "3D", err[0], err[1], err[2], order);
+        fprintf(
+            stderr,
+            "  simply supported, %s: sag errors %.2e %.2e %.2e (N = 50, 100, 200), order %.2f\n",
+            planar ? "planar" : "3D", err[0], err[1], err[2], order);
         CHECK(err[2] < 1e-4);
         CHECK(order > 1.8);
     }
@@ -1686,9 +1779,9 @@ int main(void)
 {
     bc_set_allocator(count_alloc, count_free, NULL);
     gsl_set_error_handler_off();
-    g_csv = test_validation_csv(
-        "rod_validation.csv",
-        "case,param,quantity,reference,table,n200,n400,extrapolated,err200,err400,err_extrapolated");
+    g_csv =
+        test_validation_csv("rod_validation.csv", "case,param,quantity,reference,table,n200,n400,"
+                                                  "extrapolated,err200,err400,err_extrapolated");
     RUN(test_defaults);
     RUN(test_invalid_inputs);
     RUN(test_arc_exact);
@@ -1711,10 +1804,12 @@ int main(void)
     RUN(test_profiles);
     RUN(test_hessian_fd);
     RUN(test_contact_crossed);
+    RUN(test_radius_profile);
     RUN(test_self_contact); /* last: it has corrupted the heap of the engine of the day */
     if (g_csv)
         fclose(g_csv);
-    fprintf(stderr, "  %d converged points checked: force balance <= %.2e, moment balance <= %.2e\n",
+    fprintf(stderr,
+            "  %d converged points checked: force balance <= %.2e, moment balance <= %.2e\n",
             g_points, g_max_force_balance, g_max_moment_balance);
     return test_summary();
 }

@@ -145,6 +145,10 @@ typedef struct bc_tube_mesh {
 } bc_tube_mesh;
 
 int bc_tube_mesh_build(const double *xyz, int n, double radius, int sides, bc_tube_mesh *mesh);
+/* The same with the radius radii[j] at point j (a tube whose radius varies; the rings stay
+ * normal to the centerline, the caps take the end radii). */
+int bc_tube_mesh_build_radii(const double *xyz, int n, const double *radii, int sides,
+                             bc_tube_mesh *mesh);
 void bc_tube_mesh_free(bc_tube_mesh *mesh);
 /* Its enclosed volume by the divergence theorem [m^3] (a check of closure and orientation). */
 double bc_tube_mesh_volume(const bc_tube_mesh *mesh);

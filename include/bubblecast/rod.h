@@ -90,6 +90,9 @@ typedef struct bc_rod_def {
                                      ///< nodes (a section varying along the rod), NULL: 1
     const double *weight_profile;    ///< optional, N + 1 factors multiplying the weight per
                                      ///< length at the nodes, NULL: 1
+    const double *radius_profile;    ///< optional, N + 1 factors (> 0) multiplying tube_radius
+                                     ///< at the nodes (a tube whose radius varies: the plane
+                                     ///< and self-contact at the local radii), NULL: 1
     double origin[3];                ///< position of the start [m], typ. (0, 0, 0)
     double tangent[3];               ///< d3 at the start [-], typ. (1, 0, 0)
     double normal[3];                ///< d1 at the start [-] (orthogonalised), typ. (0, 1, 0)

@@ -60,7 +60,8 @@ void bc_tube_mesh_free(bc_tube_mesh *m)
     memset(m, 0, sizeof *m);
 }
 
-int bc_tube_mesh_build(const double *xyz, int n, double a, int M, bc_tube_mesh *m)
+/* The tube of radius a, or radii[j] at point j when radii is not NULL. */
+static int build(const double *xyz, int n, double a, const double *radii, int M, bc_tube_mesh *m)
 {
     if (!m)
         return bc_error(BC_ERR_INVALID, "tube mesh: NULL argument");
@@ -68,8 +69,14 @@ int bc_tube_mesh_build(const double *xyz, int n, double a, int M, bc_tube_mesh *
     if (!xyz || n < 2 || n > 10000000)
         return bc_error(BC_ERR_INVALID, "tube mesh: points = %d: must be 2 to 10000000", n);
     int s;
-    if ((s = bc_check_range("tube mesh radius", a, "m", 0, true, 1e3, false)))
+    if (!radii && (s = bc_check_range("tube mesh radius", a, "m", 0, true, 1e3, false)))
         return s;
+    for (int j = 0; radii && j < n; j++) {
+        char name[48];
+        snprintf(name, sizeof name, "tube mesh radius[%d]", j);
+        if ((s = bc_check_range(name, radii[j], "m", 0, true, 1e3, false)))
+            return s;
+    }
     if (M < 3 || M > 1024)
         return bc_error(BC_ERR_INVALID, "tube mesh sides = %d: must be 3 to 1024", M);
     if ((double)M * (double)n > 2e8)
@@ -119,6 +126,8 @@ int bc_tube_mesh_build(const double *xyz, int n, double a, int M, bc_tube_mesh *
         }
         double b[3];
         bc_cross3(t, nv, b);
+        if (radii)
+            a = radii[j];
         for (int k = 0; k < M; k++) {
             double th = 2 * BC_PI * k / M, c = cos(th), sn = sin(th);
             for (int i = 0; i < 3; i++)
@@ -149,6 +158,19 @@ int bc_tube_mesh_build(const double *xyz, int n, double a, int M, bc_tube_mesh *
         q += 2;
     }
     return BC_OK;
+}
+
+int bc_tube_mesh_build(const double *xyz, int n, double radius, int sides, bc_tube_mesh *m)
+{
+    return build(xyz, n, radius, NULL, sides, m);
+}
+
+int bc_tube_mesh_build_radii(const double *xyz, int n, const double *radii, int sides,
+                             bc_tube_mesh *m)
+{
+    if (!radii)
+        return bc_error(BC_ERR_INVALID, "tube mesh: NULL radii");
+    return build(xyz, n, 0, radii, sides, m);
 }
 
 double bc_tube_mesh_volume(const bc_tube_mesh *m)

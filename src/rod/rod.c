@@ -480,6 +480,7 @@ void bc_rod_destroy(bc_rod *r)
     bc_free(r->band_dinv);
     bc_free(r->kprof);
     bc_free(r->wprof);
+    bc_free(r->rad);
     double *arrays[] = {r->prof, r->x,   r->R,   r->wt,   r->g,    r->gp,       r->gm,
                         r->dq,   r->a,   r->b,   r->acc,  r->tan,  r->tan_prev, r->tan_b,
                         r->xs,   r->Rs,  r->xb,  r->Rb,   r->xl,   r->Rl,       r->k0,
@@ -549,6 +550,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->def.intrinsic_profile = NULL;
     r->def.stiffness_profile = NULL;
     r->def.weight_profile = NULL;
+    r->def.radius_profile = NULL;
     int n = r->n = def->segments;
     double Lr = def->length;
     r->h = Lr / n;
@@ -559,14 +561,24 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->EA = isnan(def->stretch_stiffness) ? 1e7 * r->B1 / (Lr * Lr) : def->stretch_stiffness;
     r->GA = isnan(def->shear_stiffness) ? r->EA / 3.0 : def->shear_stiffness;
     r->kplane = isnan(def->plane_stiffness) ? 1e6 * r->B1 / (Lr * Lr * Lr) : def->plane_stiffness;
+    /* the smallest radius of a varying tube sets the penalty's defaults */
+    double fmin_r = 1.0;
+    if (def->radius_profile) {
+        fmin_r = INFINITY;
+        for (int j = 0; j <= n; j++)
+            if (def->radius_profile[j] > 0)
+                fmin_r = fmin(fmin_r, def->radius_profile[j]);
+        if (!isfinite(fmin_r))
+            fmin_r = 1.0;
+    }
     {
-        double a = def->tube_radius > 0 ? def->tube_radius : Lr / 100.0;
+        double a = def->tube_radius > 0 ? fmin_r * def->tube_radius : Lr / 100.0;
         /* a contact force of the order of the load scale overlaps the tubes by 1% of a */
         r->kcontact =
             isnan(def->contact_stiffness) ? 100.0 * r->fscale / a : def->contact_stiffness;
     }
     r->plane_d0 = 1e-10 * Lr; /* the softplus width: far below the overlaps, F / k ~ 1e-6 L */
-    r->contact_d0 = 1e-2 * (def->tube_radius > 0 ? def->tube_radius : Lr / 100.0);
+    r->contact_d0 = 1e-2 * (def->tube_radius > 0 ? fmin_r * def->tube_radius : Lr / 100.0);
     /* Positions are stored absolutely, so a segment's strain carries a round-off of
      * eps_mach |x| / h, and its force EA times that: the floor of the scaled residual. */
     {
@@ -617,6 +629,8 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         ALLOC(r->kprof, (size_t)n + 1);
     if (def->weight_profile)
         ALLOC(r->wprof, (size_t)n + 1);
+    if (def->radius_profile)
+        ALLOC(r->rad, (size_t)n + 1);
     if (def->self_contact) {
         r->cap_pairs = 16 * (n + 1);
         ALLOC(r->pairs, (size_t)r->cap_pairs);
@@ -650,10 +664,11 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         const double *src;
         double *dst;
         int count, positive;
-    } prf[3] = {{"intrinsic_profile", def->intrinsic_profile, r->iprof, 3 * (n + 1), 0},
+    } prf[4] = {{"intrinsic_profile", def->intrinsic_profile, r->iprof, 3 * (n + 1), 0},
                 {"stiffness_profile", def->stiffness_profile, r->kprof, n + 1, 1},
-                {"weight_profile", def->weight_profile, r->wprof, n + 1, 0}};
-    for (int q = 0; q < 3; q++) {
+                {"weight_profile", def->weight_profile, r->wprof, n + 1, 0},
+                {"radius_profile", def->radius_profile, r->rad, n + 1, 1}};
+    for (int q = 0; q < 4; q++) {
         if (!prf[q].src)
             continue;
         for (int j = 0; j < prf[q].count; j++) {
@@ -665,6 +680,23 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
                 return s;
             }
             prf[q].dst[j] = prf[q].src[j];
+        }
+    }
+    r->a_min = r->a_max = def->tube_radius;
+    if (r->rad) {
+        r->a_min = INFINITY;
+        r->a_max = 0;
+        for (int j = 0; j <= n; j++) {
+            r->rad[j] *= def->tube_radius;
+            r->a_min = fmin(r->a_min, r->rad[j]);
+            r->a_max = fmax(r->a_max, r->rad[j]);
+        }
+        if (def->self_contact && r->a_max * BC_PI >= 0.5 * def->length) {
+            bc_rod_destroy(r);
+            return bc_error(BC_ERR_INVALID,
+                            "radius_profile: the largest radius, %g m, must be < length / (2 "
+                            "pi) = %g m for self-contact",
+                            r->a_max, def->length / (2 * BC_PI));
         }
     }
     if (r->iprof && def->planar)

@@ -545,7 +545,9 @@ static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
     for (int c = 0; c < 3; c++)
         rr[c] = w[c] - u * e[c];
     double dd = sqrt(rr[0] * rr[0] + rr[1] * rr[1] + rr[2] * rr[2]);
-    double del = 2.0 * r->def.tube_radius - dd;
+    /* the tubes' radii: the node's and the segment's (the mean of its nodes') */
+    double sum = rod_radius(r, ia) + 0.5 * (rod_radius(r, kb) + rod_radius(r, kb + 1));
+    double del = sum - dd;
     if (del <= penalty_reach(r->contact_d0) || dd <= 0)
         return 0;
     double f, kk, w1, w2;
@@ -555,7 +557,7 @@ static double node_segment(bc_rod *r, int ia, int kb, double *g, int want_hess)
         return 0;
     if (del > -2.0 * r->contact_d0) /* pressing: at least a fifth of the force at contact */
         r->active_contacts++;
-    r->contact_min = fmin(r->contact_min, dd / (2.0 * r->def.tube_radius));
+    r->contact_min = fmin(r->contact_min, dd / sum);
     double n[3] = {rr[0] / dd, rr[1] / dd, rr[2] / dd};
     /* linear maps of (da, db, dc): Ju (du), Jr (dr), Jne (n.de), gd (dd) */
     double Ju[9], Jne[9], gd[9], q[3];
@@ -737,7 +739,7 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
                 continue; /* a held node: the support takes the plate's push */
             const double *xj = r->x + 3 * j;
             double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
-                         pn[2] * (xj[2] - pp[2]) - d->tube_radius;
+                         pn[2] * (xj[2] - pp[2]) - rod_radius(r, j);
             if (-gap <= penalty_reach(r->plane_d0))
                 continue;
             double f, kk;
@@ -991,7 +993,7 @@ static int first_in_cell(const rod_cell *c, int n1, int64_t key)
 /* Nodes closer along the rod than this are neighbours, never contact candidates. */
 static int contact_skip(const bc_rod *r)
 {
-    int skip = (int)ceil(BC_PI * r->def.tube_radius / r->h);
+    int skip = (int)ceil(BC_PI * r->a_max / r->h);
     return skip < 2 ? 2 : skip;
 }
 
@@ -1002,7 +1004,7 @@ int rod_contact_search(bc_rod *r)
 {
     int n1 = r->n + 1;
     /* a node within 2a of a segment is within 2a + h of its first node; a margin of a */
-    double a = r->def.tube_radius, cell = 3.0 * a + r->h;
+    double a = r->a_max, cell = 3.0 * a + r->h;
     int skip = contact_skip(r);
     /* the state of the last search, unchanged: its candidates stand */
     if (r->search_valid && memcmp(r->xsearch, r->x, sizeof(double) * 3 * (size_t)n1) == 0)
@@ -1094,7 +1096,7 @@ int rod_contact_search(bc_rod *r)
 int rod_contact_crossed(bc_rod *r, const double *x0)
 {
     int n1 = r->n + 1;
-    double a2 = 2.0 * r->def.tube_radius, dmax2 = 0;
+    double a2 = 2.0 * r->a_max, dmax2 = 0;
     for (int j = 0; j < n1; j++) {
         const double *p = r->x + 3 * j, *q = x0 + 3 * j;
         double d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
@@ -1104,7 +1106,7 @@ int rod_contact_crossed(bc_rod *r, const double *x0)
     double reach = a2 + 2.0 * sqrt(dmax2);
     /* every distant pair starts a candidate reach apart (3a + h) or it would be one: a
      * motion under (a + h) / 2 brings none within 2a */
-    if (2.0 * sqrt(dmax2) < r->def.tube_radius + r->h)
+    if (2.0 * sqrt(dmax2) < r->a_min + r->h)
         return 0;
     int skip = contact_skip(r);
     const rod_cell *cs = r->cells_swept;
@@ -1131,7 +1133,8 @@ int rod_contact_crossed(bc_rod *r, const double *x0)
                         rd += r0[c] * dr[c];
                         r1 += (xj[c] - xk[c]) * (xj[c] - xk[c]);
                     }
-                    if (r1 >= reach * reach || r1 < a2 * a2 || !(rr > 0))
+                    double ajk = rod_radius(r, j) + rod_radius(r, k); /* their contact */
+                    if (r1 >= reach * reach || r1 < ajk * ajk || !(rr > 0))
                         continue;
                     double t = -rd / rr;
                     if (t <= 0 || t >= 1)
@@ -1139,7 +1142,7 @@ int rod_contact_crossed(bc_rod *r, const double *x0)
                     double m2 = 0;
                     for (int c = 0; c < 3; c++)
                         m2 += (r0[c] + t * dr[c]) * (r0[c] + t * dr[c]);
-                    if (m2 < a2 * a2)
+                    if (m2 < ajk * ajk)
                         return 1;
                 }
             }

@@ -55,6 +55,8 @@ struct bc_rod {
     double *iprof;               /* intrinsic strain at the nodes [3 (n + 1)], or NULL */
     double *kprof;               /* stiffness factor at the nodes [n + 1], or NULL */
     double *wprof;               /* weight factor at the nodes [n + 1], or NULL */
+    double *rad;                 /* the tube's radius at the nodes [n + 1] [m], or NULL */
+    double a_min, a_max;         /* its smallest and largest [m] */
 
     /* State. */
     double *x;      /* node positions [3 (n + 1)] */
@@ -256,6 +258,12 @@ double rod_plane_force(const bc_rod *r, double gap);
 
 /* The weight of node j (lumped: h, h/2 at the ends, times its factor) at full load [N]. */
 double rod_node_weight(const bc_rod *r, int j);
+
+/* The tube's radius at node j [m]. */
+static inline double rod_radius(const bc_rod *r, int j)
+{
+    return r->rad ? r->rad[j] : r->def.tube_radius;
+}
 
 /* Scaled max-norm of g over the free equations. */
 double rod_residual(const bc_rod *r, const double *g);

@@ -378,8 +378,7 @@ typedef struct corrector {
  * (rod_contact_crossed) and shortened. */
 static double contact_motion_cap(const bc_rod *r)
 {
-    return r->def.self_contact && r->npairs > 0 ? 0.5 * (r->def.tube_radius + r->h)
-                                                : 0.5 * r->def.length;
+    return r->def.self_contact && r->npairs > 0 ? 0.5 * (r->a_min + r->h) : 0.5 * r->def.length;
 }
 
 /* Largest step fraction that keeps rotations under 0.5 rad and displacements under the
@@ -672,7 +671,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
         if (d->plane_contact && !held_node) {
             const double *pn = d->plane_normal, *pp = d->plane_point, *xj = r->x + 3 * j;
             double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
-                         pn[2] * (xj[2] - pp[2]) - d->tube_radius;
+                         pn[2] * (xj[2] - pp[2]) - rod_radius(r, j);
             double fn = rod_plane_force(r, gap);
             if (fn > 0) {
                 p->plane_force += fn;
@@ -751,7 +750,7 @@ static int contacts_missing(bc_rod *r)
     if (ch <= 0)
         return 0;
     /* any pair in actual contact that is not in the pattern? (both lists sorted by (k, i)) */
-    double a2 = 2.0 * r->def.tube_radius;
+    double a2 = 2.0 * r->a_max;
     int miss = 0, z = 0;
     for (int q = 0; q < r->npairs && !miss; q++) {
         const rod_pair *pq = &r->pairs[q];

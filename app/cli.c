@@ -169,12 +169,16 @@ int cli_write_json(const char *dir, const char *name, const cJSON *obj)
 }
 
 int cli_write_surface(const char *dir, const double *xyz, int lines, const int *counts,
-                      double radius)
+                      const double *radii, double radius)
 {
     bc_tube_mesh all = {0, 0, NULL, NULL}, m;
     int s = CLI_OK;
     for (int k = 0; k < lines && s == CLI_OK; k++) {
-        if (bc_tube_mesh_build(xyz, counts[k], radius, 24, &m) != BC_OK) {
+        int st = radii ? bc_tube_mesh_build_radii(xyz, counts[k], radii, 24, &m)
+                       : bc_tube_mesh_build(xyz, counts[k], radius, 24, &m);
+        if (radii)
+            radii += counts[k];
+        if (st != BC_OK) {
             s = cli_error(CLI_FAILED, "the surface mesh: %s", bc_last_error());
             break;
         }

@@ -52,11 +52,12 @@ int cli_write_json(const char *dir, const char *name, const cJSON *obj);
 int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *input, cJSON *options,
                    cJSON *result);
 
-/* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] around
- * each of the lines centerlines, counts[k] points each, stored one after another in xyz
- * [m]; the tubes in one mesh. */
+/* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] (or
+ * radii[j] at each point, in the same order as xyz, when radii is not NULL) around each of
+ * the lines centerlines, counts[k] points each, stored one after another in xyz [m]; the
+ * tubes in one mesh. */
 int cli_write_surface(const char *dir, const double *xyz, int lines, const int *counts,
-                      double radius);
+                      const double *radii, double radius);
 
 struct bc_vtk_polylines;
 /* One frame of a centerline series: fn fills *pl (its title may point to the buffer given)

@@ -423,8 +423,8 @@ static int mold_setup(const rod_options *o, const bc_mold *m, rod_setup *rs, dou
  * bending stiffness, its weight and (by the scaling law, whose ratio does not depend on
  * the pressure) its natural curvature relative to the design's own recipe, as factors at
  * the nodes (rod.h's profiles; the stiffness factor, the bend's, on all three). */
-static int mold_segments(const rod_options *o, const bend_input *in, rod_setup *rs,
-                         double **factors)
+static int mold_segments(const rod_options *o, const bend_input *in, const bc_section *base,
+                         rod_setup *rs, double **factors)
 {
     const bc_mold_design *dm = &o->design.mold;
     if (dm->nsegments == 0)
@@ -434,13 +434,16 @@ static int mold_segments(const rod_options *o, const bend_input *in, rod_setup *
                                         "go with the cast section only (not --hf, --section "
                                         "or --profile)");
     int n1 = rs->segments + 1;
-    *factors = malloc(sizeof(double) * 3 * (size_t)n1);
+    *factors = malloc(sizeof(double) * 5 * (size_t)n1);
     if (!*factors)
         return cli_error(CLI_FAILED, "out of memory");
-    double *kf = *factors, *wf = kf + n1, *cf = wf + n1;
-    for (int j = 0; j < 3 * n1; j++)
+    double *kf = *factors, *wf = kf + n1, *cf = wf + n1, *rf = cf + n1, *mf = rf + n1;
+    for (int j = 0; j < 5 * n1; j++)
         kf[j] = 1;
     const bc_material *m = &o->design.cast.material;
+    /* the mass per length with the liquid's added mass, as make_dynamics takes it */
+    double m0 =
+        m->density * base->solid_area + o->liquid_density * (base->solid_area + base->void_area);
     double G = in->shear_modulus, pref = 1e4, k0;
     if (bc_scaling_curvature(&o->setup.law, pref, in->radius, G, in->h_f, &k0, NULL))
         return cli_error(CLI_FAILED, "%s", bc_last_error());
@@ -460,7 +463,10 @@ static int mold_segments(const rod_options *o, const bend_input *in, rod_setup *
                                         o->liquid_density * (sec.solid_area + sec.void_area));
         if (bc_scaling_curvature(&o->setup.law, pref, cd.radius, G, hf, &kq, NULL))
             return cli_error(CLI_FAILED, "%s", bc_last_error());
-        double fk = kq / k0, fb = B / rs->bending_stiffness;
+        double fk = kq / k0, fb = B / rs->bending_stiffness, fr = cd.radius / in->radius;
+        double fm =
+            (m->density * sec.solid_area + o->liquid_density * (sec.solid_area + sec.void_area)) /
+            m0;
         double fw = rs->weight_per_length != 0 ? w / rs->weight_per_length : 1;
         /* each node takes the mean over its cell [s - h/2, s + h/2] (the ends' halves): a
          * segment boundary on a node splits it, so the rod's integral of each factor is
@@ -472,18 +478,23 @@ static int mold_segments(const rod_options *o, const bend_input *in, rod_setup *
             kf[j] += in_seg * (fb - 1);
             wf[j] += in_seg * (fw - 1);
             cf[j] += in_seg * (fk - 1);
+            rf[j] += in_seg * (fr - 1);
+            mf[j] += in_seg * (fm - 1);
         }
         rs->seg_from[q] = sg->from;
         rs->seg_to[q] = sg->to;
         rs->seg_h_f[q] = hf;
         rs->seg_B[q] = B;
         rs->seg_w[q] = w;
+        rs->seg_radius[q] = cd.radius;
         rs->seg_kappa_factor[q] = fk;
     }
     rs->nsegments = dm->nsegments;
     rs->stiffness_factor = kf;
     rs->weight_factor = wf;
     rs->curvature_factor = cf;
+    rs->radius_factor = rf;
+    rs->mass_factor = mf;
     return CLI_OK;
 }
 
@@ -546,6 +557,7 @@ static bc_rod_dynamics make_dynamics(const rod_options *o, const bc_section *sec
     d.dt_max = o->motion / (frames - 1);
     d.dt_initial = fmin(1e-3 * o->motion, d.dt_max);
     d.dt_min = 1e-9 * o->motion;
+    d.mass_profile = rs->mass_factor;
     return d;
 }
 
@@ -869,7 +881,7 @@ int bc_cmd_rod(int argc, char **argv)
         s = mold_setup(&o, mold, &rs, &mold_strain);
     bc_mold_destroy(mold);
     static double *seg_factors;
-    if (s || (o.design.has_mold && (s = mold_segments(&o, &in, &rs, &seg_factors))))
+    if (s || (o.design.has_mold && (s = mold_segments(&o, &in, &sec, &rs, &seg_factors))))
         return s;
     if (o.design.has_network) {
         s = run_network(&o, argc, argv, &in, &sec, &rs);

@@ -407,7 +407,7 @@ static int write_surface(const char *dir, const rod_network_run *nr, double radi
     for (int k = 0; k < nr->branches; k++)
         counts[k] = nr->segments[k] + 1;
     return cli_write_surface(dir, nr->xyz + 3 * (size_t)nr->points * (size_t)(nr->done - 1),
-                             nr->branches, counts, radius);
+                             nr->branches, counts, NULL, radius);
 }
 
 int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,

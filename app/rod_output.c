@@ -203,6 +203,7 @@ static cJSON *rod_json(const rod_report *r)
             cJSON_AddNumberToObject(so, "bending_stiffness", s->seg_B[k]);
             cJSON_AddNumberToObject(so, "weight_per_length", s->seg_w[k]);
             cJSON_AddNumberToObject(so, "kappa_factor", s->seg_kappa_factor[k]);
+            cJSON_AddNumberToObject(so, "radius", s->seg_radius[k]);
             cJSON_AddItemToArray(sa, so);
         }
     }
@@ -585,8 +586,19 @@ static int write_surface(const char *dir, const rod_report *r)
     if (run->shapes == 0)
         return CLI_OK;
     int n = run->shape_points;
-    return cli_write_surface(dir, run->shape_xyz + (size_t)(run->shapes - 1) * (size_t)n * 3, 1, &n,
-                             r->setup->tube_radius);
+    const double *xyz = run->shape_xyz + (size_t)(run->shapes - 1) * (size_t)n * 3;
+    const rod_setup *s = r->setup;
+    if (!s->radius_factor)
+        return cli_write_surface(dir, xyz, 1, &n, NULL, s->tube_radius);
+    /* the mold's segments of their own radius */
+    double *radii = malloc(sizeof(double) * (size_t)n);
+    if (!radii)
+        return cli_error(CLI_FAILED, "out of memory");
+    for (int j = 0; j < n; j++)
+        radii[j] = s->tube_radius * s->radius_factor[j];
+    int st = cli_write_surface(dir, xyz, 1, &n, radii, s->tube_radius);
+    free(radii);
+    return st;
 }
 
 /* ---- VTK ----------------------------------------------------------------------------------- */

@@ -229,6 +229,7 @@ bc_rod_def rod_setup_def(const rod_setup *s)
         set3(d.end_force, 0, -s->mass * s->gravity, 0);
     d.stiffness_profile = s->stiffness_factor;
     d.weight_profile = s->weight_factor;
+    d.radius_profile = s->radius_factor;
     d.curvature_profile = s->curvature_factor;
     if (s->intrinsic) {
         d.intrinsic_profile = s->intrinsic;

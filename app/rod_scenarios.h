@@ -77,12 +77,15 @@ typedef struct rod_setup {
     const double *intrinsic; ///< 3 (N + 1) natural strains [1/m] (bc_mold_rod)
     double origin[3], tangent[3], normal[3], up[3];
     /* The mold's segments with recipes of their own: factors at the N + 1 nodes on the
-     * bending stiffness, the weight and kappa_n (NULL: 1), and what each segment gives. */
-    const double *stiffness_factor, *weight_factor, *curvature_factor;
+     * bending stiffness, the weight, kappa_n, the tube's radius and the mass (NULL: 1), and what
+     * each segment gives. */
+    const double *stiffness_factor, *weight_factor, *curvature_factor, *radius_factor;
+    const double *mass_factor; ///< on the mass per length with the added mass (motion)
     int nsegments;
     double seg_from[BC_DESIGN_MAX_SEGMENTS], seg_to[BC_DESIGN_MAX_SEGMENTS];
     double seg_h_f[BC_DESIGN_MAX_SEGMENTS], seg_B[BC_DESIGN_MAX_SEGMENTS];
     double seg_w[BC_DESIGN_MAX_SEGMENTS], seg_kappa_factor[BC_DESIGN_MAX_SEGMENTS];
+    double seg_radius[BC_DESIGN_MAX_SEGMENTS]; ///< the segment's cast radius [m]
 } rod_setup;
 
 /* The engine's definition for the scenario, at kappa_n = 0. */

@@ -325,6 +325,24 @@ expect_fail "network motion: 3D only" 2 "in 3D" -- rod --scenario free "$ex/fig1
 expect_fail "network: free scenario only" 2 "branched actuators run with --scenario free" -- rod --scenario hang "$ex/fig1f_fish_tail.json"
 printf '{"network": {"branches": [{"length": "48mm"}, {"parent": 3, "length": "32mm"}]}}' > "$tmp/badnet.json"
 expect_fail "network: a parent after its child refused" 2 "network.branches\[1\].parent = 3: must be in \[0, 0\]" -- rod --scenario free "$tmp/badnet.json"
+# a mold's segment cast in a narrower tube: the surface takes each node's outer radius (the
+# mesh's volume the sum of its frusta, to the STL's single precision)
+if "$cli" rod --scenario free "$ex/stepped_radius.json" --pressure 0 --out "$tmp/srad" > /dev/null 2> "$tmp/err"; then ok "mold: a stepped radius runs"; else bad "mold: stepped radius: $(cat "$tmp/err")"; fi
+check "mold: the surface of a stepped tube has the frusta's volume" '
+import struct, math
+b = open(sys.argv[2], "rb").read()
+n = struct.unpack("<I", b[80:84])[0]
+V = 0
+for t in range(n):
+    f = struct.unpack("<12f", b[84 + 50 * t:84 + 50 * t + 48])
+    a, p, c = f[3:6], f[6:9], f[9:12]
+    V += (a[0] * (p[1] * c[2] - p[2] * c[1]) - a[1] * (p[0] * c[2] - p[2] * c[0]) + a[2] * (p[0] * c[1] - p[1] * c[0])) / 6
+k = 12 * math.sin(2 * math.pi / 24)
+rad = [2.4 if j < 50 else (2.0 if j == 50 else 1.6) for j in range(101)]
+V0 = sum(0.8 / 3 * k * (rad[j] ** 2 + rad[j + 1] ** 2 + rad[j] * rad[j + 1]) for j in range(100))
+assert abs(V / V0 - 1) < 1e-6, (V, V0)
+seg = j["results"]["rod"]["recipe_segments"][0]
+assert seg["radius"] == 1.6e-3 and seg["from"] == 0.04, seg' "$tmp/srad/run.json" "$tmp/srad/surface.stl"
 expect_fail "mold: straight-tube scenarios refused" 2 "runs with --scenario free" -- rod --scenario hang "$ex/curved_arc.json"
 expect_fail "mold: --length refused" 2 "the design's mold sets the length, 78.5398 mm" -- rod --scenario free "$ex/curved_arc.json" --length 10mm
 expect_fail "mold: --planar refused" 2 "three-dimensional" -- rod --scenario free "$ex/curved_arc.json" --planar

@@ -39,7 +39,7 @@ static double zero(double t, void *ctx)
 
 /* The period of the released cantilever with steps of dt: the mean of the intervals
  * between the tip's upward crossings of y = 0 over three periods. */
-static double released_period(int n, double dt, double *decay)
+static double released_period(int n, double dt, const double *mass, double *decay)
 {
     bc_rod_def d = cantilever(n);
     bc_rod *r = NULL;
@@ -51,6 +51,7 @@ static double released_period(int n, double dt, double *decay)
     CHECK_OK(bc_rod_solve(r, 0.03, &p, NULL)); /* tip down by F L^3 / (3 B) = 0.01 */
     bc_rod_dynamics dy = bc_rod_dynamics_default();
     dy.mass_per_length = 1;
+    dy.mass_profile = mass;
     dy.dt_initial = dy.dt_min = dy.dt_max = dt;
     CHECK_OK(bc_rod_dynamics_start(r, &dy));
     double xyz[3 * 201], yprev = p.tip[1], tprev = 0, crossings[8], amp[8];
@@ -90,7 +91,7 @@ static void test_first_mode(void)
     for (int q = 0; q < 3; q++) {
         int per = 100 << q;
         double dt = T1 / per, dec;
-        double T = released_period(50, dt, &dec);
+        double T = released_period(50, dt, NULL, &dec);
         /* backward Euler multiplies a mode by 1 / (1 - i omega dt) a step: over the two
          * periods between the amplitudes compared, by (1 + (omega dt)^2)^(-T/dt) */
         double dec_be = pow(1 + w1 * w1 * dt * dt, -(double)per);
@@ -101,6 +102,83 @@ static void test_first_mode(void)
         CHECK(fabs(T / T1 - 1) < 3e-3);
         CHECK(fabs(dec / dec_be - 1) < 1e-2);
     }
+}
+
+/* The first frequency of a cantilever (B = 1, L = 1) whose mass per length is mu1 over its
+ * first half and mu2 over its second (Euler-Bernoulli): y'''' = beta_i^4 y, beta_i^4 =
+ * omega^2 mu_i, the state (y, y', y'', y''') carried across each half by Krylov's functions,
+ * clamped at 0 and free at 1: the first zero of the 2 x 2 determinant in omega. */
+static void krylov(double b, double l, const double s[4], double out[4])
+{
+    double x = b * l, b4 = b * b * b * b;
+    double K1 = (cosh(x) + cos(x)) / 2, K2 = (sinh(x) + sin(x)) / (2 * b),
+           K3 = (cosh(x) - cos(x)) / (2 * b * b), K4 = (sinh(x) - sin(x)) / (2 * b * b * b);
+    out[0] = s[0] * K1 + s[1] * K2 + s[2] * K3 + s[3] * K4;
+    out[1] = s[0] * b4 * K4 + s[1] * K1 + s[2] * K2 + s[3] * K3;
+    out[2] = s[0] * b4 * K3 + s[1] * b4 * K4 + s[2] * K1 + s[3] * K2;
+    out[3] = s[0] * b4 * K2 + s[1] * b4 * K3 + s[2] * b4 * K4 + s[3] * K1;
+}
+
+static double two_mass_det(double w, double mu1, double mu2)
+{
+    double b1 = sqrt(sqrt(w * w * mu1)), b2 = sqrt(sqrt(w * w * mu2)), M[2][2];
+    for (int c = 0; c < 2; c++) {
+        double s[4] = {0, 0, c == 0, c == 1}, m[4], e[4];
+        krylov(b1, 0.5, s, m);
+        krylov(b2, 0.5, m, e);
+        M[0][c] = e[2];
+        M[1][c] = e[3];
+    }
+    return M[0][0] * M[1][1] - M[0][1] * M[1][0];
+}
+
+static double two_mass_omega(double mu1, double mu2)
+{
+    double lo = 0.1, f = two_mass_det(lo, mu1, mu2);
+    for (double w = lo + 0.01; w < 10; w += 0.01) {
+        double g = two_mass_det(w, mu1, mu2);
+        if ((f < 0) != (g < 0)) {
+            double a = w - 0.01, b = w;
+            for (int k = 0; k < 100; k++) {
+                double c = 0.5 * (a + b), h = two_mass_det(c, mu1, mu2);
+                if ((h < 0) == (f < 0))
+                    a = c;
+                else
+                    b = c;
+            }
+            return 0.5 * (a + b);
+        }
+        f = g;
+    }
+    return NAN;
+}
+
+/* A mass per length varying along the rod (bc_rod_dynamics.mass_profile): the released
+ * cantilever whose outer half is three times as heavy oscillates at the first frequency of
+ * the two-mass Euler-Bernoulli beam (the same check as the uniform rod's, same tolerance). */
+static void test_mass_profile(void)
+{
+    double wu = two_mass_omega(1, 1), w = two_mass_omega(1, 3), mass[51];
+    for (int j = 0; j <= 50; j++)
+        mass[j] = j < 25 ? 1 : (j == 25 ? 2 : 3); /* the cell averages */
+    double T1 = 2 * PI / w, dec, T = released_period(50, T1 / 400, mass, &dec);
+    fprintf(stderr,
+            "  cantilever with its outer half 3x heavier, N = 50, dt = T1/400: period %.6f "
+            "(two-mass Euler-Bernoulli %.6f, rel %.2e; the uniform beam's omega %.9f, "
+            "1.8751040687^2 = %.9f)\n",
+            T, T1, T / T1 - 1, wu, pow(1.8751040687, 2));
+    CHECK(fabs(wu / pow(1.8751040687, 2) - 1) < 1e-9);
+    CHECK(fabs(T / T1 - 1) < 1e-3);
+    mass[7] = 0;
+    bc_rod_def d = cantilever(50);
+    bc_rod *r = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.mass_profile = mass;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("mass_profile[7] = 0");
+    bc_rod_destroy(r);
 }
 
 /* The hanging rod: kappa_n L ramps from 0 to 5 over t in [0, 1], then holds; with drag it
@@ -246,6 +324,7 @@ static void test_bad_input(void)
 int main(void)
 {
     RUN(test_first_mode);
+    RUN(test_mass_profile);
     RUN(test_settles_on_static);
     RUN(test_energy_conserved);
     RUN(test_bad_input);

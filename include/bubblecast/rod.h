@@ -263,14 +263,16 @@ int bc_rod_get_info(const bc_rod *rod, bc_rod_info *info);
  * time), first order; contact as in statics. The step adapts: halved when Newton fails,
  * x1.5 after a step of 3 iterations or fewer, x0.7 after 8 or more, within dt_min..dt_max. */
 typedef struct bc_rod_dynamics {
-    double mass_per_length; ///< mu [kg/m] (> 0)
-    double rotary_inertia;  ///< j per length [kg m]; NaN: mu (a/2)^2, a the tube radius (a
-                            ///< solid rod's), or mu (L/1000)^2 without one
-    double drag_normal;     ///< c_n [N s / m^2] (>= 0), typ. 4 pi eta / (ln(L/a) + 1/2)
-    double drag_tangent;    ///< c_t [N s / m^2] (>= 0), typ. 2 pi eta / (ln(L/a) - 1/2)
-    int integrator;         ///< BC_ROD_BACKWARD_EULER (default) or BC_ROD_ENERGY_CONSERVING
-    double dt_initial;      ///< first step [s] (> 0)
-    double dt_min, dt_max;  ///< [s], dt_min <= dt_initial <= dt_max
+    double mass_per_length;     ///< mu [kg/m] (> 0)
+    const double *mass_profile; ///< optional, N + 1 factors (> 0) multiplying mu at the nodes
+                                ///< (a section varying along the rod), NULL: 1
+    double rotary_inertia;      ///< j per length [kg m]; NaN: mu (a/2)^2, a the tube radius (a
+                                ///< solid rod's), or mu (L/1000)^2 without one
+    double drag_normal;         ///< c_n [N s / m^2] (>= 0), typ. 4 pi eta / (ln(L/a) + 1/2)
+    double drag_tangent;        ///< c_t [N s / m^2] (>= 0), typ. 2 pi eta / (ln(L/a) - 1/2)
+    int integrator;             ///< BC_ROD_BACKWARD_EULER (default) or BC_ROD_ENERGY_CONSERVING
+    double dt_initial;          ///< first step [s] (> 0)
+    double dt_min, dt_max;      ///< [s], dt_min <= dt_initial <= dt_max
 } bc_rod_dynamics;
 
 /* The integrators. BC_ROD_ENERGY_CONSERVING: the midpoint rule with Gonzalez's discrete

@@ -17,6 +17,7 @@
 #include "core/core.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include <time.h>
 
@@ -24,6 +25,7 @@ bc_rod_dynamics bc_rod_dynamics_default(void)
 {
     bc_rod_dynamics d;
     d.mass_per_length = NAN;
+    d.mass_profile = NULL;
     d.rotary_inertia = NAN;
     d.drag_normal = 0;
     d.drag_tangent = 0;
@@ -45,7 +47,7 @@ double rod_dynamics_terms(bc_rod *r, double *g, int want_hess)
     double dt = r->dyn_dt, E = 0;
     int n = r->n;
     for (int j = 0; j <= n; j++) {
-        double lj = node_length(r, j), m = r->dyn_mu * lj;
+        double lj = node_length(r, j), m = r->dyn_m[j];
         const double *x = r->x + 3 * j, *xp = r->dyn_xp + 3 * j, *x0 = r->dyn_x0 + 3 * j;
         const double *t = r->dyn_T + 3 * j;
         double d[3], e[3], C[9];
@@ -105,6 +107,12 @@ static int check_dyn(const bc_rod *r, const bc_rod_dynamics *d)
         (s = bc_check_range("dynamics dt_initial", d->dt_initial, "s", d->dt_min, false, d->dt_max,
                             false)))
         return s;
+    for (int j = 0; d->mass_profile && j <= r->n; j++) {
+        char name[48];
+        snprintf(name, sizeof name, "dynamics mass_profile[%d]", j);
+        if ((s = bc_check_range(name, d->mass_profile[j], "", 0, true, 1e6, false)))
+            return s;
+    }
     if (d->integrator != BC_ROD_BACKWARD_EULER && d->integrator != BC_ROD_ENERGY_CONSERVING)
         return bc_error(BC_ERR_INVALID,
                         "dynamics integrator = %d: must be 0 (backward Euler) or 1 (energy "
@@ -154,7 +162,8 @@ int rod_dynamics_setup(bc_rod *r, const bc_rod_dynamics *d)
     if (d->integrator == BC_ROD_ENERGY_CONSERVING)
         r->dyn_j = 0; /* (the frames follow the positions) */
     for (size_t j = 0; j < n1; j++)
-        r->dyn_m[j] = r->dyn_mu * node_length(r, (int)j);
+        r->dyn_m[j] =
+            r->dyn_mu * node_length(r, (int)j) * (d->mass_profile ? d->mass_profile[j] : 1);
     r->dyn_t = 0;
     r->dyn_on = 1;
     return BC_OK;
@@ -231,7 +240,7 @@ double rod_dynamics_kinetic(const bc_rod *r)
 {
     double K = 0;
     for (int j = 0; j <= r->n; j++) {
-        double m = r->dyn_mu * node_length(r, j);
+        double m = r->dyn_m[j];
         for (int i = 0; i < 3; i++)
             K += 0.5 * m * r->dyn_v[3 * j + i] * r->dyn_v[3 * j + i];
     }

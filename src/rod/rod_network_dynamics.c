@@ -439,6 +439,9 @@ int bc_rod_network_dynamics_start(bc_rod_network *net, const bc_rod_dynamics *dy
                             "rod network dynamics: branch %d is planar: a network moves in 3D "
                             "(planar = 0)",
                             k);
+    if (dyn->mass_profile)
+        return bc_error(BC_ERR_INVALID, "rod network dynamics: mass_profile: the branches share "
+                                        "one mass per length (NULL)");
     if (dyn->integrator != BC_ROD_BACKWARD_EULER)
         return bc_error(BC_ERR_INVALID,
                         "rod network dynamics: integrator = %d: networks are "

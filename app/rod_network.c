@@ -366,6 +366,33 @@ static int tip_plot(const char *dir, const rod_network_run *nr)
     return s;
 }
 
+/* A motion's frames as pictures: the side (x-y) or the top (x-z), whichever shows more of
+ * the motion (the coordinate whose range over time, at some point, is the largest). */
+static void network_frame_label(const void *ctx, int k, char *buf, size_t size)
+{
+    const rod_network_run *nr = ctx;
+    snprintf(buf, size, "t = %.4g s, P = %.4g kPa", nr->time[k], nr->pressure[k] / 1e3);
+}
+
+static int write_frames(const char *dir, const rod_network_run *nr)
+{
+    int counts[BC_DESIGN_MAX_SEGMENTS];
+    for (int k = 0; k < nr->branches; k++)
+        counts[k] = nr->segments[k] + 1;
+    double span[3] = {0, 0, 0};
+    for (int i = 0; i < nr->points; i++)
+        for (int c = 1; c <= 2; c++) {
+            double lo = INFINITY, hi = -INFINITY;
+            for (int f = 0; f < nr->done; f++) {
+                double v = nr->xyz[3 * ((size_t)f * (size_t)nr->points + (size_t)i) + (size_t)c];
+                lo = fmin(lo, v), hi = fmax(hi, v);
+            }
+            span[c] = fmax(span[c], hi - lo);
+        }
+    return cli_write_frames(dir, nr->done, nr->xyz, nr->branches, counts, span[2] > span[1] ? 2 : 1,
+                            network_frame_label, nr);
+}
+
 /* The centerlines, one VTK file per value (a line per branch), and their series. */
 typedef struct centerline_ctx {
     const rod_network_run *nr;
@@ -431,6 +458,8 @@ int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSO
         s = write_view(dir, nr, 2, "shapes_xz");
     if (s == CLI_OK && nr->time)
         s = tip_plot(dir, nr);
+    if (s == CLI_OK && nr->time)
+        s = write_frames(dir, nr);
     if (s == CLI_OK)
         s = write_vtk(dir, nr);
     if (s == CLI_OK)

@@ -723,66 +723,25 @@ void rod_motion_print(cli_format format, const rod_motion *mo, const rod_report 
     print_flags(r->flags);
 }
 
-/* The animation as a sequence of pictures: frames/frame_NNNN.png, one per frame, the
- * centerline to scale in the x-z plane (x-y if the motion stays in it), the same axes for
- * all (the whole motion's extent). */
+/* The animation as a sequence of pictures (cli_write_frames): the centerline to scale in
+ * the x-z plane, x-y if the motion stays in it. */
+static void frame_label(const void *ctx, int k, char *buf, size_t size)
+{
+    shape_label(ctx, k, buf, size);
+}
+
 static int write_frames(const char *dir, const rod_report *r)
 {
     const rod_run *run = r->run;
     if (run->shapes == 0 || !run->shape_time)
         return CLI_OK;
-    char sub[4096];
-    snprintf(sub, sizeof sub, "%s/frames", dir);
-    if (cli_make_dir(sub))
-        return CLI_FAILED;
     int n = run->shape_points;
     size_t all = (size_t)run->shapes * (size_t)n;
     double zmax = 0;
     for (size_t i = 0; i < all; i++)
         zmax = fmax(zmax, fabs(run->shape_xyz[3 * i + 2]));
     int ay = zmax > 1e-6 * r->setup->length ? 2 : 1;
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-    for (size_t i = 0; i < all; i++) {
-        double v[2] = {run->shape_xyz[3 * i] * 1e3, run->shape_xyz[3 * i + ay] * 1e3};
-        for (int c = 0; c < 2; c++)
-            lo[c] = fmin(lo[c], v[c]), hi[c] = fmax(hi[c], v[c]);
-    }
-    double pad = 0.05 * fmax(hi[0] - lo[0], hi[1] - lo[1]) + 1e-3;
-    double *x = malloc(sizeof(double) * (size_t)n), *y = malloc(sizeof(double) * (size_t)n);
-    int s = x && y ? CLI_OK : cli_error(CLI_FAILED, "out of memory for the frames");
-    for (int k = 0; k < run->shapes && s == CLI_OK; k++) {
-        char title[128], label[64];
-        shape_label(r, k, label, sizeof label);
-        snprintf(title, sizeof title, "Frame %d: %s", k, label);
-        bc_plot_def d = cli_shape_plot_def(title);
-        d.ylabel = ay == 2 ? "z [mm]" : "y [mm]";
-        d.xmin = lo[0] - pad, d.xmax = hi[0] + pad, d.ymin = lo[1] - pad, d.ymax = hi[1] + pad;
-        bc_plot *p = NULL;
-        if (bc_plot_create(&d, &p) != BC_OK) {
-            s = cli_error(CLI_FAILED, "%s", bc_last_error());
-            break;
-        }
-        const double *xyz = run->shape_xyz + (size_t)k * (size_t)n * 3;
-        for (int i = 0; i < n; i++) {
-            x[i] = xyz[3 * i] * 1e3;
-            y[i] = xyz[3 * i + ay] * 1e3;
-        }
-        bc_plot_add_colored(p, x, y, n, NULL, BC_PLOT_LINE, 0);
-        char tmp[4200], path[4200];
-        snprintf(tmp, sizeof tmp, "%s/.frame_%04d.png", sub, k);
-        snprintf(path, sizeof path, "%s/frame_%04d.png", sub, k);
-        if (bc_plot_save(p, tmp) != BC_OK) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        } else if (rename(tmp, path) != 0) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "cannot write %s", path);
-        }
-        bc_plot_destroy(p);
-    }
-    free(x);
-    free(y);
-    return s;
+    return cli_write_frames(dir, run->shapes, run->shape_xyz, 1, &n, ay, frame_label, r);
 }
 
 /* The tip's coordinates against time. */

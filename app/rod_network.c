@@ -37,6 +37,7 @@ static cJSON *result_json(const rod_network_run *nr, const bc_design *d)
         cJSON_AddNumberToObject(bo, "parent", d->network.branch[k].parent);
         cJSON_AddNumberToObject(bo, "turn", d->network.branch[k].turn);
         cJSON_AddNumberToObject(bo, "roll", d->network.branch[k].roll);
+        cJSON_AddNumberToObject(bo, "curvature", d->network.branch[k].curvature);
         cJSON_AddNumberToObject(bo, "segments", nr->segments[k]);
         cJSON *tip = cJSON_AddArrayToObject(bo, "tip");
         for (int v = 0; v < nr->values; v++)
@@ -153,6 +154,9 @@ static int branches(const rod_setup *rs, const bc_design *d, double kappa_n, int
         total += s.segments + 1;
         b[k].def = rod_setup_def(&s);
         b[k].def.kappa_n = kappa_n;
+        /* an arc in the plane normal to d1, towards d2: a natural bend about d1 (rod.h's
+         * convention: u0 = (-1, 0, 0) k turns d3 towards d2) */
+        b[k].def.intrinsic_curvature[0] = -d->network.branch[k].curvature;
         b[k].parent = d->network.branch[k].parent;
         offset(d->network.branch[k].turn, d->network.branch[k].roll, b[k].offset);
     }

@@ -298,6 +298,18 @@ assert os.path.getsize(os.path.join(d, "surface.stl")) == 84 + 50 * tri
 for f in ("network.json", "network.csv", "shapes.png", "shapes_xz.svg", "centerlines.vtk.series", "run.json"):
     assert os.path.getsize(os.path.join(d, f)) > 0, f
 assert len(json.load(open(os.path.join(d, "centerlines.vtk.series")))["files"]) == 3' "$tmp/fish.json" "$tmp/fish"
+# curved branches: a stem and its continuation cast as one arc of 20/m are that arc, node
+# for node, at no pressure (the natural shape is exact)
+printf '{"material": "VPS-32", "cast": {"radius": "2.4mm", "ca": 3, "wait": "300s"}, "network": {"branches": [{"length": "30mm", "curvature": "20 1/m"}, {"parent": 0, "length": "40mm", "curvature": 20}, {"parent": 0, "length": "20mm", "turn": "90deg"}]}}' > "$tmp/carc.json"
+run "network: curved branches" "$tmp/carc.json.out" --scenario free "$tmp/carc.json" --pressure 0 --format json
+check "network: two branches cast as one arc are the arc of their total length" '
+b = j["network"]["branches"]
+c, L = 20, 0.07
+t = b[1]["tip"][-1]
+assert abs(t[0] - math.sin(c * L) / c) < 1e-14 and abs(t[1]) < 1e-14 and abs(t[2] - (1 - math.cos(c * L)) / c) < 1e-14, t
+assert b[1]["curvature"] == 20' "$tmp/carc.json.out"
+printf '{"network": {"branches": [{"length": "30mm", "curvature": "300 1/m"}]}}' > "$tmp/closed.json"
+expect_fail "network: a branch closing on itself refused" 2 "network.branches\[0\].curvature = 300 1/m: the branch would close" -- rod --scenario free "$tmp/closed.json"
 # the fish tail in motion: flapping in water under a sine of pressure, all branches in one
 # system; the branches mirror each other in every frame, the amplitude is reported
 if "$cli" rod --scenario free "$ex/fig1f_fish_tail.json" --motion 2s --program sine --period 1s --pressure 0:20kPa:9 --viscosity 1e-3 --nodes 40 --out "$tmp/flap" --format json > "$tmp/flap.json" 2> "$tmp/err"; then ok "network motion: the fish tail flaps"; else bad "network motion: $(cat "$tmp/err")"; fi
@@ -320,7 +332,8 @@ for f in ("network.json", "network.csv", "tip_motion.png", "tip_motion.svg", "sh
     assert os.path.getsize(os.path.join(d, f)) > 0, f
 rows = open(os.path.join(d, "network.csv")).read().split()
 assert rows[0].startswith("time_s,pressure_Pa") and len(rows) == 1 + 27
-assert json.load(open(os.path.join(d, "centerlines.vtk.series")))["files"][-1]["time"] == 2' "$tmp/flap.json" "$tmp/flap"
+assert json.load(open(os.path.join(d, "centerlines.vtk.series")))["files"][-1]["time"] == 2
+assert all(os.path.getsize(os.path.join(d, "frames", "frame_%04d.png" % k)) > 0 for k in range(9))' "$tmp/flap.json" "$tmp/flap"
 expect_fail "network motion: 3D only" 2 "in 3D" -- rod --scenario free "$ex/fig1f_fish_tail.json" --motion 1s --planar
 expect_fail "network: free scenario only" 2 "branched actuators run with --scenario free" -- rod --scenario hang "$ex/fig1f_fish_tail.json"
 printf '{"network": {"branches": [{"length": "48mm"}, {"parent": 3, "length": "32mm"}]}}' > "$tmp/badnet.json"

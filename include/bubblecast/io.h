@@ -69,16 +69,19 @@ typedef struct bc_design {
     int has_cast;     ///< the file had a "cast" or "material" section
     int has_mold;     ///< the file had a "mold" section
     int has_network;  ///< the file had a "network" section
-    /* A branched actuator (its "network" section): straight branches of the design's
-     * section, each after the stem starting at its parent's tip, turned there by `turn`
-     * about the parent's d1 (the axis of its membrane) and rolled by `roll` about its own
-     * tangent:
+    /* A branched actuator (its "network" section): branches of the design's section, each
+     * after the stem starting at its parent's tip, turned there by `turn` about the
+     * parent's d1 (the axis of its membrane) and rolled by `roll` about its own tangent;
+     * straight, or cast as an arc of `curvature` in the plane normal to its d1 (the plane
+     * of the cast network), positive turning towards d2 = d3 x d1:
      *   "network": {"branches": [{"length": "50mm"},
-     *                            {"parent": 0, "length": "30mm", "turn": "30deg"}, ...]} */
+     *                            {"parent": 0, "length": "30mm", "turn": "30deg",
+     *                             "curvature": "20/m"}, ...]} */
     struct {
         int n;
         struct {
             double length, turn, roll; ///< [m], [rad], [rad]
+            double curvature;          ///< in-plane, as cast [1/m], typ. 0
             int parent;                ///< -1 for the stem (branch 0)
         } branch[BC_DESIGN_MAX_SEGMENTS];
     } network;

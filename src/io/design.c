@@ -614,7 +614,8 @@ void bc_design_segment_cast(const bc_design_segment *seg, const bc_cast_def *bas
 static int read_network(const cJSON *item, bc_design *d)
 {
     static const char *const keys[] = {"branches", NULL}, *const bkeys[] = {"length", "parent",
-                                                                            "turn", "roll", NULL};
+                                                                            "turn", "roll",
+                                                                            "curvature", NULL};
     key_set ks = {NULL, 0, keys}, bk = {NULL, 0, bkeys};
     if (!cJSON_IsObject(item))
         return bc_error(BC_ERR_PARSE, "network: expected an object");
@@ -644,6 +645,7 @@ static int read_network(const cJSON *item, bc_design *d)
         if ((s = duplicate_key(path, b)))
             return s;
         d->network.branch[k].turn = d->network.branch[k].roll = 0;
+        d->network.branch[k].curvature = 0;
         d->network.branch[k].parent = k == 0 ? -1 : 0;
         const cJSON *v = cJSON_GetObjectItemCaseSensitive(b, "length");
         if (!v)
@@ -657,6 +659,16 @@ static int read_network(const cJSON *item, bc_design *d)
         if ((v = cJSON_GetObjectItemCaseSensitive(b, "roll")) &&
             (s = read_quantity(path, "roll", "angle", v, &d->network.branch[k].roll)))
             return s;
+        if ((v = cJSON_GetObjectItemCaseSensitive(b, "curvature")) &&
+            (s = read_quantity(path, "curvature", "curvature", v,
+                               &d->network.branch[k].curvature)))
+            return s;
+        if (fabs(d->network.branch[k].curvature) * d->network.branch[k].length > 2 * BC_PI)
+            return bc_error(BC_ERR_INVALID,
+                            "network.branches[%d].curvature = %g 1/m: the branch would close "
+                            "on itself (|curvature| x length = %g > 2 pi)",
+                            k, d->network.branch[k].curvature,
+                            fabs(d->network.branch[k].curvature) * d->network.branch[k].length);
         v = cJSON_GetObjectItemCaseSensitive(b, "parent");
         if (k == 0 && v)
             return bc_error(BC_ERR_INVALID, "network.branches[0]: the stem has no parent");
@@ -895,6 +907,7 @@ char *bc_design_to_json(const bc_design *d)
                 cJSON_AddNumberToObject(bo, "parent", d->network.branch[k].parent);
             cJSON_AddNumberToObject(bo, "turn", d->network.branch[k].turn);
             cJSON_AddNumberToObject(bo, "roll", d->network.branch[k].roll);
+            cJSON_AddNumberToObject(bo, "curvature", d->network.branch[k].curvature);
             cJSON_AddItemToArray(ba, bo);
         }
     }

@@ -25,7 +25,9 @@ static const char k_motion_help[] =
     "                      CSV file: time_s or time_min, pressure_Pa or pressure_kPa\n"
     "  --period T          of the sine (default the duration)\n"
     "  --viscosity ETA     of the surrounding liquid: slender-body drag (default 0);\n"
-    "                      its density (--liquid-density) adds its mass\n";
+    "                      its density (--liquid-density) adds its mass\n"
+    "  --surface-at T      the surface (surface.stl, .obj) of the frame nearest to\n"
+    "                      time T (default the last)\n";
 
 static void usage(FILE *out)
 {
@@ -122,6 +124,7 @@ typedef struct rod_options {
     const char *program; ///< --program: ramp, step, sine or a CSV file
     double period;       ///< --period [s] of the sine
     double viscosity;    ///< --viscosity of the liquid [Pa s], for the drag
+    double surface_at;   ///< --surface-at [s]: the surface's frame (NaN: the last)
 } rod_options;
 
 static const char *const k_flags[] = {"--planar", "--gravity", NULL};
@@ -231,6 +234,9 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
     } else if (cli_option(argc, argv, i, "--period", &v, &missing)) {
         NEED("--period", "a time, e.g. 0.5s");
         s = quantity("--period", v, "time", "s", 0, true, &o->period);
+    } else if (cli_option(argc, argv, i, "--surface-at", &v, &missing)) {
+        NEED("--surface-at", "a time, e.g. 0.5s");
+        s = quantity("--surface-at", v, "time", "s", 0, false, &o->surface_at);
     } else if (cli_option(argc, argv, i, "--viscosity", &v, &missing)) {
         NEED("--viscosity", "of the liquid, e.g. 1mPa.s");
         s = quantity("--viscosity", v, "viscosity", "Pa s", 0, false, &o->viscosity);
@@ -704,6 +710,8 @@ static cJSON *options_json(const rod_options *o)
         if (o->period > 0)
             cJSON_AddNumberToObject(r, "period", o->period);
         cJSON_AddNumberToObject(r, "viscosity", o->viscosity);
+        if (!isnan(o->surface_at))
+            cJSON_AddNumberToObject(r, "surface_at", o->surface_at);
     }
     return r;
 }
@@ -731,6 +739,10 @@ static int run_network_motion(rod_options *o, int argc, char **argv, const bend_
     double window = g.kind == PROG_SINE ? fmin(g.period, o->motion) : o->motion;
     if (s == CLI_OK)
         s = rod_network_run_motion(rs, &o->design, &curv, &g, &dy, frames, window, &nr);
+    if (!isnan(o->surface_at)) {
+        nr.surface_chosen = 1;
+        nr.surface_frame = (int)lround(o->surface_at / o->motion * (frames - 1));
+    }
     nr.flags = in->flags | curv.flags;
     if (s == CLI_OK && o->out_dir)
         s = rod_network_write(o->out_dir, argc, argv, design_json(&o->design), options_json(o), &nr,
@@ -784,6 +796,9 @@ static int run_network(rod_options *o, int argc, char **argv, const bend_input *
  * the scenario's; 41 frames unless given. */
 static int motion_pressures(rod_options *o, const bend_input *in)
 {
+    if (!isnan(o->surface_at) && !(o->surface_at <= o->motion))
+        return cli_error(CLI_BAD_INPUT, "--surface-at %g s: must be within the motion, 0 to %g s",
+                         o->surface_at, o->motion);
     if (!o->pressure_given) {
         if (default_pressures(o, in, &o->p1))
             return CLI_BAD_INPUT;
@@ -821,6 +836,10 @@ static int run_motion(rod_options *o, int argc, char **argv, const bend_input *i
     bc_rod_dynamics dy = make_dynamics(o, sec, rs, frames);
     if (s == CLI_OK)
         s = rod_run_motion(rs, &curv, &g, &dy, frames, &mo, &run);
+    if (!isnan(o->surface_at)) {
+        run.surface_chosen = 1;
+        run.surface_frame = (int)lround(o->surface_at / o->motion * (frames - 1));
+    }
     if (s == CLI_OK) {
         rod_report rep = {rs,
                           &run,
@@ -855,6 +874,7 @@ int bc_cmd_rod(int argc, char **argv)
     bend_setup_init(&o.setup);
     o.scenario = -1;
     o.model = BEND_SCALING;
+    o.surface_at = NAN;
     o.length = 0.1;
     o.segments = 100;
     o.bending_stiffness = o.weight_per_length = o.mass = o.bend_angle = NAN;
@@ -863,6 +883,8 @@ int bc_cmd_rod(int argc, char **argv)
         return CLI_OK;
     if (s)
         return s;
+    if (o.motion == 0 && (o.program || o.period > 0 || !isnan(o.surface_at)))
+        return cli_error(CLI_BAD_INPUT, "--program, --period and --surface-at go with --motion T");
     static bend_input in;
     memset(&in, 0, sizeof in);
     static bc_section sec;

@@ -51,6 +51,8 @@ static cJSON *result_json(const rod_network_run *nr, const bc_design *d)
         cJSON_AddItemToObject(j, "kinetic", cJSON_CreateDoubleArray(nr->kinetic, nr->done));
         cJSON_AddItemToObject(j, "potential", cJSON_CreateDoubleArray(nr->potential, nr->done));
         cJSON_AddNumberToObject(j, "amplitude_window", nr->window);
+        cJSON_AddNumberToObject(j, "surface_frame",
+                                nr->surface_chosen ? nr->surface_frame : nr->done - 1);
         cJSON_AddItemToObject(j, "amplitude", cJSON_CreateDoubleArray(nr->amplitude, nr->branches));
         cJSON_AddNumberToObject(j, "mass_per_length", nr->mass_per_length);
         cJSON_AddNumberToObject(j, "drag_normal", nr->drag_normal);
@@ -437,8 +439,9 @@ static int write_surface(const char *dir, const rod_network_run *nr, double radi
     int counts[BC_DESIGN_MAX_SEGMENTS];
     for (int k = 0; k < nr->branches; k++)
         counts[k] = nr->segments[k] + 1;
-    return cli_write_surface(dir, nr->xyz + 3 * (size_t)nr->points * (size_t)(nr->done - 1),
-                             nr->branches, counts, NULL, radius);
+    int f = nr->surface_chosen && nr->surface_frame < nr->done ? nr->surface_frame : nr->done - 1;
+    return cli_write_surface(dir, nr->xyz + 3 * (size_t)nr->points * (size_t)f, nr->branches,
+                             counts, NULL, radius);
 }
 
 int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,

@@ -25,6 +25,8 @@ typedef struct rod_network_run {
                                               ///< positions of each tip in the window [m]
     bc_rod_stats stats;                       ///< summed over the frames
     double mass_per_length, drag_normal, drag_tangent;
+    int surface_chosen; ///< 1: the surface is surface_frame's, else the last value's
+    int surface_frame;
 } rod_network_run;
 
 /* Solve the network (the free scenario's stem, rs's section) at each of the values. */

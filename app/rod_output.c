@@ -586,7 +586,9 @@ static int write_surface(const char *dir, const rod_report *r)
     if (run->shapes == 0)
         return CLI_OK;
     int n = run->shape_points;
-    const double *xyz = run->shape_xyz + (size_t)(run->shapes - 1) * (size_t)n * 3;
+    int k = run->surface_chosen && run->surface_frame < run->shapes ? run->surface_frame
+                                                                    : run->shapes - 1;
+    const double *xyz = run->shape_xyz + (size_t)k * (size_t)n * 3;
     const rod_setup *s = r->setup;
     if (!s->radius_factor)
         return cli_write_surface(dir, xyz, 1, &n, NULL, s->tube_radius);

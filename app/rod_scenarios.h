@@ -116,6 +116,8 @@ typedef struct rod_run {
     double *shape_time; ///< a motion's frames: the time of each shape [s] (NULL: statics)
     int shapes_wanted;  ///< shapes to keep, at evenly spaced values
     int shapes_filled;  ///< of them, captured while the curve was computed
+    int surface_chosen; ///< 1: the surface is surface_frame's shape, else the last one's
+    int surface_frame;
     bc_rod_info info;
     char message[1024]; ///< why a run failed
 } rod_run;

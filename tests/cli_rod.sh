@@ -334,6 +334,23 @@ rows = open(os.path.join(d, "network.csv")).read().split()
 assert rows[0].startswith("time_s,pressure_Pa") and len(rows) == 1 + 27
 assert json.load(open(os.path.join(d, "centerlines.vtk.series")))["files"][-1]["time"] == 2
 assert all(os.path.getsize(os.path.join(d, "frames", "frame_%04d.png" % k)) > 0 for k in range(9))' "$tmp/flap.json" "$tmp/flap"
+# the surface of a chosen frame: each ring's centre (the mean of its 24 vertices) on that
+# frame's centerline
+if "$cli" rod --scenario free "$ex/fig1f_fish_tail.json" --motion 2s --program sine --period 1s --pressure 0:20kPa:9 --viscosity 1e-3 --nodes 40 --surface-at 1s --out "$tmp/flap1" --format json > "$tmp/flap1.json" 2> "$tmp/err"; then ok "network motion: --surface-at runs"; else bad "network motion: --surface-at: $(cat "$tmp/err")"; fi
+check "network motion: the surface is the chosen frame's" '
+import os
+assert j["surface_frame"] == 4
+lines = open(os.path.join(sys.argv[2], "surface.obj")).read().split("\n")
+v = [[float(t) for t in l.split()[1:4]] for l in lines if l.startswith("v ")]
+n0 = j["network"]["branches"][0]["segments"] + 1
+tip = j["network"]["branches"][0]["tip"][4]
+ring = v[24 * (n0 - 1):24 * n0]  # the stem'"'"'s last ring, in mm
+c = [sum(p[i] for p in ring) / 24 for i in range(3)]
+assert max(abs(c[i] - 1e3 * tip[i]) for i in range(3)) < 1e-6, (c, tip)
+tip8 = j["network"]["branches"][0]["tip"][8]
+assert max(abs(c[i] - 1e3 * tip8[i]) for i in range(3)) > 1e-3' "$tmp/flap1.json" "$tmp/flap1"
+expect_fail "motion: --surface-at within the motion" 2 "must be within the motion, 0 to 2 s" -- rod --scenario free "$ex/fig1f_fish_tail.json" --motion 2s --surface-at 3s
+expect_fail "motion: --program needs --motion" 2 "go with --motion T" -- rod --scenario free --program sine
 expect_fail "network motion: 3D only" 2 "in 3D" -- rod --scenario free "$ex/fig1f_fish_tail.json" --motion 1s --planar
 expect_fail "network: free scenario only" 2 "branched actuators run with --scenario free" -- rod --scenario hang "$ex/fig1f_fish_tail.json"
 printf '{"network": {"branches": [{"length": "48mm"}, {"parent": 3, "length": "32mm"}]}}' > "$tmp/badnet.json"

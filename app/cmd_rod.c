@@ -716,18 +716,15 @@ static cJSON *options_json(const rod_options *o)
     return r;
 }
 
-static int motion_pressures(rod_options *o, const bend_input *in);
+static int motion_program(rod_options *o, const bend_input *in, rod_program *g, int *frames);
 
 /* A design's network in motion: all branches under the pressure program. */
 static int run_network_motion(rod_options *o, int argc, char **argv, const bend_input *in,
                               const bc_section *sec, const rod_setup *rs)
 {
-    int s = motion_pressures(o, in);
-    if (s)
-        return s;
-    int frames = o->np;
     static rod_program g;
-    if ((s = make_program(o, &g)))
+    int frames, s = motion_program(o, in, &g, &frames);
+    if (s)
         return s;
     static rod_curvature curv;
     static rod_network_run nr;
@@ -793,8 +790,8 @@ static int run_network(rod_options *o, int argc, char **argv, const bend_input *
 }
 
 /* A motion's pressures, --pressure P0:P1[:frames] (one value P: 0 to P), by default up to
- * the scenario's; 41 frames unless given. */
-static int motion_pressures(rod_options *o, const bend_input *in)
+ * the scenario's; 41 frames unless given; and its program (--program, --period). */
+static int motion_program(rod_options *o, const bend_input *in, rod_program *g, int *frames)
 {
     if (!isnan(o->surface_at) && !(o->surface_at <= o->motion))
         return cli_error(CLI_BAD_INPUT, "--surface-at %g s: must be within the motion, 0 to %g s",
@@ -809,7 +806,8 @@ static int motion_pressures(rod_options *o, const bend_input *in)
         o->p0 = 0;
         o->np = 41;
     }
-    return CLI_OK;
+    *frames = o->np;
+    return make_program(o, g);
 }
 
 /* --motion: the rod's motion under the pressure program. */
@@ -819,12 +817,9 @@ static int run_motion(rod_options *o, int argc, char **argv, const bend_input *i
     if (o->curvature_given || o->scenario == ROD_PULL || o->elongation_given)
         return cli_error(CLI_BAD_INPUT, "--motion follows a pressure program: not with "
                                         "--natural-curvature, --elongation or --scenario pull");
-    int s = motion_pressures(o, in);
-    if (s)
-        return s;
-    int frames = o->np;
     static rod_program g;
-    if ((s = make_program(o, &g)))
+    int frames, s = motion_program(o, in, &g, &frames);
+    if (s)
         return s;
     static rod_curvature curv;
     static rod_run run;

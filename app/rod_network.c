@@ -271,10 +271,7 @@ int rod_network_run_motion(const rod_setup *rs, const bc_design *d, const rod_cu
         if (f > 0) {
             bc_rod_stats st;
             int a = bc_rod_network_advance(net, t, rod_motion_kappa, &ctx, &st);
-            nr->stats.steps += st.steps;
-            nr->stats.rejected += st.rejected;
-            nr->stats.iterations += st.iterations;
-            nr->stats.time_s += st.time_s;
+            rod_stats_add(&nr->stats, &st);
             nr->stats.residual = fmax(nr->stats.residual, st.residual);
             if (ctx.failed) {
                 s = cli_error(CLI_FAILED,

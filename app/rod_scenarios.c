@@ -577,6 +577,14 @@ double rod_program_pressure(const rod_program *g, double t)
     }
 }
 
+void rod_stats_add(bc_rod_stats *sum, const bc_rod_stats *s)
+{
+    sum->steps += s->steps;
+    sum->rejected += s->rejected;
+    sum->iterations += s->iterations;
+    sum->time_s += s->time_s;
+}
+
 double rod_motion_kappa(double t, void *ctx)
 {
     rod_motion_ctx *m = ctx;
@@ -648,10 +656,7 @@ int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program
         if (f > 0) {
             bc_rod_stats rs;
             int a = bc_rod_advance(rod, t, rod_motion_kappa, &ctx, &rs);
-            mo->stats.steps += rs.steps;
-            mo->stats.rejected += rs.rejected;
-            mo->stats.iterations += rs.iterations;
-            mo->stats.time_s += rs.time_s;
+            rod_stats_add(&mo->stats, &rs);
             if (ctx.failed) {
                 out = cli_error(CLI_FAILED,
                                 "the curvature model has no equilibrium at P = %g kPa (t = %g s): "

@@ -150,6 +150,8 @@ typedef struct rod_motion_ctx {
     double failed_p;
 } rod_motion_ctx;
 double rod_motion_kappa(double t, void *ctx);
+/* Add one advance's steps, rejections, iterations and time to a motion's sums. */
+void rod_stats_add(bc_rod_stats *sum, const bc_rod_stats *s);
 
 /* A motion: frames evenly spaced in time, each with its pressure, kappa_n, tip, energies. */
 typedef struct rod_motion {

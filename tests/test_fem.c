@@ -1171,12 +1171,12 @@ static void test_branch_models(void)
         summarise(pts, n, h, b + c);
         const summary *s = b + c;
         fprintf(stderr,
-                "  %s: %d limit point(s), the first at p = %.3f; kappa R peaks at %.3f (p = %.3f); rising fit "
+                "  %s: %d limit point(s), the first at p = %.3f; kappa R peaks at %.3f (p = %.3f); "
+                "rising fit "
                 "alpha = %.3f, C = %.3f (%d points); slopes at kappa R = 0.01, 0.03, 0.1: %.2f "
                 "%.2f %.2f; end (%s) p = %.3f, kappa R = %.3f, stretch %.2f; %.3f s\n",
-                name[c], s->limits, s->p_lim,
-                s->kr_peak, s->p_peak, s->alpha, s->prefactor, s->fit_points, s->slope[0],
-                s->slope[1], s->slope[2],
+                name[c], s->limits, s->p_lim, s->kr_peak, s->p_peak, s->alpha, s->prefactor,
+                s->fit_points, s->slope[0], s->slope[1], s->slope[2],
                 st.stop == BC_FEM_STOP_PRESSURE  ? "p = 3"
                 : st.stop == BC_FEM_STOP_STRETCH ? "stretch 6"
                                                  : "other",

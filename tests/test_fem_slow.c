@@ -202,8 +202,11 @@ static void test_branch_models_all_sections(void)
                     "  h_f = %.0f um %s%s: %d limit point(s); kappa R peaks at %.3f at p = "
                     "%.3f; end p = %.3f, kappa R = %.3f, stretch %.2f\n",
                     h * 1e6, k < 3 ? "Gent Jm = " : "Mooney-Rivlin",
-                    k < 3 ? (k == 0 ? "10" : k == 1 ? "20" : "50") : "", st.limit_points, kpk,
-                    ppk, pts[n - 1].pressure * sc, pts[n - 1].kappa * R_TUBE,
+                    k < 3 ? (k == 0   ? "10"
+                             : k == 1 ? "20"
+                                      : "50")
+                          : "",
+                    st.limit_points, kpk, ppk, pts[n - 1].pressure * sc, pts[n - 1].kappa * R_TUBE,
                     pts[n - 1].stretch_max);
             CHECK(st.stop == BC_FEM_STOP_PRESSURE || st.stop == BC_FEM_STOP_STRETCH);
             CHECK(kpk < 0.6);

@@ -14,6 +14,7 @@
  *     Euler);
  *   - bad input. */
 #include "bubblecast/rod.h"
+#include "network_fixture.h"
 #include "test.h"
 
 #include <math.h>
@@ -22,24 +23,6 @@
 #include <string.h>
 
 #define PI BC_PI_TEST
-
-static bc_rod_def base(double L, int n)
-{
-    bc_rod_def d = bc_rod_def_default();
-    d.length = L;
-    d.segments = n;
-    d.bending_stiffness = 1;
-    d.weight_per_length = 3;
-    d.stretch_stiffness = 1e6;
-    d.tolerance = 1e-11;
-    return d;
-}
-
-static void identity(double Q[9])
-{
-    memset(Q, 0, sizeof(double) * 9);
-    Q[0] = Q[4] = Q[8] = 1;
-}
 
 static double held(double t, void *ctx)
 {

@@ -340,6 +340,19 @@ static double joint_assemble(bc_rod_network *net, int want_hess, double *energy)
     return res;
 }
 
+/* Branch k (> 0) moved rigidly so that it starts exactly at its parent's tip. */
+static void attach(bc_rod_network *net, int k)
+{
+    bc_rod *r = net->dyn->rod[k];
+    const bc_rod *pr = net->dyn->rod[net->parent[k]];
+    const double *tip = pr->x + 3 * pr->n;
+    double dx[3] = {tip[0] - r->x[0], tip[1] - r->x[1], tip[2] - r->x[2]};
+    for (int j = 1; j <= r->n; j++)
+        for (int i = 0; i < 3; i++)
+            r->x[3 * j + i] += dx[i];
+    memcpy(r->x, tip, sizeof(double) * 3);
+}
+
 /* Apply the joint increment d scaled by s: each branch in order (a parent before its
  * children), a child then moved to start exactly at its parent's new tip (the chords'
  * placement of the parent's tip differs from the linear one at second order); the
@@ -352,17 +365,10 @@ static void joint_step(bc_rod_network *net, double s)
         for (int I = 0; I < r->ndof; I++)
             nd->raw[I] = nd->gq[k][I] >= 0 ? nd->d[nd->gq[k][I]] : 0.0;
         rod_step(r, nd->raw, s);
-        if (k > 0) {
-            const bc_rod *pr = nd->rod[net->parent[k]];
-            const double *tip = pr->x + 3 * pr->n;
-            double dx[3] = {tip[0] - r->x[0], tip[1] - r->x[1], tip[2] - r->x[2]};
-            for (int j = 1; j <= r->n; j++)
-                for (int i = 0; i < 3; i++)
-                    r->x[3 * j + i] += dx[i];
-            memcpy(r->x, tip, sizeof(double) * 3);
-        } else {
+        if (k > 0)
+            attach(net, k);
+        else
             rod_apply_held(r);
-        }
     }
     for (int p = 0; p < net->n; p++) {
         if (nd->jeq[p] < 0)
@@ -623,15 +629,8 @@ int bc_rod_network_advance(bc_rod_network *net, double t_end, bc_rod_program pro
                 for (int i = 0; i < 3; i++)
                     nd->raw[6 * q + 3 + i] = r->dyn_w[3 * q + i];
             rod_step(r, nd->raw, dt);
-            if (k > 0) {
-                const bc_rod *pr = nd->rod[net->parent[k]];
-                const double *tip = pr->x + 3 * pr->n;
-                double dx[3] = {tip[0] - r->x[0], tip[1] - r->x[1], tip[2] - r->x[2]};
-                for (int j = 1; j <= r->n; j++)
-                    for (int i = 0; i < 3; i++)
-                        r->x[3 * j + i] += dx[i];
-                memcpy(r->x, tip, sizeof(double) * 3);
-            }
+            if (k > 0)
+                attach(net, k);
             rod_apply_held(r);
             rod_param_set(r, BC_ROD_PARAM_CURVATURE, p);
             r->dyn_dt = dt;

@@ -26,4 +26,16 @@ static void identity(double Q[9])
     Q[0] = Q[4] = Q[8] = 1;
 }
 
+/* A stem of 0.6 (3m segments) and a branch of 0.4 (2m) continuing it straight: the single
+ * rod of length 1 and 5m segments. */
+static void straight_pair(int m, bc_rod_branch b[2])
+{
+    b[0].def = base(0.6, 3 * m);
+    b[0].parent = -1;
+    identity(b[0].offset);
+    b[1].def = base(0.4, 2 * m);
+    b[1].parent = 0;
+    identity(b[1].offset);
+}
+
 #endif

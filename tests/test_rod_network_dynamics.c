@@ -57,12 +57,7 @@ static void test_straight_continuation(void)
     for (int q = 0; q < 3; q++) {
         int m = 4 << q; /* 3m + 2m segments */
         bc_rod_branch b[2];
-        b[0].def = base(0.6, 3 * m);
-        b[0].parent = -1;
-        identity(b[0].offset);
-        b[1].def = base(0.4, 2 * m);
-        b[1].parent = 0;
-        identity(b[1].offset);
+        straight_pair(m, b);
         bc_rod_network *net = NULL;
         bc_rod *r = NULL;
         bc_rod_def d = base(1.0, 5 * m);

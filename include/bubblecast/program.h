@@ -1,0 +1,91 @@
+/* bubblecast: programming, the chain run backwards, from a wanted motion to a casting
+ * recipe (docs/models/program.md).
+ *
+ * Fingers (the paper's Fig. 1c): a straight sample of segments (digits) cast one after
+ * another along one tube with one bubble, each with its own waiting time tau_w (the start
+ * of its final drainage, set by turning its part of the mold a full turn at that time), so
+ * that each has its own membrane h_f and bends by its own angle under one pressure ramp.
+ * Finger k is to reach the bend angle theta_k at the pressure P_k; free of load, its bend
+ * is the arc of its natural curvature, theta_k(P) = kappa(P; h_f,k) L_k, so:
+ *   kappa_k = theta_k / L_k,
+ *   h_f,k   = [C (P_k R / G)^alpha / (kappa_k R^2)]^(1/(alpha - 1))   (Eq. 3 inverted),
+ *   tau_w,k from 1/h_f^2 = 1/h_i^2 + 2 rho g J(tau_w, tau_c) / (3 R)  (Eq. 2 with the
+ *            memory of the deposited film h_i, J the fluidity integral of the melt),
+ * and the bubble of the base recipe's drive (capillary number, speed, flow rate or film)
+ * deposits h_i = R 1.34 Ca^(2/3) / (1 + 1.34 beta Ca^(2/3)) (Eq. 1), at the speed U = Ca
+ * gamma / mu(t_inject) and the syringe flow rate Q = pi (R - h_i)^2 U. The forward chain
+ * (bc_cast_run, then the scaling law) gives back the targets to its quadrature's tolerance.
+ *
+ * Feasibility, for each finger: tau_w in [0, tau_c), which bounds h_f between the thinnest
+ * film the melt drains to (tau_w = 0) and the deposited h_i; a target outside says which
+ * pressures (at that angle) or which angles (at that pressure) are reachable, and what the
+ * recipe must change. The steps must fit in the working time: the bubble injected at
+ * t_inject crosses the whole sample (L / U) before the first turn, and every turn comes
+ * before tau_c. */
+#ifndef BUBBLECAST_PROGRAM_H
+#define BUBBLECAST_PROGRAM_H
+
+#include "bubblecast/base.h"
+#include "bubblecast/cast.h"
+#include "bubblecast/inflate.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define BC_PROGRAM_MAX_FINGERS 16
+
+/* A finger's target. */
+typedef struct bc_program_finger {
+    double length;   ///< L_k [m], typ. 0.01 (> 0)
+    double angle;    ///< theta_k, its bend angle at P_k [rad], typ. pi/2 (> 0)
+    double pressure; ///< P_k, its activation pressure [Pa], typ. 2e4 (> 0)
+} bc_program_finger;
+
+/* A finger's recipe. */
+typedef struct bc_program_finger_recipe {
+    double from, to;             ///< its place along the sample [m]
+    double kappa;                ///< natural curvature at P_k [1/m]
+    double h_f;                  ///< its membrane [m]
+    double wait_time;            ///< tau_w,k from mixing [s]
+    int order;                   ///< its rank in the closing sequence (0: first)
+    int feasible;                ///< 1 if its recipe exists
+    double h_f_min, h_f_max;     ///< the membranes the recipe can drain to: tau_w = 0, h_i [m]
+    double p_min, p_max;         ///< the pressures giving theta_k with those membranes [Pa]
+    double angle_min, angle_max; ///< the angles reachable at P_k with them [rad]
+    unsigned flags;              ///< BC_FLAG_* (the scaling law outside its fitted range)
+} bc_program_finger_recipe;
+
+typedef struct bc_program_fingers_result {
+    int n;
+    bc_program_finger_recipe finger[BC_PROGRAM_MAX_FINGERS];
+    double length;        ///< the sample [m]
+    double h_i;           ///< the deposited film [m]
+    double ca;            ///< the bubble's capillary number [-]
+    double speed;         ///< its speed [m/s]
+    double flow_rate;     ///< the syringe pump's flow rate [m^3/s]
+    double inject_time;   ///< the injection, from mixing [s]
+    double injection_end; ///< when the bubble has crossed the sample [s]
+    double first_turn;    ///< the earliest tau_w [s]
+    double cure_time;     ///< tau_c [s]
+    int feasible;         ///< every finger feasible and the steps in the working time
+    char message[1024];   ///< why not, and what would make it feasible
+} bc_program_fingers_result;
+
+/* The recipe for n fingers (1 to BC_PROGRAM_MAX_FINGERS) laid end to end along the
+ * sample, from the base recipe (material, radius, the bubble's drive, inject_time: NaN
+ * means 60 s after mixing, the filling) and the scaling law. Returns BC_OK with
+ * out->feasible 0 and the message set when a target cannot be met (every finger's
+ * bounds filled); BC_ERR_INVALID on bad input, naming the field. */
+int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
+                       const bc_program_finger *fingers, int n, bc_program_fingers_result *out);
+
+/* The predicted bend angle of finger k at pressure P [rad] (the scaling law with its h_f). */
+double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *law,
+                               const bc_program_finger_recipe *finger, double pressure);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,165 @@
+/* Programming the fingers (program.h):
+ *   - the round trip: four fingers of Fig. 1c's kind designed for 90 degrees at 35, 50, 65
+ *     and 80 kPa; each finger's recipe cast forward (bc_cast_run: Eq. 1, the drainage with
+ *     the deposited film's memory, the bath) and inflated by the scaling law gives back its
+ *     angle at its pressure; the bubble the recipe reports is the one the cast deposits;
+ *   - the sequence: at each activation pressure the fingers before have gone past their
+ *     targets and the ones after have not reached theirs;
+ *   - infeasible targets: too thin a membrane, too thick a membrane, a bubble too slow for
+ *     the first turn; each suggestion, followed, makes the target feasible;
+ *   - bad input. */
+#include "bubblecast/material.h"
+#include "bubblecast/program.h"
+#include "test.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI BC_PI_TEST
+
+static bc_cast_def base(void)
+{
+    bc_cast_def d = bc_cast_def_default();
+    CHECK_OK(bc_material_find("VPS-32", &d.material));
+    d.radius = 1.6e-3;
+    d.drive = BC_DRIVE_CA;
+    d.ca = 3;
+    d.inject_time = 60;
+    return d;
+}
+
+static const bc_program_finger k_fingers[4] = {
+    {12e-3, PI / 2, 35e3}, {12e-3, PI / 2, 50e3}, {12e-3, PI / 2, 65e3}, {12e-3, PI / 2, 80e3}};
+
+static void test_round_trip(void)
+{
+    bc_cast_def b = base();
+    bc_scaling_law law = bc_scaling_law_default();
+    static bc_program_fingers_result r;
+    CHECK_OK(bc_program_fingers(&b, &law, k_fingers, 4, &r));
+    CHECK(r.feasible);
+    if (!r.feasible)
+        fprintf(stderr, "  %s\n", r.message);
+    static bc_cast_result c;
+    double worst = 0;
+    for (int k = 0; k < 4; k++) {
+        const bc_program_finger_recipe *f = &r.finger[k];
+        bc_cast_def d = b;
+        d.wait_time = f->wait_time;
+        CHECK_OK(bc_cast_run(&d, &c));
+        double kap;
+        CHECK_OK(bc_scaling_curvature(&law, k_fingers[k].pressure, b.radius,
+                                      b.material.shear_modulus, c.h_f, &kap, NULL));
+        double theta = kap * k_fingers[k].length;
+        fprintf(stderr,
+                "  finger %d: 90 deg at %.0f kPa: h_f = %.2f um, tau_w = %.2f s; cast forward "
+                "h_f = %.6f um, angle %.12f deg\n",
+                k, k_fingers[k].pressure / 1e3, f->h_f * 1e6, f->wait_time, c.h_f * 1e6,
+                theta * 180 / PI);
+        worst = fmax(worst, fabs(theta / k_fingers[k].angle - 1));
+        CHECK_REL(c.h_i, r.h_i, 1e-14);
+        CHECK_REL(c.speed, r.speed, 1e-14);
+        CHECK_REL(c.flow_rate, r.flow_rate, 1e-14);
+        CHECK(f->order == k);
+        CHECK_REL(bc_program_finger_angle(&b, &law, f, k_fingers[k].pressure), PI / 2, 1e-12);
+    }
+    fprintf(stderr,
+            "  round trip: the angles within %.1e; bubble %.3g mm/s (%.3g uL/s), h_i = %.1f um, "
+            "injected at %g s, out at %.1f s, first turn at %.1f s, cure at %g s\n",
+            worst, r.speed * 1e3, r.flow_rate * 1e9, r.h_i * 1e6, r.inject_time, r.injection_end,
+            r.first_turn, r.cure_time);
+    CHECK(worst < 1e-9);
+    /* later fingers: thicker membranes, waited longer */
+    for (int k = 1; k < 4; k++) {
+        CHECK(r.finger[k].h_f > r.finger[k - 1].h_f);
+        CHECK(r.finger[k].wait_time > r.finger[k - 1].wait_time);
+    }
+    /* the sequence: at P_k, fingers j < k past 90 degrees, fingers j > k short of it */
+    for (int k = 0; k < 4; k++)
+        for (int j = 0; j < 4; j++) {
+            double a = bc_program_finger_angle(&b, &law, &r.finger[j], k_fingers[k].pressure);
+            if (j < k)
+                CHECK(a > PI / 2 * (1 + 1e-6));
+            if (j > k)
+                CHECK(a < PI / 2 * (1 - 1e-6));
+        }
+}
+
+static void test_infeasible(void)
+{
+    bc_cast_def b = base();
+    bc_scaling_law law = bc_scaling_law_default();
+    static bc_program_fingers_result r;
+    /* 180 degrees at 2 kPa: a membrane thinner than the melt can drain to */
+    bc_program_finger f = {12e-3, PI, 2e3};
+    CHECK_OK(bc_program_fingers(&b, &law, &f, 1, &r));
+    CHECK(!r.feasible && !r.finger[0].feasible && isnan(r.finger[0].wait_time));
+    fprintf(stderr, "  too thin: %s\n", r.message);
+    CHECK(strstr(r.message, "raise the pressure") != NULL);
+    CHECK(r.finger[0].h_f < r.finger[0].h_f_min);
+    /* the suggestion: at its lowest pressure the target is met, the part turned as the
+     * bubble leaves the sample */
+    f.pressure = r.finger[0].p_min * (1 + 1e-9);
+    CHECK_OK(bc_program_fingers(&b, &law, &f, 1, &r));
+    CHECK(r.feasible && fabs(r.finger[0].wait_time - r.injection_end) < 1e-3);
+    f.pressure = r.finger[0].p_min * (1 - 1e-6);
+    CHECK_OK(bc_program_fingers(&b, &law, &f, 1, &r));
+    CHECK(!r.feasible);
+    /* 1 degree at 60 kPa: thicker than the deposited film */
+    bc_program_finger g = {12e-3, PI / 180, 6e4};
+    CHECK_OK(bc_program_fingers(&b, &law, &g, 1, &r));
+    fprintf(stderr, "  too thick: %s\n", r.message);
+    CHECK(!r.feasible && r.finger[0].h_f > r.h_i);
+    CHECK(strstr(r.message, "the film the bubble deposits") != NULL);
+    g.angle = r.finger[0].angle_min * (1 + 1e-6);
+    CHECK_OK(bc_program_fingers(&b, &law, &g, 1, &r));
+    CHECK(r.feasible);
+    /* a slow bubble (0.2 mm/s over 80 mm: out at 460 s): the first finger's membrane needs
+     * an earlier turn, which the melt would drain to from mixing */
+    bc_program_finger h[2] = {{40e-3, PI / 2, 8e3}, {40e-3, PI / 2, 9e3}};
+    b.drive = BC_DRIVE_SPEED;
+    b.speed = 2e-4;
+    CHECK_OK(bc_program_fingers(&b, &law, h, 2, &r));
+    double h0 = bc_cast_apex_thickness(b.radius, b.material.density, b.gravity,
+                                       bc_material_fluidity_integral(&b.material, 0, 900), r.h_i);
+    double p0, G = b.material.shear_modulus;
+    CHECK_OK(bc_scaling_pressure(&law, r.finger[0].kappa, b.radius, G, h0, &p0, NULL));
+    h[0].pressure = 0.5 * (p0 + r.finger[0].p_min);
+    h[1].pressure = sqrt(r.finger[1].p_min * r.finger[1].p_max);
+    CHECK_OK(bc_program_fingers(&b, &law, h, 2, &r));
+    fprintf(stderr, "  too slow: %s\n", r.message);
+    CHECK(!r.feasible && !r.finger[0].feasible && r.finger[1].feasible);
+    CHECK(strstr(r.message, "before the bubble has left the sample") != NULL);
+    const char *q = strstr(r.message, "drive it at ");
+    double need = q ? atof(q + 12) * 1e-3 : NAN;
+    /* the speed changes the film, hence tau_w: the suggestion is checked at 1.2 times it */
+    b.speed = 1.2 * need;
+    CHECK_OK(bc_program_fingers(&b, &law, h, 2, &r));
+    if (!r.feasible)
+        fprintf(stderr, "  at 1.2 x the suggested speed: %s\n", r.message);
+    CHECK(r.feasible);
+}
+
+static void test_bad_input(void)
+{
+    bc_cast_def b = base();
+    bc_scaling_law law = bc_scaling_law_default();
+    static bc_program_fingers_result r;
+    bc_program_finger f[2] = {{12e-3, PI / 2, 8e3}, {12e-3, -1, 8e3}};
+    CHECK_STATUS(bc_program_fingers(&b, &law, f, 2, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("fingers[1].angle = -1 rad");
+    CHECK_STATUS(bc_program_fingers(&b, &law, f, 0, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("0 fingers: must be 1 to 16");
+    b.inject_time = 2000;
+    CHECK_STATUS(bc_program_fingers(&b, &law, f, 1, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("inject_time = 2000 s");
+}
+
+int main(void)
+{
+    RUN(test_round_trip);
+    RUN(test_infeasible);
+    RUN(test_bad_input);
+    return test_summary();
+}

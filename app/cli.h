@@ -52,10 +52,6 @@ int cli_write_json(const char *dir, const char *name, const cJSON *obj);
 int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *input, cJSON *options,
                    cJSON *result);
 
-/* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] (or
- * radii[j] at each point, in the same order as xyz, when radii is not NULL) around each of
- * the lines centerlines, counts[k] points each, stored one after another in xyz [m]; the
- * tubes in one mesh. */
 /* The animation as a sequence of pictures: DIR/frames/frame_NNNN.png, one per frame, the
  * lines (counts[k] points each, one after another; each frame's xyz after the last's [m])
  * to scale in the plane of x and coordinate ay (1: y, 2: z), on the same axes for all
@@ -64,6 +60,10 @@ typedef void (*cli_frame_label)(const void *ctx, int frame, char *buf, size_t si
 int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, const int *counts,
                      int ay, cli_frame_label label, const void *ctx);
 
+/* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] (or
+ * radii[j] at each point, in the same order as xyz, when radii is not NULL) around each of
+ * the lines centerlines, counts[k] points each, stored one after another in xyz [m]; the
+ * tubes in one mesh. */
 int cli_write_surface(const char *dir, const double *xyz, int lines, const int *counts,
                       const double *radii, double radius);
 

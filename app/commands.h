@@ -9,5 +9,6 @@ int bc_cmd_materials(int argc, char **argv);
 int bc_cmd_fit_rheology(int argc, char **argv);
 int bc_cmd_bend(int argc, char **argv);
 int bc_cmd_rod(int argc, char **argv);
+int bc_cmd_design(int argc, char **argv);
 
 #endif

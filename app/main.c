@@ -16,6 +16,7 @@ static const command k_commands[] = {
     {"cast", bc_cmd_cast, "cast an actuator: from a recipe to its cross-section"},
     {"bend", bc_cmd_bend, "inflate an actuator: curvature against pressure"},
     {"rod", bc_cmd_rod, "the actuator as a rod: free bend, blocking force, hanging muscle"},
+    {"design", bc_cmd_design, "program an actuator: from target motions to a casting recipe"},
     {"materials", bc_cmd_materials, "list the built-in elastomers"},
     {"fit-rheology", bc_cmd_fit_rheology, "fit mu0, tau_c, n to a viscosity-time table"},
 };

@@ -86,6 +86,17 @@ typedef struct bc_design {
         } branch[BC_DESIGN_MAX_SEGMENTS];
     } network;
     bc_mold_design mold; ///< its mold (has_mold)
+    /* A goal for the inverse design (its "goal" section; bubblecast design): fingers laid
+     * end to end along a straight sample, each to reach its bend angle at its activation
+     * pressure (program.h):
+     *   "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}, ...]} */
+    int has_goal;
+    struct {
+        int n;
+        struct {
+            double length, angle, pressure; ///< [m], [rad], [Pa]
+        } finger[BC_DESIGN_MAX_SEGMENTS];
+    } goal;
 } bc_design;
 
 bc_design bc_design_default(void);

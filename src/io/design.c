@@ -61,8 +61,8 @@ static const field k_cast_fields[] = {
 };
 #undef CAST
 static const char *const k_cast_other[] = {"profile_points", "bath_steps", NULL};
-static const char *const k_top_keys[] = {"material", "cast",        "mold", "network",
-                                         "$schema",  "description", NULL};
+static const char *const k_top_keys[] = {"material", "cast",    "mold",        "network",
+                                         "goal",     "$schema", "description", NULL};
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
@@ -613,8 +613,8 @@ void bc_design_segment_cast(const bc_design_segment *seg, const bc_cast_def *bas
 /* The "network" section: branches in order, each parent before its children. */
 static int read_network(const cJSON *item, bc_design *d)
 {
-    static const char *const keys[] = {"branches", NULL}, *const bkeys[] = {"length", "parent",
-                                                                            "turn", "roll",
+    static const char *const keys[] = {"branches", NULL}, *const bkeys[] = {"length",    "parent",
+                                                                            "turn",      "roll",
                                                                             "curvature", NULL};
     key_set ks = {NULL, 0, keys}, bk = {NULL, 0, bkeys};
     if (!cJSON_IsObject(item))
@@ -660,8 +660,7 @@ static int read_network(const cJSON *item, bc_design *d)
             (s = read_quantity(path, "roll", "angle", v, &d->network.branch[k].roll)))
             return s;
         if ((v = cJSON_GetObjectItemCaseSensitive(b, "curvature")) &&
-            (s = read_quantity(path, "curvature", "curvature", v,
-                               &d->network.branch[k].curvature)))
+            (s = read_quantity(path, "curvature", "curvature", v, &d->network.branch[k].curvature)))
             return s;
         if (fabs(d->network.branch[k].curvature) * d->network.branch[k].length > 2 * BC_PI)
             return bc_error(BC_ERR_INVALID,
@@ -678,6 +677,57 @@ static int read_network(const cJSON *item, bc_design *d)
     }
     d->network.n = n;
     d->has_network = 1;
+    return BC_OK;
+}
+
+/* The "goal" section: fingers, each with its length, angle and pressure. */
+static int read_goal(const cJSON *item, bc_design *d)
+{
+    static const char *const keys[] = {"fingers", NULL}, *const fkeys[] = {"length", "angle",
+                                                                           "pressure", NULL};
+    key_set ks = {NULL, 0, keys}, fk = {NULL, 0, fkeys};
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "goal: expected an object");
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("goal.", &ks, child->string);
+    }
+    const cJSON *fa = cJSON_GetObjectItemCaseSensitive(item, "fingers");
+    int n = cJSON_IsArray(fa) ? cJSON_GetArraySize(fa) : -1;
+    if (n < 1 || n > BC_DESIGN_MAX_SEGMENTS)
+        return bc_error(BC_ERR_PARSE, "goal.fingers: expected an array of 1 to %d fingers",
+                        BC_DESIGN_MAX_SEGMENTS);
+    int s;
+    for (int k = 0; k < n; k++) {
+        const cJSON *f = cJSON_GetArrayItem(fa, k);
+        char path[64];
+        snprintf(path, sizeof path, "goal.fingers[%d].", k);
+        if (!cJSON_IsObject(f))
+            return bc_error(BC_ERR_PARSE, "goal.fingers[%d]: expected an object", k);
+        cJSON_ArrayForEach(child, f)
+        {
+            if (!key_known(&fk, child->string))
+                return unknown_key(path, &fk, child->string);
+        }
+        if ((s = duplicate_key(path, f)))
+            return s;
+        static const char *const names[3] = {"length", "angle", "pressure"};
+        static const char *const dims[3] = {"length", "angle", "pressure"};
+        double *dst[3] = {&d->goal.finger[k].length, &d->goal.finger[k].angle,
+                          &d->goal.finger[k].pressure};
+        for (int q = 0; q < 3; q++) {
+            const cJSON *v = cJSON_GetObjectItemCaseSensitive(f, names[q]);
+            if (!v)
+                return bc_error(BC_ERR_INVALID, "goal.fingers[%d]: needs \"%s\"", k, names[q]);
+            field fl = {names[q], dims[q], POSITIVE, 0, 0};
+            if ((s = read_field(path, &fl, v, dst[q])))
+                return s;
+        }
+    }
+    d->goal.n = n;
+    d->has_goal = 1;
     return BC_OK;
 }
 
@@ -789,6 +839,9 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     const cJSON *net = cJSON_GetObjectItemCaseSensitive(root, "network");
     if (net && (s = read_network(net, out)))
         goto fail;
+    const cJSON *goal = cJSON_GetObjectItemCaseSensitive(root, "goal");
+    if (goal && (s = read_goal(goal, out)))
+        goto fail;
     const cJSON *mold = cJSON_GetObjectItemCaseSensitive(root, "mold");
     if (mold) {
         if ((s = read_mold(mold, &out->mold)))
@@ -897,6 +950,17 @@ char *bc_design_to_json(const bc_design *d)
     }
     cJSON_AddNumberToObject(c, "profile_points", d->cast.profile_points);
     cJSON_AddNumberToObject(c, "bath_steps", d->cast.bath.steps);
+    if (d->has_goal) {
+        cJSON *go = cJSON_AddObjectToObject(root, "goal");
+        cJSON *fa = cJSON_AddArrayToObject(go, "fingers");
+        for (int k = 0; k < d->goal.n; k++) {
+            cJSON *fo = cJSON_CreateObject();
+            cJSON_AddNumberToObject(fo, "length", d->goal.finger[k].length);
+            cJSON_AddNumberToObject(fo, "angle", d->goal.finger[k].angle);
+            cJSON_AddNumberToObject(fo, "pressure", d->goal.finger[k].pressure);
+            cJSON_AddItemToArray(fa, fo);
+        }
+    }
     if (d->has_network) {
         cJSON *no = cJSON_AddObjectToObject(root, "network");
         cJSON *ba = cJSON_AddArrayToObject(no, "branches");

@@ -1,0 +1,464 @@
+/* bubblecast design: from a goal (fingers that close one after another) to a casting
+ * recipe, the design file the forward commands read back, and a bench recipe. */
+#include "cli.h"
+#include "commands.h"
+
+#include "bubblecast/io.h"
+#include "bubblecast/plot.h"
+#include "bubblecast/program.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.141592653589793
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: bubblecast design [goal.json] [casting options] [--format table|json]\n"
+            "                         [--out DIR]\n\n"
+            "Programs an actuator by its recipe (docs/models/program.md): fingers laid end to\n"
+            "end along one straight sample, each to reach its bend angle at its activation\n"
+            "pressure on one pressure ramp (the paper's Fig. 1c). For each finger: its\n"
+            "natural curvature, its membrane (Eq. 3 inverted), its waiting time (Eq. 2 with the\n"
+            "deposited film's memory, inverted); for the sample: the bubble (the recipe's\n"
+            "drive: capillary number, speed, flow rate or film), its injection, the turns of\n"
+            "each finger's part of the mold, the cure. A target that cannot be met is\n"
+            "reported with the pressures and angles this recipe can reach, and what to change\n"
+            "(exit 1). The goal is the design file's \"goal\" section:\n"
+            "  \"goal\": {\"fingers\": [{\"length\": \"12mm\", \"angle\": \"90deg\", "
+            "\"pressure\": \"35kPa\"}, ...]}\n"
+            "With no file, four 12 mm fingers of VPS-32 (R = 1.6 mm, Ca = 3) to 90 degrees at\n"
+            "35, 40, 45 and 50 kPa (examples/fig1c_fingers.json).\n\n%s"
+            "output:\n"
+            "  --format F          table (default) or json\n"
+            "  --out DIR           design.json (the designed actuator: bubblecast rod\n"
+            "                      --scenario free DIR/design.json simulates it), recipe.md\n"
+            "                      (the bench recipe), program.json, sequence.csv,\n"
+            "                      sequence.png and .svg (every finger's angle against\n"
+            "                      pressure), run.json\n",
+            cli_cast_options_help);
+}
+
+/* The bundled goal: examples/fig1c_fingers.json. */
+static void default_goal(bc_design *d)
+{
+    bc_material_find("VPS-32", &d->cast.material);
+    d->cast.radius = 1.6e-3;
+    d->cast.drive = BC_DRIVE_CA;
+    d->cast.ca = 3;
+    d->cast.inject_time = 60;
+    d->has_cast = 1;
+    d->has_goal = 1;
+    d->goal.n = 4;
+    for (int k = 0; k < 4; k++) {
+        d->goal.finger[k].length = 12e-3;
+        d->goal.finger[k].angle = PI / 2;
+        d->goal.finger[k].pressure = 35e3 + 5e3 * k;
+    }
+}
+
+static cJSON *finger_json(const bc_program_finger *t, const bc_program_finger_recipe *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "from", r->from);
+    cJSON_AddNumberToObject(o, "to", r->to);
+    cJSON_AddNumberToObject(o, "length", t->length);
+    cJSON_AddNumberToObject(o, "angle", t->angle);
+    cJSON_AddNumberToObject(o, "pressure", t->pressure);
+    cJSON_AddNumberToObject(o, "kappa", r->kappa);
+    cJSON_AddNumberToObject(o, "h_f", r->h_f);
+    cJSON_AddBoolToObject(o, "feasible", r->feasible);
+    if (r->feasible)
+        cJSON_AddNumberToObject(o, "wait", r->wait_time);
+    else
+        cJSON_AddNullToObject(o, "wait");
+    cJSON_AddNumberToObject(o, "order", r->order);
+    cJSON_AddNumberToObject(o, "h_f_min", r->h_f_min);
+    cJSON_AddNumberToObject(o, "h_f_max", r->h_f_max);
+    cJSON_AddNumberToObject(o, "pressure_min", r->p_min);
+    cJSON_AddNumberToObject(o, "pressure_max", r->p_max);
+    cJSON_AddNumberToObject(o, "angle_min", r->angle_min);
+    cJSON_AddNumberToObject(o, "angle_max", r->angle_max);
+    cJSON_AddItemToObject(o, "flags", cli_flags_json(r->flags));
+    return o;
+}
+
+typedef struct design_run {
+    bc_program_finger target[BC_PROGRAM_MAX_FINGERS];
+    bc_program_fingers_result res;
+    bc_scaling_law law;
+    double angles[BC_PROGRAM_MAX_FINGERS][BC_PROGRAM_MAX_FINGERS]; ///< [finger][at P_j]
+} design_run;
+
+static cJSON *result_json(const bc_design *d, const design_run *dr)
+{
+    const bc_program_fingers_result *r = &dr->res;
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "goal", "fingers");
+    cJSON_AddStringToObject(j, "model", "scaling");
+    cJSON_AddBoolToObject(j, "feasible", r->feasible);
+    if (!r->feasible)
+        cJSON_AddStringToObject(j, "message", r->message);
+    cJSON_AddStringToObject(j, "material", d->cast.material.name);
+    cJSON_AddNumberToObject(j, "radius", d->cast.radius);
+    cJSON_AddNumberToObject(j, "length", r->length);
+    cJSON *fa = cJSON_AddArrayToObject(j, "fingers");
+    for (int k = 0; k < r->n; k++)
+        cJSON_AddItemToArray(fa, finger_json(&dr->target[k], &r->finger[k]));
+    cJSON *b = cJSON_AddObjectToObject(j, "bubble");
+    cJSON_AddNumberToObject(b, "ca", r->ca);
+    cJSON_AddNumberToObject(b, "speed", r->speed);
+    cJSON_AddNumberToObject(b, "flow_rate", r->flow_rate);
+    cJSON_AddNumberToObject(b, "h_i", r->h_i);
+    cJSON_AddNumberToObject(b, "inject_at", r->inject_time);
+    cJSON_AddNumberToObject(b, "leaves_at", r->injection_end);
+    cJSON_AddNumberToObject(j, "first_turn", r->first_turn);
+    cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
+    /* the predicted angle of every finger at every activation pressure */
+    cJSON *sq = cJSON_AddArrayToObject(j, "sequence");
+    for (int q = 0; q < r->n; q++) {
+        cJSON *row = cJSON_CreateObject();
+        cJSON_AddNumberToObject(row, "pressure", dr->target[q].pressure);
+        double a[BC_PROGRAM_MAX_FINGERS];
+        for (int k = 0; k < r->n; k++)
+            a[k] = dr->angles[k][q];
+        cJSON_AddItemToObject(row, "angles", cJSON_CreateDoubleArray(a, r->n));
+        cJSON_AddItemToArray(sq, row);
+    }
+    return j;
+}
+
+static void print_table(const bc_design *d, const design_run *dr)
+{
+    const bc_program_fingers_result *r = &dr->res;
+    printf("design (fingers, scaling law): %s, R = %.4g mm, %d fingers over %.4g mm\n",
+           d->cast.material.name, d->cast.radius * 1e3, r->n, r->length * 1e3);
+    printf("%7s %9s %9s %9s %11s %10s %10s %6s\n", "finger", "L [mm]", "angle", "P [kPa]",
+           "kappa [1/m]", "h_f [um]", "tau_w [s]", "order");
+    for (int k = 0; k < r->n; k++) {
+        const bc_program_finger_recipe *f = &r->finger[k];
+        char w[32];
+        if (f->feasible)
+            snprintf(w, sizeof w, "%.2f", f->wait_time);
+        else
+            snprintf(w, sizeof w, "-");
+        printf("%7d %9.4g %9.4g %9.4g %11.5g %10.4g %10s %6d\n", k, dr->target[k].length * 1e3,
+               dr->target[k].angle * 180 / PI, dr->target[k].pressure / 1e3, f->kappa, f->h_f * 1e6,
+               w, f->order);
+    }
+    printf("bubble: Ca = %.4g, %.4g mm/s (syringe pump %.4g uL/s), film h_i = %.4g um; injected "
+           "at %.4g s, out of the sample at %.4g s; cure at %.4g s\n",
+           r->ca, r->speed * 1e3, r->flow_rate * 1e9, r->h_i * 1e6, r->inject_time,
+           r->injection_end, r->cure_time);
+    if (!r->feasible)
+        return;
+    printf("predicted angles [deg] at each activation pressure:\n%9s", "P [kPa]");
+    for (int k = 0; k < r->n; k++)
+        printf(" %9s%d", "finger ", k);
+    printf("\n");
+    for (int q = 0; q < r->n; q++) {
+        printf("%9.4g", dr->target[q].pressure / 1e3);
+        for (int k = 0; k < r->n; k++)
+            printf(" %10.4g", dr->angles[k][q] * 180 / PI);
+        printf("\n");
+    }
+}
+
+/* The bench recipe, in Markdown. */
+static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
+{
+    const bc_program_fingers_result *r = &dr->res;
+    const bc_material *m = &d->cast.material;
+    fprintf(f, "# Bench recipe: %d fingers that close one after another\n\n", r->n);
+    fprintf(f,
+            "Material %s (G = %.4g kPa, mu0 = %.4g Pa s, tau_c = %.4g s, n = %.4g). A straight "
+            "tube of radius %.4g mm and length %.4g mm, cut into %d parts that can each be "
+            "turned about the tube's axis:\n\n",
+            m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, m->exponent,
+            d->cast.radius * 1e3, r->length * 1e3, r->n);
+    fprintf(f, "| finger | from [mm] | to [mm] | target | membrane h_f [um] | turn at [s] |\n");
+    fprintf(f, "|---|---|---|---|---|---|\n");
+    for (int k = 0; k < r->n; k++) {
+        const bc_program_finger_recipe *q = &r->finger[k];
+        fprintf(f, "| %d | %.4g | %.4g | %.4g deg at %.4g kPa | %.4g | %.2f |\n", k, q->from * 1e3,
+                q->to * 1e3, dr->target[k].angle * 180 / PI, dr->target[k].pressure / 1e3,
+                q->h_f * 1e6, q->wait_time);
+    }
+    fprintf(f, "\nSteps (times from mixing):\n\n");
+    int step = 1;
+    fprintf(f, "%d. t = 0 s: mix the elastomer. It cures at t = %.4g s.\n", step++, m->cure_time);
+    fprintf(f, "%d. Fill the tube with the melt, all parts aligned, the sample horizontal.\n",
+            step++);
+    fprintf(f,
+            "%d. t = %.4g s: blow the bubble through at %.4g mm/s (syringe pump %.4g uL/s, "
+            "capillary number %.4g): it deposits a film of %.4g um and leaves the far end at "
+            "t = %.4g s.\n",
+            step++, r->inject_time, r->speed * 1e3, r->flow_rate * 1e9, r->ca, r->h_i * 1e6,
+            r->injection_end);
+    int idx[BC_PROGRAM_MAX_FINGERS];
+    for (int k = 0; k < r->n; k++)
+        idx[k] = k;
+    for (int a = 1; a < r->n; a++) /* by time */
+        for (int b = a; b > 0 && r->finger[idx[b]].wait_time < r->finger[idx[b - 1]].wait_time;
+             b--) {
+            int t = idx[b];
+            idx[b] = idx[b - 1];
+            idx[b - 1] = t;
+        }
+    for (int q = 0; q < r->n; q++) {
+        int k = idx[q];
+        fprintf(f,
+                "%d. t = %.2f s: turn finger %d's part by a full turn (360 deg) about the tube's "
+                "axis (its film restarts its final drainage then: membrane %.4g um).\n",
+                step++, r->finger[k].wait_time, k, r->finger[k].h_f * 1e6);
+    }
+    fprintf(f, "%d. t = %.4g s: cured; demold.\n\n", step++, m->cure_time);
+    fprintf(f,
+            "Check: every turn comes after the bubble has left the sample (%.4g s) and before "
+            "the cure (%.4g s): the first at %.2f s, the last at %.2f s.\n\n",
+            r->injection_end, m->cure_time, r->finger[idx[0]].wait_time,
+            r->finger[idx[r->n - 1]].wait_time);
+    fprintf(f, "Predicted, on one pressure ramp (the scaling law, Eq. 3):\n\n| P [kPa] |");
+    for (int k = 0; k < r->n; k++)
+        fprintf(f, " finger %d [deg] |", k);
+    fprintf(f, "\n|---|");
+    for (int k = 0; k < r->n; k++)
+        fprintf(f, "---|");
+    fprintf(f, "\n");
+    for (int q = 0; q < r->n; q++) {
+        fprintf(f, "| %.4g |", dr->target[q].pressure / 1e3);
+        for (int k = 0; k < r->n; k++)
+            fprintf(f, " %.4g |", dr->angles[k][q] * 180 / PI);
+        fprintf(f, "\n");
+    }
+}
+
+/* The designed actuator as a design file: the input's material and cast (tau_w the first
+ * finger's, the injection time resolved), a straight mold whose segments take the other
+ * fingers' waiting times, the goal kept. Read back by bc_design_parse as a check. */
+static cJSON *designed(const bc_design *d, const design_run *dr)
+{
+    const bc_program_fingers_result *r = &dr->res;
+    char *text = bc_design_to_json(d);
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
+    bc_io_free(text);
+    if (!j)
+        return NULL;
+    cJSON_DeleteItemFromObject(j, "description");
+    char desc[256];
+    snprintf(desc, sizeof desc,
+             "%d fingers designed by bubblecast design: %s, R = %.4g mm, %.4g mm in all", r->n,
+             d->cast.material.name, d->cast.radius * 1e3, r->length * 1e3);
+    cJSON_AddStringToObject(j, "description", desc);
+    cJSON *c = cJSON_GetObjectItemCaseSensitive(j, "cast");
+    cJSON_DeleteItemFromObject(c, "wait");
+    cJSON_AddNumberToObject(c, "wait", r->finger[0].wait_time);
+    cJSON_DeleteItemFromObject(c, "inject_at");
+    cJSON_AddNumberToObject(c, "inject_at", r->inject_time);
+    cJSON_DeleteItemFromObject(j, "mold");
+    cJSON *mo = cJSON_AddObjectToObject(j, "mold");
+    double up[3] = {0, 0, 1};
+    cJSON_AddItemToObject(mo, "up", cJSON_CreateDoubleArray(up, 3));
+    cJSON *pa = cJSON_AddArrayToObject(mo, "pieces");
+    cJSON *line = cJSON_CreateObject();
+    cJSON_AddStringToObject(line, "type", "line");
+    cJSON_AddNumberToObject(line, "length", r->length);
+    cJSON_AddItemToArray(pa, line);
+    if (r->n > 1) {
+        cJSON *sa = cJSON_AddArrayToObject(mo, "segments");
+        for (int k = 1; k < r->n; k++) {
+            cJSON *so = cJSON_CreateObject();
+            cJSON_AddNumberToObject(so, "from", r->finger[k].from);
+            cJSON_AddNumberToObject(so, "to", r->finger[k].to);
+            cJSON *sc = cJSON_AddObjectToObject(so, "cast");
+            cJSON_AddNumberToObject(sc, "wait", r->finger[k].wait_time);
+            cJSON_AddItemToArray(sa, so);
+        }
+    }
+    return j;
+}
+
+static int write_sequence(const char *dir, const bc_design *d, const design_run *dr)
+{
+    const bc_program_fingers_result *r = &dr->res;
+    double pmax = 0;
+    for (int k = 0; k < r->n; k++)
+        pmax = fmax(pmax, dr->target[k].pressure);
+    enum { NP = 201 };
+    static double p[NP], a[BC_PROGRAM_MAX_FINGERS][NP];
+    for (int i = 0; i < NP; i++) {
+        p[i] = 1.25 * pmax * i / (NP - 1);
+        for (int k = 0; k < r->n; k++)
+            a[k][i] = i == 0 ? 0
+                             : bc_program_finger_angle(&d->cast, &dr->law, &r->finger[k], p[i]) *
+                                   180 / PI;
+    }
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, "sequence.csv", tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    fprintf(f, "pressure_Pa");
+    for (int k = 0; k < r->n; k++)
+        fprintf(f, ",finger_%d_angle_deg", k);
+    fprintf(f, "\n");
+    for (int i = 0; i < NP; i++) {
+        fprintf(f, "%.10g", p[i]);
+        for (int k = 0; k < r->n; k++)
+            fprintf(f, ",%.10g", a[k][i]);
+        fprintf(f, "\n");
+    }
+    if (cli_file_commit(f, dir, "sequence.csv", tmp))
+        return CLI_FAILED;
+    bc_plot_def pd = bc_plot_def_default();
+    pd.title = "Fingers closing one after another on one pressure ramp";
+    pd.xlabel = "pressure P [kPa]";
+    pd.ylabel = "bend angle [deg]";
+    pd.ymin = 0;
+    pd.ymax = 1.2 * 180;
+    bc_plot *pl = NULL;
+    if (bc_plot_create(&pd, &pl) != BC_OK)
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    static double pk[NP];
+    for (int i = 0; i < NP; i++)
+        pk[i] = p[i] / 1e3;
+    for (int k = 0; k < r->n; k++) {
+        char label[48];
+        snprintf(label, sizeof label, "finger %d", k);
+        int m = 0;
+        while (m < NP && a[k][m] <= pd.ymax)
+            m++;
+        bc_plot_add_colored(pl, pk, a[k], m, label, BC_PLOT_LINE, k);
+        double tx = dr->target[k].pressure / 1e3, ty = dr->target[k].angle * 180 / PI;
+        bc_plot_add_colored(pl, &tx, &ty, 1, NULL, BC_PLOT_MARKERS, k);
+    }
+    int s = cli_save_plot(pl, dir, "sequence");
+    bc_plot_destroy(pl);
+    return s;
+}
+
+static int write_outputs(const char *dir, int argc, char **argv, const bc_design *d,
+                         const design_run *dr, cJSON *result)
+{
+    int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
+    cJSON *des = s == CLI_OK ? designed(d, dr) : NULL;
+    if (s == CLI_OK && !des)
+        s = cli_error(CLI_FAILED, "the designed design file: out of memory");
+    if (s == CLI_OK) {
+        /* the design file must read back */
+        char *text = cJSON_Print(des);
+        bc_design back;
+        if (!text || bc_design_parse(text, "design.json", &back) != BC_OK)
+            s = cli_error(CLI_FAILED, "the designed design file does not read back: %s",
+                          bc_last_error());
+        cJSON_free(text);
+    }
+    if (s == CLI_OK)
+        s = cli_write_json(dir, "design.json", des);
+    cJSON_Delete(des);
+    if (s == CLI_OK)
+        s = cli_write_json(dir, "program.json", result);
+    char tmp[4096];
+    FILE *f = s == CLI_OK ? cli_file_open(dir, "recipe.md", tmp, sizeof tmp) : NULL;
+    if (s == CLI_OK && !f)
+        s = CLI_FAILED;
+    if (f) {
+        write_recipe(f, d, dr);
+        s = cli_file_commit(f, dir, "recipe.md", tmp);
+    }
+    if (s == CLI_OK)
+        s = write_sequence(dir, d, dr);
+    char *input = bc_design_to_json(d);
+    cJSON *in = input ? cJSON_Parse(input) : NULL;
+    bc_io_free(input);
+    return cli_finish_run(dir, argc, argv, s, in, cJSON_CreateObject(), cJSON_Duplicate(result, 1));
+}
+
+int bc_cmd_design(int argc, char **argv)
+{
+    const char *design_path = NULL, *out_dir = NULL;
+    cli_format format = CLI_TABLE;
+    if (cli_help_asked(argc, argv)) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    int s = cli_find_design(argc, argv, "design", NULL, &design_path);
+    if (s)
+        return s;
+    static bc_design design;
+    if ((s = cli_load_design(design_path, &design)))
+        return s;
+    if (!design_path)
+        default_goal(&design);
+    else if (!design.has_goal)
+        return cli_error(CLI_BAD_INPUT,
+                         "design: %s has no \"goal\" section (\"goal\": {\"fingers\": "
+                         "[{\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": "
+                         "\"35kPa\"}, ...]})",
+                         design_path);
+    for (int i = 1; i < argc; i++) {
+        const char *v;
+        bool missing, taken;
+        if (argv[i] == design_path)
+            continue;
+        if ((s = cli_cast_option(argc, argv, &i, &design.cast, &taken)))
+            return s;
+        if (taken)
+            continue;
+        if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--format needs a value (table or json)");
+            if ((s = cli_parse_format(v, &format)))
+                return s;
+            if (format == CLI_CSV)
+                return cli_error(CLI_BAD_INPUT, "--format csv: design writes table or json "
+                                                "(sequence.csv with --out)");
+        } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
+            out_dir = v;
+        } else {
+            return cli_error(CLI_BAD_INPUT,
+                             "design: unknown option '%s' (see bubblecast design --help)", argv[i]);
+        }
+    }
+    static design_run dr;
+    memset(&dr, 0, sizeof dr);
+    dr.law = bc_scaling_law_default();
+    for (int k = 0; k < design.goal.n; k++) {
+        dr.target[k].length = design.goal.finger[k].length;
+        dr.target[k].angle = design.goal.finger[k].angle;
+        dr.target[k].pressure = design.goal.finger[k].pressure;
+    }
+    s = bc_program_fingers(&design.cast, &dr.law, dr.target, design.goal.n, &dr.res);
+    if (s != BC_OK)
+        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
+    for (int k = 0; k < dr.res.n; k++)
+        for (int q = 0; q < dr.res.n; q++)
+            dr.angles[k][q] =
+                dr.res.finger[k].feasible
+                    ? bc_program_finger_angle(&design.cast, &dr.law, &dr.res.finger[k],
+                                              dr.target[q].pressure)
+                    : NAN;
+    cJSON *result = result_json(&design, &dr);
+    if (!dr.res.feasible) {
+        if (format == CLI_JSON)
+            cli_print_json(result);
+        else
+            print_table(&design, &dr);
+        cJSON_Delete(result);
+        return cli_error(CLI_FAILED, "design: infeasible: %s", dr.res.message);
+    }
+    if (out_dir && (s = write_outputs(out_dir, argc, argv, &design, &dr, result))) {
+        cJSON_Delete(result);
+        return s;
+    }
+    if (format == CLI_JSON)
+        cli_print_json(result);
+    else
+        print_table(&design, &dr);
+    cJSON_Delete(result);
+    return CLI_OK;
+}

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# The design command end to end: the four fingers of Fig. 1c designed, their design file
+# simulated by the rod command (the round trip: at each activation pressure the sample's tip
+# is where the predicted angles put it), the bench recipe and the files, an infeasible
+# target (exit 1, what to change, nothing written), bad input.
+set -u
+cli="$1"
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+printf 'leak:libfontconfig\n' > "$tmp/lsan.supp"
+export LSAN_OPTIONS="suppressions=$tmp/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+passed=0 failed=0
+ok() { passed=$((passed + 1)); echo "ok   $1" >&2; }
+bad() { failed=$((failed + 1)); echo "FAIL $1" >&2; }
+check() {
+  local name=$1 code=$2; shift 2
+  if $py - "$@" > "$tmp/pyout" 2>&1 <<PY
+import json, math, os, sys
+j = json.load(open(sys.argv[1]))
+$code
+PY
+  then ok "$name"; else bad "$name: $(tail -3 "$tmp/pyout")"; fi
+}
+expect_fail() {
+  local name=$1 code=$2 pattern=$3; shift 4
+  "$cli" "$@" > "$tmp/out" 2> "$tmp/err"; local rc=$?
+  if [ $rc -eq "$code" ] && grep -q -- "$pattern" "$tmp/err" && [ ! -s "$tmp/out" ]; then ok "$name"
+  else bad "$name (exit $rc, stderr: $(cat "$tmp/err"))"; fi
+}
+ex=$(cd "$(dirname "$0")/../examples" && pwd)
+
+if "$cli" design "$ex/fig1c_fingers.json" --out "$tmp/d" --format json > "$tmp/d.json" 2> "$tmp/err"; then ok "design: the four fingers"; else bad "design: $(cat "$tmp/err")"; fi
+check "design: the targets, the order, the recipe's files" '
+d = sys.argv[2]
+f = j["fingers"]
+assert j["feasible"] and len(f) == 4
+for k in range(4):
+    assert f[k]["order"] == k and abs(f[k]["angle"] - math.pi / 2) < 1e-15
+    assert j["sequence"][k]["angles"][k] == f[k]["angle"] or abs(j["sequence"][k]["angles"][k] / f[k]["angle"] - 1) < 1e-12
+    assert j["bubble"]["leaves_at"] < f[k]["wait"] < j["cure_time"]
+assert all(f[k]["wait"] < f[k + 1]["wait"] for k in range(3))
+for name in ("design.json", "recipe.md", "program.json", "sequence.csv", "sequence.png", "sequence.svg", "run.json"):
+    assert os.path.getsize(os.path.join(d, name)) > 0, name
+r = open(os.path.join(d, "recipe.md")).read()
+assert "blow the bubble through at 7.73 mm/s" in r and r.count("full turn (360 deg)") == 4
+rows = open(os.path.join(d, "sequence.csv")).read().split()
+assert rows[0] == "pressure_Pa,finger_0_angle_deg,finger_1_angle_deg,finger_2_angle_deg,finger_3_angle_deg" and len(rows) == 202' "$tmp/d.json" "$tmp/d"
+# the round trip: the rod command reads the designed file (each finger a mold segment with
+# its waiting time, cast forward, its curvature by the scaling law) and bends it at each
+# activation pressure; the tip against the arcs of the predicted angles (the cell means at
+# the fingers' joints: 2.2e-8, 2.6e-9, 3.3e-10 m at 100, 200, 400 nodes, order 3)
+for k in 0 1 2 3; do
+  p=$((35 + 5 * k))
+  if "$cli" rod --scenario free "$tmp/d/design.json" --pressure "${p}kPa" --nodes 200 --format json > "$tmp/r$k.json" 2> "$tmp/err"; then ok "round trip: the rod at $p kPa"; else bad "round trip at $p kPa: $(cat "$tmp/err")"; fi
+  check "round trip: at $p kPa the tip is where the predicted angles put it" "
+k = $k
+s = json.load(open(sys.argv[2]))
+ang = j['sequence'][k]['angles']
+x = z = th = 0.0
+for a, f in zip(ang, j['fingers']):
+    kap = a / f['length']
+    x += (math.sin(th + a) - math.sin(th)) / kap
+    z -= (math.cos(th) - math.cos(th + a)) / kap
+    th += a
+t = s['tip'][-1]
+err = math.hypot(t[0] - x, abs(t[2]) - abs(z))
+assert err < 1e-8, (t, x, z, err)
+print(err)" "$tmp/d.json" "$tmp/r$k.json"
+done
+# the designed file keeps the goal: designing it again gives the same recipe
+if "$cli" design "$tmp/d/design.json" --format json > "$tmp/d2.json" 2> "$tmp/err"; then ok "design: its own design file designs again"; else bad "design again: $(cat "$tmp/err")"; fi
+check "design: the same recipe from the designed file" '
+b = json.load(open(sys.argv[2]))
+assert [f["wait"] for f in b["fingers"]] == [f["wait"] for f in j["fingers"]]' "$tmp/d.json" "$tmp/d2.json"
+# no file: the bundled goal, the same as the example
+if "$cli" design --format json > "$tmp/d0.json" 2> "$tmp/err"; then ok "design: no file"; else bad "design: no file: $(cat "$tmp/err")"; fi
+check "design: no file is the example" '
+b = json.load(open(sys.argv[2]))
+assert b["fingers"] == j["fingers"]' "$tmp/d.json" "$tmp/d0.json"
+
+# infeasible: 90 degrees at 20 kPa needs a membrane thinner than the melt drains to
+printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"
+"$cli" design "$tmp/thin.json" --out "$tmp/thin" > "$tmp/out" 2> "$tmp/err"; rc=$?
+if [ $rc -eq 1 ] && grep -q "infeasible: finger 0: 90 deg at 20 kPa needs a membrane of" "$tmp/err" && grep -q "raise the pressure" "$tmp/err" && [ ! -e "$tmp/thin" ] && grep -q "finger" "$tmp/out"; then ok "design: an infeasible target says what to change, writes nothing"
+else bad "design: infeasible (exit $rc): $(cat "$tmp/err")"; fi
+expect_fail "design: a file without a goal" 2 "has no \"goal\" section" -- design "$ex/two_recipes.json"
+printf '{"goal": {"fingers": [{"length": "12mm", "angle": "90deg"}]}}' > "$tmp/nop.json"
+expect_fail "design: a finger without its pressure" 2 "goal.fingers\[0\]: needs \"pressure\"" -- design "$tmp/nop.json"
+printf '{"goal": {"fingers": [{"length": "12mm", "angel": "90deg", "pressure": "20kPa"}]}}' > "$tmp/typo.json"
+expect_fail "design: a typo named" 2 "angel" -- design "$tmp/typo.json"
+expect_fail "design: csv refused" 2 "design writes table or json" -- design --format csv
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

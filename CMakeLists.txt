@@ -28,6 +28,8 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+# Threads across Monte Carlo samples (src/program/uncertainty.c).
+find_package(OpenMP REQUIRED COMPONENTS C)
 # SuiteSparse ships no .pc file on Debian 12: headers in include/suitesparse.
 find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
@@ -35,7 +37,7 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(LDL_LIBRARY ldl REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
-set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE
+set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
     ${SUITESPARSECONFIG_LIBRARY} m)
 

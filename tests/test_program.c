@@ -141,6 +141,79 @@ static void test_infeasible(void)
     CHECK(r.feasible);
 }
 
+/* Monte Carlo: no scatter gives the design back in every sample; one seed gives the same
+ * bits on one thread and on two; a small scatter of the turns' times alone gives each
+ * membrane the standard deviation of the linearised drainage, dh_f/dtau_w sigma with
+ * dh_f/dtau_w = h_f^3 rho g / (3 R mu(tau_w)) (from 1/h^2 = 1/h_i^2 + 2 rho g J / (3 R),
+ * dJ/dtau_w = -1/mu); and two fingers of one shape close in order exactly when their drawn
+ * turns keep their order, with probability Phi(dtau / (sigma sqrt 2)). */
+static void test_monte_carlo(void)
+{
+    bc_cast_def b = base();
+    bc_scaling_law law = bc_scaling_law_default();
+    static bc_program_fingers_result r;
+    static const bc_program_finger f4[4] = {
+        {12e-3, PI / 2, 35e3}, {12e-3, PI / 2, 40e3}, {12e-3, PI / 2, 45e3}, {12e-3, PI / 2, 50e3}};
+    CHECK_OK(bc_program_fingers(&b, &law, f4, 4, &r));
+    bc_program_scatter none;
+    memset(&none, 0, sizeof none);
+    static bc_program_mc_result m, m1, m2;
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &none, 1000, 7, 2, &m, NULL));
+    CHECK(m.castable == 1000 && m.in_order == 1);
+    for (int k = 0; k < 4; k++) {
+        CHECK_REL(m.h_f[k].q025, r.finger[k].h_f, 1e-12);
+        CHECK_REL(m.h_f[k].q975, r.finger[k].h_f, 1e-12);
+        CHECK_REL(m.pressure[k].q500, f4[k].pressure, 1e-12);
+    }
+    /* the same bits on one thread and on two */
+    bc_program_scatter sc = bc_program_scatter_default();
+    static double s1[4 * 20000], s2[4 * 20000];
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sc, 20000, 42, 1, &m1, s1));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sc, 20000, 42, 2, &m2, s2));
+    CHECK(memcmp(s1, s2, sizeof s1) == 0);
+    CHECK(memcmp(m1.h_f, m2.h_f, sizeof m1.h_f) == 0 &&
+          memcmp(m1.pressure, m2.pressure, sizeof m1.pressure) == 0 && m1.in_order == m2.in_order &&
+          m1.castable == m2.castable);
+    fprintf(stderr,
+            "  the default scatter, 20000 samples: %d castable, in order %.4f; finger 0 "
+            "activates at %.2f [%.2f, %.2f] kPa, finger 3 at %.2f [%.2f, %.2f] kPa; identical "
+            "bits on 1 and 2 threads\n",
+            m1.castable, m1.in_order, m1.pressure[0].q500 / 1e3, m1.pressure[0].q025 / 1e3,
+            m1.pressure[0].q975 / 1e3, m1.pressure[3].q500 / 1e3, m1.pressure[3].q025 / 1e3,
+            m1.pressure[3].q975 / 1e3);
+    /* the turns' times alone, sigma = 0.5 s: the linearised drainage */
+    bc_program_scatter st = none;
+    st.timing = 0.5;
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &st, 100000, 3, 0, &m, NULL));
+    for (int k = 0; k < 4; k++) {
+        double h = r.finger[k].h_f, mu = bc_material_viscosity(&b.material, r.finger[k].wait_time);
+        double lin = h * h * h * b.material.density * b.gravity / (3 * b.radius * mu) * 0.5;
+        fprintf(stderr,
+                "  turns scattered by 0.5 s: finger %d's membrane sd %.5f um, linearised "
+                "drainage %.5f um (rel %.1e)\n",
+                k, m.h_f[k].sd * 1e6, lin * 1e6, m.h_f[k].sd / lin - 1);
+        CHECK_REL(m.h_f[k].sd, lin, 1e-2);
+    }
+    /* two fingers of one shape: in order iff e0 - e1 < dtau */
+    bc_program_finger f2[2] = {{12e-3, PI / 2, 45e3}, {12e-3, PI / 2, 50e3}};
+    CHECK_OK(bc_program_fingers(&b, &law, f2, 2, &r));
+    double dtau = r.finger[1].wait_time - r.finger[0].wait_time;
+    st.timing = dtau / (sqrt(2.0) * 1.5);
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f2, &r, &st, 100000, 11, 0, &m, NULL));
+    double phi = 0.5 * erfc(-1.5 / sqrt(2.0)), se = sqrt(phi * (1 - phi) / m.castable);
+    fprintf(stderr,
+            "  two fingers, turns %.2f s apart, scattered by %.2f s: in order %.4f, "
+            "Phi(1.5) = %.4f (binomial sd %.4f), %d of %d castable\n",
+            dtau, st.timing, m.in_order, phi, se, m.castable, m.samples);
+    CHECK(m.castable == m.samples);
+    CHECK(fabs(m.in_order - phi) < 4 * se);
+    CHECK_STATUS(bc_program_fingers_mc(&b, &law, f2, &r, &st, 0, 1, 0, &m, NULL), BC_ERR_INVALID);
+    CHECK_MESSAGE("samples = 0");
+    st.timing = -1;
+    CHECK_STATUS(bc_program_fingers_mc(&b, &law, f2, &r, &st, 10, 1, 0, &m, NULL), BC_ERR_INVALID);
+    CHECK_MESSAGE("scatter timing = -1 s");
+}
+
 static void test_bad_input(void)
 {
     bc_cast_def b = base();
@@ -160,6 +233,7 @@ int main(void)
 {
     RUN(test_round_trip);
     RUN(test_infeasible);
+    RUN(test_monte_carlo);
     RUN(test_bad_input);
     return test_summary();
 }

@@ -84,6 +84,54 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
 double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *law,
                                const bc_program_finger_recipe *finger, double pressure);
 
+/* ---- Uncertainty: the casting's scatter by Monte Carlo.
+ * Each sample draws the material's mu0, tau_c, n and G, the tube's radius, the bubble's speed
+ * (its capillary number, Ca ~ U) and every turn's time around the recipe's values, and casts
+ * and inflates the designed fingers forward: the film h_i (Eq. 1), each finger's membrane
+ * (the drainage from its drawn turn to the drawn cure, with h_i's memory), and the pressure
+ * at which it reaches its target angle (the scaling law). A sample whose turn falls after
+ * its cure, or whose film is thinner than the membrane it would drain to, is not castable:
+ * counted apart. The draws of sample s come from a generator seeded by a hash of (seed, s),
+ * so the results do not depend on the number of threads (OpenMP across samples), and the
+ * statistics are taken over the samples in their order. */
+typedef struct bc_program_scatter {
+    double mu0;           ///< relative standard deviation of mu0 [-], typ. 0.1
+    double cure_time;     ///< standard deviation of tau_c [s], typ. 20
+    double exponent;      ///< of n [-], typ. 0.1
+    double shear_modulus; ///< relative, of G [-], typ. 0.05
+    double radius;        ///< of R [m], typ. 2e-5
+    double timing;        ///< of each turn's time [s], typ. 3
+    double speed;         ///< relative, of the bubble's speed [-], typ. 0.1
+    int uniform;          ///< 0: normal draws; 1: uniform on +-sqrt(3) sd (the same sd)
+} bc_program_scatter;
+
+bc_program_scatter bc_program_scatter_default(void);
+
+/* A band: mean, standard deviation and the 2.5, 50 and 97.5% quantiles. */
+typedef struct bc_program_band {
+    double mean, sd, q025, q500, q975;
+} bc_program_band;
+
+typedef struct bc_program_mc_result {
+    int samples;                                      ///< drawn
+    int castable;                                     ///< of them, castable
+    bc_program_band h_f[BC_PROGRAM_MAX_FINGERS];      ///< each finger's membrane [m]
+    bc_program_band pressure[BC_PROGRAM_MAX_FINGERS]; ///< each finger's activation [Pa]
+    bc_program_band h_i;                              ///< the deposited film [m]
+    double in_order; ///< the fraction of castable samples whose fingers reach their targets
+                     ///< in the designed order (by increasing activation pressure)
+    int threads;     ///< used
+    double time_s;   ///< wall-clock
+} bc_program_mc_result;
+
+/* Monte Carlo of the designed fingers (design from bc_program_fingers, feasible) under the
+ * scatter: samples 1 to 10^7, threads 0 for OpenMP's default. h_f_samples (may be NULL) gets
+ * samples x n membranes, sample-major (NaN for a sample that is not castable). */
+int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
+                          const bc_program_finger *targets, const bc_program_fingers_result *design,
+                          const bc_program_scatter *scatter, int samples, unsigned long seed,
+                          int threads, bc_program_mc_result *out, double *h_f_samples);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,219 @@
+/* The casting's scatter propagated by Monte Carlo (program.h, "Uncertainty").
+ *
+ * Every sample is independent: its draws come from GSL's taus2 generator seeded by a
+ * splitmix64 hash of (seed, sample index), so a sample's values do not depend on which
+ * thread draws it or when; the per-sample results go to arrays indexed by sample and the
+ * statistics are taken afterwards, in sample order, by one thread. The same seed gives the
+ * same bits with any number of threads. */
+#include "bubblecast/program.h"
+
+#include "bubblecast/material.h"
+#include "core/core.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <omp.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+bc_program_scatter bc_program_scatter_default(void)
+{
+    bc_program_scatter s = {0.1, 20, 0.1, 0.05, 2e-5, 3, 0.1, 0};
+    return s;
+}
+
+/* splitmix64's finaliser (Steele, Lea & Flood 2014): a bijective mix of 64 bits. */
+static uint64_t mix64(uint64_t z)
+{
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+static double draw(gsl_rng *r, double sd, int uniform)
+{
+    if (!(sd > 0))
+        return 0;
+    return uniform ? gsl_ran_flat(r, -sqrt(3.0) * sd, sqrt(3.0) * sd)
+                   : gsl_ran_gaussian_ziggurat(r, sd);
+}
+
+typedef struct mc_sample {
+    double h_i;
+    int castable, in_order;
+} mc_sample;
+
+/* One sample: the fingers cast and inflated forward with its draws. */
+static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *law,
+                       const bc_program_finger *t, const bc_program_fingers_result *d,
+                       const bc_program_scatter *sc, double *hf, double *pk, mc_sample *out)
+{
+    int n = d->n, u = sc->uniform;
+    bc_material m = b->material;
+    m.mu0 *= 1 + draw(g, sc->mu0, u);
+    m.cure_time += draw(g, sc->cure_time, u);
+    m.exponent += draw(g, sc->exponent, u);
+    double G = m.shear_modulus * (1 + draw(g, sc->shear_modulus, u));
+    double R = b->radius + draw(g, sc->radius, u);
+    double ca = d->ca * (1 + draw(g, sc->speed, u));
+    double tw[BC_PROGRAM_MAX_FINGERS];
+    for (int k = 0; k < n; k++)
+        tw[k] = d->finger[k].wait_time + draw(g, sc->timing, u);
+    out->castable = 0;
+    out->in_order = 0;
+    out->h_i = NAN;
+    for (int k = 0; k < n; k++)
+        hf[k] = pk[k] = NAN;
+    if (!(m.mu0 > 0 && m.cure_time > 0 && m.exponent >= 0 && G > 0 && R > 0 && ca > 0))
+        return;
+    double h_i = bc_cast_film_thickness(R, ca, b->beta);
+    if (!(h_i > 0))
+        return;
+    out->h_i = h_i;
+    for (int k = 0; k < n; k++) {
+        if (!(tw[k] >= d->inject_time && tw[k] < m.cure_time))
+            return;
+        double J = bc_material_fluidity_integral(&m, tw[k], m.cure_time);
+        double h = bc_cast_apex_thickness(R, m.density, b->gravity, J, h_i), p;
+        if (!(h > 0 && h < h_i) ||
+            bc_scaling_pressure(law, t[k].angle / t[k].length, R, G, h, &p, NULL) != BC_OK) {
+            bc_clear_error();
+            return;
+        }
+        hf[k] = h;
+        pk[k] = p;
+    }
+    out->castable = 1;
+    int ok = 1;
+    for (int j = 0; j < n && ok; j++)
+        for (int k = 0; k < n && ok; k++)
+            if (d->finger[j].order < d->finger[k].order && !(pk[j] < pk[k]))
+                ok = 0;
+    out->in_order = ok;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The band of v[0..count) (taken in order; sorted in place afterwards). */
+static bc_program_band band(double *v, int count)
+{
+    bc_program_band b = {NAN, NAN, NAN, NAN, NAN};
+    if (count < 1)
+        return b;
+    double s = 0, ss = 0;
+    for (int i = 0; i < count; i++)
+        s += v[i];
+    b.mean = s / count;
+    for (int i = 0; i < count; i++)
+        ss += (v[i] - b.mean) * (v[i] - b.mean);
+    b.sd = count > 1 ? sqrt(ss / (count - 1)) : 0;
+    qsort(v, (size_t)count, sizeof *v, cmp_double);
+    double q[3] = {0.025, 0.5, 0.975}, *dst[3] = {&b.q025, &b.q500, &b.q975};
+    for (int i = 0; i < 3; i++) {
+        double x = q[i] * (count - 1);
+        int lo = (int)floor(x), hi = lo + 1 < count ? lo + 1 : lo;
+        *dst[i] = v[lo] + (x - lo) * (v[hi] - v[lo]);
+    }
+    return b;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
+                          const bc_program_finger *targets, const bc_program_fingers_result *d,
+                          const bc_program_scatter *sc, int samples, unsigned long seed,
+                          int threads, bc_program_mc_result *out, double *h_f_samples)
+{
+    if (!base || !law || !targets || !d || !sc || !out)
+        return bc_error(BC_ERR_INVALID, "program Monte Carlo: NULL argument");
+    memset(out, 0, sizeof *out);
+    if (!d->feasible || d->n < 1)
+        return bc_error(BC_ERR_INVALID, "program Monte Carlo: the design is not feasible");
+    if (samples < 1 || samples > 10000000)
+        return bc_error(BC_ERR_INVALID, "program Monte Carlo: samples = %d: must be 1 to 10^7",
+                        samples);
+    if (threads < 0 || threads > 1024)
+        return bc_error(BC_ERR_INVALID, "program Monte Carlo: threads = %d: must be 0 to 1024",
+                        threads);
+    const double *sd[7] = {&sc->mu0,    &sc->cure_time, &sc->exponent, &sc->shear_modulus,
+                           &sc->radius, &sc->timing,    &sc->speed};
+    static const char *const names[7] = {
+        "scatter mu0",    "scatter cure_time", "scatter exponent", "scatter shear_modulus",
+        "scatter radius", "scatter timing",    "scatter speed"};
+    static const char *const units[7] = {"", "s", "", "", "m", "s", ""};
+    int s;
+    for (int i = 0; i < 7; i++)
+        if ((s = bc_check_range(names[i], *sd[i], units[i], 0, false, i == 4 ? 1e-3 : 1e4, false)))
+            return s;
+    int n = d->n;
+    size_t ns = (size_t)samples * (size_t)n;
+    double *hf = bc_malloc(sizeof(double) * ns), *pk = bc_malloc(sizeof(double) * ns);
+    mc_sample *ms = bc_malloc(sizeof(mc_sample) * (size_t)samples);
+    double *buf = bc_malloc(sizeof(double) * (size_t)samples);
+    if (!hf || !pk || !ms || !buf) {
+        bc_free(hf), bc_free(pk), bc_free(ms), bc_free(buf);
+        return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for %d samples", samples);
+    }
+    double t0 = now();
+    int nt = threads > 0 ? threads : omp_get_max_threads(), failed = 0;
+#pragma omp parallel num_threads(nt) reduction(| : failed)
+    {
+        gsl_rng *g = gsl_rng_alloc(gsl_rng_taus2);
+        if (!g)
+            failed = 1;
+#pragma omp for schedule(static)
+        for (int i = 0; i < samples; i++) {
+            if (!g)
+                continue;
+            gsl_rng_set(g, (unsigned long)mix64(mix64((uint64_t)seed) ^ (uint64_t)i));
+            one_sample(g, base, law, targets, d, sc, hf + (size_t)i * (size_t)n,
+                       pk + (size_t)i * (size_t)n, &ms[i]);
+        }
+        gsl_rng_free(g);
+    }
+    if (failed) {
+        bc_free(hf), bc_free(pk), bc_free(ms), bc_free(buf);
+        return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for a generator");
+    }
+    out->samples = samples;
+    out->threads = nt;
+    int c = 0, ord = 0;
+    for (int i = 0; i < samples; i++)
+        if (ms[i].castable) {
+            buf[c++] = ms[i].h_i;
+            ord += ms[i].in_order;
+        }
+    out->castable = c;
+    out->in_order = c > 0 ? (double)ord / c : NAN;
+    out->h_i = band(buf, c);
+    for (int k = 0; k < n; k++) {
+        int m = 0;
+        for (int i = 0; i < samples; i++)
+            if (ms[i].castable)
+                buf[m++] = hf[(size_t)i * (size_t)n + (size_t)k];
+        out->h_f[k] = band(buf, m);
+        m = 0;
+        for (int i = 0; i < samples; i++)
+            if (ms[i].castable)
+                buf[m++] = pk[(size_t)i * (size_t)n + (size_t)k];
+        out->pressure[k] = band(buf, m);
+    }
+    if (h_f_samples)
+        memcpy(h_f_samples, hf, sizeof(double) * ns);
+    bc_free(hf), bc_free(pk), bc_free(ms), bc_free(buf);
+    out->time_s = now() - t0;
+    return BC_OK;
+}

@@ -12,6 +12,7 @@
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
+#include <gsl/gsl_statistics_double.h>
 #include <math.h>
 #include <omp.h>
 #include <stdint.h>
@@ -96,31 +97,23 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
     out->in_order = ok;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* The band of v[0..count) (taken in order; sorted in place afterwards). */
+/* The band of v[0..count) (reordered in place): the mean and standard deviation, and the
+ * quantiles between the order statistics around q (count - 1), by GSL's selection (linear
+ * time: a sort would cost more than the samples themselves). */
 static bc_program_band band(double *v, int count)
 {
     bc_program_band b = {NAN, NAN, NAN, NAN, NAN};
     if (count < 1)
         return b;
-    double s = 0, ss = 0;
-    for (int i = 0; i < count; i++)
-        s += v[i];
-    b.mean = s / count;
-    for (int i = 0; i < count; i++)
-        ss += (v[i] - b.mean) * (v[i] - b.mean);
-    b.sd = count > 1 ? sqrt(ss / (count - 1)) : 0;
-    qsort(v, (size_t)count, sizeof *v, cmp_double);
+    b.mean = gsl_stats_mean(v, 1, (size_t)count);
+    b.sd = count > 1 ? gsl_stats_sd_m(v, 1, (size_t)count, b.mean) : 0;
     double q[3] = {0.025, 0.5, 0.975}, *dst[3] = {&b.q025, &b.q500, &b.q975};
     for (int i = 0; i < 3; i++) {
         double x = q[i] * (count - 1);
-        int lo = (int)floor(x), hi = lo + 1 < count ? lo + 1 : lo;
-        *dst[i] = v[lo] + (x - lo) * (v[hi] - v[lo]);
+        size_t lo = (size_t)floor(x), hi = lo + 1 < (size_t)count ? lo + 1 : lo;
+        double a = gsl_stats_select(v, 1, (size_t)count, lo);
+        double c = hi == lo ? a : gsl_stats_select(v, 1, (size_t)count, hi);
+        *dst[i] = a + (x - (double)lo) * (c - a);
     }
     return b;
 }

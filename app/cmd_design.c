@@ -32,13 +32,19 @@ static void usage(FILE *out)
             "\"pressure\": \"35kPa\"}, ...]}\n"
             "With no file, four 12 mm fingers of VPS-32 (R = 1.6 mm, Ca = 3) to 90 degrees at\n"
             "35, 40, 45 and 50 kPa (examples/fig1c_fingers.json).\n\n%s"
+            "uncertainty (a Monte Carlo of the designed recipe, the goal's \"uncertainty\"):\n"
+            "  --samples N         draws (default the goal's, else 10000 when asked for)\n"
+            "  --seed S            of the draws (default the goal's, else 1)\n"
+            "  --threads T         OpenMP threads (default all; the results do not depend on\n"
+            "                      it)\n"
             "output:\n"
             "  --format F          table (default) or json\n"
             "  --out DIR           design.json (the designed actuator: bubblecast rod\n"
             "                      --scenario free DIR/design.json simulates it), recipe.md\n"
             "                      (the bench recipe), program.json, sequence.csv,\n"
             "                      sequence.png and .svg (every finger's angle against\n"
-            "                      pressure), run.json\n",
+            "                      pressure), membrane_band.png and .svg (the membranes along\n"
+            "                      the sample with their 95%% band, with --samples), run.json\n",
             cli_cast_options_help);
 }
 
@@ -90,8 +96,23 @@ typedef struct design_run {
     bc_program_finger target[BC_PROGRAM_MAX_FINGERS];
     bc_program_fingers_result res;
     bc_scaling_law law;
+    int mc_on;
+    bc_program_scatter scatter;
+    int samples, seed, threads;
+    bc_program_mc_result mc;
     double angles[BC_PROGRAM_MAX_FINGERS][BC_PROGRAM_MAX_FINGERS]; ///< [finger][at P_j]
 } design_run;
+
+static cJSON *band_json(const bc_program_band *b)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "mean", b->mean);
+    cJSON_AddNumberToObject(o, "sd", b->sd);
+    cJSON_AddNumberToObject(o, "q025", b->q025);
+    cJSON_AddNumberToObject(o, "median", b->q500);
+    cJSON_AddNumberToObject(o, "q975", b->q975);
+    return o;
+}
 
 static cJSON *result_json(const bc_design *d, const design_run *dr)
 {
@@ -117,6 +138,32 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
     cJSON_AddNumberToObject(b, "leaves_at", r->injection_end);
     cJSON_AddNumberToObject(j, "first_turn", r->first_turn);
     cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
+    if (dr->mc_on) {
+        const bc_program_mc_result *m = &dr->mc;
+        cJSON *u = cJSON_AddObjectToObject(j, "uncertainty");
+        const bc_program_scatter *sc = &dr->scatter;
+        cJSON *so = cJSON_AddObjectToObject(u, "scatter");
+        cJSON_AddNumberToObject(so, "mu0", sc->mu0);
+        cJSON_AddNumberToObject(so, "cure_time", sc->cure_time);
+        cJSON_AddNumberToObject(so, "exponent", sc->exponent);
+        cJSON_AddNumberToObject(so, "shear_modulus", sc->shear_modulus);
+        cJSON_AddNumberToObject(so, "radius", sc->radius);
+        cJSON_AddNumberToObject(so, "timing", sc->timing);
+        cJSON_AddNumberToObject(so, "speed", sc->speed);
+        cJSON_AddStringToObject(so, "distribution", sc->uniform ? "uniform" : "normal");
+        cJSON_AddNumberToObject(u, "samples", m->samples);
+        cJSON_AddNumberToObject(u, "seed", dr->seed);
+        cJSON_AddNumberToObject(u, "castable", m->castable);
+        cJSON_AddNumberToObject(u, "in_order", m->in_order);
+        cJSON_AddItemToObject(u, "h_i", band_json(&m->h_i));
+        cJSON *ua = cJSON_AddArrayToObject(u, "fingers");
+        for (int k = 0; k < r->n; k++) {
+            cJSON *fo = cJSON_CreateObject();
+            cJSON_AddItemToObject(fo, "h_f", band_json(&m->h_f[k]));
+            cJSON_AddItemToObject(fo, "pressure", band_json(&m->pressure[k]));
+            cJSON_AddItemToArray(ua, fo);
+        }
+    }
     /* the predicted angle of every finger at every activation pressure */
     cJSON *sq = cJSON_AddArrayToObject(j, "sequence");
     for (int q = 0; q < r->n; q++) {
@@ -155,6 +202,18 @@ static void print_table(const bc_design *d, const design_run *dr)
            r->injection_end, r->cure_time);
     if (!r->feasible)
         return;
+    if (dr->mc_on) {
+        const bc_program_mc_result *m = &dr->mc;
+        printf("scatter (%d samples, seed %d, %s): %d castable; the fingers close in order in "
+               "%.2f%% of them\n",
+               m->samples, dr->seed, dr->scatter.uniform ? "uniform" : "normal", m->castable,
+               100 * m->in_order);
+        for (int k = 0; k < r->n; k++)
+            printf("  finger %d: h_f %.4g um [%.4g, %.4g], activates at %.4g kPa [%.4g, %.4g] "
+                   "(median [95%%])\n",
+                   k, m->h_f[k].q500 * 1e6, m->h_f[k].q025 * 1e6, m->h_f[k].q975 * 1e6,
+                   m->pressure[k].q500 / 1e3, m->pressure[k].q025 / 1e3, m->pressure[k].q975 / 1e3);
+    }
     printf("predicted angles [deg] at each activation pressure:\n%9s", "P [kPa]");
     for (int k = 0; k < r->n; k++)
         printf(" %9s%d", "finger ", k);
@@ -221,6 +280,24 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
             "the cure (%.4g s): the first at %.2f s, the last at %.2f s.\n\n",
             r->injection_end, m->cure_time, r->finger[idx[0]].wait_time,
             r->finger[idx[r->n - 1]].wait_time);
+    if (dr->mc_on) {
+        const bc_program_mc_result *mc = &dr->mc;
+        const bc_program_scatter *sc = &dr->scatter;
+        fprintf(f,
+                "Scatter (%s, standard deviations: mu0 %.3g%%, tau_c %.3g s, n %.3g, G %.3g%%, "
+                "R %.3g um, each turn %.3g s, the bubble's speed %.3g%%), %d samples: the "
+                "fingers close in the designed order in %.2f%% of the %d castable ones.\n\n",
+                sc->uniform ? "uniform" : "normal", 100 * sc->mu0, sc->cure_time, sc->exponent,
+                100 * sc->shear_modulus, sc->radius * 1e6, sc->timing, 100 * sc->speed, mc->samples,
+                100 * mc->in_order, mc->castable);
+        fprintf(f, "| finger | h_f [um], median [95%%] | activates at [kPa], median [95%%] |\n"
+                   "|---|---|---|\n");
+        for (int k = 0; k < r->n; k++)
+            fprintf(f, "| %d | %.4g [%.4g, %.4g] | %.4g [%.4g, %.4g] |\n", k, mc->h_f[k].q500 * 1e6,
+                    mc->h_f[k].q025 * 1e6, mc->h_f[k].q975 * 1e6, mc->pressure[k].q500 / 1e3,
+                    mc->pressure[k].q025 / 1e3, mc->pressure[k].q975 / 1e3);
+        fprintf(f, "\n");
+    }
     fprintf(f, "Predicted, on one pressure ramp (the scaling law, Eq. 3):\n\n| P [kPa] |");
     for (int k = 0; k < r->n; k++)
         fprintf(f, " finger %d [deg] |", k);
@@ -339,6 +416,37 @@ static int write_sequence(const char *dir, const bc_design *d, const design_run 
     return s;
 }
 
+/* The membranes along the sample, as the paper's Fig. 2d shows h_f along a cast sample:
+ * each finger's designed value, the Monte Carlo's median and its 95% band. */
+static int write_band(const char *dir, const design_run *dr)
+{
+    const bc_program_fingers_result *r = &dr->res;
+    int n = r->n, np = 2 * n;
+    double x[2 * BC_PROGRAM_MAX_FINGERS], y[4][2 * BC_PROGRAM_MAX_FINGERS];
+    for (int k = 0; k < n; k++) {
+        x[2 * k] = r->finger[k].from * 1e3;
+        x[2 * k + 1] = r->finger[k].to * 1e3;
+        double v[4] = {r->finger[k].h_f, dr->mc.h_f[k].q500, dr->mc.h_f[k].q025,
+                       dr->mc.h_f[k].q975};
+        for (int c = 0; c < 4; c++)
+            y[c][2 * k] = y[c][2 * k + 1] = v[c] * 1e6;
+    }
+    bc_plot_def pd = bc_plot_def_default();
+    pd.title = "Membrane along the sample: design, median and 95% band";
+    pd.xlabel = "position along the sample [mm]";
+    pd.ylabel = "membrane h_{f} [um]";
+    bc_plot *pl = NULL;
+    if (bc_plot_create(&pd, &pl) != BC_OK)
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    bc_plot_add_colored(pl, x, y[2], np, "2.5% and 97.5%", BC_PLOT_DASHED, 1);
+    bc_plot_add_colored(pl, x, y[3], np, NULL, BC_PLOT_DASHED, 1);
+    bc_plot_add_colored(pl, x, y[1], np, "median", BC_PLOT_LINE, 1);
+    bc_plot_add_colored(pl, x, y[0], np, "designed", BC_PLOT_LINE, 0);
+    int s = cli_save_plot(pl, dir, "membrane_band");
+    bc_plot_destroy(pl);
+    return s;
+}
+
 static int write_outputs(const char *dir, int argc, char **argv, const bc_design *d,
                          const design_run *dr, cJSON *result)
 {
@@ -370,16 +478,31 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     }
     if (s == CLI_OK)
         s = write_sequence(dir, d, dr);
+    if (s == CLI_OK && dr->mc_on)
+        s = write_band(dir, dr);
     char *input = bc_design_to_json(d);
     cJSON *in = input ? cJSON_Parse(input) : NULL;
     bc_io_free(input);
     return cli_finish_run(dir, argc, argv, s, in, cJSON_CreateObject(), cJSON_Duplicate(result, 1));
 }
 
+/* A whole-number option in [lo, hi]. */
+static int whole(const char *opt, const char *v, long lo, long hi, int *out)
+{
+    char *end = NULL;
+    long val = v ? strtol(v, &end, 10) : 0;
+    if (!v || !v[0] || !end || *end || val < lo || val > hi)
+        return cli_error(CLI_BAD_INPUT, "%s '%s': must be a whole number in [%ld, %ld]", opt,
+                         v ? v : "", lo, hi);
+    *out = (int)val;
+    return CLI_OK;
+}
+
 int bc_cmd_design(int argc, char **argv)
 {
     const char *design_path = NULL, *out_dir = NULL;
     cli_format format = CLI_TABLE;
+    int samples_opt = -1, seed_opt = -1, threads_opt = 0;
     if (cli_help_asked(argc, argv)) {
         usage(stdout);
         return CLI_OK;
@@ -419,6 +542,15 @@ int bc_cmd_design(int argc, char **argv)
             if (missing || !v[0])
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
             out_dir = v;
+        } else if (cli_option(argc, argv, &i, "--samples", &v, &missing)) {
+            if ((s = whole("--samples", missing ? NULL : v, 1, 10000000, &samples_opt)))
+                return s;
+        } else if (cli_option(argc, argv, &i, "--seed", &v, &missing)) {
+            if ((s = whole("--seed", missing ? NULL : v, 0, 2147483647, &seed_opt)))
+                return s;
+        } else if (cli_option(argc, argv, &i, "--threads", &v, &missing)) {
+            if ((s = whole("--threads", missing ? NULL : v, 0, 1024, &threads_opt)))
+                return s;
         } else {
             return cli_error(CLI_BAD_INPUT,
                              "design: unknown option '%s' (see bubblecast design --help)", argv[i]);
@@ -442,6 +574,30 @@ int bc_cmd_design(int argc, char **argv)
                     ? bc_program_finger_angle(&design.cast, &dr.law, &dr.res.finger[k],
                                               dr.target[q].pressure)
                     : NAN;
+    dr.mc_on = dr.res.feasible && (design.goal.has_uncertainty || samples_opt > 0);
+    if (dr.mc_on) {
+        if (design.goal.has_uncertainty) {
+            bc_program_scatter sc = {
+                design.goal.uncertainty.mu0,      design.goal.uncertainty.cure_time,
+                design.goal.uncertainty.exponent, design.goal.uncertainty.shear_modulus,
+                design.goal.uncertainty.radius,   design.goal.uncertainty.timing,
+                design.goal.uncertainty.speed,    design.goal.uncertainty.uniform};
+            dr.scatter = sc;
+        } else {
+            dr.scatter = bc_program_scatter_default();
+        }
+        dr.samples = samples_opt > 0               ? samples_opt
+                     : design.goal.has_uncertainty ? design.goal.uncertainty.samples
+                                                   : 10000;
+        dr.seed = seed_opt >= 0                 ? seed_opt
+                  : design.goal.has_uncertainty ? design.goal.uncertainty.seed
+                                                : 1;
+        dr.threads = threads_opt;
+        s = bc_program_fingers_mc(&design.cast, &dr.law, dr.target, &dr.res, &dr.scatter,
+                                  dr.samples, (unsigned long)dr.seed, dr.threads, &dr.mc, NULL);
+        if (s != BC_OK)
+            return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
+    }
     cJSON *result = result_json(&design, &dr);
     if (!dr.res.feasible) {
         if (format == CLI_JSON)

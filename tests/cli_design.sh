@@ -79,6 +79,26 @@ check "design: no file is the example" '
 b = json.load(open(sys.argv[2]))
 assert b["fingers"] == j["fingers"]' "$tmp/d.json" "$tmp/d0.json"
 
+# the uncertainty: the goal's scatter, the same bits on one thread and on two; a turn
+# scattered far enough breaks the order
+check "design: the example's Monte Carlo" '
+u = j["uncertainty"]
+assert u["samples"] == 10000 and u["castable"] == 10000 and u["seed"] == 1
+assert u["scatter"]["timing"] == 3 and u["scatter"]["distribution"] == "normal"
+for k, f in enumerate(u["fingers"]):
+    assert f["h_f"]["q025"] < j["fingers"][k]["h_f"] < f["h_f"]["q975"]
+    assert f["pressure"]["q025"] < j["fingers"][k]["pressure"] < f["pressure"]["q975"]
+assert os.path.getsize(os.path.join(sys.argv[2], "membrane_band.png")) > 0
+assert "close in the designed order in" in open(os.path.join(sys.argv[2], "recipe.md")).read()' "$tmp/d.json" "$tmp/d"
+"$cli" design "$ex/fig1c_fingers.json" --threads 1 --format json > "$tmp/t1.json" 2> "$tmp/err" && "$cli" design "$ex/fig1c_fingers.json" --threads 2 --format json > "$tmp/t2.json" 2>> "$tmp/err"
+if cmp -s "$tmp/t1.json" "$tmp/t2.json" && [ -s "$tmp/t1.json" ]; then ok "design: the same output on 1 and 2 threads"; else bad "design: threads change the output: $(cat "$tmp/err")"; fi
+sed 's/"timing": "3s"/"timing": "60s"/' "$ex/fig1c_fingers.json" > "$tmp/late.json"
+if "$cli" design "$tmp/late.json" --samples 20000 --format json > "$tmp/late.out" 2> "$tmp/err"; then ok "design: a wide scatter of the turns"; else bad "design: wide scatter: $(cat "$tmp/err")"; fi
+check "design: turns scattered by 60 s break the order" '
+u = j["uncertainty"]
+assert u["samples"] == 20000 and 0.05 < u["in_order"] < 0.95, u["in_order"]' "$tmp/late.out"
+expect_fail "design: --samples must be whole" 2 "must be a whole number in \[1, 10000000\]" -- design --samples 1e3x
+
 # infeasible: 90 degrees at 20 kPa needs a membrane thinner than the melt drains to
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"
 "$cli" design "$tmp/thin.json" --out "$tmp/thin" > "$tmp/out" 2> "$tmp/err"; rc=$?

@@ -89,13 +89,24 @@ typedef struct bc_design {
     /* A goal for the inverse design (its "goal" section; bubblecast design): fingers laid
      * end to end along a straight sample, each to reach its bend angle at its activation
      * pressure (program.h):
-     *   "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}, ...]} */
+     *   "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}, ...],
+     *            "uncertainty": {"mu0": 0.1, "cure_time": "20s", "exponent": 0.1,
+     *                            "shear_modulus": 0.05, "radius": "0.02mm", "timing": "3s",
+     *                            "speed": 0.1, "distribution": "normal", "samples": 10000,
+     *                            "seed": 1}}
+     * the scatter's standard deviations (mu0, shear_modulus and speed relative), for a
+     * Monte Carlo of the designed recipe (program.h). */
     int has_goal;
     struct {
         int n;
         struct {
             double length, angle, pressure; ///< [m], [rad], [Pa]
         } finger[BC_DESIGN_MAX_SEGMENTS];
+        int has_uncertainty;
+        struct {
+            double mu0, cure_time, exponent, shear_modulus, radius, timing, speed;
+            int uniform, samples, seed;
+        } uncertainty;
     } goal;
 } bc_design;
 

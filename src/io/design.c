@@ -680,11 +680,66 @@ static int read_network(const cJSON *item, bc_design *d)
     return BC_OK;
 }
 
+/* The goal's "uncertainty": the scatter's standard deviations, the draws, their number. */
+static int read_uncertainty(const cJSON *item, bc_design *d)
+{
+    static const char *const names[7] = {"mu0",    "cure_time", "exponent", "shear_modulus",
+                                         "radius", "timing",    "speed"};
+    static const char *const dims[7] = {"", "time", "", "", "length", "time", ""};
+    static const char *const keys[] = {"mu0",     "cure_time", "exponent", "shear_modulus",
+                                       "radius",  "timing",    "speed",    "distribution",
+                                       "samples", "seed",      NULL};
+    key_set ks = {NULL, 0, keys};
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "goal.uncertainty: expected an object");
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("goal.uncertainty.", &ks, child->string);
+    }
+    int s;
+    if ((s = duplicate_key("goal.uncertainty.", item)))
+        return s;
+    double *dst[7] = {&d->goal.uncertainty.mu0,      &d->goal.uncertainty.cure_time,
+                      &d->goal.uncertainty.exponent, &d->goal.uncertainty.shear_modulus,
+                      &d->goal.uncertainty.radius,   &d->goal.uncertainty.timing,
+                      &d->goal.uncertainty.speed};
+    for (int q = 0; q < 7; q++) {
+        *dst[q] = 0;
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, names[q]);
+        field fl = {names[q], dims[q], NONNEGATIVE, 0, 0};
+        if (v && (s = read_field("goal.uncertainty.", &fl, v, dst[q])))
+            return s;
+    }
+    d->goal.uncertainty.uniform = 0;
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, "distribution");
+    if (v) {
+        if (!cJSON_IsString(v) ||
+            (strcmp(v->valuestring, "normal") != 0 && strcmp(v->valuestring, "uniform") != 0))
+            return bc_error(BC_ERR_PARSE, "goal.uncertainty.distribution: expected \"normal\" or "
+                                          "\"uniform\"");
+        d->goal.uncertainty.uniform = strcmp(v->valuestring, "uniform") == 0;
+    }
+    d->goal.uncertainty.samples = 10000;
+    d->goal.uncertainty.seed = 1;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "samples")) &&
+        (s = read_integer("goal.uncertainty.", "samples", v, 1, 10000000,
+                          &d->goal.uncertainty.samples)))
+        return s;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "seed")) &&
+        (s = read_integer("goal.uncertainty.", "seed", v, 0, 2147483647,
+                          &d->goal.uncertainty.seed)))
+        return s;
+    d->goal.has_uncertainty = 1;
+    return BC_OK;
+}
+
 /* The "goal" section: fingers, each with its length, angle and pressure. */
 static int read_goal(const cJSON *item, bc_design *d)
 {
-    static const char *const keys[] = {"fingers", NULL}, *const fkeys[] = {"length", "angle",
-                                                                           "pressure", NULL};
+    static const char *const keys[] = {"fingers", "uncertainty", NULL};
+    static const char *const fkeys[] = {"length", "angle", "pressure", NULL};
     key_set ks = {NULL, 0, keys}, fk = {NULL, 0, fkeys};
     if (!cJSON_IsObject(item))
         return bc_error(BC_ERR_PARSE, "goal: expected an object");
@@ -728,7 +783,8 @@ static int read_goal(const cJSON *item, bc_design *d)
     }
     d->goal.n = n;
     d->has_goal = 1;
-    return BC_OK;
+    const cJSON *u = cJSON_GetObjectItemCaseSensitive(item, "uncertainty");
+    return u ? read_uncertainty(u, d) : BC_OK;
 }
 
 bc_mold_def bc_design_mold(bc_design *d)
@@ -959,6 +1015,21 @@ char *bc_design_to_json(const bc_design *d)
             cJSON_AddNumberToObject(fo, "angle", d->goal.finger[k].angle);
             cJSON_AddNumberToObject(fo, "pressure", d->goal.finger[k].pressure);
             cJSON_AddItemToArray(fa, fo);
+        }
+        if (d->goal.has_uncertainty) {
+            cJSON *uo = cJSON_AddObjectToObject(go, "uncertainty");
+            const double v[7] = {d->goal.uncertainty.mu0,      d->goal.uncertainty.cure_time,
+                                 d->goal.uncertainty.exponent, d->goal.uncertainty.shear_modulus,
+                                 d->goal.uncertainty.radius,   d->goal.uncertainty.timing,
+                                 d->goal.uncertainty.speed};
+            static const char *const names[7] = {"mu0",    "cure_time", "exponent", "shear_modulus",
+                                                 "radius", "timing",    "speed"};
+            for (int q = 0; q < 7; q++)
+                cJSON_AddNumberToObject(uo, names[q], v[q]);
+            cJSON_AddStringToObject(uo, "distribution",
+                                    d->goal.uncertainty.uniform ? "uniform" : "normal");
+            cJSON_AddNumberToObject(uo, "samples", d->goal.uncertainty.samples);
+            cJSON_AddNumberToObject(uo, "seed", d->goal.uncertainty.seed);
         }
     }
     if (d->has_network) {

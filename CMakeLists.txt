@@ -28,6 +28,7 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # Threads across Monte Carlo samples (src/program/uncertainty.c).
 find_package(OpenMP REQUIRED COMPONENTS C)
 # SuiteSparse ships no .pc file on Debian 12: headers in include/suitesparse.
@@ -37,7 +38,8 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(LDL_LIBRARY ldl REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
-set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE OpenMP::OpenMP_C
+set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE PkgConfig::NLOPT
+    OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
     ${SUITESPARSECONFIG_LIBRARY} m)
 

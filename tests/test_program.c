@@ -214,6 +214,56 @@ static void test_monte_carlo(void)
     CHECK_MESSAGE("scatter timing = -1 s");
 }
 
+/* The target shape's round trip: a waiting-time profile over 8 segments (a ramp) bends the
+ * rod at 30 kPa into a centerline; taken as the target, BOBYQA from the middle of the range
+ * finds the profile again, without and with gravity. */
+static void test_shape_round_trip(void)
+{
+    bc_cast_def b = base();
+    bc_scaling_law law = bc_scaling_law_default();
+    for (int grav = 0; grav <= 1; grav++) {
+        bc_program_shape_def d = bc_program_shape_def_default();
+        d.length = 0.08;
+        d.segments = 8;
+        d.pressure = 3e4;
+        d.nodes = 80;
+        d.gravity = grav;
+        static bc_program_shape_result r;
+        /* the bounds, from a first call on any target */
+        static double target[3 * 81], ts[81], xyz[3 * 81];
+        for (int j = 0; j < 80; j++) {
+            ts[j] = d.length * (j + 1) / 80;
+            target[3 * j] = ts[j];
+            target[3 * j + 1] = target[3 * j + 2] = 0;
+        }
+        d.target = target;
+        d.target_s = ts;
+        d.target_points = 80;
+        d.max_evaluations = 1;
+        CHECK_OK(bc_program_shape(&b, &law, &d, &r));
+        double tw[8];
+        for (int k = 0; k < 8; k++)
+            tw[k] = r.wait_min + (0.2 + 0.6 * k / 7.0) * (r.wait_max - r.wait_min);
+        CHECK_OK(bc_program_shape_forward(&b, &law, &d, tw, xyz));
+        memcpy(target, xyz + 3, sizeof(double) * 3 * 80); /* nodes 1..80 at s = j h */
+        d.max_evaluations = 4000;
+        d.tolerance = 1e-10;
+        CHECK_OK(bc_program_shape(&b, &law, &d, &r));
+        double worst = 0;
+        for (int k = 0; k < 8; k++)
+            worst = fmax(worst, fabs(r.wait_time[k] - tw[k]) / (r.wait_max - r.wait_min));
+        fprintf(stderr,
+                "  target shape, 8 segments, %s: the waiting times found again to %.1e of their "
+                "range (%.1f to %.1f s); rms distance %.1e L, largest %.1e L; %d rod solves, "
+                "NLopt status %d\n",
+                grav ? "with gravity" : "no gravity", worst, r.wait_min, r.wait_max, r.rms,
+                r.max_error, r.evaluations, r.nlopt_status);
+        CHECK(worst < 1e-5);
+        CHECK(r.rms < 1e-8);
+        CHECK(r.nlopt_status > 0);
+    }
+}
+
 static void test_bad_input(void)
 {
     bc_cast_def b = base();
@@ -234,6 +284,7 @@ int main(void)
     RUN(test_round_trip);
     RUN(test_infeasible);
     RUN(test_monte_carlo);
+    RUN(test_shape_round_trip);
     RUN(test_bad_input);
     return test_summary();
 }

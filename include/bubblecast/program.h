@@ -132,6 +132,59 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
                           const bc_program_scatter *scatter, int samples, unsigned long seed,
                           int threads, bc_program_mc_result *out, double *h_f_samples);
 
+/* ---- Target shape: the waiting-time profile that bends the actuator into a centerline.
+ * A straight actuator of length L, clamped at the origin along +x with its membrane on the
+ * -y side (it bends towards +y when inflated; with gravity its weight acts along -y, net of
+ * the liquid's buoyancy), cut into K equal segments, each with its own tau_w. A segment's
+ * tau_w gives its membrane (the drainage from tau_w with h_i's memory), hence its natural
+ * curvature at P (the scaling law) and its section's stiffness and weight (the cast section,
+ * interpolated between casts at 9 waiting times); the rod engine gives the shape at P
+ * (rod.h, N segments). NLopt's BOBYQA (bounded, derivative-free) minimises the mean square
+ * distance between the rod's centerline and the target's points, at the target's arc
+ * lengths, over the K waiting times between the bubble's leaving the sample and the
+ * waiting time of a membrane of 0.9 h_i. */
+typedef struct bc_program_shape_def {
+    double length;          ///< L [m], typ. 0.08
+    int segments;           ///< K, 1 to BC_PROGRAM_MAX_FINGERS, typ. 8
+    double pressure;        ///< P [Pa], typ. 3e4
+    int nodes;              ///< the rod's N, typ. 100 (4 to 10000)
+    int gravity;            ///< 1: the weight acts (along -y), typ. 0
+    double liquid_density;  ///< of the surrounding liquid [kg/m^3], typ. 0
+    const double *target;   ///< M points of the target centerline (x, y, z) [m]
+    const double *target_s; ///< their arc lengths [m], NULL: evenly spaced over (0, L]
+    int target_points;      ///< M, 1 to 10000
+    double tolerance;       ///< NLopt's relative tolerance on the waiting times, typ. 1e-8
+    int max_evaluations;    ///< typ. 4000
+    const double *initial;  ///< K first waiting times [s], NULL: the middle of the range
+} bc_program_shape_def;
+
+bc_program_shape_def bc_program_shape_def_default(void);
+
+typedef struct bc_program_shape_result {
+    int segments;
+    double wait_time[BC_PROGRAM_MAX_FINGERS];         ///< [s]
+    double h_f[BC_PROGRAM_MAX_FINGERS];               ///< [m]
+    double kappa[BC_PROGRAM_MAX_FINGERS];             ///< natural curvature at P [1/m]
+    double bending_stiffness[BC_PROGRAM_MAX_FINGERS]; ///< [N m^2]
+    double wait_min, wait_max;                        ///< the bounds [s]
+    double rms;       ///< root mean square distance to the target's points / L
+    double max_error; ///< the largest distance / L
+    int evaluations;  ///< rod solves
+    int nlopt_status; ///< NLopt's result code (> 0: converged)
+    double time_s;    ///< wall-clock
+} bc_program_shape_result;
+
+/* The waiting times for the target shape. BC_ERR_NO_CONVERGENCE if the rod could not be
+ * solved along the way or NLopt failed (the last point's result filled). */
+int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
+                     const bc_program_shape_def *def, bc_program_shape_result *out);
+
+/* The forward model the optimisation uses: the rod's centerline at P (N + 1 points into
+ * xyz [m]) for the K waiting times. */
+int bc_program_shape_forward(const bc_cast_def *base, const bc_scaling_law *law,
+                             const bc_program_shape_def *def, const double *wait_times,
+                             double *xyz);
+
 #ifdef __cplusplus
 }
 #endif

@@ -5,6 +5,9 @@
  * - monte_carlo_1e5_2threads: 10^5 Monte Carlo samples of the casting and scaling-law chain
  *   of those fingers under the default scatter, on two threads; target 1 s; and the same on
  *   one thread (the ratio is the parallel speed-up).
+ * - shape_8_segments[_gravity]: the waiting times of 8 segments that bend an 80 mm actuator
+ *   (80 rod segments) into the centerline of a ramp of waiting times at 30 kPa, found by
+ *   BOBYQA through the rod engine from the middle of the range; target a few seconds, 3 s.
  * Usage: bench_program [reps]. Timings are noisy on shared machines: read the ratios, or
  * count instructions with valgrind --tool=callgrind ./bench_program 1. */
 #include "bubblecast/material.h"
@@ -69,5 +72,43 @@ int main(int argc, char **argv)
     }
     fprintf(stderr, "monte carlo: %d of %d castable, in order %.4f\n", m.castable, m.samples,
             m.in_order);
+    for (int grav = 0; grav <= 1; grav++) {
+        bc_program_shape_def d = bc_program_shape_def_default();
+        d.nodes = 80;
+        d.gravity = grav;
+        static double target[3 * 81], ts[81], xyz[3 * 81];
+        for (int j = 0; j < 80; j++) {
+            ts[j] = d.length * (j + 1) / 80;
+            target[3 * j] = ts[j];
+            target[3 * j + 1] = target[3 * j + 2] = 0;
+        }
+        d.target = target;
+        d.target_s = ts;
+        d.target_points = 80;
+        d.max_evaluations = 1;
+        static bc_program_shape_result sr;
+        if (bc_program_shape(&b, &law, &d, &sr) != BC_OK)
+            return 1;
+        double tw[8];
+        for (int k = 0; k < 8; k++)
+            tw[k] = sr.wait_min + (0.2 + 0.6 * k / 7.0) * (sr.wait_max - sr.wait_min);
+        if (bc_program_shape_forward(&b, &law, &d, tw, xyz) != BC_OK)
+            return 1;
+        for (int j = 0; j < 80; j++)
+            for (int i = 0; i < 3; i++)
+                target[3 * j + i] = xyz[3 * (j + 1) + i];
+        d.max_evaluations = 4000;
+        best = 1e30;
+        for (int q = 0; q < (reps < 2 ? reps : 2); q++) {
+            double t0 = now();
+            if (bc_program_shape(&b, &law, &d, &sr) != BC_OK)
+                return 1;
+            double t = now() - t0;
+            best = t < best ? t : best;
+        }
+        printf("shape_8_segments%s,8,%.6f,%.4f\n", grav ? "_gravity" : "", best, best / 3.0);
+        fprintf(stderr, "shape%s: %d rod solves, rms %.2g L\n", grav ? " (gravity)" : "",
+                sr.evaluations, sr.rms);
+    }
     return 0;
 }

@@ -97,6 +97,11 @@ typedef struct design_run {
     bc_program_fingers_result res;
     bc_scaling_law law;
     int mc_on;
+    /* a target shape (the goal's "shape"): its definition, result and the achieved rod */
+    int shape_mode;
+    bc_program_shape_def sdef;
+    bc_program_shape_result sres;
+    double achieved[3 * 10001];
     bc_program_scatter scatter;
     int samples, seed, threads;
     bc_program_mc_result mc;
@@ -114,8 +119,73 @@ static cJSON *band_json(const bc_program_band *b)
     return o;
 }
 
+static cJSON *shape_json(const bc_design *d, const design_run *dr)
+{
+    const bc_program_shape_result *s = &dr->sres;
+    const bc_program_fingers_result *r = &dr->res;
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "goal", "shape");
+    cJSON_AddStringToObject(j, "model", "scaling, rod");
+    cJSON_AddStringToObject(j, "material", d->cast.material.name);
+    cJSON_AddNumberToObject(j, "radius", d->cast.radius);
+    cJSON_AddNumberToObject(j, "length", dr->sdef.length);
+    cJSON_AddNumberToObject(j, "pressure", dr->sdef.pressure);
+    cJSON_AddBoolToObject(j, "gravity", dr->sdef.gravity);
+    cJSON *sa = cJSON_AddArrayToObject(j, "segments");
+    for (int k = 0; k < s->segments; k++) {
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddNumberToObject(o, "from", r->finger[k].from);
+        cJSON_AddNumberToObject(o, "to", r->finger[k].to);
+        cJSON_AddNumberToObject(o, "wait", s->wait_time[k]);
+        cJSON_AddNumberToObject(o, "h_f", s->h_f[k]);
+        cJSON_AddNumberToObject(o, "kappa", s->kappa[k]);
+        cJSON_AddNumberToObject(o, "bending_stiffness", s->bending_stiffness[k]);
+        cJSON_AddItemToArray(sa, o);
+    }
+    cJSON_AddNumberToObject(j, "wait_min", s->wait_min);
+    cJSON_AddNumberToObject(j, "wait_max", s->wait_max);
+    cJSON_AddNumberToObject(j, "rms", s->rms);
+    cJSON_AddNumberToObject(j, "max_error", s->max_error);
+    cJSON_AddNumberToObject(j, "evaluations", s->evaluations);
+    cJSON_AddNumberToObject(j, "nlopt_status", s->nlopt_status);
+    cJSON *b = cJSON_AddObjectToObject(j, "bubble");
+    cJSON_AddNumberToObject(b, "ca", r->ca);
+    cJSON_AddNumberToObject(b, "speed", r->speed);
+    cJSON_AddNumberToObject(b, "flow_rate", r->flow_rate);
+    cJSON_AddNumberToObject(b, "h_i", r->h_i);
+    cJSON_AddNumberToObject(b, "inject_at", r->inject_time);
+    cJSON_AddNumberToObject(b, "leaves_at", r->injection_end);
+    cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
+    int n1 = dr->sdef.nodes + 1;
+    cJSON *cl = cJSON_AddArrayToObject(j, "centerline");
+    for (int i = 0; i < n1; i++)
+        cJSON_AddItemToArray(cl, cJSON_CreateDoubleArray(dr->achieved + 3 * i, 3));
+    return j;
+}
+
+static void print_shape(const bc_design *d, const design_run *dr)
+{
+    const bc_program_shape_result *s = &dr->sres;
+    printf("design (target shape, scaling law and rod): %s, R = %.4g mm, L = %.4g mm, %d "
+           "segments at %.4g kPa%s\n",
+           d->cast.material.name, d->cast.radius * 1e3, dr->sdef.length * 1e3, s->segments,
+           dr->sdef.pressure / 1e3, dr->sdef.gravity ? ", with gravity" : "");
+    printf("%8s %10s %10s %10s %10s %11s %12s\n", "segment", "from [mm]", "to [mm]", "tau_w [s]",
+           "h_f [um]", "kappa [1/m]", "B [N m^2]");
+    for (int k = 0; k < s->segments; k++)
+        printf("%8d %10.4g %10.4g %10.2f %10.4g %11.5g %12.4g\n", k, dr->res.finger[k].from * 1e3,
+               dr->res.finger[k].to * 1e3, s->wait_time[k], s->h_f[k] * 1e6, s->kappa[k],
+               s->bending_stiffness[k]);
+    printf("shape error: rms %.3g mm (%.2g L), largest %.3g mm; %d rod solves, NLopt status %d, "
+           "%.3g s; waiting times within %.4g to %.4g s\n",
+           s->rms * dr->sdef.length * 1e3, s->rms, s->max_error * dr->sdef.length * 1e3,
+           s->evaluations, s->nlopt_status, s->time_s, s->wait_min, s->wait_max);
+}
+
 static cJSON *result_json(const bc_design *d, const design_run *dr)
 {
+    if (dr->shape_mode)
+        return shape_json(d, dr);
     const bc_program_fingers_result *r = &dr->res;
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "goal", "fingers");
@@ -231,14 +301,19 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
 {
     const bc_program_fingers_result *r = &dr->res;
     const bc_material *m = &d->cast.material;
-    fprintf(f, "# Bench recipe: %d fingers that close one after another\n\n", r->n);
+    if (dr->shape_mode)
+        fprintf(f, "# Bench recipe: %d segments that bend into the target shape at %.4g kPa\n\n",
+                r->n, dr->sdef.pressure / 1e3);
+    else
+        fprintf(f, "# Bench recipe: %d fingers that close one after another\n\n", r->n);
     fprintf(f,
             "Material %s (G = %.4g kPa, mu0 = %.4g Pa s, tau_c = %.4g s, n = %.4g). A straight "
             "tube of radius %.4g mm and length %.4g mm, cut into %d parts that can each be "
             "turned about the tube's axis:\n\n",
             m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, m->exponent,
             d->cast.radius * 1e3, r->length * 1e3, r->n);
-    fprintf(f, "| finger | from [mm] | to [mm] | target | membrane h_f [um] | turn at [s] |\n");
+    fprintf(f, "| %s | from [mm] | to [mm] | %s | membrane h_f [um] | turn at [s] |\n",
+            dr->shape_mode ? "segment" : "finger", dr->shape_mode ? "natural bend at P" : "target");
     fprintf(f, "|---|---|---|---|---|---|\n");
     for (int k = 0; k < r->n; k++) {
         const bc_program_finger_recipe *q = &r->finger[k];
@@ -297,6 +372,14 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
                     mc->h_f[k].q025 * 1e6, mc->h_f[k].q975 * 1e6, mc->pressure[k].q500 / 1e3,
                     mc->pressure[k].q025 / 1e3, mc->pressure[k].q975 / 1e3);
         fprintf(f, "\n");
+    }
+    if (dr->shape_mode) {
+        fprintf(f,
+                "Predicted at %.4g kPa (the scaling law and the rod%s): the centerline within "
+                "%.3g mm of the target's points (root mean square; the largest %.3g mm).\n",
+                dr->sdef.pressure / 1e3, dr->sdef.gravity ? ", with its weight" : "",
+                dr->sres.rms * dr->sdef.length * 1e3, dr->sres.max_error * dr->sdef.length * 1e3);
+        return;
     }
     fprintf(f, "Predicted, on one pressure ramp (the scaling law, Eq. 3):\n\n| P [kPa] |");
     for (int k = 0; k < r->n; k++)
@@ -447,6 +530,91 @@ static int write_band(const char *dir, const design_run *dr)
     return s;
 }
 
+/* The target's points and the achieved centerline, from the side (x-y), and as CSV. */
+static int write_shape(const char *dir, const bc_design *d, const design_run *dr)
+{
+    const bc_design_shape *g = &d->goal.shape;
+    int n1 = dr->sdef.nodes + 1;
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, "shape.csv", tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    fprintf(f, "s_m,x_m,y_m,z_m\n");
+    for (int i = 0; i < n1; i++)
+        fprintf(f, "%.10g,%.10g,%.10g,%.10g\n", dr->sdef.length * i / (n1 - 1), dr->achieved[3 * i],
+                dr->achieved[3 * i + 1], dr->achieved[3 * i + 2]);
+    if (cli_file_commit(f, dir, "shape.csv", tmp))
+        return CLI_FAILED;
+    bc_plot_def pd = cli_shape_plot_def("Target shape (markers) and the designed actuator (line)");
+    bc_plot *pl = NULL;
+    if (bc_plot_create(&pd, &pl) != BC_OK)
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    static double x[10001], y[10001];
+    for (int i = 0; i < n1; i++) {
+        x[i] = dr->achieved[3 * i] * 1e3;
+        y[i] = dr->achieved[3 * i + 1] * 1e3;
+    }
+    bc_plot_add_colored(pl, x, y, n1, "designed", BC_PLOT_LINE, 0);
+    static double tx[BC_DESIGN_MAX_POINTS], ty[BC_DESIGN_MAX_POINTS];
+    for (int i = 0; i < g->npoints; i++) {
+        tx[i] = g->points[3 * i] * 1e3;
+        ty[i] = g->points[3 * i + 1] * 1e3;
+    }
+    bc_plot_add_colored(pl, tx, ty, g->npoints, "target", BC_PLOT_MARKERS, 1);
+    int s = cli_save_plot(pl, dir, "shape");
+    bc_plot_destroy(pl);
+    return s;
+}
+
+/* The target shape: the optimisation, the achieved rod, the segments as a fingers' result
+ * (for the design file and the recipe). */
+static int run_shape(bc_design *design, design_run *dr)
+{
+    const bc_design_shape *g = &design->goal.shape;
+    dr->shape_mode = 1;
+    bc_program_shape_def sd = bc_program_shape_def_default();
+    sd.length = g->length;
+    sd.segments = g->segments;
+    sd.pressure = g->pressure;
+    sd.nodes = g->nodes;
+    sd.gravity = g->gravity;
+    sd.target = g->points;
+    sd.target_s = g->has_arc ? g->arc : NULL;
+    sd.target_points = g->npoints;
+    dr->sdef = sd;
+    int s = bc_program_shape(&design->cast, &dr->law, &dr->sdef, &dr->sres);
+    if (s != BC_OK)
+        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
+    if ((s = bc_program_shape_forward(&design->cast, &dr->law, &dr->sdef, dr->sres.wait_time,
+                                      dr->achieved)))
+        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
+    /* the bubble, as for one finger of the whole length */
+    bc_program_finger one = {g->length, 1.0, g->pressure};
+    if ((s = bc_program_fingers(&design->cast, &dr->law, &one, 1, &dr->res)))
+        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
+    dr->res.n = g->segments;
+    dr->res.feasible = 1;
+    dr->res.message[0] = '\0';
+    for (int k = 0; k < g->segments; k++) {
+        bc_program_finger_recipe *q = &dr->res.finger[k];
+        memset(q, 0, sizeof *q);
+        q->from = g->length * k / g->segments;
+        q->to = g->length * (k + 1) / g->segments;
+        q->kappa = dr->sres.kappa[k];
+        q->h_f = dr->sres.h_f[k];
+        q->wait_time = dr->sres.wait_time[k];
+        q->feasible = 1;
+        q->order = k;
+        dr->target[k].length = q->to - q->from;
+        dr->target[k].angle = q->kappa * (q->to - q->from);
+        dr->target[k].pressure = g->pressure;
+    }
+    dr->res.first_turn = dr->sres.wait_time[0];
+    for (int k = 1; k < g->segments; k++)
+        dr->res.first_turn = fmin(dr->res.first_turn, dr->sres.wait_time[k]);
+    return CLI_OK;
+}
+
 static int write_outputs(const char *dir, int argc, char **argv, const bc_design *d,
                          const design_run *dr, cJSON *result)
 {
@@ -457,7 +625,7 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     if (s == CLI_OK) {
         /* the design file must read back */
         char *text = cJSON_Print(des);
-        bc_design back;
+        static bc_design back;
         if (!text || bc_design_parse(text, "design.json", &back) != BC_OK)
             s = cli_error(CLI_FAILED, "the designed design file does not read back: %s",
                           bc_last_error());
@@ -476,8 +644,10 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
         write_recipe(f, d, dr);
         s = cli_file_commit(f, dir, "recipe.md", tmp);
     }
-    if (s == CLI_OK)
+    if (s == CLI_OK && !dr->shape_mode)
         s = write_sequence(dir, d, dr);
+    if (s == CLI_OK && dr->shape_mode)
+        s = write_shape(dir, d, dr);
     if (s == CLI_OK && dr->mc_on)
         s = write_band(dir, dr);
     char *input = bc_design_to_json(d);
@@ -559,6 +729,24 @@ int bc_cmd_design(int argc, char **argv)
     static design_run dr;
     memset(&dr, 0, sizeof dr);
     dr.law = bc_scaling_law_default();
+    if (design.goal.has_shape) {
+        if (samples_opt > 0)
+            return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "
+                                            "goal (not yet with a target shape)");
+        if ((s = run_shape(&design, &dr)))
+            return s;
+        cJSON *res = result_json(&design, &dr);
+        if (out_dir && (s = write_outputs(out_dir, argc, argv, &design, &dr, res))) {
+            cJSON_Delete(res);
+            return s;
+        }
+        if (format == CLI_JSON)
+            cli_print_json(res);
+        else
+            print_shape(&design, &dr);
+        cJSON_Delete(res);
+        return CLI_OK;
+    }
     for (int k = 0; k < design.goal.n; k++) {
         dr.target[k].length = design.goal.finger[k].length;
         dr.target[k].angle = design.goal.finger[k].angle;

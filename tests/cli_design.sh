@@ -99,6 +99,28 @@ u = j["uncertainty"]
 assert u["samples"] == 20000 and 0.05 < u["in_order"] < 0.95, u["in_order"]' "$tmp/late.out"
 expect_fail "design: --samples must be whole" 2 "must be a whole number in \[1, 10000000\]" -- design --samples 1e3x
 
+# a target shape: the clothoid of examples/target_shape.json over 8 segments; the rod
+# command on the designed file bends to the same centerline (no gravity: the shape is the
+# natural one, from the same membranes)
+if "$cli" design "$ex/target_shape.json" --out "$tmp/s" --format json > "$tmp/s.json" 2> "$tmp/err"; then ok "design: a target shape"; else bad "design: target shape: $(cat "$tmp/err")"; fi
+check "design: the clothoid within 2e-4 L, its files" '
+d = sys.argv[2]
+assert j["goal"] == "shape" and len(j["segments"]) == 8 and j["nlopt_status"] > 0
+assert j["rms"] < 2e-4 and j["max_error"] < 5e-4, (j["rms"], j["max_error"])
+k = [sg["kappa"] for sg in j["segments"]]
+assert all(k[i] < k[i + 1] for i in range(7))  # the curvature grows along the clothoid
+for name in ("design.json", "recipe.md", "program.json", "shape.csv", "shape.png", "run.json"):
+    assert os.path.getsize(os.path.join(d, name)) > 0, name' "$tmp/s.json" "$tmp/s"
+if "$cli" rod --scenario free "$tmp/s/design.json" --pressure 30kPa --nodes 80 --format json > "$tmp/sr.json" 2> "$tmp/err"; then ok "design: the shape's rod runs"; else bad "design: the shape's rod: $(cat "$tmp/err")"; fi
+check "design: the rod command bends the designed file into the designed centerline" '
+s = json.load(open(sys.argv[2]))
+t, c = s["tip"][-1], j["centerline"][-1]
+assert abs(t[0] - c[0]) < 1e-9 and abs(abs(t[2]) - abs(c[1])) < 1e-9, (t, c)' "$tmp/s.json" "$tmp/sr.json"
+printf '{"goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}], "shape": {"length": "80mm", "segments": 2, "pressure": "30kPa", "points": [[0.08, 0, 0]]}}}' > "$tmp/both.json"
+expect_fail "design: fingers or a shape, not both" 2 "either \"fingers\" or \"shape\"" -- design "$tmp/both.json"
+printf '{"goal": {"shape": {"length": "80mm", "segments": 2, "pressure": "30kPa", "points": [[0.08, 0, 0]], "arc_lengths": ["90mm"]}}}' > "$tmp/arc.json"
+expect_fail "design: an arc length beyond the actuator" 2 "goal.shape.arc_lengths\[0\] = 0.09 m: must be within the length" -- design "$tmp/arc.json"
+
 # infeasible: 90 degrees at 20 kPa needs a membrane thinner than the melt drains to
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"
 "$cli" design "$tmp/thin.json" --out "$tmp/thin" > "$tmp/out" 2> "$tmp/err"; rc=$?

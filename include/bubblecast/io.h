@@ -64,6 +64,14 @@ typedef struct bc_mold_design {
     int nsegments;
 } bc_mold_design;
 
+/* A goal's target shape (bc_design.goal.shape). */
+typedef struct bc_design_shape {
+    double length, pressure; ///< [m], [Pa]
+    int segments, gravity, nodes, npoints, has_arc;
+    double points[3 * BC_DESIGN_MAX_POINTS]; ///< [m]
+    double arc[BC_DESIGN_MAX_POINTS];        ///< their arc lengths (has_arc) [m]
+} bc_design_shape;
+
 typedef struct bc_design {
     bc_cast_def cast; ///< material and casting recipe
     int has_cast;     ///< the file had a "cast" or "material" section
@@ -102,6 +110,12 @@ typedef struct bc_design {
         struct {
             double length, angle, pressure; ///< [m], [rad], [Pa]
         } finger[BC_DESIGN_MAX_SEGMENTS];
+        /* or a target shape: "shape": {"length": "80mm", "segments": 8, "pressure": "30kPa",
+         * "gravity": false, "nodes": 80, "points": [[x, y, z], ...], "arc_lengths": [...]}
+         * (the points of the target centerline, at arc lengths evenly spaced over (0, L]
+         * unless given; the actuator clamped at the origin along +x, bending towards +y) */
+        int has_shape;
+        bc_design_shape shape;
         int has_uncertainty;
         struct {
             double mu0, cure_time, exponent, shear_modulus, radius, timing, speed;

@@ -680,6 +680,85 @@ static int read_network(const cJSON *item, bc_design *d)
     return BC_OK;
 }
 
+/* The goal's "shape": the actuator, its segments, the pressure and the target's points. */
+static int read_shape(const cJSON *item, bc_design *d)
+{
+    static const char *const keys[] = {"length", "segments", "pressure",    "gravity",
+                                       "nodes",  "points",   "arc_lengths", NULL};
+    key_set ks = {NULL, 0, keys};
+    const char *path = "goal.shape.";
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "goal.shape: expected an object");
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key(path, &ks, child->string);
+    }
+    int s;
+    if ((s = duplicate_key(path, item)))
+        return s;
+    bc_design_shape *sh = &d->goal.shape;
+    static const char *const need[4] = {"length", "segments", "pressure", "points"};
+    for (int q = 0; q < 4; q++)
+        if (!cJSON_GetObjectItemCaseSensitive(item, need[q]))
+            return bc_error(BC_ERR_INVALID, "goal.shape: needs \"%s\"", need[q]);
+    field fl = {"length", "length", POSITIVE, 0, 0}, fp = {"pressure", "pressure", POSITIVE, 0, 0};
+    if ((s = read_field(path, &fl, cJSON_GetObjectItemCaseSensitive(item, "length"),
+                        &sh->length)) ||
+        (s = read_field(path, &fp, cJSON_GetObjectItemCaseSensitive(item, "pressure"),
+                        &sh->pressure)) ||
+        (s = read_integer(path, "segments", cJSON_GetObjectItemCaseSensitive(item, "segments"), 1,
+                          BC_DESIGN_MAX_SEGMENTS, &sh->segments)))
+        return s;
+    sh->nodes = 100;
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, "nodes");
+    if (v && (s = read_integer(path, "nodes", v, 4, 10000, &sh->nodes)))
+        return s;
+    sh->gravity = 0;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "gravity"))) {
+        if (!cJSON_IsBool(v))
+            return bc_error(BC_ERR_PARSE, "goal.shape.gravity: expected true or false");
+        sh->gravity = cJSON_IsTrue(v);
+    }
+    const cJSON *pts = cJSON_GetObjectItemCaseSensitive(item, "points");
+    int m = cJSON_IsArray(pts) ? cJSON_GetArraySize(pts) : -1;
+    if (m < 1 || m > BC_DESIGN_MAX_POINTS)
+        return bc_error(BC_ERR_PARSE, "goal.shape.points: expected an array of 1 to %d points",
+                        BC_DESIGN_MAX_POINTS);
+    for (int k = 0; k < m; k++) {
+        char key[32];
+        snprintf(key, sizeof key, "points[%d]", k);
+        if ((s = read_vec3(path, key, "length", cJSON_GetArrayItem(pts, k), sh->points + 3 * k)))
+            return s;
+    }
+    sh->npoints = m;
+    sh->has_arc = 0;
+    const cJSON *arc = cJSON_GetObjectItemCaseSensitive(item, "arc_lengths");
+    if (arc) {
+        if (!cJSON_IsArray(arc) || cJSON_GetArraySize(arc) != m)
+            return bc_error(BC_ERR_PARSE,
+                            "goal.shape.arc_lengths: expected an array of %d lengths, one per "
+                            "point",
+                            m);
+        for (int k = 0; k < m; k++) {
+            char key[32];
+            snprintf(key, sizeof key, "arc_lengths[%d]", k);
+            field fa = {key, "length", NONNEGATIVE, 0, 0};
+            if ((s = read_field(path, &fa, cJSON_GetArrayItem(arc, k), &sh->arc[k])))
+                return s;
+            if (sh->arc[k] > sh->length)
+                return bc_error(BC_ERR_INVALID,
+                                "goal.shape.arc_lengths[%d] = %g m: must be within the length, "
+                                "0 to %g m",
+                                k, sh->arc[k], sh->length);
+        }
+        sh->has_arc = 1;
+    }
+    d->goal.has_shape = 1;
+    return BC_OK;
+}
+
 /* The goal's "uncertainty": the scatter's standard deviations, the draws, their number. */
 static int read_uncertainty(const cJSON *item, bc_design *d)
 {
@@ -738,7 +817,7 @@ static int read_uncertainty(const cJSON *item, bc_design *d)
 /* The "goal" section: fingers, each with its length, angle and pressure. */
 static int read_goal(const cJSON *item, bc_design *d)
 {
-    static const char *const keys[] = {"fingers", "uncertainty", NULL};
+    static const char *const keys[] = {"fingers", "uncertainty", "shape", NULL};
     static const char *const fkeys[] = {"length", "angle", "pressure", NULL};
     key_set ks = {NULL, 0, keys}, fk = {NULL, 0, fkeys};
     if (!cJSON_IsObject(item))
@@ -749,7 +828,21 @@ static int read_goal(const cJSON *item, bc_design *d)
         if (!key_known(&ks, child->string))
             return unknown_key("goal.", &ks, child->string);
     }
+    const cJSON *sh = cJSON_GetObjectItemCaseSensitive(item, "shape");
     const cJSON *fa = cJSON_GetObjectItemCaseSensitive(item, "fingers");
+    if (sh && fa)
+        return bc_error(BC_ERR_INVALID, "goal: either \"fingers\" or \"shape\", not both");
+    if (sh) {
+        int st = read_shape(sh, d);
+        if (st)
+            return st;
+        d->has_goal = 1;
+        const cJSON *u = cJSON_GetObjectItemCaseSensitive(item, "uncertainty");
+        if (u)
+            return bc_error(BC_ERR_INVALID, "goal.uncertainty: goes with \"fingers\" (not yet "
+                                            "with a target shape)");
+        return BC_OK;
+    }
     int n = cJSON_IsArray(fa) ? cJSON_GetArraySize(fa) : -1;
     if (n < 1 || n > BC_DESIGN_MAX_SEGMENTS)
         return bc_error(BC_ERR_PARSE, "goal.fingers: expected an array of 1 to %d fingers",
@@ -1006,7 +1099,22 @@ char *bc_design_to_json(const bc_design *d)
     }
     cJSON_AddNumberToObject(c, "profile_points", d->cast.profile_points);
     cJSON_AddNumberToObject(c, "bath_steps", d->cast.bath.steps);
-    if (d->has_goal) {
+    if (d->has_goal && d->goal.has_shape) {
+        cJSON *go = cJSON_AddObjectToObject(root, "goal");
+        cJSON *so = cJSON_AddObjectToObject(go, "shape");
+        cJSON_AddNumberToObject(so, "length", d->goal.shape.length);
+        cJSON_AddNumberToObject(so, "segments", d->goal.shape.segments);
+        cJSON_AddNumberToObject(so, "pressure", d->goal.shape.pressure);
+        cJSON_AddBoolToObject(so, "gravity", d->goal.shape.gravity);
+        cJSON_AddNumberToObject(so, "nodes", d->goal.shape.nodes);
+        cJSON *pa = cJSON_AddArrayToObject(so, "points");
+        for (int k = 0; k < d->goal.shape.npoints; k++)
+            cJSON_AddItemToArray(pa, cJSON_CreateDoubleArray(d->goal.shape.points + 3 * k, 3));
+        if (d->goal.shape.has_arc)
+            cJSON_AddItemToObject(
+                so, "arc_lengths",
+                cJSON_CreateDoubleArray(d->goal.shape.arc, d->goal.shape.npoints));
+    } else if (d->has_goal) {
         cJSON *go = cJSON_AddObjectToObject(root, "goal");
         cJSON *fa = cJSON_AddArrayToObject(go, "fingers");
         for (int k = 0; k < d->goal.n; k++) {

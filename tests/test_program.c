@@ -75,6 +75,20 @@ static void test_round_trip(void)
         CHECK(r.finger[k].h_f > r.finger[k - 1].h_f);
         CHECK(r.finger[k].wait_time > r.finger[k - 1].wait_time);
     }
+    /* the curves for docs/models/program.md: each finger's angle against pressure, the
+     * targets, and the angle of each recipe cast forward */
+    FILE *csv = test_validation_csv("program_sequence.csv", "finger,kind,pressure_kPa,angle_deg");
+    for (int k = 0; csv && k < 4; k++) {
+        for (int i = 1; i <= 120; i++) {
+            double p = 100e3 * i / 120,
+                   a = bc_program_finger_angle(&b, &law, &r.finger[k], p) * 180 / PI;
+            if (a <= 200)
+                fprintf(csv, "%d,curve,%.6g,%.9g\n", k, p / 1e3, a);
+        }
+        fprintf(csv, "%d,target,%.6g,90\n", k, k_fingers[k].pressure / 1e3);
+    }
+    if (csv)
+        fclose(csv);
     /* the sequence: at P_k, fingers j < k past 90 degrees, fingers j > k short of it */
     for (int k = 0; k < 4; k++)
         for (int j = 0; j < 4; j++) {
@@ -261,6 +275,20 @@ static void test_shape_round_trip(void)
         CHECK(worst < 1e-5);
         CHECK(r.rms < 1e-8);
         CHECK(r.nlopt_status > 0);
+        if (grav) {
+            /* docs/models/program.md: the true and found waiting times, the target's points */
+            FILE *csv =
+                test_validation_csv("program_shape.csv", "kind,segment,s_mm,wait_s,x_mm,y_mm");
+            for (int k = 0; csv && k < 8; k++) {
+                fprintf(csv, "true,%d,%.6g,%.9g,,\n", k, 10.0 * k + 5, tw[k]);
+                fprintf(csv, "found,%d,%.6g,%.9g,,\n", k, 10.0 * k + 5, r.wait_time[k]);
+            }
+            for (int j = 0; csv && j < 80; j++)
+                fprintf(csv, "target,,%.6g,,%.9g,%.9g\n", ts[j] * 1e3, target[3 * j] * 1e3,
+                        target[3 * j + 1] * 1e3);
+            if (csv)
+                fclose(csv);
+        }
     }
 }
 

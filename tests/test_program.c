@@ -292,6 +292,53 @@ static void test_shape_round_trip(void)
     }
 }
 
+/* A gripper and a muscle on one supply (Fig. 4c): the gripper's finger closes at 30 kPa,
+ * the muscle (200 mm) lifts 2 g by 20 mm at 50 kPa; its recipe inflated from rest gives back
+ * the lift; at the gripper's pressure it has barely moved; the states along the ramp. */
+static void test_lift(void)
+{
+    bc_cast_def b = base();
+    bc_scaling_law law = bc_scaling_law_default();
+    for (int planar = 1; planar >= 0; planar--) {
+        bc_program_lift_def d = bc_program_lift_def_default();
+        d.planar = planar;
+        static bc_program_lift_result r;
+        CHECK_OK(bc_program_lift(&b, &law, &d, &r));
+        if (!r.feasible)
+            fprintf(stderr, "  %s\n", r.message);
+        CHECK(r.feasible);
+        fprintf(stderr,
+                "  gripper and muscle (%s): the gripper's tau_w %.2f s (h_f %.2f um); the "
+                "muscle's %.2f s (h_f %.2f um, kappa_n %.4g 1/m at 50 kPa, B %.3g N m^2, w %.3g "
+                "N/m): lift %.9f mm (target 20), %.4f mm at the gripper's 30 kPa; %d "
+                "iterations; lifts over the range %.3g to %.3g mm\n",
+                planar ? "planar" : "3D", r.gripper.finger[0].wait_time,
+                r.gripper.finger[0].h_f * 1e6, r.muscle_wait, r.muscle_h_f * 1e6, r.muscle_kappa,
+                r.muscle_stiffness, r.muscle_weight, r.lift_achieved * 1e3, r.lift_at_grip * 1e3,
+                r.iterations, r.lift_min * 1e3, r.lift_max * 1e3);
+        /* (the root's sweep and the states' reach P_m by other steps: the same equilibrium
+         * to the engine's tolerance) */
+        CHECK_REL(r.lift_achieved, d.lift, 1e-5);
+        CHECK(fabs(r.lift_at_grip) < 0.25 * d.lift);
+        double P[6] = {0, 15e3, 30e3, 40e3, 50e3, 55e3}, ga[6], li[6];
+        CHECK_OK(bc_program_lift_states(&b, &law, &d, &r, P, 6, ga, li));
+        CHECK_REL(ga[2], d.gripper_angle, 1e-12);
+        CHECK_REL(li[4], d.lift, 1e-5);
+        CHECK(li[5] > li[4] && li[0] == 0);
+    }
+    /* a lift out of reach */
+    bc_program_lift_def d = bc_program_lift_def_default();
+    d.lift = 0.15;
+    static bc_program_lift_result r;
+    CHECK_OK(bc_program_lift(&b, &law, &d, &r));
+    fprintf(stderr, "  out of reach: %s\n", r.message);
+    CHECK(!r.feasible && strstr(r.message, "raise its pressure") != NULL);
+    d = bc_program_lift_def_default();
+    d.muscle_pressure = 2e4;
+    CHECK_STATUS(bc_program_lift(&b, &law, &d, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("lift muscle_pressure = 20000 Pa");
+}
+
 static void test_bad_input(void)
 {
     bc_cast_def b = base();
@@ -313,6 +360,7 @@ int main(void)
     RUN(test_infeasible);
     RUN(test_monte_carlo);
     RUN(test_shape_round_trip);
+    RUN(test_lift);
     RUN(test_bad_input);
     return test_summary();
 }

@@ -185,6 +185,57 @@ int bc_program_shape_forward(const bc_cast_def *base, const bc_scaling_law *law,
                              const bc_program_shape_def *def, const double *wait_times,
                              double *xyz);
 
+/* ---- A gripper and a muscle on one supply (Fig. 4c).
+ * The gripper's fingers (one recipe) close to their angle at P_g; the muscle, a straight
+ * actuator hanging from its top under its weight and the load M at its end (the rod
+ * command's lift scenario: clamped pointing down, d1 = +x, self-contact of the tube), is to
+ * lift the load by a height at the higher pressure P_m. The gripper's recipe is a finger's
+ * (bc_program_fingers). The muscle's is the waiting time whose membrane gives, through its
+ * natural curvature at P_m (the scaling law) and its cast section's stiffness and weight,
+ * the wanted lift when inflated from rest (the engine's quasi-static sweep from kappa_n = 0,
+ * through the folds a real muscle snaps through): a root in the waiting time (GSL's Brent)
+ * between the bubble's leaving the sample and the waiting time of a membrane of 0.9 h_i. */
+typedef struct bc_program_lift_def {
+    double gripper_length;   ///< [m], typ. 0.02
+    double gripper_angle;    ///< its fingers' closing angle [rad], typ. pi/2
+    double gripper_pressure; ///< P_g [Pa], typ. 3e4
+    double muscle_length;    ///< [m], typ. 0.2
+    double lift;             ///< the load's rise at P_m [m], typ. 0.02
+    double mass;             ///< the load at the muscle's end [kg], typ. 2e-3
+    double muscle_pressure;  ///< P_m > P_g [Pa], typ. 5e4
+    double liquid_density;   ///< of the surrounding liquid [kg/m^3], typ. 0
+    int nodes;               ///< the muscle rod's N, typ. 100
+    int planar;              ///< 1: the muscle coils in its plane; 0: in 3D with the rod
+                             ///< command's imperfection (the membrane turned by 0.01 rad)
+} bc_program_lift_def;
+
+bc_program_lift_def bc_program_lift_def_default(void);
+
+typedef struct bc_program_lift_result {
+    bc_program_fingers_result gripper; ///< the gripper's finger and the bubble
+    double muscle_wait;                ///< the muscle's tau_w [s]
+    double muscle_h_f;                 ///< its membrane [m]
+    double muscle_kappa;               ///< its natural curvature at P_m [1/m]
+    double muscle_stiffness;           ///< its bending stiffness about the bend [N m^2]
+    double muscle_weight;              ///< its net weight per length [N/m]
+    double lift_achieved;              ///< the muscle's lift at P_m with that recipe [m]
+    double lift_min, lift_max;         ///< the lifts at P_m over the waiting times' range [m]
+    double lift_at_grip;               ///< the muscle's lift when the gripper closes [m]
+    int iterations;                    ///< of the root
+    int feasible;
+    char message[1536];
+} bc_program_lift_result;
+
+/* The pair of recipes. BC_OK with feasible 0 and the message when a target cannot be met. */
+int bc_program_lift(const bc_cast_def *base, const bc_scaling_law *law,
+                    const bc_program_lift_def *def, bc_program_lift_result *out);
+
+/* The states along a pressure ramp: at each of the n pressures (increasing from 0), the
+ * gripper's angle [rad] and the muscle's lift [m], inflated from rest through them. */
+int bc_program_lift_states(const bc_cast_def *base, const bc_scaling_law *law,
+                           const bc_program_lift_def *def, const bc_program_lift_result *res,
+                           const double *pressures, int n, double *gripper_angle, double *lift);
+
 #ifdef __cplusplus
 }
 #endif

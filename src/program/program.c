@@ -3,7 +3,7 @@
  * hold (Eq. 3 by bc_scaling_membrane, Eq. 2 with the deposited film's memory by
  * bc_cast_wait_for_thickness, Eq. 1 by the drive), so the whole inverse costs a few
  * microseconds and the forward chain reproduces the targets to its quadrature. */
-#include "bubblecast/program.h"
+#include "program_internal.h"
 
 #include "bubblecast/material.h"
 #include "core/core.h"
@@ -223,4 +223,26 @@ double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *la
         return NAN;
     }
     return k * (f->to - f->from);
+}
+
+/* The outline's film samples: as the rod command's sections (app/bend_options.c). */
+#define OUTLINE_FILM_POINTS 400
+
+int program_cast_section(const bc_cast_def *base, double wait_time, bc_section *section)
+{
+    static const int cap = 2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8;
+    bc_cast_result *r = bc_malloc(sizeof *r);
+    double *x = bc_malloc(sizeof(double) * (size_t)cap),
+           *y = bc_malloc(sizeof(double) * (size_t)cap);
+    int s = r && x && y ? BC_OK : bc_error(BC_ERR_NOMEM, "program: out of memory for a cast");
+    bc_cast_def d = *base;
+    d.wait_time = wait_time;
+    int n = 0;
+    if (s == BC_OK && !(s = bc_cast_run(&d, r)) &&
+        !(s = bc_cast_void_outline(r, OUTLINE_FILM_POINTS, x, y, cap, &n)))
+        s = bc_section_from_outline(d.radius, x, y, n, section);
+    bc_free(r);
+    bc_free(x);
+    bc_free(y);
+    return s;
 }

@@ -10,7 +10,7 @@
  * centerline (linear between nodes) and the target's points, over L^2. The variables are
  * the segments' natural turning angles at P (linear in the shape), mapped back to waiting
  * times by the closed-form inverses; under gravity the weightless optimum is the first guess. */
-#include "bubblecast/program.h"
+#include "program_internal.h"
 
 #include "bubblecast/material.h"
 #include "bubblecast/rod.h"
@@ -24,8 +24,7 @@
 #include <string.h>
 #include <time.h>
 
-#define GRID                9
-#define OUTLINE_FILM_POINTS 400
+#define GRID 9
 
 bc_program_shape_def bc_program_shape_def_default(void)
 {
@@ -103,27 +102,15 @@ static int check_def(const bc_program_shape_def *d)
 /* The cast section of one waiting time: its stiffness and net weight per length. */
 static int section_at(const shape_ctx *c, double tw, double *B, double *w)
 {
-    static const int cap = 2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8;
-    bc_cast_result *r = bc_malloc(sizeof *r);
-    double *x = bc_malloc(sizeof(double) * (size_t)cap),
-           *y = bc_malloc(sizeof(double) * (size_t)cap);
-    int s = r && x && y ? BC_OK : bc_error(BC_ERR_NOMEM, "shape: out of memory for a cast");
-    bc_cast_def d = *c->base;
-    d.wait_time = tw;
     bc_section sec;
-    int n = 0;
-    if (s == BC_OK && !(s = bc_cast_run(&d, r)) &&
-        !(s = bc_cast_void_outline(r, OUTLINE_FILM_POINTS, x, y, cap, &n)) &&
-        !(s = bc_section_from_outline(d.radius, x, y, n, &sec))) {
-        const bc_material *m = &d.material;
-        *B = bc_section_bending_stiffness(&sec, m->shear_modulus);
-        *w = d.gravity * (m->density * sec.solid_area -
-                          c->def->liquid_density * (sec.solid_area + sec.void_area));
-    }
-    bc_free(r);
-    bc_free(x);
-    bc_free(y);
-    return s;
+    int s = program_cast_section(c->base, tw, &sec);
+    if (s)
+        return s;
+    const bc_material *m = &c->base->material;
+    *B = bc_section_bending_stiffness(&sec, m->shear_modulus);
+    *w = c->base->gravity *
+         (m->density * sec.solid_area - c->def->liquid_density * (sec.solid_area + sec.void_area));
+    return BC_OK;
 }
 
 static double membrane(const shape_ctx *c, double tw)

@@ -656,6 +656,260 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     return cli_finish_run(dir, argc, argv, s, in, cJSON_CreateObject(), cJSON_Duplicate(result, 1));
 }
 
+/* ---- a gripper and a muscle on one supply ---- */
+
+#define LIFT_STATES 25
+
+typedef struct lift_run {
+    bc_program_lift_def def;
+    bc_program_lift_result res;
+    double p[LIFT_STATES], angle[LIFT_STATES], lift[LIFT_STATES];
+} lift_run;
+
+static cJSON *lift_json(const bc_design *d, const lift_run *lr)
+{
+    const bc_program_lift_result *r = &lr->res;
+    const bc_program_finger_recipe *g = &r->gripper.finger[0];
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "goal", "lift");
+    cJSON_AddStringToObject(j, "model", "scaling, rod (lift scenario)");
+    cJSON_AddStringToObject(j, "material", d->cast.material.name);
+    cJSON_AddNumberToObject(j, "radius", d->cast.radius);
+    cJSON *go = cJSON_AddObjectToObject(j, "gripper");
+    cJSON_AddNumberToObject(go, "length", lr->def.gripper_length);
+    cJSON_AddNumberToObject(go, "angle", lr->def.gripper_angle);
+    cJSON_AddNumberToObject(go, "pressure", lr->def.gripper_pressure);
+    cJSON_AddNumberToObject(go, "wait", g->wait_time);
+    cJSON_AddNumberToObject(go, "h_f", g->h_f);
+    cJSON_AddNumberToObject(go, "kappa", g->kappa);
+    cJSON *mo = cJSON_AddObjectToObject(j, "muscle");
+    cJSON_AddNumberToObject(mo, "length", lr->def.muscle_length);
+    cJSON_AddNumberToObject(mo, "lift", lr->def.lift);
+    cJSON_AddNumberToObject(mo, "mass", lr->def.mass);
+    cJSON_AddNumberToObject(mo, "pressure", lr->def.muscle_pressure);
+    cJSON_AddNumberToObject(mo, "wait", r->muscle_wait);
+    cJSON_AddNumberToObject(mo, "h_f", r->muscle_h_f);
+    cJSON_AddNumberToObject(mo, "kappa", r->muscle_kappa);
+    cJSON_AddNumberToObject(mo, "bending_stiffness", r->muscle_stiffness);
+    cJSON_AddNumberToObject(mo, "weight_per_length", r->muscle_weight);
+    cJSON_AddNumberToObject(mo, "lift_achieved", r->lift_achieved);
+    cJSON_AddNumberToObject(mo, "lift_at_grip", r->lift_at_grip);
+    cJSON_AddNumberToObject(mo, "iterations", r->iterations);
+    cJSON_AddBoolToObject(j, "planar", lr->def.planar);
+    cJSON *b = cJSON_AddObjectToObject(j, "bubble");
+    cJSON_AddNumberToObject(b, "ca", r->gripper.ca);
+    cJSON_AddNumberToObject(b, "speed", r->gripper.speed);
+    cJSON_AddNumberToObject(b, "flow_rate", r->gripper.flow_rate);
+    cJSON_AddNumberToObject(b, "h_i", r->gripper.h_i);
+    cJSON_AddNumberToObject(b, "inject_at", r->gripper.inject_time);
+    cJSON *st = cJSON_AddArrayToObject(j, "states");
+    for (int i = 0; i < LIFT_STATES; i++) {
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddNumberToObject(o, "pressure", lr->p[i]);
+        cJSON_AddNumberToObject(o, "gripper_angle", lr->angle[i]);
+        cJSON_AddBoolToObject(o, "gripped", lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12));
+        cJSON_AddNumberToObject(o, "lift", lr->lift[i]);
+        cJSON_AddItemToArray(st, o);
+    }
+    return j;
+}
+
+static void print_lift(const bc_design *d, const lift_run *lr)
+{
+    const bc_program_lift_result *r = &lr->res;
+    const bc_program_finger_recipe *g = &r->gripper.finger[0];
+    printf(
+        "design (a gripper and a muscle on one supply, scaling law and rod%s): %s, R = %.4g mm\n",
+        lr->def.planar ? ", planar" : "", d->cast.material.name, d->cast.radius * 1e3);
+    printf("gripper: %.4g mm fingers to %.4g deg at %.4g kPa: tau_w = %.2f s, h_f = %.4g um\n",
+           lr->def.gripper_length * 1e3, lr->def.gripper_angle * 180 / PI,
+           lr->def.gripper_pressure / 1e3, g->wait_time, g->h_f * 1e6);
+    printf("muscle: %.4g mm lifting %.4g g by %.4g mm at %.4g kPa: tau_w = %.2f s, h_f = %.4g "
+           "um (kappa_n %.4g 1/m, B %.4g N m^2, w %.4g N/m); lift %.6g mm (at the gripper's "
+           "pressure %.4g mm)\n",
+           lr->def.muscle_length * 1e3, lr->def.mass * 1e3, lr->def.lift * 1e3,
+           lr->def.muscle_pressure / 1e3, r->muscle_wait, r->muscle_h_f * 1e6, r->muscle_kappa,
+           r->muscle_stiffness, r->muscle_weight, r->lift_achieved * 1e3, r->lift_at_grip * 1e3);
+    printf("bubble: Ca = %.4g, %.4g mm/s, film h_i = %.4g um, injected at %.4g s\n", r->gripper.ca,
+           r->gripper.speed * 1e3, r->gripper.h_i * 1e6, r->gripper.inject_time);
+    printf("%10s %14s %8s %10s\n", "P [kPa]", "gripper [deg]", "gripped", "lift [mm]");
+    for (int i = 0; i < LIFT_STATES; i++)
+        printf("%10.4g %14.4g %8s %10.4g\n", lr->p[i] / 1e3, lr->angle[i] * 180 / PI,
+               lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
+               lr->lift[i] * 1e3);
+}
+
+/* One of the pair's design files: the input's material and cast, with this tau_w. */
+static cJSON *one_recipe(const bc_design *d, double wait, double inject, const char *what)
+{
+    char *text = bc_design_to_json(d);
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
+    bc_io_free(text);
+    if (!j)
+        return NULL;
+    cJSON_DeleteItemFromObject(j, "goal");
+    cJSON_DeleteItemFromObject(j, "mold");
+    cJSON_DeleteItemFromObject(j, "description");
+    cJSON_AddStringToObject(j, "description", what);
+    cJSON *c = cJSON_GetObjectItemCaseSensitive(j, "cast");
+    cJSON_DeleteItemFromObject(c, "wait");
+    cJSON_AddNumberToObject(c, "wait", wait);
+    cJSON_DeleteItemFromObject(c, "inject_at");
+    cJSON_AddNumberToObject(c, "inject_at", inject);
+    return j;
+}
+
+static int write_lift(const char *dir, int argc, char **argv, const bc_design *d,
+                      const lift_run *lr, cJSON *result)
+{
+    const bc_program_lift_result *r = &lr->res;
+    int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
+    char what[256];
+    const char *names[2] = {"gripper.json", "muscle.json"};
+    for (int q = 0; q < 2 && s == CLI_OK; q++) {
+        if (q == 0)
+            snprintf(what, sizeof what,
+                     "the gripper designed by bubblecast design: %.4g mm fingers to %.4g deg at "
+                     "%.4g kPa (bubblecast rod --scenario free --length %.4gmm)",
+                     lr->def.gripper_length * 1e3, lr->def.gripper_angle * 180 / PI,
+                     lr->def.gripper_pressure / 1e3, lr->def.gripper_length * 1e3);
+        else
+            snprintf(what, sizeof what,
+                     "the muscle designed by bubblecast design: %.4g mm lifting %.4g g by %.4g "
+                     "mm at %.4g kPa (bubblecast rod --scenario lift --length %.4gmm --mass "
+                     "%.4gg)",
+                     lr->def.muscle_length * 1e3, lr->def.mass * 1e3, lr->def.lift * 1e3,
+                     lr->def.muscle_pressure / 1e3, lr->def.muscle_length * 1e3,
+                     lr->def.mass * 1e3);
+        cJSON *o = one_recipe(d, q == 0 ? r->gripper.finger[0].wait_time : r->muscle_wait,
+                              r->gripper.inject_time, what);
+        if (!o) {
+            s = cli_error(CLI_FAILED, "out of memory");
+            break;
+        }
+        char *text = cJSON_Print(o);
+        static bc_design back;
+        if (!text || bc_design_parse(text, names[q], &back) != BC_OK)
+            s = cli_error(CLI_FAILED, "the designed %s does not read back: %s", names[q],
+                          bc_last_error());
+        cJSON_free(text);
+        if (s == CLI_OK)
+            s = cli_write_json(dir, names[q], o);
+        cJSON_Delete(o);
+    }
+    if (s == CLI_OK)
+        s = cli_write_json(dir, "program.json", result);
+    char tmp[4096];
+    FILE *f = s == CLI_OK ? cli_file_open(dir, "states.csv", tmp, sizeof tmp) : NULL;
+    if (s == CLI_OK && !f)
+        s = CLI_FAILED;
+    if (f) {
+        fprintf(f, "pressure_Pa,gripper_angle_rad,lift_m\n");
+        for (int i = 0; i < LIFT_STATES; i++)
+            fprintf(f, "%.10g,%.10g,%.10g\n", lr->p[i], lr->angle[i], lr->lift[i]);
+        s = cli_file_commit(f, dir, "states.csv", tmp);
+    }
+    f = s == CLI_OK ? cli_file_open(dir, "recipe.md", tmp, sizeof tmp) : NULL;
+    if (s == CLI_OK && !f)
+        s = CLI_FAILED;
+    if (f) {
+        const bc_material *m = &d->cast.material;
+        fprintf(f, "# Bench recipe: a gripper and a muscle on one supply\n\n");
+        fprintf(f,
+                "Two casts of %s (G = %.4g kPa, mu0 = %.4g Pa s, tau_c = %.4g s) in straight "
+                "tubes of radius %.4g mm, each: mix at t = 0 s, fill, blow the bubble at t = "
+                "%.4g s at %.4g mm/s (syringe pump %.4g uL/s, capillary number %.4g: a film of "
+                "%.4g um), turn the tube a full turn (360 deg) about its axis at its tau_w, cure "
+                "until t = %.4g s.\n\n",
+                m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, d->cast.radius * 1e3,
+                r->gripper.inject_time, r->gripper.speed * 1e3, r->gripper.flow_rate * 1e9,
+                r->gripper.ca, r->gripper.h_i * 1e6, m->cure_time);
+        fprintf(f, "| part | length [mm] | turn at tau_w [s] | membrane h_f [um] | does |\n"
+                   "|---|---|---|---|---|\n");
+        fprintf(f, "| gripper fingers | %.4g | %.2f | %.4g | close to %.4g deg at %.4g kPa |\n",
+                lr->def.gripper_length * 1e3, r->gripper.finger[0].wait_time,
+                r->gripper.finger[0].h_f * 1e6, lr->def.gripper_angle * 180 / PI,
+                lr->def.gripper_pressure / 1e3);
+        fprintf(f, "| muscle | %.4g | %.2f | %.4g | lifts %.4g g by %.4g mm at %.4g kPa |\n\n",
+                lr->def.muscle_length * 1e3, r->muscle_wait, r->muscle_h_f * 1e6,
+                lr->def.mass * 1e3, lr->def.lift * 1e3, lr->def.muscle_pressure / 1e3);
+        fprintf(f, "Predicted on one supply, the pressure ramped from 0:\n\n"
+                   "| P [kPa] | gripper [deg] | gripped | lift [mm] |\n|---|---|---|---|\n");
+        for (int i = 0; i < LIFT_STATES; i++)
+            fprintf(f, "| %.4g | %.4g | %s | %.4g |\n", lr->p[i] / 1e3, lr->angle[i] * 180 / PI,
+                    lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
+                    lr->lift[i] * 1e3);
+        s = cli_file_commit(f, dir, "recipe.md", tmp);
+    }
+    if (s == CLI_OK) {
+        bc_plot_def pd = bc_plot_def_default();
+        pd.title = "One supply: the gripper closes, then the muscle lifts";
+        pd.xlabel = "pressure P [kPa]";
+        pd.ylabel = "lift [mm]; gripper angle / 10 [deg]";
+        bc_plot *pl = NULL;
+        if (bc_plot_create(&pd, &pl) != BC_OK)
+            s = cli_error(CLI_FAILED, "%s", bc_last_error());
+        double x[LIFT_STATES], y1[LIFT_STATES], y2[LIFT_STATES];
+        for (int i = 0; i < LIFT_STATES && pl; i++) {
+            x[i] = lr->p[i] / 1e3;
+            y1[i] = lr->lift[i] * 1e3;
+            y2[i] = fmin(lr->angle[i] * 180 / PI / 10, 2 * lr->def.gripper_angle * 18 / PI);
+        }
+        if (pl) {
+            bc_plot_add_colored(pl, x, y1, LIFT_STATES, "muscle's lift [mm]", BC_PLOT_LINE_MARKERS,
+                                0);
+            bc_plot_add_colored(pl, x, y2, LIFT_STATES, "gripper's angle / 10 [deg]",
+                                BC_PLOT_DASHED, 1);
+            s = cli_save_plot(pl, dir, "states");
+            bc_plot_destroy(pl);
+        }
+    }
+    char *input = bc_design_to_json(d);
+    cJSON *in = input ? cJSON_Parse(input) : NULL;
+    bc_io_free(input);
+    return cli_finish_run(dir, argc, argv, s, in, cJSON_CreateObject(), cJSON_Duplicate(result, 1));
+}
+
+static int run_lift(bc_design *design, const char *out_dir, cli_format format, int argc,
+                    char **argv)
+{
+    static lift_run lr;
+    memset(&lr, 0, sizeof lr);
+    bc_program_lift_def *ld = &lr.def;
+    *ld = bc_program_lift_def_default();
+    ld->gripper_length = design->goal.lift.gripper_length;
+    ld->gripper_angle = design->goal.lift.gripper_angle;
+    ld->gripper_pressure = design->goal.lift.gripper_pressure;
+    ld->muscle_length = design->goal.lift.muscle_length;
+    ld->lift = design->goal.lift.lift;
+    ld->mass = design->goal.lift.mass;
+    ld->muscle_pressure = design->goal.lift.muscle_pressure;
+    ld->planar = design->goal.lift.planar;
+    ld->nodes = design->goal.lift.nodes;
+    bc_scaling_law law = bc_scaling_law_default();
+    int s = bc_program_lift(&design->cast, &law, ld, &lr.res);
+    if (s != BC_OK)
+        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
+    if (!lr.res.feasible)
+        return cli_error(CLI_FAILED, "design: infeasible: %s", lr.res.message);
+    for (int i = 0; i < LIFT_STATES; i++)
+        lr.p[i] = 1.2 * ld->muscle_pressure * i / (LIFT_STATES - 1);
+    if ((s = bc_program_lift_states(&design->cast, &law, ld, &lr.res, lr.p, LIFT_STATES, lr.angle,
+                                    lr.lift)))
+        return cli_error(cli_exit_code(s), "design: the states: %s", bc_last_error());
+    cJSON *res = lift_json(design, &lr);
+    if (out_dir && (s = write_lift(out_dir, argc, argv, design, &lr, res))) {
+        cJSON_Delete(res);
+        return s;
+    }
+    if (format == CLI_JSON)
+        cli_print_json(res);
+    else
+        print_lift(design, &lr);
+    cJSON_Delete(res);
+    return CLI_OK;
+}
+
 /* A whole-number option in [lo, hi]. */
 static int whole(const char *opt, const char *v, long lo, long hi, int *out)
 {
@@ -729,6 +983,12 @@ int bc_cmd_design(int argc, char **argv)
     static design_run dr;
     memset(&dr, 0, sizeof dr);
     dr.law = bc_scaling_law_default();
+    if (design.goal.has_lift) {
+        if (samples_opt > 0)
+            return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "
+                                            "goal (not yet with a lift)");
+        return run_lift(&design, out_dir, format, argc, argv);
+    }
     if (design.goal.has_shape) {
         if (samples_opt > 0)
             return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "

@@ -117,9 +117,29 @@ s = json.load(open(sys.argv[2]))
 t, c = s["tip"][-1], j["centerline"][-1]
 assert abs(t[0] - c[0]) < 1e-9 and abs(abs(t[2]) - abs(c[1])) < 1e-9, (t, c)' "$tmp/s.json" "$tmp/sr.json"
 printf '{"goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}], "shape": {"length": "80mm", "segments": 2, "pressure": "30kPa", "points": [[0.08, 0, 0]]}}}' > "$tmp/both.json"
-expect_fail "design: fingers or a shape, not both" 2 "either \"fingers\" or \"shape\"" -- design "$tmp/both.json"
+expect_fail "design: fingers or a shape, not both" 2 "one of \"fingers\", \"shape\" or \"lift\", not several" -- design "$tmp/both.json"
 printf '{"goal": {"shape": {"length": "80mm", "segments": 2, "pressure": "30kPa", "points": [[0.08, 0, 0]], "arc_lengths": ["90mm"]}}}' > "$tmp/arc.json"
 expect_fail "design: an arc length beyond the actuator" 2 "goal.shape.arc_lengths\[0\] = 0.09 m: must be within the length" -- design "$tmp/arc.json"
+
+# a gripper and a muscle on one supply (Fig. 4c): the pair of recipes, read back by the rod
+# command: the gripper's fingers close to 90 degrees at 30 kPa, the muscle lifts 2 g by 20 mm
+# at 50 kPa (the lift scenario), to the sweep's path (2e-6 relative)
+if "$cli" design "$ex/fig4c_grip_and_lift.json" --out "$tmp/g" --format json > "$tmp/g.json" 2> "$tmp/err"; then ok "design: gripper and muscle"; else bad "design: gripper and muscle: $(cat "$tmp/err")"; fi
+check "design: the pair of recipes, the states" '
+d = sys.argv[2]
+st = j["states"]
+assert not st[0]["gripped"] and [s["gripped"] for s in st].index(True) == 12 and abs(st[12]["pressure"] - 30e3) < 1e-6
+assert abs(j["muscle"]["lift_achieved"] / 0.02 - 1) < 1e-5 and abs(st[20]["lift"] / 0.02 - 1) < 1e-5
+assert j["muscle"]["lift_at_grip"] < 0.01 * 0.02 * 100
+for name in ("gripper.json", "muscle.json", "recipe.md", "program.json", "states.csv", "states.png", "run.json"):
+    assert os.path.getsize(os.path.join(d, name)) > 0, name' "$tmp/g.json" "$tmp/g"
+if "$cli" rod --scenario free "$tmp/g/gripper.json" --length 20mm --pressure 30kPa --format json > "$tmp/gr.json" 2> "$tmp/err"; then ok "design: the gripper's recipe runs"; else bad "design: gripper's recipe: $(cat "$tmp/err")"; fi
+check "design: the gripper's fingers close to 90 degrees at 30 kPa" '
+assert abs(j["tip_angle"][-1] - math.pi / 2) < 1e-9, j["tip_angle"]' "$tmp/gr.json"
+if "$cli" rod --scenario lift "$tmp/g/muscle.json" --length 200mm --mass 2g --pressure 50kPa --format json > "$tmp/mr.json" 2> "$tmp/err"; then ok "design: the muscle's recipe runs"; else bad "design: muscle's recipe: $(cat "$tmp/err")"; fi
+check "design: the muscle lifts 2 g by 20 mm at 50 kPa" '
+p = json.load(open(sys.argv[2]))
+assert abs(j["lift"][-1] - p["muscle"]["lift_achieved"]) < 1e-9 and abs(j["lift"][-1] / 0.02 - 1) < 1e-5, j["lift"]' "$tmp/mr.json" "$tmp/g.json"
 
 # infeasible: 90 degrees at 20 kPa needs a membrane thinner than the melt drains to
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"

@@ -116,6 +116,15 @@ typedef struct bc_design {
          * unless given; the actuator clamped at the origin along +x, bending towards +y) */
         int has_shape;
         bc_design_shape shape;
+        /* or a gripper and a muscle on one supply: "lift": {"gripper": {"length": "20mm",
+         * "angle": "90deg", "pressure": "30kPa"}, "muscle": {"length": "200mm", "lift":
+         * "20mm", "mass": "2g", "pressure": "50kPa"}, "planar": false, "nodes": 100} */
+        int has_lift;
+        struct {
+            double gripper_length, gripper_angle, gripper_pressure;
+            double muscle_length, lift, mass, muscle_pressure;
+            int planar, nodes;
+        } lift;
         int has_uncertainty;
         struct {
             double mu0, cure_time, exponent, shear_modulus, radius, timing, speed;

@@ -680,6 +680,79 @@ static int read_network(const cJSON *item, bc_design *d)
     return BC_OK;
 }
 
+/* An object's quantities: names[q] of dims[q] into dst[q], all required. */
+static int read_quantities(const char *path, const cJSON *item, const char *const *keys, int n,
+                           const char *const *dims, double *const *dst)
+{
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "%s: expected an object", path);
+    key_set ks = {NULL, 0, keys};
+    const cJSON *child;
+    char p[96];
+    snprintf(p, sizeof p, "%s.", path);
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key(p, &ks, child->string);
+    }
+    int s;
+    if ((s = duplicate_key(p, item)))
+        return s;
+    for (int q = 0; q < n; q++) {
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, keys[q]);
+        if (!v)
+            return bc_error(BC_ERR_INVALID, "%s: needs \"%s\"", path, keys[q]);
+        field fl = {keys[q], dims[q], POSITIVE, 0, 0};
+        if ((s = read_field(p, &fl, v, dst[q])))
+            return s;
+    }
+    return BC_OK;
+}
+
+/* The goal's "lift": the gripper's closing, the muscle's lift. */
+static int read_lift(const cJSON *item, bc_design *d)
+{
+    static const char *const keys[] = {"gripper", "muscle", "planar", "nodes", NULL};
+    key_set ks = {NULL, 0, keys};
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "goal.lift: expected an object");
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("goal.lift.", &ks, child->string);
+    }
+    int s;
+    static const char *const gk[] = {"length", "angle", "pressure", NULL};
+    static const char *const gd[] = {"length", "angle", "pressure"};
+    double *const gv[] = {&d->goal.lift.gripper_length, &d->goal.lift.gripper_angle,
+                          &d->goal.lift.gripper_pressure};
+    static const char *const mk[] = {"length", "lift", "mass", "pressure", NULL};
+    static const char *const md[] = {"length", "length", "mass", "pressure"};
+    double *const mv[] = {&d->goal.lift.muscle_length, &d->goal.lift.lift, &d->goal.lift.mass,
+                          &d->goal.lift.muscle_pressure};
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(item, "gripper"),
+                *m = cJSON_GetObjectItemCaseSensitive(item, "muscle");
+    if (!g || !m)
+        return bc_error(BC_ERR_INVALID, "goal.lift: needs \"gripper\" and \"muscle\"");
+    if ((s = read_quantities("goal.lift.gripper", g, gk, 3, gd, gv)) ||
+        (s = read_quantities("goal.lift.muscle", m, mk, 4, md, mv)))
+        return s;
+    d->goal.lift.planar = 0;
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, "planar");
+    if (v) {
+        if (!cJSON_IsBool(v))
+            return bc_error(BC_ERR_PARSE, "goal.lift.planar: expected true or false");
+        d->goal.lift.planar = cJSON_IsTrue(v);
+    }
+    d->goal.lift.nodes = 100;
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "nodes")) &&
+        (s = read_integer("goal.lift.", "nodes", v, 10, 10000, &d->goal.lift.nodes)))
+        return s;
+    d->goal.has_lift = 1;
+    return BC_OK;
+}
+
 /* The goal's "shape": the actuator, its segments, the pressure and the target's points. */
 static int read_shape(const cJSON *item, bc_design *d)
 {
@@ -817,7 +890,7 @@ static int read_uncertainty(const cJSON *item, bc_design *d)
 /* The "goal" section: fingers, each with its length, angle and pressure. */
 static int read_goal(const cJSON *item, bc_design *d)
 {
-    static const char *const keys[] = {"fingers", "uncertainty", "shape", NULL};
+    static const char *const keys[] = {"fingers", "uncertainty", "shape", "lift", NULL};
     static const char *const fkeys[] = {"length", "angle", "pressure", NULL};
     key_set ks = {NULL, 0, keys}, fk = {NULL, 0, fkeys};
     if (!cJSON_IsObject(item))
@@ -830,8 +903,20 @@ static int read_goal(const cJSON *item, bc_design *d)
     }
     const cJSON *sh = cJSON_GetObjectItemCaseSensitive(item, "shape");
     const cJSON *fa = cJSON_GetObjectItemCaseSensitive(item, "fingers");
-    if (sh && fa)
-        return bc_error(BC_ERR_INVALID, "goal: either \"fingers\" or \"shape\", not both");
+    const cJSON *li = cJSON_GetObjectItemCaseSensitive(item, "lift");
+    if ((sh != NULL) + (fa != NULL) + (li != NULL) > 1)
+        return bc_error(BC_ERR_INVALID,
+                        "goal: one of \"fingers\", \"shape\" or \"lift\", not several");
+    if (li) {
+        int st = read_lift(li, d);
+        if (st)
+            return st;
+        d->has_goal = 1;
+        if (cJSON_GetObjectItemCaseSensitive(item, "uncertainty"))
+            return bc_error(BC_ERR_INVALID, "goal.uncertainty: goes with \"fingers\" (not yet "
+                                            "with a lift)");
+        return BC_OK;
+    }
     if (sh) {
         int st = read_shape(sh, d);
         if (st)
@@ -1099,7 +1184,21 @@ char *bc_design_to_json(const bc_design *d)
     }
     cJSON_AddNumberToObject(c, "profile_points", d->cast.profile_points);
     cJSON_AddNumberToObject(c, "bath_steps", d->cast.bath.steps);
-    if (d->has_goal && d->goal.has_shape) {
+    if (d->has_goal && d->goal.has_lift) {
+        cJSON *go = cJSON_AddObjectToObject(root, "goal");
+        cJSON *lo = cJSON_AddObjectToObject(go, "lift");
+        cJSON *g = cJSON_AddObjectToObject(lo, "gripper");
+        cJSON_AddNumberToObject(g, "length", d->goal.lift.gripper_length);
+        cJSON_AddNumberToObject(g, "angle", d->goal.lift.gripper_angle);
+        cJSON_AddNumberToObject(g, "pressure", d->goal.lift.gripper_pressure);
+        cJSON *m = cJSON_AddObjectToObject(lo, "muscle");
+        cJSON_AddNumberToObject(m, "length", d->goal.lift.muscle_length);
+        cJSON_AddNumberToObject(m, "lift", d->goal.lift.lift);
+        cJSON_AddNumberToObject(m, "mass", d->goal.lift.mass);
+        cJSON_AddNumberToObject(m, "pressure", d->goal.lift.muscle_pressure);
+        cJSON_AddBoolToObject(lo, "planar", d->goal.lift.planar);
+        cJSON_AddNumberToObject(lo, "nodes", d->goal.lift.nodes);
+    } else if (d->has_goal && d->goal.has_shape) {
         cJSON *go = cJSON_AddObjectToObject(root, "goal");
         cJSON *so = cJSON_AddObjectToObject(go, "shape");
         cJSON_AddNumberToObject(so, "length", d->goal.shape.length);

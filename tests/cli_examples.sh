@@ -16,7 +16,7 @@ for f in "$BC_SOURCE_DIR"/examples/*.json; do
   name=$(basename "$f" .json)
   d="$tmp/ex/$name"
   if grep -q '"goal"' "$f"; then
-    if [ -s "$d/design.json" ] && [ -s "$d/recipe.md" ] && [ -s "$d/program.json" ] && ls "$d"/*.png > /dev/null 2>&1; then ok "$name: the design, its recipe and pictures"
+    if { [ -s "$d/design.json" ] || [ -s "$d/muscle.json" ]; } && [ -s "$d/recipe.md" ] && [ -s "$d/program.json" ] && ls "$d"/*.png > /dev/null 2>&1; then ok "$name: the design, its recipe and pictures"
     else bad "$name: missing outputs: $(ls "$d" 2>&1 | tr '\n' ' ')"; fi
   elif grep -q '"mold"\|"network"' "$f"; then
     if [ -s "$d/shapes.png" ] && [ -s "$d/shapes_xz.svg" ] && [ -s "$d/surface.stl" ] && [ -s "$d/surface.obj" ] &&

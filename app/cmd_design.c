@@ -231,8 +231,13 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
             cJSON *fo = cJSON_CreateObject();
             cJSON_AddItemToObject(fo, "h_f", band_json(&m->h_f[k]));
             cJSON_AddItemToObject(fo, "pressure", band_json(&m->pressure[k]));
+            cJSON *ka = cJSON_AddArrayToObject(fo, "kappa");
+            for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
+                cJSON_AddItemToArray(ka, band_json(&m->kappa[k][q]));
             cJSON_AddItemToArray(ua, fo);
         }
+        cJSON_AddItemToObject(u, "kappa_pressure",
+                              cJSON_CreateDoubleArray(m->kappa_pressure, BC_PROGRAM_MC_PRESSURES));
     }
     /* the predicted angle of every finger at every activation pressure */
     cJSON *sq = cJSON_AddArrayToObject(j, "sequence");
@@ -526,6 +531,46 @@ static int write_band(const char *dir, const design_run *dr)
     bc_plot_add_colored(pl, x, y[1], np, "median", BC_PLOT_LINE, 1);
     bc_plot_add_colored(pl, x, y[0], np, "designed", BC_PLOT_LINE, 0);
     int s = cli_save_plot(pl, dir, "membrane_band");
+    bc_plot_destroy(pl);
+    if (s)
+        return s;
+    /* each finger's bend against pressure: the median and the 95% band */
+    pd.title = "Bend angle against pressure: median and 95% band of the scatter";
+    pd.xlabel = "pressure P [kPa]";
+    pd.ylabel = "bend angle [deg]";
+    pd.ymin = 0;
+    pd.ymax = 216;
+    if (bc_plot_create(&pd, &pl) != BC_OK)
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    /* the bands first, the medians on top of them */
+    double px[BC_PROGRAM_MC_PRESSURES + 1], a[3][BC_PROGRAM_MC_PRESSURES + 1];
+    for (int pass = 0; pass < 2; pass++)
+        for (int k = 0; k < n; k++) {
+            double L = r->finger[k].to - r->finger[k].from;
+            px[0] = 0;
+            a[0][0] = a[1][0] = a[2][0] = 0;
+            int m = 1;
+            for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++) {
+                const bc_program_band *bd = &dr->mc.kappa[k][q];
+                if (bd->q025 * L * 180 / PI > pd.ymax)
+                    break;
+                px[m] = dr->mc.kappa_pressure[q] / 1e3;
+                /* beyond the axes a curve stops (NaN: a break) */
+                double v[3] = {bd->q500, bd->q025, bd->q975};
+                for (int c = 0; c < 3; c++)
+                    a[c][m] = v[c] * L * 180 / PI <= pd.ymax ? v[c] * L * 180 / PI : NAN;
+                m++;
+            }
+            char label[48];
+            snprintf(label, sizeof label, "finger %d", k);
+            if (pass == 1) {
+                bc_plot_add_colored(pl, px, a[0], m, label, BC_PLOT_LINE, k);
+            } else {
+                bc_plot_add_colored(pl, px, a[1], m, NULL, BC_PLOT_DASHED, k);
+                bc_plot_add_colored(pl, px, a[2], m, NULL, BC_PLOT_DASHED, k);
+            }
+        }
+    s = cli_save_plot(pl, dir, "sequence_band");
     bc_plot_destroy(pl);
     return s;
 }

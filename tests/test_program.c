@@ -178,7 +178,25 @@ static void test_monte_carlo(void)
         CHECK_REL(m.h_f[k].q025, r.finger[k].h_f, 1e-12);
         CHECK_REL(m.h_f[k].q975, r.finger[k].h_f, 1e-12);
         CHECK_REL(m.pressure[k].q500, f4[k].pressure, 1e-12);
+        for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
+            CHECK_REL(m.kappa[k][q].q500 * f4[k].length,
+                      bc_program_finger_angle(&b, &law, &r.finger[k], m.kappa_pressure[q]), 1e-12);
     }
+    /* the modulus alone, 1%: kappa ~ G^-alpha, so kappa(P) scatters by alpha 1% at every
+     * pressure and for every finger (to the sampling error, 0.2%, and the second order) */
+    bc_program_scatter sg = none;
+    sg.shear_modulus = 0.01;
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sg, 100000, 5, 0, &m, NULL));
+    double wsd = 0;
+    for (int k = 0; k < 4; k++)
+        for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
+            wsd =
+                fmax(wsd, fabs(m.kappa[k][q].sd / m.kappa[k][q].mean / (law.exponent * 0.01) - 1));
+    fprintf(stderr,
+            "  G scattered by 1%%: kappa(P) scatters by alpha 1%% = %.4f%% at every pressure and "
+            "finger, to %.1e\n",
+            law.exponent, wsd);
+    CHECK(wsd < 1e-2);
     /* the same bits on one thread and on two */
     bc_program_scatter sc = bc_program_scatter_default();
     static double s1[4 * 20000], s2[4 * 20000];

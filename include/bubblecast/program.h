@@ -112,12 +112,20 @@ typedef struct bc_program_band {
     double mean, sd, q025, q500, q975;
 } bc_program_band;
 
+#define BC_PROGRAM_MC_PRESSURES     12
+#define BC_PROGRAM_MC_KAPPA_SAMPLES 200000
+
 typedef struct bc_program_mc_result {
     int samples;                                      ///< drawn
     int castable;                                     ///< of them, castable
     bc_program_band h_f[BC_PROGRAM_MAX_FINGERS];      ///< each finger's membrane [m]
     bc_program_band pressure[BC_PROGRAM_MAX_FINGERS]; ///< each finger's activation [Pa]
     bc_program_band h_i;                              ///< the deposited film [m]
+    /* kappa(P): each finger's natural curvature at the pressures kappa_pressure, (i + 1) /
+     * BC_PROGRAM_MC_PRESSURES of 1.25 times the largest activation pressure [Pa], over the
+     * first BC_PROGRAM_MC_KAPPA_SAMPLES samples at most (memory) */
+    double kappa_pressure[BC_PROGRAM_MC_PRESSURES];
+    bc_program_band kappa[BC_PROGRAM_MAX_FINGERS][BC_PROGRAM_MC_PRESSURES]; ///< [1/m]
     double in_order; ///< the fraction of castable samples whose fingers reach their targets
                      ///< in the designed order (by increasing activation pressure)
     int threads;     ///< used

@@ -51,7 +51,8 @@ typedef struct mc_sample {
 /* One sample: the fingers cast and inflated forward with its draws. */
 static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *law,
                        const bc_program_finger *t, const bc_program_fingers_result *d,
-                       const bc_program_scatter *sc, double *hf, double *pk, mc_sample *out)
+                       const bc_program_scatter *sc, const double *pgrid, double *hf, double *pk,
+                       double *kp, mc_sample *out)
 {
     int n = d->n, u = sc->uniform;
     bc_material m = b->material;
@@ -69,6 +70,8 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
     out->h_i = NAN;
     for (int k = 0; k < n; k++)
         hf[k] = pk[k] = NAN;
+    for (int q = 0; kp && q < n * BC_PROGRAM_MC_PRESSURES; q++)
+        kp[q] = NAN;
     if (!(m.mu0 > 0 && m.cure_time > 0 && m.exponent >= 0 && G > 0 && R > 0 && ca > 0))
         return;
     double h_i = bc_cast_film_thickness(R, ca, b->beta);
@@ -87,6 +90,12 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
         }
         hf[k] = h;
         pk[k] = p;
+        for (int q = 0; kp && q < BC_PROGRAM_MC_PRESSURES; q++)
+            if (bc_scaling_curvature(law, pgrid[q], R, G, h, &kp[k * BC_PROGRAM_MC_PRESSURES + q],
+                                     NULL) != BC_OK) {
+                bc_clear_error();
+                return;
+            }
     }
     out->castable = 1;
     int ok = 1;
@@ -152,12 +161,19 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
         if ((s = bc_check_range(names[i], *sd[i], units[i], 0, false, i == 4 ? 1e-3 : 1e4, false)))
             return s;
     int n = d->n;
-    size_t ns = (size_t)samples * (size_t)n;
+    int sk = samples < BC_PROGRAM_MC_KAPPA_SAMPLES ? samples : BC_PROGRAM_MC_KAPPA_SAMPLES;
+    size_t ns = (size_t)samples * (size_t)n, nq = (size_t)sk * (size_t)n * BC_PROGRAM_MC_PRESSURES;
+    double pmax = 0;
+    for (int k = 0; k < n; k++)
+        pmax = fmax(pmax, targets[k].pressure);
+    for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
+        out->kappa_pressure[q] = 1.25 * pmax * (q + 1) / BC_PROGRAM_MC_PRESSURES;
     double *hf = bc_malloc(sizeof(double) * ns), *pk = bc_malloc(sizeof(double) * ns);
+    double *kp = bc_malloc(sizeof(double) * nq);
     mc_sample *ms = bc_malloc(sizeof(mc_sample) * (size_t)samples);
     double *buf = bc_malloc(sizeof(double) * (size_t)samples);
-    if (!hf || !pk || !ms || !buf) {
-        bc_free(hf), bc_free(pk), bc_free(ms), bc_free(buf);
+    if (!hf || !pk || !kp || !ms || !buf) {
+        bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
         return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for %d samples", samples);
     }
     double t0 = now();
@@ -172,13 +188,15 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
             if (!g)
                 continue;
             gsl_rng_set(g, (unsigned long)mix64(mix64((uint64_t)seed) ^ (uint64_t)i));
-            one_sample(g, base, law, targets, d, sc, hf + (size_t)i * (size_t)n,
-                       pk + (size_t)i * (size_t)n, &ms[i]);
+            one_sample(g, base, law, targets, d, sc, out->kappa_pressure,
+                       hf + (size_t)i * (size_t)n, pk + (size_t)i * (size_t)n,
+                       i < sk ? kp + (size_t)i * (size_t)n * BC_PROGRAM_MC_PRESSURES : NULL,
+                       &ms[i]);
         }
         gsl_rng_free(g);
     }
     if (failed) {
-        bc_free(hf), bc_free(pk), bc_free(ms), bc_free(buf);
+        bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
         return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for a generator");
     }
     out->samples = samples;
@@ -203,10 +221,18 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
             if (ms[i].castable)
                 buf[m++] = pk[(size_t)i * (size_t)n + (size_t)k];
         out->pressure[k] = band(buf, m);
+        for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++) {
+            m = 0;
+            for (int i = 0; i < sk; i++)
+                if (ms[i].castable)
+                    buf[m++] = kp[((size_t)i * (size_t)n + (size_t)k) * BC_PROGRAM_MC_PRESSURES +
+                                  (size_t)q];
+            out->kappa[k][q] = band(buf, m);
+        }
     }
     if (h_f_samples)
         memcpy(h_f_samples, hf, sizeof(double) * ns);
-    bc_free(hf), bc_free(pk), bc_free(ms), bc_free(buf);
+    bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
     out->time_s = now() - t0;
     return BC_OK;
 }

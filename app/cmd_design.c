@@ -32,6 +32,8 @@ static void usage(FILE *out)
             "\"pressure\": \"35kPa\"}, ...]}\n"
             "With no file, four 12 mm fingers of VPS-32 (R = 1.6 mm, Ca = 3) to 90 degrees at\n"
             "35, 40, 45 and 50 kPa (examples/fig1c_fingers.json).\n\n%s"
+            "  --model M           the fingers' inflation model: scaling (Eq. 3, the default)\n"
+            "                      or energy (energy.h; its limit point bounds them)\n"
             "uncertainty (a Monte Carlo of the designed recipe, the goal's \"uncertainty\"):\n"
             "  --samples N         draws (default the goal's, else 10000 when asked for)\n"
             "  --seed S            of the draws (default the goal's, else 1)\n"
@@ -93,6 +95,8 @@ static cJSON *finger_json(const bc_program_finger *t, const bc_program_finger_re
 }
 
 typedef struct design_run {
+    int energy; /* the inflation model: 0 the scaling law, 1 the energy model */
+    bc_energy_def edef;
     bc_program_finger target[BC_PROGRAM_MAX_FINGERS];
     bc_program_fingers_result res;
     bc_scaling_law law;
@@ -189,7 +193,7 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
     const bc_program_fingers_result *r = &dr->res;
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "goal", "fingers");
-    cJSON_AddStringToObject(j, "model", "scaling");
+    cJSON_AddStringToObject(j, "model", dr->energy ? "energy" : "scaling");
     cJSON_AddBoolToObject(j, "feasible", r->feasible);
     if (!r->feasible)
         cJSON_AddStringToObject(j, "message", r->message);
@@ -256,8 +260,9 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
 static void print_table(const bc_design *d, const design_run *dr)
 {
     const bc_program_fingers_result *r = &dr->res;
-    printf("design (fingers, scaling law): %s, R = %.4g mm, %d fingers over %.4g mm\n",
-           d->cast.material.name, d->cast.radius * 1e3, r->n, r->length * 1e3);
+    printf("design (fingers, %s): %s, R = %.4g mm, %d fingers over %.4g mm\n",
+           dr->energy ? "energy model" : "scaling law", d->cast.material.name, d->cast.radius * 1e3,
+           r->n, r->length * 1e3);
     printf("%7s %9s %9s %9s %11s %10s %10s %6s\n", "finger", "L [mm]", "angle", "P [kPa]",
            "kappa [1/m]", "h_f [um]", "tau_w [s]", "order");
     for (int k = 0; k < r->n; k++) {
@@ -386,7 +391,8 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
                 dr->sres.rms * dr->sdef.length * 1e3, dr->sres.max_error * dr->sdef.length * 1e3);
         return;
     }
-    fprintf(f, "Predicted, on one pressure ramp (the scaling law, Eq. 3):\n\n| P [kPa] |");
+    fprintf(f, "Predicted, on one pressure ramp (%s):\n\n| P [kPa] |",
+            dr->energy ? "the energy model; nan past a limit point" : "the scaling law, Eq. 3");
     for (int k = 0; k < r->n; k++)
         fprintf(f, " finger %d [deg] |", k);
     fprintf(f, "\n|---|");
@@ -456,10 +462,19 @@ static int write_sequence(const char *dir, const bc_design *d, const design_run 
     static double p[NP], a[BC_PROGRAM_MAX_FINGERS][NP];
     for (int i = 0; i < NP; i++) {
         p[i] = 1.25 * pmax * i / (NP - 1);
-        for (int k = 0; k < r->n; k++)
+        for (int k = 0; k < r->n && !dr->energy; k++)
             a[k][i] = i == 0 ? 0
                              : bc_program_finger_angle(&d->cast, &dr->law, &r->finger[k], p[i]) *
                                    180 / PI;
+    }
+    for (int k = 0; k < r->n && dr->energy; k++) {
+        /* one cast and one continuation per finger; NaN past its limit point */
+        a[k][0] = 0;
+        if (bc_program_finger_sweep_energy(&d->cast, &dr->edef, &r->finger[k], p[NP - 1], NP - 1,
+                                           a[k] + 1))
+            return cli_error(CLI_FAILED, "the energy model's sweep: %s", bc_last_error());
+        for (int i = 1; i < NP; i++)
+            a[k][i] *= 180 / PI;
     }
     char tmp[4096];
     FILE *f = cli_file_open(dir, "sequence.csv", tmp, sizeof tmp);
@@ -971,7 +986,7 @@ int bc_cmd_design(int argc, char **argv)
 {
     const char *design_path = NULL, *out_dir = NULL;
     cli_format format = CLI_TABLE;
-    int samples_opt = -1, seed_opt = -1, threads_opt = 0;
+    int samples_opt = -1, seed_opt = -1, threads_opt = 0, model_energy = 0;
     if (cli_help_asked(argc, argv)) {
         usage(stdout);
         return CLI_OK;
@@ -1011,6 +1026,12 @@ int bc_cmd_design(int argc, char **argv)
             if (missing || !v[0])
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
             out_dir = v;
+        } else if (cli_option(argc, argv, &i, "--model", &v, &missing)) {
+            if (missing || (strcmp(v, "scaling") != 0 && strcmp(v, "energy") != 0))
+                return cli_error(CLI_BAD_INPUT,
+                                 "--model '%s': must be scaling (Eq. 3, default) or energy",
+                                 missing ? "" : v);
+            model_energy = strcmp(v, "energy") == 0;
         } else if (cli_option(argc, argv, &i, "--samples", &v, &missing)) {
             if ((s = whole("--samples", missing ? NULL : v, 1, 10000000, &samples_opt)))
                 return s;
@@ -1057,16 +1078,25 @@ int bc_cmd_design(int argc, char **argv)
         dr.target[k].angle = design.goal.finger[k].angle;
         dr.target[k].pressure = design.goal.finger[k].pressure;
     }
-    s = bc_program_fingers(&design.cast, &dr.law, dr.target, design.goal.n, &dr.res);
+    dr.energy = model_energy;
+    dr.edef = bc_energy_def_default();
+    if (dr.energy && (design.goal.has_uncertainty || samples_opt > 0))
+        return cli_error(CLI_BAD_INPUT, "--model energy: the Monte Carlo (the goal's "
+                                        "\"uncertainty\", --samples) runs on the scaling law "
+                                        "only");
+    s = dr.energy
+            ? bc_program_fingers_energy(&design.cast, &dr.edef, dr.target, design.goal.n, &dr.res)
+            : bc_program_fingers(&design.cast, &dr.law, dr.target, design.goal.n, &dr.res);
     if (s != BC_OK)
         return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
     for (int k = 0; k < dr.res.n; k++)
         for (int q = 0; q < dr.res.n; q++)
             dr.angles[k][q] =
-                dr.res.finger[k].feasible
-                    ? bc_program_finger_angle(&design.cast, &dr.law, &dr.res.finger[k],
-                                              dr.target[q].pressure)
-                    : NAN;
+                !dr.res.finger[k].feasible ? NAN
+                : dr.energy                ? bc_program_finger_angle_energy(
+                                                 &design.cast, &dr.edef, &dr.res.finger[k], dr.target[q].pressure)
+                            : bc_program_finger_angle(&design.cast, &dr.law, &dr.res.finger[k],
+                                                      dr.target[q].pressure);
     dr.mc_on = dr.res.feasible && (design.goal.has_uncertainty || samples_opt > 0);
     if (dr.mc_on) {
         if (design.goal.has_uncertainty) {

@@ -141,6 +141,22 @@ check "design: the muscle lifts 2 g by 20 mm at 50 kPa" '
 p = json.load(open(sys.argv[2]))
 assert abs(j["lift"][-1] - p["muscle"]["lift_achieved"]) < 1e-9 and abs(j["lift"][-1] / 0.02 - 1) < 1e-5, j["lift"]' "$tmp/mr.json" "$tmp/g.json"
 
+# the energy model: one finger to 45 degrees at 35 kPa; the bend command, through the same
+# model, gives back its curvature from the designed file; 90 degrees there is past the
+# membranes' limit point
+printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3, "inject_at": "60s"}, "goal": {"fingers": [{"length": "12mm", "angle": "45deg", "pressure": "35kPa"}]}}' > "$tmp/e1.json"
+if "$cli" design "$tmp/e1.json" --model energy --out "$tmp/e1" --format json > "$tmp/e1.out" 2> "$tmp/err"; then ok "design: the energy model"; else bad "design: energy model: $(cat "$tmp/err")"; fi
+if "$cli" bend "$tmp/e1/design.json" --model energy --pressure 35kPa --format json > "$tmp/eb.json" 2> "$tmp/err"; then ok "design: the energy design bends"; else bad "design: energy bend: $(cat "$tmp/err")"; fi
+check "design: the bend command gives back 45 degrees over 12 mm through the energy model" '
+b = json.load(open(sys.argv[2]))
+assert j["model"] == "energy"
+k = b["energy"]["kappa"][0]
+assert abs(k * 0.012 / (math.pi / 4) - 1) < 1e-9, k' "$tmp/e1.out" "$tmp/eb.json"
+sed 's/"45deg"/"90deg"/' "$tmp/e1.json" > "$tmp/e2.json"
+"$cli" design "$tmp/e2.json" --model energy > "$tmp/out" 2> "$tmp/err"; rc=$?
+if [ $rc -eq 1 ] && grep -q "limit point (thinner ones balloon)" "$tmp/err"; then ok "design: the energy model's limit point"; else bad "design: limit point (exit $rc): $(cat "$tmp/err")"; fi
+expect_fail "design: the Monte Carlo with the scaling law only" 2 "runs on the scaling law only" -- design --model energy --samples 10
+
 # infeasible: 90 degrees at 20 kPa needs a membrane thinner than the melt drains to
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"
 "$cli" design "$tmp/thin.json" --out "$tmp/thin" > "$tmp/out" 2> "$tmp/err"; rc=$?

@@ -32,8 +32,9 @@ static void usage(FILE *out)
             "\"pressure\": \"35kPa\"}, ...]}\n"
             "With no file, four 12 mm fingers of VPS-32 (R = 1.6 mm, Ca = 3) to 90 degrees at\n"
             "35, 40, 45 and 50 kPa (examples/fig1c_fingers.json).\n\n%s"
-            "  --model M           the fingers' inflation model: scaling (Eq. 3, the default)\n"
-            "                      or energy (energy.h; its limit point bounds them)\n"
+            "  --model M           the fingers' inflation model: scaling (Eq. 3, the default),\n"
+            "                      energy (energy.h) or fem (fem.h); their limit point bounds\n"
+            "                      the fingers\n"
             "uncertainty (a Monte Carlo of the designed recipe, the goal's \"uncertainty\"):\n"
             "  --samples N         draws (default the goal's, else 10000 when asked for)\n"
             "  --seed S            of the draws (default the goal's, else 1)\n"
@@ -95,8 +96,8 @@ static cJSON *finger_json(const bc_program_finger *t, const bc_program_finger_re
 }
 
 typedef struct design_run {
-    int energy; /* the inflation model: 0 the scaling law, 1 the energy model */
-    bc_energy_def edef;
+    int energy; /* the inflation model: 0 the scaling law, else bc_program_model */
+    bc_program_inflation edef;
     bc_program_finger target[BC_PROGRAM_MAX_FINGERS];
     bc_program_fingers_result res;
     bc_scaling_law law;
@@ -193,7 +194,10 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
     const bc_program_fingers_result *r = &dr->res;
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "goal", "fingers");
-    cJSON_AddStringToObject(j, "model", dr->energy ? "energy" : "scaling");
+    cJSON_AddStringToObject(j, "model",
+                            dr->energy == BC_PROGRAM_FEM      ? "fem"
+                            : dr->energy == BC_PROGRAM_ENERGY ? "energy"
+                                                              : "scaling");
     cJSON_AddBoolToObject(j, "feasible", r->feasible);
     if (!r->feasible)
         cJSON_AddStringToObject(j, "message", r->message);
@@ -261,8 +265,10 @@ static void print_table(const bc_design *d, const design_run *dr)
 {
     const bc_program_fingers_result *r = &dr->res;
     printf("design (fingers, %s): %s, R = %.4g mm, %d fingers over %.4g mm\n",
-           dr->energy ? "energy model" : "scaling law", d->cast.material.name, d->cast.radius * 1e3,
-           r->n, r->length * 1e3);
+           dr->energy == BC_PROGRAM_FEM      ? "the FEM"
+           : dr->energy == BC_PROGRAM_ENERGY ? "energy model"
+                                             : "scaling law",
+           d->cast.material.name, d->cast.radius * 1e3, r->n, r->length * 1e3);
     printf("%7s %9s %9s %9s %11s %10s %10s %6s\n", "finger", "L [mm]", "angle", "P [kPa]",
            "kappa [1/m]", "h_f [um]", "tau_w [s]", "order");
     for (int k = 0; k < r->n; k++) {
@@ -392,7 +398,8 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
         return;
     }
     fprintf(f, "Predicted, on one pressure ramp (%s):\n\n| P [kPa] |",
-            dr->energy ? "the energy model; nan past a limit point" : "the scaling law, Eq. 3");
+            dr->energy ? "the energy model or the FEM; nan past a limit point"
+                       : "the scaling law, Eq. 3");
     for (int k = 0; k < r->n; k++)
         fprintf(f, " finger %d [deg] |", k);
     fprintf(f, "\n|---|");
@@ -470,8 +477,8 @@ static int write_sequence(const char *dir, const bc_design *d, const design_run 
     for (int k = 0; k < r->n && dr->energy; k++) {
         /* one cast and one continuation per finger; NaN past its limit point */
         a[k][0] = 0;
-        if (bc_program_finger_sweep_energy(&d->cast, &dr->edef, &r->finger[k], p[NP - 1], NP - 1,
-                                           a[k] + 1))
+        if (bc_program_finger_sweep_model(&d->cast, &dr->edef, &r->finger[k], p[NP - 1], NP - 1,
+                                          a[k] + 1))
             return cli_error(CLI_FAILED, "the energy model's sweep: %s", bc_last_error());
         for (int i = 1; i < NP; i++)
             a[k][i] *= 180 / PI;
@@ -1027,11 +1034,14 @@ int bc_cmd_design(int argc, char **argv)
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
             out_dir = v;
         } else if (cli_option(argc, argv, &i, "--model", &v, &missing)) {
-            if (missing || (strcmp(v, "scaling") != 0 && strcmp(v, "energy") != 0))
+            if (missing ||
+                (strcmp(v, "scaling") != 0 && strcmp(v, "energy") != 0 && strcmp(v, "fem") != 0))
                 return cli_error(CLI_BAD_INPUT,
-                                 "--model '%s': must be scaling (Eq. 3, default) or energy",
+                                 "--model '%s': must be scaling (Eq. 3, default), energy or fem",
                                  missing ? "" : v);
-            model_energy = strcmp(v, "energy") == 0;
+            model_energy = strcmp(v, "energy") == 0 ? BC_PROGRAM_ENERGY
+                           : strcmp(v, "fem") == 0  ? BC_PROGRAM_FEM
+                                                    : BC_PROGRAM_SCALING;
         } else if (cli_option(argc, argv, &i, "--samples", &v, &missing)) {
             if ((s = whole("--samples", missing ? NULL : v, 1, 10000000, &samples_opt)))
                 return s;
@@ -1049,6 +1059,9 @@ int bc_cmd_design(int argc, char **argv)
     static design_run dr;
     memset(&dr, 0, sizeof dr);
     dr.law = bc_scaling_law_default();
+    if (model_energy && (design.goal.has_lift || design.goal.has_shape))
+        return cli_error(CLI_BAD_INPUT, "--model: the energy model and the FEM go with a fingers' "
+                                        "goal (a shape or a lift uses the scaling law)");
     if (design.goal.has_lift) {
         if (samples_opt > 0)
             return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "
@@ -1079,13 +1092,13 @@ int bc_cmd_design(int argc, char **argv)
         dr.target[k].pressure = design.goal.finger[k].pressure;
     }
     dr.energy = model_energy;
-    dr.edef = bc_energy_def_default();
+    dr.edef = bc_program_inflation_default(model_energy);
     if (dr.energy && (design.goal.has_uncertainty || samples_opt > 0))
-        return cli_error(CLI_BAD_INPUT, "--model energy: the Monte Carlo (the goal's "
+        return cli_error(CLI_BAD_INPUT, "--model: the Monte Carlo (the goal's "
                                         "\"uncertainty\", --samples) runs on the scaling law "
                                         "only");
     s = dr.energy
-            ? bc_program_fingers_energy(&design.cast, &dr.edef, dr.target, design.goal.n, &dr.res)
+            ? bc_program_fingers_model(&design.cast, &dr.edef, dr.target, design.goal.n, &dr.res)
             : bc_program_fingers(&design.cast, &dr.law, dr.target, design.goal.n, &dr.res);
     if (s != BC_OK)
         return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
@@ -1093,7 +1106,7 @@ int bc_cmd_design(int argc, char **argv)
         for (int q = 0; q < dr.res.n; q++)
             dr.angles[k][q] =
                 !dr.res.finger[k].feasible ? NAN
-                : dr.energy                ? bc_program_finger_angle_energy(
+                : dr.energy                ? bc_program_finger_angle_model(
                                                  &design.cast, &dr.edef, &dr.res.finger[k], dr.target[q].pressure)
                             : bc_program_finger_angle(&design.cast, &dr.law, &dr.res.finger[k],
                                                       dr.target[q].pressure);

@@ -155,7 +155,16 @@ assert abs(k * 0.012 / (math.pi / 4) - 1) < 1e-9, k' "$tmp/e1.out" "$tmp/eb.json
 sed 's/"45deg"/"90deg"/' "$tmp/e1.json" > "$tmp/e2.json"
 "$cli" design "$tmp/e2.json" --model energy > "$tmp/out" 2> "$tmp/err"; rc=$?
 if [ $rc -eq 1 ] && grep -q "limit point (thinner ones balloon)" "$tmp/err"; then ok "design: the energy model's limit point"; else bad "design: limit point (exit $rc): $(cat "$tmp/err")"; fi
-expect_fail "design: the Monte Carlo with the scaling law only" 2 "runs on the scaling law only" -- design --model energy --samples 10
+# the FEM: the same finger, given back by the bend command's FEM
+if "$cli" design "$tmp/e1.json" --model fem --out "$tmp/f1" --format json > "$tmp/f1.out" 2> "$tmp/err"; then ok "design: the FEM"; else bad "design: the FEM: $(cat "$tmp/err")"; fi
+if "$cli" bend "$tmp/f1/design.json" --model fem --pressure 35kPa --format json > "$tmp/fb.json" 2> "$tmp/err"; then ok "design: the FEM design bends"; else bad "design: FEM bend: $(cat "$tmp/err")"; fi
+check "design: the bend command gives back 45 degrees over 12 mm through the FEM" '
+b = json.load(open(sys.argv[2]))
+assert j["model"] == "fem"
+k = b["fem"]["kappa"][0]
+assert abs(k * 0.012 / (math.pi / 4) - 1) < 1e-9, k' "$tmp/f1.out" "$tmp/fb.json"
+expect_fail "design: a model with a lift refused" 2 "go with a fingers' goal" -- design "$ex/fig4c_grip_and_lift.json" --model energy
+expect_fail "design: the Monte Carlo with the scaling law only" 2 "runs on the scaling law only" -- design --model fem --samples 10
 
 # infeasible: 90 degrees at 20 kPa needs a membrane thinner than the melt drains to
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"

@@ -364,17 +364,17 @@ static void test_lift(void)
 static void test_energy_model(void)
 {
     bc_cast_def b = base();
-    bc_energy_def e = bc_energy_def_default();
+    bc_program_inflation e = bc_program_inflation_default(BC_PROGRAM_ENERGY);
     bc_scaling_law law = bc_scaling_law_default();
     static bc_program_fingers_result r, rs;
     static const bc_program_finger f2[2] = {{12e-3, PI / 4, 35e3}, {12e-3, PI / 4, 45e3}};
-    CHECK_OK(bc_program_fingers_energy(&b, &e, f2, 2, &r));
+    CHECK_OK(bc_program_fingers_model(&b, &e, f2, 2, &r));
     CHECK_OK(bc_program_fingers(&b, &law, f2, 2, &rs));
     if (!r.feasible)
         fprintf(stderr, "  %s\n", r.message);
     CHECK(r.feasible);
     for (int k = 0; k < 2 && r.feasible; k++) {
-        double th = bc_program_finger_angle_energy(&b, &e, &r.finger[k], f2[k].pressure);
+        double th = bc_program_finger_angle_model(&b, &e, &r.finger[k], f2[k].pressure);
         fprintf(stderr,
                 "  energy model: finger %d to 45 deg at %.0f kPa: tau_w %.3f s (scaling law "
                 "%.3f s), h_f %.2f um (%.2f um); cast forward and inflated: %.12f deg\n",
@@ -384,12 +384,12 @@ static void test_energy_model(void)
     }
     /* 90 degrees at 35 kPa over 12 mm: the membranes thin enough balloon first */
     bc_program_finger big = {12e-3, PI / 2, 35e3};
-    CHECK_OK(bc_program_fingers_energy(&b, &e, &big, 1, &r));
+    CHECK_OK(bc_program_fingers_model(&b, &e, &big, 1, &r));
     fprintf(stderr, "  energy model, a big bend: %s\n", r.message);
     CHECK(!r.feasible && strstr(r.message, "limit point") != NULL);
     /* the reported largest angle is reachable, a little more is not */
     big.angle = r.finger[0].angle_max * (1 - 1e-6);
-    CHECK_OK(bc_program_fingers_energy(&b, &e, &big, 1, &r));
+    CHECK_OK(bc_program_fingers_model(&b, &e, &big, 1, &r));
     CHECK(r.feasible);
 }
 

@@ -28,6 +28,7 @@
 #include "bubblecast/base.h"
 #include "bubblecast/cast.h"
 #include "bubblecast/energy.h"
+#include "bubblecast/fem.h"
 #include "bubblecast/inflate.h"
 
 #ifdef __cplusplus
@@ -85,26 +86,41 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
 double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *law,
                                const bc_program_finger_recipe *finger, double pressure);
 
-/* The same through the energy model (energy.h) instead of the scaling law: each finger's
- * waiting time a root of its bend angle at P_k, cast forward and inflated by the model
- * (src/program/finger_energy.c). A target past the limit point of the membranes that would
- * give it (the pressure maximum where a thin membrane balloons) is infeasible; the
- * message says so. p_min and p_max are not computed (NaN); angle_min and angle_max are the
- * angles at P_k of the thickest membrane and of the thinnest that holds P_k. */
-int bc_program_fingers_energy(const bc_cast_def *base, const bc_energy_def *energy,
-                              const bc_program_finger *fingers, int n,
-                              bc_program_fingers_result *out);
+/* The same through the energy model (energy.h) or the cross-section FEM (fem.h) instead of
+ * the scaling law: each finger's waiting time a root of its bend angle at P_k, cast forward
+ * and inflated by the model (src/program/finger_model.c). A target past the limit point of
+ * the membranes that would give it (the pressure maximum where a thin membrane balloons) is
+ * infeasible; the message says so. p_min and p_max are not computed (NaN); angle_min and
+ * angle_max are the angles at P_k of the thickest membrane the model takes and of the
+ * thinnest that holds P_k. */
+typedef enum bc_program_model {
+    BC_PROGRAM_SCALING = 0, ///< the scaling law, Eq. 3 (closed forms: bc_program_fingers)
+    BC_PROGRAM_ENERGY = 1,  ///< the energy model
+    BC_PROGRAM_FEM = 2,     ///< the cross-section FEM
+} bc_program_model;
 
-/* A finger's bend at P through the energy model (its recipe cast forward) [rad]; NaN past
- * its limit point. */
-double bc_program_finger_angle_energy(const bc_cast_def *base, const bc_energy_def *energy,
-                                      const bc_program_finger_recipe *finger, double pressure);
+typedef struct bc_program_inflation {
+    int model;            ///< bc_program_model
+    bc_energy_def energy; ///< its settings for BC_PROGRAM_ENERGY
+    bc_fem_def fem;       ///< for BC_PROGRAM_FEM (its shear modulus: the material's)
+} bc_program_inflation;
 
-/* A finger's bend through the energy model at n pressures (p_max (i + 1) / n) [rad]: one
- * cast and one continuation; NaN from its limit point on. */
-int bc_program_finger_sweep_energy(const bc_cast_def *base, const bc_energy_def *energy,
-                                   const bc_program_finger_recipe *finger, double p_max, int n,
-                                   double *angles);
+bc_program_inflation bc_program_inflation_default(int model);
+
+int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation *model,
+                             const bc_program_finger *fingers, int n,
+                             bc_program_fingers_result *out);
+
+/* A finger's bend at P through the model (its recipe cast forward) [rad]; NaN past its
+ * limit point. */
+double bc_program_finger_angle_model(const bc_cast_def *base, const bc_program_inflation *model,
+                                     const bc_program_finger_recipe *finger, double pressure);
+
+/* A finger's bend through the model at n pressures (p_max (i + 1) / n) [rad]: one cast and
+ * one continuation; NaN from its limit point on. */
+int bc_program_finger_sweep_model(const bc_cast_def *base, const bc_program_inflation *model,
+                                  const bc_program_finger_recipe *finger, double p_max, int n,
+                                  double *angles);
 
 /* ---- Uncertainty: the casting's scatter by Monte Carlo.
  * Each sample draws the material's mu0, tau_c, n and G, the tube's radius, the bubble's speed

@@ -1,15 +1,16 @@
-/* The fingers' recipes through the energy model (program.h, bc_program_fingers_energy):
- * no closed form, so each finger's waiting time is a root of its bend angle at P_k, cast
- * forward (bc_cast_run, the profile of 1025 samples as the bend command takes it) and
- * inflated by the energy model (energy.h), by GSL's Brent between the bubble's leaving and
- * the waiting time of a membrane of 0.9 h_i (or the thickest membrane the model takes: it
- * needs thick edges around a thin membrane). A thinner membrane bends more at P, up to its
- * limit point (the pressure maximum where it balloons): where P is past it, the waiting time
+/* The fingers' recipes through the energy model or the FEM (program.h,
+ * bc_program_fingers_model): no closed form, so each finger's waiting time is a root of its
+ * bend angle at P_k, cast forward (bc_cast_run, the profile of 1025 samples as the bend
+ * command takes it) and inflated by the model (energy.h, fem.h), by GSL's Brent between the
+ * bubble's leaving and the waiting time of a membrane of 0.9 h_i (or the thickest membrane the
+ * model takes: it needs thick edges around a thin membrane). A thinner membrane bends more at P, up
+ * to its limit point (the pressure maximum where it balloons): where P is past it, the waiting time
  * is raised by bisection to the first membrane that holds P, which bounds the angles
  * reachable at P from above. */
 #include "program_internal.h"
 
 #include "bubblecast/energy.h"
+#include "bubblecast/fem.h"
 #include "bubblecast/material.h"
 #include "core/core.h"
 
@@ -21,9 +22,18 @@
 
 #define PROFILE_POINTS 1025 /* as app/bend_options.c's bend_cast_section */
 
+bc_program_inflation bc_program_inflation_default(int model)
+{
+    bc_program_inflation m;
+    m.model = model;
+    m.energy = bc_energy_def_default();
+    m.fem = bc_fem_def_default();
+    return m;
+}
+
 typedef struct energy_ctx {
     const bc_cast_def *base;
-    const bc_energy_def *edef;
+    const bc_program_inflation *edef;
     double pressure, length, target;
     bc_cast_result *cast;
     bc_profile *prof;
@@ -42,15 +52,33 @@ static int bend(energy_ctx *c, double tw, double *theta, int *limit, double *h_f
         return s;
     if (h_f)
         *h_f = c->prof->h[0];
-    bc_energy_point pt;
-    s = bc_energy_curvature(c->edef, c->prof, d.material.shear_modulus, c->pressure, &pt);
+    double kappa = NAN;
+    if (c->edef->model == BC_PROGRAM_FEM) {
+        /* the FEM as the bend command sets it (app/bend_models.c) */
+        bc_fem_def fd = c->edef->fem;
+        fd.shear_modulus = d.material.shear_modulus;
+        fd.c10 = 0.4 * fd.shear_modulus;
+        fd.c01 = 0.1 * fd.shear_modulus;
+        bc_fem *fem = NULL;
+        if ((s = bc_fem_create(&fd, c->prof, &fem)))
+            return s;
+        bc_fem_point fp;
+        s = bc_fem_solve(fem, c->pressure, &fp, NULL);
+        bc_fem_destroy(fem);
+        kappa = fp.kappa;
+    } else {
+        bc_energy_point pt;
+        s = bc_energy_curvature(&c->edef->energy, c->prof, d.material.shear_modulus, c->pressure,
+                                &pt);
+        kappa = pt.kappa;
+    }
     if (s == BC_LIMIT_POINT) {
         *limit = 1;
         return BC_OK;
     }
     if (s)
         return s;
-    *theta = pt.kappa * c->length;
+    *theta = kappa * c->length;
     return BC_OK;
 }
 
@@ -67,12 +95,13 @@ static double root_fn(double tw, void *data)
     return th - c->target;
 }
 
-int bc_program_fingers_energy(const bc_cast_def *base, const bc_energy_def *edef,
-                              const bc_program_finger *fingers, int n,
-                              bc_program_fingers_result *out)
+int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation *edef,
+                             const bc_program_finger *fingers, int n,
+                             bc_program_fingers_result *out)
 {
-    if (!edef)
-        return bc_error(BC_ERR_INVALID, "program fingers (energy): NULL energy model");
+    if (!edef || (edef->model != BC_PROGRAM_ENERGY && edef->model != BC_PROGRAM_FEM))
+        return bc_error(BC_ERR_INVALID, "program fingers: the model must be the energy model (1) "
+                                        "or the FEM (2)");
     /* the bubble, the timing and the order as for the scaling law */
     bc_scaling_law law = bc_scaling_law_default();
     int s = bc_program_fingers(base, &law, fingers, n, out);
@@ -175,8 +204,9 @@ int bc_program_fingers_energy(const bc_cast_def *base, const bc_energy_def *edef
             out->feasible = 0;
             size_t used = strlen(out->message);
             snprintf(out->message + used, sizeof out->message - used,
-                     "finger %d: %.4g deg at %.4g kPa (energy model): %s; ", k,
-                     c.target * 180 / BC_PI, c.pressure / 1e3, why);
+                     "finger %d: %.4g deg at %.4g kPa (%s): %s; ", k, c.target * 180 / BC_PI,
+                     c.pressure / 1e3,
+                     edef->model == BC_PROGRAM_FEM ? "the FEM" : "the energy model", why);
             continue;
         }
         gsl_function fn = {root_fn, &c};
@@ -219,8 +249,8 @@ int bc_program_fingers_energy(const bc_cast_def *base, const bc_energy_def *edef
     return s;
 }
 
-double bc_program_finger_angle_energy(const bc_cast_def *base, const bc_energy_def *edef,
-                                      const bc_program_finger_recipe *finger, double pressure)
+double bc_program_finger_angle_model(const bc_cast_def *base, const bc_program_inflation *edef,
+                                     const bc_program_finger_recipe *finger, double pressure)
 {
     if (!base || !edef || !finger || !finger->feasible)
         return NAN;
@@ -243,21 +273,40 @@ double bc_program_finger_angle_energy(const bc_cast_def *base, const bc_energy_d
     return th;
 }
 
-int bc_program_finger_sweep_energy(const bc_cast_def *base, const bc_energy_def *edef,
-                                   const bc_program_finger_recipe *finger, double p_max, int n,
-                                   double *angles)
+int bc_program_finger_sweep_model(const bc_cast_def *base, const bc_program_inflation *edef,
+                                  const bc_program_finger_recipe *finger, double p_max, int n,
+                                  double *angles)
 {
     if (!base || !edef || !finger || !angles || n < 1 || !finger->feasible)
         return bc_error(BC_ERR_INVALID, "finger sweep (energy): bad argument");
     bc_cast_result *cast = bc_malloc(sizeof *cast);
     bc_profile *prof = bc_malloc(sizeof *prof);
     bc_energy_point *pts = bc_malloc(sizeof *pts * (size_t)n);
-    int s = cast && prof && pts ? BC_OK : bc_error(BC_ERR_NOMEM, "finger sweep: out of memory");
+    bc_fem_point *fps = bc_malloc(sizeof *fps * (size_t)n);
+    int s =
+        cast && prof && pts && fps ? BC_OK : bc_error(BC_ERR_NOMEM, "finger sweep: out of memory");
     bc_cast_def d = *base;
     d.wait_time = finger->wait_time;
     int count = 0;
     if (!s && !(s = bc_cast_run(&d, cast)) && !(s = bc_cast_profile(cast, PROFILE_POINTS, prof))) {
-        s = bc_energy_sweep(edef, prof, d.material.shear_modulus, p_max, n, pts, &count);
+        if (edef->model == BC_PROGRAM_FEM) {
+            bc_fem_def fd = edef->fem;
+            fd.shear_modulus = d.material.shear_modulus;
+            fd.c10 = 0.4 * fd.shear_modulus;
+            fd.c01 = 0.1 * fd.shear_modulus;
+            bc_fem *fem = NULL;
+            if (!(s = bc_fem_create(&fd, prof, &fem))) {
+                s = bc_fem_sweep(fem, p_max, n, fps, &count, NULL);
+                bc_fem_destroy(fem);
+            }
+            for (int i = 0; i < count; i++) {
+                pts[i].kappa = fps[i].kappa;
+                pts[i].limit_point = fps[i].limit_point;
+            }
+        } else {
+            s = bc_energy_sweep(&edef->energy, prof, d.material.shear_modulus, p_max, n, pts,
+                                &count);
+        }
         if (s == BC_LIMIT_POINT)
             s = BC_OK;
         double L = finger->to - finger->from;
@@ -267,5 +316,6 @@ int bc_program_finger_sweep_energy(const bc_cast_def *base, const bc_energy_def 
     bc_free(cast);
     bc_free(prof);
     bc_free(pts);
+    bc_free(fps);
     return s;
 }

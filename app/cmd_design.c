@@ -977,6 +977,22 @@ static int run_lift(bc_design *design, const char *out_dir, cli_format format, i
     return CLI_OK;
 }
 
+/* A feasible design's end: --out's files, then the table or the JSON. */
+static int finish(const bc_design *design, const design_run *dr, const char *out_dir,
+                  cli_format format, int argc, char **argv)
+{
+    cJSON *result = result_json(design, dr);
+    int s = out_dir ? write_outputs(out_dir, argc, argv, design, dr, result) : CLI_OK;
+    if (s == CLI_OK && format == CLI_JSON)
+        cli_print_json(result);
+    else if (s == CLI_OK && dr->shape_mode)
+        print_shape(design, dr);
+    else if (s == CLI_OK)
+        print_table(design, dr);
+    cJSON_Delete(result);
+    return s;
+}
+
 /* A whole-number option in [lo, hi]. */
 static int whole(const char *opt, const char *v, long lo, long hi, int *out)
 {
@@ -1074,17 +1090,7 @@ int bc_cmd_design(int argc, char **argv)
                                             "goal (not yet with a target shape)");
         if ((s = run_shape(&design, &dr)))
             return s;
-        cJSON *res = result_json(&design, &dr);
-        if (out_dir && (s = write_outputs(out_dir, argc, argv, &design, &dr, res))) {
-            cJSON_Delete(res);
-            return s;
-        }
-        if (format == CLI_JSON)
-            cli_print_json(res);
-        else
-            print_shape(&design, &dr);
-        cJSON_Delete(res);
-        return CLI_OK;
+        return finish(&design, &dr, out_dir, format, argc, argv);
     }
     for (int k = 0; k < design.goal.n; k++) {
         dr.target[k].length = design.goal.finger[k].length;
@@ -1134,8 +1140,9 @@ int bc_cmd_design(int argc, char **argv)
         if (s != BC_OK)
             return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
     }
-    cJSON *result = result_json(&design, &dr);
     if (!dr.res.feasible) {
+        /* the table with the bounds, nothing written, and what to change */
+        cJSON *result = result_json(&design, &dr);
         if (format == CLI_JSON)
             cli_print_json(result);
         else
@@ -1143,14 +1150,5 @@ int bc_cmd_design(int argc, char **argv)
         cJSON_Delete(result);
         return cli_error(CLI_FAILED, "design: infeasible: %s", dr.res.message);
     }
-    if (out_dir && (s = write_outputs(out_dir, argc, argv, &design, &dr, result))) {
-        cJSON_Delete(result);
-        return s;
-    }
-    if (format == CLI_JSON)
-        cli_print_json(result);
-    else
-        print_table(&design, &dr);
-    cJSON_Delete(result);
-    return CLI_OK;
+    return finish(&design, &dr, out_dir, format, argc, argv);
 }

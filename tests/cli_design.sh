@@ -5,29 +5,7 @@
 # target (exit 1, what to change, nothing written), bad input.
 set -u
 cli="$1"
-py=/usr/bin/python3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-printf 'leak:libfontconfig\n' > "$tmp/lsan.supp"
-export LSAN_OPTIONS="suppressions=$tmp/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   $1" >&2; }
-bad() { failed=$((failed + 1)); echo "FAIL $1" >&2; }
-check() {
-  local name=$1 code=$2; shift 2
-  if $py - "$@" > "$tmp/pyout" 2>&1 <<PY
-import json, math, os, sys
-j = json.load(open(sys.argv[1]))
-$code
-PY
-  then ok "$name"; else bad "$name: $(tail -3 "$tmp/pyout")"; fi
-}
-expect_fail() {
-  local name=$1 code=$2 pattern=$3; shift 4
-  "$cli" "$@" > "$tmp/out" 2> "$tmp/err"; local rc=$?
-  if [ $rc -eq "$code" ] && grep -q -- "$pattern" "$tmp/err" && [ ! -s "$tmp/out" ]; then ok "$name"
-  else bad "$name (exit $rc, stderr: $(cat "$tmp/err"))"; fi
-}
+. "$(dirname "$0")/lib_cli.sh"
 ex=$(cd "$(dirname "$0")/../examples" && pwd)
 
 if "$cli" design "$ex/fig1c_fingers.json" --out "$tmp/d" --format json > "$tmp/d.json" 2> "$tmp/err"; then ok "design: the four fingers"; else bad "design: $(cat "$tmp/err")"; fi
@@ -178,5 +156,4 @@ printf '{"goal": {"fingers": [{"length": "12mm", "angel": "90deg", "pressure": "
 expect_fail "design: a typo named" 2 "angel" -- design "$tmp/typo.json"
 expect_fail "design: csv refused" 2 "design writes table or json" -- design --format csv
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -3,13 +3,7 @@
 # the mold designs' shapes leave their plane (the x-z view and the surface are written).
 set -u
 cli="$1"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-printf 'leak:libfontconfig\n' > "$tmp/lsan.supp"
-export LSAN_OPTIONS="suppressions=$tmp/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   $1" >&2; }
-bad() { failed=$((failed + 1)); echo "FAIL $1" >&2; }
+. "$(dirname "$0")/lib_cli.sh"
 if bash "$BC_SOURCE_DIR/scripts/examples" "$tmp/ex" "$cli" > "$tmp/log" 2>&1; then ok "scripts/examples runs"
 else bad "scripts/examples: $(tail -5 "$tmp/log")"; fi
 for f in "$BC_SOURCE_DIR"/examples/*.json; do
@@ -27,5 +21,4 @@ for f in "$BC_SOURCE_DIR"/examples/*.json; do
     else bad "$name: missing outputs: $(ls "$d" 2>&1 | tr '\n' ' ')"; fi
   fi
 done
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

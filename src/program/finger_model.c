@@ -243,9 +243,7 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
     bc_free(c.cast);
     bc_free(c.prof);
     out->first_turn = first;
-    size_t len = strlen(out->message);
-    if (len >= 2 && out->message[len - 2] == ';')
-        out->message[len - 2] = '\0';
+    program_trim_message(out->message);
     return s;
 }
 

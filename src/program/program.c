@@ -206,10 +206,15 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
                     (fingers[j].pressure == fingers[k].pressure && j < k);
         out->finger[k].order = rank;
     }
-    size_t len = strlen(out->message);
-    if (len >= 2 && out->message[len - 2] == ';')
-        out->message[len - 2] = '\0';
+    program_trim_message(out->message);
     return BC_OK;
+}
+
+void program_trim_message(char *message)
+{
+    size_t len = strlen(message);
+    if (len >= 2 && message[len - 2] == ';')
+        message[len - 2] = '\0';
 }
 
 double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *law,

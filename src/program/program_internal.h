@@ -11,4 +11,7 @@
  * outline, bc_section_from_outline). */
 int program_cast_section(const bc_cast_def *base, double wait_time, bc_section *section);
 
+/* A message of "...; ...; " items: the last separator removed. */
+void program_trim_message(char *message);
+
 #endif

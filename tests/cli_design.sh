@@ -144,6 +144,14 @@ assert abs(k * 0.012 / (math.pi / 4) - 1) < 1e-9, k' "$tmp/f1.out" "$tmp/fb.json
 expect_fail "design: a model with a lift refused" 2 "go with a fingers' goal" -- design "$ex/fig4c_grip_and_lift.json" --model energy
 expect_fail "design: the Monte Carlo with the scaling law only" 2 "runs on the scaling law only" -- design --model fem --samples 10
 
+# a finger's target as a curvature: pi/2 over 12 mm is 130.899... 1/m, the example's first
+# finger
+printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3, "inject_at": "60s"}, "goal": {"fingers": [{"length": "12mm", "curvature": "130.89969389957471 1/m", "pressure": "35kPa"}]}}' > "$tmp/cur.json"
+if "$cli" design "$tmp/cur.json" --format json > "$tmp/cur.out" 2> "$tmp/err"; then ok "design: a curvature target"; else bad "design: curvature: $(cat "$tmp/err")"; fi
+check "design: a curvature target is its angle over the length" '
+b = json.load(open(sys.argv[2]))
+assert abs(j["fingers"][0]["wait"] - b["fingers"][0]["wait"]) < 1e-9 * b["fingers"][0]["wait"], (j["fingers"][0]["wait"], b["fingers"][0]["wait"])' "$tmp/cur.out" "$tmp/d.json"
+
 # infeasible: 90 degrees at 20 kPa needs a membrane thinner than the melt drains to
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"
 "$cli" design "$tmp/thin.json" --out "$tmp/thin" > "$tmp/out" 2> "$tmp/err"; rc=$?

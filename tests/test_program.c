@@ -239,6 +239,17 @@ static void test_monte_carlo(void)
             dtau, st.timing, m.in_order, phi, se, m.castable, m.samples);
     CHECK(m.castable == m.samples);
     CHECK(fabs(m.in_order - phi) < 4 * se);
+    /* uniform draws within +-100 s: e0 - e1 is triangular on [-200, 200] s */
+    bc_program_scatter su = none;
+    su.timing = 100;
+    su.uniform = 1;
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f2, &r, &su, 100000, 13, 0, &m, NULL));
+    double x = 1 - dtau / 200, pu = 1 - 0.5 * x * x, seu = sqrt(pu * (1 - pu) / m.castable);
+    fprintf(stderr,
+            "  two fingers, turns %.2f s apart, uniform within +-100 s: in order %.4f, "
+            "triangular %.4f (binomial sd %.4f)\n",
+            dtau, m.in_order, pu, seu);
+    CHECK(fabs(m.in_order - pu) < 4 * seu);
     CHECK_STATUS(bc_program_fingers_mc(&b, &law, f2, &r, &st, 0, 1, 0, &m, NULL), BC_ERR_INVALID);
     CHECK_MESSAGE("samples = 0");
     st.timing = -1;

@@ -96,7 +96,8 @@ typedef struct bc_design {
     bc_mold_design mold; ///< its mold (has_mold)
     /* A goal for the inverse design (its "goal" section; bubblecast design): fingers laid
      * end to end along a straight sample, each to reach its bend angle at its activation
-     * pressure (program.h):
+     * pressure (program.h), or to the natural curvature "curvature" there (angle = curvature
+     * x length):
      *   "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}, ...],
      *            "uncertainty": {"mu0": 0.1, "cure_time": "20s", "exponent": 0.1,
      *                            "shear_modulus": 0.05, "radius": "0.02mm", "timing": "3s",

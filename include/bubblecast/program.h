@@ -133,14 +133,15 @@ int bc_program_finger_sweep_model(const bc_cast_def *base, const bc_program_infl
  * so the results do not depend on the number of threads (OpenMP across samples), and the
  * statistics are taken over the samples in their order. */
 typedef struct bc_program_scatter {
-    double mu0;           ///< relative standard deviation of mu0 [-], typ. 0.1
+    double mu0;           ///< relative standard deviation (or half-range) of mu0 [-], typ. 0.1
     double cure_time;     ///< standard deviation of tau_c [s], typ. 20
     double exponent;      ///< of n [-], typ. 0.1
     double shear_modulus; ///< relative, of G [-], typ. 0.05
     double radius;        ///< of R [m], typ. 2e-5
     double timing;        ///< of each turn's time [s], typ. 3
     double speed;         ///< relative, of the bubble's speed [-], typ. 0.1
-    int uniform;          ///< 0: normal draws; 1: uniform on +-sqrt(3) sd (the same sd)
+    int uniform;          ///< 0: normal draws, the values standard deviations; 1: uniform
+                          ///< draws, the values half-ranges (the draw within +-value)
 } bc_program_scatter;
 
 bc_program_scatter bc_program_scatter_default(void);

@@ -891,7 +891,7 @@ static int read_uncertainty(const cJSON *item, bc_design *d)
 static int read_goal(const cJSON *item, bc_design *d)
 {
     static const char *const keys[] = {"fingers", "uncertainty", "shape", "lift", NULL};
-    static const char *const fkeys[] = {"length", "angle", "pressure", NULL};
+    static const char *const fkeys[] = {"length", "angle", "curvature", "pressure", NULL};
     key_set ks = {NULL, 0, keys}, fk = {NULL, 0, fkeys};
     if (!cJSON_IsObject(item))
         return bc_error(BC_ERR_PARSE, "goal: expected an object");
@@ -946,17 +946,33 @@ static int read_goal(const cJSON *item, bc_design *d)
         }
         if ((s = duplicate_key(path, f)))
             return s;
+        /* the bend as an angle, or as the curvature it takes over the length */
+        const cJSON *ang = cJSON_GetObjectItemCaseSensitive(f, "angle"),
+                    *cur = cJSON_GetObjectItemCaseSensitive(f, "curvature");
+        if (ang && cur)
+            return bc_error(BC_ERR_INVALID,
+                            "goal.fingers[%d]: \"angle\" or \"curvature\", not both", k);
         static const char *const names[3] = {"length", "angle", "pressure"};
         static const char *const dims[3] = {"length", "angle", "pressure"};
         double *dst[3] = {&d->goal.finger[k].length, &d->goal.finger[k].angle,
                           &d->goal.finger[k].pressure};
         for (int q = 0; q < 3; q++) {
+            if (q == 1 && cur)
+                continue;
             const cJSON *v = cJSON_GetObjectItemCaseSensitive(f, names[q]);
             if (!v)
-                return bc_error(BC_ERR_INVALID, "goal.fingers[%d]: needs \"%s\"", k, names[q]);
+                return bc_error(BC_ERR_INVALID, "goal.fingers[%d]: needs \"%s\"%s", k, names[q],
+                                q == 1 ? " (or \"curvature\")" : "");
             field fl = {names[q], dims[q], POSITIVE, 0, 0};
             if ((s = read_field(path, &fl, v, dst[q])))
                 return s;
+        }
+        if (cur) {
+            double kap;
+            field fl = {"curvature", "curvature", POSITIVE, 0, 0};
+            if ((s = read_field(path, &fl, cur, &kap)))
+                return s;
+            d->goal.finger[k].angle = kap * d->goal.finger[k].length;
         }
     }
     d->goal.n = n;

@@ -39,8 +39,7 @@ static double draw(gsl_rng *r, double sd, int uniform)
 {
     if (!(sd > 0))
         return 0;
-    return uniform ? gsl_ran_flat(r, -sqrt(3.0) * sd, sqrt(3.0) * sd)
-                   : gsl_ran_gaussian_ziggurat(r, sd);
+    return uniform ? gsl_ran_flat(r, -sd, sd) : gsl_ran_gaussian_ziggurat(r, sd);
 }
 
 typedef struct mc_sample {

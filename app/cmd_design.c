@@ -147,6 +147,11 @@ static cJSON *shape_json(const bc_design *d, const design_run *dr)
         cJSON_AddNumberToObject(o, "bending_stiffness", s->bending_stiffness[k]);
         cJSON_AddItemToArray(sa, o);
     }
+    if (s->controls) {
+        cJSON_AddNumberToObject(j, "controls", s->controls);
+        cJSON_AddItemToObject(j, "control_kappa",
+                              cJSON_CreateDoubleArray(s->control_kappa, s->controls));
+    }
     cJSON_AddNumberToObject(j, "wait_min", s->wait_min);
     cJSON_AddNumberToObject(j, "wait_max", s->wait_max);
     cJSON_AddNumberToObject(j, "rms", s->rms);
@@ -642,6 +647,7 @@ static int run_shape(bc_design *design, design_run *dr)
     bc_program_shape_def sd = bc_program_shape_def_default();
     sd.length = g->length;
     sd.segments = g->segments;
+    sd.controls = g->controls;
     sd.pressure = g->pressure;
     sd.nodes = g->nodes;
     sd.gravity = g->gravity;

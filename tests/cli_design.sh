@@ -94,6 +94,20 @@ check "design: the rod command bends the designed file into the designed centerl
 s = json.load(open(sys.argv[2]))
 t, c = s["tip"][-1], j["centerline"][-1]
 assert abs(t[0] - c[0]) < 1e-9 and abs(abs(t[2]) - abs(c[1])) < 1e-9, (t, c)' "$tmp/s.json" "$tmp/sr.json"
+# a smooth profile: 4 controls over 16 segments; the designed file has 15 segments after
+# the first (the cast's own), each with its waiting time, and the rod command bends it so
+sed 's/"segments": 8, "pressure"/"segments": 16, "controls": 4, "pressure"/' "$ex/target_shape.json" > "$tmp/smooth.json"
+if "$cli" design "$tmp/smooth.json" --out "$tmp/sm" --format json > "$tmp/sm.json" 2> "$tmp/err"; then ok "design: a smooth profile"; else bad "design: smooth: $(cat "$tmp/err")"; fi
+"$cli" rod --scenario free "$tmp/sm/design.json" --pressure 30kPa --nodes 80 --format json > "$tmp/smr.json" 2> "$tmp/err"
+check "design: the smooth profile's controls, its design read back by the rod command" '
+s = json.load(open(sys.argv[2]))
+d = json.load(open(sys.argv[3]))
+assert j["controls"] == 4 and len(j["control_kappa"]) == 4 and len(j["segments"]) == 16
+k = [g["kappa"] for g in j["segments"]]
+assert all(k[i] <= k[i + 1] for i in range(15)) and j["rms"] < 2e-3
+assert len(d["mold"]["segments"]) == 15
+t, c = s["tip"][-1], j["centerline"][-1]
+assert abs(t[0] - c[0]) < 1e-9 and abs(abs(t[2]) - abs(c[1])) < 1e-9, (t, c)' "$tmp/sm.json" "$tmp/smr.json" "$tmp/sm/design.json"
 printf '{"goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}], "shape": {"length": "80mm", "segments": 2, "pressure": "30kPa", "points": [[0.08, 0, 0]]}}}' > "$tmp/both.json"
 expect_fail "design: fingers or a shape, not both" 2 "one of \"fingers\", \"shape\" or \"lift\", not several" -- design "$tmp/both.json"
 printf '{"goal": {"shape": {"length": "80mm", "segments": 2, "pressure": "30kPa", "points": [[0.08, 0, 0]], "arc_lengths": ["90mm"]}}}' > "$tmp/arc.json"

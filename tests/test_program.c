@@ -321,6 +321,58 @@ static void test_shape_round_trip(void)
     }
 }
 
+/* A smooth profile: 16 segments whose natural curvatures at P lie on a line between 3
+ * control values (20, 45, 30 1/m); their waiting times by the closed-form inverses; the
+ * rod's centerline as the target. From the middle, BOBYQA over the 3 controls finds them
+ * again. */
+static void test_shape_smooth(void)
+{
+    bc_cast_def b = base();
+    bc_scaling_law law = bc_scaling_law_default();
+    bc_program_shape_def d = bc_program_shape_def_default();
+    d.segments = 16;
+    d.nodes = 80;
+    static bc_program_fingers_result fr;
+    bc_program_finger one = {d.length, 1.0, d.pressure};
+    CHECK_OK(bc_program_fingers(&b, &law, &one, 1, &fr));
+    const double c[3] = {20, 45, 30};
+    double tw[16];
+    for (int k = 0; k < 16; k++) {
+        double x = (k + 0.5) / 16 * 2, kap, hf;
+        int i = x < 1 ? 0 : 1;
+        kap = c[i] + (x - i) * (c[i + 1] - c[i]);
+        CHECK_OK(bc_scaling_membrane(&law, kap, d.pressure, b.radius, b.material.shear_modulus, &hf,
+                                     NULL));
+        CHECK_OK(bc_cast_wait_for_thickness(&b.material, b.radius, b.gravity, hf, fr.h_i, &tw[k]));
+    }
+    static double xyz[3 * 81], target[3 * 80], ts[80];
+    for (int j = 0; j < 80; j++)
+        ts[j] = d.length * (j + 1) / 80;
+    d.target = target;
+    d.target_s = ts;
+    d.target_points = 80;
+    CHECK_OK(bc_program_shape_forward(&b, &law, &d, tw, xyz));
+    memcpy(target, xyz + 3, sizeof target);
+    d.controls = 3;
+    d.tolerance = 1e-10;
+    static bc_program_shape_result r;
+    CHECK_OK(bc_program_shape(&b, &law, &d, &r));
+    double worst = 0;
+    for (int i = 0; i < 3; i++)
+        worst = fmax(worst, fabs(r.control_kappa[i] / c[i] - 1));
+    fprintf(stderr,
+            "  smooth profile, 3 controls over 16 segments: the controls found again to %.1e "
+            "(%.6f, %.6f, %.6f 1/m), rms %.1e L, %d rod solves\n",
+            worst, r.control_kappa[0], r.control_kappa[1], r.control_kappa[2], r.rms,
+            r.evaluations);
+    CHECK(worst < 1e-6);
+    CHECK(r.rms < 1e-9);
+    CHECK(r.segments == 16 && r.controls == 3);
+    d.controls = 1;
+    CHECK_STATUS(bc_program_shape(&b, &law, &d, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("shape controls = 1");
+}
+
 /* A gripper and a muscle on one supply (Fig. 4c): the gripper's finger closes at 30 kPa,
  * the muscle (200 mm) lifts 2 g by 20 mm at 50 kPa; its recipe inflated from rest gives back
  * the lift; at the gripper's pressure it has barely moved; the states along the ramp. */
@@ -425,6 +477,7 @@ int main(void)
     RUN(test_infeasible);
     RUN(test_monte_carlo);
     RUN(test_shape_round_trip);
+    RUN(test_shape_smooth);
     RUN(test_lift);
     RUN(test_energy_model);
     RUN(test_bad_input);

@@ -66,10 +66,11 @@ typedef struct bc_mold_design {
 
 /* A goal's target shape (bc_design.goal.shape). */
 typedef struct bc_design_shape {
-    double length, pressure; ///< [m], [Pa]
-    int segments, gravity, nodes, npoints, has_arc;
-    double points[3 * BC_DESIGN_MAX_POINTS]; ///< [m]
-    double arc[BC_DESIGN_MAX_POINTS];        ///< their arc lengths (has_arc) [m]
+    double length, pressure;                                  ///< [m], [Pa]
+    int segments, controls, gravity, nodes, npoints, has_arc; ///< controls: 0 piecewise
+                                                              ///< constant, else smooth
+    double points[3 * BC_DESIGN_MAX_POINTS];                  ///< [m]
+    double arc[BC_DESIGN_MAX_POINTS];                         ///< their arc lengths (has_arc) [m]
 } bc_design_shape;
 
 typedef struct bc_design {

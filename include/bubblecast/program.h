@@ -193,6 +193,11 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
 typedef struct bc_program_shape_def {
     double length;          ///< L [m], typ. 0.08
     int segments;           ///< K, 1 to BC_PROGRAM_MAX_FINGERS, typ. 8
+    int controls;           ///< 0: a piecewise-constant profile, one waiting time per segment;
+                            ///< 2 to K: a smooth profile, the natural curvature at P linear
+                            ///< between this many control points spread over [0, L] (the
+                            ///< optimisation's variables), sampled at each segment's middle,
+                            ///< typ. 0
     double pressure;        ///< P [Pa], typ. 3e4
     int nodes;              ///< the rod's N, typ. 100 (4 to 10000)
     int gravity;            ///< 1: the weight acts (along -y), typ. 0
@@ -214,6 +219,8 @@ typedef struct bc_program_shape_result {
     double kappa[BC_PROGRAM_MAX_FINGERS];             ///< natural curvature at P [1/m]
     double bending_stiffness[BC_PROGRAM_MAX_FINGERS]; ///< [N m^2]
     double wait_min, wait_max;                        ///< the bounds [s]
+    int controls;                                     ///< the smooth profile's (0: none)
+    double control_kappa[BC_PROGRAM_MAX_FINGERS];     ///< its curvatures at P there [1/m]
     double rms;       ///< root mean square distance to the target's points / L
     double max_error; ///< the largest distance / L
     int evaluations;  ///< rod solves

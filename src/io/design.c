@@ -756,7 +756,7 @@ static int read_lift(const cJSON *item, bc_design *d)
 /* The goal's "shape": the actuator, its segments, the pressure and the target's points. */
 static int read_shape(const cJSON *item, bc_design *d)
 {
-    static const char *const keys[] = {"length", "segments", "pressure",    "gravity",
+    static const char *const keys[] = {"length", "segments", "controls",    "pressure", "gravity",
                                        "nodes",  "points",   "arc_lengths", NULL};
     key_set ks = {NULL, 0, keys};
     const char *path = "goal.shape.";
@@ -784,8 +784,12 @@ static int read_shape(const cJSON *item, bc_design *d)
         (s = read_integer(path, "segments", cJSON_GetObjectItemCaseSensitive(item, "segments"), 1,
                           BC_DESIGN_MAX_SEGMENTS, &sh->segments)))
         return s;
+    sh->controls = 0;
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, "controls");
+    if (v && (s = read_integer(path, "controls", v, 2, sh->segments, &sh->controls)))
+        return s;
     sh->nodes = 100;
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(item, "nodes");
+    v = cJSON_GetObjectItemCaseSensitive(item, "nodes");
     if (v && (s = read_integer(path, "nodes", v, 4, 10000, &sh->nodes)))
         return s;
     sh->gravity = 0;
@@ -1219,6 +1223,8 @@ char *bc_design_to_json(const bc_design *d)
         cJSON *so = cJSON_AddObjectToObject(go, "shape");
         cJSON_AddNumberToObject(so, "length", d->goal.shape.length);
         cJSON_AddNumberToObject(so, "segments", d->goal.shape.segments);
+        if (d->goal.shape.controls)
+            cJSON_AddNumberToObject(so, "controls", d->goal.shape.controls);
         cJSON_AddNumberToObject(so, "pressure", d->goal.shape.pressure);
         cJSON_AddBoolToObject(so, "gravity", d->goal.shape.gravity);
         cJSON_AddNumberToObject(so, "nodes", d->goal.shape.nodes);

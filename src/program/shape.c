@@ -91,6 +91,11 @@ static int check_def(const bc_program_shape_def *d)
     if (d->segments < 1 || d->segments > BC_PROGRAM_MAX_FINGERS)
         return bc_error(BC_ERR_INVALID, "shape segments = %d: must be 1 to %d", d->segments,
                         BC_PROGRAM_MAX_FINGERS);
+    if (d->controls != 0 && (d->controls < 2 || d->controls > d->segments))
+        return bc_error(BC_ERR_INVALID,
+                        "shape controls = %d: must be 0 (piecewise constant) or 2 to the "
+                        "segments, %d",
+                        d->controls, d->segments);
     if (d->nodes < 4 || d->nodes > 10000)
         return bc_error(BC_ERR_INVALID, "shape nodes = %d: must be 4 to 10000", d->nodes);
     if (d->max_evaluations < 1 || d->max_evaluations > 1000000)
@@ -216,8 +221,17 @@ static int waits(const shape_ctx *c, const double *u, double *tw)
 {
     const bc_program_shape_def *d = c->def;
     const bc_material *m = &c->base->material;
+    int K = d->controls;
     for (int k = 0; k < d->segments; k++) {
-        double th = c->th_lo + u[k] * (c->th_hi - c->th_lo), hf;
+        double v = K ? 0 : u[k];
+        if (K) {
+            /* the smooth profile: linear between the controls at s_i = i L / (K - 1) */
+            double x = (k + 0.5) / d->segments * (K - 1);
+            int i = (int)floor(x);
+            i = i > K - 2 ? K - 2 : i;
+            v = u[i] + (x - i) * (u[i + 1] - u[i]);
+        }
+        double th = c->th_lo + v * (c->th_hi - c->th_lo), hf;
         int s;
         if ((s = bc_scaling_membrane(c->law, th * d->segments / d->length, d->pressure,
                                      c->base->radius, m->shear_modulus, &hf, NULL)) ||
@@ -362,12 +376,12 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
         ctx_free(&c);
         return s;
     }
-    int K = def->segments;
+    int K = def->controls ? def->controls : def->segments;
     double u[BC_PROGRAM_MAX_FINGERS], lo[BC_PROGRAM_MAX_FINGERS], hi[BC_PROGRAM_MAX_FINGERS];
     for (int k = 0; k < K; k++) {
         lo[k] = 0;
         hi[k] = 1;
-        u[k] = def->initial
+        u[k] = def->initial && !def->controls
                    ? (angle_of(&c, fmin(c.t_hi, fmax(c.t_lo, def->initial[k]))) - c.th_lo) /
                          (c.th_hi - c.th_lo)
                    : 0.5;
@@ -405,8 +419,12 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
         fs = forward(&c, tw);
     if (!fs)
         distances(&c);
-    out->segments = K;
-    for (int k = 0; k < K; k++) {
+    out->segments = def->segments;
+    out->controls = def->controls;
+    for (int k = 0; k < def->controls; k++)
+        out->control_kappa[k] =
+            (c.th_lo + u[k] * (c.th_hi - c.th_lo)) * def->segments / def->length;
+    for (int k = 0; k < def->segments; k++) {
         out->wait_time[k] = tw[k];
         out->h_f[k] = c.hseg[k];
         out->kappa[k] = c.kseg[k];

@@ -87,7 +87,7 @@ int main(int argc, char **argv)
         d.target_points = 80;
         d.max_evaluations = 1;
         static bc_program_shape_result sr;
-        if (bc_program_shape(&b, &law, &d, &sr) != BC_OK)
+        if (bc_program_shape(&b, &law, &d, &sr) != BC_ERR_NO_CONVERGENCE) /* the bounds */
             return 1;
         double tw[8];
         for (int k = 0; k < 8; k++)

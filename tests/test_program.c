@@ -282,8 +282,11 @@ static void test_shape_round_trip(void)
         d.target = target;
         d.target_s = ts;
         d.target_points = 80;
+        /* (one evaluation stops before the tolerance: BC_ERR_NO_CONVERGENCE, the bounds
+         * filled) */
         d.max_evaluations = 1;
-        CHECK_OK(bc_program_shape(&b, &law, &d, &r));
+        CHECK_STATUS(bc_program_shape(&b, &law, &d, &r), BC_ERR_NO_CONVERGENCE);
+        CHECK_MESSAGE("before its tolerance");
         double tw[8];
         for (int k = 0; k < 8; k++)
             tw[k] = r.wait_min + (0.2 + 0.6 * k / 7.0) * (r.wait_max - r.wait_min);
@@ -468,7 +471,7 @@ static void test_bad_input(void)
     CHECK_MESSAGE("0 fingers: must be 1 to 16");
     b.inject_time = 2000;
     CHECK_STATUS(bc_program_fingers(&b, &law, f, 1, &r), BC_ERR_INVALID);
-    CHECK_MESSAGE("inject_time = 2000 s");
+    CHECK_MESSAGE("inject_at) = 2000 s");
 }
 
 int main(void)

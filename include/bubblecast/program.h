@@ -71,7 +71,7 @@ typedef struct bc_program_fingers_result {
     double first_turn;    ///< the earliest tau_w [s]
     double cure_time;     ///< tau_c [s]
     int feasible;         ///< every finger feasible and the steps in the working time
-    char message[1024];   ///< why not, and what would make it feasible
+    char message[8192];   ///< why not, and what would make it feasible
 } bc_program_fingers_result;
 
 /* The recipe for n fingers (1 to BC_PROGRAM_MAX_FINGERS) laid end to end along the
@@ -228,8 +228,10 @@ typedef struct bc_program_shape_result {
     double time_s;    ///< wall-clock
 } bc_program_shape_result;
 
-/* The waiting times for the target shape. BC_ERR_NO_CONVERGENCE if the rod could not be
- * solved along the way or NLopt failed (the last point's result filled). */
+/* The waiting times for the target shape (the best the bounds allow: rms says how close).
+ * A rod that cannot be solved at some evaluation counts as the worst objective there.
+ * BC_ERR_NO_CONVERGENCE, with the result of the last point filled, if NLopt failed or
+ * stopped at max_evaluations before its tolerance, or the result's rod fails. */
 int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
                      const bc_program_shape_def *def, bc_program_shape_result *out);
 
@@ -277,7 +279,7 @@ typedef struct bc_program_lift_result {
     double lift_at_grip;               ///< the muscle's lift when the gripper closes [m]
     int iterations;                    ///< of the root
     int feasible;
-    char message[1536];
+    char message[8704];
 } bc_program_lift_result;
 
 /* The pair of recipes. BC_OK with feasible 0 and the message when a target cannot be met. */

@@ -120,7 +120,7 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
         bc_free(c.prof);
         return bc_error(BC_ERR_NOMEM, "program fingers (energy): out of memory");
     }
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    bc_gsl_quiet();
     double first = INFINITY;
     for (int k = 0; k < n && !s; k++) {
         bc_program_finger_recipe *r = &out->finger[k];
@@ -239,7 +239,6 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
         r->feasible = 1;
         first = fmin(first, tw);
     }
-    gsl_set_error_handler(old);
     bc_free(c.cast);
     bc_free(c.prof);
     out->first_turn = first;

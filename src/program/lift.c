@@ -103,9 +103,12 @@ static int lifts(muscle *m, double tw, const double *k, int n, double *lift)
             steps = steps > SWEEP_STEPS ? SWEEP_STEPS : steps;
             for (int q = 0; q < steps; q++)
                 v[q] = from + (k[i] - from) * (q + 1) / steps;
-            static bc_rod_point pts[4 * SWEEP_STEPS];
+            bc_rod_point *pts = bc_malloc(sizeof *pts * 4 * SWEEP_STEPS);
             int count = 0;
-            if ((s = bc_rod_sweep(r, v, steps, 4 * SWEEP_STEPS, pts, &count, NULL)))
+            s = pts ? bc_rod_sweep(r, v, steps, 4 * SWEEP_STEPS, pts, &count, NULL)
+                    : bc_error(BC_ERR_NOMEM, "lift: out of memory");
+            bc_free(pts);
+            if (s)
                 break;
             bc_rod_current(r, &p);
             lift[i] = p.tip[1] - p0.tip[1];
@@ -217,7 +220,7 @@ int bc_program_lift(const bc_cast_def *base, const bc_scaling_law *law,
     gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!sv)
         return bc_error(BC_ERR_NOMEM, "lift: out of memory for the root");
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    bc_gsl_quiet();
     gsl_root_fsolver_set(sv, &fn, t_lo, t_hi);
     double tw = 0.5 * (t_lo + t_hi);
     int it, st = GSL_CONTINUE;
@@ -228,7 +231,6 @@ int bc_program_lift(const bc_cast_def *base, const bc_scaling_law *law,
                                     1e-9, 1e-12);
     }
     gsl_root_fsolver_free(sv);
-    gsl_set_error_handler(old);
     if (rc.failed || st != GSL_SUCCESS)
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "lift: the muscle's waiting time did not converge in %d iterations", it);

@@ -96,7 +96,7 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
             return s;
     double R = base->radius, G = m->shear_modulus, tc = m->cure_time;
     double t_inj = isnan(base->inject_time) ? DEFAULT_INJECT_TIME : base->inject_time;
-    if ((s = bc_check_range("inject_time", t_inj, "s", 0, false, tc, true)))
+    if ((s = bc_check_range("inject_time (the cast's inject_at)", t_inj, "s", 0, false, tc, true)))
         return s;
     if ((s = bubble(base, t_inj, out)))
         return s;
@@ -135,8 +135,14 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
         r->h_f_max = hmax;
         unsigned fl = 0;
         double kmin, kmax;
-        if ((s = bc_scaling_membrane(law, r->kappa, f->pressure, R, G, &r->h_f, &fl)) ||
-            (s = bc_scaling_pressure(law, r->kappa, R, G, hmin, &r->p_min, NULL)) ||
+        /* a membrane as thick as the tube: infeasible, not an error */
+        s = bc_scaling_membrane(law, r->kappa, f->pressure, R, G, &r->h_f, &fl);
+        if (s == BC_ERR_INFEASIBLE) {
+            bc_clear_error();
+            r->h_f = INFINITY;
+            s = BC_OK;
+        }
+        if (s || (s = bc_scaling_pressure(law, r->kappa, R, G, hmin, &r->p_min, NULL)) ||
             (s = bc_scaling_pressure(law, r->kappa, R, G, hmax, &r->p_max, NULL)) ||
             (s = bc_scaling_curvature(law, f->pressure, R, G, hmax, &kmin, NULL)) ||
             (s = bc_scaling_curvature(law, f->pressure, R, G, hmin, &kmax, NULL)))
@@ -144,7 +150,7 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
         r->flags = fl;
         r->angle_min = kmin * f->length;
         r->angle_max = kmax * f->length;
-        r->feasible = r->h_f >= hmin && r->h_f < hmax;
+        r->feasible = isfinite(r->h_f) && r->h_f >= hmin && r->h_f < hmax;
         if (r->feasible && bc_cast_wait_for_thickness(m, R, base->gravity, r->h_f, out->h_i,
                                                       &r->wait_time) != BC_OK) {
             bc_clear_error();
@@ -158,7 +164,11 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
         out->feasible = 0;
         size_t used = strlen(out->message);
         int thin = r->h_f < hmin;
-        char why[320];
+        char why[320], need[64];
+        if (isfinite(r->h_f))
+            snprintf(need, sizeof need, "%.4g um", r->h_f * 1e6);
+        else
+            snprintf(need, sizeof need, "as thick as the tube (%.4g um) or more", R * 1e6);
         if (!thin)
             snprintf(why, sizeof why, "thicker than the film the bubble deposits, %.4g um",
                      hmax * 1e6);
@@ -186,11 +196,11 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
                          tw, t_inj);
         }
         snprintf(out->message + used, sizeof out->message - used,
-                 "finger %d: %.4g deg at %.4g kPa needs a membrane of %.4g um, %s; this recipe "
+                 "finger %d: %.4g deg at %.4g kPa needs a membrane of %s, %s; this recipe "
                  "drains to %.4g to %.4g um, which give that angle at %.4g to %.4g kPa, and at "
                  "that pressure %.4g to %.4g deg: %s; ",
-                 k, f->angle * 180 / BC_PI, f->pressure / 1e3, r->h_f * 1e6, why, hmin * 1e6,
-                 hmax * 1e6, r->p_min / 1e3, r->p_max / 1e3, r->angle_min * 180 / BC_PI,
+                 k, f->angle * 180 / BC_PI, f->pressure / 1e3, need, why, hmin * 1e6, hmax * 1e6,
+                 r->p_min / 1e3, r->p_max / 1e3, r->angle_min * 180 / BC_PI,
                  r->angle_max * 180 / BC_PI,
                  thin ? "raise the pressure or lower the angle (or a longer finger, a less "
                         "viscous melt, a longer cure)"

@@ -331,8 +331,10 @@ static int setup(shape_ctx *c, const bc_cast_def *base, const bc_scaling_law *la
     }
     c->th_hi = angle_of(c, c->t_lo);
     c->th_lo = angle_of(c, c->t_hi);
-    gsl_interp_init(c->ib, c->tg, c->bg, GRID);
-    gsl_interp_init(c->iw, c->tg, c->wg, GRID);
+    bc_gsl_quiet();
+    if (gsl_interp_init(c->ib, c->tg, c->bg, GRID) || gsl_interp_init(c->iw, c->tg, c->wg, GRID))
+        return bc_error(BC_ERR_INVALID, "shape: the sections' stiffness or weight is not "
+                                        "finite over the waiting times");
     c->bref = c->bg[GRID / 2];
     c->wref = c->wg[GRID / 2];
     return BC_OK;
@@ -412,7 +414,9 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
         nlopt_destroy(opt);
     }
     c.def = def;
-    /* the result's own evaluation: its shape, distances and sections */
+    /* the result's own evaluation, from the straight rod as bc_program_shape_forward does:
+     * its shape, distances and sections */
+    c.warm = 0;
     double tw[BC_PROGRAM_MAX_FINGERS] = {0};
     int fs = waits(&c, u, tw);
     if (!fs)
@@ -440,9 +444,10 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
     ctx_free(&c);
     if (fs)
         return bc_error_context(fs, "shape: the result's rod: ");
-    if (nr < 0)
+    if (nr < 0 || nr == NLOPT_MAXEVAL_REACHED || nr == NLOPT_MAXTIME_REACHED)
         return bc_error(BC_ERR_NO_CONVERGENCE,
-                        "shape: NLopt stopped with code %d after %d rod solves (rms %.3g L)",
+                        "shape: NLopt stopped with code %d after %d rod solves, before its "
+                        "tolerance (rms %.3g L so far)",
                         (int)nr, out->evaluations, out->rms);
     return BC_OK;
 }

@@ -305,7 +305,8 @@ static void print_table(const bc_design *d, const design_run *dr)
                    k, m->h_f[k].q500 * 1e6, m->h_f[k].q025 * 1e6, m->h_f[k].q975 * 1e6,
                    m->pressure[k].q500 / 1e3, m->pressure[k].q025 / 1e3, m->pressure[k].q975 / 1e3);
     }
-    printf("predicted angles [deg] at each activation pressure:\n%9s", "P [kPa]");
+    printf("predicted angles [deg] at each activation pressure%s:\n%9s",
+           dr->energy ? " (nan: past the finger's limit point)" : "", "P [kPa]");
     for (int k = 0; k < r->n; k++)
         printf(" %9s%d", "finger ", k);
     printf("\n");
@@ -380,12 +381,13 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
         const bc_program_mc_result *mc = &dr->mc;
         const bc_program_scatter *sc = &dr->scatter;
         fprintf(f,
-                "Scatter (%s, standard deviations: mu0 %.3g%%, tau_c %.3g s, n %.3g, G %.3g%%, "
-                "R %.3g um, each turn %.3g s, the bubble's speed %.3g%%), %d samples: the "
-                "fingers close in the designed order in %.2f%% of the %d castable ones.\n\n",
-                sc->uniform ? "uniform" : "normal", 100 * sc->mu0, sc->cure_time, sc->exponent,
-                100 * sc->shear_modulus, sc->radius * 1e6, sc->timing, 100 * sc->speed, mc->samples,
-                100 * mc->in_order, mc->castable);
+                "Scatter (%s: mu0 %.3g%%, tau_c %.3g s, n %.3g, G %.3g%%, R %.3g um, each turn "
+                "%.3g s, the bubble's speed %.3g%%), %d samples: the fingers close in the "
+                "designed order in %.2f%% of the %d castable ones.\n\n",
+                sc->uniform ? "uniform draws, half-ranges" : "normal draws, standard deviations",
+                100 * sc->mu0, sc->cure_time, sc->exponent, 100 * sc->shear_modulus,
+                sc->radius * 1e6, sc->timing, 100 * sc->speed, mc->samples, 100 * mc->in_order,
+                mc->castable);
         fprintf(f, "| finger | h_f [um], median [95%%] | activates at [kPa], median [95%%] |\n"
                    "|---|---|---|\n");
         for (int k = 0; k < r->n; k++)
@@ -484,7 +486,9 @@ static int write_sequence(const char *dir, const bc_design *d, const design_run 
         a[k][0] = 0;
         if (bc_program_finger_sweep_model(&d->cast, &dr->edef, &r->finger[k], p[NP - 1], NP - 1,
                                           a[k] + 1))
-            return cli_error(CLI_FAILED, "the energy model's sweep: %s", bc_last_error());
+            return cli_error(CLI_FAILED, "the %s's sweep: %s",
+                             dr->energy == BC_PROGRAM_FEM ? "FEM" : "energy model",
+                             bc_last_error());
         for (int i = 1; i < NP; i++)
             a[k][i] *= 180 / PI;
     }

@@ -16,12 +16,12 @@
  * gamma / mu(t_inject) and the syringe flow rate Q = pi (R - h_i)^2 U. The forward chain
  * (bc_cast_run, then the scaling law) gives back the targets to its quadrature's tolerance.
  *
- * Feasibility, for each finger: tau_w in [0, tau_c), which bounds h_f between the thinnest
- * film the melt drains to (tau_w = 0) and the deposited h_i; a target outside says which
- * pressures (at that angle) or which angles (at that pressure) are reachable, and what the
- * recipe must change. The steps must fit in the working time: the bubble injected at
- * t_inject crosses the whole sample (L / U) before the first turn, and every turn comes
- * before tau_c. */
+ * Feasibility, for each finger: its part of the mold is turned at tau_w once the bubble
+ * has crossed the whole sample (t_inject + L / U) and before the cure (tau_c), which bounds
+ * h_f between the film drained from the bubble's leaving to tau_c and the deposited h_i; a
+ * target outside says which pressures (at that angle) or which angles (at that pressure)
+ * are reachable, and what the recipe must change (a faster or earlier bubble when the melt
+ * could drain thin enough from an earlier start). */
 #ifndef BUBBLECAST_PROGRAM_H
 #define BUBBLECAST_PROGRAM_H
 
@@ -52,7 +52,8 @@ typedef struct bc_program_finger_recipe {
     double wait_time;            ///< tau_w,k from mixing [s]
     int order;                   ///< its rank in the closing sequence (0: first)
     int feasible;                ///< 1 if its recipe exists
-    double h_f_min, h_f_max;     ///< the membranes the recipe can drain to: tau_w = 0, h_i [m]
+    double h_f_min, h_f_max;     ///< the membranes the recipe can drain to: from the bubble's
+                                 ///< leaving the sample (injection_end), h_i [m]
     double p_min, p_max;         ///< the pressures giving theta_k with those membranes [Pa]
     double angle_min, angle_max; ///< the angles reachable at P_k with them [rad]
     unsigned flags;              ///< BC_FLAG_* (the scaling law outside its fitted range)
@@ -127,11 +128,12 @@ int bc_program_finger_sweep_model(const bc_cast_def *base, const bc_program_infl
  * (its capillary number, Ca ~ U) and every turn's time around the recipe's values, and casts
  * and inflates the designed fingers forward: the film h_i (Eq. 1), each finger's membrane
  * (the drainage from its drawn turn to the drawn cure, with h_i's memory), and the pressure
- * at which it reaches its target angle (the scaling law). A sample whose turn falls after
- * its cure, or whose film is thinner than the membrane it would drain to, is not castable:
+ * at which it reaches its target angle (the scaling law). A sample whose turn falls before
+ * its drawn bubble has left the sample or after its cure, or whose film is thinner than the
+ * membrane it would drain to, is not castable:
  * counted apart. The draws of sample s come from a generator seeded by a hash of (seed, s),
- * so the results do not depend on the number of threads (OpenMP across samples), and the
- * statistics are taken over the samples in their order. */
+ * distinct for every sample of a run, so the results do not depend on the number of threads (OpenMP
+ * across samples), and the statistics are taken over the samples in their order. */
 typedef struct bc_program_scatter {
     double mu0;           ///< relative standard deviation (or half-range) of mu0 [-], typ. 0.1
     double cure_time;     ///< standard deviation of tau_c [s], typ. 20

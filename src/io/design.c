@@ -723,6 +723,8 @@ static int read_lift(const cJSON *item, bc_design *d)
             return unknown_key("goal.lift.", &ks, child->string);
     }
     int s;
+    if ((s = duplicate_key("goal.lift.", item)))
+        return s;
     static const char *const gk[] = {"length", "angle", "pressure", NULL};
     static const char *const gd[] = {"length", "angle", "pressure"};
     double *const gv[] = {&d->goal.lift.gripper_length, &d->goal.lift.gripper_angle,
@@ -905,6 +907,9 @@ static int read_goal(const cJSON *item, bc_design *d)
         if (!key_known(&ks, child->string))
             return unknown_key("goal.", &ks, child->string);
     }
+    int st0 = duplicate_key("goal.", item);
+    if (st0)
+        return st0;
     const cJSON *sh = cJSON_GetObjectItemCaseSensitive(item, "shape");
     const cJSON *fa = cJSON_GetObjectItemCaseSensitive(item, "fingers");
     const cJSON *li = cJSON_GetObjectItemCaseSensitive(item, "lift");
@@ -977,6 +982,11 @@ static int read_goal(const cJSON *item, bc_design *d)
             if ((s = read_field(path, &fl, cur, &kap)))
                 return s;
             d->goal.finger[k].angle = kap * d->goal.finger[k].length;
+            if (!(d->goal.finger[k].angle < 4 * BC_PI))
+                return bc_error(BC_ERR_INVALID,
+                                "goal.fingers[%d].curvature = %g 1/m: over its length, %g m, a "
+                                "bend of %g rad: must be below 4 pi (two turns)",
+                                k, kap, d->goal.finger[k].length, d->goal.finger[k].angle);
         }
     }
     d->goal.n = n;

@@ -118,7 +118,7 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
     if (!c.cast || !c.prof) {
         bc_free(c.cast);
         bc_free(c.prof);
-        return bc_error(BC_ERR_NOMEM, "program fingers (energy): out of memory");
+        return bc_error(BC_ERR_NOMEM, "program fingers (model): out of memory");
     }
     bc_gsl_quiet();
     double first = INFINITY;
@@ -212,7 +212,7 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
         gsl_function fn = {root_fn, &c};
         gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
         if (!sv) {
-            s = bc_error(BC_ERR_NOMEM, "program fingers (energy): out of memory");
+            s = bc_error(BC_ERR_NOMEM, "program fingers (model): out of memory");
             break;
         }
         gsl_root_fsolver_set(sv, &fn, a, b);
@@ -227,7 +227,7 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
         gsl_root_fsolver_free(sv);
         if (c.failed || st != GSL_SUCCESS) {
             s = bc_error(BC_ERR_NO_CONVERGENCE,
-                         "program fingers (energy): finger %d's waiting time did not converge", k);
+                         "program fingers (model): finger %d's waiting time did not converge", k);
             break;
         }
         double th;

@@ -166,9 +166,10 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
         int thin = r->h_f < hmin;
         char why[320], need[64];
         if (isfinite(r->h_f))
-            snprintf(need, sizeof need, "%.4g um", r->h_f * 1e6);
+            snprintf(need, sizeof need, "a membrane of %.4g um", r->h_f * 1e6);
         else
-            snprintf(need, sizeof need, "as thick as the tube (%.4g um) or more", R * 1e6);
+            snprintf(need, sizeof need, "a membrane as thick as the tube (%.4g um) or more",
+                     R * 1e6);
         if (!thin)
             snprintf(why, sizeof why, "thicker than the film the bubble deposits, %.4g um",
                      hmax * 1e6);
@@ -196,7 +197,7 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
                          tw, t_inj);
         }
         snprintf(out->message + used, sizeof out->message - used,
-                 "finger %d: %.4g deg at %.4g kPa needs a membrane of %s, %s; this recipe "
+                 "finger %d: %.4g deg at %.4g kPa needs %s, %s; this recipe "
                  "drains to %.4g to %.4g um, which give that angle at %.4g to %.4g kPa, and at "
                  "that pressure %.4g to %.4g deg: %s; ",
                  k, f->angle * 180 / BC_PI, f->pressure / 1e3, need, why, hmin * 1e6, hmax * 1e6,

@@ -1,7 +1,8 @@
 /* The casting's scatter propagated by Monte Carlo (program.h, "Uncertainty").
  *
  * Every sample is independent: its draws come from GSL's taus2 generator seeded by a
- * splitmix64 hash of (seed, sample index), so a sample's values do not depend on which
+ * bijective 32-bit hash of the seed's hash plus the sample's index (distinct seeds for every
+ * sample of a run of up to 2^32), so a sample's values do not depend on which
  * thread draws it or when; the per-sample results go to arrays indexed by sample and the
  * statistics are taken afterwards, in sample order, by one thread. The same seed gives the
  * same bits with any number of threads. */
@@ -33,6 +34,19 @@ static uint64_t mix64(uint64_t z)
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
+}
+
+/* A bijective mix of 32 bits (the "lowbias32" finaliser, Wellons 2018): the seeds of
+ * consecutive samples, distinct for every run of up to 2^32 samples, decorrelated before
+ * they seed taus2 (whose own seeding is linear, and reads 32 bits). */
+static uint32_t mix32(uint32_t x)
+{
+    x ^= x >> 16;
+    x *= 0x7feb352dU;
+    x ^= x >> 15;
+    x *= 0x846ca68bU;
+    x ^= x >> 16;
+    return x;
 }
 
 static double draw(gsl_rng *r, double sd, int uniform)
@@ -67,6 +81,8 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
     out->castable = 0;
     out->in_order = 0;
     out->h_i = NAN;
+    /* every output NaN unless the whole sample is castable */
+    double lh[BC_PROGRAM_MAX_FINGERS], lp[BC_PROGRAM_MAX_FINGERS];
     for (int k = 0; k < n; k++)
         hf[k] = pk[k] = NAN;
     for (int q = 0; kp && q < n * BC_PROGRAM_MC_PRESSURES; q++)
@@ -78,7 +94,8 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
         return;
     out->h_i = h_i;
     for (int k = 0; k < n; k++) {
-        if (!(tw[k] >= d->inject_time && tw[k] < m.cure_time))
+        /* a turn before the drawn bubble has left the sample, or after the cure */
+        if (!(tw[k] >= d->inject_time + d->length / (d->speed * ca / d->ca) && tw[k] < m.cure_time))
             return;
         double J = bc_material_fluidity_integral(&m, tw[k], m.cure_time);
         double h = bc_cast_apex_thickness(R, m.density, b->gravity, J, h_i), p;
@@ -87,20 +104,28 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
             bc_clear_error();
             return;
         }
-        hf[k] = h;
-        pk[k] = p;
-        for (int q = 0; kp && q < BC_PROGRAM_MC_PRESSURES; q++)
-            if (bc_scaling_curvature(law, pgrid[q], R, G, h, &kp[k * BC_PROGRAM_MC_PRESSURES + q],
-                                     NULL) != BC_OK) {
+        lh[k] = h;
+        lp[k] = p;
+    }
+    for (int k = 0; kp && k < n; k++)
+        for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
+            if (bc_scaling_curvature(law, pgrid[q], R, G, lh[k],
+                                     &kp[k * BC_PROGRAM_MC_PRESSURES + q], NULL) != BC_OK) {
                 bc_clear_error();
+                for (int r = 0; r < n * BC_PROGRAM_MC_PRESSURES; r++)
+                    kp[r] = NAN;
                 return;
             }
+    for (int k = 0; k < n; k++) {
+        hf[k] = lh[k];
+        pk[k] = lp[k];
     }
     out->castable = 1;
     int ok = 1;
     for (int j = 0; j < n && ok; j++)
         for (int k = 0; k < n && ok; k++)
-            if (d->finger[j].order < d->finger[k].order && !(pk[j] < pk[k]))
+            /* (fingers of one activation pressure have no order between them) */
+            if (t[j].pressure < t[k].pressure && !(pk[j] < pk[k]))
                 ok = 0;
     out->in_order = ok;
 }
@@ -176,9 +201,11 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
         return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for %d samples", samples);
     }
     double t0 = now();
-    int nt = threads > 0 ? threads : omp_get_max_threads(), failed = 0;
+    int nt = threads > 0 ? threads : omp_get_max_threads(), failed = 0, used = 1;
 #pragma omp parallel num_threads(nt) reduction(| : failed)
     {
+#pragma omp single
+        used = omp_get_num_threads();
         gsl_rng *g = gsl_rng_alloc(gsl_rng_taus2);
         if (!g)
             failed = 1;
@@ -186,7 +213,7 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
         for (int i = 0; i < samples; i++) {
             if (!g)
                 continue;
-            gsl_rng_set(g, (unsigned long)mix64(mix64((uint64_t)seed) ^ (uint64_t)i));
+            gsl_rng_set(g, (unsigned long)mix32((uint32_t)mix64((uint64_t)seed) + (uint32_t)i));
             one_sample(g, base, law, targets, d, sc, out->kappa_pressure,
                        hf + (size_t)i * (size_t)n, pk + (size_t)i * (size_t)n,
                        i < sk ? kp + (size_t)i * (size_t)n * BC_PROGRAM_MC_PRESSURES : NULL,
@@ -199,7 +226,7 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
         return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for a generator");
     }
     out->samples = samples;
-    out->threads = nt;
+    out->threads = used;
     int c = 0, ord = 0;
     for (int i = 0; i < samples; i++)
         if (ms[i].castable) {
@@ -208,6 +235,14 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
         }
     out->castable = c;
     out->in_order = c > 0 ? (double)ord / c : NAN;
+    if (c == 0) {
+        bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
+        return bc_error(BC_ERR_INFEASIBLE,
+                        "program Monte Carlo: none of the %d samples is castable (a turn after "
+                        "the cure or before the injection, or a film thinner than its "
+                        "membrane): the scatter is too wide for this recipe",
+                        samples);
+    }
     out->h_i = band(buf, c);
     for (int k = 0; k < n; k++) {
         int m = 0;

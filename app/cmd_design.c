@@ -155,6 +155,8 @@ static cJSON *shape_json(const bc_design *d, const design_run *dr)
     cJSON_AddNumberToObject(j, "wait_min", s->wait_min);
     cJSON_AddNumberToObject(j, "wait_max", s->wait_max);
     cJSON_AddNumberToObject(j, "rms", s->rms);
+    /* the best the waiting times' range allows; "reached" when within 1e-3 L */
+    cJSON_AddBoolToObject(j, "reached", s->rms <= 1e-3);
     cJSON_AddNumberToObject(j, "max_error", s->max_error);
     cJSON_AddNumberToObject(j, "evaluations", s->evaluations);
     cJSON_AddNumberToObject(j, "nlopt_status", s->nlopt_status);
@@ -190,6 +192,10 @@ static void print_shape(const bc_design *d, const design_run *dr)
            "%.3g s; waiting times within %.4g to %.4g s\n",
            s->rms * dr->sdef.length * 1e3, s->rms, s->max_error * dr->sdef.length * 1e3,
            s->evaluations, s->nlopt_status, s->time_s, s->wait_min, s->wait_max);
+    if (s->rms > 1e-3)
+        printf("note: the target is not reached (rms above 1e-3 L): this is the closest shape "
+               "the waiting times' range allows; segments at a bound of the range: the target "
+               "needs a bend this recipe cannot give there\n");
 }
 
 static cJSON *result_json(const bc_design *d, const design_run *dr)

@@ -153,8 +153,7 @@ typedef struct bc_program_band {
     double mean, sd, q025, q500, q975;
 } bc_program_band;
 
-#define BC_PROGRAM_MC_PRESSURES     12
-#define BC_PROGRAM_MC_KAPPA_SAMPLES 200000
+#define BC_PROGRAM_MC_PRESSURES 12
 
 typedef struct bc_program_mc_result {
     int samples;                                      ///< drawn
@@ -163,8 +162,8 @@ typedef struct bc_program_mc_result {
     bc_program_band pressure[BC_PROGRAM_MAX_FINGERS]; ///< each finger's activation [Pa]
     bc_program_band h_i;                              ///< the deposited film [m]
     /* kappa(P): each finger's natural curvature at the pressures kappa_pressure, (i + 1) /
-     * BC_PROGRAM_MC_PRESSURES of 1.25 times the largest activation pressure [Pa], over the
-     * first BC_PROGRAM_MC_KAPPA_SAMPLES samples at most (memory) */
+     * BC_PROGRAM_MC_PRESSURES of 1.25 times the largest activation pressure [Pa]; in every
+     * sample kappa(P) / kappa(P') = (P / P')^alpha (the scaling law), so the bands scale */
     double kappa_pressure[BC_PROGRAM_MC_PRESSURES];
     bc_program_band kappa[BC_PROGRAM_MAX_FINGERS][BC_PROGRAM_MC_PRESSURES]; ///< [1/m]
     double in_order; ///< the fraction of castable samples whose fingers reach their targets

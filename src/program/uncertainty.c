@@ -85,8 +85,8 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
     double lh[BC_PROGRAM_MAX_FINGERS], lp[BC_PROGRAM_MAX_FINGERS];
     for (int k = 0; k < n; k++)
         hf[k] = pk[k] = NAN;
-    for (int q = 0; kp && q < n * BC_PROGRAM_MC_PRESSURES; q++)
-        kp[q] = NAN;
+    for (int k = 0; kp && k < n; k++)
+        kp[k] = NAN;
     if (!(m.mu0 > 0 && m.cure_time > 0 && m.exponent >= 0 && G > 0 && R > 0 && ca > 0))
         return;
     double h_i = bc_cast_film_thickness(R, ca, b->beta);
@@ -107,15 +107,16 @@ static void one_sample(gsl_rng *g, const bc_cast_def *b, const bc_scaling_law *l
         lh[k] = h;
         lp[k] = p;
     }
+    /* kappa at the last pressure of the grid: at the others it is (P / P_last)^alpha times
+     * it, in every sample (the scaling law), so one value per finger holds every band */
     for (int k = 0; kp && k < n; k++)
-        for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
-            if (bc_scaling_curvature(law, pgrid[q], R, G, lh[k],
-                                     &kp[k * BC_PROGRAM_MC_PRESSURES + q], NULL) != BC_OK) {
-                bc_clear_error();
-                for (int r = 0; r < n * BC_PROGRAM_MC_PRESSURES; r++)
-                    kp[r] = NAN;
-                return;
-            }
+        if (bc_scaling_curvature(law, pgrid[BC_PROGRAM_MC_PRESSURES - 1], R, G, lh[k], &kp[k],
+                                 NULL) != BC_OK) {
+            bc_clear_error();
+            for (int r = 0; r < n; r++)
+                kp[r] = NAN;
+            return;
+        }
     for (int k = 0; k < n; k++) {
         hf[k] = lh[k];
         pk[k] = lp[k];
@@ -185,15 +186,14 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
         if ((s = bc_check_range(names[i], *sd[i], units[i], 0, false, i == 4 ? 1e-3 : 1e4, false)))
             return s;
     int n = d->n;
-    int sk = samples < BC_PROGRAM_MC_KAPPA_SAMPLES ? samples : BC_PROGRAM_MC_KAPPA_SAMPLES;
-    size_t ns = (size_t)samples * (size_t)n, nq = (size_t)sk * (size_t)n * BC_PROGRAM_MC_PRESSURES;
+    size_t ns = (size_t)samples * (size_t)n;
     double pmax = 0;
     for (int k = 0; k < n; k++)
         pmax = fmax(pmax, targets[k].pressure);
     for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
         out->kappa_pressure[q] = 1.25 * pmax * (q + 1) / BC_PROGRAM_MC_PRESSURES;
     double *hf = bc_malloc(sizeof(double) * ns), *pk = bc_malloc(sizeof(double) * ns);
-    double *kp = bc_malloc(sizeof(double) * nq);
+    double *kp = bc_malloc(sizeof(double) * ns);
     mc_sample *ms = bc_malloc(sizeof(mc_sample) * (size_t)samples);
     double *buf = bc_malloc(sizeof(double) * (size_t)samples);
     if (!hf || !pk || !kp || !ms || !buf) {
@@ -216,8 +216,7 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
             gsl_rng_set(g, (unsigned long)mix32((uint32_t)mix64((uint64_t)seed) + (uint32_t)i));
             one_sample(g, base, law, targets, d, sc, out->kappa_pressure,
                        hf + (size_t)i * (size_t)n, pk + (size_t)i * (size_t)n,
-                       i < sk ? kp + (size_t)i * (size_t)n * BC_PROGRAM_MC_PRESSURES : NULL,
-                       &ms[i]);
+                       kp + (size_t)i * (size_t)n, &ms[i]);
         }
         gsl_rng_free(g);
     }
@@ -255,13 +254,18 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
             if (ms[i].castable)
                 buf[m++] = pk[(size_t)i * (size_t)n + (size_t)k];
         out->pressure[k] = band(buf, m);
+        m = 0;
+        for (int i = 0; i < samples; i++)
+            if (ms[i].castable)
+                buf[m++] = kp[(size_t)i * (size_t)n + (size_t)k];
+        bc_program_band top = band(buf, m);
         for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++) {
-            m = 0;
-            for (int i = 0; i < sk; i++)
-                if (ms[i].castable)
-                    buf[m++] = kp[((size_t)i * (size_t)n + (size_t)k) * BC_PROGRAM_MC_PRESSURES +
-                                  (size_t)q];
-            out->kappa[k][q] = band(buf, m);
+            double f =
+                pow(out->kappa_pressure[q] / out->kappa_pressure[BC_PROGRAM_MC_PRESSURES - 1],
+                    law->exponent);
+            bc_program_band *b = &out->kappa[k][q];
+            b->mean = f * top.mean, b->sd = f * top.sd;
+            b->q025 = f * top.q025, b->q500 = f * top.q500, b->q975 = f * top.q975;
         }
     }
     if (h_f_samples)

@@ -156,6 +156,16 @@ int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJS
     return s;
 }
 
+int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const void *ctx)
+{
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, name, tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    fn(f, ctx);
+    return cli_file_commit(f, dir, name, tmp);
+}
+
 int cli_write_json(const char *dir, const char *name, const cJSON *obj)
 {
     char tmp[4096];

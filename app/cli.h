@@ -43,6 +43,11 @@ int cli_make_dir(const char *dir);
  * resolved input (taken, may be NULL) and the results summary (taken, may be NULL). */
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
 
+/* Write DIR/NAME as text: fn(f, ctx) writes it into a temporary file committed in place (no
+ * half-written file is left on failure). */
+typedef void (*cli_text_writer)(FILE *f, const void *ctx);
+int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const void *ctx);
+
 /* Write DIR/NAME: the object, formatted (not taken). */
 int cli_write_json(const char *dir, const char *name, const cJSON *obj);
 

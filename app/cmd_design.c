@@ -427,6 +427,17 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
     }
 }
 
+typedef struct recipe_text {
+    const bc_design *d;
+    const design_run *dr;
+} recipe_text;
+
+static void recipe_writer(FILE *f, const void *ctx)
+{
+    const recipe_text *t = ctx;
+    write_recipe(f, t->d, t->dr);
+}
+
 /* The designed actuator as a design file: the input's material and cast (tau_w the first
  * finger's, the injection time resolved), a straight mold whose segments take the other
  * fingers' waiting times, the goal kept. Read back by bc_design_parse as a check. */
@@ -719,14 +730,9 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     cJSON_Delete(des);
     if (s == CLI_OK)
         s = cli_write_json(dir, "program.json", result);
-    char tmp[4096];
-    FILE *f = s == CLI_OK ? cli_file_open(dir, "recipe.md", tmp, sizeof tmp) : NULL;
-    if (s == CLI_OK && !f)
-        s = CLI_FAILED;
-    if (f) {
-        write_recipe(f, d, dr);
-        s = cli_file_commit(f, dir, "recipe.md", tmp);
-    }
+    recipe_text rt = {d, dr};
+    if (s == CLI_OK)
+        s = cli_write_text(dir, "recipe.md", recipe_writer, &rt);
     if (s == CLI_OK && !dr->shape_mode)
         s = write_sequence(dir, d, dr);
     if (s == CLI_OK && dr->shape_mode)
@@ -842,6 +848,52 @@ static cJSON *one_recipe(const bc_design *d, double wait, double inject, const c
     return j;
 }
 
+typedef struct lift_text {
+    const bc_design *d;
+    const lift_run *lr;
+} lift_text;
+
+static void lift_states_csv(FILE *f, const void *ctx)
+{
+    const lift_run *lr = ((const lift_text *)ctx)->lr;
+    fprintf(f, "pressure_Pa,gripper_angle_rad,lift_m\n");
+    for (int i = 0; i < LIFT_STATES; i++)
+        fprintf(f, "%.10g,%.10g,%.10g\n", lr->p[i], lr->angle[i], lr->lift[i]);
+}
+
+static void lift_recipe(FILE *f, const void *ctx)
+{
+    const bc_design *d = ((const lift_text *)ctx)->d;
+    const lift_run *lr = ((const lift_text *)ctx)->lr;
+    const bc_program_lift_result *r = &lr->res;
+    const bc_material *m = &d->cast.material;
+    fprintf(f, "# Bench recipe: a gripper and a muscle on one supply\n\n");
+    fprintf(f,
+            "Two casts of %s (G = %.4g kPa, mu0 = %.4g Pa s, tau_c = %.4g s) in straight "
+            "tubes of radius %.4g mm, each: mix at t = 0 s, fill, blow the bubble at t = "
+            "%.4g s at %.4g mm/s (syringe pump %.4g uL/s, capillary number %.4g: a film of "
+            "%.4g um), turn the tube a full turn (360 deg) about its axis at its tau_w, cure "
+            "until t = %.4g s.\n\n",
+            m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, d->cast.radius * 1e3,
+            r->gripper.inject_time, r->gripper.speed * 1e3, r->gripper.flow_rate * 1e9,
+            r->gripper.ca, r->gripper.h_i * 1e6, m->cure_time);
+    fprintf(f, "| part | length [mm] | turn at tau_w [s] | membrane h_f [um] | does |\n"
+               "|---|---|---|---|---|\n");
+    fprintf(f, "| gripper fingers | %.4g | %.2f | %.4g | close to %.4g deg at %.4g kPa |\n",
+            lr->def.gripper_length * 1e3, r->gripper.finger[0].wait_time,
+            r->gripper.finger[0].h_f * 1e6, lr->def.gripper_angle * 180 / PI,
+            lr->def.gripper_pressure / 1e3);
+    fprintf(f, "| muscle | %.4g | %.2f | %.4g | lifts %.4g g by %.4g mm at %.4g kPa |\n\n",
+            lr->def.muscle_length * 1e3, r->muscle_wait, r->muscle_h_f * 1e6, lr->def.mass * 1e3,
+            lr->def.lift * 1e3, lr->def.muscle_pressure / 1e3);
+    fprintf(f, "Predicted on one supply, the pressure ramped from 0:\n\n"
+               "| P [kPa] | gripper [deg] | gripped | lift [mm] |\n|---|---|---|---|\n");
+    for (int i = 0; i < LIFT_STATES; i++)
+        fprintf(f, "| %.4g | %.4g | %s | %.4g |\n", lr->p[i] / 1e3, lr->angle[i] * 180 / PI,
+                lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
+                lr->lift[i] * 1e3);
+}
+
 static int write_lift(const char *dir, int argc, char **argv, const bc_design *d,
                       const lift_run *lr, cJSON *result)
 {
@@ -882,48 +934,11 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
     }
     if (s == CLI_OK)
         s = cli_write_json(dir, "program.json", result);
-    char tmp[4096];
-    FILE *f = s == CLI_OK ? cli_file_open(dir, "states.csv", tmp, sizeof tmp) : NULL;
-    if (s == CLI_OK && !f)
-        s = CLI_FAILED;
-    if (f) {
-        fprintf(f, "pressure_Pa,gripper_angle_rad,lift_m\n");
-        for (int i = 0; i < LIFT_STATES; i++)
-            fprintf(f, "%.10g,%.10g,%.10g\n", lr->p[i], lr->angle[i], lr->lift[i]);
-        s = cli_file_commit(f, dir, "states.csv", tmp);
-    }
-    f = s == CLI_OK ? cli_file_open(dir, "recipe.md", tmp, sizeof tmp) : NULL;
-    if (s == CLI_OK && !f)
-        s = CLI_FAILED;
-    if (f) {
-        const bc_material *m = &d->cast.material;
-        fprintf(f, "# Bench recipe: a gripper and a muscle on one supply\n\n");
-        fprintf(f,
-                "Two casts of %s (G = %.4g kPa, mu0 = %.4g Pa s, tau_c = %.4g s) in straight "
-                "tubes of radius %.4g mm, each: mix at t = 0 s, fill, blow the bubble at t = "
-                "%.4g s at %.4g mm/s (syringe pump %.4g uL/s, capillary number %.4g: a film of "
-                "%.4g um), turn the tube a full turn (360 deg) about its axis at its tau_w, cure "
-                "until t = %.4g s.\n\n",
-                m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, d->cast.radius * 1e3,
-                r->gripper.inject_time, r->gripper.speed * 1e3, r->gripper.flow_rate * 1e9,
-                r->gripper.ca, r->gripper.h_i * 1e6, m->cure_time);
-        fprintf(f, "| part | length [mm] | turn at tau_w [s] | membrane h_f [um] | does |\n"
-                   "|---|---|---|---|---|\n");
-        fprintf(f, "| gripper fingers | %.4g | %.2f | %.4g | close to %.4g deg at %.4g kPa |\n",
-                lr->def.gripper_length * 1e3, r->gripper.finger[0].wait_time,
-                r->gripper.finger[0].h_f * 1e6, lr->def.gripper_angle * 180 / PI,
-                lr->def.gripper_pressure / 1e3);
-        fprintf(f, "| muscle | %.4g | %.2f | %.4g | lifts %.4g g by %.4g mm at %.4g kPa |\n\n",
-                lr->def.muscle_length * 1e3, r->muscle_wait, r->muscle_h_f * 1e6,
-                lr->def.mass * 1e3, lr->def.lift * 1e3, lr->def.muscle_pressure / 1e3);
-        fprintf(f, "Predicted on one supply, the pressure ramped from 0:\n\n"
-                   "| P [kPa] | gripper [deg] | gripped | lift [mm] |\n|---|---|---|---|\n");
-        for (int i = 0; i < LIFT_STATES; i++)
-            fprintf(f, "| %.4g | %.4g | %s | %.4g |\n", lr->p[i] / 1e3, lr->angle[i] * 180 / PI,
-                    lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
-                    lr->lift[i] * 1e3);
-        s = cli_file_commit(f, dir, "recipe.md", tmp);
-    }
+    lift_text lt = {d, lr};
+    if (s == CLI_OK)
+        s = cli_write_text(dir, "states.csv", lift_states_csv, &lt);
+    if (s == CLI_OK)
+        s = cli_write_text(dir, "recipe.md", lift_recipe, &lt);
     if (s == CLI_OK) {
         bc_plot_def pd = bc_plot_def_default();
         pd.title = "One supply: the gripper closes, then the muscle lifts";

@@ -3,36 +3,11 @@
 # against their closed forms, the outputs (CSV, plots, shapes, VTK, run.json), bad input.
 set -u
 cli="$1"
-py=/usr/bin/python3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-# Under LeakSanitizer: fontconfig (through cairo's text) keeps its caches to the end on
-# purpose; every other leak still fails the run.
-printf 'leak:libfontconfig\n' > "$tmp/lsan.supp"
-export LSAN_OPTIONS="suppressions=$tmp/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-passed=0 failed=0
-ok() { passed=$((passed + 1)); echo "ok   $1" >&2; }
-bad() { failed=$((failed + 1)); echo "FAIL $1" >&2; }
-# check NAME PYTHON-CODE FILE...: the code sees the parsed JSON of the first file as j.
-check() {
-  local name=$1 code=$2; shift 2
-  if $py - "$@" > "$tmp/pyout" 2>&1 <<PY
-import json, math, sys
-j = json.load(open(sys.argv[1]))
-$code
-PY
-  then ok "$name"; else bad "$name: $(tail -3 "$tmp/pyout")"; fi
-}
+. "$(dirname "$0")/lib_cli.sh"
 run() {
   local name=$1 out=$2; shift 2
   if "$cli" rod "$@" > "$out" 2> "$tmp/err"; then ok "$name runs"
   else bad "$name runs (exit $?): $(cat "$tmp/err")"; fi
-}
-expect_fail() {
-  local name=$1 code=$2 pattern=$3; shift 4
-  "$cli" "$@" > "$tmp/out" 2> "$tmp/err"; local rc=$?
-  if [ $rc -eq "$code" ] && grep -q -- "$pattern" "$tmp/err" && [ ! -s "$tmp/out" ]; then ok "$name"
-  else bad "$name (exit $rc, stderr: $(cat "$tmp/err"))"; fi
 }
 muscle="--material VPS-16 --radius 1.6mm --hf 0.17mm --length 320mm"
 
@@ -379,5 +354,4 @@ expect_fail "mold: --planar refused" 2 "three-dimensional" -- rod --scenario fre
 printf '{"mold": {"pieces": [{"type": "arc", "radius": "25mm"}]}}' > "$tmp/badmold.json"
 expect_fail "mold: a bad piece named" 2 "mold.pieces\[0\]: the arc needs \"angle\"" -- rod --scenario free "$tmp/badmold.json"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

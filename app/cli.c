@@ -156,6 +156,27 @@ int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJS
     return s;
 }
 
+int cli_output_option(int argc, char **argv, int *i, cli_format *format, const char **out_dir,
+                      bool *taken)
+{
+    const char *v;
+    bool missing;
+    *taken = true;
+    if (cli_option(argc, argv, i, "--format", &v, &missing)) {
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json, csv)");
+        return cli_parse_format(v, format);
+    }
+    if (cli_option(argc, argv, i, "--out", &v, &missing)) {
+        if (missing || !v[0])
+            return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
+        *out_dir = v;
+        return CLI_OK;
+    }
+    *taken = false;
+    return CLI_OK;
+}
+
 int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const void *ctx)
 {
     char tmp[4096];

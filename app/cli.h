@@ -22,6 +22,9 @@ int cli_exit_code(int status);
 
 /* Parse "--format" values. CLI_BAD_INPUT with a message on anything else. */
 int cli_parse_format(const char *text, cli_format *out);
+/* The output options at argv[*i]: --format F and --out DIR (*taken 1, *i past the value). */
+int cli_output_option(int argc, char **argv, int *i, cli_format *format, const char **out_dir,
+                      bool *taken);
 
 /* Parse a quantity with an optional unit suffix into SI. dimension is one of "length",
  * "time", "pressure", "speed", "flow_rate", "viscosity", "surface_tension", "density",

@@ -189,24 +189,16 @@ int bc_cmd_cast(int argc, char **argv)
     if (s)
         return s;
     for (int i = 1; i < argc; i++) {
-        const char *v;
-        bool missing, taken;
+        bool taken;
         if (argv[i] == design_path)
             continue;
         if ((s = cli_cast_option(argc, argv, &i, &design.cast, &taken)))
             return s;
         if (taken)
             continue;
-        if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
-            if (missing)
-                return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json, csv)");
-            if ((s = cli_parse_format(v, &format)))
-                return s;
-        } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
-            if (missing || !v[0])
-                return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
-            out_dir = v;
-        } else {
+        if ((s = cli_output_option(argc, argv, &i, &format, &out_dir, &taken)))
+            return s;
+        if (!taken) {
             return cli_error(CLI_BAD_INPUT,
                              "cast: unknown option '%s' (see bubblecast cast --help)", argv[i]);
         }

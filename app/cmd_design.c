@@ -124,6 +124,19 @@ static cJSON *band_json(const bc_program_band *b)
     return o;
 }
 
+/* The bubble of a design: its capillary number, speed, flow rate, film and times. */
+static cJSON *bubble_json(const bc_program_fingers_result *r)
+{
+    cJSON *b = cJSON_CreateObject();
+    cJSON_AddNumberToObject(b, "ca", r->ca);
+    cJSON_AddNumberToObject(b, "speed", r->speed);
+    cJSON_AddNumberToObject(b, "flow_rate", r->flow_rate);
+    cJSON_AddNumberToObject(b, "h_i", r->h_i);
+    cJSON_AddNumberToObject(b, "inject_at", r->inject_time);
+    cJSON_AddNumberToObject(b, "leaves_at", r->injection_end);
+    return b;
+}
+
 static cJSON *shape_json(const bc_design *d, const design_run *dr)
 {
     const bc_program_shape_result *s = &dr->sres;
@@ -160,13 +173,7 @@ static cJSON *shape_json(const bc_design *d, const design_run *dr)
     cJSON_AddNumberToObject(j, "max_error", s->max_error);
     cJSON_AddNumberToObject(j, "evaluations", s->evaluations);
     cJSON_AddNumberToObject(j, "nlopt_status", s->nlopt_status);
-    cJSON *b = cJSON_AddObjectToObject(j, "bubble");
-    cJSON_AddNumberToObject(b, "ca", r->ca);
-    cJSON_AddNumberToObject(b, "speed", r->speed);
-    cJSON_AddNumberToObject(b, "flow_rate", r->flow_rate);
-    cJSON_AddNumberToObject(b, "h_i", r->h_i);
-    cJSON_AddNumberToObject(b, "inject_at", r->inject_time);
-    cJSON_AddNumberToObject(b, "leaves_at", r->injection_end);
+    cJSON_AddItemToObject(j, "bubble", bubble_json(r));
     cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
     int n1 = dr->sdef.nodes + 1;
     cJSON *cl = cJSON_AddArrayToObject(j, "centerline");
@@ -218,13 +225,7 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
     cJSON *fa = cJSON_AddArrayToObject(j, "fingers");
     for (int k = 0; k < r->n; k++)
         cJSON_AddItemToArray(fa, finger_json(&dr->target[k], &r->finger[k]));
-    cJSON *b = cJSON_AddObjectToObject(j, "bubble");
-    cJSON_AddNumberToObject(b, "ca", r->ca);
-    cJSON_AddNumberToObject(b, "speed", r->speed);
-    cJSON_AddNumberToObject(b, "flow_rate", r->flow_rate);
-    cJSON_AddNumberToObject(b, "h_i", r->h_i);
-    cJSON_AddNumberToObject(b, "inject_at", r->inject_time);
-    cJSON_AddNumberToObject(b, "leaves_at", r->injection_end);
+    cJSON_AddItemToObject(j, "bubble", bubble_json(r));
     cJSON_AddNumberToObject(j, "first_turn", r->first_turn);
     cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
     if (dr->mc_on) {
@@ -1068,18 +1069,12 @@ int bc_cmd_design(int argc, char **argv)
             return s;
         if (taken)
             continue;
-        if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
-            if (missing)
-                return cli_error(CLI_BAD_INPUT, "--format needs a value (table or json)");
-            if ((s = cli_parse_format(v, &format)))
-                return s;
+        if ((s = cli_output_option(argc, argv, &i, &format, &out_dir, &taken)))
+            return s;
+        if (taken) {
             if (format == CLI_CSV)
                 return cli_error(CLI_BAD_INPUT, "--format csv: design writes table or json "
                                                 "(sequence.csv with --out)");
-        } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
-            if (missing || !v[0])
-                return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
-            out_dir = v;
         } else if (cli_option(argc, argv, &i, "--model", &v, &missing)) {
             if (missing ||
                 (strcmp(v, "scaling") != 0 && strcmp(v, "energy") != 0 && strcmp(v, "fem") != 0))

@@ -10,5 +10,7 @@ int bc_cmd_fit_rheology(int argc, char **argv);
 int bc_cmd_bend(int argc, char **argv);
 int bc_cmd_rod(int argc, char **argv);
 int bc_cmd_design(int argc, char **argv);
+int bc_cmd_validate(int argc, char **argv);
+int bc_cmd_init(int argc, char **argv);
 
 #endif

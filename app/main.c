@@ -17,6 +17,8 @@ static const command k_commands[] = {
     {"bend", bc_cmd_bend, "inflate an actuator: curvature against pressure"},
     {"rod", bc_cmd_rod, "the actuator as a rod: free bend, blocking force, hanging muscle"},
     {"design", bc_cmd_design, "program an actuator: from target motions to a casting recipe"},
+    {"validate", bc_cmd_validate, "check a design file and say what it holds"},
+    {"init", bc_cmd_init, "write a commented starting design"},
     {"materials", bc_cmd_materials, "list the built-in elastomers"},
     {"fit-rheology", bc_cmd_fit_rheology, "fit mu0, tau_c, n to a viscosity-time table"},
 };

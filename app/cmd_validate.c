@@ -1,0 +1,289 @@
+/* bubblecast validate: a design file checked by the tool's own reader, with what it holds
+ * and the commands that run it; bubblecast init: a commented starting design. The design
+ * files' schema, for other tools: schema/design.schema.json. */
+#include "cli.h"
+#include "commands.h"
+
+#include "bubblecast/io.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static void validate_usage(FILE *out)
+{
+    fprintf(out, "usage: bubblecast validate design.json [--format table|json]\n\n"
+                 "Reads a design file as every command does and says whether it is valid: an\n"
+                 "error names the key path, the value and what was expected, and suggests the\n"
+                 "nearest valid key for a typo (exit 2). A valid file is summarised: its sections\n"
+                 "and the commands that run it. The schema for other tools:\n"
+                 "schema/design.schema.json (JSON Schema 2020-12; strip the // comments first).\n");
+}
+
+/* What the design holds, and what runs it. */
+static cJSON *summary_json(const char *path, const bc_design *d)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "file", path);
+    cJSON_AddBoolToObject(j, "valid", 1);
+    cJSON_AddStringToObject(j, "material", d->cast.material.name);
+    cJSON_AddNumberToObject(j, "radius", d->cast.radius);
+    cJSON *sec = cJSON_AddArrayToObject(j, "sections");
+    cJSON *cmd = cJSON_AddArrayToObject(j, "commands");
+    if (d->has_cast)
+        cJSON_AddItemToArray(sec, cJSON_CreateString("cast"));
+    cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast cast"));
+    cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast bend"));
+    if (d->has_mold) {
+        cJSON_AddItemToArray(sec, cJSON_CreateString("mold"));
+        cJSON *m = cJSON_AddObjectToObject(j, "mold");
+        cJSON_AddNumberToObject(m, "pieces", d->mold.def.npieces);
+        cJSON_AddNumberToObject(m, "turns", d->mold.def.nturns);
+        cJSON_AddNumberToObject(m, "segments", d->mold.nsegments);
+        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
+    } else if (d->has_network) {
+        cJSON_AddItemToArray(sec, cJSON_CreateString("network"));
+        cJSON_AddNumberToObject(j, "branches", d->network.n);
+        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
+    } else {
+        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast rod"));
+    }
+    if (d->has_goal) {
+        cJSON_AddItemToArray(sec, cJSON_CreateString("goal"));
+        cJSON_AddStringToObject(j, "goal",
+                                d->goal.has_shape  ? "shape"
+                                : d->goal.has_lift ? "lift"
+                                                   : "fingers");
+        if (!d->goal.has_shape && !d->goal.has_lift)
+            cJSON_AddNumberToObject(j, "fingers", d->goal.n);
+        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast design"));
+    }
+    return j;
+}
+
+int bc_cmd_validate(int argc, char **argv)
+{
+    if (cli_help_asked(argc, argv)) {
+        validate_usage(stdout);
+        return CLI_OK;
+    }
+    const char *path = NULL, *out_dir = NULL;
+    cli_format format = CLI_TABLE;
+    int s = cli_find_design(argc, argv, "validate", NULL, &path);
+    if (s)
+        return s;
+    for (int i = 1; i < argc; i++) {
+        bool taken;
+        if (argv[i] == path)
+            continue;
+        if ((s = cli_output_option(argc, argv, &i, &format, &out_dir, &taken)))
+            return s;
+        if (!taken || out_dir || format == CLI_CSV)
+            return cli_error(CLI_BAD_INPUT,
+                             "validate: '%s': takes a design file and --format table|json",
+                             argv[i]);
+    }
+    if (!path)
+        return cli_error(CLI_BAD_INPUT, "validate: which design file? (bubblecast validate "
+                                        "design.json)");
+    static bc_design d;
+    if ((s = cli_load_design(path, &d)))
+        return s;
+    cJSON *j = summary_json(path, &d);
+    if (format == CLI_JSON) {
+        cli_print_json(j);
+    } else {
+        printf("%s: valid\n", path);
+        cJSON *it;
+        printf("  material %s, tube radius %.4g mm\n", d.cast.material.name, d.cast.radius * 1e3);
+        if (d.has_mold)
+            printf("  mold: %d pieces, %d turns, %d segments with recipes of their own\n",
+                   d.mold.def.npieces, d.mold.def.nturns, d.mold.nsegments);
+        if (d.has_network)
+            printf("  network: %d branches\n", d.network.n);
+        if (d.has_goal)
+            printf("  goal: %s\n", d.goal.has_shape  ? "a target shape"
+                                   : d.goal.has_lift ? "a gripper and a muscle"
+                                                     : "fingers");
+        printf("  runs with:");
+        cJSON_ArrayForEach(it, cJSON_GetObjectItemCaseSensitive(j, "commands"))
+        {
+            printf(" %s%s", it->valuestring, it->next ? "," : "\n");
+        }
+    }
+    cJSON_Delete(j);
+    return CLI_OK;
+}
+
+/* ---- init ---- */
+
+static const char k_cast_template[] =
+    "{\n"
+    "  // A bubblecast design file (bubblecast validate checks it; the schema is\n"
+    "  // schema/design.schema.json). Every quantity takes a unit: \"2.4mm\", \"300s\", \"5min\",\n"
+    "  // \"3mm/s\", \"35kPa\"; a bare number is in SI units. Comments like this one are allowed.\n"
+    "  \"description\": \"my actuator\",\n"
+    "  // a built-in elastomer (bubblecast materials), or {\"base\": \"VPS-32\", \"mu0\": \"6.8 Pa "
+    "s\"}\n"
+    "  \"material\": \"VPS-32\",\n"
+    "  \"cast\": {\n"
+    "    \"radius\": \"2.4mm\",   // the tube's inner radius, the actuator's outer one\n"
+    "    \"ca\": 3,             // the bubble's capillary number (or \"speed\", \"flow_rate\", "
+    "\"film\")\n"
+    "    \"inject_at\": \"60s\",  // the bubble's injection, from mixing\n"
+    "    \"wait\": \"300s\"       // tau_w: the final drainage starts then (a turn of the mold)\n"
+    "  }\n";
+
+static const char k_mold_part[] =
+    ",\n"
+    "  // a curved mold: pieces one after another, in the frame of the mold as cast (the\n"
+    "  // membrane forms on the upper side, along \"up\"); bubblecast rod --scenario free\n"
+    "  \"mold\": {\n"
+    "    \"up\": [0, 0, 1],\n"
+    "    \"pieces\": [\n"
+    "      {\"type\": \"line\", \"length\": \"20mm\"},\n"
+    "      {\"type\": \"arc\", \"radius\": \"25mm\", \"angle\": \"90deg\"}\n"
+    "    ],\n"
+    "    // a turn of the mold's second part at the gel point, and a segment of its own recipe\n"
+    "    \"turns\": [{\"at\": \"20mm\", \"angle\": \"180deg\", \"over\": \"3mm\"}],\n"
+    "    \"segments\": [{\"from\": \"20mm\", \"to\": \"59mm\", \"cast\": {\"wait\": "
+    "\"420s\"}}]\n"
+    "  }\n";
+
+static const char k_network_part[] =
+    ",\n"
+    "  // a branched actuator: a stem and branches from its tip, all on one supply;\n"
+    "  // bubblecast rod --scenario free (add --motion 10s --program sine for its motion)\n"
+    "  \"network\": {\n"
+    "    \"branches\": [\n"
+    "      {\"length\": \"50mm\"},\n"
+    "      {\"parent\": 0, \"length\": \"30mm\", \"turn\": \"30deg\"},\n"
+    "      {\"parent\": 0, \"length\": \"30mm\", \"turn\": \"-30deg\"}\n"
+    "    ]\n"
+    "  }\n";
+
+static const char k_fingers_part[] =
+    ",\n"
+    "  // a goal for bubblecast design: fingers along one sample, each to bend by its angle\n"
+    "  // at its pressure on one ramp; the scatter of a real cast for a Monte Carlo\n"
+    "  \"goal\": {\n"
+    "    \"fingers\": [\n"
+    "      {\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": \"35kPa\"},\n"
+    "      {\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": \"45kPa\"}\n"
+    "    ],\n"
+    "    \"uncertainty\": {\"mu0\": 0.1, \"cure_time\": \"20s\", \"timing\": \"3s\", \"samples\": "
+    "10000}\n"
+    "  }\n";
+
+static const char k_shape_part[] =
+    ",\n"
+    "  // a goal for bubblecast design: the waiting times of 8 segments that bend the actuator\n"
+    "  // into a target centerline at 30 kPa (points in the clamp's frame, along +x, bending\n"
+    "  // towards +y)\n"
+    "  \"goal\": {\n"
+    "    \"shape\": {\n"
+    "      \"length\": \"80mm\", \"segments\": 8, \"pressure\": \"30kPa\", \"gravity\": false,\n"
+    "      \"points\": [[\"40mm\", \"6mm\", 0], [\"70mm\", \"25mm\", 0]],\n"
+    "      \"arc_lengths\": [\"40.5mm\", \"80mm\"]\n"
+    "    }\n"
+    "  }\n";
+
+static const char k_lift_part[] =
+    ",\n"
+    "  // a goal for bubblecast design: a gripper that closes at 30 kPa and a muscle that then\n"
+    "  // lifts the load at 50 kPa, on one supply\n"
+    "  \"goal\": {\n"
+    "    \"lift\": {\n"
+    "      \"gripper\": {\"length\": \"20mm\", \"angle\": \"90deg\", \"pressure\": \"30kPa\"},\n"
+    "      \"muscle\": {\"length\": \"200mm\", \"lift\": \"20mm\", \"mass\": \"2g\", \"pressure\": "
+    "\"50kPa\"}\n"
+    "    }\n"
+    "  }\n";
+
+static void init_usage(FILE *out)
+{
+    fprintf(out, "usage: bubblecast init [FILE] [--kind K] [--force]\n\n"
+                 "Writes a commented starting design (default FILE: design.json; - for the\n"
+                 "standard output). K: cast (a straight actuator, the default), mold (a curved\n"
+                 "one), network (a branched one), fingers, shape or lift (goals for bubblecast\n"
+                 "design). An existing FILE is kept unless --force. The design is checked by\n"
+                 "the reader before it is written.\n");
+}
+
+int bc_cmd_init(int argc, char **argv)
+{
+    if (cli_help_asked(argc, argv)) {
+        init_usage(stdout);
+        return CLI_OK;
+    }
+    static const char *const kinds[] = {"cast", "mold", "network", "fingers", "shape", "lift"};
+    const char *const parts[] = {"",           k_mold_part, k_network_part, k_fingers_part,
+                                 k_shape_part, k_lift_part};
+    static const char *const flags[] = {"--force", NULL};
+    const char *path = NULL;
+    int kind = 0, force = 0, s = cli_find_design(argc, argv, "init", flags, &path);
+    if (s)
+        return s;
+    for (int i = 1; i < argc; i++) {
+        const char *v;
+        bool missing;
+        if (argv[i] == path)
+            continue;
+        if (strcmp(argv[i], "-") == 0 && !path) {
+            path = "-"; /* the standard output */
+        } else if (strcmp(argv[i], "--force") == 0) {
+            force = 1;
+        } else if (cli_option(argc, argv, &i, "--kind", &v, &missing)) {
+            int k = -1;
+            for (int q = 0; !missing && q < 6; q++)
+                if (strcmp(v, kinds[q]) == 0)
+                    k = q;
+            if (k < 0)
+                return cli_error(CLI_BAD_INPUT,
+                                 "--kind '%s': must be cast, mold, network, fingers, shape or "
+                                 "lift",
+                                 missing ? "" : v);
+            kind = k;
+        } else {
+            return cli_error(CLI_BAD_INPUT,
+                             "init: unknown option '%s' (see bubblecast init --help)", argv[i]);
+        }
+    }
+    if (!path)
+        path = "design.json";
+    size_t n = strlen(k_cast_template) + strlen(parts[kind]) + 4;
+    char *text = malloc(n);
+    if (!text)
+        return cli_error(CLI_FAILED, "out of memory");
+    snprintf(text, n, "%s%s}\n", k_cast_template, parts[kind]);
+    static bc_design d;
+    if (bc_design_parse(text, "the template", &d) != BC_OK) {
+        free(text);
+        return cli_error(CLI_FAILED, "init: the %s template does not read back: %s", kinds[kind],
+                         bc_last_error());
+    }
+    if (strcmp(path, "-") == 0) {
+        fputs(text, stdout);
+        free(text);
+        return CLI_OK;
+    }
+    struct stat st;
+    if (!force && stat(path, &st) == 0) {
+        free(text);
+        return cli_error(CLI_BAD_INPUT, "init: %s exists: give another name, or --force", path);
+    }
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    int ok = f && fputs(text, f) >= 0;
+    if (f)
+        ok = fclose(f) == 0 && ok;
+    free(text);
+    if (!ok || rename(tmp, path) != 0) {
+        remove(tmp);
+        return cli_error(CLI_FAILED, "init: cannot write %s", path);
+    }
+    printf("wrote %s (%s): bubblecast validate %s\n", path, kinds[kind], path);
+    return CLI_OK;
+}

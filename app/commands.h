@@ -12,5 +12,6 @@ int bc_cmd_rod(int argc, char **argv);
 int bc_cmd_design(int argc, char **argv);
 int bc_cmd_validate(int argc, char **argv);
 int bc_cmd_init(int argc, char **argv);
+int bc_cmd_run(int argc, char **argv);
 
 #endif

@@ -13,6 +13,7 @@ typedef struct command {
 } command;
 
 static const command k_commands[] = {
+    {"run", bc_cmd_run, "the whole chain of a design file, with an HTML report"},
     {"cast", bc_cmd_cast, "cast an actuator: from a recipe to its cross-section"},
     {"bend", bc_cmd_bend, "inflate an actuator: curvature against pressure"},
     {"rod", bc_cmd_rod, "the actuator as a rod: free bend, blocking force, hanging muscle"},

@@ -1,0 +1,390 @@
+/* bubblecast run: the whole chain of a design file, as the file asks, into one directory
+ * with a self-contained HTML report.
+ *
+ * The stages are the commands themselves, run in-process on their own subdirectories (so
+ * that each stage's files are exactly what that command writes): cast (always), bend (the
+ * curvature against pressure), rod (the free scenario: a mold's or a network's rod, or the
+ * straight actuator), design (when the file holds a goal). Their standard output is set
+ * aside while they run; their errors stay on stderr. Then run.json gathers the resolved
+ * input, the command line and each stage's status and results, and report.html shows the
+ * design, the numbers, the plots (the stages' SVG, inlined), the recipe and every flag the
+ * models raised, from the stages' JSON files. */
+#include "cli.h"
+#include "commands.h"
+
+#include "bubblecast/io.h"
+
+#include <cjson/cJSON.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: bubblecast run [design.json] [--out DIR]\n\n"
+                 "Runs the chain a design file asks for and writes DIR (default out/run):\n"
+                 "  cast/    the cast and its section (bubblecast cast)\n"
+                 "  bend/    curvature against pressure (bubblecast bend)\n"
+                 "  rod/     the actuator as a rod, free, from 0 to 30 kPa (bubblecast rod\n"
+                 "           --scenario free: a mold's or a network's rod, or the straight one)\n"
+                 "  design/  the recipe, when the file holds a goal (bubblecast design)\n"
+                 "  run.json the resolved input, the command line, each stage's status and\n"
+                 "           results\n"
+                 "  report.html  one self-contained page: the design, the section, the curves,\n"
+                 "           the rod's shapes, the recipe, and every flag the models raised.\n"
+                 "With no file, the bundled default design (the paper's reference actuator). A\n"
+                 "stage that fails is reported and the others still run (exit 1).\n");
+}
+
+typedef struct stage {
+    const char *name;
+    char dir[4096];
+    int status, ran;
+    cJSON *result; /* its main JSON file, parsed */
+} stage;
+
+/* Run a command on argv with the standard output set aside. */
+static int run_quiet(int (*fn)(int, char **), int argc, char **argv)
+{
+    fflush(stdout);
+    int saved = dup(STDOUT_FILENO), null = open("/dev/null", O_WRONLY);
+    if (saved >= 0 && null >= 0)
+        dup2(null, STDOUT_FILENO);
+    int s = fn(argc, argv);
+    fflush(stdout);
+    if (saved >= 0) {
+        dup2(saved, STDOUT_FILENO);
+        close(saved);
+    }
+    if (null >= 0)
+        close(null);
+    return s;
+}
+
+static cJSON *read_json(const char *dir, const char *name)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    cJSON *j = NULL;
+    if (text && fread(text, 1, (size_t)n, f) == (size_t)n) {
+        text[n] = '\0';
+        j = cJSON_Parse(text);
+    }
+    free(text);
+    fclose(f);
+    return j;
+}
+
+/* A file's text (an SVG without its XML declaration), or NULL. */
+static char *read_text(const char *dir, const char *name)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (text && fread(text, 1, (size_t)n, f) == (size_t)n)
+        text[n] = '\0';
+    else {
+        free(text);
+        text = NULL;
+    }
+    fclose(f);
+    return text;
+}
+
+static void html_escaped(FILE *f, const char *s)
+{
+    for (; s && *s; s++)
+        switch (*s) {
+        case '<':
+            fputs("&lt;", f);
+            break;
+        case '>':
+            fputs("&gt;", f);
+            break;
+        case '&':
+            fputs("&amp;", f);
+            break;
+        default:
+            fputc(*s, f);
+        }
+}
+
+static void svg(FILE *f, const char *dir, const char *name, const char *caption)
+{
+    char *t = read_text(dir, name);
+    if (!t)
+        return;
+    const char *body = strstr(t, "<svg");
+    fprintf(f, "<figure>%s<figcaption>", body ? body : "");
+    html_escaped(f, caption);
+    fputs("</figcaption></figure>\n", f);
+    free(t);
+}
+
+static double num(const cJSON *o, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static void row(FILE *f, const char *what, double v, double scale, const char *unit)
+{
+    if (isfinite(v))
+        fprintf(f, "<tr><td>%s</td><td>%.6g</td><td>%s</td></tr>\n", what, v * scale, unit);
+}
+
+/* Every flag a stage raised, with its meaning. */
+static unsigned flags_of(const cJSON *j)
+{
+    unsigned fl = 0;
+    const cJSON *it, *arr = cJSON_GetObjectItemCaseSensitive(j, "flags");
+    cJSON_ArrayForEach(it, arr)
+    {
+        for (int b = 0; cJSON_IsString(it) && b < bc_flag_count(); b++)
+            if (strcmp(it->valuestring, bc_flag_key(b)) == 0)
+                fl |= 1u << b;
+    }
+    return fl;
+}
+
+static void write_report(FILE *f, const char *path, const bc_design *d, const stage *st, int n,
+                         const char *input_text)
+{
+    fprintf(f, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+               "<title>bubblecast report</title>\n<style>body{font-family:sans-serif;max-width:"
+               "980px;margin:2em auto;line-height:1.4}table{border-collapse:collapse}td,th{"
+               "border:1px solid #ccc;padding:2px 8px}figure{margin:1em 0}figure svg{max-width:"
+               "100%%;height:auto}pre{background:#f6f6f6;padding:8px;overflow:auto}.fail{color:"
+               "#b00}</style></head><body>\n");
+    fprintf(f, "<h1>bubblecast report</h1>\n<p>%s, bubblecast %s. ",
+            path ? "design file" : "the bundled default design", BC_VERSION_STRING);
+    if (path)
+        html_escaped(f, path);
+    fputs("</p>\n<h2>The design</h2>\n<pre>", f);
+    html_escaped(f, input_text);
+    fputs("</pre>\n", f);
+    unsigned flags = 0;
+    fputs("<h2>Stages</h2>\n<table><tr><th>stage</th><th>status</th><th>files</th></tr>\n", f);
+    for (int k = 0; k < n; k++)
+        if (st[k].ran) {
+            fprintf(f, "<tr><td>%s</td><td%s>%s</td><td>%s/</td></tr>\n", st[k].name,
+                    st[k].status ? " class=\"fail\"" : "", st[k].status ? "failed" : "ok",
+                    st[k].name);
+            if (st[k].result)
+                flags |= flags_of(st[k].result);
+        }
+    fputs("</table>\n", f);
+    /* the cast */
+    const cJSON *c = st[0].result;
+    if (c) {
+        fputs("<h2>Cast and section</h2>\n<table><tr><th>quantity</th><th>value</th><th>unit"
+              "</th></tr>\n",
+              f);
+        row(f, "deposited film h_i", num(c, "h_i"), 1e6, "um");
+        row(f, "membrane h_f (apex)", num(c, "h_f"), 1e6, "um");
+        row(f, "membrane h_f by Eq. 2", num(c, "h_f_eq2"), 1e6, "um");
+        row(f, "capillary number", num(c, "ca"), 1, "");
+        row(f, "bubble speed", num(c, "speed"), 1e3, "mm/s");
+        row(f, "bending stiffness", num(c, "bending_stiffness"), 1, "N m^2");
+        row(f, "the film's edge, psi*", num(c, "contact_psi"), 180 / 3.141592653589793, "deg");
+        row(f, "solid area", num(c, "solid_area"), 1e6, "mm^2");
+        row(f, "void area", num(c, "void_area"), 1e6, "mm^2");
+        fputs("</table>\n", f);
+        svg(f, st[0].dir, "section.svg", "The cured cross-section.");
+    }
+    if (st[1].result) {
+        fputs("<h2>Inflation</h2>\n", f);
+        svg(f, st[1].dir, "kappa.svg", "Curvature against pressure.");
+        /* every fourth pressure of the scaling law's curve */
+        const cJSON *p = cJSON_GetObjectItemCaseSensitive(st[1].result, "pressure"),
+                    *sc = cJSON_GetObjectItemCaseSensitive(st[1].result, "scaling"),
+                    *k = cJSON_GetObjectItemCaseSensitive(sc, "kappa");
+        int np = cJSON_GetArraySize(p);
+        if (np > 0 && cJSON_GetArraySize(k) == np) {
+            fputs("<table><tr><th>P [kPa]</th><th>kappa, scaling law [1/m]</th></tr>\n", f);
+            for (int i = 3; i < np; i += 4)
+                fprintf(f, "<tr><td>%.6g</td><td>%.6g</td></tr>\n",
+                        cJSON_GetArrayItem(p, i)->valuedouble / 1e3,
+                        cJSON_GetArrayItem(k, i)->valuedouble);
+            fputs("</table>\n", f);
+        }
+    }
+    if (st[2].result) {
+        fputs("<h2>The rod</h2>\n", f);
+        const cJSON *p = cJSON_GetObjectItemCaseSensitive(st[2].result, "pressure"),
+                    *ta = cJSON_GetObjectItemCaseSensitive(st[2].result, "tip_angle"),
+                    *tp = cJSON_GetObjectItemCaseSensitive(st[2].result, "tip");
+        int np = cJSON_GetArraySize(p);
+        if (np > 0 && cJSON_GetArraySize(ta) == np && cJSON_GetArraySize(tp) == np) {
+            fputs("<table><tr><th>P [kPa]</th><th>tip angle [deg]</th><th>tip x, y, z [mm]</th>"
+                  "</tr>\n",
+                  f);
+            for (int i = 0; i < np; i++) {
+                const cJSON *t = cJSON_GetArrayItem(tp, i);
+                fprintf(f, "<tr><td>%.6g</td><td>%.6g</td><td>%.6g, %.6g, %.6g</td></tr>\n",
+                        cJSON_GetArrayItem(p, i)->valuedouble / 1e3,
+                        cJSON_GetArrayItem(ta, i)->valuedouble * 180 / 3.141592653589793,
+                        cJSON_GetArrayItem(t, 0)->valuedouble * 1e3,
+                        cJSON_GetArrayItem(t, 1)->valuedouble * 1e3,
+                        cJSON_GetArrayItem(t, 2)->valuedouble * 1e3);
+            }
+            fputs("</table>\n", f);
+        }
+        svg(f, st[2].dir, "shapes.svg", "The free actuator's shapes as it is inflated.");
+        svg(f, st[2].dir, "shapes_xz.svg", "Seen from the side.");
+        svg(f, st[2].dir, "tip_angle.svg", "The tip's angle against pressure.");
+    }
+    if (st[3].ran && st[3].result) {
+        fputs("<h2>The recipe</h2>\n<pre>", f);
+        char *rec = read_text(st[3].dir, "recipe.md");
+        html_escaped(f, rec ? rec : "(none)");
+        free(rec);
+        fputs("</pre>\n", f);
+        svg(f, st[3].dir, "sequence.svg", "The fingers' bend against pressure.");
+        svg(f, st[3].dir, "shape.svg", "The target shape and the designed actuator.");
+        svg(f, st[3].dir, "states.svg", "The gripper and the muscle on one supply.");
+    }
+    fputs("<h2>Flags the models raised</h2>\n", f);
+    if (!flags)
+        fputs("<p>None.</p>\n", f);
+    else {
+        fputs("<ul>\n", f);
+        for (int b = 0; b < bc_flag_count(); b++)
+            if (flags & (1u << b)) {
+                fprintf(f, "<li><b>%s</b>: ", bc_flag_key(b));
+                html_escaped(f, bc_flag_text(b));
+                fputs("</li>\n", f);
+            }
+        fputs("</ul>\n", f);
+    }
+    (void)d;
+    fputs("</body></html>\n", f);
+}
+
+typedef struct report_ctx {
+    const char *path;
+    const bc_design *d;
+    const stage *st;
+    int n;
+    const char *input;
+} report_ctx;
+
+static void report_writer(FILE *f, const void *ctx)
+{
+    const report_ctx *r = ctx;
+    write_report(f, r->path, r->d, r->st, r->n, r->input);
+}
+
+int bc_cmd_run(int argc, char **argv)
+{
+    if (cli_help_asked(argc, argv)) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    const char *path = NULL, *out_dir = "out/run";
+    cli_format format = CLI_TABLE;
+    int s = cli_find_design(argc, argv, "run", NULL, &path);
+    if (s)
+        return s;
+    for (int i = 1; i < argc; i++) {
+        bool taken;
+        if (argv[i] == path)
+            continue;
+        if ((s = cli_output_option(argc, argv, &i, &format, &out_dir, &taken)))
+            return s;
+        if (!taken || format != CLI_TABLE)
+            return cli_error(CLI_BAD_INPUT, "run: '%s': takes a design file and --out DIR",
+                             argv[i]);
+    }
+    static bc_design d;
+    if ((s = cli_load_design(path, &d)))
+        return s;
+    if (cli_make_dir(out_dir))
+        return CLI_FAILED;
+    stage st[4] = {{"cast", "", 0, 0, NULL},
+                   {"bend", "", 0, 0, NULL},
+                   {"rod", "", 0, 0, NULL},
+                   {"design", "", 0, 0, NULL}};
+    for (int k = 0; k < 4; k++)
+        snprintf(st[k].dir, sizeof st[k].dir, "%s/%s", out_dir, st[k].name);
+    char *pth = (char *)(path ? path : "");
+    char *a_cast[] = {"cast", pth, "--out", st[0].dir};
+    char *a_bend[] = {"bend", pth, "--out", st[1].dir};
+    char *a_rod[] = {"rod",        "--scenario", "free",  pth,
+                     "--pressure", "0:30kPa:7",  "--out", st[2].dir};
+    char *a_design[] = {"design", pth, "--out", st[3].dir};
+    /* with no file, the commands' own default design: the argument left out */
+    int skip = path ? 0 : 1;
+    if (!path) {
+        a_cast[1] = "--out", a_cast[2] = st[0].dir;
+        a_bend[1] = "--out", a_bend[2] = st[1].dir;
+        a_rod[3] = "--pressure", a_rod[4] = "0:30kPa:7", a_rod[5] = "--out", a_rod[6] = st[2].dir;
+    }
+    int failed = 0;
+    st[0].ran = 1;
+    st[0].status = run_quiet(bc_cmd_cast, 4 - skip, a_cast);
+    st[1].ran = 1;
+    st[1].status = run_quiet(bc_cmd_bend, 4 - skip, a_bend);
+    st[2].ran = 1;
+    st[2].status = run_quiet(bc_cmd_rod, 8 - skip, a_rod);
+    if (d.has_goal) {
+        st[3].ran = 1;
+        st[3].status = run_quiet(bc_cmd_design, 4, a_design);
+    }
+    static const char *const files[4] = {"cast.json", "bend.json", "rod.json", "program.json"};
+    for (int k = 0; k < 4; k++) {
+        if (!st[k].ran)
+            continue;
+        failed |= st[k].status != 0;
+        st[k].result = read_json(st[k].dir, files[k]);
+        if (!st[k].result && k == 2)
+            st[k].result = read_json(st[k].dir, "network.json");
+    }
+    /* run.json: the resolved input, the stages */
+    char *input = bc_design_to_json(&d);
+    cJSON *in = input ? cJSON_Parse(input) : NULL;
+    cJSON *sum = cJSON_CreateObject();
+    cJSON *sa = cJSON_AddArrayToObject(sum, "stages");
+    for (int k = 0; k < 4; k++) {
+        if (!st[k].ran)
+            continue;
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "stage", st[k].name);
+        cJSON_AddStringToObject(o, "dir", st[k].name);
+        cJSON_AddNumberToObject(o, "status", st[k].status);
+        if (st[k].result)
+            cJSON_AddItemToObject(o, "result", cJSON_Duplicate(st[k].result, 1));
+        cJSON_AddItemToArray(sa, o);
+    }
+    s = cli_write_run_json(out_dir, argc, argv, in, sum);
+    report_ctx rc = {path, &d, st, 4, input ? input : ""};
+    if (s == CLI_OK)
+        s = cli_write_text(out_dir, "report.html", report_writer, &rc);
+    bc_io_free(input);
+    for (int k = 0; k < 4; k++)
+        cJSON_Delete(st[k].result);
+    if (s)
+        return s;
+    printf("bubblecast run: %s -> %s/report.html\n", path ? path : "the default design", out_dir);
+    for (int k = 0; k < 4; k++)
+        if (st[k].ran)
+            printf("  %-7s %s  %s/%s/\n", st[k].name, st[k].status ? "FAILED" : "ok", out_dir,
+                   st[k].name);
+    return failed ? cli_error(CLI_FAILED, "run: a stage failed (its error above)") : CLI_OK;
+}

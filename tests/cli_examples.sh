@@ -6,6 +6,10 @@ cli="$1"
 . "$(dirname "$0")/lib_cli.sh"
 if bash "$BC_SOURCE_DIR/scripts/examples" "$tmp/ex" "$cli" > "$tmp/log" 2>&1; then ok "scripts/examples runs"
 else bad "scripts/examples: $(tail -5 "$tmp/log")"; fi
+# their results against the stored digest (tools/examples_digest.py: every number of every
+# run.json, within 1e-6)
+if $py "$BC_SOURCE_DIR/tools/examples_digest.py" --compare "$BC_SOURCE_DIR/tests/data/examples_digest.json" "$tmp/ex" > "$tmp/dig" 2>&1; then ok "the examples' results as stored"
+else bad "the examples' results differ from tests/data/examples_digest.json: $(head -20 "$tmp/dig")"; fi
 for f in "$BC_SOURCE_DIR"/examples/*.json; do
   name=$(basename "$f" .json)
   d="$tmp/ex/$name"

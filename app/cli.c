@@ -177,6 +177,46 @@ int cli_output_option(int argc, char **argv, int *i, cli_format *format, const c
     return CLI_OK;
 }
 
+static cli_progress_mode g_progress = CLI_PROGRESS_AUTO;
+
+void cli_progress_set_mode(cli_progress_mode mode) { g_progress = mode; }
+
+int cli_progress_parse(const char *text)
+{
+    if (text && strcmp(text, "auto") == 0)
+        g_progress = CLI_PROGRESS_AUTO;
+    else if (text && strcmp(text, "json") == 0)
+        g_progress = CLI_PROGRESS_JSON;
+    else if (text && strcmp(text, "none") == 0)
+        g_progress = CLI_PROGRESS_NONE;
+    else
+        return cli_error(CLI_BAD_INPUT, "--progress '%s': must be auto, json or none",
+                         text ? text : "");
+    return CLI_OK;
+}
+
+void cli_progress(const char *label, int done, int total)
+{
+    if (g_progress == CLI_PROGRESS_NONE || total <= 0)
+        return;
+    if (g_progress == CLI_PROGRESS_JSON) {
+        fprintf(stderr, "{\"progress\": \"%s\", \"done\": %d, \"total\": %d}\n", label, done,
+                total);
+        return;
+    }
+    if (isatty(STDERR_FILENO)) {
+        int w = 40, fill = (int)((long)w * done / total);
+        fprintf(stderr, "\r%s [%.*s%*s] %d/%d", label, fill,
+                "########################################", w - fill, "", done, total);
+        if (done >= total)
+            fputc('\n', stderr);
+        return;
+    }
+    /* sparse lines: at every tenth of the way */
+    if (done == total || (long)done * 10 / total != (long)(done - 1) * 10 / total)
+        fprintf(stderr, "%s: %d/%d\n", label, done, total);
+}
+
 int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const void *ctx)
 {
     char tmp[4096];

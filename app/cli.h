@@ -46,6 +46,19 @@ int cli_make_dir(const char *dir);
  * resolved input (taken, may be NULL) and the results summary (taken, may be NULL). */
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
 
+/* Progress of a long run on stderr: a bar redrawn in place when stderr is a terminal
+ * (auto), else a line at every tenth of the way; json: one object per step, {"progress":
+ * label, "done": i, "total": n}, for programs that drive the tool; none: silent. The mode
+ * is process-wide (--progress on the commands that run long). */
+typedef enum cli_progress_mode {
+    CLI_PROGRESS_AUTO = 0,
+    CLI_PROGRESS_JSON = 1,
+    CLI_PROGRESS_NONE = 2
+} cli_progress_mode;
+void cli_progress_set_mode(cli_progress_mode mode);
+int cli_progress_parse(const char *text); /* CLI_BAD_INPUT with a message, else CLI_OK */
+void cli_progress(const char *label, int done, int total);
+
 /* Write DIR/NAME as text: fn(f, ctx) writes it into a temporary file committed in place (no
  * half-written file is left on failure). */
 typedef void (*cli_text_writer)(FILE *f, const void *ctx);

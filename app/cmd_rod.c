@@ -27,7 +27,9 @@ static const char k_motion_help[] =
     "  --viscosity ETA     of the surrounding liquid: slender-body drag (default 0);\n"
     "                      its density (--liquid-density) adds its mass\n"
     "  --surface-at T      the surface (surface.stl, .obj) of the frame nearest to\n"
-    "                      time T (default the last)\n";
+    "                      time T (default the last)\n"
+    "  --progress M        the frames on stderr: auto (a bar on a terminal, else a line\n"
+    "                      a tenth), json (an object a frame) or none\n";
 
 static void usage(FILE *out)
 {
@@ -237,6 +239,9 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
     } else if (cli_option(argc, argv, i, "--surface-at", &v, &missing)) {
         NEED("--surface-at", "a time, e.g. 0.5s");
         s = quantity("--surface-at", v, "time", "s", 0, false, &o->surface_at);
+    } else if (cli_option(argc, argv, i, "--progress", &v, &missing)) {
+        NEED("--progress", "auto, json or none");
+        s = cli_progress_parse(v);
     } else if (cli_option(argc, argv, i, "--viscosity", &v, &missing)) {
         NEED("--viscosity", "of the liquid, e.g. 1mPa.s");
         s = quantity("--viscosity", v, "viscosity", "Pa s", 0, false, &o->viscosity);

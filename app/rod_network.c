@@ -267,6 +267,7 @@ int rod_network_run_motion(const rod_setup *rs, const bc_design *d, const rod_cu
     if (bc_rod_network_dynamics_start(net, dyn) != BC_OK)
         s = cli_error(CLI_FAILED, "network: the rest state: %s", bc_last_error());
     for (int f = 0; f < frames && s == CLI_OK; f++) {
+        cli_progress("network motion", f + 1, frames);
         double t = g->duration * f / (frames - 1);
         if (f > 0) {
             bc_rod_stats st;

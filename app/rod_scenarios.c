@@ -652,6 +652,7 @@ int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program
     mo->drag_normal = dyn->drag_normal;
     mo->drag_tangent = dyn->drag_tangent;
     for (int f = 0; f < frames; f++) {
+        cli_progress("rod motion", f + 1, frames);
         double t = g->duration * f / (frames - 1);
         if (f > 0) {
             bc_rod_stats rs;

@@ -58,10 +58,18 @@ foreach(t bubblecast_static bubblecast_shared)
 endforeach()
 
 # The command-line tool: parses input, calls the library, writes outputs.
+# The commands are also a shared library, libbubblecast_cli (bc_cli_call: a command run
+# in-process with its output captured), which the Python binding (python/) loads.
 file(GLOB BC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
-add_executable(bubblecast ${BC_APP_SOURCES})
+list(REMOVE_ITEM BC_APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.c)
+add_library(bc_app_objects OBJECT ${BC_APP_SOURCES})
+target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(bc_app_objects PUBLIC bubblecast_static)
+add_executable(bubblecast ${CMAKE_SOURCE_DIR}/app/main.c $<TARGET_OBJECTS:bc_app_objects>)
 target_include_directories(bubblecast PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(bubblecast PRIVATE bubblecast_static)
+add_library(bubblecast_cli SHARED $<TARGET_OBJECTS:bc_app_objects>)
+target_link_libraries(bubblecast_cli PRIVATE bubblecast_shared)
 
 # Tests: one executable per tests/test_*.c, each a CTest case. Validation data (CSV) goes
 # to ${CMAKE_BINARY_DIR}/validation, from which docs/ plots are regenerated.
@@ -87,6 +95,16 @@ foreach(src ${BC_CLI_TESTS})
   add_test(NAME ${name} COMMAND bash ${src} $<TARGET_FILE:bubblecast>)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "BC_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+
+# The Python binding's tests (python/tests: /usr/bin/python3 with Debian's numpy and pytest)
+# over this build's shared libraries and tool. Not under the sanitizers: a sanitized library
+# does not load into an uninstrumented interpreter (test_api covers the flat interface there).
+if(NOT BC_SANITIZE)
+  add_test(NAME python_binding COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+           ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_binding PROPERTIES ENVIRONMENT
+    "BUBBLECAST_LIB_DIR=${CMAKE_BINARY_DIR};BC_CLI=$<TARGET_FILE:bubblecast>;PYTHONDONTWRITEBYTECODE=1")
+endif()
 
 # Benchmarks: bench/bench_*.c, built but not run as tests.
 file(GLOB BC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)

@@ -4,6 +4,7 @@
 #include "bubblecast/energy.h"
 #include "bubblecast/fem.h"
 #include "bubblecast/plot.h"
+#include "io/json_print.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -474,7 +475,7 @@ int bend_write(const char *dir, int argc, char **argv, const bc_design *design,
         cJSON_Delete(result);
         return CLI_FAILED;
     }
-    char *text = cJSON_Print(result);
+    char *text = bc_json_print(result);
     fprintf(f, "%s\n", text);
     cJSON_free(text);
     if (cli_file_commit(f, dir, "bend.json", tmp)) {

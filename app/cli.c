@@ -4,6 +4,7 @@
 #include "bubblecast/base.h"
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
+#include "io/json_print.h"
 
 #include <errno.h>
 #include <math.h>
@@ -233,7 +234,7 @@ int cli_write_json(const char *dir, const char *name, const cJSON *obj)
     FILE *f = cli_file_open(dir, name, tmp, sizeof tmp);
     if (!f)
         return CLI_FAILED;
-    char *text = cJSON_Print(obj);
+    char *text = bc_json_print(obj);
     fprintf(f, "%s\n", text);
     cJSON_free(text);
     return cli_file_commit(f, dir, name, tmp);
@@ -456,7 +457,7 @@ int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *in
 
 void cli_print_json(const cJSON *obj)
 {
-    char *text = cJSON_Print(obj);
+    char *text = bc_json_print(obj);
     printf("%s\n", text);
     cJSON_free(text);
 }
@@ -579,4 +580,10 @@ bc_plot_def cli_shape_plot_def(const char *title)
     d.equal_aspect = 1;
     d.height = 560;
     return d;
+}
+
+void cli_linspace(double v0, double v1, int n, double *v)
+{
+    for (int i = 0; i < n; i++)
+        v[i] = i == n - 1 ? v1 : v0 + (v1 - v0) * i / (n - 1);
 }

@@ -125,8 +125,8 @@ int bc_cmd_bend(int argc, char **argv)
     }
     in.np = o.np;
     in.pressure = calloc((size_t)o.np, sizeof(double));
-    for (int i = 0; i < o.np; i++)
-        in.pressure[i] = o.np == 1 ? o.p1 : o.p0 + (o.p1 - o.p0) * i / (o.np - 1);
+    if (in.pressure)
+        cli_linspace(o.p0, o.p1, o.np, in.pressure);
     in.length = o.length;
     static bend_result res;
     s = bend_run(&in, o.models, &res);

@@ -6,6 +6,7 @@
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
 #include "bubblecast/section.h"
+#include "io/json_print.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -144,7 +145,7 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     f = cli_file_open(dir, "cast.json", tmp, sizeof tmp);
     if (!f)
         return CLI_FAILED;
-    char *text = cJSON_Print(result);
+    char *text = bc_json_print(result);
     fprintf(f, "%s\n", text);
     cJSON_free(text);
     if (cli_file_commit(f, dir, "cast.json", tmp))

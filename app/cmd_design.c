@@ -6,6 +6,7 @@
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
 #include "bubblecast/program.h"
+#include "io/json_print.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -719,7 +720,7 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
         s = cli_error(CLI_FAILED, "the designed design file: out of memory");
     if (s == CLI_OK) {
         /* the design file must read back */
-        char *text = cJSON_Print(des);
+        char *text = bc_json_print(des);
         static bc_design back;
         if (!text || bc_design_parse(text, "design.json", &back) != BC_OK)
             s = cli_error(CLI_FAILED, "the designed design file does not read back: %s",
@@ -923,7 +924,7 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
             s = cli_error(CLI_FAILED, "out of memory");
             break;
         }
-        char *text = cJSON_Print(o);
+        char *text = bc_json_print(o);
         static bc_design back;
         if (!text || bc_design_parse(text, names[q], &back) != BC_OK)
             s = cli_error(CLI_FAILED, "the designed %s does not read back: %s", names[q],

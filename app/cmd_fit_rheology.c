@@ -6,6 +6,7 @@
 
 #include "bubblecast/material.h"
 #include "bubblecast/plot.h"
+#include "io/json_print.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -202,7 +203,7 @@ static int write_json_file(const char *dir, const char *file, const cJSON *obj)
     FILE *f = cli_file_open(dir, file, tmp, sizeof tmp);
     if (!f)
         return CLI_FAILED;
-    char *text = cJSON_Print(obj);
+    char *text = bc_json_print(obj);
     fprintf(f, "%s\n", text ? text : "null");
     cJSON_free(text);
     return cli_file_commit(f, dir, file, tmp);

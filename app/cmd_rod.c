@@ -331,8 +331,8 @@ static int parse(int argc, char **argv, rod_options *o)
 static double *linspace(double v0, double v1, int n)
 {
     double *v = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
-    for (int i = 0; v && i < n; i++)
-        v[i] = n == 1 ? v1 : v0 + (v1 - v0) * i / (n - 1);
+    if (v)
+        cli_linspace(v0, v1, n, v);
     return v;
 }
 

@@ -14,4 +14,15 @@ int bc_cmd_validate(int argc, char **argv);
 int bc_cmd_init(int argc, char **argv);
 int bc_cmd_run(int argc, char **argv);
 
+typedef struct bc_command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} bc_command;
+
+extern const bc_command bc_commands[];
+extern const int bc_command_count;
+/* The command of a name, or NULL. */
+const bc_command *bc_command_find(const char *name);
+
 #endif

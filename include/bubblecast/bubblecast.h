@@ -2,6 +2,7 @@
 #ifndef BUBBLECAST_H
 #define BUBBLECAST_H
 
+#include "bubblecast/api.h"
 #include "bubblecast/base.h"
 #include "bubblecast/cast.h"
 #include "bubblecast/energy.h"

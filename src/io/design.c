@@ -9,6 +9,7 @@
  * its unit and the allowed range of a bad value; an unknown key suggests the nearest
  * valid one. */
 #include "bubblecast/io.h"
+#include "io/json_print.h"
 
 #include "core/core.h"
 
@@ -1187,7 +1188,7 @@ static cJSON *material_json(const bc_material *m)
 char *bc_material_to_json(const bc_material *m)
 {
     cJSON *o = material_json(m);
-    char *text = cJSON_Print(o);
+    char *text = bc_json_print(o);
     cJSON_Delete(o);
     return text;
 }
@@ -1340,7 +1341,7 @@ char *bc_design_to_json(const bc_design *d)
             }
         }
     }
-    char *text = cJSON_Print(root);
+    char *text = bc_json_print(root);
     cJSON_Delete(root);
     return text;
 }

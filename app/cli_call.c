@@ -1,0 +1,80 @@
+/* The tool's commands called in-process (libbubblecast_cli, for the Python binding): argv
+ * as on the command line, the standard output and error captured into strings. The same
+ * code as the bubblecast executable runs, so a caller gets what the tool prints, bit for
+ * bit. The standard streams are redirected for the call: one call at a time per process. */
+#include "cli_call.h"
+
+#include "commands.h"
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Everything written to a temporary file, as a string (NULL if it cannot be read). */
+static char *slurp(FILE *f)
+{
+    if (fflush(f) != 0 || fseek(f, 0, SEEK_END) != 0)
+        return NULL;
+    long n = ftell(f);
+    if (n < 0 || fseek(f, 0, SEEK_SET) != 0)
+        return NULL;
+    char *s = malloc((size_t)n + 1);
+    if (!s)
+        return NULL;
+    size_t got = fread(s, 1, (size_t)n, f);
+    s[got] = '\0';
+    return s;
+}
+
+int bc_cli_call(int argc, char **argv, char **out, char **err)
+{
+    if (out)
+        *out = NULL;
+    if (err)
+        *err = NULL;
+    if (argc < 1 || !argv || !argv[0])
+        return 2;
+    const bc_command *c = bc_command_find(argv[0]);
+    FILE *fo = tmpfile(), *fe = tmpfile();
+    if (!fo || !fe) {
+        if (fo)
+            fclose(fo);
+        if (fe)
+            fclose(fe);
+        return 1;
+    }
+    fflush(stdout);
+    fflush(stderr);
+    int saved_out = dup(STDOUT_FILENO), saved_err = dup(STDERR_FILENO);
+    dup2(fileno(fo), STDOUT_FILENO);
+    dup2(fileno(fe), STDERR_FILENO);
+    int code;
+    if (c) {
+        code = c->run(argc, argv);
+    } else {
+        fprintf(stderr, "bubblecast: error: unknown command '%s'\n", argv[0]);
+        code = 2;
+    }
+    if (fflush(stdout) != 0 && code == 0)
+        code = 1;
+    fflush(stderr);
+    if (saved_out >= 0) {
+        dup2(saved_out, STDOUT_FILENO);
+        close(saved_out);
+    }
+    if (saved_err >= 0) {
+        dup2(saved_err, STDERR_FILENO);
+        close(saved_err);
+    }
+    if (out)
+        *out = slurp(fo);
+    if (err)
+        *err = slurp(fe);
+    fclose(fo);
+    fclose(fe);
+    return code;
+}
+
+void bc_cli_free(char *s) { free(s); }

@@ -1,0 +1,53 @@
+/* bubblecast: a flat interface for other languages (the Python binding's ctypes, or any
+ * FFI). Only ints, doubles, arrays of doubles and strings cross it; a design is passed as
+ * its JSON text (as a design file, NULL or "" for the default design) and read by
+ * bc_design_parse, so that a caller resolves inputs exactly as the command line does.
+ * Arrays are the caller's, of the length it says. Every function returns a bc_status; on
+ * failure bc_last_error() says why, naming the field, its value and the allowed range.
+ * Element-wise functions stop at the first bad element and leave the rest unwritten. */
+#ifndef BUBBLECAST_API_H
+#define BUBBLECAST_API_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The library's version, "0.1.0". */
+const char *bc_api_version(void);
+
+/* The design resolved (every field, SI numbers) as JSON, the text run.json holds as its
+ * input; free with bc_api_free. */
+int bc_api_design_resolve(const char *design_json, char **resolved_json);
+void bc_api_free(void *p);
+
+/* Eq. 1, Bretherton's film: h_i[k] [m] left by a bubble at capillary number ca[k] in a tube
+ * of radius [m], with the coefficient beta (2.65 at low Ca; the design's default). */
+int bc_api_film_thickness(double radius, double beta, int n, const double *ca, double *h_i);
+
+/* The design material's curing viscosity mu(t[k]) [Pa s] at times from mixing t[k] [s]
+ * (0 <= t < tau_c). */
+int bc_api_viscosity(const char *design_json, int n, const double *t, double *mu);
+
+/* Eq. 2: the membrane h_f[k] [m] drained from the waiting time wait[k] [s] to the cure, with
+ * the design's material, radius and gravity; and its inverse, the waiting time for h_f. */
+int bc_api_eq2(const char *design_json, int n, const double *wait, double *h_f);
+int bc_api_wait_for_membrane(const char *design_json, int n, const double *h_f, double *wait);
+
+/* Eq. 3, the scaling law: kappa[k] [1/m] at pressure[k] [Pa] for a membrane h_f [m], with the
+ * design's radius and shear modulus; *flags gets the BC_FLAG_* bits raised. */
+int bc_api_scaling_curvature(const char *design_json, double h_f, int n, const double *pressure,
+                             double *kappa, unsigned *flags);
+
+/* The cast of the design (bc_cast_run): the scalars in values, in the order of
+ * bc_api_cast_value_name (BC_API_CAST_VALUES of them), and the wall's profile h(psi) at
+ * the design's profile_points angles into psi and h (capacity each; *count gets the
+ * number written); *flags the BC_FLAG_* bits. */
+#define BC_API_CAST_VALUES 11
+const char *bc_api_cast_value_name(int k);
+int bc_api_cast(const char *design_json, double *values, int capacity, double *psi, double *h,
+                int *count, unsigned *flags);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

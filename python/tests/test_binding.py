@@ -1,0 +1,176 @@
+"""The Python binding against closed forms and against the command line, bit for bit.
+
+Run: BUBBLECAST_LIB_DIR=build/release /usr/bin/python3 -m pytest python/tests
+(CTest runs it as python_binding, with the build's libraries and tool.)
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(SOURCE, "python"))
+
+import bubblecast as bc  # noqa: E402
+
+CLI = os.environ.get("BC_CLI", os.path.join(SOURCE, "build", "release", "bubblecast"))
+EXAMPLES = os.path.join(SOURCE, "examples")
+VPS16 = {"material": "VPS-16", "cast": {"radius": "1.6mm"}}
+
+# What differs between two runs of the same input: wall time and memory, nothing else.
+VOLATILE = {"seconds", "bytes", "command_line", "elapsed", "peak_rss"}
+
+
+def cli_json(*args):
+    """The tool's JSON for `bubblecast args... --format json`, by a subprocess."""
+    p = subprocess.run([CLI, *args, "--format", "json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout)
+
+
+def assert_same(a, b, path="$"):
+    """Equal to the last bit (NumPy arrays against JSON lists), volatile keys aside."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict), path
+        keys = (set(a) | set(b)) - VOLATILE
+        for k in sorted(keys):
+            assert k in a and k in b, "%s.%s present on one side only" % (path, k)
+            assert_same(a[k], b[k], path + "." + k)
+    elif isinstance(a, np.ndarray):
+        bb = np.asarray(b, dtype=np.float64)
+        assert a.shape == bb.shape, path
+        assert np.array_equal(a, bb, equal_nan=True), "%s differs: %r vs %r" % (path, a, bb)
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_same(x, y, "%s[%d]" % (path, i))
+    elif isinstance(a, float) and isinstance(b, (int, float)) and not isinstance(b, bool):
+        assert a == b or (math.isnan(a) and math.isnan(b)), "%s: %r vs %r" % (path, a, b)
+    else:
+        assert a == b, "%s: %r vs %r" % (path, a, b)
+
+
+def test_version_is_the_tools():
+    p = subprocess.run([CLI, "--version"], capture_output=True, text=True)
+    assert p.stdout.strip() == "bubblecast " + bc.version()
+
+
+def test_film_thickness_is_eq1():
+    ca = np.logspace(-3, 1, 41)
+    R, beta = 2.4e-3, 2.65
+    c = 1.34 * ca ** (2.0 / 3.0)
+    h = bc.film_thickness(ca, R, beta)
+    assert isinstance(h, np.ndarray) and h.shape == ca.shape and h.dtype == np.float64
+    np.testing.assert_allclose(h, R * c / (1 + beta * c), rtol=1e-14, atol=0)
+    assert isinstance(bc.film_thickness(3.0, R), float)
+
+
+def test_eq2_closed_form_and_inverse():
+    d = bc.resolve(VPS16)
+    m = d["material"]
+    R, g = d["cast"]["radius"], d["cast"]["gravity"]
+    mu0, tc, n, rho = m["mu0"], m["cure_time"], m["exponent"], m["density"]
+    wait = np.linspace(0.0, 0.9 * tc, 19)
+    h = bc.membrane_from_wait(wait, VPS16)
+    closed = np.sqrt(3 * mu0 * R * (n + 1) * tc ** n / (2 * rho * g * (tc - wait) ** (n + 1)))
+    np.testing.assert_allclose(h, closed, rtol=1e-13, atol=0)
+    back = bc.wait_for_membrane(h, VPS16)
+    np.testing.assert_allclose(back, wait, rtol=0, atol=1e-9 * tc)
+
+
+def test_viscosity_power_law():
+    m = bc.resolve(None)["material"]
+    t = np.linspace(0, 0.95 * m["cure_time"], 11)
+    np.testing.assert_allclose(bc.viscosity(t),
+                               m["mu0"] * (1 - t / m["cure_time"]) ** (-m["exponent"]),
+                               rtol=1e-14)
+
+
+def test_scaling_law_is_eq3_and_the_clis():
+    h_f = 165e-6
+    p = np.linspace(0, 30e3, 31)
+    k, flags = bc.scaling_curvature(p, h_f, VPS16)
+    d = bc.resolve(VPS16)
+    R, G = d["cast"]["radius"], d["material"]["shear_modulus"]
+    # kappa R = C ((P / G) (R / h_f)^((alpha - 1) / alpha))^alpha, C = 0.52, alpha = 3.72
+    # (PHYSICS.md, the paper's Eq. 3)
+    np.testing.assert_allclose(k * R, 0.52 * ((p / G) * (R / h_f) ** (2.72 / 3.72)) ** 3.72,
+                               rtol=1e-13)
+    assert "outside_fit" in flags
+    cli = cli_json("bend", "--hf", "165um", "--material", "VPS-16", "--radius", "1.6mm",
+                   "--model", "scaling", "--pressure", "0:30kPa:31")
+    assert_same(k, cli["scaling"]["kappa"])
+
+
+def test_cast_equals_the_cli_bit_for_bit():
+    for design in (None, os.path.join(EXAMPLES, "reference.json")):
+        c = bc.cast(design)
+        cli = cli_json("cast", *([design] if design else []))
+        for key in ("radius", "ca", "speed", "flow_rate", "h_i", "h_f", "h_f_eq2", "bond",
+                    "capillary_length", "deposited_area"):
+            assert c[key] == cli[key], key
+        assert c["viscosity"] == cli["viscosity_at_injection"]
+        assert_same(c["psi"], cli["profile"]["psi"])
+        assert_same(c["h"], cli["profile"]["h"])
+        assert c["flags"] == cli["flags"]
+        # the apex film is the membrane, and the wall thickens towards the bath
+        assert c["h"][0] == pytest.approx(c["h_f"], rel=1e-12)
+        assert c["h"][-1] > c["h"][0]
+
+
+def test_commands_are_the_clis():
+    args = dict(hf="165um", material="VPS-16", radius="1.6mm", pressure="0:30kPa:7")
+    py = bc.bend(model="all", **args)
+    cli = cli_json("bend", "--model", "all", "--hf", "165um", "--material", "VPS-16",
+                   "--radius", "1.6mm", "--pressure", "0:30kPa:7")
+    assert_same(py, cli)
+    assert py["energy"]["kappa"].dtype == np.float64
+
+    py = bc.rod("hang", material="VPS-16", radius="1.6mm", hf="0.17mm", length="320mm",
+                pressure="0:30kPa:16")
+    cli = cli_json("rod", "--scenario", "hang", "--material", "VPS-16", "--radius", "1.6mm",
+                   "--hf", "0.17mm", "--length", "320mm", "--pressure", "0:30kPa:16")
+    assert_same(py, cli)
+    assert py["tip"].shape == (len(py["pressure"]), 3)
+
+    fingers = os.path.join(EXAMPLES, "fig1c_fingers.json")
+    py = bc.program(fingers, samples=500)
+    cli = cli_json("design", fingers, "--samples", "500")
+    assert_same(py, cli)
+
+
+def test_a_design_as_a_dict_is_its_file(tmp_path):
+    design = {"material": "VPS-16", "cast": {"radius": "1.6mm", "wait": "5min"}}
+    path = tmp_path / "d.json"
+    path.write_text(json.dumps(design))
+    assert_same(bc.cast(design), bc.cast(str(path)))
+    assert_same(bc.cast_report(design), cli_json("cast", str(path)))
+
+
+def test_run_writes_the_report(tmp_path):
+    out = tmp_path / "r"
+    r = bc.run(None, out=str(out))
+    assert (out / "report.html").exists()
+    stages = {s["stage"]: s for s in r["results"]["stages"]}
+    assert stages["cast"]["status"] == 0, stages["cast"]
+    assert stages["cast"]["result"]["h_f"] == bc.cast(None)["h_f"]
+
+
+def test_errors_name_the_field():
+    with pytest.raises(bc.Error) as e:
+        bc.cast({"cast": {"radus": "2mm"}})
+    assert "cast.radus" in str(e.value) and "radius" in str(e.value)
+    with pytest.raises(bc.Error) as e:
+        bc.membrane_from_wait([100.0, 2000.0])
+    assert "wait[1]" in str(e.value) and "2000 s" in str(e.value)
+    with pytest.raises(bc.Error) as e:
+        bc.rod("free", length="-1mm")
+    assert e.value.code == 2 and "--length" in str(e.value)
+    with pytest.raises(ValueError):
+        bc.film_thickness(np.ones((2, 2)), 1e-3)

@@ -1,0 +1,204 @@
+/* The flat interface (api.h): designs as JSON text in, arrays of doubles out, nothing
+ * else crossing. Each call reads the design as bc_design_parse does for the command line
+ * and then calls the library's own functions, so that a caller through a foreign-function
+ * interface computes what the tool computes, bit for bit. */
+#include "bubblecast/api.h"
+
+#include "bubblecast/cast.h"
+#include "bubblecast/inflate.h"
+#include "bubblecast/io.h"
+#include "bubblecast/material.h"
+#include "core/core.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+const char *bc_api_version(void) { return BC_VERSION_STRING; }
+
+void bc_api_free(void *p) { bc_io_free(p); }
+
+/* The design of a JSON text, on the heap (a bc_design is large), or NULL with the error
+ * recorded. NULL or "" is the default design. */
+static bc_design *design_of(const char *json, int *status)
+{
+    bc_design *d = malloc(sizeof *d);
+    if (!d) {
+        *status = bc_error(BC_ERR_NOMEM, "design: out of memory");
+        return NULL;
+    }
+    *d = bc_design_default();
+    *status = json && json[0] ? bc_design_parse(json, "design", d) : BC_OK;
+    if (*status != BC_OK) {
+        free(d);
+        return NULL;
+    }
+    return d;
+}
+
+static int check_array(int n, const void *in, const void *out)
+{
+    if (n < 0)
+        return bc_error(BC_ERR_INVALID, "n = %d: the number of elements must be >= 0", n);
+    if (n > 0 && (!in || !out))
+        return bc_error(BC_ERR_INVALID, "arrays: NULL with n = %d elements", n);
+    return BC_OK;
+}
+
+int bc_api_design_resolve(const char *design_json, char **resolved_json)
+{
+    if (!resolved_json)
+        return bc_error(BC_ERR_INVALID, "resolved_json: NULL");
+    *resolved_json = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    *resolved_json = bc_design_to_json(d);
+    free(d);
+    return *resolved_json ? BC_OK : bc_error(BC_ERR_NOMEM, "design: out of memory");
+}
+
+int bc_api_film_thickness(double radius, double beta, int n, const double *ca, double *h_i)
+{
+    int s = check_array(n, ca, h_i);
+    if (s != BC_OK)
+        return s;
+    if (!(radius > 0) || !isfinite(radius))
+        return bc_error(BC_ERR_INVALID, "radius = %g m: must be finite and > 0", radius);
+    if (!(beta > 0) || !isfinite(beta))
+        return bc_error(BC_ERR_INVALID, "beta = %g: must be finite and > 0", beta);
+    for (int k = 0; k < n; k++) {
+        if (!(ca[k] >= 0) || !isfinite(ca[k]))
+            return bc_error(BC_ERR_INVALID, "ca[%d] = %g: the capillary number must be >= 0", k,
+                            ca[k]);
+        h_i[k] = bc_cast_film_thickness(radius, ca[k], beta);
+    }
+    return BC_OK;
+}
+
+int bc_api_viscosity(const char *design_json, int n, const double *t, double *mu)
+{
+    int s = check_array(n, t, mu);
+    if (s != BC_OK)
+        return s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    const bc_material *m = &d->cast.material;
+    for (int k = 0; k < n && s == BC_OK; k++) {
+        if (!(t[k] >= 0 && t[k] < m->cure_time))
+            s = bc_error(BC_ERR_INVALID, "t[%d] = %g s: must be in [0, %g) s (the cure time)", k,
+                         t[k], m->cure_time);
+        else
+            mu[k] = bc_material_viscosity(m, t[k]);
+    }
+    free(d);
+    return s;
+}
+
+int bc_api_eq2(const char *design_json, int n, const double *wait, double *h_f)
+{
+    int s = check_array(n, wait, h_f);
+    if (s != BC_OK)
+        return s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    for (int k = 0; k < n && s == BC_OK; k++) {
+        s = bc_cast_eq2(&d->cast.material, d->cast.radius, wait[k], d->cast.gravity, &h_f[k]);
+        if (s != BC_OK) {
+            char where[32];
+            snprintf(where, sizeof where, "wait[%d]: ", k);
+            bc_error_context(s, where);
+        }
+    }
+    free(d);
+    return s;
+}
+
+int bc_api_wait_for_membrane(const char *design_json, int n, const double *h_f, double *wait)
+{
+    int s = check_array(n, h_f, wait);
+    if (s != BC_OK)
+        return s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    for (int k = 0; k < n && s == BC_OK; k++)
+        s = bc_cast_wait_for_thickness(&d->cast.material, d->cast.radius, d->cast.gravity, h_f[k],
+                                       INFINITY, &wait[k]);
+    free(d);
+    return s;
+}
+
+int bc_api_scaling_curvature(const char *design_json, double h_f, int n, const double *pressure,
+                             double *kappa, unsigned *flags)
+{
+    int s = check_array(n, pressure, kappa);
+    if (s != BC_OK)
+        return s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_scaling_law law = bc_scaling_law_default();
+    unsigned f = 0;
+    for (int k = 0; k < n && s == BC_OK; k++)
+        s = bc_scaling_curvature(&law, pressure[k], d->cast.radius, d->cast.material.shear_modulus,
+                                 h_f, &kappa[k], &f);
+    if (d->cast.material.placeholder & BC_MAT_SHEAR_MODULUS)
+        f |= BC_FLAG_PLACEHOLDER_MATERIAL;
+    if (flags)
+        *flags = f;
+    free(d);
+    return s;
+}
+
+static const char *const k_cast_values[BC_API_CAST_VALUES] = {
+    "radius", "ca",      "speed", "flow_rate",        "viscosity",     "h_i",
+    "h_f",    "h_f_eq2", "bond",  "capillary_length", "deposited_area"};
+
+const char *bc_api_cast_value_name(int k)
+{
+    return k >= 0 && k < BC_API_CAST_VALUES ? k_cast_values[k] : NULL;
+}
+
+int bc_api_cast(const char *design_json, double *values, int capacity, double *psi, double *h,
+                int *count, unsigned *flags)
+{
+    if (!values || !count)
+        return bc_error(BC_ERR_INVALID, "values, count: NULL");
+    *count = 0;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_cast_result *r = malloc(sizeof *r);
+    if (!r) {
+        free(d);
+        return bc_error(BC_ERR_NOMEM, "cast: out of memory");
+    }
+    s = bc_cast_run(&d->cast, r);
+    if (s == BC_OK) {
+        const double v[BC_API_CAST_VALUES] = {
+            r->radius, r->ca,      r->speed, r->flow_rate,        r->viscosity,     r->h_i,
+            r->h_f,    r->h_f_eq2, r->bond,  r->capillary_length, r->deposited_area};
+        for (int k = 0; k < BC_API_CAST_VALUES; k++)
+            values[k] = v[k];
+        *count = r->n;
+        if (r->n > capacity || (r->n > 0 && (!psi || !h)))
+            s = bc_error(BC_ERR_INVALID,
+                         "capacity = %d: the profile has %d points (cast.profile_points)", capacity,
+                         r->n);
+        else
+            for (int k = 0; k < r->n; k++) {
+                psi[k] = r->psi[k];
+                h[k] = r->h[k];
+            }
+        if (flags)
+            *flags = r->flags;
+    }
+    free(r);
+    free(d);
+    return s;
+}

@@ -50,9 +50,6 @@ int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJS
  * (auto), else a line at every tenth of the way; json: one object per step, {"progress":
  * label, "done": i, "total": n}, for programs that drive the tool; none: silent. The mode
  * is process-wide (--progress on the commands that run long). */
-/* n values evenly from v0 to v1 (n = 1: v1), the ends exactly as given. */
-void cli_linspace(double v0, double v1, int n, double *v);
-
 typedef enum cli_progress_mode {
     CLI_PROGRESS_AUTO = 0,
     CLI_PROGRESS_JSON = 1,
@@ -66,6 +63,9 @@ void cli_progress(const char *label, int done, int total);
  * half-written file is left on failure). */
 typedef void (*cli_text_writer)(FILE *f, const void *ctx);
 int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const void *ctx);
+
+/* n values evenly from v0 to v1 (n = 1: v1), the ends exactly as given. */
+void cli_linspace(double v0, double v1, int n, double *v);
 
 /* Write DIR/NAME: the object, formatted (not taken). */
 int cli_write_json(const char *dir, const char *name, const cJSON *obj);

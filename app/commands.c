@@ -9,6 +9,7 @@ const bc_command bc_commands[] = {
     {"bend", bc_cmd_bend, "inflate an actuator: curvature against pressure"},
     {"rod", bc_cmd_rod, "the actuator as a rod: free bend, blocking force, hanging muscle"},
     {"design", bc_cmd_design, "program an actuator: from target motions to a casting recipe"},
+    {"figures", bc_cmd_figures, "the modelling side of the paper's figures, with their data"},
     {"validate", bc_cmd_validate, "check a design file and say what it holds"},
     {"init", bc_cmd_init, "write a commented starting design"},
     {"materials", bc_cmd_materials, "list the built-in elastomers"},

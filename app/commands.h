@@ -13,6 +13,7 @@ int bc_cmd_design(int argc, char **argv);
 int bc_cmd_validate(int argc, char **argv);
 int bc_cmd_init(int argc, char **argv);
 int bc_cmd_run(int argc, char **argv);
+int bc_cmd_figures(int argc, char **argv);
 
 typedef struct bc_command {
     const char *name;

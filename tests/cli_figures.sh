@@ -98,6 +98,24 @@ for k in ("P_20kPa", "P_24kPa", "P_28kPa"):
 st = [x["initial_stiffness_N_per_m"] for x in [x for x in j["figures"] if x["figure"] == "4f"][0]["checks"]["pressures"]]
 assert st[0] < st[1] < st[2], st' "$tmp/f/figures.json" "$tmp/tables.py" "$tmp/f"
 
+check "figures: docs/figures/figures.json is what the code gives (1e-6; regenerate with bubblecast figures --out docs/figures)" '
+stored = json.load(open(sys.argv[2]))
+def same(a, b, path):
+    if isinstance(a, dict):
+        assert set(a) == set(b) - {"version"} or set(a) - {"version"} == set(b) - {"version"}, path
+        for k in a:
+            if k != "version":
+                same(a[k], b[k], path + "." + k)
+    elif isinstance(a, list):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            same(x, y, "%s[%d]" % (path, i))
+    elif isinstance(a, float) or isinstance(b, float):
+        assert abs(a - b) <= 1e-6 * max(abs(a), abs(b), 1e-300), (path, a, b)
+    else:
+        assert a == b, (path, a, b)
+same(j, stored, "$")' "$tmp/f/figures.json" "${BC_SOURCE_DIR:-$(dirname "$0")/..}/docs/figures/figures.json"
+
 # one figure alone, the progress as JSON, and the refusals
 "$cli" figures --only 3d --out "$tmp/g" --progress json > "$tmp/out" 2> "$tmp/err"
 if grep -q '"progress": "figures"' "$tmp/err" && [ -f "$tmp/g/fig3d.png" ] && [ ! -e "$tmp/g/fig2b.png" ]; then ok "figures --only 3d, progress json"

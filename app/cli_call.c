@@ -4,6 +4,7 @@
  * bit. The standard streams are redirected for the call: one call at a time per process. */
 #include "cli_call.h"
 
+#include "cli.h"
 #include "commands.h"
 
 #include <fcntl.h>
@@ -52,6 +53,7 @@ int bc_cli_call(int argc, char **argv, char **out, char **err)
     dup2(fileno(fe), STDERR_FILENO);
     int code;
     if (c) {
+        cli_progress_set_mode(CLI_PROGRESS_AUTO); /* each call as a fresh process */
         code = c->run(argc, argv);
     } else {
         fprintf(stderr, "bubblecast: error: unknown command '%s'\n", argv[0]);

@@ -15,6 +15,12 @@
 
 #define PI 3.141592653589793
 
+/* The library's progress, drawn by cli_progress under the label in user. */
+static void report_progress(void *user, int done, int total)
+{
+    cli_progress((const char *)user, done, total);
+}
+
 static void usage(FILE *out)
 {
     fprintf(out,
@@ -42,6 +48,9 @@ static void usage(FILE *out)
             "  --threads T         OpenMP threads (default all; the results do not depend on\n"
             "                      it)\n"
             "output:\n"
+            "  --progress M        the Monte Carlo's samples and the shape's optimisation on\n"
+            "                      stderr: auto (a bar on a terminal, else a line a tenth),\n"
+            "                      json (an object a step) or none\n"
             "  --format F          table (default) or json\n"
             "  --out DIR           design.json (the designed actuator: bubblecast rod\n"
             "                      --scenario free DIR/design.json simulates it), recipe.md\n"
@@ -677,8 +686,11 @@ static int run_shape(bc_design *design, design_run *dr)
     sd.target = g->points;
     sd.target_s = g->has_arc ? g->arc : NULL;
     sd.target_points = g->npoints;
+    sd.progress = (bc_program_progress){report_progress, (void *)"shape optimisation"};
     dr->sdef = sd;
     int s = bc_program_shape(&design->cast, &dr->law, &dr->sdef, &dr->sres);
+    /* the bar closed at the evaluations it took (the budget is seldom used up) */
+    cli_progress("shape optimisation", dr->sres.evaluations, dr->sres.evaluations);
     if (s != BC_OK)
         return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
     if ((s = bc_program_shape_forward(&design->cast, &dr->law, &dr->sdef, dr->sres.wait_time,
@@ -1094,6 +1106,12 @@ int bc_cmd_design(int argc, char **argv)
         } else if (cli_option(argc, argv, &i, "--threads", &v, &missing)) {
             if ((s = whole("--threads", missing ? NULL : v, 0, 1024, &threads_opt)))
                 return s;
+        } else if (cli_option(argc, argv, &i, "--progress", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT,
+                                 "--progress: a value is needed (auto, json or none)");
+            if ((s = cli_progress_parse(v)))
+                return s;
         } else {
             return cli_error(CLI_BAD_INPUT,
                              "design: unknown option '%s' (see bubblecast design --help)", argv[i]);
@@ -1163,7 +1181,8 @@ int bc_cmd_design(int argc, char **argv)
                                                 : 1;
         dr.threads = threads_opt;
         s = bc_program_fingers_mc(&design.cast, &dr.law, dr.target, &dr.res, &dr.scatter,
-                                  dr.samples, (unsigned long)dr.seed, dr.threads, &dr.mc, NULL);
+                                  dr.samples, (unsigned long)dr.seed, dr.threads, &dr.mc, NULL,
+                                  &(bc_program_progress){report_progress, (void *)"Monte Carlo"});
         if (s != BC_OK)
             return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
     }

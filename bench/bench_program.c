@@ -63,7 +63,8 @@ int main(int argc, char **argv)
         best = 1e30;
         for (int q = 0; q < (reps < 3 ? reps : 3); q++) {
             double t0 = now();
-            if (bc_program_fingers_mc(&b, &law, f, &r, &sc, 100000, 1, threads, &m, NULL) != BC_OK)
+            if (bc_program_fingers_mc(&b, &law, f, &r, &sc, 100000, 1, threads, &m, NULL, NULL) !=
+                BC_OK)
                 return 1;
             double t = now() - t0;
             best = t < best ? t : best;

@@ -178,4 +178,13 @@ printf '{"goal": {"fingers": [{"length": "12mm", "angel": "90deg", "pressure": "
 expect_fail "design: a typo named" 2 "angel" -- design "$tmp/typo.json"
 expect_fail "design: csv refused" 2 "design writes table or json" -- design --format csv
 
+# progress on stderr: the Monte Carlo's samples in 20 blocks, as JSON objects; none: silent
+"$cli" design "$ex/fig1c_fingers.json" --samples 400 --progress json > "$tmp/out" 2> "$tmp/err"
+n=$(grep -c '^{"progress": "Monte Carlo", "done": [0-9]*, "total": 400}$' "$tmp/err")
+if [ "$n" -eq 20 ] && grep -q '"done": 400,' "$tmp/err"; then ok "design --progress json: 20 reports of the samples"
+else bad "design --progress json: $n reports: $(head -3 "$tmp/err")"; fi
+"$cli" design "$ex/fig1c_fingers.json" --samples 400 --progress none > "$tmp/out" 2> "$tmp/err"
+if [ ! -s "$tmp/err" ]; then ok "design --progress none: silent"; else bad "design --progress none: $(head -3 "$tmp/err")"; fi
+expect_fail "design: a bad progress mode" 2 "must be auto, json or none" -- design "$ex/fig1c_fingers.json" --progress loud
+
 summary

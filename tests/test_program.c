@@ -32,6 +32,15 @@ static bc_cast_def base(void)
 static const bc_program_finger k_fingers[4] = {
     {12e-3, PI / 2, 35e3}, {12e-3, PI / 2, 50e3}, {12e-3, PI / 2, 65e3}, {12e-3, PI / 2, 80e3}};
 
+/* A progress report counted: reports[0] the calls, reports[1] the last done. */
+static void count_reports(void *user, int done, int total)
+{
+    int *reports = user;
+    (void)total;
+    reports[0]++;
+    reports[1] = done;
+}
+
 static void test_round_trip(void)
 {
     bc_cast_def b = base();
@@ -172,7 +181,7 @@ static void test_monte_carlo(void)
     bc_program_scatter none;
     memset(&none, 0, sizeof none);
     static bc_program_mc_result m, m1, m2;
-    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &none, 1000, 7, 2, &m, NULL));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &none, 1000, 7, 2, &m, NULL, NULL));
     CHECK(m.castable == 1000 && m.in_order == 1);
     for (int k = 0; k < 4; k++) {
         CHECK_REL(m.h_f[k].q025, r.finger[k].h_f, 1e-12);
@@ -186,7 +195,7 @@ static void test_monte_carlo(void)
      * pressure and for every finger (to the sampling error, 0.2%, and the second order) */
     bc_program_scatter sg = none;
     sg.shear_modulus = 0.01;
-    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sg, 100000, 5, 0, &m, NULL));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sg, 100000, 5, 0, &m, NULL, NULL));
     double wsd = 0;
     for (int k = 0; k < 4; k++)
         for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
@@ -200,9 +209,15 @@ static void test_monte_carlo(void)
     /* the same bits on one thread and on two */
     bc_program_scatter sc = bc_program_scatter_default();
     static double s1[4 * 20000], s2[4 * 20000];
-    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sc, 20000, 42, 1, &m1, s1));
-    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sc, 20000, 42, 2, &m2, s2));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sc, 20000, 42, 1, &m1, s1, NULL));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sc, 20000, 42, 2, &m2, s2, NULL));
     CHECK(memcmp(s1, s2, sizeof s1) == 0);
+    /* and with progress told, in 20 blocks of samples: the same bits, 20 reports */
+    static double s3[4 * 20000];
+    int reports[2] = {0, 0};
+    bc_program_progress pr = {count_reports, reports};
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &sc, 20000, 42, 2, &m2, s3, &pr));
+    CHECK(memcmp(s1, s3, sizeof s1) == 0 && reports[0] == 20 && reports[1] == 20000);
     CHECK(memcmp(m1.h_f, m2.h_f, sizeof m1.h_f) == 0 &&
           memcmp(m1.pressure, m2.pressure, sizeof m1.pressure) == 0 && m1.in_order == m2.in_order &&
           m1.castable == m2.castable);
@@ -216,7 +231,7 @@ static void test_monte_carlo(void)
     /* the turns' times alone, sigma = 0.5 s: the linearised drainage */
     bc_program_scatter st = none;
     st.timing = 0.5;
-    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &st, 100000, 3, 0, &m, NULL));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f4, &r, &st, 100000, 3, 0, &m, NULL, NULL));
     for (int k = 0; k < 4; k++) {
         double h = r.finger[k].h_f, mu = bc_material_viscosity(&b.material, r.finger[k].wait_time);
         double lin = h * h * h * b.material.density * b.gravity / (3 * b.radius * mu) * 0.5;
@@ -231,7 +246,7 @@ static void test_monte_carlo(void)
     CHECK_OK(bc_program_fingers(&b, &law, f2, 2, &r));
     double dtau = r.finger[1].wait_time - r.finger[0].wait_time;
     st.timing = dtau / (sqrt(2.0) * 1.5);
-    CHECK_OK(bc_program_fingers_mc(&b, &law, f2, &r, &st, 100000, 11, 0, &m, NULL));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f2, &r, &st, 100000, 11, 0, &m, NULL, NULL));
     double phi = 0.5 * erfc(-1.5 / sqrt(2.0)), se = sqrt(phi * (1 - phi) / m.castable);
     fprintf(stderr,
             "  two fingers, turns %.2f s apart, scattered by %.2f s: in order %.4f, "
@@ -243,17 +258,19 @@ static void test_monte_carlo(void)
     bc_program_scatter su = none;
     su.timing = 100;
     su.uniform = 1;
-    CHECK_OK(bc_program_fingers_mc(&b, &law, f2, &r, &su, 100000, 13, 0, &m, NULL));
+    CHECK_OK(bc_program_fingers_mc(&b, &law, f2, &r, &su, 100000, 13, 0, &m, NULL, NULL));
     double x = 1 - dtau / 200, pu = 1 - 0.5 * x * x, seu = sqrt(pu * (1 - pu) / m.castable);
     fprintf(stderr,
             "  two fingers, turns %.2f s apart, uniform within +-100 s: in order %.4f, "
             "triangular %.4f (binomial sd %.4f)\n",
             dtau, m.in_order, pu, seu);
     CHECK(fabs(m.in_order - pu) < 4 * seu);
-    CHECK_STATUS(bc_program_fingers_mc(&b, &law, f2, &r, &st, 0, 1, 0, &m, NULL), BC_ERR_INVALID);
+    CHECK_STATUS(bc_program_fingers_mc(&b, &law, f2, &r, &st, 0, 1, 0, &m, NULL, NULL),
+                 BC_ERR_INVALID);
     CHECK_MESSAGE("samples = 0");
     st.timing = -1;
-    CHECK_STATUS(bc_program_fingers_mc(&b, &law, f2, &r, &st, 10, 1, 0, &m, NULL), BC_ERR_INVALID);
+    CHECK_STATUS(bc_program_fingers_mc(&b, &law, f2, &r, &st, 10, 1, 0, &m, NULL, NULL),
+                 BC_ERR_INVALID);
     CHECK_MESSAGE("scatter timing = -1 s");
 }
 

@@ -172,13 +172,22 @@ typedef struct bc_program_mc_result {
     double time_s;   ///< wall-clock
 } bc_program_mc_result;
 
+/* Progress of a long computation: report(user, done, total) on the calling thread, now and
+ * then (the command line draws it on stderr). A zeroed struct, or NULL, reports nothing. */
+typedef struct bc_program_progress {
+    void (*report)(void *user, int done, int total);
+    void *user;
+} bc_program_progress;
+
 /* Monte Carlo of the designed fingers (design from bc_program_fingers, feasible) under the
  * scatter: samples 1 to 10^7, threads 0 for OpenMP's default. h_f_samples (may be NULL) gets
- * samples x n membranes, sample-major (NaN for a sample that is not castable). */
+ * samples x n membranes, sample-major (NaN for a sample that is not castable). progress (may
+ * be NULL) hears of the samples done, in 20 blocks. */
 int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
                           const bc_program_finger *targets, const bc_program_fingers_result *design,
                           const bc_program_scatter *scatter, int samples, unsigned long seed,
-                          int threads, bc_program_mc_result *out, double *h_f_samples);
+                          int threads, bc_program_mc_result *out, double *h_f_samples,
+                          const bc_program_progress *progress);
 
 /* ---- Target shape: the waiting-time profile that bends the actuator into a centerline.
  * A straight actuator of length L, clamped at the origin along +x with its membrane on the
@@ -209,6 +218,7 @@ typedef struct bc_program_shape_def {
     double tolerance;       ///< NLopt's relative tolerance on the waiting times, typ. 1e-8
     int max_evaluations;    ///< typ. 4000
     const double *initial;  ///< K first waiting times [s], NULL: the middle of the range
+    bc_program_progress progress; ///< after each evaluation: (evaluations, their budget)
 } bc_program_shape_def;
 
 bc_program_shape_def bc_program_shape_def_default(void);

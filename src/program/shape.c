@@ -56,6 +56,8 @@ typedef struct shape_ctx {
     int warm;
     double *ts; /* the target's arc lengths [M] */
     int evals, failed;
+    bc_program_progress progress; /* the caller's, for both stages */
+    int budget;                   /* the evaluations allowed in all */
     double kseg[BC_PROGRAM_MAX_FINGERS], hseg[BC_PROGRAM_MAX_FINGERS], bseg[BC_PROGRAM_MAX_FINGERS],
         wseg[BC_PROGRAM_MAX_FINGERS];
     double rms, maxerr;
@@ -258,13 +260,19 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
     shape_ctx *c = data;
     double tw[BC_PROGRAM_MAX_FINGERS];
     c->evals++;
+    const bc_program_progress *pr = &c->progress;
+    double f;
     if (waits(c, u, tw) || forward(c, tw)) {
         bc_clear_error();
         c->failed++;
-        return HUGE_VAL;
+        f = HUGE_VAL;
+    } else {
+        distances(c);
+        f = c->rms * c->rms;
     }
-    distances(c);
-    return c->rms * c->rms;
+    if (pr->report)
+        pr->report(pr->user, c->evals, c->budget);
+    return f;
 }
 
 /* The bounds, the sections' grid and the arrays. */
@@ -396,7 +404,10 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
     light.gravity = 0;
     light.tolerance = fmax(def->tolerance, 1e-6);
     nlopt_result nr = NLOPT_SUCCESS;
-    for (int stage = def->gravity && !def->initial ? 0 : 1; stage < 2; stage++) {
+    const int first_stage = def->gravity && !def->initial ? 0 : 1;
+    c.progress = def->progress;
+    c.budget = (2 - first_stage) * def->max_evaluations;
+    for (int stage = first_stage; stage < 2; stage++) {
         c.def = stage == 0 ? &light : def;
         c.warm = 0;
         nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)K);

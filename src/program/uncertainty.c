@@ -162,7 +162,8 @@ static double now(void)
 int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
                           const bc_program_finger *targets, const bc_program_fingers_result *d,
                           const bc_program_scatter *sc, int samples, unsigned long seed,
-                          int threads, bc_program_mc_result *out, double *h_f_samples)
+                          int threads, bc_program_mc_result *out, double *h_f_samples,
+                          const bc_program_progress *progress)
 {
     if (!base || !law || !targets || !d || !sc || !out)
         return bc_error(BC_ERR_INVALID, "program Monte Carlo: NULL argument");
@@ -202,23 +203,32 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
     }
     double t0 = now();
     int nt = threads > 0 ? threads : omp_get_max_threads(), failed = 0, used = 1;
+    /* In blocks, so that progress can be told between them; each sample's generator is
+     * seeded by its index, so neither the blocks nor the threads change a result. */
+    const int blocks = progress && progress->report && samples >= 20 ? 20 : 1;
+    for (int blk = 0; blk < blocks && !failed; blk++) {
+        const int first = (int)((long long)samples * blk / blocks);
+        const int last = (int)((long long)samples * (blk + 1) / blocks);
 #pragma omp parallel num_threads(nt) reduction(| : failed)
-    {
+        {
 #pragma omp single
-        used = omp_get_num_threads();
-        gsl_rng *g = gsl_rng_alloc(gsl_rng_taus2);
-        if (!g)
-            failed = 1;
-#pragma omp for schedule(static)
-        for (int i = 0; i < samples; i++) {
+            used = omp_get_num_threads();
+            gsl_rng *g = gsl_rng_alloc(gsl_rng_taus2);
             if (!g)
-                continue;
-            gsl_rng_set(g, (unsigned long)mix32((uint32_t)mix64((uint64_t)seed) + (uint32_t)i));
-            one_sample(g, base, law, targets, d, sc, out->kappa_pressure,
-                       hf + (size_t)i * (size_t)n, pk + (size_t)i * (size_t)n,
-                       kp + (size_t)i * (size_t)n, &ms[i]);
+                failed = 1;
+#pragma omp for schedule(static)
+            for (int i = first; i < last; i++) {
+                if (!g)
+                    continue;
+                gsl_rng_set(g, (unsigned long)mix32((uint32_t)mix64((uint64_t)seed) + (uint32_t)i));
+                one_sample(g, base, law, targets, d, sc, out->kappa_pressure,
+                           hf + (size_t)i * (size_t)n, pk + (size_t)i * (size_t)n,
+                           kp + (size_t)i * (size_t)n, &ms[i]);
+            }
+            gsl_rng_free(g);
         }
-        gsl_rng_free(g);
+        if (blocks > 1)
+            progress->report(progress->user, last, samples);
     }
     if (failed) {
         bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);

@@ -163,6 +163,31 @@ static unsigned flags_of(const cJSON *j)
     return fl;
 }
 
+/* A branched actuator's tips: a row per pressure, a column per branch. */
+static void network_tips(FILE *f, const cJSON *p, const cJSON *branches)
+{
+    int np = cJSON_GetArraySize(p), nb = cJSON_GetArraySize(branches);
+    fputs("<table><tr><th>P [kPa]</th>", f);
+    for (int b = 0; b < nb; b++)
+        fprintf(f, "<th>branch %d tip x, y, z [mm]</th>", b);
+    fputs("</tr>\n", f);
+    for (int i = 0; i < np; i++) {
+        fprintf(f, "<tr><td>%.6g</td>", cJSON_GetArrayItem(p, i)->valuedouble / 1e3);
+        for (int b = 0; b < nb; b++) {
+            const cJSON *t = cJSON_GetArrayItem(
+                cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(branches, b), "tip"), i);
+            if (cJSON_GetArraySize(t) == 3)
+                fprintf(f, "<td>%.6g, %.6g, %.6g</td>", cJSON_GetArrayItem(t, 0)->valuedouble * 1e3,
+                        cJSON_GetArrayItem(t, 1)->valuedouble * 1e3,
+                        cJSON_GetArrayItem(t, 2)->valuedouble * 1e3);
+            else
+                fputs("<td></td>", f);
+        }
+        fputs("</tr>\n", f);
+    }
+    fputs("</table>\n", f);
+}
+
 static void write_report(FILE *f, const char *path, const bc_design *d, const stage *st, int n,
                          const char *input_text)
 {
@@ -246,6 +271,10 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
             }
             fputs("</table>\n", f);
         }
+        const cJSON *br = cJSON_GetObjectItemCaseSensitive(
+            cJSON_GetObjectItemCaseSensitive(st[2].result, "network"), "branches");
+        if (np > 0 && cJSON_GetArraySize(br) > 0)
+            network_tips(f, p, br);
         svg(f, st[2].dir, "shapes.svg", "The free actuator's shapes as it is inflated.");
         svg(f, st[2].dir, "shapes_xz.svg", "Seen from the side.");
         svg(f, st[2].dir, "tip_angle.svg", "The tip's angle against pressure.");

@@ -38,6 +38,17 @@ rep = open(os.path.join(d, "report.html")).read()
 assert [s["stage"] for s in j["results"]["stages"]] == ["cast", "bend", "rod", "design"]
 prog = json.load(open(os.path.join(d, "design", "program.json")))
 assert "blow the bubble through at" in rep and "%.2f s: turn finger 0" % prog["fingers"][0]["wait"] in rep' "$tmp/f/run.json" "$tmp/f"
+if "$cli" run "$ex/fig1f_fish_tail.json" --out "$tmp/n" > /dev/null 2> "$tmp/err"; then ok "run: a branched actuator"; else bad "run: fish tail: $(cat "$tmp/err")"; fi
+check "run: every branch tip at every pressure in the report" '
+d = sys.argv[2]
+rep = open(os.path.join(d, "report.html")).read()
+net = json.load(open(os.path.join(d, "rod", "network.json")))
+br = net["network"]["branches"]
+assert len(br) == 3
+for i, p in enumerate(net["pressure"]):
+    row = "<tr><td>%.6g</td>" % (p / 1e3) + "".join(
+        "<td>%.6g, %.6g, %.6g</td>" % tuple(v * 1e3 for v in b["tip"][i]) for b in br) + "</tr>"
+    assert row in rep, row' "$tmp/n/run.json" "$tmp/n"
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"
 "$cli" run "$tmp/thin.json" --out "$tmp/t" > "$tmp/out" 2> "$tmp/err"; rc=$?
 if [ $rc -eq 1 ] && grep -q "design: infeasible" "$tmp/err" && grep -q "design  FAILED" "$tmp/out" && grep -q 'class="fail"' "$tmp/t/report.html" && [ -s "$tmp/t/cast/cast.json" ]; then ok "run: a failing stage reported, the others run"; else bad "run: failing stage (exit $rc): $(cat "$tmp/err")"; fi

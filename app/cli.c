@@ -182,6 +182,8 @@ static cli_progress_mode g_progress = CLI_PROGRESS_AUTO;
 
 void cli_progress_set_mode(cli_progress_mode mode) { g_progress = mode; }
 
+cli_progress_mode cli_progress_get_mode(void) { return g_progress; }
+
 int cli_progress_parse(const char *text)
 {
     if (text && strcmp(text, "auto") == 0)

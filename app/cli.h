@@ -56,6 +56,7 @@ typedef enum cli_progress_mode {
     CLI_PROGRESS_NONE = 2
 } cli_progress_mode;
 void cli_progress_set_mode(cli_progress_mode mode);
+cli_progress_mode cli_progress_get_mode(void);
 int cli_progress_parse(const char *text); /* CLI_BAD_INPUT with a message, else CLI_OK */
 void cli_progress(const char *label, int done, int total);
 

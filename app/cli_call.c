@@ -53,8 +53,11 @@ int bc_cli_call(int argc, char **argv, char **out, char **err)
     dup2(fileno(fe), STDERR_FILENO);
     int code;
     if (c) {
-        cli_progress_set_mode(CLI_PROGRESS_AUTO); /* each call as a fresh process */
+        /* each call as in a fresh process, and the caller's mode kept */
+        cli_progress_mode mode = cli_progress_get_mode();
+        cli_progress_set_mode(CLI_PROGRESS_AUTO);
         code = c->run(argc, argv);
+        cli_progress_set_mode(mode);
     } else {
         fprintf(stderr, "bubblecast: error: unknown command '%s'\n", argv[0]);
         code = 2;

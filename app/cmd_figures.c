@@ -28,9 +28,9 @@ static void usage(FILE *out)
 {
     fprintf(out, "usage: bubblecast figures [--out DIR] [--only LIST] [--progress MODE]\n\n"
                  "The modelling side of the paper's figures, with the paper's parameters: each\n"
-                 "figure as DIR/figNN.svg and .png with its data DIR/figNN.csv (units in the\n"
-                 "header), and DIR/figures.json with the numbers docs/figures.md compares with\n"
-                 "the paper.\n\n"
+                 "figure as DIR/figNN.svg and .png with its data DIR/figNN.csv (a unit suffix\n"
+                 "on each column's name), and DIR/figures.json with the numbers that\n"
+                 "docs/figures.md compares with the paper.\n\n"
                  "  2b  Bretherton's film h_i/R against Ca (Eq. 1, beta = 2.65)\n"
                  "  2c  the wall h(psi) of VPS-32 casts, tau_w = 300 s, R = 1.6, 2.4, 3.2 mm\n"
                  "  2d  the membrane h_f against the waiting time (Eq. 2), R = 2.4 mm, with the\n"
@@ -52,7 +52,7 @@ static void usage(FILE *out)
 #define TABLE_COLS 4
 
 typedef struct table {
-    const char *header; ///< "series,x [unit],y [unit]" (the series column included)
+    const char *header; ///< "series,x_unit,y_unit" (units as the other tables name them)
     int cols;           ///< numeric columns
     int rows, cap;
     char (*series)[40];
@@ -260,7 +260,7 @@ static int fig_2b(const char *dir, cJSON *summary)
     pd.xlog = pd.ylog = 1;
     figure g;
     int s = figure_begin(&g, dir, "2b", "deposited film h_i/R against Ca, Eq. 1 with beta = 2.65",
-                         "series,ca [-],h_i_over_R [-]", 2, &pd);
+                         "series,ca,h_i_over_R", 2, &pd);
     enum { N = 121 };
     double ca[N], eq1[N], bre[N], sat[N];
     const double beta = BC_CAST_BETA_DEFAULT, R = 1; /* h_i/R does not depend on R */
@@ -304,7 +304,7 @@ static int fig_2c(const char *dir, cJSON *summary)
     int s = figure_begin(&g, dir, "2c",
                          "wall thickness h(psi) of VPS-32 casts, tau_w = 300 s, Ca = 3, "
                          "R = 1.6, 2.4, 3.2 mm: drained film matched to the bath",
-                         "series,psi [deg],h [mm]", 2, &pd);
+                         "series,psi_deg,h_mm", 2, &pd);
     const double radii[3] = {1.6e-3, 2.4e-3, 3.2e-3}, psi_ref[3] = {43, 52, 58};
     bc_cast_result *r = malloc(sizeof *r);
     if (!r)
@@ -375,7 +375,7 @@ static int fig_2d(const char *dir, cJSON *summary)
                          "membrane h_f against the waiting time, VPS-32, R = 2.4 mm: Eq. 2, the "
                          "drainage with the memory of h_i (Ca = 3), and the 95% band of the "
                          "material's scatter",
-                         "series,tau_w [s],h_f [um]", 2, &pd);
+                         "series,tau_w_s,h_f_um", 2, &pd);
     bc_cast_def def = bc_cast_def_default();
     def.radius = 2.4e-3;
     const bc_material m = def.material;
@@ -450,7 +450,7 @@ static int fig_2d(const char *dir, cJSON *summary)
     int s2 = figure_begin(&g2, dir, "2d_sample",
                           "membrane h_f along a 1 m sample, VPS-32, R = 2.4 mm, bubble at 60 s "
                           "and Ca = 3, tau_w = 300 s, with the 95% band",
-                          "series,x [m],h_f [um]", 2, &pd);
+                          "series,x_m,h_f_um", 2, &pd);
     enum { NX = 51 };
     const double t_inj = 60, tau_w = 300;
     const double U = def.ca * m.surface_tension / bc_material_viscosity(&m, t_inj);
@@ -533,7 +533,7 @@ static int fig_3b(const char *dir, cJSON *summary)
                          "kappa R^2/h_f against P R/(G h_f): the scaling law (Eq. 3, C = 0.52, "
                          "alpha = 3.72), the energy model and the cross-section FEM, VPS-16, "
                          "R = 1.6 mm, h_f = 130, 165, 273 um",
-                         "series,P R/(G h_f) [-],kappa R^2/h_f [-],P [Pa]", 3, &pd);
+                         "series,rescaled_pressure,rescaled_curvature,pressure_Pa", 3, &pd);
     const char *hf[3] = {"130um", "165um", "273um"};
     cJSON *runs = cJSON_AddArrayToObject(g.checks, "models");
     double law_x[2] = {NAN, NAN}, law_y[2];
@@ -617,7 +617,7 @@ static int fig_3d(const char *dir, cJSON *summary)
                          "blocking force F L^2/B against kappa_n L of a cantilever whose tip "
                          "rests on a plate at its height: linear beam 3/2 kappa_n L and the "
                          "elastica (the rod engine, planar)",
-                         "series,kappa_n L [-],F L^2/B [-]", 2, &pd);
+                         "series,kappa_n_L,F_L2_over_B", 2, &pd);
     const char *args[] = {
         "rod", "--scenario",          "block",     "--length", "1m", "--bending-stiffness",
         "1",   "--natural-curvature", "0:3.65:74", "--planar", NULL};
@@ -710,7 +710,7 @@ static int fig_4de(const char *dir, cJSON *summary, int want_d, int want_e)
                          "R = 1.6 mm, L = 320 mm, h_f = 0.14, 0.17, 0.22 mm"
                        : "the same against the scaling law's group (P/G)(R/h_f)^((alpha-1)/"
                          "alpha), alpha = 3.72, in which kappa_n R is one function for every h_f",
-            which == 0 ? "series,P [kPa],l/L [-]" : "series,(P/G)(R/h_f)^((a-1)/a) [-],l/L [-]", 2,
+            which == 0 ? "series,pressure_kPa,l_over_L" : "series,law_pressure_group,l_over_L", 2,
             &pd);
         if (s != CLI_OK)
             sf = s;
@@ -769,7 +769,7 @@ static int fig_4f(const char *dir, cJSON *summary)
                          "force against elongation of the hanging 0.17 mm muscle pulled down at "
                          "its end at fixed pressures 20, 24, 28 kPa (from its hanging state to "
                          "90% of the slack)",
-                         "series,elongation [mm],force [mN]", 2, &pd);
+                         "series,elongation_mm,force_mN", 2, &pd);
     const char *pressures[3] = {"20kPa", "24kPa", "28kPa"};
     cJSON *per = cJSON_AddArrayToObject(g.checks, "pressures");
     for (int k = 0; s == CLI_OK && k < 3; k++) {

@@ -8,7 +8,7 @@ set -u
 cli="$1"
 . "$(dirname "$0")/lib_cli.sh"
 
-if "$cli" figures --out "$tmp/f" --progress none > "$tmp/out" 2> "$tmp/err"; then ok "figures: all"
+if "$cli" figures --out "$tmp/f" --progress none > "$tmp/out" 2> "$tmp/err" && [ ! -s "$tmp/err" ]; then ok "figures: all, silent with --progress none"
 else bad "figures: $(cat "$tmp/err")"; fi
 check "figures: each one's svg, png and csv, status ok" '
 d = sys.argv[2]
@@ -21,7 +21,7 @@ for f in j["figures"]:
         assert os.path.getsize(p) > 1000, p
     assert open(os.path.join(d, "fig%s.png" % f["figure"]), "rb").read(8) == b"\x89PNG\r\n\x1a\n"
     head = open(os.path.join(d, "fig%s.csv" % f["figure"])).readline()
-    assert head.startswith("series,") and "[" in head, head' "$tmp/f/figures.json" "$tmp/f"
+    assert head.startswith("series,") and len(head.split(",")) >= 3, head' "$tmp/f/figures.json" "$tmp/f"
 
 # the tables, by series
 cat > "$tmp/tables.py" <<'PY'

@@ -184,6 +184,16 @@ static void check(figure *g, const char *key, double v)
     cJSON_AddItemToObject(g->checks, key, isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull());
 }
 
+/* A plot's definition: its title and axes' labels. */
+static bc_plot_def plot_def(const char *title, const char *xlabel, const char *ylabel)
+{
+    bc_plot_def d = bc_plot_def_default();
+    d.title = title;
+    d.xlabel = xlabel;
+    d.ylabel = ylabel;
+    return d;
+}
+
 /* ---- A command run in-process, its JSON parsed ------------------------------------- */
 
 static cJSON *command_json(const char *const *args)
@@ -253,10 +263,8 @@ static double loglog_slope(const double *x, const double *y, int n, double lo, d
 
 static int fig_2b(const char *dir, cJSON *summary)
 {
-    bc_plot_def pd = bc_plot_def_default();
-    pd.title = "Fig. 2b: the film a bubble leaves (Eq. 1)";
-    pd.xlabel = "capillary number Ca = mu U / gamma";
-    pd.ylabel = "h_i / R";
+    bc_plot_def pd = plot_def("Fig. 2b: the film a bubble leaves (Eq. 1)",
+                              "capillary number Ca = mu U / gamma", "h_i / R");
     pd.xlog = pd.ylog = 1;
     figure g;
     int s = figure_begin(&g, dir, "2b", "deposited film h_i/R against Ca, Eq. 1 with beta = 2.65",
@@ -296,10 +304,8 @@ static int fig_2b(const char *dir, cJSON *summary)
 
 static int fig_2c(const char *dir, cJSON *summary)
 {
-    bc_plot_def pd = bc_plot_def_default();
-    pd.title = "Fig. 2c: the wall of VPS-32 casts, tau_w = 300 s";
-    pd.xlabel = "central angle psi [deg] (0 at the top)";
-    pd.ylabel = "wall thickness h [mm]";
+    bc_plot_def pd = plot_def("Fig. 2c: the wall of VPS-32 casts, tau_w = 300 s",
+                              "central angle psi [deg] (0 at the top)", "wall thickness h [mm]");
     figure g;
     int s = figure_begin(&g, dir, "2c",
                          "wall thickness h(psi) of VPS-32 casts, tau_w = 300 s, Ca = 3, "
@@ -366,10 +372,8 @@ enum { BAND_SAMPLES = 2000, BAND_ROWS = 64 }; /* rows: abscissae of a band, at m
 
 static int fig_2d(const char *dir, cJSON *summary)
 {
-    bc_plot_def pd = bc_plot_def_default();
-    pd.title = "Fig. 2d: the membrane against the waiting time (Eq. 2), R = 2.4 mm";
-    pd.xlabel = "waiting time tau_w [s]";
-    pd.ylabel = "membrane h_f [um]";
+    bc_plot_def pd = plot_def("Fig. 2d: the membrane against the waiting time (Eq. 2), R = 2.4 mm",
+                              "waiting time tau_w [s]", "membrane h_f [um]");
     figure g;
     int s = figure_begin(&g, dir, "2d",
                          "membrane h_f against the waiting time, VPS-32, R = 2.4 mm: Eq. 2, the "
@@ -519,10 +523,9 @@ static int fig_2d(const char *dir, cJSON *summary)
 
 static int fig_3b(const char *dir, cJSON *summary)
 {
-    bc_plot_def pd = bc_plot_def_default();
-    pd.title = "Fig. 3b: rescaled curvature, VPS-16, R = 1.6 mm";
-    pd.xlabel = "rescaled pressure P R / (G h_f)";
-    pd.ylabel = "rescaled curvature kappa R^2 / h_f";
+    bc_plot_def pd =
+        plot_def("Fig. 3b: rescaled curvature, VPS-16, R = 1.6 mm",
+                 "rescaled pressure P R / (G h_f)", "rescaled curvature kappa R^2 / h_f");
     pd.xlog = pd.ylog = 1;
     pd.xmin = 0.1;
     pd.xmax = 3;
@@ -608,10 +611,8 @@ static int fig_3b(const char *dir, cJSON *summary)
 
 static int fig_3d(const char *dir, cJSON *summary)
 {
-    bc_plot_def pd = bc_plot_def_default();
-    pd.title = "Fig. 3d: blocking force";
-    pd.xlabel = "natural curvature kappa_n L";
-    pd.ylabel = "blocking force F L^2 / B";
+    bc_plot_def pd = plot_def("Fig. 3d: blocking force", "natural curvature kappa_n L",
+                              "blocking force F L^2 / B");
     figure g;
     int s = figure_begin(&g, dir, "3d",
                          "blocking force F L^2/B against kappa_n L of a cantilever whose tip "
@@ -760,10 +761,8 @@ static int fig_4de(const char *dir, cJSON *summary, int want_d, int want_e)
 
 static int fig_4f(const char *dir, cJSON *summary)
 {
-    bc_plot_def pd = bc_plot_def_default();
-    pd.title = "Fig. 4f: pulling the hanging muscle, h_f = 0.17 mm";
-    pd.xlabel = "elongation from the hanging state [mm]";
-    pd.ylabel = "force [mN]";
+    bc_plot_def pd = plot_def("Fig. 4f: pulling the hanging muscle, h_f = 0.17 mm",
+                              "elongation from the hanging state [mm]", "force [mN]");
     figure g;
     int s = figure_begin(&g, dir, "4f",
                          "force against elongation of the hanging 0.17 mm muscle pulled down at "

@@ -77,80 +77,91 @@ int bc_api_film_thickness(double radius, double beta, int n, const double *ca, d
     return BC_OK;
 }
 
-int bc_api_viscosity(const char *design_json, int n, const double *t, double *mu)
-{
-    int s = check_array(n, t, mu);
-    if (s != BC_OK)
-        return s;
-    bc_design *d = design_of(design_json, &s);
-    if (!d)
-        return s;
-    const bc_material *m = &d->cast.material;
-    for (int k = 0; k < n && s == BC_OK; k++) {
-        if (!(t[k] >= 0 && t[k] < m->cure_time))
-            s = bc_error(BC_ERR_INVALID, "t[%d] = %g s: must be in [0, %g) s (the cure time)", k,
-                         t[k], m->cure_time);
-        else
-            mu[k] = bc_material_viscosity(m, t[k]);
-    }
-    free(d);
-    return s;
-}
+/* out[k] = fn(design, in[k]) for each element, on the design of a JSON text; the first
+ * failure stops it, its message prefixed with the element ("wait[3]: ..."). */
+typedef int (*element_fn)(const bc_design *d, const void *extra, double in, double *out);
 
-int bc_api_eq2(const char *design_json, int n, const double *wait, double *h_f)
+static int elementwise(const char *design_json, const char *name, int n, const double *in,
+                       double *out, element_fn fn, const void *extra)
 {
-    int s = check_array(n, wait, h_f);
-    if (s != BC_OK)
-        return s;
-    bc_design *d = design_of(design_json, &s);
-    if (!d)
-        return s;
-    for (int k = 0; k < n && s == BC_OK; k++) {
-        s = bc_cast_eq2(&d->cast.material, d->cast.radius, wait[k], d->cast.gravity, &h_f[k]);
-        if (s != BC_OK) {
-            char where[32];
-            snprintf(where, sizeof where, "wait[%d]: ", k);
-            bc_error_context(s, where);
-        }
-    }
-    free(d);
-    return s;
-}
-
-int bc_api_wait_for_membrane(const char *design_json, int n, const double *h_f, double *wait)
-{
-    int s = check_array(n, h_f, wait);
+    int s = check_array(n, in, out);
     if (s != BC_OK)
         return s;
     bc_design *d = design_of(design_json, &s);
     if (!d)
         return s;
     for (int k = 0; k < n && s == BC_OK; k++)
-        s = bc_cast_wait_for_thickness(&d->cast.material, d->cast.radius, d->cast.gravity, h_f[k],
-                                       INFINITY, &wait[k]);
+        if ((s = fn(d, extra, in[k], &out[k])) != BC_OK) {
+            char where[48];
+            snprintf(where, sizeof where, "%s[%d]: ", name, k);
+            bc_error_context(s, where);
+        }
     free(d);
+    return s;
+}
+
+static int viscosity_at(const bc_design *d, const void *extra, double t, double *mu)
+{
+    (void)extra;
+    const bc_material *m = &d->cast.material;
+    if (!(t >= 0 && t < m->cure_time))
+        return bc_error(BC_ERR_INVALID, "t = %g s: must be in [0, %g) s (the cure time)", t,
+                        m->cure_time);
+    *mu = bc_material_viscosity(m, t);
+    return BC_OK;
+}
+
+int bc_api_viscosity(const char *design_json, int n, const double *t, double *mu)
+{
+    return elementwise(design_json, "t", n, t, mu, viscosity_at, NULL);
+}
+
+static int eq2_at(const bc_design *d, const void *extra, double wait, double *h_f)
+{
+    (void)extra;
+    return bc_cast_eq2(&d->cast.material, d->cast.radius, wait, d->cast.gravity, h_f);
+}
+
+int bc_api_eq2(const char *design_json, int n, const double *wait, double *h_f)
+{
+    return elementwise(design_json, "wait", n, wait, h_f, eq2_at, NULL);
+}
+
+static int wait_at(const bc_design *d, const void *extra, double h_f, double *wait)
+{
+    (void)extra;
+    return bc_cast_wait_for_thickness(&d->cast.material, d->cast.radius, d->cast.gravity, h_f,
+                                      INFINITY, wait);
+}
+
+int bc_api_wait_for_membrane(const char *design_json, int n, const double *h_f, double *wait)
+{
+    return elementwise(design_json, "h_f", n, h_f, wait, wait_at, NULL);
+}
+
+typedef struct scaling_extra {
+    bc_scaling_law law;
+    double h_f;
+    unsigned flags;
+} scaling_extra;
+
+static int scaling_at(const bc_design *d, const void *extra, double pressure, double *kappa)
+{
+    scaling_extra *e = (scaling_extra *)extra;
+    int s = bc_scaling_curvature(&e->law, pressure, d->cast.radius, d->cast.material.shear_modulus,
+                                 e->h_f, kappa, &e->flags);
+    if (d->cast.material.placeholder & BC_MAT_SHEAR_MODULUS)
+        e->flags |= BC_FLAG_PLACEHOLDER_MATERIAL;
     return s;
 }
 
 int bc_api_scaling_curvature(const char *design_json, double h_f, int n, const double *pressure,
                              double *kappa, unsigned *flags)
 {
-    int s = check_array(n, pressure, kappa);
-    if (s != BC_OK)
-        return s;
-    bc_design *d = design_of(design_json, &s);
-    if (!d)
-        return s;
-    bc_scaling_law law = bc_scaling_law_default();
-    unsigned f = 0;
-    for (int k = 0; k < n && s == BC_OK; k++)
-        s = bc_scaling_curvature(&law, pressure[k], d->cast.radius, d->cast.material.shear_modulus,
-                                 h_f, &kappa[k], &f);
-    if (d->cast.material.placeholder & BC_MAT_SHEAR_MODULUS)
-        f |= BC_FLAG_PLACEHOLDER_MATERIAL;
+    scaling_extra e = {bc_scaling_law_default(), h_f, 0};
+    int s = elementwise(design_json, "pressure", n, pressure, kappa, scaling_at, &e);
     if (flags)
-        *flags = f;
-    free(d);
+        *flags = e.flags;
     return s;
 }
 

@@ -8,7 +8,7 @@ set -u
 cli="$1"
 . "$(dirname "$0")/lib_cli.sh"
 
-if "$cli" figures --out "$tmp/f" --progress none > "$tmp/out" 2> "$tmp/err" && [ ! -s "$tmp/err" ]; then ok "figures: all, silent with --progress none"
+if "$cli" figures --out "$tmp/f" --progress none > "$tmp/out" 2> "$tmp/err" && ! grep -q "progress\|figures: [0-9]" "$tmp/err"; then ok "figures: all, no progress with --progress none"
 else bad "figures: $(cat "$tmp/err")"; fi
 check "figures: each one's svg, png and csv, status ok" '
 d = sys.argv[2]

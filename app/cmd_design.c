@@ -585,8 +585,7 @@ static int write_band(const char *dir, const design_run *dr)
     bc_plot *pl = NULL;
     if (bc_plot_create(&pd, &pl) != BC_OK)
         return cli_error(CLI_FAILED, "%s", bc_last_error());
-    bc_plot_add_colored(pl, x, y[2], np, "2.5% and 97.5%", BC_PLOT_DASHED, 1);
-    bc_plot_add_colored(pl, x, y[3], np, NULL, BC_PLOT_DASHED, 1);
+    bc_plot_add_band(pl, x, y[2], y[3], np, "95% band", 1);
     bc_plot_add_colored(pl, x, y[1], np, "median", BC_PLOT_LINE, 1);
     bc_plot_add_colored(pl, x, y[0], np, "designed", BC_PLOT_LINE, 0);
     int s = cli_save_plot(pl, dir, "membrane_band");
@@ -601,13 +600,14 @@ static int write_band(const char *dir, const design_run *dr)
     pd.ymax = 216;
     if (bc_plot_create(&pd, &pl) != BC_OK)
         return cli_error(CLI_FAILED, "%s", bc_last_error());
-    /* the bands first, the medians on top of them */
+    /* the bands (drawn under the medians; the plot clips them at its axes) */
     double px[BC_PROGRAM_MC_PRESSURES + 1], a[3][BC_PROGRAM_MC_PRESSURES + 1];
+    double band[2][BC_PROGRAM_MC_PRESSURES + 1];
     for (int pass = 0; pass < 2; pass++)
         for (int k = 0; k < n; k++) {
             double L = r->finger[k].to - r->finger[k].from;
             px[0] = 0;
-            a[0][0] = a[1][0] = a[2][0] = 0;
+            a[0][0] = a[1][0] = a[2][0] = band[0][0] = band[1][0] = 0;
             int m = 1;
             for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++) {
                 const bc_program_band *bd = &dr->mc.kappa[k][q];
@@ -618,15 +618,16 @@ static int write_band(const char *dir, const design_run *dr)
                 double v[3] = {bd->q500, bd->q025, bd->q975};
                 for (int c = 0; c < 3; c++)
                     a[c][m] = v[c] * L * 180 / PI <= pd.ymax ? v[c] * L * 180 / PI : NAN;
+                band[0][m] = v[1] * L * 180 / PI;
+                band[1][m] = v[2] * L * 180 / PI;
                 m++;
             }
             char label[48];
             snprintf(label, sizeof label, "finger %d", k);
             if (pass == 1) {
                 bc_plot_add_colored(pl, px, a[0], m, label, BC_PLOT_LINE, k);
-            } else {
-                bc_plot_add_colored(pl, px, a[1], m, NULL, BC_PLOT_DASHED, k);
-                bc_plot_add_colored(pl, px, a[2], m, NULL, BC_PLOT_DASHED, k);
+            } else if (m >= 2) {
+                bc_plot_add_band(pl, px, band[0], band[1], m, NULL, k);
             }
         }
     s = cli_save_plot(pl, dir, "sequence_band");

@@ -153,6 +153,19 @@ static int figure_curve(figure *g, const char *series, const char *label, const 
                : cli_error(CLI_FAILED, "figure %s: out of memory", g->id);
 }
 
+/* A band between lo and hi, shaded on the plot, its bounds in the table as the series
+ * band_2.5 and band_97.5. */
+static int figure_band(figure *g, const char *label, const double *x, const double *lo,
+                       const double *hi, int n, int color)
+{
+    if (bc_plot_add_band(g->plot, x, lo, hi, n, label, color) != BC_OK)
+        return cli_error(CLI_FAILED, "figure %s: %s", g->id, bc_last_error());
+    return table_series(&g->t, "band_2.5", x, lo, NULL, n) == CLI_OK &&
+                   table_series(&g->t, "band_97.5", x, hi, NULL, n) == CLI_OK
+               ? CLI_OK
+               : cli_error(CLI_FAILED, "figure %s: out of memory", g->id);
+}
+
 /* Write the plot and the table, and hand the entry to the summary. */
 static int figure_end(figure *g, cJSON *summary, int status)
 {
@@ -425,9 +438,7 @@ static int fig_2d(const char *dir, cJSON *summary)
         s = figure_curve(&g, "with_memory", "with the memory of h_i (Ca = 3)", w, mem, N,
                          BC_PLOT_LINE, 1);
     if (s == CLI_OK)
-        s = figure_curve(&g, "band_2.5", "95% band of the scatter", w, lo, N, BC_PLOT_DASHED, 2);
-    if (s == CLI_OK)
-        s = figure_curve(&g, "band_97.5", NULL, w, hi, N, BC_PLOT_DASHED, 2);
+        s = figure_band(&g, "95% band of the scatter", w, lo, hi, N, 2);
     check(&g, "h_f_eq2_at_300s", eq2[N / 2]);
     check(&g, "h_f_memory_at_300s", mem[N / 2]);
     check(&g, "band_at_300s_low", lo[N / 2]);
@@ -505,10 +516,7 @@ static int fig_2d(const char *dir, cJSON *summary)
     if (s2 == CLI_OK)
         s2 = figure_curve(&g2, "eq2", "Eq. 2 (uniform)", x, e2, NX, BC_PLOT_DASHED, 0);
     if (s2 == CLI_OK)
-        s2 =
-            figure_curve(&g2, "band_2.5", "95% band of the scatter", x, xlo, NX, BC_PLOT_DASHED, 2);
-    if (s2 == CLI_OK)
-        s2 = figure_curve(&g2, "band_97.5", NULL, x, xhi, NX, BC_PLOT_DASHED, 2);
+        s2 = figure_band(&g2, "95% band of the scatter", x, xlo, xhi, NX, 2);
     check(&g2, "bubble_speed", U);
     check(&g2, "deposit_time_at_1m", t_inj + 1 / U);
     check(&g2, "mean_h_f", mean);

@@ -6,7 +6,9 @@
 #include "io/plot_internal.h"
 #include "test.h"
 
+#include <cairo.h>
 #include <stdint.h>
+#include <stdlib.h>
 
 #define PI_TEST 3.14159265358979323846
 #define MINUS   "\xe2\x88\x92" /* U+2212 */
@@ -579,6 +581,67 @@ static void test_section_from_cast(void)
     free(c);
 }
 
+/* A band: shaded in a quarter of its colour over the area between its bounds, under the
+ * curves drawn after it; its errors. The band's pixels are counted in the PNG. */
+static int band_pixels(const char *path, int *line_pixels)
+{
+    cairo_surface_t *img = cairo_image_surface_create_from_png(path);
+    if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(img);
+        return -1;
+    }
+    cairo_surface_flush(img);
+    int w = cairo_image_surface_get_width(img), h = cairo_image_surface_get_height(img);
+    int stride = cairo_image_surface_get_stride(img), count = 0;
+    const unsigned char *d = cairo_image_surface_get_data(img);
+    *line_pixels = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            uint32_t px = *(const uint32_t *)(d + (size_t)y * (size_t)stride + 4 * (size_t)x);
+            int r = (px >> 16) & 255, g = (px >> 8) & 255, b = px & 255;
+            /* blue #0072B2 at 0.25 over white: (191, 219, 236) */
+            if (abs(r - 191) <= 2 && abs(g - 219) <= 2 && abs(b - 236) <= 2)
+                count++;
+            /* vermillion #D55E00, the line */
+            if (abs(r - 213) <= 2 && abs(g - 94) <= 2 && b <= 2)
+                (*line_pixels)++;
+        }
+    cairo_surface_destroy(img);
+    return count;
+}
+
+static void test_plot_band(void)
+{
+    bc_plot_def d = bc_plot_def_default();
+    d.xmin = 0, d.xmax = 10, d.ymin = 0, d.ymax = 10;
+    double x[11], lo[11], hi[11], mid[11];
+    for (int k = 0; k <= 10; k++)
+        x[k] = k, lo[k] = 2, hi[k] = 4, mid[k] = 3;
+    char path[1024], plain[1024];
+    out_path(path, sizeof path, "plot_band.png");
+    out_path(plain, sizeof plain, "plot_band_none.png");
+    bc_plot *p = NULL;
+    CHECK_OK(bc_plot_create(&d, &p));
+    CHECK_OK(bc_plot_add_colored(p, x, mid, 11, "middle", BC_PLOT_LINE, 1));
+    CHECK_OK(bc_plot_add_band(p, x, lo, hi, 11, "band", 0)); /* added last, drawn first */
+    CHECK_OK(bc_plot_save(p, path));
+    bc_plot_destroy(p);
+    CHECK_OK(bc_plot_create(&d, &p));
+    CHECK_OK(bc_plot_add_colored(p, x, mid, 11, "middle", BC_PLOT_LINE, 1));
+    CHECK_OK(bc_plot_save(p, plain));
+    int line = 0, line_plain = 0;
+    int n = band_pixels(path, &line), n0 = band_pixels(plain, &line_plain);
+    /* the band is a fifth of the axes' box, less the line across it; the legend's swatch */
+    fprintf(stderr, "  band: %d shaded pixels (none without it), line %d pixels (%d without)\n", n,
+            line, line_plain);
+    CHECK(n0 == 0 && n > 15000 && n < 60000);
+    CHECK(line > 0 && abs(line - line_plain) < line_plain / 20 + 10); /* the line on top */
+    CHECK_STATUS(bc_plot_add_band(p, x, lo, hi, 1, "x", 0), BC_ERR_INVALID);
+    CHECK_MESSAGE("n = 1 points: must be >= 2");
+    CHECK_STATUS(bc_plot_add_band(p, x, NULL, hi, 3, "x", 0), BC_ERR_INVALID);
+    bc_plot_destroy(p);
+}
+
 int main(void)
 {
     RUN(test_nice_ticks);
@@ -590,6 +653,7 @@ int main(void)
     RUN(test_plot_empty);
     RUN(test_plot_deterministic);
     RUN(test_plot_errors);
+    RUN(test_plot_band);
     RUN(test_plot_memory);
     RUN(test_section_picture);
     RUN(test_section_from_cast);

@@ -35,6 +35,8 @@ typedef enum bc_plot_style {
     BC_PLOT_DASHED = 1,  ///< dashed line
     BC_PLOT_MARKERS = 2, ///< markers only (data points)
     BC_PLOT_LINE_MARKERS = 3,
+    BC_PLOT_BAND = 4, ///< the points as a closed polygon, filled half-transparent, under
+                      ///< the curves (bc_plot_add_band builds it from two bounds)
 } bc_plot_style;
 
 /* The strings of def are copied. */
@@ -51,6 +53,11 @@ int bc_plot_add(bc_plot *p, const double *x, const double *y, int n, const char 
  * outer and inner boundaries of one shape) share a colour; -1 is bc_plot_add's choice. */
 int bc_plot_add_colored(bc_plot *p, const double *x, const double *y, int n, const char *label,
                         bc_plot_style style, int color);
+
+/* A shaded band between lo(x) and hi(x) (an uncertainty band), n >= 2 points, drawn under
+ * the curves in the palette's colour color (-1: the next), its legend a filled swatch. */
+int bc_plot_add_band(bc_plot *p, const double *x, const double *lo, const double *hi, int n,
+                     const char *label, int color);
 
 /* Save as .png, .svg or .pdf (by extension); BC_ERR_IO or BC_ERR_INVALID otherwise. */
 int bc_plot_save(const bc_plot *p, const char *path);

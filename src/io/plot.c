@@ -165,8 +165,8 @@ int bc_plot_add_colored(bc_plot *p, const double *x, const double *y, int n, con
         return bc_error(BC_ERR_INVALID, "plot curve %d: x and y must not be NULL", p->count);
     if (n < 1)
         return bc_error(BC_ERR_INVALID, "plot curve %d: n = %d points: must be >= 1", p->count, n);
-    if ((int)style < BC_PLOT_LINE || (int)style > BC_PLOT_LINE_MARKERS)
-        return bc_error(BC_ERR_INVALID, "plot curve %d: style = %d: must be in [0, 3]", p->count,
+    if ((int)style < BC_PLOT_LINE || (int)style > BC_PLOT_BAND)
+        return bc_error(BC_ERR_INVALID, "plot curve %d: style = %d: must be in [0, 4]", p->count,
                         (int)style);
     if (p->count == p->capacity) {
         int cap = p->capacity ? 2 * p->capacity : 8;
@@ -197,6 +197,28 @@ int bc_plot_add_colored(bc_plot *p, const double *x, const double *y, int n, con
     memcpy(c.y, y, (size_t)n * sizeof(double));
     p->curves[p->count++] = c;
     return BC_OK;
+}
+
+int bc_plot_add_band(bc_plot *p, const double *x, const double *lo, const double *hi, int n,
+                     const char *label, int color)
+{
+    if (!x || !lo || !hi)
+        return bc_error(BC_ERR_INVALID, "plot band: x, lo and hi must not be NULL");
+    if (n < 2)
+        return bc_error(BC_ERR_INVALID, "plot band: n = %d points: must be >= 2", n);
+    double *px = bc_malloc(2 * (size_t)n * sizeof(double));
+    double *py = bc_malloc(2 * (size_t)n * sizeof(double));
+    int s = BC_ERR_NOMEM;
+    if (px && py) {
+        for (int k = 0; k < n; k++) {
+            px[k] = x[k], py[k] = lo[k];
+            px[2 * n - 1 - k] = x[k], py[2 * n - 1 - k] = hi[k];
+        }
+        s = bc_plot_add_colored(p, px, py, 2 * n, label, BC_PLOT_BAND, color);
+    }
+    bc_free(px);
+    bc_free(py);
+    return s;
 }
 
 /* ---- Axes ---------------------------------------------------------------------------- */
@@ -517,7 +539,10 @@ static int point_at(const layout *L, const curve *c, int k, double *px, double *
     return isfinite(*px) && isfinite(*py);
 }
 
-static int has_line(const curve *c) { return c->style != BC_PLOT_MARKERS; }
+static int has_line(const curve *c)
+{
+    return c->style != BC_PLOT_MARKERS && c->style != BC_PLOT_BAND;
+}
 static int has_markers(const curve *c)
 {
     return c->style == BC_PLOT_MARKERS || c->style == BC_PLOT_LINE_MARKERS;
@@ -570,8 +595,35 @@ static void marker_path(cairo_t *cr, const layout *L, int shape, double x, doubl
     }
 }
 
+/* A band: its finite points as one closed polygon, filled at a quarter of its colour. */
+static void draw_band(cairo_t *cr, const layout *L, const curve *c)
+{
+    const double *rgb = g_palette[c->index % PALETTE_SIZE];
+    cairo_set_source_rgba(cr, rgb[0], rgb[1], rgb[2], 0.25);
+    cairo_new_path(cr);
+    int started = 0;
+    for (int k = 0; k < c->n; k++) {
+        double x, y;
+        if (!point_at(L, c, k, &x, &y))
+            continue;
+        if (started)
+            cairo_line_to(cr, x, y);
+        else
+            cairo_move_to(cr, x, y);
+        started = 1;
+    }
+    if (started) {
+        cairo_close_path(cr);
+        cairo_fill(cr);
+    }
+}
+
 static void draw_curve(cairo_t *cr, const layout *L, const curve *c)
 {
+    if (c->style == BC_PLOT_BAND) {
+        draw_band(cr, L, c);
+        return;
+    }
     double m = 12 * L->u; /* beyond the box by more than a line cap or a marker */
     double cx0 = L->x0 - m, cx1 = L->x1 + m, cy0 = L->y1 - m, cy1 = L->y0 + m;
     set_colour(cr, c->index);
@@ -769,6 +821,12 @@ static void draw_legend(cairo_t *cr, const bc_plot *p, const layout *L)
             continue;
         double hx = x + pad;
         set_colour(cr, c->index);
+        if (c->style == BC_PLOT_BAND) {
+            const double *rgb = g_palette[c->index % PALETTE_SIZE];
+            cairo_set_source_rgba(cr, rgb[0], rgb[1], rgb[2], 0.25);
+            cairo_rectangle(cr, hx, row_y - 0.3 * row_h, handle, 0.6 * row_h);
+            cairo_fill(cr);
+        }
         if (has_line(c)) {
             set_line_style(cr, L, c);
             cairo_move_to(cr, hx, row_y);
@@ -795,8 +853,10 @@ static void render(cairo_t *cr, const bc_plot *p)
     cairo_save(cr);
     cairo_rectangle(cr, L.x0, L.y1, L.x1 - L.x0, L.y0 - L.y1);
     cairo_clip(cr);
-    for (int i = 0; i < p->count; i++)
-        draw_curve(cr, &L, &p->curves[i]);
+    for (int pass = 0; pass < 2; pass++) /* the bands under the curves */
+        for (int i = 0; i < p->count; i++)
+            if ((p->curves[i].style == BC_PLOT_BAND) == (pass == 0))
+                draw_curve(cr, &L, &p->curves[i]);
     cairo_restore(cr);
     draw_frame(cr, &L, &p->def);
     draw_legend(cr, p, &L);

@@ -470,15 +470,7 @@ int bend_write(const char *dir, int argc, char **argv, const bc_design *design,
     if (cli_file_commit(f, dir, "bend.csv", tmp))
         return CLI_FAILED;
     cJSON *result = result_json(in, r);
-    f = cli_file_open(dir, "bend.json", tmp, sizeof tmp);
-    if (!f) {
-        cJSON_Delete(result);
-        return CLI_FAILED;
-    }
-    char *text = bc_json_print(result);
-    fprintf(f, "%s\n", text);
-    cJSON_free(text);
-    if (cli_file_commit(f, dir, "bend.json", tmp)) {
+    if (cli_write_json(dir, "bend.json", result)) {
         cJSON_Delete(result);
         return CLI_FAILED;
     }

@@ -215,9 +215,21 @@ void cli_progress(const char *label, int done, int total)
             fputc('\n', stderr);
         return;
     }
-    /* sparse lines: at every tenth of the way */
-    if (done == total || (long)done * 10 / total != (long)(done - 1) * 10 / total)
+    /* sparse lines: one as each tenth of the way is passed, whatever the steps */
+    static char last_label[64];
+    static int last_tenth = -1, last_total = -1, last_done = -1;
+    if (strncmp(label, last_label, sizeof last_label - 1) != 0 || total != last_total ||
+        done < last_done) {
+        snprintf(last_label, sizeof last_label, "%s", label);
+        last_total = total;
+        last_tenth = 0;
+    }
+    last_done = done;
+    int tenth = (int)((long)done * 10 / total);
+    if (tenth > last_tenth || (done == total && last_tenth < 10)) {
         fprintf(stderr, "%s: %d/%d\n", label, done, total);
+        last_tenth = done == total ? 10 : tenth;
+    }
 }
 
 int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const void *ctx)
@@ -233,10 +245,14 @@ int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const 
 int cli_write_json(const char *dir, const char *name, const cJSON *obj)
 {
     char tmp[4096];
-    FILE *f = cli_file_open(dir, name, tmp, sizeof tmp);
-    if (!f)
-        return CLI_FAILED;
     char *text = bc_json_print(obj);
+    if (!text)
+        return cli_error(CLI_FAILED, "%s/%s: out of memory for its JSON", dir, name);
+    FILE *f = cli_file_open(dir, name, tmp, sizeof tmp);
+    if (!f) {
+        cJSON_free(text);
+        return CLI_FAILED;
+    }
     fprintf(f, "%s\n", text);
     cJSON_free(text);
     return cli_file_commit(f, dir, name, tmp);
@@ -460,6 +476,10 @@ int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *in
 void cli_print_json(const cJSON *obj)
 {
     char *text = bc_json_print(obj);
+    if (!text) {
+        cli_error(CLI_FAILED, "out of memory for the JSON output");
+        return;
+    }
     printf("%s\n", text);
     cJSON_free(text);
 }

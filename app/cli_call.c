@@ -8,6 +8,7 @@
 #include "commands.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,11 @@ static char *slurp(FILE *f)
     return s;
 }
 
+/* The standard streams are the process's: one call at a time. */
+static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static int call_locked(const bc_command *c, int argc, char **argv, char **out, char **err);
+
 int bc_cli_call(int argc, char **argv, char **out, char **err)
 {
     if (out)
@@ -38,6 +44,19 @@ int bc_cli_call(int argc, char **argv, char **out, char **err)
     if (argc < 1 || !argv || !argv[0])
         return 2;
     const bc_command *c = bc_command_find(argv[0]);
+    /* a command may call others (figures runs bend and rod): the thread holding the lock
+     * goes on without taking it again */
+    static _Thread_local int depth = 0;
+    if (depth++ == 0)
+        pthread_mutex_lock(&g_lock);
+    int code = call_locked(c, argc, argv, out, err);
+    if (--depth == 0)
+        pthread_mutex_unlock(&g_lock);
+    return code;
+}
+
+static int call_locked(const bc_command *c, int argc, char **argv, char **out, char **err)
+{
     FILE *fo = tmpfile(), *fe = tmpfile();
     if (!fo || !fe) {
         if (fo)
@@ -49,8 +68,20 @@ int bc_cli_call(int argc, char **argv, char **out, char **err)
     fflush(stdout);
     fflush(stderr);
     int saved_out = dup(STDOUT_FILENO), saved_err = dup(STDERR_FILENO);
-    dup2(fileno(fo), STDOUT_FILENO);
-    dup2(fileno(fe), STDERR_FILENO);
+    int redirected_out = saved_out >= 0 && dup2(fileno(fo), STDOUT_FILENO) >= 0;
+    int redirected_err = redirected_out && saved_err >= 0 && dup2(fileno(fe), STDERR_FILENO) >= 0;
+    if (!redirected_err) {
+        /* the streams cannot be captured: leave them as they were, run nothing */
+        if (redirected_out)
+            dup2(saved_out, STDOUT_FILENO);
+        if (saved_out >= 0)
+            close(saved_out);
+        if (saved_err >= 0)
+            close(saved_err);
+        fclose(fo);
+        fclose(fe);
+        return 1;
+    }
     int code;
     if (c) {
         /* each call as in a fresh process, and the caller's mode kept */
@@ -65,14 +96,10 @@ int bc_cli_call(int argc, char **argv, char **out, char **err)
     if (fflush(stdout) != 0 && code == 0)
         code = 1;
     fflush(stderr);
-    if (saved_out >= 0) {
-        dup2(saved_out, STDOUT_FILENO);
-        close(saved_out);
-    }
-    if (saved_err >= 0) {
-        dup2(saved_err, STDERR_FILENO);
-        close(saved_err);
-    }
+    dup2(saved_out, STDOUT_FILENO);
+    close(saved_out);
+    dup2(saved_err, STDERR_FILENO);
+    close(saved_err);
     if (out)
         *out = slurp(fo);
     if (err)

@@ -142,13 +142,7 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     if (cli_file_commit(f, dir, "profile.csv", tmp))
         return CLI_FAILED;
 
-    f = cli_file_open(dir, "cast.json", tmp, sizeof tmp);
-    if (!f)
-        return CLI_FAILED;
-    char *text = bc_json_print(result);
-    fprintf(f, "%s\n", text);
-    cJSON_free(text);
-    if (cli_file_commit(f, dir, "cast.json", tmp))
+    if (cli_write_json(dir, "cast.json", result))
         return CLI_FAILED;
 
     static const char *const pictures[] = {"section.svg", "section.png"};

@@ -383,6 +383,22 @@ static const double k_sd_mu0 = 0.1, k_sd_cure = 20, k_sd_n = 0.1, k_sd_rho = 0.0
                     k_sd_radius = 0.02e-3;
 enum { BAND_SAMPLES = 2000, BAND_ROWS = 64 }; /* rows: abscissae of a band, at most */
 
+/* The 2.5% and 97.5% quantiles of BAND_SAMPLES draws, over the finite ones (sorted in
+ * place); NaN when fewer than 40 are finite. */
+static void quantiles(double *v, double *lo, double *hi)
+{
+    int m = 0;
+    for (int k = 0; k < BAND_SAMPLES; k++)
+        if (isfinite(v[k]))
+            v[m++] = v[k];
+    *lo = *hi = NAN;
+    if (m < 40)
+        return;
+    gsl_sort(v, 1, (size_t)m);
+    *lo = gsl_stats_quantile_from_sorted_data(v, 1, (size_t)m, 0.025);
+    *hi = gsl_stats_quantile_from_sorted_data(v, 1, (size_t)m, 0.975);
+}
+
 static int fig_2d(const char *dir, cJSON *summary)
 {
     bc_plot_def pd = plot_def("Fig. 2d: the membrane against the waiting time (Eq. 2), R = 2.4 mm",
@@ -398,6 +414,8 @@ static int fig_2d(const char *dir, cJSON *summary)
     const bc_material m = def.material;
     enum { N = 41 };
     double w[N], eq2[N], mem[N], lo[N], hi[N];
+    for (int i = 0; i < N; i++)
+        w[i] = eq2[i] = mem[i] = lo[i] = hi[i] = NAN;
     double *samples = malloc(sizeof(double) * BAND_SAMPLES * BAND_ROWS);
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!samples || !rng)
@@ -425,12 +443,8 @@ static int fig_2d(const char *dir, cJSON *summary)
                 samples[(size_t)i * BAND_SAMPLES + k] =
                     bc_cast_eq2(&q, R, w[i], def.gravity, &h) == BC_OK ? h * 1e6 : NAN;
         }
-        for (int i = 0; i < N; i++) {
-            double *v = samples + (size_t)i * BAND_SAMPLES;
-            gsl_sort(v, 1, BAND_SAMPLES);
-            lo[i] = gsl_stats_quantile_from_sorted_data(v, 1, BAND_SAMPLES, 0.025);
-            hi[i] = gsl_stats_quantile_from_sorted_data(v, 1, BAND_SAMPLES, 0.975);
-        }
+        for (int i = 0; i < N; i++)
+            quantiles(samples + (size_t)i * BAND_SAMPLES, &lo[i], &hi[i]);
     }
     if (s == CLI_OK)
         s = figure_curve(&g, "eq2", "Eq. 2", w, eq2, N, BC_PLOT_LINE, 0);
@@ -483,7 +497,7 @@ static int fig_2d(const char *dir, cJSON *summary)
         hmin = fmin(hmin, hx[i]);
         hmax = fmax(hmax, hx[i]);
     }
-    if (s2 == CLI_OK && samples) {
+    if (s2 == CLI_OK && samples && rng) {
         gsl_rng_set(rng, 2);
         for (int k = 0; k < BAND_SAMPLES; k++) {
             bc_material q = m;
@@ -503,12 +517,8 @@ static int fig_2d(const char *dir, cJSON *summary)
                     bc_cast_apex_thickness(R, q.density, def.gravity, J, h_i) * 1e6;
             }
         }
-        for (int i = 0; i < NX; i++) {
-            double *v = samples + (size_t)i * BAND_SAMPLES;
-            gsl_sort(v, 1, BAND_SAMPLES);
-            xlo[i] = gsl_stats_quantile_from_sorted_data(v, 1, BAND_SAMPLES, 0.025);
-            xhi[i] = gsl_stats_quantile_from_sorted_data(v, 1, BAND_SAMPLES, 0.975);
-        }
+        for (int i = 0; i < NX; i++)
+            quantiles(samples + (size_t)i * BAND_SAMPLES, &xlo[i], &xhi[i]);
     }
     if (s2 == CLI_OK)
         s2 = figure_curve(&g2, "with_memory", "drainage with the memory of h_i", x, hx, NX,
@@ -560,12 +570,19 @@ static int fig_3b(const char *dir, cJSON *summary)
         double R = number(sec, "radius"), G = number(sec, "shear_modulus"), h = number(sec, "h_f");
         static double p[256], x[256], kap[256], y[256];
         int np = values(j, "pressure", p, 256);
+        if (np < 2) {
+            s = cli_error(CLI_FAILED, "figure 3b: bend gave %d pressures", np);
+            cJSON_Delete(j);
+            break;
+        }
         for (int i = 0; i < np; i++)
             x[i] = p[i] * R / (G * h);
         const char *model[3] = {"scaling", "energy", "fem"};
         for (int mdl = 0; s == CLI_OK && mdl < 3; mdl++) {
             const cJSON *c = cJSON_GetObjectItemCaseSensitive(j, model[mdl]);
             int n = values(c, "kappa", kap, 256);
+            if (n > np)
+                n = np; /* a curve has at most the pressures' points */
             for (int i = 0; i < n; i++)
                 y[i] = kap[i] * R * R / h;
             char series[32], label[64];
@@ -635,9 +652,9 @@ static int fig_3d(const char *dir, cJSON *summary)
         s = CLI_FAILED;
     static double k[128], f[128], lin[128];
     int n = j ? values(j, "kappa_n", k, 128) : 0;
-    if (j) {
-        values(j, "force", f, 128);
-        values(j, "force_linear", lin, 128);
+    if (j && (values(j, "force", f, 128) != n || values(j, "force_linear", lin, 128) != n)) {
+        s = cli_error(CLI_FAILED, "figure 3d: the forces do not match the curvatures");
+        n = 0;
     }
     /* PHYSICS.md's elastica */
     const double k_ref[5] = {0.45, 1.25, 2.05, 2.85, 3.65};
@@ -790,7 +807,12 @@ static int fig_4f(const char *dir, cJSON *summary)
         }
         static double e[128], f[128];
         int n = values(j, "elongation", e, 128);
-        values(j, "force", f, 128);
+        if (values(j, "force", f, 128) != n || n < 2) {
+            s = cli_error(CLI_FAILED, "figure 4f: %s: the forces do not match the elongations",
+                          pressures[k]);
+            cJSON_Delete(j);
+            break;
+        }
         for (int i = 0; i < n; i++) {
             e[i] *= 1e3;
             f[i] *= 1e3;
@@ -823,6 +845,9 @@ int bc_cmd_figures(int argc, char **argv)
             usage(stdout);
             return CLI_OK;
         }
+        if (strcmp(argv[i], "--out") != 0 && strcmp(argv[i], "--only") != 0 &&
+            strcmp(argv[i], "--progress") != 0)
+            return cli_error(CLI_BAD_INPUT, "unknown option '%s' (see --help)", argv[i]);
         if (i + 1 >= argc)
             return cli_error(CLI_BAD_INPUT, "%s: a value is needed (see --help)", argv[i]);
         if (strcmp(argv[i], "--out") == 0)
@@ -832,8 +857,7 @@ int bc_cmd_figures(int argc, char **argv)
         else if (strcmp(argv[i], "--progress") == 0) {
             if (cli_progress_parse(argv[++i]) != CLI_OK)
                 return CLI_BAD_INPUT;
-        } else
-            return cli_error(CLI_BAD_INPUT, "unknown option '%s' (see --help)", argv[i]);
+        }
     }
     int want[FIGS], count = 0;
     for (int k = 0; k < FIGS; k++)
@@ -855,6 +879,11 @@ int bc_cmd_figures(int argc, char **argv)
     }
     for (int k = 0; k < FIGS; k++)
         count += want[k];
+    if (count == 0)
+        return cli_error(CLI_BAD_INPUT,
+                         "--only '%s': no figure named (2b, 2c, 2d, 3b, 3d, 4d, "
+                         "4e, 4f)",
+                         only ? only : "");
     if (cli_make_dir(out) != CLI_OK)
         return CLI_FAILED;
     cJSON *root = cJSON_CreateObject();

@@ -163,26 +163,42 @@ static unsigned flags_of(const cJSON *j)
     return fl;
 }
 
+/* A point's cell: x, y, z in mm, or empty where the JSON has no three numbers (a null is a
+ * value the tool could not compute; it is not shown as 0). */
+static void point_cell(FILE *f, const cJSON *t)
+{
+    const cJSON *x = cJSON_GetArrayItem(t, 0), *y = cJSON_GetArrayItem(t, 1),
+                *z = cJSON_GetArrayItem(t, 2);
+    if (cJSON_GetArraySize(t) == 3 && cJSON_IsNumber(x) && cJSON_IsNumber(y) && cJSON_IsNumber(z))
+        fprintf(f, "<td>%.6g, %.6g, %.6g</td>", x->valuedouble * 1e3, y->valuedouble * 1e3,
+                z->valuedouble * 1e3);
+    else
+        fputs("<td></td>", f);
+}
+
+/* A number's cell, scaled, or empty. */
+static void number_cell(FILE *f, const cJSON *v, double scale)
+{
+    if (cJSON_IsNumber(v))
+        fprintf(f, "<td>%.6g</td>", v->valuedouble * scale);
+    else
+        fputs("<td></td>", f);
+}
+
 /* A branched actuator's tips: a row per pressure, a column per branch. */
 static void network_tips(FILE *f, const cJSON *p, const cJSON *branches)
 {
-    int np = cJSON_GetArraySize(p), nb = cJSON_GetArraySize(branches);
+    int nb = cJSON_GetArraySize(branches);
     fputs("<table><tr><th>P [kPa]</th>", f);
     for (int b = 0; b < nb; b++)
         fprintf(f, "<th>branch %d tip x, y, z [mm]</th>", b);
     fputs("</tr>\n", f);
-    for (int i = 0; i < np; i++) {
-        fprintf(f, "<tr><td>%.6g</td>", cJSON_GetArrayItem(p, i)->valuedouble / 1e3);
-        for (int b = 0; b < nb; b++) {
-            const cJSON *t = cJSON_GetArrayItem(
-                cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(branches, b), "tip"), i);
-            if (cJSON_GetArraySize(t) == 3)
-                fprintf(f, "<td>%.6g, %.6g, %.6g</td>", cJSON_GetArrayItem(t, 0)->valuedouble * 1e3,
-                        cJSON_GetArrayItem(t, 1)->valuedouble * 1e3,
-                        cJSON_GetArrayItem(t, 2)->valuedouble * 1e3);
-            else
-                fputs("<td></td>", f);
-        }
+    int i = 0;
+    for (const cJSON *pi = p ? p->child : NULL; pi; pi = pi->next, i++) {
+        fputs("<tr>", f);
+        number_cell(f, pi, 1e-3);
+        for (const cJSON *b = branches->child; b; b = b->next)
+            point_cell(f, cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(b, "tip"), i));
         fputs("</tr>\n", f);
     }
     fputs("</table>\n", f);
@@ -260,14 +276,13 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
             fputs("<table><tr><th>P [kPa]</th><th>tip angle [deg]</th><th>tip x, y, z [mm]</th>"
                   "</tr>\n",
                   f);
-            for (int i = 0; i < np; i++) {
-                const cJSON *t = cJSON_GetArrayItem(tp, i);
-                fprintf(f, "<tr><td>%.6g</td><td>%.6g</td><td>%.6g, %.6g, %.6g</td></tr>\n",
-                        cJSON_GetArrayItem(p, i)->valuedouble / 1e3,
-                        cJSON_GetArrayItem(ta, i)->valuedouble * 180 / 3.141592653589793,
-                        cJSON_GetArrayItem(t, 0)->valuedouble * 1e3,
-                        cJSON_GetArrayItem(t, 1)->valuedouble * 1e3,
-                        cJSON_GetArrayItem(t, 2)->valuedouble * 1e3);
+            for (const cJSON *pi = p->child, *ai = ta->child, *ti = tp->child; pi && ai && ti;
+                 pi = pi->next, ai = ai->next, ti = ti->next) {
+                fputs("<tr>", f);
+                number_cell(f, pi, 1e-3);
+                number_cell(f, ai, 180 / 3.141592653589793);
+                point_cell(f, ti);
+                fputs("</tr>\n", f);
             }
             fputs("</table>\n", f);
         }

@@ -60,7 +60,9 @@ assert 100 < d["h_f_eq2_at_300s"] < 200  # "the membrane thickness is the order 
 s = F["2d_sample"]
 assert s["deposit_time_at_1m"] < 300 and s["variation_along_the_sample"] < 0.01, s' "$tmp/f/figures.json"
 
-check "3b: the law is a line of slope 3.72 through 0.52 at 1; the models cross it, end at limit points" '
+# (the law's series checks the rescaling; Eq. 3 itself is checked against its closed form in
+# test_scaling and python/tests)
+check "3b: the law one line of slope 3.72 through 0.52 for every h_f; the models end at limit points" '
 sys.path.insert(0, os.path.dirname(sys.argv[2])); from tables import series
 s = series(sys.argv[3], "3b")
 for key in ("scaling_130um", "scaling_165um", "scaling_273um"):
@@ -115,6 +117,22 @@ def same(a, b, path):
     else:
         assert a == b, (path, a, b)
 same(j, stored, "$")' "$tmp/f/figures.json" "${BC_SOURCE_DIR:-$(dirname "$0")/..}/docs/figures/figures.json"
+check "figures: docs/figures/*.csv are what the code gives (1e-6 of each column's largest value)" '
+import csv, glob
+new_dir, old_dir = sys.argv[2], sys.argv[3]
+names = sorted(os.path.basename(p) for p in glob.glob(os.path.join(new_dir, "*.csv")))
+assert names == sorted(os.path.basename(p) for p in glob.glob(os.path.join(old_dir, "*.csv"))), names
+for name in names:
+    a = list(csv.reader(open(os.path.join(new_dir, name))))
+    b = list(csv.reader(open(os.path.join(old_dir, name))))
+    assert a[0] == b[0] and len(a) == len(b), name
+    cols = len(a[0])
+    scale = [max([abs(float(r[c])) for r in a[1:] if r[c]] + [1e-300]) for c in range(1, cols)]
+    for ra, rb in zip(a[1:], b[1:]):
+        assert ra[0] == rb[0], (name, ra[0], rb[0])
+        for c in range(1, cols):
+            if ra[c] or rb[c]:
+                assert abs(float(ra[c]) - float(rb[c])) <= 1e-6 * scale[c - 1], (name, ra, rb)' "$tmp/f/figures.json" "$tmp/f" "${BC_SOURCE_DIR:-$(dirname "$0")/..}/docs/figures"
 
 # one figure alone, the progress as JSON, and the refusals
 "$cli" figures --only 3d --out "$tmp/g" --progress json > "$tmp/out" 2> "$tmp/err"
@@ -122,5 +140,7 @@ if grep -q '"progress": "figures"' "$tmp/err" && [ -f "$tmp/g/fig3d.png" ] && [ 
 else bad "figures --only: $(cat "$tmp/err")"; fi
 expect_fail "figures: an unknown figure" 2 "unknown figure '5a'" -- figures --only 2b,5a --out "$tmp/h"
 expect_fail "figures: an unknown option" 2 "unknown option" -- figures --bogus 1
+expect_fail "figures: an unknown option, no value" 2 "unknown option '--bogus'" -- figures --bogus
+expect_fail "figures: no figure named" 2 "no figure named" -- figures --only , --out "$tmp/h"
 [ ! -e "$tmp/h" ] && ok "figures: nothing written on bad input" || bad "figures: $tmp/h written"
 summary

@@ -53,6 +53,18 @@ static void test_elementwise(void)
     CHECK_OK(
         bc_scaling_curvature(&law, 2e4, 1.6e-3, d.cast.material.shear_modulus, 165e-6, &ref, NULL));
     CHECK(kappa[0] == 0 && kappa[1] == ref);
+    /* the results no tube holds: refused, not returned */
+    double near_cure[1] = {d.cast.material.cure_time * (1 - 1e-9)};
+    CHECK_STATUS(bc_api_eq2(k_vps16, 1, near_cure, hf), BC_ERR_INFEASIBLE);
+    CHECK_MESSAGE("not thinner than the tube's radius");
+    double too_thick[1] = {3e-3};
+    CHECK_STATUS(bc_api_wait_for_membrane(k_vps16, 1, too_thick, back), BC_ERR_INVALID);
+    CHECK_MESSAGE("h_f[0]: h_f = 0.003 m: the membrane must be in (0, 0.0016) m");
+    double huge[1] = {1e300};
+    CHECK_STATUS(bc_api_scaling_curvature(k_vps16, 165e-6, 1, huge, kappa, &flags), BC_ERR_INVALID);
+    CHECK_MESSAGE("the curvature overflows");
+    CHECK_STATUS(bc_api_scaling_curvature(k_vps16, NAN, 2, p, kappa, &flags), BC_ERR_INVALID);
+    CHECK_MESSAGE("h_f = nan m");
     CHECK_STATUS(bc_api_eq2(k_vps16, -1, wait, hf), BC_ERR_INVALID);
     CHECK_STATUS(bc_api_eq2(k_vps16, 1, NULL, hf), BC_ERR_INVALID);
 }

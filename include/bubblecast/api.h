@@ -29,7 +29,8 @@ int bc_api_film_thickness(double radius, double beta, int n, const double *ca, d
 int bc_api_viscosity(const char *design_json, int n, const double *t, double *mu);
 
 /* Eq. 2: the membrane h_f[k] [m] drained from the waiting time wait[k] [s] to the cure, with
- * the design's material, radius and gravity; and its inverse, the waiting time for h_f. */
+ * the design's material, radius and gravity; and its inverse, the waiting time for h_f.
+ * A membrane no thinner than the tube (a wait close to the cure) is BC_ERR_INFEASIBLE. */
 int bc_api_eq2(const char *design_json, int n, const double *wait, double *h_f);
 int bc_api_wait_for_membrane(const char *design_json, int n, const double *h_f, double *wait);
 
@@ -41,7 +42,8 @@ int bc_api_scaling_curvature(const char *design_json, double h_f, int n, const d
 /* The cast of the design (bc_cast_run): the scalars in values, in the order of
  * bc_api_cast_value_name (BC_API_CAST_VALUES of them), and the wall's profile h(psi) at
  * the design's profile_points angles into psi and h (capacity each; *count gets the
- * number written); *flags the BC_FLAG_* bits. */
+ * profile's points, written unless capacity is too small, BC_ERR_INVALID then); *flags the
+ * BC_FLAG_* bits. */
 #define BC_API_CAST_VALUES 11
 const char *bc_api_cast_value_name(int k);
 int bc_api_cast(const char *design_json, double *values, int capacity, double *psi, double *h,

@@ -103,6 +103,12 @@ _lock = threading.Lock()
 
 FLAGS = [_lib.bc_flag_key(i).decode() for i in range(_lib.bc_flag_count())]
 
+# The cast's numbers, by name, as the library lists them; a profile's samples at the most.
+_CAST_VALUES = 0
+while _lib.bc_api_cast_value_name(_CAST_VALUES) is not None:
+    _CAST_VALUES += 1
+_PROFILE_MAX = 4097  # BC_PROFILE_MAX_POINTS, the largest cast.profile_points
+
 
 def version():
     """The library's version string."""
@@ -134,8 +140,15 @@ def _design_text(design):
     raise TypeError("design: a path, a dict, a JSON text or None, not %r" % type(design))
 
 
+_INT_MAX = 2 ** 31 - 1
+
+
 def _array(x, name):
+    if np.iscomplexobj(x):
+        raise TypeError("%s: real numbers, not complex" % name)
     a = np.asarray(x, dtype=np.float64)
+    if a.size > _INT_MAX:
+        raise ValueError("%s: %d elements, at most %d in one call" % (name, a.size, _INT_MAX))
     if a.ndim > 1:
         raise ValueError("%s: a number or a one-dimensional array, not shape %s"
                          % (name, a.shape))
@@ -198,9 +211,9 @@ def cast(design=None):
     viscosity, h_i, h_f, h_f_eq2, bond, capillary_length, deposited_area), the wall's
     profile as arrays psi [rad] and h [m], and its flags."""
     text = _design_text(design)
-    n_values = 11
+    n_values = _CAST_VALUES
     values = np.empty(n_values)
-    cap = 4097
+    cap = _PROFILE_MAX
     psi, h = np.empty(cap), np.empty(cap)
     count, bits = _i(0), _u(0)
     _check(_lib.bc_api_cast(text, values.ctypes.data_as(_dp), cap, psi.ctypes.data_as(_dp),
@@ -241,12 +254,19 @@ def _option(key, value):
     return [flag, str(value)]
 
 
-def command(name, *args, design=None, json_output=True, **options):
+# Commands that print no JSON (they write files, or text).
+_TEXT_COMMANDS = {"figures", "init", "run"}
+
+
+def command(name, *args, design=None, json_output=None, **options):
     """Run the tool's command `name` in-process, as `bubblecast name args... --options`:
     keyword options become --key value (underscores as dashes; True a bare flag), a design
     is written to a temporary file and passed last. Returns its JSON output as a dict with
-    NumPy arrays (json_output=True, --format json added) or its text. Raises Error with
-    what the command printed on its standard error when it exits non-zero."""
+    NumPy arrays (json_output=True, --format json added; the default but for figures, init
+    and run) or its text. Raises Error with what the command printed on its standard error
+    when it exits non-zero."""
+    if json_output is None:
+        json_output = name not in _TEXT_COMMANDS
     argv = [name] + [str(a) for a in args]
     for k, v in options.items():
         argv += _option(k, v)
@@ -263,14 +283,17 @@ def command(name, *args, design=None, json_output=True, **options):
                 with os.fdopen(fd, "wb") as f:
                     f.write(_design_text(design))
                 argv.append(tmp)
-        arr = (_cp * len(argv))(*[a.encode() for a in argv])
+        # argv[argc] is NULL, as in a C main
+        arr = (_cp * (len(argv) + 1))(*[a.encode() for a in argv], None)
         out, err = ctypes.c_void_p(), ctypes.c_void_p()
         with _lock:
             code = _cli.bc_cli_call(len(argv), arr, ctypes.byref(out), ctypes.byref(err))
-        text = ctypes.string_at(out).decode() if out.value else ""
-        etext = ctypes.string_at(err).decode() if err.value else ""
-        _cli.bc_cli_free(out)
-        _cli.bc_cli_free(err)
+        try:
+            text = ctypes.string_at(out).decode(errors="replace") if out.value else ""
+            etext = ctypes.string_at(err).decode(errors="replace") if err.value else ""
+        finally:
+            _cli.bc_cli_free(out)
+            _cli.bc_cli_free(err)
     finally:
         if tmp:
             os.unlink(tmp)

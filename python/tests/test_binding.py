@@ -76,12 +76,15 @@ def test_eq2_closed_form_and_inverse():
     m = d["material"]
     R, g = d["cast"]["radius"], d["cast"]["gravity"]
     mu0, tc, n, rho = m["mu0"], m["cure_time"], m["exponent"], m["density"]
-    wait = np.linspace(0.0, 0.9 * tc, 19)
+    wait = np.linspace(0.0, 0.7 * tc, 15)  # beyond, the membrane outgrows the 1.6 mm tube
     h = bc.membrane_from_wait(wait, VPS16)
     closed = np.sqrt(3 * mu0 * R * (n + 1) * tc ** n / (2 * rho * g * (tc - wait) ** (n + 1)))
     np.testing.assert_allclose(h, closed, rtol=1e-13, atol=0)
     back = bc.wait_for_membrane(h, VPS16)
     np.testing.assert_allclose(back, wait, rtol=0, atol=1e-9 * tc)
+    with pytest.raises(bc.Error) as e:
+        bc.membrane_from_wait(0.9 * tc, VPS16)
+    assert "not thinner than the tube's radius" in str(e.value)
 
 
 def test_viscosity_power_law():
@@ -174,3 +177,17 @@ def test_errors_name_the_field():
     assert e.value.code == 2 and "--length" in str(e.value)
     with pytest.raises(ValueError):
         bc.film_thickness(np.ones((2, 2)), 1e-3)
+    with pytest.raises(TypeError):
+        bc.film_thickness([1 + 2j], 1e-3)
+    with pytest.raises(bc.Error) as e:
+        bc.wait_for_membrane(3e-3, VPS16)  # thicker than the tube
+    assert "must be in (0, 0.0016) m" in str(e.value)
+    with pytest.raises(bc.Error) as e:
+        bc.scaling_curvature([1e300], 165e-6, VPS16)
+    assert "overflows" in str(e.value)
+    assert bc.film_thickness([], 1e-3).shape == (0,)
+
+
+def test_figures_through_the_binding(tmp_path):
+    text = bc.command("figures", only="3d", out=str(tmp_path), progress="none")
+    assert "1 figures" in text and (tmp_path / "fig3d.png").exists()

@@ -70,8 +70,8 @@ int bc_api_film_thickness(double radius, double beta, int n, const double *ca, d
         return bc_error(BC_ERR_INVALID, "beta = %g: must be finite and > 0", beta);
     for (int k = 0; k < n; k++) {
         if (!(ca[k] >= 0) || !isfinite(ca[k]))
-            return bc_error(BC_ERR_INVALID, "ca[%d] = %g: the capillary number must be >= 0", k,
-                            ca[k]);
+            return bc_error(BC_ERR_INVALID,
+                            "ca[%d] = %g: the capillary number must be finite and >= 0", k, ca[k]);
         h_i[k] = bc_cast_film_thickness(radius, ca[k], beta);
     }
     return BC_OK;
@@ -79,10 +79,10 @@ int bc_api_film_thickness(double radius, double beta, int n, const double *ca, d
 
 /* out[k] = fn(design, in[k]) for each element, on the design of a JSON text; the first
  * failure stops it, its message prefixed with the element ("wait[3]: ..."). */
-typedef int (*element_fn)(const bc_design *d, const void *extra, double in, double *out);
+typedef int (*element_fn)(const bc_design *d, void *extra, double in, double *out);
 
 static int elementwise(const char *design_json, const char *name, int n, const double *in,
-                       double *out, element_fn fn, const void *extra)
+                       double *out, element_fn fn, void *extra)
 {
     int s = check_array(n, in, out);
     if (s != BC_OK)
@@ -100,7 +100,7 @@ static int elementwise(const char *design_json, const char *name, int n, const d
     return s;
 }
 
-static int viscosity_at(const bc_design *d, const void *extra, double t, double *mu)
+static int viscosity_at(const bc_design *d, void *extra, double t, double *mu)
 {
     (void)extra;
     const bc_material *m = &d->cast.material;
@@ -116,10 +116,16 @@ int bc_api_viscosity(const char *design_json, int n, const double *t, double *mu
     return elementwise(design_json, "t", n, t, mu, viscosity_at, NULL);
 }
 
-static int eq2_at(const bc_design *d, const void *extra, double wait, double *h_f)
+static int eq2_at(const bc_design *d, void *extra, double wait, double *h_f)
 {
     (void)extra;
-    return bc_cast_eq2(&d->cast.material, d->cast.radius, wait, d->cast.gravity, h_f);
+    int s = bc_cast_eq2(&d->cast.material, d->cast.radius, wait, d->cast.gravity, h_f);
+    if (s == BC_OK && !(*h_f < d->cast.radius))
+        return bc_error(BC_ERR_INFEASIBLE,
+                        "wait = %g s: Eq. 2 gives a membrane h_f = %g m, not thinner than the "
+                        "tube's radius R = %g m (too little drainage before the cure at %g s)",
+                        wait, *h_f, d->cast.radius, d->cast.material.cure_time);
+    return s;
 }
 
 int bc_api_eq2(const char *design_json, int n, const double *wait, double *h_f)
@@ -127,11 +133,22 @@ int bc_api_eq2(const char *design_json, int n, const double *wait, double *h_f)
     return elementwise(design_json, "wait", n, wait, h_f, eq2_at, NULL);
 }
 
-static int wait_at(const bc_design *d, const void *extra, double h_f, double *wait)
+static int wait_at(const bc_design *d, void *extra, double h_f, double *wait)
 {
     (void)extra;
-    return bc_cast_wait_for_thickness(&d->cast.material, d->cast.radius, d->cast.gravity, h_f,
-                                      INFINITY, wait);
+    if (!(h_f > 0 && h_f < d->cast.radius))
+        return bc_error(BC_ERR_INVALID,
+                        "h_f = %g m: the membrane must be in (0, %g) m (the "
+                        "tube's radius)",
+                        h_f, d->cast.radius);
+    int s = bc_cast_wait_for_thickness(&d->cast.material, d->cast.radius, d->cast.gravity, h_f,
+                                       INFINITY, wait);
+    if (s == BC_OK && !(*wait < d->cast.material.cure_time))
+        return bc_error(BC_ERR_INFEASIBLE,
+                        "h_f = %g m: its waiting time rounds to the cure time %g s (a membrane "
+                        "that thick does not drain)",
+                        h_f, d->cast.material.cure_time);
+    return s;
 }
 
 int bc_api_wait_for_membrane(const char *design_json, int n, const double *h_f, double *wait)
@@ -145,11 +162,13 @@ typedef struct scaling_extra {
     unsigned flags;
 } scaling_extra;
 
-static int scaling_at(const bc_design *d, const void *extra, double pressure, double *kappa)
+static int scaling_at(const bc_design *d, void *extra, double pressure, double *kappa)
 {
     scaling_extra *e = (scaling_extra *)extra;
     int s = bc_scaling_curvature(&e->law, pressure, d->cast.radius, d->cast.material.shear_modulus,
                                  e->h_f, kappa, &e->flags);
+    if (s == BC_OK && !isfinite(*kappa))
+        return bc_error(BC_ERR_INVALID, "pressure = %g Pa: the curvature overflows", pressure);
     if (d->cast.material.placeholder & BC_MAT_SHEAR_MODULUS)
         e->flags |= BC_FLAG_PLACEHOLDER_MATERIAL;
     return s;
@@ -159,6 +178,8 @@ int bc_api_scaling_curvature(const char *design_json, double h_f, int n, const d
                              double *kappa, unsigned *flags)
 {
     scaling_extra e = {bc_scaling_law_default(), h_f, 0};
+    if (!(h_f > 0) || !isfinite(h_f))
+        return bc_error(BC_ERR_INVALID, "h_f = %g m: the membrane must be finite and > 0", h_f);
     int s = elementwise(design_json, "pressure", n, pressure, kappa, scaling_at, &e);
     if (flags)
         *flags = e.flags;

@@ -2,30 +2,34 @@
  * texts of their shortest exact decimal, and the copy printed. */
 #include "io/json_print.h"
 
+#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static int exact(cJSON *node)
+static int exact(cJSON *node, locale_t c_locale)
 {
     for (; node; node = node->next) {
-        if (node->child && !exact(node->child))
+        if (node->child && !exact(node->child, c_locale))
             return 0;
         if ((node->type & 0xFF) != cJSON_Number || !isfinite(node->valuedouble))
             continue;
         double v = node->valuedouble;
         char buf[32];
+        /* in the C locale: JSON's decimal point whatever the caller's LC_NUMERIC */
+        locale_t old = uselocale(c_locale);
         for (int digits = 15; digits <= 17; digits++) {
             snprintf(buf, sizeof buf, "%.*g", digits, v);
             if (strtod(buf, NULL) == v)
                 break;
         }
-        char *text = malloc(strlen(buf) + 1);
+        uselocale(old);
+        char *text = cJSON_malloc(strlen(buf) + 1);
         if (!text)
             return 0;
         strcpy(text, buf);
-        node->type = cJSON_Raw;
+        node->type = cJSON_Raw | (node->type & cJSON_StringIsConst);
         node->valuestring = text;
     }
     return 1;
@@ -33,10 +37,11 @@ static int exact(cJSON *node)
 
 char *bc_json_print(const cJSON *item)
 {
-    cJSON *copy = cJSON_Duplicate(item, 1);
-    if (!copy)
-        return NULL;
-    char *text = exact(copy) ? cJSON_Print(copy) : NULL;
+    locale_t c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    cJSON *copy = c_locale ? cJSON_Duplicate(item, 1) : NULL;
+    char *text = copy && exact(copy, c_locale) ? cJSON_Print(copy) : NULL;
     cJSON_Delete(copy);
+    if (c_locale)
+        freelocale(c_locale);
     return text;
 }

@@ -28,8 +28,9 @@ static const char k_motion_help[] =
     "                      its density (--liquid-density) adds its mass\n"
     "  --surface-at T      the surface (surface.stl, .obj) of the frame nearest to\n"
     "                      time T (default the last)\n"
-    "  --progress M        the frames on stderr: auto (a bar on a terminal, else a line\n"
-    "                      a tenth), json (an object a frame) or none\n";
+    "  --progress M        the sweep's equilibria or the motion's frames on stderr:\n"
+    "                      auto (a bar on a terminal, else a line a tenth), json (an\n"
+    "                      object a step) or none\n";
 
 static void usage(FILE *out)
 {

@@ -403,7 +403,11 @@ static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
 {
     rod_run *run = ctx;
     int m = run->shapes_wanted;
-    if (p->fold || !run->shape_xyz)
+    if (p->fold)
+        return;
+    if (run->observed < run->observe_total)
+        cli_progress("rod sweep", ++run->observed, run->observe_total);
+    if (!run->shape_xyz)
         return;
     for (int k = 0; k < m; k++) {
         double v = run->value[shape_index(run, k, m)];
@@ -432,8 +436,12 @@ static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_ru
         run->shapes_wanted = m;
         if ((status = shape_storage(s, run, m)))
             return status;
-        bc_rod_set_observer(rod, capture_shape, run);
     }
+    /* the shapes, and the progress: an equilibrium a value (up and back down: 2n - 1) */
+    run->observed = 0;
+    run->observe_total =
+        run->n > 1 ? (run->mode == ROD_MODE_HYSTERESIS ? 2 * run->n - 1 : run->n) : 0;
+    bc_rod_set_observer(rod, capture_shape, run);
     run->point = calloc((size_t)run->capacity, sizeof *run->point);
     run->point_pressure = calloc((size_t)run->capacity, sizeof(double));
     if (!run->point || !run->point_pressure)

@@ -332,6 +332,13 @@ lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
 assert [l["done"] for l in lines] == list(range(1, 12)) and all(l["total"] == 11 and l["progress"] == "rod motion" for l in lines)' "$tmp/prog"; then ok "motion: --progress json gives one object a frame"; else bad "motion: --progress json: $(cat "$tmp/prog")"; fi
 "$cli" rod --scenario free "$ex/turned_halves.json" --motion 0.2s --pressure 0:20kPa:21 > /dev/null 2> "$tmp/prog"
 if [ "$(grep -c '^rod motion: ' "$tmp/prog")" -eq 10 ]; then ok "motion: sparse progress lines when stderr is not a terminal"; else bad "motion: progress lines: $(cat "$tmp/prog")"; fi
+"$cli" rod --scenario hang $muscle --mode hysteresis --pressure 0:16kPa:5 --progress json > /dev/null 2> "$tmp/prog"
+if $py - "$tmp/prog" <<'PY'
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
+assert [l["done"] for l in lines] == list(range(1, 10)) and all(l["total"] == 9 and l["progress"] == "rod sweep" for l in lines), lines
+PY
+then ok "sweep: --progress json gives one object an equilibrium, up and back down"; else bad "sweep: --progress json: $(cat "$tmp/prog")"; fi
 expect_fail "motion: a bad --progress" 2 "must be auto, json or none" -- rod --scenario free --motion 1s --progress bar
 expect_fail "motion: --surface-at within the motion" 2 "must be within the motion, 0 to 2 s" -- rod --scenario free "$ex/fig1f_fish_tail.json" --motion 2s --surface-at 3s
 expect_fail "motion: --program needs --motion" 2 "go with --motion T" -- rod --scenario free --program sine

@@ -279,6 +279,8 @@ static int fig_2b(const char *dir, cJSON *summary)
     bc_plot_def pd = plot_def("Fig. 2b: the film a bubble leaves (Eq. 1)",
                               "capillary number Ca = mu U / gamma", "h_i / R");
     pd.xlog = pd.ylog = 1;
+    pd.ymin = 1e-2;
+    pd.ymax = 1;
     figure g;
     int s = figure_begin(&g, dir, "2b", "deposited film h_i/R against Ca, Eq. 1 with beta = 2.65",
                          "series,ca,h_i_over_R", 2, &pd);

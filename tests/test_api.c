@@ -9,6 +9,7 @@
 #include "test.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -90,6 +91,19 @@ static void test_cast_and_design(void)
                  BC_ERR_PARSE);
     CHECK_MESSAGE("did you mean \"radius\"");
 
+    /* "@path": the file read by the library, named in its messages */
+    char path[1024];
+    const char *dir = getenv("BC_VALIDATION_DIR");
+    snprintf(path, sizeof path, "@%s/api_typo.json", dir ? dir : ".");
+    FILE *f = fopen(path + 1, "w");
+    CHECK(f != NULL);
+    if (f) {
+        fputs("{\"cast\": {\"radus\": 1}}", f);
+        fclose(f);
+        CHECK_STATUS(bc_api_cast(path, values, 1, psi, h, &count, NULL), BC_ERR_PARSE);
+        CHECK_MESSAGE("api_typo.json");
+        remove(path + 1);
+    }
     char *json = NULL;
     CHECK_OK(bc_api_design_resolve(k_vps16, &json));
     CHECK(json && strstr(json, "\"VPS-16\"") && strstr(json, "0.0016"));

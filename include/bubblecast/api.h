@@ -1,7 +1,7 @@
 /* bubblecast: a flat interface for other languages (the Python binding's ctypes, or any
  * FFI). Only ints, doubles, arrays of doubles and strings cross it; a design is passed as
- * its JSON text (as a design file, NULL or "" for the default design) and read by
- * bc_design_parse, so that a caller resolves inputs exactly as the command line does.
+ * its JSON text (as a design file, NULL or "" for the default design), or as "@path" to
+ * read that file (then messages name it), and read by bc_design_parse, so that a caller resolves inputs exactly as the command line does.
  * Arrays are the caller's, of the length it says. Every function returns a bc_status; on
  * failure bc_last_error() says why, naming the field, its value and the allowed range.
  * Element-wise functions stop at the first bad element and leave the rest unwritten. */

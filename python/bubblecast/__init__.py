@@ -135,8 +135,9 @@ def _design_text(design):
         s = os.fspath(design)
         if s.lstrip().startswith("{"):
             return s.encode()
-        with open(s, "rb") as f:
-            return f.read()
+        if not os.path.isfile(s):
+            raise FileNotFoundError("design: no file %s" % s)
+        return ("@" + s).encode()  # read by the library, its messages naming the file
     raise TypeError("design: a path, a dict, a JSON text or None, not %r" % type(design))
 
 

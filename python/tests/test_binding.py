@@ -165,10 +165,17 @@ def test_run_writes_the_report(tmp_path):
     assert stages["cast"]["result"]["h_f"] == bc.cast(None)["h_f"]
 
 
-def test_errors_name_the_field():
+def test_errors_name_the_field(tmp_path):
     with pytest.raises(bc.Error) as e:
         bc.cast({"cast": {"radus": "2mm"}})
     assert "cast.radus" in str(e.value) and "radius" in str(e.value)
+    typo = tmp_path / "typo.json"
+    typo.write_text('{"cast": {"radus": "2mm"}}')
+    with pytest.raises(bc.Error) as e:
+        bc.cast(str(typo))
+    assert str(typo) in str(e.value) and "cast.radus" in str(e.value)  # the file named
+    with pytest.raises(FileNotFoundError):
+        bc.cast(str(tmp_path / "none.json"))
     with pytest.raises(bc.Error) as e:
         bc.membrane_from_wait([100.0, 2000.0])
     assert "wait[1]" in str(e.value) and "2000 s" in str(e.value)

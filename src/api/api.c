@@ -28,7 +28,10 @@ static bc_design *design_of(const char *json, int *status)
         return NULL;
     }
     *d = bc_design_default();
-    *status = json && json[0] ? bc_design_parse(json, "design", d) : BC_OK;
+    if (json && json[0] == '@')
+        *status = bc_design_load(json + 1, d); /* a file: its messages name it */
+    else
+        *status = json && json[0] ? bc_design_parse(json, "design", d) : BC_OK;
     if (*status != BC_OK) {
         free(d);
         return NULL;

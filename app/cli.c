@@ -609,3 +609,37 @@ void cli_linspace(double v0, double v1, int n, double *v)
     for (int i = 0; i < n; i++)
         v[i] = i == n - 1 ? v1 : v0 + (v1 - v0) * i / (n - 1);
 }
+
+char *cli_read_stream(FILE *f)
+{
+    if (fseek(f, 0, SEEK_END) != 0)
+        return NULL;
+    long n = ftell(f);
+    if (n < 0 || fseek(f, 0, SEEK_SET) != 0)
+        return NULL;
+    char *text = malloc((size_t)n + 1);
+    if (!text)
+        return NULL;
+    if (fread(text, 1, (size_t)n, f) != (size_t)n) {
+        free(text);
+        return NULL;
+    }
+    text[n] = '\0';
+    return text;
+}
+
+char *cli_read_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    char *text = cli_read_stream(f);
+    fclose(f);
+    return text;
+}
+
+double cli_json_number(const cJSON *o, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}

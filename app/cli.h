@@ -65,6 +65,14 @@ void cli_progress(const char *label, int done, int total);
 typedef void (*cli_text_writer)(FILE *f, const void *ctx);
 int cli_write_text(const char *dir, const char *name, cli_text_writer fn, const void *ctx);
 
+/* A whole stream from its start, or the file at path, as a string (NULL if it cannot be
+ * read); free it. */
+char *cli_read_stream(FILE *f);
+char *cli_read_file(const char *path);
+
+/* o[key] if it is a number, else NaN (a JSON null is a value that could not be computed). */
+double cli_json_number(const cJSON *o, const char *key);
+
 /* n values evenly from v0 to v1 (n = 1: v1), the ends exactly as given. */
 void cli_linspace(double v0, double v1, int n, double *v);
 

@@ -15,20 +15,7 @@
 #include <unistd.h>
 
 /* Everything written to a temporary file, as a string (NULL if it cannot be read). */
-static char *slurp(FILE *f)
-{
-    if (fflush(f) != 0 || fseek(f, 0, SEEK_END) != 0)
-        return NULL;
-    long n = ftell(f);
-    if (n < 0 || fseek(f, 0, SEEK_SET) != 0)
-        return NULL;
-    char *s = malloc((size_t)n + 1);
-    if (!s)
-        return NULL;
-    size_t got = fread(s, 1, (size_t)n, f);
-    s[got] = '\0';
-    return s;
-}
+static char *slurp(FILE *f) { return fflush(f) == 0 ? cli_read_stream(f) : NULL; }
 
 /* The standard streams are the process's: one call at a time. */
 static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
@@ -57,8 +44,10 @@ int bc_cli_call(int argc, char **argv, char **out, char **err)
 
 static int call_locked(const bc_command *c, int argc, char **argv, char **out, char **err)
 {
-    FILE *fo = tmpfile(), *fe = tmpfile();
-    if (!fo || !fe) {
+    /* err NULL: the standard error left as it is (a caller that shows it as it comes) */
+    const int capture_err = err != NULL;
+    FILE *fo = tmpfile(), *fe = capture_err ? tmpfile() : NULL;
+    if (!fo || (capture_err && !fe)) {
         if (fo)
             fclose(fo);
         if (fe)
@@ -67,9 +56,10 @@ static int call_locked(const bc_command *c, int argc, char **argv, char **out, c
     }
     fflush(stdout);
     fflush(stderr);
-    int saved_out = dup(STDOUT_FILENO), saved_err = dup(STDERR_FILENO);
+    int saved_out = dup(STDOUT_FILENO), saved_err = capture_err ? dup(STDERR_FILENO) : -1;
     int redirected_out = saved_out >= 0 && dup2(fileno(fo), STDOUT_FILENO) >= 0;
-    int redirected_err = redirected_out && saved_err >= 0 && dup2(fileno(fe), STDERR_FILENO) >= 0;
+    int redirected_err = redirected_out &&
+                         (!capture_err || (saved_err >= 0 && dup2(fileno(fe), STDERR_FILENO) >= 0));
     if (!redirected_err) {
         /* the streams cannot be captured: leave them as they were, run nothing */
         if (redirected_out)
@@ -79,7 +69,8 @@ static int call_locked(const bc_command *c, int argc, char **argv, char **out, c
         if (saved_err >= 0)
             close(saved_err);
         fclose(fo);
-        fclose(fe);
+        if (fe)
+            fclose(fe);
         return 1;
     }
     int code;
@@ -98,14 +89,15 @@ static int call_locked(const bc_command *c, int argc, char **argv, char **out, c
     fflush(stderr);
     dup2(saved_out, STDOUT_FILENO);
     close(saved_out);
-    dup2(saved_err, STDERR_FILENO);
-    close(saved_err);
+    if (capture_err) {
+        dup2(saved_err, STDERR_FILENO);
+        close(saved_err);
+        *err = slurp(fe);
+        fclose(fe);
+    }
     if (out)
         *out = slurp(fo);
-    if (err)
-        *err = slurp(fe);
     fclose(fo);
-    fclose(fe);
     return code;
 }
 

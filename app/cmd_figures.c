@@ -243,12 +243,6 @@ static int values(const cJSON *o, const char *key, double *v, int cap)
     return n;
 }
 
-static double number(const cJSON *o, const char *key)
-{
-    const cJSON *e = cJSON_GetObjectItemCaseSensitive(o, key);
-    return cJSON_IsNumber(e) ? e->valuedouble : NAN;
-}
-
 /* The first x where y crosses level, by linear interpolation; NaN if it does not. */
 static double crossing(const double *x, const double *y, int n, double level)
 {
@@ -401,6 +395,33 @@ static void quantiles(double *v, double *lo, double *hi)
     *hi = gsl_stats_quantile_from_sorted_data(v, 1, (size_t)m, 0.975);
 }
 
+/* A material and a radius drawn from the assumed scatter about m and radius. */
+static bc_material draw_material(gsl_rng *rng, const bc_material *m, double radius, double *R)
+{
+    bc_material q = *m;
+    q.mu0 *= 1 + gsl_ran_gaussian(rng, k_sd_mu0);
+    q.cure_time += gsl_ran_gaussian(rng, k_sd_cure);
+    q.exponent += gsl_ran_gaussian(rng, k_sd_n);
+    q.density *= 1 + gsl_ran_gaussian(rng, k_sd_rho);
+    *R = radius + gsl_ran_gaussian(rng, k_sd_radius);
+    return q;
+}
+
+/* The membrane [um] at x [m] along a sample of material q and radius R: the bubble blown at
+ * t_inj at the recipe's Ca and pushed at that speed deposits h_i there at t_inj + x/U (the
+ * melt's Ca then), and the film drains from tau_w, or from the deposit if later, to the
+ * cure (NaN if the bubble arrives after it). */
+static double membrane_along(const bc_material *q, double R, const bc_cast_def *def, double t_inj,
+                             double tau_w, double x)
+{
+    double U = def->ca * q->surface_tension / bc_material_viscosity(q, t_inj);
+    double td = t_inj + x / U, t0 = fmax(tau_w, td);
+    double ca = bc_material_viscosity(q, td) * U / q->surface_tension;
+    double h_i = bc_cast_film_thickness(R, ca, def->beta);
+    double J = td < q->cure_time ? bc_material_fluidity_integral(q, t0, q->cure_time) : NAN;
+    return bc_cast_apex_thickness(R, q->density, def->gravity, J, h_i) * 1e6;
+}
+
 static int fig_2d(const char *dir, cJSON *summary)
 {
     bc_plot_def pd = plot_def("Fig. 2d: the membrane against the waiting time (Eq. 2), R = 2.4 mm",
@@ -422,12 +443,12 @@ static int fig_2d(const char *dir, cJSON *summary)
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!samples || !rng)
         s = cli_error(CLI_FAILED, "figure 2d: out of memory");
+    /* the deposited film at Ca = 3 remembered (bubble blown at tau_w) */
+    const double h_i = bc_cast_film_thickness(def.radius, def.ca, def.beta);
     for (int i = 0; s == CLI_OK && i < N; i++) {
         w[i] = 600.0 * i / (N - 1);
         if (bc_cast_eq2(&m, def.radius, w[i], def.gravity, &eq2[i]) != BC_OK)
             s = cli_error(CLI_FAILED, "figure 2d: %s", bc_last_error());
-        /* the deposited film at Ca = 3 remembered (bubble blown at tau_w) */
-        double h_i = bc_cast_film_thickness(def.radius, def.ca, def.beta);
         double J = bc_material_fluidity_integral(&m, w[i], m.cure_time);
         mem[i] = bc_cast_apex_thickness(def.radius, m.density, def.gravity, J, h_i) * 1e6;
         eq2[i] *= 1e6;
@@ -435,12 +456,8 @@ static int fig_2d(const char *dir, cJSON *summary)
     if (s == CLI_OK) {
         gsl_rng_set(rng, 1);
         for (int k = 0; k < BAND_SAMPLES; k++) {
-            bc_material q = m;
-            q.mu0 *= 1 + gsl_ran_gaussian(rng, k_sd_mu0);
-            q.cure_time += gsl_ran_gaussian(rng, k_sd_cure);
-            q.exponent += gsl_ran_gaussian(rng, k_sd_n);
-            q.density *= 1 + gsl_ran_gaussian(rng, k_sd_rho);
-            double R = def.radius + gsl_ran_gaussian(rng, k_sd_radius), h;
+            double R, h;
+            bc_material q = draw_material(rng, &m, def.radius, &R);
             for (int i = 0; i < N; i++)
                 samples[(size_t)i * BAND_SAMPLES + k] =
                     bc_cast_eq2(&q, R, w[i], def.gravity, &h) == BC_OK ? h * 1e6 : NAN;
@@ -474,9 +491,8 @@ static int fig_2d(const char *dir, cJSON *summary)
     /* The second reading: h_f along a meter-long sample. The bubble, blown at 60 s at Ca = 3
      * and pushed at that speed, deposits later down the tube, where the melt is thicker (a
      * larger Ca, a thicker h_i); drainage starts at tau_w = 300 s, or at the deposit if later. */
-    pd.title = "Fig. 2d: the membrane along a meter-long sample, R = 2.4 mm";
-    pd.xlabel = "position along the sample [m]";
-    pd.ylabel = "membrane h_f [um]";
+    pd = plot_def("Fig. 2d: the membrane along a meter-long sample, R = 2.4 mm",
+                  "position along the sample [m]", "membrane h_f [um]");
     figure g2;
     int s2 = figure_begin(&g2, dir, "2d_sample",
                           "membrane h_f along a 1 m sample, VPS-32, R = 2.4 mm, bubble at 60 s "
@@ -489,11 +505,7 @@ static int fig_2d(const char *dir, cJSON *summary)
     double mean = 0, hmin = INFINITY, hmax = 0;
     for (int i = 0; i < NX; i++) {
         x[i] = (double)i / (NX - 1);
-        double td = t_inj + x[i] / U, t0 = fmax(tau_w, td);
-        double ca = bc_material_viscosity(&m, td) * U / m.surface_tension;
-        double h_i = bc_cast_film_thickness(def.radius, ca, def.beta);
-        double J = bc_material_fluidity_integral(&m, t0, m.cure_time);
-        hx[i] = bc_cast_apex_thickness(def.radius, m.density, def.gravity, J, h_i) * 1e6;
+        hx[i] = membrane_along(&m, def.radius, &def, t_inj, tau_w, x[i]);
         e2[i] = eq2[N / 2];
         mean += hx[i] / NX;
         hmin = fmin(hmin, hx[i]);
@@ -502,22 +514,11 @@ static int fig_2d(const char *dir, cJSON *summary)
     if (s2 == CLI_OK && samples && rng) {
         gsl_rng_set(rng, 2);
         for (int k = 0; k < BAND_SAMPLES; k++) {
-            bc_material q = m;
-            q.mu0 *= 1 + gsl_ran_gaussian(rng, k_sd_mu0);
-            q.cure_time += gsl_ran_gaussian(rng, k_sd_cure);
-            q.exponent += gsl_ran_gaussian(rng, k_sd_n);
-            q.density *= 1 + gsl_ran_gaussian(rng, k_sd_rho);
-            double R = def.radius + gsl_ran_gaussian(rng, k_sd_radius);
-            double Uq = def.ca * q.surface_tension / bc_material_viscosity(&q, t_inj);
-            for (int i = 0; i < NX; i++) {
-                double td = t_inj + x[i] / Uq, t0 = fmax(tau_w, td);
-                double ca = bc_material_viscosity(&q, td) * Uq / q.surface_tension;
-                double h_i = bc_cast_film_thickness(R, ca, def.beta);
-                double J =
-                    td < q.cure_time ? bc_material_fluidity_integral(&q, t0, q.cure_time) : NAN;
+            double R;
+            bc_material q = draw_material(rng, &m, def.radius, &R);
+            for (int i = 0; i < NX; i++)
                 samples[(size_t)i * BAND_SAMPLES + k] =
-                    bc_cast_apex_thickness(R, q.density, def.gravity, J, h_i) * 1e6;
-            }
+                    membrane_along(&q, R, &def, t_inj, tau_w, x[i]);
         }
         for (int i = 0; i < NX; i++)
             quantiles(samples + (size_t)i * BAND_SAMPLES, &xlo[i], &xhi[i]);
@@ -569,7 +570,8 @@ static int fig_3b(const char *dir, cJSON *summary)
             break;
         }
         const cJSON *sec = cJSON_GetObjectItemCaseSensitive(j, "section");
-        double R = number(sec, "radius"), G = number(sec, "shear_modulus"), h = number(sec, "h_f");
+        double R = cli_json_number(sec, "radius"), G = cli_json_number(sec, "shear_modulus"),
+               h = cli_json_number(sec, "h_f");
         static double p[256], x[256], kap[256], y[256];
         int np = values(j, "pressure", p, 256);
         if (np < 2) {
@@ -607,7 +609,7 @@ static int fig_3b(const char *dir, cJSON *summary)
             cJSON_AddStringToObject(e, "h_f", hf[k]);
             cJSON_AddStringToObject(e, "model", model[mdl]);
             const cJSON *lp = cJSON_GetObjectItemCaseSensitive(c, "limit_point");
-            double plim = number(lp, "pressure"), klim = number(lp, "kappa");
+            double plim = cli_json_number(lp, "pressure"), klim = cli_json_number(lp, "kappa");
             cJSON_AddNumberToObject(e, "limit_pressure", plim);
             cJSON_AddNumberToObject(e, "limit_kappa_R", klim * R);
             cJSON_AddNumberToObject(e, "limit_rescaled_pressure", plim * R / (G * h));
@@ -705,9 +707,9 @@ static int hang_runs(hang_curve *hc)
         if (!j)
             return CLI_FAILED;
         const cJSON *sec = cJSON_GetObjectItemCaseSensitive(j, "section");
-        hc[k].h_f = number(sec, "h_f");
-        hc[k].R = number(sec, "radius");
-        hc[k].G = number(sec, "shear_modulus");
+        hc[k].h_f = cli_json_number(sec, "h_f");
+        hc[k].R = cli_json_number(sec, "radius");
+        hc[k].G = cli_json_number(sec, "shear_modulus");
         hc[k].n = values(j, "pressure", hc[k].p, HANG_POINTS);
         values(j, "contraction", hc[k].c, HANG_POINTS);
         cJSON_Delete(j);

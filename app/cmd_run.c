@@ -10,17 +10,16 @@
  * design, the numbers, the plots (the stages' SVG, inlined), the recipe and every flag the
  * models raised, from the stages' JSON files. */
 #include "cli.h"
+#include "cli_call.h"
 #include "commands.h"
 
 #include "bubblecast/io.h"
 
 #include <cjson/cJSON.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static void usage(FILE *out)
 {
@@ -46,65 +45,20 @@ typedef struct stage {
     cJSON *result; /* its main JSON file, parsed */
 } stage;
 
-/* Run a command on argv with the standard output set aside. */
-static int run_quiet(int (*fn)(int, char **), int argc, char **argv)
+/* The whole file DIR/NAME, or NULL. */
+static char *read_text(const char *dir, const char *name)
 {
-    fflush(stdout);
-    int saved = dup(STDOUT_FILENO), null = open("/dev/null", O_WRONLY);
-    if (saved >= 0 && null >= 0)
-        dup2(null, STDOUT_FILENO);
-    int s = fn(argc, argv);
-    fflush(stdout);
-    if (saved >= 0) {
-        dup2(saved, STDOUT_FILENO);
-        close(saved);
-    }
-    if (null >= 0)
-        close(null);
-    return s;
+    char path[8448];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return cli_read_file(path);
 }
 
 static cJSON *read_json(const char *dir, const char *name)
 {
-    char path[4200];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *text = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    cJSON *j = NULL;
-    if (text && fread(text, 1, (size_t)n, f) == (size_t)n) {
-        text[n] = '\0';
-        j = cJSON_Parse(text);
-    }
+    char *text = read_text(dir, name);
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
     free(text);
-    fclose(f);
     return j;
-}
-
-/* A file's text (an SVG without its XML declaration), or NULL. */
-static char *read_text(const char *dir, const char *name)
-{
-    char path[4200];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *text = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (text && fread(text, 1, (size_t)n, f) == (size_t)n)
-        text[n] = '\0';
-    else {
-        free(text);
-        text = NULL;
-    }
-    fclose(f);
-    return text;
 }
 
 static void html_escaped(FILE *f, const char *s)
@@ -135,12 +89,6 @@ static void svg(FILE *f, const char *dir, const char *name, const char *caption)
     html_escaped(f, caption);
     fputs("</figcaption></figure>\n", f);
     free(t);
-}
-
-static double num(const cJSON *o, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
-    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
 static void row(FILE *f, const char *what, double v, double scale, const char *unit)
@@ -237,15 +185,16 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
         fputs("<h2>Cast and section</h2>\n<table><tr><th>quantity</th><th>value</th><th>unit"
               "</th></tr>\n",
               f);
-        row(f, "deposited film h_i", num(c, "h_i"), 1e6, "um");
-        row(f, "membrane h_f (apex)", num(c, "h_f"), 1e6, "um");
-        row(f, "membrane h_f by Eq. 2", num(c, "h_f_eq2"), 1e6, "um");
-        row(f, "capillary number", num(c, "ca"), 1, "");
-        row(f, "bubble speed", num(c, "speed"), 1e3, "mm/s");
-        row(f, "bending stiffness", num(c, "bending_stiffness"), 1, "N m^2");
-        row(f, "the film's edge, psi*", num(c, "contact_psi"), 180 / 3.141592653589793, "deg");
-        row(f, "solid area", num(c, "solid_area"), 1e6, "mm^2");
-        row(f, "void area", num(c, "void_area"), 1e6, "mm^2");
+        row(f, "deposited film h_i", cli_json_number(c, "h_i"), 1e6, "um");
+        row(f, "membrane h_f (apex)", cli_json_number(c, "h_f"), 1e6, "um");
+        row(f, "membrane h_f by Eq. 2", cli_json_number(c, "h_f_eq2"), 1e6, "um");
+        row(f, "capillary number", cli_json_number(c, "ca"), 1, "");
+        row(f, "bubble speed", cli_json_number(c, "speed"), 1e3, "mm/s");
+        row(f, "bending stiffness", cli_json_number(c, "bending_stiffness"), 1, "N m^2");
+        row(f, "the film's edge, psi*", cli_json_number(c, "contact_psi"), 180 / 3.141592653589793,
+            "deg");
+        row(f, "solid area", cli_json_number(c, "solid_area"), 1e6, "mm^2");
+        row(f, "void area", cli_json_number(c, "void_area"), 1e6, "mm^2");
         fputs("</table>\n", f);
         svg(f, st[0].dir, "section.svg", "The cured cross-section.");
     }
@@ -382,14 +331,14 @@ int bc_cmd_run(int argc, char **argv)
     }
     int failed = 0;
     st[0].ran = 1;
-    st[0].status = run_quiet(bc_cmd_cast, 4 - skip, a_cast);
+    st[0].status = bc_cli_call(4 - skip, a_cast, NULL, NULL);
     st[1].ran = 1;
-    st[1].status = run_quiet(bc_cmd_bend, 4 - skip, a_bend);
+    st[1].status = bc_cli_call(4 - skip, a_bend, NULL, NULL);
     st[2].ran = 1;
-    st[2].status = run_quiet(bc_cmd_rod, 8 - skip, a_rod);
+    st[2].status = bc_cli_call(8 - skip, a_rod, NULL, NULL);
     if (d.has_goal) {
         st[3].ran = 1;
-        st[3].status = run_quiet(bc_cmd_design, 4, a_design);
+        st[3].status = bc_cli_call(4, a_design, NULL, NULL);
     }
     static const char *const files[4] = {"cast.json", "bend.json", "rod.json", "program.json"};
     for (int k = 0; k < 4; k++) {

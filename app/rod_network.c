@@ -72,8 +72,9 @@ static cJSON *result_json(const rod_network_run *nr, const bc_design *d)
     return j;
 }
 
-static void write_csv(FILE *f, const rod_network_run *nr)
+static void write_csv(FILE *f, const void *ctx)
 {
+    const rod_network_run *nr = ctx;
     fprintf(f, "%spressure_Pa,kappa_n_1_per_m,branch,tip_x_m,tip_y_m,tip_z_m\n",
             nr->time ? "time_s," : "");
     for (int v = 0; v < nr->done; v++)
@@ -446,15 +447,9 @@ int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSO
                       const rod_network_run *nr, const bc_design *d, double radius)
 {
     cJSON *result = result_json(nr, d);
-    char tmp[4096];
-    FILE *f = NULL;
     int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
-    if (s == CLI_OK && !(f = cli_file_open(dir, "network.csv", tmp, sizeof tmp)))
-        s = CLI_FAILED;
-    if (f) {
-        write_csv(f, nr);
-        s = cli_file_commit(f, dir, "network.csv", tmp);
-    }
+    if (s == CLI_OK)
+        s = cli_write_text(dir, "network.csv", write_csv, nr);
     if (s == CLI_OK)
         s = cli_write_json(dir, "network.json", result);
     if (s == CLI_OK)

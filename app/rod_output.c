@@ -289,8 +289,9 @@ cJSON *rod_report_json(const rod_report *r)
 
 /* ---- CSV and table ----------------------------------------------------------------------- */
 
-static void write_csv(FILE *f, const rod_report *r)
+static void write_csv(FILE *f, const void *ctx)
 {
+    const rod_report *r = ctx;
     for (int c = 0; c < NCOLUMNS; c++)
         if (has(r, &k_columns[c], IN_CSV))
             fprintf(f, "%s,", k_columns[c].csv);
@@ -687,8 +688,9 @@ static cJSON *motion_json(const rod_motion *mo, const rod_report *r)
     return j;
 }
 
-static void motion_csv(FILE *f, const rod_motion *mo)
+static void motion_csv(FILE *f, const void *ctx)
 {
+    const rod_motion *mo = ctx;
     fprintf(f,
             "time_s,pressure_Pa,kappa_n_1_per_m,tip_x_m,tip_y_m,tip_z_m,kinetic_J,potential_J\n");
     for (int k = 0; k < mo->frames; k++)
@@ -789,15 +791,9 @@ int rod_motion_write(const char *dir, int argc, char **argv, cJSON *input, cJSON
                      const rod_motion *mo, const rod_report *r)
 {
     cJSON *result = motion_json(mo, r);
-    char tmp[4096];
-    FILE *f = NULL;
     int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
-    if (s == CLI_OK && !(f = cli_file_open(dir, "motion.csv", tmp, sizeof tmp)))
-        s = CLI_FAILED;
-    if (f) {
-        motion_csv(f, mo);
-        s = cli_file_commit(f, dir, "motion.csv", tmp);
-    }
+    if (s == CLI_OK)
+        s = cli_write_text(dir, "motion.csv", motion_csv, mo);
     if (s == CLI_OK)
         s = cli_write_json(dir, "motion.json", result);
     if (s == CLI_OK)
@@ -813,15 +809,9 @@ int rod_report_write(const char *dir, int argc, char **argv, cJSON *input, cJSON
                      const rod_report *r)
 {
     cJSON *result = rod_report_json(r);
-    char tmp[4096];
-    FILE *f = NULL;
     int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
-    if (s == CLI_OK && !(f = cli_file_open(dir, "rod.csv", tmp, sizeof tmp)))
-        s = CLI_FAILED;
-    if (f) {
-        write_csv(f, r);
-        s = cli_file_commit(f, dir, "rod.csv", tmp);
-    }
+    if (s == CLI_OK)
+        s = cli_write_text(dir, "rod.csv", write_csv, r);
     if (s == CLI_OK)
         s = cli_write_json(dir, "rod.json", result);
     if (s == CLI_OK)

@@ -405,8 +405,10 @@ static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
     int m = run->shapes_wanted;
     if (p->fold)
         return;
-    if (run->observed < run->observe_total)
-        cli_progress("rod sweep", ++run->observed, run->observe_total);
+    /* an equilibrium a value (up and back down: 2n - 1) */
+    int total = run->n > 1 ? (run->mode == ROD_MODE_HYSTERESIS ? 2 * run->n - 1 : run->n) : 0;
+    if (run->observed < total)
+        cli_progress("rod sweep", ++run->observed, total);
     if (!run->shape_xyz)
         return;
     for (int k = 0; k < m; k++) {
@@ -437,10 +439,8 @@ static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_ru
         if ((status = shape_storage(s, run, m)))
             return status;
     }
-    /* the shapes, and the progress: an equilibrium a value (up and back down: 2n - 1) */
+    /* the shapes, and the progress */
     run->observed = 0;
-    run->observe_total =
-        run->n > 1 ? (run->mode == ROD_MODE_HYSTERESIS ? 2 * run->n - 1 : run->n) : 0;
     bc_rod_set_observer(rod, capture_shape, run);
     run->point = calloc((size_t)run->capacity, sizeof *run->point);
     run->point_pressure = calloc((size_t)run->capacity, sizeof(double));

@@ -118,7 +118,7 @@ typedef struct rod_run {
     int shapes_filled;  ///< of them, captured while the curve was computed
     int surface_chosen; ///< 1: the surface is surface_frame's shape, else the last one's
     int surface_frame;
-    int observed, observe_total; ///< equilibria met so far, and expected (the progress)
+    int observed; ///< equilibria met so far (the progress)
     bc_rod_info info;
     char message[1024]; ///< why a run failed
 } rod_run;

@@ -58,17 +58,7 @@ static void test_straight_continuation(void)
 static void test_fish_tail(void)
 {
     bc_rod_branch b[3];
-    b[0].def = base(0.5, 40);
-    b[0].parent = -1;
-    identity(b[0].offset);
-    for (int k = 1; k <= 2; k++) {
-        b[k].def = base(0.3, 24);
-        b[k].parent = 0;
-        /* turned by +-30 degrees about d1 (the bend's normal: in the plane of the tail) */
-        double a = (k == 1 ? 1 : -1) * PI / 6, *Q = b[k].offset;
-        identity(Q);
-        Q[4] = cos(a), Q[5] = -sin(a), Q[7] = sin(a), Q[8] = cos(a);
-    }
+    fish_tail_branches(b, 40, 24);
     /* the stem horizontal along x, gravity -y; the branches fan out in the x-z plane */
     bc_rod_network *net = NULL;
     CHECK_OK(bc_rod_network_create(b, 3, &net));

@@ -103,16 +103,7 @@ static void test_straight_continuation(void)
 static bc_rod_network *fish_tail(int m)
 {
     bc_rod_branch b[3];
-    b[0].def = base(0.5, 5 * m);
-    b[0].parent = -1;
-    identity(b[0].offset);
-    for (int k = 1; k <= 2; k++) {
-        b[k].def = base(0.3, 3 * m);
-        b[k].parent = 0;
-        double a = (k == 1 ? 1 : -1) * PI / 6, *Q = b[k].offset;
-        identity(Q);
-        Q[4] = cos(a), Q[5] = -sin(a), Q[7] = sin(a), Q[8] = cos(a);
-    }
+    fish_tail_branches(b, 5 * m, 3 * m);
     bc_rod_network *net = NULL;
     CHECK_OK(bc_rod_network_create(b, 3, &net));
     return net;

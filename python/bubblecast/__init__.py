@@ -156,11 +156,12 @@ def _array(x, name):
     return a
 
 
-def _elementwise(fn, x, name, *lead):
+def _elementwise(fn, x, name, *lead, tail=()):
+    """fn(*lead, n, in, out, *tail) over x: an array back, or a float for a number."""
     a = _array(x, name)
     flat = np.ascontiguousarray(np.atleast_1d(a))
     out = np.empty_like(flat)
-    _check(fn(*lead, flat.size, flat.ctypes.data_as(_dp), out.ctypes.data_as(_dp)))
+    _check(fn(*lead, flat.size, flat.ctypes.data_as(_dp), out.ctypes.data_as(_dp), *tail))
     return out if a.ndim else float(out[0])
 
 
@@ -197,14 +198,10 @@ def wait_for_membrane(h_f, design=None):
 def scaling_curvature(pressure, h_f, design=None):
     """Eq. 3: kappa [1/m] at pressure [Pa] of a membrane h_f [m], the design's radius and
     shear modulus. Returns (kappa, flags)."""
-    a = _array(pressure, "pressure")
-    flat = np.ascontiguousarray(np.atleast_1d(a))
-    out = np.empty_like(flat)
     bits = _u(0)
-    _check(_lib.bc_api_scaling_curvature(_design_text(design), float(h_f), flat.size,
-                                         flat.ctypes.data_as(_dp), out.ctypes.data_as(_dp),
-                                         ctypes.byref(bits)))
-    return (out if a.ndim else float(out[0])), _flags(bits.value)
+    kappa = _elementwise(_lib.bc_api_scaling_curvature, pressure, "pressure",
+                         _design_text(design), float(h_f), tail=(ctypes.byref(bits),))
+    return kappa, _flags(bits.value)
 
 
 def cast(design=None):

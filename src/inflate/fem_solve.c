@@ -83,7 +83,6 @@
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 /* Line search: at most this many halvings, Armijo constant. */
 #define LINE_SEARCH_CUTS 8
@@ -670,13 +669,6 @@ static int trace(bc_fem *f, double p_end, int points, bc_fem_point *pts, int *co
     return BC_OK;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void begin(bc_fem *f)
 {
     f->it_total = 0;
@@ -694,7 +686,7 @@ static void finish(bc_fem *f, int status, double t0, double plim, int stop, bc_f
     st->steps = f->steps;
     st->rejected = f->rejected;
     st->residual = f->last_residual;
-    st->time_s = now() - t0;
+    st->time_s = bc_wall_time() - t0;
     st->limit_pressure = plim;
     st->limit_points = f->limits;
     st->stop = stop;
@@ -714,7 +706,7 @@ static void empty_stats(bc_fem_stats *st, int status)
 
 int bc_fem_solve(bc_fem *f, double pressure, bc_fem_point *point, bc_fem_stats *stats)
 {
-    double t0 = now();
+    double t0 = bc_wall_time();
     if (!f) {
         empty_stats(stats, BC_ERR_INVALID);
         return bc_error(BC_ERR_INVALID, "fem solve: missing fem object");
@@ -737,7 +729,7 @@ int bc_fem_solve(bc_fem *f, double pressure, bc_fem_point *point, bc_fem_stats *
 int bc_fem_sweep(bc_fem *f, double p_max, int points, bc_fem_point *out, int *count,
                  bc_fem_stats *stats)
 {
-    double t0 = now();
+    double t0 = bc_wall_time();
     if (count)
         *count = 0;
     if (!f || !out || !count) {
@@ -833,7 +825,7 @@ static int follow_volume(bc_fem *f, double vt)
 int bc_fem_solve_volume(bc_fem *f, double volume_per_length, bc_fem_point *point,
                         bc_fem_stats *stats)
 {
-    double t0 = now();
+    double t0 = bc_wall_time();
     if (!f) {
         empty_stats(stats, BC_ERR_INVALID);
         return bc_error(BC_ERR_INVALID, "fem solve volume: missing fem object");
@@ -997,7 +989,7 @@ static int trace_branch(bc_fem *f, const ends *e, int max_points, bc_fem_point *
 int bc_fem_trace(bc_fem *f, double kappa_max, double stretch_limit, int max_points,
                  bc_fem_point *out, int *count, bc_fem_stats *stats)
 {
-    double t0 = now();
+    double t0 = bc_wall_time();
     if (count)
         *count = 0;
     if (!f || !out || !count) {

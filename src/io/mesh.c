@@ -194,14 +194,19 @@ static int check_out(const char *what, const char *path, const bc_tube_mesh *m, 
     return bc_check_range("unit_scale", sc, "", 0, true, 1e9, false);
 }
 
+static void put_u32(FILE *f, uint32_t u)
+{
+    unsigned char b[4] = {(unsigned char)u, (unsigned char)(u >> 8), (unsigned char)(u >> 16),
+                          (unsigned char)(u >> 24)};
+    fwrite(b, 1, 4, f);
+}
+
 static void put_f32(FILE *f, double v)
 {
     float x = (float)v;
     uint32_t u;
     memcpy(&u, &x, 4);
-    unsigned char b[4] = {(unsigned char)u, (unsigned char)(u >> 8), (unsigned char)(u >> 16),
-                          (unsigned char)(u >> 24)};
-    fwrite(b, 1, 4, f);
+    put_u32(f, u);
 }
 
 int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
@@ -216,10 +221,7 @@ int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
     memset(head, 0, sizeof head);
     snprintf(head, sizeof head, "bubblecast actuator surface, %s", sc == 1e3 ? "mm" : "scaled");
     fwrite(head, 1, 80, f);
-    uint32_t nt = (uint32_t)m->triangles;
-    unsigned char c[4] = {(unsigned char)nt, (unsigned char)(nt >> 8), (unsigned char)(nt >> 16),
-                          (unsigned char)(nt >> 24)};
-    fwrite(c, 1, 4, f);
+    put_u32(f, (uint32_t)m->triangles);
     for (int q = 0; q < m->triangles; q++) {
         const int *T = m->tri + 3 * q;
         const double *a = m->xyz + 3 * T[0], *b = m->xyz + 3 * T[1], *d = m->xyz + 3 * T[2];

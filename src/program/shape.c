@@ -22,7 +22,6 @@
 #include <stdio.h>
 #include <nlopt.h>
 #include <string.h>
-#include <time.h>
 
 #define GRID 9
 
@@ -366,20 +365,13 @@ int bc_program_shape_forward(const bc_cast_def *base, const bc_scaling_law *law,
     return s;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
                      const bc_program_shape_def *def, bc_program_shape_result *out)
 {
     if (!out)
         return bc_error(BC_ERR_INVALID, "shape: NULL result");
     memset(out, 0, sizeof *out);
-    double t0 = now();
+    double t0 = bc_wall_time();
     shape_ctx c;
     int s = setup(&c, base, law, def);
     if (s) {
@@ -451,7 +443,7 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
     out->max_error = c.maxerr;
     out->evaluations = c.evals;
     out->nlopt_status = (int)nr;
-    out->time_s = now() - t0;
+    out->time_s = bc_wall_time() - t0;
     ctx_free(&c);
     if (fs)
         return bc_error_context(fs, "shape: the result's rod: ");

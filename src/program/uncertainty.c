@@ -19,7 +19,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 bc_program_scatter bc_program_scatter_default(void)
 {
@@ -152,13 +151,6 @@ static bc_program_band band(double *v, int count)
     return b;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
                           const bc_program_finger *targets, const bc_program_fingers_result *d,
                           const bc_program_scatter *sc, int samples, unsigned long seed,
@@ -201,7 +193,7 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
         bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
         return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for %d samples", samples);
     }
-    double t0 = now();
+    double t0 = bc_wall_time();
     int nt = threads > 0 ? threads : omp_get_max_threads(), failed = 0, used = 1;
     /* In blocks, so that progress can be told between them; each sample's generator is
      * seeded by its index, so neither the blocks nor the threads change a result. */
@@ -281,6 +273,6 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
     if (h_f_samples)
         memcpy(h_f_samples, hf, sizeof(double) * ns);
     bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
-    out->time_s = now() - t0;
+    out->time_s = bc_wall_time() - t0;
     return BC_OK;
 }

@@ -19,7 +19,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 bc_rod_dynamics bc_rod_dynamics_default(void)
 {
@@ -250,13 +249,6 @@ double rod_dynamics_kinetic(const bc_rod *r)
     return K;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, bc_rod_stats *stats)
 {
     if (!r)
@@ -271,7 +263,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
                         t_end, r->dyn_t);
     bc_rod_stats st;
     memset(&st, 0, sizeof st);
-    double t0 = now();
+    double t0 = bc_wall_time();
     int s = BC_OK, param = r->def.param;
     double p_accepted = rod_param_get(r, param);
     while (r->dyn_t < t_end) {
@@ -341,7 +333,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             r->dyn_step = fmax(0.7 * r->dyn_step, r->dyn_dtmin);
     }
     st.residual = r->residual;
-    st.time_s = now() - t0;
+    st.time_s = bc_wall_time() - t0;
     st.status = s;
     if (stats)
         *stats = st;

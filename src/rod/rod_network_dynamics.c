@@ -30,7 +30,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 struct rod_net_dyn {
     bc_rod **rod;       /* the twins [n] */
@@ -560,13 +559,6 @@ fail:
     return bc_error_context(s, "rod network dynamics: ");
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void restore_start(bc_rod_network *net)
 {
     rod_net_dyn *nd = net->dyn;
@@ -595,7 +587,7 @@ int bc_rod_network_advance(bc_rod_network *net, double t_end, bc_rod_program pro
                         t_end, nd->t);
     bc_rod_stats st;
     memset(&st, 0, sizeof st);
-    double t0 = now(), p_accepted = nd->rod[0]->kappa_n;
+    double t0 = bc_wall_time(), p_accepted = nd->rod[0]->kappa_n;
     int s = BC_OK, n = net->n;
     while (nd->t < t_end) {
         double left = t_end - nd->t;
@@ -669,7 +661,7 @@ int bc_rod_network_advance(bc_rod_network *net, double t_end, bc_rod_program pro
             nd->step = fmax(0.7 * nd->step, nd->dtmin);
     }
     st.residual = nd->rod[0]->residual;
-    st.time_s = now() - t0;
+    st.time_s = bc_wall_time() - t0;
     st.status = s;
     if (stats)
         *stats = st;

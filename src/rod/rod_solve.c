@@ -44,14 +44,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---------------------------------------------------------------- linear algebra */
 
@@ -1367,12 +1359,12 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st, int settle)
 static void stats_begin(bc_rod_stats *st)
 {
     memset(st, 0, sizeof *st);
-    st->time_s = now();
+    st->time_s = bc_wall_time();
 }
 
 static int stats_end(bc_rod_stats *st, int s, const bc_rod *r)
 {
-    st->time_s = now() - st->time_s;
+    st->time_s = bc_wall_time() - st->time_s;
     st->status = s;
     st->residual = r ? r->residual : NAN;
     return s;

@@ -12,10 +12,28 @@ Two layers, both over the shared libraries built by CMake (no compiled extension
   the ``bubblecast`` executable and return its JSON as a dict whose numeric lists are
   NumPy arrays: a Python call gives bit for bit what the command line gives.
 
-A design is a path to a design file, a dict with a design file's keys (units as strings:
-``{"cast": {"wait": "5min"}}``), a JSON text, or None for the bundled default design.
-Failures raise ``bubblecast.Error`` with the library's message (the field, its value, its
-unit and the allowed range) and the command's exit code.
+A design is a path (str, bytes or os.PathLike) to a design file, a dict with a design
+file's keys (units as strings: ``{"cast": {"wait": "5min"}}``; NumPy numbers and arrays
+are taken as numbers and lists), a JSON text (str or bytes opening with "{"), or None for
+the bundled default design.
+
+Arguments are checked before anything runs, and a refusal names the argument:
+TypeError for the wrong kind of value, ValueError for a value no call can take.
+
+* A real number is an int, a float or a NumPy integer or float; not bool, not None, not
+  a string ("1.6mm" is for the commands: the model functions take SI numbers), not
+  complex. NaN, inf and values out of range go through to the library, which refuses
+  them naming the field (``radius = nan m: must be finite and > 0``).
+* An array argument is a real number (a float back) or a one-dimensional list, tuple or
+  NumPy array of them (an array back); NumPy arrays of bool, str or object are refused,
+  as are lists holding None or True. An empty array gives an empty array back, the other
+  arguments and the design still checked.
+* A string (a design's text or file name, a command's word) must not hold a NUL, which C
+  would cut it at, nor a lone surrogate; a dict design holds only JSON values, finite
+  numbers, string keys, e.g. ``design['cast']['radius'] = nan: not a finite number``.
+
+Failures of a valid call raise ``bubblecast.Error`` with the library's message (the field,
+its value, its unit and the allowed range) and the command's exit code.
 
 The libraries are looked for in $BUBBLECAST_LIB_DIR, then in build/release of the source
 tree this package sits in.
@@ -23,6 +41,8 @@ tree this package sits in.
 
 import ctypes
 import json
+import math
+import numbers
 import os
 import tempfile
 import threading
@@ -125,39 +145,220 @@ def _check(status):
     return status
 
 
-def _design_text(design):
-    """The JSON text of a design argument (bytes), or None for the default."""
+# Arguments are checked here, before anything crosses into C: ctypes would otherwise turn
+# None into NaN, True into 1, cut a string at a NUL and let NumPy read strings as numbers.
+# Every refusal is a TypeError (the wrong kind of value) or a ValueError (the right kind, a
+# value no design can hold), its message opening with the argument's name.
+
+def _kind(x):
+    return type(x).__name__
+
+
+def _short(x):
+    r = repr(x)
+    return r if len(r) <= 40 else r[:37] + "..."
+
+
+def _got(x):
+    """'NoneType', "str ('1.6mm')", 'bool (True)': what a refused value was."""
+    if x is None:
+        return "NoneType"
+    if isinstance(x, (str, bytes, bool, np.bool_)):
+        return "%s (%s)" % (_kind(x), _short(x))
+    return _kind(x)
+
+
+def _real(x, name):
+    """A real number as a float: ints, floats and NumPy's real scalars, not bool nor str."""
+    if isinstance(x, (bool, np.bool_)):
+        raise TypeError("%s: expected a real number, got %s" % (name, _got(x)))
+    if isinstance(x, np.ndarray) and x.ndim == 0 and x.dtype.kind in "iuf":
+        return float(x)
+    if isinstance(x, (numbers.Real, np.integer, np.floating)):
+        try:
+            return float(x)
+        except OverflowError:
+            raise ValueError("%s: an integer of %d digits, beyond a double's range"
+                             % (name, len(str(abs(int(x)))))) from None
+    raise TypeError("%s: expected a real number, got %s" % (name, _got(x)))
+
+
+_KINDS = {"b": "bool", "O": "object", "U": "str", "S": "bytes", "c": "complex",
+          "M": "datetime64", "m": "timedelta64", "V": "void"}
+
+
+def _array(x, name):
+    """A real number or a one-dimensional array of them as float64 (0-d for a number)."""
+    if isinstance(x, (list, tuple)):
+        vals = list(x)
+        for i, v in enumerate(vals):
+            if type(v) is float:
+                continue
+            if isinstance(v, (list, tuple)) or (isinstance(v, np.ndarray) and v.ndim > 0):
+                raise ValueError("%s: a number or a one-dimensional array, not nested "
+                                 "sequences (%s[%d] is a %s)" % (name, name, i, _kind(v)))
+            vals[i] = _real(v, "%s[%d]" % (name, i))
+        a = np.array(vals, dtype=np.float64)
+    elif isinstance(x, np.ndarray):
+        a = x
+    elif isinstance(x, (bool, np.bool_, str, bytes, dict, set, frozenset)) or x is None:
+        raise TypeError("%s: expected a real number or array, got %s" % (name, _got(x)))
+    elif isinstance(x, (numbers.Number, np.number)):
+        a = np.array(_real(x, name))
+    else:  # another array-like (a range, an array.array, a pandas Series...)
+        a = np.asarray(x)
+        if a.dtype.kind == "O" and a.ndim == 0:
+            raise TypeError("%s: expected a real number or array, got %s" % (name, _got(x)))
+    if a.ndim > 1:
+        raise ValueError("%s: a number or a one-dimensional array, not shape %s"
+                         % (name, a.shape))
+    if a.dtype.kind not in "iuf":
+        what = _KINDS.get(a.dtype.kind, str(a.dtype))
+        msg = "%s: expected a real array, got an array of %s" % (name, what)
+        if a.dtype.kind == "O":
+            for i, v in enumerate(a.flat):
+                try:
+                    _real(v, name)
+                except (TypeError, ValueError):
+                    msg += " (%s[%d] is %s)" % (name, i, _got(v))
+                    break
+        raise TypeError(msg)
+    if a.size > _INT_MAX:
+        raise ValueError("%s: %d elements, at most %d in one call" % (name, a.size, _INT_MAX))
+    return a.astype(np.float64, copy=False)
+
+
+def _text_check(s, name):
+    """A str that C can take whole: no NUL (C would cut it there), valid Unicode."""
+    i = s.find("\0")
+    if i >= 0:
+        raise ValueError("%s: contains a NUL character at index %d" % (name, i))
+    try:
+        s.encode("utf-8")
+    except UnicodeEncodeError as e:
+        raise ValueError("%s: not valid Unicode (a lone surrogate %r at index %d)"
+                         % (name, s[e.start], e.start)) from None
+    return s
+
+
+def _bytes_check(b, name):
+    i = b.find(b"\0")
+    if i >= 0:
+        raise ValueError("%s: contains a NUL character at index %d" % (name, i))
+    return b
+
+
+def _path_bytes(p, name):
+    """A path (str, bytes, os.PathLike) as the bytes the system calls take."""
+    if not isinstance(p, (str, bytes, os.PathLike)):
+        raise TypeError("%s: expected a path (str or os.PathLike), got %s" % (name, _got(p)))
+    p = os.fspath(p)
+    if isinstance(p, bytes):
+        return _bytes_check(p, name)
+    i = p.find("\0")
+    if i >= 0:
+        raise ValueError("%s: contains a NUL character at index %d" % (name, i))
+    try:
+        return os.fsencode(p)  # undecodable names come back as they were (surrogateescape)
+    except UnicodeEncodeError as e:
+        raise ValueError("%s: not a valid file name (a lone surrogate %r at index %d)"
+                         % (name, p[e.start], e.start)) from None
+
+
+def _path(p, name):
+    return os.fsdecode(_path_bytes(p, name))
+
+
+def _json_value(x, path, seen):
+    """x as plain JSON values (NumPy's scalars and arrays as numbers and lists), refusing
+    what a design file cannot hold, with the path of the offending value."""
+    if x is None or isinstance(x, bool):
+        return x
+    if isinstance(x, np.bool_):
+        return bool(x)
+    if isinstance(x, str):
+        return _text_check(x, path)
+    if isinstance(x, (int, np.integer)):
+        x = int(x)
+        try:
+            float(x)
+        except OverflowError:
+            raise ValueError("%s: an integer of %d digits, beyond a double's range"
+                             % (path, len(str(abs(x))))) from None
+        return x
+    if isinstance(x, (float, np.floating)):
+        x = float(x)
+        if not math.isfinite(x):
+            raise ValueError("%s = %r: not a finite number" % (path, x))
+        return x
+    if isinstance(x, (dict, list, tuple, np.ndarray)):
+        if id(x) in seen:
+            raise ValueError("%s: holds itself (a circular reference)" % path)
+        seen.add(id(x))
+        try:
+            if isinstance(x, dict):
+                out = {}
+                for k, v in x.items():
+                    if not isinstance(k, str):
+                        raise TypeError("%s: key %s is not a string (%s)"
+                                        % (path, _short(k), _kind(k)))
+                    _text_check(k, "%s: key %s" % (path, _short(k)))
+                    out[k] = _json_value(v, "%s[%r]" % (path, k), seen)
+                return out
+            if isinstance(x, np.ndarray):
+                if x.dtype.kind not in "iufbUO":
+                    raise TypeError("%s: an array of %s, not JSON"
+                                    % (path, _KINDS.get(x.dtype.kind, str(x.dtype))))
+                x = x.tolist()
+                if not isinstance(x, list):
+                    return _json_value(x, path, seen)
+            return [_json_value(v, "%s[%d]" % (path, i), seen) for i, v in enumerate(x)]
+        finally:
+            seen.discard(id(x))
+    raise TypeError("%s: expected a JSON value (dict, list, str, number, bool or None), "
+                    "got %s" % (path, _got(x)))
+
+
+def _design(design):
+    """A design argument as ("json", text) or ("path", file name), both bytes, or None
+    for the default design."""
     if design is None:
         return None
     if isinstance(design, dict):
-        return json.dumps(design).encode()
-    if isinstance(design, (str, os.PathLike)):
-        s = os.fspath(design)
-        if s.lstrip().startswith("{"):
-            return s.encode()
-        if not os.path.isfile(s):
-            raise FileNotFoundError("design: no file %s" % s)
-        return ("@" + s).encode()  # read by the library, its messages naming the file
-    raise TypeError("design: a path, a dict, a JSON text or None, not %r" % type(design))
+        clean = _json_value(design, "design", set())
+        try:
+            return "json", json.dumps(clean, allow_nan=False, ensure_ascii=False).encode()
+        except ValueError as e:  # _json_value refused non-finite numbers already
+            raise ValueError("design: %s" % e) from None
+    if isinstance(design, str) and design.lstrip().startswith("{"):
+        return "json", _text_check(design, "design").encode()
+    if isinstance(design, bytes) and design.lstrip().startswith(b"{"):
+        return "json", _bytes_check(design, "design")
+    if isinstance(design, (str, bytes, os.PathLike)):
+        return "path", _path_bytes(design, "design")
+    raise TypeError("design: expected a path, a dict, a JSON text or None, got %s"
+                    % _got(design))
+
+
+def _design_text(design):
+    """The design as the flat interface takes it: JSON text, "@path", or None."""
+    d = _design(design)
+    if d is None:
+        return None
+    kind, value = d
+    if kind == "json":
+        return value
+    if not os.path.isfile(value):
+        raise FileNotFoundError("design: no file %s" % os.fsdecode(value))
+    return b"@" + value  # read by the library, its messages naming the file
 
 
 _INT_MAX = 2 ** 31 - 1
 
 
-def _array(x, name):
-    if np.iscomplexobj(x):
-        raise TypeError("%s: real numbers, not complex" % name)
-    a = np.asarray(x, dtype=np.float64)
-    if a.size > _INT_MAX:
-        raise ValueError("%s: %d elements, at most %d in one call" % (name, a.size, _INT_MAX))
-    if a.ndim > 1:
-        raise ValueError("%s: a number or a one-dimensional array, not shape %s"
-                         % (name, a.shape))
-    return a
-
-
 def _elementwise(fn, x, name, *lead, tail=()):
-    """fn(*lead, n, in, out, *tail) over x: an array back, or a float for a number."""
+    """fn(*lead, n, in, out, *tail) over x: an array back, or a float for a number. An
+    empty array gives an empty array (the other arguments are still checked)."""
     a = _array(x, name)
     flat = np.ascontiguousarray(np.atleast_1d(a))
     out = np.empty_like(flat)
@@ -177,7 +378,8 @@ def resolve(design=None):
 
 def film_thickness(ca, radius, beta=2.65):
     """Eq. 1: the film h_i [m] a bubble at capillary number ca leaves in a tube of radius [m]."""
-    return _elementwise(_lib.bc_api_film_thickness, ca, "ca", float(radius), float(beta))
+    radius, beta = _real(radius, "radius"), _real(beta, "beta")
+    return _elementwise(_lib.bc_api_film_thickness, ca, "ca", radius, beta)
 
 
 def viscosity(t, design=None):
@@ -199,8 +401,9 @@ def scaling_curvature(pressure, h_f, design=None):
     """Eq. 3: kappa [1/m] at pressure [Pa] of a membrane h_f [m], the design's radius and
     shear modulus. Returns (kappa, flags)."""
     bits = _u(0)
+    h_f = _real(h_f, "h_f")
     kappa = _elementwise(_lib.bc_api_scaling_curvature, pressure, "pressure",
-                         _design_text(design), float(h_f), tail=(ctypes.byref(bits),))
+                         _design_text(design), h_f, tail=(ctypes.byref(bits),))
     return kappa, _flags(bits.value)
 
 
@@ -241,48 +444,105 @@ def _numeric(x):
     return x
 
 
+def _word(v, name):
+    """One word of a command line: a str, a path, or a real number (not bool nor None)."""
+    if isinstance(v, str):
+        return _text_check(v, name)
+    if isinstance(v, (bytes, os.PathLike)):
+        return _path(v, name)
+    if isinstance(v, (bool, np.bool_)) or v is None or not isinstance(
+            v, (numbers.Real, np.integer, np.floating)):
+        raise TypeError("%s: expected a string, a path or a real number, got %s"
+                        % (name, _got(v)))
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    return repr(_real(v, name))  # the shortest text that reads back as the same double
+
+
 def _option(key, value):
+    """--key value for a keyword option: True a bare flag, False and None nothing, a list
+    or a one-dimensional array its elements joined by commas."""
+    _text_check(key, "option %r" % key)
     flag = "--" + key.replace("_", "-")
-    if value is True:
+    name = "%s (%s)" % (key, flag)
+    if value is True or value is np.True_:
         return [flag]
-    if value is False or value is None:
+    if value is False or value is np.False_ or value is None:
         return []
-    if isinstance(value, (list, tuple, np.ndarray)):
-        value = ",".join(str(v) for v in value)
-    return [flag, str(value)]
+    if isinstance(value, np.ndarray):
+        if value.ndim != 1:
+            raise ValueError("%s: a list or a one-dimensional array, not shape %s"
+                             % (name, value.shape))
+        if value.dtype.kind not in "iufUO":
+            raise TypeError("%s: expected strings or real numbers, got an array of %s"
+                            % (name, _KINDS.get(value.dtype.kind, str(value.dtype))))
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        if not value:
+            raise ValueError("%s: an empty list" % name)
+        return [flag, ",".join(_word(v, "%s[%d] (%s)" % (key, i, flag))
+                               for i, v in enumerate(value))]
+    return [flag, _word(value, name)]
 
 
-# Commands that print no JSON (they write files, or text).
+# Commands that print no JSON (they write files, or text); the words that ask for help.
 _TEXT_COMMANDS = {"figures", "init", "run"}
+_HELP = {"--help", "-h"}
 
 
 def command(name, *args, design=None, json_output=None, **options):
-    """Run the tool's command `name` in-process, as `bubblecast name args... --options`:
-    keyword options become --key value (underscores as dashes; True a bare flag), a design
-    is written to a temporary file and passed last. Returns its JSON output as a dict with
-    NumPy arrays (json_output=True, --format json added; the default but for figures, init
-    and run) or its text. Raises Error with what the command printed on its standard error
-    when it exits non-zero."""
-    if json_output is None:
-        json_output = name not in _TEXT_COMMANDS
-    argv = [name] + [str(a) for a in args]
+    """Run the tool's command `name` in-process, as `bubblecast name args... --options`.
+
+    args are strings, paths or numbers. Keyword options become --key value (underscores as
+    dashes): True a bare flag, False and None leave the option out, a list or a
+    one-dimensional array its elements joined by commas, a number its shortest exact
+    text. A design (as everywhere in this module) is passed last, a dict or a JSON text
+    through a temporary file.
+
+    Returns the command's JSON output as a dict with NumPy arrays (json_output=True,
+    --format json added), or its text (json_output=False). The default is JSON but for
+    figures, init and run, for a format=... option other than "json", and for help:
+    help=True (or "--help" or "-h" among args) returns the command's help text. A command asked for JSON that prints something else raises Error (its .code 0:
+    the command succeeded), never a JSON decoding error.
+
+    Raises Error with what the command printed on its standard error when it exits
+    non-zero, TypeError or ValueError naming the argument before anything runs when an
+    argument is of the wrong kind (None or True where a number belongs, a NUL in a
+    string, NaN in a dict design)."""
+    if not isinstance(name, str):
+        raise TypeError("name: expected a command name (str), got %s" % _got(name))
+    if not _text_check(name, "name"):
+        raise ValueError("name: an empty command name")
+    if json_output is not None and not isinstance(json_output, bool):
+        raise TypeError("json_output: expected True, False or None, got %s"
+                        % _got(json_output))
+    argv = [name] + [_word(a, "args[%d]" % i) for i, a in enumerate(args)]
     for k, v in options.items():
         argv += _option(k, v)
-    if json_output:
+    fmt = options.get("format")
+    if json_output is None:
+        if fmt is not None:
+            json_output = fmt == "json"
+        else:
+            json_output = name not in _TEXT_COMMANDS and not any(w in _HELP for w in argv)
+    if json_output and fmt is None:
         argv += ["--format", "json"]
+    elif json_output and fmt != "json":
+        raise ValueError("json_output=True with format=%r: JSON is format=\"json\"" % fmt)
+    d = _design(design)
     tmp = None
     try:
-        if design is not None:
-            if isinstance(design, (str, os.PathLike)) and not \
-                    os.fspath(design).lstrip().startswith("{"):
-                argv.append(os.fspath(design))
+        if d is not None:
+            kind, value = d
+            if kind == "path":
+                argv.append(os.fsdecode(value))
             else:
                 fd, tmp = tempfile.mkstemp(suffix=".json", prefix="bubblecast-")
                 with os.fdopen(fd, "wb") as f:
-                    f.write(_design_text(design))
+                    f.write(value)
                 argv.append(tmp)
         # argv[argc] is NULL, as in a C main
-        arr = (_cp * (len(argv) + 1))(*[a.encode() for a in argv], None)
+        arr = (_cp * (len(argv) + 1))(*[os.fsencode(a) for a in argv], None)
         out, err = ctypes.c_void_p(), ctypes.c_void_p()
         with _lock:
             code = _cli.bc_cli_call(len(argv), arr, ctypes.byref(out), ctypes.byref(err))
@@ -299,7 +559,14 @@ def command(name, *args, design=None, json_output=None, **options):
         raise Error(etext.strip() or "bubblecast %s: exit code %d" % (name, code), code)
     if not json_output:
         return text
-    return _numeric(json.loads(text))
+    try:
+        data = json.loads(text)
+    except ValueError:
+        first = text.strip().splitlines()[0] if text.strip() else ""
+        raise Error("bubblecast %s: printed %s, not JSON; json_output=False returns its "
+                    "text" % (name, ("text (%s)" % _short(first)) if first else "nothing"),
+                    0) from None
+    return _numeric(data)
 
 
 def cast_report(design=None, **options):
@@ -317,6 +584,8 @@ def bend(design=None, **options):
 def rod(scenario="free", design=None, **options):
     """`bubblecast rod --scenario ...`: free bending, blocking force, hanging muscles,
     pulling, lifting (and motion with motion="1s")."""
+    if not isinstance(scenario, str):
+        raise TypeError("scenario: expected a scenario name (str), got %s" % _got(scenario))
     return command("rod", design=design, scenario=scenario, **options)
 
 
@@ -329,6 +598,7 @@ def program(design, **options):
 def run(design=None, out="out/run"):
     """`bubblecast run`: the whole chain into the directory out (run.json, report.html);
     returns run.json."""
+    out = _path(out, "out")
     command("run", design=design, out=out, json_output=False)
     with open(os.path.join(out, "run.json")) as f:
         return _numeric(json.load(f))

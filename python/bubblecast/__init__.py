@@ -528,7 +528,8 @@ def command(name, *args, design=None, json_output=None, **options):
     if json_output and fmt is None:
         argv += ["--format", "json"]
     elif json_output and fmt != "json":
-        raise ValueError("json_output=True with format=%r: JSON is format=\"json\"" % fmt)
+        raise ValueError("json_output: True with format=%r; JSON is format='json' (or no "
+                         "format)" % (fmt,))
     d = _design(design)
     tmp = None
     try:

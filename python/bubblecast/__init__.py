@@ -335,7 +335,10 @@ def _design(design):
     if isinstance(design, bytes) and design.lstrip().startswith(b"{"):
         return "json", _bytes_check(design, "design")
     if isinstance(design, (str, bytes, os.PathLike)):
-        return "path", _path_bytes(design, "design")
+        path = _path_bytes(design, "design")
+        if not path:
+            raise ValueError("design: an empty file name (None is the default design)")
+        return "path", path
     raise TypeError("design: expected a path, a dict, a JSON text or None, got %s"
                     % _got(design))
 
@@ -535,8 +538,8 @@ def command(name, *args, design=None, json_output=None, **options):
     try:
         if d is not None:
             kind, value = d
-            if kind == "path":
-                argv.append(os.fsdecode(value))
+            if kind == "path":  # "./" before a name the tool would read as an option
+                argv.append(("./" if value.startswith(b"-") else "") + os.fsdecode(value))
             else:
                 fd, tmp = tempfile.mkstemp(suffix=".json", prefix="bubblecast-")
                 with os.fdopen(fd, "wb") as f:

@@ -150,6 +150,7 @@ BAD_DESIGNS = {
                            "contains a NUL character at index 12"),
     "NUL in JSON bytes": (b'{"cast": {}}\0{"x": 1}', ValueError,
                           "contains a NUL character at index 12"),
+    "an empty file name": ("", ValueError, "an empty file name"),
     "NUL in a path": (REFERENCE + "\0.txt", ValueError,
                       "contains a NUL character at index %d" % len(REFERENCE)),
     "NUL in a pathlib path": (pathlib.Path(REFERENCE + "\0.txt"), ValueError,
@@ -332,6 +333,12 @@ def test_a_design_in_bytes_is_its_text_and_a_pathlike_is_always_a_path(tmp_path)
     assert bc.resolve(path) == bc.resolve(os.fsencode(str(path)))
     with pytest.raises(FileNotFoundError):
         bc.resolve(tmp_path / '{"material": "VPS-16"}')
+
+
+def test_a_design_file_named_like_an_option_is_a_file(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    pathlib.Path("-v.json").write_text('{"material": "VPS-16"}')
+    assert bc.cast_report("-v.json")["h_f"] == bc.cast({"material": "VPS-16"})["h_f"]
 
 
 def test_help_is_text():

@@ -93,10 +93,9 @@ int cli_cast_option(int argc, char **argv, int *i, bc_cast_def *def, bool *taken
 
 int cli_load_design(const char *path, bc_design *design)
 {
-    if (!path) {
-        *design = bc_design_default();
+    bc_design_init(design);
+    if (!path)
         return CLI_OK;
-    }
     /* "--radius 2.4 mm" leaves "mm" where a design file would stand. */
     static const char *const dims[] = {"length", "time", "speed", "flow_rate", "pressure"};
     for (size_t k = 0; k < sizeof dims / sizeof dims[0]; k++) {
@@ -111,8 +110,8 @@ int cli_load_design(const char *path, bc_design *design)
                              path, path);
     }
     int s = bc_design_load(path, design);
-    if (s == BC_ERR_IO)
-        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
+    if (s == BC_ERR_NOMEM)
+        return cli_error(CLI_FAILED, "%s: out of memory", path);
     if (s)
         return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
     return CLI_OK;

@@ -7,7 +7,9 @@
 #include "io/json_print.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -95,31 +97,174 @@ bool cli_option(int argc, char **argv, int *i, const char *name, const char **va
     return true;
 }
 
-int cli_make_dir(const char *dir)
+/* mkdir -p: 0, or errno with the part that failed in failed. */
+static int make_dirs(const char *dir, char *failed, size_t size)
 {
-    if (!dir || !dir[0])
-        return cli_error(CLI_BAD_INPUT, "--out: empty directory name");
     char path[4096];
     snprintf(path, sizeof path, "%s", dir);
+    snprintf(failed, size, "%s", dir);
     for (char *p = path + 1; *p; p++) {
         if (*p != '/')
             continue;
         *p = '\0';
-        if (mkdir(path, 0777) != 0 && errno != EEXIST)
-            return cli_error(CLI_FAILED, "cannot create directory %s: %s", path, strerror(errno));
+        if (mkdir(path, 0777) != 0 && errno != EEXIST) {
+            int e = errno;
+            snprintf(failed, size, "%s", path);
+            return e;
+        }
         *p = '/';
     }
     if (mkdir(path, 0777) != 0 && errno != EEXIST)
-        return cli_error(CLI_FAILED, "cannot create directory %s: %s", path, strerror(errno));
+        return errno;
+    return 0;
+}
+
+int cli_make_dir(const char *dir)
+{
+    if (!dir || !dir[0])
+        return cli_error(CLI_BAD_INPUT, "--out '': empty directory name");
+    char failed[4096];
+    int e = make_dirs(dir, failed, sizeof failed);
+    if (e)
+        return cli_error(CLI_FAILED, "cannot create directory %s: %s", failed, strerror(e));
+    return CLI_OK;
+}
+
+int cli_out_dir_ready(const char *dir)
+{
+    if (!dir || !dir[0])
+        return cli_error(CLI_BAD_INPUT, "--out '': empty directory name");
+    size_t len = strlen(dir);
+    if (len > CLI_OUT_DIR_MAX)
+        return cli_error(CLI_BAD_INPUT, "--out: a directory name of %zu characters, at most %d",
+                         len, CLI_OUT_DIR_MAX);
+    char failed[4096];
+    int e = make_dirs(dir, failed, sizeof failed);
+    if (e)
+        return cli_error(CLI_BAD_INPUT, "--out %s: cannot create directory %s: %s", dir, failed,
+                         strerror(e));
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        return cli_error(CLI_BAD_INPUT, "--out %s: not a directory", dir);
+    /* can a file be made there? (permissions, a read-only file system) */
+    char probe[4200];
+    snprintf(probe, sizeof probe, "%s/.bubblecast-probe-XXXXXX", dir);
+    cli_temp_track(probe);
+    int fd = mkstemp(probe);
+    if (fd < 0) {
+        e = errno;
+        cli_temp_untrack(probe);
+        return cli_error(CLI_BAD_INPUT, "--out %s: cannot write there: %s", dir, strerror(e));
+    }
+    close(fd);
+    unlink(probe);
+    cli_temp_untrack(probe);
+    /* run.json is the record of a complete run: an earlier one goes before anything is
+     * replaced, so that a run that fails or is killed does not look complete */
+    char record[4200];
+    snprintf(record, sizeof record, "%s/run.json", dir);
+    if (unlink(record) != 0 && errno != ENOENT)
+        return cli_error(CLI_BAD_INPUT, "--out %s: cannot replace its run.json: %s", dir,
+                         strerror(errno));
+    return CLI_OK;
+}
+
+int cli_check_repeats(int argc, char **argv)
+{
+    if (argc > CLI_MAX_ARGS)
+        return cli_error(CLI_BAD_INPUT, "%s: %d arguments, at most %d", argv[0], argc - 1,
+                         CLI_MAX_ARGS);
+    for (int i = 1; i < argc; i++) {
+        if (strncmp(argv[i], "--", 2) != 0 || !argv[i][2])
+            continue;
+        size_t n = strcspn(argv[i], "=");
+        for (int j = 1; j < i; j++)
+            if (strncmp(argv[j], "--", 2) == 0 && strcspn(argv[j], "=") == n &&
+                strncmp(argv[i], argv[j], n) == 0)
+                return cli_error(CLI_BAD_INPUT, "%s: option %.*s given twice (give it once)",
+                                 argv[0], (int)n, argv[i]);
+    }
+    return CLI_OK;
+}
+
+/* ---- temporaries, removed on SIGINT and SIGTERM ----
+ * Each file is written under a hidden temporary name and renamed once whole. The names in
+ * flight are kept here so that the signal handler can unlink them (unlink is
+ * async-signal-safe) before the signal takes its course; a slot is filled before it is
+ * marked used, and marked free before it is reused. */
+#define CLI_TEMP_SLOTS 16
+#define CLI_TEMP_PATH 4352
+static char g_temp[CLI_TEMP_SLOTS][CLI_TEMP_PATH];
+static volatile sig_atomic_t g_temp_used[CLI_TEMP_SLOTS];
+
+void cli_temp_track(const char *tmp)
+{
+    size_t n = strlen(tmp);
+    if (n >= CLI_TEMP_PATH)
+        return;
+    for (int k = 0; k < CLI_TEMP_SLOTS; k++)
+        if (!g_temp_used[k]) {
+            memcpy(g_temp[k], tmp, n + 1);
+            g_temp_used[k] = 1;
+            return;
+        }
+}
+
+void cli_temp_untrack(const char *tmp)
+{
+    for (int k = 0; k < CLI_TEMP_SLOTS; k++)
+        if (g_temp_used[k] && strcmp(g_temp[k], tmp) == 0) {
+            g_temp_used[k] = 0;
+            return;
+        }
+}
+
+static void on_signal(int sig)
+{
+    for (int k = 0; k < CLI_TEMP_SLOTS; k++)
+        if (g_temp_used[k])
+            unlink(g_temp[k]);
+    /* the default action, so that the exit status says which signal ended the run */
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+void cli_signals_install(void)
+{
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    signal(SIGHUP, on_signal);
+}
+
+int cli_temp_finish(const char *tmp, const char *path, int write_status)
+{
+    if (write_status != BC_OK) {
+        int nomem = write_status == BC_ERR_NOMEM;
+        remove(tmp);
+        cli_temp_untrack(tmp);
+        return nomem ? cli_error(CLI_FAILED, "%s: out of memory", path)
+                     : cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+    }
+    if (rename(tmp, path) != 0) {
+        int e = errno;
+        remove(tmp);
+        cli_temp_untrack(tmp);
+        return cli_error(CLI_FAILED, "cannot write %s: %s", path, strerror(e));
+    }
+    cli_temp_untrack(tmp);
     return CLI_OK;
 }
 
 FILE *cli_file_open(const char *dir, const char *name, char *tmp_path, size_t tmp_size)
 {
     snprintf(tmp_path, tmp_size, "%s/.%s.tmp", dir, name);
+    cli_temp_track(tmp_path);
     FILE *f = fopen(tmp_path, "w");
-    if (!f)
-        cli_error(CLI_FAILED, "cannot write %s: %s", tmp_path, strerror(errno));
+    if (!f) {
+        int e = errno;
+        cli_temp_untrack(tmp_path);
+        cli_error(CLI_FAILED, "cannot write %s/%s: %s", dir, name, strerror(e));
+    }
     return f;
 }
 
@@ -128,20 +273,32 @@ int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_
     char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, name);
     int bad = ferror(f);
+    errno = 0;
     if (fclose(f) != 0 || bad) {
+        int e = errno;
         remove(tmp_path);
+        cli_temp_untrack(tmp_path);
+        if (e)
+            return cli_error(CLI_FAILED, "writing %s failed: %s", path, strerror(e));
         return cli_error(CLI_FAILED, "writing %s failed", path);
     }
-    if (rename(tmp_path, path) != 0) {
-        remove(tmp_path);
-        return cli_error(CLI_FAILED, "cannot rename %s to %s: %s", tmp_path, path, strerror(errno));
-    }
-    return CLI_OK;
+    return cli_temp_finish(tmp_path, path, BC_OK);
 }
 
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary)
 {
+    return cli_write_run_record(dir, argc, argv, input, summary, NULL);
+}
+
+int cli_write_run_record(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary,
+                         const char *failed)
+{
     cJSON *root = cJSON_CreateObject();
+    if (!root) {
+        cJSON_Delete(input);
+        cJSON_Delete(summary);
+        return cli_error(CLI_FAILED, "out of memory");
+    }
     cJSON_AddStringToObject(root, "tool", "bubblecast");
     cJSON_AddStringToObject(root, "version", BC_VERSION_STRING);
     cJSON *cmd = cJSON_AddArrayToObject(root, "command_line");
@@ -152,6 +309,10 @@ int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJS
         cJSON_AddItemToObject(root, "input", input);
     if (summary)
         cJSON_AddItemToObject(root, "results", summary);
+    /* the last file written: true only when every other file of the run is whole */
+    cJSON_AddBoolToObject(root, "complete", failed == NULL);
+    if (failed)
+        cJSON_AddStringToObject(root, "failed", failed);
     int s = cli_write_json(dir, "run.json", root);
     cJSON_Delete(root);
     return s;
@@ -306,13 +467,8 @@ int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, 
         char tmp[4200], path[4200];
         snprintf(tmp, sizeof tmp, "%s/.frame_%04d.png", sub, k);
         snprintf(path, sizeof path, "%s/frame_%04d.png", sub, k);
-        if (bc_plot_save(p, tmp) != BC_OK) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        } else if (rename(tmp, path) != 0) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "cannot write %s", path);
-        }
+        cli_temp_track(tmp);
+        s = cli_temp_finish(tmp, path, bc_plot_save(p, tmp));
         bc_plot_destroy(p);
     }
     free(x);
@@ -358,14 +514,9 @@ int cli_write_surface(const char *dir, const double *xyz, int lines, const int *
         char tmp[4200], path[4200];
         snprintf(tmp, sizeof tmp, "%s/.%s", dir, names[k]);
         snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+        cli_temp_track(tmp);
         int w = k == 0 ? bc_io_write_stl(tmp, &all, 1e3) : bc_io_write_obj(tmp, &all, 1e3);
-        if (w != BC_OK) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        } else if (rename(tmp, path) != 0) {
-            remove(tmp);
-            s = cli_error(CLI_FAILED, "cannot write %s", path);
-        }
+        s = cli_temp_finish(tmp, path, w);
     }
     free(all.xyz);
     free(all.tri);
@@ -379,15 +530,8 @@ static int write_renamed(const char *dir, const char *name,
     char tmp[4200], path[4200];
     snprintf(tmp, sizeof tmp, "%s/.%s", dir, name);
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    if (writer(tmp, arg) != BC_OK) {
-        remove(tmp);
-        return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-    }
-    if (rename(tmp, path) != 0) {
-        remove(tmp);
-        return cli_error(CLI_FAILED, "cannot write %s", path);
-    }
-    return CLI_OK;
+    cli_temp_track(tmp);
+    return cli_temp_finish(tmp, path, writer(tmp, arg));
 }
 
 static int write_vtk(const char *path, const void *pl)
@@ -583,12 +727,10 @@ int cli_save_plot(const bc_plot *p, const char *dir, const char *name)
         char tmp[4096], path[4096];
         snprintf(tmp, sizeof tmp, "%s/.%s.%s", dir, name, ext[k]);
         snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
-        if (bc_plot_save(p, tmp) != BC_OK) {
-            remove(tmp);
-            return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        }
-        if (rename(tmp, path) != 0)
-            return cli_error(CLI_FAILED, "cannot write %s", path);
+        cli_temp_track(tmp);
+        int s = cli_temp_finish(tmp, path, bc_plot_save(p, tmp));
+        if (s)
+            return s;
     }
     return CLI_OK;
 }

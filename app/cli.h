@@ -42,9 +42,34 @@ FILE *cli_file_open(const char *dir, const char *name, char *tmp_path, size_t tm
 int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_path);
 int cli_make_dir(const char *dir);
 
+/* The longest --out accepted [characters]. */
+#define CLI_OUT_DIR_MAX 3800
+/* --out DIR before any computation: not empty, created (with parents), a directory where a
+ * file can be made; an earlier DIR/run.json removed (it is the record of a complete run).
+ * CLI_BAD_INPUT with a message naming DIR otherwise. */
+int cli_out_dir_ready(const char *dir);
+
+/* The temporaries in flight (DIR/.name.tmp), unlinked by the handler of SIGINT, SIGTERM and
+ * SIGHUP, which then lets the signal end the process as it would have. cli_temp_finish
+ * renames tmp to path when write_status is BC_OK, else removes it and prints the error
+ * (naming path, never tmp); either way tmp is untracked. */
+void cli_temp_track(const char *tmp);
+void cli_temp_untrack(const char *tmp);
+int cli_temp_finish(const char *tmp, const char *path, int write_status);
+void cli_signals_install(void);
+
+/* Each --option at most once (an error naming it otherwise), and at most CLI_MAX_ARGS
+ * arguments. */
+#define CLI_MAX_ARGS 1000
+int cli_check_repeats(int argc, char **argv);
+
 /* Write DIR/run.json: version, command line (argv of the subcommand, argv[0] its name), the
  * resolved input (taken, may be NULL) and the results summary (taken, may be NULL). */
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
+/* The same with "complete": false and "failed": what failed, when failed is not NULL (run.json
+ * always has "complete", true when the run wrote all its files). */
+int cli_write_run_record(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary,
+                         const char *failed);
 
 /* Progress of a long run on stderr: a bar redrawn in place when stderr is a terminal
  * (auto), else a line at every tenth of the way; json: one object per step, {"progress":

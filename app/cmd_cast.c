@@ -149,14 +149,10 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     for (int k = 0; k < 2; k++) {
         snprintf(tmp, sizeof tmp, "%s/.%s", dir, pictures[k]);
         snprintf(path, sizeof path, "%s/%s", dir, pictures[k]);
-        if (bc_plot_section(&o->cast, 480, tmp) != BC_OK) {
-            remove(tmp);
-            return cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
-        }
-        if (rename(tmp, path) != 0) {
-            remove(tmp);
-            return cli_error(CLI_FAILED, "cannot write %s", path);
-        }
+        cli_temp_track(tmp);
+        int w = cli_temp_finish(tmp, path, bc_plot_section(&o->cast, 480, tmp));
+        if (w)
+            return w;
     }
 
     char *input = bc_design_to_json(design);
@@ -167,27 +163,19 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     return cli_write_run_json(dir, argc, argv, in, summary);
 }
 
-int bc_cmd_cast(int argc, char **argv)
+/* The cast itself, into *design (on the heap: a bc_design is large). */
+static int run_cast(int argc, char **argv, const char *design_path, bc_design *design)
 {
-    const char *design_path = NULL, *out_dir = NULL;
+    const char *out_dir = NULL;
     cli_format format = CLI_TABLE;
-    if (cli_help_asked(argc, argv)) {
-        usage(stdout);
-        return CLI_OK;
-    }
-    /* The design file comes first so that options override it. */
-    int s = cli_find_design(argc, argv, "cast", NULL, &design_path);
-    if (s)
-        return s;
-    bc_design design;
-    s = cli_load_design(design_path, &design);
+    int s = cli_load_design(design_path, design);
     if (s)
         return s;
     for (int i = 1; i < argc; i++) {
         bool taken;
         if (argv[i] == design_path)
             continue;
-        if ((s = cli_cast_option(argc, argv, &i, &design.cast, &taken)))
+        if ((s = cli_cast_option(argc, argv, &i, &design->cast, &taken)))
             return s;
         if (taken)
             continue;
@@ -198,11 +186,15 @@ int bc_cmd_cast(int argc, char **argv)
                              "cast: unknown option '%s' (see bubblecast cast --help)", argv[i]);
         }
     }
-    static cast_output o;
-    if ((s = compute(&design.cast, &o)))
+    if (out_dir && (s = cli_out_dir_ready(out_dir)))
         return s;
-    cJSON *result = result_json(&design.cast, &o);
-    if (out_dir && (s = write_outputs(out_dir, argc, argv, &design, &o, result))) {
+    static cast_output o;
+    if ((s = compute(&design->cast, &o)))
+        return s;
+    cJSON *result = result_json(&design->cast, &o);
+    if (!result)
+        return cli_error(CLI_FAILED, "out of memory");
+    if (out_dir && (s = write_outputs(out_dir, argc, argv, design, &o, result))) {
         cJSON_Delete(result);
         return s;
     }
@@ -211,7 +203,26 @@ int bc_cmd_cast(int argc, char **argv)
     else if (format == CLI_CSV)
         write_profile_csv(stdout, &o.cast);
     else
-        print_table(&design.cast, &o);
+        print_table(&design->cast, &o);
     cJSON_Delete(result);
     return CLI_OK;
+}
+
+int bc_cmd_cast(int argc, char **argv)
+{
+    if (cli_help_asked(argc, argv)) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    /* The design file comes first so that options override it. */
+    const char *design_path = NULL;
+    int s = cli_find_design(argc, argv, "cast", NULL, &design_path);
+    if (s)
+        return s;
+    bc_design *design = malloc(sizeof *design);
+    if (!design)
+        return cli_error(CLI_FAILED, "out of memory");
+    s = run_cast(argc, argv, design_path, design);
+    free(design);
+    return s;
 }

@@ -182,13 +182,10 @@ static int write_plots(const char *dir, const char *name, const table *tb,
         char tmp[4096], path[4096];
         snprintf(tmp, sizeof tmp, "%s/.%s", dir, names[k]);
         snprintf(path, sizeof path, "%s/%s", dir, names[k]);
-        s = bc_plot_save(p, tmp);
-        if (s != BC_OK) {
-            remove(tmp);
-        } else if (rename(tmp, path) != 0) {
-            remove(tmp);
+        cli_temp_track(tmp);
+        if (cli_temp_finish(tmp, path, bc_plot_save(p, tmp)) != CLI_OK) {
             bc_plot_destroy(p);
-            return cli_error(CLI_FAILED, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
+            return CLI_FAILED;
         }
     }
     bc_plot_destroy(p);

@@ -1,19 +1,41 @@
 /* The table of the tool's commands, shared by main.c and cli_call.c. */
 #include "commands.h"
 
+#include "cli.h"
+
 #include <string.h>
 
+/* Every command checks first that no option is given twice (the same rule everywhere, and
+ * for the in-process calls too). */
+#define CHECKED(fn)                                                                                \
+    static int fn##_checked(int argc, char **argv)                                                 \
+    {                                                                                              \
+        int s = cli_help_asked(argc, argv) ? CLI_OK : cli_check_repeats(argc, argv);               \
+        return s ? s : fn(argc, argv);                                                             \
+    }
+CHECKED(bc_cmd_run)
+CHECKED(bc_cmd_cast)
+CHECKED(bc_cmd_bend)
+CHECKED(bc_cmd_rod)
+CHECKED(bc_cmd_design)
+CHECKED(bc_cmd_figures)
+CHECKED(bc_cmd_validate)
+CHECKED(bc_cmd_init)
+CHECKED(bc_cmd_materials)
+CHECKED(bc_cmd_fit_rheology)
+#undef CHECKED
+
 const bc_command bc_commands[] = {
-    {"run", bc_cmd_run, "the whole chain of a design file, with an HTML report"},
-    {"cast", bc_cmd_cast, "cast an actuator: from a recipe to its cross-section"},
-    {"bend", bc_cmd_bend, "inflate an actuator: curvature against pressure"},
-    {"rod", bc_cmd_rod, "the actuator as a rod: free bend, blocking force, hanging muscle"},
-    {"design", bc_cmd_design, "program an actuator: from target motions to a casting recipe"},
-    {"figures", bc_cmd_figures, "the modelling side of the paper's figures, with their data"},
-    {"validate", bc_cmd_validate, "check a design file and say what it holds"},
-    {"init", bc_cmd_init, "write a commented starting design"},
-    {"materials", bc_cmd_materials, "list the built-in elastomers"},
-    {"fit-rheology", bc_cmd_fit_rheology, "fit mu0, tau_c, n to a viscosity-time table"},
+    {"run", bc_cmd_run_checked, "the whole chain of a design file, with an HTML report"},
+    {"cast", bc_cmd_cast_checked, "cast an actuator: from a recipe to its cross-section"},
+    {"bend", bc_cmd_bend_checked, "inflate an actuator: curvature against pressure"},
+    {"rod", bc_cmd_rod_checked, "the actuator as a rod: free bend, blocking force, hanging muscle"},
+    {"design", bc_cmd_design_checked, "program an actuator: from target motions to a casting recipe"},
+    {"figures", bc_cmd_figures_checked, "the modelling side of the paper's figures, with their data"},
+    {"validate", bc_cmd_validate_checked, "check a design file and say what it holds"},
+    {"init", bc_cmd_init_checked, "write a commented starting design"},
+    {"materials", bc_cmd_materials_checked, "list the built-in elastomers"},
+    {"fit-rheology", bc_cmd_fit_rheology_checked, "fit mu0, tau_c, n to a viscosity-time table"},
 };
 
 const int bc_command_count = (int)(sizeof bc_commands / sizeof bc_commands[0]);

@@ -1,8 +1,10 @@
 /* bubblecast: the command-line tool. Dispatches to one subcommand per app/cmd_*.c. */
+#include "cli.h"
 #include "commands.h"
 
 #include "bubblecast/base.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -18,27 +20,48 @@ static void usage(FILE *out)
                  "With no command, 'bubblecast' alone prints this help.\n");
 }
 
+/* Data go to stdout: a full disk or a closed pipe is a failure, not a success. Every path
+ * out of main goes through here, so that nothing printed is lost silently. */
+static int finish(int code)
+{
+    errno = 0;
+    int flushed = fflush(stdout) == 0;
+    int e = errno;
+    if (flushed && ferror(stdout) && !e) {
+        /* an earlier write failed and its errno is gone: one more byte says why */
+        clearerr(stdout);
+        fputc('\n', stdout);
+        errno = 0;
+        fflush(stdout);
+        e = errno;
+        flushed = 0;
+    }
+    if (!flushed || ferror(stdout)) {
+        if (e)
+            fprintf(stderr, "bubblecast: error: writing to standard output failed: %s\n",
+                    strerror(e));
+        else
+            fprintf(stderr, "bubblecast: error: writing to standard output failed\n");
+        return code ? code : CLI_FAILED;
+    }
+    return code;
+}
+
 int main(int argc, char **argv)
 {
+    cli_signals_install();
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
         usage(stdout);
-        return 0;
+        return finish(0);
     }
     if (strcmp(argv[1], "--version") == 0) {
         printf("bubblecast %s\n", BC_VERSION_STRING);
-        return 0;
+        return finish(0);
     }
     const bc_command *c = bc_command_find(argv[1]);
-    if (c) {
-        int code = c->run(argc - 1, argv + 1);
-        /* Data go to stdout: a full disk or a closed pipe is a failure, not a success. */
-        if (fflush(stdout) != 0 || ferror(stdout)) {
-            fprintf(stderr, "bubblecast: error: writing the output failed\n");
-            return code ? code : 1;
-        }
-        return code;
-    }
+    if (c)
+        return finish(c->run(argc - 1, argv + 1));
     fprintf(stderr, "bubblecast: error: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return 2;

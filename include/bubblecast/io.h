@@ -135,7 +135,9 @@ typedef struct bc_design {
     } goal;
 } bc_design;
 
-bc_design bc_design_default(void);
+/* Fill *d with the default design (the default cast, no mold, network or goal). A bc_design
+ * is large (about 240 kB): keep it on the heap or in static storage, never on the stack. */
+void bc_design_init(bc_design *d);
 
 /* A segment's casting recipe: base (the design's cast, as the command line left it) with
  * the segment's keys in place. */

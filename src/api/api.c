@@ -27,7 +27,7 @@ static bc_design *design_of(const char *json, int *status)
         *status = bc_error(BC_ERR_NOMEM, "design: out of memory");
         return NULL;
     }
-    *d = bc_design_default();
+    bc_design_init(d);
     if (json && json[0] == '@')
         *status = bc_design_load(json + 1, d); /* a file: its messages name it */
     else

@@ -67,12 +67,10 @@ static const char *const k_top_keys[] = {"material", "cast",    "mold",        "
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
-bc_design bc_design_default(void)
+void bc_design_init(bc_design *d)
 {
-    bc_design d;
-    memset(&d, 0, sizeof d);
-    d.cast = bc_cast_def_default();
-    return d;
+    memset(d, 0, sizeof *d);
+    d->cast = bc_cast_def_default();
 }
 
 /* Levenshtein distance, for "did you mean" on unknown keys. */
@@ -1046,7 +1044,7 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     if (!text || !out)
         return bc_error(BC_ERR_INVALID, "design: missing text");
     const char *src = source ? source : "design";
-    *out = bc_design_default();
+    bc_design_init(out);
     char *buf = bc_strdup(text);
     if (!buf)
         return BC_ERR_NOMEM;

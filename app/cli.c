@@ -149,16 +149,13 @@ int cli_out_dir_ready(const char *dir)
     /* can a file be made there? (permissions, a read-only file system) */
     char probe[4200];
     snprintf(probe, sizeof probe, "%s/.bubblecast-probe-XXXXXX", dir);
-    cli_temp_track(probe);
     int fd = mkstemp(probe);
     if (fd < 0) {
         e = errno;
-        cli_temp_untrack(probe);
         return cli_error(CLI_BAD_INPUT, "--out %s: cannot write there: %s", dir, strerror(e));
     }
     close(fd);
     unlink(probe);
-    cli_temp_untrack(probe);
     /* run.json is the record of a complete run: an earlier one goes before anything is
      * replaced, so that a run that fails or is killed does not look complete */
     char record[4200];

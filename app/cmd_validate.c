@@ -1,15 +1,18 @@
 /* bubblecast validate: a design file checked by the tool's own reader, with what it holds
  * and the commands that run it; bubblecast init: a commented starting design. The design
  * files' schema, for other tools: schema/design.schema.json. */
+#define _XOPEN_SOURCE 700 /* realpath, for init through a symbolic link */
 #include "cli.h"
 #include "commands.h"
 
 #include "bubblecast/io.h"
 
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 static void validate_usage(FILE *out)
 {
@@ -211,6 +214,92 @@ static void init_usage(FILE *out)
                  "the reader before it is written.\n");
 }
 
+/* Where init writes: path itself if it is absent or (with --force) a regular file; the
+ * target of a symbolic link to a regular file (with --force, said on stderr); anything
+ * else (a device, a FIFO, a directory, a socket, a dangling link) is refused. */
+static int init_target(const char *path, int force, char *target, size_t size)
+{
+    struct stat st;
+    snprintf(target, size, "%s", path);
+    if (strlen(path) >= size - 16)
+        return cli_error(CLI_BAD_INPUT, "init: a file name of %zu characters, at most %zu",
+                         strlen(path), size - 17);
+    if (lstat(path, &st) != 0) {
+        if (errno == ENOENT)
+            return CLI_OK;
+        return cli_error(CLI_BAD_INPUT, "init: %s: %s", path, strerror(errno));
+    }
+    if (!force)
+        return cli_error(CLI_BAD_INPUT, "init: %s exists: give another name, or --force", path);
+    if (S_ISLNK(st.st_mode)) {
+        char *real = realpath(path, NULL);
+        struct stat tst;
+        if (!real || stat(real, &tst) != 0) {
+            free(real);
+            return cli_error(CLI_BAD_INPUT,
+                             "init: %s is a symbolic link to a missing file: not replaced", path);
+        }
+        if (!S_ISREG(tst.st_mode)) {
+            free(real);
+            return cli_error(CLI_BAD_INPUT,
+                             "init: %s is a symbolic link to something other than a regular "
+                             "file: not replaced",
+                             path);
+        }
+        if (strlen(real) >= size - 16) {
+            free(real);
+            return cli_error(CLI_BAD_INPUT, "init: %s: its target's name is too long", path);
+        }
+        snprintf(target, size, "%s", real);
+        free(real);
+        fprintf(stderr, "bubblecast: init: %s is a symbolic link: writing its target %s\n", path,
+                target);
+        return CLI_OK;
+    }
+    if (!S_ISREG(st.st_mode))
+        return cli_error(CLI_BAD_INPUT,
+                         "init: %s is not a regular file (a device, a FIFO, a directory or a "
+                         "socket): not replaced, even with --force",
+                         path);
+    return CLI_OK;
+}
+
+/* text into path, whole or not at all: a fresh temporary beside it (O_EXCL: whatever is
+ * there is not opened), renamed over path. */
+static int write_whole(const char *path, const char *text)
+{
+    char tmp[4200];
+    snprintf(tmp, sizeof tmp, "%s.XXXXXX", path);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        int e = errno;
+        return cli_error(e == ENOMEM ? CLI_FAILED : CLI_BAD_INPUT, "init: cannot write %s: %s",
+                         path, strerror(e));
+    }
+    cli_temp_track(tmp);
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+    FILE *f = fdopen(fd, "w");
+    if (!f) {
+        close(fd);
+        remove(tmp);
+        cli_temp_untrack(tmp);
+        return cli_error(CLI_FAILED, "init: %s: out of memory", path);
+    }
+    errno = 0;
+    int ok = fputs(text, f) >= 0;
+    ok = fflush(f) == 0 && ok;
+    int e = errno;
+    ok = fclose(f) == 0 && ok;
+    if (!ok) {
+        remove(tmp);
+        cli_temp_untrack(tmp);
+        return cli_error(CLI_FAILED, "init: cannot write %s: %s", path, strerror(e ? e : EIO));
+    }
+    return cli_temp_finish(tmp, path, 0);
+}
+
 int bc_cmd_init(int argc, char **argv)
 {
     if (cli_help_asked(argc, argv)) {
@@ -268,22 +357,15 @@ int bc_cmd_init(int argc, char **argv)
         free(text);
         return CLI_OK;
     }
-    struct stat st;
-    if (!force && stat(path, &st) == 0) {
+    char target[4096];
+    if ((s = init_target(path, force, target, sizeof target))) {
         free(text);
-        return cli_error(CLI_BAD_INPUT, "init: %s exists: give another name, or --force", path);
+        return s;
     }
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    int ok = f && fputs(text, f) >= 0;
-    if (f)
-        ok = fclose(f) == 0 && ok;
+    s = write_whole(target, text);
     free(text);
-    if (!ok || rename(tmp, path) != 0) {
-        remove(tmp);
-        return cli_error(CLI_FAILED, "init: cannot write %s", path);
-    }
+    if (s)
+        return s;
     printf("wrote %s (%s): bubblecast validate %s\n", path, kinds[kind], path);
     return CLI_OK;
 }

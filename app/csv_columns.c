@@ -4,9 +4,12 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define MAX_COLUMNS 64
 
@@ -112,8 +115,24 @@ static int read_rows(FILE *f, const char *path, const cli_column *cx, const cli_
     bool have_header = false;
     int ix = -1, iy = -1, ux = 0, uy = 0, status = CLI_OK;
     char *fields[MAX_COLUMNS];
-    while (status == CLI_OK && getline(&buf, &size, f) != -1) {
+    ssize_t got;
+    errno = 0;
+    while (status == CLI_OK && (got = getline(&buf, &size, f)) != -1) {
         line++;
+        if (line > CLI_TABLE_MAX_LINES) {
+            status = cli_error(CLI_BAD_INPUT, "%s: more than %d lines, a table has at most %d",
+                               path, CLI_TABLE_MAX_LINES, CLI_TABLE_MAX_LINES);
+            break;
+        }
+        if (got > CLI_TABLE_MAX_LINE) {
+            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %zd characters, a line has at most %d",
+                               path, line, (ssize_t)got, CLI_TABLE_MAX_LINE);
+            break;
+        }
+        if (memchr(buf, '\0', (size_t)got)) {
+            status = cli_error(CLI_BAD_INPUT, "%s:%ld: a NUL byte: not a text table", path, line);
+            break;
+        }
         char *s = trim(buf);
         if (line == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
             (unsigned char)s[2] == 0xBF)
@@ -154,6 +173,10 @@ static int read_rows(FILE *f, const char *path, const cli_column *cx, const cli_
             break;
         status = push(t, x * cx->units[ux].factor, y * cy->units[uy].factor);
     }
+    if (status == CLI_OK && ferror(f))
+        status = errno == ENOMEM ? cli_error(CLI_FAILED, "%s: out of memory", path)
+                                 : cli_error(CLI_BAD_INPUT, "%s: cannot read: %s", path,
+                                             strerror(errno ? errno : EIO));
     free(buf);
     if (status == CLI_OK && !have_header)
         status = cli_error(CLI_BAD_INPUT, "%s: no header line (expected e.g. %s,%s)", path,
@@ -164,9 +187,29 @@ static int read_rows(FILE *f, const char *path, const cli_column *cx, const cli_
 int cli_read_table(const char *path, const cli_column *x, const cli_column *y, cli_table *t)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "r");
-    if (!f)
+    /* as for design files: a regular file of bounded size (a device, a FIFO or a directory
+     * would be read without end, or block); O_NONBLOCK so that opening a FIFO does not wait */
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0)
         return cli_error(CLI_BAD_INPUT, "cannot open %s: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
+        return cli_error(CLI_BAD_INPUT, "%s: not a regular file (a table is a CSV file)", path);
+    }
+    if (st.st_size > CLI_TABLE_MAX_BYTES) {
+        close(fd);
+        return cli_error(CLI_BAD_INPUT, "%s: %lld bytes, a table has at most %d", path,
+                         (long long)st.st_size, CLI_TABLE_MAX_BYTES);
+    }
+    int flags = fcntl(fd, F_GETFL);
+    if (flags >= 0)
+        fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+    FILE *f = fdopen(fd, "r");
+    if (!f) {
+        close(fd);
+        return cli_error(CLI_FAILED, "%s: out of memory", path);
+    }
     int status = read_rows(f, path, x, y, t);
     fclose(f);
     if (status)

@@ -110,6 +110,8 @@ int bc_cmd_bend(int argc, char **argv)
         return CLI_OK;
     if (s)
         return s;
+    if (o.out_dir && (s = cli_out_dir_ready(o.out_dir)))
+        return s;
     static bend_input in;
     memset(&in, 0, sizeof in);
     if ((s = bend_setup_build(&o.setup, &o.design.cast, &in)))

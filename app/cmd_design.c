@@ -1118,6 +1118,8 @@ int bc_cmd_design(int argc, char **argv)
                              "design: unknown option '%s' (see bubblecast design --help)", argv[i]);
         }
     }
+    if (out_dir && (s = cli_out_dir_ready(out_dir)))
+        return s;
     static design_run dr;
     memset(&dr, 0, sizeof dr);
     dr.law = bc_scaling_law_default();

@@ -844,23 +844,30 @@ enum { FIGS = 8 };
 int bc_cmd_figures(int argc, char **argv)
 {
     const char *out = "out/figures", *only = NULL;
+    if (cli_help_asked(argc, argv)) {
+        usage(stdout);
+        return CLI_OK;
+    }
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
-        if (strcmp(argv[i], "--out") != 0 && strcmp(argv[i], "--only") != 0 &&
-            strcmp(argv[i], "--progress") != 0)
-            return cli_error(CLI_BAD_INPUT, "unknown option '%s' (see --help)", argv[i]);
-        if (i + 1 >= argc)
-            return cli_error(CLI_BAD_INPUT, "%s: a value is needed (see --help)", argv[i]);
-        if (strcmp(argv[i], "--out") == 0)
-            out = argv[++i];
-        else if (strcmp(argv[i], "--only") == 0)
-            only = argv[++i];
-        else if (strcmp(argv[i], "--progress") == 0) {
-            if (cli_progress_parse(argv[++i]) != CLI_OK)
+        const char *v;
+        bool missing;
+        if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
+            out = v;
+        } else if (cli_option(argc, argv, &i, "--only", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--only: a value is needed (2b, 2c, 2d, 3b, 3d, "
+                                                "4d, 4e, 4f, comma-separated)");
+            only = v;
+        } else if (cli_option(argc, argv, &i, "--progress", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT,
+                                 "--progress: a value is needed (auto, json or none)");
+            if (cli_progress_parse(v) != CLI_OK)
                 return CLI_BAD_INPUT;
+        } else {
+            return cli_error(CLI_BAD_INPUT, "figures: unknown option '%s' (see --help)", argv[i]);
         }
     }
     int want[FIGS], count = 0;
@@ -888,8 +895,9 @@ int bc_cmd_figures(int argc, char **argv)
                          "--only '%s': no figure named (2b, 2c, 2d, 3b, 3d, 4d, "
                          "4e, 4f)",
                          only ? only : "");
-    if (cli_make_dir(out) != CLI_OK)
-        return CLI_FAILED;
+    int ready = cli_out_dir_ready(out);
+    if (ready)
+        return ready;
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "tool", "bubblecast figures");
     cJSON_AddStringToObject(root, "version", BC_VERSION_STRING);

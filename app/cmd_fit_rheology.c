@@ -310,6 +310,8 @@ int bc_cmd_fit_rheology(int argc, char **argv)
         return CLI_OK;
     }
 
+    if (o.out && (s = cli_out_dir_ready(o.out)))
+        return s;
     table tb = {0};
     s = cli_read_table(o.path, &k_time, &k_viscosity, &tb);
     char name[BC_MATERIAL_NAME_SIZE];

@@ -886,6 +886,8 @@ int bc_cmd_rod(int argc, char **argv)
         return s;
     if (o.motion == 0 && (o.program || o.period > 0 || !isnan(o.surface_at)))
         return cli_error(CLI_BAD_INPUT, "--program, --period and --surface-at go with --motion T");
+    if (o.out_dir && (s = cli_out_dir_ready(o.out_dir)))
+        return s;
     static bend_input in;
     memset(&in, 0, sizeof in);
     static bc_section sec;

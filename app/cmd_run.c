@@ -308,8 +308,8 @@ int bc_cmd_run(int argc, char **argv)
     static bc_design d;
     if ((s = cli_load_design(path, &d)))
         return s;
-    if (cli_make_dir(out_dir))
-        return CLI_FAILED;
+    if ((s = cli_out_dir_ready(out_dir)))
+        return s;
     stage st[4] = {{"cast", "", 0, 0, NULL},
                    {"bend", "", 0, 0, NULL},
                    {"rod", "", 0, 0, NULL},
@@ -365,10 +365,19 @@ int bc_cmd_run(int argc, char **argv)
             cJSON_AddItemToObject(o, "result", cJSON_Duplicate(st[k].result, 1));
         cJSON_AddItemToArray(sa, o);
     }
-    s = cli_write_run_json(out_dir, argc, argv, in, sum);
+    /* the report first, run.json last: its "complete" is true only when every stage and the
+     * report are whole; otherwise "failed" names the first stage that failed */
     report_ctx rc = {path, &d, st, 4, input ? input : ""};
+    int rs = cli_write_text(out_dir, "report.html", report_writer, &rc);
+    const char *failed_stage = NULL;
+    for (int k = 0; k < 4 && !failed_stage; k++)
+        if (st[k].ran && st[k].status)
+            failed_stage = st[k].name;
+    if (rs && !failed_stage)
+        failed_stage = "report";
+    s = cli_write_run_record(out_dir, argc, argv, in, sum, failed_stage);
     if (s == CLI_OK)
-        s = cli_write_text(out_dir, "report.html", report_writer, &rc);
+        s = rs;
     bc_io_free(input);
     for (int k = 0; k < 4; k++)
         cJSON_Delete(st[k].result);

@@ -97,8 +97,31 @@ bool cli_option(int argc, char **argv, int *i, const char *name, const char **va
     return true;
 }
 
-/* mkdir -p: 0, or errno with the part that failed in failed. */
-static int make_dirs(const char *dir, char *failed, size_t size)
+/* The directories cli_out_dir_ready made, so that a command that then fails leaves none of
+ * them behind empty. */
+#define CLI_MADE_DIRS 32
+static char g_made[CLI_MADE_DIRS][4096];
+static int g_made_count;
+
+static void made(const char *path, bool record)
+{
+    if (record && g_made_count < CLI_MADE_DIRS)
+        snprintf(g_made[g_made_count++], sizeof g_made[0], "%s", path);
+}
+
+int cli_out_dir_mark(void) { return g_made_count; }
+
+void cli_out_dir_release(int mark, bool failed)
+{
+    for (int k = g_made_count - 1; k >= mark && k >= 0; k--)
+        if (failed)
+            rmdir(g_made[k]); /* only if empty */
+    if (mark < g_made_count)
+        g_made_count = mark < 0 ? 0 : mark;
+}
+
+/* mkdir -p: 0, or errno with the part that failed in failed; record: remember what it made. */
+static int make_dirs_recorded(const char *dir, char *failed, size_t size, bool record)
 {
     char path[4096];
     snprintf(path, sizeof path, "%s", dir);
@@ -107,16 +130,25 @@ static int make_dirs(const char *dir, char *failed, size_t size)
         if (*p != '/')
             continue;
         *p = '\0';
-        if (mkdir(path, 0777) != 0 && errno != EEXIST) {
+        if (mkdir(path, 0777) == 0) {
+            made(path, record);
+        } else if (errno != EEXIST) {
             int e = errno;
             snprintf(failed, size, "%s", path);
             return e;
         }
         *p = '/';
     }
-    if (mkdir(path, 0777) != 0 && errno != EEXIST)
+    if (mkdir(path, 0777) == 0)
+        made(path, record);
+    else if (errno != EEXIST)
         return errno;
     return 0;
+}
+
+static int make_dirs(const char *dir, char *failed, size_t size)
+{
+    return make_dirs_recorded(dir, failed, size, false);
 }
 
 int cli_make_dir(const char *dir)
@@ -139,7 +171,7 @@ int cli_out_dir_ready(const char *dir)
         return cli_error(CLI_BAD_INPUT, "--out: a directory name of %zu characters, at most %d",
                          len, CLI_OUT_DIR_MAX);
     char failed[4096];
-    int e = make_dirs(dir, failed, sizeof failed);
+    int e = make_dirs_recorded(dir, failed, sizeof failed, true);
     if (e)
         return cli_error(CLI_BAD_INPUT, "--out %s: cannot create directory %s: %s", dir, failed,
                          strerror(e));

@@ -48,6 +48,10 @@ int cli_make_dir(const char *dir);
  * file can be made; an earlier DIR/run.json removed (it is the record of a complete run).
  * CLI_BAD_INPUT with a message naming DIR otherwise. */
 int cli_out_dir_ready(const char *dir);
+/* The directories cli_out_dir_ready made from mark on (cli_out_dir_mark before a command)
+ * are forgotten; with failed, those left empty are removed first. */
+int cli_out_dir_mark(void);
+void cli_out_dir_release(int mark, bool failed);
 
 /* The temporaries in flight (DIR/.name.tmp), unlinked by the handler of SIGINT, SIGTERM and
  * SIGHUP, which then lets the signal end the process as it would have. cli_temp_finish

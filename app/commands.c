@@ -6,12 +6,16 @@
 #include <string.h>
 
 /* Every command checks first that no option is given twice (the same rule everywhere, and
- * for the in-process calls too). */
+ * for the in-process calls too), and a command that fails leaves no empty --out directory
+ * it made. */
 #define CHECKED(fn)                                                                                \
     static int fn##_checked(int argc, char **argv)                                                 \
     {                                                                                              \
+        int mark = cli_out_dir_mark();                                                             \
         int s = cli_help_asked(argc, argv) ? CLI_OK : cli_check_repeats(argc, argv);               \
-        return s ? s : fn(argc, argv);                                                             \
+        s = s ? s : fn(argc, argv);                                                                \
+        cli_out_dir_release(mark, s != CLI_OK);                                                    \
+        return s;                                                                                  \
     }
 CHECKED(bc_cmd_run)
 CHECKED(bc_cmd_cast)

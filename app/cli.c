@@ -271,8 +271,14 @@ int cli_temp_finish(const char *tmp, const char *path, int write_status)
         int nomem = write_status == BC_ERR_NOMEM;
         remove(tmp);
         cli_temp_untrack(tmp);
-        return nomem ? cli_error(CLI_FAILED, "%s: out of memory", path)
-                     : cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
+        if (nomem)
+            return cli_error(CLI_FAILED, "%s: out of memory", path);
+        /* the library's message names the file it was given: the user's name instead */
+        const char *msg = bc_last_error(), *at = strstr(msg, tmp);
+        size_t n = strlen(tmp);
+        if (!at)
+            return cli_error(CLI_FAILED, "%s: %s", path, msg);
+        return cli_error(CLI_FAILED, "%s: %.*s%s%s", path, (int)(at - msg), msg, path, at + n);
     }
     if (rename(tmp, path) != 0) {
         int e = errno;

@@ -180,7 +180,7 @@ int bend_setup_build(const bend_setup *o, bc_cast_def *d, bend_input *in)
             return cli_error(CLI_BAD_INPUT, "--thickness: %s", bc_last_error());
     } else {
         cli_table t;
-        int s = cli_read_table(o->profile_path, &k_psi, &k_h, &t);
+        int s = cli_read_table("--profile", o->profile_path, &k_psi, &k_h, &t);
         if (s)
             return s;
         if (t.count > BC_SECTION_PROFILE_MAX) {

@@ -728,13 +728,14 @@ int cli_parse_range(const char *option, const char *text, const char *dimension,
 }
 
 int cli_parse_ordered_range(const char *option, const char *text, const char *dimension,
-                            const char *symbol, const char *unit, double *v0, double *v1, int *n)
+                            const char *symbol, const char *unit, double max, double *v0,
+                            double *v1, int *n)
 {
     if (cli_parse_range(option, text, dimension, symbol, v0, v1, n))
         return CLI_BAD_INPUT;
-    if (*v0 < 0 || *v1 < *v0)
-        return cli_error(CLI_BAD_INPUT, "%s '%s': need 0 <= %s0 <= %s1 (got %g %s, %g %s)", option,
-                         text, symbol, symbol, *v0, unit, *v1, unit);
+    if (*v0 < 0 || *v1 < *v0 || !(*v1 <= max))
+        return cli_error(CLI_BAD_INPUT, "%s '%s': need 0 <= %s0 <= %s1 <= %g %s (got %g %s, %g %s)",
+                         option, text, symbol, symbol, max, unit, *v0, unit, *v1, unit);
     return CLI_OK;
 }
 

@@ -169,13 +169,14 @@ typedef struct cli_table {
     char x_column[32], y_column[32]; ///< the header names found
 } cli_table;
 /* Read a CSV table: lines starting with # skipped, the first other line the header.
- * Errors name the file, line and value (CLI_BAD_INPUT). Free with cli_table_free. */
-/* The table's limits, as for design files: a regular file of at most CLI_TABLE_MAX_BYTES,
+ * Errors name the option (NULL: none), the file, line and value (CLI_BAD_INPUT). Free with
+ * cli_table_free. The table's limits, as for design files: a regular file of at most CLI_TABLE_MAX_BYTES,
  * lines of at most CLI_TABLE_MAX_LINE characters, at most CLI_TABLE_MAX_LINES lines. */
 #define CLI_TABLE_MAX_BYTES (1 << 24)
 #define CLI_TABLE_MAX_LINE 4096
 #define CLI_TABLE_MAX_LINES 1000000
-int cli_read_table(const char *path, const cli_column *x, const cli_column *y, cli_table *t);
+int cli_read_table(const char *option, const char *path, const cli_column *x, const cli_column *y,
+                   cli_table *t);
 void cli_table_free(cli_table *t);
 
 /* The positional design file, loaded into *design (defaults if path is NULL). */
@@ -198,10 +199,13 @@ int cli_find_design(int argc, char **argv, const char *command, const char *cons
 int cli_parse_range(const char *option, const char *text, const char *dimension, const char *symbol,
                     double *v0, double *v1, int *n);
 
-/* The same for a non-negative increasing range, 0 <= v0 <= v1 (unit names the SI unit in
- * the message: "need 0 <= P0 <= P1 (got 10000 Pa, 0 Pa)"). */
+/* The same for a non-negative increasing range, 0 <= v0 <= v1 <= max (unit names the SI unit
+ * in the message: "need 0 <= P0 <= P1 <= 1e+08 Pa (got 10000 Pa, 0 Pa)"). */
 int cli_parse_ordered_range(const char *option, const char *text, const char *dimension,
-                            const char *symbol, const char *unit, double *v0, double *v1, int *n);
+                            const char *symbol, const char *unit, double max, double *v0,
+                            double *v1, int *n);
+/* The highest pressure the tool takes [Pa]: 100 MPa, a thousand times the elastomers' moduli. */
+#define CLI_PRESSURE_MAX 1e8
 
 /* The flag keys of the BC_FLAG_* bits set in flags, as a JSON array. */
 cJSON *cli_flags_json(unsigned flags);

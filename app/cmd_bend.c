@@ -64,7 +64,8 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         return cli_error(CLI_BAD_INPUT, "%s needs a value", name);
     if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
         NEED("--pressure");
-        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", &o->p0, &o->p1, &o->np))
+        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX, &o->p0,
+                                    &o->p1, &o->np))
             return CLI_BAD_INPUT;
         o->pressure_given = true;
     } else if (cli_option(argc, argv, i, "--model", &v, &missing)) {
@@ -74,8 +75,8 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         NEED("--length");
         if (cli_parse_quantity("--length", v, "length", &o->length))
             return CLI_BAD_INPUT;
-        if (!(o->length > 0))
-            return cli_error(CLI_BAD_INPUT, "--length %s: must be > 0", v);
+        if (!(o->length > 0 && o->length <= 100))
+            return cli_error(CLI_BAD_INPUT, "--length %s: must be in (0, 100] m", v);
     } else if (cli_option(argc, argv, i, "--format", &v, &missing)) {
         NEED("--format");
         s = cli_parse_format(v, &o->format);

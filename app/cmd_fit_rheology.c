@@ -313,7 +313,7 @@ int bc_cmd_fit_rheology(int argc, char **argv)
     if (o.out && (s = cli_out_dir_ready(o.out)))
         return s;
     table tb = {0};
-    s = cli_read_table(o.path, &k_time, &k_viscosity, &tb);
+    s = cli_read_table(NULL, o.path, &k_time, &k_viscosity, &tb);
     char name[BC_MATERIAL_NAME_SIZE];
     if (o.name)
         snprintf(name, sizeof name, "%s", o.name);

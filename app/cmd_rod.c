@@ -136,15 +136,15 @@ static const char *const k_flags[] = {"--planar", "--gravity", NULL};
  * the plane where the planar branch becomes unstable (rod_scenarios.c). */
 static const double k_hanging_imperfection = 0.01;
 
-/* A quantity option with its check: lo < v (open) or lo <= v (closed). */
+/* A quantity option with its check: lo < v (open) or lo <= v (closed), and v <= hi. */
 static int quantity(const char *option, const char *v, const char *dimension, const char *unit,
-                    double lo, bool open, double *out)
+                    double lo, bool open, double hi, double *out)
 {
     if (cli_parse_quantity(option, v, dimension, out))
         return CLI_BAD_INPUT;
-    if (open ? !(*out > lo) : !(*out >= lo))
-        return cli_error(CLI_BAD_INPUT, "%s %s: must be %s %g %s", option, v, open ? ">" : ">=", lo,
-                         unit);
+    if ((open ? !(*out > lo) : !(*out >= lo)) || !(*out <= hi))
+        return cli_error(CLI_BAD_INPUT, "%s %s: must be in %s%g, %g] %s", option, v,
+                         open ? "(" : "[", lo, hi, unit);
     return CLI_OK;
 }
 
@@ -169,17 +169,23 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         o->mode_given = true;
     } else if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
         NEED("--pressure", "P or P0:P1:N, e.g. 0:30kPa:41");
-        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", &o->p0, &o->p1, &o->np))
+        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX, &o->p0,
+                                    &o->p1, &o->np))
             return CLI_BAD_INPUT;
         o->pressure_given = true;
     } else if (cli_option(argc, argv, i, "--natural-curvature", &v, &missing)) {
         NEED("--natural-curvature", "K or K0:K1:N in 1/m");
         if (cli_parse_range("--natural-curvature", v, "curvature", "K", &o->k0, &o->k1, &o->nk))
             return CLI_BAD_INPUT;
+        if (!(fabs(o->k0) <= 1e6 && fabs(o->k1) <= 1e6))
+            return cli_error(CLI_BAD_INPUT,
+                             "--natural-curvature %s: must be in [-1e+06, 1e+06] 1/m (got %g, %g)",
+                             v, o->k0, o->k1);
         o->curvature_given = true;
     } else if (cli_option(argc, argv, i, "--elongation", &v, &missing)) {
         NEED("--elongation", "D or D0:D1:N, e.g. 0:50mm:21");
-        if (cli_parse_ordered_range("--elongation", v, "length", "D", "m", &o->d0, &o->d1, &o->nd))
+        if (cli_parse_ordered_range("--elongation", v, "length", "D", "m", 100, &o->d0, &o->d1,
+                                    &o->nd))
             return CLI_BAD_INPUT;
         o->elongation_given = true;
     } else if (cli_option(argc, argv, i, "--model", &v, &missing)) {
@@ -196,7 +202,7 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         o->model_given = true;
     } else if (cli_option(argc, argv, i, "--length", &v, &missing)) {
         NEED("--length", "e.g. 320mm");
-        s = quantity("--length", v, "length", "m", 0, true, &o->length);
+        s = quantity("--length", v, "length", "m", 0, true, 100, &o->length);
         o->length_given = true;
     } else if (cli_option(argc, argv, i, "--nodes", &v, &missing)) {
         NEED("--nodes", "the number of segments, 2 to 10000000");
@@ -210,18 +216,18 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         o->segments = (int)n;
     } else if (cli_option(argc, argv, i, "--bending-stiffness", &v, &missing)) {
         NEED("--bending-stiffness", "in N m^2");
-        s = quantity("--bending-stiffness", v, "bending_stiffness", "N m^2", 0, true,
+        s = quantity("--bending-stiffness", v, "bending_stiffness", "N m^2", 0, true, 1e3,
                      &o->bending_stiffness);
     } else if (cli_option(argc, argv, i, "--weight-per-length", &v, &missing)) {
         NEED("--weight-per-length", "in N/m");
-        s = quantity("--weight-per-length", v, "force_per_length", "N/m", -INFINITY, true,
+        s = quantity("--weight-per-length", v, "force_per_length", "N/m", -1e5, false, 1e5,
                      &o->weight_per_length);
     } else if (cli_option(argc, argv, i, "--liquid-density", &v, &missing)) {
         NEED("--liquid-density", "in kg/m^3");
-        s = quantity("--liquid-density", v, "density", "kg/m^3", 0, false, &o->liquid_density);
+        s = quantity("--liquid-density", v, "density", "kg/m^3", 0, false, 1e5, &o->liquid_density);
     } else if (cli_option(argc, argv, i, "--mass", &v, &missing)) {
         NEED("--mass", "in kg, g or mg");
-        s = quantity("--mass", v, "mass", "kg", 0, false, &o->mass);
+        s = quantity("--mass", v, "mass", "kg", 0, false, 1e3, &o->mass);
     } else if (cli_option(argc, argv, i, "--bend-angle", &v, &missing)) {
         NEED("--bend-angle", "an angle, e.g. 0.5deg");
         if (cli_parse_quantity("--bend-angle", v, "angle", &o->bend_angle))
@@ -230,22 +236,22 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
             return cli_error(CLI_BAD_INPUT, "--bend-angle %s: must be in [-pi, pi] rad", v);
     } else if (cli_option(argc, argv, i, "--motion", &v, &missing)) {
         NEED("--motion", "a duration, e.g. 2s");
-        s = quantity("--motion", v, "time", "s", 0, true, &o->motion);
+        s = quantity("--motion", v, "time", "s", 0, true, 1e5, &o->motion);
     } else if (cli_option(argc, argv, i, "--program", &v, &missing)) {
         NEED("--program", "ramp, step, sine or a CSV file of time, pressure");
         o->program = v;
     } else if (cli_option(argc, argv, i, "--period", &v, &missing)) {
         NEED("--period", "a time, e.g. 0.5s");
-        s = quantity("--period", v, "time", "s", 0, true, &o->period);
+        s = quantity("--period", v, "time", "s", 0, true, 1e5, &o->period);
     } else if (cli_option(argc, argv, i, "--surface-at", &v, &missing)) {
         NEED("--surface-at", "a time, e.g. 0.5s");
-        s = quantity("--surface-at", v, "time", "s", 0, false, &o->surface_at);
+        s = quantity("--surface-at", v, "time", "s", 0, false, 1e5, &o->surface_at);
     } else if (cli_option(argc, argv, i, "--progress", &v, &missing)) {
         NEED("--progress", "auto, json or none");
         s = cli_progress_parse(v);
     } else if (cli_option(argc, argv, i, "--viscosity", &v, &missing)) {
         NEED("--viscosity", "of the liquid, e.g. 1mPa.s");
-        s = quantity("--viscosity", v, "viscosity", "Pa s", 0, false, &o->viscosity);
+        s = quantity("--viscosity", v, "viscosity", "Pa s", 0, false, 1e6, &o->viscosity);
     } else if (strcmp(argv[*i], "--planar") == 0) {
         o->planar = true;
     } else if (strcmp(argv[*i], "--gravity") == 0) {
@@ -531,7 +537,7 @@ static int make_program(const rod_options *o, rod_program *g)
         static const cli_column k_t = {"time", k_tu, 2, CLI_NONNEGATIVE};
         static const cli_column k_p = {"pressure", k_pu, 2, CLI_NONNEGATIVE};
         cli_table t;
-        int s = cli_read_table(k, &k_t, &k_p, &t);
+        int s = cli_read_table("--program", k, &k_t, &k_p, &t);
         if (s)
             return s;
         for (int i = 1; i < t.count; i++)

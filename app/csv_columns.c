@@ -184,12 +184,16 @@ static int read_rows(FILE *f, const char *path, const cli_column *cx, const cli_
     return status;
 }
 
-int cli_read_table(const char *path, const cli_column *x, const cli_column *y, cli_table *t)
+int cli_read_table(const char *option, const char *file, const cli_column *x, const cli_column *y,
+                   cli_table *t)
 {
     memset(t, 0, sizeof *t);
+    /* messages name the option with the file: "--profile p.csv:3: ..." */
+    char path[4200];
+    snprintf(path, sizeof path, "%s%s%s", option ? option : "", option ? " " : "", file);
     /* as for design files: a regular file of bounded size (a device, a FIFO or a directory
      * would be read without end, or block); O_NONBLOCK so that opening a FIFO does not wait */
-    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    int fd = open(file, O_RDONLY | O_NONBLOCK);
     if (fd < 0)
         return cli_error(CLI_BAD_INPUT, "cannot open %s: %s", path, strerror(errno));
     struct stat st;

@@ -1,0 +1,214 @@
+#!/usr/bin/env bash
+# Bad input on every option of every command: empty, missing, negative, zero, huge (1e308,
+# and 1e308 and 1e30 with the option's unit), NaN, inf, a wrong unit, not a number, an
+# unknown word, and the option given twice. Each must exit 2 (bad input) within 20 s, with a
+# message that names the option (or its field: "radius = -0.001 m: must be in (0, 1] m"),
+# and for a number out of range the allowed range. Any other exit, a signal (a crash, exit
+# >= 128), a hang or a message without the option fails. The options come from each
+# command's --help: a new option without a line here fails the "every option listed" check.
+set -u
+cli="$1"
+. "$(dirname "$0")/lib_cli.sh"
+src=${BC_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
+ex="$src/examples/reference.json"
+table="$src/tests/data/rheology_vps32_synthetic.csv"
+mkdir -p "$tmp/adir"
+tried=0 clean=0 no_value=0
+failures="$tmp/failures"; : > "$failures"
+
+# One spec a line: command | base arguments | option | kind | unit | wrong unit | a good value
+# | classes left out (valid values of that class: zero for a wait from mixing, ...).
+# kinds: q (a quantity), n (dimensionless), i (whole number), r (a range V or V0:V1:N),
+# e (a word from a list), f (a file), s (a string), b (a flag), p (the positional file).
+specs() {
+  local castopts="--radius|q|mm|kPa|2mm|
+--ca|n|||3|
+--speed|q|mm/s|mm|5mm/s|
+--flow-rate|q|mL/min|mm|2mL/min|
+--film|q|mm|kPa|0.7mm|
+--inject-at|q|min|mm|4min|zero
+--wait|q|min|mm|5min|zero
+--beta|n|||2.65|zero
+--points|i|||181|
+--material|e|||VPS-32|"
+  local sectionopts="--hf|q|mm|kPa|0.2mm|
+--section|e|||cast|
+--thickness|q|mm|kPa|0.3mm|
+--profile|f|||-|
+--prefactor|n|||0.52|
+--exponent|n|||3.72|"
+  local c
+  for c in cast bend rod design; do
+    local base=""
+    [ "$c" = rod ] && base="--scenario free"
+    while IFS= read -r l; do echo "$c|$base|$l"; done <<< "$castopts"
+  done
+  for c in bend rod; do
+    local base=""
+    [ "$c" = rod ] && base="--scenario free"
+    while IFS= read -r l; do
+      case $l in --thickness*) echo "$c|$base --section uniform|$l" ;; *) echo "$c|$base|$l" ;; esac
+    done <<< "$sectionopts"
+  done
+  cat <<EOF
+cast||--format|e|||json|
+cast||--out|s|||$tmp/o_cast|
+cast||$ex|p|||-|
+bend||--pressure|r|kPa|mm|0:20kPa:5|zero
+bend||--model|e|||scaling|
+bend||--length|q|mm|kPa|100mm|
+bend||--format|e|||json|
+bend||--out|s|||$tmp/o_bend|
+bend||$ex|p|||-|
+rod|--scenario free|--length|q|mm|kPa|100mm|
+rod|--scenario free|--pressure|r|kPa|mm|0:20kPa:5|zero
+rod|--scenario free|--model|e|||scaling|
+rod|--scenario free|--nodes|i|||50|
+rod|--scenario free|--mode|e|||trace|
+rod|--scenario free|--bending-stiffness|q|N m^2|mm|1e-5|
+rod|--scenario free|--weight-per-length|q|N/m|mm|0.01|neg zero
+rod|--scenario free|--liquid-density|q|kg/m^3|mm|1000|zero
+rod|--scenario lift|--mass|q|g|mm|2g|zero
+rod|--scenario free|--bend-angle|q|deg|mm|10deg|neg zero
+rod|--scenario free|--natural-curvature|r| 1/m|mm|0:10:5|neg zero
+rod|--scenario pull --material VPS-16 --radius 1.6mm --hf 0.17mm --length 320mm|--elongation|r|mm|kPa|0:50mm:5|zero
+rod|--scenario free|--motion|q|s|mm|1s|
+rod|--scenario free --motion 1s|--program|f|||ramp|
+rod|--scenario free --motion 1s --program sine|--period|q|s|mm|0.5s|
+rod|--scenario free --motion 1s|--viscosity|q|Pa s|mm|1mPa.s|zero
+rod|--scenario free --motion 1s|--surface-at|q|s|mm|0.5s|zero
+rod|--scenario free|--progress|e|||none|
+rod|--scenario free|--planar|b|||-|
+rod|--scenario free|--gravity|b|||-|
+rod||--scenario|e|||free|
+rod|--scenario free|--format|e|||json|
+rod|--scenario free|--out|s|||$tmp/o_rod|
+rod|--scenario free|$ex|p|||-|
+design||--model|e|||scaling|
+design||--samples|i|||100|
+design||--seed|i|||1|zero
+design||--threads|i|||1|zero
+design||--progress|e|||none|
+design||--format|e|||json|
+design||--out|s|||$tmp/o_design|
+design||$ex|p|||-|
+figures||--only|e|||2b|
+figures||--out|s|||$tmp/o_fig|
+figures||--progress|e|||none|
+validate|$ex|--format|e|||json|
+validate||$ex|p|||-|
+init|-|--kind|e|||cast|
+init|-|--force|b|||-|
+init||$tmp/new.json|p|||-|
+materials||--format|e|||json|
+fit-rheology|$table|--name|s|||fit|
+fit-rheology|$table|--base|e|||VPS-32|
+fit-rheology|$table|--format|e|||json|
+fit-rheology|$table|--out|s|||$tmp/o_fit|
+fit-rheology||$table|p|||-|
+run||--out|s|||$tmp/o_run|
+run||$ex|p|||-|
+EOF
+}
+
+# values VALUE KIND UNIT WRONG: the bad values of a kind, one a line, "class<TAB>value"
+# (<missing> for an option given last without its value).
+values() {
+  local kind=$1 u=$2 w=$3
+  case $kind in
+  q|n)
+    printf 'empty\t\nmissing\t<missing>\nneg\t-1%s\nzero\t0%s\nhuge\t1e308\nhuge\t1e308%s\nhuge\t1e30%s\n' "$u" "$u" "$u" "$u"
+    printf 'nan\tnan\nnan\tNaN%s\ninf\tinf\ninf\t-inf%s\nword\tabc\n' "$u" "$u"
+    [ -n "$w" ] && printf 'unit\t5%s\n' "$w"
+    [ "$kind" = n ] && printf 'unit\t5mm\n'
+    ;;
+  r)
+    printf 'empty\t\nmissing\t<missing>\nneg\t-1%s\nzero\t0%s\nhuge\t1e308%s\nhuge\t1e30%s\nnan\tnan\ninf\tinf%s\nword\tabc\nunit\t5%s\n' "$u" "$u" "$u" "$u" "$u" "$w"
+    printf 'huge\t0:1e308%s:5\nneg\t0:1%s:0\nhuge\t0:1%s:1e308\nnan\t0:nan:5\nword\t0:1%s\nword\t0:1%s:5:5\nneg\t0:1%s:-3\n' "$u" "$u" "$u" "$u" "$u" "$u"
+    ;;
+  i)
+    printf 'empty\t\nmissing\t<missing>\nneg\t-1\nzero\t0\nhuge\t1e308\nhuge\t99999999999999999999\nword\t2.5\nnan\tnan\ninf\tinf\nword\tabc\n'
+    ;;
+  e) printf 'empty\t\nmissing\t<missing>\nword\tbogus\nnan\tnan\nword\t1e308\n' ;;
+  f) printf 'empty\t\nmissing\t<missing>\nfile\t/nonexistent/x.csv\nfile\t/dev/zero\nfile\t%s\n' "$tmp/adir" ;;
+  s) printf 'empty\t\nmissing\t<missing>\n' ;;
+  b) printf 'word\t=yes\n' ;;
+  p) printf 'file\t/nonexistent/design.json\nfile\t/dev/zero\nfile\t%s\nfile\t%s\n' "$tmp/adir" "$tmp/fifo" ;;
+  esac
+}
+
+mkfifo "$tmp/fifo"
+# one try: the arguments as given; name: what the message must name
+try() {
+  local label=$1 name=$2 class=$3 value=$4; shift 4
+  tried=$((tried + 1))
+  timeout 20 "$cli" "$@" > "$tmp/out" 2> "$tmp/err" < /dev/null; local rc=$?
+  local msg; msg=$(head -c 600 "$tmp/err" | tr '\n' ' ')
+  local why=""
+  if [ $rc -eq 124 ]; then why="hangs (over 20 s)"
+  elif [ $rc -ge 128 ]; then why="killed by a signal (exit $rc)"
+  elif [ $rc -ne 2 ]; then why="exit $rc"
+  else
+    local bare=${name#--} under
+    under=$(echo "$bare" | tr '-' '_')
+    if ! grep -qiF -e "$name" -e "$bare" -e "$under" "$tmp/err"; then why="the message does not name $name"
+    elif [ "$class" = neg ] || [ "$class" = zero ] || [ "$class" = huge ]; then
+      grep -qE 'must be|in \[|in \(|at most|at least|[<>]|between|whole number' "$tmp/err" ||
+        why="the message gives no allowed range"
+    fi
+  fi
+  if [ -z "$why" ]; then
+    clean=$((clean + 1))
+    if [ -n "$value" ] && [ "$value" != "<missing>" ] && ! grep -qF -- "$value" "$tmp/err"; then
+      no_value=$((no_value + 1))
+    fi
+  else
+    echo "$label: $why: $msg" >> "$failures"
+  fi
+}
+
+while IFS='|' read -r cmd base opt kind unit wrong good skip; do
+  [ -n "$cmd" ] || continue
+  # shellcheck disable=SC2206
+  basev=($base)
+  while IFS=$'\t' read -r class value; do
+    case " $skip " in *" $class "*) continue ;; esac
+    label="$cmd ${base:+$base }$opt '$value'"
+    if [ "$kind" = p ]; then
+      try "$cmd '$value'" "$value" "$class" "$value" "$cmd" "${basev[@]}" "$value"
+    elif [ "$kind" = b ]; then
+      try "$label" "$opt" "$class" "$opt$value" "$cmd" "${basev[@]}" "$opt$value"
+    elif [ "$value" = "<missing>" ]; then
+      try "$cmd $base $opt (no value)" "$opt" "$class" "" "$cmd" "${basev[@]}" "$opt"
+    else
+      try "$label" "$opt" "$class" "$value" "$cmd" "${basev[@]}" "$opt" "$value"
+    fi
+  done < <(values "$kind" "$unit" "$wrong")
+  # the option twice: an error naming it, whatever the values
+  if [ "$kind" != p ]; then
+    if [ "$kind" = b ]; then
+      try "$cmd $base $opt twice" "$opt" twice "" "$cmd" "${basev[@]}" "$opt" "$opt"
+    else
+      try "$cmd $base $opt twice" "$opt" twice "" "$cmd" "${basev[@]}" "$opt" "$good" "$opt" "$good"
+    fi
+  fi
+done < <(specs)
+
+# every option of every command's --help is listed above
+specs | cut -d'|' -f1,3 | sort -u > "$tmp/listed"
+for c in cast bend rod design figures validate init materials fit-rheology run; do
+  "$cli" $c --help | grep -oE '^ {2,4}--[a-z][a-z-]*' | tr -d ' ' | while read -r o; do
+    [ "$o" = --help ] && continue
+    grep -qxF "$c|$o" "$tmp/listed" || echo "$c $o"
+  done
+done > "$tmp/unlisted"
+if [ -s "$tmp/unlisted" ]; then bad "options without bad-input cases: $(tr '\n' ',' < "$tmp/unlisted")"
+else ok "every option of every command has bad-input cases"; fi
+
+echo "bad input: $tried tried, $clean rejected cleanly (exit 2, the option named), $((tried - clean)) not;" \
+     "$no_value of the clean messages do not repeat the value as typed" >&2
+if [ -s "$failures" ]; then
+  sed 's/^/  not clean: /' "$failures" >&2
+  bad "bad input rejected cleanly ($((tried - clean)) of $tried not)"
+else ok "bad input rejected cleanly ($tried of $tried)"; fi
+summary

@@ -260,9 +260,11 @@ static void on_signal(int sig)
 
 void cli_signals_install(void)
 {
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    signal(SIGHUP, on_signal);
+    /* a signal the caller ignores (nohup, a shell's background job) stays ignored */
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++)
+        if (signal(sigs[k], on_signal) == SIG_IGN)
+            signal(sigs[k], SIG_IGN);
 }
 
 int cli_temp_finish(const char *tmp, const char *path, int write_status)

@@ -118,7 +118,9 @@ done
 # ---- SIGTERM / SIGINT in the middle of a motion: no temporary, nothing complete-looking ----
 for sig in TERM INT; do
   out="$tmp/sig_$sig"
-  "$cli" rod --scenario free --motion 1s --pressure 0:30kPa:400 --out "$out" > /dev/null 2>&1 &
+  # a script's background job starts with SIGINT ignored (and the tool keeps it so): the
+  # signal's default action given back, as in a terminal
+  env --default-signal=INT "$cli" rod --scenario free --motion 1s --pressure 0:30kPa:400 --out "$out" > /dev/null 2>&1 &
   pid=$!
   for _ in $(seq 400); do [ -e "$out/motion.json" ] && break; sleep 0.05; done
   sleep 0.2

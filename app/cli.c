@@ -222,7 +222,7 @@ int cli_check_repeats(int argc, char **argv)
  * async-signal-safe) before the signal takes its course; a slot is filled before it is
  * marked used, and marked free before it is reused. */
 #define CLI_TEMP_SLOTS 16
-#define CLI_TEMP_PATH 4352
+#define CLI_TEMP_PATH  4352
 static char g_temp[CLI_TEMP_SLOTS][CLI_TEMP_PATH];
 static volatile sig_atomic_t g_temp_used[CLI_TEMP_SLOTS];
 

@@ -170,10 +170,11 @@ typedef struct cli_table {
 } cli_table;
 /* Read a CSV table: lines starting with # skipped, the first other line the header.
  * Errors name the option (NULL: none), the file, line and value (CLI_BAD_INPUT). Free with
- * cli_table_free. The table's limits, as for design files: a regular file of at most CLI_TABLE_MAX_BYTES,
- * lines of at most CLI_TABLE_MAX_LINE characters, at most CLI_TABLE_MAX_LINES lines. */
+ * cli_table_free. The table's limits, as for design files: a regular file of at most
+ * CLI_TABLE_MAX_BYTES, lines of at most CLI_TABLE_MAX_LINE characters, at most CLI_TABLE_MAX_LINES
+ * lines. */
 #define CLI_TABLE_MAX_BYTES (1 << 24)
-#define CLI_TABLE_MAX_LINE 4096
+#define CLI_TABLE_MAX_LINE  4096
 #define CLI_TABLE_MAX_LINES 1000000
 int cli_read_table(const char *option, const char *path, const cli_column *x, const cli_column *y,
                    cli_table *t);

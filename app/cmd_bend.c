@@ -64,8 +64,8 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         return cli_error(CLI_BAD_INPUT, "%s needs a value", name);
     if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
         NEED("--pressure");
-        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX, &o->p0,
-                                    &o->p1, &o->np))
+        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX,
+                                    &o->p0, &o->p1, &o->np))
             return CLI_BAD_INPUT;
         o->pressure_given = true;
     } else if (cli_option(argc, argv, i, "--model", &v, &missing)) {

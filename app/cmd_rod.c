@@ -169,8 +169,8 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         o->mode_given = true;
     } else if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
         NEED("--pressure", "P or P0:P1:N, e.g. 0:30kPa:41");
-        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX, &o->p0,
-                                    &o->p1, &o->np))
+        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX,
+                                    &o->p0, &o->p1, &o->np))
             return CLI_BAD_INPUT;
         o->pressure_given = true;
     } else if (cli_option(argc, argv, i, "--natural-curvature", &v, &missing)) {

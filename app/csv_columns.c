@@ -125,8 +125,8 @@ static int read_rows(FILE *f, const char *path, const cli_column *cx, const cli_
             break;
         }
         if (got > CLI_TABLE_MAX_LINE) {
-            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %zd characters, a line has at most %d",
-                               path, line, (ssize_t)got, CLI_TABLE_MAX_LINE);
+            status = cli_error(CLI_BAD_INPUT, "%s:%ld: %zd characters, a line has at most %d", path,
+                               line, (ssize_t)got, CLI_TABLE_MAX_LINE);
             break;
         }
         if (memchr(buf, '\0', (size_t)got)) {

@@ -155,12 +155,13 @@ expect_fail "bad pressure range" 2 "--pressure '0:10kPa': expected P or P0:P1:N"
 expect_fail "reversed pressures" 2 "--pressure '10kPa:0:5': need 0 <= P0 <= P1" -- rod --scenario free --pressure 10kPa:0:5
 expect_fail "empty range" 2 "--natural-curvature: the range's ends are equal" -- rod --scenario free --natural-curvature 3:3:4
 expect_fail "bad unit" 2 "--length '3kg': unknown unit 'kg' for a length" -- rod --scenario free --length 3kg
-expect_fail "negative length" 2 "--length -3cm: must be > 0 m" -- rod --scenario free --length -3cm
+expect_fail "negative length" 2 "--length -3cm: must be in (0, 100\] m" -- rod --scenario free --length -3cm
 expect_fail "nodes range" 2 "--nodes '1': the number of segments must be a whole number in \[2, 10000000\]" -- rod --scenario free --nodes 1
-expect_fail "bending stiffness" 2 "--bending-stiffness -1: must be > 0 N m^2" -- rod --scenario free --bending-stiffness -1
+expect_fail "bending stiffness" 2 "--bending-stiffness -1: must be in (0, 1000\] N m^2" -- rod --scenario free --bending-stiffness -1
 expect_fail "stiffness unit" 2 "unknown unit 'N' for a bending stiffness" -- rod --scenario free --bending-stiffness 3N
 expect_fail "lift needs a mass" 2 "--scenario lift needs --mass M" -- rod --scenario lift
-expect_fail "negative mass" 2 "--mass -2g: must be >= 0 kg" -- rod --scenario lift --mass -2g
+expect_fail "negative mass" 2 "--mass -2g: must be in \[0, 1000\] kg" -- rod --scenario lift --mass -2g
+expect_fail "huge mass" 2 "--mass 1e308g: must be in \[0, 1000\] kg" -- rod --scenario lift --mass 1e308g
 expect_fail "mass without lift" 2 "--mass goes with --scenario lift" -- rod --scenario hang --mass 2g
 expect_fail "pull takes one pressure" 2 "pull takes one pressure" -- rod --scenario pull --pressure 0:10kPa:3
 expect_fail "elongation without pull" 2 "--elongation goes with --scenario pull" -- rod --scenario hang --elongation 0:1mm:3

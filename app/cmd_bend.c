@@ -128,8 +128,9 @@ int bc_cmd_bend(int argc, char **argv)
     }
     in.np = o.np;
     in.pressure = calloc((size_t)o.np, sizeof(double));
-    if (in.pressure)
-        cli_linspace(o.p0, o.p1, o.np, in.pressure);
+    if (!in.pressure)
+        return cli_error(CLI_FAILED, "out of memory");
+    cli_linspace(o.p0, o.p1, o.np, in.pressure);
     in.length = o.length;
     static bend_result res;
     s = bend_run(&in, o.models, &res);

@@ -65,11 +65,11 @@ static int table_add(table *t, const char *series, const double *row)
         int cap = t->cap ? 2 * t->cap : 256;
         void *s = realloc(t->series, (size_t)cap * sizeof *t->series);
         if (!s)
-            return CLI_FAILED;
+            return cli_error(CLI_FAILED, "out of memory for a figure's table");
         t->series = s;
         double *v = realloc(t->v, (size_t)cap * TABLE_COLS * sizeof(double));
         if (!v)
-            return CLI_FAILED;
+            return cli_error(CLI_FAILED, "out of memory for a figure's table");
         t->v = v;
         t->cap = cap;
     }

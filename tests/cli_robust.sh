@@ -15,6 +15,11 @@ cleanup() {
 trap cleanup EXIT
 # hidden leftovers (temporaries) under a directory
 hidden() { find "$1" -name '.*' ! -name . 2>/dev/null | head -3; }
+# a sanitizer reserves the address space: no ulimit -v under one
+sanitized=false
+if ldd "$cli" 2>/dev/null | grep -q 'libasan\|libtsan'; then sanitized=true; fi
+vlimit=400000
+$sanitized && vlimit=unlimited
 
 # ---- init --force replaces only a regular file --------------------------------------
 d="$tmp/init"; mkdir -p "$d"
@@ -47,13 +52,13 @@ for c in "fit-rheology /dev/zero|/dev/zero" "bend --profile /dev/zero|/dev/zero"
          "bend --profile $tmp/big.csv|big.csv"; do
   args=${c%|*} want=${c#*|}
   # shellcheck disable=SC2086
-  ( ulimit -v 400000; timeout 20 "$cli" $args ) > "$tmp/out" 2> "$tmp/err"; rc=$?
+  ( ulimit -v $vlimit; timeout 20 "$cli" $args ) > "$tmp/out" 2> "$tmp/err"; rc=$?
   if [ $rc -eq 2 ] && grep -q -- "$want" "$tmp/err"; then ok "table refused: $args"
   else bad "table $args: exit $rc, $(head -c 300 "$tmp/err")"; fi
 done
 
 # ---- little memory: out of memory is exit 1, never a signal ------------------------------
-if ldd "$cli" 2>/dev/null | grep -q 'libasan\|libtsan'; then
+if $sanitized; then
   echo "skip: memory limits under a sanitizer (it reserves the address space)" >&2
 else
   worst=""

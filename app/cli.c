@@ -162,6 +162,23 @@ int cli_make_dir(const char *dir)
     return CLI_OK;
 }
 
+/* Is path a run.json the tool wrote (its opening names the tool and the command line)? */
+static bool is_run_record(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0 || !S_ISREG(st.st_mode))
+        return false;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return false;
+    char head[512];
+    size_t n = fread(head, 1, sizeof head - 1, f);
+    fclose(f);
+    head[n] = '\0';
+    return strstr(head, "\"tool\"") && strstr(head, "\"bubblecast\"") &&
+           strstr(head, "\"command_line\"");
+}
+
 int cli_out_dir_ready(const char *dir)
 {
     if (!dir || !dir[0])
@@ -189,10 +206,11 @@ int cli_out_dir_ready(const char *dir)
     close(fd);
     unlink(probe);
     /* run.json is the record of a complete run: an earlier one goes before anything is
-     * replaced, so that a run that fails or is killed does not look complete */
+     * replaced, so that a run that fails or is killed does not look complete (a file of
+     * that name that is not the tool's record is left alone) */
     char record[4200];
     snprintf(record, sizeof record, "%s/run.json", dir);
-    if (unlink(record) != 0 && errno != ENOENT)
+    if (is_run_record(record) && unlink(record) != 0 && errno != ENOENT)
         return cli_error(CLI_BAD_INPUT, "--out %s: cannot replace its run.json: %s", dir,
                          strerror(errno));
     return CLI_OK;

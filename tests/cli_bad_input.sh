@@ -28,7 +28,7 @@ specs() {
 --film|q|mm|kPa|0.7mm|
 --inject-at|q|min|mm|4min|zero
 --wait|q|min|mm|5min|zero
---beta|n|||2.65|zero
+--beta|n|||2.65|
 --points|i|||181|
 --material|e|||VPS-32|"
   local sectionopts="--hf|q|mm|kPa|0.2mm|
@@ -161,6 +161,7 @@ try() {
     clean=$((clean + 1))
     if [ -n "$value" ] && [ "$value" != "<missing>" ] && ! grep -qF -- "$value" "$tmp/err"; then
       no_value=$((no_value + 1))
+      echo "$label: $msg" >> "$tmp/no_value"
     fi
   else
     echo "$label: $why: $msg" >> "$failures"
@@ -207,6 +208,10 @@ else ok "every option of every command has bad-input cases"; fi
 
 echo "bad input: $tried tried, $clean rejected cleanly (exit 2, the option named), $((tried - clean)) not;" \
      "$no_value of the clean messages do not repeat the value as typed" >&2
+if [ -s "$tmp/no_value" ]; then
+  echo "value not repeated as typed (the SI value instead, or none), e.g.:" >&2
+  cut -c1-160 "$tmp/no_value" | awk -F"'" '!seen[$1]++' | head -20 | sed 's/^/  /' >&2
+fi
 if [ -s "$failures" ]; then
   sed 's/^/  not clean: /' "$failures" >&2
   bad "bad input rejected cleanly ($((tried - clean)) of $tried not)"

@@ -144,6 +144,15 @@ for _ in $(seq 400); do [ -e "$out/run.json" ] || break; sleep 0.02; done
 sleep 0.5; kill -TERM $pid; wait $pid
 if [ ! -e "$out/run.json" ] && [ -z "$(hidden "$out")" ]; then ok "killed rerun leaves no run.json"; else bad "killed rerun left run.json or a temporary"; fi
 
+# a rerun that fails on bad input: the earlier record goes, a user's own run.json stays
+out="$tmp/rerun_bad"
+"$cli" cast --out "$out" > /dev/null 2>&1
+"$cli" cast --radius -1mm --out "$out" > /dev/null 2>&1
+if [ ! -e "$out/run.json" ]; then ok "a failed rerun removes the earlier run.json"; else bad "a failed rerun kept the earlier run.json"; fi
+echo '{"material": "VPS-32"}' > "$out/run.json"
+"$cli" cast --radius -1mm --out "$out" > /dev/null 2>&1
+if grep -q VPS-32 "$out/run.json" 2>/dev/null; then ok "a run.json the tool did not write is kept"; else bad "a user's run.json was removed"; fi
+
 # ---- a full disk: a small tmpfs -------------------------------------------------------------
 mnt="$tmp/small"; mkdir -p "$mnt"
 if mount -t tmpfs -o size=200k tmpfs "$mnt" 2>/dev/null; then

@@ -184,7 +184,7 @@ while IFS='|' read -r cmd base opt kind unit wrong good skip; do
     else
       try "$label" "$opt" "$class" "$value" "$cmd" "${basev[@]}" "$opt" "$value"
     fi
-  done < <(values "$kind" "$unit" "$wrong")
+  done < <(values "$kind" "$unit" "$wrong" | awk '!seen[$0]++')
   # the option twice: an error naming it, whatever the values
   if [ "$kind" != p ]; then
     if [ "$kind" = b ]; then

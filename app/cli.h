@@ -42,9 +42,38 @@ FILE *cli_file_open(const char *dir, const char *name, char *tmp_path, size_t tm
 int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_path);
 int cli_make_dir(const char *dir);
 
+/* The longest --out accepted [characters]. */
+#define CLI_OUT_DIR_MAX 3800
+/* --out DIR before any computation: not empty, created (with parents), a directory where a
+ * file can be made; an earlier DIR/run.json removed (it is the record of a complete run).
+ * CLI_BAD_INPUT with a message naming DIR otherwise. */
+int cli_out_dir_ready(const char *dir);
+/* The directories cli_out_dir_ready made from mark on (cli_out_dir_mark before a command)
+ * are forgotten; with failed, those left empty are removed first. */
+int cli_out_dir_mark(void);
+void cli_out_dir_release(int mark, bool failed);
+
+/* The temporaries in flight (DIR/.name.tmp), unlinked by the handler of SIGINT, SIGTERM and
+ * SIGHUP, which then lets the signal end the process as it would have. cli_temp_finish
+ * renames tmp to path when write_status is BC_OK, else removes it and prints the error
+ * (naming path, never tmp); either way tmp is untracked. */
+void cli_temp_track(const char *tmp);
+void cli_temp_untrack(const char *tmp);
+int cli_temp_finish(const char *tmp, const char *path, int write_status);
+void cli_signals_install(void);
+
+/* Each --option at most once (an error naming it otherwise), and at most CLI_MAX_ARGS
+ * arguments. */
+#define CLI_MAX_ARGS 1000
+int cli_check_repeats(int argc, char **argv);
+
 /* Write DIR/run.json: version, command line (argv of the subcommand, argv[0] its name), the
  * resolved input (taken, may be NULL) and the results summary (taken, may be NULL). */
 int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary);
+/* The same with "complete": false and "failed": what failed, when failed is not NULL (run.json
+ * always has "complete", true when the run wrote all its files). */
+int cli_write_run_record(const char *dir, int argc, char **argv, cJSON *input, cJSON *summary,
+                         const char *failed);
 
 /* Progress of a long run on stderr: a bar redrawn in place when stderr is a terminal
  * (auto), else a line at every tenth of the way; json: one object per step, {"progress":
@@ -140,8 +169,15 @@ typedef struct cli_table {
     char x_column[32], y_column[32]; ///< the header names found
 } cli_table;
 /* Read a CSV table: lines starting with # skipped, the first other line the header.
- * Errors name the file, line and value (CLI_BAD_INPUT). Free with cli_table_free. */
-int cli_read_table(const char *path, const cli_column *x, const cli_column *y, cli_table *t);
+ * Errors name the option (NULL: none), the file, line and value (CLI_BAD_INPUT). Free with
+ * cli_table_free. The table's limits, as for design files: a regular file of at most
+ * CLI_TABLE_MAX_BYTES, lines of at most CLI_TABLE_MAX_LINE characters, at most CLI_TABLE_MAX_LINES
+ * lines. */
+#define CLI_TABLE_MAX_BYTES (1 << 24)
+#define CLI_TABLE_MAX_LINE  4096
+#define CLI_TABLE_MAX_LINES 1000000
+int cli_read_table(const char *option, const char *path, const cli_column *x, const cli_column *y,
+                   cli_table *t);
 void cli_table_free(cli_table *t);
 
 /* The positional design file, loaded into *design (defaults if path is NULL). */
@@ -164,10 +200,13 @@ int cli_find_design(int argc, char **argv, const char *command, const char *cons
 int cli_parse_range(const char *option, const char *text, const char *dimension, const char *symbol,
                     double *v0, double *v1, int *n);
 
-/* The same for a non-negative increasing range, 0 <= v0 <= v1 (unit names the SI unit in
- * the message: "need 0 <= P0 <= P1 (got 10000 Pa, 0 Pa)"). */
+/* The same for a non-negative increasing range, 0 <= v0 <= v1 <= max (unit names the SI unit
+ * in the message: "need 0 <= P0 <= P1 <= 1e+08 Pa (got 10000 Pa, 0 Pa)"). */
 int cli_parse_ordered_range(const char *option, const char *text, const char *dimension,
-                            const char *symbol, const char *unit, double *v0, double *v1, int *n);
+                            const char *symbol, const char *unit, double max, double *v0,
+                            double *v1, int *n);
+/* The highest pressure the tool takes [Pa]: 100 MPa, a thousand times the elastomers' moduli. */
+#define CLI_PRESSURE_MAX 1e8
 
 /* The flag keys of the BC_FLAG_* bits set in flags, as a JSON array. */
 cJSON *cli_flags_json(unsigned flags);

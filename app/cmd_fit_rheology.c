@@ -182,13 +182,10 @@ static int write_plots(const char *dir, const char *name, const table *tb,
         char tmp[4096], path[4096];
         snprintf(tmp, sizeof tmp, "%s/.%s", dir, names[k]);
         snprintf(path, sizeof path, "%s/%s", dir, names[k]);
-        s = bc_plot_save(p, tmp);
-        if (s != BC_OK) {
-            remove(tmp);
-        } else if (rename(tmp, path) != 0) {
-            remove(tmp);
+        cli_temp_track(tmp);
+        if (cli_temp_finish(tmp, path, bc_plot_save(p, tmp)) != CLI_OK) {
             bc_plot_destroy(p);
-            return cli_error(CLI_FAILED, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
+            return CLI_FAILED;
         }
     }
     bc_plot_destroy(p);
@@ -313,8 +310,10 @@ int bc_cmd_fit_rheology(int argc, char **argv)
         return CLI_OK;
     }
 
+    if (o.out && (s = cli_out_dir_ready(o.out)))
+        return s;
     table tb = {0};
-    s = cli_read_table(o.path, &k_time, &k_viscosity, &tb);
+    s = cli_read_table(NULL, o.path, &k_time, &k_viscosity, &tb);
     char name[BC_MATERIAL_NAME_SIZE];
     if (o.name)
         snprintf(name, sizeof name, "%s", o.name);

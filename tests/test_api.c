@@ -90,6 +90,13 @@ static void test_cast_and_design(void)
     CHECK_STATUS(bc_api_cast("{\"cast\": {\"radus\": 1}}", values, 1, psi, h, &count, NULL),
                  BC_ERR_PARSE);
     CHECK_MESSAGE("did you mean \"radius\"");
+    /* a mold that doubles back on itself: refused, named, through the flat interface too */
+    const char *back_and_forth = "{\"mold\":{\"pieces\":[{\"type\":\"spline\",\"points\":"
+                                 "[[\"70mm\",0,0],[\"40mm\",0,0],[\"8mm\",0,0],"
+                                 "[\"99mm\",0,0]]}]}}";
+    CHECK_STATUS(bc_api_cast(back_and_forth, values, BC_PROFILE_MAX_POINTS, psi, h, &count, NULL),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("mold.pieces[0].points[0] = (70, 0, 0) mm: the spline doubles back on itself");
 
     /* "@path": the file read by the library, named in its messages */
     char path[1024];

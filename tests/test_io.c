@@ -5,6 +5,11 @@
 #include <math.h>
 #include <string.h>
 
+/* A spline through (70, 40, 8, 99) mm along its tangent: back and forth on one line. */
+static const char *k_doubling_back = "{\"mold\":{\"pieces\":[{\"type\":\"spline\",\"points\":"
+                                     "[[\"70mm\",0,0],[\"40mm\",0,0],[\"8mm\",0,0],"
+                                     "[\"99mm\",0,0]]}]}}";
+
 static void test_units(void)
 {
     double v;
@@ -220,6 +225,17 @@ static void test_design_mold(void)
                                  "e.json", &d),
                  BC_ERR_INVALID);
     CHECK_MESSAGE("are the design's, not a segment's");
+    /* a spline that doubles back on itself, named at the point where it turns, in the
+     * design's own numbering of its points (the start implied) */
+    CHECK_STATUS(bc_design_parse(k_doubling_back, "e.json", &d), BC_ERR_INVALID);
+    CHECK_MESSAGE("e.json: mold.pieces[0].points[0] = (70, 0, 0) mm: the spline doubles back on "
+                  "itself here: it turns by 180 deg between the chords before and after this "
+                  "point (at most 120 deg)");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"polyline\", \"points\": "
+                                 "[[\"10mm\", 0, 0], [\"10mm\", 0, 0], [\"20mm\", 0, 0]]}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("mold.pieces[0].points[1] = (10, 0, 0) mm: 0 m from the point before it");
 }
 
 int main(void)

@@ -14,6 +14,7 @@
 #include "bubblecast/rod.h"
 #include "test.h"
 
+#include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -550,8 +551,56 @@ static void test_bad_input(void)
     bc_mold_destroy(m);
 }
 
+/* Points that double back on themselves, stall or repeat are refused, naming the point,
+ * before any spline is fitted through them: a cubic spline through collinear points that
+ * reverse has a zero tangent at the turn (GSL was then handed a NaN parameter). */
+static void test_doubling_back(void)
+{
+    bc_mold *m = NULL;
+    /* (70, 40, 8, 99) mm along t after the start: back at 70 mm, forward again at 8 mm */
+    double P[15] = {0, 0, 0, 0.070, 0, 0, 0.040, 0, 0, 0.008, 0, 0, 0.099, 0, 0};
+    bc_mold_piece pc = {0};
+    pc.kind = BC_MOLD_POINTS, pc.points = P, pc.npoints = 5, pc.smooth = 1;
+    bc_mold_def md = bc_mold_def_default();
+    md.pieces = &pc;
+    md.npieces = 1;
+    CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
+    CHECK_MESSAGE("mold piece 0: points[1] = (0.07, 0, 0) m: the spline doubles back on itself "
+                  "here: it turns by 180 deg");
+    CHECK(m == NULL);
+    pc.smooth = 0;
+    CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
+    CHECK_MESSAGE("points[1] = (0.07, 0, 0) m: the polyline doubles back");
+    /* a corner of 135 deg in the plane: refused; of 90 deg (test_points): accepted */
+    double Q[9] = {0, 0, 0, 0.05, 0, 0, 0.05 - 0.03 * cos(PI / 4), 0.03 * sin(PI / 4), 0};
+    pc.points = Q, pc.npoints = 3, pc.smooth = 1;
+    CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
+    CHECK_MESSAGE("points[1] = (0.05, 0, 0) m: the spline doubles back on itself here: it turns "
+                  "by 135 deg");
+    /* a repeated point, 1e-12 m from the one before it on a 0.1 m spline */
+    double R[12] = {0, 0, 0, 0.05, 0.01, 0, 0.05 + 1e-12, 0.01, 0, 0.1, 0, 0};
+    pc.points = R, pc.npoints = 4;
+    CHECK_STATUS(bc_mold_create(&md, &m), BC_ERR_INVALID);
+    CHECK_MESSAGE("points[2] = (0.05, 0.01, 0) m: 1e-12 m from the point before it: successive "
+                  "points of a spline must be at least 1e-06 of its chord length");
+    /* the same points spaced out: a smooth S, accepted */
+    R[6] = 0.07;
+    CHECK_OK(bc_mold_create(&md, &m));
+    bc_mold_destroy(m);
+}
+
+/* The library turns GSL's aborting error handler off when it is loaded, before any of its
+ * calls: GSL's default handler is NULL until someone sets one. */
+static void test_gsl_handler_off(void)
+{
+    gsl_error_handler_t *h = gsl_set_error_handler(NULL);
+    CHECK(h != NULL);
+    gsl_set_error_handler(h);
+}
+
 int main(void)
 {
+    RUN(test_gsl_handler_off);
     RUN(test_arc_tilted_circle);
     RUN(test_helix_stays_helix);
     RUN(test_spiral);
@@ -560,5 +609,6 @@ int main(void)
     RUN(test_turn);
     RUN(test_reversal);
     RUN(test_bad_input);
+    RUN(test_doubling_back);
     return test_summary();
 }

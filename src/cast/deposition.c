@@ -88,7 +88,6 @@ int bc_cast_speed_for_flow_rate(double radius, double flow_rate, double viscosit
     gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!solver)
         return bc_error(BC_ERR_NOMEM, "bubble speed solver: out of memory");
-    bc_gsl_quiet();
     int status = gsl_root_fsolver_set(solver, &fn, lo, hi);
     int iter = 0;
     double root = lo;

@@ -78,7 +78,6 @@ int bc_cast_fluidity_integral(double (*viscosity)(double t, void *user), void *u
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(256);
     if (!w)
         return bc_error(BC_ERR_NOMEM, "fluidity integral: out of memory");
-    bc_gsl_quiet();
     double result = 0, abserr = 0;
     int status = gsl_integration_qags(&fn, t0, t1, 0, 1e-12, 256, w, &result, &abserr);
     gsl_integration_workspace_free(w);

@@ -315,8 +315,6 @@ int bc_rheology_fit(const double *t, const double *mu, int count, const bc_rheol
         }
     }
 
-    /* The library never aborts: GSL's handler is off for the whole process. */
-    bc_gsl_quiet();
     gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
     params.trs = gsl_multifit_nlinear_trs_lm;
     gsl_multifit_nlinear_workspace *w =

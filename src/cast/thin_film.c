@@ -300,9 +300,6 @@ int bc_thin_film_create(const bc_thin_film_def *def, bc_thin_film **out)
     if (def->capillarity)
         used |= BC_MAT_SURFACE_TENSION;
     tf->placeholder = m->placeholder & used;
-    if (def->capillarity)
-        bc_gsl_quiet();
-
     *out = tf;
     return BC_OK;
 }

@@ -47,10 +47,6 @@ char *bc_strdup(const char *s);
 /* Wall-clock time [s] from an arbitrary origin (CLOCK_MONOTONIC): the solvers' statistics. */
 double bc_wall_time(void);
 
-/* Turn GSL's error handler off, once for the process, before any GSL call: the library
- * reads GSL's status codes itself, and GSL's default handler aborts. Thread-safe. */
-void bc_gsl_quiet(void);
-
 #define BC_PI 3.14159265358979323846
 
 #endif

@@ -5,7 +5,6 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-#include <threads.h>
 
 #define BC_MESSAGE_SIZE 512
 
@@ -82,6 +81,17 @@ const char *bc_flag_text(int bit)
     return (bit >= 0 && bit < bc_flag_count()) ? g_flag_texts[bit] : "unknown flag";
 }
 
-static once_flag g_gsl_once = ONCE_FLAG_INIT;
-static void gsl_off(void) { gsl_set_error_handler_off(); }
-void bc_gsl_quiet(void) { call_once(&g_gsl_once, gsl_off); }
+/* GSL's default error handler prints and aborts; the library reads every GSL status itself
+ * and reports it through bc_error. The handler is turned off once, when the library is
+ * loaded (a constructor in this file, which every module links through bc_error), so that
+ * every entry point is covered, whichever is called first and on whichever thread, before
+ * any GSL call. The handler is process-wide state of GSL: a program that links the library
+ * and wants GSL's aborts for its own calls may set its handler again after loading it, and
+ * the library's calls still check their statuses. */
+#if defined(__GNUC__)
+__attribute__((constructor))
+#endif
+static void gsl_handler_off(void)
+{
+    gsl_set_error_handler_off();
+}

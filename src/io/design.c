@@ -12,6 +12,7 @@
 #include "io/json_print.h"
 
 #include "core/core.h"
+#include "mold/mold_internal.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -456,6 +457,13 @@ static int read_piece(const char *path, const cJSON *item, bc_mold_design *dm, i
                 return s;
         }
         pc->npoints = np + 1;
+        pc->points = P;
+        char why[160];
+        int j = mold_points_fault(pc, why, sizeof why);
+        pc->points = NULL; /* set by bc_design_mold, into the design itself */
+        if (j > 0)         /* the start, points' 0, is implied: the user's index is j - 1 */
+            return bc_error(BC_ERR_INVALID, "%s.points[%d] = (%g, %g, %g) mm: %s", path, j - 1,
+                            P[3 * j] * 1e3, P[3 * j + 1] * 1e3, P[3 * j + 2] * 1e3, why);
         dm->npoints += np + 1;
     }
     return BC_OK;

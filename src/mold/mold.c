@@ -21,6 +21,8 @@
  * that carries one midpoint frame to the next (rod.c builds R_j = R_{j-1} exp(h [u_j])). */
 #include "bubblecast/mold.h"
 
+#include "mold/mold_internal.h"
+
 #include "core/core.h"
 #include "core/vec3.h"
 #include "rod/rod_internal.h"
@@ -171,6 +173,8 @@ static void piece_eval(const bc_mold *m, const piece_state *q, double t, double 
         double u = sb > sa ? u0 + (u1 - u0) * (t - sa) / (sb - sa) : u0;
         for (int it = 0; it < 50; it++) {
             double f = sa + arc_from_knot(m, q, k, u) - t, v = speed(q, u);
+            if (!(v > 0) || !isfinite(f)) /* build_points refuses a spline that stops */
+                break;
             double du = f / v;
             u -= du;
             if (u < u0)
@@ -228,6 +232,43 @@ void bc_mold_destroy(bc_mold *m)
     bc_free(m);
 }
 
+int mold_points_fault(const bc_mold_piece *p, char *why, size_t n)
+{
+    int np = p->npoints;
+    double total = 0;
+    for (int j = 1; j < np; j++) {
+        const double *a = p->points + 3 * (j - 1), *b = p->points + 3 * j;
+        double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        total += bc_norm3(d);
+    }
+    const char *curve = p->smooth ? "spline" : "polyline";
+    for (int j = 1; j < np; j++) {
+        const double *a = p->points + 3 * (j - 1), *b = p->points + 3 * j;
+        double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, l = bc_norm3(d);
+        if (!(l >= MOLD_MIN_CHORD * total)) {
+            snprintf(why, n,
+                     "%.3g m from the point before it: successive points of a %s must be at "
+                     "least %g of its chord length (%g m) apart",
+                     l, curve, MOLD_MIN_CHORD, total);
+            return j;
+        }
+        if (j + 1 < np) {
+            const double *c = p->points + 3 * (j + 1);
+            double e[3] = {c[0] - b[0], c[1] - b[1], c[2] - b[2]}, x[3];
+            bc_cross3(d, e, x);
+            double turn = atan2(bc_norm3(x), bc_dot3(d, e));
+            if (turn > MOLD_MAX_CORNER) {
+                snprintf(why, n,
+                         "the %s doubles back on itself here: it turns by %.4g deg between the "
+                         "chords before and after this point (at most %.4g deg)",
+                         curve, turn * 180 / BC_PI, MOLD_MAX_CORNER * 180 / BC_PI);
+                return j;
+            }
+        }
+    }
+    return -1;
+}
+
 static int check_piece(const bc_mold_piece *p, int k)
 {
     char f[64];
@@ -279,6 +320,13 @@ static int check_piece(const bc_mold_piece *p, int k)
                 return bc_error(BC_ERR_INVALID,
                                 "mold piece %d: points %d and %d coincide at (%g, %g, %g) m", k,
                                 j - 1, j, b[0], b[1], b[2]);
+        }
+        char why[160];
+        int j = mold_points_fault(p, why, sizeof why);
+        if (j >= 0) {
+            const double *b = p->points + 3 * j;
+            return bc_error(BC_ERR_INVALID, "mold piece %d: points[%d] = (%g, %g, %g) m: %s", k, j,
+                            b[0], b[1], b[2], why);
         }
         break;
     }
@@ -340,12 +388,37 @@ static int build_points(bc_mold *m, piece_state *q, int k)
         }
         for (int j = 0; j < np; j++)
             col[j] = q->px[3 * j + i];
-        gsl_spline_init(q->sp[i], q->uk, col, (size_t)np);
+        int gs = gsl_spline_init(q->sp[i], q->uk, col, (size_t)np);
+        if (gs) {
+            bc_free(col);
+            return bc_error(BC_ERR_INVALID,
+                            "mold piece %d: the spline through its %d points cannot be built (%s)",
+                            k, np, gsl_strerror(gs));
+        }
     }
     bc_free(col);
+    /* The chord-length parameter makes the speed |dp/du| about 1; a spline that stops
+     * (speed near 0 somewhere between knots) has no tangent there. Sampled at 8 points per
+     * interval, with the knots. */
+    for (int j = 0; j + 1 < np; j++)
+        for (int r = 0; r <= 8; r++) {
+            double u = q->uk[j] + (q->uk[j + 1] - q->uk[j]) * r / 8.0, v = speed(q, u);
+            if (!(v > 1e-3) || !isfinite(v))
+                return bc_error(BC_ERR_INVALID,
+                                "mold piece %d: the spline stops between points[%d] and "
+                                "points[%d] (|dp/du| = %g, about 1 for a curve that runs on): "
+                                "space the points more evenly",
+                                k, j, j + 1, v);
+        }
     q->sk[0] = 0;
-    for (int j = 1; j < np; j++)
+    for (int j = 1; j < np; j++) {
         q->sk[j] = q->sk[j - 1] + arc_from_knot(m, q, j - 1, q->uk[j]);
+        if (!(q->sk[j] > q->sk[j - 1]) || !isfinite(q->sk[j]))
+            return bc_error(BC_ERR_INVALID,
+                            "mold piece %d: the spline's arc length from points[%d] to "
+                            "points[%d] is %g m: not a curve that runs on",
+                            k, j - 1, j, q->sk[j] - q->sk[j - 1]);
+    }
     q->len = q->sk[np - 1];
     return BC_OK;
 }

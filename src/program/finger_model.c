@@ -120,7 +120,6 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
         bc_free(c.prof);
         return bc_error(BC_ERR_NOMEM, "program fingers (model): out of memory");
     }
-    bc_gsl_quiet();
     double first = INFINITY;
     for (int k = 0; k < n && !s; k++) {
         bc_program_finger_recipe *r = &out->finger[k];
@@ -215,11 +214,18 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
             s = bc_error(BC_ERR_NOMEM, "program fingers (model): out of memory");
             break;
         }
-        gsl_root_fsolver_set(sv, &fn, a, b);
-        int st = GSL_CONTINUE, it;
+        /* a bracket that does not straddle the root, or a non-finite angle, is a GSL status
+         * here (its handler is off), not an abort */
+        int st = gsl_root_fsolver_set(sv, &fn, a, b), gs = st;
+        int it = 0;
         double tw = a;
-        for (it = 0; it < 100 && st == GSL_CONTINUE && !c.failed; it++) {
-            gsl_root_fsolver_iterate(sv);
+        if (st == GSL_SUCCESS)
+            st = GSL_CONTINUE;
+        for (; it < 100 && st == GSL_CONTINUE && !c.failed; it++) {
+            if ((gs = gsl_root_fsolver_iterate(sv)) != GSL_SUCCESS) {
+                st = gs;
+                break;
+            }
             tw = gsl_root_fsolver_root(sv);
             st = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
                                         1e-10, 1e-13);
@@ -227,7 +233,10 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
         gsl_root_fsolver_free(sv);
         if (c.failed || st != GSL_SUCCESS) {
             s = bc_error(BC_ERR_NO_CONVERGENCE,
-                         "program fingers (model): finger %d's waiting time did not converge", k);
+                         "program fingers (model): finger %d's waiting time did not converge "
+                         "(%d iterations%s%s)",
+                         k, it, gs != GSL_SUCCESS ? ": " : "",
+                         gs != GSL_SUCCESS ? gsl_strerror(gs) : "");
             break;
         }
         double th;

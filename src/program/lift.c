@@ -220,12 +220,16 @@ int bc_program_lift(const bc_cast_def *base, const bc_scaling_law *law,
     gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!sv)
         return bc_error(BC_ERR_NOMEM, "lift: out of memory for the root");
-    bc_gsl_quiet();
-    gsl_root_fsolver_set(sv, &fn, t_lo, t_hi);
+    int st = gsl_root_fsolver_set(sv, &fn, t_lo, t_hi), gs = st;
     double tw = 0.5 * (t_lo + t_hi);
-    int it, st = GSL_CONTINUE;
-    for (it = 0; it < 100 && st == GSL_CONTINUE && !rc.failed; it++) {
-        gsl_root_fsolver_iterate(sv);
+    int it = 0;
+    if (st == GSL_SUCCESS)
+        st = GSL_CONTINUE;
+    for (; it < 100 && st == GSL_CONTINUE && !rc.failed; it++) {
+        if ((gs = gsl_root_fsolver_iterate(sv)) != GSL_SUCCESS) {
+            st = gs;
+            break;
+        }
         tw = gsl_root_fsolver_root(sv);
         st = gsl_root_test_interval(gsl_root_fsolver_x_lower(sv), gsl_root_fsolver_x_upper(sv),
                                     1e-9, 1e-12);
@@ -233,7 +237,8 @@ int bc_program_lift(const bc_cast_def *base, const bc_scaling_law *law,
     gsl_root_fsolver_free(sv);
     if (rc.failed || st != GSL_SUCCESS)
         return bc_error(BC_ERR_NO_CONVERGENCE,
-                        "lift: the muscle's waiting time did not converge in %d iterations", it);
+                        "lift: the muscle's waiting time did not converge in %d iterations%s%s",
+                        it, gs != GSL_SUCCESS ? ": " : "", gs != GSL_SUCCESS ? gsl_strerror(gs) : "");
     /* the result's own state */
     double k = kappa_of(&m, tw, def->muscle_pressure), l,
            kg = kappa_of(&m, tw, def->gripper_pressure);

@@ -139,8 +139,14 @@ static int forward(shape_ctx *c, const double *tw)
             return s;
         c->hseg[k] = hf;
         c->kseg[k] = kap;
-        c->bseg[k] = gsl_interp_eval(c->ib, c->tg, c->bg, tw[k], c->ab);
-        c->wseg[k] = gsl_interp_eval(c->iw, c->tg, c->wg, tw[k], c->aw);
+        /* the optimiser keeps tw inside the tabulated waiting times: a status here is a
+         * waiting time outside them (NaN from a failed step) */
+        if (gsl_interp_eval_e(c->ib, c->tg, c->bg, tw[k], c->ab, &c->bseg[k]) ||
+            gsl_interp_eval_e(c->iw, c->tg, c->wg, tw[k], c->aw, &c->wseg[k]))
+            return bc_error(BC_ERR_NO_CONVERGENCE,
+                            "shape: segment %d's waiting time %g s is outside the tabulated "
+                            "%g to %g s",
+                            k, tw[k], c->tg[0], c->tg[GRID - 1]);
     }
     /* cell means over [s - h/2, s + h/2] (the ends' halves) */
     for (int j = 0; j <= N; j++) {
@@ -338,7 +344,6 @@ static int setup(shape_ctx *c, const bc_cast_def *base, const bc_scaling_law *la
     }
     c->th_hi = angle_of(c, c->t_lo);
     c->th_lo = angle_of(c, c->t_hi);
-    bc_gsl_quiet();
     if (gsl_interp_init(c->ib, c->tg, c->bg, GRID) || gsl_interp_init(c->iw, c->tg, c->wg, GRID))
         return bc_error(BC_ERR_INVALID, "shape: the sections' stiffness or weight is not "
                                         "finite over the waiting times");

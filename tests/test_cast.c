@@ -185,14 +185,16 @@ static void test_flags(void)
 }
 
 /* Express every input in other units of length, time and mass: the dimensionless results
- * must not move (to round-off), the dimensional ones must scale. */
+ * must not move (to round-off), the dimensional ones must scale. The units (half a metre,
+ * three seconds, 0.4 kg) keep every scaled input inside its physical range (cast.h,
+ * material.h): a recipe in cm, min and g would read as a surface tension of 7.6e4 N/m. */
 static void test_unit_invariance(void)
 {
     bc_cast_def d = bc_cast_def_default();
     d.radius = 2.385e-3;
     d.wait_time = 287.0;
     CHECK_OK(bc_cast_run(&d, &g_r));
-    double L = 1e-2, T = 60.0, M = 1e-3; /* cm, min, g */
+    double L = 0.5, T = 3.0, M = 0.4;
     bc_cast_def e = d;
     e.radius = d.radius / L;
     e.material.density = d.material.density * L * L * L / M;
@@ -311,8 +313,41 @@ static void test_invalid(void)
     CHECK_MESSAGE("profile_points = 1");
 }
 
+/* Every input of the recipe in a range (cast.h): values that are finite and positive but
+ * no tube holds were computed before, up to a capillary number of inf. */
+static void test_input_ranges(void)
+{
+    const struct {
+        double radius, speed, ca, film, gravity;
+        int drive;
+        const char *message;
+    } bad[] = {
+        {1e-15, 1e-3, NAN, NAN, 9.81, BC_DRIVE_SPEED, "radius = 1e-15 m: must be in [1e-05, 0.1] m"},
+        {2, 1e-3, NAN, NAN, 9.81, BC_DRIVE_SPEED, "radius = 2 m: must be in [1e-05, 0.1] m"},
+        {2.4e-3, 1e27, NAN, NAN, 9.81, BC_DRIVE_SPEED, "speed = 1e+27 m/s: must be in [1e-09, 10] m/s"},
+        {2.4e-3, NAN, 1e300, NAN, 9.81, BC_DRIVE_CA, "ca = 1e+300: must be in [1e-12, 10000]"},
+        {2.4e-3, NAN, NAN, 1e-300, 9.81, BC_DRIVE_FILM, "film = 1e-300 m: must be in [1e-09, 0.1] m"},
+        {2.4e-3, NAN, 3, NAN, 1e300, BC_DRIVE_CA, "gravity = 1e+300 m/s^2: must be in [0.001, 1000]"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        bc_cast_def d = bc_cast_def_default();
+        d.radius = bad[k].radius, d.speed = bad[k].speed, d.ca = bad[k].ca;
+        d.film = bad[k].film, d.gravity = bad[k].gravity, d.drive = bad[k].drive;
+        CHECK_STATUS(bc_cast_run(&d, &g_r), BC_ERR_INVALID);
+        CHECK_MESSAGE(bad[k].message);
+    }
+    /* the extremes of the ranges give finite results */
+    bc_cast_def d = bc_cast_def_default();
+    d.drive = BC_DRIVE_SPEED, d.speed = 10, d.radius = 0.1;
+    d.material.mu0 = 1e6, d.material.surface_tension = 1e-3;
+    CHECK_OK(bc_cast_run(&d, &g_r));
+    CHECK(isfinite(g_r.ca) && isfinite(g_r.h_i) && isfinite(g_r.h_f));
+    CHECK_REL(g_r.ca, g_r.viscosity * 10 / 1e-3, 1e-15);
+}
+
 int main(void)
 {
+    RUN(test_input_ranges);
     RUN(test_reference_actuator);
     RUN(test_area_conservation);
     RUN(test_drives_agree);

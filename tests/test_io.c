@@ -35,6 +35,27 @@ static void test_units(void)
     CHECK_STATUS(bc_io_parse_quantity("nan", "length", &v), BC_ERR_PARSE);
     CHECK_STATUS(bc_io_parse_quantity("3 s", "", &v), BC_ERR_PARSE);
     CHECK_MESSAGE("without a unit");
+    /* finite as written, infinite once in SI: refused with the dimension's range */
+    CHECK_STATUS(bc_io_parse_quantity("1e308MPa", "pressure", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("'1e308MPa': out of range for a pressure: must be within 1e+09 Pa in magnitude");
+    CHECK_STATUS(bc_io_parse_quantity("1e308m/s", "speed", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("out of range for a speed: must be within 1000 m/s in magnitude");
+    CHECK_STATUS(bc_io_parse_quantity("1e30mm", "length", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("out of range for a length: must be within 1000 m in magnitude");
+    CHECK_STATUS(bc_io_parse_quantity("-2e3", "length", &v), BC_ERR_INVALID);
+    CHECK_STATUS(bc_io_parse_quantity("1e400", "", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("'1e400': out of range for a dimensionless number");
+    /* too small for a normal double: the tiny number it is, for the field's range to judge */
+    CHECK_OK(bc_io_parse_quantity("1e-310mm", "length", &v));
+    CHECK(v > 0 && v < 1e-312);
+    CHECK_OK(bc_io_parse_quantity("1e-400", "length", &v));
+    CHECK(v == 0);
+    /* curvatures as written in io.h's example, and their other spellings */
+    const char *k20[] = {"20/m", "20 1/m", "0.02/mm", "0.2 /cm", "20 m^-1", "0.02 mm^-1"};
+    for (int k = 0; k < 6; k++) {
+        CHECK_OK(bc_io_parse_quantity(k20[k], "curvature", &v));
+        CHECK_REL(v, 20, 1e-15);
+    }
 }
 
 static void test_design_values(void)

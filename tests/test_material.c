@@ -61,7 +61,26 @@ static void test_validation_messages(void)
     bc_material_find("VPS-16", &m);
     m.density = -1150;
     CHECK_STATUS(bc_material_validate(&m), BC_ERR_INVALID);
-    CHECK_MESSAGE("material.density = -1150 kg/m^3: must be finite and > 0");
+    CHECK_MESSAGE("material.density = -1150 kg/m^3: must be in [100, 100000] kg/m^3");
+    /* every field in a range: a gas's density, a modulus of 1e12 Pa, a surface tension of
+     * 1e3 N/m, a viscosity of 1e30 Pa s and a cure of a year passed finite-and-positive */
+    const struct {
+        double *field, value;
+        const char *message;
+    } wide[] = {
+        {&m.density, 1.2, "material.density = 1.2 kg/m^3: must be in [100, 100000] kg/m^3"},
+        {&m.shear_modulus, 1e12, "material.shear_modulus = 1e+12 Pa: must be in [100, 1e+09] Pa"},
+        {&m.surface_tension, 1e3,
+         "material.surface_tension = 1000 N/m: must be in [0.001, 1] N/m"},
+        {&m.mu0, 1e30, "material.mu0 = 1e+30 Pa s: must be in [0.0001, 1e+06] Pa s"},
+        {&m.cure_time, 3.2e7, "material.cure_time = 3.2e+07 s: must be in [0.1, 1e+07] s"},
+    };
+    for (size_t k = 0; k < sizeof wide / sizeof wide[0]; k++) {
+        bc_material_find("VPS-16", &m);
+        *wide[k].field = wide[k].value;
+        CHECK_STATUS(bc_material_validate(&m), BC_ERR_INVALID);
+        CHECK_MESSAGE(wide[k].message);
+    }
     bc_material_find("VPS-16", &m);
     m.exponent = 0;
     CHECK_STATUS(bc_material_validate(&m), BC_ERR_INVALID);

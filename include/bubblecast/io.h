@@ -13,10 +13,32 @@ extern "C" {
 #endif
 
 /* Parse a number with an optional unit into SI. dimension: "length", "time", "pressure",
- * "speed", "flow_rate", "viscosity", "surface_tension", "density", "angle", "curvature",
- * "force", "modulus" (as pressure), "mass", "force_per_length" (N/m), "bending_stiffness"
- * (N m^2), or "" (dimensionless: no unit allowed). A bare number is taken in SI. BC_ERR_PARSE with
- * a message listing the accepted units otherwise. */
+ * "speed", "flow_rate", "viscosity", "surface_tension", "density", "angle", "curvature"
+ * ("20/m", "20 1/m", "0.02 1/mm", "20 m^-1"), "force", "modulus" (as pressure), "mass",
+ * "force_per_length" (N/m), "bending_stiffness" (N m^2), or "" (dimensionless: no unit
+ * allowed). A bare number is taken in SI. BC_ERR_PARSE with a message listing the accepted
+ * units otherwise.
+ *
+ * The value, once in SI, must lie within a magnitude fixed per dimension (BC_ERR_INVALID
+ * "'1e308MPa': out of range for a pressure: must be within 1e+09 Pa in magnitude"), so that
+ * no input overflows on its way through the models; a number too small for a normal double
+ * ("1e-310mm") is kept as the tiny number it is, for the field's own check to judge:
+ *
+ *   dimension           at most (SI)       dimension           at most (SI)
+ *   length              1e3 m              angle               1e4 rad
+ *   time                1e7 s              curvature           1e7 1/m
+ *   pressure            1e9 Pa             force               1e6 N
+ *   modulus             1e10 Pa            mass                1e4 kg
+ *   speed               1e3 m/s            force_per_length    1e8 N/m
+ *   flow_rate           1e1 m^3/s          bending_stiffness   1e4 N m^2
+ *   viscosity           1e9 Pa s           dimensionless       1e15
+ *   surface_tension     1e2 N/m
+ *   density             1e6 kg/m^3
+ *
+ * These bound what can be written at all; each field's range, narrower (a tube's radius in
+ * [1e-5, 0.1] m, a bubble speed in [1e-9, 10] m/s, ...), is checked by the module that
+ * takes it (bc_cast_run, bc_material_validate, bc_mold_create, bc_rod_create, ...), with a
+ * message naming the field, its value, its unit and the range. */
 int bc_io_parse_quantity(const char *text, const char *dimension, double *value);
 
 /* The accepted units of a dimension, as a comma-separated list ("m, mm, um, cm"). */

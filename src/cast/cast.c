@@ -30,13 +30,38 @@ bc_cast_def bc_cast_def_default(void)
     return d;
 }
 
+int cast_check_drive(const bc_cast_def *d)
+{
+    /* Tubes 10 um to 10 cm across, bubbles blown at 1 nm/s to 10 m/s (the paper's at about
+     * mm/s, Ca 1e-3 to 10): Ca = mu U / gamma stays finite for every material that
+     * bc_material_validate accepts. */
+    switch (d->drive) {
+    case BC_DRIVE_CA:
+        return bc_check_range("ca", d->ca, "", 1e-12, false, 1e4, false);
+    case BC_DRIVE_SPEED:
+        return bc_check_range("speed", d->speed, "m/s", 1e-9, false, 10, false);
+    case BC_DRIVE_FLOW_RATE:
+        return bc_check_range("flow_rate", d->flow_rate, "m^3/s", 1e-20, false, 1e-2, false);
+    case BC_DRIVE_FILM:
+        return bc_check_range("film", d->film, "m", 1e-9, false, 0.1, false);
+    default:
+        return bc_error(BC_ERR_INVALID, "drive = %d: must be one of ca, speed, flow_rate, film",
+                        d->drive);
+    }
+}
+
+int cast_check_radius(double radius)
+{
+    return bc_check_range("radius", radius, "m", 1e-5, false, 0.1, false);
+}
+
 static int validate(const bc_cast_def *d)
 {
     int s;
     if ((s = bc_material_validate(&d->material)) ||
-        (s = bc_check_range("radius", d->radius, "m", 0, true, 1.0, false)) ||
+        (s = cast_check_radius(d->radius)) ||
         (s = bc_check_range("beta", d->beta, "", 1, true, 10, false)) ||
-        (s = bc_check_positive("gravity", d->gravity, "m/s^2")))
+        (s = bc_check_range("gravity", d->gravity, "m/s^2", 1e-3, false, 1e3, false)))
         return s;
     if (!(d->wait_time >= 0 && d->wait_time < d->material.cure_time))
         return bc_error(BC_ERR_INVALID,
@@ -55,13 +80,10 @@ static int validate(const bc_cast_def *d)
                         d->profile_points, BC_PROFILE_MAX_POINTS);
     switch (d->drive) {
     case BC_DRIVE_CA:
-        return bc_check_positive("ca", d->ca, "");
     case BC_DRIVE_SPEED:
-        return bc_check_positive("speed", d->speed, "m/s");
     case BC_DRIVE_FLOW_RATE:
-        return bc_check_positive("flow_rate", d->flow_rate, "m^3/s");
     case BC_DRIVE_FILM:
-        return bc_check_positive("film", d->film, "m");
+        return cast_check_drive(d);
     default:
         return bc_error(BC_ERR_INVALID, "drive = %d: must be one of ca, speed, flow_rate, film",
                         d->drive);
@@ -114,8 +136,19 @@ int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
     r->radius = R;
     double t_inject = isnan(d->inject_time) ? d->wait_time : d->inject_time;
     r->viscosity = bc_material_viscosity(m, t_inject);
+    /* close enough to the curing time, mu0 (1 - t/tau_c)^-n overflows */
+    if (!isfinite(r->viscosity))
+        return bc_error(BC_ERR_INVALID,
+                        "%s = %.15g s: the viscosity there, %g Pa s, is not finite: the liquid "
+                        "has gelled (tau_c = %g s)",
+                        isnan(d->inject_time) ? "wait_time" : "inject_time", t_inject,
+                        r->viscosity, m->cure_time);
     if ((s = deposit(d, r)))
         return s;
+    if (!isfinite(r->ca) || !isfinite(r->h_i) || !isfinite(r->speed))
+        return bc_error(BC_ERR_INVALID,
+                        "cast: Ca = %g, U = %g m/s, h_i = %g m: not finite for this recipe", r->ca,
+                        r->speed, r->h_i);
     r->deposited_area = BC_PI * (R * R - (R - r->h_i) * (R - r->h_i));
 
     double j = bc_material_fluidity_integral(m, d->wait_time, m->cure_time);

@@ -9,4 +9,9 @@
  * in r->flags. Implemented in profile.c. */
 int bc_cast_profile_fill(bc_cast_result *r, int points);
 
+/* The ranges of a recipe's drive (ca, speed, flow_rate or film, whichever d->drive names)
+ * and of the tube's radius, shared by bc_cast_run and the programs (src/program/). */
+int cast_check_drive(const bc_cast_def *d);
+int cast_check_radius(double radius);
+
 #endif

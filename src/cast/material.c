@@ -99,11 +99,16 @@ int bc_material_validate(const bc_material *m)
     int s;
     if (!m)
         return bc_error(BC_ERR_INVALID, "material: missing");
-    if ((s = bc_check_positive("material.shear_modulus", m->shear_modulus, "Pa")) ||
-        (s = bc_check_positive("material.density", m->density, "kg/m^3")) ||
-        (s = bc_check_positive("material.surface_tension", m->surface_tension, "N/m")) ||
-        (s = bc_check_positive("material.mu0", m->mu0, "Pa s")) ||
-        (s = bc_check_positive("material.cure_time", m->cure_time, "s")) ||
+    /* Ranges wide around elastomers cast as liquids (the paper's VPS: G 72 to 368 kPa,
+     * rho 1150 kg/m^3, gamma 0.021 N/m, mu0 7 Pa s, tau_c 15 min), and narrow enough that
+     * Ca = mu U / gamma, Bo = rho g R^2 / gamma and the drained film stay finite. */
+    if ((s = bc_check_range("material.shear_modulus", m->shear_modulus, "Pa", 1e2, false, 1e9,
+                            false)) ||
+        (s = bc_check_range("material.density", m->density, "kg/m^3", 1e2, false, 1e5, false)) ||
+        (s = bc_check_range("material.surface_tension", m->surface_tension, "N/m", 1e-3, false,
+                            1.0, false)) ||
+        (s = bc_check_range("material.mu0", m->mu0, "Pa s", 1e-4, false, 1e6, false)) ||
+        (s = bc_check_range("material.cure_time", m->cure_time, "s", 0.1, false, 1e7, false)) ||
         (s = bc_check_range("material.exponent", m->exponent, "", 0, true, 20, false)))
         return s;
     return BC_OK;

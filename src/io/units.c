@@ -6,6 +6,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -19,6 +20,7 @@ typedef struct dimension {
     const char *name;
     const char *noun; /* "a length" */
     const unit *units;
+    double max; /* the largest magnitude accepted, in SI (the table in io.h) */
 } dimension;
 
 static const unit k_length[] = {{"m", 1},     {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6},
@@ -40,7 +42,9 @@ static const unit k_tension[] = {{"N/m", 1}, {"mN/m", 1e-3}, {NULL, 0}};
 static const unit k_density[] = {{"kg/m^3", 1},  {"kg/m3", 1},  {"g/cm^3", 1e3},
                                  {"g/cm3", 1e3}, {"g/mL", 1e3}, {NULL, 0}};
 static const unit k_angle[] = {{"rad", 1}, {"deg", BC_PI / 180}, {NULL, 0}};
-static const unit k_curvature[] = {{"1/m", 1}, {"1/mm", 1e3}, {"1/cm", 1e2}, {NULL, 0}};
+static const unit k_curvature[] = {{"1/m", 1},   {"1/mm", 1e3},  {"1/cm", 1e2},  {"/m", 1},
+                                   {"/mm", 1e3},  {"/cm", 1e2},   {"m^-1", 1},    {"mm^-1", 1e3},
+                                   {NULL, 0}};
 static const unit k_force[] = {{"N", 1}, {"mN", 1e-3}, {"uN", 1e-6}, {NULL, 0}};
 static const unit k_mass[] = {{"kg", 1}, {"g", 1e-3}, {"mg", 1e-6}, {NULL, 0}};
 static const unit k_force_per_length[] = {{"N/m", 1}, {"mN/m", 1e-3}, {"N/mm", 1e3}, {NULL, 0}};
@@ -49,23 +53,28 @@ static const unit k_bending_stiffness[] = {{"N m^2", 1},     {"N m2", 1},     {"
                                            {"mN m2", 1e-3},  {NULL, 0}};
 static const unit k_none[] = {{NULL, 0}};
 
+/* The magnitudes accepted at input, in SI: far beyond any soft actuator (the paper's tubes
+ * are millimetres across, tens of centimetres long, inflated to tens of kPa), and small
+ * enough that products of them (Ca = mu U / gamma, pressures times areas) stay finite. The
+ * library's own checks of each field then narrow these to the model's range. The same table
+ * is in io.h. */
 static const dimension k_dimensions[] = {
-    {"length", "a length", k_length},
-    {"time", "a time", k_time},
-    {"pressure", "a pressure", k_pressure},
-    {"modulus", "a modulus", k_pressure},
-    {"speed", "a speed", k_speed},
-    {"flow_rate", "a flow rate", k_flow},
-    {"viscosity", "a viscosity", k_viscosity},
-    {"surface_tension", "a surface tension", k_tension},
-    {"density", "a density", k_density},
-    {"angle", "an angle", k_angle},
-    {"curvature", "a curvature", k_curvature},
-    {"force", "a force", k_force},
-    {"mass", "a mass", k_mass},
-    {"force_per_length", "a force per length", k_force_per_length},
-    {"bending_stiffness", "a bending stiffness", k_bending_stiffness},
-    {"", "a dimensionless number", k_none},
+    {"length", "a length", k_length, 1e3},
+    {"time", "a time", k_time, 1e7},
+    {"pressure", "a pressure", k_pressure, 1e9},
+    {"modulus", "a modulus", k_pressure, 1e10},
+    {"speed", "a speed", k_speed, 1e3},
+    {"flow_rate", "a flow rate", k_flow, 1e1},
+    {"viscosity", "a viscosity", k_viscosity, 1e9},
+    {"surface_tension", "a surface tension", k_tension, 1e2},
+    {"density", "a density", k_density, 1e6},
+    {"angle", "an angle", k_angle, 1e4},
+    {"curvature", "a curvature", k_curvature, 1e7},
+    {"force", "a force", k_force, 1e6},
+    {"mass", "a mass", k_mass, 1e4},
+    {"force_per_length", "a force per length", k_force_per_length, 1e8},
+    {"bending_stiffness", "a bending stiffness", k_bending_stiffness, 1e4},
+    {"", "a dimensionless number", k_none, 1e15},
 };
 
 static const dimension *find_dimension(const char *name)
@@ -116,25 +125,32 @@ int bc_io_parse_quantity(const char *text, const char *name, double *value)
     double v = strtod(text, &end);
     if (end == text)
         return bc_error(BC_ERR_PARSE, "'%s': not a number (expected %s)", text, d->noun);
-    if (errno == ERANGE || !isfinite(v))
-        return bc_error(BC_ERR_PARSE, "'%s': not a finite number", text);
+    /* strtod's ERANGE is an overflow (HUGE_VAL) or an underflow (a subnormal or 0): the first
+     * is out of range below, the second the tiny number it is, which the field's own range
+     * then judges. */
+    bool overflow = errno == ERANGE && !(fabs(v) < 1);
     while (isspace((unsigned char)*end))
         end++;
     size_t len = strlen(end);
     while (len && isspace((unsigned char)end[len - 1]))
         len--;
-    if (len == 0) {
-        *value = v;
-        return BC_OK;
+    const unit *found = NULL;
+    for (const unit *u = d->units; len && u->symbol; u++)
+        if (strlen(u->symbol) == len && strncmp(u->symbol, end, len) == 0)
+            found = u;
+    if (len && !found) {
+        if (d->units[0].symbol == NULL)
+            return bc_error(BC_ERR_PARSE, "'%s': expected %s, without a unit", text, d->noun);
+        return bc_error(BC_ERR_PARSE,
+                        "'%s': unknown unit '%.*s' for %s (use %s, or a bare number in %s)", text,
+                        (int)len, end, d->noun, bc_io_units(name), d->units[0].symbol);
     }
-    for (const unit *u = d->units; u->symbol; u++)
-        if (strlen(u->symbol) == len && strncmp(u->symbol, end, len) == 0) {
-            *value = v * u->factor;
-            return BC_OK;
-        }
-    if (d->units[0].symbol == NULL)
-        return bc_error(BC_ERR_PARSE, "'%s': expected %s, without a unit", text, d->noun);
-    return bc_error(BC_ERR_PARSE,
-                    "'%s': unknown unit '%.*s' for %s (use %s, or a bare number in %s)", text,
-                    (int)len, end, d->noun, bc_io_units(name), d->units[0].symbol);
+    double si = found ? v * found->factor : v;
+    const char *sym = d->units[0].symbol ? d->units[0].symbol : "";
+    if (overflow || !isfinite(si) || fabs(si) > d->max)
+        return bc_error(BC_ERR_INVALID,
+                        "'%s': out of range for %s: must be within %g%s%s in magnitude", text,
+                        d->noun, d->max, sym[0] ? " " : "", sym);
+    *value = si;
+    return BC_OK;
 }

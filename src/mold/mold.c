@@ -269,6 +269,9 @@ int mold_points_fault(const bc_mold_piece *p, char *why, size_t n)
     return -1;
 }
 
+/* Ranges: lengths 1 um to 1 km, radii of curvature from 10 um (the thinnest tube a cast
+ * takes, cast.h) to 1 km, points within 1 km of the piece's start: far around the paper's
+ * molds (centimetres), and every product of them finite. */
 static int check_piece(const bc_mold_piece *p, int k)
 {
     char f[64];
@@ -276,23 +279,23 @@ static int check_piece(const bc_mold_piece *p, int k)
 #define FIELD(name) (snprintf(f, sizeof f, "mold piece %d: %s", k, name), f)
     switch (p->kind) {
     case BC_MOLD_LINE:
-        s = bc_check_range(FIELD("length"), p->length, "m", 0, true, 1e3, false);
+        s = bc_check_range(FIELD("length"), p->length, "m", 1e-6, false, 1e3, false);
         break;
     case BC_MOLD_ARC:
-        if ((s = bc_check_range(FIELD("radius"), p->radius, "m", 0, true, 1e3, false)) ||
+        if ((s = bc_check_range(FIELD("radius"), p->radius, "m", 1e-5, false, 1e3, false)) ||
             (s = bc_check_range(FIELD("angle"), p->angle, "rad", 0, true, 1e4, false)))
             break;
         s = bc_check_range(FIELD("roll"), p->roll, "rad", -1e3, false, 1e3, false);
         break;
     case BC_MOLD_HELIX:
-        if ((s = bc_check_range(FIELD("length"), p->length, "m", 0, true, 1e3, false)) ||
-            (s = bc_check_range(FIELD("radius"), p->radius, "m", 0, true, 1e3, false)) ||
+        if ((s = bc_check_range(FIELD("length"), p->length, "m", 1e-6, false, 1e3, false)) ||
+            (s = bc_check_range(FIELD("radius"), p->radius, "m", 1e-5, false, 1e3, false)) ||
             (s = bc_check_range(FIELD("pitch"), p->pitch, "m", -1e3, false, 1e3, false)))
             break;
         s = bc_check_range(FIELD("roll"), p->roll, "rad", -1e3, false, 1e3, false);
         break;
     case BC_MOLD_SPIRAL:
-        if ((s = bc_check_range(FIELD("radius"), p->radius, "m", 0, true, 1e3, false)) ||
+        if ((s = bc_check_range(FIELD("radius"), p->radius, "m", 1e-5, false, 1e3, false)) ||
             (s = bc_check_range(FIELD("angle"), p->angle, "rad", 0, true, 1e4, false)) ||
             (s = bc_check_range(FIELD("growth"), p->growth, "m", 0, false, 1e3, false)))
             break;
@@ -306,7 +309,7 @@ static int check_piece(const bc_mold_piece *p, int k)
                             "points given",
                             k, p->npoints, lo, MAX_POINTS, p->smooth ? "spline" : "polyline");
         for (int i = 0; i < 3 * p->npoints; i++)
-            if ((s = bc_check_finite(FIELD("points"), p->points[i], "m")))
+            if ((s = bc_check_range(FIELD("points"), p->points[i], "m", -1e3, false, 1e3, false)))
                 return s;
         if (fabs(p->points[0]) + fabs(p->points[1]) + fabs(p->points[2]) != 0)
             return bc_error(BC_ERR_INVALID,
@@ -436,7 +439,8 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
     const double *vv[3] = {def->origin, def->tangent, def->up};
     for (int v = 0; v < 3; v++)
         for (int i = 0; i < 3; i++)
-            if ((s = bc_check_finite(vn[v], vv[v][i], v == 0 ? "m" : "")))
+            if ((s = v == 0 ? bc_check_range(vn[v], vv[v][i], "m", -1e3, false, 1e3, false)
+                            : bc_check_finite(vn[v], vv[v][i], "")))
                 return s;
     double t[3], nrm[3], b[3], up[3];
     double nt = bc_norm3(def->tangent), nu = bc_norm3(def->up);

@@ -6,6 +6,7 @@
 #include "program_internal.h"
 
 #include "bubblecast/material.h"
+#include "cast/cast_internal.h"
 #include "core/core.h"
 
 #include <math.h>
@@ -43,23 +44,23 @@ static int bubble(const bc_cast_def *b, double t_inject, bc_program_fingers_resu
                         t_inject, m->cure_time);
     switch (b->drive) {
     case BC_DRIVE_CA:
-        if ((s = bc_check_positive("ca", b->ca, "")))
+        if ((s = cast_check_drive(b)))
             return s;
         ca = b->ca;
         break;
     case BC_DRIVE_SPEED:
-        if ((s = bc_check_positive("speed", b->speed, "m/s")))
+        if ((s = cast_check_drive(b)))
             return s;
         ca = mu * b->speed / gam;
         break;
     case BC_DRIVE_FLOW_RATE:
-        if ((s = bc_check_positive("flow_rate", b->flow_rate, "m^3/s")) ||
+        if ((s = cast_check_drive(b)) ||
             (s = bc_cast_speed_for_flow_rate(R, b->flow_rate, mu, gam, beta, &U)))
             return s;
         ca = mu * U / gam;
         break;
     case BC_DRIVE_FILM:
-        if ((s = bc_check_positive("film", b->film, "m")) ||
+        if ((s = cast_check_drive(b)) ||
             (s = bc_cast_capillary_for_film(R, b->film, beta, &ca)))
             return s;
         break;
@@ -88,8 +89,8 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
     const bc_material *m = &base->material;
     int s;
     if ((s = bc_material_validate(m)) ||
-        (s = bc_check_range("radius", base->radius, "m", 0, true, 1, false)) ||
-        (s = bc_check_positive("gravity", base->gravity, "m/s^2")))
+        (s = cast_check_radius(base->radius)) ||
+        (s = bc_check_range("gravity", base->gravity, "m/s^2", 1e-3, false, 1e3, false)))
         return s;
     for (int k = 0; k < n; k++)
         if ((s = check_finger(k, &fingers[k])))

@@ -368,16 +368,21 @@ static int check_optional_positive(const char *name, double v, const char *unit)
 static int validate(const bc_rod_def *d)
 {
     int s;
-    if ((s = bc_check_positive("length", d->length, "m")) ||
+    /* Ranges far around the actuators (centimetres to metres long, bending stiffness
+     * 1e-6 to 1e-2 N m^2) and the rod's own tests (unit lengths and stiffnesses), narrow
+     * enough that energies and Newton residuals stay finite. */
+    if ((s = bc_check_range("length", d->length, "m", 1e-6, false, 1e3, false)) ||
         (s = check_int("segments", d->segments, 2, 10000000)) ||
-        (s = bc_check_positive("bending_stiffness", d->bending_stiffness, "N m^2")) ||
+        (s = bc_check_range("bending_stiffness", d->bending_stiffness, "N m^2", 1e-15, false, 1e6,
+                            false)) ||
         (s = check_optional_positive("bending_stiffness_2", d->bending_stiffness_2, "N m^2")) ||
         (s = check_optional_positive("twist_stiffness", d->twist_stiffness, "N m^2")) ||
         (s = check_optional_positive("stretch_stiffness", d->stretch_stiffness, "N")) ||
         (s = check_optional_positive("shear_stiffness", d->shear_stiffness, "N")) ||
-        (s = bc_check_finite("weight_per_length", d->weight_per_length, "N/m")) ||
+        (s = bc_check_range("weight_per_length", d->weight_per_length, "N/m", -1e6, false, 1e6,
+                            false)) ||
         (s = check_vec("gravity", d->gravity, "")) ||
-        (s = bc_check_finite("kappa_n", d->kappa_n, "1/m")) ||
+        (s = bc_check_range("kappa_n", d->kappa_n, "1/m", -1e7, false, 1e7, false)) ||
         (s = bc_check_finite("bend_angle", d->bend_angle, "rad")) ||
         (s = check_vec("intrinsic_curvature", d->intrinsic_curvature, "1/m")) ||
         (s = check_vec("origin", d->origin, "m")) ||
@@ -390,7 +395,7 @@ static int validate(const bc_rod_def *d)
         (s = check_int("planar", d->planar, 0, 1)) ||
         (s = check_int("plane_contact", d->plane_contact, 0, 1)) ||
         (s = check_int("self_contact", d->self_contact, 0, 1)) ||
-        (s = bc_check_nonnegative("tube_radius", d->tube_radius, "m")) ||
+        (s = bc_check_range("tube_radius", d->tube_radius, "m", 0, false, 1, false)) ||
         (s = check_optional_positive("plane_stiffness", d->plane_stiffness, "N/m")) ||
         (s = check_optional_positive("contact_stiffness", d->contact_stiffness, "N/m")) ||
         (s = check_int("param", d->param, BC_ROD_PARAM_CURVATURE, BC_ROD_PARAM_END_POSITION)) ||

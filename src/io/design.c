@@ -11,6 +11,7 @@
 #include "bubblecast/io.h"
 #include "io/json_print.h"
 
+#include "cast/cast_internal.h"
 #include "core/core.h"
 #include "mold/mold_internal.h"
 
@@ -1108,6 +1109,13 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     const cJSON *cast = cJSON_GetObjectItemCaseSensitive(root, "cast");
     if (cast && (s = read_cast(cast, &out->cast)))
         goto fail;
+    /* the ranges bc_cast_run checks, so that a design is refused when it is read */
+    if (cast && ((s = cast_check_radius(out->cast.radius)) || (s = cast_check_drive(&out->cast)) ||
+                 (s = bc_check_range("gravity", out->cast.gravity, "m/s^2", 1e-3, false, 1e3,
+                                     false)))) {
+        bc_error_context(s, "cast.");
+        goto fail;
+    }
     out->has_cast = (mat || cast);
     const cJSON *net = cJSON_GetObjectItemCaseSensitive(root, "network");
     if (net && (s = read_network(net, out)))

@@ -2,6 +2,7 @@
  * exactly, the circle in the limit at second order), the parallel-axis theorem for
  * eccentric voids, a rectangle void with its exact ray thicknesses, orientation and unit
  * invariance, the profile-to-outline construction and every error path. */
+#include "bubblecast/cast.h"
 #include "bubblecast/section.h"
 
 #include "test.h"
@@ -363,6 +364,54 @@ static void test_errors(void)
     CHECK_MESSAGE("shear_modulus = -1 Pa");
 }
 
+/* The section a cast leaves: its solid is the liquid the bubble deposited, exactly (the
+ * drainage and the bath conserve it to 1e-12), not the polygon's area, whose chords cut the
+ * void's curved outline short by about 6e-6 of the solid with 400 points per side; the
+ * polygon's area converges to it at second order in the spacing. */
+static void test_from_cast(void)
+{
+    static bc_cast_result r;
+    bc_cast_def d = bc_cast_def_default();
+    d.radius = 2.385e-3;
+    CHECK_OK(bc_cast_run(&d, &r));
+    bc_section sec;
+    CHECK_OK(bc_section_from_cast(&r, 400, &sec));
+    CHECK_REL(sec.solid_area, r.deposited_area, 1e-12);
+    CHECK_REL(sec.void_area, PI * d.radius * d.radius - r.deposited_area, 1e-12);
+    CHECK_REL(sec.solid_area + sec.void_area, PI * d.radius * d.radius, 1e-15);
+    /* the polygon's own area, through bc_section_from_outline, against the exact one: its
+     * error is the meniscus's chords (the film's, at 3200 points a side, are 64 times
+     * smaller), second order in the bath's steps */
+    static double x[2 * 3200 + 2 * BC_BATH_MAX_POINTS + 8], y[2 * 3200 + 2 * BC_BATH_MAX_POINTS + 8];
+    const int cap = (int)(sizeof x / sizeof x[0]);
+    double h[3], e[3];
+    static bc_cast_result rq;
+    for (int q = 0; q < 3; q++) {
+        bc_cast_def dq = d;
+        dq.bath.steps = 64 << q;
+        CHECK_OK(bc_cast_run(&dq, &rq));
+        int n = 0;
+        bc_section poly;
+        CHECK_OK(bc_cast_void_outline(&rq, 3200, x, y, cap, &n));
+        CHECK_OK(bc_section_from_outline(d.radius, x, y, n, &poly));
+        h[q] = 1.0 / dq.bath.steps;
+        e[q] = fabs(poly.solid_area - rq.deposited_area) / rq.deposited_area;
+        fprintf(stderr, "  %4d bath steps: the polygon's solid area off the deposited by %.3e\n",
+                dq.bath.steps, e[q]);
+    }
+    CHECK(e[0] > 1e-7); /* the polygon alone misses the 1e-12 the model holds */
+    CHECK_ORDER(h, e, 3, 2.0, 0.2);
+    /* the same section otherwise: centroid and second moment of the 400-point polygon */
+    int n = 0;
+    bc_section poly;
+    CHECK_OK(bc_cast_void_outline(&r, 400, x, y, cap, &n));
+    CHECK_OK(bc_section_from_outline(d.radius, x, y, n, &poly));
+    CHECK(poly.second_moment == sec.second_moment && poly.offset == sec.offset);
+    CHECK_STATUS(bc_section_from_cast(&r, 1, &sec), BC_ERR_INVALID);
+    CHECK_MESSAGE("film_points = 1");
+    CHECK_STATUS(bc_section_from_cast(NULL, 400, &sec), BC_ERR_INVALID);
+}
+
 int main(void)
 {
     RUN(test_regular_polygon_exact);
@@ -376,5 +425,6 @@ int main(void)
     RUN(test_profile_outline);
     RUN(test_annulus);
     RUN(test_errors);
+    RUN(test_from_cast);
     return test_summary();
 }

@@ -37,6 +37,16 @@ typedef struct bc_section {
 int bc_section_from_outline(double radius, const double *x, const double *y, int n,
                             bc_section *out);
 
+/* The section a cast leaves (cast.h): its void's outline (bc_cast_void_outline, film_points
+ * per side of the film, 400 typical) through bc_section_from_outline, with the areas
+ * exact rather than the polygon's: solid_area the liquid the bubble deposited,
+ * cast->deposited_area = pi (R^2 - (R - h_i)^2), which the drainage and the bath conserve
+ * (to 1e-12), and void_area = pi R^2 - solid_area. The polygon's chords cut the void's
+ * curved outline short, by about 6e-6 of the solid with 400 points; the centroids and second
+ * moments are the polygon's (second order in the spacing). */
+struct bc_cast_result;
+int bc_section_from_cast(const struct bc_cast_result *cast, int film_points, bc_section *out);
+
 /* The void outline of a star-shaped profile h(psi) given at m samples
  * 0 = psi_0 < ... < psi_(m-1) = pi (symmetric about the vertical; 0 < h < R), mirrored to a
  * closed polygon of 2 m - 2 points written to x, y (capacity >= 2 m - 2). */

@@ -247,19 +247,12 @@ double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *la
 
 int program_cast_section(const bc_cast_def *base, double wait_time, bc_section *section)
 {
-    static const int cap = 2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8;
     bc_cast_result *r = bc_malloc(sizeof *r);
-    double *x = bc_malloc(sizeof(double) * (size_t)cap),
-           *y = bc_malloc(sizeof(double) * (size_t)cap);
-    int s = r && x && y ? BC_OK : bc_error(BC_ERR_NOMEM, "program: out of memory for a cast");
+    int s = r ? BC_OK : bc_error(BC_ERR_NOMEM, "program: out of memory for a cast");
     bc_cast_def d = *base;
     d.wait_time = wait_time;
-    int n = 0;
-    if (s == BC_OK && !(s = bc_cast_run(&d, r)) &&
-        !(s = bc_cast_void_outline(r, OUTLINE_FILM_POINTS, x, y, cap, &n)))
-        s = bc_section_from_outline(d.radius, x, y, n, section);
+    if (s == BC_OK && !(s = bc_cast_run(&d, r)))
+        s = bc_section_from_cast(r, OUTLINE_FILM_POINTS, section);
     bc_free(r);
-    bc_free(x);
-    bc_free(y);
     return s;
 }

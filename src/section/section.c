@@ -42,6 +42,7 @@
  * Nature 599, 229, 2021, Methods; Timoshenko & Gere, Mechanics of Materials, for the
  * parallel-axis theorem). */
 #include "bubblecast/section.h"
+#include "bubblecast/cast.h"
 
 #include "core/core.h"
 
@@ -384,4 +385,33 @@ double bc_section_bending_stiffness(const bc_section *s, double shear_modulus)
     if (bc_check_positive("section.second_moment", s->second_moment, "m^4"))
         return NAN;
     return 3.0 * shear_modulus * s->second_moment;
+}
+
+int bc_section_from_cast(const bc_cast_result *cast, int film_points, bc_section *out)
+{
+    if (!cast || !out)
+        return bc_error(BC_ERR_INVALID, "section from cast: NULL argument");
+    if (film_points < 2 || film_points > 1000000)
+        return bc_error(BC_ERR_INVALID, "film_points = %d: must be in [2, 1000000]", film_points);
+    int cap = 2 * film_points + 2 * BC_BATH_MAX_POINTS + 8, n = 0;
+    double *x = bc_malloc(sizeof(double) * (size_t)cap), *y = bc_malloc(sizeof(double) * (size_t)cap);
+    int s = x && y ? BC_OK : bc_error(BC_ERR_NOMEM, "section from cast: out of memory");
+    if (s == BC_OK && !(s = bc_cast_void_outline(cast, film_points, x, y, cap, &n)) && n > cap)
+        s = bc_error(BC_ERR_INVALID, "section from cast: the outline has %d points, more than %d",
+                     n, cap);
+    if (s == BC_OK)
+        s = bc_section_from_outline(cast->radius, x, y, n, out);
+    bc_free(x);
+    bc_free(y);
+    if (s)
+        return s;
+    double disc = BC_PI * cast->radius * cast->radius;
+    if (!(cast->deposited_area > 0 && cast->deposited_area < disc))
+        return bc_error(BC_ERR_INVALID,
+                        "section from cast: deposited_area = %g m^2: must be in (0, %g) m^2, the "
+                        "tube's",
+                        cast->deposited_area, disc);
+    out->solid_area = cast->deposited_area;
+    out->void_area = disc - cast->deposited_area;
+    return BC_OK;
 }

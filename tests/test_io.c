@@ -270,11 +270,43 @@ static void test_design_mold(void)
     CHECK_MESSAGE("mold piece 0: radius = 1e-15 m: must be in [1e-05, 1000] m");
 }
 
+/* Strings copied into the outputs (run.json) must be UTF-8: a design with bytes that are
+ * not is refused, naming the key and the byte; well-formed text of every length passes. */
+static void test_design_utf8(void)
+{
+    static bc_design d;
+    CHECK_OK(bc_design_parse("{\"description\": \"caf\xc3\xa9, 20 \xe2\x82\xac, \xf0\x9f\x90\x9f\"}",
+                             "u.json", &d));
+    const struct {
+        const char *text, *message;
+    } bad[] = {
+        {"{\"description\": \"ok \xff here\"}",
+         "u.json: description: invalid UTF-8 at byte 3 of the string"},
+        /* a lone continuation byte, an overlong '/', a surrogate, beyond U+10FFFF, cut short */
+        {"{\"description\": \"\x80\"}", "description: invalid UTF-8 at byte 0"},
+        {"{\"description\": \"a\xc0\xaf\"}", "description: invalid UTF-8 at byte 1"},
+        {"{\"description\": \"ab\xed\xa0\x80\"}", "description: invalid UTF-8 at byte 2"},
+        {"{\"description\": \"\xf4\x90\x80\x80\"}", "description: invalid UTF-8 at byte 0"},
+        {"{\"description\": \"abc\xe2\x82\"}", "description: invalid UTF-8 at byte 3"},
+        {"{\"material\": {\"base\": \"VPS-32\", \"name\": \"my \xfe\"}}",
+         "material.name: invalid UTF-8 at byte 3"},
+        {"{\"mold\": {\"pieces\": [{\"type\": \"li\xffne\", \"length\": 1}]}}",
+         "mold.pieces[0].type: invalid UTF-8 at byte 2"},
+        {"{\"cast\": {\"r\xff"
+         "dius\": 1}}", "cast has a key: invalid UTF-8 at byte 1 of the key"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        CHECK_STATUS(bc_design_parse(bad[k].text, "u.json", &d), BC_ERR_PARSE);
+        CHECK_MESSAGE(bad[k].message);
+    }
+}
+
 int main(void)
 {
     RUN(test_units);
     RUN(test_design_values);
     RUN(test_design_errors);
     RUN(test_design_mold);
+    RUN(test_design_utf8);
     return test_summary();
 }

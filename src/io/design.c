@@ -1018,6 +1018,87 @@ bc_mold_def bc_design_mold(bc_design *d)
     return def;
 }
 
+/* The offset of the first byte of s that is not well-formed UTF-8 (RFC 3629: no overlong
+ * forms, no surrogates, nothing above U+10FFFF), or -1. */
+static long utf8_invalid_at(const char *str)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    long i = 0;
+    while (s[i]) {
+        unsigned c = s[i];
+        int n;
+        unsigned lo = 0x80, hi = 0xBF; /* the allowed range of the second byte */
+        if (c < 0x80) {
+            i++;
+            continue;
+        } else if (c >= 0xC2 && c <= 0xDF) {
+            n = 1;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            n = 2;
+            if (c == 0xE0)
+                lo = 0xA0; /* overlong */
+            if (c == 0xED)
+                hi = 0x9F; /* surrogates */
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            n = 3;
+            if (c == 0xF0)
+                lo = 0x90; /* overlong */
+            if (c == 0xF4)
+                hi = 0x8F; /* above U+10FFFF */
+        } else {
+            return i;
+        }
+        for (int k = 1; k <= n; k++) {
+            unsigned b = s[i + k];
+            if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF))
+                return i;
+        }
+        i += n + 1;
+    }
+    return -1;
+}
+
+/* Every key and string of the design must be UTF-8: the strings are copied into the
+ * outputs (run.json's input, the material's name in the results), which must stay valid
+ * JSON text. Refused rather than replaced, so that what is written is what was read. */
+static int check_utf8(const cJSON *item, char *path, size_t used, size_t cap)
+{
+    for (const cJSON *c = item->child; c; c = c->next) {
+        size_t n = used;
+        if (c->string) {
+            long bad = utf8_invalid_at(c->string);
+            if (bad >= 0) {
+                path[used] = '\0';
+                return bc_error(BC_ERR_PARSE, "%s%s: invalid UTF-8 at byte %ld of the key",
+                                used ? path : "a top-level key", used ? " has a key" : "", bad);
+            }
+            n += (size_t)snprintf(path + used, cap - used, "%s%s", used ? "." : "", c->string);
+        } else {
+            int k = 0;
+            for (const cJSON *p = item->child; p != c; p = p->next)
+                k++;
+            n += (size_t)snprintf(path + used, cap - used, "[%d]", k);
+        }
+        if (n >= cap)
+            n = cap - 1;
+        if (cJSON_IsString(c) && c->valuestring) {
+            long bad = utf8_invalid_at(c->valuestring);
+            if (bad >= 0)
+                return bc_error(BC_ERR_PARSE,
+                                "%s: invalid UTF-8 at byte %ld of the string (a design's text "
+                                "must be UTF-8)",
+                                path, bad);
+        }
+        if (c->child) {
+            int s = check_utf8(c, path, n, cap);
+            if (s)
+                return s;
+        }
+        path[used] = '\0';
+    }
+    return BC_OK;
+}
+
 /* Blank out comments, keeping every other byte (and every newline) where it was, so that
  * the parser's error position is a position in the user's file. */
 static void blank_comments(char *s)
@@ -1098,6 +1179,11 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     }
     if ((s = duplicate_key("", root)))
         goto fail;
+    {
+        char path[256] = "";
+        if ((s = check_utf8(root, path, 0, sizeof path)))
+            goto fail;
+    }
     const cJSON *desc = cJSON_GetObjectItemCaseSensitive(root, "description");
     if (desc && !cJSON_IsString(desc)) {
         s = bc_error(BC_ERR_PARSE, "description: expected a string");

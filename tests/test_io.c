@@ -301,6 +301,74 @@ static void test_design_utf8(void)
     }
 }
 
+/* An allocator that fails its k-th call from now on (k > 0), and every one after. */
+static long g_fail_at, g_calls;
+static void *failing_alloc(size_t n, void *user)
+{
+    (void)user;
+    return ++g_calls >= g_fail_at ? NULL : malloc(n);
+}
+static void plain_free(void *p, void *user)
+{
+    (void)user;
+    free(p);
+}
+
+/* Out of memory while a design is read is said as such (BC_ERR_NOMEM), at every allocation
+ * that can fail, cJSON's own included, never as a syntax error; nesting past the limit is
+ * named with its place. */
+static void test_design_memory_and_nesting(void)
+{
+    static bc_design d;
+    const char *text = "{\"material\": {\"base\": \"VPS-16\", \"name\": \"soft\"},\n"
+                       " \"cast\": {\"radius\": \"1.6mm\", \"ca\": 3},\n"
+                       " \"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": \"20mm\"},\n"
+                       "   {\"type\": \"spline\", \"points\": [[\"10mm\", \"2mm\", 0], "
+                       "[\"20mm\", 0, 0]]}]}}";
+    size_t before = bc_bytes_in_use();
+    int nomem = 0, in_json = 0, k;
+    for (k = 1; k < 100000; k++) {
+        g_fail_at = k, g_calls = 0;
+        bc_set_allocator(failing_alloc, plain_free, NULL);
+        int s = bc_design_parse(text, "m.json", &d);
+        bc_set_allocator(NULL, NULL, NULL);
+        if (s == BC_OK)
+            break;
+        if (s != BC_ERR_NOMEM) {
+            T_FAIL("allocation %d failing: status %d, '%s'", k, s, bc_last_error());
+            break;
+        }
+        nomem++;
+        in_json += strstr(bc_last_error(), "out of memory while reading design m.json") != NULL;
+        CHECK(bc_bytes_in_use() == before);
+    }
+    fprintf(stderr, "  %d allocations can fail, %d of them cJSON's while parsing\n", nomem,
+            in_json);
+    CHECK(nomem > 10 && in_json > 10);
+    CHECK(bc_bytes_in_use() == before);
+
+    /* 65 levels of arrays on the third line: refused, where */
+    char deep[256];
+    int n = snprintf(deep, sizeof deep, "{\n\"description\": \"[[[ in a string\",\n  \"x\": ");
+    for (int j = 0; j < 64; j++)
+        deep[n++] = '[';
+    deep[n] = '\0';
+    strcat(deep, "]]]");
+    CHECK_STATUS(bc_design_parse(deep, "n.json", &d), BC_ERR_PARSE);
+    CHECK_MESSAGE("n.json: nesting deeper than 64 levels at line 3, column 71");
+    /* 5000 levels: the same, not a syntax error */
+    char *deeper = malloc(5004);
+    if (deeper) {
+        for (int j = 0; j < 5000; j++)
+            deeper[j] = j % 2 ? '[' : '{';
+        deeper[0] = '[';
+        deeper[5000] = '\0';
+        CHECK_STATUS(bc_design_parse(deeper, "n.json", &d), BC_ERR_PARSE);
+        CHECK_MESSAGE("n.json: nesting deeper than 64 levels at line 1, column 65");
+        free(deeper);
+    }
+}
+
 int main(void)
 {
     RUN(test_units);
@@ -308,5 +376,6 @@ int main(void)
     RUN(test_design_errors);
     RUN(test_design_mold);
     RUN(test_design_utf8);
+    RUN(test_design_memory_and_nesting);
     return test_summary();
 }

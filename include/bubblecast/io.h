@@ -49,6 +49,10 @@ const char *bc_io_units(const char *dimension);
 #define BC_DESIGN_MAX_TURNS    16
 #define BC_DESIGN_MAX_POINTS   4096
 #define BC_DESIGN_MAX_SEGMENTS 16
+/* Arrays and objects nested deeper than this are refused when a design is read ("nesting
+ * deeper than 64 levels at line L, column C"); a design nests five. Running out of memory
+ * while reading one is BC_ERR_NOMEM, "out of memory while reading design ...". */
+#define BC_DESIGN_MAX_NESTING 64
 
 /* A stretch of the mold cast with a recipe of its own: the design's "cast" with the
  * segment's keys in place of its (its waiting time, its bubble speed...), from arc length

@@ -9,6 +9,7 @@
  * its unit and the allowed range of a bad value; an unknown key suggests the nearest
  * valid one. */
 #include "bubblecast/io.h"
+#include "io/json_alloc.h"
 #include "io/json_print.h"
 
 #include "cast/cast_internal.h"
@@ -1131,6 +1132,43 @@ static void blank_comments(char *s)
     }
 }
 
+/* Line and column (from 1) of byte off of s. */
+static void line_col(const char *s, size_t off, int *line, int *col)
+{
+    *line = 1, *col = 1;
+    for (size_t i = 0; i < off && s[i]; i++) {
+        if (s[i] == '\n')
+            (*line)++, *col = 1;
+        else
+            (*col)++;
+    }
+}
+
+/* The offset of the bracket that opens level BC_DESIGN_MAX_NESTING + 1 (counting the [ and
+ * { outside strings), or -1. Checked before cJSON parses, whose own limit (1000) ends in the
+ * same NULL as a syntax error. */
+static long too_deep(const char *s)
+{
+    bool in_string = false;
+    int depth = 0;
+    for (const char *p = s; *p; p++) {
+        if (in_string) {
+            if (*p == '\\' && p[1])
+                p++;
+            else if (*p == '"')
+                in_string = false;
+        } else if (*p == '"') {
+            in_string = true;
+        } else if (*p == '[' || *p == '{') {
+            if (++depth > BC_DESIGN_MAX_NESTING)
+                return (long)(p - s);
+        } else if ((*p == ']' || *p == '}') && depth > 0) {
+            depth--;
+        }
+    }
+    return -1;
+}
+
 int bc_design_parse(const char *text, const char *source, bc_design *out)
 {
     if (!text || !out)
@@ -1139,20 +1177,32 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     *out = bc_design_default();
     char *buf = bc_strdup(text);
     if (!buf)
-        return BC_ERR_NOMEM;
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)",
+                        src, strlen(text));
     blank_comments(buf);
+    long deep = too_deep(buf);
+    if (deep >= 0) {
+        int line, col;
+        line_col(buf, (size_t)deep, &line, &col);
+        bc_free(buf);
+        return bc_error(BC_ERR_PARSE,
+                        "%s: nesting deeper than %d levels at line %d, column %d (of arrays and "
+                        "objects: a design needs a few)",
+                        src, BC_DESIGN_MAX_NESTING, line, col);
+    }
     const char *end = NULL;
+    bc_json_alloc_reset();
     cJSON *root = cJSON_ParseWithOpts(buf, &end, 1);
+    if (!root && bc_json_alloc_failed()) {
+        bc_free(buf);
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)",
+                        src, strlen(text));
+    }
     if (!root) {
         const char *at = cJSON_GetErrorPtr();
         size_t off = (at && at >= buf) ? (size_t)(at - buf) : 0;
-        int line = 1, col = 1;
-        for (size_t i = 0; i < off && buf[i]; i++) {
-            if (buf[i] == '\n')
-                line++, col = 1;
-            else
-                col++;
-        }
+        int line, col;
+        line_col(buf, off, &line, &col);
         char near[24];
         snprintf(near, sizeof near, "%.20s", buf + off);
         for (char *p = near; *p; p++)
@@ -1261,7 +1311,8 @@ int bc_design_load(const char *path, bc_design *out)
     char *text = bc_malloc((size_t)size + 1);
     if (!text) {
         fclose(f);
-        return BC_ERR_NOMEM;
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%ld bytes)",
+                        path, size);
     }
     size_t got = fread(text, 1, (size_t)size, f);
     fclose(f);

@@ -1,0 +1,14 @@
+/* cJSON's allocations through the library's allocator (bc_malloc, bc_free: the user's
+ * hooks and the byte counter), with a per-thread record of a failed allocation, so that a
+ * parse that returns NULL can be told apart: out of memory, or a syntax error. */
+#ifndef BC_IO_JSON_ALLOC_H
+#define BC_IO_JSON_ALLOC_H
+
+#include <stdbool.h>
+
+/* Forget any earlier failure on this thread; then bc_json_alloc_failed() tells whether one
+ * of cJSON's allocations on this thread failed since. */
+void bc_json_alloc_reset(void);
+bool bc_json_alloc_failed(void);
+
+#endif

@@ -759,6 +759,8 @@ static void test_errors(void)
     CHECK_MESSAGE("pressure = -2.385 Pa");
     CHECK_STATUS(bc_energy_model_curvature(&m, G_VPS16, INFINITY, &pt), BC_ERR_INVALID);
     CHECK_MESSAGE("pressure = inf Pa");
+    CHECK_STATUS(bc_energy_model_curvature(&m, G_VPS16, 1e300, &pt), BC_ERR_INVALID);
+    CHECK_MESSAGE("pressure = 1e+300 Pa: must be in [0, 1e+09] Pa");
     CHECK_STATUS(bc_energy_model_curvature(&m, G_VPS16, 1e4, NULL), BC_ERR_INVALID);
     CHECK_MESSAGE("output point is NULL");
     CHECK_STATUS(bc_energy_model_sweep(&m, G_VPS16, 0, 10, g_pts, &count), BC_ERR_INVALID);

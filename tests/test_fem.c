@@ -1330,8 +1330,11 @@ static void test_errors(void)
     bc_fem_point pt;
     bc_fem_stats st;
     CHECK_STATUS(bc_fem_solve(f, NAN, &pt, &st), BC_ERR_INVALID);
-    CHECK_MESSAGE("pressure = nan Pa: must be a finite number");
+    CHECK_MESSAGE("pressure = nan Pa: must be in [-1e+09, 1e+09] Pa");
     CHECK(st.status == BC_ERR_INVALID && isnan(st.limit_pressure));
+    /* finite, but beyond what any elastomer holds */
+    CHECK_STATUS(bc_fem_solve(f, 1e300, &pt, &st), BC_ERR_INVALID);
+    CHECK_MESSAGE("pressure = 1e+300 Pa: must be in [-1e+09, 1e+09] Pa");
     int n = 0;
     CHECK_STATUS(bc_fem_sweep(f, -2.385e4, 10, &pt, &n, &st), BC_ERR_INVALID);
     CHECK_MESSAGE("p_max = -23850 Pa");

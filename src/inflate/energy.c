@@ -1149,7 +1149,7 @@ int bc_energy_model_state(const bc_energy_model *m, double shear_modulus, double
         return bc_error(BC_ERR_INVALID, "energy: output point is NULL");
     fill_failed(point, NULL);
     if ((s = check_model(m)) || (s = bc_check_positive("shear_modulus", shear_modulus, "Pa")) ||
-        (s = bc_check_nonnegative("pressure", pressure, "Pa")))
+        (s = bc_check_range("pressure", pressure, "Pa", 0, false, 1e9, false)))
         return s;
     work w;
     work_init(m, &w);
@@ -1243,7 +1243,7 @@ int bc_energy_model_potential(const bc_energy_model *m, double shear_modulus, do
 {
     int s;
     if ((s = check_model(m)) || (s = bc_check_positive("shear_modulus", shear_modulus, "Pa")) ||
-        (s = bc_check_finite("pressure", pressure, "Pa")))
+        (s = bc_check_range("pressure", pressure, "Pa", -1e9, false, 1e9, false)))
         return s;
     if (!x)
         return bc_error(BC_ERR_INVALID, "energy: unknowns x is NULL");

@@ -711,7 +711,8 @@ int bc_fem_solve(bc_fem *f, double pressure, bc_fem_point *point, bc_fem_stats *
         empty_stats(stats, BC_ERR_INVALID);
         return bc_error(BC_ERR_INVALID, "fem solve: missing fem object");
     }
-    int s = bc_check_finite("pressure", pressure, "Pa");
+    /* beyond 1 GPa no elastomer holds, and the Newton residuals could overflow */
+    int s = bc_check_range("pressure", pressure, "Pa", -1e9, false, 1e9, false);
     if (s) {
         empty_stats(stats, s);
         return s;

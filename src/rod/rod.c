@@ -358,11 +358,24 @@ static int check_int(const char *name, int v, int lo, int hi)
     return BC_OK;
 }
 
-static int check_optional_positive(const char *name, double v, const char *unit)
+static int check_optional_positive(const char *name, double v, const char *unit, double hi)
 {
     if (isnan(v))
         return BC_OK;
-    return bc_check_positive(name, v, unit);
+    return bc_check_range(name, v, unit, 0, true, hi, false);
+}
+
+/* Each component within [-bound, bound]. */
+static int check_vec_within(const char *name, const double v[3], const char *unit, double bound)
+{
+    char buf[64];
+    for (int i = 0; i < 3; i++) {
+        snprintf(buf, sizeof buf, "%s[%d]", name, i);
+        int s = bc_check_range(buf, v[i], unit, -bound, false, bound, false);
+        if (s)
+            return s;
+    }
+    return BC_OK;
 }
 
 static int validate(const bc_rod_def *d)
@@ -375,29 +388,29 @@ static int validate(const bc_rod_def *d)
         (s = check_int("segments", d->segments, 2, 10000000)) ||
         (s = bc_check_range("bending_stiffness", d->bending_stiffness, "N m^2", 1e-15, false, 1e6,
                             false)) ||
-        (s = check_optional_positive("bending_stiffness_2", d->bending_stiffness_2, "N m^2")) ||
-        (s = check_optional_positive("twist_stiffness", d->twist_stiffness, "N m^2")) ||
-        (s = check_optional_positive("stretch_stiffness", d->stretch_stiffness, "N")) ||
-        (s = check_optional_positive("shear_stiffness", d->shear_stiffness, "N")) ||
+        (s = check_optional_positive("bending_stiffness_2", d->bending_stiffness_2, "N m^2", 1e6)) ||
+        (s = check_optional_positive("twist_stiffness", d->twist_stiffness, "N m^2", 1e6)) ||
+        (s = check_optional_positive("stretch_stiffness", d->stretch_stiffness, "N", 1e12)) ||
+        (s = check_optional_positive("shear_stiffness", d->shear_stiffness, "N", 1e12)) ||
         (s = bc_check_range("weight_per_length", d->weight_per_length, "N/m", -1e6, false, 1e6,
                             false)) ||
         (s = check_vec("gravity", d->gravity, "")) ||
         (s = bc_check_range("kappa_n", d->kappa_n, "1/m", -1e7, false, 1e7, false)) ||
-        (s = bc_check_finite("bend_angle", d->bend_angle, "rad")) ||
-        (s = check_vec("intrinsic_curvature", d->intrinsic_curvature, "1/m")) ||
-        (s = check_vec("origin", d->origin, "m")) ||
+        (s = bc_check_range("bend_angle", d->bend_angle, "rad", -1e4, false, 1e4, false)) ||
+        (s = check_vec_within("intrinsic_curvature", d->intrinsic_curvature, "1/m", 1e7)) ||
+        (s = check_vec_within("origin", d->origin, "m", 1e3)) ||
         (s = check_int("start", d->start, BC_ROD_FREE, BC_ROD_CLAMPED)) ||
         (s = check_int("clamp", d->clamp, BC_ROD_CLAMP_HALF_CELL, BC_ROD_CLAMP_ELEMENT)) ||
         (s = check_int("end", d->end, BC_ROD_FREE, BC_ROD_CLAMPED)) ||
-        (s = check_vec("end_position", d->end_position, "m")) ||
-        (s = check_vec("end_force", d->end_force, "N")) ||
-        (s = check_vec("end_moment", d->end_moment, "N m")) ||
+        (s = check_vec_within("end_position", d->end_position, "m", 1e3)) ||
+        (s = check_vec_within("end_force", d->end_force, "N", 1e9)) ||
+        (s = check_vec_within("end_moment", d->end_moment, "N m", 1e9)) ||
         (s = check_int("planar", d->planar, 0, 1)) ||
         (s = check_int("plane_contact", d->plane_contact, 0, 1)) ||
         (s = check_int("self_contact", d->self_contact, 0, 1)) ||
         (s = bc_check_range("tube_radius", d->tube_radius, "m", 0, false, 1, false)) ||
-        (s = check_optional_positive("plane_stiffness", d->plane_stiffness, "N/m")) ||
-        (s = check_optional_positive("contact_stiffness", d->contact_stiffness, "N/m")) ||
+        (s = check_optional_positive("plane_stiffness", d->plane_stiffness, "N/m", 1e15)) ||
+        (s = check_optional_positive("contact_stiffness", d->contact_stiffness, "N/m", 1e15)) ||
         (s = check_int("param", d->param, BC_ROD_PARAM_CURVATURE, BC_ROD_PARAM_END_POSITION)) ||
         (s = bc_check_range("tolerance", d->tolerance, "", 0, true, 1e-2, false)) ||
         (s = check_int("max_iterations", d->max_iterations, 1, 10000)) ||

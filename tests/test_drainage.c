@@ -374,9 +374,29 @@ static void test_invalid(void)
     CHECK_STATUS(bc_cast_fluidity_integral(power_law, &m, 10, 5, &h), BC_ERR_INVALID);
 }
 
+/* Eq. 2 at the ends of the material's ranges: a curing time of 1e7 s and n = 20 (pow(tau_c,
+ * n) alone is 1e140), finite where the film is; one ulp before the cure the film is not
+ * finite, which is refused rather than returned as inf. */
+static void test_eq2_extremes(void)
+{
+    bc_material m;
+    CHECK_OK(bc_material_find("VPS-32", &m));
+    m.cure_time = 1e7, m.exponent = 20;
+    double h, tw = 0.5e7;
+    CHECK_OK(bc_cast_eq2(&m, 2.385e-3, tw, BC_GRAVITY, &h));
+    /* h^2 = 3 mu0 R (n + 1) tc^n / (2 rho g (tc - t)^(n+1)) */
+    double ref = sqrt(3 * m.mu0 * 2.385e-3 * 21 * pow(2.0, 20) / (2 * m.density * BC_GRAVITY * 0.5e7));
+    CHECK_REL(h, ref, 1e-13);
+    CHECK_STATUS(bc_cast_eq2(&m, 2.385e-3, nextafter(1e7, 0), BC_GRAVITY, &h), BC_ERR_INVALID);
+    CHECK_MESSAGE("the drained film of Eq. 2 is not finite");
+    CHECK_STATUS(bc_cast_eq2(&m, 1e300, tw, BC_GRAVITY, &h), BC_ERR_INVALID);
+    CHECK_MESSAGE("radius = 1e+300 m: must be in [1e-05, 0.1] m");
+}
+
 int main(void)
 {
     RUN(test_eq2_against_general_form);
+    RUN(test_eq2_extremes);
     RUN(test_general_form_exponential_law);
     RUN(test_waiting_time_scaling);
     RUN(test_memory_of_start);

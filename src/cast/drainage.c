@@ -27,6 +27,7 @@
  * J. Fluid Mech. 647, 221 (2010), for films on the outside of cylinders. */
 #include "bubblecast/cast.h"
 
+#include "cast/cast_internal.h"
 #include "core/core.h"
 
 #include <gsl/gsl_errno.h>
@@ -93,13 +94,19 @@ int bc_cast_fluidity_integral(double (*viscosity)(double t, void *user), void *u
 int bc_cast_eq2(const bc_material *m, double radius, double wait_time, double gravity, double *h_f)
 {
     int s;
-    if ((s = bc_material_validate(m)) || (s = bc_check_positive("radius", radius, "m")) ||
-        (s = bc_check_positive("gravity", gravity, "m/s^2")) ||
+    if ((s = bc_material_validate(m)) || (s = cast_check_radius(radius)) ||
+        (s = bc_check_range("gravity", gravity, "m/s^2", 1e-3, false, 1e3, false)) ||
         (s = bc_check_range("wait_time", wait_time, "s", 0, false, m->cure_time, true)))
         return s;
     double tc = m->cure_time, n = m->exponent;
-    double h2 = 3.0 * m->mu0 * radius * (n + 1.0) * pow(tc, n) /
-                (2.0 * m->density * gravity * pow(tc - wait_time, n + 1.0));
+    /* in (tc / (tc - t))^n form: pow(tc, n) alone overflows for tc = 1e7 s, n = 20 */
+    double h2 = 3.0 * m->mu0 * radius * (n + 1.0) * pow(tc / (tc - wait_time), n) /
+                (2.0 * m->density * gravity * (tc - wait_time));
+    if (!isfinite(h2))
+        return bc_error(BC_ERR_INVALID,
+                        "wait_time = %.15g s: so close to the curing time (%g s) that the drained "
+                        "film of Eq. 2 is not finite",
+                        wait_time, tc);
     *h_f = sqrt(h2);
     return BC_OK;
 }
@@ -108,8 +115,8 @@ int bc_cast_wait_for_thickness(const bc_material *m, double radius, double gravi
                                double h_i, double *wait_time)
 {
     int s;
-    if ((s = bc_material_validate(m)) || (s = bc_check_positive("radius", radius, "m")) ||
-        (s = bc_check_positive("gravity", gravity, "m/s^2")) ||
+    if ((s = bc_material_validate(m)) || (s = cast_check_radius(radius)) ||
+        (s = bc_check_range("gravity", gravity, "m/s^2", 1e-3, false, 1e3, false)) ||
         (s = bc_check_positive("h_f", h_f, "m")))
         return s;
     if (!(h_i > 0))

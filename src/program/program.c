@@ -247,12 +247,22 @@ double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *la
 
 int program_cast_section(const bc_cast_def *base, double wait_time, bc_section *section)
 {
+    /* The polygon's areas, as the rod command's sections (app/bend_options.c), so that a
+     * designed recipe and its check by the rod command agree to the last digits; both are
+     * to move to bc_section_from_cast (the deposited area exactly) together. */
+    static const int cap = 2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8;
     bc_cast_result *r = bc_malloc(sizeof *r);
-    int s = r ? BC_OK : bc_error(BC_ERR_NOMEM, "program: out of memory for a cast");
+    double *x = bc_malloc(sizeof(double) * (size_t)cap),
+           *y = bc_malloc(sizeof(double) * (size_t)cap);
+    int s = r && x && y ? BC_OK : bc_error(BC_ERR_NOMEM, "program: out of memory for a cast");
     bc_cast_def d = *base;
     d.wait_time = wait_time;
-    if (s == BC_OK && !(s = bc_cast_run(&d, r)))
-        s = bc_section_from_cast(r, OUTLINE_FILM_POINTS, section);
+    int n = 0;
+    if (s == BC_OK && !(s = bc_cast_run(&d, r)) &&
+        !(s = bc_cast_void_outline(r, OUTLINE_FILM_POINTS, x, y, cap, &n)))
+        s = bc_section_from_outline(d.radius, x, y, n, section);
     bc_free(r);
+    bc_free(x);
+    bc_free(y);
     return s;
 }

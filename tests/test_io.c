@@ -257,12 +257,19 @@ static void test_design_mold(void)
                                  "e.json", &d),
                  BC_ERR_INVALID);
     CHECK_MESSAGE("mold.pieces[0].points[1] = (10, 0, 0) mm: 0 m from the point before it");
+    /* a bare number is in SI, within the same magnitudes as one with its unit */
+    CHECK_STATUS(bc_design_parse("{\"network\": {\"branches\": [{\"length\": 1e300, "
+                                 "\"curvature\": 1}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("network.branches[0].length = 1e+300 m: out of range for a length: must be "
+                  "within 1000 m in magnitude");
     /* the recipe's ranges, when the design is read */
     CHECK_STATUS(bc_design_parse("{\"cast\": {\"radius\": \"1e-12mm\"}}", "e.json", &d),
                  BC_ERR_INVALID);
     CHECK_MESSAGE("e.json: cast.radius = 1e-15 m: must be in [1e-05, 0.1] m");
-    CHECK_STATUS(bc_design_parse("{\"cast\": {\"speed\": 1e27}}", "e.json", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("e.json: cast.speed = 1e+27 m/s: must be in [1e-09, 10] m/s");
+    CHECK_STATUS(bc_design_parse("{\"cast\": {\"speed\": 50}}", "e.json", &d), BC_ERR_INVALID);
+    CHECK_MESSAGE("e.json: cast.speed = 50 m/s: must be in [1e-09, 10] m/s");
     CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"arc\", \"radius\": "
                                  "\"1e-12mm\", \"angle\": 1}]}}",
                                  "e.json", &d),

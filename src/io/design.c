@@ -11,6 +11,7 @@
 #include "bubblecast/io.h"
 #include "io/json_alloc.h"
 #include "io/json_print.h"
+#include "io/units_internal.h"
 
 #include "cast/cast_internal.h"
 #include "core/core.h"
@@ -156,6 +157,13 @@ static int read_field(const char *path, const field *f, const cJSON *item, void 
     double v;
     if (cJSON_IsNumber(item)) {
         v = item->valuedouble;
+        /* a bare number is in SI: the same magnitudes as a quantity with its unit */
+        int s = io_check_magnitude(v, f->dimension);
+        if (s) {
+            char prefix[160];
+            snprintf(prefix, sizeof prefix, "%s%s = ", path, f->key);
+            return bc_error_context(s, prefix);
+        }
     } else if (cJSON_IsString(item)) {
         int s = bc_io_parse_quantity(item->valuestring, f->dimension, &v);
         if (s) {

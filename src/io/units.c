@@ -2,6 +2,7 @@
 #include "bubblecast/io.h"
 
 #include "core/core.h"
+#include "io/units_internal.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -152,5 +153,18 @@ int bc_io_parse_quantity(const char *text, const char *name, double *value)
                         "'%s': out of range for %s: must be within %g%s%s in magnitude", text,
                         d->noun, d->max, sym[0] ? " " : "", sym);
     *value = si;
+    return BC_OK;
+}
+
+int io_check_magnitude(double value, const char *name)
+{
+    const dimension *d = find_dimension(name);
+    if (!d)
+        return bc_error(BC_ERR_INVALID, "unknown dimension '%s'", name ? name : "(null)");
+    const char *sym = d->units[0].symbol ? d->units[0].symbol : "";
+    if (!isfinite(value) || fabs(value) > d->max)
+        return bc_error(BC_ERR_INVALID, "%g%s%s: out of range for %s: must be within %g%s%s in "
+                        "magnitude",
+                        value, sym[0] ? " " : "", sym, d->noun, d->max, sym[0] ? " " : "", sym);
     return BC_OK;
 }

@@ -477,7 +477,7 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
         if ((s = bc_check_range(f, u->over, "m", 0, true, 1e3, false)))
             return s;
         snprintf(f, sizeof f, "mold turn %d: at", k);
-        if ((s = bc_check_finite(f, u->at, "m")))
+        if ((s = bc_check_range(f, u->at, "m", -1e3, false, 1e3, false)))
             return s;
         if (k > 0 && !(u->at > def->turns[k - 1].at))
             return bc_error(BC_ERR_INVALID,

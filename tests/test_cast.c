@@ -322,12 +322,16 @@ static void test_input_ranges(void)
         int drive;
         const char *message;
     } bad[] = {
-        {1e-15, 1e-3, NAN, NAN, 9.81, BC_DRIVE_SPEED, "radius = 1e-15 m: must be in [1e-05, 0.1] m"},
+        {1e-15, 1e-3, NAN, NAN, 9.81, BC_DRIVE_SPEED,
+         "radius = 1e-15 m: must be in [1e-05, 0.1] m"},
         {2, 1e-3, NAN, NAN, 9.81, BC_DRIVE_SPEED, "radius = 2 m: must be in [1e-05, 0.1] m"},
-        {2.4e-3, 1e27, NAN, NAN, 9.81, BC_DRIVE_SPEED, "speed = 1e+27 m/s: must be in [1e-09, 10] m/s"},
+        {2.4e-3, 1e27, NAN, NAN, 9.81, BC_DRIVE_SPEED,
+         "speed = 1e+27 m/s: must be in [1e-09, 10] m/s"},
         {2.4e-3, NAN, 1e300, NAN, 9.81, BC_DRIVE_CA, "ca = 1e+300: must be in [1e-12, 10000]"},
-        {2.4e-3, NAN, NAN, 1e-300, 9.81, BC_DRIVE_FILM, "film = 1e-300 m: must be in [1e-09, 0.1] m"},
-        {2.4e-3, NAN, 3, NAN, 1e300, BC_DRIVE_CA, "gravity = 1e+300 m/s^2: must be in [0.001, 1000]"},
+        {2.4e-3, NAN, NAN, 1e-300, 9.81, BC_DRIVE_FILM,
+         "film = 1e-300 m: must be in [1e-09, 0.1] m"},
+        {2.4e-3, NAN, 3, NAN, 1e300, BC_DRIVE_CA,
+         "gravity = 1e+300 m/s^2: must be in [0.001, 1000]"},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         bc_cast_def d = bc_cast_def_default();

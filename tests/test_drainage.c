@@ -385,7 +385,8 @@ static void test_eq2_extremes(void)
     double h, tw = 0.5e7;
     CHECK_OK(bc_cast_eq2(&m, 2.385e-3, tw, BC_GRAVITY, &h));
     /* h^2 = 3 mu0 R (n + 1) tc^n / (2 rho g (tc - t)^(n+1)) */
-    double ref = sqrt(3 * m.mu0 * 2.385e-3 * 21 * pow(2.0, 20) / (2 * m.density * BC_GRAVITY * 0.5e7));
+    double ref =
+        sqrt(3 * m.mu0 * 2.385e-3 * 21 * pow(2.0, 20) / (2 * m.density * BC_GRAVITY * 0.5e7));
     CHECK_REL(h, ref, 1e-13);
     CHECK_STATUS(bc_cast_eq2(&m, 2.385e-3, nextafter(1e7, 0), BC_GRAVITY, &h), BC_ERR_INVALID);
     CHECK_MESSAGE("the drained film of Eq. 2 is not finite");

@@ -282,8 +282,8 @@ static void test_design_mold(void)
 static void test_design_utf8(void)
 {
     static bc_design d;
-    CHECK_OK(bc_design_parse("{\"description\": \"caf\xc3\xa9, 20 \xe2\x82\xac, \xf0\x9f\x90\x9f\"}",
-                             "u.json", &d));
+    CHECK_OK(bc_design_parse(
+        "{\"description\": \"caf\xc3\xa9, 20 \xe2\x82\xac, \xf0\x9f\x90\x9f\"}", "u.json", &d));
     const struct {
         const char *text, *message;
     } bad[] = {
@@ -300,7 +300,8 @@ static void test_design_utf8(void)
         {"{\"mold\": {\"pieces\": [{\"type\": \"li\xffne\", \"length\": 1}]}}",
          "mold.pieces[0].type: invalid UTF-8 at byte 2"},
         {"{\"cast\": {\"r\xff"
-         "dius\": 1}}", "cast has a key: invalid UTF-8 at byte 1 of the key"},
+         "dius\": 1}}",
+         "cast has a key: invalid UTF-8 at byte 1 of the key"},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         CHECK_STATUS(bc_design_parse(bad[k].text, "u.json", &d), BC_ERR_PARSE);

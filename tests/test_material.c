@@ -70,8 +70,7 @@ static void test_validation_messages(void)
     } wide[] = {
         {&m.density, 1.2, "material.density = 1.2 kg/m^3: must be in [100, 100000] kg/m^3"},
         {&m.shear_modulus, 1e12, "material.shear_modulus = 1e+12 Pa: must be in [100, 1e+09] Pa"},
-        {&m.surface_tension, 1e3,
-         "material.surface_tension = 1000 N/m: must be in [0.001, 1] N/m"},
+        {&m.surface_tension, 1e3, "material.surface_tension = 1000 N/m: must be in [0.001, 1] N/m"},
         {&m.mu0, 1e30, "material.mu0 = 1e+30 Pa s: must be in [0.0001, 1e+06] Pa s"},
         {&m.cure_time, 3.2e7, "material.cure_time = 3.2e+07 s: must be in [0.1, 1e+07] s"},
     };

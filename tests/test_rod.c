@@ -412,7 +412,8 @@ static void test_invalid_inputs(void)
     BAD(d_.length = nan, "length");
     BAD(d_.length = inf, "length");
     BAD(d_.length = 1e27, "length = 1e+27 m: must be in [1e-06, 1000] m");
-    BAD(d_.bending_stiffness = 1e300, "bending_stiffness = 1e+300 N m^2: must be in [1e-15, 1e+06]");
+    BAD(d_.bending_stiffness = 1e300,
+        "bending_stiffness = 1e+300 N m^2: must be in [1e-15, 1e+06]");
     BAD(d_.kappa_n = 1e30, "kappa_n = 1e+30 1/m: must be in [-1e+07, 1e+07] 1/m");
     BAD(d_.weight_per_length = 1e300, "weight_per_length = 1e+300 N/m: must be in");
     BAD(d_.end_force[1] = 1e300, "end_force[1] = 1e+300 N: must be in [-1e+09, 1e+09] N");

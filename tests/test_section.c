@@ -382,7 +382,8 @@ static void test_from_cast(void)
     /* the polygon's own area, through bc_section_from_outline, against the exact one: its
      * error is the meniscus's chords (the film's, at 3200 points a side, are 64 times
      * smaller), second order in the bath's steps */
-    static double x[2 * 3200 + 2 * BC_BATH_MAX_POINTS + 8], y[2 * 3200 + 2 * BC_BATH_MAX_POINTS + 8];
+    static double x[2 * 3200 + 2 * BC_BATH_MAX_POINTS + 8],
+        y[2 * 3200 + 2 * BC_BATH_MAX_POINTS + 8];
     const int cap = (int)(sizeof x / sizeof x[0]);
     double h[3], e[3];
     static bc_cast_result rq;

@@ -58,8 +58,7 @@ int cast_check_radius(double radius)
 static int validate(const bc_cast_def *d)
 {
     int s;
-    if ((s = bc_material_validate(&d->material)) ||
-        (s = cast_check_radius(d->radius)) ||
+    if ((s = bc_material_validate(&d->material)) || (s = cast_check_radius(d->radius)) ||
         (s = bc_check_range("beta", d->beta, "", 1, true, 10, false)) ||
         (s = bc_check_range("gravity", d->gravity, "m/s^2", 1e-3, false, 1e3, false)))
         return s;
@@ -141,8 +140,8 @@ int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
         return bc_error(BC_ERR_INVALID,
                         "%s = %.15g s: the viscosity there, %g Pa s, is not finite: the liquid "
                         "has gelled (tau_c = %g s)",
-                        isnan(d->inject_time) ? "wait_time" : "inject_time", t_inject,
-                        r->viscosity, m->cure_time);
+                        isnan(d->inject_time) ? "wait_time" : "inject_time", t_inject, r->viscosity,
+                        m->cure_time);
     if ((s = deposit(d, r)))
         return s;
     if (!isfinite(r->ca) || !isfinite(r->h_i) || !isfinite(r->speed))

@@ -105,8 +105,8 @@ int bc_material_validate(const bc_material *m)
     if ((s = bc_check_range("material.shear_modulus", m->shear_modulus, "Pa", 1e2, false, 1e9,
                             false)) ||
         (s = bc_check_range("material.density", m->density, "kg/m^3", 1e2, false, 1e5, false)) ||
-        (s = bc_check_range("material.surface_tension", m->surface_tension, "N/m", 1e-3, false,
-                            1.0, false)) ||
+        (s = bc_check_range("material.surface_tension", m->surface_tension, "N/m", 1e-3, false, 1.0,
+                            false)) ||
         (s = bc_check_range("material.mu0", m->mu0, "Pa s", 1e-4, false, 1e6, false)) ||
         (s = bc_check_range("material.cure_time", m->cure_time, "s", 0.1, false, 1e7, false)) ||
         (s = bc_check_range("material.exponent", m->exponent, "", 0, true, 20, false)))

@@ -11,8 +11,11 @@
 
 #if defined(__GNUC__)
 #define BC_PRINTF(a, b) __attribute__((format(printf, a, b)))
+/* Run before main, when the library is loaded (status.c, io/json_alloc.c). */
+#define BC_CONSTRUCTOR __attribute__((constructor))
 #else
 #define BC_PRINTF(a, b)
+#define BC_CONSTRUCTOR
 #endif
 
 /* Record a message for bc_last_error() and return status. Every error of the library is

@@ -88,10 +88,4 @@ const char *bc_flag_text(int bit)
  * any GSL call. The handler is process-wide state of GSL: a program that links the library
  * and wants GSL's aborts for its own calls may set its handler again after loading it, and
  * the library's calls still check their statuses. */
-#if defined(__GNUC__)
-__attribute__((constructor))
-#endif
-static void gsl_handler_off(void)
-{
-    gsl_set_error_handler_off();
-}
+BC_CONSTRUCTOR static void gsl_handler_off(void) { gsl_set_error_handler_off(); }

@@ -1185,8 +1185,8 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     *out = bc_design_default();
     char *buf = bc_strdup(text);
     if (!buf)
-        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)",
-                        src, strlen(text));
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)", src,
+                        strlen(text));
     blank_comments(buf);
     long deep = too_deep(buf);
     if (deep >= 0) {
@@ -1203,8 +1203,8 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     cJSON *root = cJSON_ParseWithOpts(buf, &end, 1);
     if (!root && bc_json_alloc_failed()) {
         bc_free(buf);
-        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)",
-                        src, strlen(text));
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)", src,
+                        strlen(text));
     }
     if (!root) {
         const char *at = cJSON_GetErrorPtr();
@@ -1254,9 +1254,9 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     if (cast && (s = read_cast(cast, &out->cast)))
         goto fail;
     /* the ranges bc_cast_run checks, so that a design is refused when it is read */
-    if (cast && ((s = cast_check_radius(out->cast.radius)) || (s = cast_check_drive(&out->cast)) ||
-                 (s = bc_check_range("gravity", out->cast.gravity, "m/s^2", 1e-3, false, 1e3,
-                                     false)))) {
+    if (cast &&
+        ((s = cast_check_radius(out->cast.radius)) || (s = cast_check_drive(&out->cast)) ||
+         (s = bc_check_range("gravity", out->cast.gravity, "m/s^2", 1e-3, false, 1e3, false)))) {
         bc_error_context(s, "cast.");
         goto fail;
     }
@@ -1319,8 +1319,8 @@ int bc_design_load(const char *path, bc_design *out)
     char *text = bc_malloc((size_t)size + 1);
     if (!text) {
         fclose(f);
-        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%ld bytes)",
-                        path, size);
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%ld bytes)", path,
+                        size);
     }
     size_t got = fread(text, 1, (size_t)size, f);
     fclose(f);

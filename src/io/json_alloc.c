@@ -30,10 +30,7 @@ static void *json_malloc(size_t size)
 
 static void json_free(void *p) { bc_free(p); }
 
-#if defined(__GNUC__)
-__attribute__((constructor))
-#endif
-static void json_hooks(void)
+BC_CONSTRUCTOR static void json_hooks(void)
 {
     cJSON_Hooks hooks = {json_malloc, json_free};
     cJSON_InitHooks(&hooks);

@@ -43,9 +43,9 @@ static const unit k_tension[] = {{"N/m", 1}, {"mN/m", 1e-3}, {NULL, 0}};
 static const unit k_density[] = {{"kg/m^3", 1},  {"kg/m3", 1},  {"g/cm^3", 1e3},
                                  {"g/cm3", 1e3}, {"g/mL", 1e3}, {NULL, 0}};
 static const unit k_angle[] = {{"rad", 1}, {"deg", BC_PI / 180}, {NULL, 0}};
-static const unit k_curvature[] = {{"1/m", 1},   {"1/mm", 1e3},  {"1/cm", 1e2},  {"/m", 1},
-                                   {"/mm", 1e3},  {"/cm", 1e2},   {"m^-1", 1},    {"mm^-1", 1e3},
-                                   {NULL, 0}};
+static const unit k_curvature[] = {{"1/m", 1},  {"1/mm", 1e3},  {"1/cm", 1e2},
+                                   {"/m", 1},   {"/mm", 1e3},   {"/cm", 1e2},
+                                   {"m^-1", 1}, {"mm^-1", 1e3}, {NULL, 0}};
 static const unit k_force[] = {{"N", 1}, {"mN", 1e-3}, {"uN", 1e-6}, {NULL, 0}};
 static const unit k_mass[] = {{"kg", 1}, {"g", 1e-3}, {"mg", 1e-6}, {NULL, 0}};
 static const unit k_force_per_length[] = {{"N/m", 1}, {"mN/m", 1e-3}, {"N/mm", 1e3}, {NULL, 0}};
@@ -163,7 +163,8 @@ int io_check_magnitude(double value, const char *name)
         return bc_error(BC_ERR_INVALID, "unknown dimension '%s'", name ? name : "(null)");
     const char *sym = d->units[0].symbol ? d->units[0].symbol : "";
     if (!isfinite(value) || fabs(value) > d->max)
-        return bc_error(BC_ERR_INVALID, "%g%s%s: out of range for %s: must be within %g%s%s in "
+        return bc_error(BC_ERR_INVALID,
+                        "%g%s%s: out of range for %s: must be within %g%s%s in "
                         "magnitude",
                         value, sym[0] ? " " : "", sym, d->noun, d->max, sym[0] ? " " : "", sym);
     return BC_OK;

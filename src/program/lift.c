@@ -237,8 +237,8 @@ int bc_program_lift(const bc_cast_def *base, const bc_scaling_law *law,
     gsl_root_fsolver_free(sv);
     if (rc.failed || st != GSL_SUCCESS)
         return bc_error(BC_ERR_NO_CONVERGENCE,
-                        "lift: the muscle's waiting time did not converge in %d iterations%s%s",
-                        it, gs != GSL_SUCCESS ? ": " : "", gs != GSL_SUCCESS ? gsl_strerror(gs) : "");
+                        "lift: the muscle's waiting time did not converge in %d iterations%s%s", it,
+                        gs != GSL_SUCCESS ? ": " : "", gs != GSL_SUCCESS ? gsl_strerror(gs) : "");
     /* the result's own state */
     double k = kappa_of(&m, tw, def->muscle_pressure), l,
            kg = kappa_of(&m, tw, def->gripper_pressure);

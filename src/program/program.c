@@ -60,8 +60,7 @@ static int bubble(const bc_cast_def *b, double t_inject, bc_program_fingers_resu
         ca = mu * U / gam;
         break;
     case BC_DRIVE_FILM:
-        if ((s = cast_check_drive(b)) ||
-            (s = bc_cast_capillary_for_film(R, b->film, beta, &ca)))
+        if ((s = cast_check_drive(b)) || (s = bc_cast_capillary_for_film(R, b->film, beta, &ca)))
             return s;
         break;
     default:
@@ -88,8 +87,7 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
                         BC_PROGRAM_MAX_FINGERS);
     const bc_material *m = &base->material;
     int s;
-    if ((s = bc_material_validate(m)) ||
-        (s = cast_check_radius(base->radius)) ||
+    if ((s = bc_material_validate(m)) || (s = cast_check_radius(base->radius)) ||
         (s = bc_check_range("gravity", base->gravity, "m/s^2", 1e-3, false, 1e3, false)))
         return s;
     for (int k = 0; k < n; k++)

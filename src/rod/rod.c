@@ -388,7 +388,8 @@ static int validate(const bc_rod_def *d)
         (s = check_int("segments", d->segments, 2, 10000000)) ||
         (s = bc_check_range("bending_stiffness", d->bending_stiffness, "N m^2", 1e-15, false, 1e6,
                             false)) ||
-        (s = check_optional_positive("bending_stiffness_2", d->bending_stiffness_2, "N m^2", 1e6)) ||
+        (s = check_optional_positive("bending_stiffness_2", d->bending_stiffness_2, "N m^2",
+                                     1e6)) ||
         (s = check_optional_positive("twist_stiffness", d->twist_stiffness, "N m^2", 1e6)) ||
         (s = check_optional_positive("stretch_stiffness", d->stretch_stiffness, "N", 1e12)) ||
         (s = check_optional_positive("shear_stiffness", d->shear_stiffness, "N", 1e12)) ||

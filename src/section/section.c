@@ -394,7 +394,8 @@ int bc_section_from_cast(const bc_cast_result *cast, int film_points, bc_section
     if (film_points < 2 || film_points > 1000000)
         return bc_error(BC_ERR_INVALID, "film_points = %d: must be in [2, 1000000]", film_points);
     int cap = 2 * film_points + 2 * BC_BATH_MAX_POINTS + 8, n = 0;
-    double *x = bc_malloc(sizeof(double) * (size_t)cap), *y = bc_malloc(sizeof(double) * (size_t)cap);
+    double *x = bc_malloc(sizeof(double) * (size_t)cap),
+           *y = bc_malloc(sizeof(double) * (size_t)cap);
     int s = x && y ? BC_OK : bc_error(BC_ERR_NOMEM, "section from cast: out of memory");
     if (s == BC_OK && !(s = bc_cast_void_outline(cast, film_points, x, y, cap, &n)) && n > cap)
         s = bc_error(BC_ERR_INVALID, "section from cast: the outline has %d points, more than %d",

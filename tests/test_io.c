@@ -299,6 +299,7 @@ static void test_design_utf8(void)
          "material.name: invalid UTF-8 at byte 3"},
         {"{\"mold\": {\"pieces\": [{\"type\": \"li\xffne\", \"length\": 1}]}}",
          "mold.pieces[0].type: invalid UTF-8 at byte 2"},
+        {"{\"c\xc3\x28\": {}}", "a top-level key: invalid UTF-8 at byte 1 of the key"},
         {"{\"cast\": {\"r\xff"
          "dius\": 1}}",
          "cast has a key: invalid UTF-8 at byte 1 of the key"},

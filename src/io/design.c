@@ -1072,7 +1072,8 @@ static long utf8_invalid_at(const char *str)
  * JSON text. Refused rather than replaced, so that what is written is what was read. */
 static int check_utf8(const cJSON *item, char *path, size_t used, size_t cap)
 {
-    for (const cJSON *c = item->child; c; c = c->next) {
+    int index = 0;
+    for (const cJSON *c = item->child; c; c = c->next, index++) {
         size_t n = used;
         if (c->string) {
             long bad = utf8_invalid_at(c->string);
@@ -1083,10 +1084,7 @@ static int check_utf8(const cJSON *item, char *path, size_t used, size_t cap)
             }
             n += (size_t)snprintf(path + used, cap - used, "%s%s", used ? "." : "", c->string);
         } else {
-            int k = 0;
-            for (const cJSON *p = item->child; p != c; p = p->next)
-                k++;
-            n += (size_t)snprintf(path + used, cap - used, "[%d]", k);
+            n += (size_t)snprintf(path + used, cap - used, "[%d]", index);
         }
         if (n >= cap)
             n = cap - 1;
@@ -1226,6 +1224,12 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
         s = bc_error(BC_ERR_PARSE, "%s: the design must be a JSON object", src);
         goto done;
     }
+    {
+        /* first, so that no message quotes bytes that are not text */
+        char path[256] = "";
+        if ((s = check_utf8(root, path, 0, sizeof path)))
+            goto fail;
+    }
     key_set top = {NULL, 0, k_top_keys};
     const cJSON *child;
     cJSON_ArrayForEach(child, root)
@@ -1237,11 +1241,6 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     }
     if ((s = duplicate_key("", root)))
         goto fail;
-    {
-        char path[256] = "";
-        if ((s = check_utf8(root, path, 0, sizeof path)))
-            goto fail;
-    }
     const cJSON *desc = cJSON_GetObjectItemCaseSensitive(root, "description");
     if (desc && !cJSON_IsString(desc)) {
         s = bc_error(BC_ERR_PARSE, "description: expected a string");

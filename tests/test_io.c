@@ -5,6 +5,11 @@
 #include <math.h>
 #include <string.h>
 
+/* A spline through (70, 40, 8, 99) mm along its tangent: back and forth on one line. */
+static const char *k_doubling_back = "{\"mold\":{\"pieces\":[{\"type\":\"spline\",\"points\":"
+                                     "[[\"70mm\",0,0],[\"40mm\",0,0],[\"8mm\",0,0],"
+                                     "[\"99mm\",0,0]]}]}}";
+
 static void test_units(void)
 {
     double v;
@@ -30,6 +35,27 @@ static void test_units(void)
     CHECK_STATUS(bc_io_parse_quantity("nan", "length", &v), BC_ERR_PARSE);
     CHECK_STATUS(bc_io_parse_quantity("3 s", "", &v), BC_ERR_PARSE);
     CHECK_MESSAGE("without a unit");
+    /* finite as written, infinite once in SI: refused with the dimension's range */
+    CHECK_STATUS(bc_io_parse_quantity("1e308MPa", "pressure", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("'1e308MPa': out of range for a pressure: must be within 1e+09 Pa in magnitude");
+    CHECK_STATUS(bc_io_parse_quantity("1e308m/s", "speed", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("out of range for a speed: must be within 1000 m/s in magnitude");
+    CHECK_STATUS(bc_io_parse_quantity("1e30mm", "length", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("out of range for a length: must be within 1000 m in magnitude");
+    CHECK_STATUS(bc_io_parse_quantity("-2e3", "length", &v), BC_ERR_INVALID);
+    CHECK_STATUS(bc_io_parse_quantity("1e400", "", &v), BC_ERR_INVALID);
+    CHECK_MESSAGE("'1e400': out of range for a dimensionless number");
+    /* too small for a normal double: the tiny number it is, for the field's range to judge */
+    CHECK_OK(bc_io_parse_quantity("1e-310mm", "length", &v));
+    CHECK(v > 0 && v < 1e-312);
+    CHECK_OK(bc_io_parse_quantity("1e-400", "length", &v));
+    CHECK(v == 0);
+    /* curvatures as written in io.h's example, and their other spellings */
+    const char *k20[] = {"20/m", "20 1/m", "0.02/mm", "0.2 /cm", "20 m^-1", "0.02 mm^-1"};
+    for (int k = 0; k < 6; k++) {
+        CHECK_OK(bc_io_parse_quantity(k20[k], "curvature", &v));
+        CHECK_REL(v, 20, 1e-15);
+    }
 }
 
 static void test_design_values(void)
@@ -220,6 +246,136 @@ static void test_design_mold(void)
                                  "e.json", &d),
                  BC_ERR_INVALID);
     CHECK_MESSAGE("are the design's, not a segment's");
+    /* a spline that doubles back on itself, named at the point where it turns, in the
+     * design's own numbering of its points (the start implied) */
+    CHECK_STATUS(bc_design_parse(k_doubling_back, "e.json", &d), BC_ERR_INVALID);
+    CHECK_MESSAGE("e.json: mold.pieces[0].points[0] = (70, 0, 0) mm: the spline doubles back on "
+                  "itself here: it turns by 180 deg between the chords before and after this "
+                  "point (at most 120 deg)");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"polyline\", \"points\": "
+                                 "[[\"10mm\", 0, 0], [\"10mm\", 0, 0], [\"20mm\", 0, 0]]}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("mold.pieces[0].points[1] = (10, 0, 0) mm: 0 m from the point before it");
+    /* a bare number is in SI, within the same magnitudes as one with its unit */
+    CHECK_STATUS(bc_design_parse("{\"network\": {\"branches\": [{\"length\": 1e300, "
+                                 "\"curvature\": 1}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("network.branches[0].length = 1e+300 m: out of range for a length: must be "
+                  "within 1000 m in magnitude");
+    /* the recipe's ranges, when the design is read */
+    CHECK_STATUS(bc_design_parse("{\"cast\": {\"radius\": \"1e-12mm\"}}", "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("e.json: cast.radius = 1e-15 m: must be in [1e-05, 0.1] m");
+    CHECK_STATUS(bc_design_parse("{\"cast\": {\"speed\": 50}}", "e.json", &d), BC_ERR_INVALID);
+    CHECK_MESSAGE("e.json: cast.speed = 50 m/s: must be in [1e-09, 10] m/s");
+    CHECK_STATUS(bc_design_parse("{\"mold\": {\"pieces\": [{\"type\": \"arc\", \"radius\": "
+                                 "\"1e-12mm\", \"angle\": 1}]}}",
+                                 "e.json", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("mold piece 0: radius = 1e-15 m: must be in [1e-05, 1000] m");
+}
+
+/* Strings copied into the outputs (run.json) must be UTF-8: a design with bytes that are
+ * not is refused, naming the key and the byte; well-formed text of every length passes. */
+static void test_design_utf8(void)
+{
+    static bc_design d;
+    CHECK_OK(bc_design_parse(
+        "{\"description\": \"caf\xc3\xa9, 20 \xe2\x82\xac, \xf0\x9f\x90\x9f\"}", "u.json", &d));
+    const struct {
+        const char *text, *message;
+    } bad[] = {
+        {"{\"description\": \"ok \xff here\"}",
+         "u.json: description: invalid UTF-8 at byte 3 of the string"},
+        /* a lone continuation byte, an overlong '/', a surrogate, beyond U+10FFFF, cut short */
+        {"{\"description\": \"\x80\"}", "description: invalid UTF-8 at byte 0"},
+        {"{\"description\": \"a\xc0\xaf\"}", "description: invalid UTF-8 at byte 1"},
+        {"{\"description\": \"ab\xed\xa0\x80\"}", "description: invalid UTF-8 at byte 2"},
+        {"{\"description\": \"\xf4\x90\x80\x80\"}", "description: invalid UTF-8 at byte 0"},
+        {"{\"description\": \"abc\xe2\x82\"}", "description: invalid UTF-8 at byte 3"},
+        {"{\"material\": {\"base\": \"VPS-32\", \"name\": \"my \xfe\"}}",
+         "material.name: invalid UTF-8 at byte 3"},
+        {"{\"mold\": {\"pieces\": [{\"type\": \"li\xffne\", \"length\": 1}]}}",
+         "mold.pieces[0].type: invalid UTF-8 at byte 2"},
+        {"{\"c\xc3\x28\": {}}", "a top-level key: invalid UTF-8 at byte 1 of the key"},
+        {"{\"cast\": {\"r\xff"
+         "dius\": 1}}",
+         "cast has a key: invalid UTF-8 at byte 1 of the key"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        CHECK_STATUS(bc_design_parse(bad[k].text, "u.json", &d), BC_ERR_PARSE);
+        CHECK_MESSAGE(bad[k].message);
+    }
+}
+
+/* An allocator that fails its k-th call from now on (k > 0), and every one after. */
+static long g_fail_at, g_calls;
+static void *failing_alloc(size_t n, void *user)
+{
+    (void)user;
+    return ++g_calls >= g_fail_at ? NULL : malloc(n);
+}
+static void plain_free(void *p, void *user)
+{
+    (void)user;
+    free(p);
+}
+
+/* Out of memory while a design is read is said as such (BC_ERR_NOMEM), at every allocation
+ * that can fail, cJSON's own included, never as a syntax error; nesting past the limit is
+ * named with its place. */
+static void test_design_memory_and_nesting(void)
+{
+    static bc_design d;
+    const char *text = "{\"material\": {\"base\": \"VPS-16\", \"name\": \"soft\"},\n"
+                       " \"cast\": {\"radius\": \"1.6mm\", \"ca\": 3},\n"
+                       " \"mold\": {\"pieces\": [{\"type\": \"line\", \"length\": \"20mm\"},\n"
+                       "   {\"type\": \"spline\", \"points\": [[\"10mm\", \"2mm\", 0], "
+                       "[\"20mm\", 0, 0]]}]}}";
+    size_t before = bc_bytes_in_use();
+    int nomem = 0, in_json = 0, k;
+    for (k = 1; k < 100000; k++) {
+        g_fail_at = k, g_calls = 0;
+        bc_set_allocator(failing_alloc, plain_free, NULL);
+        int s = bc_design_parse(text, "m.json", &d);
+        bc_set_allocator(NULL, NULL, NULL);
+        if (s == BC_OK)
+            break;
+        if (s != BC_ERR_NOMEM) {
+            T_FAIL("allocation %d failing: status %d, '%s'", k, s, bc_last_error());
+            break;
+        }
+        nomem++;
+        in_json += strstr(bc_last_error(), "out of memory while reading design m.json") != NULL;
+        CHECK(bc_bytes_in_use() == before);
+    }
+    fprintf(stderr, "  %d allocations can fail, %d of them cJSON's while parsing\n", nomem,
+            in_json);
+    CHECK(nomem > 10 && in_json > 10);
+    CHECK(bc_bytes_in_use() == before);
+
+    /* 65 levels of arrays on the third line: refused, where */
+    char deep[256];
+    int n = snprintf(deep, sizeof deep, "{\n\"description\": \"[[[ in a string\",\n  \"x\": ");
+    for (int j = 0; j < 64; j++)
+        deep[n++] = '[';
+    deep[n] = '\0';
+    strcat(deep, "]]]");
+    CHECK_STATUS(bc_design_parse(deep, "n.json", &d), BC_ERR_PARSE);
+    CHECK_MESSAGE("n.json: nesting deeper than 64 levels at line 3, column 71");
+    /* 5000 levels: the same, not a syntax error */
+    char *deeper = malloc(5004);
+    if (deeper) {
+        for (int j = 0; j < 5000; j++)
+            deeper[j] = j % 2 ? '[' : '{';
+        deeper[0] = '[';
+        deeper[5000] = '\0';
+        CHECK_STATUS(bc_design_parse(deeper, "n.json", &d), BC_ERR_PARSE);
+        CHECK_MESSAGE("n.json: nesting deeper than 64 levels at line 1, column 65");
+        free(deeper);
+    }
 }
 
 int main(void)
@@ -228,5 +384,7 @@ int main(void)
     RUN(test_design_values);
     RUN(test_design_errors);
     RUN(test_design_mold);
+    RUN(test_design_utf8);
+    RUN(test_design_memory_and_nesting);
     return test_summary();
 }

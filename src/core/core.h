@@ -11,8 +11,11 @@
 
 #if defined(__GNUC__)
 #define BC_PRINTF(a, b) __attribute__((format(printf, a, b)))
+/* Run before main, when the library is loaded (status.c, io/json_alloc.c). */
+#define BC_CONSTRUCTOR __attribute__((constructor))
 #else
 #define BC_PRINTF(a, b)
+#define BC_CONSTRUCTOR
 #endif
 
 /* Record a message for bc_last_error() and return status. Every error of the library is
@@ -46,10 +49,6 @@ char *bc_strdup(const char *s);
 
 /* Wall-clock time [s] from an arbitrary origin (CLOCK_MONOTONIC): the solvers' statistics. */
 double bc_wall_time(void);
-
-/* Turn GSL's error handler off, once for the process, before any GSL call: the library
- * reads GSL's status codes itself, and GSL's default handler aborts. Thread-safe. */
-void bc_gsl_quiet(void);
 
 #define BC_PI 3.14159265358979323846
 

@@ -9,9 +9,13 @@
  * its unit and the allowed range of a bad value; an unknown key suggests the nearest
  * valid one. */
 #include "bubblecast/io.h"
+#include "io/json_alloc.h"
 #include "io/json_print.h"
+#include "io/units_internal.h"
 
+#include "cast/cast_internal.h"
 #include "core/core.h"
+#include "mold/mold_internal.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -151,6 +155,13 @@ static int read_field(const char *path, const field *f, const cJSON *item, void 
     double v;
     if (cJSON_IsNumber(item)) {
         v = item->valuedouble;
+        /* a bare number is in SI: the same magnitudes as a quantity with its unit */
+        int s = io_check_magnitude(v, f->dimension);
+        if (s) {
+            char prefix[160];
+            snprintf(prefix, sizeof prefix, "%s%s = ", path, f->key);
+            return bc_error_context(s, prefix);
+        }
     } else if (cJSON_IsString(item)) {
         int s = bc_io_parse_quantity(item->valuestring, f->dimension, &v);
         if (s) {
@@ -454,6 +465,13 @@ static int read_piece(const char *path, const cJSON *item, bc_mold_design *dm, i
                 return s;
         }
         pc->npoints = np + 1;
+        pc->points = P;
+        char why[160];
+        int j = mold_points_fault(pc, why, sizeof why);
+        pc->points = NULL; /* set by bc_design_mold, into the design itself */
+        if (j > 0)         /* the start, points' 0, is implied: the user's index is j - 1 */
+            return bc_error(BC_ERR_INVALID, "%s.points[%d] = (%g, %g, %g) mm: %s", path, j - 1,
+                            P[3 * j] * 1e3, P[3 * j + 1] * 1e3, P[3 * j + 2] * 1e3, why);
         dm->npoints += np + 1;
     }
     return BC_OK;
@@ -1007,6 +1025,85 @@ bc_mold_def bc_design_mold(bc_design *d)
     return def;
 }
 
+/* The offset of the first byte of s that is not well-formed UTF-8 (RFC 3629: no overlong
+ * forms, no surrogates, nothing above U+10FFFF), or -1. */
+static long utf8_invalid_at(const char *str)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    long i = 0;
+    while (s[i]) {
+        unsigned c = s[i];
+        int n;
+        unsigned lo = 0x80, hi = 0xBF; /* the allowed range of the second byte */
+        if (c < 0x80) {
+            i++;
+            continue;
+        } else if (c >= 0xC2 && c <= 0xDF) {
+            n = 1;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            n = 2;
+            if (c == 0xE0)
+                lo = 0xA0; /* overlong */
+            if (c == 0xED)
+                hi = 0x9F; /* surrogates */
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            n = 3;
+            if (c == 0xF0)
+                lo = 0x90; /* overlong */
+            if (c == 0xF4)
+                hi = 0x8F; /* above U+10FFFF */
+        } else {
+            return i;
+        }
+        for (int k = 1; k <= n; k++) {
+            unsigned b = s[i + k];
+            if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF))
+                return i;
+        }
+        i += n + 1;
+    }
+    return -1;
+}
+
+/* Every key and string of the design must be UTF-8: the strings are copied into the
+ * outputs (run.json's input, the material's name in the results), which must stay valid
+ * JSON text. Refused rather than replaced, so that what is written is what was read. */
+static int check_utf8(const cJSON *item, char *path, size_t used, size_t cap)
+{
+    int index = 0;
+    for (const cJSON *c = item->child; c; c = c->next, index++) {
+        size_t n = used;
+        if (c->string) {
+            long bad = utf8_invalid_at(c->string);
+            if (bad >= 0) {
+                path[used] = '\0';
+                return bc_error(BC_ERR_PARSE, "%s%s: invalid UTF-8 at byte %ld of the key",
+                                used ? path : "a top-level key", used ? " has a key" : "", bad);
+            }
+            n += (size_t)snprintf(path + used, cap - used, "%s%s", used ? "." : "", c->string);
+        } else {
+            n += (size_t)snprintf(path + used, cap - used, "[%d]", index);
+        }
+        if (n >= cap)
+            n = cap - 1;
+        if (cJSON_IsString(c) && c->valuestring) {
+            long bad = utf8_invalid_at(c->valuestring);
+            if (bad >= 0)
+                return bc_error(BC_ERR_PARSE,
+                                "%s: invalid UTF-8 at byte %ld of the string (a design's text "
+                                "must be UTF-8)",
+                                path, bad);
+        }
+        if (c->child) {
+            int s = check_utf8(c, path, n, cap);
+            if (s)
+                return s;
+        }
+        path[used] = '\0';
+    }
+    return BC_OK;
+}
+
 /* Blank out comments, keeping every other byte (and every newline) where it was, so that
  * the parser's error position is a position in the user's file. */
 static void blank_comments(char *s)
@@ -1039,6 +1136,43 @@ static void blank_comments(char *s)
     }
 }
 
+/* Line and column (from 1) of byte off of s. */
+static void line_col(const char *s, size_t off, int *line, int *col)
+{
+    *line = 1, *col = 1;
+    for (size_t i = 0; i < off && s[i]; i++) {
+        if (s[i] == '\n')
+            (*line)++, *col = 1;
+        else
+            (*col)++;
+    }
+}
+
+/* The offset of the bracket that opens level BC_DESIGN_MAX_NESTING + 1 (counting the [ and
+ * { outside strings), or -1. Checked before cJSON parses, whose own limit (1000) ends in the
+ * same NULL as a syntax error. */
+static long too_deep(const char *s)
+{
+    bool in_string = false;
+    int depth = 0;
+    for (const char *p = s; *p; p++) {
+        if (in_string) {
+            if (*p == '\\' && p[1])
+                p++;
+            else if (*p == '"')
+                in_string = false;
+        } else if (*p == '"') {
+            in_string = true;
+        } else if (*p == '[' || *p == '{') {
+            if (++depth > BC_DESIGN_MAX_NESTING)
+                return (long)(p - s);
+        } else if ((*p == ']' || *p == '}') && depth > 0) {
+            depth--;
+        }
+    }
+    return -1;
+}
+
 int bc_design_parse(const char *text, const char *source, bc_design *out)
 {
     if (!text || !out)
@@ -1047,20 +1181,32 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     bc_design_init(out);
     char *buf = bc_strdup(text);
     if (!buf)
-        return BC_ERR_NOMEM;
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)", src,
+                        strlen(text));
     blank_comments(buf);
+    long deep = too_deep(buf);
+    if (deep >= 0) {
+        int line, col;
+        line_col(buf, (size_t)deep, &line, &col);
+        bc_free(buf);
+        return bc_error(BC_ERR_PARSE,
+                        "%s: nesting deeper than %d levels at line %d, column %d (of arrays and "
+                        "objects: a design needs a few)",
+                        src, BC_DESIGN_MAX_NESTING, line, col);
+    }
     const char *end = NULL;
+    bc_json_alloc_reset();
     cJSON *root = cJSON_ParseWithOpts(buf, &end, 1);
+    if (!root && bc_json_alloc_failed()) {
+        bc_free(buf);
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%zu bytes)", src,
+                        strlen(text));
+    }
     if (!root) {
         const char *at = cJSON_GetErrorPtr();
         size_t off = (at && at >= buf) ? (size_t)(at - buf) : 0;
-        int line = 1, col = 1;
-        for (size_t i = 0; i < off && buf[i]; i++) {
-            if (buf[i] == '\n')
-                line++, col = 1;
-            else
-                col++;
-        }
+        int line, col;
+        line_col(buf, off, &line, &col);
         char near[24];
         snprintf(near, sizeof near, "%.20s", buf + off);
         for (char *p = near; *p; p++)
@@ -1075,6 +1221,12 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     if (!cJSON_IsObject(root)) {
         s = bc_error(BC_ERR_PARSE, "%s: the design must be a JSON object", src);
         goto done;
+    }
+    {
+        /* first, so that no message quotes bytes that are not text */
+        char path[256] = "";
+        if ((s = check_utf8(root, path, 0, sizeof path)))
+            goto fail;
     }
     key_set top = {NULL, 0, k_top_keys};
     const cJSON *child;
@@ -1098,6 +1250,13 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
     const cJSON *cast = cJSON_GetObjectItemCaseSensitive(root, "cast");
     if (cast && (s = read_cast(cast, &out->cast)))
         goto fail;
+    /* the ranges bc_cast_run checks, so that a design is refused when it is read */
+    if (cast &&
+        ((s = cast_check_radius(out->cast.radius)) || (s = cast_check_drive(&out->cast)) ||
+         (s = bc_check_range("gravity", out->cast.gravity, "m/s^2", 1e-3, false, 1e3, false)))) {
+        bc_error_context(s, "cast.");
+        goto fail;
+    }
     out->has_cast = (mat || cast);
     const cJSON *net = cJSON_GetObjectItemCaseSensitive(root, "network");
     if (net && (s = read_network(net, out)))
@@ -1157,7 +1316,8 @@ int bc_design_load(const char *path, bc_design *out)
     char *text = bc_malloc((size_t)size + 1);
     if (!text) {
         fclose(f);
-        return BC_ERR_NOMEM;
+        return bc_error(BC_ERR_NOMEM, "out of memory while reading design %s (%ld bytes)", path,
+                        size);
     }
     size_t got = fread(text, 1, (size_t)size, f);
     fclose(f);

@@ -123,3 +123,6 @@ foreach(src ${BC_TOOL_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE bubblecast_static)
 endforeach()
+
+# valgrind memcheck over the main flows (label valgrind, with -DBC_VALGRIND=ON).
+include(cmake/valgrind.cmake)

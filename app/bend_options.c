@@ -205,12 +205,9 @@ int bend_cast_section(const bc_cast_def *d, double *h_f, bc_section *out)
 {
     static bc_cast_result cast;
     static bc_profile prof;
-    static double x[OUTLINE_CAPACITY], y[OUTLINE_CAPACITY];
-    int n = 0;
     int s;
     if ((s = bc_cast_run(d, &cast)) || (s = bc_cast_profile(&cast, 1025, &prof)) ||
-        (s = bc_cast_void_outline(&cast, OUTLINE_FILM_POINTS, x, y, OUTLINE_CAPACITY, &n)) ||
-        (s = bc_section_from_outline(d->radius, x, y, n, out)))
+        (s = bc_section_from_cast(&cast, OUTLINE_FILM_POINTS, out)))
         return s;
     *h_f = prof.h[0];
     return BC_OK;
@@ -226,11 +223,11 @@ int bend_setup_section(const bend_setup *o, const bend_input *in, bc_section *ou
     static double x[OUTLINE_CAPACITY], y[OUTLINE_CAPACITY];
     int n = 0, s;
     if (o->section == SECTION_CAST)
-        s = bc_cast_void_outline(in->cast, OUTLINE_FILM_POINTS, x, y, OUTLINE_CAPACITY, &n);
-    else
-        s = bc_section_outline_from_profile(in->radius, in->profile.psi, in->profile.h,
-                                            in->profile.n, x, y, OUTLINE_CAPACITY, &n);
-    if (s || bc_section_from_outline(in->radius, x, y, n, out))
+        s = bc_section_from_cast(in->cast, OUTLINE_FILM_POINTS, out);
+    else if (!(s = bc_section_outline_from_profile(in->radius, in->profile.psi, in->profile.h,
+                                                   in->profile.n, x, y, OUTLINE_CAPACITY, &n)))
+        s = bc_section_from_outline(in->radius, x, y, n, out);
+    if (s)
         return cli_error(o->section == SECTION_CAST ? CLI_FAILED : CLI_BAD_INPUT, "section: %s",
                          bc_last_error());
     return CLI_OK;

@@ -36,17 +36,13 @@ typedef struct cast_output {
 } cast_output;
 
 #define OUTLINE_FILM_POINTS 400
-#define OUTLINE_CAPACITY    (2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8)
 
 static int compute(const bc_cast_def *def, cast_output *o)
 {
     int s = bc_cast_run(def, &o->cast);
     if (s != BC_OK)
         return cli_error(cli_exit_code(s), "%s", bc_last_error());
-    static double x[OUTLINE_CAPACITY], y[OUTLINE_CAPACITY];
-    int n = 0;
-    if (bc_cast_void_outline(&o->cast, OUTLINE_FILM_POINTS, x, y, OUTLINE_CAPACITY, &n) ||
-        bc_section_from_outline(o->cast.radius, x, y, n, &o->section))
+    if (bc_section_from_cast(&o->cast, OUTLINE_FILM_POINTS, &o->section))
         return cli_error(CLI_FAILED, "section: %s", bc_last_error());
     o->bending_stiffness = bc_section_bending_stiffness(&o->section, def->material.shear_modulus);
     return CLI_OK;

@@ -84,7 +84,7 @@ expect_fail "profile missing" 2 "cannot open" -- bend --profile "$tmp/none.csv"
 printf 'psi_deg,h_um\n0,100\n90,5000\n180,900\n' > "$tmp/thick.csv"
 expect_fail "profile thicker than R" 2 "must be in (0, 0.0024) m" -- bend --profile "$tmp/thick.csv"
 expect_fail "negative length" 2 "must be in (0, 100\] m" -- bend --length -3cm
-expect_fail "huge length" 2 "--length 1e30mm: must be in (0, 100\] m" -- bend --length 1e30mm
+expect_fail "huge length" 2 "--length .1e30mm.: out of range for a length: must be within 1000 m in magnitude" -- bend --length 1e30mm
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

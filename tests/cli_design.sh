@@ -115,7 +115,8 @@ expect_fail "design: an arc length beyond the actuator" 2 "goal.shape.arc_length
 
 # a gripper and a muscle on one supply (Fig. 4c): the pair of recipes, read back by the rod
 # command: the gripper's fingers close to 90 degrees at 30 kPa, the muscle lifts 2 g by 20 mm
-# at 50 kPa (the lift scenario), to the sweep's path (2e-6 relative)
+# at 50 kPa (the lift scenario, swept up from 0 as the design follows it; a single step to
+# 50 kPa can settle on a neighbouring equilibrium 27 um lower)
 if "$cli" design "$ex/fig4c_grip_and_lift.json" --out "$tmp/g" --format json > "$tmp/g.json" 2> "$tmp/err"; then ok "design: gripper and muscle"; else bad "design: gripper and muscle: $(cat "$tmp/err")"; fi
 check "design: the pair of recipes, the states" '
 d = sys.argv[2]
@@ -128,7 +129,7 @@ for name in ("gripper.json", "muscle.json", "recipe.md", "program.json", "states
 if "$cli" rod --scenario free "$tmp/g/gripper.json" --length 20mm --pressure 30kPa --format json > "$tmp/gr.json" 2> "$tmp/err"; then ok "design: the gripper's recipe runs"; else bad "design: gripper's recipe: $(cat "$tmp/err")"; fi
 check "design: the gripper's fingers close to 90 degrees at 30 kPa" '
 assert abs(j["tip_angle"][-1] - math.pi / 2) < 1e-9, j["tip_angle"]' "$tmp/gr.json"
-if "$cli" rod --scenario lift "$tmp/g/muscle.json" --length 200mm --mass 2g --pressure 50kPa --format json > "$tmp/mr.json" 2> "$tmp/err"; then ok "design: the muscle's recipe runs"; else bad "design: muscle's recipe: $(cat "$tmp/err")"; fi
+if "$cli" rod --scenario lift "$tmp/g/muscle.json" --length 200mm --mass 2g --pressure 0:50kPa:11 --format json > "$tmp/mr.json" 2> "$tmp/err"; then ok "design: the muscle's recipe runs"; else bad "design: muscle's recipe: $(cat "$tmp/err")"; fi
 check "design: the muscle lifts 2 g by 20 mm at 50 kPa" '
 p = json.load(open(sys.argv[2]))
 assert abs(j["lift"][-1] - p["muscle"]["lift_achieved"]) < 1e-9 and abs(j["lift"][-1] / 0.02 - 1) < 1e-5, j["lift"]' "$tmp/mr.json" "$tmp/g.json"

@@ -161,7 +161,7 @@ expect_fail "bending stiffness" 2 "--bending-stiffness -1: must be in (0, 1000\]
 expect_fail "stiffness unit" 2 "unknown unit 'N' for a bending stiffness" -- rod --scenario free --bending-stiffness 3N
 expect_fail "lift needs a mass" 2 "--scenario lift needs --mass M" -- rod --scenario lift
 expect_fail "negative mass" 2 "--mass -2g: must be in \[0, 1000\] kg" -- rod --scenario lift --mass -2g
-expect_fail "huge mass" 2 "--mass 1e308g: must be in \[0, 1000\] kg" -- rod --scenario lift --mass 1e308g
+expect_fail "huge mass" 2 "--mass .1e308g.: out of range for a mass: must be within 10000 kg in magnitude" -- rod --scenario lift --mass 1e308g
 expect_fail "mass without lift" 2 "--mass goes with --scenario lift" -- rod --scenario hang --mass 2g
 expect_fail "pull takes one pressure" 2 "pull takes one pressure" -- rod --scenario pull --pressure 0:10kPa:3
 expect_fail "elongation without pull" 2 "--elongation goes with --scenario pull" -- rod --scenario hang --elongation 0:1mm:3

@@ -182,6 +182,10 @@ typedef struct bc_cast_result {
     unsigned flags;                    ///< BC_FLAG_* bits
 } bc_cast_result;
 
+/* Check a recipe as bc_cast_run does, without casting: BC_OK, or BC_ERR_INVALID naming the
+ * field, its value, its unit and its range (the programs check their base recipe so). */
+int bc_cast_validate(const bc_cast_def *def);
+
 /* Run the whole cast. Always fills what it computed; the flags say where a model was used
  * outside its range. */
 int bc_cast_run(const bc_cast_def *def, bc_cast_result *out);

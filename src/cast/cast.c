@@ -55,8 +55,10 @@ int cast_check_radius(double radius)
     return bc_check_range("radius", radius, "m", 1e-5, false, 0.1, false);
 }
 
-static int validate(const bc_cast_def *d)
+int bc_cast_validate(const bc_cast_def *d)
 {
+    if (!d)
+        return bc_error(BC_ERR_INVALID, "cast: NULL definition");
     int s;
     if ((s = bc_material_validate(&d->material)) || (s = cast_check_radius(d->radius)) ||
         (s = bc_check_range("beta", d->beta, "", 1, true, 10, false)) ||
@@ -127,7 +129,7 @@ int bc_cast_run(const bc_cast_def *d, bc_cast_result *r)
     memset(r, 0, offsetof(bc_cast_result, bath));
     r->n = 0;
     r->flags = 0;
-    int s = validate(d);
+    int s = bc_cast_validate(d);
     if (s)
         return s;
     const bc_material *m = &d->material;

@@ -173,7 +173,7 @@ int bc_program_lift(const bc_cast_def *base, const bc_scaling_law *law,
         return bc_error(BC_ERR_INVALID, "lift: NULL argument");
     memset(out, 0, sizeof *out);
     int s;
-    if ((s = check(def)))
+    if ((s = check(def)) || (s = program_check_base(base)))
         return s;
     if (2 * BC_PI * base->radius >= def->muscle_length)
         return bc_error(BC_ERR_INVALID,

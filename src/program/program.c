@@ -82,6 +82,9 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
     if (!base || !law || !fingers || !out)
         return bc_error(BC_ERR_INVALID, "program fingers: NULL argument");
     memset(out, 0, sizeof *out);
+    int vs = program_check_base(base);
+    if (vs)
+        return vs;
     if (n < 1 || n > BC_PROGRAM_MAX_FINGERS)
         return bc_error(BC_ERR_INVALID, "program fingers: %d fingers: must be 1 to %d", n,
                         BC_PROGRAM_MAX_FINGERS);
@@ -243,24 +246,25 @@ double bc_program_finger_angle(const bc_cast_def *base, const bc_scaling_law *la
 /* The outline's film samples: as the rod command's sections (app/bend_options.c). */
 #define OUTLINE_FILM_POINTS 400
 
+int program_check_base(const bc_cast_def *base)
+{
+    /* The programs choose the waiting times, so the injection is checked against those
+     * (each program's own message), not against the base recipe's wait. */
+    bc_cast_def d = *base;
+    d.inject_time = NAN;
+    return bc_cast_validate(&d);
+}
+
 int program_cast_section(const bc_cast_def *base, double wait_time, bc_section *section)
 {
-    /* The polygon's areas, as the rod command's sections (app/bend_options.c), so that a
-     * designed recipe and its check by the rod command agree to the last digits; both are
-     * to move to bc_section_from_cast (the deposited area exactly) together. */
-    static const int cap = 2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 8;
+    /* The section as the rod command builds it (app/bend_options.c), so that a designed
+     * recipe and its check by the rod command agree to the last digits. */
     bc_cast_result *r = bc_malloc(sizeof *r);
-    double *x = bc_malloc(sizeof(double) * (size_t)cap),
-           *y = bc_malloc(sizeof(double) * (size_t)cap);
-    int s = r && x && y ? BC_OK : bc_error(BC_ERR_NOMEM, "program: out of memory for a cast");
+    int s = r ? BC_OK : bc_error(BC_ERR_NOMEM, "program: out of memory for a cast");
     bc_cast_def d = *base;
     d.wait_time = wait_time;
-    int n = 0;
-    if (s == BC_OK && !(s = bc_cast_run(&d, r)) &&
-        !(s = bc_cast_void_outline(r, OUTLINE_FILM_POINTS, x, y, cap, &n)))
-        s = bc_section_from_outline(d.radius, x, y, n, section);
+    if (s == BC_OK && !(s = bc_cast_run(&d, r)))
+        s = bc_section_from_cast(r, OUTLINE_FILM_POINTS, section);
     bc_free(r);
-    bc_free(x);
-    bc_free(y);
     return s;
 }

@@ -291,7 +291,7 @@ static int setup(shape_ctx *c, const bc_cast_def *base, const bc_scaling_law *la
     int s;
     if (!base || !law || !def)
         return bc_error(BC_ERR_INVALID, "shape: NULL argument");
-    if ((s = check_def(def)) || (s = bc_material_validate(&base->material)))
+    if ((s = check_def(def)) || (s = program_check_base(base)))
         return s;
     if (!def->target || def->target_points < 1 || def->target_points > 10000)
         return bc_error(BC_ERR_INVALID,

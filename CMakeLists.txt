@@ -123,3 +123,5 @@ foreach(src ${BC_TOOL_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE bubblecast_static)
 endforeach()
+
+include(cmake/fuzz.cmake)

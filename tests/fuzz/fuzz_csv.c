@@ -1,0 +1,157 @@
+/* libFuzzer harness: the command line's two-column tables (cli_read_table,
+ * app/csv_columns.c), which take what rheometers, spreadsheets and microscopes write. The
+ * input is written to an in-memory file (memfd) and read through its /proc path, as the
+ * tool reads a file, with the columns of each command that reads a table:
+ *   fit-rheology   time_s|time_min|time_h, viscosity_Pa_s|viscosity_mPa_s
+ *   bend --profile psi_rad|psi_deg, h_m|h_mm|h_um
+ *   rod --program  time_s|time_min, pressure_Pa|pressure_kPa
+ * (the column lists are the commands' own, app/cmd_fit_rheology.c, app/bend_options.c and
+ * app/cmd_rod.c, repeated here because the commands keep them static). A table that reads
+ * then goes where the command sends it: the rheology fit (bc_rheology_fit, up to 256 rows),
+ * and the measured profile's section (bc_profile_from_samples, the void's outline and
+ * bc_section_from_outline, as bend --profile builds it, radius 2.4 mm). Properties: no
+ * crash, no undefined behaviour, no leak; every value read is finite in SI and passes its
+ * column's check; a fit or a section that succeeds has finite values. */
+#define _GNU_SOURCE
+#include "fuzz_common.h"
+
+#include "cli.h"
+
+#include "bubblecast/material.h"
+#include "bubblecast/section.h"
+
+#include <math.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+static const cli_column_unit k_time_units[] = {
+    {"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}};
+static const cli_column_unit k_viscosity_units[] = {{"viscosity_Pa_s", 1.0},
+                                                    {"viscosity_mPa_s", 1e-3}};
+static const cli_column k_time = {"time", k_time_units, 3, CLI_NONNEGATIVE};
+static const cli_column k_viscosity = {"viscosity", k_viscosity_units, 2, CLI_POSITIVE};
+
+static const cli_column_unit k_psi_units[] = {{"psi_rad", 1.0},
+                                              {"psi_deg", 3.141592653589793 / 180}};
+static const cli_column_unit k_h_units[] = {{"h_m", 1.0}, {"h_mm", 1e-3}, {"h_um", 1e-6}};
+static const cli_column k_psi = {"angle", k_psi_units, 2, CLI_NONNEGATIVE};
+static const cli_column k_h = {"thickness", k_h_units, 3, CLI_POSITIVE};
+
+static const cli_column_unit k_tu[] = {{"time_s", 1.0}, {"time_min", 60.0}};
+static const cli_column_unit k_pu[] = {{"pressure_Pa", 1.0}, {"pressure_kPa", 1e3}};
+static const cli_column k_t = {"time", k_tu, 2, CLI_NONNEGATIVE};
+static const cli_column k_p = {"pressure", k_pu, 2, CLI_NONNEGATIVE};
+
+#define FIT_MAX_ROWS 256
+#define RADIUS 2.4e-3
+#define OUTLINE_CAPACITY (2 * BC_SECTION_PROFILE_MAX)
+
+static int g_fd = -1;
+static char g_path[64];
+static bc_profile g_profile;
+static double g_x[OUTLINE_CAPACITY], g_y[OUTLINE_CAPACITY];
+
+static void check_value(const cli_column *c, double v, const char *which, int row)
+{
+    FUZZ_CHECK(isfinite(v), "%s column %s, row %d: %g is not finite in SI", c->what, which, row,
+               v);
+    if (c->check == CLI_NONNEGATIVE)
+        FUZZ_CHECK(v >= 0, "%s row %d: %g < 0 passed the check", c->what, row, v);
+    if (c->check == CLI_POSITIVE)
+        FUZZ_CHECK(v > 0, "%s row %d: %g <= 0 passed the check", c->what, row, v);
+}
+
+/* Read the file with columns x and y; 1 with the table in *t when it reads. */
+static int read_table(const cli_column *x, const cli_column *y, cli_table *t)
+{
+    int s = cli_read_table(g_path, x, y, t);
+    if (s != CLI_OK) {
+        FUZZ_CHECK(s == CLI_BAD_INPUT || s == CLI_FAILED, "cli_read_table returned %d", s);
+        FUZZ_CHECK(t->x == NULL && t->y == NULL && t->count == 0, "a failed read left rows");
+        return 0;
+    }
+    FUZZ_CHECK(t->count >= 0 && t->count <= t->capacity, "count %d, capacity %d", t->count,
+               t->capacity);
+    for (int i = 0; i < t->count; i++) {
+        check_value(x, t->x[i], t->x_column, i);
+        check_value(y, t->y[i], t->y_column, i);
+    }
+    return 1;
+}
+
+static void fit(const cli_table *t)
+{
+    if (t->count > FIT_MAX_ROWS)
+        return;
+    bc_rheology_fit_def def = bc_rheology_fit_def_default();
+    bc_rheology_fit_result r;
+    bc_clear_error();
+    int s = bc_rheology_fit(t->x, t->y, t->count, &def, &r);
+    if (s != BC_OK) {
+        FUZZ_CHECK_MESSAGE(s);
+        return;
+    }
+    const double v[7] = {r.mu0, r.tau_c, r.n, r.mu0_se, r.tau_c_se, r.n_se, r.rms_log_residual};
+    for (int k = 0; k < 7; k++)
+        FUZZ_CHECK(isfinite(v[k]), "fit of %d rows: value %d is %g (mu0, tau_c, n, se..., rms)",
+                   t->count, k, v[k]);
+    FUZZ_CHECK(r.mu0 > 0 && r.tau_c > 0, "fit: mu0 = %g, tau_c = %g", r.mu0, r.tau_c);
+}
+
+static void section(const cli_table *t)
+{
+    if (t->count > BC_SECTION_PROFILE_MAX)
+        return; /* bend refuses it before the library */
+    bc_clear_error();
+    int s = bc_profile_from_samples(RADIUS, t->x, t->y, t->count, &g_profile);
+    if (s != BC_OK) {
+        FUZZ_CHECK_MESSAGE(s);
+        return;
+    }
+    int n = 0;
+    s = bc_section_outline_from_profile(RADIUS, g_profile.psi, g_profile.h, g_profile.n, g_x, g_y,
+                                        OUTLINE_CAPACITY, &n);
+    if (s != BC_OK) {
+        FUZZ_CHECK_MESSAGE(s);
+        return;
+    }
+    bc_section sec;
+    s = bc_section_from_outline(RADIUS, g_x, g_y, n, &sec);
+    if (s != BC_OK) {
+        FUZZ_CHECK_MESSAGE(s);
+        return;
+    }
+    const double v[6] = {sec.solid_area,    sec.void_area,          sec.offset,
+                         sec.second_moment, sec.membrane_thickness, sec.max_thickness};
+    for (int k = 0; k < 6; k++)
+        FUZZ_CHECK(isfinite(v[k]), "section of %d samples: value %d is %g", t->count, k, v[k]);
+    FUZZ_CHECK(sec.solid_area > 0, "section: solid area %g", sec.solid_area);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (size > 256 * 1024)
+        return 0;
+    if (g_fd < 0) {
+        g_fd = memfd_create("fuzz_table.csv", MFD_CLOEXEC);
+        FUZZ_CHECK(g_fd >= 0, "memfd_create failed");
+        snprintf(g_path, sizeof g_path, "/proc/self/fd/%d", g_fd);
+    }
+    FUZZ_CHECK(ftruncate(g_fd, 0) == 0, "ftruncate failed");
+    FUZZ_CHECK(pwrite(g_fd, data, size, 0) == (ssize_t)size, "pwrite failed");
+
+    cli_table t;
+    if (read_table(&k_time, &k_viscosity, &t)) {
+        fit(&t);
+        cli_table_free(&t);
+    }
+    if (read_table(&k_psi, &k_h, &t)) {
+        section(&t);
+        cli_table_free(&t);
+    }
+    if (read_table(&k_t, &k_p, &t))
+        cli_table_free(&t);
+    return 0;
+}

@@ -3,11 +3,15 @@
  * cast, mold with its pieces, turns and segments, network, goal with fingers, shape, lift
  * and uncertainty), unit strings in every field, and the mold's geometry, which the parser
  * builds (bc_mold_create) to check it. Properties: no crash, no undefined behaviour, no
- * leak; a failure returns a status with a message; a design that parses resolves to JSON
- * (bc_design_to_json) which parses again to the same JSON. */
+ * leak; a failure returns a status with a message; a mold that parses builds again into a
+ * curve of finite length with finite frames along it; a design that parses resolves to
+ * JSON (bc_design_to_json) which parses again to the same JSON. */
 #include "fuzz_common.h"
 
 #include "bubblecast/io.h"
+#include "bubblecast/mold.h"
+
+#include <math.h>
 
 /* A bc_design is large (about 250 kB): one of each, reused. */
 static bc_design g_design, g_again;
@@ -28,6 +32,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(s < 0, "bc_design_parse returned %d", s);
         FUZZ_CHECK_MESSAGE(s);
         return 0;
+    }
+    /* A mold the parser accepted is a curve: finite length, finite points and frames. */
+    if (g_design.has_mold) {
+        bc_mold_def md = bc_design_mold(&g_design);
+        bc_mold *m = NULL;
+        s = bc_mold_create(&md, &m);
+        FUZZ_CHECK(s == BC_OK, "the parser's mold does not build again: %s", bc_last_error());
+        double L = bc_mold_length(m);
+        FUZZ_CHECK(isfinite(L) && L > 0, "the mold's length is %g m", L);
+        for (int k = 0; k <= 8; k++) {
+            double x[3], F[9];
+            if (bc_mold_frame(m, L * k / 8, x, F) != BC_OK)
+                continue; /* a vertical tangent: refused with a message */
+            for (int i = 0; i < 9; i++)
+                FUZZ_CHECK(isfinite(F[i]) && (i >= 3 || isfinite(x[i])),
+                           "the mold's frame at s = %g m of %g m is not finite", L * k / 8, L);
+        }
+        bc_mold_destroy(m);
     }
     /* What run.json records as the input must read back as the same design. */
     char *json = bc_design_to_json(&g_design);

@@ -128,10 +128,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             for (int k = 0; k < BC_API_CAST_VALUES; k++)
                 FUZZ_CHECK(isfinite(values[k]), "cast: %s = %g", bc_api_cast_value_name(k),
                            values[k]);
+            /* the wall along the line through the axis: at most R while the void holds
+             * the axis, else up to 2R where the line misses the void (src/cast/profile.c) */
+            const double hmax = (flags & BC_FLAG_VOID_OFF_CENTRE) ? 2 * R : R;
             for (int k = 0; k < count; k++)
                 FUZZ_CHECK(isfinite(g_psi[k]) && isfinite(g_h[k]) && g_h[k] >= 0 &&
-                               g_h[k] <= R * (1 + 1e-12),
-                           "cast: h(%g) = %g with R = %g", g_psi[k], g_h[k], R);
+                               g_h[k] <= hmax * (1 + 1e-12),
+                           "cast: h(%g) = %g with R = %g, flags 0x%x", g_psi[k], g_h[k], R,
+                           flags);
         }
     }
     free(json);

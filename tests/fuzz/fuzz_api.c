@@ -19,7 +19,7 @@
 #include <math.h>
 
 #define LIMIT_POINTS 1024
-#define NVALUES 8
+#define NVALUES      8
 
 static bc_design g_design;
 static double g_psi[BC_PROFILE_MAX_POINTS], g_h[BC_PROFILE_MAX_POINTS];
@@ -33,8 +33,8 @@ static void check_failure(int s, const char *call)
 /* in[k] -> out[k] one element at a time (a bad element stops an array call there). */
 typedef int (*api_fn)(const char *, int, const double *, double *);
 
-static void each(api_fn fn, const char *call, const char *json, const double *in, int n,
-                 double lo, double hi)
+static void each(api_fn fn, const char *call, const char *json, const double *in, int n, double lo,
+                 double hi)
 {
     for (int k = 0; k < n; k++) {
         double out = -12345.0;
@@ -91,11 +91,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const bc_material *m = &g_design.cast.material;
     const double tau = m->cure_time, R = g_design.cast.radius;
 
-    const double times[NVALUES] = {0, 0.25 * tau, 0.5 * tau, 0.9 * tau, 0.999 * tau, tau, -1,
-                                   NAN};
+    const double times[NVALUES] = {0, 0.25 * tau, 0.5 * tau, 0.9 * tau, 0.999 * tau, tau, -1, NAN};
     each(bc_api_viscosity, "bc_api_viscosity", json, times, NVALUES, 0, INFINITY);
-    const double waits[NVALUES] = {0, 0.1 * tau, 0.5 * tau, 0.9 * tau, 0.99 * tau, 2 * tau, -5,
-                                   INFINITY};
+    const double waits[NVALUES] = {0,          0.1 * tau, 0.5 * tau, 0.9 * tau,
+                                   0.99 * tau, 2 * tau,   -5,        INFINITY};
     each(bc_api_eq2, "bc_api_eq2", json, waits, NVALUES, 0, R);
     const double films[NVALUES] = {1e-4 * R, 1e-3 * R, 0.01 * R, 0.1 * R, 0.5 * R, R, 0, NAN};
     each(bc_api_wait_for_membrane, "bc_api_wait_for_membrane", json, films, NVALUES, 0, tau);
@@ -109,8 +108,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (s != BC_OK)
             check_failure(s, "bc_api_scaling_curvature");
         else
-            FUZZ_CHECK(isfinite(kappa) && isfinite(pressures[k]), "kappa(%g Pa) = %g",
-                       pressures[k], kappa);
+            FUZZ_CHECK(isfinite(kappa) && isfinite(pressures[k]), "kappa(%g Pa) = %g", pressures[k],
+                       kappa);
     }
 
     if (g_design.cast.profile_points <= LIMIT_POINTS && g_design.cast.bath.steps <= LIMIT_POINTS) {
@@ -134,8 +133,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             for (int k = 0; k < count; k++)
                 FUZZ_CHECK(isfinite(g_psi[k]) && isfinite(g_h[k]) && g_h[k] >= 0 &&
                                g_h[k] <= hmax * (1 + 1e-12),
-                           "cast: h(%g) = %g with R = %g, flags 0x%x", g_psi[k], g_h[k], R,
-                           flags);
+                           "cast: h(%g) = %g with R = %g, flags 0x%x", g_psi[k], g_h[k], R, flags);
         }
     }
     free(json);

@@ -42,8 +42,8 @@ static const cli_column_unit k_pu[] = {{"pressure_Pa", 1.0}, {"pressure_kPa", 1e
 static const cli_column k_t = {"time", k_tu, 2, CLI_NONNEGATIVE};
 static const cli_column k_p = {"pressure", k_pu, 2, CLI_NONNEGATIVE};
 
-#define FIT_MAX_ROWS 256
-#define RADIUS 2.4e-3
+#define FIT_MAX_ROWS     256
+#define RADIUS           2.4e-3
 #define OUTLINE_CAPACITY (2 * BC_SECTION_PROFILE_MAX)
 
 static int g_fd = -1;
@@ -53,8 +53,7 @@ static double g_x[OUTLINE_CAPACITY], g_y[OUTLINE_CAPACITY];
 
 static void check_value(const cli_column *c, double v, const char *which, int row)
 {
-    FUZZ_CHECK(isfinite(v), "%s column %s, row %d: %g is not finite in SI", c->what, which, row,
-               v);
+    FUZZ_CHECK(isfinite(v), "%s column %s, row %d: %g is not finite in SI", c->what, which, row, v);
     if (c->check == CLI_NONNEGATIVE)
         FUZZ_CHECK(v >= 0, "%s row %d: %g < 0 passed the check", c->what, row, v);
     if (c->check == CLI_POSITIVE)

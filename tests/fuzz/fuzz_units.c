@@ -11,11 +11,23 @@
 
 #include <math.h>
 
-static const char *const k_dimensions[] = {
-    "length",    "time",      "pressure", "modulus", "speed",          "flow_rate",
-    "viscosity", "surface_tension",       "density", "angle",          "curvature",
-    "force",     "mass",      "force_per_length",    "bending_stiffness", "",
-    "not_a_dimension"};
+static const char *const k_dimensions[] = {"length",
+                                           "time",
+                                           "pressure",
+                                           "modulus",
+                                           "speed",
+                                           "flow_rate",
+                                           "viscosity",
+                                           "surface_tension",
+                                           "density",
+                                           "angle",
+                                           "curvature",
+                                           "force",
+                                           "mass",
+                                           "force_per_length",
+                                           "bending_stiffness",
+                                           "",
+                                           "not_a_dimension"};
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

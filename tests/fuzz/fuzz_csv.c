@@ -11,16 +11,22 @@
  * and the measured profile's section (bc_profile_from_samples, the void's outline and
  * bc_section_from_outline, as bend --profile builds it, radius 2.4 mm). Properties: no
  * crash, no undefined behaviour, no leak; every value read is finite in SI and passes its
- * column's check; a fit or a section that succeeds has finite values. */
+ * column's check; a fit or a section that succeeds has finite values. The commands then run
+ * on the same file in-process (bc_cli_call: fit-rheology --format json, and bend --profile
+ * with the scaling law at 20 kPa), with their own column lists: they exit 0, 1 or 2 and
+ * print no NaN or infinity. */
 #define _GNU_SOURCE
 #include "fuzz_common.h"
 
 #include "cli.h"
+#include "cli_call.h"
 
 #include "bubblecast/material.h"
 #include "bubblecast/section.h"
 
+#include <ctype.h>
 #include <math.h>
+#include <strings.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -127,6 +133,37 @@ static void section(const cli_table *t)
     FUZZ_CHECK(sec.solid_area > 0, "section: solid area %g", sec.solid_area);
 }
 
+/* A number the tool printed as "nan" or "inf" (a word of its own, not "inflation"). */
+static const char *nonfinite(const char *text)
+{
+    for (const char *p = text; *p; p++) {
+        if (p > text && isalpha((unsigned char)p[-1]))
+            continue;
+        if ((strncasecmp(p, "nan", 3) == 0 || strncasecmp(p, "inf", 3) == 0) &&
+            !isalpha((unsigned char)p[3]))
+            return p;
+        if (strncasecmp(p, "infinity", 8) == 0)
+            return p;
+    }
+    return NULL;
+}
+
+/* The command itself on the table (bc_cli_call, as `bubblecast argv...`; its messages go to
+ * the standard error): exit 0, 1 or 2, and never a NaN or infinity in what it prints. */
+static void command(int argc, const char **args)
+{
+    char *argv[16];
+    for (int i = 0; i < argc; i++)
+        argv[i] = (char *)args[i];
+    char *out = NULL;
+    int code = bc_cli_call(argc, argv, &out, NULL);
+    FUZZ_CHECK(code >= 0 && code <= 2, "bubblecast %s exits %d", args[0], code);
+    const char *bad = out ? nonfinite(out) : NULL;
+    FUZZ_CHECK(bad == NULL, "bubblecast %s prints a non-finite number at '%.20s' (exit %d):\n%s",
+               args[0], bad, code, out);
+    bc_cli_free(out);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -144,11 +181,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cli_table t;
     if (read_table(&k_time, &k_viscosity, &t)) {
         fit(&t);
+        int rows = t.count;
         cli_table_free(&t);
+        if (rows <= FIT_MAX_ROWS) {
+            const char *args[] = {"fit-rheology", g_path, "--format", "json"};
+            command(4, args);
+        }
     }
     if (read_table(&k_psi, &k_h, &t)) {
         section(&t);
         cli_table_free(&t);
+        const char *args[] = {"bend",       "--profile", g_path,     "--model", "scaling",
+                              "--pressure", "20kPa",     "--format", "json"};
+        command(9, args);
     }
     if (read_table(&k_t, &k_p, &t))
         cli_table_free(&t);

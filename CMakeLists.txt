@@ -126,3 +126,5 @@ endforeach()
 
 # valgrind memcheck over the main flows (label valgrind, with -DBC_VALGRIND=ON).
 include(cmake/valgrind.cmake)
+# libFuzzer harnesses of the input layer (tests/fuzz, with clang and -DBC_FUZZ=ON).
+include(cmake/fuzz.cmake)

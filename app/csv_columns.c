@@ -2,6 +2,9 @@
  * as rheometers and microscope measurements give them. */
 #include "cli.h"
 
+#include "bubblecast/base.h"
+#include "io/units_internal.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -83,6 +86,13 @@ static int check_value(const char *path, long line, const cli_column *c, int uni
         return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be >= 0", path, line, name, v);
     if (c->check == CLI_POSITIVE && !(v > 0))
         return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be > 0", path, line, name, v);
+    /* the value in SI within its dimension's magnitude, so no overflow goes on as inf */
+    const char *dimension = strcmp(c->what, "thickness") == 0 ? "length" : c->what;
+    if (io_check_magnitude(v * c->units[unit].factor, dimension) != BC_OK) {
+        const char *why = strstr(bc_last_error(), ": "); /* past the SI value */
+        return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: %s", path, line, name, v,
+                         why ? why + 2 : bc_last_error());
+    }
     return CLI_OK;
 }
 

@@ -40,5 +40,11 @@ if [ $rc -eq 2 ] && grep -q "bad.csv:4: time_s" "$tmp/err"; then ok "bad value n
 "$cli" fit-rheology "$tmp/missing.csv" > /dev/null 2> "$tmp/err"; rc=$?
 if [ $rc -eq 2 ]; then ok "missing file exits 2"; else bad "missing file (exit $rc)"; fi
 
+# a value that overflows once in SI (1e308 h) is refused with its line and the range
+printf 'time_h,viscosity_Pa_s\n1,2\n1e308,3\n' > "$tmp/huge.csv"
+"$cli" fit-rheology "$tmp/huge.csv" > /dev/null 2> "$tmp/err"; rc=$?
+if [ $rc -eq 2 ] && grep -q "huge.csv:3: time_h = 1e+308: out of range for a time: must be within 1e+07 s" "$tmp/err"; then ok "a time that overflows in SI exits 2 with the range"
+else bad "huge time (exit $rc): $(cat "$tmp/err")"; fi
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

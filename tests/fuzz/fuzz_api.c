@@ -86,7 +86,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     /* the design as the calls read it, for their arguments */
     s = json[0] ? bc_design_parse(json, "design", &g_design) : BC_OK;
     if (!json[0])
-        g_design = bc_design_default();
+        bc_design_init(&g_design);
     FUZZ_CHECK(s == BC_OK, "resolve accepted what bc_design_parse refuses: %s", bc_last_error());
     const bc_material *m = &g_design.cast.material;
     const double tau = m->cure_time, R = g_design.cast.radius;

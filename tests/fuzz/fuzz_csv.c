@@ -69,7 +69,7 @@ static void check_value(const cli_column *c, double v, const char *which, int ro
 /* Read the file with columns x and y; 1 with the table in *t when it reads. */
 static int read_table(const cli_column *x, const cli_column *y, cli_table *t)
 {
-    int s = cli_read_table(g_path, x, y, t);
+    int s = cli_read_table("--table", g_path, x, y, t);
     if (s != CLI_OK) {
         FUZZ_CHECK(s == CLI_BAD_INPUT || s == CLI_FAILED, "cli_read_table returned %d", s);
         FUZZ_CHECK(t->x == NULL && t->y == NULL && t->count == 0, "a failed read left rows");

@@ -16,13 +16,55 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* The length of the UTF-8 sequence at s (1 to 4), or 0 if it is not one (overlong forms,
+ * surrogates and code points past U+10FFFF included). */
+static int utf8_length(const unsigned char *s)
+{
+    unsigned c = s[0];
+    int n = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 ? 2 : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 ? 4 : 0;
+    if (n <= 1)
+        return n;
+    unsigned cp = c & (0x7F >> n);
+    for (int k = 1; k < n; k++) {
+        if ((s[k] & 0xC0) != 0x80)
+            return 0;
+        cp = (cp << 6) | (s[k] & 0x3F);
+    }
+    static const unsigned least[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+        return 0;
+    return n;
+}
+
+/* A message on stderr as text: what the user typed may hold control characters or bytes
+ * that are not UTF-8 (a binary file's first bytes), which would garble the terminal;
+ * those are written \xNN. */
+static void print_message(const char *prefix, const char *fmt, va_list ap)
+{
+    char buf[4096];
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    fputs(prefix, stderr);
+    for (const unsigned char *p = (const unsigned char *)buf; *p;) {
+        int n = utf8_length(p);
+        if (n == 1 && (*p >= 0x20 || *p == '\n' || *p == '\t') && *p != 0x7F) {
+            fputc(*p, stderr);
+            p++;
+        } else if (n > 1) {
+            fwrite(p, 1, (size_t)n, stderr);
+            p += n;
+        } else {
+            fprintf(stderr, "\\x%02X", *p);
+            p++;
+        }
+    }
+    fputc('\n', stderr);
+}
+
 int cli_error(int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fprintf(stderr, "bubblecast: error: ");
-    vfprintf(stderr, fmt, ap);
-    fprintf(stderr, "\n");
+    print_message("bubblecast: error: ", fmt, ap);
     va_end(ap);
     return code;
 }
@@ -31,9 +73,7 @@ void cli_warn(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    fprintf(stderr, "bubblecast: warning: ");
-    vfprintf(stderr, fmt, ap);
-    fprintf(stderr, "\n");
+    print_message("bubblecast: warning: ", fmt, ap);
     va_end(ap);
 }
 

@@ -876,6 +876,12 @@ int bc_cmd_figures(int argc, char **argv)
     if (only) {
         char buf[256];
         snprintf(buf, sizeof buf, "%s", only);
+        size_t len = strlen(buf);
+        if (len == 0 || buf[0] == ',' || buf[len - 1] == ',' || strstr(buf, ",,"))
+            return cli_error(CLI_BAD_INPUT,
+                             "--only '%s': an empty name in the list (names separated by "
+                             "commas: 2b, 2c, 2d, 3b, 3d, 4d, 4e, 4f)",
+                             only);
         for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
             int found = -1;
             for (int k = 0; k < FIGS; k++)
@@ -885,16 +891,13 @@ int bc_cmd_figures(int argc, char **argv)
                 return cli_error(CLI_BAD_INPUT,
                                  "--only %s: unknown figure '%s' (2b, 2c, 2d, 3b, 3d, 4d, 4e, 4f)",
                                  only, t);
+            if (want[found])
+                return cli_error(CLI_BAD_INPUT, "--only %s: figure '%s' named twice", only, t);
             want[found] = 1;
         }
     }
     for (int k = 0; k < FIGS; k++)
         count += want[k];
-    if (count == 0)
-        return cli_error(CLI_BAD_INPUT,
-                         "--only '%s': no figure named (2b, 2c, 2d, 3b, 3d, 4d, "
-                         "4e, 4f)",
-                         only ? only : "");
     int ready = cli_out_dir_ready(out);
     if (ready)
         return ready;

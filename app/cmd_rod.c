@@ -242,7 +242,7 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         o->program = v;
     } else if (cli_option(argc, argv, i, "--period", &v, &missing)) {
         NEED("--period", "a time, e.g. 0.5s");
-        s = quantity("--period", v, "time", "s", 0, true, 1e5, &o->period);
+        s = quantity("--period", v, "time", "s", 1e-6, false, 1e5, &o->period);
     } else if (cli_option(argc, argv, i, "--surface-at", &v, &missing)) {
         NEED("--surface-at", "a time, e.g. 0.5s");
         s = quantity("--surface-at", v, "time", "s", 0, false, 1e5, &o->surface_at);

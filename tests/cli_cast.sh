@@ -108,5 +108,11 @@ if "$cli" materials | grep -q "placeholder"; then ok "materials table"; else bad
 if "$cli" cast --help | grep -q -- "--flow-rate"; then ok "cast --help"; else bad "cast --help"; fi
 if "$cli" --version | grep -q "^bubblecast [0-9]"; then ok "--version"; else bad "--version"; fi
 
+# what the user typed is echoed as text: control characters and bytes that are not UTF-8
+# written \xNN, valid UTF-8 kept
+expect_fail "a control character in a value echoed as \\x01" 2 "--format '\\\\x01b'" -- cast --format $'\x01b'
+expect_fail "a byte that is not UTF-8 echoed as \\xFF, UTF-8 kept" 2 'material = "café\\xFF"' -- cast --material $'caf\xc3\xa9\xff'
+if LC_ALL=C grep -q $'[\x01\xff]' "$tmp/err"; then bad "the raw bytes reached stderr"; else ok "no raw control or non-UTF-8 byte on stderr"; fi
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -139,8 +139,10 @@ for name in names:
 if grep -q '"progress": "figures"' "$tmp/err" && [ -f "$tmp/g/fig3d.png" ] && [ ! -e "$tmp/g/fig2b.png" ]; then ok "figures --only 3d, progress json"
 else bad "figures --only: $(cat "$tmp/err")"; fi
 expect_fail "figures: an unknown figure" 2 "unknown figure '5a'" -- figures --only 2b,5a --out "$tmp/h"
+expect_fail "figures: an empty name in the list" 2 "an empty name in the list" -- figures --only 2b, --out "$tmp/h"
+expect_fail "figures: a figure named twice" 2 "figure .2b. named twice" -- figures --only 2b,2b --out "$tmp/h"
 expect_fail "figures: an unknown option" 2 "unknown option" -- figures --bogus 1
 expect_fail "figures: an unknown option, no value" 2 "unknown option '--bogus'" -- figures --bogus
-expect_fail "figures: no figure named" 2 "no figure named" -- figures --only , --out "$tmp/h"
+expect_fail "figures: no figure named" 2 "an empty name in the list" -- figures --only , --out "$tmp/h"
 [ ! -e "$tmp/h" ] && ok "figures: nothing written on bad input" || bad "figures: $tmp/h written"
 summary

@@ -248,6 +248,7 @@ for f in ["surface.stl", "tip_motion.png", "shapes_xz.svg", "run.json"] + ["fram
     assert os.path.getsize(os.path.join(d, f)) > 0, f' "$tmp/mtab.json" "$tmp/mout"
 expect_fail "motion: not with --natural-curvature" 2 "follows a pressure program" -- rod --scenario free --motion 1s --natural-curvature 5
 expect_fail "motion: --period with sine only" 2 "goes with --program sine" -- rod --scenario free --motion 1s --period 0.1s
+expect_fail "motion: a period below 1 us" 2 "--period 1e-320: must be in \[1e-06, 100000\] s" -- rod --scenario free --motion 1s --program sine --period 1e-320
 printf 'time_s,pressure_Pa\n0,0\n0,10\n' > "$tmp/badprog.csv"
 expect_fail "motion: table times must increase" 2 "the times must increase" -- rod --scenario free --motion 1s --program "$tmp/badprog.csv"
 # a design's network: a straight continuation is the single rod; the fish tail's branches

@@ -92,6 +92,10 @@ static void test_design_errors(void)
                  BC_ERR_PARSE);
     CHECK_MESSAGE("bad.json:2:");
     CHECK_MESSAGE("JSON syntax error");
+    /* a number past a double's range reads as inf: said so, not shown as inf */
+    CHECK_STATUS(bc_design_parse("{\"cast\": {\"radius\": 1e999}}", "h.json", &d), BC_ERR_INVALID);
+    CHECK_MESSAGE("cast.radius = a number too large to represent: out of range for a length");
+    CHECK(strstr(bc_last_error(), "inf") == NULL);
     CHECK_STATUS(bc_design_parse("{\"cast\": {\"raduis\": \"2mm\"}}", "k.json", &d), BC_ERR_PARSE);
     CHECK_MESSAGE("cast.raduis: unknown key (did you mean \"radius\"?)");
     CHECK_STATUS(bc_design_parse("{\"casting\": {}}", "k.json", &d), BC_ERR_PARSE);

@@ -162,7 +162,12 @@ int io_check_magnitude(double value, const char *name)
     if (!d)
         return bc_error(BC_ERR_INVALID, "unknown dimension '%s'", name ? name : "(null)");
     const char *sym = d->units[0].symbol ? d->units[0].symbol : "";
-    if (!isfinite(value) || fabs(value) > d->max)
+    if (!isfinite(value)) /* a JSON number past 1.8e308 reads as inf: not what was written */
+        return bc_error(BC_ERR_INVALID,
+                        "a number too large to represent: out of range for %s: must be within "
+                        "%g%s%s in magnitude",
+                        d->noun, d->max, sym[0] ? " " : "", sym);
+    if (fabs(value) > d->max)
         return bc_error(BC_ERR_INVALID,
                         "%g%s%s: out of range for %s: must be within %g%s%s in "
                         "magnitude",

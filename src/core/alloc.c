@@ -1,6 +1,8 @@
 /* Allocation through user hooks, with a byte counter. Each block carries a header with its
  * size so that bc_free can keep the count without help from the hooks. The counters are
- * atomic: samples may be computed on several threads. */
+ * atomic: samples may be computed on several threads. A refused allocation records a
+ * message beginning "out of memory", which the callers pass on (tests/test_alloc_fail.c
+ * refuses every allocation of the main flows in turn). */
 #include "core.h"
 
 #include <stdatomic.h>
@@ -29,6 +31,7 @@ static bc_free_fn g_free = default_free;
 static void *g_user;
 static atomic_size_t g_in_use;
 static atomic_size_t g_peak;
+static _Thread_local unsigned long g_refused;
 
 void bc_set_allocator(bc_alloc_fn alloc, bc_free_fn release, void *user)
 {
@@ -37,6 +40,8 @@ void bc_set_allocator(bc_alloc_fn alloc, bc_free_fn release, void *user)
     g_user = user;
 }
 
+unsigned long bc_alloc_refused(void) { return g_refused; }
+
 size_t bc_bytes_in_use(void) { return atomic_load(&g_in_use); }
 size_t bc_bytes_peak(void) { return atomic_load(&g_peak); }
 void bc_reset_peak(void) { atomic_store(&g_peak, atomic_load(&g_in_use)); }
@@ -44,12 +49,14 @@ void bc_reset_peak(void) { atomic_store(&g_peak, atomic_load(&g_in_use)); }
 void *bc_malloc(size_t size)
 {
     if (size > SIZE_MAX - sizeof(header)) {
-        bc_error(BC_ERR_NOMEM, "allocation of %zu bytes: too large", size);
+        g_refused++;
+        bc_error(BC_ERR_NOMEM, "out of memory: an allocation of %zu bytes is too large", size);
         return NULL;
     }
     header *h = g_alloc(size + sizeof(header), g_user);
     if (!h) {
-        bc_error(BC_ERR_NOMEM, "allocation of %zu bytes failed", size);
+        g_refused++;
+        bc_error(BC_ERR_NOMEM, "out of memory: an allocation of %zu bytes failed", size);
         return NULL;
     }
     h->size = size;
@@ -63,7 +70,9 @@ void *bc_malloc(size_t size)
 void *bc_calloc(size_t count, size_t size)
 {
     if (size && count > SIZE_MAX / size) {
-        bc_error(BC_ERR_NOMEM, "allocation of %zu x %zu bytes: too large", count, size);
+        g_refused++;
+        bc_error(BC_ERR_NOMEM, "out of memory: an allocation of %zu x %zu bytes is too large",
+                 count, size);
         return NULL;
     }
     void *p = bc_malloc(count * size);

@@ -43,6 +43,10 @@ void *bc_malloc(size_t size);
 void *bc_calloc(size_t count, size_t size);
 void bc_free(void *ptr);
 char *bc_strdup(const char *s);
+/* Allocations refused on this thread so far: a builder that goes on past failed steps (cJSON
+ * trees, whose allocations come here) compares it before and after, and gives
+ * BC_ERR_NOMEM rather than a tree with parts missing. */
+unsigned long bc_alloc_refused(void);
 
 /* Wall-clock time [s] from an arbitrary origin (CLOCK_MONOTONIC): the solvers' statistics. */
 double bc_wall_time(void);

@@ -1052,7 +1052,12 @@ int bc_design_parse(const char *text, const char *source, bc_design *out)
         return BC_ERR_NOMEM;
     blank_comments(buf);
     const char *end = NULL;
+    unsigned long refused = bc_alloc_refused();
     cJSON *root = cJSON_ParseWithOpts(buf, &end, 1);
+    if (!root && bc_alloc_refused() != refused) {
+        bc_free(buf);
+        return bc_error(BC_ERR_NOMEM, "%s: out of memory while reading the JSON", src);
+    }
     if (!root) {
         const char *at = cJSON_GetErrorPtr();
         size_t off = (at && at >= buf) ? (size_t)(at - buf) : 0;
@@ -1180,23 +1185,38 @@ static cJSON *material_json(const bc_material *m)
     }
     cJSON *ph = cJSON_AddArrayToObject(o, "placeholders");
     for (size_t i = 0; i < COUNT(k_material_fields); i++)
-        if (m->placeholder & k_material_fields[i].placeholder_bit)
-            cJSON_AddItemToArray(ph, cJSON_CreateString(k_material_fields[i].key));
+        if (m->placeholder & k_material_fields[i].placeholder_bit) {
+            cJSON *key = cJSON_CreateString(k_material_fields[i].key);
+            if (!cJSON_AddItemToArray(ph, key))
+                cJSON_Delete(key);
+        }
     return o;
 }
 
 char *bc_material_to_json(const bc_material *m)
 {
+    unsigned long refused = bc_alloc_refused();
     cJSON *o = material_json(m);
-    char *text = bc_json_print(o);
+    char *text = bc_alloc_refused() == refused ? bc_json_print(o) : NULL;
     cJSON_Delete(o);
+    if (!text)
+        bc_error(BC_ERR_NOMEM, "material: out of memory for its JSON");
     return text;
+}
+
+/* item added to an object under key, or to an array (key NULL); deleted if it cannot be
+ * (out of memory), so that nothing is left unowned. */
+static void add_item(cJSON *parent, const char *key, cJSON *item)
+{
+    if (!(key ? cJSON_AddItemToObject(parent, key, item) : cJSON_AddItemToArray(parent, item)))
+        cJSON_Delete(item);
 }
 
 char *bc_design_to_json(const bc_design *d)
 {
+    unsigned long refused = bc_alloc_refused();
     cJSON *root = cJSON_CreateObject();
-    cJSON_AddItemToObject(root, "material", material_json(&d->cast.material));
+    add_item(root, "material", material_json(&d->cast.material));
     cJSON *c = cJSON_AddObjectToObject(root, "cast");
     static const char *const k_drive_keys[] = {"ca", "speed", "flow_rate", "film"};
     for (size_t i = 0; i < COUNT(k_cast_fields); i++) {
@@ -1241,10 +1261,9 @@ char *bc_design_to_json(const bc_design *d)
         cJSON_AddNumberToObject(so, "nodes", d->goal.shape.nodes);
         cJSON *pa = cJSON_AddArrayToObject(so, "points");
         for (int k = 0; k < d->goal.shape.npoints; k++)
-            cJSON_AddItemToArray(pa, cJSON_CreateDoubleArray(d->goal.shape.points + 3 * k, 3));
+            add_item(pa, NULL, cJSON_CreateDoubleArray(d->goal.shape.points + 3 * k, 3));
         if (d->goal.shape.has_arc)
-            cJSON_AddItemToObject(
-                so, "arc_lengths",
+            add_item(so, "arc_lengths",
                 cJSON_CreateDoubleArray(d->goal.shape.arc, d->goal.shape.npoints));
     } else if (d->has_goal) {
         cJSON *go = cJSON_AddObjectToObject(root, "goal");
@@ -1254,7 +1273,7 @@ char *bc_design_to_json(const bc_design *d)
             cJSON_AddNumberToObject(fo, "length", d->goal.finger[k].length);
             cJSON_AddNumberToObject(fo, "angle", d->goal.finger[k].angle);
             cJSON_AddNumberToObject(fo, "pressure", d->goal.finger[k].pressure);
-            cJSON_AddItemToArray(fa, fo);
+            add_item(fa, NULL, fo);
         }
         if (d->goal.has_uncertainty) {
             cJSON *uo = cJSON_AddObjectToObject(go, "uncertainty");
@@ -1283,7 +1302,7 @@ char *bc_design_to_json(const bc_design *d)
             cJSON_AddNumberToObject(bo, "turn", d->network.branch[k].turn);
             cJSON_AddNumberToObject(bo, "roll", d->network.branch[k].roll);
             cJSON_AddNumberToObject(bo, "curvature", d->network.branch[k].curvature);
-            cJSON_AddItemToArray(ba, bo);
+            add_item(ba, NULL, bo);
         }
     }
     if (d->has_mold) {
@@ -1292,7 +1311,7 @@ char *bc_design_to_json(const bc_design *d)
         const char *vk[4] = {"origin", "tangent", "normal", "up"};
         const double *vv[4] = {dm->def.origin, dm->def.tangent, dm->def.normal, dm->def.up};
         for (int i = 0; i < 4; i++)
-            cJSON_AddItemToObject(mo, vk[i], cJSON_CreateDoubleArray(vv[i], 3));
+            add_item(mo, vk[i], cJSON_CreateDoubleArray(vv[i], 3));
         cJSON *pa = cJSON_AddArrayToObject(mo, "pieces");
         for (int k = 0; k < dm->def.npieces; k++) {
             const bc_mold_piece *pc = &dm->pieces[k];
@@ -1309,9 +1328,9 @@ char *bc_design_to_json(const bc_design *d)
                 cJSON *pts = cJSON_AddArrayToObject(po, "points");
                 const double *P = dm->points + 3 * dm->point_start[k];
                 for (int j = 1; j < pc->npoints; j++)
-                    cJSON_AddItemToArray(pts, cJSON_CreateDoubleArray(P + 3 * j, 3));
+                    add_item(pts, NULL, cJSON_CreateDoubleArray(P + 3 * j, 3));
             }
-            cJSON_AddItemToArray(pa, po);
+            add_item(pa, NULL, po);
         }
         if (dm->nsegments > 0) {
             cJSON *sa = cJSON_AddArrayToObject(mo, "segments");
@@ -1327,7 +1346,7 @@ char *bc_design_to_json(const bc_design *d)
                     if (!isnan(v))
                         cJSON_AddNumberToObject(co, k_cast_fields[i].key, v);
                 }
-                cJSON_AddItemToArray(sa, so);
+                add_item(sa, NULL, so);
             }
         }
         if (dm->def.nturns > 0) {
@@ -1337,12 +1356,14 @@ char *bc_design_to_json(const bc_design *d)
                 cJSON_AddNumberToObject(to, "at", dm->turns[k].at);
                 cJSON_AddNumberToObject(to, "angle", dm->turns[k].angle);
                 cJSON_AddNumberToObject(to, "over", dm->turns[k].over);
-                cJSON_AddItemToArray(ta, to);
+                add_item(ta, NULL, to);
             }
         }
     }
-    char *text = bc_json_print(root);
+    char *text = bc_alloc_refused() == refused ? bc_json_print(root) : NULL;
     cJSON_Delete(root);
+    if (!text)
+        bc_error(BC_ERR_NOMEM, "design: out of memory for its JSON");
     return text;
 }
 

@@ -988,6 +988,10 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                     ds *= 0.7;
                 continue;
             }
+            if (ns == BC_ERR_NOMEM) {
+                s = ns;
+                break;
+            }
             bc_clear_error();
             back_to_start(r, param, p_a, tp_a);
             if (r->def.self_contact && (s = update_contacts(r)))
@@ -1006,10 +1010,13 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             before = its;
         }
         s = take_step(r, param, p_a, tp_a, ds, &its);
+        if (s == BC_ERR_NOMEM)
+            break;
         int ok = s == BC_OK;
         if (ok && contacts_missing(r)) {
             /* new contacts appeared: redo the step with them in the pattern */
-            rod_build_pattern(r);
+            if ((s = rod_build_pattern(r)))
+                break;
             ok = 0;
             if (retries++ < 3) {
                 back_to_start(r, param, p_a, tp_a);
@@ -1021,7 +1028,9 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             ok = 0;
         double cosang = 0;
         if (ok) {
-            if ((s = tangent(r, param, r->tan_prev, tp_a, 1.0)))
+            if ((s = tangent(r, param, r->tan_prev, tp_a, 1.0)) == BC_ERR_NOMEM)
+                break;
+            else if (s)
                 ok = 0;
             else
                 cosang = inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps);
@@ -1204,6 +1213,8 @@ static int minimize(bc_rod *r, int param, int *its)
             s = factor(r);
             if (s == BC_OK && r->negative == 0)
                 break;
+            if (s == BC_ERR_NOMEM)
+                return s;
             bc_clear_error();
             mu = mu > 0 ? mu * 10 : 1e-8;
             if (tries > 30)
@@ -1325,6 +1336,8 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st, int settle)
         r->loaded = 1;
         return BC_OK;
     }
+    if (s == BC_ERR_NOMEM)
+        return s;
     /* else settle at full load by descent, as a rod set down under its loads would (this
      * also copes with supports that leave the unloaded rod free to turn, a hinge: there
      * the load continuation would start from a singular Hessian) */
@@ -1341,6 +1354,8 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st, int settle)
         return BC_OK;
     }
     st->iterations += its;
+    if (s == BC_ERR_NOMEM)
+        return s;
     bc_clear_error();
     rod_restore(r, r->xb, r->Rb);
     r->load = 0.0;

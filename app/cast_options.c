@@ -114,6 +114,6 @@ int cli_load_design(const char *path, bc_design *design)
     if (s == BC_ERR_IO)
         return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
     if (s)
-        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
+        return cli_error(cli_exit_code(s), "%s", bc_last_error());
     return CLI_OK;
 }

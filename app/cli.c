@@ -4,6 +4,7 @@
 #include "bubblecast/base.h"
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
+#include "core/core.h"
 #include "io/json_print.h"
 
 #include <errno.h>
@@ -24,6 +25,28 @@ int cli_error(int code, const char *fmt, ...)
     va_end(ap);
     return code;
 }
+
+/* The allocations refused on this thread that are not the running command's: those before
+ * it began, and those of the commands it ran. */
+static _Thread_local unsigned long g_refused_before;
+
+unsigned long cli_command_begin(void)
+{
+    unsigned long outer = g_refused_before;
+    g_refused_before = bc_alloc_refused();
+    return outer;
+}
+
+int cli_command_end(unsigned long outer, int code)
+{
+    unsigned long mine = bc_alloc_refused() - g_refused_before;
+    g_refused_before = outer + mine;
+    if (code == CLI_OK && mine)
+        return cli_error(CLI_FAILED, "out of memory: a part of the output could not be made");
+    return code;
+}
+
+bool cli_out_of_memory(void) { return bc_alloc_refused() != g_refused_before; }
 
 void cli_warn(const char *fmt, ...)
 {
@@ -132,6 +155,10 @@ int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_
         remove(tmp_path);
         return cli_error(CLI_FAILED, "writing %s failed", path);
     }
+    if (cli_out_of_memory()) {
+        remove(tmp_path);
+        return cli_error(CLI_FAILED, "%s: out of memory while making it: not written", path);
+    }
     if (rename(tmp_path, path) != 0) {
         remove(tmp_path);
         return cli_error(CLI_FAILED, "cannot rename %s to %s: %s", tmp_path, path, strerror(errno));
@@ -145,13 +172,15 @@ int cli_write_run_json(const char *dir, int argc, char **argv, cJSON *input, cJS
     cJSON_AddStringToObject(root, "tool", "bubblecast");
     cJSON_AddStringToObject(root, "version", BC_VERSION_STRING);
     cJSON *cmd = cJSON_AddArrayToObject(root, "command_line");
-    cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast"));
-    for (int i = 0; i < argc; i++)
-        cJSON_AddItemToArray(cmd, cJSON_CreateString(argv[i]));
-    if (input)
-        cJSON_AddItemToObject(root, "input", input);
-    if (summary)
-        cJSON_AddItemToObject(root, "results", summary);
+    for (int i = -1; i < argc; i++) {
+        cJSON *word = cJSON_CreateString(i < 0 ? "bubblecast" : argv[i]);
+        if (!cJSON_AddItemToArray(cmd, word))
+            cJSON_Delete(word);
+    }
+    if (input && !cJSON_AddItemToObject(root, "input", input))
+        cJSON_Delete(input);
+    if (summary && !cJSON_AddItemToObject(root, "results", summary))
+        cJSON_Delete(summary);
     int s = cli_write_json(dir, "run.json", root);
     cJSON_Delete(root);
     return s;

@@ -16,6 +16,15 @@ int cli_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3
 /* Print "bubblecast: warning: <message>" to stderr. */
 void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* Out of memory while building an output (a JSON tree goes on past a refused allocation,
+ * with parts missing): each command runs between cli_command_begin and cli_command_end,
+ * which turns an exit code 0 into 1 and "out of memory" if an allocation of the command
+ * itself (not of a command it ran, which reports its own) was refused; cli_file_commit
+ * then writes no file either. */
+unsigned long cli_command_begin(void);
+int cli_command_end(unsigned long outer, int code);
+bool cli_out_of_memory(void);
+
 /* The exit code for a library status: 2 for bad input (invalid, parse, infeasible, a file
  * that cannot be read), 1 for a computation that failed, 0 for success. */
 int cli_exit_code(int status);

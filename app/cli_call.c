@@ -78,7 +78,8 @@ static int call_locked(const bc_command *c, int argc, char **argv, char **out, c
         /* each call as in a fresh process, and the caller's mode kept */
         cli_progress_mode mode = cli_progress_get_mode();
         cli_progress_set_mode(CLI_PROGRESS_AUTO);
-        code = c->run(argc, argv);
+        unsigned long outer = cli_command_begin();
+        code = cli_command_end(outer, c->run(argc, argv));
         cli_progress_set_mode(mode);
     } else {
         fprintf(stderr, "bubblecast: error: unknown command '%s'\n", argv[0]);

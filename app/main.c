@@ -1,4 +1,5 @@
 /* bubblecast: the command-line tool. Dispatches to one subcommand per app/cmd_*.c. */
+#include "cli.h"
 #include "commands.h"
 
 #include "bubblecast/base.h"
@@ -31,7 +32,8 @@ int main(int argc, char **argv)
     }
     const bc_command *c = bc_command_find(argv[1]);
     if (c) {
-        int code = c->run(argc - 1, argv + 1);
+        unsigned long outer = cli_command_begin();
+        int code = cli_command_end(outer, c->run(argc - 1, argv + 1));
         /* Data go to stdout: a full disk or a closed pipe is a failure, not a success. */
         if (fflush(stdout) != 0 || ferror(stdout)) {
             fprintf(stderr, "bubblecast: error: writing the output failed\n");

@@ -230,7 +230,7 @@ static cJSON *result_json(const bend_input *in, const bend_result *r)
         cJSON_AddNumberToObject(sec, "h_i", in->cast->h_i);
         cJSON_AddNumberToObject(sec, "contact_psi", in->cast->bath.contact_psi);
     }
-    cJSON_AddItemToObject(j, "pressure", cli_json_values(in->pressure, in->np));
+    cli_json_add(j, "pressure", cli_json_values(in->pressure, in->np));
     unsigned all = in->flags;
     for (int m = 0; m < BEND_MODELS; m++) {
         const bend_curve *c = &r->curve[m];
@@ -241,13 +241,13 @@ static cJSON *result_json(const bend_input *in, const bend_result *r)
         if (c->message[0])
             cJSON_AddStringToObject(o, "message", c->message);
         if (c->kappa)
-            cJSON_AddItemToObject(o, "kappa", cli_json_values(c->kappa, c->points));
+            cli_json_add(o, "kappa", cli_json_values(c->kappa, c->points));
         if (c->stretch_axial)
-            cJSON_AddItemToObject(o, "stretch_axial", cli_json_values(c->stretch_axial, c->points));
+            cli_json_add(o, "stretch_axial", cli_json_values(c->stretch_axial, c->points));
         if (c->stretch_max)
-            cJSON_AddItemToObject(o, "stretch_max", cli_json_values(c->stretch_max, c->points));
+            cli_json_add(o, "stretch_max", cli_json_values(c->stretch_max, c->points));
         if (c->volume)
-            cJSON_AddItemToObject(o, "volume_per_length", cli_json_values(c->volume, c->points));
+            cli_json_add(o, "volume_per_length", cli_json_values(c->volume, c->points));
         if (c->has_limit) {
             cJSON *lp = cJSON_AddObjectToObject(o, "limit_point");
             cJSON_AddNumberToObject(lp, "pressure", c->limit_pressure);
@@ -262,10 +262,10 @@ static cJSON *result_json(const bend_input *in, const bend_result *r)
         cJSON_AddNumberToObject(st, "points", c->points);
         cJSON_AddNumberToObject(st, "iterations", c->iterations);
         cJSON_AddNumberToObject(st, "seconds", c->seconds);
-        cJSON_AddItemToObject(o, "flags", cli_flags_json(c->flags));
+        cli_json_add(o, "flags", cli_flags_json(c->flags));
         all |= c->flags;
     }
-    cJSON_AddItemToObject(j, "flags", cli_flags_json(all));
+    cli_json_add(j, "flags", cli_flags_json(all));
     return j;
 }
 

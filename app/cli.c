@@ -48,6 +48,18 @@ int cli_command_end(unsigned long outer, int code)
 
 bool cli_out_of_memory(void) { return bc_alloc_refused() != g_refused_before; }
 
+void cli_json_add(cJSON *object, const char *key, cJSON *item)
+{
+    if (!cJSON_AddItemToObject(object, key, item))
+        cJSON_Delete(item);
+}
+
+void cli_json_push(cJSON *array, cJSON *item)
+{
+    if (!cJSON_AddItemToArray(array, item))
+        cJSON_Delete(item);
+}
+
 void cli_warn(const char *fmt, ...)
 {
     va_list ap;
@@ -335,7 +347,9 @@ int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, 
         char tmp[4200], path[4200];
         snprintf(tmp, sizeof tmp, "%s/.frame_%04d.png", sub, k);
         snprintf(path, sizeof path, "%s/frame_%04d.png", sub, k);
-        if (bc_plot_save(p, tmp) != BC_OK) {
+        if (cli_out_of_memory()) {
+            s = cli_error(CLI_FAILED, "%s: out of memory while drawing it: not written", path);
+        } else if (bc_plot_save(p, tmp) != BC_OK) {
             remove(tmp);
             s = cli_error(CLI_FAILED, "%s: %s", path, bc_last_error());
         } else if (rename(tmp, path) != 0) {
@@ -473,7 +487,7 @@ int cli_write_centerlines(const char *dir, const char *stem, int frames, cli_cen
         cJSON *f = cJSON_CreateObject();
         cJSON_AddStringToObject(f, "name", names[k]);
         cJSON_AddNumberToObject(f, "time", times[k]);
-        cJSON_AddItemToArray(files, f);
+        cli_json_push(files, f);
         snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtp", stem, k);
         list[k] = names[k];
     }
@@ -498,7 +512,7 @@ int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *in
         cJSON_Delete(options);
         return status;
     }
-    cJSON_AddItemToObject(result, "options", options);
+    cli_json_add(result, "options", options);
     return cli_write_run_json(dir, argc, argv, input, result);
 }
 
@@ -593,7 +607,7 @@ cJSON *cli_flags_json(unsigned flags)
     cJSON *arr = cJSON_CreateArray();
     for (int b = 0; b < bc_flag_count(); b++)
         if (flags & (1u << b))
-            cJSON_AddItemToArray(arr, cJSON_CreateString(bc_flag_key(b)));
+            cli_json_push(arr, cJSON_CreateString(bc_flag_key(b)));
     return arr;
 }
 
@@ -601,13 +615,16 @@ cJSON *cli_json_values(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();
     for (int i = 0; i < n; i++)
-        cJSON_AddItemToArray(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
+        cli_json_push(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
     return a;
 }
 
 int cli_save_plot(const bc_plot *p, const char *dir, const char *name)
 {
     static const char *const ext[] = {"svg", "png"};
+    if (cli_out_of_memory())
+        return cli_error(CLI_FAILED, "%s/%s: out of memory while drawing it: not written", dir,
+                         name);
     for (int k = 0; k < 2; k++) {
         char tmp[4096], path[4096];
         snprintf(tmp, sizeof tmp, "%s/.%s.%s", dir, name, ext[k]);

@@ -22,6 +22,11 @@ void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * itself (not of a command it ran, which reports its own) was refused; cli_file_commit
  * then writes no file either. */
 unsigned long cli_command_begin(void);
+/* cJSON_AddItemToObject and cJSON_AddItemToArray that delete the item when it cannot be
+ * added (out of memory: its parent missing, or its key not copied), rather than leave it
+ * unowned. */
+void cli_json_add(cJSON *object, const char *key, cJSON *item);
+void cli_json_push(cJSON *array, cJSON *item);
 int cli_command_end(unsigned long outer, int code);
 bool cli_out_of_memory(void);
 

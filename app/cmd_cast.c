@@ -80,15 +80,15 @@ static cJSON *result_json(const bc_cast_def *def, const cast_output *o)
     cJSON_AddNumberToObject(j, "membrane_thickness", s->membrane_thickness);
     cJSON_AddNumberToObject(j, "max_thickness", s->max_thickness);
     cJSON_AddNumberToObject(j, "bending_stiffness", o->bending_stiffness);
-    cJSON_AddItemToObject(j, "flags", cli_flags_json(r->flags));
+    cli_json_add(j, "flags", cli_flags_json(r->flags));
     cJSON *bath = cJSON_AddObjectToObject(j, "bath");
     cJSON_AddNumberToObject(bath, "curvature_bottom", r->bath.curvature_bottom);
     cJSON_AddNumberToObject(bath, "y_bottom", r->bath.y_bottom);
     cJSON_AddNumberToObject(bath, "iterations", r->bath.iterations);
     cJSON_AddNumberToObject(bath, "residual", r->bath.residual);
     cJSON *prof = cJSON_AddObjectToObject(j, "profile");
-    cJSON_AddItemToObject(prof, "psi", cJSON_CreateDoubleArray(r->psi, r->n));
-    cJSON_AddItemToObject(prof, "h", cJSON_CreateDoubleArray(r->h, r->n));
+    cli_json_add(prof, "psi", cJSON_CreateDoubleArray(r->psi, r->n));
+    cli_json_add(prof, "h", cJSON_CreateDoubleArray(r->h, r->n));
     return j;
 }
 

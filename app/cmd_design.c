@@ -101,7 +101,7 @@ static cJSON *finger_json(const bc_program_finger *t, const bc_program_finger_re
     cJSON_AddNumberToObject(o, "pressure_max", r->p_max);
     cJSON_AddNumberToObject(o, "angle_min", r->angle_min);
     cJSON_AddNumberToObject(o, "angle_max", r->angle_max);
-    cJSON_AddItemToObject(o, "flags", cli_flags_json(r->flags));
+    cli_json_add(o, "flags", cli_flags_json(r->flags));
     return o;
 }
 
@@ -168,11 +168,11 @@ static cJSON *shape_json(const bc_design *d, const design_run *dr)
         cJSON_AddNumberToObject(o, "h_f", s->h_f[k]);
         cJSON_AddNumberToObject(o, "kappa", s->kappa[k]);
         cJSON_AddNumberToObject(o, "bending_stiffness", s->bending_stiffness[k]);
-        cJSON_AddItemToArray(sa, o);
+        cli_json_push(sa, o);
     }
     if (s->controls) {
         cJSON_AddNumberToObject(j, "controls", s->controls);
-        cJSON_AddItemToObject(j, "control_kappa",
+        cli_json_add(j, "control_kappa",
                               cJSON_CreateDoubleArray(s->control_kappa, s->controls));
     }
     cJSON_AddNumberToObject(j, "wait_min", s->wait_min);
@@ -183,12 +183,12 @@ static cJSON *shape_json(const bc_design *d, const design_run *dr)
     cJSON_AddNumberToObject(j, "max_error", s->max_error);
     cJSON_AddNumberToObject(j, "evaluations", s->evaluations);
     cJSON_AddNumberToObject(j, "nlopt_status", s->nlopt_status);
-    cJSON_AddItemToObject(j, "bubble", bubble_json(r));
+    cli_json_add(j, "bubble", bubble_json(r));
     cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
     int n1 = dr->sdef.nodes + 1;
     cJSON *cl = cJSON_AddArrayToObject(j, "centerline");
     for (int i = 0; i < n1; i++)
-        cJSON_AddItemToArray(cl, cJSON_CreateDoubleArray(dr->achieved + 3 * i, 3));
+        cli_json_push(cl, cJSON_CreateDoubleArray(dr->achieved + 3 * i, 3));
     return j;
 }
 
@@ -234,8 +234,8 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
     cJSON_AddNumberToObject(j, "length", r->length);
     cJSON *fa = cJSON_AddArrayToObject(j, "fingers");
     for (int k = 0; k < r->n; k++)
-        cJSON_AddItemToArray(fa, finger_json(&dr->target[k], &r->finger[k]));
-    cJSON_AddItemToObject(j, "bubble", bubble_json(r));
+        cli_json_push(fa, finger_json(&dr->target[k], &r->finger[k]));
+    cli_json_add(j, "bubble", bubble_json(r));
     cJSON_AddNumberToObject(j, "first_turn", r->first_turn);
     cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
     if (dr->mc_on) {
@@ -255,18 +255,18 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
         cJSON_AddNumberToObject(u, "seed", dr->seed);
         cJSON_AddNumberToObject(u, "castable", m->castable);
         cJSON_AddNumberToObject(u, "in_order", m->in_order);
-        cJSON_AddItemToObject(u, "h_i", band_json(&m->h_i));
+        cli_json_add(u, "h_i", band_json(&m->h_i));
         cJSON *ua = cJSON_AddArrayToObject(u, "fingers");
         for (int k = 0; k < r->n; k++) {
             cJSON *fo = cJSON_CreateObject();
-            cJSON_AddItemToObject(fo, "h_f", band_json(&m->h_f[k]));
-            cJSON_AddItemToObject(fo, "pressure", band_json(&m->pressure[k]));
+            cli_json_add(fo, "h_f", band_json(&m->h_f[k]));
+            cli_json_add(fo, "pressure", band_json(&m->pressure[k]));
             cJSON *ka = cJSON_AddArrayToObject(fo, "kappa");
             for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
-                cJSON_AddItemToArray(ka, band_json(&m->kappa[k][q]));
-            cJSON_AddItemToArray(ua, fo);
+                cli_json_push(ka, band_json(&m->kappa[k][q]));
+            cli_json_push(ua, fo);
         }
-        cJSON_AddItemToObject(u, "kappa_pressure",
+        cli_json_add(u, "kappa_pressure",
                               cJSON_CreateDoubleArray(m->kappa_pressure, BC_PROGRAM_MC_PRESSURES));
     }
     /* the predicted angle of every finger at every activation pressure */
@@ -277,8 +277,8 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
         double a[BC_PROGRAM_MAX_FINGERS];
         for (int k = 0; k < r->n; k++)
             a[k] = dr->angles[k][q];
-        cJSON_AddItemToObject(row, "angles", cJSON_CreateDoubleArray(a, r->n));
-        cJSON_AddItemToArray(sq, row);
+        cli_json_add(row, "angles", cJSON_CreateDoubleArray(a, r->n));
+        cli_json_push(sq, row);
     }
     return j;
 }
@@ -474,12 +474,12 @@ static cJSON *designed(const bc_design *d, const design_run *dr)
     cJSON_DeleteItemFromObject(j, "mold");
     cJSON *mo = cJSON_AddObjectToObject(j, "mold");
     double up[3] = {0, 0, 1};
-    cJSON_AddItemToObject(mo, "up", cJSON_CreateDoubleArray(up, 3));
+    cli_json_add(mo, "up", cJSON_CreateDoubleArray(up, 3));
     cJSON *pa = cJSON_AddArrayToObject(mo, "pieces");
     cJSON *line = cJSON_CreateObject();
     cJSON_AddStringToObject(line, "type", "line");
     cJSON_AddNumberToObject(line, "length", r->length);
-    cJSON_AddItemToArray(pa, line);
+    cli_json_push(pa, line);
     if (r->n > 1) {
         cJSON *sa = cJSON_AddArrayToObject(mo, "segments");
         for (int k = 1; k < r->n; k++) {
@@ -488,7 +488,7 @@ static cJSON *designed(const bc_design *d, const design_run *dr)
             cJSON_AddNumberToObject(so, "to", r->finger[k].to);
             cJSON *sc = cJSON_AddObjectToObject(so, "cast");
             cJSON_AddNumberToObject(sc, "wait", r->finger[k].wait_time);
-            cJSON_AddItemToArray(sa, so);
+            cli_json_push(sa, so);
         }
     }
     return j;
@@ -735,7 +735,9 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
         /* the design file must read back */
         char *text = bc_json_print(des);
         static bc_design back;
-        if (!text || bc_design_parse(text, "design.json", &back) != BC_OK)
+        if (cli_out_of_memory())
+            s = cli_error(CLI_FAILED, "the designed design file: out of memory");
+        else if (!text || bc_design_parse(text, "design.json", &back) != BC_OK)
             s = cli_error(CLI_FAILED, "the designed design file does not read back: %s",
                           bc_last_error());
         cJSON_free(text);
@@ -813,7 +815,7 @@ static cJSON *lift_json(const bc_design *d, const lift_run *lr)
         cJSON_AddNumberToObject(o, "gripper_angle", lr->angle[i]);
         cJSON_AddBoolToObject(o, "gripped", lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12));
         cJSON_AddNumberToObject(o, "lift", lr->lift[i]);
-        cJSON_AddItemToArray(st, o);
+        cli_json_push(st, o);
     }
     return j;
 }
@@ -939,7 +941,9 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
         }
         char *text = bc_json_print(o);
         static bc_design back;
-        if (!text || bc_design_parse(text, names[q], &back) != BC_OK)
+        if (cli_out_of_memory())
+            s = cli_error(CLI_FAILED, "the designed %s: out of memory", names[q]);
+        else if (!text || bc_design_parse(text, names[q], &back) != BC_OK)
             s = cli_error(CLI_FAILED, "the designed %s does not read back: %s", names[q],
                           bc_last_error());
         cJSON_free(text);

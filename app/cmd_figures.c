@@ -182,11 +182,11 @@ static int figure_end(figure *g, cJSON *summary, int status)
         for (int k = 0; k < 3; k++) {
             char f[48];
             snprintf(f, sizeof f, "%s.%s", name, ext[k]);
-            cJSON_AddItemToArray(files, cJSON_CreateString(f));
+            cli_json_push(files, cJSON_CreateString(f));
         }
     }
     cJSON_AddStringToObject(g->entry, "status", status == CLI_OK ? "ok" : "failed");
-    cJSON_AddItemToArray(summary, g->entry);
+    cli_json_push(summary, g->entry);
     bc_plot_destroy(g->plot);
     table_free(&g->t);
     return status;
@@ -194,7 +194,7 @@ static int figure_end(figure *g, cJSON *summary, int status)
 
 static void check(figure *g, const char *key, double v)
 {
-    cJSON_AddItemToObject(g->checks, key, isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull());
+    cli_json_add(g->checks, key, isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull());
 }
 
 /* A plot's definition: its title and axes' labels. */
@@ -361,8 +361,8 @@ static int fig_2c(const char *dir, cJSON *summary)
         for (int i = 0; i < r->n; i++)
             hmax = fmax(hmax, r->h[i]);
         cJSON_AddNumberToObject(c, "max_thickness", hmax);
-        cJSON_AddItemToObject(c, "flags", cli_flags_json(r->flags));
-        cJSON_AddItemToArray(casts, c);
+        cli_json_add(c, "flags", cli_flags_json(r->flags));
+        cli_json_push(casts, c);
         h_f_eq2[k] = r->h_f_eq2;
     }
     free(r);
@@ -624,7 +624,7 @@ static int fig_3b(const char *dir, cJSON *summary)
                 if (x[i - 1] <= 1 && x[i] >= 1)
                     at1 = y[i - 1] + (y[i] - y[i - 1]) * (1 - x[i - 1]) / (x[i] - x[i - 1]);
             cJSON_AddNumberToObject(e, "rescaled_curvature_at_p_1", at1);
-            cJSON_AddItemToArray(runs, e);
+            cli_json_push(runs, e);
         }
         cJSON_Delete(j);
     }
@@ -830,7 +830,7 @@ static int fig_4f(const char *dir, cJSON *summary)
         cJSON_AddNumberToObject(o, "initial_stiffness_N_per_m", n > 1 ? f[1] / e[1] : NAN);
         cJSON_AddNumberToObject(o, "largest_elongation_mm", n ? e[n - 1] : NAN);
         cJSON_AddNumberToObject(o, "largest_force_mN", n ? f[n - 1] : NAN);
-        cJSON_AddItemToArray(per, o);
+        cli_json_push(per, o);
         cJSON_Delete(j);
     }
     return figure_end(&g, summary, s);

@@ -89,13 +89,13 @@ static cJSON *result_json(const char *name, const char *base, const table *tb,
     cJSON_AddNumberToObject(j, "points", r->points);
     cJSON_AddNumberToObject(j, "iterations", r->iterations);
     double range[2] = {lo, hi};
-    cJSON_AddItemToObject(j, "time_range", cJSON_CreateDoubleArray(range, 2));
+    cli_json_add(j, "time_range", cJSON_CreateDoubleArray(range, 2));
     cJSON *units = cJSON_AddObjectToObject(j, "units");
     cJSON_AddStringToObject(units, "mu0", "Pa s");
     cJSON_AddStringToObject(units, "tau_c", "s");
     cJSON_AddStringToObject(units, "n", "");
     cJSON_AddStringToObject(units, "time_range", "s");
-    cJSON_AddItemToObject(j, "material", material_json(name, base, r));
+    cli_json_add(j, "material", material_json(name, base, r));
     return j;
 }
 
@@ -219,8 +219,8 @@ static cJSON *input_json(const char *path, const char *name, const char *base, c
         cJSON_AddStringToObject(in, "base", base);
     cJSON_AddStringToObject(in, "time_column", tb->x_column);
     cJSON_AddStringToObject(in, "viscosity_column", tb->y_column);
-    cJSON_AddItemToObject(in, "time_s", cJSON_CreateDoubleArray(tb->x, tb->count));
-    cJSON_AddItemToObject(in, "viscosity_Pa_s", cJSON_CreateDoubleArray(tb->y, tb->count));
+    cli_json_add(in, "time_s", cJSON_CreateDoubleArray(tb->x, tb->count));
+    cli_json_add(in, "viscosity_Pa_s", cJSON_CreateDoubleArray(tb->y, tb->count));
     cJSON *fit = cJSON_AddObjectToObject(in, "fit");
     cJSON_AddNumberToObject(fit, "tau_c_guess", def->tau_c_guess);
     cJSON_AddNumberToObject(fit, "n_guess", def->n_guess);

@@ -50,7 +50,7 @@ int bc_cmd_materials(int argc, char **argv)
             cJSON *o = cJSON_Parse(text);
             bc_io_free(text);
             cJSON_AddStringToObject(o, "source", bc_material_source(m->name));
-            cJSON_AddItemToArray(arr, o);
+            cli_json_push(arr, o);
         }
         cli_print_json(arr);
         cJSON_Delete(arr);

@@ -698,17 +698,17 @@ static cJSON *options_json(const rod_options *o)
     cJSON_AddNumberToObject(r, "segments", o->segments);
     if (o->curvature_given) {
         double v[3] = {o->k0, o->k1, o->nk};
-        cJSON_AddItemToObject(r, "natural_curvature", cJSON_CreateDoubleArray(v, 3));
+        cli_json_add(r, "natural_curvature", cJSON_CreateDoubleArray(v, 3));
     } else {
         double v[3] = {o->p0, o->p1, o->np};
         cJSON_AddStringToObject(r, "model", model_name(o->model));
-        cJSON_AddItemToObject(r, "pressure", cJSON_CreateDoubleArray(v, 3));
+        cli_json_add(r, "pressure", cJSON_CreateDoubleArray(v, 3));
         cJSON_AddNumberToObject(r, "prefactor", o->setup.law.prefactor);
         cJSON_AddNumberToObject(r, "exponent", o->setup.law.exponent);
     }
     if (o->elongation_given) {
         double v[3] = {o->d0, o->d1, o->nd};
-        cJSON_AddItemToObject(r, "elongation", cJSON_CreateDoubleArray(v, 3));
+        cli_json_add(r, "elongation", cJSON_CreateDoubleArray(v, 3));
     }
     if (o->motion > 0) {
         cJSON_AddNumberToObject(r, "motion", o->motion);

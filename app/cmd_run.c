@@ -362,8 +362,8 @@ int bc_cmd_run(int argc, char **argv)
         cJSON_AddStringToObject(o, "dir", st[k].name);
         cJSON_AddNumberToObject(o, "status", st[k].status);
         if (st[k].result)
-            cJSON_AddItemToObject(o, "result", cJSON_Duplicate(st[k].result, 1));
-        cJSON_AddItemToArray(sa, o);
+            cli_json_add(o, "result", cJSON_Duplicate(st[k].result, 1));
+        cli_json_push(sa, o);
     }
     s = cli_write_run_json(out_dir, argc, argv, in, sum);
     report_ctx rc = {path, &d, st, 4, input ? input : ""};

@@ -32,32 +32,32 @@ static cJSON *summary_json(const char *path, const bc_design *d)
     cJSON *sec = cJSON_AddArrayToObject(j, "sections");
     cJSON *cmd = cJSON_AddArrayToObject(j, "commands");
     if (d->has_cast)
-        cJSON_AddItemToArray(sec, cJSON_CreateString("cast"));
-    cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast cast"));
-    cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast bend"));
+        cli_json_push(sec, cJSON_CreateString("cast"));
+    cli_json_push(cmd, cJSON_CreateString("bubblecast cast"));
+    cli_json_push(cmd, cJSON_CreateString("bubblecast bend"));
     if (d->has_mold) {
-        cJSON_AddItemToArray(sec, cJSON_CreateString("mold"));
+        cli_json_push(sec, cJSON_CreateString("mold"));
         cJSON *m = cJSON_AddObjectToObject(j, "mold");
         cJSON_AddNumberToObject(m, "pieces", d->mold.def.npieces);
         cJSON_AddNumberToObject(m, "turns", d->mold.def.nturns);
         cJSON_AddNumberToObject(m, "segments", d->mold.nsegments);
-        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
+        cli_json_push(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
     } else if (d->has_network) {
-        cJSON_AddItemToArray(sec, cJSON_CreateString("network"));
+        cli_json_push(sec, cJSON_CreateString("network"));
         cJSON_AddNumberToObject(j, "branches", d->network.n);
-        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
+        cli_json_push(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
     } else {
-        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast rod"));
+        cli_json_push(cmd, cJSON_CreateString("bubblecast rod"));
     }
     if (d->has_goal) {
-        cJSON_AddItemToArray(sec, cJSON_CreateString("goal"));
+        cli_json_push(sec, cJSON_CreateString("goal"));
         cJSON_AddStringToObject(j, "goal",
                                 d->goal.has_shape  ? "shape"
                                 : d->goal.has_lift ? "lift"
                                                    : "fingers");
         if (!d->goal.has_shape && !d->goal.has_lift)
             cJSON_AddNumberToObject(j, "fingers", d->goal.n);
-        cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast design"));
+        cli_json_push(cmd, cJSON_CreateString("bubblecast design"));
     }
     return j;
 }

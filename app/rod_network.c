@@ -41,19 +41,19 @@ static cJSON *result_json(const rod_network_run *nr, const bc_design *d)
         cJSON_AddNumberToObject(bo, "segments", nr->segments[k]);
         cJSON *tip = cJSON_AddArrayToObject(bo, "tip");
         for (int v = 0; v < nr->values; v++)
-            cJSON_AddItemToArray(tip,
+            cli_json_push(tip,
                                  cJSON_CreateDoubleArray(nr->tip + 3 * (v * nr->branches + k), 3));
-        cJSON_AddItemToArray(ba, bo);
+        cli_json_push(ba, bo);
     }
     if (nr->time) {
         cJSON_AddStringToObject(j, "integrator", "backward Euler, one Newton over all branches");
-        cJSON_AddItemToObject(j, "time", cJSON_CreateDoubleArray(nr->time, nr->done));
-        cJSON_AddItemToObject(j, "kinetic", cJSON_CreateDoubleArray(nr->kinetic, nr->done));
-        cJSON_AddItemToObject(j, "potential", cJSON_CreateDoubleArray(nr->potential, nr->done));
+        cli_json_add(j, "time", cJSON_CreateDoubleArray(nr->time, nr->done));
+        cli_json_add(j, "kinetic", cJSON_CreateDoubleArray(nr->kinetic, nr->done));
+        cli_json_add(j, "potential", cJSON_CreateDoubleArray(nr->potential, nr->done));
         cJSON_AddNumberToObject(j, "amplitude_window", nr->window);
         cJSON_AddNumberToObject(j, "surface_frame",
                                 nr->surface_chosen ? nr->surface_frame : nr->done - 1);
-        cJSON_AddItemToObject(j, "amplitude", cJSON_CreateDoubleArray(nr->amplitude, nr->branches));
+        cli_json_add(j, "amplitude", cJSON_CreateDoubleArray(nr->amplitude, nr->branches));
         cJSON_AddNumberToObject(j, "mass_per_length", nr->mass_per_length);
         cJSON_AddNumberToObject(j, "drag_normal", nr->drag_normal);
         cJSON_AddNumberToObject(j, "drag_tangent", nr->drag_tangent);
@@ -64,11 +64,11 @@ static cJSON *result_json(const rod_network_run *nr, const bc_design *d)
         cJSON_AddNumberToObject(st, "residual", nr->stats.residual);
         cJSON_AddNumberToObject(st, "time_s", nr->stats.time_s);
     }
-    cJSON_AddItemToObject(j, "pressure", cJSON_CreateDoubleArray(nr->pressure, nr->values));
-    cJSON_AddItemToObject(j, "kappa_n", cJSON_CreateDoubleArray(nr->kappa, nr->values));
-    cJSON_AddItemToObject(j, "sweeps", cJSON_CreateIntArray(nr->sweeps, nr->values));
-    cJSON_AddItemToObject(j, "mismatch", cJSON_CreateDoubleArray(nr->mismatch, nr->values));
-    cJSON_AddItemToObject(j, "flags", cli_flags_json(nr->flags));
+    cli_json_add(j, "pressure", cJSON_CreateDoubleArray(nr->pressure, nr->values));
+    cli_json_add(j, "kappa_n", cJSON_CreateDoubleArray(nr->kappa, nr->values));
+    cli_json_add(j, "sweeps", cJSON_CreateIntArray(nr->sweeps, nr->values));
+    cli_json_add(j, "mismatch", cJSON_CreateDoubleArray(nr->mismatch, nr->values));
+    cli_json_add(j, "flags", cli_flags_json(nr->flags));
     return j;
 }
 

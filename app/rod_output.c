@@ -147,7 +147,7 @@ static cJSON *triple(const double v[3])
 {
     cJSON *a = cJSON_CreateArray();
     for (int k = 0; k < 3; k++)
-        cJSON_AddItemToArray(a, number_or_null(v[k]));
+        cli_json_push(a, number_or_null(v[k]));
     return a;
 }
 
@@ -165,9 +165,9 @@ static cJSON *fold_json(const rod_report *r, int i)
     cJSON *o = cJSON_CreateObject();
     for (int c = 0; c < NCOLUMNS; c++)
         if (has(r, &k_columns[c], IN_JSON))
-            cJSON_AddItemToObject(o, k_columns[c].key, number_or_null(value(r, &k_columns[c], i)));
-    cJSON_AddItemToObject(o, "tip", triple(p->tip));
-    cJSON_AddItemToObject(o, "contacts", contacts(p));
+            cli_json_add(o, k_columns[c].key, number_or_null(value(r, &k_columns[c], i)));
+    cli_json_add(o, "tip", triple(p->tip));
+    cli_json_add(o, "contacts", contacts(p));
     cJSON_AddBoolToObject(o, "stable", p->stable);
     cJSON_AddNumberToObject(o, "negative_modes", p->negative_modes);
     return o;
@@ -182,7 +182,7 @@ static cJSON *rod_json(const rod_report *r)
     cJSON_AddNumberToObject(o, "segments", s->segments);
     cJSON_AddNumberToObject(o, "bending_stiffness", s->bending_stiffness);
     cJSON_AddNumberToObject(o, "bending_stiffness_out_of_plane", s->bending_stiffness_out);
-    cJSON_AddItemToObject(o, "twist_stiffness", number_or_null(s->twist_stiffness));
+    cli_json_add(o, "twist_stiffness", number_or_null(s->twist_stiffness));
     cJSON_AddNumberToObject(o, "weight_per_length", s->weight_per_length);
     cJSON_AddNumberToObject(o, "tube_radius", s->tube_radius);
     cJSON_AddNumberToObject(o, "bend_angle", s->bend_angle);
@@ -204,7 +204,7 @@ static cJSON *rod_json(const rod_report *r)
             cJSON_AddNumberToObject(so, "weight_per_length", s->seg_w[k]);
             cJSON_AddNumberToObject(so, "kappa_factor", s->seg_kappa_factor[k]);
             cJSON_AddNumberToObject(so, "radius", s->seg_radius[k]);
-            cJSON_AddItemToArray(sa, so);
+            cli_json_push(sa, so);
         }
     }
     cJSON *given = cJSON_AddObjectToObject(o, "given");
@@ -241,9 +241,9 @@ cJSON *rod_report_json(const rod_report *r)
     cJSON_AddStringToObject(j, "scenario", rod_scenario_name(r->setup->scenario));
     cJSON_AddStringToObject(j, "model", r->model);
     cJSON_AddStringToObject(j, "mode", rod_mode_name(run->mode));
-    cJSON_AddItemToObject(j, "rod", rod_json(r));
+    cli_json_add(j, "rod", rod_json(r));
     if (r->in)
-        cJSON_AddItemToObject(j, "section", section_json(r));
+        cli_json_add(j, "section", section_json(r));
     cJSON *arrays[NCOLUMNS];
     for (int c = 0; c < NCOLUMNS; c++)
         arrays[c] =
@@ -256,34 +256,34 @@ cJSON *rod_report_json(const rod_report *r)
     for (int i = 0; i < run->count; i++) {
         const bc_rod_point *p = &run->point[i];
         if (p->fold) {
-            cJSON_AddItemToArray(folds, fold_json(r, i));
+            cli_json_push(folds, fold_json(r, i));
             continue;
         }
         for (int c = 0; c < NCOLUMNS; c++)
             if (arrays[c])
-                cJSON_AddItemToArray(arrays[c], number_or_null(value(r, &k_columns[c], i)));
-        cJSON_AddItemToArray(tip, triple(p->tip));
-        cJSON_AddItemToArray(cont, contacts(p));
-        cJSON_AddItemToArray(stable, cJSON_CreateBool(p->stable));
-        cJSON_AddItemToArray(modes, cJSON_CreateNumber(p->negative_modes));
+                cli_json_push(arrays[c], number_or_null(value(r, &k_columns[c], i)));
+        cli_json_push(tip, triple(p->tip));
+        cli_json_push(cont, contacts(p));
+        cli_json_push(stable, cJSON_CreateBool(p->stable));
+        cli_json_push(modes, cJSON_CreateNumber(p->negative_modes));
     }
     if (r->setup->scenario == ROD_LIFT)
-        cJSON_AddItemToObject(j, "reference_tip", triple(run->reference_tip));
+        cli_json_add(j, "reference_tip", triple(run->reference_tip));
     if (r->setup->scenario == ROD_PULL)
-        cJSON_AddItemToObject(j, "hang_tip", triple(run->hang_tip));
+        cli_json_add(j, "hang_tip", triple(run->hang_tip));
     cJSON *st = cJSON_AddObjectToObject(j, "stats");
     cJSON_AddNumberToObject(st, "points", run->count);
     cJSON_AddNumberToObject(st, "iterations", run->stats.iterations);
     cJSON_AddNumberToObject(st, "steps", run->stats.steps);
     cJSON_AddNumberToObject(st, "rejected", run->stats.rejected);
     cJSON_AddNumberToObject(st, "folds", run->stats.folds);
-    cJSON_AddItemToObject(st, "residual", number_or_null(run->stats.residual));
+    cli_json_add(st, "residual", number_or_null(run->stats.residual));
     cJSON_AddNumberToObject(st, "seconds", run->stats.time_s);
     cJSON_AddNumberToObject(st, "max_force_balance", run->max_force_balance);
     cJSON_AddNumberToObject(st, "max_moment_balance", run->max_moment_balance);
     cJSON_AddNumberToObject(st, "unknowns", run->info.unknowns);
     cJSON_AddNumberToObject(st, "bytes", (double)(run->info.bytes + run->info.factor_bytes));
-    cJSON_AddItemToObject(j, "flags", cli_flags_json(r->flags));
+    cli_json_add(j, "flags", cli_flags_json(r->flags));
     return j;
 }
 
@@ -663,28 +663,28 @@ static cJSON *motion_json(const rod_motion *mo, const rod_report *r)
     cJSON_AddStringToObject(j, "scenario", rod_scenario_name(r->setup->scenario));
     cJSON_AddStringToObject(j, "model", r->model);
     cJSON_AddStringToObject(j, "mode", "motion");
-    cJSON_AddItemToObject(j, "rod", rod_json(r));
-    cJSON_AddItemToObject(j, "section", section_json(r));
+    cli_json_add(j, "rod", rod_json(r));
+    cli_json_add(j, "section", section_json(r));
     cJSON *d = cJSON_AddObjectToObject(j, "dynamics");
     cJSON_AddNumberToObject(d, "mass_per_length", mo->mass_per_length);
     cJSON_AddNumberToObject(d, "drag_normal", mo->drag_normal);
     cJSON_AddNumberToObject(d, "drag_tangent", mo->drag_tangent);
     cJSON_AddStringToObject(d, "integrator", "backward Euler, adaptive step");
     int n = mo->frames;
-    cJSON_AddItemToObject(j, "time", cJSON_CreateDoubleArray(mo->time, n));
-    cJSON_AddItemToObject(j, "pressure", cJSON_CreateDoubleArray(mo->pressure, n));
-    cJSON_AddItemToObject(j, "kappa_n", cJSON_CreateDoubleArray(mo->kappa, n));
+    cli_json_add(j, "time", cJSON_CreateDoubleArray(mo->time, n));
+    cli_json_add(j, "pressure", cJSON_CreateDoubleArray(mo->pressure, n));
+    cli_json_add(j, "kappa_n", cJSON_CreateDoubleArray(mo->kappa, n));
     cJSON *tip = cJSON_AddArrayToObject(j, "tip");
     for (int f = 0; f < n; f++)
-        cJSON_AddItemToArray(tip, cJSON_CreateDoubleArray(mo->tip + 3 * f, 3));
-    cJSON_AddItemToObject(j, "kinetic_energy", cJSON_CreateDoubleArray(mo->kinetic, n));
-    cJSON_AddItemToObject(j, "potential_energy", cJSON_CreateDoubleArray(mo->potential, n));
+        cli_json_push(tip, cJSON_CreateDoubleArray(mo->tip + 3 * f, 3));
+    cli_json_add(j, "kinetic_energy", cJSON_CreateDoubleArray(mo->kinetic, n));
+    cli_json_add(j, "potential_energy", cJSON_CreateDoubleArray(mo->potential, n));
     cJSON *st = cJSON_AddObjectToObject(j, "stats");
     cJSON_AddNumberToObject(st, "steps", mo->stats.steps);
     cJSON_AddNumberToObject(st, "rejected", mo->stats.rejected);
     cJSON_AddNumberToObject(st, "iterations", mo->stats.iterations);
     cJSON_AddNumberToObject(st, "time_s", mo->stats.time_s);
-    cJSON_AddItemToObject(j, "flags", cli_flags_json(r->flags));
+    cli_json_add(j, "flags", cli_flags_json(r->flags));
     return j;
 }
 

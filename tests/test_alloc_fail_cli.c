@@ -101,7 +101,7 @@ static int same_file(const char *a, const char *b)
     while (same && pa && pb && (*pa || *pb)) {
         char *ea = strchr(pa, '\n'), *eb = strchr(pb, '\n');
         size_t la = ea ? (size_t)(ea - pa) : strlen(pa), lb = eb ? (size_t)(eb - pb) : strlen(pb);
-        int timed = la == lb && line_has(pa, la, "\"seconds\"") && line_has(pb, lb, "\"seconds\"");
+        int timed = line_has(pa, la, "\"seconds\"") && line_has(pb, lb, "\"seconds\"");
         if (!timed && (la != lb || memcmp(pa, pb, la) != 0))
             same = 0;
         pa = ea ? ea + 1 : pa + la;

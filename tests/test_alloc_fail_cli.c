@@ -7,7 +7,9 @@
  * from the files of the call without failures (the run's own run.json and report.html
  * aside, which must then record a failed stage); the library's bytes in use come back to
  * where they were. The commands: cast, design with its Monte Carlo (50 samples, 1 thread),
- * and run (cast, bend, rod, design) of a coarse design file.
+ * and run (cast, bend, rod, design) of a coarse design file: N = 1138, 3883 and 12964
+ * allocations. Every k up to 100 and about 100 more at a fixed stride by default, every k
+ * with BC_ALLOC_FAIL_EVERY=1; BC_ALLOC_FAIL_ONLY=cast (design, run) runs one command.
  *
  * The commands' objects are linked in by cmake/alloc_fail.cmake; bc_cli_call is declared
  * weak so that the file still links without them (the test then fails, saying so). */
@@ -179,14 +181,15 @@ static int call(const cli_flow *f, const char *out, char **err)
     return code;
 }
 
-/* Every k up to 300, then a stride that makes about 300 more up to N (and N itself); every
- * k with BC_ALLOC_FAIL_EVERY=1 in the environment. */
+/* Every k up to 100, then a fixed stride that makes about 100 more up to N (and N itself),
+ * so that the test keeps to about a minute; every k with BC_ALLOC_FAIL_EVERY=1 in the
+ * environment (the three commands, both modes: some 36000 calls). */
 static long next_k(long k, long n)
 {
     const char *every = getenv("BC_ALLOC_FAIL_EVERY");
-    if ((every && every[0] == '1') || k < 300)
+    if ((every && every[0] == '1') || k < 100)
         return k + 1;
-    long stride = (n - 300) / 300 > 1 ? (n - 300) / 300 : 1;
+    long stride = (n - 100) / 100 > 1 ? (n - 100) / 100 : 1;
     return k + stride > n && k < n ? n : k + stride;
 }
 

@@ -11,7 +11,11 @@
  * The flows, small enough for every k: a cast (bc_cast_run, 33 profile points, 64 bath
  * steps), a bend by the cross-section FEM (6 x 1 elements, to 10 kPa), a rod hanging under
  * its weight with self-contact and then inflated (12 segments), and the inverse design of
- * two fingers with its Monte Carlo (200 samples, 1 thread, then 2). */
+ * two fingers with its Monte Carlo (200 samples, 1 thread, then 2), and the design of a finger
+ * through the FEM (its waiting time a root, each trial a cast and an inflation). N: 263, 31,
+ * 53, 5 and 1800 allocations; every k of each, but for the FEM design every k up to 100 and
+ * about 100 more at a fixed stride, unless BC_ALLOC_FAIL_EVERY=1 (BC_ALLOC_FAIL_ONLY=name:
+ * one flow; BC_ALLOC_TRACE=k: the call stack of the k-th refusal). */
 #include "bubblecast/bubblecast.h"
 #include "core/core.h"
 #include "test.h"
@@ -241,6 +245,36 @@ static int flow_design(summary *out)
     return BC_OK;
 }
 
+/* One finger designed through the cross-section FEM (coarse: 6 x 1 elements, 33 profile
+ * points): a root in the waiting time, each trial a cast and an inflation. */
+static int flow_design_fem(summary *out)
+{
+    bc_cast_def base = bc_cast_def_default();
+    bc_material_find("VPS-32", &base.material);
+    base.radius = 1.6e-3;
+    base.ca = 3;
+    base.inject_time = 60;
+    base.profile_points = 33;
+    base.bath.steps = 64;
+    bc_program_inflation model = bc_program_inflation_default(BC_PROGRAM_FEM);
+    model.fem.elements_around = 6;
+    model.fem.elements_through = 1;
+    bc_program_finger f[1] = {{0.012, BC_PI / 4, 3.5e4}}; /* within 0.4..59.8 deg there */
+    static bc_program_fingers_result res;
+    int s = bc_program_fingers_model(&base, &model, f, 1, &res);
+    if (s != BC_OK)
+        return s;
+    if (!res.feasible)
+        return bc_error(BC_ERR_INFEASIBLE, "the test's FEM design is not feasible: %s",
+                        res.message);
+    put(out, res.feasible);
+    put(out, res.finger[0].h_f);
+    put(out, res.finger[0].wait_time);
+    put(out, res.finger[0].angle_min);
+    put(out, res.finger[0].angle_max);
+    return BC_OK;
+}
+
 /* ---- the loop ------------------------------------------------------------------------------ */
 
 static int same(const summary *a, const summary *b)
@@ -261,10 +295,25 @@ static int finite_all(const summary *a)
     return a->n > 0;
 }
 
+/* Every k when N <= 300 (all the flows but the FEM design); beyond, every k up to 100 and a
+ * fixed stride making about 100 more and N itself, so that the test keeps to seconds; every
+ * k with BC_ALLOC_FAIL_EVERY=1. */
+static long next_k(long k, long n)
+{
+    const char *every = getenv("BC_ALLOC_FAIL_EVERY");
+    if ((every && every[0] == '1') || n <= 300 || k < 100)
+        return k + 1;
+    long stride = (n - 100) / 100 > 1 ? (n - 100) / 100 : 1;
+    return k + stride > n && k < n ? n : k + stride;
+}
+
 /* Run flow with the k-th allocation refused, for k = 1..N (N counted by a run without
- * failures), alone and then from k on. */
+ * failures), alone and then from k on. BC_ALLOC_FAIL_ONLY=name: that flow alone. */
 static void loop(const char *name, int (*flow)(summary *))
 {
+    const char *only = getenv("BC_ALLOC_FAIL_ONLY");
+    if (only && strcmp(only, name) != 0)
+        return;
     summary ref = {0};
     size_t base = bc_bytes_in_use();
     arm(0, 0);
@@ -279,7 +328,7 @@ static void loop(const char *name, int (*flow)(summary *))
     CHECK(n > 0);
     for (int from_on = 0; from_on <= 1; from_on++) {
         int nomem = 0, spared = 0, bad = 0;
-        for (long k = 1; k <= n; k++) {
+        for (long k = 1; k <= n; k = next_k(k, n)) {
             summary got = {0};
             bc_clear_error();
             arm(k, from_on);
@@ -321,6 +370,8 @@ static void loop(const char *name, int (*flow)(summary *))
 static void test_cast(void) { loop("cast", flow_cast); }
 static void test_fem_bend(void) { loop("FEM bend", flow_fem); }
 static void test_rod_hang(void) { loop("rod hang", flow_rod); }
+
+static void test_design_fem(void) { loop("design by the FEM", flow_design_fem); }
 
 static void test_design_mc(void)
 {
@@ -367,6 +418,7 @@ int main(void)
     RUN(test_fem_bend);
     RUN(test_rod_hang);
     RUN(test_design_mc);
+    RUN(test_design_fem);
     RUN(test_design_mc_threads);
     bc_set_allocator(NULL, NULL, NULL);
     return test_summary();

@@ -86,10 +86,12 @@ static double root_fn(double tw, void *data)
 {
     energy_ctx *c = data;
     double th;
-    int lim;
-    if (bend(c, tw, &th, &lim, NULL) || lim) {
-        bc_clear_error();
-        c->failed = 1;
+    int lim, s = bend(c, tw, &th, &lim, NULL);
+    if (s || lim) {
+        /* out of memory is no failure of the root (its message is kept) */
+        if (s != BC_ERR_NOMEM)
+            bc_clear_error();
+        c->failed = s == BC_ERR_NOMEM ? 2 : 1;
         return NAN;
     }
     return th - c->target;
@@ -134,7 +136,9 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
         /* the energy model needs a thin membrane between thick edges (its edge_ratio): the
          * thickest membranes, nearly as thick as the film, have none; the range then ends at
          * the last waiting time the model takes (bisection) */
-        if (bend(&c, b, &th_hi, &lim_hi, &r->h_f_max)) {
+        if ((s = bend(&c, b, &th_hi, &lim_hi, &r->h_f_max)) == BC_ERR_NOMEM)
+            break;
+        if (s) {
             bc_clear_error();
             double lo = t_lo, hi = t_hi;
             if ((s = bend(&c, lo, &th_lo, &lim_lo, NULL)))
@@ -142,13 +146,17 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
             for (int it = 0; it < 40; it++) {
                 double mid = 0.5 * (lo + hi), th;
                 int lim;
-                if (bend(&c, mid, &th, &lim, NULL)) {
+                if ((s = bend(&c, mid, &th, &lim, NULL)) == BC_ERR_NOMEM)
+                    break;
+                if (s) {
                     bc_clear_error();
                     hi = mid;
                 } else {
                     lo = mid;
                 }
             }
+            if (s == BC_ERR_NOMEM)
+                break;
             b = lo;
             if ((s = bend(&c, b, &th_hi, &lim_hi, &r->h_f_max)))
                 break;
@@ -225,6 +233,10 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
                                         1e-10, 1e-13);
         }
         gsl_root_fsolver_free(sv);
+        if (c.failed == 2) {
+            s = BC_ERR_NOMEM;
+            break;
+        }
         if (c.failed || st != GSL_SUCCESS) {
             s = bc_error(BC_ERR_NO_CONVERGENCE,
                          "program fingers (model): finger %d's waiting time did not converge", k);

@@ -172,8 +172,7 @@ static cJSON *shape_json(const bc_design *d, const design_run *dr)
     }
     if (s->controls) {
         cJSON_AddNumberToObject(j, "controls", s->controls);
-        cli_json_add(j, "control_kappa",
-                              cJSON_CreateDoubleArray(s->control_kappa, s->controls));
+        cli_json_add(j, "control_kappa", cJSON_CreateDoubleArray(s->control_kappa, s->controls));
     }
     cJSON_AddNumberToObject(j, "wait_min", s->wait_min);
     cJSON_AddNumberToObject(j, "wait_max", s->wait_max);
@@ -267,7 +266,7 @@ static cJSON *result_json(const bc_design *d, const design_run *dr)
             cli_json_push(ua, fo);
         }
         cli_json_add(u, "kappa_pressure",
-                              cJSON_CreateDoubleArray(m->kappa_pressure, BC_PROGRAM_MC_PRESSURES));
+                     cJSON_CreateDoubleArray(m->kappa_pressure, BC_PROGRAM_MC_PRESSURES));
     }
     /* the predicted angle of every finger at every activation pressure */
     cJSON *sq = cJSON_AddArrayToObject(j, "sequence");

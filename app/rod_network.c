@@ -41,8 +41,7 @@ static cJSON *result_json(const rod_network_run *nr, const bc_design *d)
         cJSON_AddNumberToObject(bo, "segments", nr->segments[k]);
         cJSON *tip = cJSON_AddArrayToObject(bo, "tip");
         for (int v = 0; v < nr->values; v++)
-            cli_json_push(tip,
-                                 cJSON_CreateDoubleArray(nr->tip + 3 * (v * nr->branches + k), 3));
+            cli_json_push(tip, cJSON_CreateDoubleArray(nr->tip + 3 * (v * nr->branches + k), 3));
         cli_json_push(ba, bo);
     }
     if (nr->time) {

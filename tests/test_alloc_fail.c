@@ -100,7 +100,8 @@ static const char k_design[] =
     "{\"material\": \"VPS-32\", // the paper's reference actuator, coarse\n"
     " \"cast\": {\"radius\": \"2.4mm\", \"ca\": 3, \"wait\": \"300s\", \"profile_points\": 33,"
     " \"bath_steps\": 64},\n"
-    " \"goal\": {\"fingers\": [{\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": \"35kPa\"},"
+    " \"goal\": {\"fingers\": [{\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": "
+    "\"35kPa\"},"
     " {\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": \"45kPa\"}],"
     " \"uncertainty\": {\"mu0\": 0.1, \"samples\": 50, \"seed\": 3}}}";
 static char g_svg[256];

@@ -163,7 +163,7 @@ typedef struct cli_flow {
     const char *name;
     int argc;
     char *argv[12]; /* the output directory's slot holds "OUT" */
-    int run_report;  /* 1: run.json and report.html of a failed run record the failure */
+    int run_report; /* 1: run.json and report.html of a failed run record the failure */
 } cli_flow;
 
 static int call(const cli_flow *f, const char *out, char **err)
@@ -237,8 +237,7 @@ static void loop(const cli_flow *f)
                 snprintf(why, sizeof why, "exit code %d, not 1", code);
             else if (code == 1 && !(err && strstr(err, "out of memory")))
                 snprintf(why, sizeof why, "exit 1 saying nothing of memory");
-            else if (!check_tree(out, ref, "", code != 0 && f->run_report, &files, why,
-                                 sizeof why))
+            else if (!check_tree(out, ref, "", code != 0 && f->run_report, &files, why, sizeof why))
                 ;
             else if (code != 0 && f->run_report) {
                 char rj[800];
@@ -252,9 +251,11 @@ static void loop(const cli_flow *f)
             if (why[0]) {
                 if (bad++ < 400) {
                     const char *e = err ? strstr(err, "bubblecast: error") : NULL;
-                    T_FAIL("%s, allocation %ld of %ld refused%s: %s (exit %d, %.300s)", f->name,
-                           k, n, from_on ? " and every later one" : "", why, code,
-                           e ? e : err ? err : "");
+                    T_FAIL("%s, allocation %ld of %ld refused%s: %s (exit %d, %.300s)", f->name, k,
+                           n, from_on ? " and every later one" : "", why, code,
+                           e     ? e
+                           : err ? err
+                                 : "");
                 }
                 if (now != base)
                     base = now;
@@ -278,7 +279,8 @@ static const char k_design[] =
     "{\"material\": \"VPS-32\",\n"
     " \"cast\": {\"radius\": \"1.6mm\", \"ca\": 3, \"inject_at\": \"60s\", \"profile_points\": 33,"
     " \"bath_steps\": 64},\n"
-    " \"goal\": {\"fingers\": [{\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": \"35kPa\"},"
+    " \"goal\": {\"fingers\": [{\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": "
+    "\"35kPa\"},"
     " {\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": \"45kPa\"}],"
     " \"uncertainty\": {\"mu0\": 0.1, \"samples\": 50, \"seed\": 3}}}\n";
 
@@ -309,7 +311,11 @@ static void test_design_cli(void)
 {
     if (!wanted("design") || !linked())
         return;
-    cli_flow f = {"design", 10, {"design", g_design, "--samples", "50", "--threads", "1", "--progress", "none", "--out", "OUT"}, 0};
+    cli_flow f = {"design",
+                  10,
+                  {"design", g_design, "--samples", "50", "--threads", "1", "--progress", "none",
+                   "--out", "OUT"},
+                  0};
     loop(&f);
 }
 

@@ -1264,7 +1264,7 @@ char *bc_design_to_json(const bc_design *d)
             add_item(pa, NULL, cJSON_CreateDoubleArray(d->goal.shape.points + 3 * k, 3));
         if (d->goal.shape.has_arc)
             add_item(so, "arc_lengths",
-                cJSON_CreateDoubleArray(d->goal.shape.arc, d->goal.shape.npoints));
+                     cJSON_CreateDoubleArray(d->goal.shape.arc, d->goal.shape.npoints));
     } else if (d->has_goal) {
         cJSON *go = cJSON_AddObjectToObject(root, "goal");
         cJSON *fa = cJSON_AddArrayToObject(go, "fingers");

@@ -124,6 +124,8 @@ foreach(src ${BC_TOOL_SOURCES})
   target_link_libraries(${name} PRIVATE bubblecast_static)
 endforeach()
 
+# The tool's commands under a failing allocator (tests/test_alloc_fail_cli.c).
+include(cmake/alloc_fail.cmake)
 # valgrind memcheck over the main flows (label valgrind, with -DBC_VALGRIND=ON).
 include(cmake/valgrind.cmake)
 # libFuzzer harnesses of the input layer (tests/fuzz, with clang and -DBC_FUZZ=ON).

@@ -4,6 +4,7 @@
 #include "bubblecast/base.h"
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
+#include "core/core.h"
 #include "io/json_print.h"
 
 #include <errno.h>
@@ -67,6 +68,40 @@ int cli_error(int code, const char *fmt, ...)
     print_message("bubblecast: error: ", fmt, ap);
     va_end(ap);
     return code;
+}
+
+/* The allocations refused on this thread that are not the running command's: those before
+ * it began, and those of the commands it ran. */
+static _Thread_local unsigned long g_refused_before;
+
+unsigned long cli_command_begin(void)
+{
+    unsigned long outer = g_refused_before;
+    g_refused_before = bc_alloc_refused();
+    return outer;
+}
+
+int cli_command_end(unsigned long outer, int code)
+{
+    unsigned long mine = bc_alloc_refused() - g_refused_before;
+    g_refused_before = outer + mine;
+    if (code == CLI_OK && mine)
+        return cli_error(CLI_FAILED, "out of memory: a part of the output could not be made");
+    return code;
+}
+
+bool cli_out_of_memory(void) { return bc_alloc_refused() != g_refused_before; }
+
+void cli_json_add(cJSON *object, const char *key, cJSON *item)
+{
+    if (!cJSON_AddItemToObject(object, key, item))
+        cJSON_Delete(item);
+}
+
+void cli_json_push(cJSON *array, cJSON *item)
+{
+    if (!cJSON_AddItemToArray(array, item))
+        cJSON_Delete(item);
 }
 
 void cli_warn(const char *fmt, ...)
@@ -377,6 +412,11 @@ int cli_file_commit(FILE *f, const char *dir, const char *name, const char *tmp_
             return cli_error(CLI_FAILED, "writing %s failed: %s", path, strerror(e));
         return cli_error(CLI_FAILED, "writing %s failed", path);
     }
+    if (cli_out_of_memory()) {
+        remove(tmp_path);
+        cli_temp_untrack(tmp_path);
+        return cli_error(CLI_FAILED, "%s: out of memory while making it: not written", path);
+    }
     return cli_temp_finish(tmp_path, path, BC_OK);
 }
 
@@ -397,13 +437,15 @@ int cli_write_run_record(const char *dir, int argc, char **argv, cJSON *input, c
     cJSON_AddStringToObject(root, "tool", "bubblecast");
     cJSON_AddStringToObject(root, "version", BC_VERSION_STRING);
     cJSON *cmd = cJSON_AddArrayToObject(root, "command_line");
-    cJSON_AddItemToArray(cmd, cJSON_CreateString("bubblecast"));
-    for (int i = 0; i < argc; i++)
-        cJSON_AddItemToArray(cmd, cJSON_CreateString(argv[i]));
-    if (input)
-        cJSON_AddItemToObject(root, "input", input);
-    if (summary)
-        cJSON_AddItemToObject(root, "results", summary);
+    for (int i = -1; i < argc; i++) {
+        cJSON *word = cJSON_CreateString(i < 0 ? "bubblecast" : argv[i]);
+        if (!cJSON_AddItemToArray(cmd, word))
+            cJSON_Delete(word);
+    }
+    if (input && !cJSON_AddItemToObject(root, "input", input))
+        cJSON_Delete(input);
+    if (summary && !cJSON_AddItemToObject(root, "results", summary))
+        cJSON_Delete(summary);
     /* the last file written: true only when every other file of the run is whole */
     cJSON_AddBoolToObject(root, "complete", failed == NULL);
     if (failed)
@@ -562,8 +604,12 @@ int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, 
         char tmp[4200], path[4200];
         snprintf(tmp, sizeof tmp, "%s/.frame_%04d.png", sub, k);
         snprintf(path, sizeof path, "%s/frame_%04d.png", sub, k);
-        cli_temp_track(tmp);
-        s = cli_temp_finish(tmp, path, bc_plot_save(p, tmp));
+        if (cli_out_of_memory()) {
+            s = cli_error(CLI_FAILED, "%s: out of memory while drawing it: not written", path);
+        } else {
+            cli_temp_track(tmp);
+            s = cli_temp_finish(tmp, path, bc_plot_save(p, tmp));
+        }
         bc_plot_destroy(p);
     }
     free(x);
@@ -683,7 +729,7 @@ int cli_write_centerlines(const char *dir, const char *stem, int frames, cli_cen
         cJSON *f = cJSON_CreateObject();
         cJSON_AddStringToObject(f, "name", names[k]);
         cJSON_AddNumberToObject(f, "time", times[k]);
-        cJSON_AddItemToArray(files, f);
+        cli_json_push(files, f);
         snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtp", stem, k);
         list[k] = names[k];
     }
@@ -708,7 +754,7 @@ int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *in
         cJSON_Delete(options);
         return status;
     }
-    cJSON_AddItemToObject(result, "options", options);
+    cli_json_add(result, "options", options);
     return cli_write_run_json(dir, argc, argv, input, result);
 }
 
@@ -804,7 +850,7 @@ cJSON *cli_flags_json(unsigned flags)
     cJSON *arr = cJSON_CreateArray();
     for (int b = 0; b < bc_flag_count(); b++)
         if (flags & (1u << b))
-            cJSON_AddItemToArray(arr, cJSON_CreateString(bc_flag_key(b)));
+            cli_json_push(arr, cJSON_CreateString(bc_flag_key(b)));
     return arr;
 }
 
@@ -812,13 +858,16 @@ cJSON *cli_json_values(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();
     for (int i = 0; i < n; i++)
-        cJSON_AddItemToArray(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
+        cli_json_push(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
     return a;
 }
 
 int cli_save_plot(const bc_plot *p, const char *dir, const char *name)
 {
     static const char *const ext[] = {"svg", "png"};
+    if (cli_out_of_memory())
+        return cli_error(CLI_FAILED, "%s/%s: out of memory while drawing it: not written", dir,
+                         name);
     for (int k = 0; k < 2; k++) {
         char tmp[4096], path[4096];
         snprintf(tmp, sizeof tmp, "%s/.%s.%s", dir, name, ext[k]);

@@ -16,6 +16,20 @@ int cli_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3
 /* Print "bubblecast: warning: <message>" to stderr. */
 void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* Out of memory while building an output (a JSON tree goes on past a refused allocation,
+ * with parts missing): each command runs between cli_command_begin and cli_command_end,
+ * which turns an exit code 0 into 1 and "out of memory" if an allocation of the command
+ * itself (not of a command it ran, which reports its own) was refused; cli_file_commit
+ * then writes no file either. */
+unsigned long cli_command_begin(void);
+/* cJSON_AddItemToObject and cJSON_AddItemToArray that delete the item when it cannot be
+ * added (out of memory: its parent missing, or its key not copied), rather than leave it
+ * unowned. */
+void cli_json_add(cJSON *object, const char *key, cJSON *item);
+void cli_json_push(cJSON *array, cJSON *item);
+int cli_command_end(unsigned long outer, int code);
+bool cli_out_of_memory(void);
+
 /* The exit code for a library status: 2 for bad input (invalid, parse, infeasible, a file
  * that cannot be read), 1 for a computation that failed, 0 for success. */
 int cli_exit_code(int status);

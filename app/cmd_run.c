@@ -362,8 +362,8 @@ int bc_cmd_run(int argc, char **argv)
         cJSON_AddStringToObject(o, "dir", st[k].name);
         cJSON_AddNumberToObject(o, "status", st[k].status);
         if (st[k].result)
-            cJSON_AddItemToObject(o, "result", cJSON_Duplicate(st[k].result, 1));
-        cJSON_AddItemToArray(sa, o);
+            cli_json_add(o, "result", cJSON_Duplicate(st[k].result, 1));
+        cli_json_push(sa, o);
     }
     /* the report first, run.json last: its "complete" is true only when every stage and the
      * report are whole; otherwise "failed" names the first stage that failed */

@@ -60,8 +60,10 @@ int main(int argc, char **argv)
         return finish(0);
     }
     const bc_command *c = bc_command_find(argv[1]);
-    if (c)
-        return finish(c->run(argc - 1, argv + 1));
+    if (c) {
+        unsigned long outer = cli_command_begin();
+        return finish(cli_command_end(outer, c->run(argc - 1, argv + 1)));
+    }
     fprintf(stderr, "bubblecast: error: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return 2;

@@ -121,6 +121,39 @@ static void test_design_errors(void)
 
 /* The mold section: every piece type in units, the turns, the round trip through
  * bc_design_to_json, the geometry built from it, and its errors. */
+/* A spline whose end lands, once rounded, a hair past its last knot (the arc-length guess
+ * at the end of the piece): its end and what follows it are finite points. */
+static void test_design_spline_end(void)
+{
+    static bc_design d;
+    const char *text =
+        "{\"mold\": {\"origin\": [0, 0, \"5mm\"], \"up\": [0, 0, 1], \"pieces\": [\n"
+        "  {\"type\": \"line\", \"length\": \"10mm\"},\n"
+        "  {\"type\": \"spline\", \"points\": [[\"10mm\", \"2mm\", 0], [\"20mm\", \"0mm\", "
+        "\"1mm\"], [\"30mm\", \"-2mm\", 1]]},\n"
+        "  {\"type\": \"arc\", \"radius\": \"48mm\", \"angle\": \"3deg\", \"roll\": \"10deg\"},\n"
+        "  {\"type\": \"spiral\", \"radius\": \"8mm\", \"growth\": \"1mm\", \"angle\": "
+        "\"693deg\"}]}}";
+    CHECK_OK(bc_design_parse(text, "end.json", &d));
+    bc_mold_def md = bc_design_mold(&d);
+    bc_mold *m = NULL;
+    CHECK_OK(bc_mold_create(&md, &m));
+    if (!m)
+        return;
+    double L = bc_mold_length(m);
+    int finite = 0;
+    for (int k = 0; k <= 64; k++) {
+        double x[3], F[9];
+        if (bc_mold_frame(m, L * k / 64, x, F) == BC_OK && isfinite(x[0] + x[1] + x[2]) &&
+            isfinite(F[0] + F[4] + F[8]))
+            finite++;
+    }
+    CHECK(finite == 65);
+    printf("  a spline ending a hair past its last knot: %d of 65 frames finite over %.4f m\n",
+           finite, L);
+    bc_mold_destroy(m);
+}
+
 static void test_design_mold(void)
 {
     static bc_design d, back;
@@ -388,6 +421,7 @@ int main(void)
     RUN(test_design_values);
     RUN(test_design_errors);
     RUN(test_design_mold);
+    RUN(test_design_spline_end);
     RUN(test_design_utf8);
     RUN(test_design_memory_and_nesting);
     return test_summary();

@@ -171,6 +171,8 @@ static void piece_eval(const bc_mold *m, const piece_state *q, double t, double 
         /* Newton on the arc length from knot k */
         double u0 = q->uk[k], u1 = q->uk[k + 1], sa = q->sk[k], sb = q->sk[k + 1];
         double u = sb > sa ? u0 + (u1 - u0) * (t - sa) / (sb - sa) : u0;
+        /* the guess may round past the knots (GSL evaluates to NaN out there) */
+        u = fmin(fmax(u, u0), u1);
         for (int it = 0; it < 50; it++) {
             double f = sa + arc_from_knot(m, q, k, u) - t, v = speed(q, u);
             if (!(v > 0) || !isfinite(f)) /* build_points refuses a spline that stops */
@@ -548,6 +550,14 @@ int bc_mold_create(const bc_mold_def *def, bc_mold **out)
         /* the end: position, and the carried frame for the next piece */
         double tan[3], Re[9];
         piece_eval(m, q, q->len, x, tan, Re);
+        if (!(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(tan[0]) &&
+              isfinite(tan[1]) && isfinite(tan[2]))) {
+            bc_mold_destroy(m);
+            return bc_error(BC_ERR_INVALID,
+                            "mold piece %d: its end is not a finite point (a curve no mold "
+                            "can hold)",
+                            k);
+        }
         if (q->p.kind == BC_MOLD_POINTS || q->p.kind == BC_MOLD_LINE) {
             /* carried by the rotation taking the first tangent to the last (for a line,
              * none) */

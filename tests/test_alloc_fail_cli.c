@@ -28,37 +28,8 @@
 int bc_cli_call(int argc, char **argv, char **out, char **err) __attribute__((weak));
 void bc_cli_free(char *s) __attribute__((weak));
 
-/* ---- the failing allocator (as in test_alloc_fail.c) ------------------------------------- */
-
-static atomic_long g_calls, g_failed;
-static long g_fail_at;
-static int g_from_on;
-
-static void *failing_alloc(size_t size, void *user)
-{
-    (void)user;
-    long c = atomic_fetch_add(&g_calls, 1) + 1;
-    if (g_fail_at > 0 && (c == g_fail_at || (g_from_on && c > g_fail_at))) {
-        atomic_fetch_add(&g_failed, 1);
-        return NULL;
-    }
-    return malloc(size);
-}
-
-static void failing_free(void *ptr, void *user)
-{
-    (void)user;
-    free(ptr);
-}
-
-
-static void arm(long fail_at, int from_on)
-{
-    atomic_store(&g_calls, 0);
-    atomic_store(&g_failed, 0);
-    g_fail_at = fail_at;
-    g_from_on = from_on;
-}
+/* ---- the failing allocator: failing_alloc.h ---- */
+#include "failing_alloc.h"
 
 /* ---- files ----------------------------------------------------------------------------------- */
 

@@ -201,6 +201,14 @@ static void test_errors(void)
     double tsame[6] = {100, 100, 200, 200, 100, 200};
     CHECK_STATUS(bc_rheology_fit(tsame, mu, 6, NULL, &r), BC_ERR_INVALID);
     CHECK_MESSAGE("2 distinct values");
+    /* three times within 7 s of one another at 10 h and a falling viscosity: the best fit
+     * runs off to mu0 = 0 with n ~ 1e6, a law no material takes (a table the fuzzer made) */
+    double tfew[4] = {10.05 * 3600, 10.078 * 3600, 10 * 3600, 10 * 3600};
+    double mfew[4] = {78.002, 0.8, 0.016, 0.010};
+    int sf = bc_rheology_fit(tfew, mfew, 4, NULL, &r);
+    CHECK(sf != BC_OK);
+    CHECK(sf != BC_OK && strstr(bc_last_error(), "rheology fit") != NULL);
+    printf("  a table of near-equal times: %s\n", bc_last_error());
     CHECK_STATUS(bc_rheology_fit(NULL, mu, 6, NULL, &r), BC_ERR_INVALID);
     CHECK_STATUS(bc_rheology_fit(t, mu, 6, NULL, NULL), BC_ERR_INVALID);
 

@@ -364,6 +364,15 @@ int bc_rheology_fit(const double *t, const double *mu, int count, const bc_rheol
                          "rheology fit: best fit n = %g <= 0: the viscosity does not grow "
                          "towards a curing time in this table",
                          out->n);
+        /* A fit can run off to a law no material takes (mu0 underflowing to 0 with a huge
+         * n, from a table whose times all but coincide): the material's ranges. */
+        if (s == BC_OK && !(out->mu0 >= 1e-4 && out->mu0 <= 1e6 && out->tau_c >= 0.1 &&
+                            out->tau_c <= 1e7 && out->n <= 20))
+            s = bc_error(BC_ERR_INFEASIBLE,
+                         "rheology fit: best fit mu0 = %g Pa s, tau_c = %g s, n = %g: outside "
+                         "the material's ranges (mu0 in [1e-4, 1e6] Pa s, tau_c in [0.1, 1e7] s, "
+                         "n in (0, 20]): the table does not determine a curing law",
+                         out->mu0, out->tau_c, out->n);
     }
     bc_free(lnmu);
     return out->status = s;

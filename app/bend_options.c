@@ -17,11 +17,6 @@ const char *const bend_section_options_help =
     "                      h_mm or h_um (psi from the top, 0 to 180 deg); the radius\n"
     "                      is --radius\n\n";
 
-static const cli_column_unit k_psi_units[] = {{"psi_rad", 1.0},
-                                              {"psi_deg", 3.141592653589793 / 180}};
-static const cli_column_unit k_h_units[] = {{"h_m", 1.0}, {"h_mm", 1e-3}, {"h_um", 1e-6}};
-static const cli_column k_psi = {"angle", k_psi_units, 2, CLI_NONNEGATIVE};
-static const cli_column k_h = {"thickness", k_h_units, 3, CLI_POSITIVE};
 
 void bend_setup_init(bend_setup *s)
 {
@@ -180,7 +175,7 @@ int bend_setup_build(const bend_setup *o, bc_cast_def *d, bend_input *in)
             return cli_error(CLI_BAD_INPUT, "--thickness: %s", bc_last_error());
     } else {
         cli_table t;
-        int s = cli_read_table("--profile", o->profile_path, &k_psi, &k_h, &t);
+        int s = cli_read_table("--profile", o->profile_path, &cli_profile_psi, &cli_profile_h, &t);
         if (s)
             return s;
         if (t.count > BC_SECTION_PROFILE_MAX) {

@@ -176,7 +176,13 @@ typedef struct cli_column {
     const cli_column_unit *units;
     int nunits;
     cli_value_check check;
+    const char *dimension; ///< for the SI value's magnitude (bc_io_parse_quantity's names)
 } cli_column;
+/* The tables the commands read: fit-rheology's time and viscosity, bend --profile's angle
+ * and wall thickness, rod --program's time and pressure. */
+extern const cli_column cli_rheology_time, cli_rheology_viscosity;
+extern const cli_column cli_profile_psi, cli_profile_h;
+extern const cli_column cli_program_time, cli_program_pressure;
 typedef struct cli_table {
     double *x, *y; ///< SI values
     int count, capacity;

@@ -37,12 +37,6 @@ static void usage(FILE *out)
             "exit status: 0 fitted, 1 the fit failed, 2 bad input.\n");
 }
 
-static const cli_column_unit k_time_units[] = {
-    {"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}};
-static const cli_column_unit k_viscosity_units[] = {{"viscosity_Pa_s", 1.0},
-                                                    {"viscosity_mPa_s", 1e-3}};
-static const cli_column k_time = {"time", k_time_units, 3, CLI_NONNEGATIVE};
-static const cli_column k_viscosity = {"viscosity", k_viscosity_units, 2, CLI_POSITIVE};
 
 /* The table: x is the time from mixing [s], y the viscosity [Pa s]. */
 typedef cli_table table;
@@ -313,7 +307,7 @@ int bc_cmd_fit_rheology(int argc, char **argv)
     if (o.out && (s = cli_out_dir_ready(o.out)))
         return s;
     table tb = {0};
-    s = cli_read_table(NULL, o.path, &k_time, &k_viscosity, &tb);
+    s = cli_read_table(NULL, o.path, &cli_rheology_time, &cli_rheology_viscosity, &tb);
     char name[BC_MATERIAL_NAME_SIZE];
     if (o.name)
         snprintf(name, sizeof name, "%s", o.name);

@@ -532,12 +532,8 @@ static int make_program(const rod_options *o, rod_program *g)
     else if (strcmp(k, "sine") == 0)
         g->kind = PROG_SINE;
     else {
-        static const cli_column_unit k_tu[] = {{"time_s", 1.0}, {"time_min", 60.0}};
-        static const cli_column_unit k_pu[] = {{"pressure_Pa", 1.0}, {"pressure_kPa", 1e3}};
-        static const cli_column k_t = {"time", k_tu, 2, CLI_NONNEGATIVE};
-        static const cli_column k_p = {"pressure", k_pu, 2, CLI_NONNEGATIVE};
         cli_table t;
-        int s = cli_read_table("--program", k, &k_t, &k_p, &t);
+        int s = cli_read_table("--program", k, &cli_program_time, &cli_program_pressure, &t);
         if (s)
             return s;
         for (int i = 1; i < t.count; i++)

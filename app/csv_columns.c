@@ -79,6 +79,26 @@ static int parse_value(const char *path, long line, const char *column, const ch
     return CLI_OK;
 }
 
+static const cli_column_unit k_time_units[] = {
+    {"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}};
+static const cli_column_unit k_viscosity_units[] = {{"viscosity_Pa_s", 1.0},
+                                                    {"viscosity_mPa_s", 1e-3}};
+const cli_column cli_rheology_time = {"time", k_time_units, 3, CLI_NONNEGATIVE, "time"};
+const cli_column cli_rheology_viscosity = {"viscosity", k_viscosity_units, 2, CLI_POSITIVE,
+                                           "viscosity"};
+
+static const cli_column_unit k_psi_units[] = {{"psi_rad", 1.0},
+                                              {"psi_deg", 3.141592653589793 / 180}};
+static const cli_column_unit k_h_units[] = {{"h_m", 1.0}, {"h_mm", 1e-3}, {"h_um", 1e-6}};
+const cli_column cli_profile_psi = {"angle", k_psi_units, 2, CLI_NONNEGATIVE, "angle"};
+const cli_column cli_profile_h = {"thickness", k_h_units, 3, CLI_POSITIVE, "length"};
+
+static const cli_column_unit k_program_time_units[] = {{"time_s", 1.0}, {"time_min", 60.0}};
+static const cli_column_unit k_pressure_units[] = {{"pressure_Pa", 1.0}, {"pressure_kPa", 1e3}};
+const cli_column cli_program_time = {"time", k_program_time_units, 2, CLI_NONNEGATIVE, "time"};
+const cli_column cli_program_pressure = {"pressure", k_pressure_units, 2, CLI_NONNEGATIVE,
+                                         "pressure"};
+
 static int check_value(const char *path, long line, const cli_column *c, int unit, double v)
 {
     const char *name = c->units[unit].name;
@@ -87,8 +107,7 @@ static int check_value(const char *path, long line, const cli_column *c, int uni
     if (c->check == CLI_POSITIVE && !(v > 0))
         return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: must be > 0", path, line, name, v);
     /* the value in SI within its dimension's magnitude, so no overflow goes on as inf */
-    const char *dimension = strcmp(c->what, "thickness") == 0 ? "length" : c->what;
-    if (io_check_magnitude(v * c->units[unit].factor, dimension) != BC_OK) {
+    if (c->dimension && io_check_magnitude(v * c->units[unit].factor, c->dimension) != BC_OK) {
         const char *why = strstr(bc_last_error(), ": "); /* past the SI value */
         return cli_error(CLI_BAD_INPUT, "%s:%ld: %s = %g: %s", path, line, name, v,
                          why ? why + 2 : bc_last_error());

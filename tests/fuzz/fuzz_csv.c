@@ -30,23 +30,6 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-static const cli_column_unit k_time_units[] = {
-    {"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}};
-static const cli_column_unit k_viscosity_units[] = {{"viscosity_Pa_s", 1.0},
-                                                    {"viscosity_mPa_s", 1e-3}};
-static const cli_column k_time = {"time", k_time_units, 3, CLI_NONNEGATIVE};
-static const cli_column k_viscosity = {"viscosity", k_viscosity_units, 2, CLI_POSITIVE};
-
-static const cli_column_unit k_psi_units[] = {{"psi_rad", 1.0},
-                                              {"psi_deg", 3.141592653589793 / 180}};
-static const cli_column_unit k_h_units[] = {{"h_m", 1.0}, {"h_mm", 1e-3}, {"h_um", 1e-6}};
-static const cli_column k_psi = {"angle", k_psi_units, 2, CLI_NONNEGATIVE};
-static const cli_column k_h = {"thickness", k_h_units, 3, CLI_POSITIVE};
-
-static const cli_column_unit k_tu[] = {{"time_s", 1.0}, {"time_min", 60.0}};
-static const cli_column_unit k_pu[] = {{"pressure_Pa", 1.0}, {"pressure_kPa", 1e3}};
-static const cli_column k_t = {"time", k_tu, 2, CLI_NONNEGATIVE};
-static const cli_column k_p = {"pressure", k_pu, 2, CLI_NONNEGATIVE};
 
 #define FIT_MAX_ROWS     256
 #define RADIUS           2.4e-3
@@ -179,7 +162,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_CHECK(pwrite(g_fd, data, size, 0) == (ssize_t)size, "pwrite failed");
 
     cli_table t;
-    if (read_table(&k_time, &k_viscosity, &t)) {
+    if (read_table(&cli_rheology_time, &cli_rheology_viscosity, &t)) {
         fit(&t);
         int rows = t.count;
         cli_table_free(&t);
@@ -188,14 +171,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             command(4, args);
         }
     }
-    if (read_table(&k_psi, &k_h, &t)) {
+    if (read_table(&cli_profile_psi, &cli_profile_h, &t)) {
         section(&t);
         cli_table_free(&t);
         const char *args[] = {"bend",       "--profile", g_path,     "--model", "scaling",
                               "--pressure", "20kPa",     "--format", "json"};
         command(9, args);
     }
-    if (read_table(&k_t, &k_p, &t))
+    if (read_table(&cli_program_time, &cli_program_pressure, &t))
         cli_table_free(&t);
     return 0;
 }

@@ -85,7 +85,24 @@ static void svg(FILE *f, const char *dir, const char *name, const char *caption)
     if (!t)
         return;
     const char *body = strstr(t, "<svg");
-    fprintf(f, "<figure>%s<figcaption>", body ? body : "");
+    /* Every cairo SVG names its glyphs and clips alike (glyph0-1, clip1): inlined in one page
+     * they would borrow each other's, so each figure's ids take its name as a prefix. */
+    static const char *const refs[] = {"id=\"", "href=\"#", "url(#"};
+    int stem = (int)strcspn(name, ".");
+    fputs("<figure>", f);
+    for (const char *p = body ? body : ""; *p;) {
+        size_t len = 0;
+        for (int k = 0; k < 3 && !len; k++)
+            if (strncmp(p, refs[k], strlen(refs[k])) == 0)
+                len = strlen(refs[k]);
+        if (len) {
+            fprintf(f, "%.*s%.*s-", (int)len, p, stem, name);
+            p += len;
+        } else {
+            fputc(*p++, f);
+        }
+    }
+    fputs("<figcaption>", f);
     html_escaped(f, caption);
     fputs("</figcaption></figure>\n", f);
     free(t);

@@ -18,6 +18,11 @@ assert sorted(st) == ["bend", "cast", "rod"] and all(s["status"] == 0 for s in s
 rep = open(os.path.join(d, "report.html")).read()
 assert rep.startswith("<!DOCTYPE html>") and rep.count("<svg") >= 4
 assert not re.search(r"(src|href)=\"(?!#)", rep)  # self-contained: only internal references
+# the inlined figures keep their own glyphs: every id once, every reference to one of them
+ids = re.findall(r"id=\"([^\"]*)\"", rep)
+refs = set(re.findall(r"href=\"#([^\"]*)\"", rep)) | set(re.findall(r"url\(#([^)]*)\)", rep))
+assert len(ids) == len(set(ids)), [i for i in set(ids) if ids.count(i) > 1][:5]
+assert refs <= set(ids), sorted(refs - set(ids))[:5]
 cast = json.load(open(os.path.join(d, "cast", "cast.json")))
 for key, scale in (("h_i", 1e6), ("h_f", 1e6), ("h_f_eq2", 1e6), ("bending_stiffness", 1)):
     cell = "<td>%.6g</td>" % (cast[key] * scale)

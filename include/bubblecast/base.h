@@ -33,7 +33,8 @@ extern "C" {
     X(BC_ERR_PARSE, -5, "parse error")                                                             \
     X(BC_ERR_NOMEM, -6, "out of memory")                                                           \
     X(BC_ERR_INFEASIBLE, -7, "infeasible target")                                                  \
-    X(BC_LIMIT_POINT, 1, "a limit point was reached")
+    X(BC_LIMIT_POINT, 1, "a limit point was reached")                                              \
+    X(BC_CANCELLED, 2, "stopped by the caller's observer")
 
 typedef enum bc_status {
 #define BC_X_ENUM(name, value, text) name = value,

@@ -13,14 +13,12 @@
 #include "bubblecast/io.h"
 #include "bubblecast/section.h"
 
-typedef enum section_kind { SECTION_CAST, SECTION_UNIFORM, SECTION_PROFILE } section_kind;
-
+/* The section options: the library's section setup, and the measured profile's file that
+ * the command line reads into it. */
 typedef struct bend_setup {
-    section_kind section;
-    double thickness;         ///< --thickness [m], NaN if not given
+    bc_section_setup sec;
     const char *profile_path; ///< --profile
-    double h_f_target;        ///< --hf [m], NaN if not given
-    bc_scaling_law law;       ///< --prefactor, --exponent
+    cli_table profile;        ///< its table, read by bend_setup_load
 } bend_setup;
 
 extern const char *const bend_section_options_help;
@@ -34,18 +32,9 @@ int bend_setup_option(int argc, char **argv, int *i, bend_setup *s, bool *taken)
 /* The options that do not go together, once all are parsed. */
 int bend_setup_check(const bend_setup *s);
 
-/* Build the wall profile into in (profile, radius, shear modulus, h_f, the cast if any,
- * flags, the scaling law); cast is the casting recipe, its wait time changed by --hf. */
-int bend_setup_build(const bend_setup *s, bc_cast_def *cast, bend_input *in);
-
-/* The section's geometry and stiffness: from the cast's void outline, the annulus in
- * closed form, or the measured profile's polygon. */
-int bend_setup_section(const bend_setup *s, const bend_input *in, bc_section *out);
-
-/* The cross-section cast by the recipe d alone (a segment of a mold with its own recipe):
- * its membrane thickness h_f [m] and its section; the library's status (its message in
- * bc_last_error, nothing printed). */
-int bend_cast_section(const bc_cast_def *d, double *h_f, bc_section *out);
+/* Read --profile's table into the section setup (nothing without --profile). */
+int bend_setup_load(bend_setup *s);
+void bend_setup_free(bend_setup *s);
 
 /* The command line of a command that casts and inflates: --help prints usage and returns
  * -1; the positional design file (flags: the options that take no value, as for

@@ -1,6 +1,8 @@
 /* Shared plumbing of the subcommands. */
 #include "cli.h"
 
+#include "bubblecast/experiment.h"
+
 #include "bubblecast/base.h"
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
@@ -929,4 +931,17 @@ double cli_json_number(const cJSON *o, const char *key)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
     return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static int progress_event(const bc_event *e, void *user)
+{
+    (void)user;
+    cli_progress(e->stage, e->done, e->total);
+    return 0;
+}
+
+bc_observer cli_progress_observer(void)
+{
+    bc_observer o = {progress_event, NULL};
+    return o;
 }

@@ -102,6 +102,9 @@ void cli_progress_set_mode(cli_progress_mode mode);
 cli_progress_mode cli_progress_get_mode(void);
 int cli_progress_parse(const char *text); /* CLI_BAD_INPUT with a message, else CLI_OK */
 void cli_progress(const char *label, int done, int total);
+/* An experiment's observer (experiment.h) that draws its steps as cli_progress does and
+ * never stops the run. */
+struct bc_observer cli_progress_observer(void);
 
 /* Write DIR/NAME as text: fn(f, ctx) writes it into a temporary file committed in place (no
  * half-written file is left on failure). */

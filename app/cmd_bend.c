@@ -105,7 +105,7 @@ int bc_cmd_bend(int argc, char **argv)
     memset(&o, 0, sizeof o);
     bend_setup_init(&o.setup);
     o.length = NAN;
-    o.models = BEND_SCALING | BEND_ENERGY;
+    o.models = BC_BEND_SCALING | BC_BEND_ENERGY;
     int s = parse(argc, argv, &o);
     if (s < 0)
         return CLI_OK;
@@ -113,32 +113,34 @@ int bc_cmd_bend(int argc, char **argv)
         return s;
     if (o.out_dir && (s = cli_out_dir_ready(o.out_dir)))
         return s;
-    static bend_input in;
-    memset(&in, 0, sizeof in);
-    if ((s = bend_setup_build(&o.setup, &o.design.cast, &in)))
+    if ((s = bend_setup_load(&o.setup))) {
+        bend_setup_free(&o.setup);
         return s;
-    if (!o.pressure_given) {
-        double p1;
-        if (bc_scaling_pressure(&o.setup.law, 1.0 / in.radius, in.radius, in.shear_modulus, in.h_f,
-                                &p1, NULL))
-            return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
-        o.p0 = 0;
-        o.p1 = p1;
-        o.np = 40;
     }
-    in.np = o.np;
-    in.pressure = calloc((size_t)o.np, sizeof(double));
-    if (!in.pressure)
-        return cli_error(CLI_FAILED, "out of memory");
-    cli_linspace(o.p0, o.p1, o.np, in.pressure);
-    in.length = o.length;
-    static bend_result res;
-    s = bend_run(&in, o.models, &res);
+    bc_exp_bend_def def;
+    bc_exp_bend_def_init(&def);
+    def.design = &o.design;
+    def.section = o.setup.sec;
+    def.models = o.models;
+    def.length = o.length;
+    if (o.pressure_given) {
+        def.pressure_points = o.np;
+        def.pressure_from = o.p0;
+        def.pressure_to = o.p1;
+    }
+    bc_exp_bend_result *res = NULL;
+    int st = bc_exp_bend_run(&def, NULL, &res);
+    bend_setup_free(&o.setup);
+    if (!res)
+        return cli_error(cli_exit_code(st), "%s", bc_last_error());
+    bend_warn(&res->bend);
+    s = st == BC_OK                  ? CLI_OK
+        : st == BC_ERR_NO_CONVERGENCE ? CLI_FAILED /* each model said why */
+                                      : cli_error(cli_exit_code(st), "%s", bc_last_error());
     if (s == CLI_OK && o.out_dir)
-        s = bend_write(o.out_dir, argc, argv, &o.design, &in, &res);
+        s = bend_write(o.out_dir, argc, argv, &o.design, res);
     if (s == CLI_OK)
-        bend_print(o.format, &in, &res);
-    bend_free(&res);
-    free(in.pressure);
+        bend_print(o.format, res);
+    bc_exp_bend_destroy(res);
     return s;
 }

@@ -345,7 +345,7 @@ expect_fail "motion: a bad --progress" 2 "must be auto, json or none" -- rod --s
 expect_fail "motion: --surface-at within the motion" 2 "must be within the motion, 0 to 2 s" -- rod --scenario free "$ex/fig1f_fish_tail.json" --motion 2s --surface-at 3s
 expect_fail "motion: --program needs --motion" 2 "go with --motion T" -- rod --scenario free --program sine
 expect_fail "network motion: 3D only" 2 "in 3D" -- rod --scenario free "$ex/fig1f_fish_tail.json" --motion 1s --planar
-expect_fail "network: free scenario only" 2 "branched actuators run with --scenario free" -- rod --scenario hang "$ex/fig1f_fish_tail.json"
+expect_fail "network: free scenario only" 2 "branched actuators run with the free scenario" -- rod --scenario hang "$ex/fig1f_fish_tail.json"
 printf '{"network": {"branches": [{"length": "48mm"}, {"parent": 3, "length": "32mm"}]}}' > "$tmp/badnet.json"
 expect_fail "network: a parent after its child refused" 2 "network.branches\[1\].parent = 3: must be in \[0, 0\]" -- rod --scenario free "$tmp/badnet.json"
 # a mold's segment cast in a narrower tube: the surface takes each node's outer radius (the
@@ -366,7 +366,7 @@ V0 = sum(0.8 / 3 * k * (rad[j] ** 2 + rad[j + 1] ** 2 + rad[j] * rad[j + 1]) for
 assert abs(V / V0 - 1) < 1e-6, (V, V0)
 seg = j["results"]["rod"]["recipe_segments"][0]
 assert seg["radius"] == 1.6e-3 and seg["from"] == 0.04, seg' "$tmp/srad/run.json" "$tmp/srad/surface.stl"
-expect_fail "mold: straight-tube scenarios refused" 2 "runs with --scenario free" -- rod --scenario hang "$ex/curved_arc.json"
+expect_fail "mold: straight-tube scenarios refused" 2 "runs with the free scenario" -- rod --scenario hang "$ex/curved_arc.json"
 expect_fail "mold: --length refused" 2 "the design's mold sets the length, 78.5398 mm" -- rod --scenario free "$ex/curved_arc.json" --length 10mm
 expect_fail "mold: --planar refused" 2 "three-dimensional" -- rod --scenario free "$ex/curved_arc.json" --planar
 printf '{"mold": {"pieces": [{"type": "arc", "radius": "25mm"}]}}' > "$tmp/badmold.json"

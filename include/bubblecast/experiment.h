@@ -66,6 +66,10 @@ int bc_observe(const bc_observer *observer, const bc_event *event);
 /* An event with no state: value and pressure NaN, no nodes, stability unknown. */
 bc_event bc_event_step(const char *stage, int kind, int done, int total);
 
+/* n values evenly from v0 to v1 (n = 1: v1), the ends exactly as given: the grids of
+ * pressures, curvatures and elongations every experiment and every binding uses. */
+void bc_linspace(double v0, double v1, int n, double *v);
+
 #ifdef __cplusplus
 }
 #endif

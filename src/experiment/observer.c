@@ -15,3 +15,9 @@ bc_event bc_event_step(const char *stage, int kind, int done, int total)
     bc_event e = {stage, kind, done, total, NAN, NAN, 0, NULL, -1};
     return e;
 }
+
+void bc_linspace(double v0, double v1, int n, double *v)
+{
+    for (int i = 0; i < n; i++)
+        v[i] = i == n - 1 ? v1 : v0 + (v1 - v0) * i / (n - 1);
+}

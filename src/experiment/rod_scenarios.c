@@ -1,4 +1,4 @@
-/* The rod command's scenarios in the engine's terms.
+/* The rod's scenarios in the engine's terms (exp_rod.h).
  *
  * Frames (rod.h): the rod bends towards its first director d1 = def.normal, away from the
  * membrane, with the natural curvature about d2; its bending stiffness there is
@@ -22,7 +22,8 @@
  * Every run starts straight at kappa_n = 0 with the loads switched on there, then
  * follows the parameter by the engine's pseudo-arclength continuation, so that the
  * branch is the one reached by inflating from rest. */
-#include "rod_scenarios.h"
+#include "bubblecast/exp_rod.h"
+#include "core/core.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -30,12 +31,12 @@
 
 static const char *const k_names[] = {"free", "block", "hang", "pull", "lift"};
 
-const char *rod_scenario_name(int scenario)
+const char *bc_scenario_name(int scenario)
 {
     return scenario >= 0 && scenario < 5 ? k_names[scenario] : "?";
 }
 
-int rod_scenario_find(const char *name)
+int bc_scenario_find(const char *name)
 {
     for (int k = 0; k < 5; k++)
         if (strcmp(name, k_names[k]) == 0)
@@ -45,9 +46,9 @@ int rod_scenario_find(const char *name)
 
 static const char *const k_modes[] = {"trace", "sweep", "hysteresis"};
 
-const char *rod_mode_name(int mode) { return mode >= 0 && mode < 3 ? k_modes[mode] : "?"; }
+const char *bc_rod_mode_name(int mode) { return mode >= 0 && mode < 3 ? k_modes[mode] : "?"; }
 
-int rod_mode_find(const char *name)
+int bc_rod_mode_find(const char *name)
 {
     for (int k = 0; k < 3; k++)
         if (strcmp(name, k_modes[k]) == 0)
@@ -63,7 +64,7 @@ static int compare_doubles(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-int rod_curvature_build(rod_curvature *c, const bend_input *in, unsigned model, double p_max,
+int bc_rod_curvature_build(bc_rod_curvature *c, const bc_bend_input *in, unsigned model, double p_max,
                         const double *want, int n_want)
 {
     memset(c, 0, sizeof *c);
@@ -74,46 +75,55 @@ int rod_curvature_build(rod_curvature *c, const bend_input *in, unsigned model, 
     c->h_f = in->h_f;
     c->monotone = true;
     c->limit_pressure = NAN;
-    if (model == BEND_SCALING) {
+    if (model == BC_BEND_SCALING) {
         for (int i = 0; i < n_want; i++) {
             double k;
             /* P = 0 is no use of the law outside its fit: kappa_n = 0 there by definition. */
             if (bc_scaling_curvature(&c->law, want[i], c->radius, c->shear_modulus, c->h_f, &k,
                                      want[i] > 0 ? &c->flags : NULL))
-                return cli_error(CLI_BAD_INPUT, "scaling law: %s", bc_last_error());
+                return bc_error(BC_ERR_INVALID, "scaling law: %s", bc_last_error());
         }
-        return CLI_OK;
+        return BC_OK;
     }
     /* The model on a uniform grid to p_max, which the wanted pressures join (exact there). */
-    int grid = model == BEND_FEM ? 61 : 241, n = grid + n_want;
-    static bend_input local;
-    local = *in;
-    local.pressure = malloc(sizeof(double) * (size_t)n);
-    if (!local.pressure)
-        return cli_error(CLI_FAILED, "out of memory");
+    int grid = model == BC_BEND_FEM ? 61 : 241, n = grid + n_want;
+    bc_bend_input *lp = bc_malloc(sizeof *lp);
+    bc_bend_result *res = bc_malloc(sizeof *res);
+    if (!lp || !res) {
+        bc_free(lp);
+        bc_free(res);
+        return bc_error(BC_ERR_NOMEM, "out of memory");
+    }
+    *lp = *in;
+    lp->cast = NULL; /* borrowed: not freed here */
+    lp->pressure = bc_malloc(sizeof(double) * (size_t)n);
+    if (!lp->pressure) {
+        bc_free(lp);
+        bc_free(res);
+        return bc_error(BC_ERR_NOMEM, "out of memory");
+    }
     for (int i = 0; i < grid; i++)
-        local.pressure[i] = p_max * i / (grid - 1);
-    memcpy(local.pressure + grid, want, sizeof(double) * (size_t)n_want);
-    qsort(local.pressure, (size_t)n, sizeof(double), compare_doubles);
+        lp->pressure[i] = p_max * i / (grid - 1);
+    memcpy(lp->pressure + grid, want, sizeof(double) * (size_t)n_want);
+    qsort(lp->pressure, (size_t)n, sizeof(double), compare_doubles);
     int m = 0;
     for (int i = 0; i < n; i++)
-        if (m == 0 || local.pressure[i] > local.pressure[m - 1])
-            local.pressure[m++] = local.pressure[i];
-    local.np = m;
-    local.length = NAN;
-    static bend_result res;
-    int s = bend_run(&local, model, &res);
-    int index = model == BEND_ENERGY ? 1 : 2;
-    bend_curve *curve = &res.curve[index];
-    if (s == CLI_OK && curve->points > 0) {
+        if (m == 0 || lp->pressure[i] > lp->pressure[m - 1])
+            lp->pressure[m++] = lp->pressure[i];
+    lp->np = m;
+    lp->length = NAN;
+    int s = bc_bend_run(lp, model, NULL, res);
+    int index = model == BC_BEND_ENERGY ? 1 : 2;
+    bc_bend_curve *curve = &res->curve[index];
+    if (s == BC_OK && curve->points > 0) {
         c->n = curve->points;
-        c->p = malloc(sizeof(double) * (size_t)c->n);
-        c->k = malloc(sizeof(double) * (size_t)c->n);
+        c->p = bc_malloc(sizeof(double) * (size_t)c->n);
+        c->k = bc_malloc(sizeof(double) * (size_t)c->n);
         if (c->p && c->k) {
-            memcpy(c->p, local.pressure, sizeof(double) * (size_t)c->n);
+            memcpy(c->p, lp->pressure, sizeof(double) * (size_t)c->n);
             memcpy(c->k, curve->kappa, sizeof(double) * (size_t)c->n);
         } else {
-            s = cli_error(CLI_FAILED, "out of memory");
+            s = bc_error(BC_ERR_NOMEM, "out of memory");
         }
         c->flags = curve->flags;
         c->has_limit = curve->has_limit;
@@ -121,49 +131,51 @@ int rod_curvature_build(rod_curvature *c, const bend_input *in, unsigned model, 
         for (int i = 1; i < c->n && c->k; i++)
             if (!(c->k[i] > c->k[i - 1]))
                 c->monotone = false;
-    } else if (s == CLI_OK) {
-        s = cli_error(CLI_FAILED, "%s model: no equilibrium computed (%s)", curve->name,
+    } else if (s == BC_OK) {
+        s = bc_error(BC_ERR_NO_CONVERGENCE, "%s model: no equilibrium computed (%s)", curve->name,
                       curve->message);
     }
-    bend_free(&res);
-    free(local.pressure);
+    bc_bend_free(res);
+    bc_free(lp->pressure);
+    bc_free(lp);
+    bc_free(res);
     return s;
 }
 
-void rod_curvature_free(rod_curvature *c)
+void bc_rod_curvature_free(bc_rod_curvature *c)
 {
-    free(c->p);
-    free(c->k);
+    bc_free(c->p);
+    bc_free(c->k);
     c->p = c->k = NULL;
     c->n = 0;
 }
 
-int rod_curvature_at(const rod_curvature *c, double p, double *kappa)
+int bc_rod_curvature_at(const bc_rod_curvature *c, double p, double *kappa)
 {
-    if (c->model == BEND_SCALING) {
+    if (c->model == BC_BEND_SCALING) {
         if (bc_scaling_curvature(&c->law, p, c->radius, c->shear_modulus, c->h_f, kappa, NULL))
-            return cli_error(CLI_BAD_INPUT, "scaling law: %s", bc_last_error());
-        return CLI_OK;
+            return bc_error(BC_ERR_INVALID, "scaling law: %s", bc_last_error());
+        return BC_OK;
     }
     for (int i = 0; i < c->n; i++) {
         if (p == c->p[i]) {
             *kappa = c->k[i];
-            return CLI_OK;
+            return BC_OK;
         }
         if (i > 0 && p < c->p[i]) {
             double t = (p - c->p[i - 1]) / (c->p[i] - c->p[i - 1]);
             *kappa = c->k[i - 1] + t * (c->k[i] - c->k[i - 1]);
-            return CLI_OK;
+            return BC_OK;
         }
     }
-    return CLI_FAILED;
+    return BC_ERR_NO_CONVERGENCE;
 }
 
-double rod_curvature_pressure(const rod_curvature *c, double kappa)
+double bc_rod_curvature_pressure(const bc_rod_curvature *c, double kappa)
 {
     if (!c || !isfinite(kappa))
         return NAN;
-    if (c->model == BEND_SCALING) {
+    if (c->model == BC_BEND_SCALING) {
         double p;
         if (kappa == 0)
             return 0;
@@ -191,7 +203,7 @@ static void set3(double v[3], double x, double y, double z)
     v[2] = z;
 }
 
-bc_rod_def rod_setup_def(const rod_setup *s)
+bc_rod_def bc_rod_setup_def(const bc_rod_setup *s)
 {
     bc_rod_def d = bc_rod_def_default();
     d.length = s->length;
@@ -211,7 +223,7 @@ bc_rod_def rod_setup_def(const rod_setup *s)
     double w = s->gravity_on ? s->weight_per_length : 0;
     d.weight_per_length = fabs(w);
     set3(d.gravity, 0, w < 0 ? 1 : -1, 0);
-    bool hanging = s->scenario == ROD_HANG || s->scenario == ROD_PULL || s->scenario == ROD_LIFT;
+    bool hanging = s->scenario == BC_SCENARIO_HANG || s->scenario == BC_SCENARIO_PULL || s->scenario == BC_SCENARIO_LIFT;
     if (hanging) {
         set3(d.tangent, 0, -1, 0);
         set3(d.normal, 1, 0, 0);
@@ -220,12 +232,12 @@ bc_rod_def rod_setup_def(const rod_setup *s)
         set3(d.tangent, 1, 0, 0);
         set3(d.normal, 0, 1, 0);
     }
-    if (s->scenario == ROD_BLOCK) {
+    if (s->scenario == BC_SCENARIO_BLOCK) {
         d.plane_contact = 1;
         set3(d.plane_point, 0, s->tube_radius, 0);
         set3(d.plane_normal, 0, -1, 0);
     }
-    if (s->scenario == ROD_LIFT)
+    if (s->scenario == BC_SCENARIO_LIFT)
         set3(d.end_force, 0, -s->mass * s->gravity, 0);
     d.stiffness_profile = s->stiffness_factor;
     d.weight_profile = s->weight_factor;
@@ -268,12 +280,12 @@ static bool point_finite(const bc_rod_point *p)
 
 static const char *param_unit(int scenario)
 {
-    return scenario == ROD_PULL ? "m (elongation)" : "1/m (kappa_n)";
+    return scenario == BC_SCENARIO_PULL ? "m (elongation)" : "1/m (kappa_n)";
 }
 
 /* A failed call: what it aimed at, the last converged state (last, if known) and the
  * statistics. */
-static int failure(rod_run *run, const rod_setup *s, const bc_rod_point *last, int status,
+static int failure(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_point *last, int status,
                    double target, const char *what)
 {
     char state[256] = "no converged state on the way";
@@ -287,14 +299,18 @@ static int failure(rod_run *run, const rod_setup *s, const bc_rod_point *last, i
     snprintf(run->message, sizeof run->message,
              "%s scenario: %s towards %g %s failed (%s: %s); %s; solver: %d iterations, %d "
              "steps, %d rejected, %d folds, last residual %.3g, %.3g s",
-             rod_scenario_name(s->scenario), what, target, param_unit(s->scenario),
+             bc_scenario_name(s->scenario), what, target, param_unit(s->scenario),
              bc_status_name(status), bc_last_error(), state, st->iterations, st->steps,
              st->rejected, st->folds, st->residual, st->time_s);
-    return status == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED;
+    return bc_error(status == BC_ERR_INVALID ? BC_ERR_INVALID
+                    : status == BC_CANCELLED ? BC_CANCELLED
+                    : status == BC_ERR_NOMEM ? BC_ERR_NOMEM
+                                             : BC_ERR_NO_CONVERGENCE,
+                    "%s", run->message);
 }
 
 /* Switch the loads on at kappa_n = 0; for pull, inflate and close the grip. */
-static int prepare(bc_rod *rod, const rod_setup *s, rod_run *run, bool record)
+static int prepare(bc_rod *rod, const bc_rod_setup *s, bc_scenario_run *run, bool record)
 {
     bc_rod_point pt;
     bc_rod_stats st;
@@ -306,8 +322,8 @@ static int prepare(bc_rod *rod, const rod_setup *s, rod_run *run, bool record)
         return failure(run, s, &pt, status, 0, "switching the loads on");
     if (record)
         memcpy(run->reference_tip, pt.tip, sizeof pt.tip);
-    if (s->scenario != ROD_PULL)
-        return CLI_OK;
+    if (s->scenario != BC_SCENARIO_PULL)
+        return BC_OK;
     status = bc_rod_solve(rod, run->pull_kappa, &pt, &st);
     add_stats(&run->stats, &st);
     if (status != BC_OK)
@@ -319,23 +335,23 @@ static int prepare(bc_rod *rod, const rod_setup *s, rod_run *run, bool record)
     if ((status = bc_rod_set_end_fix(rod, fix)) != BC_OK ||
         (status = bc_rod_set_param(rod, BC_ROD_PARAM_END_POSITION, down)) != BC_OK)
         return failure(run, s, &pt, status, 0, "closing the grip");
-    return CLI_OK;
+    return BC_OK;
 }
 
-static double value_pressure(const rod_setup *s, const rod_run *run, const rod_curvature *c,
+static double value_pressure(const bc_rod_setup *s, const bc_scenario_run *run, const bc_rod_curvature *c,
                              double param)
 {
-    if (s->scenario == ROD_PULL)
+    if (s->scenario == BC_SCENARIO_PULL)
         return run->pull_pressure;
     if (!run->pressure)
         return NAN;
     for (int j = 0; j < run->n; j++)
         if (fabs(param - run->value[j]) <= 1e-12 * fabs(run->value[j]) + 1e-300)
             return run->pressure[j];
-    return rod_curvature_pressure(c, param);
+    return bc_rod_curvature_pressure(c, param);
 }
 
-static int record(rod_run *run, const rod_setup *s, const rod_curvature *c)
+static int record(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_curvature *c)
 {
     for (int i = 0; i < run->count; i++) {
         const bc_rod_point *p = &run->point[i];
@@ -348,11 +364,11 @@ static int record(rod_run *run, const rod_setup *s, const rod_curvature *c)
         if (isfinite(p->moment_balance) && p->moment_balance > run->max_moment_balance)
             run->max_moment_balance = p->moment_balance;
     }
-    return CLI_OK;
+    return BC_OK;
 }
 
 /* pull without --elongation: from 0 to 90% of the slack L - l of the hanging rod. */
-static int default_elongation(const rod_setup *s, rod_run *run)
+static int default_elongation(const bc_rod_setup *s, bc_scenario_run *run)
 {
     double l = fabs(run->hang_tip[1]), slack = s->length - l;
     if (!(slack > 1e-3 * s->length)) {
@@ -360,55 +376,65 @@ static int default_elongation(const rod_setup *s, rod_run *run)
                  "pull scenario: the rod hangs nearly straight at kappa_n = %g 1/m (l/L = %.6f): "
                  "give the elongation, --elongation D0:D1:N",
                  run->pull_kappa, l / s->length);
-        return CLI_BAD_INPUT;
+        return bc_error(BC_ERR_INVALID, "%s", run->message);
     }
     run->n = 21;
-    run->value = malloc(sizeof(double) * (size_t)run->n);
+    run->value = bc_malloc(sizeof(double) * (size_t)run->n);
     if (!run->value)
-        return cli_error(CLI_FAILED, "out of memory");
+        return bc_error(BC_ERR_NOMEM, "out of memory");
     for (int i = 0; i < run->n; i++)
         run->value[i] = 0.9 * slack * i / (run->n - 1);
-    return CLI_OK;
+    return BC_OK;
 }
 
 /* The value index of shape k of m (evenly spaced over the values). */
-static int shape_index(const rod_run *run, int k, int m)
+static int shape_index(const bc_scenario_run *run, int k, int m)
 {
     return m == 1 ? run->n - 1 : (int)((long)k * (run->n - 1) / (m - 1));
 }
 
-static int shape_storage(const rod_setup *s, rod_run *run, int m)
+static int shape_storage(const bc_rod_setup *s, bc_scenario_run *run, int m)
 {
     run->shape_points = s->segments + 1;
     size_t per = (size_t)run->shape_points * 3;
-    free(run->shape_xyz);
-    free(run->shape_value);
-    free(run->shape_pressure);
-    free(run->shape_stable);
-    run->shape_xyz = malloc(sizeof(double) * per * (size_t)m);
-    run->shape_value = malloc(sizeof(double) * (size_t)m);
-    run->shape_pressure = malloc(sizeof(double) * (size_t)m);
-    run->shape_stable = calloc((size_t)m, sizeof(int));
+    bc_free(run->shape_xyz);
+    bc_free(run->shape_value);
+    bc_free(run->shape_pressure);
+    bc_free(run->shape_stable);
+    run->shape_xyz = bc_malloc(sizeof(double) * per * (size_t)m);
+    run->shape_value = bc_malloc(sizeof(double) * (size_t)m);
+    run->shape_pressure = bc_malloc(sizeof(double) * (size_t)m);
+    run->shape_stable = bc_calloc((size_t)m, sizeof(int));
     if (!run->shape_xyz || !run->shape_value || !run->shape_pressure || !run->shape_stable)
-        return cli_error(CLI_FAILED, "out of memory for %d shapes of %d points", m,
+        return bc_error(BC_ERR_NOMEM, "out of memory for %d shapes of %d points", m,
                          run->shape_points);
     for (int k = 0; k < m; k++)
         run->shape_value[k] = NAN;
-    return CLI_OK;
+    return BC_OK;
 }
 
 /* Observer: the centerline of each recorded point at a wanted shape's value (the first
  * time it is met, folds aside), so the shapes need no second pass. */
 static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
 {
-    rod_run *run = ctx;
+    bc_scenario_run *run = ctx;
     int m = run->shapes_wanted;
     if (p->fold)
         return;
     /* an equilibrium a value (up and back down: 2n - 1) */
-    int total = run->n > 1 ? (run->mode == ROD_MODE_HYSTERESIS ? 2 * run->n - 1 : run->n) : 0;
-    if (run->observed < total)
-        cli_progress("rod sweep", ++run->observed, total);
+    int total = run->n > 1 ? (run->mode == BC_ROD_MODE_HYSTERESIS ? 2 * run->n - 1 : run->n) : 0;
+    if (run->observed < total) {
+        bc_event e = bc_event_step("rod sweep", BC_EVENT_EQUILIBRIUM, ++run->observed, total);
+        e.value = p->param;
+        e.stable = p->stable;
+        if (run->observer && run->observer->fn && run->event_xyz &&
+            bc_rod_centerline(rod, run->event_xyz, run->shape_points_all) == BC_OK) {
+            e.nodes = run->shape_points_all;
+            e.xyz = run->event_xyz;
+        }
+        if (bc_observe(run->observer, &e))
+            run->stopped = 1;
+    }
     if (!run->shape_xyz)
         return;
     for (int k = 0; k < m; k++) {
@@ -424,7 +450,7 @@ static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
     }
 }
 
-static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_run *run)
+static int trace(bc_rod *rod, const bc_rod_setup *s, const bc_rod_curvature *c, bc_scenario_run *run)
 {
     int status = prepare(rod, s, run, true);
     if (status)
@@ -441,11 +467,15 @@ static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_ru
     }
     /* the shapes, and the progress */
     run->observed = 0;
+    run->shape_points_all = s->segments + 1;
+    if (run->observer && run->observer->fn && !run->event_xyz &&
+        !(run->event_xyz = bc_malloc(sizeof(double) * 3 * (size_t)run->shape_points_all)))
+        return bc_error(BC_ERR_NOMEM, "out of memory for the observer's state");
     bc_rod_set_observer(rod, capture_shape, run);
-    run->point = calloc((size_t)run->capacity, sizeof *run->point);
-    run->point_pressure = calloc((size_t)run->capacity, sizeof(double));
+    run->point = bc_calloc((size_t)run->capacity, sizeof *run->point);
+    run->point_pressure = bc_calloc((size_t)run->capacity, sizeof(double));
     if (!run->point || !run->point_pressure)
-        return cli_error(CLI_FAILED, "out of memory for %d points", run->capacity);
+        return bc_error(BC_ERR_NOMEM, "out of memory for %d points", run->capacity);
     bc_rod_point pt;
     bc_rod_stats st;
     memset(&pt, 0, sizeof pt);
@@ -461,7 +491,7 @@ static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_ru
         if ((status = bc_rod_current(rod, &run->point[0])) != BC_OK)
             return failure(run, s, NULL, status, run->value[0], "reading the state");
         run->count = 1;
-    } else if (run->mode == ROD_MODE_TRACE) {
+    } else if (run->mode == BC_ROD_MODE_TRACE) {
         memset(&st, 0, sizeof st);
         status = bc_rod_trace(rod, run->value, run->n, run->capacity, run->point, &run->count, &st);
         add_stats(&run->stats, &st);
@@ -470,10 +500,10 @@ static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_ru
                            run->value[run->n - 1], "the trace");
     } else {
         /* Quasi-static loading up the values, and for hysteresis back down them. */
-        int passes = run->mode == ROD_MODE_HYSTERESIS ? 2 : 1;
-        double *down = malloc(sizeof(double) * (size_t)run->n);
+        int passes = run->mode == BC_ROD_MODE_HYSTERESIS ? 2 : 1;
+        double *down = bc_malloc(sizeof(double) * (size_t)run->n);
         if (!down)
-            return cli_error(CLI_FAILED, "out of memory");
+            return bc_error(BC_ERR_NOMEM, "out of memory");
         for (int i = 0; i < run->n - 1; i++)
             down[i] = run->value[run->n - 2 - i];
         for (int pass = 0; pass < passes && status == BC_OK; pass++) {
@@ -488,19 +518,20 @@ static int trace(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_ru
                 status = failure(run, s, run->count > 0 ? &run->point[run->count - 1] : NULL,
                                  status, v[nv - 1], pass == 0 ? "the sweep" : "the sweep back");
         }
-        free(down);
+        bc_free(down);
         if (status)
             return status;
     }
     if (run->count >= run->capacity)
-        cli_warn("%d points recorded, the most kept: the curve may stop short of %g %s", run->count,
+        snprintf(run->warning, sizeof run->warning,
+                 "%d points recorded, the most kept: the curve may stop short of %g %s", run->count,
                  run->value[run->n - 1], param_unit(s->scenario));
     bc_rod_get_info(rod, &run->info);
     return record(run, s, c);
 }
 
 /* Shapes along the loading path: each chosen value solved in turn from the last. */
-static int shape_pass(bc_rod *rod, const rod_setup *s, const rod_curvature *c, rod_run *run,
+static int shape_pass(bc_rod *rod, const bc_rod_setup *s, const bc_rod_curvature *c, bc_scenario_run *run,
                       int wanted)
 {
     int status = prepare(rod, s, run, false);
@@ -532,46 +563,44 @@ static int shape_pass(bc_rod *rod, const rod_setup *s, const rod_curvature *c, r
         run->shape_stable[k] = pt.stable;
         run->shapes = k + 1;
     }
-    return CLI_OK;
+    return BC_OK;
 }
 
-int rod_run_trace(const rod_setup *s, const rod_curvature *c, int shapes, rod_run *run)
+int bc_scenario_trace(const bc_rod_setup *s, const bc_rod_curvature *c, int shapes, bc_scenario_run *run)
 {
     memset(&run->stats, 0, sizeof run->stats);
-    bc_rod_def def = rod_setup_def(s);
+    bc_rod_def def = bc_rod_setup_def(s);
     bc_rod *rod = NULL;
     int status = bc_rod_create(&def, &rod);
     if (status != BC_OK)
-        return cli_error(status == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "rod: %s",
+        return bc_error(status, "rod: %s",
                          bc_last_error());
     run->shapes_wanted = shapes;
     status = trace(rod, s, c, run);
     bc_rod_destroy(rod);
     rod = NULL;
-    if (status == CLI_OK && shapes > 0 && run->shapes_filled == run->shapes_wanted) {
+    if (status == BC_OK && shapes > 0 && run->shapes_filled == run->shapes_wanted) {
         /* every shape was captured on the way: their pressures */
         for (int k = 0; k < run->shapes_wanted; k++)
             run->shape_pressure[k] = value_pressure(s, run, c, run->shape_value[k]);
         run->shapes = run->shapes_wanted;
-    } else if (status == CLI_OK && shapes > 0) {
+    } else if (status == BC_OK && shapes > 0) {
         if ((status = bc_rod_create(&def, &rod)) != BC_OK)
-            return cli_error(CLI_FAILED, "rod: %s", bc_last_error());
+            return bc_error(BC_ERR_NO_CONVERGENCE, "rod: %s", bc_last_error());
         status = shape_pass(rod, s, c, run, shapes);
         bc_rod_destroy(rod);
     }
-    if (status && run->message[0])
-        cli_error(status, "%s", run->message);
     return status;
 }
 
-double rod_program_pressure(const rod_program *g, double t)
+double bc_pressure_program_at(const bc_pressure_program *g, double t)
 {
     switch (g->kind) {
-    case PROG_RAMP:
+    case BC_PRESSURE_RAMP:
         return g->p0 + (g->p1 - g->p0) * fmin(1.0, fmax(0.0, t / g->duration));
-    case PROG_STEP:
+    case BC_PRESSURE_STEP:
         return t > 0 ? g->p1 : g->p0;
-    case PROG_SINE:
+    case BC_PRESSURE_SINE:
         return g->p0 + 0.5 * (g->p1 - g->p0) * (1 - cos(2 * 3.141592653589793 * t / g->period));
     default: {
         if (t <= g->t[0])
@@ -585,7 +614,7 @@ double rod_program_pressure(const rod_program *g, double t)
     }
 }
 
-void rod_stats_add(bc_rod_stats *sum, const bc_rod_stats *s)
+void bc_rod_stats_add(bc_rod_stats *sum, const bc_rod_stats *s)
 {
     sum->steps += s->steps;
     sum->rejected += s->rejected;
@@ -593,11 +622,11 @@ void rod_stats_add(bc_rod_stats *sum, const bc_rod_stats *s)
     sum->time_s += s->time_s;
 }
 
-double rod_motion_kappa(double t, void *ctx)
+double bc_motion_kappa(double t, void *ctx)
 {
-    rod_motion_ctx *m = ctx;
-    double p = rod_program_pressure(m->g, t), k = NAN;
-    if (rod_curvature_at(m->c, p, &k) != CLI_OK) {
+    bc_motion_ctx *m = ctx;
+    double p = bc_pressure_program_at(m->g, t), k = NAN;
+    if (bc_rod_curvature_at(m->c, p, &k) != BC_OK) {
         m->failed = 1;
         m->failed_p = p;
         return NAN;
@@ -605,76 +634,75 @@ double rod_motion_kappa(double t, void *ctx)
     return k;
 }
 
-void rod_motion_free(rod_motion *mo)
+void bc_scenario_motion_free(bc_scenario_motion *mo)
 {
-    free(mo->time);
-    free(mo->pressure);
-    free(mo->kappa);
-    free(mo->tip);
-    free(mo->kinetic);
-    free(mo->potential);
+    bc_free(mo->time);
+    bc_free(mo->pressure);
+    bc_free(mo->kappa);
+    bc_free(mo->tip);
+    bc_free(mo->kinetic);
+    bc_free(mo->potential);
     memset(mo, 0, sizeof *mo);
 }
 
-int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program *g,
-                   const bc_rod_dynamics *dyn, int frames, rod_motion *mo, rod_run *run)
+int bc_scenario_motion_run(const bc_rod_setup *s, const bc_rod_curvature *c, const bc_pressure_program *g,
+                   const bc_rod_dynamics *dyn, int frames, bc_scenario_motion *mo, bc_scenario_run *run)
 {
     memset(mo, 0, sizeof *mo);
-    bc_rod_def def = rod_setup_def(s);
+    bc_rod_def def = bc_rod_setup_def(s);
     def.param = BC_ROD_PARAM_CURVATURE;
     int n1 = s->segments + 1;
     mo->frames = frames;
-    mo->time = malloc(sizeof(double) * (size_t)frames);
-    mo->pressure = malloc(sizeof(double) * (size_t)frames);
-    mo->kappa = malloc(sizeof(double) * (size_t)frames);
-    mo->tip = malloc(sizeof(double) * 3 * (size_t)frames);
-    mo->kinetic = malloc(sizeof(double) * (size_t)frames);
-    mo->potential = malloc(sizeof(double) * (size_t)frames);
+    mo->time = bc_malloc(sizeof(double) * (size_t)frames);
+    mo->pressure = bc_malloc(sizeof(double) * (size_t)frames);
+    mo->kappa = bc_malloc(sizeof(double) * (size_t)frames);
+    mo->tip = bc_malloc(sizeof(double) * 3 * (size_t)frames);
+    mo->kinetic = bc_malloc(sizeof(double) * (size_t)frames);
+    mo->potential = bc_malloc(sizeof(double) * (size_t)frames);
     run->shape_points = n1;
-    run->shape_xyz = malloc(sizeof(double) * 3 * (size_t)n1 * (size_t)frames);
-    run->shape_value = malloc(sizeof(double) * (size_t)frames);
-    run->shape_pressure = malloc(sizeof(double) * (size_t)frames);
-    run->shape_stable = malloc(sizeof(int) * (size_t)frames);
-    run->shape_time = malloc(sizeof(double) * (size_t)frames);
+    run->shape_xyz = bc_malloc(sizeof(double) * 3 * (size_t)n1 * (size_t)frames);
+    run->shape_value = bc_malloc(sizeof(double) * (size_t)frames);
+    run->shape_pressure = bc_malloc(sizeof(double) * (size_t)frames);
+    run->shape_stable = bc_malloc(sizeof(int) * (size_t)frames);
+    run->shape_time = bc_malloc(sizeof(double) * (size_t)frames);
     if (!mo->time || !mo->pressure || !mo->kappa || !mo->tip || !mo->kinetic || !mo->potential ||
         !run->shape_xyz || !run->shape_value || !run->shape_pressure || !run->shape_stable ||
         !run->shape_time)
-        return cli_error(CLI_FAILED, "out of memory for %d frames", frames);
-    rod_motion_ctx ctx = {g, c, 0, 0};
-    double k0 = rod_motion_kappa(0, &ctx);
+        return bc_error(BC_ERR_NOMEM, "out of memory for %d frames", frames);
+    bc_motion_ctx ctx = {g, c, 0, 0};
+    double k0 = bc_motion_kappa(0, &ctx);
     if (ctx.failed)
-        return cli_error(CLI_FAILED, "the curvature model has no equilibrium at P = %g kPa",
+        return bc_error(BC_ERR_NO_CONVERGENCE, "the curvature model has no equilibrium at P = %g kPa",
                          ctx.failed_p / 1e3);
     def.kappa_n = k0;
     bc_rod *rod = NULL;
     int st = bc_rod_create(&def, &rod);
     if (st != BC_OK)
-        return cli_error(st == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "rod: %s",
+        return bc_error(st, "rod: %s",
                          bc_last_error());
-    int out = CLI_OK;
+    int out = BC_OK;
     if (bc_rod_solve(rod, k0, NULL, NULL) != BC_OK || bc_rod_dynamics_start(rod, dyn) != BC_OK) {
-        out = cli_error(CLI_FAILED, "rod: the rest state: %s", bc_last_error());
+        out = bc_error(BC_ERR_NO_CONVERGENCE, "rod: the rest state: %s", bc_last_error());
         goto done;
     }
     mo->mass_per_length = dyn->mass_per_length;
     mo->drag_normal = dyn->drag_normal;
     mo->drag_tangent = dyn->drag_tangent;
     for (int f = 0; f < frames; f++) {
-        cli_progress("rod motion", f + 1, frames);
         double t = g->duration * f / (frames - 1);
         if (f > 0) {
             bc_rod_stats rs;
-            int a = bc_rod_advance(rod, t, rod_motion_kappa, &ctx, &rs);
-            rod_stats_add(&mo->stats, &rs);
+            int a = bc_rod_advance(rod, t, bc_motion_kappa, &ctx, &rs);
+            bc_rod_stats_add(&mo->stats, &rs);
             if (ctx.failed) {
-                out = cli_error(CLI_FAILED,
+                out = bc_error(BC_ERR_NO_CONVERGENCE,
                                 "the curvature model has no equilibrium at P = %g kPa (t = %g s): "
                                 "the rod cannot be inflated there",
                                 ctx.failed_p / 1e3, t);
                 goto done;
             }
             if (a != BC_OK) {
-                out = cli_error(CLI_FAILED, "the motion stopped before t = %g s: %s", t,
+                out = bc_error(BC_ERR_NO_CONVERGENCE, "the motion stopped before t = %g s: %s", t,
                                 bc_last_error());
                 goto done;
             }
@@ -684,7 +712,7 @@ int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program
         bc_rod_current(rod, &p);
         bc_rod_dynamics_state(rod, &tt, &K, &V, NULL);
         mo->time[f] = t;
-        mo->pressure[f] = rod_program_pressure(g, t);
+        mo->pressure[f] = bc_pressure_program_at(g, t);
         mo->kappa[f] = p.kappa_n;
         memcpy(mo->tip + 3 * f, p.tip, sizeof p.tip);
         mo->kinetic[f] = K;
@@ -695,24 +723,35 @@ int rod_run_motion(const rod_setup *s, const rod_curvature *c, const rod_program
         run->shape_stable[f] = 1;
         run->shape_time[f] = t;
         run->shapes = f + 1;
+        mo->done = f + 1;
+        bc_event e = bc_event_step("rod motion", BC_EVENT_FRAME, f + 1, frames);
+        e.value = t;
+        e.pressure = mo->pressure[f];
+        e.nodes = n1;
+        e.xyz = run->shape_xyz + (size_t)f * (size_t)n1 * 3;
+        e.stable = 1;
+        if (bc_observe(run->observer, &e) && f + 1 < frames) {
+            out = bc_error(BC_CANCELLED, "the motion was stopped by the observer at t = %g s", t);
+            goto done;
+        }
     }
 done:
     bc_rod_destroy(rod);
     return out;
 }
 
-void rod_run_free(rod_run *run)
+void bc_scenario_run_free(bc_scenario_run *run)
 {
-    free(run->shape_time);
+    bc_free(run->shape_time);
     run->shape_time = NULL;
-    free(run->value);
-    free(run->pressure);
-    free(run->point);
-    free(run->point_pressure);
-    free(run->shape_xyz);
-    free(run->shape_value);
-    free(run->shape_pressure);
-    free(run->shape_stable);
+    bc_free(run->value);
+    bc_free(run->pressure);
+    bc_free(run->point);
+    bc_free(run->point_pressure);
+    bc_free(run->shape_xyz);
+    bc_free(run->shape_value);
+    bc_free(run->shape_pressure);
+    bc_free(run->shape_stable);
     run->point = NULL;
     run->value = run->pressure = NULL;
     run->point_pressure = run->shape_xyz = run->shape_value = run->shape_pressure = NULL;

@@ -1,0 +1,487 @@
+/* The cross-section an actuator inflates, and its bend by each inflation model
+ * (exp_bend.h). */
+#include "bubblecast/exp_bend.h"
+
+#include "bubblecast/energy.h"
+#include "bubblecast/fem.h"
+#include "core/core.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static double *array(int n)
+{
+    double *a = bc_malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+    for (int i = 0; a && i < n; i++)
+        a[i] = NAN;
+    return a;
+}
+
+static void run_scaling(const bc_bend_input *in, bc_bend_curve *c)
+{
+    c->kappa = array(in->np);
+    if (!c->kappa) {
+        c->status = bc_error(BC_ERR_NOMEM, "%s: out of memory for %d pressures", c->name, in->np);
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        return;
+    }
+    for (int i = 0; i < in->np; i++) {
+        if (bc_scaling_curvature(&in->law, in->pressure[i], in->radius, in->shear_modulus, in->h_f,
+                                 &c->kappa[i], &c->flags)) {
+            c->status = BC_ERR_INVALID;
+            snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+            return;
+        }
+        c->points = i + 1;
+    }
+    c->coefficient = c->pressure_90 = NAN;
+    if (!isnan(in->length) &&
+        bc_scaling_bending_coefficient(&in->law, in->length, in->radius, in->shear_modulus, in->h_f,
+                                       &c->coefficient, &c->pressure_90))
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+}
+
+/* The FEM follows the branch from the reference state through the pressures in order, by
+ * continuation; a pressure limit point ends the curve and is reported. The deformed
+ * outlines at up to BC_BEND_SHAPES pressures are kept for the pictures. */
+static void run_fem(const bc_bend_input *in, bc_bend_curve *c)
+{
+    bc_fem_def def = bc_fem_def_default();
+    def.shear_modulus = in->shear_modulus;
+    def.c10 = 0.4 * in->shear_modulus;
+    def.c01 = 0.1 * in->shear_modulus;
+    bc_fem *fem = NULL;
+    if ((c->status = bc_fem_create(&def, &in->profile, &fem)) != BC_OK) {
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        return;
+    }
+    c->kappa = array(in->np);
+    c->stretch_axial = array(in->np);
+    c->stretch_max = array(in->np);
+    c->volume = array(in->np);
+    c->shape = bc_calloc(BC_BEND_SHAPES, sizeof *c->shape);
+    if (!c->kappa || !c->stretch_axial || !c->stretch_max || !c->volume || !c->shape) {
+        c->status = bc_error(BC_ERR_NOMEM, "fem: out of memory for %d pressures", in->np);
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        bc_fem_destroy(fem);
+        return;
+    }
+    int want[BC_BEND_SHAPES] = {in->np / 3, (2 * in->np) / 3, in->np - 1};
+    for (int i = 0; i < in->np; i++) {
+        bc_fem_point pt;
+        bc_fem_stats st;
+        int s = bc_fem_solve(fem, in->pressure[i], &pt, &st);
+        c->iterations += st.iterations;
+        if (s != BC_OK && s != BC_LIMIT_POINT) {
+            c->status = s;
+            snprintf(c->message, sizeof c->message, "at P = %g Pa: %s", in->pressure[i],
+                     bc_last_error());
+            break;
+        }
+        if (s == BC_LIMIT_POINT) {
+            c->status = BC_LIMIT_POINT;
+            c->has_limit = true;
+            c->limit_pressure = pt.pressure;
+            c->limit_kappa = pt.kappa;
+            snprintf(c->message, sizeof c->message,
+                     "the branch turns back at a pressure limit point, P = %.6g Pa: no "
+                     "equilibrium on it beyond",
+                     pt.pressure);
+            want[BC_BEND_SHAPES - 1] = -2;
+        }
+        if (s == BC_OK) {
+            c->kappa[i] = pt.kappa;
+            c->stretch_axial[i] = pt.stretch_axial;
+            c->stretch_max[i] = pt.stretch_max;
+            c->volume[i] = pt.volume_per_length;
+            c->points = i + 1;
+        }
+        for (int k = 0; k < BC_BEND_SHAPES; k++) {
+            bool take = (want[k] == i && s == BC_OK) || (want[k] == -2 && k == BC_BEND_SHAPES - 1);
+            if (!take || c->shapes >= BC_BEND_SHAPES)
+                continue;
+            bc_bend_shape *sh = &c->shape[c->shapes];
+            int n = 0;
+            if (bc_fem_deformed_outline(fem, sh->x, sh->y, BC_BEND_SHAPE_POINTS, &n) == BC_OK) {
+                sh->n = n;
+                sh->pressure = pt.pressure;
+                c->shapes++;
+            }
+            want[k] = -1;
+        }
+        if (s == BC_LIMIT_POINT)
+            break;
+    }
+    bc_fem_destroy(fem);
+}
+
+/* The energy model: the section's properties once, then a few-unknown Newton solve per
+ * pressure; a pressure limit point ends the curve and is reported. */
+static void run_energy(const bc_bend_input *in, bc_bend_curve *c)
+{
+    bc_energy_def def = bc_energy_def_default();
+    bc_energy_model *model = bc_malloc(sizeof *model);
+    if (!model) {
+        c->status = bc_error(BC_ERR_NOMEM, "energy model: out of memory");
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        return;
+    }
+    if ((c->status = bc_energy_prepare(&def, &in->profile, model)) != BC_OK) {
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        bc_free(model);
+        return;
+    }
+    c->kappa = array(in->np);
+    c->stretch_max = array(in->np);
+    if (!c->kappa || !c->stretch_max) {
+        c->status = bc_error(BC_ERR_NOMEM, "%s: out of memory for %d pressures", c->name, in->np);
+        snprintf(c->message, sizeof c->message, "%s", bc_last_error());
+        bc_free(model);
+        return;
+    }
+    for (int i = 0; i < in->np; i++) {
+        bc_energy_point pt;
+        int s = bc_energy_model_curvature(model, in->shear_modulus, in->pressure[i], &pt);
+        c->iterations += pt.iterations;
+        if (s == BC_LIMIT_POINT) {
+            c->status = BC_LIMIT_POINT;
+            c->has_limit = true;
+            c->limit_pressure = pt.pressure;
+            c->limit_kappa = pt.kappa;
+            snprintf(c->message, sizeof c->message,
+                     "the branch turns back at a pressure limit point, P = %.6g Pa", pt.pressure);
+            break;
+        }
+        if (s != BC_OK) {
+            c->status = s;
+            snprintf(c->message, sizeof c->message, "at P = %g Pa: %s", in->pressure[i],
+                     bc_last_error());
+            break;
+        }
+        c->kappa[i] = pt.kappa;
+        c->stretch_max[i] = pt.membrane_stretch_max;
+        c->points = i + 1;
+    }
+    bc_free(model);
+}
+
+static void not_available(bc_bend_curve *c)
+{
+    c->status = BC_ERR_INVALID;
+    snprintf(c->message, sizeof c->message, "the %s model is not available in this build", c->name);
+}
+
+/* The bending coefficient of a computed curve: the pressure at which kappa reaches
+ * kappa_90 = pi / (2 L), by linear interpolation between the bracketing points (the
+ * curve rises there), if the curve reaches it. */
+static void bending_coefficient(const bc_bend_input *in, bc_bend_curve *c)
+{
+    if (isnan(in->length) || !c->kappa)
+        return;
+    double k90 = 3.141592653589793 / (2.0 * in->length);
+    for (int i = 1; i < c->points; i++) {
+        double k0 = c->kappa[i - 1], k1 = c->kappa[i];
+        if (k0 <= k90 && k90 <= k1 && k1 > k0) {
+            double t = (k90 - k0) / (k1 - k0);
+            c->pressure_90 = in->pressure[i - 1] + t * (in->pressure[i] - in->pressure[i - 1]);
+            c->coefficient = k90 / c->pressure_90;
+            return;
+        }
+    }
+}
+
+const char *bc_bend_model_name(unsigned model_bit)
+{
+    return model_bit == BC_BEND_ENERGY ? "energy" : model_bit == BC_BEND_FEM ? "fem" : "scaling";
+}
+
+int bc_bend_run(const bc_bend_input *in, unsigned models, const bc_observer *obs,
+                bc_bend_result *out)
+{
+    static const char *const names[BC_BEND_MODELS] = {"scaling", "energy", "fem"};
+    memset(out, 0, sizeof *out);
+    int ok = 0, asked = 0, done = 0, total = 0;
+    for (int m = 0; m < BC_BEND_MODELS; m++)
+        total += (models >> m) & 1u;
+    for (int m = 0; m < BC_BEND_MODELS; m++) {
+        bc_bend_curve *c = &out->curve[m];
+        c->name = names[m];
+        c->coefficient = c->pressure_90 = NAN;
+        if (!(models & (1u << m)))
+            continue;
+        c->ran = true;
+        asked++;
+        double t0 = bc_wall_time();
+        if (m == 0)
+            run_scaling(in, c);
+        else if (m == 1)
+            run_energy(in, c);
+        else if (m == 2)
+            run_fem(in, c);
+        else
+            not_available(c);
+        if (m != 0)
+            bending_coefficient(in, c);
+        c->seconds = bc_wall_time() - t0;
+        if (c->status == BC_OK || c->status == BC_LIMIT_POINT)
+            ok++;
+        bc_event e = bc_event_step("bend", BC_EVENT_STEP, ++done, total);
+        if (done < total && bc_observe(obs, &e))
+            return bc_error(BC_CANCELLED, "bend: stopped by the observer after the %s model",
+                            c->name);
+    }
+    if (!ok && asked) {
+        for (int m = 0; m < BC_BEND_MODELS; m++)
+            if (out->curve[m].ran)
+                return bc_error(BC_ERR_NO_CONVERGENCE, "%s model: %s", out->curve[m].name,
+                                out->curve[m].message);
+    }
+    return BC_OK;
+}
+
+void bc_bend_free(bc_bend_result *r)
+{
+    for (int m = 0; m < BC_BEND_MODELS; m++) {
+        bc_bend_curve *c = &r->curve[m];
+        bc_free(c->kappa);
+        bc_free(c->stretch_axial);
+        bc_free(c->stretch_max);
+        bc_free(c->volume);
+        bc_free(c->shape);
+    }
+    memset(r, 0, sizeof *r);
+}
+
+/* ---- The cross-section ----------------------------------------------------------------- */
+
+void bc_section_setup_init(bc_section_setup *s)
+{
+    memset(s, 0, sizeof *s);
+    s->kind = BC_SECTION_CAST;
+    s->thickness = NAN;
+    s->h_f_target = NAN;
+    s->law = bc_scaling_law_default();
+}
+
+int bc_section_setup_check(const bc_section_setup *s)
+{
+    if (s->kind < BC_SECTION_CAST || s->kind > BC_SECTION_PROFILE)
+        return bc_error(BC_ERR_INVALID, "section.kind = %d: must be cast (0), uniform (1) or "
+                                        "profile (2)", s->kind);
+    if (s->kind == BC_SECTION_UNIFORM && !(s->thickness > 0 && s->thickness < 1))
+        return bc_error(BC_ERR_INVALID, "thickness = %g m: the uniform section needs a wall "
+                                        "thickness in (0, 1) m", s->thickness);
+    if (s->kind != BC_SECTION_UNIFORM && !isnan(s->thickness))
+        return bc_error(BC_ERR_INVALID, "thickness = %g m: goes with the uniform section only",
+                        s->thickness);
+    if (s->kind != BC_SECTION_CAST && !isnan(s->h_f_target))
+        return bc_error(BC_ERR_INVALID, "hf = %g m: the target membrane casts a section: it does "
+                                        "not go with a uniform or measured section", s->h_f_target);
+    if (!isnan(s->h_f_target) && !(s->h_f_target > 0 && s->h_f_target < 1))
+        return bc_error(BC_ERR_INVALID, "hf = %g m: the target membrane must be in (0, 1) m",
+                        s->h_f_target);
+    if (s->kind == BC_SECTION_PROFILE &&
+        (s->profile_points < 2 || s->profile_points > BC_SECTION_PROFILE_MAX || !s->profile_psi ||
+         !s->profile_h))
+        return bc_error(BC_ERR_INVALID, "profile: %d samples: a measured profile needs 2 to %d "
+                                        "(psi, h) samples", s->profile_points,
+                        BC_SECTION_PROFILE_MAX);
+    return BC_OK;
+}
+
+/* The cast whose apex is h_f: the waiting time inverts Eq. 2 with the memory of h_i. When
+ * the bubble is blown at tau_w its viscosity, hence h_i, depends on tau_w: a fixed point,
+ * which converges in a few steps because h_f depends on h_i only through a small term. */
+static int cast_for_membrane(bc_cast_def *d, double h_f, bc_cast_result *r)
+{
+    int s;
+    for (int it = 0; it < 50; it++) {
+        if ((s = bc_cast_run(d, r)))
+            return s;
+        double wait = 0;
+        if ((s = bc_cast_wait_for_thickness(&d->material, d->radius, d->gravity, h_f, r->h_i,
+                                            &wait)))
+            return bc_error_context(s, "hf");
+        if (fabs(wait - d->wait_time) <= 1e-9 * d->material.cure_time) {
+            d->wait_time = wait;
+            return bc_cast_run(d, r);
+        }
+        d->wait_time = wait;
+    }
+    return bc_error(BC_ERR_NO_CONVERGENCE, "hf = %g um: the waiting time did not settle in 50 "
+                                           "steps", h_f * 1e6);
+}
+
+void bc_bend_input_free(bc_bend_input *in)
+{
+    bc_free(in->cast);
+    bc_free(in->pressure);
+    in->cast = NULL;
+    in->pressure = NULL;
+}
+
+int bc_bend_input_build(const bc_section_setup *o, const bc_cast_def *recipe, bc_bend_input *in)
+{
+    memset(in, 0, sizeof *in);
+    in->length = NAN;
+    int s = bc_section_setup_check(o);
+    if (s)
+        return s;
+    in->recipe = *recipe;
+    bc_cast_def *d = &in->recipe;
+    in->shear_modulus = d->material.shear_modulus;
+    in->radius = d->radius;
+    in->law = o->law;
+    in->has_cast = false;
+    if (o->kind == BC_SECTION_CAST) {
+        in->cast = bc_malloc(sizeof *in->cast);
+        if (!in->cast)
+            return bc_error(BC_ERR_NOMEM, "cast: out of memory");
+        s = !isnan(o->h_f_target) ? cast_for_membrane(d, o->h_f_target, in->cast)
+                                  : bc_cast_run(d, in->cast);
+        if (!s)
+            s = bc_cast_profile(in->cast, 1025, &in->profile);
+        if (s) {
+            bc_bend_input_free(in);
+            return s;
+        }
+        in->has_cast = true;
+        in->flags |= in->cast->flags;
+    } else if (o->kind == BC_SECTION_UNIFORM) {
+        if ((s = bc_profile_uniform(d->radius, o->thickness, 2, &in->profile)))
+            return bc_error_context(s, "thickness");
+    } else {
+        if ((s = bc_profile_from_samples(d->radius, o->profile_psi, o->profile_h,
+                                         o->profile_points, &in->profile)))
+            return bc_error_context(s, o->profile_name ? o->profile_name : "profile");
+    }
+    in->h_f = in->profile.h[0];
+    return BC_OK;
+}
+
+#define OUTLINE_FILM_POINTS 400
+#define OUTLINE_CAPACITY                                                                           \
+    (2 * OUTLINE_FILM_POINTS + 2 * BC_BATH_MAX_POINTS + 2 * BC_SECTION_PROFILE_MAX)
+
+int bc_cast_section_of(const bc_cast_def *d, double *h_f, bc_section *out)
+{
+    bc_cast_result *cast = bc_malloc(sizeof *cast);
+    bc_profile *prof = bc_malloc(sizeof *prof);
+    int s = cast && prof ? BC_OK : bc_error(BC_ERR_NOMEM, "cast: out of memory");
+    if (!s && !(s = bc_cast_run(d, cast)) && !(s = bc_cast_profile(cast, 1025, prof)) &&
+        !(s = bc_section_from_cast(cast, OUTLINE_FILM_POINTS, out)))
+        *h_f = prof->h[0];
+    bc_free(cast);
+    bc_free(prof);
+    return s;
+}
+
+int bc_bend_input_section(const bc_section_setup *o, const bc_bend_input *in, bc_section *out)
+{
+    int s;
+    if (o->kind == BC_SECTION_UNIFORM) {
+        if ((s = bc_section_annulus(in->radius, o->thickness, out)))
+            return bc_error_context(s, "thickness");
+        return BC_OK;
+    }
+    if (o->kind == BC_SECTION_CAST) {
+        if ((s = bc_section_from_cast(in->cast, OUTLINE_FILM_POINTS, out)))
+            return bc_error_context(BC_ERR_NO_CONVERGENCE, "section");
+        return BC_OK;
+    }
+    double *x = bc_malloc(sizeof(double) * 2 * OUTLINE_CAPACITY);
+    if (!x)
+        return bc_error(BC_ERR_NOMEM, "section: out of memory");
+    double *y = x + OUTLINE_CAPACITY;
+    int n = 0;
+    if (!(s = bc_section_outline_from_profile(in->radius, in->profile.psi, in->profile.h,
+                                              in->profile.n, x, y, OUTLINE_CAPACITY, &n)))
+        s = bc_section_from_outline(in->radius, x, y, n, out);
+    bc_free(x);
+    return s ? bc_error_context(s, "section") : BC_OK;
+}
+
+/* ---- The experiment ---------------------------------------------------------------------- */
+
+void bc_exp_bend_def_init(bc_exp_bend_def *def)
+{
+    memset(def, 0, sizeof *def);
+    bc_section_setup_init(&def->section);
+    def->models = BC_BEND_SCALING | BC_BEND_ENERGY;
+    def->length = NAN;
+}
+
+void bc_exp_bend_destroy(bc_exp_bend_result *r)
+{
+    if (!r)
+        return;
+    bc_bend_free(&r->bend);
+    bc_bend_input_free(&r->input);
+    bc_free(r);
+}
+
+int bc_exp_bend_run(const bc_exp_bend_def *def, const bc_observer *obs, bc_exp_bend_result **out)
+{
+    if (!out)
+        return bc_error(BC_ERR_INVALID, "bend: the result's address is NULL");
+    *out = NULL;
+    if (!def)
+        return bc_error(BC_ERR_INVALID, "bend: the definition is NULL");
+    if (!def->models || (def->models & ~7u))
+        return bc_error(BC_ERR_INVALID, "models = %u: must be a set of scaling (1), energy (2) "
+                                        "and fem (4)", def->models);
+    if (def->pressure_points < 0 || def->pressure_points > 10000)
+        return bc_error(BC_ERR_INVALID, "pressure_points = %d: must be in [0, 10000] (0: the "
+                                        "default)", def->pressure_points);
+    if (def->pressure_points > 0 &&
+        !(def->pressure_from >= 0 && def->pressure_from <= def->pressure_to &&
+          def->pressure_to <= 1e8))
+        return bc_error(BC_ERR_INVALID, "pressure = %g to %g Pa: need 0 <= P0 <= P1 <= 1e+08 Pa",
+                        def->pressure_from, def->pressure_to);
+    if (!isnan(def->length) && !(def->length > 0 && def->length <= 100))
+        return bc_error(BC_ERR_INVALID, "length = %g m: must be in (0, 100] m", def->length);
+    bc_design *dflt = NULL;
+    const bc_design *d = def->design;
+    if (!d) {
+        if (!(dflt = bc_malloc(sizeof *dflt)))
+            return bc_error(BC_ERR_NOMEM, "design: out of memory");
+        bc_design_init(dflt);
+        d = dflt;
+    }
+    bc_exp_bend_result *r = bc_calloc(1, sizeof *r);
+    int s = r ? BC_OK : bc_error(BC_ERR_NOMEM, "bend: out of memory");
+    if (!s)
+        s = bc_bend_input_build(&def->section, &d->cast, &r->input);
+    bc_free(dflt);
+    if (s) {
+        bc_exp_bend_destroy(r);
+        return s;
+    }
+    bc_bend_input *in = &r->input;
+    double p0 = def->pressure_from, p1 = def->pressure_to;
+    int np = def->pressure_points;
+    if (np == 0) {
+        if ((s = bc_scaling_pressure(&def->section.law, 1.0 / in->radius, in->radius,
+                                     in->shear_modulus, in->h_f, &p1, NULL))) {
+            bc_exp_bend_destroy(r);
+            return s;
+        }
+        p0 = 0;
+        np = 40;
+    }
+    in->np = np;
+    in->pressure = bc_calloc((size_t)np, sizeof(double));
+    if (!in->pressure) {
+        bc_exp_bend_destroy(r);
+        return bc_error(BC_ERR_NOMEM, "bend: out of memory for %d pressures", np);
+    }
+    bc_linspace(p0, p1, np, in->pressure);
+    in->length = def->length;
+    r->status = bc_bend_run(in, def->models, obs, &r->bend);
+    r->flags = in->flags;
+    for (int m = 0; m < BC_BEND_MODELS; m++)
+        r->flags |= r->bend.curve[m].flags;
+    *out = r;
+    return r->status;
+}

@@ -1,0 +1,114 @@
+/* The bend experiment's serialisation: bend.json (and --format json) and bend.csv. */
+#include "bubblecast/exp_bend.h"
+#include "core/core.h"
+#include "io/result_json.h"
+
+#include <math.h>
+#include <stdio.h>
+
+static cJSON *bend_tree(const bc_bend_input *in, const bc_bend_result *r)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON *sec = cJSON_AddObjectToObject(j, "section");
+    cJSON_AddStringToObject(sec, "kind", in->has_cast ? "cast" : "profile");
+    cJSON_AddNumberToObject(sec, "radius", in->radius);
+    cJSON_AddNumberToObject(sec, "h_f", in->h_f);
+    cJSON_AddNumberToObject(sec, "shear_modulus", in->shear_modulus);
+    if (in->has_cast) {
+        cJSON_AddNumberToObject(sec, "h_i", in->cast->h_i);
+        cJSON_AddNumberToObject(sec, "contact_psi", in->cast->bath.contact_psi);
+    }
+    bc_json_add(j, "pressure", bc_json_values(in->pressure, in->np));
+    unsigned all = in->flags;
+    for (int m = 0; m < BC_BEND_MODELS; m++) {
+        const bc_bend_curve *c = &r->curve[m];
+        if (!c->ran)
+            continue;
+        cJSON *o = cJSON_AddObjectToObject(j, c->name);
+        cJSON_AddStringToObject(o, "status", bc_status_name(c->status));
+        if (c->message[0])
+            cJSON_AddStringToObject(o, "message", c->message);
+        if (c->kappa)
+            bc_json_add(o, "kappa", bc_json_values(c->kappa, c->points));
+        if (c->stretch_axial)
+            bc_json_add(o, "stretch_axial", bc_json_values(c->stretch_axial, c->points));
+        if (c->stretch_max)
+            bc_json_add(o, "stretch_max", bc_json_values(c->stretch_max, c->points));
+        if (c->volume)
+            bc_json_add(o, "volume_per_length", bc_json_values(c->volume, c->points));
+        if (c->has_limit) {
+            cJSON *lp = cJSON_AddObjectToObject(o, "limit_point");
+            cJSON_AddNumberToObject(lp, "pressure", c->limit_pressure);
+            cJSON_AddNumberToObject(lp, "kappa", c->limit_kappa);
+        }
+        if (isfinite(c->coefficient)) {
+            cJSON_AddNumberToObject(o, "bending_coefficient", c->coefficient);
+            cJSON_AddNumberToObject(o, "pressure_90", c->pressure_90);
+            cJSON_AddNumberToObject(o, "length", in->length);
+        }
+        cJSON *st = cJSON_AddObjectToObject(o, "stats");
+        cJSON_AddNumberToObject(st, "points", c->points);
+        cJSON_AddNumberToObject(st, "iterations", c->iterations);
+        cJSON_AddNumberToObject(st, "seconds", c->seconds);
+        bc_json_add(o, "flags", bc_json_flags(c->flags));
+        all |= c->flags;
+    }
+    bc_json_add(j, "flags", bc_json_flags(all));
+    return j;
+}
+
+static int bend_csv(FILE *f, const bc_bend_input *in, const bc_bend_result *r)
+{
+    fprintf(f, "pressure_Pa");
+    for (int m = 0; m < BC_BEND_MODELS; m++) {
+        const bc_bend_curve *c = &r->curve[m];
+        if (!c->kappa)
+            continue;
+        fprintf(f, ",kappa_%s_1_per_m", c->name);
+        if (c->stretch_axial)
+            fprintf(f, ",stretch_axial_%s", c->name);
+        if (c->stretch_max)
+            fprintf(f, ",stretch_max_%s", c->name);
+        if (c->volume)
+            fprintf(f, ",volume_per_length_%s_m2", c->name);
+    }
+    fprintf(f, "\n");
+    for (int i = 0; i < in->np; i++) {
+        fprintf(f, "%.10g", in->pressure[i]);
+        for (int m = 0; m < BC_BEND_MODELS; m++) {
+            const bc_bend_curve *c = &r->curve[m];
+            if (!c->kappa)
+                continue;
+            const double *cols[4] = {c->kappa, c->stretch_axial, c->stretch_max, c->volume};
+            for (int k = 0; k < 4; k++) {
+                if (!cols[k])
+                    continue;
+                if (i < c->points && isfinite(cols[k][i]))
+                    fprintf(f, ",%.10g", cols[k][i]);
+                else
+                    fprintf(f, ",");
+            }
+        }
+        fprintf(f, "\n");
+    }
+    return ferror(f) ? bc_error(BC_ERR_IO, "bend.csv: write error") : BC_OK;
+}
+
+cJSON *bc_exp_bend_tree(const bc_exp_bend_result *r) { return bend_tree(&r->input, &r->bend); }
+
+char *bc_exp_bend_json(const bc_exp_bend_result *r)
+{
+    if (!r) {
+        bc_error(BC_ERR_INVALID, "bend: the result is NULL");
+        return NULL;
+    }
+    unsigned long mark = bc_alloc_refused();
+    return bc_json_finish(bc_exp_bend_tree(r), mark);
+}
+
+int bc_exp_bend_csv(const bc_exp_bend_result *r, FILE *f)
+{
+    if (!r || !f)
+        return bc_error(BC_ERR_INVALID, "bend: the result or the file is NULL");
+    return bend_csv(f, &r->input, &r->bend);
+}

@@ -49,6 +49,44 @@ const char *bc_api_cast_value_name(int k);
 int bc_api_cast(const char *design_json, double *values, int capacity, double *psi, double *h,
                 int *count, unsigned *flags);
 
+/* ---- The experiments (exp_rod.h, exp_bend.h) behind a handle ----------------------------
+ * A run returns its status; *result is set (free with bc_api_result_destroy) whenever the
+ * run computed something: on success, and on a solver's failure or an observer's stop
+ * (BC_CANCELLED), with what was done. */
+typedef struct bc_api_result bc_api_result;
+
+/* Told of each equilibrium of a sweep, each frame of a motion: kind (bc_event_kind), the
+ * steps done and expected, the parameter (kappa_n [1/m] or t [s]), the pressure [Pa] (NaN
+ * if none), the centerline (nodes points, 3 nodes doubles [m], valid during the call) and
+ * the stability (1, 0, -1 unknown). Return nonzero to stop the run there. */
+typedef int (*bc_api_observer)(int kind, int done, int total, double value, double pressure,
+                               int nodes, const double *xyz, int stable, void *user);
+
+/* The rod experiment: options as bc_exp_rod_def_from_json takes them ({"scenario": "hang",
+ * "pressure": "0:30kPa:31", "length": "320mm", "hf": "170um"}). node_force: dead loads at
+ * the nodes (3 (N + 1) values [N]; count 0 for none). observer may be NULL. */
+int bc_api_rod_run(const char *design_json, const char *options_json, const double *node_force,
+                   int node_force_count, bc_api_observer observer, void *user,
+                   bc_api_result **result);
+/* The bend experiment: models "scaling,energy,fem" or "all" (NULL: scaling and energy),
+ * n pressures from p0 to p1 [Pa] (n 0: the default range), h_f [m] the membrane to cast
+ * (NaN: the recipe's). */
+int bc_api_bend_run(const char *design_json, const char *models, double p0, double p1, int n,
+                    double h_f, bc_api_result **result);
+void bc_api_result_destroy(bc_api_result *result);
+/* The library's serialisation (what the command line prints with --format json); free
+ * with bc_api_free. */
+int bc_api_result_json(const bc_api_result *result, char **json);
+/* Why a run stopped ("" if it did not). */
+const char *bc_api_result_message(const bc_api_result *result);
+/* The points of a rod result (equilibria recorded, or frames). */
+int bc_api_result_points(const bc_api_result *result);
+/* An observable of a rod result at each point into out (capacity values): the keys of its
+ * JSON (pressure, kappa_n, tip_angle, force, contraction, lift, ...), tip_x/y/z, stable,
+ * fold; for a motion time, pressure, kappa_n, tip_x/y/z, kinetic_energy, potential_energy.
+ * Returns the count (>= 0) or a negative status. */
+int bc_api_rod_column(const bc_api_result *result, const char *key, double *out, int capacity);
+
 #ifdef __cplusplus
 }
 #endif

@@ -300,6 +300,11 @@ void bc_exp_rod_destroy(bc_exp_rod_result *r);
  * network.json): free with bc_io_free; NULL when out of memory. The CSV table into f. */
 char *bc_exp_rod_json(const bc_exp_rod_result *r);
 int bc_exp_rod_csv(const bc_exp_rod_result *r, FILE *f);
+/* Options as a JSON object into def (on top of its values): the command line's option
+ * names with underscores ("scenario", "pressure", "length", "hf", "nodes", "motion", ...),
+ * numbers in SI or strings with units ("320mm"; a range "0:30kPa:31" or [0, 30000, 31]).
+ * An unknown key or a bad value is BC_ERR_INVALID naming options.KEY. */
+int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def);
 /* The resolved options, as run.json records them. */
 char *bc_exp_rod_options_json(const bc_exp_rod_result *r);
 

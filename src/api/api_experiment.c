@@ -1,0 +1,218 @@
+/* The experiments through the flat interface (api.h): a rod or bend experiment from a
+ * design's JSON and its options' JSON, run with an observer callback, its result kept
+ * behind a handle that gives the library's JSON and the observables as arrays. Nothing is
+ * printed, no lock is taken: calls on different threads run at once (a binding that
+ * releases its interpreter's lock around them gets the cores). */
+#include "bubblecast/api.h"
+
+#include "bubblecast/exp_rod.h"
+#include "core/core.h"
+#include "io/result_rod.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct bc_api_result {
+    int kind; /* 0 rod, 1 bend */
+    bc_exp_rod_result *rod;
+    bc_exp_bend_result *bend;
+};
+
+static bc_design *design_of(const char *json, int *status)
+{
+    bc_design *d = bc_malloc(sizeof *d);
+    if (!d) {
+        *status = bc_error(BC_ERR_NOMEM, "design: out of memory");
+        return NULL;
+    }
+    bc_design_init(d);
+    if (json && json[0] == '@')
+        *status = bc_design_load(json + 1, d);
+    else
+        *status = json && json[0] ? bc_design_parse(json, "design", d) : BC_OK;
+    if (*status != BC_OK) {
+        bc_free(d);
+        return NULL;
+    }
+    return d;
+}
+
+typedef struct relay {
+    bc_api_observer fn;
+    void *user;
+} relay;
+
+static int relay_event(const bc_event *e, void *user)
+{
+    const relay *r = user;
+    return r->fn(e->kind, e->done, e->total, e->value, e->pressure, e->nodes, e->xyz, e->stable,
+                 r->user);
+}
+
+int bc_api_rod_run(const char *design_json, const char *options_json,
+                   const double *node_force, int node_force_count, bc_api_observer observer,
+                   void *user, bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.design = d;
+    if ((s = bc_exp_rod_def_from_json(options_json, &def))) {
+        bc_free(d);
+        return s;
+    }
+    (void)node_force;
+    if (node_force_count != 0) {
+        bc_free(d);
+        return bc_error(BC_ERR_INVALID, "node_force: %d values: loads per node are not available "
+                                        "in this build", node_force_count);
+    }
+    relay rl = {observer, user};
+    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_exp_rod_result *r = NULL;
+    s = bc_exp_rod_run(&def, &obs, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    bc_api_result *h = bc_calloc(1, sizeof *h);
+    if (!h) {
+        bc_exp_rod_destroy(r);
+        return bc_error(BC_ERR_NOMEM, "result: out of memory");
+    }
+    h->kind = 0;
+    h->rod = r;
+    *result = h;
+    return s;
+}
+
+int bc_api_bend_run(const char *design_json, const char *models, double p0, double p1, int n,
+                    double h_f, bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_exp_bend_def def;
+    bc_exp_bend_def_init(&def);
+    def.design = d;
+    def.section.h_f_target = h_f;
+    if (models && models[0]) {
+        def.models = 0;
+        def.models |= strstr(models, "scaling") ? BC_BEND_SCALING : 0;
+        def.models |= strstr(models, "energy") ? BC_BEND_ENERGY : 0;
+        def.models |= strstr(models, "fem") ? BC_BEND_FEM : 0;
+        if (strcmp(models, "all") == 0)
+            def.models = BC_BEND_SCALING | BC_BEND_ENERGY | BC_BEND_FEM;
+    }
+    def.pressure_points = n;
+    def.pressure_from = p0;
+    def.pressure_to = p1;
+    bc_exp_bend_result *r = NULL;
+    s = bc_exp_bend_run(&def, NULL, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    bc_api_result *h = bc_calloc(1, sizeof *h);
+    if (!h) {
+        bc_exp_bend_destroy(r);
+        return bc_error(BC_ERR_NOMEM, "result: out of memory");
+    }
+    h->kind = 1;
+    h->bend = r;
+    *result = h;
+    return s;
+}
+
+void bc_api_result_destroy(bc_api_result *r)
+{
+    if (!r)
+        return;
+    bc_exp_rod_destroy(r->rod);
+    bc_exp_bend_destroy(r->bend);
+    bc_free(r);
+}
+
+int bc_api_result_json(const bc_api_result *r, char **json)
+{
+    if (!r || !json)
+        return bc_error(BC_ERR_INVALID, "result, json: NULL");
+    *json = r->kind == 0 ? bc_exp_rod_json(r->rod) : bc_exp_bend_json(r->bend);
+    return *json ? BC_OK : BC_ERR_NOMEM;
+}
+
+const char *bc_api_result_message(const bc_api_result *r)
+{
+    return r && r->rod ? r->rod->run.message : "";
+}
+
+int bc_api_result_points(const bc_api_result *r)
+{
+    if (!r || !r->rod)
+        return 0;
+    switch (r->rod->kind) {
+    case BC_EXP_ROD_MOTION:
+        return r->rod->motion.done;
+    case BC_EXP_ROD_NETWORK:
+    case BC_EXP_ROD_NETWORK_MOTION:
+        return r->rod->network.done;
+    default:
+        return r->rod->run.count;
+    }
+}
+
+int bc_api_rod_column(const bc_api_result *r, const char *key, double *out, int capacity)
+{
+    if (!r || !r->rod || !key || (capacity > 0 && !out))
+        return bc_error(BC_ERR_INVALID, "rod column: NULL argument");
+    const bc_exp_rod_result *x = r->rod;
+    int n = bc_api_result_points(r);
+    if (n > capacity)
+        return bc_error(BC_ERR_INVALID, "capacity = %d: the result has %d points", capacity, n);
+    if (x->kind == BC_EXP_ROD_MOTION) {
+        const bc_scenario_motion *m = &x->motion;
+        const double *src = strcmp(key, "time") == 0               ? m->time
+                            : strcmp(key, "pressure") == 0         ? m->pressure
+                            : strcmp(key, "kappa_n") == 0          ? m->kappa
+                            : strcmp(key, "kinetic_energy") == 0   ? m->kinetic
+                            : strcmp(key, "potential_energy") == 0 ? m->potential
+                                                                   : NULL;
+        int axis = strcmp(key, "tip_x") == 0 ? 0 : strcmp(key, "tip_y") == 0 ? 1
+                                              : strcmp(key, "tip_z") == 0   ? 2 : -1;
+        if (!src && axis < 0)
+            return bc_error(BC_ERR_INVALID, "column '%s': a motion has time, pressure, kappa_n, "
+                                            "tip_x, tip_y, tip_z, kinetic_energy, potential_energy",
+                            key);
+        for (int i = 0; i < n; i++)
+            out[i] = src ? src[i] : m->tip[3 * i + axis];
+        return n;
+    }
+    if (x->kind != BC_EXP_ROD_STATICS)
+        return bc_error(BC_ERR_INVALID, "column '%s': a network's values are in its JSON", key);
+    const bc_scenario_run *run = &x->run;
+    if (strcmp(key, "stable") == 0 || strcmp(key, "fold") == 0) {
+        for (int i = 0; i < n; i++)
+            out[i] = key[0] == 's' ? run->point[i].stable : run->point[i].fold;
+        return n;
+    }
+    for (int c = 0; c < bc_rod_column_count; c++)
+        if (strcmp(bc_rod_columns[c].key, key) == 0) {
+            if (!bc_rod_column_has(&x->report, &bc_rod_columns[c], 7u))
+                return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the %s "
+                                                "scenario", key,
+                                bc_scenario_name(x->setup.scenario));
+            for (int i = 0; i < n; i++)
+                out[i] = bc_rod_column_value(&x->report, &bc_rod_columns[c], i);
+            return n;
+        }
+    return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the rod", key);
+}

@@ -1,0 +1,189 @@
+/* A rod experiment's definition from a JSON object of options (exp_rod.h's
+ * bc_exp_rod_def_from_json): the keys are the command line's option names (underscores for
+ * dashes), the values numbers in SI or strings with units ("320mm", "0:30kPa:31" for a
+ * range), so that a binding or a sweep names an experiment as a person types it. */
+#include "bubblecast/exp_rod.h"
+
+#include "core/core.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A quantity: a number in SI, or a string with its unit. */
+static int quantity(const cJSON *v, const char *key, const char *dimension, double *out)
+{
+    if (cJSON_IsNumber(v)) {
+        *out = v->valuedouble;
+        return BC_OK;
+    }
+    if (cJSON_IsString(v))
+        return bc_error_context(bc_io_parse_quantity(v->valuestring, dimension, out), key);
+    return bc_error(BC_ERR_INVALID, "options.%s: must be a number (SI) or a string with its unit",
+                    key);
+}
+
+/* A range: [v0, v1, n], a single value (n = 1), or the string "V0:V1:N" / "V". */
+static int range(const cJSON *v, const char *key, const char *dimension, double *v0, double *v1,
+                 int *n)
+{
+    if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3) {
+        int s;
+        if ((s = quantity(cJSON_GetArrayItem(v, 0), key, dimension, v0)) ||
+            (s = quantity(cJSON_GetArrayItem(v, 1), key, dimension, v1)))
+            return s;
+        const cJSON *c = cJSON_GetArrayItem(v, 2);
+        if (!cJSON_IsNumber(c) || c->valuedouble != floor(c->valuedouble) || c->valuedouble < 1 ||
+            c->valuedouble > 10000)
+            return bc_error(BC_ERR_INVALID, "options.%s[2]: the number of points must be a whole "
+                                            "number in [1, 10000]", key);
+        *n = (int)c->valuedouble;
+        return BC_OK;
+    }
+    if (cJSON_IsString(v) && strchr(v->valuestring, ':')) {
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", v->valuestring);
+        char *a = buf, *b = strchr(a, ':'), *c = b ? strchr(b + 1, ':') : NULL;
+        if (!b || !c)
+            return bc_error(BC_ERR_INVALID, "options.%s = '%s': expected V0:V1:N", key,
+                            v->valuestring);
+        *b = *c = '\0';
+        char *end = NULL;
+        long nn = strtol(c + 1, &end, 10);
+        if (end == c + 1 || *end || nn < 1 || nn > 10000)
+            return bc_error(BC_ERR_INVALID, "options.%s = '%s': N must be a whole number in [1, "
+                                            "10000]", key, v->valuestring);
+        /* each end with its own unit (a bare number is SI), as on the command line */
+        int s = bc_io_parse_quantity(a, dimension, v0);
+        if (!s)
+            s = bc_io_parse_quantity(b + 1, dimension, v1);
+        if (s)
+            return bc_error_context(s, key);
+        *n = (int)nn;
+        return BC_OK;
+    }
+    int s = quantity(v, key, dimension, v0);
+    *v1 = *v0;
+    *n = 1;
+    return s;
+}
+
+static int word(const cJSON *v, const char *key, const char *const *words, int nwords, int *out)
+{
+    if (cJSON_IsString(v))
+        for (int i = 0; i < nwords; i++)
+            if (strcmp(v->valuestring, words[i]) == 0) {
+                *out = i;
+                return BC_OK;
+            }
+    char list[256] = "";
+    for (int i = 0; i < nwords; i++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", words[i]);
+    return bc_error(BC_ERR_INVALID, "options.%s = %s: must be one of %s", key,
+                    cJSON_IsString(v) ? v->valuestring : "(not a string)", list);
+}
+
+int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def)
+{
+    if (!def)
+        return bc_error(BC_ERR_INVALID, "rod options: the definition is NULL");
+    if (!options_json || !options_json[0])
+        return BC_OK;
+    cJSON *j = cJSON_Parse(options_json);
+    if (!j || !cJSON_IsObject(j)) {
+        cJSON_Delete(j);
+        return bc_error(BC_ERR_PARSE, "rod options: not a JSON object");
+    }
+    static const char *const scenarios[] = {"free", "block", "hang", "pull", "lift"};
+    static const char *const modes[] = {"trace", "sweep", "hysteresis"};
+    static const char *const models[] = {"scaling", "energy", "fem"};
+    static const char *const programs[] = {"ramp", "step", "sine"};
+    static const char *const sections[] = {"cast", "uniform"};
+    int s = BC_OK;
+    const cJSON *v;
+    cJSON_ArrayForEach(v, j)
+    {
+        const char *k = v->string;
+        double x = NAN;
+        int w = 0;
+        if (strcmp(k, "scenario") == 0)
+            s = word(v, k, scenarios, 5, &def->scenario);
+        else if (strcmp(k, "mode") == 0)
+            s = word(v, k, modes, 3, &def->mode);
+        else if (strcmp(k, "model") == 0) {
+            if (!(s = word(v, k, models, 3, &w)))
+                def->model = 1u << w;
+        } else if (strcmp(k, "pressure") == 0)
+            s = range(v, k, "pressure", &def->pressure_from, &def->pressure_to,
+                      &def->pressure_points);
+        else if (strcmp(k, "natural_curvature") == 0)
+            s = range(v, k, "curvature", &def->curvature_from, &def->curvature_to,
+                      &def->curvature_points);
+        else if (strcmp(k, "elongation") == 0)
+            s = range(v, k, "length", &def->elongation_from, &def->elongation_to,
+                      &def->elongation_points);
+        else if (strcmp(k, "length") == 0)
+            s = quantity(v, k, "length", &def->length);
+        else if (strcmp(k, "nodes") == 0 || strcmp(k, "segments") == 0) {
+            if (!(s = quantity(v, k, "", &x))) {
+                if (!(x == floor(x) && x >= 2 && x <= 1e7))
+                    s = bc_error(BC_ERR_INVALID, "options.%s = %g: the number of segments must "
+                                                 "be a whole number in [2, 10000000]", k, x);
+                else
+                    def->segments = (int)x;
+            }
+        } else if (strcmp(k, "bending_stiffness") == 0)
+            s = quantity(v, k, "bending_stiffness", &def->bending_stiffness);
+        else if (strcmp(k, "weight_per_length") == 0)
+            s = quantity(v, k, "force_per_length", &def->weight_per_length);
+        else if (strcmp(k, "liquid_density") == 0)
+            s = quantity(v, k, "density", &def->liquid_density);
+        else if (strcmp(k, "mass") == 0)
+            s = quantity(v, k, "mass", &def->mass);
+        else if (strcmp(k, "bend_angle") == 0)
+            s = quantity(v, k, "angle", &def->bend_angle);
+        else if (strcmp(k, "planar") == 0 || strcmp(k, "gravity") == 0) {
+            if (!cJSON_IsBool(v))
+                s = bc_error(BC_ERR_INVALID, "options.%s: must be true or false", k);
+            else if (k[0] == 'p')
+                def->planar = cJSON_IsTrue(v);
+            else
+                def->gravity = cJSON_IsTrue(v);
+        } else if (strcmp(k, "shapes") == 0) {
+            if (!(s = quantity(v, k, "", &x))) {
+                if (!(x == floor(x) && x >= 0 && x <= 10000))
+                    s = bc_error(BC_ERR_INVALID, "options.shapes = %g: must be a whole number in "
+                                                 "[0, 10000]", x);
+                else
+                    def->shapes = (int)x;
+            }
+        } else if (strcmp(k, "motion") == 0 || strcmp(k, "duration") == 0)
+            s = quantity(v, k, "time", &def->duration);
+        else if (strcmp(k, "program") == 0)
+            s = word(v, k, programs, 3, &def->program);
+        else if (strcmp(k, "period") == 0)
+            s = quantity(v, k, "time", &def->period);
+        else if (strcmp(k, "viscosity") == 0)
+            s = quantity(v, k, "viscosity", &def->viscosity);
+        else if (strcmp(k, "surface_at") == 0)
+            s = quantity(v, k, "time", &def->surface_at);
+        else if (strcmp(k, "hf") == 0)
+            s = quantity(v, k, "length", &def->section.h_f_target);
+        else if (strcmp(k, "section") == 0)
+            s = word(v, k, sections, 2, &def->section.kind);
+        else if (strcmp(k, "thickness") == 0)
+            s = quantity(v, k, "length", &def->section.thickness);
+        else if (strcmp(k, "prefactor") == 0)
+            s = quantity(v, k, "", &def->section.law.prefactor);
+        else if (strcmp(k, "exponent") == 0)
+            s = quantity(v, k, "", &def->section.law.exponent);
+        else
+            s = bc_error(BC_ERR_INVALID, "options.%s: not an option of the rod experiment", k);
+        if (s)
+            break;
+    }
+    cJSON_Delete(j);
+    return s;
+}

@@ -16,7 +16,8 @@
  * and unshearable (Kirchhoff): by default EA = 1e7 B / L^2 (the relative error of the
  * Kirchhoff limit is then about F L^2 / (1e7 B)) and GA = EA / 3.
  * Loads: weight per length along a direction (nodal, lumped), dead point forces and
- * moments at the end, a rigid frictionless plane (penalty), self-contact between distant
+ * moments at the end, dead forces at the nodes (an array, or a user callback evaluated
+ * explicitly, once per step), a rigid frictionless plane (penalty), self-contact between distant
  * parts of the tube (node-to-segment penalty at the tube's radius). Equilibrium by Newton
  * with the exact Hessian (L D L^T: banded, or SuiteSparse's LDL in AMD's order with contacts), load
  * continuation by pseudo-arclength through folds, quasi-static sweeps that jump past them,
@@ -64,6 +65,20 @@ typedef enum bc_rod_param {
                                    ///< clamped, or def.end_fix set along that direction
 } bc_rod_param;
 
+/* A user load (the def's load): the forces [N] at the N + 1 nodes (force, 3 (N + 1), xyz
+ * interleaved, zeroed before the call; added to def.node_force) as a function of the
+ * continuation parameter's value (statics) or the time [s] (dynamics) and of the node
+ * positions xyz [m] (3 (N + 1)). Evaluated explicitly: the forces it returns are held
+ * (dead) through the solve that follows. Statics: bc_rod_solve and bc_rod_sweep call it
+ * once per value, at that value, with the state converged at the previous value (for the
+ * first, the current state); bc_rod_trace once before it starts (at the current parameter)
+ * and then once per continuation step, at the parameter the step aims at, with the state
+ * at the step's start. Dynamics: once per step, at the step's start time t_n with x^n
+ * (bc_rod_dynamics_start: at t = 0). A nonzero return stops the solve or the motion with
+ * BC_CANCELLED, the state the last converged one. Not in networks. */
+typedef int (*bc_rod_load_fn)(double param_or_time, int nodes, const double *xyz, double *force,
+                              void *context);
+
 typedef struct bc_rod_def {
     double length;                   ///< L [m], typ. 0.32
     int segments;                    ///< N, typ. 100 (2..10^7)
@@ -106,6 +121,12 @@ typedef struct bc_rod_def {
                                      ///< end_position (a controlled displacement), typ. 0
     double end_force[3];             ///< dead force at the end [N], typ. 0
     double end_moment[3];            ///< dead moment at the end [N m], typ. 0
+    const double *node_force;        ///< optional, 3 (N + 1) dead forces at the nodes, xyz
+                                     ///< interleaved [N] (a distributed load q: q h per
+                                     ///< node, q h / 2 at the ends); potential -sum F_j . x_j;
+                                     ///< in planar mode z = 0; NULL: none
+    bc_rod_load_fn load;             ///< optional user load (see bc_rod_load_fn), NULL: none
+    void *load_context;              ///< passed to load
     int planar;                      ///< 1: motion restricted to the plane (see above), typ. 0
     int plane_contact;         ///< 1: a rigid frictionless plane (on every node not held), typ. 0
     double plane_point[3];     ///< a point of the plane [m]
@@ -124,7 +145,8 @@ typedef struct bc_rod_def {
     int param;                 ///< bc_rod_param of continuation, typ. BC_ROD_PARAM_CURVATURE
     double param_direction[3]; ///< direction of END_FORCE and END_POSITION [-]
     double tolerance;          ///< Newton: max |gradient| scaled by F L (forces by F), F =
-                               ///< B / L^2 + w L + |end force| [-], typ. 1e-9
+                               ///< B / L^2 + w L + |end force| + sum_j |node_force_j|
+                               ///< [-], typ. 1e-9
     int max_iterations;        ///< Newton iterations per step, typ. 40
     double step_initial;       ///< first arclength step (scaled norm) [-], typ. 0.05
     double step_min;           ///< smallest, typ. 1e-8
@@ -155,9 +177,10 @@ typedef struct bc_rod_point {
     int self_contacts;      ///< node-to-segment contacts pressing (overlap above -2 widths
                             ///< of the softplus)
     double energy;          ///< strain energy [J]
-    double potential;       ///< total potential: strain, weight, end force, penalties (the
-                            ///< end moment's work is not included) [J]
-    double force_balance;   ///< |sum of external forces and reactions| / (w L + |F| + B/L^2)
+    double potential;       ///< total potential: strain, weight, end force, node forces,
+                            ///< penalties (the end moment's work is not included) [J]
+    double force_balance;   ///< |sum of external forces and reactions| / (w L + |F| +
+                            ///< sum |F_j| + B/L^2), F_j the node forces
     double moment_balance;  ///< the same for moments about the start, / (that force * L)
     double residual;        ///< final scaled Newton residual [-]
     int negative_modes;     ///< negative eigenvalues of the constrained Hessian

@@ -74,6 +74,9 @@ bc_rod_def bc_rod_def_default(void)
     d.step_min = 1e-8;
     d.step_max = 0.5;
     d.max_steps = 100000;
+    d.node_force = NULL;
+    d.load = NULL;
+    d.load_context = NULL;
     return d;
 }
 
@@ -474,6 +477,18 @@ static int validate(const bc_rod_def *d)
             return bc_error(BC_ERR_INVALID,
                             "end_force, end_moment: must act in the x-y plane in planar mode");
     }
+    if (d->node_force)
+        for (int q = 0; q < 3 * (d->segments + 1); q++) {
+            char name[48];
+            snprintf(name, sizeof name, "node_force[%d]", q);
+            double v = d->node_force[q];
+            if ((s = bc_check_range(name, v, "N", -1e9, false, 1e9, false)))
+                return s;
+            if (d->planar && q % 3 == 2 && v != 0)
+                return bc_error(BC_ERR_INVALID,
+                                "node_force[%d] = %g N (z of node %d): must be 0 in planar mode",
+                                q, v, q / 3);
+        }
     return BC_OK;
 }
 
@@ -500,6 +515,9 @@ void bc_rod_destroy(bc_rod *r)
     bc_free(r->kprof);
     bc_free(r->wprof);
     bc_free(r->rad);
+    bc_free(r->nf);
+    bc_free(r->fext);
+    bc_free(r->fcb);
     double *arrays[] = {r->prof, r->x,   r->R,   r->wt,   r->g,    r->gp,       r->gm,
                         r->dq,   r->a,   r->b,   r->acc,  r->tan,  r->tan_prev, r->tan_b,
                         r->xs,   r->Rs,  r->xb,  r->Rb,   r->xl,   r->Rl,       r->k0,
@@ -570,6 +588,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->def.stiffness_profile = NULL;
     r->def.weight_profile = NULL;
     r->def.radius_profile = NULL;
+    r->def.node_force = NULL;
     int n = r->n = def->segments;
     double Lr = def->length;
     r->h = Lr / n;
@@ -577,6 +596,9 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->B2 = isnan(def->bending_stiffness_2) ? r->B1 : def->bending_stiffness_2;
     r->C = isnan(def->twist_stiffness) ? 2.0 * r->B1 / 3.0 : def->twist_stiffness;
     r->fscale = r->B1 / (Lr * Lr) + fabs(def->weight_per_length) * Lr + bc_norm3(def->end_force);
+    if (def->node_force) /* the node forces count as end forces do (validated above) */
+        for (int j = 0; j <= n; j++)
+            r->fscale += bc_norm3(def->node_force + 3 * j);
     r->EA = isnan(def->stretch_stiffness) ? 1e7 * r->B1 / (Lr * Lr) : def->stretch_stiffness;
     r->GA = isnan(def->shear_stiffness) ? r->EA / 3.0 : def->shear_stiffness;
     r->kplane = isnan(def->plane_stiffness) ? 1e6 * r->B1 / (Lr * Lr * Lr) : def->plane_stiffness;
@@ -650,6 +672,12 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         ALLOC(r->wprof, (size_t)n + 1);
     if (def->radius_profile)
         ALLOC(r->rad, (size_t)n + 1);
+    if (def->node_force)
+        ALLOC(r->nf, 3 * ((size_t)n + 1));
+    if (def->node_force || def->load)
+        ALLOC(r->fext, 3 * ((size_t)n + 1));
+    if (def->load)
+        ALLOC(r->fcb, 3 * ((size_t)n + 1));
     if (def->self_contact) {
         r->cap_pairs = 16 * (n + 1);
         ALLOC(r->pairs, (size_t)r->cap_pairs);
@@ -701,6 +729,11 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
             prf[q].dst[j] = prf[q].src[j];
         }
     }
+    if (r->nf) {
+        memcpy(r->nf, def->node_force, sizeof(double) * 3 * ((size_t)n + 1));
+        memcpy(r->fext, r->nf, sizeof(double) * 3 * ((size_t)n + 1));
+    }
+    r->load_due = 1;
     r->a_min = r->a_max = def->tube_radius;
     if (r->rad) {
         r->a_min = INFINITY;
@@ -761,7 +794,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
     r->load = 0.0;
     int has_load = def->weight_per_length != 0 || bc_norm3(def->end_force) > 0 ||
                    bc_norm3(def->end_moment) > 0 || r->fix_end[0] || r->fix_end[1] ||
-                   r->fix_end[2] || def->end == BC_ROD_CLAMPED;
+                   r->fix_end[2] || def->end == BC_ROD_CLAMPED || r->fext;
     r->loaded = !has_load;
     if (r->loaded)
         r->load = 1.0;

@@ -177,9 +177,12 @@ int bc_rod_dynamics_start(bc_rod *r, const bc_rod_dynamics *d)
         return s;
     bc_rod_stats st;
     memset(&st, 0, sizeof st);
-    if ((s = rod_loaded(r, &st)))
+    /* the user's load at t = 0 from the current state: also the first step's */
+    if ((s = rod_user_load(r, 0.0)) || (s = rod_loaded(r, &st)))
         return s;
-    return rod_dynamics_setup(r, d);
+    s = rod_dynamics_setup(r, d);
+    r->load_due = 0;
+    return s;
 }
 
 void rod_dynamics_free(bc_rod *r)
@@ -275,6 +278,13 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             break;
         }
         double dt = left < 1.01 * r->dyn_step ? left : r->dyn_step;
+        /* the user's load at the step's start t_n from x^n, held through the step (and its
+         * retries, which start from there again) */
+        if (r->load_due) {
+            if ((s = rod_user_load(r, r->dyn_t)))
+                break;
+            r->load_due = 0;
+        }
         rod_dynamics_begin(r, dt);
         if (program) {
             double p = program(r->dyn_t + dt, ctx);
@@ -322,6 +332,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
             continue;
         }
         rod_dynamics_accept(r, dt);
+        r->load_due = 1;
         p_accepted = rod_param_get(r, param);
         st.steps++;
         /* (the discrete gradient's Newton takes two iterations more: it confirms its

@@ -726,6 +726,16 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
                 r->gpar[6 * (n - 1) + 3 + i] -= m1;
         }
     }
+    /* the user's node forces: dead during the solve, at the load factor as the weight */
+    if (r->fext)
+        for (int j = 0; j <= n; j++)
+            for (int i = 0; i < 3; i++) {
+                double f1 = r->fext[3 * j + i], f = t * f1;
+                V -= f * r->x[3 * j + i];
+                g[6 * j + i] -= f;
+                if (r->gpar_mode == BC_ROD_PARAM_LOAD)
+                    r->gpar[6 * j + i] -= f1;
+            }
     /* the plane */
     if (d->plane_contact) {
         const double *pn = d->plane_normal, *pp = d->plane_point;

@@ -57,6 +57,12 @@ struct bc_rod {
     double *wprof;               /* weight factor at the nodes [n + 1], or NULL */
     double *rad;                 /* the tube's radius at the nodes [n + 1] [m], or NULL */
     double a_min, a_max;         /* its smallest and largest [m] */
+    /* User loads: def.node_force (copied) plus the load callback's last forces, applied
+     * at the load factor as the weight is [3 (n + 1)] [N], or NULL without either. */
+    double *nf;   /* def.node_force, or NULL */
+    double *fext; /* the forces applied: nf + fcb */
+    double *fcb;  /* the callback's last forces */
+    int load_due; /* dynamics: the callback is due at the next step's start */
 
     /* State. */
     double *x;      /* node positions [3 (n + 1)] */
@@ -264,6 +270,12 @@ static inline double rod_radius(const bc_rod *r, int j)
 {
     return r->rad ? r->rad[j] : r->def.tube_radius;
 }
+
+/* Evaluate the user's load callback (def.load) at p (a parameter value or a time) with
+ * the current positions: fext = node_force + its forces, the state no longer fresh. A
+ * nonzero return gives BC_CANCELLED, fext unchanged; a non-finite force BC_ERR_INVALID.
+ * Without a callback, nothing (BC_OK). */
+int rod_user_load(bc_rod *r, double p);
 
 /* Scaled max-norm of g over the free equations. */
 double rod_residual(const bc_rod *r, const double *g);

@@ -145,6 +145,14 @@ int bc_rod_network_create(const bc_rod_branch *b, int n, bc_rod_network **out)
                                     k, s - (i == j), i, j);
             }
     }
+    /* the junctions carry a branch's weight and end load to its parent (rod_network.c,
+     * rod_network_dynamics.c), not node forces */
+    for (int k = 0; k < n; k++)
+        if (b[k].def.node_force || b[k].def.load)
+            return bc_error(BC_ERR_INVALID,
+                            "rod network: branch %d: %s: user node loads are not supported in "
+                            "networks (NULL only)",
+                            k, b[k].def.node_force ? "node_force" : "load");
     for (int k = 0; k < n; k++)
         for (int c = k + 1; c < n; c++)
             if (b[c].parent == k && b[k].def.end != BC_ROD_FREE)

@@ -640,7 +640,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     double t = r->loaded ? 1.0 : r->load;
     double fsum[3] = {0, 0, 0}, msum[3] = {0, 0, 0};
     double o[3] = {d->origin[0], d->origin[1], d->origin[2]};
-    double wsum = 0;
+    double wsum = 0, fext_sum = 0;
     int start_nodes = d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_ELEMENT ? 2 : 1;
     for (int j = 0; j <= n; j++) {
         double f[3] = {0, 0, 0};
@@ -659,6 +659,11 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
         if (j == n)
             for (int i = 0; i < 3; i++)
                 f[i] += t * d->end_force[i] + r->force_add * r->pdir[i];
+        if (r->fext) {
+            for (int i = 0; i < 3; i++)
+                f[i] += t * r->fext[3 * j + i];
+            fext_sum += t * bc_norm3(r->fext + 3 * j);
+        }
         int held_node = r->eq[6 * j] < 0 && r->eq[6 * j + 1] < 0 && r->eq[6 * j + 2] < 0;
         if (d->plane_contact && !held_node) {
             const double *pn = d->plane_normal, *pp = d->plane_point, *xj = r->x + 3 * j;
@@ -699,7 +704,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     double scale = wsum +
                    sqrt(d->end_force[0] * d->end_force[0] + d->end_force[1] * d->end_force[1] +
                         d->end_force[2] * d->end_force[2]) +
-                   fabs(r->force_add) + r->B1 / (d->length * d->length) + fabs(p->plane_force);
+                   fext_sum + fabs(r->force_add) + r->B1 / (d->length * d->length) + fabs(p->plane_force);
     p->force_balance = sqrt(fsum[0] * fsum[0] + fsum[1] * fsum[1] + fsum[2] * fsum[2]) / scale;
     p->moment_balance =
         sqrt(msum[0] * msum[0] + msum[1] * msum[1] + msum[2] * msum[2]) / (scale * d->length);
@@ -895,8 +900,39 @@ static int record_crossings(bc_rod *r, int param, double p_a, double tp_a, doubl
 #define NATURAL_SHARE 0.3
 
 /* stop_at_fold: return BC_LIMIT_POINT with the state at the first fold (recorded). */
+int rod_user_load(bc_rod *r, double p)
+{
+    if (!r->def.load)
+        return BC_OK;
+    int nodes = r->n + 1;
+    size_t cnt = 3 * (size_t)nodes;
+    memset(r->fcb, 0, sizeof(double) * cnt);
+    int rc = r->def.load(p, nodes, r->x, r->fcb, r->def.load_context);
+    if (rc)
+        return bc_error(BC_CANCELLED, "rod: the load callback returned %d at %g: stopped", rc, p);
+    for (size_t q = 0; q < cnt; q++) {
+        double v = r->fcb[q];
+        if (!isfinite(v) || fabs(v) > 1e9)
+            return bc_error(BC_ERR_INVALID,
+                            "load callback at %g: force[%zu] = %g N (node %zu): must be finite, "
+                            "within -1e9..1e9 N",
+                            p, q, v, q / 3);
+        if (r->def.planar && q % 3 == 2 && v != 0)
+            return bc_error(BC_ERR_INVALID,
+                            "load callback at %g: force[%zu] = %g N (z of node %zu): must be 0 "
+                            "in planar mode",
+                            p, q, v, q / 3);
+    }
+    for (size_t q = 0; q < cnt; q++)
+        r->fext[q] = (r->nf ? r->nf[q] : 0.0) + r->fcb[q];
+    r->fresh = 0; /* the state is no longer an equilibrium of these loads */
+    r->gpar_param = -1;
+    return BC_OK;
+}
+
+/* user_steps: the load callback is evaluated at each step's start (bc_rod_trace). */
 static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_out *to,
-                      bc_rod_stats *st, int stop_at_fold)
+                      bc_rod_stats *st, int stop_at_fold, int user_steps)
 {
     const bc_rod_def *d = &r->def;
     int its = 0, s = BC_OK;
@@ -948,6 +984,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
         if ((s = update_contacts(r)))
             break;
         int before = its;
+        int user_done = !user_steps || !r->def.load; /* this step's load evaluated */
         /* Far from a fold (p carries a good share of the tangent) step in p itself, onto
          * the next requested value when it is within reach: one corrector per point. */
         if (fabs(tp_a) / ps > NATURAL_SHARE) {
@@ -962,6 +999,12 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             if (!hit)
                 sig = ds;
             double p_t = hit ? v_next : p_a + sig * tp_a;
+            /* the user's load at the step's target, from the step's start (explicit) */
+            if (!user_done) {
+                if ((s = rod_user_load(r, p_t)))
+                    break;
+                user_done = 1;
+            }
             rod_restore(r, r->xs, r->Rs);
             rod_step(r, r->tan_prev, sig);
             rod_param_set(r, param, p_t);
@@ -1009,6 +1052,8 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             rod_save(r, r->xs, r->Rs);
             before = its;
         }
+        if (!user_done && (s = rod_user_load(r, p_a + ds * tp_a)))
+            break;
         s = take_step(r, param, p_a, tp_a, ds, &its);
         if (s == BC_ERR_NOMEM)
             break;
@@ -1283,7 +1328,10 @@ static int sweep_impl(bc_rod *r, int param, const double *values, int nv, trace_
     for (int q = 0; q < nv; q++) {
         double v = values[q];
         /* the branch from here to v, stopping at its first fold */
-        s = trace_impl(r, param, &v, 1, NULL, st, 1);
+        /* the user's load at this value, from the last value's state (explicit) */
+        if (q > 0 && (s = rod_user_load(r, v)))
+            goto out;
+        s = trace_impl(r, param, &v, 1, NULL, st, 1, 0);
         if (s == BC_OK && r->negative == 0) {
             record(r, to, 0);
             continue;
@@ -1363,7 +1411,7 @@ static int ensure_loaded(bc_rod *r, bc_rod_stats *st, int settle)
     if ((s = update_contacts(r)))
         return s;
     double one = 1.0;
-    s = trace_impl(r, BC_ROD_PARAM_LOAD, &one, 1, NULL, st, 0);
+    s = trace_impl(r, BC_ROD_PARAM_LOAD, &one, 1, NULL, st, 0, 0);
     if (s)
         return bc_error_context(s, "switching the loads on: ");
     r->loaded = 1;
@@ -1525,7 +1573,7 @@ int bc_rod_solve(bc_rod *r, double p, bc_rod_point *point, bc_rod_stats *stats)
     int s = bc_check_finite("parameter", p, "");
     if (s)
         return stats_end(st, s, r);
-    if ((s = ensure_loaded(r, st, 1)) == BC_OK)
+    if ((s = rod_user_load(r, p)) == BC_OK && (s = ensure_loaded(r, st, 1)) == BC_OK)
         s = sweep_impl(r, r->param, &p, 1, NULL, st);
     if (point) {
         rod_fill_point(r, point);
@@ -1570,9 +1618,11 @@ static int run_values(bc_rod *r, int sweep, const double *values, int nv, int ma
     if (s)
         return stats_end(st, s, r);
     trace_out to = {out, max_out, 0};
-    if ((s = ensure_loaded(r, st, sweep)) == BC_OK)
+    /* the user's load: a sweep's at its first value, a trace's at the current parameter */
+    if ((s = rod_user_load(r, sweep ? values[0] : rod_param_get(r, r->param))) == BC_OK &&
+        (s = ensure_loaded(r, st, sweep)) == BC_OK)
         s = sweep ? sweep_impl(r, r->param, values, nv, &to, st)
-                  : trace_impl(r, r->param, values, nv, &to, st, 0);
+                  : trace_impl(r, r->param, values, nv, &to, st, 0, 1);
     *count = to.count;
     return stats_end(st, s, r);
 }

@@ -1783,6 +1783,364 @@ static void test_curvature_profile(void)
 }
 
 #ifndef TEST_ROD_NO_MAIN
+/* ---- user loads at the nodes (def.node_force, def.load) --------------------------------- */
+
+/* A uniform load q (force per length along -y) lumped at the nodes: q h, q h / 2 at the ends. */
+static void uniform_load(int n, double q, double *f)
+{
+    for (int j = 0; j <= n; j++) {
+        f[3 * j] = f[3 * j + 2] = 0;
+        f[3 * j + 1] = -q * (1.0 / n) * (j == 0 || j == n ? 0.5 : 1.0);
+    }
+}
+
+/* The small-deflection cantilever under a uniform load q through node_force: its tip
+ * deflection against Timoshenko's closed form q L^4 / (8 B) + q L^2 / (2 GA) (the engine's
+ * rod shears, GA = EA / 3 = 1e6 / 3 B / L^2: the second term is 1.2e-5 of the first). At q
+ * L^3 / B = 1e-3 the geometric nonlinearity is O((q L^3 / 6 B)^2) ~ 3e-8 relative, below
+ * the discretisation's error at N = 200 (~1e-5 relative): the observed order over N = 25 ..
+ * 200 is that of the discretisation (the half-cell clamp and the lumped load: second
+ * order), asserted within 1.8 .. 2.2. */
+static void test_node_force_uniform(void)
+{
+    static const int Ns[4] = {25, 50, 100, 200};
+    const double q = 1e-3, GA = 1e6 / 3;
+    const double ref = q / 8 + q / (2 * GA);
+    double hs[4], err[4];
+    for (int k = 0; k < 4; k++) {
+        int n = Ns[k];
+        double *f = malloc(sizeof(double) * 3 * (size_t)(n + 1));
+        if (!f)
+            return;
+        uniform_load(n, q, f);
+        bc_rod_def d = nd_def(n, 1);
+        d.node_force = f;
+        d.tolerance = 1e-12;
+        bc_rod_point p;
+        int s = solve_def(&d, &p);
+        free(f);
+        if (s)
+            return;
+        hs[k] = 1.0 / n;
+        err[k] = fabs(-p.tip[1] - ref) / ref;
+        /* the clamp carries the whole load (to the round-off floor of the stretching
+         * forces, EA eps |x| / h) */
+        CHECK_REL(p.reaction[1], q, 1e-5);
+        CHECK_ABS(p.reaction[0], 0, 1e-5 * q);
+        fprintf(stderr, "  uniform node load q L^3/B = %g, N = %3d: tip deflection %.12g, closed "
+                        "form %.12g, rel err %.3e\n",
+                q, n, -p.tip[1], ref, err[k]);
+    }
+    double order = test_fit_order(hs, err, 4);
+    fprintf(stderr, "  uniform node load: observed order %.3f (N = 25 .. 200)\n", order);
+    CHECK(order > 1.8 && order < 2.2);
+    CHECK(err[3] < 1e-4);
+}
+
+/* A point force at the tip through node_force is the end force: the same equilibrium, bit
+ * for bit (the same terms in the same order), planar and 3D, and the same diagnostics. */
+static void test_node_force_tip(void)
+{
+    for (int planar = 1; planar >= 0; planar--) {
+        const int n = 100;
+        const double P = 2.0;
+        double f[3 * (n + 1)];
+        memset(f, 0, sizeof f);
+        f[3 * n + 1] = -P;
+        bc_rod_def de = nd_def(n, planar), dn = nd_def(n, planar);
+        de.end_force[1] = -P;
+        dn.node_force = f;
+        bc_rod *re = make(&de), *rn = make(&dn);
+        if (!re || !rn) {
+            bc_rod_destroy(re);
+            bc_rod_destroy(rn);
+            return;
+        }
+        bc_rod_point pe, pn;
+        CHECK_OK(bc_rod_solve(re, 0, &pe, NULL));
+        CHECK_OK(bc_rod_solve(rn, 0, &pn, NULL));
+        check_point(&pn, "tip node force");
+        double xe[3 * (n + 1)], xn[3 * (n + 1)], Re[9 * n], Rn[9 * n];
+        CHECK_OK(bc_rod_centerline(re, xe, n + 1));
+        CHECK_OK(bc_rod_centerline(rn, xn, n + 1));
+        CHECK_OK(bc_rod_frames(re, Re, n));
+        CHECK_OK(bc_rod_frames(rn, Rn, n));
+        double dx = 0, dR = 0;
+        for (int q = 0; q < 3 * (n + 1); q++)
+            dx = fmax(dx, fabs(xe[q] - xn[q]));
+        for (int q = 0; q < 9 * n; q++)
+            dR = fmax(dR, fabs(Re[q] - Rn[q]));
+        int same = !memcmp(xe, xn, sizeof xe) && !memcmp(Re, Rn, sizeof Re);
+        fprintf(stderr, "  tip force P L^2/B = 2 through node_force (%s): %s the end force's "
+                        "(max |dx| %.3g L, |dR| %.3g)\n",
+                planar ? "planar" : "3D", same ? "bit for bit" : "NOT bitwise", dx, dR);
+        CHECK(same);
+        CHECK(pn.potential == pe.potential);
+        CHECK(pn.energy == pe.energy);
+        CHECK_REL(pn.reaction[1], pe.reaction[1], 1e-12);
+        CHECK_REL(pn.force_balance + 1e-300, pe.force_balance + 1e-300, 1e-9);
+        CHECK_ABS(pn.moment_balance, pe.moment_balance, 1e-15);
+        bc_rod_destroy(re);
+        bc_rod_destroy(rn);
+    }
+}
+
+/* Large deflection through node_force against the references of test_tip_load and
+ * test_own_weight: a tip force P L^2 / B = 2 and 5 (the shooting of the same rod, and the
+ * table's inextensible 0.493457, 0.713792), and a uniform load q L^3 / B = 3 lumped at the
+ * nodes, which is the engine's own weight w = 3 (table: deflection 0.339648, x 0.931511).
+ * N = 200: within 1e-3 (test_tip_load's bound at that N). */
+static void test_node_force_large(void)
+{
+    const int n = 200;
+    double *f = calloc(3 * (size_t)(n + 1), sizeof(double));
+    if (!f)
+        return;
+    static const double P[2] = {2, 5}, defl[2] = {0.493457, 0.713792};
+    for (int i = 0; i < 2; i++) {
+        memset(f, 0, sizeof(double) * 3 * (size_t)(n + 1));
+        f[3 * n + 1] = -P[i];
+        bc_rod_def d = nd_def(n, 1);
+        d.node_force = f;
+        bc_rod_point p;
+        if (solve_def(&d, &p))
+            break;
+        ref_rod q = ref_nd();
+        q.F[1] = -P[i];
+        double y[4];
+        ref_free(&q, 20, y);
+        double e = hypot(p.tip[0] - y[2], p.tip[1] - y[3]) / hypot(y[2], y[3]);
+        fprintf(stderr, "  tip node force P = %g: tip (%.7f, %.7f), shooting (%.7f, %.7f): %.2e "
+                        "of |tip|; deflection vs the table %.2e\n",
+                P[i], p.tip[0], p.tip[1], y[2], y[3], e, fabs(-p.tip[1] - defl[i]) / defl[i]);
+        CHECK(e < 1e-3);
+        CHECK_REL(-p.tip[1], defl[i], 1e-3);
+        CHECK_REL(p.reaction[1], P[i], 1e-9);
+    }
+    uniform_load(n, 3.0, f);
+    bc_rod_def d = nd_def(n, 1), dw = nd_def(n, 1);
+    d.node_force = f;
+    dw.weight_per_length = 3.0;
+    bc_rod_point p, pw;
+    if (!solve_def(&d, &p) && !solve_def(&dw, &pw)) {
+        ref_rod q = ref_nd();
+        q.w = 3.0;
+        double y[4];
+        ref_free(&q, 20, y);
+        fprintf(stderr, "  uniform node load q L^3/B = 3: tip (%.7f, %.7f), own weight (%.7f, "
+                        "%.7f), shooting (%.7f, %.7f)\n",
+                p.tip[0], p.tip[1], pw.tip[0], pw.tip[1], y[2], y[3]);
+        CHECK_REL(-p.tip[1], -y[3], 1e-3);
+        CHECK_REL(p.tip[0], y[2], 1e-3);
+        CHECK_REL(-p.tip[1], 0.339648, 1e-3);
+        CHECK_ABS(p.tip[0], pw.tip[0], 1e-12);
+        CHECK_ABS(p.tip[1], pw.tip[1], 1e-12);
+        CHECK_REL(p.potential, pw.potential, 1e-12);
+        CHECK_REL(p.reaction[1], 3.0, 1e-9);
+    }
+    free(f);
+}
+
+/* The load callback: a tip force proportional to the parameter. */
+typedef struct load_ctx {
+    int calls, fail_at; /* returns 1 at call fail_at (0: never) */
+    double c;           /* the tip force -c p along y [N per unit of p] */
+    double f0;          /* and a constant one along y [N] */
+    int nan_at;         /* a NaN force at this call */
+    double fz;          /* a force along z at the tip [N] */
+} load_ctx;
+
+static int tip_load(double p, int nodes, const double *xyz, double *force, void *user)
+{
+    load_ctx *c = user;
+    (void)xyz;
+    c->calls++;
+    if (c->fail_at && c->calls == c->fail_at)
+        return 1;
+    force[3 * (nodes - 1) + 1] = -c->c * p + c->f0;
+    force[3 * (nodes - 1) + 2] = c->fz;
+    if (c->nan_at && c->calls == c->nan_at)
+        force[3 * (nodes - 1)] = NAN;
+    return 0;
+}
+
+/* Sweeps with the callback: evaluated once per value, at the value, so each recorded point
+ * carries the load of its value (the clamp's reaction c p); a constant callback gives the
+ * node_force array's equilibrium (to Newton's tolerance: the array's forces also enter the
+ * force scale of the tolerance, the callback's cannot); a callback that returns nonzero
+ * stops the sweep with BC_CANCELLED, the points before it kept and the state the last
+ * converged one; a NaN force is refused with the node named. */
+static void test_load_callback(void)
+{
+    const int n = 60;
+    bc_rod_def d = nd_def(n, 1);
+    load_ctx c = {0, 0, 0.4, 0, 0, 0};
+    d.load = tip_load;
+    d.load_context = &c;
+    bc_rod *r = make(&d);
+    if (!r)
+        return;
+    static const double k[4] = {0.5, 1.0, 1.5, 2.0};
+    bc_rod_point out[8];
+    int count = 0;
+    CHECK_OK(bc_rod_sweep(r, k, 4, 8, out, &count, NULL));
+    CHECK(count == 4);
+    CHECK(c.calls == 4);
+    for (int i = 0; i < count; i++) {
+        check_point(&out[i], "load callback sweep");
+        CHECK_REL(out[i].reaction[1], 0.4 * k[i], 1e-9);
+        CHECK_REL(out[i].kappa_n, k[i], 1e-12);
+    }
+    /* the same last point from node_force at kappa_n = 2 */
+    {
+        double f[3 * (n + 1)];
+        memset(f, 0, sizeof f);
+        f[3 * n + 1] = -0.8;
+        bc_rod_def da = nd_def(n, 1);
+        da.node_force = f;
+        da.kappa_n = 2.0;
+        bc_rod_point pa;
+        if (!solve_def(&da, &pa)) {
+            CHECK_ABS(out[3].tip[0], pa.tip[0], 1e-9);
+            CHECK_ABS(out[3].tip[1], pa.tip[1], 1e-9);
+            CHECK_REL(out[3].potential, pa.potential, 1e-9);
+        }
+    }
+    /* a stop at the third call of the next sweep */
+    c.calls = 0;
+    c.fail_at = 3;
+    static const double k2[4] = {2.5, 3.0, 3.5, 4.0};
+    count = 0;
+    bc_rod_stats st;
+    CHECK_STATUS(bc_rod_sweep(r, k2, 4, 8, out, &count, &st), BC_CANCELLED);
+    CHECK_MESSAGE("load callback returned 1");
+    CHECK(st.status == BC_CANCELLED);
+    CHECK(count == 2);
+    bc_rod_point cur;
+    CHECK_OK(bc_rod_current(r, &cur));
+    if (count == 2) {
+        CHECK(cur.tip[0] == out[1].tip[0] && cur.tip[1] == out[1].tip[1]);
+        CHECK_REL(cur.kappa_n, 3.0, 1e-12);
+        CHECK_REL(cur.reaction[1], 0.4 * 3.0, 1e-9);
+    }
+    /* it goes on from there once the callback lets it */
+    c.fail_at = 0;
+    bc_rod_point p;
+    CHECK_OK(bc_rod_solve(r, 4.0, &p, NULL));
+    check_point(&p, "load callback after a stop");
+    CHECK_REL(p.reaction[1], 1.6, 1e-9);
+    /* a non-finite force */
+    c.calls = 0;
+    c.nan_at = 1;
+    CHECK_STATUS(bc_rod_solve(r, 4.5, &p, NULL), BC_ERR_INVALID);
+    CHECK_MESSAGE("force[180] = nan N (node 60)");
+    c.nan_at = 0;
+    CHECK_OK(bc_rod_current(r, &cur));
+    CHECK_REL(cur.kappa_n, 4.0, 1e-12);
+    bc_rod_destroy(r);
+
+    /* a trace: the callback once before and once per continuation step; with a constant
+     * load the array's branch */
+    {
+        double f[3 * (n + 1)];
+        memset(f, 0, sizeof f);
+        f[3 * n + 1] = -0.5;
+        bc_rod_def da = nd_def(n, 1), dc = nd_def(n, 1);
+        da.node_force = f;
+        load_ctx cc = {0, 0, 0, -0.5, 0, 0};
+        dc.load = tip_load;
+        dc.load_context = &cc;
+        bc_rod *ra = make(&da), *rc = make(&dc);
+        if (ra && rc) {
+            static const double kv[3] = {1, 2, 3};
+            bc_rod_point oa[16], oc[16];
+            int na = 0, nc = 0;
+            bc_rod_stats sa, sc;
+            CHECK_OK(bc_rod_trace(ra, kv, 3, 16, oa, &na, &sa));
+            CHECK_OK(bc_rod_trace(rc, kv, 3, 16, oc, &nc, &sc));
+            CHECK(na == 3 && nc == 3);
+            CHECK(cc.calls >= 1 + sc.steps);
+            fprintf(stderr, "  trace with a constant load callback: %d calls, %d steps (%d "
+                            "rejected)\n",
+                    cc.calls, sc.steps, sc.rejected);
+            for (int i = 0; i < na && i < nc; i++) {
+                check_point(&oc[i], "load callback trace");
+                CHECK_ABS(oc[i].tip[0], oa[i].tip[0], 1e-9);
+                CHECK_ABS(oc[i].tip[1], oa[i].tip[1], 1e-9);
+            }
+            /* stopped at the trace's second call: the state of the step's start */
+            cc.calls = 0;
+            cc.fail_at = 2;
+            static const double kb[2] = {3, 1};
+            CHECK_STATUS(bc_rod_trace(rc, kb, 2, 16, oc, &nc, NULL), BC_CANCELLED);
+            CHECK(nc == 1);
+            CHECK_OK(bc_rod_current(rc, &cur));
+            CHECK_REL(cur.kappa_n, 3.0, 1e-12);
+        }
+        bc_rod_destroy(ra);
+        bc_rod_destroy(rc);
+    }
+}
+
+/* Bad node loads: every entry validated, named with its node; planar rods take no z force;
+ * networks take none. */
+static void test_node_force_invalid(void)
+{
+    const int n = 10;
+    double f[3 * (n + 1)];
+    memset(f, 0, sizeof f);
+    bc_rod_def d = nd_def(n, 1);
+    d.node_force = f;
+    bc_rod *r = NULL;
+    f[7] = NAN;
+    CHECK_STATUS(bc_rod_create(&d, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("node_force[7]");
+    f[7] = 2e9;
+    CHECK_STATUS(bc_rod_create(&d, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("node_force[7] = 2e+09 N: must be in [-1e+09, 1e+09] N");
+    f[7] = 0;
+    f[5] = 0.3;
+    CHECK_STATUS(bc_rod_create(&d, &r), BC_ERR_INVALID);
+    CHECK_MESSAGE("node_force[5] = 0.3 N (z of node 1): must be 0 in planar mode");
+    CHECK(r == NULL);
+    /* in 3D a z force is a load like any */
+    d.planar = 0;
+    CHECK_OK(bc_rod_create(&d, &r));
+    bc_rod_destroy(r);
+    /* a planar callback's z force */
+    d.planar = 1;
+    d.node_force = NULL;
+    load_ctx c = {0, 0, 0, -0.1, 0, 0.25};
+    d.load = tip_load;
+    d.load_context = &c;
+    r = make(&d);
+    if (r) {
+        bc_rod_point p;
+        CHECK_STATUS(bc_rod_solve(r, 0, &p, NULL), BC_ERR_INVALID);
+        CHECK_MESSAGE("force[32] = 0.25 N (z of node 10): must be 0 in planar mode");
+        c.fz = 0;
+        CHECK_OK(bc_rod_solve(r, 0, &p, NULL));
+        CHECK_REL(p.reaction[1], 0.1, 1e-9);
+        bc_rod_destroy(r);
+    }
+    /* networks */
+    bc_rod_branch b[1];
+    b[0].def = nd_def(n, 0);
+    b[0].parent = -1;
+    memset(b[0].offset, 0, sizeof b[0].offset);
+    b[0].offset[0] = b[0].offset[4] = b[0].offset[8] = 1;
+    b[0].def.node_force = f;
+    f[5] = 0;
+    bc_rod_network *net = NULL;
+    CHECK_STATUS(bc_rod_network_create(b, 1, &net), BC_ERR_INVALID);
+    CHECK_MESSAGE("branch 0: node_force: user node loads are not supported in networks");
+    b[0].def.node_force = NULL;
+    b[0].def.load = tip_load;
+    CHECK_STATUS(bc_rod_network_create(b, 1, &net), BC_ERR_INVALID);
+    CHECK_MESSAGE("branch 0: load:");
+    CHECK(net == NULL);
+}
+
 int main(void)
 {
     bc_set_allocator(count_alloc, count_free, NULL);
@@ -1808,6 +2166,11 @@ int main(void)
     RUN(test_memory);
     RUN(test_no_allocation_in_newton);
     RUN(test_curvature_profile);
+    RUN(test_node_force_uniform);
+    RUN(test_node_force_tip);
+    RUN(test_node_force_large);
+    RUN(test_load_callback);
+    RUN(test_node_force_invalid);
     RUN(test_pinned);
     RUN(test_profiles);
     RUN(test_hessian_fd);

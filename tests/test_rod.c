@@ -1889,7 +1889,7 @@ static void test_node_force_tip(void)
  * test_own_weight: a tip force P L^2 / B = 2 and 5 (the shooting of the same rod, and the
  * table's inextensible 0.493457, 0.713792), and a uniform load q L^3 / B = 3 lumped at the
  * nodes, which is the engine's own weight w = 3 (table: deflection 0.339648, x 0.931511).
- * N = 200: within 1e-3 (test_tip_load's bound at that N). */
+ * N = 200: within 2e-4 (seen: 1.6e-5 to 5e-5). */
 static void test_node_force_large(void)
 {
     const int n = 200;
@@ -1913,8 +1913,8 @@ static void test_node_force_large(void)
         fprintf(stderr, "  tip node force P = %g: tip (%.7f, %.7f), shooting (%.7f, %.7f): %.2e "
                         "of |tip|; deflection vs the table %.2e\n",
                 P[i], p.tip[0], p.tip[1], y[2], y[3], e, fabs(-p.tip[1] - defl[i]) / defl[i]);
-        CHECK(e < 1e-3);
-        CHECK_REL(-p.tip[1], defl[i], 1e-3);
+        CHECK(e < 2e-4);
+        CHECK_REL(-p.tip[1], defl[i], 2e-4);
         CHECK_REL(p.reaction[1], P[i], 1e-9);
     }
     uniform_load(n, 3.0, f);
@@ -1930,9 +1930,9 @@ static void test_node_force_large(void)
         fprintf(stderr, "  uniform node load q L^3/B = 3: tip (%.7f, %.7f), own weight (%.7f, "
                         "%.7f), shooting (%.7f, %.7f)\n",
                 p.tip[0], p.tip[1], pw.tip[0], pw.tip[1], y[2], y[3]);
-        CHECK_REL(-p.tip[1], -y[3], 1e-3);
-        CHECK_REL(p.tip[0], y[2], 1e-3);
-        CHECK_REL(-p.tip[1], 0.339648, 1e-3);
+        CHECK_REL(-p.tip[1], -y[3], 2e-4);
+        CHECK_REL(p.tip[0], y[2], 2e-4);
+        CHECK_REL(-p.tip[1], 0.339648, 2e-4);
         CHECK_ABS(p.tip[0], pw.tip[0], 1e-12);
         CHECK_ABS(p.tip[1], pw.tip[1], 1e-12);
         CHECK_REL(p.potential, pw.potential, 1e-12);

@@ -321,12 +321,166 @@ static void test_bad_input(void)
     bc_rod_destroy(r);
 }
 
+/* ---- user loads in the motion ---------------------------------------------------------- */
+
+typedef struct dyn_load {
+    const double *f; /* the forces to return [3 (N + 1)] */
+    int nodes, calls, fail_at;
+    double t_first, t_last; /* the times of the first and the last call */
+} dyn_load;
+
+static int const_load(double t, int nodes, const double *xyz, double *force, void *user)
+{
+    dyn_load *c = user;
+    (void)xyz;
+    if (c->calls == 0)
+        c->t_first = t;
+    c->calls++;
+    c->t_last = t;
+    if (c->fail_at && c->calls == c->fail_at)
+        return 7;
+    memcpy(force, c->f, sizeof(double) * 3 * (size_t)nodes);
+    return 0;
+}
+
+/* Released from its natural (straight) shape at rest under a constant uniform load q L^3 / B
+ * = 3 at the nodes (node_force; bc_rod_set_state so that the motion starts unloaded in shape
+ * but loaded in force), with drag the cantilever settles onto the static equilibrium of the
+ * same node forces (bc_rod_solve), within 1e-6 L. The callback returning the same forces
+ * (evaluated at each step's start, once per accepted step) gives the same trajectory, to the
+ * Newton tolerance (the array's forces also set the tolerance's force scale). */
+static void test_node_force_motion(void)
+{
+    const int n = 40;
+    double f[3 * (n + 1)];
+    for (int j = 0; j <= n; j++) {
+        f[3 * j] = f[3 * j + 2] = 0;
+        f[3 * j + 1] = -3.0 / n * (j == 0 || j == n ? 0.5 : 1.0);
+    }
+    bc_rod_def d = cantilever(n);
+    d.param = BC_ROD_PARAM_CURVATURE;
+    d.planar = 1;
+    bc_rod_def da = d, dc = d;
+    da.node_force = f;
+    dyn_load c = {f, n + 1, 0, 0, NAN, NAN};
+    dc.load = const_load;
+    dc.load_context = &c;
+    bc_rod *s = NULL, *ra = NULL, *rc = NULL;
+    CHECK_OK(bc_rod_create(&da, &s));
+    CHECK_OK(bc_rod_create(&da, &ra));
+    CHECK_OK(bc_rod_create(&dc, &rc));
+    if (!s || !ra || !rc) {
+        bc_rod_destroy(s);
+        bc_rod_destroy(ra);
+        bc_rod_destroy(rc);
+        return;
+    }
+    bc_rod_point ps;
+    CHECK_OK(bc_rod_solve(s, 0, &ps, NULL));
+    double x0[3 * (n + 1)], R0[9 * n];
+    CHECK_OK(bc_rod_centerline(ra, x0, n + 1));
+    CHECK_OK(bc_rod_frames(ra, R0, n));
+    CHECK_OK(bc_rod_set_state(ra, x0, R0));
+    CHECK_OK(bc_rod_set_state(rc, x0, R0));
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.drag_normal = dy.drag_tangent = 3;
+    dy.dt_initial = 1e-3;
+    CHECK_OK(bc_rod_dynamics_start(ra, &dy));
+    CHECK_OK(bc_rod_dynamics_start(rc, &dy));
+    double t = 0, ymin = 0, dmax = 0, K = 0, V = 0, Kc, Vc;
+    int steps = 0;
+    while (t < 40) {
+        double tn = t < 2 ? t + 0.05 : t + 1;
+        bc_rod_stats sa, sc;
+        CHECK_OK(bc_rod_advance(ra, tn, NULL, NULL, &sa));
+        CHECK_OK(bc_rod_advance(rc, tn, NULL, NULL, &sc));
+        steps += sc.steps;
+        double xa[3 * (n + 1)], xc[3 * (n + 1)];
+        bc_rod_centerline(ra, xa, n + 1);
+        bc_rod_centerline(rc, xc, n + 1);
+        for (int q = 0; q < 3 * (n + 1); q++)
+            dmax = fmax(dmax, fabs(xa[q] - xc[q]));
+        ymin = fmin(ymin, xa[3 * n + 1]);
+        CHECK_OK(bc_rod_dynamics_state(ra, &t, &K, &V, NULL));
+        CHECK_OK(bc_rod_dynamics_state(rc, NULL, &Kc, &Vc, NULL));
+    }
+    bc_rod_point pa;
+    CHECK_OK(bc_rod_current(ra, &pa));
+    double e = hypot(pa.tip[0] - ps.tip[0], pa.tip[1] - ps.tip[1]);
+    fprintf(stderr,
+            "  uniform node load q L^3/B = 3 from rest: at t = %g the tip is %.2e L from the "
+            "static solution (kinetic %.2e; lowest tip y %.4f, static %.4f); callback vs array: "
+            "max |dx| %.2e L over the motion; %d callback calls, %d steps\n",
+            t, e, K, ymin, ps.tip[1], dmax, c.calls, steps);
+    CHECK(e < 1e-6);
+    CHECK(ymin < ps.tip[1]); /* it overshot: a motion, not a static solve */
+    CHECK(dmax < 1e-8);
+    CHECK(fabs(V - Vc) <= 1e-9 * fabs(V));
+    CHECK(fabs(V - ps.potential) <= 1e-6 * fabs(ps.potential));
+    CHECK(c.calls == steps);
+    CHECK(c.t_first == 0);
+    bc_rod_destroy(s);
+    bc_rod_destroy(ra);
+    bc_rod_destroy(rc);
+}
+
+/* A callback that returns nonzero stops the motion with BC_CANCELLED at the step's start:
+ * the time and state those of the last accepted step; the motion goes on from there. */
+static void test_load_callback_stop(void)
+{
+    const int n = 20;
+    double f[3 * (n + 1)];
+    memset(f, 0, sizeof f);
+    f[3 * n + 1] = -0.02;
+    bc_rod_def d = cantilever(n);
+    d.param = BC_ROD_PARAM_CURVATURE;
+    dyn_load c = {f, n + 1, 0, 5, NAN, NAN};
+    d.load = const_load;
+    d.load_context = &c;
+    bc_rod *r = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    if (!r)
+        return;
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.dt_initial = dy.dt_min = dy.dt_max = 1e-3;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy)); /* call 1, at t = 0 */
+    bc_rod_stats st;
+    CHECK_STATUS(bc_rod_advance(r, 1.0, NULL, NULL, &st), BC_CANCELLED);
+    CHECK_MESSAGE("load callback returned 7");
+    double t = NAN;
+    CHECK_OK(bc_rod_dynamics_state(r, &t, NULL, NULL, NULL));
+    CHECK(st.steps == 4);
+    CHECK(st.status == BC_CANCELLED);
+    CHECK(fabs(t - 4e-3) < 1e-15);
+    CHECK(fabs(c.t_last - t) < 1e-15);
+    c.fail_at = 0;
+    CHECK_OK(bc_rod_advance(r, 0.01, NULL, NULL, &st));
+    CHECK_OK(bc_rod_dynamics_state(r, &t, NULL, NULL, NULL));
+    CHECK(fabs(t - 0.01) < 1e-12);
+    bc_rod_destroy(r);
+    /* a stop at the start itself */
+    c.calls = 0;
+    c.fail_at = 1;
+    r = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    if (r) {
+        CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_CANCELLED);
+        CHECK_STATUS(bc_rod_advance(r, 1.0, NULL, NULL, NULL), BC_ERR_INVALID);
+        CHECK_MESSAGE("start the dynamics first");
+    }
+    bc_rod_destroy(r);
+}
+
 int main(void)
 {
     RUN(test_first_mode);
     RUN(test_mass_profile);
     RUN(test_settles_on_static);
     RUN(test_energy_conserved);
+    RUN(test_node_force_motion);
+    RUN(test_load_callback_stop);
     RUN(test_bad_input);
     return test_summary();
 }

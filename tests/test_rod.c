@@ -1827,8 +1827,9 @@ static void test_node_force_uniform(void)
          * forces, EA eps |x| / h) */
         CHECK_REL(p.reaction[1], q, 1e-5);
         CHECK_ABS(p.reaction[0], 0, 1e-5 * q);
-        fprintf(stderr, "  uniform node load q L^3/B = %g, N = %3d: tip deflection %.12g, closed "
-                        "form %.12g, rel err %.3e\n",
+        fprintf(stderr,
+                "  uniform node load q L^3/B = %g, N = %3d: tip deflection %.12g, closed "
+                "form %.12g, rel err %.3e\n",
                 q, n, -p.tip[1], ref, err[k]);
     }
     double order = test_fit_order(hs, err, 4);
@@ -1871,8 +1872,9 @@ static void test_node_force_tip(void)
         for (int q = 0; q < 9 * n; q++)
             dR = fmax(dR, fabs(Re[q] - Rn[q]));
         int same = !memcmp(xe, xn, sizeof xe) && !memcmp(Re, Rn, sizeof Re);
-        fprintf(stderr, "  tip force P L^2/B = 2 through node_force (%s): %s the end force's "
-                        "(max |dx| %.3g L, |dR| %.3g)\n",
+        fprintf(stderr,
+                "  tip force P L^2/B = 2 through node_force (%s): %s the end force's "
+                "(max |dx| %.3g L, |dR| %.3g)\n",
                 planar ? "planar" : "3D", same ? "bit for bit" : "NOT bitwise", dx, dR);
         CHECK(same);
         CHECK(pn.potential == pe.potential);
@@ -1910,8 +1912,9 @@ static void test_node_force_large(void)
         double y[4];
         ref_free(&q, 20, y);
         double e = hypot(p.tip[0] - y[2], p.tip[1] - y[3]) / hypot(y[2], y[3]);
-        fprintf(stderr, "  tip node force P = %g: tip (%.7f, %.7f), shooting (%.7f, %.7f): %.2e "
-                        "of |tip|; deflection vs the table %.2e\n",
+        fprintf(stderr,
+                "  tip node force P = %g: tip (%.7f, %.7f), shooting (%.7f, %.7f): %.2e "
+                "of |tip|; deflection vs the table %.2e\n",
                 P[i], p.tip[0], p.tip[1], y[2], y[3], e, fabs(-p.tip[1] - defl[i]) / defl[i]);
         CHECK(e < 2e-4);
         CHECK_REL(-p.tip[1], defl[i], 2e-4);
@@ -1927,8 +1930,9 @@ static void test_node_force_large(void)
         q.w = 3.0;
         double y[4];
         ref_free(&q, 20, y);
-        fprintf(stderr, "  uniform node load q L^3/B = 3: tip (%.7f, %.7f), own weight (%.7f, "
-                        "%.7f), shooting (%.7f, %.7f)\n",
+        fprintf(stderr,
+                "  uniform node load q L^3/B = 3: tip (%.7f, %.7f), own weight (%.7f, "
+                "%.7f), shooting (%.7f, %.7f)\n",
                 p.tip[0], p.tip[1], pw.tip[0], pw.tip[1], y[2], y[3]);
         CHECK_REL(-p.tip[1], -y[3], 2e-4);
         CHECK_REL(p.tip[0], y[2], 2e-4);
@@ -2060,8 +2064,9 @@ static void test_load_callback(void)
             CHECK_OK(bc_rod_trace(rc, kv, 3, 16, oc, &nc, &sc));
             CHECK(na == 3 && nc == 3);
             CHECK(cc.calls >= 1 + sc.steps);
-            fprintf(stderr, "  trace with a constant load callback: %d calls, %d steps (%d "
-                            "rejected)\n",
+            fprintf(stderr,
+                    "  trace with a constant load callback: %d calls, %d steps (%d "
+                    "rejected)\n",
                     cc.calls, sc.steps, sc.rejected);
             for (int i = 0; i < na && i < nc; i++) {
                 check_point(&oc[i], "load callback trace");

@@ -486,8 +486,8 @@ static int validate(const bc_rod_def *d)
                 return s;
             if (d->planar && q % 3 == 2 && v != 0)
                 return bc_error(BC_ERR_INVALID,
-                                "node_force[%d] = %g N (z of node %d): must be 0 in planar mode",
-                                q, v, q / 3);
+                                "node_force[%d] = %g N (z of node %d): must be 0 in planar mode", q,
+                                v, q / 3);
         }
     return BC_OK;
 }

@@ -704,7 +704,8 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     double scale = wsum +
                    sqrt(d->end_force[0] * d->end_force[0] + d->end_force[1] * d->end_force[1] +
                         d->end_force[2] * d->end_force[2]) +
-                   fext_sum + fabs(r->force_add) + r->B1 / (d->length * d->length) + fabs(p->plane_force);
+                   fext_sum + fabs(r->force_add) + r->B1 / (d->length * d->length) +
+                   fabs(p->plane_force);
     p->force_balance = sqrt(fsum[0] * fsum[0] + fsum[1] * fsum[1] + fsum[2] * fsum[2]) / scale;
     p->moment_balance =
         sqrt(msum[0] * msum[0] + msum[1] * msum[1] + msum[2] * msum[2]) / (scale * d->length);

@@ -1952,13 +1952,15 @@ typedef struct load_ctx {
     double f0;          /* and a constant one along y [N] */
     int nan_at;         /* a NaN force at this call */
     double fz;          /* a force along z at the tip [N] */
+    double seen_y[8];   /* the tip's y the first 8 calls saw [m] */
 } load_ctx;
 
 static int tip_load(double p, int nodes, const double *xyz, double *force, void *user)
 {
     load_ctx *c = user;
-    (void)xyz;
     c->calls++;
+    if (c->calls <= 8)
+        c->seen_y[c->calls - 1] = xyz[3 * (nodes - 1) + 1];
     if (c->fail_at && c->calls == c->fail_at)
         return 1;
     force[3 * (nodes - 1) + 1] = -c->c * p + c->f0;
@@ -1969,7 +1971,8 @@ static int tip_load(double p, int nodes, const double *xyz, double *force, void 
 }
 
 /* Sweeps with the callback: evaluated once per value, at the value, so each recorded point
- * carries the load of its value (the clamp's reaction c p); a constant callback gives the
+ * carries the load of its value (the clamp's reaction c p), computed from the state of the
+ * value before (the positions the callback sees); a constant callback gives the
  * node_force array's equilibrium (to Newton's tolerance: the array's forces also enter the
  * force scale of the tolerance, the callback's cannot); a callback that returns nonzero
  * stops the sweep with BC_CANCELLED, the points before it kept and the state the last
@@ -1978,7 +1981,7 @@ static void test_load_callback(void)
 {
     const int n = 60;
     bc_rod_def d = nd_def(n, 1);
-    load_ctx c = {0, 0, 0.4, 0, 0, 0};
+    load_ctx c = {0, 0, 0.4, 0, 0, 0, {0}};
     d.load = tip_load;
     d.load_context = &c;
     bc_rod *r = make(&d);
@@ -1990,6 +1993,10 @@ static void test_load_callback(void)
     CHECK_OK(bc_rod_sweep(r, k, 4, 8, out, &count, NULL));
     CHECK(count == 4);
     CHECK(c.calls == 4);
+    /* explicit: each value's call saw the state of the value before (the first: straight) */
+    CHECK(c.seen_y[0] == 0);
+    for (int i = 1; i < count; i++)
+        CHECK(c.seen_y[i] == out[i - 1].tip[1]);
     for (int i = 0; i < count; i++) {
         check_point(&out[i], "load callback sweep");
         CHECK_REL(out[i].reaction[1], 0.4 * k[i], 1e-9);
@@ -2051,7 +2058,7 @@ static void test_load_callback(void)
         f[3 * n + 1] = -0.5;
         bc_rod_def da = nd_def(n, 1), dc = nd_def(n, 1);
         da.node_force = f;
-        load_ctx cc = {0, 0, 0, -0.5, 0, 0};
+        load_ctx cc = {0, 0, 0, -0.5, 0, 0, {0}};
         dc.load = tip_load;
         dc.load_context = &cc;
         bc_rod *ra = make(&da), *rc = make(&dc);
@@ -2115,7 +2122,7 @@ static void test_node_force_invalid(void)
     /* a planar callback's z force */
     d.planar = 1;
     d.node_force = NULL;
-    load_ctx c = {0, 0, 0, -0.1, 0, 0.25};
+    load_ctx c = {0, 0, 0, -0.1, 0, 0.25, {0}};
     d.load = tip_load;
     d.load_context = &c;
     r = make(&d);

@@ -1049,9 +1049,11 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                              d->step_min, p_a);
                 break;
             }
-            /* retry, in arclength from here on if p's share stays large */
+            /* retry, in arclength from here on if p's share stays large (the user's load
+             * then at the arclength step's target) */
             rod_save(r, r->xs, r->Rs);
             before = its;
+            user_done = !user_steps || !r->def.load;
         }
         if (!user_done && (s = rod_user_load(r, p_a + ds * tp_a)))
             break;

@@ -14,7 +14,11 @@
  * traces. Invariance under units and rigid motions; stability of the column and the fold
  * of a hanging naturally curved rod (against the shooting family K(theta'(0))); self-
  * contact without interpenetration; bad input; determinism; memory linear in N and no
- * allocation per Newton iteration. Slower studies: tests/test_rod_slow.c (BC_SLOW_TESTS).
+ * allocation per Newton iteration. User loads at the nodes (node_force, the load callback):
+ * a uniform load against Timoshenko's cantilever with its observed order, a tip node force
+ * bit for bit the end force, large deflections against the shooting and the tables, the
+ * callback's explicit evaluation and its stop. Slower studies: tests/test_rod_slow.c
+ * (BC_SLOW_TESTS).
  *
  * Validation CSVs in $BC_VALIDATION_DIR: rod_validation.csv (every table value),
  * rod_convergence.csv (clamp,segments,err_tip: tip load P L^2/B = 2),

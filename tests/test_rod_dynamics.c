@@ -6,6 +6,8 @@
  *     solution of the same loads (bc_rod_solve), its energy falling once the ramp is over;
  *   - the energy-conserving integrator (midpoint, discrete gradient) keeps K + V over 10^4
  *     steps of a free oscillation to round-off;
+ *   - a cantilever released at rest under constant node forces settles onto their static
+ *     equilibrium, the same from the array and from the load callback; a callback's stop;
  *   - bad input. */
 #include "bubblecast/rod.h"
 #include "test.h"

@@ -880,11 +880,12 @@ int bc_rod_get_info(const bc_rod *r, bc_rod_info *info)
     size_t n = (size_t)r->n, nd = (size_t)r->ndof;
     info->nodes = r->n + 1;
     info->unknowns = r->neq;
-    info->bytes = sizeof *r + sizeof(double) * (3 * (n + 1) * 3 + 9 * n * 3 + nd * 11) +
-                  sizeof(int) * (nd + 81 * n + 36 * (n + 1)) +
-                  (r->prof ? sizeof(double) * (n + 1) : 0) +
-                  (size_t)r->cap_pairs * 6 * sizeof(rod_pair) +
-                  (r->cells ? (n + 1) * (2 * sizeof(rod_cell) + 3 * sizeof(double)) : 0);
+    info->bytes =
+        sizeof *r + sizeof(double) * (3 * (n + 1) * 3 + 9 * n * 3 + nd * 11) +
+        sizeof(int) * (nd + 81 * n + 36 * (n + 1)) + (r->prof ? sizeof(double) * (n + 1) : 0) +
+        ((r->nf != NULL) + (r->fext != NULL) + (r->fcb != NULL)) * sizeof(double) * 3 * (n + 1) +
+        (size_t)r->cap_pairs * 6 * sizeof(rod_pair) +
+        (r->cells ? (n + 1) * (2 * sizeof(rod_cell) + 3 * sizeof(double)) : 0);
     size_t fb = 0;
     if (r->A)
         fb += (size_t)r->A->nzmax * (sizeof(double) + sizeof(int)) +

@@ -90,6 +90,9 @@ typedef struct bc_rod_setup {
      * each segment gives. */
     const double *stiffness_factor, *weight_factor, *curvature_factor, *radius_factor;
     const double *mass_factor; ///< on the mass per length with the added mass (motion)
+    const double *node_force;  ///< the caller's dead loads at the nodes [N] (NULL: none)
+    bc_rod_load_fn load;       ///< the caller's load callback (NULL: none)
+    void *load_context;
     int nsegments;
     double seg_from[BC_DESIGN_MAX_SEGMENTS], seg_to[BC_DESIGN_MAX_SEGMENTS];
     double seg_h_f[BC_DESIGN_MAX_SEGMENTS], seg_B[BC_DESIGN_MAX_SEGMENTS];
@@ -264,6 +267,12 @@ typedef struct bc_exp_rod_def {
     const double *program_time, *program_pressure; ///< table: [s], [Pa] (borrowed)
     double viscosity;         ///< the liquid's, for the drag [Pa s]
     double surface_at;        ///< the frame whose surface is drawn [s] (NaN: the last)
+    /* The caller's loads (rod.h): dead forces at the N + 1 nodes, 3 (N + 1) values [N]
+     * (borrowed, NULL: none), and a load callback (NULL: none), on statics and motion of a
+     * single rod (not a network). */
+    const double *node_force;
+    bc_rod_load_fn load;
+    void *load_context;
 } bc_exp_rod_def;
 
 /* What the experiment ran. */

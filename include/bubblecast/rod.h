@@ -245,6 +245,11 @@ int bc_rod_set_end_fix(bc_rod *rod, const int fix[3]);
  * is in that state (read its centerline or frames then). NULL removes it. */
 typedef void (*bc_rod_observer)(const bc_rod *rod, const bc_rod_point *point, void *context);
 int bc_rod_set_observer(bc_rod *rod, bc_rod_observer observer, void *context);
+/* A flag of the caller's (an observer sets it): bc_rod_trace and bc_rod_sweep read it before
+ * each continuation step and each value, and return BC_CANCELLED, the rod in its last
+ * converged state and the points recorded so far kept, once it is nonzero. NULL removes
+ * it. It changes nothing else: the path is the same with or without it. */
+int bc_rod_set_stop(bc_rod *rod, const int *flag);
 
 /* The current state. */
 int bc_rod_current(const bc_rod *rod, bc_rod_point *point);

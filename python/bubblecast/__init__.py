@@ -52,7 +52,7 @@ import numpy as np
 __all__ = [
     "Error", "version", "resolve", "film_thickness", "viscosity", "membrane_from_wait",
     "wait_for_membrane", "scaling_curvature", "cast", "command", "cast_report", "bend",
-    "rod", "program", "run", "FLAGS",
+    "rod", "program", "run", "FLAGS", "Result",
 ]
 
 
@@ -114,6 +114,15 @@ _proto(_lib, "bc_api_scaling_curvature", _i, _cp, _d, _i, _dp, _dp, ctypes.POINT
 _proto(_lib, "bc_api_cast_value_name", _cp, _i)
 _proto(_lib, "bc_api_cast", _i, _cp, _dp, _i, _dp, _dp, ctypes.POINTER(_i),
        ctypes.POINTER(_u))
+_OBSERVER = ctypes.CFUNCTYPE(_i, _i, _i, _i, _d, _d, _i, _dp, _i, ctypes.c_void_p)
+_proto(_lib, "bc_api_rod_run", _i, _cp, _cp, _dp, _i, _OBSERVER, ctypes.c_void_p,
+       ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_bend_run", _i, _cp, _cp, _d, _d, _i, _d, ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_result_destroy", None, ctypes.c_void_p)
+_proto(_lib, "bc_api_result_json", _i, ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_result_message", _cp, ctypes.c_void_p)
+_proto(_lib, "bc_api_result_points", _i, ctypes.c_void_p)
+_proto(_lib, "bc_api_rod_column", _i, ctypes.c_void_p, _cp, _dp, _i)
 _proto(_cli, "bc_cli_call", _i, _i, ctypes.POINTER(_cp), ctypes.POINTER(ctypes.c_void_p),
        ctypes.POINTER(ctypes.c_void_p))
 _proto(_cli, "bc_cli_free", None, ctypes.c_void_p)
@@ -578,19 +587,227 @@ def cast_report(design=None, **options):
     return command("cast", design=design, **options)
 
 
-def bend(design=None, **options):
-    """`bubblecast bend`: kappa(P) by the scaling law, the energy model and the FEM
-    (model="all"), e.g. bend(hf="165um", material="VPS-16", radius="1.6mm",
-    pressure="0:30kPa:31")."""
-    return command("bend", design=design, **options)
+# The casting options every experiment takes, and where a design file holds them.
+_CAST_KEYS = {"radius": "radius", "ca": "ca", "speed": "speed", "flow_rate": "flow_rate",
+              "film": "film", "inject_at": "inject_at", "wait": "wait", "beta": "beta",
+              "points": "profile_points"}
+# The rod's statics: the observables returned as arrays, when the scenario has them.
+_ROD_COLUMNS = ("pressure", "kappa_n", "elongation", "tip_x", "tip_y", "tip_z", "tip_angle",
+                "force", "force_linear", "contraction", "dimensionless_pressure", "lift",
+                "stable", "fold")
+_MOTION_COLUMNS = ("time", "pressure", "kappa_n", "tip_x", "tip_y", "tip_z", "kinetic_energy",
+                   "potential_energy")
 
 
-def rod(scenario="free", design=None, **options):
-    """`bubblecast rod --scenario ...`: free bending, blocking force, hanging muscles,
-    pulling, lifting (and motion with motion="1s")."""
+def _design_with(design, options):
+    """The design's JSON text with the casting options (material, radius, ca, ...) laid
+    over it, and the options left for the experiment."""
+    rest, cast, material = {}, {}, None
+    for k, v in options.items():
+        words = _option(k, v)  # checked as the command line's word
+        if not words:
+            continue
+        if k in _CAST_KEYS or k == "material":
+            v = True if len(words) == 1 else words[1]
+        if k == "material":
+            material = v
+        elif k in _CAST_KEYS:
+            cast[_CAST_KEYS[k]] = v
+        else:
+            rest[k] = v
+    text = _design_text(design)
+    if material is None and not cast:
+        return text, rest
+    d = resolve(design) if design is not None else {}
+    if material is not None:
+        d["material"] = _json_value(material, "material", set())
+    if cast:
+        c = d.setdefault("cast", {})
+        if "ca" in cast or "speed" in cast or "flow_rate" in cast:
+            for k in ("ca", "speed", "flow_rate"):
+                c.pop(k, None)
+        for k, v in cast.items():
+            c[k] = _json_value(v, "cast." + k, set())
+    return json.dumps(d, allow_nan=False).encode(), rest
+
+
+def _options_text(options):
+    """The options as the library's experiment takes them: each value checked and written
+    as its command-line word (a flag true), so that a keyword means what the option means."""
+    out = {}
+    for k, v in options.items():
+        words = _option(k, v)
+        if len(words) == 1:
+            out[k] = True
+        elif len(words) == 2:
+            out[k] = words[1]
+    return json.dumps(out).encode()
+
+
+class _Observer:
+    """A Python observer behind the C callback: observer(event) with event a dict (kind,
+    done, total, value, pressure, xyz as an (n, 3) array, stable); a true return stops."""
+
+    _KINDS = ("step", "equilibrium", "frame", "sample")
+
+    def __init__(self, fn):
+        self.fn, self.error = fn, None
+        self.c = _OBSERVER(self._call)
+
+    def _call(self, kind, done, total, value, pressure, nodes, xyz, stable, user):
+        try:
+            state = (np.ctypeslib.as_array(xyz, shape=(nodes, 3)).copy()
+                     if nodes > 0 and xyz else None)
+            event = {"kind": self._KINDS[kind] if 0 <= kind < 4 else kind, "done": done,
+                     "total": total, "value": value, "pressure": pressure, "xyz": state,
+                     "stable": None if stable < 0 else bool(stable)}
+            return 1 if self.fn(event) else 0
+        except BaseException as e:  # told after the run, which stops here
+            self.error = e
+            return 1
+
+
+class Result(dict):
+    """An experiment's result: the library's JSON as a dict (what the command line prints
+    with --format json), with .arrays, the observables as NumPy arrays read from the result
+    itself, and .status, the run's status ("BC_OK", "BC_LIMIT_POINT", "BC_CANCELLED")."""
+
+    arrays = None
+    status = "BC_OK"
+
+
+# A library status as the command line's exit code: 2 bad input, 1 a failed computation.
+_BAD_INPUT = {-1, -4, -5, -7}
+
+
+def _raise(message, status):
+    raise Error(message, 2 if status in _BAD_INPUT else 1)
+
+
+def _result(handle, rod_columns):
+    """The library's JSON of the result as a dict, with the observables as arrays read
+    straight from the result (no text in between)."""
+    p = ctypes.c_void_p()
+    _check(_lib.bc_api_result_json(handle, ctypes.byref(p)))
+    try:
+        data = Result(_numeric(json.loads(ctypes.string_at(p).decode())))
+    finally:
+        _lib.bc_api_free(p)
+    if rod_columns:
+        n = _lib.bc_api_result_points(handle)
+        arrays = {}
+        for key in rod_columns:
+            out = np.empty(max(n, 1))
+            got = _lib.bc_api_rod_column(handle, key.encode(), out.ctypes.data_as(_dp), n)
+            if got >= 0:
+                arrays[key] = out[:got]
+        _lib.bc_clear_error()
+        data.arrays = arrays
+    return data
+
+
+def bend(design=None, model=None, pressure=None, hf=None, **options):
+    """The bend experiment in the library: kappa(P) by the scaling law, the energy model
+    and the FEM (model="all"), e.g. bend(hf="165um", material="VPS-16", radius="1.6mm",
+    pressure="0:30kPa:31"). Options the library's bend does not take (out, format, length,
+    a section other than the cast) run the command instead."""
+    for k, v in (("model", model), ("pressure", pressure), ("hf", hf)):
+        _option(k, v)
+    if set(options) - set(_CAST_KEYS) - {"material"} or model == "help":
+        extra = dict(options)
+        for k, v in (("model", model), ("pressure", pressure), ("hf", hf)):
+            if v is not None:
+                extra[k] = v
+        return command("bend", design=design, **extra)
+    text, _ = _design_with(design, options)
+    p0 = p1 = 0.0
+    n = 0
+    if pressure is not None:
+        if isinstance(pressure, str) and ":" in pressure:
+            a, b, c = (pressure.split(":") + ["", ""])[:3]
+            if not c.isdigit():
+                raise ValueError("pressure: %r: expected P or P0:P1:N" % pressure)
+            p0, p1, n = (_quantity(a, "pressure", "pressure"), _quantity(b, "pressure", "pressure"),
+                          int(c))
+        else:
+            p0 = p1 = _quantity(pressure, "pressure", "pressure")
+            n = 1
+    h = float("nan") if hf is None else _quantity(_option("hf", hf)[1], "length", "hf")
+    handle = ctypes.c_void_p()
+    models = None if model is None else _text_check(model, "model").encode()
+    s = _lib.bc_api_bend_run(text, models, p0, p1, n, h, ctypes.byref(handle))
+    try:
+        if not handle.value or s < 0:
+            _raise(_lib.bc_last_error().decode(), s)
+        r = _result(handle, None)
+        r.status = _lib.bc_status_name(s).decode()
+        return r
+    finally:
+        _lib.bc_api_result_destroy(handle)
+
+
+_proto(_lib, "bc_io_parse_quantity", _i, _cp, _cp, _dp)
+
+
+def _quantity(v, dimension, name):
+    if isinstance(v, str):
+        x = ctypes.c_double()
+        s = _lib.bc_io_parse_quantity(_text_check(v, name).encode(), dimension.encode(),
+                                      ctypes.byref(x))
+        if s < 0:
+            _raise("%s: %s" % (name, _lib.bc_last_error().decode()), s)
+        return x.value
+    return float(_real(v, name))
+
+
+def rod(scenario="free", design=None, observer=None, node_force=None, **options):
+    """The rod experiment in the library: free bending, blocking force, hanging muscles,
+    pulling, lifting (and motion with motion="1s"), e.g. rod("hang", material="VPS-16",
+    radius="1.6mm", hf="0.17mm", length="320mm", pressure="0:30kPa:31").
+
+    The computation runs without the interpreter's lock: threads run rods at once.
+    observer(event) is called at each equilibrium of a sweep and each frame of a motion
+    (event["xyz"] the centerline, (N + 1, 3) in m); a true return stops the run, which then
+    returns what it computed (result["status"] "BC_CANCELLED"). node_force: dead loads at
+    the N + 1 nodes, an (N + 1, 3) array in N. Returns the library's JSON as a dict (the
+    command line's --format json, bit for bit) with result["arrays"] the observables as
+    NumPy arrays. Options the library's experiment does not take (out, format, progress, a
+    measured profile, a program table) run the command instead."""
     if not isinstance(scenario, str):
         raise TypeError("scenario: expected a scenario name (str), got %s" % _got(scenario))
-    return command("rod", design=design, scenario=scenario, **options)
+    if {"out", "format", "progress", "profile", "help"} & set(options) or (
+            isinstance(options.get("program"), (bytes, os.PathLike)) or
+            (isinstance(options.get("program"), str) and
+             options["program"] not in ("ramp", "step", "sine"))):
+        if observer is not None or node_force is not None:
+            raise ValueError("observer, node_force: the library's experiment only (not with "
+                             "out, format, progress, profile or a program table)")
+        return command("rod", design=design, scenario=scenario, **options)
+    text, rest = _design_with(design, options)
+    rest["scenario"] = scenario
+    otext = _options_text(rest)
+    forces, count = None, 0
+    if node_force is not None:
+        forces = np.ascontiguousarray(node_force, dtype=np.float64).ravel()
+        count = forces.size
+    obs = _Observer(observer) if observer is not None else None
+    handle = ctypes.c_void_p()
+    s = _lib.bc_api_rod_run(text, otext,
+                            forces.ctypes.data_as(_dp) if forces is not None else None, count,
+                            obs.c if obs else _OBSERVER(), None, ctypes.byref(handle))
+    try:
+        if obs is not None and obs.error is not None:
+            raise obs.error
+        if not handle.value:
+            _raise(_lib.bc_last_error().decode(), s)
+        if s < 0:
+            _raise(_lib.bc_api_result_message(handle).decode() or _lib.bc_last_error().decode(),
+                   s)
+        data = _result(handle, _ROD_COLUMNS if "motion" not in rest else _MOTION_COLUMNS)
+        data.status = _lib.bc_status_name(s).decode()
+        return data
+    finally:
+        _lib.bc_api_result_destroy(handle)
 
 
 def program(design, **options):

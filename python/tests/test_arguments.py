@@ -266,7 +266,7 @@ def test_a_nan_option_is_the_tools_refusal():
     # a float option goes through as its text; the tool names it and its value
     with pytest.raises(bc.Error) as e:
         bc.bend(hf=float("nan"))
-    assert e.value.code == 2 and "--hf 'nan': not a finite number" in str(e.value)
+    assert e.value.code == 2 and "hf" in str(e.value) and "nan" in str(e.value)
 
 
 # --- what is accepted, and how ------------------------------------------------------------

@@ -68,11 +68,14 @@ int bc_api_rod_run(const char *design_json, const char *options_json,
         bc_free(d);
         return s;
     }
-    (void)node_force;
     if (node_force_count != 0) {
-        bc_free(d);
-        return bc_error(BC_ERR_INVALID, "node_force: %d values: loads per node are not available "
-                                        "in this build", node_force_count);
+        if (!node_force || node_force_count != 3 * (def.segments + 1)) {
+            bc_free(d);
+            return bc_error(BC_ERR_INVALID, "node_force: %d values: the rod of %d segments takes "
+                                            "3 (N + 1) = %d", node_force_count, def.segments,
+                            3 * (def.segments + 1));
+        }
+        def.node_force = node_force;
     }
     relay rl = {observer, user};
     bc_observer obs = {observer ? relay_event : NULL, &rl};

@@ -145,6 +145,9 @@ static int check(const bc_exp_rod_def *o)
                                         "natural_curvature, elongation or the pull scenario");
     if (o->period > 0 && o->program != BC_PRESSURE_SINE)
         return bc_error(BC_ERR_INVALID, "period goes with the sine program");
+    if ((o->node_force || o->load) && o->design && o->design->has_network)
+        return bc_error(BC_ERR_INVALID, "node_force, load: the caller's loads act on a single "
+                                        "rod, not on a network's branches");
     if (o->program == BC_PRESSURE_TABLE) {
         if (o->program_points < 1 || !o->program_time || !o->program_pressure)
             return bc_error(BC_ERR_INVALID, "program: the table needs at least one row (time, "
@@ -176,6 +179,9 @@ static int make_setup(const bc_exp_rod_def *o, const bc_design *d, const bc_bend
     rs->mass = isnan(o->mass) ? 0 : o->mass;
     rs->gravity = d->cast.gravity;
     rs->planar = o->planar;
+    rs->node_force = o->node_force;
+    rs->load = o->load;
+    rs->load_context = o->load_context;
     rs->gravity_on = o->gravity || hanging(o->scenario);
     rs->bend_angle = !isnan(o->bend_angle)                ? o->bend_angle
                      : hanging(o->scenario) && !o->planar ? k_hanging_imperfection

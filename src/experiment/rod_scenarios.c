@@ -243,6 +243,9 @@ bc_rod_def bc_rod_setup_def(const bc_rod_setup *s)
     d.weight_profile = s->weight_factor;
     d.radius_profile = s->radius_factor;
     d.curvature_profile = s->curvature_factor;
+    d.node_force = s->node_force;
+    d.load = s->load;
+    d.load_context = s->load_context;
     if (s->intrinsic) {
         d.intrinsic_profile = s->intrinsic;
         for (int i = 0; i < 3; i++) {
@@ -472,6 +475,7 @@ static int trace(bc_rod *rod, const bc_rod_setup *s, const bc_rod_curvature *c, 
         !(run->event_xyz = bc_malloc(sizeof(double) * 3 * (size_t)run->shape_points_all)))
         return bc_error(BC_ERR_NOMEM, "out of memory for the observer's state");
     bc_rod_set_observer(rod, capture_shape, run);
+    bc_rod_set_stop(rod, &run->stopped);
     run->point = bc_calloc((size_t)run->capacity, sizeof *run->point);
     run->point_pressure = bc_calloc((size_t)run->capacity, sizeof(double));
     if (!run->point || !run->point_pressure)
@@ -570,6 +574,7 @@ int bc_scenario_trace(const bc_rod_setup *s, const bc_rod_curvature *c, int shap
 {
     memset(&run->stats, 0, sizeof run->stats);
     bc_rod_def def = bc_rod_setup_def(s);
+
     bc_rod *rod = NULL;
     int status = bc_rod_create(&def, &rod);
     if (status != BC_OK)
@@ -577,6 +582,14 @@ int bc_scenario_trace(const bc_rod_setup *s, const bc_rod_curvature *c, int shap
                          bc_last_error());
     run->shapes_wanted = shapes;
     status = trace(rod, s, c, run);
+    if (status == BC_CANCELLED) {
+        int keep = status;
+        char msg[sizeof run->message];
+        snprintf(msg, sizeof msg, "%s", run->message);
+        record(run, s, c);
+        snprintf(run->message, sizeof run->message, "%s", msg);
+        status = keep;
+    }
     bc_rod_destroy(rod);
     rod = NULL;
     if (status == BC_OK && shapes > 0 && run->shapes_filled == run->shapes_wanted) {

@@ -161,6 +161,7 @@ struct bc_rod {
     int fresh;      /* the state is converged and factored, untouched since */
     bc_rod_observer observer;
     void *observer_ctx;
+    const int *stop_flag; /* the caller's: nonzero ends a trace or sweep (bc_rod_set_stop) */
 
     /* Last converged point's data. */
     double residual;

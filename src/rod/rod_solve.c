@@ -960,6 +960,11 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
     double ds = r->ds_last > 0 ? fmin(fmax(r->ds_last, d->step_min), d->step_max) : d->step_initial;
     int retries = 0;
     for (int stepno = 0;; stepno++) {
+        if (r->stop_flag && *r->stop_flag) {
+            s = bc_error(BC_CANCELLED, "rod: stopped by the caller at parameter %g",
+                         rod_param_get(r, param));
+            break;
+        }
         if (stepno >= d->max_steps) {
             s = bc_error(BC_ERR_NO_CONVERGENCE,
                          "rod: %d continuation steps without reaching the end (parameter %g of "
@@ -1330,6 +1335,10 @@ static int sweep_impl(bc_rod *r, int param, const double *values, int nv, trace_
         goto out;
     for (int q = 0; q < nv; q++) {
         double v = values[q];
+        if (r->stop_flag && *r->stop_flag) {
+            s = bc_error(BC_CANCELLED, "rod: stopped by the caller before the value %g", v);
+            goto out;
+        }
         /* the branch from here to v, stopping at its first fold */
         /* the user's load at this value, from the last value's state (explicit) */
         if (q > 0 && (s = rod_user_load(r, v)))
@@ -1640,6 +1649,14 @@ int bc_rod_sweep(bc_rod *r, const double *values, int nv, int max_out, bc_rod_po
                  int *count, bc_rod_stats *stats)
 {
     return run_values(r, 1, values, nv, max_out, out, count, stats);
+}
+
+int bc_rod_set_stop(bc_rod *r, const int *flag)
+{
+    if (!r)
+        return bc_error(BC_ERR_INVALID, "rod set_stop: NULL rod");
+    r->stop_flag = flag;
+    return BC_OK;
 }
 
 int bc_rod_set_observer(bc_rod *r, bc_rod_observer observer, void *context)

@@ -130,3 +130,4 @@ include(cmake/alloc_fail.cmake)
 include(cmake/valgrind.cmake)
 # libFuzzer harnesses of the input layer (tests/fuzz, with clang and -DBC_FUZZ=ON).
 include(cmake/fuzz.cmake)
+include(cmake/install.cmake)

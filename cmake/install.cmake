@@ -10,7 +10,8 @@
 #                                                  targets bubblecast::bubblecast (shared)
 #                                                  and bubblecast::static
 #   P/share/doc/bubblecast/                        LICENSE, CITATION.cff, the C example
-# (lib is GNUInstallDirs' CMAKE_INSTALL_LIBDIR: lib/x86_64-linux-gnu under /usr on Debian).
+# (lib is GNUInstallDirs' CMAKE_INSTALL_LIBDIR, chosen at configure time: lib/x86_64-linux-gnu
+# on Debian for a build configured with -DCMAKE_INSTALL_PREFIX=/usr).
 #
 # The CMake package is written by hand rather than by install(EXPORT). The library targets
 # carry build-tree usage requirements that an export cannot take as they are: the include
@@ -49,10 +50,11 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/c DESTINATION ${CMAKE_INSTALL_DOC
 # ---- pkg-config -----------------------------------------------------------------------------
 # The modules with a .pc file go to Requires.private; SuiteSparse (no .pc on Debian 12),
 # OpenMP's runtime and libm to Libs.private, so that
-#   cc prog.c $(pkg-config --cflags --libs bubblecast)            links libbubblecast.so
-#   cc prog.c $(pkg-config --static --cflags --libs bubblecast)   links libbubblecast.a
-# (with both installed, the linker prefers the shared library unless told -static, or
-# given P/lib/libbubblecast.a itself: docs/install.md).
+#   cc prog.c $(pkg-config --cflags --libs bubblecast)    links libbubblecast.so, and
+#   cc prog.c $(pkg-config --cflags bubblecast) -Wl,-Bstatic -lbubblecast -Wl,-Bdynamic \
+#      $(pkg-config --static --libs bubblecast)           links libbubblecast.a and all it needs
+# (with both installed the linker takes the shared library for -lbubblecast unless told
+# otherwise: docs/install.md).
 set(BC_PC_LIBS_PRIVATE "")
 foreach(lib ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
             ${SUITESPARSECONFIG_LIBRARY})

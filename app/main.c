@@ -16,9 +16,10 @@ static void usage(FILE *out)
                  "commands:\n");
     for (int i = 0; i < bc_command_count; i++)
         fprintf(out, "  %-14s %s\n", bc_commands[i].name, bc_commands[i].summary);
-    fprintf(out, "\noptions:\n"
-                 "  %-14s %s\n"
-                 "  %-14s %s\n",
+    fprintf(out,
+            "\noptions:\n"
+            "  %-14s %s\n"
+            "  %-14s %s\n",
             "--help, -h", "print this help and exit", "--version",
             "print the version (bubblecast " BC_VERSION_STRING ") and exit");
     fprintf(out, "\n'bubblecast <command> --help' describes a command.\n"

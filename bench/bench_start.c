@@ -141,8 +141,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (runs < 1 || runs > 1000000) {
-        fprintf(stderr, "bench_start: runs = %s: must be an integer in [1, 1000000]\n",
-                argv[2]);
+        fprintf(stderr, "bench_start: runs = %s: must be an integer in [1, 1000000]\n", argv[2]);
         return 2;
     }
     double *t = malloc((size_t)runs * sizeof *t);

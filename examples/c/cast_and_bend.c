@@ -46,8 +46,8 @@ int main(void)
     for (size_t i = 0; i < sizeof pressures / sizeof pressures[0]; i++) {
         double kappa = 0;
         unsigned flags = 0;
-        if (bc_scaling_curvature(&law, pressures[i], cast->radius, G, cast->h_f, &kappa,
-                                 &flags) != BC_OK) {
+        if (bc_scaling_curvature(&law, pressures[i], cast->radius, G, cast->h_f, &kappa, &flags) !=
+            BC_OK) {
             fprintf(stderr, "cast_and_bend: scaling law at %g Pa: %s\n", pressures[i],
                     bc_last_error());
             goto done;

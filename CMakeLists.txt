@@ -57,9 +57,8 @@ foreach(t bubblecast_static bubblecast_shared)
   target_link_libraries(${t} PUBLIC ${BC_DEPS})
 endforeach()
 
-# The command-line tool: parses input, calls the library, writes outputs.
-# The commands are also a shared library, libbubblecast_cli (bc_cli_call: a command run
-# in-process with its output captured), which the Python binding (python/) loads.
+# The command-line tool: parses options into the library's definitions, runs them, prints
+# and writes the results.
 file(GLOB BC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM BC_APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(bc_app_objects OBJECT ${BC_APP_SOURCES})
@@ -68,8 +67,6 @@ target_link_libraries(bc_app_objects PUBLIC bubblecast_static)
 add_executable(bubblecast ${CMAKE_SOURCE_DIR}/app/main.c $<TARGET_OBJECTS:bc_app_objects>)
 target_include_directories(bubblecast PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(bubblecast PRIVATE bubblecast_static)
-add_library(bubblecast_cli SHARED $<TARGET_OBJECTS:bc_app_objects>)
-target_link_libraries(bubblecast_cli PRIVATE bubblecast_shared)
 
 # Tests: one executable per tests/test_*.c, each a CTest case. Validation data (CSV) goes
 # to ${CMAKE_BINARY_DIR}/validation, from which docs/ plots are regenerated.

@@ -6,7 +6,8 @@
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
 #include "bubblecast/section.h"
-#include "io/json_print.h"
+#include "bubblecast/exp_bend.h"
+#include "io/result_json.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -29,67 +30,9 @@ static void usage(FILE *out)
             cli_cast_options_help);
 }
 
-typedef struct cast_output {
-    bc_cast_result cast;
-    bc_section section;
-    double bending_stiffness;
-} cast_output;
-
-#define OUTLINE_FILM_POINTS 400
-
-static int compute(const bc_cast_def *def, cast_output *o)
+static void print_table(const bc_exp_cast_result *o)
 {
-    int s = bc_cast_run(def, &o->cast);
-    if (s != BC_OK)
-        return cli_error(cli_exit_code(s), "%s", bc_last_error());
-    if (bc_section_from_cast(&o->cast, OUTLINE_FILM_POINTS, &o->section))
-        return cli_error(CLI_FAILED, "section: %s", bc_last_error());
-    o->bending_stiffness = bc_section_bending_stiffness(&o->section, def->material.shear_modulus);
-    return CLI_OK;
-}
-
-static cJSON *result_json(const bc_cast_def *def, const cast_output *o)
-{
-    const bc_cast_result *r = &o->cast;
-    const bc_section *s = &o->section;
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddStringToObject(j, "material", def->material.name);
-    cJSON_AddNumberToObject(j, "radius", r->radius);
-    cJSON_AddNumberToObject(j, "ca", r->ca);
-    cJSON_AddNumberToObject(j, "speed", r->speed);
-    cJSON_AddNumberToObject(j, "flow_rate", r->flow_rate);
-    cJSON_AddNumberToObject(j, "viscosity_at_injection", r->viscosity);
-    cJSON_AddNumberToObject(j, "h_i", r->h_i);
-    cJSON_AddNumberToObject(j, "h_f", r->h_f);
-    cJSON_AddNumberToObject(j, "h_f_eq2", r->h_f_eq2);
-    cJSON_AddNumberToObject(j, "bond", r->bond);
-    cJSON_AddNumberToObject(j, "capillary_length", r->capillary_length);
-    cJSON_AddNumberToObject(j, "contact_psi", r->bath.contact_psi);
-    cJSON_AddNumberToObject(j, "solid_area", s->solid_area);
-    cJSON_AddNumberToObject(j, "void_area", s->void_area);
-    cJSON_AddNumberToObject(j, "deposited_area", r->deposited_area);
-    cJSON_AddNumberToObject(j, "solid_centroid_y", s->solid_centroid_y);
-    cJSON_AddNumberToObject(j, "void_centroid_y", s->void_centroid_y);
-    cJSON_AddNumberToObject(j, "centroid_offset", s->offset);
-    cJSON_AddNumberToObject(j, "second_moment", s->second_moment);
-    cJSON_AddNumberToObject(j, "second_moment_y", s->second_moment_y);
-    cJSON_AddNumberToObject(j, "membrane_thickness", s->membrane_thickness);
-    cJSON_AddNumberToObject(j, "max_thickness", s->max_thickness);
-    cJSON_AddNumberToObject(j, "bending_stiffness", o->bending_stiffness);
-    cli_json_add(j, "flags", cli_flags_json(r->flags));
-    cJSON *bath = cJSON_AddObjectToObject(j, "bath");
-    cJSON_AddNumberToObject(bath, "curvature_bottom", r->bath.curvature_bottom);
-    cJSON_AddNumberToObject(bath, "y_bottom", r->bath.y_bottom);
-    cJSON_AddNumberToObject(bath, "iterations", r->bath.iterations);
-    cJSON_AddNumberToObject(bath, "residual", r->bath.residual);
-    cJSON *prof = cJSON_AddObjectToObject(j, "profile");
-    cli_json_add(prof, "psi", cJSON_CreateDoubleArray(r->psi, r->n));
-    cli_json_add(prof, "h", cJSON_CreateDoubleArray(r->h, r->n));
-    return j;
-}
-
-static void print_table(const bc_cast_def *def, const cast_output *o)
-{
+    const bc_cast_def *def = &o->recipe;
     const bc_cast_result *r = &o->cast;
     const bc_section *s = &o->section;
     printf("cast of %s, R = %.6g mm, tau_w = %.6g s, bubble blown at %.6g s\n", def->material.name,
@@ -118,15 +61,8 @@ static void print_table(const bc_cast_def *def, const cast_output *o)
             printf("  %s: %s\n", bc_flag_key(b), bc_flag_text(b));
 }
 
-static void write_profile_csv(FILE *f, const bc_cast_result *r)
-{
-    fprintf(f, "psi_rad,psi_deg,h_m\n");
-    for (int i = 0; i < r->n; i++)
-        fprintf(f, "%.10g,%.8g,%.10g\n", r->psi[i], r->psi[i] * 180 / 3.141592653589793, r->h[i]);
-}
-
-static int write_outputs(const char *dir, int argc, char **argv, const bc_design *design,
-                         const cast_output *o, cJSON *result)
+int cast_write(const char *dir, int argc, char **argv, const bc_design *design,
+               const bc_exp_cast_result *o, cJSON *result)
 {
     if (cli_make_dir(dir))
         return CLI_FAILED;
@@ -134,7 +70,7 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     FILE *f = cli_file_open(dir, "profile.csv", tmp, sizeof tmp);
     if (!f)
         return CLI_FAILED;
-    write_profile_csv(f, &o->cast);
+    bc_exp_cast_csv(o, f);
     if (cli_file_commit(f, dir, "profile.csv", tmp))
         return CLI_FAILED;
 
@@ -184,24 +120,37 @@ static int run_cast(int argc, char **argv, const char *design_path, bc_design *d
     }
     if (out_dir && (s = cli_out_dir_ready(out_dir)))
         return s;
-    static cast_output o;
-    if ((s = compute(&design->cast, &o)))
-        return s;
-    cJSON *result = result_json(&design->cast, &o);
-    if (!result)
+    bc_exp_cast_def def;
+    bc_exp_cast_def_init(&def);
+    def.design = design;
+    bc_exp_cast_result *o = NULL;
+    if ((s = bc_exp_cast_run(&def, NULL, &o)))
+        return cli_error(cli_exit_code(s), "%s", bc_last_error());
+    cJSON *result = bc_exp_cast_tree(o);
+    if (!result) {
+        bc_exp_cast_destroy(o);
         return cli_error(CLI_FAILED, "out of memory");
-    if (out_dir && (s = write_outputs(out_dir, argc, argv, design, &o, result))) {
+    }
+    if (out_dir && (s = cast_write(out_dir, argc, argv, design, o, result))) {
         cJSON_Delete(result);
+        bc_exp_cast_destroy(o);
         return s;
     }
-    if (format == CLI_JSON)
-        cli_print_json(result);
-    else if (format == CLI_CSV)
-        write_profile_csv(stdout, &o.cast);
-    else
-        print_table(&design->cast, &o);
+    if (format == CLI_JSON) {
+        char *text = bc_exp_cast_json(o);
+        if (text)
+            printf("%s\n", text);
+        else
+            s = cli_error(CLI_FAILED, "%s", bc_last_error());
+        bc_io_free(text);
+    } else if (format == CLI_CSV) {
+        bc_exp_cast_csv(o, stdout);
+    } else {
+        print_table(o);
+    }
     cJSON_Delete(result);
-    return CLI_OK;
+    bc_exp_cast_destroy(o);
+    return s;
 }
 
 int bc_cmd_cast(int argc, char **argv)

@@ -10,7 +10,11 @@
  * design, the numbers, the plots (the stages' SVG, inlined), the recipe and every flag the
  * models raised, from the stages' JSON files. */
 #include "cli.h"
-#include "cli_call.h"
+#include "bend_models.h"
+#include "rod_scenarios.h"
+
+#include "io/result_json.h"
+#include "io/result_rod.h"
 #include "commands.h"
 
 #include "bubblecast/io.h"
@@ -301,6 +305,90 @@ static void report_writer(FILE *f, const void *ctx)
     write_report(f, r->path, r->d, r->st, r->n, r->input);
 }
 
+/* ---- The stages: each the library's experiment, written as its command writes it ---------- */
+
+/* The cast stage: the design's recipe, into dir as `bubblecast cast --out dir`. */
+static int stage_cast(const bc_design *d, int argc, char **argv, const char *dir)
+{
+    int s = cli_out_dir_ready(dir);
+    if (s)
+        return s;
+    bc_exp_cast_def def;
+    bc_exp_cast_def_init(&def);
+    def.design = d;
+    bc_exp_cast_result *o = NULL;
+    if ((s = bc_exp_cast_run(&def, NULL, &o)))
+        return cli_error(cli_exit_code(s), "cast: %s", bc_last_error());
+    cJSON *result = bc_exp_cast_tree(o);
+    s = result ? cast_write(dir, argc, argv, d, o, result) : cli_error(CLI_FAILED, "out of memory");
+    cJSON_Delete(result);
+    bc_exp_cast_destroy(o);
+    return s;
+}
+
+/* The bend stage: the scaling law and the energy model over the default pressures. */
+static int stage_bend(const bc_design *d, int argc, char **argv, const char *dir)
+{
+    int s = cli_out_dir_ready(dir);
+    if (s)
+        return s;
+    bc_exp_bend_def def;
+    bc_exp_bend_def_init(&def);
+    def.design = d;
+    bc_exp_bend_result *r = NULL;
+    int st = bc_exp_bend_run(&def, NULL, &r);
+    if (!r)
+        return cli_error(cli_exit_code(st), "bend: %s", bc_last_error());
+    bend_warn(&r->bend);
+    s = st == BC_OK ? bend_write(dir, argc, argv, d, r) : CLI_FAILED;
+    bc_exp_bend_destroy(r);
+    return s;
+}
+
+/* The rod stage: the free actuator (its mold or network, if any) from 0 to 30 kPa. */
+static int stage_rod(const bc_design *d, int argc, char **argv, const char *dir)
+{
+    int s = cli_out_dir_ready(dir);
+    if (s)
+        return s;
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.design = d;
+    def.scenario = BC_SCENARIO_FREE;
+    def.pressure_points = 7;
+    def.pressure_from = 0;
+    def.pressure_to = 30e3;
+    def.shapes = (int)fmin(41, fmax(2, 4e6 / (3.0 * (def.segments + 1))));
+    bc_observer obs = cli_progress_observer();
+    bc_exp_rod_result *r = NULL;
+    int st = bc_exp_rod_run(&def, &obs, &r);
+    if (st != BC_OK || !r) {
+        s = cli_error(cli_exit_code(st), "rod: %s",
+                      r && r->run.message[0] ? r->run.message : bc_last_error());
+        bc_exp_rod_destroy(r);
+        return s;
+    }
+    if (r->warning[0])
+        cli_warn("%s", r->warning);
+    char *text = bc_design_to_json(d);
+    cJSON *in = text ? cJSON_Parse(text) : NULL;
+    bc_io_free(text);
+    cJSON *opt = bc_exp_rod_options_tree(r);
+    if (r->kind == BC_EXP_ROD_NETWORK)
+        s = rod_network_write(dir, argc, argv, in, opt, &r->network, r->design,
+                              r->setup.tube_radius);
+    else
+        s = rod_report_write(dir, argc, argv, in, opt, &r->report);
+    bc_exp_rod_destroy(r);
+    return s;
+}
+
+/* The design stage: the programs of the design's goal, as `bubblecast design --out dir`. */
+static int stage_design(int argc, char **argv)
+{
+    return bc_cmd_design(argc, argv);
+}
+
 int bc_cmd_run(int argc, char **argv)
 {
     if (cli_help_asked(argc, argv)) {
@@ -348,14 +436,14 @@ int bc_cmd_run(int argc, char **argv)
     }
     int failed = 0;
     st[0].ran = 1;
-    st[0].status = bc_cli_call(4 - skip, a_cast, NULL, NULL);
+    st[0].status = stage_cast(&d, 4 - skip, a_cast, st[0].dir);
     st[1].ran = 1;
-    st[1].status = bc_cli_call(4 - skip, a_bend, NULL, NULL);
+    st[1].status = stage_bend(&d, 4 - skip, a_bend, st[1].dir);
     st[2].ran = 1;
-    st[2].status = bc_cli_call(8 - skip, a_rod, NULL, NULL);
+    st[2].status = stage_rod(&d, 8 - skip, a_rod, st[2].dir);
     if (d.has_goal) {
         st[3].ran = 1;
-        st[3].status = bc_cli_call(4, a_design, NULL, NULL);
+        st[3].status = stage_design(4, a_design);
     }
     static const char *const files[4] = {"cast.json", "bend.json", "rod.json", "program.json"};
     for (int k = 0; k < 4; k++) {

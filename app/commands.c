@@ -1,4 +1,4 @@
-/* The table of the tool's commands, shared by main.c and cli_call.c. */
+/* The table of the tool's commands (main.c). */
 #include "commands.h"
 
 #include "cli.h"

@@ -15,6 +15,14 @@ int bc_cmd_init(int argc, char **argv);
 int bc_cmd_run(int argc, char **argv);
 int bc_cmd_figures(int argc, char **argv);
 
+/* What the cast command writes into --out DIR (the run command's cast stage too): the
+ * profile, cast.json (result, not taken), the section's pictures, run.json. */
+struct bc_design;
+struct bc_exp_cast_result;
+struct cJSON;
+int cast_write(const char *dir, int argc, char **argv, const struct bc_design *design,
+               const struct bc_exp_cast_result *o, struct cJSON *result);
+
 typedef struct bc_command {
     const char *name;
     int (*run)(int argc, char **argv);

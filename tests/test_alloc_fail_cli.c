@@ -1,5 +1,5 @@
 /* Every allocation failure of the command-line tool ends cleanly: the commands run
- * in-process (bc_cli_call, app/cli_call.h) under the failing allocator of
+ * in-process (tests/in_process.h) under the failing allocator of
  * tests/test_alloc_fail.c, which refuses the k-th allocation of the library (and of cJSON,
  * routed through it) for every k from 1 to the N a command makes, alone and from k on.
  * Each call must exit 0 with the very files of a call without failures, or exit 1 saying
@@ -11,8 +11,7 @@
  * allocations. Every k up to 100 and about 100 more at a fixed stride by default, every k
  * with BC_ALLOC_FAIL_EVERY=1; BC_ALLOC_FAIL_ONLY=cast (design, run) runs one command.
  *
- * The commands' objects are linked in by cmake/alloc_fail.cmake; bc_cli_call is declared
- * weak so that the file still links without them (the test then fails, saying so). */
+ * The commands' objects are linked in by cmake/alloc_fail.cmake. */
 #include "bubblecast/bubblecast.h"
 #include "core/core.h"
 #include "test.h"
@@ -25,8 +24,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-int bc_cli_call(int argc, char **argv, char **out, char **err) __attribute__((weak));
-void bc_cli_free(char *s) __attribute__((weak));
+#include "in_process.h"
 
 /* ---- the failing allocator: failing_alloc.h ---- */
 #include "failing_alloc.h"
@@ -145,8 +143,8 @@ static int call(const cli_flow *f, const char *out, char **err)
     if (system(cmd) != 0)
         return -1;
     char *o = NULL;
-    int code = bc_cli_call(f->argc, argv, &o, err);
-    bc_cli_free(o);
+    int code = in_process(f->argc, argv, &o, err);
+    free(o);
     return code;
 }
 
@@ -179,10 +177,10 @@ static void loop(const cli_flow *f)
         code = -1;
     if (code != 0) {
         T_FAIL("%s without failures: exit %d: %s", f->name, code, err ? err : "");
-        bc_cli_free(err);
+        free(err);
         return;
     }
-    bc_cli_free(err);
+    free(err);
     CHECK(bc_bytes_in_use() == base);
     CHECK(n > 0);
     for (int from_on = 0; from_on <= 1; from_on++) {
@@ -233,7 +231,7 @@ static void loop(const cli_flow *f)
             } else {
                 nomem++;
             }
-            bc_cli_free(err);
+            free(err);
         }
         fprintf(stderr,
                 "  %s, %s: N = %ld allocations, %d values of k tried: %d out of memory, %d "
@@ -253,13 +251,7 @@ static const char k_design[] =
     " {\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": \"45kPa\"}],"
     " \"uncertainty\": {\"mu0\": 0.1, \"samples\": 50, \"seed\": 3}}}\n";
 
-static int linked(void)
-{
-    if (bc_cli_call && bc_cli_free)
-        return 1;
-    T_FAIL("the commands are not linked in: include cmake/alloc_fail.cmake in CMakeLists.txt");
-    return 0;
-}
+static int linked(void) { return 1; }
 
 /* BC_ALLOC_FAIL_ONLY=name: that flow alone. */
 static int wanted(const char *name)

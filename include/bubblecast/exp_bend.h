@@ -74,6 +74,27 @@ int bc_bend_input_section(const bc_section_setup *s, const bc_bend_input *in, bc
 /* The section cast by a recipe alone (a mold segment's own): its h_f [m] and section. */
 int bc_cast_section_of(const bc_cast_def *recipe, double *h_f, bc_section *out);
 
+/* ---- The cast experiment ---------------------------------------------------------------- */
+
+typedef struct bc_exp_cast_def {
+    const bc_design *design; ///< the design (borrowed; NULL: the default): its recipe
+} bc_exp_cast_def;
+
+typedef struct bc_exp_cast_result {
+    int status;
+    bc_cast_def recipe;        ///< the recipe cast
+    bc_cast_result cast;       ///< the film, the bath, the profile h(psi)
+    bc_section section;        ///< the cured section's geometry
+    double bending_stiffness;  ///< B = 3 G I_x [N m^2]
+} bc_exp_cast_result;
+
+void bc_exp_cast_def_init(bc_exp_cast_def *def);
+int bc_exp_cast_run(const bc_exp_cast_def *def, const bc_observer *obs, bc_exp_cast_result **out);
+void bc_exp_cast_destroy(bc_exp_cast_result *r);
+/* cast.json (and --format json); the profile as CSV (psi_rad, psi_deg, h_m). */
+char *bc_exp_cast_json(const bc_exp_cast_result *r);
+int bc_exp_cast_csv(const bc_exp_cast_result *r, FILE *f);
+
 /* ---- The bend ---------------------------------------------------------------------------- */
 
 #define BC_BEND_SHAPES       3

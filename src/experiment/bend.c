@@ -485,3 +485,45 @@ int bc_exp_bend_run(const bc_exp_bend_def *def, const bc_observer *obs, bc_exp_b
     *out = r;
     return r->status;
 }
+
+/* ---- The cast experiment ---------------------------------------------------------------- */
+
+void bc_exp_cast_def_init(bc_exp_cast_def *def) { memset(def, 0, sizeof *def); }
+
+void bc_exp_cast_destroy(bc_exp_cast_result *r) { bc_free(r); }
+
+int bc_exp_cast_run(const bc_exp_cast_def *def, const bc_observer *obs, bc_exp_cast_result **out)
+{
+    (void)obs; /* one step: nothing to tell between */
+    if (!out)
+        return bc_error(BC_ERR_INVALID, "cast: the result's address is NULL");
+    *out = NULL;
+    if (!def)
+        return bc_error(BC_ERR_INVALID, "cast: the definition is NULL");
+    bc_exp_cast_result *r = bc_calloc(1, sizeof *r);
+    if (!r)
+        return bc_error(BC_ERR_NOMEM, "cast: out of memory");
+    if (def->design) {
+        r->recipe = def->design->cast;
+    } else {
+        bc_design *d = bc_malloc(sizeof *d);
+        if (!d) {
+            bc_free(r);
+            return bc_error(BC_ERR_NOMEM, "design: out of memory");
+        }
+        bc_design_init(d);
+        r->recipe = d->cast;
+        bc_free(d);
+    }
+    int s = bc_cast_run(&r->recipe, &r->cast);
+    if (!s && (s = bc_section_from_cast(&r->cast, OUTLINE_FILM_POINTS, &r->section)))
+        s = bc_error_context(s == BC_ERR_NOMEM ? s : BC_ERR_NO_CONVERGENCE, "section");
+    if (s) {
+        bc_free(r);
+        return s;
+    }
+    r->bending_stiffness = bc_section_bending_stiffness(&r->section, r->recipe.material.shear_modulus);
+    r->status = BC_OK;
+    *out = r;
+    return BC_OK;
+}

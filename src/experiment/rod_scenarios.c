@@ -755,6 +755,8 @@ done:
 
 void bc_scenario_run_free(bc_scenario_run *run)
 {
+    bc_free(run->event_xyz);
+    run->event_xyz = NULL;
     bc_free(run->shape_time);
     run->shape_time = NULL;
     bc_free(run->value);

@@ -27,5 +27,7 @@ char *bc_json_finish(cJSON *tree, unsigned long mark);
  * deletes them). */
 struct bc_exp_bend_result;
 cJSON *bc_exp_bend_tree(const struct bc_exp_bend_result *r);
+struct bc_exp_cast_result;
+cJSON *bc_exp_cast_tree(const struct bc_exp_cast_result *r);
 
 #endif

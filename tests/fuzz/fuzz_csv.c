@@ -12,14 +12,14 @@
  * bc_section_from_outline, as bend --profile builds it, radius 2.4 mm). Properties: no
  * crash, no undefined behaviour, no leak; every value read is finite in SI and passes its
  * column's check; a fit or a section that succeeds has finite values. The commands then run
- * on the same file in-process (bc_cli_call: fit-rheology --format json, and bend --profile
+ * on the same file in-process (tests/in_process.h: fit-rheology --format json, and bend --profile
  * with the scaling law at 20 kPa), with their own column lists: they exit 0, 1 or 2 and
  * print no NaN or infinity. */
 #define _GNU_SOURCE
 #include "fuzz_common.h"
 
 #include "cli.h"
-#include "cli_call.h"
+#include "in_process.h"
 
 #include "bubblecast/material.h"
 #include "bubblecast/section.h"
@@ -131,7 +131,7 @@ static const char *nonfinite(const char *text)
     return NULL;
 }
 
-/* The command itself on the table (bc_cli_call, as `bubblecast argv...`; its messages go to
+/* The command itself on the table (tests/in_process.h, as `bubblecast argv...`; its messages go to
  * the standard error): exit 0, 1 or 2, and never a NaN or infinity in what it prints. */
 static void command(int argc, const char **args)
 {
@@ -139,12 +139,12 @@ static void command(int argc, const char **args)
     for (int i = 0; i < argc; i++)
         argv[i] = (char *)args[i];
     char *out = NULL;
-    int code = bc_cli_call(argc, argv, &out, NULL);
+    int code = in_process(argc, argv, &out, NULL);
     FUZZ_CHECK(code >= 0 && code <= 2, "bubblecast %s exits %d", args[0], code);
     const char *bad = out ? nonfinite(out) : NULL;
     FUZZ_CHECK(bad == NULL, "bubblecast %s prints a non-finite number at '%.20s' (exit %d):\n%s",
                args[0], bad, code, out);
-    bc_cli_free(out);
+    free(out);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

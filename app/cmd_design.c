@@ -1,8 +1,11 @@
 /* bubblecast design: from a goal (fingers that close one after another) to a casting
- * recipe, the design file the forward commands read back, and a bench recipe. */
+ * recipe, the design file the forward commands read back, and a bench recipe. The options
+ * fill a bc_exp_program_def, the library runs it (exp_program.h), and this file prints its
+ * result (the JSON through bc_exp_program_json) and writes the files of --out. */
 #include "cli.h"
 #include "commands.h"
 
+#include "bubblecast/exp_program.h"
 #include "bubblecast/io.h"
 #include "bubblecast/plot.h"
 #include "bubblecast/program.h"
@@ -15,10 +18,13 @@
 
 #define PI 3.141592653589793
 
-/* The library's progress, drawn by cli_progress under the label in user. */
-static void report_progress(void *user, int done, int total)
+/* The run's steps drawn by cli_progress under the stage's name ("Monte Carlo", "shape
+ * optimisation"); the command never stops a run. */
+static int draw_progress(const bc_event *e, void *user)
 {
-    cli_progress((const char *)user, done, total);
+    (void)user;
+    cli_progress(e->stage, e->done, e->total);
+    return 0;
 }
 
 static void usage(FILE *out)
@@ -79,134 +85,22 @@ static void default_goal(bc_design *d)
     }
 }
 
-static cJSON *finger_json(const bc_program_finger *t, const bc_program_finger_recipe *r)
+static void print_shape(const bc_design *d, const bc_exp_program_result *er)
 {
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "from", r->from);
-    cJSON_AddNumberToObject(o, "to", r->to);
-    cJSON_AddNumberToObject(o, "length", t->length);
-    cJSON_AddNumberToObject(o, "angle", t->angle);
-    cJSON_AddNumberToObject(o, "pressure", t->pressure);
-    cJSON_AddNumberToObject(o, "kappa", r->kappa);
-    cJSON_AddNumberToObject(o, "h_f", r->h_f);
-    cJSON_AddBoolToObject(o, "feasible", r->feasible);
-    if (r->feasible)
-        cJSON_AddNumberToObject(o, "wait", r->wait_time);
-    else
-        cJSON_AddNullToObject(o, "wait");
-    cJSON_AddNumberToObject(o, "order", r->order);
-    cJSON_AddNumberToObject(o, "h_f_min", r->h_f_min);
-    cJSON_AddNumberToObject(o, "h_f_max", r->h_f_max);
-    cJSON_AddNumberToObject(o, "pressure_min", r->p_min);
-    cJSON_AddNumberToObject(o, "pressure_max", r->p_max);
-    cJSON_AddNumberToObject(o, "angle_min", r->angle_min);
-    cJSON_AddNumberToObject(o, "angle_max", r->angle_max);
-    cli_json_add(o, "flags", cli_flags_json(r->flags));
-    return o;
-}
-
-typedef struct design_run {
-    int energy; /* the inflation model: 0 the scaling law, else bc_program_model */
-    bc_program_inflation edef;
-    bc_program_finger target[BC_PROGRAM_MAX_FINGERS];
-    bc_program_fingers_result res;
-    bc_scaling_law law;
-    int mc_on;
-    /* a target shape (the goal's "shape"): its definition, result and the achieved rod */
-    int shape_mode;
-    bc_program_shape_def sdef;
-    bc_program_shape_result sres;
-    double achieved[3 * 10001];
-    bc_program_scatter scatter;
-    int samples, seed, threads;
-    bc_program_mc_result mc;
-    double angles[BC_PROGRAM_MAX_FINGERS][BC_PROGRAM_MAX_FINGERS]; ///< [finger][at P_j]
-} design_run;
-
-static cJSON *band_json(const bc_program_band *b)
-{
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "mean", b->mean);
-    cJSON_AddNumberToObject(o, "sd", b->sd);
-    cJSON_AddNumberToObject(o, "q025", b->q025);
-    cJSON_AddNumberToObject(o, "median", b->q500);
-    cJSON_AddNumberToObject(o, "q975", b->q975);
-    return o;
-}
-
-/* The bubble of a design: its capillary number, speed, flow rate, film and times. */
-static cJSON *bubble_json(const bc_program_fingers_result *r)
-{
-    cJSON *b = cJSON_CreateObject();
-    cJSON_AddNumberToObject(b, "ca", r->ca);
-    cJSON_AddNumberToObject(b, "speed", r->speed);
-    cJSON_AddNumberToObject(b, "flow_rate", r->flow_rate);
-    cJSON_AddNumberToObject(b, "h_i", r->h_i);
-    cJSON_AddNumberToObject(b, "inject_at", r->inject_time);
-    cJSON_AddNumberToObject(b, "leaves_at", r->injection_end);
-    return b;
-}
-
-static cJSON *shape_json(const bc_design *d, const design_run *dr)
-{
-    const bc_program_shape_result *s = &dr->sres;
-    const bc_program_fingers_result *r = &dr->res;
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddStringToObject(j, "goal", "shape");
-    cJSON_AddStringToObject(j, "model", "scaling, rod");
-    cJSON_AddStringToObject(j, "material", d->cast.material.name);
-    cJSON_AddNumberToObject(j, "radius", d->cast.radius);
-    cJSON_AddNumberToObject(j, "length", dr->sdef.length);
-    cJSON_AddNumberToObject(j, "pressure", dr->sdef.pressure);
-    cJSON_AddBoolToObject(j, "gravity", dr->sdef.gravity);
-    cJSON *sa = cJSON_AddArrayToObject(j, "segments");
-    for (int k = 0; k < s->segments; k++) {
-        cJSON *o = cJSON_CreateObject();
-        cJSON_AddNumberToObject(o, "from", r->finger[k].from);
-        cJSON_AddNumberToObject(o, "to", r->finger[k].to);
-        cJSON_AddNumberToObject(o, "wait", s->wait_time[k]);
-        cJSON_AddNumberToObject(o, "h_f", s->h_f[k]);
-        cJSON_AddNumberToObject(o, "kappa", s->kappa[k]);
-        cJSON_AddNumberToObject(o, "bending_stiffness", s->bending_stiffness[k]);
-        cli_json_push(sa, o);
-    }
-    if (s->controls) {
-        cJSON_AddNumberToObject(j, "controls", s->controls);
-        cli_json_add(j, "control_kappa", cJSON_CreateDoubleArray(s->control_kappa, s->controls));
-    }
-    cJSON_AddNumberToObject(j, "wait_min", s->wait_min);
-    cJSON_AddNumberToObject(j, "wait_max", s->wait_max);
-    cJSON_AddNumberToObject(j, "rms", s->rms);
-    /* the best the waiting times' range allows; "reached" when within 1e-3 L */
-    cJSON_AddBoolToObject(j, "reached", s->rms <= 1e-3);
-    cJSON_AddNumberToObject(j, "max_error", s->max_error);
-    cJSON_AddNumberToObject(j, "evaluations", s->evaluations);
-    cJSON_AddNumberToObject(j, "nlopt_status", s->nlopt_status);
-    cli_json_add(j, "bubble", bubble_json(r));
-    cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
-    int n1 = dr->sdef.nodes + 1;
-    cJSON *cl = cJSON_AddArrayToObject(j, "centerline");
-    for (int i = 0; i < n1; i++)
-        cli_json_push(cl, cJSON_CreateDoubleArray(dr->achieved + 3 * i, 3));
-    return j;
-}
-
-static void print_shape(const bc_design *d, const design_run *dr)
-{
-    const bc_program_shape_result *s = &dr->sres;
+    const bc_program_shape_result *s = &er->shape;
     printf("design (target shape, scaling law and rod): %s, R = %.4g mm, L = %.4g mm, %d "
            "segments at %.4g kPa%s\n",
-           d->cast.material.name, d->cast.radius * 1e3, dr->sdef.length * 1e3, s->segments,
-           dr->sdef.pressure / 1e3, dr->sdef.gravity ? ", with gravity" : "");
+           d->cast.material.name, d->cast.radius * 1e3, er->shape_def.length * 1e3, s->segments,
+           er->shape_def.pressure / 1e3, er->shape_def.gravity ? ", with gravity" : "");
     printf("%8s %10s %10s %10s %10s %11s %12s\n", "segment", "from [mm]", "to [mm]", "tau_w [s]",
            "h_f [um]", "kappa [1/m]", "B [N m^2]");
     for (int k = 0; k < s->segments; k++)
-        printf("%8d %10.4g %10.4g %10.2f %10.4g %11.5g %12.4g\n", k, dr->res.finger[k].from * 1e3,
-               dr->res.finger[k].to * 1e3, s->wait_time[k], s->h_f[k] * 1e6, s->kappa[k],
+        printf("%8d %10.4g %10.4g %10.2f %10.4g %11.5g %12.4g\n", k, er->fingers.finger[k].from * 1e3,
+               er->fingers.finger[k].to * 1e3, s->wait_time[k], s->h_f[k] * 1e6, s->kappa[k],
                s->bending_stiffness[k]);
     printf("shape error: rms %.3g mm (%.2g L), largest %.3g mm; %d rod solves, NLopt status %d, "
            "%.3g s; waiting times within %.4g to %.4g s\n",
-           s->rms * dr->sdef.length * 1e3, s->rms, s->max_error * dr->sdef.length * 1e3,
+           s->rms * er->shape_def.length * 1e3, s->rms, s->max_error * er->shape_def.length * 1e3,
            s->evaluations, s->nlopt_status, s->time_s, s->wait_min, s->wait_max);
     if (s->rms > 1e-3)
         printf("note: the target is not reached (rms above 1e-3 L): this is the closest shape "
@@ -214,80 +108,12 @@ static void print_shape(const bc_design *d, const design_run *dr)
                "needs a bend this recipe cannot give there\n");
 }
 
-static cJSON *result_json(const bc_design *d, const design_run *dr)
+static void print_table(const bc_design *d, const bc_exp_program_result *er)
 {
-    if (dr->shape_mode)
-        return shape_json(d, dr);
-    const bc_program_fingers_result *r = &dr->res;
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddStringToObject(j, "goal", "fingers");
-    cJSON_AddStringToObject(j, "model",
-                            dr->energy == BC_PROGRAM_FEM      ? "fem"
-                            : dr->energy == BC_PROGRAM_ENERGY ? "energy"
-                                                              : "scaling");
-    cJSON_AddBoolToObject(j, "feasible", r->feasible);
-    if (!r->feasible)
-        cJSON_AddStringToObject(j, "message", r->message);
-    cJSON_AddStringToObject(j, "material", d->cast.material.name);
-    cJSON_AddNumberToObject(j, "radius", d->cast.radius);
-    cJSON_AddNumberToObject(j, "length", r->length);
-    cJSON *fa = cJSON_AddArrayToObject(j, "fingers");
-    for (int k = 0; k < r->n; k++)
-        cli_json_push(fa, finger_json(&dr->target[k], &r->finger[k]));
-    cli_json_add(j, "bubble", bubble_json(r));
-    cJSON_AddNumberToObject(j, "first_turn", r->first_turn);
-    cJSON_AddNumberToObject(j, "cure_time", r->cure_time);
-    if (dr->mc_on) {
-        const bc_program_mc_result *m = &dr->mc;
-        cJSON *u = cJSON_AddObjectToObject(j, "uncertainty");
-        const bc_program_scatter *sc = &dr->scatter;
-        cJSON *so = cJSON_AddObjectToObject(u, "scatter");
-        cJSON_AddNumberToObject(so, "mu0", sc->mu0);
-        cJSON_AddNumberToObject(so, "cure_time", sc->cure_time);
-        cJSON_AddNumberToObject(so, "exponent", sc->exponent);
-        cJSON_AddNumberToObject(so, "shear_modulus", sc->shear_modulus);
-        cJSON_AddNumberToObject(so, "radius", sc->radius);
-        cJSON_AddNumberToObject(so, "timing", sc->timing);
-        cJSON_AddNumberToObject(so, "speed", sc->speed);
-        cJSON_AddStringToObject(so, "distribution", sc->uniform ? "uniform" : "normal");
-        cJSON_AddNumberToObject(u, "samples", m->samples);
-        cJSON_AddNumberToObject(u, "seed", dr->seed);
-        cJSON_AddNumberToObject(u, "castable", m->castable);
-        cJSON_AddNumberToObject(u, "in_order", m->in_order);
-        cli_json_add(u, "h_i", band_json(&m->h_i));
-        cJSON *ua = cJSON_AddArrayToObject(u, "fingers");
-        for (int k = 0; k < r->n; k++) {
-            cJSON *fo = cJSON_CreateObject();
-            cli_json_add(fo, "h_f", band_json(&m->h_f[k]));
-            cli_json_add(fo, "pressure", band_json(&m->pressure[k]));
-            cJSON *ka = cJSON_AddArrayToObject(fo, "kappa");
-            for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
-                cli_json_push(ka, band_json(&m->kappa[k][q]));
-            cli_json_push(ua, fo);
-        }
-        cli_json_add(u, "kappa_pressure",
-                     cJSON_CreateDoubleArray(m->kappa_pressure, BC_PROGRAM_MC_PRESSURES));
-    }
-    /* the predicted angle of every finger at every activation pressure */
-    cJSON *sq = cJSON_AddArrayToObject(j, "sequence");
-    for (int q = 0; q < r->n; q++) {
-        cJSON *row = cJSON_CreateObject();
-        cJSON_AddNumberToObject(row, "pressure", dr->target[q].pressure);
-        double a[BC_PROGRAM_MAX_FINGERS];
-        for (int k = 0; k < r->n; k++)
-            a[k] = dr->angles[k][q];
-        cli_json_add(row, "angles", cJSON_CreateDoubleArray(a, r->n));
-        cli_json_push(sq, row);
-    }
-    return j;
-}
-
-static void print_table(const bc_design *d, const design_run *dr)
-{
-    const bc_program_fingers_result *r = &dr->res;
+    const bc_program_fingers_result *r = &er->fingers;
     printf("design (fingers, %s): %s, R = %.4g mm, %d fingers over %.4g mm\n",
-           dr->energy == BC_PROGRAM_FEM      ? "the FEM"
-           : dr->energy == BC_PROGRAM_ENERGY ? "energy model"
+           er->model == BC_PROGRAM_FEM      ? "the FEM"
+           : er->model == BC_PROGRAM_ENERGY ? "energy model"
                                              : "scaling law",
            d->cast.material.name, d->cast.radius * 1e3, r->n, r->length * 1e3);
     printf("%7s %9s %9s %9s %11s %10s %10s %6s\n", "finger", "L [mm]", "angle", "P [kPa]",
@@ -299,8 +125,8 @@ static void print_table(const bc_design *d, const design_run *dr)
             snprintf(w, sizeof w, "%.2f", f->wait_time);
         else
             snprintf(w, sizeof w, "-");
-        printf("%7d %9.4g %9.4g %9.4g %11.5g %10.4g %10s %6d\n", k, dr->target[k].length * 1e3,
-               dr->target[k].angle * 180 / PI, dr->target[k].pressure / 1e3, f->kappa, f->h_f * 1e6,
+        printf("%7d %9.4g %9.4g %9.4g %11.5g %10.4g %10s %6d\n", k, er->target[k].length * 1e3,
+               er->target[k].angle * 180 / PI, er->target[k].pressure / 1e3, f->kappa, f->h_f * 1e6,
                w, f->order);
     }
     printf("bubble: Ca = %.4g, %.4g mm/s (syringe pump %.4g uL/s), film h_i = %.4g um; injected "
@@ -309,11 +135,11 @@ static void print_table(const bc_design *d, const design_run *dr)
            r->injection_end, r->cure_time);
     if (!r->feasible)
         return;
-    if (dr->mc_on) {
-        const bc_program_mc_result *m = &dr->mc;
-        printf("scatter (%d samples, seed %d, %s): %d castable; the fingers close in order in "
+    if (er->mc_on) {
+        const bc_program_mc_result *m = &er->mc;
+        printf("scatter (%d samples, seed %ld, %s): %d castable; the fingers close in order in "
                "%.2f%% of them\n",
-               m->samples, dr->seed, dr->scatter.uniform ? "uniform" : "normal", m->castable,
+               m->samples, er->seed, er->scatter.uniform ? "uniform" : "normal", m->castable,
                100 * m->in_order);
         for (int k = 0; k < r->n; k++)
             printf("  finger %d: h_f %.4g um [%.4g, %.4g], activates at %.4g kPa [%.4g, %.4g] "
@@ -322,26 +148,26 @@ static void print_table(const bc_design *d, const design_run *dr)
                    m->pressure[k].q500 / 1e3, m->pressure[k].q025 / 1e3, m->pressure[k].q975 / 1e3);
     }
     printf("predicted angles [deg] at each activation pressure%s:\n%9s",
-           dr->energy ? " (nan: past the finger's limit point)" : "", "P [kPa]");
+           er->model ? " (nan: past the finger's limit point)" : "", "P [kPa]");
     for (int k = 0; k < r->n; k++)
         printf(" %9s%d", "finger ", k);
     printf("\n");
     for (int q = 0; q < r->n; q++) {
-        printf("%9.4g", dr->target[q].pressure / 1e3);
+        printf("%9.4g", er->target[q].pressure / 1e3);
         for (int k = 0; k < r->n; k++)
-            printf(" %10.4g", dr->angles[k][q] * 180 / PI);
+            printf(" %10.4g", er->angle[k][q] * 180 / PI);
         printf("\n");
     }
 }
 
 /* The bench recipe, in Markdown. */
-static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
+static void write_recipe(FILE *f, const bc_design *d, const bc_exp_program_result *er)
 {
-    const bc_program_fingers_result *r = &dr->res;
+    const bc_program_fingers_result *r = &er->fingers;
     const bc_material *m = &d->cast.material;
-    if (dr->shape_mode)
+    if ((er->goal == BC_EXP_PROGRAM_SHAPE))
         fprintf(f, "# Bench recipe: %d segments that bend into the target shape at %.4g kPa\n\n",
-                r->n, dr->sdef.pressure / 1e3);
+                r->n, er->shape_def.pressure / 1e3);
     else
         fprintf(f, "# Bench recipe: %d fingers that close one after another\n\n", r->n);
     fprintf(f,
@@ -351,12 +177,12 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
             m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, m->exponent,
             d->cast.radius * 1e3, r->length * 1e3, r->n);
     fprintf(f, "| %s | from [mm] | to [mm] | %s | membrane h_f [um] | turn at [s] |\n",
-            dr->shape_mode ? "segment" : "finger", dr->shape_mode ? "natural bend at P" : "target");
+            (er->goal == BC_EXP_PROGRAM_SHAPE) ? "segment" : "finger", (er->goal == BC_EXP_PROGRAM_SHAPE) ? "natural bend at P" : "target");
     fprintf(f, "|---|---|---|---|---|---|\n");
     for (int k = 0; k < r->n; k++) {
         const bc_program_finger_recipe *q = &r->finger[k];
         fprintf(f, "| %d | %.4g | %.4g | %.4g deg at %.4g kPa | %.4g | %.2f |\n", k, q->from * 1e3,
-                q->to * 1e3, dr->target[k].angle * 180 / PI, dr->target[k].pressure / 1e3,
+                q->to * 1e3, er->target[k].angle * 180 / PI, er->target[k].pressure / 1e3,
                 q->h_f * 1e6, q->wait_time);
     }
     fprintf(f, "\nSteps (times from mixing):\n\n");
@@ -393,9 +219,9 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
             "the cure (%.4g s): the first at %.2f s, the last at %.2f s.\n\n",
             r->injection_end, m->cure_time, r->finger[idx[0]].wait_time,
             r->finger[idx[r->n - 1]].wait_time);
-    if (dr->mc_on) {
-        const bc_program_mc_result *mc = &dr->mc;
-        const bc_program_scatter *sc = &dr->scatter;
+    if (er->mc_on) {
+        const bc_program_mc_result *mc = &er->mc;
+        const bc_program_scatter *sc = &er->scatter;
         fprintf(f,
                 "Scatter (%s: mu0 %.3g%%, tau_c %.3g s, n %.3g, G %.3g%%, R %.3g um, each turn "
                 "%.3g s, the bubble's speed %.3g%%), %d samples: the fingers close in the "
@@ -412,16 +238,16 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
                     mc->pressure[k].q025 / 1e3, mc->pressure[k].q975 / 1e3);
         fprintf(f, "\n");
     }
-    if (dr->shape_mode) {
+    if ((er->goal == BC_EXP_PROGRAM_SHAPE)) {
         fprintf(f,
                 "Predicted at %.4g kPa (the scaling law and the rod%s): the centerline within "
                 "%.3g mm of the target's points (root mean square; the largest %.3g mm).\n",
-                dr->sdef.pressure / 1e3, dr->sdef.gravity ? ", with its weight" : "",
-                dr->sres.rms * dr->sdef.length * 1e3, dr->sres.max_error * dr->sdef.length * 1e3);
+                er->shape_def.pressure / 1e3, er->shape_def.gravity ? ", with its weight" : "",
+                er->shape.rms * er->shape_def.length * 1e3, er->shape.max_error * er->shape_def.length * 1e3);
         return;
     }
     fprintf(f, "Predicted, on one pressure ramp (%s):\n\n| P [kPa] |",
-            dr->energy ? "the energy model or the FEM; nan past a limit point"
+            er->model ? "the energy model or the FEM; nan past a limit point"
                        : "the scaling law, Eq. 3");
     for (int k = 0; k < r->n; k++)
         fprintf(f, " finger %d [deg] |", k);
@@ -430,30 +256,30 @@ static void write_recipe(FILE *f, const bc_design *d, const design_run *dr)
         fprintf(f, "---|");
     fprintf(f, "\n");
     for (int q = 0; q < r->n; q++) {
-        fprintf(f, "| %.4g |", dr->target[q].pressure / 1e3);
+        fprintf(f, "| %.4g |", er->target[q].pressure / 1e3);
         for (int k = 0; k < r->n; k++)
-            fprintf(f, " %.4g |", dr->angles[k][q] * 180 / PI);
+            fprintf(f, " %.4g |", er->angle[k][q] * 180 / PI);
         fprintf(f, "\n");
     }
 }
 
 typedef struct recipe_text {
     const bc_design *d;
-    const design_run *dr;
+    const bc_exp_program_result *er;
 } recipe_text;
 
 static void recipe_writer(FILE *f, const void *ctx)
 {
     const recipe_text *t = ctx;
-    write_recipe(f, t->d, t->dr);
+    write_recipe(f, t->d, t->er);
 }
 
 /* The designed actuator as a design file: the input's material and cast (tau_w the first
  * finger's, the injection time resolved), a straight mold whose segments take the other
  * fingers' waiting times, the goal kept. Read back by bc_design_parse as a check. */
-static cJSON *designed(const bc_design *d, const design_run *dr)
+static cJSON *designed(const bc_design *d, const bc_exp_program_result *er)
 {
-    const bc_program_fingers_result *r = &dr->res;
+    const bc_program_fingers_result *r = &er->fingers;
     char *text = bc_design_to_json(d);
     cJSON *j = text ? cJSON_Parse(text) : NULL;
     bc_io_free(text);
@@ -493,48 +319,23 @@ static cJSON *designed(const bc_design *d, const design_run *dr)
     return j;
 }
 
-static int write_sequence(const char *dir, const bc_design *d, const design_run *dr)
+/* A table of the result (bc_exp_program_csv) as DIR/NAME. */
+static void csv_writer(FILE *f, const void *ctx)
 {
-    const bc_program_fingers_result *r = &dr->res;
-    double pmax = 0;
-    for (int k = 0; k < r->n; k++)
-        pmax = fmax(pmax, dr->target[k].pressure);
-    enum { NP = 201 };
-    static double p[NP], a[BC_PROGRAM_MAX_FINGERS][NP];
-    for (int i = 0; i < NP; i++) {
-        p[i] = 1.25 * pmax * i / (NP - 1);
-        for (int k = 0; k < r->n && !dr->energy; k++)
-            a[k][i] = i == 0 ? 0
-                             : bc_program_finger_angle(&d->cast, &dr->law, &r->finger[k], p[i]) *
-                                   180 / PI;
-    }
-    for (int k = 0; k < r->n && dr->energy; k++) {
-        /* one cast and one continuation per finger; NaN past its limit point */
-        a[k][0] = 0;
-        if (bc_program_finger_sweep_model(&d->cast, &dr->edef, &r->finger[k], p[NP - 1], NP - 1,
-                                          a[k] + 1))
-            return cli_error(CLI_FAILED, "the %s's sweep: %s",
-                             dr->energy == BC_PROGRAM_FEM ? "FEM" : "energy model",
-                             bc_last_error());
-        for (int i = 1; i < NP; i++)
-            a[k][i] *= 180 / PI;
-    }
-    char tmp[4096];
-    FILE *f = cli_file_open(dir, "sequence.csv", tmp, sizeof tmp);
-    if (!f)
-        return CLI_FAILED;
-    fprintf(f, "pressure_Pa");
-    for (int k = 0; k < r->n; k++)
-        fprintf(f, ",finger_%d_angle_deg", k);
-    fprintf(f, "\n");
-    for (int i = 0; i < NP; i++) {
-        fprintf(f, "%.10g", p[i]);
-        for (int k = 0; k < r->n; k++)
-            fprintf(f, ",%.10g", a[k][i]);
-        fprintf(f, "\n");
-    }
-    if (cli_file_commit(f, dir, "sequence.csv", tmp))
-        return CLI_FAILED;
+    if (bc_exp_program_csv(ctx, f))
+        cli_error(CLI_FAILED, "%s", bc_last_error());
+}
+
+/* sequence.csv and the fingers' angles against pressure (the run's curves). */
+static int write_sequence(const char *dir, const bc_exp_program_result *er)
+{
+    const bc_program_fingers_result *r = &er->fingers;
+    enum { NP = BC_EXP_PROGRAM_CURVE_POINTS };
+    if (er->curve_points != NP)
+        return cli_error(CLI_FAILED, "sequence.csv: the fingers' curves were not computed");
+    int s = cli_write_text(dir, "sequence.csv", csv_writer, er);
+    if (s)
+        return s;
     bc_plot_def pd = bc_plot_def_default();
     pd.title = "Fingers closing one after another on one pressure ramp";
     pd.xlabel = "pressure P [kPa]";
@@ -544,36 +345,39 @@ static int write_sequence(const char *dir, const bc_design *d, const design_run 
     bc_plot *pl = NULL;
     if (bc_plot_create(&pd, &pl) != BC_OK)
         return cli_error(CLI_FAILED, "%s", bc_last_error());
-    static double pk[NP];
+    double pk[NP], a[NP];
     for (int i = 0; i < NP; i++)
-        pk[i] = p[i] / 1e3;
+        pk[i] = er->curve_pressure[i] / 1e3;
     for (int k = 0; k < r->n; k++) {
+        const double *rad = er->curve_angle + (size_t)k * NP;
+        for (int i = 0; i < NP; i++)
+            a[i] = er->model == BC_PROGRAM_SCALING ? rad[i] * 180 / PI : rad[i] * (180 / PI);
         char label[48];
         snprintf(label, sizeof label, "finger %d", k);
         int m = 0;
-        while (m < NP && a[k][m] <= pd.ymax)
+        while (m < NP && a[m] <= pd.ymax)
             m++;
-        bc_plot_add_colored(pl, pk, a[k], m, label, BC_PLOT_LINE, k);
-        double tx = dr->target[k].pressure / 1e3, ty = dr->target[k].angle * 180 / PI;
+        bc_plot_add_colored(pl, pk, a, m, label, BC_PLOT_LINE, k);
+        double tx = er->target[k].pressure / 1e3, ty = er->target[k].angle * 180 / PI;
         bc_plot_add_colored(pl, &tx, &ty, 1, NULL, BC_PLOT_MARKERS, k);
     }
-    int s = cli_save_plot(pl, dir, "sequence");
+    s = cli_save_plot(pl, dir, "sequence");
     bc_plot_destroy(pl);
     return s;
 }
 
 /* The membranes along the sample, as the paper's Fig. 2d shows h_f along a cast sample:
  * each finger's designed value, the Monte Carlo's median and its 95% band. */
-static int write_band(const char *dir, const design_run *dr)
+static int write_band(const char *dir, const bc_exp_program_result *er)
 {
-    const bc_program_fingers_result *r = &dr->res;
+    const bc_program_fingers_result *r = &er->fingers;
     int n = r->n, np = 2 * n;
     double x[2 * BC_PROGRAM_MAX_FINGERS], y[4][2 * BC_PROGRAM_MAX_FINGERS];
     for (int k = 0; k < n; k++) {
         x[2 * k] = r->finger[k].from * 1e3;
         x[2 * k + 1] = r->finger[k].to * 1e3;
-        double v[4] = {r->finger[k].h_f, dr->mc.h_f[k].q500, dr->mc.h_f[k].q025,
-                       dr->mc.h_f[k].q975};
+        double v[4] = {r->finger[k].h_f, er->mc.h_f[k].q500, er->mc.h_f[k].q025,
+                       er->mc.h_f[k].q975};
         for (int c = 0; c < 4; c++)
             y[c][2 * k] = y[c][2 * k + 1] = v[c] * 1e6;
     }
@@ -609,10 +413,10 @@ static int write_band(const char *dir, const design_run *dr)
             a[0][0] = a[1][0] = a[2][0] = band[0][0] = band[1][0] = 0;
             int m = 1;
             for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++) {
-                const bc_program_band *bd = &dr->mc.kappa[k][q];
+                const bc_program_band *bd = &er->mc.kappa[k][q];
                 if (bd->q025 * L * 180 / PI > pd.ymax)
                     break;
-                px[m] = dr->mc.kappa_pressure[q] / 1e3;
+                px[m] = er->mc.kappa_pressure[q] / 1e3;
                 /* beyond the axes a curve stops (NaN: a break) */
                 double v[3] = {bd->q500, bd->q025, bd->q975};
                 for (int c = 0; c < 3; c++)
@@ -635,110 +439,80 @@ static int write_band(const char *dir, const design_run *dr)
 }
 
 /* The target's points and the achieved centerline, from the side (x-y), and as CSV. */
-static int write_shape(const char *dir, const bc_design *d, const design_run *dr)
+static int write_shape(const char *dir, const bc_design *d, const bc_exp_program_result *er)
 {
     const bc_design_shape *g = &d->goal.shape;
-    int n1 = dr->sdef.nodes + 1;
-    char tmp[4096];
-    FILE *f = cli_file_open(dir, "shape.csv", tmp, sizeof tmp);
-    if (!f)
-        return CLI_FAILED;
-    fprintf(f, "s_m,x_m,y_m,z_m\n");
-    for (int i = 0; i < n1; i++)
-        fprintf(f, "%.10g,%.10g,%.10g,%.10g\n", dr->sdef.length * i / (n1 - 1), dr->achieved[3 * i],
-                dr->achieved[3 * i + 1], dr->achieved[3 * i + 2]);
-    if (cli_file_commit(f, dir, "shape.csv", tmp))
-        return CLI_FAILED;
+    int n1 = er->centerline_points;
+    int s = cli_write_text(dir, "shape.csv", csv_writer, er);
+    if (s)
+        return s;
     bc_plot_def pd = cli_shape_plot_def("Target shape (markers) and the designed actuator (line)");
     bc_plot *pl = NULL;
     if (bc_plot_create(&pd, &pl) != BC_OK)
         return cli_error(CLI_FAILED, "%s", bc_last_error());
-    static double x[10001], y[10001];
+    int most = n1 > g->npoints ? n1 : g->npoints;
+    double *x = malloc(sizeof(double) * (size_t)(most > 0 ? most : 1));
+    double *y = malloc(sizeof(double) * (size_t)(most > 0 ? most : 1));
+    if (!x || !y) {
+        free(x);
+        free(y);
+        bc_plot_destroy(pl);
+        return cli_error(CLI_FAILED, "shape plot: out of memory");
+    }
     for (int i = 0; i < n1; i++) {
-        x[i] = dr->achieved[3 * i] * 1e3;
-        y[i] = dr->achieved[3 * i + 1] * 1e3;
+        x[i] = er->centerline[3 * i] * 1e3;
+        y[i] = er->centerline[3 * i + 1] * 1e3;
     }
     bc_plot_add_colored(pl, x, y, n1, "designed", BC_PLOT_LINE, 0);
-    static double tx[BC_DESIGN_MAX_POINTS], ty[BC_DESIGN_MAX_POINTS];
     for (int i = 0; i < g->npoints; i++) {
-        tx[i] = g->points[3 * i] * 1e3;
-        ty[i] = g->points[3 * i + 1] * 1e3;
+        x[i] = g->points[3 * i] * 1e3;
+        y[i] = g->points[3 * i + 1] * 1e3;
     }
-    bc_plot_add_colored(pl, tx, ty, g->npoints, "target", BC_PLOT_MARKERS, 1);
-    int s = cli_save_plot(pl, dir, "shape");
+    bc_plot_add_colored(pl, x, y, g->npoints, "target", BC_PLOT_MARKERS, 1);
+    free(x);
+    free(y);
+    s = cli_save_plot(pl, dir, "shape");
     bc_plot_destroy(pl);
     return s;
 }
 
-/* The target shape: the optimisation, the achieved rod, the segments as a fingers' result
- * (for the design file and the recipe). */
-static int run_shape(bc_design *design, design_run *dr)
+/* A designed design file (JSON text) read back by the design reader, as a check. */
+static int reads_back(const char *text, const char *name, const char *label)
 {
-    const bc_design_shape *g = &design->goal.shape;
-    dr->shape_mode = 1;
-    bc_program_shape_def sd = bc_program_shape_def_default();
-    sd.length = g->length;
-    sd.segments = g->segments;
-    sd.controls = g->controls;
-    sd.pressure = g->pressure;
-    sd.nodes = g->nodes;
-    sd.gravity = g->gravity;
-    sd.target = g->points;
-    sd.target_s = g->has_arc ? g->arc : NULL;
-    sd.target_points = g->npoints;
-    sd.progress = (bc_program_progress){report_progress, (void *)"shape optimisation"};
-    dr->sdef = sd;
-    int s = bc_program_shape(&design->cast, &dr->law, &dr->sdef, &dr->sres);
-    /* the bar closed at the evaluations it took (the budget is seldom used up) */
-    cli_progress("shape optimisation", dr->sres.evaluations, dr->sres.evaluations);
-    if (s != BC_OK)
-        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
-    if ((s = bc_program_shape_forward(&design->cast, &dr->law, &dr->sdef, dr->sres.wait_time,
-                                      dr->achieved)))
-        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
-    /* the bubble, as for one finger of the whole length */
-    bc_program_finger one = {g->length, 1.0, g->pressure};
-    if ((s = bc_program_fingers(&design->cast, &dr->law, &one, 1, &dr->res)))
-        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
-    dr->res.n = g->segments;
-    dr->res.feasible = 1;
-    dr->res.message[0] = '\0';
-    for (int k = 0; k < g->segments; k++) {
-        bc_program_finger_recipe *q = &dr->res.finger[k];
-        memset(q, 0, sizeof *q);
-        q->from = g->length * k / g->segments;
-        q->to = g->length * (k + 1) / g->segments;
-        q->kappa = dr->sres.kappa[k];
-        q->h_f = dr->sres.h_f[k];
-        q->wait_time = dr->sres.wait_time[k];
-        q->feasible = 1;
-        q->order = k;
-        dr->target[k].length = q->to - q->from;
-        dr->target[k].angle = q->kappa * (q->to - q->from);
-        dr->target[k].pressure = g->pressure;
-    }
-    dr->res.first_turn = dr->sres.wait_time[0];
-    for (int k = 1; k < g->segments; k++)
-        dr->res.first_turn = fmin(dr->res.first_turn, dr->sres.wait_time[k]);
-    return CLI_OK;
+    if (cli_out_of_memory())
+        return cli_error(CLI_FAILED, "the designed %s: out of memory", label);
+    bc_design *back = malloc(sizeof *back);
+    if (!back)
+        return cli_error(CLI_FAILED, "the designed %s: out of memory", label);
+    int s = CLI_OK;
+    if (!text || bc_design_parse(text, name, back) != BC_OK)
+        s = cli_error(CLI_FAILED, "the designed %s does not read back: %s", label,
+                      bc_last_error());
+    free(back);
+    return s;
+}
+
+/* The design as run.json records it. */
+static cJSON *input_json(const bc_design *d)
+{
+    char *input = bc_design_to_json(d);
+    cJSON *in = input ? cJSON_Parse(input) : NULL;
+    bc_io_free(input);
+    return in;
 }
 
 static int write_outputs(const char *dir, int argc, char **argv, const bc_design *d,
-                         const design_run *dr, cJSON *result)
+                         const bc_exp_program_result *er, cJSON *result)
 {
+    const int shape = er->goal == BC_EXP_PROGRAM_SHAPE;
     int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
-    cJSON *des = s == CLI_OK ? designed(d, dr) : NULL;
+    cJSON *des = s == CLI_OK ? designed(d, er) : NULL;
     if (s == CLI_OK && !des)
         s = cli_error(CLI_FAILED, "the designed design file: out of memory");
     if (s == CLI_OK) {
         /* the design file must read back */
         char *text = bc_json_print(des);
-        static bc_design back;
-        if (cli_out_of_memory())
-            s = cli_error(CLI_FAILED, "the designed design file: out of memory");
-        else if (!text || bc_design_parse(text, "design.json", &back) != BC_OK)
-            s = cli_error(CLI_FAILED, "the designed design file does not read back: %s",
-                          bc_last_error());
+        s = reads_back(text, "design.json", "design file");
         cJSON_free(text);
     }
     if (s == CLI_OK)
@@ -746,102 +520,44 @@ static int write_outputs(const char *dir, int argc, char **argv, const bc_design
     cJSON_Delete(des);
     if (s == CLI_OK)
         s = cli_write_json(dir, "program.json", result);
-    recipe_text rt = {d, dr};
+    recipe_text rt = {d, er};
     if (s == CLI_OK)
         s = cli_write_text(dir, "recipe.md", recipe_writer, &rt);
-    if (s == CLI_OK && !dr->shape_mode)
-        s = write_sequence(dir, d, dr);
-    if (s == CLI_OK && dr->shape_mode)
-        s = write_shape(dir, d, dr);
-    if (s == CLI_OK && dr->mc_on)
-        s = write_band(dir, dr);
-    char *input = bc_design_to_json(d);
-    cJSON *in = input ? cJSON_Parse(input) : NULL;
-    bc_io_free(input);
-    return cli_finish_run(dir, argc, argv, s, in, cJSON_CreateObject(), cJSON_Duplicate(result, 1));
+    if (s == CLI_OK && !shape)
+        s = write_sequence(dir, er);
+    if (s == CLI_OK && shape)
+        s = write_shape(dir, d, er);
+    if (s == CLI_OK && er->mc_on)
+        s = write_band(dir, er);
+    return cli_finish_run(dir, argc, argv, s, input_json(d), cJSON_CreateObject(),
+                          cJSON_Duplicate(result, 1));
 }
 
 /* ---- a gripper and a muscle on one supply ---- */
 
-#define LIFT_STATES 25
-
-typedef struct lift_run {
-    bc_program_lift_def def;
-    bc_program_lift_result res;
-    double p[LIFT_STATES], angle[LIFT_STATES], lift[LIFT_STATES];
-} lift_run;
-
-static cJSON *lift_json(const bc_design *d, const lift_run *lr)
+static void print_lift(const bc_design *d, const bc_exp_program_result *er)
 {
-    const bc_program_lift_result *r = &lr->res;
-    const bc_program_finger_recipe *g = &r->gripper.finger[0];
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddStringToObject(j, "goal", "lift");
-    cJSON_AddStringToObject(j, "model", "scaling, rod (lift scenario)");
-    cJSON_AddStringToObject(j, "material", d->cast.material.name);
-    cJSON_AddNumberToObject(j, "radius", d->cast.radius);
-    cJSON *go = cJSON_AddObjectToObject(j, "gripper");
-    cJSON_AddNumberToObject(go, "length", lr->def.gripper_length);
-    cJSON_AddNumberToObject(go, "angle", lr->def.gripper_angle);
-    cJSON_AddNumberToObject(go, "pressure", lr->def.gripper_pressure);
-    cJSON_AddNumberToObject(go, "wait", g->wait_time);
-    cJSON_AddNumberToObject(go, "h_f", g->h_f);
-    cJSON_AddNumberToObject(go, "kappa", g->kappa);
-    cJSON *mo = cJSON_AddObjectToObject(j, "muscle");
-    cJSON_AddNumberToObject(mo, "length", lr->def.muscle_length);
-    cJSON_AddNumberToObject(mo, "lift", lr->def.lift);
-    cJSON_AddNumberToObject(mo, "mass", lr->def.mass);
-    cJSON_AddNumberToObject(mo, "pressure", lr->def.muscle_pressure);
-    cJSON_AddNumberToObject(mo, "wait", r->muscle_wait);
-    cJSON_AddNumberToObject(mo, "h_f", r->muscle_h_f);
-    cJSON_AddNumberToObject(mo, "kappa", r->muscle_kappa);
-    cJSON_AddNumberToObject(mo, "bending_stiffness", r->muscle_stiffness);
-    cJSON_AddNumberToObject(mo, "weight_per_length", r->muscle_weight);
-    cJSON_AddNumberToObject(mo, "lift_achieved", r->lift_achieved);
-    cJSON_AddNumberToObject(mo, "lift_at_grip", r->lift_at_grip);
-    cJSON_AddNumberToObject(mo, "iterations", r->iterations);
-    cJSON_AddBoolToObject(j, "planar", lr->def.planar);
-    cJSON *b = cJSON_AddObjectToObject(j, "bubble");
-    cJSON_AddNumberToObject(b, "ca", r->gripper.ca);
-    cJSON_AddNumberToObject(b, "speed", r->gripper.speed);
-    cJSON_AddNumberToObject(b, "flow_rate", r->gripper.flow_rate);
-    cJSON_AddNumberToObject(b, "h_i", r->gripper.h_i);
-    cJSON_AddNumberToObject(b, "inject_at", r->gripper.inject_time);
-    cJSON *st = cJSON_AddArrayToObject(j, "states");
-    for (int i = 0; i < LIFT_STATES; i++) {
-        cJSON *o = cJSON_CreateObject();
-        cJSON_AddNumberToObject(o, "pressure", lr->p[i]);
-        cJSON_AddNumberToObject(o, "gripper_angle", lr->angle[i]);
-        cJSON_AddBoolToObject(o, "gripped", lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12));
-        cJSON_AddNumberToObject(o, "lift", lr->lift[i]);
-        cli_json_push(st, o);
-    }
-    return j;
-}
-
-static void print_lift(const bc_design *d, const lift_run *lr)
-{
-    const bc_program_lift_result *r = &lr->res;
+    const bc_program_lift_result *r = &er->lift;
     const bc_program_finger_recipe *g = &r->gripper.finger[0];
     printf(
         "design (a gripper and a muscle on one supply, scaling law and rod%s): %s, R = %.4g mm\n",
-        lr->def.planar ? ", planar" : "", d->cast.material.name, d->cast.radius * 1e3);
+        er->lift_def.planar ? ", planar" : "", d->cast.material.name, d->cast.radius * 1e3);
     printf("gripper: %.4g mm fingers to %.4g deg at %.4g kPa: tau_w = %.2f s, h_f = %.4g um\n",
-           lr->def.gripper_length * 1e3, lr->def.gripper_angle * 180 / PI,
-           lr->def.gripper_pressure / 1e3, g->wait_time, g->h_f * 1e6);
+           er->lift_def.gripper_length * 1e3, er->lift_def.gripper_angle * 180 / PI,
+           er->lift_def.gripper_pressure / 1e3, g->wait_time, g->h_f * 1e6);
     printf("muscle: %.4g mm lifting %.4g g by %.4g mm at %.4g kPa: tau_w = %.2f s, h_f = %.4g "
            "um (kappa_n %.4g 1/m, B %.4g N m^2, w %.4g N/m); lift %.6g mm (at the gripper's "
            "pressure %.4g mm)\n",
-           lr->def.muscle_length * 1e3, lr->def.mass * 1e3, lr->def.lift * 1e3,
-           lr->def.muscle_pressure / 1e3, r->muscle_wait, r->muscle_h_f * 1e6, r->muscle_kappa,
+           er->lift_def.muscle_length * 1e3, er->lift_def.mass * 1e3, er->lift_def.lift * 1e3,
+           er->lift_def.muscle_pressure / 1e3, r->muscle_wait, r->muscle_h_f * 1e6, r->muscle_kappa,
            r->muscle_stiffness, r->muscle_weight, r->lift_achieved * 1e3, r->lift_at_grip * 1e3);
     printf("bubble: Ca = %.4g, %.4g mm/s, film h_i = %.4g um, injected at %.4g s\n", r->gripper.ca,
            r->gripper.speed * 1e3, r->gripper.h_i * 1e6, r->gripper.inject_time);
     printf("%10s %14s %8s %10s\n", "P [kPa]", "gripper [deg]", "gripped", "lift [mm]");
-    for (int i = 0; i < LIFT_STATES; i++)
-        printf("%10.4g %14.4g %8s %10.4g\n", lr->p[i] / 1e3, lr->angle[i] * 180 / PI,
-               lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
-               lr->lift[i] * 1e3);
+    for (int i = 0; i < BC_EXP_PROGRAM_LIFT_STATES; i++)
+        printf("%10.4g %14.4g %8s %10.4g\n", er->state_pressure[i] / 1e3, er->state_angle[i] * 180 / PI,
+               er->state_angle[i] >= er->lift_def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
+               er->state_lift[i] * 1e3);
 }
 
 /* One of the pair's design files: the input's material and cast, with this tau_w. */
@@ -866,22 +582,14 @@ static cJSON *one_recipe(const bc_design *d, double wait, double inject, const c
 
 typedef struct lift_text {
     const bc_design *d;
-    const lift_run *lr;
+    const bc_exp_program_result *er;
 } lift_text;
-
-static void lift_states_csv(FILE *f, const void *ctx)
-{
-    const lift_run *lr = ((const lift_text *)ctx)->lr;
-    fprintf(f, "pressure_Pa,gripper_angle_rad,lift_m\n");
-    for (int i = 0; i < LIFT_STATES; i++)
-        fprintf(f, "%.10g,%.10g,%.10g\n", lr->p[i], lr->angle[i], lr->lift[i]);
-}
 
 static void lift_recipe(FILE *f, const void *ctx)
 {
     const bc_design *d = ((const lift_text *)ctx)->d;
-    const lift_run *lr = ((const lift_text *)ctx)->lr;
-    const bc_program_lift_result *r = &lr->res;
+    const bc_exp_program_result *er = ((const lift_text *)ctx)->er;
+    const bc_program_lift_result *r = &er->lift;
     const bc_material *m = &d->cast.material;
     fprintf(f, "# Bench recipe: a gripper and a muscle on one supply\n\n");
     fprintf(f,
@@ -896,24 +604,25 @@ static void lift_recipe(FILE *f, const void *ctx)
     fprintf(f, "| part | length [mm] | turn at tau_w [s] | membrane h_f [um] | does |\n"
                "|---|---|---|---|---|\n");
     fprintf(f, "| gripper fingers | %.4g | %.2f | %.4g | close to %.4g deg at %.4g kPa |\n",
-            lr->def.gripper_length * 1e3, r->gripper.finger[0].wait_time,
-            r->gripper.finger[0].h_f * 1e6, lr->def.gripper_angle * 180 / PI,
-            lr->def.gripper_pressure / 1e3);
+            er->lift_def.gripper_length * 1e3, r->gripper.finger[0].wait_time,
+            r->gripper.finger[0].h_f * 1e6, er->lift_def.gripper_angle * 180 / PI,
+            er->lift_def.gripper_pressure / 1e3);
     fprintf(f, "| muscle | %.4g | %.2f | %.4g | lifts %.4g g by %.4g mm at %.4g kPa |\n\n",
-            lr->def.muscle_length * 1e3, r->muscle_wait, r->muscle_h_f * 1e6, lr->def.mass * 1e3,
-            lr->def.lift * 1e3, lr->def.muscle_pressure / 1e3);
+            er->lift_def.muscle_length * 1e3, r->muscle_wait, r->muscle_h_f * 1e6, er->lift_def.mass * 1e3,
+            er->lift_def.lift * 1e3, er->lift_def.muscle_pressure / 1e3);
     fprintf(f, "Predicted on one supply, the pressure ramped from 0:\n\n"
                "| P [kPa] | gripper [deg] | gripped | lift [mm] |\n|---|---|---|---|\n");
-    for (int i = 0; i < LIFT_STATES; i++)
-        fprintf(f, "| %.4g | %.4g | %s | %.4g |\n", lr->p[i] / 1e3, lr->angle[i] * 180 / PI,
-                lr->angle[i] >= lr->def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
-                lr->lift[i] * 1e3);
+    for (int i = 0; i < BC_EXP_PROGRAM_LIFT_STATES; i++)
+        fprintf(f, "| %.4g | %.4g | %s | %.4g |\n", er->state_pressure[i] / 1e3, er->state_angle[i] * 180 / PI,
+                er->state_angle[i] >= er->lift_def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
+                er->state_lift[i] * 1e3);
 }
 
 static int write_lift(const char *dir, int argc, char **argv, const bc_design *d,
-                      const lift_run *lr, cJSON *result)
+                      const bc_exp_program_result *er, cJSON *result)
 {
-    const bc_program_lift_result *r = &lr->res;
+    const bc_program_lift_result *r = &er->lift;
+    const bc_program_lift_def *ld = &er->lift_def;
     int s = cli_make_dir(dir) ? CLI_FAILED : CLI_OK;
     char what[256];
     const char *names[2] = {"gripper.json", "muscle.json"};
@@ -922,16 +631,15 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
             snprintf(what, sizeof what,
                      "the gripper designed by bubblecast design: %.4g mm fingers to %.4g deg at "
                      "%.4g kPa (bubblecast rod --scenario free --length %.4gmm)",
-                     lr->def.gripper_length * 1e3, lr->def.gripper_angle * 180 / PI,
-                     lr->def.gripper_pressure / 1e3, lr->def.gripper_length * 1e3);
+                     ld->gripper_length * 1e3, ld->gripper_angle * 180 / PI,
+                     ld->gripper_pressure / 1e3, ld->gripper_length * 1e3);
         else
             snprintf(what, sizeof what,
                      "the muscle designed by bubblecast design: %.4g mm lifting %.4g g by %.4g "
                      "mm at %.4g kPa (bubblecast rod --scenario lift --length %.4gmm --mass "
                      "%.4gg)",
-                     lr->def.muscle_length * 1e3, lr->def.mass * 1e3, lr->def.lift * 1e3,
-                     lr->def.muscle_pressure / 1e3, lr->def.muscle_length * 1e3,
-                     lr->def.mass * 1e3);
+                     ld->muscle_length * 1e3, ld->mass * 1e3, ld->lift * 1e3,
+                     ld->muscle_pressure / 1e3, ld->muscle_length * 1e3, ld->mass * 1e3);
         cJSON *o = one_recipe(d, q == 0 ? r->gripper.finger[0].wait_time : r->muscle_wait,
                               r->gripper.inject_time, what);
         if (!o) {
@@ -939,12 +647,7 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
             break;
         }
         char *text = bc_json_print(o);
-        static bc_design back;
-        if (cli_out_of_memory())
-            s = cli_error(CLI_FAILED, "the designed %s: out of memory", names[q]);
-        else if (!text || bc_design_parse(text, names[q], &back) != BC_OK)
-            s = cli_error(CLI_FAILED, "the designed %s does not read back: %s", names[q],
-                          bc_last_error());
+        s = reads_back(text, names[q], names[q]);
         cJSON_free(text);
         if (s == CLI_OK)
             s = cli_write_json(dir, names[q], o);
@@ -952,12 +655,13 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
     }
     if (s == CLI_OK)
         s = cli_write_json(dir, "program.json", result);
-    lift_text lt = {d, lr};
+    lift_text lt = {d, er};
     if (s == CLI_OK)
-        s = cli_write_text(dir, "states.csv", lift_states_csv, &lt);
+        s = cli_write_text(dir, "states.csv", csv_writer, er);
     if (s == CLI_OK)
         s = cli_write_text(dir, "recipe.md", lift_recipe, &lt);
     if (s == CLI_OK) {
+        enum { NS = BC_EXP_PROGRAM_LIFT_STATES };
         bc_plot_def pd = bc_plot_def_default();
         pd.title = "One supply: the gripper closes, then the muscle lifts";
         pd.xlabel = "pressure P [kPa]";
@@ -965,80 +669,64 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
         bc_plot *pl = NULL;
         if (bc_plot_create(&pd, &pl) != BC_OK)
             s = cli_error(CLI_FAILED, "%s", bc_last_error());
-        double x[LIFT_STATES], y1[LIFT_STATES], y2[LIFT_STATES];
-        for (int i = 0; i < LIFT_STATES && pl; i++) {
-            x[i] = lr->p[i] / 1e3;
-            y1[i] = lr->lift[i] * 1e3;
-            y2[i] = fmin(lr->angle[i] * 180 / PI / 10, 2 * lr->def.gripper_angle * 18 / PI);
+        double x[NS], y1[NS], y2[NS];
+        for (int i = 0; i < NS && pl; i++) {
+            x[i] = er->state_pressure[i] / 1e3;
+            y1[i] = er->state_lift[i] * 1e3;
+            y2[i] = fmin(er->state_angle[i] * 180 / PI / 10, 2 * ld->gripper_angle * 18 / PI);
         }
         if (pl) {
-            bc_plot_add_colored(pl, x, y1, LIFT_STATES, "muscle's lift [mm]", BC_PLOT_LINE_MARKERS,
-                                0);
-            bc_plot_add_colored(pl, x, y2, LIFT_STATES, "gripper's angle / 10 [deg]",
-                                BC_PLOT_DASHED, 1);
+            bc_plot_add_colored(pl, x, y1, NS, "muscle's lift [mm]", BC_PLOT_LINE_MARKERS, 0);
+            bc_plot_add_colored(pl, x, y2, NS, "gripper's angle / 10 [deg]", BC_PLOT_DASHED, 1);
             s = cli_save_plot(pl, dir, "states");
             bc_plot_destroy(pl);
         }
     }
-    char *input = bc_design_to_json(d);
-    cJSON *in = input ? cJSON_Parse(input) : NULL;
-    bc_io_free(input);
-    return cli_finish_run(dir, argc, argv, s, in, cJSON_CreateObject(), cJSON_Duplicate(result, 1));
+    return cli_finish_run(dir, argc, argv, s, input_json(d), cJSON_CreateObject(),
+                          cJSON_Duplicate(result, 1));
 }
 
-static int run_lift(bc_design *design, const char *out_dir, cli_format format, int argc,
-                    char **argv)
+/* The result's JSON text, and its tree for program.json and run.json (NULL, the error said,
+ * when out of memory). */
+static char *result_text(const bc_exp_program_result *er, cJSON **tree)
 {
-    static lift_run lr;
-    memset(&lr, 0, sizeof lr);
-    bc_program_lift_def *ld = &lr.def;
-    *ld = bc_program_lift_def_default();
-    ld->gripper_length = design->goal.lift.gripper_length;
-    ld->gripper_angle = design->goal.lift.gripper_angle;
-    ld->gripper_pressure = design->goal.lift.gripper_pressure;
-    ld->muscle_length = design->goal.lift.muscle_length;
-    ld->lift = design->goal.lift.lift;
-    ld->mass = design->goal.lift.mass;
-    ld->muscle_pressure = design->goal.lift.muscle_pressure;
-    ld->planar = design->goal.lift.planar;
-    ld->nodes = design->goal.lift.nodes;
-    bc_scaling_law law = bc_scaling_law_default();
-    int s = bc_program_lift(&design->cast, &law, ld, &lr.res);
-    if (s != BC_OK)
-        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
-    if (!lr.res.feasible)
-        return cli_error(CLI_FAILED, "design: infeasible: %s", lr.res.message);
-    for (int i = 0; i < LIFT_STATES; i++)
-        lr.p[i] = 1.2 * ld->muscle_pressure * i / (LIFT_STATES - 1);
-    if ((s = bc_program_lift_states(&design->cast, &law, ld, &lr.res, lr.p, LIFT_STATES, lr.angle,
-                                    lr.lift)))
-        return cli_error(cli_exit_code(s), "design: the states: %s", bc_last_error());
-    cJSON *res = lift_json(design, &lr);
-    if (out_dir && (s = write_lift(out_dir, argc, argv, design, &lr, res))) {
-        cJSON_Delete(res);
-        return s;
+    char *text = bc_exp_program_json(er);
+    if (!text) {
+        cli_error(CLI_FAILED, "design: %s", bc_last_error());
+        return NULL;
     }
-    if (format == CLI_JSON)
-        cli_print_json(res);
-    else
-        print_lift(design, &lr);
-    cJSON_Delete(res);
-    return CLI_OK;
+    *tree = cJSON_Parse(text);
+    if (!*tree) {
+        bc_io_free(text);
+        cli_error(CLI_FAILED, "design: out of memory for the JSON output");
+        return NULL;
+    }
+    return text;
 }
 
-/* A feasible design's end: --out's files, then the table or the JSON. */
-static int finish(const bc_design *design, const design_run *dr, const char *out_dir,
+/* A result's end: --out's files, then the table or the JSON. */
+static int finish(const bc_design *design, const bc_exp_program_result *er, const char *out_dir,
                   cli_format format, int argc, char **argv)
 {
-    cJSON *result = result_json(design, dr);
-    int s = out_dir ? write_outputs(out_dir, argc, argv, design, dr, result) : CLI_OK;
+    cJSON *result = NULL;
+    char *text = result_text(er, &result);
+    if (!text)
+        return CLI_FAILED;
+    int s = CLI_OK;
+    if (out_dir)
+        s = er->goal == BC_EXP_PROGRAM_LIFT
+                ? write_lift(out_dir, argc, argv, design, er, result)
+                : write_outputs(out_dir, argc, argv, design, er, result);
     if (s == CLI_OK && format == CLI_JSON)
-        cli_print_json(result);
-    else if (s == CLI_OK && dr->shape_mode)
-        print_shape(design, dr);
+        printf("%s\n", text);
+    else if (s == CLI_OK && er->goal == BC_EXP_PROGRAM_SHAPE)
+        print_shape(design, er);
+    else if (s == CLI_OK && er->goal == BC_EXP_PROGRAM_LIFT)
+        print_lift(design, er);
     else if (s == CLI_OK)
-        print_table(design, dr);
+        print_table(design, er);
     cJSON_Delete(result);
+    bc_io_free(text);
     return s;
 }
 
@@ -1054,42 +742,25 @@ static int whole(const char *opt, const char *v, long lo, long hi, int *out)
     return CLI_OK;
 }
 
-int bc_cmd_design(int argc, char **argv)
+/* The options into the design (the casting options) and the definition. */
+static int parse_options(int argc, char **argv, const char *design_path, bc_design *design,
+                         bc_exp_program_def *def, cli_format *format, const char **out_dir)
 {
-    const char *design_path = NULL, *out_dir = NULL;
-    cli_format format = CLI_TABLE;
-    int samples_opt = -1, seed_opt = -1, threads_opt = 0, model_energy = 0;
-    if (cli_help_asked(argc, argv)) {
-        usage(stdout);
-        return CLI_OK;
-    }
-    int s = cli_find_design(argc, argv, "design", NULL, &design_path);
-    if (s)
-        return s;
-    static bc_design design;
-    if ((s = cli_load_design(design_path, &design)))
-        return s;
-    if (!design_path)
-        default_goal(&design);
-    else if (!design.has_goal)
-        return cli_error(CLI_BAD_INPUT,
-                         "design: %s has no \"goal\" section (\"goal\": {\"fingers\": "
-                         "[{\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": "
-                         "\"35kPa\"}, ...]})",
-                         design_path);
+    int s;
     for (int i = 1; i < argc; i++) {
         const char *v;
         bool missing, taken;
+        int whole_value;
         if (argv[i] == design_path)
             continue;
-        if ((s = cli_cast_option(argc, argv, &i, &design.cast, &taken)))
+        if ((s = cli_cast_option(argc, argv, &i, &design->cast, &taken)))
             return s;
         if (taken)
             continue;
-        if ((s = cli_output_option(argc, argv, &i, &format, &out_dir, &taken)))
+        if ((s = cli_output_option(argc, argv, &i, format, out_dir, &taken)))
             return s;
         if (taken) {
-            if (format == CLI_CSV)
+            if (*format == CLI_CSV)
                 return cli_error(CLI_BAD_INPUT, "--format csv: design writes table or json "
                                                 "(sequence.csv with --out)");
         } else if (cli_option(argc, argv, &i, "--model", &v, &missing)) {
@@ -1098,17 +769,18 @@ int bc_cmd_design(int argc, char **argv)
                 return cli_error(CLI_BAD_INPUT,
                                  "--model '%s': must be scaling (Eq. 3, default), energy or fem",
                                  missing ? "" : v);
-            model_energy = strcmp(v, "energy") == 0 ? BC_PROGRAM_ENERGY
-                           : strcmp(v, "fem") == 0  ? BC_PROGRAM_FEM
-                                                    : BC_PROGRAM_SCALING;
+            def->model = strcmp(v, "energy") == 0 ? BC_PROGRAM_ENERGY
+                         : strcmp(v, "fem") == 0  ? BC_PROGRAM_FEM
+                                                  : BC_PROGRAM_SCALING;
         } else if (cli_option(argc, argv, &i, "--samples", &v, &missing)) {
-            if ((s = whole("--samples", missing ? NULL : v, 1, 10000000, &samples_opt)))
+            if ((s = whole("--samples", missing ? NULL : v, 1, 10000000, &def->samples)))
                 return s;
         } else if (cli_option(argc, argv, &i, "--seed", &v, &missing)) {
-            if ((s = whole("--seed", missing ? NULL : v, 0, 2147483647, &seed_opt)))
+            if ((s = whole("--seed", missing ? NULL : v, 0, 2147483647, &whole_value)))
                 return s;
+            def->seed = whole_value;
         } else if (cli_option(argc, argv, &i, "--threads", &v, &missing)) {
-            if ((s = whole("--threads", missing ? NULL : v, 0, 1024, &threads_opt)))
+            if ((s = whole("--threads", missing ? NULL : v, 0, 1024, &def->threads)))
                 return s;
         } else if (cli_option(argc, argv, &i, "--progress", &v, &missing)) {
             if (missing)
@@ -1121,86 +793,99 @@ int bc_cmd_design(int argc, char **argv)
                              "design: unknown option '%s' (see bubblecast design --help)", argv[i]);
         }
     }
-    if (out_dir && (s = cli_out_dir_ready(out_dir)))
-        return s;
-    static design_run dr;
-    memset(&dr, 0, sizeof dr);
-    dr.law = bc_scaling_law_default();
-    if (model_energy && (design.goal.has_lift || design.goal.has_shape))
+    return CLI_OK;
+}
+
+/* The goal and the options, checked as the command names them, before any computation. */
+static int check_goal(const bc_design *design, const bc_exp_program_def *def)
+{
+    if (def->model && (design->goal.has_lift || design->goal.has_shape))
         return cli_error(CLI_BAD_INPUT, "--model: the energy model and the FEM go with a fingers' "
                                         "goal (a shape or a lift uses the scaling law)");
-    if (design.goal.has_lift) {
-        if (samples_opt > 0)
-            return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "
-                                            "goal (not yet with a lift)");
-        return run_lift(&design, out_dir, format, argc, argv);
-    }
-    if (design.goal.has_shape) {
-        if (samples_opt > 0)
-            return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "
-                                            "goal (not yet with a target shape)");
-        if ((s = run_shape(&design, &dr)))
-            return s;
-        return finish(&design, &dr, out_dir, format, argc, argv);
-    }
-    for (int k = 0; k < design.goal.n; k++) {
-        dr.target[k].length = design.goal.finger[k].length;
-        dr.target[k].angle = design.goal.finger[k].angle;
-        dr.target[k].pressure = design.goal.finger[k].pressure;
-    }
-    dr.energy = model_energy;
-    dr.edef = bc_program_inflation_default(model_energy);
-    if (dr.energy && (design.goal.has_uncertainty || samples_opt > 0))
+    if (design->goal.has_lift && def->samples > 0)
+        return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "
+                                        "goal (not yet with a lift)");
+    if (design->goal.has_shape && def->samples > 0)
+        return cli_error(CLI_BAD_INPUT, "--samples: the Monte Carlo goes with a fingers' "
+                                        "goal (not yet with a target shape)");
+    if (!design->goal.has_lift && !design->goal.has_shape && def->model &&
+        (design->goal.has_uncertainty || def->samples > 0))
         return cli_error(CLI_BAD_INPUT, "--model: the Monte Carlo (the goal's "
                                         "\"uncertainty\", --samples) runs on the scaling law "
                                         "only");
-    s = dr.energy
-            ? bc_program_fingers_model(&design.cast, &dr.edef, dr.target, design.goal.n, &dr.res)
-            : bc_program_fingers(&design.cast, &dr.law, dr.target, design.goal.n, &dr.res);
-    if (s != BC_OK)
-        return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
-    for (int k = 0; k < dr.res.n; k++)
-        for (int q = 0; q < dr.res.n; q++)
-            dr.angles[k][q] =
-                !dr.res.finger[k].feasible ? NAN
-                : dr.energy                ? bc_program_finger_angle_model(
-                                                 &design.cast, &dr.edef, &dr.res.finger[k], dr.target[q].pressure)
-                            : bc_program_finger_angle(&design.cast, &dr.law, &dr.res.finger[k],
-                                                      dr.target[q].pressure);
-    dr.mc_on = dr.res.feasible && (design.goal.has_uncertainty || samples_opt > 0);
-    if (dr.mc_on) {
-        if (design.goal.has_uncertainty) {
-            bc_program_scatter sc = {
-                design.goal.uncertainty.mu0,      design.goal.uncertainty.cure_time,
-                design.goal.uncertainty.exponent, design.goal.uncertainty.shear_modulus,
-                design.goal.uncertainty.radius,   design.goal.uncertainty.timing,
-                design.goal.uncertainty.speed,    design.goal.uncertainty.uniform};
-            dr.scatter = sc;
-        } else {
-            dr.scatter = bc_program_scatter_default();
-        }
-        dr.samples = samples_opt > 0               ? samples_opt
-                     : design.goal.has_uncertainty ? design.goal.uncertainty.samples
-                                                   : 10000;
-        dr.seed = seed_opt >= 0                 ? seed_opt
-                  : design.goal.has_uncertainty ? design.goal.uncertainty.seed
-                                                : 1;
-        dr.threads = threads_opt;
-        s = bc_program_fingers_mc(&design.cast, &dr.law, dr.target, &dr.res, &dr.scatter,
-                                  dr.samples, (unsigned long)dr.seed, dr.threads, &dr.mc, NULL,
-                                  &(bc_program_progress){report_progress, (void *)"Monte Carlo"});
-        if (s != BC_OK)
-            return cli_error(cli_exit_code(s), "design: %s", bc_last_error());
+    return CLI_OK;
+}
+
+static int design_command(int argc, char **argv, bc_design *design)
+{
+    const char *design_path = NULL, *out_dir = NULL;
+    cli_format format = CLI_TABLE;
+    int s = cli_find_design(argc, argv, "design", NULL, &design_path);
+    if (s)
+        return s;
+    if ((s = cli_load_design(design_path, design)))
+        return s;
+    if (!design_path)
+        default_goal(design);
+    else if (!design->has_goal)
+        return cli_error(CLI_BAD_INPUT,
+                         "design: %s has no \"goal\" section (\"goal\": {\"fingers\": "
+                         "[{\"length\": \"12mm\", \"angle\": \"90deg\", \"pressure\": "
+                         "\"35kPa\"}, ...]})",
+                         design_path);
+    bc_exp_program_def def;
+    bc_exp_program_def_init(&def);
+    def.design = design;
+    if ((s = parse_options(argc, argv, design_path, design, &def, &format, &out_dir)))
+        return s;
+    if (out_dir && (s = cli_out_dir_ready(out_dir)))
+        return s;
+    if ((s = check_goal(design, &def)))
+        return s;
+    /* the fingers' curves go to sequence.csv and its plot */
+    def.curves = out_dir != NULL;
+    bc_observer obs = {draw_progress, NULL};
+    bc_exp_program_result *er = NULL;
+    s = bc_exp_program_run(&def, &obs, &er);
+    if (er && er->goal == BC_EXP_PROGRAM_SHAPE)
+        /* the bar closed at the evaluations it took (the budget is seldom used up) */
+        cli_progress("shape optimisation", er->shape.evaluations, er->shape.evaluations);
+    if (s != BC_OK) {
+        s = cli_error(cli_exit_code(s), "design: %s", er ? er->message : bc_last_error());
+        bc_exp_program_destroy(er);
+        return s;
     }
-    if (!dr.res.feasible) {
+    if (!er->feasible && er->goal == BC_EXP_PROGRAM_LIFT) {
+        s = cli_error(CLI_FAILED, "design: infeasible: %s", er->message);
+    } else if (!er->feasible) {
         /* the table with the bounds, nothing written, and what to change */
-        cJSON *result = result_json(&design, &dr);
-        if (format == CLI_JSON)
-            cli_print_json(result);
-        else
-            print_table(&design, &dr);
-        cJSON_Delete(result);
-        return cli_error(CLI_FAILED, "design: infeasible: %s", dr.res.message);
+        cJSON *tree = NULL;
+        char *text = result_text(er, &tree);
+        if (text && format == CLI_JSON)
+            printf("%s\n", text);
+        else if (text)
+            print_table(design, er);
+        cJSON_Delete(tree);
+        bc_io_free(text);
+        s = cli_error(CLI_FAILED, "design: infeasible: %s", er->message);
+    } else {
+        s = finish(design, er, out_dir, format, argc, argv);
     }
-    return finish(&design, &dr, out_dir, format, argc, argv);
+    bc_exp_program_destroy(er);
+    return s;
+}
+
+int bc_cmd_design(int argc, char **argv)
+{
+    if (cli_help_asked(argc, argv)) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    /* a design is large (io.h): on the heap */
+    bc_design *design = malloc(sizeof *design);
+    if (!design)
+        return cli_error(CLI_FAILED, "design: out of memory");
+    int s = design_command(argc, argv, design);
+    free(design);
+    return s;
 }

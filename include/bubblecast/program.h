@@ -28,6 +28,7 @@
 #include "bubblecast/base.h"
 #include "bubblecast/cast.h"
 #include "bubblecast/energy.h"
+#include "bubblecast/experiment.h"
 #include "bubblecast/fem.h"
 #include "bubblecast/inflate.h"
 
@@ -172,8 +173,10 @@ typedef struct bc_program_mc_result {
     double time_s;   ///< wall-clock
 } bc_program_mc_result;
 
-/* Progress of a long computation: report(user, done, total) on the calling thread, now and
- * then (the command line draws it on stderr). A zeroed struct, or NULL, reports nothing. */
+/* The older progress hook, report(user, done, total) on the calling thread, kept for the
+ * callers written before the experiments' observer (experiment.h), which supersedes it: the
+ * observer is told the same steps and can also stop the run. A zeroed struct, or NULL,
+ * reports nothing. */
 typedef struct bc_program_progress {
     void (*report)(void *user, int done, int total);
     void *user;
@@ -188,6 +191,20 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
                           const bc_program_scatter *scatter, int samples, unsigned long seed,
                           int threads, bc_program_mc_result *out, double *h_f_samples,
                           const bc_program_progress *progress);
+
+/* The same, told to an observer (experiment.h; may be NULL): after each of 20 blocks of
+ * samples (one block under 20 samples), an event of stage "Monte Carlo", kind
+ * BC_EVENT_SAMPLE, done the samples drawn so far of total. When the observer asks to stop,
+ * the run returns BC_CANCELLED after that block, with out's statistics over the samples
+ * drawn (out->samples of them; h_f_samples NaN past them). Neither the blocks nor the
+ * threads change a sample's draws, so a stopped run's statistics are those of a run of
+ * out->samples samples. */
+int bc_program_fingers_mc_observe(const bc_cast_def *base, const bc_scaling_law *law,
+                                  const bc_program_finger *targets,
+                                  const bc_program_fingers_result *design,
+                                  const bc_program_scatter *scatter, int samples,
+                                  unsigned long seed, int threads, bc_program_mc_result *out,
+                                  double *h_f_samples, const bc_observer *observer);
 
 /* ---- Target shape: the waiting-time profile that bends the actuator into a centerline.
  * A straight actuator of length L, clamped at the origin along +x with its membrane on the
@@ -219,6 +236,11 @@ typedef struct bc_program_shape_def {
     int max_evaluations;    ///< typ. 4000
     const double *initial;  ///< K first waiting times [s], NULL: the middle of the range
     bc_program_progress progress; ///< after each evaluation: (evaluations, their budget)
+    /* told after each evaluation: stage "shape optimisation", kind BC_EVENT_SAMPLE, done the
+     * evaluations so far, total their budget; when it asks to stop, no further evaluation
+     * is made and bc_program_shape returns BC_CANCELLED with the best waiting times found so
+     * far (evaluations = those done) */
+    bc_observer observer;
 } bc_program_shape_def;
 
 bc_program_shape_def bc_program_shape_def_default(void);
@@ -242,7 +264,8 @@ typedef struct bc_program_shape_result {
 /* The waiting times for the target shape (the best the bounds allow: rms says how close).
  * A rod that cannot be solved at some evaluation counts as the worst objective there.
  * BC_ERR_NO_CONVERGENCE, with the result of the last point filled, if NLopt failed or
- * stopped at max_evaluations before its tolerance, or the result's rod fails. */
+ * stopped at max_evaluations before its tolerance, or the result's rod fails; BC_CANCELLED,
+ * with the result of the best point so far filled, if def->observer stopped it. */
 int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
                      const bc_program_shape_def *def, bc_program_shape_result *out);
 

@@ -56,6 +56,10 @@ typedef struct shape_ctx {
     double *ts; /* the target's arc lengths [M] */
     int evals, failed;
     bc_program_progress progress; /* the caller's, for both stages */
+    bc_observer observer;         /* the caller's, for both stages */
+    nlopt_opt opt;                /* the stage running, to stop it */
+    int cancelled;                /* the observer asked to stop: no more evaluations */
+    double best_f, best_u[BC_PROGRAM_MAX_FINGERS]; /* the best point evaluated */
     int budget;                   /* the evaluations allowed in all */
     double kseg[BC_PROGRAM_MAX_FINGERS], hseg[BC_PROGRAM_MAX_FINGERS], bseg[BC_PROGRAM_MAX_FINGERS],
         wseg[BC_PROGRAM_MAX_FINGERS];
@@ -264,6 +268,8 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
     (void)grad, (void)n;
     shape_ctx *c = data;
     double tw[BC_PROGRAM_MAX_FINGERS];
+    if (c->cancelled)
+        return HUGE_VAL;
     c->evals++;
     const bc_program_progress *pr = &c->progress;
     double f;
@@ -275,8 +281,18 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
         distances(c);
         f = c->rms * c->rms;
     }
+    if (f < c->best_f) {
+        c->best_f = f;
+        memcpy(c->best_u, u, sizeof(double) * n);
+    }
     if (pr->report)
         pr->report(pr->user, c->evals, c->budget);
+    bc_event e = bc_event_step("shape optimisation", BC_EVENT_SAMPLE, c->evals, c->budget);
+    if (bc_observe(&c->observer, &e)) {
+        c->cancelled = 1;
+        if (c->opt)
+            nlopt_force_stop(c->opt);
+    }
     return f;
 }
 
@@ -403,10 +419,13 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
     nlopt_result nr = NLOPT_SUCCESS;
     const int first_stage = def->gravity && !def->initial ? 0 : 1;
     c.progress = def->progress;
+    c.observer = def->observer;
     c.budget = (2 - first_stage) * def->max_evaluations;
-    for (int stage = first_stage; stage < 2; stage++) {
+    for (int stage = first_stage; stage < 2 && !c.cancelled; stage++) {
         c.def = stage == 0 ? &light : def;
         c.warm = 0;
+        c.best_f = HUGE_VAL; /* the stages' objectives differ */
+        memcpy(c.best_u, u, sizeof u);
         nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)K);
         if (!opt) {
             ctx_free(&c);
@@ -418,10 +437,15 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
         nlopt_set_xtol_rel(opt, c.def->tolerance);
         nlopt_set_maxeval(opt, def->max_evaluations);
         double f = HUGE_VAL;
+        c.opt = opt;
         nr = nlopt_optimize(opt, u, &f);
+        c.opt = NULL;
         nlopt_destroy(opt);
     }
     c.def = def;
+    /* stopped: the best point the observer let the optimiser evaluate */
+    if (c.cancelled)
+        memcpy(u, c.best_u, sizeof u);
     /* the result's own evaluation, from the straight rod as bc_program_shape_forward does:
      * its shape, distances and sections */
     c.warm = 0;
@@ -452,6 +476,10 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
     ctx_free(&c);
     if (fs)
         return bc_error_context(fs, "shape: the result's rod: ");
+    if (c.cancelled)
+        return bc_error(BC_CANCELLED,
+                        "shape: stopped by the observer after %d rod solves (rms %.3g L so far)",
+                        out->evaluations, out->rms);
     if (nr < 0 || nr == NLOPT_MAXEVAL_REACHED || nr == NLOPT_MAXTIME_REACHED)
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "shape: NLopt stopped with code %d after %d rod solves, before its "

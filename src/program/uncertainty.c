@@ -151,11 +151,35 @@ static bc_program_band band(double *v, int count)
     return b;
 }
 
+/* The older progress hook told through an observer that never stops the run. */
+static int progress_adapter(const bc_event *e, void *user)
+{
+    const bc_program_progress *p = user;
+    p->report(p->user, e->done, e->total);
+    return 0;
+}
+
 int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
                           const bc_program_finger *targets, const bc_program_fingers_result *d,
                           const bc_program_scatter *sc, int samples, unsigned long seed,
                           int threads, bc_program_mc_result *out, double *h_f_samples,
                           const bc_program_progress *progress)
+{
+    bc_observer obs = {NULL, NULL};
+    if (progress && progress->report) {
+        obs.fn = progress_adapter;
+        obs.user = (void *)progress;
+    }
+    return bc_program_fingers_mc_observe(base, law, targets, d, sc, samples, seed, threads, out,
+                                         h_f_samples, &obs);
+}
+
+int bc_program_fingers_mc_observe(const bc_cast_def *base, const bc_scaling_law *law,
+                                  const bc_program_finger *targets,
+                                  const bc_program_fingers_result *d,
+                                  const bc_program_scatter *sc, int samples, unsigned long seed,
+                                  int threads, bc_program_mc_result *out, double *h_f_samples,
+                                  const bc_observer *observer)
 {
     if (!base || !law || !targets || !d || !sc || !out)
         return bc_error(BC_ERR_INVALID, "program Monte Carlo: NULL argument");
@@ -195,10 +219,13 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
     }
     double t0 = bc_wall_time();
     int nt = threads > 0 ? threads : omp_get_max_threads(), failed = 0, used = 1;
-    /* In blocks, so that progress can be told between them; each sample's generator is
-     * seeded by its index, so neither the blocks nor the threads change a result. */
-    const int blocks = progress && progress->report && samples >= 20 ? 20 : 1;
-    for (int blk = 0; blk < blocks && !failed; blk++) {
+    /* In blocks, so that the observer can be told (and stop the run) between them; each
+     * sample's generator is seeded by its index, so neither the blocks nor the threads change
+     * a result. done: the samples drawn when the run ends. */
+    const int observed = observer && observer->fn;
+    const int blocks = observed && samples >= 20 ? 20 : 1;
+    int done = samples, cancelled = 0;
+    for (int blk = 0; blk < blocks && !failed && !cancelled; blk++) {
         const int first = (int)((long long)samples * blk / blocks);
         const int last = (int)((long long)samples * (blk + 1) / blocks);
 #pragma omp parallel num_threads(nt) reduction(| : failed)
@@ -219,24 +246,37 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
             }
             gsl_rng_free(g);
         }
-        if (blocks > 1)
-            progress->report(progress->user, last, samples);
+        if (observed && !failed) {
+            bc_event e = bc_event_step("Monte Carlo", BC_EVENT_SAMPLE, last, samples);
+            if (bc_observe(observer, &e)) {
+                cancelled = 1;
+                done = last;
+            }
+        }
     }
     if (failed) {
         bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
         return bc_error(BC_ERR_NOMEM, "program Monte Carlo: out of memory for a generator");
     }
-    out->samples = samples;
+    out->samples = done;
     out->threads = used;
     int c = 0, ord = 0;
-    for (int i = 0; i < samples; i++)
+    for (int i = 0; i < done; i++)
         if (ms[i].castable) {
             buf[c++] = ms[i].h_i;
             ord += ms[i].in_order;
         }
     out->castable = c;
     out->in_order = c > 0 ? (double)ord / c : NAN;
-    if (c == 0) {
+    if (c == 0 && cancelled) {
+        bc_program_band none = {NAN, NAN, NAN, NAN, NAN};
+        out->h_i = none;
+        for (int k = 0; k < n; k++) {
+            out->h_f[k] = out->pressure[k] = none;
+            for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
+                out->kappa[k][q] = none;
+        }
+    } else if (c == 0) {
         bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
         return bc_error(BC_ERR_INFEASIBLE,
                         "program Monte Carlo: none of the %d samples is castable (a turn after "
@@ -246,18 +286,20 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
     }
     out->h_i = band(buf, c);
     for (int k = 0; k < n; k++) {
+        if (c == 0)
+            break;
         int m = 0;
-        for (int i = 0; i < samples; i++)
+        for (int i = 0; i < done; i++)
             if (ms[i].castable)
                 buf[m++] = hf[(size_t)i * (size_t)n + (size_t)k];
         out->h_f[k] = band(buf, m);
         m = 0;
-        for (int i = 0; i < samples; i++)
+        for (int i = 0; i < done; i++)
             if (ms[i].castable)
                 buf[m++] = pk[(size_t)i * (size_t)n + (size_t)k];
         out->pressure[k] = band(buf, m);
         m = 0;
-        for (int i = 0; i < samples; i++)
+        for (int i = 0; i < done; i++)
             if (ms[i].castable)
                 buf[m++] = kp[(size_t)i * (size_t)n + (size_t)k];
         bc_program_band top = band(buf, m);
@@ -270,9 +312,17 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
             b->q025 = f * top.q025, b->q500 = f * top.q500, b->q975 = f * top.q975;
         }
     }
-    if (h_f_samples)
-        memcpy(h_f_samples, hf, sizeof(double) * ns);
+    if (h_f_samples) {
+        size_t nd = (size_t)done * (size_t)n;
+        memcpy(h_f_samples, hf, sizeof(double) * nd);
+        for (size_t i = nd; i < ns; i++)
+            h_f_samples[i] = NAN;
+    }
     bc_free(hf), bc_free(pk), bc_free(kp), bc_free(ms), bc_free(buf);
     out->time_s = bc_wall_time() - t0;
+    if (cancelled)
+        return bc_error(BC_CANCELLED,
+                        "program Monte Carlo: stopped by the observer after %d of %d samples",
+                        done, samples);
     return BC_OK;
 }

@@ -95,9 +95,9 @@ static void print_shape(const bc_design *d, const bc_exp_program_result *er)
     printf("%8s %10s %10s %10s %10s %11s %12s\n", "segment", "from [mm]", "to [mm]", "tau_w [s]",
            "h_f [um]", "kappa [1/m]", "B [N m^2]");
     for (int k = 0; k < s->segments; k++)
-        printf("%8d %10.4g %10.4g %10.2f %10.4g %11.5g %12.4g\n", k, er->fingers.finger[k].from * 1e3,
-               er->fingers.finger[k].to * 1e3, s->wait_time[k], s->h_f[k] * 1e6, s->kappa[k],
-               s->bending_stiffness[k]);
+        printf("%8d %10.4g %10.4g %10.2f %10.4g %11.5g %12.4g\n", k,
+               er->fingers.finger[k].from * 1e3, er->fingers.finger[k].to * 1e3, s->wait_time[k],
+               s->h_f[k] * 1e6, s->kappa[k], s->bending_stiffness[k]);
     printf("shape error: rms %.3g mm (%.2g L), largest %.3g mm; %d rod solves, NLopt status %d, "
            "%.3g s; waiting times within %.4g to %.4g s\n",
            s->rms * er->shape_def.length * 1e3, s->rms, s->max_error * er->shape_def.length * 1e3,
@@ -114,7 +114,7 @@ static void print_table(const bc_design *d, const bc_exp_program_result *er)
     printf("design (fingers, %s): %s, R = %.4g mm, %d fingers over %.4g mm\n",
            er->model == BC_PROGRAM_FEM      ? "the FEM"
            : er->model == BC_PROGRAM_ENERGY ? "energy model"
-                                             : "scaling law",
+                                            : "scaling law",
            d->cast.material.name, d->cast.radius * 1e3, r->n, r->length * 1e3);
     printf("%7s %9s %9s %9s %11s %10s %10s %6s\n", "finger", "L [mm]", "angle", "P [kPa]",
            "kappa [1/m]", "h_f [um]", "tau_w [s]", "order");
@@ -177,7 +177,8 @@ static void write_recipe(FILE *f, const bc_design *d, const bc_exp_program_resul
             m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, m->exponent,
             d->cast.radius * 1e3, r->length * 1e3, r->n);
     fprintf(f, "| %s | from [mm] | to [mm] | %s | membrane h_f [um] | turn at [s] |\n",
-            (er->goal == BC_EXP_PROGRAM_SHAPE) ? "segment" : "finger", (er->goal == BC_EXP_PROGRAM_SHAPE) ? "natural bend at P" : "target");
+            (er->goal == BC_EXP_PROGRAM_SHAPE) ? "segment" : "finger",
+            (er->goal == BC_EXP_PROGRAM_SHAPE) ? "natural bend at P" : "target");
     fprintf(f, "|---|---|---|---|---|---|\n");
     for (int k = 0; k < r->n; k++) {
         const bc_program_finger_recipe *q = &r->finger[k];
@@ -243,12 +244,13 @@ static void write_recipe(FILE *f, const bc_design *d, const bc_exp_program_resul
                 "Predicted at %.4g kPa (the scaling law and the rod%s): the centerline within "
                 "%.3g mm of the target's points (root mean square; the largest %.3g mm).\n",
                 er->shape_def.pressure / 1e3, er->shape_def.gravity ? ", with its weight" : "",
-                er->shape.rms * er->shape_def.length * 1e3, er->shape.max_error * er->shape_def.length * 1e3);
+                er->shape.rms * er->shape_def.length * 1e3,
+                er->shape.max_error * er->shape_def.length * 1e3);
         return;
     }
     fprintf(f, "Predicted, on one pressure ramp (%s):\n\n| P [kPa] |",
             er->model ? "the energy model or the FEM; nan past a limit point"
-                       : "the scaling law, Eq. 3");
+                      : "the scaling law, Eq. 3");
     for (int k = 0; k < r->n; k++)
         fprintf(f, " finger %d [deg] |", k);
     fprintf(f, "\n|---|");
@@ -486,8 +488,7 @@ static int reads_back(const char *text, const char *name, const char *label)
         return cli_error(CLI_FAILED, "the designed %s: out of memory", label);
     int s = CLI_OK;
     if (!text || bc_design_parse(text, name, back) != BC_OK)
-        s = cli_error(CLI_FAILED, "the designed %s does not read back: %s", label,
-                      bc_last_error());
+        s = cli_error(CLI_FAILED, "the designed %s does not read back: %s", label, bc_last_error());
     free(back);
     return s;
 }
@@ -555,7 +556,8 @@ static void print_lift(const bc_design *d, const bc_exp_program_result *er)
            r->gripper.speed * 1e3, r->gripper.h_i * 1e6, r->gripper.inject_time);
     printf("%10s %14s %8s %10s\n", "P [kPa]", "gripper [deg]", "gripped", "lift [mm]");
     for (int i = 0; i < BC_EXP_PROGRAM_LIFT_STATES; i++)
-        printf("%10.4g %14.4g %8s %10.4g\n", er->state_pressure[i] / 1e3, er->state_angle[i] * 180 / PI,
+        printf("%10.4g %14.4g %8s %10.4g\n", er->state_pressure[i] / 1e3,
+               er->state_angle[i] * 180 / PI,
                er->state_angle[i] >= er->lift_def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
                er->state_lift[i] * 1e3);
 }
@@ -608,12 +610,13 @@ static void lift_recipe(FILE *f, const void *ctx)
             r->gripper.finger[0].h_f * 1e6, er->lift_def.gripper_angle * 180 / PI,
             er->lift_def.gripper_pressure / 1e3);
     fprintf(f, "| muscle | %.4g | %.2f | %.4g | lifts %.4g g by %.4g mm at %.4g kPa |\n\n",
-            er->lift_def.muscle_length * 1e3, r->muscle_wait, r->muscle_h_f * 1e6, er->lift_def.mass * 1e3,
-            er->lift_def.lift * 1e3, er->lift_def.muscle_pressure / 1e3);
+            er->lift_def.muscle_length * 1e3, r->muscle_wait, r->muscle_h_f * 1e6,
+            er->lift_def.mass * 1e3, er->lift_def.lift * 1e3, er->lift_def.muscle_pressure / 1e3);
     fprintf(f, "Predicted on one supply, the pressure ramped from 0:\n\n"
                "| P [kPa] | gripper [deg] | gripped | lift [mm] |\n|---|---|---|---|\n");
     for (int i = 0; i < BC_EXP_PROGRAM_LIFT_STATES; i++)
-        fprintf(f, "| %.4g | %.4g | %s | %.4g |\n", er->state_pressure[i] / 1e3, er->state_angle[i] * 180 / PI,
+        fprintf(f, "| %.4g | %.4g | %s | %.4g |\n", er->state_pressure[i] / 1e3,
+                er->state_angle[i] * 180 / PI,
                 er->state_angle[i] >= er->lift_def.gripper_angle * (1 - 1e-12) ? "yes" : "no",
                 er->state_lift[i] * 1e3);
 }

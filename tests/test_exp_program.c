@@ -203,8 +203,8 @@ static void test_fingers(void)
     CHECK_OK(bc_program_fingers(&d->cast, &law, r->target, 4, &direct));
     CHECK(memcmp(direct.finger, r->fingers.finger, sizeof direct.finger) == 0 &&
           direct.h_i == r->fingers.h_i && direct.first_turn == r->fingers.first_turn);
-    CHECK_OK(bc_program_fingers_mc(&d->cast, &law, r->target, &direct, &r->scatter, 2000, 1, 0,
-                                   &mc, NULL, NULL));
+    CHECK_OK(bc_program_fingers_mc(&d->cast, &law, r->target, &direct, &r->scatter, 2000, 1, 0, &mc,
+                                   NULL, NULL));
     CHECK(memcmp(mc.h_f, r->mc.h_f, sizeof mc.h_f) == 0 &&
           memcmp(mc.pressure, r->mc.pressure, sizeof mc.pressure) == 0 &&
           mc.in_order == r->mc.in_order && mc.castable == r->mc.castable);
@@ -246,8 +246,9 @@ static void test_fingers(void)
         if (f) {
             CHECK_OK(bc_exp_program_csv(r, f));
             fclose(f);
-            CHECK(strncmp(buf, "pressure_Pa,finger_0_angle_deg,finger_1_angle_deg,"
-                               "finger_2_angle_deg,finger_3_angle_deg\n0,0,0,0,0\n",
+            CHECK(strncmp(buf,
+                          "pressure_Pa,finger_0_angle_deg,finger_1_angle_deg,"
+                          "finger_2_angle_deg,finger_3_angle_deg\n0,0,0,0,0\n",
                           80) == 0);
             int lines = 0;
             for (size_t i = 0; i < len; i++)
@@ -498,8 +499,8 @@ static void same_on_threads(const bc_exp_program_def *def, const char *what)
         same += serial.json && jobs[t].json && strcmp(serial.json, jobs[t].json) == 0;
         bc_io_free(jobs[t].json);
     }
-    fprintf(stderr, "  %s on 4 threads at once: %d of 4 JSON texts those of a serial run\n",
-            what, same);
+    fprintf(stderr, "  %s on 4 threads at once: %d of 4 JSON texts those of a serial run\n", what,
+            same);
     CHECK(same == 4);
     bc_io_free(serial.json);
 }

@@ -84,24 +84,24 @@ typedef struct bc_exp_program_def {
 void bc_exp_program_def_init(bc_exp_program_def *def);
 
 typedef struct bc_exp_program_result {
-    int status;  ///< the run's bc_status
-    int goal;    ///< bc_exp_program_goal
-    int model;   ///< bc_program_model used
+    int status;   ///< the run's bc_status
+    int goal;     ///< bc_exp_program_goal
+    int model;    ///< bc_program_model used
     int feasible; ///< 1 when the design meets its goal (a shape: the closest profile, 1)
     char message[BC_EXP_PROGRAM_MESSAGE]; ///< why not feasible, or why the run stopped; "" else
-    bc_cast_def cast; ///< the base recipe the run used (the design's cast)
+    bc_cast_def cast;                     ///< the base recipe the run used (the design's cast)
 
     /* ---- fingers (BC_EXP_PROGRAM_FINGERS; a shape's segments as fingers too) */
-    int n;                                          ///< fingers (a shape: segments)
+    int n;                                            ///< fingers (a shape: segments)
     bc_program_finger target[BC_PROGRAM_MAX_FINGERS]; ///< their targets (a shape's segment:
-                                                    ///< its length, its natural bend at P, P)
-    bc_program_fingers_result fingers; ///< the recipes, the bubble, the bounds [SI]
+                                                      ///< its length, its natural bend at P, P)
+    bc_program_fingers_result fingers;                ///< the recipes, the bubble, the bounds [SI]
     /* angle[k][q]: finger k's predicted bend at finger q's activation pressure [rad]; NaN
      * for an infeasible finger or past its limit point (energy model, FEM) */
     double angle[BC_PROGRAM_MAX_FINGERS][BC_PROGRAM_MAX_FINGERS];
-    int curve_points;      ///< 0, or BC_EXP_PROGRAM_CURVE_POINTS with def.curves
+    int curve_points;       ///< 0, or BC_EXP_PROGRAM_CURVE_POINTS with def.curves
     double *curve_pressure; ///< [curve_points] [Pa]
-    double *curve_angle;   ///< [n x curve_points], finger-major [rad]; NaN past a limit point
+    double *curve_angle;    ///< [n x curve_points], finger-major [rad]; NaN past a limit point
     /* the Monte Carlo (mc_on), over mc.samples draws (fewer than asked when cancelled) */
     int mc_on;
     bc_program_scatter scatter; ///< its scatter
@@ -110,16 +110,16 @@ typedef struct bc_exp_program_result {
     bc_program_mc_result mc;    ///< its bands [SI], castable count, in-order fraction
 
     /* ---- a target shape (BC_EXP_PROGRAM_SHAPE) */
-    bc_program_shape_def shape_def;  ///< as run (its pointers and observer cleared)
-    bc_program_shape_result shape;   ///< the segments' waiting times, membranes, curvatures,
-                                     ///< stiffnesses, rms and largest error / L, rod solves
-    int centerline_points;           ///< N + 1 of the achieved rod (0: none)
-    double *centerline;              ///< [3 x centerline_points] at s_i = L i / N [m]
+    bc_program_shape_def shape_def; ///< as run (its pointers and observer cleared)
+    bc_program_shape_result shape;  ///< the segments' waiting times, membranes, curvatures,
+                                    ///< stiffnesses, rms and largest error / L, rod solves
+    int centerline_points;          ///< N + 1 of the achieved rod (0: none)
+    double *centerline;             ///< [3 x centerline_points] at s_i = L i / N [m]
 
     /* ---- a gripper and a muscle (BC_EXP_PROGRAM_LIFT) */
-    bc_program_lift_def lift_def;    ///< as run
-    bc_program_lift_result lift;     ///< the two recipes
-    int states;                      ///< 0, or BC_EXP_PROGRAM_LIFT_STATES when feasible
+    bc_program_lift_def lift_def; ///< as run
+    bc_program_lift_result lift;  ///< the two recipes
+    int states;                   ///< 0, or BC_EXP_PROGRAM_LIFT_STATES when feasible
     double state_pressure[BC_EXP_PROGRAM_LIFT_STATES]; ///< [Pa]
     double state_angle[BC_EXP_PROGRAM_LIFT_STATES];    ///< the gripper's [rad]
     double state_lift[BC_EXP_PROGRAM_LIFT_STATES];     ///< the muscle's [m]

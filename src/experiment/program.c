@@ -154,13 +154,12 @@ static int run_fingers(const bc_exp_program_def *def, const bc_observer *obs,
     r->feasible = r->fingers.feasible;
     for (int k = 0; k < r->n; k++)
         for (int q = 0; q < r->n; q++)
-            r->angle[k][q] = !r->fingers.finger[k].feasible ? NAN
-                             : def->model ? bc_program_finger_angle_model(
-                                                &r->cast, &edef, &r->fingers.finger[k],
-                                                r->target[q].pressure)
-                                          : bc_program_finger_angle(&r->cast, &law,
-                                                                    &r->fingers.finger[k],
-                                                                    r->target[q].pressure);
+            r->angle[k][q] =
+                !r->fingers.finger[k].feasible ? NAN
+                : def->model ? bc_program_finger_angle_model(&r->cast, &edef, &r->fingers.finger[k],
+                                                             r->target[q].pressure)
+                             : bc_program_finger_angle(&r->cast, &law, &r->fingers.finger[k],
+                                                       r->target[q].pressure);
     r->mc_on = r->fingers.feasible && (d->goal.has_uncertainty || def->samples > 0);
     if (r->mc_on) {
         if (d->goal.has_uncertainty) {
@@ -173,10 +172,10 @@ static int run_fingers(const bc_exp_program_def *def, const bc_observer *obs,
         } else {
             r->scatter = bc_program_scatter_default();
         }
-        r->samples_asked = def->samples > 0              ? def->samples
+        r->samples_asked = def->samples > 0          ? def->samples
                            : d->goal.has_uncertainty ? d->goal.uncertainty.samples
                                                      : 10000;
-        r->seed = def->seed >= 0                ? def->seed
+        r->seed = def->seed >= 0            ? def->seed
                   : d->goal.has_uncertainty ? d->goal.uncertainty.seed
                                             : 1;
         s = bc_program_fingers_mc_observe(&r->cast, &law, r->target, &r->fingers, &r->scatter,

@@ -306,7 +306,8 @@ int bc_exp_program_csv(const bc_exp_program_result *r, FILE *f)
             for (int k = 0; k < n; k++) {
                 double a = r->curve_angle[(size_t)k * (size_t)np + (size_t)i];
                 /* degrees, rounded as the command has always written them */
-                fprintf(f, ",%.10g", r->model == BC_PROGRAM_SCALING ? a * 180 / PI : a * (180 / PI));
+                fprintf(f, ",%.10g",
+                        r->model == BC_PROGRAM_SCALING ? a * 180 / PI : a * (180 / PI));
             }
             fprintf(f, "\n");
         }

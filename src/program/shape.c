@@ -60,7 +60,7 @@ typedef struct shape_ctx {
     nlopt_opt opt;                /* the stage running, to stop it */
     int cancelled;                /* the observer asked to stop: no more evaluations */
     double best_f, best_u[BC_PROGRAM_MAX_FINGERS]; /* the best point evaluated */
-    int budget;                   /* the evaluations allowed in all */
+    int budget;                                    /* the evaluations allowed in all */
     double kseg[BC_PROGRAM_MAX_FINGERS], hseg[BC_PROGRAM_MAX_FINGERS], bseg[BC_PROGRAM_MAX_FINGERS],
         wseg[BC_PROGRAM_MAX_FINGERS];
     double rms, maxerr;

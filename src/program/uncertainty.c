@@ -176,9 +176,9 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
 
 int bc_program_fingers_mc_observe(const bc_cast_def *base, const bc_scaling_law *law,
                                   const bc_program_finger *targets,
-                                  const bc_program_fingers_result *d,
-                                  const bc_program_scatter *sc, int samples, unsigned long seed,
-                                  int threads, bc_program_mc_result *out, double *h_f_samples,
+                                  const bc_program_fingers_result *d, const bc_program_scatter *sc,
+                                  int samples, unsigned long seed, int threads,
+                                  bc_program_mc_result *out, double *h_f_samples,
                                   const bc_observer *observer)
 {
     if (!base || !law || !targets || !d || !sc || !out)
@@ -322,7 +322,7 @@ int bc_program_fingers_mc_observe(const bc_cast_def *base, const bc_scaling_law 
     out->time_s = bc_wall_time() - t0;
     if (cancelled)
         return bc_error(BC_CANCELLED,
-                        "program Monte Carlo: stopped by the observer after %d of %d samples",
-                        done, samples);
+                        "program Monte Carlo: stopped by the observer after %d of %d samples", done,
+                        samples);
     return BC_OK;
 }

@@ -173,10 +173,10 @@ typedef struct bc_program_mc_result {
     double time_s;   ///< wall-clock
 } bc_program_mc_result;
 
-/* The older progress hook, report(user, done, total) on the calling thread, kept for the
- * callers written before the experiments' observer (experiment.h), which supersedes it: the
- * observer is told the same steps and can also stop the run. A zeroed struct, or NULL,
- * reports nothing. */
+/* The older progress hook of bc_program_fingers_mc, report(user, done, total) on the calling
+ * thread, kept for the callers written before the experiments' observer (experiment.h),
+ * which supersedes it (bc_program_fingers_mc_observe): the observer is told the same steps
+ * and can also stop the run. A zeroed struct, or NULL, reports nothing. */
 typedef struct bc_program_progress {
     void (*report)(void *user, int done, int total);
     void *user;
@@ -235,7 +235,6 @@ typedef struct bc_program_shape_def {
     double tolerance;       ///< NLopt's relative tolerance on the waiting times, typ. 1e-8
     int max_evaluations;    ///< typ. 4000
     const double *initial;  ///< K first waiting times [s], NULL: the middle of the range
-    bc_program_progress progress; ///< after each evaluation: (evaluations, their budget)
     /* told after each evaluation: stage "shape optimisation", kind BC_EVENT_SAMPLE, done the
      * evaluations so far, total their budget; when it asks to stop, no further evaluation
      * is made and bc_program_shape returns BC_CANCELLED with the best waiting times found so

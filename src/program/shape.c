@@ -55,10 +55,9 @@ typedef struct shape_ctx {
     int warm;
     double *ts; /* the target's arc lengths [M] */
     int evals, failed;
-    bc_program_progress progress; /* the caller's, for both stages */
-    bc_observer observer;         /* the caller's, for both stages */
-    nlopt_opt opt;                /* the stage running, to stop it */
-    int cancelled;                /* the observer asked to stop: no more evaluations */
+    bc_observer observer; /* the caller's, for both stages */
+    nlopt_opt opt;        /* the stage running, to stop it */
+    int cancelled;        /* the observer asked to stop: no more evaluations */
     double best_f, best_u[BC_PROGRAM_MAX_FINGERS]; /* the best point evaluated */
     int budget;                                    /* the evaluations allowed in all */
     double kseg[BC_PROGRAM_MAX_FINGERS], hseg[BC_PROGRAM_MAX_FINGERS], bseg[BC_PROGRAM_MAX_FINGERS],
@@ -271,7 +270,6 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
     if (c->cancelled)
         return HUGE_VAL;
     c->evals++;
-    const bc_program_progress *pr = &c->progress;
     double f;
     if (waits(c, u, tw) || forward(c, tw)) {
         bc_clear_error();
@@ -285,8 +283,6 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
         c->best_f = f;
         memcpy(c->best_u, u, sizeof(double) * n);
     }
-    if (pr->report)
-        pr->report(pr->user, c->evals, c->budget);
     bc_event e = bc_event_step("shape optimisation", BC_EVENT_SAMPLE, c->evals, c->budget);
     if (bc_observe(&c->observer, &e)) {
         c->cancelled = 1;
@@ -418,7 +414,6 @@ int bc_program_shape(const bc_cast_def *base, const bc_scaling_law *law,
     light.tolerance = fmax(def->tolerance, 1e-6);
     nlopt_result nr = NLOPT_SUCCESS;
     const int first_stage = def->gravity && !def->initial ? 0 : 1;
-    c.progress = def->progress;
     c.observer = def->observer;
     c.budget = (2 - first_stage) * def->max_evaluations;
     for (int stage = first_stage; stage < 2 && !c.cancelled; stage++) {

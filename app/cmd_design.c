@@ -689,8 +689,8 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
                           cJSON_Duplicate(result, 1));
 }
 
-/* The result's JSON text, and its tree for program.json and run.json (NULL, the error said,
- * when out of memory). */
+/* The result's JSON text (bc_exp_program_json), and with tree its cJSON tree for
+ * program.json and run.json; NULL, the error said, when out of memory. */
 static char *result_text(const bc_exp_program_result *er, cJSON **tree)
 {
     char *text = bc_exp_program_json(er);
@@ -698,8 +698,7 @@ static char *result_text(const bc_exp_program_result *er, cJSON **tree)
         cli_error(CLI_FAILED, "design: %s", bc_last_error());
         return NULL;
     }
-    *tree = cJSON_Parse(text);
-    if (!*tree) {
+    if (tree && !(*tree = cJSON_Parse(text))) {
         bc_io_free(text);
         cli_error(CLI_FAILED, "design: out of memory for the JSON output");
         return NULL;
@@ -712,8 +711,8 @@ static int finish(const bc_design *design, const bc_exp_program_result *er, cons
                   cli_format format, int argc, char **argv)
 {
     cJSON *result = NULL;
-    char *text = result_text(er, &result);
-    if (!text)
+    char *text = NULL;
+    if ((out_dir || format == CLI_JSON) && !(text = result_text(er, out_dir ? &result : NULL)))
         return CLI_FAILED;
     int s = CLI_OK;
     if (out_dir)
@@ -862,13 +861,11 @@ static int design_command(int argc, char **argv, bc_design *design)
         s = cli_error(CLI_FAILED, "design: infeasible: %s", er->message);
     } else if (!er->feasible) {
         /* the table with the bounds, nothing written, and what to change */
-        cJSON *tree = NULL;
-        char *text = result_text(er, &tree);
-        if (text && format == CLI_JSON)
+        char *text = format == CLI_JSON ? result_text(er, NULL) : NULL;
+        if (text)
             printf("%s\n", text);
-        else if (text)
+        else if (format != CLI_JSON)
             print_table(design, er);
-        cJSON_Delete(tree);
         bc_io_free(text);
         s = cli_error(CLI_FAILED, "design: infeasible: %s", er->message);
     } else {

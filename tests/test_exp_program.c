@@ -357,6 +357,13 @@ static void test_cancel_monte_carlo(void)
         bc_io_free(a);
         bc_io_free(b);
     }
+    /* a stop asked at the last block stops nothing: the whole run */
+    stopper last = {20, 0, 0, 0, NULL};
+    obs.user = &last;
+    bc_exp_program_result *rl = NULL;
+    CHECK_OK(bc_exp_program_run(&def, &obs, &rl));
+    CHECK(rl && rl->status == BC_OK && rl->mc.samples == 2000 && rl->curve_points == 201);
+    bc_exp_program_destroy(rl);
     bc_exp_program_destroy(ra);
     bc_exp_program_destroy(rn);
     bc_exp_program_destroy(r300);

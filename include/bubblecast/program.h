@@ -195,8 +195,8 @@ int bc_program_fingers_mc(const bc_cast_def *base, const bc_scaling_law *law,
 /* The same, told to an observer (experiment.h; may be NULL): after each of 20 blocks of
  * samples (one block under 20 samples), an event of stage "Monte Carlo", kind
  * BC_EVENT_SAMPLE, done the samples drawn so far of total. When the observer asks to stop,
- * the run returns BC_CANCELLED after that block, with out's statistics over the samples
- * drawn (out->samples of them; h_f_samples NaN past them). Neither the blocks nor the
+ * the run returns BC_CANCELLED after that block (unless it was the last), with out's
+ * statistics over the samples drawn (out->samples of them; h_f_samples NaN past them). Neither the blocks nor the
  * threads change a sample's draws, so a stopped run's statistics are those of a run of
  * out->samples samples. */
 int bc_program_fingers_mc_observe(const bc_cast_def *base, const bc_scaling_law *law,

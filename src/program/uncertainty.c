@@ -248,7 +248,8 @@ int bc_program_fingers_mc_observe(const bc_cast_def *base, const bc_scaling_law 
         }
         if (observed && !failed) {
             bc_event e = bc_event_step("Monte Carlo", BC_EVENT_SAMPLE, last, samples);
-            if (bc_observe(observer, &e)) {
+            /* (a stop asked after the last block comes when nothing is left to stop) */
+            if (bc_observe(observer, &e) && last < samples) {
                 cancelled = 1;
                 done = last;
             }

@@ -383,12 +383,6 @@ static int stage_rod(const bc_design *d, int argc, char **argv, const char *dir)
     return s;
 }
 
-/* The design stage: the programs of the design's goal, as `bubblecast design --out dir`. */
-static int stage_design(int argc, char **argv)
-{
-    return bc_cmd_design(argc, argv);
-}
-
 int bc_cmd_run(int argc, char **argv)
 {
     if (cli_help_asked(argc, argv)) {
@@ -443,7 +437,7 @@ int bc_cmd_run(int argc, char **argv)
     st[2].status = stage_rod(&d, 8 - skip, a_rod, st[2].dir);
     if (d.has_goal) {
         st[3].ran = 1;
-        st[3].status = stage_design(4, a_design);
+        st[3].status = design_stage(&d, st[3].dir, 4, a_design);
     }
     static const char *const files[4] = {"cast.json", "bend.json", "rod.json", "program.json"};
     for (int k = 0; k < 4; k++) {

@@ -198,3 +198,35 @@ def test_errors_name_the_field(tmp_path):
 def test_figures_through_the_binding(tmp_path):
     text = bc.command("figures", only="3d", out=str(tmp_path), progress="none")
     assert "1 figures" in text and (tmp_path / "fig3d.png").exists()
+
+
+def test_numbers_are_the_same_under_a_comma_locale(tmp_path):
+    # A host that sets a locale with a decimal comma (de_DE) must get the same numbers: the
+    # library reads and writes its text in the C locale of the calling thread.
+    import locale
+    import re
+    import shutil
+    import subprocess
+    if not shutil.which("localedef"):
+        pytest.skip("localedef (Debian's locales) is not installed")
+    made = subprocess.run(["localedef", "-i", "de_DE", "-f", "UTF-8", str(tmp_path / "de_DE.UTF-8")],
+                          capture_output=True)
+    if not (tmp_path / "de_DE.UTF-8").exists():
+        pytest.skip("localedef could not make de_DE.UTF-8: %s" % made.stderr.decode()[:200])
+    args = dict(hf="165um", length="60mm", pressure="0:15kPa:4")
+    before = bc.rod("block", **args)
+    old_path, old = os.environ.get("LOCPATH"), locale.setlocale(locale.LC_ALL)
+    os.environ["LOCPATH"] = str(tmp_path)
+    try:
+        locale.setlocale(locale.LC_ALL, "de_DE.UTF-8")
+        assert locale.format_string("%.1f", 1.5) == "1,5"  # the locale is in force
+        after = bc.rod("block", **args)
+        parsed = bc.rod("block", hf="0.165mm", length="0.06", pressure="0:15000:4")
+    finally:
+        locale.setlocale(locale.LC_ALL, old)
+        if old_path is None:
+            os.environ.pop("LOCPATH", None)
+        else:
+            os.environ["LOCPATH"] = old_path
+    for r in (after, parsed):
+        assert_same(r, before)

@@ -56,4 +56,9 @@ double bc_wall_time(void);
 
 #define BC_PI 3.14159265358979323846
 
+/* The calling thread in the "C" locale until bc_c_locale_leave(the value returned): text
+ * the library reads or writes is the same whatever locale the host has set (locale.c). */
+void *bc_c_locale_enter(void);
+void bc_c_locale_leave(void *previous);
+
 #endif

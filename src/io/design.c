@@ -1173,7 +1173,7 @@ static long too_deep(const char *s)
     return -1;
 }
 
-int bc_design_parse(const char *text, const char *source, bc_design *out)
+static int bc_design_parse_c_locale(const char *text, const char *source, bc_design *out)
 {
     if (!text || !out)
         return bc_error(BC_ERR_INVALID, "design: missing text");
@@ -1295,7 +1295,15 @@ done:
     return s;
 }
 
-int bc_design_load(const char *path, bc_design *out)
+int bc_design_parse(const char *text, const char *source, bc_design *out)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_design_parse_c_locale(text, source, out);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_design_load_c_locale(const char *path, bc_design *out)
 {
     struct stat st;
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
@@ -1327,6 +1335,14 @@ int bc_design_load(const char *path, bc_design *out)
     return s;
 }
 
+int bc_design_load(const char *path, bc_design *out)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_design_load_c_locale(path, out);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
 static cJSON *material_json(const bc_material *m)
 {
     cJSON *o = cJSON_CreateObject();
@@ -1346,7 +1362,7 @@ static cJSON *material_json(const bc_material *m)
     return o;
 }
 
-char *bc_material_to_json(const bc_material *m)
+static char *bc_material_to_json_c_locale(const bc_material *m)
 {
     unsigned long refused = bc_alloc_refused();
     cJSON *o = material_json(m);
@@ -1357,6 +1373,14 @@ char *bc_material_to_json(const bc_material *m)
     return text;
 }
 
+char *bc_material_to_json(const bc_material *m)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_material_to_json_c_locale(m);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
 /* item added to an object under key, or to an array (key NULL); deleted if it cannot be
  * (out of memory), so that nothing is left unowned. */
 static void add_item(cJSON *parent, const char *key, cJSON *item)
@@ -1365,7 +1389,7 @@ static void add_item(cJSON *parent, const char *key, cJSON *item)
         cJSON_Delete(item);
 }
 
-char *bc_design_to_json(const bc_design *d)
+static char *bc_design_to_json_c_locale(const bc_design *d)
 {
     unsigned long refused = bc_alloc_refused();
     cJSON *root = cJSON_CreateObject();
@@ -1518,6 +1542,14 @@ char *bc_design_to_json(const bc_design *d)
     if (!text)
         bc_error(BC_ERR_NOMEM, "design: out of memory for its JSON");
     return text;
+}
+
+char *bc_design_to_json(const bc_design *d)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_design_to_json_c_locale(d);
+    bc_c_locale_leave(locale);
+    return result_;
 }
 
 void bc_io_free(void *p) { cJSON_free(p); }

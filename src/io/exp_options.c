@@ -85,7 +85,7 @@ static int word(const cJSON *v, const char *key, const char *const *words, int n
                     cJSON_IsString(v) ? v->valuestring : "(not a string)", list);
 }
 
-int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def)
+static int bc_exp_rod_def_from_json_c_locale(const char *options_json, bc_exp_rod_def *def)
 {
     if (!def)
         return bc_error(BC_ERR_INVALID, "rod options: the definition is NULL");
@@ -186,4 +186,12 @@ int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def)
     }
     cJSON_Delete(j);
     return s;
+}
+
+int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_exp_rod_def_from_json_c_locale(options_json, def);
+    bc_c_locale_leave(locale);
+    return result_;
 }

@@ -2,6 +2,8 @@
  * texts of their shortest exact decimal, and the copy printed. */
 #include "io/json_print.h"
 
+#include "core/core.h"
+
 #include <locale.h>
 #include <math.h>
 #include <stdio.h>
@@ -35,7 +37,7 @@ static int exact(cJSON *node, locale_t c_locale)
     return 1;
 }
 
-char *bc_json_print(const cJSON *item)
+static char *bc_json_print_c_locale(const cJSON *item)
 {
     locale_t c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
     cJSON *copy = c_locale ? cJSON_Duplicate(item, 1) : NULL;
@@ -44,4 +46,12 @@ char *bc_json_print(const cJSON *item)
     if (c_locale)
         freelocale(c_locale);
     return text;
+}
+
+char *bc_json_print(const cJSON *item)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_json_print_c_locale(item);
+    bc_c_locale_leave(locale);
+    return result_;
 }

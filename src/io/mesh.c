@@ -209,7 +209,7 @@ static void put_f32(FILE *f, double v)
     put_u32(f, u);
 }
 
-int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
+static int bc_io_write_stl_c_locale(const char *path, const bc_tube_mesh *m, double sc)
 {
     int s = check_out("stl", path, m, sc);
     if (s)
@@ -242,7 +242,15 @@ int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
     return bc_file_close(f, "stl", path);
 }
 
-int bc_io_write_obj(const char *path, const bc_tube_mesh *m, double sc)
+int bc_io_write_stl(const char *path, const bc_tube_mesh *m, double sc)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_io_write_stl_c_locale(path, m, sc);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_io_write_obj_c_locale(const char *path, const bc_tube_mesh *m, double sc)
 {
     int s = check_out("obj", path, m, sc);
     if (s)
@@ -258,4 +266,12 @@ int bc_io_write_obj(const char *path, const bc_tube_mesh *m, double sc)
     for (int q = 0; q < m->triangles; q++)
         fprintf(f, "f %d %d %d\n", m->tri[3 * q] + 1, m->tri[3 * q + 1] + 1, m->tri[3 * q + 2] + 1);
     return bc_file_close(f, "obj", path);
+}
+
+int bc_io_write_obj(const char *path, const bc_tube_mesh *m, double sc)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_io_write_obj_c_locale(path, m, sc);
+    bc_c_locale_leave(locale);
+    return result_;
 }

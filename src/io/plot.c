@@ -862,7 +862,7 @@ static void render(cairo_t *cr, const bc_plot *p)
     draw_legend(cr, p, &L);
 }
 
-int bc_plot_save(const bc_plot *p, const char *path)
+static int bc_plot_save_c_locale(const bc_plot *p, const char *path)
 {
     if (!p)
         return bc_error(BC_ERR_INVALID, "bc_plot_save: plot must not be NULL");
@@ -880,4 +880,12 @@ int bc_plot_save(const bc_plot *p, const char *path)
                         cairo_status_to_string(st));
     }
     return bc_plot_output_close(&out);
+}
+
+int bc_plot_save(const bc_plot *p, const char *path)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_plot_save_c_locale(p, path);
+    bc_c_locale_leave(locale);
+    return result_;
 }

@@ -268,7 +268,7 @@ static void draw(cairo_t *cr, const bc_cast_result *c, double size, const double
     bc_plot_text_draw(cr, text, size - edge, base, 1.0, BC_PLOT_BASELINE);
 }
 
-int bc_plot_section(const bc_cast_result *cast, double size, const char *path)
+static int bc_plot_section_c_locale(const bc_cast_result *cast, double size, const char *path)
 {
     if (!cast)
         return bc_error(BC_ERR_INVALID, "bc_plot_section: cast must not be NULL");
@@ -297,4 +297,12 @@ int bc_plot_section(const bc_cast_result *cast, double size, const char *path)
                         cairo_status_to_string(st));
     }
     return bc_plot_output_close(&out);
+}
+
+int bc_plot_section(const bc_cast_result *cast, double size, const char *path)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_plot_section_c_locale(cast, size, path);
+    bc_c_locale_leave(locale);
+    return result_;
 }

@@ -96,7 +96,7 @@ static int bend_csv(FILE *f, const bc_bend_input *in, const bc_bend_result *r)
 
 cJSON *bc_exp_bend_tree(const bc_exp_bend_result *r) { return bend_tree(&r->input, &r->bend); }
 
-char *bc_exp_bend_json(const bc_exp_bend_result *r)
+static char *bc_exp_bend_json_c_locale(const bc_exp_bend_result *r)
 {
     if (!r) {
         bc_error(BC_ERR_INVALID, "bend: the result is NULL");
@@ -106,9 +106,25 @@ char *bc_exp_bend_json(const bc_exp_bend_result *r)
     return bc_json_finish(bc_exp_bend_tree(r), mark);
 }
 
-int bc_exp_bend_csv(const bc_exp_bend_result *r, FILE *f)
+char *bc_exp_bend_json(const bc_exp_bend_result *r)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_exp_bend_json_c_locale(r);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_exp_bend_csv_c_locale(const bc_exp_bend_result *r, FILE *f)
 {
     if (!r || !f)
         return bc_error(BC_ERR_INVALID, "bend: the result or the file is NULL");
     return bend_csv(f, &r->input, &r->bend);
+}
+
+int bc_exp_bend_csv(const bc_exp_bend_result *r, FILE *f)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_exp_bend_csv_c_locale(r, f);
+    bc_c_locale_leave(locale);
+    return result_;
 }

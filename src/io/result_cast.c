@@ -47,7 +47,7 @@ cJSON *bc_exp_cast_tree(const bc_exp_cast_result *o)
     return j;
 }
 
-char *bc_exp_cast_json(const bc_exp_cast_result *r)
+static char *bc_exp_cast_json_c_locale(const bc_exp_cast_result *r)
 {
     if (!r) {
         bc_error(BC_ERR_INVALID, "cast: the result is NULL");
@@ -57,7 +57,15 @@ char *bc_exp_cast_json(const bc_exp_cast_result *r)
     return bc_json_finish(bc_exp_cast_tree(r), mark);
 }
 
-int bc_exp_cast_csv(const bc_exp_cast_result *o, FILE *f)
+char *bc_exp_cast_json(const bc_exp_cast_result *r)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_exp_cast_json_c_locale(r);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_exp_cast_csv_c_locale(const bc_exp_cast_result *o, FILE *f)
 {
     if (!o || !f)
         return bc_error(BC_ERR_INVALID, "cast: the result or the file is NULL");
@@ -66,4 +74,12 @@ int bc_exp_cast_csv(const bc_exp_cast_result *o, FILE *f)
     for (int i = 0; i < r->n; i++)
         fprintf(f, "%.10g,%.8g,%.10g\n", r->psi[i], r->psi[i] * 180 / 3.141592653589793, r->h[i]);
     return ferror(f) ? bc_error(BC_ERR_IO, "cast: write error") : BC_OK;
+}
+
+int bc_exp_cast_csv(const bc_exp_cast_result *o, FILE *f)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_exp_cast_csv_c_locale(o, f);
+    bc_c_locale_leave(locale);
+    return result_;
 }

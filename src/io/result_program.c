@@ -250,7 +250,7 @@ static cJSON *fingers_json(const bc_exp_program_result *r)
     return j;
 }
 
-char *bc_exp_program_json(const bc_exp_program_result *r)
+static char *bc_exp_program_json_c_locale(const bc_exp_program_result *r)
 {
     if (!r) {
         bc_error(BC_ERR_INVALID, "program JSON: NULL result");
@@ -272,7 +272,15 @@ char *bc_exp_program_json(const bc_exp_program_result *r)
     return text;
 }
 
-int bc_exp_program_csv(const bc_exp_program_result *r, FILE *f)
+char *bc_exp_program_json(const bc_exp_program_result *r)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_exp_program_json_c_locale(r);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_exp_program_csv_c_locale(const bc_exp_program_result *r, FILE *f)
 {
     if (!r || !f)
         return bc_error(BC_ERR_INVALID, "program CSV: NULL argument");
@@ -313,4 +321,12 @@ int bc_exp_program_csv(const bc_exp_program_result *r, FILE *f)
         }
     }
     return ferror(f) ? bc_error(BC_ERR_IO, "program CSV: the stream failed") : BC_OK;
+}
+
+int bc_exp_program_csv(const bc_exp_program_result *r, FILE *f)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_exp_program_csv_c_locale(r, f);
+    bc_c_locale_leave(locale);
+    return result_;
 }

@@ -423,7 +423,7 @@ static cJSON *tree(const bc_exp_rod_result *r)
 
 cJSON *bc_exp_rod_tree(const bc_exp_rod_result *r) { return tree(r); }
 
-char *bc_exp_rod_json(const bc_exp_rod_result *r)
+static char *bc_exp_rod_json_c_locale(const bc_exp_rod_result *r)
 {
     if (!r) {
         bc_error(BC_ERR_INVALID, "rod: the result is NULL");
@@ -433,7 +433,15 @@ char *bc_exp_rod_json(const bc_exp_rod_result *r)
     return bc_json_finish(tree(r), mark);
 }
 
-int bc_exp_rod_csv(const bc_exp_rod_result *r, FILE *f)
+char *bc_exp_rod_json(const bc_exp_rod_result *r)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_exp_rod_json_c_locale(r);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_exp_rod_csv_c_locale(const bc_exp_rod_result *r, FILE *f)
 {
     if (!r || !f)
         return bc_error(BC_ERR_INVALID, "rod: the result or the file is NULL");
@@ -449,6 +457,14 @@ int bc_exp_rod_csv(const bc_exp_rod_result *r, FILE *f)
         bc_rod_report_csv(f, &r->report);
     }
     return ferror(f) ? bc_error(BC_ERR_IO, "rod: write error") : BC_OK;
+}
+
+int bc_exp_rod_csv(const bc_exp_rod_result *r, FILE *f)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_exp_rod_csv_c_locale(r, f);
+    bc_c_locale_leave(locale);
+    return result_;
 }
 
 /* The ranges asked for, resolved (the rod's properties are in the results). */
@@ -487,7 +503,7 @@ cJSON *bc_exp_rod_options_tree(const bc_exp_rod_result *r)
     return j;
 }
 
-char *bc_exp_rod_options_json(const bc_exp_rod_result *r)
+static char *bc_exp_rod_options_json_c_locale(const bc_exp_rod_result *r)
 {
     if (!r) {
         bc_error(BC_ERR_INVALID, "rod: the result is NULL");
@@ -495,4 +511,12 @@ char *bc_exp_rod_options_json(const bc_exp_rod_result *r)
     }
     unsigned long mark = bc_alloc_refused();
     return bc_json_finish(bc_exp_rod_options_tree(r), mark);
+}
+
+char *bc_exp_rod_options_json(const bc_exp_rod_result *r)
+{
+    void *locale = bc_c_locale_enter();
+    char *result_ = bc_exp_rod_options_json_c_locale(r);
+    bc_c_locale_leave(locale);
+    return result_;
 }

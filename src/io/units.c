@@ -101,7 +101,7 @@ const char *bc_io_units(const char *name)
     return list;
 }
 
-int bc_io_parse_quantity(const char *text, const char *name, double *value)
+static int bc_io_parse_quantity_c_locale(const char *text, const char *name, double *value)
 {
     const dimension *d = find_dimension(name);
     if (!d)
@@ -154,6 +154,14 @@ int bc_io_parse_quantity(const char *text, const char *name, double *value)
                         d->noun, d->max, sym[0] ? " " : "", sym);
     *value = si;
     return BC_OK;
+}
+
+int bc_io_parse_quantity(const char *text, const char *name, double *value)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_io_parse_quantity_c_locale(text, name, value);
+    bc_c_locale_leave(locale);
+    return result_;
 }
 
 int io_check_magnitude(double value, const char *name)

@@ -169,7 +169,7 @@ static int write_file(const char *path, const char *what,
     return bc_file_close(f, what, path);
 }
 
-int bc_io_write_vtp_polylines(const char *path, const bc_vtk_polylines *p)
+static int bc_io_write_vtp_polylines_c_locale(const char *path, const bc_vtk_polylines *p)
 {
     long n = 0;
     int s = validate(path, p, &n);
@@ -181,7 +181,15 @@ int bc_io_write_vtp_polylines(const char *path, const bc_vtk_polylines *p)
     return write_file(path, "vtp", write_vtp_body, p, n);
 }
 
-int bc_io_write_pvd(const char *path, int n, const char *const *files, const double *times)
+int bc_io_write_vtp_polylines(const char *path, const bc_vtk_polylines *p)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_io_write_vtp_polylines_c_locale(path, p);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_io_write_pvd_c_locale(const char *path, int n, const char *const *files, const double *times)
 {
     if (!path || !path[0])
         return bc_error(BC_ERR_INVALID, "pvd path: empty");
@@ -206,11 +214,27 @@ int bc_io_write_pvd(const char *path, int n, const char *const *files, const dou
     return bc_file_close(f, "pvd", path);
 }
 
-int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p)
+int bc_io_write_pvd(const char *path, int n, const char *const *files, const double *times)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_io_write_pvd_c_locale(path, n, files, times);
+    bc_c_locale_leave(locale);
+    return result_;
+}
+
+static int bc_io_write_vtk_polylines_c_locale(const char *path, const bc_vtk_polylines *p)
 {
     long n = 0;
     int s = validate(path, p, &n);
     if (s)
         return s;
     return write_file(path, "vtk", write_body, p, n);
+}
+
+int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p)
+{
+    void *locale = bc_c_locale_enter();
+    int result_ = bc_io_write_vtk_polylines_c_locale(path, p);
+    bc_c_locale_leave(locale);
+    return result_;
 }

@@ -1,14 +1,20 @@
 /* bubblecast figures: the modelling side of the paper's Figs. 2b, 2c, 2d, 3b, 3d, 4d, 4e
  * and 4f (Jones et al. 2021) with its parameters, each as a plot (SVG, PNG) and its data
  * (CSV with units), and figures.json with the numbers docs/figures.md compares with the
- * paper. The cast figures call the library; the inflation and rod figures run the bend and
- * rod commands in-process (bc_cli_call), so they show what those commands give. */
+ * paper. Every figure calls the library: the cast figures its closed forms and casts, the
+ * inflation and rod figures the bend and rod experiments (exp_bend.h, exp_rod.h) defined as
+ * the bend and rod commands define them from their options, so they show what those
+ * commands give. */
 #include "cli.h"
-#include "cli_call.h"
 #include "commands.h"
 
+#include "io/result_rod.h"
+
 #include "bubblecast/cast.h"
+#include "bubblecast/exp_bend.h"
+#include "bubblecast/exp_rod.h"
 #include "bubblecast/inflate.h"
+#include "bubblecast/io.h"
 #include "bubblecast/material.h"
 #include "bubblecast/plot.h"
 
@@ -207,38 +213,76 @@ static bc_plot_def plot_def(const char *title, const char *xlabel, const char *y
     return d;
 }
 
-/* ---- A command run in-process, its JSON parsed ------------------------------------- */
+/* ---- The bend and rod experiments, defined as the commands define them ------------- */
 
-static cJSON *command_json(const char *const *args)
+/* The paper's parameters in SI, written as the commands' options write them ("0.14mm" is
+ * 0.14 * MM): each product is the double its option parses to. */
+#define MM  1e-3
+#define UM  1e-6
+#define KPA 1e3
+
+/* The design of the casting options --material NAME --radius R: the default recipe with
+ * that material and radius (free it; NULL, the message printed, if it cannot be made). */
+static bc_design *cast_design(const char *id, const char *material, double radius)
 {
-    char *argv[48];
-    int argc = 0;
-    for (; args[argc] && argc < 45; argc++)
-        argv[argc] = (char *)args[argc];
-    argv[argc++] = "--format";
-    argv[argc++] = "json";
-    argv[argc] = NULL;
-    char *out = NULL, *err = NULL;
-    int code = bc_cli_call(argc, argv, &out, &err);
-    cJSON *j = code == 0 && out ? cJSON_Parse(out) : NULL;
-    if (!j)
-        cli_error(CLI_FAILED, "bubblecast %s failed (exit %d): %s", args[0], code,
-                  err && err[0] ? err : "no output");
-    bc_cli_free(out);
-    bc_cli_free(err);
-    return j;
+    bc_design *d = malloc(sizeof *d);
+    if (!d) {
+        cli_error(CLI_FAILED, "figure %s: out of memory", id);
+        return NULL;
+    }
+    bc_design_init(d);
+    if (bc_material_find(material, &d->cast.material) != BC_OK) {
+        cli_error(CLI_FAILED, "figure %s: %s", id, bc_last_error());
+        free(d);
+        return NULL;
+    }
+    d->cast.radius = radius;
+    return d;
 }
 
-/* The numbers of o[key] into v (NaN for null), up to cap; their count. */
-static int values(const cJSON *o, const char *key, double *v, int cap)
+/* The n values of src into v (up to cap), NaN where one is not finite, as the result's JSON
+ * gives them (null); their count. */
+static int finite_values(const double *src, int n, double *v, int cap)
 {
-    const cJSON *a = cJSON_GetObjectItemCaseSensitive(o, key);
+    int m = 0;
+    for (int i = 0; i < n && m < cap; i++)
+        v[m++] = isfinite(src[i]) ? src[i] : NAN;
+    return m;
+}
+
+/* The rod experiment run; NULL, the message printed, if it failed (as the rod command
+ * fails: on any status but BC_OK). */
+static bc_exp_rod_result *rod_run(const char *id, const char *what, const bc_exp_rod_def *def)
+{
+    bc_exp_rod_result *r = NULL;
+    int st = bc_exp_rod_run(def, NULL, &r);
+    if (st != BC_OK || !r) {
+        cli_error(CLI_FAILED, "figure %s: %s: %s", id, what,
+                  r && r->run.message[0] ? r->run.message : bc_last_error());
+        bc_exp_rod_destroy(r);
+        return NULL;
+    }
+    return r;
+}
+
+/* The observable key of rod.json ("pressure", "kappa_n", "force", "contraction", ...) at
+ * each point of the branch but its folds, as rod.json lists it (NaN where it is not
+ * finite), into v up to cap; their count (0 if the scenario has no such observable). */
+static int rod_values(const bc_exp_rod_result *r, const char *key, double *v, int cap)
+{
+    const bc_rod_report *rep = &r->report;
+    const bc_rod_column *c = NULL;
+    for (int k = 0; k < bc_rod_column_count; k++)
+        if (strcmp(bc_rod_columns[k].key, key) == 0)
+            c = &bc_rod_columns[k];
+    if (!c || !bc_rod_column_has(rep, c, IN_JSON))
+        return 0;
     int n = 0;
-    const cJSON *e;
-    cJSON_ArrayForEach(e, a)
-    {
-        if (n < cap)
-            v[n++] = cJSON_IsNumber(e) ? e->valuedouble : NAN;
+    for (int i = 0; i < rep->run->count && n < cap; i++) {
+        if (rep->run->point[i].fold)
+            continue;
+        double x = bc_rod_column_value(rep, c, i);
+        v[n++] = isfinite(x) ? x : NAN;
     }
     return n;
 }
@@ -559,32 +603,45 @@ static int fig_3b(const char *dir, cJSON *summary)
                          "R = 1.6 mm, h_f = 130, 165, 273 um",
                          "series,rescaled_pressure,rescaled_curvature,pressure_Pa", 3, &pd);
     const char *hf[3] = {"130um", "165um", "273um"};
+    const double h_f[3] = {130 * UM, 165 * UM, 273 * UM};
     cJSON *runs = cJSON_AddArrayToObject(g.checks, "models");
     double law_x[2] = {NAN, NAN}, law_y[2];
+    bc_design *d = s == CLI_OK ? cast_design("3b", "VPS-16", 1.6 * MM) : NULL;
+    if (!d)
+        s = CLI_FAILED;
     for (int k = 0; s == CLI_OK && k < 3; k++) {
-        const char *args[] = {"bend", "--material", "VPS-16", "--radius",   "1.6mm",       "--hf",
-                              hf[k],  "--model",    "all",    "--pressure", "0:60kPa:121", NULL};
-        cJSON *j = command_json(args);
-        if (!j) {
-            s = CLI_FAILED;
+        /* bubblecast bend --material VPS-16 --radius 1.6mm --hf H --model all
+         *                 --pressure 0:60kPa:121 */
+        bc_exp_bend_def def;
+        bc_exp_bend_def_init(&def);
+        def.design = d;
+        def.section.h_f_target = h_f[k];
+        def.models = BC_BEND_SCALING | BC_BEND_ENERGY | BC_BEND_FEM;
+        def.pressure_points = 121;
+        def.pressure_from = 0;
+        def.pressure_to = 60 * KPA;
+        bc_exp_bend_result *res = NULL;
+        int st = bc_exp_bend_run(&def, NULL, &res);
+        if (!res || cli_exit_code(st) != CLI_OK) {
+            s = cli_error(CLI_FAILED, "figure 3b: h_f = %s: %s", hf[k], bc_last_error());
+            bc_exp_bend_destroy(res);
             break;
         }
-        const cJSON *sec = cJSON_GetObjectItemCaseSensitive(j, "section");
-        double R = cli_json_number(sec, "radius"), G = cli_json_number(sec, "shear_modulus"),
-               h = cli_json_number(sec, "h_f");
+        const bc_bend_input *in = &res->input;
+        double R = in->radius, G = in->shear_modulus, h = in->h_f;
         static double p[256], x[256], kap[256], y[256];
-        int np = values(j, "pressure", p, 256);
+        int np = finite_values(in->pressure, in->np, p, 256);
         if (np < 2) {
             s = cli_error(CLI_FAILED, "figure 3b: bend gave %d pressures", np);
-            cJSON_Delete(j);
+            bc_exp_bend_destroy(res);
             break;
         }
         for (int i = 0; i < np; i++)
             x[i] = p[i] * R / (G * h);
         const char *model[3] = {"scaling", "energy", "fem"};
         for (int mdl = 0; s == CLI_OK && mdl < 3; mdl++) {
-            const cJSON *c = cJSON_GetObjectItemCaseSensitive(j, model[mdl]);
-            int n = values(c, "kappa", kap, 256);
+            const bc_bend_curve *c = &res->bend.curve[mdl]; /* scaling, energy, fem */
+            int n = c->ran && c->kappa ? finite_values(c->kappa, c->points, kap, 256) : 0;
             if (n > np)
                 n = np; /* a curve has at most the pressures' points */
             for (int i = 0; i < n; i++)
@@ -608,8 +665,8 @@ static int fig_3b(const char *dir, cJSON *summary)
             cJSON *e = cJSON_CreateObject();
             cJSON_AddStringToObject(e, "h_f", hf[k]);
             cJSON_AddStringToObject(e, "model", model[mdl]);
-            const cJSON *lp = cJSON_GetObjectItemCaseSensitive(c, "limit_point");
-            double plim = cli_json_number(lp, "pressure"), klim = cli_json_number(lp, "kappa");
+            double plim = c->has_limit ? c->limit_pressure : NAN,
+                   klim = c->has_limit ? c->limit_kappa : NAN;
             cJSON_AddNumberToObject(e, "limit_pressure", plim);
             cJSON_AddNumberToObject(e, "limit_kappa_R", klim * R);
             cJSON_AddNumberToObject(e, "limit_rescaled_pressure", plim * R / (G * h));
@@ -626,8 +683,9 @@ static int fig_3b(const char *dir, cJSON *summary)
             cJSON_AddNumberToObject(e, "rescaled_curvature_at_p_1", at1);
             cli_json_push(runs, e);
         }
-        cJSON_Delete(j);
+        bc_exp_bend_destroy(res);
     }
+    free(d);
     if (s == CLI_OK &&
         bc_plot_add_colored(g.plot, law_x, law_y, 2, "Eq. 3, C = 0.52", BC_PLOT_DASHED, 4) != BC_OK)
         s = cli_error(CLI_FAILED, "figure 3b: %s", bc_last_error());
@@ -648,15 +706,24 @@ static int fig_3d(const char *dir, cJSON *summary)
                          "rests on a plate at its height: linear beam 3/2 kappa_n L and the "
                          "elastica (the rod engine, planar)",
                          "series,kappa_n_L,F_L2_over_B", 2, &pd);
-    const char *args[] = {
-        "rod", "--scenario",          "block",     "--length", "1m", "--bending-stiffness",
-        "1",   "--natural-curvature", "0:3.65:74", "--planar", NULL};
-    cJSON *j = s == CLI_OK ? command_json(args) : NULL;
-    if (!j)
+    /* bubblecast rod --scenario block --length 1m --bending-stiffness 1
+     *                --natural-curvature 0:3.65:74 --planar */
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.scenario = BC_SCENARIO_BLOCK;
+    def.length = 1;
+    def.bending_stiffness = 1;
+    def.curvature_points = 74;
+    def.curvature_from = 0;
+    def.curvature_to = 3.65;
+    def.planar = true;
+    bc_exp_rod_result *res = s == CLI_OK ? rod_run("3d", "the blocked cantilever", &def) : NULL;
+    if (!res)
         s = CLI_FAILED;
     static double k[128], f[128], lin[128];
-    int n = j ? values(j, "kappa_n", k, 128) : 0;
-    if (j && (values(j, "force", f, 128) != n || values(j, "force_linear", lin, 128) != n)) {
+    int n = res ? rod_values(res, "kappa_n", k, 128) : 0;
+    if (res && (rod_values(res, "force", f, 128) != n ||
+                rod_values(res, "force_linear", lin, 128) != n)) {
         s = cli_error(CLI_FAILED, "figure 3d: the forces do not match the curvatures");
         n = 0;
     }
@@ -681,7 +748,7 @@ static int fig_3d(const char *dir, cJSON *summary)
     check(&g, "force_at_3.65", n ? f[n - 1] : NAN);
     check(&g, "linear_at_3.65", n ? lin[n - 1] : NAN);
     check(&g, "largest_difference_from_physics_md", worst);
-    cJSON_Delete(j);
+    bc_exp_rod_destroy(res);
     return figure_end(&g, summary, s);
 }
 
@@ -697,24 +764,39 @@ typedef struct hang_curve {
 
 static int hang_runs(hang_curve *hc)
 {
-    const char *hf[3] = {"0.14mm", "0.17mm", "0.22mm"};
-    for (int k = 0; k < 3; k++) {
-        const char *args[] = {"rod",    "--scenario", "hang",       "--material",
-                              "VPS-16", "--radius",   "1.6mm",      "--hf",
-                              hf[k],    "--length",   "320mm",      "--mode",
-                              "sweep",  "--pressure", "0:34kPa:69", NULL};
-        cJSON *j = command_json(args);
-        if (!j)
-            return CLI_FAILED;
-        const cJSON *sec = cJSON_GetObjectItemCaseSensitive(j, "section");
-        hc[k].h_f = cli_json_number(sec, "h_f");
-        hc[k].R = cli_json_number(sec, "radius");
-        hc[k].G = cli_json_number(sec, "shear_modulus");
-        hc[k].n = values(j, "pressure", hc[k].p, HANG_POINTS);
-        values(j, "contraction", hc[k].c, HANG_POINTS);
-        cJSON_Delete(j);
+    const char *what[3] = {"h_f = 0.14mm", "h_f = 0.17mm", "h_f = 0.22mm"};
+    const double h_f[3] = {0.14 * MM, 0.17 * MM, 0.22 * MM};
+    bc_design *d = cast_design("4d", "VPS-16", 1.6 * MM);
+    if (!d)
+        return CLI_FAILED;
+    int s = CLI_OK;
+    for (int k = 0; s == CLI_OK && k < 3; k++) {
+        /* bubblecast rod --scenario hang --material VPS-16 --radius 1.6mm --hf H
+         *                --length 320mm --mode sweep --pressure 0:34kPa:69 */
+        bc_exp_rod_def def;
+        bc_exp_rod_def_init(&def);
+        def.design = d;
+        def.section.h_f_target = h_f[k];
+        def.scenario = BC_SCENARIO_HANG;
+        def.mode = BC_ROD_MODE_SWEEP;
+        def.length = 320 * MM;
+        def.pressure_points = 69;
+        def.pressure_from = 0;
+        def.pressure_to = 34 * KPA;
+        bc_exp_rod_result *r = rod_run("4d", what[k], &def);
+        if (!r) {
+            s = CLI_FAILED;
+            break;
+        }
+        hc[k].h_f = r->input.h_f;
+        hc[k].R = r->input.radius;
+        hc[k].G = r->input.shear_modulus;
+        hc[k].n = rod_values(r, "pressure", hc[k].p, HANG_POINTS);
+        rod_values(r, "contraction", hc[k].c, HANG_POINTS);
+        bc_exp_rod_destroy(r);
     }
-    return CLI_OK;
+    free(d);
+    return s;
 }
 
 static int fig_4de(const char *dir, cJSON *summary, int want_d, int want_e)
@@ -799,22 +881,33 @@ static int fig_4f(const char *dir, cJSON *summary)
                          "90% of the slack)",
                          "series,elongation_mm,force_mN", 2, &pd);
     const char *pressures[3] = {"20kPa", "24kPa", "28kPa"};
+    const double pressure[3] = {20 * KPA, 24 * KPA, 28 * KPA};
     cJSON *per = cJSON_AddArrayToObject(g.checks, "pressures");
+    bc_design *d = s == CLI_OK ? cast_design("4f", "VPS-16", 1.6 * MM) : NULL;
+    if (!d)
+        s = CLI_FAILED;
     for (int k = 0; s == CLI_OK && k < 3; k++) {
-        const char *args[] = {"rod",      "--scenario", "pull",       "--material", "VPS-16",
-                              "--radius", "1.6mm",      "--hf",       "0.17mm",     "--length",
-                              "320mm",    "--pressure", pressures[k], NULL};
-        cJSON *j = command_json(args);
-        if (!j) {
+        /* bubblecast rod --scenario pull --material VPS-16 --radius 1.6mm --hf 0.17mm
+         *                --length 320mm --pressure P */
+        bc_exp_rod_def def;
+        bc_exp_rod_def_init(&def);
+        def.design = d;
+        def.section.h_f_target = 0.17 * MM;
+        def.scenario = BC_SCENARIO_PULL;
+        def.length = 320 * MM;
+        def.pressure_points = 1;
+        def.pressure_from = def.pressure_to = pressure[k];
+        bc_exp_rod_result *r = rod_run("4f", pressures[k], &def);
+        if (!r) {
             s = CLI_FAILED;
             break;
         }
         static double e[128], f[128];
-        int n = values(j, "elongation", e, 128);
-        if (values(j, "force", f, 128) != n || n < 2) {
+        int n = rod_values(r, "elongation", e, 128);
+        if (rod_values(r, "force", f, 128) != n || n < 2) {
             s = cli_error(CLI_FAILED, "figure 4f: %s: the forces do not match the elongations",
                           pressures[k]);
-            cJSON_Delete(j);
+            bc_exp_rod_destroy(r);
             break;
         }
         for (int i = 0; i < n; i++) {
@@ -831,8 +924,9 @@ static int fig_4f(const char *dir, cJSON *summary)
         cJSON_AddNumberToObject(o, "largest_elongation_mm", n ? e[n - 1] : NAN);
         cJSON_AddNumberToObject(o, "largest_force_mN", n ? f[n - 1] : NAN);
         cli_json_push(per, o);
-        cJSON_Delete(j);
+        bc_exp_rod_destroy(r);
     }
+    free(d);
     return figure_end(&g, summary, s);
 }
 

@@ -722,8 +722,8 @@ static int fig_3d(const char *dir, cJSON *summary)
         s = CLI_FAILED;
     static double k[128], f[128], lin[128];
     int n = res ? rod_values(res, "kappa_n", k, 128) : 0;
-    if (res && (rod_values(res, "force", f, 128) != n ||
-                rod_values(res, "force_linear", lin, 128) != n)) {
+    if (res &&
+        (rod_values(res, "force", f, 128) != n || rod_values(res, "force_linear", lin, 128) != n)) {
         s = cli_error(CLI_FAILED, "figure 3d: the forces do not match the curvatures");
         n = 0;
     }

@@ -875,36 +875,16 @@ static int design_command(int argc, char **argv, bc_design *design)
     return s;
 }
 
-int design_stage(const bc_design *design, const char *dir, int argc, char **argv)
+int design_write(const char *dir, int argc, char **argv, const bc_design *design,
+                 const bc_exp_program_result *er)
 {
-    int s = cli_out_dir_ready(dir);
-    if (s)
-        return s;
-    bc_exp_program_def def;
-    bc_exp_program_def_init(&def);
-    def.design = design;
-    def.curves = 1;
-    bc_observer obs = {draw_progress, NULL};
-    bc_exp_program_result *er = NULL;
-    s = bc_exp_program_run(&def, &obs, &er);
-    if (er && er->goal == BC_EXP_PROGRAM_SHAPE)
-        cli_progress("shape optimisation", er->shape.evaluations, er->shape.evaluations);
-    if (s != BC_OK || !er->feasible) {
-        s = s != BC_OK ? cli_error(cli_exit_code(s), "design: %s", er ? er->message : bc_last_error())
-                       : cli_error(CLI_FAILED, "design: infeasible: %s", er->message);
-        bc_exp_program_destroy(er);
-        return s;
-    }
     cJSON *result = NULL;
     char *text = result_text(er, &result);
-    if (!text)
-        s = CLI_FAILED;
-    else
-        s = er->goal == BC_EXP_PROGRAM_LIFT ? write_lift(dir, argc, argv, design, er, result)
-                                            : write_outputs(dir, argc, argv, design, er, result);
+    int s = !text                                ? CLI_FAILED
+            : er->goal == BC_EXP_PROGRAM_LIFT ? write_lift(dir, argc, argv, design, er, result)
+                                              : write_outputs(dir, argc, argv, design, er, result);
     cJSON_Delete(result);
     bc_io_free(text);
-    bc_exp_program_destroy(er);
     return s;
 }
 

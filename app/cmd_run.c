@@ -13,6 +13,7 @@
 #include "bend_models.h"
 #include "rod_scenarios.h"
 
+#include "bubblecast/exp_chain.h"
 #include "io/result_json.h"
 #include "io/result_rod.h"
 #include "commands.h"
@@ -305,82 +306,77 @@ static void report_writer(FILE *f, const void *ctx)
     write_report(f, r->path, r->d, r->st, r->n, r->input);
 }
 
-/* ---- The stages: each the library's experiment, written as its command writes it ---------- */
+/* ---- The stages: the library's chain, each stage written as its command writes it -------- */
 
-/* The cast stage: the design's recipe, into dir as `bubblecast cast --out dir`. */
-static int stage_cast(const bc_design *d, int argc, char **argv, const char *dir)
+static int write_cast(const bc_exp_chain_result *r, int argc, char **argv, const char *dir)
 {
-    int s = cli_out_dir_ready(dir);
-    if (s)
-        return s;
-    bc_exp_cast_def def;
-    bc_exp_cast_def_init(&def);
-    def.design = d;
-    bc_exp_cast_result *o = NULL;
-    if ((s = bc_exp_cast_run(&def, NULL, &o)))
-        return cli_error(cli_exit_code(s), "cast: %s", bc_last_error());
-    cJSON *result = bc_exp_cast_tree(o);
-    s = result ? cast_write(dir, argc, argv, d, o, result) : cli_error(CLI_FAILED, "out of memory");
+    cJSON *result = bc_exp_cast_tree(r->cast);
+    int s = result ? cast_write(dir, argc, argv, r->design, r->cast, result)
+                   : cli_error(CLI_FAILED, "out of memory");
     cJSON_Delete(result);
-    bc_exp_cast_destroy(o);
     return s;
 }
 
-/* The bend stage: the scaling law and the energy model over the default pressures. */
-static int stage_bend(const bc_design *d, int argc, char **argv, const char *dir)
+static int write_rod(const bc_exp_chain_result *r, int argc, char **argv, const char *dir)
 {
-    int s = cli_out_dir_ready(dir);
-    if (s)
-        return s;
-    bc_exp_bend_def def;
-    bc_exp_bend_def_init(&def);
-    def.design = d;
-    bc_exp_bend_result *r = NULL;
-    int st = bc_exp_bend_run(&def, NULL, &r);
-    if (!r)
-        return cli_error(cli_exit_code(st), "bend: %s", bc_last_error());
-    bend_warn(&r->bend);
-    s = st == BC_OK ? bend_write(dir, argc, argv, d, r) : CLI_FAILED;
-    bc_exp_bend_destroy(r);
-    return s;
-}
-
-/* The rod stage: the free actuator (its mold or network, if any) from 0 to 30 kPa. */
-static int stage_rod(const bc_design *d, int argc, char **argv, const char *dir)
-{
-    int s = cli_out_dir_ready(dir);
-    if (s)
-        return s;
-    bc_exp_rod_def def;
-    bc_exp_rod_def_init(&def);
-    def.design = d;
-    def.scenario = BC_SCENARIO_FREE;
-    def.pressure_points = 7;
-    def.pressure_from = 0;
-    def.pressure_to = 30e3;
-    def.shapes = (int)fmin(41, fmax(2, 4e6 / (3.0 * (def.segments + 1))));
-    bc_observer obs = cli_progress_observer();
-    bc_exp_rod_result *r = NULL;
-    int st = bc_exp_rod_run(&def, &obs, &r);
-    if (st != BC_OK || !r) {
-        s = cli_error(cli_exit_code(st), "rod: %s",
-                      r && r->run.message[0] ? r->run.message : bc_last_error());
-        bc_exp_rod_destroy(r);
-        return s;
-    }
-    if (r->warning[0])
-        cli_warn("%s", r->warning);
-    char *text = bc_design_to_json(d);
+    const bc_exp_rod_result *rod = r->rod;
+    if (rod->warning[0])
+        cli_warn("%s", rod->warning);
+    char *text = bc_design_to_json(r->design);
     cJSON *in = text ? cJSON_Parse(text) : NULL;
     bc_io_free(text);
-    cJSON *opt = bc_exp_rod_options_tree(r);
-    if (r->kind == BC_EXP_ROD_NETWORK)
-        s = rod_network_write(dir, argc, argv, in, opt, &r->network, r->design,
-                              r->setup.tube_radius);
-    else
-        s = rod_report_write(dir, argc, argv, in, opt, &r->report);
-    bc_exp_rod_destroy(r);
-    return s;
+    cJSON *opt = bc_exp_rod_options_tree(rod);
+    if (rod->kind == BC_EXP_ROD_NETWORK)
+        return rod_network_write(dir, argc, argv, in, opt, &rod->network, rod->design,
+                                 rod->setup.tube_radius);
+    return rod_report_write(dir, argc, argv, in, opt, &rod->report);
+}
+
+/* Run the chain, then write each stage that went through into its directory; a stage that
+ * failed says why. Each stage's exit code into st[k].status. */
+static void run_stages(const bc_design *d, stage *st, char **a_cast, char **a_bend, char **a_rod,
+                       char **a_design, int skip)
+{
+    for (int k = 0; k < 4; k++) {
+        st[k].ran = k < 3 || d->has_goal;
+        if (st[k].ran)
+            st[k].status = cli_out_dir_ready(st[k].dir);
+    }
+    bc_exp_chain_def def;
+    bc_exp_chain_def_init(&def);
+    def.design = d;
+    def.rod_shapes = (int)fmin(41, fmax(2, 4e6 / (3.0 * (100 + 1))));
+    def.program_curves = true;
+    bc_observer obs = cli_progress_observer();
+    bc_exp_chain_result *r = NULL;
+    int cs = bc_exp_chain_run(&def, &obs, &r);
+    if (!r) {
+        for (int k = 0; k < 4; k++)
+            if (st[k].ran && !st[k].status)
+                st[k].status = cli_error(cli_exit_code(cs), "%s", bc_last_error());
+        return;
+    }
+    if (r->bend)
+        bend_warn(&r->bend->bend);
+    for (int k = 0; k < 4; k++) {
+        if (!st[k].ran || st[k].status)
+            continue;
+        if (r->status[k] != BC_OK) {
+            /* a model that failed has said why (bend_warn) */
+            st[k].status = k == BC_CHAIN_BEND && r->status[k] == BC_ERR_NO_CONVERGENCE
+                               ? CLI_FAILED
+                               : cli_error(cli_exit_code(r->status[k]), "%s: %s",
+                                           bc_chain_stage_name(k), r->message[k]);
+            continue;
+        }
+        st[k].status = k == BC_CHAIN_CAST   ? write_cast(r, 4 - skip, a_cast, st[k].dir)
+                       : k == BC_CHAIN_BEND ? bend_write(st[k].dir, 4 - skip, a_bend, r->design,
+                                                         r->bend)
+                       : k == BC_CHAIN_ROD  ? write_rod(r, 8 - skip, a_rod, st[k].dir)
+                                            : design_write(st[k].dir, 4, a_design, r->design,
+                                                           r->program);
+    }
+    bc_exp_chain_destroy(r);
 }
 
 int bc_cmd_run(int argc, char **argv)
@@ -429,16 +425,7 @@ int bc_cmd_run(int argc, char **argv)
         a_rod[3] = "--pressure", a_rod[4] = "0:30kPa:7", a_rod[5] = "--out", a_rod[6] = st[2].dir;
     }
     int failed = 0;
-    st[0].ran = 1;
-    st[0].status = stage_cast(&d, 4 - skip, a_cast, st[0].dir);
-    st[1].ran = 1;
-    st[1].status = stage_bend(&d, 4 - skip, a_bend, st[1].dir);
-    st[2].ran = 1;
-    st[2].status = stage_rod(&d, 8 - skip, a_rod, st[2].dir);
-    if (d.has_goal) {
-        st[3].ran = 1;
-        st[3].status = design_stage(&d, st[3].dir, 4, a_design);
-    }
+    run_stages(&d, st, a_cast, a_bend, a_rod, a_design, skip);
     static const char *const files[4] = {"cast.json", "bend.json", "rod.json", "program.json"};
     for (int k = 0; k < 4; k++) {
         if (!st[k].ran)

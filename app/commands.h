@@ -23,9 +23,11 @@ struct cJSON;
 int cast_write(const char *dir, int argc, char **argv, const struct bc_design *design,
                const struct bc_exp_cast_result *o, struct cJSON *result);
 
-/* The design programs of the design's goal into DIR, as `bubblecast design --out DIR`
- * writes them (the run command's design stage); nothing printed on stdout. */
-int design_stage(const struct bc_design *design, const char *dir, int argc, char **argv);
+/* A program result into DIR, as `bubblecast design --out DIR` writes it (the run command's
+ * design stage); nothing printed on stdout. */
+struct bc_exp_program_result;
+int design_write(const char *dir, int argc, char **argv, const struct bc_design *design,
+                 const struct bc_exp_program_result *er);
 
 typedef struct bc_command {
     const char *name;

@@ -29,5 +29,9 @@ struct bc_exp_bend_result;
 cJSON *bc_exp_bend_tree(const struct bc_exp_bend_result *r);
 struct bc_exp_cast_result;
 cJSON *bc_exp_cast_tree(const struct bc_exp_cast_result *r);
+struct bc_exp_program_result;
+cJSON *bc_exp_program_tree(const struct bc_exp_program_result *r);
+struct bc_exp_chain_result;
+cJSON *bc_exp_chain_tree(const struct bc_exp_chain_result *r);
 
 #endif

@@ -250,6 +250,13 @@ static cJSON *fingers_json(const bc_exp_program_result *r)
     return j;
 }
 
+cJSON *bc_exp_program_tree(const bc_exp_program_result *r)
+{
+    return r->goal == BC_EXP_PROGRAM_SHAPE  ? shape_json(r)
+           : r->goal == BC_EXP_PROGRAM_LIFT ? lift_json(r)
+                                            : fingers_json(r);
+}
+
 static char *bc_exp_program_json_c_locale(const bc_exp_program_result *r)
 {
     if (!r) {

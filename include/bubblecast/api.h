@@ -73,6 +73,18 @@ int bc_api_rod_run(const char *design_json, const char *options_json, const doub
  * (NaN: the recipe's). */
 int bc_api_bend_run(const char *design_json, const char *models, double p0, double p1, int n,
                     double h_f, bc_api_result **result);
+/* The cast experiment of the design (its numbers, its section, its profile). */
+int bc_api_cast_run(const char *design_json, bc_api_result **result);
+/* The design programs of the design's goal: model "scaling" (NULL: the default), "energy" or
+ * "fem"; samples 0 (the goal's Monte Carlo) or 1 to 10^7; seed -1 (the goal's) or 0 to
+ * 2^31 - 1; threads 0 (all) or 1 to 1024. An infeasible goal is BC_OK with the result's
+ * "feasible" false and its message. */
+int bc_api_program_run(const char *design_json, const char *model, int samples, long seed,
+                       int threads, bc_api_observer observer, void *user,
+                       bc_api_result **result);
+/* The whole chain (exp_chain.h), as `bubblecast run` runs it; its JSON is the stages. */
+int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *user,
+                     bc_api_result **result);
 void bc_api_result_destroy(bc_api_result *result);
 /* The library's serialisation (what the command line prints with --format json); free
  * with bc_api_free. */

@@ -1,16 +1,21 @@
-"""bubblecast from Python: a ctypes binding over libbubblecast and libbubblecast_cli.
+"""bubblecast from Python: a ctypes binding over libbubblecast.
 
-Two layers, both over the shared libraries built by CMake (no compiled extension):
+ctypes (the standard library's) rather than cffi: no compiled module to build or install,
+and a CDLL call releases the interpreter's lock for its whole duration, so Python threads
+run experiments on all the cores. Everything goes through the library's flat interface
+(include/bubblecast/api.h); nothing runs the command line, nothing is parsed from printed
+text, and the process's standard streams are never touched.
 
-* The models' functions, element-wise over NumPy arrays, straight from libbubblecast
-  (its flat interface, include/bubblecast/api.h): ``film_thickness`` (Eq. 1),
+* The models' functions, element-wise over NumPy arrays: ``film_thickness`` (Eq. 1),
   ``viscosity``, ``membrane_from_wait`` (Eq. 2) and ``wait_for_membrane``,
   ``scaling_curvature`` (Eq. 3), ``cast`` (the whole cast: its numbers and the wall's
   profile h(psi)), ``resolve`` (a design with every field filled in).
-* The tool's commands in-process (libbubblecast_cli): ``command`` and its shorthands
-  ``cast_report``, ``bend``, ``rod``, ``program`` and ``run``. They run the same code as
-  the ``bubblecast`` executable and return its JSON as a dict whose numeric lists are
-  NumPy arrays: a Python call gives bit for bit what the command line gives.
+* The experiments (the library's experiment layer): ``cast_report``, ``bend``, ``rod``
+  (scenarios, motion, networks; an observer, loads per node), ``program`` (the design
+  programs of a goal) and ``run`` (the whole chain). Each returns a ``Result``: the
+  library's JSON of the result as a dict whose numeric lists are NumPy arrays (what
+  ``bubblecast ... --format json`` prints, bit for bit), with ``.arrays`` (the rod's
+  observables read straight from the result) and ``.status``.
 
 A design is a path (str, bytes or os.PathLike) to a design file, a dict with a design
 file's keys (units as strings: ``{"cast": {"wait": "5min"}}``; NumPy numbers and arrays
@@ -35,8 +40,9 @@ TypeError for the wrong kind of value, ValueError for a value no call can take.
 Failures of a valid call raise ``bubblecast.Error`` with the library's message (the field,
 its value, its unit and the allowed range) and the command's exit code.
 
-The libraries are looked for in $BUBBLECAST_LIB_DIR, then in build/release of the source
-tree this package sits in.
+The library is looked for in $BUBBLECAST_LIB_DIR, next to this package (an installed
+copy), in the system's library path (``cmake --install``), then in build/release of the
+source tree this package sits in.
 """
 
 import ctypes
@@ -44,14 +50,12 @@ import json
 import math
 import numbers
 import os
-import tempfile
-import threading
 
 import numpy as np
 
 __all__ = [
     "Error", "version", "resolve", "film_thickness", "viscosity", "membrane_from_wait",
-    "wait_for_membrane", "scaling_curvature", "cast", "command", "cast_report", "bend",
+    "wait_for_membrane", "scaling_curvature", "cast", "cast_report", "bend",
     "rod", "program", "run", "FLAGS", "Result",
 ]
 
@@ -69,6 +73,10 @@ def _library_dirs():
     if env:
         yield env
     here = os.path.dirname(os.path.abspath(__file__))
+    yield here
+    for d in ("/usr/local/lib", "/usr/local/lib/x86_64-linux-gnu", "/usr/lib/x86_64-linux-gnu",
+              os.path.join(os.path.expanduser("~"), ".local", "lib")):
+        yield d
     yield os.path.join(here, "..", "..", "build", "release")
 
 
@@ -79,13 +87,16 @@ def _load(name):
         tried.append(path)
         if os.path.exists(path):
             return ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+    try:  # the dynamic loader's own search: LD_LIBRARY_PATH, ld.so.cache (an installed copy)
+        return ctypes.CDLL(name, mode=ctypes.RTLD_GLOBAL)
+    except OSError:
+        tried.append(name + " (the loader's search path)")
     raise ImportError("bubblecast: %s not found (tried %s); build it with "
                       "'cmake --preset release && cmake --build --preset release', or set "
                       "BUBBLECAST_LIB_DIR" % (name, ", ".join(tried)))
 
 
 _lib = _load("libbubblecast.so")
-_cli = _load("libbubblecast_cli.so")
 
 _dp = ctypes.POINTER(ctypes.c_double)
 _cp = ctypes.c_char_p
@@ -123,12 +134,12 @@ _proto(_lib, "bc_api_result_json", _i, ctypes.c_void_p, ctypes.POINTER(ctypes.c_
 _proto(_lib, "bc_api_result_message", _cp, ctypes.c_void_p)
 _proto(_lib, "bc_api_result_points", _i, ctypes.c_void_p)
 _proto(_lib, "bc_api_rod_column", _i, ctypes.c_void_p, _cp, _dp, _i)
-_proto(_cli, "bc_cli_call", _i, _i, ctypes.POINTER(_cp), ctypes.POINTER(ctypes.c_void_p),
+_proto(_lib, "bc_api_cast_run", _i, _cp, ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_program_run", _i, _cp, _cp, _i, ctypes.c_long, _i, _OBSERVER,
+       ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_chain_run", _i, _cp, _OBSERVER, ctypes.c_void_p,
        ctypes.POINTER(ctypes.c_void_p))
-_proto(_cli, "bc_cli_free", None, ctypes.c_void_p)
 
-# Commands redirect the process's standard streams while they run: one at a time.
-_lock = threading.Lock()
 
 FLAGS = [_lib.bc_flag_key(i).decode() for i in range(_lib.bc_flag_count())]
 
@@ -497,96 +508,6 @@ def _option(key, value):
     return [flag, _word(value, name)]
 
 
-# Commands that print no JSON (they write files, or text); the words that ask for help.
-_TEXT_COMMANDS = {"figures", "init", "run"}
-_HELP = {"--help", "-h"}
-
-
-def command(name, *args, design=None, json_output=None, **options):
-    """Run the tool's command `name` in-process, as `bubblecast name args... --options`.
-
-    args are strings, paths or numbers. Keyword options become --key value (underscores as
-    dashes): True a bare flag, False and None leave the option out, a list or a
-    one-dimensional array its elements joined by commas, a number its shortest exact
-    text. A design (as everywhere in this module) is passed last, a dict or a JSON text
-    through a temporary file.
-
-    Returns the command's JSON output as a dict with NumPy arrays (json_output=True,
-    --format json added), or its text (json_output=False). The default is JSON but for
-    figures, init and run, for a format=... option other than "json", and for help:
-    help=True (or "--help" or "-h" among args) returns the command's help text. A command asked for JSON that prints something else raises Error (its .code 0:
-    the command succeeded), never a JSON decoding error.
-
-    Raises Error with what the command printed on its standard error when it exits
-    non-zero, TypeError or ValueError naming the argument before anything runs when an
-    argument is of the wrong kind (None or True where a number belongs, a NUL in a
-    string, NaN in a dict design)."""
-    if not isinstance(name, str):
-        raise TypeError("name: expected a command name (str), got %s" % _got(name))
-    if not _text_check(name, "name"):
-        raise ValueError("name: an empty command name")
-    if json_output is not None and not isinstance(json_output, bool):
-        raise TypeError("json_output: expected True, False or None, got %s"
-                        % _got(json_output))
-    argv = [name] + [_word(a, "args[%d]" % i) for i, a in enumerate(args)]
-    for k, v in options.items():
-        argv += _option(k, v)
-    fmt = options.get("format")
-    if json_output is None:
-        if fmt is not None:
-            json_output = fmt == "json"
-        else:
-            json_output = name not in _TEXT_COMMANDS and not any(w in _HELP for w in argv)
-    if json_output and fmt is None:
-        argv += ["--format", "json"]
-    elif json_output and fmt != "json":
-        raise ValueError("json_output: True with format=%r; JSON is format='json' (or no "
-                         "format)" % (fmt,))
-    d = _design(design)
-    tmp = None
-    try:
-        if d is not None:
-            kind, value = d
-            if kind == "path":  # "./" before a name the tool would read as an option
-                argv.append(("./" if value.startswith(b"-") else "") + os.fsdecode(value))
-            else:
-                fd, tmp = tempfile.mkstemp(suffix=".json", prefix="bubblecast-")
-                with os.fdopen(fd, "wb") as f:
-                    f.write(value)
-                argv.append(tmp)
-        # argv[argc] is NULL, as in a C main
-        arr = (_cp * (len(argv) + 1))(*[os.fsencode(a) for a in argv], None)
-        out, err = ctypes.c_void_p(), ctypes.c_void_p()
-        with _lock:
-            code = _cli.bc_cli_call(len(argv), arr, ctypes.byref(out), ctypes.byref(err))
-        try:
-            text = ctypes.string_at(out).decode(errors="replace") if out.value else ""
-            etext = ctypes.string_at(err).decode(errors="replace") if err.value else ""
-        finally:
-            _cli.bc_cli_free(out)
-            _cli.bc_cli_free(err)
-    finally:
-        if tmp:
-            os.unlink(tmp)
-    if code != 0:
-        raise Error(etext.strip() or "bubblecast %s: exit code %d" % (name, code), code)
-    if not json_output:
-        return text
-    try:
-        data = json.loads(text)
-    except ValueError:
-        first = text.strip().splitlines()[0] if text.strip() else ""
-        raise Error("bubblecast %s: printed %s, not JSON; json_output=False returns its "
-                    "text" % (name, ("text (%s)" % _short(first)) if first else "nothing"),
-                    0) from None
-    return _numeric(data)
-
-
-def cast_report(design=None, **options):
-    """`bubblecast cast`: the cast and its section (h_i, h_f, areas, stiffness, profile)."""
-    return command("cast", design=design, **options)
-
-
 # The casting options every experiment takes, and where a design file holds them.
 _CAST_KEYS = {"radius": "radius", "ca": "ca", "speed": "speed", "flow_rate": "flow_rate",
               "film": "film", "inject_at": "inject_at", "wait": "wait", "beta": "beta",
@@ -706,6 +627,96 @@ def _result(handle, rod_columns):
     return data
 
 
+def _refuse_files(options, what):
+    """The binding returns results: files and printing are the command line's."""
+    extra = {"out", "format", "progress", "help"} & set(options)
+    if extra:
+        k = sorted(extra)[0]
+        raise ValueError("%s: %s returns its result; the files, formats and progress are "
+                         "bubblecast's (`bubblecast %s --%s ...`)" % (k, what, what, k))
+
+
+def _handle_result(s, handle, columns=None):
+    """The result behind a handle, or the failure as an Error (the handle freed)."""
+    try:
+        if not handle.value:
+            _raise(_lib.bc_last_error().decode(), s)
+        if s < 0:
+            _raise(_lib.bc_api_result_message(handle).decode() or _lib.bc_last_error().decode(),
+                   s)
+        r = _result(handle, columns)
+        r.status = _lib.bc_status_name(s).decode()
+        return r
+    finally:
+        _lib.bc_api_result_destroy(handle)
+
+
+def cast_report(design=None, **options):
+    """The cast experiment: the film, the bath, the section (h_i, h_f, areas, stiffness) and
+    the wall's profile, as `bubblecast cast --format json` prints it. Casting options
+    (material, radius, ca, speed, wait, ...) are laid over the design."""
+    _refuse_files(options, "cast")
+    text, rest = _design_with(design, options)
+    if rest:
+        raise ValueError("%s: not a casting option (material, radius, ca, speed, flow_rate, "
+                         "film, inject_at, wait, beta, points)" % sorted(rest)[0])
+    handle = ctypes.c_void_p()
+    return _handle_result(_lib.bc_api_cast_run(text, ctypes.byref(handle)), handle)
+
+
+def program(design, model=None, samples=None, seed=None, threads=None, observer=None,
+            **options):
+    """The design programs of a design file's goal (fingers that close in turn, a target
+    shape, a gripper and a muscle): the recipe and its scatter, as `bubblecast design
+    --format json` prints it. samples, seed and threads set the Monte Carlo; observer(event)
+    hears its blocks and the shape optimisation's evaluations, and a true return stops."""
+    _refuse_files(options, "design")
+    for k, v in (("model", model), ("samples", samples), ("seed", seed), ("threads", threads)):
+        _option(k, v)
+    text, rest = _design_with(design, options)
+    if rest:
+        raise ValueError("%s: not an option of the design programs" % sorted(rest)[0])
+
+    def whole(v, name, lo, hi, default):
+        if v is None:
+            return default
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+            raise TypeError("%s: expected a whole number, got %s" % (name, _got(v)))
+        if not lo <= int(v) <= hi:
+            raise ValueError("%s = %d: must be in [%d, %d]" % (name, int(v), lo, hi))
+        return int(v)
+
+    n = whole(samples, "samples", 1, 10 ** 7, 0)
+    sd = whole(seed, "seed", 0, 2 ** 31 - 1, -1)
+    nt = whole(threads, "threads", 0, 1024, 0)
+    m = None if model is None else _text_check(model, "model").encode()
+    obs = _Observer(observer) if observer is not None else None
+    handle = ctypes.c_void_p()
+    s = _lib.bc_api_program_run(text, m, n, sd, nt, obs.c if obs else _OBSERVER(), None,
+                                ctypes.byref(handle))
+    if obs is not None and obs.error is not None:
+        _lib.bc_api_result_destroy(handle)
+        raise obs.error
+    return _handle_result(s, handle)
+
+
+def run(design=None, observer=None):
+    """The whole chain of a design as `bubblecast run` runs it: the cast, the bend, the free
+    rod from 0 to 30 kPa and the programs of the goal. Returns {"stages": [...]}, each stage
+    with its status, its message if it failed, and its result (the stage's own JSON, as in
+    run.json); the report and the files are bubblecast's (`bubblecast run design --out DIR`)."""
+    text = _design_text(design)
+    obs = _Observer(observer) if observer is not None else None
+    handle = ctypes.c_void_p()
+    s = _lib.bc_api_chain_run(text, obs.c if obs else _OBSERVER(), None, ctypes.byref(handle))
+    if obs is not None and obs.error is not None:
+        _lib.bc_api_result_destroy(handle)
+        raise obs.error
+    if s < 0 and handle.value:
+        s = 0  # a stage that failed is in the stages, with its message
+    return _handle_result(s, handle)
+
+
 def bend(design=None, model=None, pressure=None, hf=None, **options):
     """The bend experiment in the library: kappa(P) by the scaling law, the energy model
     and the FEM (model="all"), e.g. bend(hf="165um", material="VPS-16", radius="1.6mm",
@@ -713,13 +724,11 @@ def bend(design=None, model=None, pressure=None, hf=None, **options):
     a section other than the cast) run the command instead."""
     for k, v in (("model", model), ("pressure", pressure), ("hf", hf)):
         _option(k, v)
-    if set(options) - set(_CAST_KEYS) - {"material"} or model == "help":
-        extra = dict(options)
-        for k, v in (("model", model), ("pressure", pressure), ("hf", hf)):
-            if v is not None:
-                extra[k] = v
-        return command("bend", design=design, **extra)
-    text, _ = _design_with(design, options)
+    _refuse_files(options, "bend")
+    text, rest = _design_with(design, options)
+    if rest:
+        raise ValueError("%s: not an option of the bend experiment (model, pressure, hf and "
+                         "the casting options)" % sorted(rest)[0])
     p0 = p1 = 0.0
     n = 0
     if pressure is not None:
@@ -775,14 +784,12 @@ def rod(scenario="free", design=None, observer=None, node_force=None, **options)
     measured profile, a program table) run the command instead."""
     if not isinstance(scenario, str):
         raise TypeError("scenario: expected a scenario name (str), got %s" % _got(scenario))
-    if {"out", "format", "progress", "profile", "help"} & set(options) or (
-            isinstance(options.get("program"), (bytes, os.PathLike)) or
-            (isinstance(options.get("program"), str) and
-             options["program"] not in ("ramp", "step", "sine"))):
-        if observer is not None or node_force is not None:
-            raise ValueError("observer, node_force: the library's experiment only (not with "
-                             "out, format, progress, profile or a program table)")
-        return command("rod", design=design, scenario=scenario, **options)
+    _refuse_files(options, "rod")
+    prog = options.get("program")
+    if "profile" in options or (prog is not None and prog not in ("ramp", "step", "sine")):
+        raise ValueError("%s: a table from a file is bubblecast's (`bubblecast rod --%s "
+                         "FILE`)" % (("profile", "profile") if "profile" in options
+                                     else ("program", "program")))
     text, rest = _design_with(design, options)
     rest["scenario"] = scenario
     otext = _options_text(rest)
@@ -808,18 +815,3 @@ def rod(scenario="free", design=None, observer=None, node_force=None, **options)
         return data
     finally:
         _lib.bc_api_result_destroy(handle)
-
-
-def program(design, **options):
-    """`bubblecast design`: the inverse design of a design file's goal (fingers, a target
-    shape, a gripper and a muscle): the recipe, its scatter."""
-    return command("design", design=design, **options)
-
-
-def run(design=None, out="out/run"):
-    """`bubblecast run`: the whole chain into the directory out (run.json, report.html);
-    returns run.json."""
-    out = _path(out, "out")
-    command("run", design=design, out=out, json_output=False)
-    with open(os.path.join(out, "run.json")) as f:
-        return _numeric(json.load(f))

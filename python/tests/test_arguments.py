@@ -128,12 +128,11 @@ DESIGN_ARGS = {
     "membrane_from_wait": lambda d, tmp: bc.membrane_from_wait(60.0, d),
     "wait_for_membrane": lambda d, tmp: bc.wait_for_membrane(1e-4, d),
     "scaling_curvature": lambda d, tmp: bc.scaling_curvature([1e3], 1e-4, d),
-    "command": lambda d, tmp: bc.command("cast", design=d),
     "cast_report": lambda d, tmp: bc.cast_report(d),
     "bend": lambda d, tmp: bc.bend(d),
     "rod": lambda d, tmp: bc.rod("free", d),
     "program": lambda d, tmp: bc.program(d),
-    "run": lambda d, tmp: bc.run(d, out=str(tmp / "run")),
+    "run": lambda d, tmp: bc.run(d),
 }
 
 CIRCULAR = {"cast": {"radius": "2mm"}}
@@ -190,37 +189,17 @@ def test_design_arguments_refuse_what_no_design_file_holds(entry, kind, tmp_path
 # --- the commands' own arguments ----------------------------------------------------------
 
 BAD_COMMAND_ARGS = {
-    "name None": (lambda: bc.command(None), TypeError, "name",
-                  "expected a command name (str), got NoneType"),
-    "name an int": (lambda: bc.command(3), TypeError, "name", "got int"),
-    "name with a NUL": (lambda: bc.command("cast\0 --help"), ValueError, "name",
-                        "contains a NUL character at index 4"),
-    "name empty": (lambda: bc.command(""), ValueError, "name", "an empty command name"),
-    "an arg None": (lambda: bc.command("validate", None), TypeError, "args[0]",
-                    "expected a string, a path or a real number, got NoneType"),
-    "an arg True": (lambda: bc.command("validate", REFERENCE, True), TypeError, "args[1]",
-                    "got bool (True)"),
-    "an arg a dict": (lambda: bc.command("validate", {"cast": {}}), TypeError, "args[0]",
-                      "got dict"),
-    "an arg with a NUL": (lambda: bc.command("validate", REFERENCE + "\0x"), ValueError,
-                          "args[0]", "contains a NUL character"),
-    "json_output a string": (lambda: bc.command("cast", json_output="yes"), TypeError,
-                             "json_output", "expected True, False or None, got str"),
-    "json_output an int": (lambda: bc.command("cast", json_output=1), TypeError,
-                           "json_output", "got int"),
-    "json_output against format": (lambda: bc.command("cast", json_output=True,
-                                                      format="csv"),
-                                   ValueError, "json_output", "format='csv'"),
-    "an option's name with a NUL": (lambda: bc.command("cast", **{"radius\0x": "2mm"}),
-                                    ValueError, "option 'radius\\x00x'", "contains a NUL"),
     "rod's scenario None": (lambda: bc.rod(None), TypeError, "scenario",
                             "expected a scenario name (str), got NoneType"),
     "rod's scenario an int": (lambda: bc.rod(1), TypeError, "scenario", "got int"),
-    "run's out None": (lambda: bc.run(None, out=None), TypeError, "out",
-                       "expected a path (str or os.PathLike), got NoneType"),
-    "run's out an int": (lambda: bc.run(None, out=3), TypeError, "out", "got int"),
-    "run's out with a NUL": (lambda: bc.run(None, out="out\0run"), ValueError, "out",
-                             "contains a NUL character at index 3"),
+    "program's samples a float": (lambda: bc.program(FINGERS, samples=2.5), TypeError,
+                                  "samples", "expected a whole number, got float"),
+    "program's samples zero": (lambda: bc.program(FINGERS, samples=0), ValueError, "samples",
+                               "must be in [1, 10000000]"),
+    "out is the command line's": (lambda: bc.rod("free", out="x"), ValueError, "out",
+                                  "bubblecast rod --out"),
+    "format is the command line's": (lambda: bc.cast_report(format="csv"), ValueError,
+                                     "format", "bubblecast cast --format"),
 }
 
 
@@ -231,7 +210,6 @@ def test_command_arguments_are_checked(kind):
 
 
 OPTION_ARGS = {  # every function that takes **options, with the option hf
-    "command": lambda v: bc.command("bend", hf=v),
     "cast_report": lambda v: bc.cast_report(hf=v),
     "bend": lambda v: bc.bend(hf=v),
     "rod": lambda v: bc.rod("free", hf=v),
@@ -341,29 +319,13 @@ def test_a_design_file_named_like_an_option_is_a_file(tmp_path, monkeypatch):
     assert bc.cast_report("-v.json")["h_f"] == bc.cast({"material": "VPS-16"})["h_f"]
 
 
-def test_help_is_text():
-    for text in (bc.command("cast", help=True), bc.command("cast", "--help"),
-                 bc.cast_report(help=True)):
-        assert isinstance(text, str) and text.startswith("usage: bubblecast cast")
-    assert bc.bend(help=True).startswith("usage: bubblecast bend")
-    assert bc.rod(help=True).startswith("usage: bubblecast rod")
-    assert bc.program(None, help=True).startswith("usage: bubblecast design")
-    assert bc.command("cast", help=False, json_output=True)["h_f"] == bc.cast(None)["h_f"]
-
-
-def test_text_asked_as_json_is_an_error_not_a_decoding_error():
-    with pytest.raises(bc.Error) as e:
-        bc.command("cast", help=True, json_output=True)
-    assert not isinstance(e.value, ValueError)
-    assert e.value.code == 0
-    assert "bubblecast cast: printed text ('usage: bubblecast cast" in str(e.value)
-    assert "not JSON; json_output=False returns its text" in str(e.value)
-
-
-def test_a_format_option_chooses_text_or_json():
-    csv = bc.cast_report(format="csv")
-    assert isinstance(csv, str) and csv.splitlines()[0].startswith("psi_rad,")
-    assert bc.cast_report(format="json")["h_f"] == bc.cast(None)["h_f"]
+def test_help_and_files_are_the_command_lines():
+    # the binding returns results; help, files and formats belong to bubblecast itself
+    for call in (lambda: bc.cast_report(help=True), lambda: bc.bend(help=True),
+                 lambda: bc.rod(help=True), lambda: bc.program(FINGERS, out="x")):
+        with pytest.raises(ValueError) as e:
+            call()
+        assert "bubblecast " in str(e.value)
 
 
 # --- what the library must refuse, as a Python exception ----------------------------------

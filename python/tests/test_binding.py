@@ -156,13 +156,24 @@ def test_a_design_as_a_dict_is_its_file(tmp_path):
     assert_same(bc.cast_report(design), cli_json("cast", str(path)))
 
 
-def test_run_writes_the_report(tmp_path):
+@pytest.mark.parametrize("example", [None, "fig1c_fingers.json", "turned_halves.json"])
+def test_run_is_the_chain_the_command_line_writes(tmp_path, example):
+    # bc.run() is the library's chain; bubblecast run writes each stage's JSON from the same
+    # results: every stage's result equal, to the last bit
+    design = os.path.join(EXAMPLES, example) if example else None
+    r = bc.run(design)
     out = tmp_path / "r"
-    r = bc.run(None, out=str(out))
-    assert (out / "report.html").exists()
-    stages = {s["stage"]: s for s in r["results"]["stages"]}
-    assert stages["cast"]["status"] == 0, stages["cast"]
-    assert stages["cast"]["result"]["h_f"] == bc.cast(None)["h_f"]
+    subprocess.run([CLI, "run"] + ([design] if design else []) + ["--out", str(out)],
+                   check=True, capture_output=True)
+    with open(out / "run.json") as f:
+        written = json.load(f)
+    mine = {s["stage"]: s for s in r["stages"]}
+    theirs = {s["stage"]: s for s in written["results"]["stages"]}
+    assert set(mine) == set(theirs)
+    for stage, s in theirs.items():
+        assert s["status"] == 0 and mine[stage]["status"] == "BC_OK", (stage, mine[stage])
+        assert_same(mine[stage]["result"], s["result"])
+    assert mine["cast"]["result"]["h_f"] == bc.cast(design)["h_f"]
 
 
 def test_errors_name_the_field(tmp_path):
@@ -193,11 +204,6 @@ def test_errors_name_the_field(tmp_path):
         bc.scaling_curvature([1e300], 165e-6, VPS16)
     assert "overflows" in str(e.value)
     assert bc.film_thickness([], 1e-3).shape == (0,)
-
-
-def test_figures_through_the_binding(tmp_path):
-    text = bc.command("figures", only="3d", out=str(tmp_path), progress="none")
-    assert "1 figures" in text and (tmp_path / "fig3d.png").exists()
 
 
 def test_numbers_are_the_same_under_a_comma_locale(tmp_path):

@@ -5,6 +5,7 @@
  * releases its interpreter's lock around them gets the cores). */
 #include "bubblecast/api.h"
 
+#include "bubblecast/exp_chain.h"
 #include "bubblecast/exp_rod.h"
 #include "core/core.h"
 #include "io/result_rod.h"
@@ -14,10 +15,29 @@
 #include <string.h>
 
 struct bc_api_result {
-    int kind; /* 0 rod, 1 bend */
+    int kind; /* 0 rod, 1 bend, 2 cast, 3 program, 4 chain */
     bc_exp_rod_result *rod;
     bc_exp_bend_result *bend;
+    bc_exp_cast_result *cast;
+    bc_exp_program_result *program;
+    bc_exp_chain_result *chain;
 };
+
+static int wrap(int kind, void *res, int status, bc_api_result **out)
+{
+    bc_api_result *h = bc_calloc(1, sizeof *h);
+    if (!h)
+        return bc_error(BC_ERR_NOMEM, "result: out of memory");
+    h->kind = kind;
+    if (kind == 2)
+        h->cast = res;
+    else if (kind == 3)
+        h->program = res;
+    else
+        h->chain = res;
+    *out = h;
+    return status;
+}
 
 static bc_design *design_of(const char *json, int *status)
 {
@@ -136,12 +156,112 @@ int bc_api_bend_run(const char *design_json, const char *models, double p0, doub
     return s;
 }
 
+int bc_api_cast_run(const char *design_json, bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_exp_cast_def def;
+    bc_exp_cast_def_init(&def);
+    def.design = d;
+    bc_exp_cast_result *r = NULL;
+    s = bc_exp_cast_run(&def, NULL, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    int w = wrap(2, r, s, result);
+    if (!*result)
+        bc_exp_cast_destroy(r);
+    return w;
+}
+
+int bc_api_program_run(const char *design_json, const char *model, int samples, long seed,
+                       int threads, bc_api_observer observer, void *user, bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    if (!d->has_goal) {
+        bc_free(d);
+        return bc_error(BC_ERR_INVALID, "design: no \"goal\" section: the programs design "
+                                        "towards a goal (fingers, a shape, a lift)");
+    }
+    bc_exp_program_def def;
+    bc_exp_program_def_init(&def);
+    def.design = d;
+    if (model && model[0]) {
+        if (strcmp(model, "scaling") == 0)
+            def.model = BC_PROGRAM_SCALING;
+        else if (strcmp(model, "energy") == 0)
+            def.model = BC_PROGRAM_ENERGY;
+        else if (strcmp(model, "fem") == 0)
+            def.model = BC_PROGRAM_FEM;
+        else {
+            bc_free(d);
+            return bc_error(BC_ERR_INVALID, "model = '%s': must be scaling, energy or fem", model);
+        }
+    }
+    def.samples = samples;
+    def.seed = seed;
+    def.threads = threads;
+    relay rl = {observer, user};
+    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_exp_program_result *r = NULL;
+    s = bc_exp_program_run(&def, &obs, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    int w = wrap(3, r, s, result);
+    if (!*result)
+        bc_exp_program_destroy(r);
+    return w;
+}
+
+int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *user,
+                     bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_exp_chain_def def;
+    bc_exp_chain_def_init(&def);
+    def.design = d;
+    def.rod_shapes = 41;
+    def.program_curves = true;
+    relay rl = {observer, user};
+    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_exp_chain_result *r = NULL;
+    s = bc_exp_chain_run(&def, &obs, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    int w = wrap(4, r, s, result);
+    if (!*result)
+        bc_exp_chain_destroy(r);
+    return w;
+}
+
 void bc_api_result_destroy(bc_api_result *r)
 {
     if (!r)
         return;
     bc_exp_rod_destroy(r->rod);
     bc_exp_bend_destroy(r->bend);
+    bc_exp_cast_destroy(r->cast);
+    bc_exp_program_destroy(r->program);
+    bc_exp_chain_destroy(r->chain);
     bc_free(r);
 }
 
@@ -149,13 +269,34 @@ int bc_api_result_json(const bc_api_result *r, char **json)
 {
     if (!r || !json)
         return bc_error(BC_ERR_INVALID, "result, json: NULL");
-    *json = r->kind == 0 ? bc_exp_rod_json(r->rod) : bc_exp_bend_json(r->bend);
+    switch (r->kind) {
+    case 0:
+        *json = bc_exp_rod_json(r->rod);
+        break;
+    case 1:
+        *json = bc_exp_bend_json(r->bend);
+        break;
+    case 2:
+        *json = bc_exp_cast_json(r->cast);
+        break;
+    case 3:
+        *json = bc_exp_program_json(r->program);
+        break;
+    default:
+        *json = bc_exp_chain_json(r->chain);
+    }
     return *json ? BC_OK : BC_ERR_NOMEM;
 }
 
 const char *bc_api_result_message(const bc_api_result *r)
 {
-    return r && r->rod ? r->rod->run.message : "";
+    if (!r)
+        return "";
+    if (r->rod)
+        return r->rod->run.message;
+    if (r->program)
+        return r->program->message;
+    return "";
 }
 
 int bc_api_result_points(const bc_api_result *r)

@@ -91,11 +91,12 @@ void bc_api_result_destroy(bc_api_result *result);
 int bc_api_result_json(const bc_api_result *result, char **json);
 /* Why a run stopped ("" if it did not). */
 const char *bc_api_result_message(const bc_api_result *result);
-/* The points of a rod result (equilibria recorded, or frames). */
+/* The points of a rod result: the equilibria at the values asked (the folds between them
+ * are in the JSON's "folds"), or the frames of a motion. */
 int bc_api_result_points(const bc_api_result *result);
-/* An observable of a rod result at each point into out (capacity values): the keys of its
- * JSON (pressure, kappa_n, tip_angle, force, contraction, lift, ...), tip_x/y/z, stable,
- * fold; for a motion time, pressure, kappa_n, tip_x/y/z, kinetic_energy, potential_energy.
+/* An observable of a rod result at each point into out (capacity values), the lists of its
+ * JSON: pressure, kappa_n, tip_angle, force, contraction, lift, ..., tip_x/y/z, stable,
+ * negative_modes; for a motion time, pressure, kappa_n, tip_x/y/z, kinetic_energy, potential_energy.
  * Returns the count (>= 0) or a negative status. */
 int bc_api_rod_column(const bc_api_result *result, const char *key, double *out, int capacity);
 

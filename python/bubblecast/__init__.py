@@ -515,7 +515,7 @@ _CAST_KEYS = {"radius": "radius", "ca": "ca", "speed": "speed", "flow_rate": "fl
 # The rod's statics: the observables returned as arrays, when the scenario has them.
 _ROD_COLUMNS = ("pressure", "kappa_n", "elongation", "tip_x", "tip_y", "tip_z", "tip_angle",
                 "force", "force_linear", "contraction", "dimensionless_pressure", "lift",
-                "stable", "fold")
+                "stable", "negative_modes")
 _MOTION_COLUMNS = ("time", "pressure", "kappa_n", "tip_x", "tip_y", "tip_z", "kinetic_energy",
                    "potential_energy")
 
@@ -629,7 +629,8 @@ def _result(handle, rod_columns):
 
 def _refuse_files(options, what):
     """The binding returns results: files and printing are the command line's."""
-    extra = {"out", "format", "progress", "help"} & set(options)
+    extra = {k for k in ("out", "format", "progress", "help")
+             if options.get(k) is not None and options.get(k) is not False}
     if extra:
         k = sorted(extra)[0]
         raise ValueError("%s: %s returns its result; the files, formats and progress are "

@@ -309,8 +309,12 @@ int bc_api_result_points(const bc_api_result *r)
     case BC_EXP_ROD_NETWORK:
     case BC_EXP_ROD_NETWORK_MOTION:
         return r->rod->network.done;
-    default:
-        return r->rod->run.count;
+    default: {
+        int n = 0; /* the equilibria at the values, as the JSON lists them (folds aside) */
+        for (int i = 0; i < r->rod->run.count; i++)
+            n += !r->rod->run.point[i].fold;
+        return n;
+    }
     }
 }
 
@@ -343,20 +347,23 @@ int bc_api_rod_column(const bc_api_result *r, const char *key, double *out, int 
     if (x->kind != BC_EXP_ROD_STATICS)
         return bc_error(BC_ERR_INVALID, "column '%s': a network's values are in its JSON", key);
     const bc_scenario_run *run = &x->run;
-    if (strcmp(key, "stable") == 0 || strcmp(key, "fold") == 0) {
-        for (int i = 0; i < n; i++)
-            out[i] = key[0] == 's' ? run->point[i].stable : run->point[i].fold;
-        return n;
+    const bc_rod_column *col = NULL;
+    for (int c = 0; c < bc_rod_column_count && !col; c++)
+        if (strcmp(bc_rod_columns[c].key, key) == 0)
+            col = &bc_rod_columns[c];
+    int other = strcmp(key, "stable") == 0 ? 1 : strcmp(key, "negative_modes") == 0 ? 2 : 0;
+    if (!col && !other)
+        return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the rod", key);
+    if (col && !bc_rod_column_has(&x->report, col, 7u))
+        return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the %s scenario", key,
+                        bc_scenario_name(x->setup.scenario));
+    int m = 0;
+    for (int i = 0; i < run->count; i++) {
+        if (run->point[i].fold)
+            continue; /* the folds are the JSON's "folds" */
+        out[m++] = col          ? bc_rod_column_value(&x->report, col, i)
+                   : other == 1 ? run->point[i].stable
+                                : run->point[i].negative_modes;
     }
-    for (int c = 0; c < bc_rod_column_count; c++)
-        if (strcmp(bc_rod_columns[c].key, key) == 0) {
-            if (!bc_rod_column_has(&x->report, &bc_rod_columns[c], 7u))
-                return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the %s "
-                                                "scenario", key,
-                                bc_scenario_name(x->setup.scenario));
-            for (int i = 0; i < n; i++)
-                out[i] = bc_rod_column_value(&x->report, &bc_rod_columns[c], i);
-            return n;
-        }
-    return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the rod", key);
+    return m;
 }

@@ -4,9 +4,11 @@
 #include "cli.h"
 #include "commands.h"
 
+#include "bubblecast/io.h"
 #include "bubblecast/material.h"
 #include "bubblecast/plot.h"
 #include "io/json_print.h"
+#include "io/result_json.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -50,47 +52,6 @@ static void default_name(const char *path, char *name, size_t size)
     char *dot = strrchr(name, '.');
     if (dot && dot != name)
         *dot = '\0';
-}
-
-static cJSON *material_json(const char *name, const char *base, const bc_rheology_fit_result *r)
-{
-    cJSON *m = cJSON_CreateObject();
-    cJSON_AddStringToObject(m, "name", name);
-    if (base)
-        cJSON_AddStringToObject(m, "base", base);
-    cJSON_AddNumberToObject(m, "mu0", r->mu0);
-    cJSON_AddNumberToObject(m, "cure_time", r->tau_c);
-    cJSON_AddNumberToObject(m, "exponent", r->n);
-    return m;
-}
-
-static cJSON *result_json(const char *name, const char *base, const table *tb,
-                          const bc_rheology_fit_result *r)
-{
-    double lo = INFINITY, hi = -INFINITY;
-    for (int i = 0; i < tb->count; i++) {
-        lo = fmin(lo, tb->x[i]);
-        hi = fmax(hi, tb->x[i]);
-    }
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddNumberToObject(j, "mu0", r->mu0);
-    cJSON_AddNumberToObject(j, "tau_c", r->tau_c);
-    cJSON_AddNumberToObject(j, "n", r->n);
-    cJSON_AddNumberToObject(j, "mu0_se", r->mu0_se);
-    cJSON_AddNumberToObject(j, "tau_c_se", r->tau_c_se);
-    cJSON_AddNumberToObject(j, "n_se", r->n_se);
-    cJSON_AddNumberToObject(j, "rms_log_residual", r->rms_log_residual);
-    cJSON_AddNumberToObject(j, "points", r->points);
-    cJSON_AddNumberToObject(j, "iterations", r->iterations);
-    double range[2] = {lo, hi};
-    cli_json_add(j, "time_range", cJSON_CreateDoubleArray(range, 2));
-    cJSON *units = cJSON_AddObjectToObject(j, "units");
-    cJSON_AddStringToObject(units, "mu0", "Pa s");
-    cJSON_AddStringToObject(units, "tau_c", "s");
-    cJSON_AddStringToObject(units, "n", "");
-    cJSON_AddStringToObject(units, "time_range", "s");
-    cli_json_add(j, "material", material_json(name, base, r));
-    return j;
 }
 
 static void print_table(const char *path, const char *name, const char *base,
@@ -327,9 +288,14 @@ int bc_cmd_fit_rheology(int argc, char **argv)
         return s;
     }
 
-    cJSON *result = result_json(name, o.base, &tb, &r);
+    cJSON *result = bc_rheology_fit_tree(name, o.base, tb.x, tb.count, &r);
     if (o.format == CLI_JSON) {
-        cli_print_json(result);
+        char *text = bc_rheology_fit_json(name, o.base, tb.x, tb.count, &r);
+        if (text)
+            printf("%s\n", text);
+        else
+            s = cli_error(CLI_FAILED, "%s", bc_last_error());
+        bc_io_free(text);
     } else if (o.format == CLI_CSV) {
         printf("mu0_Pa_s,mu0_se_Pa_s,tau_c_s,tau_c_se_s,n,n_se,rms_log_residual,points,"
                "iterations\n");

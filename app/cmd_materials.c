@@ -43,17 +43,11 @@ int bc_cmd_materials(int argc, char **argv)
     }
     int n = bc_material_builtin_count();
     if (format == CLI_JSON) {
-        cJSON *arr = cJSON_CreateArray();
-        for (int i = 0; i < n; i++) {
-            const bc_material *m = bc_material_builtin(i);
-            char *text = bc_material_to_json(m);
-            cJSON *o = cJSON_Parse(text);
-            bc_io_free(text);
-            cJSON_AddStringToObject(o, "source", bc_material_source(m->name));
-            cli_json_push(arr, o);
-        }
-        cli_print_json(arr);
-        cJSON_Delete(arr);
+        char *text = bc_materials_json();
+        if (!text)
+            return cli_error(CLI_FAILED, "%s", bc_last_error());
+        printf("%s\n", text);
+        bc_io_free(text);
         return CLI_OK;
     }
     if (format == CLI_CSV) {

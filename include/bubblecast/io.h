@@ -236,6 +236,18 @@ double bc_tube_mesh_volume(const bc_tube_mesh *mesh);
 int bc_io_write_stl(const char *path, const bc_tube_mesh *mesh, double unit_scale);
 int bc_io_write_obj(const char *path, const bc_tube_mesh *mesh, double unit_scale);
 
+/* A rheology fit (material.h) as `bubblecast fit-rheology --format json` prints it: the
+ * constants, their standard errors, the fit's statistics over the times t[0..n), and the
+ * "material" a design file can hold (named name, on base if not NULL). Free with bc_io_free;
+ * NULL when out of memory. */
+/* The built-in materials (material.h), each as a design file holds it with its "source",
+ * as `bubblecast materials --format json` prints them; free with bc_io_free. */
+char *bc_materials_json(void);
+
+struct bc_rheology_fit_result;
+char *bc_rheology_fit_json(const char *name, const char *base, const double *t, int n,
+                           const struct bc_rheology_fit_result *r);
+
 #ifdef __cplusplus
 }
 #endif

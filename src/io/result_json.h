@@ -31,6 +31,9 @@ struct bc_exp_cast_result;
 cJSON *bc_exp_cast_tree(const struct bc_exp_cast_result *r);
 struct bc_exp_program_result;
 cJSON *bc_exp_program_tree(const struct bc_exp_program_result *r);
+struct bc_rheology_fit_result;
+cJSON *bc_rheology_fit_tree(const char *name, const char *base, const double *t, int n,
+                            const struct bc_rheology_fit_result *r);
 struct bc_exp_chain_result;
 cJSON *bc_exp_chain_tree(const struct bc_exp_chain_result *r);
 

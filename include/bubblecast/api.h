@@ -68,6 +68,15 @@ typedef int (*bc_api_observer)(int kind, int done, int total, double value, doub
 int bc_api_rod_run(const char *design_json, const char *options_json, const double *node_force,
                    int node_force_count, bc_api_observer observer, void *user,
                    bc_api_result **result);
+/* The same with a load callback (rod.h's bc_rod_load_fn: force[3 (N + 1)] at the
+ * parameter, or the time in a motion, from the nodes' positions xyz; nonzero stops the run),
+ * called once per value, continuation step or time step (NULL: none). */
+int bc_api_rod_run_loaded(const char *design_json, const char *options_json,
+                          const double *node_force, int node_force_count,
+                          int (*load)(double param_or_time, int nodes, const double *xyz,
+                                      double *force, void *context),
+                          void *load_user, bc_api_observer observer, void *user,
+                          bc_api_result **result);
 /* The bend experiment: models "scaling,energy,fem" or "all" (NULL: scaling and energy),
  * n pressures from p0 to p1 [Pa] (n 0: the default range), h_f [m] the membrane to cast
  * (NaN: the recipe's). */

@@ -128,6 +128,9 @@ _proto(_lib, "bc_api_cast", _i, _cp, _dp, _i, _dp, _dp, ctypes.POINTER(_i),
 _OBSERVER = ctypes.CFUNCTYPE(_i, _i, _i, _i, _d, _d, _i, _dp, _i, ctypes.c_void_p)
 _proto(_lib, "bc_api_rod_run", _i, _cp, _cp, _dp, _i, _OBSERVER, ctypes.c_void_p,
        ctypes.POINTER(ctypes.c_void_p))
+_LOAD = ctypes.CFUNCTYPE(_i, _d, _i, _dp, _dp, ctypes.c_void_p)
+_proto(_lib, "bc_api_rod_run_loaded", _i, _cp, _cp, _dp, _i, _LOAD, ctypes.c_void_p, _OBSERVER,
+       ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_bend_run", _i, _cp, _cp, _d, _d, _i, _d, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_result_destroy", None, ctypes.c_void_p)
 _proto(_lib, "bc_api_result_json", _i, ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
@@ -565,6 +568,29 @@ def _options_text(options):
     return json.dumps(out).encode()
 
 
+class _Load:
+    """A Python load behind the C callback: load(value, xyz) -> forces, value the parameter
+    (kappa_n [1/m], or the time [s] in a motion), xyz and the forces (N + 1, 3) arrays in m
+    and N; an exception, or forces of the wrong shape, stops the run."""
+
+    def __init__(self, fn):
+        self.fn, self.error = fn, None
+        self.c = _LOAD(self._call)
+
+    def _call(self, value, nodes, xyz, force, user):
+        try:
+            x = np.ctypeslib.as_array(xyz, shape=(nodes, 3)).copy()
+            f = np.asarray(self.fn(value, x), dtype=np.float64)
+            if f.shape != (nodes, 3):
+                raise ValueError("load: returned shape %s, not (%d, 3) (a force per node)"
+                                 % (f.shape, nodes))
+            np.ctypeslib.as_array(force, shape=(nodes, 3))[:] = f
+            return 0
+        except BaseException as e:
+            self.error = e
+            return 1
+
+
 class _Observer:
     """A Python observer behind the C callback: observer(event) with event a dict (kind,
     done, total, value, pressure, xyz as an (n, 3) array, stable); a true return stops."""
@@ -770,7 +796,7 @@ def _quantity(v, dimension, name):
     return float(_real(v, name))
 
 
-def rod(scenario="free", design=None, observer=None, node_force=None, **options):
+def rod(scenario="free", design=None, observer=None, node_force=None, load=None, **options):
     """The rod experiment in the library: free bending, blocking force, hanging muscles,
     pulling, lifting (and motion with motion="1s"), e.g. rod("hang", material="VPS-16",
     radius="1.6mm", hf="0.17mm", length="320mm", pressure="0:30kPa:31").
@@ -779,7 +805,9 @@ def rod(scenario="free", design=None, observer=None, node_force=None, **options)
     observer(event) is called at each equilibrium of a sweep and each frame of a motion
     (event["xyz"] the centerline, (N + 1, 3) in m); a true return stops the run, which then
     returns what it computed (result["status"] "BC_CANCELLED"). node_force: dead loads at
-    the N + 1 nodes, an (N + 1, 3) array in N. Returns the library's JSON as a dict (the
+    the N + 1 nodes, an (N + 1, 3) array in N; load(value, xyz) a callable giving such an
+    array from the nodes' positions, called once per value or continuation step (statics)
+    and per time step (motion), explicitly (at the last converged state). Returns the library's JSON as a dict (the
     command line's --format json, bit for bit) with result["arrays"] the observables as
     NumPy arrays. Options the library's experiment does not take (out, format, progress, a
     measured profile, a program table) run the command instead."""
@@ -799,13 +827,19 @@ def rod(scenario="free", design=None, observer=None, node_force=None, **options)
         forces = np.ascontiguousarray(node_force, dtype=np.float64).ravel()
         count = forces.size
     obs = _Observer(observer) if observer is not None else None
+    if load is not None and not callable(load):
+        raise TypeError("load: expected a callable load(value, xyz) -> forces, got %s"
+                        % _got(load))
+    ld = _Load(load) if load is not None else None
     handle = ctypes.c_void_p()
-    s = _lib.bc_api_rod_run(text, otext,
-                            forces.ctypes.data_as(_dp) if forces is not None else None, count,
-                            obs.c if obs else _OBSERVER(), None, ctypes.byref(handle))
+    s = _lib.bc_api_rod_run_loaded(text, otext,
+                                   forces.ctypes.data_as(_dp) if forces is not None else None,
+                                   count, ld.c if ld else _LOAD(), None,
+                                   obs.c if obs else _OBSERVER(), None, ctypes.byref(handle))
     try:
-        if obs is not None and obs.error is not None:
-            raise obs.error
+        for cb in (obs, ld):
+            if cb is not None and cb.error is not None:
+                raise cb.error
         if not handle.value:
             _raise(_lib.bc_last_error().decode(), s)
         if s < 0:

@@ -74,6 +74,15 @@ int bc_api_rod_run(const char *design_json, const char *options_json,
                    const double *node_force, int node_force_count, bc_api_observer observer,
                    void *user, bc_api_result **result)
 {
+    return bc_api_rod_run_loaded(design_json, options_json, node_force, node_force_count, NULL,
+                                 NULL, observer, user, result);
+}
+
+int bc_api_rod_run_loaded(const char *design_json, const char *options_json,
+                          const double *node_force, int node_force_count, bc_rod_load_fn load,
+                          void *load_user, bc_api_observer observer, void *user,
+                          bc_api_result **result)
+{
     if (!result)
         return bc_error(BC_ERR_INVALID, "result: NULL");
     *result = NULL;
@@ -97,6 +106,8 @@ int bc_api_rod_run(const char *design_json, const char *options_json,
         }
         def.node_force = node_force;
     }
+    def.load = load;
+    def.load_context = load_user;
     relay rl = {observer, user};
     bc_observer obs = {observer ? relay_event : NULL, &rl};
     bc_exp_rod_result *r = NULL;

@@ -9,7 +9,7 @@
  *     bc_exp_X_result *r = NULL;
  *     int s = bc_exp_X_run(&def, &observer, &r);      // observer may be NULL
  *     ... r's arrays, per-point flags, solver statistics ...
- *     char *json = bc_exp_X_json(r);                  // the one serialisation (io.h)
+ *     char *json = bc_exp_X_json(r);                  // the one serialisation (src/io)
  *     bc_exp_X_destroy(r);
  *
  * A run returns a bc_status. On BC_OK, BC_LIMIT_POINT or BC_CANCELLED, and on a solver's
@@ -21,7 +21,9 @@
  *
  * The experiments' headers: exp_bend.h (cast, section, bend), exp_rod.h (rod scenarios,
  * motion, networks), exp_program.h (fingers, target shape, lift, Monte Carlo), exp_chain.h
- * (the whole chain). */
+ * (the whole chain). Each declares its bc_exp_X_json (and _csv), made in src/io/result_X.c:
+ * the text the command line prints, run.json holds and the bindings return. How they fit
+ * together, and how a scenario is added: docs/architecture.md. */
 #ifndef BUBBLECAST_EXPERIMENT_H
 #define BUBBLECAST_EXPERIMENT_H
 

@@ -8,6 +8,7 @@
 #include "bubblecast/energy.h"
 #include "bubblecast/exp_bend.h"
 #include "bubblecast/exp_chain.h"
+#include "bubblecast/exp_figures.h"
 #include "bubblecast/exp_program.h"
 #include "bubblecast/exp_rod.h"
 #include "bubblecast/experiment.h"

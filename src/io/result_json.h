@@ -37,4 +37,7 @@ cJSON *bc_rheology_fit_tree(const char *name, const char *base, const double *t,
 struct bc_exp_chain_result;
 cJSON *bc_exp_chain_tree(const struct bc_exp_chain_result *r);
 
+struct bc_exp_figures_result;
+cJSON *bc_exp_figures_tree(const struct bc_exp_figures_result *r);
+
 #endif

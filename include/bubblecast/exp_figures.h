@@ -60,12 +60,12 @@ int bc_figures_find(const char *id);
  * time tau_c [s], of the exponent n, of the density (relative) and of the radius [m]; the
  * draws of the band (seeded 1 for the waiting time, 2 along the sample, a gsl_rng of each
  * run's own: the band is the same on every run and every thread). */
-#define BC_FIGURES_SD_MU0          0.1
-#define BC_FIGURES_SD_CURE_TIME    20.0
-#define BC_FIGURES_SD_EXPONENT     0.1
-#define BC_FIGURES_SD_DENSITY      0.02
-#define BC_FIGURES_SD_RADIUS       0.02e-3
-#define BC_FIGURES_BAND_SAMPLES    2000
+#define BC_FIGURES_SD_MU0       0.1
+#define BC_FIGURES_SD_CURE_TIME 20.0
+#define BC_FIGURES_SD_EXPONENT  0.1
+#define BC_FIGURES_SD_DENSITY   0.02
+#define BC_FIGURES_SD_RADIUS    0.02e-3
+#define BC_FIGURES_BAND_SAMPLES 2000
 
 typedef struct bc_exp_figures_def {
     unsigned figures; ///< the selection: bits (1u << BC_FIGURES_*) (default BC_FIGURES_ALL)
@@ -83,15 +83,15 @@ typedef struct bc_exp_figures_def {
 /* A line or point set of a figure: on its plot (if plot), and in its table (if table) as the
  * rows "name,x,y[,z]". */
 typedef struct bc_figure_series {
-    char name[40];    ///< the table's series name ("eq1", "R_1.6mm", "fem_130um")
-    char label[64];   ///< the legend's entry ("" for none)
-    int n;            ///< points
-    double *x, *y;    ///< in the figure's axes' units (the table header names them)
-    double *z;        ///< the table's third column when it has one (3b: P [Pa]), else NULL
-    int style;        ///< bc_plot_style (plot.h)
-    int color;        ///< the palette's colour index
-    bool plot;        ///< drawn on the plot
-    bool table;       ///< written in the table
+    char name[40];  ///< the table's series name ("eq1", "R_1.6mm", "fem_130um")
+    char label[64]; ///< the legend's entry ("" for none)
+    int n;          ///< points
+    double *x, *y;  ///< in the figure's axes' units (the table header names them)
+    double *z;      ///< the table's third column when it has one (3b: P [Pa]), else NULL
+    int style;      ///< bc_plot_style (plot.h)
+    int color;      ///< the palette's colour index
+    bool plot;      ///< drawn on the plot
+    bool table;     ///< written in the table
 } bc_figure_series;
 
 /* A band between lo and hi, shaded on the plot, its bounds in the table as the series
@@ -124,38 +124,40 @@ typedef struct bc_figure_record {
 } bc_figure_record;
 
 typedef struct bc_figure {
-    char name[16];          ///< "2b", ..., "2d_sample": its files are fig<name>.svg/png/csv
-    int figure;             ///< the selection it belongs to (BC_FIGURES_2D for 2d_sample)
-    const char *shows;      ///< what it shows, in a sentence (static)
-    const char *title;      ///< the plot's title, axes' labels (static)
+    char name[16];     ///< "2b", ..., "2d_sample": its files are fig<name>.svg/png/csv
+    int figure;        ///< the selection it belongs to (BC_FIGURES_2D for 2d_sample)
+    const char *shows; ///< what it shows, in a sentence (static)
+    const char *title; ///< the plot's title, axes' labels (static)
     const char *xlabel, *ylabel;
-    int xlog, ylog;         ///< logarithmic axes
-    double xmin, xmax;      ///< the axes' ranges (NaN: automatic)
+    int xlog, ylog;    ///< logarithmic axes
+    double xmin, xmax; ///< the axes' ranges (NaN: automatic)
     double ymin, ymax;
     const char *table_header; ///< "series,ca,h_i_over_R": the table's columns and units
-    int columns;            ///< numeric columns of the table (2 or 3)
+    int columns;              ///< numeric columns of the table (2 or 3)
     int series_count;
     bc_figure_series series[BC_FIGURE_MAX_SERIES];
     int band_count;
     bc_figure_band band[BC_FIGURE_MAX_BANDS];
-    const char *entries_key; ///< the checks' list ("casts", "models", "muscles", "pressures"), or NULL
+    /* the list opening the checks ("casts", "models", "muscles", "pressures"), or NULL */
+    const char *entries_key;
     int entry_count;
     bc_figure_record entry[BC_FIGURE_MAX_ENTRIES];
-    int check_count;        ///< the checks after the list
+    int check_count; ///< the checks after the list
     bc_figure_value check[BC_FIGURE_MAX_CHECKS];
-    const char *extra_key;  ///< a record beside the checks ("scatter": 2d's assumed scatter), or NULL
+    /* a record beside the checks ("scatter": 2d's assumed scatter), or NULL */
+    const char *extra_key;
     bc_figure_record extra;
-    int status;             ///< bc_status of its computation
-    char message[512];      ///< why it failed, "" else
+    int status;        ///< bc_status of its computation
+    char message[512]; ///< why it failed, "" else
 } bc_figure;
 
 typedef struct bc_exp_figures_result {
-    unsigned figures;            ///< the selection run
-    int done, total;             ///< steps of the selection done, and selected
-    int count;                   ///< figures made, in order
+    unsigned figures; ///< the selection run
+    int done, total;  ///< steps of the selection done, and selected
+    int count;        ///< figures made, in order
     bc_figure figure[BC_FIGURES_MAX];
-    int status;                  ///< the run's bc_status
-    char message[512];           ///< why it stopped, "" else
+    int status;        ///< the run's bc_status
+    char message[512]; ///< why it stopped, "" else
 } bc_exp_figures_result;
 
 void bc_exp_figures_def_init(bc_exp_figures_def *def);

@@ -8,8 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char *const k_ids[BC_FIGURES_COUNT] = {"2b", "2c", "2d", "3b",
-                                                    "3d", "4d", "4e", "4f"};
+static const char *const k_ids[BC_FIGURES_COUNT] = {"2b", "2c", "2d", "3b", "3d", "4d", "4e", "4f"};
 
 const char *bc_figures_id(int figure)
 {

@@ -36,11 +36,10 @@
 
 void bc_fig_2b(bc_exp_figures_result *r)
 {
-    bc_figure *g = bc_fig_begin(r, "2b", BC_FIGURES_2B,
-                                "deposited film h_i/R against Ca, Eq. 1 with beta = 2.65",
-                                "series,ca,h_i_over_R", 2,
-                                "Fig. 2b: the film a bubble leaves (Eq. 1)",
-                                "capillary number Ca = mu U / gamma", "h_i / R");
+    bc_figure *g = bc_fig_begin(
+        r, "2b", BC_FIGURES_2B, "deposited film h_i/R against Ca, Eq. 1 with beta = 2.65",
+        "series,ca,h_i_over_R", 2, "Fig. 2b: the film a bubble leaves (Eq. 1)",
+        "capillary number Ca = mu U / gamma", "h_i / R");
     if (!g)
         return;
     g->xlog = g->ylog = 1;
@@ -78,12 +77,12 @@ void bc_fig_2b(bc_exp_figures_result *r)
 
 void bc_fig_2c(bc_exp_figures_result *r)
 {
-    bc_figure *g = bc_fig_begin(r, "2c", BC_FIGURES_2C,
-                                "wall thickness h(psi) of VPS-32 casts, tau_w = 300 s, Ca = 3, "
-                                "R = 1.6, 2.4, 3.2 mm: drained film matched to the bath",
-                                "series,psi_deg,h_mm", 2,
-                                "Fig. 2c: the wall of VPS-32 casts, tau_w = 300 s",
-                                "central angle psi [deg] (0 at the top)", "wall thickness h [mm]");
+    bc_figure *g =
+        bc_fig_begin(r, "2c", BC_FIGURES_2C,
+                     "wall thickness h(psi) of VPS-32 casts, tau_w = 300 s, Ca = 3, "
+                     "R = 1.6, 2.4, 3.2 mm: drained film matched to the bath",
+                     "series,psi_deg,h_mm", 2, "Fig. 2c: the wall of VPS-32 casts, tau_w = 300 s",
+                     "central angle psi [deg] (0 at the top)", "wall thickness h [mm]");
     if (!g)
         return;
     g->entries_key = "casts";
@@ -241,7 +240,8 @@ void bc_fig_2d(bc_exp_figures_result *r)
     bc_fig_check(g, "band_at_300s_high", hi[N / 2]);
     /* h_f ~ (tau_c / (tau_c - tau_w))^((n + 1)/2): the ratio between 0 and 300 s */
     bc_fig_check(g, "ratio_300s_over_0s", eq2[N / 2] / eq2[0]);
-    bc_fig_check(g, "ratio_predicted", pow(m.cure_time / (m.cure_time - 300), (m.exponent + 1) / 2));
+    bc_fig_check(g, "ratio_predicted",
+                 pow(m.cure_time / (m.cure_time - 300), (m.exponent + 1) / 2));
     g->extra_key = "scatter";
     bc_fig_number(&g->extra, "mu0_relative", BC_FIGURES_SD_MU0);
     bc_fig_number(&g->extra, "cure_time", BC_FIGURES_SD_CURE_TIME);

@@ -206,8 +206,8 @@ void bc_fig_3b(bc_exp_figures_result *r)
     bc_free(d);
     bc_free(buf);
     if (s == BC_OK)
-        bc_fig_series(g, "law", "Eq. 3, C = 0.52", law_x, law_y, NULL, 2, BC_PLOT_DASHED, 4,
-                      true, false);
+        bc_fig_series(g, "law", "Eq. 3, C = 0.52", law_x, law_y, NULL, 2, BC_PLOT_DASHED, 4, true,
+                      false);
     bc_fig_check(g, "law_exponent", 3.72);
     bc_fig_check(g, "law_prefactor", 0.52);
 }
@@ -374,7 +374,8 @@ void bc_fig_4de(bc_exp_figures_result *r, bool want_d, bool want_e)
             cross_pr[k] = bc_fig_crossing(xr, hc[k].c, hc[k].n, 0.5);
             bc_figure_record *e = bc_fig_entry(g);
             bc_fig_number(e, "h_f", hc[k].h_f);
-            bc_fig_number(e, which == 0 ? "half_contraction_pressure_kPa" : "half_contraction_group",
+            bc_fig_number(e,
+                          which == 0 ? "half_contraction_pressure_kPa" : "half_contraction_group",
                           cross[k]);
             bc_fig_number(e, "half_contraction_PR_over_Gh_f", cross_pr[k]);
             bc_fig_number(e, "least_l_over_L", least[k]);
@@ -430,8 +431,8 @@ void bc_fig_4f(bc_exp_figures_result *r)
         }
         int n = rod_values(res, "elongation", e, ROD_CAP);
         if (rod_values(res, "force", f, ROD_CAP) != n || n < 2) {
-            s = bc_fig_fail(g, BC_ERR_NO_CONVERGENCE,
-                            "%s: the forces do not match the elongations", pressures[k]);
+            s = bc_fig_fail(g, BC_ERR_NO_CONVERGENCE, "%s: the forces do not match the elongations",
+                            pressures[k]);
             bc_exp_rod_destroy(res);
             break;
         }

@@ -11,11 +11,15 @@
  *   - the observer hears a step per figure of the selection (4d and 4e as one step of two);
  *     stopping after 2 gives BC_CANCELLED with the 2 figures done;
  *   - two threads running the experiment at once give the JSON of a serial run, bit for bit
- *     (the Monte Carlo band draws from a generator of each run's own, seeded the same). */
+ *     (the Monte Carlo band draws from a generator of each run's own, seeded the same);
+ *   - every allocation of a run (2b, 2c, 2d) and of its JSON refused in turn: BC_ERR_NOMEM, or
+ *     a result whose JSON is NULL, says the failed figure is out of memory, or is the very
+ *     text; never a leak. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "bubblecast/exp_figures.h"
 #include "bubblecast/io.h"
+#include "failing_alloc.h"
 #include "test.h"
 
 #include <math.h>
@@ -268,6 +272,56 @@ static void test_threads(void)
     }
 }
 
+static void test_out_of_memory(void)
+{
+    bc_exp_figures_def def;
+    bc_exp_figures_def_init(&def);
+    def.figures = (1u << BC_FIGURES_2B) | (1u << BC_FIGURES_2C) | (1u << BC_FIGURES_2D);
+    bc_exp_figures_result *r = NULL;
+    CHECK_OK(bc_exp_figures_run(&def, NULL, &r));
+    char *want = r ? bc_exp_figures_json(r) : NULL;
+    bc_exp_figures_destroy(r);
+    if (!want)
+        return;
+    size_t before = bc_bytes_in_use();
+    bc_set_allocator(failing_alloc, failing_free, NULL);
+    arm(0, 0);
+    r = NULL;
+    bc_exp_figures_run(&def, NULL, &r);
+    char *j = bc_exp_figures_json(r);
+    long total = atomic_load(&g_calls);
+    bc_io_free(j);
+    bc_exp_figures_destroy(r);
+    int bad = 0, nomem = 0, whole = 0;
+    for (int from_on = 0; from_on < 2; from_on++)
+        for (long k = 1; k <= total; k++) {
+            arm(k, from_on);
+            r = NULL;
+            int s = bc_exp_figures_run(&def, NULL, &r);
+            j = r ? bc_exp_figures_json(r) : NULL;
+            if (s == BC_OK && j && strcmp(j, want) == 0)
+                whole++;
+            else if ((s == BC_ERR_NOMEM && !r) || (r && !j) ||
+                     (s == BC_ERR_NOMEM && r && r->status == BC_ERR_NOMEM && j &&
+                      strstr(j, "\"message\":\t\"out of memory\"")))
+                nomem++;
+            else
+                bad++;
+            bc_io_free(j);
+            bc_exp_figures_destroy(r);
+            arm(0, 0);
+            if (bc_bytes_in_use() != before)
+                bad++;
+        }
+    bc_set_allocator(NULL, NULL, NULL);
+    fprintf(stderr,
+            "  %ld allocations of a run and its JSON, each refused alone and from it on: %d out "
+            "of memory, %d whole, %d otherwise\n",
+            total, nomem, whole, bad);
+    CHECK(bad == 0 && nomem > 0);
+    bc_io_free(want);
+}
+
 int main(void)
 {
     RUN(test_all);
@@ -275,6 +329,7 @@ int main(void)
     RUN(test_selection);
     RUN(test_stop);
     RUN(test_threads);
+    RUN(test_out_of_memory);
     bc_io_free(g_all_json);
     bc_exp_figures_destroy(g_all);
     return test_summary();

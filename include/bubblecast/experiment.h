@@ -21,7 +21,7 @@
  *
  * The experiments' headers: exp_bend.h (cast, section, bend), exp_rod.h (rod scenarios,
  * motion, networks), exp_program.h (fingers, target shape, lift, Monte Carlo), exp_chain.h
- * (the whole chain). Each declares its bc_exp_X_json (and _csv), made in src/io/result_X.c:
+ * (the whole chain), exp_figures.h (the paper's figures). Each declares its bc_exp_X_json (and _csv), made in src/io/result_X.c:
  * the text the command line prints, run.json holds and the bindings return. How they fit
  * together, and how a scenario is added: docs/architecture.md. */
 #ifndef BUBBLECAST_EXPERIMENT_H

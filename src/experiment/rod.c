@@ -122,7 +122,8 @@ static int check(const bc_exp_rod_def *o)
                                         "natural curvature K); it sweeps the elongation",
                         o->pressure_points > 1 ? "pressure" : "natural_curvature");
     if (!isnan(o->mass) && o->scenario != BC_SCENARIO_LIFT)
-        return bc_error(BC_ERR_INVALID, "mass goes with the lift scenario, not %s", name);
+        return bc_error(BC_ERR_INVALID, "mass = %g kg: goes with the lift scenario (the mass "
+                                        "lifted), not %s", o->mass, name);
     if (isnan(o->mass) && o->scenario == BC_SCENARIO_LIFT)
         return bc_error(BC_ERR_INVALID, "the lift scenario needs a mass (the mass lifted, e.g. "
                                         "2 g; >= 0 kg)");

@@ -12,6 +12,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A value that does not parse (an unknown unit, a wrong dimension): bad input, named as
+ * options.KEY, the parser's sentence (the value, the units allowed) after it. */
+static int bad_value(int status, const char *key)
+{
+    if (status == BC_OK)
+        return BC_OK;
+    char why[512];
+    snprintf(why, sizeof why, "%s", bc_last_error());
+    return bc_error(status == BC_ERR_NOMEM ? BC_ERR_NOMEM : BC_ERR_INVALID, "options.%s: %s",
+                    key, why);
+}
+
 /* A quantity: a number in SI, or a string with its unit. */
 static int quantity(const cJSON *v, const char *key, const char *dimension, double *out)
 {
@@ -20,7 +32,7 @@ static int quantity(const cJSON *v, const char *key, const char *dimension, doub
         return BC_OK;
     }
     if (cJSON_IsString(v))
-        return bc_error_context(bc_io_parse_quantity(v->valuestring, dimension, out), key);
+        return bad_value(bc_io_parse_quantity(v->valuestring, dimension, out), key);
     return bc_error(BC_ERR_INVALID, "options.%s: must be a number (SI) or a string with its unit",
                     key);
 }
@@ -60,7 +72,7 @@ static int range(const cJSON *v, const char *key, const char *dimension, double 
         if (!s)
             s = bc_io_parse_quantity(b + 1, dimension, v1);
         if (s)
-            return bc_error_context(s, key);
+            return bad_value(s, key);
         *n = (int)nn;
         return BC_OK;
     }

@@ -110,8 +110,8 @@ static void bench_hang4(int reps)
         free_jobs(p, 4);
     }
     printf("hang4,1,%.4f,1.000,spread %.2f,,\n", best_serial, worst_serial / best_serial);
-    printf("hang4,4,%.4f,%.3f,spread %.2f,failed %d,differ %d\n", best_par,
-           best_serial / best_par, worst_par / best_par, failed, differ);
+    printf("hang4,4,%.4f,%.3f,spread %.2f,failed %d,differ %d\n", best_par, best_serial / best_par,
+           worst_par / best_par, failed, differ);
 }
 
 /* ---- sweep1000 --------------------------------------------------------------------------- */
@@ -168,7 +168,9 @@ static void block_one(int k, sweep_out *o)
     o->status = bc_exp_rod_run(&def, NULL, &r);
     o->force = r && r->run.count > 0 ? r->run.point[r->run.count - 1].plane_force : NAN;
     snprintf(o->message, sizeof o->message, "%s",
-             o->status == BC_OK ? "" : r && r->run.message[0] ? r->run.message : bc_last_error());
+             o->status == BC_OK       ? ""
+             : r && r->run.message[0] ? r->run.message
+                                      : bc_last_error());
     bc_exp_rod_destroy(r);
 }
 
@@ -227,8 +229,8 @@ static void bench_sweep(int reps)
                   (isfinite(one[k].force) && one[k].force != two[k].force);
     }
     printf("sweep1000,1,%.4f,1.000,spread %.2f,failed %d,\n", b1, w1 / b1, failed);
-    printf("sweep1000,2,%.4f,%.3f,spread %.2f,failed %d,differ %d\n", b2, b1 / b2, w2 / b2,
-           failed, differ);
+    printf("sweep1000,2,%.4f,%.3f,spread %.2f,failed %d,differ %d\n", b2, b1 / b2, w2 / b2, failed,
+           differ);
     int shown = 0;
     for (int k = 0; k < RECIPES && shown < 5; k++)
         if (one[k].status != BC_OK) {

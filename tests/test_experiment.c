@@ -396,7 +396,9 @@ static void test_observer_stops_sweep(void)
     CHECK(r->status == BC_CANCELLED);
     CHECK(w.events == 7 && w.kind_seen == BC_EVENT_EQUILIBRIUM && w.total == 31);
     CHECK(w.with_state == 7 && w.bad_state == 0);
-    CHECK(strstr(r->run.message, "stopped") != NULL);
+    /* the caller's stop is no failure: the message says what was done */
+    CHECK(strstr(r->run.message, "stopped by the observer after 7 equilibria") != NULL);
+    CHECK(strstr(r->run.message, "failed") == NULL);
     char *t = bc_exp_rod_json(r);
     CHECK(t != NULL);
     if (t) {
@@ -438,7 +440,7 @@ static void test_observer_stops_motion(void)
     CHECK(w.events == 4 && w.kind_seen == BC_EVENT_FRAME && w.total == 11);
     CHECK(w.with_state == 4 && w.bad_state == 0);
     CHECK(r->motion.done == 4);
-    CHECK(r->run.message[0] != '\0');
+    CHECK(strstr(r->run.message, "stopped by the observer at t = 0.15 s") != NULL);
     /* the frames' times: 0, 0.05, 0.1, 0.15 s */
     CHECK_ABS(w.value[3], 0.15, 1e-15);
     char *t = bc_exp_rod_json(r);
@@ -912,6 +914,11 @@ static void test_node_force_is_weight(void)
     double t1[3];
     CHECK_OK(cantilever_tips(f, qs, false, N, 1, t1));
     CHECK_REL(-t1[1], qs * L * L * L * L / (8 * B), 1e-3);
+    /* a load that is not a number: refused, the message quoting the engine's once */
+    f[121] = NAN;
+    CHECK_STATUS(cantilever_tips(f, qs, false, N, 1, t1), BC_ERR_INVALID);
+    if (strncmp(bc_last_error(), "rod: node_force[121] = nan N: must be in", 40) != 0)
+        T_FAIL("message '%s'", bc_last_error());
     free(f);
 }
 

@@ -97,13 +97,15 @@ int bc_network_run_values(const bc_rod_setup *rs, const bc_design *d, const doub
         return bs;
     bc_rod_network *net = NULL;
     if (bc_rod_network_create(b, n, &net) != BC_OK)
-        return bc_error(BC_ERR_INVALID, "network: %s", bc_last_error());
+        return bc_error_context(BC_ERR_INVALID, "network: ");
     int s = BC_OK;
     for (int v = 0; v < values; v++) {
         double mis;
         int its;
         if (bc_rod_network_solve(net, kappa[v], &mis, &its) != BC_OK) {
-            s = bc_error(BC_ERR_NO_CONVERGENCE, "network at kappa_n = %g 1/m: %s", kappa[v], bc_last_error());
+            char at[96];
+            snprintf(at, sizeof at, "network at kappa_n = %g 1/m: ", kappa[v]);
+            s = bc_error_context(BC_ERR_NO_CONVERGENCE, at);
             break;
         }
         nr->pressure[v] = pressure ? pressure[v] : NAN;
@@ -170,10 +172,10 @@ int bc_network_run_motion(const bc_rod_setup *rs, const bc_design *d, const bc_r
     nr->drag_tangent = dyn->drag_tangent;
     bc_rod_network *net = NULL;
     if (bc_rod_network_create(b, n, &net) != BC_OK)
-        return bc_error(BC_ERR_INVALID, "network: %s", bc_last_error());
+        return bc_error_context(BC_ERR_INVALID, "network: ");
     int s = BC_OK;
     if (bc_rod_network_dynamics_start(net, dyn) != BC_OK)
-        s = bc_error(BC_ERR_NO_CONVERGENCE, "network: the rest state: %s", bc_last_error());
+        s = bc_error_context(BC_ERR_NO_CONVERGENCE, "network: the rest state: ");
     for (int f = 0; f < frames && s == BC_OK; f++) {
         double t = g->duration * f / (frames - 1);
         if (f > 0) {
@@ -189,8 +191,9 @@ int bc_network_run_motion(const bc_rod_setup *rs, const bc_design *d, const bc_r
                 break;
             }
             if (a != BC_OK) {
-                s = bc_error(BC_ERR_NO_CONVERGENCE, "the network's motion stopped before t = %g s: %s", t,
-                              bc_last_error());
+                char at[96];
+                snprintf(at, sizeof at, "the network's motion stopped before t = %g s: ", t);
+                s = bc_error_context(BC_ERR_NO_CONVERGENCE, at);
                 break;
             }
         }

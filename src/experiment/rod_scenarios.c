@@ -81,7 +81,7 @@ int bc_rod_curvature_build(bc_rod_curvature *c, const bc_bend_input *in, unsigne
             /* P = 0 is no use of the law outside its fit: kappa_n = 0 there by definition. */
             if (bc_scaling_curvature(&c->law, want[i], c->radius, c->shear_modulus, c->h_f, &k,
                                      want[i] > 0 ? &c->flags : NULL))
-                return bc_error(BC_ERR_INVALID, "scaling law: %s", bc_last_error());
+                return bc_error_context(BC_ERR_INVALID, "scaling law: ");
         }
         return BC_OK;
     }
@@ -154,7 +154,7 @@ int bc_rod_curvature_at(const bc_rod_curvature *c, double p, double *kappa)
 {
     if (c->model == BC_BEND_SCALING) {
         if (bc_scaling_curvature(&c->law, p, c->radius, c->shear_modulus, c->h_f, kappa, NULL))
-            return bc_error(BC_ERR_INVALID, "scaling law: %s", bc_last_error());
+            return bc_error_context(BC_ERR_INVALID, "scaling law: ");
         return BC_OK;
     }
     for (int i = 0; i < c->n; i++) {
@@ -299,6 +299,14 @@ static int failure(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_poi
                  last->param, param_unit(s->scenario), last->kappa_n, last->tip[0] * 1e3,
                  last->tip[1] * 1e3, last->tip[2] * 1e3, last->residual);
     const bc_rod_stats *st = &run->stats;
+    if (status == BC_CANCELLED) { /* the caller's choice, not a failure */
+        snprintf(run->message, sizeof run->message,
+                 "%s scenario: %s towards %g %s was stopped by the observer after %d "
+                 "equilibria; %s",
+                 bc_scenario_name(s->scenario), what, target, param_unit(s->scenario),
+                 run->observed, state);
+        return bc_error(BC_CANCELLED, "%s", run->message);
+    }
     snprintf(run->message, sizeof run->message,
              "%s scenario: %s towards %g %s failed (%s: %s); %s; solver: %d iterations, %d "
              "steps, %d rejected, %d folds, last residual %.3g, %.3g s",
@@ -578,8 +586,7 @@ int bc_scenario_trace(const bc_rod_setup *s, const bc_rod_curvature *c, int shap
     bc_rod *rod = NULL;
     int status = bc_rod_create(&def, &rod);
     if (status != BC_OK)
-        return bc_error(status, "rod: %s",
-                         bc_last_error());
+        return bc_error_context(status, "rod: ");
     run->shapes_wanted = shapes;
     status = trace(rod, s, c, run);
     if (status == BC_CANCELLED) {
@@ -599,7 +606,7 @@ int bc_scenario_trace(const bc_rod_setup *s, const bc_rod_curvature *c, int shap
         run->shapes = run->shapes_wanted;
     } else if (status == BC_OK && shapes > 0) {
         if ((status = bc_rod_create(&def, &rod)) != BC_OK)
-            return bc_error(BC_ERR_NO_CONVERGENCE, "rod: %s", bc_last_error());
+            return bc_error_context(BC_ERR_NO_CONVERGENCE, "rod: ");
         status = shape_pass(rod, s, c, run, shapes);
         bc_rod_destroy(rod);
     }
@@ -691,11 +698,10 @@ int bc_scenario_motion_run(const bc_rod_setup *s, const bc_rod_curvature *c, con
     bc_rod *rod = NULL;
     int st = bc_rod_create(&def, &rod);
     if (st != BC_OK)
-        return bc_error(st, "rod: %s",
-                         bc_last_error());
+        return bc_error_context(st, "rod: ");
     int out = BC_OK;
     if (bc_rod_solve(rod, k0, NULL, NULL) != BC_OK || bc_rod_dynamics_start(rod, dyn) != BC_OK) {
-        out = bc_error(BC_ERR_NO_CONVERGENCE, "rod: the rest state: %s", bc_last_error());
+        out = bc_error_context(BC_ERR_NO_CONVERGENCE, "rod: the rest state: ");
         goto done;
     }
     mo->mass_per_length = dyn->mass_per_length;
@@ -715,8 +721,9 @@ int bc_scenario_motion_run(const bc_rod_setup *s, const bc_rod_curvature *c, con
                 goto done;
             }
             if (a != BC_OK) {
-                out = bc_error(BC_ERR_NO_CONVERGENCE, "the motion stopped before t = %g s: %s", t,
-                                bc_last_error());
+                char at[96];
+                snprintf(at, sizeof at, "the motion stopped before t = %g s: ", t);
+                out = bc_error_context(BC_ERR_NO_CONVERGENCE, at);
                 goto done;
             }
         }

@@ -6,6 +6,7 @@
  * q; small, it gives the linear beam's tip deflection q L^4 / (8 B)). */
 #define _POSIX_C_SOURCE 200809L
 
+#include "bubblecast/api.h"
 #include "bubblecast/bubblecast.h"
 #include "bubblecast/exp_bend.h"
 #include "bubblecast/exp_rod.h"
@@ -344,6 +345,40 @@ static void test_bend_bad_input(void)
     CHECK(r == NULL);
     CHECK_MESSAGE("length = 0 m");
     CHECK_MESSAGE("(0, 100] m");
+}
+
+/* The flat interface's models: the command line's words, a list of them, nothing else. */
+static void test_api_bend_models(void)
+{
+    const char *design = "{\"material\": \"VPS-16\", \"cast\": {\"radius\": \"1.6mm\"}}";
+    static const char *const bad[] = {"fem2", "scalingx", "energy,", "all,femm", "Scaling"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        bc_api_result *h = (bc_api_result *)design;
+        CHECK_STATUS(bc_api_bend_run(design, bad[k], 0, 2e4, 5, 165e-6, &h), BC_ERR_INVALID);
+        CHECK(h == NULL);
+        CHECK_MESSAGE("is not a model: must be scaling, energy, fem or all");
+    }
+    /* a list, and all: the models asked for, no other */
+    static const char *const good[] = {"scaling,energy", "energy", "all"};
+    static const int ran[3][3] = {{1, 1, 0}, {0, 1, 0}, {1, 1, 1}};
+    for (int k = 0; k < 3; k++) {
+        bc_api_result *h = NULL;
+        CHECK_OK(bc_api_bend_run(design, good[k], 0, 2e4, 3, 165e-6, &h));
+        char *j = NULL;
+        CHECK_OK(bc_api_result_json(h, &j));
+        cJSON *t = j ? cJSON_Parse(j) : NULL;
+        CHECK(t != NULL);
+        static const char *const names[3] = {"scaling", "energy", "fem"};
+        for (int m = 0; t && m < 3; m++) {
+            const cJSON *models = cJSON_GetObjectItemCaseSensitive(t, "models");
+            const cJSON *c = cJSON_GetObjectItemCaseSensitive(models ? models : t, names[m]);
+            if ((c != NULL) != ran[k][m])
+                T_FAIL("models '%s': %s %s", good[k], names[m], c ? "ran" : "did not run");
+        }
+        cJSON_Delete(t);
+        bc_api_free(j);
+        bc_api_result_destroy(h);
+    }
 }
 
 /* ---- observers --------------------------------------------------------------------------- */
@@ -932,6 +967,7 @@ int main(void)
     RUN(test_defaults);
     RUN(test_rod_bad_input);
     RUN(test_bend_bad_input);
+    RUN(test_api_bend_models);
     RUN(test_observer_stops_sweep);
     RUN(test_observer_stops_motion);
     RUN(test_observer_sees_centerline);

@@ -234,3 +234,12 @@ def test_motion_arrays_are_the_json_lists():
         want = _json_column(r, key)
         assert col.shape == want.shape == (11,)
         assert col.tobytes() == want.tobytes(), key
+
+
+def test_bend_models_are_the_command_lines_words():
+    for bad in ("fem2", "energi", "scaling,"):
+        with pytest.raises(bc.Error, match="is not a model") as e:
+            bc.bend(model=bad, hf="165um", pressure="0:20kPa:3", **VPS16)
+        assert e.value.code == 2
+    r = bc.bend(model="scaling,energy", hf="165um", pressure="0:20kPa:3", **VPS16)
+    assert "scaling" in r and "energy" in r and "fem" not in r

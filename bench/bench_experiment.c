@@ -4,7 +4,7 @@
  *     one after another, then on 4 threads at once; their JSON compared bit for bit.
  *   sweep1000: 1000 blocking-force recipes (Fig. 3c), a seeded random draw of material
  *     (VPS-08, VPS-16, VPS-32), radius 1-4 mm, length 20-100 mm, h_f 100-300 um, at 15 kPa,
- *     on 1 thread, then on 2 (each taking every other recipe); the forces compared, the
+ *     on 1 thread, then on 2 (taking the next recipe as each is done); the forces compared, the
  *     failures (status != BC_OK) counted and the first few messages printed.
  * Prints CSV (case,threads,time_s,ratio,...), best of argv[1] repetitions (default 3), with
  * the spread (worst / best). No assertions: read the ratio; on a shared machine run it when
@@ -16,6 +16,7 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -130,6 +131,7 @@ static const char *const k_materials[3] = {"VPS-08", "VPS-16", "VPS-32"};
 typedef struct sweep_out {
     int status;
     double force;
+    double seconds; /* wall time of the recipe */
     char message[1024];
 } sweep_out;
 
@@ -165,7 +167,9 @@ static void block_one(int k, sweep_out *o)
     def.pressure_points = 1;
     def.pressure_from = def.pressure_to = 15e3;
     bc_exp_rod_result *r = NULL;
+    double t0 = now();
     o->status = bc_exp_rod_run(&def, NULL, &r);
+    o->seconds = now() - t0;
     o->force = r && r->run.count > 0 ? r->run.point[r->run.count - 1].plane_force : NAN;
     snprintf(o->message, sizeof o->message, "%s",
              o->status == BC_OK       ? ""
@@ -174,26 +178,34 @@ static void block_one(int k, sweep_out *o)
     bc_exp_rod_destroy(r);
 }
 
+/* The recipes are handed out one at a time (a shared counter), as a pool of workers takes
+ * them: the failing recipes, several times slower than the others, balance out. */
 typedef struct sweep_part {
-    int first, step;
+    atomic_int *next;
     sweep_out *out;
+    double busy; /* the thread's time in recipes */
 } sweep_part;
 
 static void *sweep_part_run(void *arg)
 {
     sweep_part *p = arg;
-    for (int k = p->first; k < RECIPES; k += p->step)
+    for (int k; (k = atomic_fetch_add(p->next, 1)) < RECIPES;) {
         block_one(k, &p->out[k]);
+        p->busy += p->out[k].seconds;
+    }
     return NULL;
 }
+
+static double g_busy_spread; /* the busiest thread's time over the least busy's */
 
 static double sweep(int threads, sweep_out *out)
 {
     double t0 = now();
     pthread_t th[8];
     sweep_part part[8];
+    atomic_int next = 0;
     for (int t = 0; t < threads; t++) {
-        part[t] = (sweep_part){t, threads, out};
+        part[t] = (sweep_part){&next, out, 0};
         if (threads == 1)
             sweep_part_run(&part[t]);
         else
@@ -202,6 +214,12 @@ static double sweep(int threads, sweep_out *out)
     if (threads > 1)
         for (int t = 0; t < threads; t++)
             pthread_join(th[t], NULL);
+    double lo = INFINITY, hi = 0;
+    for (int t = 0; t < threads; t++) {
+        lo = fmin(lo, part[t].busy);
+        hi = fmax(hi, part[t].busy);
+    }
+    g_busy_spread = hi / lo;
     return now() - t0;
 }
 
@@ -223,14 +241,20 @@ static void bench_sweep(int reps)
         w2 = fmax(w2, t2);
     }
     int failed = 0, differ = 0;
+    double t_failed = 0, t_all = 0;
     for (int k = 0; k < RECIPES; k++) {
         failed += one[k].status != BC_OK;
+        t_all += one[k].seconds;
+        t_failed += one[k].status != BC_OK ? one[k].seconds : 0;
         differ += one[k].status != two[k].status ||
                   (isfinite(one[k].force) && one[k].force != two[k].force);
     }
     printf("sweep1000,1,%.4f,1.000,spread %.2f,failed %d,\n", b1, w1 / b1, failed);
     printf("sweep1000,2,%.4f,%.3f,spread %.2f,failed %d,differ %d\n", b2, b1 / b2, w2 / b2, failed,
            differ);
+    printf("# sweep1000: the failed recipes take %.0f%% of the serial time; the 2 threads' busy "
+           "times differ by a factor %.3f (last run)\n",
+           100 * t_failed / t_all, g_busy_spread);
     int shown = 0;
     for (int k = 0; k < RECIPES && shown < 5; k++)
         if (one[k].status != BC_OK) {

@@ -493,6 +493,33 @@ static void test_observer_stops_motion(void)
     bc_exp_rod_destroy(r);
 }
 
+/* The bend tells its observer after each model and stops between them. */
+static void test_observer_stops_bend(void)
+{
+    bc_exp_bend_def d;
+    bend_energy_def(&d, &g_vps16);
+    d.models = BC_BEND_SCALING | BC_BEND_ENERGY;
+    watch w = {.stop_after = 1};
+    bc_observer obs = {watch_fn, &w};
+    bc_exp_bend_result *r = NULL;
+    CHECK_STATUS(bc_exp_bend_run(&d, &obs, &r), BC_CANCELLED);
+    CHECK(r != NULL);
+    if (!r)
+        return;
+    CHECK(w.events == 1 && w.kind_seen == BC_EVENT_STEP && w.total == 2 && w.with_state == 0);
+    CHECK(r->status == BC_CANCELLED);
+    CHECK(r->bend.curve[0].ran && r->bend.curve[0].points == 31 && !r->bend.curve[1].ran);
+    CHECK_MESSAGE("after the scaling model");
+    char *t = bc_exp_bend_json(r);
+    cJSON *j = t ? cJSON_Parse(t) : NULL;
+    CHECK(j != NULL && !has_non_finite(t));
+    CHECK(cJSON_GetObjectItemCaseSensitive(j, "scaling") != NULL);
+    CHECK(cJSON_GetObjectItemCaseSensitive(j, "energy") == NULL);
+    cJSON_Delete(j);
+    bc_io_free(t);
+    bc_exp_bend_destroy(r);
+}
+
 /* At each equilibrium the observer sees the state of that equilibrium: the centerline's
  * last node is the point's tip. */
 static void test_observer_sees_centerline(void)
@@ -970,6 +997,7 @@ int main(void)
     RUN(test_api_bend_models);
     RUN(test_observer_stops_sweep);
     RUN(test_observer_stops_motion);
+    RUN(test_observer_stops_bend);
     RUN(test_observer_sees_centerline);
     RUN(test_observer_changes_nothing);
     RUN(test_threads_give_serial_bits);

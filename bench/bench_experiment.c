@@ -29,6 +29,16 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* The process's CPU time [s], all threads: against the wall time it says how many cores
+ * the threads had, and against the serial run's whether the threads cost extra work
+ * (contention) or only waited for a core (a loaded machine). */
+static double cpu(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 /* ---- hang4 ------------------------------------------------------------------------------- */
 
 static bc_design g_vps16;
@@ -83,21 +93,26 @@ static void free_jobs(hang_job *j, int n)
 static void bench_hang4(int reps)
 {
     double best_serial = INFINITY, worst_serial = 0, best_par = INFINITY, worst_par = 0;
+    double cpu_serial = 0, cpu_par = 0;
     int differ = 0, failed = 0;
     for (int rep = 0; rep < reps; rep++) {
         hang_job s[4], p[4];
         memset(s, 0, sizeof s);
         memset(p, 0, sizeof p);
-        double t0 = now();
+        double t0 = now(), c0 = cpu();
         for (int k = 0; k < 4; k++)
             hang_one(&s[k]);
-        double t1 = now();
+        double t1 = now(), c1 = cpu();
         pthread_t th[4];
         for (int k = 0; k < 4; k++)
             pthread_create(&th[k], NULL, hang_one, &p[k]);
         for (int k = 0; k < 4; k++)
             pthread_join(th[k], NULL);
-        double t2 = now();
+        double t2 = now(), c2 = cpu();
+        if (t1 - t0 < best_serial)
+            cpu_serial = c1 - c0;
+        if (t2 - t1 < best_par)
+            cpu_par = c2 - c1;
         best_serial = fmin(best_serial, t1 - t0);
         worst_serial = fmax(worst_serial, t1 - t0);
         best_par = fmin(best_par, t2 - t1);
@@ -113,6 +128,9 @@ static void bench_hang4(int reps)
     printf("hang4,1,%.4f,1.000,spread %.2f,,\n", best_serial, worst_serial / best_serial);
     printf("hang4,4,%.4f,%.3f,spread %.2f,failed %d,differ %d\n", best_par, best_serial / best_par,
            worst_par / best_par, failed, differ);
+    printf("# hang4: CPU %.3f s in a row, %.3f s on 4 threads (x%.3f); cores busy on the "
+           "threads: %.2f\n",
+           cpu_serial, cpu_par, cpu_par / cpu_serial, cpu_par / best_par);
 }
 
 /* ---- sweep1000 --------------------------------------------------------------------------- */
@@ -232,9 +250,13 @@ static void bench_sweep(int reps)
     }
     draw_recipes();
     static sweep_out one[RECIPES], two[RECIPES];
-    double b1 = INFINITY, w1 = 0, b2 = INFINITY, w2 = 0;
+    double b1 = INFINITY, w1 = 0, b2 = INFINITY, w2 = 0, cpu1 = 0, cpu2 = 0;
     for (int rep = 0; rep < reps; rep++) {
-        double t1 = sweep(1, one), t2 = sweep(2, two);
+        double c0 = cpu(), t1 = sweep(1, one), c1 = cpu(), t2 = sweep(2, two), c2 = cpu();
+        if (t1 < b1)
+            cpu1 = c1 - c0;
+        if (t2 < b2)
+            cpu2 = c2 - c1;
         b1 = fmin(b1, t1);
         w1 = fmax(w1, t1);
         b2 = fmin(b2, t2);
@@ -252,6 +274,9 @@ static void bench_sweep(int reps)
     printf("sweep1000,1,%.4f,1.000,spread %.2f,failed %d,\n", b1, w1 / b1, failed);
     printf("sweep1000,2,%.4f,%.3f,spread %.2f,failed %d,differ %d\n", b2, b1 / b2, w2 / b2, failed,
            differ);
+    printf("# sweep1000: CPU %.2f s on 1 thread, %.2f s on 2 (x%.3f); cores busy on 2 threads: "
+           "%.2f\n",
+           cpu1, cpu2, cpu2 / cpu1, cpu2 / b2);
     printf("# sweep1000: the failed recipes take %.0f%% of the serial time; the 2 threads' busy "
            "times differ by a factor %.3f (last run)\n",
            100 * t_failed / t_all, g_busy_spread);

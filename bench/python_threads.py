@@ -79,10 +79,24 @@ def block(r):
         return None, str(e)
 
 
-def timed(fn):
-    t0 = time.perf_counter()
+CPU = {}
+
+
+def timed(fn, tag=None):
+    """Wall time of fn(); the process's CPU time (all threads) kept under tag for the best
+    run, which says whether threads cost extra work or only waited for a core."""
+    c0, t0 = time.process_time(), time.perf_counter()
     v = fn()
-    return time.perf_counter() - t0, v
+    t, c = time.perf_counter() - t0, time.process_time() - c0
+    if tag is not None and t < CPU.get(tag, (float("inf"), 0))[0]:
+        CPU[tag] = (t, c)
+    return t, v
+
+
+def cpu_line(case, serial, threaded, threads):
+    (ts, cs), (tp, cp) = CPU[serial], CPU[threaded]
+    print("# %s: CPU %.3f s in a row, %.3f s on %d threads (x%.3f); cores busy on the threads: "
+          "%.2f" % (case, cs, cp, threads, cp / cs, cp / tp))
 
 
 def best(ts):
@@ -93,16 +107,17 @@ def bench_hang4(reps):
     serial, par, differ = [], [], 0
     ref = hang()
     for _ in range(reps):
-        t, a = timed(lambda: [hang() for _ in range(4)])
+        t, a = timed(lambda: [hang() for _ in range(4)], "h1")
         serial.append(t)
         with cf.ThreadPoolExecutor(4) as ex:
-            t, b = timed(lambda: list(ex.map(hang, range(4))))
+            t, b = timed(lambda: list(ex.map(hang, range(4))), "h4")
         par.append(t)
         differ += sum(not same(x, ref) for x in a + b)
     s, ss = best(serial)
     p, ps = best(par)
     print("hang4,1,%.4f,1.000,spread %.2f,," % (s, ss))
     print("hang4,4,%.4f,%.3f,spread %.2f,failed 0,differ %d" % (p, s / p, ps, differ))
+    cpu_line("hang4", "h1", "h4", 4)
     return s / p
 
 
@@ -110,10 +125,10 @@ def bench_sweep(reps):
     rs = recipes()
     one, two = [], []
     for _ in range(reps):
-        t, a = timed(lambda: [block(r) for r in rs])
+        t, a = timed(lambda: [block(r) for r in rs], "s1")
         one.append(t)
         with cf.ThreadPoolExecutor(2) as ex:
-            t, b = timed(lambda: list(ex.map(block, rs, chunksize=8)))
+            t, b = timed(lambda: list(ex.map(block, rs, chunksize=8)), "s2")
         two.append(t)
     failed = sum(1 for f, e in a if e is not None)
     differ = sum(1 for x, y in zip(a, b) if x[0] != y[0])
@@ -121,6 +136,7 @@ def bench_sweep(reps):
     p, ps = best(two)
     print("sweep1000,1,%.4f,1.000,spread %.2f,failed %d," % (s, ss, failed))
     print("sweep1000,2,%.4f,%.3f,spread %.2f,failed %d,differ %d" % (p, s / p, ps, failed, differ))
+    cpu_line("sweep1000", "s1", "s2", 2)
     for (m, radius, length, hf), (f, e) in list(zip(rs, a)):
         if e is not None:
             print("  first failure: %s R %.3g mm L %.3g mm h_f %.3g um: %s"

@@ -563,6 +563,56 @@ static void test_observer_sees_centerline(void)
     bc_exp_rod_destroy(r);
 }
 
+/* A trace through folds meets some values more than once: the observer is told of every
+ * equilibrium recorded, not only of the first N, and can stop the trace past N. */
+typedef struct counter {
+    int events, stop_at, last_done, monotone, total_after_n, total_before_n;
+} counter;
+
+static int count_fn(const bc_event *e, void *user)
+{
+    counter *c = user;
+    c->events++;
+    c->monotone &= e->done == c->last_done + 1 && e->nodes > 0;
+    c->last_done = e->done;
+    if (e->done <= 26)
+        c->total_before_n &= e->total == 26;
+    else
+        c->total_after_n &= e->total == 0;
+    return c->stop_at > 0 && c->events >= c->stop_at;
+}
+
+static void test_observer_told_every_traced_equilibrium(void)
+{
+    bc_exp_rod_def d;
+    hang_def(&d, &g_vps16, 26);
+    d.mode = BC_ROD_MODE_TRACE;
+    d.planar = true;
+    counter c = {0, 0, 0, 1, 1, 1};
+    bc_observer obs = {count_fn, &c};
+    bc_exp_rod_result *r = NULL;
+    CHECK_OK(bc_exp_rod_run(&d, &obs, &r));
+    if (!r)
+        return;
+    int equilibria = 0;
+    for (int i = 0; i < r->run.count; i++)
+        equilibria += !r->run.point[i].fold;
+    CHECK(equilibria > 26); /* the branch crosses some pressures again */
+    CHECK(c.events == equilibria && c.monotone && c.total_before_n && c.total_after_n);
+    bc_exp_rod_destroy(r);
+    /* and a stop past the N values is heard */
+    counter s = {0, 30, 0, 1, 1, 1};
+    bc_observer stop = {count_fn, &s};
+    CHECK_STATUS(bc_exp_rod_run(&d, &stop, &r), BC_CANCELLED);
+    CHECK(s.events == 30);
+    if (r) {
+        char *t = bc_exp_rod_json(r);
+        CHECK(t && array_size(t, "pressure") == 30 && !has_non_finite(t));
+        bc_io_free(t);
+    }
+    bc_exp_rod_destroy(r);
+}
+
 static int never_stop(const bc_event *e, void *user)
 {
     (void)e;
@@ -999,6 +1049,7 @@ int main(void)
     RUN(test_observer_stops_motion);
     RUN(test_observer_stops_bend);
     RUN(test_observer_sees_centerline);
+    RUN(test_observer_told_every_traced_equilibrium);
     RUN(test_observer_changes_nothing);
     RUN(test_threads_give_serial_bits);
     RUN(test_examples_match_cli);

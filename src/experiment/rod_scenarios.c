@@ -432,10 +432,15 @@ static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
     int m = run->shapes_wanted;
     if (p->fold)
         return;
-    /* an equilibrium a value (up and back down: 2n - 1) */
-    int total = run->n > 1 ? (run->mode == BC_ROD_MODE_HYSTERESIS ? 2 * run->n - 1 : run->n) : 0;
-    if (run->observed < total) {
-        bc_event e = bc_event_step("rod sweep", BC_EVENT_EQUILIBRIUM, ++run->observed, total);
+    /* An equilibrium a value is expected (up and back down: 2n - 1), but a trace through
+     * folds meets a value again on each branch that crosses it: every equilibrium is told
+     * (the observer sees each state and may stop at any), the total no longer known (0)
+     * once they outnumber the values. */
+    int total = run->mode == BC_ROD_MODE_HYSTERESIS ? 2 * run->n - 1 : run->n;
+    if (run->n > 1) {
+        run->observed++;
+        bc_event e = bc_event_step("rod sweep", BC_EVENT_EQUILIBRIUM, run->observed,
+                                   run->observed <= total ? total : 0);
         e.value = p->param;
         e.stable = p->stable;
         if (run->observer && run->observer->fn && run->event_xyz &&

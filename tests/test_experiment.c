@@ -493,6 +493,48 @@ static void test_observer_stops_motion(void)
     bc_exp_rod_destroy(r);
 }
 
+/* A network's motion stopped by its observer: the frames done, and the surface's frame
+ * one of them (the last) when the frame asked for was not reached. */
+static void test_observer_stops_network_motion(void)
+{
+    const char *src = getenv("BC_SOURCE_DIR");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/examples/fig1e_cross.json", src ? src : ".");
+    bc_design *dsg = malloc(sizeof *dsg);
+    if (!dsg || bc_design_load(path, dsg) != BC_OK) {
+        T_FAIL("%s: %s", path, bc_last_error());
+        free(dsg);
+        return;
+    }
+    CHECK(dsg->has_network);
+    bc_exp_rod_def d;
+    bc_exp_rod_def_init(&d);
+    d.design = dsg;
+    d.scenario = BC_SCENARIO_FREE;
+    d.duration = 0.3;
+    d.pressure_points = 7;
+    d.pressure_to = 10e3;
+    d.viscosity = 1e-3;
+    d.surface_at = 0.3;
+    watch w = {.stop_after = 3, .expected_nodes = -1};
+    bc_observer obs = {watch_fn, &w};
+    bc_exp_rod_result *r = NULL;
+    CHECK_STATUS(bc_exp_rod_run(&d, &obs, &r), BC_CANCELLED);
+    if (r) {
+        CHECK(r->kind == BC_EXP_ROD_NETWORK_MOTION && r->network.done == 3 && w.events == 3);
+        char *t = bc_exp_rod_json(r);
+        cJSON *j = t ? cJSON_Parse(t) : NULL;
+        CHECK(j && !has_non_finite(t));
+        const cJSON *f = cJSON_GetObjectItemCaseSensitive(j, "surface_frame");
+        CHECK(cJSON_IsNumber(f) && f->valuedouble == 2);
+        CHECK(array_size(t, "time") == 3);
+        cJSON_Delete(j);
+        bc_io_free(t);
+    }
+    bc_exp_rod_destroy(r);
+    free(dsg);
+}
+
 /* The bend tells its observer after each model and stops between them. */
 static void test_observer_stops_bend(void)
 {
@@ -1048,6 +1090,7 @@ int main(void)
     RUN(test_observer_stops_sweep);
     RUN(test_observer_stops_motion);
     RUN(test_observer_stops_bend);
+    RUN(test_observer_stops_network_motion);
     RUN(test_observer_sees_centerline);
     RUN(test_observer_told_every_traced_equilibrium);
     RUN(test_observer_changes_nothing);

@@ -370,8 +370,11 @@ cJSON *bc_network_tree(const bc_network_run *nr, const bc_design *d)
         bc_json_add(j, "kinetic", cJSON_CreateDoubleArray(nr->kinetic, nr->done));
         bc_json_add(j, "potential", cJSON_CreateDoubleArray(nr->potential, nr->done));
         cJSON_AddNumberToObject(j, "amplitude_window", nr->window);
+        /* a motion stopped before the frame asked for: its last frame, as the outputs draw */
         cJSON_AddNumberToObject(j, "surface_frame",
-                                nr->surface_chosen ? nr->surface_frame : nr->done - 1);
+                                nr->surface_chosen && nr->surface_frame < nr->done
+                                    ? nr->surface_frame
+                                    : nr->done - 1);
         bc_json_add(j, "amplitude", cJSON_CreateDoubleArray(nr->amplitude, nr->branches));
         cJSON_AddNumberToObject(j, "mass_per_length", nr->mass_per_length);
         cJSON_AddNumberToObject(j, "drag_normal", nr->drag_normal);

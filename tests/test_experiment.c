@@ -389,6 +389,7 @@ typedef struct watch {
     int expected_nodes;
     double tip[64][3]; /* the centerline's last node at each event */
     double value[64];
+    double pressure[64];
 } watch;
 
 static int watch_fn(const bc_event *e, void *user)
@@ -396,6 +397,7 @@ static int watch_fn(const bc_event *e, void *user)
     watch *w = user;
     if (w->events < 64) {
         w->value[w->events] = e->value;
+        w->pressure[w->events] = e->pressure;
         if (e->xyz && e->nodes > 0)
             memcpy(w->tip[w->events], e->xyz + 3 * (e->nodes - 1), 3 * sizeof(double));
     }
@@ -582,6 +584,9 @@ static void test_observer_sees_centerline(void)
         if (p->fold)
             continue;
         if (p->param != w.value[k] || memcmp(p->tip, w.tip[k], sizeof p->tip) != 0)
+            mismatched++;
+        /* and its pressure, the grid's */
+        if (w.pressure[k] != r->run.point_pressure[i] || w.pressure[k] != r->run.pressure[k])
             mismatched++;
         k++;
     }

@@ -68,6 +68,7 @@ def test_observer_stops_a_hang_sweep():
     assert len(obs.events) == 6
     assert all(e["kind"] == "equilibrium" and e["total"] == 31 for e in obs.events)
     assert [e["done"] for e in obs.events] == [1, 2, 3, 4, 5, 6]
+    assert [e["pressure"] for e in obs.events] == [0.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0]
     # the result holds the six equilibria done, the serial run's first six
     assert len(r["pressure"]) == 6 and len(r["contraction"]) == 6
     full = bc.rod("hang", **HANG)

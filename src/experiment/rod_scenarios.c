@@ -424,6 +424,18 @@ static int shape_storage(const bc_rod_setup *s, bc_scenario_run *run, int m)
     return BC_OK;
 }
 
+/* The pressure of an equilibrium the observer is told of: the grid's where the parameter
+ * is one of the values (a fold's or a jump's between them: NaN), the pull's fixed one. */
+static double event_pressure(const bc_scenario_run *run, double param)
+{
+    if (!run->pressure)
+        return run->pull_pressure;
+    for (int j = 0; j < run->n; j++)
+        if (fabs(param - run->value[j]) <= 1e-12 * fabs(run->value[j]) + 1e-300)
+            return run->pressure[j];
+    return NAN;
+}
+
 /* Observer: the centerline of each recorded point at a wanted shape's value (the first
  * time it is met, folds aside), so the shapes need no second pass. */
 static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
@@ -442,6 +454,7 @@ static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
         bc_event e = bc_event_step("rod sweep", BC_EVENT_EQUILIBRIUM, run->observed,
                                    run->observed <= total ? total : 0);
         e.value = p->param;
+        e.pressure = event_pressure(run, p->param);
         e.stable = p->stable;
         if (run->observer && run->observer->fn && run->event_xyz &&
             bc_rod_centerline(rod, run->event_xyz, run->shape_points_all) == BC_OK) {

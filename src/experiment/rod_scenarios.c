@@ -454,12 +454,14 @@ static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
         bc_event e = bc_event_step("rod sweep", BC_EVENT_EQUILIBRIUM, run->observed,
                                    run->observed <= total ? total : 0);
         e.value = p->param;
-        e.pressure = event_pressure(run, p->param);
         e.stable = p->stable;
-        if (run->observer && run->observer->fn && run->event_xyz &&
-            bc_rod_centerline(rod, run->event_xyz, run->shape_points_all) == BC_OK) {
-            e.nodes = run->shape_points_all;
-            e.xyz = run->event_xyz;
+        if (run->observer && run->observer->fn) { /* the search and the copy for a listener */
+            e.pressure = event_pressure(run, p->param);
+            if (run->event_xyz &&
+                bc_rod_centerline(rod, run->event_xyz, run->shape_points_all) == BC_OK) {
+                e.nodes = run->shape_points_all;
+                e.xyz = run->event_xyz;
+            }
         }
         if (bc_observe(run->observer, &e))
             run->stopped = 1;

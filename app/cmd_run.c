@@ -10,7 +10,12 @@
  * design, the numbers, the plots (the stages' SVG, inlined), the recipe and every flag the
  * models raised, from the stages' JSON files. */
 #include "cli.h"
-#include "cli_call.h"
+#include "bend_models.h"
+#include "rod_scenarios.h"
+
+#include "bubblecast/exp_chain.h"
+#include "io/result_json.h"
+#include "io/result_rod.h"
 #include "commands.h"
 
 #include "bubblecast/io.h"
@@ -301,6 +306,79 @@ static void report_writer(FILE *f, const void *ctx)
     write_report(f, r->path, r->d, r->st, r->n, r->input);
 }
 
+/* ---- The stages: the library's chain, each stage written as its command writes it -------- */
+
+static int write_cast(const bc_exp_chain_result *r, int argc, char **argv, const char *dir)
+{
+    cJSON *result = bc_exp_cast_tree(r->cast);
+    int s = result ? cast_write(dir, argc, argv, r->design, r->cast, result)
+                   : cli_error(CLI_FAILED, "out of memory");
+    cJSON_Delete(result);
+    return s;
+}
+
+static int write_rod(const bc_exp_chain_result *r, int argc, char **argv, const char *dir)
+{
+    const bc_exp_rod_result *rod = r->rod;
+    if (rod->warning[0])
+        cli_warn("%s", rod->warning);
+    char *text = bc_design_to_json(r->design);
+    cJSON *in = text ? cJSON_Parse(text) : NULL;
+    bc_io_free(text);
+    cJSON *opt = bc_exp_rod_options_tree(rod);
+    if (rod->kind == BC_EXP_ROD_NETWORK)
+        return rod_network_write(dir, argc, argv, in, opt, &rod->network, rod->design,
+                                 rod->setup.tube_radius);
+    return rod_report_write(dir, argc, argv, in, opt, &rod->report);
+}
+
+/* Run the chain, then write each stage that went through into its directory; a stage that
+ * failed says why. Each stage's exit code into st[k].status. */
+static void run_stages(const bc_design *d, stage *st, char **a_cast, char **a_bend, char **a_rod,
+                       char **a_design, int skip)
+{
+    for (int k = 0; k < 4; k++) {
+        st[k].ran = k < 3 || d->has_goal;
+        if (st[k].ran)
+            st[k].status = cli_out_dir_ready(st[k].dir);
+    }
+    bc_exp_chain_def def;
+    bc_exp_chain_def_init(&def);
+    def.design = d;
+    def.rod_shapes = (int)fmin(41, fmax(2, 4e6 / (3.0 * (100 + 1))));
+    def.program_curves = true;
+    bc_observer obs = cli_progress_observer();
+    bc_exp_chain_result *r = NULL;
+    int cs = bc_exp_chain_run(&def, &obs, &r);
+    if (!r) {
+        for (int k = 0; k < 4; k++)
+            if (st[k].ran && !st[k].status)
+                st[k].status = cli_error(cli_exit_code(cs), "%s", bc_last_error());
+        return;
+    }
+    if (r->bend)
+        bend_warn(&r->bend->bend);
+    for (int k = 0; k < 4; k++) {
+        if (!st[k].ran || st[k].status)
+            continue;
+        if (r->status[k] != BC_OK) {
+            /* a model that failed has said why (bend_warn) */
+            st[k].status = k == BC_CHAIN_BEND && r->status[k] == BC_ERR_NO_CONVERGENCE
+                               ? CLI_FAILED
+                               : cli_error(cli_exit_code(r->status[k]), "%s: %s",
+                                           bc_chain_stage_name(k), r->message[k]);
+            continue;
+        }
+        st[k].status = k == BC_CHAIN_CAST   ? write_cast(r, 4 - skip, a_cast, st[k].dir)
+                       : k == BC_CHAIN_BEND ? bend_write(st[k].dir, 4 - skip, a_bend, r->design,
+                                                         r->bend)
+                       : k == BC_CHAIN_ROD  ? write_rod(r, 8 - skip, a_rod, st[k].dir)
+                                            : design_write(st[k].dir, 4, a_design, r->design,
+                                                           r->program);
+    }
+    bc_exp_chain_destroy(r);
+}
+
 int bc_cmd_run(int argc, char **argv)
 {
     if (cli_help_asked(argc, argv)) {
@@ -347,16 +425,7 @@ int bc_cmd_run(int argc, char **argv)
         a_rod[3] = "--pressure", a_rod[4] = "0:30kPa:7", a_rod[5] = "--out", a_rod[6] = st[2].dir;
     }
     int failed = 0;
-    st[0].ran = 1;
-    st[0].status = bc_cli_call(4 - skip, a_cast, NULL, NULL);
-    st[1].ran = 1;
-    st[1].status = bc_cli_call(4 - skip, a_bend, NULL, NULL);
-    st[2].ran = 1;
-    st[2].status = bc_cli_call(8 - skip, a_rod, NULL, NULL);
-    if (d.has_goal) {
-        st[3].ran = 1;
-        st[3].status = bc_cli_call(4, a_design, NULL, NULL);
-    }
+    run_stages(&d, st, a_cast, a_bend, a_rod, a_design, skip);
     static const char *const files[4] = {"cast.json", "bend.json", "rod.json", "program.json"};
     for (int k = 0; k < 4; k++) {
         if (!st[k].ran)

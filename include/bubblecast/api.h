@@ -68,22 +68,44 @@ typedef int (*bc_api_observer)(int kind, int done, int total, double value, doub
 int bc_api_rod_run(const char *design_json, const char *options_json, const double *node_force,
                    int node_force_count, bc_api_observer observer, void *user,
                    bc_api_result **result);
+/* The same with a load callback (rod.h's bc_rod_load_fn: force[3 (N + 1)] at the
+ * parameter, or the time in a motion, from the nodes' positions xyz; nonzero stops the run),
+ * called once per value, continuation step or time step (NULL: none). */
+int bc_api_rod_run_loaded(const char *design_json, const char *options_json,
+                          const double *node_force, int node_force_count,
+                          int (*load)(double param_or_time, int nodes, const double *xyz,
+                                      double *force, void *context),
+                          void *load_user, bc_api_observer observer, void *user,
+                          bc_api_result **result);
 /* The bend experiment: models "scaling,energy,fem" or "all" (NULL: scaling and energy),
  * n pressures from p0 to p1 [Pa] (n 0: the default range), h_f [m] the membrane to cast
  * (NaN: the recipe's). */
 int bc_api_bend_run(const char *design_json, const char *models, double p0, double p1, int n,
                     double h_f, bc_api_result **result);
+/* The cast experiment of the design (its numbers, its section, its profile). */
+int bc_api_cast_run(const char *design_json, bc_api_result **result);
+/* The design programs of the design's goal: model "scaling" (NULL: the default), "energy" or
+ * "fem"; samples 0 (the goal's Monte Carlo) or 1 to 10^7; seed -1 (the goal's) or 0 to
+ * 2^31 - 1; threads 0 (all) or 1 to 1024. An infeasible goal is BC_OK with the result's
+ * "feasible" false and its message. */
+int bc_api_program_run(const char *design_json, const char *model, int samples, long seed,
+                       int threads, bc_api_observer observer, void *user,
+                       bc_api_result **result);
+/* The whole chain (exp_chain.h), as `bubblecast run` runs it; its JSON is the stages. */
+int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *user,
+                     bc_api_result **result);
 void bc_api_result_destroy(bc_api_result *result);
 /* The library's serialisation (what the command line prints with --format json); free
  * with bc_api_free. */
 int bc_api_result_json(const bc_api_result *result, char **json);
 /* Why a run stopped ("" if it did not). */
 const char *bc_api_result_message(const bc_api_result *result);
-/* The points of a rod result (equilibria recorded, or frames). */
+/* The points of a rod result: the equilibria at the values asked (the folds between them
+ * are in the JSON's "folds"), or the frames of a motion. */
 int bc_api_result_points(const bc_api_result *result);
-/* An observable of a rod result at each point into out (capacity values): the keys of its
- * JSON (pressure, kappa_n, tip_angle, force, contraction, lift, ...), tip_x/y/z, stable,
- * fold; for a motion time, pressure, kappa_n, tip_x/y/z, kinetic_energy, potential_energy.
+/* An observable of a rod result at each point into out (capacity values), the lists of its
+ * JSON: pressure, kappa_n, tip_angle, force, contraction, lift, ..., tip_x/y/z, stable,
+ * negative_modes; for a motion time, pressure, kappa_n, tip_x/y/z, kinetic_energy, potential_energy.
  * Returns the count (>= 0) or a negative status. */
 int bc_api_rod_column(const bc_api_result *result, const char *key, double *out, int capacity);
 

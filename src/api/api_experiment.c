@@ -5,6 +5,7 @@
  * releases its interpreter's lock around them gets the cores). */
 #include "bubblecast/api.h"
 
+#include "bubblecast/exp_chain.h"
 #include "bubblecast/exp_rod.h"
 #include "core/core.h"
 #include "io/result_rod.h"
@@ -14,10 +15,29 @@
 #include <string.h>
 
 struct bc_api_result {
-    int kind; /* 0 rod, 1 bend */
+    int kind; /* 0 rod, 1 bend, 2 cast, 3 program, 4 chain */
     bc_exp_rod_result *rod;
     bc_exp_bend_result *bend;
+    bc_exp_cast_result *cast;
+    bc_exp_program_result *program;
+    bc_exp_chain_result *chain;
 };
+
+static int wrap(int kind, void *res, int status, bc_api_result **out)
+{
+    bc_api_result *h = bc_calloc(1, sizeof *h);
+    if (!h)
+        return bc_error(BC_ERR_NOMEM, "result: out of memory");
+    h->kind = kind;
+    if (kind == 2)
+        h->cast = res;
+    else if (kind == 3)
+        h->program = res;
+    else
+        h->chain = res;
+    *out = h;
+    return status;
+}
 
 static bc_design *design_of(const char *json, int *status)
 {
@@ -54,6 +74,15 @@ int bc_api_rod_run(const char *design_json, const char *options_json,
                    const double *node_force, int node_force_count, bc_api_observer observer,
                    void *user, bc_api_result **result)
 {
+    return bc_api_rod_run_loaded(design_json, options_json, node_force, node_force_count, NULL,
+                                 NULL, observer, user, result);
+}
+
+int bc_api_rod_run_loaded(const char *design_json, const char *options_json,
+                          const double *node_force, int node_force_count, bc_rod_load_fn load,
+                          void *load_user, bc_api_observer observer, void *user,
+                          bc_api_result **result)
+{
     if (!result)
         return bc_error(BC_ERR_INVALID, "result: NULL");
     *result = NULL;
@@ -77,6 +106,8 @@ int bc_api_rod_run(const char *design_json, const char *options_json,
         }
         def.node_force = node_force;
     }
+    def.load = load;
+    def.load_context = load_user;
     relay rl = {observer, user};
     bc_observer obs = {observer ? relay_event : NULL, &rl};
     bc_exp_rod_result *r = NULL;
@@ -159,12 +190,112 @@ int bc_api_bend_run(const char *design_json, const char *models, double p0, doub
     return s;
 }
 
+int bc_api_cast_run(const char *design_json, bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_exp_cast_def def;
+    bc_exp_cast_def_init(&def);
+    def.design = d;
+    bc_exp_cast_result *r = NULL;
+    s = bc_exp_cast_run(&def, NULL, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    int w = wrap(2, r, s, result);
+    if (!*result)
+        bc_exp_cast_destroy(r);
+    return w;
+}
+
+int bc_api_program_run(const char *design_json, const char *model, int samples, long seed,
+                       int threads, bc_api_observer observer, void *user, bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    if (!d->has_goal) {
+        bc_free(d);
+        return bc_error(BC_ERR_INVALID, "design: no \"goal\" section: the programs design "
+                                        "towards a goal (fingers, a shape, a lift)");
+    }
+    bc_exp_program_def def;
+    bc_exp_program_def_init(&def);
+    def.design = d;
+    if (model && model[0]) {
+        if (strcmp(model, "scaling") == 0)
+            def.model = BC_PROGRAM_SCALING;
+        else if (strcmp(model, "energy") == 0)
+            def.model = BC_PROGRAM_ENERGY;
+        else if (strcmp(model, "fem") == 0)
+            def.model = BC_PROGRAM_FEM;
+        else {
+            bc_free(d);
+            return bc_error(BC_ERR_INVALID, "model = '%s': must be scaling, energy or fem", model);
+        }
+    }
+    def.samples = samples;
+    def.seed = seed;
+    def.threads = threads;
+    relay rl = {observer, user};
+    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_exp_program_result *r = NULL;
+    s = bc_exp_program_run(&def, &obs, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    int w = wrap(3, r, s, result);
+    if (!*result)
+        bc_exp_program_destroy(r);
+    return w;
+}
+
+int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *user,
+                     bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    int s;
+    bc_design *d = design_of(design_json, &s);
+    if (!d)
+        return s;
+    bc_exp_chain_def def;
+    bc_exp_chain_def_init(&def);
+    def.design = d;
+    def.rod_shapes = 41;
+    def.program_curves = true;
+    relay rl = {observer, user};
+    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_exp_chain_result *r = NULL;
+    s = bc_exp_chain_run(&def, &obs, &r);
+    bc_free(d);
+    if (!r)
+        return s;
+    int w = wrap(4, r, s, result);
+    if (!*result)
+        bc_exp_chain_destroy(r);
+    return w;
+}
+
 void bc_api_result_destroy(bc_api_result *r)
 {
     if (!r)
         return;
     bc_exp_rod_destroy(r->rod);
     bc_exp_bend_destroy(r->bend);
+    bc_exp_cast_destroy(r->cast);
+    bc_exp_program_destroy(r->program);
+    bc_exp_chain_destroy(r->chain);
     bc_free(r);
 }
 
@@ -172,13 +303,34 @@ int bc_api_result_json(const bc_api_result *r, char **json)
 {
     if (!r || !json)
         return bc_error(BC_ERR_INVALID, "result, json: NULL");
-    *json = r->kind == 0 ? bc_exp_rod_json(r->rod) : bc_exp_bend_json(r->bend);
+    switch (r->kind) {
+    case 0:
+        *json = bc_exp_rod_json(r->rod);
+        break;
+    case 1:
+        *json = bc_exp_bend_json(r->bend);
+        break;
+    case 2:
+        *json = bc_exp_cast_json(r->cast);
+        break;
+    case 3:
+        *json = bc_exp_program_json(r->program);
+        break;
+    default:
+        *json = bc_exp_chain_json(r->chain);
+    }
     return *json ? BC_OK : BC_ERR_NOMEM;
 }
 
 const char *bc_api_result_message(const bc_api_result *r)
 {
-    return r && r->rod ? r->rod->run.message : "";
+    if (!r)
+        return "";
+    if (r->rod)
+        return r->rod->run.message;
+    if (r->program)
+        return r->program->message;
+    return "";
 }
 
 int bc_api_result_points(const bc_api_result *r)
@@ -191,8 +343,12 @@ int bc_api_result_points(const bc_api_result *r)
     case BC_EXP_ROD_NETWORK:
     case BC_EXP_ROD_NETWORK_MOTION:
         return r->rod->network.done;
-    default:
-        return r->rod->run.count;
+    default: {
+        int n = 0; /* the equilibria at the values, as the JSON lists them (folds aside) */
+        for (int i = 0; i < r->rod->run.count; i++)
+            n += !r->rod->run.point[i].fold;
+        return n;
+    }
     }
 }
 
@@ -225,20 +381,23 @@ int bc_api_rod_column(const bc_api_result *r, const char *key, double *out, int 
     if (x->kind != BC_EXP_ROD_STATICS)
         return bc_error(BC_ERR_INVALID, "column '%s': a network's values are in its JSON", key);
     const bc_scenario_run *run = &x->run;
-    if (strcmp(key, "stable") == 0 || strcmp(key, "fold") == 0) {
-        for (int i = 0; i < n; i++)
-            out[i] = key[0] == 's' ? run->point[i].stable : run->point[i].fold;
-        return n;
+    const bc_rod_column *col = NULL;
+    for (int c = 0; c < bc_rod_column_count && !col; c++)
+        if (strcmp(bc_rod_columns[c].key, key) == 0)
+            col = &bc_rod_columns[c];
+    int other = strcmp(key, "stable") == 0 ? 1 : strcmp(key, "negative_modes") == 0 ? 2 : 0;
+    if (!col && !other)
+        return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the rod", key);
+    if (col && !bc_rod_column_has(&x->report, col, 7u))
+        return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the %s scenario", key,
+                        bc_scenario_name(x->setup.scenario));
+    int m = 0;
+    for (int i = 0; i < run->count; i++) {
+        if (run->point[i].fold)
+            continue; /* the folds are the JSON's "folds" */
+        out[m++] = col          ? bc_rod_column_value(&x->report, col, i)
+                   : other == 1 ? run->point[i].stable
+                                : run->point[i].negative_modes;
     }
-    for (int c = 0; c < bc_rod_column_count; c++)
-        if (strcmp(bc_rod_columns[c].key, key) == 0) {
-            if (!bc_rod_column_has(&x->report, &bc_rod_columns[c], 7u))
-                return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the %s "
-                                                "scenario", key,
-                                bc_scenario_name(x->setup.scenario));
-            for (int i = 0; i < n; i++)
-                out[i] = bc_rod_column_value(&x->report, &bc_rod_columns[c], i);
-            return n;
-        }
-    return bc_error(BC_ERR_INVALID, "column '%s': not an observable of the rod", key);
+    return m;
 }

@@ -1,48 +1,22 @@
-/* The tool's commands called in-process (libbubblecast_cli, for the Python binding): argv
- * as on the command line, the standard output and error captured into strings. The same
- * code as the bubblecast executable runs, so a caller gets what the tool prints, bit for
- * bit. The standard streams are redirected for the call: one call at a time per process. */
-#include "cli_call.h"
+/* The tool's commands run inside a test (test_alloc_fail_cli, the csv fuzzer), as
+ * `bubblecast argv...` would run them: the command's function called with its exit-code
+ * bookkeeping, its standard output and error captured into strings for the test to read.
+ * Test scaffolding only: the product's bindings call the library, never the commands. */
+#ifndef BC_TESTS_IN_PROCESS_H
+#define BC_TESTS_IN_PROCESS_H
 
 #include "cli.h"
 #include "commands.h"
 
-#include <fcntl.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 #include <unistd.h>
 
 /* Everything written to a temporary file, as a string (NULL if it cannot be read). */
-static char *slurp(FILE *f) { return fflush(f) == 0 ? cli_read_stream(f) : NULL; }
+static char *in_process_slurp(FILE *f) { return fflush(f) == 0 ? cli_read_stream(f) : NULL; }
+#define slurp in_process_slurp
 
-/* The standard streams are the process's: one call at a time. */
-static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
-
-static int call_locked(const bc_command *c, int argc, char **argv, char **out, char **err);
-
-int bc_cli_call(int argc, char **argv, char **out, char **err)
-{
-    if (out)
-        *out = NULL;
-    if (err)
-        *err = NULL;
-    if (argc < 1 || !argv || !argv[0])
-        return 2;
-    const bc_command *c = bc_command_find(argv[0]);
-    /* a command may call others (figures runs bend and rod): the thread holding the lock
-     * goes on without taking it again */
-    static _Thread_local int depth = 0;
-    if (depth++ == 0)
-        pthread_mutex_lock(&g_lock);
-    int code = call_locked(c, argc, argv, out, err);
-    if (--depth == 0)
-        pthread_mutex_unlock(&g_lock);
-    return code;
-}
-
-static int call_locked(const bc_command *c, int argc, char **argv, char **out, char **err)
+static int in_process_run(const bc_command *c, int argc, char **argv, char **out, char **err)
 {
     /* err NULL: the standard error left as it is (a caller that shows it as it comes) */
     const int capture_err = err != NULL;
@@ -102,4 +76,19 @@ static int call_locked(const bc_command *c, int argc, char **argv, char **out, c
     return code;
 }
 
-void bc_cli_free(char *s) { free(s); }
+#undef slurp
+
+/* Run the command argv[0] with its options: its exit code, and in *out and *err (NULL: not
+ * captured, err left to the test's stderr) what it printed; free them with free(). */
+static int in_process(int argc, char **argv, char **out, char **err)
+{
+    if (out)
+        *out = NULL;
+    if (err)
+        *err = NULL;
+    if (argc < 1 || !argv || !argv[0])
+        return 2;
+    return in_process_run(bc_command_find(argv[0]), argc, argv, out, err);
+}
+
+#endif

@@ -204,27 +204,20 @@ def _json_column(r, key):
                   elongation="0:20mm:6")),
 ])
 def test_arrays_are_the_json_lists(scenario, options):
+    """Each observable read from the result is its JSON list (the equilibria at the values;
+    the folds are the JSON's "folds"), bit for bit."""
     r = bc.rod(scenario, **options)
     assert r.status == "BC_OK"
-    fold = r.arrays["fold"] != 0
     n = len(r["kappa_n"])
-    assert np.count_nonzero(~fold) == n
     checked = 0
     for key, col in r.arrays.items():
-        assert col.dtype == np.float64
-        if key == "fold":
-            continue
-        if key in r or key.startswith("tip_") or key == "stable":
+        assert col.dtype == np.float64 and col.shape == (n,), key
+        if key in r or key.startswith("tip_"):
             want = _json_column(r, key)
-            got = col[~fold]
-            assert got.shape == want.shape, key
-            assert np.array_equal(got, want, equal_nan=True), key
+            assert np.array_equal(col, want, equal_nan=True), key
             checked += 1
-    assert checked >= 6
-    # the folds: their own objects in the JSON
-    for i, f in zip(np.flatnonzero(fold), r["folds"]):
-        assert r.arrays["kappa_n"][i] == f["kappa_n"]
-        assert [r.arrays[k][i] for k in ("tip_x", "tip_y", "tip_z")] == list(f["tip"])
+    assert checked >= 7
+    assert {"tip_x", "tip_y", "tip_z", "stable", "kappa_n", "pressure"} <= set(r.arrays)
 
 
 def test_motion_arrays_are_the_json_lists():

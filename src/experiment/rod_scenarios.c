@@ -794,8 +794,6 @@ void bc_scenario_run_free(bc_scenario_run *run)
     bc_free(run->shape_value);
     bc_free(run->shape_pressure);
     bc_free(run->shape_stable);
-    bc_free(run->event_xyz);
-    run->event_xyz = NULL;
     run->point = NULL;
     run->value = run->pressure = NULL;
     run->point_pressure = run->shape_xyz = run->shape_value = run->shape_pressure = NULL;

@@ -824,7 +824,11 @@ def rod(scenario="free", design=None, observer=None, node_force=None, load=None,
     otext = _options_text(rest)
     forces, count = None, 0
     if node_force is not None:
-        forces = np.ascontiguousarray(node_force, dtype=np.float64).ravel()
+        forces = np.ascontiguousarray(node_force, dtype=np.float64)
+        if forces.ndim != 2 or forces.shape[1] != 3 or forces.shape[0] < 3:
+            raise ValueError("node_force: shape %s: a force per node, an (N + 1, 3) array in N"
+                             % (forces.shape,))
+        forces = forces.ravel()
         count = forces.size
     obs = _Observer(observer) if observer is not None else None
     if load is not None and not callable(load):

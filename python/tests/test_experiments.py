@@ -119,11 +119,16 @@ CANTILEVER = dict(VPS16, length="50mm", bending_stiffness=1.5e-6, nodes=100,
 
 
 def test_node_force_of_the_wrong_size_is_refused():
-    for shape in ((100, 3), (102, 3), (101, 2), (7,)):
+    # an (M, 3) array of the wrong M: the library says how many the rod takes
+    for shape in ((100, 3), (102, 3)):
         with pytest.raises(bc.Error, match=r"node_force: \d+ values: the rod of 100 segments "
                                            r"takes 3 \(N \+ 1\) = 303") as e:
             bc.rod("free", node_force=np.zeros(shape), **CANTILEVER)
         assert e.value.code == 2
+    # not a force per node at all: refused by its shape before the library
+    for shape in ((101, 2), (7,)):
+        with pytest.raises(ValueError, match="node_force: shape"):
+            bc.rod("free", node_force=np.zeros(shape), **CANTILEVER)
 
 
 def test_node_force_not_finite_is_refused():
@@ -136,11 +141,11 @@ def test_node_force_not_finite_is_refused():
         bc.rod("free", node_force=[["a", "b", "c"]] * 101, **CANTILEVER)
 
 
-@pytest.mark.xfail(strict=True, reason="the binding ravels any array of 3 (N + 1) values: a "
-                   "(3, N + 1) array is read as x, y, z of the first nodes")
 def test_node_force_transposed_is_refused():
-    with pytest.raises(bc.Error, match="node_force"):
-        bc.rod("free", node_force=np.zeros((3, 101)), **CANTILEVER)
+    # a (3, N + 1) array would be read as x, y, z of the first nodes: refused by its shape
+    for bad in (np.zeros((3, 101)), np.zeros(303), np.zeros((0, 3))):
+        with pytest.raises(ValueError, match="node_force"):
+            bc.rod("free", node_force=bad, **CANTILEVER)
 
 
 def test_node_force_is_the_weight():

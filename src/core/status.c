@@ -42,10 +42,13 @@ void bc_clear_error(void) { g_message[0] = '\0'; }
 
 int bc_error(int status, const char *fmt, ...)
 {
+    /* into a buffer of its own first: an argument may be bc_last_error() itself */
+    char text[BC_MESSAGE_SIZE];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(g_message, sizeof g_message, fmt, ap);
+    vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
+    memcpy(g_message, text, sizeof g_message);
     return status;
 }
 

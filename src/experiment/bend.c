@@ -302,7 +302,7 @@ static int cast_for_membrane(bc_cast_def *d, double h_f, bc_cast_result *r)
         double wait = 0;
         if ((s = bc_cast_wait_for_thickness(&d->material, d->radius, d->gravity, h_f, r->h_i,
                                             &wait)))
-            return bc_error_context(s, "hf");
+            return bc_error_context(s, "hf: ");
         if (fabs(wait - d->wait_time) <= 1e-9 * d->material.cure_time) {
             d->wait_time = wait;
             return bc_cast_run(d, r);
@@ -350,11 +350,15 @@ int bc_bend_input_build(const bc_section_setup *o, const bc_cast_def *recipe, bc
         in->flags |= in->cast->flags;
     } else if (o->kind == BC_SECTION_UNIFORM) {
         if ((s = bc_profile_uniform(d->radius, o->thickness, 2, &in->profile)))
-            return bc_error_context(s, "thickness");
+            return s; /* its message names the thickness */
     } else {
         if ((s = bc_profile_from_samples(d->radius, o->profile_psi, o->profile_h,
                                          o->profile_points, &in->profile)))
-            return bc_error_context(s, o->profile_name ? o->profile_name : "profile");
+        {
+            char where[300];
+            snprintf(where, sizeof where, "%.280s: ", o->profile_name ? o->profile_name : "profile");
+            return bc_error_context(s, where);
+        }
     }
     in->h_f = in->profile.h[0];
     return BC_OK;
@@ -382,12 +386,12 @@ int bc_bend_input_section(const bc_section_setup *o, const bc_bend_input *in, bc
     int s;
     if (o->kind == BC_SECTION_UNIFORM) {
         if ((s = bc_section_annulus(in->radius, o->thickness, out)))
-            return bc_error_context(s, "thickness");
+            return s; /* its message names the thickness */
         return BC_OK;
     }
     if (o->kind == BC_SECTION_CAST) {
         if ((s = bc_section_from_cast(in->cast, OUTLINE_FILM_POINTS, out)))
-            return bc_error_context(BC_ERR_NO_CONVERGENCE, "section");
+            return bc_error_context(BC_ERR_NO_CONVERGENCE, "section: ");
         return BC_OK;
     }
     double *x = bc_malloc(sizeof(double) * 2 * OUTLINE_CAPACITY);
@@ -399,7 +403,7 @@ int bc_bend_input_section(const bc_section_setup *o, const bc_bend_input *in, bc
                                               in->profile.n, x, y, OUTLINE_CAPACITY, &n)))
         s = bc_section_from_outline(in->radius, x, y, n, out);
     bc_free(x);
-    return s ? bc_error_context(s, "section") : BC_OK;
+    return s ? bc_error_context(s, "section: ") : BC_OK;
 }
 
 /* ---- The experiment ---------------------------------------------------------------------- */
@@ -517,7 +521,7 @@ int bc_exp_cast_run(const bc_exp_cast_def *def, const bc_observer *obs, bc_exp_c
     }
     int s = bc_cast_run(&r->recipe, &r->cast);
     if (!s && (s = bc_section_from_cast(&r->cast, OUTLINE_FILM_POINTS, &r->section)))
-        s = bc_error_context(s == BC_ERR_NOMEM ? s : BC_ERR_NO_CONVERGENCE, "section");
+        s = bc_error_context(s == BC_ERR_NOMEM ? s : BC_ERR_NO_CONVERGENCE, "section: ");
     if (s) {
         bc_free(r);
         return s;

@@ -113,7 +113,7 @@ int bc_exp_figures_run(const bc_exp_figures_def *def, const bc_observer *obs,
         for (int f = first; f < r->count; f++)
             if (r->figure[f].status != BC_OK && status == BC_OK) {
                 status = r->figure[f].status;
-                snprintf(r->message, sizeof r->message, "figure %s: %s", r->figure[f].name,
+                snprintf(r->message, sizeof r->message, "figure %.16s: %.480s", r->figure[f].name,
                          r->figure[f].message);
             }
         r->done += (k == BC_FIGURES_4D && want_e) ? 2 : 1;

@@ -300,7 +300,7 @@ static int mold_segments(const bc_exp_rod_def *o, const bc_design *dsg, const bc
         double hf, kq;
         if ((s = bc_cast_section_of(&cd, &hf, &sec))) {
             char where[48];
-            snprintf(where, sizeof where, "mold.segments[%d]", q);
+            snprintf(where, sizeof where, "mold.segments[%d]: ", q);
             return bc_error_context(s, where);
         }
         double B = isnan(o->bending_stiffness) ? bc_section_bending_stiffness(&sec, G)

@@ -8,6 +8,7 @@
 #include "bubblecast/inflate.h"
 #include "bubblecast/io.h"
 #include "bubblecast/material.h"
+#include "api/api_internal.h"
 #include "core/core.h"
 
 #include <math.h>
@@ -17,27 +18,6 @@
 const char *bc_api_version(void) { return BC_VERSION_STRING; }
 
 void bc_api_free(void *p) { bc_io_free(p); }
-
-/* The design of a JSON text, on the heap (a bc_design is large), or NULL with the error
- * recorded. NULL or "" is the default design. */
-static bc_design *design_of(const char *json, int *status)
-{
-    bc_design *d = malloc(sizeof *d);
-    if (!d) {
-        *status = bc_error(BC_ERR_NOMEM, "design: out of memory");
-        return NULL;
-    }
-    bc_design_init(d);
-    if (json && json[0] == '@')
-        *status = bc_design_load(json + 1, d); /* a file: its messages name it */
-    else
-        *status = json && json[0] ? bc_design_parse(json, "design", d) : BC_OK;
-    if (*status != BC_OK) {
-        free(d);
-        return NULL;
-    }
-    return d;
-}
 
 static int check_array(int n, const void *in, const void *out)
 {
@@ -54,11 +34,11 @@ int bc_api_design_resolve(const char *design_json, char **resolved_json)
         return bc_error(BC_ERR_INVALID, "resolved_json: NULL");
     *resolved_json = NULL;
     int s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = bc_api_design_of(design_json, &s);
     if (!d)
         return s;
     *resolved_json = bc_design_to_json(d);
-    free(d);
+    bc_free(d);
     return *resolved_json ? BC_OK : bc_error(BC_ERR_NOMEM, "design: out of memory");
 }
 
@@ -90,7 +70,7 @@ static int elementwise(const char *design_json, const char *name, int n, const d
     int s = check_array(n, in, out);
     if (s != BC_OK)
         return s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = bc_api_design_of(design_json, &s);
     if (!d)
         return s;
     for (int k = 0; k < n && s == BC_OK; k++)
@@ -99,7 +79,7 @@ static int elementwise(const char *design_json, const char *name, int n, const d
             snprintf(where, sizeof where, "%s[%d]: ", name, k);
             bc_error_context(s, where);
         }
-    free(d);
+    bc_free(d);
     return s;
 }
 
@@ -205,12 +185,12 @@ int bc_api_cast(const char *design_json, double *values, int capacity, double *p
         return bc_error(BC_ERR_INVALID, "values, count: NULL");
     *count = 0;
     int s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = bc_api_design_of(design_json, &s);
     if (!d)
         return s;
     bc_cast_result *r = malloc(sizeof *r);
     if (!r) {
-        free(d);
+        bc_free(d);
         return bc_error(BC_ERR_NOMEM, "cast: out of memory");
     }
     s = bc_cast_run(&d->cast, r);
@@ -234,6 +214,6 @@ int bc_api_cast(const char *design_json, double *values, int capacity, double *p
             *flags = r->flags;
     }
     free(r);
-    free(d);
+    bc_free(d);
     return s;
 }

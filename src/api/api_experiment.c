@@ -7,6 +7,7 @@
 
 #include "bubblecast/exp_chain.h"
 #include "bubblecast/exp_rod.h"
+#include "api/api_internal.h"
 #include "core/core.h"
 #include "io/result_rod.h"
 
@@ -23,11 +24,19 @@ struct bc_api_result {
     bc_exp_chain_result *chain;
 };
 
+/* The result behind a handle (the result destroyed if the handle cannot be made). */
 static int wrap(int kind, void *res, int status, bc_api_result **out)
 {
     bc_api_result *h = bc_calloc(1, sizeof *h);
-    if (!h)
+    if (!h) {
+        if (kind == 2)
+            bc_exp_cast_destroy(res);
+        else if (kind == 3)
+            bc_exp_program_destroy(res);
+        else
+            bc_exp_chain_destroy(res);
         return bc_error(BC_ERR_NOMEM, "result: out of memory");
+    }
     h->kind = kind;
     if (kind == 2)
         h->cast = res;
@@ -39,23 +48,15 @@ static int wrap(int kind, void *res, int status, bc_api_result **out)
     return status;
 }
 
-static bc_design *design_of(const char *json, int *status)
+/* The start of every run: the result's address checked and cleared, the design read. */
+static bc_design *begin(const char *design_json, bc_api_result **result, int *status)
 {
-    bc_design *d = bc_malloc(sizeof *d);
-    if (!d) {
-        *status = bc_error(BC_ERR_NOMEM, "design: out of memory");
+    if (!result) {
+        *status = bc_error(BC_ERR_INVALID, "result: NULL");
         return NULL;
     }
-    bc_design_init(d);
-    if (json && json[0] == '@')
-        *status = bc_design_load(json + 1, d);
-    else
-        *status = json && json[0] ? bc_design_parse(json, "design", d) : BC_OK;
-    if (*status != BC_OK) {
-        bc_free(d);
-        return NULL;
-    }
-    return d;
+    *result = NULL;
+    return bc_api_design_of(design_json, status);
 }
 
 typedef struct relay {
@@ -83,11 +84,8 @@ int bc_api_rod_run_loaded(const char *design_json, const char *options_json,
                           void *load_user, bc_api_observer observer, void *user,
                           bc_api_result **result)
 {
-    if (!result)
-        return bc_error(BC_ERR_INVALID, "result: NULL");
-    *result = NULL;
     int s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = begin(design_json, result, &s);
     if (!d)
         return s;
     bc_exp_rod_def def;
@@ -156,11 +154,8 @@ static int parse_models(const char *text, unsigned *models)
 int bc_api_bend_run(const char *design_json, const char *models, double p0, double p1, int n,
                     double h_f, bc_api_result **result)
 {
-    if (!result)
-        return bc_error(BC_ERR_INVALID, "result: NULL");
-    *result = NULL;
     int s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = begin(design_json, result, &s);
     if (!d)
         return s;
     bc_exp_bend_def def;
@@ -192,11 +187,8 @@ int bc_api_bend_run(const char *design_json, const char *models, double p0, doub
 
 int bc_api_cast_run(const char *design_json, bc_api_result **result)
 {
-    if (!result)
-        return bc_error(BC_ERR_INVALID, "result: NULL");
-    *result = NULL;
     int s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = begin(design_json, result, &s);
     if (!d)
         return s;
     bc_exp_cast_def def;
@@ -207,20 +199,14 @@ int bc_api_cast_run(const char *design_json, bc_api_result **result)
     bc_free(d);
     if (!r)
         return s;
-    int w = wrap(2, r, s, result);
-    if (!*result)
-        bc_exp_cast_destroy(r);
-    return w;
+    return wrap(2, r, s, result);
 }
 
 int bc_api_program_run(const char *design_json, const char *model, int samples, long seed,
                        int threads, bc_api_observer observer, void *user, bc_api_result **result)
 {
-    if (!result)
-        return bc_error(BC_ERR_INVALID, "result: NULL");
-    *result = NULL;
     int s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = begin(design_json, result, &s);
     if (!d)
         return s;
     if (!d->has_goal) {
@@ -253,20 +239,14 @@ int bc_api_program_run(const char *design_json, const char *model, int samples, 
     bc_free(d);
     if (!r)
         return s;
-    int w = wrap(3, r, s, result);
-    if (!*result)
-        bc_exp_program_destroy(r);
-    return w;
+    return wrap(3, r, s, result);
 }
 
 int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *user,
                      bc_api_result **result)
 {
-    if (!result)
-        return bc_error(BC_ERR_INVALID, "result: NULL");
-    *result = NULL;
     int s;
-    bc_design *d = design_of(design_json, &s);
+    bc_design *d = begin(design_json, result, &s);
     if (!d)
         return s;
     bc_exp_chain_def def;
@@ -281,10 +261,7 @@ int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *us
     bc_free(d);
     if (!r)
         return s;
-    int w = wrap(4, r, s, result);
-    if (!*result)
-        bc_exp_chain_destroy(r);
-    return w;
+    return wrap(4, r, s, result);
 }
 
 void bc_api_result_destroy(bc_api_result *r)

@@ -50,6 +50,7 @@ int bc_section_setup_check(const bc_section_setup *s);
 
 /* What the models inflate: the wall profile and the numbers that scale it. */
 typedef struct bc_bend_input {
+    int kind;               ///< bc_section_kind of the wall
     bc_profile profile;     ///< the wall
     double radius;          ///< [m]
     double shear_modulus;   ///< [Pa]

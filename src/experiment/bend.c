@@ -329,6 +329,7 @@ int bc_bend_input_build(const bc_section_setup *o, const bc_cast_def *recipe, bc
     if (s)
         return s;
     in->recipe = *recipe;
+    in->kind = o->kind;
     bc_cast_def *d = &in->recipe;
     in->shear_modulus = d->material.shear_modulus;
     in->radius = d->radius;

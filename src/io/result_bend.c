@@ -10,7 +10,9 @@ static cJSON *bend_tree(const bc_bend_input *in, const bc_bend_result *r)
 {
     cJSON *j = cJSON_CreateObject();
     cJSON *sec = cJSON_AddObjectToObject(j, "section");
-    cJSON_AddStringToObject(sec, "kind", in->has_cast ? "cast" : "profile");
+    cJSON_AddStringToObject(sec, "kind", in->kind == BC_SECTION_UNIFORM ? "uniform"
+                                         : in->has_cast                ? "cast"
+                                                                       : "profile");
     cJSON_AddNumberToObject(sec, "radius", in->radius);
     cJSON_AddNumberToObject(sec, "h_f", in->h_f);
     cJSON_AddNumberToObject(sec, "shear_modulus", in->shear_modulus);

@@ -211,7 +211,9 @@ static cJSON *section_json(const bc_rod_report *r)
     cJSON *o = cJSON_CreateObject();
     const bc_bend_input *in = r->in;
     const bc_section *sec = r->section;
-    cJSON_AddStringToObject(o, "kind", in->has_cast ? "cast" : "profile");
+    cJSON_AddStringToObject(o, "kind", in->kind == BC_SECTION_UNIFORM ? "uniform"
+                                       : in->has_cast                ? "cast"
+                                                                     : "profile");
     cJSON_AddNumberToObject(o, "radius", in->radius);
     cJSON_AddNumberToObject(o, "h_f", in->h_f);
     cJSON_AddNumberToObject(o, "shear_modulus", in->shear_modulus);

@@ -103,6 +103,16 @@ if(NOT BC_SANITIZE)
     "BUBBLECAST_LIB_DIR=${CMAKE_BINARY_DIR};BC_CLI=$<TARGET_FILE:bubblecast>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
+# The HTML report as a person sees it: each example's report rendered in headless Chromium,
+# its ids, a screenshot kept (build/.../report_browser/screens), each embedded plot against
+# the browser's drawing of its file and against its PNG (tests/report_browser.py).
+if(NOT BC_SANITIZE)
+  add_test(NAME report_browser COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/report_browser.py
+           $<TARGET_FILE:bubblecast> ${CMAKE_BINARY_DIR}/report_browser)
+  set_tests_properties(report_browser PROPERTIES ENVIRONMENT "BC_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+                       TIMEOUT 900)
+endif()
+
 # Benchmarks: bench/bench_*.c, built but not run as tests.
 file(GLOB BC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)
 foreach(src ${BC_BENCH_SOURCES})

@@ -94,7 +94,13 @@ static void svg(FILE *f, const char *dir, const char *name, const char *caption)
      * they would borrow each other's, so each figure's ids take its name as a prefix. */
     static const char *const refs[] = {"id=\"", "href=\"#", "url(#"};
     int stem = (int)strcspn(name, ".");
-    fputs("<figure>", f);
+    /* the file it came from, beside its PNG (the browser test compares the two) */
+    const char *stage_dir = strrchr(dir, '/');
+    fputs("<figure data-source=\"", f);
+    html_escaped(f, stage_dir ? stage_dir + 1 : dir);
+    fputc('/', f);
+    html_escaped(f, name);
+    fputs("\">", f);
     for (const char *p = body ? body : ""; *p;) {
         size_t len = 0;
         for (int k = 0; k < 3 && !len; k++)

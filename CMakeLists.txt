@@ -29,6 +29,8 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# The report's recipe, Markdown with its tables to HTML (the command line only).
+pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 # Threads across Monte Carlo samples (src/program/uncertainty.c).
 find_package(OpenMP REQUIRED COMPONENTS C)
 # SuiteSparse ships no .pc file on Debian 12: headers in include/suitesparse.
@@ -63,10 +65,10 @@ file(GLOB BC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM BC_APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(bc_app_objects OBJECT ${BC_APP_SOURCES})
 target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bc_app_objects PUBLIC bubblecast_static)
+target_link_libraries(bc_app_objects PUBLIC bubblecast_static PkgConfig::CMARK)
 add_executable(bubblecast ${CMAKE_SOURCE_DIR}/app/main.c $<TARGET_OBJECTS:bc_app_objects>)
 target_include_directories(bubblecast PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bubblecast PRIVATE bubblecast_static)
+target_link_libraries(bubblecast PRIVATE bubblecast_static PkgConfig::CMARK)
 
 # Tests: one executable per tests/test_*.c, each a CTest case. Validation data (CSV) goes
 # to ${CMAKE_BINARY_DIR}/validation, from which docs/ plots are regenerated.

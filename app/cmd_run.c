@@ -14,6 +14,9 @@
 #include "rod_scenarios.h"
 
 #include "bubblecast/exp_chain.h"
+
+#include <cmark-gfm-core-extensions.h>
+#include <cmark-gfm.h>
 #include "io/result_json.h"
 #include "io/result_rod.h"
 #include "commands.h"
@@ -180,6 +183,142 @@ static void network_tips(FILE *f, const cJSON *p, const cJSON *branches)
     fputs("</table>\n", f);
 }
 
+/* Markdown as HTML: CommonMark with GitHub's tables (cmark-gfm), raw HTML in it escaped
+ * (CMARK_OPT_DEFAULT has no CMARK_OPT_UNSAFE). NULL if it cannot be made. */
+static char *markdown_html(const char *text)
+{
+    cmark_gfm_core_extensions_ensure_registered();
+    cmark_parser *parser = cmark_parser_new(CMARK_OPT_DEFAULT);
+    cmark_syntax_extension *table = cmark_find_syntax_extension("table");
+    if (!parser || !table || !cmark_parser_attach_syntax_extension(parser, table)) {
+        if (parser)
+            cmark_parser_free(parser);
+        return NULL;
+    }
+    cmark_parser_feed(parser, text, strlen(text));
+    cmark_node *doc = cmark_parser_finish(parser);
+    char *out = doc ? cmark_render_html(doc, CMARK_OPT_DEFAULT,
+                                        cmark_parser_get_syntax_extensions(parser))
+                    : NULL;
+    if (doc)
+        cmark_node_free(doc);
+    cmark_parser_free(parser);
+    return out;
+}
+
+/* A quantity's cell in the units people read. */
+static void quantity(FILE *f, const char *what, double v, double scale, const char *unit)
+{
+    if (isfinite(v))
+        fprintf(f, "<tr><td>%s</td><td>%.4g %s</td></tr>\n", what, v * scale, unit);
+}
+
+/* What was designed and what came of it, before the details: the recipe, the numbers that
+ * matter, the stages, every flag. */
+static void summary(FILE *f, const bc_design *d, const stage *st, int n)
+{
+    const bc_cast_def *c = &d->cast;
+    fputs("<h2>At a glance</h2>\n<table>\n", f);
+    fprintf(f, "<tr><td>actuator</td><td>%s, a tube of radius %.4g mm%s%s%s</td></tr>\n",
+            c->material.name, c->radius * 1e3, d->has_mold ? ", a curved or turned mold" : "",
+            d->has_network ? ", a branched network" : "",
+            d->has_goal ? (d->goal.has_shape  ? ", designed for a target shape"
+                           : d->goal.has_lift ? ", designed as a gripper and a muscle"
+                                              : ", designed as fingers that close in turn")
+                        : "");
+    const cJSON *cast = st[0].result;
+    if (cast) {
+        quantity(f, "bubble", cli_json_number(cast, "ca"), 1, "(capillary number Ca)");
+        quantity(f, "bubble speed", cli_json_number(cast, "speed"), 1e3, "mm/s");
+        quantity(f, "waiting time &tau;<sub>w</sub>", c->wait_time, 1, "s");
+        quantity(f, "membrane h<sub>f</sub>", cli_json_number(cast, "h_f"), 1e6, "\u00b5m");
+        quantity(f, "bending stiffness B", cli_json_number(cast, "bending_stiffness"), 1,
+                 "N m\u00b2");
+    }
+    const cJSON *rod = st[2].result;
+    const cJSON *p = rod ? cJSON_GetObjectItemCaseSensitive(rod, "pressure") : NULL;
+    const cJSON *ta = rod ? cJSON_GetObjectItemCaseSensitive(rod, "tip_angle") : NULL;
+    int np = cJSON_GetArraySize(p);
+    if (np > 0 && cJSON_GetArraySize(ta) == np) {
+        const cJSON *pl = cJSON_GetArrayItem(p, np - 1), *al = cJSON_GetArrayItem(ta, np - 1);
+        if (cJSON_IsNumber(pl) && cJSON_IsNumber(al))
+            fprintf(f, "<tr><td>free bend</td><td>%.4g\u00b0 at the tip at %.4g kPa (the rod "
+                       "stage's actuator)</td></tr>\n",
+                    al->valuedouble * 180 / 3.141592653589793, pl->valuedouble / 1e3);
+    }
+    /* the designed fingers: each one's waiting time and membrane */
+    const cJSON *fingers = st[3].ran && st[3].result
+                               ? cJSON_GetObjectItemCaseSensitive(st[3].result, "fingers")
+                               : NULL;
+    int i = 0;
+    for (const cJSON *fi = fingers ? fingers->child : NULL; fi; fi = fi->next, i++)
+        fprintf(f, "<tr><td>finger %d</td><td>wait %.4g s, h<sub>f</sub> = %.4g \u00b5m: "
+                   "%.4g\u00b0 at %.4g kPa</td></tr>\n",
+                i, cli_json_number(fi, "wait"), cli_json_number(fi, "h_f") * 1e6,
+                cli_json_number(fi, "angle") * 180 / 3.141592653589793,
+                cli_json_number(fi, "pressure") / 1e3);
+    int failed = 0;
+    for (int k = 0; k < n; k++)
+        failed += st[k].ran && st[k].status;
+    fprintf(f, "<tr><td>stages</td><td%s>", failed ? " class=\"fail\"" : "");
+    for (int k = 0, first = 1; k < n; k++)
+        if (st[k].ran) {
+            fprintf(f, "%s%s %s", first ? "" : ", ", st[k].name, st[k].status ? "failed" : "ok");
+            first = 0;
+        }
+    fputs("</td></tr>\n", f);
+    unsigned flags = 0;
+    for (int k = 0; k < n; k++)
+        if (st[k].ran && st[k].result)
+            flags |= flags_of(st[k].result);
+    fputs("<tr><td>flags</td><td>", f);
+    if (!flags)
+        fputs("none", f);
+    for (int b = 0, first = 1; b < bc_flag_count(); b++)
+        if (flags & (1u << b)) {
+            fprintf(f, "%s<b>%s</b>", first ? "" : ", ", bc_flag_key(b));
+            first = 0;
+        }
+    fputs(" (their meaning at the end)</td></tr>\n</table>\n", f);
+}
+
+/* The design's recipe as a person reads it (mm, \u00b5m, s, kPa, degrees). */
+static void design_table(FILE *f, const bc_design *d)
+{
+    const bc_cast_def *c = &d->cast;
+    const bc_material *m = &c->material;
+    fputs("<h2>The design</h2>\n<table><tr><th>quantity</th><th>value</th></tr>\n", f);
+    fprintf(f, "<tr><td>material</td><td>%s (G = %.4g kPa, &rho; = %.4g kg/m\u00b3, "
+               "&mu;<sub>0</sub> = %.4g Pa s, cures at %.4g min)</td></tr>\n",
+            m->name, m->shear_modulus / 1e3, m->density, m->mu0, m->cure_time / 60);
+    quantity(f, "tube radius R", c->radius, 1e3, "mm");
+    static const char *const drives[] = {"capillary number Ca", "bubble speed",
+                                         "syringe flow rate", "deposited film"};
+    static const char *const units[] = {"", "mm/s", "mL/min", "\u00b5m"};
+    const double values[] = {c->ca, c->speed * 1e3, c->flow_rate * 6e7, c->film * 1e6};
+    if (c->drive >= 0 && c->drive < 4)
+        quantity(f, drives[c->drive], values[c->drive], 1, units[c->drive]);
+    quantity(f, "bubble blown at", isnan(c->inject_time) ? c->wait_time : c->inject_time, 1,
+             "s after mixing");
+    quantity(f, "waiting time &tau;<sub>w</sub>", c->wait_time, 1, "s");
+    quantity(f, "gravity g", c->gravity, 1, "m/s\u00b2");
+    if (d->has_mold)
+        fprintf(f, "<tr><td>mold</td><td>%d pieces, %d turns, %d segments with recipes of their "
+                   "own</td></tr>\n",
+                d->mold.def.npieces, d->mold.def.nturns, d->mold.nsegments);
+    if (d->has_network)
+        fprintf(f, "<tr><td>network</td><td>%d branches</td></tr>\n", d->network.n);
+    if (d->has_goal && !d->goal.has_shape && !d->goal.has_lift) {
+        fprintf(f, "<tr><td>goal</td><td>%d fingers:", d->goal.n);
+        for (int k = 0; k < d->goal.n; k++)
+            fprintf(f, "%s %.4g mm to %.4g\u00b0 at %.4g kPa", k ? ";" : "",
+                    d->goal.finger[k].length * 1e3, d->goal.finger[k].angle * 180 / 3.141592653589793,
+                    d->goal.finger[k].pressure / 1e3);
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n", f);
+}
+
 static void write_report(FILE *f, const char *path, const bc_design *d, const stage *st, int n,
                          const char *input_text)
 {
@@ -188,14 +327,17 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
                "980px;margin:2em auto;line-height:1.4}table{border-collapse:collapse}td,th{"
                "border:1px solid #ccc;padding:2px 8px}figure{margin:1em 0}figure svg{max-width:"
                "100%%;height:auto}pre{background:#f6f6f6;padding:8px;overflow:auto}.fail{color:"
-               "#b00}</style></head><body>\n");
+               "#b00}.recipe h1{font-size:1.25em}.recipe h2{font-size:1.1em}</style></head><body>\n");
     fprintf(f, "<h1>bubblecast report</h1>\n<p>%s, bubblecast %s. ",
             path ? "design file" : "the bundled default design", BC_VERSION_STRING);
     if (path)
         html_escaped(f, path);
-    fputs("</p>\n<h2>The design</h2>\n<pre>", f);
+    fputs("</p>\n", f);
+    summary(f, d, st, n);
+    design_table(f, d);
+    fputs("<details><summary>The design as run.json holds it (SI units)</summary>\n<pre>", f);
     html_escaped(f, input_text);
-    fputs("</pre>\n", f);
+    fputs("</pre></details>\n", f);
     unsigned flags = 0;
     fputs("<h2>Stages</h2>\n<table><tr><th>stage</th><th>status</th><th>files</th></tr>\n", f);
     for (int k = 0; k < n; k++)
@@ -213,16 +355,16 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
         fputs("<h2>Cast and section</h2>\n<table><tr><th>quantity</th><th>value</th><th>unit"
               "</th></tr>\n",
               f);
-        row(f, "deposited film h_i", cli_json_number(c, "h_i"), 1e6, "um");
-        row(f, "membrane h_f (apex)", cli_json_number(c, "h_f"), 1e6, "um");
-        row(f, "membrane h_f by Eq. 2", cli_json_number(c, "h_f_eq2"), 1e6, "um");
+        row(f, "deposited film h_i", cli_json_number(c, "h_i"), 1e6, "\u00b5m");
+        row(f, "membrane h_f (apex)", cli_json_number(c, "h_f"), 1e6, "\u00b5m");
+        row(f, "membrane h_f by Eq. 2", cli_json_number(c, "h_f_eq2"), 1e6, "\u00b5m");
         row(f, "capillary number", cli_json_number(c, "ca"), 1, "");
         row(f, "bubble speed", cli_json_number(c, "speed"), 1e3, "mm/s");
-        row(f, "bending stiffness", cli_json_number(c, "bending_stiffness"), 1, "N m^2");
-        row(f, "the film's edge, psi*", cli_json_number(c, "contact_psi"), 180 / 3.141592653589793,
-            "deg");
-        row(f, "solid area", cli_json_number(c, "solid_area"), 1e6, "mm^2");
-        row(f, "void area", cli_json_number(c, "void_area"), 1e6, "mm^2");
+        row(f, "bending stiffness", cli_json_number(c, "bending_stiffness"), 1, "N m\u00b2");
+        row(f, "the film's edge, \u03c8*", cli_json_number(c, "contact_psi"),
+            180 / 3.141592653589793, "\u00b0");
+        row(f, "solid area", cli_json_number(c, "solid_area"), 1e6, "mm\u00b2");
+        row(f, "void area", cli_json_number(c, "void_area"), 1e6, "mm\u00b2");
         fputs("</table>\n", f);
         svg(f, st[0].dir, "section.svg", "The cured cross-section.");
     }
@@ -235,7 +377,7 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
                     *k = cJSON_GetObjectItemCaseSensitive(sc, "kappa");
         int np = cJSON_GetArraySize(p);
         if (np > 0 && cJSON_GetArraySize(k) == np) {
-            fputs("<table><tr><th>P [kPa]</th><th>kappa, scaling law [1/m]</th></tr>\n", f);
+            fputs("<table><tr><th>P [kPa]</th><th>\u03ba, scaling law [1/m]</th></tr>\n", f);
             for (int i = 3; i < np; i += 4)
                 fprintf(f, "<tr><td>%.6g</td><td>%.6g</td></tr>\n",
                         cJSON_GetArrayItem(p, i)->valuedouble / 1e3,
@@ -250,7 +392,7 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
                     *tp = cJSON_GetObjectItemCaseSensitive(st[2].result, "tip");
         int np = cJSON_GetArraySize(p);
         if (np > 0 && cJSON_GetArraySize(ta) == np && cJSON_GetArraySize(tp) == np) {
-            fputs("<table><tr><th>P [kPa]</th><th>tip angle [deg]</th><th>tip x, y, z [mm]</th>"
+            fputs("<table><tr><th>P [kPa]</th><th>tip angle [\u00b0]</th><th>tip x, y, z [mm]</th>"
                   "</tr>\n",
                   f);
             for (const cJSON *pi = p->child, *ai = ta->child, *ti = tp->child; pi && ai && ti;
@@ -272,11 +414,16 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
         svg(f, st[2].dir, "tip_angle.svg", "The tip's angle against pressure.");
     }
     if (st[3].ran && st[3].result) {
-        fputs("<h2>The recipe</h2>\n<pre>", f);
+        fputs("<h2>The recipe</h2>\n<div class=\"recipe\">\n", f);
         char *rec = read_text(st[3].dir, "recipe.md");
-        html_escaped(f, rec ? rec : "(none)");
+        char *htm = rec ? markdown_html(rec) : NULL;
+        if (htm)
+            fputs(htm, f);
+        else
+            fputs("<p>(none)</p>", f);
+        free(htm);
         free(rec);
-        fputs("</pre>\n", f);
+        fputs("</div>\n", f);
         svg(f, st[3].dir, "sequence.svg", "The fingers' bend against pressure.");
         svg(f, st[3].dir, "shape.svg", "The target shape and the designed actuator.");
         svg(f, st[3].dir, "states.svg", "The gripper and the muscle on one supply.");
@@ -294,7 +441,6 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
             }
         fputs("</ul>\n", f);
     }
-    (void)d;
     fputs("</body></html>\n", f);
 }
 

@@ -209,7 +209,16 @@ def main():
             fail("%s: bubblecast run exit %d: %s" % (label, r.returncode, r.stderr.decode()[-300:]))
             continue
         page = os.path.join(d, "report.html")
-        ids, refs = check_ids(dump_dom(page), label)
+        dom = dump_dom(page)
+        ids, refs = check_ids(dom, label)
+        # the recipe (a design's goal) is HTML, its table a table, not Markdown's text
+        if os.path.exists(os.path.join(d, "design", "recipe.md")):
+            recipe = dom.split('class="recipe"', 1)[1] if 'class="recipe"' in dom else ""
+            if "<table>" not in recipe.split("</div>", 1)[0] or "| ---" in recipe:
+                fail("%s: the recipe is not rendered as HTML with its table" % label)
+        if re.search(r"\bum\b", re.sub(r"<[^>]+>", " ", dom.split("<h2>Cast and section", 1)[-1]
+                                                        .split("<figure", 1)[0])):
+            fail("%s: the cast's table writes um for micrometres" % label)
         full = screenshot(page, os.path.join(screens, label + ".png"), 1200, 4000)
         n, worst, worst_same = compare_figures(d, label, screens)
         print("ok %s: %d ids once each, %d references resolved, %d plots as the browser draws "

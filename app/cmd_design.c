@@ -281,43 +281,9 @@ static void recipe_writer(FILE *f, const void *ctx)
  * fingers' waiting times, the goal kept. Read back by bc_design_parse as a check. */
 static cJSON *designed(const bc_design *d, const bc_exp_program_result *er)
 {
-    const bc_program_fingers_result *r = &er->fingers;
-    char *text = bc_design_to_json(d);
+    char *text = bc_exp_program_design_json(d, er);
     cJSON *j = text ? cJSON_Parse(text) : NULL;
     bc_io_free(text);
-    if (!j)
-        return NULL;
-    cJSON_DeleteItemFromObject(j, "description");
-    char desc[256];
-    snprintf(desc, sizeof desc,
-             "%d fingers designed by bubblecast design: %s, R = %.4g mm, %.4g mm in all", r->n,
-             d->cast.material.name, d->cast.radius * 1e3, r->length * 1e3);
-    cJSON_AddStringToObject(j, "description", desc);
-    cJSON *c = cJSON_GetObjectItemCaseSensitive(j, "cast");
-    cJSON_DeleteItemFromObject(c, "wait");
-    cJSON_AddNumberToObject(c, "wait", r->finger[0].wait_time);
-    cJSON_DeleteItemFromObject(c, "inject_at");
-    cJSON_AddNumberToObject(c, "inject_at", r->inject_time);
-    cJSON_DeleteItemFromObject(j, "mold");
-    cJSON *mo = cJSON_AddObjectToObject(j, "mold");
-    double up[3] = {0, 0, 1};
-    cli_json_add(mo, "up", cJSON_CreateDoubleArray(up, 3));
-    cJSON *pa = cJSON_AddArrayToObject(mo, "pieces");
-    cJSON *line = cJSON_CreateObject();
-    cJSON_AddStringToObject(line, "type", "line");
-    cJSON_AddNumberToObject(line, "length", r->length);
-    cli_json_push(pa, line);
-    if (r->n > 1) {
-        cJSON *sa = cJSON_AddArrayToObject(mo, "segments");
-        for (int k = 1; k < r->n; k++) {
-            cJSON *so = cJSON_CreateObject();
-            cJSON_AddNumberToObject(so, "from", r->finger[k].from);
-            cJSON_AddNumberToObject(so, "to", r->finger[k].to);
-            cJSON *sc = cJSON_AddObjectToObject(so, "cast");
-            cJSON_AddNumberToObject(sc, "wait", r->finger[k].wait_time);
-            cli_json_push(sa, so);
-        }
-    }
     return j;
 }
 

@@ -239,11 +239,13 @@ static void summary(FILE *f, const bc_design *d, const stage *st, int n)
     const cJSON *p = rod ? cJSON_GetObjectItemCaseSensitive(rod, "pressure") : NULL;
     const cJSON *ta = rod ? cJSON_GetObjectItemCaseSensitive(rod, "tip_angle") : NULL;
     int np = cJSON_GetArraySize(p);
-    if (np > 0 && cJSON_GetArraySize(ta) == np) {
+    const bool designed = st[3].ran && st[3].result &&
+                          cJSON_GetObjectItemCaseSensitive(st[3].result, "fingers");
+    /* (designed fingers: each one's angle below, the strip's tip turning through them all) */
+    if (np > 0 && cJSON_GetArraySize(ta) == np && !designed) {
         const cJSON *pl = cJSON_GetArrayItem(p, np - 1), *al = cJSON_GetArrayItem(ta, np - 1);
         if (cJSON_IsNumber(pl) && cJSON_IsNumber(al))
-            fprintf(f, "<tr><td>free bend</td><td>%.4g\u00b0 at the tip at %.4g kPa (the rod "
-                       "stage's actuator)</td></tr>\n",
+            fprintf(f, "<tr><td>free bend</td><td>%.4g\u00b0 at the tip at %.4g kPa</td></tr>\n",
                     al->valuedouble * 180 / 3.141592653589793, pl->valuedouble / 1e3);
     }
     /* the designed fingers: each one's waiting time and membrane */
@@ -386,7 +388,11 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
         }
     }
     if (st[2].result) {
-        fputs("<h2>The rod</h2>\n", f);
+        fputs(st[3].ran && st[3].result &&
+                      cJSON_GetObjectItemCaseSensitive(st[3].result, "fingers")
+                  ? "<h2>The rod: the designed fingers, end to end, over their pressures</h2>\n"
+                  : "<h2>The rod</h2>\n",
+              f);
         const cJSON *p = cJSON_GetObjectItemCaseSensitive(st[2].result, "pressure"),
                     *ta = cJSON_GetObjectItemCaseSensitive(st[2].result, "tip_angle"),
                     *tp = cJSON_GetObjectItemCaseSensitive(st[2].result, "tip");

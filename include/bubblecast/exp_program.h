@@ -141,6 +141,13 @@ void bc_exp_program_destroy(bc_exp_program_result *r);
  * to it. NULL when out of memory or r NULL (bc_last_error says which). Free with bc_io_free. */
 char *bc_exp_program_json(const bc_exp_program_result *r);
 
+/* The designed fingers of a feasible fingers' goal (or a target shape's segments) as a
+ * design file (design.json with
+ * --out): design's material and recipe, the first finger's wait, a straight mold whose
+ * segments carry the others' waits, so that `bubblecast rod --scenario free` simulates it.
+ * NULL (bc_last_error says why) for a lift, an infeasible goal, or out of memory. */
+char *bc_exp_program_design_json(const bc_design *design, const bc_exp_program_result *r);
+
 /* The result's table as CSV (what --out writes): a fingers' goal, each finger's angle
  * against pressure (sequence.csv: pressure_Pa, finger_K_angle_deg; needs def.curves); a
  * shape, the achieved centerline (shape.csv: s_m, x_m, y_m, z_m); a lift, its states

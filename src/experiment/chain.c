@@ -84,19 +84,6 @@ int bc_exp_chain_run(const bc_exp_chain_def *def, const bc_observer *obs,
     bd.design = d;
     s = bc_exp_bend_run(&bd, obs, &r->bend);
     outcome(r, BC_CHAIN_BEND, s, NULL);
-    /* the free rod */
-    if (s != BC_CANCELLED) {
-        bc_exp_rod_def rd;
-        bc_exp_rod_def_init(&rd);
-        rd.design = d;
-        rd.scenario = BC_SCENARIO_FREE;
-        rd.pressure_points = def->rod_pressure_points;
-        rd.pressure_from = 0;
-        rd.pressure_to = def->rod_pressure_to;
-        rd.shapes = def->rod_shapes;
-        s = bc_exp_rod_run(&rd, obs, &r->rod);
-        outcome(r, BC_CHAIN_ROD, s, r->rod ? r->rod->run.message : NULL);
-    }
     /* the programs of the goal */
     if (d->has_goal && s != BC_CANCELLED) {
         bc_exp_program_def pd;
@@ -108,6 +95,40 @@ int bc_exp_chain_run(const bc_exp_chain_def *def, const bc_observer *obs,
             s = bc_error(BC_ERR_INFEASIBLE, "design: infeasible: %s", r->program->message);
         outcome(r, BC_CHAIN_DESIGN, s, r->program && s != BC_ERR_INFEASIBLE
                                            ? r->program->message : NULL);
+    }
+    /* the free rod: the designed fingers over their activation pressures when the goal
+     * designed them, else the design's own actuator from 0 to rod_pressure_to */
+    if (s != BC_CANCELLED) {
+        bc_exp_rod_def rd;
+        bc_exp_rod_def_init(&rd);
+        rd.design = d;
+        rd.scenario = BC_SCENARIO_FREE;
+        rd.pressure_points = def->rod_pressure_points;
+        rd.pressure_from = 0;
+        rd.pressure_to = def->rod_pressure_to;
+        rd.shapes = def->rod_shapes;
+        bc_design *fingers = NULL;
+        if (r->program && r->program->goal == BC_EXP_PROGRAM_FINGERS &&
+            r->status[BC_CHAIN_DESIGN] == BC_OK) {
+            char *text = bc_exp_program_design_json(d, r->program);
+            fingers = text ? bc_malloc(sizeof *fingers) : NULL;
+            if (fingers) {
+                bc_design_init(fingers);
+                if (bc_design_parse(text, "the designed fingers", fingers) == BC_OK) {
+                    double pmax = 0;
+                    for (int k = 0; k < d->goal.n; k++)
+                        pmax = fmax(pmax, d->goal.finger[k].pressure);
+                    rd.design = fingers;
+                    rd.pressure_points = 11;
+                    rd.pressure_to = pmax;
+                    r->rod_on_design = true;
+                }
+            }
+            bc_io_free(text);
+        }
+        s = bc_exp_rod_run(&rd, obs, &r->rod);
+        outcome(r, BC_CHAIN_ROD, s, r->rod ? r->rod->run.message : NULL);
+        bc_free(fingers);
     }
     *out = r;
     for (int k = 0; k < BC_CHAIN_STAGES; k++)

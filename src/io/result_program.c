@@ -7,6 +7,7 @@
 
 #include "core/core.h"
 #include "io/json_print.h"
+#include "io/result_json.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -336,4 +337,67 @@ int bc_exp_program_csv(const bc_exp_program_result *r, FILE *f)
     int result_ = bc_exp_program_csv_c_locale(r, f);
     bc_c_locale_leave(locale);
     return result_;
+}
+
+/* The designed fingers (or a target shape's segments) as a design file: the design's
+ * material and recipe, the first one's wait, the bubble's time, a straight mold of the fingers' length whose segments
+ * carry the other fingers' waits. */
+static cJSON *designed_tree(const bc_design *d, const bc_exp_program_result *er)
+{
+    const bc_program_fingers_result *r = &er->fingers;
+    char *text = bc_design_to_json(d);
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
+    bc_io_free(text);
+    if (!j)
+        return NULL;
+    cJSON_DeleteItemFromObject(j, "description");
+    char desc[256];
+    snprintf(desc, sizeof desc,
+             "%d fingers designed by bubblecast design: %s, R = %.4g mm, %.4g mm in all", r->n,
+             d->cast.material.name, d->cast.radius * 1e3, r->length * 1e3);
+    cJSON_AddStringToObject(j, "description", desc);
+    cJSON *c = cJSON_GetObjectItemCaseSensitive(j, "cast");
+    cJSON_DeleteItemFromObject(c, "wait");
+    cJSON_AddNumberToObject(c, "wait", r->finger[0].wait_time);
+    cJSON_DeleteItemFromObject(c, "inject_at");
+    cJSON_AddNumberToObject(c, "inject_at", r->inject_time);
+    cJSON_DeleteItemFromObject(j, "mold");
+    cJSON *mo = cJSON_AddObjectToObject(j, "mold");
+    double up[3] = {0, 0, 1};
+    add(mo, "up", cJSON_CreateDoubleArray(up, 3));
+    cJSON *pa = cJSON_AddArrayToObject(mo, "pieces");
+    cJSON *line = cJSON_CreateObject();
+    cJSON_AddStringToObject(line, "type", "line");
+    cJSON_AddNumberToObject(line, "length", r->length);
+    push(pa, line);
+    if (r->n > 1) {
+        cJSON *sa = cJSON_AddArrayToObject(mo, "segments");
+        for (int k = 1; k < r->n; k++) {
+            cJSON *so = cJSON_CreateObject();
+            cJSON_AddNumberToObject(so, "from", r->finger[k].from);
+            cJSON_AddNumberToObject(so, "to", r->finger[k].to);
+            cJSON *sc = cJSON_AddObjectToObject(so, "cast");
+            cJSON_AddNumberToObject(sc, "wait", r->finger[k].wait_time);
+            push(sa, so);
+        }
+    }
+    return j;
+}
+
+char *bc_exp_program_design_json(const bc_design *d, const bc_exp_program_result *er)
+{
+    if (!d || !er) {
+        bc_error(BC_ERR_INVALID, "designed design: NULL argument");
+        return NULL;
+    }
+    if (er->goal == BC_EXP_PROGRAM_LIFT || !er->feasible) {
+        bc_error(BC_ERR_INVALID, "designed design: only a feasible fingers' goal or a target "
+                                 "shape designs one actuator to simulate");
+        return NULL;
+    }
+    void *locale = bc_c_locale_enter();
+    unsigned long mark = bc_alloc_refused();
+    char *text = bc_json_finish(designed_tree(d, er), mark);
+    bc_c_locale_leave(locale);
+    return text;
 }

@@ -212,8 +212,5 @@ int bend_write(const char *dir, int argc, char **argv, const bc_design *design,
         cJSON_Delete(result);
         return s;
     }
-    char *input = bc_design_to_json(design);
-    cJSON *jin = cJSON_Parse(input);
-    bc_io_free(input);
-    return cli_write_run_json(dir, argc, argv, jin, result);
+    return cli_write_run_json(dir, argc, argv, bc_design_tree(design), result);
 }

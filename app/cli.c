@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include "bubblecast/experiment.h"
+#include "io/result_json.h"
 
 #include "bubblecast/base.h"
 #include "bubblecast/io.h"
@@ -93,18 +94,6 @@ int cli_command_end(unsigned long outer, int code)
 }
 
 bool cli_out_of_memory(void) { return bc_alloc_refused() != g_refused_before; }
-
-void cli_json_add(cJSON *object, const char *key, cJSON *item)
-{
-    if (!cJSON_AddItemToObject(object, key, item))
-        cJSON_Delete(item);
-}
-
-void cli_json_push(cJSON *array, cJSON *item)
-{
-    if (!cJSON_AddItemToArray(array, item))
-        cJSON_Delete(item);
-}
 
 void cli_warn(const char *fmt, ...)
 {
@@ -731,7 +720,7 @@ int cli_write_centerlines(const char *dir, const char *stem, int frames, cli_cen
         cJSON *f = cJSON_CreateObject();
         cJSON_AddStringToObject(f, "name", names[k]);
         cJSON_AddNumberToObject(f, "time", times[k]);
-        cli_json_push(files, f);
+        bc_json_push(files, f);
         snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtp", stem, k);
         list[k] = names[k];
     }
@@ -756,7 +745,7 @@ int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *in
         cJSON_Delete(options);
         return status;
     }
-    cli_json_add(result, "options", options);
+    bc_json_add(result, "options", options);
     return cli_write_run_json(dir, argc, argv, input, result);
 }
 
@@ -847,23 +836,6 @@ int cli_parse_ordered_range(const char *option, const char *text, const char *di
     return CLI_OK;
 }
 
-cJSON *cli_flags_json(unsigned flags)
-{
-    cJSON *arr = cJSON_CreateArray();
-    for (int b = 0; b < bc_flag_count(); b++)
-        if (flags & (1u << b))
-            cli_json_push(arr, cJSON_CreateString(bc_flag_key(b)));
-    return arr;
-}
-
-cJSON *cli_json_values(const double *v, int n)
-{
-    cJSON *a = cJSON_CreateArray();
-    for (int i = 0; i < n; i++)
-        cli_json_push(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull());
-    return a;
-}
-
 int cli_save_plot(const bc_plot *p, const char *dir, const char *name)
 {
     static const char *const ext[] = {"svg", "png"};
@@ -891,12 +863,6 @@ bc_plot_def cli_shape_plot_def(const char *title)
     d.equal_aspect = 1;
     d.height = 560;
     return d;
-}
-
-void cli_linspace(double v0, double v1, int n, double *v)
-{
-    for (int i = 0; i < n; i++)
-        v[i] = i == n - 1 ? v1 : v0 + (v1 - v0) * i / (n - 1);
 }
 
 char *cli_read_stream(FILE *f)

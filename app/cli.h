@@ -22,11 +22,6 @@ void cli_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * itself (not of a command it ran, which reports its own) was refused; cli_file_commit
  * then writes no file either. */
 unsigned long cli_command_begin(void);
-/* cJSON_AddItemToObject and cJSON_AddItemToArray that delete the item when it cannot be
- * added (out of memory: its parent missing, or its key not copied), rather than leave it
- * unowned. */
-void cli_json_add(cJSON *object, const char *key, cJSON *item);
-void cli_json_push(cJSON *array, cJSON *item);
 int cli_command_end(unsigned long outer, int code);
 bool cli_out_of_memory(void);
 
@@ -119,8 +114,6 @@ char *cli_read_file(const char *path);
 /* o[key] if it is a number, else NaN (a JSON null is a value that could not be computed). */
 double cli_json_number(const cJSON *o, const char *key);
 
-/* n values evenly from v0 to v1 (n = 1: v1), the ends exactly as given. */
-void cli_linspace(double v0, double v1, int n, double *v);
 
 /* Write DIR/NAME: the object, formatted (not taken). */
 int cli_write_json(const char *dir, const char *name, const cJSON *obj);
@@ -231,10 +224,7 @@ int cli_parse_ordered_range(const char *option, const char *text, const char *di
 /* The highest pressure the tool takes [Pa]: 100 MPa, a thousand times the elastomers' moduli. */
 #define CLI_PRESSURE_MAX 1e8
 
-/* The flag keys of the BC_FLAG_* bits set in flags, as a JSON array. */
-cJSON *cli_flags_json(unsigned flags);
-/* A JSON array of the first n values, with null where a value is not finite. */
-cJSON *cli_json_values(const double *v, int n);
+/* The JSON helpers (bc_json_add, bc_json_push, ...) are the library's: io/result_json.h. */
 
 /* Save a plot as DIR/name.svg and DIR/name.png, each written to a temporary name first. */
 struct bc_plot;

@@ -87,9 +87,7 @@ int cast_write(const char *dir, int argc, char **argv, const bc_design *design,
             return w;
     }
 
-    char *input = bc_design_to_json(design);
-    cJSON *in = cJSON_Parse(input);
-    bc_io_free(input);
+    cJSON *in = bc_design_tree(design);
     cJSON *summary = cJSON_Duplicate(result, 1);
     cJSON_DeleteItemFromObject(summary, "profile");
     return cli_write_run_json(dir, argc, argv, in, summary);

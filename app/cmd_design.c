@@ -3,6 +3,8 @@
  * fill a bc_exp_program_def, the library runs it (exp_program.h), and this file prints its
  * result (the JSON through bc_exp_program_json) and writes the files of --out. */
 #include "cli.h"
+
+#include "io/result_json.h"
 #include "commands.h"
 
 #include "bubblecast/exp_program.h"
@@ -460,13 +462,7 @@ static int reads_back(const char *text, const char *name, const char *label)
 }
 
 /* The design as run.json records it. */
-static cJSON *input_json(const bc_design *d)
-{
-    char *input = bc_design_to_json(d);
-    cJSON *in = input ? cJSON_Parse(input) : NULL;
-    bc_io_free(input);
-    return in;
-}
+static cJSON *input_json(const bc_design *d) { return bc_design_tree(d); }
 
 static int write_outputs(const char *dir, int argc, char **argv, const bc_design *d,
                          const bc_exp_program_result *er, cJSON *result)
@@ -531,9 +527,7 @@ static void print_lift(const bc_design *d, const bc_exp_program_result *er)
 /* One of the pair's design files: the input's material and cast, with this tau_w. */
 static cJSON *one_recipe(const bc_design *d, double wait, double inject, const char *what)
 {
-    char *text = bc_design_to_json(d);
-    cJSON *j = text ? cJSON_Parse(text) : NULL;
-    bc_io_free(text);
+    cJSON *j = bc_design_tree(d);
     if (!j)
         return NULL;
     cJSON_DeleteItemFromObject(j, "goal");
@@ -657,34 +651,21 @@ static int write_lift(const char *dir, int argc, char **argv, const bc_design *d
 
 /* The result's JSON text (bc_exp_program_json), and with tree its cJSON tree for
  * program.json and run.json; NULL, the error said, when out of memory. */
-static char *result_text(const bc_exp_program_result *er, cJSON **tree)
+static char *result_text(const bc_exp_program_result *er)
 {
     char *text = bc_exp_program_json(er);
-    if (!text) {
+    if (!text)
         cli_error(CLI_FAILED, "design: %s", bc_last_error());
-        return NULL;
-    }
-    if (tree && !(*tree = cJSON_Parse(text))) {
-        bc_io_free(text);
-        cli_error(CLI_FAILED, "design: out of memory for the JSON output");
-        return NULL;
-    }
     return text;
 }
 
-/* A result's end: --out's files, then the table or the JSON. */
 static int finish(const bc_design *design, const bc_exp_program_result *er, const char *out_dir,
                   cli_format format, int argc, char **argv)
 {
-    cJSON *result = NULL;
-    char *text = NULL;
-    if ((out_dir || format == CLI_JSON) && !(text = result_text(er, out_dir ? &result : NULL)))
-        return CLI_FAILED;
-    int s = CLI_OK;
-    if (out_dir)
-        s = er->goal == BC_EXP_PROGRAM_LIFT
-                ? write_lift(out_dir, argc, argv, design, er, result)
-                : write_outputs(out_dir, argc, argv, design, er, result);
+    int s = out_dir ? design_write(out_dir, argc, argv, design, er) : CLI_OK;
+    char *text = s == CLI_OK && format == CLI_JSON ? result_text(er) : NULL;
+    if (s == CLI_OK && format == CLI_JSON && !text)
+        s = CLI_FAILED;
     if (s == CLI_OK && format == CLI_JSON)
         printf("%s\n", text);
     else if (s == CLI_OK && er->goal == BC_EXP_PROGRAM_SHAPE)
@@ -693,7 +674,6 @@ static int finish(const bc_design *design, const bc_exp_program_result *er, cons
         print_lift(design, er);
     else if (s == CLI_OK)
         print_table(design, er);
-    cJSON_Delete(result);
     bc_io_free(text);
     return s;
 }
@@ -827,7 +807,7 @@ static int design_command(int argc, char **argv, bc_design *design)
         s = cli_error(CLI_FAILED, "design: infeasible: %s", er->message);
     } else if (!er->feasible) {
         /* the table with the bounds, nothing written, and what to change */
-        char *text = format == CLI_JSON ? result_text(er, NULL) : NULL;
+        char *text = format == CLI_JSON ? result_text(er) : NULL;
         if (text)
             printf("%s\n", text);
         else if (format != CLI_JSON)
@@ -844,13 +824,12 @@ static int design_command(int argc, char **argv, bc_design *design)
 int design_write(const char *dir, int argc, char **argv, const bc_design *design,
                  const bc_exp_program_result *er)
 {
-    cJSON *result = NULL;
-    char *text = result_text(er, &result);
-    int s = !text                                ? CLI_FAILED
+    /* program.json is the library's tree, the text --format json prints */
+    cJSON *result = bc_exp_program_tree(er);
+    int s = !result ? cli_error(CLI_FAILED, "design: out of memory for the JSON output")
             : er->goal == BC_EXP_PROGRAM_LIFT ? write_lift(dir, argc, argv, design, er, result)
                                               : write_outputs(dir, argc, argv, design, er, result);
     cJSON_Delete(result);
-    bc_io_free(text);
     return s;
 }
 

@@ -171,8 +171,8 @@ static cJSON *input_json(const char *path, const char *name, const char *base, c
         cJSON_AddStringToObject(in, "base", base);
     cJSON_AddStringToObject(in, "time_column", tb->x_column);
     cJSON_AddStringToObject(in, "viscosity_column", tb->y_column);
-    cli_json_add(in, "time_s", cJSON_CreateDoubleArray(tb->x, tb->count));
-    cli_json_add(in, "viscosity_Pa_s", cJSON_CreateDoubleArray(tb->y, tb->count));
+    bc_json_add(in, "time_s", cJSON_CreateDoubleArray(tb->x, tb->count));
+    bc_json_add(in, "viscosity_Pa_s", cJSON_CreateDoubleArray(tb->y, tb->count));
     cJSON *fit = cJSON_AddObjectToObject(in, "fit");
     cJSON_AddNumberToObject(fit, "tau_c_guess", def->tau_c_guess);
     cJSON_AddNumberToObject(fit, "n_guess", def->n_guess);

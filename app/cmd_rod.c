@@ -3,9 +3,10 @@
  * the cast section and an inflation model. The physics is in the library (rod.h); the
  * scenarios' set-up in rod_scenarios.c, the outputs in rod_output.c. */
 #include "cli.h"
+
+#include "io/result_json.h"
 #include "commands.h"
-#include "rod_network.h"
-#include "rod_scenarios.h"
+#include "rod_output.h"
 
 #include "io/result_rod.h"
 
@@ -405,9 +406,7 @@ static void definition(const rod_options *o, bc_exp_rod_def *def)
 /* The design, as run.json's input (it reloads as a design file). */
 static cJSON *design_json(const bc_design *d)
 {
-    char *text = bc_design_to_json(d);
-    cJSON *j = cJSON_Parse(text);
-    bc_io_free(text);
+    cJSON *j = bc_design_tree(d);
     return j ? j : cJSON_CreateObject();
 }
 

@@ -11,7 +11,7 @@
  * models raised, from the stages' JSON files. */
 #include "cli.h"
 #include "bend_models.h"
-#include "rod_scenarios.h"
+#include "rod_output.h"
 
 #include "bubblecast/exp_chain.h"
 
@@ -213,9 +213,26 @@ static void quantity(FILE *f, const char *what, double v, double scale, const ch
         fprintf(f, "<tr><td>%s</td><td>%.4g %s</td></tr>\n", what, v * scale, unit);
 }
 
+/* The designed fingers of the design stage (program.json's "fingers"), or NULL. */
+static const cJSON *designed_fingers(const stage *st)
+{
+    return st[3].ran && st[3].result ? cJSON_GetObjectItemCaseSensitive(st[3].result, "fingers")
+                                     : NULL;
+}
+
+/* Every flag the stages raised. */
+static unsigned stages_flags(const stage *st, int n)
+{
+    unsigned flags = 0;
+    for (int k = 0; k < n; k++)
+        if (st[k].ran && st[k].result)
+            flags |= flags_of(st[k].result);
+    return flags;
+}
+
 /* What was designed and what came of it, before the details: the recipe, the numbers that
  * matter, the stages, every flag. */
-static void summary(FILE *f, const bc_design *d, const stage *st, int n)
+static void summary(FILE *f, const bc_design *d, const stage *st, int n, unsigned flags)
 {
     const bc_cast_def *c = &d->cast;
     fputs("<h2>At a glance</h2>\n<table>\n", f);
@@ -239,19 +256,15 @@ static void summary(FILE *f, const bc_design *d, const stage *st, int n)
     const cJSON *p = rod ? cJSON_GetObjectItemCaseSensitive(rod, "pressure") : NULL;
     const cJSON *ta = rod ? cJSON_GetObjectItemCaseSensitive(rod, "tip_angle") : NULL;
     int np = cJSON_GetArraySize(p);
-    const bool designed = st[3].ran && st[3].result &&
-                          cJSON_GetObjectItemCaseSensitive(st[3].result, "fingers");
+    const cJSON *fingers = designed_fingers(st);
     /* (designed fingers: each one's angle below, the strip's tip turning through them all) */
-    if (np > 0 && cJSON_GetArraySize(ta) == np && !designed) {
+    if (np > 0 && cJSON_GetArraySize(ta) == np && !fingers) {
         const cJSON *pl = cJSON_GetArrayItem(p, np - 1), *al = cJSON_GetArrayItem(ta, np - 1);
         if (cJSON_IsNumber(pl) && cJSON_IsNumber(al))
             fprintf(f, "<tr><td>free bend</td><td>%.4g\u00b0 at the tip at %.4g kPa</td></tr>\n",
                     al->valuedouble * 180 / 3.141592653589793, pl->valuedouble / 1e3);
     }
     /* the designed fingers: each one's waiting time and membrane */
-    const cJSON *fingers = st[3].ran && st[3].result
-                               ? cJSON_GetObjectItemCaseSensitive(st[3].result, "fingers")
-                               : NULL;
     int i = 0;
     for (const cJSON *fi = fingers ? fingers->child : NULL; fi; fi = fi->next, i++)
         fprintf(f, "<tr><td>finger %d</td><td>wait %.4g s, h<sub>f</sub> = %.4g \u00b5m: "
@@ -269,10 +282,6 @@ static void summary(FILE *f, const bc_design *d, const stage *st, int n)
             first = 0;
         }
     fputs("</td></tr>\n", f);
-    unsigned flags = 0;
-    for (int k = 0; k < n; k++)
-        if (st[k].ran && st[k].result)
-            flags |= flags_of(st[k].result);
     fputs("<tr><td>flags</td><td>", f);
     if (!flags)
         fputs("none", f);
@@ -335,20 +344,18 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
     if (path)
         html_escaped(f, path);
     fputs("</p>\n", f);
-    summary(f, d, st, n);
+    const unsigned flags = stages_flags(st, n);
+    summary(f, d, st, n, flags);
     design_table(f, d);
     fputs("<details><summary>The design as run.json holds it (SI units)</summary>\n<pre>", f);
     html_escaped(f, input_text);
     fputs("</pre></details>\n", f);
-    unsigned flags = 0;
     fputs("<h2>Stages</h2>\n<table><tr><th>stage</th><th>status</th><th>files</th></tr>\n", f);
     for (int k = 0; k < n; k++)
         if (st[k].ran) {
             fprintf(f, "<tr><td>%s</td><td%s>%s</td><td>%s/</td></tr>\n", st[k].name,
                     st[k].status ? " class=\"fail\"" : "", st[k].status ? "failed" : "ok",
                     st[k].name);
-            if (st[k].result)
-                flags |= flags_of(st[k].result);
         }
     fputs("</table>\n", f);
     /* the cast */
@@ -388,8 +395,7 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
         }
     }
     if (st[2].result) {
-        fputs(st[3].ran && st[3].result &&
-                      cJSON_GetObjectItemCaseSensitive(st[3].result, "fingers")
+        fputs(designed_fingers(st)
                   ? "<h2>The rod: the designed fingers, end to end, over their pressures</h2>\n"
                   : "<h2>The rod</h2>\n",
               f);
@@ -480,9 +486,7 @@ static int write_rod(const bc_exp_chain_result *r, int argc, char **argv, const 
     const bc_exp_rod_result *rod = r->rod;
     if (rod->warning[0])
         cli_warn("%s", rod->warning);
-    char *text = bc_design_to_json(r->design);
-    cJSON *in = text ? cJSON_Parse(text) : NULL;
-    bc_io_free(text);
+    cJSON *in = bc_design_tree(r->design);
     cJSON *opt = bc_exp_rod_options_tree(rod);
     if (rod->kind == BC_EXP_ROD_NETWORK)
         return rod_network_write(dir, argc, argv, in, opt, &rod->network, rod->design,
@@ -606,8 +610,8 @@ int bc_cmd_run(int argc, char **argv)
         cJSON_AddStringToObject(o, "dir", st[k].name);
         cJSON_AddNumberToObject(o, "status", st[k].status);
         if (st[k].result)
-            cli_json_add(o, "result", cJSON_Duplicate(st[k].result, 1));
-        cli_json_push(sa, o);
+            bc_json_add(o, "result", cJSON_Duplicate(st[k].result, 1));
+        bc_json_push(sa, o);
     }
     /* the report first, run.json last: its "complete" is true only when every stage and the
      * report are whole; otherwise "failed" names the first stage that failed */

@@ -3,6 +3,8 @@
  * files' schema, for other tools: schema/design.schema.json. */
 #define _XOPEN_SOURCE 700 /* realpath, for init through a symbolic link */
 #include "cli.h"
+
+#include "io/result_json.h"
 #include "commands.h"
 
 #include "bubblecast/io.h"
@@ -35,32 +37,32 @@ static cJSON *summary_json(const char *path, const bc_design *d)
     cJSON *sec = cJSON_AddArrayToObject(j, "sections");
     cJSON *cmd = cJSON_AddArrayToObject(j, "commands");
     if (d->has_cast)
-        cli_json_push(sec, cJSON_CreateString("cast"));
-    cli_json_push(cmd, cJSON_CreateString("bubblecast cast"));
-    cli_json_push(cmd, cJSON_CreateString("bubblecast bend"));
+        bc_json_push(sec, cJSON_CreateString("cast"));
+    bc_json_push(cmd, cJSON_CreateString("bubblecast cast"));
+    bc_json_push(cmd, cJSON_CreateString("bubblecast bend"));
     if (d->has_mold) {
-        cli_json_push(sec, cJSON_CreateString("mold"));
+        bc_json_push(sec, cJSON_CreateString("mold"));
         cJSON *m = cJSON_AddObjectToObject(j, "mold");
         cJSON_AddNumberToObject(m, "pieces", d->mold.def.npieces);
         cJSON_AddNumberToObject(m, "turns", d->mold.def.nturns);
         cJSON_AddNumberToObject(m, "segments", d->mold.nsegments);
-        cli_json_push(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
+        bc_json_push(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
     } else if (d->has_network) {
-        cli_json_push(sec, cJSON_CreateString("network"));
+        bc_json_push(sec, cJSON_CreateString("network"));
         cJSON_AddNumberToObject(j, "branches", d->network.n);
-        cli_json_push(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
+        bc_json_push(cmd, cJSON_CreateString("bubblecast rod --scenario free"));
     } else {
-        cli_json_push(cmd, cJSON_CreateString("bubblecast rod"));
+        bc_json_push(cmd, cJSON_CreateString("bubblecast rod"));
     }
     if (d->has_goal) {
-        cli_json_push(sec, cJSON_CreateString("goal"));
+        bc_json_push(sec, cJSON_CreateString("goal"));
         cJSON_AddStringToObject(j, "goal",
                                 d->goal.has_shape  ? "shape"
                                 : d->goal.has_lift ? "lift"
                                                    : "fingers");
         if (!d->goal.has_shape && !d->goal.has_lift)
             cJSON_AddNumberToObject(j, "fingers", d->goal.n);
-        cli_json_push(cmd, cJSON_CreateString("bubblecast design"));
+        bc_json_push(cmd, cJSON_CreateString("bubblecast design"));
     }
     return j;
 }

@@ -3,7 +3,7 @@
  * parent's tip (rod.h, "Networks"), solved at each value of kappa_n in turn; printed, and
  * written with --out (network.json, network.csv, the shapes seen from above and from the
  * side, the centerlines as VTK with their series, the surface of the last shape). */
-#include "rod_network.h"
+#include "rod_output.h"
 
 #include "io/result_rod.h"
 #include "io/result_json.h"

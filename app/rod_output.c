@@ -1,7 +1,7 @@
 /* What the rod command prints and writes: JSON, CSV and a table of the traced branch, the
  * plots of its observable (stable and unstable parts and the folds told apart), pictures
  * of the rod's shapes, and the centerlines as VTK polylines with a ParaView series file. */
-#include "rod_scenarios.h"
+#include "rod_output.h"
 
 #include "io/result_rod.h"
 #include "io/result_json.h"

@@ -14,7 +14,6 @@
 
 /* Everything written to a temporary file, as a string (NULL if it cannot be read). */
 static char *in_process_slurp(FILE *f) { return fflush(f) == 0 ? cli_read_stream(f) : NULL; }
-#define slurp in_process_slurp
 
 static int in_process_run(const bc_command *c, int argc, char **argv, char **out, char **err)
 {
@@ -67,16 +66,15 @@ static int in_process_run(const bc_command *c, int argc, char **argv, char **out
     if (capture_err) {
         dup2(saved_err, STDERR_FILENO);
         close(saved_err);
-        *err = slurp(fe);
+        *err = in_process_slurp(fe);
         fclose(fe);
     }
     if (out)
-        *out = slurp(fo);
+        *out = in_process_slurp(fo);
     fclose(fo);
     return code;
 }
 
-#undef slurp
 
 /* Run the command argv[0] with its options: its exit code, and in *out and *err (NULL: not
  * captured, err left to the test's stderr) what it printed; free them with free(). */

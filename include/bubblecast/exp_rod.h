@@ -157,6 +157,8 @@ typedef struct bc_pressure_program {
     int n;                           ///< table rows
     double *t, *p;                   ///< [s], [Pa]
 } bc_pressure_program;
+/* "ramp", "step", "sine", "table" */
+const char *bc_pressure_program_name(int kind);
 double bc_pressure_program_at(const bc_pressure_program *g, double t);
 
 /* kappa_n of the program at t through the curvature model (a bc_rod_program); NaN beyond

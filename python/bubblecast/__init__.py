@@ -663,9 +663,13 @@ def _refuse_files(options, what):
                          "bubblecast's (`bubblecast %s --%s ...`)" % (k, what, what, k))
 
 
-def _handle_result(s, handle, columns=None):
-    """The result behind a handle, or the failure as an Error (the handle freed)."""
+def _handle_result(s, handle, columns=None, callbacks=()):
+    """The result behind a handle, or the failure as an Error, or the exception a callback
+    (observer, load) raised; the handle freed."""
     try:
+        for cb in callbacks:
+            if cb is not None and cb.error is not None:
+                raise cb.error
         if not handle.value:
             _raise(_lib.bc_last_error().decode(), s)
         if s < 0:
@@ -721,10 +725,7 @@ def program(design, model=None, samples=None, seed=None, threads=None, observer=
     handle = ctypes.c_void_p()
     s = _lib.bc_api_program_run(text, m, n, sd, nt, obs.c if obs else _OBSERVER(), None,
                                 ctypes.byref(handle))
-    if obs is not None and obs.error is not None:
-        _lib.bc_api_result_destroy(handle)
-        raise obs.error
-    return _handle_result(s, handle)
+    return _handle_result(s, handle, callbacks=(obs,))
 
 
 def run(design=None, observer=None):
@@ -736,12 +737,9 @@ def run(design=None, observer=None):
     obs = _Observer(observer) if observer is not None else None
     handle = ctypes.c_void_p()
     s = _lib.bc_api_chain_run(text, obs.c if obs else _OBSERVER(), None, ctypes.byref(handle))
-    if obs is not None and obs.error is not None:
-        _lib.bc_api_result_destroy(handle)
-        raise obs.error
     if s < 0 and handle.value:
         s = 0  # a stage that failed is in the stages, with its message
-    return _handle_result(s, handle)
+    return _handle_result(s, handle, callbacks=(obs,))
 
 
 def bend(design=None, model=None, pressure=None, hf=None, **options):
@@ -772,14 +770,7 @@ def bend(design=None, model=None, pressure=None, hf=None, **options):
     handle = ctypes.c_void_p()
     models = None if model is None else _text_check(model, "model").encode()
     s = _lib.bc_api_bend_run(text, models, p0, p1, n, h, ctypes.byref(handle))
-    try:
-        if not handle.value or s < 0:
-            _raise(_lib.bc_last_error().decode(), s)
-        r = _result(handle, None)
-        r.status = _lib.bc_status_name(s).decode()
-        return r
-    finally:
-        _lib.bc_api_result_destroy(handle)
+    return _handle_result(s, handle)
 
 
 _proto(_lib, "bc_io_parse_quantity", _i, _cp, _cp, _dp)
@@ -840,17 +831,5 @@ def rod(scenario="free", design=None, observer=None, node_force=None, load=None,
                                    forces.ctypes.data_as(_dp) if forces is not None else None,
                                    count, ld.c if ld else _LOAD(), None,
                                    obs.c if obs else _OBSERVER(), None, ctypes.byref(handle))
-    try:
-        for cb in (obs, ld):
-            if cb is not None and cb.error is not None:
-                raise cb.error
-        if not handle.value:
-            _raise(_lib.bc_last_error().decode(), s)
-        if s < 0:
-            _raise(_lib.bc_api_result_message(handle).decode() or _lib.bc_last_error().decode(),
-                   s)
-        data = _result(handle, _ROD_COLUMNS if "motion" not in rest else _MOTION_COLUMNS)
-        data.status = _lib.bc_status_name(s).decode()
-        return data
-    finally:
-        _lib.bc_api_result_destroy(handle)
+    return _handle_result(s, handle, _ROD_COLUMNS if "motion" not in rest else _MOTION_COLUMNS,
+                          (obs, ld))

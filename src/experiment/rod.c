@@ -544,6 +544,32 @@ static void fill_report(bc_exp_rod_result *r)
     r->network.flags = r->flags;
 }
 
+/* A motion's frames, its pressure program, kappa_n(P) tabulated over the program's range and
+ * the inertia and drag: what a rod's and a network's motion share. */
+static int motion_prepare(bc_exp_rod_result *r, const bc_design *d, bc_pressure_program *g,
+                          bc_rod_dynamics *dy, int *frames)
+{
+    const bc_exp_rod_def *o = &r->def;
+    int s = motion_frames(r, frames);
+    if (s)
+        return s;
+    make_program(o, g);
+    double want[2] = {fmin(g->p0, g->p1), fmax(g->p0, g->p1)};
+    s = bc_rod_curvature_build(&r->curvature, &r->input, o->model, want[1], want,
+                               want[0] < want[1] ? 2 : 1);
+    *dy = make_dynamics(o, d, &r->section, &r->setup, *frames);
+    return s;
+}
+
+/* The frame whose surface is drawn, when surface_at chooses one. */
+static void surface_frame(const bc_exp_rod_def *o, int frames, int *chosen, int *frame)
+{
+    if (isnan(o->surface_at))
+        return;
+    *chosen = 1;
+    *frame = (int)lround(o->surface_at / o->duration * (frames - 1));
+}
+
 /* The network's values, or its motion. */
 static int run_network(bc_exp_rod_result *r, const bc_design *d, const bc_observer *obs)
 {
@@ -554,24 +580,17 @@ static int run_network(bc_exp_rod_result *r, const bc_design *d, const bc_observ
     int s;
     if (o->duration > 0) {
         r->kind = BC_EXP_ROD_NETWORK_MOTION;
-        int frames;
-        if ((s = motion_frames(r, &frames)))
-            return s;
+        int frames = 0;
         bc_pressure_program g;
-        make_program(o, &g);
-        double want[2] = {fmin(g.p0, g.p1), fmax(g.p0, g.p1)};
-        s = bc_rod_curvature_build(&r->curvature, &r->input, o->model, want[1], want,
-                                   want[0] < want[1] ? 2 : 1);
-        bc_rod_dynamics dy = make_dynamics(o, d, &r->section, &r->setup, frames);
+        bc_rod_dynamics dy;
+        if ((s = motion_prepare(r, d, &g, &dy, &frames)) && frames == 0)
+            return s;
         /* the amplitude over the last period of a sine, else over the whole motion */
         double window = g.kind == BC_PRESSURE_SINE ? fmin(g.period, o->duration) : o->duration;
         if (s == BC_OK)
             s = bc_network_run_motion(&r->setup, d, &r->curvature, &g, &dy, frames, window, obs,
                                       &r->network);
-        if (!isnan(o->surface_at)) {
-            r->network.surface_chosen = 1;
-            r->network.surface_frame = (int)lround(o->surface_at / o->duration * (frames - 1));
-        }
+        surface_frame(o, frames, &r->network.surface_chosen, &r->network.surface_frame);
         return s;
     }
     r->kind = BC_EXP_ROD_NETWORK;
@@ -582,27 +601,19 @@ static int run_network(bc_exp_rod_result *r, const bc_design *d, const bc_observ
                                  &r->network);
 }
 
-/* The rod's motion under the pressure program. */
-static int run_motion(bc_exp_rod_result *r, const bc_design *d, const bc_observer *obs)
+/* The rod's motion under the pressure program (the observer is the run's). */
+static int run_motion(bc_exp_rod_result *r, const bc_design *d)
 {
-    bc_exp_rod_def *o = &r->def;
     r->kind = BC_EXP_ROD_MOTION;
-    int frames, s;
-    if ((s = motion_frames(r, &frames)))
-        return s;
+    int frames = 0;
     bc_pressure_program g;
-    make_program(o, &g);
-    double want[2] = {fmin(g.p0, g.p1), fmax(g.p0, g.p1)};
-    s = bc_rod_curvature_build(&r->curvature, &r->input, o->model, want[1], want,
-                               want[0] < want[1] ? 2 : 1);
-    bc_rod_dynamics dy = make_dynamics(o, d, &r->section, &r->setup, frames);
-    r->run.observer = obs;
+    bc_rod_dynamics dy;
+    int s = motion_prepare(r, d, &g, &dy, &frames);
+    if (s && frames == 0)
+        return s;
     if (s == BC_OK)
         s = bc_scenario_motion_run(&r->setup, &r->curvature, &g, &dy, frames, &r->motion, &r->run);
-    if (!isnan(o->surface_at)) {
-        r->run.surface_chosen = 1;
-        r->run.surface_frame = (int)lround(o->surface_at / o->duration * (frames - 1));
-    }
+    surface_frame(&r->def, frames, &r->run.surface_chosen, &r->run.surface_frame);
     return s;
 }
 
@@ -681,7 +692,7 @@ int bc_exp_rod_run(const bc_exp_rod_def *def, const bc_observer *obs, bc_exp_rod
     if (d->has_network) {
         s = run_network(r, d, obs);
     } else if (o->duration > 0) {
-        s = run_motion(r, d, obs);
+        s = run_motion(r, d);
     } else {
         r->kind = BC_EXP_ROD_STATICS;
         s = parameter_values(r);

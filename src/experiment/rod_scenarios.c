@@ -48,6 +48,12 @@ static const char *const k_modes[] = {"trace", "sweep", "hysteresis"};
 
 const char *bc_rod_mode_name(int mode) { return mode >= 0 && mode < 3 ? k_modes[mode] : "?"; }
 
+const char *bc_pressure_program_name(int kind)
+{
+    static const char *const names[] = {"ramp", "step", "sine", "table"};
+    return kind >= 0 && kind <= BC_PRESSURE_TABLE ? names[kind] : "?";
+}
+
 int bc_rod_mode_find(const char *name)
 {
     for (int k = 0; k < 3; k++)
@@ -349,6 +355,15 @@ static int prepare(bc_rod *rod, const bc_rod_setup *s, bc_scenario_run *run, boo
     return BC_OK;
 }
 
+/* The grid's pressure where the parameter is one of the values, else NaN. */
+static double grid_pressure(const bc_scenario_run *run, double param)
+{
+    for (int j = 0; run->pressure && j < run->n; j++)
+        if (fabs(param - run->value[j]) <= 1e-12 * fabs(run->value[j]) + 1e-300)
+            return run->pressure[j];
+    return NAN;
+}
+
 static double value_pressure(const bc_rod_setup *s, const bc_scenario_run *run, const bc_rod_curvature *c,
                              double param)
 {
@@ -356,10 +371,8 @@ static double value_pressure(const bc_rod_setup *s, const bc_scenario_run *run, 
         return run->pull_pressure;
     if (!run->pressure)
         return NAN;
-    for (int j = 0; j < run->n; j++)
-        if (fabs(param - run->value[j]) <= 1e-12 * fabs(run->value[j]) + 1e-300)
-            return run->pressure[j];
-    return bc_rod_curvature_pressure(c, param);
+    double p = grid_pressure(run, param);
+    return isnan(p) ? bc_rod_curvature_pressure(c, param) : p;
 }
 
 static int record(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_curvature *c)
@@ -428,12 +441,7 @@ static int shape_storage(const bc_rod_setup *s, bc_scenario_run *run, int m)
  * is one of the values (a fold's or a jump's between them: NaN), the pull's fixed one. */
 static double event_pressure(const bc_scenario_run *run, double param)
 {
-    if (!run->pressure)
-        return run->pull_pressure;
-    for (int j = 0; j < run->n; j++)
-        if (fabs(param - run->value[j]) <= 1e-12 * fabs(run->value[j]) + 1e-300)
-            return run->pressure[j];
-    return NAN;
+    return run->pressure ? grid_pressure(run, param) : run->pull_pressure;
 }
 
 /* Observer: the centerline of each recorded point at a wanted shape's value (the first

@@ -11,6 +11,7 @@
 #include "bubblecast/io.h"
 #include "io/json_alloc.h"
 #include "io/json_print.h"
+#include "io/result_json.h"
 #include "io/units_internal.h"
 
 #include "cast/cast_internal.h"
@@ -1389,9 +1390,8 @@ static void add_item(cJSON *parent, const char *key, cJSON *item)
         cJSON_Delete(item);
 }
 
-static char *bc_design_to_json_c_locale(const bc_design *d)
+cJSON *bc_design_tree(const bc_design *d)
 {
-    unsigned long refused = bc_alloc_refused();
     cJSON *root = cJSON_CreateObject();
     add_item(root, "material", material_json(&d->cast.material));
     cJSON *c = cJSON_AddObjectToObject(root, "cast");
@@ -1537,6 +1537,13 @@ static char *bc_design_to_json_c_locale(const bc_design *d)
             }
         }
     }
+    return root;
+}
+
+static char *bc_design_to_json_c_locale(const bc_design *d)
+{
+    unsigned long refused = bc_alloc_refused();
+    cJSON *root = bc_design_tree(d);
     char *text = bc_alloc_refused() == refused ? bc_json_print(root) : NULL;
     cJSON_Delete(root);
     if (!text)

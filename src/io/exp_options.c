@@ -82,17 +82,23 @@ static int range(const cJSON *v, const char *key, const char *dimension, double 
     return s;
 }
 
-static int word(const cJSON *v, const char *key, const char *const *words, int nwords, int *out)
+/* The inflation model of index i (0 scaling, 1 energy, 2 fem), and the section kinds the
+ * options name (the measured profile is a table: not an option). */
+static const char *model_word(int i) { return bc_bend_model_name(1u << i); }
+static const char *section_word(int i) { return i == BC_SECTION_UNIFORM ? "uniform" : "cast"; }
+
+/* One of the words name(0) .. name(nwords - 1), the library's own names, into *out. */
+static int word(const cJSON *v, const char *key, const char *(*name)(int), int nwords, int *out)
 {
     if (cJSON_IsString(v))
         for (int i = 0; i < nwords; i++)
-            if (strcmp(v->valuestring, words[i]) == 0) {
+            if (strcmp(v->valuestring, name(i)) == 0) {
                 *out = i;
                 return BC_OK;
             }
     char list[256] = "";
     for (int i = 0; i < nwords; i++)
-        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", words[i]);
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", name(i));
     return bc_error(BC_ERR_INVALID, "options.%s = %s: must be one of %s", key,
                     cJSON_IsString(v) ? v->valuestring : "(not a string)", list);
 }
@@ -108,11 +114,6 @@ static int bc_exp_rod_def_from_json_c_locale(const char *options_json, bc_exp_ro
         cJSON_Delete(j);
         return bc_error(BC_ERR_PARSE, "rod options: not a JSON object");
     }
-    static const char *const scenarios[] = {"free", "block", "hang", "pull", "lift"};
-    static const char *const modes[] = {"trace", "sweep", "hysteresis"};
-    static const char *const models[] = {"scaling", "energy", "fem"};
-    static const char *const programs[] = {"ramp", "step", "sine"};
-    static const char *const sections[] = {"cast", "uniform"};
     int s = BC_OK;
     const cJSON *v;
     cJSON_ArrayForEach(v, j)
@@ -121,11 +122,11 @@ static int bc_exp_rod_def_from_json_c_locale(const char *options_json, bc_exp_ro
         double x = NAN;
         int w = 0;
         if (strcmp(k, "scenario") == 0)
-            s = word(v, k, scenarios, 5, &def->scenario);
+            s = word(v, k, bc_scenario_name, BC_SCENARIO_LIFT + 1, &def->scenario);
         else if (strcmp(k, "mode") == 0)
-            s = word(v, k, modes, 3, &def->mode);
+            s = word(v, k, bc_rod_mode_name, BC_ROD_MODE_HYSTERESIS + 1, &def->mode);
         else if (strcmp(k, "model") == 0) {
-            if (!(s = word(v, k, models, 3, &w)))
+            if (!(s = word(v, k, model_word, BC_BEND_MODELS, &w)))
                 def->model = 1u << w;
         } else if (strcmp(k, "pressure") == 0)
             s = range(v, k, "pressure", &def->pressure_from, &def->pressure_to,
@@ -174,7 +175,7 @@ static int bc_exp_rod_def_from_json_c_locale(const char *options_json, bc_exp_ro
         } else if (strcmp(k, "motion") == 0 || strcmp(k, "duration") == 0)
             s = quantity(v, k, "time", &def->duration);
         else if (strcmp(k, "program") == 0)
-            s = word(v, k, programs, 3, &def->program);
+            s = word(v, k, bc_pressure_program_name, BC_PRESSURE_TABLE, &def->program);
         else if (strcmp(k, "period") == 0)
             s = quantity(v, k, "time", &def->period);
         else if (strcmp(k, "viscosity") == 0)
@@ -184,7 +185,7 @@ static int bc_exp_rod_def_from_json_c_locale(const char *options_json, bc_exp_ro
         else if (strcmp(k, "hf") == 0)
             s = quantity(v, k, "length", &def->section.h_f_target);
         else if (strcmp(k, "section") == 0)
-            s = word(v, k, sections, 2, &def->section.kind);
+            s = word(v, k, section_word, BC_SECTION_UNIFORM + 1, &def->section.kind);
         else if (strcmp(k, "thickness") == 0)
             s = quantity(v, k, "length", &def->section.thickness);
         else if (strcmp(k, "prefactor") == 0)

@@ -23,6 +23,11 @@ cJSON *bc_json_number(double v);
  * would have parts missing). The tree is deleted. Free the text with bc_io_free. */
 char *bc_json_finish(cJSON *tree, unsigned long mark);
 
+/* A design as a design file holds it (every field, SI numbers): the tree bc_design_to_json
+ * prints, for run.json's input and the designed design files (the caller deletes it). */
+struct bc_design;
+cJSON *bc_design_tree(const struct bc_design *d);
+
 /* The trees behind bc_exp_*_json, for the command line's run.json and reports (the caller
  * deletes them). */
 struct bc_exp_bend_result;

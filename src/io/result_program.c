@@ -15,28 +15,6 @@
 
 #define PI 3.141592653589793
 
-/* cJSON_AddItemToObject and ToArray that free the item they could not add (out of memory),
- * rather than leave it unowned; the tree is then judged by the allocations refused. */
-static void add(cJSON *o, const char *key, cJSON *item)
-{
-    if (!cJSON_AddItemToObject(o, key, item))
-        cJSON_Delete(item);
-}
-
-static void push(cJSON *a, cJSON *item)
-{
-    if (!cJSON_AddItemToArray(a, item))
-        cJSON_Delete(item);
-}
-
-static cJSON *flags_json(unsigned flags)
-{
-    cJSON *arr = cJSON_CreateArray();
-    for (int b = 0; b < bc_flag_count(); b++)
-        if (flags & (1u << b))
-            push(arr, cJSON_CreateString(bc_flag_key(b)));
-    return arr;
-}
 
 static cJSON *finger_json(const bc_program_finger *t, const bc_program_finger_recipe *r)
 {
@@ -60,7 +38,7 @@ static cJSON *finger_json(const bc_program_finger *t, const bc_program_finger_re
     cJSON_AddNumberToObject(o, "pressure_max", r->p_max);
     cJSON_AddNumberToObject(o, "angle_min", r->angle_min);
     cJSON_AddNumberToObject(o, "angle_max", r->angle_max);
-    add(o, "flags", flags_json(r->flags));
+    bc_json_add(o, "flags", bc_json_flags(r->flags));
     return o;
 }
 
@@ -110,11 +88,11 @@ static cJSON *shape_json(const bc_exp_program_result *r)
         cJSON_AddNumberToObject(o, "h_f", s->h_f[k]);
         cJSON_AddNumberToObject(o, "kappa", s->kappa[k]);
         cJSON_AddNumberToObject(o, "bending_stiffness", s->bending_stiffness[k]);
-        push(sa, o);
+        bc_json_push(sa, o);
     }
     if (s->controls) {
         cJSON_AddNumberToObject(j, "controls", s->controls);
-        add(j, "control_kappa", cJSON_CreateDoubleArray(s->control_kappa, s->controls));
+        bc_json_add(j, "control_kappa", cJSON_CreateDoubleArray(s->control_kappa, s->controls));
     }
     cJSON_AddNumberToObject(j, "wait_min", s->wait_min);
     cJSON_AddNumberToObject(j, "wait_max", s->wait_max);
@@ -124,11 +102,11 @@ static cJSON *shape_json(const bc_exp_program_result *r)
     cJSON_AddNumberToObject(j, "max_error", s->max_error);
     cJSON_AddNumberToObject(j, "evaluations", s->evaluations);
     cJSON_AddNumberToObject(j, "nlopt_status", s->nlopt_status);
-    add(j, "bubble", bubble_json(f));
+    bc_json_add(j, "bubble", bubble_json(f));
     cJSON_AddNumberToObject(j, "cure_time", f->cure_time);
     cJSON *cl = cJSON_AddArrayToObject(j, "centerline");
     for (int i = 0; i < r->centerline_points; i++)
-        push(cl, cJSON_CreateDoubleArray(r->centerline + 3 * i, 3));
+        bc_json_push(cl, cJSON_CreateDoubleArray(r->centerline + 3 * i, 3));
     return j;
 }
 
@@ -176,7 +154,7 @@ static cJSON *lift_json(const bc_exp_program_result *r)
         cJSON_AddNumberToObject(o, "gripper_angle", r->state_angle[i]);
         cJSON_AddBoolToObject(o, "gripped", r->state_angle[i] >= ld->gripper_angle * (1 - 1e-12));
         cJSON_AddNumberToObject(o, "lift", r->state_lift[i]);
-        push(st, o);
+        bc_json_push(st, o);
     }
     return j;
 }
@@ -199,18 +177,18 @@ static cJSON *uncertainty_json(const bc_exp_program_result *r)
     cJSON_AddNumberToObject(u, "seed", (double)r->seed);
     cJSON_AddNumberToObject(u, "castable", m->castable);
     cJSON_AddNumberToObject(u, "in_order", m->in_order);
-    add(u, "h_i", band_json(&m->h_i));
+    bc_json_add(u, "h_i", band_json(&m->h_i));
     cJSON *ua = cJSON_AddArrayToObject(u, "fingers");
     for (int k = 0; k < r->fingers.n; k++) {
         cJSON *fo = cJSON_CreateObject();
-        add(fo, "h_f", band_json(&m->h_f[k]));
-        add(fo, "pressure", band_json(&m->pressure[k]));
+        bc_json_add(fo, "h_f", band_json(&m->h_f[k]));
+        bc_json_add(fo, "pressure", band_json(&m->pressure[k]));
         cJSON *ka = cJSON_AddArrayToObject(fo, "kappa");
         for (int q = 0; q < BC_PROGRAM_MC_PRESSURES; q++)
-            push(ka, band_json(&m->kappa[k][q]));
-        push(ua, fo);
+            bc_json_push(ka, band_json(&m->kappa[k][q]));
+        bc_json_push(ua, fo);
     }
-    add(u, "kappa_pressure", cJSON_CreateDoubleArray(m->kappa_pressure, BC_PROGRAM_MC_PRESSURES));
+    bc_json_add(u, "kappa_pressure", cJSON_CreateDoubleArray(m->kappa_pressure, BC_PROGRAM_MC_PRESSURES));
     return u;
 }
 
@@ -231,12 +209,12 @@ static cJSON *fingers_json(const bc_exp_program_result *r)
     cJSON_AddNumberToObject(j, "length", f->length);
     cJSON *fa = cJSON_AddArrayToObject(j, "fingers");
     for (int k = 0; k < f->n; k++)
-        push(fa, finger_json(&r->target[k], &f->finger[k]));
-    add(j, "bubble", bubble_json(f));
+        bc_json_push(fa, finger_json(&r->target[k], &f->finger[k]));
+    bc_json_add(j, "bubble", bubble_json(f));
     cJSON_AddNumberToObject(j, "first_turn", f->first_turn);
     cJSON_AddNumberToObject(j, "cure_time", f->cure_time);
     if (r->mc_on)
-        add(j, "uncertainty", uncertainty_json(r));
+        bc_json_add(j, "uncertainty", uncertainty_json(r));
     /* the predicted angle of every finger at every activation pressure */
     cJSON *sq = cJSON_AddArrayToObject(j, "sequence");
     for (int q = 0; q < f->n; q++) {
@@ -245,8 +223,8 @@ static cJSON *fingers_json(const bc_exp_program_result *r)
         double a[BC_PROGRAM_MAX_FINGERS];
         for (int k = 0; k < f->n; k++)
             a[k] = r->angle[k][q];
-        add(row, "angles", cJSON_CreateDoubleArray(a, f->n));
-        push(sq, row);
+        bc_json_add(row, "angles", cJSON_CreateDoubleArray(a, f->n));
+        bc_json_push(sq, row);
     }
     return j;
 }
@@ -265,19 +243,8 @@ static char *bc_exp_program_json_c_locale(const bc_exp_program_result *r)
         return NULL;
     }
     /* a tree built past a refused allocation has parts missing: none of it is printed */
-    unsigned long refused = bc_alloc_refused();
-    cJSON *j = r->goal == BC_EXP_PROGRAM_SHAPE  ? shape_json(r)
-               : r->goal == BC_EXP_PROGRAM_LIFT ? lift_json(r)
-                                                : fingers_json(r);
-    char *text = j && bc_alloc_refused() == refused ? bc_json_print(j) : NULL;
-    cJSON_Delete(j);
-    if (text && bc_alloc_refused() != refused) {
-        cJSON_free(text);
-        text = NULL;
-    }
-    if (!text)
-        bc_error(BC_ERR_NOMEM, "program JSON: out of memory");
-    return text;
+    unsigned long mark = bc_alloc_refused();
+    return bc_json_finish(bc_exp_program_tree(r), mark);
 }
 
 char *bc_exp_program_json(const bc_exp_program_result *r)
@@ -345,9 +312,7 @@ int bc_exp_program_csv(const bc_exp_program_result *r, FILE *f)
 static cJSON *designed_tree(const bc_design *d, const bc_exp_program_result *er)
 {
     const bc_program_fingers_result *r = &er->fingers;
-    char *text = bc_design_to_json(d);
-    cJSON *j = text ? cJSON_Parse(text) : NULL;
-    bc_io_free(text);
+    cJSON *j = bc_design_tree(d);
     if (!j)
         return NULL;
     cJSON_DeleteItemFromObject(j, "description");
@@ -364,12 +329,12 @@ static cJSON *designed_tree(const bc_design *d, const bc_exp_program_result *er)
     cJSON_DeleteItemFromObject(j, "mold");
     cJSON *mo = cJSON_AddObjectToObject(j, "mold");
     double up[3] = {0, 0, 1};
-    add(mo, "up", cJSON_CreateDoubleArray(up, 3));
+    bc_json_add(mo, "up", cJSON_CreateDoubleArray(up, 3));
     cJSON *pa = cJSON_AddArrayToObject(mo, "pieces");
     cJSON *line = cJSON_CreateObject();
     cJSON_AddStringToObject(line, "type", "line");
     cJSON_AddNumberToObject(line, "length", r->length);
-    push(pa, line);
+    bc_json_push(pa, line);
     if (r->n > 1) {
         cJSON *sa = cJSON_AddArrayToObject(mo, "segments");
         for (int k = 1; k < r->n; k++) {
@@ -378,7 +343,7 @@ static cJSON *designed_tree(const bc_design *d, const bc_exp_program_result *er)
             cJSON_AddNumberToObject(so, "to", r->finger[k].to);
             cJSON *sc = cJSON_AddObjectToObject(so, "cast");
             cJSON_AddNumberToObject(sc, "wait", r->finger[k].wait_time);
-            push(sa, so);
+            bc_json_push(sa, so);
         }
     }
     return j;

@@ -476,7 +476,6 @@ int bc_exp_rod_csv(const bc_exp_rod_result *r, FILE *f)
 cJSON *bc_exp_rod_options_tree(const bc_exp_rod_result *r)
 {
     const bc_exp_rod_def *o = &r->def;
-    static const char *const programs[] = {"ramp", "step", "sine", "table"};
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "scenario", bc_scenario_name(o->scenario));
     cJSON_AddStringToObject(j, "mode", bc_rod_mode_name(o->mode));
@@ -498,7 +497,7 @@ cJSON *bc_exp_rod_options_tree(const bc_exp_rod_result *r)
     }
     if (o->duration > 0) {
         cJSON_AddNumberToObject(j, "motion", o->duration);
-        cJSON_AddStringToObject(j, "program", programs[o->program]);
+        cJSON_AddStringToObject(j, "program", bc_pressure_program_name(o->program));
         if (o->period > 0)
             cJSON_AddNumberToObject(j, "period", o->period);
         cJSON_AddNumberToObject(j, "viscosity", o->viscosity);

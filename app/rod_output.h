@@ -1,7 +1,7 @@
 /* What the rod command prints and writes of a rod experiment (exp_rod.h): its table, the
  * library's JSON and CSV, the plots, the shapes, the VTK centerlines and the surfaces. */
-#ifndef BC_APP_ROD_SCENARIOS_H
-#define BC_APP_ROD_SCENARIOS_H
+#ifndef BC_APP_ROD_OUTPUT_H
+#define BC_APP_ROD_OUTPUT_H
 
 #include "bend_options.h"
 #include "cli.h"
@@ -23,6 +23,9 @@ int rod_report_write(const char *dir, int argc, char **argv, cJSON *input, cJSON
 
 /* The result on stdout: the library's JSON (bc_exp_rod_json) or CSV, or the table. */
 void rod_print(cli_format format, const bc_exp_rod_result *r);
+/* A design's branched actuator (app/rod_network.c): its table, and --out DIR: network.csv,
+ * network.json, shapes (x-y) and shapes_xz, centerlines (VTK) with their series, surface.stl
+ * and .obj of the last value, run.json (input, options consumed). */
 void rod_network_print(cli_format format, const bc_network_run *nr, const bc_design *d);
 int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSON *options,
                       const bc_network_run *nr, const bc_design *d, double radius);

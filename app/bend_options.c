@@ -50,25 +50,8 @@ void bend_setup_free(bend_setup *s)
 
 int bend_parse_models(const char *v, unsigned *models)
 {
-    *models = 0;
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", v);
-    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-        if (strcmp(tok, "scaling") == 0)
-            *models |= BC_BEND_SCALING;
-        else if (strcmp(tok, "energy") == 0)
-            *models |= BC_BEND_ENERGY;
-        else if (strcmp(tok, "fem") == 0)
-            *models |= BC_BEND_FEM;
-        else if (strcmp(tok, "all") == 0)
-            *models |= BC_BEND_SCALING | BC_BEND_ENERGY | BC_BEND_FEM;
-        else
-            return cli_error(CLI_BAD_INPUT,
-                             "--model '%s': must be scaling, energy, fem or all (or a list)", tok);
-    }
-    if (!*models)
-        return cli_error(CLI_BAD_INPUT, "--model: empty list");
-    return CLI_OK;
+    return bc_bend_models_parse(v, models) ? cli_error(CLI_BAD_INPUT, "%s", bc_last_error())
+                                           : CLI_OK;
 }
 
 int bend_setup_option(int argc, char **argv, int *i, bend_setup *s, bool *taken)

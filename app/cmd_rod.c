@@ -99,6 +99,10 @@ static void usage(FILE *out)
             "                      centerlines/*.vtk with centerlines.vtk.series (ParaView),\n"
             "                      surface.stl/obj (the last shape) and run.json into DIR\n\n",
             bend_section_options_help, cli_cast_options_help);
+    fputs("  --shapes N          N centerlines along the loading path (or a motion's\n"
+          "                      frames) in the JSON: \"shapes\", each its value,\n"
+          "                      pressure (time) and N + 1 nodes [m]\n\n",
+          out);
     fputs(k_motion_help, out);
 }
 
@@ -131,6 +135,7 @@ typedef struct rod_options {
     double period;       ///< --period [s] of the sine
     double viscosity;    ///< --viscosity of the liquid [Pa s], for the drag
     double surface_at;   ///< --surface-at [s]: the surface's frame (NaN: the last)
+    int shapes;          ///< --shapes N: N centerlines in the JSON (0: none)
 } rod_options;
 
 static const char *const k_flags[] = {"--planar", "--gravity", NULL};
@@ -252,6 +257,14 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
     } else if (cli_option(argc, argv, i, "--viscosity", &v, &missing)) {
         NEED("--viscosity", "of the liquid, e.g. 1mPa.s");
         s = quantity("--viscosity", v, "viscosity", "Pa s", 0, false, 1e6, &o->viscosity);
+    } else if (cli_option(argc, argv, i, "--shapes", &v, &missing)) {
+        NEED("--shapes", "the number of centerlines in the JSON, 0 to 10000");
+        char *end = NULL;
+        long n = strtol(v, &end, 10);
+        if (end == v || *end != '\0' || n < 0 || n > 10000)
+            return cli_error(CLI_BAD_INPUT,
+                             "--shapes '%s': must be a whole number in [0, 10000]", v);
+        o->shapes = (int)n;
     } else if (strcmp(argv[*i], "--planar") == 0) {
         o->planar = true;
     } else if (strcmp(argv[*i], "--gravity") == 0) {
@@ -397,6 +410,10 @@ static void definition(const rod_options *o, bc_exp_rod_def *def)
     def->gravity = o->gravity;
     /* Shapes along the loading path for the pictures and ParaView, when written. */
     def->shapes = o->out_dir ? (int)fmin(41, fmax(2, 4e6 / (3.0 * (o->segments + 1)))) : 0;
+    if (o->shapes > 0) { /* the JSON's centerlines (and the files', with --out) */
+        def->shapes = o->shapes;
+        def->shapes_in_json = true;
+    }
     def->duration = o->motion;
     def->period = o->period;
     def->viscosity = o->viscosity;

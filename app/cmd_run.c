@@ -31,7 +31,7 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out, "usage: bubblecast run [design.json] [--out DIR]\n\n"
+    fprintf(out, "usage: bubblecast run [design.json] [--out DIR] [--format table|json]\n\n"
                  "Runs the chain a design file asks for and writes DIR (default out/run):\n"
                  "  cast/    the cast and its section (bubblecast cast)\n"
                  "  bend/    curvature against pressure (bubblecast bend)\n"
@@ -43,7 +43,9 @@ static void usage(FILE *out)
                  "  report.html  one self-contained page: the design, the section, the curves,\n"
                  "           the rod's shapes, the recipe, and every flag the models raised.\n"
                  "With no file, the bundled default design (the paper's reference actuator). A\n"
-                 "stage that fails is reported and the others still run (exit 1).\n");
+                 "stage that fails is reported and the others still run (exit 1).\n"
+                 "--format json prints the chain's results (each stage's JSON) instead of the\n"
+                 "list of stages.\n");
 }
 
 typedef struct stage {
@@ -497,7 +499,7 @@ static int write_rod(const bc_exp_chain_result *r, int argc, char **argv, const 
 /* Run the chain, then write each stage that went through into its directory; a stage that
  * failed says why. Each stage's exit code into st[k].status. */
 static void run_stages(const bc_design *d, stage *st, char **a_cast, char **a_bend, char **a_rod,
-                       char **a_design, int skip)
+                       char **a_design, int skip, char **json)
 {
     for (int k = 0; k < 4; k++) {
         st[k].ran = k < 3 || d->has_goal;
@@ -538,6 +540,8 @@ static void run_stages(const bc_design *d, stage *st, char **a_cast, char **a_be
                                             : design_write(st[k].dir, 4, a_design, r->design,
                                                            r->program);
     }
+    if (json)
+        *json = bc_exp_chain_json(r);
     bc_exp_chain_destroy(r);
 }
 
@@ -558,8 +562,9 @@ int bc_cmd_run(int argc, char **argv)
             continue;
         if ((s = cli_output_option(argc, argv, &i, &format, &out_dir, &taken)))
             return s;
-        if (!taken || format != CLI_TABLE)
-            return cli_error(CLI_BAD_INPUT, "run: '%s': takes a design file and --out DIR",
+        if (!taken || format == CLI_CSV)
+            return cli_error(CLI_BAD_INPUT, "run: '%s': takes a design file, --out DIR and "
+                                            "--format table|json",
                              argv[i]);
     }
     static bc_design d;
@@ -587,7 +592,9 @@ int bc_cmd_run(int argc, char **argv)
         a_rod[3] = "--pressure", a_rod[4] = "0:30kPa:7", a_rod[5] = "--out", a_rod[6] = st[2].dir;
     }
     int failed = 0;
-    run_stages(&d, st, a_cast, a_bend, a_rod, a_design, skip);
+    char *chain_json = NULL;
+    run_stages(&d, st, a_cast, a_bend, a_rod, a_design, skip,
+               format == CLI_JSON ? &chain_json : NULL);
     static const char *const files[4] = {"cast.json", "bend.json", "rod.json", "program.json"};
     for (int k = 0; k < 4; k++) {
         if (!st[k].ran)
@@ -629,12 +636,24 @@ int bc_cmd_run(int argc, char **argv)
     bc_io_free(input);
     for (int k = 0; k < 4; k++)
         cJSON_Delete(st[k].result);
-    if (s)
+    if (s) {
+        bc_io_free(chain_json);
         return s;
-    printf("bubblecast run: %s -> %s/report.html\n", path ? path : "the default design", out_dir);
-    for (int k = 0; k < 4; k++)
-        if (st[k].ran)
-            printf("  %-7s %s  %s/%s/\n", st[k].name, st[k].status ? "FAILED" : "ok", out_dir,
-                   st[k].name);
+    }
+    if (format == CLI_JSON) {
+        if (!chain_json) {
+            bc_io_free(chain_json);
+            return cli_error(CLI_FAILED, "run: out of memory: the chain's JSON");
+        }
+        printf("%s\n", chain_json);
+        bc_io_free(chain_json);
+    } else {
+        printf("bubblecast run: %s -> %s/report.html\n", path ? path : "the default design",
+               out_dir);
+        for (int k = 0; k < 4; k++)
+            if (st[k].ran)
+                printf("  %-7s %s  %s/%s/\n", st[k].name, st[k].status ? "FAILED" : "ok",
+                       out_dir, st[k].name);
+    }
     return failed ? cli_error(CLI_FAILED, "run: a stage failed (its error above)") : CLI_OK;
 }

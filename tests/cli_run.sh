@@ -57,5 +57,16 @@ for i, p in enumerate(net["pressure"]):
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm", "ca": 3}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "20kPa"}]}}' > "$tmp/thin.json"
 "$cli" run "$tmp/thin.json" --out "$tmp/t" > "$tmp/out" 2> "$tmp/err"; rc=$?
 if [ $rc -eq 1 ] && grep -q "design: infeasible" "$tmp/err" && grep -q "design  FAILED" "$tmp/out" && grep -q 'class="fail"' "$tmp/t/report.html" && [ -s "$tmp/t/cast/cast.json" ]; then ok "run: a failing stage reported, the others run"; else bad "run: failing stage (exit $rc): $(cat "$tmp/err")"; fi
-expect_fail "run: no --format" 2 "takes a design file and --out DIR" -- run --format json
+expect_fail "run: no --format csv" 2 "--format table|json" -- run --format csv
+# --format json prints the chain's results, each stage's as its command prints it
+"$cli" run --format json --out "$tmp/j" > "$tmp/chain.json" 2> /dev/null; rc=$?
+"$cli" cast --format json > "$tmp/cast.json" 2> /dev/null
+if [ $rc -eq 0 ] && /usr/bin/python3 - "$tmp/chain.json" "$tmp/cast.json" <<'PY'
+import json, sys
+chain = json.load(open(sys.argv[1])); cast = json.load(open(sys.argv[2]))
+stages = {s["stage"]: s for s in chain["stages"]}
+assert set(stages) >= {"cast", "bend", "rod"}, stages.keys()
+assert stages["cast"]["result"] == cast, "the chain's cast differs from bubblecast cast's"
+PY
+then ok "run --format json: the chain's stages, the cast as cast prints it"; else bad "run --format json (exit $rc)"; fi
 summary

@@ -286,22 +286,41 @@ static void test_rod_bad_input(void)
     d.program_pressure = p;
     expect_rod_invalid(&d, (const char *const[]){"row 2", "increase", NULL});
 
-    /* the options as JSON: an unknown key and a bad value name options.KEY */
+    /* the options as JSON: an unknown key and a bad value name the option as the command
+     * line spells it */
     bc_exp_rod_def_init(&d);
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"lenght\": 0.3}", &d),
                  BC_ERR_INVALID);
-    CHECK_MESSAGE("options.lenght");
+    CHECK_MESSAGE("--lenght: not an option");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"swing\"}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("options.scenario = swing");
+    CHECK_MESSAGE("--scenario 'swing'");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"length\": \"3 parsecs\"}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("options.length: '3 parsecs'");
+    CHECK_MESSAGE("--length: '3 parsecs'");
     CHECK_MESSAGE("unknown unit");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"pressure\": \"0:30kN:4\"}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("options.pressure: ");
+    CHECK_MESSAGE("--pressure: ");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"pressure\": \"0:30kPa:0\"}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("options.pressure");
+    CHECK_MESSAGE("--pressure '0:30kPa:0'");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"nodes\": 1.5}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("options.nodes = 1.5");
+    CHECK_MESSAGE("--nodes 1.5");
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"bend_angle\": \"3 m\"}", &d), BC_ERR_INVALID);
+    CHECK_MESSAGE("--bend-angle: ");
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"shapes\": 3}", &d), BC_OK);
+    CHECK(d.shapes == 3 && d.shapes_in_json);
+
+    /* the bend's options */
+    bc_exp_bend_def bd;
+    bc_exp_bend_def_init(&bd);
+    CHECK_STATUS(bc_exp_bend_def_from_json("{\"model\": \"scaling,fem\", \"pressure\": "
+                                           "\"0:40kPa:21\", \"hf\": \"165um\"}", &bd),
+                 BC_OK);
+    CHECK(bd.models == (BC_BEND_SCALING | BC_BEND_FEM) && bd.pressure_points == 21 &&
+          bd.pressure_to == 40e3 && fabs(bd.section.h_f_target - 165e-6) < 1e-18);
+    CHECK_STATUS(bc_exp_bend_def_from_json("{\"model\": \"scaling,energetic\"}", &bd),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("'energetic' is not a model");
+    CHECK_STATUS(bc_exp_bend_def_from_json("{\"scenario\": \"free\"}", &bd), BC_ERR_INVALID);
+    CHECK_MESSAGE("--scenario: not an option of the bend experiment");
     CHECK_STATUS(bc_exp_rod_def_from_json("[1, 2]", &d), BC_ERR_PARSE);
 
     /* and the options that parse give the fields */

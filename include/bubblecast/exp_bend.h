@@ -161,6 +161,15 @@ typedef struct bc_exp_bend_result {
 } bc_exp_bend_result;
 
 void bc_exp_bend_def_init(bc_exp_bend_def *def);
+/* Options as a JSON object into def (on top of its values), as the command line's names
+ * them without their dashes: "model" ("scaling", "energy", "fem", "all" or a list "scaling,fem"),
+ * "pressure" (a value or a range "0:40kPa:21" or [P0, P1, N] in Pa), "length", "hf",
+ * "section" (cast or uniform), "thickness", "prefactor", "exponent". An unknown key or a bad
+ * value is BC_ERR_INVALID naming the option as the command line spells it (--hf). */
+int bc_exp_bend_def_from_json(const char *options_json, bc_exp_bend_def *def);
+/* The models as --model takes them: scaling, energy, fem or all, or a comma-separated list
+ * of them; any other word is refused. */
+int bc_bend_models_parse(const char *text, unsigned *models);
 int bc_exp_bend_run(const bc_exp_bend_def *def, const bc_observer *obs, bc_exp_bend_result **out);
 void bc_exp_bend_destroy(bc_exp_bend_result *r);
 /* The result as the command line prints it (--format json, bend.json): free with

@@ -259,6 +259,8 @@ typedef struct bc_exp_rod_def {
     bool planar;              ///< in the plane only
     bool gravity;             ///< the weight acts (free, block; hanging rods always)
     int shapes;               ///< centerlines kept along the loading path (0: none)
+    bool shapes_in_json;      ///< the result's JSON lists them ("shapes": value, pressure or
+                              ///< time, and the N + 1 nodes' centerline [m])
     /* A motion: duration > 0 follows the pressure program from rest; frames are the
      * pressure_points (41 by default), the pressure from pressure_from to pressure_to (one
      * point: 0 to it). */
@@ -314,7 +316,7 @@ int bc_exp_rod_csv(const bc_exp_rod_result *r, FILE *f);
 /* Options as a JSON object into def (on top of its values): the command line's option
  * names with underscores ("scenario", "pressure", "length", "hf", "nodes", "motion", ...),
  * numbers in SI or strings with units ("320mm"; a range "0:30kPa:31" or [0, 30000, 31]).
- * An unknown key or a bad value is BC_ERR_INVALID naming options.KEY. */
+ * An unknown key or a bad value is BC_ERR_INVALID naming the option as the command line spells it (--bend-angle). */
 int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def);
 /* The resolved options, as run.json records them. */
 char *bc_exp_rod_options_json(const bc_exp_rod_result *r);

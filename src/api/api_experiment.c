@@ -124,33 +124,6 @@ int bc_api_rod_run_loaded(const char *design_json, const char *options_json,
     return s;
 }
 
-/* The models as the command line's --model takes them: scaling, energy, fem or all, or a
- * comma-separated list of them; any other word is refused (not read as the models whose
- * names it contains). */
-static int parse_models(const char *text, unsigned *models)
-{
-    static const char *const names[] = {"scaling", "energy", "fem", "all"};
-    static const unsigned bits[] = {BC_BEND_SCALING, BC_BEND_ENERGY, BC_BEND_FEM,
-                                    BC_BEND_SCALING | BC_BEND_ENERGY | BC_BEND_FEM};
-    *models = 0;
-    for (const char *a = text;;) {
-        const char *b = strchr(a, ',');
-        size_t n = b ? (size_t)(b - a) : strlen(a);
-        int k = 0;
-        while (k < 4 && !(strlen(names[k]) == n && strncmp(a, names[k], n) == 0))
-            k++;
-        if (k == 4)
-            return bc_error(BC_ERR_INVALID, "models = '%s': '%.*s' is not a model: must be "
-                                            "scaling, energy, fem or all (or a list of them "
-                                            "separated by commas)",
-                            text, (int)(n > 64 ? 64 : n), a);
-        *models |= bits[k];
-        if (!b)
-            return BC_OK;
-        a = b + 1;
-    }
-}
-
 int bc_api_bend_run(const char *design_json, const char *models, double p0, double p1, int n,
                     double h_f, bc_api_result **result)
 {
@@ -162,7 +135,7 @@ int bc_api_bend_run(const char *design_json, const char *models, double p0, doub
     bc_exp_bend_def_init(&def);
     def.design = d;
     def.section.h_f_target = h_f;
-    if (models && models[0] && (s = parse_models(models, &def.models))) {
+    if (models && models[0] && (s = bc_bend_models_parse(models, &def.models))) {
         bc_free(d);
         return s;
     }

@@ -413,17 +413,45 @@ void bc_network_csv(FILE *f, const bc_network_run *nr)
 
 /* ---- the experiment ---------------------------------------------------------------------- */
 
+/* The shapes kept, when the definition asked for them in the result: each its parameter
+ * (kappa_n, or the elongation of a pull), its pressure, its time in a motion, and its N + 1
+ * nodes. */
+static cJSON *shapes_json(const bc_scenario_run *run)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int k = 0; a && k < run->shapes; k++) {
+        cJSON *o = cJSON_CreateObject();
+        bc_json_add(o, "value", number_or_null(run->shape_value[k]));
+        bc_json_add(o, "pressure",
+                    number_or_null(run->shape_pressure ? run->shape_pressure[k] : NAN));
+        if (run->shape_time)
+            bc_json_add(o, "time", number_or_null(run->shape_time[k]));
+        cJSON *c = cJSON_AddArrayToObject(o, "centerline");
+        const double *x = run->shape_xyz + (size_t)3 * run->shape_points * k;
+        for (int i = 0; c && i < run->shape_points; i++)
+            bc_json_push(c, triple(x + 3 * i));
+        bc_json_push(a, o);
+    }
+    return a;
+}
+
 static cJSON *tree(const bc_exp_rod_result *r)
 {
+    cJSON *j;
     switch (r->kind) {
     case BC_EXP_ROD_MOTION:
-        return bc_rod_motion_tree(&r->motion, &r->report);
+        j = bc_rod_motion_tree(&r->motion, &r->report);
+        break;
     case BC_EXP_ROD_NETWORK:
     case BC_EXP_ROD_NETWORK_MOTION:
         return bc_network_tree(&r->network, r->design);
     default:
-        return bc_rod_report_tree(&r->report);
+        j = bc_rod_report_tree(&r->report);
+        break;
     }
+    if (j && r->def.shapes_in_json && r->run.shapes > 0 && r->run.shape_xyz)
+        bc_json_add(j, "shapes", shapes_json(&r->run));
+    return j;
 }
 
 cJSON *bc_exp_rod_tree(const bc_exp_rod_result *r) { return tree(r); }

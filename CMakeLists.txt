@@ -63,12 +63,54 @@ endforeach()
 # and writes the results.
 file(GLOB BC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM BC_APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.c)
-add_library(bc_app_objects OBJECT ${BC_APP_SOURCES})
-target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bc_app_objects PUBLIC bubblecast_static PkgConfig::CMARK)
+# The studio (bubblecast serve): an HTTP server on its worker threads, and its page and the
+# pinned three.js (web/package.json, installed into web/node_modules by scripts/install-deps)
+# built into the tool, so that it works offline.
+pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd)
+find_package(Threads REQUIRED)
+set(BC_WEB ${CMAKE_SOURCE_DIR}/web)
+file(GLOB BC_STUDIO_PAGE CONFIGURE_DEPENDS RELATIVE ${BC_WEB}/studio ${BC_WEB}/studio/*)
+set(BC_STUDIO_FILES "")
+foreach(f IN LISTS BC_STUDIO_PAGE)
+  list(APPEND BC_STUDIO_FILES "studio|${f}|studio/${f}")
+endforeach()
+set(BC_VENDOR_FILES
+    "vendor|three.module.min.js|node_modules/three/build/three.module.min.js"
+    "vendor|three.core.min.js|node_modules/three/build/three.core.min.js"
+    "vendor|OrbitControls.js|node_modules/three/examples/jsm/controls/OrbitControls.js")
+if(EXISTS ${BC_WEB}/package.json)
+  foreach(entry IN LISTS BC_VENDOR_FILES)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 2 path)
+    if(NOT EXISTS ${BC_WEB}/${path})
+      message(FATAL_ERROR "web/${path} is missing: the studio's scripts come from npm, pinned "
+                          "in web/package.json: run scripts/install-deps (npm ci --prefix web)")
+    endif()
+  endforeach()
+  list(APPEND BC_STUDIO_FILES ${BC_VENDOR_FILES})
+endif()
+set(BC_STUDIO_DEPENDS "")
+foreach(entry IN LISTS BC_STUDIO_FILES)
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 2 path)
+  list(APPEND BC_STUDIO_DEPENDS ${BC_WEB}/${path})
+endforeach()
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/studio_files_data.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/studio_files_data.c -DWEB=${BC_WEB}
+          "-DFILES=${BC_STUDIO_FILES}" -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${BC_STUDIO_DEPENDS} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Building the studio's page into the tool"
+  VERBATIM)
+
+add_library(bc_app_objects OBJECT ${BC_APP_SOURCES} ${CMAKE_BINARY_DIR}/studio_files_data.c)
+target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
+target_link_libraries(bc_app_objects PUBLIC bubblecast_static PkgConfig::CMARK PkgConfig::MHD
+                      Threads::Threads)
 add_executable(bubblecast ${CMAKE_SOURCE_DIR}/app/main.c $<TARGET_OBJECTS:bc_app_objects>)
 target_include_directories(bubblecast PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bubblecast PRIVATE bubblecast_static PkgConfig::CMARK)
+target_link_libraries(bubblecast PRIVATE bubblecast_static PkgConfig::CMARK PkgConfig::MHD
+                      Threads::Threads)
 
 # Tests: one executable per tests/test_*.c, each a CTest case. Validation data (CSV) goes
 # to ${CMAKE_BINARY_DIR}/validation, from which docs/ plots are regenerated.

@@ -27,6 +27,7 @@ CHECKED(bc_cmd_validate)
 CHECKED(bc_cmd_init)
 CHECKED(bc_cmd_materials)
 CHECKED(bc_cmd_fit_rheology)
+CHECKED(bc_cmd_serve)
 #undef CHECKED
 
 const bc_command bc_commands[] = {
@@ -42,6 +43,7 @@ const bc_command bc_commands[] = {
     {"init", bc_cmd_init_checked, "write a commented starting design"},
     {"materials", bc_cmd_materials_checked, "list the built-in elastomers"},
     {"fit-rheology", bc_cmd_fit_rheology_checked, "fit mu0, tau_c, n to a viscosity-time table"},
+    {"serve", bc_cmd_serve_checked, "the studio: turn a recipe's knobs in the browser and watch"},
 };
 
 const int bc_command_count = (int)(sizeof bc_commands / sizeof bc_commands[0]);

@@ -1,0 +1,699 @@
+/* bubblecast serve: the studio, a local web page to turn a recipe's knobs and watch the
+ * section, kappa(P) and the actuator in 3D. The page and its scripts are built into the tool
+ * (studio_files.h); its JSON endpoints run the library's experiments on the server's worker
+ * threads (one per connection, libmicrohttpd) and answer what the commands print with
+ * --format json. A newer request from the same page for the same endpoint stops the one it
+ * replaces (the experiment's observer returns "stop"). */
+#include "cli.h"
+
+#include "commands.h"
+#include "studio_files.h"
+
+#include "bubblecast/exp_bend.h"
+#include "bubblecast/exp_chain.h"
+#include "bubblecast/exp_rod.h"
+#include "bubblecast/io.h"
+
+#include <arpa/inet.h>
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <microhttpd.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+
+enum { BODY_MAX = 4 << 20, CLIENTS = 64, PORT_DEFAULT = 8531 };
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: bubblecast serve [design.json] [--port N] [--host H] [--web DIR]\n\n"
+            "The studio: a page in your browser with the recipe's controls (material, R, Ca,\n"
+            "tau_w, a segment's wait) and the pressure, the section, kappa(P), the actuator in\n"
+            "3D (drag to rotate, scroll to zoom) and its motion. Open the address it prints.\n\n"
+            "  --port N    the port (default %d; 0: any free one)\n"
+            "  --host H    the address to listen on (default 127.0.0.1: this machine only;\n"
+            "              0.0.0.0 lets anyone on the network run computations on it)\n"
+            "  --web DIR   serve the page from DIR (the source tree's web/) instead of the\n"
+            "              copy built into the tool: edit and reload\n\n"
+            "JSON endpoints (the body is a design file's JSON, the options those of the\n"
+            "command without their dashes; the answer is what the command prints with\n"
+            "--format json):\n"
+            "  POST /api/cast               bubblecast cast\n"
+            "  POST /api/bend?pressure=0:40kPa:21&model=scaling   bubblecast bend\n"
+            "  POST /api/rod?scenario=hang&pressure=0:30kPa:31    bubblecast rod\n"
+            "  POST /api/run                bubblecast run --format json\n"
+            "  GET  /api/design             the design the studio started with\n"
+            "  GET  /api/materials          bubblecast materials --format json\n"
+            "A bad body or option is 400 with the command's message; a request replaced by a\n"
+            "newer one from the same page (header X-Bubblecast-Client) is 409. Stop with\n"
+            "Ctrl-C.\n",
+            PORT_DEFAULT);
+}
+
+/* ---- the requests in flight, by page and endpoint ------------------------------------- */
+
+typedef struct flight {
+    char client[64];
+    char endpoint[16];
+    atomic_int *stop;
+} flight;
+
+static pthread_mutex_t g_flights_lock = PTHREAD_MUTEX_INITIALIZER;
+static flight g_flights[CLIENTS];
+
+/* Stop the request this one replaces, and register this one. */
+static void flight_begin(const char *client, const char *endpoint, atomic_int *stop)
+{
+    if (!client || !client[0])
+        return;
+    pthread_mutex_lock(&g_flights_lock);
+    int free_slot = -1, k;
+    for (k = 0; k < CLIENTS; k++) {
+        flight *f = &g_flights[k];
+        if (f->stop && strcmp(f->client, client) == 0 && strcmp(f->endpoint, endpoint) == 0) {
+            atomic_store(f->stop, 1);
+            break;
+        }
+        if (!f->stop && free_slot < 0)
+            free_slot = k;
+    }
+    if (k == CLIENTS)
+        k = free_slot;
+    if (k >= 0) {
+        snprintf(g_flights[k].client, sizeof g_flights[k].client, "%s", client);
+        snprintf(g_flights[k].endpoint, sizeof g_flights[k].endpoint, "%s", endpoint);
+        g_flights[k].stop = stop;
+    }
+    pthread_mutex_unlock(&g_flights_lock);
+}
+
+static void flight_end(atomic_int *stop)
+{
+    pthread_mutex_lock(&g_flights_lock);
+    for (int k = 0; k < CLIENTS; k++)
+        if (g_flights[k].stop == stop)
+            g_flights[k].stop = NULL;
+    pthread_mutex_unlock(&g_flights_lock);
+}
+
+static int observe_stop(const bc_event *e, void *user)
+{
+    (void)e;
+    return atomic_load((atomic_int *)user);
+}
+
+/* ---- answers ---------------------------------------------------------------------------- */
+
+typedef struct server {
+    const char *web_dir; ///< NULL: the copies built in
+    char *design_json;   ///< the design the studio started with (resolved)
+} server;
+
+typedef struct answer {
+    unsigned status;
+    char *body; ///< malloc'd
+    size_t size;
+    const char *type;
+} answer;
+
+static void answer_text(answer *a, unsigned status, const char *type, char *body)
+{
+    a->status = status;
+    a->type = type;
+    a->body = body;
+    a->size = body ? strlen(body) : 0;
+}
+
+/* {"error": message} (and "cancelled": true for 409), or the partial result's JSON. */
+static void answer_error(answer *a, unsigned status, const char *message, const char *partial)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "error", message);
+    if (status == MHD_HTTP_CONFLICT)
+        cJSON_AddBoolToObject(j, "cancelled", 1);
+    if (partial) {
+        cJSON *p = cJSON_Parse(partial);
+        if (p)
+            cJSON_AddItemToObject(j, "result", p);
+    }
+    char *text = cJSON_PrintUnformatted(j);
+    cJSON_Delete(j);
+    size_t n = text ? strlen(text) : 0;
+    char *body = malloc(n + 2);
+    if (body) {
+        memcpy(body, text ? text : "", n);
+        body[n] = '\n';
+        body[n + 1] = '\0';
+    }
+    cJSON_free(text);
+    answer_text(a, status, "application/json; charset=utf-8", body);
+}
+
+/* What the command prints: the JSON and a newline. */
+static void answer_json(answer *a, char *json)
+{
+    if (!json) {
+        answer_error(a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory: the result's JSON", NULL);
+        return;
+    }
+    size_t n = strlen(json);
+    char *body = malloc(n + 2);
+    if (body) {
+        memcpy(body, json, n);
+        body[n] = '\n';
+        body[n + 1] = '\0';
+    }
+    bc_io_free(json);
+    if (!body) {
+        answer_error(a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory: the answer", NULL);
+        return;
+    }
+    answer_text(a, MHD_HTTP_OK, "application/json; charset=utf-8", body);
+}
+
+/* The status of a failed run: bad input 400, replaced 409, a computation that failed 422. */
+static unsigned http_status(int s)
+{
+    return s == BC_ERR_INVALID || s == BC_ERR_PARSE ? MHD_HTTP_BAD_REQUEST
+           : s == BC_CANCELLED                                          ? MHD_HTTP_CONFLICT
+           : s == BC_ERR_NOMEM ? MHD_HTTP_INTERNAL_SERVER_ERROR
+                               : MHD_HTTP_UNPROCESSABLE_CONTENT;
+}
+
+static const char k_cancelled[] = "cancelled: a newer request from this page replaced it";
+
+/* ---- the experiments -------------------------------------------------------------------- */
+
+typedef struct request {
+    char *body;
+    size_t size;
+    bool too_large;
+    cJSON *options; ///< the query's options, dashes as underscores
+    char client[64];
+} request;
+
+static enum MHD_Result collect_option(void *cls, enum MHD_ValueKind kind, const char *key,
+                                      const char *value)
+{
+    (void)kind;
+    cJSON *o = cls;
+    char k[64];
+    snprintf(k, sizeof k, "%s", key);
+    for (char *c = k; *c; c++)
+        if (*c == '-')
+            *c = '_';
+    cJSON *v;
+    /* a flag: ?planar or ?planar=true */
+    if ((strcmp(k, "planar") == 0 || strcmp(k, "gravity") == 0) &&
+        (!value || !value[0] || strcmp(value, "true") == 0 || strcmp(value, "false") == 0))
+        v = cJSON_CreateBool(!value || strcmp(value, "false") != 0);
+    else
+        v = cJSON_CreateString(value ? value : "");
+    cJSON_DeleteItemFromObjectCaseSensitive(o, k);
+    cJSON_AddItemToObject(o, k, v);
+    return MHD_YES;
+}
+
+static char *options_text(const request *rq)
+{
+    return cJSON_PrintUnformatted(rq->options);
+}
+
+static void run_cast(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+{
+    (void)stop;
+    if (cJSON_GetArraySize(rq->options) > 0) {
+        char msg[256];
+        snprintf(msg, sizeof msg, "--%s: not an option of the cast experiment (its recipe is "
+                 "the design, the request's body)", rq->options->child->string);
+        answer_error(a, MHD_HTTP_BAD_REQUEST, msg, NULL);
+        return;
+    }
+    bc_exp_cast_def def;
+    bc_exp_cast_def_init(&def);
+    def.design = d;
+    bc_exp_cast_result *r = NULL;
+    int s = bc_exp_cast_run(&def, NULL, &r);
+    if (s || !r) {
+        answer_error(a, http_status(s), bc_last_error(), NULL);
+        bc_exp_cast_destroy(r);
+        return;
+    }
+    answer_json(a, bc_exp_cast_json(r));
+    bc_exp_cast_destroy(r);
+}
+
+static void run_bend(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+{
+    bc_exp_bend_def def;
+    bc_exp_bend_def_init(&def);
+    def.design = d;
+    char *opt = options_text(rq);
+    int s = bc_exp_bend_def_from_json(opt, &def);
+    cJSON_free(opt);
+    if (s) {
+        answer_error(a, http_status(s), bc_last_error(), NULL);
+        return;
+    }
+    bc_observer obs = {observe_stop, stop};
+    bc_exp_bend_result *r = NULL;
+    s = bc_exp_bend_run(&def, &obs, &r);
+    if (s == BC_OK && r)
+        answer_json(a, bc_exp_bend_json(r));
+    else
+        answer_error(a, http_status(atomic_load(stop) ? BC_CANCELLED : s),
+                     atomic_load(stop) ? k_cancelled : bc_last_error(), NULL);
+    bc_exp_bend_destroy(r);
+}
+
+static void run_rod(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+{
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.design = d;
+    char *opt = options_text(rq);
+    int s = bc_exp_rod_def_from_json(opt, &def);
+    cJSON_free(opt);
+    if (s) {
+        answer_error(a, http_status(s), bc_last_error(), NULL);
+        return;
+    }
+    if (def.scenario < 0) {
+        answer_error(a, MHD_HTTP_BAD_REQUEST,
+                     "rod: --scenario is required: free, block, hang, pull or lift", NULL);
+        return;
+    }
+    bc_observer obs = {observe_stop, stop};
+    bc_exp_rod_result *r = NULL;
+    s = bc_exp_rod_run(&def, &obs, &r);
+    if (s == BC_OK && r) {
+        answer_json(a, bc_exp_rod_json(r));
+    } else if (atomic_load(stop)) {
+        answer_error(a, MHD_HTTP_CONFLICT, k_cancelled, NULL);
+    } else {
+        /* the message the command prints; the branch up to where it stopped beside it */
+        char *partial = r ? bc_exp_rod_json(r) : NULL;
+        answer_error(a, http_status(s), r && r->run.message[0] ? r->run.message : bc_last_error(),
+                     partial);
+        bc_io_free(partial);
+    }
+    bc_exp_rod_destroy(r);
+}
+
+static void run_chain(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+{
+    if (cJSON_GetArraySize(rq->options) > 0) {
+        char msg[256];
+        snprintf(msg, sizeof msg, "--%s: not an option of the run (its stages are the "
+                 "design's, the request's body)", rq->options->child->string);
+        answer_error(a, MHD_HTTP_BAD_REQUEST, msg, NULL);
+        return;
+    }
+    bc_exp_chain_def def;
+    bc_exp_chain_def_init(&def);
+    def.design = d;
+    def.program_curves = true; /* as bubblecast run */
+    def.rod_shapes = 41;
+    bc_observer obs = {observe_stop, stop};
+    bc_exp_chain_result *r = NULL;
+    int s = bc_exp_chain_run(&def, &obs, &r);
+    if (r && !atomic_load(stop))
+        answer_json(a, bc_exp_chain_json(r));
+    else
+        answer_error(a, http_status(atomic_load(stop) ? BC_CANCELLED : s),
+                     atomic_load(stop) ? k_cancelled : bc_last_error(), NULL);
+    bc_exp_chain_destroy(r);
+}
+
+typedef void (*experiment_fn)(const bc_design *d, const request *rq, answer *a,
+                              atomic_int *stop);
+
+static const struct {
+    const char *name;
+    experiment_fn run;
+} k_experiments[] = {
+    {"cast", run_cast}, {"bend", run_bend}, {"rod", run_rod}, {"run", run_chain}};
+
+static void run_experiment(experiment_fn fn, const char *name, const request *rq, answer *a)
+{
+    bc_design *d = malloc(sizeof *d);
+    if (!d) {
+        answer_error(a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory: the design", NULL);
+        return;
+    }
+    bc_design_init(d);
+    int s = rq->size ? bc_design_parse(rq->body, "design", d) : BC_OK;
+    if (s) {
+        answer_error(a, http_status(s), bc_last_error(), NULL);
+        free(d);
+        return;
+    }
+    atomic_int stop = 0;
+    flight_begin(rq->client, name, &stop);
+    fn(d, rq, a, &stop);
+    flight_end(&stop);
+    free(d);
+}
+
+/* ---- static files ----------------------------------------------------------------------- */
+
+static const char *mime_of(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    static const char *const map[][2] = {
+        {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
+        {".css", "text/css; charset=utf-8"},   {".svg", "image/svg+xml"},
+        {".png", "image/png"},                 {".json", "application/json; charset=utf-8"},
+        {".webm", "video/webm"},               {".mp4", "video/mp4"}};
+    for (size_t k = 0; dot && k < sizeof map / sizeof map[0]; k++)
+        if (strcmp(dot, map[k][0]) == 0)
+            return map[k][1];
+    return "application/octet-stream";
+}
+
+/* A served name: letters, digits, '.', '-' and '_', not starting with '.'. */
+static bool plain_name(const char *name)
+{
+    if (!name[0] || name[0] == '.' || strlen(name) > 128)
+        return false;
+    for (const char *c = name; *c; c++)
+        if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+              *c == '.' || *c == '-' || *c == '_'))
+            return false;
+    return true;
+}
+
+static char *read_file(const char *path, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    for (;;) {
+        if (n + 65536 > cap) {
+            char *b = realloc(buf, cap = 2 * cap + 65536);
+            if (!b) {
+                free(buf);
+                fclose(f);
+                return NULL;
+            }
+            buf = b;
+        }
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    fclose(f);
+    *size = n;
+    return buf;
+}
+
+static void serve_file(const server *srv, const char *url, answer *a)
+{
+    const char *name = NULL, *dir = NULL;
+    if (strcmp(url, "/") == 0 || strcmp(url, "/index.html") == 0)
+        name = "index.html", dir = "studio";
+    else if (strncmp(url, "/studio/", 8) == 0)
+        name = url + 8, dir = "studio";
+    else if (strncmp(url, "/vendor/", 8) == 0)
+        name = url + 8, dir = "vendor";
+    if (!name || !plain_name(name)) {
+        answer_error(a, MHD_HTTP_NOT_FOUND, "no such page", NULL);
+        return;
+    }
+    const studio_file *f = studio_file_find(dir, name);
+    if (srv->web_dir && f) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s", srv->web_dir, f->source);
+        size_t n = 0;
+        char *body = read_file(path, &n);
+        if (!body) {
+            char msg[4200];
+            snprintf(msg, sizeof msg, "%s: cannot read it: %s", path, strerror(errno));
+            answer_error(a, MHD_HTTP_NOT_FOUND, msg, NULL);
+            return;
+        }
+        a->status = MHD_HTTP_OK, a->body = body, a->size = n, a->type = mime_of(name);
+        return;
+    }
+    if (!f) {
+        answer_error(a, MHD_HTTP_NOT_FOUND, "no such page", NULL);
+        return;
+    }
+    char *body = malloc(f->size ? f->size : 1);
+    if (!body) {
+        answer_error(a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory", NULL);
+        return;
+    }
+    memcpy(body, f->data, f->size);
+    a->status = MHD_HTTP_OK, a->body = body, a->size = f->size, a->type = mime_of(name);
+}
+
+/* ---- the HTTP side ---------------------------------------------------------------------- */
+
+static bool loopback_only;
+
+/* The Host header names this machine (a page elsewhere cannot reach the studio through a
+ * name of its own that resolves here: DNS rebinding). */
+static bool host_allowed(const char *host)
+{
+    if (!loopback_only)
+        return true;
+    if (!host)
+        return false;
+    char h[256];
+    snprintf(h, sizeof h, "%s", host);
+    char *colon = h[0] == '[' ? strstr(h, "]:") : strrchr(h, ':');
+    if (colon)
+        colon[h[0] == '[' ? 1 : 0] = '\0';
+    return strcmp(h, "127.0.0.1") == 0 || strcmp(h, "localhost") == 0 || strcmp(h, "[::1]") == 0;
+}
+
+static enum MHD_Result send_answer(struct MHD_Connection *c, answer *a)
+{
+    struct MHD_Response *r =
+        MHD_create_response_from_buffer(a->size, a->body ? a->body : (void *)"",
+                                        a->body ? MHD_RESPMEM_MUST_FREE : MHD_RESPMEM_PERSISTENT);
+    if (!r) {
+        free(a->body);
+        return MHD_NO;
+    }
+    MHD_add_response_header(r, "Content-Type", a->type ? a->type : "text/plain");
+    MHD_add_response_header(r, "Cache-Control", "no-store");
+    MHD_add_response_header(r, "X-Content-Type-Options", "nosniff");
+    enum MHD_Result ok = MHD_queue_response(c, a->status, r);
+    MHD_destroy_response(r);
+    return ok;
+}
+
+static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *url,
+                              const char *method, const char *version, const char *data,
+                              size_t *data_size, void **con_cls)
+{
+    (void)version;
+    server *srv = cls;
+    request *rq = *con_cls;
+    if (!rq) {
+        rq = calloc(1, sizeof *rq);
+        if (!rq)
+            return MHD_NO;
+        *con_cls = rq;
+        return MHD_YES;
+    }
+    if (*data_size) {
+        if (!rq->too_large && rq->size + *data_size <= BODY_MAX) {
+            char *b = realloc(rq->body, rq->size + *data_size + 1);
+            if (b) {
+                memcpy(b + rq->size, data, *data_size);
+                rq->size += *data_size;
+                b[rq->size] = '\0';
+                rq->body = b;
+            } else {
+                rq->too_large = true;
+            }
+        } else {
+            rq->too_large = true;
+        }
+        *data_size = 0;
+        return MHD_YES;
+    }
+    answer a = {0};
+    if (!host_allowed(MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Host"))) {
+        answer_error(&a, MHD_HTTP_FORBIDDEN, "the studio answers pages of this machine only "
+                                             "(Host: localhost or 127.0.0.1)", NULL);
+        return send_answer(c, &a);
+    }
+    bool get = strcmp(method, "GET") == 0 || strcmp(method, "HEAD") == 0;
+    bool post = strcmp(method, "POST") == 0;
+    if (strncmp(url, "/api/", 5) != 0) {
+        if (get)
+            serve_file(srv, url, &a);
+        else
+            answer_error(&a, MHD_HTTP_METHOD_NOT_ALLOWED, "the page's files are read with GET",
+                         NULL);
+        return send_answer(c, &a);
+    }
+    const char *api = url + 5;
+    if (get && strcmp(api, "design") == 0) {
+        answer_text(&a, MHD_HTTP_OK, "application/json; charset=utf-8", strdup(srv->design_json));
+        return send_answer(c, &a);
+    }
+    if (get && strcmp(api, "materials") == 0) {
+        answer_json(&a, bc_materials_json());
+        return send_answer(c, &a);
+    }
+    for (size_t k = 0; k < sizeof k_experiments / sizeof k_experiments[0]; k++) {
+        if (strcmp(api, k_experiments[k].name) != 0)
+            continue;
+        const char *type = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Content-Type");
+        if (!post)
+            answer_error(&a, MHD_HTTP_METHOD_NOT_ALLOWED,
+                         "POST the design's JSON to run the experiment", NULL);
+        else if (!type || strncmp(type, "application/json", 16) != 0)
+            /* a form of another site cannot send it without asking first (CORS) */
+            answer_error(&a, MHD_HTTP_UNSUPPORTED_MEDIA_TYPE,
+                         "the body is a design's JSON: Content-Type: application/json", NULL);
+        else if (rq->too_large)
+            answer_error(&a, MHD_HTTP_CONTENT_TOO_LARGE, "the design is larger than 4 MiB",
+                         NULL);
+        else {
+            rq->options = cJSON_CreateObject();
+            const char *client =
+                MHD_lookup_connection_value(c, MHD_HEADER_KIND, "X-Bubblecast-Client");
+            snprintf(rq->client, sizeof rq->client, "%s", client ? client : "");
+            if (!rq->options)
+                answer_error(&a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory", NULL);
+            else {
+                MHD_get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect_option, rq->options);
+                run_experiment(k_experiments[k].run, k_experiments[k].name, rq, &a);
+            }
+        }
+        return send_answer(c, &a);
+    }
+    answer_error(&a, MHD_HTTP_NOT_FOUND, "no such endpoint: /api/cast, /api/bend, /api/rod, "
+                                         "/api/run, /api/design, /api/materials", NULL);
+    return send_answer(c, &a);
+}
+
+static void completed(void *cls, struct MHD_Connection *c, void **con_cls,
+                      enum MHD_RequestTerminationCode why)
+{
+    (void)cls, (void)c, (void)why;
+    request *rq = *con_cls;
+    if (!rq)
+        return;
+    free(rq->body);
+    cJSON_Delete(rq->options);
+    free(rq);
+    *con_cls = NULL;
+}
+
+/* ---- the command ------------------------------------------------------------------------ */
+
+int bc_cmd_serve(int argc, char **argv)
+{
+    if (cli_help_asked(argc, argv)) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    const char *path = NULL, *host = "127.0.0.1", *web = NULL;
+    long port = PORT_DEFAULT;
+    int s = cli_find_design(argc, argv, "serve", NULL, &path);
+    if (s)
+        return s;
+    for (int i = 1; i < argc; i++) {
+        const char *v;
+        bool missing;
+        if (argv[i] == path)
+            continue;
+        if (cli_option(argc, argv, &i, "--port", &v, &missing)) {
+            char *end = NULL;
+            port = missing ? -1 : strtol(v, &end, 10);
+            if (missing || end == v || *end || port < 0 || port > 65535)
+                return cli_error(CLI_BAD_INPUT, "--port '%s': must be a whole number in [0, "
+                                                "65535] (0: any free port)",
+                                 missing ? "" : v);
+        } else if (cli_option(argc, argv, &i, "--host", &v, &missing)) {
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--host needs an address, e.g. 127.0.0.1");
+            host = v;
+        } else if (cli_option(argc, argv, &i, "--web", &v, &missing)) {
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--web needs a directory (the source's web/)");
+            web = v;
+        } else {
+            return cli_error(CLI_BAD_INPUT,
+                             "serve: unknown option '%s' (see bubblecast serve --help)", argv[i]);
+        }
+    }
+    struct sockaddr_in a4;
+    struct sockaddr_in6 a6;
+    memset(&a4, 0, sizeof a4);
+    memset(&a6, 0, sizeof a6);
+    bool v6 = strchr(host, ':') != NULL;
+    if (v6 ? inet_pton(AF_INET6, host, &a6.sin6_addr) != 1
+           : inet_pton(AF_INET, host, &a4.sin_addr) != 1)
+        return cli_error(CLI_BAD_INPUT, "--host '%s': not a numeric IPv4 or IPv6 address (e.g. "
+                                        "127.0.0.1, ::1 or 0.0.0.0)", host);
+    a4.sin_family = AF_INET, a4.sin_port = htons((uint16_t)port);
+    a6.sin6_family = AF_INET6, a6.sin6_port = htons((uint16_t)port);
+    loopback_only = v6 ? IN6_IS_ADDR_LOOPBACK(&a6.sin6_addr)
+                       : (ntohl(a4.sin_addr.s_addr) >> 24) == 127;
+    if (web) {
+        char probe[4096];
+        snprintf(probe, sizeof probe, "%s/studio/index.html", web);
+        FILE *f = fopen(probe, "rb");
+        if (!f)
+            return cli_error(CLI_BAD_INPUT, "--web %s: no studio/index.html in it (%s)", web,
+                             strerror(errno));
+        fclose(f);
+    }
+    static bc_design d;
+    if ((s = cli_load_design(path, &d)))
+        return s;
+    server srv = {web, bc_design_to_json(&d)};
+    if (!srv.design_json)
+        return cli_error(CLI_FAILED, "out of memory: the design");
+
+    /* SIGINT and SIGTERM end the studio: blocked in every thread, waited for here */
+    sigset_t stop_signals;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, NULL);
+    signal(SIGPIPE, SIG_IGN);
+
+    struct MHD_Daemon *daemon = MHD_start_daemon(
+        MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_THREAD_PER_CONNECTION | (v6 ? MHD_USE_IPv6 : 0),
+        (uint16_t)port, NULL, NULL, handle, &srv, MHD_OPTION_SOCK_ADDR,
+        v6 ? (struct sockaddr *)&a6 : (struct sockaddr *)&a4, MHD_OPTION_NOTIFY_COMPLETED,
+        completed, NULL, MHD_OPTION_CONNECTION_LIMIT, (unsigned)CLIENTS,
+        MHD_OPTION_CONNECTION_TIMEOUT, 120u, MHD_OPTION_END);
+    if (!daemon) {
+        pthread_sigmask(SIG_UNBLOCK, &stop_signals, NULL);
+        bc_io_free(srv.design_json);
+        return cli_error(CLI_FAILED, "serve: cannot listen on %s port %ld: %s", host, port,
+                         errno ? strerror(errno) : "the address is taken or not this machine's");
+    }
+    const union MHD_DaemonInfo *info = MHD_get_daemon_info(daemon, MHD_DAEMON_INFO_BIND_PORT);
+    unsigned bound = info ? info->port : (unsigned)port;
+    if (!loopback_only)
+        cli_warn("serve: listening on %s: anyone who reaches this address can run "
+                 "computations here", host);
+    printf("bubblecast studio: http://%s%s%s:%u/\n", v6 ? "[" : "", host, v6 ? "]" : "", bound);
+    fflush(stdout);
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    MHD_stop_daemon(daemon);
+    pthread_sigmask(SIG_UNBLOCK, &stop_signals, NULL);
+    bc_io_free(srv.design_json);
+    return CLI_OK;
+}

@@ -1,0 +1,28 @@
+# Writes OUT, a C source holding the studio's files as byte arrays (app/studio_files.h).
+# Run as: cmake -DOUT=file.c -DWEB=<source>/web -DFILES="dir|name|path;..." -P embed.cmake
+# where path is relative to WEB.
+set(body "/* Made by cmake/embed.cmake from web/: do not edit. */\n#include \"studio_files.h\"\n\n")
+set(table "")
+set(count 0)
+foreach(entry IN LISTS FILES)
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 dir)
+  list(GET parts 1 name)
+  list(GET parts 2 path)
+  file(READ "${WEB}/${path}" hex HEX)
+  string(LENGTH "${hex}" n)
+  math(EXPR size "${n} / 2")
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
+  # lines of 32 bytes, so that compilers and editors are not handed one line of megabytes
+  string(REGEX REPLACE "((0x[0-9a-f][0-9a-f],){32})" "\\1\n" bytes "${bytes}")
+  string(APPEND body "static const unsigned char file${count}[${size} + 1] = {\n${bytes}0};\n")
+  string(APPEND table "    {\"${dir}\", \"${name}\", \"${path}\", file${count}, ${size}},\n")
+  math(EXPR count "${count} + 1")
+endforeach()
+if(count EQUAL 0)
+  string(APPEND table "    {\"\", \"\", \"\", (const unsigned char *)\"\", 0},\n")
+endif()
+string(APPEND body "\nconst studio_file studio_files[] = {\n${table}};\n")
+string(APPEND body "const int studio_file_count = ${count};\n")
+file(WRITE "${OUT}.tmp" "${body}")
+file(RENAME "${OUT}.tmp" "${OUT}")

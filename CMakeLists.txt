@@ -157,6 +157,12 @@ if(NOT BC_SANITIZE)
                        TIMEOUT 900)
 endif()
 
+# The studio's endpoints against the command line: the same JSON for the same design and
+# options, the command's message in a 400, a replaced request stopped (tests/serve_api.py).
+add_test(NAME serve_api COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/serve_api.py
+         $<TARGET_FILE:bubblecast> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/serve_api)
+set_tests_properties(serve_api PROPERTIES TIMEOUT 600)
+
 # Benchmarks: bench/bench_*.c, built but not run as tests.
 file(GLOB BC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)
 foreach(src ${BC_BENCH_SOURCES})

@@ -125,12 +125,6 @@ int bend_parse(int argc, char **argv, const char *command, const char *const *fl
 
 int bend_setup_check(const bend_setup *s)
 {
-    if (s->sec.kind == BC_SECTION_UNIFORM && !(s->sec.thickness > 0))
-        return cli_error(CLI_BAD_INPUT, "--section uniform needs --thickness LEN (> 0)");
-    if (s->sec.kind != BC_SECTION_UNIFORM && !isnan(s->sec.thickness))
-        return cli_error(CLI_BAD_INPUT, "--thickness goes with --section uniform");
-    if (s->sec.kind != BC_SECTION_CAST && !isnan(s->sec.h_f_target))
-        return cli_error(CLI_BAD_INPUT, "--hf casts a section: it does not go with --section "
-                                        "uniform or --profile");
-    return CLI_OK;
+    return bc_section_options_check(&s->sec) ? cli_error(CLI_BAD_INPUT, "%s", bc_last_error())
+                                             : CLI_OK;
 }

@@ -6,6 +6,7 @@
 
 #include "bubblecast/base.h"
 #include "bubblecast/io.h"
+#include "bubblecast/options.h"
 #include "bubblecast/plot.h"
 #include "core/core.h"
 #include "io/json_print.h"
@@ -135,8 +136,8 @@ int cli_parse_format(const char *text, cli_format *out)
 
 int cli_parse_quantity(const char *option, const char *text, const char *dimension, double *out)
 {
-    if (bc_io_parse_quantity(text, dimension, out) != BC_OK)
-        return cli_error(CLI_BAD_INPUT, "%s %s", option, bc_last_error());
+    if (bc_option_quantity(option, text, dimension, out) != BC_OK)
+        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
     return CLI_OK;
 }
 
@@ -798,42 +799,18 @@ int cli_find_design(int argc, char **argv, const char *command, const char *cons
 int cli_parse_range(const char *option, const char *text, const char *dimension, const char *symbol,
                     double *v0, double *v1, int *n)
 {
-    char buf[128];
-    snprintf(buf, sizeof buf, "%s", text);
-    char *a = strtok(buf, ":"), *b = strtok(NULL, ":"), *c = strtok(NULL, ":");
-    if (!a)
-        return cli_error(CLI_BAD_INPUT, "%s needs a value", option);
-    if (!b) {
-        if (cli_parse_quantity(option, a, dimension, v1))
-            return CLI_BAD_INPUT;
-        *v0 = *v1;
-        *n = 1;
-        return CLI_OK;
-    }
-    double count;
-    if (!c || strtok(NULL, ":"))
-        return cli_error(CLI_BAD_INPUT, "%s '%s': expected %s or %s0:%s1:N", option, text, symbol,
-                         symbol, symbol);
-    if (cli_parse_quantity(option, a, dimension, v0) ||
-        cli_parse_quantity(option, b, dimension, v1) || cli_parse_quantity(option, c, "", &count))
-        return CLI_BAD_INPUT;
-    if (count != floor(count) || count < 1 || count > 10000)
-        return cli_error(CLI_BAD_INPUT, "%s '%s': N = %g must be a whole number in [1, 10000]",
-                         option, text, count);
-    *n = (int)count;
-    return CLI_OK;
+    return bc_option_range(option, text, dimension, symbol, v0, v1, n)
+               ? cli_error(CLI_BAD_INPUT, "%s", bc_last_error())
+               : CLI_OK;
 }
 
 int cli_parse_ordered_range(const char *option, const char *text, const char *dimension,
                             const char *symbol, const char *unit, double max, double *v0,
                             double *v1, int *n)
 {
-    if (cli_parse_range(option, text, dimension, symbol, v0, v1, n))
-        return CLI_BAD_INPUT;
-    if (*v0 < 0 || *v1 < *v0 || !(*v1 <= max))
-        return cli_error(CLI_BAD_INPUT, "%s '%s': need 0 <= %s0 <= %s1 <= %g %s (got %g %s, %g %s)",
-                         option, text, symbol, symbol, max, unit, *v0, unit, *v1, unit);
-    return CLI_OK;
+    return bc_option_ordered_range(option, text, dimension, symbol, unit, max, v0, v1, n)
+               ? cli_error(CLI_BAD_INPUT, "%s", bc_last_error())
+               : CLI_OK;
 }
 
 int cli_save_plot(const bc_plot *p, const char *dir, const char *name)

@@ -44,11 +44,7 @@ static void usage(FILE *out)
 typedef struct bend_options {
     bc_design design;
     bend_setup setup;
-    double p0, p1;
-    int np;
-    bool pressure_given;
-    unsigned models;
-    double length;
+    cJSON *options; ///< the experiment's options as typed, for the library to read
     cli_format format;
     const char *out_dir;
 } bend_options;
@@ -58,45 +54,44 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
     bend_options *o = ctx;
     const char *v;
     bool missing;
-    int s = CLI_OK;
-#define NEED(name)                                                                                 \
-    if (missing)                                                                                   \
-        return cli_error(CLI_BAD_INPUT, "%s needs a value", name);
-    if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
-        NEED("--pressure");
-        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX,
-                                    &o->p0, &o->p1, &o->np))
-            return CLI_BAD_INPUT;
-        o->pressure_given = true;
-    } else if (cli_option(argc, argv, i, "--model", &v, &missing)) {
-        NEED("--model");
-        s = bend_parse_models(v, &o->models);
-    } else if (cli_option(argc, argv, i, "--length", &v, &missing)) {
-        NEED("--length");
-        if (cli_parse_quantity("--length", v, "length", &o->length))
-            return CLI_BAD_INPUT;
-        if (!(o->length > 0 && o->length <= 100))
-            return cli_error(CLI_BAD_INPUT, "--length %s: must be in (0, 100] m", v);
-    } else if (cli_option(argc, argv, i, "--format", &v, &missing)) {
-        NEED("--format");
-        s = cli_parse_format(v, &o->format);
-    } else if (cli_option(argc, argv, i, "--out", &v, &missing)) {
-        NEED("--out");
-        if (!v[0])
+    /* the bend's own options, read by the library (bc_exp_bend_def_from_json) */
+    static const char *const k_options[] = {"--pressure", "--model", "--length"};
+    for (size_t k = 0; k < sizeof k_options / sizeof k_options[0]; k++) {
+        if (!cli_option(argc, argv, i, k_options[k], &v, &missing))
+            continue;
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "%s needs a value", k_options[k]);
+        cJSON_AddItemToObject(o->options, k_options[k] + 2, cJSON_CreateString(v));
+        return CLI_OK;
+    }
+    if (cli_option(argc, argv, i, "--format", &v, &missing)) {
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "--format needs a value");
+        return cli_parse_format(v, &o->format);
+    }
+    if (cli_option(argc, argv, i, "--out", &v, &missing)) {
+        if (missing || !v[0])
             return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
         o->out_dir = v;
-    } else {
-        return cli_error(CLI_BAD_INPUT, "bend: unknown option '%s' (see bubblecast bend --help)",
-                         argv[*i]);
+        return CLI_OK;
     }
-#undef NEED
-    return s;
+    return cli_error(CLI_BAD_INPUT, "bend: unknown option '%s' (see bubblecast bend --help)",
+                     argv[*i]);
 }
 
-static int parse(int argc, char **argv, bend_options *o)
+/* The options as the experiment's definition: the library reads them and checks the
+ * section's (the measured profile, the command line's alone, is loaded after). */
+static int definition(bend_options *o, bc_exp_bend_def *def)
 {
-    int s = bend_parse(argc, argv, "bend", NULL, usage, &o->design, &o->setup, parse_option, o);
-    return s ? s : bend_setup_check(&o->setup);
+    bc_exp_bend_def_init(def);
+    def->design = &o->design;
+    def->section = o->setup.sec;
+    char *text = cJSON_PrintUnformatted(o->options);
+    if (!text)
+        return cli_error(CLI_FAILED, "out of memory");
+    int s = bc_exp_bend_def_from_json(text, def);
+    cJSON_free(text);
+    return s ? cli_error(cli_exit_code(s), "%s", bc_last_error()) : CLI_OK;
 }
 
 int bc_cmd_bend(int argc, char **argv)
@@ -104,9 +99,15 @@ int bc_cmd_bend(int argc, char **argv)
     static bend_options o;
     memset(&o, 0, sizeof o);
     bend_setup_init(&o.setup);
-    o.length = NAN;
-    o.models = BC_BEND_SCALING | BC_BEND_ENERGY;
-    int s = parse(argc, argv, &o);
+    o.options = cJSON_CreateObject();
+    if (!o.options)
+        return cli_error(CLI_FAILED, "out of memory");
+    int s = bend_parse(argc, argv, "bend", NULL, usage, &o.design, &o.setup, parse_option, &o);
+    bc_exp_bend_def def;
+    if (s == 0)
+        s = definition(&o, &def);
+    cJSON_Delete(o.options);
+    o.options = NULL;
     if (s < 0)
         return CLI_OK;
     if (s)
@@ -117,17 +118,7 @@ int bc_cmd_bend(int argc, char **argv)
         bend_setup_free(&o.setup);
         return s;
     }
-    bc_exp_bend_def def;
-    bc_exp_bend_def_init(&def);
-    def.design = &o.design;
     def.section = o.setup.sec;
-    def.models = o.models;
-    def.length = o.length;
-    if (o.pressure_given) {
-        def.pressure_points = o.np;
-        def.pressure_from = o.p0;
-        def.pressure_to = o.p1;
-    }
     bc_exp_bend_result *res = NULL;
     int st = bc_exp_bend_run(&def, NULL, &res);
     bend_setup_free(&o.setup);

@@ -109,48 +109,46 @@ static void usage(FILE *out)
 typedef struct rod_options {
     bc_design design;
     bend_setup setup;
-    int scenario;
-    int mode;
-    bool mode_given;
-    double p0, p1;
-    int np;
-    bool pressure_given;
-    double k0, k1;
-    int nk;
-    bool curvature_given;
-    double d0, d1;
-    int nd;
-    bool elongation_given;
-    unsigned model;
-    bool model_given;
-    double length;
-    bool length_given;
-    int segments;
-    double bending_stiffness, weight_per_length, liquid_density, mass, bend_angle;
-    bool planar, gravity;
+    cJSON *options;      ///< the experiment's options as typed, for the library to read
     cli_format format;
     const char *out_dir;
-    double motion;       ///< --motion: the duration [s], 0: statics
     const char *program; ///< --program: ramp, step, sine or a CSV file
-    double period;       ///< --period [s] of the sine
-    double viscosity;    ///< --viscosity of the liquid [Pa s], for the drag
-    double surface_at;   ///< --surface-at [s]: the surface's frame (NaN: the last)
-    int shapes;          ///< --shapes N: N centerlines in the JSON (0: none)
 } rod_options;
 
 static const char *const k_flags[] = {"--planar", "--gravity", NULL};
 
+/* The rod experiment's options, read by the library (bc_exp_rod_def_from_json): the command
+ * line only collects them, with what each needs when its value is missing. */
+static const struct {
+    const char *name, *needs;
+} k_rod_options[] = {
+    {"--scenario", "free, block, hang, pull or lift"},
+    {"--mode", "trace, sweep or hysteresis"},
+    {"--pressure", "P or P0:P1:N, e.g. 0:30kPa:41"},
+    {"--natural-curvature", "K or K0:K1:N in 1/m"},
+    {"--elongation", "D or D0:D1:N, e.g. 0:50mm:21"},
+    {"--model", "scaling, energy or fem"},
+    {"--length", "e.g. 320mm"},
+    {"--nodes", "the number of segments, 2 to 10000000"},
+    {"--bending-stiffness", "in N m^2"},
+    {"--weight-per-length", "in N/m"},
+    {"--liquid-density", "in kg/m^3"},
+    {"--mass", "in kg, g or mg"},
+    {"--bend-angle", "an angle, e.g. 0.5deg"},
+    {"--motion", "a duration, e.g. 2s"},
+    {"--period", "a time, e.g. 0.5s"},
+    {"--surface-at", "a time, e.g. 0.5s"},
+    {"--viscosity", "of the liquid, e.g. 1mPa.s"},
+    {"--shapes", "the number of centerlines in the JSON, 0 to 10000"},
+};
 
-/* A quantity option with its check: lo < v (open) or lo <= v (closed), and v <= hi. */
-static int quantity(const char *option, const char *v, const char *dimension, const char *unit,
-                    double lo, bool open, double hi, double *out)
+/* "--bend-angle" -> "bend_angle", the options' key. */
+static void key_of(const char *option, char *key, size_t size)
 {
-    if (cli_parse_quantity(option, v, dimension, out))
-        return CLI_BAD_INPUT;
-    if ((open ? !(*out > lo) : !(*out >= lo)) || !(*out <= hi))
-        return cli_error(CLI_BAD_INPUT, "%s %s: must be in %s%g, %g] %s", option, v,
-                         open ? "(" : "[", lo, hi, unit);
-    return CLI_OK;
+    snprintf(key, size, "%s", option + 2);
+    for (char *c = key; *c; c++)
+        if (*c == '-')
+            *c = '_';
 }
 
 static int parse_option(int argc, char **argv, int *i, void *ctx)
@@ -158,120 +156,35 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
     rod_options *o = ctx;
     const char *v;
     bool missing;
-    int s = CLI_OK;
-#define NEED(name, what)                                                                           \
-    if (missing)                                                                                   \
-        return cli_error(CLI_BAD_INPUT, "%s needs a value (%s)", name, what);
-    if (cli_option(argc, argv, i, "--scenario", &v, &missing)) {
-        NEED("--scenario", "free, block, hang, pull or lift");
-        if ((o->scenario = bc_scenario_find(v)) < 0)
-            return cli_error(CLI_BAD_INPUT,
-                             "--scenario '%s': must be free, block, hang, pull or lift", v);
-    } else if (cli_option(argc, argv, i, "--mode", &v, &missing)) {
-        NEED("--mode", "trace, sweep or hysteresis");
-        if ((o->mode = bc_rod_mode_find(v)) < 0)
-            return cli_error(CLI_BAD_INPUT, "--mode '%s': must be trace, sweep or hysteresis", v);
-        o->mode_given = true;
-    } else if (cli_option(argc, argv, i, "--pressure", &v, &missing)) {
-        NEED("--pressure", "P or P0:P1:N, e.g. 0:30kPa:41");
-        if (cli_parse_ordered_range("--pressure", v, "pressure", "P", "Pa", CLI_PRESSURE_MAX,
-                                    &o->p0, &o->p1, &o->np))
-            return CLI_BAD_INPUT;
-        o->pressure_given = true;
-    } else if (cli_option(argc, argv, i, "--natural-curvature", &v, &missing)) {
-        NEED("--natural-curvature", "K or K0:K1:N in 1/m");
-        if (cli_parse_range("--natural-curvature", v, "curvature", "K", &o->k0, &o->k1, &o->nk))
-            return CLI_BAD_INPUT;
-        if (!(fabs(o->k0) <= 1e6 && fabs(o->k1) <= 1e6))
-            return cli_error(CLI_BAD_INPUT,
-                             "--natural-curvature %s: must be in [-1e+06, 1e+06] 1/m (got %g, %g)",
-                             v, o->k0, o->k1);
-        o->curvature_given = true;
-    } else if (cli_option(argc, argv, i, "--elongation", &v, &missing)) {
-        NEED("--elongation", "D or D0:D1:N, e.g. 0:50mm:21");
-        if (cli_parse_ordered_range("--elongation", v, "length", "D", "m", 100, &o->d0, &o->d1,
-                                    &o->nd))
-            return CLI_BAD_INPUT;
-        o->elongation_given = true;
-    } else if (cli_option(argc, argv, i, "--model", &v, &missing)) {
-        NEED("--model", "scaling, energy or fem");
-        unsigned m = 0;
-        if ((s = bend_parse_models(v, &m)))
-            return s;
-        if (m != BC_BEND_SCALING && m != BC_BEND_ENERGY && m != BC_BEND_FEM)
-            return cli_error(CLI_BAD_INPUT,
-                             "--model '%s': the rod takes one model: scaling, "
-                             "energy or fem",
-                             v);
-        o->model = m;
-        o->model_given = true;
-    } else if (cli_option(argc, argv, i, "--length", &v, &missing)) {
-        NEED("--length", "e.g. 320mm");
-        s = quantity("--length", v, "length", "m", 0, true, 100, &o->length);
-        o->length_given = true;
-    } else if (cli_option(argc, argv, i, "--nodes", &v, &missing)) {
-        NEED("--nodes", "the number of segments, 2 to 10000000");
-        char *end = NULL;
-        long n = strtol(v, &end, 10);
-        if (end == v || *end != '\0' || n < 2 || n > 10000000)
-            return cli_error(CLI_BAD_INPUT,
-                             "--nodes '%s': the number of segments must be a whole number in "
-                             "[2, 10000000]",
-                             v);
-        o->segments = (int)n;
-    } else if (cli_option(argc, argv, i, "--bending-stiffness", &v, &missing)) {
-        NEED("--bending-stiffness", "in N m^2");
-        s = quantity("--bending-stiffness", v, "bending_stiffness", "N m^2", 0, true, 1e3,
-                     &o->bending_stiffness);
-    } else if (cli_option(argc, argv, i, "--weight-per-length", &v, &missing)) {
-        NEED("--weight-per-length", "in N/m");
-        s = quantity("--weight-per-length", v, "force_per_length", "N/m", -1e5, false, 1e5,
-                     &o->weight_per_length);
-    } else if (cli_option(argc, argv, i, "--liquid-density", &v, &missing)) {
-        NEED("--liquid-density", "in kg/m^3");
-        s = quantity("--liquid-density", v, "density", "kg/m^3", 0, false, 1e5, &o->liquid_density);
-    } else if (cli_option(argc, argv, i, "--mass", &v, &missing)) {
-        NEED("--mass", "in kg, g or mg");
-        s = quantity("--mass", v, "mass", "kg", 0, false, 1e3, &o->mass);
-    } else if (cli_option(argc, argv, i, "--bend-angle", &v, &missing)) {
-        NEED("--bend-angle", "an angle, e.g. 0.5deg");
-        if (cli_parse_quantity("--bend-angle", v, "angle", &o->bend_angle))
-            return CLI_BAD_INPUT;
-        if (!(fabs(o->bend_angle) <= 3.141592653589793))
-            return cli_error(CLI_BAD_INPUT, "--bend-angle %s: must be in [-pi, pi] rad", v);
-    } else if (cli_option(argc, argv, i, "--motion", &v, &missing)) {
-        NEED("--motion", "a duration, e.g. 2s");
-        s = quantity("--motion", v, "time", "s", 0, true, 1e5, &o->motion);
+    char key[64];
+    for (size_t k = 0; k < sizeof k_rod_options / sizeof k_rod_options[0]; k++) {
+        if (!cli_option(argc, argv, i, k_rod_options[k].name, &v, &missing))
+            continue;
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "%s needs a value (%s)", k_rod_options[k].name,
+                             k_rod_options[k].needs);
+        key_of(k_rod_options[k].name, key, sizeof key);
+        cJSON_AddItemToObject(o->options, key, cJSON_CreateString(v));
+        return CLI_OK;
+    }
+    if (strcmp(argv[*i], "--planar") == 0 || strcmp(argv[*i], "--gravity") == 0) {
+        key_of(argv[*i], key, sizeof key);
+        cJSON_AddItemToObject(o->options, key, cJSON_CreateTrue());
     } else if (cli_option(argc, argv, i, "--program", &v, &missing)) {
-        NEED("--program", "ramp, step, sine or a CSV file of time, pressure");
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "--program needs a value (ramp, step, sine or a CSV "
+                                            "file of time, pressure)");
         o->program = v;
-    } else if (cli_option(argc, argv, i, "--period", &v, &missing)) {
-        NEED("--period", "a time, e.g. 0.5s");
-        s = quantity("--period", v, "time", "s", 1e-6, false, 1e5, &o->period);
-    } else if (cli_option(argc, argv, i, "--surface-at", &v, &missing)) {
-        NEED("--surface-at", "a time, e.g. 0.5s");
-        s = quantity("--surface-at", v, "time", "s", 0, false, 1e5, &o->surface_at);
+        bool word = strcmp(v, "ramp") == 0 || strcmp(v, "step") == 0 || strcmp(v, "sine") == 0;
+        cJSON_AddItemToObject(o->options, "program", cJSON_CreateString(word ? v : "table"));
     } else if (cli_option(argc, argv, i, "--progress", &v, &missing)) {
-        NEED("--progress", "auto, json or none");
-        s = cli_progress_parse(v);
-    } else if (cli_option(argc, argv, i, "--viscosity", &v, &missing)) {
-        NEED("--viscosity", "of the liquid, e.g. 1mPa.s");
-        s = quantity("--viscosity", v, "viscosity", "Pa s", 0, false, 1e6, &o->viscosity);
-    } else if (cli_option(argc, argv, i, "--shapes", &v, &missing)) {
-        NEED("--shapes", "the number of centerlines in the JSON, 0 to 10000");
-        char *end = NULL;
-        long n = strtol(v, &end, 10);
-        if (end == v || *end != '\0' || n < 0 || n > 10000)
-            return cli_error(CLI_BAD_INPUT,
-                             "--shapes '%s': must be a whole number in [0, 10000]", v);
-        o->shapes = (int)n;
-    } else if (strcmp(argv[*i], "--planar") == 0) {
-        o->planar = true;
-    } else if (strcmp(argv[*i], "--gravity") == 0) {
-        o->gravity = true;
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "--progress needs a value (auto, json or none)");
+        return cli_progress_parse(v);
     } else if (cli_option(argc, argv, i, "--format", &v, &missing)) {
-        NEED("--format", "table, json or csv");
-        s = cli_parse_format(v, &o->format);
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json or csv)");
+        return cli_parse_format(v, &o->format);
     } else if (cli_option(argc, argv, i, "--out", &v, &missing)) {
         if (missing || !v[0])
             return cli_error(CLI_BAD_INPUT, "--out needs a directory name");
@@ -280,144 +193,47 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         return cli_error(CLI_BAD_INPUT, "rod: unknown option '%s' (see bubblecast rod --help)",
                          argv[*i]);
     }
-#undef NEED
-    return s;
-}
-
-/* The options that do not go together. */
-static int check(const rod_options *o)
-{
-    const char *name = bc_scenario_name(o->scenario);
-    if (o->scenario < 0)
-        return cli_error(CLI_BAD_INPUT,
-                         "rod: --scenario is required: free, block, hang, pull or lift");
-    if ((o->pressure_given && o->np > 1 && o->p0 == o->p1) ||
-        (o->curvature_given && o->nk > 1 && o->k0 == o->k1) ||
-        (o->elongation_given && o->nd > 1 && o->d0 == o->d1))
-        return cli_error(CLI_BAD_INPUT,
-                         "%s: the range's ends are equal with N > 1 points: give "
-                         "one value, or two different ends",
-                         o->pressure_given && o->np > 1 && o->p0 == o->p1    ? "--pressure"
-                         : o->curvature_given && o->nk > 1 && o->k0 == o->k1 ? "--natural-curvature"
-                                                                             : "--elongation");
-    if (o->pressure_given && o->curvature_given)
-        return cli_error(CLI_BAD_INPUT, "--pressure and --natural-curvature: give one (the "
-                                        "natural curvature replaces kappa(P))");
-    if (o->curvature_given && o->model_given)
-        return cli_error(CLI_BAD_INPUT, "--model and --natural-curvature: the model gives "
-                                        "kappa(P), which --natural-curvature replaces");
-    if (o->elongation_given && o->scenario != BC_SCENARIO_PULL)
-        return cli_error(CLI_BAD_INPUT, "--elongation goes with --scenario pull, not %s", name);
-    if (o->scenario == BC_SCENARIO_PULL &&
-        ((o->pressure_given && o->np != 1) || (o->curvature_given && o->nk != 1)))
-        return cli_error(CLI_BAD_INPUT,
-                         "%s: --scenario pull takes one pressure P (or one --natural-curvature "
-                         "K); it sweeps --elongation D0:D1:N",
-                         o->pressure_given ? "--pressure" : "--natural-curvature");
-    if (!isnan(o->mass) && o->scenario != BC_SCENARIO_LIFT)
-        return cli_error(CLI_BAD_INPUT, "--mass goes with --scenario lift, not %s", name);
-    if (isnan(o->mass) && o->scenario == BC_SCENARIO_LIFT)
-        return cli_error(CLI_BAD_INPUT, "--scenario lift needs --mass M (the mass lifted, "
-                                        "e.g. 2g; >= 0 kg)");
-    if (o->gravity && o->scenario != BC_SCENARIO_FREE && o->scenario != BC_SCENARIO_BLOCK)
-        return cli_error(CLI_BAD_INPUT,
-                         "--gravity goes with --scenario free or block: %s always hangs under "
-                         "its weight",
-                         name);
-    if (o->planar && !isnan(o->bend_angle) && o->bend_angle != 0)
-        return cli_error(CLI_BAD_INPUT,
-                         "--bend-angle %g rad: the planar rod bends in its plane "
-                         "(0 only)",
-                         o->bend_angle);
-    if (!isnan(o->weight_per_length) && o->liquid_density != 0)
-        return cli_error(CLI_BAD_INPUT, "--weight-per-length is the net weight: it does not go "
-                                        "with --liquid-density");
-    return bend_setup_check(&o->setup);
-}
-
-static int parse(int argc, char **argv, rod_options *o)
-{
-    int s = bend_parse(argc, argv, "rod", k_flags, usage, &o->design, &o->setup, parse_option, o);
-    /* hanging muscles are loaded as an experiment loads them (a sweep, jumping where the
-     * extended branch folds); free and blocked rods trace their branch */
-    if (!s && !o->mode_given)
-        o->mode = o->scenario == BC_SCENARIO_HANG || o->scenario == BC_SCENARIO_LIFT || o->scenario == BC_SCENARIO_PULL
-                      ? BC_ROD_MODE_SWEEP
-                      : BC_ROD_MODE_TRACE;
-    return s ? s : check(o);
-}
-
-/* The pressure program: a kind, or a CSV table of time and pressure (read here). */
-static int program_of(const rod_options *o, bc_exp_rod_def *def, cli_table *t)
-{
-    const char *k = o->program ? o->program : "ramp";
-    if (strcmp(k, "ramp") == 0)
-        def->program = BC_PRESSURE_RAMP;
-    else if (strcmp(k, "step") == 0)
-        def->program = BC_PRESSURE_STEP;
-    else if (strcmp(k, "sine") == 0)
-        def->program = BC_PRESSURE_SINE;
-    else {
-        int s = cli_read_table("--program", k, &cli_program_time, &cli_program_pressure, t);
-        if (s)
-            return s;
-        for (int i = 1; i < t->count; i++)
-            if (!(t->x[i] > t->x[i - 1]))
-                return cli_error(CLI_BAD_INPUT, "--program %s: row %d: the times must increase", k,
-                                 i + 1);
-        def->program = BC_PRESSURE_TABLE;
-        def->program_points = t->count;
-        def->program_time = t->x;
-        def->program_pressure = t->y;
-    }
-    if (o->period > 0 && def->program != BC_PRESSURE_SINE)
-        return cli_error(CLI_BAD_INPUT, "--period goes with --program sine");
     return CLI_OK;
 }
 
-/* The command line's options as the experiment's definition. */
-static void definition(const rod_options *o, bc_exp_rod_def *def)
+/* The command line's options as the experiment's definition: the library reads them (and
+ * refuses what does not go together), the command line adds what it alone has (the
+ * section's measured profile, the program's table, the pictures' shapes). */
+static int definition(rod_options *o, bc_exp_rod_def *def)
 {
     bc_exp_rod_def_init(def);
     def->design = &o->design;
     def->section = o->setup.sec;
-    def->scenario = o->scenario;
-    def->mode = o->mode;
-    def->model = o->model;
-    if (o->pressure_given) {
-        def->pressure_points = o->np;
-        def->pressure_from = o->p0;
-        def->pressure_to = o->p1;
-    }
-    if (o->curvature_given) {
-        def->curvature_points = o->nk;
-        def->curvature_from = o->k0;
-        def->curvature_to = o->k1;
-    }
-    if (o->elongation_given) {
-        def->elongation_points = o->nd;
-        def->elongation_from = o->d0;
-        def->elongation_to = o->d1;
-    }
-    def->length = o->length_given ? o->length : NAN;
-    def->segments = o->segments;
-    def->bending_stiffness = o->bending_stiffness;
-    def->weight_per_length = o->weight_per_length;
-    def->liquid_density = o->liquid_density;
-    def->mass = o->mass;
-    def->bend_angle = o->bend_angle;
-    def->planar = o->planar;
-    def->gravity = o->gravity;
+    char *text = cJSON_PrintUnformatted(o->options);
+    if (!text)
+        return cli_error(CLI_FAILED, "out of memory");
+    int s = bc_exp_rod_def_from_json(text, def);
+    cJSON_free(text);
+    if (s)
+        return cli_error(cli_exit_code(s), "%s", bc_last_error());
     /* Shapes along the loading path for the pictures and ParaView, when written. */
-    def->shapes = o->out_dir ? (int)fmin(41, fmax(2, 4e6 / (3.0 * (o->segments + 1)))) : 0;
-    if (o->shapes > 0) { /* the JSON's centerlines (and the files', with --out) */
-        def->shapes = o->shapes;
-        def->shapes_in_json = true;
-    }
-    def->duration = o->motion;
-    def->period = o->period;
-    def->viscosity = o->viscosity;
-    def->surface_at = o->surface_at;
+    if (!def->shapes_in_json)
+        def->shapes = o->out_dir ? (int)fmin(41, fmax(2, 4e6 / (3.0 * (def->segments + 1)))) : 0;
+    return CLI_OK;
+}
+
+/* The pressure program's table, from its CSV file (--program FILE). */
+static int program_table(const rod_options *o, bc_exp_rod_def *def, cli_table *t)
+{
+    if (def->program != BC_PRESSURE_TABLE || !o->program)
+        return CLI_OK;
+    const char *k = o->program;
+    int s = cli_read_table("--program", k, &cli_program_time, &cli_program_pressure, t);
+    if (s)
+        return s;
+    for (int i = 1; i < t->count; i++)
+        if (!(t->x[i] > t->x[i - 1]))
+            return cli_error(CLI_BAD_INPUT, "--program %s: row %d: the times must increase", k,
+                             i + 1);
+    def->program_points = t->count;
+    def->program_time = t->x;
+    def->program_pressure = t->y;
+    return CLI_OK;
 }
 
 /* The design, as run.json's input (it reloads as a design file). */
@@ -441,29 +257,24 @@ int bc_cmd_rod(int argc, char **argv)
     static rod_options o;
     memset(&o, 0, sizeof o);
     bend_setup_init(&o.setup);
-    o.scenario = -1;
-    o.model = BC_BEND_SCALING;
-    o.surface_at = NAN;
-    o.length = 0.1;
-    o.segments = 100;
-    o.bending_stiffness = o.weight_per_length = o.mass = o.bend_angle = NAN;
-    int s = parse(argc, argv, &o);
+    o.options = cJSON_CreateObject();
+    if (!o.options)
+        return cli_error(CLI_FAILED, "out of memory");
+    int s = bend_parse(argc, argv, "rod", k_flags, usage, &o.design, &o.setup, parse_option, &o);
+    bc_exp_rod_def def;
+    if (s == 0)
+        s = definition(&o, &def);
+    cJSON_Delete(o.options);
+    o.options = NULL;
     if (s < 0)
         return CLI_OK;
     if (s)
         return s;
-    if (o.motion == 0 && (o.program || o.period > 0 || !isnan(o.surface_at)))
-        return cli_error(CLI_BAD_INPUT, "--program, --period and --surface-at go with --motion T");
-    if (o.motion > 0 && (o.curvature_given || o.scenario == BC_SCENARIO_PULL || o.elongation_given))
-        return cli_error(CLI_BAD_INPUT, "--motion follows a pressure program: not with "
-                                        "--natural-curvature, --elongation or --scenario pull");
     if (o.out_dir && (s = cli_out_dir_ready(o.out_dir)))
         return s;
-    bc_exp_rod_def def;
-    definition(&o, &def);
     cli_table program;
     memset(&program, 0, sizeof program);
-    if (o.motion > 0 && (s = program_of(&o, &def, &program))) {
+    if ((s = program_table(&o, &def, &program))) {
         if (program.x)
             cli_table_free(&program);
         return s;

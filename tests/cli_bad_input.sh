@@ -64,6 +64,7 @@ rod|--scenario free|--length|q|mm|kPa|100mm|
 rod|--scenario free|--pressure|r|kPa|mm|0:20kPa:5|zero
 rod|--scenario free|--model|e|||scaling|
 rod|--scenario free|--nodes|i|||50|
+rod|--scenario free|--shapes|i|||3|zero
 rod|--scenario free|--mode|e|||trace|
 rod|--scenario free|--bending-stiffness|q|N m^2|mm|1e-5|
 rod|--scenario free|--weight-per-length|q|N/m|mm|0.01|neg zero
@@ -108,6 +109,10 @@ fit-rheology|$table|--out|s|||$tmp/o_fit|
 fit-rheology||$table|p|||-|
 run||--out|s|||$tmp/o_run|
 run||$ex|p|||-|
+serve||--port|i|||8531|zero
+serve||--host|s|||127.0.0.1|
+serve||--web|f|||-|
+serve||$ex|p|||-|
 EOF
 }
 
@@ -197,7 +202,7 @@ done < <(specs)
 
 # every option of every command's --help is listed above
 specs | cut -d'|' -f1,3 | sort -u > "$tmp/listed"
-for c in cast bend rod design figures validate init materials fit-rheology run; do
+for c in cast bend rod design figures validate init materials fit-rheology run serve; do
   "$cli" $c --help | grep -oE '^ {2,4}--[a-z][a-z-]*' | tr -d ' ' | while read -r o; do
     [ "$o" = --help ] && continue
     grep -qxF "$c|$o" "$tmp/listed" || echo "$c $o"

@@ -291,21 +291,28 @@ static void test_rod_bad_input(void)
     bc_exp_rod_def_init(&d);
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"lenght\": 0.3}", &d),
                  BC_ERR_INVALID);
-    CHECK_MESSAGE("--lenght: not an option");
+    CHECK_MESSAGE("rod: unknown option '--lenght'");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"swing\"}", &d), BC_ERR_INVALID);
     CHECK_MESSAGE("--scenario 'swing'");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"length\": \"3 parsecs\"}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("--length: '3 parsecs'");
+    CHECK_MESSAGE("--length '3 parsecs': unknown unit");
     CHECK_MESSAGE("unknown unit");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"pressure\": \"0:30kN:4\"}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("--pressure: ");
+    CHECK_MESSAGE("--pressure '30kN': unknown unit 'kN' for a pressure");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"pressure\": \"0:30kPa:0\"}", &d), BC_ERR_INVALID);
     CHECK_MESSAGE("--pressure '0:30kPa:0'");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"nodes\": 1.5}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("--nodes 1.5");
+    CHECK_MESSAGE("--nodes '1.5': the number of segments must be a whole number in [2, 10000000]");
     CHECK_STATUS(bc_exp_rod_def_from_json("{\"bend_angle\": \"3 m\"}", &d), BC_ERR_INVALID);
-    CHECK_MESSAGE("--bend-angle: ");
-    CHECK_STATUS(bc_exp_rod_def_from_json("{\"shapes\": 3}", &d), BC_OK);
+    CHECK_MESSAGE("--bend-angle '3 m': unknown unit 'm' for an angle");
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"shapes\": 3}", &d), BC_ERR_INVALID);
+    CHECK_MESSAGE("--scenario is required");
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"gravity\": true}", &d),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("--gravity goes with --scenario free or block");
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"free\", \"shapes\": 3, "
+                                          "\"pressure\": [0, 20000, 5]}", &d), BC_OK);
+    CHECK(d.pressure_points == 5 && d.pressure_to == 20000 && d.mode == BC_ROD_MODE_TRACE);
     CHECK(d.shapes == 3 && d.shapes_in_json);
 
     /* the bend's options */
@@ -320,7 +327,7 @@ static void test_rod_bad_input(void)
                  BC_ERR_INVALID);
     CHECK_MESSAGE("'energetic' is not a model");
     CHECK_STATUS(bc_exp_bend_def_from_json("{\"scenario\": \"free\"}", &bd), BC_ERR_INVALID);
-    CHECK_MESSAGE("--scenario: not an option of the bend experiment");
+    CHECK_MESSAGE("bend: unknown option '--scenario'");
     CHECK_STATUS(bc_exp_rod_def_from_json("[1, 2]", &d), BC_ERR_PARSE);
 
     /* and the options that parse give the fields */

@@ -17,6 +17,7 @@
 #include "bubblecast/io.h"
 #include "bubblecast/material.h"
 #include "bubblecast/mold.h"
+#include "bubblecast/options.h"
 #include "bubblecast/program.h"
 #include "bubblecast/plot.h"
 #include "bubblecast/rod.h"

@@ -47,6 +47,8 @@ typedef struct bc_section_setup {
 void bc_section_setup_init(bc_section_setup *s);
 /* The fields that do not go together (a thickness without the uniform kind, ...). */
 int bc_section_setup_check(const bc_section_setup *s);
+/* The same, named as the options that set them (--section, --thickness, --hf). */
+int bc_section_options_check(const bc_section_setup *s);
 
 /* What the models inflate: the wall profile and the numbers that scale it. */
 typedef struct bc_bend_input {
@@ -161,11 +163,12 @@ typedef struct bc_exp_bend_result {
 } bc_exp_bend_result;
 
 void bc_exp_bend_def_init(bc_exp_bend_def *def);
-/* Options as a JSON object into def (on top of its values), as the command line's names
- * them without their dashes: "model" ("scaling", "energy", "fem", "all" or a list "scaling,fem"),
- * "pressure" (a value or a range "0:40kPa:21" or [P0, P1, N] in Pa), "length", "hf",
- * "section" (cast or uniform), "thickness", "prefactor", "exponent". An unknown key or a bad
- * value is BC_ERR_INVALID naming the option as the command line spells it (--hf). */
+/* Options as a JSON object into def (on top of its values), as the command line names
+ * them, without their dashes: "model" ("scaling", "energy", "fem", "all" or a list
+ * "scaling,fem"), "pressure" (a value or a range "0:40kPa:21", or [P0, P1, N] in Pa),
+ * "length", "hf", "section" (cast or uniform), "thickness", "prefactor", "exponent"; values
+ * as typed ("165um") or numbers in SI. An unknown key or a bad value is BC_ERR_INVALID with
+ * the command line's message, naming the option as it spells it (--hf). */
 int bc_exp_bend_def_from_json(const char *options_json, bc_exp_bend_def *def);
 /* The models as --model takes them: scaling, energy, fem or all, or a comma-separated list
  * of them; any other word is refused. */

@@ -315,8 +315,11 @@ char *bc_exp_rod_json(const bc_exp_rod_result *r);
 int bc_exp_rod_csv(const bc_exp_rod_result *r, FILE *f);
 /* Options as a JSON object into def (on top of its values): the command line's option
  * names with underscores ("scenario", "pressure", "length", "hf", "nodes", "motion", ...),
- * numbers in SI or strings with units ("320mm"; a range "0:30kPa:31" or [0, 30000, 31]).
- * An unknown key or a bad value is BC_ERR_INVALID naming the option as the command line spells it (--bend-angle). */
+ * strings as typed on it ("320mm"; a range "0:30kPa:31"), numbers in SI (a range
+ * [0, 30000, 31]), true for a flag ("planar"); "program" is ramp, step, sine or table (the
+ * caller then sets the table's rows). Then what does not go together is refused, and the
+ * mode defaults to the scenario's. An unknown key or a bad value is BC_ERR_INVALID with the
+ * command line's message, naming the option as it spells it (--bend-angle). */
 int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def);
 /* The resolved options, as run.json records them. */
 char *bc_exp_rod_options_json(const bc_exp_rod_result *r);

@@ -192,7 +192,7 @@ def test_errors_name_the_field(tmp_path):
     assert "wait[1]" in str(e.value) and "2000 s" in str(e.value)
     with pytest.raises(bc.Error) as e:
         bc.rod("free", length="-1mm")
-    assert e.value.code == 2 and "length = -0.001 m" in str(e.value)
+    assert e.value.code == 2 and "--length -1mm: must be in (0, 100] m" in str(e.value)
     with pytest.raises(ValueError):
         bc.film_thickness(np.ones((2, 2)), 1e-3)
     with pytest.raises(TypeError):

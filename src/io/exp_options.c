@@ -1,9 +1,12 @@
-/* A rod experiment's definition from a JSON object of options (exp_rod.h's
- * bc_exp_rod_def_from_json): the keys are the command line's option names (underscores for
- * dashes), the values numbers in SI or strings with units ("320mm", "0:30kPa:31" for a
- * range), so that a binding or a sweep names an experiment as a person types it. */
+/* The rod's and the bend's definitions from a JSON object of options (bc_exp_rod_def_from_json,
+ * bc_exp_bend_def_from_json): the keys are the command line's option names (underscores for
+ * dashes), the values strings as typed on it ("320mm", "0:30kPa:31" for a range), numbers in
+ * SI, or true for a flag. The command line itself reads its options through here, so a bad
+ * value has one message whichever layer it came through, naming the option as the command
+ * line spells it (--bend-angle) and the value as given. */
 #include "bubblecast/exp_bend.h"
 #include "bubblecast/exp_rod.h"
+#include "bubblecast/options.h"
 
 #include "core/core.h"
 
@@ -13,201 +16,279 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* An option's name as the command line spells it ("hf" -> "--hf", "bend_angle" ->
- * "--bend-angle"): every layer names an option so, since each is the command's option. */
-static const char *spelled(const char *key)
+#define PI 3.141592653589793
+#define PRESSURE_MAX 1e8 /* Pa */
+
+/* An option's name as the command line spells it ("bend_angle" -> "--bend-angle"). */
+static void spelled(const char *key, char *buf, size_t size)
 {
-    static _Thread_local char buf[80];
-    snprintf(buf, sizeof buf, "--%s", key);
+    snprintf(buf, size, "--%s", key);
     for (char *c = buf + 2; *c; c++)
         if (*c == '_')
             *c = '-';
-    return buf;
 }
 
-/* A value that does not parse (an unknown unit, a wrong dimension): bad input, named as
- * the option, the parser's sentence (the value, the units allowed) after it. */
-static int bad_value(int status, const char *key)
+/* A value as typed: a string as it is, a number in SI as the shortest text that reads back
+ * to it; NULL for anything else (the caller says what it wanted). */
+static const char *text_of(const cJSON *v, char *buf, size_t size)
 {
-    if (status == BC_OK)
-        return BC_OK;
-    char why[512];
-    snprintf(why, sizeof why, "%s", bc_last_error());
-    return bc_error(status == BC_ERR_NOMEM ? BC_ERR_NOMEM : BC_ERR_INVALID, "%s: %s",
-                    spelled(key), why);
-}
-
-/* A quantity: a number in SI, or a string with its unit. */
-static int quantity(const cJSON *v, const char *key, const char *dimension, double *out)
-{
-    if (cJSON_IsNumber(v)) {
-        *out = v->valuedouble;
-        return BC_OK;
-    }
     if (cJSON_IsString(v))
-        return bad_value(bc_io_parse_quantity(v->valuestring, dimension, out), key);
-    return bc_error(BC_ERR_INVALID, "%s: must be a number (SI) or a string with its unit",
-                    spelled(key));
+        return v->valuestring;
+    if (cJSON_IsNumber(v)) {
+        snprintf(buf, size, "%.17g", v->valuedouble);
+        return buf;
+    }
+    /* a range [V0, V1, N] in SI */
+    const cJSON *a = cJSON_GetArrayItem(v, 0), *b = cJSON_GetArrayItem(v, 1),
+                *c = cJSON_GetArrayItem(v, 2);
+    if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3 && cJSON_IsNumber(a) &&
+        cJSON_IsNumber(b) && cJSON_IsNumber(c)) {
+        snprintf(buf, size, "%.17g:%.17g:%.17g", a->valuedouble, b->valuedouble,
+                 c->valuedouble);
+        return buf;
+    }
+    return NULL;
 }
 
-/* A range: [v0, v1, n], a single value (n = 1), or the string "V0:V1:N" / "V". */
-static int range(const cJSON *v, const char *key, const char *dimension, double *v0, double *v1,
-                 int *n)
+/* ---- the section's options, shared ------------------------------------------------------ */
+
+/* hf, section, thickness, prefactor, exponent: true if key is one of them. */
+static bool section_option(const char *k, const char *opt, const char *t, bc_section_setup *sec,
+                           int *s)
 {
-    if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3) {
-        int s;
-        if ((s = quantity(cJSON_GetArrayItem(v, 0), key, dimension, v0)) ||
-            (s = quantity(cJSON_GetArrayItem(v, 1), key, dimension, v1)))
-            return s;
-        const cJSON *c = cJSON_GetArrayItem(v, 2);
-        if (!cJSON_IsNumber(c) || c->valuedouble != floor(c->valuedouble) || c->valuedouble < 1 ||
-            c->valuedouble > 10000)
-            return bc_error(BC_ERR_INVALID, "%s[2]: the number of points must be a whole "
-                                            "number in [1, 10000]", spelled(key));
-        *n = (int)c->valuedouble;
+    if (strcmp(k, "hf") == 0)
+        *s = bc_option_quantity(opt, t, "length", &sec->h_f_target);
+    else if (strcmp(k, "section") == 0) {
+        if (strcmp(t, "uniform") == 0)
+            sec->kind = BC_SECTION_UNIFORM;
+        else if (strcmp(t, "cast") == 0)
+            sec->kind = BC_SECTION_CAST;
+        else
+            *s = bc_error(BC_ERR_INVALID, "--section '%s': must be cast or uniform", t);
+    } else if (strcmp(k, "thickness") == 0)
+        *s = bc_option_quantity(opt, t, "length", &sec->thickness);
+    else if (strcmp(k, "prefactor") == 0)
+        *s = bc_option_quantity(opt, t, "", &sec->law.prefactor);
+    else if (strcmp(k, "exponent") == 0)
+        *s = bc_option_quantity(opt, t, "", &sec->law.exponent);
+    else
+        return false;
+    return true;
+}
+
+int bc_section_options_check(const bc_section_setup *sec)
+{
+    if (sec->kind == BC_SECTION_UNIFORM && !(sec->thickness > 0))
+        return bc_error(BC_ERR_INVALID, "--section uniform needs --thickness LEN (> 0)");
+    if (sec->kind != BC_SECTION_UNIFORM && !isnan(sec->thickness))
+        return bc_error(BC_ERR_INVALID, "--thickness goes with --section uniform");
+    if (sec->kind != BC_SECTION_CAST && !isnan(sec->h_f_target))
+        return bc_error(BC_ERR_INVALID, "--hf casts a section: it does not go with --section "
+                                        "uniform or --profile");
+    return BC_OK;
+}
+
+/* ---- the rod ---------------------------------------------------------------------------- */
+
+/* What the options given set, for the checks of what goes together. */
+typedef struct given {
+    bool pressure, curvature, elongation, model, mode, program, period, surface_at, mass;
+} given;
+
+/* One option into def. */
+static int rod_option(const char *k, const cJSON *v, bc_exp_rod_def *def, given *g)
+{
+    char opt[80], num[96];
+    spelled(k, opt, sizeof opt);
+    if (strcmp(k, "planar") == 0 || strcmp(k, "gravity") == 0) {
+        if (!cJSON_IsBool(v))
+            return bc_error(BC_ERR_INVALID, "%s: a flag: true or false", opt);
+        *(k[0] == 'p' ? &def->planar : &def->gravity) = cJSON_IsTrue(v);
         return BC_OK;
     }
-    if (cJSON_IsString(v) && strchr(v->valuestring, ':')) {
-        char buf[256];
-        snprintf(buf, sizeof buf, "%s", v->valuestring);
-        char *a = buf, *b = strchr(a, ':'), *c = b ? strchr(b + 1, ':') : NULL;
-        if (!b || !c)
-            return bc_error(BC_ERR_INVALID, "%s '%s': expected V0:V1:N", spelled(key),
-                            v->valuestring);
-        *b = *c = '\0';
-        char *end = NULL;
-        long nn = strtol(c + 1, &end, 10);
-        if (end == c + 1 || *end || nn < 1 || nn > 10000)
-            return bc_error(BC_ERR_INVALID, "%s '%s': N must be a whole number in [1, "
-                                            "10000]", spelled(key), v->valuestring);
-        /* each end with its own unit (a bare number is SI), as on the command line */
-        int s = bc_io_parse_quantity(a, dimension, v0);
-        if (!s)
-            s = bc_io_parse_quantity(b + 1, dimension, v1);
-        if (s)
-            return bad_value(s, key);
-        *n = (int)nn;
-        return BC_OK;
-    }
-    int s = quantity(v, key, dimension, v0);
-    *v1 = *v0;
-    *n = 1;
+    const char *t = text_of(v, num, sizeof num);
+    if (!t)
+        return bc_error(BC_ERR_INVALID, "%s: must be a string as typed on the command line "
+                                        "(\"20kPa\") or a number in SI", opt);
+    double x = NAN;
+    long n = 0;
+    int s = BC_OK;
+    if (strcmp(k, "scenario") == 0) {
+        if ((def->scenario = bc_scenario_find(t)) < 0)
+            s = bc_error(BC_ERR_INVALID,
+                         "--scenario '%s': must be free, block, hang, pull or lift", t);
+    } else if (strcmp(k, "mode") == 0) {
+        if ((def->mode = bc_rod_mode_find(t)) < 0)
+            s = bc_error(BC_ERR_INVALID, "--mode '%s': must be trace, sweep or hysteresis", t);
+        g->mode = true;
+    } else if (strcmp(k, "pressure") == 0) {
+        s = bc_option_ordered_range(opt, t, "pressure", "P", "Pa", PRESSURE_MAX,
+                                    &def->pressure_from, &def->pressure_to,
+                                    &def->pressure_points);
+        g->pressure = true;
+    } else if (strcmp(k, "natural_curvature") == 0) {
+        s = bc_option_range(opt, t, "curvature", "K", &def->curvature_from, &def->curvature_to,
+                            &def->curvature_points);
+        if (!s && !(fabs(def->curvature_from) <= 1e6 && fabs(def->curvature_to) <= 1e6))
+            s = bc_error(BC_ERR_INVALID,
+                         "--natural-curvature %s: must be in [-1e+06, 1e+06] 1/m (got %g, %g)", t,
+                         def->curvature_from, def->curvature_to);
+        g->curvature = true;
+    } else if (strcmp(k, "elongation") == 0) {
+        s = bc_option_ordered_range(opt, t, "length", "D", "m", 100, &def->elongation_from,
+                                    &def->elongation_to, &def->elongation_points);
+        g->elongation = true;
+    } else if (strcmp(k, "model") == 0) {
+        unsigned m = 0;
+        if (!(s = bc_bend_models_parse(t, &m))) {
+            if (m != BC_BEND_SCALING && m != BC_BEND_ENERGY && m != BC_BEND_FEM)
+                s = bc_error(BC_ERR_INVALID, "--model '%s': the rod takes one model: scaling, "
+                                             "energy or fem", t);
+            else
+                def->model = m;
+        }
+        g->model = true;
+    } else if (strcmp(k, "length") == 0)
+        s = bc_option_bounded(opt, t, "length", "m", 0, true, 100, &def->length);
+    else if (strcmp(k, "nodes") == 0 || strcmp(k, "segments") == 0) {
+        if (!(s = bc_option_count(opt, t, "the number of segments", 2, 10000000, &n)))
+            def->segments = (int)n;
+    } else if (strcmp(k, "bending_stiffness") == 0)
+        s = bc_option_bounded(opt, t, "bending_stiffness", "N m^2", 0, true, 1e3,
+                              &def->bending_stiffness);
+    else if (strcmp(k, "weight_per_length") == 0)
+        s = bc_option_bounded(opt, t, "force_per_length", "N/m", -1e5, false, 1e5,
+                              &def->weight_per_length);
+    else if (strcmp(k, "liquid_density") == 0)
+        s = bc_option_bounded(opt, t, "density", "kg/m^3", 0, false, 1e5, &def->liquid_density);
+    else if (strcmp(k, "mass") == 0) {
+        s = bc_option_bounded(opt, t, "mass", "kg", 0, false, 1e3, &def->mass);
+        g->mass = true;
+    } else if (strcmp(k, "bend_angle") == 0) {
+        if (!(s = bc_option_quantity(opt, t, "angle", &x))) {
+            if (!(fabs(x) <= PI))
+                s = bc_error(BC_ERR_INVALID, "--bend-angle %s: must be in [-pi, pi] rad", t);
+            else
+                def->bend_angle = x;
+        }
+    } else if (strcmp(k, "shapes") == 0) {
+        if (!(s = bc_option_count(opt, t, "the number of centerlines", 0, 10000, &n))) {
+            def->shapes = (int)n;
+            def->shapes_in_json = n > 0;
+        }
+    } else if (strcmp(k, "motion") == 0 || strcmp(k, "duration") == 0)
+        s = bc_option_bounded("--motion", t, "time", "s", 0, true, 1e5, &def->duration);
+    else if (strcmp(k, "program") == 0) {
+        /* "table": the caller sets program_time and program_pressure (the command line reads
+         * them from its CSV file) */
+        static const char *const words[] = {"ramp", "step", "sine", "table"};
+        int w = 0;
+        while (w < 4 && strcmp(t, words[w]) != 0)
+            w++;
+        if (w == 4)
+            s = bc_error(BC_ERR_INVALID, "--program '%s': must be ramp, step, sine or a CSV "
+                                         "file of time, pressure", t);
+        else
+            def->program = w;
+        g->program = true;
+    } else if (strcmp(k, "period") == 0) {
+        s = bc_option_bounded(opt, t, "time", "s", 1e-6, false, 1e5, &def->period);
+        g->period = true;
+    } else if (strcmp(k, "surface_at") == 0) {
+        s = bc_option_bounded(opt, t, "time", "s", 0, false, 1e5, &def->surface_at);
+        g->surface_at = true;
+    } else if (strcmp(k, "viscosity") == 0)
+        s = bc_option_bounded(opt, t, "viscosity", "Pa s", 0, false, 1e6, &def->viscosity);
+    else if (!section_option(k, opt, t, &def->section, &s))
+        s = bc_error(BC_ERR_INVALID, "rod: unknown option '%s' (see bubblecast rod --help)", opt);
     return s;
 }
 
-/* The inflation model of index i (0 scaling, 1 energy, 2 fem), and the section kinds the
- * options name (the measured profile is a table: not an option). */
-static const char *model_word(int i) { return bc_bend_model_name(1u << i); }
-static const char *section_word(int i) { return i == BC_SECTION_UNIFORM ? "uniform" : "cast"; }
-
-/* One of the words name(0) .. name(nwords - 1), the library's own names, into *out. */
-static int word(const cJSON *v, const char *key, const char *(*name)(int), int nwords, int *out)
+/* The options that do not go together, named as the command line names them. */
+static int rod_combinations(const bc_exp_rod_def *o, const given *g)
 {
-    if (cJSON_IsString(v))
-        for (int i = 0; i < nwords; i++)
-            if (strcmp(v->valuestring, name(i)) == 0) {
-                *out = i;
-                return BC_OK;
-            }
-    char list[256] = "";
-    for (int i = 0; i < nwords; i++)
-        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", i ? ", " : "", name(i));
-    return bc_error(BC_ERR_INVALID, "%s '%s': must be one of %s", spelled(key),
-                    cJSON_IsString(v) ? v->valuestring : "(not a string)", list);
+    const char *name = bc_scenario_name(o->scenario);
+    if (o->scenario < 0)
+        return bc_error(BC_ERR_INVALID,
+                        "rod: --scenario is required: free, block, hang, pull or lift");
+    if ((o->pressure_points > 1 && o->pressure_from == o->pressure_to) ||
+        (o->curvature_points > 1 && o->curvature_from == o->curvature_to) ||
+        (o->elongation_points > 1 && o->elongation_from == o->elongation_to))
+        return bc_error(BC_ERR_INVALID,
+                        "%s: the range's ends are equal with N > 1 points: give one value, or "
+                        "two different ends",
+                        o->pressure_points > 1 && o->pressure_from == o->pressure_to
+                            ? "--pressure"
+                        : o->curvature_points > 1 && o->curvature_from == o->curvature_to
+                            ? "--natural-curvature"
+                            : "--elongation");
+    if (o->pressure_points > 0 && o->curvature_points > 0)
+        return bc_error(BC_ERR_INVALID, "--pressure and --natural-curvature: give one (the "
+                                        "natural curvature replaces kappa(P))");
+    if (o->curvature_points > 0 && g->model)
+        return bc_error(BC_ERR_INVALID, "--model and --natural-curvature: the model gives "
+                                        "kappa(P), which --natural-curvature replaces");
+    if (o->elongation_points > 0 && o->scenario != BC_SCENARIO_PULL)
+        return bc_error(BC_ERR_INVALID, "--elongation goes with --scenario pull, not %s", name);
+    if (o->scenario == BC_SCENARIO_PULL && (o->pressure_points > 1 || o->curvature_points > 1))
+        return bc_error(BC_ERR_INVALID,
+                        "%s: --scenario pull takes one pressure P (or one --natural-curvature "
+                        "K); it sweeps --elongation D0:D1:N",
+                        o->pressure_points > 1 ? "--pressure" : "--natural-curvature");
+    if (!isnan(o->mass) && o->scenario != BC_SCENARIO_LIFT)
+        return bc_error(BC_ERR_INVALID, "--mass goes with --scenario lift, not %s", name);
+    if (isnan(o->mass) && o->scenario == BC_SCENARIO_LIFT)
+        return bc_error(BC_ERR_INVALID, "--scenario lift needs --mass M (the mass lifted, e.g. "
+                                        "2g; >= 0 kg)");
+    if (o->gravity && o->scenario != BC_SCENARIO_FREE && o->scenario != BC_SCENARIO_BLOCK)
+        return bc_error(BC_ERR_INVALID,
+                        "--gravity goes with --scenario free or block: %s always hangs under "
+                        "its weight",
+                        name);
+    if (o->planar && !isnan(o->bend_angle) && o->bend_angle != 0)
+        return bc_error(BC_ERR_INVALID,
+                        "--bend-angle %g rad: the planar rod bends in its plane (0 only)",
+                        o->bend_angle);
+    if (!isnan(o->weight_per_length) && o->liquid_density != 0)
+        return bc_error(BC_ERR_INVALID, "--weight-per-length is the net weight: it does not go "
+                                        "with --liquid-density");
+    if (o->duration == 0 && (g->program || g->period || g->surface_at))
+        return bc_error(BC_ERR_INVALID, "--program, --period and --surface-at go with --motion T");
+    if (o->duration > 0 && (o->curvature_points > 0 || o->scenario == BC_SCENARIO_PULL ||
+                            o->elongation_points > 0))
+        return bc_error(BC_ERR_INVALID, "--motion follows a pressure program: not with "
+                                        "--natural-curvature, --elongation or --scenario pull");
+    if (o->period > 0 && o->program != BC_PRESSURE_SINE)
+        return bc_error(BC_ERR_INVALID, "--period goes with --program sine");
+    return bc_section_options_check(&o->section);
 }
-
-static bool section_option(const cJSON *v, const char *k, bc_section_setup *sec, int *s);
 
 static int bc_exp_rod_def_from_json_c_locale(const char *options_json, bc_exp_rod_def *def)
 {
     if (!def)
         return bc_error(BC_ERR_INVALID, "rod options: the definition is NULL");
-    if (!options_json || !options_json[0])
-        return BC_OK;
-    cJSON *j = cJSON_Parse(options_json);
+    cJSON *j = options_json && options_json[0] ? cJSON_Parse(options_json) : cJSON_CreateObject();
     if (!j || !cJSON_IsObject(j)) {
         cJSON_Delete(j);
         return bc_error(BC_ERR_PARSE, "rod options: not a JSON object");
     }
     int s = BC_OK;
+    given g = {0};
     const cJSON *v;
     cJSON_ArrayForEach(v, j)
     {
-        const char *k = v->string;
-        double x = NAN;
-        int w = 0;
-        if (strcmp(k, "scenario") == 0)
-            s = word(v, k, bc_scenario_name, BC_SCENARIO_LIFT + 1, &def->scenario);
-        else if (strcmp(k, "mode") == 0)
-            s = word(v, k, bc_rod_mode_name, BC_ROD_MODE_HYSTERESIS + 1, &def->mode);
-        else if (strcmp(k, "model") == 0) {
-            if (!(s = word(v, k, model_word, BC_BEND_MODELS, &w)))
-                def->model = 1u << w;
-        } else if (strcmp(k, "pressure") == 0)
-            s = range(v, k, "pressure", &def->pressure_from, &def->pressure_to,
-                      &def->pressure_points);
-        else if (strcmp(k, "natural_curvature") == 0)
-            s = range(v, k, "curvature", &def->curvature_from, &def->curvature_to,
-                      &def->curvature_points);
-        else if (strcmp(k, "elongation") == 0)
-            s = range(v, k, "length", &def->elongation_from, &def->elongation_to,
-                      &def->elongation_points);
-        else if (strcmp(k, "length") == 0)
-            s = quantity(v, k, "length", &def->length);
-        else if (strcmp(k, "nodes") == 0 || strcmp(k, "segments") == 0) {
-            if (!(s = quantity(v, k, "", &x))) {
-                if (!(x == floor(x) && x >= 2 && x <= 1e7))
-                    s = bc_error(BC_ERR_INVALID, "%s %g: the number of segments must "
-                                                 "be a whole number in [2, 10000000]", spelled(k), x);
-                else
-                    def->segments = (int)x;
-            }
-        } else if (strcmp(k, "bending_stiffness") == 0)
-            s = quantity(v, k, "bending_stiffness", &def->bending_stiffness);
-        else if (strcmp(k, "weight_per_length") == 0)
-            s = quantity(v, k, "force_per_length", &def->weight_per_length);
-        else if (strcmp(k, "liquid_density") == 0)
-            s = quantity(v, k, "density", &def->liquid_density);
-        else if (strcmp(k, "mass") == 0)
-            s = quantity(v, k, "mass", &def->mass);
-        else if (strcmp(k, "bend_angle") == 0)
-            s = quantity(v, k, "angle", &def->bend_angle);
-        else if (strcmp(k, "planar") == 0 || strcmp(k, "gravity") == 0) {
-            if (!cJSON_IsBool(v))
-                s = bc_error(BC_ERR_INVALID, "%s: must be true or false", spelled(k));
-            else if (k[0] == 'p')
-                def->planar = cJSON_IsTrue(v);
-            else
-                def->gravity = cJSON_IsTrue(v);
-        } else if (strcmp(k, "shapes") == 0) {
-            if (!(s = quantity(v, k, "", &x))) {
-                if (!(x == floor(x) && x >= 0 && x <= 10000))
-                    s = bc_error(BC_ERR_INVALID, "--shapes %g: must be a whole number in "
-                                                 "[0, 10000]", x);
-                else {
-                    def->shapes = (int)x;
-                    def->shapes_in_json = x > 0;
-                }
-            }
-        } else if (strcmp(k, "motion") == 0 || strcmp(k, "duration") == 0)
-            s = quantity(v, k, "time", &def->duration);
-        else if (strcmp(k, "program") == 0)
-            s = word(v, k, bc_pressure_program_name, BC_PRESSURE_TABLE, &def->program);
-        else if (strcmp(k, "period") == 0)
-            s = quantity(v, k, "time", &def->period);
-        else if (strcmp(k, "viscosity") == 0)
-            s = quantity(v, k, "viscosity", &def->viscosity);
-        else if (strcmp(k, "surface_at") == 0)
-            s = quantity(v, k, "time", &def->surface_at);
-        else if (section_option(v, k, &def->section, &s))
-            ;
-        else
-            s = bc_error(BC_ERR_INVALID, "%s: not an option of the rod experiment", spelled(k));
-        if (s)
+        if ((s = rod_option(v->string, v, def, &g)))
             break;
     }
     cJSON_Delete(j);
-    return s;
+    if (!s && !g.mode)
+        /* hanging muscles are loaded as an experiment loads them (a sweep, jumping where the
+         * extended branch folds); free and blocked rods trace their branch */
+        def->mode = def->scenario == BC_SCENARIO_HANG || def->scenario == BC_SCENARIO_LIFT ||
+                            def->scenario == BC_SCENARIO_PULL
+                        ? BC_ROD_MODE_SWEEP
+                        : BC_ROD_MODE_TRACE;
+    return s ? s : rod_combinations(def, &g);
 }
 
 int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def)
@@ -218,7 +299,7 @@ int bc_exp_rod_def_from_json(const char *options_json, bc_exp_rod_def *def)
     return result_;
 }
 
-/* ---- the bend experiment ----------------------------------------------------------------- */
+/* ---- the bend --------------------------------------------------------------------------- */
 
 static int bc_bend_models_parse_c_locale(const char *text, unsigned *models)
 {
@@ -257,31 +338,34 @@ int bc_bend_models_parse(const char *text, unsigned *models)
     return s;
 }
 
-/* The section's options, shared by the bend and the rod: true if key is one of them. */
-static bool section_option(const cJSON *v, const char *k, bc_section_setup *sec, int *s)
+static int bend_option(const char *k, const cJSON *v, bc_exp_bend_def *def)
 {
-    if (strcmp(k, "hf") == 0)
-        *s = quantity(v, k, "length", &sec->h_f_target);
-    else if (strcmp(k, "section") == 0)
-        *s = word(v, k, section_word, BC_SECTION_UNIFORM + 1, &sec->kind);
-    else if (strcmp(k, "thickness") == 0)
-        *s = quantity(v, k, "length", &sec->thickness);
-    else if (strcmp(k, "prefactor") == 0)
-        *s = quantity(v, k, "", &sec->law.prefactor);
-    else if (strcmp(k, "exponent") == 0)
-        *s = quantity(v, k, "", &sec->law.exponent);
-    else
-        return false;
-    return true;
+    char opt[80], num[96];
+    spelled(k, opt, sizeof opt);
+    const char *t = text_of(v, num, sizeof num);
+    if (!t)
+        return bc_error(BC_ERR_INVALID, "%s: must be a string as typed on the command line "
+                                        "(\"20kPa\") or a number in SI", opt);
+    int s = BC_OK;
+    if (strcmp(k, "model") == 0)
+        s = bc_bend_models_parse_c_locale(t, &def->models);
+    else if (strcmp(k, "pressure") == 0)
+        s = bc_option_ordered_range(opt, t, "pressure", "P", "Pa", PRESSURE_MAX,
+                                    &def->pressure_from, &def->pressure_to,
+                                    &def->pressure_points);
+    else if (strcmp(k, "length") == 0)
+        s = bc_option_bounded(opt, t, "length", "m", 0, true, 100, &def->length);
+    else if (!section_option(k, opt, t, &def->section, &s))
+        s = bc_error(BC_ERR_INVALID, "bend: unknown option '%s' (see bubblecast bend --help)",
+                     opt);
+    return s;
 }
 
 static int bc_exp_bend_def_from_json_c_locale(const char *options_json, bc_exp_bend_def *def)
 {
     if (!def)
         return bc_error(BC_ERR_INVALID, "bend options: the definition is NULL");
-    if (!options_json || !options_json[0])
-        return BC_OK;
-    cJSON *j = cJSON_Parse(options_json);
+    cJSON *j = options_json && options_json[0] ? cJSON_Parse(options_json) : cJSON_CreateObject();
     if (!j || !cJSON_IsObject(j)) {
         cJSON_Delete(j);
         return bc_error(BC_ERR_PARSE, "bend options: not a JSON object");
@@ -290,25 +374,11 @@ static int bc_exp_bend_def_from_json_c_locale(const char *options_json, bc_exp_b
     const cJSON *v;
     cJSON_ArrayForEach(v, j)
     {
-        const char *k = v->string;
-        if (strcmp(k, "model") == 0) {
-            if (!cJSON_IsString(v))
-                s = bc_error(BC_ERR_INVALID, "--model: must be a string: scaling, energy, fem "
-                                             "or all (or a list of them separated by commas)");
-            else
-                s = bc_bend_models_parse_c_locale(v->valuestring, &def->models);
-        } else if (strcmp(k, "pressure") == 0)
-            s = range(v, k, "pressure", &def->pressure_from, &def->pressure_to,
-                      &def->pressure_points);
-        else if (strcmp(k, "length") == 0)
-            s = quantity(v, k, "length", &def->length);
-        else if (!section_option(v, k, &def->section, &s))
-            s = bc_error(BC_ERR_INVALID, "%s: not an option of the bend experiment", spelled(k));
-        if (s)
+        if ((s = bend_option(v->string, v, def)))
             break;
     }
     cJSON_Delete(j);
-    return s;
+    return s ? s : bc_section_options_check(&def->section);
 }
 
 int bc_exp_bend_def_from_json(const char *options_json, bc_exp_bend_def *def)

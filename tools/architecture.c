@@ -21,7 +21,7 @@ static const box k_boxes[] = {
     /* the layers over the library: they parse, print, write, never compute */
     {20, 20, 200, 86, "command line", "app/: options -> definition,", "print and write", .93, .93,
      .93},
-    {240, 20, 200, 86, "report, figures", "app/cmd_run.c, cmd_figures.c:", "HTML, plots, data", .93,
+    {240, 20, 200, 86, "report, studio", "app/cmd_run.c, cmd_serve.c:", "HTML; the page (HTTP)", .93,
      .93, .93},
     {460, 20, 200, 86, "Python binding", "python/ (ctypes): NumPy,", "observer, loads", .93, .93,
      .93},

@@ -671,9 +671,9 @@ static int write_vtk(const char *path, const void *pl)
     return bc_io_write_vtk_polylines(path, pl);
 }
 
-static int write_vtp(const char *path, const void *pl)
+static int write_vtu(const char *path, const void *pl)
 {
-    return bc_io_write_vtp_polylines(path, pl);
+    return bc_io_write_vtu_polylines(path, pl);
 }
 
 typedef struct pvd_list {
@@ -713,15 +713,15 @@ int cli_write_centerlines(const char *dir, const char *stem, int frames, cli_cen
         fn(ctx, k, &pl, title, sizeof title, &times[k]);
         snprintf(name, sizeof name, "%s_%04d.vtk", stem, k);
         s = write_renamed(sub, name, write_vtk, &pl);
-        snprintf(name, sizeof name, "%s_%04d.vtp", stem, k);
+        snprintf(name, sizeof name, "%s_%04d.vtu", stem, k);
         if (s == CLI_OK)
-            s = write_renamed(sub, name, write_vtp, &pl);
+            s = write_renamed(sub, name, write_vtu, &pl);
         snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtk", stem, k);
         cJSON *f = cJSON_CreateObject();
         cJSON_AddStringToObject(f, "name", names[k]);
         cJSON_AddNumberToObject(f, "time", times[k]);
         bc_json_push(files, f);
-        snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtp", stem, k);
+        snprintf(names[k], sizeof names[k], "centerlines/%s_%04d.vtu", stem, k);
         list[k] = names[k];
     }
     if (s == CLI_OK)

@@ -132,7 +132,7 @@ typedef void (*cli_frame_label)(const void *ctx, int frame, char *buf, size_t si
 int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, const int *counts,
                      int ay, cli_frame_label label, const void *ctx);
 
-/* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] (or
+/* DIR/surface.stl and DIR/surface.obj (in mm, as the centerlines): a closed tube of the given radius [m] (or
  * radii[j] at each point, in the same order as xyz, when radii is not NULL) around each of
  * the lines centerlines, counts[k] points each, stored one after another in xyz [m]; the
  * tubes in one mesh. */
@@ -144,9 +144,9 @@ struct bc_vtk_polylines;
  * and *time (ParaView's time) for frame k. */
 typedef void (*cli_centerline_frame)(const void *ctx, int k, struct bc_vtk_polylines *pl,
                                      char *title, size_t title_size, double *time);
-/* DIR/centerlines/STEM_0000.vtk (legacy) and .vtp (XML), one pair per frame, listed at
- * their times by DIR/centerlines.vtk.series (the .vtk) and DIR/centerlines.pvd (the .vtp).
- */
+/* DIR/centerlines/STEM_0000.vtk (legacy) and .vtu (XML), one pair per frame, unstructured
+ * grids of line segments in mm (io.h: meshio and ParaView read both), listed at their times
+ * by DIR/centerlines.vtk.series (the .vtk) and DIR/centerlines.pvd (the .vtu). */
 int cli_write_centerlines(const char *dir, const char *stem, int frames, cli_centerline_frame fn,
                           const void *ctx);
 

@@ -35,6 +35,21 @@ static const char k_motion_help[] =
     "                      auto (a bar on a terminal, else a line a tenth), json (an\n"
     "                      object a step) or none\n";
 
+static const char k_output_help[] =
+    "output:\n"
+    "  --format F          table (default), json, or csv. The points are those of\n"
+    "                      the branch in the order met: a value crossed on several\n"
+    "                      passes (an S-shaped branch) appears once per pass; JSON\n"
+    "                      gives the folds apart (\"folds\"), CSV and the table as\n"
+    "                      rows marked fold. In 3D the tip angle is unsigned (at\n"
+    "                      most 180 deg); --planar gives the signed total turn\n"
+    "  --out DIR           write rod.csv, rod.json, the observable's plot (svg, png;\n"
+    "                      unstable parts dashed, folds marked), shapes.svg/png,\n"
+    "                      centerlines/*.vtk and *.vtu listed by centerlines.vtk.series\n"
+    "                      and centerlines.pvd (ParaView, meshio: the tube's radius\n"
+    "                      and natural curvature at each node), surface.stl/obj (the\n"
+    "                      last shape), all in mm, and run.json into DIR\n\n";
+
 static void usage(FILE *out)
 {
     fprintf(out,
@@ -86,19 +101,9 @@ static void usage(FILE *out)
             "  --gravity           free, block: the rod's weight acts (along -y)\n"
             "  --mass M            lift: the mass at the end, e.g. 2g (required)\n"
             "  --elongation D0:D1:N  pull: the end's displacement (default 0 to 90%% of\n"
-            "                      L - l, 21 points)\n\n"
-            "output:\n"
-            "  --format F          table (default), json, or csv. The points are those of\n"
-            "                      the branch in the order met: a value crossed on several\n"
-            "                      passes (an S-shaped branch) appears once per pass; JSON\n"
-            "                      gives the folds apart (\"folds\"), CSV and the table as\n"
-            "                      rows marked fold. In 3D the tip angle is unsigned (at\n"
-            "                      most 180 deg); --planar gives the signed total turn\n"
-            "  --out DIR           write rod.csv, rod.json, the observable's plot (svg, png;\n"
-            "                      unstable parts dashed, folds marked), shapes.svg/png,\n"
-            "                      centerlines/*.vtk with centerlines.vtk.series (ParaView),\n"
-            "                      surface.stl/obj (the last shape) and run.json into DIR\n\n",
+            "                      L - l, 21 points)\n\n",
             bend_section_options_help, cli_cast_options_help);
+    fputs(k_output_help, out);
     fputs(k_motion_help, out);
 }
 

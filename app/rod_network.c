@@ -150,38 +150,79 @@ static int write_frames(const char *dir, const bc_network_run *nr)
                             network_frame_label, nr);
 }
 
-/* The centerlines, one VTK file per value (a line per branch), and their series. */
+/* The centerlines, one VTK file per value (a line per branch), and their series; at each
+ * node the tube's outer radius [mm], the natural curvature the pressure gives, kappa_n
+ * [1/mm] (the same on every branch, the engine's value at the nodes; a branch's cast
+ * curvature is its shape at no pressure, not in this array), and the arc length from the
+ * clamp [mm]; on each line its branch's index and the pressure [Pa] where it is known. */
 typedef struct centerline_ctx {
     const bc_network_run *nr;
     const int *counts;
+    const double *radius, *arc; ///< [mm] at every point
+    double *kappa;              ///< this value's, at every point [1/mm]
+    const double *branch;       ///< each line's branch index
+    double *pressure;           ///< this value's, on every line [Pa]
 } centerline_ctx;
 
 /* Value v's centerlines, a line per branch, at its pressure (else its parameter). */
 static void centerline_frame(const void *ctx, int v, bc_vtk_polylines *pl, char *title, size_t size,
                              double *time)
 {
-    (void)title, (void)size;
     const centerline_ctx *c = ctx;
     const bc_network_run *nr = c->nr;
-    bc_vtk_polylines p = {"bubblecast branched actuator",
-                          nr->branches,
-                          c->counts,
-                          nr->xyz + 3 * (size_t)nr->points * (size_t)v,
-                          NULL,
-                          NULL,
-                          NULL,
-                          NULL};
-    *pl = p;
-    *time = nr->time ? nr->time[v] : isfinite(nr->pressure[v]) ? nr->pressure[v] : nr->kappa[v];
+    bool known = isfinite(nr->pressure[v]);
+    int w = snprintf(title, size, "bubblecast branched actuator: kappa_n = %.10g 1/mm",
+                     nr->kappa[v] / 1e3);
+    if (known && w > 0 && (size_t)w < size)
+        snprintf(title + w, size - (size_t)w, ", pressure = %.10g Pa", nr->pressure[v]);
+    for (int i = 0; i < nr->points; i++)
+        c->kappa[i] = nr->kappa[v] / 1e3;
+    memset(pl, 0, sizeof *pl);
+    pl->title = title;
+    pl->lines = nr->branches;
+    pl->counts = c->counts;
+    pl->xyz = nr->xyz + 3 * (size_t)nr->points * (size_t)v;
+    pl->point_arrays = 3;
+    pl->point[0] = (bc_vtk_array){"radius", c->radius};
+    pl->point[1] = (bc_vtk_array){"natural_curvature", c->kappa};
+    pl->point[2] = (bc_vtk_array){"arc_length", c->arc};
+    pl->line_arrays = 1;
+    pl->line[0] = (bc_vtk_array){"branch", c->branch};
+    if (known) {
+        for (int k = 0; k < nr->branches; k++)
+            c->pressure[k] = nr->pressure[v];
+        pl->line_arrays = 2;
+        pl->line[1] = (bc_vtk_array){"pressure_Pa", c->pressure};
+    }
+    *time = nr->time ? nr->time[v] : known ? nr->pressure[v] : nr->kappa[v];
 }
 
-static int write_vtk(const char *dir, const bc_network_run *nr)
+static int write_vtk(const char *dir, const bc_network_run *nr, const bc_design *d,
+                     double radius)
 {
     int counts[BC_DESIGN_MAX_SEGMENTS];
-    for (int k = 0; k < nr->branches; k++)
+    double branch[BC_DESIGN_MAX_SEGMENTS], pressure[BC_DESIGN_MAX_SEGMENTS];
+    double start[BC_DESIGN_MAX_SEGMENTS]; /* each branch's start along the actuator [mm] */
+    for (int k = 0; k < nr->branches; k++) {
         counts[k] = nr->segments[k] + 1;
-    centerline_ctx c = {nr, counts};
-    return cli_write_centerlines(dir, "network", nr->done, centerline_frame, &c);
+        branch[k] = k;
+        int p = d->network.branch[k].parent;
+        start[k] = p >= 0 && p < k ? start[p] + d->network.branch[p].length * 1e3 : 0;
+    }
+    double *buf = malloc(sizeof(double) * 3 * (size_t)nr->points);
+    if (!buf)
+        return cli_error(CLI_FAILED, "out of memory for the centerlines");
+    double *rad = buf, *arc = buf + nr->points, *kappa = buf + 2 * (size_t)nr->points;
+    int i = 0;
+    for (int k = 0; k < nr->branches; k++)
+        for (int j = 0; j < counts[k]; j++, i++) {
+            rad[i] = radius * 1e3;
+            arc[i] = start[k] + d->network.branch[k].length * 1e3 * j / (counts[k] - 1);
+        }
+    centerline_ctx c = {nr, counts, rad, arc, kappa, branch, pressure};
+    int s = cli_write_centerlines(dir, "network", nr->done, centerline_frame, &c);
+    free(buf);
+    return s;
 }
 
 /* The last value's surface: every branch's tube, one closed mesh each, in one file. */
@@ -213,7 +254,7 @@ int rod_network_write(const char *dir, int argc, char **argv, cJSON *input, cJSO
     if (s == CLI_OK && nr->time)
         s = write_frames(dir, nr);
     if (s == CLI_OK)
-        s = write_vtk(dir, nr);
+        s = write_vtk(dir, nr, d, radius);
     if (s == CLI_OK)
         s = write_surface(dir, nr, radius);
     return cli_finish_run(dir, argc, argv, s, input, options, result);

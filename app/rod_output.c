@@ -310,35 +310,60 @@ static int write_surface(const char *dir, const bc_rod_report *r)
 
 /* ---- VTK ----------------------------------------------------------------------------------- */
 
+/* The centerlines in mm, as every 3D file (cli_write_centerlines), with at each node the
+ * arc length [mm], the tube's outer radius [mm] (the first array, the one ParaView's Tube
+ * filter sizes the tube by) and the natural curvature the pressure gives, kappa_n times the
+ * node's factor of a mold's segment [1/mm]: the engine takes it at the nodes (rod.h,
+ * curvature_profile), so the node's own value, no average. The mold's pressure-free
+ * curvature is the shape at no pressure, not in this array. */
 typedef struct centerline_ctx {
     const bc_rod_report *r;
-    const double *arc;
-    const char *pname;
-    int count; ///< points on the centerline
+    const double *arc;    ///< [mm]
+    const double *radius; ///< [mm]
+    double *kappa;        ///< this frame's natural curvature [1/mm]
+    double *line_value;   ///< this frame's pressure [Pa] or elongation [mm]
+    int count;            ///< points on the centerline
 } centerline_ctx;
 
-/* Frame k of the loading path: its centerline with the arc length along it and the
- * parameter on the line. */
+/* Frame k of the loading path: its centerline with its arrays, and the pressure (or the
+ * pull's elongation) on the line. */
 static void centerline_frame(const void *ctx, int k, bc_vtk_polylines *pl, char *title, size_t size,
                              double *time)
 {
     const centerline_ctx *c = ctx;
     const bc_rod_report *r = c->r;
     const bc_scenario_run *run = r->run;
-    int w = snprintf(title, size, "bubblecast rod %s: %s = %.10g",
-                     bc_scenario_name(r->setup->scenario), c->pname, run->shape_value[k]);
-    if (isfinite(run->shape_pressure[k]) && w > 0 && (size_t)w < size)
+    const bc_rod_setup *s = r->setup;
+    bool pull = s->scenario == BC_SCENARIO_PULL;
+    double kappa = pull ? run->pull_kappa : run->shape_value[k];
+    int w = snprintf(title, size, "bubblecast rod %s: %s = %.10g %s", bc_scenario_name(s->scenario),
+                     pull ? "elongation" : "kappa_n", pull ? run->shape_value[k] * 1e3 : kappa / 1e3,
+                     pull ? "mm" : "1/mm");
+    bool pressure = isfinite(run->shape_pressure[k]);
+    if (pressure && w > 0 && (size_t)w < size)
         snprintf(title + w, size - (size_t)w, ", pressure = %.10g Pa", run->shape_pressure[k]);
-    bc_vtk_polylines v = {
-        title, 1,      &c->count, run->shape_xyz + (size_t)k * (size_t)c->count * 3,
-        "s_m", c->arc, c->pname,  &run->shape_value[k]};
-    *pl = v;
+    for (int j = 0; j < c->count; j++)
+        c->kappa[j] = (isfinite(kappa) ? kappa : 0) / 1e3 *
+                      (s->curvature_factor ? s->curvature_factor[j] : 1.0);
+    memset(pl, 0, sizeof *pl);
+    pl->title = title;
+    pl->lines = 1;
+    pl->counts = &c->count;
+    pl->xyz = run->shape_xyz + (size_t)k * (size_t)c->count * 3;
+    pl->point_arrays = 3;
+    pl->point[0] = (bc_vtk_array){"radius", c->radius};
+    pl->point[1] = (bc_vtk_array){"natural_curvature", c->kappa};
+    pl->point[2] = (bc_vtk_array){"arc_length", c->arc};
+    if (pull || pressure) {
+        c->line_value[0] = pull ? run->shape_value[k] * 1e3 : run->shape_pressure[k];
+        pl->line_arrays = 1;
+        pl->line[0] = (bc_vtk_array){pull ? "elongation" : "pressure_Pa", c->line_value};
+    }
     /* ParaView's time: a motion's time; else the pressure where it is known, else the
      * parameter. */
     *time = run->shape_time ? run->shape_time[k]
-            : isfinite(run->shape_pressure[k]) && r->setup->scenario != BC_SCENARIO_PULL
-                ? run->shape_pressure[k]
-                : run->shape_value[k];
+            : pressure && !pull ? run->shape_pressure[k]
+                                : run->shape_value[k];
 }
 
 static int write_vtk(const char *dir, const bc_rod_report *r)
@@ -347,16 +372,19 @@ static int write_vtk(const char *dir, const bc_rod_report *r)
     if (run->shapes == 0)
         return CLI_OK;
     int n = run->shape_points;
-    double *arc = malloc(sizeof(double) * (size_t)n);
-    if (!arc)
+    const bc_rod_setup *s = r->setup;
+    double *buf = malloc(sizeof(double) * (3 * (size_t)n + 1));
+    if (!buf)
         return cli_error(CLI_FAILED, "out of memory for the centerlines");
-    for (int i = 0; i < n; i++)
-        arc[i] = r->setup->length * i / (n - 1);
-    centerline_ctx c = {r, arc, r->setup->scenario == BC_SCENARIO_PULL ? "elongation_m" : "kappa_n_1_per_m",
-                        n};
-    int s = cli_write_centerlines(dir, "centerline", run->shapes, centerline_frame, &c);
-    free(arc);
-    return s;
+    double *arc = buf, *radius = buf + n, *kappa = buf + 2 * (size_t)n;
+    for (int i = 0; i < n; i++) {
+        arc[i] = s->length * 1e3 * i / (n - 1);
+        radius[i] = s->tube_radius * 1e3 * (s->radius_factor ? s->radius_factor[i] : 1.0);
+    }
+    centerline_ctx c = {r, arc, radius, kappa, buf + 3 * (size_t)n, n};
+    int st = cli_write_centerlines(dir, "centerline", run->shapes, centerline_frame, &c);
+    free(buf);
+    return st;
 }
 
 /* ---- motion ------------------------------------------------------------------------------ */

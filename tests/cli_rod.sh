@@ -131,15 +131,17 @@ for f in rod.csv rod.json force.svg force.png shapes.svg shapes.png centerlines.
 done
 if head -1 "$tmp/o/rod.csv" | grep -q '^pressure_Pa,kappa_n_1_per_m,tip_x_m,tip_y_m,tip_z_m,tip_angle_rad,force_N,force_linear_N,'; then
   ok "rod.csv header has units"; else bad "rod.csv header: $(head -1 "$tmp/o/rod.csv")"; fi
-check "VTK polylines and their series" '
+check "VTK centerlines (segments, in mm) and their series" '
 files = j["files"]; assert len(files) == 3 and files[2]["time"] == 1
 for f in files:
     text = open(sys.argv[2] + "/" + f["name"]).read().split("\n")
-    assert text[0] == "# vtk DataFile Version 3.0" and text[2] == "ASCII" and text[3] == "DATASET POLYDATA"
-    assert text[4] == "POINTS 101 double" and text[106] == "LINES 1 102"
-    assert text[107].split() == ["101"] + [str(i) for i in range(101)]
+    assert text[0] == "# vtk DataFile Version 3.0" and text[1].endswith("; lengths in mm")
+    assert text[2] == "ASCII" and text[3] == "DATASET UNSTRUCTURED_GRID"
+    assert text[4] == "POINTS 101 double" and text[106] == "CELLS 100 300"
+    assert [l.split() for l in text[107:207]] == [["2", str(i), str(i + 1)] for i in range(100)]
+    assert text[207] == "CELL_TYPES 100" and text[208:308] == ["3"] * 100
     pts = [list(map(float, l.split())) for l in text[5:106]]
-    assert pts[0] == [0, 0, 0] and abs(pts[-1][0] - 0.1) < 1e-3' "$tmp/o/centerlines.vtk.series" "$tmp/o"
+    assert pts[0] == [0, 0, 0] and abs(pts[-1][0] - 100) < 1' "$tmp/o/centerlines.vtk.series" "$tmp/o"
 $py -c "import json; print(json.dumps(json.load(open('$tmp/o/run.json'))['input']))" > "$tmp/design.json"
 if "$cli" rod --scenario free --natural-curvature 10 "$tmp/design.json" --format json > "$tmp/re.json" 2> "$tmp/err"; then
   ok "run.json input reloads as a design"; else bad "run.json reload: $(cat "$tmp/err")"; fi
@@ -240,8 +242,9 @@ pvd = ET.parse(os.path.join(d, "centerlines.pvd")).getroot().find("Collection")
 sets = pvd.findall("DataSet")
 assert [round(float(e.get("timestep")), 9) for e in sets] == [round(0.1 * k, 9) for k in range(7)]
 for e in sets:
-    piece = ET.parse(os.path.join(d, e.get("file"))).getroot().find("PolyData/Piece")
-    assert piece.get("NumberOfPoints") == "101" and piece.get("NumberOfLines") == "1"
+    assert e.get("file").endswith(".vtu")
+    piece = ET.parse(os.path.join(d, e.get("file"))).getroot().find("UnstructuredGrid/Piece")
+    assert piece.get("NumberOfPoints") == "101" and piece.get("NumberOfCells") == "100"
     pts = piece.find("Points/DataArray").text.split()
     assert len(pts) == 303
 for f in ["surface.stl", "tip_motion.png", "shapes_xz.svg", "run.json"] + ["frames/frame_%04d.png" % k for k in range(7)]:

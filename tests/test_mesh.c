@@ -174,6 +174,12 @@ static void test_files(void)
         fseek(f, 0, SEEK_END);
         long size = ftell(f);
         CHECK(size == 84 + 50L * m.triangles);
+        /* the header names the unit (and does not start with "solid", which readers take
+         * for an ASCII STL) */
+        char head[81] = {0};
+        fseek(f, 0, SEEK_SET);
+        CHECK(fread(head, 1, 80, f) == 80);
+        CHECK(strcmp(head, "bubblecast actuator surface; unit: mm") == 0);
         /* the first triangle's normal is a unit vector, its vertices in mm */
         fseek(f, 80, SEEK_SET);
         unsigned char c[4];
@@ -191,6 +197,7 @@ static void test_files(void)
     if (f) {
         int nv = 0, nf = 0;
         char line[256];
+        CHECK(fgets(line, sizeof line, f) && strstr(line, "; unit: mm\n"));
         while (fgets(line, sizeof line, f)) {
             nv += line[0] == 'v';
             nf += line[0] == 'f';

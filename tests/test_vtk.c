@@ -1,9 +1,11 @@
-/* The VTK legacy polyline writer: the file's structure read back, values to the last bit,
+/* The VTK polyline writers (legacy and XML unstructured grids of segments, in mm): the
+ * files' structure read back, values to the last bit,
  * the new unit dimensions of the rod command, and every error path. */
 #include "bubblecast/io.h"
 #include "test.h"
 
 #include <stdio.h>
+#include <string.h>
 #include <unistd.h>
 
 static char g_path[256];
@@ -18,6 +20,25 @@ static char *slurp(const char *path)
     buf[n] = '\0';
     fclose(f);
     return buf;
+}
+
+/* A polylines definition with one point array and one line array. */
+static bc_vtk_polylines lines_def(const char *title, int lines, const int *counts,
+                                  const double *xyz, const char *pname, const double *pv,
+                                  const char *lname, const double *lv)
+{
+    bc_vtk_polylines p;
+    memset(&p, 0, sizeof p);
+    p.title = title, p.lines = lines, p.counts = counts, p.xyz = xyz;
+    if (pname) {
+        p.point_arrays = 1;
+        p.point[0].name = pname, p.point[0].values = pv;
+    }
+    if (lname) {
+        p.line_arrays = 1;
+        p.line[0].name = lname, p.line[0].values = lv;
+    }
+    return p;
 }
 
 static void test_two_lines(void)
@@ -40,22 +61,27 @@ static void test_two_lines(void)
                           -0.2,
                           0.3};
     const int counts[] = {3, 2};
-    const double s[] = {0, 0.5, 1, 0, 1}, pressure[] = {2385.5, 12e3};
-    bc_vtk_polylines p = {"rod centerlines", 2, counts, xyz, "s", s, "pressure", pressure};
+    const double s[] = {0, 0.5, 1, 0, 1}, pressure[] = {2385.5, 12e3}, radius[] = {2.5, 2.5, 2.5,
+                                                                                  1.5, 1.5};
+    bc_vtk_polylines p = lines_def("rod centerlines", 2, counts, xyz, "s", s, "pressure", pressure);
+    p.point_arrays = 2;
+    p.point[1] = (bc_vtk_array){"radius", radius};
     CHECK_OK(bc_io_write_vtk_polylines(g_path, &p));
     char *text = slurp(g_path);
     CHECK(text != NULL);
     if (!text)
         return;
-    const char *head = "# vtk DataFile Version 3.0\nrod centerlines\nASCII\nDATASET POLYDATA\n"
-                       "POINTS 5 double\n";
+    const char *head = "# vtk DataFile Version 3.0\nrod centerlines; lengths in mm\nASCII\n"
+                       "DATASET UNSTRUCTURED_GRID\nPOINTS 5 double\n";
     CHECK(strncmp(text, head, strlen(head)) == 0);
-    CHECK(strstr(text, "\nLINES 2 7\n3 0 1 2\n2 3 4\n") != NULL);
-    CHECK(strstr(text,
-                 "\nPOINT_DATA 5\nSCALARS s double 1\nLOOKUP_TABLE default\n0\n0.5\n1\n0\n1\n"));
-    CHECK(strstr(text, "\nCELL_DATA 2\nSCALARS pressure double 1\nLOOKUP_TABLE default\n2385.5\n"
-                       "12000\n"));
-    /* The points read back bit for bit (17 significant digits). */
+    /* the segments, two points each, VTK_LINE (3): 2 on the arc, 1 on the straight line */
+    CHECK(strstr(text, "\nCELLS 3 9\n2 0 1\n2 1 2\n2 3 4\nCELL_TYPES 3\n3\n3\n3\n") != NULL);
+    CHECK(strstr(text, "\nPOINT_DATA 5\nSCALARS s double 1\nLOOKUP_TABLE default\n0\n0.5\n1\n0\n"
+                       "1\nSCALARS radius double 1\nLOOKUP_TABLE default\n2.5\n2.5\n2.5\n1.5\n1.5\n"));
+    /* each line's value on each of its segments */
+    CHECK(strstr(text, "\nCELL_DATA 3\nSCALARS pressure double 1\nLOOKUP_TABLE default\n2385.5\n"
+                       "2385.5\n12000\n"));
+    /* The points in mm, read back bit for bit (17 significant digits) to the product. */
     const char *pts = strstr(text, "POINTS 5 double\n");
     CHECK(pts != NULL);
     if (pts) {
@@ -64,50 +90,68 @@ static void test_two_lines(void)
             char *end;
             double v = strtod(pts, &end);
             CHECK(end != pts);
-            CHECK(v == xyz[i]);
+            CHECK(v == 1e3 * xyz[i]);
             pts = end;
         }
     }
-    /* No scalars: the file ends after the lines. */
-    bc_vtk_polylines q = {NULL, 1, counts, xyz, NULL, NULL, NULL, NULL};
+    /* No arrays: the file ends after the cell types. */
+    bc_vtk_polylines q = lines_def(NULL, 1, counts, xyz, NULL, NULL, NULL, NULL);
     CHECK_OK(bc_io_write_vtk_polylines(g_path, &q));
     text = slurp(g_path);
-    CHECK(text && strstr(text, "\nbubblecast polylines\n") && !strstr(text, "POINT_DATA") &&
-          !strstr(text, "CELL_DATA"));
-    const char *tail = "POINTS 3 double\n";
-    CHECK(text && strstr(text, tail) != NULL);
-    size_t len = text ? strlen(text) : 0, tl = strlen("\nLINES 1 4\n3 0 1 2\n");
-    CHECK(len > tl && strcmp(text + len - tl, "\nLINES 1 4\n3 0 1 2\n") == 0);
+    CHECK(text && strstr(text, "\nbubblecast polylines; lengths in mm\n") &&
+          !strstr(text, "POINT_DATA") && !strstr(text, "CELL_DATA"));
+    const char *tail = "\nCELLS 2 6\n2 0 1\n2 1 2\nCELL_TYPES 2\n3\n3\n";
+    size_t len = text ? strlen(text) : 0, tl = strlen(tail);
+    CHECK(len > tl && strcmp(text + len - tl, tail) == 0);
 }
 
 static void test_errors(void)
 {
     const double xyz[] = {0, 0, 0, 1, 0, 0};
-    const int counts[] = {2}, zero[] = {0};
+    const int counts[] = {2}, one[] = {1};
     const double bad[] = {0, 0, 0, NAN, 0, 0};
-    bc_vtk_polylines p = {NULL, 1, counts, xyz, NULL, NULL, NULL, NULL};
+    bc_vtk_polylines p = lines_def(NULL, 1, counts, xyz, NULL, NULL, NULL, NULL);
     remove(g_path);
     p.lines = 0;
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
     CHECK_MESSAGE("lines = 0: must be >= 1");
     p.lines = 1;
-    p.counts = zero;
+    p.counts = one;
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
-    CHECK_MESSAGE("counts[0] = 0");
+    CHECK_MESSAGE("counts[0] = 1: must be >= 2");
     p.counts = counts;
     p.xyz = bad;
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
     CHECK_MESSAGE("xyz[3] = nan: must be finite");
     p.xyz = xyz;
-    p.point_scalar_name = "arc length";
-    p.point_scalars = xyz;
+    p.point_arrays = 1;
+    p.point[0] = (bc_vtk_array){"arc length", xyz};
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
     CHECK_MESSAGE("must be one word");
-    p.point_scalar_name = "s";
-    p.point_scalars = NULL;
+    p.point[0] = (bc_vtk_array){"a<b", xyz};
+    CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
+    CHECK_MESSAGE("without \", <, > or &");
+    p.point[0] = (bc_vtk_array){"s", NULL};
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
     CHECK_MESSAGE("values missing");
-    p.point_scalar_name = NULL;
+    p.point[0] = (bc_vtk_array){"s", bad + 2};
+    CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
+    CHECK_MESSAGE("vtk s[1] = nan: must be finite");
+    p.point_arrays = 2;
+    p.point[0] = (bc_vtk_array){"s", xyz};
+    p.point[1] = (bc_vtk_array){"s", xyz};
+    CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
+    CHECK_MESSAGE("vtk point array 's': named twice");
+    p.point_arrays = 1;
+    p.line_arrays = 1;
+    p.line[0] = (bc_vtk_array){"s", xyz};
+    CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
+    CHECK_MESSAGE("both a point and a line array");
+    p.line_arrays = 0;
+    p.point_arrays = BC_VTK_MAX_ARRAYS + 1;
+    CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
+    CHECK_MESSAGE("vtk point arrays = 9: must be 0 to 8");
+    p.point_arrays = 0;
     p.title = "two\nlines";
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, &p), BC_ERR_INVALID);
     CHECK_MESSAGE("vtk title");
@@ -115,41 +159,46 @@ static void test_errors(void)
     CHECK(access(g_path, F_OK) != 0); /* nothing written by a refused call */
     CHECK_STATUS(bc_io_write_vtk_polylines("/nonexistent-dir/x.vtk", &p), BC_ERR_IO);
     CHECK_MESSAGE("cannot open");
+    CHECK_STATUS(bc_io_write_vtu_polylines("/nonexistent-dir/x.vtu", &p), BC_ERR_IO);
+    CHECK_MESSAGE("cannot open");
     CHECK_STATUS(bc_io_write_vtk_polylines("", &p), BC_ERR_INVALID);
     CHECK_STATUS(bc_io_write_vtk_polylines(g_path, NULL), BC_ERR_INVALID);
 }
 
-/* The XML form and the collection: the structure ParaView's readers expect. */
-static void test_vtp_pvd(void)
+/* The XML form and the collection: the structure ParaView's and meshio's readers expect. */
+static void test_vtu_pvd(void)
 {
     const double xyz[] = {0, 0, 0, 0.1, 0, 0, 0.2, 0.05, 0};
     const int counts[] = {3};
     const double s[] = {0, 0.1, 0.2}, k[] = {7.5};
-    bc_vtk_polylines p = {"frame 3", 1, counts, xyz, "s_m", s, "kappa", k};
-    CHECK_OK(bc_io_write_vtp_polylines(g_path, &p));
+    bc_vtk_polylines p = lines_def("frame 3", 1, counts, xyz, "radius", s, "kappa", k);
+    CHECK_OK(bc_io_write_vtu_polylines(g_path, &p));
     char *text = slurp(g_path);
     CHECK(text != NULL);
     if (!text)
         return;
-    CHECK(strstr(text, "<VTKFile type=\"PolyData\" version=\"0.1\"") != NULL);
-    CHECK(strstr(text, "<Piece NumberOfPoints=\"3\" NumberOfLines=\"1\">") != NULL);
-    CHECK(strstr(text, "Name=\"connectivity\" format=\"ascii\">\n0\n1\n2\n") != NULL);
-    CHECK(strstr(text, "Name=\"offsets\" format=\"ascii\">\n3\n") != NULL);
-    CHECK(strstr(text, "\n0.20000000000000001 0.050000000000000003 0\n") != NULL);
-    CHECK(strstr(text, "Name=\"kappa\" format=\"ascii\">\n7.5\n") != NULL);
-    const char *files[2] = {"a/f0.vtp", "a/f1.vtp"};
+    CHECK(strstr(text, "<!-- frame 3; lengths in mm -->") != NULL);
+    CHECK(strstr(text, "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\"") != NULL);
+    CHECK(strstr(text, "<Piece NumberOfPoints=\"3\" NumberOfCells=\"2\">") != NULL);
+    CHECK(strstr(text, "<PointData Scalars=\"radius\">") != NULL);
+    CHECK(strstr(text, "Name=\"connectivity\" format=\"ascii\">\n0 1\n1 2\n") != NULL);
+    CHECK(strstr(text, "Name=\"offsets\" format=\"ascii\">\n2\n4\n") != NULL);
+    CHECK(strstr(text, "Name=\"types\" format=\"ascii\">\n3\n3\n") != NULL);
+    CHECK(strstr(text, "\n200 50 0\n") != NULL); /* 0.2 m, 0.05 m in mm */
+    CHECK(strstr(text, "Name=\"kappa\" format=\"ascii\">\n7.5\n7.5\n") != NULL);
+    const char *files[2] = {"a/f0.vtu", "a/f1.vtu"};
     const double t[2] = {0, 0.25};
     CHECK_OK(bc_io_write_pvd(g_path, 2, files, t));
     text = slurp(g_path);
     CHECK(text && strstr(text, "<VTKFile type=\"Collection\"") != NULL);
     CHECK(text &&
-          strstr(text, "<DataSet timestep=\"0.25\" part=\"0\" file=\"a/f1.vtp\"/>") != NULL);
-    const char *bad[1] = {"a<b.vtp"};
+          strstr(text, "<DataSet timestep=\"0.25\" part=\"0\" file=\"a/f1.vtu\"/>") != NULL);
+    const char *bad[1] = {"a<b.vtu"};
     CHECK_STATUS(bc_io_write_pvd(g_path, 1, bad, t), BC_ERR_INVALID);
     CHECK_MESSAGE("XML escapes");
     bc_vtk_polylines q = p;
     q.title = "a -- b";
-    CHECK_STATUS(bc_io_write_vtp_polylines(g_path, &q), BC_ERR_INVALID);
+    CHECK_STATUS(bc_io_write_vtu_polylines(g_path, &q), BC_ERR_INVALID);
     CHECK_MESSAGE("XML comment");
 }
 
@@ -173,7 +222,7 @@ int main(void)
     snprintf(g_path, sizeof g_path, "/tmp/bc_test_vtk_%ld.vtk", (long)getpid());
     RUN(test_two_lines);
     RUN(test_errors);
-    RUN(test_vtp_pvd);
+    RUN(test_vtu_pvd);
     RUN(test_rod_units);
     remove(g_path);
     return test_summary();

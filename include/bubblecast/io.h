@@ -187,25 +187,36 @@ char *bc_design_to_json(const bc_design *d);
 char *bc_material_to_json(const bc_material *m);
 void bc_io_free(void *p);
 
-/* Polylines (rod centerlines) for ParaView: a VTK legacy ASCII file, DATASET POLYDATA, the
- * lines' points one after another, with an optional scalar per point (POINT_DATA, e.g. the
- * arc length) and one per line (CELL_DATA, e.g. the pressure). Array names are one word. */
+/* Polylines (rod centerlines) for ParaView and meshio: a VTK unstructured grid whose cells
+ * are the lines' segments (VTK_LINE, 2 points each: meshio reads no VTK_POLY_LINE), the
+ * lines' points one after another, with per-point arrays (POINT_DATA: e.g. the tube's radius,
+ * the first array the active scalars that ParaView's Tube filter sizes the tube by) and
+ * per-line arrays (CELL_DATA, on each of the line's segments: e.g. the pressure). Array
+ * names are one word. Lengths in the file are millimetres, the unit of the STL and OBJ
+ * surfaces: the points are given in m and written times 1000 (the title says "lengths in
+ * mm"); the arrays are written as given, in the units their names say. */
+#define BC_VTK_MAX_ARRAYS 8
+typedef struct bc_vtk_array {
+    const char *name;     ///< one word of printable characters, e.g. "radius"
+    const double *values; ///< one per point (or per line)
+} bc_vtk_array;
 typedef struct bc_vtk_polylines {
-    const char *title;             ///< the header's title line (<= 255 characters), or NULL
-    int lines;                     ///< number of polylines (>= 1)
-    const int *counts;             ///< points of each line (>= 1)
-    const double *xyz;             ///< all points, xyz interleaved, line after line [m]
-    const char *point_scalar_name; ///< name of the per-point scalar, or NULL for none
-    const double *point_scalars;   ///< one per point
-    const char *line_scalar_name;  ///< name of the per-line scalar, or NULL for none
-    const double *line_scalars;    ///< one per line
+    const char *title;                     ///< the header's title (<= 200 characters), or NULL
+    int lines;                             ///< number of polylines (>= 1)
+    const int *counts;                     ///< points of each line (>= 2)
+    const double *xyz;                     ///< all points, xyz interleaved, line after line [m]
+    int point_arrays;                      ///< per-point arrays (0 to BC_VTK_MAX_ARRAYS)
+    bc_vtk_array point[BC_VTK_MAX_ARRAYS]; ///< in the file's order, the first the active one
+    int line_arrays;                       ///< per-line arrays (0 to BC_VTK_MAX_ARRAYS)
+    bc_vtk_array line[BC_VTK_MAX_ARRAYS];
 } bc_vtk_polylines;
 
-/* Write the file at path (all values finite, checked): BC_ERR_INVALID naming the bad
- * field, BC_ERR_IO if the file cannot be written (then nothing is left at path). */
+/* Write the legacy ASCII file (DATASET UNSTRUCTURED_GRID, version 3.0) at path (all values
+ * finite, checked): BC_ERR_INVALID naming the bad field, BC_ERR_IO if the file cannot be
+ * written (then nothing is left at path). */
 int bc_io_write_vtk_polylines(const char *path, const bc_vtk_polylines *p);
-/* The same as VTK XML PolyData (.vtp, ASCII), the format a .pvd collection lists. */
-int bc_io_write_vtp_polylines(const char *path, const bc_vtk_polylines *p);
+/* The same as VTK XML UnstructuredGrid (.vtu, ASCII), the format a .pvd collection lists. */
+int bc_io_write_vtu_polylines(const char *path, const bc_vtk_polylines *p);
 /* A ParaView collection (.pvd): n files (relative paths) at their times [any unit]. */
 int bc_io_write_pvd(const char *path, int n, const char *const *files, const double *times);
 
@@ -232,7 +243,8 @@ void bc_tube_mesh_free(bc_tube_mesh *mesh);
 double bc_tube_mesh_volume(const bc_tube_mesh *mesh);
 /* Binary STL (80-byte header, little-endian float32 normals and vertices) and Wavefront OBJ
  * (v and f lines, 1-based, 17 digits), in mm or m (unit_scale multiplies the coordinates:
- * 1e3 for millimetres, the unit slicers assume); written whole or removed. */
+ * 1e3 for millimetres, the unit slicers assume and the VTK centerlines' unit); the STL's
+ * header and the OBJ's comment name the unit; written whole or removed. */
 int bc_io_write_stl(const char *path, const bc_tube_mesh *mesh, double unit_scale);
 int bc_io_write_obj(const char *path, const bc_tube_mesh *mesh, double unit_scale);
 

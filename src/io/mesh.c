@@ -12,7 +12,9 @@
  *
  * STL (binary): 80-byte header, uint32 triangle count, per triangle the unit normal and
  * three vertices as little-endian float32 and a zero uint16. OBJ: "v x y z" and
- * "f i j k" (1-based). */
+ * "f i j k" (1-based). The coordinates are in m times unit_scale: 1e3 gives millimetres, the
+ * unit slicers and CAD programs assume for STL and the unit of the VTK centerlines (vtk.c);
+ * the STL's header ("solid name") and the OBJ's first comment name the unit. */
 #include "bubblecast/io.h"
 
 #include "core/core.h"
@@ -185,6 +187,17 @@ double bc_tube_mesh_volume(const bc_tube_mesh *m)
     return v / 6;
 }
 
+/* The unit the coordinates are in: "mm", "m", or "m x SCALE". */
+static void unit_name(double sc, char *buf, size_t size)
+{
+    if (sc == 1e3)
+        snprintf(buf, size, "mm");
+    else if (sc == 1)
+        snprintf(buf, size, "m");
+    else
+        snprintf(buf, size, "m x %.6g", sc);
+}
+
 static int check_out(const char *what, const char *path, const bc_tube_mesh *m, double sc)
 {
     if (!path || !path[0])
@@ -217,9 +230,11 @@ static int bc_io_write_stl_c_locale(const char *path, const bc_tube_mesh *m, dou
     FILE *f = bc_file_open("stl", path, "wb");
     if (!f)
         return BC_ERR_IO;
-    char head[80];
+    char head[81], u[32];
     memset(head, 0, sizeof head);
-    snprintf(head, sizeof head, "bubblecast actuator surface, %s", sc == 1e3 ? "mm" : "scaled");
+    unit_name(sc, u, sizeof u);
+    /* not "solid ...": readers take a header starting so for an ASCII STL */
+    snprintf(head, sizeof head, "bubblecast actuator surface; unit: %s", u);
     fwrite(head, 1, 80, f);
     put_u32(f, (uint32_t)m->triangles);
     for (int q = 0; q < m->triangles; q++) {
@@ -258,8 +273,10 @@ static int bc_io_write_obj_c_locale(const char *path, const bc_tube_mesh *m, dou
     FILE *f = bc_file_open("obj", path, "w");
     if (!f)
         return BC_ERR_IO;
-    fprintf(f, "# bubblecast actuator surface: %d vertices, %d triangles\n", m->vertices,
-            m->triangles);
+    char u[32];
+    unit_name(sc, u, sizeof u);
+    fprintf(f, "# bubblecast actuator surface: %d vertices, %d triangles; unit: %s\n",
+            m->vertices, m->triangles, u);
     for (int v = 0; v < m->vertices; v++)
         fprintf(f, "v %.17g %.17g %.17g\n", sc * m->xyz[3 * v], sc * m->xyz[3 * v + 1],
                 sc * m->xyz[3 * v + 2]);

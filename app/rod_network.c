@@ -197,8 +197,7 @@ static void centerline_frame(const void *ctx, int v, bc_vtk_polylines *pl, char 
     *time = nr->time ? nr->time[v] : known ? nr->pressure[v] : nr->kappa[v];
 }
 
-static int write_vtk(const char *dir, const bc_network_run *nr, const bc_design *d,
-                     double radius)
+static int write_vtk(const char *dir, const bc_network_run *nr, const bc_design *d, double radius)
 {
     int counts[BC_DESIGN_MAX_SEGMENTS];
     double branch[BC_DESIGN_MAX_SEGMENTS], pressure[BC_DESIGN_MAX_SEGMENTS];

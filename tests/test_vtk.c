@@ -61,8 +61,8 @@ static void test_two_lines(void)
                           -0.2,
                           0.3};
     const int counts[] = {3, 2};
-    const double s[] = {0, 0.5, 1, 0, 1}, pressure[] = {2385.5, 12e3}, radius[] = {2.5, 2.5, 2.5,
-                                                                                  1.5, 1.5};
+    const double s[] = {0, 0.5, 1, 0, 1}, pressure[] = {2385.5, 12e3},
+                 radius[] = {2.5, 2.5, 2.5, 1.5, 1.5};
     bc_vtk_polylines p = lines_def("rod centerlines", 2, counts, xyz, "s", s, "pressure", pressure);
     p.point_arrays = 2;
     p.point[1] = (bc_vtk_array){"radius", radius};
@@ -76,8 +76,9 @@ static void test_two_lines(void)
     CHECK(strncmp(text, head, strlen(head)) == 0);
     /* the segments, two points each, VTK_LINE (3): 2 on the arc, 1 on the straight line */
     CHECK(strstr(text, "\nCELLS 3 9\n2 0 1\n2 1 2\n2 3 4\nCELL_TYPES 3\n3\n3\n3\n") != NULL);
-    CHECK(strstr(text, "\nPOINT_DATA 5\nSCALARS s double 1\nLOOKUP_TABLE default\n0\n0.5\n1\n0\n"
-                       "1\nSCALARS radius double 1\nLOOKUP_TABLE default\n2.5\n2.5\n2.5\n1.5\n1.5\n"));
+    CHECK(strstr(text,
+                 "\nPOINT_DATA 5\nSCALARS s double 1\nLOOKUP_TABLE default\n0\n0.5\n1\n0\n"
+                 "1\nSCALARS radius double 1\nLOOKUP_TABLE default\n2.5\n2.5\n2.5\n1.5\n1.5\n"));
     /* each line's value on each of its segments */
     CHECK(strstr(text, "\nCELL_DATA 3\nSCALARS pressure double 1\nLOOKUP_TABLE default\n2385.5\n"
                        "2385.5\n12000\n"));

@@ -275,8 +275,8 @@ static int bc_io_write_obj_c_locale(const char *path, const bc_tube_mesh *m, dou
         return BC_ERR_IO;
     char u[32];
     unit_name(sc, u, sizeof u);
-    fprintf(f, "# bubblecast actuator surface: %d vertices, %d triangles; unit: %s\n",
-            m->vertices, m->triangles, u);
+    fprintf(f, "# bubblecast actuator surface: %d vertices, %d triangles; unit: %s\n", m->vertices,
+            m->triangles, u);
     for (int v = 0; v < m->vertices; v++)
         fprintf(f, "v %.17g %.17g %.17g\n", sc * m->xyz[3 * v], sc * m->xyz[3 * v + 1],
                 sc * m->xyz[3 * v + 2]);

@@ -24,19 +24,27 @@ typedef struct dimension {
     double max; /* the largest magnitude accepted, in SI (the table in io.h) */
 } dimension;
 
-static const unit k_length[] = {{"m", 1},     {"mm", 1e-3}, {"um", 1e-6}, {"µm", 1e-6},
-                                {"cm", 1e-2}, {"nm", 1e-9}, {NULL, 0}};
+/* The micro prefix three ways: "u" (ASCII), U+00B5 MICRO SIGN "µ" (what keyboards and the
+ * tool's own output write) and U+03BC GREEK SMALL LETTER MU "μ" (what Unicode's
+ * normalisation NFKC turns the micro sign into, and some input methods give). */
+static const unit k_length[] = {{"m", 1},          {"mm", 1e-3}, {"um", 1e-6}, {"\u00b5m", 1e-6},
+                                {"\u03bcm", 1e-6}, {"cm", 1e-2}, {"nm", 1e-9}, {NULL, 0}};
 static const unit k_time[] = {{"s", 1}, {"ms", 1e-3}, {"min", 60}, {"h", 3600}, {NULL, 0}};
 static const unit k_pressure[] = {{"Pa", 1},    {"kPa", 1e3},  {"MPa", 1e6},
                                   {"bar", 1e5}, {"mbar", 1e2}, {"psi", 6894.757293168},
                                   {NULL, 0}};
-static const unit k_speed[] = {{"m/s", 1},     {"mm/s", 1e-3},        {"cm/s", 1e-2},
-                               {"um/s", 1e-6}, {"mm/min", 1e-3 / 60}, {NULL, 0}};
-static const unit k_flow[] = {
-    {"m^3/s", 1},          {"m3/s", 1},           {"mL/s", 1e-6},        {"ml/s", 1e-6},
-    {"mL/min", 1e-6 / 60}, {"ml/min", 1e-6 / 60}, {"uL/min", 1e-9 / 60}, {"ul/min", 1e-9 / 60},
-    {"uL/s", 1e-9},        {"ul/s", 1e-9},        {"mL/h", 1e-6 / 3600}, {"ml/h", 1e-6 / 3600},
-    {"µL/s", 1e-9},        {"µL/min", 1e-9 / 60}, {"L/min", 1e-3 / 60},  {NULL, 0}};
+static const unit k_speed[] = {
+    {"m/s", 1},          {"mm/s", 1e-3},      {"cm/s", 1e-2},        {"um/s", 1e-6},
+    {"\u00b5m/s", 1e-6}, {"\u03bcm/s", 1e-6}, {"mm/min", 1e-3 / 60}, {NULL, 0}};
+static const unit k_flow[] = {{"m^3/s", 1},          {"m3/s", 1},
+                              {"mL/s", 1e-6},        {"ml/s", 1e-6},
+                              {"mL/min", 1e-6 / 60}, {"ml/min", 1e-6 / 60},
+                              {"uL/min", 1e-9 / 60}, {"ul/min", 1e-9 / 60},
+                              {"uL/s", 1e-9},        {"ul/s", 1e-9},
+                              {"mL/h", 1e-6 / 3600}, {"ml/h", 1e-6 / 3600},
+                              {"\u00b5L/s", 1e-9},   {"\u00b5L/min", 1e-9 / 60},
+                              {"\u03bcL/s", 1e-9},   {"\u03bcL/min", 1e-9 / 60},
+                              {"L/min", 1e-3 / 60},  {NULL, 0}};
 static const unit k_viscosity[] = {{"Pa s", 1},     {"Pa.s", 1},  {"Pas", 1}, {"mPa s", 1e-3},
                                    {"mPa.s", 1e-3}, {"cP", 1e-3}, {"P", 0.1}, {NULL, 0}};
 static const unit k_tension[] = {{"N/m", 1}, {"mN/m", 1e-3}, {NULL, 0}};
@@ -46,7 +54,8 @@ static const unit k_angle[] = {{"rad", 1}, {"deg", BC_PI / 180}, {NULL, 0}};
 static const unit k_curvature[] = {{"1/m", 1},  {"1/mm", 1e3},  {"1/cm", 1e2},
                                    {"/m", 1},   {"/mm", 1e3},   {"/cm", 1e2},
                                    {"m^-1", 1}, {"mm^-1", 1e3}, {NULL, 0}};
-static const unit k_force[] = {{"N", 1}, {"mN", 1e-3}, {"uN", 1e-6}, {NULL, 0}};
+static const unit k_force[] = {{"N", 1},          {"mN", 1e-3},      {"uN", 1e-6},
+                               {"\u00b5N", 1e-6}, {"\u03bcN", 1e-6}, {NULL, 0}};
 static const unit k_mass[] = {{"kg", 1}, {"g", 1e-3}, {"mg", 1e-6}, {NULL, 0}};
 static const unit k_force_per_length[] = {{"N/m", 1}, {"mN/m", 1e-3}, {"N/mm", 1e3}, {NULL, 0}};
 static const unit k_bending_stiffness[] = {{"N m^2", 1},     {"N m2", 1},     {"N.m^2", 1},

@@ -72,11 +72,9 @@ static int check_arrays(const char *what, int count, const bc_vtk_array *a, long
             return s;
         for (int m = 0; m < k; m++)
             if (strcmp(a[m].name, a[k].name) == 0)
-                return bc_error(BC_ERR_INVALID, "vtk %s array '%s': named twice", what,
-                                a[k].name);
+                return bc_error(BC_ERR_INVALID, "vtk %s array '%s': named twice", what, a[k].name);
         if (!a[k].values)
-            return bc_error(BC_ERR_INVALID, "vtk %s array '%s': values missing", what,
-                            a[k].name);
+            return bc_error(BC_ERR_INVALID, "vtk %s array '%s': values missing", what, a[k].name);
         if ((s = check_values(a[k].name, a[k].values, n)))
             return s;
     }
@@ -94,8 +92,9 @@ static int validate(const char *path, const bc_vtk_polylines *p, long *points)
     long n = 0;
     for (int k = 0; k < p->lines; k++) {
         if (p->counts[k] < 2)
-            return bc_error(BC_ERR_INVALID, "vtk counts[%d] = %d: must be >= 2 (a line has two "
-                                            "points)",
+            return bc_error(BC_ERR_INVALID,
+                            "vtk counts[%d] = %d: must be >= 2 (a line has two "
+                            "points)",
                             k, p->counts[k]);
         n += p->counts[k];
         if (n > 1000000000L)

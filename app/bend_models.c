@@ -46,7 +46,7 @@ void bend_print(cli_format format, const bc_exp_bend_result *res)
         bc_exp_bend_csv(res, stdout);
         return;
     }
-    printf("bend of a %s section, R = %.4g mm, h_f = %.4g um, G = %.4g kPa\n",
+    printf("bend of a %s section, R = %.4g mm, h_f = %.4g \u00b5m, G = %.4g kPa\n",
            in->has_cast ? "cast" : "given", in->radius * 1e3, in->h_f * 1e6,
            in->shear_modulus / 1e3);
     printf("%12s", "P [kPa]");

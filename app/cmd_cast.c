@@ -44,8 +44,8 @@ static void print_table(const bc_exp_cast_result *o)
     printf("  %-26s %12.5g Pa s\n", "viscosity at injection", r->viscosity);
     printf("  %-26s %12.5g mm   (h_i/R = %.4f)\n", "deposited film h_i", r->h_i * 1e3,
            r->h_i / r->radius);
-    printf("  %-26s %12.5g um\n", "membrane h_f (apex)", r->h_f * 1e6);
-    printf("  %-26s %12.5g um\n", "h_f by Eq. 2 (h_i -> inf)", r->h_f_eq2 * 1e6);
+    printf("  %-26s %12.5g \u00b5m\n", "membrane h_f (apex)", r->h_f * 1e6);
+    printf("  %-26s %12.5g \u00b5m\n", "h_f by Eq. 2 (h_i -> inf)", r->h_f_eq2 * 1e6);
     printf("  %-26s %12.5g\n", "Bond number", r->bond);
     printf("  %-26s %12.5g deg\n", "film-bath junction psi*",
            r->bath.contact_psi * 180 / 3.141592653589793);

@@ -94,8 +94,9 @@ static void print_shape(const bc_design *d, const bc_exp_program_result *er)
            "segments at %.4g kPa%s\n",
            d->cast.material.name, d->cast.radius * 1e3, er->shape_def.length * 1e3, s->segments,
            er->shape_def.pressure / 1e3, er->shape_def.gravity ? ", with gravity" : "");
-    printf("%8s %10s %10s %10s %10s %11s %12s\n", "segment", "from [mm]", "to [mm]", "tau_w [s]",
-           "h_f [um]", "kappa [1/m]", "B [N m^2]");
+    /* "\u00b5" is two bytes in one column: its field one byte wider */
+    printf("%8s %10s %10s %10s %11s %11s %12s\n", "segment", "from [mm]", "to [mm]", "tau_w [s]",
+           "h_f [\u00b5m]", "kappa [1/m]", "B [N m^2]");
     for (int k = 0; k < s->segments; k++)
         printf("%8d %10.4g %10.4g %10.2f %10.4g %11.5g %12.4g\n", k,
                er->fingers.finger[k].from * 1e3, er->fingers.finger[k].to * 1e3, s->wait_time[k],
@@ -118,8 +119,9 @@ static void print_table(const bc_design *d, const bc_exp_program_result *er)
            : er->model == BC_PROGRAM_ENERGY ? "energy model"
                                             : "scaling law",
            d->cast.material.name, d->cast.radius * 1e3, r->n, r->length * 1e3);
-    printf("%7s %9s %9s %9s %11s %10s %10s %6s\n", "finger", "L [mm]", "angle", "P [kPa]",
-           "kappa [1/m]", "h_f [um]", "tau_w [s]", "order");
+    /* "\u00b5" is two bytes in one column: its field one byte wider */
+    printf("%7s %9s %9s %9s %11s %11s %10s %6s\n", "finger", "L [mm]", "angle", "P [kPa]",
+           "kappa [1/m]", "h_f [\u00b5m]", "tau_w [s]", "order");
     for (int k = 0; k < r->n; k++) {
         const bc_program_finger_recipe *f = &r->finger[k];
         char w[32];
@@ -131,7 +133,8 @@ static void print_table(const bc_design *d, const bc_exp_program_result *er)
                er->target[k].angle * 180 / PI, er->target[k].pressure / 1e3, f->kappa, f->h_f * 1e6,
                w, f->order);
     }
-    printf("bubble: Ca = %.4g, %.4g mm/s (syringe pump %.4g uL/s), film h_i = %.4g um; injected "
+    printf("bubble: Ca = %.4g, %.4g mm/s (syringe pump %.4g \u00b5L/s), film h_i = %.4g \u00b5m; "
+           "injected "
            "at %.4g s, out of the sample at %.4g s; cure at %.4g s\n",
            r->ca, r->speed * 1e3, r->flow_rate * 1e9, r->h_i * 1e6, r->inject_time,
            r->injection_end, r->cure_time);
@@ -144,7 +147,7 @@ static void print_table(const bc_design *d, const bc_exp_program_result *er)
                m->samples, er->seed, er->scatter.uniform ? "uniform" : "normal", m->castable,
                100 * m->in_order);
         for (int k = 0; k < r->n; k++)
-            printf("  finger %d: h_f %.4g um [%.4g, %.4g], activates at %.4g kPa [%.4g, %.4g] "
+            printf("  finger %d: h_f %.4g \u00b5m [%.4g, %.4g], activates at %.4g kPa [%.4g, %.4g] "
                    "(median [95%%])\n",
                    k, m->h_f[k].q500 * 1e6, m->h_f[k].q025 * 1e6, m->h_f[k].q975 * 1e6,
                    m->pressure[k].q500 / 1e3, m->pressure[k].q025 / 1e3, m->pressure[k].q975 / 1e3);
@@ -178,7 +181,7 @@ static void write_recipe(FILE *f, const bc_design *d, const bc_exp_program_resul
             "turned about the tube's axis:\n\n",
             m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, m->exponent,
             d->cast.radius * 1e3, r->length * 1e3, r->n);
-    fprintf(f, "| %s | from [mm] | to [mm] | %s | membrane h_f [um] | turn at [s] |\n",
+    fprintf(f, "| %s | from [mm] | to [mm] | %s | membrane h_f [\u00b5m] | turn at [s] |\n",
             (er->goal == BC_EXP_PROGRAM_SHAPE) ? "segment" : "finger",
             (er->goal == BC_EXP_PROGRAM_SHAPE) ? "natural bend at P" : "target");
     fprintf(f, "|---|---|---|---|---|---|\n");
@@ -194,8 +197,9 @@ static void write_recipe(FILE *f, const bc_design *d, const bc_exp_program_resul
     fprintf(f, "%d. Fill the tube with the melt, all parts aligned, the sample horizontal.\n",
             step++);
     fprintf(f,
-            "%d. t = %.4g s: blow the bubble through at %.4g mm/s (syringe pump %.4g uL/s, "
-            "capillary number %.4g): it deposits a film of %.4g um and leaves the far end at "
+            "%d. t = %.4g s: blow the bubble through at %.4g mm/s (syringe pump %.4g \u00b5L/s, "
+            "capillary number %.4g): it deposits a film of %.4g \u00b5m and leaves the far end "
+            "at "
             "t = %.4g s.\n",
             step++, r->inject_time, r->speed * 1e3, r->flow_rate * 1e9, r->ca, r->h_i * 1e6,
             r->injection_end);
@@ -213,7 +217,7 @@ static void write_recipe(FILE *f, const bc_design *d, const bc_exp_program_resul
         int k = idx[q];
         fprintf(f,
                 "%d. t = %.2f s: turn finger %d's part by a full turn (360 deg) about the tube's "
-                "axis (its film restarts its final drainage then: membrane %.4g um).\n",
+                "axis (its film restarts its final drainage then: membrane %.4g \u00b5m).\n",
                 step++, r->finger[k].wait_time, k, r->finger[k].h_f * 1e6);
     }
     fprintf(f, "%d. t = %.4g s: cured; demold.\n\n", step++, m->cure_time);
@@ -225,15 +229,15 @@ static void write_recipe(FILE *f, const bc_design *d, const bc_exp_program_resul
     if (er->mc_on) {
         const bc_program_mc_result *mc = &er->mc;
         const bc_program_scatter *sc = &er->scatter;
-        fprintf(f,
-                "Scatter (%s: mu0 %.3g%%, tau_c %.3g s, n %.3g, G %.3g%%, R %.3g um, each turn "
-                "%.3g s, the bubble's speed %.3g%%), %d samples: the fingers close in the "
-                "designed order in %.2f%% of the %d castable ones.\n\n",
-                sc->uniform ? "uniform draws, half-ranges" : "normal draws, standard deviations",
-                100 * sc->mu0, sc->cure_time, sc->exponent, 100 * sc->shear_modulus,
-                sc->radius * 1e6, sc->timing, 100 * sc->speed, mc->samples, 100 * mc->in_order,
-                mc->castable);
-        fprintf(f, "| finger | h_f [um], median [95%%] | activates at [kPa], median [95%%] |\n"
+        fprintf(
+            f,
+            "Scatter (%s: mu0 %.3g%%, tau_c %.3g s, n %.3g, G %.3g%%, R %.3g \u00b5m, each turn "
+            "%.3g s, the bubble's speed %.3g%%), %d samples: the fingers close in the "
+            "designed order in %.2f%% of the %d castable ones.\n\n",
+            sc->uniform ? "uniform draws, half-ranges" : "normal draws, standard deviations",
+            100 * sc->mu0, sc->cure_time, sc->exponent, 100 * sc->shear_modulus, sc->radius * 1e6,
+            sc->timing, 100 * sc->speed, mc->samples, 100 * mc->in_order, mc->castable);
+        fprintf(f, "| finger | h_f [\u00b5m], median [95%%] | activates at [kPa], median [95%%] |\n"
                    "|---|---|---|\n");
         for (int k = 0; k < r->n; k++)
             fprintf(f, "| %d | %.4g [%.4g, %.4g] | %.4g [%.4g, %.4g] |\n", k, mc->h_f[k].q500 * 1e6,
@@ -354,7 +358,7 @@ static int write_band(const char *dir, const bc_exp_program_result *er)
     bc_plot_def pd = bc_plot_def_default();
     pd.title = "Membrane along the sample: design, median and 95% band";
     pd.xlabel = "position along the sample [mm]";
-    pd.ylabel = "membrane h_{f} [um]";
+    pd.ylabel = "membrane h_{f} [\u00b5m]";
     bc_plot *pl = NULL;
     if (bc_plot_create(&pd, &pl) != BC_OK)
         return cli_error(CLI_FAILED, "%s", bc_last_error());
@@ -505,17 +509,17 @@ static void print_lift(const bc_design *d, const bc_exp_program_result *er)
     printf(
         "design (a gripper and a muscle on one supply, scaling law and rod%s): %s, R = %.4g mm\n",
         er->lift_def.planar ? ", planar" : "", d->cast.material.name, d->cast.radius * 1e3);
-    printf("gripper: %.4g mm fingers to %.4g deg at %.4g kPa: tau_w = %.2f s, h_f = %.4g um\n",
+    printf("gripper: %.4g mm fingers to %.4g deg at %.4g kPa: tau_w = %.2f s, h_f = %.4g \u00b5m\n",
            er->lift_def.gripper_length * 1e3, er->lift_def.gripper_angle * 180 / PI,
            er->lift_def.gripper_pressure / 1e3, g->wait_time, g->h_f * 1e6);
     printf("muscle: %.4g mm lifting %.4g g by %.4g mm at %.4g kPa: tau_w = %.2f s, h_f = %.4g "
-           "um (kappa_n %.4g 1/m, B %.4g N m^2, w %.4g N/m); lift %.6g mm (at the gripper's "
+           "\u00b5m (kappa_n %.4g 1/m, B %.4g N m^2, w %.4g N/m); lift %.6g mm (at the gripper's "
            "pressure %.4g mm)\n",
            er->lift_def.muscle_length * 1e3, er->lift_def.mass * 1e3, er->lift_def.lift * 1e3,
            er->lift_def.muscle_pressure / 1e3, r->muscle_wait, r->muscle_h_f * 1e6, r->muscle_kappa,
            r->muscle_stiffness, r->muscle_weight, r->lift_achieved * 1e3, r->lift_at_grip * 1e3);
-    printf("bubble: Ca = %.4g, %.4g mm/s, film h_i = %.4g um, injected at %.4g s\n", r->gripper.ca,
-           r->gripper.speed * 1e3, r->gripper.h_i * 1e6, r->gripper.inject_time);
+    printf("bubble: Ca = %.4g, %.4g mm/s, film h_i = %.4g \u00b5m, injected at %.4g s\n",
+           r->gripper.ca, r->gripper.speed * 1e3, r->gripper.h_i * 1e6, r->gripper.inject_time);
     printf("%10s %14s %8s %10s\n", "P [kPa]", "gripper [deg]", "gripped", "lift [mm]");
     for (int i = 0; i < BC_EXP_PROGRAM_LIFT_STATES; i++)
         printf("%10.4g %14.4g %8s %10.4g\n", er->state_pressure[i] / 1e3,
@@ -557,13 +561,13 @@ static void lift_recipe(FILE *f, const void *ctx)
     fprintf(f,
             "Two casts of %s (G = %.4g kPa, mu0 = %.4g Pa s, tau_c = %.4g s) in straight "
             "tubes of radius %.4g mm, each: mix at t = 0 s, fill, blow the bubble at t = "
-            "%.4g s at %.4g mm/s (syringe pump %.4g uL/s, capillary number %.4g: a film of "
-            "%.4g um), turn the tube a full turn (360 deg) about its axis at its tau_w, cure "
+            "%.4g s at %.4g mm/s (syringe pump %.4g \u00b5L/s, capillary number %.4g: a film of "
+            "%.4g \u00b5m), turn the tube a full turn (360 deg) about its axis at its tau_w, cure "
             "until t = %.4g s.\n\n",
             m->name, m->shear_modulus / 1e3, m->mu0, m->cure_time, d->cast.radius * 1e3,
             r->gripper.inject_time, r->gripper.speed * 1e3, r->gripper.flow_rate * 1e9,
             r->gripper.ca, r->gripper.h_i * 1e6, m->cure_time);
-    fprintf(f, "| part | length [mm] | turn at tau_w [s] | membrane h_f [um] | does |\n"
+    fprintf(f, "| part | length [mm] | turn at tau_w [s] | membrane h_f [\u00b5m] | does |\n"
                "|---|---|---|---|---|\n");
     fprintf(f, "| gripper fingers | %.4g | %.2f | %.4g | close to %.4g deg at %.4g kPa |\n",
             er->lift_def.gripper_length * 1e3, r->gripper.finger[0].wait_time,

@@ -309,7 +309,7 @@ static int cast_for_membrane(bc_cast_def *d, double h_f, bc_cast_result *r)
         }
         d->wait_time = wait;
     }
-    return bc_error(BC_ERR_NO_CONVERGENCE, "hf = %g um: the waiting time did not settle in 50 "
+    return bc_error(BC_ERR_NO_CONVERGENCE, "hf = %g \u00b5m: the waiting time did not settle in 50 "
                                            "steps", h_f * 1e6);
 }
 

@@ -191,7 +191,7 @@ void bc_fig_2d(bc_exp_figures_result *r)
                                 "series,tau_w_s,h_f_um", 2,
                                 "Fig. 2d: the membrane against the waiting time (Eq. 2), "
                                 "R = 2.4 mm",
-                                "waiting time tau_w [s]", "membrane h_f [um]");
+                                "waiting time tau_w [s]", "membrane h_f [\u00b5m]");
     if (!g)
         return;
     bc_cast_def def = bc_cast_def_default();
@@ -256,7 +256,7 @@ void bc_fig_2d(bc_exp_figures_result *r)
                                  "60 s and Ca = 3, tau_w = 300 s, with the 95% band",
                                  "series,x_m,h_f_um", 2,
                                  "Fig. 2d: the membrane along a meter-long sample, R = 2.4 mm",
-                                 "position along the sample [m]", "membrane h_f [um]");
+                                 "position along the sample [m]", "membrane h_f [\u00b5m]");
     if (!g2) {
         gsl_rng_free(rng);
         bc_free(samples);

@@ -111,7 +111,7 @@ void bc_fig_3b(bc_exp_figures_result *r)
         r, "3b", BC_FIGURES_3B,
         "kappa R^2/h_f against P R/(G h_f): the scaling law (Eq. 3, C = 0.52, alpha = 3.72), "
         "the energy model and the cross-section FEM, VPS-16, R = 1.6 mm, h_f = 130, 165, "
-        "273 um",
+        "273 \u00b5m",
         "series,rescaled_pressure,rescaled_curvature,pressure_Pa", 3,
         "Fig. 3b: rescaled curvature, VPS-16, R = 1.6 mm", "rescaled pressure P R / (G h_f)",
         "rescaled curvature kappa R^2 / h_f");
@@ -123,7 +123,8 @@ void bc_fig_3b(bc_exp_figures_result *r)
     g->ymin = 1e-4;
     g->ymax = 10;
     g->entries_key = "models";
-    const char *hf[3] = {"130um", "165um", "273um"};
+    const char *hf[3] = {"130um", "165um", "273um"}; /* the series' names, ASCII */
+    const char *hf_text[3] = {"130 \u00b5m", "165 \u00b5m", "273 \u00b5m"};
     const double h_f[3] = {130 * UM, 165 * UM, 273 * UM};
     double law_x[2] = {NAN, NAN}, law_y[2] = {NAN, NAN};
     double *buf = bc_malloc(sizeof(double) * 5 * BEND_CAP);
@@ -146,7 +147,7 @@ void bc_fig_3b(bc_exp_figures_result *r)
         int st = bc_exp_bend_run(&def, NULL, &res);
         if (!res || (st != BC_OK && st != BC_LIMIT_POINT)) {
             s = bc_fig_fail(g, st != BC_OK && st != BC_LIMIT_POINT ? st : BC_ERR_NOMEM,
-                            "h_f = %s: %s", hf[k], bc_last_error());
+                            "h_f = %s: %s", hf_text[k], bc_last_error());
             bc_exp_bend_destroy(res);
             break;
         }
@@ -179,7 +180,7 @@ void bc_fig_3b(bc_exp_figures_result *r)
                 s = bc_fig_series(g, series, NULL, x, y, p, n, BC_PLOT_LINE, k, false, true);
                 continue;
             }
-            snprintf(label, sizeof label, "%s, h_f = %s", mdl == 1 ? "energy" : "FEM", hf[k]);
+            snprintf(label, sizeof label, "%s, h_f = %s", mdl == 1 ? "energy" : "FEM", hf_text[k]);
             s = bc_fig_series(g, series, label, x, y, p, n,
                               mdl == 1 ? BC_PLOT_LINE : BC_PLOT_MARKERS, k, true, true);
             bc_figure_record *e = bc_fig_entry(g);

@@ -3,8 +3,8 @@
 the tool writes, read by meshio (the reader behind many Python pipelines, which takes the
 same legacy and XML files ParaView does), and the series indexes (.pvd, .vtk.series).
 
-For the free rod, its motion, a mold's stepped tube, a branched network and the whole
-chain (`bubblecast run`):
+For the free rod, its motion, the pull scenario, a mold's stepped tube, a branched network
+and the whole chain (`bubblecast run`):
   - one length unit, the millimetre: each centerline's points are the JSON's nodes in m
     times 1000 (its last point the tip, to 1e-6 relative), and each surface's bounding box
     encloses its centerline and reaches at most one tube radius beyond it;
@@ -272,6 +272,24 @@ def case_motion(tmp):
           surface_box, d, frames[-1][0], 1e3 * j["rod"]["tube_radius"])
 
 
+def case_pull(tmp):
+    """Hanging at one pressure, its end pulled down: the line's array is the elongation [mm]."""
+    d = os.path.join(tmp, "pull")
+    run(d, "rod", "--scenario", "pull", "--elongation", "0:10mm:4")
+    j = json.load(open(os.path.join(d, "rod.json")))
+    frames = read_centerlines(d)
+    check("pull: meshio opens every 3D file (%d)" % open_every_file(d), lambda: None)
+
+    def arrays():
+        assert len(frames) == len(j["elongation"]) == 4
+        for (pts, pd, cd, _), tip, k, e in zip(frames, j["tip"], j["kappa_n"], j["elongation"]):
+            close(pts[-1], 1e3 * np.array(tip), name="tip")
+            close(pd["natural_curvature"], np.full(len(pts), k / 1e3), 1e-15, "kappa")
+            close(cd["elongation"][0], np.full(len(pts) - 1, 1e3 * e), 1e-15, "elongation")
+        assert abs(j["elongation"][-1] - 0.01) < 1e-15
+    check("pull: the tips x 1000, kappa_n / 1000, the elongation in mm on the line", arrays)
+
+
 def case_mold(tmp):
     """A straight actuator whose second half was cast in a narrower tube (R = 2.4 mm, then
     1.6 mm from 40 mm): each node's radius and curvature factor are its segment's."""
@@ -351,7 +369,7 @@ def case_run(tmp):
 
 def main():
     with tempfile.TemporaryDirectory() as tmp:
-        for case in (case_free, case_motion, case_mold, case_network, case_run):
+        for case in (case_free, case_motion, case_pull, case_mold, case_network, case_run):
             try:
                 case(tmp)
             except Exception as e:  # the command or its files: the case fails as a whole

@@ -343,8 +343,7 @@ static void centerline_frame(const void *ctx, int k, bc_vtk_polylines *pl, char 
     if (pressure && w > 0 && (size_t)w < size)
         snprintf(title + w, size - (size_t)w, ", pressure = %.10g Pa", run->shape_pressure[k]);
     for (int j = 0; j < c->count; j++)
-        c->kappa[j] = (isfinite(kappa) ? kappa : 0) / 1e3 *
-                      (s->curvature_factor ? s->curvature_factor[j] : 1.0);
+        c->kappa[j] = kappa / 1e3 * (s->curvature_factor ? s->curvature_factor[j] : 1.0);
     memset(pl, 0, sizeof *pl);
     pl->title = title;
     pl->lines = 1;

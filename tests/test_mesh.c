@@ -205,6 +205,26 @@ static void test_files(void)
         CHECK(nv == m.vertices && nf == m.triangles);
         fclose(f);
     }
+    /* other scales name theirs: metres, or metres times the factor */
+    const double scales[2] = {1, 25.4};
+    const char *names[2] = {"; unit: m\n", "; unit: m x 25.4\n"};
+    for (int k = 0; k < 2; k++) {
+        CHECK_OK(bc_io_write_obj(obj, &m, scales[k]));
+        CHECK_OK(bc_io_write_stl(stl, &m, scales[k]));
+        f = fopen(obj, "r");
+        char line[256] = {0}, head[81] = {0};
+        CHECK(f && fgets(line, sizeof line, f) && strstr(line, names[k]));
+        if (f)
+            fclose(f);
+        f = fopen(stl, "rb");
+        CHECK(f && fread(head, 1, 80, f) == 80);
+        if (f)
+            fclose(f);
+        char want[64];
+        snprintf(want, sizeof want, "bubblecast actuator surface%.*s", (int)strlen(names[k]) - 1,
+                 names[k]);
+        CHECK(strcmp(head, want) == 0);
+    }
     CHECK_STATUS(bc_io_write_stl("/nonexistent/dir/x.stl", &m, 1e3), BC_ERR_IO);
     CHECK_MESSAGE("cannot open");
     bc_tube_mesh_free(&m);

@@ -174,6 +174,12 @@ static void test_files(void)
         fseek(f, 0, SEEK_END);
         long size = ftell(f);
         CHECK(size == 84 + 50L * m.triangles);
+        /* the header names the unit (and does not start with "solid", which readers take
+         * for an ASCII STL) */
+        char head[81] = {0};
+        fseek(f, 0, SEEK_SET);
+        CHECK(fread(head, 1, 80, f) == 80);
+        CHECK(strcmp(head, "bubblecast actuator surface; unit: mm") == 0);
         /* the first triangle's normal is a unit vector, its vertices in mm */
         fseek(f, 80, SEEK_SET);
         unsigned char c[4];
@@ -191,12 +197,33 @@ static void test_files(void)
     if (f) {
         int nv = 0, nf = 0;
         char line[256];
+        CHECK(fgets(line, sizeof line, f) && strstr(line, "; unit: mm\n"));
         while (fgets(line, sizeof line, f)) {
             nv += line[0] == 'v';
             nf += line[0] == 'f';
         }
         CHECK(nv == m.vertices && nf == m.triangles);
         fclose(f);
+    }
+    /* other scales name theirs: metres, or metres times the factor */
+    const double scales[2] = {1, 25.4};
+    const char *names[2] = {"; unit: m\n", "; unit: m x 25.4\n"};
+    for (int k = 0; k < 2; k++) {
+        CHECK_OK(bc_io_write_obj(obj, &m, scales[k]));
+        CHECK_OK(bc_io_write_stl(stl, &m, scales[k]));
+        f = fopen(obj, "r");
+        char line[256] = {0}, head[81] = {0};
+        CHECK(f && fgets(line, sizeof line, f) && strstr(line, names[k]));
+        if (f)
+            fclose(f);
+        f = fopen(stl, "rb");
+        CHECK(f && fread(head, 1, 80, f) == 80);
+        if (f)
+            fclose(f);
+        char want[64];
+        snprintf(want, sizeof want, "bubblecast actuator surface%.*s", (int)strlen(names[k]) - 1,
+                 names[k]);
+        CHECK(strcmp(head, want) == 0);
     }
     CHECK_STATUS(bc_io_write_stl("/nonexistent/dir/x.stl", &m, 1e3), BC_ERR_IO);
     CHECK_MESSAGE("cannot open");

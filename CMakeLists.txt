@@ -157,6 +157,13 @@ if(NOT BC_SANITIZE)
                        TIMEOUT 900)
 endif()
 
+# The 3D files read the way users read them, by meshio: one unit (mm), the tube's radius and
+# natural curvature at each node (tests/test_3d_files.py; skipped without meshio).
+add_test(NAME test_3d_files COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/test_3d_files.py
+         $<TARGET_FILE:bubblecast>)
+set_tests_properties(test_3d_files PROPERTIES SKIP_RETURN_CODE 77
+                     ENVIRONMENT "BC_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
 # The studio's endpoints against the command line: the same JSON for the same design and
 # options, the command's message in a 400, a replaced request stopped (tests/serve_api.py).
 add_test(NAME serve_api COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/serve_api.py

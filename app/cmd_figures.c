@@ -28,7 +28,7 @@ static void usage(FILE *out)
                  "  2d  the membrane h_f against the waiting time (Eq. 2), R = 2.4 mm, with the\n"
                  "      95%% band of the material's scatter; and along a meter-long sample\n"
                  "  3b  kappa R^2/h_f against P R/(G h_f): the scaling law (Eq. 3), the energy\n"
-                 "      model and the FEM, VPS-16, R = 1.6 mm, h_f = 130, 165, 273 um\n"
+                 "      model and the FEM, VPS-16, R = 1.6 mm, h_f = 130, 165, 273 \u00b5m\n"
                  "  3d  the blocking force F L^2/B against kappa_n L: linear and elastica\n"
                  "  4d  the hanging muscle's contraction l/L against P, VPS-16, R = 1.6 mm,\n"
                  "      L = 320 mm, h_f = 0.14, 0.17, 0.22 mm\n"

@@ -190,14 +190,14 @@ int bc_program_fingers_model(const bc_cast_def *base, const bc_program_inflation
                   "below that pressure): lower the pressure";
         else if (th_hi > c.target) {
             snprintf(buf, sizeof buf,
-                     "the thickest membrane this recipe gives (%.4g um) already bends by %.4g deg: "
+                     "the thickest membrane this recipe gives (%.4g \u00b5m) already bends by %.4g deg: "
                      "lower the pressure or raise the angle (or a faster bubble)",
                      r->h_f_max * 1e6, th_hi * 180 / BC_PI);
             why = buf;
         } else if (th_lo < c.target) {
             snprintf(buf, sizeof buf,
                      "the largest angle at that pressure is %.4g deg, with the thinnest "
-                     "membrane %s (%.4g um): lower the angle or lengthen the finger%s",
+                     "membrane %s (%.4g \u00b5m): lower the angle or lengthen the finger%s",
                      th_lo * 180 / BC_PI,
                      a > t_lo ? "that holds the pressure below its limit point (thinner ones "
                                 "balloon)"

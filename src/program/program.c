@@ -168,16 +168,16 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
         int thin = r->h_f < hmin;
         char why[320], need[64];
         if (isfinite(r->h_f))
-            snprintf(need, sizeof need, "a membrane of %.4g um", r->h_f * 1e6);
+            snprintf(need, sizeof need, "a membrane of %.4g \u00b5m", r->h_f * 1e6);
         else
-            snprintf(need, sizeof need, "a membrane as thick as the tube (%.4g um) or more",
+            snprintf(need, sizeof need, "a membrane as thick as the tube (%.4g \u00b5m) or more",
                      R * 1e6);
         if (!thin)
-            snprintf(why, sizeof why, "thicker than the film the bubble deposits, %.4g um",
+            snprintf(why, sizeof why, "thicker than the film the bubble deposits, %.4g \u00b5m",
                      hmax * 1e6);
         else if (r->h_f < hmin0)
             snprintf(why, sizeof why,
-                     "thinner than the melt drains to even from mixing (%.4g um, tau_w = 0)",
+                     "thinner than the melt drains to even from mixing (%.4g \u00b5m, tau_w = 0)",
                      hmin0 * 1e6);
         else {
             double tw = NAN, dt;
@@ -200,7 +200,7 @@ int bc_program_fingers(const bc_cast_def *base, const bc_scaling_law *law,
         }
         snprintf(out->message + used, sizeof out->message - used,
                  "finger %d: %.4g deg at %.4g kPa needs %s, %s; this recipe "
-                 "drains to %.4g to %.4g um, which give that angle at %.4g to %.4g kPa, and at "
+                 "drains to %.4g to %.4g \u00b5m, which give that angle at %.4g to %.4g kPa, and at "
                  "that pressure %.4g to %.4g deg: %s; ",
                  k, f->angle * 180 / BC_PI, f->pressure / 1e3, need, why, hmin * 1e6, hmax * 1e6,
                  r->p_min / 1e3, r->p_max / 1e3, r->angle_min * 180 / BC_PI,

@@ -7,6 +7,7 @@
 #include "bubblecast/cast.h"
 #include "bubblecast/energy.h"
 #include "bubblecast/exp_bend.h"
+#include "bubblecast/exp_calibrate.h"
 #include "bubblecast/exp_chain.h"
 #include "bubblecast/exp_figures.h"
 #include "bubblecast/exp_program.h"

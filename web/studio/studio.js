@@ -13,6 +13,7 @@ const S = window.studio = {
   lastSectionMs: null,
   bendUpdates: 0,
   lastBendMs: null,
+  lastSplitMs: null,     // {request, frame, render}: the last update's parts [ms]
   lastRequest: null,     // the URL of the rod request whose shape is shown
   lastRequestBody: null, // ... and its body, the design JSON sent
   design: null,          // the design as the sliders have made it
@@ -253,16 +254,21 @@ function readouts(rod) {
 async function refreshRod(t0) {
   stopPlayback();
   try {
+    const tf = performance.now();
     const r = await call('rod', 'rod', { scenario: 'free', pressure: pressureParam(), shapes: 1 },
                          S.design);
     if (!r) return;
+    const answered = performance.now();
     problem('rod', null);
     const rod = r.data;
     await nextFrame();
+    const drawn = performance.now();
     view.setFrame(rod.rod.length, rod.rod.tube_radius);
     view.setShape(rod.shapes[rod.shapes.length - 1].centerline, rod.rod.tube_radius);
     view.render();
     const now = performance.now();
+    // where the time went: the server's answer, the wait for a frame, the mesh and its render
+    S.lastSplitMs = { request: answered - tf, frame: drawn - answered, render: now - drawn };
     S.rod = rod;
     S.lastRequest = r.url;
     S.lastRequestBody = r.body;

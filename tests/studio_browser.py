@@ -24,7 +24,8 @@ every number it shows set against what the command line prints for the same desi
     (a JSON syntax error, a negative radius);
   * the server listens on 127.0.0.1 alone by default, as the kernel's table of listening
     sockets (/proc/net/tcp, tcp6) says: checked there rather than by sending traffic to the
-    machine's other addresses; `--host 127.0.0.2` listens there and not on 127.0.0.1.
+    machine's other addresses; `--host 127.0.0.2` (and `--host ::1`, where the machine has
+    IPv6's loopback) listens there and not on 127.0.0.1, and its printed URL answers.
 Exit 77 (skipped) when the tool has no `serve` command.
 """
 
@@ -419,22 +420,39 @@ def host_checks(tool, server, out):
     else:
         ok("by default it listens on 127.0.0.1 alone (port %d; the kernel lists %s)"
            % (server.port, addrs))
-    other = Server(tool, ["--host", "127.0.0.2", "--port", "0"], os.path.join(out, "serve2.log"))
+    hosts = ["127.0.0.2"]
+    try:
+        if any(l.split()[-1] == "lo" and l.split()[0] == "0" * 31 + "1"
+               for l in open("/proc/net/if_inet6")):
+            hosts.append("::1")
+    except OSError:
+        pass
+    for host in hosts:
+        other_host(tool, host, out)
+
+
+def other_host(tool, host, out):
+    """--host HOST: it listens there alone, and the page's URL it prints answers there."""
+    other = Server(tool, ["--host", host, "--port", "0"],
+                   os.path.join(out, "serve_%s.log" % host.replace(":", "_")))
     try:
         addrs = listening(other.port)
-        with urllib.request.urlopen("http://127.0.0.2:%d/api/design" % other.port, timeout=30) as r:
-            there = r.status
+        try:
+            with urllib.request.urlopen(other.url + "api/design", timeout=30) as r:
+                there = r.status
+        except urllib.error.HTTPError as e:
+            there = "%d %s" % (e.code, e.read().decode()[:120])
         try:
             socket.create_connection(("127.0.0.1", other.port), timeout=5).close()
             refused = False
         except OSError:
             refused = True
-        if other.host != "127.0.0.2" or addrs != ["127.0.0.2"] or there != 200 or not refused:
-            fail("--host 127.0.0.2: URL host %s, listening on %s, GET /api/design %s, "
-                 "127.0.0.1 refused: %s" % (other.host, addrs, there, refused))
+        if other.host != host or addrs != [host] or there != 200 or not refused:
+            fail("--host %s: URL %s, listening on %s, GET /api/design there: %s, 127.0.0.1 "
+                 "refused: %s" % (host, other.url, addrs, there, refused))
         else:
-            ok("--host 127.0.0.2 listens there alone (/api/design answers 200; 127.0.0.1:%d "
-               "refuses)" % other.port)
+            ok("--host %s: listens there alone, its URL %s answers /api/design (200), "
+               "127.0.0.1:%d refuses" % (host, other.url, other.port))
     finally:
         other.stop()
 

@@ -11,6 +11,8 @@ every number it shows set against what the command line prints for the same desi
     shows (#tip-angle's data-rad) and the rod's tip, natural curvature and centerline are the
     JSON `bubblecast rod DESIGN` prints for the request the page made (its URL's query as the
     command's options, its body as the design file), to 1e-9 relative;
+  * a fast drag (five pressures at once): the last one's shape is shown, the others
+    superseded (aborted by the page, or 409 from the server) without an error;
   * the radius slider moved: the section view is redrawn for the new radius, its h_f is the
     CLI's `cast` for the page's new design, and the tip angle changed and is the CLI's again;
   * the waiting time of the design's second recipe (a mold segment) moved: the tip angle is
@@ -487,6 +489,29 @@ def main():
 
         move_and_check(wd, tool, work, "pressure", "27.5", "pressure")
         rad0, _ = move_and_check(wd, tool, work, "pressure", "12", "pressure")
+
+        # a fast drag: five values at once; the shape shown is the last one's, the others
+        # superseded (aborted in the page or answered 409), none shown as an error
+        n0 = wd.js("return [window.studio.updates, window.studio.superseded]")
+        wd.js("const s = document.getElementById('pressure'); for (const v of arguments[0]) {"
+              " s.value = v; s.dispatchEvent(new Event('input')); }",
+              ["14", "16", "18", "20", "22.5"])
+        wd.wait("return window.studio.updates > %d && /pressure=22.5kPa/.test("
+                "window.studio.lastRequest)" % n0[0], 60, "the drag's last shape")
+        time.sleep(0.5)
+        st = wd.js("return {rad: document.getElementById('tip-angle').dataset.rad, url:"
+                   " window.studio.lastRequest, body: window.studio.lastRequestBody, n:"
+                   " window.studio.updates, sup: window.studio.superseded, err:"
+                   " document.getElementById('error').hidden}")
+        argv, cli = cli_for_request(tool, st["url"], st["body"], work)
+        if (not close(float(st["rad"]), cli["tip_angle"][-1]) or "22.5kPa" not in argv
+                or not st["err"] or st["sup"] - n0[1] < 1):
+            fail("a fast drag: shows %s for %s (the CLI: %r), %d superseded, error box hidden: "
+                 "%s" % (st["rad"], st["url"], cli["tip_angle"][-1], st["sup"] - n0[1],
+                         st["err"]))
+        else:
+            ok("a fast drag over 5 pressures: %d shape(s) drawn, %d request(s) superseded, the "
+               "last (22.5 kPa) shown = the CLI's" % (st["n"] - n0[0], st["sup"] - n0[1]))
 
         # the radius: a new cast, a new section, a new rod
         sec_before = wd.js("return window.studio.sectionUpdates")

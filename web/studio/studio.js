@@ -18,6 +18,7 @@ const S = window.studio = {
   lastRequestBody: null, // ... and its body, the design JSON sent
   design: null,          // the design as the sliders have made it
   cast: null, bend: null, rod: null,
+  superseded: 0,         // requests replaced by newer ones (aborted here, or 409 there)
   errors: [],            // uncaught script errors
 };
 window.addEventListener('error', e => S.errors.push(String(e.message || e)));
@@ -49,13 +50,13 @@ async function call(key, endpoint, params, body) {
     });
     reply = await resp.text();
   } catch (e) {
-    if (e.name === 'AbortError') return null;
+    if (e.name === 'AbortError') { S.superseded++; return null; }
     if (inflight[key] === ctl) inflight[key] = null;
     throw new ApiError(`${endpoint}: the server did not answer (${e.message})`);
   }
   if (inflight[key] !== ctl) return null;      // superseded while it was read
   inflight[key] = null;
-  if (resp.status === 409) return null;         // superseded on the server
+  if (resp.status === 409) { S.superseded++; return null; }   // superseded on the server
   let data;
   try {
     data = JSON.parse(reply);

@@ -262,6 +262,28 @@ async function refreshRod(t0) {
     const answered = performance.now();
     problem('rod', null);
     const rod = r.data;
+    const note = $('view-note');
+    if (!rod.shapes || !rod.shapes.length || !rod.rod) {
+      // a network of branches: its rod JSON has each branch's tip, not the centerlines
+      S.rod = rod;
+      note.hidden = false;
+      note.textContent = rod.network
+        ? `This design is a network of ${rod.network.branches.length} branches: the 3D view ` +
+          'draws a single rod. The branches\' tips at P (mm): ' +
+          rod.network.branches.map((b, i) => `${i}: (` +
+            b.tip[b.tip.length - 1].map(x => (x * 1e3).toFixed(1)).join(', ') + ')').join('; ')
+        : 'The rod\'s answer holds no shape to draw.';
+      const out = $('tip-angle');
+      out.dataset.rad = '';
+      out.textContent = '–';
+      $('tip').textContent = '–';
+      $('kappa-n').textContent = rod.kappa_n && rod.kappa_n.length
+        ? `${rod.kappa_n[rod.kappa_n.length - 1].toPrecision(4)} 1/m` : '–';
+      redrawKappa();
+      badges();
+      return;
+    }
+    note.hidden = true;
     await nextFrame();
     const drawn = performance.now();
     view.setFrame(rod.rod.length, rod.rod.tube_radius);
@@ -311,6 +333,11 @@ async function play() {
       scenario: 'free', motion: `${MOTION.duration}s`, pressure: `0:${kPa}kPa:${MOTION.frames}`,
       program: 'sine', shapes: MOTION.frames }, S.design);
     if (!r) return;
+    if (!r.data.shapes || !r.data.rod) {
+      problem('motion', 'this design\'s motion has no centerlines to play (a network of ' +
+                        'branches: the 3D view draws a single rod)');
+      return;
+    }
     problem('motion', null);
     const frames = r.data.shapes, R = r.data.rod.tube_radius, pressure = r.data.pressure;
     S.motion = r.data;

@@ -15,6 +15,7 @@ every number it shows set against what the command line prints for the same desi
     superseded (aborted by the page, or 409 from the server) without an error;
   * the radius slider moved: the section view is redrawn for the new radius, its h_f is the
     CLI's `cast` for the page's new design, and the tip angle changed and is the CLI's again;
+  * the material changed (VPS-16): a softer elastomer, a larger tip angle, the CLI's;
   * the waiting time of the design's second recipe (a mold segment) moved: the tip angle is
     the CLI's for that design;
   * Play: the motion's 41 frames arrive, each with its time and centerline, and play;
@@ -53,6 +54,7 @@ CHROME_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-backgro
                "--hide-scrollbars", "--force-device-scale-factor=1"]
 REL = 1e-9
 SKIP = 77
+TUBE_SHARE = 0.003   # at least this share of the 3D view's pixels are the tube's colour
 
 failures = []
 passed = []
@@ -288,9 +290,16 @@ def set_slider(wd, sid, value):
                  sid, str(value))
 
 
+def choose(wd, sid, value):
+    """Picks an option of a select as a person does: the value, then a 'change' event."""
+    return wd.js("const s = document.getElementById(arguments[0]); s.value = arguments[1];"
+                 "s.dispatchEvent(new Event('change', {bubbles: true})); return s.value;",
+                 sid, str(value))
+
+
 def move_and_check(wd, tool, work, sid, value, label):
     before = wd.js("return window.studio.updates")
-    got = set_slider(wd, sid, value)
+    got = (choose if sid == "material" else set_slider)(wd, sid, value)
     wd.wait("return window.studio.updates > %d" % before, 60,
             "the 3D view after %s = %s" % (sid, value))
     # the rod shown belongs to the latest input: its request carries the slider's state
@@ -312,7 +321,7 @@ def move_and_check(wd, tool, work, sid, value, label):
 
 
 def screenshot_checks(wd, out):
-    from PIL import Image, ImageStat
+    from PIL import Image
     full = wd.screenshot()
     with open(os.path.join(out, "studio.png"), "wb") as f:
         f.write(full)
@@ -320,17 +329,35 @@ def screenshot_checks(wd, out):
     with open(os.path.join(out, "view3d.png"), "wb") as f:
         f.write(shot)
     im = Image.open(io.BytesIO(shot)).convert("RGB")
-    var = sum(ImageStat.Stat(im).var) / 3
-    px = im.getdata()
-    # the tube's orange (#e0761c, lit): red well above blue, green between
-    tube = sum(1 for r, g, b in px if r > 120 and r - b > 90 and b < g < r)
-    share = tube / float(im.size[0] * im.size[1])
-    if var < 50 or share < 0.003:
+    var, share = pixel_stats(im)
+    if var < 50 or share < TUBE_SHARE:
         fail("the 3D view looks blank: pixel variance %.1f, tube-coloured pixels %.2f%%"
              % (var, 100 * share))
     else:
         ok("3D view screenshot %dx%d: pixel variance %.0f, %.1f%% of its pixels the tube's "
            "orange (view3d.png, studio.png)" % (im.size[0], im.size[1], var, 100 * share))
+    # the control: the same view without the tube must fail the colour check
+    wd.js("const v = window.studio.view3d; v.tube.visible = v.cap.visible = false; v.render();")
+    bare = wd.screenshot("#view3d canvas")
+    wd.js("const v = window.studio.view3d; v.tube.visible = v.cap.visible = true; v.render();")
+    with open(os.path.join(out, "control_no_tube.png"), "wb") as f:
+        f.write(bare)
+    _, bare_share = pixel_stats(Image.open(io.BytesIO(bare)).convert("RGB"))
+    if bare_share >= TUBE_SHARE:
+        fail("control: the view without its tube still has %.2f%% tube-coloured pixels: the "
+             "check would not see a missing tube" % (100 * bare_share))
+    else:
+        ok("control: without the tube %.3f%% of the pixels are its orange (caught)"
+           % (100 * bare_share))
+
+
+def pixel_stats(im):
+    """The mean variance of the channels, and the share of pixels of the tube's orange
+    (#e0761c as lit: red well above blue, green between)."""
+    from PIL import ImageStat
+    var = sum(ImageStat.Stat(im).var) / 3
+    tube = sum(1 for r, g, b in im.getdata() if r > 120 and r - b > 90 and b < g < r)
+    return var, tube / float(im.size[0] * im.size[1])
 
 
 def console_errors(wd):
@@ -443,7 +470,7 @@ def other_host(tool, host, out):
             with urllib.request.urlopen(other.url + "api/design", timeout=30) as r:
                 there = r.status
         except urllib.error.HTTPError as e:
-            there = "%d %s" % (e.code, e.read().decode()[:120])
+            there = "%d %s" % (e.code, e.read().decode()[:120].strip())
         try:
             socket.create_connection(("127.0.0.1", other.port), timeout=5).close()
             refused = False
@@ -540,6 +567,12 @@ def main():
             move_and_check(wd, tool, work, "segment_wait", "450", "segment wait")
         else:
             fail("the design's mold segment has no slider")
+
+        # another elastomer: a softer one bends more at the same pressure
+        soft, _ = move_and_check(wd, tool, work, "material", "VPS-16", "material")
+        if not soft > rad1:
+            fail("VPS-16 (G = 172 kPa) bends less than VPS-32 (368 kPa): %r <= %r" % (soft, rad1))
+        move_and_check(wd, tool, work, "material", "VPS-32", "material")
 
         # the motion
         wd.click("#play")

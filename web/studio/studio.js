@@ -2,7 +2,6 @@
 // 3D, each recomputed by the server (`bubblecast serve`) as the sliders move. Every number
 // shown is the JSON the command line prints for the same design and options; the page only
 // draws it. window.studio holds the state a test or a benchmark reads.
-import { View3D } from '/studio/view3d.js';
 import { drawSection, drawKappa } from '/studio/plots.js';
 
 const S = window.studio = {
@@ -187,6 +186,28 @@ function toDesign(id) {
 
 // ---- the views ---------------------------------------------------------------------------
 let view = null;
+// The 3D view, started with the page: three.js (2 MB of script, fetched ahead by the page's
+// modulepreload links) runs, and its shaders compile, while the server computes the first
+// answers.
+let viewStarted = null;
+
+function startView() {
+  if (!viewStarted) {
+    const t0 = performance.now();
+    viewStarted = import('/studio/view3d.js').then(m => {
+      const t1 = performance.now();
+      view = new m.View3D($('view3d'));
+      S.view3d = view;
+      // the 3D view's start: three.js run, WebGL's context and the first (empty) frame [ms]
+      S.viewStartMs = { import: t1 - t0, webgl: performance.now() - t1, at: t0 };
+      return view;
+    }).catch(e => {
+      problem('webgl', `the 3D view could not start (it needs WebGL): ${e.message}`);
+      return null;
+    });
+  }
+  return viewStarted;
+}
 
 function pressureParam() {
   return `${$('pressure').value}kPa`;
@@ -284,6 +305,7 @@ async function refreshRod(t0) {
       return;
     }
     note.hidden = true;
+    if (!view && !(await startView())) return;
     await nextFrame();
     const drawn = performance.now();
     view.setFrame(rod.rod.length, rod.rod.tube_radius);
@@ -324,6 +346,7 @@ function stopPlayback() {
 
 async function play() {
   if (playback) { stopPlayback(); return; }
+  if (!view) return;
   const kPa = +$('pressure').value > 0 ? $('pressure').value : '30';
   const button = $('play');
   button.disabled = true;
@@ -377,15 +400,10 @@ function recipeChanged(id) {
   refreshCast(t0);
   refreshBend(t0);
   refreshRod(t0);
+  startView();
 }
 
 async function start() {
-  try {
-    view = new View3D($('view3d'));
-  } catch (e) {
-    problem('webgl', `the 3D view needs WebGL: ${e.message}`);
-  }
-  S.view3d = view;
   let design, materials;
   try {
     [design, materials] = await Promise.all([call('design', 'design'),
@@ -420,7 +438,8 @@ async function start() {
   const t0 = performance.now();
   refreshCast(t0);
   refreshBend(t0);
-  if (view) refreshRod(t0);
+  refreshRod(t0);
 }
 
+startView();
 start();

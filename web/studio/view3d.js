@@ -31,7 +31,6 @@ export class View3D {
     this.tubeMaterial = new THREE.MeshStandardMaterial({
       color: TUBE_COLOR, roughness: 0.55, metalness: 0.0, side: THREE.DoubleSide });
     this.clampMaterial = new THREE.MeshStandardMaterial({ color: 0x8a929c, roughness: 0.7 });
-    this.tube = null;
     this.cap = null;
     this.clamp = null;
     this.grid = null;
@@ -41,6 +40,21 @@ export class View3D {
 
     this.resize();
     new ResizeObserver(() => { this.resize(); this.render(); }).observe(el);
+
+    // The empty scene drawn at once, the floor of a 100 mm rod, and with it a stand-in tube
+    // shrunk to nothing: its shaders compile and link now, while the server computes, not on
+    // the first frame that shows the actuator (a quarter of a second in software GL).
+    this.setFrame(0.1, 0.0024);
+    this.tube = new THREE.Mesh(new THREE.TubeGeometry(
+      new THREE.LineCurve3(new THREE.Vector3(0, 0, 0), new THREE.Vector3(1, 0, 0)), 2, 1, 8),
+      this.tubeMaterial);
+    this.tube.scale.setScalar(0);
+    this.tube.frustumCulled = false;
+    this.scene.add(this.tube);
+    this.render();
+    this.tube.visible = false;
+    this.tube.scale.setScalar(1);
+    this.tube.frustumCulled = true;
   }
 
   resize() {
@@ -102,13 +116,9 @@ export class View3D {
     const curve = new THREE.CatmullRomCurve3(pts, false, 'centripetal');
     const n = Math.min(400, Math.max(32, 2 * (pts.length - 1)));
     const geom = new THREE.TubeGeometry(curve, n, R * MM, 24, false);
-    if (this.tube) {
-      this.tube.geometry.dispose();
-      this.tube.geometry = geom;
-    } else {
-      this.tube = new THREE.Mesh(geom, this.tubeMaterial);
-      this.scene.add(this.tube);
-    }
+    this.tube.geometry.dispose();
+    this.tube.geometry = geom;
+    this.tube.visible = true;
     // the sealed tip: a disc across the tube's end, facing along the last tangent
     const tip = pts[pts.length - 1], tangent = curve.getTangent(1).normalize();
     if (!this.cap) {

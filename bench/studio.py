@@ -65,11 +65,12 @@ def main():
     wd = WebDriver()
     rows, split = [], []
     try:
-        paints = []
+        paints, starts = [], []
         for _ in range(LOADS):
             wd.get(server.url)
             paints.append(wd.wait("return window.studio && window.studio.firstPaintMs", 60,
                                   "the first paint"))
+            starts.append(wd.js("return window.studio.viewStartMs"))
         wd.wait("return window.studio.sectionUpdates >= 1 && window.studio.bendUpdates >= 1",
                 60, "the first cast and bend")
         rows.append(("first_paint", "-", "3D view", paints, FIRST_PAINT_MS))
@@ -103,6 +104,10 @@ def main():
         print("%-32s median %7.1f ms over %2d, target %4.0f ms: ratio %.2f (%s)"
               % (what, med, len(ms), target, med / target,
                  "meets it" if med < target else "MISSES it"))
+    med = lambda k: statistics.median(v[k] for v in starts)
+    print("first paint, its parts (medians): the page's script running at %.0f ms, three.js "
+          "loaded and run %.0f ms, WebGL's context and the first empty frame %.0f ms"
+          % (med("at"), med("import"), med("webgl")))
     for slider, got in split:
         print("%s slider -> 3D shape, its parts (medians): the rod's request %.1f ms, the wait "
               "for a frame %.1f ms, the tube's mesh and its render %.1f ms"

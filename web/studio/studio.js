@@ -186,9 +186,8 @@ function toDesign(id) {
 
 // ---- the views ---------------------------------------------------------------------------
 let view = null;
-// The 3D view, started with the page: three.js (2 MB of script, fetched ahead by the page's
-// modulepreload links) runs, and its shaders compile, while the server computes the first
-// answers.
+// The 3D view, started with the page: three.js (2 MB of script) loads and runs, and its
+// shaders compile, while the server computes the first answers.
 let viewStarted = null;
 
 function startView() {
@@ -273,8 +272,11 @@ function readouts(rod) {
   $('tip').textContent = '(' + tip.map(x => (x * 1e3).toFixed(1)).join(', ') + ') mm';
 }
 
+let rodSeq = 0;
+
 async function refreshRod(t0) {
   stopPlayback();
+  const seq = ++rodSeq;
   try {
     const tf = performance.now();
     const r = await call('rod', 'rod', { scenario: 'free', pressure: pressureParam(), shapes: 1 },
@@ -307,6 +309,7 @@ async function refreshRod(t0) {
     note.hidden = true;
     if (!view && !(await startView())) return;
     await nextFrame();
+    if (seq !== rodSeq) return;     // a newer request went out while this one waited
     const drawn = performance.now();
     view.setFrame(rod.rod.length, rod.rod.tube_radius);
     view.setShape(rod.shapes[rod.shapes.length - 1].centerline, rod.rod.tube_radius);
@@ -323,8 +326,11 @@ async function refreshRod(t0) {
     if (S.firstPaintMs === null) S.firstPaintMs = now;
     S.lastUpdateMs = now - t0;
     S.updates++;
+    $('readouts').classList.remove('stale');
   } catch (e) {
+    // the shape and the numbers shown are the last good design's: dimmed until the next
     problem('rod', e.message);
+    $('readouts').classList.add('stale');
   }
 }
 

@@ -32,8 +32,8 @@ function fmt(v, step) {
 // section symmetric about the vertical. A scale bar in mm and the membrane's h_f in µm.
 export function drawSection(box, cast) {
   const W = 320, H = 270, R = cast.radius;
-  const s = 105 / R;                        // px per metre
-  const cx = 118, cy = 138, tx = 232;
+  const s = 102 / R;                        // px per metre
+  const cx = 112, cy = 138, tx = 224;
   const svg = el('svg', { viewBox: `0 0 ${W} ${H}`, role: 'img',
                           'aria-label': 'cross-section', 'data-radius': String(R),
                           'data-h-f': String(cast.h_f) });

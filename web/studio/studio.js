@@ -158,10 +158,11 @@ function fromDesign(design) {
   $('segment-row').hidden = k < 0;
   if (k >= 0) {
     const seg = design.mold.segments[k];
-    const mm = v => `${+(si(v) * 1e3).toPrecision(6)} mm`;
-    $('segment-name').textContent =
-      `segment ${seg.from !== undefined ? mm(seg.from) : ''} to ` +
-      `${seg.to !== undefined ? mm(seg.to) : 'the end'}: waiting time`;
+    const mm = v => `${+(si(v) * 1e3).toPrecision(6)}`;
+    const span = `${seg.from !== undefined ? mm(seg.from) : '0'}–` +
+                 `${seg.to !== undefined ? mm(seg.to) + ' mm' : 'the end'}`;
+    $('segment-name').textContent = `wait, ${span}`;
+    $('segment-name').title = `the waiting time of the mold's segment from ${span}`;
     place('segment_wait', si(seg.cast.wait));
   }
   shown('pressure');

@@ -515,7 +515,7 @@ def main():
             fail("the page's design is not /api/design's")
 
         move_and_check(wd, tool, work, "pressure", "27.5", "pressure")
-        rad0, _ = move_and_check(wd, tool, work, "pressure", "12", "pressure")
+        move_and_check(wd, tool, work, "pressure", "12", "pressure")
 
         # a fast drag: five values at once; the shape shown is the last one's, the others
         # superseded (aborted in the page or answered 409), none shown as an error
@@ -540,7 +540,8 @@ def main():
             ok("a fast drag over 5 pressures: %d shape(s) drawn, %d request(s) superseded, the "
                "last (22.5 kPa) shown = the CLI's" % (st["n"] - n0[0], st["sup"] - n0[1]))
 
-        # the radius: a new cast, a new section, a new rod
+        # the radius: a new cast, a new section, a new rod (at the drag's 22.5 kPa)
+        rad0 = float(st["rad"])
         sec_before = wd.js("return window.studio.sectionUpdates")
         rad1, st = move_and_check(wd, tool, work, "radius", "1.8", "radius")
         wd.wait("return window.studio.sectionUpdates > %d && document.querySelector("
@@ -561,6 +562,9 @@ def main():
                % (sec["r"], sec["hf"], sec["shown"]))
         if close(rad0, rad1, 1e-6):
             fail("the tip angle did not change with the radius: %r" % rad1)
+        else:
+            ok("R 2.4 -> 1.8 mm at 22.5 kPa: the tip angle %.3f -> %.3f deg"
+               % (math.degrees(rad0), math.degrees(rad1)))
 
         # the second recipe's waiting time (the design's mold segment)
         if wd.js("return !document.getElementById('segment-row').hidden"):

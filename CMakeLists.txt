@@ -75,8 +75,8 @@ foreach(f IN LISTS BC_STUDIO_PAGE)
   list(APPEND BC_STUDIO_FILES "studio|${f}|studio/${f}")
 endforeach()
 set(BC_VENDOR_FILES
-    "vendor|three.module.min.js|node_modules/three/build/three.module.min.js"
-    "vendor|three.core.min.js|node_modules/three/build/three.core.min.js"
+    "vendor|three.module.js|node_modules/three/build/three.module.js"
+    "vendor|three.core.js|node_modules/three/build/three.core.js"
     "vendor|OrbitControls.js|node_modules/three/examples/jsm/controls/OrbitControls.js")
 if(EXISTS ${BC_WEB}/package.json)
   foreach(entry IN LISTS BC_VENDOR_FILES)
@@ -169,6 +169,17 @@ set_tests_properties(test_3d_files PROPERTIES SKIP_RETURN_CODE 77
 add_test(NAME serve_api COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/serve_api.py
          $<TARGET_FILE:bubblecast> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/serve_api)
 set_tests_properties(serve_api PROPERTIES TIMEOUT 600)
+
+# The studio as a person uses it: its page in headless Chromium through chromium-driver, the
+# sliders moved, the numbers shown against the command line's, the 400s, the loopback
+# default, screenshots kept (build/.../studio_browser/*.png) (tests/studio_browser.py). Not
+# under the sanitizers, as report_browser.
+if(NOT BC_SANITIZE)
+  add_test(NAME studio_browser COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/studio_browser.py
+           $<TARGET_FILE:bubblecast> ${CMAKE_BINARY_DIR}/studio_browser)
+  set_tests_properties(studio_browser PROPERTIES ENVIRONMENT "BC_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+                       SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
 
 # Benchmarks: bench/bench_*.c, built but not run as tests.
 file(GLOB BC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)

@@ -460,6 +460,7 @@ static void serve_file(const server *srv, const char *url, answer *a)
 /* ---- the HTTP side ---------------------------------------------------------------------- */
 
 static bool loopback_only;
+static char listen_host[80]; /* as the address printed names it: "127.0.0.2", "[::1]" */
 
 /* The Host header names this machine (a page elsewhere cannot reach the studio through a
  * name of its own that resolves here: DNS rebinding). */
@@ -474,7 +475,8 @@ static bool host_allowed(const char *host)
     char *colon = h[0] == '[' ? strstr(h, "]:") : strrchr(h, ':');
     if (colon)
         colon[h[0] == '[' ? 1 : 0] = '\0';
-    return strcmp(h, "127.0.0.1") == 0 || strcmp(h, "localhost") == 0 || strcmp(h, "[::1]") == 0;
+    return strcmp(h, "127.0.0.1") == 0 || strcmp(h, "localhost") == 0 ||
+           strcmp(h, "[::1]") == 0 || strcmp(h, listen_host) == 0;
 }
 
 static enum MHD_Result send_answer(struct MHD_Connection *c, answer *a)
@@ -647,6 +649,7 @@ int bc_cmd_serve(int argc, char **argv)
     a6.sin6_family = AF_INET6, a6.sin6_port = htons((uint16_t)port);
     loopback_only = v6 ? IN6_IS_ADDR_LOOPBACK(&a6.sin6_addr)
                        : (ntohl(a4.sin_addr.s_addr) >> 24) == 127;
+    snprintf(listen_host, sizeof listen_host, v6 ? "[%s]" : "%s", host);
     if (web) {
         char probe[4096];
         snprintf(probe, sizeof probe, "%s/studio/index.html", web);

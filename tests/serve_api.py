@@ -209,7 +209,7 @@ status, text = request(port, "GET", "/")
 if os.path.exists(os.path.join(SRC, "web", "studio", "index.html")):
     check(status == 200 and "<html" in text.lower(), "GET / serves the studio's page")
     if os.path.exists(os.path.join(SRC, "web", "package.json")):
-        for name in ("three.module.min.js", "three.core.min.js", "OrbitControls.js"):
+        for name in ("three.module.js", "three.core.js", "OrbitControls.js"):
             status, text = request(port, "GET", "/vendor/" + name)
             check(status == 200 and len(text) > 1000, "GET /vendor/%s serves the pinned three.js" % name)
 

@@ -41,11 +41,13 @@ static void usage(FILE *out)
             "                                       errors, their size from the scatter)\n"
             "  other columns are ignored\n\n"
             "options:\n"
-            "  --hf H, --radius R, --shear-modulus G   one value for every row\n"
+            "  --hf H              the membrane of every row (no h_f column)\n"
+            "  --radius R          the radius of every row\n"
+            "  --shear-modulus G   G of every row\n"
             "  --material NAME     G of a built-in elastomer (VPS-08, VPS-16, VPS-32)\n"
             "  --fit F             law (default: C and alpha) or shear_modulus\n"
-            "  --prefactor C, --exponent A   the law's, for --fit shear_modulus (default\n"
-            "                      0.52, 3.72)\n"
+            "  --prefactor C       the law's C, for --fit shear_modulus (default 0.52)\n"
+            "  --exponent A        the law's alpha, for --fit shear_modulus (default 3.72)\n"
             "  --range K0:K1       the range of kappa R fitted (default 0.01:1)\n"
             "  --format F          table (default), json, or csv (the rows)\n"
             "  --out DIR           write law.json (a design file's \"inflation\": \"@law.json\"),\n"
@@ -82,11 +84,11 @@ typedef struct options {
 } options;
 
 static int quantity(const char *option, const char *v, bool missing, const char *dimension,
-                    double *out)
+                    const char *unit, double hi, double *out)
 {
     if (missing)
         return cli_error(CLI_BAD_INPUT, "%s needs a value", option);
-    if (bc_option_bounded(option, v, dimension, "SI", 0, true, INFINITY, out))
+    if (bc_option_bounded(option, v, dimension, unit, 0, true, hi, out))
         return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
     return CLI_OK;
 }
@@ -109,11 +111,11 @@ static int parse_options(int argc, char **argv, options *o)
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory");
             o->out = v;
         } else if (cli_option(argc, argv, &i, "--hf", &v, &missing)) {
-            s = quantity("--hf", v, missing, "length", &o->h_f);
+            s = quantity("--hf", v, missing, "length", "m", 0.1, &o->h_f);
         } else if (cli_option(argc, argv, &i, "--radius", &v, &missing)) {
-            s = quantity("--radius", v, missing, "length", &o->radius);
+            s = quantity("--radius", v, missing, "length", "m", 1, &o->radius);
         } else if (cli_option(argc, argv, &i, "--shear-modulus", &v, &missing)) {
-            s = quantity("--shear-modulus", v, missing, "pressure", &o->shear_modulus);
+            s = quantity("--shear-modulus", v, missing, "pressure", "Pa", 1e10, &o->shear_modulus);
         } else if (cli_option(argc, argv, &i, "--material", &v, &missing)) {
             bc_material m;
             if (missing)
@@ -127,9 +129,9 @@ static int parse_options(int argc, char **argv, options *o)
                 return cli_error(CLI_BAD_INPUT, "--fit '%s': must be law or shear_modulus",
                                  missing ? "" : v);
         } else if (cli_option(argc, argv, &i, "--prefactor", &v, &missing)) {
-            s = quantity("--prefactor", v, missing, "", &o->law.prefactor);
+            s = quantity("--prefactor", v, missing, "", "", 1e3, &o->law.prefactor);
         } else if (cli_option(argc, argv, &i, "--exponent", &v, &missing)) {
-            s = quantity("--exponent", v, missing, "", &o->law.exponent);
+            s = quantity("--exponent", v, missing, "", "", 20, &o->law.exponent);
         } else if (cli_option(argc, argv, &i, "--range", &v, &missing)) {
             if (missing)
                 return cli_error(CLI_BAD_INPUT, "--range needs K0:K1 (of kappa R)");

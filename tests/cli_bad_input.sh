@@ -12,6 +12,9 @@ cli="$1"
 src=${BC_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
 ex="$src/examples/reference.json"
 table="$src/tests/data/rheology_vps32_synthetic.csv"
+bend="$src/tests/data/bend_synthetic.csv"
+bendnoh="$tmp/bend_noh.csv"
+grep -v '^#' "$bend" | cut -d, -f1-3 > "$bendnoh"
 mkdir -p "$tmp/adir"
 tried=0 clean=0 no_value=0
 failures="$tmp/failures"; : > "$failures"
@@ -107,6 +110,17 @@ fit-rheology|$table|--base|e|||VPS-32|
 fit-rheology|$table|--format|e|||json|
 fit-rheology|$table|--out|s|||$tmp/o_fit|
 fit-rheology||$table|p|||-|
+fit-bend|$bend --material VPS-16|--radius|q|mm|kPa|1.6mm|
+fit-bend|$bend --radius 1.6mm|--shear-modulus|q|kPa|mm|172kPa|
+fit-bend|$bend --radius 1.6mm|--material|e|||VPS-16|
+fit-bend|$bend --radius 1.6mm --material VPS-16|--fit|e|||law|
+fit-bend|$bend --radius 1.6mm --fit shear_modulus|--prefactor|n|||0.52|
+fit-bend|$bend --radius 1.6mm --fit shear_modulus|--exponent|n|||3.72|
+fit-bend|$bend --radius 1.6mm --material VPS-16|--range|e|||0.01:1|
+fit-bend|$bendnoh --radius 1.6mm --material VPS-16|--hf|q|um|kPa|165um|
+fit-bend|$bend --radius 1.6mm --material VPS-16|--format|e|||json|
+fit-bend|$bend --radius 1.6mm --material VPS-16|--out|s|||$tmp/o_fb|
+fit-bend|--radius 1.6mm --material VPS-16|$bend|p|||-|
 run||--out|s|||$tmp/o_run|
 run||$ex|p|||-|
 serve||--port|i|||8531|zero
@@ -202,7 +216,7 @@ done < <(specs)
 
 # every option of every command's --help is listed above
 specs | cut -d'|' -f1,3 | sort -u > "$tmp/listed"
-for c in cast bend rod design figures validate init materials fit-rheology run serve; do
+for c in cast bend rod design figures validate init materials fit-rheology fit-bend run serve; do
   "$cli" $c --help | grep -oE '^ {2,4}--[a-z][a-z-]*' | tr -d ' ' | while read -r o; do
     [ "$o" = --help ] && continue
     grep -qxF "$c|$o" "$tmp/listed" || echo "$c $o"

@@ -65,8 +65,10 @@ file(GLOB BC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM BC_APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.c)
 # The studio (bubblecast serve): an HTTP server on its worker threads, and its page and the
 # pinned three.js (web/package.json, installed into web/node_modules by scripts/install-deps)
-# built into the tool, so that it works offline.
-pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd)
+# built into the tool, so that it works offline. libmicrohttpd's headers at build time; the
+# library itself is loaded by serve alone (dlopen), so that no other command loads it and
+# the TLS stack it links.
+pkg_check_modules(MHD REQUIRED libmicrohttpd)
 find_package(Threads REQUIRED)
 set(BC_WEB ${CMAKE_SOURCE_DIR}/web)
 file(GLOB BC_STUDIO_PAGE CONFIGURE_DEPENDS RELATIVE ${BC_WEB}/studio ${BC_WEB}/studio/*)
@@ -104,13 +106,14 @@ add_custom_command(
   VERBATIM)
 
 add_library(bc_app_objects OBJECT ${BC_APP_SOURCES} ${CMAKE_BINARY_DIR}/studio_files_data.c)
-target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(bc_app_objects PUBLIC bubblecast_static PkgConfig::CMARK PkgConfig::MHD
-                      Threads::Threads)
+target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app
+                           ${MHD_INCLUDE_DIRS})
+target_link_libraries(bc_app_objects PUBLIC bubblecast_static PkgConfig::CMARK Threads::Threads
+                      ${CMAKE_DL_LIBS})
 add_executable(bubblecast ${CMAKE_SOURCE_DIR}/app/main.c $<TARGET_OBJECTS:bc_app_objects>)
 target_include_directories(bubblecast PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bubblecast PRIVATE bubblecast_static PkgConfig::CMARK PkgConfig::MHD
-                      Threads::Threads)
+target_link_libraries(bubblecast PRIVATE bubblecast_static PkgConfig::CMARK Threads::Threads
+                      ${CMAKE_DL_LIBS})
 
 # Tests: one executable per tests/test_*.c, each a CTest case. Validation data (CSV) goes
 # to ${CMAKE_BINARY_DIR}/validation, from which docs/ plots are regenerated.

@@ -16,6 +16,7 @@
 
 #include <arpa/inet.h>
 #include <cjson/cJSON.h>
+#include <dlfcn.h>
 #include <errno.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
@@ -54,6 +55,57 @@ static void usage(FILE *out)
             "newer one from the same page (header X-Bubblecast-Client) is 409. Stop with\n"
             "Ctrl-C.\n",
             PORT_DEFAULT);
+}
+
+/* ---- libmicrohttpd, loaded when the studio starts ---------------------------------------
+ * The HTTP library (and the TLS stack it links) is loaded by `serve` alone, so that every
+ * other command starts without it: faster, and within a small memory limit. */
+
+static struct {
+    struct MHD_Daemon *(*start_daemon)(unsigned int, uint16_t, MHD_AcceptPolicyCallback, void *,
+                                       MHD_AccessHandlerCallback, void *, ...);
+    void (*stop_daemon)(struct MHD_Daemon *);
+    const union MHD_DaemonInfo *(*get_daemon_info)(struct MHD_Daemon *, enum MHD_DaemonInfoType,
+                                                   ...);
+    struct MHD_Response *(*create_response_from_buffer)(size_t, void *,
+                                                        enum MHD_ResponseMemoryMode);
+    enum MHD_Result (*add_response_header)(struct MHD_Response *, const char *, const char *);
+    enum MHD_Result (*queue_response)(struct MHD_Connection *, unsigned int,
+                                      struct MHD_Response *);
+    void (*destroy_response)(struct MHD_Response *);
+    const char *(*lookup_connection_value)(struct MHD_Connection *, enum MHD_ValueKind,
+                                           const char *);
+    int (*get_connection_values)(struct MHD_Connection *, enum MHD_ValueKind,
+                                 MHD_KeyValueIterator, void *);
+} mhd;
+
+static int mhd_load(void)
+{
+    static const char *const names[] = {"libmicrohttpd.so.12", "libmicrohttpd.so"};
+    void *lib = NULL;
+    for (size_t k = 0; !lib && k < sizeof names / sizeof names[0]; k++)
+        lib = dlopen(names[k], RTLD_NOW | RTLD_LOCAL);
+    if (!lib)
+        return cli_error(CLI_FAILED, "serve: the studio needs libmicrohttpd (Debian: apt install "
+                                     "libmicrohttpd12): %s", dlerror());
+    static const char *const symbols[] = {
+        "MHD_start_daemon",        "MHD_stop_daemon",      "MHD_get_daemon_info",
+        "MHD_create_response_from_buffer", "MHD_add_response_header", "MHD_queue_response",
+        "MHD_destroy_response",    "MHD_lookup_connection_value", "MHD_get_connection_values"};
+    void (**slots[])(void) = {
+        (void (**)(void))&mhd.start_daemon,        (void (**)(void))&mhd.stop_daemon,
+        (void (**)(void))&mhd.get_daemon_info,     (void (**)(void))&mhd.create_response_from_buffer,
+        (void (**)(void))&mhd.add_response_header, (void (**)(void))&mhd.queue_response,
+        (void (**)(void))&mhd.destroy_response,    (void (**)(void))&mhd.lookup_connection_value,
+        (void (**)(void))&mhd.get_connection_values};
+    for (size_t k = 0; k < sizeof symbols / sizeof symbols[0]; k++) {
+        void *sym = dlsym(lib, symbols[k]);
+        if (!sym)
+            return cli_error(CLI_FAILED, "serve: libmicrohttpd has no %s: %s", symbols[k],
+                             dlerror());
+        memcpy(slots[k], &sym, sizeof sym);
+    }
+    return CLI_OK;
 }
 
 /* ---- the requests in flight, by page and endpoint ------------------------------------- */
@@ -482,17 +534,17 @@ static bool host_allowed(const char *host)
 static enum MHD_Result send_answer(struct MHD_Connection *c, answer *a)
 {
     struct MHD_Response *r =
-        MHD_create_response_from_buffer(a->size, a->body ? a->body : (void *)"",
+        mhd.create_response_from_buffer(a->size, a->body ? a->body : (void *)"",
                                         a->body ? MHD_RESPMEM_MUST_FREE : MHD_RESPMEM_PERSISTENT);
     if (!r) {
         free(a->body);
         return MHD_NO;
     }
-    MHD_add_response_header(r, "Content-Type", a->type ? a->type : "text/plain");
-    MHD_add_response_header(r, "Cache-Control", "no-store");
-    MHD_add_response_header(r, "X-Content-Type-Options", "nosniff");
-    enum MHD_Result ok = MHD_queue_response(c, a->status, r);
-    MHD_destroy_response(r);
+    mhd.add_response_header(r, "Content-Type", a->type ? a->type : "text/plain");
+    mhd.add_response_header(r, "Cache-Control", "no-store");
+    mhd.add_response_header(r, "X-Content-Type-Options", "nosniff");
+    enum MHD_Result ok = mhd.queue_response(c, a->status, r);
+    mhd.destroy_response(r);
     return ok;
 }
 
@@ -528,7 +580,7 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
         return MHD_YES;
     }
     answer a = {0};
-    if (!host_allowed(MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Host"))) {
+    if (!host_allowed(mhd.lookup_connection_value(c, MHD_HEADER_KIND, "Host"))) {
         answer_error(&a, MHD_HTTP_FORBIDDEN, "the studio answers pages of this machine only "
                                              "(Host: localhost or 127.0.0.1)", NULL);
         return send_answer(c, &a);
@@ -555,7 +607,7 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
     for (size_t k = 0; k < sizeof k_experiments / sizeof k_experiments[0]; k++) {
         if (strcmp(api, k_experiments[k].name) != 0)
             continue;
-        const char *type = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Content-Type");
+        const char *type = mhd.lookup_connection_value(c, MHD_HEADER_KIND, "Content-Type");
         if (!post)
             answer_error(&a, MHD_HTTP_METHOD_NOT_ALLOWED,
                          "POST the design's JSON to run the experiment", NULL);
@@ -569,12 +621,12 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
         else {
             rq->options = cJSON_CreateObject();
             const char *client =
-                MHD_lookup_connection_value(c, MHD_HEADER_KIND, "X-Bubblecast-Client");
+                mhd.lookup_connection_value(c, MHD_HEADER_KIND, "X-Bubblecast-Client");
             snprintf(rq->client, sizeof rq->client, "%s", client ? client : "");
             if (!rq->options)
                 answer_error(&a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory", NULL);
             else {
-                MHD_get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect_option, rq->options);
+                mhd.get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect_option, rq->options);
                 run_experiment(k_experiments[k].run, k_experiments[k].name, rq, &a);
             }
         }
@@ -660,7 +712,7 @@ int bc_cmd_serve(int argc, char **argv)
         fclose(f);
     }
     static bc_design d;
-    if ((s = cli_load_design(path, &d)))
+    if ((s = cli_load_design(path, &d)) || (s = mhd_load()))
         return s;
     server srv = {web, bc_design_to_json(&d)};
     if (!srv.design_json)
@@ -674,7 +726,7 @@ int bc_cmd_serve(int argc, char **argv)
     pthread_sigmask(SIG_BLOCK, &stop_signals, NULL);
     signal(SIGPIPE, SIG_IGN);
 
-    struct MHD_Daemon *daemon = MHD_start_daemon(
+    struct MHD_Daemon *daemon = mhd.start_daemon(
         MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_THREAD_PER_CONNECTION | (v6 ? MHD_USE_IPv6 : 0),
         (uint16_t)port, NULL, NULL, handle, &srv, MHD_OPTION_SOCK_ADDR,
         v6 ? (struct sockaddr *)&a6 : (struct sockaddr *)&a4, MHD_OPTION_NOTIFY_COMPLETED,
@@ -686,7 +738,7 @@ int bc_cmd_serve(int argc, char **argv)
         return cli_error(CLI_FAILED, "serve: cannot listen on %s port %ld: %s", host, port,
                          errno ? strerror(errno) : "the address is taken or not this machine's");
     }
-    const union MHD_DaemonInfo *info = MHD_get_daemon_info(daemon, MHD_DAEMON_INFO_BIND_PORT);
+    const union MHD_DaemonInfo *info = mhd.get_daemon_info(daemon, MHD_DAEMON_INFO_BIND_PORT);
     unsigned bound = info ? info->port : (unsigned)port;
     if (!loopback_only)
         cli_warn("serve: listening on %s: anyone who reaches this address can run "
@@ -695,7 +747,7 @@ int bc_cmd_serve(int argc, char **argv)
     fflush(stdout);
     int sig = 0;
     sigwait(&stop_signals, &sig);
-    MHD_stop_daemon(daemon);
+    mhd.stop_daemon(daemon);
     pthread_sigmask(SIG_UNBLOCK, &stop_signals, NULL);
     bc_io_free(srv.design_json);
     return CLI_OK;

@@ -871,6 +871,7 @@ static int bc_plot_save_c_locale(const bc_plot *p, const char *path)
     if (s)
         return s;
     cairo_t *cr = cairo_create(out.surface);
+    bc_plot_text_options(cr);
     render(cr, p);
     cairo_status_t st = cairo_status(cr);
     cairo_destroy(cr);

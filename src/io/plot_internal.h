@@ -91,6 +91,10 @@ typedef struct bc_plot_output {
 /* Check that path names a file of a known format: BC_ERR_INVALID otherwise. */
 int bc_plot_check_path(const char *path);
 /* BC_ERR_INVALID for a bad path, BC_ERR_IO if the file cannot be opened. */
+/* The same text layout on every surface: font metrics and outlines unhinted, so that the
+ * SVG, the PNG and the PDF of a plot place every glyph, tick and curve alike (hinted metrics
+ * differ between the image and the vector surfaces, and the labels' widths move the axes). */
+void bc_plot_text_options(cairo_t *cr);
 int bc_plot_output_open(bc_plot_output *out, const char *path, double width, double height);
 /* Finish and write the picture, close the file: BC_ERR_IO with the path and cairo's (or
  * the C library's) reason on failure. Always releases everything. */

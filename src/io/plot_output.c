@@ -290,6 +290,15 @@ int bc_plot_output_open(bc_plot_output *o, const char *path, double width, doubl
     return BC_OK;
 }
 
+void bc_plot_text_options(cairo_t *cr)
+{
+    cairo_font_options_t *fo = cairo_font_options_create();
+    cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
+    cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
+    cairo_set_font_options(cr, fo);
+    cairo_font_options_destroy(fo);
+}
+
 void bc_plot_output_abort(bc_plot_output *o)
 {
     if (o->surface) {

@@ -286,6 +286,7 @@ static int bc_plot_section_c_locale(const bc_cast_result *cast, double size, con
         return s;
     }
     cairo_t *cr = cairo_create(out.surface);
+    bc_plot_text_options(cr);
     draw(cr, cast, size, vx, vy, nv);
     cairo_status_t st = cairo_status(cr);
     cairo_destroy(cr);

@@ -47,6 +47,11 @@ typedef struct bc_section_setup {
 void bc_section_setup_init(bc_section_setup *s);
 /* The fields that do not go together (a thickness without the uniform kind, ...). */
 int bc_section_setup_check(const bc_section_setup *s);
+/* The design's "inflation" (io.h) where the setup keeps the defaults: its law replaces the
+ * paper's (0.52, 3.72), its model the scaling law (model may be NULL: the bend shows every
+ * model it is asked for). Options given take precedence: they change the defaults first. */
+void bc_section_setup_from_design(bc_section_setup *s, unsigned *model,
+                                  const struct bc_design *d);
 /* The same, named as the options that set them (--section, --thickness, --hf). */
 int bc_section_options_check(const bc_section_setup *s);
 

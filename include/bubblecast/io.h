@@ -6,6 +6,7 @@
 
 #include "bubblecast/base.h"
 #include "bubblecast/cast.h"
+#include "bubblecast/inflate.h"
 #include "bubblecast/mold.h"
 
 #ifdef __cplusplus
@@ -102,6 +103,22 @@ typedef struct bc_design_shape {
 typedef struct bc_design {
     bc_cast_def cast; ///< material and casting recipe
     int has_cast;     ///< the file had a "cast" or "material" section
+    /* What a lab fitted, named by the file: "material": "@material.json" (what bubblecast
+     * fit-rheology writes, relative to the design file), and the inflation law that drives
+     * the bend, the rod and the programs (bubblecast fit-bend's law.json):
+     *   "inflation": {"model": "scaling", "prefactor": 0.4, "exponent": 3.5}
+     *   "inflation": "@law.json"
+     * "model" (scaling, energy or fem) is the model the rod and the programs use; the law's
+     * prefactor and exponent replace the paper's 0.52 and 3.72 wherever the scaling law is
+     * used. Options given to a command (--prefactor, --model) take precedence. */
+    char material_file[256];  ///< the "@file" the material came from ("" if none)
+    int has_inflation;        ///< the file had an "inflation" section
+    struct {
+        unsigned model;       ///< BC_BEND_* bit (0: not given)
+        int has_law;          ///< prefactor and exponent given
+        bc_scaling_law law;   ///< the law (the paper's where not given)
+        char file[256];       ///< the "@file" it came from ("" if none)
+    } inflation;
     int has_mold;     ///< the file had a "mold" section
     int has_network;  ///< the file had a "network" section
     /* A branched actuator (its "network" section): branches of the design's section, each
@@ -179,6 +196,13 @@ bc_mold_def bc_design_mold(bc_design *d);
  * bad value ("cast.radius = -2 mm: must be > 0"); an unknown key is an error that suggests
  * the nearest valid one. */
 int bc_design_parse(const char *text, const char *source, bc_design *out);
+/* The same, with the files it names ("@material.json") relative to base_dir (NULL: the
+ * current directory); bc_design_load reads them relative to the design file. */
+int bc_design_parse_at(const char *text, const char *source, const char *base_dir,
+                       bc_design *out);
+/* The scaling law a design asks for: its "inflation" law, or the paper's (NULL: the
+ * paper's). */
+bc_scaling_law bc_design_law(const struct bc_design *d);
 int bc_design_load(const char *path, bc_design *out);
 
 /* The resolved design (every field, SI numbers) as a JSON text; free with bc_io_free. */

@@ -264,6 +264,18 @@ void bc_section_setup_init(bc_section_setup *s)
     s->law = bc_scaling_law_default();
 }
 
+void bc_section_setup_from_design(bc_section_setup *s, unsigned *model, const bc_design *d)
+{
+    if (!d || !d->has_inflation)
+        return;
+    bc_scaling_law paper = bc_scaling_law_default();
+    if (d->inflation.has_law && s->law.prefactor == paper.prefactor &&
+        s->law.exponent == paper.exponent)
+        s->law = d->inflation.law;
+    if (model && d->inflation.model && *model == BC_BEND_SCALING)
+        *model = d->inflation.model;
+}
+
 int bc_section_setup_check(const bc_section_setup *s)
 {
     if (s->kind < BC_SECTION_CAST || s->kind > BC_SECTION_PROFILE)
@@ -454,10 +466,13 @@ int bc_exp_bend_run(const bc_exp_bend_def *def, const bc_observer *obs, bc_exp_b
         bc_design_init(dflt);
         d = dflt;
     }
+    /* the design's fitted law where the definition keeps the paper's */
+    bc_section_setup sec = def->section;
+    bc_section_setup_from_design(&sec, NULL, d);
     bc_exp_bend_result *r = bc_calloc(1, sizeof *r);
     int s = r ? BC_OK : bc_error(BC_ERR_NOMEM, "bend: out of memory");
     if (!s)
-        s = bc_bend_input_build(&def->section, &d->cast, &r->input);
+        s = bc_bend_input_build(&sec, &d->cast, &r->input);
     bc_free(dflt);
     if (s) {
         bc_exp_bend_destroy(r);
@@ -467,7 +482,7 @@ int bc_exp_bend_run(const bc_exp_bend_def *def, const bc_observer *obs, bc_exp_b
     double p0 = def->pressure_from, p1 = def->pressure_to;
     int np = def->pressure_points;
     if (np == 0) {
-        if ((s = bc_scaling_pressure(&def->section.law, 1.0 / in->radius, in->radius,
+        if ((s = bc_scaling_pressure(&sec.law, 1.0 / in->radius, in->radius,
                                      in->shear_modulus, in->h_f, &p1, NULL))) {
             bc_exp_bend_destroy(r);
             return s;

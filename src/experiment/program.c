@@ -137,7 +137,7 @@ static int run_fingers(const bc_exp_program_def *def, const bc_observer *obs,
                        bc_exp_program_result *r)
 {
     const bc_design *d = def->design;
-    bc_scaling_law law = bc_scaling_law_default();
+    bc_scaling_law law = bc_design_law(d); /* the design's fitted law, or the paper's */
     bc_program_inflation edef = bc_program_inflation_default(def->model);
     r->goal = BC_EXP_PROGRAM_FINGERS;
     r->n = d->goal.n;
@@ -196,7 +196,7 @@ static int run_shape(const bc_exp_program_def *def, const bc_observer *obs,
                      bc_exp_program_result *r)
 {
     const bc_design_shape *g = &def->design->goal.shape;
-    bc_scaling_law law = bc_scaling_law_default();
+    bc_scaling_law law = bc_design_law(def->design);
     r->goal = BC_EXP_PROGRAM_SHAPE;
     bc_program_shape_def sd = bc_program_shape_def_default();
     sd.length = g->length;
@@ -263,7 +263,7 @@ static int run_shape(const bc_exp_program_def *def, const bc_observer *obs,
 static int run_lift(const bc_exp_program_def *def, bc_exp_program_result *r)
 {
     const bc_design *d = def->design;
-    bc_scaling_law law = bc_scaling_law_default();
+    bc_scaling_law law = bc_design_law(d);
     r->goal = BC_EXP_PROGRAM_LIFT;
     bc_program_lift_def *ld = &r->lift_def;
     *ld = bc_program_lift_def_default();

@@ -666,6 +666,8 @@ int bc_exp_rod_run(const bc_exp_rod_def *def, const bc_observer *obs, bc_exp_rod
     r->def = *def;
     r->def.design = copy;
     bc_exp_rod_def *o = &r->def;
+    /* the design's fitted law and model where the definition keeps the defaults */
+    bc_section_setup_from_design(&o->section, &o->model, d);
     if (o->mode < 0)
         o->mode = hanging(o->scenario) ? BC_ROD_MODE_SWEEP : BC_ROD_MODE_TRACE;
     bc_mold *mold = NULL;

@@ -48,7 +48,7 @@ static const field k_material_fields[] = {
     MAT("exponent", "", exponent, BC_MAT_EXPONENT),
 };
 #undef MAT
-static const char *const k_material_other[] = {"name", "base", "placeholders", NULL};
+static const char *const k_material_other[] = {"name", "base", "placeholders", "source", NULL};
 
 #define CAST(key, dim, check, member)                                                              \
     {                                                                                              \
@@ -68,7 +68,8 @@ static const field k_cast_fields[] = {
 #undef CAST
 static const char *const k_cast_other[] = {"profile_points", "bath_steps", NULL};
 static const char *const k_top_keys[] = {"material", "cast",    "mold",        "network",
-                                         "goal",     "$schema", "description", NULL};
+                                         "goal",     "$schema", "description", "inflation",
+                                         NULL};
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
@@ -76,6 +77,13 @@ void bc_design_init(bc_design *d)
 {
     memset(d, 0, sizeof *d);
     d->cast = bc_cast_def_default();
+    d->inflation.law = bc_scaling_law_default();
+}
+
+bc_scaling_law bc_design_law(const bc_design *d)
+{
+    return d && d->has_inflation && d->inflation.has_law ? d->inflation.law
+                                                          : bc_scaling_law_default();
 }
 
 /* Levenshtein distance, for "did you mean" on unknown keys. */
@@ -1174,7 +1182,118 @@ static long too_deep(const char *s)
     return -1;
 }
 
-static int bc_design_parse_c_locale(const char *text, const char *source, bc_design *out)
+/* A file a design names ("@material.json"): its JSON (comments allowed), relative to the
+ * design's directory; its path as read into path. NULL and a message naming key on error. */
+static cJSON *read_named_file(const char *key, const char *ref, const char *base_dir,
+                              char *path, size_t size, int *status)
+{
+    const char *name = ref + 1;
+    if (!name[0]) {
+        *status = bc_error(BC_ERR_PARSE, "%s: '@' names no file (\"@material.json\")", key);
+        return NULL;
+    }
+    if (name[0] == '/' || !base_dir || !base_dir[0])
+        snprintf(path, size, "%s", name);
+    else
+        snprintf(path, size, "%s/%s", base_dir, name);
+    struct stat st;
+    if (stat(path, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > (1L << 20)) {
+        *status = bc_error(BC_ERR_IO, "%s: '%s': %s (a JSON file of at most 1 MiB, relative to "
+                                      "the design file)",
+                           key, ref, stat(path, &st) != 0 ? "no such file" : "not a JSON file");
+        return NULL;
+    }
+    FILE *f = fopen(path, "rb");
+    char *text = f ? bc_malloc((size_t)st.st_size + 1) : NULL;
+    size_t got = text ? fread(text, 1, (size_t)st.st_size, f) : 0;
+    if (f)
+        fclose(f);
+    if (!text) {
+        *status = f ? bc_error(BC_ERR_NOMEM, "%s: '%s': out of memory", key, ref)
+                    : bc_error(BC_ERR_IO, "%s: '%s': cannot open %s", key, ref, path);
+        return NULL;
+    }
+    text[got] = '\0';
+    blank_comments(text);
+    cJSON *j = cJSON_Parse(text);
+    bc_free(text);
+    if (!j || !cJSON_IsObject(j)) {
+        cJSON_Delete(j);
+        *status = bc_error(BC_ERR_PARSE, "%s: '%s' (%s): not a JSON object", key, ref, path);
+        return NULL;
+    }
+    *status = BC_OK;
+    return j;
+}
+
+static const char *const k_inflation_keys[] = {"model", "prefactor", "exponent", "fit_kappa_r",
+                                               "prefactor_se", "exponent_se", "correlation",
+                                               "rows", "source", NULL};
+
+/* "inflation": {"model": "scaling", "prefactor": 0.4, "exponent": 3.5, "fit_kappa_r": [a, b]},
+ * or what bubblecast fit-bend writes (law.json, its standard errors kept aside). */
+static int read_inflation(const cJSON *item, bc_design *d)
+{
+    if (!cJSON_IsObject(item))
+        return bc_error(BC_ERR_PARSE, "inflation: expected an object ({\"model\": \"scaling\", "
+                                      "\"prefactor\": 0.4, \"exponent\": 3.5}) or \"@law.json\"");
+    key_set ks = {NULL, 0, k_inflation_keys};
+    const cJSON *child;
+    cJSON_ArrayForEach(child, item)
+    {
+        if (!key_known(&ks, child->string))
+            return unknown_key("inflation.", &ks, child->string);
+    }
+    int s = duplicate_key("inflation.", item);
+    if (s)
+        return s;
+    const cJSON *model = cJSON_GetObjectItemCaseSensitive(item, "model");
+    if (model) {
+        static const char *const names[] = {"scaling", "energy", "fem"};
+        int k = 0;
+        while (k < 3 && !(cJSON_IsString(model) && strcmp(model->valuestring, names[k]) == 0))
+            k++;
+        if (k == 3)
+            return bc_error(BC_ERR_INVALID, "inflation.model = %s: must be scaling, energy or "
+                                            "fem", cJSON_IsString(model) ? model->valuestring
+                                                                         : "(not a string)");
+        d->inflation.model = 1u << k;
+    }
+    bc_scaling_law *law = &d->inflation.law;
+    const cJSON *c = cJSON_GetObjectItemCaseSensitive(item, "prefactor");
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(item, "exponent");
+    if (c && (s = read_quantity("inflation.", "prefactor", "", c, &law->prefactor)))
+        return s;
+    if (a && (s = read_quantity("inflation.", "exponent", "", a, &law->exponent)))
+        return s;
+    if (c || a) {
+        if (!(law->prefactor > 0 && law->prefactor < 1e3))
+            return bc_error(BC_ERR_INVALID, "inflation.prefactor = %g: must be in (0, 1000)",
+                            law->prefactor);
+        if (!(law->exponent > 1 && law->exponent < 20))
+            return bc_error(BC_ERR_INVALID, "inflation.exponent = %g: must be in (1, 20)",
+                            law->exponent);
+        d->inflation.has_law = 1;
+    }
+    const cJSON *r = cJSON_GetObjectItemCaseSensitive(item, "fit_kappa_r");
+    if (r) {
+        const cJSON *r0 = cJSON_GetArrayItem(r, 0), *r1 = cJSON_GetArrayItem(r, 1);
+        if (!cJSON_IsArray(r) || cJSON_GetArraySize(r) != 2 || !cJSON_IsNumber(r0) ||
+            !cJSON_IsNumber(r1) || !(r0->valuedouble >= 0 && r1->valuedouble > r0->valuedouble))
+            return bc_error(BC_ERR_INVALID, "inflation.fit_kappa_r: expected [min, max] with "
+                                            "0 <= min < max (the range of kappa R fitted)");
+        law->fit_kappa_r_min = r0->valuedouble;
+        law->fit_kappa_r_max = r1->valuedouble;
+    }
+    if (!model && !c && !a)
+        return bc_error(BC_ERR_INVALID, "inflation: gives neither a model nor a law (\"model\", "
+                                        "\"prefactor\", \"exponent\")");
+    d->has_inflation = 1;
+    return BC_OK;
+}
+
+static int bc_design_parse_c_locale(const char *text, const char *source,
+                                    const char *base_dir, bc_design *out)
 {
     if (!text || !out)
         return bc_error(BC_ERR_INVALID, "design: missing text");
@@ -1246,7 +1365,42 @@ static int bc_design_parse_c_locale(const char *text, const char *source, bc_des
         goto fail;
     }
     const cJSON *mat = cJSON_GetObjectItemCaseSensitive(root, "material");
-    if (mat && (s = read_material(mat, &out->cast.material)))
+    if (mat && cJSON_IsString(mat) && mat->valuestring[0] == '@') {
+        /* the material a fit wrote: its object, or the fit's result holding it */
+        char path[1024];
+        cJSON *file = read_named_file("material", mat->valuestring, base_dir, path, sizeof path,
+                                      &s);
+        if (!file)
+            goto fail;
+        const cJSON *inner = cJSON_GetObjectItemCaseSensitive(file, "material");
+        s = read_material(cJSON_IsObject(inner) ? inner : file, &out->cast.material);
+        cJSON_Delete(file);
+        if (s) {
+            char prefix[300];
+            snprintf(prefix, sizeof prefix, "material '%.200s': ", mat->valuestring);
+            bc_error_context(s, prefix);
+            goto fail;
+        }
+        snprintf(out->material_file, sizeof out->material_file, "%s", mat->valuestring + 1);
+    } else if (mat && (s = read_material(mat, &out->cast.material)))
+        goto fail;
+    const cJSON *infl = cJSON_GetObjectItemCaseSensitive(root, "inflation");
+    if (infl && cJSON_IsString(infl) && infl->valuestring[0] == '@') {
+        char path[1024];
+        cJSON *file = read_named_file("inflation", infl->valuestring, base_dir, path,
+                                      sizeof path, &s);
+        if (!file)
+            goto fail;
+        s = read_inflation(file, out);
+        cJSON_Delete(file);
+        if (s) {
+            char prefix[300];
+            snprintf(prefix, sizeof prefix, "inflation '%.200s': ", infl->valuestring);
+            bc_error_context(s, prefix);
+            goto fail;
+        }
+        snprintf(out->inflation.file, sizeof out->inflation.file, "%s", infl->valuestring + 1);
+    } else if (infl && (s = read_inflation(infl, out)))
         goto fail;
     const cJSON *cast = cJSON_GetObjectItemCaseSensitive(root, "cast");
     if (cast && (s = read_cast(cast, &out->cast)))
@@ -1298,8 +1452,14 @@ done:
 
 int bc_design_parse(const char *text, const char *source, bc_design *out)
 {
+    return bc_design_parse_at(text, source, NULL, out);
+}
+
+int bc_design_parse_at(const char *text, const char *source, const char *base_dir,
+                       bc_design *out)
+{
     void *locale = bc_c_locale_enter();
-    int result_ = bc_design_parse_c_locale(text, source, out);
+    int result_ = bc_design_parse_c_locale(text, source, base_dir, out);
     bc_c_locale_leave(locale);
     return result_;
 }
@@ -1331,7 +1491,13 @@ static int bc_design_load_c_locale(const char *path, bc_design *out)
     size_t got = fread(text, 1, (size_t)size, f);
     fclose(f);
     text[got] = '\0';
-    int s = bc_design_parse(text, path, out);
+    /* the files it names, relative to its directory */
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *(slash == dir ? slash + 1 : slash) = '\0';
+    int s = bc_design_parse_c_locale(text, path, slash ? dir : NULL, out);
     bc_free(text);
     return s;
 }
@@ -1393,7 +1559,26 @@ static void add_item(cJSON *parent, const char *key, cJSON *item)
 cJSON *bc_design_tree(const bc_design *d)
 {
     cJSON *root = cJSON_CreateObject();
-    add_item(root, "material", material_json(&d->cast.material));
+    cJSON *mat = material_json(&d->cast.material);
+    if (mat && d->material_file[0])
+        cJSON_AddStringToObject(mat, "source", d->material_file); /* where it was read from */
+    add_item(root, "material", mat);
+    if (d->has_inflation) {
+        static const char *const models[] = {"scaling", "energy", "fem"};
+        cJSON *in = cJSON_CreateObject();
+        for (int k = 0; k < 3; k++)
+            if (d->inflation.model == 1u << k)
+                cJSON_AddStringToObject(in, "model", models[k]);
+        if (d->inflation.has_law) {
+            cJSON_AddNumberToObject(in, "prefactor", d->inflation.law.prefactor);
+            cJSON_AddNumberToObject(in, "exponent", d->inflation.law.exponent);
+            double r[2] = {d->inflation.law.fit_kappa_r_min, d->inflation.law.fit_kappa_r_max};
+            add_item(in, "fit_kappa_r", cJSON_CreateDoubleArray(r, 2));
+        }
+        if (d->inflation.file[0])
+            cJSON_AddStringToObject(in, "source", d->inflation.file);
+        add_item(root, "inflation", in);
+    }
     cJSON *c = cJSON_AddObjectToObject(root, "cast");
     static const char *const k_drive_keys[] = {"ca", "speed", "flow_rate", "film"};
     for (size_t i = 0; i < COUNT(k_cast_fields); i++) {

@@ -31,6 +31,13 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # The report's recipe, Markdown with its tables to HTML (the command line only).
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
+# A motion as a video (src/io/video.c): FFmpeg's libraries.
+pkg_check_modules(FFMPEG IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+if(NOT FFMPEG_FOUND)
+  message(FATAL_ERROR "bubblecast needs FFmpeg's libavcodec, libavformat, libswscale and libavutil "
+          "(with pkg-config files) to write motion videos: on Debian, apt-get install "
+          "libavcodec-dev libavformat-dev libswscale-dev libavutil-dev")
+endif()
 # Threads across Monte Carlo samples (src/program/uncertainty.c).
 find_package(OpenMP REQUIRED COMPONENTS C)
 # SuiteSparse ships no .pc file on Debian 12: headers in include/suitesparse.
@@ -41,6 +48,7 @@ find_library(LDL_LIBRARY ldl REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE PkgConfig::NLOPT
+    PkgConfig::FFMPEG
     OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
     ${SUITESPARSECONFIG_LIBRARY} m)

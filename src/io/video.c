@@ -1,0 +1,480 @@
+/* A sequence of pictures as a video file, with FFmpeg's libraries (video.h).
+ *
+ * Each frame is copied into a staging picture of the encoder's size (the width and height
+ * rounded up to even for the 4:2:0 formats, the last column and row repeated), converted
+ * by libswscale to the encoder's pixel format and encoded; packets go to the muxer with
+ * their timestamps in the stream's time base (frame k at k / fps, each lasting 1 / fps, so
+ * n frames play for n / fps).
+ *
+ *   format  encoder (first found)   pixels     quality
+ *   WebM    libvpx-vp9, libvpx      yuv420p    constant quality (crf 23)
+ *   MP4     libx264, mpeg4          yuv420p    crf 18 (x264), qscale 2 (MPEG-4)
+ *   GIF     gif                     bgr8       the 3-3-2 palette, ordered dither
+ *   APNG    apng                    rgb24      lossless
+ *
+ * RGB to Y'CbCr is ITU-R BT.601 in the limited range, and the streams are tagged so
+ * (SMPTE 170M), which is what browsers assume for untagged SD video too. Determinism: one
+ * encoder thread, FFmpeg's bit-exact flags on the codec and the muxer (no creation date,
+ * no random segment id in Matroska, no encoder version in the MP4), bit-exact swscale. */
+#include "bubblecast/video.h"
+
+#include "core/core.h"
+
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/log.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+
+#define VIDEO_PATH_MAX 4096
+
+struct bc_video {
+    bc_video_def def;
+    bc_video_format format;
+    char path[VIDEO_PATH_MAX];
+    char tmp[VIDEO_PATH_MAX + 8];
+    const AVCodec *codec;
+    AVFormatContext *fmt;
+    AVCodecContext *enc;
+    AVStream *st;
+    struct SwsContext *sws;
+    AVFrame *stage; ///< the input's pixel format at the encoder's size
+    AVFrame *picture;
+    AVPacket *pkt;
+    int width, height; ///< the encoder's (even for 4:2:0)
+    int frames;
+    int failed;
+    int io_open;
+};
+
+/* ---- FFmpeg's messages: kept, not printed ------------------------------------------------ */
+
+static _Thread_local char g_av_message[200];
+
+static void quiet_log(void *avcl, int level, const char *fmt, va_list vl)
+{
+    (void)avcl;
+    if (level > AV_LOG_ERROR)
+        return;
+    char text[sizeof g_av_message];
+    vsnprintf(text, sizeof text, fmt, vl);
+    size_t n = strlen(text);
+    while (n > 0 && (text[n - 1] == '\n' || text[n - 1] == '\r' || text[n - 1] == ' '))
+        text[--n] = '\0';
+    if (n > 0)
+        memcpy(g_av_message, text, sizeof g_av_message);
+}
+
+/* "video path 'P': WHAT: FFmpeg's reason (its last message)". */
+static int av_fail(int status, const bc_video *v, const char *what, int err)
+{
+    char reason[AV_ERROR_MAX_STRING_SIZE] = "";
+    if (err < 0)
+        av_strerror(err, reason, sizeof reason);
+    char extra[sizeof g_av_message + 8] = "";
+    if (g_av_message[0])
+        snprintf(extra, sizeof extra, " (%s)", g_av_message);
+    return bc_error(status, "video path '%s': %s%s%s%s", v->path, what, reason[0] ? ": " : "",
+                    reason, extra);
+}
+
+/* ---- formats ------------------------------------------------------------------------------ */
+
+typedef struct format_info {
+    const char *name;       ///< the format's name and extension
+    const char *muxer;      ///< libavformat's
+    const char *encoders[3]; ///< in order of preference, NULL-terminated
+    const char *describe;   ///< for messages
+} format_info;
+
+static const format_info k_formats[] = {
+    [BC_VIDEO_WEBM] = {"webm", "webm", {"libvpx-vp9", "libvpx", NULL}, "VP9 (libvpx-vp9) or VP8 (libvpx)"},
+    [BC_VIDEO_MP4] = {"mp4", "mp4", {"libx264", "mpeg4", NULL}, "H.264 (libx264) or MPEG-4 (mpeg4)"},
+    [BC_VIDEO_GIF] = {"gif", "gif", {"gif", NULL, NULL}, "GIF (gif)"},
+    [BC_VIDEO_APNG] = {"apng", "apng", {"apng", NULL, NULL}, "APNG (apng)"},
+};
+
+bc_video_def bc_video_def_default(void)
+{
+    bc_video_def d;
+    memset(&d, 0, sizeof d);
+    d.format = BC_VIDEO_AUTO;
+    d.width = 0;
+    d.height = 0;
+    d.fps = 25;
+    d.pixels = BC_VIDEO_RGBA;
+    return d;
+}
+
+int bc_video_format_find(const char *name)
+{
+    if (!name)
+        return -1;
+    for (int f = BC_VIDEO_WEBM; f <= BC_VIDEO_APNG; f++)
+        if (strcasecmp(name, k_formats[f].name) == 0)
+            return f;
+    return -1;
+}
+
+const char *bc_video_format_name(bc_video_format format)
+{
+    return format >= BC_VIDEO_WEBM && format <= BC_VIDEO_APNG ? k_formats[format].name : "auto";
+}
+
+/* The format of a path's extension, or -1. */
+static int format_of_path(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    const char *dot = strrchr(path, '.');
+    if (!dot || (slash && dot < slash))
+        return -1;
+    if (strcasecmp(dot + 1, "png") == 0)
+        return BC_VIDEO_APNG;
+    return bc_video_format_find(dot + 1);
+}
+
+static enum AVPixelFormat input_format(bc_video_pixels p)
+{
+    return p == BC_VIDEO_RGB ? AV_PIX_FMT_RGB24 : p == BC_VIDEO_ARGB32 ? AV_PIX_FMT_RGB32 : AV_PIX_FMT_RGBA;
+}
+
+static int input_bytes(bc_video_pixels p) { return p == BC_VIDEO_RGB ? 3 : 4; }
+
+static enum AVPixelFormat encoder_format(bc_video_format f)
+{
+    return f == BC_VIDEO_GIF ? AV_PIX_FMT_BGR8 : f == BC_VIDEO_APNG ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P;
+}
+
+/* ---- open --------------------------------------------------------------------------------- */
+
+static void release(bc_video *v)
+{
+    if (v->io_open) {
+        avio_closep(&v->fmt->pb);
+        v->io_open = 0;
+    }
+    avcodec_free_context(&v->enc);
+    avformat_free_context(v->fmt);
+    v->fmt = NULL;
+    sws_freeContext(v->sws);
+    v->sws = NULL;
+    av_frame_free(&v->stage);
+    av_frame_free(&v->picture);
+    av_packet_free(&v->pkt);
+    bc_free(v);
+}
+
+static int check_def(const char *path, const bc_video_def *d)
+{
+    if (!path || !path[0])
+        return bc_error(BC_ERR_INVALID, "video path: must not be empty");
+    if (strlen(path) >= VIDEO_PATH_MAX - 8)
+        return bc_error(BC_ERR_INVALID, "video path '%.64s...': longer than %d characters", path,
+                        VIDEO_PATH_MAX - 8);
+    if (!d)
+        return bc_error(BC_ERR_INVALID, "video '%s': the definition must not be NULL", path);
+    if (d->width < 1 || d->width > 8192)
+        return bc_error(BC_ERR_INVALID, "video width = %d px: must be in [1, 8192]", d->width);
+    if (d->height < 1 || d->height > 8192)
+        return bc_error(BC_ERR_INVALID, "video height = %d px: must be in [1, 8192]", d->height);
+    int s = bc_check_range("video fps", d->fps, "1/s", 0.1, false, 1000, false);
+    if (s)
+        return s;
+    if (d->pixels != BC_VIDEO_RGBA && d->pixels != BC_VIDEO_RGB && d->pixels != BC_VIDEO_ARGB32)
+        return bc_error(BC_ERR_INVALID, "video pixels = %d: must be BC_VIDEO_RGBA, BC_VIDEO_RGB or "
+                        "BC_VIDEO_ARGB32", (int)d->pixels);
+    if (d->format < BC_VIDEO_AUTO || d->format > BC_VIDEO_APNG)
+        return bc_error(BC_ERR_INVALID, "video format = %d: must be BC_VIDEO_AUTO, _WEBM, _MP4, "
+                        "_GIF or _APNG", (int)d->format);
+    return BC_OK;
+}
+
+/* The encoder's settings: quality, speed, one thread. */
+static void encoder_options(bc_video *v, AVDictionary **opts)
+{
+    AVCodecContext *c = v->enc;
+    const char *name = v->codec->name;
+    c->thread_count = 1;
+    c->flags |= AV_CODEC_FLAG_BITEXACT;
+    int fps = (int)fmin(fmax(lround(v->def.fps), 1), 250);
+    if (v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4) {
+        c->gop_size = 2 * fps; /* a key frame every 2 s: seeking in a player */
+        c->color_range = AVCOL_RANGE_MPEG;
+        c->colorspace = AVCOL_SPC_SMPTE170M;
+        c->color_primaries = AVCOL_PRI_SMPTE170M;
+        c->color_trc = AVCOL_TRC_SMPTE170M;
+    }
+    if (strcmp(name, "libvpx-vp9") == 0) {
+        c->bit_rate = 0; /* constant quality */
+        av_dict_set(opts, "crf", "23", 0);
+        av_dict_set(opts, "deadline", "good", 0);
+        av_dict_set(opts, "cpu-used", "5", 0);
+        av_dict_set(opts, "row-mt", "0", 0);
+    } else if (strcmp(name, "libvpx") == 0) {
+        c->bit_rate = 4000000;
+        av_dict_set(opts, "crf", "8", 0);
+        av_dict_set(opts, "deadline", "good", 0);
+        av_dict_set(opts, "cpu-used", "5", 0);
+    } else if (strcmp(name, "libx264") == 0) {
+        av_dict_set(opts, "preset", "fast", 0);
+        av_dict_set(opts, "crf", "18", 0);
+    } else if (strcmp(name, "mpeg4") == 0) {
+        c->flags |= AV_CODEC_FLAG_QSCALE;
+        c->global_quality = 2 * FF_QP2LAMBDA;
+    }
+}
+
+int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
+{
+    if (!out)
+        return bc_error(BC_ERR_INVALID, "bc_video_open: out must not be NULL");
+    *out = NULL;
+    int s = check_def(path, def);
+    if (s)
+        return s;
+    int format = def->format != BC_VIDEO_AUTO ? (int)def->format : format_of_path(path);
+    if (format < 0)
+        return bc_error(BC_ERR_INVALID, "video path '%s': unknown format (its extension must be "
+                        ".webm, .mp4, .gif or .apng, or the format named)", path);
+    const format_info *fi = &k_formats[format];
+    const AVCodec *codec = NULL;
+    for (int k = 0; !codec && fi->encoders[k]; k++)
+        codec = avcodec_find_encoder_by_name(fi->encoders[k]);
+    if (!codec)
+        return bc_error(BC_ERR_INVALID, "video path '%s': format %s needs the encoder %s, which "
+                        "this FFmpeg build lacks", path, fi->name, fi->describe);
+
+    av_log_set_callback(quiet_log);
+    g_av_message[0] = '\0';
+    bc_video *v = bc_calloc(1, sizeof *v);
+    if (!v)
+        return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory", path);
+    v->def = *def;
+    v->format = (bc_video_format)format;
+    v->codec = codec;
+    snprintf(v->path, sizeof v->path, "%s", path);
+    const char *slash = strrchr(path, '/');
+    int dir = slash ? (int)(slash - path + 1) : 0;
+    snprintf(v->tmp, sizeof v->tmp, "%.*s.%s.tmp", dir, path, path + dir);
+    v->width = v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4 ? (def->width + 1) & ~1 : def->width;
+    v->height = v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4 ? (def->height + 1) & ~1 : def->height;
+
+    int r = avformat_alloc_output_context2(&v->fmt, NULL, fi->muxer, v->tmp);
+    if (r < 0 || !v->fmt) {
+        s = av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_INVALID, v, "no muxer", r);
+        release(v);
+        return s;
+    }
+    v->fmt->flags |= AVFMT_FLAG_BITEXACT;
+    v->st = avformat_new_stream(v->fmt, NULL);
+    v->enc = avcodec_alloc_context3(codec);
+    v->pkt = av_packet_alloc();
+    v->stage = av_frame_alloc();
+    v->picture = av_frame_alloc();
+    if (!v->st || !v->enc || !v->pkt || !v->stage || !v->picture) {
+        release(v);
+        return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory", path);
+    }
+    AVRational rate = av_d2q(def->fps, 100000);
+    v->enc->width = v->width;
+    v->enc->height = v->height;
+    v->enc->pix_fmt = encoder_format(v->format);
+    v->enc->framerate = rate;
+    v->enc->time_base = av_inv_q(rate);
+    v->enc->sample_aspect_ratio = (AVRational){1, 1};
+    if (v->fmt->oformat->flags & AVFMT_GLOBALHEADER)
+        v->enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    AVDictionary *opts = NULL;
+    encoder_options(v, &opts);
+    r = avcodec_open2(v->enc, codec, &opts);
+    av_dict_free(&opts);
+    if (r < 0) {
+        s = av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_INVALID, v, "the encoder did not open", r);
+        release(v);
+        return s;
+    }
+    r = avcodec_parameters_from_context(v->st->codecpar, v->enc);
+    v->st->time_base = v->enc->time_base;
+    v->st->avg_frame_rate = rate;
+    v->st->sample_aspect_ratio = v->enc->sample_aspect_ratio;
+    if (r < 0) {
+        release(v);
+        return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory", path);
+    }
+
+    v->stage->format = input_format(def->pixels);
+    v->stage->width = v->width;
+    v->stage->height = v->height;
+    v->picture->format = v->enc->pix_fmt;
+    v->picture->width = v->width;
+    v->picture->height = v->height;
+    if (av_frame_get_buffer(v->stage, 0) < 0 || av_frame_get_buffer(v->picture, 0) < 0) {
+        release(v);
+        return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory for the frames", path);
+    }
+    v->sws = sws_getContext(v->width, v->height, input_format(def->pixels), v->width, v->height,
+                            v->enc->pix_fmt, SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, NULL,
+                            NULL, NULL);
+    if (!v->sws) {
+        s = av_fail(BC_ERR_NOMEM, v, "the pixel conversion could not be set up", 0);
+        release(v);
+        return s;
+    }
+    if (v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4) {
+        /* BT.601, limited range, as tagged */
+        const int *coef = sws_getCoefficients(SWS_CS_ITU601);
+        sws_setColorspaceDetails(v->sws, coef, 1, coef, 0, 0, 1 << 16, 1 << 16);
+    }
+
+    r = avio_open(&v->fmt->pb, v->tmp, AVIO_FLAG_WRITE);
+    if (r < 0) {
+        s = av_fail(BC_ERR_IO, v, "cannot open", r);
+        release(v);
+        return s;
+    }
+    v->io_open = 1;
+    AVDictionary *mux = NULL;
+    if (v->format == BC_VIDEO_GIF)
+        av_dict_set(&mux, "loop", "0", 0);
+    if (v->format == BC_VIDEO_APNG)
+        av_dict_set(&mux, "plays", "0", 0);
+    if (v->format == BC_VIDEO_MP4)
+        av_dict_set(&mux, "movflags", "+faststart", 0);
+    r = avformat_write_header(v->fmt, &mux);
+    av_dict_free(&mux);
+    if (r < 0) {
+        s = av_fail(BC_ERR_IO, v, "cannot write its header", r);
+        bc_video_abort(v);
+        return s;
+    }
+    *out = v;
+    return BC_OK;
+}
+
+/* ---- frames ------------------------------------------------------------------------------- */
+
+/* Send a picture (NULL: the end) and write every packet the encoder gives back. */
+static int encode(bc_video *v, const AVFrame *picture)
+{
+    int r = avcodec_send_frame(v->enc, picture);
+    if (r < 0)
+        return av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_IO, v, "encoding failed", r);
+    for (;;) {
+        r = avcodec_receive_packet(v->enc, v->pkt);
+        if (r == AVERROR(EAGAIN) || r == AVERROR_EOF)
+            return BC_OK;
+        if (r < 0)
+            return av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_IO, v, "encoding failed", r);
+        if (v->pkt->duration <= 0)
+            v->pkt->duration = 1; /* one frame, in the encoder's time base */
+        av_packet_rescale_ts(v->pkt, v->enc->time_base, v->st->time_base);
+        v->pkt->stream_index = v->st->index;
+        r = av_interleaved_write_frame(v->fmt, v->pkt);
+        if (r < 0)
+            return av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_IO, v, "cannot write", r);
+    }
+}
+
+int bc_video_frame(bc_video *v, const unsigned char *pixels, int stride)
+{
+    if (!v)
+        return bc_error(BC_ERR_INVALID, "bc_video_frame: the video must not be NULL");
+    if (v->failed)
+        return bc_error(BC_ERR_INVALID, "video path '%s': an earlier frame failed: abort it",
+                        v->path);
+    const int bpp = input_bytes(v->def.pixels), row = v->def.width * bpp;
+    if (!pixels)
+        return bc_error(BC_ERR_INVALID, "video path '%s': frame %d: the pixels must not be NULL",
+                        v->path, v->frames);
+    if (stride < row)
+        return bc_error(BC_ERR_INVALID, "video path '%s': frame %d: stride = %d bytes: must be "
+                        ">= %d (width x %d bytes)", v->path, v->frames, stride, row, bpp);
+    v->failed = 1;
+    if (av_frame_make_writable(v->picture) < 0 || av_frame_make_writable(v->stage) < 0)
+        return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory", v->path);
+    uint8_t *dst = v->stage->data[0];
+    const int ls = v->stage->linesize[0];
+    for (int y = 0; y < v->height; y++) {
+        int sy = y < v->def.height ? y : v->def.height - 1;
+        uint8_t *d = dst + (size_t)y * (size_t)ls;
+        memcpy(d, pixels + (size_t)sy * (size_t)stride, (size_t)row);
+        for (int x = v->def.width; x < v->width; x++)
+            memcpy(d + (size_t)x * (size_t)bpp, d + (size_t)(v->def.width - 1) * (size_t)bpp,
+                   (size_t)bpp);
+    }
+    sws_scale(v->sws, (const uint8_t *const *)v->stage->data, v->stage->linesize, 0, v->height,
+              v->picture->data, v->picture->linesize);
+    v->picture->pts = v->frames;
+    int s = encode(v, v->picture);
+    if (s)
+        return s;
+    v->frames++;
+    v->failed = 0;
+    return BC_OK;
+}
+
+/* ---- the end ------------------------------------------------------------------------------ */
+
+void bc_video_abort(bc_video *v)
+{
+    if (!v)
+        return;
+    int had = v->io_open;
+    if (v->io_open) {
+        avio_closep(&v->fmt->pb);
+        v->io_open = 0;
+    }
+    if (had)
+        remove(v->tmp);
+    release(v);
+}
+
+int bc_video_close(bc_video *v)
+{
+    if (!v)
+        return BC_OK;
+    int s = BC_OK;
+    if (v->failed)
+        s = bc_error(BC_ERR_INVALID, "video path '%s': a frame failed: not written", v->path);
+    else if (v->frames == 0)
+        s = bc_error(BC_ERR_INVALID, "video path '%s': no frames: not written", v->path);
+    else
+        s = encode(v, NULL);
+    if (s == BC_OK) {
+        int r = av_write_trailer(v->fmt);
+        if (r < 0)
+            s = av_fail(BC_ERR_IO, v, "cannot write", r);
+    }
+    if (s == BC_OK) {
+        int bad = v->fmt->pb->error;
+        int r = avio_closep(&v->fmt->pb);
+        v->io_open = 0;
+        if (bad < 0 || r < 0) {
+            s = av_fail(BC_ERR_IO, v, "cannot write", bad < 0 ? bad : r);
+            remove(v->tmp);
+        } else if (rename(v->tmp, v->path) != 0) {
+            s = bc_error(BC_ERR_IO, "video path '%s': cannot write: %s", v->path, strerror(errno));
+            remove(v->tmp);
+        }
+    }
+    if (s != BC_OK) {
+        bc_video_abort(v);
+        return s;
+    }
+    release(v);
+    return BC_OK;
+}
+
+const char *bc_video_encoder(const bc_video *v) { return v ? v->codec->name : ""; }
+
+const char *bc_video_temp_path(const bc_video *v) { return v ? v->tmp : ""; }
+
+int bc_video_frame_count(const bc_video *v) { return v ? v->frames : 0; }

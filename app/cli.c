@@ -547,8 +547,112 @@ int cli_write_json(const char *dir, const char *name, const cJSON *obj)
     return cli_file_commit(f, dir, name, tmp);
 }
 
+/* The motion's video, drawn from the frames' pictures (video.h: FFmpeg's encoders). */
+#include "bubblecast/video.h"
+
+#include <cairo.h>
+
+/* --video: the format, or -1 for none; --video-fps: frames a second, NaN for real time. */
+static int g_video_format = BC_VIDEO_WEBM;
+static double g_video_fps = NAN;
+
+int cli_video_parse(const char *text)
+{
+    if (text && strcmp(text, "none") == 0) {
+        g_video_format = -1;
+        return CLI_OK;
+    }
+    int f = bc_video_format_find(text);
+    if (f < 0)
+        return cli_error(CLI_BAD_INPUT, "--video '%s': must be webm, mp4, gif, apng or none",
+                         text ? text : "");
+    g_video_format = f;
+    return CLI_OK;
+}
+
+int cli_video_fps_parse(const char *text)
+{
+    char *end = NULL;
+    double v = text ? strtod(text, &end) : NAN;
+    if (!text || end == text || *end != '\0' || !(v >= 1 && v <= 120))
+        return cli_error(CLI_BAD_INPUT, "--video-fps '%s': must be a number of frames a second "
+                         "in [1, 120] 1/s", text ? text : "");
+    g_video_fps = v;
+    return CLI_OK;
+}
+
+double cli_video_rate(int frames, double span)
+{
+    if (!isnan(g_video_fps))
+        return g_video_fps;
+    if (frames < 2 || !(span > 0))
+        return CLI_VIDEO_FPS_MIN;
+    return fmin(fmax((frames - 1) / span, CLI_VIDEO_FPS_MIN), CLI_VIDEO_FPS_MAX);
+}
+
+/* The picture of a frame just written (png), read back as the pixels it holds, added to
+ * the video DIR/motion.EXT, which the first frame opens at its size. */
+static int video_add(bc_video **video, const char *dir, const char *png, int frames, double span)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/motion.%s", dir,
+             bc_video_format_name((bc_video_format)g_video_format));
+    cairo_surface_t *img = cairo_image_surface_create_from_png(png);
+    cairo_status_t cs = cairo_surface_status(img);
+    cairo_format_t cf = cairo_image_surface_get_format(img);
+    if (cs != CAIRO_STATUS_SUCCESS || (cf != CAIRO_FORMAT_ARGB32 && cf != CAIRO_FORMAT_RGB24)) {
+        cairo_surface_destroy(img);
+        return cli_error(CLI_FAILED, "%s: the frame %s could not be read back: %s", path, png,
+                         cs != CAIRO_STATUS_SUCCESS ? cairo_status_to_string(cs)
+                                                    : "not a colour picture");
+    }
+    cairo_surface_flush(img);
+    int w = cairo_image_surface_get_width(img), h = cairo_image_surface_get_height(img);
+    int st = BC_OK;
+    if (!*video) {
+        bc_video_def d = bc_video_def_default();
+        d.format = (bc_video_format)g_video_format;
+        d.width = w;
+        d.height = h;
+        d.fps = cli_video_rate(frames, span);
+        d.pixels = BC_VIDEO_ARGB32;
+        st = bc_video_open(path, &d, video);
+        if (st == BC_OK)
+            cli_temp_track(bc_video_temp_path(*video));
+    }
+    if (st == BC_OK)
+        st = bc_video_frame(*video, cairo_image_surface_get_data(img),
+                            cairo_image_surface_get_stride(img));
+    cairo_surface_destroy(img);
+    if (st == BC_OK)
+        return CLI_OK;
+    /* a format this FFmpeg build cannot encode is the user's choice: exit 2 */
+    return cli_error(st == BC_ERR_INVALID && !*video ? CLI_BAD_INPUT : CLI_FAILED, "%s",
+                     st == BC_ERR_NOMEM ? "out of memory for the video" : bc_last_error());
+}
+
+/* Finish the video (status CLI_OK) or remove what was begun of it. */
+static int video_end(bc_video *video, int status)
+{
+    if (!video)
+        return status;
+    char tmp[4200];
+    snprintf(tmp, sizeof tmp, "%s", bc_video_temp_path(video));
+    if (status != CLI_OK) {
+        bc_video_abort(video);
+        cli_temp_untrack(tmp);
+        return status;
+    }
+    int st = bc_video_close(video);
+    cli_temp_untrack(tmp);
+    if (st == BC_OK)
+        return CLI_OK;
+    return cli_error(CLI_FAILED, "%s", st == BC_ERR_NOMEM ? "out of memory for the video"
+                                                          : bc_last_error());
+}
+
 int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, const int *counts,
-                     int ay, cli_frame_label label, const void *ctx)
+                     int ay, cli_frame_label label, const void *ctx, double span)
 {
     if (frames == 0)
         return CLI_OK;
@@ -571,6 +675,7 @@ int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, 
     double pad = 0.05 * fmax(hi[0] - lo[0], hi[1] - lo[1]) + 1e-3;
     double *x = malloc(sizeof(double) * (size_t)most), *y = malloc(sizeof(double) * (size_t)most);
     int s = x && y ? CLI_OK : cli_error(CLI_FAILED, "out of memory for the frames");
+    bc_video *video = NULL;
     for (int k = 0; k < frames && s == CLI_OK; k++) {
         char title[160], lab[96];
         label(ctx, k, lab, sizeof lab);
@@ -602,10 +707,12 @@ int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, 
             s = cli_temp_finish(tmp, path, bc_plot_save(p, tmp));
         }
         bc_plot_destroy(p);
+        if (s == CLI_OK && g_video_format >= 0)
+            s = video_add(&video, dir, path, frames, span);
     }
     free(x);
     free(y);
-    return s;
+    return video_end(video, s);
 }
 
 int cli_write_surface(const char *dir, const double *xyz, int lines, const int *counts,

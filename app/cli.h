@@ -127,10 +127,21 @@ int cli_finish_run(const char *dir, int argc, char **argv, int status, cJSON *in
 /* The animation as a sequence of pictures: DIR/frames/frame_NNNN.png, one per frame, the
  * lines (counts[k] points each, one after another; each frame's xyz after the last's [m])
  * to scale in the plane of x and coordinate ay (1: y, 2: z), on the same axes for all
- * frames (the whole motion's extent), each titled "Frame k: " and its label. */
+ * frames (the whole motion's extent), each titled "Frame k: " and its label; and the same
+ * pictures as the video DIR/motion.webm (or the --video format; none with --video none),
+ * at cli_video_rate(frames, span) frames a second, span the time from the first frame to
+ * the last [s]. */
 typedef void (*cli_frame_label)(const void *ctx, int frame, char *buf, size_t size);
 int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, const int *counts,
-                     int ay, cli_frame_label label, const void *ctx);
+                     int ay, cli_frame_label label, const void *ctx, double span);
+/* --video FORMAT (webm, mp4, gif, apng, none) and --video-fps F: CLI_BAD_INPUT with a
+ * message otherwise. The video's frame rate: F if given, else real time, (frames - 1) /
+ * span, within [CLI_VIDEO_FPS_MIN, CLI_VIDEO_FPS_MAX] (faster or slower outside). */
+#define CLI_VIDEO_FPS_MIN 5.0
+#define CLI_VIDEO_FPS_MAX 60.0
+int cli_video_parse(const char *text);
+int cli_video_fps_parse(const char *text);
+double cli_video_rate(int frames, double span);
 
 /* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] (or
  * radii[j] at each point, in the same order as xyz, when radii is not NULL) around each of

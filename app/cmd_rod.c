@@ -22,7 +22,13 @@ static const char k_motion_help[] =
     "                      following the pressure program; --pressure P0:P1:N gives\n"
     "                      its ends and N frames (P: 0 to P); prints and writes\n"
     "                      motion.csv/json, tip_motion, the frames' shapes and VTK\n"
-    "                      centerlines in time\n"
+    "                      centerlines in time, the frames as pictures\n"
+    "                      (frames/frame_NNNN.png) and as a video (motion.webm)\n"
+    "  --video F           the video's format: webm (VP9, default; plays in browsers),\n"
+    "                      mp4 (H.264), gif, apng (lossless), or none\n"
+    "  --video-fps F       its frames a second, 1 to 120 (default real time, (N - 1)/T,\n"
+    "                      within 5 to 60: a motion of fewer frames a second plays\n"
+    "                      faster than it ran, one of more slower)\n"
     "  --program K         ramp (P0 to P1 over T, default), step (P1 from t = 0+),\n"
     "                      sine (P0 + (P1 - P0)(1 - cos(2 pi t / period))/2), or a\n"
     "                      CSV file: time_s or time_min, pressure_Pa or pressure_kPa\n"
@@ -131,6 +137,7 @@ typedef struct rod_options {
     double period;       ///< --period [s] of the sine
     double viscosity;    ///< --viscosity of the liquid [Pa s], for the drag
     double surface_at;   ///< --surface-at [s]: the surface's frame (NaN: the last)
+    bool video_given;    ///< --video or --video-fps (the motion's video, cli.h)
 } rod_options;
 
 static const char *const k_flags[] = {"--planar", "--gravity", NULL};
@@ -246,6 +253,14 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
     } else if (cli_option(argc, argv, i, "--surface-at", &v, &missing)) {
         NEED("--surface-at", "a time, e.g. 0.5s");
         s = quantity("--surface-at", v, "time", "s", 0, false, 1e5, &o->surface_at);
+    } else if (cli_option(argc, argv, i, "--video", &v, &missing)) {
+        NEED("--video", "webm, mp4, gif, apng or none");
+        s = cli_video_parse(v);
+        o->video_given = true;
+    } else if (cli_option(argc, argv, i, "--video-fps", &v, &missing)) {
+        NEED("--video-fps", "frames a second, e.g. 25");
+        s = cli_video_fps_parse(v);
+        o->video_given = true;
     } else if (cli_option(argc, argv, i, "--progress", &v, &missing)) {
         NEED("--progress", "auto, json or none");
         s = cli_progress_parse(v);
@@ -437,6 +452,9 @@ int bc_cmd_rod(int argc, char **argv)
         return s;
     if (o.motion == 0 && (o.program || o.period > 0 || !isnan(o.surface_at)))
         return cli_error(CLI_BAD_INPUT, "--program, --period and --surface-at go with --motion T");
+    if (o.video_given && (o.motion == 0 || !o.out_dir))
+        return cli_error(CLI_BAD_INPUT, "--video and --video-fps go with --motion T and --out DIR "
+                                        "(the motion's video is written into DIR)");
     if (o.motion > 0 && (o.curvature_given || o.scenario == BC_SCENARIO_PULL || o.elongation_given))
         return cli_error(CLI_BAD_INPUT, "--motion follows a pressure program: not with "
                                         "--natural-curvature, --elongation or --scenario pull");

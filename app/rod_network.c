@@ -123,7 +123,7 @@ static int tip_plot(const char *dir, const bc_network_run *nr)
     return s;
 }
 
-/* A motion's frames as pictures: the side (x-y) or the top (x-z), whichever shows more of
+/* A motion's frames as pictures and as a video: the side (x-y) or the top (x-z), whichever shows more of
  * the motion (the coordinate whose range over time, at some point, is the largest). */
 static void network_frame_label(const void *ctx, int k, char *buf, size_t size)
 {
@@ -147,7 +147,7 @@ static int write_frames(const char *dir, const bc_network_run *nr)
             span[c] = fmax(span[c], hi - lo);
         }
     return cli_write_frames(dir, nr->done, nr->xyz, nr->branches, counts, span[2] > span[1] ? 2 : 1,
-                            network_frame_label, nr);
+                            network_frame_label, nr, nr->time[nr->done - 1] - nr->time[0]);
 }
 
 /* The centerlines, one VTK file per value (a line per branch), and their series. */

@@ -389,8 +389,8 @@ void rod_motion_print(cli_format format, const bc_scenario_motion *mo, const bc_
     print_flags(r->flags);
 }
 
-/* The animation as a sequence of pictures (cli_write_frames): the centerline to scale in
- * the x-z plane, x-y if the motion stays in it. */
+/* The animation as a sequence of pictures and as a video (cli_write_frames): the
+ * centerline to scale in the x-z plane, x-y if the motion stays in it. */
 static void frame_label(const void *ctx, int k, char *buf, size_t size)
 {
     shape_label(ctx, k, buf, size);
@@ -407,7 +407,8 @@ static int write_frames(const char *dir, const bc_rod_report *r)
     for (size_t i = 0; i < all; i++)
         zmax = fmax(zmax, fabs(run->shape_xyz[3 * i + 2]));
     int ay = zmax > 1e-6 * r->setup->length ? 2 : 1;
-    return cli_write_frames(dir, run->shapes, run->shape_xyz, 1, &n, ay, frame_label, r);
+    double span = run->shape_time[run->shapes - 1] - run->shape_time[0];
+    return cli_write_frames(dir, run->shapes, run->shape_xyz, 1, &n, ay, frame_label, r, span);
 }
 
 /* The tip's coordinates against time. */

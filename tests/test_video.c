@@ -16,6 +16,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 static char g_dir[256];
@@ -432,6 +433,88 @@ static void test_pixel_layouts(void)
         remove(path[k]);
 }
 
+/* Run the tool (BC_CLI) with a command line; its exit status, or -1. */
+static int run_cli(const char *args)
+{
+    const char *cli = getenv("BC_CLI");
+    if (!cli)
+        return -1;
+    char cmd[2000];
+    snprintf(cmd, sizeof cmd, "'%s' %s > %s/cli.out 2> %s/cli.err", cli, args, g_dir, g_dir);
+    int r = system(cmd);
+    return r >= 0 && WIFEXITED(r) ? WEXITSTATUS(r) : -1;
+}
+
+/* The command line's motion: motion.webm by default, one video frame a computed frame, the
+ * plot's size; --video chooses, none writes no video; bad values exit 2. */
+static void test_cli_motion(void)
+{
+    if (!getenv("BC_CLI")) {
+        printf("  BC_CLI not set: the command line's video not checked\n");
+        return;
+    }
+    char args[1000], path[600], png[600] = "";
+    snprintf(args, sizeof args, "rod --scenario free --motion 0.1s --pressure 0:10kPa:11 --out %s/m",
+             g_dir);
+    CHECK(run_cli(args) == 0);
+    snprintf(path, sizeof path, "%s/m/motion.webm", g_dir);
+    const char *vdir = getenv("BC_VALIDATION_DIR");
+    if (vdir)
+        snprintf(png, sizeof png, "%s/video/cli_motion_frame.png", vdir);
+    /* the frames are 640 x 560 (the shapes' plot); 11 frames over 0.1 s would be 100 a
+     * second: 60, the most */
+    decoded d = decode(path, 640, 560, 11, png[0] ? png : NULL);
+    CHECK(d.ok && d.frames == 11);
+    CHECK(d.width == 640 && d.height == 560);
+    CHECK_ABS(d.played, 11 / 60.0, 1 / 60.0);
+    /* mostly the white of the plot */
+    CHECK(d.first[0] > 200 && d.first[1] > 200 && d.first[2] > 200);
+    snprintf(path, sizeof path, "%s/m/frames/frame_0010.png", g_dir);
+    CHECK(file_size(path) > 0);
+    /* GIF at a given rate */
+    snprintf(args, sizeof args,
+             "rod --scenario free --motion 1s --pressure 0:10kPa:6 --video gif --video-fps 10 "
+             "--out %s/g",
+             g_dir);
+    CHECK(run_cli(args) == 0);
+    snprintf(path, sizeof path, "%s/g/motion.gif", g_dir);
+    d = decode(path, 640, 560, 6, NULL);
+    CHECK(d.ok && d.frames == 6);
+    CHECK_ABS(d.played, 0.6, 0.1);
+    snprintf(path, sizeof path, "%s/g/motion.webm", g_dir);
+    CHECK(file_size(path) < 0);
+    /* none */
+    snprintf(args, sizeof args,
+             "rod --scenario free --motion 1s --pressure 0:10kPa:3 --video none --out %s/n", g_dir);
+    CHECK(run_cli(args) == 0);
+    snprintf(path, sizeof path, "%s/n/motion.webm", g_dir);
+    CHECK(file_size(path) < 0);
+    snprintf(path, sizeof path, "%s/n/frames/frame_0002.png", g_dir);
+    CHECK(file_size(path) > 0);
+    /* a network's motion (the fish tail, coarse) */
+    const char *src = getenv("BC_SOURCE_DIR");
+    if (src) {
+        snprintf(args, sizeof args,
+                 "rod --scenario free %s/examples/fig1f_fish_tail.json --motion 0.5s --program "
+                 "sine --pressure 0:20kPa:6 --viscosity 1e-3 --nodes 20 --video apng --out %s/f",
+                 src, g_dir);
+        CHECK(run_cli(args) == 0);
+        snprintf(path, sizeof path, "%s/f/motion.apng", g_dir);
+        d = decode(path, 640, 560, 6, NULL);
+        CHECK(d.ok && d.frames == 6);
+        CHECK_ABS(d.played, 6 * 0.1, 0.1); /* 5 intervals of 0.1 s: 10 a second */
+    }
+    /* bad values: exit 2, nothing written */
+    snprintf(args, sizeof args, "rod --scenario free --motion 1s --video mkv --out %s/b", g_dir);
+    CHECK(run_cli(args) == 2);
+    snprintf(args, sizeof args, "rod --scenario free --motion 1s --video-fps 0.5 --out %s/b", g_dir);
+    CHECK(run_cli(args) == 2);
+    snprintf(args, sizeof args, "rod --scenario free --video gif --out %s/b", g_dir);
+    CHECK(run_cli(args) == 2);
+    snprintf(path, sizeof path, "%s/b", g_dir);
+    CHECK(file_size(path) < 0);
+}
+
 int main(void)
 {
     snprintf(g_dir, sizeof g_dir, "/tmp/bc_test_video_XXXXXX");
@@ -443,6 +526,7 @@ int main(void)
     RUN(test_odd_size);
     RUN(test_errors);
     RUN(test_pixel_layouts);
+    RUN(test_cli_motion);
     char cmd[400];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);
     if (system(cmd) != 0)

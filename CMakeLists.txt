@@ -31,7 +31,9 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # The report's recipe, Markdown with its tables to HTML (the command line only).
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
-# A motion as a video (src/io/video.c): FFmpeg's libraries.
+# A motion as a video (src/io/video.c): FFmpeg's headers at build time; its libraries are
+# opened with dlopen when a video is first written (not linked: they would load a hundred
+# shared libraries into every program at start-up). The tests decode with them, linked.
 pkg_check_modules(FFMPEG IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 if(NOT FFMPEG_FOUND)
   message(FATAL_ERROR "bubblecast needs FFmpeg's libavcodec, libavformat, libswscale and libavutil "
@@ -48,16 +50,16 @@ find_library(LDL_LIBRARY ldl REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE PkgConfig::NLOPT
-    PkgConfig::FFMPEG
     OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
-    ${SUITESPARSECONFIG_LIBRARY} m)
+    ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS} m)
 
 # The library: every source under src/, grouped by the stage of the chain it belongs to.
 file(GLOB_RECURSE BC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(bc_objects OBJECT ${BC_SOURCES})
 target_include_directories(bc_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(bc_objects PUBLIC ${BC_DEPS})
+target_include_directories(bc_objects PRIVATE ${FFMPEG_INCLUDE_DIRS})
 
 add_library(bubblecast_static STATIC $<TARGET_OBJECTS:bc_objects>)
 add_library(bubblecast_shared SHARED $<TARGET_OBJECTS:bc_objects>)
@@ -94,6 +96,8 @@ foreach(src ${BC_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "BC_VALIDATION_DIR=${BC_VALIDATION_DIR};BC_SOURCE_DIR=${CMAKE_SOURCE_DIR};BC_CLI=$<TARGET_FILE:bubblecast>")
 endforeach()
+
+target_link_libraries(test_video PRIVATE PkgConfig::FFMPEG)
 
 # CLI tests: shell scripts tests/cli_*.sh, run with the built tool.
 file(GLOB BC_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)

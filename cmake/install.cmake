@@ -70,6 +70,11 @@ endforeach()
 foreach(name ${OpenMP_C_LIB_NAMES})
   string(APPEND BC_PC_LIBS_PRIVATE " -l${name}")
 endforeach()
+# dlopen (FFmpeg is opened when a video is first written, src/io/video.c: not a link
+# dependency; in the C library itself from glibc 2.34).
+foreach(name ${CMAKE_DL_LIBS})
+  string(APPEND BC_PC_LIBS_PRIVATE " -l${name}")
+endforeach()
 string(APPEND BC_PC_LIBS_PRIVATE " -lm")
 string(STRIP "${BC_PC_LIBS_PRIVATE}" BC_PC_LIBS_PRIVATE)
 
@@ -94,7 +99,7 @@ includedir=${BC_PC_INCLUDEDIR}
 Name: bubblecast
 Description: Design, simulation and programming of bubble-cast soft actuators (Jones et al., Nature 599, 229, 2021)
 Version: ${PROJECT_VERSION}
-Requires.private: gsl libcjson cairo lapacke nlopt libavcodec libavformat libswscale libavutil
+Requires.private: gsl libcjson cairo lapacke nlopt
 Cflags: -I\${includedir}
 Libs: -L\${libdir} -lbubblecast
 Libs.private: ${BC_PC_LIBS_PRIVATE}
@@ -114,9 +119,9 @@ file(WRITE ${CMAKE_BINARY_DIR}/install/bubblecastConfig.cmake.in [=[
 # Imported targets:
 #   bubblecast::bubblecast  the shared library (its dependencies are its own: DT_NEEDED)
 #   bubblecast::static      the static library, with its dependencies found on this machine
-#                           (pkg-config: gsl libcjson cairo lapacke nlopt libavcodec
-#                           libavformat libswscale libavutil; SuiteSparse's
-#                           umfpack cholmod ldl amd suitesparseconfig; OpenMP; libm)
+#                           (pkg-config: gsl libcjson cairo lapacke nlopt; SuiteSparse's
+#                           umfpack cholmod ldl amd suitesparseconfig; OpenMP; libdl, libm).
+#                           FFmpeg (motion videos) is opened at run time, not linked.
 # Component "static": fail unless bubblecast::static could be made.
 @PACKAGE_INIT@
 
@@ -136,7 +141,7 @@ if(NOT TARGET bubblecast::static)
   set(_bubblecast_missing "")
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
-    foreach(_m gsl libcjson cairo lapacke nlopt libavcodec libavformat libswscale libavutil)
+    foreach(_m gsl libcjson cairo lapacke nlopt)
       pkg_check_modules(_bubblecast_${_m} QUIET IMPORTED_TARGET ${_m})
       if(NOT _bubblecast_${_m}_FOUND)
         list(APPEND _bubblecast_missing ${_m})
@@ -170,7 +175,7 @@ if(NOT TARGET bubblecast::static)
       IMPORTED_LINK_INTERFACE_LANGUAGES C
       INTERFACE_INCLUDE_DIRECTORIES "${_bubblecast_includedir}"
       INTERFACE_LINK_LIBRARIES
-        "PkgConfig::_bubblecast_gsl;PkgConfig::_bubblecast_libcjson;PkgConfig::_bubblecast_cairo;PkgConfig::_bubblecast_lapacke;PkgConfig::_bubblecast_nlopt;PkgConfig::_bubblecast_libavcodec;PkgConfig::_bubblecast_libavformat;PkgConfig::_bubblecast_libswscale;PkgConfig::_bubblecast_libavutil;OpenMP::OpenMP_C;${_bubblecast_suitesparse};m")
+        "PkgConfig::_bubblecast_gsl;PkgConfig::_bubblecast_libcjson;PkgConfig::_bubblecast_cairo;PkgConfig::_bubblecast_lapacke;PkgConfig::_bubblecast_nlopt;OpenMP::OpenMP_C;${_bubblecast_suitesparse};@CMAKE_DL_LIBS@;m")
     set(bubblecast_static_FOUND TRUE)
   endif()
   unset(_bubblecast_missing)

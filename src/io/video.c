@@ -7,7 +7,7 @@
  * n frames play for n / fps).
  *
  *   format  encoder (first found)   pixels     quality
- *   WebM    libvpx-vp9, libvpx      yuv420p    constant quality (crf 23)
+ *   WebM    libvpx-vp9, libvpx      yuv420p    constant quality (crf 23), real-time speed 6
  *   MP4     libx264, mpeg4          yuv420p    crf 18 (x264), qscale 2 (MPEG-4)
  *   GIF     gif                     bgr8       the 3-3-2 palette, ordered dither
  *   APNG    apng                    rgb24      lossless
@@ -27,14 +27,141 @@
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 
+#include <dlfcn.h>
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
 
 #define VIDEO_PATH_MAX 4096
+
+/* ---- FFmpeg, loaded when a video is first opened -------------------------------------------
+ * Linking FFmpeg would make every program that links bubblecast map its libraries and
+ * theirs (about a hundred: every codec's) at start-up, 3 ms of the tool's start growing to
+ * 22 ms, for the one command that writes a video. So the libraries are opened with dlopen
+ * by the sonames of the headers compiled against (libavcodec.so.59 for FFmpeg 5.1), and each
+ * function called through a pointer of the type its header declares. */
+#define FF_FUNCS(X)                                                                                \
+    X(avutil, av_d2q)                                                                              \
+    X(avutil, av_dict_free)                                                                        \
+    X(avutil, av_dict_set)                                                                         \
+    X(avutil, av_frame_alloc)                                                                      \
+    X(avutil, av_frame_free)                                                                       \
+    X(avutil, av_frame_get_buffer)                                                                 \
+    X(avutil, av_frame_make_writable)                                                              \
+    X(avutil, av_log_set_callback)                                                                 \
+    X(avutil, av_strerror)                                                                         \
+    X(swscale, sws_freeContext)                                                                    \
+    X(swscale, sws_getCoefficients)                                                                \
+    X(swscale, sws_getContext)                                                                     \
+    X(swscale, sws_scale)                                                                          \
+    X(swscale, sws_setColorspaceDetails)                                                           \
+    X(avcodec, av_packet_alloc)                                                                    \
+    X(avcodec, av_packet_free)                                                                     \
+    X(avcodec, av_packet_rescale_ts)                                                               \
+    X(avcodec, avcodec_alloc_context3)                                                             \
+    X(avcodec, avcodec_find_encoder_by_name)                                                       \
+    X(avcodec, avcodec_free_context)                                                               \
+    X(avcodec, avcodec_open2)                                                                      \
+    X(avcodec, avcodec_parameters_from_context)                                                    \
+    X(avcodec, avcodec_receive_packet)                                                             \
+    X(avcodec, avcodec_send_frame)                                                                 \
+    X(avformat, av_interleaved_write_frame)                                                        \
+    X(avformat, av_write_trailer)                                                                  \
+    X(avformat, avformat_alloc_output_context2)                                                    \
+    X(avformat, avformat_free_context)                                                             \
+    X(avformat, avformat_new_stream)                                                               \
+    X(avformat, avformat_write_header)                                                             \
+    X(avformat, avio_closep)                                                                       \
+    X(avformat, avio_open)
+
+#define FF_POINTER(lib, name) static __typeof__(&name) ff_##name;
+FF_FUNCS(FF_POINTER)
+#undef FF_POINTER
+
+#define FF_STR_(x) #x
+#define FF_STR(x)  FF_STR_(x)
+static const char *const k_ff_libs[4][2] = {
+    {"avutil", "libavutil.so." FF_STR(LIBAVUTIL_VERSION_MAJOR)},
+    {"swscale", "libswscale.so." FF_STR(LIBSWSCALE_VERSION_MAJOR)},
+    {"avcodec", "libavcodec.so." FF_STR(LIBAVCODEC_VERSION_MAJOR)},
+    {"avformat", "libavformat.so." FF_STR(LIBAVFORMAT_VERSION_MAJOR)},
+};
+
+static pthread_once_t g_ff_once = PTHREAD_ONCE_INIT;
+static char g_ff_error[300]; /* empty once loaded */
+
+static void ff_load(void)
+{
+    void *handle[4];
+    for (int k = 0; k < 4; k++) {
+        handle[k] = dlopen(k_ff_libs[k][1], RTLD_NOW | RTLD_LOCAL);
+        if (!handle[k]) {
+            const char *e = dlerror();
+            snprintf(g_ff_error, sizeof g_ff_error, "FFmpeg's %s could not be loaded (%s)",
+                     k_ff_libs[k][1], e ? e : "no reason given");
+            return;
+        }
+    }
+#define FF_LOAD(lib, name)                                                                         \
+    for (int k = 0; k < 4; k++)                                                                    \
+        if (strcmp(k_ff_libs[k][0], #lib) == 0)                                                    \
+            *(void **)(&ff_##name) = dlsym(handle[k], #name);                                      \
+    if (!ff_##name) {                                                                              \
+        snprintf(g_ff_error, sizeof g_ff_error, "FFmpeg's " #lib " has no function " #name);      \
+        return;                                                                                    \
+    }
+    FF_FUNCS(FF_LOAD)
+#undef FF_LOAD
+    /* the libraries stay loaded for the life of the process */
+}
+
+/* The calls below go through the pointers. */
+#define av_d2q                          ff_av_d2q
+#define av_dict_free                    ff_av_dict_free
+#define av_dict_set                     ff_av_dict_set
+#define av_frame_alloc                  ff_av_frame_alloc
+#define av_frame_free                   ff_av_frame_free
+#define av_frame_get_buffer             ff_av_frame_get_buffer
+#define av_frame_make_writable          ff_av_frame_make_writable
+#define av_log_set_callback             ff_av_log_set_callback
+#define av_strerror                     ff_av_strerror
+#define sws_freeContext                 ff_sws_freeContext
+#define sws_getCoefficients             ff_sws_getCoefficients
+#define sws_getContext                  ff_sws_getContext
+#define sws_scale                       ff_sws_scale
+#define sws_setColorspaceDetails        ff_sws_setColorspaceDetails
+#define av_packet_alloc                 ff_av_packet_alloc
+#define av_packet_free                  ff_av_packet_free
+#define av_packet_rescale_ts            ff_av_packet_rescale_ts
+#define avcodec_alloc_context3          ff_avcodec_alloc_context3
+#define avcodec_find_encoder_by_name    ff_avcodec_find_encoder_by_name
+#define avcodec_free_context            ff_avcodec_free_context
+#define avcodec_open2                   ff_avcodec_open2
+#define avcodec_parameters_from_context ff_avcodec_parameters_from_context
+#define avcodec_receive_packet          ff_avcodec_receive_packet
+#define avcodec_send_frame              ff_avcodec_send_frame
+#define av_interleaved_write_frame      ff_av_interleaved_write_frame
+#define av_write_trailer                ff_av_write_trailer
+#define avformat_alloc_output_context2  ff_avformat_alloc_output_context2
+#define avformat_free_context           ff_avformat_free_context
+#define avformat_new_stream             ff_avformat_new_stream
+#define avformat_write_header           ff_avformat_write_header
+#define avio_closep                     ff_avio_closep
+#define avio_open                       ff_avio_open
+
+/* BC_OK once FFmpeg is loaded, else BC_ERR_INVALID naming what is missing. */
+static int ff_ready(const char *path)
+{
+    pthread_once(&g_ff_once, ff_load);
+    if (g_ff_error[0])
+        return bc_error(BC_ERR_INVALID, "video path '%s': %s: install FFmpeg's libraries "
+                        "(Debian: libavcodec59 libavformat59 libswscale6 libavutil57)", path, g_ff_error);
+    return BC_OK;
+}
 
 struct bc_video {
     bc_video_def def;
@@ -215,8 +342,8 @@ static void encoder_options(bc_video *v, AVDictionary **opts)
     if (strcmp(name, "libvpx-vp9") == 0) {
         c->bit_rate = 0; /* constant quality */
         av_dict_set(opts, "crf", "23", 0);
-        av_dict_set(opts, "deadline", "good", 0);
-        av_dict_set(opts, "cpu-used", "5", 0);
+        av_dict_set(opts, "deadline", "realtime", 0);
+        av_dict_set(opts, "cpu-used", "6", 0);
         av_dict_set(opts, "row-mt", "0", 0);
     } else if (strcmp(name, "libvpx") == 0) {
         c->bit_rate = 4000000;
@@ -244,6 +371,8 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
     if (format < 0)
         return bc_error(BC_ERR_INVALID, "video path '%s': unknown format (its extension must be "
                         ".webm, .mp4, .gif or .apng, or the format named)", path);
+    if ((s = ff_ready(path)))
+        return s;
     const format_info *fi = &k_formats[format];
     const AVCodec *codec = NULL;
     for (int k = 0; !codec && fi->encoders[k]; k++)

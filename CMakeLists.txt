@@ -127,6 +127,14 @@ if(NOT BC_SANITIZE)
                        TIMEOUT 900)
 endif()
 
+# A motion's video played by headless Chromium: loaded, its size and duration, a seek, a
+# screenshot of the frame kept (build/.../video_browser/screens; tests/video_browser.py).
+if(NOT BC_SANITIZE)
+  add_test(NAME video_browser COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/video_browser.py
+           $<TARGET_FILE:bubblecast> ${CMAKE_BINARY_DIR}/video_browser)
+  set_tests_properties(video_browser PROPERTIES TIMEOUT 600)
+endif()
+
 # Benchmarks: bench/bench_*.c, built but not run as tests.
 file(GLOB BC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)
 foreach(src ${BC_BENCH_SOURCES})

@@ -242,8 +242,8 @@ static int hidden_files(const char *dir)
 
 /* Each format: the largest error of a mean colour [levels of 255] the codec justifies,
  * over the whole picture and over the square's inside: APNG is lossless (exact); GIF's
- * 3-3-2 palette steps 36 levels in red and green, 85 in blue, and the ordered dither keeps
- * a flat area's mean within about a level of its colour (0.5 seen); VP9 and H.264 at high
+ * palette holds the first frame's flat colours exactly (the square's and the background's
+ * are among them; 0.00 seen), rounded to whole levels (0.5); VP9 and H.264 at high
  * quality (crf 23, 18) keep a flat area within a level or two (the BT.601 round trip
  * through 8-bit Y'CbCr alone is within 1; 1.0 seen), the square's inside, near edges that
  * the 4:2:0 chroma blurs, within a few. */
@@ -257,7 +257,7 @@ typedef struct format_case {
 static const format_case k_cases[] = {
     {BC_VIDEO_WEBM, "webm", 2, 4},
     {BC_VIDEO_MP4, "mp4", 2, 4},
-    {BC_VIDEO_GIF, "gif", 2, 4},
+    {BC_VIDEO_GIF, "gif", 0.5, 0.5},
     {BC_VIDEO_APNG, "apng", 1e-9, 1e-9},
 };
 

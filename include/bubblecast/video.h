@@ -11,8 +11,9 @@
  *   }
  *
  * Formats: WebM (VP9, libvpx-vp9, yuv420p: plays in browsers), MP4 (H.264 by libx264 when
- * the FFmpeg build has it, else MPEG-4 part 2; yuv420p), animated GIF (the 3-3-2 palette
- * of 256 colours, dithered) and animated PNG (lossless RGB). The file is written under a
+ * the FFmpeg build has it, else MPEG-4 part 2; yuv420p), animated GIF (a palette of 255
+ * colours: greys, a coarse cube and the first frame's own; no dither) and animated PNG
+ * (lossless RGB). The file is written under a
  * hidden name in its directory (DIR/.NAME.tmp) and renamed when bc_video_close has
  * finished it: a failure or bc_video_abort leaves nothing behind. The same frames give the
  * same bytes (one thread, no dates in the container). FFmpeg's own messages are not

@@ -2,14 +2,14 @@
  *
  * Each frame is copied into a staging picture of the encoder's size (the width and height
  * rounded up to even for the 4:2:0 formats, the last column and row repeated), converted
- * by libswscale to the encoder's pixel format and encoded; packets go to the muxer with
+ * by libswscale to the encoder's pixel format (GIF: to its palette, below) and encoded; packets go to the muxer with
  * their timestamps in the stream's time base (frame k at k / fps, each lasting 1 / fps, so
  * n frames play for n / fps).
  *
  *   format  encoder (first found)   pixels     quality
  *   WebM    libvpx-vp9, libvpx      yuv420p    constant quality (crf 23), real-time speed 6
  *   MP4     libx264, mpeg4          yuv420p    crf 18 (x264), qscale 2 (MPEG-4)
- *   GIF     gif                     bgr8       the 3-3-2 palette, ordered dither
+ *   GIF     gif                     pal8       a palette of 255 colours, no dither
  *   APNG    apng                    rgb24      lossless
  *
  * RGB to Y'CbCr is ITU-R BT.601 in the limited range, and the streams are tagged so
@@ -33,6 +33,7 @@
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
@@ -180,6 +181,8 @@ struct bc_video {
     int frames;
     int failed;
     int io_open;
+    uint32_t palette[256];  ///< GIF: 0xAARRGGBB, made from the first frame
+    unsigned char *inverse; ///< GIF: the palette entry of each 5-bit-a-channel cell
 };
 
 /* ---- FFmpeg's messages: kept, not printed ------------------------------------------------ */
@@ -277,7 +280,7 @@ static int input_bytes(bc_video_pixels p) { return p == BC_VIDEO_RGB ? 3 : 4; }
 
 static enum AVPixelFormat encoder_format(bc_video_format f)
 {
-    return f == BC_VIDEO_GIF ? AV_PIX_FMT_BGR8 : f == BC_VIDEO_APNG ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P;
+    return f == BC_VIDEO_GIF ? AV_PIX_FMT_PAL8 : f == BC_VIDEO_APNG ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P;
 }
 
 /* ---- open --------------------------------------------------------------------------------- */
@@ -296,6 +299,7 @@ static void release(bc_video *v)
     av_frame_free(&v->stage);
     av_frame_free(&v->picture);
     av_packet_free(&v->pkt);
+    bc_free(v->inverse);
     bc_free(v);
 }
 
@@ -449,10 +453,11 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
         release(v);
         return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory for the frames", path);
     }
-    v->sws = sws_getContext(v->width, v->height, input_format(def->pixels), v->width, v->height,
-                            v->enc->pix_fmt, SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, NULL,
-                            NULL, NULL);
-    if (!v->sws) {
+    if (v->format != BC_VIDEO_GIF)
+        v->sws = sws_getContext(v->width, v->height, input_format(def->pixels), v->width,
+                                v->height, v->enc->pix_fmt,
+                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
+    if (!v->sws && v->format != BC_VIDEO_GIF) {
         s = av_fail(BC_ERR_NOMEM, v, "the pixel conversion could not be set up", 0);
         release(v);
         return s;
@@ -485,6 +490,136 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
         return s;
     }
     *out = v;
+    return BC_OK;
+}
+
+/* ---- GIF's palette --------------------------------------------------------------------------
+ * A GIF holds 256 colours. The pictures drawn here are plots: a white field, black and grey
+ * text and axes (grey where they are antialiased), a few colours of lines. A fixed
+ * palette (FFmpeg's 3-3-2 bgr8) has no true greys and dithers them into yellow and blue
+ * speckle; so the palette is made for the video from its first frame: a ramp of 32 greys
+ * (every 8.2 levels), a 4 x 4 x 4 cube for colours that appear later, and the first
+ * frame's most frequent colours (the mean of each 4-bit-a-channel bin) up to 255, the last
+ * entry left transparent for the encoder's frame-to-frame differences. Each pixel takes
+ * the entry nearest the centre of its 5-bit-a-channel cell (a table of 32768 entries built
+ * once), without dithering: a flat colour of the first frame comes back exact, any other
+ * within half a palette step. */
+enum { GIF_GREYS = 32, GIF_OPAQUE = 255, GIF_BINS = 4096, GIF_CELLS = 32768 };
+
+static void pixel_rgb(const uint8_t *p, bc_video_pixels layout, int c[3])
+{
+    if (layout == BC_VIDEO_ARGB32) {
+        uint32_t w;
+        memcpy(&w, p, 4);
+        c[0] = (int)(w >> 16 & 255), c[1] = (int)(w >> 8 & 255), c[2] = (int)(w & 255);
+    } else {
+        c[0] = p[0], c[1] = p[1], c[2] = p[2];
+    }
+}
+
+static uint32_t opaque(int r, int g, int b)
+{
+    return 0xff000000u | (uint32_t)r << 16 | (uint32_t)g << 8 | (uint32_t)b;
+}
+
+typedef struct gif_bin {
+    long count;
+    double sum[3];
+    int index;
+} gif_bin;
+
+static int bin_order(const void *a, const void *b)
+{
+    const gif_bin *x = a, *y = b;
+    if (x->count != y->count)
+        return x->count > y->count ? -1 : 1;
+    return x->index - y->index;
+}
+
+static int gif_palette(bc_video *v)
+{
+    uint32_t *pal = v->palette;
+    int n = 0;
+    for (int k = 0; k < GIF_GREYS; k++) {
+        int g = (k * 255 + 15) / 31;
+        pal[n++] = opaque(g, g, g);
+    }
+    for (int r = 0; r < 4; r++)
+        for (int g = 0; g < 4; g++)
+            for (int b = 0; b < 4; b++)
+                if (!(r == g && g == b))
+                    pal[n++] = opaque(85 * r, 85 * g, 85 * b);
+    gif_bin *bins = bc_calloc(GIF_BINS, sizeof *bins);
+    v->inverse = bc_malloc(GIF_CELLS);
+    if (!bins || !v->inverse) {
+        bc_free(bins);
+        return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory for the palette", v->path);
+    }
+    const int bpp = input_bytes(v->def.pixels);
+    for (int y = 0; y < v->height; y++) {
+        const uint8_t *row = v->stage->data[0] + (size_t)y * (size_t)v->stage->linesize[0];
+        for (int x = 0; x < v->width; x++) {
+            int c[3];
+            pixel_rgb(row + (size_t)x * (size_t)bpp, v->def.pixels, c);
+            gif_bin *b = &bins[(c[0] >> 4) << 8 | (c[1] >> 4) << 4 | c[2] >> 4];
+            b->count++;
+            for (int k = 0; k < 3; k++)
+                b->sum[k] += c[k];
+        }
+    }
+    for (int k = 0; k < GIF_BINS; k++)
+        bins[k].index = k;
+    qsort(bins, GIF_BINS, sizeof *bins, bin_order);
+    for (int k = 0; k < GIF_BINS && n < GIF_OPAQUE && bins[k].count > 0; k++) {
+        int c[3];
+        for (int j = 0; j < 3; j++)
+            c[j] = (int)lround(bins[k].sum[j] / (double)bins[k].count);
+        int have = 0;
+        for (int e = 0; e < n && !have; e++)
+            have = abs((int)(pal[e] >> 16 & 255) - c[0]) <= 1 &&
+                   abs((int)(pal[e] >> 8 & 255) - c[1]) <= 1 && abs((int)(pal[e] & 255) - c[2]) <= 1;
+        if (!have)
+            pal[n++] = opaque(c[0], c[1], c[2]);
+    }
+    bc_free(bins);
+    int opaque_n = n;
+    while (n < 256)
+        pal[n++] = 0; /* transparent: the encoder's for unchanged pixels */
+    for (int cell = 0; cell < GIF_CELLS; cell++) {
+        int c[3] = {(cell >> 10 & 31) * 8 + 4, (cell >> 5 & 31) * 8 + 4, (cell & 31) * 8 + 4};
+        long best = -1;
+        int pick = 0;
+        for (int e = 0; e < opaque_n; e++) {
+            long dr = (long)(pal[e] >> 16 & 255) - c[0], dg = (long)(pal[e] >> 8 & 255) - c[1],
+                 db = (long)(pal[e] & 255) - c[2];
+            long d = dr * dr + dg * dg + db * db;
+            if (best < 0 || d < best)
+                best = d, pick = e;
+        }
+        v->inverse[cell] = (unsigned char)pick;
+    }
+    return BC_OK;
+}
+
+/* The staged frame as palette indices (the palette made from the first). */
+static int gif_indices(bc_video *v)
+{
+    if (!v->inverse) {
+        int s = gif_palette(v);
+        if (s)
+            return s;
+    }
+    const int bpp = input_bytes(v->def.pixels);
+    for (int y = 0; y < v->height; y++) {
+        const uint8_t *row = v->stage->data[0] + (size_t)y * (size_t)v->stage->linesize[0];
+        uint8_t *out = v->picture->data[0] + (size_t)y * (size_t)v->picture->linesize[0];
+        for (int x = 0; x < v->width; x++) {
+            int c[3];
+            pixel_rgb(row + (size_t)x * (size_t)bpp, v->def.pixels, c);
+            out[x] = v->inverse[(c[0] >> 3) << 10 | (c[1] >> 3) << 5 | c[2] >> 3];
+        }
+    }
+    memcpy(v->picture->data[1], v->palette, sizeof v->palette);
     return BC_OK;
 }
 
@@ -539,10 +674,16 @@ int bc_video_frame(bc_video *v, const unsigned char *pixels, int stride)
             memcpy(d + (size_t)x * (size_t)bpp, d + (size_t)(v->def.width - 1) * (size_t)bpp,
                    (size_t)bpp);
     }
-    sws_scale(v->sws, (const uint8_t *const *)v->stage->data, v->stage->linesize, 0, v->height,
-              v->picture->data, v->picture->linesize);
+    int s = BC_OK;
+    if (v->format == BC_VIDEO_GIF)
+        s = gif_indices(v);
+    else
+        sws_scale(v->sws, (const uint8_t *const *)v->stage->data, v->stage->linesize, 0, v->height,
+                  v->picture->data, v->picture->linesize);
+    if (s)
+        return s;
     v->picture->pts = v->frames;
-    int s = encode(v, v->picture);
+    s = encode(v, v->picture);
     if (s)
         return s;
     v->frames++;

@@ -226,6 +226,14 @@ static int same_bytes(const char *a, const char *b)
     return same;
 }
 
+static int opendir_ok(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d)
+        closedir(d);
+    return d != NULL;
+}
+
 /* Files in g_dir whose name starts with a dot (a temporary left behind). */
 static int hidden_files(const char *dir)
 {
@@ -471,6 +479,17 @@ static void test_cli_motion(void)
     CHECK(d.first[0] > 200 && d.first[1] > 200 && d.first[2] > 200);
     snprintf(path, sizeof path, "%s/m/frames/frame_0010.png", g_dir);
     CHECK(file_size(path) > 0);
+    /* the same command, the same bytes */
+    snprintf(args, sizeof args, "rod --scenario free --motion 0.1s --pressure 0:10kPa:11 --out %s/m2",
+             g_dir);
+    CHECK(run_cli(args) == 0);
+    char again[600];
+    snprintf(path, sizeof path, "%s/m/motion.webm", g_dir);
+    snprintf(again, sizeof again, "%s/m2/motion.webm", g_dir);
+    CHECK(same_bytes(path, again));
+    /* no temporary left, and the directory could be read */
+    snprintf(again, sizeof again, "%s/m", g_dir);
+    CHECK(opendir_ok(again) && hidden_files(again) == 0);
     /* GIF at a given rate */
     snprintf(args, sizeof args,
              "rod --scenario free --motion 1s --pressure 0:10kPa:6 --video gif --video-fps 10 "

@@ -556,6 +556,12 @@ int cli_write_json(const char *dir, const char *name, const cJSON *obj)
 static int g_video_format = BC_VIDEO_WEBM;
 static double g_video_fps = NAN;
 
+void cli_video_reset(void)
+{
+    g_video_format = BC_VIDEO_WEBM;
+    g_video_fps = NAN;
+}
+
 int cli_video_parse(const char *text)
 {
     if (text && strcmp(text, "none") == 0) {
@@ -575,8 +581,9 @@ int cli_video_fps_parse(const char *text)
     char *end = NULL;
     double v = text ? strtod(text, &end) : NAN;
     if (!text || end == text || *end != '\0' || !(v >= 1 && v <= 120))
-        return cli_error(CLI_BAD_INPUT, "--video-fps '%s': must be a number of frames a second "
-                         "in [1, 120] 1/s", text ? text : "");
+        return cli_error(CLI_BAD_INPUT,
+                         "--video-fps '%s': must be a number of frames a second in [1, 120] 1/s",
+                         text ? text : "");
     g_video_fps = v;
     return CLI_OK;
 }
@@ -647,8 +654,8 @@ static int video_end(bc_video *video, int status)
     cli_temp_untrack(tmp);
     if (st == BC_OK)
         return CLI_OK;
-    return cli_error(CLI_FAILED, "%s", st == BC_ERR_NOMEM ? "out of memory for the video"
-                                                          : bc_last_error());
+    return cli_error(CLI_FAILED, "%s",
+                     st == BC_ERR_NOMEM ? "out of memory for the video" : bc_last_error());
 }
 
 int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, const int *counts,

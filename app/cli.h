@@ -140,6 +140,8 @@ int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, 
 #define CLI_VIDEO_FPS_MIN 5.0
 #define CLI_VIDEO_FPS_MAX 60.0
 int cli_video_parse(const char *text);
+/* Back to the defaults (webm, real time): a command run in-process after another. */
+void cli_video_reset(void);
 int cli_video_fps_parse(const char *text);
 double cli_video_rate(int frames, double span);
 

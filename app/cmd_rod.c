@@ -446,6 +446,7 @@ int bc_cmd_rod(int argc, char **argv)
     o.length = 0.1;
     o.segments = 100;
     o.bending_stiffness = o.weight_per_length = o.mass = o.bend_angle = NAN;
+    cli_video_reset();
     int s = parse(argc, argv, &o);
     if (s < 0)
         return CLI_OK;

@@ -80,11 +80,11 @@ static int encode(const char *path, bc_video_format format, int width, int heigh
 
 typedef struct decoded {
     int frames, width, height;
-    double duration;     ///< [s], the container's (NaN if it gives none: APNG)
-    double played;       ///< [s], from the first frame's start to the last's end
-    double first[3];     ///< mean colour of the first frame
-    double last[3];      ///< of the last
-    double last_box[3];  ///< of the last frame inside the square's place, 4 px in
+    double duration;    ///< [s], the container's (NaN if it gives none: APNG)
+    double played;      ///< [s], from the first frame's start to the last's end
+    double first[3];    ///< mean colour of the first frame
+    double last[3];     ///< of the last
+    double last_box[3]; ///< of the last frame inside the square's place, 4 px in
     int ok;
 } decoded;
 
@@ -159,10 +159,9 @@ static decoded decode(const char *path, int width, int height, int n, const char
         av_packet_unref(pkt);
         while (avcodec_receive_frame(dec, f) == 0) {
             if (!sws) {
-                sws = sws_getContext(f->width, f->height, f->format, f->width, f->height,
-                                     AV_PIX_FMT_RGB24,
-                                     SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, NULL,
-                                     NULL, NULL);
+                sws = sws_getContext(
+                    f->width, f->height, f->format, f->width, f->height, AV_PIX_FMT_RGB24,
+                    SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, NULL, NULL, NULL);
                 rgb->format = AV_PIX_FMT_RGB24;
                 rgb->width = f->width;
                 rgb->height = f->height;
@@ -306,10 +305,11 @@ static void check_format(const format_case *fc, int width, int height)
         CHECK_ABS(d.last[c], last[c], fc->tol_mean);
         CHECK_ABS(d.last_box[c], k_square[c], fc->tol_box);
     }
-    printf("  %s: frames %d, %dx%d, %.4g s (played %.4g s); first mean %.2f %.2f %.2f (exact %.2f %.2f %.2f), "
+    printf("  %s: frames %d, %dx%d, %.4g s (played %.4g s); first mean %.2f %.2f %.2f (exact %.2f "
+           "%.2f %.2f), "
            "square %.1f %.1f %.1f\n",
-           fc->ext, d.frames, d.width, d.height, d.duration, d.played, d.first[0], d.first[1], d.first[2],
-           first[0], first[1], first[2], d.last_box[0], d.last_box[1], d.last_box[2]);
+           fc->ext, d.frames, d.width, d.height, d.duration, d.played, d.first[0], d.first[1],
+           d.first[2], first[0], first[1], first[2], d.last_box[0], d.last_box[1], d.last_box[2]);
     CHECK(hidden_files(g_dir) == 0);
     remove(b);
 }
@@ -414,7 +414,8 @@ static void test_pixel_layouts(void)
     unsigned char rgba[40 * 30 * 4], rgb[40 * 30 * 3];
     uint32_t argb[40 * 30];
     for (int i = 0; i < w * h; i++) {
-        unsigned char r = (unsigned char)(i * 7), g = (unsigned char)(i * 3), b = (unsigned char)(255 - i % 256);
+        unsigned char r = (unsigned char)(i * 7), g = (unsigned char)(i * 3),
+                      b = (unsigned char)(255 - i % 256);
         rgba[4 * i] = rgb[3 * i] = r;
         rgba[4 * i + 1] = rgb[3 * i + 1] = g;
         rgba[4 * i + 2] = rgb[3 * i + 2] = b;
@@ -462,8 +463,8 @@ static void test_cli_motion(void)
         return;
     }
     char args[1000], path[600], png[600] = "";
-    snprintf(args, sizeof args, "rod --scenario free --motion 0.1s --pressure 0:10kPa:11 --out %s/m",
-             g_dir);
+    snprintf(args, sizeof args,
+             "rod --scenario free --motion 0.1s --pressure 0:10kPa:11 --out %s/m", g_dir);
     CHECK(run_cli(args) == 0);
     snprintf(path, sizeof path, "%s/m/motion.webm", g_dir);
     const char *vdir = getenv("BC_VALIDATION_DIR");
@@ -480,8 +481,8 @@ static void test_cli_motion(void)
     snprintf(path, sizeof path, "%s/m/frames/frame_0010.png", g_dir);
     CHECK(file_size(path) > 0);
     /* the same command, the same bytes */
-    snprintf(args, sizeof args, "rod --scenario free --motion 0.1s --pressure 0:10kPa:11 --out %s/m2",
-             g_dir);
+    snprintf(args, sizeof args,
+             "rod --scenario free --motion 0.1s --pressure 0:10kPa:11 --out %s/m2", g_dir);
     CHECK(run_cli(args) == 0);
     char again[600];
     snprintf(path, sizeof path, "%s/m/motion.webm", g_dir);
@@ -526,7 +527,8 @@ static void test_cli_motion(void)
     /* bad values: exit 2, nothing written */
     snprintf(args, sizeof args, "rod --scenario free --motion 1s --video mkv --out %s/b", g_dir);
     CHECK(run_cli(args) == 2);
-    snprintf(args, sizeof args, "rod --scenario free --motion 1s --video-fps 0.5 --out %s/b", g_dir);
+    snprintf(args, sizeof args, "rod --scenario free --motion 1s --video-fps 0.5 --out %s/b",
+             g_dir);
     CHECK(run_cli(args) == 2);
     snprintf(args, sizeof args, "rod --scenario free --video gif --out %s/b", g_dir);
     CHECK(run_cli(args) == 2);

@@ -2,9 +2,9 @@
  *
  * Each frame is copied into a staging picture of the encoder's size (the width and height
  * rounded up to even for the 4:2:0 formats, the last column and row repeated), converted
- * by libswscale to the encoder's pixel format (GIF: to its palette, below) and encoded; packets go to the muxer with
- * their timestamps in the stream's time base (frame k at k / fps, each lasting 1 / fps, so
- * n frames play for n / fps).
+ * by libswscale to the encoder's pixel format (GIF: to its palette, below) and encoded; packets go
+ * to the muxer with their timestamps in the stream's time base (frame k at k / fps, each lasting 1
+ * / fps, so n frames play for n / fps).
  *
  *   format  encoder (first found)   pixels     quality
  *   WebM    libvpx-vp9, libvpx      yuv420p    constant quality (crf 23), real-time speed 6
@@ -112,7 +112,7 @@ static void ff_load(void)
         if (strcmp(k_ff_libs[k][0], #lib) == 0)                                                    \
             *(void **)(&ff_##name) = dlsym(handle[k], #name);                                      \
     if (!ff_##name) {                                                                              \
-        snprintf(g_ff_error, sizeof g_ff_error, "FFmpeg's " #lib " has no function " #name);      \
+        snprintf(g_ff_error, sizeof g_ff_error, "FFmpeg's " #lib " has no function " #name);       \
         return;                                                                                    \
     }
     FF_FUNCS(FF_LOAD)
@@ -159,8 +159,10 @@ static int ff_ready(const char *path)
 {
     pthread_once(&g_ff_once, ff_load);
     if (g_ff_error[0])
-        return bc_error(BC_ERR_INVALID, "video path '%s': %s: install FFmpeg's libraries "
-                        "(Debian: libavcodec59 libavformat59 libswscale6 libavutil57)", path, g_ff_error);
+        return bc_error(BC_ERR_INVALID,
+                        "video path '%s': %s: install FFmpeg's libraries "
+                        "(Debian: libavcodec59 libavformat59 libswscale6 libavutil57)",
+                        path, g_ff_error);
     return BC_OK;
 }
 
@@ -219,15 +221,21 @@ static int av_fail(int status, const bc_video *v, const char *what, int err)
 /* ---- formats ------------------------------------------------------------------------------ */
 
 typedef struct format_info {
-    const char *name;       ///< the format's name and extension
-    const char *muxer;      ///< libavformat's
+    const char *name;        ///< the format's name and extension
+    const char *muxer;       ///< libavformat's
     const char *encoders[3]; ///< in order of preference, NULL-terminated
-    const char *describe;   ///< for messages
+    const char *describe;    ///< for messages
 } format_info;
 
 static const format_info k_formats[] = {
-    [BC_VIDEO_WEBM] = {"webm", "webm", {"libvpx-vp9", "libvpx", NULL}, "VP9 (libvpx-vp9) or VP8 (libvpx)"},
-    [BC_VIDEO_MP4] = {"mp4", "mp4", {"libx264", "mpeg4", NULL}, "H.264 (libx264) or MPEG-4 (mpeg4)"},
+    [BC_VIDEO_WEBM] = {"webm",
+                       "webm",
+                       {"libvpx-vp9", "libvpx", NULL},
+                       "VP9 (libvpx-vp9) or VP8 (libvpx)"},
+    [BC_VIDEO_MP4] = {"mp4",
+                      "mp4",
+                      {"libx264", "mpeg4", NULL},
+                      "H.264 (libx264) or MPEG-4 (mpeg4)"},
     [BC_VIDEO_GIF] = {"gif", "gif", {"gif", NULL, NULL}, "GIF (gif)"},
     [BC_VIDEO_APNG] = {"apng", "apng", {"apng", NULL, NULL}, "APNG (apng)"},
 };
@@ -273,14 +281,18 @@ static int format_of_path(const char *path)
 
 static enum AVPixelFormat input_format(bc_video_pixels p)
 {
-    return p == BC_VIDEO_RGB ? AV_PIX_FMT_RGB24 : p == BC_VIDEO_ARGB32 ? AV_PIX_FMT_RGB32 : AV_PIX_FMT_RGBA;
+    return p == BC_VIDEO_RGB      ? AV_PIX_FMT_RGB24
+           : p == BC_VIDEO_ARGB32 ? AV_PIX_FMT_RGB32
+                                  : AV_PIX_FMT_RGBA;
 }
 
 static int input_bytes(bc_video_pixels p) { return p == BC_VIDEO_RGB ? 3 : 4; }
 
 static enum AVPixelFormat encoder_format(bc_video_format f)
 {
-    return f == BC_VIDEO_GIF ? AV_PIX_FMT_PAL8 : f == BC_VIDEO_APNG ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P;
+    return f == BC_VIDEO_GIF    ? AV_PIX_FMT_PAL8
+           : f == BC_VIDEO_APNG ? AV_PIX_FMT_RGB24
+                                : AV_PIX_FMT_YUV420P;
 }
 
 /* ---- open --------------------------------------------------------------------------------- */
@@ -320,11 +332,15 @@ static int check_def(const char *path, const bc_video_def *d)
     if (s)
         return s;
     if (d->pixels != BC_VIDEO_RGBA && d->pixels != BC_VIDEO_RGB && d->pixels != BC_VIDEO_ARGB32)
-        return bc_error(BC_ERR_INVALID, "video pixels = %d: must be BC_VIDEO_RGBA, BC_VIDEO_RGB or "
-                        "BC_VIDEO_ARGB32", (int)d->pixels);
+        return bc_error(BC_ERR_INVALID,
+                        "video pixels = %d: must be BC_VIDEO_RGBA, BC_VIDEO_RGB or "
+                        "BC_VIDEO_ARGB32",
+                        (int)d->pixels);
     if (d->format < BC_VIDEO_AUTO || d->format > BC_VIDEO_APNG)
-        return bc_error(BC_ERR_INVALID, "video format = %d: must be BC_VIDEO_AUTO, _WEBM, _MP4, "
-                        "_GIF or _APNG", (int)d->format);
+        return bc_error(BC_ERR_INVALID,
+                        "video format = %d: must be BC_VIDEO_AUTO, _WEBM, _MP4, "
+                        "_GIF or _APNG",
+                        (int)d->format);
     return BC_OK;
 }
 
@@ -373,20 +389,24 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
         return s;
     int format = def->format != BC_VIDEO_AUTO ? (int)def->format : format_of_path(path);
     if (format < 0)
-        return bc_error(BC_ERR_INVALID, "video path '%s': unknown format (its extension must be "
-                        ".webm, .mp4, .gif or .apng, or the format named)", path);
+        return bc_error(BC_ERR_INVALID,
+                        "video path '%s': unknown format (its extension must be "
+                        ".webm, .mp4, .gif or .apng, or the format named)",
+                        path);
     if ((s = ff_ready(path)))
         return s;
+    av_log_set_callback(quiet_log);
+    g_av_message[0] = '\0';
     const format_info *fi = &k_formats[format];
     const AVCodec *codec = NULL;
     for (int k = 0; !codec && fi->encoders[k]; k++)
         codec = avcodec_find_encoder_by_name(fi->encoders[k]);
     if (!codec)
-        return bc_error(BC_ERR_INVALID, "video path '%s': format %s needs the encoder %s, which "
-                        "this FFmpeg build lacks", path, fi->name, fi->describe);
+        return bc_error(BC_ERR_INVALID,
+                        "video path '%s': format %s needs the encoder %s, which "
+                        "this FFmpeg build lacks",
+                        path, fi->name, fi->describe);
 
-    av_log_set_callback(quiet_log);
-    g_av_message[0] = '\0';
     bc_video *v = bc_calloc(1, sizeof *v);
     if (!v)
         return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory", path);
@@ -397,8 +417,10 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
     const char *slash = strrchr(path, '/');
     int dir = slash ? (int)(slash - path + 1) : 0;
     snprintf(v->tmp, sizeof v->tmp, "%.*s.%s.tmp", dir, path, path + dir);
-    v->width = v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4 ? (def->width + 1) & ~1 : def->width;
-    v->height = v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4 ? (def->height + 1) & ~1 : def->height;
+    v->width = v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4 ? (def->width + 1) & ~1
+                                                                       : def->width;
+    v->height = v->format == BC_VIDEO_WEBM || v->format == BC_VIDEO_MP4 ? (def->height + 1) & ~1
+                                                                        : def->height;
 
     int r = avformat_alloc_output_context2(&v->fmt, NULL, fi->muxer, v->tmp);
     if (r < 0 || !v->fmt) {
@@ -430,7 +452,8 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
     r = avcodec_open2(v->enc, codec, &opts);
     av_dict_free(&opts);
     if (r < 0) {
-        s = av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_INVALID, v, "the encoder did not open", r);
+        s = av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_INVALID, v,
+                    "the encoder did not open", r);
         release(v);
         return s;
     }
@@ -454,9 +477,9 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
         return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory for the frames", path);
     }
     if (v->format != BC_VIDEO_GIF)
-        v->sws = sws_getContext(v->width, v->height, input_format(def->pixels), v->width,
-                                v->height, v->enc->pix_fmt,
-                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
+        v->sws = sws_getContext(v->width, v->height, input_format(def->pixels), v->width, v->height,
+                                v->enc->pix_fmt, SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT,
+                                NULL, NULL, NULL);
     if (!v->sws && v->format != BC_VIDEO_GIF) {
         s = av_fail(BC_ERR_NOMEM, v, "the pixel conversion could not be set up", 0);
         release(v);
@@ -577,7 +600,8 @@ static int gif_palette(bc_video *v)
         int have = 0;
         for (int e = 0; e < n && !have; e++)
             have = abs((int)(pal[e] >> 16 & 255) - c[0]) <= 1 &&
-                   abs((int)(pal[e] >> 8 & 255) - c[1]) <= 1 && abs((int)(pal[e] & 255) - c[2]) <= 1;
+                   abs((int)(pal[e] >> 8 & 255) - c[1]) <= 1 &&
+                   abs((int)(pal[e] & 255) - c[2]) <= 1;
         if (!have)
             pal[n++] = opaque(c[0], c[1], c[2]);
     }
@@ -636,7 +660,8 @@ static int encode(bc_video *v, const AVFrame *picture)
         if (r == AVERROR(EAGAIN) || r == AVERROR_EOF)
             return BC_OK;
         if (r < 0)
-            return av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_IO, v, "encoding failed", r);
+            return av_fail(r == AVERROR(ENOMEM) ? BC_ERR_NOMEM : BC_ERR_IO, v, "encoding failed",
+                           r);
         if (v->pkt->duration <= 0)
             v->pkt->duration = 1; /* one frame, in the encoder's time base */
         av_packet_rescale_ts(v->pkt, v->enc->time_base, v->st->time_base);
@@ -659,9 +684,12 @@ int bc_video_frame(bc_video *v, const unsigned char *pixels, int stride)
         return bc_error(BC_ERR_INVALID, "video path '%s': frame %d: the pixels must not be NULL",
                         v->path, v->frames);
     if (stride < row)
-        return bc_error(BC_ERR_INVALID, "video path '%s': frame %d: stride = %d bytes: must be "
-                        ">= %d (width x %d bytes)", v->path, v->frames, stride, row, bpp);
+        return bc_error(BC_ERR_INVALID,
+                        "video path '%s': frame %d: stride = %d bytes: must be "
+                        ">= %d (width x %d bytes)",
+                        v->path, v->frames, stride, row, bpp);
     v->failed = 1;
+    g_av_message[0] = '\0';
     if (av_frame_make_writable(v->picture) < 0 || av_frame_make_writable(v->stage) < 0)
         return bc_error(BC_ERR_NOMEM, "video path '%s': out of memory", v->path);
     uint8_t *dst = v->stage->data[0];
@@ -712,6 +740,7 @@ int bc_video_close(bc_video *v)
     if (!v)
         return BC_OK;
     int s = BC_OK;
+    g_av_message[0] = '\0';
     if (v->failed)
         s = bc_error(BC_ERR_INVALID, "video path '%s': a frame failed: not written", v->path);
     else if (v->frames == 0)

@@ -15,6 +15,8 @@
 #include <dirent.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -407,6 +409,52 @@ static void test_errors(void)
     bc_video_abort(NULL);
 }
 
+/* A disk that fills up (the file size limited to 20 kB, SIGXFSZ ignored so that a write
+ * fails with EFBIG): each format fails with BC_ERR_IO naming the file, and leaves nothing. */
+static void test_disk_full(void)
+{
+    struct rlimit old, small = {20000, 20000};
+    if (getrlimit(RLIMIT_FSIZE, &old) != 0)
+        return;
+    if (old.rlim_cur != RLIM_INFINITY && old.rlim_cur < small.rlim_cur)
+        small.rlim_cur = small.rlim_max = old.rlim_cur;
+    void (*was)(int) = signal(SIGXFSZ, SIG_IGN);
+    const int w = 160, h = 120, n = 40;
+    unsigned char *px = malloc((size_t)w * h * 4);
+    for (size_t k = 0; k < sizeof k_cases / sizeof k_cases[0]; k++) {
+        char path[400];
+        snprintf(path, sizeof path, "%s/full.%s", g_dir, k_cases[k].ext);
+        bc_video_def d = bc_video_def_default();
+        d.width = w, d.height = h;
+        bc_video *v = NULL;
+        CHECK_OK(bc_video_open(path, &d, &v));
+        if (!v)
+            continue;
+        CHECK(setrlimit(RLIMIT_FSIZE, &small) == 0);
+        int s = BC_OK;
+        unsigned int seed = 2385;
+        for (int f = 0; f < n && s == BC_OK; f++) {
+            for (int i = 0; i < w * h * 4; i++) {
+                seed = seed * 1103515245u + 12345u; /* noise: it does not compress */
+                px[i] = (unsigned char)(seed >> 16);
+            }
+            s = bc_video_frame(v, px, w * 4);
+        }
+        if (s == BC_OK)
+            s = bc_video_close(v);
+        else
+            bc_video_abort(v);
+        setrlimit(RLIMIT_FSIZE, &old);
+        CHECK_STATUS(s, BC_ERR_IO);
+        CHECK_MESSAGE(path);
+        printf("  %s, the disk full: %s\n", k_cases[k].ext, bc_last_error());
+        CHECK(file_size(path) < 0);
+        CHECK(hidden_files(g_dir) == 0);
+    }
+    free(px);
+    signal(SIGXFSZ, was);
+}
+
 /* cairo's own pixels (native-endian ARGB words) and RGB rows give the same video as RGBA. */
 static void test_pixel_layouts(void)
 {
@@ -547,6 +595,7 @@ int main(void)
     RUN(test_odd_size);
     RUN(test_errors);
     RUN(test_pixel_layouts);
+    RUN(test_disk_full);
     RUN(test_cli_motion);
     char cmd[400];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", g_dir);

@@ -413,11 +413,12 @@ static void test_errors(void)
  * fails with EFBIG): each format fails with BC_ERR_IO naming the file, and leaves nothing. */
 static void test_disk_full(void)
 {
-    struct rlimit old, small = {20000, 20000};
+    struct rlimit old, small;
     if (getrlimit(RLIMIT_FSIZE, &old) != 0)
         return;
-    if (old.rlim_cur != RLIM_INFINITY && old.rlim_cur < small.rlim_cur)
-        small.rlim_cur = small.rlim_max = old.rlim_cur;
+    /* the soft limit only: the hard one, once lowered, would stay so for the tool run later */
+    small = old;
+    small.rlim_cur = old.rlim_cur != RLIM_INFINITY && old.rlim_cur < 20000 ? old.rlim_cur : 20000;
     void (*was)(int) = signal(SIGXFSZ, SIG_IGN);
     const int w = 160, h = 120, n = 40;
     unsigned char *px = malloc((size_t)w * h * 4);

@@ -183,6 +183,7 @@ struct bc_video {
     int frames;
     int failed;
     int io_open;
+    int muxing; ///< the header written, the trailer not yet
     uint32_t palette[256];  ///< GIF: 0xAARRGGBB, made from the first frame
     unsigned char *inverse; ///< GIF: the palette entry of each 5-bit-a-channel cell
 };
@@ -512,6 +513,7 @@ int bc_video_open(const char *path, const bc_video_def *def, bc_video **out)
         bc_video_abort(v);
         return s;
     }
+    v->muxing = 1;
     *out = v;
     return BC_OK;
 }
@@ -726,6 +728,12 @@ void bc_video_abort(bc_video *v)
     if (!v)
         return;
     int had = v->io_open;
+    /* The muxer finished into the file about to be removed: GIF's muxer, which holds back
+     * a packet to learn its delay, frees it only when its trailer is written. */
+    if (v->muxing) {
+        v->muxing = 0;
+        av_write_trailer(v->fmt);
+    }
     if (v->io_open) {
         avio_closep(&v->fmt->pb);
         v->io_open = 0;
@@ -748,6 +756,7 @@ int bc_video_close(bc_video *v)
     else
         s = encode(v, NULL);
     if (s == BC_OK) {
+        v->muxing = 0;
         int r = av_write_trailer(v->fmt);
         if (r < 0)
             s = av_fail(BC_ERR_IO, v, "cannot write", r);

@@ -547,6 +547,70 @@ int cli_write_json(const char *dir, const char *name, const cJSON *obj)
     return cli_file_commit(f, dir, name, tmp);
 }
 
+int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, const int *counts,
+                     int ay, cli_frame_label label, const void *ctx, double span)
+{
+    if (frames == 0)
+        return CLI_OK;
+    char sub[4096];
+    snprintf(sub, sizeof sub, "%s/frames", dir);
+    if (cli_make_dir(sub))
+        return CLI_FAILED;
+    int n = 0, most = 0;
+    for (int k = 0; k < lines; k++) {
+        n += counts[k];
+        most = counts[k] > most ? counts[k] : most;
+    }
+    size_t all = (size_t)frames * (size_t)n;
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (size_t i = 0; i < all; i++) {
+        double v[2] = {xyz[3 * i] * 1e3, xyz[3 * i + ay] * 1e3};
+        for (int c = 0; c < 2; c++)
+            lo[c] = fmin(lo[c], v[c]), hi[c] = fmax(hi[c], v[c]);
+    }
+    double pad = 0.05 * fmax(hi[0] - lo[0], hi[1] - lo[1]) + 1e-3;
+    double *x = malloc(sizeof(double) * (size_t)most), *y = malloc(sizeof(double) * (size_t)most);
+    int s = x && y ? CLI_OK : cli_error(CLI_FAILED, "out of memory for the frames");
+    struct bc_video *video = NULL;
+    for (int k = 0; k < frames && s == CLI_OK; k++) {
+        char title[160], lab[96];
+        label(ctx, k, lab, sizeof lab);
+        snprintf(title, sizeof title, "Frame %d: %s", k, lab);
+        bc_plot_def d = cli_shape_plot_def(title);
+        d.ylabel = ay == 2 ? "z [mm]" : "y [mm]";
+        d.xmin = lo[0] - pad, d.xmax = hi[0] + pad, d.ymin = lo[1] - pad, d.ymax = hi[1] + pad;
+        bc_plot *p = NULL;
+        if (bc_plot_create(&d, &p) != BC_OK) {
+            s = cli_error(CLI_FAILED, "%s", bc_last_error());
+            break;
+        }
+        const double *f = xyz + (size_t)k * (size_t)n * 3;
+        for (int l = 0; l < lines; l++) {
+            for (int i = 0; i < counts[l]; i++) {
+                x[i] = f[3 * i] * 1e3;
+                y[i] = f[3 * i + ay] * 1e3;
+            }
+            bc_plot_add_colored(p, x, y, counts[l], NULL, BC_PLOT_LINE, 0);
+            f += 3 * (size_t)counts[l];
+        }
+        char tmp[4200], path[4200];
+        snprintf(tmp, sizeof tmp, "%s/.frame_%04d.png", sub, k);
+        snprintf(path, sizeof path, "%s/frame_%04d.png", sub, k);
+        if (cli_out_of_memory()) {
+            s = cli_error(CLI_FAILED, "%s: out of memory while drawing it: not written", path);
+        } else {
+            cli_temp_track(tmp);
+            s = cli_temp_finish(tmp, path, bc_plot_save(p, tmp));
+        }
+        bc_plot_destroy(p);
+        if (s == CLI_OK)
+            s = cli_video_add(&video, dir, path, frames, span);
+    }
+    free(x);
+    free(y);
+    return cli_video_end(video, s);
+}
+
 /* The motion's video, drawn from the frames' pictures (video.h: FFmpeg's encoders). */
 #include "bubblecast/video.h"
 
@@ -598,9 +662,12 @@ double cli_video_rate(int frames, double span)
 }
 
 /* The picture of a frame just written (png), read back as the pixels it holds, added to
- * the video DIR/motion.EXT, which the first frame opens at its size. */
-static int video_add(bc_video **video, const char *dir, const char *png, int frames, double span)
+ * the video DIR/motion.EXT, which the first frame opens at its size; nothing with --video
+ * none. */
+int cli_video_add(bc_video **video, const char *dir, const char *png, int frames, double span)
 {
+    if (g_video_format < 0)
+        return CLI_OK;
     char path[4200];
     snprintf(path, sizeof path, "%s/motion.%s", dir,
              bc_video_format_name((bc_video_format)g_video_format));
@@ -639,7 +706,7 @@ static int video_add(bc_video **video, const char *dir, const char *png, int fra
 }
 
 /* Finish the video (status CLI_OK) or remove what was begun of it. */
-static int video_end(bc_video *video, int status)
+int cli_video_end(bc_video *video, int status)
 {
     if (!video)
         return status;
@@ -656,70 +723,6 @@ static int video_end(bc_video *video, int status)
         return CLI_OK;
     return cli_error(CLI_FAILED, "%s",
                      st == BC_ERR_NOMEM ? "out of memory for the video" : bc_last_error());
-}
-
-int cli_write_frames(const char *dir, int frames, const double *xyz, int lines, const int *counts,
-                     int ay, cli_frame_label label, const void *ctx, double span)
-{
-    if (frames == 0)
-        return CLI_OK;
-    char sub[4096];
-    snprintf(sub, sizeof sub, "%s/frames", dir);
-    if (cli_make_dir(sub))
-        return CLI_FAILED;
-    int n = 0, most = 0;
-    for (int k = 0; k < lines; k++) {
-        n += counts[k];
-        most = counts[k] > most ? counts[k] : most;
-    }
-    size_t all = (size_t)frames * (size_t)n;
-    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-    for (size_t i = 0; i < all; i++) {
-        double v[2] = {xyz[3 * i] * 1e3, xyz[3 * i + ay] * 1e3};
-        for (int c = 0; c < 2; c++)
-            lo[c] = fmin(lo[c], v[c]), hi[c] = fmax(hi[c], v[c]);
-    }
-    double pad = 0.05 * fmax(hi[0] - lo[0], hi[1] - lo[1]) + 1e-3;
-    double *x = malloc(sizeof(double) * (size_t)most), *y = malloc(sizeof(double) * (size_t)most);
-    int s = x && y ? CLI_OK : cli_error(CLI_FAILED, "out of memory for the frames");
-    bc_video *video = NULL;
-    for (int k = 0; k < frames && s == CLI_OK; k++) {
-        char title[160], lab[96];
-        label(ctx, k, lab, sizeof lab);
-        snprintf(title, sizeof title, "Frame %d: %s", k, lab);
-        bc_plot_def d = cli_shape_plot_def(title);
-        d.ylabel = ay == 2 ? "z [mm]" : "y [mm]";
-        d.xmin = lo[0] - pad, d.xmax = hi[0] + pad, d.ymin = lo[1] - pad, d.ymax = hi[1] + pad;
-        bc_plot *p = NULL;
-        if (bc_plot_create(&d, &p) != BC_OK) {
-            s = cli_error(CLI_FAILED, "%s", bc_last_error());
-            break;
-        }
-        const double *f = xyz + (size_t)k * (size_t)n * 3;
-        for (int l = 0; l < lines; l++) {
-            for (int i = 0; i < counts[l]; i++) {
-                x[i] = f[3 * i] * 1e3;
-                y[i] = f[3 * i + ay] * 1e3;
-            }
-            bc_plot_add_colored(p, x, y, counts[l], NULL, BC_PLOT_LINE, 0);
-            f += 3 * (size_t)counts[l];
-        }
-        char tmp[4200], path[4200];
-        snprintf(tmp, sizeof tmp, "%s/.frame_%04d.png", sub, k);
-        snprintf(path, sizeof path, "%s/frame_%04d.png", sub, k);
-        if (cli_out_of_memory()) {
-            s = cli_error(CLI_FAILED, "%s: out of memory while drawing it: not written", path);
-        } else {
-            cli_temp_track(tmp);
-            s = cli_temp_finish(tmp, path, bc_plot_save(p, tmp));
-        }
-        bc_plot_destroy(p);
-        if (s == CLI_OK && g_video_format >= 0)
-            s = video_add(&video, dir, path, frames, span);
-    }
-    free(x);
-    free(y);
-    return video_end(video, s);
 }
 
 int cli_write_surface(const char *dir, const double *xyz, int lines, const int *counts,

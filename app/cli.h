@@ -144,6 +144,14 @@ int cli_video_parse(const char *text);
 void cli_video_reset(void);
 int cli_video_fps_parse(const char *text);
 double cli_video_rate(int frames, double span);
+/* Add the picture of a frame just written (png) to the video DIR/motion.EXT, which the first
+ * frame opens (*video NULL until then) at its size and cli_video_rate(frames, span);
+ * nothing with --video none. cli_video_end finishes it when status is CLI_OK, else removes
+ * it, and returns the status. */
+struct bc_video;
+int cli_video_add(struct bc_video **video, const char *dir, const char *png, int frames,
+                  double span);
+int cli_video_end(struct bc_video *video, int status);
 
 /* DIR/surface.stl and DIR/surface.obj (in mm): a closed tube of the given radius [m] (or
  * radii[j] at each point, in the same order as xyz, when radii is not NULL) around each of

@@ -491,6 +491,35 @@ static void test_pixel_layouts(void)
         remove(path[k]);
 }
 
+/* Two PNG files hold the same RGB pixels (read with cairo). */
+static int same_pixels(const char *a, const char *b)
+{
+    cairo_surface_t *x = cairo_image_surface_create_from_png(a);
+    cairo_surface_t *y = cairo_image_surface_create_from_png(b);
+    int w = cairo_image_surface_get_width(x), h = cairo_image_surface_get_height(x);
+    int same = cairo_surface_status(x) == CAIRO_STATUS_SUCCESS &&
+               cairo_surface_status(y) == CAIRO_STATUS_SUCCESS && w > 0 && h > 0 &&
+               w == cairo_image_surface_get_width(y) && h == cairo_image_surface_get_height(y);
+    long differ = 0;
+    for (int r = 0; same && r < h; r++) {
+        const unsigned char *p =
+            cairo_image_surface_get_data(x) + (size_t)r * (size_t)cairo_image_surface_get_stride(x);
+        const unsigned char *q =
+            cairo_image_surface_get_data(y) + (size_t)r * (size_t)cairo_image_surface_get_stride(y);
+        for (int c = 0; c < w; c++) {
+            uint32_t u, v;
+            memcpy(&u, p + 4 * (size_t)c, 4);
+            memcpy(&v, q + 4 * (size_t)c, 4);
+            differ += (u & 0xffffffu) != (v & 0xffffffu);
+        }
+    }
+    if (same && differ)
+        printf("  %s and %s: %ld pixels differ\n", a, b, differ);
+    cairo_surface_destroy(x);
+    cairo_surface_destroy(y);
+    return same && differ == 0;
+}
+
 /* Run the tool (BC_CLI) with a command line; its exit status, or -1. */
 static int run_cli(const char *args)
 {
@@ -569,9 +598,15 @@ static void test_cli_motion(void)
                  src, g_dir);
         CHECK(run_cli(args) == 0);
         snprintf(path, sizeof path, "%s/f/motion.apng", g_dir);
-        d = decode(path, 640, 560, 6, NULL);
+        char mid[600], frame[600];
+        snprintf(mid, sizeof mid, "%s/f_decoded_3.png", g_dir);
+        d = decode(path, 640, 560, 6, mid);
         CHECK(d.ok && d.frames == 6);
         CHECK_ABS(d.played, 6 * 0.1, 0.1); /* 5 intervals of 0.1 s: 10 a second */
+        /* APNG is lossless: its frame 3 is the picture frames/frame_0003.png, pixel for pixel */
+        snprintf(frame, sizeof frame, "%s/f/frames/frame_0003.png", g_dir);
+        CHECK(same_pixels(mid, frame));
+        remove(mid);
     }
     /* bad values: exit 2, nothing written */
     snprintf(args, sizeof args, "rod --scenario free --motion 1s --video mkv --out %s/b", g_dir);

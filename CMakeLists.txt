@@ -31,6 +31,15 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # The report's recipe, Markdown with its tables to HTML (the command line only).
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
+# A motion as a video (src/io/video.c): FFmpeg's headers at build time; its libraries are
+# opened with dlopen when a video is first written (not linked: they would load a hundred
+# shared libraries into every program at start-up). The tests decode with them, linked.
+pkg_check_modules(FFMPEG IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+if(NOT FFMPEG_FOUND)
+  message(FATAL_ERROR "bubblecast needs FFmpeg's libavcodec, libavformat, libswscale and libavutil "
+          "(with pkg-config files) to write motion videos: on Debian, apt-get install "
+          "libavcodec-dev libavformat-dev libswscale-dev libavutil-dev")
+endif()
 # Threads across Monte Carlo samples (src/program/uncertainty.c).
 find_package(OpenMP REQUIRED COMPONENTS C)
 # SuiteSparse ships no .pc file on Debian 12: headers in include/suitesparse.
@@ -43,13 +52,14 @@ find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE PkgConfig::NLOPT
     OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
-    ${SUITESPARSECONFIG_LIBRARY} m)
+    ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS} m)
 
 # The library: every source under src/, grouped by the stage of the chain it belongs to.
 file(GLOB_RECURSE BC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(bc_objects OBJECT ${BC_SOURCES})
 target_include_directories(bc_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(bc_objects PUBLIC ${BC_DEPS})
+target_include_directories(bc_objects PRIVATE ${FFMPEG_INCLUDE_DIRS})
 
 add_library(bubblecast_static STATIC $<TARGET_OBJECTS:bc_objects>)
 add_library(bubblecast_shared SHARED $<TARGET_OBJECTS:bc_objects>)
@@ -132,6 +142,8 @@ foreach(src ${BC_TEST_SOURCES})
     "BC_VALIDATION_DIR=${BC_VALIDATION_DIR};BC_SOURCE_DIR=${CMAKE_SOURCE_DIR};BC_CLI=$<TARGET_FILE:bubblecast>")
 endforeach()
 
+target_link_libraries(test_video PRIVATE PkgConfig::FFMPEG)
+
 # CLI tests: shell scripts tests/cli_*.sh, run with the built tool.
 file(GLOB BC_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
 foreach(src ${BC_CLI_TESTS})
@@ -182,6 +194,14 @@ if(NOT BC_SANITIZE)
            $<TARGET_FILE:bubblecast> ${CMAKE_BINARY_DIR}/studio_browser)
   set_tests_properties(studio_browser PROPERTIES ENVIRONMENT "BC_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
                        SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
+# A motion's video played by headless Chromium: loaded, its size and duration, a seek, a
+# screenshot of the frame kept (build/.../video_browser/screens; tests/video_browser.py).
+if(NOT BC_SANITIZE)
+  add_test(NAME video_browser COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/video_browser.py
+           $<TARGET_FILE:bubblecast> ${CMAKE_BINARY_DIR}/video_browser)
+  set_tests_properties(video_browser PROPERTIES TIMEOUT 600)
 endif()
 
 # Benchmarks: bench/bench_*.c, built but not run as tests.

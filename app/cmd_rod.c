@@ -22,7 +22,14 @@ static const char k_motion_help[] =
     "                      following the pressure program; --pressure P0:P1:N gives\n"
     "                      its ends and N frames (P: 0 to P); prints and writes\n"
     "                      motion.csv/json, tip_motion, the frames' shapes and VTK\n"
-    "                      centerlines in time\n"
+    "                      centerlines in time, the frames as pictures\n"
+    "                      (frames/frame_NNNN.png) and as a video (motion.webm)\n"
+    "  --video F           the video's format: webm (VP9, default; plays in browsers),\n"
+    "                      mp4 (H.264; MPEG-4 if FFmpeg lacks libx264), gif, apng\n"
+    "                      (lossless), or none; the PNG frames are written either way\n"
+    "  --video-fps F       its frames a second, 1 to 120 (default real time, (N - 1)/T,\n"
+    "                      within 5 to 60: a motion of fewer frames a second plays\n"
+    "                      faster than it ran, one of more slower)\n"
     "  --program K         ramp (P0 to P1 over T, default), step (P1 from t = 0+),\n"
     "                      sine (P0 + (P1 - P0)(1 - cos(2 pi t / period))/2), or a\n"
     "                      CSV file: time_s or time_min, pressure_Pa or pressure_kPa\n"
@@ -117,6 +124,7 @@ typedef struct rod_options {
     cli_format format;
     const char *out_dir;
     const char *program; ///< --program: ramp, step, sine or a CSV file
+    bool video_given;    ///< --video or --video-fps (the motion's video, cli.h)
 } rod_options;
 
 static const char *const k_flags[] = {"--planar", "--gravity", NULL};
@@ -181,6 +189,18 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         o->program = v;
         bool word = strcmp(v, "ramp") == 0 || strcmp(v, "step") == 0 || strcmp(v, "sine") == 0;
         cJSON_AddItemToObject(o->options, "program", cJSON_CreateString(word ? v : "table"));
+    } else if (cli_option(argc, argv, i, "--video", &v, &missing)) {
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "--video needs a value (webm, mp4, gif, apng or "
+                                            "none)");
+        o->video_given = true;
+        return cli_video_parse(v);
+    } else if (cli_option(argc, argv, i, "--video-fps", &v, &missing)) {
+        if (missing)
+            return cli_error(CLI_BAD_INPUT, "--video-fps needs a value (frames a second, e.g. "
+                                            "25)");
+        o->video_given = true;
+        return cli_video_fps_parse(v);
     } else if (cli_option(argc, argv, i, "--progress", &v, &missing)) {
         if (missing)
             return cli_error(CLI_BAD_INPUT, "--progress needs a value (auto, json or none)");
@@ -264,6 +284,7 @@ int bc_cmd_rod(int argc, char **argv)
     o.options = cJSON_CreateObject();
     if (!o.options)
         return cli_error(CLI_FAILED, "out of memory");
+    cli_video_reset();
     int s = bend_parse(argc, argv, "rod", k_flags, usage, &o.design, &o.setup, parse_option, &o);
     bc_exp_rod_def def;
     if (s == 0)
@@ -274,6 +295,9 @@ int bc_cmd_rod(int argc, char **argv)
         return CLI_OK;
     if (s)
         return s;
+    if (o.video_given && (def.duration == 0 || !o.out_dir))
+        return cli_error(CLI_BAD_INPUT, "--video and --video-fps go with --motion T and --out DIR "
+                                        "(the motion's video is written into DIR)");
     if (o.out_dir && (s = cli_out_dir_ready(o.out_dir)))
         return s;
     cli_table program;

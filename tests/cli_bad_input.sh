@@ -82,6 +82,8 @@ rod|--scenario free --motion 1s --program sine|--period|q|s|mm|0.5s|
 rod|--scenario free --motion 1s|--viscosity|q|Pa s|mm|1mPa.s|zero
 rod|--scenario free --motion 1s|--surface-at|q|s|mm|0.5s|zero
 rod|--scenario free|--progress|e|||none|
+rod|--scenario free --motion 1s --out $tmp/o_rodv|--video|e|||gif|
+rod|--scenario free --motion 1s --out $tmp/o_rodv|--video-fps|n|||25|
 rod|--scenario free|--planar|b|||-|
 rod|--scenario free|--gravity|b|||-|
 rod||--scenario|e|||free|

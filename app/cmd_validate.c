@@ -4,6 +4,8 @@
 #define _XOPEN_SOURCE 700 /* realpath, for init through a symbolic link */
 #include "cli.h"
 
+#include "bubblecast/exp_bend.h"
+
 #include "io/result_json.h"
 #include "commands.h"
 
@@ -34,6 +36,19 @@ static cJSON *summary_json(const char *path, const bc_design *d)
     cJSON_AddBoolToObject(j, "valid", 1);
     cJSON_AddStringToObject(j, "material", d->cast.material.name);
     cJSON_AddNumberToObject(j, "radius", d->cast.radius);
+    if (d->material_file[0])
+        cJSON_AddStringToObject(j, "material_file", d->material_file);
+    if (d->has_inflation) {
+        cJSON *in = cJSON_AddObjectToObject(j, "inflation");
+        if (d->inflation.model)
+            cJSON_AddStringToObject(in, "model", bc_bend_model_name(d->inflation.model));
+        if (d->inflation.has_law) {
+            cJSON_AddNumberToObject(in, "prefactor", d->inflation.law.prefactor);
+            cJSON_AddNumberToObject(in, "exponent", d->inflation.law.exponent);
+        }
+        if (d->inflation.file[0])
+            cJSON_AddStringToObject(in, "file", d->inflation.file);
+    }
     cJSON *sec = cJSON_AddArrayToObject(j, "sections");
     cJSON *cmd = cJSON_AddArrayToObject(j, "commands");
     if (d->has_cast)
@@ -101,7 +116,20 @@ int bc_cmd_validate(int argc, char **argv)
     } else {
         printf("%s: valid\n", path);
         cJSON *it;
-        printf("  material %s, tube radius %.4g mm\n", d.cast.material.name, d.cast.radius * 1e3);
+        printf("  material %s%s%s%s, tube radius %.4g mm\n", d.cast.material.name,
+               d.material_file[0] ? " (from " : "", d.material_file,
+               d.material_file[0] ? ")" : "", d.cast.radius * 1e3);
+        if (d.has_inflation) {
+            printf("  inflation:");
+            if (d.inflation.model)
+                printf(" the rod driven by the %s model;", bc_bend_model_name(d.inflation.model));
+            if (d.inflation.has_law)
+                printf(" the scaling law's C = %.4g, alpha = %.4g", d.inflation.law.prefactor,
+                       d.inflation.law.exponent);
+            if (d.inflation.file[0])
+                printf(" (from %s)", d.inflation.file);
+            printf("\n");
+        }
         if (d.has_mold)
             printf("  mold: %d pieces, %d turns, %d segments with recipes of their own\n",
                    d.mold.def.npieces, d.mold.def.nturns, d.mold.nsegments);
@@ -129,9 +157,14 @@ static const char k_cast_template[] =
     "  // schema/design.schema.json). Every quantity takes a unit: \"2.4mm\", \"300s\", \"5min\",\n"
     "  // \"3mm/s\", \"35kPa\"; a bare number is in SI units. Comments like this one are allowed.\n"
     "  \"description\": \"my actuator\",\n"
-    "  // a built-in elastomer (bubblecast materials), or {\"base\": \"VPS-32\", \"mu0\": \"6.8 Pa "
-    "s\"}\n"
+    "  // a built-in elastomer (bubblecast materials), or {\"base\": \"VPS-32\",\n"
+    "  // \"shear_modulus\": \"350kPa\", \"mu0\": \"6.8 Pa s\"}, or \"@material.json\" (what\n"
+    "  // bubblecast fit-rheology writes, relative to this file)\n"
     "  \"material\": \"VPS-32\",\n"
+    "  // the inflation law, fitted to your measurements by bubblecast fit-bend (its\n"
+    "  // law.json), or given: {\"model\": \"scaling\", \"prefactor\": 0.52, \"exponent\": 3.72};\n"
+    "  // \"model\" (scaling, energy or fem) also chooses the model that drives the rod\n"
+    "  \"inflation\": {\"model\": \"scaling\", \"prefactor\": 0.52, \"exponent\": 3.72},\n"
     "  \"cast\": {\n"
     "    \"radius\": \"2.4mm\",   // the tube's inner radius, the actuator's outer one\n"
     "    \"ca\": 3,             // the bubble's capillary number (or \"speed\", \"flow_rate\", "

@@ -156,7 +156,8 @@ static void test_defaults(void)
     bc_exp_rod_def_init(&d);
     CHECK(d.design == NULL);
     CHECK(d.scenario == -1 && d.mode == -1);
-    CHECK(d.model == BC_BEND_SCALING);
+    CHECK(d.model == 0); /* the design's inflation model, else the scaling law */
+    CHECK(isnan(d.section.law.prefactor) && isnan(d.section.law.exponent)); /* likewise */
     CHECK(isnan(d.length) && d.segments == 100);
     CHECK(d.pressure_points == 0 && d.curvature_points == 0 && d.elongation_points == 0);
     CHECK(isnan(d.bending_stiffness) && isnan(d.weight_per_length) && isnan(d.mass) &&

@@ -37,7 +37,8 @@ typedef struct bc_section_setup {
     double thickness;          ///< uniform: the wall [m] (NaN otherwise)
     double h_f_target;         ///< cast: the membrane h_f to cast [m], the waiting time
                                ///< chosen by inverting Eq. 2 (NaN: the recipe's own wait)
-    bc_scaling_law law;        ///< Eq. 3's prefactor and exponent
+    bc_scaling_law law;        ///< Eq. 3's prefactor and exponent (NaN: the design's
+                               ///< "inflation" law, else the paper's 0.52 and 3.72)
     int profile_points;        ///< profile: samples (2 to BC_SECTION_PROFILE_MAX)
     const double *profile_psi; ///< profile: angles from the top, 0 to pi [rad] (borrowed)
     const double *profile_h;   ///< profile: the wall's thickness there [m] (borrowed)
@@ -47,9 +48,9 @@ typedef struct bc_section_setup {
 void bc_section_setup_init(bc_section_setup *s);
 /* The fields that do not go together (a thickness without the uniform kind, ...). */
 int bc_section_setup_check(const bc_section_setup *s);
-/* The design's "inflation" (io.h) where the setup keeps the defaults: its law replaces the
- * paper's (0.52, 3.72), its model the scaling law (model may be NULL: the bend shows every
- * model it is asked for). Options given take precedence: they change the defaults first. */
+/* The law and the model not given (NaN, 0) from the design's "inflation" (io.h), else the
+ * paper's law (0.52, 3.72) and the scaling law (model may be NULL: the bend shows every model
+ * it is asked for). What an option gave is kept: options take precedence over the design. */
 void bc_section_setup_from_design(bc_section_setup *s, unsigned *model,
                                   const struct bc_design *d);
 /* The same, named as the options that set them (--section, --thickness, --hf). */
@@ -70,6 +71,9 @@ typedef struct bc_bend_input {
     int np;                 ///< pressures
     double *pressure;       ///< [Pa], owned
     double length;          ///< actuator length for the bending coefficient [m], or NaN
+    /* a measured kappa(P) (the design's "inflation" table), borrowed, for the rod */
+    int table_points;
+    const double *table_pressure, *table_kappa; ///< [Pa], [1/m]
 } bc_bend_input;
 
 /* Build the wall (the cast, the annulus or the profile) for the recipe into *in (zeroed

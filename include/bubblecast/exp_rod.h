@@ -241,6 +241,7 @@ typedef struct bc_exp_rod_def {
     int scenario;             ///< bc_scenario (required: -1 is refused)
     int mode;                 ///< bc_rod_mode, -1: sweep for hang, pull, lift; trace else
     unsigned model;           ///< BC_BEND_* bit: the inflation model giving kappa_n(P)
+                              ///< (0: the design's "inflation" model, else the scaling law)
     /* The values followed: pressures (N = 0: the scenario's default range), or natural
      * curvatures given directly, or (pull) elongations. */
     int pressure_points;       ///< N, 0: default

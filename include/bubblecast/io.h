@@ -50,6 +50,8 @@ const char *bc_io_units(const char *dimension);
 #define BC_DESIGN_MAX_TURNS    16
 #define BC_DESIGN_MAX_POINTS   4096
 #define BC_DESIGN_MAX_SEGMENTS 16
+#define BC_DESIGN_TABLE_MAX 512 /* rows of a measured kappa(P) table */
+#define BC_INFLATION_TABLE (1u << 3) /* the inflation's model: a measured kappa(P) table */
 /* Arrays and objects nested deeper than this are refused when a design is read ("nesting
  * deeper than 64 levels at line L, column C"); a design nests five. Running out of memory
  * while reading one is BC_ERR_NOMEM, "out of memory while reading design ...". */
@@ -108,9 +110,12 @@ typedef struct bc_design {
      * the bend, the rod and the programs (bubblecast fit-bend's law.json):
      *   "inflation": {"model": "scaling", "prefactor": 0.4, "exponent": 3.5}
      *   "inflation": "@law.json"
-     * "model" (scaling, energy or fem) is the model the rod and the programs use; the law's
-     * prefactor and exponent replace the paper's 0.52 and 3.72 wherever the scaling law is
-     * used. Options given to a command (--prefactor, --model) take precedence. */
+     *   "inflation": {"model": "table", "table": "@kappa.csv"}
+     * "model" (scaling, energy, fem, or table: a measured kappa(P), columns pressure_kPa or
+     * pressure_Pa and kappa_1_per_m or kappa_1_per_mm, interpolated linearly from (0, 0)) is
+     * the model that drives the rod; the law's prefactor and exponent replace the paper's
+     * 0.52 and 3.72 wherever the scaling law is used (the programs invert the law). Options
+     * given to a command (--prefactor, --model) take precedence. */
     char material_file[256];  ///< the "@file" the material came from ("" if none)
     int has_inflation;        ///< the file had an "inflation" section
     struct {
@@ -118,6 +123,10 @@ typedef struct bc_design {
         int has_law;          ///< prefactor and exponent given
         bc_scaling_law law;   ///< the law (the paper's where not given)
         char file[256];       ///< the "@file" it came from ("" if none)
+        int table_points;     ///< a measured kappa(P): its rows (0: none), from P = 0
+        double table_pressure[BC_DESIGN_TABLE_MAX]; ///< [Pa], increasing
+        double table_kappa[BC_DESIGN_TABLE_MAX];    ///< [1/m]
+        char table_file[256]; ///< the CSV it came from ("" if given inline)
     } inflation;
     int has_mold;     ///< the file had a "mold" section
     int has_network;  ///< the file had a "network" section

@@ -148,6 +148,7 @@ typedef struct scaling_extra {
 static int scaling_at(const bc_design *d, void *extra, double pressure, double *kappa)
 {
     scaling_extra *e = (scaling_extra *)extra;
+    e->law = bc_design_law(d); /* the design's fitted law, or the paper's */
     int s = bc_scaling_curvature(&e->law, pressure, d->cast.radius, d->cast.material.shear_modulus,
                                  e->h_f, kappa, &e->flags);
     if (s == BC_OK && !isfinite(*kappa))

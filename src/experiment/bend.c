@@ -193,7 +193,10 @@ static void bending_coefficient(const bc_bend_input *in, bc_bend_curve *c)
 
 const char *bc_bend_model_name(unsigned model_bit)
 {
-    return model_bit == BC_BEND_ENERGY ? "energy" : model_bit == BC_BEND_FEM ? "fem" : "scaling";
+    return model_bit == BC_BEND_ENERGY       ? "energy"
+           : model_bit == BC_BEND_FEM        ? "fem"
+           : model_bit == BC_INFLATION_TABLE ? "table"
+                                             : "scaling";
 }
 
 int bc_bend_run(const bc_bend_input *in, unsigned models, const bc_observer *obs,
@@ -262,18 +265,24 @@ void bc_section_setup_init(bc_section_setup *s)
     s->thickness = NAN;
     s->h_f_target = NAN;
     s->law = bc_scaling_law_default();
+    /* not given: the design's fitted law, else the paper's (bc_section_setup_from_design) */
+    s->law.prefactor = s->law.exponent = NAN;
 }
 
 void bc_section_setup_from_design(bc_section_setup *s, unsigned *model, const bc_design *d)
 {
-    if (!d || !d->has_inflation)
-        return;
-    bc_scaling_law paper = bc_scaling_law_default();
-    if (d->inflation.has_law && s->law.prefactor == paper.prefactor &&
-        s->law.exponent == paper.exponent)
-        s->law = d->inflation.law;
-    if (model && d->inflation.model && *model == BC_BEND_SCALING)
-        *model = d->inflation.model;
+    bc_scaling_law base = bc_design_law(d);
+    if (isnan(s->law.prefactor) && isnan(s->law.exponent)) {
+        s->law = base;
+    } else {
+        if (isnan(s->law.prefactor))
+            s->law.prefactor = base.prefactor;
+        if (isnan(s->law.exponent))
+            s->law.exponent = base.exponent;
+    }
+    if (model && *model == 0)
+        *model = d && d->has_inflation && d->inflation.model ? d->inflation.model
+                                                             : BC_BEND_SCALING;
 }
 
 int bc_section_setup_check(const bc_section_setup *s)

@@ -22,7 +22,7 @@ void bc_exp_rod_def_init(bc_exp_rod_def *def)
     bc_section_setup_init(&def->section);
     def->scenario = -1;
     def->mode = -1;
-    def->model = BC_BEND_SCALING;
+    def->model = 0; /* the design's inflation model, else the scaling law */
     def->length = NAN;
     def->segments = 100;
     def->bending_stiffness = def->weight_per_length = def->mass = def->bend_angle = NAN;
@@ -66,7 +66,8 @@ static int check(const bc_exp_rod_def *o)
     if (o->mode < -1 || o->mode > BC_ROD_MODE_HYSTERESIS)
         return bc_error(BC_ERR_INVALID, "mode = %d: must be trace (0), sweep (1), hysteresis (2) "
                                         "or -1 (the scenario's default)", o->mode);
-    if (o->model != BC_BEND_SCALING && o->model != BC_BEND_ENERGY && o->model != BC_BEND_FEM)
+    if (o->model != 0 && o->model != BC_BEND_SCALING && o->model != BC_BEND_ENERGY &&
+        o->model != BC_BEND_FEM && o->model != BC_INFLATION_TABLE)
         return bc_error(BC_ERR_INVALID, "model = %u: the rod takes one model: scaling (1), energy "
                                         "(2) or fem (4)", o->model);
     if ((s = check_range("pressure", o->pressure_points, o->pressure_from, o->pressure_to, 0, 1e8,
@@ -394,6 +395,20 @@ static int default_pressures(const bc_exp_rod_def *o, const bc_bend_input *in, d
     double kr = o->scenario == BC_SCENARIO_FREE || o->scenario == BC_SCENARIO_BLOCK ? 1.0 : 0.2;
     if (k > kr / in->radius)
         k = kr / in->radius;
+    if (o->model == BC_INFLATION_TABLE && in->table_points >= 2) {
+        /* a measured curve: to that curvature, or to its last row */
+        int n = in->table_points;
+        *p1 = in->table_pressure[n - 1];
+        for (int i = 1; i < n; i++)
+            if (in->table_kappa[i] >= k) {
+                double t = (k - in->table_kappa[i - 1]) /
+                           (in->table_kappa[i] - in->table_kappa[i - 1]);
+                *p1 = in->table_pressure[i - 1] +
+                      t * (in->table_pressure[i] - in->table_pressure[i - 1]);
+                break;
+            }
+        return BC_OK;
+    }
     return bc_scaling_pressure(&o->section.law, k, in->radius, in->shear_modulus, in->h_f, p1,
                                NULL);
 }
@@ -672,6 +687,14 @@ int bc_exp_rod_run(const bc_exp_rod_def *def, const bc_observer *obs, bc_exp_rod
         o->mode = hanging(o->scenario) ? BC_ROD_MODE_SWEEP : BC_ROD_MODE_TRACE;
     bc_mold *mold = NULL;
     s = bc_bend_input_build(&o->section, &d->cast, &r->input);
+    if (!s && o->model == BC_INFLATION_TABLE) {
+        if (d->inflation.table_points < 2)
+            s = bc_error(BC_ERR_INVALID, "model table: the design's \"inflation\" has no "
+                                         "measured kappa(P) table (\"table\": \"@kappa.csv\")");
+        r->input.table_points = d->inflation.table_points;
+        r->input.table_pressure = d->inflation.table_pressure;
+        r->input.table_kappa = d->inflation.table_kappa;
+    }
     if (!s)
         s = bc_bend_input_section(&o->section, &r->input, &r->section);
     if (!s && d->has_mold)

@@ -81,6 +81,25 @@ int bc_rod_curvature_build(bc_rod_curvature *c, const bc_bend_input *in, unsigne
     c->h_f = in->h_f;
     c->monotone = true;
     c->limit_pressure = NAN;
+    if (model == BC_INFLATION_TABLE) {
+        /* the measured curve as given, interpolated linearly (bc_rod_curvature_at) */
+        if (in->table_points < 2 || !in->table_pressure || !in->table_kappa)
+            return bc_error(BC_ERR_INVALID, "model table: the design's inflation has no "
+                                            "measured kappa(P) table");
+        c->n = in->table_points;
+        c->p = bc_malloc(sizeof(double) * (size_t)c->n);
+        c->k = bc_malloc(sizeof(double) * (size_t)c->n);
+        if (!c->p || !c->k) {
+            bc_rod_curvature_free(c);
+            return bc_error(BC_ERR_NOMEM, "out of memory");
+        }
+        memcpy(c->p, in->table_pressure, sizeof(double) * (size_t)c->n);
+        memcpy(c->k, in->table_kappa, sizeof(double) * (size_t)c->n);
+        for (int i = 1; i < c->n; i++)
+            if (!(c->k[i] > c->k[i - 1]))
+                c->monotone = false;
+        return BC_OK;
+    }
     if (model == BC_BEND_SCALING) {
         for (int i = 0; i < n_want; i++) {
             double k;

@@ -9,6 +9,7 @@
  * its unit and the allowed range of a bad value; an unknown key suggests the nearest
  * valid one. */
 #include "bubblecast/io.h"
+#include "bubblecast/table.h"
 #include "io/json_alloc.h"
 #include "io/json_print.h"
 #include "io/result_json.h"
@@ -1228,11 +1229,101 @@ static cJSON *read_named_file(const char *key, const char *ref, const char *base
 
 static const char *const k_inflation_keys[] = {"model", "prefactor", "exponent", "fit_kappa_r",
                                                "prefactor_se", "exponent_se", "correlation",
-                                               "rows", "source", NULL};
+                                               "rows", "source", "table", "table_source", NULL};
+
+/* A measured kappa(P): rows (P [Pa], kappa [1/m]) from P = 0 (a row (0, 0) put first if the
+ * table starts above), the pressures increasing, the curvatures finite and >= 0. */
+static int table_rows(bc_design *d, const double *p, const double *k, int n, const char *what)
+{
+    int m = 0, first = n > 0 && p[0] > 0;
+    if (n + first > BC_DESIGN_TABLE_MAX)
+        return bc_error(BC_ERR_INVALID, "inflation.table: %d rows in %s: at most %d", n, what,
+                        BC_DESIGN_TABLE_MAX - 1);
+    if (n < 1 || (n + first) < 2)
+        return bc_error(BC_ERR_INVALID, "inflation.table: %d rows in %s: a curve needs 2 or "
+                                        "more", n, what);
+    if (first) {
+        d->inflation.table_pressure[0] = 0;
+        d->inflation.table_kappa[0] = 0;
+        m = 1;
+    }
+    for (int i = 0; i < n; i++, m++) {
+        if (!(isfinite(p[i]) && p[i] >= 0 && p[i] <= 1e8) || (m > 0 && !(p[i] > d->inflation.table_pressure[m - 1])))
+            return bc_error(BC_ERR_INVALID, "inflation.table: row %d of %s: pressure = %g Pa: "
+                                            "the pressures must increase, from 0 to at most "
+                                            "1e+08 Pa", i + 1, what, p[i]);
+        if (!(isfinite(k[i]) && k[i] >= 0 && k[i] <= 1e6))
+            return bc_error(BC_ERR_INVALID, "inflation.table: row %d of %s: kappa = %g 1/m: "
+                                            "must be in [0, 1e+06] 1/m", i + 1, what, k[i]);
+        d->inflation.table_pressure[m] = p[i];
+        d->inflation.table_kappa[m] = k[i];
+    }
+    if (d->inflation.table_kappa[0] != 0)
+        return bc_error(BC_ERR_INVALID, "inflation.table: kappa = %g 1/m at P = 0 in %s: the "
+                                        "natural curvature at zero pressure is 0 (the shape as "
+                                        "cast)", d->inflation.table_kappa[0], what);
+    d->inflation.table_points = m;
+    return BC_OK;
+}
+
+static int read_table(const cJSON *t, bc_design *d, const char *base_dir)
+{
+    if (cJSON_IsString(t) && t->valuestring[0] == '@') {
+        const char *name = t->valuestring + 1;
+        char path[1024];
+        if (name[0] == '/' || !base_dir || !base_dir[0])
+            snprintf(path, sizeof path, "%s", name);
+        else
+            snprintf(path, sizeof path, "%s/%s", base_dir, name);
+        static const bc_table_unit up[] = {{"pressure_kPa", 1e3}, {"pressure_Pa", 1}};
+        static const bc_table_unit uk[] = {{"kappa_1_per_m", 1}, {"kappa_1_per_mm", 1e3}};
+        const bc_table_column cols[2] = {
+            {"pressure", up, 2, BC_TABLE_NONNEGATIVE, "pressure", false},
+            {"curvature", uk, 2, BC_TABLE_NONNEGATIVE, "curvature", false}};
+        char label[1100];
+        snprintf(label, sizeof label, "inflation.table %s", t->valuestring);
+        bc_table tab;
+        int s = bc_table_read(path, label, cols, 2, &tab);
+        if (s)
+            return s;
+        double *p = bc_malloc(sizeof(double) * (size_t)(tab.rows ? tab.rows : 1));
+        double *k = bc_malloc(sizeof(double) * (size_t)(tab.rows ? tab.rows : 1));
+        if (!p || !k)
+            s = bc_error(BC_ERR_NOMEM, "inflation.table: out of memory");
+        for (int i = 0; !s && i < tab.rows; i++)
+            p[i] = bc_table_at(&tab, i, 0), k[i] = bc_table_at(&tab, i, 1);
+        if (!s)
+            s = table_rows(d, p, k, tab.rows, t->valuestring);
+        bc_free(p);
+        bc_free(k);
+        bc_table_free(&tab);
+        if (!s)
+            snprintf(d->inflation.table_file, sizeof d->inflation.table_file, "%s", name);
+        return s;
+    }
+    /* inline: [[P, kappa], ...] in SI (what run.json records) */
+    int n = cJSON_IsArray(t) ? cJSON_GetArraySize(t) : -1;
+    if (n < 0 || n > BC_DESIGN_TABLE_MAX)
+        return bc_error(BC_ERR_INVALID, "inflation.table: expected \"@kappa.csv\" (columns "
+                                        "pressure_kPa, kappa_1_per_m) or [[P, kappa], ...] in "
+                                        "Pa and 1/m (at most %d rows)", BC_DESIGN_TABLE_MAX - 1);
+    double p[BC_DESIGN_TABLE_MAX], k[BC_DESIGN_TABLE_MAX];
+    for (int i = 0; i < n; i++) {
+        const cJSON *row = cJSON_GetArrayItem(t, i);
+        const cJSON *a = cJSON_GetArrayItem(row, 0), *b = cJSON_GetArrayItem(row, 1);
+        if (!cJSON_IsArray(row) || cJSON_GetArraySize(row) != 2 || !cJSON_IsNumber(a) ||
+            !cJSON_IsNumber(b))
+            return bc_error(BC_ERR_INVALID, "inflation.table[%d]: expected [P, kappa] in Pa and "
+                                            "1/m", i);
+        p[i] = a->valuedouble;
+        k[i] = b->valuedouble;
+    }
+    return table_rows(d, p, k, n, "the table");
+}
 
 /* "inflation": {"model": "scaling", "prefactor": 0.4, "exponent": 3.5, "fit_kappa_r": [a, b]},
  * or what bubblecast fit-bend writes (law.json, its standard errors kept aside). */
-static int read_inflation(const cJSON *item, bc_design *d)
+static int read_inflation(const cJSON *item, bc_design *d, const char *base_dir)
 {
     if (!cJSON_IsObject(item))
         return bc_error(BC_ERR_PARSE, "inflation: expected an object ({\"model\": \"scaling\", "
@@ -1249,15 +1340,29 @@ static int read_inflation(const cJSON *item, bc_design *d)
         return s;
     const cJSON *model = cJSON_GetObjectItemCaseSensitive(item, "model");
     if (model) {
-        static const char *const names[] = {"scaling", "energy", "fem"};
+        static const char *const names[] = {"scaling", "energy", "fem", "table"};
         int k = 0;
-        while (k < 3 && !(cJSON_IsString(model) && strcmp(model->valuestring, names[k]) == 0))
+        while (k < 4 && !(cJSON_IsString(model) && strcmp(model->valuestring, names[k]) == 0))
             k++;
-        if (k == 3)
-            return bc_error(BC_ERR_INVALID, "inflation.model = %s: must be scaling, energy or "
-                                            "fem", cJSON_IsString(model) ? model->valuestring
-                                                                         : "(not a string)");
+        if (k == 4)
+            return bc_error(BC_ERR_INVALID, "inflation.model = %s: must be scaling, energy, fem "
+                                            "or table", cJSON_IsString(model) ? model->valuestring
+                                                                              : "(not a string)");
         d->inflation.model = 1u << k;
+    }
+    const cJSON *table = cJSON_GetObjectItemCaseSensitive(item, "table");
+    if (table) {
+        if ((s = read_table(table, d, base_dir)))
+            return s;
+        if (!model)
+            d->inflation.model = BC_INFLATION_TABLE;
+        else if (d->inflation.model != BC_INFLATION_TABLE)
+            return bc_error(BC_ERR_INVALID, "inflation.table goes with \"model\": \"table\" "
+                                            "(the measured curve drives the rod), not %s",
+                            model->valuestring);
+    } else if (d->inflation.model == BC_INFLATION_TABLE) {
+        return bc_error(BC_ERR_INVALID, "inflation.model = table needs \"table\": "
+                                        "\"@kappa.csv\" (columns pressure_kPa, kappa_1_per_m)");
     }
     bc_scaling_law *law = &d->inflation.law;
     const cJSON *c = cJSON_GetObjectItemCaseSensitive(item, "prefactor");
@@ -1285,7 +1390,7 @@ static int read_inflation(const cJSON *item, bc_design *d)
         law->fit_kappa_r_min = r0->valuedouble;
         law->fit_kappa_r_max = r1->valuedouble;
     }
-    if (!model && !c && !a)
+    if (!model && !c && !a && !table)
         return bc_error(BC_ERR_INVALID, "inflation: gives neither a model nor a law (\"model\", "
                                         "\"prefactor\", \"exponent\")");
     d->has_inflation = 1;
@@ -1391,7 +1496,13 @@ static int bc_design_parse_c_locale(const char *text, const char *source,
                                       sizeof path, &s);
         if (!file)
             goto fail;
-        s = read_inflation(file, out);
+        /* a table it names, relative to the law's file */
+        char dir[1024];
+        snprintf(dir, sizeof dir, "%s", path);
+        char *slash = strrchr(dir, '/');
+        if (slash)
+            *(slash == dir ? slash + 1 : slash) = '\0';
+        s = read_inflation(file, out, slash ? dir : NULL);
         cJSON_Delete(file);
         if (s) {
             char prefix[300];
@@ -1400,7 +1511,7 @@ static int bc_design_parse_c_locale(const char *text, const char *source,
             goto fail;
         }
         snprintf(out->inflation.file, sizeof out->inflation.file, "%s", infl->valuestring + 1);
-    } else if (infl && (s = read_inflation(infl, out)))
+    } else if (infl && (s = read_inflation(infl, out, base_dir)))
         goto fail;
     const cJSON *cast = cJSON_GetObjectItemCaseSensitive(root, "cast");
     if (cast && (s = read_cast(cast, &out->cast)))
@@ -1564,9 +1675,9 @@ cJSON *bc_design_tree(const bc_design *d)
         cJSON_AddStringToObject(mat, "source", d->material_file); /* where it was read from */
     add_item(root, "material", mat);
     if (d->has_inflation) {
-        static const char *const models[] = {"scaling", "energy", "fem"};
+        static const char *const models[] = {"scaling", "energy", "fem", "table"};
         cJSON *in = cJSON_CreateObject();
-        for (int k = 0; k < 3; k++)
+        for (int k = 0; k < 4; k++)
             if (d->inflation.model == 1u << k)
                 cJSON_AddStringToObject(in, "model", models[k]);
         if (d->inflation.has_law) {
@@ -1574,6 +1685,17 @@ cJSON *bc_design_tree(const bc_design *d)
             cJSON_AddNumberToObject(in, "exponent", d->inflation.law.exponent);
             double r[2] = {d->inflation.law.fit_kappa_r_min, d->inflation.law.fit_kappa_r_max};
             add_item(in, "fit_kappa_r", cJSON_CreateDoubleArray(r, 2));
+        }
+        if (d->inflation.table_points) {
+            cJSON *t = cJSON_CreateArray();
+            for (int i = 0; i < d->inflation.table_points; i++) {
+                double row[2] = {d->inflation.table_pressure[i], d->inflation.table_kappa[i]};
+                if (t)
+                    add_item(t, NULL, cJSON_CreateDoubleArray(row, 2));
+            }
+            add_item(in, "table", t);
+            if (d->inflation.table_file[0])
+                cJSON_AddStringToObject(in, "table_source", d->inflation.table_file);
         }
         if (d->inflation.file[0])
             cJSON_AddStringToObject(in, "source", d->inflation.file);

@@ -24,6 +24,7 @@
 #include "bubblecast/io.h"
 
 #include <cjson/cJSON.h>
+#include <sys/stat.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,6 +53,7 @@ typedef struct stage {
     const char *name;
     char dir[4096];
     int status, ran;
+    int on_design; /* the rod stage ran the designed actuator */
     cJSON *result; /* its main JSON file, parsed */
 } stage;
 
@@ -399,6 +401,9 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
     if (st[2].result) {
         fputs(designed_fingers(st)
                   ? "<h2>The rod: the designed fingers, end to end, over their pressures</h2>\n"
+              : st[2].on_design
+                  ? "<h2>The rod: the designed actuator, its segments' waiting times, from 0 to "
+                    "the target's pressure</h2>\n"
                   : "<h2>The rod</h2>\n",
               f);
         const cJSON *p = cJSON_GetObjectItemCaseSensitive(st[2].result, "pressure"),
@@ -423,8 +428,28 @@ static void write_report(FILE *f, const char *path, const bc_design *d, const st
             cJSON_GetObjectItemCaseSensitive(st[2].result, "network"), "branches");
         if (np > 0 && cJSON_GetArraySize(br) > 0)
             network_tips(f, p, br);
-        svg(f, st[2].dir, "shapes.svg", "The free actuator's shapes as it is inflated.");
-        svg(f, st[2].dir, "shapes_xz.svg", "Seen from the side.");
+        /* the views the actuator moves in: a plane it stays flat in says nothing (the tips'
+         * spread across it below a thousandth of the spread along x is "flat") */
+        double ymax = 0, zmax = 0, xspread = 0;
+        for (int i = 0; i < np && cJSON_GetArraySize(tp) == np; i++) {
+            const cJSON *t = cJSON_GetArrayItem(tp, i);
+            if (cJSON_GetArraySize(t) != 3)
+                continue;
+            xspread = fmax(xspread, fabs(cJSON_GetArrayItem(t, 0)->valuedouble));
+            ymax = fmax(ymax, fabs(cJSON_GetArrayItem(t, 1)->valuedouble));
+            zmax = fmax(zmax, fabs(cJSON_GetArrayItem(t, 2)->valuedouble));
+        }
+        char xz[8448];
+        snprintf(xz, sizeof xz, "%s/shapes_xz.svg", st[2].dir);
+        struct stat xs;
+        bool xz_only = np > 0 && ymax < 1e-3 * xspread && zmax > 1e-3 * xspread &&
+                       stat(xz, &xs) == 0;
+        if (!xz_only)
+            svg(f, st[2].dir, "shapes.svg", "The free actuator's shapes as it is inflated.");
+        svg(f, st[2].dir, "shapes_xz.svg",
+            xz_only ? "The free actuator's shapes as it is inflated, seen from the side (it "
+                      "bends in the x-z plane)."
+                    : "Seen from the side.");
         svg(f, st[2].dir, "tip_angle.svg", "The tip's angle against pressure.");
     }
     if (st[3].ran && st[3].result) {
@@ -540,6 +565,7 @@ static void run_stages(const bc_design *d, stage *st, char **a_cast, char **a_be
                                             : design_write(st[k].dir, 4, a_design, r->design,
                                                            r->program);
     }
+    st[BC_CHAIN_ROD].on_design = r->rod_on_design;
     if (json)
         *json = bc_exp_chain_json(r);
     bc_exp_chain_destroy(r);
@@ -572,10 +598,10 @@ int bc_cmd_run(int argc, char **argv)
         return s;
     if ((s = cli_out_dir_ready(out_dir)))
         return s;
-    stage st[4] = {{"cast", "", 0, 0, NULL},
-                   {"bend", "", 0, 0, NULL},
-                   {"rod", "", 0, 0, NULL},
-                   {"design", "", 0, 0, NULL}};
+    stage st[4] = {{"cast", "", 0, 0, 0, NULL},
+                   {"bend", "", 0, 0, 0, NULL},
+                   {"rod", "", 0, 0, 0, NULL},
+                   {"design", "", 0, 0, 0, NULL}};
     for (int k = 0; k < 4; k++)
         snprintf(st[k].dir, sizeof st[k].dir, "%s/%s", out_dir, st[k].name);
     char *pth = (char *)(path ? path : "");

@@ -1,8 +1,8 @@
 /* bubblecast experiments: the whole chain of a design, as `bubblecast run` runs it: the cast,
  * the bend (scaling law and energy model over the default pressures), the design programs
- * of the goal, if any, and the free rod: the designed fingers over their activation
- * pressures when the goal designed fingers, else the design's own actuator (its mold or
- * network, if any) from 0 to 30 kPa.
+ * of the goal, if any, and the free rod: the designed actuator when the goal designed one
+ * (the fingers over their activation pressures; a target shape's segments from 0 to its
+ * pressure), else the design's own actuator (its mold or network, if any) from 0 to 30 kPa.
  * Each stage is its own experiment (exp_bend.h, exp_rod.h, exp_program.h); a stage that
  * fails is recorded (its status and message) and the others still run. The life cycle is
  * experiment.h's. */
@@ -39,7 +39,8 @@ typedef struct bc_exp_chain_result {
     bc_exp_rod_result *rod;
     bc_exp_program_result *program;
     bc_design *design;               ///< the design run (a copy, owned)
-    bool rod_on_design;              ///< the rod stage ran the designed fingers
+    bool rod_on_design;              ///< the rod stage ran the designed actuator (fingers
+                                     ///< or a target shape's segments)
 } bc_exp_chain_result;
 
 void bc_exp_chain_def_init(bc_exp_chain_def *def);

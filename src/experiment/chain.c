@@ -96,8 +96,9 @@ int bc_exp_chain_run(const bc_exp_chain_def *def, const bc_observer *obs,
         outcome(r, BC_CHAIN_DESIGN, s, r->program && s != BC_ERR_INFEASIBLE
                                            ? r->program->message : NULL);
     }
-    /* the free rod: the designed fingers over their activation pressures when the goal
-     * designed them, else the design's own actuator from 0 to rod_pressure_to */
+    /* the free rod: the designed actuator when the goal designed one (the fingers over their
+     * activation pressures, the target shape's segments to its pressure), else the design's
+     * own actuator from 0 to rod_pressure_to */
     if (s != BC_CANCELLED) {
         bc_exp_rod_def rd;
         bc_exp_rod_def_init(&rd);
@@ -108,16 +109,21 @@ int bc_exp_chain_run(const bc_exp_chain_def *def, const bc_observer *obs,
         rd.pressure_to = def->rod_pressure_to;
         rd.shapes = def->rod_shapes;
         bc_design *fingers = NULL;
-        if (r->program && r->program->goal == BC_EXP_PROGRAM_FINGERS &&
+        bool shape = r->program && r->program->goal == BC_EXP_PROGRAM_SHAPE;
+        if (r->program && (r->program->goal == BC_EXP_PROGRAM_FINGERS || shape) &&
             r->status[BC_CHAIN_DESIGN] == BC_OK) {
             char *text = bc_exp_program_design_json(d, r->program);
             fingers = text ? bc_malloc(sizeof *fingers) : NULL;
             if (fingers) {
                 bc_design_init(fingers);
                 if (bc_design_parse(text, "the designed fingers", fingers) == BC_OK) {
-                    double pmax = 0;
-                    for (int k = 0; k < d->goal.n; k++)
+                    /* the fingers to the last one's activation pressure; the shape's
+                     * segments to the pressure that bends it into its target */
+                    double pmax = shape ? d->goal.shape.pressure : 0;
+                    for (int k = 0; !shape && k < d->goal.n; k++)
                         pmax = fmax(pmax, d->goal.finger[k].pressure);
+                    if (shape)
+                        rd.gravity = d->goal.shape.gravity;
                     rd.design = fingers;
                     rd.pressure_points = 11;
                     rd.pressure_to = pmax;

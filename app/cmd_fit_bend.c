@@ -6,10 +6,7 @@
 
 #include "bubblecast/exp_calibrate.h"
 #include "bubblecast/io.h"
-#include "bubblecast/material.h"
-#include "bubblecast/options.h"
 #include "bubblecast/plot.h"
-#include "bubblecast/table.h"
 #include "io/json_print.h"
 #include "io/result_json.h"
 
@@ -55,95 +52,52 @@ static void usage(FILE *out)
             "exit status: 0 fitted, 1 the fit failed, 2 bad input.\n");
 }
 
-enum { COL_P, COL_K, COL_H, COL_R, COL_G, COL_SE, NCOL };
-
-static const bc_table_unit k_p[] = {{"pressure_kPa", 1e3}, {"pressure_Pa", 1}};
-static const bc_table_unit k_k[] = {{"kappa_1_per_m", 1}, {"kappa_1_per_mm", 1e3}};
-static const bc_table_unit k_h[] = {{"h_f_um", 1e-6}, {"h_f_mm", 1e-3}, {"h_f_m", 1}};
-static const bc_table_unit k_r[] = {{"radius_mm", 1e-3}, {"radius_m", 1}};
-static const bc_table_unit k_g[] = {
-    {"shear_modulus_kPa", 1e3}, {"shear_modulus_MPa", 1e6}, {"shear_modulus_Pa", 1}};
-static const bc_table_unit k_se[] = {{"kappa_se_1_per_m", 1}, {"kappa_se_1_per_mm", 1e3}};
-static const bc_table_column k_columns[NCOL] = {
-    {"pressure", k_p, 2, BC_TABLE_POSITIVE, "pressure", false},
-    {"curvature", k_k, 2, BC_TABLE_ANY, "curvature", false},
-    {"membrane", k_h, 3, BC_TABLE_POSITIVE, "length", true},
-    {"radius", k_r, 2, BC_TABLE_POSITIVE, "length", true},
-    {"shear modulus", k_g, 3, BC_TABLE_POSITIVE, "pressure", true},
-    {"curvature's standard error", k_se, 2, BC_TABLE_POSITIVE, "curvature", true},
-};
-
 typedef struct options {
     const char *path, *out;
     cli_format format;
-    double h_f, radius, shear_modulus;
-    const char *material;
-    int fit;
-    bc_scaling_law law;
+    cJSON *fit; ///< the fit's options as typed, for the library to read
     bool help;
 } options;
 
-static int quantity(const char *option, const char *v, bool missing, const char *dimension,
-                    const char *unit, double hi, double *out)
-{
-    if (missing)
-        return cli_error(CLI_BAD_INPUT, "%s needs a value", option);
-    if (bc_option_bounded(option, v, dimension, unit, 0, true, hi, out))
-        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
-    return CLI_OK;
-}
+/* The fit's options, read by the library (bc_exp_fit_bend_table). */
+static const char *const k_fit_options[] = {"--hf",  "--radius",   "--shear-modulus",
+                                            "--material", "--fit", "--prefactor",
+                                            "--exponent", "--range"};
 
 static int parse_options(int argc, char **argv, options *o)
 {
     for (int i = 1; i < argc; i++) {
         const char *v;
-        bool missing = false;
-        int s = CLI_OK;
+        bool missing = false, taken = false;
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             o->help = true;
             return CLI_OK;
-        } else if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
+        }
+        for (size_t k = 0; !taken && k < sizeof k_fit_options / sizeof k_fit_options[0]; k++) {
+            if (!cli_option(argc, argv, &i, k_fit_options[k], &v, &missing))
+                continue;
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "%s needs a value", k_fit_options[k]);
+            char key[32];
+            snprintf(key, sizeof key, "%s", k_fit_options[k] + 2);
+            for (char *c = key; *c; c++)
+                if (*c == '-')
+                    *c = '_';
+            cJSON_AddItemToObject(o->fit, key, cJSON_CreateString(v));
+            taken = true;
+        }
+        if (taken)
+            continue;
+        if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
             if (missing)
                 return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json, csv)");
-            s = cli_parse_format(v, &o->format);
+            int s = cli_parse_format(v, &o->format);
+            if (s)
+                return s;
         } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
             if (missing || !v[0])
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory");
             o->out = v;
-        } else if (cli_option(argc, argv, &i, "--hf", &v, &missing)) {
-            s = quantity("--hf", v, missing, "length", "m", 0.1, &o->h_f);
-        } else if (cli_option(argc, argv, &i, "--radius", &v, &missing)) {
-            s = quantity("--radius", v, missing, "length", "m", 1, &o->radius);
-        } else if (cli_option(argc, argv, &i, "--shear-modulus", &v, &missing)) {
-            s = quantity("--shear-modulus", v, missing, "pressure", "Pa", 1e10, &o->shear_modulus);
-        } else if (cli_option(argc, argv, &i, "--material", &v, &missing)) {
-            bc_material m;
-            if (missing)
-                return cli_error(CLI_BAD_INPUT, "--material needs a name (VPS-08, VPS-16, "
-                                                "VPS-32)");
-            if (bc_material_find(v, &m) != BC_OK)
-                return cli_error(CLI_BAD_INPUT, "--material: %s", bc_last_error());
-            o->material = v;
-        } else if (cli_option(argc, argv, &i, "--fit", &v, &missing)) {
-            if (missing || (o->fit = bc_fit_bend_kind_find(v)) < 0)
-                return cli_error(CLI_BAD_INPUT, "--fit '%s': must be law or shear_modulus",
-                                 missing ? "" : v);
-        } else if (cli_option(argc, argv, &i, "--prefactor", &v, &missing)) {
-            s = quantity("--prefactor", v, missing, "", "", 1e3, &o->law.prefactor);
-        } else if (cli_option(argc, argv, &i, "--exponent", &v, &missing)) {
-            s = quantity("--exponent", v, missing, "", "", 20, &o->law.exponent);
-        } else if (cli_option(argc, argv, &i, "--range", &v, &missing)) {
-            if (missing)
-                return cli_error(CLI_BAD_INPUT, "--range needs K0:K1 (of kappa R)");
-            double a = NAN, b = NAN;
-            char *end = NULL;
-            a = strtod(v, &end);
-            if (end == v || *end != ':' || (b = strtod(end + 1, &end), *end) || !(a >= 0) ||
-                !(b > a) || !isfinite(b))
-                return cli_error(CLI_BAD_INPUT, "--range '%s': must be K0:K1 with 0 <= K0 < K1 "
-                                                "(of kappa R, e.g. 0.01:1)", v);
-            o->law.fit_kappa_r_min = a;
-            o->law.fit_kappa_r_max = b;
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
             return cli_error(CLI_BAD_INPUT, "fit-bend: unknown option '%s' (see --help)", argv[i]);
         } else if (o->path) {
@@ -152,17 +106,9 @@ static int parse_options(int argc, char **argv, options *o)
         } else {
             o->path = argv[i];
         }
-        if (s)
-            return s;
     }
     if (!o->path)
         return cli_error(CLI_BAD_INPUT, "fit-bend: no table given (see --help)");
-    if (o->material && !isnan(o->shear_modulus))
-        return cli_error(CLI_BAD_INPUT, "--material and --shear-modulus: give one (the "
-                                        "material's G, or G)");
-    if (o->fit == BC_FIT_BEND_SHEAR_MODULUS && (o->material || !isnan(o->shear_modulus)))
-        return cli_error(CLI_BAD_INPUT, "--fit shear_modulus finds G: it does not go with "
-                                        "--material or --shear-modulus");
     return CLI_OK;
 }
 
@@ -281,25 +227,15 @@ static int write_text(const char *dir, const char *file, char *text)
     return cli_file_commit(f, dir, file, tmp);
 }
 
-static cJSON *input_json(const options *o, const bc_table *t)
+static cJSON *input_json(const options *o)
 {
     cJSON *in = cJSON_CreateObject();
     cJSON_AddStringToObject(in, "table", o->path);
-    cJSON *cols = cJSON_AddObjectToObject(in, "columns");
-    for (int c = 0; c < NCOL; c++)
-        if (t->present[c])
-            cJSON_AddStringToObject(cols, k_columns[c].what, t->name[c]);
-    bc_json_add(in, "h_f", bc_json_number(o->h_f));
-    bc_json_add(in, "radius", bc_json_number(o->radius));
-    bc_json_add(in, "shear_modulus", bc_json_number(o->shear_modulus));
-    if (o->material)
-        cJSON_AddStringToObject(in, "material", o->material);
-    cJSON_AddStringToObject(in, "fit", bc_fit_bend_kind_name(o->fit));
-    bc_json_add(in, "range", cJSON_CreateDoubleArray(&o->law.fit_kappa_r_min, 2));
+    bc_json_add(in, "options", cJSON_Duplicate(o->fit, 1));
     return in;
 }
 
-static int write_outputs(const options *o, int argc, char **argv, const bc_table *t,
+static int write_outputs(const options *o, int argc, char **argv,
                          const bc_exp_fit_bend_result *r)
 {
     int s = cli_make_dir(o->out);
@@ -311,101 +247,36 @@ static int write_outputs(const options *o, int argc, char **argv, const bc_table
     bc_io_free(text);
     if (!result)
         return cli_error(CLI_FAILED, "out of memory: the fit's JSON");
-    return cli_write_run_json(o->out, argc, argv, input_json(o, t), result);
-}
-
-/* The table's columns, or the options' values for all rows. */
-static int definition(const options *o, const bc_table *t, double *cols[NCOL],
-                      bc_exp_fit_bend_def *d)
-{
-    bc_exp_fit_bend_def_init(d);
-    d->fit = o->fit;
-    d->law.prefactor = o->law.prefactor;
-    d->law.exponent = o->law.exponent;
-    d->law.fit_kappa_r_min = o->law.fit_kappa_r_min;
-    d->law.fit_kappa_r_max = o->law.fit_kappa_r_max;
-    d->count = t->rows;
-    for (int c = 0; c < NCOL; c++) {
-        cols[c] = NULL;
-        if (!t->present[c])
-            continue;
-        cols[c] = malloc(sizeof(double) * (size_t)(t->rows ? t->rows : 1));
-        if (!cols[c])
-            return cli_error(CLI_FAILED, "out of memory");
-        for (int i = 0; i < t->rows; i++)
-            cols[c][i] = bc_table_at(t, i, c);
-    }
-    static const char *const given[] = {NULL, NULL, "--hf", "--radius", "--shear-modulus"};
-    const double values[] = {0, 0, o->h_f, o->radius, o->shear_modulus};
-    for (int c = COL_H; c <= COL_G; c++)
-        if (t->present[c] && !isnan(values[c]))
-            return cli_error(CLI_BAD_INPUT, "%s: the table has a %s column (%s): give one", 
-                             given[c], k_columns[c].what, t->name[c]);
-    if (o->fit == BC_FIT_BEND_SHEAR_MODULUS && t->present[COL_G])
-        return cli_error(CLI_BAD_INPUT, "--fit shear_modulus finds G: the table's %s column "
-                                        "would give it", t->name[COL_G]);
-    d->pressure = cols[COL_P];
-    d->kappa = cols[COL_K];
-    d->h_f = cols[COL_H];
-    d->radius = cols[COL_R];
-    d->shear_modulus = cols[COL_G];
-    d->kappa_se = cols[COL_SE];
-    d->h_f_all = o->h_f;
-    d->radius_all = o->radius;
-    d->shear_modulus_all = o->shear_modulus;
-    if (o->material) {
-        bc_material m;
-        bc_material_find(o->material, &m);
-        d->shear_modulus_all = m.shear_modulus;
-    }
-    static const char *const hint[] = {NULL, NULL, "--hf", "--radius",
-                                       "--shear-modulus or --material"};
-    for (int c = COL_H; c <= COL_G; c++) {
-        if (c == COL_G && o->fit == BC_FIT_BEND_SHEAR_MODULUS)
-            continue;
-        double all = c == COL_H ? d->h_f_all : c == COL_R ? d->radius_all : d->shear_modulus_all;
-        if (!t->present[c] && isnan(all)) {
-            char list[128] = "";
-            for (int k = 0; k < k_columns[c].nunits; k++)
-                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "",
-                         k_columns[c].units[k].name);
-            return cli_error(CLI_BAD_INPUT, "%s: no %s: a column (%s) or %s", o->path,
-                             k_columns[c].what, list, hint[c]);
-        }
-    }
-    return CLI_OK;
+    return cli_write_run_json(o->out, argc, argv, input_json(o), result);
 }
 
 int bc_cmd_fit_bend(int argc, char **argv)
 {
     options o = {0};
     o.format = CLI_TABLE;
-    o.h_f = o.radius = o.shear_modulus = NAN;
-    o.law = bc_scaling_law_default();
+    o.fit = cJSON_CreateObject();
+    if (!o.fit)
+        return cli_error(CLI_FAILED, "out of memory");
     int s = parse_options(argc, argv, &o);
-    if (s)
+    if (s || o.help) {
+        if (o.help)
+            usage(stdout);
+        cJSON_Delete(o.fit);
         return s;
-    if (o.help) {
-        usage(stdout);
-        return CLI_OK;
     }
-    if (o.out && (s = cli_out_dir_ready(o.out)))
-        return s;
-    bc_table t;
-    int ts = bc_table_read(o.path, NULL, k_columns, NCOL, &t);
-    if (ts)
-        return cli_error(ts == BC_ERR_NOMEM || ts == BC_ERR_IO ? CLI_FAILED : CLI_BAD_INPUT, "%s",
-                         bc_last_error());
-    double *cols[NCOL] = {0};
-    bc_exp_fit_bend_def d;
-    s = definition(&o, &t, cols, &d);
+    char *opt = cJSON_PrintUnformatted(o.fit);
+    char *ref = malloc(strlen(o.path) + 2);
     bc_exp_fit_bend_result *r = NULL;
-    if (s == CLI_OK) {
-        int fs = bc_exp_fit_bend_run(&d, NULL, &r);
+    if (!opt || !ref) {
+        s = cli_error(CLI_FAILED, "out of memory");
+    } else if (!o.out || !(s = cli_out_dir_ready(o.out))) {
+        snprintf(ref, strlen(o.path) + 2, "@%s", o.path);
+        int fs = bc_exp_fit_bend_table(ref, o.path, opt, &r);
         if (fs != BC_OK)
-            s = cli_error(fs == BC_ERR_INVALID ? CLI_BAD_INPUT : CLI_FAILED, "%s: %s", o.path,
-                          bc_last_error());
+            s = cli_error(cli_exit_code(fs), "%s", bc_last_error());
     }
+    free(ref);
+    cJSON_free(opt);
     if (s == CLI_OK) {
         if (o.format == CLI_JSON) {
             char *text = bc_exp_fit_bend_json(r);
@@ -420,11 +291,9 @@ int bc_cmd_fit_bend(int argc, char **argv)
             print_table(&o, r);
         }
         if (s == CLI_OK && o.out)
-            s = write_outputs(&o, argc, argv, &t, r);
+            s = write_outputs(&o, argc, argv, r);
     }
     bc_exp_fit_bend_destroy(r);
-    for (int c = 0; c < NCOL; c++)
-        free(cols[c]);
-    bc_table_free(&t);
+    cJSON_Delete(o.fit);
     return s;
 }

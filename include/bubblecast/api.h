@@ -94,6 +94,10 @@ int bc_api_program_run(const char *design_json, const char *model, int samples, 
 /* The whole chain (exp_chain.h), as `bubblecast run` runs it; its JSON is the stages. */
 int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *user,
                      bc_api_result **result);
+/* The scaling law fitted to a table of measured curvatures, as `bubblecast fit-bend` fits it
+ * (exp_calibrate.h's bc_exp_fit_bend_table): table the CSV's text or "@path"; options as the
+ * command's, without dashes ({"radius": "1.6mm", "material": "VPS-16"}). */
+int bc_api_fit_bend_run(const char *table, const char *options_json, bc_api_result **result);
 void bc_api_result_destroy(bc_api_result *result);
 /* The library's serialisation (what the command line prints with --format json); free
  * with bc_api_free. */

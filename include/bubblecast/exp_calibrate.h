@@ -9,7 +9,7 @@
  * fitted to measured curvatures kappa at pressures P of actuators of radius R, membrane h_f
  * and shear modulus G (each per row or one for all). In log space the law is a straight line,
  * ln y = ln C + alpha ln x with y = kappa R^2 / h_f and x = P R / (G h_f), so the weighted
- * least squares has one minimiser, found directly (GSL's gsl_multifit_wlinear), with no
+ * least squares has one minimiser, found directly (GSL's gsl_fit_wlinear), with no
  * starting guess and no iteration. Every row weighs by its relative error: equal ones when
  * no standard errors are given (the residuals' scatter then sets the standard errors), or
  * w = (kappa / kappa_se)^2. Only the rows whose kappa R lies in the law's range (1e-2 to 1 by
@@ -99,6 +99,17 @@ int bc_exp_fit_bend_run(const bc_exp_fit_bend_def *def, const bc_observer *obs,
 void bc_exp_fit_bend_destroy(bc_exp_fit_bend_result *r);
 /* The result as `bubblecast fit-bend --format json` prints it; free with bc_io_free. */
 char *bc_exp_fit_bend_json(const bc_exp_fit_bend_result *r);
+/* The fit of a table as `bubblecast fit-bend` reads it: table is a CSV's text, or "@path"
+ * of its file (label names it in messages; NULL: the path or "table"); its columns
+ * pressure_kPa or pressure_Pa, kappa_1_per_m or kappa_1_per_mm, and optionally h_f_um,
+ * h_f_mm or h_f_m, radius_mm or radius_m, shear_modulus_kPa, _MPa or _Pa, kappa_se_1_per_m
+ * or kappa_se_1_per_mm (other columns ignored). options_json: the command's options without
+ * their dashes ({"radius": "1.6mm", "material": "VPS-16", "hf": "165um", "shear_modulus",
+ * "fit": "law" or "shear_modulus", "prefactor", "exponent", "range": "0.01:1"}), each a value
+ * for every row where the table has no column. Bad input (the table, an option, a quantity
+ * given neither way) leaves *out NULL with the command line's message. */
+int bc_exp_fit_bend_table(const char *table, const char *label, const char *options_json,
+                          bc_exp_fit_bend_result **out);
 /* The law as a design file's "inflation" names it (law.json): {"model": "scaling",
  * "prefactor", "exponent", their standard errors, the range of kappa R fitted}. */
 char *bc_exp_fit_bend_law_json(const bc_exp_fit_bend_result *r);

@@ -56,7 +56,7 @@ import numpy as np
 __all__ = [
     "Error", "version", "resolve", "film_thickness", "viscosity", "membrane_from_wait",
     "wait_for_membrane", "scaling_curvature", "cast", "cast_report", "bend",
-    "rod", "program", "run", "FLAGS", "Result",
+    "rod", "program", "run", "fit_bend", "FLAGS", "Result",
 ]
 
 
@@ -138,6 +138,7 @@ _proto(_lib, "bc_api_result_message", _cp, ctypes.c_void_p)
 _proto(_lib, "bc_api_result_points", _i, ctypes.c_void_p)
 _proto(_lib, "bc_api_rod_column", _i, ctypes.c_void_p, _cp, _dp, _i)
 _proto(_lib, "bc_api_cast_run", _i, _cp, ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_fit_bend_run", _i, _cp, _cp, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_program_run", _i, _cp, _cp, _i, ctypes.c_long, _i, _OBSERVER,
        ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_chain_run", _i, _cp, _OBSERVER, ctypes.c_void_p,
@@ -693,6 +694,28 @@ def cast_report(design=None, **options):
                          "film, inject_at, wait, beta, points)" % sorted(rest)[0])
     handle = ctypes.c_void_p()
     return _handle_result(_lib.bc_api_cast_run(text, ctypes.byref(handle)), handle)
+
+
+def fit_bend(table, **options):
+    """The paper's scaling law (Eq. 3) fitted to measured curvatures, as `bubblecast fit-bend
+    --format json` prints it: C and alpha with their standard errors and correlation (or G
+    with fit="shear_modulus"), the rows used and left out, the residuals. table: a CSV file's
+    path, or its text (columns pressure_kPa, kappa_1_per_m, and h_f_um, radius_mm,
+    shear_modulus_kPa unless given once: hf="165um", radius="1.6mm", material="VPS-16" or
+    shear_modulus="172kPa"); range="0.01:1" the kappa R fitted."""
+    _refuse_files(options, "fit-bend")
+    if isinstance(table, os.PathLike):
+        table = os.fspath(table)
+    if not isinstance(table, str):
+        raise TypeError("table: a CSV file's path or its text")
+    if "\n" not in table:
+        if not os.path.exists(table):
+            raise FileNotFoundError(table)
+        table = "@" + table
+    opts = json.dumps({k: v for k, v in options.items() if v is not None})
+    handle = ctypes.c_void_p()
+    s = _lib.bc_api_fit_bend_run(table.encode(), opts.encode(), ctypes.byref(handle))
+    return _handle_result(s, handle)
 
 
 def program(design, model=None, samples=None, seed=None, threads=None, observer=None,

@@ -236,3 +236,20 @@ def test_numbers_are_the_same_under_a_comma_locale(tmp_path):
             os.environ["LOCPATH"] = old_path
     for r in (after, parsed):
         assert_same(r, before)
+
+
+def test_fit_bend_matches_the_tool(tmp_path):
+    """fit_bend fits a table as `bubblecast fit-bend --format json` does, from its file or
+    its text, and refuses a bad option with the tool's message."""
+    table = os.path.join(SOURCE, "tests", "data", "bend_synthetic.csv")
+    r = bc.fit_bend(table, radius="1.6mm", material="VPS-16")
+    out = subprocess.run([CLI, "fit-bend", table, "--radius", "1.6mm", "--material", "VPS-16",
+                          "--format", "json"], capture_output=True, text=True, check=True)
+    tool = json.loads(out.stdout)
+    assert r["prefactor"] == tool["prefactor"] and r["exponent"] == tool["exponent"]
+    assert r["used"] == 30 and abs(r["exponent"] - 3.72) < 3 * r["exponent_se"]
+    text = open(table).read()
+    assert bc.fit_bend(text, radius=1.6e-3, material="VPS-16")["exponent"] == r["exponent"]
+    with pytest.raises(bc.Error) as e:
+        bc.fit_bend(table, radius="1.6mm")
+    assert e.value.code == 2 and "no shear modulus" in str(e.value)

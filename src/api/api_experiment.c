@@ -5,6 +5,7 @@
  * releases its interpreter's lock around them gets the cores). */
 #include "bubblecast/api.h"
 
+#include "bubblecast/exp_calibrate.h"
 #include "bubblecast/exp_chain.h"
 #include "bubblecast/exp_rod.h"
 #include "api/api_internal.h"
@@ -16,12 +17,13 @@
 #include <string.h>
 
 struct bc_api_result {
-    int kind; /* 0 rod, 1 bend, 2 cast, 3 program, 4 chain */
+    int kind; /* 0 rod, 1 bend, 2 cast, 3 program, 4 chain, 5 fit-bend */
     bc_exp_rod_result *rod;
     bc_exp_bend_result *bend;
     bc_exp_cast_result *cast;
     bc_exp_program_result *program;
     bc_exp_chain_result *chain;
+    bc_exp_fit_bend_result *fit_bend;
 };
 
 /* The result behind a handle (the result destroyed if the handle cannot be made). */
@@ -237,10 +239,31 @@ int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *us
     return wrap(4, r, s, result);
 }
 
+int bc_api_fit_bend_run(const char *table, const char *options_json, bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    bc_exp_fit_bend_result *r = NULL;
+    int s = bc_exp_fit_bend_table(table, NULL, options_json, &r);
+    if (!r)
+        return s;
+    bc_api_result *h = bc_calloc(1, sizeof *h);
+    if (!h) {
+        bc_exp_fit_bend_destroy(r);
+        return bc_error(BC_ERR_NOMEM, "result: out of memory");
+    }
+    h->kind = 5;
+    h->fit_bend = r;
+    *result = h;
+    return s;
+}
+
 void bc_api_result_destroy(bc_api_result *r)
 {
     if (!r)
         return;
+    bc_exp_fit_bend_destroy(r->fit_bend);
     bc_exp_rod_destroy(r->rod);
     bc_exp_bend_destroy(r->bend);
     bc_exp_cast_destroy(r->cast);
@@ -265,6 +288,9 @@ int bc_api_result_json(const bc_api_result *r, char **json)
         break;
     case 3:
         *json = bc_exp_program_json(r->program);
+        break;
+    case 5:
+        *json = bc_exp_fit_bend_json(r->fit_bend);
         break;
     default:
         *json = bc_exp_chain_json(r->chain);

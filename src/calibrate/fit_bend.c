@@ -4,7 +4,7 @@
  * With y = kappa R^2 / h_f and x = P R / (G h_f), ln y = ln C + alpha ln x: linear in
  * (ln C, alpha). The weighted least squares over the rows kept,
  *     min sum_i w_i (ln y_i - ln C - alpha ln x_i)^2,
- * is solved directly (gsl_multifit_wlinear). Weights: w_i = (kappa_i / se_i)^2 when the
+ * is solved directly (gsl_fit_wlinear, the straight line's closed form). Weights: w_i = (kappa_i / se_i)^2 when the
  * standard errors of kappa are given (the variance of ln kappa is (se / kappa)^2 to first
  * order); 1 otherwise, and then the covariance is scaled by s^2 = chi^2 / (N - 2), the
  * residuals' own variance. se(C) = C se(ln C) (delta method); the correlation is that of
@@ -14,13 +14,19 @@
  * alpha ln G + e_i, so alpha ln G is z's weighted mean; se(ln G) = se(mean) / alpha, from
  * the given weights or the scatter of z (N - 1 degrees of freedom). */
 #include "bubblecast/exp_calibrate.h"
+#include "bubblecast/material.h"
+#include "bubblecast/options.h"
+#include "bubblecast/table.h"
 
 #include "core/core.h"
 
-#include <gsl/gsl_multifit.h>
+#include <cjson/cJSON.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_fit.h>
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 enum { ROWS_MAX = 1000000 };
@@ -142,40 +148,39 @@ static int rows_of(const bc_exp_fit_bend_def *d, bc_exp_fit_bend_result *r, doub
     return BC_OK;
 }
 
-/* The law's fit: ln C and alpha by weighted linear least squares over the rows kept. */
+/* The law's fit: ln C and alpha by weighted linear least squares over the rows kept
+ * (gsl_fit_wlinear: the straight line's closed form, its own sums, no BLAS, so that every
+ * build gives the same bits). */
 static int fit_law(bc_exp_fit_bend_result *r, const double *w)
 {
     int n = r->used;
-    gsl_matrix *X = gsl_matrix_alloc((size_t)n, 2), *cov = gsl_matrix_alloc(2, 2);
-    gsl_vector *Y = gsl_vector_alloc((size_t)n), *W = gsl_vector_alloc((size_t)n),
-               *c = gsl_vector_alloc(2);
-    gsl_multifit_linear_workspace *ws = gsl_multifit_linear_alloc((size_t)n, 2);
+    double *lx = bc_malloc(sizeof(double) * (size_t)n), *ly = bc_malloc(sizeof(double) * (size_t)n);
+    double *wk = bc_malloc(sizeof(double) * (size_t)n);
     int s = BC_OK;
-    if (!X || !cov || !Y || !W || !c || !ws) {
+    if (!lx || !ly || !wk) {
         s = bc_error(BC_ERR_NOMEM, "fit-bend: out of memory");
         goto done;
     }
     for (int i = 0, j = 0; i < r->rows; i++) {
         if (!r->kept[i])
             continue;
-        gsl_matrix_set(X, (size_t)j, 0, 1.0);
-        gsl_matrix_set(X, (size_t)j, 1, log(r->x[i]));
-        gsl_vector_set(Y, (size_t)j, log(r->y[i]));
-        gsl_vector_set(W, (size_t)j, w[i]);
+        lx[j] = log(r->x[i]);
+        ly[j] = log(r->y[i]);
+        wk[j] = w[i];
         j++;
     }
-    double chi2 = 0;
-    if (gsl_multifit_wlinear(X, W, Y, c, cov, &chi2, ws) != GSL_SUCCESS) {
+    double c0, c1, v0, v01, v1, chi2;
+    if (gsl_fit_wlinear(lx, 1, wk, 1, ly, 1, (size_t)n, &c0, &c1, &v0, &v01, &v1, &chi2) !=
+        GSL_SUCCESS) {
         s = bc_error(BC_ERR_SINGULAR, "fit-bend: the least squares failed");
         goto done;
     }
     r->dof = n - 2;
     r->chi2_dof = chi2 / r->dof;
     double scale = r->weighted ? 1.0 : r->chi2_dof; /* unknown errors: the residuals' own */
-    double v0 = gsl_matrix_get(cov, 0, 0) * scale, v1 = gsl_matrix_get(cov, 1, 1) * scale;
-    double v01 = gsl_matrix_get(cov, 0, 1) * scale;
-    r->prefactor = exp(gsl_vector_get(c, 0));
-    r->exponent = gsl_vector_get(c, 1);
+    v0 *= scale, v1 *= scale, v01 *= scale;
+    r->prefactor = exp(c0);
+    r->exponent = c1;
     r->prefactor_se = r->prefactor * sqrt(fmax(v0, 0));
     r->exponent_se = sqrt(fmax(v1, 0));
     r->correlation = v0 > 0 && v1 > 0 ? v01 / sqrt(v0 * v1) : 0;
@@ -183,13 +188,9 @@ static int fit_law(bc_exp_fit_bend_result *r, const double *w)
         s = bc_error(BC_ERR_NO_CONVERGENCE, "fit-bend: the fitted law is not finite (C = %g, "
                                             "alpha = %g)", r->prefactor, r->exponent);
 done:
-    gsl_matrix_free(X);
-    gsl_matrix_free(cov);
-    gsl_vector_free(Y);
-    gsl_vector_free(W);
-    gsl_vector_free(c);
-    if (ws)
-        gsl_multifit_linear_free(ws);
+    bc_free(lx);
+    bc_free(ly);
+    bc_free(wk);
     return s;
 }
 
@@ -312,4 +313,217 @@ void bc_exp_fit_bend_destroy(bc_exp_fit_bend_result *r)
     bc_free(r->residual);
     bc_free(r->kept);
     bc_free(r);
+}
+
+/* ---- a table as the command reads it -------------------------------------------------- */
+
+enum { COL_P, COL_K, COL_H, COL_R, COL_G, COL_SE, NCOL };
+
+static const bc_table_unit k_p[] = {{"pressure_kPa", 1e3}, {"pressure_Pa", 1}};
+static const bc_table_unit k_k[] = {{"kappa_1_per_m", 1}, {"kappa_1_per_mm", 1e3}};
+static const bc_table_unit k_h[] = {{"h_f_um", 1e-6}, {"h_f_mm", 1e-3}, {"h_f_m", 1}};
+static const bc_table_unit k_r[] = {{"radius_mm", 1e-3}, {"radius_m", 1}};
+static const bc_table_unit k_g[] = {
+    {"shear_modulus_kPa", 1e3}, {"shear_modulus_MPa", 1e6}, {"shear_modulus_Pa", 1}};
+static const bc_table_unit k_se[] = {{"kappa_se_1_per_m", 1}, {"kappa_se_1_per_mm", 1e3}};
+static const bc_table_column k_columns[NCOL] = {
+    {"pressure", k_p, 2, BC_TABLE_POSITIVE, "pressure", false},
+    {"curvature", k_k, 2, BC_TABLE_ANY, "curvature", false},
+    {"membrane", k_h, 3, BC_TABLE_POSITIVE, "length", true},
+    {"radius", k_r, 2, BC_TABLE_POSITIVE, "length", true},
+    {"shear modulus", k_g, 3, BC_TABLE_POSITIVE, "pressure", true},
+    {"curvature's standard error", k_se, 2, BC_TABLE_POSITIVE, "curvature", true},
+};
+
+typedef struct table_options {
+    double h_f, radius, shear_modulus;
+    const char *material;
+    int fit;
+    bc_scaling_law law;
+} table_options;
+
+static int option_value(const cJSON *v, const char *opt, char *buf, size_t size, const char **t)
+{
+    if (cJSON_IsString(v))
+        *t = v->valuestring;
+    else if (cJSON_IsNumber(v)) {
+        snprintf(buf, size, "%.17g", v->valuedouble);
+        *t = buf;
+    } else
+        return bc_error(BC_ERR_INVALID, "%s: must be a string as typed on the command line "
+                                        "(\"1.6mm\") or a number in SI", opt);
+    return BC_OK;
+}
+
+static int read_options(const char *json, table_options *o)
+{
+    o->h_f = o->radius = o->shear_modulus = NAN;
+    o->material = NULL;
+    o->fit = BC_FIT_BEND_LAW;
+    o->law = bc_scaling_law_default();
+    if (!json || !json[0])
+        return BC_OK;
+    cJSON *j = cJSON_Parse(json);
+    if (!j || !cJSON_IsObject(j)) {
+        cJSON_Delete(j);
+        return bc_error(BC_ERR_PARSE, "fit-bend options: not a JSON object");
+    }
+    int s = BC_OK;
+    static _Thread_local char material[64];
+    const cJSON *v;
+    cJSON_ArrayForEach(v, j)
+    {
+        const char *k = v->string, *t = NULL;
+        char opt[80], num[64];
+        snprintf(opt, sizeof opt, "--%s", k);
+        for (char *c = opt + 2; *c; c++)
+            if (*c == '_')
+                *c = '-';
+        if ((s = option_value(v, opt, num, sizeof num, &t)))
+            break;
+        if (strcmp(k, "hf") == 0)
+            s = bc_option_bounded(opt, t, "length", "m", 0, true, 0.1, &o->h_f);
+        else if (strcmp(k, "radius") == 0)
+            s = bc_option_bounded(opt, t, "length", "m", 0, true, 1, &o->radius);
+        else if (strcmp(k, "shear_modulus") == 0)
+            s = bc_option_bounded(opt, t, "pressure", "Pa", 0, true, 1e10, &o->shear_modulus);
+        else if (strcmp(k, "prefactor") == 0)
+            s = bc_option_bounded(opt, t, "", "", 0, true, 1e3, &o->law.prefactor);
+        else if (strcmp(k, "exponent") == 0)
+            s = bc_option_bounded(opt, t, "", "", 0, true, 20, &o->law.exponent);
+        else if (strcmp(k, "material") == 0) {
+            bc_material m;
+            if (bc_material_find(t, &m) != BC_OK) {
+                char why[400];
+                snprintf(why, sizeof why, "%s", bc_last_error());
+                s = bc_error(BC_ERR_INVALID, "--material: %s", why);
+            } else {
+                snprintf(material, sizeof material, "%s", t);
+                o->material = material;
+            }
+        } else if (strcmp(k, "fit") == 0) {
+            if ((o->fit = bc_fit_bend_kind_find(t)) < 0)
+                s = bc_error(BC_ERR_INVALID, "--fit '%s': must be law or shear_modulus", t);
+        } else if (strcmp(k, "range") == 0) {
+            char *end = NULL;
+            double a = strtod(t, &end), b = NAN;
+            if (end == t || *end != ':' || (b = strtod(end + 1, &end), *end) || !(a >= 0) ||
+                !(b > a) || !isfinite(b))
+                s = bc_error(BC_ERR_INVALID, "--range '%s': must be K0:K1 with 0 <= K0 < K1 (of "
+                                             "kappa R, e.g. 0.01:1)", t);
+            else
+                o->law.fit_kappa_r_min = a, o->law.fit_kappa_r_max = b;
+        } else
+            s = bc_error(BC_ERR_INVALID, "fit-bend: unknown option '%s' (see bubblecast "
+                                         "fit-bend --help)", opt);
+        if (s)
+            break;
+    }
+    cJSON_Delete(j);
+    if (s)
+        return s;
+    if (o->material && !isnan(o->shear_modulus))
+        return bc_error(BC_ERR_INVALID, "--material and --shear-modulus: give one (the "
+                                        "material's G, or G)");
+    if (o->fit == BC_FIT_BEND_SHEAR_MODULUS && (o->material || !isnan(o->shear_modulus)))
+        return bc_error(BC_ERR_INVALID, "--fit shear_modulus finds G: it does not go with "
+                                        "--material or --shear-modulus");
+    return BC_OK;
+}
+
+/* The table's columns, or the options' values for all rows, into d (cols owned). */
+static int table_definition(const table_options *o, const bc_table *t, const char *label,
+                            double *cols[NCOL], bc_exp_fit_bend_def *d)
+{
+    bc_exp_fit_bend_def_init(d);
+    d->fit = o->fit;
+    d->law = o->law;
+    d->count = t->rows;
+    for (int c = 0; c < NCOL; c++) {
+        cols[c] = NULL;
+        if (!t->present[c])
+            continue;
+        cols[c] = bc_malloc(sizeof(double) * (size_t)(t->rows ? t->rows : 1));
+        if (!cols[c])
+            return bc_error(BC_ERR_NOMEM, "fit-bend: out of memory");
+        for (int i = 0; i < t->rows; i++)
+            cols[c][i] = bc_table_at(t, i, c);
+    }
+    static const char *const given[] = {NULL, NULL, "--hf", "--radius", "--shear-modulus"};
+    const double values[] = {0, 0, o->h_f, o->radius, o->shear_modulus};
+    for (int c = COL_H; c <= COL_G; c++)
+        if (t->present[c] && !isnan(values[c]))
+            return bc_error(BC_ERR_INVALID, "%s: the table has a %s column (%s): give one",
+                            given[c], k_columns[c].what, t->name[c]);
+    if (o->fit == BC_FIT_BEND_SHEAR_MODULUS && t->present[COL_G])
+        return bc_error(BC_ERR_INVALID, "--fit shear_modulus finds G: the table's %s column "
+                                        "would give it", t->name[COL_G]);
+    d->pressure = cols[COL_P];
+    d->kappa = cols[COL_K];
+    d->h_f = cols[COL_H];
+    d->radius = cols[COL_R];
+    d->shear_modulus = cols[COL_G];
+    d->kappa_se = cols[COL_SE];
+    d->h_f_all = o->h_f;
+    d->radius_all = o->radius;
+    d->shear_modulus_all = o->shear_modulus;
+    if (o->material) {
+        bc_material m;
+        if (bc_material_find(o->material, &m) == BC_OK)
+            d->shear_modulus_all = m.shear_modulus;
+    }
+    static const char *const hint[] = {NULL, NULL, "--hf", "--radius",
+                                       "--shear-modulus or --material"};
+    for (int c = COL_H; c <= COL_G; c++) {
+        if (c == COL_G && o->fit == BC_FIT_BEND_SHEAR_MODULUS)
+            continue;
+        double all = c == COL_H ? d->h_f_all : c == COL_R ? d->radius_all : d->shear_modulus_all;
+        if (!t->present[c] && isnan(all)) {
+            char list[128] = "";
+            for (int k = 0; k < k_columns[c].nunits; k++)
+                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", k ? ", " : "",
+                         k_columns[c].units[k].name);
+            return bc_error(BC_ERR_INVALID, "%s: no %s: a column (%s) or %s", label,
+                            k_columns[c].what, list, hint[c]);
+        }
+    }
+    return BC_OK;
+}
+
+int bc_exp_fit_bend_table(const char *table, const char *label, const char *options_json,
+                          bc_exp_fit_bend_result **out)
+{
+    if (!out)
+        return bc_error(BC_ERR_INVALID, "fit-bend: the result pointer is NULL");
+    *out = NULL;
+    if (!table)
+        return bc_error(BC_ERR_INVALID, "fit-bend: no table given");
+    table_options o;
+    int s = read_options(options_json, &o);
+    if (s)
+        return s;
+    bool file = table[0] == '@';
+    const char *name = label ? label : file ? table + 1 : "table";
+    bc_table t;
+    s = file ? bc_table_read(table + 1, name, k_columns, NCOL, &t)
+             : bc_table_parse(table, strlen(table), name, k_columns, NCOL, &t);
+    if (s)
+        return s;
+    double *cols[NCOL] = {0};
+    bc_exp_fit_bend_def d;
+    s = table_definition(&o, &t, name, cols, &d);
+    if (!s) {
+        s = bc_exp_fit_bend_run(&d, NULL, out);
+        if (s && s != BC_ERR_INVALID && *out == NULL) {
+            /* a failed solve has said why */
+        } else if (s == BC_ERR_INVALID) {
+            char why[512];
+            snprintf(why, sizeof why, "%s", bc_last_error());
+            s = bc_error(BC_ERR_INVALID, "%s: %s", name, why);
+        }
+    }
+    for (int c = 0; c < NCOL; c++)
+        bc_free(cols[c]);
+    bc_table_free(&t);
+    return s;
 }

@@ -3,6 +3,7 @@
 
 #include "bubblecast/cast.h"
 #include "bubblecast/io.h"
+#include "bubblecast/options.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -88,6 +89,32 @@ int cli_cast_option(int argc, char **argv, int *i, bc_cast_def *def, bool *taken
         }
         return CLI_OK;
     }
+    return CLI_OK;
+}
+
+int cli_law_option(int argc, char **argv, int *i, bc_design *design, bool *taken)
+{
+    const char *v;
+    bool missing;
+    bool pre = cli_option(argc, argv, i, "--prefactor", &v, &missing);
+    *taken = pre || cli_option(argc, argv, i, "--exponent", &v, &missing);
+    if (!*taken)
+        return CLI_OK;
+    const char *name = pre ? "--prefactor" : "--exponent";
+    if (missing)
+        return cli_error(CLI_BAD_INPUT, "%s needs a value (the scaling law's %s)", name,
+                         pre ? "C, e.g. 0.52" : "alpha, e.g. 3.72");
+    double x;
+    if (bc_option_bounded(name, v, "", "", pre ? 0 : 1, true, pre ? 1e3 : 20, &x))
+        return cli_error(CLI_BAD_INPUT, "%s", bc_last_error());
+    if (!design->inflation.has_law)
+        design->inflation.law = bc_design_law(design);
+    if (pre)
+        design->inflation.law.prefactor = x;
+    else
+        design->inflation.law.exponent = x;
+    design->inflation.has_law = 1;
+    design->has_inflation = 1;
     return CLI_OK;
 }
 

@@ -217,6 +217,11 @@ int cli_read_table(const char *option, const char *path, const cli_column *x, co
                    cli_table *t);
 void cli_table_free(cli_table *t);
 
+/* --prefactor C or --exponent A, the scaling law's (Eq. 3), laid over the design's
+ * "inflation" law: *taken says whether argv[*i] was one of them. */
+struct bc_design;
+int cli_law_option(int argc, char **argv, int *i, struct bc_design *design, bool *taken);
+
 /* The positional design file, loaded into *design (defaults if path is NULL). */
 struct bc_design;
 int cli_load_design(const char *path, struct bc_design *design);

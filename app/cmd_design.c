@@ -47,6 +47,8 @@ static void usage(FILE *out)
             "\"pressure\": \"35kPa\"}, ...]}\n"
             "With no file, four 12 mm fingers of VPS-32 (R = 1.6 mm, Ca = 3) to 90 degrees at\n"
             "35, 40, 45 and 50 kPa (examples/fig1c_fingers.json).\n\n%s"
+            "  --prefactor C, --exponent A   the scaling law's (default the design's\n"
+            "                      \"inflation\", else the paper's 0.52 and 3.72)\n"
             "  --model M           the fingers' inflation model: scaling (Eq. 3, the default),\n"
             "                      energy (energy.h) or fem (fem.h); their limit point bounds\n"
             "                      the fingers\n"
@@ -706,6 +708,10 @@ static int parse_options(int argc, char **argv, const char *design_path, bc_desi
         if (argv[i] == design_path)
             continue;
         if ((s = cli_cast_option(argc, argv, &i, &design->cast, &taken)))
+            return s;
+        if (taken)
+            continue;
+        if ((s = cli_law_option(argc, argv, &i, design, &taken)))
             return s;
         if (taken)
             continue;

@@ -32,7 +32,8 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out, "usage: bubblecast run [design.json] [--out DIR] [--format table|json]\n\n"
+    fprintf(out, "usage: bubblecast run [design.json] [--out DIR] [--format table|json]\n"
+                 "                      [--prefactor C] [--exponent A]\n\n"
                  "Runs the chain a design file asks for and writes DIR (default out/run):\n"
                  "  cast/    the cast and its section (bubblecast cast)\n"
                  "  bend/    curvature against pressure (bubblecast bend)\n"
@@ -46,7 +47,8 @@ static void usage(FILE *out)
                  "With no file, the bundled default design (the paper's reference actuator). A\n"
                  "stage that fails is reported and the others still run (exit 1).\n"
                  "--format json prints the chain's results (each stage's JSON) instead of the\n"
-                 "list of stages.\n");
+                 "list of stages. --prefactor and --exponent give the scaling law's C and\n"
+                 "alpha (default the design's \"inflation\", else the paper's 0.52, 3.72).\n");
 }
 
 typedef struct stage {
@@ -582,20 +584,24 @@ int bc_cmd_run(int argc, char **argv)
     int s = cli_find_design(argc, argv, "run", NULL, &path);
     if (s)
         return s;
+    static bc_design d;
+    if ((s = cli_load_design(path, &d)))
+        return s;
     for (int i = 1; i < argc; i++) {
         bool taken;
         if (argv[i] == path)
             continue;
+        if ((s = cli_law_option(argc, argv, &i, &d, &taken)))
+            return s;
+        if (taken)
+            continue;
         if ((s = cli_output_option(argc, argv, &i, &format, &out_dir, &taken)))
             return s;
         if (!taken || format == CLI_CSV)
-            return cli_error(CLI_BAD_INPUT, "run: '%s': takes a design file, --out DIR and "
-                                            "--format table|json",
+            return cli_error(CLI_BAD_INPUT, "run: '%s': takes a design file, --out DIR, "
+                                            "--format table|json, --prefactor and --exponent",
                              argv[i]);
     }
-    static bc_design d;
-    if ((s = cli_load_design(path, &d)))
-        return s;
     if ((s = cli_out_dir_ready(out_dir)))
         return s;
     stage st[4] = {{"cast", "", 0, 0, 0, NULL},

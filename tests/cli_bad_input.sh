@@ -125,6 +125,10 @@ fit-bend|$bend --radius 1.6mm --material VPS-16|--out|s|||$tmp/o_fb|
 fit-bend|--radius 1.6mm --material VPS-16|$bend|p|||-|
 run||--out|s|||$tmp/o_run|
 run||$ex|p|||-|
+run|--out $tmp/o_runl|--prefactor|n|||0.52|
+run|--out $tmp/o_runl|--exponent|n|||3.72|
+design||--prefactor|n|||0.52|
+design||--exponent|n|||3.72|
 serve||--port|i|||8531|zero
 serve||--host|s|||127.0.0.1|
 serve||--web|f|||-|

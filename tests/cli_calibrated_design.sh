@@ -79,7 +79,7 @@ else bad "--model precedence"; fi
 
 # the programs use the design's law: the fingers' waits differ from the paper's law's
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm"}, %s "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}]}}\n' \
-  '"inflation": {"prefactor": 0.3, "exponent": 3.5},' > "$tmp/fing_law.json"
+  '"inflation": {"prefactor": 0.7, "exponent": 3.6},' > "$tmp/fing_law.json"
 printf '{"material": "VPS-32", "cast": {"radius": "1.6mm"}, "goal": {"fingers": [{"length": "12mm", "angle": "90deg", "pressure": "35kPa"}]}}\n' > "$tmp/fing.json"
 "$cli" design "$tmp/fing_law.json" --format json > "$tmp/fl.json" 2> /dev/null
 "$cli" design "$tmp/fing.json" --format json > "$tmp/fp.json" 2> /dev/null
@@ -88,6 +88,11 @@ import json
 a = json.load(open('$tmp/fl.json'))['fingers'][0]; b = json.load(open('$tmp/fp.json'))['fingers'][0]
 assert abs(a['h_f'] - b['h_f']) > 1e-9, (a['h_f'], b['h_f'])
 "; then ok "design: the fingers' membranes follow the design's law"; else bad "design ignores the law"; fi
+
+same "design --prefactor/--exponent give what the design's inflation gives" -- \
+  design "$tmp/fing.json" --prefactor 0.7 --exponent 3.6 :: design "$tmp/fing_law.json"
+same "run --prefactor/--exponent give what the design's inflation gives" -- \
+  run "$tmp/fing.json" --prefactor 0.7 --exponent 3.6 --out "$tmp/r1" :: run "$tmp/fing_law.json" --out "$tmp/r2"
 
 # run.json records the fits and its input reloads as a design with the same results
 (cd "$tmp/elsewhere" && "$cli" run "$tmp/lab/design.json" --out "$tmp/run" > /dev/null 2>&1)

@@ -216,6 +216,9 @@ typedef struct cli_table {
 int cli_read_table(const char *option, const char *path, const cli_column *x, const cli_column *y,
                    cli_table *t);
 void cli_table_free(cli_table *t);
+/* A command's one table argument (fit-rheology's, fit-bend's): an unknown option or a
+ * second table refused. */
+int cli_table_argument(const char *command, const char *arg, const char **path);
 
 /* --prefactor C or --exponent A, the scaling law's (Eq. 3), laid over the design's
  * "inflation" law: *taken says whether argv[*i] was one of them. */

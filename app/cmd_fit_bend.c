@@ -98,13 +98,10 @@ static int parse_options(int argc, char **argv, options *o)
             if (missing || !v[0])
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory");
             o->out = v;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return cli_error(CLI_BAD_INPUT, "fit-bend: unknown option '%s' (see --help)", argv[i]);
-        } else if (o->path) {
-            return cli_error(CLI_BAD_INPUT, "fit-bend: one table only ('%s' and '%s')", o->path,
-                             argv[i]);
         } else {
-            o->path = argv[i];
+            int s = cli_table_argument("fit-bend", argv[i], &o->path);
+            if (s)
+                return s;
         }
     }
     if (!o->path)

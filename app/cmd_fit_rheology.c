@@ -238,14 +238,10 @@ static int parse_options(int argc, char **argv, options *o)
             if (bc_material_find(v, &m) != BC_OK)
                 return cli_error(CLI_BAD_INPUT, "--base: %s", bc_last_error());
             o->base = v;
-        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return cli_error(CLI_BAD_INPUT, "fit-rheology: unknown option '%s' (see --help)",
-                             argv[i]);
-        } else if (o->path) {
-            return cli_error(CLI_BAD_INPUT, "fit-rheology: one table only ('%s' and '%s')", o->path,
-                             argv[i]);
         } else {
-            o->path = argv[i];
+            int s = cli_table_argument("fit-rheology", argv[i], &o->path);
+            if (s)
+                return s;
         }
     }
     if (!o->path)

@@ -272,21 +272,43 @@ static enum MHD_Result collect_option(void *cls, enum MHD_ValueKind kind, const 
     return MHD_YES;
 }
 
-static char *options_text(const request *rq)
+/* The query's options read into an experiment's definition by the library, or the 400 of
+ * its message (false). */
+static bool options_into(const request *rq, answer *a, int (*read)(const char *, void *),
+                         void *def)
 {
-    return cJSON_PrintUnformatted(rq->options);
+    char *opt = cJSON_PrintUnformatted(rq->options);
+    if (!opt) {
+        answer_error(a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory: the options", NULL);
+        return false;
+    }
+    int s = read(opt, def);
+    cJSON_free(opt);
+    if (s)
+        answer_error(a, http_status(s), bc_last_error(), NULL);
+    return s == BC_OK;
+}
+
+static int read_bend(const char *json, void *def) { return bc_exp_bend_def_from_json(json, def); }
+static int read_rod(const char *json, void *def) { return bc_exp_rod_def_from_json(json, def); }
+
+/* The experiments whose recipe is the design alone refuse options. */
+static bool no_options(const request *rq, answer *a, const char *what)
+{
+    if (cJSON_GetArraySize(rq->options) == 0)
+        return true;
+    char msg[256];
+    snprintf(msg, sizeof msg, "--%s: not an option of the %s (its recipe is the design, the "
+             "request's body)", rq->options->child->string, what);
+    answer_error(a, MHD_HTTP_BAD_REQUEST, msg, NULL);
+    return false;
 }
 
 static void run_cast(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
 {
     (void)stop;
-    if (cJSON_GetArraySize(rq->options) > 0) {
-        char msg[256];
-        snprintf(msg, sizeof msg, "--%s: not an option of the cast experiment (its recipe is "
-                 "the design, the request's body)", rq->options->child->string);
-        answer_error(a, MHD_HTTP_BAD_REQUEST, msg, NULL);
+    if (!no_options(rq, a, "cast experiment"))
         return;
-    }
     bc_exp_cast_def def;
     bc_exp_cast_def_init(&def);
     def.design = d;
@@ -306,16 +328,11 @@ static void run_bend(const bc_design *d, const request *rq, answer *a, atomic_in
     bc_exp_bend_def def;
     bc_exp_bend_def_init(&def);
     def.design = d;
-    char *opt = options_text(rq);
-    int s = bc_exp_bend_def_from_json(opt, &def);
-    cJSON_free(opt);
-    if (s) {
-        answer_error(a, http_status(s), bc_last_error(), NULL);
+    if (!options_into(rq, a, read_bend, &def))
         return;
-    }
     bc_observer obs = {observe_stop, stop};
     bc_exp_bend_result *r = NULL;
-    s = bc_exp_bend_run(&def, &obs, &r);
+    int s = bc_exp_bend_run(&def, &obs, &r);
     if (s == BC_OK && r)
         answer_json(a, bc_exp_bend_json(r));
     else
@@ -329,21 +346,11 @@ static void run_rod(const bc_design *d, const request *rq, answer *a, atomic_int
     bc_exp_rod_def def;
     bc_exp_rod_def_init(&def);
     def.design = d;
-    char *opt = options_text(rq);
-    int s = bc_exp_rod_def_from_json(opt, &def);
-    cJSON_free(opt);
-    if (s) {
-        answer_error(a, http_status(s), bc_last_error(), NULL);
+    if (!options_into(rq, a, read_rod, &def))
         return;
-    }
-    if (def.scenario < 0) {
-        answer_error(a, MHD_HTTP_BAD_REQUEST,
-                     "rod: --scenario is required: free, block, hang, pull or lift", NULL);
-        return;
-    }
     bc_observer obs = {observe_stop, stop};
     bc_exp_rod_result *r = NULL;
-    s = bc_exp_rod_run(&def, &obs, &r);
+    int s = bc_exp_rod_run(&def, &obs, &r);
     if (s == BC_OK && r) {
         answer_json(a, bc_exp_rod_json(r));
     } else if (atomic_load(stop)) {
@@ -360,13 +367,8 @@ static void run_rod(const bc_design *d, const request *rq, answer *a, atomic_int
 
 static void run_chain(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
 {
-    if (cJSON_GetArraySize(rq->options) > 0) {
-        char msg[256];
-        snprintf(msg, sizeof msg, "--%s: not an option of the run (its stages are the "
-                 "design's, the request's body)", rq->options->child->string);
-        answer_error(a, MHD_HTTP_BAD_REQUEST, msg, NULL);
+    if (!no_options(rq, a, "run"))
         return;
-    }
     bc_exp_chain_def def;
     bc_exp_chain_def_init(&def);
     def.design = d;

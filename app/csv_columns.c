@@ -85,3 +85,14 @@ void cli_table_free(cli_table *t)
     t->x = t->y = NULL;
     t->count = t->capacity = 0;
 }
+
+int cli_table_argument(const char *command, const char *arg, const char **path)
+{
+    if (arg[0] == '-' && arg[1] != '\0')
+        return cli_error(CLI_BAD_INPUT, "%s: unknown option '%s' (see --help)", command, arg);
+    if (*path)
+        return cli_error(CLI_BAD_INPUT, "%s: one table only ('%s' and '%s')", command, *path,
+                         arg);
+    *path = arg;
+    return CLI_OK;
+}

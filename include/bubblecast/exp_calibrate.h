@@ -35,6 +35,7 @@
 #include "bubblecast/base.h"
 #include "bubblecast/experiment.h"
 #include "bubblecast/inflate.h"
+#include "bubblecast/rod.h"
 
 #include <stdbool.h>
 
@@ -102,6 +103,157 @@ char *bc_exp_fit_bend_json(const bc_exp_fit_bend_result *r);
 /* The law as a design file's "inflation" names it (law.json): {"model": "scaling",
  * "prefactor", "exponent", their standard errors, the range of kappa R fitted}. */
 char *bc_exp_fit_bend_law_json(const bc_exp_fit_bend_result *r);
+
+/* ---- The bending stiffness from a bench test (bc_exp_fit_stiffness_*) -------------------
+ *
+ * B [N m^2] of an actuator from one of three tests a lab does (Jones et al., Nature 599,
+ * 229, 2021, Methods and Figs. 3-4), each through the rod engine (rod.h, the scenarios of
+ * exp_rod.h), in the plane:
+ *
+ *   sag    a horizontal cantilever of free length L clamped at one end, sagging under its
+ *          own weight w [N/m] (natural curvature 0, the "free" scenario with gravity). The
+ *          tip's drop d. For small sag the linear beam gives d = w L^4 / (8 B); the engine
+ *          solves the heavy elastica, whose drop depends on B through w L^3 / B alone, d / L
+ *          growing from 0 (stiff) to 1 (limp, hanging straight down): B is the root of
+ *          d_engine(B) = d, found by Brent's method on ln B (gsl_root_fsolver_brent).
+ *   hang   the rod hanging from a clamp (the "hang" scenario, self-contact on) at a natural
+ *          curvature kappa_n (given, or from a pressure through the scaling law, Eq. 3),
+ *          inflated from rest: the contraction l / L (l the clamp-to-tip distance) or the
+ *          tip's depth below the clamp. The shape depends on kappa_n L and on the gravity
+ *          number w / (B kappa_n^3) (equivalently w L^3 / B): from the stiff limit, the
+ *          natural arc's chord 2 sin(kappa_n L / 2) / (kappa_n L) (kappa_n L <= 2 pi), to the
+ *          limp one, 1 (hanging straight). B is identifiable only where the contraction
+ *          changes with B: a measured value outside the range the scan of B covers, at a
+ *          place where it no longer moves (|d(l/L)/d ln B| < 1e-4), or one that two B give
+ *          (the branch's folds) is refused with a message saying which.
+ *   block  a blocking-force curve: F against kappa_n (or pressure) with the tip held at its
+ *          rest height by a plate (the "block" scenario, Fig. 3c). The linear beam gives
+ *          F = 3 B kappa_n / (2 L). Without gravity the engine's shape depends on kappa_n L
+ *          only and F = B f(kappa_n L) / L^2 exactly, linear in B: one sweep at a reference
+ *          B gives f, and B is the linear least squares sum F_i f_i / sum f_i^2 (weighted by
+ *          1 / F_se^2 when given). With gravity, F is nonlinear in B: B minimises the sum of
+ *          squared residuals, a 1D minimisation on ln B (gsl_min_fminimizer_brent).
+ *
+ * Uncertainty: by the delta method, B_se = sigma / |dm / dB| with m the measured quantity
+ * (the drop, the contraction) and its derivative from the engine by a central difference in
+ * ln B; for block, from the residuals (s^2 = RSS / (n - 1), or chi^2 with given errors) and
+ * the engine's dF_i / dB. The result also holds the linear beam's B, a flag when it is more
+ * than 1% off the engine's (nonlinear: why the engine was needed), the
+ * dimensionless numbers, the engine's statistics, and the fitted shape.
+ *
+ *     bc_exp_fit_stiffness_def def;
+ *     bc_exp_fit_stiffness_def_init(&def);
+ *     def.test = BC_FIT_STIFFNESS_SAG; def.length = 0.06; def.weight_per_length = 0.11;
+ *     def.deflection = 4.2e-3; def.deflection_se = 0.1e-3;
+ *     bc_exp_fit_stiffness_result *r = NULL;
+ *     int s = bc_exp_fit_stiffness_run(&def, NULL, &r);  // r->bending_stiffness, _se
+ *     bc_exp_fit_stiffness_destroy(r);
+ *
+ * Bad input (a value not finite or out of its range, a quantity missing) is BC_ERR_INVALID
+ * with *out NULL; a B the search cannot find (none in [b_min, b_max], not identifiable, the
+ * engine failing) is BC_ERR_NO_CONVERGENCE with the result kept and its message saying why
+ * in the test's terms. */
+
+typedef enum bc_fit_stiffness_test {
+    BC_FIT_STIFFNESS_SAG = 0,   ///< a cantilever sagging under its weight
+    BC_FIT_STIFFNESS_HANG = 1,  ///< a curved rod hanging from a clamp
+    BC_FIT_STIFFNESS_BLOCK = 2, ///< a blocking-force curve
+} bc_fit_stiffness_test;
+
+/* "sag", "hang", "block", and the test of a name (-1: none). */
+const char *bc_fit_stiffness_test_name(int test);
+int bc_fit_stiffness_test_find(const char *name);
+
+struct bc_design;
+
+typedef struct bc_exp_fit_stiffness_def {
+    int test;                 ///< bc_fit_stiffness_test
+    double length;            ///< L, the free length [m], typ. 0.06
+    double weight_per_length; ///< w, the net weight [N/m] (NaN: the design's section's; 0
+                              ///< allowed for block), typ. 0.11
+    const struct bc_design *design; ///< the design whose section gives w and R (borrowed,
+                                    ///< NULL: none)
+    /* sag */
+    double deflection;        ///< d, the tip's drop below the clamp [m] (0 < d < L)
+    double deflection_se;     ///< its standard error [m] (NaN: unknown)
+    double tip_x;             ///< the tip's measured horizontal distance from the clamp [m]
+                              ///< (NaN: not measured; reported against the model's)
+    /* hang */
+    double contraction;       ///< l / L measured [-] (NaN: depth given)
+    double contraction_se;    ///< [-] (NaN: unknown)
+    double depth;             ///< the tip's depth below the clamp [m] (NaN: contraction given)
+    double depth_se;          ///< [m]
+    double natural_curvature; ///< kappa_n [1/m] (NaN: from pressure through the law)
+    double pressure;          ///< hang: P [Pa] (NaN: kappa_n given)
+    /* block */
+    int count;                ///< rows, 1 to 10^5
+    const double *kappa;      ///< kappa_n per row [1/m] (NULL: from pressure_rows)
+    const double *pressure_rows; ///< P per row [Pa] (NULL: kappa given)
+    const double *force;      ///< F per row [N]
+    const double *force_se;   ///< its standard error per row [N] (NULL: unknown)
+    bool gravity;             ///< block: the weight acts (needs w)
+    /* the scaling law's kappa_n(P) (pressures given): Eq. 3 with R, G, h_f */
+    bc_scaling_law law;
+    double radius;            ///< R, the tube's outer radius [m] (NaN: the design's, or L/200)
+    double shear_modulus;     ///< G [Pa]
+    double h_f;               ///< the membrane [m]
+    /* the engine */
+    int segments;             ///< N, 10 to 10^5, typ. 100
+    double b_min, b_max;      ///< the range of B searched [N m^2], typ. 1e-9 and 1
+    double tolerance;         ///< relative on B, typ. 1e-10
+} bc_exp_fit_stiffness_def;
+
+typedef struct bc_exp_fit_stiffness_result {
+    int status;
+    int test;                    ///< bc_fit_stiffness_test
+    double bending_stiffness;    ///< B [N m^2]
+    double bending_stiffness_se; ///< [N m^2] (NaN: no error given, and none from residuals)
+    double linear_stiffness;     ///< B of the linear beam (d = w L^4/(8B), F = 3 B kappa_n/(2L);
+                                 ///< NaN for hang) [N m^2]
+    double linear_error;         ///< |linear / B - 1| [-]
+    double length;               ///< L [m]
+    double weight_per_length;    ///< w [N/m]
+    double tube_radius;          ///< R used by the engine's contacts [m]
+    double design_stiffness;     ///< the design's section's B (NaN: no design) [N m^2]
+    double load_number;          ///< w L^3 / B [-]
+    double curvature_number;     ///< kappa_n L (block: the largest row's) [-]
+    double gravity_number;       ///< hang: w / (B kappa_n^3) [-] (NaN otherwise)
+    double natural_curvature;    ///< hang: kappa_n [1/m]
+    double measured;             ///< the quantity matched: d [m], l / L [-] (block: NaN)
+    double measured_se;
+    double model;                ///< the engine's value of it at B
+    double sensitivity;          ///< d(measured) / d ln B by the engine [m or -]
+    double tip[3];               ///< the engine's tip at B [m]
+    double tip_x_residual;       ///< the measured tip x minus the model's [m] (NaN)
+    double stiff_limit, limp_limit; ///< hang: l / L over the range of B scanned
+    double rms_residual;         ///< block: of F [N]
+    double chi2_dof;             ///< block with errors given (NaN otherwise)
+    int dof;                     ///< block: rows - 1
+    int evaluations;             ///< engine solves
+    bc_rod_stats stats;          ///< the engine's, summed over the solves
+    double force_balance;        ///< the fitted equilibrium's relative force balance [-]
+    /* block, per row (sorted as given): */
+    int rows;
+    double *kappa;               ///< kappa_n [1/m]
+    double *force;               ///< F measured [N]
+    double *model_force;         ///< F of the engine at B [N]
+    double *linear_force;        ///< 3 B kappa_n / (2 L) at B [N]
+    /* sag, hang: the fitted centerline in the plane, and the linear beam's (sag) */
+    int shape_points;            ///< N + 1
+    double *shape_x, *shape_y;   ///< [m]
+    double *linear_y;            ///< sag: w x^2 (6 L^2 - 4 L x + x^2) / (24 B) downwards, at
+                                 ///< the same x [m] (NULL otherwise)
+    bool nonlinear;              ///< the linear beam's B is more than 1% off the engine's
+    unsigned flags;              ///< BC_FLAG_OUTSIDE_FIT: a pressure beyond the law's range
+    char message[512];           ///< why the linear beam is off, or why it failed
+} bc_exp_fit_stiffness_result;
+
+void bc_exp_fit_stiffness_def_init(bc_exp_fit_stiffness_def *def);
+int bc_exp_fit_stiffness_run(const bc_exp_fit_stiffness_def *def, const bc_observer *obs,
+                             bc_exp_fit_stiffness_result **out);
+void bc_exp_fit_stiffness_destroy(bc_exp_fit_stiffness_result *r);
+/* The result as `bubblecast fit-stiffness --format json` prints it; free with bc_io_free. */
+char *bc_exp_fit_stiffness_json(const bc_exp_fit_stiffness_result *r);
 
 #ifdef __cplusplus
 }

@@ -79,3 +79,81 @@ static char *finish(cJSON *(*build)(const bc_exp_fit_bend_result *), const bc_ex
 char *bc_exp_fit_bend_json(const bc_exp_fit_bend_result *r) { return finish(tree, r); }
 
 char *bc_exp_fit_bend_law_json(const bc_exp_fit_bend_result *r) { return finish(law_tree, r); }
+
+/* The bending stiffness from a bench test, serialised: what `bubblecast fit-stiffness
+ * --format json` prints (and fit.json of --out). */
+static cJSON *xy(const double *x, const double *y, int n)
+{
+    cJSON *j = cJSON_CreateObject();
+    bc_json_add(j, "x", bc_json_values(x, n));
+    bc_json_add(j, "y", bc_json_values(y, n));
+    return j;
+}
+
+static cJSON *stiffness_tree(const bc_exp_fit_stiffness_result *r)
+{
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddStringToObject(j, "test", bc_fit_stiffness_test_name(r->test));
+    bc_json_add(j, "bending_stiffness", bc_json_number(r->bending_stiffness));
+    bc_json_add(j, "bending_stiffness_se", bc_json_number(r->bending_stiffness_se));
+    bc_json_add(j, "linear_stiffness", bc_json_number(r->linear_stiffness));
+    bc_json_add(j, "linear_error", bc_json_number(r->linear_error));
+    cJSON_AddBoolToObject(j, "nonlinear", r->nonlinear);
+    bc_json_add(j, "design_stiffness", bc_json_number(r->design_stiffness));
+    bc_json_add(j, "length", bc_json_number(r->length));
+    bc_json_add(j, "weight_per_length", bc_json_number(r->weight_per_length));
+    bc_json_add(j, "tube_radius", bc_json_number(r->tube_radius));
+    cJSON *g = cJSON_AddObjectToObject(j, "numbers");
+    bc_json_add(g, "load_number", bc_json_number(r->load_number));
+    bc_json_add(g, "curvature_number", bc_json_number(r->curvature_number));
+    bc_json_add(g, "gravity_number", bc_json_number(r->gravity_number));
+    bc_json_add(j, "natural_curvature", bc_json_number(r->natural_curvature));
+    bc_json_add(j, "measured", bc_json_number(r->measured));
+    bc_json_add(j, "measured_se", bc_json_number(r->measured_se));
+    bc_json_add(j, "model", bc_json_number(r->model));
+    bc_json_add(j, "sensitivity", bc_json_number(r->sensitivity));
+    bc_json_add(j, "tip", cJSON_CreateDoubleArray(r->tip, 3));
+    bc_json_add(j, "tip_x_residual", bc_json_number(r->tip_x_residual));
+    bc_json_add(j, "stiff_limit", bc_json_number(r->stiff_limit));
+    bc_json_add(j, "limp_limit", bc_json_number(r->limp_limit));
+    if (r->test == BC_FIT_STIFFNESS_BLOCK) {
+        bc_json_add(j, "rms_residual", bc_json_number(r->rms_residual));
+        bc_json_add(j, "chi2_dof", bc_json_number(r->chi2_dof));
+        cJSON_AddNumberToObject(j, "dof", r->dof);
+        cJSON *rows = cJSON_AddObjectToObject(j, "rows");
+        bc_json_add(rows, "kappa", bc_json_values(r->kappa, r->rows));
+        bc_json_add(rows, "force", bc_json_values(r->force, r->rows));
+        bc_json_add(rows, "model_force", bc_json_values(r->model_force, r->rows));
+        bc_json_add(rows, "linear_force", bc_json_values(r->linear_force, r->rows));
+    }
+    if (r->shape_points > 0) {
+        bc_json_add(j, "shape", xy(r->shape_x, r->shape_y, r->shape_points));
+        if (r->linear_y)
+            bc_json_add(j, "linear_shape", xy(r->shape_x, r->linear_y, r->shape_points));
+    }
+    cJSON *e = cJSON_AddObjectToObject(j, "engine");
+    cJSON_AddNumberToObject(e, "solves", r->evaluations);
+    cJSON_AddNumberToObject(e, "iterations", r->stats.iterations);
+    cJSON_AddNumberToObject(e, "steps", r->stats.steps);
+    cJSON_AddNumberToObject(e, "rejected", r->stats.rejected);
+    cJSON_AddNumberToObject(e, "folds", r->stats.folds);
+    bc_json_add(e, "residual", bc_json_number(r->stats.residual));
+    bc_json_add(e, "force_balance", bc_json_number(r->force_balance));
+    bc_json_add(e, "time_s", bc_json_number(r->stats.time_s));
+    bc_json_add(j, "flags", bc_json_flags(r->flags));
+    cJSON_AddStringToObject(j, "message", r->message);
+    return j;
+}
+
+char *bc_exp_fit_stiffness_json(const bc_exp_fit_stiffness_result *r)
+{
+    if (!r) {
+        bc_error(BC_ERR_INVALID, "fit-stiffness: the result is NULL");
+        return NULL;
+    }
+    void *locale = bc_c_locale_enter();
+    unsigned long mark = bc_alloc_refused();
+    char *text = bc_json_finish(stiffness_tree(r), mark);
+    bc_c_locale_leave(locale);
+    return text;
+}

@@ -241,8 +241,9 @@ typedef struct bc_exp_fit_stiffness_result {
     /* sag, hang: the fitted centerline in the plane, and the linear beam's (sag) */
     int shape_points;            ///< N + 1
     double *shape_x, *shape_y;   ///< [m]
-    double *linear_y;            ///< sag: w x^2 (6 L^2 - 4 L x + x^2) / (24 B) downwards, at
-                                 ///< the same x [m] (NULL otherwise)
+    double *linear_y;            ///< sag: the linear beam whose tip drops d (B = its linear
+                                 ///< B): -w x^2 (6 L^2 - 4 L x + x^2) / (24 B) at x = j L / N,
+                                 ///< j = 0..N [m] (NULL otherwise)
     bool nonlinear;              ///< the linear beam's B is more than 1% off the engine's
     unsigned flags;              ///< BC_FLAG_OUTSIDE_FIT: a pressure beyond the law's range
     char message[512];           ///< why the linear beam is off, or why it failed

@@ -385,9 +385,9 @@ static int keep_shape(engine *e, bc_exp_fit_stiffness_result *r, double B, match
     for (int j = 0; j < n; j++) {
         r->shape_x[j] = xyz[3 * j];
         r->shape_y[j] = xyz[3 * j + 1];
-        if (r->linear_y) {
-            double x = r->shape_x[j];
-            r->linear_y[j] = -w * x * x * (6 * L * L - 4 * L * x + x * x) / (24 * B);
+        if (r->linear_y) { /* the linear beam that matches the drop, at x = s_j */
+            double x = L * j / (n - 1), Bl = r->linear_stiffness;
+            r->linear_y[j] = -w * x * x * (6 * L * L - 4 * L * x + x * x) / (24 * Bl);
         }
     }
     bc_free(xyz);

@@ -128,8 +128,15 @@ static cJSON *stiffness_tree(const bc_exp_fit_stiffness_result *r)
     }
     if (r->shape_points > 0) {
         bc_json_add(j, "shape", xy(r->shape_x, r->shape_y, r->shape_points));
-        if (r->linear_y)
-            bc_json_add(j, "linear_shape", xy(r->shape_x, r->linear_y, r->shape_points));
+        if (r->linear_y) {
+            cJSON *l = cJSON_CreateObject();
+            cJSON *x = cJSON_CreateArray();
+            for (int i = 0; i < r->shape_points; i++)
+                bc_json_push(x, bc_json_number(r->length * i / (r->shape_points - 1)));
+            bc_json_add(l, "x", x);
+            bc_json_add(l, "y", bc_json_values(r->linear_y, r->shape_points));
+            bc_json_add(j, "linear_shape", l);
+        }
     }
     cJSON *e = cJSON_AddObjectToObject(j, "engine");
     cJSON_AddNumberToObject(e, "solves", r->evaluations);

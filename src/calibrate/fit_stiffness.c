@@ -849,12 +849,17 @@ int bc_exp_fit_stiffness_run(const bc_exp_fit_stiffness_def *d, const bc_observe
         s = bc_error(BC_ERR_NO_CONVERGENCE, "the fitted B is not finite");
     if (s == BC_OK) {
         finish_numbers(r);
-        if (r->nonlinear)
+        if (r->nonlinear && d->test == BC_FIT_STIFFNESS_SAG)
             snprintf(r->message, sizeof r->message,
                      "the linear beam's B (%.4g N m^2) is %.3g%% off the engine's: w L^3 / B = "
-                     "%.3g%s", r->linear_stiffness, 100 * r->linear_error, r->load_number,
-                     d->test == BC_FIT_STIFFNESS_SAG ? ", a large sag (the elastica was needed)"
-                                                     : ", a large bend (the engine was needed)");
+                     "%.3g, a large sag (the elastica was needed)", r->linear_stiffness,
+                     100 * r->linear_error, r->load_number);
+        else if (r->nonlinear)
+            snprintf(r->message, sizeof r->message,
+                     "the linear beam's B (%.4g N m^2) is %.3g%% off the engine's: kappa_n L up "
+                     "to %.3g, w L^3 / B = %.3g (a large bend%s: the engine was needed)",
+                     r->linear_stiffness, 100 * r->linear_error, r->curvature_number,
+                     r->load_number, e.gravity ? ", and the weight" : "");
     } else {
         snprintf(r->message, sizeof r->message, "%s", bc_last_error());
     }

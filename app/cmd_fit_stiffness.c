@@ -213,8 +213,6 @@ static int parse_options(int argc, char **argv, options *o)
             return cli_error(CLI_BAD_INPUT, "%s does not go with --test %s", only[k].name, name);
     if (o->table && d->test != BC_FIT_STIFFNESS_BLOCK)
         return cli_error(CLI_BAD_INPUT, "%s: a table goes with --test block only", o->table);
-    if (!o->table && d->test == BC_FIT_STIFFNESS_BLOCK)
-        return cli_error(CLI_BAD_INPUT, "--test block: no force table given (FORCE.csv)");
     if (!isnan(o->mass) && !isnan(d->weight_per_length))
         return cli_error(CLI_BAD_INPUT, "--mass and --weight-per-length: give one");
     if (!isnan(o->mass))
@@ -446,6 +444,8 @@ int bc_cmd_fit_stiffness(int argc, char **argv)
         return s;
     if (o.design)
         o.d.design = &design;
+    if (!o.table && o.d.test == BC_FIT_STIFFNESS_BLOCK)
+        return cli_error(CLI_BAD_INPUT, "--test block: no force table given (FORCE.csv)");
     if (o.out && (s = cli_out_dir_ready(o.out)))
         return s;
     bc_table t;

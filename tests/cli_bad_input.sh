@@ -14,6 +14,7 @@ ex="$src/examples/reference.json"
 table="$src/tests/data/rheology_vps32_synthetic.csv"
 bend="$src/tests/data/bend_synthetic.csv"
 bendnoh="$tmp/bend_noh.csv"
+stiff="$src/tests/data/stiffness_block.csv"
 grep -v '^#' "$bend" | cut -d, -f1-3 > "$bendnoh"
 mkdir -p "$tmp/adir"
 tried=0 clean=0 no_value=0
@@ -121,6 +122,29 @@ fit-bend|$bendnoh --radius 1.6mm --material VPS-16|--hf|q|um|kPa|165um|
 fit-bend|$bend --radius 1.6mm --material VPS-16|--format|e|||json|
 fit-bend|$bend --radius 1.6mm --material VPS-16|--out|s|||$tmp/o_fb|
 fit-bend|--radius 1.6mm --material VPS-16|$bend|p|||-|
+fit-stiffness|--length 60mm --deflection 4mm --weight-per-length 0.11N/m|--test|e|||sag|
+fit-stiffness|--test sag --deflection 4mm --weight-per-length 0.11N/m|--length|q|mm|kPa|60mm|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m|--deflection|q|mm|kPa|4mm|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--deflection-se|q|mm|kPa|0.1mm|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--tip-x|q|mm|kPa|59mm|
+fit-stiffness|--test sag --length 60mm --deflection 4mm|--weight-per-length|q|N/m|mm|0.11N/m|
+fit-stiffness|--test sag --length 60mm --deflection 4mm|--mass|q|g|mm|0.6g|
+fit-stiffness|--test hang --length 100mm --natural-curvature 30 --weight-per-length 0.11N/m|--contraction|n|||0.692|
+fit-stiffness|--test hang --length 100mm --natural-curvature 30 --weight-per-length 0.11N/m --contraction 0.692|--contraction-se|n|||0.01|
+fit-stiffness|--test hang --length 100mm --natural-curvature 30 --weight-per-length 0.11N/m|--depth|q|mm|kPa|60mm|
+fit-stiffness|--test hang --length 100mm --natural-curvature 30 --weight-per-length 0.11N/m --depth 60mm|--depth-se|q|mm|kPa|1mm|
+fit-stiffness|--test hang --length 100mm --contraction 0.692 --weight-per-length 0.11N/m|--natural-curvature|q| 1/m|mm|30|
+fit-stiffness|--test hang --length 100mm --contraction 0.692 --weight-per-length 0.11N/m --radius 1.6mm --hf 0.17mm --material VPS-16|--pressure|q|kPa|mm|20kPa|
+fit-stiffness|--test block $stiff --length 60mm|--gravity|b|||-|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--radius|q|mm|kPa|1.6mm|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--hf|q|mm|kPa|0.17mm|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--shear-modulus|q|kPa|mm|172kPa|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--material|e|||VPS-16|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--nodes|i|||50|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--format|e|||json|
+fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m --deflection 4mm|--out|s|||$tmp/o_fs|
+fit-stiffness|--test block --length 60mm|$stiff|p|||-|
+fit-stiffness|--test sag --length 60mm --deflection 4mm|$ex|p|||-|
 run||--out|s|||$tmp/o_run|
 run||$ex|p|||-|
 serve||--port|i|||8531|zero
@@ -216,7 +240,7 @@ done < <(specs)
 
 # every option of every command's --help is listed above
 specs | cut -d'|' -f1,3 | sort -u > "$tmp/listed"
-for c in cast bend rod design figures validate init materials fit-rheology fit-bend run serve; do
+for c in cast bend rod design figures validate init materials fit-rheology fit-bend fit-stiffness run serve; do
   "$cli" $c --help | grep -oE '^ {2,4}--[a-z][a-z-]*' | tr -d ' ' | while read -r o; do
     [ "$o" = --help ] && continue
     grep -qxF "$c|$o" "$tmp/listed" || echo "$c $o"

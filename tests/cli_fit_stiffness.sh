@@ -27,6 +27,8 @@ check "large sag: B of the elastica, w L^3 / B near 8.8" '
 assert j["nonlinear"] and j["linear_error"] > 0.5
 assert abs(j["numbers"]["load_number"] - 8.78) < 0.05, j["numbers"]
 assert abs(j["model"] - 0.04) < 1e-9 and len(j["shape"]["x"]) == 101' "$tmp/big/fit.json"
+# BC_UPDATE_FIGURES=1 regenerates the documentation's figure (docs/calibration.md)
+[ "${BC_UPDATE_FIGURES:-0}" = 1 ] && cp "$tmp/big/fit.png" "$BC_SOURCE_DIR/docs/figures/fit_stiffness_sag.png"
 for f in fit.json fit.svg fit.png run.json; do
   if [ -s "$tmp/big/$f" ]; then ok "writes $f"; else bad "writes $f"; fi
 done

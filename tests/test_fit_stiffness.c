@@ -187,7 +187,7 @@ static void test_sag_out_of_range(void)
 }
 
 static bc_exp_rod_result *rod_run(int scenario, double L, double B, double w, int n, double k0,
-                                  double k1, bool gravity)
+                                  double k1, bool gravity, int shapes)
 {
     bc_exp_rod_def rd;
     bc_exp_rod_def_init(&rd);
@@ -201,6 +201,7 @@ static bc_exp_rod_result *rod_run(int scenario, double L, double B, double w, in
     rd.curvature_points = n;
     rd.curvature_from = k0;
     rd.curvature_to = k1;
+    rd.shapes = shapes;
     bc_exp_rod_result *er = NULL;
     CHECK_OK(bc_exp_rod_run(&rd, NULL, &er));
     return er;
@@ -209,11 +210,18 @@ static bc_exp_rod_result *rod_run(int scenario, double L, double B, double w, in
 static void test_hang_round_trip(void)
 {
     double L = 0.1, w = 0.11, B = 1e-4, k = 30;
-    bc_exp_rod_result *er = rod_run(BC_SCENARIO_HANG, L, B, w, 1, k, k, true);
+    bc_exp_rod_result *er = rod_run(BC_SCENARIO_HANG, L, B, w, 1, k, k, true, 1);
     if (!er)
         return;
-    const double *tip = er->run.point[er->run.count - 1].tip;
-    double c = sqrt(tip[0] * tip[0] + tip[1] * tip[1]) / L, R = er->setup.tube_radius;
+    CHECK(er->run.shapes == 1 && er->run.shape_points == 101);
+    if (er->run.shapes != 1)
+        return;
+    /* l over the centerline's length (the engine's stretch, about 1e-8 here, left out) */
+    const double *tip = er->run.point[er->run.count - 1].tip, *x = er->run.shape_xyz;
+    double arc = 0;
+    for (int j = 0; j < 100; j++)
+        arc += hypot(x[3 * j + 3] - x[3 * j], x[3 * j + 4] - x[3 * j + 1]);
+    double c = hypot(tip[0], tip[1]) / arc, R = er->setup.tube_radius;
     bc_exp_rod_destroy(er);
     bc_exp_fit_stiffness_def def;
     bc_exp_fit_stiffness_def_init(&def);
@@ -233,7 +241,7 @@ static void test_hang_round_trip(void)
            r->bending_stiffness_se, r->limp_limit, r->stiff_limit, r->evaluations);
     CHECK_REL(r->bending_stiffness, B, 1e-6);
     CHECK_REL(r->gravity_number, w / (B * k * k * k), 1e-6);
-    CHECK_ABS(r->limp_limit, 1, 0.02);
+    CHECK_ABS(r->limp_limit, 1, 1e-3); /* w L^3 / B = 1e5: hanging nearly straight */
     CHECK_ABS(r->stiff_limit, 2 * sin(1.5) / 3, 0.02); /* the natural arc's chord */
     CHECK(r->bending_stiffness_se > 0 && isfinite(r->bending_stiffness_se));
     bc_exp_fit_stiffness_destroy(r);
@@ -250,7 +258,7 @@ static void test_block(void)
     double L = 0.06, B = 2.7e-5, w = 0.11;
     enum { N = 6 };
     for (int g = 0; g < 2; g++) {
-        bc_exp_rod_result *er = rod_run(BC_SCENARIO_BLOCK, L, B, w, N, 5, 30, g == 1);
+        bc_exp_rod_result *er = rod_run(BC_SCENARIO_BLOCK, L, B, w, N, 5, 30, g == 1, 0);
         if (!er)
             return;
         double k[N], F[N];
@@ -291,7 +299,7 @@ static void test_block(void)
         bc_exp_fit_stiffness_destroy(r);
     }
     /* small kappa_n L = 0.006: the linear beam F = 3 B kappa_n / (2 L) */
-    bc_exp_rod_result *er = rod_run(BC_SCENARIO_BLOCK, L, B, 0, 2, 0.05, 0.1, false);
+    bc_exp_rod_result *er = rod_run(BC_SCENARIO_BLOCK, L, B, 0, 2, 0.05, 0.1, false, 0);
     if (!er)
         return;
     double k[2] = {er->run.point[0].kappa_n, er->run.point[1].kappa_n};
@@ -314,6 +322,131 @@ static void test_block(void)
         CHECK(!r->nonlinear && isfinite(r->chi2_dof));
     }
     bc_exp_fit_stiffness_destroy(r);
+}
+
+/* Unit invariance: L x 2, w x 3, d x 2 (the same d / L) give B x 3 x 8 and the same
+ * dimensionless numbers. */
+static void test_sag_scales(void)
+{
+    bc_exp_fit_stiffness_def a = sag_def(0.06, 0.11, 7.3e-3, 100), b = sag_def(0.12, 0.33, 14.6e-3, 100);
+    bc_exp_fit_stiffness_result *ra = NULL, *rb = NULL;
+    CHECK_OK(bc_exp_fit_stiffness_run(&a, NULL, &ra));
+    CHECK_OK(bc_exp_fit_stiffness_run(&b, NULL, &rb));
+    if (ra && rb) {
+        CHECK_REL(rb->bending_stiffness, 24 * ra->bending_stiffness, 1e-8);
+        CHECK_REL(rb->load_number, ra->load_number, 1e-8);
+        CHECK_REL(rb->linear_error, ra->linear_error, 1e-6);
+    }
+    bc_exp_fit_stiffness_destroy(ra);
+    bc_exp_fit_stiffness_destroy(rb);
+}
+
+/* The hanging test's other inputs: a pressure through the scaling law gives the law's
+ * kappa_n and the same B; the depth below the clamp gives the same B as the contraction; a
+ * contraction of 1 (hanging straight: every limp rod's) is refused. */
+static void test_hang_inputs(void)
+{
+    double L = 0.1, w = 0.11, R = 1.6e-3, G = 172e3, hf = 170e-6, P = 20e3, k;
+    bc_scaling_law law = bc_scaling_law_default();
+    CHECK_OK(bc_scaling_curvature(&law, P, R, G, hf, &k, NULL));
+    bc_exp_fit_stiffness_def def;
+    bc_exp_fit_stiffness_def_init(&def);
+    def.test = BC_FIT_STIFFNESS_HANG;
+    def.length = L;
+    def.weight_per_length = w;
+    def.radius = R;
+    def.natural_curvature = k;
+    def.contraction = 0.8;
+    bc_exp_fit_stiffness_result *a = NULL, *b = NULL, *c = NULL;
+    CHECK_OK(bc_exp_fit_stiffness_run(&def, NULL, &a));
+    def.natural_curvature = NAN;
+    def.pressure = P;
+    def.shear_modulus = G;
+    def.h_f = hf;
+    CHECK_OK(bc_exp_fit_stiffness_run(&def, NULL, &b));
+    if (a && b) {
+        printf("  hang at %.0f kPa: kappa_n = %.4g 1/m (kappa_n L = %.3g), B = %.6g N m^2\n",
+               P / 1e3, k, k * L, b->bending_stiffness);
+        CHECK(b->natural_curvature == k);
+        CHECK_REL(b->bending_stiffness, a->bending_stiffness, 1e-12);
+        /* the depth of that equilibrium (over the centerline's length, as the fit takes it) */
+        double arc = 0;
+        for (int j = 0; j + 1 < a->shape_points; j++)
+            arc += hypot(a->shape_x[j + 1] - a->shape_x[j], a->shape_y[j + 1] - a->shape_y[j]);
+        def.contraction = NAN;
+        def.depth = -a->tip[1] * L / arc;
+        CHECK_OK(bc_exp_fit_stiffness_run(&def, NULL, &c));
+        if (c)
+            CHECK_REL(c->bending_stiffness, a->bending_stiffness, 1e-6);
+        bc_exp_fit_stiffness_destroy(c);
+    }
+    bc_exp_fit_stiffness_destroy(a);
+    bc_exp_fit_stiffness_destroy(b);
+    def.depth = NAN;
+    def.contraction = 1;
+    CHECK_STATUS(bc_exp_fit_stiffness_run(&def, NULL, &c), BC_ERR_NO_CONVERGENCE);
+    CHECK_MESSAGE("gives l / L = 1 for a 100 mm rod");
+    bc_exp_fit_stiffness_destroy(c);
+}
+
+/* The weight from a design's section (the default design): the rod experiment's, and the
+ * section's own B reported beside the fitted one; a block table in pressures. */
+static void test_design_and_pressures(void)
+{
+    bc_design dsg;
+    bc_design_init(&dsg);
+    bc_exp_rod_def rd;
+    bc_exp_rod_def_init(&rd);
+    rd.design = &dsg;
+    rd.scenario = BC_SCENARIO_FREE;
+    rd.length = 0.06;
+    rd.gravity = true;
+    rd.curvature_points = 1;
+    bc_exp_rod_result *er = NULL;
+    CHECK_OK(bc_exp_rod_run(&rd, NULL, &er));
+    if (!er)
+        return;
+    double w = er->setup.weight_per_length, Bd = er->setup.bending_stiffness;
+    bc_exp_rod_destroy(er);
+    bc_exp_fit_stiffness_def def = sag_def(0.06, NAN, 4.2e-3, 100);
+    def.design = &dsg;
+    bc_exp_fit_stiffness_result *r = NULL;
+    CHECK_OK(bc_exp_fit_stiffness_run(&def, NULL, &r));
+    if (r) {
+        CHECK(r->weight_per_length == w && r->design_stiffness == Bd);
+        printf("  the default design: w = %.4g N/m, its section's B = %.4g N m^2; a 4.2 mm sag "
+               "of 60 mm gives B = %.4g N m^2\n", w, Bd, r->bending_stiffness);
+    }
+    bc_exp_fit_stiffness_destroy(r);
+    /* block in pressures: the law's kappa_n at each row */
+    double R = 1.6e-3, G = 172e3, hf = 170e-6, p[3] = {10e3, 15e3, 20e3}, k[3], F[3];
+    bc_scaling_law law = bc_scaling_law_default();
+    for (int i = 0; i < 3; i++) {
+        CHECK_OK(bc_scaling_curvature(&law, p[i], R, G, hf, &k[i], NULL));
+        F[i] = 1.5 * 2e-5 * k[i] / 0.06;
+    }
+    bc_exp_fit_stiffness_def bd;
+    bc_exp_fit_stiffness_def_init(&bd);
+    bd.test = BC_FIT_STIFFNESS_BLOCK;
+    bd.length = 0.06;
+    bd.count = 3;
+    bd.force = F;
+    bd.kappa = k;
+    bc_exp_fit_stiffness_result *a = NULL, *b = NULL;
+    CHECK_OK(bc_exp_fit_stiffness_run(&bd, NULL, &a));
+    bd.kappa = NULL;
+    bd.pressure_rows = p;
+    bd.radius = R;
+    bd.shear_modulus = G;
+    bd.h_f = hf;
+    CHECK_OK(bc_exp_fit_stiffness_run(&bd, NULL, &b));
+    if (a && b) {
+        CHECK_REL(b->bending_stiffness, a->bending_stiffness, 1e-10);
+        CHECK_REL(b->linear_stiffness, 2e-5, 1e-12);
+        CHECK(b->kappa[2] == k[2]);
+    }
+    bc_exp_fit_stiffness_destroy(a);
+    bc_exp_fit_stiffness_destroy(b);
 }
 
 static void test_bad_input_named(void)
@@ -372,6 +505,9 @@ int main(void)
     RUN(test_sag_out_of_range);
     RUN(test_hang_round_trip);
     RUN(test_block);
+    RUN(test_sag_scales);
+    RUN(test_hang_inputs);
+    RUN(test_design_and_pressures);
     RUN(test_bad_input_named);
     RUN(test_json);
     return test_summary();

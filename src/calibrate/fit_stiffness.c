@@ -19,7 +19,9 @@
  *          (w L^3 / B) / (kappa_n L)^3). B is bracketed by a scan of ln B over
  *          w L^3 / B = 1e-2 .. 1e5 (4 a decade, within [b_min, b_max]) and refined by Brent;
  *          a measured value outside the scanned range, met more than once (folds), or where
- *          it hardly changes with B, is refused.
+ *          it hardly changes with B, is refused. l / L and depth / L are taken over the
+ *          centerline's own length, so the engine's small stretch (its Kirchhoff penalty) does
+ *          not count as a contraction.
  *   block  the "block" scenario: a plate at the tip's rest height. Without gravity the
  *          equilibrium depends on kappa_n L only (the plate sits at y = R from a centerline
  *          at y <= 0, and the engine's penalties scale with B), so F = B f(kappa_n L) / L^2:
@@ -173,9 +175,21 @@ static double model_at(match *m, double B)
     memcpy(m->tip, pt.tip, sizeof m->tip);
     if (m->test == BC_FIT_STIFFNESS_SAG)
         return -pt.tip[1];
+    /* Over the centerline's own length: the engine's stretch (w L / EA, EA = 1e7 B / L^2, the
+     * Kirchhoff limit's penalty) would otherwise lift a limp rod's l / L above 1 and make B
+     * seem to matter where only that penalty does. */
+    const double *x = m->e->xyz;
+    double arc = 0;
+    for (int j = 0; x && j < m->e->N; j++) {
+        double dx = x[3 * j + 3] - x[3 * j], dy = x[3 * j + 4] - x[3 * j + 1];
+        double dz = x[3 * j + 5] - x[3 * j + 2];
+        arc += sqrt(dx * dx + dy * dy + dz * dz);
+    }
+    if (!(arc > 0))
+        arc = m->e->L;
     if (m->depth)
-        return -pt.tip[1] / m->e->L;
-    return sqrt(pt.tip[0] * pt.tip[0] + pt.tip[1] * pt.tip[1] + pt.tip[2] * pt.tip[2]) / m->e->L;
+        return -pt.tip[1] / arc;
+    return sqrt(pt.tip[0] * pt.tip[0] + pt.tip[1] * pt.tip[1] + pt.tip[2] * pt.tip[2]) / arc;
 }
 
 static double residual_fn(double lnb, void *ctx)
@@ -371,9 +385,10 @@ static int keep_shape(engine *e, bc_exp_fit_stiffness_result *r, double B, match
         bc_free(xyz);
         return bc_error(BC_ERR_NOMEM, "out of memory");
     }
+    double *kept = e->xyz;
     e->xyz = xyz;
     double v = model_at(m, B);
-    e->xyz = NULL;
+    e->xyz = kept;
     if (!isfinite(v)) {
         bc_free(xyz);
         return bc_error(e->status, "%s", e->failure);
@@ -812,7 +827,10 @@ int bc_exp_fit_stiffness_run(const bc_exp_fit_stiffness_def *d, const bc_observe
         }
         r->natural_curvature = k;
         r->curvature_number = k * d->length;
-        s = fit_hang(d, &e, r);
+        e.xyz = bc_malloc(sizeof(double) * 3 * (size_t)(e.N + 1));
+        s = e.xyz ? fit_hang(d, &e, r) : bc_error(BC_ERR_NOMEM, "out of memory");
+        bc_free(e.xyz);
+        e.xyz = NULL;
     } else {
         e.scenario = BC_SCENARIO_BLOCK;
         e.gravity = d->gravity;

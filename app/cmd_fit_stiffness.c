@@ -105,10 +105,11 @@ typedef struct test_option {
 static int parse_options(int argc, char **argv, options *o)
 {
     bc_exp_fit_stiffness_def *d = &o->d;
-    test_option only[] = {{"--deflection", 1, 0},   {"--deflection-se", 1, 0}, {"--tip-x", 1, 0},
-                          {"--contraction", 2, 0},  {"--contraction-se", 2, 0}, {"--depth", 2, 0},
-                          {"--depth-se", 2, 0},     {"--natural-curvature", 2, 0},
-                          {"--pressure", 2, 0},     {"--gravity", 4, 0}};
+    test_option only[] = {{"--deflection", 1, 0},     {"--deflection-se", 1, 0},
+                          {"--tip-x", 1, 0},          {"--contraction", 2, 0},
+                          {"--contraction-se", 2, 0}, {"--depth", 2, 0},
+                          {"--depth-se", 2, 0},       {"--natural-curvature", 2, 0},
+                          {"--pressure", 2, 0},       {"--gravity", 4, 0}};
     const int nonly = (int)(sizeof only / sizeof only[0]);
     for (int i = 1; i < argc; i++) {
         const char *v;
@@ -157,7 +158,8 @@ static int parse_options(int argc, char **argv, options *o)
             s = quantity("--natural-curvature", v, missing, "curvature", "1/m", 1e5,
                          &d->natural_curvature);
         } else if (cli_option(argc, argv, &i, "--pressure", &v, &missing)) {
-            s = quantity("--pressure", v, missing, "pressure", "Pa", CLI_PRESSURE_MAX, &d->pressure);
+            s = quantity("--pressure", v, missing, "pressure", "Pa", CLI_PRESSURE_MAX,
+                         &d->pressure);
         } else if (cli_option(argc, argv, &i, "--weight-per-length", &v, &missing)) {
             s = quantity("--weight-per-length", v, missing, "force_per_length", "N/m", 1e5,
                          &d->weight_per_length);
@@ -184,8 +186,10 @@ static int parse_options(int argc, char **argv, options *o)
             char *end = NULL;
             long n = missing ? 0 : strtol(v, &end, 10);
             if (missing || end == v || *end || n < 10 || n > 100000)
-                return cli_error(CLI_BAD_INPUT, "--nodes '%s': must be a whole number in [10, "
-                                                "100000]", missing ? "" : v);
+                return cli_error(CLI_BAD_INPUT,
+                                 "--nodes '%s': must be a whole number in [10, "
+                                 "100000]",
+                                 missing ? "" : v);
             d->segments = (int)n;
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
             return cli_error(CLI_BAD_INPUT, "fit-stiffness: unknown option '%s' (see --help)",
@@ -245,7 +249,8 @@ static void print_table(const bc_exp_fit_stiffness_result *r)
     printf("bending stiffness from the %s test (L = %.4g mm, w = %.4g N/m)\n",
            bc_fit_stiffness_test_name(r->test), r->length * 1e3, r->weight_per_length);
     if (isfinite(r->bending_stiffness_se))
-        printf("  B            = %.6g +- %.3g N m^2\n", r->bending_stiffness, r->bending_stiffness_se);
+        printf("  B            = %.6g +- %.3g N m^2\n", r->bending_stiffness,
+               r->bending_stiffness_se);
     else
         printf("  B            = %.6g N m^2 (no standard error: give the measurement's)\n",
                r->bending_stiffness);
@@ -286,7 +291,8 @@ static int write_plot(const char *dir, const bc_exp_fit_stiffness_result *r)
     bc_plot *p = NULL;
     bc_plot_def def;
     int s, n = r->test == BC_FIT_STIFFNESS_BLOCK ? r->rows : r->shape_points;
-    double *x = malloc(sizeof(double) * (size_t)(n + 1)), *y = malloc(sizeof(double) * (size_t)(n + 1));
+    double *x = malloc(sizeof(double) * (size_t)(n + 1)),
+           *y = malloc(sizeof(double) * (size_t)(n + 1));
     double *y2 = malloc(sizeof(double) * (size_t)(n + 1));
     if (!x || !y || !y2) {
         free(x), free(y), free(y2);
@@ -404,8 +410,10 @@ static int read_table(options *o, bc_table *t, double *cols[NCOL])
         return cli_error(ts == BC_ERR_NOMEM || ts == BC_ERR_IO ? CLI_FAILED : CLI_BAD_INPUT, "%s",
                          bc_last_error());
     if (t->present[COL_K] == t->present[COL_P])
-        return cli_error(CLI_BAD_INPUT, "%s: give a kappa_1_per_m or a pressure_kPa (pressure_Pa) "
-                                        "column, one of them", o->table);
+        return cli_error(CLI_BAD_INPUT,
+                         "%s: give a kappa_1_per_m or a pressure_kPa (pressure_Pa) "
+                         "column, one of them",
+                         o->table);
     if (t->rows < 1)
         return cli_error(CLI_BAD_INPUT, "%s: no rows", o->table);
     for (int c = 0; c < NCOL; c++) {

@@ -62,6 +62,15 @@ assert abs(B / 1e-4 - 1) < 0.02, B
 assert abs(j["numbers"]["gravity_number"] - 0.11 / (B * 30**3)) < 1e-9
 assert j["stiff_limit"] < 0.692 < j["limp_limit"]' "$tmp/hang.json"
 
+# a table in pressures: kappa_n from the scaling law (Eq. 3) at R, h_f and the material's G
+printf 'pressure_kPa,force_mN\n10,3\n20,9\n' > "$tmp/p.csv"
+"$cli" fit-stiffness --test block "$tmp/p.csv" --length 60mm --radius 1.6mm --hf 0.17mm --material VPS-16 \
+  --format json > "$tmp/p.json" 2> "$tmp/err"
+check "block in pressures: the law's kappa_n" '
+k = j["rows"]["kappa"]
+assert 0 < k[0] < k[1] and j["bending_stiffness"] > 0 and j["dof"] == 1, j["rows"]' "$tmp/p.json"
+expect_fail "pressures without the law's R" 2 "needs R, G and h_f: the tube's radius R is not given" -- fit-stiffness --test block "$tmp/p.csv" --length 60mm
+
 expect_fail "a sag no B gives" 1 "no B in \[1e-09, 1\] N m^2 gives a 40 mm sag of a 60 mm rod weighing 1e-06 N/m: the sag is more" -- fit-stiffness --test sag --length 60mm --deflection 40mm --weight-per-length 1e-6N/m
 expect_fail "a contraction no B gives" 1 "no B in" -- fit-stiffness --test hang --length 100mm --contraction 0.3 --natural-curvature 30 --weight-per-length 0.11N/m
 expect_fail "a sag longer than the rod" 2 "--deflection 70 mm: must be less than --length, 60 mm" -- fit-stiffness --test sag --length 60mm --deflection 70mm --weight-per-length 0.11N/m

@@ -23,7 +23,9 @@
 
 /* ---- the heavy elastica by shooting (independent of the rod engine) ---- */
 
-typedef struct { double q; } heavy; /* q = w / B [1/m^3] */
+typedef struct {
+    double q;
+} heavy; /* q = w / B [1/m^3] */
 
 static int heavy_rhs(double s, const double y[], double f[], void *p)
 {
@@ -41,7 +43,8 @@ static double shoot(double q, double a, double *drop, double *x)
 {
     heavy h = {q};
     gsl_odeiv2_system sys = {heavy_rhs, NULL, 4, &h};
-    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-13, 0);
+    gsl_odeiv2_driver *d =
+        gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-13, 0);
     double y[4] = {0, a, 0, 0}, s = 0;
     gsl_odeiv2_driver_apply(d, &s, 1.0, y);
     gsl_odeiv2_driver_free(d);
@@ -101,8 +104,8 @@ static void test_small_sag_is_the_linear_beam(void)
         CHECK_REL(r->bending_stiffness, B, 2e-5); /* the engine's discretisation at N = 400 */
         err[k] = r->linear_error;
         printf("  d/L = %.2f: linear beam off by %.3e (d/L)^2 = %.1e, engine vs elastica %.2e, "
-               "%d solves\n", dl, r->linear_error, dl * dl, r->bending_stiffness / B - 1,
-               r->evaluations);
+               "%d solves\n",
+               dl, r->linear_error, dl * dl, r->bending_stiffness / B - 1, r->evaluations);
         CHECK(r->linear_error < dl * dl && !r->nonlinear);
         bc_exp_fit_stiffness_destroy(r);
     }
@@ -126,8 +129,8 @@ static void test_large_sag_against_the_elastica(void)
         e[k] = fabs(r->bending_stiffness / B - 1);
         h[k] = 1.0 / N;
         printf("  w L^3/B = 20, drop %.5f L, N = %d: B off by %.3e; tip x %.5f L (elastica "
-               "%.5f); linear beam off %.1f%%\n", dl, N, e[k], r->tip[0] / L, x,
-               100 * r->linear_error);
+               "%.5f); linear beam off %.1f%%\n",
+               dl, N, e[k], r->tip[0] / L, x, 100 * r->linear_error);
         CHECK(r->nonlinear && strstr(r->message, "elastica"));
         CHECK_ABS(r->tip[0] / L, x, 1e-3);
         CHECK_REL(r->load_number, q, 2e-2); /* B's own error at N = 50 */
@@ -164,8 +167,9 @@ static void test_sag_round_trip_and_error(void)
     if (!r)
         return;
     printf("  round trip: B %.9g (true %.9g), drop %.4f mm, B_se %.3g, linear B %.5g, %d "
-           "solves\n", r->bending_stiffness, B, d * 1e3, r->bending_stiffness_se,
-           r->linear_stiffness, r->evaluations);
+           "solves\n",
+           r->bending_stiffness, B, d * 1e3, r->bending_stiffness_se, r->linear_stiffness,
+           r->evaluations);
     CHECK_REL(r->bending_stiffness, B, 1e-6);
     CHECK_REL(r->model, d, 1e-9);
     /* d nearly proportional to 1/B here (d/L = 0.1): B_se near B sigma / d */
@@ -237,8 +241,9 @@ static void test_hang_round_trip(void)
     if (!r)
         return;
     printf("  hang: l/L = %.5f at kappa_n L = 3: B %.9g (true %.3g), +- %.3g; limits %.4f "
-           "(limp) .. %.4f (stiff), %d solves\n", c, r->bending_stiffness, B,
-           r->bending_stiffness_se, r->limp_limit, r->stiff_limit, r->evaluations);
+           "(limp) .. %.4f (stiff), %d solves\n",
+           c, r->bending_stiffness, B, r->bending_stiffness_se, r->limp_limit, r->stiff_limit,
+           r->evaluations);
     CHECK_REL(r->bending_stiffness, B, 1e-6);
     CHECK_REL(r->gravity_number, w / (B * k * k * k), 1e-6);
     CHECK_ABS(r->limp_limit, 1, 1e-3); /* w L^3 / B = 1e5: hanging nearly straight */
@@ -283,8 +288,9 @@ static void test_block(void)
         if (!r)
             return;
         printf("  block (gravity %s): B %.9g (true %.3g), linear beam %.4g, rms %.2e N, %d "
-               "solves\n", g ? "on" : "off", r->bending_stiffness, B, r->linear_stiffness,
-               r->rms_residual, r->evaluations);
+               "solves\n",
+               g ? "on" : "off", r->bending_stiffness, B, r->linear_stiffness, r->rms_residual,
+               r->evaluations);
         CHECK_REL(r->bending_stiffness, B, g ? 1e-5 : 1e-6);
         CHECK(r->rms_residual < 1e-6 * F[N - 1]);
         bc_exp_fit_stiffness_destroy(r);
@@ -328,7 +334,8 @@ static void test_block(void)
  * dimensionless numbers. */
 static void test_sag_scales(void)
 {
-    bc_exp_fit_stiffness_def a = sag_def(0.06, 0.11, 7.3e-3, 100), b = sag_def(0.12, 0.33, 14.6e-3, 100);
+    bc_exp_fit_stiffness_def a = sag_def(0.06, 0.11, 7.3e-3, 100),
+                             b = sag_def(0.12, 0.33, 14.6e-3, 100);
     bc_exp_fit_stiffness_result *ra = NULL, *rb = NULL;
     CHECK_OK(bc_exp_fit_stiffness_run(&a, NULL, &ra));
     CHECK_OK(bc_exp_fit_stiffness_run(&b, NULL, &rb));
@@ -415,7 +422,8 @@ static void test_design_and_pressures(void)
     if (r) {
         CHECK(r->weight_per_length == w && r->design_stiffness == Bd);
         printf("  the default design: w = %.4g N/m, its section's B = %.4g N m^2; a 4.2 mm sag "
-               "of 60 mm gives B = %.4g N m^2\n", w, Bd, r->bending_stiffness);
+               "of 60 mm gives B = %.4g N m^2\n",
+               w, Bd, r->bending_stiffness);
     }
     bc_exp_fit_stiffness_destroy(r);
     /* block in pressures: the law's kappa_n at each row */

@@ -222,7 +222,8 @@ typedef struct bc_exp_fit_stiffness_result {
     double measured;             ///< the quantity matched: d [m], l / L [-] (block: NaN)
     double measured_se;
     double model;                ///< the engine's value of it at B
-    double sensitivity;          ///< d(measured) / d ln B by the engine [m or -]
+    double sensitivity;          ///< d(measured) / d ln B by the engine [m or -]; block: the
+                                 ///< rms over the rows of dF_i / d ln B [N]
     double tip[3];               ///< the engine's tip at B [m]
     double tip_x_residual;       ///< the measured tip x minus the model's [m] (NaN)
     double stiff_limit, limp_limit; ///< hang: l / L over the range of B scanned

@@ -48,7 +48,7 @@
 
 enum { ROWS_MAX = 100000, ITER_MAX = 200, SCAN_PER_DECADE = 4 };
 
-#define GRAVITY 9.81
+#define GRAVITY   9.81
 #define DIFF_STEP 1e-3
 
 static const char *const k_tests[] = {"sag", "hang", "block"};
@@ -91,9 +91,9 @@ typedef struct engine {
     int N;
     int evaluations;
     bc_rod_stats stats;
-    int status;          ///< the first failure, or BC_OK
-    char failure[400];   ///< its message
-    double *xyz;         ///< N + 1 points of the last solve's centerline (or NULL)
+    int status;        ///< the first failure, or BC_OK
+    char failure[400]; ///< its message
+    double *xyz;       ///< N + 1 points of the last solve's centerline (or NULL)
     double force_balance;
 } engine;
 
@@ -135,7 +135,8 @@ static int solve(engine *e, double B, const double *kappa, int n, bc_rod_point *
         st = bc_rod_solve(rod, kappa[i], &pt, &rs);
         add_stats(&e->stats, &rs);
         e->evaluations++;
-        if (st == BC_OK && !(isfinite(pt.tip[0]) && isfinite(pt.tip[1]) && isfinite(pt.plane_force)))
+        if (st == BC_OK &&
+            !(isfinite(pt.tip[0]) && isfinite(pt.tip[1]) && isfinite(pt.plane_force)))
             st = bc_error(BC_ERR_NO_CONVERGENCE, "the equilibrium is not finite");
         if (st == BC_OK && out)
             out[i] = pt;
@@ -147,8 +148,10 @@ static int solve(engine *e, double B, const double *kappa, int n, bc_rod_point *
     }
     if (st != BC_OK && e->status == BC_OK) {
         e->status = st == BC_ERR_NOMEM ? BC_ERR_NOMEM : BC_ERR_NO_CONVERGENCE;
-        snprintf(e->failure, sizeof e->failure, "the rod engine failed at B = %.4g N m^2 (w L^3 / B = "
-                 "%.4g): %s", B, e->w * e->L * e->L * e->L / B, bc_last_error());
+        snprintf(e->failure, sizeof e->failure,
+                 "the rod engine failed at B = %.4g N m^2 (w L^3 / B = "
+                 "%.4g): %s",
+                 B, e->w * e->L * e->L * e->L / B, bc_last_error());
     }
     bc_rod_destroy(rod);
     return st;
@@ -159,9 +162,9 @@ static int solve(engine *e, double B, const double *kappa, int n, bc_rod_point *
 typedef struct match {
     engine *e;
     int test;
-    double kappa;   ///< hang's kappa_n
-    bool depth;     ///< hang: depth / L rather than l / L
-    double target;  ///< the measured value (d [m], or l / L, depth / L)
+    double kappa;  ///< hang's kappa_n
+    bool depth;    ///< hang: depth / L rather than l / L
+    double target; ///< the measured value (d [m], or l / L, depth / L)
     double tip[3];
 } match;
 
@@ -248,11 +251,22 @@ static int law_kappa(const bc_exp_fit_stiffness_def *d, double R, double p, doub
                      unsigned *flags)
 {
     int s;
+    const char *missing = isnan(R)                  ? "the tube's radius R"
+                          : isnan(d->shear_modulus) ? "the shear modulus G"
+                          : isnan(d->h_f)           ? "the membrane h_f"
+                                                    : NULL;
+    if (missing)
+        return bc_error(BC_ERR_INVALID,
+                        "a pressure given: its kappa_n from the scaling law (Eq. 3) "
+                        "needs R, G and h_f: %s is not given",
+                        missing);
     if ((s = positive(R, "radius", "mm", 1e3, 1)) ||
         (s = positive(d->shear_modulus, "shear_modulus", "kPa", 1e-3, 1e7)) ||
         (s = positive(d->h_f, "h_f", "mm", 1e3, 0.1)))
-        return bc_error(BC_ERR_INVALID, "a pressure given: its kappa_n from the scaling law needs "
-                                        "R, G and h_f: %s", bc_last_error());
+        return bc_error(BC_ERR_INVALID,
+                        "a pressure given: its kappa_n from the scaling law needs "
+                        "R, G and h_f: %s",
+                        bc_last_error());
     if (!(isfinite(p) && p >= 0 && p <= 1e8))
         return bc_error(BC_ERR_INVALID, "pressure = %g kPa: must be in [0, 1e+05] kPa", p / 1e3);
     if (p == 0) {
@@ -277,27 +291,30 @@ static int check_def(const bc_exp_fit_stiffness_def *d)
     if (d->segments < 10 || d->segments > 100000)
         return bc_error(BC_ERR_INVALID, "segments = %d: must be in [10, 100000]", d->segments);
     if (!(d->b_min > 0 && d->b_max > d->b_min && d->b_max <= 1e6))
-        return bc_error(BC_ERR_INVALID, "the range of B, [%g, %g] N m^2: must be 0 < b_min < "
-                                        "b_max <= 1e+06", d->b_min, d->b_max);
+        return bc_error(BC_ERR_INVALID,
+                        "the range of B, [%g, %g] N m^2: must be 0 < b_min < "
+                        "b_max <= 1e+06",
+                        d->b_min, d->b_max);
     if (!(d->tolerance >= 1e-14 && d->tolerance <= 1e-2))
         return bc_error(BC_ERR_INVALID, "tolerance = %g: must be in [1e-14, 1e-2]", d->tolerance);
-    if (!isnan(d->weight_per_length) &&
-        !(isfinite(d->weight_per_length) && d->weight_per_length >= 0 &&
-          d->weight_per_length <= 1e5))
+    if (!isnan(d->weight_per_length) && !(isfinite(d->weight_per_length) &&
+                                          d->weight_per_length >= 0 && d->weight_per_length <= 1e5))
         return bc_error(BC_ERR_INVALID, "weight_per_length = %g N/m: must be in [0, 1e+05] N/m",
                         d->weight_per_length);
     if (!isnan(d->radius) && (s = positive(d->radius, "radius", "mm", 1e3, 1)))
         return s;
     if (d->test == BC_FIT_STIFFNESS_SAG) {
         if (!(isfinite(d->deflection) && d->deflection > 0 && d->deflection < d->length))
-            return bc_error(BC_ERR_INVALID, "deflection = %g mm: must be in (0, %g) mm (the tip's "
-                                            "drop, less than the length)",
+            return bc_error(BC_ERR_INVALID,
+                            "deflection = %g mm: must be in (0, %g) mm (the tip's "
+                            "drop, less than the length)",
                             d->deflection * 1e3, d->length * 1e3);
         if ((s = error_given(d->deflection_se, "deflection_se", "mm", 1e3)))
             return s;
         if (!isnan(d->tip_x) && !(isfinite(d->tip_x) && d->tip_x > 0 && d->tip_x <= d->length))
-            return bc_error(BC_ERR_INVALID, "tip_x = %g mm: must be in (0, %g] mm (the tip's "
-                                            "horizontal distance from the clamp)",
+            return bc_error(BC_ERR_INVALID,
+                            "tip_x = %g mm: must be in (0, %g] mm (the tip's "
+                            "horizontal distance from the clamp)",
                             d->tip_x * 1e3, d->length * 1e3);
     } else if (d->test == BC_FIT_STIFFNESS_HANG) {
         if (isnan(d->contraction) == isnan(d->depth))
@@ -306,10 +323,11 @@ static int check_def(const bc_exp_fit_stiffness_def *d)
         if (!isnan(d->contraction) && !(d->contraction > 0 && d->contraction <= 1))
             return bc_error(BC_ERR_INVALID, "contraction = %g: must be in (0, 1] (l / L)",
                             d->contraction);
-        if (!isnan(d->depth) && !(isfinite(d->depth) && d->depth > -d->length &&
-                                  d->depth <= d->length))
-            return bc_error(BC_ERR_INVALID, "depth = %g mm: must be in (-%g, %g] mm (the tip's "
-                                            "depth below the clamp)",
+        if (!isnan(d->depth) &&
+            !(isfinite(d->depth) && d->depth > -d->length && d->depth <= d->length))
+            return bc_error(BC_ERR_INVALID,
+                            "depth = %g mm: must be in (-%g, %g] mm (the tip's "
+                            "depth below the clamp)",
                             d->depth * 1e3, d->length * 1e3, d->length * 1e3);
         if ((s = error_given(d->contraction_se, "contraction_se", "", 1)) ||
             (s = error_given(d->depth_se, "depth_se", "mm", 1e3)))
@@ -320,8 +338,10 @@ static int check_def(const bc_exp_fit_stiffness_def *d)
         if (!isnan(d->natural_curvature) &&
             !(isfinite(d->natural_curvature) && d->natural_curvature > 0 &&
               d->natural_curvature <= 1e5))
-            return bc_error(BC_ERR_INVALID, "natural_curvature = %g 1/m: must be in (0, 1e+05] "
-                                            "1/m", d->natural_curvature);
+            return bc_error(BC_ERR_INVALID,
+                            "natural_curvature = %g 1/m: must be in (0, 1e+05] "
+                            "1/m",
+                            d->natural_curvature);
     } else {
         if (d->count < 1 || d->count > ROWS_MAX)
             return bc_error(BC_ERR_INVALID, "%d rows: a blocking-force curve takes 1 to %d",
@@ -334,8 +354,10 @@ static int check_def(const bc_exp_fit_stiffness_def *d)
                 return bc_error(BC_ERR_INVALID, "row %d: force = %g mN: must be in [0, 1e+09] mN",
                                 i + 1, d->force[i] * 1e3);
             if (d->kappa && !(isfinite(d->kappa[i]) && d->kappa[i] >= 0 && d->kappa[i] <= 1e5))
-                return bc_error(BC_ERR_INVALID, "row %d: kappa = %g 1/m: must be in [0, 1e+05] "
-                                                "1/m", i + 1, d->kappa[i]);
+                return bc_error(BC_ERR_INVALID,
+                                "row %d: kappa = %g 1/m: must be in [0, 1e+05] "
+                                "1/m",
+                                i + 1, d->kappa[i]);
             if (d->force_se && !(isfinite(d->force_se[i]) && d->force_se[i] > 0))
                 return bc_error(BC_ERR_INVALID, "row %d: force_se = %g mN: must be finite and > 0",
                                 i + 1, d->force_se[i] * 1e3);
@@ -447,14 +469,17 @@ static int fit_sag(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_stif
         bool soft = flo < 0;
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "no B in [%g, %g] N m^2 gives a %.4g mm sag of a %.4g mm rod weighing %.4g "
-                        "N/m: %s", lo_b, hi_b, dm * 1e3, L * 1e3, w,
+                        "N/m: %s",
+                        lo_b, hi_b, dm * 1e3, L * 1e3, w,
                         soft ? "the sag is more than the rod's length and weight allow (even at "
                                "the lowest B the tip drops less)"
                              : "the sag is less than the stiffest B gives (raise the range's "
                                "upper end, or check the weight)");
     }
     double lnb = lo;
-    int s = flo == 0 ? BC_OK : fhi == 0 ? (lnb = hi, BC_OK) : brent_root(&m, lo, hi, d->tolerance, &lnb);
+    int s = flo == 0   ? BC_OK
+            : fhi == 0 ? (lnb = hi, BC_OK)
+                       : brent_root(&m, lo, hi, d->tolerance, &lnb);
     if (s)
         return s;
     double B = exp(lnb), slope;
@@ -482,9 +507,11 @@ static int fit_hang(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_sti
     double wl3 = w * L * L * L;
     double b0 = fmax(d->b_min, wl3 / 1e5), b1 = fmin(d->b_max, wl3 / 1e-2);
     if (!(b1 > b0))
-        return bc_error(BC_ERR_NO_CONVERGENCE, "the range of B [%g, %g] N m^2 is outside w L^3 / B "
-                                               "= 1e-2 .. 1e5, where the hanging rod's shape "
-                                               "depends on B", d->b_min, d->b_max);
+        return bc_error(BC_ERR_NO_CONVERGENCE,
+                        "the range of B [%g, %g] N m^2 is outside w L^3 / B "
+                        "= 1e-2 .. 1e5, where the hanging rod's shape "
+                        "depends on B",
+                        d->b_min, d->b_max);
     int n = (int)ceil(log10(b1 / b0) * SCAN_PER_DECADE) + 1;
     if (n < 3)
         n = 3;
@@ -509,21 +536,24 @@ static int fit_hang(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_sti
             last = i;
         }
     if (good < 2)
-        return bc_error(BC_ERR_NO_CONVERGENCE, "the rod engine failed at %d of the %d values of B "
-                                               "scanned: %s", n - good, n, e->failure);
+        return bc_error(BC_ERR_NO_CONVERGENCE,
+                        "the rod engine failed at %d of the %d values of B "
+                        "scanned: %s",
+                        n - good, n, e->failure);
     r->limp_limit = f[first] + target;
     r->stiff_limit = f[last] + target;
     if (crossings == 0)
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "no B in [%.3g, %.3g] N m^2 gives %s = %.4g for a %.4g mm rod weighing "
                         "%.4g N/m at kappa_n = %.4g 1/m (kappa_n L = %.3g): it goes from %.4f "
-                        "(limp) to %.4f (stiff) over that range", b0, b1, what, target, L * 1e3,
-                        w, k, k * L, r->limp_limit, r->stiff_limit);
+                        "(limp) to %.4f (stiff) over that range",
+                        b0, b1, what, target, L * 1e3, w, k, k * L, r->limp_limit, r->stiff_limit);
     if (crossings > 1)
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "%s = %.4g is met at %d places in B (the hanging rod's branch folds "
                         "back at kappa_n L = %.3g): B is not identifiable from this "
-                        "contraction alone", what, target, crossings, k * L);
+                        "contraction alone",
+                        what, target, crossings, k * L);
     int next = at + 1;
     while (!isfinite(f[next]))
         next++;
@@ -539,15 +569,15 @@ static int fit_hang(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_sti
     if (!(fabs(slope) >= 1e-4))
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "%s = %.4g hardly changes with B there (d(%s)/d ln B = %.2g at B = %.3g N "
-                        "m^2, w L^3 / B = %.3g): B is not identifiable from it", what, target,
-                        what, slope, B, wl3 / B);
+                        "m^2, w L^3 / B = %.3g): B is not identifiable from it",
+                        what, target, what, slope, B, wl3 / B);
     if ((s = keep_shape(e, r, B, &m)))
         return s;
     if (fabs(r->model - target) > 1e-6)
         return bc_error(BC_ERR_NO_CONVERGENCE,
                         "%s jumps past %.4g near B = %.3g N m^2 (from %.4f to %.4f: a fold of "
-                        "the hanging rod's branch): no B gives it", what, target, B,
-                        model_at(&m, B * 0.999), model_at(&m, B * 1.001));
+                        "the hanging rod's branch): no B gives it",
+                        what, target, B, model_at(&m, B * 0.999), model_at(&m, B * 1.001));
     r->bending_stiffness_se = isnan(se) ? NAN : B * se / fabs(slope);
     r->gravity_number = w / (B * k * k * k);
     return BC_OK;
@@ -561,7 +591,7 @@ typedef struct block {
     const int *order;
     const double *F, *wt; ///< measured and weights, in the rows' order
     int n;
-    double *model;   ///< forces at the last B, rows' order
+    double *model; ///< forces at the last B, rows' order
     bc_rod_point *pts;
 } block;
 
@@ -659,9 +689,11 @@ static int fit_block(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_st
                 best = i;
         }
         if (best == 0 || best == 8) {
-            s = bc_error(BC_ERR_NO_CONVERGENCE, "the residuals of the blocking force keep falling "
-                                                "towards B = %.3g N m^2, the end of the range "
-                                                "scanned: no B fits the curve", exp(lb[best]));
+            s = bc_error(BC_ERR_NO_CONVERGENCE,
+                         "the residuals of the blocking force keep falling "
+                         "towards B = %.3g N m^2, the end of the range "
+                         "scanned: no B fits the curve",
+                         exp(lb[best]));
             goto done;
         }
         gsl_function fn = {block_rss, &b};
@@ -676,9 +708,8 @@ static int fit_block(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_st
             gs = gsl_min_fminimizer_iterate(m);
             if (gs != GSL_SUCCESS)
                 break;
-            if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m),
-                                      gsl_min_fminimizer_x_upper(m), d->tolerance, 0) ==
-                GSL_SUCCESS)
+            if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m), gsl_min_fminimizer_x_upper(m),
+                                      d->tolerance, 0) == GSL_SUCCESS)
                 break;
         }
         B = exp(gsl_min_fminimizer_x_minimum(m));
@@ -698,7 +729,7 @@ static int fit_block(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_st
         s = bc_error(BC_ERR_NOMEM, "out of memory");
         goto done;
     }
-    double sjj = 0;
+    double sjj = 0, sjj_rows = 0;
     s = block_forces(&b, B * exp(DIFF_STEP));
     if (s == BC_OK) {
         memcpy(up, r->model_force, sizeof(double) * (size_t)n);
@@ -707,6 +738,7 @@ static int fit_block(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_st
     for (int i = 0; s == BC_OK && i < n; i++) {
         double j = (up[i] - r->model_force[i]) / (2 * DIFF_STEP * B);
         sjj += wt[i] * j * j;
+        sjj_rows += j * j;
     }
     bc_free(up);
     if (s || (s = block_forces(&b, B)))
@@ -723,7 +755,7 @@ static int fit_block(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_st
     r->chi2_dof = d->force_se && r->dof > 0 ? rss / r->dof : NAN;
     double s2 = d->force_se ? 1.0 : r->dof > 0 ? rss / r->dof : NAN;
     r->bending_stiffness_se = sjj > 0 ? sqrt(s2 / sjj) : NAN;
-    r->sensitivity = sqrt(sjj / (d->force_se ? 1 : n)) * B;
+    r->sensitivity = sqrt(sjj_rows / n) * B; /* the rms of dF_i / d ln B [N] */
     r->model = NAN;
     r->measured = r->measured_se = NAN;
     goto done;
@@ -786,8 +818,9 @@ int bc_exp_fit_stiffness_run(const bc_exp_fit_stiffness_def *d, const bc_observe
         w = 0;
     }
     if (d->test != BC_FIT_STIFFNESS_BLOCK && !(w > 0))
-        return bc_error(BC_ERR_INVALID, "weight_per_length = %g N/m: the %s test needs the rod's "
-                                        "weight: must be in (0, 1e+05] N/m",
+        return bc_error(BC_ERR_INVALID,
+                        "weight_per_length = %g N/m: the %s test needs the rod's "
+                        "weight: must be in (0, 1e+05] N/m",
                         w, bc_fit_stiffness_test_name(d->test));
     double Rlaw = R;
     if (isnan(R))
@@ -820,7 +853,8 @@ int bc_exp_fit_stiffness_run(const bc_exp_fit_stiffness_def *d, const bc_observe
         e.gravity = true;
         double k = d->natural_curvature;
         if (isnan(k) && (s = law_kappa(d, Rlaw, d->pressure, &k, &r->flags)) == BC_OK && !(k > 0))
-            s = bc_error(BC_ERR_INVALID, "pressure = %g kPa: gives no curvature", d->pressure / 1e3);
+            s = bc_error(BC_ERR_INVALID, "pressure = %g kPa: gives no curvature",
+                         d->pressure / 1e3);
         if (s) {
             bc_exp_fit_stiffness_destroy(r);
             return s;
@@ -870,8 +904,8 @@ int bc_exp_fit_stiffness_run(const bc_exp_fit_stiffness_def *d, const bc_observe
         if (r->nonlinear && d->test == BC_FIT_STIFFNESS_SAG)
             snprintf(r->message, sizeof r->message,
                      "the linear beam's B (%.4g N m^2) is %.3g%% off the engine's: w L^3 / B = "
-                     "%.3g, a large sag (the elastica was needed)", r->linear_stiffness,
-                     100 * r->linear_error, r->load_number);
+                     "%.3g, a large sag (the elastica was needed)",
+                     r->linear_stiffness, 100 * r->linear_error, r->load_number);
         else if (r->nonlinear)
             snprintf(r->message, sizeof r->message,
                      "the linear beam's B (%.4g N m^2) is %.3g%% off the engine's: kappa_n L up "

@@ -482,7 +482,7 @@ static int fit_sag(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_stif
                        : brent_root(&m, lo, hi, d->tolerance, &lnb);
     if (s)
         return s;
-    double B = exp(lnb), slope;
+    double B = exp(lnb), slope = NAN;
     r->bending_stiffness = B;
     if ((s = sensitivity(&m, B, &slope)) || (s = keep_shape(e, r, B, &m)))
         return s;
@@ -561,7 +561,7 @@ static int fit_hang(const bc_exp_fit_stiffness_def *d, engine *e, bc_exp_fit_sti
     int s = brent_root(&m, lb[at], lb[next], d->tolerance, &lnb);
     if (s)
         return s;
-    double B = exp(lnb), slope;
+    double B = exp(lnb), slope = NAN;
     r->bending_stiffness = B;
     if ((s = sensitivity(&m, B, &slope)))
         return s;

@@ -29,6 +29,8 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+# Photographs read and analysed (src/measure): thresholds, morphology, thinning.
+pkg_check_modules(LEPT REQUIRED IMPORTED_TARGET lept)
 # The report's recipe, Markdown with its tables to HTML (the command line only).
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 # Threads across Monte Carlo samples (src/program/uncertainty.c).
@@ -41,7 +43,7 @@ find_library(LDL_LIBRARY ldl REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE PkgConfig::NLOPT
-    OpenMP::OpenMP_C
+    PkgConfig::LEPT OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
     ${SUITESPARSECONFIG_LIBRARY} m)
 

@@ -29,6 +29,7 @@ CHECKED(bc_cmd_materials)
 CHECKED(bc_cmd_fit_rheology)
 CHECKED(bc_cmd_serve)
 CHECKED(bc_cmd_fit_bend)
+CHECKED(bc_cmd_measure)
 #undef CHECKED
 
 const bc_command bc_commands[] = {
@@ -45,6 +46,7 @@ const bc_command bc_commands[] = {
     {"materials", bc_cmd_materials_checked, "list the built-in elastomers"},
     {"fit-rheology", bc_cmd_fit_rheology_checked, "fit mu0, tau_c, n to a viscosity-time table"},
     {"fit-bend", bc_cmd_fit_bend_checked, "fit the scaling law's C and alpha (or G) to measured curvatures"},
+    {"measure", bc_cmd_measure_checked, "measure a photograph: a section's wall profile, a bent actuator's centerline"},
     {"serve", bc_cmd_serve_checked, "the studio: turn a recipe's knobs in the browser and watch"},
 };
 

@@ -1,0 +1,332 @@
+/* bubblecast measure section|centerline IMAGE --scale S: measurements from photographs (a cut
+ * cross-section's wall profile, a bent actuator's centerline). Parses the options, calls
+ * bc_exp_measure_*_run, prints and writes the results; the measuring is the library's. */
+#include "cli.h"
+#include "commands.h"
+
+#include "bubblecast/exp_measure.h"
+#include "bubblecast/io.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: bubblecast measure section IMAGE --scale S [--top thinnest|up]\n"
+            "                          [--points N] [--format table|json|csv] [--out DIR]\n"
+            "       bubblecast measure centerline IMAGE --scale S\n"
+            "                          [--clamp left|right|top|bottom] [--hanging]\n"
+            "                          [--window W] [--format table|json|csv] [--out DIR]\n\n"
+            "Measures a photograph (PNG, JPEG, TIFF, BMP, PNM; the elastomer darker or lighter\n"
+            "than the background, found from the picture's border, which must be background).\n\n"
+            "section: a cut cross-section of an actuator, a disc with a void near its top. The\n"
+            "  outer circle (centre, radius R: a least-squares fit to the outer boundary), the\n"
+            "  void's outline, and the wall's thickness h(psi) along the rays from the centre,\n"
+            "  psi from the top, both halves averaged; h_f = h(0). The top is the thinnest\n"
+            "  wall's direction (toward the void's centroid) or, with --top up, the picture's up.\n"
+            "  --format csv prints the profile as `bubblecast bend --profile` reads it.\n"
+            "centerline: a bent actuator (a tube with a rounded free end) on a contrasting\n"
+            "  background: its skeleton (thinning, spurs left out) from the clamped end to one\n"
+            "  tube radius before the tip (the rounded end's centre), its length (and the\n"
+            "  length to the tip, one radius more), its curvature along s and mean curvature,\n"
+            "  its tip angle (between the clamp's and the end's tangents); --hanging adds the\n"
+            "  end's depth below the clamp point and the end-to-end distance.\n\n"
+            "options:\n"
+            "  --scale S          the picture's scale: 200px/mm, 2e5px/m or 5um/px (needed)\n"
+            "  --top T            section: thinnest (default) or up\n"
+            "  --points N         section: samples of h(psi) from 0 to 180 deg (default 181)\n"
+            "  --clamp SIDE       centerline: the side the clamp is on (default left)\n"
+            "  --hanging          centerline: also the hanging depth and end-to-end distance\n"
+            "  --window W         centerline: the curvature's smoothing half-width (default\n"
+            "                     the tube's radius), e.g. 2mm\n"
+            "  --format F         table (default), json (SI units) or csv\n"
+            "  --out DIR          write profile.csv (section) or centerline.csv, the JSON,\n"
+            "                     overlay.png (what was found, drawn on the picture), run.json\n\n"
+            "exit status: 0 measured, 1 nothing found in the picture, 2 bad input.\n");
+}
+
+typedef struct options {
+    const char *image, *out;
+    cli_format format;
+    double scale;
+    int top, points, clamp;
+    bool hanging, help;
+    double window;
+} options;
+
+static int parse(int argc, char **argv, bool section, options *o)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *v;
+        bool missing = false;
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            o->help = true;
+            return CLI_OK;
+        } else if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json, csv)");
+            if (cli_parse_format(v, &o->format))
+                return CLI_BAD_INPUT;
+        } else if (cli_option(argc, argv, &i, "--out", &v, &missing)) {
+            if (missing || !v[0])
+                return cli_error(CLI_BAD_INPUT, "--out needs a directory");
+            o->out = v;
+        } else if (cli_option(argc, argv, &i, "--scale", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--scale needs a value (e.g. 200px/mm or "
+                                                "5um/px)");
+            if (bc_measure_scale_parse(v, &o->scale))
+                return cli_error(CLI_BAD_INPUT, "--scale: %s", bc_last_error());
+        } else if (section && cli_option(argc, argv, &i, "--top", &v, &missing)) {
+            if (missing || (o->top = bc_measure_top_find(v)) < 0)
+                return cli_error(CLI_BAD_INPUT, "--top '%s': must be thinnest or up",
+                                 missing ? "" : v);
+        } else if (section && cli_option(argc, argv, &i, "--points", &v, &missing)) {
+            char *end = NULL;
+            long n = missing ? 0 : strtol(v, &end, 10);
+            if (missing || end == v || *end || n < 3 || n > BC_MEASURE_PROFILE_MAX)
+                return cli_error(CLI_BAD_INPUT, "--points '%s': must be a whole number from 3 "
+                                                "to %d", missing ? "" : v,
+                                 BC_MEASURE_PROFILE_MAX);
+            o->points = (int)n;
+        } else if (!section && cli_option(argc, argv, &i, "--clamp", &v, &missing)) {
+            if (missing || (o->clamp = bc_measure_side_find(v)) < 0)
+                return cli_error(CLI_BAD_INPUT, "--clamp '%s': must be left, right, top or "
+                                                "bottom", missing ? "" : v);
+        } else if (!section && strcmp(argv[i], "--hanging") == 0) {
+            o->hanging = true;
+        } else if (!section && cli_option(argc, argv, &i, "--window", &v, &missing)) {
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "--window needs a length (e.g. 2mm)");
+            if (cli_parse_quantity("--window", v, "length", &o->window))
+                return CLI_BAD_INPUT;
+            if (!(o->window > 0 && o->window <= 1))
+                return cli_error(CLI_BAD_INPUT, "--window = %g mm: must be > 0 and at most "
+                                                "1000 mm", o->window * 1e3);
+        } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            return cli_error(CLI_BAD_INPUT, "measure %s: unknown option '%s' (see --help)",
+                             argv[0], argv[i]);
+        } else if (o->image) {
+            return cli_error(CLI_BAD_INPUT, "measure %s: one picture only ('%s' and '%s')",
+                             argv[0], o->image, argv[i]);
+        } else {
+            o->image = argv[i];
+        }
+    }
+    if (o->help)
+        return CLI_OK;
+    if (!o->image)
+        return cli_error(CLI_BAD_INPUT, "measure %s: no picture given (see --help)", argv[0]);
+    if (isnan(o->scale))
+        return cli_error(CLI_BAD_INPUT, "measure %s: --scale is needed: the picture's pixels "
+                                        "per length (e.g. 200px/mm or 5um/px)", argv[0]);
+    return CLI_OK;
+}
+
+typedef int (*stream_writer)(const void *r, FILE *f);
+
+static int write_stream(const char *dir, const char *name, stream_writer fn, const void *r)
+{
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, name, tmp, sizeof tmp);
+    if (!f)
+        return CLI_FAILED;
+    if (fn(r, f) != BC_OK) {
+        cli_error(CLI_FAILED, "%s: %s", name, bc_last_error());
+        fclose(f);
+        remove(tmp);
+        cli_temp_untrack(tmp);
+        return CLI_FAILED;
+    }
+    return cli_file_commit(f, dir, name, tmp);
+}
+
+static int write_json_text(const char *dir, const char *name, char *text, cJSON **parsed)
+{
+    if (!text)
+        return cli_error(CLI_FAILED, "%s: %s", name, bc_last_error());
+    char tmp[4096];
+    FILE *f = cli_file_open(dir, name, tmp, sizeof tmp);
+    if (!f) {
+        bc_io_free(text);
+        return CLI_FAILED;
+    }
+    fputs(text, f);
+    fputc('\n', f);
+    *parsed = cJSON_Parse(text);
+    bc_io_free(text);
+    return cli_file_commit(f, dir, name, tmp);
+}
+
+static cJSON *input_json(const options *o, bool section)
+{
+    cJSON *in = cJSON_CreateObject();
+    cJSON_AddStringToObject(in, "image", o->image);
+    cJSON_AddNumberToObject(in, "scale_px_per_m", o->scale);
+    if (section) {
+        cJSON_AddStringToObject(in, "top", bc_measure_top_name(o->top));
+        cJSON_AddNumberToObject(in, "points", o->points);
+    } else {
+        cJSON_AddStringToObject(in, "clamp", bc_measure_side_name(o->clamp));
+        cJSON_AddBoolToObject(in, "hanging", o->hanging);
+        if (!isnan(o->window))
+            cJSON_AddNumberToObject(in, "window", o->window);
+    }
+    return in;
+}
+
+static int section_csv(const void *r, FILE *f) { return bc_exp_measure_section_csv(r, f); }
+static int section_png(const void *r, FILE *f) { return bc_exp_measure_section_overlay(r, f); }
+static int centerline_csv(const void *r, FILE *f) { return bc_exp_measure_centerline_csv(r, f); }
+static int centerline_png(const void *r, FILE *f)
+{
+    return bc_exp_measure_centerline_overlay(r, f);
+}
+
+static int print_json(char *text)
+{
+    if (!text)
+        return cli_error(CLI_FAILED, "%s", bc_last_error());
+    printf("%s\n", text);
+    bc_io_free(text);
+    return CLI_OK;
+}
+
+static int measure_section(int argc, char **argv)
+{
+    options o = {0};
+    o.format = CLI_TABLE;
+    o.scale = NAN;
+    o.points = 181;
+    o.window = NAN;
+    int s = parse(argc, argv, true, &o);
+    if (s || o.help) {
+        if (o.help)
+            usage(stdout);
+        return s;
+    }
+    if (o.out && (s = cli_out_dir_ready(o.out)))
+        return s;
+    bc_exp_measure_section_def d;
+    bc_exp_measure_section_def_init(&d);
+    d.image.path = o.image;
+    d.scale = o.scale;
+    d.top = o.top;
+    d.profile_points = o.points;
+    bc_exp_measure_section_result *r = NULL;
+    int ms = bc_exp_measure_section_run(&d, NULL, &r);
+    if (ms != BC_OK)
+        return cli_error(cli_exit_code(ms), "%s", bc_last_error());
+    if (o.format == CLI_JSON) {
+        s = print_json(bc_exp_measure_section_json(r));
+    } else if (o.format == CLI_CSV) {
+        s = bc_exp_measure_section_csv(r, stdout) ? cli_error(CLI_FAILED, "%s", bc_last_error())
+                                                  : CLI_OK;
+    } else {
+        printf("section measured from %s (%d x %d px, %.6g px/mm, elastomer %s)\n", o.image,
+               r->width, r->height, r->scale / 1e3, r->dark ? "darker" : "lighter");
+        printf("  %-26s %10.5g mm  (circle fit rms %.3g \u00b5m, %d points)\n", "radius R",
+               r->radius * 1e3, r->circle_rms * 1e6, r->boundary_points);
+        printf("  %-26s %10.5g \u00b5m\n", "membrane h_f = h(0)", r->h_f * 1e6);
+        printf("  %-26s %10.5g \u00b5m to %.5g \u00b5m\n", "wall h(psi)", r->h_min * 1e6,
+               r->h_max * 1e6);
+        printf("  %-26s %10.5g mm\u00b2 (its centroid off the centre by %.4g mm)\n", "void area",
+               r->void_area * 1e6, r->void_offset * 1e3);
+        printf("  %-26s %10.2f deg clockwise from the picture's up\n", "top (psi = 0)",
+               r->top_angle * 180 / 3.14159265358979);
+        printf("  %-26s %10.3g %%\n", "asymmetry of the halves", 100 * r->asymmetry);
+        printf("  %s\n", r->message);
+        for (int deg = 0; deg <= 180; deg += 30) {
+            int j = (int)lround(deg / 180.0 * (r->profile_points - 1));
+            printf("    h(%3d deg) = %9.5g \u00b5m\n", deg, r->h[j] * 1e6);
+        }
+    }
+    if (s == CLI_OK && o.out) {
+        cJSON *summary = NULL;
+        if (!(s = write_stream(o.out, "profile.csv", section_csv, r)) &&
+            !(s = write_stream(o.out, "overlay.png", section_png, r)) &&
+            !(s = write_json_text(o.out, "section.json", bc_exp_measure_section_json(r), &summary)))
+            s = cli_write_run_json(o.out, argc, argv, input_json(&o, true), summary);
+        else
+            cJSON_Delete(summary);
+    }
+    bc_exp_measure_section_destroy(r);
+    return s;
+}
+
+static int measure_centerline(int argc, char **argv)
+{
+    options o = {0};
+    o.format = CLI_TABLE;
+    o.scale = NAN;
+    o.window = NAN;
+    o.clamp = BC_MEASURE_LEFT;
+    int s = parse(argc, argv, false, &o);
+    if (s || o.help) {
+        if (o.help)
+            usage(stdout);
+        return s;
+    }
+    if (o.out && (s = cli_out_dir_ready(o.out)))
+        return s;
+    bc_exp_measure_centerline_def d;
+    bc_exp_measure_centerline_def_init(&d);
+    d.image.path = o.image;
+    d.scale = o.scale;
+    d.clamp = o.clamp;
+    d.hanging = o.hanging;
+    d.window = o.window;
+    bc_exp_measure_centerline_result *r = NULL;
+    int ms = bc_exp_measure_centerline_run(&d, NULL, &r);
+    if (ms != BC_OK)
+        return cli_error(cli_exit_code(ms), "%s", bc_last_error());
+    if (o.format == CLI_JSON) {
+        s = print_json(bc_exp_measure_centerline_json(r));
+    } else if (o.format == CLI_CSV) {
+        s = bc_exp_measure_centerline_csv(r, stdout)
+                ? cli_error(CLI_FAILED, "%s", bc_last_error())
+                : CLI_OK;
+    } else {
+        printf("centerline measured from %s (%d x %d px, %.6g px/mm, clamped at the %s)\n",
+               o.image, r->width, r->height, r->scale / 1e3, bc_measure_side_name(r->clamp));
+        printf("  %-28s %10.5g mm  (clamp to the rounded end's centre)\n", "length L",
+               r->length * 1e3);
+        printf("  %-28s %10.5g mm  (L + a)\n", "length to the tip", r->length_to_tip * 1e3);
+        printf("  %-28s %10.5g mm\n", "tube radius a", r->tube_radius * 1e3);
+        printf("  %-28s %10.5g 1/m\n", "mean curvature", r->mean_curvature);
+        printf("  %-28s %10.3f deg\n", "tip angle", r->tip_angle * 180 / 3.14159265358979);
+        if (r->hanging) {
+            printf("  %-28s %10.5g mm\n", "depth below the clamp", r->hang_depth * 1e3);
+            printf("  %-28s %10.5g mm\n", "end-to-end distance", r->end_to_end * 1e3);
+        }
+        printf("  %s\n", r->message);
+    }
+    if (s == CLI_OK && o.out) {
+        cJSON *summary = NULL;
+        if (!(s = write_stream(o.out, "centerline.csv", centerline_csv, r)) &&
+            !(s = write_stream(o.out, "overlay.png", centerline_png, r)) &&
+            !(s = write_json_text(o.out, "centerline.json", bc_exp_measure_centerline_json(r),
+                                  &summary)))
+            s = cli_write_run_json(o.out, argc, argv, input_json(&o, false), summary);
+        else
+            cJSON_Delete(summary);
+    }
+    bc_exp_measure_centerline_destroy(r);
+    return s;
+}
+
+int bc_cmd_measure(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? cli_error(CLI_BAD_INPUT, "measure: section or centerline?") : CLI_OK;
+    }
+    if (strcmp(argv[1], "section") == 0)
+        return measure_section(argc - 1, argv + 1);
+    if (strcmp(argv[1], "centerline") == 0)
+        return measure_centerline(argc - 1, argv + 1);
+    return cli_error(CLI_BAD_INPUT, "measure '%s': must be section or centerline (see --help)",
+                     argv[1]);
+}

@@ -11,9 +11,9 @@
  *      section's kind profile) gives the exact profile's kappa(P) within 1%;
  *  (d) bad input: a text file, an empty file, a blank picture, a disc without a void, no
  *      scale, a bad scale.
- * The overlays are written into the validation directory (measure_section.png,
- * measure_centerline.png: docs/figures); the CLI test (tests/cli_measure.sh) reads the
- * pictures this test writes there too. */
+ * The pictures and their overlays are written into the validation directory
+ * ($BC_VALIDATION_DIR); measure_section_half.png and measure_centerline_half.png, the
+ * overlays at half size, are docs/figures/measure_section.png and measure_centerline.png. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "bubblecast/exp_bend.h"
@@ -153,6 +153,25 @@ static void out_path(char *buf, size_t n, const char *name)
     snprintf(buf, n, "%s/%s", out_dir(), name);
 }
 
+/* The PNG at src at half its size into dst (the figures of docs/calibration.md). */
+static void half_size(const char *src, const char *dst)
+{
+    cairo_surface_t *in = cairo_image_surface_create_from_png(src);
+    if (cairo_surface_status(in) == CAIRO_STATUS_SUCCESS) {
+        int w = cairo_image_surface_get_width(in) / 2, h = cairo_image_surface_get_height(in) / 2;
+        cairo_surface_t *out = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+        cairo_t *cr = cairo_create(out);
+        cairo_scale(cr, 0.5, 0.5);
+        cairo_set_source_surface(cr, in, 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+        cairo_paint(cr);
+        cairo_destroy(cr);
+        CHECK(cairo_surface_write_to_png(out, dst) == CAIRO_STATUS_SUCCESS);
+        cairo_surface_destroy(out);
+    }
+    cairo_surface_destroy(in);
+}
+
 /* ---- (a) sections ----------------------------------------------------------------------- */
 
 typedef struct section_shape {
@@ -265,6 +284,9 @@ static void test_section_dark_and_light(void)
                 CHECK(f && bc_exp_measure_section_overlay(r, f) == BC_OK);
                 if (f)
                     fclose(f);
+                char half[4200];
+                out_path(half, sizeof half, "measure_section_half.png");
+                half_size(path, half);
                 out_path(path, sizeof path, "measure_section.csv");
                 f = fopen(path, "w");
                 CHECK(f && bc_exp_measure_section_csv(r, f) == BC_OK);
@@ -519,6 +541,9 @@ static void test_centerline_clothoid_hanging(void)
         CHECK(f && bc_exp_measure_centerline_overlay(r, f) == BC_OK);
         if (f)
             fclose(f);
+        char half[4200];
+        out_path(half, sizeof half, "measure_centerline_half.png");
+        half_size(path, half);
         CHECK_REL(r->hang_depth, (y - t.y0) / scale, 0.01);
         CHECK_REL(r->end_to_end, hypot(x - t.x0, y - t.y0) / scale, 0.01);
         /* kappa(s) = c s in the middle */

@@ -38,7 +38,7 @@
 #include <sys/stat.h>
 
 enum { SIZE_MIN = 16, SIZE_MAX_SIDE = 20000, OBJECT_MIN = 100 };
-#define PIXELS_MAX 1e8
+#define PIXELS_MAX 2.5e7 /* a 24-megapixel camera's picture */
 #define CONTRAST_MIN 8.0 /* grey levels between the two sides of Otsu's threshold */
 
 static pthread_once_t g_quiet = PTHREAD_ONCE_INIT;

@@ -33,6 +33,15 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 pkg_check_modules(LEPT REQUIRED IMPORTED_TARGET lept)
 # The report's recipe, Markdown with its tables to HTML (the command line only).
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
+# A motion as a video (src/io/video.c): FFmpeg's headers at build time; its libraries are
+# opened with dlopen when a video is first written (not linked: they would load a hundred
+# shared libraries into every program at start-up). The tests decode with them, linked.
+pkg_check_modules(FFMPEG IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+if(NOT FFMPEG_FOUND)
+  message(FATAL_ERROR "bubblecast needs FFmpeg's libavcodec, libavformat, libswscale and libavutil "
+          "(with pkg-config files) to write motion videos: on Debian, apt-get install "
+          "libavcodec-dev libavformat-dev libswscale-dev libavutil-dev")
+endif()
 # Threads across Monte Carlo samples (src/program/uncertainty.c).
 find_package(OpenMP REQUIRED COMPONENTS C)
 # SuiteSparse ships no .pc file on Debian 12: headers in include/suitesparse.
@@ -45,13 +54,14 @@ find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE PkgConfig::NLOPT
     PkgConfig::LEPT OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
-    ${SUITESPARSECONFIG_LIBRARY} m)
+    ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS} m)
 
 # The library: every source under src/, grouped by the stage of the chain it belongs to.
 file(GLOB_RECURSE BC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(bc_objects OBJECT ${BC_SOURCES})
 target_include_directories(bc_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(bc_objects PUBLIC ${BC_DEPS})
+target_include_directories(bc_objects PRIVATE ${FFMPEG_INCLUDE_DIRS})
 
 add_library(bubblecast_static STATIC $<TARGET_OBJECTS:bc_objects>)
 add_library(bubblecast_shared SHARED $<TARGET_OBJECTS:bc_objects>)
@@ -67,8 +77,10 @@ file(GLOB BC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM BC_APP_SOURCES ${CMAKE_SOURCE_DIR}/app/main.c)
 # The studio (bubblecast serve): an HTTP server on its worker threads, and its page and the
 # pinned three.js (web/package.json, installed into web/node_modules by scripts/install-deps)
-# built into the tool, so that it works offline.
-pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd)
+# built into the tool, so that it works offline. libmicrohttpd's headers at build time; the
+# library itself is loaded by serve alone (dlopen), so that no other command loads it and
+# the TLS stack it links.
+pkg_check_modules(MHD REQUIRED libmicrohttpd)
 find_package(Threads REQUIRED)
 set(BC_WEB ${CMAKE_SOURCE_DIR}/web)
 file(GLOB BC_STUDIO_PAGE CONFIGURE_DEPENDS RELATIVE ${BC_WEB}/studio ${BC_WEB}/studio/*)
@@ -106,13 +118,14 @@ add_custom_command(
   VERBATIM)
 
 add_library(bc_app_objects OBJECT ${BC_APP_SOURCES} ${CMAKE_BINARY_DIR}/studio_files_data.c)
-target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(bc_app_objects PUBLIC bubblecast_static PkgConfig::CMARK PkgConfig::MHD
-                      Threads::Threads)
+target_include_directories(bc_app_objects PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/app
+                           ${MHD_INCLUDE_DIRS})
+target_link_libraries(bc_app_objects PUBLIC bubblecast_static PkgConfig::CMARK Threads::Threads
+                      ${CMAKE_DL_LIBS})
 add_executable(bubblecast ${CMAKE_SOURCE_DIR}/app/main.c $<TARGET_OBJECTS:bc_app_objects>)
 target_include_directories(bubblecast PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(bubblecast PRIVATE bubblecast_static PkgConfig::CMARK PkgConfig::MHD
-                      Threads::Threads)
+target_link_libraries(bubblecast PRIVATE bubblecast_static PkgConfig::CMARK Threads::Threads
+                      ${CMAKE_DL_LIBS})
 
 # Tests: one executable per tests/test_*.c, each a CTest case. Validation data (CSV) goes
 # to ${CMAKE_BINARY_DIR}/validation, from which docs/ plots are regenerated.
@@ -130,6 +143,8 @@ foreach(src ${BC_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "BC_VALIDATION_DIR=${BC_VALIDATION_DIR};BC_SOURCE_DIR=${CMAKE_SOURCE_DIR};BC_CLI=$<TARGET_FILE:bubblecast>")
 endforeach()
+
+target_link_libraries(test_video PRIVATE PkgConfig::FFMPEG)
 
 # CLI tests: shell scripts tests/cli_*.sh, run with the built tool.
 file(GLOB BC_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli_*.sh)
@@ -181,6 +196,14 @@ if(NOT BC_SANITIZE)
            $<TARGET_FILE:bubblecast> ${CMAKE_BINARY_DIR}/studio_browser)
   set_tests_properties(studio_browser PROPERTIES ENVIRONMENT "BC_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
                        SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
+# A motion's video played by headless Chromium: loaded, its size and duration, a seek, a
+# screenshot of the frame kept (build/.../video_browser/screens; tests/video_browser.py).
+if(NOT BC_SANITIZE)
+  add_test(NAME video_browser COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/video_browser.py
+           $<TARGET_FILE:bubblecast> ${CMAKE_BINARY_DIR}/video_browser)
+  set_tests_properties(video_browser PROPERTIES TIMEOUT 600)
 endif()
 
 # Benchmarks: bench/bench_*.c, built but not run as tests.

@@ -70,6 +70,11 @@ endforeach()
 foreach(name ${OpenMP_C_LIB_NAMES})
   string(APPEND BC_PC_LIBS_PRIVATE " -l${name}")
 endforeach()
+# dlopen (FFmpeg is opened when a video is first written, src/io/video.c: not a link
+# dependency; in the C library itself from glibc 2.34).
+foreach(name ${CMAKE_DL_LIBS})
+  string(APPEND BC_PC_LIBS_PRIVATE " -l${name}")
+endforeach()
 string(APPEND BC_PC_LIBS_PRIVATE " -lm")
 string(STRIP "${BC_PC_LIBS_PRIVATE}" BC_PC_LIBS_PRIVATE)
 
@@ -115,7 +120,8 @@ file(WRITE ${CMAKE_BINARY_DIR}/install/bubblecastConfig.cmake.in [=[
 #   bubblecast::bubblecast  the shared library (its dependencies are its own: DT_NEEDED)
 #   bubblecast::static      the static library, with its dependencies found on this machine
 #                           (pkg-config: gsl libcjson cairo lapacke nlopt lept; SuiteSparse's
-#                           umfpack cholmod ldl amd suitesparseconfig; OpenMP; libm)
+#                           umfpack cholmod ldl amd suitesparseconfig; OpenMP; libdl, libm).
+#                           FFmpeg (motion videos) is opened at run time, not linked.
 # Component "static": fail unless bubblecast::static could be made.
 @PACKAGE_INIT@
 
@@ -169,7 +175,7 @@ if(NOT TARGET bubblecast::static)
       IMPORTED_LINK_INTERFACE_LANGUAGES C
       INTERFACE_INCLUDE_DIRECTORIES "${_bubblecast_includedir}"
       INTERFACE_LINK_LIBRARIES
-        "PkgConfig::_bubblecast_gsl;PkgConfig::_bubblecast_libcjson;PkgConfig::_bubblecast_cairo;PkgConfig::_bubblecast_lapacke;PkgConfig::_bubblecast_nlopt;PkgConfig::_bubblecast_lept;OpenMP::OpenMP_C;${_bubblecast_suitesparse};m")
+        "PkgConfig::_bubblecast_gsl;PkgConfig::_bubblecast_libcjson;PkgConfig::_bubblecast_cairo;PkgConfig::_bubblecast_lapacke;PkgConfig::_bubblecast_nlopt;PkgConfig::_bubblecast_lept;OpenMP::OpenMP_C;${_bubblecast_suitesparse};@CMAKE_DL_LIBS@;m")
     set(bubblecast_static_FOUND TRUE)
   endif()
   unset(_bubblecast_missing)

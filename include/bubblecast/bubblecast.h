@@ -24,5 +24,6 @@
 #include "bubblecast/rod.h"
 #include "bubblecast/section.h"
 #include "bubblecast/thin_film.h"
+#include "bubblecast/video.h"
 
 #endif

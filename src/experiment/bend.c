@@ -193,7 +193,10 @@ static void bending_coefficient(const bc_bend_input *in, bc_bend_curve *c)
 
 const char *bc_bend_model_name(unsigned model_bit)
 {
-    return model_bit == BC_BEND_ENERGY ? "energy" : model_bit == BC_BEND_FEM ? "fem" : "scaling";
+    return model_bit == BC_BEND_ENERGY       ? "energy"
+           : model_bit == BC_BEND_FEM        ? "fem"
+           : model_bit == BC_INFLATION_TABLE ? "table"
+                                             : "scaling";
 }
 
 int bc_bend_run(const bc_bend_input *in, unsigned models, const bc_observer *obs,
@@ -262,6 +265,24 @@ void bc_section_setup_init(bc_section_setup *s)
     s->thickness = NAN;
     s->h_f_target = NAN;
     s->law = bc_scaling_law_default();
+    /* not given: the design's fitted law, else the paper's (bc_section_setup_from_design) */
+    s->law.prefactor = s->law.exponent = NAN;
+}
+
+void bc_section_setup_from_design(bc_section_setup *s, unsigned *model, const bc_design *d)
+{
+    bc_scaling_law base = bc_design_law(d);
+    if (isnan(s->law.prefactor) && isnan(s->law.exponent)) {
+        s->law = base;
+    } else {
+        if (isnan(s->law.prefactor))
+            s->law.prefactor = base.prefactor;
+        if (isnan(s->law.exponent))
+            s->law.exponent = base.exponent;
+    }
+    if (model && *model == 0)
+        *model = d && d->has_inflation && d->inflation.model ? d->inflation.model
+                                                             : BC_BEND_SCALING;
 }
 
 int bc_section_setup_check(const bc_section_setup *s)
@@ -454,10 +475,13 @@ int bc_exp_bend_run(const bc_exp_bend_def *def, const bc_observer *obs, bc_exp_b
         bc_design_init(dflt);
         d = dflt;
     }
+    /* the design's fitted law where the definition keeps the paper's */
+    bc_section_setup sec = def->section;
+    bc_section_setup_from_design(&sec, NULL, d);
     bc_exp_bend_result *r = bc_calloc(1, sizeof *r);
     int s = r ? BC_OK : bc_error(BC_ERR_NOMEM, "bend: out of memory");
     if (!s)
-        s = bc_bend_input_build(&def->section, &d->cast, &r->input);
+        s = bc_bend_input_build(&sec, &d->cast, &r->input);
     bc_free(dflt);
     if (s) {
         bc_exp_bend_destroy(r);
@@ -467,7 +491,7 @@ int bc_exp_bend_run(const bc_exp_bend_def *def, const bc_observer *obs, bc_exp_b
     double p0 = def->pressure_from, p1 = def->pressure_to;
     int np = def->pressure_points;
     if (np == 0) {
-        if ((s = bc_scaling_pressure(&def->section.law, 1.0 / in->radius, in->radius,
+        if ((s = bc_scaling_pressure(&sec.law, 1.0 / in->radius, in->radius,
                                      in->shear_modulus, in->h_f, &p1, NULL))) {
             bc_exp_bend_destroy(r);
             return s;

@@ -4,9 +4,10 @@
  *  (a) sections cast by the library (bc_exp_cast_run: the default recipe, R = 2.4 mm), drawn
  *      at 200 px/mm turned by 20 degrees: R within 0.5%, h_f within 2%, h(psi) within 3% of
  *      the local thickness at every psi;
- *  (b) bent tubes with a rounded free end at 20 px/mm: arcs of known curvature and a tube
- *      whose curvature grows along it (a clothoid, kappa = c s): length, mean curvature
- *      within 1% and tip angle within 1 degree;
+ *  (b) bent tubes with a rounded free end at 20 px/mm: arcs of known curvature, a tube
+ *      whose curvature grows along it (a clothoid, kappa = c s), and a free rod's shape from
+ *      the library (bc_exp_rod_run: curled and sagging under its weight): length, mean
+ *      curvature within 1% and tip angle within 1 degree;
  *  (c) the loop: the measured profile bent by the energy model (bc_exp_bend_run with the
  *      section's kind profile) gives the exact profile's kappa(P) within 1%;
  *  (d) bad input: a text file, an empty file, a blank picture, a disc without a void, no
@@ -18,6 +19,7 @@
 
 #include "bubblecast/exp_bend.h"
 #include "bubblecast/exp_measure.h"
+#include "bubblecast/exp_rod.h"
 #include "bubblecast/io.h"
 #include "test.h"
 
@@ -576,6 +578,93 @@ static void test_centerline_clamp_right(void)
     free(b.d);
 }
 
+/* A rod's shape from the library: a free rod of 60 mm, clamped level, with a natural
+ * curvature of 40 1/m, sagging under its weight (bc_exp_rod_run, planar, gravity): its
+ * curvature varies along it. Drawn through its 401 nodes at 20 px/mm. */
+typedef struct polyline_tube {
+    const double *x, *y;
+    int n;
+    double a;
+} polyline_tube;
+
+static void draw_polyline_tube(cairo_t *cr, const void *ctx)
+{
+    const polyline_tube *t = ctx;
+    for (int i = 0; i < t->n; i++)
+        (i ? cairo_line_to : cairo_move_to)(cr, t->x[i], t->y[i]);
+    cairo_set_line_width(cr, 2 * t->a);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_stroke(cr);
+    cairo_arc(cr, t->x[t->n - 1], t->y[t->n - 1], t->a, 0, 2 * PI);
+    cairo_fill(cr);
+}
+
+static void test_centerline_rod_shape(void)
+{
+    bc_exp_rod_def d;
+    bc_exp_rod_def_init(&d);
+    d.scenario = BC_SCENARIO_FREE;
+    d.planar = true;
+    d.gravity = true;
+    d.length = 0.06;
+    d.segments = 400;
+    d.shapes = 1;
+    d.curvature_points = 2;
+    d.curvature_from = 0;
+    d.curvature_to = 40;
+    bc_exp_rod_result *rod = NULL;
+    CHECK_OK(bc_exp_rod_run(&d, NULL, &rod));
+    if (!rod)
+        return;
+    int n = rod->run.shape_points;
+    const double *xyz = rod->run.shape_xyz + (size_t)(rod->run.shapes - 1) * n * 3;
+    double scale = 20e3, a = 1.6e-3 * scale, xmin = 0, xmax = 0, ymin = 0, ymax = 0, L = 0;
+    for (int i = 0; i < n; i++) {
+        xmin = fmin(xmin, xyz[3 * i]), xmax = fmax(xmax, xyz[3 * i]);
+        ymin = fmin(ymin, xyz[3 * i + 1]), ymax = fmax(ymax, xyz[3 * i + 1]);
+        if (i)
+            L += hypot(xyz[3 * i] - xyz[3 * i - 3], xyz[3 * i + 1] - xyz[3 * i - 2]);
+    }
+    double margin = 3 * a;
+    picture p = {(int)((xmax - xmin) * scale + 2 * margin), (int)((ymax - ymin) * scale + 2 * margin), NULL};
+    double *px = malloc(sizeof(double) * n), *py = malloc(sizeof(double) * n);
+    for (int i = 0; i < n; i++) {
+        px[i] = margin + (xyz[3 * i] - xmin) * scale;
+        py[i] = margin + (ymax - xyz[3 * i + 1]) * scale;
+    }
+    /* the end tangents, to second order from the last two segments */
+    double t0a = atan2(xyz[4] - xyz[1], xyz[3] - xyz[0]);
+    double t0b = atan2(xyz[7] - xyz[4], xyz[6] - xyz[3]);
+    const double *e = xyz + 3 * (n - 1);
+    double t1a = atan2(e[1] - e[-2], e[0] - e[-3]), t1b = atan2(e[-2] - e[-5], e[-3] - e[-6]);
+    double th0 = t0a - 0.5 * remainder(t0b - t0a, 2 * PI);
+    double th1 = t1a + 0.5 * remainder(t1a - t1b, 2 * PI);
+    double turn = th1 - th0;
+    p.v = malloc(sizeof(double) * (size_t)p.w * p.h);
+    polyline_tube pt = {px, py, n, a};
+    coverage(&p, draw_polyline_tube, &pt);
+    blur(&p, 1.5);
+    develop(&p, true, 0.3, 0.05);
+    buffer b = encode(&p, NULL);
+    bc_exp_measure_centerline_result *r = measure_tube(&b, scale, BC_MEASURE_LEFT, false);
+    if (r) {
+        fprintf(stderr, "  rod: L %.5g mm (true %.5g), mean kappa %.5g 1/m (true %.5g), tip "
+                        "angle %.3f deg (true %.3f)\n", r->length * 1e3, L * 1e3,
+                r->mean_curvature, turn / L, r->tip_angle * 180 / PI, turn * 180 / PI);
+        CHECK_REL(r->length, L, 0.01);
+        CHECK_REL(r->mean_curvature, turn / L, 0.01);
+        CHECK_ABS(r->tip_angle * 180 / PI, turn * 180 / PI, 1.0);
+        CHECK_ABS(remainder(r->theta[0] - th0, 2 * PI) * 180 / PI, 0, 1.0);
+    }
+    bc_exp_measure_centerline_destroy(r);
+    free(b.d);
+    free(p.v);
+    free(px);
+    free(py);
+    bc_exp_rod_destroy(rod);
+}
+
 /* ---- (d) bad input ------------------------------------------------------------------------ */
 
 static void test_scale_parse(void)
@@ -710,5 +799,6 @@ int main(void)
     RUN(test_centerline_arcs);
     RUN(test_centerline_clothoid_hanging);
     RUN(test_centerline_clamp_right);
+    RUN(test_centerline_rod_shape);
     return test_summary();
 }

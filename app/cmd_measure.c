@@ -87,14 +87,17 @@ static int parse(int argc, char **argv, bool section, options *o)
             char *end = NULL;
             long n = missing ? 0 : strtol(v, &end, 10);
             if (missing || end == v || *end || n < 3 || n > BC_MEASURE_PROFILE_MAX)
-                return cli_error(CLI_BAD_INPUT, "--points '%s': must be a whole number from 3 "
-                                                "to %d", missing ? "" : v,
-                                 BC_MEASURE_PROFILE_MAX);
+                return cli_error(CLI_BAD_INPUT,
+                                 "--points '%s': must be a whole number from 3 "
+                                 "to %d",
+                                 missing ? "" : v, BC_MEASURE_PROFILE_MAX);
             o->points = (int)n;
         } else if (!section && cli_option(argc, argv, &i, "--clamp", &v, &missing)) {
             if (missing || (o->clamp = bc_measure_side_find(v)) < 0)
-                return cli_error(CLI_BAD_INPUT, "--clamp '%s': must be left, right, top or "
-                                                "bottom", missing ? "" : v);
+                return cli_error(CLI_BAD_INPUT,
+                                 "--clamp '%s': must be left, right, top or "
+                                 "bottom",
+                                 missing ? "" : v);
         } else if (!section && strcmp(argv[i], "--hanging") == 0) {
             o->hanging = true;
         } else if (!section && cli_option(argc, argv, &i, "--window", &v, &missing)) {
@@ -103,14 +106,16 @@ static int parse(int argc, char **argv, bool section, options *o)
             if (cli_parse_quantity("--window", v, "length", &o->window))
                 return CLI_BAD_INPUT;
             if (!(o->window > 0 && o->window <= 1))
-                return cli_error(CLI_BAD_INPUT, "--window = %g mm: must be > 0 and at most "
-                                                "1000 mm", o->window * 1e3);
+                return cli_error(CLI_BAD_INPUT,
+                                 "--window = %g mm: must be > 0 and at most "
+                                 "1000 mm",
+                                 o->window * 1e3);
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return cli_error(CLI_BAD_INPUT, "measure %s: unknown option '%s' (see --help)",
-                             argv[0], argv[i]);
+            return cli_error(CLI_BAD_INPUT, "measure %s: unknown option '%s' (see --help)", argv[0],
+                             argv[i]);
         } else if (o->image) {
-            return cli_error(CLI_BAD_INPUT, "measure %s: one picture only ('%s' and '%s')",
-                             argv[0], o->image, argv[i]);
+            return cli_error(CLI_BAD_INPUT, "measure %s: one picture only ('%s' and '%s')", argv[0],
+                             o->image, argv[i]);
         } else {
             o->image = argv[i];
         }
@@ -120,8 +125,10 @@ static int parse(int argc, char **argv, bool section, options *o)
     if (!o->image)
         return cli_error(CLI_BAD_INPUT, "measure %s: no picture given (see --help)", argv[0]);
     if (isnan(o->scale))
-        return cli_error(CLI_BAD_INPUT, "measure %s: --scale is needed: the picture's pixels "
-                                        "per length (e.g. 200px/mm or 5um/px)", argv[0]);
+        return cli_error(CLI_BAD_INPUT,
+                         "measure %s: --scale is needed: the picture's pixels "
+                         "per length (e.g. 200px/mm or 5um/px)",
+                         argv[0]);
     return CLI_OK;
 }
 
@@ -285,12 +292,11 @@ static int measure_centerline(int argc, char **argv)
     if (o.format == CLI_JSON) {
         s = print_json(bc_exp_measure_centerline_json(r));
     } else if (o.format == CLI_CSV) {
-        s = bc_exp_measure_centerline_csv(r, stdout)
-                ? cli_error(CLI_FAILED, "%s", bc_last_error())
-                : CLI_OK;
+        s = bc_exp_measure_centerline_csv(r, stdout) ? cli_error(CLI_FAILED, "%s", bc_last_error())
+                                                     : CLI_OK;
     } else {
-        printf("centerline measured from %s (%d x %d px, %.6g px/mm, clamped at the %s)\n",
-               o.image, r->width, r->height, r->scale / 1e3, bc_measure_side_name(r->clamp));
+        printf("centerline measured from %s (%d x %d px, %.6g px/mm, clamped at the %s)\n", o.image,
+               r->width, r->height, r->scale / 1e3, bc_measure_side_name(r->clamp));
         printf("  %-28s %10.5g mm  (clamp to the rounded end's centre)\n", "length L",
                r->length * 1e3);
         printf("  %-28s %10.5g mm  (L + a)\n", "length to the tip", r->length_to_tip * 1e3);

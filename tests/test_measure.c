@@ -177,10 +177,10 @@ static void half_size(const char *src, const char *dst)
 /* ---- (a) sections ----------------------------------------------------------------------- */
 
 typedef struct section_shape {
-    double cx, cy, R;   /* [px] */
-    double rot;         /* the top's direction, clockwise from up [rad] */
+    double cx, cy, R; /* [px] */
+    double rot;       /* the top's direction, clockwise from up [rad] */
     const bc_cast_result *cast;
-    double scale;       /* [px/m] */
+    double scale; /* [px/m] */
 } section_shape;
 
 static void draw_section(cairo_t *cr, const void *ctx)
@@ -258,8 +258,9 @@ static void check_section(const bc_exp_measure_section_result *r, const bc_cast_
         if (e > worst)
             worst = e, worst_psi = r->psi[j];
     }
-    fprintf(stderr, "  R %.5g mm (true %.5g), h_f %.5g um (true %.5g), worst h(psi) %.2f%% at "
-                    "%.1f deg, circle rms %.3g um, top %.2f deg (true %.2f)\n",
+    fprintf(stderr,
+            "  R %.5g mm (true %.5g), h_f %.5g um (true %.5g), worst h(psi) %.2f%% at "
+            "%.1f deg, circle rms %.3g um, top %.2f deg (true %.2f)\n",
             r->radius * 1e3, cast->radius * 1e3, r->h_f * 1e6, cast->h[0] * 1e6, 100 * worst,
             worst_psi * 180 / PI, r->circle_rms * 1e6, r->top_angle * 180 / PI, rot * 180 / PI);
     CHECK(checked == r->profile_points);
@@ -274,7 +275,8 @@ static void test_section_dark_and_light(void)
     double scale = 200e3, rot = 20 * PI / 180;
     char path[4200];
     for (int dark = 1; dark >= 0; dark--) {
-        out_path(path, sizeof path, dark ? "measure_section_dark.png" : "measure_section_light.png");
+        out_path(path, sizeof path,
+                 dark ? "measure_section_dark.png" : "measure_section_light.png");
         buffer b = section_picture(&c->cast, scale, rot, dark, path);
         bc_exp_measure_section_result *r = measure_section(&b, scale);
         check_section(r, &c->cast, scale, rot);
@@ -382,9 +384,9 @@ static void test_section_to_bend(void)
 /* ---- (b) centerlines --------------------------------------------------------------------- */
 
 typedef struct tube {
-    double x0, y0, th0;  /* the clamp point [px], the tangent's angle (y up) [rad] */
-    double k0, k1;       /* curvature k0 + k1 s [1/px, 1/px^2] */
-    double L, a;         /* length, tube radius [px] */
+    double x0, y0, th0; /* the clamp point [px], the tangent's angle (y up) [rad] */
+    double k0, k1;      /* curvature k0 + k1 s [1/px, 1/px^2] */
+    double L, a;        /* length, tube radius [px] */
 } tube;
 
 /* The point at s along the tube's centerline (picture coordinates) and its angle. */
@@ -460,15 +462,16 @@ static void check_tube(const bc_exp_measure_centerline_result *r, const tube *t,
         return;
     double turn = t->k0 * t->L + 0.5 * t->k1 * t->L * t->L;
     double kmean = turn / t->L * scale;
-    fprintf(stderr, "  L %.5g mm (true %.5g), a %.4g mm (true %.4g), mean kappa %.5g 1/m "
-                    "(true %.5g), tip angle %.3f deg (true %.3f), %d branches pruned\n",
+    fprintf(stderr,
+            "  L %.5g mm (true %.5g), a %.4g mm (true %.4g), mean kappa %.5g 1/m "
+            "(true %.5g), tip angle %.3f deg (true %.3f), %d branches pruned\n",
             r->length * 1e3, t->L / scale * 1e3, r->tube_radius * 1e3, t->a / scale * 1e3,
-            r->mean_curvature, kmean, r->tip_angle * 180 / PI, turn * 180 / PI,
-            r->branches_pruned);
+            r->mean_curvature, kmean, r->tip_angle * 180 / PI, turn * 180 / PI, r->branches_pruned);
     {
         double xe, ye, the;
         tube_point(t, t->L, &xe, &ye, &the);
-        fprintf(stderr, "  theta0 err %.3f deg, thetaL err %.3f deg, end (%.2f %.2f) true (%.2f %.2f)\n", 
+        fprintf(stderr,
+                "  theta0 err %.3f deg, thetaL err %.3f deg, end (%.2f %.2f) true (%.2f %.2f)\n",
                 remainder(r->theta[0] - t->th0, 2 * PI) * 180 / PI,
                 remainder(r->theta[r->points - 1] - the, 2 * PI) * 180 / PI, r->px[r->points - 1],
                 r->py[r->points - 1], xe - 0.5, ye - 0.5);
@@ -627,7 +630,8 @@ static void test_centerline_rod_shape(void)
             L += hypot(xyz[3 * i] - xyz[3 * i - 3], xyz[3 * i + 1] - xyz[3 * i - 2]);
     }
     double margin = 3 * a;
-    picture p = {(int)((xmax - xmin) * scale + 2 * margin), (int)((ymax - ymin) * scale + 2 * margin), NULL};
+    picture p = {(int)((xmax - xmin) * scale + 2 * margin),
+                 (int)((ymax - ymin) * scale + 2 * margin), NULL};
     double *px = malloc(sizeof(double) * n), *py = malloc(sizeof(double) * n);
     for (int i = 0; i < n; i++) {
         px[i] = margin + (xyz[3 * i] - xmin) * scale;
@@ -649,9 +653,11 @@ static void test_centerline_rod_shape(void)
     buffer b = encode(&p, NULL);
     bc_exp_measure_centerline_result *r = measure_tube(&b, scale, BC_MEASURE_LEFT, false);
     if (r) {
-        fprintf(stderr, "  rod: L %.5g mm (true %.5g), mean kappa %.5g 1/m (true %.5g), tip "
-                        "angle %.3f deg (true %.3f)\n", r->length * 1e3, L * 1e3,
-                r->mean_curvature, turn / L, r->tip_angle * 180 / PI, turn * 180 / PI);
+        fprintf(stderr,
+                "  rod: L %.5g mm (true %.5g), mean kappa %.5g 1/m (true %.5g), tip "
+                "angle %.3f deg (true %.3f)\n",
+                r->length * 1e3, L * 1e3, r->mean_curvature, turn / L, r->tip_angle * 180 / PI,
+                turn * 180 / PI);
         CHECK_REL(r->length, L, 0.01);
         CHECK_REL(r->mean_curvature, turn / L, 0.01);
         CHECK_ABS(r->tip_angle * 180 / PI, turn * 180 / PI, 1.0);
@@ -680,8 +686,8 @@ static void test_scale_parse(void)
     CHECK_REL(v, 2e4, 1e-12);
     CHECK_OK(bc_measure_scale_parse("5\u00b5m/px", &v));
     CHECK_REL(v, 2e5, 1e-12);
-    const char *bad[] = {"", "200", "px/mm", "200px", "200px/furlong", "-3px/mm", "0px/mm",
-                         "5um", "5um/pix", "200px/mm extra", "1e20px/mm", "nanpx/mm"};
+    const char *bad[] = {"",       "200", "px/mm",   "200px",          "200px/furlong", "-3px/mm",
+                         "0px/mm", "5um", "5um/pix", "200px/mm extra", "1e20px/mm",     "nanpx/mm"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         v = 7;
         CHECK_STATUS(bc_measure_scale_parse(bad[i], &v), BC_ERR_INVALID);

@@ -70,9 +70,9 @@ int bc_measure_side_find(const char *name);
 
 /* The picture: a file, or its bytes in memory. */
 typedef struct bc_measure_image {
-    const char *path;           ///< the file (NULL: data)
-    const unsigned char *data;  ///< the encoded picture (PNG, JPEG...), borrowed
-    size_t size;                ///< its bytes
+    const char *path;          ///< the file (NULL: data)
+    const unsigned char *data; ///< the encoded picture (PNG, JPEG...), borrowed
+    size_t size;               ///< its bytes
 } bc_measure_image;
 
 /* ---- The section ----------------------------------------------------------------------- */
@@ -89,11 +89,11 @@ typedef struct bc_exp_measure_section_def {
 
 typedef struct bc_exp_measure_section_result {
     int status;
-    int width, height;        ///< the picture [px]
-    double scale;             ///< [px/m]
-    unsigned char *gray;      ///< the picture in grey, width x height, row 0 on top (overlay)
-    bool dark;                ///< the elastomer is darker than the background
-    double contrast;          ///< elastomer minus background, mean, in grey levels [0-255]
+    int width, height;   ///< the picture [px]
+    double scale;        ///< [px/m]
+    unsigned char *gray; ///< the picture in grey, width x height, row 0 on top (overlay)
+    bool dark;           ///< the elastomer is darker than the background
+    double contrast;     ///< elastomer minus background, mean, in grey levels [0-255]
     /* the outer circle, in the picture's pixels (x right, y down, from the top left
      * corner's centre) and in metres */
     double centre_x, centre_y; ///< [px]
@@ -103,19 +103,19 @@ typedef struct bc_exp_measure_section_result {
     int boundary_points;       ///< points of the outer boundary fitted
     /* the void */
     bool void_found;
-    double void_area;          ///< [m^2]
-    double void_offset;        ///< its centroid's distance from the circle's centre [m]
-    double top_angle;          ///< psi = 0's direction, clockwise from the picture's up [rad]
-    int outline_points;        ///< the void's outline: one point per ray
+    double void_area;              ///< [m^2]
+    double void_offset;            ///< its centroid's distance from the circle's centre [m]
+    double top_angle;              ///< psi = 0's direction, clockwise from the picture's up [rad]
+    int outline_points;            ///< the void's outline: one point per ray
     double *outline_x, *outline_y; ///< [px], in the picture
     /* the wall, both halves averaged */
     int profile_points;
-    double *psi;               ///< 0 to pi [rad]
-    double *h;                 ///< [m]
-    double h_f;                ///< h(0) [m]
-    double h_min, h_max;       ///< [m]
-    double asymmetry;          ///< rms of h(psi) - h(-psi) over the mean wall [-]
-    char message[256];         ///< how the top was found, or why it failed
+    double *psi;         ///< 0 to pi [rad]
+    double *h;           ///< [m]
+    double h_f;          ///< h(0) [m]
+    double h_min, h_max; ///< [m]
+    double asymmetry;    ///< rms of h(psi) - h(-psi) over the mean wall [-]
+    char message[256];   ///< how the top was found, or why it failed
 } bc_exp_measure_section_result;
 
 void bc_exp_measure_section_def_init(bc_exp_measure_section_def *def);
@@ -133,44 +133,46 @@ int bc_exp_measure_section_overlay(const bc_exp_measure_section_result *r, FILE 
 
 typedef struct bc_exp_measure_centerline_def {
     bc_measure_image image;
-    double scale;     ///< [px/m] (NaN: not given, an error)
-    int clamp;        ///< bc_measure_side (default left)
-    bool hanging;     ///< also the depth below the clamp and the end-to-end distance
-    double window;    ///< the smoothing window's half-width [m] (NaN: the tube's radius)
+    double scale;  ///< [px/m] (NaN: not given, an error)
+    int clamp;     ///< bc_measure_side (default left)
+    bool hanging;  ///< also the depth below the clamp and the end-to-end distance
+    double window; ///< the smoothing window's half-width [m] (NaN: the tube's radius)
 } bc_exp_measure_centerline_def;
 
 typedef struct bc_exp_measure_centerline_result {
     int status;
     int width, height;
-    double scale;             ///< [px/m]
-    unsigned char *gray;      ///< the picture in grey (overlay)
+    double scale;        ///< [px/m]
+    unsigned char *gray; ///< the picture in grey (overlay)
     bool dark;
     double contrast;
-    int clamp;                ///< bc_measure_side
+    int clamp; ///< bc_measure_side
     /* the centerline from the clamp to one tube radius before the tip, at 1 px spacing */
     int points;
-    double *px, *py;          ///< in the picture [px] (x right, y down)
-    double *x, *y;            ///< from the clamp point, x right, y up [m]
-    double *s;                ///< arc length from the clamp [m]
-    double *theta;            ///< tangent angle, counterclockwise from the picture's x [rad]
-    double *kappa;            ///< curvature d theta / ds, smoothed [1/m]
-    double tube_radius;       ///< a: half the tube's width, median along it [m]
-    double length;            ///< the centerline's length, clamp to the cap's centre [m]
-    double length_to_tip;     ///< length + a: to the tip of the rounded end [m]
-    double mean_curvature;    ///< (theta(L) - theta(0)) / L [1/m]
-    double tip_angle;         ///< theta(L) - theta(0), unwrapped (signed) [rad]
-    double window;            ///< the smoothing half-width used [m]
-    double tip_x, tip_y;      ///< the tip in the picture [px]
+    double *px, *py;       ///< in the picture [px] (x right, y down)
+    double *x, *y;         ///< from the clamp point, x right, y up [m]
+    double *s;             ///< arc length from the clamp [m]
+    double *theta;         ///< tangent angle, counterclockwise from the picture's x, a
+                           ///< local line over s +- window; at the two ends the ends'
+                           ///< tangents (fitted over 6 windows) [rad]
+    double *kappa;         ///< curvature d theta / ds, the local line's slope [1/m]
+    double tube_radius;    ///< a: half the tube's width, median along it [m]
+    double length;         ///< the centerline's length, clamp to the cap's centre [m]
+    double length_to_tip;  ///< length + a: to the tip of the rounded end [m]
+    double mean_curvature; ///< (theta(L) - theta(0)) / L [1/m]
+    double tip_angle;      ///< theta(L) - theta(0): the clamp's tangent to the end's,
+                           ///< unwrapped, counterclockwise positive [rad]
+    double window;         ///< the smoothing half-width used [m]
+    double tip_x, tip_y;   ///< the tip in the picture [px]
     bool hanging;
-    double hang_depth;        ///< the centerline's end below the clamp point [m] (hanging)
-    double end_to_end;        ///< the clamp point to the centerline's end [m] (hanging)
-    int branches_pruned;      ///< skeleton branches left out (spurs)
+    double hang_depth;   ///< the centerline's end below the clamp point [m] (hanging)
+    double end_to_end;   ///< the clamp point to the centerline's end [m] (hanging)
+    int branches_pruned; ///< skeleton branches left out (spurs)
     char message[256];
 } bc_exp_measure_centerline_result;
 
 void bc_exp_measure_centerline_def_init(bc_exp_measure_centerline_def *def);
-int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
-                                  const bc_observer *obs,
+int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def, const bc_observer *obs,
                                   bc_exp_measure_centerline_result **out);
 void bc_exp_measure_centerline_destroy(bc_exp_measure_centerline_result *r);
 char *bc_exp_measure_centerline_json(const bc_exp_measure_centerline_result *r);

@@ -141,8 +141,8 @@ int bc_exp_measure_centerline_csv(const bc_exp_measure_centerline_result *r, FIL
     void *locale = bc_c_locale_enter();
     fprintf(f, "s_mm,x_mm,y_mm,theta_deg,kappa_1_per_m\n");
     for (int i = 0; i < r->points; i++)
-        fprintf(f, "%.10g,%.10g,%.10g,%.10g,%.10g\n", r->s[i] * 1e3, r->x[i] * 1e3,
-                r->y[i] * 1e3, r->theta[i] * 180 / BC_PI, r->kappa[i]);
+        fprintf(f, "%.10g,%.10g,%.10g,%.10g,%.10g\n", r->s[i] * 1e3, r->x[i] * 1e3, r->y[i] * 1e3,
+                r->theta[i] * 180 / BC_PI, r->kappa[i]);
     bc_c_locale_leave(locale);
     return ferror(f) ? bc_error(BC_ERR_IO, "measure centerline: cannot write the centerline")
                      : BC_OK;

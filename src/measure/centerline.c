@@ -34,9 +34,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#define SMOOTH_PX 3.0
-#define CUT_CLAMP 1.6   /* tube radii cut at the clamped end (the corners' spurs) */
-#define CUT_TIP 1.5     /* and at the free end (the skeleton in the rounded end) */
+#define SMOOTH_PX   3.0
+#define CUT_CLAMP   1.6 /* tube radii cut at the clamped end (the corners' spurs) */
+#define CUT_TIP     1.5 /* and at the free end (the skeleton in the rounded end) */
 #define END_WINDOWS 6.0 /* the ends' quadratics of theta over this many windows w */
 
 void bc_exp_measure_centerline_def_init(bc_exp_measure_centerline_def *def)
@@ -72,7 +72,8 @@ static int push(line *l, double x, double y)
 {
     if (l->n == l->cap) {
         int cap = l->cap ? 2 * l->cap : 256;
-        double *nx = bc_malloc(sizeof(double) * (size_t)cap), *ny = bc_malloc(sizeof(double) * (size_t)cap);
+        double *nx = bc_malloc(sizeof(double) * (size_t)cap),
+               *ny = bc_malloc(sizeof(double) * (size_t)cap);
         if (!nx || !ny) {
             bc_free(nx), bc_free(ny);
             return bc_error(BC_ERR_NOMEM, "out of memory");
@@ -121,7 +122,8 @@ static int resample(const line *l, double ds, line *out)
         double seg = hypot(l->x[i + 1] - l->x[i], l->y[i + 1] - l->y[i]);
         double f = seg > 0 ? (target - acc) / seg : 0;
         f = f < 0 ? 0 : f > 1 ? 1 : f;
-        int s = push(out, l->x[i] + f * (l->x[i + 1] - l->x[i]), l->y[i] + f * (l->y[i + 1] - l->y[i]));
+        int s =
+            push(out, l->x[i] + f * (l->x[i + 1] - l->x[i]), l->y[i] + f * (l->y[i + 1] - l->y[i]));
         if (s)
             return s;
     }
@@ -212,8 +214,8 @@ static int heap_pop(heap *h, double *k)
 
 typedef struct skeleton {
     int n, w;
-    int *px, *py;   ///< the pixels
-    int *index;     ///< w x h: the pixel's number, or -1
+    int *px, *py; ///< the pixels
+    int *index;   ///< w x h: the pixel's number, or -1
     double *dist;
     int *prev;
     heap h;
@@ -367,11 +369,14 @@ static void end_fit(const double *theta, int n, double ds, double W, int skip, b
         return;
     }
     double c0 = (T[0] * (a22 * a33 - a23 * a23) - a12 * (T[1] * a33 - a23 * T[2]) +
-                 a13 * (T[1] * a23 - a22 * T[2])) / det;
+                 a13 * (T[1] * a23 - a22 * T[2])) /
+                det;
     double c1 = (a11 * (T[1] * a33 - a23 * T[2]) - T[0] * (a12 * a33 - a23 * a13) +
-                 a13 * (a12 * T[2] - T[1] * a13)) / det;
+                 a13 * (a12 * T[2] - T[1] * a13)) /
+                det;
     double c2 = (a11 * (a22 * T[2] - T[1] * a23) - a12 * (a12 * T[2] - T[1] * a13) +
-                 T[0] * (a12 * a23 - a22 * a13)) / det;
+                 T[0] * (a12 * a23 - a22 * a13)) /
+                det;
     *th = c0, *k = c1, *q = 2 * c2;
 }
 
@@ -408,7 +413,8 @@ static double end_tangent(const line *l, double ds, double W, int skip, bool sta
         for (int j = 0; j < m; j++) {
             if (j > 0)
                 for (int v = 0; v < 6; v++) {
-                    double sm = (j - 0.5) * ds, phi = q[v][2] + q[v][3] * sm + 0.5 * q[v][4] * sm * sm;
+                    double sm = (j - 0.5) * ds,
+                           phi = q[v][2] + q[v][3] * sm + 0.5 * q[v][4] * sm * sm;
                     cx[v] += ds * cos(phi), cy[v] -= ds * sin(phi);
                 }
             if (j < skip)
@@ -500,11 +506,15 @@ static int check_def(const bc_exp_measure_centerline_def *d)
     if (!(d->scale >= 1 && d->scale <= 1e10))
         return bc_error(BC_ERR_INVALID, "scale = %g px/m: must be 1 to 1e10 px/m", d->scale);
     if (d->clamp < BC_MEASURE_LEFT || d->clamp > BC_MEASURE_BOTTOM)
-        return bc_error(BC_ERR_INVALID, "clamp = %d: must be left (0), right (1), top (2) or "
-                                        "bottom (3)", d->clamp);
+        return bc_error(BC_ERR_INVALID,
+                        "clamp = %d: must be left (0), right (1), top (2) or "
+                        "bottom (3)",
+                        d->clamp);
     if (!isnan(d->window) && !(d->window > 0 && isfinite(d->window)))
-        return bc_error(BC_ERR_INVALID, "window = %g m: must be > 0 (or NaN: the tube's "
-                                        "radius)", d->window);
+        return bc_error(BC_ERR_INVALID,
+                        "window = %g m: must be > 0 (or NaN: the tube's "
+                        "radius)",
+                        d->window);
     return BC_OK;
 }
 
@@ -524,11 +534,13 @@ static void recentre(const bc_mpicture *p, struct Pix *mask, line *l, double a_g
         for (int sgn = 0; sgn < 2 && ok; sgn++) {
             double dx = sgn ? -nx : nx, dy = sgn ? -ny : ny, last = -1;
             for (double u = 0; u <= reach; u += 0.5) {
-                if (!bc_mpicture_bit(mask, (int)lround(l->x[i] + u * dx), (int)lround(l->y[i] + u * dy)))
+                if (!bc_mpicture_bit(mask, (int)lround(l->x[i] + u * dx),
+                                     (int)lround(l->y[i] + u * dy)))
                     break;
                 last = u;
             }
-            ok = last >= 0 && bc_mpicture_edge(p, l->x[i], l->y[i], dx, dy, last + 0.5, 4, false, &t[sgn]);
+            ok = last >= 0 &&
+                 bc_mpicture_edge(p, l->x[i], l->y[i], dx, dy, last + 0.5, 4, false, &t[sgn]);
         }
         hw[i] = ok ? 0.5 * (t[0] + t[1]) : NAN;
         if (ok && a_guess > 0 && fabs(hw[i] - a_guess) < 0.3 * a_guess) {
@@ -538,8 +550,7 @@ static void recentre(const bc_mpicture *p, struct Pix *mask, line *l, double a_g
     }
 }
 
-int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
-                                  const bc_observer *obs,
+int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def, const bc_observer *obs,
                                   bc_exp_measure_centerline_result **out)
 {
     (void)obs;
@@ -573,10 +584,18 @@ int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
     double e0 = 0, e1 = 0;
     int last = raw.n - 1;
     switch (def->clamp) {
-    case BC_MEASURE_LEFT: e0 = raw.x[0], e1 = raw.x[last]; break;
-    case BC_MEASURE_RIGHT: e0 = -raw.x[0], e1 = -raw.x[last]; break;
-    case BC_MEASURE_TOP: e0 = raw.y[0], e1 = raw.y[last]; break;
-    default: e0 = -raw.y[0], e1 = -raw.y[last]; break;
+    case BC_MEASURE_LEFT:
+        e0 = raw.x[0], e1 = raw.x[last];
+        break;
+    case BC_MEASURE_RIGHT:
+        e0 = -raw.x[0], e1 = -raw.x[last];
+        break;
+    case BC_MEASURE_TOP:
+        e0 = raw.y[0], e1 = raw.y[last];
+        break;
+    default:
+        e0 = -raw.y[0], e1 = -raw.y[last];
+        break;
     }
     if (e1 < e0)
         for (int i = 0, j = last; i < j; i++, j--) {
@@ -603,9 +622,11 @@ int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
             if (!isnan(hw[i]))
                 tmp[m++] = hw[i];
         if (m < 3) {
-            s = bc_error(BC_ERR_NO_CONVERGENCE, "centerline: picture '%s': no actuator found: "
-                                                "the piece found has no width along its "
-                                                "skeleton", name);
+            s = bc_error(BC_ERR_NO_CONVERGENCE,
+                         "centerline: picture '%s': no actuator found: "
+                         "the piece found has no width along its "
+                         "skeleton",
+                         name);
             goto fail;
         }
         qsort(tmp, (size_t)m, sizeof(double), cmp_double);
@@ -627,9 +648,10 @@ int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
     }
     double Lraw = line_length(&rs);
     if (Lraw < 6 * a) {
-        s = bc_error(BC_ERR_NO_CONVERGENCE, "centerline: picture '%s': no actuator found: the "
-                                            "piece found is %.0f px long and %.0f px wide (a "
-                                            "tube at least 3 times as long as wide is needed)",
+        s = bc_error(BC_ERR_NO_CONVERGENCE,
+                     "centerline: picture '%s': no actuator found: the "
+                     "piece found is %.0f px long and %.0f px wide (a "
+                     "tube at least 3 times as long as wide is needed)",
                      name, Lraw + 2 * a, 2 * a);
         goto fail;
     }
@@ -662,8 +684,10 @@ int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
     if (isnan(uc))
         uc = 0;
     if (isnan(ut)) {
-        s = bc_error(BC_ERR_NO_CONVERGENCE, "centerline: picture '%s': the actuator's free end "
-                                            "was not found beyond its skeleton", name);
+        s = bc_error(BC_ERR_NO_CONVERGENCE,
+                     "centerline: picture '%s': the actuator's free end "
+                     "was not found beyond its skeleton",
+                     name);
         goto fail;
     }
     ext_point(&fwd, ut, &r->tip_x, &r->tip_y);
@@ -740,9 +764,11 @@ int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
     /* the ends' tangents: lines of theta over the first and last 3 w (less noisy than the
      * local lines of w at the ends, which rest on half a window) */
     double tha, thb, ka, kb, qa, qb;
-    end_fit(theta, n, ds, fmin(END_WINDOWS * w, L / 3), (int)ceil(0.5 * a / ds), true, &tha, &ka, &qa);
+    end_fit(theta, n, ds, fmin(END_WINDOWS * w, L / 3), (int)ceil(0.5 * a / ds), true, &tha, &ka,
+            &qa);
     end_fit(theta, n, ds, fmin(END_WINDOWS * w, L / 3), 0, false, &thb, &kb, &qb);
-    tha = end_tangent(&fin, ds, fmin(END_WINDOWS * w, L / 3), (int)ceil(0.5 * a / ds), true, tha, ka);
+    tha =
+        end_tangent(&fin, ds, fmin(END_WINDOWS * w, L / 3), (int)ceil(0.5 * a / ds), true, tha, ka);
     thb = end_tangent(&fin, ds, fmin(END_WINDOWS * w, L / 3), 0, false, thb, kb);
     r->theta[0] = tha, r->theta[n - 1] = thb;
     r->tip_angle = thb - tha;
@@ -753,9 +779,10 @@ int bc_exp_measure_centerline_run(const bc_exp_measure_centerline_def *def,
     } else {
         r->hang_depth = r->end_to_end = NAN;
     }
-    snprintf(r->message, sizeof r->message, "clamped at the %s; %d skeleton branch%s left out; "
-                                            "the centerline stops one tube radius (%.3g mm) "
-                                            "before the tip",
+    snprintf(r->message, sizeof r->message,
+             "clamped at the %s; %d skeleton branch%s left out; "
+             "the centerline stops one tube radius (%.3g mm) "
+             "before the tip",
              bc_measure_side_name(def->clamp), r->branches_pruned,
              r->branches_pruned == 1 ? "" : "es", r->tube_radius * 1e3);
     r->status = BC_OK;

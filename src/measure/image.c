@@ -38,8 +38,8 @@
 #include <sys/stat.h>
 
 enum { SIZE_MIN = 16, SIZE_MAX_SIDE = 20000, OBJECT_MIN = 100 };
-#define PIXELS_MAX 2.5e7 /* a 24-megapixel camera's picture */
-#define CONTRAST_MIN 8.0 /* grey levels between the two sides of Otsu's threshold */
+#define PIXELS_MAX   2.5e7 /* a 24-megapixel camera's picture */
+#define CONTRAST_MIN 8.0   /* grey levels between the two sides of Otsu's threshold */
 
 static pthread_once_t g_quiet = PTHREAD_ONCE_INIT;
 static void no_print(const char *msg) { (void)msg; }
@@ -89,8 +89,8 @@ double bc_mpicture_level(const bc_mpicture *p, double x, double y)
     return (1 - fy) * ((1 - fx) * a[0] + fx * a[1]) + fy * ((1 - fx) * b[0] + fx * b[1]);
 }
 
-bool bc_mpicture_edge(const bc_mpicture *p, double x0, double y0, double dx, double dy,
-                      double t0, double reach, bool rising, double *t)
+bool bc_mpicture_edge(const bc_mpicture *p, double x0, double y0, double dx, double dy, double t0,
+                      double reach, bool rising, double *t)
 {
     const double step = 0.25;
     int n = (int)ceil(2 * reach / step);
@@ -270,15 +270,19 @@ static int read_pix(const bc_measure_image *img, const char *what, PIX **out)
         fclose(f);
         *out = pixRead(img->path);
         if (!*out)
-            return bc_error(BC_ERR_PARSE, "%s: picture '%s': not an image that can be read "
-                                          "(PNG, JPEG, TIFF, BMP, PNM)", what, img->path);
+            return bc_error(BC_ERR_PARSE,
+                            "%s: picture '%s': not an image that can be read "
+                            "(PNG, JPEG, TIFF, BMP, PNM)",
+                            what, img->path);
     } else {
         if (img->size == 0)
             return bc_error(BC_ERR_PARSE, "%s: the picture's bytes: empty, not an image", what);
         *out = pixReadMem(img->data, img->size);
         if (!*out)
-            return bc_error(BC_ERR_PARSE, "%s: the picture's %zu bytes: not an image that can "
-                                          "be read (PNG, JPEG, TIFF, BMP, PNM)", what, img->size);
+            return bc_error(BC_ERR_PARSE,
+                            "%s: the picture's %zu bytes: not an image that can "
+                            "be read (PNG, JPEG, TIFF, BMP, PNM)",
+                            what, img->size);
     }
     return BC_OK;
 }
@@ -343,9 +347,10 @@ int bc_mpicture_load(const bc_measure_image *img, const char *what, bc_mpicture 
     if (w < SIZE_MIN || h < SIZE_MIN || w > SIZE_MAX_SIDE || h > SIZE_MAX_SIDE ||
         (double)w * h > PIXELS_MAX) {
         pixDestroy(&pix);
-        return bc_error(BC_ERR_INVALID, "%s: picture '%s': %d x %d px: must be %d to %d px a "
-                                        "side, at most %.0e px", what, name, w, h, SIZE_MIN,
-                        SIZE_MAX_SIDE, PIXELS_MAX);
+        return bc_error(BC_ERR_INVALID,
+                        "%s: picture '%s': %d x %d px: must be %d to %d px a "
+                        "side, at most %.0e px",
+                        what, name, w, h, SIZE_MIN, SIZE_MAX_SIDE, PIXELS_MAX);
     }
     PIX *g8 = pixConvertTo8(pix, 0);
     pixDestroy(&pix);
@@ -384,9 +389,10 @@ int bc_mpicture_load(const bc_measure_image *img, const char *what, bc_mpicture 
                 border++, border_dark += v < t;
         }
     if (nlo == 0 || nhi == 0 || hi / nhi - lo / nlo < CONTRAST_MIN) {
-        s = bc_error(BC_ERR_NO_CONVERGENCE, "%s: picture '%s': no %s found: the picture has no "
-                                            "contrast (grey levels %.0f and %.0f on either side "
-                                            "of its threshold; at least %.0f apart needed)",
+        s = bc_error(BC_ERR_NO_CONVERGENCE,
+                     "%s: picture '%s': no %s found: the picture has no "
+                     "contrast (grey levels %.0f and %.0f on either side "
+                     "of its threshold; at least %.0f apart needed)",
                      what, name, strcmp(what, "section") == 0 ? "section" : "actuator",
                      nlo ? lo / nlo : hi / nhi, nhi ? hi / nhi : lo / nlo, CONTRAST_MIN);
         goto done;
@@ -410,9 +416,10 @@ int bc_mpicture_load(const bc_measure_image *img, const char *what, bc_mpicture 
         pixDestroy(&in);
         pixDestroy(&out);
         if (!okf || !okb) {
-            s = bc_error(BC_ERR_NO_CONVERGENCE, "%s: picture '%s': no %s found: no %s wide "
-                                                "enough to measure its brightness", what, name,
-                         strcmp(what, "section") == 0 ? "section" : "actuator",
+            s = bc_error(BC_ERR_NO_CONVERGENCE,
+                         "%s: picture '%s': no %s found: no %s wide "
+                         "enough to measure its brightness",
+                         what, name, strcmp(what, "section") == 0 ? "section" : "actuator",
                          okf ? "background" : "piece of elastomer");
             goto done;
         }
@@ -437,8 +444,9 @@ int bc_mpicture_load(const bc_measure_image *img, const char *what, bc_mpicture 
     if ((s = segment(p)))
         goto done;
     if (!p->object || p->object_area < OBJECT_MIN) {
-        s = bc_error(BC_ERR_NO_CONVERGENCE, "%s: picture '%s': no %s found: the largest piece "
-                                            "%s than the background is %.0f px (at least %d)",
+        s = bc_error(BC_ERR_NO_CONVERGENCE,
+                     "%s: picture '%s': no %s found: the largest piece "
+                     "%s than the background is %.0f px (at least %d)",
                      what, name, strcmp(what, "section") == 0 ? "section" : "actuator",
                      p->dark ? "darker" : "lighter", p->object_area, OBJECT_MIN);
         goto done;
@@ -506,5 +514,5 @@ int bc_measure_fit_circle(const double *x, const double *y, int n, double *cx, d
     }
     *cx = mx + u0, *cy = my + v0, *r = rr, *rms = sqrt(ss / n);
     return isfinite(rr) && rr > 0 ? BC_OK
-                                   : bc_error(BC_ERR_NO_CONVERGENCE, "circle fit: did not converge");
+                                  : bc_error(BC_ERR_NO_CONVERGENCE, "circle fit: did not converge");
 }

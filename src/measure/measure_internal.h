@@ -12,13 +12,13 @@ struct Pix;
 
 typedef struct bc_mpicture {
     int w, h;
-    unsigned char *gray;  ///< w x h, row 0 on top (bc_malloc)
-    double *level;        ///< the smoothed picture as 0 (background) to 1 (elastomer)
-    struct Pix *object;   ///< 1 bpp: the largest connected piece of elastomer
-    struct Pix *holes;    ///< 1 bpp: the background enclosed by it
-    bool dark;            ///< the elastomer is darker than the background
-    double contrast;      ///< mean |elastomer - background| [grey levels]
-    double object_area;   ///< pixels of object
+    unsigned char *gray; ///< w x h, row 0 on top (bc_malloc)
+    double *level;       ///< the smoothed picture as 0 (background) to 1 (elastomer)
+    struct Pix *object;  ///< 1 bpp: the largest connected piece of elastomer
+    struct Pix *holes;   ///< 1 bpp: the background enclosed by it
+    bool dark;           ///< the elastomer is darker than the background
+    double contrast;     ///< mean |elastomer - background| [grey levels]
+    double object_area;  ///< pixels of object
 } bc_mpicture;
 
 /* Read, grey, level and segment. what names the measurement in messages. */
@@ -33,8 +33,8 @@ int bc_mpicture_bit(struct Pix *m, int x, int y);
 /* Where the level crosses 1/2 along the line (x0, y0) + t (dx, dy) (unit direction) for t in
  * [t0 - reach, t0 + reach], rising (background to elastomer) or not: the crossing nearest
  * t0, linear between samples a quarter pixel apart. false if none. */
-bool bc_mpicture_edge(const bc_mpicture *p, double x0, double y0, double dx, double dy,
-                      double t0, double reach, bool rising, double *t);
+bool bc_mpicture_edge(const bc_mpicture *p, double x0, double y0, double dx, double dy, double t0,
+                      double reach, bool rising, double *t);
 
 /* Solve the n x n system a x = b (n <= 6) in place, by Gaussian elimination with partial
  * pivoting; false if singular. */

@@ -14,7 +14,7 @@
 static const struct {
     const char *name;
     double metres;
-} k_lengths[] = {{"m", 1},     {"cm", 1e-2}, {"mm", 1e-3},  {"um", 1e-6},
+} k_lengths[] = {{"m", 1},          {"cm", 1e-2}, {"mm", 1e-3},  {"um", 1e-6},
                  {"\u00b5m", 1e-6}, {"nm", 1e-9}, {"in", 0.0254}};
 
 /* The length unit at *p (advanced past it), or NaN. */
@@ -61,8 +61,8 @@ int bc_measure_scale_parse(const char *text, double *pixels_per_metre)
         p = skip(p + 1);
         double m = length_unit(&p);
         if (isnan(m))
-            return bc_error(BC_ERR_INVALID, "scale '%s': unknown length unit after 'px/': %s",
-                            text, hint);
+            return bc_error(BC_ERR_INVALID, "scale '%s': unknown length unit after 'px/': %s", text,
+                            hint);
         ppm = v / m;
     } else {
         double m = length_unit(&p);
@@ -83,8 +83,10 @@ int bc_measure_scale_parse(const char *text, double *pixels_per_metre)
     if (*p)
         return bc_error(BC_ERR_INVALID, "scale '%s': '%s' after the unit: %s", text, p, hint);
     if (!(ppm >= 1 && ppm <= 1e10))
-        return bc_error(BC_ERR_INVALID, "scale '%s' = %g px/m: must be 1 to 1e10 px/m (1 px/m "
-                                        "to 10 px/nm)", text, ppm);
+        return bc_error(BC_ERR_INVALID,
+                        "scale '%s' = %g px/m: must be 1 to 1e10 px/m (1 px/m "
+                        "to 10 px/nm)",
+                        text, ppm);
     *pixels_per_metre = ppm;
     return BC_OK;
 }

@@ -77,11 +77,10 @@ static int check_def(const bc_exp_measure_section_def *d)
     if (d->top != BC_MEASURE_TOP_THINNEST && d->top != BC_MEASURE_TOP_UP)
         return bc_error(BC_ERR_INVALID, "top = %d: must be thinnest (0) or up (1)", d->top);
     if (d->profile_points < 3 || d->profile_points > BC_MEASURE_PROFILE_MAX)
-        return bc_error(BC_ERR_INVALID, "profile points = %d: must be 3 to %d",
-                        d->profile_points, BC_MEASURE_PROFILE_MAX);
+        return bc_error(BC_ERR_INVALID, "profile points = %d: must be 3 to %d", d->profile_points,
+                        BC_MEASURE_PROFILE_MAX);
     if (d->rays < RAYS_MIN || d->rays > RAYS_MAX)
-        return bc_error(BC_ERR_INVALID, "rays = %d: must be %d to %d", d->rays, RAYS_MIN,
-                        RAYS_MAX);
+        return bc_error(BC_ERR_INVALID, "rays = %d: must be %d to %d", d->rays, RAYS_MIN, RAYS_MAX);
     return BC_OK;
 }
 
@@ -127,10 +126,11 @@ static struct Pix *largest_hole(struct Pix *holes, int w, int h)
 }
 
 /* The outer boundary's points and the circle fitted to them. */
-static int outer_circle(const bc_mpicture *p, struct Pix *filled, double cx0, double cy0,
-                        double r0, int rays, bc_exp_measure_section_result *r)
+static int outer_circle(const bc_mpicture *p, struct Pix *filled, double cx0, double cy0, double r0,
+                        int rays, bc_exp_measure_section_result *r)
 {
-    double *x = bc_malloc(sizeof(double) * (size_t)rays), *y = bc_malloc(sizeof(double) * (size_t)rays);
+    double *x = bc_malloc(sizeof(double) * (size_t)rays),
+           *y = bc_malloc(sizeof(double) * (size_t)rays);
     if (!x || !y) {
         bc_free(x), bc_free(y);
         return bc_error(BC_ERR_NOMEM, "out of memory");
@@ -147,8 +147,8 @@ static int outer_circle(const bc_mpicture *p, struct Pix *filled, double cx0, do
         x[n] = cx0 + t * dx, y[n] = cy0 + t * dy;
         n++;
     }
-    int s = bc_measure_fit_circle(x, y, n, &r->centre_x, &r->centre_y, &r->radius_px,
-                                  &r->circle_rms);
+    int s =
+        bc_measure_fit_circle(x, y, n, &r->centre_x, &r->centre_y, &r->radius_px, &r->circle_rms);
     if (s == BC_OK) {
         int m = 0;
         double cut = 3 * r->circle_rms + 1;
@@ -207,9 +207,11 @@ int bc_exp_measure_section_run(const bc_exp_measure_section_def *def, const bc_o
     r->radius = r->radius_px / def->scale;
     r->circle_rms /= def->scale;
     if (!hole) {
-        s = bc_error(BC_ERR_NO_CONVERGENCE, "section: picture '%s': no void found in the "
-                                            "disc of radius %.4g mm (a section without a void "
-                                            "has no wall to measure)", name, r->radius * 1e3);
+        s = bc_error(BC_ERR_NO_CONVERGENCE,
+                     "section: picture '%s': no void found in the "
+                     "disc of radius %.4g mm (a section without a void "
+                     "has no wall to measure)",
+                     name, r->radius * 1e3);
         goto fail;
     }
     double vx, vy, varea;
@@ -221,22 +223,26 @@ int bc_exp_measure_section_run(const bc_exp_measure_section_def *def, const bc_o
     double ux = 0, uy = -1;
     if (def->top == BC_MEASURE_TOP_THINNEST && off >= 0.5) {
         ux = ox / off, uy = oy / off;
-        snprintf(r->message, sizeof r->message, "top: the thinnest wall, toward the void's "
-                                                "centroid (%.3g mm off the centre)",
+        snprintf(r->message, sizeof r->message,
+                 "top: the thinnest wall, toward the void's "
+                 "centroid (%.3g mm off the centre)",
                  r->void_offset * 1e3);
     } else if (def->top == BC_MEASURE_TOP_THINNEST) {
-        snprintf(r->message, sizeof r->message, "top: the picture's up (the void is centred "
-                                                "within half a pixel: no thinnest wall)");
+        snprintf(r->message, sizeof r->message,
+                 "top: the picture's up (the void is centred "
+                 "within half a pixel: no thinnest wall)");
     } else {
         snprintf(r->message, sizeof r->message, "top: the picture's up");
     }
     r->top_angle = atan2(ux, -uy);
     int cxi = (int)lround(r->centre_x), cyi = (int)lround(r->centre_y);
     if (!bc_mpicture_bit(hole, cxi, cyi)) {
-        s = bc_error(BC_ERR_NO_CONVERGENCE, "section: picture '%s': the circle's centre "
-                                            "(%.1f, %.1f) px is not in the void: the wall's "
-                                            "thickness along the rays from the centre is not "
-                                            "defined", name, r->centre_x, r->centre_y);
+        s = bc_error(BC_ERR_NO_CONVERGENCE,
+                     "section: picture '%s': the circle's centre "
+                     "(%.1f, %.1f) px is not in the void: the wall's "
+                     "thickness along the rays from the centre is not "
+                     "defined",
+                     name, r->centre_x, r->centre_y);
         goto fail;
     }
     rv = bc_malloc(sizeof(double) * (size_t)rays);
@@ -263,9 +269,11 @@ int bc_exp_measure_section_run(const bc_exp_measure_section_def *def, const bc_o
             !bc_mpicture_edge(&p, r->centre_x, r->centre_y, dx, dy, first, EDGE_REACH, true, &t))
             t = first; /* the mask's edge, when the level gives none */
         if (!(t > 0) || t >= r->radius_px) {
-            s = bc_error(BC_ERR_NO_CONVERGENCE, "section: picture '%s': the void reaches the "
-                                                "outer circle at %.1f deg from the top: no wall "
-                                                "there", name, a * 180 / BC_PI);
+            s = bc_error(BC_ERR_NO_CONVERGENCE,
+                         "section: picture '%s': the void reaches the "
+                         "outer circle at %.1f deg from the top: no wall "
+                         "there",
+                         name, a * 180 / BC_PI);
             goto fail;
         }
         rv[k] = t;
@@ -284,7 +292,8 @@ int bc_exp_measure_section_run(const bc_exp_measure_section_def *def, const bc_o
         int cnt[2] = {0, 0};
         for (int k = 0; k < rays; k++) {
             double a = 2 * BC_PI * k / rays; /* [0, 2 pi): the right half first */
-            double dr = fabs(remainder(a - psi, 2 * BC_PI)), dl = fabs(remainder(a + psi, 2 * BC_PI));
+            double dr = fabs(remainder(a - psi, 2 * BC_PI)),
+                   dl = fabs(remainder(a + psi, 2 * BC_PI));
             if (dr <= half + 1e-12)
                 sum[0] += r->radius_px - rv[k], cnt[0]++;
             else if (dl <= half + 1e-12)

@@ -6,7 +6,7 @@
 # (2 px), unevenly lit (30%) and noisy (5% of the contrast). The section's R and h_f, the
 # centerline's length, mean curvature and tip angle come back; --out writes the profile,
 # the overlay (a PNG), the JSON and run.json; `bubblecast bend --profile` takes the profile
-# written; bad pictures and options are refused (exit 2, or 1 when nothing is found) with
+# written; a JPEG measures as the PNG; bad pictures and options are refused (exit 2, or 1 when nothing is found) with
 # nothing written.
 set -u
 cli="$1"
@@ -73,6 +73,7 @@ def tube(dr, ss):
 wt = int(x0 + rho * math.sin(turn) + 4 * a) if turn < math.pi / 2 else int(x0 + rho + 4 * a)
 ht = int(y0 + 3 * a)
 develop(coverage(wt, ht, tube), 70, 200, "tube.png")
+Image.open(f"{d}/tube.png").save(f"{d}/tube.jpg", quality=90)
 json.dump({"L": L / 20e3, "kappa": turn / (L / 20e3), "turn": turn}, open(f"{d}/tube.json", "w"))
 
 Image.new("L", (200, 150), 128).save(f"{d}/blank.png")
@@ -139,6 +140,11 @@ assert abs(j["hang_depth"] / (-rho * (1 - math.cos(t["turn"]))) - 1) < 0.01, j["
 "$cli" measure centerline "$tmp/tube.png" --scale 20px/mm > "$tmp/table" 2> "$tmp/err"
 if grep -q "tip angle" "$tmp/table" && grep -q "one tube radius" "$tmp/table"; then ok "the table"
 else bad "the table: $(cat "$tmp/table" "$tmp/err")"; fi
+
+"$cli" measure centerline "$tmp/tube.jpg" --scale 20px/mm --format json > "$tmp/jpg.json" 2> "$tmp/err"
+check "a JPEG of the tube measures the same within 0.2%" '
+p = json.load(open(os.path.join(os.path.dirname(sys.argv[1]), "cl.json")))
+assert abs(j["length"] / p["length"] - 1) < 2e-3 and abs(j["mean_curvature"] / p["mean_curvature"] - 1) < 2e-3' "$tmp/jpg.json"
 
 # bad pictures and options
 printf 'psi_deg,h_um\n0,150\n' > "$tmp/text.png"

@@ -29,8 +29,11 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
-# Photographs read and analysed (src/measure): thresholds, morphology, thinning.
-pkg_check_modules(LEPT REQUIRED IMPORTED_TARGET lept)
+# Photographs read and analysed (src/measure): thresholds, morphology, thinning. Leptonica's
+# headers at build time; the library is opened with dlopen when a picture is first measured
+# (src/measure/lept.c: linked, it loaded 17 image libraries into every program and doubled
+# its start-up).
+pkg_check_modules(LEPT REQUIRED lept)
 # The report's recipe, Markdown with its tables to HTML (the command line only).
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 # A motion as a video (src/io/video.c): FFmpeg's headers at build time; its libraries are
@@ -52,7 +55,7 @@ find_library(LDL_LIBRARY ldl REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 set(BC_DEPS PkgConfig::GSL PkgConfig::CJSON PkgConfig::CAIRO PkgConfig::LAPACKE PkgConfig::NLOPT
-    PkgConfig::LEPT OpenMP::OpenMP_C
+    OpenMP::OpenMP_C
     ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${LDL_LIBRARY} ${AMD_LIBRARY}
     ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS} m)
 
@@ -61,7 +64,7 @@ file(GLOB_RECURSE BC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(bc_objects OBJECT ${BC_SOURCES})
 target_include_directories(bc_objects PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(bc_objects PUBLIC ${BC_DEPS})
-target_include_directories(bc_objects PRIVATE ${FFMPEG_INCLUDE_DIRS})
+target_include_directories(bc_objects PRIVATE ${FFMPEG_INCLUDE_DIRS} ${LEPT_INCLUDE_DIRS})
 
 add_library(bubblecast_static STATIC $<TARGET_OBJECTS:bc_objects>)
 add_library(bubblecast_shared SHARED $<TARGET_OBJECTS:bc_objects>)

@@ -99,7 +99,7 @@ includedir=${BC_PC_INCLUDEDIR}
 Name: bubblecast
 Description: Design, simulation and programming of bubble-cast soft actuators (Jones et al., Nature 599, 229, 2021)
 Version: ${PROJECT_VERSION}
-Requires.private: gsl libcjson cairo lapacke nlopt lept
+Requires.private: gsl libcjson cairo lapacke nlopt
 Cflags: -I\${includedir}
 Libs: -L\${libdir} -lbubblecast
 Libs.private: ${BC_PC_LIBS_PRIVATE}
@@ -119,7 +119,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/install/bubblecastConfig.cmake.in [=[
 # Imported targets:
 #   bubblecast::bubblecast  the shared library (its dependencies are its own: DT_NEEDED)
 #   bubblecast::static      the static library, with its dependencies found on this machine
-#                           (pkg-config: gsl libcjson cairo lapacke nlopt lept; SuiteSparse's
+#                           (pkg-config: gsl libcjson cairo lapacke nlopt; SuiteSparse's
 #                           umfpack cholmod ldl amd suitesparseconfig; OpenMP; libdl, libm).
 #                           FFmpeg (motion videos) is opened at run time, not linked.
 # Component "static": fail unless bubblecast::static could be made.
@@ -141,7 +141,7 @@ if(NOT TARGET bubblecast::static)
   set(_bubblecast_missing "")
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
-    foreach(_m gsl libcjson cairo lapacke nlopt lept)
+    foreach(_m gsl libcjson cairo lapacke nlopt)
       pkg_check_modules(_bubblecast_${_m} QUIET IMPORTED_TARGET ${_m})
       if(NOT _bubblecast_${_m}_FOUND)
         list(APPEND _bubblecast_missing ${_m})
@@ -175,7 +175,7 @@ if(NOT TARGET bubblecast::static)
       IMPORTED_LINK_INTERFACE_LANGUAGES C
       INTERFACE_INCLUDE_DIRECTORIES "${_bubblecast_includedir}"
       INTERFACE_LINK_LIBRARIES
-        "PkgConfig::_bubblecast_gsl;PkgConfig::_bubblecast_libcjson;PkgConfig::_bubblecast_cairo;PkgConfig::_bubblecast_lapacke;PkgConfig::_bubblecast_nlopt;PkgConfig::_bubblecast_lept;OpenMP::OpenMP_C;${_bubblecast_suitesparse};@CMAKE_DL_LIBS@;m")
+        "PkgConfig::_bubblecast_gsl;PkgConfig::_bubblecast_libcjson;PkgConfig::_bubblecast_cairo;PkgConfig::_bubblecast_lapacke;PkgConfig::_bubblecast_nlopt;OpenMP::OpenMP_C;${_bubblecast_suitesparse};@CMAKE_DL_LIBS@;m")
     set(bubblecast_static_FOUND TRUE)
   endif()
   unset(_bubblecast_missing)

@@ -27,8 +27,8 @@
 
 #include "core/core.h"
 #include "measure/measure_internal.h"
+#include "measure/lept.h"
 
-#include <allheaders.h>
 
 #include <math.h>
 #include <stdio.h>

@@ -25,10 +25,10 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "measure/measure_internal.h"
+#include "measure/lept.h"
 
 #include "core/core.h"
 
-#include <allheaders.h>
 
 #include <errno.h>
 #include <math.h>
@@ -41,23 +41,16 @@ enum { SIZE_MIN = 16, SIZE_MAX_SIDE = 20000, OBJECT_MIN = 100 };
 #define PIXELS_MAX   2.5e7 /* a 24-megapixel camera's picture */
 #define CONTRAST_MIN 8.0   /* grey levels between the two sides of Otsu's threshold */
 
-static pthread_once_t g_quiet = PTHREAD_ONCE_INIT;
-static void no_print(const char *msg) { (void)msg; }
-/* Leptonica prints its errors on stderr unless told not to; the library never prints. */
-static void quiet_leptonica(void)
-{
-    setMsgSeverity(L_SEVERITY_NONE);
-    leptSetStderrHandler(no_print);
-}
-
 void bc_mpicture_free(bc_mpicture *p)
 {
     if (!p)
         return;
     bc_free(p->gray);
     bc_free(p->level);
-    pixDestroy(&p->object);
-    pixDestroy(&p->holes);
+    if (bc_lept.p_pixDestroy) { /* nothing of Leptonica's was made if it is not loaded */
+        pixDestroy(&p->object);
+        pixDestroy(&p->holes);
+    }
     memset(p, 0, sizeof *p);
 }
 
@@ -337,7 +330,9 @@ static int segment(bc_mpicture *p)
 int bc_mpicture_load(const bc_measure_image *img, const char *what, bc_mpicture *p)
 {
     memset(p, 0, sizeof *p);
-    pthread_once(&g_quiet, quiet_leptonica);
+    int loaded = bc_lept_load();
+    if (loaded)
+        return loaded;
     PIX *pix = NULL;
     int s = read_pix(img, what, &pix);
     if (s)

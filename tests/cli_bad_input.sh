@@ -16,6 +16,18 @@ bend="$src/tests/data/bend_synthetic.csv"
 bendnoh="$tmp/bend_noh.csv"
 stiff="$src/tests/data/stiffness_block.csv"
 grep -v '^#' "$bend" | cut -d, -f1-3 > "$bendnoh"
+# pictures for measure: a cut section (a disc with a void near its top) and a straight tube
+sec="$tmp/section.png" tube="$tmp/tube.png"
+/usr/bin/python3 - "$sec" "$tube" <<'PY'
+import sys
+from PIL import Image, ImageDraw
+im = Image.new("L", (600, 600), 230); d = ImageDraw.Draw(im)
+d.ellipse((60, 60, 540, 540), fill=40); d.ellipse((150, 80, 450, 380), fill=230)
+im.save(sys.argv[1])
+im = Image.new("L", (900, 300), 230); d = ImageDraw.Draw(im)
+d.rectangle((0, 130, 700, 170), fill=40); d.ellipse((680, 130, 720, 170), fill=40)
+im.save(sys.argv[2])
+PY
 mkdir -p "$tmp/adir"
 tried=0 clean=0 no_value=0
 failures="$tmp/failures"; : > "$failures"
@@ -124,6 +136,15 @@ fit-bend|$bendnoh --radius 1.6mm --material VPS-16|--hf|q|um|kPa|165um|
 fit-bend|$bend --radius 1.6mm --material VPS-16|--format|e|||json|
 fit-bend|$bend --radius 1.6mm --material VPS-16|--out|s|||$tmp/o_fb|
 fit-bend|--radius 1.6mm --material VPS-16|$bend|p|||-|
+measure|section $sec|--scale|e|||200px/mm|
+measure|section $sec --scale 200px/mm|--top|e|||up|
+measure|section $sec --scale 200px/mm|--points|i|||181|
+measure|centerline $tube --scale 20px/mm|--clamp|e|||left|
+measure|centerline $tube --scale 20px/mm|--hanging|b|||-|
+measure|centerline $tube --scale 20px/mm|--window|q|mm|kPa|2mm|
+measure|section $sec --scale 200px/mm|--format|e|||json|
+measure|section $sec --scale 200px/mm|--out|s|||$tmp/o_meas|
+measure|section --scale 200px/mm|$sec|p|||-|
 fit-stiffness|--length 60mm --deflection 4mm --weight-per-length 0.11N/m|--test|e|||sag|
 fit-stiffness|--test sag --deflection 4mm --weight-per-length 0.11N/m|--length|q|mm|kPa|60mm|
 fit-stiffness|--test sag --length 60mm --weight-per-length 0.11N/m|--deflection|q|mm|kPa|4mm|
@@ -246,7 +267,7 @@ done < <(specs)
 
 # every option of every command's --help is listed above
 specs | cut -d'|' -f1,3 | sort -u > "$tmp/listed"
-for c in cast bend rod design figures validate init materials fit-rheology fit-bend fit-stiffness run serve; do
+for c in cast bend rod design figures validate init materials fit-rheology fit-bend fit-stiffness measure run serve; do
   "$cli" $c --help | grep -oE '^ {2,4}--[a-z][a-z-]*' | tr -d ' ' | while read -r o; do
     [ "$o" = --help ] && continue
     grep -qxF "$c|$o" "$tmp/listed" || echo "$c $o"

@@ -20,15 +20,22 @@
 #include <errno.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/socket.h>
+#include <time.h>
 
 enum { BODY_MAX = 4 << 20, CLIENTS = 64, PORT_DEFAULT = 8531 };
+/* What one request may ask: the rod's nodes times its points and shapes (a larger run is the
+ * command line's), and its time. */
+#define ROD_BUDGET 4e6
+#define DEADLINE_S 60.0
 
 static void usage(FILE *out)
 {
@@ -77,6 +84,8 @@ static struct {
                                            const char *);
     int (*get_connection_values)(struct MHD_Connection *, enum MHD_ValueKind,
                                  MHD_KeyValueIterator, void *);
+    const union MHD_ConnectionInfo *(*get_connection_info)(struct MHD_Connection *,
+                                                           enum MHD_ConnectionInfoType, ...);
 } mhd;
 
 static int mhd_load(void)
@@ -91,13 +100,14 @@ static int mhd_load(void)
     static const char *const symbols[] = {
         "MHD_start_daemon",        "MHD_stop_daemon",      "MHD_get_daemon_info",
         "MHD_create_response_from_buffer", "MHD_add_response_header", "MHD_queue_response",
-        "MHD_destroy_response",    "MHD_lookup_connection_value", "MHD_get_connection_values"};
+        "MHD_destroy_response",    "MHD_lookup_connection_value", "MHD_get_connection_values",
+        "MHD_get_connection_info"};
     void (**slots[])(void) = {
         (void (**)(void))&mhd.start_daemon,        (void (**)(void))&mhd.stop_daemon,
         (void (**)(void))&mhd.get_daemon_info,     (void (**)(void))&mhd.create_response_from_buffer,
         (void (**)(void))&mhd.add_response_header, (void (**)(void))&mhd.queue_response,
         (void (**)(void))&mhd.destroy_response,    (void (**)(void))&mhd.lookup_connection_value,
-        (void (**)(void))&mhd.get_connection_values};
+        (void (**)(void))&mhd.get_connection_values, (void (**)(void))&mhd.get_connection_info};
     for (size_t k = 0; k < sizeof symbols / sizeof symbols[0]; k++) {
         void *sym = dlsym(lib, symbols[k]);
         if (!sym)
@@ -154,10 +164,51 @@ static void flight_end(atomic_int *stop)
     pthread_mutex_unlock(&g_flights_lock);
 }
 
+/* Why a computation stopped early. */
+enum { GO_ON = 0, REPLACED, GONE, TOO_LONG, QUITTING };
+
+static atomic_int g_quit; /* the studio is stopping: every computation stops */
+
+/* A request in flight: its stop flag (set by the newer request that replaces it), its
+ * client's socket, its start. */
+typedef struct flight_ctx {
+    atomic_int stop;
+    int fd;   /* -1: unknown */
+    double t0;
+    int why;  /* set by the observer */
+} flight_ctx;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* The page hung up (the connection closed or reset): nobody waits for the answer. */
+static bool client_gone(int fd)
+{
+    if (fd < 0)
+        return false;
+    struct pollfd p = {fd, POLLIN, 0};
+    if (poll(&p, 1, 0) <= 0)
+        return false;
+    if (p.revents & (POLLERR | POLLHUP | POLLNVAL))
+        return true;
+    char b; /* readable with nothing to read: the other side closed */
+    return (p.revents & POLLIN) && recv(fd, &b, 1, MSG_PEEK | MSG_DONTWAIT) == 0;
+}
+
 static int observe_stop(const bc_event *e, void *user)
 {
     (void)e;
-    return atomic_load((atomic_int *)user);
+    flight_ctx *f = user;
+    f->why = atomic_load(&g_quit)             ? QUITTING
+             : atomic_load(&f->stop)          ? REPLACED
+             : now_s() - f->t0 > DEADLINE_S   ? TOO_LONG
+             : client_gone(f->fd)             ? GONE
+                                              : GO_ON;
+    return f->why != GO_ON;
 }
 
 /* ---- answers ---------------------------------------------------------------------------- */
@@ -240,6 +291,30 @@ static unsigned http_status(int s)
 
 static const char k_cancelled[] = "cancelled: a newer request from this page replaced it";
 
+/* The answer of a computation the observer stopped (false: it was not stopped). */
+static bool answer_stopped(answer *a, const flight_ctx *f)
+{
+    char msg[200];
+    switch (f->why) {
+    case REPLACED:
+        answer_error(a, MHD_HTTP_CONFLICT, k_cancelled, NULL);
+        return true;
+    case TOO_LONG:
+        snprintf(msg, sizeof msg, "stopped: the computation took longer than the studio's "
+                 "%g s (run it with the command line)", DEADLINE_S);
+        answer_error(a, MHD_HTTP_UNPROCESSABLE_CONTENT, msg, NULL);
+        return true;
+    case GONE:
+        answer_error(a, MHD_HTTP_CONFLICT, "stopped: the page hung up", NULL);
+        return true;
+    case QUITTING:
+        answer_error(a, MHD_HTTP_SERVICE_UNAVAILABLE, "stopped: the studio is stopping", NULL);
+        return true;
+    default:
+        return false;
+    }
+}
+
 /* ---- the experiments -------------------------------------------------------------------- */
 
 typedef struct request {
@@ -248,14 +323,50 @@ typedef struct request {
     bool too_large;
     cJSON *options; ///< the query's options, dashes as underscores
     char client[64];
+    char query_error[200]; ///< what is wrong with the query itself ("" if nothing)
 } request;
+
+/* Well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF). */
+static bool utf8(const char *t)
+{
+    const unsigned char *u = (const unsigned char *)t;
+    while (*u) {
+        int n = *u < 0x80 ? 0 : (*u >> 5) == 6 ? 1 : (*u >> 4) == 14 ? 2 : (*u >> 3) == 30 ? 3 : -1;
+        if (n < 0 || (n == 1 && *u < 0xC2))
+            return false;
+        unsigned cp = n == 0 ? *u : *u & (0x3F >> n);
+        for (int k = 1; k <= n; k++) {
+            if ((u[k] & 0xC0) != 0x80)
+                return false;
+            cp = cp << 6 | (u[k] & 0x3F);
+        }
+        if ((n == 2 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) ||
+            (n == 3 && (cp < 0x10000 || cp > 0x10FFFF)))
+            return false;
+        u += n + 1;
+    }
+    return true;
+}
 
 static enum MHD_Result collect_option(void *cls, enum MHD_ValueKind kind, const char *key,
                                       const char *value)
 {
     (void)kind;
-    cJSON *o = cls;
+    request *rq = cls;
+    cJSON *o = rq->options;
+    if (rq->query_error[0])
+        return MHD_YES;
+    if (!utf8(key) || (value && !utf8(value))) {
+        snprintf(rq->query_error, sizeof rq->query_error, "the query is not UTF-8 text (an "
+                 "option's name or value)");
+        return MHD_YES;
+    }
     char k[64];
+    if (strlen(key) >= sizeof k) {
+        snprintf(rq->query_error, sizeof rq->query_error, "an option's name of %zu characters: "
+                 "not an option", strlen(key));
+        return MHD_YES;
+    }
     snprintf(k, sizeof k, "%s", key);
     for (char *c = k; *c; c++)
         if (*c == '-')
@@ -267,7 +378,16 @@ static enum MHD_Result collect_option(void *cls, enum MHD_ValueKind kind, const 
         v = cJSON_CreateBool(!value || strcmp(value, "false") != 0);
     else
         v = cJSON_CreateString(value ? value : "");
-    cJSON_DeleteItemFromObjectCaseSensitive(o, k);
+    if (cJSON_GetObjectItemCaseSensitive(o, k)) {
+        /* as the command line: an option given twice is refused */
+        cJSON_Delete(v);
+        snprintf(rq->query_error, sizeof rq->query_error, "option --%.60s given twice (give it "
+                 "once)", key);
+        for (char *c = rq->query_error + 9; *c && *c != ' '; c++)
+            if (*c == '_')
+                *c = '-';
+        return MHD_YES;
+    }
     cJSON_AddItemToObject(o, k, v);
     return MHD_YES;
 }
@@ -304,9 +424,9 @@ static bool no_options(const request *rq, answer *a, const char *what)
     return false;
 }
 
-static void run_cast(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+static void run_cast(const bc_design *d, const request *rq, answer *a, flight_ctx *f)
 {
-    (void)stop;
+    (void)f;
     if (!no_options(rq, a, "cast experiment"))
         return;
     bc_exp_cast_def def;
@@ -323,38 +443,47 @@ static void run_cast(const bc_design *d, const request *rq, answer *a, atomic_in
     bc_exp_cast_destroy(r);
 }
 
-static void run_bend(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+static void run_bend(const bc_design *d, const request *rq, answer *a, flight_ctx *f)
 {
     bc_exp_bend_def def;
     bc_exp_bend_def_init(&def);
     def.design = d;
     if (!options_into(rq, a, read_bend, &def))
         return;
-    bc_observer obs = {observe_stop, stop};
+    bc_observer obs = {observe_stop, f};
     bc_exp_bend_result *r = NULL;
     int s = bc_exp_bend_run(&def, &obs, &r);
     if (s == BC_OK && r)
         answer_json(a, bc_exp_bend_json(r));
-    else
-        answer_error(a, http_status(atomic_load(stop) ? BC_CANCELLED : s),
-                     atomic_load(stop) ? k_cancelled : bc_last_error(), NULL);
+    else if (!answer_stopped(a, f))
+        answer_error(a, http_status(s), bc_last_error(), NULL);
     bc_exp_bend_destroy(r);
 }
 
-static void run_rod(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+static void run_rod(const bc_design *d, const request *rq, answer *a, flight_ctx *f)
 {
     bc_exp_rod_def def;
     bc_exp_rod_def_init(&def);
     def.design = d;
     if (!options_into(rq, a, read_rod, &def))
         return;
-    bc_observer obs = {observe_stop, stop};
+    double points = (def.pressure_points > 0 ? def.pressure_points : 41) +
+                    (def.curvature_points > 0 ? def.curvature_points : 0) +
+                    (def.elongation_points > 0 ? def.elongation_points : 0) + def.shapes;
+    if ((def.segments + 1.0) * points > ROD_BUDGET) {
+        char msg[300];
+        snprintf(msg, sizeof msg, "--nodes %d with %g points and shapes: the studio runs at most "
+                 "%g node-points a request (run it with bubblecast rod)", def.segments,
+                 points, ROD_BUDGET);
+        answer_error(a, MHD_HTTP_BAD_REQUEST, msg, NULL);
+        return;
+    }
+    bc_observer obs = {observe_stop, f};
     bc_exp_rod_result *r = NULL;
     int s = bc_exp_rod_run(&def, &obs, &r);
     if (s == BC_OK && r) {
         answer_json(a, bc_exp_rod_json(r));
-    } else if (atomic_load(stop)) {
-        answer_error(a, MHD_HTTP_CONFLICT, k_cancelled, NULL);
+    } else if (answer_stopped(a, f)) {
     } else {
         /* the message the command prints; the branch up to where it stopped beside it */
         char *partial = r ? bc_exp_rod_json(r) : NULL;
@@ -365,7 +494,7 @@ static void run_rod(const bc_design *d, const request *rq, answer *a, atomic_int
     bc_exp_rod_destroy(r);
 }
 
-static void run_chain(const bc_design *d, const request *rq, answer *a, atomic_int *stop)
+static void run_chain(const bc_design *d, const request *rq, answer *a, flight_ctx *f)
 {
     if (!no_options(rq, a, "run"))
         return;
@@ -374,19 +503,18 @@ static void run_chain(const bc_design *d, const request *rq, answer *a, atomic_i
     def.design = d;
     def.program_curves = true; /* as bubblecast run */
     def.rod_shapes = 41;
-    bc_observer obs = {observe_stop, stop};
+    bc_observer obs = {observe_stop, f};
     bc_exp_chain_result *r = NULL;
     int s = bc_exp_chain_run(&def, &obs, &r);
-    if (r && !atomic_load(stop))
+    if (r && f->why == GO_ON)
         answer_json(a, bc_exp_chain_json(r));
-    else
-        answer_error(a, http_status(atomic_load(stop) ? BC_CANCELLED : s),
-                     atomic_load(stop) ? k_cancelled : bc_last_error(), NULL);
+    else if (!answer_stopped(a, f))
+        answer_error(a, http_status(s), bc_last_error(), NULL);
     bc_exp_chain_destroy(r);
 }
 
 typedef void (*experiment_fn)(const bc_design *d, const request *rq, answer *a,
-                              atomic_int *stop);
+                              flight_ctx *f);
 
 static const struct {
     const char *name;
@@ -394,7 +522,8 @@ static const struct {
 } k_experiments[] = {
     {"cast", run_cast}, {"bend", run_bend}, {"rod", run_rod}, {"run", run_chain}};
 
-static void run_experiment(experiment_fn fn, const char *name, const request *rq, answer *a)
+static void run_experiment(experiment_fn fn, const char *name, const request *rq, int fd,
+                           answer *a)
 {
     bc_design *d = malloc(sizeof *d);
     if (!d) {
@@ -402,16 +531,26 @@ static void run_experiment(experiment_fn fn, const char *name, const request *rq
         return;
     }
     bc_design_init(d);
-    int s = rq->size ? bc_design_parse(rq->body, "design", d) : BC_OK;
+    /* a body names no files: the studio reads nothing but what it is sent */
+    int s = rq->size && memchr(rq->body, '\0', rq->size)
+                ? (answer_error(a, MHD_HTTP_BAD_REQUEST, "design: a NUL byte in the body: not a "
+                                                         "JSON text", NULL),
+                   -100)
+            : rq->size ? bc_design_parse_at(rq->body, "design", BC_DESIGN_NO_FILES, d)
+                       : BC_OK;
+    if (s == -100) {
+        free(d);
+        return;
+    }
     if (s) {
         answer_error(a, http_status(s), bc_last_error(), NULL);
         free(d);
         return;
     }
-    atomic_int stop = 0;
-    flight_begin(rq->client, name, &stop);
-    fn(d, rq, a, &stop);
-    flight_end(&stop);
+    flight_ctx f = {0, fd, now_s(), GO_ON};
+    flight_begin(rq->client, name, &f.stop);
+    fn(d, rq, a, &f);
+    flight_end(&f.stop);
     free(d);
 }
 
@@ -562,6 +701,17 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
         if (!rq)
             return MHD_NO;
         *con_cls = rq;
+        /* refused before the body is read: a foreign page's name, a body too large */
+        answer early = {0};
+        const char *length = mhd.lookup_connection_value(c, MHD_HEADER_KIND, "Content-Length");
+        if (!host_allowed(mhd.lookup_connection_value(c, MHD_HEADER_KIND, "Host")))
+            answer_error(&early, MHD_HTTP_FORBIDDEN, "the studio answers pages of this machine "
+                                                     "only (Host: localhost or 127.0.0.1)", NULL);
+        else if (length && strtod(length, NULL) > BODY_MAX)
+            answer_error(&early, MHD_HTTP_CONTENT_TOO_LARGE, "the design is larger than 4 MiB",
+                         NULL);
+        if (early.status)
+            return send_answer(c, &early);
         return MHD_YES;
     }
     if (*data_size) {
@@ -613,7 +763,8 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
         if (!post)
             answer_error(&a, MHD_HTTP_METHOD_NOT_ALLOWED,
                          "POST the design's JSON to run the experiment", NULL);
-        else if (!type || strncmp(type, "application/json", 16) != 0)
+        else if (!type || strncasecmp(type, "application/json", 16) != 0 ||
+                 (type[16] && type[16] != ';' && type[16] != ' '))
             /* a form of another site cannot send it without asking first (CORS) */
             answer_error(&a, MHD_HTTP_UNSUPPORTED_MEDIA_TYPE,
                          "the body is a design's JSON: Content-Type: application/json", NULL);
@@ -624,12 +775,23 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
             rq->options = cJSON_CreateObject();
             const char *client =
                 mhd.lookup_connection_value(c, MHD_HEADER_KIND, "X-Bubblecast-Client");
+            if (client && strlen(client) >= sizeof rq->client) {
+                answer_error(&a, MHD_HTTP_BAD_REQUEST, "X-Bubblecast-Client: at most 63 "
+                                                       "characters", NULL);
+                return send_answer(c, &a);
+            }
             snprintf(rq->client, sizeof rq->client, "%s", client ? client : "");
             if (!rq->options)
                 answer_error(&a, MHD_HTTP_INTERNAL_SERVER_ERROR, "out of memory", NULL);
             else {
-                mhd.get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect_option, rq->options);
-                run_experiment(k_experiments[k].run, k_experiments[k].name, rq, &a);
+                mhd.get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect_option, rq);
+                const union MHD_ConnectionInfo *ci =
+                    mhd.get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
+                if (rq->query_error[0])
+                    answer_error(&a, MHD_HTTP_BAD_REQUEST, rq->query_error, NULL);
+                else
+                    run_experiment(k_experiments[k].run, k_experiments[k].name, rq,
+                                   ci ? (int)ci->connect_fd : -1, &a);
             }
         }
         return send_answer(c, &a);
@@ -733,7 +895,7 @@ int bc_cmd_serve(int argc, char **argv)
         (uint16_t)port, NULL, NULL, handle, &srv, MHD_OPTION_SOCK_ADDR,
         v6 ? (struct sockaddr *)&a6 : (struct sockaddr *)&a4, MHD_OPTION_NOTIFY_COMPLETED,
         completed, NULL, MHD_OPTION_CONNECTION_LIMIT, (unsigned)CLIENTS,
-        MHD_OPTION_CONNECTION_TIMEOUT, 120u, MHD_OPTION_END);
+        MHD_OPTION_CONNECTION_TIMEOUT, 30u, MHD_OPTION_END);
     if (!daemon) {
         pthread_sigmask(SIG_UNBLOCK, &stop_signals, NULL);
         bc_io_free(srv.design_json);
@@ -749,8 +911,12 @@ int bc_cmd_serve(int argc, char **argv)
     fflush(stdout);
     int sig = 0;
     sigwait(&stop_signals, &sig);
-    mhd.stop_daemon(daemon);
+    /* every computation stops at its next step; a second Ctrl-C ends the process at once */
+    atomic_store(&g_quit, 1);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
     pthread_sigmask(SIG_UNBLOCK, &stop_signals, NULL);
+    mhd.stop_daemon(daemon);
     bc_io_free(srv.design_json);
     return CLI_OK;
 }

@@ -15,6 +15,7 @@ import json
 import os
 import re
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -174,8 +175,32 @@ status, _ = request(port, "GET", "/studio/../../etc/passwd")
 check(status == 404, "a path outside the page's files is 404")
 status, _ = request(port, "GET", "/api/design", headers={"Host": "rebind.example:%d" % port})
 check(status == 403, "a Host that is not this machine is refused (403: DNS rebinding)")
-status, text = request(port, "POST", "/api/rod?scenario=free", "x" * (5 << 20))
-check(status == 413, "a body over 4 MiB is refused (413)")
+# a body over 4 MiB is refused from its header, before a byte of it is read
+sock = socket.create_connection(("127.0.0.1", port), timeout=30)
+sock.sendall(b"POST /api/rod?scenario=free HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+             b"Content-Type: application/json\r\nContent-Length: 5242880\r\n\r\n")
+head = sock.recv(4096).decode("latin-1")
+sock.close()
+check(head.startswith("HTTP/1.1 413"), "a body over 4 MiB is refused from its header (413)")
+
+# what the query itself gets wrong, as the command line does
+for path, want in [("/api/rod?scenario=free&scenario=hang", "option --scenario given twice"),
+                   ("/api/rod?scenario=free&pressure=%ff", "the query is not UTF-8"),
+                   ("/api/rod?scenario=free&nodes=100000&pressure=0:30kPa:100",
+                    "the studio runs at most")]:
+    status, text = request(port, "POST", path, body)
+    check(status == 400 and want in json.loads(text)["error"],
+          "%s: 400, %s (%s)" % (path, want, text.strip()[:120]))
+status, text = request(port, "POST", "/api/cast", '{"material": "@/etc/passwd"}')
+check(status == 400 and "may name no files" in text, "a design sent names no file (%s)" % text.strip())
+status, text = request(port, "POST", "/api/cast", '{"material": "VPS-32"}\u0000junk')
+check(status == 400 and "NUL" in text, "a body with a NUL byte is refused")
+status, text = request(port, "POST", "/api/cast", body, {"Content-Type": "Application/JSON; charset=utf-8"})
+check(status == 200, "the media type is matched case-insensitively")
+status, text = request(port, "POST", "/api/cast", body, {"Content-Type": "application/jsonx"})
+check(status == 415, "application/jsonx is not JSON")
+status, text = request(port, "POST", "/api/cast", body, {"X-Bubblecast-Client": "x" * 80})
+check(status == 400, "a client id over 63 characters is refused")
 
 # ---- a request replaced by a newer one from the same page stops -------------------------
 slow = "/api/rod?scenario=free&motion=200s&pressure=0:30kPa:4000&nodes=200&program=sine&period=1s"
@@ -204,6 +229,28 @@ check(old_status == 409 and json.loads(old_text).get("cancelled") is True,
       "the replaced request answers 409 cancelled (%d, after %.2f s)" % (old_status, elapsed))
 check(answers["new"][0] == 200 and answers["other"][0] == 200, "the newer requests answer 200")
 
+# ---- a page that hangs up stops its computation -----------------------------------------
+def cpu_seconds(pid):
+    f = open("/proc/%d/stat" % pid).read().rsplit(")", 1)[1].split()
+    return (int(f[11]) + int(f[12])) / os.sysconf("SC_CLK_TCK")
+
+
+payload = body.encode()
+sock = socket.create_connection(("127.0.0.1", port), timeout=30)
+sock.sendall(("POST %s HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+              "Content-Length: %d\r\n\r\n" % (slow, len(payload))).encode() + payload)
+time.sleep(1.0)
+busy0 = cpu_seconds(proc.pid)
+time.sleep(1.0)
+busy = cpu_seconds(proc.pid) - busy0
+sock.close()
+time.sleep(1.0)
+idle0 = cpu_seconds(proc.pid)
+time.sleep(2.0)
+idle = cpu_seconds(proc.pid) - idle0
+check(busy > 0.3 and idle < 0.2, "a page that hangs up stops its computation (CPU %.2f s in the "
+      "second before, %.2f s in the 2 s after)" % (busy, idle))
+
 # ---- the page's files, built into the tool ---------------------------------------------
 status, text = request(port, "GET", "/")
 if os.path.exists(os.path.join(SRC, "web", "studio", "index.html")):
@@ -213,13 +260,21 @@ if os.path.exists(os.path.join(SRC, "web", "studio", "index.html")):
             status, text = request(port, "GET", "/vendor/" + name)
             check(status == 200 and len(text) > 1000, "GET /vendor/%s serves the pinned three.js" % name)
 
+# SIGTERM in the middle of a computation: it stops at its next step, the studio exits
+t = threading.Thread(target=run, args=("busy", slow, "page-9"))
+t.start()
+time.sleep(1.0)
+t0 = time.monotonic()
 proc.send_signal(signal.SIGTERM)
 try:
     rc = proc.wait(timeout=10)
 except subprocess.TimeoutExpired:
     proc.kill()
     rc = -1
-check(rc == 0, "SIGTERM stops the studio cleanly (exit %d)" % rc)
+t.join()
+check(rc == 0 and time.monotonic() - t0 < 3,
+      "SIGTERM stops the studio cleanly, a computation running (exit %d in %.2f s; it answered "
+      "%s)" % (rc, time.monotonic() - t0, answers.get("busy", ("-",))[0]))
 
 # ---- another address only when asked ---------------------------------------------------
 p2, host2, port2 = start("--host", "0.0.0.0", "--port", "0")

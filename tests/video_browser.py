@@ -15,8 +15,13 @@ import sys
 from PIL import Image
 
 CHROMIUM = ["chromium", "--headless", "--no-sandbox", "--disable-gpu",
-            "--disable-background-networking", "--virtual-time-budget=8000",
-            "--window-size=800,700"]
+            "--disable-background-networking", "--window-size=800,700"]
+
+
+def budget(attempt):
+    """The page's virtual time, longer at each try: on a busy machine the media pipeline,
+    which decodes in real time beside it, needs more of it."""
+    return ["--virtual-time-budget=%d" % (8000 * (attempt + 1))]
 
 PAGE = """<!doctype html><html><body style="margin:0;background:#808080">
 <video id="v" src="%s" width="640" height="560" muted preload="auto"></video>
@@ -64,10 +69,10 @@ def main():
         with open(page, "w") as f:
             f.write(PAGE % ("motion." + fmt))
         # the media pipeline decodes in real time beside the page's virtual time: on a busy
-        # machine the seek may not be done when the page is dumped, so up to three tries
-        for attempt in range(3):
-            dom = subprocess.run(CHROMIUM + ["--dump-dom", "file://" + page], capture_output=True,
-                                 text=True, timeout=120).stdout
+        # machine the seek may not be done when the page is dumped, so up to five tries
+        for attempt in range(5):
+            dom = subprocess.run(CHROMIUM + budget(attempt) + ["--dump-dom", "file://" + page],
+                                 capture_output=True, text=True, timeout=120).stdout
             m = re.search(r'id="s"[^>]*>([^<]*)<', dom)
             status = m.group(1) if m else ""
             m = re.match(r"loaded (\d+)x(\d+) duration ([0-9.]+) seeked ([0-9.]+)", status)
@@ -80,18 +85,25 @@ def main():
                   m.group(3))
             check("%s: seeked to the middle" % fmt, abs(float(m.group(4)) - 0.52) < 0.041, m.group(4))
         shot = os.path.join(out, "screens", "motion_%s.png" % fmt)
-        subprocess.run(CHROMIUM + ["--screenshot=" + shot, "file://" + page], capture_output=True,
-                       timeout=120)
-        check("%s: a screenshot" % fmt, os.path.exists(shot))
-        if os.path.exists(shot):
+        white = dark = 0
+        for attempt in range(5):  # the frame decoded before the dump, as above
+            if os.path.exists(shot):
+                os.remove(shot)
+            subprocess.run(CHROMIUM + budget(attempt) + ["--screenshot=" + shot, "file://" + page],
+                           capture_output=True, timeout=120)
+            if not os.path.exists(shot):
+                continue
             im = Image.open(shot).convert("RGB").crop((0, 0, 640, 560))
             px = list(im.getdata())
             white = sum(1 for p in px if min(p) > 245) / len(px)
             dark = sum(1 for p in px if max(p) < 80) / len(px)
-            # the plot: a white field (about 80%) with black axes, ticks and text (over 1%);
-            # a blank page would be all grey, a broken video a small icon on grey
-            check("%s: the screenshot shows the plot (white %.2f, dark %.3f)" % (fmt, white, dark),
-                  white > 0.6 and dark > 0.005)
+            if white > 0.6 and dark > 0.005:
+                break
+        check("%s: a screenshot" % fmt, os.path.exists(shot))
+        # the plot: a white field (about 80%) with black axes, ticks and text (over 1%); a
+        # blank page would be all grey, a broken video a small icon on grey
+        check("%s: the screenshot shows the plot (white %.2f, dark %.3f)" % (fmt, white, dark),
+              white > 0.6 and dark > 0.005)
     print("%d passed, %d failed" % (passed, failed))
     return 1 if failed else 0
 

@@ -209,6 +209,9 @@ int bc_design_parse(const char *text, const char *source, bc_design *out);
  * current directory); bc_design_load reads them relative to the design file. */
 int bc_design_parse_at(const char *text, const char *source, const char *base_dir,
                        bc_design *out);
+/* As base_dir: the design may name no file (a design sent over the network to the studio). */
+extern const char bc_design_no_files[];
+#define BC_DESIGN_NO_FILES bc_design_no_files
 /* The scaling law a design asks for: its "inflation" law, or the paper's (NULL: the
  * paper's). */
 bc_scaling_law bc_design_law(const struct bc_design *d);

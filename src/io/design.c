@@ -1183,6 +1183,8 @@ static long too_deep(const char *s)
     return -1;
 }
 
+const char bc_design_no_files[] = "(no files)";
+
 /* A file a design names ("@material.json"): its JSON (comments allowed), relative to the
  * design's directory; its path as read into path. NULL and a message naming key on error. */
 static cJSON *read_named_file(const char *key, const char *ref, const char *base_dir,
@@ -1191,6 +1193,11 @@ static cJSON *read_named_file(const char *key, const char *ref, const char *base
     const char *name = ref + 1;
     if (!name[0]) {
         *status = bc_error(BC_ERR_PARSE, "%s: '@' names no file (\"@material.json\")", key);
+        return NULL;
+    }
+    if (base_dir == bc_design_no_files) {
+        *status = bc_error(BC_ERR_INVALID, "%s: '%s': this design may name no files: give "
+                                           "what the file holds in the design itself", key, ref);
         return NULL;
     }
     if (name[0] == '/' || !base_dir || !base_dir[0])
@@ -1270,6 +1277,10 @@ static int read_table(const cJSON *t, bc_design *d, const char *base_dir)
 {
     if (cJSON_IsString(t) && t->valuestring[0] == '@') {
         const char *name = t->valuestring + 1;
+        if (base_dir == bc_design_no_files)
+            return bc_error(BC_ERR_INVALID, "inflation.table: '%s': this design may name no "
+                                            "files: give the rows ([[P, kappa], ...]) in the "
+                                            "design itself", t->valuestring);
         char path[1024];
         if (name[0] == '/' || !base_dir || !base_dir[0])
             snprintf(path, sizeof path, "%s", name);

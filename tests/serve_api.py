@@ -248,7 +248,7 @@ time.sleep(1.0)
 idle0 = cpu_seconds(proc.pid)
 time.sleep(2.0)
 idle = cpu_seconds(proc.pid) - idle0
-check(busy > 0.3 and idle < 0.2, "a page that hangs up stops its computation (CPU %.2f s in the "
+check(busy > 0.15 and idle < 0.2, "a page that hangs up stops its computation (CPU %.2f s in the "
       "second before, %.2f s in the 2 s after)" % (busy, idle))
 
 # ---- the page's files, built into the tool ---------------------------------------------

@@ -50,20 +50,36 @@ static void usage(FILE *out)
 typedef struct options {
     const char *image, *out;
     cli_format format;
-    double scale;
-    int top, points, clamp;
-    bool hanging, help;
-    double window;
+    cJSON *opts; ///< the measurement's options as typed, for the library to read
+    bool help;
 } options;
 
 static int parse(int argc, char **argv, bool section, options *o)
 {
+    /* the measurement's options, read by the library (bc_exp_measure_*_def_from_json) */
+    static const char *const k_section[] = {"--scale", "--top", "--points"};
+    static const char *const k_centerline[] = {"--scale", "--clamp", "--window"};
+    const char *const *names = section ? k_section : k_centerline;
     for (int i = 1; i < argc; i++) {
         const char *v;
-        bool missing = false;
+        bool missing = false, taken = false;
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             o->help = true;
             return CLI_OK;
+        }
+        for (int k = 0; k < 3 && !taken; k++) {
+            if (!cli_option(argc, argv, &i, names[k], &v, &missing))
+                continue;
+            if (missing)
+                return cli_error(CLI_BAD_INPUT, "%s needs a value%s", names[k],
+                                 k == 0 ? " (e.g. 200px/mm or 5um/px)" : "");
+            cJSON_AddItemToObject(o->opts, names[k] + 2, cJSON_CreateString(v));
+            taken = true;
+        }
+        if (taken)
+            continue;
+        if (!section && strcmp(argv[i], "--hanging") == 0) {
+            cJSON_AddItemToObject(o->opts, "hanging", cJSON_CreateTrue());
         } else if (cli_option(argc, argv, &i, "--format", &v, &missing)) {
             if (missing)
                 return cli_error(CLI_BAD_INPUT, "--format needs a value (table, json, csv)");
@@ -73,43 +89,6 @@ static int parse(int argc, char **argv, bool section, options *o)
             if (missing || !v[0])
                 return cli_error(CLI_BAD_INPUT, "--out needs a directory");
             o->out = v;
-        } else if (cli_option(argc, argv, &i, "--scale", &v, &missing)) {
-            if (missing)
-                return cli_error(CLI_BAD_INPUT, "--scale needs a value (e.g. 200px/mm or "
-                                                "5um/px)");
-            if (bc_measure_scale_parse(v, &o->scale))
-                return cli_error(CLI_BAD_INPUT, "--scale: %s", bc_last_error());
-        } else if (section && cli_option(argc, argv, &i, "--top", &v, &missing)) {
-            if (missing || (o->top = bc_measure_top_find(v)) < 0)
-                return cli_error(CLI_BAD_INPUT, "--top '%s': must be thinnest or up",
-                                 missing ? "" : v);
-        } else if (section && cli_option(argc, argv, &i, "--points", &v, &missing)) {
-            char *end = NULL;
-            long n = missing ? 0 : strtol(v, &end, 10);
-            if (missing || end == v || *end || n < 3 || n > BC_MEASURE_PROFILE_MAX)
-                return cli_error(CLI_BAD_INPUT,
-                                 "--points '%s': must be a whole number from 3 "
-                                 "to %d",
-                                 missing ? "" : v, BC_MEASURE_PROFILE_MAX);
-            o->points = (int)n;
-        } else if (!section && cli_option(argc, argv, &i, "--clamp", &v, &missing)) {
-            if (missing || (o->clamp = bc_measure_side_find(v)) < 0)
-                return cli_error(CLI_BAD_INPUT,
-                                 "--clamp '%s': must be left, right, top or "
-                                 "bottom",
-                                 missing ? "" : v);
-        } else if (!section && strcmp(argv[i], "--hanging") == 0) {
-            o->hanging = true;
-        } else if (!section && cli_option(argc, argv, &i, "--window", &v, &missing)) {
-            if (missing)
-                return cli_error(CLI_BAD_INPUT, "--window needs a length (e.g. 2mm)");
-            if (cli_parse_quantity("--window", v, "length", &o->window))
-                return CLI_BAD_INPUT;
-            if (!(o->window > 0 && o->window <= 1))
-                return cli_error(CLI_BAD_INPUT,
-                                 "--window = %g mm: must be > 0 and at most "
-                                 "1000 mm",
-                                 o->window * 1e3);
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
             return cli_error(CLI_BAD_INPUT, "measure %s: unknown option '%s' (see --help)", argv[0],
                              argv[i]);
@@ -124,12 +103,24 @@ static int parse(int argc, char **argv, bool section, options *o)
         return CLI_OK;
     if (!o->image)
         return cli_error(CLI_BAD_INPUT, "measure %s: no picture given (see --help)", argv[0]);
-    if (isnan(o->scale))
-        return cli_error(CLI_BAD_INPUT,
-                         "measure %s: --scale is needed: the picture's pixels "
-                         "per length (e.g. 200px/mm or 5um/px)",
-                         argv[0]);
     return CLI_OK;
+}
+
+/* The options into the definition, by the library (its messages). */
+static int options_into(options *o, int (*read)(const char *, void *), void *def)
+{
+    char *text = cJSON_PrintUnformatted(o->opts);
+    if (!text)
+        return cli_error(CLI_FAILED, "out of memory");
+    int s = read(text, def);
+    cJSON_free(text);
+    return s ? cli_error(cli_exit_code(s), "%s", bc_last_error()) : CLI_OK;
+}
+
+static int read_section(const char *j, void *d) { return bc_exp_measure_section_def_from_json(j, d); }
+static int read_centerline(const char *j, void *d)
+{
+    return bc_exp_measure_centerline_def_from_json(j, d);
 }
 
 typedef int (*stream_writer)(const void *r, FILE *f);
@@ -167,19 +158,20 @@ static int write_json_text(const char *dir, const char *name, char *text, cJSON 
     return cli_file_commit(f, dir, name, tmp);
 }
 
-static cJSON *input_json(const options *o, bool section)
+static cJSON *input_json(const options *o, const bc_exp_measure_section_def *sd,
+                         const bc_exp_measure_centerline_def *cd)
 {
     cJSON *in = cJSON_CreateObject();
     cJSON_AddStringToObject(in, "image", o->image);
-    cJSON_AddNumberToObject(in, "scale_px_per_m", o->scale);
-    if (section) {
-        cJSON_AddStringToObject(in, "top", bc_measure_top_name(o->top));
-        cJSON_AddNumberToObject(in, "points", o->points);
+    cJSON_AddNumberToObject(in, "scale_px_per_m", sd ? sd->scale : cd->scale);
+    if (sd) {
+        cJSON_AddStringToObject(in, "top", bc_measure_top_name(sd->top));
+        cJSON_AddNumberToObject(in, "points", sd->profile_points);
     } else {
-        cJSON_AddStringToObject(in, "clamp", bc_measure_side_name(o->clamp));
-        cJSON_AddBoolToObject(in, "hanging", o->hanging);
-        if (!isnan(o->window))
-            cJSON_AddNumberToObject(in, "window", o->window);
+        cJSON_AddStringToObject(in, "clamp", bc_measure_side_name(cd->clamp));
+        cJSON_AddBoolToObject(in, "hanging", cd->hanging);
+        if (!isnan(cd->window))
+            cJSON_AddNumberToObject(in, "window", cd->window);
     }
     return in;
 }
@@ -201,14 +193,18 @@ static int print_json(char *text)
     return CLI_OK;
 }
 
+
 static int measure_section(int argc, char **argv)
 {
     options o = {0};
     o.format = CLI_TABLE;
-    o.scale = NAN;
-    o.points = 181;
-    o.window = NAN;
-    int s = parse(argc, argv, true, &o);
+    o.opts = cJSON_CreateObject();
+    bc_exp_measure_section_def d;
+    bc_exp_measure_section_def_init(&d);
+    int s = o.opts ? parse(argc, argv, true, &o) : cli_error(CLI_FAILED, "out of memory");
+    if (!s && !o.help)
+        s = options_into(&o, read_section, &d);
+    cJSON_Delete(o.opts);
     if (s || o.help) {
         if (o.help)
             usage(stdout);
@@ -216,12 +212,7 @@ static int measure_section(int argc, char **argv)
     }
     if (o.out && (s = cli_out_dir_ready(o.out)))
         return s;
-    bc_exp_measure_section_def d;
-    bc_exp_measure_section_def_init(&d);
     d.image.path = o.image;
-    d.scale = o.scale;
-    d.top = o.top;
-    d.profile_points = o.points;
     bc_exp_measure_section_result *r = NULL;
     int ms = bc_exp_measure_section_run(&d, NULL, &r);
     if (ms != BC_OK)
@@ -255,7 +246,7 @@ static int measure_section(int argc, char **argv)
         if (!(s = write_stream(o.out, "profile.csv", section_csv, r)) &&
             !(s = write_stream(o.out, "overlay.png", section_png, r)) &&
             !(s = write_json_text(o.out, "section.json", bc_exp_measure_section_json(r), &summary)))
-            s = cli_write_run_json(o.out, argc, argv, input_json(&o, true), summary);
+            s = cli_write_run_json(o.out, argc, argv, input_json(&o, &d, NULL), summary);
         else
             cJSON_Delete(summary);
     }
@@ -267,10 +258,13 @@ static int measure_centerline(int argc, char **argv)
 {
     options o = {0};
     o.format = CLI_TABLE;
-    o.scale = NAN;
-    o.window = NAN;
-    o.clamp = BC_MEASURE_LEFT;
-    int s = parse(argc, argv, false, &o);
+    o.opts = cJSON_CreateObject();
+    bc_exp_measure_centerline_def d;
+    bc_exp_measure_centerline_def_init(&d);
+    int s = o.opts ? parse(argc, argv, false, &o) : cli_error(CLI_FAILED, "out of memory");
+    if (!s && !o.help)
+        s = options_into(&o, read_centerline, &d);
+    cJSON_Delete(o.opts);
     if (s || o.help) {
         if (o.help)
             usage(stdout);
@@ -278,13 +272,7 @@ static int measure_centerline(int argc, char **argv)
     }
     if (o.out && (s = cli_out_dir_ready(o.out)))
         return s;
-    bc_exp_measure_centerline_def d;
-    bc_exp_measure_centerline_def_init(&d);
     d.image.path = o.image;
-    d.scale = o.scale;
-    d.clamp = o.clamp;
-    d.hanging = o.hanging;
-    d.window = o.window;
     bc_exp_measure_centerline_result *r = NULL;
     int ms = bc_exp_measure_centerline_run(&d, NULL, &r);
     if (ms != BC_OK)
@@ -315,7 +303,7 @@ static int measure_centerline(int argc, char **argv)
             !(s = write_stream(o.out, "overlay.png", centerline_png, r)) &&
             !(s = write_json_text(o.out, "centerline.json", bc_exp_measure_centerline_json(r),
                                   &summary)))
-            s = cli_write_run_json(o.out, argc, argv, input_json(&o, false), summary);
+            s = cli_write_run_json(o.out, argc, argv, input_json(&o, NULL, &d), summary);
         else
             cJSON_Delete(summary);
     }

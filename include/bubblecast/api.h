@@ -98,6 +98,11 @@ int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *us
  * (exp_calibrate.h's bc_exp_fit_bend_table): table the CSV's text or "@path"; options as the
  * command's, without dashes ({"radius": "1.6mm", "material": "VPS-16"}). */
 int bc_api_fit_bend_run(const char *table, const char *options_json, bc_api_result **result);
+/* A photograph measured, as `bubblecast measure WHAT IMAGE` measures it (exp_measure.h):
+ * what "section" or "centerline", image its file, options as the command's without dashes
+ * ({"scale": "200px/mm", "top": "up"}; {"scale": "20px/mm", "clamp": "left", "hanging": true}). */
+int bc_api_measure_run(const char *what, const char *image, const char *options_json,
+                       bc_api_result **result);
 void bc_api_result_destroy(bc_api_result *result);
 /* The library's serialisation (what the command line prints with --format json); free
  * with bc_api_free. */

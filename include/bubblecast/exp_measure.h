@@ -68,6 +68,17 @@ int bc_measure_top_find(const char *name);
 const char *bc_measure_side_name(int side);
 int bc_measure_side_find(const char *name);
 
+/* A measurement's options as a JSON object of the command line's names, without the
+ * dashes: "scale" ("200px/mm"), and "top", "points" (section) or "clamp", "hanging",
+ * "window" (centerline), on top of def's values; the scale is needed. The command line's
+ * messages. */
+struct bc_exp_measure_section_def;
+struct bc_exp_measure_centerline_def;
+int bc_exp_measure_section_def_from_json(const char *options_json,
+                                         struct bc_exp_measure_section_def *def);
+int bc_exp_measure_centerline_def_from_json(const char *options_json,
+                                            struct bc_exp_measure_centerline_def *def);
+
 /* The picture: a file, or its bytes in memory. */
 typedef struct bc_measure_image {
     const char *path;          ///< the file (NULL: data)

@@ -56,7 +56,7 @@ import numpy as np
 __all__ = [
     "Error", "version", "resolve", "film_thickness", "viscosity", "membrane_from_wait",
     "wait_for_membrane", "scaling_curvature", "cast", "cast_report", "bend",
-    "rod", "program", "run", "fit_bend", "FLAGS", "Result",
+    "rod", "program", "run", "fit_bend", "measure", "FLAGS", "Result",
 ]
 
 
@@ -139,6 +139,7 @@ _proto(_lib, "bc_api_result_points", _i, ctypes.c_void_p)
 _proto(_lib, "bc_api_rod_column", _i, ctypes.c_void_p, _cp, _dp, _i)
 _proto(_lib, "bc_api_cast_run", _i, _cp, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_fit_bend_run", _i, _cp, _cp, ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_measure_run", _i, _cp, _cp, _cp, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_program_run", _i, _cp, _cp, _i, ctypes.c_long, _i, _OBSERVER,
        ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_chain_run", _i, _cp, _OBSERVER, ctypes.c_void_p,
@@ -715,6 +716,25 @@ def fit_bend(table, **options):
     opts = json.dumps({k: v for k, v in options.items() if v is not None})
     handle = ctypes.c_void_p()
     s = _lib.bc_api_fit_bend_run(table.encode(), opts.encode(), ctypes.byref(handle))
+    return _handle_result(s, handle)
+
+
+def measure(what, image, **options):
+    """A photograph measured, as `bubblecast measure WHAT IMAGE --format json` prints it:
+    what "section" (a cut section: R, h_f, the wall's profile h(psi); options scale="200px/mm",
+    top="thinnest" or "up", points=181) or "centerline" (a bent actuator: its length,
+    curvature, tip angle; scale="20px/mm", clamp="left", hanging=True, window="2mm")."""
+    _refuse_files(options, "measure")
+    if isinstance(image, os.PathLike):
+        image = os.fspath(image)
+    if not isinstance(image, str):
+        raise TypeError("image: the picture's file")
+    if not os.path.exists(image):
+        raise FileNotFoundError(image)
+    opts = json.dumps({k: v for k, v in options.items() if v is not None and v is not False})
+    handle = ctypes.c_void_p()
+    s = _lib.bc_api_measure_run(str(what).encode(), image.encode(), opts.encode(),
+                                ctypes.byref(handle))
     return _handle_result(s, handle)
 
 

@@ -253,3 +253,24 @@ def test_fit_bend_matches_the_tool(tmp_path):
     with pytest.raises(bc.Error) as e:
         bc.fit_bend(table, radius="1.6mm")
     assert e.value.code == 2 and "no shear modulus" in str(e.value)
+
+
+def test_measure_matches_the_tool(tmp_path):
+    """measure reads a photograph as `bubblecast measure` does, and refuses a missing scale
+    with the tool's message."""
+    from PIL import Image, ImageDraw
+    pic = str(tmp_path / "section.png")
+    im = Image.new("L", (600, 600), 230)
+    d = ImageDraw.Draw(im)
+    d.ellipse((60, 60, 540, 540), fill=40)
+    d.ellipse((150, 80, 450, 380), fill=230)
+    im.save(pic)
+    r = bc.measure("section", pic, scale="200px/mm")
+    out = subprocess.run([CLI, "measure", "section", pic, "--scale", "200px/mm", "--format",
+                          "json"], capture_output=True, text=True, check=True)
+    tool = json.loads(out.stdout)
+    assert r["h_f"] == tool["h_f"] and r["radius"] == tool["radius"]
+    assert abs(r["radius"] - 1.2e-3) < 2e-5  # the disc's 480 px across at 200 px/mm
+    with pytest.raises(bc.Error) as e:
+        bc.measure("section", pic)
+    assert e.value.code == 2 and "--scale is needed" in str(e.value)

@@ -7,6 +7,7 @@
 
 #include "bubblecast/exp_calibrate.h"
 #include "bubblecast/exp_chain.h"
+#include "bubblecast/exp_measure.h"
 #include "bubblecast/exp_rod.h"
 #include "api/api_internal.h"
 #include "core/core.h"
@@ -17,13 +18,15 @@
 #include <string.h>
 
 struct bc_api_result {
-    int kind; /* 0 rod, 1 bend, 2 cast, 3 program, 4 chain, 5 fit-bend */
+    int kind; /* 0 rod, 1 bend, 2 cast, 3 program, 4 chain, 5 fit-bend, 6 and 7 measure */
     bc_exp_rod_result *rod;
     bc_exp_bend_result *bend;
     bc_exp_cast_result *cast;
     bc_exp_program_result *program;
     bc_exp_chain_result *chain;
     bc_exp_fit_bend_result *fit_bend;
+    bc_exp_measure_section_result *section;
+    bc_exp_measure_centerline_result *centerline;
 };
 
 /* The result behind a handle (the result destroyed if the handle cannot be made). */
@@ -259,10 +262,53 @@ int bc_api_fit_bend_run(const char *table, const char *options_json, bc_api_resu
     return s;
 }
 
+int bc_api_measure_run(const char *what, const char *image, const char *options_json,
+                       bc_api_result **result)
+{
+    if (!result)
+        return bc_error(BC_ERR_INVALID, "result: NULL");
+    *result = NULL;
+    bool section = what && strcmp(what, "section") == 0;
+    if (!section && !(what && strcmp(what, "centerline") == 0))
+        return bc_error(BC_ERR_INVALID, "measure '%s': must be section or centerline",
+                        what ? what : "");
+    if (!image || !image[0])
+        return bc_error(BC_ERR_INVALID, "measure %s: no picture given", what);
+    bc_api_result *h = bc_calloc(1, sizeof *h);
+    if (!h)
+        return bc_error(BC_ERR_NOMEM, "result: out of memory");
+    int s;
+    if (section) {
+        bc_exp_measure_section_def d;
+        bc_exp_measure_section_def_init(&d);
+        d.image.path = image;
+        s = bc_exp_measure_section_def_from_json(options_json, &d);
+        if (!s)
+            s = bc_exp_measure_section_run(&d, NULL, &h->section);
+        h->kind = 6;
+    } else {
+        bc_exp_measure_centerline_def d;
+        bc_exp_measure_centerline_def_init(&d);
+        d.image.path = image;
+        s = bc_exp_measure_centerline_def_from_json(options_json, &d);
+        if (!s)
+            s = bc_exp_measure_centerline_run(&d, NULL, &h->centerline);
+        h->kind = 7;
+    }
+    if (!h->section && !h->centerline) {
+        bc_free(h);
+        return s;
+    }
+    *result = h;
+    return s;
+}
+
 void bc_api_result_destroy(bc_api_result *r)
 {
     if (!r)
         return;
+    bc_exp_measure_section_destroy(r->section);
+    bc_exp_measure_centerline_destroy(r->centerline);
     bc_exp_fit_bend_destroy(r->fit_bend);
     bc_exp_rod_destroy(r->rod);
     bc_exp_bend_destroy(r->bend);
@@ -291,6 +337,12 @@ int bc_api_result_json(const bc_api_result *r, char **json)
         break;
     case 5:
         *json = bc_exp_fit_bend_json(r->fit_bend);
+        break;
+    case 6:
+        *json = bc_exp_measure_section_json(r->section);
+        break;
+    case 7:
+        *json = bc_exp_measure_centerline_json(r->centerline);
         break;
     default:
         *json = bc_exp_chain_json(r->chain);

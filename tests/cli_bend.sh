@@ -86,5 +86,26 @@ expect_fail "profile thicker than R" 2 "must be in (0, 0.0024) m" -- bend --prof
 expect_fail "negative length" 2 "must be in (0, 100\] m" -- bend --length -3cm
 expect_fail "huge length" 2 "--length .1e30mm.: out of range for a length: must be within 1000 m in magnitude" -- bend --length 1e30mm
 
+# each point says whether it lies within its model's validity: the scaling law where kappa R
+# is in its fitted range [1e-2, 1] (or 0 at P = 0), the energy model below its limit point
+"$cli" bend --pressure 0:40kPa:9 --format json > "$tmp/valid.json" 2> /dev/null
+check "per-point validity: the law's range, the energy model's limit point" '
+R = j["section"]["radius"]; P = j["pressure"]
+s, e = j["scaling"], j["energy"]
+assert len(s["valid"]) == len(P) == len(e["valid"])
+for p, k, v in zip(P, s["kappa"], s["valid"]):
+    assert v == (k == 0 or 1e-2 <= k * R <= 1), (p, k * R, v)
+assert not all(s["valid"]) and any(s["valid"])          # the low pressures fall outside the fit
+lim = e["limit_point"]["pressure"]
+for i, (p, v) in enumerate(zip(P, e["valid"])):
+    assert v == (i < len(e["kappa"]) and p <= lim), (p, lim, v)
+assert not e["valid"][-1]                               # 40 kPa is past the limit point
+' "$tmp/valid.json"
+"$cli" rod --scenario free --pressure 0:40kPa:9 --format json > "$tmp/rvalid.json" 2> /dev/null
+check "the rod carries each point's validity on" '
+R = j["section"]["radius"]
+assert [k == 0 or 1e-2 <= k * R <= 1 for k in j["kappa_n"]] == j["valid"], j["valid"]
+' "$tmp/rvalid.json"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -6,6 +6,26 @@
 #include <math.h>
 #include <stdio.h>
 
+/* Each pressure's point within its model's validity: the scaling law where kappa R lies in
+ * its fitted range (or kappa = 0 at P = 0, exact); the energy model and the FEM where the
+ * point was reached below their pressure limit point (past it, under pressure control, the
+ * membrane balloons: no point). One per pressure of the input. */
+static cJSON *valid_list(const bc_bend_input *in, const bc_bend_curve *c, int model)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; a && i < in->np; i++) {
+        bool ok = i < c->points && isfinite(c->kappa[i]);
+        if (ok && model == 0) {
+            double kr = c->kappa[i] * in->radius;
+            ok = kr == 0 || (kr >= in->law.fit_kappa_r_min && kr <= in->law.fit_kappa_r_max);
+        } else if (ok && c->has_limit) {
+            ok = in->pressure[i] <= c->limit_pressure;
+        }
+        bc_json_push(a, cJSON_CreateBool(ok));
+    }
+    return a;
+}
+
 static cJSON *bend_tree(const bc_bend_input *in, const bc_bend_result *r)
 {
     cJSON *j = cJSON_CreateObject();
@@ -30,8 +50,10 @@ static cJSON *bend_tree(const bc_bend_input *in, const bc_bend_result *r)
         cJSON_AddStringToObject(o, "status", bc_status_name(c->status));
         if (c->message[0])
             cJSON_AddStringToObject(o, "message", c->message);
-        if (c->kappa)
+        if (c->kappa) {
             bc_json_add(o, "kappa", bc_json_values(c->kappa, c->points));
+            bc_json_add(o, "valid", valid_list(in, c, m));
+        }
         if (c->stretch_axial)
             bc_json_add(o, "stretch_axial", bc_json_values(c->stretch_axial, c->points));
         if (c->stretch_max)

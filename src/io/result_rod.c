@@ -228,6 +228,18 @@ static cJSON *section_json(const bc_rod_report *r)
     return o;
 }
 
+/* The point's natural curvature within its model's validity: the scaling law's where
+ * kappa_n R lies in its fitted range (or is 0, exact at P = 0); the energy model's, the FEM's
+ * and a measured table's wherever they gave one (the rod is never driven past their curves'
+ * ends); a curvature given directly always. */
+static bool point_valid(const bc_rod_report *r, const bc_rod_point *p)
+{
+    if (!r->in || strcmp(r->model, "scaling") != 0)
+        return true;
+    double kr = fabs(p->kappa_n) * r->in->radius;
+    return kr == 0 || (kr >= r->in->law.fit_kappa_r_min && kr <= r->in->law.fit_kappa_r_max);
+}
+
 cJSON *bc_rod_report_tree(const bc_rod_report *r)
 {
     const bc_scenario_run *run = r->run;
@@ -245,6 +257,7 @@ cJSON *bc_rod_report_tree(const bc_rod_report *r)
     cJSON *tip = cJSON_AddArrayToObject(j, "tip");
     cJSON *cont = cJSON_AddArrayToObject(j, "contacts");
     cJSON *stable = cJSON_AddArrayToObject(j, "stable");
+    cJSON *valid = cJSON_AddArrayToObject(j, "valid");
     cJSON *modes = cJSON_AddArrayToObject(j, "negative_modes");
     cJSON *folds = cJSON_AddArrayToObject(j, "folds");
     for (int i = 0; i < run->count; i++) {
@@ -259,6 +272,7 @@ cJSON *bc_rod_report_tree(const bc_rod_report *r)
         bc_json_push(tip, triple(p->tip));
         bc_json_push(cont, contacts(p));
         bc_json_push(stable, cJSON_CreateBool(p->stable));
+        bc_json_push(valid, cJSON_CreateBool(point_valid(r, p)));
         bc_json_push(modes, cJSON_CreateNumber(p->negative_modes));
     }
     if (r->setup->scenario == BC_SCENARIO_LIFT)

@@ -6,6 +6,7 @@
 
 #include "bubblecast/exp_calibrate.h"
 #include "bubblecast/io.h"
+#include "bubblecast/options.h"
 #include "bubblecast/plot.h"
 #include "io/json_print.h"
 #include "io/result_json.h"
@@ -79,10 +80,7 @@ static int parse_options(int argc, char **argv, options *o)
             if (missing)
                 return cli_error(CLI_BAD_INPUT, "%s needs a value", k_fit_options[k]);
             char key[32];
-            snprintf(key, sizeof key, "%s", k_fit_options[k] + 2);
-            for (char *c = key; *c; c++)
-                if (*c == '-')
-                    *c = '_';
+            bc_option_key(k_fit_options[k], key, sizeof key);
             cJSON_AddItemToObject(o->fit, key, cJSON_CreateString(v));
             taken = true;
         }

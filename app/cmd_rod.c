@@ -11,6 +11,7 @@
 #include "io/result_rod.h"
 
 #include "bubblecast/io.h"
+#include "bubblecast/options.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -154,15 +155,6 @@ static const struct {
     {"--shapes", "the number of centerlines in the JSON, 0 to 10000"},
 };
 
-/* "--bend-angle" -> "bend_angle", the options' key. */
-static void key_of(const char *option, char *key, size_t size)
-{
-    snprintf(key, size, "%s", option + 2);
-    for (char *c = key; *c; c++)
-        if (*c == '-')
-            *c = '_';
-}
-
 static int parse_option(int argc, char **argv, int *i, void *ctx)
 {
     rod_options *o = ctx;
@@ -175,12 +167,12 @@ static int parse_option(int argc, char **argv, int *i, void *ctx)
         if (missing)
             return cli_error(CLI_BAD_INPUT, "%s needs a value (%s)", k_rod_options[k].name,
                              k_rod_options[k].needs);
-        key_of(k_rod_options[k].name, key, sizeof key);
+        bc_option_key(k_rod_options[k].name, key, sizeof key);
         cJSON_AddItemToObject(o->options, key, cJSON_CreateString(v));
         return CLI_OK;
     }
     if (strcmp(argv[*i], "--planar") == 0 || strcmp(argv[*i], "--gravity") == 0) {
-        key_of(argv[*i], key, sizeof key);
+        bc_option_key(argv[*i], key, sizeof key);
         cJSON_AddItemToObject(o->options, key, cJSON_CreateTrue());
     } else if (cli_option(argc, argv, i, "--program", &v, &missing)) {
         if (missing)

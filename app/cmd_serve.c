@@ -13,6 +13,7 @@
 #include "bubblecast/exp_chain.h"
 #include "bubblecast/exp_rod.h"
 #include "bubblecast/io.h"
+#include "bubblecast/options.h"
 
 #include <arpa/inet.h>
 #include <cjson/cJSON.h>
@@ -367,10 +368,7 @@ static enum MHD_Result collect_option(void *cls, enum MHD_ValueKind kind, const 
                  "not an option", strlen(key));
         return MHD_YES;
     }
-    snprintf(k, sizeof k, "%s", key);
-    for (char *c = k; *c; c++)
-        if (*c == '-')
-            *c = '_';
+    bc_option_key(key, k, sizeof k);
     cJSON *v;
     /* a flag: ?planar or ?planar=true */
     if ((strcmp(k, "planar") == 0 || strcmp(k, "gravity") == 0) &&
@@ -381,11 +379,10 @@ static enum MHD_Result collect_option(void *cls, enum MHD_ValueKind kind, const 
     if (cJSON_GetObjectItemCaseSensitive(o, k)) {
         /* as the command line: an option given twice is refused */
         cJSON_Delete(v);
-        snprintf(rq->query_error, sizeof rq->query_error, "option --%.60s given twice (give it "
-                 "once)", key);
-        for (char *c = rq->query_error + 9; *c && *c != ' '; c++)
-            if (*c == '_')
-                *c = '-';
+        char opt[80];
+        bc_option_spelled(k, opt, sizeof opt);
+        snprintf(rq->query_error, sizeof rq->query_error, "option %s given twice (give it once)",
+                 opt);
         return MHD_YES;
     }
     cJSON_AddItemToObject(o, k, v);
@@ -501,8 +498,7 @@ static void run_chain(const bc_design *d, const request *rq, answer *a, flight_c
     bc_exp_chain_def def;
     bc_exp_chain_def_init(&def);
     def.design = d;
-    def.program_curves = true; /* as bubblecast run */
-    def.rod_shapes = 41;
+    def.program_curves = true; /* as bubblecast run (its shapes are for its pictures) */
     bc_observer obs = {observe_stop, f};
     bc_exp_chain_result *r = NULL;
     int s = bc_exp_chain_run(&def, &obs, &r);

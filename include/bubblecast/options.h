@@ -9,6 +9,7 @@
 #include "bubblecast/base.h"
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -29,6 +30,10 @@ int bc_option_range(const char *option, const char *text, const char *dimension,
 int bc_option_ordered_range(const char *option, const char *text, const char *dimension,
                             const char *symbol, const char *unit, double max, double *v0,
                             double *v1, int *n);
+/* An option's key as the JSON of options names it, from its spelling on the command line
+ * ("--bend-angle" or "bend-angle" -> "bend_angle"), and back ("bend_angle" -> "--bend-angle"). */
+void bc_option_key(const char *option, char *key, size_t size);
+void bc_option_spelled(const char *key, char *option, size_t size);
 /* A whole number in [lo, hi]; what names it in the message ("the number of segments"). */
 int bc_option_count(const char *option, const char *text, const char *what, long lo, long hi,
                     long *out);

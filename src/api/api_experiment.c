@@ -230,7 +230,6 @@ int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *us
     bc_exp_chain_def def;
     bc_exp_chain_def_init(&def);
     def.design = d;
-    def.rod_shapes = 41;
     def.program_curves = true;
     relay rl = {observer, user};
     bc_observer obs = {observer ? relay_event : NULL, &rl};

@@ -19,6 +19,7 @@
 #include "bubblecast/table.h"
 
 #include "core/core.h"
+#include "io/options_json.h"
 
 #include <cjson/cJSON.h>
 #include <gsl/gsl_errno.h>
@@ -342,19 +343,6 @@ typedef struct table_options {
     bc_scaling_law law;
 } table_options;
 
-static int option_value(const cJSON *v, const char *opt, char *buf, size_t size, const char **t)
-{
-    if (cJSON_IsString(v))
-        *t = v->valuestring;
-    else if (cJSON_IsNumber(v)) {
-        snprintf(buf, size, "%.17g", v->valuedouble);
-        *t = buf;
-    } else
-        return bc_error(BC_ERR_INVALID, "%s: must be a string as typed on the command line "
-                                        "(\"1.6mm\") or a number in SI", opt);
-    return BC_OK;
-}
-
 static int read_options(const char *json, table_options *o)
 {
     o->h_f = o->radius = o->shear_modulus = NAN;
@@ -373,14 +361,15 @@ static int read_options(const char *json, table_options *o)
     const cJSON *v;
     cJSON_ArrayForEach(v, j)
     {
-        const char *k = v->string, *t = NULL;
-        char opt[80], num[64];
-        snprintf(opt, sizeof opt, "--%s", k);
-        for (char *c = opt + 2; *c; c++)
-            if (*c == '_')
-                *c = '-';
-        if ((s = option_value(v, opt, num, sizeof num, &t)))
+        const char *k = v->string;
+        char opt[80], num[96];
+        bc_option_spelled(k, opt, sizeof opt);
+        const char *t = bc_option_json_text(v, num, sizeof num);
+        if (!t) {
+            s = bc_error(BC_ERR_INVALID, "%s: must be a string as typed on the command line "
+                                         "(\"1.6mm\") or a number in SI", opt);
             break;
+        }
         if (strcmp(k, "hf") == 0)
             s = bc_option_bounded(opt, t, "length", "m", 0, true, 0.1, &o->h_f);
         else if (strcmp(k, "radius") == 0)

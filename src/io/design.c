@@ -1185,6 +1185,34 @@ static long too_deep(const char *s)
 
 const char bc_design_no_files[] = "(no files)";
 
+/* The path of a file a design names ("@name"), relative to its directory base_dir (NULL:
+ * the current one); BC_ERR_INVALID when the design may name none (BC_DESIGN_NO_FILES), what
+ * naming it in the message. */
+static int named_path(const char *what, const char *ref, const char *base_dir, char *path,
+                      size_t size)
+{
+    const char *name = ref + 1;
+    if (base_dir == bc_design_no_files)
+        return bc_error(BC_ERR_INVALID, "%s: '%s': this design may name no files: give what "
+                                        "the file holds in the design itself", what, ref);
+    if (name[0] == '/' || !base_dir || !base_dir[0])
+        snprintf(path, size, "%s", name);
+    else
+        snprintf(path, size, "%s/%s", base_dir, name);
+    return BC_OK;
+}
+
+/* The directory of a file's path into dir, or NULL for a bare name (the current one). */
+static const char *directory_of(const char *path, char *dir, size_t size)
+{
+    snprintf(dir, size, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (!slash)
+        return NULL;
+    *(slash == dir ? slash + 1 : slash) = '\0';
+    return dir;
+}
+
 /* A file a design names ("@material.json"): its JSON (comments allowed), relative to the
  * design's directory; its path as read into path. NULL and a message naming key on error. */
 static cJSON *read_named_file(const char *key, const char *ref, const char *base_dir,
@@ -1195,15 +1223,8 @@ static cJSON *read_named_file(const char *key, const char *ref, const char *base
         *status = bc_error(BC_ERR_PARSE, "%s: '@' names no file (\"@material.json\")", key);
         return NULL;
     }
-    if (base_dir == bc_design_no_files) {
-        *status = bc_error(BC_ERR_INVALID, "%s: '%s': this design may name no files: give "
-                                           "what the file holds in the design itself", key, ref);
+    if ((*status = named_path(key, ref, base_dir, path, size)))
         return NULL;
-    }
-    if (name[0] == '/' || !base_dir || !base_dir[0])
-        snprintf(path, size, "%s", name);
-    else
-        snprintf(path, size, "%s/%s", base_dir, name);
     struct stat st;
     if (stat(path, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > (1L << 20)) {
         *status = bc_error(BC_ERR_IO, "%s: '%s': %s (a JSON file of at most 1 MiB, relative to "
@@ -1277,15 +1298,10 @@ static int read_table(const cJSON *t, bc_design *d, const char *base_dir)
 {
     if (cJSON_IsString(t) && t->valuestring[0] == '@') {
         const char *name = t->valuestring + 1;
-        if (base_dir == bc_design_no_files)
-            return bc_error(BC_ERR_INVALID, "inflation.table: '%s': this design may name no "
-                                            "files: give the rows ([[P, kappa], ...]) in the "
-                                            "design itself", t->valuestring);
         char path[1024];
-        if (name[0] == '/' || !base_dir || !base_dir[0])
-            snprintf(path, sizeof path, "%s", name);
-        else
-            snprintf(path, sizeof path, "%s/%s", base_dir, name);
+        int ps = named_path("inflation.table", t->valuestring, base_dir, path, sizeof path);
+        if (ps)
+            return ps;
         static const bc_table_unit up[] = {{"pressure_kPa", 1e3}, {"pressure_Pa", 1}};
         static const bc_table_unit uk[] = {{"kappa_1_per_m", 1}, {"kappa_1_per_mm", 1e3}};
         const bc_table_column cols[2] = {
@@ -1509,11 +1525,7 @@ static int bc_design_parse_c_locale(const char *text, const char *source,
             goto fail;
         /* a table it names, relative to the law's file */
         char dir[1024];
-        snprintf(dir, sizeof dir, "%s", path);
-        char *slash = strrchr(dir, '/');
-        if (slash)
-            *(slash == dir ? slash + 1 : slash) = '\0';
-        s = read_inflation(file, out, slash ? dir : NULL);
+        s = read_inflation(file, out, directory_of(path, dir, sizeof dir));
         cJSON_Delete(file);
         if (s) {
             char prefix[300];
@@ -1615,11 +1627,7 @@ static int bc_design_load_c_locale(const char *path, bc_design *out)
     text[got] = '\0';
     /* the files it names, relative to its directory */
     char dir[1024];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *(slash == dir ? slash + 1 : slash) = '\0';
-    int s = bc_design_parse_c_locale(text, path, slash ? dir : NULL, out);
+    int s = bc_design_parse_c_locale(text, path, directory_of(path, dir, sizeof dir), out);
     bc_free(text);
     return s;
 }

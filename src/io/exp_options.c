@@ -9,6 +9,7 @@
 #include "bubblecast/options.h"
 
 #include "core/core.h"
+#include "io/options_json.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -18,37 +19,6 @@
 
 #define PI 3.141592653589793
 #define PRESSURE_MAX 1e8 /* Pa */
-
-/* An option's name as the command line spells it ("bend_angle" -> "--bend-angle"). */
-static void spelled(const char *key, char *buf, size_t size)
-{
-    snprintf(buf, size, "--%s", key);
-    for (char *c = buf + 2; *c; c++)
-        if (*c == '_')
-            *c = '-';
-}
-
-/* A value as typed: a string as it is, a number in SI as the shortest text that reads back
- * to it; NULL for anything else (the caller says what it wanted). */
-static const char *text_of(const cJSON *v, char *buf, size_t size)
-{
-    if (cJSON_IsString(v))
-        return v->valuestring;
-    if (cJSON_IsNumber(v)) {
-        snprintf(buf, size, "%.17g", v->valuedouble);
-        return buf;
-    }
-    /* a range [V0, V1, N] in SI */
-    const cJSON *a = cJSON_GetArrayItem(v, 0), *b = cJSON_GetArrayItem(v, 1),
-                *c = cJSON_GetArrayItem(v, 2);
-    if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3 && cJSON_IsNumber(a) &&
-        cJSON_IsNumber(b) && cJSON_IsNumber(c)) {
-        snprintf(buf, size, "%.17g:%.17g:%.17g", a->valuedouble, b->valuedouble,
-                 c->valuedouble);
-        return buf;
-    }
-    return NULL;
-}
 
 /* ---- the section's options, shared ------------------------------------------------------ */
 
@@ -99,14 +69,14 @@ typedef struct given {
 static int rod_option(const char *k, const cJSON *v, bc_exp_rod_def *def, given *g)
 {
     char opt[80], num[96];
-    spelled(k, opt, sizeof opt);
+    bc_option_spelled(k, opt, sizeof opt);
     if (strcmp(k, "planar") == 0 || strcmp(k, "gravity") == 0) {
         if (!cJSON_IsBool(v))
             return bc_error(BC_ERR_INVALID, "%s: a flag: true or false", opt);
         *(k[0] == 'p' ? &def->planar : &def->gravity) = cJSON_IsTrue(v);
         return BC_OK;
     }
-    const char *t = text_of(v, num, sizeof num);
+    const char *t = bc_option_json_text(v, num, sizeof num);
     if (!t)
         return bc_error(BC_ERR_INVALID, "%s: must be a string as typed on the command line "
                                         "(\"20kPa\") or a number in SI", opt);
@@ -341,8 +311,8 @@ int bc_bend_models_parse(const char *text, unsigned *models)
 static int bend_option(const char *k, const cJSON *v, bc_exp_bend_def *def)
 {
     char opt[80], num[96];
-    spelled(k, opt, sizeof opt);
-    const char *t = text_of(v, num, sizeof num);
+    bc_option_spelled(k, opt, sizeof opt);
+    const char *t = bc_option_json_text(v, num, sizeof num);
     if (!t)
         return bc_error(BC_ERR_INVALID, "%s: must be a string as typed on the command line "
                                         "(\"20kPa\") or a number in SI", opt);

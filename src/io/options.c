@@ -3,6 +3,7 @@
 
 #include "bubblecast/io.h"
 #include "core/core.h"
+#include "io/options_json.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -105,4 +106,39 @@ int bc_option_count(const char *option, const char *text, const char *what, long
                         option, text ? text : "", what, lo, hi);
     *out = n;
     return BC_OK;
+}
+
+void bc_option_key(const char *option, char *key, size_t size)
+{
+    snprintf(key, size, "%s", option + (strncmp(option, "--", 2) == 0 ? 2 : 0));
+    for (char *c = key; *c; c++)
+        if (*c == '-')
+            *c = '_';
+}
+
+void bc_option_spelled(const char *key, char *option, size_t size)
+{
+    snprintf(option, size, "--%s", key);
+    for (char *c = option + 2; *c; c++)
+        if (*c == '_')
+            *c = '-';
+}
+
+const char *bc_option_json_text(const cJSON *v, char *buf, size_t size)
+{
+    if (cJSON_IsString(v))
+        return v->valuestring;
+    if (cJSON_IsNumber(v)) {
+        snprintf(buf, size, "%.17g", v->valuedouble);
+        return buf;
+    }
+    /* a range [V0, V1, N] in SI */
+    const cJSON *a = cJSON_GetArrayItem(v, 0), *b = cJSON_GetArrayItem(v, 1),
+                *c = cJSON_GetArrayItem(v, 2);
+    if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3 && cJSON_IsNumber(a) && cJSON_IsNumber(b) &&
+        cJSON_IsNumber(c)) {
+        snprintf(buf, size, "%.17g:%.17g:%.17g", a->valuedouble, b->valuedouble, c->valuedouble);
+        return buf;
+    }
+    return NULL;
 }

@@ -4,6 +4,7 @@
 #include "bubblecast/options.h"
 
 #include "core/core.h"
+#include "io/options_json.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -11,24 +12,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A value as typed: a string as it is, a number as the shortest text that reads back. */
-static const char *text_of(const cJSON *v, char *buf, size_t size)
-{
-    if (cJSON_IsString(v))
-        return v->valuestring;
-    if (cJSON_IsNumber(v)) {
-        snprintf(buf, size, "%.17g", v->valuedouble);
-        return buf;
-    }
-    return NULL;
-}
-
 /* One option of either measurement: true if key is one of section's (section) or
  * centerline's; *s its status. */
 static bool option(const char *k, const cJSON *v, bool section, double *scale, int *top,
                    int *points, int *clamp, bool *hanging, double *window, int *s)
 {
-    char num[64];
+    char num[96];
     if (!section && strcmp(k, "hanging") == 0) {
         if (!cJSON_IsBool(v))
             *s = bc_error(BC_ERR_INVALID, "--hanging: a flag: true or false");
@@ -36,7 +25,7 @@ static bool option(const char *k, const cJSON *v, bool section, double *scale, i
             *hanging = cJSON_IsTrue(v);
         return true;
     }
-    const char *t = text_of(v, num, sizeof num);
+    const char *t = bc_option_json_text(v, num, sizeof num);
     if (!t) {
         *s = bc_error(BC_ERR_INVALID, "--%s: must be a string as typed on the command line or a "
                                       "number in SI", k);

@@ -194,76 +194,97 @@ static int print_json(char *text)
 }
 
 
-static int measure_section(int argc, char **argv)
+/* The table each measurement prints. */
+static void section_table(const char *image, const void *result)
 {
-    options o = {0};
-    o.format = CLI_TABLE;
-    o.opts = cJSON_CreateObject();
-    bc_exp_measure_section_def d;
-    bc_exp_measure_section_def_init(&d);
-    int s = o.opts ? parse(argc, argv, true, &o) : cli_error(CLI_FAILED, "out of memory");
-    if (!s && !o.help)
-        s = options_into(&o, read_section, &d);
-    cJSON_Delete(o.opts);
-    if (s || o.help) {
-        if (o.help)
-            usage(stdout);
-        return s;
+    const bc_exp_measure_section_result *r = result;
+    printf("section measured from %s (%d x %d px, %.6g px/mm, elastomer %s)\n", image,
+           r->width, r->height, r->scale / 1e3, r->dark ? "darker" : "lighter");
+    printf("  %-26s %10.5g mm  (circle fit rms %.3g \u00b5m, %d points)\n", "radius R",
+           r->radius * 1e3, r->circle_rms * 1e6, r->boundary_points);
+    printf("  %-26s %10.5g \u00b5m\n", "membrane h_f = h(0)", r->h_f * 1e6);
+    printf("  %-26s %10.5g \u00b5m to %.5g \u00b5m\n", "wall h(psi)", r->h_min * 1e6,
+           r->h_max * 1e6);
+    printf("  %-26s %10.5g mm\u00b2 (its centroid off the centre by %.4g mm)\n", "void area",
+           r->void_area * 1e6, r->void_offset * 1e3);
+    printf("  %-26s %10.2f deg clockwise from the picture's up\n", "top (psi = 0)",
+           r->top_angle * 180 / 3.14159265358979);
+    printf("  %-26s %10.3g %%\n", "asymmetry of the halves", 100 * r->asymmetry);
+    printf("  %s\n", r->message);
+    for (int deg = 0; deg <= 180; deg += 30) {
+        int j = (int)lround(deg / 180.0 * (r->profile_points - 1));
+        printf("    h(%3d deg) = %9.5g \u00b5m\n", deg, r->h[j] * 1e6);
     }
-    if (o.out && (s = cli_out_dir_ready(o.out)))
-        return s;
-    d.image.path = o.image;
-    bc_exp_measure_section_result *r = NULL;
-    int ms = bc_exp_measure_section_run(&d, NULL, &r);
-    if (ms != BC_OK)
-        return cli_error(cli_exit_code(ms), "%s", bc_last_error());
-    if (o.format == CLI_JSON) {
-        s = print_json(bc_exp_measure_section_json(r));
-    } else if (o.format == CLI_CSV) {
-        s = bc_exp_measure_section_csv(r, stdout) ? cli_error(CLI_FAILED, "%s", bc_last_error())
-                                                  : CLI_OK;
-    } else {
-        printf("section measured from %s (%d x %d px, %.6g px/mm, elastomer %s)\n", o.image,
-               r->width, r->height, r->scale / 1e3, r->dark ? "darker" : "lighter");
-        printf("  %-26s %10.5g mm  (circle fit rms %.3g \u00b5m, %d points)\n", "radius R",
-               r->radius * 1e3, r->circle_rms * 1e6, r->boundary_points);
-        printf("  %-26s %10.5g \u00b5m\n", "membrane h_f = h(0)", r->h_f * 1e6);
-        printf("  %-26s %10.5g \u00b5m to %.5g \u00b5m\n", "wall h(psi)", r->h_min * 1e6,
-               r->h_max * 1e6);
-        printf("  %-26s %10.5g mm\u00b2 (its centroid off the centre by %.4g mm)\n", "void area",
-               r->void_area * 1e6, r->void_offset * 1e3);
-        printf("  %-26s %10.2f deg clockwise from the picture's up\n", "top (psi = 0)",
-               r->top_angle * 180 / 3.14159265358979);
-        printf("  %-26s %10.3g %%\n", "asymmetry of the halves", 100 * r->asymmetry);
-        printf("  %s\n", r->message);
-        for (int deg = 0; deg <= 180; deg += 30) {
-            int j = (int)lround(deg / 180.0 * (r->profile_points - 1));
-            printf("    h(%3d deg) = %9.5g \u00b5m\n", deg, r->h[j] * 1e6);
-        }
-    }
-    if (s == CLI_OK && o.out) {
-        cJSON *summary = NULL;
-        if (!(s = write_stream(o.out, "profile.csv", section_csv, r)) &&
-            !(s = write_stream(o.out, "overlay.png", section_png, r)) &&
-            !(s = write_json_text(o.out, "section.json", bc_exp_measure_section_json(r), &summary)))
-            s = cli_write_run_json(o.out, argc, argv, input_json(&o, &d, NULL), summary);
-        else
-            cJSON_Delete(summary);
-    }
-    bc_exp_measure_section_destroy(r);
-    return s;
 }
 
-static int measure_centerline(int argc, char **argv)
+static void centerline_table(const char *image, const void *result)
+{
+    const bc_exp_measure_centerline_result *r = result;
+    printf("centerline measured from %s (%d x %d px, %.6g px/mm, clamped at the %s)\n", image,
+           r->width, r->height, r->scale / 1e3, bc_measure_side_name(r->clamp));
+    printf("  %-28s %10.5g mm  (clamp to the rounded end's centre)\n", "length L",
+           r->length * 1e3);
+    printf("  %-28s %10.5g mm  (L + a)\n", "length to the tip", r->length_to_tip * 1e3);
+    printf("  %-28s %10.5g mm\n", "tube radius a", r->tube_radius * 1e3);
+    printf("  %-28s %10.5g 1/m\n", "mean curvature", r->mean_curvature);
+    printf("  %-28s %10.3f deg\n", "tip angle", r->tip_angle * 180 / 3.14159265358979);
+    if (r->hanging) {
+        printf("  %-28s %10.5g mm\n", "depth below the clamp", r->hang_depth * 1e3);
+        printf("  %-28s %10.5g mm\n", "end-to-end distance", r->end_to_end * 1e3);
+    }
+    printf("  %s\n", r->message);
+}
+
+/* What differs between the two measurements; the rest of the command is theirs alike. */
+typedef struct measurement {
+    bool section;
+    int (*read)(const char *options_json, void *def); ///< the options, by the library
+    int (*run)(void *def, const char *image, void **result);
+    char *(*json)(const void *result);
+    stream_writer csv, png;
+    void (*table)(const char *image, const void *result);
+    const char *csv_name, *json_name;
+    void (*destroy)(void *result);
+} measurement;
+
+static int run_section(void *def, const char *image, void **result)
+{
+    bc_exp_measure_section_def *d = def;
+    d->image.path = image;
+    return bc_exp_measure_section_run(d, NULL, (bc_exp_measure_section_result **)result);
+}
+static int run_centerline(void *def, const char *image, void **result)
+{
+    bc_exp_measure_centerline_def *d = def;
+    d->image.path = image;
+    return bc_exp_measure_centerline_run(d, NULL, (bc_exp_measure_centerline_result **)result);
+}
+static char *section_json(const void *r) { return bc_exp_measure_section_json(r); }
+static char *centerline_json(const void *r) { return bc_exp_measure_centerline_json(r); }
+static void section_destroy(void *r) { bc_exp_measure_section_destroy(r); }
+static void centerline_destroy(void *r) { bc_exp_measure_centerline_destroy(r); }
+
+static const measurement k_section = {true, read_section, run_section, section_json,
+                                      section_csv, section_png, section_table, "profile.csv",
+                                      "section.json", section_destroy};
+static const measurement k_centerline = {false, read_centerline, run_centerline,
+                                         centerline_json, centerline_csv, centerline_png,
+                                         centerline_table, "centerline.csv", "centerline.json",
+                                         centerline_destroy};
+
+static int measure(int argc, char **argv, const measurement *m)
 {
     options o = {0};
     o.format = CLI_TABLE;
     o.opts = cJSON_CreateObject();
-    bc_exp_measure_centerline_def d;
-    bc_exp_measure_centerline_def_init(&d);
-    int s = o.opts ? parse(argc, argv, false, &o) : cli_error(CLI_FAILED, "out of memory");
+    bc_exp_measure_section_def sd;
+    bc_exp_measure_centerline_def cd;
+    bc_exp_measure_section_def_init(&sd);
+    bc_exp_measure_centerline_def_init(&cd);
+    void *def = m->section ? (void *)&sd : (void *)&cd;
+    int s = o.opts ? parse(argc, argv, m->section, &o) : cli_error(CLI_FAILED, "out of memory");
     if (!s && !o.help)
-        s = options_into(&o, read_centerline, &d);
+        s = options_into(&o, m->read, def);
     cJSON_Delete(o.opts);
     if (s || o.help) {
         if (o.help)
@@ -272,42 +293,28 @@ static int measure_centerline(int argc, char **argv)
     }
     if (o.out && (s = cli_out_dir_ready(o.out)))
         return s;
-    d.image.path = o.image;
-    bc_exp_measure_centerline_result *r = NULL;
-    int ms = bc_exp_measure_centerline_run(&d, NULL, &r);
+    void *r = NULL;
+    int ms = m->run(def, o.image, &r);
     if (ms != BC_OK)
         return cli_error(cli_exit_code(ms), "%s", bc_last_error());
-    if (o.format == CLI_JSON) {
-        s = print_json(bc_exp_measure_centerline_json(r));
-    } else if (o.format == CLI_CSV) {
-        s = bc_exp_measure_centerline_csv(r, stdout) ? cli_error(CLI_FAILED, "%s", bc_last_error())
-                                                     : CLI_OK;
-    } else {
-        printf("centerline measured from %s (%d x %d px, %.6g px/mm, clamped at the %s)\n", o.image,
-               r->width, r->height, r->scale / 1e3, bc_measure_side_name(r->clamp));
-        printf("  %-28s %10.5g mm  (clamp to the rounded end's centre)\n", "length L",
-               r->length * 1e3);
-        printf("  %-28s %10.5g mm  (L + a)\n", "length to the tip", r->length_to_tip * 1e3);
-        printf("  %-28s %10.5g mm\n", "tube radius a", r->tube_radius * 1e3);
-        printf("  %-28s %10.5g 1/m\n", "mean curvature", r->mean_curvature);
-        printf("  %-28s %10.3f deg\n", "tip angle", r->tip_angle * 180 / 3.14159265358979);
-        if (r->hanging) {
-            printf("  %-28s %10.5g mm\n", "depth below the clamp", r->hang_depth * 1e3);
-            printf("  %-28s %10.5g mm\n", "end-to-end distance", r->end_to_end * 1e3);
-        }
-        printf("  %s\n", r->message);
-    }
+    if (o.format == CLI_JSON)
+        s = print_json(m->json(r));
+    else if (o.format == CLI_CSV)
+        s = m->csv(r, stdout) ? cli_error(CLI_FAILED, "%s", bc_last_error()) : CLI_OK;
+    else
+        m->table(o.image, r);
     if (s == CLI_OK && o.out) {
         cJSON *summary = NULL;
-        if (!(s = write_stream(o.out, "centerline.csv", centerline_csv, r)) &&
-            !(s = write_stream(o.out, "overlay.png", centerline_png, r)) &&
-            !(s = write_json_text(o.out, "centerline.json", bc_exp_measure_centerline_json(r),
-                                  &summary)))
-            s = cli_write_run_json(o.out, argc, argv, input_json(&o, NULL, &d), summary);
+        if (!(s = write_stream(o.out, m->csv_name, m->csv, r)) &&
+            !(s = write_stream(o.out, "overlay.png", m->png, r)) &&
+            !(s = write_json_text(o.out, m->json_name, m->json(r), &summary)))
+            s = cli_write_run_json(o.out, argc, argv,
+                                   input_json(&o, m->section ? &sd : NULL, m->section ? NULL : &cd),
+                                   summary);
         else
             cJSON_Delete(summary);
     }
-    bc_exp_measure_centerline_destroy(r);
+    m->destroy(r);
     return s;
 }
 
@@ -318,9 +325,9 @@ int bc_cmd_measure(int argc, char **argv)
         return argc < 2 ? cli_error(CLI_BAD_INPUT, "measure: section or centerline?") : CLI_OK;
     }
     if (strcmp(argv[1], "section") == 0)
-        return measure_section(argc - 1, argv + 1);
+        return measure(argc - 1, argv + 1, &k_section);
     if (strcmp(argv[1], "centerline") == 0)
-        return measure_centerline(argc - 1, argv + 1);
+        return measure(argc - 1, argv + 1, &k_centerline);
     return cli_error(CLI_BAD_INPUT, "measure '%s': must be section or centerline (see --help)",
                      argv[1]);
 }

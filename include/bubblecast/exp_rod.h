@@ -112,6 +112,11 @@ typedef struct bc_rod_setup {
     const double *node_force;  ///< the caller's dead loads at the nodes [N] (NULL: none)
     bc_rod_load_fn load;       ///< the caller's load callback (NULL: none)
     void *load_context;
+    /* the nodes' natural curvature as a function of the base section's kappa_n (rod.h's
+     * curvature_of), in place of curvature_factor: a mold's segments under the energy model
+     * or the FEM, each on its own curve at the common pressure (NULL: the factor) */
+    double (*curvature_of)(void *context, int node, double kappa_n);
+    void *curvature_context;
     int nsegments;
     double seg_from[BC_DESIGN_MAX_SEGMENTS], seg_to[BC_DESIGN_MAX_SEGMENTS];
     double seg_h_f[BC_DESIGN_MAX_SEGMENTS], seg_B[BC_DESIGN_MAX_SEGMENTS];
@@ -339,6 +344,12 @@ typedef struct bc_exp_rod_result {
     unsigned flags;
     char warning[512];         ///< what was cut short (a model's limit point), or ""
     double *mold_strain, *segment_factors; ///< owned by the result
+    /* A mold's segments under the energy model or the FEM: each segment's own kappa_n(P)
+     * (its section's curve, not the base section's scaled), and each segment's share of
+     * the nodes' cells (nsegments x (N + 1)), for setup.curvature_of; NULL share: the
+     * scaling law's ratio in curvature_factor (exact for the law). */
+    bc_rod_curvature segment_curvature[BC_DESIGN_MAX_SEGMENTS];
+    double *segment_share;
     /* Pressures past the scaling law's fitted range (kappa_n R above its upper end, 1: a
      * tube bent tighter than its own radius) are not traced: the branch ends at the range's
      * end, run.physical_stop set, the reason in run.message and the warning. */

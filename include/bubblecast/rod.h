@@ -98,6 +98,14 @@ typedef struct bc_rod_def {
                                      ///< components (bend d1, bend d2, twist) [1/m], typ. 0
     const double *curvature_profile; ///< optional, N + 1 factors multiplying kappa_n at the
                                      ///< nodes (local membrane), NULL: 1 everywhere
+    /* optional: the natural curvature at a node as a function of kappa_n [1/m], in place of
+     * kappa_n * curvature_profile, for a rod whose pieces' curvatures are not proportional
+     * (a mold's segments cast by other recipes, each section with its own inflation curve);
+     * called with the node and the parameter's kappa_n, pure (the same value for the same
+     * arguments) and smooth enough to differentiate by central differences; NULL: the
+     * profile. The context is borrowed: it outlives the rod. */
+    double (*curvature_of)(void *context, int node, double kappa_n);
+    void *curvature_context;
     const double *intrinsic_profile; ///< optional, 3 (N + 1) values: the pressure-free natural
                                      ///< strain at each node (material components), in place
                                      ///< of intrinsic_curvature (curved molds) [1/m]

@@ -279,12 +279,22 @@ static int mold_setup(const bc_design *dsg, const bc_mold *m, bc_rod_setup *rs, 
     return BC_OK;
 }
 
+/* Whether a mold's segments follow their own sections' curves (the energy model, the FEM):
+ * else the scaling law's ratio, which does not depend on the pressure. */
+static bool segments_own_curves(const bc_exp_rod_def *o)
+{
+    return (o->model == BC_BEND_ENERGY || o->model == BC_BEND_FEM) && o->curvature_points == 0;
+}
+
 /* The mold's segments with recipes of their own: each segment's cast section gives its
- * bending stiffness, its weight and (by the scaling law, whose ratio does not depend on the
- * pressure) its natural curvature relative to the design's own recipe, as factors at the
- * nodes (rod.h's profiles; the stiffness factor, the bend's, on all three). */
+ * bending stiffness, its weight and its natural curvature relative to the design's own
+ * recipe, as factors at the nodes (rod.h's profiles; the stiffness factor, the bend's, on
+ * all three). The curvature's factor is the scaling law's ratio (exact for the law, whose
+ * ratio does not depend on the pressure); under the energy model or the FEM each segment's
+ * share of the nodes' cells is kept (*share) for its own curve (segment_curves). */
 static int mold_segments(const bc_exp_rod_def *o, const bc_design *dsg, const bc_bend_input *in,
-                         const bc_section *base, bc_rod_setup *rs, double **factors)
+                         const bc_section *base, bc_rod_setup *rs, double **factors,
+                         double **share)
 {
     const bc_mold_design *dm = &dsg->mold;
     if (dm->nsegments == 0)
@@ -300,6 +310,11 @@ static int mold_segments(const bc_exp_rod_def *o, const bc_design *dsg, const bc
     double *kf = *factors, *wf = kf + n1, *cf = wf + n1, *rf = cf + n1, *mf = rf + n1;
     for (int j = 0; j < 5 * n1; j++)
         kf[j] = 1;
+    if (segments_own_curves(o)) {
+        *share = bc_calloc((size_t)dm->nsegments * (size_t)n1, sizeof(double));
+        if (!*share)
+            return bc_error(BC_ERR_NOMEM, "out of memory for the mold's segments");
+    }
     const bc_material *m = &dsg->cast.material;
     /* the mass per length with the liquid's added mass, as make_dynamics takes it */
     double m0 =
@@ -343,6 +358,8 @@ static int mold_segments(const bc_exp_rod_def *o, const bc_design *dsg, const bc
             cf[j] += in_seg * (fk - 1);
             rf[j] += in_seg * (fr - 1);
             mf[j] += in_seg * (fm - 1);
+            if (*share)
+                (*share)[q * n1 + j] = in_seg;
         }
         rs->seg_from[q] = sg->from;
         rs->seg_to[q] = sg->to;
@@ -543,6 +560,110 @@ static int tabulate(bc_rod_curvature *curv, const bc_bend_input *in, unsigned mo
     return s;
 }
 
+/* ---- a mold's segments on their own curves ---------------------------------------------- */
+
+/* y at x along the table's rows (xs increasing), continued past its ends by its end
+ * intervals: the continuation's predictor and differences may step a little beyond. */
+static double table_continued(const double *xs, const double *ys, int n, double x)
+{
+    if (n < 2)
+        return n == 1 ? ys[0] : 0;
+    int i = 1;
+    while (i < n - 1 && x > xs[i])
+        i++;
+    if (!(xs[i] > xs[i - 1]))
+        return ys[i];
+    double t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+    return ys[i - 1] + t * (ys[i] - ys[i - 1]);
+}
+
+/* Node j's natural curvature at the base section's kappa_n: the base's curve gives the
+ * pressure the sections share (one air channel), each segment's own curve its kappa_n
+ * there, weighted by the segment's share of the node's cell. */
+static double segment_curvature_of(void *context, int node, double kappa_n)
+{
+    const bc_exp_rod_result *r = context;
+    const bc_rod_curvature *b = &r->curvature;
+    int n1 = r->setup.segments + 1;
+    double p = NAN, k = kappa_n;
+    for (int q = 0; q < r->setup.nsegments; q++) {
+        double w = r->segment_share[q * n1 + node];
+        if (w == 0)
+            continue;
+        if (isnan(p))
+            p = table_continued(b->k, b->p, b->n, kappa_n);
+        const bc_rod_curvature *c = &r->segment_curvature[q];
+        k += w * (table_continued(c->p, c->k, c->n, p) - kappa_n);
+    }
+    return k;
+}
+
+/* Each segment's kappa_n(P) by the run's model up to p_max, exact at the pressures p (n, the
+ * values traced): the values past the first pressure a segment does not reach under
+ * pressure control (its limit point, where it would balloon or snap) are cut, *n lowered
+ * and the warning told; setup.curvature_of set. */
+static int segment_curves(bc_exp_rod_result *r, const double *p, int *n, double p_max)
+{
+    const bc_exp_rod_def *o = &r->def;
+    const bc_design *d = r->design;
+    const bc_mold_design *dm = &d->mold;
+    if (!r->curvature.monotone || r->curvature.n < 2)
+        return bc_error(BC_ERR_NO_CONVERGENCE,
+                        "the %s model's kappa_n of the base section does not rise with the "
+                        "pressure: the mold's segments cannot share its pressure",
+                        bc_bend_model_name(o->model));
+    int s = BC_OK, cut = *n, cut_q = -1;
+    for (int q = 0; q < dm->nsegments && s == BC_OK; q++) {
+        bc_cast_def cd;
+        bc_design_segment_cast(&dm->segments[q], &d->cast, &cd);
+        bc_bend_input in;
+        if ((s = bc_bend_input_build(&o->section, &cd, &in)) == BC_OK) {
+            in.control = BC_CONTROL_PRESSURE;
+            s = bc_rod_curvature_build(&r->segment_curvature[q], &in, o->model, p_max, p, *n);
+        }
+        bc_bend_input_free(&in);
+        if (s) {
+            char where[48];
+            snprintf(where, sizeof where, "mold.segments[%d]: ", q);
+            return bc_error_context(s, where);
+        }
+        const bc_rod_curvature *c = &r->segment_curvature[q];
+        /* the pressures the segment's own branch reaches before its limit point */
+        double reach = c->has_limit ? c->limit_pressure : c->p[c->n - 1];
+        for (int i = 0; i < cut; i++)
+            if (p[i] > reach) {
+                cut = i;
+                cut_q = q;
+                break;
+            }
+    }
+    if (cut_q >= 0) {
+        const bc_rod_curvature *c = &r->segment_curvature[cut_q];
+        size_t used = strlen(r->warning);
+        snprintf(r->warning + used, sizeof r->warning - used,
+                 "%sthe mold's segment %d (from %.6g to %.6g mm) %s at P = %.6g kPa under the %s "
+                 "model: %d of the %d values are traced",
+                 used ? "; " : "", cut_q + 1, dm->segments[cut_q].from * 1e3,
+                 dm->segments[cut_q].to * 1e3,
+                 c->has_limit ? "reaches its pressure limit point" : "ends its curve",
+                 (c->has_limit ? c->limit_pressure : c->p[c->n - 1]) / 1e3,
+                 bc_bend_model_name(o->model), cut, *n);
+        *n = cut;
+    }
+    r->setup.curvature_of = segment_curvature_of;
+    r->setup.curvature_context = r;
+    /* what each segment gives at the last value traced, as its factor on kappa_n */
+    if (*n > 0)
+        for (int q = 0; q < dm->nsegments; q++) {
+            double kb = table_continued(r->curvature.p, r->curvature.k, r->curvature.n, p[*n - 1]);
+            double kq = table_continued(r->segment_curvature[q].p, r->segment_curvature[q].k,
+                                        r->segment_curvature[q].n, p[*n - 1]);
+            if (kb != 0)
+                r->setup.seg_kappa_factor[q] = kq / kb;
+        }
+    return BC_OK;
+}
+
 static int parameter_values(bc_exp_rod_result *r)
 {
     bc_exp_rod_def *o = &r->def;
@@ -642,6 +763,24 @@ static int parameter_values(bc_exp_rod_result *r)
     }
     if (!k)
         return bc_error(BC_ERR_NOMEM, "out of memory for %d values", n);
+    if (r->segment_share && p) {
+        /* the pressures they share reach up to the base's (the pump's, past its maximum) */
+        double p_max = 0;
+        for (int i = 0; i < curv->n; i++)
+            p_max = fmax(p_max, curv->p[i]);
+        if ((s = segment_curves(r, p, &n, fmin(p_max, o->control == BC_CONTROL_VOLUME
+                                                            ? p_max
+                                                            : o->pressure_to)))) {
+            bc_free(p);
+            bc_free(k);
+            return s;
+        }
+        if (n == 0) {
+            bc_free(p);
+            bc_free(k);
+            return bc_error(BC_ERR_NO_CONVERGENCE, "%s", r->warning);
+        }
+    }
     if (!r->design->has_network)
         check_resolution(r, k, n);
     if (o->scenario == BC_SCENARIO_PULL) {
@@ -758,6 +897,39 @@ static int motion_prepare(bc_exp_rod_result *r, const bc_design *d, bc_pressure_
     s = bc_rod_curvature_build(&r->curvature, &r->input, o->model, want[1], want,
                                want[0] < want[1] ? 2 : 1);
     *dy = make_dynamics(o, d, &r->section, &r->setup, *frames);
+    if (s == BC_OK && r->segment_share) {
+        /* the segments over the pressures the program reaches (the pump's, by volume) */
+        double pr[2] = {INFINITY, 0};
+        for (int i = 0; i < r->curvature.n; i++) {
+            pr[0] = fmin(pr[0], r->curvature.p[i]);
+            pr[1] = fmax(pr[1], r->curvature.p[i]);
+        }
+        if (o->control != BC_CONTROL_VOLUME) {
+            pr[0] = want[0];
+            pr[1] = want[1];
+        }
+        int n = pr[0] < pr[1] ? 2 : 1, asked = n;
+        if (n == 1)
+            pr[0] = pr[1];
+        size_t used = strlen(r->warning);
+        if ((s = segment_curves(r, pr, &n, pr[1])) == BC_OK && n < asked) {
+            const bc_mold_design *dm = &d->mold;
+            int q = 0;
+            while (q < dm->nsegments - 1 && !(r->segment_curvature[q].has_limit &&
+                                               r->segment_curvature[q].limit_pressure < pr[1]))
+                q++;
+            const bc_rod_curvature *c = &r->segment_curvature[q];
+            s = bc_error(BC_ERR_INVALID,
+                         "the program's pressures reach %.6g kPa, past where the mold's segment "
+                         "%d (from %.6g to %.6g mm) can be inflated under the %s model (%s at "
+                         "%.6g kPa): lower the program's pressure",
+                         pr[1] / 1e3, q + 1, dm->segments[q].from * 1e3, dm->segments[q].to * 1e3,
+                         bc_bend_model_name(o->model),
+                         c->has_limit ? "its pressure limit point" : "the end of its curve",
+                         (c->has_limit ? c->limit_pressure : c->p[c->n - 1]) / 1e3);
+            r->warning[used] = '\0';
+        }
+    }
     return s;
 }
 
@@ -828,6 +1000,9 @@ void bc_exp_rod_destroy(bc_exp_rod_result *r)
     bc_bend_input_free(&r->input);
     bc_free(r->mold_strain);
     bc_free(r->segment_factors);
+    bc_free(r->segment_share);
+    for (int q = 0; q < BC_DESIGN_MAX_SEGMENTS; q++)
+        bc_rod_curvature_free(&r->segment_curvature[q]);
     bc_free(r->design);
     bc_free(r);
 }
@@ -910,7 +1085,8 @@ int bc_exp_rod_run(const bc_exp_rod_def *def, const bc_observer *obs, bc_exp_rod
         s = mold_setup(d, mold, &r->setup, &r->mold_strain);
     bc_mold_destroy(mold);
     if (!s && d->has_mold)
-        s = mold_segments(o, d, &r->input, &r->section, &r->setup, &r->segment_factors);
+        s = mold_segments(o, d, &r->input, &r->section, &r->setup, &r->segment_factors,
+                          &r->segment_share);
     if (s) {
         bc_exp_rod_destroy(r);
         return s;
@@ -942,10 +1118,19 @@ int bc_exp_rod_run(const bc_exp_rod_def *def, const bc_observer *obs, bc_exp_rod
         bc_clear_error();
         s = BC_OK;
     }
-    /* a mold's segments of other recipes take kappa_n in the scaling law's ratio to the
-     * base section's: exact for the law, an approximation for the energy model and the FEM
-     * (their curves are not proportional) */
-    if (s == BC_OK && r->setup.nsegments > 0 && o->model != BC_BEND_SCALING) {
+    /* a mold's segments of other recipes under a measured table (the base section's) take
+     * kappa_n in the scaling law's ratio to the base section's; the energy model and the FEM
+     * give each segment its own curve (segment_curves). Under volume control the pump's
+     * V / V0 is the base section's, the segments at the pressure it gives. */
+    if (s == BC_OK && r->segment_share && o->control == BC_CONTROL_VOLUME) {
+        size_t used = strlen(r->warning);
+        snprintf(r->warning + used, sizeof r->warning - used,
+                 "%sthe volume program's V/V0 is the base section's: the mold's segments of "
+                 "other recipes are inflated at the pressure it gives",
+                 used ? "; " : "");
+    }
+    if (s == BC_OK && r->setup.nsegments > 0 && o->model != BC_BEND_SCALING &&
+        !r->segment_share) {
         size_t used = strlen(r->warning);
         snprintf(r->warning + used, sizeof r->warning - used,
                  "%sthe mold's segments of other recipes take kappa_n in the scaling law's ratio "

@@ -334,6 +334,8 @@ bc_rod_def bc_rod_setup_def(const bc_rod_setup *s)
     d.weight_profile = s->weight_factor;
     d.radius_profile = s->radius_factor;
     d.curvature_profile = s->curvature_factor;
+    d.curvature_of = s->curvature_of;
+    d.curvature_context = s->curvature_context;
     d.node_force = s->node_force;
     d.load = s->load;
     d.load_context = s->load_context;

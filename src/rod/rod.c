@@ -241,8 +241,8 @@ void rod_param_set(bc_rod *r, int param, double v)
 
 void rod_natural_u(const bc_rod *r, int node, double u[3])
 {
-    double f = r->prof ? r->prof[node] : 1.0;
-    double k = r->kappa_n * f;
+    double k = r->def.curvature_of ? r->def.curvature_of(r->def.curvature_context, node, r->kappa_n)
+                                   : r->kappa_n * (r->prof ? r->prof[node] : 1.0);
     const double *ic = r->iprof ? r->iprof + 3 * node : r->def.intrinsic_curvature;
     u[0] = -k * sin(r->def.bend_angle) + ic[0];
     u[1] = k * cos(r->def.bend_angle) + ic[1];

@@ -138,7 +138,7 @@ static void natural_cache(bc_rod *r)
 {
     if (r->cached_kappa == r->kappa_n)
         return;
-    int uniform = !r->prof && !r->iprof; /* every node and segment alike: one, copied */
+    int uniform = !r->prof && !r->iprof && !r->def.curvature_of; /* every node alike: one, copied */
     for (int j = 0; j <= r->n; j++) {
         if (uniform && j > 0) {
             memcpy(r->k0 + 3 * j, r->k0, 3 * sizeof(double));

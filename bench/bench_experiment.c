@@ -8,7 +8,8 @@
  *     failures (status != BC_OK) counted and the first few messages printed.
  *   models: the paper's muscle (hang4's, to 20 kPa: below every model's pressure maximum)
  *     driven by the scaling law, the energy model and the FEM (each tabulated once per
- *     section and interpolated), the ratio to the law's time.
+ *     section, kept for the process, and interpolated): the first rod of a section, then
+ *     the rods of 8 other lengths of it, each model's time over the law's.
  * Prints CSV (case,threads,time_s,ratio,...), best of argv[1] repetitions (default 3), with
  * the spread (worst / best). No assertions: read the ratio; on a shared machine run it when
  * `uptime` is low. argv[2], if given, runs only the cases whose name contains it. */
@@ -296,10 +297,12 @@ static void bench_sweep(int reps)
 
 /* ---- models: the rod driven by each inflation model ------------------------------------ */
 
-/* The paper's muscle (Fig. 4d) with kappa_n(P) from the scaling law, the energy model and the
- * FEM: the models' curves are tabulated once per section (61 FEM pressures, 241 energy
- * model ones) and interpolated, so the rod's cost is the sweep's whatever the model. */
-static double models_one(unsigned model, int *failed)
+/* The paper's muscle (Fig. 4d) of length L with kappa_n(P) from the scaling law, the energy
+ * model and the FEM: the models' curves are tabulated once per section (16 FEM pressures
+ * and the 31 asked, 241 of the energy model's) and kept for the process
+ * (bc_rod_curvature_cache_set), so that a rod driven by the FEM costs, once its section's
+ * curve is known, what one driven by the law costs. */
+static double models_one(unsigned model, double length, int *failed)
 {
     bc_exp_rod_def d;
     bc_exp_rod_def_init(&d);
@@ -307,7 +310,7 @@ static double models_one(unsigned model, int *failed)
     d.scenario = BC_SCENARIO_HANG;
     d.model = model;
     d.section.h_f_target = 0.17e-3;
-    d.length = 0.32;
+    d.length = length;
     d.pressure_points = 31;
     d.pressure_from = 0;
     d.pressure_to = 20e3; /* below every model's pressure maximum: the same 31 points */
@@ -320,24 +323,40 @@ static double models_one(unsigned model, int *failed)
     return t;
 }
 
+/* Per model: the first rod of a section (its curve computed: "_first"), then a sweep of 8
+ * lengths (0.24 to 0.40 m) of the same section in the same process, per rod ("_sweep"). */
 static void bench_models(int reps)
 {
     static const unsigned models[3] = {BC_BEND_SCALING, BC_BEND_ENERGY, BC_BEND_FEM};
     static const char *const names[3] = {"rod_scaling", "rod_energy", "rod_fem"};
-    double best[3], worst[3];
+    double first[3], sweep[3], worst[3];
     int failed[3] = {0, 0, 0};
+    unsigned long hits = 0, misses = 0;
     for (int m = 0; m < 3; m++) {
-        best[m] = INFINITY;
+        first[m] = sweep[m] = INFINITY;
         worst[m] = 0;
         for (int rep = 0; rep < reps; rep++) {
-            double t = models_one(models[m], &failed[m]);
-            best[m] = fmin(best[m], t);
-            worst[m] = fmax(worst[m], t);
+            bc_rod_curvature_cache_set(32); /* emptied: the section's curve is new */
+            double t = models_one(models[m], 0.32, &failed[m]);
+            first[m] = fmin(first[m], t);
+            double sum = 0;
+            for (int i = 0; i < 8; i++)
+                sum += models_one(models[m], 0.24 + 0.02 * i, &failed[m]);
+            sweep[m] = fmin(sweep[m], sum / 8);
+            worst[m] = fmax(worst[m], sum / 8);
+            if (models[m] == BC_BEND_FEM)
+                bc_rod_curvature_cache_stats(&hits, &misses);
         }
     }
-    for (int m = 0; m < 3; m++)
-        printf("%s,1,%.4f,%.3f,%.3f,%d,0\n", names[m], best[m], best[m] / best[0],
-               worst[m] / best[m], failed[m]);
+    for (int m = 0; m < 3; m++) {
+        printf("%s_first,1,%.4f,%.3f,%.3f,%d,0\n", names[m], first[m], first[m] / first[0], 1.0,
+               failed[m]);
+        printf("%s_sweep,1,%.4f,%.3f,%.3f,%d,0\n", names[m], sweep[m], sweep[m] / sweep[0],
+               worst[m] / sweep[m], failed[m]);
+    }
+    printf("# models: the FEM's curve computed %lu time(s) for the %d rods of its last repetition "
+           "(%lu found kept)\n",
+           misses, 9, hits);
 }
 
 int main(int argc, char **argv)

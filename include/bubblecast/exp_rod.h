@@ -83,6 +83,13 @@ double bc_rod_curvature_program_pressure(const bc_rod_curvature *c, double x);
 double bc_rod_curvature_volume(const bc_rod_curvature *c, double kappa);
 /* The pressure at kappa_n [Pa], NaN where it cannot be inverted. */
 double bc_rod_curvature_pressure(const bc_rod_curvature *c, double kappa);
+/* The energy model's and the FEM's tables are kept per process, keyed by every input they
+ * are a function of (the section's wall, the elastomer, the model, the control, the range
+ * and the values asked), so that a section's curve is computed once: a table found is the
+ * one the same inputs compute, bit for bit. entries: how many are kept (0: none, at most 64;
+ * default 32), the ones kept dropped; the hits and misses since. */
+int bc_rod_curvature_cache_set(int entries);
+void bc_rod_curvature_cache_stats(unsigned long *hits, unsigned long *misses);
 
 /* What the rod is made of and how it is held. */
 typedef struct bc_rod_setup {

@@ -24,6 +24,7 @@
  * branch is the one reached by inflating from rest. */
 #include "bubblecast/exp_rod.h"
 #include "core/core.h"
+#include "experiment/curve_cache.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -64,11 +65,49 @@ int bc_rod_mode_find(const char *name)
 
 /* ---- kappa_n(P) ------------------------------------------------------------------------ */
 
+/* Every input the energy model's or the FEM's table is a function of (curve_cache.h). */
+static void curve_key_of(curve_key *k, const bc_bend_input *in, unsigned model, double p_max,
+                         const double *want, int n_want)
+{
+    static const char tag[] = "kappa_n table 1";
+    const bc_elastic *e = &in->elastic;
+    const bc_profile *f = &in->profile;
+    size_t n = f->n > 0 && f->n <= BC_SECTION_PROFILE_MAX ? (size_t)f->n : 0;
+    curve_key_add(k, tag, sizeof tag);
+    curve_key_add(k, &model, sizeof model);
+    curve_key_add(k, &in->control, sizeof in->control);
+    curve_key_add(k, &in->kind, sizeof in->kind);
+    curve_key_add(k, &in->radius, sizeof in->radius);
+    curve_key_add(k, &in->shear_modulus, sizeof in->shear_modulus);
+    curve_key_add(k, &in->h_f, sizeof in->h_f);
+    curve_key_add(k, &e->model, sizeof e->model);
+    curve_key_add(k, &e->shear_modulus, sizeof e->shear_modulus);
+    curve_key_add(k, &e->jm, sizeof e->jm);
+    curve_key_add(k, &e->c10, sizeof e->c10);
+    curve_key_add(k, &e->c01, sizeof e->c01);
+    curve_key_add(k, &e->terms, sizeof e->terms);
+    curve_key_add(k, e->mu, sizeof e->mu);
+    curve_key_add(k, e->alpha, sizeof e->alpha);
+    curve_key_add(k, &f->radius, sizeof f->radius);
+    curve_key_add(k, &f->n, sizeof f->n);
+    curve_key_add(k, f->psi, sizeof(double) * n);
+    curve_key_add(k, f->h, sizeof(double) * n);
+    curve_key_add(k, f->dh, sizeof(double) * n);
+    curve_key_add(k, &f->membrane_half_angle, sizeof f->membrane_half_angle);
+    curve_key_add(k, &p_max, sizeof p_max);
+    curve_key_add(k, &n_want, sizeof n_want);
+    if (n_want > 0)
+        curve_key_add(k, want, sizeof(double) * (size_t)n_want);
+}
+
 static int compare_doubles(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
 }
+
+static int curve_table(bc_rod_curvature *c, const bc_bend_input *in, unsigned model,
+                       double p_max, const double *want, int n_want);
 
 int bc_rod_curvature_build(bc_rod_curvature *c, const bc_bend_input *in, unsigned model, double p_max,
                         const double *want, int n_want)
@@ -120,6 +159,25 @@ int bc_rod_curvature_build(bc_rod_curvature *c, const bc_bend_input *in, unsigne
      * a motion's program, interpolated linearly: 61 FEM points (241 of the energy model's,
      * a hundred times cheaper), or 16 between at least 8 wanted ones (the FEM's cost is its
      * points, ~1 ms each). */
+    /* once per section and range in the process (curve_cache.h) */
+    curve_key key = {0};
+    curve_key_of(&key, in, model, p_max, want, n_want);
+    if (curve_cache_find(&key, c)) {
+        c->law = in->law; /* the law's constants are no input of the table */
+        curve_key_free(&key);
+        return BC_OK;
+    }
+    int s = curve_table(c, in, model, p_max, want, n_want);
+    if (s == BC_OK)
+        curve_cache_store(&key, c);
+    curve_key_free(&key);
+    return s;
+}
+
+/* The energy model's or the FEM's table (bc_rod_curvature_build), computed. */
+static int curve_table(bc_rod_curvature *c, const bc_bend_input *in, unsigned model,
+                       double p_max, const double *want, int n_want)
+{
     int grid = model == BC_BEND_FEM ? (n_want >= 8 ? 16 : 61) : 241, n = grid + n_want;
     bc_bend_input *lp = bc_malloc(sizeof *lp);
     bc_bend_result *res = bc_malloc(sizeof *res);

@@ -197,9 +197,20 @@ static int curve_table(bc_rod_curvature *c, const bc_bend_input *in, unsigned mo
     /* under volume control the grid is of volume ratios, from 1 (at rest) */
     bool vol = in->control == BC_CONTROL_VOLUME;
     double x0 = vol ? 1.0 : 0.0, *x = lp->pressure;
-    for (int i = 0; i < grid; i++)
-        x[i] = x0 + (p_max - x0) * i / (grid - 1);
-    memcpy(x + grid, want, sizeof(double) * (size_t)n_want);
+    /* a grid point within a quarter of the grid's spacing of a wanted one adds nothing (the
+     * wanted are solved exactly, and are as near): left out, its FEM solve saved */
+    double gap = 0.25 * (p_max - x0) / (grid - 1);
+    int g = 0;
+    for (int i = 0; i < grid; i++) {
+        double xi = x0 + (p_max - x0) * i / (grid - 1);
+        bool near = false;
+        for (int j = 0; j < n_want && !near; j++)
+            near = fabs(want[j] - xi) < gap;
+        if (!near)
+            x[g++] = xi;
+    }
+    memcpy(x + g, want, sizeof(double) * (size_t)n_want);
+    n = g + n_want;
     qsort(x, (size_t)n, sizeof(double), compare_doubles);
     int m = 0;
     for (int i = 0; i < n; i++)

@@ -6,9 +6,14 @@
  * d1 it is 3 G I_y.
  *   free   clamped at the origin along +x, d1 = +y: the bend rises towards +y; with
  *          --gravity the weight acts along -y.
- *   block  the same clamp, and a rigid frictionless plate y = R (normal -y): the centerline
- *          of the tube of radius R keeps y <= 0, the straight rod's height, so the plate is
- *          the load cell at the tip's rest height; force = the plate's normal force.
+ *   block  the same clamp, and a rigid frictionless plate y = R + 1e-7 L (normal -y): the
+ *          centerline of the tube of radius R keeps y <= 1e-7 L, just above the straight
+ *          rod's height, so the plate is the load cell at the tip's rest height; force = the
+ *          plate's normal force. The offset (a thousand times the penalty's width, 1e-7 of
+ *          the tip's rise at kappa_n L = 2) keeps every node off the plate at rest: with all
+ *          of them at the onset of contact at once, Newton's first steps cycle between which
+ *          nodes touch (a quarter of lengths failed at the start); the tip meets the plate
+ *          at kappa_n = 2e-7 / L and the others stay off it.
  *   hang   clamped at the origin pointing down (-y), d1 = +x, under its weight (-y), with
  *          self-contact of the tube; contraction l / L with l = |tip - origin|.
  *   pull   hang at the fixed pressure, then the end's height is held (a grip closing on
@@ -394,7 +399,7 @@ bc_rod_def bc_rod_setup_def(const bc_rod_setup *s)
     }
     if (s->scenario == BC_SCENARIO_BLOCK) {
         d.plane_contact = 1;
-        set3(d.plane_point, 0, s->tube_radius, 0);
+        set3(d.plane_point, 0, s->tube_radius + 1e-7 * s->length, 0); /* above: the header */
         set3(d.plane_normal, 0, -1, 0);
     }
     if (s->scenario == BC_SCENARIO_LIFT)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bubblecast figures: every figure written with its data, and each figure's model checked
-# against what it must reproduce: Eq. 1's values (PHYSICS.md), Eq. 2's sqrt(R) and
-# waiting-time laws, the scaling law's slope, the elastica's blocking force (PHYSICS.md),
+# against what it must reproduce: Eq. 1's table (tests/data/film_thickness_eq1.csv), Eq. 2's sqrt(R) and
+# waiting-time laws, the scaling law's slope, the elastica's blocking force (the propped elastica by shooting, tests/data/blocking_force_elastica.csv),
 # the hanging muscles' self-contact limit (the paper: 1 - l/L about 80 %) and their collapse
 # in the scaling law's pressure group, the pulling force from zero.
 set -u
@@ -34,11 +34,11 @@ def series(d, fig):
         out.setdefault(r[0], []).append([float(v) if v else float("nan") for v in r[1:]])
     return out
 PY
-check "2b: Eq. 1 at PHYSICS.md values to half their last digit, Bretherton at small Ca" '
+check "2b: Eq. 1 at its table (tests/data/film_thickness_eq1.csv) to half the last digit, Bretherton at small Ca" '
 sys.path.insert(0, os.path.dirname(sys.argv[2])); from tables import series
 s = series(sys.argv[3], "2b")
 eq1 = dict((round(ca, 12), h) for ca, h in s["eq1"])
-for ca, ref in s["physics_md"]:
+for ca, ref in s["table"]:
     h = 1.34 * ca ** (2 / 3) / (1 + 2.65 * 1.34 * ca ** (2 / 3))
     digit = 10 ** (math.floor(math.log10(ref)) - 2)
     assert abs(h - ref) <= 0.5 * digit, (ca, h, ref)
@@ -51,7 +51,7 @@ check "2c, 2d: h_f ~ sqrt(R); Eq. 2 (tau_c/(tau_c - tau_w))^((n+1)/2); the band 
 F = dict((x["figure"], x["checks"]) for x in j["figures"])
 assert abs(F["2c"]["h_f_eq2_ratio_3.2mm_over_1.6mm"] - math.sqrt(2)) < 1e-12
 for c in F["2c"]["casts"]:
-    assert abs(c["contact_psi_deg"] - c["contact_psi_deg_physics_md"]) < 2.5, c
+    assert abs(c["contact_psi_deg"] - c["contact_psi_deg_shooting"]) < 2.5, c
     assert c["h_f"] < c["h_f_eq2"] < c["max_thickness"]
 d = F["2d"]
 assert abs(d["ratio_300s_over_0s"] / d["ratio_predicted"] - 1) < 1e-12
@@ -74,11 +74,11 @@ for m in [x for x in j["figures"] if x["figure"] == "3b"][0]["checks"]["models"]
     assert 0.1 < m["limit_kappa_R"] < 0.2 and 1.1 < m["limit_rescaled_pressure"] < 1.7, m
     assert 2.8 < m["exponent"] < 3.9 and 0.2 < m["rescaled_curvature_at_p_1"] < 0.52, m' "$tmp/f/figures.json" "$tmp/tables.py" "$tmp/f"
 
-check "3d: the elastica at PHYSICS.md values (2e-3: 3 decimals and N = 100), above the linear beam" '
+check "3d: the elastica at the shooting's values (2e-3: 3 decimals and N = 100), above the linear beam" '
 sys.path.insert(0, os.path.dirname(sys.argv[2])); from tables import series
 s = series(sys.argv[3], "3d")
 F = [x for x in j["figures"] if x["figure"] == "3d"][0]["checks"]
-assert F["largest_difference_from_physics_md"] < 2e-3, F
+assert F["largest_difference_from_shooting"] < 2e-3, F
 for (k, f), (k2, fl) in zip(s["elastica"], s["linear"]):
     assert k == k2 and abs(fl - 1.5 * k) < 1e-12 and (k < 0.5 or f > fl), (k, f, fl)' "$tmp/f/figures.json" "$tmp/tables.py" "$tmp/f"
 

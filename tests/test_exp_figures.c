@@ -4,7 +4,7 @@
  *     Eq. 1 at Ca = 3 and its saturation 1/beta; Eq. 2's h_f ~ sqrt(R) (2c) and its
  *     waiting-time law (tau_c / (tau_c - tau_w))^((n + 1)/2) (2d), the band about it; the
  *     scaling law one line of slope 3.72 through 0.52 (3b); the elastica's blocking force at
- *     PHYSICS.md's values (3d); the hanging muscles' collapse in the law's group (4e); the
+ *     the propped elastica by shooting (3d); the hanging muscles' collapse in the law's group (4e); the
  *     pull's force from zero (4f);
  *   - a figure's table (CSV): its header and a row per point of its tabled series;
  *   - a selection gives only its figures, in order; bad selections leave no result;
@@ -103,15 +103,15 @@ static void test_all(void)
     CHECK_REL(check_of(b, "h_i_over_R_at_ca_3"), t / (1 + 2.65 * t), 1e-12);
     CHECK_ABS(check_of(b, "h_i_over_R_at_ca_3"), 0.3324, 5e-5);
     CHECK_REL(check_of(b, "saturation"), 1 / 2.65, 1e-15);
-    /* PHYSICS.md's values have three digits: 0.0129 at Ca = 1e-3 is off by 0.3 % */
-    CHECK(check_of(b, "largest_relative_difference_from_physics_md") < 5e-3);
+    /* Eq. 1's table has three digits: 0.0129 at Ca = 1e-3 is off by 0.3 % */
+    CHECK(check_of(b, "largest_relative_difference_from_table") < 5e-3);
 
-    /* 2c: h_f ~ sqrt(R) by Eq. 2; psi* within 2.5 deg of PHYSICS.md's */
+    /* 2c: h_f ~ sqrt(R) by Eq. 2; psi* within 2.5 deg of the meniscus's shooting */
     const bc_figure *c = bc_exp_figures_get(g_all, "2c");
     CHECK_REL(check_of(c, "h_f_eq2_ratio_3.2mm_over_1.6mm"), sqrt(2), 1e-12);
     CHECK(c && c->entry_count == 3);
     for (int i = 0; c && i < c->entry_count; i++) {
-        CHECK_ABS(entry_of(c, i, "contact_psi_deg"), entry_of(c, i, "contact_psi_deg_physics_md"),
+        CHECK_ABS(entry_of(c, i, "contact_psi_deg"), entry_of(c, i, "contact_psi_deg_shooting"),
                   2.5);
         CHECK(entry_of(c, i, "h_f") < entry_of(c, i, "h_f_eq2"));
     }
@@ -142,9 +142,9 @@ static void test_all(void)
     }
     CHECK(l && l->entry_count == 6);
 
-    /* 3d: the elastica at PHYSICS.md's values (3 decimals and N = 100) */
+    /* 3d: the elastica at the shooting's values (3 decimals and N = 100) */
     const bc_figure *e = bc_exp_figures_get(g_all, "3d");
-    CHECK(check_of(e, "largest_difference_from_physics_md") < 2e-3);
+    CHECK(check_of(e, "largest_difference_from_shooting") < 2e-3);
     CHECK_REL(check_of(e, "linear_at_3.65"), 1.5 * 3.65, 1e-12);
 
     /* 4d, 4e: thicker membranes half-contract later; one curve in the law's group */

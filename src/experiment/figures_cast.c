@@ -2,10 +2,12 @@
  *
  *   2b  Eq. 1, h_i/R = 1.34 Ca^(2/3) / (1 + beta 1.34 Ca^(2/3)), beta = 2.65, for
  *       Ca in [1e-3, 1e2] (121 points, log-spaced), against Bretherton's 1.34 Ca^(2/3) and
- *       the saturation 1/beta; checked against PHYSICS.md's values at three digits;
+ *       the saturation 1/beta; checked against Eq. 1 evaluated to three digits
+ *       (tests/data/film_thickness_eq1.csv);
  *   2c  three casts (bc_cast_run), VPS-32, Ca = 3, tau_w = 300 s, R = 1.6, 2.4, 3.2 mm, 361
  *       points of h(psi), with the angle psi* where the drained film meets the bath
- *       (PHYSICS.md: 43, 52, 58 deg); Eq. 2's h_f ~ sqrt(R);
+ *       (an independent nested shooting of the bath's meniscus: 43, 52, 58 deg,
+ *       tests/data/bath_contact_angle.csv); Eq. 2's h_f ~ sqrt(R);
  *   2d  the membrane against the waiting time tau_w in [0, 600 s] (41 points), R = 2.4 mm:
  *       Eq. 2, and the drainage with the memory of the deposited h_i (Ca = 3), with the
  *       95 % band of the material's scatter (BC_FIGURES_SD_*; the paper gives none):
@@ -54,7 +56,7 @@ void bc_fig_2b(bc_exp_figures_result *r)
         bre[i] = BC_CAST_BRETHERTON * pow(ca[i], 2.0 / 3.0);
         sat[i] = 1 / beta;
     }
-    /* PHYSICS.md's values of Eq. 1, three digits */
+    /* Eq. 1 evaluated to three digits (tests/data/film_thickness_eq1.csv) */
     const double ca_ref[6] = {1e-3, 1e-2, 0.1, 1, 3, 10};
     const double h_ref[6] = {0.0129, 0.0534, 0.164, 0.294, 0.332, 0.356};
     double worst = 0;
@@ -67,10 +69,10 @@ void bc_fig_2b(bc_exp_figures_result *r)
     if (s == BC_OK)
         s = bc_fig_curve(g, "saturation", "saturation, 1/beta", ca, sat, N, BC_PLOT_DASHED, 2);
     if (s == BC_OK)
-        bc_fig_curve(g, "physics_md", "PHYSICS.md values", ca_ref, h_ref, 6, BC_PLOT_MARKERS, 3);
+        bc_fig_curve(g, "table", "Eq. 1, table to 3 digits", ca_ref, h_ref, 6, BC_PLOT_MARKERS, 3);
     bc_fig_check(g, "h_i_over_R_at_ca_3", bc_cast_film_thickness(R, 3, beta));
     bc_fig_check(g, "saturation", 1 / beta);
-    bc_fig_check(g, "largest_relative_difference_from_physics_md", worst);
+    bc_fig_check(g, "largest_relative_difference_from_table", worst);
 }
 
 /* ---- Fig. 2c: the wall of three casts ---------------------------------------------- */
@@ -122,7 +124,7 @@ void bc_fig_2c(bc_exp_figures_result *r)
         bc_fig_number(e, "h_f", c->h_f);
         bc_fig_number(e, "h_f_eq2", c->h_f_eq2);
         bc_fig_number(e, "contact_psi_deg", cx);
-        bc_fig_number(e, "contact_psi_deg_physics_md", psi_ref[k]);
+        bc_fig_number(e, "contact_psi_deg_shooting", psi_ref[k]);
         double hmax = 0;
         for (int i = 0; i < c->n; i++)
             hmax = fmax(hmax, c->h[i]);

@@ -9,7 +9,8 @@
  *       kappa R in [1e-2, 0.1], their prefactor the rescaled curvature at p = 1;
  *   3d  the blocking force F L^2/B of a planar cantilever (L = 1 m, B = 1 N m^2) whose tip
  *       rests on a plate at its height, kappa_n L in [0, 3.65] (74 points): the linear beam
- *       3/2 kappa_n L and the elastica, against PHYSICS.md's elastica;
+ *       3/2 kappa_n L and the elastica, against the propped elastica solved by
+ *       shooting (tests/data/blocking_force_elastica.csv);
  *   4d  the contraction l/L of a muscle hanging under its weight (VPS-16, R = 1.6 mm,
  *       L = 320 mm, h_f = 0.14, 0.17, 0.22 mm), P in [0, 34 kPa] (69 points, a sweep with
  *       self-contact); the pressure of half contraction and the least l/L (the paper: about
@@ -251,9 +252,9 @@ void bc_fig_3d(bc_exp_figures_result *r)
         bc_fig_fail(g, BC_ERR_NO_CONVERGENCE, "the forces do not match the curvatures");
         n = 0;
     }
-    /* PHYSICS.md's elastica */
+    /* the propped elastica by shooting, 4 digits (tests/data/blocking_force_elastica.csv) */
     const double k_ref[5] = {0.45, 1.25, 2.05, 2.85, 3.65};
-    const double f_ref[5] = {0.676, 1.890, 3.143, 4.467, 5.906};
+    const double f_ref[5] = {0.6757, 1.8901, 3.1434, 4.4672, 5.9064};
     double worst = 0;
     for (int i_ref = 0; i_ref < 5; i_ref++) {
         double fi = NAN;
@@ -268,10 +269,10 @@ void bc_fig_3d(bc_exp_figures_result *r)
     if (s == BC_OK)
         s = bc_fig_curve(g, "elastica", "elastica (rod)", k, f, n, BC_PLOT_DASHED, 1);
     if (s == BC_OK)
-        bc_fig_curve(g, "physics_md", "PHYSICS.md elastica", k_ref, f_ref, 5, BC_PLOT_MARKERS, 0);
+        bc_fig_curve(g, "shooting", "elastica by shooting", k_ref, f_ref, 5, BC_PLOT_MARKERS, 0);
     bc_fig_check(g, "force_at_3.65", n ? f[n - 1] : NAN);
     bc_fig_check(g, "linear_at_3.65", n ? lin[n - 1] : NAN);
-    bc_fig_check(g, "largest_difference_from_physics_md", worst);
+    bc_fig_check(g, "largest_difference_from_shooting", worst);
     bc_exp_rod_destroy(res);
     bc_free(buf);
 }

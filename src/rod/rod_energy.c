@@ -158,9 +158,66 @@ static void natural_cache(bc_rod *r)
     r->cached_kappa = r->kappa_n;
 }
 
+/* Stretch and shear of segment j in planar mode: d2 is the plane's normal and the free
+ * DOFs are x_j, y_j, the rotation psi about d2, x_{j+1}, y_{j+1}. With a = d1, c = d3 (in
+ * the plane), v1 = a . dx and v3 = c . dx (v2 = 0: no shear out of the plane's normal):
+ *   eps1 = v1 / h - e0_1,  d eps1 = (-a, -v3, a) / h,  hess: psi psi -v1 / h, psi x' -c / h
+ *   eps3 = v3 / h - 1 - e0_3,  d eps3 = (-c, v1, c) / h,  hess: psi psi -v3 / h, psi x' a / h
+ * (x' = x_{j+1}; the x_j entries the opposite), since d d1 / d psi = -d3, d d3 / d psi = d1.
+ * The 3D term's arithmetic on the five free DOFs only: its 9 x 9 block (stretch_term) is zero
+ * elsewhere. The Hessian goes straight into A through the segment's map. */
+static double stretch_term_planar(bc_rod *r, int j, double *g, int want_hess)
+{
+    const double *R = r->R + 9 * j;
+    const double *x0 = r->x + 3 * j, *x1 = x0 + 3;
+    double h = r->h, ih = 1.0 / h, dx = x1[0] - x0[0], dy = x1[1] - x0[1];
+    double a[2] = {R[0], R[3]}, c[2] = {R[2], R[5]};
+    double v1 = a[0] * dx + a[1] * dy, v3 = c[0] * dx + c[1] * dy;
+    const double *e0 = r->e0 + 3 * j;
+    double f1 = v1 * ih - e0[0], f3 = v3 * ih - 1.0 - e0[2];
+    double GA = r->GA, EA = r->EA;
+    double E = 0.5 * h * (GA * f1 * f1 + EA * f3 * f3);
+    /* the gradients of eps1, eps3 over (x_j, y_j, psi, x_{j+1}, y_{j+1}), times h */
+    double g1[5] = {-a[0], -a[1], -v3, a[0], a[1]}, g3[5] = {-c[0], -c[1], v1, c[0], c[1]};
+    double c1 = GA * f1, c3 = EA * f3; /* h S eps / h */
+    static const int raw[5] = {0, 1, 4, 6, 7};
+    int base = 6 * j;
+    for (int q = 0; q < 5; q++)
+        g[base + raw[q]] += c1 * g1[q] + c3 * g3[q];
+    if (r->gpar_mode == BC_ROD_PARAM_CURVATURE) {
+        double p1 = -GA * r->de0[3 * j], p3 = -EA * r->de0[3 * j + 2];
+        for (int q = 0; q < 5; q++)
+            r->gpar[base + raw[q]] += p1 * g1[q] + p3 * g3[q];
+    }
+    if (!want_hess)
+        return E;
+    /* (S / h) g g^T, and h S eps hess(eps) = S eps hess(v) (psi psi: -v, psi x: -+c or +-a) */
+    double H[25], s1 = GA * ih, s3 = EA * ih;
+    for (int p = 0; p < 5; p++)
+        for (int q = p; q < 5; q++)
+            H[5 * p + q] = s1 * g1[p] * g1[q] + s3 * g3[p] * g3[q];
+    H[5 * 2 + 2] -= c1 * v1 + c3 * v3;
+    for (int k = 0; k < 2; k++) {
+        double m = -c1 * c[k] + c3 * a[k]; /* psi with x_{j+1}: +m, with x_j: -m */
+        H[5 * k + 2] -= m;
+        H[5 * 2 + 3 + k] += m;
+    }
+    const int *mp = r->smap + 81 * j;
+    double *Ax = r->A->x;
+    for (int p = 0; p < 5; p++)
+        for (int q = p; q < 5; q++) {
+            int pos = mp[9 * raw[p] + raw[q]];
+            if (pos >= 0)
+                Ax[pos] += H[5 * p + q];
+        }
+    return E;
+}
+
 /* Stretch and shear of segment j: energy, gradient into g (raw), Hessian. */
 static double stretch_term(bc_rod *r, int j, double *g, int want_hess)
 {
+    if (r->def.planar && r->smap && !r->gpar_hold)
+        return stretch_term_planar(r, j, g, want_hess);
     const double *R = r->R + 9 * j;
     const double *x0 = r->x + 3 * j, *x1 = x0 + 3;
     double h = r->h, dx[3] = {x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]};
@@ -360,12 +417,12 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
                         const double k0[3], const double dk0[3], double *g, int want_hess,
                         const int *bm, double ks)
 {
-    double Q[9];
-    rod_mulT(Ra, Rb, Q);
     if (r->def.planar) {
-        /* Q a rotation by theta about e2: only kappa_2 = sin(theta) / l is nonzero, and
-         * only the rotations about d2 are free. */
-        double sn = Q[2], cs = Q[0];
+        /* Q = Ra^T Rb a rotation by theta about e2: only kappa_2 = sin(theta) / l is
+         * nonzero, and only the rotations about d2 are free; Q's entries (1,1) = d1a . d1b
+         * and (1,3) = d1a . d3b are all it takes. */
+        double cs = Ra[0] * Rb[0] + Ra[3] * Rb[3] + Ra[6] * Rb[6];
+        double sn = Ra[0] * Rb[2] + Ra[3] * Rb[5] + Ra[6] * Rb[8];
         double f = sn / l - k0[1], B2 = ks * r->B2;
         double E2 = 0.5 * l * B2 * f * f;
         double gt = B2 * f * cs, ht = B2 * (cs * cs / l - f * sn);
@@ -403,6 +460,8 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
         }
         return E2;
     }
+    double Q[9];
+    rod_mulT(Ra, Rb, Q);
     double K[3] = {ks * r->B1, ks * r->B2, ks * r->C};
     double G[3][6], cg[3], H[36];
     double E = bend_local(r, Q, l, k0, ks, G, cg, want_hess ? H : NULL);
@@ -833,6 +892,18 @@ double rod_residual(const bc_rod *r, const double *g)
     return m;
 }
 
+/* R exp(psi [e2]) in place: a turn by psi about d2 (d1 -> d1 cos - d3 sin, d3 -> d1 sin +
+ * d3 cos), the planar rod's only free rotation, without the general exponential. */
+static void turn_about_d2(double R[9], double psi)
+{
+    double c = cos(psi), sn = sin(psi);
+    for (int k = 0; k < 3; k++) {
+        double d1 = R[3 * k], d3 = R[3 * k + 2];
+        R[3 * k] = c * d1 - sn * d3;
+        R[3 * k + 2] = sn * d1 + c * d3;
+    }
+}
+
 void rod_increment(bc_rod *r, const double *dq, double s)
 {
     r->fresh = 0;
@@ -851,6 +922,10 @@ void rod_increment(bc_rod *r, const double *dq, double s)
         }
         if (!any)
             continue;
+        if (r->def.planar) {
+            turn_about_d2(r->R + 9 * j, p[1]);
+            continue;
+        }
         rod_expm(p, E);
         rod_mul(r->R + 9 * j, E, T);
         memcpy(r->R + 9 * j, T, sizeof T);
@@ -892,10 +967,14 @@ void rod_increment_chords(bc_rod *r, const double *dq, double s)
         bc_cross3(v, ph, vp);
         for (int i = 0; i < 3; i++)
             v[i] += s * dv[i] + vp[i];
-        double E[9], T[9];
-        rod_expm(ph, E);
-        rod_mul(R, E, T);
-        memcpy(R, T, sizeof T);
+        if (r->def.planar) {
+            turn_about_d2(R, ph[1]);
+        } else {
+            double E[9], T[9];
+            rod_expm(ph, E);
+            rod_mul(R, E, T);
+            memcpy(R, T, sizeof T);
+        }
         /* x_j already moved (prev holds its new value); place x_{j+1} */
         double *xn = r->x + 3 * (j + 1);
         double nx[3];

@@ -11,7 +11,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 static void usage(FILE *out)
 {
@@ -98,39 +97,6 @@ static int parse_options(int argc, char **argv, options *o)
         return cli_error(CLI_BAD_INPUT, "sweep: --out DIR is required (the rows are stored in "
                                         "DIR/results.sqlite)");
     return CLI_OK;
-}
-
-typedef struct writer {
-    bc_sweep_store *store;
-    int status;
-    char message[1024];
-} writer;
-
-static int store_row(const bc_sweep_row *row, void *user)
-{
-    writer *w = user;
-    int s = bc_sweep_store_insert(w->store, row);
-    if (s) {
-        w->status = s;
-        snprintf(w->message, sizeof w->message, "%s", bc_last_error());
-        return 1;
-    }
-    return 0;
-}
-
-static int write_csv(const char *dir, bc_sweep_store *store)
-{
-    char tmp[4096];
-    FILE *f = cli_file_open(dir, "results.csv", tmp, sizeof tmp);
-    if (!f)
-        return CLI_FAILED;
-    int s = bc_sweep_store_csv(store, f);
-    if (s) {
-        fclose(f);
-        remove(tmp);
-        return cli_error(CLI_FAILED, "%s", bc_last_error());
-    }
-    return cli_file_commit(f, dir, "results.csv", tmp);
 }
 
 /* The summary's points: for output j, each continuous variable's position in its range
@@ -275,52 +241,27 @@ static cJSON *input_json(const options *o, const bc_sweep_spec *spec)
     return in;
 }
 
-/* Under mpirun: rank 0 opens the store and writes the outputs, every rank computes its share
- * of the rows (bc_sweep_run_world); the other ranks write nothing and print nothing. */
-static int finish(const options *o, const bc_sweep_spec *spec, bc_sweep_store *store, long n,
-                  long held, const bc_sweep_stats *st, int argc, char **argv);
+/* The table's plots, the optimum's files and run.json, from the store and the result. */
+static int finish(const options *o, const bc_sweep_spec *spec, bc_sweep_store *store,
+                  const bc_sweep_dir_result *res, int argc, char **argv);
 
-/* DIR/results.sqlite for the run: a new store (refused if one is there without --resume), or
- * the one to resume; the rows it holds (done, N flags, the caller frees it) and their count. */
+/* DIR made, then its store for the run (bc_sweep_store_open_dir): a new one, refused if one
+ * is there without --resume, or the one to resume; the rows it holds. */
 static int open_store(const options *o, const bc_sweep_spec *spec, bc_sweep_store **store,
                       unsigned char **done, long *held)
 {
-    char path[4200];
-    snprintf(path, sizeof path, "%s/results.sqlite", o->out);
-    *store = NULL;
-    *done = NULL;
-    *held = 0;
-    struct stat sb;
-    if (!o->resume && stat(path, &sb) == 0)
-        return cli_error(CLI_BAD_INPUT,
-                         "%s: already holds a sweep: give --resume to compute "
-                         "only its missing rows, or another --out",
-                         path);
-    if (o->resume && stat(path, &sb) != 0)
-        return cli_error(CLI_BAD_INPUT,
-                         "--resume: %s: no sweep to resume there (run without "
-                         "--resume to start one)",
-                         path);
     int s = cli_out_dir_ready(o->out);
     if (s)
         return s;
-    int os = bc_sweep_store_open(path, spec, o->resume, store);
+    int os = bc_sweep_store_open_dir(o->out, spec, o->resume, store, done, held);
     if (os)
-        return cli_error(os == BC_ERR_NOMEM ? CLI_FAILED : CLI_BAD_INPUT, "%s", bc_last_error());
-    *done = calloc((size_t)bc_sweep_spec_samples(spec), 1);
-    if (!*done)
-        s = cli_error(CLI_FAILED, "out of memory");
-    else if (bc_sweep_store_done(*store, *done, held))
-        s = cli_error(CLI_FAILED, "%s", bc_last_error());
-    if (s) {
-        free(*done);
-        *done = NULL;
-        bc_sweep_store_close(*store);
-        *store = NULL;
-    }
-    return s;
+        return cli_error(cli_exit_code(os) ? cli_exit_code(os) : CLI_FAILED, "%s",
+                         bc_last_error());
+    return CLI_OK;
 }
 
+/* Under mpirun: rank 0 opens the store and writes the outputs, every rank computes its share
+ * of the rows (bc_sweep_run_world); the other ranks write nothing and print nothing. */
 static int run_world(const options *o, bc_sweep_spec *spec, int argc, char **argv)
 {
     /* rank 0 is the one with OMPI_COMM_WORLD_RANK 0 (known before MPI starts) */
@@ -328,22 +269,28 @@ static int run_world(const options *o, bc_sweep_spec *spec, int argc, char **arg
     bool root = !r || strcmp(r, "0") == 0;
     bc_sweep_store *store = NULL;
     unsigned char *done = NULL; /* rank 0 reads them again in the world: here, the count */
-    long held = 0, n = bc_sweep_spec_samples(spec);
-    int s = root ? open_store(o, spec, &store, &done, &held) : CLI_OK;
-    free(done);
+    bc_sweep_dir_result res;
+    memset(&res, 0, sizeof res);
+    res.samples = bc_sweep_spec_samples(spec);
+    int s = root ? open_store(o, spec, &store, &done, &res.held) : CLI_OK;
+    bc_sweep_free(done);
     /* every rank enters the world, rank 0 with or without its store (then all stop) */
     bc_sweep_def def;
     bc_sweep_def_init(&def);
     def.spec = spec;
     def.threads = o->threads;
     bc_observer obs = cli_progress_observer();
-    bc_sweep_stats st;
     int rank = 0;
-    int ws = bc_sweep_run_world(&def, store, root ? &obs : NULL, &st, &rank);
+    int ws = bc_sweep_run_world(&def, store, root ? &obs : NULL, &res.stats, &rank);
     if (s == CLI_OK && ws)
         s = cli_error(cli_exit_code(ws) ? cli_exit_code(ws) : CLI_FAILED, "%s", bc_last_error());
-    if (s == CLI_OK && rank == 0)
-        s = finish(o, spec, store, n, held, &st, argc, argv);
+    if (s == CLI_OK && rank == 0) {
+        int fs = bc_sweep_finish_dir(o->out, spec, store, &obs, &res);
+        s = fs ? cli_error(cli_exit_code(fs) ? cli_exit_code(fs) : CLI_FAILED, "%s",
+                           bc_last_error())
+               : finish(o, spec, store, &res, argc, argv);
+    }
+    bc_sweep_dir_result_free(&res);
     bc_sweep_store_close(store);
     bc_sweep_spec_destroy(spec);
     return s;
@@ -365,139 +312,83 @@ int bc_cmd_sweep(int argc, char **argv)
         return cli_error(cli_exit_code(ls), "%s", bc_last_error());
     if (bc_sweep_world_launched())
         return run_world(&o, spec, argc, argv);
-    bc_sweep_store *store = NULL;
-    unsigned char *done = NULL;
-    long n = bc_sweep_spec_samples(spec), held = 0;
-    if ((s = open_store(&o, spec, &store, &done, &held))) {
+    if ((s = cli_out_dir_ready(o.out))) {
         bc_sweep_spec_destroy(spec);
         return s;
     }
-    writer w = {store, BC_OK, ""};
-    bc_sweep_def def;
-    bc_sweep_def_init(&def);
+    bc_sweep_dir_def def;
+    bc_sweep_dir_def_init(&def);
     def.spec = spec;
+    def.dir = o.out;
     def.threads = o.threads;
-    def.done = done;
-    def.on_row = store_row;
-    def.user = &w;
+    def.resume = o.resume;
+    def.keep_store = true;
     bc_observer obs = cli_progress_observer();
-    bc_sweep_stats st;
-    int rs = bc_sweep_run(&def, &obs, &st);
-    if (w.status)
-        s = cli_error(CLI_FAILED, "%s", w.message);
-    else if (rs != BC_OK)
-        s = cli_error(cli_exit_code(rs) ? cli_exit_code(rs) : CLI_FAILED, "%s",
-                      bc_last_error());
+    bc_sweep_dir_result res;
+    int rs = bc_sweep_run_dir(&def, &obs, &res);
+    if (rs != BC_OK)
+        s = cli_error(cli_exit_code(rs) ? cli_exit_code(rs) : CLI_FAILED, "%s", bc_last_error());
     if (s == CLI_OK)
-        s = finish(&o, spec, store, n, held, &st, argc, argv);
-    free(done);
-    bc_sweep_store_close(store);
+        s = finish(&o, spec, res.store, &res, argc, argv);
+    bc_sweep_dir_result_free(&res);
     bc_sweep_spec_destroy(spec);
     return s;
 }
 
-/* The sweep's best row that meets the constraints: the optimiser's start. */
-typedef struct best_ctx {
-    const bc_sweep_spec *spec;
-    bc_sweep_row *row;
-    double f;
-    bool found, maximise;
-} best_ctx;
-
-static int pick_best(const bc_sweep_row *row, void *user)
+/* DIR/optimum.json and DIR/optimum_design.json from the optimiser's result. */
+static int write_optimum(const options *o, const bc_sweep_spec *spec,
+                         const bc_sweep_dir_result *res, cJSON *summary)
 {
-    best_ctx *b = user;
-    double f;
-    if (!bc_sweep_row_feasible(b->spec, row, &f))
-        return 0;
-    if (b->found && !(b->maximise ? f > b->f : f < b->f))
-        return 0; /* the first of equals kept: rows come in the order of samples */
-    b->found = true;
-    b->f = f;
-    b->row->sample = row->sample;
-    b->row->status = row->status;
-    memcpy(b->row->value, row->value, sizeof(double) * (size_t)row->variables);
-    memcpy(b->row->output, row->output, sizeof(double) * (size_t)row->outputs);
-    return 0;
-}
-
-/* The optimiser from the sweep's best row; DIR/optimum.json and DIR/optimum_design.json. */
-static int optimise(const options *o, const bc_sweep_spec *spec, bc_sweep_store *store,
-                    cJSON *summary)
-{
-    bc_sweep_row start;
-    if (bc_sweep_row_init(spec, &start))
-        return cli_error(CLI_FAILED, "out of memory");
-    best_ctx b = {spec, &start, NAN, false, bc_sweep_spec_maximises(spec)};
-    bc_sweep_optimum opt;
-    memset(&opt, 0, sizeof opt);
+    const bc_sweep_optimum *opt = &res->optimum;
     int s = CLI_OK;
-    if (bc_sweep_store_each(store, pick_best, &b) != BC_OK) {
-        bc_sweep_row_free(&start);
-        return cli_error(CLI_FAILED, "%s", bc_last_error());
-    }
-    bc_observer obs = cli_progress_observer();
-    int os = bc_sweep_optimise(spec, b.found ? &start : NULL, &obs, &opt);
-    if (os) {
-        bc_sweep_optimum_free(&opt);
-        bc_sweep_row_free(&start);
-        return cli_error(cli_exit_code(os) ? cli_exit_code(os) : CLI_FAILED, "optimise: %s",
-                         bc_last_error());
-    }
-    char *design = NULL, *opts = NULL;
     cJSON *j = cJSON_CreateObject();
-    cJSON_AddBoolToObject(j, "feasible", opt.feasible);
-    cJSON_AddNumberToObject(j, "evaluations", opt.evaluations);
-    cJSON_AddStringToObject(j, "message", opt.message);
-    cJSON_AddBoolToObject(j, "started_from_sweep", b.found);
-    if (b.found)
-        cJSON_AddNumberToObject(j, "start_sample", (double)start.sample);
-    if (opt.feasible) {
+    cJSON_AddBoolToObject(j, "feasible", opt->feasible);
+    cJSON_AddNumberToObject(j, "evaluations", opt->evaluations);
+    cJSON_AddStringToObject(j, "message", opt->message);
+    cJSON_AddBoolToObject(j, "started_from_sweep", res->started_from_sweep);
+    if (res->started_from_sweep)
+        cJSON_AddNumberToObject(j, "start_sample", (double)res->start_sample);
+    if (opt->feasible) {
         cJSON *vals = cJSON_AddObjectToObject(j, "values");
         for (int k = 0; k < bc_sweep_spec_variables(spec); k++) {
             bc_sweep_variable v;
             bc_sweep_spec_variable(spec, k, &v);
             if (v.categorical)
                 cJSON_AddStringToObject(vals, v.key,
-                                        bc_sweep_spec_label(spec, k, (int)opt.row.value[k]));
+                                        bc_sweep_spec_label(spec, k, (int)opt->row.value[k]));
             else
-                cJSON_AddNumberToObject(vals, v.key, opt.row.value[k]);
+                cJSON_AddNumberToObject(vals, v.key, opt->row.value[k]);
         }
         cJSON *outs = cJSON_AddObjectToObject(j, "outputs");
         for (int q = 0; q < bc_sweep_spec_outputs(spec); q++)
-            if (isfinite(opt.row.output[q]))
-                cJSON_AddNumberToObject(outs, bc_sweep_spec_output(spec, q), opt.row.output[q]);
+            if (isfinite(opt->row.output[q]))
+                cJSON_AddNumberToObject(outs, bc_sweep_spec_output(spec, q), opt->row.output[q]);
             else
                 cJSON_AddNullToObject(outs, bc_sweep_spec_output(spec, q));
-        if (bc_sweep_design_of(spec, opt.row.value, &design, &opts) != BC_OK)
-            s = cli_error(CLI_FAILED, "optimise: the best design: %s", bc_last_error());
     }
-    if (s == CLI_OK && design) {
-        cJSON *dt = cJSON_Parse(design), *ot = cJSON_Parse(opts);
+    if (res->design_json) {
+        cJSON *dt = cJSON_Parse(res->design_json), *ot = cJSON_Parse(res->options_json);
         cJSON_AddItemToObject(j, "design", dt ? dt : cJSON_CreateNull());
         cJSON_AddItemToObject(j, "options", ot ? ot : cJSON_CreateNull());
         s = dt ? cli_write_json(o->out, "optimum_design.json", dt) : CLI_OK;
     }
     if (s == CLI_OK) {
-        fprintf(stderr, "optimise: %s%s\n", opt.feasible ? "" : "no feasible design: ",
-                opt.message);
+        fprintf(stderr, "optimise: %s%s\n", opt->feasible ? "" : "no feasible design: ",
+                opt->message);
         s = cli_write_json(o->out, "optimum.json", j);
         cJSON_AddItemToObject(summary, "optimum", j);
     } else {
         cJSON_Delete(j);
     }
-    cJSON_free(design);
-    cJSON_free(opts);
-    bc_sweep_optimum_free(&opt);
-    bc_sweep_row_free(&start);
     return s;
 }
 
-/* The table, the summary plots and run.json, from the store. */
-static int finish(const options *o, const bc_sweep_spec *spec, bc_sweep_store *store, long n,
-                  long held, const bc_sweep_stats *st, int argc, char **argv)
+static int finish(const options *o, const bc_sweep_spec *spec, bc_sweep_store *store,
+                  const bc_sweep_dir_result *res, int argc, char **argv)
 {
-    int s = write_csv(o->out, store);
+    const bc_sweep_stats *st = &res->stats;
+    long n = res->samples, held = res->held;
+    int s = CLI_OK;
     for (int j = 0; s == CLI_OK && j < bc_sweep_spec_outputs(spec); j++) {
         char name[32];
         snprintf(name, sizeof name, j ? "summary_%d" : "summary", j + 1);
@@ -519,7 +410,7 @@ static int finish(const options *o, const bc_sweep_spec *spec, bc_sweep_store *s
     cJSON_AddNumberToObject(sum, "failed", (double)st->failed);
     cJSON_AddStringToObject(sum, "store", "results.sqlite");
     cJSON_AddStringToObject(sum, "table", "results.csv");
-    if (bc_sweep_spec_optimises(spec) && (s = optimise(o, spec, store, sum))) {
+    if (res->optimised && (s = write_optimum(o, spec, res, sum))) {
         cJSON_Delete(sum);
         return s;
     }

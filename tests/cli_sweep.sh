@@ -75,7 +75,7 @@ else bad "CSV, database and the direct runs agree"; fi
 
 # an existing store is refused without --resume, naming the option; nothing is changed
 cp "$tmp/s/results.csv" "$tmp/s.csv"
-expect_fail "a second sweep into the same --out is refused" 2 "give --resume" -- \
+expect_fail "a second sweep into the same --out is refused" 2 "resume it (--resume)" -- \
   sweep "$tmp/small.json" --out "$tmp/s" --progress none
 if cmp -s "$tmp/s.csv" "$tmp/s/results.csv"; then ok "the refused sweep left the results alone"
 else bad "the refused sweep left the results alone"; fi

@@ -112,6 +112,17 @@ int bc_api_fit_elastic_run(const char *table, const char *options_json, bc_api_r
  * ({"scale": "200px/mm", "top": "up"}; {"scale": "20px/mm", "clamp": "left", "hanging": true}). */
 int bc_api_measure_run(const char *what, const char *image, const char *options_json,
                        bc_api_result **result);
+/* A sweep (sweep.h) into a directory, as `bubblecast sweep SPEC --out DIR`: spec is the
+ * spec's JSON text ("@" relative paths from the current directory) or "@path" to read it;
+ * options {"out": "DIR" (an existing directory), "threads": 1, "resume": false}. The rows go
+ * to DIR/results.sqlite as they finish and DIR/results.csv at the end; *summary_json (free
+ * with bc_api_free) gets {"samples", "held_before", "computed", "ok", "infeasible",
+ * "invalid", "failed", "seconds", "store", "table", and "optimum" with the spec's
+ * "optimise": {"feasible", "evaluations", "message", "values", "outputs", "design",
+ * "options"}}, also when the sweep stopped on the way (the rows done are kept). The
+ * observer hears each row (kind BC_EVENT_SAMPLE). */
+int bc_api_sweep_run(const char *spec, const char *options_json, bc_api_observer observer,
+                     void *user, char **summary_json);
 void bc_api_result_destroy(bc_api_result *result);
 /* The library's serialisation (what the command line prints with --format json); free
  * with bc_api_free. */

@@ -256,6 +256,47 @@ int bc_sweep_store_csv(bc_sweep_store *store, FILE *f);
 /* Each row held, in the order of samples, to fn (nonzero stops: BC_CANCELLED). */
 int bc_sweep_store_each(bc_sweep_store *store, bc_sweep_row_fn fn, void *user);
 
+/* ---- A sweep into a directory: what `bubblecast sweep SPEC --out DIR` runs -------------- */
+
+typedef struct bc_sweep_dir_def {
+    const bc_sweep_spec *spec;
+    const char *dir; ///< an existing directory: DIR/results.sqlite, DIR/results.csv
+    int threads;     ///< as bc_sweep_def's (default 1)
+    bool resume;     ///< compute only the rows the store lacks (it must exist)
+    bool keep_store; ///< leave the store open in the result (to read its rows after)
+} bc_sweep_dir_def;
+
+typedef struct bc_sweep_dir_result {
+    long samples;          ///< the spec's rows
+    long held;             ///< held in the store before this run
+    bc_sweep_stats stats;  ///< the rows this run computed
+    bool optimised;        ///< the spec's "optimise" ran: optimum below
+    bool started_from_sweep;   ///< from the sweep's best feasible row (else the midpoints)
+    long start_sample;         ///< that row's sample (-1: none)
+    bc_sweep_optimum optimum;  ///< the optimiser's best row
+    char *design_json, *options_json; ///< the optimum as a design and options (NULL: none)
+    bc_sweep_store *store; ///< with keep_store: the store, open (bc_sweep_dir_result_free
+                           ///< closes it)
+} bc_sweep_dir_result;
+
+void bc_sweep_dir_def_init(bc_sweep_dir_def *def);
+/* Open DIR/results.sqlite (a new store: BC_ERR_IO if one is there and resume is false; with
+ * resume, the one there, BC_ERR_IO if none), run the rows it lacks (each committed as it
+ * finishes), write DIR/results.csv from the store (whole, then renamed over), and optimise
+ * from the best feasible row when the spec has an "optimise" section. The result is filled
+ * as far as it went; free it with bc_sweep_dir_result_free. */
+int bc_sweep_run_dir(const bc_sweep_dir_def *def, const bc_observer *obs, bc_sweep_dir_result *r);
+void bc_sweep_dir_result_free(bc_sweep_dir_result *r);
+/* Its parts, for a caller that runs the rows itself (over MPI): the store of DIR with the
+ * rows it holds (done: N flags, release with bc_sweep_free) and their count; and, after
+ * the rows, the table and the optimum (r zeroed by the caller first). */
+int bc_sweep_store_open_dir(const char *dir, const bc_sweep_spec *spec, bool resume,
+                            bc_sweep_store **store, unsigned char **done, long *held);
+int bc_sweep_finish_dir(const char *dir, const bc_sweep_spec *spec, bc_sweep_store *store,
+                        const bc_observer *obs, bc_sweep_dir_result *r);
+/* Memory the sweep's functions hand out (the done flags). */
+void bc_sweep_free(void *p);
+
 #ifdef __cplusplus
 }
 #endif

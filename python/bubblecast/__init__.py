@@ -56,7 +56,7 @@ import numpy as np
 __all__ = [
     "Error", "version", "resolve", "film_thickness", "viscosity", "membrane_from_wait",
     "wait_for_membrane", "scaling_curvature", "cast", "cast_report", "bend",
-    "rod", "program", "run", "fit_bend", "fit_elastic", "measure", "FLAGS", "Result",
+    "rod", "program", "run", "fit_bend", "fit_elastic", "measure", "sweep", "FLAGS", "Result",
 ]
 
 
@@ -145,6 +145,8 @@ _proto(_lib, "bc_api_measure_run", _i, _cp, _cp, _cp, ctypes.POINTER(ctypes.c_vo
 _proto(_lib, "bc_api_program_run", _i, _cp, _cp, _i, ctypes.c_long, _i, _OBSERVER,
        ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p))
 _proto(_lib, "bc_api_chain_run", _i, _cp, _OBSERVER, ctypes.c_void_p,
+       ctypes.POINTER(ctypes.c_void_p))
+_proto(_lib, "bc_api_sweep_run", _i, _cp, _cp, _OBSERVER, ctypes.c_void_p,
        ctypes.POINTER(ctypes.c_void_p))
 
 
@@ -906,3 +908,65 @@ def rod(scenario="free", design=None, observer=None, node_force=None, load=None,
                                    obs.c if obs else _OBSERVER(), None, ctypes.byref(handle))
     return _handle_result(s, handle, _ROD_COLUMNS if "motion" not in rest else _MOTION_COLUMNS,
                           (obs, ld))
+
+
+def sweep(spec, out, threads=1, resume=False, observer=None):
+    """A sweep across the design space, as `bubblecast sweep SPEC --out DIR` runs it (its
+    spec as docs/sweep.md describes: a base design, the command and its options, what varies
+    and how, the outputs, an optional "optimise"). spec: a dict, the spec's JSON text, or a
+    spec file's path; out: the results' directory (made if missing). Each row is committed
+    to out/results.sqlite as it finishes, so that a killed sweep resumes with resume=True (no
+    row lost or repeated); out/results.csv holds the table. threads: OpenMP threads over the
+    rows (the rows do not depend on it). observer(event) hears each row (kind "sample"); a
+    true return stops the sweep, its rows kept. Returns the summary (samples, held_before,
+    computed, ok, infeasible, invalid, failed, seconds, store, table, and optimum for a spec
+    that optimises) with "rows": every row held, in the order of samples, a dict each
+    (sample, each varied value in SI or its label, each output, status, message)."""
+    if isinstance(spec, dict):
+        text = json.dumps(spec)
+    elif isinstance(spec, (str, os.PathLike)):
+        text = os.fspath(spec)
+        if not text.lstrip().startswith("{"):
+            if not os.path.exists(text):
+                raise FileNotFoundError(text)
+            text = "@" + text
+    else:
+        raise TypeError("spec: a dict, the spec's JSON text or a file's path, got %s"
+                        % _got(spec))
+    if not isinstance(out, (str, os.PathLike)) or not os.fspath(out):
+        raise TypeError("out: the results' directory, got %s" % _got(out))
+    out = os.fspath(out)
+    if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)):
+        raise TypeError("threads: expected a whole number, got %s" % _got(threads))
+    if not 1 <= int(threads) <= 1024:
+        raise ValueError("threads = %d: must be in [1, 1024]" % int(threads))
+    if not isinstance(resume, (bool, np.bool_)):
+        raise TypeError("resume: expected True or False, got %s" % _got(resume))
+    os.makedirs(out, exist_ok=True)
+    opts = json.dumps({"out": _text_check(out, "out"), "threads": int(threads),
+                       "resume": bool(resume)})
+    obs = _Observer(observer) if observer is not None else None
+    p = ctypes.c_void_p()
+    s = _lib.bc_api_sweep_run(_text_check(text, "spec").encode(), opts.encode(),
+                              obs.c if obs else _OBSERVER(), None, ctypes.byref(p))
+    if obs is not None and obs.error is not None:
+        if p.value:
+            _lib.bc_api_free(p)
+        raise obs.error
+    if not p.value:
+        _raise(_lib.bc_last_error().decode(), s)
+    try:
+        summary = Result(json.loads(ctypes.string_at(p).decode()))
+    finally:
+        _lib.bc_api_free(p)
+    summary.status = _lib.bc_status_name(s).decode()
+    import sqlite3
+    con = sqlite3.connect("file:%s?mode=ro" % summary["store"], uri=True)
+    try:
+        con.row_factory = sqlite3.Row
+        summary["rows"] = [dict(r) for r in con.execute("SELECT * FROM results ORDER BY sample")]
+    finally:
+        con.close()
+    if s < 0:  # a failure with rows kept: said beside them
+        summary["error"] = summary.get("message") or _lib.bc_last_error().decode()
+    return summary

@@ -1,0 +1,155 @@
+/* The sweep behind the flat interface (api.h's bc_api_sweep_run): the spec read, the
+ * options taken from JSON, bc_sweep_run_dir, and its summary as JSON. */
+#include "bubblecast/api.h"
+
+#include "bubblecast/sweep.h"
+#include "core/core.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <string.h>
+
+typedef struct relay {
+    bc_api_observer fn;
+    void *user;
+} relay;
+
+static int relay_event(const bc_event *e, void *user)
+{
+    const relay *r = user;
+    return r->fn(e->kind, e->done, e->total, e->value, e->pressure, e->nodes, e->xyz, e->stable,
+                 r->user);
+}
+
+/* {"out": "DIR", "threads": n, "resume": bool}: nothing else. */
+static int read_options(const char *text, bc_sweep_dir_def *def, cJSON **owner)
+{
+    *owner = NULL;
+    if (!text || !text[0])
+        return bc_error(BC_ERR_INVALID, "sweep: options: \"out\" (the results' directory) is "
+                                        "required");
+    cJSON *o = cJSON_Parse(text);
+    if (!cJSON_IsObject(o)) {
+        cJSON_Delete(o);
+        return bc_error(BC_ERR_PARSE, "sweep: options: not a JSON object");
+    }
+    *owner = o;
+    for (const cJSON *it = o->child; it; it = it->next) {
+        if (strcmp(it->string, "out") == 0) {
+            if (!cJSON_IsString(it) || !it->valuestring[0])
+                return bc_error(BC_ERR_INVALID, "sweep: options.out: must be a directory name");
+            def->dir = it->valuestring;
+        } else if (strcmp(it->string, "threads") == 0) {
+            double v = it->valuedouble;
+            if (!cJSON_IsNumber(it) || !(v >= 1 && v <= 1024) || v != floor(v))
+                return bc_error(BC_ERR_INVALID, "sweep: options.threads = %g: need a whole "
+                                                "number from 1 to 1024",
+                                cJSON_IsNumber(it) ? v : NAN);
+            def->threads = (int)v;
+        } else if (strcmp(it->string, "resume") == 0) {
+            if (!cJSON_IsBool(it))
+                return bc_error(BC_ERR_INVALID, "sweep: options.resume: must be true or false");
+            def->resume = cJSON_IsTrue(it);
+        } else {
+            return bc_error(BC_ERR_INVALID, "sweep: options.%s: unknown (out, threads, resume)",
+                            it->string);
+        }
+    }
+    if (!def->dir)
+        return bc_error(BC_ERR_INVALID, "sweep: options: \"out\" (the results' directory) is "
+                                        "required");
+    return BC_OK;
+}
+
+static cJSON *optimum_json(const bc_sweep_spec *spec, const bc_sweep_dir_result *r)
+{
+    const bc_sweep_optimum *opt = &r->optimum;
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddBoolToObject(j, "feasible", opt->feasible);
+    cJSON_AddNumberToObject(j, "evaluations", opt->evaluations);
+    cJSON_AddStringToObject(j, "message", opt->message);
+    cJSON_AddBoolToObject(j, "started_from_sweep", r->started_from_sweep);
+    if (opt->feasible) {
+        cJSON *vals = cJSON_AddObjectToObject(j, "values");
+        for (int k = 0; k < bc_sweep_spec_variables(spec); k++) {
+            bc_sweep_variable v;
+            bc_sweep_spec_variable(spec, k, &v);
+            if (v.categorical)
+                cJSON_AddStringToObject(vals, v.key,
+                                        bc_sweep_spec_label(spec, k, (int)opt->row.value[k]));
+            else
+                cJSON_AddNumberToObject(vals, v.key, opt->row.value[k]);
+        }
+        cJSON *outs = cJSON_AddObjectToObject(j, "outputs");
+        for (int q = 0; q < bc_sweep_spec_outputs(spec); q++)
+            if (isfinite(opt->row.output[q]))
+                cJSON_AddNumberToObject(outs, bc_sweep_spec_output(spec, q), opt->row.output[q]);
+            else
+                cJSON_AddNullToObject(outs, bc_sweep_spec_output(spec, q));
+    }
+    if (r->design_json) {
+        cJSON *dt = cJSON_Parse(r->design_json), *ot = cJSON_Parse(r->options_json);
+        cJSON_AddItemToObject(j, "design", dt ? dt : cJSON_CreateNull());
+        cJSON_AddItemToObject(j, "options", ot ? ot : cJSON_CreateNull());
+    }
+    return j;
+}
+
+int bc_api_sweep_run(const char *spec_text, const char *options_json, bc_api_observer observer,
+                     void *user, char **summary_json)
+{
+    if (!summary_json)
+        return bc_error(BC_ERR_INVALID, "sweep: the summary's pointer is NULL");
+    *summary_json = NULL;
+    if (!spec_text || !spec_text[0])
+        return bc_error(BC_ERR_INVALID, "sweep: no spec given");
+    bc_sweep_dir_def def;
+    bc_sweep_dir_def_init(&def);
+    cJSON *opts = NULL;
+    int s = read_options(options_json, &def, &opts);
+    bc_sweep_spec *spec = NULL;
+    if (s == BC_OK)
+        s = spec_text[0] == '@' ? bc_sweep_spec_load(spec_text + 1, &spec)
+                                : bc_sweep_spec_parse(spec_text, "spec", NULL, &spec);
+    if (s) {
+        cJSON_Delete(opts);
+        return s;
+    }
+    def.spec = spec;
+    relay rl = {observer, user};
+    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_sweep_dir_result r;
+    s = bc_sweep_run_dir(&def, &obs, &r);
+    /* the summary whenever rows were computed or held: a stop keeps them */
+    if (s == BC_OK || r.stats.rows > 0 || r.held > 0) {
+        char msg[1024];
+        snprintf(msg, sizeof msg, "%s", s ? bc_last_error() : "");
+        cJSON *sum = cJSON_CreateObject();
+        cJSON_AddNumberToObject(sum, "samples", (double)r.samples);
+        cJSON_AddNumberToObject(sum, "held_before", (double)r.held);
+        cJSON_AddNumberToObject(sum, "computed", (double)r.stats.rows);
+        cJSON_AddNumberToObject(sum, "ok", (double)r.stats.ok);
+        cJSON_AddNumberToObject(sum, "infeasible", (double)r.stats.infeasible);
+        cJSON_AddNumberToObject(sum, "invalid", (double)r.stats.invalid);
+        cJSON_AddNumberToObject(sum, "failed", (double)r.stats.failed);
+        cJSON_AddNumberToObject(sum, "seconds", r.stats.seconds);
+        char path[4200];
+        snprintf(path, sizeof path, "%s/results.sqlite", def.dir);
+        cJSON_AddStringToObject(sum, "store", path);
+        snprintf(path, sizeof path, "%s/results.csv", def.dir);
+        cJSON_AddStringToObject(sum, "table", path);
+        cJSON_AddStringToObject(sum, "message", msg);
+        if (r.optimised)
+            cJSON_AddItemToObject(sum, "optimum", optimum_json(spec, &r));
+        *summary_json = cJSON_PrintUnformatted(sum); /* bc_api_free: cJSON_free */
+        cJSON_Delete(sum);
+        if (!*summary_json && s == BC_OK)
+            s = bc_error(BC_ERR_NOMEM, "sweep: out of memory for the summary");
+        else if (s)
+            bc_error(s, "%s", msg); /* the run's own message, kept as the last error */
+    }
+    bc_sweep_dir_result_free(&r);
+    bc_sweep_spec_destroy(spec);
+    cJSON_Delete(opts);
+    return s;
+}

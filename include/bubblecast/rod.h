@@ -79,6 +79,22 @@ typedef enum bc_rod_param {
 typedef int (*bc_rod_load_fn)(double param_or_time, int nodes, const double *xyz, double *force,
                               void *context);
 
+/* A rigid obstacle the tube touches: a sphere, or an infinite cylinder the tube stays outside
+ * of (a post, a finger's neighbour) or inside (a tube, a jar), frictionless. Each node not
+ * held keeps its centerline at the tube's radius from the surface, by the plane's smooth
+ * penalty: energy (k/2) s(d)^2, d the overlap (sphere: R + a - |x - c|; outside a cylinder:
+ * R + a - rho; inside: rho - (R - a); rho the distance from the axis), s the softplus of
+ * width 1e-10 L; the exact Hessian, with the surface's curvature. */
+enum { BC_ROD_SPHERE = 0, BC_ROD_CYLINDER_OUTSIDE = 1, BC_ROD_CYLINDER_INSIDE = 2 };
+#define BC_ROD_MAX_OBSTACLES 8
+typedef struct bc_rod_obstacle {
+    int kind;         ///< BC_ROD_SPHERE, BC_ROD_CYLINDER_OUTSIDE or BC_ROD_CYLINDER_INSIDE
+    double center[3]; ///< the sphere's center, a point of the cylinder's axis [m]
+    double axis[3];   ///< the cylinder's axis (normalised here; a sphere ignores it) [-]
+    double radius;    ///< [m] (> 0; inside a cylinder, more than the tube's radius)
+    double stiffness; ///< penalty k [N/m per node]; NaN: the plane's, 1e6 B1 / L^3
+} bc_rod_obstacle;
+
 typedef struct bc_rod_def {
     double length;                   ///< L [m], typ. 0.32
     int segments;                    ///< N, typ. 100 (2..10^7)
@@ -142,6 +158,8 @@ typedef struct bc_rod_def {
     double plane_stiffness;    ///< penalty k [N/m per node]: energy (k/2) s(d)^2, s a
                                ///< softplus of the overlap d of width 1e-10 L (smooth, and
                                ///< (k/2) d^2 beyond); NaN: 1e6 B1 / L^3, typ. NaN
+    int obstacles;             ///< rigid obstacles in obstacle[] (0 .. BC_ROD_MAX_OBSTACLES)
+    bc_rod_obstacle obstacle[BC_ROD_MAX_OBSTACLES]; ///< spheres and cylinders (see above)
     int self_contact;          ///< 1: self-contact between distant parts, typ. 0
     double tube_radius;        ///< radius of the tube for self-contact (and the plane: the
                                ///< centerline keeps this distance) [m], typ. 1.6e-3
@@ -280,6 +298,10 @@ int bc_rod_frames(const bc_rod *rod, double *r9, int capacity);
  * trace corrects the state by Newton at the current parameter before it moves on. Held
  * coordinates (start, end) are overwritten by their held values. */
 int bc_rod_set_state(bc_rod *rod, const double *xyz, const double *r9);
+
+/* The force [N] the rod's current state presses obstacle k with (the sum over its nodes in
+ * contact; minus the obstacle's push on the rod), and how many nodes touch it. */
+int bc_rod_obstacle_force(const bc_rod *rod, int k, double force[3], int *contacts);
 
 /* Size of the problem and memory held. */
 typedef struct bc_rod_info {

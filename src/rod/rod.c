@@ -449,6 +449,38 @@ static int validate(const bc_rod_def *d)
         return s;
     if (d->plane_contact && !(bc_norm3(d->plane_normal) > 0))
         return bc_error(BC_ERR_INVALID, "plane_normal = (0, 0, 0): must be nonzero");
+    if ((s = check_int("obstacles", d->obstacles, 0, BC_ROD_MAX_OBSTACLES)))
+        return s;
+    for (int k = 0; k < d->obstacles; k++) {
+        const bc_rod_obstacle *o = &d->obstacle[k];
+        char name[64];
+        snprintf(name, sizeof name, "obstacle[%d].kind", k);
+        if ((s = check_int(name, o->kind, BC_ROD_SPHERE, BC_ROD_CYLINDER_INSIDE)))
+            return s;
+        snprintf(name, sizeof name, "obstacle[%d].center", k);
+        if ((s = check_vec(name, o->center, "m")))
+            return s;
+        snprintf(name, sizeof name, "obstacle[%d].radius", k);
+        if ((s = bc_check_range(name, o->radius, "m", 0, true, 1e6, false)))
+            return s;
+        snprintf(name, sizeof name, "obstacle[%d].stiffness", k);
+        if ((s = check_optional_positive(name, o->stiffness, "N/m", 1e15)))
+            return s;
+        if (o->kind != BC_ROD_SPHERE) {
+            snprintf(name, sizeof name, "obstacle[%d].axis", k);
+            if ((s = check_vec(name, o->axis, "")))
+                return s;
+            if (!(bc_norm3(o->axis) > 0))
+                return bc_error(BC_ERR_INVALID, "obstacle[%d].axis = (0, 0, 0): a cylinder "
+                                                "needs its axis' direction",
+                                k);
+        }
+        if (o->kind == BC_ROD_CYLINDER_INSIDE && !(o->radius > d->tube_radius))
+            return bc_error(BC_ERR_INVALID,
+                            "obstacle[%d].radius = %g m: inside a cylinder the tube (radius "
+                            "%g m) needs a cylinder wider than itself",
+                            k, o->radius, d->tube_radius);
+    }
     if (d->param != BC_ROD_PARAM_CURVATURE && !(bc_norm3(d->param_direction) > 0))
         return bc_error(BC_ERR_INVALID, "param_direction = (0, 0, 0): must be nonzero");
     if (d->param == BC_ROD_PARAM_END_POSITION && !end_held)
@@ -785,6 +817,12 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         double pl = bc_norm3(def->plane_normal);
         for (int i = 0; i < 3; i++)
             r->def.plane_normal[i] = def->plane_normal[i] / pl;
+    }
+    for (int k = 0; k < def->obstacles; k++) {
+        bc_rod_obstacle *o = &r->def.obstacle[k];
+        double al = bc_norm3(o->axis);
+        for (int i = 0; i < 3; i++)
+            o->axis[i] = o->kind == BC_ROD_SPHERE || !(al > 0) ? 0.0 : o->axis[i] / al;
     }
     double dl = bc_norm3(def->param_direction);
     for (int i = 0; i < 3; i++)

@@ -535,6 +535,69 @@ static double penalty(double d, double k, double d0, double *f, double *kk)
 /* The overlap below which penalty() is zero. */
 static double penalty_reach(double d0) { return PENALTY_CUTOFF * d0; }
 
+/* Obstacle k's penalty at node j (rod.h's bc_rod_obstacle): the energy, its slope f in the
+ * overlap d, d's gradient in x_j (dd), and the 3 x 3 Hessian kk dd dd^T + f hess(d) (H, may
+ * be NULL). With n the unit vector from the axis (or the center) to the node, rho its
+ * distance and P the projector across the axis (I for a sphere): d = R + a - rho outside,
+ * dd = -n, hess(d) = -(P - n n^T) / rho; inside d = rho - (R - a), the signs reversed. */
+static double obstacle_term(const bc_rod *r, int k, int j, double *f, double *kk, double dd[3],
+                            double *H)
+{
+    const bc_rod_obstacle *o = &r->def.obstacle[k];
+    const double *x = r->x + 3 * j;
+    double v[3] = {x[0] - o->center[0], x[1] - o->center[1], x[2] - o->center[2]};
+    double along = o->kind == BC_ROD_SPHERE
+                       ? 0.0
+                       : v[0] * o->axis[0] + v[1] * o->axis[1] + v[2] * o->axis[2];
+    for (int i = 0; i < 3; i++)
+        v[i] -= along * o->axis[i];
+    double rho = bc_norm3(v), a = rod_radius(r, j);
+    bool inside = o->kind == BC_ROD_CYLINDER_INSIDE;
+    double d = inside ? rho - (o->radius - a) : o->radius + a - rho;
+    double kp = isnan(o->stiffness) ? r->kplane : o->stiffness;
+    *f = *kk = 0;
+    if (d <= penalty_reach(r->plane_d0) || !(rho > 0))
+        return 0; /* apart (a node on the axis itself: the overlap's direction is unknown) */
+    double E = penalty(d, kp, r->plane_d0, f, kk);
+    double sg = inside ? 1.0 : -1.0, nv[3];
+    for (int i = 0; i < 3; i++) {
+        nv[i] = v[i] / rho;
+        dd[i] = sg * nv[i];
+    }
+    if (H)
+        for (int p = 0; p < 3; p++)
+            for (int q = 0; q < 3; q++) {
+                double proj = (p == q ? 1.0 : 0.0) - o->axis[p] * o->axis[q] - nv[p] * nv[q];
+                H[3 * p + q] = *kk * dd[p] * dd[q] + *f * sg * proj / rho;
+            }
+    return E;
+}
+
+int bc_rod_obstacle_force(const bc_rod *r, int k, double force[3], int *contacts)
+{
+    if (!r || k < 0 || k >= r->def.obstacles)
+        return bc_error(BC_ERR_INVALID, "obstacle %d: the rod has %d", k, r ? r->def.obstacles : 0);
+    double F[3] = {0, 0, 0};
+    int c = 0;
+    for (int j = 0; j <= r->n; j++) {
+        if (r->eq[6 * j] < 0 && r->eq[6 * j + 1] < 0 && r->eq[6 * j + 2] < 0)
+            continue;
+        double f, kk, dd[3];
+        obstacle_term(r, k, j, &f, &kk, dd, NULL);
+        if (f == 0)
+            continue;
+        /* the rod pushes the obstacle by the gradient of the penalty, f dd */
+        for (int i = 0; i < 3; i++)
+            F[i] += f * dd[i];
+        c += f > 0;
+    }
+    if (force)
+        memcpy(force, F, sizeof F);
+    if (contacts)
+        *contacts = c;
+    return BC_OK;
+}
+
 /* ---------------------------------------------------------------- self-contact
  *
  * The tubes touch where the distance between centerlines falls below 2a. Each candidate
@@ -823,6 +886,21 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
             }
         }
     }
+    /* the obstacles */
+    for (int k = 0; k < d->obstacles; k++)
+        for (int j = 0; j <= n; j++) {
+            if (r->eq[6 * j] < 0 && r->eq[6 * j + 1] < 0 && r->eq[6 * j + 2] < 0)
+                continue;
+            double f, kk, dd[3], H[9];
+            double P = obstacle_term(r, k, j, &f, &kk, dd, want_hess ? H : NULL);
+            if (P == 0 && f == 0)
+                continue;
+            V += P;
+            for (int i = 0; i < 3; i++)
+                g[6 * j + i] += f * dd[i];
+            if (want_hess)
+                scatter(r, 6 * j, 3, 6 * j, 3, H, 3);
+        }
     /* self-contact */
     r->active_contacts = 0;
     r->contact_min = INFINITY;

@@ -4,6 +4,7 @@
 #include "cli.h"
 #include "commands.h"
 
+#include "bubblecast/io.h"
 #include "bubblecast/plot.h"
 #include "bubblecast/sweep.h"
 #include "io/result_json.h"
@@ -339,42 +340,16 @@ int bc_cmd_sweep(int argc, char **argv)
 static int write_optimum(const options *o, const bc_sweep_spec *spec,
                          const bc_sweep_dir_result *res, cJSON *summary)
 {
-    const bc_sweep_optimum *opt = &res->optimum;
-    int s = CLI_OK;
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddBoolToObject(j, "feasible", opt->feasible);
-    cJSON_AddNumberToObject(j, "evaluations", opt->evaluations);
-    cJSON_AddStringToObject(j, "message", opt->message);
-    cJSON_AddBoolToObject(j, "started_from_sweep", res->started_from_sweep);
-    if (res->started_from_sweep)
-        cJSON_AddNumberToObject(j, "start_sample", (double)res->start_sample);
-    if (opt->feasible) {
-        cJSON *vals = cJSON_AddObjectToObject(j, "values");
-        for (int k = 0; k < bc_sweep_spec_variables(spec); k++) {
-            bc_sweep_variable v;
-            bc_sweep_spec_variable(spec, k, &v);
-            if (v.categorical)
-                cJSON_AddStringToObject(vals, v.key,
-                                        bc_sweep_spec_label(spec, k, (int)opt->row.value[k]));
-            else
-                cJSON_AddNumberToObject(vals, v.key, opt->row.value[k]);
-        }
-        cJSON *outs = cJSON_AddObjectToObject(j, "outputs");
-        for (int q = 0; q < bc_sweep_spec_outputs(spec); q++)
-            if (isfinite(opt->row.output[q]))
-                cJSON_AddNumberToObject(outs, bc_sweep_spec_output(spec, q), opt->row.output[q]);
-            else
-                cJSON_AddNullToObject(outs, bc_sweep_spec_output(spec, q));
-    }
-    if (res->design_json) {
-        cJSON *dt = cJSON_Parse(res->design_json), *ot = cJSON_Parse(res->options_json);
-        cJSON_AddItemToObject(j, "design", dt ? dt : cJSON_CreateNull());
-        cJSON_AddItemToObject(j, "options", ot ? ot : cJSON_CreateNull());
-        s = dt ? cli_write_json(o->out, "optimum_design.json", dt) : CLI_OK;
-    }
+    char *text = bc_sweep_optimum_json(spec, res);
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
+    bc_io_free(text);
+    if (!j)
+        return cli_error(CLI_FAILED, "optimise: out of memory");
+    const cJSON *dt = cJSON_GetObjectItemCaseSensitive(j, "design");
+    int s = cJSON_IsObject(dt) ? cli_write_json(o->out, "optimum_design.json", dt) : CLI_OK;
     if (s == CLI_OK) {
-        fprintf(stderr, "optimise: %s%s\n", opt->feasible ? "" : "no feasible design: ",
-                opt->message);
+        fprintf(stderr, "optimise: %s%s\n", res->optimum.feasible ? "" : "no feasible design: ",
+                res->optimum.message);
         s = cli_write_json(o->out, "optimum.json", j);
         cJSON_AddItemToObject(summary, "optimum", j);
     } else {

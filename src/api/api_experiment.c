@@ -82,14 +82,9 @@ static bc_design *begin(const char *design_json, bc_api_result **result, int *st
     return bc_api_design_of(design_json, status);
 }
 
-typedef struct relay {
-    bc_api_observer fn;
-    void *user;
-} relay;
-
-static int relay_event(const bc_event *e, void *user)
+int bc_api_relay(const bc_event *e, void *user)
 {
-    const relay *r = user;
+    const bc_api_relay_ctx *r = user;
     return r->fn(e->kind, e->done, e->total, e->value, e->pressure, e->nodes, e->xyz, e->stable,
                  r->user);
 }
@@ -129,8 +124,8 @@ int bc_api_rod_run_loaded(const char *design_json, const char *options_json,
     }
     def.load = load;
     def.load_context = load_user;
-    relay rl = {observer, user};
-    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_api_relay_ctx rl = {observer, user};
+    bc_observer obs = {observer ? bc_api_relay : NULL, &rl};
     bc_exp_rod_result *r = NULL;
     s = bc_exp_rod_run(&def, &obs, &r);
     bc_free(d);
@@ -234,8 +229,8 @@ int bc_api_program_run(const char *design_json, const char *model, int samples, 
     def.samples = samples;
     def.seed = seed;
     def.threads = threads;
-    relay rl = {observer, user};
-    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_api_relay_ctx rl = {observer, user};
+    bc_observer obs = {observer ? bc_api_relay : NULL, &rl};
     bc_exp_program_result *r = NULL;
     s = bc_exp_program_run(&def, &obs, &r);
     bc_free(d);
@@ -255,8 +250,8 @@ int bc_api_chain_run(const char *design_json, bc_api_observer observer, void *us
     bc_exp_chain_def_init(&def);
     def.design = d;
     def.program_curves = true;
-    relay rl = {observer, user};
-    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_api_relay_ctx rl = {observer, user};
+    bc_observer obs = {observer ? bc_api_relay : NULL, &rl};
     bc_exp_chain_result *r = NULL;
     s = bc_exp_chain_run(&def, &obs, &r);
     bc_free(d);

@@ -2,6 +2,9 @@
  * options taken from JSON, bc_sweep_run_dir, and its summary as JSON. */
 #include "bubblecast/api.h"
 
+#include "api/api_internal.h"
+
+#include "bubblecast/io.h"
 #include "bubblecast/sweep.h"
 #include "core/core.h"
 
@@ -9,17 +12,6 @@
 #include <math.h>
 #include <string.h>
 
-typedef struct relay {
-    bc_api_observer fn;
-    void *user;
-} relay;
-
-static int relay_event(const bc_event *e, void *user)
-{
-    const relay *r = user;
-    return r->fn(e->kind, e->done, e->total, e->value, e->pressure, e->nodes, e->xyz, e->stable,
-                 r->user);
-}
 
 /* {"out": "DIR", "threads": n, "resume": bool}: nothing else. */
 static int read_options(const char *text, bc_sweep_dir_def *def, cJSON **owner)
@@ -61,40 +53,6 @@ static int read_options(const char *text, bc_sweep_dir_def *def, cJSON **owner)
     return BC_OK;
 }
 
-static cJSON *optimum_json(const bc_sweep_spec *spec, const bc_sweep_dir_result *r)
-{
-    const bc_sweep_optimum *opt = &r->optimum;
-    cJSON *j = cJSON_CreateObject();
-    cJSON_AddBoolToObject(j, "feasible", opt->feasible);
-    cJSON_AddNumberToObject(j, "evaluations", opt->evaluations);
-    cJSON_AddStringToObject(j, "message", opt->message);
-    cJSON_AddBoolToObject(j, "started_from_sweep", r->started_from_sweep);
-    if (opt->feasible) {
-        cJSON *vals = cJSON_AddObjectToObject(j, "values");
-        for (int k = 0; k < bc_sweep_spec_variables(spec); k++) {
-            bc_sweep_variable v;
-            bc_sweep_spec_variable(spec, k, &v);
-            if (v.categorical)
-                cJSON_AddStringToObject(vals, v.key,
-                                        bc_sweep_spec_label(spec, k, (int)opt->row.value[k]));
-            else
-                cJSON_AddNumberToObject(vals, v.key, opt->row.value[k]);
-        }
-        cJSON *outs = cJSON_AddObjectToObject(j, "outputs");
-        for (int q = 0; q < bc_sweep_spec_outputs(spec); q++)
-            if (isfinite(opt->row.output[q]))
-                cJSON_AddNumberToObject(outs, bc_sweep_spec_output(spec, q), opt->row.output[q]);
-            else
-                cJSON_AddNullToObject(outs, bc_sweep_spec_output(spec, q));
-    }
-    if (r->design_json) {
-        cJSON *dt = cJSON_Parse(r->design_json), *ot = cJSON_Parse(r->options_json);
-        cJSON_AddItemToObject(j, "design", dt ? dt : cJSON_CreateNull());
-        cJSON_AddItemToObject(j, "options", ot ? ot : cJSON_CreateNull());
-    }
-    return j;
-}
-
 int bc_api_sweep_run(const char *spec_text, const char *options_json, bc_api_observer observer,
                      void *user, char **summary_json)
 {
@@ -116,8 +74,8 @@ int bc_api_sweep_run(const char *spec_text, const char *options_json, bc_api_obs
         return s;
     }
     def.spec = spec;
-    relay rl = {observer, user};
-    bc_observer obs = {observer ? relay_event : NULL, &rl};
+    bc_api_relay_ctx rl = {observer, user};
+    bc_observer obs = {observer ? bc_api_relay : NULL, &rl};
     bc_sweep_dir_result r;
     s = bc_sweep_run_dir(&def, &obs, &r);
     /* the summary whenever rows were computed or held: a stop keeps them */
@@ -139,8 +97,10 @@ int bc_api_sweep_run(const char *spec_text, const char *options_json, bc_api_obs
         snprintf(path, sizeof path, "%s/results.csv", def.dir);
         cJSON_AddStringToObject(sum, "table", path);
         cJSON_AddStringToObject(sum, "message", msg);
-        if (r.optimised)
-            cJSON_AddItemToObject(sum, "optimum", optimum_json(spec, &r));
+        char *opt = r.optimised ? bc_sweep_optimum_json(spec, &r) : NULL;
+        if (opt)
+            cJSON_AddItemToObject(sum, "optimum", cJSON_Parse(opt));
+        bc_io_free(opt);
         *summary_json = cJSON_PrintUnformatted(sum); /* bc_api_free: cJSON_free */
         cJSON_Delete(sum);
         if (!*summary_json && s == BC_OK)

@@ -9,6 +9,8 @@
 #include "bubblecast/io.h"
 #include "core/core.h"
 
+#include <cjson/cJSON.h>
+#include <math.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -217,4 +219,44 @@ int bc_sweep_run_dir(const bc_sweep_dir_def *def, const bc_observer *obs, bc_swe
     else
         bc_sweep_store_close(store);
     return s;
+}
+
+char *bc_sweep_optimum_json(const bc_sweep_spec *spec, const bc_sweep_dir_result *r)
+{
+    const bc_sweep_optimum *opt = &r->optimum;
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddBoolToObject(j, "feasible", opt->feasible);
+    cJSON_AddNumberToObject(j, "evaluations", opt->evaluations);
+    cJSON_AddStringToObject(j, "message", opt->message);
+    cJSON_AddBoolToObject(j, "started_from_sweep", r->started_from_sweep);
+    if (r->started_from_sweep)
+        cJSON_AddNumberToObject(j, "start_sample", (double)r->start_sample);
+    if (opt->feasible) {
+        cJSON *vals = cJSON_AddObjectToObject(j, "values");
+        for (int k = 0; k < bc_sweep_spec_variables(spec); k++) {
+            bc_sweep_variable v;
+            bc_sweep_spec_variable(spec, k, &v);
+            if (v.categorical)
+                cJSON_AddStringToObject(vals, v.key,
+                                        bc_sweep_spec_label(spec, k, (int)opt->row.value[k]));
+            else
+                cJSON_AddNumberToObject(vals, v.key, opt->row.value[k]);
+        }
+        cJSON *outs = cJSON_AddObjectToObject(j, "outputs");
+        for (int q = 0; q < bc_sweep_spec_outputs(spec); q++)
+            if (isfinite(opt->row.output[q]))
+                cJSON_AddNumberToObject(outs, bc_sweep_spec_output(spec, q), opt->row.output[q]);
+            else
+                cJSON_AddNullToObject(outs, bc_sweep_spec_output(spec, q));
+    }
+    if (r->design_json) {
+        cJSON *dt = cJSON_Parse(r->design_json), *ot = cJSON_Parse(r->options_json);
+        cJSON_AddItemToObject(j, "design", dt ? dt : cJSON_CreateNull());
+        cJSON_AddItemToObject(j, "options", ot ? ot : cJSON_CreateNull());
+    }
+    char *text = cJSON_PrintUnformatted(j);
+    cJSON_Delete(j);
+    if (!text)
+        bc_error(BC_ERR_NOMEM, "optimise: out of memory for the optimum");
+    return text;
 }

@@ -106,6 +106,9 @@ static void usage(FILE *out)
             "                      jumping at a fold to the stable state an experiment\n"
             "                      reaches; hysteresis: a sweep up the values and back down\n"
             "  --bending-stiffness B   B [N m^2] instead of 3 G I of the section\n"
+            "  --stretch-stiffness E   EA: default (1e7 B/L^2, nearly inextensible),\n"
+            "                      elastomer (3 G A of the section's wall: the tube's own\n"
+            "                      stretch), inextensible (1e9 B/L^2) or a force, e.g. 2.5N\n"
             "  --weight-per-length W   net weight per length [N/m] instead of the section's\n"
             "  --liquid-density RHO    density of a surrounding liquid (buoyancy; default 0)\n"
             "  --natural-curvature K   kappa_n [1/m] given, or K0:K1:N swept, instead of P\n"
@@ -151,6 +154,7 @@ static const struct {
     {"--length", "e.g. 320mm"},
     {"--nodes", "the number of segments, 2 to 10000000"},
     {"--bending-stiffness", "in N m^2"},
+    {"--stretch-stiffness", "default, elastomer, inextensible or a force in N"},
     {"--weight-per-length", "in N/m"},
     {"--liquid-density", "in kg/m^3"},
     {"--mass", "in kg, g or mg"},

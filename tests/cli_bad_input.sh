@@ -101,6 +101,7 @@ rod|--scenario free|--nodes|i|||50|
 rod|--scenario free|--shapes|i|||3|zero
 rod|--scenario free|--mode|e|||trace|
 rod|--scenario free|--bending-stiffness|q|N m^2|mm|1e-5|
+rod|--scenario free|--stretch-stiffness|q|N|mm|2.5N|neg zero
 rod|--scenario free|--weight-per-length|q|N/m|mm|0.01|neg zero
 rod|--scenario free|--liquid-density|q|kg/m^3|mm|1000|zero
 rod|--scenario lift|--mass|q|g|mm|2g|zero

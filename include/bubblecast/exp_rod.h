@@ -99,6 +99,8 @@ typedef struct bc_rod_setup {
     double bending_stiffness; ///< B of the bend (about d2, the section's horizontal axis) [N m^2]
     double bending_stiffness_out; ///< B about d1 (out of the bending plane) [N m^2]
     double twist_stiffness;       ///< C [N m^2], NaN: the engine's default
+    double stretch_stiffness;     ///< EA [N], NaN: the engine's default (1e7 B / L^2)
+    double shear_stiffness;       ///< GA [N], NaN: EA / 3
     double weight_per_length;     ///< net weight, weight minus buoyancy [N/m] (< 0: it floats)
     double tube_radius;           ///< outer radius R [m]
     double mass;                  ///< lift: the hanging mass [kg]
@@ -274,6 +276,13 @@ typedef struct bc_rod_report {
 
 /* ---- The experiment ---------------------------------------------------------------------- */
 
+enum bc_rod_stretch {
+    BC_STRETCH_DEFAULT = 0,
+    BC_STRETCH_ELASTOMER = 1,
+    BC_STRETCH_INEXTENSIBLE = 2,
+    BC_STRETCH_GIVEN = 3,
+};
+
 typedef struct bc_exp_rod_def {
     const bc_design *design;  ///< the design (borrowed; NULL: the default): recipe, mold, network
     bc_section_setup section; ///< which section and which scaling law
@@ -299,6 +308,14 @@ typedef struct bc_exp_rod_def {
     double length;            ///< L [m] (NaN: 0.1 m, or the mold's)
     int segments;             ///< N, 2 to 10^7 (default 100)
     double bending_stiffness; ///< B [N m^2] (NaN: the section's)
+    /* The rod's stretching stiffness EA (bc_rod_stretch): the engine's default, 1e7 B1/L^2 (the
+     * Kirchhoff limit to about 1e-7 F L^2 / B: a nearly inextensible rod; B1 the bending
+     * stiffness out of the bending plane, the engine's), the elastomer's own (EA = 3 G A and
+     * GA = G A over the section's solid area A: the cured tube stretches under its weight and
+     * loads), inextensible (1e9 B1/L^2: 100 times closer to the limit, at a residual floor
+     * 100 times higher), or given [N]. */
+    int stretch;              ///< bc_rod_stretch (default BC_STRETCH_DEFAULT)
+    double stretch_stiffness; ///< with BC_STRETCH_GIVEN: EA [N] (GA = EA / 3)
     double weight_per_length; ///< net weight [N/m] (NaN: the section's in the liquid)
     double liquid_density;    ///< [kg/m^3] (default 0: air)
     double mass;              ///< lift: the mass lifted [kg] (NaN otherwise)

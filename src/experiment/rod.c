@@ -211,6 +211,21 @@ static int make_setup(const bc_exp_rod_def *o, const bc_design *d, const bc_bend
         rs->bending_stiffness_out = 3 * G * sec->second_moment_y;
         rs->twist_stiffness = G * (sec->second_moment + sec->second_moment_y);
     }
+    rs->stretch_stiffness = rs->shear_stiffness = NAN;
+    switch (o->stretch) {
+    case BC_STRETCH_ELASTOMER: /* incompressible: E = 3 G over the solid wall */
+        rs->stretch_stiffness = 3 * G * sec->solid_area;
+        rs->shear_stiffness = G * sec->solid_area;
+        break;
+    case BC_STRETCH_INEXTENSIBLE:
+        rs->stretch_stiffness = 1e9 * rs->bending_stiffness_out / (o->length * o->length);
+        break;
+    case BC_STRETCH_GIVEN:
+        rs->stretch_stiffness = o->stretch_stiffness;
+        break;
+    default:
+        break;
+    }
     if (!isnan(o->weight_per_length))
         rs->weight_per_length = o->weight_per_length;
     else

@@ -155,7 +155,25 @@ static int rod_option(const char *k, const cJSON *v, bc_exp_rod_def *def, given 
     } else if (strcmp(k, "bending_stiffness") == 0)
         s = bc_option_bounded(opt, t, "bending_stiffness", "N m^2", 0, true, 1e3,
                               &def->bending_stiffness);
-    else if (strcmp(k, "weight_per_length") == 0)
+    else if (strcmp(k, "stretch_stiffness") == 0) {
+        if (strcmp(t, "default") == 0) {
+            def->stretch = BC_STRETCH_DEFAULT;
+        } else if (strcmp(t, "elastomer") == 0) {
+            def->stretch = BC_STRETCH_ELASTOMER;
+        } else if (strcmp(t, "inextensible") == 0) {
+            def->stretch = BC_STRETCH_INEXTENSIBLE;
+        } else {
+            s = bc_option_bounded(opt, t, "force", "N", 0, true, 1e12, &def->stretch_stiffness);
+            if (s)
+                s = bc_error(BC_ERR_INVALID,
+                             "%s '%s': EA, a force in (0, 1e+12] N (e.g. 2.5N), or elastomer "
+                             "(3 G A of the section), inextensible (1e9 B/L^2), default "
+                             "(1e7 B/L^2)",
+                             opt, t);
+            else
+                def->stretch = BC_STRETCH_GIVEN;
+        }
+    } else if (strcmp(k, "weight_per_length") == 0)
         s = bc_option_bounded(opt, t, "force_per_length", "N/m", -1e5, false, 1e5,
                               &def->weight_per_length);
     else if (strcmp(k, "liquid_density") == 0)

@@ -39,7 +39,8 @@ assert "placeholder_material" in j["flags"]
 p = j["profile"]; assert len(p["psi"]) == len(p["h"]) == 181
 assert abs(p["psi"][-1] - math.pi) < 1e-12 and p["psi"][0] == 0
 assert abs(p["h"][0] - j["h_f"]) < 1e-12
-# the reference actuator: Ca = 3 gives h_i/R = 0.332 (PHYSICS.md)
+# the reference actuator: Ca = 3 gives h_i/R = 0.332 (the paper's Eq. 1, beta = 2.65;
+# tests/data/film_thickness_eq1.csv)
 assert abs(j["h_i"] / j["radius"] - 0.332) < 0.001, j["h_i"] / j["radius"]
 assert run["version"] and run["command_line"][:2] == ["bubblecast", "cast"]
 assert run["input"]["material"]["name"] == "VPS-32" and run["input"]["cast"]["radius"] == 0.0024

@@ -17,7 +17,7 @@
 
 #define PI 3.14159265358979323846
 
-/* Placeholder melt of PHYSICS.md: rho = 1150 kg/m^3, gamma = 0.021 N/m. */
+/* The library's placeholder melt (material.c): rho = 1150 kg/m^3, gamma = 0.021 N/m. */
 static double placeholder_lc(void) { return sqrt(0.021 / (1150.0 * 9.80665)); }
 
 static bc_bath bath, bath2;
@@ -483,8 +483,9 @@ static void test_bond_sweep(void)
 
 static void test_paper_tubes(void)
 {
-    /* PHYSICS.md: placeholder melt, h_i = 0.33 R, h_f = 0.15 mm; a check quoted there
-     * gives psi* ~ 43, 52, 58 degrees (to the degree). */
+    /* Placeholder melt, h_i = 0.33 R, h_f = 0.15 mm: an independent nested shooting of the
+     * meniscus gives psi* ~ 43, 52, 58 degrees, to the degree
+     * (tests/data/bath_contact_angle.csv). */
     const double Rs[3] = {1.6e-3, 2.4e-3, 3.2e-3}, quoted[3] = {43.0, 52.0, 58.0};
     for (int k = 0; k < 3; k++) {
         CHECK_OK(

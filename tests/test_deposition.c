@@ -1,4 +1,4 @@
-/* Deposition (Eq. 1): limits, the values of PHYSICS.md, inverses, unit invariance, errors. */
+/* Deposition (Eq. 1): limits, tabulated values, inverses, unit invariance, errors. */
 #include "bubblecast/cast.h"
 #include "test.h"
 
@@ -35,7 +35,8 @@ static void test_large_ca_limit(void)
     CHECK_REL(bc_cast_film_thickness(1.6e-3, INFINITY, BETA), 1.6e-3 / BETA, 1e-15);
 }
 
-/* PHYSICS.md: Ca = 0.001 .. 10 give 0.0129, 0.0534, 0.164, 0.294, 0.332, 0.356 (3 digits). */
+/* Eq. 1 of the paper, beta = 2.65: Ca = 0.001 .. 10 give 0.0129, 0.0534, 0.164, 0.294, 0.332,
+ * 0.356 (3 digits; tests/data/film_thickness_eq1.csv). */
 static void test_reference_values(void)
 {
     double ca[] = {0.001, 0.01, 0.1, 1, 3, 10};

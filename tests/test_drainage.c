@@ -108,7 +108,9 @@ static void test_wait_for_thickness(void)
     CHECK_MESSAGE("wait_time = 913 s: must be in [0, 913) s");
 }
 
-/* g(psi) of PHYSICS.md: 1.004, 1.017, 1.040, 1.074, 1.121, 1.184 at 15..90 degrees. */
+/* g(psi)^2 = (2/3) sin(psi)^(-2/3) int_0^psi sin(s)^(-1/3) ds (the similarity film,
+ * docs/models/cast.md): 1.004, 1.017, 1.040, 1.074, 1.121, 1.184 at 15..90 degrees, by
+ * midpoint quadrature of the integral after s = u^(3/2) (200000 points, numpy). */
 static void test_film_shape_values(void)
 {
     double ref[] = {1.004, 1.017, 1.040, 1.074, 1.121, 1.184};

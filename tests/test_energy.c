@@ -24,7 +24,7 @@ static bc_cast_result g_cast;
 static bc_profile g_paper[3];
 static const double g_hf[3] = {130e-6, 165e-6, 273e-6};
 static bc_energy_point g_pts[2048];
-/* The variants with their natural membrane edges: the arc of PHYSICS.md on the cast's psi*. */
+/* The variants with their natural membrane edges: the simple arc on the cast's psi*. */
 static const int g_variants[3] = {BC_ENERGY_BULGE, BC_ENERGY_ARC, BC_ENERGY_BULGE_RIGID};
 static const int g_edges[3] = {BC_ENERGY_EDGE_THICKNESS, BC_ENERGY_EDGE_CAST,
                                BC_ENERGY_EDGE_THICKNESS};
@@ -675,7 +675,8 @@ static int fit_power(const bc_energy_point *pts, int count, double R, double hf,
  * 1e-2 < kappa R < 1). The fitted alpha and C are printed, not asserted: the model's curve
  * ends at its limit point. Asserted: the curvature grows with the pressure on the stable
  * branch; the bulge's curvature is positive with a local exponent never below its onset
- * exponent 2; the arc's k(p = 1) lies between 0.2 and 0.6 (PHYSICS.md). */
+ * exponent 2; the arc's k(p = 1) lies between 0.2 and 0.6, a band around Eq. 3's 0.52 that
+ * holds the arc's 0.53, 0.44, 0.24 (docs/models/inflate_energy.md, section 9). */
 static void test_paper_actuators(void)
 {
     FILE *csv = test_validation_csv("energy_vs_scaling.csv",

@@ -10,7 +10,8 @@
 static bc_cast_result cast;
 static double ox[2 * BC_BATH_MAX_POINTS + 8192], oy[2 * BC_BATH_MAX_POINTS + 8192];
 
-/* Placeholder melt of PHYSICS.md: l_c = sqrt(gamma / (rho g)). */
+/* The library's placeholder melt (rho = 1150 kg/m^3, gamma = 0.021 N/m, material.c):
+ * l_c = sqrt(gamma / (rho g)). */
 static double placeholder_lc(void) { return sqrt(0.021 / (1150.0 * 9.80665)); }
 
 /* A cast with R, h_f and a void of radius R - h_i, bath solved with steps. */

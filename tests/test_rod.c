@@ -1,24 +1,31 @@
-/* The rod engine (include/bubblecast/rod.h) against the reference values of PHYSICS.md
- * ("Rods", "Rod reference values") and against its own invariants.
+/* The rod engine (include/bubblecast/rod.h) against reference values of the planar
+ * inextensible elastica and against its own invariants.
  *
  * Non-dimensional: B = 1, L = 1, clamped at the origin along +x with the normal +y, loads
- * along -y. References: Euler's elastica (the table of PHYSICS.md, closed form), the
- * large-deflection cantilever under a tip load and under its own weight, naturally curved
- * cantilevers with gravity, the blocking force on a frictionless plate; each also computed
- * here by shooting on the planar Reissner rod (GSL rk8pd, with the engine's default
- * stretching and shear stiffness, so that the only difference left is the discretisation),
- * and checked to 1e-4 relative at N = 200. Observed orders of convergence of the tip for
- * both clamps (rod_convergence.csv). The natural shape is exactly the arc (planar, 3D, a
- * helix, the closed circle). Balance of forces and moments at every converged point;
- * energy: Clapeyron in the linear range, the envelope theorem along END_FORCE and CURVATURE
- * traces. Invariance under units and rigid motions; stability of the column and the fold
- * of a hanging naturally curved rod (against the shooting family K(theta'(0))); self-
- * contact without interpenetration; bad input; determinism; memory linear in N and no
- * allocation per Newton iteration. User loads at the nodes (node_force, the load callback):
- * a uniform load against Timoshenko's cantilever with its observed order, a tip node force
- * bit for bit the end force, large deflections against the shooting and the tables, the
- * callback's explicit evaluation and its stop. Slower studies: tests/test_rod_slow.c
- * (BC_SLOW_TESTS).
+ * along -y. References: Euler's elastica, the clamped-free column, in closed form (k =
+ * sin(a/2), a the tip angle: P / P_cr = (2 K(k) / pi)^2, x_tip = 2 E(k) / K(k) - 1, y_tip =
+ * 2 k / K(k), P_cr = pi^2 / 4; Timoshenko & Gere, Theory of Elastic Stability, 2nd ed., 1961,
+ * section 2.7); the large-deflection cantilever under a tip load (the first integral of
+ * theta'' = P cos theta, Bisshopp & Drucker, Q. Appl. Math. 3, 272, 1945); under its own
+ * weight, and naturally curved with gravity (no closed form: shooting on theta'' = (w (1 - s)
+ * + P) cos theta, theta(0) = 0, theta'(1) = kappa_0, RK4 with 4000 steps, Newton on theta'(0),
+ * continued in w); the blocking force on a frictionless plate (the propped elastica,
+ * tests/data/blocking_force_elastica.csv). Every value of the tables below was recomputed
+ * that way to its 6 decimals (numpy; the elastica's K and E by the arithmetic-geometric mean,
+ * the tip load also by quadrature of the first integral), all but one equal (see
+ * check_table_). Each is also computed here by shooting on the planar Reissner rod (GSL rk8pd, with
+ * the engine's default stretching and shear stiffness, so that the only difference left is the
+ * discretisation), and checked to 1e-4 relative at N = 200. Observed orders of convergence of the
+ * tip for both clamps (rod_convergence.csv). The natural shape is exactly the arc (planar, 3D, a
+ * helix, the closed circle). Balance of forces and moments at every converged point; energy:
+ * Clapeyron in the linear range, the envelope theorem along END_FORCE and CURVATURE traces.
+ * Invariance under units and rigid motions; stability of the column and the fold of a hanging
+ * naturally curved rod (against the shooting family K(theta'(0))); self-contact without
+ * interpenetration; bad input; determinism; memory linear in N and no allocation per Newton
+ * iteration. User loads at the nodes (node_force, the load callback): a uniform load against
+ * Timoshenko's cantilever with its observed order, a tip node force bit for bit the end force,
+ * large deflections against the shooting and the tables, the callback's explicit evaluation and its
+ * stop. Slower studies: tests/test_rod_slow.c (BC_SLOW_TESTS).
  *
  * Validation CSVs in $BC_VALIDATION_DIR: rod_validation.csv (every table value),
  * rod_convergence.csv (clamp,segments,err_tip: tip load P L^2/B = 2),
@@ -670,9 +677,10 @@ static void test_arc_exact(void)
  * elastica near its bifurcation, kappa_0 L = 3 pi / 2 with w = 5): see the errors printed.
  * Scalars (deflection, rotation, ...) relative to max(|value|, 0.1); the tip position as a
  * vector, relative to its distance from the clamp. The shooting of the inextensible,
- * unshearable rod reproduces the table of PHYSICS.md to its 6 decimals (within 1e-6), except
- * (kappa_0 L, w) = (1, 1.726), whose (0.934048, 0.282273) is (0.9340496, 0.2822699) here:
- * 3.1e-6 off in y, beyond the rounding (checked to 5e-6). */
+ * unshearable rod reproduces the tables (see the top of this file) to their 6 decimals
+ * (within 1e-6), except (kappa_0 L, w) = (1, 1.726), whose (0.934048, 0.282273) is
+ * (0.9340496, 0.2822699) here and in the independent RK4 shooting: 3.1e-6 off in y, beyond
+ * the rounding (checked to 5e-6). */
 static void report_(const char *c, double param, const char *quantity, double v200, double v400,
                     double ref, double table, double scale, double e200, double e400, double eext)
 {
@@ -967,6 +975,7 @@ static void test_column_stability(void)
 static void test_block(void)
 {
     static const double kL[6] = {0.01, 0.45, 1.25, 2.05, 2.85, 3.65};
+    /* F L^2 / B of the propped elastica, tests/data/blocking_force_elastica.csv to 3 decimals */
     static const double table[6] = {NAN, 0.676, 1.890, 3.143, 4.467, 5.906};
     const double a = 0.01; /* tube radius: the centerline keeps this distance from the plate */
     bc_rod_def d = nd_def(200, 1);
@@ -1074,7 +1083,7 @@ static void test_convergence(void)
     fprintf(stderr, "  orders: tip load %.3f (half cell), %.3f (element); curved %.3f, %.3f\n",
             o1[0], o1[1], o2[0], o2[1]);
     /* A pi arc with a clamped first element, no load: the tip is one element's rotation
-     * off (PHYSICS.md). */
+     * off (the arc turned back by kappa h / 2 about the clamp, times its chord 2 L / pi: h). */
     bc_rod_def d = nd_def(50, 1);
     d.clamp = BC_ROD_CLAMP_ELEMENT;
     d.kappa_n = PI;

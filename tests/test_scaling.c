@@ -2,8 +2,9 @@
 #include "bubblecast/inflate.h"
 #include "test.h"
 
-/* PHYSICS.md: VPS-16, R = 1.6 mm, h_f = 0.17 mm: kappa R = 0.1 needs P R/(G h_f) = 1.17,
- * about 21 kPa. */
+/* Eq. 3 with the paper's C = 0.52, alpha = 3.72: VPS-16 (G = 172 kPa), R = 1.6 mm,
+ * h_f = 0.17 mm: kappa R = 0.1 needs P R/(G h_f) = (0.1 (R/h_f) / 0.52)^(1/3.72) = 1.173,
+ * P = 21.4 kPa. */
 static void test_paper_example(void)
 {
     bc_scaling_law law = bc_scaling_law_default();

@@ -178,7 +178,7 @@ static void test_shape_similarity(void)
     CHECK_REL(at90[2], predicted[2], 0.03);
     CHECK_ORDER(ratios, dev, 3, 8.0, 0.3);
     /* late (h(0)/h_i = 0.06, 0.03): memory ~1e-10, what is left is the scheme's error,
-     * far below PHYSICS.md's 1e-3, and the same at both times */
+     * below 1e-5, and the same at both times */
     CHECK(dev[6] < 1e-5 && dev[7] < 1e-5);
     CHECK_ABS(dev[7], dev[6], 1e-3 * dev[6]);
 

@@ -26,9 +26,10 @@
  *                          stretch per segment and each segment's axial stretch at its
  *                          current height in the bulge;
  *   BC_ENERGY_BULGE_RIGID  the same membrane on a base that does not contract laterally;
- *   BC_ENERGY_ARC          the simple model of PHYSICS.md: a uniform membrane h_f with one
- *                          hoop stretch, its axial stretch at its reference centroid, on a
- *                          rigid base.
+ *   BC_ENERGY_ARC          the simplest model on the paper's picture (its FEM shows the base
+ *                          almost undeformed, the membrane stretched): a uniform membrane
+ *                          h_f with one hoop stretch, its axial stretch at its reference
+ *                          centroid, on a rigid base.
  *
  * In p = P R / (G h_f) and k = kappa R^2 / h_f the result depends on p alone as h_f/R -> 0
  * (the paper's collapse). Derivation, validation and the comparison with the paper's
@@ -49,7 +50,7 @@ extern "C" {
 
 typedef enum bc_energy_variant {
     BC_ENERGY_BULGE = 0,       ///< incompressible base, graded membrane, axial stretch in the bulge
-    BC_ENERGY_ARC = 1,         ///< PHYSICS.md's simple arc on a rigid base
+    BC_ENERGY_ARC = 1,         ///< the simple arc on a rigid base (no collapse; for comparison)
     BC_ENERGY_BULGE_RIGID = 2, ///< the bulge on a base that does not contract laterally
 } bc_energy_variant;
 

@@ -2,7 +2,8 @@
  * 229, 2021), with the paper's parameters, as `bubblecast figures` draws them:
  *
  *   2b  Eq. 1: the film h_i/R a bubble leaves against Ca (beta = 2.65), Bretherton's
- *       1.34 Ca^(2/3) and the saturation 1/beta, with PHYSICS.md's values;
+ *       1.34 Ca^(2/3) and the saturation 1/beta, with Eq. 1's values of
+ *       tests/data/film_thickness_eq1.csv;
  *   2c  the wall h(psi) of VPS-32 casts, tau_w = 300 s, R = 1.6, 2.4, 3.2 mm;
  *   2d  the membrane h_f against the waiting time (Eq. 2) and with the memory of h_i,
  *       R = 2.4 mm, with the 95 % band of the material's scatter (a Monte Carlo of

@@ -102,7 +102,7 @@ def test_scaling_law_is_eq3_and_the_clis():
     d = bc.resolve(VPS16)
     R, G = d["cast"]["radius"], d["material"]["shear_modulus"]
     # kappa R = C ((P / G) (R / h_f)^((alpha - 1) / alpha))^alpha, C = 0.52, alpha = 3.72
-    # (PHYSICS.md, the paper's Eq. 3)
+    # (the paper's Eq. 3, Jones et al., Nature 599, 229, 2021)
     np.testing.assert_allclose(k * R, 0.52 * ((p / G) * (R / h_f) ** (2.72 / 3.72)) ** 3.72,
                                rtol=1e-13)
     assert "outside_fit" in flags

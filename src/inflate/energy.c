@@ -31,7 +31,8 @@
  * the segment between chord and arc. Variants: BULGE as above; BULGE_RIGID, the base and
  * the void without lateral contraction: W(lambda_i, mu_i) and
  * V = (A_D + A)(1 + eps) + kappa (S_D + S), S = (2/3) a^3 + A Y_0 the segment's first moment
- * and S_D that of A_D; ARC (PHYSICS.md), on the rigid base, one segment of thickness h(0)
+ * and S_D that of A_D; ARC (the simplest reading of the paper's finite elements: base
+ * undeformed, membrane stretched), on the rigid base, one segment of thickness h(0)
  * and one axial stretch mu = 1 + eps + kappa Y_m at the reference arc's centroid
  * Y_m = r_m sin(psi_m)/psi_m - y_b.
  *

@@ -24,7 +24,7 @@
  * the sum is smooth; both penalise an overlap d by (k/2) s(d)^2, s a softplus of d
  * (rod_energy.c). The clamp: x_0 held; the half-cell clamp keeps Rc at s = 0 and bends over h/2 to
  * R_0 (the Dirichlet condition of a cell-centred scheme: second order); the element
- * clamp holds R_0 = Rc and x_1 (first order, as in the peer codes PHYSICS.md cites).
+ * clamp holds R_0 = Rc and x_1 (first order; discrete elastic rods, Bergou et al. 2008, clamp so).
  *
  * Assumptions: quasi-static, elastic, linear constitutive law in the strains (small
  * strains, large rotations), dead loads; the natural curvature follows the pressure

@@ -33,6 +33,7 @@
  * rod_hang.csv (the traced hanging branch). */
 #include "bubblecast/rod.h"
 #include "rod/rod_internal.h"
+#include "rod_hessian_fd.h"
 #include "test.h"
 
 #include <gsl/gsl_errno.h>
@@ -1441,59 +1442,10 @@ static void test_hessian_fd(void)
             bc_rod *r = make(&d);
             if (!r)
                 return;
-            int nd = r->ndof, ne = r->neq;
-            double *dq = calloc((size_t)nd, sizeof(double)),
-                   *gp = calloc((size_t)nd, sizeof(double)),
-                   *gm = calloc((size_t)nd, sizeof(double)),
-                   *H = calloc((size_t)ne * ne, sizeof(double)),
-                   *F = calloc((size_t)ne * ne, sizeof(double)),
-                   *x0 = malloc(sizeof(double) * 3 * 7), *R0 = malloc(sizeof(double) * 9 * 6);
-            /* off equilibrium: a fixed pseudo-random increment of 0.3 */
-            for (int I = 0; I < nd; I++)
-                dq[I] = r->eq[I] >= 0 ? 0.3 * sin(1.7 * I + 0.4) : 0.0;
-            rod_increment(r, dq, 1.0);
-            rod_apply_held(r);
-            rod_assemble(r, gp, 1, NULL);
-            const int *Ap = r->A->p, *Ai = r->A->i;
-            const double *Ax = r->A->x;
-            for (int c = 0; c < ne; c++)
-                for (int q = Ap[c]; q < Ap[c + 1]; q++) {
-                    H[(size_t)Ai[q] * ne + c] += Ax[q];
-                    if (Ai[q] != c)
-                        H[(size_t)c * ne + Ai[q]] += Ax[q];
-                }
-            memcpy(x0, r->x, sizeof(double) * 3 * 7);
-            memcpy(R0, r->R, sizeof(double) * 9 * 6);
-            const double e = 1e-6;
-            for (int J = 0; J < nd; J++) {
-                if (r->eq[J] < 0)
-                    continue;
-                memset(dq, 0, sizeof(double) * (size_t)nd);
-                dq[J] = 1;
-                rod_increment(r, dq, e);
-                rod_assemble(r, gp, 0, NULL);
-                memcpy(r->x, x0, sizeof(double) * 3 * 7);
-                memcpy(r->R, R0, sizeof(double) * 9 * 6);
-                rod_increment(r, dq, -e);
-                rod_assemble(r, gm, 0, NULL);
-                memcpy(r->x, x0, sizeof(double) * 3 * 7);
-                memcpy(r->R, R0, sizeof(double) * 9 * 6);
-                for (int I = 0; I < nd; I++)
-                    if (r->eq[I] >= 0)
-                        F[(size_t)r->eq[I] * ne + r->eq[J]] = (gp[I] - gm[I]) / (2 * e);
-            }
-            double hmax = 0, err = 0;
-            for (int i = 0; i < ne * ne; i++)
-                hmax = fmax(hmax, fabs(H[i]));
-            for (int i = 0; i < ne; i++)
-                for (int j = 0; j < ne; j++) {
-                    double fs = 0.5 * (F[(size_t)i * ne + j] + F[(size_t)j * ne + i]);
-                    err = fmax(err, fabs(fs - H[(size_t)i * ne + j]));
-                }
+            double hmax = 0, err = rod_hessian_fd_error(r, 0.3, &hmax);
             fprintf(stderr, "  Hessian, %s, %s clamp: |H - sym(dg/dq)| = %.2e of max|H| = %.3g\n",
-                    planar ? "planar" : "3D", clamp ? "element" : "half-cell", err / hmax, hmax);
-            CHECK(err <= 1e-6 * hmax);
-            free(dq), free(gp), free(gm), free(H), free(F), free(x0), free(R0);
+                    planar ? "planar" : "3D", clamp ? "element" : "half-cell", err, hmax);
+            CHECK(err <= 1e-6);
             bc_rod_destroy(r);
         }
 }

@@ -5,6 +5,7 @@
  * the refusals. */
 #include "bubblecast/rod.h"
 #include "rod/rod_internal.h"
+#include "rod_hessian_fd.h"
 #include "test.h"
 
 #include <math.h>
@@ -187,60 +188,15 @@ static void test_hessian_fd(void)
         CHECK_OK(bc_rod_create(&d, &r));
         if (!r)
             return;
-        int nd = r->ndof, ne = r->neq;
-        double *dq = calloc((size_t)nd, sizeof(double)), *gp = calloc((size_t)nd, sizeof(double)),
-               *gm = calloc((size_t)nd, sizeof(double)),
-               *H = calloc((size_t)ne * (size_t)ne, sizeof(double)),
-               *F = calloc((size_t)ne * (size_t)ne, sizeof(double)), x0[21], R0[54];
-        for (int I = 0; I < nd; I++)
-            dq[I] = r->eq[I] >= 0 ? 0.003 * sin(1.7 * I + 0.4) : 0.0;
-        rod_increment(r, dq, 1.0);
-        rod_apply_held(r);
-        rod_assemble(r, gp, 1, NULL);
-        const int *Ap = r->A->p, *Ai = r->A->i;
-        const double *Ax = r->A->x;
-        for (int c = 0; c < ne; c++)
-            for (int q = Ap[c]; q < Ap[c + 1]; q++) {
-                H[(size_t)Ai[q] * ne + c] += Ax[q];
-                if (Ai[q] != c)
-                    H[(size_t)c * ne + Ai[q]] += Ax[q];
-            }
+        /* both obstacles pressed by one node each, at the offset state */
+        double hmax = 0, err = rod_hessian_fd_error(r, 0.003, &hmax);
         int c0 = 0, c1 = 0;
         CHECK_OK(bc_rod_obstacle_force(r, 0, NULL, &c0));
         CHECK_OK(bc_rod_obstacle_force(r, 1, NULL, &c1));
         CHECK(c0 == 1 && c1 == 1);
-        memcpy(x0, r->x, sizeof x0);
-        memcpy(R0, r->R, sizeof R0);
-        const double e = 1e-6;
-        for (int J = 0; J < nd; J++) {
-            if (r->eq[J] < 0)
-                continue;
-            memset(dq, 0, sizeof(double) * (size_t)nd);
-            dq[J] = 1;
-            rod_increment(r, dq, e);
-            rod_assemble(r, gp, 0, NULL);
-            memcpy(r->x, x0, sizeof x0);
-            memcpy(r->R, R0, sizeof R0);
-            rod_increment(r, dq, -e);
-            rod_assemble(r, gm, 0, NULL);
-            memcpy(r->x, x0, sizeof x0);
-            memcpy(r->R, R0, sizeof R0);
-            for (int I = 0; I < nd; I++)
-                if (r->eq[I] >= 0)
-                    F[(size_t)r->eq[I] * ne + r->eq[J]] = (gp[I] - gm[I]) / (2 * e);
-        }
-        double hmax = 0, err = 0;
-        for (int i = 0; i < ne * ne; i++)
-            hmax = fmax(hmax, fabs(H[i]));
-        for (int i = 0; i < ne; i++)
-            for (int j = 0; j < ne; j++) {
-                double fs = 0.5 * (F[(size_t)i * ne + j] + F[(size_t)j * ne + i]);
-                err = fmax(err, fabs(fs - H[(size_t)i * ne + j]));
-            }
         printf("  Hessian with obstacles, %s: |H - sym(dg/dq)| = %.2e of max|H| = %.3g\n",
-               planar ? "planar" : "3D", err / hmax, hmax);
-        CHECK(err <= 1e-6 * hmax);
-        free(dq), free(gp), free(gm), free(H), free(F);
+               planar ? "planar" : "3D", err, hmax);
+        CHECK(err <= 1e-6);
         bc_rod_destroy(r);
     }
 }

@@ -184,11 +184,15 @@ static void test_hessian_fd(void)
         d.obstacle[1].axis[0] = 0.3, d.obstacle[1].axis[2] = 1; /* tilted: P is not diagonal */
         d.obstacle[1].radius = 0.04;
         d.obstacle[1].stiffness = 30;
+        d.obstacle[0].friction = d.obstacle[1].friction = 0.4;
         bc_rod *r = NULL;
         CHECK_OK(bc_rod_create(&d, &r));
         if (!r)
             return;
-        /* both obstacles pressed by one node each, at the offset state */
+        /* with friction anchored at the start (the slip of the offset, 3e-3 L, beyond eps:
+         * its Hessian mu lambda (P - uh uh^T) / |u|); both obstacles pressed by one node
+         * each, at the offset state */
+        CHECK_OK(bc_rod_friction_anchor(r, 1));
         double hmax = 0, err = rod_hessian_fd_error(r, 0.003, &hmax);
         int c0 = 0, c1 = 0;
         CHECK_OK(bc_rod_obstacle_force(r, 0, NULL, &c0));
@@ -197,6 +201,55 @@ static void test_hessian_fd(void)
         printf("  Hessian with obstacles, %s: |H - sym(dg/dq)| = %.2e of max|H| = %.3g\n",
                planar ? "planar" : "3D", err, hmax);
         CHECK(err <= 1e-6);
+        bc_rod_destroy(r);
+    }
+}
+
+/* Coulomb friction, lagged (rod.h's bc_rod_friction_anchor): the propped cantilever of
+ * test_propped_on_sphere, its tip on a sphere with mu = 0.5 (normal force lambda = 3 w L / 8),
+ * anchored there, then pushed sideways (along z) at its tip by F. Below mu lambda it sticks:
+ * the tip moves by less than the regularisation eps = 1e-6 L where without friction it would
+ * move F L^3 / (3 B); above, it slides until the cantilever's lateral stiffness k = 3 B / L^3
+ * takes what friction does not, helped by the sphere's slope under the displaced tip (the
+ * normal force's share lambda z / (R + a)): z = (F - mu lambda) / (k - lambda / (R + a)). */
+static void test_friction_sticks_then_slides(void)
+{
+    bc_rod_def d = cantilever(100, 0);
+    double w = 0.01, a = d.tube_radius, Rs = 0.05, mu = 0.5;
+    d.weight_per_length = w;
+    d.obstacles = 1;
+    d.obstacle[0].kind = BC_ROD_SPHERE;
+    d.obstacle[0].center[0] = 1.0;
+    d.obstacle[0].center[1] = -(Rs + a) - 1e-7;
+    d.obstacle[0].radius = Rs;
+    d.obstacle[0].friction = mu;
+    d.param = BC_ROD_PARAM_END_FORCE;
+    d.param_direction[0] = 0, d.param_direction[1] = 0, d.param_direction[2] = 1;
+    double lam = 0.375 * w, muL = mu * lam;
+    static const double push[4] = {0.5, 0.9, 1.5, 2.0}; /* F / (mu lambda) */
+    for (int k = 0; k < 4; k++) {
+        bc_rod *r = NULL;
+        CHECK_OK(bc_rod_create(&d, &r));
+        bc_rod_point p;
+        CHECK_OK(bc_rod_solve(r, 0, &p, NULL)); /* resting on the sphere */
+        double F0[3];
+        CHECK_OK(bc_rod_obstacle_force(r, 0, F0, NULL));
+        CHECK_OK(bc_rod_friction_anchor(r, 1));
+        double F = push[k] * muL;
+        /* lambda held at the anchor's, then updated once at the pushed state */
+        int s = bc_rod_solve(r, F, &p, NULL);
+        if (s == BC_OK && (s = bc_rod_friction_anchor(r, 0)) == BC_OK)
+            s = bc_rod_solve(r, F, &p, NULL);
+        CHECK_OK(s);
+        double z = p.tip[2], free_z = F / 3.0, slide = (F - muL) / (3.0 - lam / (Rs + a));
+        printf("  F = %.1f mu lambda: tip z = %.4e L (no friction %.4e; %s %.4e)\n", push[k], z,
+               free_z, push[k] < 1 ? "stuck below" : "sliding, (F - mu lambda) / (k - lambda/(R+a)) =",
+               push[k] < 1 ? 2e-6 : slide);
+        if (push[k] < 1)
+            CHECK(fabs(z) < 2e-6);
+        else
+            CHECK_REL(z, slide, 5e-3);
+        CHECK_REL(-F0[1], lam, 1e-3);
         bc_rod_destroy(r);
     }
 }
@@ -241,6 +294,7 @@ int main(void)
     RUN(test_confined_in_cylinder);
     RUN(test_over_a_post);
     RUN(test_hessian_fd);
+    RUN(test_friction_sticks_then_slides);
     RUN(test_refusals);
     return test_summary();
 }

@@ -93,6 +93,7 @@ typedef struct bc_rod_obstacle {
     double axis[3];   ///< the cylinder's axis (normalised here; a sphere ignores it) [-]
     double radius;    ///< [m] (> 0; inside a cylinder, more than the tube's radius)
     double stiffness; ///< penalty k [N/m per node]; NaN: the plane's, 1e6 B1 / L^3
+    double friction;  ///< Coulomb's mu (>= 0; 0: frictionless), see bc_rod_friction_anchor
 } bc_rod_obstacle;
 
 typedef struct bc_rod_def {
@@ -158,6 +159,11 @@ typedef struct bc_rod_def {
     double plane_stiffness;    ///< penalty k [N/m per node]: energy (k/2) s(d)^2, s a
                                ///< softplus of the overlap d of width 1e-10 L (smooth, and
                                ///< (k/2) d^2 beyond); NaN: 1e6 B1 / L^3, typ. NaN
+    double plane_friction;     ///< Coulomb's mu on the plane (>= 0), typ. 0
+    double friction_slip;      ///< the friction's regularisation eps [m]: below a slip eps
+                               ///< from the anchor the friction grows smoothly from 0 to mu
+                               ///< lambda (a stuck contact creeps by less than eps); NaN:
+                               ///< 1e-6 L
     int obstacles;             ///< rigid obstacles in obstacle[] (0 .. BC_ROD_MAX_OBSTACLES)
     bc_rod_obstacle obstacle[BC_ROD_MAX_OBSTACLES]; ///< spheres and cylinders (see above)
     int self_contact;          ///< 1: self-contact between distant parts, typ. 0
@@ -298,6 +304,19 @@ int bc_rod_frames(const bc_rod *rod, double *r9, int capacity);
  * trace corrects the state by Newton at the current parameter before it moves on. Held
  * coordinates (start, end) are overwritten by their held values. */
 int bc_rod_set_state(bc_rod *rod, const double *xyz, const double *r9);
+
+/* Coulomb friction on the plane and the obstacles (their friction, mu), lagged as in the
+ * incremental-potential contact solvers (Li et al., ACM TOG 39, 49, 2020): each contact's
+ * normal force lambda and tangent plane are taken at an anchor state and held through the
+ * solves that follow, with the dissipation potential mu lambda f0(|u|), u the slip of the
+ * node from its anchor in that plane and f0 the C1 mollifier of |u| over friction_slip
+ * (f0 = -u^3/(3 eps^2) + u^2/eps + eps/3 below eps, |u| above): a contact sticks (creeping
+ * by less than eps) while the tangential force is below mu lambda and slides at mu lambda
+ * beyond. This takes the current state's normal forces and tangent planes, and with
+ * move_anchor the current positions as the anchors (a new sticking state); without it the
+ * anchors stay (to converge lambda by repeating: anchor, solve, update lambda, solve). No
+ * friction acts until it is called. */
+int bc_rod_friction_anchor(bc_rod *rod, int move_anchor);
 
 /* The force [N] the rod's current state presses obstacle k with (the sum over its nodes in
  * contact; minus the obstacle's push on the rod), and how many nodes touch it. */

@@ -64,6 +64,9 @@ bc_rod_def bc_rod_def_default(void)
     d.end_normal[1] = 1.0;
     d.plane_normal[1] = 1.0;
     d.plane_stiffness = NAN;
+    d.friction_slip = NAN;
+    for (int k = 0; k < BC_ROD_MAX_OBSTACLES; k++)
+        d.obstacle[k].stiffness = NAN; /* the plane's */
     d.tube_radius = 0.0;
     d.contact_stiffness = NAN;
     d.param = BC_ROD_PARAM_CURVATURE;
@@ -449,7 +452,9 @@ static int validate(const bc_rod_def *d)
         return s;
     if (d->plane_contact && !(bc_norm3(d->plane_normal) > 0))
         return bc_error(BC_ERR_INVALID, "plane_normal = (0, 0, 0): must be nonzero");
-    if ((s = check_int("obstacles", d->obstacles, 0, BC_ROD_MAX_OBSTACLES)))
+    if ((s = check_int("obstacles", d->obstacles, 0, BC_ROD_MAX_OBSTACLES)) ||
+        (s = bc_check_range("plane_friction", d->plane_friction, "", 0, false, 10, false)) ||
+        (s = check_optional_positive("friction_slip", d->friction_slip, "m", 1e3)))
         return s;
     for (int k = 0; k < d->obstacles; k++) {
         const bc_rod_obstacle *o = &d->obstacle[k];
@@ -465,6 +470,9 @@ static int validate(const bc_rod_def *d)
             return s;
         snprintf(name, sizeof name, "obstacle[%d].stiffness", k);
         if ((s = check_optional_positive(name, o->stiffness, "N/m", 1e15)))
+            return s;
+        snprintf(name, sizeof name, "obstacle[%d].friction", k);
+        if ((s = bc_check_range(name, o->friction, "", 0, false, 10, false)))
             return s;
         if (o->kind != BC_ROD_SPHERE) {
             snprintf(name, sizeof name, "obstacle[%d].axis", k);
@@ -543,6 +551,9 @@ void bc_rod_destroy(bc_rod *r)
         cholmod_free_dense(&r->corr, &r->cm);
     cholmod_finish(&r->cm);
     bc_free(r->iprof);
+    bc_free(r->fric_x0);
+    bc_free(r->fric_lambda);
+    bc_free(r->fric_P);
     bc_free(r->band);
     bc_free(r->band_dinv);
     bc_free(r->kprof);
@@ -817,6 +828,20 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
         double pl = bc_norm3(def->plane_normal);
         for (int i = 0; i < 3; i++)
             r->def.plane_normal[i] = def->plane_normal[i] / pl;
+    }
+    r->fric_eps = isnan(def->friction_slip) ? 1e-6 * Lr : def->friction_slip;
+    bool friction = def->plane_contact && def->plane_friction > 0;
+    for (int k = 0; k < def->obstacles; k++)
+        friction = friction || def->obstacle[k].friction > 0;
+    if (friction) {
+        size_t ns = (size_t)(1 + def->obstacles) * (size_t)(n + 1);
+        r->fric_x0 = bc_calloc(3 * (size_t)(n + 1), sizeof(double));
+        r->fric_lambda = bc_calloc(ns, sizeof(double)); /* none until anchored */
+        r->fric_P = bc_calloc(9 * ns, sizeof(double));
+        if (!r->fric_x0 || !r->fric_lambda || !r->fric_P) {
+            bc_rod_destroy(r);
+            return bc_error(BC_ERR_NOMEM, "rod: out of memory for the friction");
+        }
     }
     for (int k = 0; k < def->obstacles; k++) {
         bc_rod_obstacle *o = &r->def.obstacle[k];

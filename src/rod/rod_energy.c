@@ -573,6 +573,100 @@ static double obstacle_term(const bc_rod *r, int k, int j, double *f, double *kk
     return E;
 }
 
+/* The friction's coefficient of surface q (0 the plane, 1 + k obstacle k). */
+static double surface_mu(const bc_rod *r, int q)
+{
+    return q == 0 ? (r->def.plane_contact ? r->def.plane_friction : 0.0)
+                  : r->def.obstacle[q - 1].friction;
+}
+
+/* The lagged friction's potential sum mu lambda f0(|u|), u = P (x - x0) (rod.h's
+ * bc_rod_friction_anchor), its gradient mu lambda (f1(y) / y) u and Hessian
+ * mu lambda [(f1 / y) P + (f1' - f1 / y) uh uh^T], y = |u|, uh = u / y, with f1 = f0': below
+ * eps f1 / y = 2/eps - y/eps^2 and f1' - f1 / y = -y/eps^2 (finite at y = 0), above 1/y and
+ * -1/y. Positive semidefinite. */
+static double friction_terms(bc_rod *r, double *g, int want_hess)
+{
+    double V = 0, eps = r->fric_eps;
+    int n1 = r->n + 1;
+    for (int q = 0; q <= r->def.obstacles; q++) {
+        double mu = surface_mu(r, q);
+        if (!(mu > 0))
+            continue;
+        for (int j = 0; j < n1; j++) {
+            double lam = r->fric_lambda[q * n1 + j];
+            if (lam == 0)
+                continue;
+            const double *P = r->fric_P + 9 * (q * n1 + j), *x = r->x + 3 * j,
+                         *x0 = r->fric_x0 + 3 * j;
+            double dx[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]}, u[3];
+            for (int a = 0; a < 3; a++)
+                u[a] = P[3 * a] * dx[0] + P[3 * a + 1] * dx[1] + P[3 * a + 2] * dx[2];
+            double y = bc_norm3(u), c = mu * lam, f0, fy, fd;
+            if (y < eps) {
+                f0 = -y * y * y / (3 * eps * eps) + y * y / eps + eps / 3;
+                fy = 2 / eps - y / (eps * eps);
+                fd = -y / (eps * eps);
+            } else {
+                f0 = y;
+                fy = 1 / y;
+                fd = -1 / y;
+            }
+            V += c * f0;
+            for (int a = 0; a < 3; a++)
+                g[6 * j + a] += c * fy * u[a];
+            if (want_hess) {
+                double H[9];
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 3; b++)
+                        H[3 * a + b] = c * (fy * P[3 * a + b] + (y > 0 ? fd * u[a] * u[b] / (y * y) : 0));
+                scatter(r, 6 * j, 3, 6 * j, 3, H, 3);
+            }
+        }
+    }
+    return V;
+}
+
+int bc_rod_friction_anchor(bc_rod *r, int move_anchor)
+{
+    if (!r)
+        return bc_error(BC_ERR_INVALID, "friction: the rod is NULL");
+    if (!r->fric_lambda)
+        return BC_OK; /* no surface has friction */
+    int n1 = r->n + 1;
+    if (move_anchor || !r->fric_anchored)
+        memcpy(r->fric_x0, r->x, sizeof(double) * 3 * (size_t)n1);
+    r->fric_anchored = 1;
+    for (int q = 0; q <= r->def.obstacles; q++)
+        for (int j = 0; j < n1; j++) {
+            double *lam = r->fric_lambda + q * n1 + j, *P = r->fric_P + 9 * (q * n1 + j);
+            double nv[3] = {0, 0, 0}, f = 0, kk, dd[3];
+            *lam = 0;
+            bool held = r->eq[6 * j] < 0 && r->eq[6 * j + 1] < 0 && r->eq[6 * j + 2] < 0;
+            if (held || !(surface_mu(r, q) > 0))
+                continue;
+            if (q == 0) {
+                const double *pn = r->def.plane_normal, *pp = r->def.plane_point,
+                             *xj = r->x + 3 * j;
+                double gap = pn[0] * (xj[0] - pp[0]) + pn[1] * (xj[1] - pp[1]) +
+                             pn[2] * (xj[2] - pp[2]) - rod_radius(r, j);
+                f = rod_plane_force(r, gap);
+                memcpy(nv, pn, sizeof nv);
+            } else {
+                obstacle_term(r, q - 1, j, &f, &kk, dd, NULL);
+                memcpy(nv, dd, sizeof nv); /* +-n: the projector is the same */
+            }
+            if (!(f > 0))
+                continue;
+            *lam = f;
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++)
+                    P[3 * a + b] = (a == b ? 1.0 : 0.0) - nv[a] * nv[b];
+        }
+    r->fresh = 0;
+    return BC_OK;
+}
+
 int bc_rod_obstacle_force(const bc_rod *r, int k, double force[3], int *contacts)
 {
     if (!r || k < 0 || k >= r->def.obstacles)
@@ -901,6 +995,9 @@ double rod_assemble(bc_rod *r, double *g, int want_hess, double *strain)
             if (want_hess)
                 scatter(r, 6 * j, 3, 6 * j, 3, H, 3);
         }
+    /* the lagged friction of the plane and the obstacles */
+    if (r->fric_lambda)
+        V += friction_terms(r, g, want_hess);
     /* self-contact */
     r->active_contacts = 0;
     r->contact_min = INFINITY;

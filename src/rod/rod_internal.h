@@ -50,6 +50,12 @@ struct bc_rod {
     double B1, B2, C, EA, GA;
     double kplane, kcontact;
     double plane_d0, contact_d0; /* the penalties' cubic ranges [m] */
+    /* lagged friction (bc_rod_friction_anchor), surface 0 the plane, 1 + k obstacle k: the
+     * anchors [3 (n + 1)], the normal forces [(1 + K)(n + 1)] and the tangent projectors
+     * [9 (1 + K)(n + 1)]; NULL without friction */
+    double *fric_x0, *fric_lambda, *fric_P;
+    double fric_eps; /* the regularisation [m] */
+    int fric_anchored; /* the anchors set once */
     double fscale;               /* force scale: B/L^2 + w L + |end force| [N] */
     double *prof;                /* curvature factor at the nodes [n + 1], or NULL */
     double *iprof;               /* intrinsic strain at the nodes [3 (n + 1)], or NULL */

@@ -22,7 +22,11 @@
  * and stops' messages on stderr.
  *
  * Usage: bench_robust [recipes per scenario (default 1000)] [scenario name (default all)]
- * [threads (default 1)]. No assertions: read the rates. */
+ * [threads (default 1)] [--slice I0:I1] [--each]. --slice runs only the recipes I0 to
+ * I1 - 1 of the n-recipe hypercube (the same recipes as in the whole run), so that a run of
+ * 10^4 can be split across processes and its counts added up; --each prints one CSV line per
+ * recipe run on stdout after the summary (recipe,index,...: the recipe, its outcome, the
+ * status and the time). No assertions: read the rates. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "bubblecast/bubblecast.h"
@@ -198,13 +202,42 @@ static void show(const recipe *rc, int k, const outcome *o)
             rc->pressure / 1e3, rc->mass * 1e3, bc_status_name(o->status), o->message);
 }
 
+static const char *const k_kinds[5] = {"ok", "stop", "refused", "failure", "coarse"};
+
+/* One CSV line per recipe run (--each). */
+static void print_each(int scenario, const recipe *rc, int k, const outcome *o)
+{
+    printf("recipe,%s,%d,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s,%.3f\n", bc_scenario_name(scenario), k,
+           k_materials[rc->material], rc->radius * 1e3, rc->length * 1e3, rc->h_f * 1e6,
+           rc->pressure / 1e3, rc->mass * 1e3, k_kinds[o->kind], bc_status_name(o->status),
+           o->seconds);
+}
+
 int main(int argc, char **argv)
 {
-    int n = argc > 1 ? atoi(argv[1]) : 1000;
-    const char *only = argc > 2 ? argv[2] : NULL;
-    int threads = argc > 3 ? atoi(argv[3]) : 1;
-    if (n < 1 || n > 10000000 || threads < 1 || threads > 64) {
-        fprintf(stderr, "usage: bench_robust [recipes 1..1e7] [scenario] [threads 1..64]\n");
+    const char *pos[3] = {NULL, NULL, NULL};
+    int npos = 0, i0 = 0, i1 = -1, each = 0, bad = 0;
+    for (int a = 1; a < argc; a++) {
+        if (strcmp(argv[a], "--each") == 0)
+            each = 1;
+        else if (strcmp(argv[a], "--slice") == 0 && a + 1 < argc) {
+            char end = 0;
+            if (sscanf(argv[++a], "%d:%d%c", &i0, &i1, &end) != 2)
+                bad = 1;
+        } else if (argv[a][0] != '-' && npos < 3)
+            pos[npos++] = argv[a];
+        else
+            bad = 1;
+    }
+    int n = pos[0] ? atoi(pos[0]) : 1000;
+    const char *only = pos[1];
+    int threads = pos[2] ? atoi(pos[2]) : 1;
+    if (i1 < 0)
+        i1 = n;
+    if (bad || n < 1 || n > 10000000 || threads < 1 || threads > 64 || i0 < 0 || i1 > n ||
+        i0 >= i1) {
+        fprintf(stderr, "usage: bench_robust [recipes 1..1e7] [scenario] [threads 1..64] "
+                        "[--slice I0:I1, 0 <= I0 < I1 <= recipes] [--each]\n");
         return 2;
     }
     for (int m = 0; m < 3; m++) {
@@ -228,7 +261,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "out of memory\n");
             return 1;
         }
-        pool p = {0, n, sc, rc, out};
+        pool p = {i0, i1, sc, rc, out};
         double t0 = now();
         pthread_t th[64];
         for (int t = 1; t < threads; t++)
@@ -238,10 +271,10 @@ int main(int argc, char **argv)
             pthread_join(th[t], NULL);
         double t = now() - t0;
         int count[5] = {0, 0, 0, 0, 0};
-        for (int k = 0; k < n; k++)
+        for (int k = i0; k < i1; k++)
             count[out[k].kind]++;
-        int tried = n - count[OUT_REFUSED];
-        printf("robust_%s,%d,%d,%d,%d,%d,%d,%.4f,%.2f\n", bc_scenario_name(sc), n, count[OUT_OK],
+        int tried = i1 - i0 - count[OUT_REFUSED];
+        printf("robust_%s,%d,%d,%d,%d,%d,%d,%.4f,%.2f\n", bc_scenario_name(sc), i1 - i0, count[OUT_OK],
                count[OUT_STOP], count[OUT_COARSE], count[OUT_REFUSED], count[OUT_FAIL],
                tried > 0 ? (double)count[OUT_FAIL] / tried : 0.0, t);
         fflush(stdout);
@@ -249,7 +282,7 @@ int main(int argc, char **argv)
                                "converged, coils unresolved by the segments"};
         for (int kind = OUT_STOP; kind <= OUT_COARSE; kind++) {
             int shown = 0;
-            for (int k = 0; k < n && shown < (kind == OUT_FAIL ? 5 : 2); k++)
+            for (int k = i0; k < i1 && shown < (kind == OUT_FAIL ? 5 : 2); k++)
                 if (out[k].kind == kind) {
                     if (shown == 0)
                         fprintf(stderr, "%s %s:\n", bc_scenario_name(sc), what[kind]);
@@ -257,6 +290,12 @@ int main(int argc, char **argv)
                     shown++;
                 }
         }
+        if (each)
+            printf("recipe,scenario,index,material,R_mm,L_mm,h_f_um,P_kPa,M_g,outcome,status,"
+                   "time_s\n");
+        for (int k = i0; each && k < i1; k++)
+            print_each(sc, &rc[k], k, &out[k]);
+        fflush(stdout);
     }
     free(rc);
     free(out);

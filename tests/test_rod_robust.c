@@ -209,6 +209,41 @@ static void test_pull_s_branch(void)
     bc_exp_rod_destroy(r);
 }
 
+/* Long, thin hanging muscles (R = 0.52-0.54 mm, L = 292-294 mm, VPS-32 at 84 kPa, kappa_n R
+ * = 0.94) on the default 100 segments, each 2.9 mm, 5.6 tube radii: they coil by 5.3 rad a
+ * segment into a tight coil whose nodes have more contact candidates within reach (3a + h)
+ * than the 16 a node a resolved coil needs, which used to be taken for a collapse
+ * ("more than 1616 node pairs"). They converge now: stable, the coil pressed turn on turn,
+ * shorter than the straight rod, with the warning that the segments do not resolve it. */
+static void test_hang_coarse_coil(void)
+{
+    const recipe rcs[2] = {{2, BC_SCENARIO_HANG, 0.517996e-3, 291.827e-3, 55.6268e-6, 84.3371e3,
+                            84.3371e3, 1},
+                           {2, BC_SCENARIO_HANG, 0.541417e-3, 293.503e-3, 57.4338e-6, 84.4796e3,
+                            84.4796e3, 1}};
+    for (int k = 0; k < 2; k++) {
+        bc_exp_rod_result *r = NULL;
+        CHECK_OK(run(&rcs[k], &r));
+        if (!r)
+            continue;
+        CHECK(all_finite(r));
+        CHECK(r->run.count == 1);
+        CHECK(r->unresolved == 1);
+        CHECK(strstr(r->warning, "do not resolve those coils") != NULL);
+        if (r->run.count == 1) {
+            const bc_rod_point *p = &r->run.point[0];
+            CHECK(p->stable == 1 && p->converged == 1);
+            CHECK(p->self_contacts > 100); /* turn on turn along the coil */
+            /* the coil hangs shorter than a tenth of the rod, several turns stacked tube
+             * on tube (2R a turn) */
+            double l = fabs(p->tip[1]);
+            CHECK(l < 0.1 * r->setup.length);
+            CHECK(l > 5 * 2 * r->setup.tube_radius);
+        }
+        bc_exp_rod_destroy(r);
+    }
+}
+
 /* The engine's stop where the stable branch ends: refused outside 0, 1, naming the field;
  * on, a sweep of the blocked cantilever ends with BC_LIMIT_POINT at a stable state, the
  * points before it kept. */
@@ -262,6 +297,7 @@ int main(void)
     RUN(test_pull_snaps_open);
     RUN(test_pull_s_branch);
     RUN(test_free_unresolved);
+    RUN(test_hang_coarse_coil);
     RUN(test_engine_stop);
     return test_summary();
 }

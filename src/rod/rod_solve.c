@@ -389,6 +389,8 @@ static double step_cap(const bc_rod *r, const double *d)
     return m;
 }
 
+static int contact_search(bc_rod *r);
+
 /* Newton to equilibrium from the current state. On return the Hessian of the final state
  * is factored (r->negative its inertia) when converged. */
 static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
@@ -450,7 +452,7 @@ static int correct(bc_rod *r, int param, const corrector *c, int *iterations)
             if (hess && r->pattern_misses > 0 && pattern_retries < 2) {
                 pattern_retries++;
                 r->pattern_misses = 0;
-                if ((s = rod_contact_search(r)) < 0 || (s = rod_build_pattern(r)))
+                if ((s = contact_search(r)) < 0 || (s = rod_build_pattern(r)))
                     return s;
                 factored = 0;
                 continue;
@@ -724,6 +726,68 @@ int bc_rod_current(const bc_rod *r, bc_rod_point *p)
     return BC_OK;
 }
 
+/* ---------------------------------------------------------------- contacts */
+
+/* The candidate pairs' storage, grown (doubled) when a search finds more pairs than it
+ * holds. rod.c sizes it for coils the segments resolve (h below the tube's radius a: about
+ * 20 a / h a node); a coarse rod (h several times a) coiled tightly packs more nodes within
+ * a candidate's reach 3a + h: at most those of tubes packed hexagonally (length 1 / (2
+ * sqrt(3) a^2) per volume), (4 pi / 3) (4a + h)^3 / (2 sqrt(3) a^2 h) in the ball whose
+ * tubes reach within 3a + h, that many pairs a node (twice the pairs counted once, a
+ * margin). Beyond that bound (or all pairs, or 4e6) the parts interpenetrate: the rod
+ * has collapsed onto itself, and the search's error stands. Returns 1 grown, 0 at the
+ * bound, BC_ERR_NOMEM. */
+static int grow_pairs(bc_rod *r)
+{
+    double a = r->a_min > 0 ? r->a_min : r->def.tube_radius, h = r->h, n1 = r->n + 1;
+    double packed = ceil(4.0 * BC_PI / 3.0 * pow(4 * a + h, 3) / (2 * sqrt(3.0) * a * a * h));
+    double bound = fmin(fmin(n1 * fmax(16.0, packed), 0.5 * n1 * (n1 + 1) + 16), 4e6);
+    if (!(r->cap_pairs < bound))
+        return 0;
+    int cap = (int)fmin(bound, 2.0 * r->cap_pairs);
+    rod_pair *pairs = bc_malloc(sizeof *pairs * (size_t)cap),
+             *list = bc_malloc(sizeof *list * (size_t)cap),
+             *blocks = bc_malloc(sizeof *blocks * 4 * (size_t)cap);
+    int *near = bc_malloc(sizeof *near * (size_t)cap);
+    if (!pairs || !list || !blocks || !near) {
+        bc_free(pairs);
+        bc_free(list);
+        bc_free(blocks);
+        bc_free(near);
+        return bc_error(BC_ERR_NOMEM, "rod: out of memory for %d contact candidates", cap);
+    }
+    memcpy(pairs, r->pairs, sizeof *pairs * (size_t)r->npairs);
+    memcpy(near, r->pair_near, sizeof *near * (size_t)r->npairs);
+    memcpy(list, r->pattern_list, sizeof *list * (size_t)r->pattern_pairs);
+    memcpy(blocks, r->blocks, sizeof *blocks * (size_t)r->nblocks);
+    bc_free(r->pairs);
+    bc_free(r->pair_near);
+    bc_free(r->pattern_list);
+    bc_free(r->blocks);
+    r->pairs = pairs;
+    r->pair_near = near;
+    r->pattern_list = list;
+    r->blocks = blocks;
+    r->cap_pairs = cap;
+    r->search_valid = 0;
+    return 1;
+}
+
+/* The contact search (rod_contact_search: 1 the pattern needs rebuilding, 0 not, < 0 an
+ * error), its storage grown while the candidates overflow it (its one failure). */
+static int contact_search(bc_rod *r)
+{
+    for (;;) {
+        int ch = rod_contact_search(r);
+        if (ch != BC_ERR_NO_CONVERGENCE)
+            return ch;
+        int g = grow_pairs(r);
+        if (g <= 0)
+            return g < 0 ? g : ch;
+        bc_clear_error();
+    }
+}
+
 /* ---------------------------------------------------------------- continuation */
 
 /* Contacts of the current state; a new pattern if they changed (outside Newton). */
@@ -731,7 +795,7 @@ static int update_contacts(bc_rod *r)
 {
     if (!r->def.self_contact)
         return BC_OK;
-    int ch = rod_contact_search(r);
+    int ch = contact_search(r);
     if (ch < 0)
         return ch;
     if (ch)
@@ -744,7 +808,7 @@ static int contacts_missing(bc_rod *r)
 {
     if (!r->def.self_contact)
         return 0;
-    int ch = rod_contact_search(r);
+    int ch = contact_search(r);
     if (ch <= 0)
         return 0;
     /* any pair in actual contact that is not in the pattern? (both lists sorted by (k, i)) */

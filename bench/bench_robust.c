@@ -22,7 +22,10 @@
  * and stops' messages on stderr.
  *
  * Usage: bench_robust [recipes per scenario (default 1000)] [scenario name (default all)]
- * [threads (default 1)] [--slice I0:I1] [--each]. --slice runs only the recipes I0 to
+ * [threads (default 1)] [--slice I0:I1] [--each] [--points N]. --points N traces each
+ * recipe over N pressures from 0 to its own (the scenario's default mode: for free and
+ * block the trace through folds and unstable parts; default 1, the one pressure solved
+ * from rest). --slice runs only the recipes I0 to
  * I1 - 1 of the n-recipe hypercube (the same recipes as in the whole run), so that a run of
  * 10^4 can be split across processes and its counts added up; --each prints one CSV line per
  * recipe run on stdout after the summary (recipe,index,...: the recipe, its outcome, the
@@ -142,6 +145,8 @@ static bool finite_points(const bc_exp_rod_result *r)
     return true;
 }
 
+static int g_points = 1; /* --points */
+
 static void run_one(int scenario, const recipe *rc, outcome *o)
 {
     bc_design d = g_material[rc->material];
@@ -152,8 +157,9 @@ static void run_one(int scenario, const recipe *rc, outcome *o)
     def.scenario = scenario;
     def.length = rc->length;
     def.section.h_f_target = rc->h_f;
-    def.pressure_points = 1;
-    def.pressure_from = def.pressure_to = rc->pressure;
+    def.pressure_points = g_points;
+    def.pressure_from = g_points > 1 ? 0 : rc->pressure;
+    def.pressure_to = rc->pressure;
     if (scenario == BC_SCENARIO_LIFT)
         def.mass = rc->mass;
     bc_exp_rod_result *r = NULL;
@@ -207,7 +213,7 @@ static const char *const k_kinds[5] = {"ok", "stop", "refused", "failure", "coar
 /* One CSV line per recipe run (--each). */
 static void print_each(int scenario, const recipe *rc, int k, const outcome *o)
 {
-    printf("recipe,%s,%d,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s,%.3f\n", bc_scenario_name(scenario), k,
+    printf("recipe,%s,%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%s,%.3f\n", bc_scenario_name(scenario), k,
            k_materials[rc->material], rc->radius * 1e3, rc->length * 1e3, rc->h_f * 1e6,
            rc->pressure / 1e3, rc->mass * 1e3, k_kinds[o->kind], bc_status_name(o->status),
            o->seconds);
@@ -220,6 +226,11 @@ int main(int argc, char **argv)
     for (int a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--each") == 0)
             each = 1;
+        else if (strcmp(argv[a], "--points") == 0 && a + 1 < argc) {
+            g_points = atoi(argv[++a]);
+            if (g_points < 1 || g_points > 10000)
+                bad = 1;
+        }
         else if (strcmp(argv[a], "--slice") == 0 && a + 1 < argc) {
             char end = 0;
             if (sscanf(argv[++a], "%d:%d%c", &i0, &i1, &end) != 2)
@@ -237,7 +248,7 @@ int main(int argc, char **argv)
     if (bad || n < 1 || n > 10000000 || threads < 1 || threads > 64 || i0 < 0 || i1 > n ||
         i0 >= i1) {
         fprintf(stderr, "usage: bench_robust [recipes 1..1e7] [scenario] [threads 1..64] "
-                        "[--slice I0:I1, 0 <= I0 < I1 <= recipes] [--each]\n");
+                        "[--slice I0:I1, 0 <= I0 < I1 <= recipes] [--each] [--points 1..10000]\n");
         return 2;
     }
     for (int m = 0; m < 3; m++) {

@@ -108,6 +108,52 @@ static void test_block_branch_kept(void)
     bc_exp_rod_destroy(r);
 }
 
+/* The same blocked rod traced (the mode through folds and unstable parts) to 15 kPa: past
+ * the tip-over the unstable branch slides the tip along the plate, folds, and the trace gave
+ * out there with the solver's words alone. It now ends as a physical stop: the branch kept
+ * to there, stable up to the tip-over at kappa_n L ~ 3 (as the sweep finds it, between 2.5
+ * and 3.2 above), unstable after it, and the reason in the warning. */
+static void test_block_trace_past_tip_over(void)
+{
+    static bc_design d;
+    d = g_mat[0];
+    d.cast.radius = 2.68e-3;
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.design = &d;
+    def.scenario = BC_SCENARIO_BLOCK;
+    def.length = 74.2e-3;
+    def.section.h_f_target = 169e-6;
+    def.pressure_points = 41;
+    def.pressure_from = 0;
+    def.pressure_to = 15e3;
+    def.mode = BC_ROD_MODE_TRACE;
+    bc_exp_rod_result *r = NULL;
+    CHECK_OK(bc_exp_rod_run(&def, NULL, &r));
+    if (!r)
+        return;
+    CHECK(r->run.physical_stop == 1);
+    CHECK(all_finite(r));
+    CHECK(r->run.count >= 20);
+    CHECK(strstr(r->run.message, "tips over sideways") != NULL);
+    CHECK(strstr(r->run.message, "no real rod") != NULL);
+    CHECK(strstr(r->warning, "tips over sideways") != NULL);
+    int first = -1;
+    for (int i = 0; i < r->run.count && first < 0; i++)
+        if (!r->run.point[i].stable)
+            first = i;
+    CHECK(first > 0);
+    if (first > 0) {
+        double kl = r->run.point[first].kappa_n * r->setup.length;
+        double kl_stable = r->run.point[first - 1].kappa_n * r->setup.length;
+        CHECK(kl_stable > 2.0 && kl_stable < 3.2);
+        CHECK(kl > 2.5 && kl < 4.0);
+        CHECK(r->run.point[r->run.count - 1].stable == 0);
+        CHECK_REL(r->run.stop_value, r->run.point[r->run.count - 1].param, 1e-12);
+    }
+    bc_exp_rod_destroy(r);
+}
+
 /* A pressure past the scaling law's fitted range (kappa_n R = 6.4 at 15 kPa): the free rod is
  * bent to the range's end, kappa_n R = 1, and the branch stops there with that reason. */
 static void test_past_fit_balloons(void)
@@ -292,6 +338,7 @@ int main(void)
     }
     RUN(test_block_tips_over);
     RUN(test_block_branch_kept);
+    RUN(test_block_trace_past_tip_over);
     RUN(test_past_fit_balloons);
     RUN(test_short_thick_hang);
     RUN(test_pull_snaps_open);

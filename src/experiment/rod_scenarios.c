@@ -598,6 +598,64 @@ static int branch_end(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_
     return bc_error(BC_LIMIT_POINT, "%s", run->message);
 }
 
+/* A blocked rod's trace (through the unstable part of its branch) that stops past where a
+ * real rod leaves the branch: the first unstable state recorded, else the last converged
+ * one (rod) if it is unstable, is past the tip-over or the slip; NULL: the trace did not get
+ * past it. */
+static const bc_rod_point *past_tip_over(const bc_rod *rod, bc_scenario_run *run, bc_rod_point *last)
+{
+    for (int i = 0; i < run->count; i++)
+        if (!run->point[i].stable && point_finite(&run->point[i]))
+            return &run->point[i];
+    memset(last, 0, sizeof *last);
+    if (bc_rod_current(rod, last) == BC_OK && !last->stable && point_finite(last))
+        return last;
+    return NULL; /* (the trace's error stands) */
+}
+
+/* The trace of a blocked rod ended on the unstable part of its branch, past where a real
+ * rod tips over onto the plate or slips off it (first, the first unstable state): the points
+ * traced kept, the reason in the experiment's terms, the solver's after it. */
+static int trace_end_unstable(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_curvature *c,
+                              const bc_rod_point *first, double target)
+{
+    double L = s->length, k_first = first->kappa_n;
+    int status = record(run, s, c);
+    if (status)
+        return status;
+    const bc_rod_point *p = run->count > 0 ? &run->point[run->count - 1] : first;
+    double kl_last = -INFINITY; /* the last stable state before the first unstable one */
+    for (int i = 0; i < run->count && run->point[i].stable; i++)
+        kl_last = run->point[i].kappa_n * L;
+    char from[96] = "";
+    if (isfinite(kl_last))
+        snprintf(from, sizeof from, " (the last stable state traced at kappa_n L = %.4g)", kl_last);
+    double P = value_pressure(s, run, c, k_first);
+    char at[96] = "";
+    if (isfinite(P))
+        snprintf(at, sizeof at, ", P = %.4g kPa", P / 1e3);
+    const char *why =
+        s->planar ? "the blocked rod buckles: the tip slides along the plate and the rod snaps "
+                    "into a loop under it"
+                  : "the blocked rod tips over sideways: it rolls off its tip onto the plate and "
+                    "coils on it";
+    const bc_rod_stats *st = &run->stats;
+    snprintf(run->message, sizeof run->message,
+             "%s scenario: by kappa_n L = %.4g (kappa_n = %.6g 1/m%s)%s the branch is unstable: "
+             "%s, and the states beyond are those of no real rod; the unstable branch was "
+             "traced on to kappa_n L = %.4g (the tip at %.4g mm of L = %.4g mm along the plate), "
+             "where it ends short of kappa_n L = %.4g; the branch is kept to there (%d point%s); "
+             "solver: %d iterations, %d steps, %d rejected, %d folds, last residual %.3g, %.3g "
+             "s (%s)",
+             bc_scenario_name(s->scenario), k_first * L, k_first, at, from, why, p->kappa_n * L,
+             p->tip[0] * 1e3, L * 1e3, target * L, run->count, run->count == 1 ? "" : "s",
+             st->iterations, st->steps, st->rejected, st->folds, st->residual, st->time_s,
+             bc_last_error());
+    run->physical_stop = 1;
+    run->stop_value = p->param;
+    return bc_error(BC_LIMIT_POINT, "%s", run->message);
+}
+
 /* Observer: the centerline of each recorded point at a wanted shape's value (the first
  * time it is met, folds aside), so the shapes need no second pass. */
 static void capture_shape(const bc_rod *rod, const bc_rod_point *p, void *ctx)
@@ -695,6 +753,13 @@ static int trace(bc_rod *rod, const bc_rod_setup *s, const bc_rod_curvature *c, 
         memset(&st, 0, sizeof st);
         status = bc_rod_trace(rod, run->value, run->n, run->capacity, run->point, &run->count, &st);
         add_stats(&run->stats, &st);
+        bc_rod_point last;
+        const bc_rod_point *first = NULL;
+        if (status == BC_ERR_NO_CONVERGENCE && s->scenario == BC_SCENARIO_BLOCK &&
+            (first = past_tip_over(rod, run, &last)) != NULL) {
+            bc_rod_get_info(rod, &run->info);
+            return trace_end_unstable(run, s, c, first, run->value[run->n - 1]);
+        }
         if (status != BC_OK)
             return failure(run, s, run->count > 0 ? &run->point[run->count - 1] : NULL, status,
                            run->value[run->n - 1], "the trace");

@@ -290,6 +290,32 @@ static void test_hang_coarse_coil(void)
     }
 }
 
+/* A long, thin pulled muscle (VPS-16, R = 0.87 mm, L = 274 mm, kappa_n L = 111 at 47 kPa):
+ * inflating it from rest folds its coil 11 times, and one of the descents past those folds
+ * used to go on for some 760 searches of its line after it was stuck (no step lowering the
+ * potential, the shift growing tenfold each time), half of the pull's time; it now gives up
+ * at once, and the next, shorter jump lands as before. The curve is the one computed before
+ * (the stored hanging tip and the grip's pull at two elongations, within 1e-6: the solver's
+ * tolerance is 1e-9 of the force scale). */
+static void test_pull_stuck_descent(void)
+{
+    recipe rc = {1, BC_SCENARIO_PULL, 0.87145406273510384e-3, 274.36593909800303e-3,
+                 172.75544872118439e-6, 47.409672909894056e3, 47.409672909894056e3, 1};
+    bc_exp_rod_result *r = NULL;
+    CHECK_OK(run(&rc, &r));
+    if (!r)
+        return;
+    CHECK(all_finite(r));
+    CHECK(r->run.count == 23);
+    if (r->run.count == 23) {
+        CHECK_REL(r->run.point[0].tip[1], -74.16978447e-3, 1e-6);
+        CHECK_REL(-r->run.point[11].end_reaction[1], 0.006480503315, 1e-6);
+        CHECK_REL(-r->run.point[22].end_reaction[1], 0.03855690812, 1e-6);
+        CHECK_REL(r->run.point[22].param, 0.1801765392, 1e-8);
+    }
+    bc_exp_rod_destroy(r);
+}
+
 /* The engine's stop where the stable branch ends: refused outside 0, 1, naming the field;
  * on, a sweep of the blocked cantilever ends with BC_LIMIT_POINT at a stable state, the
  * points before it kept. */
@@ -343,6 +369,7 @@ int main(void)
     RUN(test_short_thick_hang);
     RUN(test_pull_snaps_open);
     RUN(test_pull_s_branch);
+    RUN(test_pull_stuck_descent);
     RUN(test_free_unresolved);
     RUN(test_hang_coarse_coil);
     RUN(test_engine_stop);

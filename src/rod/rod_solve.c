@@ -1424,6 +1424,14 @@ static int minimize(bc_rod *r, int param, int *its)
             alpha *= 0.5;
         }
         if (!accepted) {
+            /* no step lowers the potential even along a direction shifted a million times
+             * past the Hessian (a steepest descent, its steps a millionth of a Newton
+             * step's): the descent is stuck, and shifting on (x10 each time, to overflow)
+             * only repeats its 31 potentials a search; such a descent ended at the
+             * checkpoint above anyway, hundreds of searches later (a coiled muscle's jump
+             * spent a third of its pull so) */
+            if (mu >= 1e6)
+                break;
             mu = mu > 0 ? mu * 10 : 1e-8;
             continue;
         }

@@ -154,6 +154,47 @@ static void test_block_trace_past_tip_over(void)
     bc_exp_rod_destroy(r);
 }
 
+/* A short blocked cantilever (VPS-16, R = 1.83 mm, L = 20.4 mm) traced over 21 pressures
+ * from 0 to 13 kPa: the first ones bend it by kappa_n L of 1e-6 to 1e-4, its tip pressing
+ * the plate with micronewtons, its nodes near the clamp and the tip at the onset of the
+ * plate's contact (within a few of its softplus widths, 1e-10 L), where Newton crawls from
+ * any predictor: the trace stalled there at the start ("the continuation step fell below
+ * step_min"). The stall now descends to the next value, and the trace goes through: every
+ * point stable, the force the linear beam's 3 B kappa_n / (2 L) at kappa_n L = 0.17 (the
+ * elastica's correction there is below 1%). */
+static void test_block_trace_small_forces(void)
+{
+    static bc_design d;
+    d = g_mat[1];
+    d.cast.radius = 1.8263853615783587e-3;
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.design = &d;
+    def.scenario = BC_SCENARIO_BLOCK;
+    def.length = 20.394389133226724e-3;
+    def.section.h_f_target = 197.37156880930775e-6;
+    def.pressure_points = 21;
+    def.pressure_from = 0;
+    def.pressure_to = 13.014801879216098e3;
+    def.mode = BC_ROD_MODE_TRACE;
+    bc_exp_rod_result *r = NULL;
+    CHECK_OK(bc_exp_rod_run(&def, NULL, &r));
+    if (!r)
+        return;
+    CHECK(all_finite(r));
+    CHECK(r->run.physical_stop == 0);
+    CHECK(r->run.count == 21);
+    for (int i = 0; i < r->run.count; i++)
+        CHECK(r->run.point[i].stable == 1);
+    if (r->run.count == 21) {
+        const bc_rod_point *p = &r->run.point[20];
+        CHECK_REL(p->plane_force, 1.5 * r->setup.bending_stiffness * p->kappa_n / r->setup.length,
+                  0.01);
+        CHECK(r->run.point[20].plane_force > r->run.point[10].plane_force);
+    }
+    bc_exp_rod_destroy(r);
+}
+
 /* A pressure past the scaling law's fitted range (kappa_n R = 6.4 at 15 kPa): the free rod is
  * bent to the range's end, kappa_n R = 1, and the branch stops there with that reason. */
 static void test_past_fit_balloons(void)
@@ -365,6 +406,7 @@ int main(void)
     RUN(test_block_tips_over);
     RUN(test_block_branch_kept);
     RUN(test_block_trace_past_tip_over);
+    RUN(test_block_trace_small_forces);
     RUN(test_past_fit_balloons);
     RUN(test_short_thick_hang);
     RUN(test_pull_snaps_open);

@@ -1004,6 +1004,66 @@ int rod_user_load(bc_rod *r, double p)
     return BC_OK;
 }
 
+static int minimize(bc_rod *r, int param, int *its);
+
+/* Where a trace's continuation stalls on a stable part of the branch (its step below
+ * step_min, every predictor's corrector failing), the rod descends its potential at p_t, a
+ * little ahead (as a sweep does past a fold), from the step's start (r->xs, r->Rs, its
+ * tangent r->tan_prev / tp_a). Kept when it lands on a stable state of the same branch: its
+ * tangent within 25 degrees of the start's, moving the same way in p; else the state is
+ * back at the start, and the stall stands. Nodes at the onset of a contact, within a few
+ * of the plane's softplus widths (1e-10 L), keep Newton crawling from any predictor where
+ * the blocked cantilever's force is small (kappa_n L below about 1e-3, the rod straight on
+ * the plate): the descent's line search gets through. */
+static int stalled_descent(bc_rod *r, int param, double p_a, double tp_a, double p_t, int *its)
+{
+    double ps = rod_param_scale(r, param);
+    corrector fixed = {0, NULL, 0, 0, 0, 0};
+    rod_restore(r, r->xs, r->Rs);
+    rod_param_set(r, param, p_t);
+    int s = rod_user_load(r, p_t);
+    if (!s && !(s = update_contacts(r)) && !(s = minimize(r, param, its)) &&
+        !(s = update_contacts(r)) && !(s = correct(r, param, &fixed, its)) && r->negative == 0 &&
+        !(s = tangent(r, param, r->tan_prev, tp_a, 1.0)) &&
+        inner(r, r->tan, r->tan_p, r->tan_prev, tp_a, ps) >= 0.9 && r->tan_p * tp_a > 0)
+        return BC_OK;
+    if (s == BC_ERR_NOMEM)
+        return s;
+    bc_clear_error();
+    back_to_start(r, param, p_a, tp_a);
+    if (r->def.load && (s = rod_user_load(r, p_a)))
+        return s;
+    if ((s = update_contacts(r)))
+        return s;
+    return BC_ERR_NO_CONVERGENCE;
+}
+
+/* The stalled trace's descent (stalled_descent) to p_a + 0.05 p_s + 2% of |p_a| along the
+ * tangent (jump_ahead's reach), or to the first value within it: 1 landed (recorded if at a
+ * value), 2 landed at the last value, 0 not, < 0 an error. */
+static int descend_ahead(bc_rod *r, int param, double p_a, double tp_a, const double *values,
+                         int nv, trace_out *to, int *its)
+{
+    double ps = rod_param_scale(r, param), sdir = tp_a > 0 ? 1.0 : -1.0;
+    double p_t = p_a + sdir * (0.05 * ps + 0.02 * fabs(p_a));
+    int at_value = -1;
+    for (int q = 0; q < nv; q++) {
+        double dv = (values[q] - p_a) * sdir;
+        if (dv > 1e-12 * ps && dv <= (p_t - p_a) * sdir) {
+            p_t = values[q];
+            at_value = q;
+        }
+    }
+    int s = stalled_descent(r, param, p_a, tp_a, p_t, its);
+    if (s == BC_ERR_NO_CONVERGENCE)
+        return 0;
+    if (s)
+        return s;
+    if (at_value >= 0)
+        record(r, to, 0);
+    return at_value == nv - 1 ? 2 : 1;
+}
+
 /* user_steps: the load callback is evaluated at each step's start (bc_rod_trace). */
 static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_out *to,
                       bc_rod_stats *st, int stop_at_fold, int user_steps)
@@ -1035,7 +1095,9 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
         return s;
     /* the step carries over from the last trace (a sweep calls one per value) */
     double ds = r->ds_last > 0 ? fmin(fmax(r->ds_last, d->step_min), d->step_max) : d->step_initial;
-    int retries = 0;
+    /* a trace's stall on a stable part descends a little ahead (descend_ahead), once
+     * between two steps (descended); sweeps jump on their own (jump_ahead) */
+    int retries = 0, descended = 0, descend = user_steps && stop_at_fold == 0;
     for (int stepno = 0;; stepno++) {
         if (r->stop_flag && *r->stop_flag) {
             s = bc_error(BC_CANCELLED, "rod: stopped by the caller at parameter %g",
@@ -1130,6 +1192,21 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                 break;
             st->rejected++;
             ds *= 0.5;
+            int da = 0;
+            if (ds < d->step_min && descend && neg_a == 0 && !descended &&
+                (da = descend_ahead(r, param, p_a, tp_a, values, nv, to, &its)) != 0) {
+                if (da < 0) {
+                    s = da;
+                    break;
+                }
+                descended = 1;
+                st->steps++;
+                s = BC_OK;
+                if (da == 2)
+                    break;
+                ds = d->step_initial;
+                goto next_step;
+            }
             if (ds < d->step_min) {
                 s = bc_error(BC_ERR_NO_CONVERGENCE,
                              "rod: the continuation step fell below step_min = %g at parameter "
@@ -1195,6 +1272,21 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             back_to_start(r, param, p_a, tp_a);
             st->rejected++;
             ds *= 0.5;
+            int da = 0;
+            if (ds < d->step_min && descend && neg_a == 0 && !descended &&
+                (da = descend_ahead(r, param, p_a, tp_a, values, nv, to, &its)) != 0) {
+                if (da < 0) {
+                    s = da;
+                    break;
+                }
+                descended = 1;
+                st->steps++;
+                s = BC_OK;
+                if (da == 2)
+                    break;
+                ds = d->step_initial;
+                continue;
+            }
             if (ds < d->step_min) {
                 char why[256];
                 snprintf(why, sizeof why, "%s", bc_last_error());
@@ -1211,6 +1303,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             continue;
         }
         retries = 0;
+        descended = 0;
         st->steps++;
         int step_its = its - before;
         /* the end of the step, saved */
@@ -1274,6 +1367,7 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             ds = fmin(1.5 * ds, d->step_max);
         else if (step_its >= 8)
             ds *= 0.7;
+    next_step:;
     }
     st->iterations += its;
     st->residual = r->residual;

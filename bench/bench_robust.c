@@ -213,8 +213,8 @@ static const char *const k_kinds[5] = {"ok", "stop", "refused", "failure", "coar
 /* One CSV line per recipe run (--each). */
 static void print_each(int scenario, const recipe *rc, int k, const outcome *o)
 {
-    printf("recipe,%s,%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%s,%.3f\n", bc_scenario_name(scenario), k,
-           k_materials[rc->material], rc->radius * 1e3, rc->length * 1e3, rc->h_f * 1e6,
+    printf("recipe,%s,%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%s,%.3f\n", bc_scenario_name(scenario),
+           k, k_materials[rc->material], rc->radius * 1e3, rc->length * 1e3, rc->h_f * 1e6,
            rc->pressure / 1e3, rc->mass * 1e3, k_kinds[o->kind], bc_status_name(o->status),
            o->seconds);
 }
@@ -230,8 +230,7 @@ int main(int argc, char **argv)
             g_points = atoi(argv[++a]);
             if (g_points < 1 || g_points > 10000)
                 bad = 1;
-        }
-        else if (strcmp(argv[a], "--slice") == 0 && a + 1 < argc) {
+        } else if (strcmp(argv[a], "--slice") == 0 && a + 1 < argc) {
             char end = 0;
             if (sscanf(argv[++a], "%d:%d%c", &i0, &i1, &end) != 2)
                 bad = 1;
@@ -285,9 +284,9 @@ int main(int argc, char **argv)
         for (int k = i0; k < i1; k++)
             count[out[k].kind]++;
         int tried = i1 - i0 - count[OUT_REFUSED];
-        printf("robust_%s,%d,%d,%d,%d,%d,%d,%.4f,%.2f\n", bc_scenario_name(sc), i1 - i0, count[OUT_OK],
-               count[OUT_STOP], count[OUT_COARSE], count[OUT_REFUSED], count[OUT_FAIL],
-               tried > 0 ? (double)count[OUT_FAIL] / tried : 0.0, t);
+        printf("robust_%s,%d,%d,%d,%d,%d,%d,%.4f,%.2f\n", bc_scenario_name(sc), i1 - i0,
+               count[OUT_OK], count[OUT_STOP], count[OUT_COARSE], count[OUT_REFUSED],
+               count[OUT_FAIL], tried > 0 ? (double)count[OUT_FAIL] / tried : 0.0, t);
         fflush(stdout);
         const char *what[5] = {NULL, "physical stops", "refused", "failures",
                                "converged, coils unresolved by the segments"};

@@ -304,10 +304,9 @@ static void test_pull_s_branch(void)
  * shorter than the straight rod, with the warning that the segments do not resolve it. */
 static void test_hang_coarse_coil(void)
 {
-    const recipe rcs[2] = {{2, BC_SCENARIO_HANG, 0.517996e-3, 291.827e-3, 55.6268e-6, 84.3371e3,
-                            84.3371e3, 1},
-                           {2, BC_SCENARIO_HANG, 0.541417e-3, 293.503e-3, 57.4338e-6, 84.4796e3,
-                            84.4796e3, 1}};
+    const recipe rcs[2] = {
+        {2, BC_SCENARIO_HANG, 0.517996e-3, 291.827e-3, 55.6268e-6, 84.3371e3, 84.3371e3, 1},
+        {2, BC_SCENARIO_HANG, 0.541417e-3, 293.503e-3, 57.4338e-6, 84.4796e3, 84.4796e3, 1}};
     for (int k = 0; k < 2; k++) {
         bc_exp_rod_result *r = NULL;
         CHECK_OK(run(&rcs[k], &r));
@@ -340,8 +339,14 @@ static void test_hang_coarse_coil(void)
  * tolerance is 1e-9 of the force scale). */
 static void test_pull_stuck_descent(void)
 {
-    recipe rc = {1, BC_SCENARIO_PULL, 0.87145406273510384e-3, 274.36593909800303e-3,
-                 172.75544872118439e-6, 47.409672909894056e3, 47.409672909894056e3, 1};
+    recipe rc = {1,
+                 BC_SCENARIO_PULL,
+                 0.87145406273510384e-3,
+                 274.36593909800303e-3,
+                 172.75544872118439e-6,
+                 47.409672909894056e3,
+                 47.409672909894056e3,
+                 1};
     bc_exp_rod_result *r = NULL;
     CHECK_OK(run(&rc, &r));
     if (!r)

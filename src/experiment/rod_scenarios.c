@@ -602,7 +602,8 @@ static int branch_end(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_
  * real rod leaves the branch: the first unstable state recorded, else the last converged
  * one (rod) if it is unstable, is past the tip-over or the slip; NULL: the trace did not get
  * past it. */
-static const bc_rod_point *past_tip_over(const bc_rod *rod, bc_scenario_run *run, bc_rod_point *last)
+static const bc_rod_point *past_tip_over(const bc_rod *rod, bc_scenario_run *run,
+                                         bc_rod_point *last)
 {
     for (int i = 0; i < run->count; i++)
         if (!run->point[i].stable && point_finite(&run->point[i]))
@@ -616,8 +617,8 @@ static const bc_rod_point *past_tip_over(const bc_rod *rod, bc_scenario_run *run
 /* The trace of a blocked rod ended on the unstable part of its branch, past where a real
  * rod tips over onto the plate or slips off it (first, the first unstable state): the points
  * traced kept, the reason in the experiment's terms, the solver's after it. */
-static int trace_end_unstable(bc_scenario_run *run, const bc_rod_setup *s, const bc_rod_curvature *c,
-                              const bc_rod_point *first, double target)
+static int trace_end_unstable(bc_scenario_run *run, const bc_rod_setup *s,
+                              const bc_rod_curvature *c, const bc_rod_point *first, double target)
 {
     double L = s->length, k_first = first->kappa_n;
     int status = record(run, s, c);

@@ -55,6 +55,21 @@ for k, f, fl, c in zip(j["kappa_n"], j["force"], j["force_linear"], j["contacts"
     assert abs(f - fl) < 0.01 * fl, (k, f, fl)
     assert c["plane"] >= 1' "$tmp/block.json"
 
+# block traced past the tip-over (VPS-08, R = 2.68 mm, L = 74.2 mm, to 15 kPa): the trace
+# gives out on the unstable branch; the run ends there as a physical stop, exit 0, the
+# branch kept (stable up to the tip-over at kappa_n L ~ 3, unstable after), the reason warned.
+run "block traced past the tip-over" "$tmp/tip.json" --scenario block --material VPS-08 \
+  --radius 2.68mm --length 74.2mm --hf 169um --pressure 0:15kPa:41 --format json
+if grep -q "tips over sideways" "$tmp/err" && grep -q "no real rod" "$tmp/err"; then
+  ok "block traced past the tip-over: the reason warned"
+else bad "block traced past the tip-over: no reason warned: $(cat "$tmp/err")"; fi
+check "block traced past the tip-over: stable, then unstable" '
+L = j["rod"]["length"]
+st, k = j["stable"], j["kappa_n"]
+first = st.index(False)
+assert first > 0 and 2.0 < k[first - 1] * L < 3.2 and 2.5 < k[first] * L < 4.0, (first, k)
+assert not st[-1] and len(st) >= 20' "$tmp/tip.json"
+
 # hang: the paper's muscle (VPS-16, R = 1.6 mm, h_f = 0.17 mm, L = 320 mm).
 run "hang" "$tmp/hang.json" --scenario hang $muscle --pressure 0:15kPa:4 --format json
 check "hang: contraction and the dimensionless pressure" '

@@ -108,6 +108,93 @@ static void test_block_branch_kept(void)
     bc_exp_rod_destroy(r);
 }
 
+/* The same blocked rod traced (the mode through folds and unstable parts) to 15 kPa: past
+ * the tip-over the unstable branch slides the tip along the plate, folds, and the trace gave
+ * out there with the solver's words alone. It now ends as a physical stop: the branch kept
+ * to there, stable up to the tip-over at kappa_n L ~ 3 (as the sweep finds it, between 2.5
+ * and 3.2 above), unstable after it, and the reason in the warning. */
+static void test_block_trace_past_tip_over(void)
+{
+    static bc_design d;
+    d = g_mat[0];
+    d.cast.radius = 2.68e-3;
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.design = &d;
+    def.scenario = BC_SCENARIO_BLOCK;
+    def.length = 74.2e-3;
+    def.section.h_f_target = 169e-6;
+    def.pressure_points = 41;
+    def.pressure_from = 0;
+    def.pressure_to = 15e3;
+    def.mode = BC_ROD_MODE_TRACE;
+    bc_exp_rod_result *r = NULL;
+    CHECK_OK(bc_exp_rod_run(&def, NULL, &r));
+    if (!r)
+        return;
+    CHECK(r->run.physical_stop == 1);
+    CHECK(all_finite(r));
+    CHECK(r->run.count >= 20);
+    CHECK(strstr(r->run.message, "tips over sideways") != NULL);
+    CHECK(strstr(r->run.message, "no real rod") != NULL);
+    CHECK(strstr(r->warning, "tips over sideways") != NULL);
+    int first = -1;
+    for (int i = 0; i < r->run.count && first < 0; i++)
+        if (!r->run.point[i].stable)
+            first = i;
+    CHECK(first > 0);
+    if (first > 0) {
+        double kl = r->run.point[first].kappa_n * r->setup.length;
+        double kl_stable = r->run.point[first - 1].kappa_n * r->setup.length;
+        CHECK(kl_stable > 2.0 && kl_stable < 3.2);
+        CHECK(kl > 2.5 && kl < 4.0);
+        CHECK(r->run.point[r->run.count - 1].stable == 0);
+        CHECK_REL(r->run.stop_value, r->run.point[r->run.count - 1].param, 1e-12);
+    }
+    bc_exp_rod_destroy(r);
+}
+
+/* A short blocked cantilever (VPS-16, R = 1.83 mm, L = 20.4 mm) traced over 21 pressures
+ * from 0 to 13 kPa: the first ones bend it by kappa_n L of 1e-6 to 1e-4, its tip pressing
+ * the plate with micronewtons, its nodes near the clamp and the tip at the onset of the
+ * plate's contact (within a few of its softplus widths, 1e-10 L), where Newton crawls from
+ * any predictor: the trace stalled there at the start ("the continuation step fell below
+ * step_min"). The stall now descends to the next value, and the trace goes through: every
+ * point stable, the force the linear beam's 3 B kappa_n / (2 L) at kappa_n L = 0.17 (the
+ * elastica's correction there is below 1%). */
+static void test_block_trace_small_forces(void)
+{
+    static bc_design d;
+    d = g_mat[1];
+    d.cast.radius = 1.8263853615783587e-3;
+    bc_exp_rod_def def;
+    bc_exp_rod_def_init(&def);
+    def.design = &d;
+    def.scenario = BC_SCENARIO_BLOCK;
+    def.length = 20.394389133226724e-3;
+    def.section.h_f_target = 197.37156880930775e-6;
+    def.pressure_points = 21;
+    def.pressure_from = 0;
+    def.pressure_to = 13.014801879216098e3;
+    def.mode = BC_ROD_MODE_TRACE;
+    bc_exp_rod_result *r = NULL;
+    CHECK_OK(bc_exp_rod_run(&def, NULL, &r));
+    if (!r)
+        return;
+    CHECK(all_finite(r));
+    CHECK(r->run.physical_stop == 0);
+    CHECK(r->run.count == 21);
+    for (int i = 0; i < r->run.count; i++)
+        CHECK(r->run.point[i].stable == 1);
+    if (r->run.count == 21) {
+        const bc_rod_point *p = &r->run.point[20];
+        CHECK_REL(p->plane_force, 1.5 * r->setup.bending_stiffness * p->kappa_n / r->setup.length,
+                  0.01);
+        CHECK(r->run.point[20].plane_force > r->run.point[10].plane_force);
+    }
+    bc_exp_rod_destroy(r);
+}
+
 /* A pressure past the scaling law's fitted range (kappa_n R = 6.4 at 15 kPa): the free rod is
  * bent to the range's end, kappa_n R = 1, and the branch stops there with that reason. */
 static void test_past_fit_balloons(void)
@@ -209,6 +296,72 @@ static void test_pull_s_branch(void)
     bc_exp_rod_destroy(r);
 }
 
+/* Long, thin hanging muscles (R = 0.52-0.54 mm, L = 292-294 mm, VPS-32 at 84 kPa, kappa_n R
+ * = 0.94) on the default 100 segments, each 2.9 mm, 5.6 tube radii: they coil by 5.3 rad a
+ * segment into a tight coil whose nodes have more contact candidates within reach (3a + h)
+ * than the 16 a node a resolved coil needs, which used to be taken for a collapse
+ * ("more than 1616 node pairs"). They converge now: stable, the coil pressed turn on turn,
+ * shorter than the straight rod, with the warning that the segments do not resolve it. */
+static void test_hang_coarse_coil(void)
+{
+    const recipe rcs[2] = {
+        {2, BC_SCENARIO_HANG, 0.517996e-3, 291.827e-3, 55.6268e-6, 84.3371e3, 84.3371e3, 1},
+        {2, BC_SCENARIO_HANG, 0.541417e-3, 293.503e-3, 57.4338e-6, 84.4796e3, 84.4796e3, 1}};
+    for (int k = 0; k < 2; k++) {
+        bc_exp_rod_result *r = NULL;
+        CHECK_OK(run(&rcs[k], &r));
+        if (!r)
+            continue;
+        CHECK(all_finite(r));
+        CHECK(r->run.count == 1);
+        CHECK(r->unresolved == 1);
+        CHECK(strstr(r->warning, "do not resolve those coils") != NULL);
+        if (r->run.count == 1) {
+            const bc_rod_point *p = &r->run.point[0];
+            CHECK(p->stable == 1 && p->converged == 1);
+            CHECK(p->self_contacts > 100); /* turn on turn along the coil */
+            /* the coil hangs shorter than a tenth of the rod, several turns stacked tube
+             * on tube (2R a turn) */
+            double l = fabs(p->tip[1]);
+            CHECK(l < 0.1 * r->setup.length);
+            CHECK(l > 5 * 2 * r->setup.tube_radius);
+        }
+        bc_exp_rod_destroy(r);
+    }
+}
+
+/* A long, thin pulled muscle (VPS-16, R = 0.87 mm, L = 274 mm, kappa_n L = 111 at 47 kPa):
+ * inflating it from rest folds its coil 11 times, and one of the descents past those folds
+ * used to go on for some 760 searches of its line after it was stuck (no step lowering the
+ * potential, the shift growing tenfold each time), half of the pull's time; it now gives up
+ * at once, and the next, shorter jump lands as before. The curve is the one computed before
+ * (the stored hanging tip and the grip's pull at two elongations, within 1e-6: the solver's
+ * tolerance is 1e-9 of the force scale). */
+static void test_pull_stuck_descent(void)
+{
+    recipe rc = {1,
+                 BC_SCENARIO_PULL,
+                 0.87145406273510384e-3,
+                 274.36593909800303e-3,
+                 172.75544872118439e-6,
+                 47.409672909894056e3,
+                 47.409672909894056e3,
+                 1};
+    bc_exp_rod_result *r = NULL;
+    CHECK_OK(run(&rc, &r));
+    if (!r)
+        return;
+    CHECK(all_finite(r));
+    CHECK(r->run.count == 23);
+    if (r->run.count == 23) {
+        CHECK_REL(r->run.point[0].tip[1], -74.16978447e-3, 1e-6);
+        CHECK_REL(-r->run.point[11].end_reaction[1], 0.006480503315, 1e-6);
+        CHECK_REL(-r->run.point[22].end_reaction[1], 0.03855690812, 1e-6);
+        CHECK_REL(r->run.point[22].param, 0.1801765392, 1e-8);
+    }
+    bc_exp_rod_destroy(r);
+}
+
 /* The engine's stop where the stable branch ends: refused outside 0, 1, naming the field;
  * on, a sweep of the blocked cantilever ends with BC_LIMIT_POINT at a stable state, the
  * points before it kept. */
@@ -257,11 +410,15 @@ int main(void)
     }
     RUN(test_block_tips_over);
     RUN(test_block_branch_kept);
+    RUN(test_block_trace_past_tip_over);
+    RUN(test_block_trace_small_forces);
     RUN(test_past_fit_balloons);
     RUN(test_short_thick_hang);
     RUN(test_pull_snaps_open);
     RUN(test_pull_s_branch);
+    RUN(test_pull_stuck_descent);
     RUN(test_free_unresolved);
+    RUN(test_hang_coarse_coil);
     RUN(test_engine_stop);
     return test_summary();
 }

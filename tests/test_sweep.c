@@ -387,8 +387,9 @@ static void test_row_status(void)
     CHECK(isnan(row.output[0]));
     /* serialised and read back bit for bit, NaN as null */
     {
-        /* a soft actuator blocked at its tip past a fold: the solver stops, the row is failed
-         * with its message and the force of the last converged point */
+        /* a soft actuator blocked at its tip that tips over before 15 kPa: a physical stop,
+         * the row ok with the reason in its message and the force of the last stable point,
+         * nothing at 15 kPa */
         bc_sweep_spec *f = parse(
             "{\"base\": {\"material\": \"VPS-08\", \"cast\": {\"radius\": "
             "\"1.6mm\", \"ca\": 3}}, \"command\": \"rod\", \"options\": {\"scenario\": "
@@ -400,11 +401,29 @@ static void test_row_status(void)
         bc_sweep_row fr;
         if (f && bc_sweep_row_init(f, &fr) == BC_OK) {
             CHECK_OK(bc_sweep_run_row(f, 0, &fr));
+            CHECK(fr.status == BC_SWEEP_OK);
+            CHECK(strstr(fr.message, "tips over") != NULL);
+            CHECK(isfinite(fr.output[0]) && fr.output[0] > 0); /* the last stable point's */
+            CHECK(isnan(fr.output[1]));                        /* 15 kPa was not reached */
+            fprintf(stderr, "  the stopped row: force %.6g N; %.120s\n", fr.output[0], fr.message);
+            bc_sweep_row_free(&fr);
+        }
+        bc_sweep_spec_destroy(f);
+        /* a free rod whose coils its 100 segments do not resolve (0.58 mm tube, 149 mm long,
+         * to 41.8 kPa traced in 21 points): the trace fails; the row is failed, with the
+         * solver's message, and the outputs it had */
+        f = parse("{\"base\": {\"material\": \"VPS-16\", \"cast\": {\"radius\": "
+                  "\"0.58162418129831606mm\", \"ca\": 3}}, \"command\": \"rod\", "
+                  "\"options\": {\"scenario\": \"free\", \"mode\": \"trace\", "
+                  "\"pressure\": \"0:41.829941525341297kPa:21\", "
+                  "\"hf\": \"68.456795261022734um\"}, "
+                  "\"vary\": {\"options.length\": {\"from\": \"20mm\", \"to\": \"400mm\"}}, "
+                  "\"rows\": [[0.14904712920406149]], \"outputs\": [\"tip_angle\"]}");
+        if (f && bc_sweep_row_init(f, &fr) == BC_OK) {
+            CHECK_OK(bc_sweep_run_row(f, 0, &fr));
             CHECK(fr.status == BC_SWEEP_FAILED);
             CHECK(strstr(fr.message, "BC_ERR_NO_CONVERGENCE") != NULL);
-            CHECK(isfinite(fr.output[0]) && fr.output[0] > 0); /* what it had */
-            CHECK(isnan(fr.output[1]));                        /* 15 kPa was not reached */
-            fprintf(stderr, "  the failed row: force %.6g N; %.120s\n", fr.output[0], fr.message);
+            fprintf(stderr, "  the failed row: %.160s\n", fr.message);
             bc_sweep_row_free(&fr);
         }
         bc_sweep_spec_destroy(f);

@@ -376,8 +376,9 @@ bc_rod_def bc_rod_setup_def(const bc_rod_setup *s)
     d.bending_stiffness = s->bending_stiffness_out;
     d.bending_stiffness_2 = s->bending_stiffness;
     d.twist_stiffness = s->twist_stiffness;
-    d.stretch_stiffness = s->stretch_stiffness;
-    d.shear_stiffness = s->shear_stiffness;
+    /* a setup zeroed by its maker (no stretch chosen) takes the engine's defaults */
+    d.stretch_stiffness = s->stretch_stiffness > 0 ? s->stretch_stiffness : NAN;
+    d.shear_stiffness = s->shear_stiffness > 0 ? s->shear_stiffness : NAN;
     d.kappa_n = 0;
     d.bend_angle = s->bend_angle;
     d.planar = s->planar ? 1 : 0;

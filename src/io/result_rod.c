@@ -185,12 +185,12 @@ static cJSON *rod_json(const bc_rod_report *r)
     cJSON_AddNumberToObject(o, "bending_stiffness_out_of_plane", s->bending_stiffness_out);
     bc_json_add(o, "twist_stiffness", number_or_null(s->twist_stiffness));
     /* EA and GA as the engine takes them (rod.h: NaN, 1e7 B1 / L^2 and EA / 3) */
-    double ea = isnan(s->stretch_stiffness)
+    double ea = isnan(d.stretch_stiffness)
                     ? 1e7 * d.bending_stiffness / (s->length * s->length)
-                    : s->stretch_stiffness;
+                    : d.stretch_stiffness;
     cJSON_AddNumberToObject(o, "stretch_stiffness", ea);
     cJSON_AddNumberToObject(o, "shear_stiffness",
-                            isnan(s->shear_stiffness) ? ea / 3 : s->shear_stiffness);
+                            isnan(d.shear_stiffness) ? ea / 3 : d.shear_stiffness);
     cJSON_AddNumberToObject(o, "weight_per_length", s->weight_per_length);
     cJSON_AddNumberToObject(o, "tube_radius", s->tube_radius);
     cJSON_AddNumberToObject(o, "bend_angle", s->bend_angle);

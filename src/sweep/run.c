@@ -267,8 +267,10 @@ static int run_command(const bc_sweep_spec *spec, const bc_design *d, const char
         row->status = BC_SWEEP_INVALID;
         set_message(row, bc_last_error());
     } else if (s == BC_OK || s == BC_LIMIT_POINT) {
+        /* an ok row keeps what the run warned of (a branch ended at a physical limit, coils
+         * too fine for the segments): the reason its outputs stop where they do */
         row->status = feasible ? BC_SWEEP_OK : BC_SWEEP_INFEASIBLE;
-        set_message(row, feasible && s == BC_OK ? "" : warning);
+        set_message(row, warning);
     } else {
         row->status = BC_SWEEP_FAILED;
         const char *why = bc_last_error();

@@ -61,6 +61,8 @@ static void test_propped_on_sphere(void)
         CHECK_ABS(p.reaction[1] - F[1] - w, 0, 1e-8 * w);
         CHECK_ABS(F[0], 0, 2e-2 * w);
         CHECK(p.converged && p.stable);
+        /* the point's own balance counts the obstacle's push */
+        CHECK(p.force_balance < 1e-8 && p.moment_balance < 1e-8);
         bc_rod_destroy(r);
     }
 }
@@ -250,6 +252,8 @@ static void test_friction_sticks_then_slides(void)
         else
             CHECK_REL(z, slide, 5e-3);
         CHECK_REL(-F0[1], lam, 1e-3);
+        /* the balance counts the friction's force too */
+        CHECK(p.force_balance < 1e-7 && p.moment_balance < 1e-7);
         bc_rod_destroy(r);
     }
 }

@@ -211,6 +211,8 @@ typedef struct bc_rod_point {
     double reaction[3];     ///< force the start's support exerts on the rod [N]
     double end_reaction[3]; ///< force the end's support (held coordinates) exerts [N]
     double plane_force;     ///< total normal force of the plane [N]
+    double depth;           ///< the lowest centerline point's depth below the start, along
+                            ///< the weight's direction (def.gravity) [m] (0: none below)
     int plane_contacts;     ///< nodes touching the plane
     int self_contacts;      ///< node-to-segment contacts pressing (overlap above -2 widths
                             ///< of the softplus)

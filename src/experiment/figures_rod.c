@@ -11,7 +11,10 @@
  *       rests on a plate at its height, kappa_n L in [0, 3.65] (74 points): the linear beam
  *       3/2 kappa_n L and the elastica, against the propped elastica solved by
  *       shooting (tests/data/blocking_force_elastica.csv);
- *   4d  the contraction l/L of a muscle hanging under its weight (VPS-16, R = 1.6 mm,
+ *   4d  the free-hang length l/L of a muscle hanging under its weight (the depth of its
+ *       lowest point below the clamp over L: what the paper's photographs measure, Fig. 4a;
+ *       not the clamp-to-tip distance, which a coil's tip tucked up inside it shortens)
+ *       (VPS-16, R = 1.6 mm,
  *       L = 320 mm, h_f = 0.14, 0.17, 0.22 mm), P in [0, 34 kPa] (69 points, a sweep with
  *       self-contact); the pressure of half contraction and the least l/L (the paper: about
  *       0.2 at the self-contact limit);
@@ -318,7 +321,7 @@ static int hang_runs(hang_curve *hc, bc_figure *why)
         hc[k].R = r->input.radius;
         hc[k].G = r->input.shear_modulus;
         hc[k].n = rod_values(r, "pressure", hc[k].p, HANG_POINTS);
-        rod_values(r, "contraction", hc[k].c, HANG_POINTS);
+        rod_values(r, "depth", hc[k].c, HANG_POINTS);
         bc_exp_rod_destroy(r);
     }
     bc_free(d);
@@ -338,7 +341,8 @@ void bc_fig_4de(bc_exp_figures_result *r, bool want_d, bool want_e)
             continue;
         bc_figure *g = bc_fig_begin(
             r, which == 0 ? "4d" : "4e", which == 0 ? BC_FIGURES_4D : BC_FIGURES_4E,
-            which == 0 ? "contraction l/L (clamp to tip over L) of a muscle hanging under its "
+            which == 0 ? "free-hang length l/L (the lowest point's depth below the clamp over L) "
+                         "of a muscle hanging under its "
                          "weight against P, quasi-static loading with self-contact, VPS-16, "
                          "R = 1.6 mm, L = 320 mm, h_f = 0.14, 0.17, 0.22 mm"
                        : "the same against the scaling law's group (P/G)(R/h_f)^((alpha-1)/"
@@ -347,7 +351,7 @@ void bc_fig_4de(bc_exp_figures_result *r, bool want_d, bool want_e)
             which == 0 ? "Fig. 4d: hanging muscles, VPS-16, R = 1.6 mm, L = 320 mm"
                        : "Fig. 4e: the same against the scaling law's pressure group",
             which == 0 ? "pressure P [kPa]" : "(P / G) (R / h_f)^((alpha - 1) / alpha)",
-            "contraction l / L");
+            "free-hang length l / L");
         if (!g)
             break;
         g->ymin = 0;

@@ -15,7 +15,9 @@
  *          nodes touch (a quarter of lengths failed at the start); the tip meets the plate
  *          at kappa_n = 2e-7 / L and the others stay off it.
  *   hang   clamped at the origin pointing down (-y), d1 = +x, under its weight (-y), with
- *          self-contact of the tube; contraction l / L with l = |tip - origin|.
+ *          self-contact of the tube; contraction l / L with l = |tip - origin|, and the
+ *          free-hang length depth / L, the lowest point's depth below the clamp (what the
+ *          paper's Fig. 4d plots: the hanging muscle's vertical extent).
  *   pull   hang at the fixed pressure, then the end's height is held (a grip closing on
  *          it) and moved down by the elongation; force = the grip's pull, -reaction_y.
  *   lift   hang with a mass M at the end (a dead force -M g along y); lift = the tip's

@@ -74,6 +74,12 @@ static double get_contraction(const bc_rod_report *r, const bc_rod_point *p, dou
     return sqrt(p->tip[0] * p->tip[0] + p->tip[1] * p->tip[1] + p->tip[2] * p->tip[2]) /
            r->setup->length;
 }
+/* The free-hang length: the lowest point's depth below the clamp over L (Fig. 4d's l/L). */
+static double get_depth(const bc_rod_report *r, const bc_rod_point *p, double pressure)
+{
+    (void)pressure;
+    return p->depth / r->setup->length;
+}
 /* The paper's dimensionless pressure P R / (G h_f) (Fig. 4e). */
 static double get_dimensionless(const bc_rod_report *r, const bc_rod_point *p, double pressure)
 {
@@ -117,6 +123,7 @@ const bc_rod_column bc_rod_columns[] = {
      get_force_linear},
     {"contraction", "contraction", "l/L", 1, IN_JSON | IN_CSV | IN_TABLE, HANG | LIFT | PULL,
      get_contraction},
+    {"depth", "depth", "depth/L", 1, IN_JSON | IN_CSV | IN_TABLE, HANG | LIFT | PULL, get_depth},
     {"dimensionless_pressure", "dimensionless_pressure", "PR/(G h_f)", 1,
      IN_JSON | IN_CSV | IN_TABLE, HANG | LIFT, get_dimensionless},
     {"lift", "lift_m", "lift [mm]", 1e3, IN_JSON | IN_CSV | IN_TABLE, LIFT, get_lift},

@@ -627,6 +627,36 @@ static double friction_terms(bc_rod *r, double *g, int want_hess)
     return V;
 }
 
+void rod_surface_forces(const bc_rod *r, int j, double f[3], double *scale)
+{
+    f[0] = f[1] = f[2] = 0;
+    for (int k = 0; k < r->def.obstacles; k++) {
+        double fk, kk, dd[3];
+        obstacle_term(r, k, j, &fk, &kk, dd, NULL);
+        for (int i = 0; i < 3; i++)
+            f[i] -= fk * dd[i];
+        *scale += fabs(fk);
+    }
+    if (!r->fric_lambda)
+        return;
+    int n1 = r->n + 1;
+    for (int q = 0; q <= r->def.obstacles; q++) {
+        double mu = surface_mu(r, q), lam = r->fric_lambda[q * n1 + j];
+        if (!(mu > 0) || lam == 0)
+            continue;
+        const double *P = r->fric_P + 9 * (q * n1 + j), *x = r->x + 3 * j,
+                     *x0 = r->fric_x0 + 3 * j;
+        double dx[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]}, u[3];
+        for (int a = 0; a < 3; a++)
+            u[a] = P[3 * a] * dx[0] + P[3 * a + 1] * dx[1] + P[3 * a + 2] * dx[2];
+        double y = bc_norm3(u), eps = r->fric_eps;
+        double fy = y < eps ? 2 / eps - y / (eps * eps) : 1 / y;
+        for (int a = 0; a < 3; a++)
+            f[a] -= mu * lam * fy * u[a];
+        *scale += mu * lam;
+    }
+}
+
 int bc_rod_friction_anchor(bc_rod *r, int move_anchor)
 {
     if (!r)

@@ -271,6 +271,9 @@ void rod_end_frame_at_tip(bc_rod *r, double F[9]);
 void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3]);
 
 /* The plane's normal force on a node at this gap (< 0: overlap) [N]. */
+/* The obstacles' push and the friction's force on node j [N] (f), their magnitudes added to
+ * *scale (the force balance's). */
+void rod_surface_forces(const bc_rod *r, int j, double f[3], double *scale);
 double rod_plane_force(const bc_rod *r, double gap);
 
 /* The weight of node j (lumped: h, h/2 at the ends, times its factor) at full load [N]. */

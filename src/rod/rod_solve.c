@@ -642,7 +642,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
     double t = r->loaded ? 1.0 : r->load;
     double fsum[3] = {0, 0, 0}, msum[3] = {0, 0, 0};
     double o[3] = {d->origin[0], d->origin[1], d->origin[2]};
-    double wsum = 0, fext_sum = 0;
+    double wsum = 0, fext_sum = 0, surface_scale = 0;
     int start_nodes = d->start == BC_ROD_CLAMPED && d->clamp == BC_ROD_CLAMP_ELEMENT ? 2 : 1;
     for (int j = 0; j <= n; j++) {
         double f[3] = {0, 0, 0};
@@ -679,6 +679,16 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
                     f[i] += fn * pn[i];
             }
         }
+        if ((d->obstacles > 0 || r->fric_lambda) && !held_node) {
+            double fs[3];
+            rod_surface_forces(r, j, fs, &surface_scale);
+            for (int i = 0; i < 3; i++)
+                f[i] += fs[i];
+        }
+        /* the depth below the start along the weight's direction, the lowest node's */
+        double dep = (r->x[3 * j] - o[0]) * d->gravity[0] + (r->x[3 * j + 1] - o[1]) * d->gravity[1] +
+                     (r->x[3 * j + 2] - o[2]) * d->gravity[2];
+        p->depth = fmax(p->depth, dep);
         double arm[3] = {r->x[3 * j] - o[0], r->x[3 * j + 1] - o[1], r->x[3 * j + 2] - o[2]}, m[3];
         bc_cross3(arm, f, m);
         for (int i = 0; i < 3; i++) {
@@ -707,7 +717,7 @@ void rod_fill_point(bc_rod *r, bc_rod_point *p)
                    sqrt(d->end_force[0] * d->end_force[0] + d->end_force[1] * d->end_force[1] +
                         d->end_force[2] * d->end_force[2]) +
                    fext_sum + fabs(r->force_add) + r->B1 / (d->length * d->length) +
-                   fabs(p->plane_force);
+                   fabs(p->plane_force) + surface_scale;
     p->force_balance = sqrt(fsum[0] * fsum[0] + fsum[1] * fsum[1] + fsum[2] * fsum[2]) / scale;
     p->moment_balance =
         sqrt(msum[0] * msum[0] + msum[1] * msum[1] + msum[2] * msum[2]) / (scale * d->length);

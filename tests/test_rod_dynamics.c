@@ -475,6 +475,120 @@ static void test_load_callback_stop(void)
     bc_rod_destroy(r);
 }
 
+/* ---- second order and the error control ------------------------------------------------ */
+
+static double kappa_ramp(double t, void *ctx)
+{
+    (void)ctx;
+    double s = sin(PI * fmin(t, 0.6) / 1.2);
+    return 0.5 * s * s;
+}
+
+/* A cantilever (B = L = 1, mu = 1, N = 20, 3D, EA = 1e6 B/L^2) hanging at rest under its
+ * weight w = 3 (gravity -y), kappa_n raised smoothly from 0 to 0.5 / L over
+ * 0 < t < 0.6 (0.5 sin^2(pi t / 1.2)), with drag c_n = 0.3,
+ * c_t = 0.15 and rotary inertia j = 1e-5 (a solid tube's mu (a/2)^2 for a = 6.3e-3 L; so
+ * that the weight, the drag, the rotations' inertia and the program all enter the steps;
+ * with j = 1e-3 the rotations' stiff modes, omega dt ~ 1 to 10 over these steps, bring the
+ * observed order of TR-BDF2 down to 1.9, the order reduction of stiff modes in transition), advanced to t = 1.2 (about 2/3 of the
+ * first period) with steps fixed at dt (tol NaN) or adapting to tol: the centerline at the
+ * end into xyz [3 x 21]. Returns the steps taken. */
+static int kicked(int integrator, double dt, double tol, double *xyz, double *max_est)
+{
+    bc_rod_def d = cantilever(20);
+    d.weight_per_length = 3;
+    d.param = BC_ROD_PARAM_CURVATURE;
+    bc_rod *r = NULL;
+    if (bc_rod_create(&d, &r)) {
+        T_FAIL("create: %s", bc_last_error());
+        return 0;
+    }
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.drag_normal = 0.3;
+    dy.drag_tangent = 0.15;
+    dy.rotary_inertia = 1e-5;
+    dy.integrator = integrator;
+    dy.tolerance = tol;
+    if (isnan(tol))
+        dy.dt_initial = dy.dt_min = dy.dt_max = dt;
+    else
+        dy.dt_initial = 1e-3, dy.dt_max = 0.2;
+    int steps = 0;
+    double emax = 0;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy));
+    /* twelve frames, 0.1 apart: each one's centerline, the largest step estimate seen */
+    for (int k = 1; k <= 12; k++) {
+        bc_rod_stats st;
+        if (bc_rod_advance(r, 0.1 * k, kappa_ramp, NULL, &st)) {
+            T_FAIL("advance: %s", bc_last_error());
+            break;
+        }
+        steps += st.steps;
+        emax = fmax(emax, bc_rod_dynamics_error(r));
+        bc_rod_centerline(r, xyz + 63 * (k - 1), 21);
+    }
+    if (max_est)
+        *max_est = emax;
+    bc_rod_destroy(r);
+    return steps;
+}
+
+/* The largest distance between two runs' nodes over their frames [L]. */
+static double max_dist(const double *a, const double *b)
+{
+    double e = 0;
+    for (int j = 0; j < 12 * 21; j++)
+        e = fmax(e, sqrt(pow(a[3 * j] - b[3 * j], 2) + pow(a[3 * j + 1] - b[3 * j + 1], 2) +
+                         pow(a[3 * j + 2] - b[3 * j + 2], 2)));
+    return e;
+}
+
+/* Self-convergence in time against a tiny-step TR-BDF2 run (dt = 1.2 / 9600: its own
+ * error ~ 1e-9 L): TR-BDF2 second order, backward Euler first. */
+static void test_time_order(void)
+{
+    static double ref[12 * 63], x[12 * 63];
+    double h[4], e_tr[4], e_be[4];
+    kicked(BC_ROD_TR_BDF2, 1.2 / 9600, NAN, ref, NULL);
+    for (int q = 0; q < 4; q++) {
+        h[q] = 1.2 / (60 << q);
+        kicked(BC_ROD_TR_BDF2, h[q], NAN, x, NULL);
+        e_tr[q] = max_dist(x, ref);
+        kicked(BC_ROD_BACKWARD_EULER, h[q], NAN, x, NULL);
+        e_be[q] = max_dist(x, ref);
+        fprintf(stderr, "  ramped cantilever, dt = 1.2/%d: TR-BDF2 %.3e L, backward Euler %.3e L\n",
+                60 << q, e_tr[q], e_be[q]);
+    }
+    CHECK_ORDER(h, e_tr, 4, 2.0, 0.15);
+    CHECK_ORDER(h, e_be, 4, 1.0, 0.15);
+}
+
+/* The error control: at each tolerance the trajectory within a few times tol of the
+ * reference (the control keeps each step's error below tol dt / T1, T1 the first bending
+ * period: about tol per period), and each accepted step's estimate below tol. */
+static void test_error_control(void)
+{
+    static double ref[12 * 63], x[12 * 63];
+    kicked(BC_ROD_TR_BDF2, 1.2 / 9600, NAN, ref, NULL);
+    const double tols[3] = {1e-3, 1e-4, 1e-5};
+    for (int q = 0; q < 3; q++) {
+        /* (backward Euler, first order, takes 10^4 steps at 1e-4: not below) */
+        for (int k = 0; k < (q < 2 ? 2 : 1); k++) {
+            int integ = k ? BC_ROD_BACKWARD_EULER : BC_ROD_TR_BDF2;
+            double emax;
+            int steps = kicked(integ, 0, tols[q], x, &emax);
+            double e = max_dist(x, ref);
+            fprintf(stderr,
+                    "  ramped cantilever, %s, tol %.0e: %d steps, error %.3e L (%.2f tol), "
+                    "largest estimate %.3e\n",
+                    k ? "backward Euler" : "TR-BDF2", tols[q], steps, e, e / tols[q], emax);
+            CHECK(e < 3 * tols[q]);
+            CHECK(emax <= tols[q]);
+        }
+    }
+}
+
 int main(void)
 {
     RUN(test_first_mode);
@@ -483,6 +597,8 @@ int main(void)
     RUN(test_energy_conserved);
     RUN(test_node_force_motion);
     RUN(test_load_callback_stop);
+    RUN(test_time_order);
+    RUN(test_error_control);
     RUN(test_bad_input);
     return test_summary();
 }

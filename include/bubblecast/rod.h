@@ -290,9 +290,10 @@ typedef struct bc_rod_info {
 } bc_rod_info;
 int bc_rod_get_info(const bc_rod *rod, bc_rod_info *info);
 
-/* ---- Dynamics: backward Euler on the incremental potential.
- * A step of length dt from (x^n, R^n) with velocities v^n, angular velocities w^n
- * (material) minimises, by the statics' Newton with the exact Hessian of V,
+/* ---- Dynamics: implicit integrators on the incremental potential.
+ * Backward Euler (the default): a step of length dt from (x^n, R^n) with velocities v^n,
+ * angular velocities w^n (material) minimises, by the statics' Newton with the exact
+ * Hessian of V,
  *   V(q) + sum_j m_j |x_j - x_j^n - dt v_j^n|^2 / (2 dt^2)
  *        + sum_s J_s |log((R_s^n exp(dt [w_s^n]))^T R_s)|^2 / (2 dt^2)
  *        + sum_j (x_j - x_j^n)^T C_j (x_j - x_j^n) / (2 dt),
@@ -302,8 +303,18 @@ int bc_rod_get_info(const bc_rod *rod, bc_rod_info *info);
  * resistive force theory with the tangent of the step's start; then v^{n+1} = (x^{n+1} -
  * x^n) / dt, w^{n+1} = log(R^{n T} R^{n+1}) / dt. Unconditionally stable and dissipative
  * (its numerical damping of a mode of frequency omega is about omega^2 dt / 2 per unit
- * time), first order; contact as in statics. The step adapts: halved when Newton fails,
- * x1.5 after a step of 3 iterations or fewer, x0.7 after 8 or more, within dt_min..dt_max. */
+ * time), first order; contact as in statics.
+ * TR-BDF2 (Bank et al. 1985; BC_ROD_TR_BDF2): second order, L-stable, a trapezoidal stage
+ * to t + gamma dt and a BDF2 stage to t + dt, gamma = 2 - sqrt 2, each stage the
+ * minimisation of an incremental potential of the same form with the step gamma dt / 2
+ * (inertial target and drag anchor of the stage), the rotations in the chart
+ * R = R^n exp([psi]) of the step's start; with inertia, drag, gravity, contact and the
+ * loads as backward Euler; its error estimated by the embedded third-order difference
+ * (Hosea & Shampine 1996), filtered through the stage's Hessian.
+ * Steps: with tolerance set (TR-BDF2, backward Euler), each step's estimated error of the
+ * positions, relative to L, is kept below tolerance (dt from the estimate, a step over it
+ * rejected); without, as before: halved when Newton fails, x1.5 after a step of 3
+ * iterations or fewer, x0.7 after 8 or more; always within dt_min..dt_max. */
 typedef struct bc_rod_dynamics {
     double mass_per_length;     ///< mu [kg/m] (> 0)
     const double *mass_profile; ///< optional, N + 1 factors (> 0) multiplying mu at the nodes
@@ -312,17 +323,21 @@ typedef struct bc_rod_dynamics {
                                 ///< solid rod's), or mu (L/1000)^2 without one
     double drag_normal;         ///< c_n [N s / m^2] (>= 0), typ. 4 pi eta / (ln(L/a) + 1/2)
     double drag_tangent;        ///< c_t [N s / m^2] (>= 0), typ. 2 pi eta / (ln(L/a) - 1/2)
-    int integrator;             ///< BC_ROD_BACKWARD_EULER (default) or BC_ROD_ENERGY_CONSERVING
+    int integrator;             ///< BC_ROD_BACKWARD_EULER (default), BC_ROD_TR_BDF2 or
+                                ///< BC_ROD_ENERGY_CONSERVING
     double dt_initial;          ///< first step [s] (> 0)
     double dt_min, dt_max;      ///< [s], dt_min <= dt_initial <= dt_max
+    double tolerance;           ///< local error of a step's positions / L [-] (1e-12 to 0.1),
+                                ///< typ. 1e-5; NaN (default): the steps follow Newton's
+                                ///< iterations instead; not with ENERGY_CONSERVING
 } bc_rod_dynamics;
 
 /* The integrators. BC_ROD_ENERGY_CONSERVING: the midpoint rule with Gonzalez's discrete
  * gradient (Gonzalez 1996), in the positions and the rotations' increments from each step's
  * start, without rotary inertia (the frames follow the positions quasi-statically) and
  * without drag or contact; it conserves K + V to the solver's tolerance while the loads
- * are constant, second order, no numerical damping. */
-enum { BC_ROD_BACKWARD_EULER = 0, BC_ROD_ENERGY_CONSERVING = 1 };
+ * are constant, second order, no numerical damping. BC_ROD_TR_BDF2: see above. */
+enum { BC_ROD_BACKWARD_EULER = 0, BC_ROD_ENERGY_CONSERVING = 1, BC_ROD_TR_BDF2 = 2 };
 
 bc_rod_dynamics bc_rod_dynamics_default(void);
 
@@ -344,6 +359,9 @@ int bc_rod_advance(bc_rod *rod, double t_end, bc_rod_program program, void *cont
 /* The dynamics' time [s], kinetic energy and the rod's potential [J] (strain, weight,
  * loads, penalties), and the last step [s]; any pointer may be NULL. */
 int bc_rod_dynamics_state(bc_rod *rod, double *t, double *kinetic, double *potential, double *dt);
+/* The last accepted step's estimated local error of the positions / L (the error control's,
+ * rod.h above); NaN without a tolerance, before the first step, or for a NULL rod. */
+double bc_rod_dynamics_error(const bc_rod *rod);
 
 /* ---- Networks: branches joined at junctions (Figs. 1e-f: crosses, the fish tail).
  * A tree: branch 0 the stem, held as its def says; every other branch clamped rigidly at

@@ -151,11 +151,22 @@ struct bc_rod {
     double dyn_t, dyn_dt, dyn_step; /* time, the step being taken, the next step */
     double dyn_mu, dyn_j, dyn_cn, dyn_ct, dyn_dtmin, dyn_dtmax;
     int dyn_integrator;
+    int dyn_mode;   /* the terms: 0 backward Euler's, 1 a TR-BDF2 stage's (in the chart) */
+    double dyn_tol; /* the error control's tolerance on the positions / L (NaN: none) */
+    double dyn_err; /* the last step's error estimate / L (NaN: none) */
+    double dyn_tau; /* the error control's time scale: the first bending period [s] */
     double *dyn_m;           /* the nodes' masses [n + 1] */
     double *dyn_v, *dyn_w;   /* velocities [3 (n + 1)], angular velocities [3 n] */
     double *dyn_x0, *dyn_R0; /* the step's start */
     double *dyn_xp, *dyn_Rp; /* the predicted (inertial) state */
     double *dyn_T;           /* tangents at the step's start [3 (n + 1)] */
+    /* TR-BDF2 (rod_dynamics.c): a stage's inertial target and drag anchor, its rotations'
+     * target psi in the chart R = R^n exp([psi]) [3 (n + 1)], [3 n]; the start's forces
+     * (-grad V - C v, torques -grad_psi V) [ndof]; the TR stage's end state, velocities
+     * and chart rates; the step's end velocities; the estimate's vectors [ndof] */
+    double *dyn_xt, *dyn_xd, *dyn_pt, *dyn_F0;
+    double *dyn_xg, *dyn_Rg, *dyn_vg, *dyn_pg, *dyn_qg;
+    double *dyn_v1, *dyn_w1, *dyn_eb, *dyn_ex;
     double *tan_b;           /* tangent at the end of a step */
     double *tan_fold;        /* the forward tangent at the last fold a sweep stopped at */
     double tan_fold_p;

@@ -325,18 +325,20 @@ int rod_dynamics_setup(bc_rod *r, const bc_rod_dynamics *d)
     r->dyn_tol = d->tolerance;
     r->dyn_err = NAN;
     r->dyn_mode = 0;
-    /* the cantilever's first period, 2 pi / 1.8751^2 sqrt(mu L^4 / B), of the mean mass */
-    double mtot = 0;
-    for (size_t j = 0; j < n1; j++)
-        mtot += d->mass_per_length * node_length(r, (int)j) * (d->mass_profile ? d->mass_profile[j] : 1);
-    double L = r->def.length;
-    r->dyn_tau = 2 * 3.14159265358979323846 / (1.8751040687 * 1.8751040687) *
-                 sqrt(mtot / L * L * L * L * L / r->B1);
     if (d->integrator == BC_ROD_ENERGY_CONSERVING)
         r->dyn_j = 0; /* (the frames follow the positions) */
     for (size_t j = 0; j < n1; j++)
         r->dyn_m[j] =
             r->dyn_mu * node_length(r, (int)j) * (d->mass_profile ? d->mass_profile[j] : 1);
+    /* the time scale of the error control: the period of the first mode, of bending
+     * (the cantilever's 1.8751^2 sqrt(B / (mu L^4))) and of the weight (the hanging
+     * chain's 1.2024 sqrt(g / L), g = w / mu), added in omega^2, the mass the mean */
+    double mtot = 0, L = r->def.length;
+    for (size_t j = 0; j < n1; j++)
+        mtot += r->dyn_m[j];
+    double mu = mtot / L, wB = 1.8751040687 * 1.8751040687 * sqrt(r->B1 / (mu * L * L * L * L)),
+           wg = 1.2024 * sqrt(fabs(r->def.weight_per_length) / (mu * L));
+    r->dyn_tau = 2 * 3.14159265358979323846 / sqrt(wB * wB + wg * wg);
     r->dyn_t = 0;
     r->dyn_on = 1;
     return BC_OK;

@@ -18,7 +18,7 @@
 #include <string.h>
 
 static const char k_motion_help[] =
-    "motion (backward Euler, adaptive steps; docs/models/rod.md section 12b):\n"
+    "motion (implicit, adaptive steps; docs/models/rod.md section 12b):\n"
     "  --motion T          the rod's motion for a time T from rest at P(0), kappa_n\n"
     "                      following the pressure program; --pressure P0:P1:N gives\n"
     "                      its ends and N frames (P: 0 to P); prints and writes\n"
@@ -37,6 +37,14 @@ static const char k_motion_help[] =
     "  --period T          of the sine (default the duration)\n"
     "  --viscosity ETA     of the surrounding liquid: slender-body drag (default 0);\n"
     "                      its density (--liquid-density) adds its mass\n"
+    "  --integrator I      backward-euler (default: first order, damps fast modes),\n"
+    "                      tr-bdf2 (second order, L-stable) or energy-conserving\n"
+    "                      (midpoint with a discrete gradient: no drag, no contact,\n"
+    "                      no rotary inertia); networks: backward-euler\n"
+    "  --tolerance X       the steps from an error estimate: each step's error of\n"
+    "                      the positions below X L dt / T1 (T1 the first mode's\n"
+    "                      period: about X L per period), 1e-12 to 0.1; default:\n"
+    "                      the steps follow Newton's iterations\n"
     "  --surface-at T      the surface (surface.stl, .obj) of the frame nearest to\n"
     "                      time T (default the last)\n"
     "  --progress M        the sweep's equilibria or the motion's frames on stderr:\n"
@@ -159,6 +167,8 @@ static const struct {
     {"--period", "a time, e.g. 0.5s"},
     {"--surface-at", "a time, e.g. 0.5s"},
     {"--viscosity", "of the liquid, e.g. 1mPa.s"},
+    {"--integrator", "backward-euler, tr-bdf2 or energy-conserving"},
+    {"--tolerance", "the motion's error per period over L, e.g. 1e-4"},
     {"--shapes", "the number of centerlines in the JSON, 0 to 10000"},
 };
 

@@ -317,6 +317,11 @@ typedef struct bc_exp_rod_def {
     int program_points;       ///< table: rows
     const double *program_time, *program_pressure; ///< table: [s], [Pa] (borrowed)
     double viscosity;         ///< the liquid's, for the drag [Pa s]
+    int integrator;           ///< rod.h's BC_ROD_BACKWARD_EULER (0, default), BC_ROD_TR_BDF2
+                              ///< or BC_ROD_ENERGY_CONSERVING (no drag, no contact)
+    double tolerance;         ///< the motion's error control: each step's error of the
+                              ///< positions below tolerance L dt / T1 (rod.h) [-], 1e-12 to
+                              ///< 0.1; 0: none, the steps follow Newton's iterations
     double surface_at;        ///< the frame whose surface is drawn [s] (NaN: the last)
     /* The caller's loads (rod.h): dead forces at the N + 1 nodes, 3 (N + 1) values [N]
      * (borrowed, NULL: none), and a load callback (NULL: none), on statics and motion of a

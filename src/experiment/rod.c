@@ -416,6 +416,8 @@ static bc_rod_dynamics make_dynamics(const bc_exp_rod_def *o, const bc_design *d
     d.dt_initial = fmin(1e-3 * o->duration, d.dt_max);
     d.dt_min = 1e-9 * o->duration;
     d.mass_profile = rs->mass_factor;
+    d.integrator = o->integrator;
+    d.tolerance = o->tolerance > 0 ? o->tolerance : NAN;
     return d;
 }
 

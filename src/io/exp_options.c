@@ -87,6 +87,7 @@ int bc_section_options_check(const bc_section_setup *sec)
 /* What the options given set, for the checks of what goes together. */
 typedef struct given {
     bool pressure, curvature, elongation, model, mode, program, period, surface_at, mass;
+    bool integrator, tolerance; /* the motion's */
 } given;
 
 /* One option into def. */
@@ -198,6 +199,22 @@ static int rod_option(const char *k, const cJSON *v, bc_exp_rod_def *def, given 
         g->surface_at = true;
     } else if (strcmp(k, "viscosity") == 0)
         s = bc_option_bounded(opt, t, "viscosity", "Pa s", 0, false, 1e6, &def->viscosity);
+    else if (strcmp(k, "integrator") == 0) {
+        static const char *const words[] = {"backward-euler", "energy-conserving", "tr-bdf2"};
+        int w = 0;
+        while (w < 3 && strcmp(t, words[w]) != 0)
+            w++;
+        if (w == 3)
+            s = bc_error(BC_ERR_INVALID, "--integrator '%s': must be backward-euler, tr-bdf2 or "
+                                         "energy-conserving (no drag, no contact)", t);
+        else
+            def->integrator = w; /* (rod.h's numbering: 0, 1, 2) */
+        g->integrator = true;
+    } else if (strcmp(k, "tolerance") == 0) {
+        s = bc_option_bounded(opt, t, "", "(a fraction of the length)", 1e-12, false,
+                              0.1, &def->tolerance);
+        g->tolerance = true;
+    }
     else if (!section_option(k, opt, t, &def->section, &s))
         s = bc_error(BC_ERR_INVALID, "rod: unknown option '%s' (see bubblecast rod --help)", opt);
     return s;
@@ -253,6 +270,16 @@ static int rod_combinations(const bc_exp_rod_def *o, const given *g)
                                         "with --liquid-density");
     if (o->duration == 0 && (g->program || g->period || g->surface_at))
         return bc_error(BC_ERR_INVALID, "--program, --period and --surface-at go with --motion T");
+    if (o->duration == 0 && (g->integrator || g->tolerance))
+        return bc_error(BC_ERR_INVALID, "--integrator and --tolerance go with --motion T");
+    if (o->integrator == BC_ROD_ENERGY_CONSERVING && o->viscosity > 0)
+        return bc_error(BC_ERR_INVALID, "--integrator energy-conserving: takes no drag "
+                                        "(--viscosity %g Pa s: must be 0)",
+                        o->viscosity);
+    if (g->tolerance && o->integrator == BC_ROD_ENERGY_CONSERVING)
+        return bc_error(BC_ERR_INVALID, "--tolerance %g: the error control goes with tr-bdf2 and "
+                                        "backward-euler, not energy-conserving",
+                        o->tolerance);
     if (o->duration > 0 && (o->curvature_points > 0 || o->scenario == BC_SCENARIO_PULL ||
                             o->elongation_points > 0))
         return bc_error(BC_ERR_INVALID, "--motion follows a pressure program: not with "

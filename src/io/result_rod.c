@@ -338,6 +338,49 @@ void bc_rod_report_csv(FILE *f, const bc_rod_report *r)
     }
 }
 
+/* The integrator's name as the motion's outputs give it (rod.h's BC_ROD_*). */
+static const char *integrator_name(int integrator, double tolerance)
+{
+    bool tol = tolerance > 0;
+    switch (integrator) {
+    case BC_ROD_TR_BDF2:
+        return tol ? "TR-BDF2, steps from the error estimate" : "TR-BDF2, adaptive step";
+    case BC_ROD_ENERGY_CONSERVING:
+        return "energy-conserving midpoint (discrete gradient), adaptive step";
+    default:
+        return tol ? "backward Euler, steps from the error estimate" : "backward Euler, adaptive step";
+    }
+}
+
+/* K + V over the frames at the end where the pressure no longer changes (the loads
+ * constant): its change there is the integrator's drift plus the drag's dissipation (none
+ * without viscosity). Nothing when fewer than two frames share the last pressure. */
+static void energy_drift(cJSON *j, const bc_scenario_motion *mo)
+{
+    int n = mo->done, f0 = n - 1;
+    if (n < 2)
+        return;
+    double pl = mo->pressure[n - 1];
+    while (f0 > 0 && fabs(mo->pressure[f0 - 1] - pl) <= 1e-12 * fmax(fabs(pl), 1.0))
+        f0--;
+    if (f0 >= n - 1)
+        return;
+    double e0 = mo->kinetic[f0] + mo->potential[f0], e1 = mo->kinetic[n - 1] + mo->potential[n - 1];
+    double scale = fabs(e0);
+    for (int f = f0; f < n; f++)
+        scale = fmax(scale, mo->kinetic[f]);
+    if (!isfinite(e0) || !isfinite(e1))
+        return;
+    cJSON *d = cJSON_AddObjectToObject(j, "energy_drift");
+    cJSON_AddNumberToObject(d, "from_time", mo->time[f0]);
+    cJSON_AddNumberToObject(d, "to_time", mo->time[n - 1]);
+    cJSON_AddNumberToObject(d, "start_J", e0);
+    cJSON_AddNumberToObject(d, "end_J", e1);
+    cJSON_AddNumberToObject(d, "relative_change", scale > 0 ? (e1 - e0) / scale : 0.0);
+    cJSON_AddStringToObject(d, "note", "K + V while the pressure is constant: the integrator's "
+                                       "drift plus the drag's dissipation");
+}
+
 cJSON *bc_rod_motion_tree(const bc_scenario_motion *mo, const bc_rod_report *r)
 {
     cJSON *j = cJSON_CreateObject();
@@ -350,7 +393,7 @@ cJSON *bc_rod_motion_tree(const bc_scenario_motion *mo, const bc_rod_report *r)
     cJSON_AddNumberToObject(d, "mass_per_length", mo->mass_per_length);
     cJSON_AddNumberToObject(d, "drag_normal", mo->drag_normal);
     cJSON_AddNumberToObject(d, "drag_tangent", mo->drag_tangent);
-    cJSON_AddStringToObject(d, "integrator", "backward Euler, adaptive step");
+    cJSON_AddStringToObject(d, "integrator", integrator_name(BC_ROD_BACKWARD_EULER, 0));
     int n = mo->done;
     bc_json_add(j, "time", cJSON_CreateDoubleArray(mo->time, n));
     bc_json_add(j, "pressure", cJSON_CreateDoubleArray(mo->pressure, n));
@@ -365,6 +408,7 @@ cJSON *bc_rod_motion_tree(const bc_scenario_motion *mo, const bc_rod_report *r)
     cJSON_AddNumberToObject(st, "rejected", mo->stats.rejected);
     cJSON_AddNumberToObject(st, "iterations", mo->stats.iterations);
     cJSON_AddNumberToObject(st, "time_s", mo->stats.time_s);
+    energy_drift(j, mo);
     bc_json_add(j, "flags", bc_json_flags(r->flags));
     return j;
 }
@@ -474,6 +518,17 @@ static cJSON *tree(const bc_exp_rod_result *r)
     switch (r->kind) {
     case BC_EXP_ROD_MOTION:
         j = bc_rod_motion_tree(&r->motion, &r->report);
+        if (j) {
+            /* the integrator run, from the definition */
+            cJSON *d = cJSON_GetObjectItem(j, "dynamics");
+            if (d) {
+                cJSON_ReplaceItemInObject(
+                    d, "integrator",
+                    cJSON_CreateString(integrator_name(r->def.integrator, r->def.tolerance)));
+                if (r->def.tolerance > 0)
+                    cJSON_AddNumberToObject(d, "tolerance", r->def.tolerance);
+            }
+        }
         break;
     case BC_EXP_ROD_NETWORK:
     case BC_EXP_ROD_NETWORK_MOTION:

@@ -450,8 +450,14 @@ int bc_rod_network_dynamics_start(bc_rod_network *net, const bc_rod_dynamics *dy
     if (dyn->integrator != BC_ROD_BACKWARD_EULER)
         return bc_error(BC_ERR_INVALID,
                         "rod network dynamics: integrator = %d: networks are "
-                        "stepped by backward Euler (0)",
+                        "stepped by backward Euler (0) (TR-BDF2 and the error control are "
+                        "single rods')",
                         dyn->integrator);
+    if (!isnan(dyn->tolerance))
+        return bc_error(BC_ERR_INVALID,
+                        "rod network dynamics: tolerance = %g: networks step by Newton's "
+                        "iterations (NaN); the error control is single rods'",
+                        dyn->tolerance);
     rod_network_dynamics_free(net);
     /* the static equilibrium first, at the current kappa_n */
     double kn = net->rod[0]->kappa_n, mis;

@@ -1,18 +1,18 @@
 /* Accuracy against cost of the rod's integrators (rod.h, "Dynamics"; docs/models/rod.md
- * section 12b):
- *   muscle_1s: the VPS-16 muscle of bench_rod (L = 0.32 m, B = 1.5e-6 N m^2, w = 0.03 N/m,
- *     100 segments, 3D, mu = 3e-3 kg/m, c_n = c_t = 1e-3 N s/m^2) hanging from its clamp at
- *     rest, kappa_n stepped to K = kappa_n L = 10 at t = 0, one simulated second; each
- *     integrator at its default steps (Newton's iteration count) and at a few tolerances;
- *     the error is the largest distance of a node from a converged reference (TR-BDF2 at
- *     fixed steps of 2.5e-5 s; its own error printed, against steps of 5e-5 s) over the 20
- *     frames 0.05 s apart, over L. Target: within 1e-3 L in at most 50 ms.
- *   fish_tail_10s: the fish tail of examples/fig1f_fish_tail.json flapping in water for
- *     10 s through bc_exp_rod_run, as `bubblecast rod examples/fig1f_fish_tail.json
- *     --motion 10 --program sine --period 1 --viscosity 1e-3 --liquid-density 1000`
- *     computes it (no outputs written), for each integrator the network takes.
- * Prints CSV: case,integrator,tolerance,time_s,steps,rejected,iterations,error_L
- * (best time of argv[1] runs, default 3; argv[2], if given, runs only the cases whose name
+ * section 12b): the VPS-16 muscle of bench_rod (L = 0.32 m, B = 1.5e-6 N m^2, w = 0.03 N/m,
+ * 100 segments, 3D, mu = 3e-3 kg/m, c_n = c_t = 1e-3 N s/m^2) hanging from its clamp at
+ * rest, kappa_n raised to K = kappa_n L = 10, one simulated second:
+ *   muscle_1s_step: stepped at t = 0;
+ *   muscle_1s_ramp: raised over 10 ms, K (1 - cos(pi t / 0.01)) / 2 (a pressure does not
+ *     rise faster than the tube fills);
+ * each integrator at fixed steps, at its default steps (Newton's iteration count) and at a
+ * few tolerances. The error is the largest distance of a node from the reference (TR-BDF2
+ * at fixed steps of 1e-4 s) over the 20 frames 0.05 s apart, over L; the reference's own
+ * uncertainty is printed (its difference from steps of 2e-4 s, over 3). Target: within
+ * 1e-3 L in at most 50 ms. The network's motion (the fish tail) takes backward Euler only:
+ * bench_rod's fish_tail_10s.
+ * Prints CSV: case,integrator,dt_s,tolerance,time_s,steps,rejected,iterations,error_L
+ * (best time of argv[1] runs, default 1; argv[2], if given, runs only the cases whose name
  * contains it). Timings are noisy on shared machines: read the ratios. */
 #define _POSIX_C_SOURCE 200809L
 #include "bubblecast/bubblecast.h"
@@ -37,10 +37,13 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+static double g_ramp; /* the rise time of kappa_n [s] (0: a step) */
+
 static double curl(double t, void *ctx)
 {
-    (void)t, (void)ctx;
-    return 10 / 0.32;
+    (void)ctx;
+    const double K = 10 / 0.32;
+    return g_ramp > 0 && t < g_ramp ? 0.5 * K * (1 - cos(3.14159265358979323846 * t / g_ramp)) : K;
 }
 
 static bc_rod_def muscle(void)
@@ -120,30 +123,32 @@ static const char *name_of(int integ)
                                                : "backward-euler";
 }
 
-static void bench_muscle(int reps)
+static void bench_muscle(const char *name, double ramp, int reps)
 {
-    if (skip("muscle_1s"))
+    if (skip(name))
         return;
+    g_ramp = ramp;
     static double ref[FRAMES * 3 * NODES], ref2[FRAMES * 3 * NODES], x[FRAMES * 3 * NODES];
-    run rr = muscle_run(BC_ROD_TR_BDF2, 2.5e-5, NAN, ref);
-    muscle_run(BC_ROD_TR_BDF2, 5e-5, NAN, ref2);
+    run rr = muscle_run(BC_ROD_TR_BDF2, 1e-4, NAN, ref);
+    muscle_run(BC_ROD_TR_BDF2, 2e-4, NAN, ref2);
     double eref = traj_error(ref2, ref, 0.32);
     fprintf(stderr,
-            "muscle_1s: reference TR-BDF2 dt = 2.5e-5 s, %d steps, %.1f s; dt = 5e-5 s differs "
-            "by %.2e L (the reference's own error ~ %.1e L)\n",
-            rr.steps, rr.time_s, eref, eref / 3);
+            "%s: reference TR-BDF2 dt = 1e-4 s, %d steps, %.1f s; dt = 2e-4 s differs by "
+            "%.2e L (the reference's own error ~ %.1e L)\n",
+            name, rr.steps, rr.time_s, eref, eref / 3);
     struct {
         int integ;
-        double tol;
-    } cases[] = {{BC_ROD_BACKWARD_EULER, NAN}, {BC_ROD_BACKWARD_EULER, 1e-2},
-                 {BC_ROD_BACKWARD_EULER, 1e-3}, {BC_ROD_TR_BDF2, NAN},
-                 {BC_ROD_TR_BDF2, 1e-2},        {BC_ROD_TR_BDF2, 3e-3},
-                 {BC_ROD_TR_BDF2, 1e-3},        {BC_ROD_TR_BDF2, 1e-4},
-                 {BC_ROD_TR_BDF2, 1e-5},        {BC_ROD_ENERGY_CONSERVING, NAN}};
+        double dt, tol;
+    } cases[] = {{BC_ROD_BACKWARD_EULER, 0, NAN},    {BC_ROD_BACKWARD_EULER, 1e-3, NAN},
+                 {BC_ROD_BACKWARD_EULER, 2e-4, NAN}, {BC_ROD_TR_BDF2, 0, NAN},
+                 {BC_ROD_TR_BDF2, 2e-3, NAN},        {BC_ROD_TR_BDF2, 1e-3, NAN},
+                 {BC_ROD_TR_BDF2, 5e-4, NAN},        {BC_ROD_TR_BDF2, 0, 3e-2},
+                 {BC_ROD_TR_BDF2, 0, 1e-2},          {BC_ROD_TR_BDF2, 0, 3e-3},
+                 {BC_ROD_ENERGY_CONSERVING, 0, NAN}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         run best = {1e30, 0, 0, 0, 0};
         for (int k = 0; k < reps; k++) {
-            run q = muscle_run(cases[c].integ, 0, cases[c].tol, x);
+            run q = muscle_run(cases[c].integ, cases[c].dt, cases[c].tol, x);
             if (!q.ok) {
                 best = q;
                 break;
@@ -152,22 +157,25 @@ static void bench_muscle(int reps)
                 best = q;
         }
         if (!best.ok) {
-            printf("muscle_1s_REFUSED,%s,%g,0,0,0,0,0\n", name_of(cases[c].integ), cases[c].tol);
+            printf("%s_REFUSED,%s,%g,%g,0,0,0,0,0\n", name, name_of(cases[c].integ), cases[c].dt,
+                   cases[c].tol);
             continue;
         }
-        printf("muscle_1s,%s,%g,%.6f,%d,%d,%d,%.3e\n", name_of(cases[c].integ), cases[c].tol,
-               best.time_s, best.steps, best.rejected, best.iterations, traj_error(x, ref, 0.32));
+        printf("%s,%s,%g,%g,%.6f,%d,%d,%d,%.3e\n", name, name_of(cases[c].integ), cases[c].dt,
+               cases[c].tol, best.time_s, best.steps, best.rejected, best.iterations,
+               traj_error(x, ref, 0.32));
         fflush(stdout);
     }
 }
 
 int main(int argc, char **argv)
 {
-    int reps = argc > 1 ? atoi(argv[1]) : 3;
+    int reps = argc > 1 ? atoi(argv[1]) : 1;
     if (reps < 1)
         reps = 1;
     g_only = argc > 2 ? argv[2] : NULL;
-    printf("case,integrator,tolerance,time_s,steps,rejected,iterations,error_L\n");
-    bench_muscle(reps);
+    printf("case,integrator,dt_s,tolerance,time_s,steps,rejected,iterations,error_L\n");
+    bench_muscle("muscle_1s_ramp", 0.01, reps);
+    bench_muscle("muscle_1s_step", 0, reps);
     return 0;
 }

@@ -5,6 +5,7 @@
  *   muscle_1s_step: stepped at t = 0;
  *   muscle_1s_ramp: raised over 10 ms, K (1 - cos(pi t / 0.01)) / 2 (a pressure does not
  *     rise faster than the tube fills);
+ *   muscle_1s_ramp200ms: the same over 0.2 s (the fast bending modes hardly excited);
  * each integrator at fixed steps, at its default steps (Newton's iteration count) and at a
  * few tolerances. The error is the largest distance of a node from the reference (TR-BDF2
  * at fixed steps of 1e-4 s) over the 20 frames 0.05 s apart, over L; the reference's own
@@ -13,7 +14,8 @@
  * bench_rod's fish_tail_10s.
  * Prints CSV: case,integrator,dt_s,tolerance,time_s,steps,rejected,iterations,error_L
  * (best time of argv[1] runs, default 1; argv[2], if given, runs only the cases whose name
- * contains it). Timings are noisy on shared machines: read the ratios. */
+ * contains it); a run refused or failed (the reason on stderr) is case_FAILED. Timings
+ * are noisy on shared machines: read the ratios. */
 #define _POSIX_C_SOURCE 200809L
 #include "bubblecast/bubblecast.h"
 
@@ -144,6 +146,7 @@ static void bench_muscle(const char *name, double ramp, int reps)
                  {BC_ROD_TR_BDF2, 2e-3, NAN},        {BC_ROD_TR_BDF2, 1e-3, NAN},
                  {BC_ROD_TR_BDF2, 5e-4, NAN},        {BC_ROD_TR_BDF2, 0, 3e-2},
                  {BC_ROD_TR_BDF2, 0, 1e-2},          {BC_ROD_TR_BDF2, 0, 3e-3},
+                 {BC_ROD_TR_BDF2, 0, 1e-3},
                  {BC_ROD_ENERGY_CONSERVING, 0, NAN}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         run best = {1e30, 0, 0, 0, 0};
@@ -157,7 +160,7 @@ static void bench_muscle(const char *name, double ramp, int reps)
                 best = q;
         }
         if (!best.ok) {
-            printf("%s_REFUSED,%s,%g,%g,0,0,0,0,0\n", name, name_of(cases[c].integ), cases[c].dt,
+            printf("%s_FAILED,%s,%g,%g,0,0,0,0,0\n", name, name_of(cases[c].integ), cases[c].dt,
                    cases[c].tol);
             continue;
         }
@@ -175,6 +178,7 @@ int main(int argc, char **argv)
         reps = 1;
     g_only = argc > 2 ? argv[2] : NULL;
     printf("case,integrator,dt_s,tolerance,time_s,steps,rejected,iterations,error_L\n");
+    bench_muscle("muscle_1s_ramp200ms", 0.2, reps);
     bench_muscle("muscle_1s_ramp", 0.01, reps);
     bench_muscle("muscle_1s_step", 0, reps);
     return 0;

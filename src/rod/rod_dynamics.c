@@ -468,7 +468,10 @@ static void factor_solve(bc_rod *r, const double *b, double *x)
     }
 }
 
-/* The filtered estimate: e = A^-1 rhs (rhs raw-indexed in dyn_eb), max |e_x| / L. */
+/* The filtered estimate: e = A^-1 rhs (rhs raw-indexed in dyn_eb), max |e_x| / L over the
+ * nodes clear of the plane (within 1e-3 L of it the penalty's onset, a kink in the force
+ * over a softplus of 1e-10 L, has no third derivative to estimate: the control would halve
+ * the steps to dt_min there; the nodes' neighbours still carry the contact's effect). */
 static double filtered_error(bc_rod *r)
 {
     int nd = r->ndof;
@@ -478,9 +481,20 @@ static double filtered_error(bc_rod *r)
             b[r->eq[I]] = r->dyn_eb[I];
     factor_solve(r, b, x);
     double e = 0;
-    for (int I = 0; I < nd; I++)
-        if (r->eq[I] >= 0 && I % 6 < 3)
-            e = fmax(e, fabs(x[r->eq[I]]));
+    const double *pp = r->def.plane_point, *pn = r->def.plane_normal;
+    double nn = sqrt(pn[0] * pn[0] + pn[1] * pn[1] + pn[2] * pn[2]);
+    for (int I = 0; I < nd; I++) {
+        if (r->eq[I] < 0 || I % 6 >= 3)
+            continue;
+        if (r->def.plane_contact && nn > 0) {
+            const double *xj = r->x + 3 * (I / 6);
+            double gap = ((xj[0] - pp[0]) * pn[0] + (xj[1] - pp[1]) * pn[1] +
+                          (xj[2] - pp[2]) * pn[2]) / nn - rod_radius(r, I / 6);
+            if (gap < 1e-3 * r->def.length)
+                continue;
+        }
+        e = fmax(e, fabs(x[r->eq[I]]));
+    }
     e /= r->def.length;
     return isfinite(e) ? e : INFINITY;
 }
@@ -752,7 +766,12 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
         }
         st.iterations += its;
         /* the error control's factor for the next step: (tol / err)^(1 / (order + 1)) */
-        double fac = 1, target = control ? r->dyn_tol * fmin(1, dt / r->dyn_tau) : 0;
+        /* the target: tol per period T1 (an error per unit time), a step shorter than
+         * T1 / 1000 counted as that long (at tiny steps a stiff mode the load excites, the
+         * stiff segments' ringing, would otherwise hold the steps at its period: its error
+         * does not fall with the step while the target did) */
+        double fac = 1,
+               target = control ? r->dyn_tol * fmin(1, fmax(dt / r->dyn_tau, 1e-3)) : 0;
         if (!s && control) {
             double ex = integ == BC_ROD_TR_BDF2 ? 1.0 / 3 : 0.5;
             fac = err > 0 ? 0.9 * pow(target / err, ex) : 4;

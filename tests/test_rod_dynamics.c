@@ -10,6 +10,7 @@
  *     equilibrium, the same from the array and from the load callback; a callback's stop;
  *   - bad input. */
 #include "bubblecast/exp_rod.h"
+#include "bubblecast/io.h"
 #include "bubblecast/rod.h"
 #include "test.h"
 
@@ -721,6 +722,36 @@ static void test_bad_integrator(void)
     CHECK(o.integrator == BC_ROD_TR_BDF2 && o.tolerance == 1e-4);
 }
 
+/* The experiment's motion result names the integrator and the tolerance run, and gives
+ * K + V's change while the pressure is constant (a step, no drag: TR-BDF2's drift). */
+static void test_motion_result_names_integrator(void)
+{
+    bc_exp_rod_def o;
+    bc_exp_rod_def_init(&o);
+    CHECK_OK(bc_exp_rod_def_from_json("{\"scenario\": \"free\", \"motion\": \"0.05s\", \"program\": "
+                                      "\"step\", \"pressure\": \"0:20kPa:6\", \"nodes\": 30, "
+                                      "\"integrator\": \"tr-bdf2\", \"tolerance\": \"1e-3\"}",
+                                      &o));
+    bc_exp_rod_result *res = NULL;
+    int s = bc_exp_rod_run(&o, NULL, &res);
+    CHECK_OK(s);
+    if (s || !res) {
+        bc_exp_rod_destroy(res);
+        return;
+    }
+    char *j = bc_exp_rod_json(res);
+    CHECK(j && strstr(j, "\"integrator\":\t\"TR-BDF2, steps from the error estimate\""));
+    CHECK(j && strstr(j, "\"tolerance\":\t0.001"));
+    CHECK(j && strstr(j, "\"energy_drift\""));
+    const char *e = j ? strstr(j, "\"relative_change\":") : NULL;
+    double rel = e ? atof(e + strlen("\"relative_change\":")) : NAN;
+    fprintf(stderr, "  the free rod's motion, TR-BDF2 at 1e-3, no drag: K + V changes by %.2e "
+                    "(relative) while the pressure is held\n", rel);
+    CHECK(fabs(rel) < 0.05);
+    bc_io_free(j);
+    bc_exp_rod_destroy(res);
+}
+
 int main(void)
 {
     RUN(test_first_mode);
@@ -734,5 +765,6 @@ int main(void)
     RUN(test_tr_bdf2_contact);
     RUN(test_bad_input);
     RUN(test_bad_integrator);
+    RUN(test_motion_result_names_integrator);
     return test_summary();
 }

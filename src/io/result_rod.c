@@ -393,7 +393,8 @@ cJSON *bc_rod_motion_tree(const bc_scenario_motion *mo, const bc_rod_report *r)
     cJSON_AddNumberToObject(d, "mass_per_length", mo->mass_per_length);
     cJSON_AddNumberToObject(d, "drag_normal", mo->drag_normal);
     cJSON_AddNumberToObject(d, "drag_tangent", mo->drag_tangent);
-    cJSON_AddStringToObject(d, "integrator", integrator_name(BC_ROD_BACKWARD_EULER, 0));
+    /* (the integrator is named where the definition is known: the experiment's result, below;
+     * the motion's frames do not carry it) */
     int n = mo->done;
     bc_json_add(j, "time", cJSON_CreateDoubleArray(mo->time, n));
     bc_json_add(j, "pressure", cJSON_CreateDoubleArray(mo->pressure, n));
@@ -522,9 +523,8 @@ static cJSON *tree(const bc_exp_rod_result *r)
             /* the integrator run, from the definition */
             cJSON *d = cJSON_GetObjectItem(j, "dynamics");
             if (d) {
-                cJSON_ReplaceItemInObject(
-                    d, "integrator",
-                    cJSON_CreateString(integrator_name(r->def.integrator, r->def.tolerance)));
+                cJSON_AddStringToObject(d, "integrator",
+                                        integrator_name(r->def.integrator, r->def.tolerance));
                 if (r->def.tolerance > 0)
                     cJSON_AddNumberToObject(d, "tolerance", r->def.tolerance);
             }

@@ -26,7 +26,7 @@
 #include <time.h>
 
 #define FRAMES 20
-#define NODES 101
+#define NODES  101
 
 static const char *g_only;
 
@@ -120,7 +120,7 @@ static double traj_error(const double *a, const double *b, double L)
 
 static const char *name_of(int integ)
 {
-    return integ == BC_ROD_TR_BDF2            ? "tr-bdf2"
+    return integ == BC_ROD_TR_BDF2             ? "tr-bdf2"
            : integ == BC_ROD_ENERGY_CONSERVING ? "energy-conserving"
                                                : "backward-euler";
 }
@@ -146,8 +146,7 @@ static void bench_muscle(const char *name, double ramp, int reps)
                  {BC_ROD_TR_BDF2, 2e-3, NAN},        {BC_ROD_TR_BDF2, 1e-3, NAN},
                  {BC_ROD_TR_BDF2, 5e-4, NAN},        {BC_ROD_TR_BDF2, 0, 3e-2},
                  {BC_ROD_TR_BDF2, 0, 1e-2},          {BC_ROD_TR_BDF2, 0, 3e-3},
-                 {BC_ROD_TR_BDF2, 0, 1e-3},
-                 {BC_ROD_ENERGY_CONSERVING, 0, NAN}};
+                 {BC_ROD_TR_BDF2, 0, 1e-3},          {BC_ROD_ENERGY_CONSERVING, 0, NAN}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         run best = {1e30, 0, 0, 0, 0};
         for (int k = 0; k < reps; k++) {

@@ -492,9 +492,9 @@ static double kappa_ramp(double t, void *ctx)
  * c_t = 0.15 and rotary inertia j = 1e-5 (a solid tube's mu (a/2)^2 for a = 6.3e-3 L; so
  * that the weight, the drag, the rotations' inertia and the program all enter the steps;
  * with j = 1e-3 the rotations' stiff modes, omega dt ~ 1 to 10 over these steps, bring the
- * observed order of TR-BDF2 down to 1.9, the order reduction of stiff modes in transition), advanced to t = 1.2 (about 2/3 of the
- * first period) with steps fixed at dt (tol NaN) or adapting to tol: the centerline at the
- * end into xyz [3 x 21]. Returns the steps taken. */
+ * observed order of TR-BDF2 down to 1.9, the order reduction of stiff modes in transition),
+ * advanced to t = 1.2 (about 2/3 of the first period) with steps fixed at dt (tol NaN) or adapting
+ * to tol: the centerline at the end into xyz [3 x 21]. Returns the steps taken. */
 static int kicked(int integrator, double dt, double tol, double *xyz, double *max_est)
 {
     bc_rod_def d = cantilever(20);
@@ -728,10 +728,11 @@ static void test_motion_result_names_integrator(void)
 {
     bc_exp_rod_def o;
     bc_exp_rod_def_init(&o);
-    CHECK_OK(bc_exp_rod_def_from_json("{\"scenario\": \"free\", \"motion\": \"0.05s\", \"program\": "
-                                      "\"step\", \"pressure\": \"0:20kPa:6\", \"nodes\": 30, "
-                                      "\"integrator\": \"tr-bdf2\", \"tolerance\": \"1e-3\"}",
-                                      &o));
+    CHECK_OK(
+        bc_exp_rod_def_from_json("{\"scenario\": \"free\", \"motion\": \"0.05s\", \"program\": "
+                                 "\"step\", \"pressure\": \"0:20kPa:6\", \"nodes\": 30, "
+                                 "\"integrator\": \"tr-bdf2\", \"tolerance\": \"1e-3\"}",
+                                 &o));
     bc_exp_rod_result *res = NULL;
     int s = bc_exp_rod_run(&o, NULL, &res);
     CHECK_OK(s);
@@ -745,8 +746,10 @@ static void test_motion_result_names_integrator(void)
     CHECK(j && strstr(j, "\"energy_drift\""));
     const char *e = j ? strstr(j, "\"relative_change\":") : NULL;
     double rel = e ? atof(e + strlen("\"relative_change\":")) : NAN;
-    fprintf(stderr, "  the free rod's motion, TR-BDF2 at 1e-3, no drag: K + V changes by %.2e "
-                    "(relative) while the pressure is held\n", rel);
+    fprintf(stderr,
+            "  the free rod's motion, TR-BDF2 at 1e-3, no drag: K + V changes by %.2e "
+            "(relative) while the pressure is held\n",
+            rel);
     CHECK(fabs(rel) < 0.05);
     bc_io_free(j);
     bc_exp_rod_destroy(res);

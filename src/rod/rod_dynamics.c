@@ -53,9 +53,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#define TRB_G (2.0 - 1.41421356237309504880)
-#define TRB_A (1.0 / (TRB_G * (2.0 - TRB_G)))
-#define TRB_B (-(1.0 - TRB_G) * (1.0 - TRB_G) / (TRB_G * (2.0 - TRB_G)))
+#define TRB_G  (2.0 - 1.41421356237309504880)
+#define TRB_A  (1.0 / (TRB_G * (2.0 - TRB_G)))
+#define TRB_B  (-(1.0 - TRB_G) * (1.0 - TRB_G) / (TRB_G * (2.0 - TRB_G)))
 #define TRB_C3 ((-3.0 * TRB_G * TRB_G + 4.0 * TRB_G - 2.0) / (12.0 * (2.0 - TRB_G)))
 
 bc_rod_dynamics bc_rod_dynamics_default(void)
@@ -245,9 +245,8 @@ static int check_dyn(const bc_rod *r, const bc_rod_dynamics *d)
         (s = bc_check_range("dynamics dt_max", d->dt_max, "s", d->dt_min, false, 1e6, false)) ||
         (s = bc_check_range("dynamics dt_initial", d->dt_initial, "s", d->dt_min, false, d->dt_max,
                             false)) ||
-        (!isnan(d->tolerance) &&
-         (s = bc_check_range("dynamics tolerance", d->tolerance, "(of the length)", 1e-12, false,
-                             0.1, false))))
+        (!isnan(d->tolerance) && (s = bc_check_range("dynamics tolerance", d->tolerance,
+                                                     "(of the length)", 1e-12, false, 0.1, false))))
         return s;
     for (int j = 0; d->mass_profile && j <= r->n; j++) {
         char name[48];
@@ -488,8 +487,9 @@ static double filtered_error(bc_rod *r)
             continue;
         if (r->def.plane_contact && nn > 0) {
             const double *xj = r->x + 3 * (I / 6);
-            double gap = ((xj[0] - pp[0]) * pn[0] + (xj[1] - pp[1]) * pn[1] +
-                          (xj[2] - pp[2]) * pn[2]) / nn - rod_radius(r, I / 6);
+            double gap =
+                ((xj[0] - pp[0]) * pn[0] + (xj[1] - pp[1]) * pn[1] + (xj[2] - pp[2]) * pn[2]) / nn -
+                rod_radius(r, I / 6);
             if (gap < 1e-3 * r->def.length)
                 continue;
         }
@@ -590,8 +590,8 @@ static void chart_frames(bc_rod *r, const double *p, const double *q, double f)
 /* One TR-BDF2 step of dt from dyn_x0, dyn_R0 with dyn_v, dyn_w (the parameter at t_n set):
  * the state at its end, the velocities into dyn_v1, dyn_w1, the error estimate into *err
  * when asked. */
-static int trbdf2_step(bc_rod *r, double dt, bc_rod_program program, void *ctx, int param,
-                       int *its, double *err)
+static int trbdf2_step(bc_rod *r, double dt, bc_rod_program program, void *ctx, int param, int *its,
+                       double *err)
 {
     int n = r->n, s, nd = r->ndof;
     const double g = TRB_G, a = TRB_A, b = TRB_B, h = 0.5 * TRB_G * dt;
@@ -649,8 +649,7 @@ static int trbdf2_step(bc_rod *r, double dt, bc_rod_program program, void *ctx, 
     for (int k = 0; k < 3 * n; k++)
         r->dyn_pt[k] = a * pg[k] + h * (a * qg[k] + b * w0[k]);
     chart_frames(r, pg, qg, (1 - g) * dt);
-    if ((s = program_at(r, program, ctx, param, r->dyn_t + dt)) ||
-        (s = step_newton(r, 1, h, its)))
+    if ((s = program_at(r, program, ctx, param, r->dyn_t + dt)) || (s = step_newton(r, 1, h, its)))
         return s;
     double *v1 = r->dyn_v1, *w1 = r->dyn_w1;
     for (int k = 0; k < 3 * (n + 1); k++)
@@ -770,8 +769,7 @@ int bc_rod_advance(bc_rod *r, double t_end, bc_rod_program program, void *ctx, b
          * T1 / 1000 counted as that long (at tiny steps a stiff mode the load excites, the
          * stiff segments' ringing, would otherwise hold the steps at its period: its error
          * does not fall with the step while the target did) */
-        double fac = 1,
-               target = control ? r->dyn_tol * fmin(1, fmax(dt / r->dyn_tau, 1e-3)) : 0;
+        double fac = 1, target = control ? r->dyn_tol * fmin(1, fmax(dt / r->dyn_tau, 1e-3)) : 0;
         if (!s && control) {
             double ex = integ == BC_ROD_TR_BDF2 ? 1.0 / 3 : 0.5;
             fac = err > 0 ? 0.9 * pow(target / err, ex) : 4;

@@ -9,6 +9,8 @@
  *   - a cantilever released at rest under constant node forces settles onto their static
  *     equilibrium, the same from the array and from the load callback; a callback's stop;
  *   - bad input. */
+#include "bubblecast/exp_rod.h"
+#include "bubblecast/io.h"
 #include "bubblecast/rod.h"
 #include "test.h"
 
@@ -475,6 +477,284 @@ static void test_load_callback_stop(void)
     bc_rod_destroy(r);
 }
 
+/* ---- second order and the error control ------------------------------------------------ */
+
+static double kappa_ramp(double t, void *ctx)
+{
+    (void)ctx;
+    double s = sin(PI * fmin(t, 0.6) / 1.2);
+    return 0.5 * s * s;
+}
+
+/* A cantilever (B = L = 1, mu = 1, N = 20, 3D, EA = 1e6 B/L^2) hanging at rest under its
+ * weight w = 3 (gravity -y), kappa_n raised smoothly from 0 to 0.5 / L over
+ * 0 < t < 0.6 (0.5 sin^2(pi t / 1.2)), with drag c_n = 0.3,
+ * c_t = 0.15 and rotary inertia j = 1e-5 (a solid tube's mu (a/2)^2 for a = 6.3e-3 L; so
+ * that the weight, the drag, the rotations' inertia and the program all enter the steps;
+ * with j = 1e-3 the rotations' stiff modes, omega dt ~ 1 to 10 over these steps, bring the
+ * observed order of TR-BDF2 down to 1.9, the order reduction of stiff modes in transition),
+ * advanced to t = 1.2 (about 2/3 of the first period) with steps fixed at dt (tol NaN) or adapting
+ * to tol: the centerline at the end into xyz [3 x 21]. Returns the steps taken. */
+static int kicked(int integrator, double dt, double tol, double *xyz, double *max_est)
+{
+    bc_rod_def d = cantilever(20);
+    d.weight_per_length = 3;
+    d.param = BC_ROD_PARAM_CURVATURE;
+    bc_rod *r = NULL;
+    if (bc_rod_create(&d, &r)) {
+        T_FAIL("create: %s", bc_last_error());
+        return 0;
+    }
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.drag_normal = 0.3;
+    dy.drag_tangent = 0.15;
+    dy.rotary_inertia = 1e-5;
+    dy.integrator = integrator;
+    dy.tolerance = tol;
+    if (isnan(tol))
+        dy.dt_initial = dy.dt_min = dy.dt_max = dt;
+    else
+        dy.dt_initial = 1e-3, dy.dt_max = 0.2;
+    int steps = 0;
+    double emax = 0;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy));
+    /* twelve frames, 0.1 apart: each one's centerline, the largest step estimate seen */
+    for (int k = 1; k <= 12; k++) {
+        bc_rod_stats st;
+        if (bc_rod_advance(r, 0.1 * k, kappa_ramp, NULL, &st)) {
+            T_FAIL("advance: %s", bc_last_error());
+            break;
+        }
+        steps += st.steps;
+        emax = fmax(emax, bc_rod_dynamics_error(r));
+        bc_rod_centerline(r, xyz + 63 * (k - 1), 21);
+    }
+    if (max_est)
+        *max_est = emax;
+    bc_rod_destroy(r);
+    return steps;
+}
+
+/* The largest distance between two runs' nodes over their frames [L]. */
+static double max_dist(const double *a, const double *b)
+{
+    double e = 0;
+    for (int j = 0; j < 12 * 21; j++)
+        e = fmax(e, sqrt(pow(a[3 * j] - b[3 * j], 2) + pow(a[3 * j + 1] - b[3 * j + 1], 2) +
+                         pow(a[3 * j + 2] - b[3 * j + 2], 2)));
+    return e;
+}
+
+/* Self-convergence in time against a tiny-step TR-BDF2 run (dt = 1.2 / 9600: its own
+ * error ~ 1e-9 L): TR-BDF2 second order, backward Euler first. */
+static void test_time_order(void)
+{
+    static double ref[12 * 63], x[12 * 63];
+    double h[4], e_tr[4], e_be[4];
+    kicked(BC_ROD_TR_BDF2, 1.2 / 9600, NAN, ref, NULL);
+    for (int q = 0; q < 4; q++) {
+        h[q] = 1.2 / (60 << q);
+        kicked(BC_ROD_TR_BDF2, h[q], NAN, x, NULL);
+        e_tr[q] = max_dist(x, ref);
+        kicked(BC_ROD_BACKWARD_EULER, h[q], NAN, x, NULL);
+        e_be[q] = max_dist(x, ref);
+        fprintf(stderr, "  ramped cantilever, dt = 1.2/%d: TR-BDF2 %.3e L, backward Euler %.3e L\n",
+                60 << q, e_tr[q], e_be[q]);
+    }
+    CHECK_ORDER(h, e_tr, 4, 2.0, 0.15);
+    CHECK_ORDER(h, e_be, 4, 1.0, 0.15);
+}
+
+/* The error control: at each tolerance the trajectory within a few times tol of the
+ * reference (the control keeps each step's error below tol dt / T1, T1 the first bending
+ * period: about tol per period), and each accepted step's estimate below tol. */
+static void test_error_control(void)
+{
+    static double ref[12 * 63], x[12 * 63];
+    kicked(BC_ROD_TR_BDF2, 1.2 / 9600, NAN, ref, NULL);
+    const double tols[3] = {1e-3, 1e-4, 1e-5};
+    for (int q = 0; q < 3; q++) {
+        /* (backward Euler, first order, needs more than the 1000 steps a period that the
+         * target's floor allows below 1e-3: 4.6 tol at 1e-4) */
+        for (int k = 0; k < (q < 1 ? 2 : 1); k++) {
+            int integ = k ? BC_ROD_BACKWARD_EULER : BC_ROD_TR_BDF2;
+            double emax;
+            int steps = kicked(integ, 0, tols[q], x, &emax);
+            double e = max_dist(x, ref);
+            fprintf(stderr,
+                    "  ramped cantilever, %s, tol %.0e: %d steps, error %.3e L (%.2f tol), "
+                    "largest estimate %.3e\n",
+                    k ? "backward Euler" : "TR-BDF2", tols[q], steps, e, e / tols[q], emax);
+            CHECK(e < 3 * tols[q]);
+            CHECK(emax <= tols[q]);
+        }
+    }
+}
+
+/* TR-BDF2 with the plane's contact, the weight, drag and the error control: a cantilever
+ * (B = L = 1, N = 30, planar, w = 10) hanging at rest with its tip on a plane 0.4 L below
+ * the clamp; kappa_n stepped to -2 / L bends it along the plane; with drag it comes to rest
+ * on the static equilibrium of the same loads (bc_rod_solve), the plane pressing. */
+static double curl_down(double t, void *ctx)
+{
+    (void)t, (void)ctx;
+    return -2.0;
+}
+
+static void test_tr_bdf2_contact(void)
+{
+    bc_rod_def d = bc_rod_def_default();
+    d.length = 1;
+    d.segments = 30;
+    d.bending_stiffness = 1;
+    d.weight_per_length = 10;
+    d.stretch_stiffness = 1e6;
+    d.tolerance = 1e-10;
+    d.planar = 1;
+    d.plane_contact = 1;
+    d.tube_radius = 0.01;
+    d.plane_point[0] = 0, d.plane_point[1] = -0.4, d.plane_point[2] = 0;
+    d.plane_normal[0] = 0, d.plane_normal[1] = 1, d.plane_normal[2] = 0;
+    bc_rod *r = NULL, *s = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    CHECK_OK(bc_rod_create(&d, &s));
+    if (!r || !s)
+        return;
+    bc_rod_point ps, p0;
+    CHECK_OK(bc_rod_solve(s, -2.0, &ps, NULL));
+    CHECK_OK(bc_rod_solve(r, 0.0, &p0, NULL));
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.drag_normal = dy.drag_tangent = 3;
+    dy.integrator = BC_ROD_TR_BDF2;
+    dy.tolerance = 1e-4;
+    CHECK_OK(bc_rod_dynamics_start(r, &dy));
+    int steps = 0, rejected = 0, touched = 0;
+    for (int k = 1; k <= 60; k++) {
+        bc_rod_stats st;
+        if (bc_rod_advance(r, 0.5 * k, curl_down, NULL, &st)) {
+            T_FAIL("advance: %s", bc_last_error());
+            break;
+        }
+        steps += st.steps;
+        rejected += st.rejected;
+        bc_rod_point pk;
+        bc_rod_current(r, &pk);
+        touched = touched || pk.plane_contacts > 0;
+    }
+    bc_rod_point pd;
+    CHECK_OK(bc_rod_current(r, &pd));
+    double K;
+    CHECK_OK(bc_rod_dynamics_state(r, NULL, &K, NULL, NULL));
+    double e = hypot(pd.tip[0] - ps.tip[0], pd.tip[1] - ps.tip[1]);
+    fprintf(stderr,
+            "  TR-BDF2 onto a plane: start tip y %.4f, static tip y %.4f with %d nodes on the "
+            "plane (force %.4f); at t = 30 the tip is %.2e L from it (kinetic %.2e), %d steps, "
+            "%d rejected\n",
+            p0.tip[1], ps.tip[1], ps.plane_contacts, ps.plane_force, e, K, steps, rejected);
+    CHECK(ps.plane_contacts > 0);
+    CHECK(touched);
+    CHECK(e < 1e-6);
+    bc_rod_destroy(r);
+    bc_rod_destroy(s);
+}
+
+/* Bad integrator options, from the library and from the experiment's options. */
+static void test_bad_integrator(void)
+{
+    bc_rod_def d = cantilever(10);
+    bc_rod *r = NULL;
+    CHECK_OK(bc_rod_create(&d, &r));
+    if (!r)
+        return;
+    bc_rod_dynamics dy = bc_rod_dynamics_default();
+    dy.mass_per_length = 1;
+    dy.integrator = 7;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("integrator = 7");
+    dy.integrator = BC_ROD_TR_BDF2;
+    dy.tolerance = 0.5;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("dynamics tolerance = 0.5");
+    dy.tolerance = -1e-3;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("tolerance");
+    dy.integrator = BC_ROD_ENERGY_CONSERVING;
+    dy.tolerance = 1e-4;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("not the energy-conserving");
+    dy.tolerance = NAN;
+    dy.drag_normal = 1;
+    CHECK_STATUS(bc_rod_dynamics_start(r, &dy), BC_ERR_INVALID);
+    CHECK_MESSAGE("no drag");
+    CHECK(isnan(bc_rod_dynamics_error(NULL)));
+    bc_rod_destroy(r);
+    /* the command line's options */
+    bc_exp_rod_def o;
+    bc_exp_rod_def_init(&o);
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"motion\": \"1s\", "
+                                          "\"integrator\": \"rk4\"}",
+                                          &o),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("--integrator 'rk4': must be backward-euler, tr-bdf2 or energy-conserving");
+    bc_exp_rod_def_init(&o);
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"motion\": \"1s\", "
+                                          "\"tolerance\": \"0.3\"}",
+                                          &o),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("--tolerance 0.3: must be in [1e-12, 0.1]");
+    bc_exp_rod_def_init(&o);
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"tolerance\": \"1e-4\"}", &o),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("go with --motion T");
+    bc_exp_rod_def_init(&o);
+    CHECK_STATUS(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"motion\": \"1s\", "
+                                          "\"integrator\": \"energy-conserving\", "
+                                          "\"viscosity\": \"1mPa.s\"}",
+                                          &o),
+                 BC_ERR_INVALID);
+    CHECK_MESSAGE("takes no drag");
+    bc_exp_rod_def_init(&o);
+    CHECK_OK(bc_exp_rod_def_from_json("{\"scenario\": \"hang\", \"motion\": \"1s\", "
+                                      "\"integrator\": \"tr-bdf2\", \"tolerance\": \"1e-4\"}",
+                                      &o));
+    CHECK(o.integrator == BC_ROD_TR_BDF2 && o.tolerance == 1e-4);
+}
+
+/* The experiment's motion result names the integrator and the tolerance run, and gives
+ * K + V's change while the pressure is constant (a step, no drag: TR-BDF2's drift). */
+static void test_motion_result_names_integrator(void)
+{
+    bc_exp_rod_def o;
+    bc_exp_rod_def_init(&o);
+    CHECK_OK(
+        bc_exp_rod_def_from_json("{\"scenario\": \"free\", \"motion\": \"0.05s\", \"program\": "
+                                 "\"step\", \"pressure\": \"0:20kPa:6\", \"nodes\": 30, "
+                                 "\"integrator\": \"tr-bdf2\", \"tolerance\": \"1e-3\"}",
+                                 &o));
+    bc_exp_rod_result *res = NULL;
+    int s = bc_exp_rod_run(&o, NULL, &res);
+    CHECK_OK(s);
+    if (s || !res) {
+        bc_exp_rod_destroy(res);
+        return;
+    }
+    char *j = bc_exp_rod_json(res);
+    CHECK(j && strstr(j, "\"integrator\":\t\"TR-BDF2, steps from the error estimate\""));
+    CHECK(j && strstr(j, "\"tolerance\":\t0.001"));
+    CHECK(j && strstr(j, "\"energy_drift\""));
+    const char *e = j ? strstr(j, "\"relative_change\":") : NULL;
+    double rel = e ? atof(e + strlen("\"relative_change\":")) : NAN;
+    fprintf(stderr,
+            "  the free rod's motion, TR-BDF2 at 1e-3, no drag: K + V changes by %.2e "
+            "(relative) while the pressure is held\n",
+            rel);
+    CHECK(fabs(rel) < 0.05);
+    bc_io_free(j);
+    bc_exp_rod_destroy(res);
+}
+
 int main(void)
 {
     RUN(test_first_mode);
@@ -483,6 +763,11 @@ int main(void)
     RUN(test_energy_conserved);
     RUN(test_node_force_motion);
     RUN(test_load_callback_stop);
+    RUN(test_time_order);
+    RUN(test_error_control);
+    RUN(test_tr_bdf2_contact);
     RUN(test_bad_input);
+    RUN(test_bad_integrator);
+    RUN(test_motion_result_names_integrator);
     return test_summary();
 }

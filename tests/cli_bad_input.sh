@@ -109,6 +109,8 @@ rod|--scenario free|--bend-angle|q|deg|mm|10deg|neg zero
 rod|--scenario free|--natural-curvature|r| 1/m|mm|0:10:5|neg zero
 rod|--scenario pull --material VPS-16 --radius 1.6mm --hf 0.17mm --length 320mm|--elongation|r|mm|kPa|0:50mm:5|zero
 rod|--scenario free|--motion|q|s|mm|1s|
+rod|--scenario free --motion 1s|--integrator|e|||tr-bdf2|
+rod|--scenario free --motion 1s|--tolerance|n|||1e-3|
 rod|--scenario free --motion 1s|--program|f|||ramp|
 rod|--scenario free --motion 1s --program sine|--period|q|s|mm|0.5s|
 rod|--scenario free --motion 1s|--viscosity|q|Pa s|mm|1mPa.s|zero

@@ -220,6 +220,8 @@ typedef struct bc_scenario_motion {
     double *time, *pressure, *kappa, *tip, *kinetic, *potential;
     bc_rod_stats stats;
     double mass_per_length, drag_normal, drag_tangent;
+    int integrator;   ///< the dynamics' (rod.h's BC_ROD_*)
+    double tolerance; ///< its error control's (0: none)
 } bc_scenario_motion;
 
 /* Run the scenario's rod from rest at P(0) for g->duration, by backward Euler (rod.h),

@@ -1064,6 +1064,8 @@ int bc_scenario_motion_run(const bc_rod_setup *s, const bc_rod_curvature *c, con
         goto done;
     }
     mo->mass_per_length = dyn->mass_per_length;
+    mo->integrator = dyn->integrator;
+    mo->tolerance = dyn->tolerance > 0 ? dyn->tolerance : 0;
     mo->drag_normal = dyn->drag_normal;
     mo->drag_tangent = dyn->drag_tangent;
     for (int f = 0; f < frames; f++) {

@@ -407,8 +407,9 @@ cJSON *bc_rod_motion_tree(const bc_scenario_motion *mo, const bc_rod_report *r)
     cJSON_AddNumberToObject(d, "mass_per_length", mo->mass_per_length);
     cJSON_AddNumberToObject(d, "drag_normal", mo->drag_normal);
     cJSON_AddNumberToObject(d, "drag_tangent", mo->drag_tangent);
-    /* (the integrator is named where the definition is known: the experiment's result, below;
-     * the motion's frames do not carry it) */
+    cJSON_AddStringToObject(d, "integrator", integrator_name(mo->integrator, mo->tolerance));
+    if (mo->tolerance > 0)
+        cJSON_AddNumberToObject(d, "tolerance", mo->tolerance);
     int n = mo->done;
     bc_json_add(j, "time", cJSON_CreateDoubleArray(mo->time, n));
     bc_json_add(j, "pressure", cJSON_CreateDoubleArray(mo->pressure, n));
@@ -533,16 +534,6 @@ static cJSON *tree(const bc_exp_rod_result *r)
     switch (r->kind) {
     case BC_EXP_ROD_MOTION:
         j = bc_rod_motion_tree(&r->motion, &r->report);
-        if (j) {
-            /* the integrator run, from the definition */
-            cJSON *d = cJSON_GetObjectItem(j, "dynamics");
-            if (d) {
-                cJSON_AddStringToObject(d, "integrator",
-                                        integrator_name(r->def.integrator, r->def.tolerance));
-                if (r->def.tolerance > 0)
-                    cJSON_AddNumberToObject(d, "tolerance", r->def.tolerance);
-            }
-        }
         break;
     case BC_EXP_ROD_NETWORK:
     case BC_EXP_ROD_NETWORK_MOTION:

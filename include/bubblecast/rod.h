@@ -320,6 +320,14 @@ int bc_rod_set_state(bc_rod *rod, const double *xyz, const double *r9);
  * friction acts until it is called. */
 int bc_rod_friction_anchor(bc_rod *rod, int move_anchor);
 
+/* A warm start: the rod put in its natural (unloaded) shape at kappa_n, its loads off, so
+ * that the next bc_rod_solve(rod, kappa_n, ...) switches them on there by one Newton solve
+ * instead of following kappa_n from the straight rod: a naturally curved cantilever under a
+ * moderate load in a few iterations. For an equilibrium near the natural shape; where the
+ * loads fold the branch (a hanging rod that jumps to a coil) the continuation from the
+ * straight rod is the experiment's path. The parameter must be kappa_n; not in motion. */
+int bc_rod_set_natural(bc_rod *rod, double kappa_n);
+
 /* The force [N] the rod's current state presses obstacle k with (the sum over its nodes in
  * contact; minus the obstacle's push on the rod), and how many nodes touch it. */
 int bc_rod_obstacle_force(const bc_rod *rod, int k, double force[3], int *contacts);

@@ -343,6 +343,38 @@ static void natural_shape(bc_rod *r)
     rod_mul(Rprev, E, r->Re0);
 }
 
+/* Whether anything loads the rod beyond its natural shape (then the loads are switched on
+ * by the first solve). */
+static int has_loads(const bc_rod *r)
+{
+    const bc_rod_def *d = &r->def;
+    return d->weight_per_length != 0 || bc_norm3(d->end_force) > 0 ||
+           bc_norm3(d->end_moment) > 0 || r->fix_end[0] || r->fix_end[1] || r->fix_end[2] ||
+           d->end == BC_ROD_CLAMPED || r->fext;
+}
+
+int bc_rod_set_natural(bc_rod *r, double kappa_n)
+{
+    if (!r)
+        return bc_error(BC_ERR_INVALID, "rod: the rod is NULL");
+    int s = bc_check_finite("kappa_n", kappa_n, "1/m");
+    if (s)
+        return s;
+    if (r->def.param != BC_ROD_PARAM_CURVATURE)
+        return bc_error(BC_ERR_INVALID, "rod: set natural: the rod's parameter is not kappa_n");
+    if (r->dyn_active)
+        return bc_error(BC_ERR_INVALID, "rod: set natural: the rod is in motion");
+    r->kappa_n = kappa_n;
+    natural_shape(r);
+    r->load = 0.0;
+    r->loaded = !has_loads(r);
+    if (r->loaded)
+        r->load = 1.0;
+    r->ds_last = 0;
+    rod_apply_held(r);
+    return BC_OK;
+}
+
 /* ---------------------------------------------------------------- validation */
 
 static int check_vec(const char *name, const double v[3], const char *unit)
@@ -866,10 +898,7 @@ int bc_rod_create(const bc_rod_def *def, bc_rod **out)
             r->wt[6 * j + i] = 1.0;
     natural_shape(r);
     r->load = 0.0;
-    int has_load = def->weight_per_length != 0 || bc_norm3(def->end_force) > 0 ||
-                   bc_norm3(def->end_moment) > 0 || r->fix_end[0] || r->fix_end[1] ||
-                   r->fix_end[2] || def->end == BC_ROD_CLAMPED || r->fext;
-    r->loaded = !has_load;
+    r->loaded = !has_loads(r);
     if (r->loaded)
         r->load = 1.0;
     number_equations(r);

@@ -523,7 +523,7 @@ _CAST_KEYS = {"radius": "radius", "ca": "ca", "speed": "speed", "flow_rate": "fl
               "points": "profile_points"}
 # The rod's statics: the observables returned as arrays, when the scenario has them.
 _ROD_COLUMNS = ("pressure", "kappa_n", "elongation", "tip_x", "tip_y", "tip_z", "tip_angle",
-                "force", "force_linear", "contraction", "dimensionless_pressure", "lift",
+                "force", "force_linear", "contraction", "depth", "dimensionless_pressure", "lift",
                 "stable", "negative_modes")
 _MOTION_COLUMNS = ("time", "pressure", "kappa_n", "tip_x", "tip_y", "tip_z", "kinetic_energy",
                    "potential_energy")

@@ -63,14 +63,30 @@ int bc_sweep_row_inputs(const bc_sweep_spec *spec, long i, char **design_json, c
     return s ? s : bc_sweep_apply(spec, values, design_json, options_json);
 }
 
-/* The array's element at the output's point: the last, or at its pressure. */
-static double array_value(const sweep_out *o, const cJSON *array, const cJSON *pressure)
+/* Whether point k of a result is a state an experiment can hold: stable where the result
+ * says (its "stable" array beside the values; a trace keeps unstable states too, those of no
+ * real rod), else every point. */
+static bool held_point(const cJSON *stable, int k)
+{
+    if (!cJSON_IsArray(stable))
+        return true;
+    const cJSON *v = cJSON_GetArrayItem(stable, k);
+    return !v || !cJSON_IsBool(v) || cJSON_IsTrue(v);
+}
+
+/* The array's element at the output's point: the last stable one, or at its pressure (NaN
+ * if the state there is unstable). */
+static double array_value(const sweep_out *o, const cJSON *array, const cJSON *pressure,
+                          const cJSON *stable)
 {
     int n = cJSON_GetArraySize(array);
     if (n < 1)
         return NAN;
     if (!o->at) {
-        const cJSON *v = cJSON_GetArrayItem(array, n - 1);
+        int k = n - 1;
+        while (k >= 0 && !held_point(stable, k))
+            k--;
+        const cJSON *v = k >= 0 ? cJSON_GetArrayItem(array, k) : NULL;
         return cJSON_IsNumber(v) ? v->valuedouble : NAN;
     }
     if (!cJSON_IsArray(pressure))
@@ -83,7 +99,7 @@ static double array_value(const sweep_out *o, const cJSON *array, const cJSON *p
         const cJSON *p = cJSON_GetArrayItem(pressure, k);
         if (cJSON_IsNumber(p) && fabs(p->valuedouble - want) <= tol) {
             const cJSON *v = cJSON_GetArrayItem(array, k);
-            return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+            return cJSON_IsNumber(v) && held_point(stable, k) ? v->valuedouble : NAN;
         }
     }
     for (int k = 0; k + 1 < np; k++) {
@@ -91,7 +107,7 @@ static double array_value(const sweep_out *o, const cJSON *array, const cJSON *p
                     *p1 = cJSON_GetArrayItem(pressure, k + 1);
         const cJSON *v0 = cJSON_GetArrayItem(array, k), *v1 = cJSON_GetArrayItem(array, k + 1);
         if (!cJSON_IsNumber(p0) || !cJSON_IsNumber(p1) || !cJSON_IsNumber(v0) ||
-            !cJSON_IsNumber(v1))
+            !cJSON_IsNumber(v1) || !held_point(stable, k) || !held_point(stable, k + 1))
             continue;
         double a = p0->valuedouble, b = p1->valuedouble;
         if ((a < want && want < b) || (b < want && want < a)) {
@@ -103,17 +119,17 @@ static double array_value(const sweep_out *o, const cJSON *array, const cJSON *p
 }
 
 /* The "pressure" array beside the key's item, or in an object above it. */
-static const cJSON *pressure_near(const cJSON *root, const char *key)
+static const cJSON *array_near(const cJSON *root, const char *key, const char *name)
 {
     char path[160];
     snprintf(path, sizeof path, "%s", key);
     for (;;) {
         char *dot = strrchr(path, '.');
         if (!dot)
-            return cJSON_GetObjectItemCaseSensitive(root, "pressure");
+            return cJSON_GetObjectItemCaseSensitive(root, name);
         *dot = '\0';
         const cJSON *o = bc_sweep_tree_get(root, path, NULL);
-        const cJSON *p = cJSON_IsObject(o) ? cJSON_GetObjectItemCaseSensitive(o, "pressure") : NULL;
+        const cJSON *p = cJSON_IsObject(o) ? cJSON_GetObjectItemCaseSensitive(o, name) : NULL;
         if (cJSON_IsArray(p))
             return p;
     }
@@ -128,7 +144,8 @@ static double output_value(const sweep_out *o, const cJSON *root)
     else if (cJSON_IsBool(v))
         x = cJSON_IsTrue(v) ? 1 : 0;
     else if (cJSON_IsArray(v))
-        x = array_value(o, v, pressure_near(root, o->key));
+        x = array_value(o, v, array_near(root, o->key, "pressure"),
+                        array_near(root, o->key, "stable"));
     return isfinite(x) ? x : NAN;
 }
 

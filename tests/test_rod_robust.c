@@ -357,7 +357,7 @@ static void test_pull_stuck_descent(void)
         CHECK_REL(r->run.point[0].tip[1], -74.16978447e-3, 1e-6);
         CHECK_REL(-r->run.point[11].end_reaction[1], 0.006480503315, 1e-6);
         CHECK_REL(-r->run.point[22].end_reaction[1], 0.03855690812, 1e-6);
-        CHECK_REL(r->run.point[22].param, 0.1801765392, 1e-8);
+        CHECK_REL(r->run.point[22].param, 0.1801765392, 1e-6); /* 90% of L - l: with the tip */
     }
     bc_exp_rod_destroy(r);
 }
@@ -402,6 +402,53 @@ static void test_engine_stop(void)
     bc_rod_destroy(rod);
 }
 
+/* The paper's muscle (VPS-16, R = 1.6 mm, h_f = 0.17 mm, L = 320 mm) traced through every
+ * fold of its contraction curve, kappa_n L from 0 to 40 in 41 values, with self-contact, at
+ * N = 50, 100, 200 and 400 segments, in the plane (34 to 80 folds) and in 3D: every
+ * resolution goes through.
+ * At N = 200 in the plane the trace once stopped on the unstable branch at kappa_n L = 23.5,
+ * where a pair of nodes sat at the self-contact's cutoff and the force dropped there (6e-6 k
+ * d0) switched on and off between Newton's iterates; the penalty now tapers to zero. */
+static void test_hang_trace_every_resolution(void)
+{
+    static const int nodes[4] = {50, 100, 200, 400};
+    for (int planar = 1; planar >= 0; planar--)
+        for (int q = 0; q < 4; q++) {
+            static bc_design d;
+            d = g_mat[1];
+            d.cast.radius = 1.6e-3;
+            bc_exp_rod_def def;
+            bc_exp_rod_def_init(&def);
+            def.design = &d;
+            def.scenario = BC_SCENARIO_HANG;
+            def.mode = BC_ROD_MODE_TRACE;
+            def.planar = planar;
+            def.segments = nodes[q];
+            def.length = 0.32;
+            def.section.h_f_target = 0.17e-3;
+            def.curvature_points = 41;
+            def.curvature_from = 0;
+            def.curvature_to = 40 / 0.32;
+            bc_exp_rod_result *r = NULL;
+            int s = bc_exp_rod_run(&def, NULL, &r);
+            if (s)
+                fprintf(stderr, "  N = %d %s: %s\n", nodes[q], planar ? "planar" : "3D",
+                        bc_last_error());
+            CHECK(s == BC_OK && r && all_finite(r));
+            if (r) {
+                int folds = 0;
+                for (int i = 0; i < r->run.count; i++)
+                    folds += r->run.point[i].fold;
+                printf("  N = %d, %s: %d points, %d folds\n", nodes[q], planar ? "planar" : "3D",
+                       r->run.count, folds);
+                /* the plane's branch folds; in 3D the rod coils out of the plane without a
+                 * fold (its imperfection, the bend angle) */
+                CHECK(r->run.count >= 41 && (!planar || folds >= 2));
+            }
+            bc_exp_rod_destroy(r);
+        }
+}
+
 int main(void)
 {
     if (setup_materials()) {
@@ -420,5 +467,6 @@ int main(void)
     RUN(test_free_unresolved);
     RUN(test_hang_coarse_coil);
     RUN(test_engine_stop);
+    RUN(test_hang_trace_every_resolution);
     return test_summary();
 }

@@ -507,9 +507,10 @@ static double bend_term(bc_rod *r, const double *Ra, int ia, const double *Rb, i
  * smooth through the onset of contact, with a stiffness of 0.42 k at d = 0: Newton keeps
  * its quadratic rate where a contact opens or closes (a C1 penalty makes it cycle, and
  * one whose stiffness vanishes at onset makes it crawl). Beyond a gap of 6 d0 the term is
- * dropped (a jump of e^-6 k d0 in the force, 2.5e-3 of its value at contact). Returns the
- * energy; slope and stiffness out. */
+ * dropped, tapered to zero over the last 2 d0 (below). Returns the energy; slope and
+ * stiffness out. */
 #define PENALTY_CUTOFF (-6.0)
+#define PENALTY_TAPER  2.0 /* the taper's width, in d0, from the cutoff up */
 
 static double penalty(double d, double k, double d0, double *f, double *kk)
 {
@@ -527,9 +528,21 @@ static double penalty(double d, double k, double d0, double *f, double *kk)
         sg = 1.0 / (1.0 + exp(-x));
     }
     double s2 = sg * (1.0 - sg) / d0;
+    double P = 0.5 * k * sv * sv;
     *f = k * sv * sg;
     *kk = k * (sg * sg + sv * s2);
-    return 0.5 * k * sv * sv;
+    if (x < PENALTY_CUTOFF + PENALTY_TAPER) {
+        /* tapered to zero by a quintic smoothstep over the taper's width, so that the term
+         * ends with its force and stiffness (C2): a pair of nodes that sits at the cutoff
+         * does not switch a force of e^-6 k d0 on and off between Newton's iterates */
+        double t = (x - PENALTY_CUTOFF) / PENALTY_TAPER, u = 1.0 - t, wd = PENALTY_TAPER * d0;
+        double w = t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+        double w1 = 30.0 * t * t * u * u / wd, w2 = 60.0 * t * u * (u - t) / (wd * wd);
+        *kk = *kk * w + 2.0 * *f * w1 + P * w2;
+        *f = *f * w + P * w1;
+        P *= w;
+    }
+    return P;
 }
 
 /* The overlap below which penalty() is zero. */

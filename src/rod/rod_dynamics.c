@@ -438,34 +438,8 @@ double rod_dynamics_kinetic(const bc_rod *r)
 }
 
 /* x = A^-1 b with the factor Newton left (the last stage's matrix, at or next to its
- * solution), b and x indexed by equation. The band's L D L^T as rod_solve.c stores it:
- * U = L^T in LAPACK's upper band storage, D on its diagonal, 1 / D in band_dinv. */
-static void factor_solve(bc_rod *r, const double *b, double *x)
-{
-    if (!r->use_band) {
-        rod_sparse_solve(r, b, x);
-        return;
-    }
-    int n = r->neq, kd = r->kd, ld = kd + 1;
-    const double *B = r->band, *dinv = r->band_dinv;
-    for (int j = 0; j < n; j++) {
-        const double *w = B + (size_t)j * ld;
-        double y = b[j];
-        int k0 = j - kd > 0 ? j - kd : 0;
-        for (int k = k0; k < j; k++)
-            y -= w[kd - j + k] * x[k];
-        x[j] = y;
-    }
-    for (int j = 0; j < n; j++)
-        x[j] *= dinv[j];
-    for (int j = n - 1; j >= 0; j--) {
-        double z = x[j];
-        int i1 = j + kd < n - 1 ? j + kd : n - 1;
-        for (int i = j + 1; i <= i1; i++)
-            z -= B[(size_t)i * ld + kd + j - i] * x[i];
-        x[j] = z;
-    }
-}
+ * solution), b and x indexed by equation. */
+static void factor_solve(bc_rod *r, const double *b, double *x) { rod_factor_solve(r, b, x); }
 
 /* The filtered estimate: e = A^-1 rhs (rhs raw-indexed in dyn_eb), max |e_x| / L over the
  * nodes clear of the plane (within 1e-3 L of it the penalty's onset, a kink in the force

@@ -285,6 +285,9 @@ void rod_support_moments(bc_rod *r, double m_start[3], double m_end[3]);
 /* The obstacles' push and the friction's force on node j [N] (f), their magnitudes added to
  * *scale (the force balance's). */
 void rod_surface_forces(const bc_rod *r, int j, double f[3], double *scale);
+/* x = A^-1 b with the factor the last Newton iteration left (band or sparse), b and x
+ * indexed by equation. */
+void rod_factor_solve(bc_rod *r, const double *b, double *x);
 double rod_plane_force(const bc_rod *r, double gap);
 
 /* The weight of node j (lumped: h, h/2 at the ends, times its factor) at full load [N]. */

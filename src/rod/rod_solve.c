@@ -203,6 +203,14 @@ static void band_solve(const bc_rod *r, const double *b, double *x)
     }
 }
 
+void rod_factor_solve(bc_rod *r, const double *b, double *x)
+{
+    if (r->use_band)
+        band_solve(r, b, x);
+    else
+        rod_sparse_solve(r, b, x);
+}
+
 /* Solve with whichever factor holds: into *x (allocated on first use). */
 static int lsolve(bc_rod *r, cholmod_dense *b, cholmod_dense **x)
 {

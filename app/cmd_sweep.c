@@ -336,24 +336,15 @@ int bc_cmd_sweep(int argc, char **argv)
     return s;
 }
 
-/* DIR/optimum.json and DIR/optimum_design.json from the optimiser's result. */
-static int write_optimum(const options *o, const bc_sweep_spec *spec,
-                         const bc_sweep_dir_result *res, cJSON *summary)
+/* DIR/optimum.json and DIR/optimum_design.json from the summary's optimum. */
+static int write_optimum(const options *o, const bc_sweep_dir_result *res, const cJSON *j)
 {
-    char *text = bc_sweep_optimum_json(spec, res);
-    cJSON *j = text ? cJSON_Parse(text) : NULL;
-    bc_io_free(text);
-    if (!j)
-        return cli_error(CLI_FAILED, "optimise: out of memory");
     const cJSON *dt = cJSON_GetObjectItemCaseSensitive(j, "design");
     int s = cJSON_IsObject(dt) ? cli_write_json(o->out, "optimum_design.json", dt) : CLI_OK;
     if (s == CLI_OK) {
         fprintf(stderr, "optimise: %s%s\n", res->optimum.feasible ? "" : "no feasible design: ",
                 res->optimum.message);
         s = cli_write_json(o->out, "optimum.json", j);
-        cJSON_AddItemToObject(summary, "optimum", j);
-    } else {
-        cJSON_Delete(j);
     }
     return s;
 }
@@ -375,17 +366,15 @@ static int finish(const options *o, const bc_sweep_spec *spec, bc_sweep_store *s
             "sweep: %ld rows: %ld held already, %ld computed (%ld ok, %ld infeasible, %ld "
             "invalid, %ld failed) in %.3g s\n",
             n, held, st->rows, st->ok, st->infeasible, st->invalid, st->failed, st->seconds);
-    cJSON *sum = cJSON_CreateObject();
-    cJSON_AddNumberToObject(sum, "samples", (double)n);
-    cJSON_AddNumberToObject(sum, "held_before", (double)held);
-    cJSON_AddNumberToObject(sum, "computed", (double)st->rows);
-    cJSON_AddNumberToObject(sum, "ok", (double)st->ok);
-    cJSON_AddNumberToObject(sum, "infeasible", (double)st->infeasible);
-    cJSON_AddNumberToObject(sum, "invalid", (double)st->invalid);
-    cJSON_AddNumberToObject(sum, "failed", (double)st->failed);
+    char *text = bc_sweep_summary_json(spec, res);
+    cJSON *sum = text ? cJSON_Parse(text) : NULL;
+    bc_io_free(text);
+    if (!sum)
+        return cli_error(CLI_FAILED, "sweep: out of memory for the summary");
     cJSON_AddStringToObject(sum, "store", "results.sqlite");
     cJSON_AddStringToObject(sum, "table", "results.csv");
-    if (res->optimised && (s = write_optimum(o, spec, res, sum))) {
+    const cJSON *opt = cJSON_GetObjectItemCaseSensitive(sum, "optimum");
+    if (opt && (s = write_optimum(o, res, opt))) {
         cJSON_Delete(sum);
         return s;
     }

@@ -294,10 +294,11 @@ int bc_sweep_store_open_dir(const char *dir, const bc_sweep_spec *spec, bool res
                             bc_sweep_store **store, unsigned char **done, long *held);
 int bc_sweep_finish_dir(const char *dir, const bc_sweep_spec *spec, bc_sweep_store *store,
                         const bc_observer *obs, bc_sweep_dir_result *r);
-/* The optimum as JSON ({"feasible", "evaluations", "message", "started_from_sweep",
- * "start_sample", "values", "outputs", "design", "options"}; free with bc_io_free), NULL
- * out of memory. */
-char *bc_sweep_optimum_json(const bc_sweep_spec *spec, const bc_sweep_dir_result *r);
+/* The result as JSON: {"samples", "held_before", "computed", "ok", "infeasible", "invalid",
+ * "failed"} and, when the spec optimised, "optimum": {"feasible", "evaluations", "message",
+ * "started_from_sweep", "start_sample", "values", "outputs", "design", "options"}; free with
+ * bc_io_free, NULL out of memory. */
+char *bc_sweep_summary_json(const bc_sweep_spec *spec, const bc_sweep_dir_result *r);
 /* Memory the sweep's functions hand out (the done flags). */
 void bc_sweep_free(void *p);
 

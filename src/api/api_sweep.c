@@ -82,14 +82,15 @@ int bc_api_sweep_run(const char *spec_text, const char *options_json, bc_api_obs
     if (s == BC_OK || r.stats.rows > 0 || r.held > 0) {
         char msg[1024];
         snprintf(msg, sizeof msg, "%s", s ? bc_last_error() : "");
-        cJSON *sum = cJSON_CreateObject();
-        cJSON_AddNumberToObject(sum, "samples", (double)r.samples);
-        cJSON_AddNumberToObject(sum, "held_before", (double)r.held);
-        cJSON_AddNumberToObject(sum, "computed", (double)r.stats.rows);
-        cJSON_AddNumberToObject(sum, "ok", (double)r.stats.ok);
-        cJSON_AddNumberToObject(sum, "infeasible", (double)r.stats.infeasible);
-        cJSON_AddNumberToObject(sum, "invalid", (double)r.stats.invalid);
-        cJSON_AddNumberToObject(sum, "failed", (double)r.stats.failed);
+        char *text = bc_sweep_summary_json(spec, &r);
+        cJSON *sum = text ? cJSON_Parse(text) : NULL;
+        bc_io_free(text);
+        if (!sum) {
+            bc_sweep_dir_result_free(&r);
+            bc_sweep_spec_destroy(spec);
+            cJSON_Delete(opts);
+            return bc_error(BC_ERR_NOMEM, "sweep: out of memory for the summary");
+        }
         cJSON_AddNumberToObject(sum, "seconds", r.stats.seconds);
         char path[4200];
         snprintf(path, sizeof path, "%s/results.sqlite", def.dir);
@@ -97,10 +98,6 @@ int bc_api_sweep_run(const char *spec_text, const char *options_json, bc_api_obs
         snprintf(path, sizeof path, "%s/results.csv", def.dir);
         cJSON_AddStringToObject(sum, "table", path);
         cJSON_AddStringToObject(sum, "message", msg);
-        char *opt = r.optimised ? bc_sweep_optimum_json(spec, &r) : NULL;
-        if (opt)
-            cJSON_AddItemToObject(sum, "optimum", cJSON_Parse(opt));
-        bc_io_free(opt);
         *summary_json = cJSON_PrintUnformatted(sum); /* bc_api_free: cJSON_free */
         cJSON_Delete(sum);
         if (!*summary_json && s == BC_OK)

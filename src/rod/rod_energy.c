@@ -593,6 +593,29 @@ static double surface_mu(const bc_rod *r, int q)
                   : r->def.obstacle[q - 1].friction;
 }
 
+/* Node j's slip u = P (x - x0) on surface q from its anchor, y = |u| (returned), and the
+ * mollifier's f0(y), f1(y) / y and f1'(y) - f1(y) / y (friction_terms). */
+static double friction_slip(const bc_rod *r, int q, int j, double u[3], double *f0, double *fy,
+                            double *fd)
+{
+    int n1 = r->n + 1;
+    const double *P = r->fric_P + 9 * (q * n1 + j), *x = r->x + 3 * j, *x0 = r->fric_x0 + 3 * j;
+    double dx[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]}, eps = r->fric_eps;
+    for (int a = 0; a < 3; a++)
+        u[a] = P[3 * a] * dx[0] + P[3 * a + 1] * dx[1] + P[3 * a + 2] * dx[2];
+    double y = bc_norm3(u);
+    if (y < eps) {
+        *f0 = -y * y * y / (3 * eps * eps) + y * y / eps + eps / 3;
+        *fy = 2 / eps - y / (eps * eps);
+        *fd = -y / (eps * eps);
+    } else {
+        *f0 = y;
+        *fy = 1 / y;
+        *fd = -1 / y;
+    }
+    return y;
+}
+
 /* The lagged friction's potential sum mu lambda f0(|u|), u = P (x - x0) (rod.h's
  * bc_rod_friction_anchor), its gradient mu lambda (f1(y) / y) u and Hessian
  * mu lambda [(f1 / y) P + (f1' - f1 / y) uh uh^T], y = |u|, uh = u / y, with f1 = f0': below
@@ -600,7 +623,7 @@ static double surface_mu(const bc_rod *r, int q)
  * -1/y. Positive semidefinite. */
 static double friction_terms(bc_rod *r, double *g, int want_hess)
 {
-    double V = 0, eps = r->fric_eps;
+    double V = 0;
     int n1 = r->n + 1;
     for (int q = 0; q <= r->def.obstacles; q++) {
         double mu = surface_mu(r, q);
@@ -610,21 +633,9 @@ static double friction_terms(bc_rod *r, double *g, int want_hess)
             double lam = r->fric_lambda[q * n1 + j];
             if (lam == 0)
                 continue;
-            const double *P = r->fric_P + 9 * (q * n1 + j), *x = r->x + 3 * j,
-                         *x0 = r->fric_x0 + 3 * j;
-            double dx[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]}, u[3];
-            for (int a = 0; a < 3; a++)
-                u[a] = P[3 * a] * dx[0] + P[3 * a + 1] * dx[1] + P[3 * a + 2] * dx[2];
-            double y = bc_norm3(u), c = mu * lam, f0, fy, fd;
-            if (y < eps) {
-                f0 = -y * y * y / (3 * eps * eps) + y * y / eps + eps / 3;
-                fy = 2 / eps - y / (eps * eps);
-                fd = -y / (eps * eps);
-            } else {
-                f0 = y;
-                fy = 1 / y;
-                fd = -1 / y;
-            }
+            const double *P = r->fric_P + 9 * (q * n1 + j);
+            double u[3], f0, fy, fd, c = mu * lam;
+            double y = friction_slip(r, q, j, u, &f0, &fy, &fd);
             V += c * f0;
             for (int a = 0; a < 3; a++)
                 g[6 * j + a] += c * fy * u[a];
@@ -657,13 +668,8 @@ void rod_surface_forces(const bc_rod *r, int j, double f[3], double *scale)
         double mu = surface_mu(r, q), lam = r->fric_lambda[q * n1 + j];
         if (!(mu > 0) || lam == 0)
             continue;
-        const double *P = r->fric_P + 9 * (q * n1 + j), *x = r->x + 3 * j,
-                     *x0 = r->fric_x0 + 3 * j;
-        double dx[3] = {x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]}, u[3];
-        for (int a = 0; a < 3; a++)
-            u[a] = P[3 * a] * dx[0] + P[3 * a + 1] * dx[1] + P[3 * a + 2] * dx[2];
-        double y = bc_norm3(u), eps = r->fric_eps;
-        double fy = y < eps ? 2 / eps - y / (eps * eps) : 1 / y;
+        double u[3], f0, fy, fd;
+        friction_slip(r, q, j, u, &f0, &fy, &fd);
         for (int a = 0; a < 3; a++)
             f[a] -= mu * lam * fy * u[a];
         *scale += mu * lam;

@@ -221,7 +221,8 @@ int bc_sweep_run_dir(const bc_sweep_dir_def *def, const bc_observer *obs, bc_swe
     return s;
 }
 
-char *bc_sweep_optimum_json(const bc_sweep_spec *spec, const bc_sweep_dir_result *r)
+/* The optimum as the summary holds it. */
+static cJSON *optimum_object(const bc_sweep_spec *spec, const bc_sweep_dir_result *r)
 {
     const bc_sweep_optimum *opt = &r->optimum;
     cJSON *j = cJSON_CreateObject();
@@ -254,9 +255,24 @@ char *bc_sweep_optimum_json(const bc_sweep_spec *spec, const bc_sweep_dir_result
         cJSON_AddItemToObject(j, "design", dt ? dt : cJSON_CreateNull());
         cJSON_AddItemToObject(j, "options", ot ? ot : cJSON_CreateNull());
     }
-    char *text = cJSON_PrintUnformatted(j);
-    cJSON_Delete(j);
+    return j;
+}
+
+char *bc_sweep_summary_json(const bc_sweep_spec *spec, const bc_sweep_dir_result *r)
+{
+    cJSON *sum = cJSON_CreateObject();
+    cJSON_AddNumberToObject(sum, "samples", (double)r->samples);
+    cJSON_AddNumberToObject(sum, "held_before", (double)r->held);
+    cJSON_AddNumberToObject(sum, "computed", (double)r->stats.rows);
+    cJSON_AddNumberToObject(sum, "ok", (double)r->stats.ok);
+    cJSON_AddNumberToObject(sum, "infeasible", (double)r->stats.infeasible);
+    cJSON_AddNumberToObject(sum, "invalid", (double)r->stats.invalid);
+    cJSON_AddNumberToObject(sum, "failed", (double)r->stats.failed);
+    if (r->optimised)
+        cJSON_AddItemToObject(sum, "optimum", optimum_object(spec, r));
+    char *text = cJSON_PrintUnformatted(sum);
+    cJSON_Delete(sum);
     if (!text)
-        bc_error(BC_ERR_NOMEM, "optimise: out of memory for the optimum");
+        bc_error(BC_ERR_NOMEM, "sweep: out of memory for the summary");
     return text;
 }

@@ -140,31 +140,40 @@ static void chart(const bc_rod *r, int s, const double *R, double psi[3])
     rod_logm(Q, psi);
 }
 
+/* Node j's inertia m |x - xt|^2 / (2 h^2) about its target xt and drag (x - xd)^T C
+ * (x - xd) / (2 h) from xd, C the drag's matrix at the step's tangent: the energy, the
+ * gradient into g and the Hessian's block (backward Euler and each TR-BDF2 stage). */
+static double node_terms(bc_rod *r, int j, const double *xt, const double *xd, double h,
+                         double *g, int want_hess)
+{
+    double m = r->dyn_m[j], C[9], Ce[3], d[3], e[3], E = 0;
+    const double *x = r->x + 3 * j;
+    drag_matrix(r, j, r->dyn_T + 3 * j, C);
+    for (int i = 0; i < 3; i++) {
+        d[i] = x[i] - xt[i];
+        e[i] = x[i] - xd[i];
+    }
+    mat3_vec(C, e, Ce);
+    for (int i = 0; i < 3; i++) {
+        E += 0.5 * m * d[i] * d[i] / (h * h) + 0.5 * e[i] * Ce[i] / h;
+        g[6 * j + i] += m * d[i] / (h * h) + Ce[i] / h;
+    }
+    if (want_hess) {
+        double H[9];
+        for (int q = 0; q < 9; q++)
+            H[q] = C[q] / h + (q % 4 == 0 ? m / (h * h) : 0.0);
+        rod_add_block(r, 6 * j, 6 * j, H);
+    }
+    return E;
+}
+
 /* The TR-BDF2 stage's terms (dyn_mode 1). */
 static double stage_terms(bc_rod *r, double *g, int want_hess)
 {
     double h = r->dyn_dt, E = 0;
     int n = r->n;
-    for (int j = 0; j <= n; j++) {
-        double m = r->dyn_m[j], C[9], Ce[3], d[3], e[3];
-        const double *x = r->x + 3 * j, *xt = r->dyn_xt + 3 * j, *xd = r->dyn_xd + 3 * j;
-        drag_matrix(r, j, r->dyn_T + 3 * j, C);
-        for (int i = 0; i < 3; i++) {
-            d[i] = x[i] - xt[i];
-            e[i] = x[i] - xd[i];
-        }
-        mat3_vec(C, e, Ce);
-        for (int i = 0; i < 3; i++) {
-            E += 0.5 * m * d[i] * d[i] / (h * h) + 0.5 * e[i] * Ce[i] / h;
-            g[6 * j + i] += m * d[i] / (h * h) + Ce[i] / h;
-        }
-        if (want_hess) {
-            double H[9];
-            for (int q = 0; q < 9; q++)
-                H[q] = C[q] / h + (q % 4 == 0 ? m / (h * h) : 0.0);
-            rod_add_block(r, 6 * j, 6 * j, H);
-        }
-    }
+    for (int j = 0; j <= n; j++)
+        E += node_terms(r, j, r->dyn_xt + 3 * j, r->dyn_xd + 3 * j, h, g, want_hess);
     for (int s = 0; s < n; s++) {
         double J = r->dyn_j * r->h, psi[3], d[3], gd[3];
         chart(r, s, r->R, psi);
@@ -190,28 +199,8 @@ double rod_dynamics_terms(bc_rod *r, double *g, int want_hess)
         return stage_terms(r, g, want_hess);
     double dt = r->dyn_dt, E = 0;
     int n = r->n;
-    for (int j = 0; j <= n; j++) {
-        double m = r->dyn_m[j];
-        const double *x = r->x + 3 * j, *xp = r->dyn_xp + 3 * j, *x0 = r->dyn_x0 + 3 * j;
-        double d[3], e[3], C[9];
-        for (int i = 0; i < 3; i++) {
-            d[i] = x[i] - xp[i];
-            e[i] = x[i] - x0[i];
-        }
-        drag_matrix(r, j, r->dyn_T + 3 * j, C);
-        double Ce[3];
-        mat3_vec(C, e, Ce);
-        for (int i = 0; i < 3; i++) {
-            E += 0.5 * m * d[i] * d[i] / (dt * dt) + 0.5 * e[i] * Ce[i] / dt;
-            g[6 * j + i] += m * d[i] / (dt * dt) + Ce[i] / dt;
-        }
-        if (want_hess) {
-            double H[9];
-            for (int q = 0; q < 9; q++)
-                H[q] = C[q] / dt + (q % 4 == 0 ? m / (dt * dt) : 0.0);
-            rod_add_block(r, 6 * j, 6 * j, H);
-        }
-    }
+    for (int j = 0; j <= n; j++)
+        E += node_terms(r, j, r->dyn_xp + 3 * j, r->dyn_x0 + 3 * j, dt, g, want_hess);
     for (int s = 0; s < n; s++) {
         double J = r->dyn_j * r->h, Q[9], phi[3];
         rod_mulT(r->dyn_Rp + 9 * s, r->R + 9 * s, Q);

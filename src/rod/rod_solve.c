@@ -1082,6 +1082,23 @@ static int descend_ahead(bc_rod *r, int param, double p_a, double tp_a, const do
     return at_value == nv - 1 ? 2 : 1;
 }
 
+/* A step rejected below step_min: the stalled trace's descent ahead (descend_ahead), when
+ * allowed (a stable start, a trace that descends) and not yet tried since the last accepted
+ * step; counted as a step where it lands. 0: not tried or not landed (the trace fails), 1:
+ * go on from where it landed, 2: landed at the last value, < 0 an error. */
+static int stalled(bc_rod *r, int param, double p_a, double tp_a, const double *values, int nv,
+                   trace_out *to, int *its, bool allowed, int *descended, bc_rod_stats *st)
+{
+    if (!allowed || *descended)
+        return 0;
+    int da = descend_ahead(r, param, p_a, tp_a, values, nv, to, its);
+    if (da > 0) {
+        *descended = 1;
+        st->steps++;
+    }
+    return da;
+}
+
 /* user_steps: the load callback is evaluated at each step's start (bc_rod_trace). */
 static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_out *to,
                       bc_rod_stats *st, int stop_at_fold, int user_steps)
@@ -1210,17 +1227,12 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
                 break;
             st->rejected++;
             ds *= 0.5;
-            int da = 0;
-            if (ds < d->step_min && descend && neg_a == 0 && !descended &&
-                (da = descend_ahead(r, param, p_a, tp_a, values, nv, to, &its)) != 0) {
-                if (da < 0) {
-                    s = da;
-                    break;
-                }
-                descended = 1;
-                st->steps++;
-                s = BC_OK;
-                if (da == 2)
+            int da = ds < d->step_min ? stalled(r, param, p_a, tp_a, values, nv, to, &its,
+                                                 descend && neg_a == 0, &descended, st)
+                                      : 0;
+            if (da != 0) {
+                s = da < 0 ? da : BC_OK;
+                if (da != 1)
                     break;
                 ds = d->step_initial;
                 goto next_step;
@@ -1290,17 +1302,12 @@ static int trace_impl(bc_rod *r, int param, const double *values, int nv, trace_
             back_to_start(r, param, p_a, tp_a);
             st->rejected++;
             ds *= 0.5;
-            int da = 0;
-            if (ds < d->step_min && descend && neg_a == 0 && !descended &&
-                (da = descend_ahead(r, param, p_a, tp_a, values, nv, to, &its)) != 0) {
-                if (da < 0) {
-                    s = da;
-                    break;
-                }
-                descended = 1;
-                st->steps++;
-                s = BC_OK;
-                if (da == 2)
+            int da = ds < d->step_min ? stalled(r, param, p_a, tp_a, values, nv, to, &its,
+                                                 descend && neg_a == 0, &descended, st)
+                                      : 0;
+            if (da != 0) {
+                s = da < 0 ? da : BC_OK;
+                if (da != 1)
                     break;
                 ds = d->step_initial;
                 continue;
